@@ -1,0 +1,81 @@
+//! The co-simulation unit interface every physics unit implements.
+//!
+//! The same trait is used inside an FMU (behind the fmi3 C entry points) and
+//! natively by the orchestrator, so the FMU and native backends run the same
+//! code. Life cycle (mirrors FMI 3.0 Co-Simulation):
+//!
+//! 1. `U::default()`-like construction with built-in defaults equal to the XML
+//!    start values;
+//! 2. `set_*` of structural parameters and parameters (configuration);
+//! 3. [`CoSimUnit::enter_initialization`]: structural parameters are now fixed,
+//!    arrays are allocated; inputs and tunable parameters may be set;
+//! 4. [`CoSimUnit::exit_initialization`]: outputs become valid;
+//! 5. repeated `set` inputs / [`CoSimUnit::do_step`] / `get` outputs;
+//! 6. state save/restore with [`CoSimUnit::serialize_state`] /
+//!    [`CoSimUnit::deserialize_state`] at any point after initialization.
+
+use crate::error::UnitError;
+use crate::variable::{ValueRef, Variable};
+
+/// Static facts about a unit, for modelDescription.xml and scene checks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitInfo {
+    /// Model name, e.g. "electrostatics".
+    pub model_name: String,
+    /// FMI instantiation token (a fixed GUID-like string per model version).
+    pub instantiation_token: String,
+    /// One-line description.
+    pub description: String,
+    /// Default communication step [s].
+    pub default_step: f64,
+    /// Every variable, in value-reference order.
+    pub variables: Vec<Variable>,
+}
+
+/// What a step did, beyond its outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// True when the unit decided its inputs changed less than its tolerance
+    /// and reused the previous solution instead of solving again.
+    pub skipped: bool,
+}
+
+/// A physics model as a co-simulation unit.
+pub trait CoSimUnit: Send {
+    /// The variable table and model facts. Array lengths follow from the
+    /// `dimensions` and the current structural parameter values.
+    fn info(&self) -> UnitInfo;
+
+    /// Sets Float64 variables (scalars have length 1; arrays row-major).
+    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError>;
+    /// Reads Float64 variables into `out` (must have the variable's length).
+    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError>;
+    /// Sets a UInt64 variable (structural parameters: grid sizes, phase counts).
+    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError>;
+    /// Reads a UInt64 variable.
+    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError>;
+    /// Sets a Boolean variable. Default: no Boolean variables.
+    fn set_boolean(&mut self, vr: ValueRef, _value: bool) -> Result<(), UnitError> {
+        Err(UnitError::UnknownValueReference(vr))
+    }
+    /// Reads a Boolean variable. Default: no Boolean variables.
+    fn get_boolean(&self, vr: ValueRef) -> Result<bool, UnitError> {
+        Err(UnitError::UnknownValueReference(vr))
+    }
+
+    /// Structural parameters and parameters are final: validate them and
+    /// allocate the model. `start_time` in s.
+    fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError>;
+    /// Inputs are set: compute the initial outputs.
+    fn exit_initialization(&mut self) -> Result<(), UnitError>;
+    /// Advances from `t` to `t + dt` [s] with the inputs as currently set.
+    /// On error the unit's state must be unchanged or restorable from a saved
+    /// state (the orchestrator retries smaller from a saved state).
+    fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError>;
+
+    /// The complete internal state (everything `do_step` depends on), as bytes.
+    fn serialize_state(&self) -> Vec<u8>;
+    /// Restores a state produced by [`CoSimUnit::serialize_state`] of a unit
+    /// with the same structural parameters.
+    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError>;
+}

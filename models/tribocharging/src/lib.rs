@@ -1,0 +1,3 @@
+//! Tribocharge / wall-layer unit (physics.md sec. 3).
+
+pub mod analysis;

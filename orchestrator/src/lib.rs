@@ -1,0 +1,1 @@
+//! The tribobed orchestrator: scene schema, validation, unit backends, algorithms, observers.

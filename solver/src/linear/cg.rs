@@ -1,0 +1,109 @@
+//! Conjugate gradients, plain or preconditioned by a multigrid V-cycle.
+
+use super::multigrid::{Multigrid, MultigridConfig};
+use super::{check_system, dot, norm2, LinearSolver, SolveOptions, SolveStats};
+use crate::error::SolverError;
+use crate::operators::DiffusionOperator;
+
+/// Conjugate gradients for the symmetric positive definite diffusion operator.
+pub struct Cg {
+    preconditioner: Option<Multigrid>,
+}
+
+impl Cg {
+    /// Unpreconditioned CG.
+    pub fn plain() -> Self {
+        Self {
+            preconditioner: None,
+        }
+    }
+    /// CG preconditioned by one multigrid V-cycle per iteration.
+    pub fn with_multigrid(config: MultigridConfig) -> Self {
+        Self {
+            preconditioner: Some(Multigrid::new(config)),
+        }
+    }
+}
+
+impl LinearSolver for Cg {
+    fn name(&self) -> String {
+        if self.preconditioner.is_some() {
+            "mg-pcg".into()
+        } else {
+            "cg".into()
+        }
+    }
+
+    fn solve(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_system(op, b, x)?;
+        let n = op.len();
+        let mut r = vec![0.0; n];
+        op.residual(x, b, &mut r);
+        let rhs_norm = norm2(b);
+        let r0 = norm2(&r);
+        let target = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
+        let mut stats = SolveStats {
+            method: self.name(),
+            iterations: 0,
+            initial_residual: r0,
+            final_residual: r0,
+            rhs_norm,
+        };
+        if r0 <= target {
+            return Ok(stats);
+        }
+        let mut z = vec![0.0; n];
+        let precondition =
+            |pc: &mut Option<Multigrid>, r: &[f64], z: &mut [f64]| -> Result<(), SolverError> {
+                match pc {
+                    Some(mg) => mg.precondition(op, r, z),
+                    None => {
+                        z.copy_from_slice(r);
+                        Ok(())
+                    }
+                }
+            };
+        precondition(&mut self.preconditioner, &r, &mut z)?;
+        let mut p = z.clone();
+        let mut ap = vec![0.0; n];
+        let mut rz = dot(&r, &z);
+        for it in 1..=opts.max_iterations {
+            op.apply(&p, &mut ap);
+            let pap = dot(&p, &ap);
+            if !(pap > 0.0) {
+                return Err(SolverError::InvalidValue(format!(
+                    "CG breakdown: p.Ap = {pap} (operator not positive definite?)"
+                )));
+            }
+            let alpha = rz / pap;
+            for j in 0..n {
+                x[j] += alpha * p[j];
+                r[j] -= alpha * ap[j];
+            }
+            let rn = norm2(&r);
+            stats.iterations = it;
+            stats.final_residual = rn;
+            if rn <= target {
+                return Ok(stats);
+            }
+            precondition(&mut self.preconditioner, &r, &mut z)?;
+            let rz_new = dot(&r, &z);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            for j in 0..n {
+                p[j] = z[j] + beta * p[j];
+            }
+        }
+        Err(SolverError::NotConverged {
+            method: self.name(),
+            iterations: stats.iterations,
+            relative_residual: stats.relative_residual(),
+        })
+    }
+}

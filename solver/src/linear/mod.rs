@@ -1,0 +1,149 @@
+//! Linear solvers for the systems assembled by [`crate::operators::DiffusionOperator`].
+//!
+//! The backend is a choice ([`Backend`]), not a code path buried inside a model:
+//! every model takes a `Backend` (or a `Box<dyn LinearSolver>`) and calls
+//! [`LinearSolver::solve`]. Residuals are measured in the 2-norm, relative to
+//! the norm of the right-hand side.
+
+pub mod cg;
+pub mod direct;
+pub mod multigrid;
+
+use crate::error::SolverError;
+use crate::operators::DiffusionOperator;
+
+/// Stopping criteria of an iterative solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveOptions {
+    /// Stop when `||b - A x|| <= rel_tol * ||b||`.
+    pub rel_tol: f64,
+    /// ... or when `||b - A x|| <= abs_tol`.
+    pub abs_tol: f64,
+    /// Give up (with [`SolverError::NotConverged`]) after this many iterations
+    /// (V-cycles for multigrid, CG iterations for CG).
+    pub max_iterations: usize,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        Self {
+            rel_tol: 1e-10,
+            abs_tol: 0.0,
+            max_iterations: 200,
+        }
+    }
+}
+
+/// What a solve did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveStats {
+    /// Backend name, e.g. "multigrid-V", "cg", "faer-cholesky".
+    pub method: String,
+    /// Iterations (cycles) taken; 1 for a direct solve.
+    pub iterations: usize,
+    /// `||b - A x0||`.
+    pub initial_residual: f64,
+    /// `||b - A x||` at exit.
+    pub final_residual: f64,
+    /// `||b||`.
+    pub rhs_norm: f64,
+}
+
+impl SolveStats {
+    /// Final residual relative to `||b||` (0 if `b = 0`).
+    pub fn relative_residual(&self) -> f64 {
+        if self.rhs_norm > 0.0 {
+            self.final_residual / self.rhs_norm
+        } else {
+            self.final_residual
+        }
+    }
+    /// Mean residual reduction per iteration, `(r_final / r_0)^(1/iterations)`.
+    pub fn convergence_factor(&self) -> f64 {
+        if self.iterations == 0 || self.initial_residual == 0.0 {
+            0.0
+        } else {
+            (self.final_residual / self.initial_residual).powf(1.0 / self.iterations as f64)
+        }
+    }
+}
+
+/// A linear solver for `A x = b`, holding whatever it precomputes (a multigrid
+/// hierarchy, a factorisation) between solves.
+pub trait LinearSolver {
+    /// Short name for reports.
+    fn name(&self) -> String;
+    /// Solves `op x = b` starting from the given `x` (warm start), to the
+    /// tolerance in `opts`. Errors with [`SolverError::NotConverged`] when the
+    /// tolerance is not reached, never silently.
+    fn solve(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError>;
+}
+
+/// Which linear solver to use.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Backend {
+    /// Geometric multigrid cycles (the default: O(N)).
+    #[default]
+    Multigrid,
+    /// Conjugate gradients preconditioned by one multigrid V-cycle.
+    MultigridCg,
+    /// Unpreconditioned conjugate gradients (for comparison).
+    Cg,
+    /// faer sparse Cholesky factorisation (the reference).
+    Direct,
+}
+
+impl Backend {
+    /// A fresh solver of this kind.
+    pub fn build(&self) -> Box<dyn LinearSolver> {
+        match self {
+            Backend::Multigrid => Box::new(multigrid::Multigrid::new(
+                multigrid::MultigridConfig::default(),
+            )),
+            Backend::MultigridCg => {
+                Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
+            }
+            Backend::Cg => Box::new(cg::Cg::plain()),
+            Backend::Direct => Box::new(direct::Direct::new()),
+        }
+    }
+}
+
+/// Euclidean norm.
+pub fn norm2(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Euclidean inner product.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Checks that `b` and `x` match the operator and are finite.
+pub(crate) fn check_system(
+    op: &DiffusionOperator,
+    b: &[f64],
+    x: &[f64],
+) -> Result<(), SolverError> {
+    for (what, v) in [("right-hand side", b), ("initial guess", x)] {
+        if v.len() != op.len() {
+            return Err(SolverError::SizeMismatch {
+                what: what.into(),
+                expected: op.len(),
+                got: v.len(),
+            });
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(SolverError::InvalidValue(format!(
+                "{what} contains NaN or infinity"
+            )));
+        }
+    }
+    Ok(())
+}

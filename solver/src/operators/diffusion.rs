@@ -1,0 +1,408 @@
+//! The variable-coefficient diffusion operator `div(k grad u)`, assembled as a
+//! five-point finite-volume stencil.
+//!
+//! Integrating `div(k grad u) = f` over cell P and summing the face fluxes,
+//!
+//! ```text
+//!   sum_f T_f (u_N - u_P) + sum_b T_b (u_b - u_P) + sum_n k_b g_b A_b = f_P V_P
+//!   T_f = k_f A_f / d_PN      (interior face: centre-to-centre distance)
+//!   T_b = k_b A_b / d_Pb      (Dirichlet face: centre-to-face distance, u_b given)
+//!   g_b = du/dn outward       (Neumann face)
+//! ```
+//!
+//! We store the sign-flipped system `A u = b`, which is symmetric positive
+//! definite whenever at least one side is Dirichlet:
+//!
+//! ```text
+//!   A_PP = sum_f T_f + sum_b T_b,   A_PN = -T_f
+//!   b_P  = -f_P V_P + sum_b T_b u_b + sum_n k_b g_b A_b
+//! ```
+//!
+//! The operator keeps the grid, the face coefficients and the boundary
+//! conditions so a multigrid hierarchy can re-discretise it on coarser grids.
+
+use crate::boundary::{BoundaryKind, Side};
+use crate::error::SolverError;
+use crate::field::{Field, Location};
+use crate::grid::Grid;
+use crate::operators::bc::{ScalarBc, SideBc};
+
+/// The assembled operator `A = -div(k grad .)` (integrated over cells).
+#[derive(Debug, Clone)]
+pub struct DiffusionOperator {
+    grid: Grid,
+    coeff_x: Field,
+    coeff_z: Field,
+    bc: ScalarBc,
+    /// Diagonal `A_PP` [k * m in planar, k * m^... in the grid's metric].
+    pub diag: Vec<f64>,
+    /// Transmissibility to the west neighbour (`-A_PW`, >= 0; 0 on the boundary).
+    pub west: Vec<f64>,
+    /// Transmissibility to the east neighbour.
+    pub east: Vec<f64>,
+    /// Transmissibility to the south neighbour.
+    pub south: Vec<f64>,
+    /// Transmissibility to the north neighbour.
+    pub north: Vec<f64>,
+    /// Boundary part of the right-hand side, `sum_b T_b u_b + sum_n k_b g_b A_b`.
+    boundary_rhs: Vec<f64>,
+}
+
+impl DiffusionOperator {
+    /// Assembles the operator from face coefficients `coeff_x` (FaceX) and
+    /// `coeff_z` (FaceZ) — e.g. from [`crate::operators::harmonic_face_coefficients`] —
+    /// and boundary conditions. Axis sides carry no flux (zero face area).
+    pub fn assemble(
+        grid: &Grid,
+        coeff_x: Field,
+        coeff_z: Field,
+        bc: ScalarBc,
+    ) -> Result<Self, SolverError> {
+        coeff_x.check_on(grid, Location::FaceX, "x-face coefficients")?;
+        coeff_z.check_on(grid, Location::FaceZ, "z-face coefficients")?;
+        for (name, f) in [
+            ("x-face coefficient", &coeff_x),
+            ("z-face coefficient", &coeff_z),
+        ] {
+            if let Some(v) = f.as_slice().iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(SolverError::InvalidValue(format!(
+                    "{name} must be finite and non-negative, got {v}"
+                )));
+            }
+        }
+        bc.check(grid.nx(), grid.nz())?;
+        let (nx, nz) = (grid.nx(), grid.nz());
+        let n = nx * nz;
+        let mut op = Self {
+            grid: grid.clone(),
+            coeff_x,
+            coeff_z,
+            bc,
+            diag: vec![0.0; n],
+            west: vec![0.0; n],
+            east: vec![0.0; n],
+            south: vec![0.0; n],
+            north: vec![0.0; n],
+            boundary_rhs: vec![0.0; n],
+        };
+        let g = &op.grid;
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = g.idx(i, k);
+                // x-faces: west face i, east face i + 1.
+                for (face, side, neighbour) in
+                    [(i, Side::West, i > 0), (i + 1, Side::East, i + 1 < nx)]
+                {
+                    let t =
+                        op.coeff_x.at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face);
+                    if neighbour {
+                        op.diag[p] += t;
+                        if side == Side::West {
+                            op.west[p] = t;
+                        } else {
+                            op.east[p] = t;
+                        }
+                    } else {
+                        Self::add_boundary(
+                            &mut op.diag[p],
+                            &mut op.boundary_rhs[p],
+                            &op.bc,
+                            g,
+                            side,
+                            k,
+                            t,
+                            op.coeff_x.at(face, k) * g.x_face_area(face, k),
+                        );
+                    }
+                }
+                for (face, side, neighbour) in
+                    [(k, Side::South, k > 0), (k + 1, Side::North, k + 1 < nz)]
+                {
+                    let t = op.coeff_z.at(i, face) * g.z_face_area(i) / g.z_face_distance(face);
+                    if neighbour {
+                        op.diag[p] += t;
+                        if side == Side::South {
+                            op.south[p] = t;
+                        } else {
+                            op.north[p] = t;
+                        }
+                    } else {
+                        Self::add_boundary(
+                            &mut op.diag[p],
+                            &mut op.boundary_rhs[p],
+                            &op.bc,
+                            g,
+                            side,
+                            i,
+                            t,
+                            op.coeff_z.at(i, face) * g.z_face_area(i),
+                        );
+                    }
+                }
+            }
+        }
+        Ok(op)
+    }
+
+    /// Adds the contribution of a boundary face: `t` is its transmissibility,
+    /// `ka` the coefficient times the face area, `j` the face index along the side.
+    #[allow(clippy::too_many_arguments)]
+    fn add_boundary(
+        diag: &mut f64,
+        rhs: &mut f64,
+        bc: &ScalarBc,
+        g: &Grid,
+        side: Side,
+        j: usize,
+        t: f64,
+        ka: f64,
+    ) {
+        if g.boundaries().get(side) == BoundaryKind::Axis {
+            return;
+        }
+        match bc.get(side) {
+            SideBc::Dirichlet(v) => {
+                *diag += t;
+                *rhs += t * v.at(j);
+            }
+            SideBc::Neumann(v) => {
+                *rhs += ka * v.at(j);
+            }
+        }
+    }
+
+    /// The grid the operator lives on.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    /// Face coefficients on x-faces.
+    pub fn coeff_x(&self) -> &Field {
+        &self.coeff_x
+    }
+    /// Face coefficients on z-faces.
+    pub fn coeff_z(&self) -> &Field {
+        &self.coeff_z
+    }
+    /// Boundary conditions.
+    pub fn bc(&self) -> &ScalarBc {
+        &self.bc
+    }
+    /// Number of unknowns.
+    pub fn len(&self) -> usize {
+        self.diag.len()
+    }
+    /// True when there are no unknowns (never for a valid grid).
+    pub fn is_empty(&self) -> bool {
+        self.diag.is_empty()
+    }
+
+    /// `y = A x`.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        let nx = self.grid.nx();
+        let nz = self.grid.nz();
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = k * nx + i;
+                let mut v = self.diag[p] * x[p];
+                if i > 0 {
+                    v -= self.west[p] * x[p - 1];
+                }
+                if i + 1 < nx {
+                    v -= self.east[p] * x[p + 1];
+                }
+                if k > 0 {
+                    v -= self.south[p] * x[p - nx];
+                }
+                if k + 1 < nz {
+                    v -= self.north[p] * x[p + nx];
+                }
+                y[p] = v;
+            }
+        }
+    }
+
+    /// `r = b - A x`.
+    pub fn residual(&self, x: &[f64], b: &[f64], r: &mut [f64]) {
+        self.apply(x, r);
+        for (ri, bi) in r.iter_mut().zip(b) {
+            *ri = bi - *ri;
+        }
+    }
+
+    /// Right-hand side `b` for `div(k grad u) = f`, with `f` a cell field in
+    /// units of [u k / m^2]: `b = -f V + boundary terms`.
+    pub fn rhs(&self, f: &Field) -> Result<Vec<f64>, SolverError> {
+        f.check_on(&self.grid, Location::Cell, "source term")?;
+        f.check_finite("source term")?;
+        let g = &self.grid;
+        let mut b = self.boundary_rhs.clone();
+        for k in 0..g.nz() {
+            for i in 0..g.nx() {
+                b[g.idx(i, k)] -= f.at(i, k) * g.cell_volume(i, k);
+            }
+        }
+        Ok(b)
+    }
+
+    /// Normal gradients of `u` on every face: `du/dx` on x-faces and `du/dz` on
+    /// z-faces [u/m], using the boundary conditions on boundary faces (zero on an axis).
+    pub fn face_gradients(&self, u: &[f64]) -> (Field, Field) {
+        let g = &self.grid;
+        let (nx, nz) = (g.nx(), g.nz());
+        let mut gx = Field::zeros(g, Location::FaceX);
+        let mut gz = Field::zeros(g, Location::FaceZ);
+        for k in 0..nz {
+            for i in 0..=nx {
+                let v = if i > 0 && i < nx {
+                    (u[g.idx(i, k)] - u[g.idx(i - 1, k)]) / g.x_face_distance(i)
+                } else {
+                    let (side, cell, sign) = if i == 0 {
+                        (Side::West, 0, -1.0)
+                    } else {
+                        (Side::East, nx - 1, 1.0)
+                    };
+                    self.boundary_normal_gradient(side, k, u[g.idx(cell, k)], g.x_face_distance(i))
+                        * sign
+                };
+                *gx.at_mut(i, k) = v;
+            }
+        }
+        for k in 0..=nz {
+            for i in 0..nx {
+                let v = if k > 0 && k < nz {
+                    (u[g.idx(i, k)] - u[g.idx(i, k - 1)]) / g.z_face_distance(k)
+                } else {
+                    let (side, cell, sign) = if k == 0 {
+                        (Side::South, 0, -1.0)
+                    } else {
+                        (Side::North, nz - 1, 1.0)
+                    };
+                    self.boundary_normal_gradient(side, i, u[g.idx(i, cell)], g.z_face_distance(k))
+                        * sign
+                };
+                *gz.at_mut(i, k) = v;
+            }
+        }
+        (gx, gz)
+    }
+
+    /// Outward normal derivative on boundary face `j` of `side`, with `u_p` the
+    /// adjacent cell value and `d` the centre-to-face distance.
+    fn boundary_normal_gradient(&self, side: Side, j: usize, u_p: f64, d: f64) -> f64 {
+        if self.grid.boundaries().get(side) == BoundaryKind::Axis {
+            return 0.0;
+        }
+        match self.bc.get(side) {
+            SideBc::Dirichlet(v) => (v.at(j) - u_p) / d,
+            SideBc::Neumann(v) => v.at(j),
+        }
+    }
+
+    /// Net outward flux `sum_b k_b (du/dn)_b A_b` through the whole boundary,
+    /// from the same discrete face fluxes the operator uses (for Gauss's law).
+    pub fn boundary_outward_flux(&self, u: &[f64]) -> f64 {
+        let (gx, gz) = self.face_gradients(u);
+        let g = &self.grid;
+        let (nx, nz) = (g.nx(), g.nz());
+        let mut s = 0.0;
+        for k in 0..nz {
+            s -= self.coeff_x.at(0, k) * gx.at(0, k) * g.x_face_area(0, k);
+            s += self.coeff_x.at(nx, k) * gx.at(nx, k) * g.x_face_area(nx, k);
+        }
+        for i in 0..nx {
+            s -= self.coeff_z.at(i, 0) * gz.at(i, 0) * g.z_face_area(i);
+            s += self.coeff_z.at(i, nz) * gz.at(i, nz) * g.z_face_area(i);
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::operators::face_average::harmonic_face_coefficients;
+    use crate::{Boundaries, Geometry};
+
+    fn op(geometry: Geometry, boundaries: Boundaries, bc: ScalarBc) -> DiffusionOperator {
+        let g = Grid::from_faces(
+            geometry,
+            if geometry == Geometry::Axisymmetric {
+                Grid::stretched_faces(6, 1.0, 1.2).unwrap()
+            } else {
+                Grid::stretched_faces(6, 1.0, 0.8).unwrap()
+            },
+            Grid::stretched_faces(5, 2.0, 1.3).unwrap(),
+            boundaries,
+        )
+        .unwrap();
+        let c = Field::from_fn_cells(&g, |x, z| 1.0 + x + 3.0 * z);
+        let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+        DiffusionOperator::assemble(&g, kx, kz, bc).unwrap()
+    }
+
+    #[test]
+    fn operator_is_symmetric() {
+        for (geom, b) in [
+            (Geometry::Planar, Boundaries::column()),
+            (Geometry::Axisymmetric, Boundaries::axisymmetric_column()),
+        ] {
+            let bc = ScalarBc {
+                west: SideBc::zero_value(),
+                east: SideBc::zero_value(),
+                south: SideBc::zero_gradient(),
+                north: SideBc::zero_gradient(),
+            };
+            let a = op(geom, b, bc);
+            let nx = a.grid().nx();
+            for p in 0..a.len() {
+                if p % nx + 1 < nx {
+                    assert_eq!(a.east[p], a.west[p + 1]);
+                }
+                if p + nx < a.len() {
+                    assert_eq!(a.north[p], a.south[p + nx]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn constant_is_in_the_kernel_with_neumann_everywhere() {
+        let a = op(
+            Geometry::Planar,
+            Boundaries::closed_box(),
+            ScalarBc::all(SideBc::zero_gradient()),
+        );
+        let x = vec![3.5; a.len()];
+        let mut y = vec![0.0; a.len()];
+        a.apply(&x, &mut y);
+        assert!(y.iter().all(|v| v.abs() < 1e-12));
+    }
+
+    #[test]
+    fn linear_function_is_exact_in_1d() {
+        // u = 2 + 3 x with Dirichlet on west/east, Neumann top/bottom, constant k: A u = b exactly.
+        let g = Grid::from_faces(
+            Geometry::Planar,
+            Grid::stretched_faces(7, 1.0, 1.15).unwrap(),
+            vec![0.0, 1.0],
+            Boundaries::closed_box(),
+        )
+        .unwrap();
+        let kx = Field::constant(&g, Location::FaceX, 2.0);
+        let kz = Field::constant(&g, Location::FaceZ, 2.0);
+        let bc = ScalarBc {
+            west: SideBc::Dirichlet(crate::operators::BcValues::Uniform(2.0)),
+            east: SideBc::Dirichlet(crate::operators::BcValues::Uniform(5.0)),
+            south: SideBc::zero_gradient(),
+            north: SideBc::zero_gradient(),
+        };
+        let a = DiffusionOperator::assemble(&g, kx, kz, bc).unwrap();
+        let u: Vec<f64> = (0..g.nx()).map(|i| 2.0 + 3.0 * g.xc(i)).collect();
+        let b = a.rhs(&Field::zeros(&g, Location::Cell)).unwrap();
+        let mut r = vec![0.0; u.len()];
+        a.residual(&u, &b, &mut r);
+        assert!(r.iter().all(|v| v.abs() < 1e-12), "{r:?}");
+        // Outward flux: k du/dn: +6 at east, -6 at west -> net 0.
+        assert!(a.boundary_outward_flux(&u).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,21 @@
+//! Conservative finite-volume operators on a [`crate::Grid`].
+//!
+//! - [`bc`]: per-side scalar boundary conditions (Dirichlet, Neumann).
+//! - [`face_average`]: cell-to-face coefficient averaging (harmonic, for
+//!   conductivities such as the permittivity).
+//! - [`diffusion`]: the assembled variable-coefficient Laplacian
+//!   `div(k grad u)` (five-point, symmetric positive definite after sign flip).
+//! - [`gradient`] and [`divergence`]: face gradients to cell gradients, and face
+//!   fluxes to the cell divergence.
+
+pub mod bc;
+pub mod diffusion;
+pub mod divergence;
+pub mod face_average;
+pub mod gradient;
+
+pub use bc::{BcValues, ScalarBc, SideBc};
+pub use diffusion::DiffusionOperator;
+pub use divergence::divergence;
+pub use face_average::harmonic_face_coefficients;
+pub use gradient::cell_gradient;

@@ -1,0 +1,45 @@
+//! Project tasks, the cargo-xtask way: `cargo xtask <task>`.
+//!
+//! - `run`      run the default scene (the front door's first command)
+//! - `test`     every test: the Rust workspace in release, then the FMUs and fmpy checks
+//! - `fmus`     build and zip every FMU into target/fmus/<name>.fmu
+//! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
+//! - `validate` long validations against the spec's cases (not part of CI)
+
+mod bench;
+mod fmus;
+mod run;
+mod test;
+mod util;
+
+use anyhow::{bail, Result};
+
+const USAGE: &str = "usage: cargo xtask <run|test|fmus|bench [name]|validate> [args...]";
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("xtask: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn real_main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some((task, rest)) = args.split_first() else {
+        bail!("{USAGE}");
+    };
+    match task.as_str() {
+        "run" => run::run(rest),
+        "test" => test::test(rest),
+        "fmus" => fmus::build_all().map(|_| ()),
+        "bench" => bench::bench(rest),
+        "validate" => {
+            bail!("no long validations exist yet (they arrive with the CFD unit and the scenes)")
+        }
+        "-h" | "--help" | "help" => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        other => bail!("unknown task '{other}'\n{USAGE}"),
+    }
+}
