@@ -1,7 +1,23 @@
 //! PNG plots (plotters, bitmap backend, embedded font: no system font needed).
 //!
-//! Two kinds: [`XyPlot`] (lines and/or points with optional error bars) and
-//! [`Heatmap`] (a cell field on a structured grid with a colour bar).
+//! Two kinds: [`XyPlot`] (lines and/or points with optional error bars, optional
+//! log axes) and [`Heatmap`] (a cell field on a structured grid with a labelled
+//! colour bar). Inputs are validated first (lengths, finite values, empty data:
+//! [`VizError::BadData`]); the PNG is drawn into a temporary file beside the
+//! target and renamed into place, so a failed plot never leaves a corrupt PNG.
+//!
+//! - [`font`]: the embedded DejaVu Sans, registered once with plotters.
+//! - [`colormap`]: viridis (sequential) and cool-warm (diverging, for signed data).
+//! - [`xy`] and [`heatmap`]: drawing, generic over the plotters backend.
+
+pub mod colormap;
+pub mod font;
+pub mod heatmap;
+pub mod ticks;
+mod write;
+pub mod xy;
+
+pub use colormap::{ColorScale, Colormap};
 
 use std::path::Path;
 use thiserror::Error;
@@ -62,12 +78,75 @@ pub struct Heatmap {
     pub values: Vec<f64>,
 }
 
-/// Writes an x-y plot to `path` (PNG).
-pub fn write_xy_png(_path: &Path, _plot: &XyPlot) -> Result<(), VizError> {
-    Err(VizError::BadData("not implemented yet".into()))
+/// Image size of an x-y plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct XyOptions {
+    /// Width [pixels].
+    pub width: u32,
+    /// Height [pixels].
+    pub height: u32,
 }
 
-/// Writes a heat map with colour bar to `path` (PNG).
-pub fn write_heatmap_png(_path: &Path, _map: &Heatmap) -> Result<(), VizError> {
-    Err(VizError::BadData("not implemented yet".into()))
+impl Default for XyOptions {
+    fn default() -> Self {
+        Self {
+            width: 900,
+            height: 600,
+        }
+    }
 }
+
+/// Image size and colour map of a heat map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeatmapOptions {
+    /// Width [pixels]; 0 chooses it from `height` so that the cells keep the
+    /// domain's aspect ratio (within 150..1400 pixels for the plot area).
+    pub width: u32,
+    /// Height [pixels].
+    pub height: u32,
+    /// Colour map ([`Colormap::Auto`]: diverging about 0 for signed data).
+    pub colormap: Colormap,
+}
+
+impl Default for HeatmapOptions {
+    fn default() -> Self {
+        Self {
+            width: 0,
+            height: 800,
+            colormap: Colormap::Auto,
+        }
+    }
+}
+
+/// Writes an x-y plot to `path` (PNG) with the default size ([`XyOptions`]).
+pub fn write_xy_png(path: &Path, plot: &XyPlot) -> Result<(), VizError> {
+    write_xy_png_with(path, plot, &XyOptions::default())
+}
+
+/// Writes an x-y plot to `path` (PNG) with the given size.
+pub fn write_xy_png_with(path: &Path, plot: &XyPlot, opts: &XyOptions) -> Result<(), VizError> {
+    let prepared = xy::Prepared::new(plot)?;
+    let size = write::checked_size(opts.width, opts.height)?;
+    write::atomic_png(path, size, |root| xy::draw(root, plot, &prepared))
+}
+
+/// Writes a heat map with colour bar to `path` (PNG) with the default options
+/// ([`HeatmapOptions`]: aspect-preserving size, automatic colour map).
+pub fn write_heatmap_png(path: &Path, map: &Heatmap) -> Result<(), VizError> {
+    write_heatmap_png_with(path, map, &HeatmapOptions::default())
+}
+
+/// Writes a heat map with colour bar to `path` (PNG) with the given options.
+pub fn write_heatmap_png_with(
+    path: &Path,
+    map: &Heatmap,
+    opts: &HeatmapOptions,
+) -> Result<(), VizError> {
+    let prepared = heatmap::Prepared::new(map, opts.colormap)?;
+    let (w, h) = heatmap::image_size(map, opts);
+    let size = write::checked_size(w, h)?;
+    write::atomic_png(path, size, |root| heatmap::draw(root, map, &prepared))
+}
+
+#[cfg(test)]
+mod tests;
