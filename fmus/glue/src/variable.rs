@@ -79,3 +79,147 @@ pub struct Variable {
     /// Empty for a scalar; row-major dimensions for an array (slowest first).
     pub dimensions: Vec<Dimension>,
 }
+
+impl Variable {
+    /// The independent variable `time` [s] (causality independent,
+    /// variability continuous, no start). The glue answers reads of it from
+    /// the FMU's own clock.
+    pub fn time(vr: ValueRef) -> Self {
+        Self {
+            name: "time".into(),
+            vr,
+            causality: Causality::Independent,
+            variability: Variability::Continuous,
+            initial: None,
+            ty: VarType::Float64,
+            unit: Some("s".into()),
+            description: "Simulation time".into(),
+            start: Start::None,
+            dimensions: Vec::new(),
+        }
+    }
+
+    /// A UInt64 structural parameter (grid size, phase count): variability
+    /// fixed, initial exact, start = the unit's default.
+    pub fn structural(vr: ValueRef, name: &str, default: u64, description: &str) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality: Causality::StructuralParameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            ty: VarType::UInt64,
+            unit: None,
+            description: description.into(),
+            start: Start::UInt64(default),
+            dimensions: Vec::new(),
+        }
+    }
+
+    /// A scalar Float64 parameter (variability fixed, initial exact).
+    pub fn parameter(
+        vr: ValueRef,
+        name: &str,
+        default: f64,
+        unit: Option<&str>,
+        description: &str,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            ty: VarType::Float64,
+            unit: unit.map(str::to_string),
+            description: description.into(),
+            start: Start::Float64(vec![default]),
+            dimensions: Vec::new(),
+        }
+    }
+
+    /// A Float64 input (variability continuous, initial exact). `start` has
+    /// one value (applied to every element) or one value per element at the
+    /// default sizes.
+    pub fn input(
+        vr: ValueRef,
+        name: &str,
+        start: Vec<f64>,
+        unit: Option<&str>,
+        dimensions: Vec<Dimension>,
+        description: &str,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: None,
+            ty: VarType::Float64,
+            unit: unit.map(str::to_string),
+            description: description.into(),
+            start: Start::Float64(start),
+            dimensions,
+        }
+    }
+
+    /// A Float64 output computed by the unit (variability continuous,
+    /// initial calculated, no start).
+    pub fn output(
+        vr: ValueRef,
+        name: &str,
+        unit: Option<&str>,
+        dimensions: Vec<Dimension>,
+        description: &str,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            ty: VarType::Float64,
+            unit: unit.map(str::to_string),
+            description: description.into(),
+            start: Start::None,
+            dimensions,
+        }
+    }
+
+    /// A discrete output of another type (UInt64 counters, Boolean flags):
+    /// variability discrete, initial calculated.
+    pub fn discrete_output(vr: ValueRef, name: &str, ty: VarType, description: &str) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            ty,
+            unit: None,
+            description: description.into(),
+            start: Start::None,
+            dimensions: Vec::new(),
+        }
+    }
+
+    /// Number of scalar values the variable holds, given the current value
+    /// of each structural parameter (`structural(vr)`); None if a dimension
+    /// refers to an unknown structural parameter or the product overflows.
+    pub fn len_with(&self, mut structural: impl FnMut(ValueRef) -> Option<u64>) -> Option<usize> {
+        let mut n: u64 = 1;
+        for d in &self.dimensions {
+            let size = match *d {
+                Dimension::Fixed(s) => s,
+                Dimension::Structural(vr) => structural(vr)?,
+            };
+            n = n.checked_mul(size)?;
+        }
+        usize::try_from(n).ok()
+    }
+
+    /// True for an array variable (one or more dimensions).
+    pub fn is_array(&self) -> bool {
+        !self.dimensions.is_empty()
+    }
+}
