@@ -125,6 +125,16 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// True when the operator has no Dirichlet face and no extra diagonal term,
+/// i.e. every row sums to zero (to rounding): constants are in its kernel
+/// (a pure-Neumann problem) and `A x = b` has a solution only for `sum b = 0`.
+pub fn is_singular(op: &DiffusionOperator) -> bool {
+    (0..op.len()).all(|p| {
+        let off = op.west[p] + op.east[p] + op.south[p] + op.north[p];
+        (op.diag[p] - off).abs() <= 1e-13 * op.diag[p].abs().max(off)
+    })
+}
+
 /// Checks that `b` and `x` match the operator and are finite.
 pub(crate) fn check_system(
     op: &DiffusionOperator,

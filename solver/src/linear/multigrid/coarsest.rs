@@ -1,0 +1,102 @@
+//! Exact solve on the coarsest level: a dense Cholesky factorisation.
+//!
+//! The coarsest level has at most a few dozen cells, so a dense `L L^T` is
+//! cheap to build once and to apply every cycle. For a singular (pure-Neumann)
+//! hierarchy the factorised matrix is `A + c 1 1^T` (`c` the mean diagonal over
+//! `n`): for a compatible right-hand side (`1^T f = 0`) its solution is the
+//! zero-mean solution of `A u = f`, and an incompatible part is ignored.
+
+use super::hierarchy::Level;
+use crate::error::SolverError;
+
+/// Dense Cholesky factor of the coarsest operator, plus solve buffers.
+#[derive(Debug, Clone)]
+pub(crate) struct CoarsestSolver {
+    n: usize,
+    /// Lower triangle, row-major `n * n`.
+    l: Vec<f64>,
+    buffer: Vec<f64>,
+}
+
+impl CoarsestSolver {
+    /// Factorises the operator of `level`; `singular` adds the constant mode.
+    pub fn new(level: &Level, singular: bool) -> Result<Self, SolverError> {
+        let (nx, nz) = (level.nx, level.nz);
+        let n = nx * nz;
+        let mut a = vec![0.0; n * n];
+        let s = level.stride();
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = k * nx + i;
+                let q = level.at(i, k);
+                a[p * n + p] = level.diag[q];
+                if i + 1 < nx {
+                    a[p * n + p + 1] = -level.west[q + 1];
+                    a[(p + 1) * n + p] = -level.west[q + 1];
+                }
+                if k + 1 < nz {
+                    a[p * n + p + nx] = -level.south[q + s];
+                    a[(p + nx) * n + p] = -level.south[q + s];
+                }
+            }
+        }
+        if singular {
+            let c = (0..n).map(|p| a[p * n + p]).sum::<f64>() / (n * n) as f64;
+            a.iter_mut().for_each(|v| *v += c);
+        }
+        // In-place Cholesky, lower triangle.
+        for j in 0..n {
+            let mut d = a[j * n + j];
+            for m in 0..j {
+                d -= a[j * n + m] * a[j * n + m];
+            }
+            if !(d > 0.0) {
+                return Err(SolverError::InvalidValue(format!(
+                    "coarsest multigrid level ({nx}x{nz}) is not positive definite (pivot {d:e})"
+                )));
+            }
+            let d = d.sqrt();
+            a[j * n + j] = d;
+            for r in j + 1..n {
+                let mut v = a[r * n + j];
+                for m in 0..j {
+                    v -= a[r * n + m] * a[j * n + m];
+                }
+                a[r * n + j] = v / d;
+            }
+        }
+        Ok(Self {
+            n,
+            l: a,
+            buffer: vec![0.0; n],
+        })
+    }
+
+    /// `level.u = A^-1 level.f`.
+    pub fn solve(&mut self, level: &mut Level) {
+        let n = self.n;
+        let nx = level.nx;
+        let y = &mut self.buffer;
+        for (p, yp) in y.iter_mut().enumerate() {
+            *yp = level.f[level.at(p % nx, p / nx)];
+        }
+        for r in 0..n {
+            let mut v = y[r];
+            for m in 0..r {
+                v -= self.l[r * n + m] * y[m];
+            }
+            y[r] = v / self.l[r * n + r];
+        }
+        for r in (0..n).rev() {
+            let mut v = y[r];
+            for m in r + 1..n {
+                v -= self.l[m * n + r] * y[m];
+            }
+            y[r] = v / self.l[r * n + r];
+        }
+        for (p, yp) in y.iter().enumerate() {
+            let q = level.at(p % nx, p / nx);
+            level.u[q] = *yp;
+        }
+    }
+}

@@ -1,0 +1,439 @@
+//! The multigrid hierarchy: grid levels, coarsening and the coarse operators.
+//!
+//! Every level stores its five-point operator in a padded layout: the
+//! `nx * nz` cells sit inside one ring of ghost cells, cell `(i, k)` at
+//! `(k + 1) * (nx + 2) + i + 1`. Ghost cells hold zero values and zero
+//! coefficients, so the smoother and the transfers run without boundary
+//! branches. Only the west and south transmissibilities are stored; the east
+//! one of cell `p` is the west one of `p + 1`, the north one the south one of
+//! `p + stride` (the operator is symmetric).
+//!
+//! Coarsening (any grid size): along each direction `n -> ceil(n / 2)`, coarse
+//! cell `I` covering fine cells `2I` and `2I + 1` (the last one unpaired when
+//! `n` is odd); a direction of one cell is not coarsened (semi-coarsening).
+//!
+//! Coarse operator (re-discretisation from the fine transmissibilities): the
+//! coarse transmissibility between two coarse cell centres is obtained by
+//! - *series* along the path: the resistance `1 / T` of each fine span
+//!   (centre to centre, or centre to boundary face) is weighted by the fraction
+//!   of that span lying between the two coarse centres and summed;
+//! - *parallel* across the face: the conductances of the (one or two) fine rows
+//!   or columns the coarse face merges are added.
+//!
+//! For a constant coefficient this reproduces the coarse-grid discretisation
+//! exactly (planar and axisymmetric z-faces; to second order for axisymmetric
+//! r-faces), and for a coefficient jump it is the harmonic (flux-continuous)
+//! average that keeps the coarse correction accurate across a bed surface.
+//! Dirichlet boundary faces are combined the same way (their fine
+//! transmissibility is `k_b A_b / d_b`, as in the assembly); a diagonal term of
+//! the fine operator that is not a face flux (e.g. `V / dt`) is summed over the
+//! merged cells, as for a Galerkin mass term.
+
+use crate::boundary::{BoundaryKind, Side};
+use crate::error::SolverError;
+use crate::operators::DiffusionOperator;
+
+/// Boundary behaviour of one side, seen by the coarse levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum SideKind {
+    /// Fixed value (homogeneous for corrections).
+    Dirichlet,
+    /// Fixed flux, or an axis (zero face area).
+    Neumann,
+}
+
+/// One grid level of the hierarchy.
+#[derive(Debug, Clone)]
+pub(crate) struct Level {
+    pub nx: usize,
+    pub nz: usize,
+    /// Face coordinates along x (r) [m], `nx + 1`.
+    pub x_faces: Vec<f64>,
+    /// Face coordinates along z [m], `nz + 1`.
+    pub z_faces: Vec<f64>,
+    /// Transmissibility to the west neighbour (padded, 0 on the boundary).
+    pub west: Vec<f64>,
+    /// Transmissibility to the south neighbour (padded, 0 on the boundary).
+    pub south: Vec<f64>,
+    /// Diagonal `A_PP` (padded, 0 in the ghosts).
+    pub diag: Vec<f64>,
+    /// `1 / A_PP` (padded, 0 in the ghosts).
+    pub inv_diag: Vec<f64>,
+    /// Dirichlet boundary transmissibilities per boundary face
+    /// (west/east: `nz` values, south/north: `nx` values; 0 on Neumann sides).
+    pub boundary_t: [Vec<f64>; 4],
+    /// Diagonal part that is not a face flux (padded), summed onto coarse cells.
+    pub extra_diag: Vec<f64>,
+    /// Current iterate (solution or correction), padded.
+    pub u: Vec<f64>,
+    /// Right-hand side, padded.
+    pub f: Vec<f64>,
+}
+
+impl Level {
+    /// Row stride of the padded layout.
+    #[inline]
+    pub fn stride(&self) -> usize {
+        self.nx + 2
+    }
+    /// Padded index of cell `(i, k)`.
+    #[inline]
+    pub fn at(&self, i: usize, k: usize) -> usize {
+        (k + 1) * (self.nx + 2) + i + 1
+    }
+    /// Number of cells.
+    pub fn n_cells(&self) -> usize {
+        self.nx * self.nz
+    }
+    fn padded_len(nx: usize, nz: usize) -> usize {
+        (nx + 2) * (nz + 2)
+    }
+
+    /// The finest level, a copy of the assembled operator.
+    pub fn finest(op: &DiffusionOperator) -> Result<Self, SolverError> {
+        let g = op.grid();
+        let (nx, nz) = (g.nx(), g.nz());
+        let len = Self::padded_len(nx, nz);
+        let mut level = Self {
+            nx,
+            nz,
+            x_faces: g.x_faces().to_vec(),
+            z_faces: g.z_faces().to_vec(),
+            west: vec![0.0; len],
+            south: vec![0.0; len],
+            diag: vec![0.0; len],
+            inv_diag: vec![0.0; len],
+            boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
+            extra_diag: vec![0.0; len],
+            u: vec![0.0; len],
+            f: vec![0.0; len],
+        };
+        // Symmetry is what lets us store two of the four neighbours.
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = k * nx + i;
+                let sym_x = i + 1 >= nx || op.east[p] == op.west[p + 1];
+                let sym_z = k + 1 >= nz || op.north[p] == op.south[p + nx];
+                if !(sym_x && sym_z) {
+                    return Err(SolverError::InvalidValue(format!(
+                        "multigrid needs a symmetric operator; cell ({i}, {k}) is not"
+                    )));
+                }
+                let q = level.at(i, k);
+                level.west[q] = op.west[p];
+                level.south[q] = op.south[p];
+                level.diag[q] = op.diag[p];
+            }
+        }
+        // Dirichlet boundary transmissibilities, exactly as the assembly computes them.
+        let kinds = side_kinds(op);
+        for k in 0..nz {
+            for (s, face) in [(Side::West, 0), (Side::East, nx)] {
+                if kinds[s.index()] == SideKind::Dirichlet {
+                    level.boundary_t[s.index()][k] = op.coeff_x().at(face, k)
+                        * g.x_face_area(face, k)
+                        / g.x_face_distance(face);
+                }
+            }
+        }
+        for i in 0..nx {
+            for (s, face) in [(Side::South, 0), (Side::North, nz)] {
+                if kinds[s.index()] == SideKind::Dirichlet {
+                    level.boundary_t[s.index()][i] =
+                        op.coeff_z().at(i, face) * g.z_face_area(i) / g.z_face_distance(face);
+                }
+            }
+        }
+        // What remains of the diagonal after the face fluxes is a non-flux term.
+        for k in 0..nz {
+            for i in 0..nx {
+                let q = level.at(i, k);
+                let flux = level.face_sum(i, k);
+                let extra = level.diag[q] - flux;
+                if extra < -1e-10 * level.diag[q].abs().max(flux) {
+                    return Err(SolverError::InvalidValue(format!(
+                        "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
+                         diagonal {} below its face transmissibilities {flux}",
+                        level.diag[q]
+                    )));
+                }
+                level.extra_diag[q] = if extra.abs() <= 1e-13 * flux { 0.0 } else { extra };
+            }
+        }
+        level.finish()?;
+        Ok(level)
+    }
+
+    /// Sum of the face transmissibilities of cell `(i, k)`, neighbours plus
+    /// Dirichlet boundary faces.
+    fn face_sum(&self, i: usize, k: usize) -> f64 {
+        let q = self.at(i, k);
+        let s = self.stride();
+        let mut t = self.west[q] + self.west[q + 1] + self.south[q] + self.south[q + s];
+        if i == 0 {
+            t += self.boundary_t[0][k];
+        }
+        if i + 1 == self.nx {
+            t += self.boundary_t[1][k];
+        }
+        if k == 0 {
+            t += self.boundary_t[2][i];
+        }
+        if k + 1 == self.nz {
+            t += self.boundary_t[3][i];
+        }
+        t
+    }
+
+    /// Checks the diagonal and fills `inv_diag`.
+    fn finish(&mut self) -> Result<(), SolverError> {
+        for k in 0..self.nz {
+            for i in 0..self.nx {
+                let q = self.at(i, k);
+                let d = self.diag[q];
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(SolverError::InvalidValue(format!(
+                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {}x{} level has {d}",
+                        self.nx, self.nz
+                    )));
+                }
+                self.inv_diag[q] = 1.0 / d;
+            }
+        }
+        Ok(())
+    }
+
+    /// The next coarser level, or `None` if no direction can be coarsened.
+    pub fn coarsen(&self) -> Option<Self> {
+        let cx = self.nx >= 2;
+        let cz = self.nz >= 2;
+        if !(cx || cz) {
+            return None;
+        }
+        let x_faces = coarse_faces(&self.x_faces, cx);
+        let z_faces = coarse_faces(&self.z_faces, cz);
+        let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
+        let len = Self::padded_len(nx, nz);
+        let mut c = Self {
+            nx,
+            nz,
+            west: vec![0.0; len],
+            south: vec![0.0; len],
+            diag: vec![0.0; len],
+            inv_diag: vec![0.0; len],
+            boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
+            extra_diag: vec![0.0; len],
+            u: vec![0.0; len],
+            f: vec![0.0; len],
+            x_faces,
+            z_faces,
+        };
+        let path_x = series_paths(&self.x_faces, &c.x_faces);
+        let path_z = series_paths(&self.z_faces, &c.z_faces);
+        let fine_x = |i: usize| if cx { 2 * i..(2 * i + 2).min(self.nx) } else { i..i + 1 };
+        let fine_z = |k: usize| if cz { 2 * k..(2 * k + 2).min(self.nz) } else { k..k + 1 };
+        // Fine transmissibility of x-face j (0..=nx) in fine row k.
+        let tx = |j: usize, k: usize| -> f64 {
+            if j == 0 {
+                self.boundary_t[0][k]
+            } else if j == self.nx {
+                self.boundary_t[1][k]
+            } else {
+                self.west[self.at(j, k)]
+            }
+        };
+        let tz = |i: usize, j: usize| -> f64 {
+            if j == 0 {
+                self.boundary_t[2][i]
+            } else if j == self.nz {
+                self.boundary_t[3][i]
+            } else {
+                self.south[self.at(i, j)]
+            }
+        };
+        // x-faces: series along each fine row, parallel over the merged rows.
+        for kc in 0..nz {
+            for jc in 0..=nx {
+                let mut t = 0.0;
+                for k in fine_z(kc) {
+                    t += series(&path_x[jc], |j| tx(j, k));
+                }
+                if jc == 0 {
+                    c.boundary_t[0][kc] = t;
+                } else if jc == nx {
+                    c.boundary_t[1][kc] = t;
+                } else {
+                    let q = c.at(jc, kc);
+                    c.west[q] = t;
+                }
+            }
+        }
+        for jc in 0..=nz {
+            for ic in 0..nx {
+                let mut t = 0.0;
+                for i in fine_x(ic) {
+                    t += series(&path_z[jc], |j| tz(i, j));
+                }
+                if jc == 0 {
+                    c.boundary_t[2][ic] = t;
+                } else if jc == nz {
+                    c.boundary_t[3][ic] = t;
+                } else {
+                    let q = c.at(ic, jc);
+                    c.south[q] = t;
+                }
+            }
+        }
+        for kc in 0..nz {
+            for ic in 0..nx {
+                let mut extra = 0.0;
+                for k in fine_z(kc) {
+                    for i in fine_x(ic) {
+                        extra += self.extra_diag[self.at(i, k)];
+                    }
+                }
+                let q = c.at(ic, kc);
+                c.extra_diag[q] = extra;
+                c.diag[q] = c.face_sum(ic, kc) + extra;
+            }
+        }
+        // A coarse diagonal can only vanish where every fine one was zero,
+        // which `finish` on the finest level already rejected.
+        c.finish().ok()?;
+        Some(c)
+    }
+}
+
+/// Dirichlet / Neumann per side (west, east, south, north); an axis carries no flux.
+pub(crate) fn side_kinds(op: &DiffusionOperator) -> [SideKind; 4] {
+    Side::ALL.map(|s| {
+        if op.grid().boundaries().get(s) != BoundaryKind::Axis && op.bc().get(s).is_dirichlet() {
+            SideKind::Dirichlet
+        } else {
+            SideKind::Neumann
+        }
+    })
+}
+
+/// Coarse face coordinates: every second fine face, plus the last one.
+fn coarse_faces(fine: &[f64], coarsen: bool) -> Vec<f64> {
+    if !coarsen {
+        return fine.to_vec();
+    }
+    let n = fine.len() - 1;
+    let mut c: Vec<f64> = fine.iter().step_by(2).copied().collect();
+    if n % 2 == 1 {
+        c.push(fine[n]);
+    }
+    c
+}
+
+/// End points of the spans that face `j` of a 1-D grid stands for: centre to
+/// centre inside, boundary face to centre at the ends.
+fn face_span(faces: &[f64], j: usize) -> (f64, f64) {
+    let n = faces.len() - 1;
+    let centre = |c: usize| 0.5 * (faces[c] + faces[c + 1]);
+    let lo = if j == 0 { faces[0] } else { centre(j - 1) };
+    let hi = if j == n { faces[n] } else { centre(j) };
+    (lo, hi)
+}
+
+/// For every coarse face, the fine faces whose spans overlap its span, each with
+/// the overlapping fraction of the fine span (the series weights).
+fn series_paths(fine: &[f64], coarse: &[f64]) -> Vec<Vec<(usize, f64)>> {
+    let nf = fine.len() - 1;
+    let nc = coarse.len() - 1;
+    (0..=nc)
+        .map(|jc| {
+            let (lo, hi) = face_span(coarse, jc);
+            // Coarse face jc is fine face 2 jc (or the last one); nearby fine spans suffice.
+            let centre = (2 * jc).min(nf);
+            let range = centre.saturating_sub(3)..=(centre + 3).min(nf);
+            range
+                .filter_map(|j| {
+                    let (a, b) = face_span(fine, j);
+                    let overlap = hi.min(b) - lo.max(a);
+                    (overlap > 1e-14 * (b - a)).then(|| (j, overlap / (b - a)))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Series transmissibility of a path: `1 / sum_j w_j / T_j` (zero if any span conducts nothing).
+fn series(path: &[(usize, f64)], t: impl Fn(usize) -> f64) -> f64 {
+    let mut resistance = 0.0;
+    for &(j, w) in path {
+        let tj = t(j);
+        if tj <= 0.0 {
+            return 0.0;
+        }
+        resistance += w / tj;
+    }
+    if resistance > 0.0 {
+        1.0 / resistance
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::{Field, Location};
+    use crate::grid::{Geometry, Grid};
+    use crate::operators::{harmonic_face_coefficients, ScalarBc, SideBc};
+    use crate::Boundaries;
+
+    fn planar_op(nx: usize, nz: usize, k: impl Fn(f64, f64) -> f64) -> DiffusionOperator {
+        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        let c = Field::from_fn_cells(&g, k);
+        let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+        DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap()
+    }
+
+    #[test]
+    fn coarse_operator_of_constant_coefficient_is_the_coarse_discretisation() {
+        // Coarsening 8x6 -> 4x3 must give exactly the operator assembled on the 4x3 grid.
+        let fine = Level::finest(&planar_op(8, 6, |_, _| 2.5)).unwrap();
+        let coarse = fine.coarsen().unwrap();
+        let direct = Level::finest(&planar_op(4, 3, |_, _| 2.5)).unwrap();
+        assert_eq!((coarse.nx, coarse.nz), (4, 3));
+        for (a, b) in [
+            (&coarse.west, &direct.west),
+            (&coarse.south, &direct.south),
+            (&coarse.diag, &direct.diag),
+        ] {
+            for (x, y) in a.iter().zip(b.iter()) {
+                assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{x} vs {y}");
+            }
+        }
+        assert!(coarse.extra_diag.iter().all(|v| *v == 0.0));
+    }
+
+    #[test]
+    fn odd_sizes_coarsen_to_ceil_half_and_keep_domain() {
+        let fine = Level::finest(&planar_op(37, 23, |_, _| 1.0)).unwrap();
+        let c = fine.coarsen().unwrap();
+        assert_eq!((c.nx, c.nz), (19, 12));
+        assert_eq!(c.x_faces.last(), fine.x_faces.last());
+        assert_eq!(c.z_faces.last(), fine.z_faces.last());
+        // Semi-coarsening: one cell across stays one cell.
+        let thin = Level::finest(&planar_op(9, 1, |_, _| 1.0)).unwrap();
+        let t = thin.coarsen().unwrap();
+        assert_eq!((t.nx, t.nz), (5, 1));
+    }
+
+    #[test]
+    fn layered_jump_gives_harmonic_series_coefficient() {
+        // k = 1 for z < 0.5, 5 above, on 4 rows: the coarse z-face between the two
+        // coarse rows sees half of the path in each material: T = 1 / (0.5/1 + 0.5/5) * A / d.
+        let fine = Level::finest(&planar_op(2, 4, |_, z| if z < 0.5 { 1.0 } else { 5.0 })).unwrap();
+        let c = fine.coarsen().unwrap();
+        let area = 1.0; // one coarse column of width 1 (2 fine of 0.5)
+        let d = 0.5; // coarse centres at z = 0.25 and 0.75
+        let expected = area / d / (0.5 / 1.0 + 0.5 / 5.0);
+        let got = c.south[c.at(0, 1)];
+        assert!((got - expected).abs() < 1e-12 * expected, "{got} vs {expected}");
+    }
+}

@@ -1,0 +1,420 @@
+//! Geometric multigrid for the cell-centred diffusion operator.
+//!
+//! - [`hierarchy`]: levels, coarsening of any grid size (`n -> ceil(n/2)`,
+//!   semi-coarsening of one-cell directions) and the coarse operators
+//!   (series/parallel combination of the fine transmissibilities).
+//! - [`smoother`]: red-black Gauss-Seidel.
+//! - [`transfer`]: bilinear prolongation and its transpose as restriction.
+//! - [`cycle`]: the V-cycle and full multigrid (FMG).
+//! - [`coarsest`]: dense Cholesky on the coarsest level.
+//!
+//! The hierarchy is built on the first solve and kept while the operator stays
+//! the same (checked on every solve by comparing the stencil, about the cost of
+//! one residual); [`Multigrid::setup`] builds it explicitly.
+//!
+//! Pure-Neumann operators (no Dirichlet side, no diagonal term) are singular:
+//! the solver then removes the mean of the right-hand side (its incompatible
+//! part, which has no solution) and returns the zero-mean solution; the
+//! reported residuals are those of the projected system.
+
+mod coarsest;
+mod cycle;
+mod hierarchy;
+mod smoother;
+mod transfer;
+
+use super::{check_system, is_singular, LinearSolver, SolveOptions, SolveStats};
+use crate::error::SolverError;
+use crate::operators::DiffusionOperator;
+use coarsest::CoarsestSolver;
+use cycle::{full_multigrid, v_cycle, Smoothing};
+use hierarchy::{side_kinds, Level, SideKind};
+use transfer::Transfer;
+
+/// Which cycle a multigrid solve iterates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Cycle {
+    /// V-cycles from the given initial guess.
+    #[default]
+    V,
+    /// Full multigrid (from the coarsest grid up, one V-cycle per level) as the
+    /// first iteration — it reaches discretisation accuracy in one pass — then
+    /// V-cycles until the tolerance is met.
+    F,
+}
+
+/// Multigrid settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultigridConfig {
+    /// Cycle type of [`LinearSolver::solve`].
+    pub cycle: Cycle,
+    /// Red-black Gauss-Seidel sweeps before the coarse-grid correction.
+    pub pre_sweeps: usize,
+    /// Sweeps after it (the preconditioner uses `pre_sweeps` for both, to stay symmetric).
+    pub post_sweeps: usize,
+    /// Stop coarsening once a level has at most this many cells; that level is
+    /// solved exactly (dense Cholesky).
+    pub coarsest_cells: usize,
+}
+
+impl Default for MultigridConfig {
+    fn default() -> Self {
+        Self {
+            cycle: Cycle::V,
+            pre_sweeps: 2,
+            post_sweeps: 2,
+            coarsest_cells: 64,
+        }
+    }
+}
+
+/// The levels, transfers and coarsest factorisation for one operator.
+struct Hierarchy {
+    levels: Vec<Level>,
+    transfers: Vec<Transfer>,
+    coarsest: CoarsestSolver,
+    kinds: [SideKind; 4],
+    singular: bool,
+}
+
+impl Hierarchy {
+    fn build(op: &DiffusionOperator, config: &MultigridConfig) -> Result<Self, SolverError> {
+        let kinds = side_kinds(op);
+        let singular = is_singular(op);
+        let mut levels = vec![Level::finest(op)?];
+        let mut transfers = Vec::new();
+        loop {
+            let fine = levels.last().expect("at least the finest level");
+            if fine.n_cells() <= config.coarsest_cells.max(1) {
+                break;
+            }
+            let Some(coarse) = fine.coarsen() else { break };
+            transfers.push(Transfer::new(fine, &coarse, &kinds));
+            levels.push(coarse);
+        }
+        let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
+        Ok(Self {
+            levels,
+            transfers,
+            coarsest,
+            kinds,
+            singular,
+        })
+    }
+
+    /// True if this hierarchy was built for exactly this operator.
+    fn matches(&self, op: &DiffusionOperator) -> bool {
+        let l = &self.levels[0];
+        let g = op.grid();
+        if l.nx != g.nx()
+            || l.nz != g.nz()
+            || l.x_faces != g.x_faces()
+            || l.z_faces != g.z_faces()
+            || self.kinds != side_kinds(op)
+        {
+            return false;
+        }
+        let (nx, s) = (l.nx, l.stride());
+        for k in 0..l.nz {
+            let row = k * nx;
+            let q0 = l.at(0, k);
+            for i in 0..nx {
+                let (p, q) = (row + i, q0 + i);
+                if op.diag[p] != l.diag[q]
+                    || op.west[p] != l.west[q]
+                    || op.south[p] != l.south[q]
+                    || op.east[p] != l.west[q + 1]
+                    || op.north[p] != l.south[q + s]
+                {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    fn load(level: &mut Level, b: &[f64], x: &[f64]) {
+        let nx = level.nx;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            level.f[q..q + nx].copy_from_slice(&b[k * nx..(k + 1) * nx]);
+            level.u[q..q + nx].copy_from_slice(&x[k * nx..(k + 1) * nx]);
+        }
+    }
+
+    fn store(level: &Level, x: &mut [f64]) {
+        let nx = level.nx;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            x[k * nx..(k + 1) * nx].copy_from_slice(&level.u[q..q + nx]);
+        }
+    }
+
+    /// Mean of the interior of a padded array.
+    fn mean(level: &Level, v: &[f64]) -> f64 {
+        let nx = level.nx;
+        let mut s = 0.0;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            s += v[q..q + nx].iter().sum::<f64>();
+        }
+        s / level.n_cells() as f64
+    }
+
+    fn remove_mean(level: &mut Level, of_f: bool) {
+        let m = Self::mean(level, if of_f { &level.f } else { &level.u });
+        let nx = level.nx;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            let v = if of_f { &mut level.f } else { &mut level.u };
+            v[q..q + nx].iter_mut().for_each(|x| *x -= m);
+        }
+    }
+
+    fn residual_norm(&self) -> f64 {
+        smoother::residual_norm_sq(&self.levels[0]).sqrt()
+    }
+
+    fn rhs_norm(&self) -> f64 {
+        let l = &self.levels[0];
+        let nx = l.nx;
+        (0..l.nz)
+            .map(|k| {
+                let q = l.at(0, k);
+                l.f[q..q + nx].iter().map(|v| v * v).sum::<f64>()
+            })
+            .sum::<f64>()
+            .sqrt()
+    }
+}
+
+/// The hierarchy for `op`: the kept one if it matches, else a new one.
+fn prepare<'a>(
+    hierarchy: &'a mut Option<Hierarchy>,
+    config: &MultigridConfig,
+    op: &DiffusionOperator,
+) -> Result<&'a mut Hierarchy, SolverError> {
+    if !hierarchy.as_ref().is_some_and(|h| h.matches(op)) {
+        *hierarchy = Some(Hierarchy::build(op, config)?);
+    }
+    Ok(hierarchy.as_mut().expect("set up above"))
+}
+
+/// Geometric multigrid solver (standalone, or as the preconditioner of
+/// [`super::cg::Cg::with_multigrid`]).
+pub struct Multigrid {
+    config: MultigridConfig,
+    hierarchy: Option<Hierarchy>,
+    /// Residual norm after each iteration of the last solve (index 0: initial).
+    history: Vec<f64>,
+}
+
+impl Multigrid {
+    /// A solver with the given settings (the hierarchy is built on first use).
+    pub fn new(config: MultigridConfig) -> Self {
+        Self {
+            config,
+            hierarchy: None,
+            history: Vec::new(),
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &MultigridConfig {
+        &self.config
+    }
+
+    /// Builds the hierarchy for `op` now (also done automatically by a solve
+    /// when the operator differs from the one the hierarchy was built for).
+    pub fn setup(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.hierarchy = Some(Hierarchy::build(op, &self.config)?);
+        Ok(())
+    }
+
+    /// Grid sizes `(nx, nz)` of the levels, finest first (empty before setup).
+    pub fn level_sizes(&self) -> Vec<(usize, usize)> {
+        self.hierarchy
+            .as_ref()
+            .map(|h| h.levels.iter().map(|l| (l.nx, l.nz)).collect())
+            .unwrap_or_default()
+    }
+
+    /// Residual 2-norms of the last solve: the initial one, then one per iteration.
+    pub fn residual_history(&self) -> &[f64] {
+        &self.history
+    }
+
+    fn prepare(&mut self, op: &DiffusionOperator) -> Result<&mut Hierarchy, SolverError> {
+        prepare(&mut self.hierarchy, &self.config, op)
+    }
+
+    /// One full-multigrid pass for `op x = b` (from the coarsest grid up, one
+    /// V-cycle per level), overwriting `x`; no tolerance, no iteration. Its
+    /// error is within a small factor of the discretisation error.
+    pub fn full_multigrid(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<(), SolverError> {
+        check_system(op, b, x)?;
+        let smoothing = Smoothing {
+            pre: self.config.pre_sweeps,
+            post: self.config.post_sweeps,
+        };
+        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        Hierarchy::load(&mut h.levels[0], b, x);
+        if h.singular {
+            Hierarchy::remove_mean(&mut h.levels[0], true);
+        }
+        full_multigrid(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+        if h.singular {
+            Hierarchy::remove_mean(&mut h.levels[0], false);
+        }
+        Hierarchy::store(&h.levels[0], x);
+        Ok(())
+    }
+
+    /// One symmetric V-cycle (`pre_sweeps` before and after) applied to `r`
+    /// from `z = 0`: `z ~ A^-1 r`, the preconditioner of CG.
+    pub fn precondition(
+        &mut self,
+        op: &DiffusionOperator,
+        r: &[f64],
+        z: &mut [f64],
+    ) -> Result<(), SolverError> {
+        if r.len() != op.len() || z.len() != op.len() {
+            return Err(SolverError::SizeMismatch {
+                what: "preconditioner vectors".into(),
+                expected: op.len(),
+                got: if r.len() != op.len() { r.len() } else { z.len() },
+            });
+        }
+        let nu = self.config.pre_sweeps;
+        let h = self.prepare(op)?;
+        let level = &mut h.levels[0];
+        let nx = level.nx;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            level.f[q..q + nx].copy_from_slice(&r[k * nx..(k + 1) * nx]);
+        }
+        level.u.iter_mut().for_each(|v| *v = 0.0);
+        if h.singular {
+            Hierarchy::remove_mean(&mut h.levels[0], true);
+        }
+        v_cycle(
+            &mut h.levels,
+            &h.transfers,
+            &mut h.coarsest,
+            Smoothing { pre: nu, post: nu },
+        );
+        if h.singular {
+            Hierarchy::remove_mean(&mut h.levels[0], false);
+        }
+        Hierarchy::store(&h.levels[0], z);
+        Ok(())
+    }
+}
+
+impl LinearSolver for Multigrid {
+    fn name(&self) -> String {
+        match self.config.cycle {
+            Cycle::V => "multigrid-V".into(),
+            Cycle::F => "multigrid-F".into(),
+        }
+    }
+
+    /// Multigrid cycles until `||b - A x|| <= max(rel_tol ||b||, abs_tol)`;
+    /// [`SolverError::NotConverged`] after `max_iterations` cycles (then `x`
+    /// holds the last iterate).
+    fn solve(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_system(op, b, x)?;
+        let method = self.name();
+        let cycle = self.config.cycle;
+        let smoothing = Smoothing {
+            pre: self.config.pre_sweeps,
+            post: self.config.post_sweeps,
+        };
+        self.history.clear();
+        self.history.reserve(opts.max_iterations + 1);
+        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        Hierarchy::load(&mut h.levels[0], b, x);
+        if h.singular {
+            Hierarchy::remove_mean(&mut h.levels[0], true);
+        }
+        let rhs_norm = h.rhs_norm();
+        let target = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
+        let initial_residual = h.residual_norm();
+        self.history.push(initial_residual);
+        let mut stats = SolveStats {
+            method,
+            iterations: 0,
+            initial_residual,
+            final_residual: initial_residual,
+            rhs_norm,
+        };
+        if initial_residual <= target {
+            return Ok(stats);
+        }
+        for it in 1..=opts.max_iterations {
+            if it == 1 && cycle == Cycle::F {
+                // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
+                let fine = &mut h.levels[0];
+                let warm = x.iter().any(|v| *v != 0.0);
+                if warm {
+                    for k in 0..fine.nz {
+                        for i in 0..fine.nx {
+                            let q = fine.at(i, k);
+                            fine.f[q] = smoother::residual_at(fine, q);
+                        }
+                    }
+                }
+                full_multigrid(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+                if warm {
+                    let fine = &mut h.levels[0];
+                    let nx = fine.nx;
+                    for k in 0..fine.nz {
+                        let q = fine.at(0, k);
+                        for i in 0..nx {
+                            fine.u[q + i] += x[k * nx + i];
+                            fine.f[q + i] = b[k * nx + i];
+                        }
+                    }
+                    if h.singular {
+                        Hierarchy::remove_mean(&mut h.levels[0], true);
+                    }
+                }
+            } else {
+                v_cycle(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+            }
+            if h.singular {
+                Hierarchy::remove_mean(&mut h.levels[0], false);
+            }
+            let rn = h.residual_norm();
+            self.history.push(rn);
+            stats.iterations = it;
+            stats.final_residual = rn;
+            if !rn.is_finite() {
+                return Err(SolverError::InvalidValue(format!(
+                    "multigrid diverged: residual {rn} after {it} cycles"
+                )));
+            }
+            if rn <= target {
+                Hierarchy::store(&h.levels[0], x);
+                return Ok(stats);
+            }
+        }
+        Hierarchy::store(&h.levels[0], x);
+        Err(SolverError::NotConverged {
+            method: stats.method.clone(),
+            iterations: stats.iterations,
+            relative_residual: stats.relative_residual(),
+        })
+    }
+}

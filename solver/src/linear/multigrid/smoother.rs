@@ -1,0 +1,171 @@
+//! Red-black Gauss-Seidel smoothing on one level, and the level residual.
+//!
+//! Cell `(i, k)` is red when `i + k` is even. A forward sweep updates all red
+//! cells, then all black ones; the backward sweep (black, then red) is its
+//! adjoint, so pre-smoothing forward and post-smoothing backward make a
+//! symmetric V-cycle (a valid CG preconditioner).
+//!
+//! Both colours are done in one pass through memory: the colour updated second
+//! runs one row behind the first (it needs the first colour's new values on its
+//! own row and the two neighbouring rows, which are done by then), which gives
+//! exactly the two-pass result with half the memory traffic.
+
+use super::hierarchy::Level;
+
+/// Updates the cells of one colour (`colour` 0 = red, 1 = black) in row `k`:
+/// `u_P = (f_P + sum_N T_N u_N) / A_PP`.
+#[inline(always)]
+fn relax_row(
+    west: &[f64],
+    south: &[f64],
+    inv_diag: &[f64],
+    f: &[f64],
+    u: &mut [f64],
+    nx: usize,
+    k: usize,
+    colour: usize,
+) {
+    let s = nx + 2;
+    let row = (k + 1) * s;
+    let first = 1 + ((k + colour) & 1);
+    // The padded layout keeps every neighbour index inside the arrays:
+    // p - s >= 1 and p + s + 1 < (nx + 2) (nz + 2) for interior p.
+    let len = u.len();
+    assert!(
+        west.len() == len && south.len() == len && inv_diag.len() == len && f.len() == len,
+        "level arrays must share the padded layout"
+    );
+    assert!(row >= s && row + 2 * s <= len);
+    let mut i = first;
+    while i <= nx {
+        let p = row + i;
+        // SAFETY: s <= row, i in 1..=nx, and row + 2 s <= len, so p - s, p - 1,
+        // p + 1 and p + s are all in 0..len, checked by the asserts above.
+        unsafe {
+            let v = *f.get_unchecked(p)
+                + *west.get_unchecked(p) * *u.get_unchecked(p - 1)
+                + *west.get_unchecked(p + 1) * *u.get_unchecked(p + 1)
+                + *south.get_unchecked(p) * *u.get_unchecked(p - s)
+                + *south.get_unchecked(p + s) * *u.get_unchecked(p + s);
+            *u.get_unchecked_mut(p) = v * *inv_diag.get_unchecked(p);
+        }
+        i += 2;
+    }
+}
+
+/// One red-black sweep: red then black when `forward`, black then red otherwise.
+pub(crate) fn sweep(level: &mut Level, forward: bool) {
+    let (first, second) = if forward { (0, 1) } else { (1, 0) };
+    let (nx, nz) = (level.nx, level.nz);
+    let Level {
+        west,
+        south,
+        inv_diag,
+        f,
+        u,
+        ..
+    } = level;
+    for k in 0..nz {
+        relax_row(west, south, inv_diag, f, u, nx, k, first);
+        if k > 0 {
+            relax_row(west, south, inv_diag, f, u, nx, k - 1, second);
+        }
+    }
+    relax_row(west, south, inv_diag, f, u, nx, nz - 1, second);
+}
+
+/// Residual `f - A u` at cell `p` (padded index) of a level.
+#[inline(always)]
+pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {
+    let s = level.stride();
+    let (w, so, u) = (&level.west, &level.south, &level.u);
+    level.f[p] - level.diag[p] * u[p]
+        + w[p] * u[p - 1]
+        + w[p + 1] * u[p + 1]
+        + so[p] * u[p - s]
+        + so[p + s] * u[p + s]
+}
+
+/// Squared 2-norm of the residual `f - A u` over the level's cells.
+pub(crate) fn residual_norm_sq(level: &Level) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..level.nz {
+        let row = level.at(0, k);
+        for p in row..row + level.nx {
+            let r = residual_at(level, p);
+            sum += r * r;
+        }
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::Field;
+    use crate::grid::{Geometry, Grid};
+    use crate::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+    use crate::Boundaries;
+
+    fn level(nx: usize, nz: usize) -> (DiffusionOperator, Level) {
+        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.7, Boundaries::closed_box()).unwrap();
+        let c = Field::from_fn_cells(&g, |x, z| 1.0 + x * z);
+        let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+        let op =
+            DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+        let l = Level::finest(&op).unwrap();
+        (op, l)
+    }
+
+    #[test]
+    fn fused_sweep_equals_two_colour_passes_and_zeroes_last_colour_residual() {
+        let (op, mut l) = level(7, 5);
+        let n = op.len();
+        let b: Vec<f64> = (0..n).map(|p| ((p * 7919) % 13) as f64 - 6.0).collect();
+        for k in 0..l.nz {
+            for i in 0..l.nx {
+                let q = l.at(i, k);
+                l.f[q] = b[k * l.nx + i];
+            }
+        }
+        sweep(&mut l, true);
+        // Reference: plain two-pass red-black GS on the unpadded operator.
+        let mut x = vec![0.0; n];
+        let nx = l.nx;
+        for colour in 0..2 {
+            for p in 0..n {
+                let (i, k) = (p % nx, p / nx);
+                if (i + k) % 2 != colour {
+                    continue;
+                }
+                let mut v = b[p];
+                if i > 0 {
+                    v += op.west[p] * x[p - 1];
+                }
+                if i + 1 < nx {
+                    v += op.east[p] * x[p + 1];
+                }
+                if k > 0 {
+                    v += op.south[p] * x[p - nx];
+                }
+                if p + nx < n {
+                    v += op.north[p] * x[p + nx];
+                }
+                x[p] = v / op.diag[p];
+            }
+        }
+        for p in 0..n {
+            let q = l.at(p % nx, p / nx);
+            assert!((l.u[q] - x[p]).abs() < 1e-14, "cell {p}");
+            // Black cells were updated last: their residual vanishes.
+            if (p % nx + p / nx) % 2 == 1 {
+                assert!(residual_at(&l, q).abs() < 1e-12);
+            }
+        }
+        // Residual norm agrees with the operator's own residual.
+        let mut r = vec![0.0; n];
+        op.residual(&x, &b, &mut r);
+        let rn: f64 = r.iter().map(|v| v * v).sum();
+        assert!((residual_norm_sq(&l) - rn).abs() < 1e-12 * rn);
+    }
+}

@@ -1,0 +1,327 @@
+//! Linear solvers on the assembled diffusion operator: multigrid against the
+//! faer sparse Cholesky reference, multigrid convergence factors, MG-PCG, full
+//! multigrid reaching discretisation accuracy, and error reporting.
+
+use solver::linear::cg::Cg;
+use solver::linear::direct::Direct;
+use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
+use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions};
+use solver::operators::{harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc};
+use solver::{Boundaries, Field, Geometry, Grid, SolverError};
+use std::f64::consts::PI;
+
+/// A test problem: operator and right-hand side.
+struct Problem {
+    name: String,
+    op: DiffusionOperator,
+    b: Vec<f64>,
+}
+
+/// Permittivity-like coefficient with a 5:1 jump at the "bed surface" z = z_bed.
+fn bed_jump(z_bed: f64) -> impl Fn(f64, f64) -> f64 {
+    move |_, z| if z < z_bed { 5.0 } else { 1.0 }
+}
+
+fn operator(grid: &Grid, k: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> DiffusionOperator {
+    let cell = Field::from_fn_cells(grid, k);
+    let (kx, kz) = harmonic_face_coefficients(grid, &cell).unwrap();
+    DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
+}
+
+fn walls_zero() -> ScalarBc {
+    ScalarBc::all(SideBc::zero_value())
+}
+
+/// Walls Dirichlet (phi = 0) at west/east, Neumann at inlet/outlet, as the electrostatics unit.
+fn column_bc() -> ScalarBc {
+    ScalarBc {
+        west: SideBc::zero_value(),
+        east: SideBc::zero_value(),
+        south: SideBc::zero_gradient(),
+        north: SideBc::zero_gradient(),
+    }
+}
+
+/// A smooth, non-symmetric source so no solver gets lucky.
+fn source(grid: &Grid) -> Field {
+    Field::from_fn_cells(grid, |x, z| {
+        let (x, z) = (x / grid.lx(), z / grid.lz());
+        1.0 + 3.0 * x - 2.0 * z * z + (5.0 * x * z).sin()
+    })
+}
+
+fn problems() -> Vec<Problem> {
+    let mut out = Vec::new();
+    let mut push = |name: &str, op: DiffusionOperator| {
+        let b = op.rhs(&source(op.grid())).unwrap();
+        out.push(Problem {
+            name: name.into(),
+            op,
+            b,
+        });
+    };
+    // Planar, odd sizes, Dirichlet everywhere.
+    let g = Grid::uniform(Geometry::Planar, 37, 23, 0.37, 0.23, Boundaries::closed_box()).unwrap();
+    push("planar 37x23 dirichlet", operator(&g, |_, _| 1.0, walls_zero()));
+    // Planar, 5:1 jump, mixed Dirichlet/Neumann with non-zero boundary data.
+    let g = Grid::uniform(Geometry::Planar, 41, 64, 0.1, 0.3, Boundaries::column()).unwrap();
+    let bc = ScalarBc {
+        west: SideBc::Dirichlet(BcValues::Uniform(1.5)),
+        east: SideBc::Dirichlet(BcValues::PerFace(
+            (0..64).map(|k| (k as f64 * 0.1).cos()).collect(),
+        )),
+        south: SideBc::Neumann(BcValues::Uniform(-2.0)),
+        north: SideBc::zero_gradient(),
+    };
+    push("planar 41x64 jump mixed", operator(&g, bed_jump(0.113), bc));
+    // Axisymmetric, stretched in both directions, variable coefficient with a jump.
+    let g = Grid::from_faces(
+        Geometry::Axisymmetric,
+        Grid::stretched_faces(29, 0.05, 0.97).unwrap(),
+        Grid::stretched_faces(45, 0.4, 1.03).unwrap(),
+        Boundaries::axisymmetric_column(),
+    )
+    .unwrap();
+    push(
+        "axisymmetric 29x45 stretched jump",
+        operator(
+            &g,
+            |r, z| (1.0 + 40.0 * r) * if z < 0.15 { 5.0 } else { 1.0 },
+            column_bc(),
+        ),
+    );
+    // Axisymmetric off-axis annulus (no axis: Dirichlet on both radial sides).
+    let mut xf = Grid::stretched_faces(20, 0.03, 1.05).unwrap();
+    xf.iter_mut().for_each(|r| *r += 0.01);
+    let b = Boundaries {
+        west: solver::BoundaryKind::Wall,
+        ..Boundaries::column()
+    };
+    let g = Grid::from_faces(Geometry::Axisymmetric, xf, Grid::stretched_faces(17, 0.1, 1.0).unwrap(), b)
+        .unwrap();
+    push("axisymmetric annulus 20x17", operator(&g, |r, _| 1.0 + 50.0 * r, column_bc()));
+    // Degenerate shapes: one row, one column, a single cell, tiny grids.
+    for (nx, nz) in [(1, 1), (2, 3), (1, 17), (33, 1), (3, 2)] {
+        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 2.0, Boundaries::closed_box()).unwrap();
+        push(&format!("planar {nx}x{nz}"), operator(&g, |x, z| 1.0 + x + z, walls_zero()));
+    }
+    out
+}
+
+fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    norm2(&d) / norm2(b)
+}
+
+fn tight() -> SolveOptions {
+    SolveOptions {
+        rel_tol: 1e-13,
+        abs_tol: 0.0,
+        max_iterations: 100,
+    }
+}
+
+#[test]
+fn multigrid_and_pcg_agree_with_faer_cholesky() {
+    for p in problems() {
+        let n = p.op.len();
+        let mut x_direct = vec![0.0; n];
+        let sd = Direct::new().solve(&p.op, &p.b, &mut x_direct, &tight()).unwrap();
+        assert!(sd.relative_residual() < 1e-12, "{}: direct residual {}", p.name, sd.relative_residual());
+        for cycle in [Cycle::V, Cycle::F] {
+            let mut mg = Multigrid::new(MultigridConfig {
+                cycle,
+                ..Default::default()
+            });
+            let mut x = vec![0.0; n];
+            let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
+            let e = rel_diff(&x, &x_direct);
+            println!(
+                "{:36} {:?}: {:2} cycles, factor {:.3}, |x_mg - x_direct| / |x_direct| = {e:.2e}",
+                p.name,
+                cycle,
+                s.iterations,
+                s.convergence_factor()
+            );
+            assert!(e < 1e-9, "{} ({cycle:?}): relative difference {e:e}", p.name);
+        }
+        let mut x = vec![0.0; n];
+        let s = Cg::with_multigrid(MultigridConfig::default())
+            .solve(&p.op, &p.b, &mut x, &tight())
+            .unwrap();
+        let e = rel_diff(&x, &x_direct);
+        println!("{:36} MG-PCG: {:2} iterations, difference {e:.2e}", p.name, s.iterations);
+        assert!(e < 1e-9, "{} (MG-PCG): relative difference {e:e}", p.name);
+        assert!(s.iterations <= 20, "{}: MG-PCG took {} iterations", p.name, s.iterations);
+    }
+}
+
+/// Asymptotic V-cycle convergence factor: geometric mean of the residual
+/// reduction over the cycles after the first two, from a random-like start.
+fn measured_factor(op: &DiffusionOperator) -> f64 {
+    let n = op.len();
+    let b = vec![0.0; n];
+    // Zero right-hand side, rough initial guess: the residual is the error's image.
+    let mut x: Vec<f64> = (0..n).map(|p| (((p * 2654435761) % 1000) as f64) / 500.0 - 1.0).collect();
+    let mut mg = Multigrid::new(MultigridConfig::default());
+    let opts = SolveOptions {
+        rel_tol: 0.0,
+        abs_tol: 1e-13 * norm2(&x),
+        max_iterations: 12,
+    };
+    let _ = mg.solve(op, &b, &mut x, &opts);
+    let h = mg.residual_history();
+    let k0 = 2.min(h.len() - 1);
+    let k1 = h.len() - 1;
+    (h[k1] / h[k0]).powf(1.0 / (k1 - k0) as f64)
+}
+
+#[test]
+fn v_cycle_convergence_factors_meet_targets() {
+    let g = Grid::uniform(Geometry::Planar, 128, 128, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let constant = measured_factor(&operator(&g, |_, _| 1.0, walls_zero()));
+    // Bed surface at z = 0.4 (not on a coarse-grid face), column boundary conditions.
+    let g2 = Grid::uniform(Geometry::Planar, 128, 128, 1.0, 1.0, Boundaries::column()).unwrap();
+    let jump = measured_factor(&operator(&g2, bed_jump(0.4), column_bc()));
+    let g3 = Grid::from_faces(
+        Geometry::Axisymmetric,
+        Grid::stretched_faces(96, 0.05, 0.99).unwrap(),
+        Grid::stretched_faces(150, 0.3, 1.0).unwrap(),
+        Boundaries::axisymmetric_column(),
+    )
+    .unwrap();
+    let axi = measured_factor(&operator(&g3, bed_jump(0.13), column_bc()));
+    println!("V(2,2) convergence factor: constant {constant:.4}, 5:1 jump {jump:.4}, axisymmetric stretched jump {axi:.4}");
+    assert!(constant <= 0.1, "constant-coefficient factor {constant}");
+    assert!(jump <= 0.2, "5:1 jump factor {jump}");
+    assert!(axi <= 0.2, "axisymmetric jump factor {axi}");
+}
+
+#[test]
+fn full_multigrid_reaches_discretisation_accuracy() {
+    // u = sin(pi x) sin(pi z) on the unit square, u = 0 on the walls, k = 1:
+    // div grad u = -2 pi^2 u.
+    let mut ratios = Vec::new();
+    for n in [32, 64, 128] {
+        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        let op = operator(&g, |_, _| 1.0, walls_zero());
+        let exact = Field::from_fn_cells(&g, |x, z| (PI * x).sin() * (PI * z).sin());
+        let f = Field::from_fn_cells(&g, |x, z| -2.0 * PI * PI * (PI * x).sin() * (PI * z).sin());
+        let b = op.rhs(&f).unwrap();
+        let mut x_discrete = vec![0.0; op.len()];
+        Direct::new().solve(&op, &b, &mut x_discrete, &tight()).unwrap();
+        let mut x = vec![0.0; op.len()];
+        Multigrid::new(MultigridConfig::default()).full_multigrid(&op, &b, &mut x).unwrap();
+        let err = |v: &[f64]| rel_diff(v, exact.as_slice());
+        let (e_disc, e_fmg) = (err(&x_discrete), err(&x));
+        let algebraic = rel_diff(&x, &x_discrete);
+        println!(
+            "FMG {n}x{n}: discretisation error {e_disc:.3e}, FMG error {e_fmg:.3e} (ratio {:.3}), FMG vs discrete {algebraic:.2e}",
+            e_fmg / e_disc
+        );
+        ratios.push(e_fmg / e_disc);
+        assert!(e_fmg <= 1.1 * e_disc, "{n}: FMG error {e_fmg} vs discretisation {e_disc}");
+    }
+}
+
+#[test]
+fn not_converged_is_reported() {
+    let g = Grid::uniform(Geometry::Planar, 64, 64, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let op = operator(&g, |_, _| 1.0, walls_zero());
+    let b = op.rhs(&source(&g)).unwrap();
+    let opts = SolveOptions {
+        rel_tol: 1e-14,
+        abs_tol: 0.0,
+        max_iterations: 2,
+    };
+    for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg] {
+        let mut x = vec![0.0; op.len()];
+        match backend.build().solve(&op, &b, &mut x, &opts) {
+            Err(SolverError::NotConverged { iterations, relative_residual, .. }) => {
+                assert_eq!(iterations, 2, "{backend:?}");
+                assert!(relative_residual > 1e-14 && relative_residual.is_finite());
+            }
+            other => panic!("{backend:?}: expected NotConverged, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let g = Grid::uniform(Geometry::Planar, 8, 6, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let op = operator(&g, |_, _| 1.0, walls_zero());
+    let n = op.len();
+    for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg, Backend::Direct] {
+        let mut s = backend.build();
+        let opts = SolveOptions::default();
+        let mut x = vec![0.0; n];
+        assert!(matches!(
+            s.solve(&op, &vec![1.0; n - 1], &mut x, &opts),
+            Err(SolverError::SizeMismatch { .. })
+        ));
+        let mut short = vec![0.0; n + 2];
+        assert!(matches!(
+            s.solve(&op, &vec![1.0; n], &mut short, &opts),
+            Err(SolverError::SizeMismatch { .. })
+        ));
+        let mut b = vec![1.0; n];
+        b[7] = f64::NAN;
+        assert!(matches!(s.solve(&op, &b, &mut x, &opts), Err(SolverError::InvalidValue(_))));
+        let mut xi = vec![0.0; n];
+        xi[3] = f64::INFINITY;
+        assert!(matches!(s.solve(&op, &vec![1.0; n], &mut xi, &opts), Err(SolverError::InvalidValue(_))));
+    }
+    let mut mg = Multigrid::new(MultigridConfig::default());
+    assert!(mg.precondition(&op, &vec![1.0; n], &mut vec![0.0; n - 1]).is_err());
+}
+
+#[test]
+fn pure_neumann_is_solved_up_to_a_constant_by_multigrid_and_rejected_by_direct() {
+    let g = Grid::uniform(Geometry::Planar, 30, 21, 1.0, 0.7, Boundaries::closed_box()).unwrap();
+    let op = operator(&g, bed_jump(0.3), ScalarBc::all(SideBc::zero_gradient()));
+    assert!(is_singular(&op));
+    // Compatible right-hand side: zero sum.
+    let mut b = op.rhs(&source(&g)).unwrap();
+    let mean = b.iter().sum::<f64>() / b.len() as f64;
+    b.iter_mut().for_each(|v| *v -= mean);
+    let mut x = vec![0.0; op.len()];
+    let s = Multigrid::new(MultigridConfig::default()).solve(&op, &b, &mut x, &tight()).unwrap();
+    let mut r = vec![0.0; op.len()];
+    op.residual(&x, &b, &mut r);
+    println!("pure Neumann: {} cycles, factor {:.3}", s.iterations, s.convergence_factor());
+    assert!(norm2(&r) <= 1e-12 * norm2(&b));
+    assert!(x.iter().sum::<f64>().abs() <= 1e-10 * norm2(&x), "zero-mean solution");
+    let mut xd = vec![0.0; op.len()];
+    assert!(matches!(
+        Direct::new().solve(&op, &b, &mut xd, &tight()),
+        Err(SolverError::Direct(_))
+    ));
+}
+
+#[test]
+fn hierarchy_and_factorisation_follow_operator_changes() {
+    let g = Grid::uniform(Geometry::Planar, 40, 30, 1.0, 1.0, Boundaries::column()).unwrap();
+    let op1 = operator(&g, |_, _| 1.0, column_bc());
+    let op2 = operator(&g, bed_jump(0.5), column_bc());
+    let mut mg = Multigrid::new(MultigridConfig::default());
+    let mut direct = Direct::new();
+    for op in [&op1, &op2, &op1, &op1] {
+        let b = op.rhs(&source(&g)).unwrap();
+        let (mut x, mut xd) = (vec![0.0; op.len()], vec![0.0; op.len()]);
+        mg.solve(op, &b, &mut x, &tight()).unwrap();
+        direct.solve(op, &b, &mut xd, &tight()).unwrap();
+        let mut reference = vec![0.0; op.len()];
+        Cg::plain().solve(op, &b, &mut reference, &SolveOptions { max_iterations: 5000, ..tight() }).unwrap();
+        assert!(rel_diff(&x, &reference) < 1e-9);
+        assert!(rel_diff(&xd, &reference) < 1e-9);
+    }
+    // A diagonal term added to the operator (e.g. V / dt) is seen and carried to the coarse grids.
+    let mut op3 = op1.clone();
+    op3.diag.iter_mut().for_each(|d| *d += 50.0);
+    let b = op3.rhs(&source(&g)).unwrap();
+    let (mut x, mut xd) = (vec![0.0; op3.len()], vec![0.0; op3.len()]);
+    let s = mg.solve(&op3, &b, &mut x, &tight()).unwrap();
+    direct.solve(&op3, &b, &mut xd, &tight()).unwrap();
+    assert!(rel_diff(&x, &xd) < 1e-9);
+    assert!(s.convergence_factor() < 0.1, "factor {}", s.convergence_factor());
+}
