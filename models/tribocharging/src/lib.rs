@@ -20,12 +20,15 @@ pub mod collision;
 pub mod constants;
 pub mod contact;
 pub mod dispersion;
+pub mod enhanced_flux;
 pub mod error;
 pub mod gamma;
 pub mod kinetic_theory;
 pub mod material;
 pub mod times;
+pub mod trapping;
 mod validate;
 pub mod wall_flux;
+pub mod zero_d;
 
 pub use error::{Result, TribochargingError};
