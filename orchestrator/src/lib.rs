@@ -1,1 +1,23 @@
-//! The tribobed orchestrator: scene schema, validation, unit backends, algorithms, observers.
+//! The tribobed orchestrator: reads a scene (TOML coupling graph), checks it,
+//! and runs it (architecture.md, "orchestrator/").
+//!
+//! - [`scene`]: the schema, loading with line/column errors, validation into a
+//!   [`scene::Plan`] (the system structure: configuration, not execution);
+//! - [`unit`]: the [`unit::Unit`] trait with the `native`, `fmu` and mock backends;
+//! - [`algorithm`]: the master algorithms (`rokkam`, `jacobi`), multirate with
+//!   integer ticks, step rejection and adaptive steps, and the run loop;
+//! - [`observer`]: CSV, VTK, profiles, plots, progress, checkpoints (observers
+//!   watch, they do not steer);
+//! - [`skipping`]: what the run did not need to compute.
+
+pub mod algorithm;
+pub mod codec;
+pub mod error;
+pub mod observer;
+pub mod scene;
+pub mod skipping;
+pub mod time;
+pub mod unit;
+
+pub use error::RunError;
+pub use scene::{check_file, check_str, Plan};

@@ -1,0 +1,485 @@
+//! A run: instantiate the active units, configure and initialize them in
+//! order, then repeat macro steps (with the chosen algorithm, multirate clocks,
+//! retry on failure and fixed or adaptive step) until the stop time, feeding
+//! the observers and writing checkpoints; or continue from a checkpoint.
+
+use super::exchange::Exchange;
+use super::multirate::UnitClock;
+use super::{jacobi, rokkam, step_size};
+use crate::error::RunError;
+use crate::observer::checkpoint::{Checkpoint, UnitCheckpoint};
+use crate::observer::csv::CsvObserver;
+use crate::observer::profile::ProfileObserver;
+use crate::observer::progress::Progress;
+use crate::observer::vtk::VtkObserver;
+use crate::observer::{atomic_file::write_atomic, Observer, Sample};
+use crate::scene::plan::{AlgorithmKind, Plan};
+use crate::skipping::{SkipReport, UnitStats};
+use crate::time::{ticks_to_seconds, Ticks};
+use crate::unit::registry::Registry;
+use crate::unit::{instantiate, Unit};
+use fmu_glue::{Causality, StepReport, UnitError, ValueRef};
+use std::collections::VecDeque;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// How to run a plan.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output folder instead of the scene's `output.dir`.
+    pub out_dir: Option<PathBuf>,
+    /// Continue from this checkpoint file.
+    pub restart: Option<PathBuf>,
+    /// Show the progress bar (if the scene allows it).
+    pub progress: bool,
+    /// Stop at this time [s] instead of the scene's stop time.
+    pub stop_time: Option<f64>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub scene: String,
+    /// Time reached [s].
+    pub t_end: f64,
+    pub macro_steps: u64,
+    /// Macro steps rejected and retried smaller.
+    pub rejected: u64,
+    pub skip: SkipReport,
+    pub files: Vec<PathBuf>,
+    pub checkpoints: Vec<PathBuf>,
+    pub warnings: Vec<String>,
+    pub wall: Duration,
+}
+
+impl fmt::Display for RunSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, self.t_end, self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
+        for u in &self.skip.units {
+            writeln!(f, "  unit {}: {} steps, {:.3} s wall in steps", u.name, u.steps, (u.solve_wall + u.skip_wall).as_secs_f64())?;
+        }
+        writeln!(f, "skipped:")?;
+        write!(f, "{}", self.skip)?;
+        writeln!(f, "outputs:")?;
+        for p in &self.files {
+            writeln!(f, "  {}", p.display())?;
+        }
+        for p in &self.checkpoints {
+            writeln!(f, "  checkpoint {}", p.display())?;
+        }
+        for w in &self.warnings {
+            writeln!(f, "warning: {w}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A unit with its place in time and its exchange slots.
+pub struct UnitRuntime {
+    pub name: String,
+    pub unit: Box<dyn Unit>,
+    pub clock: UnitClock,
+    inputs: Vec<(ValueRef, usize)>,
+    outputs: Vec<(ValueRef, usize)>,
+    pub stats: UnitStats,
+    pending: Option<(StepReport, Duration)>,
+}
+
+/// A unit failed inside a macro step.
+#[derive(Debug)]
+pub struct StepFailure {
+    /// Index of the unit (stepping order).
+    pub unit: usize,
+    pub error: UnitError,
+}
+
+impl UnitRuntime {
+    /// Sets every connected input from the exchange (one copy per input).
+    pub fn write_inputs(&mut self, ex: &Exchange) -> Result<(), UnitError> {
+        for (vr, slot) in &self.inputs {
+            self.unit.set_float64(*vr, ex.get(*slot))?;
+        }
+        Ok(())
+    }
+
+    /// Steps from the time reached to `end` [ticks].
+    pub fn step(&mut self, end: Ticks) -> Result<(), UnitError> {
+        let t = ticks_to_seconds(self.clock.reached);
+        let dt = ticks_to_seconds(end - self.clock.reached);
+        let clock = Instant::now();
+        let report = self.unit.do_step(t, dt)?;
+        self.pending = Some((report, clock.elapsed()));
+        Ok(())
+    }
+
+    /// Reads every needed output into the exchange (one copy per output).
+    pub fn read_outputs(&mut self, ex: &mut Exchange) -> Result<(), UnitError> {
+        for (vr, slot) in &self.outputs {
+            self.unit.get_float64(*vr, ex.get_mut(*slot))?;
+        }
+        Ok(())
+    }
+
+    fn commit(&mut self, end: Ticks, stepped: bool) {
+        self.clock.advance(end, stepped);
+        if let Some((report, wall)) = self.pending.take() {
+            self.stats.steps += 1;
+            if report.skipped {
+                self.stats.skipped += 1;
+                self.stats.skip_wall += wall;
+            } else {
+                self.stats.solve_wall += wall;
+            }
+        }
+    }
+}
+
+/// A simulation in progress.
+pub struct Simulation {
+    plan: Plan,
+    units: Vec<UnitRuntime>,
+    exchange: Exchange,
+    observers: Vec<Box<dyn Observer>>,
+    t: Ticks,
+    stop: Ticks,
+    macro_steps: u64,
+    rejected: u64,
+    next_checkpoint: Option<Ticks>,
+    out_dir: PathBuf,
+    adaptive_slot: Option<usize>,
+    checkpoints: VecDeque<PathBuf>,
+    restarted: bool,
+}
+
+fn unit_err(u: &UnitRuntime, action: &str, e: UnitError) -> RunError {
+    RunError::unit(&u.name, action, e)
+}
+
+impl Simulation {
+    /// Instantiates and initializes the active units of `plan` (and restores
+    /// a checkpoint if asked).
+    pub fn new(plan: Plan, registry: &Registry, options: &RunOptions) -> Result<Self, RunError> {
+        let out_dir = options.out_dir.clone().unwrap_or_else(|| plan.outputs.dir.clone());
+        let stop = match options.stop_time {
+            Some(s) => {
+                let t = crate::time::seconds_to_ticks(s).map_err(|m| RunError::io("--stop-time", m))?;
+                if t <= plan.start {
+                    return Err(RunError::io("--stop-time", "the stop time must be after the start time"));
+                }
+                t
+            }
+            None => plan.stop,
+        };
+        let mut exchange = Exchange::default();
+        let mut units: Vec<UnitRuntime> = Vec::new();
+        // Slots: connection sources, observed variables, the adaptive step.
+        let mut outputs_of: Vec<Vec<(ValueRef, usize)>> = vec![Vec::new(); plan.units.len()];
+        let mut need = |ex: &mut Exchange, var: &crate::scene::plan::VarRef| {
+            let s = ex.slot(var, &plan.units[var.unit].info);
+            if !outputs_of[var.unit].contains(&(var.vr, s)) {
+                outputs_of[var.unit].push((var.vr, s));
+            }
+            s
+        };
+        let mut inputs_of: Vec<Vec<(ValueRef, usize)>> = vec![Vec::new(); plan.units.len()];
+        for c in &plan.connections {
+            let s = need(&mut exchange, &c.from);
+            inputs_of[c.to.unit].push((c.to.vr, s));
+        }
+        let mut observers: Vec<Box<dyn Observer>> = Vec::new();
+        for c in &plan.outputs.csv {
+            let slots = c.columns.iter().map(|(_, p)| need(&mut exchange, p.var())).collect();
+            observers.push(Box::new(CsvObserver::new(c, &out_dir, slots, plan.start)));
+        }
+        for v in &plan.outputs.vtk {
+            let slots = v.variables.iter().map(|var| need(&mut exchange, var)).collect();
+            observers.push(Box::new(VtkObserver::new(v, &out_dir, slots, plan.start)));
+        }
+        for p in &plan.outputs.profiles {
+            let s = need(&mut exchange, &p.variable);
+            let w = p.weight.as_ref().map(|w| need(&mut exchange, w));
+            observers.push(Box::new(ProfileObserver::new(p, &out_dir, s, w)));
+        }
+        let adaptive_slot = plan.adaptive.as_ref().map(|a| need(&mut exchange, &a.from));
+
+        // Instantiate and configure, in stepping order.
+        let start_s = ticks_to_seconds(plan.start);
+        for &ui in &plan.order {
+            let up = &plan.units[ui];
+            let mut unit = instantiate(up, registry)?;
+            let name = up.name.clone();
+            let fail = |action: &str, e: UnitError| RunError::unit(&name, action, e);
+            for (vr, v) in &up.uint_params {
+                unit.set_uint64(*vr, *v).map_err(|e| fail("setting a parameter", e))?;
+            }
+            for (vr, v) in &up.bool_params {
+                unit.set_boolean(*vr, *v).map_err(|e| fail("setting a parameter", e))?;
+            }
+            // Scalars before initialization (the unit may use them there);
+            // arrays after (they are allocated by enter_initialization).
+            let is_array = |vr: &ValueRef| up.info.variables.iter().any(|v| v.vr == *vr && !v.dimensions.is_empty());
+            for (vr, v) in up.float_params.iter().filter(|(vr, _)| !is_array(vr)) {
+                unit.set_float64(*vr, v).map_err(|e| fail("setting a parameter", e))?;
+            }
+            unit.enter_initialization(start_s).map_err(|e| fail("entering initialization", e))?;
+            for (vr, v) in up.float_params.iter().filter(|(vr, _)| is_array(vr)) {
+                unit.set_float64(*vr, v).map_err(|e| fail("setting a parameter", e))?;
+            }
+            for (vr, v) in &up.input_defaults {
+                unit.set_float64(*vr, v).map_err(|e| fail("setting an input default", e))?;
+            }
+            units.push(UnitRuntime {
+                name: up.name.clone(),
+                unit,
+                clock: UnitClock::new(up.every, plan.start),
+                inputs: std::mem::take(&mut inputs_of[ui]),
+                outputs: std::mem::take(&mut outputs_of[ui]),
+                stats: UnitStats { name: up.name.clone(), ..Default::default() },
+                pending: None,
+            });
+        }
+        // Initial exchange, in order: each unit sees the initial outputs of the
+        // units before it (and start values of later ones).
+        for u in &mut units {
+            u.write_inputs(&exchange).map_err(|e| RunError::unit(&u.name, "setting initial inputs", e))?;
+            u.unit.exit_initialization().map_err(|e| RunError::unit(&u.name, "leaving initialization", e))?;
+            u.read_outputs(&mut exchange).map_err(|e| RunError::unit(&u.name, "reading initial outputs", e))?;
+        }
+        let next_checkpoint = plan.checkpoint.as_ref().map(|c| plan.start + c.every);
+        let mut sim = Self {
+            t: plan.start,
+            stop,
+            plan,
+            units,
+            exchange,
+            observers,
+            macro_steps: 0,
+            rejected: 0,
+            next_checkpoint,
+            out_dir,
+            adaptive_slot,
+            checkpoints: VecDeque::new(),
+            restarted: false,
+        };
+        if let Some(path) = &options.restart {
+            sim.restore(path)?;
+        }
+        Ok(sim)
+    }
+
+    /// The time reached [ticks].
+    pub fn time(&self) -> Ticks {
+        self.t
+    }
+
+    /// The units, in stepping order.
+    pub fn units(&mut self) -> &mut [UnitRuntime] {
+        &mut self.units
+    }
+
+    /// The exchanged values.
+    pub fn exchange(&self) -> &Exchange {
+        &self.exchange
+    }
+
+    fn restore(&mut self, path: &Path) -> Result<(), RunError> {
+        let bad = |m: String| RunError::Checkpoint { path: path.to_path_buf(), message: m };
+        let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
+        let c = Checkpoint::decode(&bytes).map_err(bad)?;
+        if c.fingerprint != self.plan.fingerprint() {
+            return Err(bad("it was written by a different scene (units, parameters, connections or algorithm changed)".into()));
+        }
+        if c.t >= self.stop {
+            return Err(bad(format!("it is at t = {} s, not before the stop time {} s", ticks_to_seconds(c.t), ticks_to_seconds(self.stop))));
+        }
+        if c.units.len() != self.units.len() || c.observers.len() != self.observers.len() {
+            return Err(bad("it does not match the scene's units and outputs".into()));
+        }
+        for (u, s) in self.units.iter_mut().zip(&c.units) {
+            if u.name != s.name {
+                return Err(bad(format!("unit '{}' expected, found '{}'", u.name, s.name)));
+            }
+            u.unit.restore_state(&s.state).map_err(|e| unit_err(u, "restoring its state", e))?;
+            u.clock.since = s.since;
+            u.clock.reached = s.reached;
+            u.stats.steps = s.steps;
+            u.stats.skipped = s.skipped;
+        }
+        self.exchange.restore(&c.slots).map_err(bad)?;
+        for (o, s) in self.observers.iter_mut().zip(&c.observers) {
+            o.restore(s)?;
+        }
+        self.t = c.t;
+        self.macro_steps = c.macro_steps;
+        self.rejected = c.rejected;
+        self.next_checkpoint = self.plan.checkpoint.as_ref().map(|_| c.next_checkpoint);
+        self.restarted = true;
+        Ok(())
+    }
+
+    fn write_checkpoint(&mut self) -> Result<(), RunError> {
+        let Some(cp) = self.plan.checkpoint.clone() else { return Ok(()) };
+        let mut units = Vec::new();
+        for u in &mut self.units {
+            let state = u.unit.save_state().map_err(|e| RunError::unit(&u.name, "saving its state", e))?;
+            units.push(UnitCheckpoint { name: u.name.clone(), since: u.clock.since, reached: u.clock.reached, steps: u.stats.steps, skipped: u.stats.skipped, state });
+        }
+        let mut observers = Vec::new();
+        for o in &mut self.observers {
+            observers.push(o.save()?);
+        }
+        let mut next = self.next_checkpoint.unwrap_or(self.t);
+        while next <= self.t {
+            next += cp.every;
+        }
+        self.next_checkpoint = Some(next);
+        let c = Checkpoint {
+            fingerprint: self.plan.fingerprint(),
+            t: self.t,
+            macro_steps: self.macro_steps,
+            rejected: self.rejected,
+            next_checkpoint: next,
+            units,
+            slots: self.exchange.slots().to_vec(),
+            observers,
+        };
+        let path = self.out_dir.join(&cp.dir).join(format!("checkpoint_{:020}.ckpt", self.t));
+        write_atomic(&path, &c.encode())?;
+        self.checkpoints.push_back(path);
+        while self.checkpoints.len() > cp.keep as usize {
+            if let Some(old) = self.checkpoints.pop_front() {
+                let _ = std::fs::remove_file(old);
+            }
+        }
+        Ok(())
+    }
+
+    fn next_step(&self) -> Result<Ticks, RunError> {
+        match (&self.plan.adaptive, self.adaptive_slot) {
+            (Some(a), Some(slot)) => {
+                let published = self.exchange.get(slot)[0];
+                step_size::adaptive(self.t, self.stop, a, published).map_err(|m| RunError::StepFailed {
+                    unit: self.plan.units[a.from.unit].name.clone(),
+                    t: ticks_to_seconds(self.t),
+                    dt: 0.0,
+                    retries: 0,
+                    message: m,
+                })
+            }
+            _ => Ok(step_size::fixed(self.t, self.plan.start, self.plan.step, self.stop)),
+        }
+    }
+
+    /// One macro step (with retries); returns its length.
+    pub fn macro_step(&mut self) -> Result<Ticks, RunError> {
+        let mut h = self.next_step()?;
+        let retry_on = self.plan.retry.max_retries > 0;
+        let min_step = self.plan.adaptive.as_ref().map_or(1, |a| a.min_step);
+        let mut attempt = 0;
+        loop {
+            let end = self.t + h;
+            let due: Vec<bool> = self.units.iter().map(|u| u.clock.due(end, self.stop)).collect();
+            let saved = if retry_on {
+                let mut states = Vec::new();
+                for (i, u) in self.units.iter_mut().enumerate() {
+                    states.push(if due[i] { Some(u.unit.save_state().map_err(|e| unit_err(u, "saving its state", e))?) } else { None });
+                }
+                Some((states, self.exchange.clone()))
+            } else {
+                None
+            };
+            let result = match self.plan.algorithm {
+                AlgorithmKind::Rokkam => rokkam::macro_step(&mut self.units, &mut self.exchange, &due, end),
+                AlgorithmKind::Jacobi => jacobi::macro_step(&mut self.units, &mut self.exchange, &due, end),
+            };
+            match result {
+                Ok(()) => {
+                    for (i, u) in self.units.iter_mut().enumerate() {
+                        u.commit(end, due[i]);
+                    }
+                    self.t = end;
+                    self.macro_steps += 1;
+                    return Ok(h);
+                }
+                Err(StepFailure { unit, error }) => {
+                    let u = &self.units[unit];
+                    let (t, dt) = (ticks_to_seconds(u.clock.reached), ticks_to_seconds(end - u.clock.reached));
+                    let UnitError::StepFailed(message) = error else {
+                        return Err(RunError::unit(&u.name, format!("stepping from t = {t} s"), error));
+                    };
+                    let smaller = if retry_on { step_size::retry(h, attempt, &self.plan.retry, min_step) } else { None };
+                    let (Some(smaller), Some((states, ex))) = (smaller, saved) else {
+                        return Err(RunError::StepFailed { unit: u.name.clone(), t, dt, retries: attempt, message });
+                    };
+                    for (i, s) in states.iter().enumerate() {
+                        if let Some(s) = s {
+                            let u = &mut self.units[i];
+                            u.unit.restore_state(s).map_err(|e| unit_err(u, "restoring its state for a retry", e))?;
+                            u.pending = None;
+                        }
+                    }
+                    self.exchange = ex;
+                    self.rejected += 1;
+                    attempt += 1;
+                    h = smaller;
+                }
+            }
+        }
+    }
+
+    /// Runs to the stop time; observers write their files.
+    pub fn run(&mut self, progress: bool) -> Result<RunSummary, RunError> {
+        let wall = Instant::now();
+        std::fs::create_dir_all(&self.out_dir).map_err(|e| RunError::io(&self.out_dir, e))?;
+        let bar = Progress::new(self.plan.start, self.stop, progress && self.plan.outputs.progress);
+        if !self.restarted {
+            let s = Sample { t: self.t, dt: 0, last: false, exchange: &self.exchange };
+            for o in &mut self.observers {
+                o.start(&s)?;
+            }
+        }
+        while self.t < self.stop {
+            let h = self.macro_step()?;
+            let s = Sample { t: self.t, dt: h, last: self.t >= self.stop, exchange: &self.exchange };
+            for o in &mut self.observers {
+                o.observe(&s)?;
+            }
+            bar.update(self.t);
+            if self.next_checkpoint.is_some_and(|n| self.t >= n) {
+                self.write_checkpoint()?;
+            }
+        }
+        bar.finish();
+        let mut files = Vec::new();
+        let mut warnings = Vec::new();
+        for o in &mut self.observers {
+            let (f, w) = o.finish()?;
+            files.extend(f);
+            warnings.extend(w);
+        }
+        if self.plan.units.iter().all(|u| !u.active) {
+            warnings.push("no output reads any unit: nothing was computed (add [[output.csv]] or another observer)".into());
+        }
+        let _ = Causality::Output;
+        Ok(RunSummary {
+            scene: self.plan.name.clone(),
+            t_end: ticks_to_seconds(self.t),
+            macro_steps: self.macro_steps,
+            rejected: self.rejected,
+            skip: SkipReport { not_instantiated: self.plan.skipped_units.clone(), units: self.units.iter().map(|u| u.stats.clone()).collect() },
+            files,
+            checkpoints: self.checkpoints.iter().cloned().collect(),
+            warnings,
+            wall: wall.elapsed(),
+        })
+    }
+}
+
+/// Checks, instantiates and runs a scene file with the built-in units.
+pub fn run_file(path: &Path, options: &RunOptions) -> Result<RunSummary, RunError> {
+    let registry = Registry::builtin();
+    let plan = crate::scene::check_file_with(path, &registry)?;
+    let mut sim = Simulation::new(plan, &registry, options)?;
+    sim.run(options.progress)
+}

@@ -1,0 +1,52 @@
+//! The orchestrator's error type.
+
+use crate::scene::SceneErrors;
+use fmu_glue::UnitError;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// What can stop a check or a run.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The scene file is invalid (every problem, with file, line, column, key).
+    #[error("{0}")]
+    Scene(#[from] SceneErrors),
+    /// A unit refused a call outside stepping (configuration, initialization,
+    /// state save/restore, reading or writing a variable).
+    #[error("unit '{unit}': {action}: {source}")]
+    Unit {
+        unit: String,
+        action: String,
+        #[source]
+        source: UnitError,
+    },
+    /// A unit failed a step and no retry was left.
+    #[error("unit '{unit}' failed the step from t = {t} s (dt = {dt} s) after {retries} retries: {message}")]
+    StepFailed {
+        unit: String,
+        t: f64,
+        dt: f64,
+        retries: u32,
+        message: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{path}: {message}")]
+    Io { path: PathBuf, message: String },
+    /// A checkpoint cannot be used.
+    #[error("checkpoint {path}: {message}")]
+    Checkpoint { path: PathBuf, message: String },
+    /// Loading or calling an FMU failed.
+    #[error("FMU '{unit}': {message}")]
+    Fmu { unit: String, message: String },
+}
+
+impl RunError {
+    /// An I/O error on a path.
+    pub fn io(path: impl Into<PathBuf>, e: impl std::fmt::Display) -> Self {
+        RunError::Io { path: path.into(), message: e.to_string() }
+    }
+    /// A unit error outside stepping.
+    pub fn unit(unit: &str, action: impl Into<String>, source: UnitError) -> Self {
+        RunError::Unit { unit: unit.to_string(), action: action.into(), source }
+    }
+}

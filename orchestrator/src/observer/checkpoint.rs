@@ -1,0 +1,134 @@
+//! The checkpoint file: everything needed to continue a run bit for bit — the
+//! time, each unit's clock and serialized state, the exchanged values and each
+//! observer's state — with the scene's fingerprint so that a checkpoint is not
+//! restarted with a different scene. Written atomically.
+
+use crate::codec::{Reader, Writer};
+use crate::time::Ticks;
+
+const MAGIC: &[u8; 8] = b"TRIBOCKP";
+const VERSION: u64 = 1;
+
+/// One unit in a checkpoint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitCheckpoint {
+    pub name: String,
+    pub since: u64,
+    pub reached: Ticks,
+    pub steps: u64,
+    pub skipped: u64,
+    pub state: Vec<u8>,
+}
+
+/// A whole checkpoint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checkpoint {
+    pub fingerprint: u64,
+    pub t: Ticks,
+    pub macro_steps: u64,
+    pub rejected: u64,
+    pub next_checkpoint: Ticks,
+    pub units: Vec<UnitCheckpoint>,
+    pub slots: Vec<Vec<f64>>,
+    pub observers: Vec<Vec<u8>>,
+}
+
+impl Checkpoint {
+    /// Encodes to bytes.
+    pub fn encode(&self) -> Vec<u8> {
+        let mut w = Writer::default();
+        w.0.extend_from_slice(MAGIC);
+        w.u64(VERSION);
+        w.u64(self.fingerprint);
+        w.u64(self.t);
+        w.u64(self.macro_steps);
+        w.u64(self.rejected);
+        w.u64(self.next_checkpoint);
+        w.u64(self.units.len() as u64);
+        for u in &self.units {
+            w.str(&u.name);
+            w.u64(u.since);
+            w.u64(u.reached);
+            w.u64(u.steps);
+            w.u64(u.skipped);
+            w.bytes(&u.state);
+        }
+        w.u64(self.slots.len() as u64);
+        for s in &self.slots {
+            w.f64s(s);
+        }
+        w.u64(self.observers.len() as u64);
+        for o in &self.observers {
+            w.bytes(o);
+        }
+        w.0
+    }
+
+    /// Decodes; a message says what is wrong with a corrupt file.
+    pub fn decode(bytes: &[u8]) -> Result<Self, String> {
+        if bytes.len() < 8 || &bytes[..8] != MAGIC {
+            return Err("not a tribobed checkpoint".into());
+        }
+        let mut r = Reader::new(&bytes[8..]);
+        let version = r.u64()?;
+        if version != VERSION {
+            return Err(format!("checkpoint format {version}, this build reads {VERSION}"));
+        }
+        let fingerprint = r.u64()?;
+        let t = r.u64()?;
+        let macro_steps = r.u64()?;
+        let rejected = r.u64()?;
+        let next_checkpoint = r.u64()?;
+        let n = r.u64()?;
+        let mut units = Vec::new();
+        for _ in 0..n.min(1 << 20) {
+            units.push(UnitCheckpoint {
+                name: r.str()?,
+                since: r.u64()?,
+                reached: r.u64()?,
+                steps: r.u64()?,
+                skipped: r.u64()?,
+                state: r.bytes()?.to_vec(),
+            });
+        }
+        let n = r.u64()?;
+        let mut slots = Vec::new();
+        for _ in 0..n.min(1 << 20) {
+            slots.push(r.f64s()?);
+        }
+        let n = r.u64()?;
+        let mut observers = Vec::new();
+        for _ in 0..n.min(1 << 20) {
+            observers.push(r.bytes()?.to_vec());
+        }
+        r.finish()?;
+        Ok(Self { fingerprint, t, macro_steps, rejected, next_checkpoint, units, slots, observers })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_corruption() {
+        let c = Checkpoint {
+            fingerprint: 42,
+            t: 1_000,
+            macro_steps: 3,
+            rejected: 1,
+            next_checkpoint: 2_000,
+            units: vec![UnitCheckpoint { name: "a".into(), since: 1, reached: 900, steps: 2, skipped: 0, state: vec![1, 2, 3] }],
+            slots: vec![vec![0.5, -1.0]],
+            observers: vec![vec![9; 4]],
+        };
+        let b = c.encode();
+        assert_eq!(Checkpoint::decode(&b).unwrap(), c);
+        for cut in [0, 7, 8, 20, b.len() - 1] {
+            assert!(Checkpoint::decode(&b[..cut]).is_err());
+        }
+        let mut extra = b.clone();
+        extra.push(0);
+        assert!(Checkpoint::decode(&extra).is_err());
+    }
+}

@@ -1,0 +1,133 @@
+//! Time-averaged profiles at chosen heights (physics.md 1.7): the
+//! phase-weighted average of a field phi of phase k over the macro steps i
+//! after `start`,
+//!     <phi>_k = sum_i a_k^i phi^i dt^i / sum_i a_k^i dt^i,
+//! and the plain time average sum_i phi^i dt^i / sum_i dt^i without a weight
+//! (volume fraction, pressure). The values at the end of each macro step stand
+//! for the whole step. Written as CSV: `x` [m] (cell centres) and one column
+//! per height.
+
+use super::atomic_file::write_atomic;
+use super::{Observer, Sample};
+use crate::codec::{Reader, Writer};
+use crate::error::RunError;
+use crate::scene::plan::ProfilePlan;
+use crate::time::{ticks_to_seconds, Ticks};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Accumulates phase-weighted time averages over the whole field.
+pub struct ProfileObserver {
+    plan: ProfilePlan,
+    path: PathBuf,
+    plot: Option<PathBuf>,
+    slot: usize,
+    weight_slot: Option<usize>,
+    /// sum a phi dt and sum a dt per cell of the chosen phase.
+    numerator: Vec<f64>,
+    denominator: Vec<f64>,
+}
+
+impl ProfileObserver {
+    /// An averager for `plan` in `dir`.
+    pub fn new(plan: &ProfilePlan, dir: &Path, slot: usize, weight_slot: Option<usize>) -> Self {
+        let cells = plan.grid.nx * plan.grid.nz;
+        Self {
+            path: dir.join(&plan.file),
+            plot: plan.plot.as_ref().map(|p| dir.join(p)),
+            plan: plan.clone(),
+            slot,
+            weight_slot,
+            numerator: vec![0.0; cells],
+            denominator: vec![0.0; cells],
+        }
+    }
+
+    /// The averaged field of the chosen phase (NaN where nothing was averaged).
+    pub fn average(&self) -> Vec<f64> {
+        self.numerator.iter().zip(&self.denominator).map(|(n, d)| if *d > 0.0 { n / d } else { f64::NAN }).collect()
+    }
+
+    fn csv(&self) -> String {
+        let g = &self.plan.grid;
+        let avg = self.average();
+        let mut out = String::from("x");
+        for z in &self.plan.heights {
+            let _ = write!(out, ",z={z}");
+        }
+        out.push('\n');
+        for i in 0..g.nx {
+            let _ = write!(out, "{:e}", g.x0 + (i as f64 + 0.5) * g.dx);
+            for &row in &self.plan.rows {
+                let _ = write!(out, ",{:e}", avg[row * g.nx + i]);
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+impl Observer for ProfileObserver {
+    fn start(&mut self, _s: &Sample) -> Result<(), RunError> {
+        Ok(())
+    }
+    fn observe(&mut self, s: &Sample) -> Result<(), RunError> {
+        // The step ending at s.t counts if it lies after the averaging start.
+        if s.t <= self.plan.start || s.dt == 0 {
+            return Ok(());
+        }
+        let step_start = s.t - s.dt;
+        let dt: Ticks = s.t - step_start.max(self.plan.start);
+        let dt = ticks_to_seconds(dt);
+        let cells = self.numerator.len();
+        let off = self.plan.phase * cells;
+        let phi = &s.exchange.get(self.slot)[off..off + cells];
+        match self.weight_slot {
+            Some(w) => {
+                let a = &s.exchange.get(w)[off..off + cells];
+                for c in 0..cells {
+                    self.numerator[c] += a[c] * phi[c] * dt;
+                    self.denominator[c] += a[c] * dt;
+                }
+            }
+            None => {
+                for c in 0..cells {
+                    self.numerator[c] += phi[c] * dt;
+                    self.denominator[c] += dt;
+                }
+            }
+        }
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(Vec<PathBuf>, Vec<String>), RunError> {
+        write_atomic(&self.path, self.csv().as_bytes())?;
+        let mut files = vec![self.path.clone()];
+        let mut warnings = vec![];
+        if let Some(png) = &self.plot {
+            match super::plot::profiles(&self.path, png, &self.plan.variable.name) {
+                Ok(()) => files.push(png.clone()),
+                Err(w) => warnings.push(w),
+            }
+        }
+        Ok((files, warnings))
+    }
+    fn save(&mut self) -> Result<Vec<u8>, RunError> {
+        let mut w = Writer::default();
+        w.f64s(&self.numerator);
+        w.f64s(&self.denominator);
+        Ok(w.0)
+    }
+    fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
+        let bad = |m: String| RunError::Checkpoint { path: self.path.clone(), message: m };
+        let mut r = Reader::new(state);
+        let n = r.f64s().map_err(bad)?;
+        let d = r.f64s().map_err(bad)?;
+        r.finish().map_err(bad)?;
+        if n.len() != self.numerator.len() || d.len() != self.denominator.len() {
+            return Err(bad("profile accumulators have the wrong size".into()));
+        }
+        self.numerator = n;
+        self.denominator = d;
+        Ok(())
+    }
+}

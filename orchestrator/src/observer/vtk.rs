@@ -1,0 +1,151 @@
+//! VTK field snapshots: one ImageData file (.vti, ASCII XML) per snapshot with
+//! the fields as cell data, and a .pvd collection listing them with their
+//! times, which ParaView opens as a time series. The x-z plane of the grid
+//! maps to VTK's x-y plane; arrays `[nphase, nz, nx]` become one cell array
+//! per phase (`alpha_s_0`, `alpha_s_1`, ...).
+
+use super::atomic_file::write_atomic;
+use super::{due, Observer, Sample};
+use crate::codec::{Reader, Writer};
+use crate::error::RunError;
+use crate::scene::plan::{GridPlan, VtkPlan};
+use crate::time::{ticks_to_seconds, Ticks};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A snapshot writer.
+pub struct VtkObserver {
+    dir: PathBuf,
+    name: String,
+    /// Variable short names and slots.
+    fields: Vec<(String, usize)>,
+    grid: GridPlan,
+    every: Option<Ticks>,
+    next: Option<Ticks>,
+    /// (time [ticks], file name) of each snapshot written.
+    written: Vec<(Ticks, String)>,
+    last_t: Ticks,
+}
+
+impl VtkObserver {
+    /// A writer for `plan` in `dir`.
+    pub fn new(plan: &VtkPlan, dir: &Path, slots: Vec<usize>, start: Ticks) -> Self {
+        let fields = plan.variables.iter().zip(slots).map(|(v, s)| (v.name.replace('.', "_"), s)).collect();
+        Self {
+            dir: dir.to_path_buf(),
+            name: plan.name.clone(),
+            fields,
+            grid: plan.grid,
+            every: plan.every,
+            next: plan.every.map(|e| start + e),
+            written: vec![],
+            last_t: start,
+        }
+    }
+
+    fn snapshot(&mut self, s: &Sample) -> Result<(), RunError> {
+        let file = format!("{}_{:06}.vti", self.name, self.written.len());
+        let text = vti(&self.grid, &self.fields, s);
+        write_atomic(&self.dir.join(&file), text.as_bytes())?;
+        self.written.push((s.t, file));
+        self.last_t = s.t;
+        Ok(())
+    }
+}
+
+/// The .vti text of one snapshot.
+pub fn vti(g: &GridPlan, fields: &[(String, usize)], s: &Sample) -> String {
+    let cells = g.nx * g.nz;
+    let mut out = String::new();
+    let _ = writeln!(out, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(out, "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">");
+    let _ = writeln!(
+        out,
+        "  <ImageData WholeExtent=\"0 {} 0 {} 0 0\" Origin=\"{:e} {:e} 0\" Spacing=\"{:e} {:e} 1\">",
+        g.nx, g.nz, g.x0, g.z0, g.dx, g.dz
+    );
+    let _ = writeln!(out, "    <FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:e}</DataArray></FieldData>", ticks_to_seconds(s.t));
+    let _ = writeln!(out, "    <Piece Extent=\"0 {} 0 {} 0 0\">", g.nx, g.nz);
+    let _ = writeln!(out, "      <CellData>");
+    for (name, slot) in fields {
+        let v = s.exchange.get(*slot);
+        let layers = v.len() / cells.max(1);
+        for p in 0..layers {
+            let label = if layers > 1 { format!("{name}_{p}") } else { name.clone() };
+            let _ = writeln!(out, "        <DataArray type=\"Float64\" Name=\"{label}\" format=\"ascii\">");
+            for row in v[p * cells..(p + 1) * cells].chunks(g.nx.max(1)) {
+                let line: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+                let _ = writeln!(out, "          {}", line.join(" "));
+            }
+            let _ = writeln!(out, "        </DataArray>");
+        }
+    }
+    let _ = writeln!(out, "      </CellData>");
+    let _ = writeln!(out, "    </Piece>");
+    let _ = writeln!(out, "  </ImageData>");
+    let _ = writeln!(out, "</VTKFile>");
+    out
+}
+
+/// The .pvd collection text.
+pub fn pvd(written: &[(Ticks, String)]) -> String {
+    let mut out = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+    for (t, f) in written {
+        let _ = writeln!(out, "    <DataSet timestep=\"{:e}\" part=\"0\" file=\"{f}\"/>", ticks_to_seconds(*t));
+    }
+    out.push_str("  </Collection>\n</VTKFile>\n");
+    out
+}
+
+impl Observer for VtkObserver {
+    fn start(&mut self, s: &Sample) -> Result<(), RunError> {
+        self.snapshot(s)
+    }
+    fn observe(&mut self, s: &Sample) -> Result<(), RunError> {
+        let take = match self.every {
+            Some(_) => due(&mut self.next, self.every, s.t),
+            None => false,
+        };
+        if take || (s.last && self.last_t != s.t) {
+            self.snapshot(s)?;
+        }
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(Vec<PathBuf>, Vec<String>), RunError> {
+        let pvd_path = self.dir.join(format!("{}.pvd", self.name));
+        write_atomic(&pvd_path, pvd(&self.written).as_bytes())?;
+        let mut files: Vec<PathBuf> = self.written.iter().map(|(_, f)| self.dir.join(f)).collect();
+        files.push(pvd_path);
+        Ok((files, vec![]))
+    }
+    fn save(&mut self) -> Result<Vec<u8>, RunError> {
+        let mut w = Writer::default();
+        w.u64(self.next.unwrap_or(u64::MAX));
+        w.u64(self.last_t);
+        w.u64(self.written.len() as u64);
+        for (t, f) in &self.written {
+            w.u64(*t);
+            w.str(f);
+        }
+        Ok(w.0)
+    }
+    fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
+        let path = self.dir.join(&self.name);
+        let bad = |m: String| RunError::Checkpoint { path: path.clone(), message: m };
+        let mut r = Reader::new(state);
+        let next = r.u64().map_err(bad)?;
+        let last = r.u64().map_err(bad)?;
+        let n = r.u64().map_err(bad)?;
+        let mut written = Vec::new();
+        for _ in 0..n {
+            let t = r.u64().map_err(bad)?;
+            let f = r.str().map_err(bad)?;
+            written.push((t, f));
+        }
+        r.finish().map_err(bad)?;
+        self.next = if next == u64::MAX { None } else { Some(next) };
+        self.last_t = last;
+        self.written = written;
+        Ok(())
+    }
+}

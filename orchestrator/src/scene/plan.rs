@@ -1,0 +1,234 @@
+//! A validated scene: everything the run needs, resolved to value references,
+//! array lengths and integer ticks (the system structure, separate from
+//! execution).
+
+use super::var_ref::Reduction;
+use crate::time::Ticks;
+use fmu_glue::{UnitInfo, ValueRef};
+use std::path::PathBuf;
+
+/// Where a unit comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum UnitSource {
+    /// A built-in unit run in-process (registry name).
+    Native(String),
+    /// A .fmu file (absolute or relative to the working directory).
+    Fmu(PathBuf),
+}
+
+/// One unit, resolved.
+#[derive(Debug, Clone)]
+pub struct UnitPlan {
+    /// Instance name.
+    pub name: String,
+    /// Backend.
+    pub source: UnitSource,
+    /// The unit steps every `every` macro steps.
+    pub every: u64,
+    /// Variable table with the scene's structural parameters applied.
+    pub info: UnitInfo,
+    /// Structural parameters (set first) and UInt64 parameters.
+    pub uint_params: Vec<(ValueRef, u64)>,
+    /// Float64 parameters.
+    pub float_params: Vec<(ValueRef, Vec<f64>)>,
+    /// Boolean parameters.
+    pub bool_params: Vec<(ValueRef, bool)>,
+    /// Values of unconnected inputs set from the scene.
+    pub input_defaults: Vec<(ValueRef, Vec<f64>)>,
+    /// Whether the run instantiates it (someone reads its outputs).
+    pub active: bool,
+}
+
+/// A resolved variable of a unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarRef {
+    /// Index into [`Plan::units`].
+    pub unit: usize,
+    /// Value reference.
+    pub vr: ValueRef,
+    /// `"unit.variable"`.
+    pub name: String,
+    /// Dimensions (slowest first); empty for a scalar.
+    pub shape: Vec<usize>,
+}
+
+impl VarRef {
+    /// Number of values.
+    pub fn len(&self) -> usize {
+        self.shape.iter().product()
+    }
+    /// True for an empty array.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// One output -> input copy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConnectionPlan {
+    pub from: VarRef,
+    pub to: VarRef,
+    /// Declared `lagged` (not used for ordering).
+    pub lagged: bool,
+}
+
+/// The master algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AlgorithmKind {
+    /// Ordered Gauss-Seidel (physics.md sec. 2): each unit reads the newest outputs.
+    Rokkam,
+    /// Every unit reads the outputs of the previous exchange.
+    Jacobi,
+}
+
+/// Adaptive macro step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptivePlan {
+    /// The scalar output giving the largest stable step [s].
+    pub from: VarRef,
+    pub safety: f64,
+    pub min_step: Ticks,
+    pub max_step: Ticks,
+}
+
+/// Step rejection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RetryPlan {
+    pub max_retries: u32,
+    pub factor: f64,
+}
+
+/// What a CSV column holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Probe {
+    /// A whole scalar, or one element of an array (flat row-major index).
+    Element(VarRef, usize),
+    /// A reduction over an array.
+    Reduce(VarRef, Reduction),
+}
+
+impl Probe {
+    /// The variable read.
+    pub fn var(&self) -> &VarRef {
+        match self {
+            Probe::Element(v, _) | Probe::Reduce(v, _) => v,
+        }
+    }
+}
+
+/// `[[output.csv]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvPlan {
+    pub file: String,
+    /// Header and probe of each column (time first, implicit).
+    pub columns: Vec<(String, Probe)>,
+    pub every: Option<Ticks>,
+    pub plot: Option<String>,
+}
+
+/// A structured 2-D grid of cells `[nz, nx]` (x fastest).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPlan {
+    pub nx: usize,
+    pub nz: usize,
+    /// Cell size [m].
+    pub dx: f64,
+    pub dz: f64,
+    /// Lower-left corner [m].
+    pub x0: f64,
+    pub z0: f64,
+}
+
+/// `[[output.vtk]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VtkPlan {
+    pub name: String,
+    pub variables: Vec<VarRef>,
+    pub grid: GridPlan,
+    pub every: Option<Ticks>,
+}
+
+/// `[[output.profile]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProfilePlan {
+    pub file: String,
+    pub variable: VarRef,
+    pub weight: Option<VarRef>,
+    pub phase: usize,
+    pub heights: Vec<f64>,
+    /// Row index of each height.
+    pub rows: Vec<usize>,
+    pub grid: GridPlan,
+    pub start: Ticks,
+    pub plot: Option<String>,
+}
+
+/// Observers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputPlan {
+    pub dir: PathBuf,
+    pub progress: bool,
+    pub csv: Vec<CsvPlan>,
+    pub vtk: Vec<VtkPlan>,
+    pub profiles: Vec<ProfilePlan>,
+}
+
+/// `[checkpoint]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckpointPlan {
+    pub every: Ticks,
+    pub dir: String,
+    pub keep: u32,
+}
+
+/// A validated scene.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub name: String,
+    pub file: PathBuf,
+    pub start: Ticks,
+    pub stop: Ticks,
+    /// Macro step (the first one when adaptive).
+    pub step: Ticks,
+    pub algorithm: AlgorithmKind,
+    /// Active units in stepping order (indices into `units`).
+    pub order: Vec<usize>,
+    pub adaptive: Option<AdaptivePlan>,
+    pub retry: RetryPlan,
+    pub units: Vec<UnitPlan>,
+    /// Connections between active units.
+    pub connections: Vec<ConnectionPlan>,
+    pub outputs: OutputPlan,
+    pub checkpoint: Option<CheckpointPlan>,
+    /// Units not instantiated, with why.
+    pub skipped_units: Vec<(String, String)>,
+}
+
+impl Plan {
+    /// A fingerprint of what determines the computed values (units,
+    /// parameters, connections, algorithm), to refuse restarting a checkpoint
+    /// with a different scene. FNV-1a of a canonical description.
+    pub fn fingerprint(&self) -> u64 {
+        let mut text = format!("{:?}|{:?}|{}|{:?}|{:?}", self.algorithm, self.order, self.step, self.adaptive, self.retry);
+        for u in &self.units {
+            text.push_str(&format!(
+                "|{}:{:?}:{}:{:?}:{:?}:{:?}:{:?}:{}",
+                u.name, u.source, u.every, u.uint_params, u.float_params, u.bool_params, u.input_defaults, u.active
+            ));
+        }
+        for c in &self.connections {
+            text.push_str(&format!("|{}->{}", c.from.name, c.to.name));
+        }
+        fnv1a(text.as_bytes())
+    }
+}
+
+/// FNV-1a 64-bit hash.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}

@@ -1,0 +1,112 @@
+//! Mock units with known behaviour, for testing the orchestrator without any
+//! physics unit. They implement `fmu_glue::CoSimUnit` like a real unit and are
+//! registered as native units named `mock_*` (see [`super::registry`]).
+//!
+//! - [`source::Source`] (`mock_source`): publishes an array `value[n]` that is a
+//!   known function of time;
+//! - [`relay::Relay`] (`mock_relay`): `output = gain * input`, may skip when its
+//!   input changed less than a tolerance;
+//! - [`integrator::Integrator`] (`mock_integrator`) and [`gain::Gain`]
+//!   (`mock_gain`): coupled, they solve dx/dt = -k x (known solution);
+//! - [`counter::Counter`] (`mock_counter`): counts its steps (multirate checks);
+//! - [`stiff::Stiff`] (`mock_stiff`): explicit Euler decay that fails above its
+//!   stability limit, publishes its largest stable step, and can fail on demand.
+
+pub mod counter;
+pub mod gain;
+pub mod integrator;
+pub mod relay;
+pub mod source;
+pub mod state;
+pub mod stiff;
+
+use fmu_glue::{Causality, Dimension, Initial, Start, VarType, Variability, Variable};
+
+/// Largest array a mock unit accepts (values).
+pub const MAX_MOCK_LEN: u64 = 1 << 26;
+
+/// A Float64 variable of a mock unit.
+pub(crate) fn float_var(
+    name: &str,
+    vr: u32,
+    causality: Causality,
+    start: Option<f64>,
+    dimensions: Vec<Dimension>,
+    unit: Option<&str>,
+    description: &str,
+) -> Variable {
+    let (variability, initial) = match causality {
+        Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
+        Causality::Input => (Variability::Continuous, None),
+        Causality::Output | Causality::Local => {
+            (Variability::Continuous, Some(Initial::Calculated))
+        }
+        _ => (Variability::Fixed, None),
+    };
+    Variable {
+        name: name.to_string(),
+        vr,
+        causality,
+        variability,
+        initial,
+        ty: VarType::Float64,
+        unit: unit.map(str::to_string),
+        description: description.to_string(),
+        start: start.map_or(Start::None, |s| Start::Float64(vec![s])),
+        dimensions,
+    }
+}
+
+/// A UInt64 structural parameter of a mock unit.
+pub(crate) fn size_var(name: &str, vr: u32, start: u64, description: &str) -> Variable {
+    Variable {
+        name: name.to_string(),
+        vr,
+        causality: Causality::StructuralParameter,
+        variability: Variability::Fixed,
+        initial: Some(Initial::Exact),
+        ty: VarType::UInt64,
+        unit: None,
+        description: description.to_string(),
+        start: Start::UInt64(start),
+        dimensions: vec![],
+    }
+}
+
+/// Checks a scalar write.
+pub(crate) fn scalar(name: &str, vr: u32, values: &[f64]) -> Result<f64, fmu_glue::UnitError> {
+    if values.len() != 1 {
+        return Err(fmu_glue::UnitError::WrongLength {
+            name: name.to_string(),
+            vr,
+            expected: 1,
+            got: values.len(),
+        });
+    }
+    if !values[0].is_finite() {
+        return Err(fmu_glue::UnitError::InvalidValue {
+            name: name.to_string(),
+            reason: format!("{} is not finite", values[0]),
+        });
+    }
+    Ok(values[0])
+}
+
+/// Copies `src` into `out` after a length check.
+pub(crate) fn copy_out(
+    name: &str,
+    vr: u32,
+    src: &[f64],
+    out: &mut [f64],
+) -> Result<(), fmu_glue::UnitError> {
+    if src.len() != out.len() {
+        return Err(fmu_glue::UnitError::WrongLength {
+            name: name.to_string(),
+            vr,
+            expected: src.len(),
+            got: out.len(),
+        });
+    }
+    out.copy_from_slice(src);
+    Ok(())
+}

@@ -1,0 +1,128 @@
+//! `mock_source`: publishes `value[i] = offset + rate * (i + 1) * t` at its
+//! current time t [s], and `total = sum_i value[i]`.
+
+use super::state::{StateReader, StateWriter};
+use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
+use fmu_glue::{
+    Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef,
+};
+
+const VR_N: u32 = 0;
+const VR_OFFSET: u32 = 1;
+const VR_RATE: u32 = 2;
+const VR_VALUE: u32 = 3;
+const VR_TOTAL: u32 = 4;
+
+/// A unit publishing a known array as a function of time.
+pub struct Source {
+    n: u64,
+    offset: f64,
+    rate: f64,
+    time: f64,
+    value: Vec<f64>,
+    initialized: bool,
+}
+
+impl Default for Source {
+    fn default() -> Self {
+        Self {
+            n: 4,
+            offset: 0.0,
+            rate: 1.0,
+            time: 0.0,
+            value: vec![],
+            initialized: false,
+        }
+    }
+}
+
+impl Source {
+    fn update(&mut self) {
+        for (i, v) in self.value.iter_mut().enumerate() {
+            *v = self.offset + self.rate * (i as f64 + 1.0) * self.time;
+        }
+    }
+}
+
+impl CoSimUnit for Source {
+    fn info(&self) -> UnitInfo {
+        UnitInfo {
+            model_name: "mock_source".into(),
+            instantiation_token: "{mock-source-1}".into(),
+            description: "publishes value[i] = offset + rate (i+1) t".into(),
+            default_step: 1e-3,
+            variables: vec![
+                size_var("n", VR_N, 4, "array length"),
+                float_var("offset", VR_OFFSET, Causality::Parameter, Some(0.0), vec![], None, "value at t = 0"),
+                float_var("rate", VR_RATE, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "growth rate"),
+                float_var("value", VR_VALUE, Causality::Output, None, vec![Dimension::Structural(VR_N)], None, "the published array"),
+                float_var("total", VR_TOTAL, Causality::Output, None, vec![], None, "sum of value"),
+            ],
+        }
+    }
+    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
+        match vr {
+            VR_OFFSET => self.offset = scalar("offset", vr, values)?,
+            VR_RATE => self.rate = scalar("rate", vr, values)?,
+            VR_VALUE | VR_TOTAL => return Err(UnitError::NotAllowed("outputs cannot be set".into())),
+            _ => return Err(UnitError::UnknownValueReference(vr)),
+        }
+        Ok(())
+    }
+    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
+        match vr {
+            VR_OFFSET => copy_out("offset", vr, &[self.offset], out),
+            VR_RATE => copy_out("rate", vr, &[self.rate], out),
+            VR_VALUE => copy_out("value", vr, &self.value, out),
+            VR_TOTAL => copy_out("total", vr, &[self.value.iter().sum()], out),
+            _ => Err(UnitError::UnknownValueReference(vr)),
+        }
+    }
+    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
+        if vr != VR_N {
+            return Err(UnitError::UnknownValueReference(vr));
+        }
+        if self.initialized {
+            return Err(UnitError::NotAllowed("n is structural".into()));
+        }
+        if value == 0 || value > MAX_MOCK_LEN {
+            return Err(UnitError::InvalidValue { name: "n".into(), reason: format!("{value} outside 1..={MAX_MOCK_LEN}") });
+        }
+        self.n = value;
+        Ok(())
+    }
+    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
+        if vr == VR_N { Ok(self.n) } else { Err(UnitError::UnknownValueReference(vr)) }
+    }
+    fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
+        self.time = start_time;
+        self.value = vec![0.0; self.n as usize];
+        self.initialized = true;
+        self.update();
+        Ok(())
+    }
+    fn exit_initialization(&mut self) -> Result<(), UnitError> {
+        self.update();
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
+        self.time = t + dt;
+        self.update();
+        Ok(StepReport::default())
+    }
+    fn serialize_state(&self) -> Vec<u8> {
+        let mut w = StateWriter::default();
+        w.f64(self.time).f64(self.offset).f64(self.rate);
+        w.0
+    }
+    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
+        let mut r = StateReader::new(state);
+        let (time, offset, rate) = (r.f64()?, r.f64()?, r.f64()?);
+        r.finish()?;
+        self.time = time;
+        self.offset = offset;
+        self.rate = rate;
+        self.update();
+        Ok(())
+    }
+}

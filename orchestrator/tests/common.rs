@@ -1,0 +1,38 @@
+//! Helpers shared by the orchestrator's integration tests.
+#![allow(dead_code)]
+
+use orchestrator::algorithm::{RunOptions, RunSummary, Simulation};
+use orchestrator::unit::registry::Registry;
+use std::path::{Path, PathBuf};
+
+/// A fresh temporary folder for one test.
+pub fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("tribobed-orch-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Writes a scene (with `@OUT@` replaced by `out`) and returns its path.
+pub fn write_scene(dir: &Path, name: &str, text: &str, out: &Path) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text.replace("@OUT@", &out.display().to_string())).unwrap();
+    p
+}
+
+/// Checks and runs a scene file.
+pub fn run(path: &Path, options: RunOptions) -> Result<RunSummary, orchestrator::RunError> {
+    let registry = Registry::builtin();
+    let plan = orchestrator::scene::check_file_with(path, &registry)?;
+    let mut sim = Simulation::new(plan, &registry, &options)?;
+    sim.run(false)
+}
+
+/// Reads a CSV into its header and rows of f64.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let rows = lines.map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect()).collect();
+    (header, rows)
+}
