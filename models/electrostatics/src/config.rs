@@ -1,0 +1,71 @@
+//! Settings of the electrostatics unit.
+
+use crate::error::ElectrostaticsError;
+use crate::permittivity::PermittivityModel;
+use solver::linear::{Backend, SolveOptions};
+
+/// Settings of an [`crate::ElectrostaticsModel`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElectrostaticsConfig {
+    /// Mixture permittivity eps_m(a_p).
+    pub permittivity: PermittivityModel,
+    /// Linear solver for the Poisson system.
+    pub backend: Backend,
+    /// Relative residual `||b - A phi|| / ||b||` the solve must reach [-].
+    pub rel_tol: f64,
+    /// Iteration limit of the linear solve (CG iterations or multigrid cycles).
+    pub max_iterations: usize,
+    /// Skip the solve (reuse phi, report `skipped`) when eps_m and q_v changed by
+    /// at most this relative amount (max norm) since the last solve [-];
+    /// 0 never skips.
+    pub skip_tolerance: f64,
+}
+
+impl Default for ElectrostaticsConfig {
+    /// Bruggeman glass-in-air permittivity, CG backend (the multigrid backend
+    /// becomes the default once it is available), relative tolerance 1e-10,
+    /// no skipping.
+    fn default() -> Self {
+        Self {
+            permittivity: PermittivityModel::bruggeman_glass_in_air(),
+            backend: Backend::Cg,
+            rel_tol: 1e-10,
+            max_iterations: 20_000,
+            skip_tolerance: 0.0,
+        }
+    }
+}
+
+impl ElectrostaticsConfig {
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<(), ElectrostaticsError> {
+        self.permittivity.validate()?;
+        if !(self.rel_tol.is_finite() && self.rel_tol > 0.0 && self.rel_tol < 1.0) {
+            return Err(ElectrostaticsError::InvalidConfig(format!(
+                "relative tolerance must be in (0, 1), got {}",
+                self.rel_tol
+            )));
+        }
+        if self.max_iterations == 0 {
+            return Err(ElectrostaticsError::InvalidConfig(
+                "max_iterations must be positive".into(),
+            ));
+        }
+        if !(self.skip_tolerance.is_finite() && self.skip_tolerance >= 0.0) {
+            return Err(ElectrostaticsError::InvalidConfig(format!(
+                "skip tolerance must be finite and >= 0, got {}",
+                self.skip_tolerance
+            )));
+        }
+        Ok(())
+    }
+
+    /// The linear solver's stopping criteria.
+    pub fn solve_options(&self) -> SolveOptions {
+        SolveOptions {
+            rel_tol: self.rel_tol,
+            abs_tol: 0.0,
+            max_iterations: self.max_iterations,
+        }
+    }
+}

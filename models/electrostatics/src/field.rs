@@ -1,0 +1,45 @@
+//! The electric field `E = -grad phi` on faces and at cell centres.
+
+use solver::operators::{cell_gradient, DiffusionOperator};
+use solver::Field;
+
+/// The electric field [V/m] of a potential.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElectricField {
+    /// Normal component `E_x = -dphi/dx` on x-faces (FaceX) [V/m]; on boundary
+    /// faces from the boundary condition (wall: phi = 0 at the face).
+    pub ex_faces: Field,
+    /// Normal component `E_z = -dphi/dz` on z-faces (FaceZ) [V/m].
+    pub ez_faces: Field,
+    /// `E_x` at cell centres (mean of the cell's two x-faces) [V/m].
+    pub ex: Field,
+    /// `E_z` at cell centres [V/m].
+    pub ez: Field,
+}
+
+impl ElectricField {
+    /// `E = -grad phi` for the potential `phi` [V] (per cell) of the problem `op`,
+    /// from the same discrete face gradients the operator's fluxes use.
+    pub fn from_potential(op: &DiffusionOperator, phi: &[f64]) -> Self {
+        let (mut gx, mut gz) = op.face_gradients(phi);
+        gx.as_mut_slice().iter_mut().for_each(|v| *v = -*v);
+        gz.as_mut_slice().iter_mut().for_each(|v| *v = -*v);
+        let (ex, ez) = cell_gradient(op.grid(), &gx, &gz);
+        Self {
+            ex_faces: gx,
+            ez_faces: gz,
+            ex,
+            ez,
+        }
+    }
+
+    /// Largest field magnitude at a cell centre [V/m].
+    pub fn max_cell_magnitude(&self) -> f64 {
+        self.ex
+            .as_slice()
+            .iter()
+            .zip(self.ez.as_slice())
+            .map(|(x, z)| x.hypot(*z))
+            .fold(0.0, f64::max)
+    }
+}

@@ -1,0 +1,154 @@
+//! Mixture relative permittivity eps_m(alpha_p) (physics.md sec. 2).
+
+use crate::bruggeman::{check_parameters, solve_unchecked};
+use crate::error::ElectrostaticsError;
+use serde::{Deserialize, Serialize};
+
+/// Slope of the linear fit for glass beads, Tan et al. (2018) [-].
+pub const LINEAR_FIT_SLOPE: f64 = 4.2264;
+/// Intercept of the linear fit for glass beads, Tan et al. (2018) [-].
+pub const LINEAR_FIT_INTERCEPT: f64 = 0.7976;
+/// Relative permittivity of soda-lime glass beads [-] (typical value, ~6).
+pub const GLASS_PERMITTIVITY: f64 = 6.0;
+/// Relative permittivity of air at ambient conditions [-].
+pub const AIR_PERMITTIVITY: f64 = 1.0006;
+
+/// How the mixture relative permittivity eps_m [-] follows from the total
+/// particle volume fraction `a_p = sum_s alpha_s` [-].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum PermittivityModel {
+    /// Linear fit for glass beads (Tan et al. 2018):
+    /// `eps_m = 4.2264 a_p + 0.7976`.
+    ///
+    /// **Valid only in the dense range** (a bed, a_p of roughly 0.3 to 0.64): it
+    /// gives 0.80 < 1 in pure gas, which is unphysical, so do not trust it in a
+    /// freeboard or a bubble.
+    LinearFit,
+    /// Bruggeman effective medium (see [`crate::bruggeman`]), solved per cell:
+    /// one root between `eps_gas` and `eps_particle`, monotone in a_p.
+    Bruggeman {
+        /// Particle relative permittivity [-] (glass ~6).
+        eps_particle: f64,
+        /// Gas relative permittivity [-] (air ~1.0006).
+        eps_gas: f64,
+    },
+    /// The same eps_m everywhere [-].
+    Constant(f64),
+}
+
+impl PermittivityModel {
+    /// Bruggeman for glass beads in air.
+    pub fn bruggeman_glass_in_air() -> Self {
+        Self::Bruggeman {
+            eps_particle: GLASS_PERMITTIVITY,
+            eps_gas: AIR_PERMITTIVITY,
+        }
+    }
+
+    /// Checks the model parameters.
+    pub fn validate(&self) -> Result<(), ElectrostaticsError> {
+        match *self {
+            PermittivityModel::LinearFit => Ok(()),
+            PermittivityModel::Bruggeman {
+                eps_particle,
+                eps_gas,
+            } => check_parameters(eps_particle, eps_gas),
+            PermittivityModel::Constant(e) => {
+                if e.is_finite() && e > 0.0 {
+                    Ok(())
+                } else {
+                    Err(ElectrostaticsError::InvalidPermittivity(format!(
+                        "constant relative permittivity must be positive and finite, got {e}"
+                    )))
+                }
+            }
+        }
+    }
+
+    /// eps_m [-] at total particle volume fraction `alpha_p` [-] in [0, 1].
+    pub fn mixture_permittivity(&self, alpha_p: f64) -> Result<f64, ElectrostaticsError> {
+        self.validate()?;
+        if !(alpha_p.is_finite() && (0.0..=1.0).contains(&alpha_p)) {
+            return Err(ElectrostaticsError::InvalidInput(format!(
+                "particle volume fraction must be in [0, 1], got {alpha_p}"
+            )));
+        }
+        Ok(self.eval_unchecked(alpha_p))
+    }
+
+    /// eps_m [-] per cell from the per-cell total particle volume fraction
+    /// (already validated by the caller: finite, in [0, 1]).
+    pub fn mixture_permittivity_field(
+        &self,
+        alpha_p: &[f64],
+    ) -> Result<Vec<f64>, ElectrostaticsError> {
+        self.validate()?;
+        if let Some(p) = alpha_p
+            .iter()
+            .position(|a| !(a.is_finite() && (0.0..=1.0).contains(a)))
+        {
+            return Err(ElectrostaticsError::InvalidInput(format!(
+                "particle volume fraction in cell {p} must be in [0, 1], got {}",
+                alpha_p[p]
+            )));
+        }
+        Ok(alpha_p.iter().map(|&a| self.eval_unchecked(a)).collect())
+    }
+
+    fn eval_unchecked(&self, alpha_p: f64) -> f64 {
+        match *self {
+            PermittivityModel::LinearFit => LINEAR_FIT_SLOPE * alpha_p + LINEAR_FIT_INTERCEPT,
+            PermittivityModel::Bruggeman {
+                eps_particle,
+                eps_gas,
+            } => solve_unchecked(alpha_p, eps_particle, eps_gas),
+            PermittivityModel::Constant(e) => e,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_fit_values_and_its_gas_limit() {
+        let m = PermittivityModel::LinearFit;
+        assert!((m.mixture_permittivity(0.0).unwrap() - 0.7976).abs() < 1e-15);
+        assert!(
+            (m.mixture_permittivity(0.4164).unwrap() - (4.2264 * 0.4164 + 0.7976)).abs() < 1e-15
+        );
+        // The documented weakness: below 1 in pure gas.
+        assert!(m.mixture_permittivity(0.0).unwrap() < 1.0);
+    }
+
+    #[test]
+    fn bruggeman_model_limits_and_field() {
+        let m = PermittivityModel::Bruggeman {
+            eps_particle: 6.0,
+            eps_gas: 1.0,
+        };
+        let f = m.mixture_permittivity_field(&[0.0, 0.4164, 1.0]).unwrap();
+        assert_eq!(f[0], 1.0);
+        assert_eq!(f[2], 6.0);
+        assert!(f[1] > 1.0 && f[1] < 6.0);
+        // Below the volume average (Bruggeman lies under the parallel bound).
+        assert!(f[1] < 0.4164 * 6.0 + (1.0 - 0.4164));
+    }
+
+    #[test]
+    fn bad_models_and_fractions_are_errors() {
+        for bad in [0.0, -2.0, f64::NAN, f64::INFINITY] {
+            assert!(PermittivityModel::Constant(bad).validate().is_err());
+        }
+        let m = PermittivityModel::Constant(3.0);
+        assert!(m.mixture_permittivity(-0.01).is_err());
+        assert!(m.mixture_permittivity(f64::NAN).is_err());
+        assert!(m.mixture_permittivity_field(&[0.2, 1.5]).is_err());
+        let b = PermittivityModel::Bruggeman {
+            eps_particle: 1.0,
+            eps_gas: 2.0,
+        };
+        assert!(b.mixture_permittivity(0.3).is_err());
+    }
+}

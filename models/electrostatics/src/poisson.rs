@@ -1,0 +1,126 @@
+//! The Poisson problem for the potential (physics.md sec. 2):
+//!
+//! ```text
+//!   div( eps0 eps_m grad phi ) = - q_v
+//! ```
+//!
+//! assembled as the five-point finite-volume operator
+//! `A = -div(eps0 eps_m grad .)` of [`solver::operators::DiffusionOperator`],
+//! with the face permittivity the distance-weighted harmonic mean of the two
+//! cells (flux-continuous across a bed surface). Boundary conditions follow the
+//! grid's boundary kinds: phi = 0 on a (grounded) `Wall`; zero normal gradient
+//! at `Inlet`, `Outlet` and `Symmetry`; an `Axis` carries no flux (zero area).
+//! At least one side must be a wall, otherwise phi is defined only up to a
+//! constant (and a net charge has no solution).
+
+use crate::constants::VACUUM_PERMITTIVITY;
+use crate::error::ElectrostaticsError;
+use solver::linear::{LinearSolver, SolveOptions, SolveStats};
+use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use solver::{BoundaryKind, Field, Grid, Location, Side};
+
+/// The potential's boundary conditions from the grid's boundary kinds.
+pub fn potential_bc(grid: &Grid) -> Result<ScalarBc, ElectrostaticsError> {
+    let b = grid.boundaries();
+    let side_bc = |side: Side| match b.get(side) {
+        BoundaryKind::Wall => SideBc::zero_value(),
+        BoundaryKind::Inlet
+        | BoundaryKind::Outlet
+        | BoundaryKind::Symmetry
+        | BoundaryKind::Axis => SideBc::zero_gradient(),
+    };
+    let bc = ScalarBc {
+        west: side_bc(Side::West),
+        east: side_bc(Side::East),
+        south: side_bc(Side::South),
+        north: side_bc(Side::North),
+    };
+    if !bc.has_dirichlet() {
+        return Err(ElectrostaticsError::InvalidConfig(
+            "the grid has no wall: the potential needs at least one grounded wall (phi = 0)".into(),
+        ));
+    }
+    Ok(bc)
+}
+
+/// Assembles `A = -div(eps0 eps_m grad .)` on `grid` from the per-cell mixture
+/// relative permittivity `eps_m` [-] (row-major, positive and finite).
+pub fn assemble_poisson(
+    grid: &Grid,
+    eps_m: &[f64],
+) -> Result<DiffusionOperator, ElectrostaticsError> {
+    if eps_m.len() != grid.n_cells() {
+        return Err(ElectrostaticsError::InvalidInput(format!(
+            "eps_m has {} values for {} cells",
+            eps_m.len(),
+            grid.n_cells()
+        )));
+    }
+    if let Some(p) = eps_m.iter().position(|e| !(e.is_finite() && *e > 0.0)) {
+        return Err(ElectrostaticsError::InvalidPermittivity(format!(
+            "mixture permittivity in cell {p} must be positive and finite, got {}",
+            eps_m[p]
+        )));
+    }
+    let absolute: Vec<f64> = eps_m.iter().map(|e| VACUUM_PERMITTIVITY * e).collect();
+    let cell = Field::from_vec(grid, Location::Cell, absolute)?;
+    let (kx, kz) = harmonic_face_coefficients(grid, &cell)?;
+    Ok(DiffusionOperator::assemble(
+        grid,
+        kx,
+        kz,
+        potential_bc(grid)?,
+    )?)
+}
+
+/// Right-hand side `b` of `A phi = b` for the volume charge density `q_v`
+/// [C/m^3] per cell: the source of `div(eps0 eps_m grad phi) = f` is `f = -q_v`.
+pub fn poisson_rhs(op: &DiffusionOperator, q_v: &[f64]) -> Result<Vec<f64>, ElectrostaticsError> {
+    let f: Vec<f64> = q_v.iter().map(|q| -q).collect();
+    let f = Field::from_vec(op.grid(), Location::Cell, f)?;
+    Ok(op.rhs(&f)?)
+}
+
+/// Solves `A phi = b` with `solver`, starting from the given `phi` [V] (warm start).
+pub fn solve_potential(
+    solver: &mut dyn LinearSolver,
+    op: &DiffusionOperator,
+    b: &[f64],
+    phi: &mut [f64],
+    opts: &SolveOptions,
+) -> Result<SolveStats, ElectrostaticsError> {
+    Ok(solver.solve(op, b, phi, opts)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use solver::{Boundaries, Geometry};
+
+    #[test]
+    fn boundary_kinds_map_to_potential_conditions() {
+        let g = Grid::uniform(Geometry::Planar, 4, 4, 1.0, 1.0, Boundaries::column()).unwrap();
+        let bc = potential_bc(&g).unwrap();
+        assert!(bc.west.is_dirichlet() && bc.east.is_dirichlet());
+        assert!(!bc.south.is_dirichlet() && !bc.north.is_dirichlet());
+        let open = Boundaries {
+            west: BoundaryKind::Symmetry,
+            east: BoundaryKind::Symmetry,
+            south: BoundaryKind::Inlet,
+            north: BoundaryKind::Outlet,
+        };
+        let g = Grid::uniform(Geometry::Planar, 4, 4, 1.0, 1.0, open).unwrap();
+        assert!(matches!(
+            potential_bc(&g),
+            Err(ElectrostaticsError::InvalidConfig(_))
+        ));
+    }
+
+    #[test]
+    fn bad_permittivity_is_an_error() {
+        let g = Grid::uniform(Geometry::Planar, 2, 2, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        assert!(assemble_poisson(&g, &[1.0, 1.0, 0.0, 1.0]).is_err());
+        assert!(assemble_poisson(&g, &[1.0, 1.0, f64::NAN, 1.0]).is_err());
+        assert!(assemble_poisson(&g, &[1.0, 1.0, 1.0]).is_err());
+    }
+}
