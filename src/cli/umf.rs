@@ -1,12 +1,352 @@
-//! Placeholder subcommand (being implemented).
+//! `tribobed umf`: minimum fluidization velocity per material and RH from the
+//! pressure-drop curves, beside the Wen-Yu and Thonglimp correlations (physics.md 1.8).
+//!
+//! The measured U_mf is the intersection of the fixed-bed line through the origin and the
+//! fluidized plateau, with the split between the two chosen to minimise the total squared
+//! error (`tribocharging::analysis::umf`). Prints a table, writes `umf.csv` into the
+//! output folder and, with `--plot`, one PNG per (material, RH): dp against u, the two
+//! fitted lines and the correlations' U_mf marked.
 
-use anyhow::{bail, Result};
+use super::fit_kinetics::csv_text;
+use anyhow::{Context, Result};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use tribocharging::analysis::atomic_write::write_atomic;
+use tribocharging::analysis::csv::read_pressure_drop;
+use tribocharging::analysis::materials::{material, Material};
+use tribocharging::analysis::umf::{
+    bed_weight_per_area_mbar, fit_umf, flow_consistency, group_pressure_drop, PressureDropCurve,
+    UmfFit,
+};
+use tribocharging::analysis::umf_correlations::{
+    archimedes_number, UmfCorrelation, AIR_DENSITY_KG_PER_M3, AIR_VISCOSITY_PA_S,
+};
 
-/// Arguments.
+/// Which particle diameter the correlations use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Diameter {
+    /// Sauter mean diameter d32 (cases.md), the usual choice for Ergun-type correlations.
+    Sauter,
+    /// Median diameter d50 (cases.md).
+    D50,
+}
+
+/// Arguments of `tribobed umf`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Pressure-drop CSV (columns: material, rh_percent, flow_nm3_per_h, flow_m3_per_s,
+    /// u_superficial_m_per_s, dp_mbar), e.g. data/lab/umf_pressure_drop.csv.
+    pub csv: PathBuf,
+    /// Output folder for umf.csv and the PNGs (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "out/umf")]
+    pub out: PathBuf,
+    /// Also write one PNG per (material, RH): dp vs u, fitted lines, correlations' U_mf.
+    #[arg(long)]
+    pub plot: bool,
+    /// Particle diameter used in the correlations (materials table of cases.md).
+    #[arg(long, value_enum, default_value_t = Diameter::Sauter)]
+    pub diameter: Diameter,
+    /// Gas density rho_g [kg/m^3] in the correlations.
+    #[arg(long, default_value_t = AIR_DENSITY_KG_PER_M3)]
+    pub rho_g: f64,
+    /// Gas viscosity mu_g [Pa s] in the correlations.
+    #[arg(long, default_value_t = AIR_VISCOSITY_PA_S)]
+    pub mu_g: f64,
+}
+
+/// U_mf of both correlations for a material, with the diameter used.
+struct Correlated {
+    d_m: f64,
+    archimedes: f64,
+    wen_yu: f64,
+    thonglimp: f64,
+}
+
+fn correlate(m: &Material, args: &Args) -> Correlated {
+    let d_m = match args.diameter {
+        Diameter::Sauter => m.d_sauter_m,
+        Diameter::D50 => m.d50_m,
+    };
+    let rho_s = m.density_kg_per_m3;
+    Correlated {
+        d_m,
+        archimedes: archimedes_number(args.rho_g, rho_s, d_m, args.mu_g),
+        wen_yu: UmfCorrelation::WenYu.u_mf(args.rho_g, rho_s, d_m, args.mu_g),
+        thonglimp: UmfCorrelation::Thonglimp.u_mf(args.rho_g, rho_s, d_m, args.mu_g),
+    }
+}
 
 /// Runs the subcommand.
-pub fn exec(_args: Args) -> Result<()> {
-    bail!("not implemented yet")
+pub fn exec(args: Args) -> Result<()> {
+    anyhow::ensure!(
+        args.rho_g > 0.0 && args.mu_g > 0.0,
+        "--rho-g and --mu-g must be > 0"
+    );
+    let points = read_pressure_drop(&args.csv)?;
+    let curves = group_pressure_drop(&points);
+    let w_over_a = bed_weight_per_area_mbar();
+    let d_name = match args.diameter {
+        Diameter::Sauter => "d_Sauter",
+        Diameter::D50 => "d50",
+    };
+
+    let mut table = String::new();
+    writeln!(
+        table,
+        "umf: {} ({} rows, {} curves); U_mf = plateau / fixed-bed slope, split minimising the total squared error",
+        args.csv.display(),
+        points.len(),
+        curves.len()
+    )?;
+    writeln!(
+        table,
+        "correlations (physics.md 1.8) with {d_name}, rho_g {} kg/m^3, mu_g {} Pa s; bed m g / S = {:.2} mbar",
+        args.rho_g, args.mu_g, w_over_a
+    )?;
+    writeln!(
+        table,
+        "{:<8} {:>4} {:>9} {:>12} {:>13} {:>11} {:>9} {:>12} {:>12} {:>11} {:>10}  notes",
+        "material",
+        "RH%",
+        "fixed+pl",
+        "s[mbar s/m]",
+        "plateau[mbar]",
+        "plateau/W/A",
+        "rms[mbar]",
+        "U_mf [m/s]",
+        "Wen-Yu[m/s]",
+        "Thongl[m/s]",
+        "meas/WY"
+    )?;
+    let mut csv = String::from(
+        "material,rh_percent,n_points,n_fixed,n_plateau,slope_mbar_s_per_m,plateau_mbar,plateau_over_bed_weight,\
+rms_fixed_mbar,rms_plateau_mbar,umf_m_per_s,split_consistent,diameter_kind,diameter_m,archimedes,\
+umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
+    );
+    let mut fitted: Vec<(&PressureDropCurve, UmfFit, Option<Correlated>)> = Vec::new();
+    for c in &curves {
+        let corr = material(&c.material).map(|m| correlate(m, &args));
+        let (wy, th, ratio) = match &corr {
+            Some(k) => (
+                format!("{:.5}", k.wen_yu),
+                format!("{:.5}", k.thonglimp),
+                k.wen_yu,
+            ),
+            None => ("-".into(), "-".into(), f64::NAN),
+        };
+        let corr_csv = match &corr {
+            Some(k) => format!(
+                "{d_name},{},{},{},{}",
+                k.d_m, k.archimedes, k.wen_yu, k.thonglimp
+            ),
+            None => format!("{d_name},,,,"),
+        };
+        match fit_umf(&c.u_m_per_s, &c.dp_mbar) {
+            Ok(f) => {
+                let mut notes = Vec::new();
+                if !f.consistent {
+                    notes.push("U_mf outside the split interval".to_string());
+                }
+                if corr.is_none() {
+                    notes.push("material not in cases.md: no correlation".to_string());
+                }
+                writeln!(
+                    table,
+                    "{:<8} {:>4} {:>9} {:>12.1} {:>13.2} {:>11.3} {:>4.2}/{:<4.2} {:>12.5} {:>12} {:>11} {:>10.3}  {}",
+                    c.material,
+                    c.rh_percent,
+                    format!("{}+{}", f.n_fixed, f.n_plateau),
+                    f.slope_mbar_s_per_m,
+                    f.plateau_mbar,
+                    f.plateau_mbar / w_over_a,
+                    f.rms_fixed_mbar,
+                    f.rms_plateau_mbar,
+                    f.umf_m_per_s,
+                    wy,
+                    th,
+                    f.umf_m_per_s / ratio,
+                    notes.join("; ")
+                )?;
+                writeln!(
+                    csv,
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{corr_csv},ok",
+                    csv_text(&c.material),
+                    c.rh_percent,
+                    c.u_m_per_s.len(),
+                    f.n_fixed,
+                    f.n_plateau,
+                    f.slope_mbar_s_per_m,
+                    f.plateau_mbar,
+                    f.plateau_mbar / w_over_a,
+                    f.rms_fixed_mbar,
+                    f.rms_plateau_mbar,
+                    f.umf_m_per_s,
+                    f.consistent
+                )?;
+                fitted.push((c, f, corr));
+            }
+            Err(e) => {
+                writeln!(
+                    table,
+                    "{:<8} {:>4}  SKIPPED: {e} ({} points)",
+                    c.material,
+                    c.rh_percent,
+                    c.u_m_per_s.len()
+                )?;
+                eprintln!(
+                    "tribobed umf: curve {} RH {} %: {e}",
+                    c.material, c.rh_percent
+                );
+                writeln!(
+                    csv,
+                    "{},{},{},,,,,,,,,,{corr_csv},{}",
+                    csv_text(&c.material),
+                    c.rh_percent,
+                    c.u_m_per_s.len(),
+                    csv_text(&format!("skipped: {e}"))
+                )?;
+            }
+        }
+    }
+
+    // Per material: mean over RH of the measured U_mf.
+    writeln!(
+        table,
+        "\nper material (mean ± sample std. dev. over RH of the measured U_mf):"
+    )?;
+    let mut seen: Vec<&str> = Vec::new();
+    for (c, _, _) in &fitted {
+        if seen.contains(&c.material.as_str()) {
+            continue;
+        }
+        seen.push(&c.material);
+        let u: Vec<f64> = fitted
+            .iter()
+            .filter(|(d, _, _)| d.material == c.material)
+            .map(|(_, f, _)| f.umf_m_per_s)
+            .collect();
+        let mean = u.iter().sum::<f64>() / u.len() as f64;
+        let sd = if u.len() > 1 {
+            (u.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (u.len() - 1) as f64).sqrt()
+        } else {
+            0.0
+        };
+        let corr = material(&c.material).map(|m| correlate(m, &args));
+        let tail = match corr {
+            Some(k) => format!(
+                "Wen-Yu {:.5} m/s, Thonglimp {:.5} m/s ({d_name} {:.0} um, Ar {:.1})",
+                k.wen_yu,
+                k.thonglimp,
+                k.d_m * 1e6,
+                k.archimedes
+            ),
+            None => "no correlation (unknown material)".into(),
+        };
+        writeln!(
+            table,
+            "  {:<6} U_mf {:.5} ± {:.5} m/s over {} RH;  {tail}",
+            c.material,
+            mean,
+            sd,
+            u.len()
+        )?;
+    }
+    writeln!(
+        table,
+        "\ncolumn check: flow_m3_per_s / (flow_nm3_per_h / 3600) and u vs flow / (pi D^2/4):"
+    )?;
+    for fc in flow_consistency(&points) {
+        writeln!(
+            table,
+            "  {:<6} factor {:.3}..{:.3}, u deviates from flow/S by at most {:.2} %",
+            fc.material,
+            fc.factor_min,
+            fc.factor_max,
+            100.0 * fc.max_u_deviation
+        )?;
+    }
+    print!("{table}");
+
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating output folder {}", args.out.display()))?;
+    let csv_path = args.out.join("umf.csv");
+    write_atomic(&csv_path, csv.as_bytes())?;
+    println!("wrote {}", csv_path.display());
+
+    if args.plot {
+        for (c, f, corr) in &fitted {
+            let stem: String = format!("umf_{}_rh{}", c.material, c.rh_percent)
+                .chars()
+                .map(|ch| {
+                    if ch.is_ascii_alphanumeric() || ch == '.' || ch == '_' {
+                        ch
+                    } else {
+                        '-'
+                    }
+                })
+                .collect();
+            let path = args.out.join(format!("{stem}.png"));
+            viz::write_xy_png(&path, &plot_of(c, f, corr.as_ref()))
+                .with_context(|| format!("plotting {} RH {} %", c.material, c.rh_percent))?;
+        }
+        println!("wrote {} PNG(s) into {}", fitted.len(), args.out.display());
+    }
+    Ok(())
+}
+
+fn plot_of(c: &PressureDropCurve, f: &UmfFit, corr: Option<&Correlated>) -> viz::XyPlot {
+    let u_max = c.u_m_per_s.iter().copied().fold(0.0, f64::max);
+    let dp_max = c.dp_mbar.iter().copied().fold(0.0, f64::max) * 1.05;
+    let line = |label: String, x: Vec<f64>, y: Vec<f64>| viz::Series {
+        label,
+        x,
+        y,
+        y_err: None,
+        style: viz::SeriesStyle::Line,
+    };
+    let mut series = vec![
+        viz::Series {
+            label: "measured".into(),
+            x: c.u_m_per_s.clone(),
+            y: c.dp_mbar.clone(),
+            y_err: None,
+            style: viz::SeriesStyle::Points,
+        },
+        line(
+            format!("fixed bed dp = {:.1} u", f.slope_mbar_s_per_m),
+            vec![0.0, f.umf_m_per_s],
+            vec![0.0, f.plateau_mbar],
+        ),
+        line(
+            format!(
+                "plateau {:.2} mbar, U_mf {:.4} m/s",
+                f.plateau_mbar, f.umf_m_per_s
+            ),
+            vec![f.umf_m_per_s, u_max.max(f.umf_m_per_s)],
+            vec![f.plateau_mbar, f.plateau_mbar],
+        ),
+    ];
+    if let Some(k) = corr {
+        series.push(line(
+            format!("Wen-Yu U_mf {:.4} m/s", k.wen_yu),
+            vec![k.wen_yu, k.wen_yu],
+            vec![0.0, dp_max],
+        ));
+        series.push(line(
+            format!("Thonglimp U_mf {:.4} m/s", k.thonglimp),
+            vec![k.thonglimp, k.thonglimp],
+            vec![0.0, dp_max],
+        ));
+    }
+    viz::XyPlot {
+        title: format!(
+            "{} RH {} %: bed pressure drop (decreasing flow)",
+            c.material, c.rh_percent
+        ),
+        x_label: "superficial velocity u [m/s]".into(),
+        y_label: "pressure drop dp [mbar]".into(),
+        series,
+        log_x: false,
+        log_y: false,
+    }
 }
