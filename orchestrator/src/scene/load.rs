@@ -39,6 +39,9 @@ pub fn parse(source: &SourceText) -> Result<SceneFile, SceneErrors> {
 
 /// The key a serde message names (`unknown field `x``, `missing field `y``).
 fn key_of_message(message: &str) -> Option<String> {
+    if !(message.starts_with("unknown field") || message.starts_with("missing field") || message.starts_with("duplicate key")) {
+        return None;
+    }
     let start = message.find('`')? + 1;
     let len = message[start..].find('`')?;
     Some(message[start..start + len].to_string())

@@ -1,4 +1,4 @@
-//! `mock_relay`: `output = gain * input` (arrays of `n`), evaluated in each
+//! `mock_relay`: `output = gain * input` (fields `[nz, nx]`), evaluated in each
 //! step from the input as set before the step. With `tolerance > 0` it skips
 //! the "solve" (reports `StepReport::skipped`) when no input value changed by
 //! more than the tolerance since the last solve; `work` adds busy work per
@@ -15,10 +15,12 @@ const VR_OUTPUT: u32 = 3;
 const VR_TOLERANCE: u32 = 4;
 const VR_SOLVES: u32 = 5;
 const VR_WORK: u32 = 6;
+const VR_NZ: u32 = 7;
 
 /// Multiplies its input by a gain.
 pub struct Relay {
     n: u64,
+    nz: u64,
     gain: f64,
     tolerance: f64,
     work: f64,
@@ -31,7 +33,7 @@ pub struct Relay {
 
 impl Default for Relay {
     fn default() -> Self {
-        Self { n: 4, gain: 1.0, tolerance: 0.0, work: 0.0, input: vec![], solved_input: vec![], output: vec![], solves: 0.0, initialized: false }
+        Self { n: 4, nz: 1, gain: 1.0, tolerance: 0.0, work: 0.0, input: vec![], solved_input: vec![], output: vec![], solves: 0.0, initialized: false }
     }
 }
 
@@ -58,10 +60,11 @@ impl CoSimUnit for Relay {
             description: "output = gain * input".into(),
             default_step: 1e-3,
             variables: vec![
-                size_var("n", VR_N, 4, "array length"),
+                size_var("nx", VR_N, 4, "cells along x"),
+                size_var("nz", VR_NZ, 1, "cells along z"),
                 float_var("gain", VR_GAIN, Causality::Parameter, Some(1.0), vec![], None, "output / input"),
-                float_var("input", VR_INPUT, Causality::Input, None, vec![Dimension::Structural(VR_N)], None, "input array"),
-                float_var("output", VR_OUTPUT, Causality::Output, None, vec![Dimension::Structural(VR_N)], None, "gain * input"),
+                float_var("input", VR_INPUT, Causality::Input, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "input field [nz, nx]"),
+                float_var("output", VR_OUTPUT, Causality::Output, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "gain * input"),
                 float_var("tolerance", VR_TOLERANCE, Causality::Parameter, Some(0.0), vec![], None, "skip when max |input change| <= tolerance (0: never skip)"),
                 float_var("solves", VR_SOLVES, Causality::Local, None, vec![], None, "number of solves so far"),
                 float_var("work", VR_WORK, Causality::Parameter, Some(0.0), vec![], None, "busy-work iterations per solve"),
@@ -105,23 +108,32 @@ impl CoSimUnit for Relay {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr != VR_N {
+        if vr != VR_N && vr != VR_NZ {
             return Err(UnitError::UnknownValueReference(vr));
         }
         if self.initialized {
-            return Err(UnitError::NotAllowed("n is structural".into()));
+            return Err(UnitError::NotAllowed("nx and nz are structural".into()));
         }
-        if value == 0 || value > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue { name: "n".into(), reason: format!("{value} outside 1..={MAX_MOCK_LEN}") });
+        let other = if vr == VR_N { self.nz } else { self.n };
+        if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
+            return Err(UnitError::InvalidValue { name: "nx/nz".into(), reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none") });
         }
-        self.n = value;
+        if vr == VR_N {
+            self.n = value;
+        } else {
+            self.nz = value;
+        }
         Ok(())
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        if vr == VR_N { Ok(self.n) } else { Err(UnitError::UnknownValueReference(vr)) }
+        match vr {
+            VR_N => Ok(self.n),
+            VR_NZ => Ok(self.nz),
+            _ => Err(UnitError::UnknownValueReference(vr)),
+        }
     }
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
-        let n = self.n as usize;
+        let n = (self.n * self.nz) as usize;
         self.input = vec![0.0; n];
         self.output = vec![0.0; n];
         self.initialized = true;
@@ -147,7 +159,7 @@ impl CoSimUnit for Relay {
         w.0
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        let n = self.n as usize;
+        let n = (self.n * self.nz) as usize;
         let mut r = StateReader::new(state);
         let input = r.f64s(n)?;
         let solved = r.f64s(n)?;

@@ -1,5 +1,6 @@
-//! `mock_source`: publishes `value[i] = offset + rate * (i + 1) * t` at its
-//! current time t [s], and `total = sum_i value[i]`.
+//! `mock_source`: publishes the field `value[nz, nx]` with flat index i,
+//! `value[i] = offset + rate * (i + 1) * t` at its current time t [s], and
+//! `total = sum_i value[i]`.
 
 use super::state::{StateReader, StateWriter};
 use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
@@ -12,10 +13,12 @@ const VR_OFFSET: u32 = 1;
 const VR_RATE: u32 = 2;
 const VR_VALUE: u32 = 3;
 const VR_TOTAL: u32 = 4;
+const VR_NZ: u32 = 5;
 
 /// A unit publishing a known array as a function of time.
 pub struct Source {
     n: u64,
+    nz: u64,
     offset: f64,
     rate: f64,
     time: f64,
@@ -27,6 +30,7 @@ impl Default for Source {
     fn default() -> Self {
         Self {
             n: 4,
+            nz: 1,
             offset: 0.0,
             rate: 1.0,
             time: 0.0,
@@ -52,10 +56,11 @@ impl CoSimUnit for Source {
             description: "publishes value[i] = offset + rate (i+1) t".into(),
             default_step: 1e-3,
             variables: vec![
-                size_var("n", VR_N, 4, "array length"),
+                size_var("nx", VR_N, 4, "cells along x"),
+                size_var("nz", VR_NZ, 1, "cells along z"),
                 float_var("offset", VR_OFFSET, Causality::Parameter, Some(0.0), vec![], None, "value at t = 0"),
                 float_var("rate", VR_RATE, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "growth rate"),
-                float_var("value", VR_VALUE, Causality::Output, None, vec![Dimension::Structural(VR_N)], None, "the published array"),
+                float_var("value", VR_VALUE, Causality::Output, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "the published array [nz, nx]"),
                 float_var("total", VR_TOTAL, Causality::Output, None, vec![], None, "sum of value"),
             ],
         }
@@ -79,24 +84,33 @@ impl CoSimUnit for Source {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr != VR_N {
+        if vr != VR_N && vr != VR_NZ {
             return Err(UnitError::UnknownValueReference(vr));
         }
         if self.initialized {
-            return Err(UnitError::NotAllowed("n is structural".into()));
+            return Err(UnitError::NotAllowed("nx and nz are structural".into()));
         }
-        if value == 0 || value > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue { name: "n".into(), reason: format!("{value} outside 1..={MAX_MOCK_LEN}") });
+        let other = if vr == VR_N { self.nz } else { self.n };
+        if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
+            return Err(UnitError::InvalidValue { name: "nx/nz".into(), reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none") });
         }
-        self.n = value;
+        if vr == VR_N {
+            self.n = value;
+        } else {
+            self.nz = value;
+        }
         Ok(())
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        if vr == VR_N { Ok(self.n) } else { Err(UnitError::UnknownValueReference(vr)) }
+        match vr {
+            VR_N => Ok(self.n),
+            VR_NZ => Ok(self.nz),
+            _ => Err(UnitError::UnknownValueReference(vr)),
+        }
     }
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         self.time = start_time;
-        self.value = vec![0.0; self.n as usize];
+        self.value = vec![0.0; (self.n * self.nz) as usize];
         self.initialized = true;
         self.update();
         Ok(())

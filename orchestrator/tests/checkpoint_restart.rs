@@ -1,0 +1,173 @@
+//! Checkpoint and restart: a run interrupted and continued from a checkpoint
+//! writes exactly the same files, byte for byte, as an uninterrupted run.
+
+mod common;
+use common::*;
+use orchestrator::algorithm::RunOptions;
+use std::path::Path;
+
+const SCENE: &str = r#"
+[scene]
+name = "restartable"
+stop_time = 1.0
+
+[algorithm]
+kind = "rokkam"
+step = 0.01
+
+[[unit]]
+name = "source"
+native = "mock_source"
+parameters = { nx = 4, nz = 3, rate = 0.5, offset = 0.1 }
+
+[[unit]]
+name = "relay"
+native = "mock_relay"
+every = 3
+parameters = { nx = 4, nz = 3, gain = -2.0 }
+
+[[unit]]
+name = "integrator"
+native = "mock_integrator"
+parameters = { x0 = 1.0 }
+
+[[unit]]
+name = "gain"
+native = "mock_gain"
+parameters = { k = 3.0 }
+
+[[connection]]
+from = "source.value"
+to = "relay.input"
+
+[[connection]]
+from = "integrator.x"
+to = "gain.x"
+
+[[connection]]
+from = "gain.rate"
+to = "integrator.rate"
+lagged = true
+
+[output]
+dir = "@OUT@"
+progress = false
+
+[[output.csv]]
+file = "series.csv"
+variables = ["integrator.x", "gain.rate", "relay.output[5]", "relay.output:mean", "source.total"]
+
+[[output.vtk]]
+name = "relay"
+variables = ["relay.output"]
+spacing = [0.01, 0.02]
+every = 0.1
+
+[[output.profile]]
+file = "profile.csv"
+variable = "relay.output"
+weight = "source.value"
+heights = [0.01, 0.05]
+spacing = [0.01, 0.02]
+start = 0.2
+
+[checkpoint]
+every = 0.25
+keep = 3
+"#;
+
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let e = e.unwrap();
+            e.file_type().unwrap().is_file().then(|| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+const FIELD_SCENE_TAIL: &str = r#"
+[output]
+dir = "@OUT@"
+progress = false
+
+[[output.csv]]
+file = "series.csv"
+variables = ["integrator.x", "gain.rate", "relay.output[5]", "relay.output:mean", "source.total", "stiff.x"]
+
+[[output.vtk]]
+name = "relay"
+variables = ["relay.output", "source.value"]
+spacing = [0.01, 0.02]
+every = 0.1
+
+[[output.profile]]
+file = "profile.csv"
+variable = "relay.output"
+weight = "source.value"
+heights = [0.01, 0.05]
+spacing = [0.01, 0.02]
+start = 0.2
+
+[checkpoint]
+every = 0.25
+keep = 3
+"#;
+
+#[test]
+fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
+    let dir = temp_dir("restart2");
+    let head = SCENE.split("[output]").next().unwrap();
+    let scene = format!(
+        "{head}\n[[unit]]\nname = \"stiff\"\nnative = \"mock_stiff\"\nevery = 2\nparameters = {{ lambda = 5.0 }}\n{FIELD_SCENE_TAIL}"
+    );
+    let full_out = dir.join("full");
+    let full_scene = write_scene(&dir, "full.toml", &scene, &full_out);
+    let full = run(&full_scene, RunOptions::default()).unwrap();
+    assert_eq!(full.checkpoints.len(), 3);
+
+    // The same scene stopped at 0.6 s (after the checkpoints at 0.25 and 0.5 s) ...
+    let part_out = dir.join("part");
+    let part_scene = write_scene(&dir, "part.toml", &scene, &part_out);
+    let part = run(&part_scene, RunOptions { stop_time: Some(0.6), ..Default::default() }).unwrap();
+    let ckpt = part.checkpoints.last().unwrap().clone();
+    assert!(ckpt.to_string_lossy().contains("checkpoint_00000000000500000000.ckpt"), "{}", ckpt.display());
+    // ... continued from the 0.5 s checkpoint to the end.
+    let cont = run(&part_scene, RunOptions { restart: Some(ckpt), ..Default::default() }).unwrap();
+    assert_eq!(cont.macro_steps, full.macro_steps);
+    for (u, v) in cont.skip.units.iter().zip(&full.skip.units) {
+        assert_eq!(u.steps, v.steps, "unit {}", u.name);
+    }
+    let (a, b) = (files(&full_out), files(&part_out));
+    assert_eq!(a.len(), b.len());
+    for ((na, ba), (nb, bb)) in a.iter().zip(&b) {
+        assert_eq!(na, nb);
+        assert!(ba == bb, "{na} differs after restart");
+    }
+    // And the final checkpoint states agree too.
+    let (ca, cb) = (files(&full_out.join("checkpoints")), files(&part_out.join("checkpoints")));
+    assert_eq!(ca.last().unwrap(), cb.last().unwrap());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_checkpoint_of_another_scene_is_refused() {
+    let dir = temp_dir("restart-other");
+    let head = SCENE.split("[output]").next().unwrap();
+    let scene = format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "");
+    let out = dir.join("out");
+    let path = write_scene(&dir, "a.toml", &scene, &out);
+    let s = run(&path, RunOptions { stop_time: Some(0.3), ..Default::default() }).unwrap();
+    let ckpt = s.checkpoints[0].clone();
+    let other = write_scene(&dir, "b.toml", &scene.replace("k = 3.0", "k = 4.0"), &out);
+    let err = run(&other, RunOptions { restart: Some(ckpt.clone()), ..Default::default() }).unwrap_err().to_string();
+    assert!(err.contains("written by a different scene"), "{err}");
+    // A corrupt checkpoint is an error, not a panic.
+    let bytes = std::fs::read(&ckpt).unwrap();
+    std::fs::write(&ckpt, &bytes[..bytes.len() / 2]).unwrap();
+    let err = run(&path, RunOptions { restart: Some(ckpt), ..Default::default() }).unwrap_err().to_string();
+    assert!(err.contains("truncated"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
