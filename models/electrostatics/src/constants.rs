@@ -1,4 +1,4 @@
 //! Physical constants.
 
 /// Vacuum permittivity eps0 [F/m] (CODATA 2018).
-pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_8128e-12;
+pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
