@@ -77,9 +77,10 @@ pub fn charging_velocity(
     Ok(coefficient.value() * (rho / y).powf(0.4) * theta.powf(0.9))
 }
 
-/// Equilibrium charge per mass chi_eq = (pi d_p^2/m_p) eps0 (dPhi_wp/delta_c
-/// + sigma_wall/(2 eps0)) [C/kg] (physics.md 3.3): the fixed point of the
-/// single-collision law of 3.2. Negative for glass in PMMA (~ -1.2e-3 C/kg for MGB).
+/// Equilibrium charge per mass [C/kg] (physics.md 3.3),
+/// chi_eq = (pi d_p^2/m_p) eps0 (dPhi_wp/delta_c + sigma_wall/(2 eps0)):
+/// the fixed point of the single-collision law of 3.2. Negative for glass in
+/// PMMA (~ -1.2e-3 C/kg for MGB).
 pub fn equilibrium_charge_per_mass(particle: &Particle, model: &CondenserModel) -> Result<f64> {
     particle.validate()?;
     model.validate()?;

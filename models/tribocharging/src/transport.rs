@@ -1,0 +1,528 @@
+//! The charge transport field equation of physics.md 3.5 on a [`solver::Grid`]:
+//!
+//! ```text
+//!   n_p m_p (dchi/dt + U_p.grad chi) = div[ n_p m_p D grad chi ],   D = D_coll + (1 + eta_coll) D_kin
+//! ```
+//!
+//! with n_p m_p = a_p rho_p =: M [kg/m^3], the wall flux of physics.md 3.3 (or
+//! eq. 5.15 of 3.6) on wall faces and zero flux at inlet, outlet (except the
+//! solids that leave), axis and symmetry sides.
+//!
+//! Discretisation (finite volume, cell-centred, backward Euler; the dispersion
+//! and wall-flux coefficients are stiff):
+//!
+//! ```text
+//!   (M' chi' - M chi) V/dt + sum_f F_f A_f chi'_up - sum_f T_f (chi'_N - chi'_P) - G_w (chi_target - chi'_P) [- chi'_P R_P] = 0
+//! ```
+//!
+//! - F_f = U_f M'_up: the solid mass flux through face f [kg/(m^2 s)] from the
+//!   face velocity U_f and the upwind mass concentration, chi_up the upwind value
+//!   (first-order upwind: the matrix is an M-matrix, no new extrema).
+//! - T_f = (M' D)_f A_f / d_f with the distance-weighted harmonic mean of the
+//!   cell values M' D (0 next to an empty cell).
+//! - Wall faces: G_w = A_w M'_P k_t with the Robin transfer velocity
+//!   k_t = k D/dn / (k + D/dn) of physics.md 3.3 (the face value
+//!   chi_face = (D/dn chi_P + k chi_target)/(D/dn + k) eliminated implicitly; never an
+//!   explicit extrapolation), or k_t = k when the flux is imposed directly.
+//!   Plain: k from Theta of the wall cell, target chi_eq; eq. 5.15: rate
+//!   k chi_eq/chi_wall, target chi_wall.
+//! - R_P = (M' - M) V/dt + sum_f F_f A_f is the discrete solid continuity residual.
+//!   [`AdvectionForm::Conservative`] omits the bracketed term: the charge
+//!   integral sum M chi V then changes by exactly the wall inflow minus the
+//!   outlet outflow, for any inputs. [`AdvectionForm::ContinuityCorrected`]
+//!   (default) subtracts chi'_P R_P, which makes the scheme the advective
+//!   (non-conservative) form of 3.5: a uniform chi stays uniform and no new
+//!   extrema appear even when the supplied M and U do not satisfy the solid
+//!   continuity equation exactly; the charge created by the correction,
+//!   dt sum chi'_P R_P, is reported (it is 0 to round-off when they do).
+//!
+//! The nonsymmetric system is solved with faer's sparse LU.
+
+use crate::enhanced_flux::WallFluxLaw;
+use crate::error::{Result, TribochargingError};
+use crate::five_point_system::{FivePointSystem, SparseLuSolver};
+use crate::validate::{finite, non_negative, nonzero, positive};
+use crate::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
+use solver::{BoundaryKind, Field, Grid, Location, Side};
+
+/// How the wall flux enters the wall-cell balance (physics.md 3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WallFluxForm {
+    /// Implicit Robin face value, flux A M k D/dn/(k + D/dn) (chi_target - chi_P) (default).
+    #[default]
+    Robin,
+    /// J_wall imposed directly as a flux with the wall-cell charge, A M k (chi_target - chi_P).
+    DirectFlux,
+}
+
+/// Conservative or continuity-corrected (advective) form; see the module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AdvectionForm {
+    /// Advective form of physics.md 3.5: bounded for any inputs (default).
+    #[default]
+    ContinuityCorrected,
+    /// Conservative form: charge conserved to round-off for any inputs.
+    Conservative,
+}
+
+/// The wall charge flux law on wall faces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallChargeBoundary {
+    /// [`WallFluxLaw::Plain`] or [`WallFluxLaw::Reduced5_15`] (5.14 is nonlinear:
+    /// not offered here).
+    pub law: WallFluxLaw,
+    /// Coefficient of the charging velocity k.
+    pub coefficient: ChargingVelocityCoefficient,
+    /// Particle density rho_p [kg/m^3].
+    pub particle_density: f64,
+    /// Effective particle-wall modulus Y* [Pa].
+    pub effective_modulus: f64,
+    /// Equilibrium charge per mass chi_eq [C/kg].
+    pub chi_eq: f64,
+    /// Wall-layer charge per mass chi_wall of eq. 5.15 [C/kg] (unused by Plain).
+    pub chi_wall: f64,
+}
+
+impl WallChargeBoundary {
+    /// Checks the fields.
+    pub fn validate(&self) -> Result<()> {
+        positive("particle_density", self.particle_density)?;
+        positive("effective_modulus", self.effective_modulus)?;
+        finite("chi_eq", self.chi_eq)?;
+        match self.law {
+            WallFluxLaw::Plain => Ok(()),
+            WallFluxLaw::Reduced5_15 => {
+                nonzero("chi_eq", self.chi_eq)?;
+                nonzero("chi_wall", self.chi_wall)?;
+                if self.chi_eq.signum() != self.chi_wall.signum()
+                    || self.chi_eq.abs() < self.chi_wall.abs()
+                {
+                    return Err(TribochargingError::OutOfValidity(format!(
+                        "eq. 5.15 needs chi_eq and chi_wall of one sign with |chi_eq| >= |chi_wall|, got {:e}, {:e}",
+                        self.chi_eq, self.chi_wall
+                    )));
+                }
+                Ok(())
+            }
+            WallFluxLaw::Enhanced5_14 => Err(TribochargingError::OutOfValidity(
+                "the transport equation takes the plain wall flux or eq. 5.15 (linear); 5.14 is for the 0-D model".into(),
+            )),
+        }
+    }
+
+    /// (rate velocity [m/s], target charge [C/kg]) on a wall face whose cell has
+    /// granular temperature `theta` [m^2/s^2].
+    fn rate_and_target(&self, theta: f64) -> Result<(f64, f64)> {
+        let k = charging_velocity(
+            self.coefficient,
+            self.particle_density,
+            self.effective_modulus,
+            theta,
+        )?;
+        Ok(match self.law {
+            WallFluxLaw::Reduced5_15 => (k * self.chi_eq / self.chi_wall, self.chi_wall),
+            _ => (k, self.chi_eq),
+        })
+    }
+}
+
+/// Configuration of the transport step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChargeTransportConfig {
+    /// The wall flux.
+    pub wall: WallChargeBoundary,
+    /// Robin face value (default) or direct flux.
+    pub wall_flux_form: WallFluxForm,
+    /// Continuity-corrected (default) or conservative.
+    pub advection_form: AdvectionForm,
+    /// Floor on M = a_p rho_p in the time term [kg/m^3] so that empty cells keep a
+    /// regular row (default 1e-9 kg/m^3; it also enters the reported charge integrals).
+    pub min_mass_concentration: f64,
+    /// A solve whose relative residual exceeds this is an error (default 1e-9).
+    pub max_relative_residual: f64,
+}
+
+impl ChargeTransportConfig {
+    /// Defaults around a wall boundary.
+    pub fn new(wall: WallChargeBoundary) -> Self {
+        Self {
+            wall,
+            wall_flux_form: WallFluxForm::Robin,
+            advection_form: AdvectionForm::ContinuityCorrected,
+            min_mass_concentration: 1e-9,
+            max_relative_residual: 1e-9,
+        }
+    }
+}
+
+/// The fields one step needs, all on the transport grid.
+#[derive(Debug, Clone, Copy)]
+pub struct TransportInputs<'a> {
+    /// M = a_p rho_p at the start of the step, Cell [kg/m^3].
+    pub mass_concentration_old: &'a Field,
+    /// M at the end of the step, Cell [kg/m^3].
+    pub mass_concentration_new: &'a Field,
+    /// Solid velocity normal to x-faces, FaceX [m/s] (positive along +x / +r).
+    pub velocity_x: &'a Field,
+    /// Solid velocity normal to z-faces, FaceZ [m/s] (positive along +z).
+    pub velocity_z: &'a Field,
+    /// Dispersion coefficient D = D_coll + (1 + eta_coll) D_kin, Cell [m^2/s].
+    pub dispersion: &'a Field,
+    /// Granular temperature Theta, Cell [m^2/s^2] (sets k on wall faces).
+    pub granular_temperature: &'a Field,
+}
+
+/// What one step did; charges in C (per metre of depth on a planar grid).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransportStepReport {
+    /// sum M chi V at the start.
+    pub charge_before: f64,
+    /// sum M' chi' V at the end.
+    pub charge_after: f64,
+    /// Charge that entered through the walls during the step, dt sum G_w (chi_target - chi'_P).
+    pub wall_charge_in: f64,
+    /// Charge carried out through the outlet by leaving solids.
+    pub outlet_charge_out: f64,
+    /// Charge created by the continuity correction, dt sum chi'_P R_P (0 for the conservative form).
+    pub continuity_source: f64,
+    /// Relative residual of the linear solve.
+    pub relative_residual: f64,
+}
+
+impl TransportStepReport {
+    /// charge_after - charge_before - (wall_in - outlet_out + continuity_source): zero to round-off.
+    pub fn balance_error(&self) -> f64 {
+        self.charge_after
+            - self.charge_before
+            - (self.wall_charge_in - self.outlet_charge_out + self.continuity_source)
+    }
+}
+
+/// The implicit charge transport operator on one grid.
+#[derive(Debug, Clone)]
+pub struct ChargeTransport {
+    grid: Grid,
+    config: ChargeTransportConfig,
+    lu: SparseLuSolver,
+}
+
+/// Distance-weighted harmonic mean of two non-negative values (0 if either is 0).
+fn harmonic(d_a: f64, a: f64, d_b: f64, b: f64) -> f64 {
+    if a <= 0.0 || b <= 0.0 {
+        0.0
+    } else {
+        (d_a + d_b) / (d_a / a + d_b / b)
+    }
+}
+
+impl ChargeTransport {
+    /// A transport operator on `grid` with `config`.
+    pub fn new(grid: Grid, config: ChargeTransportConfig) -> Result<Self> {
+        Self::check_config(&config)?;
+        Ok(Self {
+            grid,
+            config,
+            lu: SparseLuSolver::default(),
+        })
+    }
+
+    fn check_config(config: &ChargeTransportConfig) -> Result<()> {
+        config.wall.validate()?;
+        positive("min_mass_concentration", config.min_mass_concentration)?;
+        positive("max_relative_residual", config.max_relative_residual)?;
+        Ok(())
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ChargeTransportConfig {
+        &self.config
+    }
+
+    /// Replaces the configuration (e.g. a new chi_eq or chi_wall).
+    pub fn set_config(&mut self, config: ChargeTransportConfig) -> Result<()> {
+        Self::check_config(&config)?;
+        self.config = config;
+        Ok(())
+    }
+
+    fn check_inputs(&self, chi: &Field, inputs: &TransportInputs) -> Result<()> {
+        let g = &self.grid;
+        chi.check_on(g, Location::Cell, "charge per mass chi")?;
+        chi.check_finite("charge per mass chi")?;
+        for (f, loc, name) in [
+            (
+                inputs.mass_concentration_old,
+                Location::Cell,
+                "mass concentration (old)",
+            ),
+            (
+                inputs.mass_concentration_new,
+                Location::Cell,
+                "mass concentration (new)",
+            ),
+            (
+                inputs.velocity_x,
+                Location::FaceX,
+                "solid velocity on x-faces",
+            ),
+            (
+                inputs.velocity_z,
+                Location::FaceZ,
+                "solid velocity on z-faces",
+            ),
+            (inputs.dispersion, Location::Cell, "dispersion coefficient"),
+            (
+                inputs.granular_temperature,
+                Location::Cell,
+                "granular temperature",
+            ),
+        ] {
+            f.check_on(g, loc, name)?;
+            f.check_finite(name)?;
+        }
+        for (f, name) in [
+            (inputs.mass_concentration_old, "mass_concentration"),
+            (inputs.mass_concentration_new, "mass_concentration"),
+            (inputs.dispersion, "dispersion"),
+            (inputs.granular_temperature, "granular_temperature"),
+        ] {
+            if let Some(v) = f.as_slice().iter().find(|v| **v < 0.0) {
+                non_negative(name, *v)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances chi [C/kg] (a Cell field) by one backward-Euler step of `dt` [s].
+    pub fn step(
+        &mut self,
+        chi: &mut Field,
+        inputs: &TransportInputs,
+        dt: f64,
+    ) -> Result<TransportStepReport> {
+        let dt = positive("dt", dt)?;
+        self.check_inputs(chi, inputs)?;
+        let g = &self.grid;
+        let (nx, nz) = (g.nx(), g.nz());
+        let cfg = self.config;
+        let floor = cfg.min_mass_concentration;
+        let m_old = |i, k| inputs.mass_concentration_old.at(i, k).max(floor);
+        let m_new = |i, k| inputs.mass_concentration_new.at(i, k).max(floor);
+        let m_actual = |i, k| inputs.mass_concentration_new.at(i, k);
+        let md = |i, k| m_actual(i, k) * inputs.dispersion.at(i, k);
+
+        // Face mass fluxes [kg/(m^2 s)], positive along +x / +z; zero on every
+        // boundary face except the outflow through an outlet.
+        let mut flux_x = Field::zeros(g, Location::FaceX);
+        let mut flux_z = Field::zeros(g, Location::FaceZ);
+        for k in 0..nz {
+            for i in 0..=nx {
+                let u = inputs.velocity_x.at(i, k);
+                let f = if i > 0 && i < nx {
+                    u * if u > 0.0 {
+                        m_actual(i - 1, k)
+                    } else {
+                        m_actual(i, k)
+                    }
+                } else if i == 0 && g.boundaries().get(Side::West) == BoundaryKind::Outlet {
+                    u.min(0.0) * m_actual(0, k)
+                } else if i == nx && g.boundaries().get(Side::East) == BoundaryKind::Outlet {
+                    u.max(0.0) * m_actual(nx - 1, k)
+                } else {
+                    0.0
+                };
+                *flux_x.at_mut(i, k) = f;
+            }
+        }
+        for k in 0..=nz {
+            for i in 0..nx {
+                let u = inputs.velocity_z.at(i, k);
+                let f = if k > 0 && k < nz {
+                    u * if u > 0.0 {
+                        m_actual(i, k - 1)
+                    } else {
+                        m_actual(i, k)
+                    }
+                } else if k == 0 && g.boundaries().get(Side::South) == BoundaryKind::Outlet {
+                    u.min(0.0) * m_actual(i, 0)
+                } else if k == nz && g.boundaries().get(Side::North) == BoundaryKind::Outlet {
+                    u.max(0.0) * m_actual(i, nz - 1)
+                } else {
+                    0.0
+                };
+                *flux_z.at_mut(i, k) = f;
+            }
+        }
+
+        let mut sys = FivePointSystem::zeros(nx, nz);
+        // Per cell: wall conductance sum G_w and sum G_w chi_target, outlet outflow coefficient.
+        let mut wall_g = vec![0.0; nx * nz];
+        let mut wall_gt = vec![0.0; nx * nz];
+        let mut outlet = vec![0.0; nx * nz];
+        let mut residual_r = vec![0.0; nx * nz];
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = g.idx(i, k);
+                let vol = g.cell_volume(i, k);
+                let mut t_sum = 0.0; // sum of diffusion transmissibilities
+                let mut out_interior = 0.0; // sum of interior outflows F_f A_f > 0
+                let mut in_interior = 0.0; // sum of interior inflows -F_f A_f > 0
+                let mut net_out = 0.0; // sum_f F_f A_f, outward, all faces
+                                       // (face flux outward, area, neighbour slot, diffusion transmissibility, side if boundary)
+                let faces = [
+                    (
+                        -flux_x.at(i, k),
+                        g.x_face_area(i, k),
+                        0usize,
+                        Side::West,
+                        i > 0,
+                    ),
+                    (
+                        flux_x.at(i + 1, k),
+                        g.x_face_area(i + 1, k),
+                        1,
+                        Side::East,
+                        i + 1 < nx,
+                    ),
+                    (-flux_z.at(i, k), g.z_face_area(i), 2, Side::South, k > 0),
+                    (
+                        flux_z.at(i, k + 1),
+                        g.z_face_area(i),
+                        3,
+                        Side::North,
+                        k + 1 < nz,
+                    ),
+                ];
+                for (f_out, area, slot, side, interior) in faces {
+                    let mass_out = f_out * area;
+                    net_out += mass_out;
+                    if interior {
+                        let (ni, nk, dist, d_p, d_n) = match side {
+                            Side::West => (
+                                i - 1,
+                                k,
+                                g.x_face_distance(i),
+                                g.xc(i) - g.x_faces()[i],
+                                g.x_faces()[i] - g.xc(i - 1),
+                            ),
+                            Side::East => (
+                                i + 1,
+                                k,
+                                g.x_face_distance(i + 1),
+                                g.x_faces()[i + 1] - g.xc(i),
+                                g.xc(i + 1) - g.x_faces()[i + 1],
+                            ),
+                            Side::South => (
+                                i,
+                                k - 1,
+                                g.z_face_distance(k),
+                                g.zc(k) - g.z_faces()[k],
+                                g.z_faces()[k] - g.zc(k - 1),
+                            ),
+                            Side::North => (
+                                i,
+                                k + 1,
+                                g.z_face_distance(k + 1),
+                                g.z_faces()[k + 1] - g.zc(k),
+                                g.zc(k + 1) - g.z_faces()[k + 1],
+                            ),
+                        };
+                        let t = harmonic(d_p, md(i, k), d_n, md(ni, nk)) * area / dist;
+                        let out = mass_out.max(0.0);
+                        let inn = (-mass_out).max(0.0);
+                        t_sum += t;
+                        out_interior += out;
+                        in_interior += inn;
+                        let off = -(t + inn);
+                        match slot {
+                            0 => sys.west[p] = off,
+                            1 => sys.east[p] = off,
+                            2 => sys.south[p] = off,
+                            _ => sys.north[p] = off,
+                        }
+                    } else {
+                        match g.boundaries().get(side) {
+                            BoundaryKind::Wall => {
+                                let theta = inputs.granular_temperature.at(i, k);
+                                let (rate, target) = cfg.wall.rate_and_target(theta)?;
+                                let dn = match side {
+                                    Side::West => g.x_face_distance(0),
+                                    Side::East => g.x_face_distance(nx),
+                                    Side::South => g.z_face_distance(0),
+                                    Side::North => g.z_face_distance(nz),
+                                };
+                                let kt = match cfg.wall_flux_form {
+                                    WallFluxForm::DirectFlux => rate,
+                                    WallFluxForm::Robin => {
+                                        let h = inputs.dispersion.at(i, k) / dn;
+                                        if h + rate > 0.0 {
+                                            h * rate / (h + rate)
+                                        } else {
+                                            0.0
+                                        }
+                                    }
+                                };
+                                let gw = area * m_actual(i, k) * kt;
+                                wall_g[p] += gw;
+                                wall_gt[p] += gw * target;
+                            }
+                            BoundaryKind::Outlet => {
+                                // Only outflow was kept in the face flux.
+                                outlet[p] += mass_out.max(0.0);
+                            }
+                            _ => {}
+                        }
+                    }
+                }
+                let r = (m_new(i, k) - m_old(i, k)) * vol / dt + net_out;
+                residual_r[p] = r;
+                sys.diag[p] = match cfg.advection_form {
+                    AdvectionForm::Conservative => {
+                        m_new(i, k) * vol / dt + out_interior + outlet[p] + t_sum + wall_g[p]
+                    }
+                    // (Conservative diagonal) - R_P = M V/dt + sum of inflows + T + G_w,
+                    // written without the cancellation.
+                    AdvectionForm::ContinuityCorrected => {
+                        m_old(i, k) * vol / dt + in_interior + t_sum + wall_g[p]
+                    }
+                };
+                sys.rhs[p] = m_old(i, k) * vol / dt * chi.at(i, k) + wall_gt[p];
+            }
+        }
+        let (x, rel) = self.lu.solve(&sys)?;
+        if rel.is_nan() || rel > cfg.max_relative_residual {
+            return Err(TribochargingError::LinearSolve(format!(
+                "charge transport: relative residual {rel:e} above {:e}",
+                cfg.max_relative_residual
+            )));
+        }
+        let mut report = TransportStepReport {
+            charge_before: 0.0,
+            charge_after: 0.0,
+            wall_charge_in: 0.0,
+            outlet_charge_out: 0.0,
+            continuity_source: 0.0,
+            relative_residual: rel,
+        };
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = g.idx(i, k);
+                let vol = g.cell_volume(i, k);
+                report.charge_before += m_old(i, k) * chi.at(i, k) * vol;
+                report.charge_after += m_new(i, k) * x[p] * vol;
+                report.wall_charge_in += dt * (wall_gt[p] - wall_g[p] * x[p]);
+                report.outlet_charge_out += dt * outlet[p] * x[p];
+                if cfg.advection_form == AdvectionForm::ContinuityCorrected {
+                    report.continuity_source += dt * residual_r[p] * x[p];
+                }
+            }
+        }
+        chi.as_mut_slice().copy_from_slice(&x);
+        Ok(report)
+    }
+}

@@ -1,0 +1,544 @@
+//! Charge transport (physics.md 3.5): conservation, boundedness, exact
+//! diffusion solutions with measured orders, and the wall flux against the
+//! 0-D bulk balance of physics.md 3.4.
+//!
+//! Run with `cargo test -p tribocharging --release --test physics_transport -- --nocapture`
+//! to see the measured errors and orders.
+
+use solver::{Boundaries, BoundaryKind, Field, Geometry, Grid, Location};
+use std::f64::consts::PI;
+use tribocharging::enhanced_flux::WallFluxLaw;
+use tribocharging::transport::{
+    AdvectionForm, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
+    WallFluxForm,
+};
+use tribocharging::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
+
+const RHO_P: f64 = 2476.0;
+const Y_STAR: f64 = 24.6e9;
+const CHI_EQ: f64 = -1.2e-3;
+
+fn wall(law: WallFluxLaw) -> WallChargeBoundary {
+    WallChargeBoundary {
+        law,
+        coefficient: ChargingVelocityCoefficient::Corrected,
+        particle_density: RHO_P,
+        effective_modulus: Y_STAR,
+        chi_eq: CHI_EQ,
+        chi_wall: -6e-5,
+    }
+}
+
+struct Inputs {
+    m_old: Field,
+    m_new: Field,
+    ux: Field,
+    uz: Field,
+    d: Field,
+    theta: Field,
+}
+
+impl Inputs {
+    fn view(&self) -> TransportInputs<'_> {
+        TransportInputs {
+            mass_concentration_old: &self.m_old,
+            mass_concentration_new: &self.m_new,
+            velocity_x: &self.ux,
+            velocity_z: &self.uz,
+            dispersion: &self.d,
+            granular_temperature: &self.theta,
+        }
+    }
+
+    fn still(g: &Grid, m: f64, d: f64, theta: f64) -> Self {
+        Self {
+            m_old: Field::constant(g, Location::Cell, m),
+            m_new: Field::constant(g, Location::Cell, m),
+            ux: Field::zeros(g, Location::FaceX),
+            uz: Field::zeros(g, Location::FaceZ),
+            d: Field::constant(g, Location::Cell, d),
+            theta: Field::constant(g, Location::Cell, theta),
+        }
+    }
+}
+
+/// A recirculating solid flow whose upwinded mass flux is exactly divergence-free:
+/// the face mass flow rates are differences of a node stream function psi that
+/// vanishes on the boundary (and on the axis), and U = F / M_upwind.
+fn recirculation(g: &Grid, m: &Field, strength: f64) -> (Field, Field) {
+    let (nx, nz) = (g.nx(), g.nz());
+    let (lx, lz) = (g.lx(), g.lz());
+    let x0 = g.x_faces()[0];
+    let psi = |i: usize, k: usize| {
+        let x = (g.x_faces()[i] - x0) / lx;
+        let z = g.z_faces()[k] / lz;
+        strength * x * (1.0 - x) * z * (1.0 - z) * (1.0 + 0.5 * x)
+    };
+    let mut ux = Field::zeros(g, Location::FaceX);
+    let mut uz = Field::zeros(g, Location::FaceZ);
+    for k in 0..nz {
+        for i in 1..nx {
+            let rate = psi(i, k + 1) - psi(i, k); // mass flow rate through the face [kg/s]
+            let f = rate / g.x_face_area(i, k);
+            let m_up = if f > 0.0 { m.at(i - 1, k) } else { m.at(i, k) };
+            *ux.at_mut(i, k) = f / m_up;
+        }
+    }
+    for k in 1..nz {
+        for i in 0..nx {
+            let rate = -(psi(i + 1, k) - psi(i, k));
+            let f = rate / g.z_face_area(i);
+            let m_up = if f > 0.0 { m.at(i, k - 1) } else { m.at(i, k) };
+            *uz.at_mut(i, k) = f / m_up;
+        }
+    }
+    (ux, uz)
+}
+
+fn column(geometry: Geometry, nx: usize, nz: usize) -> Grid {
+    let b = match geometry {
+        Geometry::Planar => Boundaries::column(),
+        Geometry::Axisymmetric => Boundaries::axisymmetric_column(),
+    };
+    Grid::from_faces(
+        geometry,
+        Grid::stretched_faces(nx, 0.05, 0.93).unwrap(),
+        Grid::stretched_faces(nz, 0.25, 1.04).unwrap(),
+        b,
+    )
+    .unwrap()
+}
+
+fn pseudo_random(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        })
+        .collect()
+}
+
+#[test]
+fn charge_is_conserved_to_round_off() {
+    let mut worst = 0.0f64;
+    for geometry in [Geometry::Planar, Geometry::Axisymmetric] {
+        let g = column(geometry, 12, 20);
+        let n = g.n_cells();
+        let r = pseudo_random(4 * n, 7);
+        let m = Field::from_vec(
+            &g,
+            Location::Cell,
+            (0..n).map(|p| 900.0 + 300.0 * r[p]).collect(),
+        )
+        .unwrap();
+        let (ux, uz) = recirculation(&g, &m, 0.02);
+        let inputs = Inputs {
+            m_old: m.clone(),
+            m_new: m.clone(),
+            ux,
+            uz,
+            d: Field::from_vec(
+                &g,
+                Location::Cell,
+                (0..n).map(|p| 1e-6 * (0.5 + r[n + p])).collect(),
+            )
+            .unwrap(),
+            theta: Field::from_vec(
+                &g,
+                Location::Cell,
+                (0..n).map(|p| 1e-2 * (0.5 + r[2 * n + p])).collect(),
+            )
+            .unwrap(),
+        };
+        for form in [
+            AdvectionForm::ContinuityCorrected,
+            AdvectionForm::Conservative,
+        ] {
+            for wall_form in [WallFluxForm::Robin, WallFluxForm::DirectFlux] {
+                for law in [WallFluxLaw::Plain, WallFluxLaw::Reduced5_15] {
+                    let mut cfg = ChargeTransportConfig::new(wall(law));
+                    cfg.advection_form = form;
+                    cfg.wall_flux_form = wall_form;
+                    let mut t = ChargeTransport::new(g.clone(), cfg).unwrap();
+                    let mut chi = Field::from_vec(
+                        &g,
+                        Location::Cell,
+                        (0..n).map(|p| -1e-5 * r[3 * n + p]).collect(),
+                    )
+                    .unwrap();
+                    for _ in 0..5 {
+                        let rep = t.step(&mut chi, &inputs.view(), 2.0).unwrap();
+                        // Consistent inputs: the continuity residual vanishes, both forms conserve.
+                        let scale = rep.charge_after.abs().max(rep.wall_charge_in.abs());
+                        let err = (rep.charge_after - rep.charge_before - rep.wall_charge_in).abs()
+                            / scale;
+                        assert!(
+                            err < 1e-12,
+                            "{geometry:?} {form:?} {wall_form:?} {law:?}: {err:e}"
+                        );
+                        worst = worst.max(err);
+                        assert!(rep.continuity_source.abs() < 1e-12 * scale);
+                        assert!(rep.wall_charge_in < 0.0); // chi_eq < 0: negative charge flows in
+                        assert_eq!(rep.outlet_charge_out, 0.0);
+                    }
+                }
+            }
+        }
+    }
+    println!("conservation: worst |dQ - wall inflow| / |Q| over 80 steps (planar + axisymmetric, all forms) = {worst:.2e}");
+}
+
+#[test]
+fn balance_closes_with_inconsistent_inputs_and_an_outflow() {
+    // M and U that do not satisfy continuity, plus solids leaving through the outlet:
+    // the conservative form conserves exactly; the corrected form's balance closes
+    // once the reported continuity source is included.
+    for geometry in [Geometry::Planar, Geometry::Axisymmetric] {
+        let g = column(geometry, 10, 14);
+        let n = g.n_cells();
+        let r = pseudo_random(8 * n + 200, 11);
+        let cell = |o: usize, a: f64, b: f64| {
+            Field::from_vec(
+                &g,
+                Location::Cell,
+                (0..n).map(|p| a + b * r[o + p]).collect(),
+            )
+            .unwrap()
+        };
+        let nfx = (g.nx() + 1) * g.nz();
+        let nfz = g.nx() * (g.nz() + 1);
+        let inputs = Inputs {
+            m_old: cell(0, 800.0, 400.0),
+            m_new: cell(n, 800.0, 400.0),
+            ux: Field::from_vec(
+                &g,
+                Location::FaceX,
+                (0..nfx).map(|p| 0.1 * (r[2 * n + p] - 0.5)).collect(),
+            )
+            .unwrap(),
+            uz: Field::from_vec(
+                &g,
+                Location::FaceZ,
+                (0..nfz).map(|p| 0.1 * r[4 * n + p]).collect(),
+            )
+            .unwrap(),
+            d: cell(6 * n, 1e-7, 1e-6),
+            theta: cell(7 * n, 1e-3, 1e-2),
+        };
+        for form in [
+            AdvectionForm::ContinuityCorrected,
+            AdvectionForm::Conservative,
+        ] {
+            let mut cfg = ChargeTransportConfig::new(wall(WallFluxLaw::Plain));
+            cfg.advection_form = form;
+            let mut t = ChargeTransport::new(g.clone(), cfg).unwrap();
+            let mut chi = Field::constant(&g, Location::Cell, -2e-6);
+            let rep = t.step(&mut chi, &inputs.view(), 0.5).unwrap();
+            let scale = rep.charge_before.abs();
+            assert!(rep.outlet_charge_out < 0.0); // negative charge leaves with the solids
+            assert!(
+                rep.balance_error().abs() < 1e-12 * scale,
+                "{geometry:?} {form:?}: {:e}",
+                rep.balance_error() / scale
+            );
+            match form {
+                AdvectionForm::Conservative => assert_eq!(rep.continuity_source, 0.0),
+                AdvectionForm::ContinuityCorrected => {
+                    assert!(rep.continuity_source.abs() > 1e-6 * scale)
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn advective_form_is_bounded_and_keeps_a_uniform_charge() {
+    let g = column(Geometry::Axisymmetric, 10, 14);
+    let n = g.n_cells();
+    let r = pseudo_random(8 * n, 3);
+    let nfx = (g.nx() + 1) * g.nz();
+    let nfz = g.nx() * (g.nz() + 1);
+    let mut inputs = Inputs {
+        m_old: Field::from_vec(
+            &g,
+            Location::Cell,
+            (0..n).map(|p| 10.0 + 1000.0 * r[p]).collect(),
+        )
+        .unwrap(),
+        m_new: Field::from_vec(
+            &g,
+            Location::Cell,
+            (0..n).map(|p| 10.0 + 1000.0 * r[n + p]).collect(),
+        )
+        .unwrap(),
+        ux: Field::from_vec(
+            &g,
+            Location::FaceX,
+            (0..nfx).map(|p| 0.3 * (r[2 * n + p] - 0.5)).collect(),
+        )
+        .unwrap(),
+        uz: Field::from_vec(
+            &g,
+            Location::FaceZ,
+            (0..nfz).map(|p| 0.3 * (r[4 * n + p] - 0.5)).collect(),
+        )
+        .unwrap(),
+        d: Field::constant(&g, Location::Cell, 1e-6),
+        theta: Field::constant(&g, Location::Cell, 0.0), // k = 0: no wall flux
+    };
+    let mut t = ChargeTransport::new(
+        g.clone(),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
+    )
+    .unwrap();
+    // Uniform stays uniform.
+    let mut chi = Field::constant(&g, Location::Cell, -3e-6);
+    t.step(&mut chi, &inputs.view(), 1.0).unwrap();
+    assert!(chi.as_slice().iter().all(|v| (v + 3e-6).abs() < 1e-17));
+    // Random data in [-1e-5, 0] stays in that interval (discrete maximum principle).
+    let mut chi = Field::from_vec(
+        &g,
+        Location::Cell,
+        (0..n).map(|p| -1e-5 * r[6 * n + p]).collect(),
+    )
+    .unwrap();
+    for _ in 0..3 {
+        t.step(&mut chi, &inputs.view(), 5.0).unwrap();
+        assert!(chi
+            .as_slice()
+            .iter()
+            .all(|v| *v <= 1e-20 && *v >= -1e-5 - 1e-20));
+    }
+    // With a huge charging velocity the Robin wall value never overshoots chi_eq.
+    inputs.theta = Field::constant(&g, Location::Cell, 1e3);
+    inputs.d = Field::constant(&g, Location::Cell, 1e-9);
+    let mut chi = Field::constant(&g, Location::Cell, 0.0);
+    t.step(&mut chi, &inputs.view(), 1e6).unwrap();
+    assert!(chi
+        .as_slice()
+        .iter()
+        .all(|v| *v >= CHI_EQ * (1.0 + 1e-12) && *v <= 0.0));
+}
+
+/// Backward-Euler diffusion of the cosine mode on [0, 1] with zero flux at both ends:
+/// returns (max error vs the continuous exact solution, max error vs the semi-discrete one).
+fn cosine_mode_errors(n: usize, steps: usize, along_z: bool) -> (f64, f64, f64) {
+    let d = 1e-3;
+    let t_end = 1.0 / (PI * PI * d); // one e-folding
+    let dt = t_end / steps as f64;
+    let b = Boundaries {
+        west: BoundaryKind::Symmetry,
+        east: BoundaryKind::Symmetry,
+        south: BoundaryKind::Inlet,
+        north: BoundaryKind::Outlet,
+    };
+    let (nx, nz) = if along_z { (1, n) } else { (n, 1) };
+    let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 1.0, b).unwrap();
+    let inputs = Inputs::still(&g, 1200.0, d, 1e-2);
+    let mut t = ChargeTransport::new(
+        g.clone(),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
+    )
+    .unwrap();
+    let coord = |x: f64, z: f64| if along_z { z } else { x };
+    let mut chi = Field::from_fn_cells(&g, |x, z| (PI * coord(x, z)).cos());
+    for _ in 0..steps {
+        t.step(&mut chi, &inputs.view(), dt).unwrap();
+    }
+    let h = 1.0 / n as f64;
+    let lambda_h = 4.0 / (h * h) * (0.5 * PI * h).sin().powi(2);
+    let amp_exact = (-d * PI * PI * t_end).exp();
+    let amp_semi = (-d * lambda_h * t_end).exp();
+    let amp_be = (1.0 + d * lambda_h * dt).powi(-(steps as i32));
+    let mut e = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..g.nz() {
+        for i in 0..g.nx() {
+            let c = (PI * coord(g.xc(i), g.zc(k))).cos();
+            let v = chi.at(i, k);
+            e.0 = e.0.max((v - amp_exact * c).abs());
+            e.1 = e.1.max((v - amp_semi * c).abs());
+            e.2 = e.2.max((v - amp_be * c).abs());
+        }
+    }
+    e
+}
+
+#[test]
+fn diffusion_of_a_cosine_mode_has_second_order_in_space_first_in_time() {
+    for along_z in [false, true] {
+        // The discrete mode is an exact eigenvector: the solution is (1 + D lambda_h dt)^-n cos.
+        let (_, _, e_be) = cosine_mode_errors(24, 10, along_z);
+        assert!(e_be < 1e-13, "{e_be:e}");
+        // Space: dt ~ h^2 so the time error shrinks at the same rate.
+        let mut prev: Option<f64> = None;
+        for n in [16usize, 32, 64] {
+            let steps = n * n / 16;
+            let (e, _, _) = cosine_mode_errors(n, steps, along_z);
+            if let Some(p) = prev {
+                let order = (p / e).log2();
+                println!("cosine mode ({}), n = {n:3}, dt ~ h^2: max error {e:.3e}, observed order {order:.3}", if along_z { "z" } else { "x" });
+                assert!((order - 2.0).abs() < 0.1, "space order {order}");
+            } else {
+                println!(
+                    "cosine mode ({}), n = {n:3}, dt ~ h^2: max error {e:.3e}",
+                    if along_z { "z" } else { "x" }
+                );
+            }
+            prev = Some(e);
+        }
+    }
+    // Time: against the semi-discrete exact solution exp(-D lambda_h t) the error is
+    // purely temporal.
+    let mut prev: Option<f64> = None;
+    for steps in [20usize, 40, 80, 160] {
+        let (_, e, _) = cosine_mode_errors(32, steps, false);
+        if let Some(p) = prev {
+            let order = (p / e).log2();
+            println!("cosine mode, n = 32, {steps:3} steps: error vs semi-discrete {e:.3e}, observed time order {order:.3}");
+            assert!((order - 1.0).abs() < 0.05, "time order {order}");
+        } else {
+            println!("cosine mode, n = 32, {steps:3} steps: error vs semi-discrete {e:.3e}");
+        }
+        prev = Some(e);
+    }
+}
+
+/// J0 by its power series (|x| < 4 here).
+fn bessel_j0(x: f64) -> f64 {
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for m in 1..60 {
+        term *= -(x * x / 4.0) / (m * m) as f64;
+        sum += term;
+    }
+    sum
+}
+
+#[test]
+fn radial_diffusion_of_a_bessel_mode_is_second_order() {
+    // chi = J0(j r / R) exp(-D j^2 t / R^2), j = 3.8317... the first zero of J1 (zero flux at R).
+    let j11 = 3.831_705_970_207_512_3;
+    let (radius, d) = (0.05, 1e-6);
+    let t_end = 0.5 * radius * radius / (d * j11 * j11);
+    let b = Boundaries {
+        west: BoundaryKind::Axis,
+        east: BoundaryKind::Symmetry,
+        south: BoundaryKind::Inlet,
+        north: BoundaryKind::Outlet,
+    };
+    let mut prev: Option<f64> = None;
+    for n in [16usize, 32, 64] {
+        let g = Grid::uniform(Geometry::Axisymmetric, n, 1, radius, 0.01, b).unwrap();
+        let inputs = Inputs::still(&g, 1000.0, d, 1e-2);
+        let mut t = ChargeTransport::new(
+            g.clone(),
+            ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
+        )
+        .unwrap();
+        let mut chi = Field::from_fn_cells(&g, |r, _| bessel_j0(j11 * r / radius));
+        let steps = n * n / 8;
+        for _ in 0..steps {
+            t.step(&mut chi, &inputs.view(), t_end / steps as f64)
+                .unwrap();
+        }
+        let amp = (-d * j11 * j11 * t_end / (radius * radius)).exp();
+        let e = (0..n)
+            .map(|i| (chi.at(i, 0) - amp * bessel_j0(j11 * g.xc(i) / radius)).abs())
+            .fold(0.0, f64::max);
+        if let Some(p) = prev {
+            let order = (p / e).log2();
+            println!("Bessel mode (axisymmetric), n = {n:3}, dt ~ h^2: max error {e:.3e}, observed order {order:.3}");
+            assert!((order - 2.0).abs() < 0.15, "order {order}");
+        } else {
+            println!("Bessel mode (axisymmetric), n = {n:3}, dt ~ h^2: max error {e:.3e}");
+        }
+        prev = Some(e);
+    }
+}
+
+#[test]
+fn well_mixed_column_charges_with_the_bulk_time_constant() {
+    // D so large that chi is uniform: d<chi>/dt = (S/V) k (chi_eq - chi) with S/V = 2/R
+    // (= 4/D, physics.md 3.4); backward Euler gives (1 + dt/tau)^-n exactly for the mean.
+    let radius = 0.05;
+    let g = Grid::uniform(
+        Geometry::Axisymmetric,
+        8,
+        4,
+        radius,
+        0.1,
+        Boundaries::axisymmetric_column(),
+    )
+    .unwrap();
+    let theta = 1e-2;
+    let k =
+        charging_velocity(ChargingVelocityCoefficient::Corrected, RHO_P, Y_STAR, theta).unwrap();
+    let tau = radius / (2.0 * k);
+    for (law, target, rate) in [
+        (WallFluxLaw::Plain, CHI_EQ, k),
+        (WallFluxLaw::Reduced5_15, -6e-5, k * CHI_EQ / -6e-5),
+    ] {
+        let tau_law = radius / (2.0 * rate);
+        let inputs = Inputs::still(&g, 1000.0, 1e3 * rate * radius, theta);
+        let mut t = ChargeTransport::new(g.clone(), ChargeTransportConfig::new(wall(law))).unwrap();
+        let mut chi = Field::constant(&g, Location::Cell, 0.0);
+        let (steps, dt) = (50, tau_law / 10.0);
+        for _ in 0..steps {
+            t.step(&mut chi, &inputs.view(), dt).unwrap();
+        }
+        let mean = chi
+            .as_slice()
+            .iter()
+            .zip(0..)
+            .map(|(v, p)| v * g.cell_volume(p % 8, p / 8))
+            .sum::<f64>()
+            / g.total_volume();
+        let expect = target * (1.0 - (1.0 + dt / tau_law).powi(-steps));
+        println!("well-mixed column {law:?}: mean chi {mean:.6e}, 0-D backward Euler {expect:.6e} (tau = {tau_law:.4e} s)");
+        assert!(
+            ((mean - expect) / expect).abs() < 1e-4,
+            "{mean} vs {expect}"
+        );
+    }
+    assert!(tau > 0.0);
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let g = column(Geometry::Planar, 4, 5);
+    let inputs = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
+    let mut t = ChargeTransport::new(
+        g.clone(),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
+    )
+    .unwrap();
+    let mut chi = Field::zeros(&g, Location::Cell);
+    assert!(t.step(&mut chi, &inputs.view(), 0.0).is_err());
+    assert!(t.step(&mut chi, &inputs.view(), f64::NAN).is_err());
+    let mut wrong = Field::zeros(&g, Location::FaceX);
+    assert!(t.step(&mut wrong, &inputs.view(), 1.0).is_err());
+    let mut bad = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
+    *bad.d.at_mut(1, 1) = -1.0;
+    assert!(t.step(&mut chi, &bad.view(), 1.0).is_err());
+    let mut bad = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
+    *bad.m_new.at_mut(0, 0) = f64::NAN;
+    assert!(t.step(&mut chi, &bad.view(), 1.0).is_err());
+    let other = column(Geometry::Planar, 5, 5);
+    let mismatched = Inputs::still(&other, 1000.0, 1e-6, 1e-2);
+    assert!(t.step(&mut chi, &mismatched.view(), 1.0).is_err());
+    // 5.15 outside its validity and 5.14 are configuration errors.
+    let mut w = wall(WallFluxLaw::Reduced5_15);
+    w.chi_wall = -1e-2;
+    assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_err());
+    assert!(ChargeTransport::new(
+        g.clone(),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Enhanced5_14))
+    )
+    .is_err());
+    let mut w = wall(WallFluxLaw::Plain);
+    w.particle_density = -1.0;
+    assert!(ChargeTransport::new(g, ChargeTransportConfig::new(w)).is_err());
+}
