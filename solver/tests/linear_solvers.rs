@@ -6,7 +6,9 @@ use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
 use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions};
-use solver::operators::{harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc};
+use solver::operators::{
+    harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc,
+};
 use solver::{Boundaries, Field, Geometry, Grid, SolverError};
 use std::f64::consts::PI;
 
@@ -61,8 +63,19 @@ fn problems() -> Vec<Problem> {
         });
     };
     // Planar, odd sizes, Dirichlet everywhere.
-    let g = Grid::uniform(Geometry::Planar, 37, 23, 0.37, 0.23, Boundaries::closed_box()).unwrap();
-    push("planar 37x23 dirichlet", operator(&g, |_, _| 1.0, walls_zero()));
+    let g = Grid::uniform(
+        Geometry::Planar,
+        37,
+        23,
+        0.37,
+        0.23,
+        Boundaries::closed_box(),
+    )
+    .unwrap();
+    push(
+        "planar 37x23 dirichlet",
+        operator(&g, |_, _| 1.0, walls_zero()),
+    );
     // Planar, 5:1 jump, mixed Dirichlet/Neumann with non-zero boundary data.
     let g = Grid::uniform(Geometry::Planar, 41, 64, 0.1, 0.3, Boundaries::column()).unwrap();
     let bc = ScalarBc {
@@ -97,13 +110,25 @@ fn problems() -> Vec<Problem> {
         west: solver::BoundaryKind::Wall,
         ..Boundaries::column()
     };
-    let g = Grid::from_faces(Geometry::Axisymmetric, xf, Grid::stretched_faces(17, 0.1, 1.0).unwrap(), b)
-        .unwrap();
-    push("axisymmetric annulus 20x17", operator(&g, |r, _| 1.0 + 50.0 * r, column_bc()));
+    let g = Grid::from_faces(
+        Geometry::Axisymmetric,
+        xf,
+        Grid::stretched_faces(17, 0.1, 1.0).unwrap(),
+        b,
+    )
+    .unwrap();
+    push(
+        "axisymmetric annulus 20x17",
+        operator(&g, |r, _| 1.0 + 50.0 * r, column_bc()),
+    );
     // Degenerate shapes: one row, one column, a single cell, tiny grids.
     for (nx, nz) in [(1, 1), (2, 3), (1, 17), (33, 1), (3, 2)] {
-        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 2.0, Boundaries::closed_box()).unwrap();
-        push(&format!("planar {nx}x{nz}"), operator(&g, |x, z| 1.0 + x + z, walls_zero()));
+        let g =
+            Grid::uniform(Geometry::Planar, nx, nz, 1.0, 2.0, Boundaries::closed_box()).unwrap();
+        push(
+            &format!("planar {nx}x{nz}"),
+            operator(&g, |x, z| 1.0 + x + z, walls_zero()),
+        );
     }
     out
 }
@@ -126,8 +151,15 @@ fn multigrid_and_pcg_agree_with_faer_cholesky() {
     for p in problems() {
         let n = p.op.len();
         let mut x_direct = vec![0.0; n];
-        let sd = Direct::new().solve(&p.op, &p.b, &mut x_direct, &tight()).unwrap();
-        assert!(sd.relative_residual() < 1e-12, "{}: direct residual {}", p.name, sd.relative_residual());
+        let sd = Direct::new()
+            .solve(&p.op, &p.b, &mut x_direct, &tight())
+            .unwrap();
+        assert!(
+            sd.relative_residual() < 1e-12,
+            "{}: direct residual {}",
+            p.name,
+            sd.relative_residual()
+        );
         for cycle in [Cycle::V, Cycle::F] {
             let mut mg = Multigrid::new(MultigridConfig {
                 cycle,
@@ -143,16 +175,28 @@ fn multigrid_and_pcg_agree_with_faer_cholesky() {
                 s.iterations,
                 s.convergence_factor()
             );
-            assert!(e < 1e-9, "{} ({cycle:?}): relative difference {e:e}", p.name);
+            assert!(
+                e < 1e-9,
+                "{} ({cycle:?}): relative difference {e:e}",
+                p.name
+            );
         }
         let mut x = vec![0.0; n];
         let s = Cg::with_multigrid(MultigridConfig::default())
             .solve(&p.op, &p.b, &mut x, &tight())
             .unwrap();
         let e = rel_diff(&x, &x_direct);
-        println!("{:36} MG-PCG: {:2} iterations, difference {e:.2e}", p.name, s.iterations);
+        println!(
+            "{:36} MG-PCG: {:2} iterations, difference {e:.2e}",
+            p.name, s.iterations
+        );
         assert!(e < 1e-9, "{} (MG-PCG): relative difference {e:e}", p.name);
-        assert!(s.iterations <= 20, "{}: MG-PCG took {} iterations", p.name, s.iterations);
+        assert!(
+            s.iterations <= 20,
+            "{}: MG-PCG took {} iterations",
+            p.name,
+            s.iterations
+        );
     }
 }
 
@@ -162,7 +206,9 @@ fn measured_factor(op: &DiffusionOperator) -> f64 {
     let n = op.len();
     let b = vec![0.0; n];
     // Zero right-hand side, rough initial guess: the residual is the error's image.
-    let mut x: Vec<f64> = (0..n).map(|p| (((p * 2654435761) % 1000) as f64) / 500.0 - 1.0).collect();
+    let mut x: Vec<f64> = (0..n)
+        .map(|p| (((p * 2654435761) % 1000) as f64) / 500.0 - 1.0)
+        .collect();
     let mut mg = Multigrid::new(MultigridConfig::default());
     let opts = SolveOptions {
         rel_tol: 0.0,
@@ -178,7 +224,15 @@ fn measured_factor(op: &DiffusionOperator) -> f64 {
 
 #[test]
 fn v_cycle_convergence_factors_meet_targets() {
-    let g = Grid::uniform(Geometry::Planar, 128, 128, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let g = Grid::uniform(
+        Geometry::Planar,
+        128,
+        128,
+        1.0,
+        1.0,
+        Boundaries::closed_box(),
+    )
+    .unwrap();
     let constant = measured_factor(&operator(&g, |_, _| 1.0, walls_zero()));
     // Bed surface at z = 0.4 (not on a coarse-grid face), column boundary conditions.
     let g2 = Grid::uniform(Geometry::Planar, 128, 128, 1.0, 1.0, Boundaries::column()).unwrap();
@@ -197,21 +251,36 @@ fn v_cycle_convergence_factors_meet_targets() {
     assert!(axi <= 0.2, "axisymmetric jump factor {axi}");
 }
 
+/// `e^(a s) sin(pi s)` and its second derivative (not a discrete eigenfunction).
+fn mode(a: f64, s: f64) -> (f64, f64) {
+    let e = (a * s).exp();
+    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
+    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
+}
+
 #[test]
 fn full_multigrid_reaches_discretisation_accuracy() {
-    // u = sin(pi x) sin(pi z) on the unit square, u = 0 on the walls, k = 1:
-    // div grad u = -2 pi^2 u.
-    let mut ratios = Vec::new();
-    for n in [32, 64, 128] {
+    // u = X(x) Z(z) = e^x sin(pi x) e^(z/2) sin(pi z) on the unit square, u = 0 on
+    // the walls, k = 1: div grad u = X'' Z + X Z''. One FMG pass must land within
+    // the discretisation error of the exact discrete solution.
+    let mut last_e = f64::NAN;
+    for n in [32, 64, 128, 256] {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let op = operator(&g, |_, _| 1.0, walls_zero());
-        let exact = Field::from_fn_cells(&g, |x, z| (PI * x).sin() * (PI * z).sin());
-        let f = Field::from_fn_cells(&g, |x, z| -2.0 * PI * PI * (PI * x).sin() * (PI * z).sin());
+        let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
+        let f = Field::from_fn_cells(&g, |x, z| {
+            let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
+            xpp * zv + xv * zpp
+        });
         let b = op.rhs(&f).unwrap();
         let mut x_discrete = vec![0.0; op.len()];
-        Direct::new().solve(&op, &b, &mut x_discrete, &tight()).unwrap();
+        Direct::new()
+            .solve(&op, &b, &mut x_discrete, &tight())
+            .unwrap();
         let mut x = vec![0.0; op.len()];
-        Multigrid::new(MultigridConfig::default()).full_multigrid(&op, &b, &mut x).unwrap();
+        Multigrid::new(MultigridConfig::default())
+            .full_multigrid(&op, &b, &mut x)
+            .unwrap();
         let err = |v: &[f64]| rel_diff(v, exact.as_slice());
         let (e_disc, e_fmg) = (err(&x_discrete), err(&x));
         let algebraic = rel_diff(&x, &x_discrete);
@@ -219,8 +288,25 @@ fn full_multigrid_reaches_discretisation_accuracy() {
             "FMG {n}x{n}: discretisation error {e_disc:.3e}, FMG error {e_fmg:.3e} (ratio {:.3}), FMG vs discrete {algebraic:.2e}",
             e_fmg / e_disc
         );
-        ratios.push(e_fmg / e_disc);
-        assert!(e_fmg <= 1.1 * e_disc, "{n}: FMG error {e_fmg} vs discretisation {e_disc}");
+        // Discretisation accuracy: the algebraic error left by FMG is below the
+        // discretisation error, and so is the total error.
+        assert!(
+            algebraic <= e_disc,
+            "{n}: FMG algebraic error {algebraic} vs discretisation {e_disc}"
+        );
+        assert!(
+            e_fmg <= 1.5 * e_disc,
+            "{n}: FMG error {e_fmg} vs discretisation {e_disc}"
+        );
+        // Second order: the FMG error itself falls by about 4 per refinement.
+        if last_e.is_finite() {
+            assert!(
+                last_e / e_fmg > 3.3,
+                "{n}: FMG error ratio {}",
+                last_e / e_fmg
+            );
+        }
+        last_e = e_fmg;
     }
 }
 
@@ -237,7 +323,11 @@ fn not_converged_is_reported() {
     for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg] {
         let mut x = vec![0.0; op.len()];
         match backend.build().solve(&op, &b, &mut x, &opts) {
-            Err(SolverError::NotConverged { iterations, relative_residual, .. }) => {
+            Err(SolverError::NotConverged {
+                iterations,
+                relative_residual,
+                ..
+            }) => {
                 assert_eq!(iterations, 2, "{backend:?}");
                 assert!(relative_residual > 1e-14 && relative_residual.is_finite());
             }
@@ -251,7 +341,12 @@ fn bad_inputs_are_errors() {
     let g = Grid::uniform(Geometry::Planar, 8, 6, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let op = operator(&g, |_, _| 1.0, walls_zero());
     let n = op.len();
-    for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg, Backend::Direct] {
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::Cg,
+        Backend::Direct,
+    ] {
         let mut s = backend.build();
         let opts = SolveOptions::default();
         let mut x = vec![0.0; n];
@@ -266,13 +361,21 @@ fn bad_inputs_are_errors() {
         ));
         let mut b = vec![1.0; n];
         b[7] = f64::NAN;
-        assert!(matches!(s.solve(&op, &b, &mut x, &opts), Err(SolverError::InvalidValue(_))));
+        assert!(matches!(
+            s.solve(&op, &b, &mut x, &opts),
+            Err(SolverError::InvalidValue(_))
+        ));
         let mut xi = vec![0.0; n];
         xi[3] = f64::INFINITY;
-        assert!(matches!(s.solve(&op, &vec![1.0; n], &mut xi, &opts), Err(SolverError::InvalidValue(_))));
+        assert!(matches!(
+            s.solve(&op, &vec![1.0; n], &mut xi, &opts),
+            Err(SolverError::InvalidValue(_))
+        ));
     }
     let mut mg = Multigrid::new(MultigridConfig::default());
-    assert!(mg.precondition(&op, &vec![1.0; n], &mut vec![0.0; n - 1]).is_err());
+    assert!(mg
+        .precondition(&op, &vec![1.0; n], &mut vec![0.0; n - 1])
+        .is_err());
 }
 
 #[test]
@@ -285,12 +388,21 @@ fn pure_neumann_is_solved_up_to_a_constant_by_multigrid_and_rejected_by_direct()
     let mean = b.iter().sum::<f64>() / b.len() as f64;
     b.iter_mut().for_each(|v| *v -= mean);
     let mut x = vec![0.0; op.len()];
-    let s = Multigrid::new(MultigridConfig::default()).solve(&op, &b, &mut x, &tight()).unwrap();
+    let s = Multigrid::new(MultigridConfig::default())
+        .solve(&op, &b, &mut x, &tight())
+        .unwrap();
     let mut r = vec![0.0; op.len()];
     op.residual(&x, &b, &mut r);
-    println!("pure Neumann: {} cycles, factor {:.3}", s.iterations, s.convergence_factor());
+    println!(
+        "pure Neumann: {} cycles, factor {:.3}",
+        s.iterations,
+        s.convergence_factor()
+    );
     assert!(norm2(&r) <= 1e-12 * norm2(&b));
-    assert!(x.iter().sum::<f64>().abs() <= 1e-10 * norm2(&x), "zero-mean solution");
+    assert!(
+        x.iter().sum::<f64>().abs() <= 1e-10 * norm2(&x),
+        "zero-mean solution"
+    );
     let mut xd = vec![0.0; op.len()];
     assert!(matches!(
         Direct::new().solve(&op, &b, &mut xd, &tight()),
@@ -311,7 +423,17 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
         mg.solve(op, &b, &mut x, &tight()).unwrap();
         direct.solve(op, &b, &mut xd, &tight()).unwrap();
         let mut reference = vec![0.0; op.len()];
-        Cg::plain().solve(op, &b, &mut reference, &SolveOptions { max_iterations: 5000, ..tight() }).unwrap();
+        Cg::plain()
+            .solve(
+                op,
+                &b,
+                &mut reference,
+                &SolveOptions {
+                    max_iterations: 5000,
+                    ..tight()
+                },
+            )
+            .unwrap();
         assert!(rel_diff(&x, &reference) < 1e-9);
         assert!(rel_diff(&xd, &reference) < 1e-9);
     }
@@ -323,5 +445,9 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
     let s = mg.solve(&op3, &b, &mut x, &tight()).unwrap();
     direct.solve(&op3, &b, &mut xd, &tight()).unwrap();
     assert!(rel_diff(&x, &xd) < 1e-9);
-    assert!(s.convergence_factor() < 0.1, "factor {}", s.convergence_factor());
+    assert!(
+        s.convergence_factor() < 0.1,
+        "factor {}",
+        s.convergence_factor()
+    );
 }

@@ -76,7 +76,7 @@ impl LinearSolver for Cg {
         for it in 1..=opts.max_iterations {
             op.apply(&p, &mut ap);
             let pap = dot(&p, &ap);
-            if !(pap > 0.0) {
+            if pap.is_nan() || pap <= 0.0 {
                 return Err(SolverError::InvalidValue(format!(
                     "CG breakdown: p.Ap = {pap} (operator not positive definite?)"
                 )));

@@ -63,13 +63,12 @@ impl Direct {
                 s
             }
         };
-        let llt = Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower).map_err(
-            |e| {
+        let llt =
+            Llt::try_new_with_symbolic(symbolic, matrix.as_ref(), Side::Lower).map_err(|e| {
                 SolverError::Direct(format!(
                     "Cholesky factorisation failed (matrix not positive definite?): {e:?}"
                 ))
-            },
-        )?;
+            })?;
         self.factored = Some(Factored {
             nx,
             nz,

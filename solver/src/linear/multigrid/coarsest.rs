@@ -20,6 +20,7 @@ pub(crate) struct CoarsestSolver {
 
 impl CoarsestSolver {
     /// Factorises the operator of `level`; `singular` adds the constant mode.
+    #[allow(clippy::needless_range_loop)]
     pub fn new(level: &Level, singular: bool) -> Result<Self, SolverError> {
         let (nx, nz) = (level.nx, level.nz);
         let n = nx * nz;
@@ -50,7 +51,7 @@ impl CoarsestSolver {
             for m in 0..j {
                 d -= a[j * n + m] * a[j * n + m];
             }
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return Err(SolverError::InvalidValue(format!(
                     "coarsest multigrid level ({nx}x{nz}) is not positive definite (pivot {d:e})"
                 )));
@@ -73,6 +74,7 @@ impl CoarsestSolver {
     }
 
     /// `level.u = A^-1 level.f`.
+    #[allow(clippy::needless_range_loop)]
     pub fn solve(&mut self, level: &mut Level) {
         let n = self.n;
         let nx = level.nx;

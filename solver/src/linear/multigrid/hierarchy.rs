@@ -130,9 +130,8 @@ impl Level {
         for k in 0..nz {
             for (s, face) in [(Side::West, 0), (Side::East, nx)] {
                 if kinds[s.index()] == SideKind::Dirichlet {
-                    level.boundary_t[s.index()][k] = op.coeff_x().at(face, k)
-                        * g.x_face_area(face, k)
-                        / g.x_face_distance(face);
+                    level.boundary_t[s.index()][k] =
+                        op.coeff_x().at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face);
                 }
             }
         }
@@ -157,7 +156,11 @@ impl Level {
                         level.diag[q]
                     )));
                 }
-                level.extra_diag[q] = if extra.abs() <= 1e-13 * flux { 0.0 } else { extra };
+                level.extra_diag[q] = if extra.abs() <= 1e-13 * flux {
+                    0.0
+                } else {
+                    extra
+                };
             }
         }
         level.finish()?;
@@ -204,11 +207,21 @@ impl Level {
     }
 
     /// The next coarser level, or `None` if no direction can be coarsened.
+    #[allow(clippy::needless_range_loop)]
     pub fn coarsen(&self) -> Option<Self> {
-        let cx = self.nx >= 2;
-        let cz = self.nz >= 2;
+        // Coarsen only the direction of the smaller cells while they are much
+        // smaller than in the other direction: point smoothing fails on
+        // anisotropic cells, and semi-coarsening restores the aspect ratio.
+        let hx = (self.x_faces[self.nx] - self.x_faces[0]) / self.nx as f64;
+        let hz = (self.z_faces[self.nz] - self.z_faces[0]) / self.nz as f64;
+        let mut cx = self.nx >= 2 && hx <= 1.5 * hz;
+        let mut cz = self.nz >= 2 && hz <= 1.5 * hx;
         if !(cx || cz) {
-            return None;
+            cx = self.nx >= 2;
+            cz = self.nz >= 2;
+            if !(cx || cz) {
+                return None;
+            }
         }
         let x_faces = coarse_faces(&self.x_faces, cx);
         let z_faces = coarse_faces(&self.z_faces, cz);
@@ -230,8 +243,20 @@ impl Level {
         };
         let path_x = series_paths(&self.x_faces, &c.x_faces);
         let path_z = series_paths(&self.z_faces, &c.z_faces);
-        let fine_x = |i: usize| if cx { 2 * i..(2 * i + 2).min(self.nx) } else { i..i + 1 };
-        let fine_z = |k: usize| if cz { 2 * k..(2 * k + 2).min(self.nz) } else { k..k + 1 };
+        let fine_x = |i: usize| {
+            if cx {
+                2 * i..(2 * i + 2).min(self.nx)
+            } else {
+                i..i + 1
+            }
+        };
+        let fine_z = |k: usize| {
+            if cz {
+                2 * k..(2 * k + 2).min(self.nz)
+            } else {
+                k..k + 1
+            }
+        };
         // Fine transmissibility of x-face j (0..=nx) in fine row k.
         let tx = |j: usize, k: usize| -> f64 {
             if j == 0 {
@@ -346,8 +371,9 @@ fn series_paths(fine: &[f64], coarse: &[f64]) -> Vec<Vec<(usize, f64)>> {
     (0..=nc)
         .map(|jc| {
             let (lo, hi) = face_span(coarse, jc);
-            // Coarse face jc is fine face 2 jc (or the last one); nearby fine spans suffice.
-            let centre = (2 * jc).min(nf);
+            // Coarse face jc is fine face 2 jc (or the last one; jc itself when this
+            // direction is not coarsened); nearby fine spans suffice.
+            let centre = if nc < nf { (2 * jc).min(nf) } else { jc };
             let range = centre.saturating_sub(3)..=(centre + 3).min(nf);
             range
                 .filter_map(|j| {
@@ -380,13 +406,14 @@ fn series(path: &[(usize, f64)], t: impl Fn(usize) -> f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::field::{Field, Location};
+    use crate::field::Field;
     use crate::grid::{Geometry, Grid};
     use crate::operators::{harmonic_face_coefficients, ScalarBc, SideBc};
     use crate::Boundaries;
 
     fn planar_op(nx: usize, nz: usize, k: impl Fn(f64, f64) -> f64) -> DiffusionOperator {
-        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        let g =
+            Grid::uniform(Geometry::Planar, nx, nz, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let c = Field::from_fn_cells(&g, k);
         let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
         DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap()
@@ -434,6 +461,9 @@ mod tests {
         let d = 0.5; // coarse centres at z = 0.25 and 0.75
         let expected = area / d / (0.5 / 1.0 + 0.5 / 5.0);
         let got = c.south[c.at(0, 1)];
-        assert!((got - expected).abs() < 1e-12 * expected, "{got} vs {expected}");
+        assert!(
+            (got - expected).abs() < 1e-12 * expected,
+            "{got} vs {expected}"
+        );
     }
 }

@@ -52,6 +52,12 @@ pub struct MultigridConfig {
     pub pre_sweeps: usize,
     /// Sweeps after it (the preconditioner uses `pre_sweeps` for both, to stay symmetric).
     pub post_sweeps: usize,
+    /// Post-smooth in reverse colour order (black, red) so that a cycle with
+    /// `pre_sweeps == post_sweeps` is symmetric. The solver does not need that
+    /// and converges about twice as fast per cycle with the same order
+    /// (red, black) before and after; the CG preconditioner always uses the
+    /// symmetric cycle.
+    pub symmetric_smoothing: bool,
     /// Stop coarsening once a level has at most this many cells; that level is
     /// solved exactly (dense Cholesky).
     pub coarsest_cells: usize,
@@ -63,6 +69,7 @@ impl Default for MultigridConfig {
             cycle: Cycle::V,
             pre_sweeps: 2,
             post_sweeps: 2,
+            symmetric_smoothing: false,
             coarsest_cells: 64,
         }
     }
@@ -171,8 +178,9 @@ impl Hierarchy {
         }
     }
 
-    fn residual_norm(&self) -> f64 {
-        smoother::residual_norm_sq(&self.levels[0]).sqrt()
+    /// Fine-grid residual norm; `zero_colour`: cells known to have zero residual.
+    fn residual_norm(&self, zero_colour: Option<usize>) -> f64 {
+        smoother::residual_norm_sq(&self.levels[0], zero_colour).sqrt()
     }
 
     fn rhs_norm(&self) -> f64 {
@@ -261,6 +269,7 @@ impl Multigrid {
         let smoothing = Smoothing {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
+            symmetric: self.config.symmetric_smoothing,
         };
         let h = prepare(&mut self.hierarchy, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -270,6 +279,26 @@ impl Multigrid {
         full_multigrid(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], false);
+        }
+        Hierarchy::store(&h.levels[0], x);
+        Ok(())
+    }
+
+    /// Applies `sweeps` forward red-black Gauss-Seidel sweeps for `op x = b`
+    /// on the finest grid only (the smoother alone; also the unit of cost that
+    /// `cargo xtask bench poisson` reports multigrid in).
+    pub fn smooth(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        sweeps: usize,
+    ) -> Result<(), SolverError> {
+        check_system(op, b, x)?;
+        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        Hierarchy::load(&mut h.levels[0], b, x);
+        for _ in 0..sweeps {
+            smoother::sweep(&mut h.levels[0], true);
         }
         Hierarchy::store(&h.levels[0], x);
         Ok(())
@@ -287,7 +316,11 @@ impl Multigrid {
             return Err(SolverError::SizeMismatch {
                 what: "preconditioner vectors".into(),
                 expected: op.len(),
-                got: if r.len() != op.len() { r.len() } else { z.len() },
+                got: if r.len() != op.len() {
+                    r.len()
+                } else {
+                    z.len()
+                },
             });
         }
         let nu = self.config.pre_sweeps;
@@ -306,7 +339,11 @@ impl Multigrid {
             &mut h.levels,
             &h.transfers,
             &mut h.coarsest,
-            Smoothing { pre: nu, post: nu },
+            Smoothing {
+                pre: nu,
+                post: nu,
+                symmetric: true,
+            },
         );
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], false);
@@ -340,6 +377,7 @@ impl LinearSolver for Multigrid {
         let smoothing = Smoothing {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
+            symmetric: self.config.symmetric_smoothing,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
@@ -350,7 +388,7 @@ impl LinearSolver for Multigrid {
         }
         let rhs_norm = h.rhs_norm();
         let target = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
-        let initial_residual = h.residual_norm();
+        let initial_residual = h.residual_norm(None);
         self.history.push(initial_residual);
         let mut stats = SolveStats {
             method,
@@ -363,6 +401,7 @@ impl LinearSolver for Multigrid {
             return Ok(stats);
         }
         for it in 1..=opts.max_iterations {
+            let mut zero_colour = smoothing.zero_residual_colour();
             if it == 1 && cycle == Cycle::F {
                 // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
                 let fine = &mut h.levels[0];
@@ -389,6 +428,7 @@ impl LinearSolver for Multigrid {
                     if h.singular {
                         Hierarchy::remove_mean(&mut h.levels[0], true);
                     }
+                    zero_colour = None;
                 }
             } else {
                 v_cycle(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
@@ -396,7 +436,7 @@ impl LinearSolver for Multigrid {
             if h.singular {
                 Hierarchy::remove_mean(&mut h.levels[0], false);
             }
-            let rn = h.residual_norm();
+            let rn = h.residual_norm(zero_colour);
             self.history.push(rn);
             stats.iterations = it;
             stats.final_residual = rn;

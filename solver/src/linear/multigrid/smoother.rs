@@ -15,6 +15,7 @@ use super::hierarchy::Level;
 /// Updates the cells of one colour (`colour` 0 = red, 1 = black) in row `k`:
 /// `u_P = (f_P + sum_N T_N u_N) / A_PP`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn relax_row(
     west: &[f64],
     south: &[f64],
@@ -86,13 +87,18 @@ pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {
         + so[p + s] * u[p + s]
 }
 
-/// Squared 2-norm of the residual `f - A u` over the level's cells.
-pub(crate) fn residual_norm_sq(level: &Level) -> f64 {
+/// Squared 2-norm of the residual `f - A u` over the level's cells; with
+/// `zero_colour = Some(c)` the cells of colour `c` (0 red, 1 black) are known
+/// to have zero residual (they were relaxed last) and are skipped.
+pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64 {
     let mut sum = 0.0;
+    let step = if zero_colour.is_some() { 2 } else { 1 };
     for k in 0..level.nz {
         let row = level.at(0, k);
-        for p in row..row + level.nx {
-            let r = residual_at(level, p);
+        // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
+        let first = zero_colour.map_or(0, |c| (k + c + 1) & 1);
+        for i in (first..level.nx).step_by(step) {
+            let r = residual_at(level, row + i);
             sum += r * r;
         }
     }
@@ -108,7 +114,8 @@ mod tests {
     use crate::Boundaries;
 
     fn level(nx: usize, nz: usize) -> (DiffusionOperator, Level) {
-        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.7, Boundaries::closed_box()).unwrap();
+        let g =
+            Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.7, Boundaries::closed_box()).unwrap();
         let c = Field::from_fn_cells(&g, |x, z| 1.0 + x * z);
         let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
         let op =
@@ -118,6 +125,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn fused_sweep_equals_two_colour_passes_and_zeroes_last_colour_residual() {
         let (op, mut l) = level(7, 5);
         let n = op.len();
@@ -166,6 +174,7 @@ mod tests {
         let mut r = vec![0.0; n];
         op.residual(&x, &b, &mut r);
         let rn: f64 = r.iter().map(|v| v * v).sum();
-        assert!((residual_norm_sq(&l) - rn).abs() < 1e-12 * rn);
+        assert!((residual_norm_sq(&l, None) - rn).abs() < 1e-12 * rn);
+        assert!((residual_norm_sq(&l, Some(1)) - rn).abs() < 1e-12 * rn);
     }
 }

@@ -103,14 +103,25 @@ fn interp_1d(fine: &[f64], coarse: &[f64], lo: SideKind, hi: SideKind) -> Vec<In
 }
 
 /// `coarse.f = R (fine.f - A fine.u)` when `residual`, else `coarse.f = R fine.f`.
-pub(crate) fn restrict(fine: &Level, coarse: &mut Level, t: &Transfer, residual: bool) {
+/// With `red_only` only the red cells (`i + k` even) contribute: right after a
+/// forward red-black sweep the black residuals are zero (to rounding).
+pub(crate) fn restrict(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    residual: bool,
+    red_only: bool,
+) {
     coarse.f.iter_mut().for_each(|v| *v = 0.0);
     let cs = coarse.stride();
+    let step = if red_only { 2 } else { 1 };
     for k in 0..fine.nz {
         let z = t.z[k];
         let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
         let row = fine.at(0, k);
-        for (i, x) in t.x.iter().enumerate() {
+        let first = if red_only { k & 1 } else { 0 };
+        for i in (first..fine.nx).step_by(step) {
+            let x = t.x[i];
             let p = row + i;
             let r = if residual {
                 residual_at(fine, p)

@@ -1,0 +1,319 @@
+//! Poisson benchmark: multigrid vs faer sparse Cholesky vs CG (issue 2).
+//!
+//! Run with `cargo xtask bench poisson` (or `cargo bench -p solver --bench poisson`;
+//! pass `-- --quick` to stop at 256^2). Prints tables; every time is the best of
+//! several repetitions on the same machine in the same run, and every multigrid
+//! cost is also given in "sweep equivalents": solve time divided by the time of
+//! one red-black Gauss-Seidel sweep of the fine grid, measured here.
+//!
+//! Problem: `div grad u = f` on the unit square (planar), `u = 0` on all four
+//! sides, manufactured `u = X(x) Z(z)`, `X = e^x sin(pi x)`, `Z = e^(z/2) sin(pi z)`
+//! (not an eigenfunction of the discrete operator, which would let CG finish in
+//! one iteration), `f = X'' Z + X Z''`; every solve
+//! starts from zero and stops at `||b - A x|| <= 1e-8 ||b||`. The coefficient-jump
+//! rows use eps = 5 below a "bed surface" at z = 0.4 and 1 above (harmonic face
+//! averages), walls `u = 0` at x = 0, 1 and zero gradient at the bottom and top,
+//! as the electrostatics unit.
+
+use solver::linear::cg::Cg;
+use solver::linear::direct::Direct;
+use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
+use solver::linear::{norm2, LinearSolver, SolveOptions, SolveStats};
+use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use solver::{Boundaries, Field, Geometry, Grid};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// Best wall time [s] of `f` over repetitions lasting at least `budget` seconds
+/// in total (at least `min_reps`, at most 50 repetitions).
+fn best_time(budget: f64, min_reps: usize, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    let start = Instant::now();
+    let mut reps = 0;
+    while reps < min_reps || (start.elapsed().as_secs_f64() < budget && reps < 50) {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+        reps += 1;
+    }
+    best
+}
+
+fn operator(grid: &Grid, eps: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> DiffusionOperator {
+    let cell = Field::from_fn_cells(grid, eps);
+    let (kx, kz) = harmonic_face_coefficients(grid, &cell).unwrap();
+    DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
+}
+
+fn opts(max_iterations: usize) -> SolveOptions {
+    SolveOptions {
+        rel_tol: 1e-8,
+        abs_tol: 0.0,
+        max_iterations,
+    }
+}
+
+fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    norm2(&d) / norm2(b)
+}
+
+/// Times a solve from zero; returns (best time, stats of the last solve).
+fn time_solve(
+    solver: &mut dyn LinearSolver,
+    op: &DiffusionOperator,
+    b: &[f64],
+    o: &SolveOptions,
+    budget: f64,
+) -> (f64, Result<SolveStats, String>) {
+    let mut x = vec![0.0; op.len()];
+    // Warm-up: builds the hierarchy / factorisation, which later solves reuse.
+    let mut last = solver.solve(op, b, &mut x, o).map_err(|e| e.to_string());
+    let t = best_time(budget, 2, || {
+        x.iter_mut().for_each(|v| *v = 0.0);
+        last = solver.solve(op, b, &mut x, o).map_err(|e| e.to_string());
+    });
+    (t, last)
+}
+
+/// Last-cycle residual ratio of a multigrid solve (the asymptotic factor).
+fn last_ratio(mg: &Multigrid) -> f64 {
+    let h = mg.residual_history();
+    let n = h.len();
+    if n >= 2 {
+        h[n - 1] / h[n - 2]
+    } else {
+        f64::NAN
+    }
+}
+
+/// `e^(a s) sin(pi s)` and its second derivative.
+fn mode(a: f64, s: f64) -> (f64, f64) {
+    let e = (a * s).exp();
+    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
+    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
+}
+
+fn manufactured_solution(x: f64, z: f64) -> f64 {
+    mode(1.0, x).0 * mode(0.5, z).0
+}
+
+fn manufactured_source(x: f64, z: f64) -> f64 {
+    let (xv, xpp) = mode(1.0, x);
+    let (zv, zpp) = mode(0.5, z);
+    xpp * zv + xv * zpp
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    // Compare single-threaded codes: multigrid runs on one core.
+    faer::set_global_parallelism(faer::Par::Seq);
+    let sizes: &[usize] = if quick {
+        &[64, 128, 256]
+    } else {
+        &[64, 128, 256, 512, 1024]
+    };
+    let cg_cap = 4000;
+    println!("Poisson benchmark (planar unit square, u = 0 on walls, from zero to 1e-8 relative residual)");
+    println!(
+        "times: best of repeated runs [ms]; sweq = time / one red-black GS sweep of the fine grid"
+    );
+    println!("MG = V(2,2) cycles (defaults), MG3 = V(3,3), PCG = CG preconditioned by one symmetric V(2,2)");
+    println!("faer = sparse Cholesky, sequential: analyse + factor + solve (and the solve alone, factor reused)");
+    println!();
+    println!(
+        "{:>6} {:>9} {:>8} | {:>8} {:>3} {:>6} {:>6} {:>5} | {:>8} {:>3} {:>6} {:>5} | {:>8} {:>3} {:>5} | {:>9} {:>5} {:>7} | {:>9} {:>8} {:>6} | {:>7}",
+        "n", "cells", "sweep", "MG", "cyc", "factor", "last", "sweq", "MG3", "cyc", "factor", "sweq",
+        "PCG", "it", "sweq", "CG", "it", "sweq", "faer", "solve", "sweq", "faer/MG"
+    );
+    println!(
+        "{:>6} {:>9} {:>8} | {:>8} {:>3} {:>6} {:>6} {:>5} | {:>8} {:>3} {:>6} {:>5} | {:>8} {:>3} {:>5} | {:>9} {:>5} {:>7} | {:>9} {:>8} {:>6} | {:>7}",
+        "", "", "ns/cell", "ms", "", "mean", "cycle", "", "ms", "", "mean", "", "ms", "", "", "ms", "", "", "ms", "ms", "", ""
+    );
+    let mut fmg_rows = Vec::new();
+    let mut jump_rows = Vec::new();
+    for &n in sizes {
+        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
+        let f = Field::from_fn_cells(&g, manufactured_source);
+        let exact = Field::from_fn_cells(&g, manufactured_solution);
+        let b = op.rhs(&f).unwrap();
+        let cells = op.len();
+        let budget = 1.0;
+
+        // One fine-grid red-black sweep: (21 sweeps - 1 sweep) / 20, so the
+        // copies in and out of the solver's padded arrays cancel.
+        let mut mg = Multigrid::new(MultigridConfig::default());
+        let mut x = vec![0.0; cells];
+        mg.smooth(&op, &b, &mut x, 1).unwrap();
+        let t1 = best_time(0.3, 3, || mg.smooth(&op, &b, &mut x, 1).unwrap());
+        let t21 = best_time(0.5, 3, || mg.smooth(&op, &b, &mut x, 21).unwrap());
+        let sweep = ((t21 - t1) / 20.0).max(1e-12);
+
+        let (t_mg, s_mg) = time_solve(&mut mg, &op, &b, &opts(100), budget);
+        let s_mg = s_mg.unwrap();
+        let last_mg = last_ratio(&mg);
+        let mut mg3 = Multigrid::new(MultigridConfig {
+            pre_sweeps: 3,
+            post_sweeps: 3,
+            ..Default::default()
+        });
+        let (t_mg3, s_mg3) = time_solve(&mut mg3, &op, &b, &opts(100), budget);
+        let s_mg3 = s_mg3.unwrap();
+        let mut pcg = Cg::with_multigrid(MultigridConfig::default());
+        let (t_pcg, s_pcg) = time_solve(&mut pcg, &op, &b, &opts(100), budget);
+        let s_pcg = s_pcg.unwrap();
+        let mut cg = Cg::plain();
+        let (t_cg, s_cg) = time_solve(
+            &mut cg,
+            &op,
+            &b,
+            &opts(cg_cap),
+            if n >= 512 { 0.0 } else { budget },
+        );
+        let (cg_its, cg_note) = match &s_cg {
+            Ok(s) => (s.iterations.to_string(), ""),
+            Err(_) => (format!(">{cg_cap}"), "*"),
+        };
+        // faer: analyse + factor + solve with a fresh solver each time, then solve-only.
+        let mut xd = vec![0.0; cells];
+        let t_faer = best_time(
+            if n >= 512 { 0.0 } else { budget },
+            if n >= 1024 { 1 } else { 2 },
+            || {
+                let mut d = Direct::new();
+                d.solve(&op, &b, &mut xd, &opts(1)).unwrap();
+            },
+        );
+        let mut d = Direct::new();
+        d.solve(&op, &b, &mut xd, &opts(1)).unwrap();
+        let t_faer_solve = best_time(0.3, 2, || {
+            d.solve(&op, &b, &mut xd, &opts(1)).unwrap();
+        });
+        println!(
+            "{:>6} {:>9} {:>8.2} | {:>8.2} {:>3} {:>6.3} {:>6.3} {:>5.1} | {:>8.2} {:>3} {:>6.3} {:>5.1} | {:>8.2} {:>3} {:>5.1} | {:>9.1} {:>5} {:>6.0}{} | {:>9.1} {:>8.2} {:>6.0} | {:>7.1}",
+            format!("{n}^2"),
+            cells,
+            sweep / cells as f64 * 1e9,
+            t_mg * 1e3,
+            s_mg.iterations,
+            s_mg.convergence_factor(),
+            last_mg,
+            t_mg / sweep,
+            t_mg3 * 1e3,
+            s_mg3.iterations,
+            s_mg3.convergence_factor(),
+            t_mg3 / sweep,
+            t_pcg * 1e3,
+            s_pcg.iterations,
+            t_pcg / sweep,
+            t_cg * 1e3,
+            cg_its,
+            t_cg / sweep,
+            cg_note,
+            t_faer * 1e3,
+            t_faer_solve * 1e3,
+            t_faer / sweep,
+            t_faer / t_mg,
+        );
+
+        // Full multigrid: one pass from the coarsest grid.
+        let mut fmg = Multigrid::new(MultigridConfig {
+            cycle: Cycle::F,
+            ..Default::default()
+        });
+        let mut xf = vec![0.0; cells];
+        fmg.full_multigrid(&op, &b, &mut xf).unwrap();
+        let t_fmg = best_time(budget, 2, || fmg.full_multigrid(&op, &b, &mut xf).unwrap());
+        let e_disc = rel_diff(&xd, exact.as_slice());
+        let e_fmg = rel_diff(&xf, exact.as_slice());
+        let e_alg = rel_diff(&xf, &xd);
+        let mut r = vec![0.0; cells];
+        op.residual(&xf, &b, &mut r);
+        fmg_rows.push((
+            n,
+            t_fmg,
+            t_fmg / sweep,
+            e_fmg,
+            e_disc,
+            e_alg,
+            norm2(&r) / norm2(&b),
+        ));
+
+        // Convergence factors: constant eps vs a 5:1 jump at a bed surface.
+        let gc = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::column()).unwrap();
+        let column = ScalarBc {
+            west: SideBc::zero_value(),
+            east: SideBc::zero_value(),
+            south: SideBc::zero_gradient(),
+            north: SideBc::zero_gradient(),
+        };
+        let source = Field::from_fn_cells(&gc, |x, z| 1.0 + x - z * z);
+        let mut row = vec![n as f64];
+        for jump in [1.0, 5.0] {
+            let opj = operator(&gc, |_, z| if z < 0.4 { jump } else { 1.0 }, column.clone());
+            let bj = opj.rhs(&source).unwrap();
+            for nu in [2, 3] {
+                let mut m = Multigrid::new(MultigridConfig {
+                    pre_sweeps: nu,
+                    post_sweeps: nu,
+                    ..Default::default()
+                });
+                let mut xj = vec![0.0; cells];
+                let s = m.solve(&opj, &bj, &mut xj, &opts(100)).unwrap();
+                row.push(s.convergence_factor());
+                row.push(last_ratio(&m));
+                row.push(s.iterations as f64);
+            }
+        }
+        jump_rows.push(row);
+    }
+    println!("(* CG stopped at {cg_cap} iterations without reaching 1e-8; at 512^2 and 1024^2 CG and faer are timed once)");
+    println!();
+    println!("Full multigrid (one F-cycle pass from the coarsest grid, V(2,2) per level), error vs the manufactured solution");
+    println!(
+        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10}",
+        "n", "FMG ms", "sweq", "|e_FMG|", "|e_disc|", "ratio", "|u-u_h|", "resid"
+    );
+    for (n, t, sweq, e_fmg, e_disc, e_alg, res) in fmg_rows {
+        println!(
+            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e}",
+            format!("{n}^2"),
+            t * 1e3,
+            sweq,
+            e_fmg,
+            e_disc,
+            e_fmg / e_disc,
+            e_alg,
+            res
+        );
+    }
+    println!("(|e| relative L2 errors: e_FMG of the FMG result, e_disc of the exact discrete solution (faer);");
+    println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG)");
+    println!();
+    println!("Convergence factor per V-cycle, constant eps vs 5:1 jump at z = 0.4 (walls u = 0, inlet/outlet zero gradient)");
+    println!("mean = (r_final / r_0)^(1/cycles) to 1e-8; last = residual ratio of the last cycle (asymptotic)");
+    println!(
+        "{:>6} | {:>20} {:>20} | {:>20} {:>20}",
+        "n", "const V(2,2)", "const V(3,3)", "5:1 jump V(2,2)", "5:1 jump V(3,3)"
+    );
+    for row in jump_rows {
+        let cell = |j: usize| {
+            format!(
+                "{:.3} / {:.3} ({:>2})",
+                row[j],
+                row[j + 1],
+                row[j + 2] as usize
+            )
+        };
+        println!(
+            "{:>6} | {:>20} {:>20} | {:>20} {:>20}",
+            format!("{}^2", row[0] as usize),
+            cell(1),
+            cell(4),
+            cell(7),
+            cell(10)
+        );
+    }
+    println!("(entries: mean / last (cycles))");
+}
