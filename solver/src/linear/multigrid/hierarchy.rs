@@ -412,8 +412,17 @@ mod tests {
     use crate::Boundaries;
 
     fn planar_op(nx: usize, nz: usize, k: impl Fn(f64, f64) -> f64) -> DiffusionOperator {
-        let g =
-            Grid::uniform(Geometry::Planar, nx, nz, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        sized_op(nx, nz, 1.0, 1.0, k)
+    }
+
+    fn sized_op(
+        nx: usize,
+        nz: usize,
+        lx: f64,
+        lz: f64,
+        k: impl Fn(f64, f64) -> f64,
+    ) -> DiffusionOperator {
+        let g = Grid::uniform(Geometry::Planar, nx, nz, lx, lz, Boundaries::closed_box()).unwrap();
         let c = Field::from_fn_cells(&g, k);
         let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
         DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap()
@@ -440,9 +449,13 @@ mod tests {
 
     #[test]
     fn odd_sizes_coarsen_to_ceil_half_and_keep_domain() {
-        let fine = Level::finest(&planar_op(37, 23, |_, _| 1.0)).unwrap();
+        let fine = Level::finest(&sized_op(37, 23, 0.37, 0.23, |_, _| 1.0)).unwrap();
         let c = fine.coarsen().unwrap();
         assert_eq!((c.nx, c.nz), (19, 12));
+        // Anisotropic cells (4x wider than tall): only the short direction coarsens.
+        let flat = Level::finest(&planar_op(4, 16, |_, _| 1.0)).unwrap();
+        let f = flat.coarsen().unwrap();
+        assert_eq!((f.nx, f.nz), (4, 8));
         assert_eq!(c.x_faces.last(), fine.x_faces.last());
         assert_eq!(c.z_faces.last(), fine.z_faces.last());
         // Semi-coarsening: one cell across stays one cell.
@@ -455,9 +468,17 @@ mod tests {
     fn layered_jump_gives_harmonic_series_coefficient() {
         // k = 1 for z < 0.5, 5 above, on 4 rows: the coarse z-face between the two
         // coarse rows sees half of the path in each material: T = 1 / (0.5/1 + 0.5/5) * A / d.
-        let fine = Level::finest(&planar_op(2, 4, |_, z| if z < 0.5 { 1.0 } else { 5.0 })).unwrap();
+        let fine = Level::finest(&sized_op(
+            4,
+            4,
+            1.0,
+            1.0,
+            |_, z| if z < 0.5 { 1.0 } else { 5.0 },
+        ))
+        .unwrap();
         let c = fine.coarsen().unwrap();
-        let area = 1.0; // one coarse column of width 1 (2 fine of 0.5)
+        assert_eq!((c.nx, c.nz), (2, 2));
+        let area = 0.5; // a coarse column of width 0.5 (two fine ones of 0.25)
         let d = 0.5; // coarse centres at z = 0.25 and 0.75
         let expected = area / d / (0.5 / 1.0 + 0.5 / 5.0);
         let got = c.south[c.at(0, 1)];
