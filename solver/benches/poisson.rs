@@ -118,12 +118,12 @@ fn main() {
     println!(
         "times: best of repeated runs [ms]; sweq = time / one red-black GS sweep of the fine grid"
     );
-    println!("MG = V(2,2) cycles (defaults), MG3 = V(3,3), PCG = CG preconditioned by one symmetric V(2,2)");
+    println!("MG = V(2,2) cycles (the default), MG1 = V(1,1), PCG = CG preconditioned by one symmetric V(2,2)");
     println!("faer = sparse Cholesky, sequential: analyse + factor + solve (and the solve alone, factor reused)");
     println!();
     println!(
         "{:>6} {:>9} {:>8} | {:>8} {:>3} {:>6} {:>6} {:>5} | {:>8} {:>3} {:>6} {:>5} | {:>8} {:>3} {:>5} | {:>9} {:>5} {:>7} | {:>9} {:>8} {:>6} | {:>7}",
-        "n", "cells", "sweep", "MG", "cyc", "factor", "last", "sweq", "MG3", "cyc", "factor", "sweq",
+        "n", "cells", "sweep", "MG", "cyc", "factor", "last", "sweq", "MG1", "cyc", "factor", "sweq",
         "PCG", "it", "sweq", "CG", "it", "sweq", "faer", "solve", "sweq", "faer/MG"
     );
     println!(
@@ -154,8 +154,8 @@ fn main() {
         let s_mg = s_mg.unwrap();
         let last_mg = last_ratio(&mg);
         let mut mg3 = Multigrid::new(MultigridConfig {
-            pre_sweeps: 3,
-            post_sweeps: 3,
+            pre_sweeps: 1,
+            post_sweeps: 1,
             ..Default::default()
         });
         let (t_mg3, s_mg3) = time_solve(&mut mg3, &op, &b, &opts(100), budget);
@@ -253,7 +253,7 @@ fn main() {
         for jump in [1.0, 5.0] {
             let opj = operator(&gc, |_, z| if z < 0.4 { jump } else { 1.0 }, column.clone());
             let bj = opj.rhs(&source).unwrap();
-            for nu in [2, 3] {
+            for nu in [2, 1] {
                 let mut m = Multigrid::new(MultigridConfig {
                     pre_sweeps: nu,
                     post_sweeps: nu,
@@ -295,7 +295,7 @@ fn main() {
     println!("mean = (r_final / r_0)^(1/cycles) to 1e-8; last = residual ratio of the last cycle (asymptotic)");
     println!(
         "{:>6} | {:>20} {:>20} | {:>20} {:>20}",
-        "n", "const V(2,2)", "const V(3,3)", "5:1 jump V(2,2)", "5:1 jump V(3,3)"
+        "n", "const V(2,2)", "const V(1,1)", "5:1 jump V(2,2)", "5:1 jump V(1,1)"
     );
     for row in jump_rows {
         let cell = |j: usize| {

@@ -1,8 +1,42 @@
-//! `cargo xtask bench <name>` (placeholder, see issue 2).
+//! `cargo xtask bench <name> [args...]`: the project's benchmarks.
+//!
+//! - `poisson`: multigrid (V, FMG, MG-PCG) vs faer sparse Cholesky vs plain CG
+//!   on the 2-D Poisson problem at 64^2 .. 1024^2 cells, printed as tables
+//!   (solver/benches/poisson.rs). `cargo xtask bench poisson --quick` stops at 256^2.
 
+use crate::util::{cargo, run_cmd};
 use anyhow::{bail, Result};
 
-/// Runs the named benchmark.
+const BENCHES: &[(&str, &str)] = &[(
+    "poisson",
+    "multigrid vs faer direct vs CG on the Poisson problem, 64^2 .. 1024^2 cells",
+)];
+
+/// Runs the named benchmark; extra arguments go to the benchmark binary.
 pub fn bench(args: &[String]) -> Result<()> {
-    bail!("no benchmarks yet (asked for {args:?})")
+    let Some((name, rest)) = args.split_first() else {
+        let list: Vec<String> = BENCHES
+            .iter()
+            .map(|(n, what)| format!("  {n}: {what}"))
+            .collect();
+        bail!(
+            "usage: cargo xtask bench <name> [args...]\nbenchmarks:\n{}",
+            list.join("\n")
+        );
+    };
+    match name.as_str() {
+        "poisson" => run_cmd(
+            cargo()
+                .args(["bench", "-p", "solver", "--bench", "poisson", "--"])
+                .args(rest),
+        ),
+        other => bail!(
+            "unknown benchmark '{other}'; known: {}",
+            BENCHES
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
