@@ -1,4 +1,4 @@
-//! Charge transport (physics.md 3.5): conservation, boundedness, exact
+//! Charge transport (physics.md 3.5): conservation, boundedness, upwind order, exact
 //! diffusion solutions with measured orders, and the wall flux against the
 //! 0-D bulk balance of physics.md 3.4.
 //!
@@ -62,6 +62,16 @@ impl Inputs {
     }
 }
 
+/// Shape of the (Stokes, in r-z) stream function on the unit square: vanishes on
+/// the boundary; in r-z it goes as r^2 at the axis so the velocity stays regular.
+fn psi_shape(geometry: Geometry, x: f64, z: f64) -> f64 {
+    let planar = x * (1.0 - x) * z * (1.0 - z) * (1.0 + 0.5 * x);
+    match geometry {
+        Geometry::Planar => planar,
+        Geometry::Axisymmetric => planar * x,
+    }
+}
+
 /// A recirculating solid flow whose upwinded mass flux is exactly divergence-free:
 /// the face mass flow rates are differences of a node stream function psi that
 /// vanishes on the boundary (and on the axis), and U = F / M_upwind.
@@ -72,7 +82,7 @@ fn recirculation(g: &Grid, m: &Field, strength: f64) -> (Field, Field) {
     let psi = |i: usize, k: usize| {
         let x = (g.x_faces()[i] - x0) / lx;
         let z = g.z_faces()[k] / lz;
-        strength * x * (1.0 - x) * z * (1.0 - z) * (1.0 + 0.5 * x)
+        strength * psi_shape(g.geometry(), x, z)
     };
     let mut ux = Field::zeros(g, Location::FaceX);
     let mut uz = Field::zeros(g, Location::FaceZ);
@@ -239,6 +249,7 @@ fn balance_closes_with_inconsistent_inputs_and_an_outflow() {
             let rep = t.step(&mut chi, &inputs.view(), 0.5).unwrap();
             let scale = rep.charge_before.abs();
             assert!(rep.outlet_charge_out < 0.0); // negative charge leaves with the solids
+            println!("{geometry:?} {form:?}, inconsistent inputs + outflow: balance error / Q = {:.2e}, continuity source / Q = {:.2e}", rep.balance_error() / scale, rep.continuity_source / scale);
             assert!(
                 rep.balance_error().abs() < 1e-12 * scale,
                 "{geometry:?} {form:?}: {:e}",
@@ -321,6 +332,79 @@ fn advective_form_is_bounded_and_keeps_a_uniform_charge() {
         .as_slice()
         .iter()
         .all(|v| *v >= CHI_EQ * (1.0 + 1e-12) && *v <= 0.0));
+}
+
+/// Pure advection (D = 0, no wall flux) of chi = psi(x, z), a function of the
+/// stream function of the recirculation: an exact steady solution, U.grad psi = 0.
+/// Returns the volume-weighted L1 change after `t_end` at a Courant number of 0.5.
+fn advected_stream_function_error(geometry: Geometry, n: usize) -> f64 {
+    let b = match geometry {
+        Geometry::Planar => Boundaries::closed_box(),
+        Geometry::Axisymmetric => Boundaries {
+            west: BoundaryKind::Axis,
+            ..Boundaries::closed_box()
+        },
+    };
+    let g = Grid::uniform(geometry, n, n, 0.1, 0.1, b).unwrap();
+    let m = Field::constant(&g, Location::Cell, 1000.0);
+    let strength = match geometry {
+        Geometry::Planar => 0.5,
+        Geometry::Axisymmetric => 0.05,
+    };
+    let (ux, uz) = recirculation(&g, &m, strength);
+    let u_max = ux
+        .as_slice()
+        .iter()
+        .chain(uz.as_slice())
+        .fold(0.0f64, |a, v| a.max(v.abs()));
+    let inputs = Inputs {
+        m_old: m.clone(),
+        m_new: m,
+        ux,
+        uz,
+        d: Field::zeros(&g, Location::Cell),
+        theta: Field::zeros(&g, Location::Cell),
+    };
+    let psi = |x: f64, z: f64| 16.0 * psi_shape(geometry, x / 0.1, z / 0.1);
+    let chi0 = Field::from_fn_cells(&g, psi);
+    let mut chi = chi0.clone();
+    let mut t = ChargeTransport::new(
+        g.clone(),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
+    )
+    .unwrap();
+    let h = 0.1 / n as f64;
+    let dt = 0.5 * h / u_max;
+    let t_end = 0.05 / u_max; // half the box at the fastest speed
+    let steps = (t_end / dt).round() as usize;
+    for _ in 0..steps {
+        t.step(&mut chi, &inputs.view(), dt).unwrap();
+    }
+    let mut e = 0.0;
+    for k in 0..n {
+        for i in 0..n {
+            e += (chi.at(i, k) - chi0.at(i, k)).abs() * g.cell_volume(i, k);
+        }
+    }
+    e / g.total_volume()
+}
+
+#[test]
+fn upwind_advection_of_a_steady_solution_is_first_order() {
+    for geometry in [Geometry::Planar, Geometry::Axisymmetric] {
+        let mut prev: Option<f64> = None;
+        for n in [12usize, 24, 48] {
+            let e = advected_stream_function_error(geometry, n);
+            if let Some(p) = prev {
+                let order = (p / e).log2();
+                println!("advection of chi = psi ({geometry:?}), n = {n:3}, Courant 0.5: L1 error {e:.3e}, observed order {order:.3}");
+                assert!(order > 0.85 && order < 1.2, "advection order {order}");
+            } else {
+                println!("advection of chi = psi ({geometry:?}), n = {n:3}, Courant 0.5: L1 error {e:.3e}");
+            }
+            prev = Some(e);
+        }
+    }
 }
 
 /// Backward-Euler diffusion of the cosine mode on [0, 1] with zero flux at both ends:
