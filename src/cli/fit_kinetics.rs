@@ -39,7 +39,7 @@ pub struct Args {
 
 /// Formats `value ± se` with the decimals set by two significant digits of `se`.
 pub(crate) fn with_error(value: f64, se: f64) -> String {
-    if !(se > 0.0) || !se.is_finite() {
+    if !(se.is_finite() && se > 0.0) {
         return format!("{value:.4e} ± {se:.1e}");
     }
     let decimals = (1 - se.log10().floor() as i32).clamp(0, 12) as usize;

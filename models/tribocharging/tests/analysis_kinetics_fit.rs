@@ -141,11 +141,11 @@ fn unweighted_fit_recovers_truth_within_standard_errors() {
     let c = run_monte_carlo(n, 20261214, truth, &t, &sigma, false);
     assert_calibrated(&c, n, "unweighted");
     // Unbiased to well within the Monte Carlo error.
-    for k in 0..2 {
+    for (k, truth_k) in truth.iter().enumerate() {
         let mean = c.estimates[k].iter().sum::<f64>() / n as f64;
         let se_of_mean = std_dev(&c.estimates[k]) / (n as f64).sqrt();
         assert!(
-            (mean - truth[k]).abs() < 4.0 * se_of_mean,
+            (mean - truth_k).abs() < 4.0 * se_of_mean,
             "bias {k}: {mean}"
         );
     }

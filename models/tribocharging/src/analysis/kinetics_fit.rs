@@ -223,7 +223,7 @@ impl Model for ChargingCurve {
     }
     fn eval(&self, t: f64, p: &[f64], grad: &mut [f64]) -> Option<f64> {
         let (q_eq, tau) = (p[0], p[1]);
-        if !(tau > 0.0) || !tau.is_finite() {
+        if !(tau.is_finite() && tau > 0.0) {
             return None;
         }
         let e = (-t / tau).exp();
@@ -303,7 +303,7 @@ pub fn fit_charging_curve(
     let w: Vec<f64> = match half_widths {
         None => vec![1.0; n],
         Some(h) => {
-            if h.iter().any(|&h| !(h > 0.0) || !h.is_finite()) {
+            if h.iter().any(|&h| !(h.is_finite() && h > 0.0)) {
                 return Err(FitFailure::Skipped(
                     "an instrument error bar is zero or unbounded (mass <= 0.1 g)".into(),
                 ));

@@ -144,7 +144,7 @@ pub fn solve_dense(a: &[f64], b: &[f64]) -> Option<Vec<f64>> {
 pub fn invert_spd(a: &[f64], n: usize) -> Option<Vec<f64>> {
     // Rescale to unit diagonal so the conditioning test is independent of units.
     let d: Vec<f64> = (0..n).map(|k| a[k * n + k]).collect();
-    if d.iter().any(|&v| !(v > 0.0) || !v.is_finite()) {
+    if d.iter().any(|&v| !(v.is_finite() && v > 0.0)) {
         return None;
     }
     let s: Vec<f64> = d.iter().map(|v| 1.0 / v.sqrt()).collect();
@@ -158,7 +158,7 @@ pub fn invert_spd(a: &[f64], n: usize) -> Option<Vec<f64>> {
                 sum -= l[i * n + k] * l[j * n + k];
             }
             if i == j {
-                if !(sum > 1e-14) {
+                if sum.is_nan() || sum <= 1e-14 {
                     return None;
                 }
                 l[i * n + i] = sum.sqrt();

@@ -104,9 +104,12 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
             "{n} points, at least 4 needed (2 fixed-bed, 2 plateau)"
         )));
     }
-    if u.windows(2).any(|w| !(w[0] <= w[1])) || u[0] <= 0.0 {
+    if u.iter().chain(dp).any(|v| !v.is_finite())
+        || u.windows(2).any(|w| w[0] > w[1])
+        || u[0] <= 0.0
+    {
         return Err(AnalysisError::BadFitInput(
-            "velocities must be positive and sorted ascending".into(),
+            "velocities must be finite, positive and sorted ascending (dp finite)".into(),
         ));
     }
     let mut best: Option<(f64, UmfFit)> = None;
