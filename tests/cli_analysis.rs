@@ -191,8 +191,18 @@ fn fit_kinetics_skips_small_group_by_name_and_fits_the_rest() {
     }
     // A group with three points at one time only (cannot separate Q_eq and tau).
     text += "CB,dropped,60,1.7,5.0,-631.0,2468.0,rh_sweep\nCB,dropped,60,1.7,5.0,-640.0,2468.0,rh_sweep\nCB,dropped,60,1.7,5.0,-620.0,2468.0,rh_sweep\n";
+    // A group that never charges: tau is undetermined, the fit must be refused.
+    text += "CB,wall,60,1.7,1.0,0,1.4,rh_sweep\nCB,wall,60,1.7,2.0,0,1.5,rh_sweep\nCB,wall,60,1.7,3.0,0,1.8,rh_sweep\n";
     let p = d.write("k.csv", &text);
     let (ok, stdout, stderr) = run("fit-kinetics", &p, &d.0, &[]);
+    assert!(
+        stderr.contains("group CB wall RH 60 % u/Umf 1.7: not converged: J^T W J singular"),
+        "{stderr}"
+    );
+    assert!(
+        stdout.contains("NOT CONVERGED: J^T W J singular"),
+        "{stdout}"
+    );
     assert!(ok, "{stderr}");
     assert!(
         stderr.contains("group CB wall RH 5 % u/Umf 1.7: skipped: 2 point(s)"),

@@ -198,11 +198,11 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                 )?;
             }
             Err(e) => {
-                let status = match e {
-                    FitFailure::Skipped(_) => "skipped",
-                    FitFailure::NotConverged(_) => "not_converged",
+                let (status, shout, reason) = match e {
+                    FitFailure::Skipped(r) => ("skipped", "SKIPPED", r),
+                    FitFailure::NotConverged(r) => ("not_converged", "NOT CONVERGED", r),
                 };
-                writeln!(table, "{lead}  {} ({})", e.to_string().to_uppercase(), k)?;
+                writeln!(table, "{lead}  {shout}: {reason} (group {k})")?;
                 notes.insert(0, e.to_string());
                 writeln!(
                     csv,

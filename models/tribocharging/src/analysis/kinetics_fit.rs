@@ -519,6 +519,18 @@ mod tests {
     }
 
     #[test]
+    fn undetermined_tau_is_reported_not_printed() {
+        // No charge at all: Q_eq = 0 fits exactly and tau has no influence (the tau column
+        // of J vanishes), so the fit must be refused, not printed with a made-up tau.
+        let t = [60.0, 120.0, 300.0, 600.0];
+        let e = fit_charging_curve(&t, &[0.0; 4], None).unwrap_err();
+        assert!(
+            matches!(&e, FitFailure::NotConverged(r) if r.contains("singular")),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn data_that_never_saturates_is_flagged() {
         // A straight line through the origin: the best fit sends tau far past the data;
         // it must be reported (not converged / singular, or a warning), never silently.
