@@ -373,7 +373,8 @@ impl ChargeTransport {
                 let mut out_interior = 0.0; // sum of interior outflows F_f A_f > 0
                 let mut in_interior = 0.0; // sum of interior inflows -F_f A_f > 0
                 let mut net_out = 0.0; // sum_f F_f A_f, outward, all faces
-                                       // (face flux outward, area, neighbour slot, diffusion transmissibility, side if boundary)
+
+                // (outward mass flux, face area, neighbour slot, side, has a neighbour)
                 let faces = [
                     (
                         -flux_x.at(i, k),
