@@ -100,7 +100,11 @@ mod tests {
         r.finish().unwrap();
         for cut in 0..bytes.len() {
             let mut r = Reader::new(&bytes[..cut]);
-            let ok = r.u64().and_then(|_| r.f64()).and_then(|_| r.str()).and_then(|_| r.f64s());
+            let ok = r
+                .u64()
+                .and_then(|_| r.f64())
+                .and_then(|_| r.str())
+                .and_then(|_| r.f64s());
             assert!(ok.is_err());
         }
     }

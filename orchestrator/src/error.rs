@@ -43,10 +43,17 @@ pub enum RunError {
 impl RunError {
     /// An I/O error on a path.
     pub fn io(path: impl Into<PathBuf>, e: impl std::fmt::Display) -> Self {
-        RunError::Io { path: path.into(), message: e.to_string() }
+        RunError::Io {
+            path: path.into(),
+            message: e.to_string(),
+        }
     }
     /// A unit error outside stepping.
     pub fn unit(unit: &str, action: impl Into<String>, source: UnitError) -> Self {
-        RunError::Unit { unit: unit.to_string(), action: action.into(), source }
+        RunError::Unit {
+            unit: unit.to_string(),
+            action: action.into(),
+            source,
+        }
     }
 }

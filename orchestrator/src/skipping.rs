@@ -29,7 +29,9 @@ impl UnitStats {
             return Duration::ZERO;
         }
         let mean = self.solve_wall.as_secs_f64() / solved as f64;
-        Duration::from_secs_f64((mean * self.skipped as f64 - self.skip_wall.as_secs_f64()).max(0.0))
+        Duration::from_secs_f64(
+            (mean * self.skipped as f64 - self.skip_wall.as_secs_f64()).max(0.0),
+        )
     }
 }
 
@@ -50,14 +52,25 @@ impl fmt::Display for SkipReport {
         let mut total = Duration::ZERO;
         for u in &self.units {
             if u.skipped > 0 {
-                writeln!(f, "  {}: skipped {} of {} steps (inputs within tolerance), saved ~{:.3} s", u.name, u.skipped, u.steps, u.saved().as_secs_f64())?;
+                writeln!(
+                    f,
+                    "  {}: skipped {} of {} steps (inputs within tolerance), saved ~{:.3} s",
+                    u.name,
+                    u.skipped,
+                    u.steps,
+                    u.saved().as_secs_f64()
+                )?;
                 total += u.saved();
             }
         }
         if self.not_instantiated.is_empty() && self.units.iter().all(|u| u.skipped == 0) {
             writeln!(f, "  nothing skipped")?;
         } else {
-            writeln!(f, "  time saved by skipped steps: ~{:.3} s", total.as_secs_f64())?;
+            writeln!(
+                f,
+                "  time saved by skipped steps: ~{:.3} s",
+                total.as_secs_f64()
+            )?;
         }
         Ok(())
     }
@@ -69,7 +82,13 @@ mod tests {
 
     #[test]
     fn saved_time_estimate() {
-        let u = UnitStats { name: "p".into(), steps: 10, skipped: 6, solve_wall: Duration::from_millis(40), skip_wall: Duration::from_millis(6) };
+        let u = UnitStats {
+            name: "p".into(),
+            steps: 10,
+            skipped: 6,
+            solve_wall: Duration::from_millis(40),
+            skip_wall: Duration::from_millis(6),
+        };
         // mean 10 ms per solve, 6 skipped -> 60 ms, less 6 ms spent skipping.
         assert!((u.saved().as_secs_f64() - 0.054).abs() < 1e-9);
     }

@@ -119,14 +119,26 @@ fn rokkam_equals_the_hand_written_gauss_seidel_loop_bit_for_bit() {
     assert_eq!(rows[0][1], 1.0);
     for (i, (x, rate)) in hand.iter().enumerate() {
         assert_eq!(rows[i + 1][1].to_bits(), x.to_bits(), "x at step {}", i + 1);
-        assert_eq!(rows[i + 1][2].to_bits(), rate.to_bits(), "rate at step {}", i + 1);
+        assert_eq!(
+            rows[i + 1][2].to_bits(),
+            rate.to_bits(),
+            "rate at step {}",
+            i + 1
+        );
     }
     // Gauss-Seidel here is explicit Euler: x_n = (1 - k dt)^n exactly (to rounding).
     for (n, row) in rows.iter().enumerate() {
         let exact = (1.0 - k * dt).powi(n as i32);
-        assert!((row[1] - exact).abs() <= 1e-13, "n = {n}: {} vs {exact}", row[1]);
+        assert!(
+            (row[1] - exact).abs() <= 1e-13,
+            "n = {n}: {} vs {exact}",
+            row[1]
+        );
         // The time column comes from integer ticks (10 ms = 1e7 ns per step).
-        assert_eq!(row[0], orchestrator::time::ticks_to_seconds(n as u64 * 10_000_000));
+        assert_eq!(
+            row[0],
+            orchestrator::time::ticks_to_seconds(n as u64 * 10_000_000)
+        );
     }
 }
 
@@ -137,7 +149,12 @@ fn jacobi_equals_the_hand_written_jacobi_loop_bit_for_bit() {
     let hand = hand_loop(true, 100, dt, k);
     for (i, (x, rate)) in hand.iter().enumerate() {
         assert_eq!(rows[i + 1][1].to_bits(), x.to_bits(), "x at step {}", i + 1);
-        assert_eq!(rows[i + 1][2].to_bits(), rate.to_bits(), "rate at step {}", i + 1);
+        assert_eq!(
+            rows[i + 1][2].to_bits(),
+            rate.to_bits(),
+            "rate at step {}",
+            i + 1
+        );
     }
     // Jacobi lags the rate by one more step than Gauss-Seidel: the results differ.
     let gs = hand_loop(false, 100, dt, k);
@@ -152,8 +169,14 @@ fn both_algorithms_converge_to_exp_minus_k_t_at_first_order() {
             let rows = orchestrated(kind, dt, k, tag);
             (rows.last().unwrap()[1] - (-k).exp()).abs()
         };
-        let (e1, e2) = (err(0.02, &format!("{kind}-c1")), err(0.01, &format!("{kind}-c2")));
+        let (e1, e2) = (
+            err(0.02, &format!("{kind}-c1")),
+            err(0.01, &format!("{kind}-c2")),
+        );
         let order = (e1 / e2).log2();
-        assert!((order - 1.0).abs() < 0.1, "{kind}: observed order {order} ({e1} -> {e2})");
+        assert!(
+            (order - 1.0).abs() < 0.1,
+            "{kind}: observed order {order} ({e1} -> {e2})"
+        );
     }
 }

@@ -81,7 +81,12 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
         .unwrap()
         .filter_map(|e| {
             let e = e.unwrap();
-            e.file_type().unwrap().is_file().then(|| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
+            e.file_type().unwrap().is_file().then(|| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    std::fs::read(e.path()).unwrap(),
+                )
+            })
         })
         .collect();
     out.sort();
@@ -131,11 +136,30 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
     // The same scene stopped at 0.6 s (after the checkpoints at 0.25 and 0.5 s) ...
     let part_out = dir.join("part");
     let part_scene = write_scene(&dir, "part.toml", &scene, &part_out);
-    let part = run(&part_scene, RunOptions { stop_time: Some(0.6), ..Default::default() }).unwrap();
+    let part = run(
+        &part_scene,
+        RunOptions {
+            stop_time: Some(0.6),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let ckpt = part.checkpoints.last().unwrap().clone();
-    assert!(ckpt.to_string_lossy().contains("checkpoint_00000000000500000000.ckpt"), "{}", ckpt.display());
+    assert!(
+        ckpt.to_string_lossy()
+            .contains("checkpoint_00000000000500000000.ckpt"),
+        "{}",
+        ckpt.display()
+    );
     // ... continued from the 0.5 s checkpoint to the end.
-    let cont = run(&part_scene, RunOptions { restart: Some(ckpt), ..Default::default() }).unwrap();
+    let cont = run(
+        &part_scene,
+        RunOptions {
+            restart: Some(ckpt),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert_eq!(cont.macro_steps, full.macro_steps);
     for (u, v) in cont.skip.units.iter().zip(&full.skip.units) {
         assert_eq!(u.steps, v.steps, "unit {}", u.name);
@@ -147,7 +171,10 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
         assert!(ba == bb, "{na} differs after restart");
     }
     // And the final checkpoint states agree too.
-    let (ca, cb) = (files(&full_out.join("checkpoints")), files(&part_out.join("checkpoints")));
+    let (ca, cb) = (
+        files(&full_out.join("checkpoints")),
+        files(&part_out.join("checkpoints")),
+    );
     assert_eq!(ca.last().unwrap(), cb.last().unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -159,15 +186,38 @@ fn a_checkpoint_of_another_scene_is_refused() {
     let scene = format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "");
     let out = dir.join("out");
     let path = write_scene(&dir, "a.toml", &scene, &out);
-    let s = run(&path, RunOptions { stop_time: Some(0.3), ..Default::default() }).unwrap();
+    let s = run(
+        &path,
+        RunOptions {
+            stop_time: Some(0.3),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let ckpt = s.checkpoints[0].clone();
     let other = write_scene(&dir, "b.toml", &scene.replace("k = 3.0", "k = 4.0"), &out);
-    let err = run(&other, RunOptions { restart: Some(ckpt.clone()), ..Default::default() }).unwrap_err().to_string();
+    let err = run(
+        &other,
+        RunOptions {
+            restart: Some(ckpt.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("written by a different scene"), "{err}");
     // A corrupt checkpoint is an error, not a panic.
     let bytes = std::fs::read(&ckpt).unwrap();
     std::fs::write(&ckpt, &bytes[..bytes.len() / 2]).unwrap();
-    let err = run(&path, RunOptions { restart: Some(ckpt), ..Default::default() }).unwrap_err().to_string();
+    let err = run(
+        &path,
+        RunOptions {
+            restart: Some(ckpt),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("truncated"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -56,7 +56,11 @@ fn a_unit_with_a_ten_times_longer_step_is_called_one_tenth_as_often() {
             assert_eq!(row[3], 0.0, "fast unit saw a gap in time");
             assert_eq!(row[6], 0.0, "slow unit saw a gap in time");
             // t + dt as the unit adds it: within one rounding of the master's time.
-            assert!((row[5] - t).abs() <= f64::EPSILON * t.max(1e-300), "slow unit at {} vs {t}", row[5]);
+            assert!(
+                (row[5] - t).abs() <= f64::EPSILON * t.max(1e-300),
+                "slow unit at {} vs {t}",
+                row[5]
+            );
         }
         let units = &summary.skip.units;
         assert_eq!(units[0].steps, 10 * units[1].steps);
@@ -87,8 +91,16 @@ fn time_does_not_drift_over_a_million_steps() {
     assert_eq!(last[1], 1e6);
     assert_eq!(last[4], 1e5);
     // The units' own end times are t + dt from ticks: within one rounding of 1.
-    assert!((last[2] - 1.0).abs() <= f64::EPSILON, "fast unit at {}", last[2]);
-    assert!((last[5] - 1.0).abs() <= f64::EPSILON, "slow unit at {}", last[5]);
+    assert!(
+        (last[2] - 1.0).abs() <= f64::EPSILON,
+        "fast unit at {}",
+        last[2]
+    );
+    assert!(
+        (last[5] - 1.0).abs() <= f64::EPSILON,
+        "slow unit at {}",
+        last[5]
+    );
     assert_eq!(last[3], 0.0);
     assert_eq!(last[6], 0.0);
     std::fs::remove_dir_all(&dir).unwrap();

@@ -43,7 +43,10 @@ fn a_failed_step_without_retry_stops_the_run_with_a_clear_error() {
     let err = run(&path, RunOptions::default()).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, RunError::StepFailed { .. }), "{msg}");
-    assert!(msg.contains("unit 'stiff' failed the step from t = 0 s"), "{msg}");
+    assert!(
+        msg.contains("unit 'stiff' failed the step from t = 0 s"),
+        "{msg}"
+    );
     assert!(msg.contains("exceeds the explicit Euler limit"), "{msg}");
     // A crashed run leaves no finished (possibly corrupt) CSV, only the partial stream.
     assert!(!out.join("x.csv").exists());
@@ -55,7 +58,12 @@ fn a_failed_step_without_retry_stops_the_run_with_a_clear_error() {
 fn a_failed_step_is_retried_smaller_from_the_saved_state() {
     let dir = temp_dir("retry");
     let out = dir.join("out");
-    let path = write_scene(&dir, "s.toml", &stiff_scene(0.025, "retry = { max_retries = 3, factor = 0.5 }", ""), &out);
+    let path = write_scene(
+        &dir,
+        "s.toml",
+        &stiff_scene(0.025, "retry = { max_retries = 3, factor = 0.5 }", ""),
+        &out,
+    );
     let summary = run(&path, RunOptions::default()).unwrap();
     // Every 25 ms macro step fails once and is retried as 12.5 ms; then the
     // grid realigns (12.5 ms to the next multiple of 25 ms).
@@ -77,10 +85,18 @@ fn retries_are_bounded() {
     let dir = temp_dir("retry-bounded");
     let out = dir.join("out");
     // The unit fails every step that ends after 0.05 s, whatever its size.
-    let path = write_scene(&dir, "s.toml", &stiff_scene(0.01, "retry = { max_retries = 2 }", ", fail_at = 0.05"), &out);
+    let path = write_scene(
+        &dir,
+        "s.toml",
+        &stiff_scene(0.01, "retry = { max_retries = 2 }", ", fail_at = 0.05"),
+        &out,
+    );
     let err = run(&path, RunOptions::default()).unwrap_err();
     let msg = err.to_string();
-    assert!(msg.contains("after 2 retries") && msg.contains("asked to fail"), "{msg}");
+    assert!(
+        msg.contains("after 2 retries") && msg.contains("asked to fail"),
+        "{msg}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

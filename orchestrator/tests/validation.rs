@@ -56,8 +56,13 @@ variables = ["relay.output[3]", "integrator.x", "source.value:max"]
 /// 1-based line and column of the first occurrence of `needle` at or after
 /// the first occurrence of `after`.
 fn position(text: &str, after: &str, needle: &str) -> (usize, usize) {
-    let base = text.find(after).unwrap_or_else(|| panic!("'{after}' not in scene"));
-    let off = base + text[base..].find(needle).unwrap_or_else(|| panic!("'{needle}' not in scene"));
+    let base = text
+        .find(after)
+        .unwrap_or_else(|| panic!("'{after}' not in scene"));
+    let off = base
+        + text[base..]
+            .find(needle)
+            .unwrap_or_else(|| panic!("'{needle}' not in scene"));
     let line = text[..off].matches('\n').count() + 1;
     let col = off - text[..off].rfind('\n').map_or(0, |i| i + 1) + 1;
     (line, col)
@@ -71,11 +76,24 @@ fn expect_error(text: &str, after: &str, needle: &str, key: &str, fragment: &str
         Err(e) => e.0,
     };
     let (line, column) = position(text, after, needle);
-    let found = errs.iter().any(|e: &SceneError| e.line == line && e.column == column && e.key == key && e.message.contains(fragment));
+    let found = errs.iter().any(|e: &SceneError| {
+        e.line == line && e.column == column && e.key == key && e.message.contains(fragment)
+    });
     let listing: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
-    assert!(found, "expected bad.toml:{line}:{column}: `{key}`: ...{fragment}...\ngot:\n{}", listing.join("\n"));
-    let e = errs.iter().find(|e| e.key == key && e.message.contains(fragment)).unwrap();
-    assert!(e.to_string().starts_with(&format!("scenes/bad.toml:{line}:{column}: `{key}`: ")), "{e}");
+    assert!(
+        found,
+        "expected bad.toml:{line}:{column}: `{key}`: ...{fragment}...\ngot:\n{}",
+        listing.join("\n")
+    );
+    let e = errs
+        .iter()
+        .find(|e| e.key == key && e.message.contains(fragment))
+        .unwrap();
+    assert!(
+        e.to_string()
+            .starts_with(&format!("scenes/bad.toml:{line}:{column}: `{key}`: ")),
+        "{e}"
+    );
 }
 
 #[test]
@@ -85,7 +103,11 @@ fn the_valid_scene_is_accepted_and_resolved() {
     assert_eq!(plan.connections.len(), 3);
     assert_eq!(plan.step, 10_000_000);
     // Topological order of the non-lagged connections.
-    let names: Vec<&str> = plan.order.iter().map(|&u| plan.units[u].name.as_str()).collect();
+    let names: Vec<&str> = plan
+        .order
+        .iter()
+        .map(|&u| plan.units[u].name.as_str())
+        .collect();
     assert_eq!(names, ["source", "relay", "integrator", "gain"]);
     assert_eq!(plan.connections[0].from.shape, vec![2, 4]);
 }
@@ -103,7 +125,13 @@ fn syntax_error() {
 #[test]
 fn unknown_key() {
     let bad = VALID.replace("kind = \"rokkam\"", "kind = \"rokkam\"\nstepsize = 0.1");
-    expect_error(&bad, "[algorithm]", "stepsize", "stepsize", "unknown field `stepsize`");
+    expect_error(
+        &bad,
+        "[algorithm]",
+        "stepsize",
+        "stepsize",
+        "unknown field `stepsize`",
+    );
     let bad = VALID.replace("[output]", "[outputs]");
     expect_error(&bad, "", "outputs", "outputs", "unknown field `outputs`");
     let bad = VALID.replace("lagged = true", "laged = true");
@@ -114,55 +142,125 @@ fn unknown_key() {
 fn missing_key() {
     let bad = VALID.replace("stop_time = 0.1\n", "");
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
-    assert!(errs[0].message.contains("missing field `stop_time`"), "{}", errs[0]);
+    assert!(
+        errs[0].message.contains("missing field `stop_time`"),
+        "{}",
+        errs[0]
+    );
     assert_eq!(errs[0].key, "stop_time");
 }
 
 #[test]
 fn unknown_unit() {
     let bad = VALID.replace("from = \"source.value\"", "from = \"sorce.value\"");
-    expect_error(&bad, "", "\"sorce.value\"", "connection[0].from", "unknown unit 'sorce' (units: source, relay, integrator, gain)");
+    expect_error(
+        &bad,
+        "",
+        "\"sorce.value\"",
+        "connection[0].from",
+        "unknown unit 'sorce' (units: source, relay, integrator, gain)",
+    );
 }
 
 #[test]
 fn unknown_variable() {
     let bad = VALID.replace("to = \"relay.input\"", "to = \"relay.inputs\"");
-    expect_error(&bad, "", "\"relay.inputs\"", "connection[0].to", "unknown variable 'inputs' of unit 'relay' (an inputs: input)");
+    expect_error(
+        &bad,
+        "",
+        "\"relay.inputs\"",
+        "connection[0].to",
+        "unknown variable 'inputs' of unit 'relay' (an inputs: input)",
+    );
     let bad = VALID.replace("\"integrator.x\", \"source", "\"integrator.y\", \"source");
-    expect_error(&bad, "[[output.csv]]", "\"integrator.y\"", "output.csv[0].variables[1]", "unknown variable 'y'");
+    expect_error(
+        &bad,
+        "[[output.csv]]",
+        "\"integrator.y\"",
+        "output.csv[0].variables[1]",
+        "unknown variable 'y'",
+    );
 }
 
 #[test]
 fn unknown_native_unit_and_unavailable_cfd() {
     let bad = VALID.replace("native = \"mock_gain\"", "native = \"mock_gian\"");
-    expect_error(&bad, "", "\"mock_gian\"", "unit.gain.native", "unknown native unit 'mock_gian' (available: ");
+    expect_error(
+        &bad,
+        "",
+        "\"mock_gian\"",
+        "unit.gain.native",
+        "unknown native unit 'mock_gian' (available: ",
+    );
     let bad = VALID.replace("native = \"mock_gain\"", "native = \"cfd\"");
-    expect_error(&bad, "", "\"cfd\"", "unit.gain.native", "the CFD (two-fluid) unit is not available yet");
+    expect_error(
+        &bad,
+        "",
+        "\"cfd\"",
+        "unit.gain.native",
+        "the CFD (two-fluid) unit is not available yet",
+    );
 }
 
 #[test]
 fn unknown_parameter() {
     let bad = VALID.replace("gain = 2.0 }", "gian = 2.0 }");
-    expect_error(&bad, "", "gian", "unit.relay.parameters.gian", "unknown parameter 'gian' of unit 'relay'");
+    expect_error(
+        &bad,
+        "",
+        "gian",
+        "unit.relay.parameters.gian",
+        "unknown parameter 'gian' of unit 'relay'",
+    );
 }
 
 #[test]
 fn causality_violations() {
     // An input used as a source.
     let bad = VALID.replace("from = \"source.value\"", "from = \"relay.input\"");
-    expect_error(&bad, "", "\"relay.input\"", "connection[0].from", "causality: 'relay.input' is an input, here it must be an output");
+    expect_error(
+        &bad,
+        "",
+        "\"relay.input\"",
+        "connection[0].from",
+        "causality: 'relay.input' is an input, here it must be an output",
+    );
     // An output used as a destination.
     let bad = VALID.replace("to = \"gain.x\"", "to = \"gain.rate\"");
-    expect_error(&bad, "", "\"gain.rate\"", "connection[1].to", "causality: 'gain.rate' is an output, here it must be an input");
+    expect_error(
+        &bad,
+        "",
+        "\"gain.rate\"",
+        "connection[1].to",
+        "causality: 'gain.rate' is an output, here it must be an input",
+    );
     // An input given as a parameter.
-    let bad = VALID.replace("native = \"mock_gain\"", "native = \"mock_gain\"\nparameters = { x = 1.0 }");
-    expect_error(&bad, "mock_gain", "x = 1.0", "unit.gain.parameters.x", "'x' is an input: give its value under [unit.inputs]");
+    let bad = VALID.replace(
+        "native = \"mock_gain\"",
+        "native = \"mock_gain\"\nparameters = { x = 1.0 }",
+    );
+    expect_error(
+        &bad,
+        "mock_gain",
+        "x = 1.0",
+        "unit.gain.parameters.x",
+        "'x' is an input: give its value under [unit.inputs]",
+    );
 }
 
 #[test]
 fn unconnected_input_without_default() {
-    let bad = VALID.replace("[[connection]]\nfrom = \"source.value\"\nto = \"relay.input\"\n", "");
-    expect_error(&bad, "", "\"relay\"", "unit.relay.inputs.input", "input 'relay.input' is not connected and has no default");
+    let bad = VALID.replace(
+        "[[connection]]\nfrom = \"source.value\"\nto = \"relay.input\"\n",
+        "",
+    );
+    expect_error(
+        &bad,
+        "",
+        "\"relay\"",
+        "unit.relay.inputs.input",
+        "input 'relay.input' is not connected and has no default",
+    );
     // A default fixes it.
     let fixed = bad.replace("gain = 2.0 }", "gain = 2.0 }\ninputs = { input = 1.5 }");
     let plan = check_str(Path::new("ok.toml"), &fixed).unwrap();
@@ -173,9 +271,24 @@ fn unconnected_input_without_default() {
 #[test]
 fn type_mismatch() {
     let bad = VALID.replace("gain = 2.0 }", "gain = \"high\" }");
-    expect_error(&bad, "", "\"high\"", "unit.relay.parameters.gain", "type mismatch: 'gain' is Float64, got string");
-    let bad = VALID.replace("parameters = { nx = 4, nz = 2 }", "parameters = { nx = 4.5, nz = 2 }");
-    expect_error(&bad, "", "4.5", "unit.source.parameters.nx", "structural parameter 'nx' is a non-negative integer");
+    expect_error(
+        &bad,
+        "",
+        "\"high\"",
+        "unit.relay.parameters.gain",
+        "type mismatch: 'gain' is Float64, got string",
+    );
+    let bad = VALID.replace(
+        "parameters = { nx = 4, nz = 2 }",
+        "parameters = { nx = 4.5, nz = 2 }",
+    );
+    expect_error(
+        &bad,
+        "",
+        "4.5",
+        "unit.source.parameters.nx",
+        "structural parameter 'nx' is a non-negative integer",
+    );
     let bad = VALID.replace("lagged = true", "lagged = 1");
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
     assert!(errs[0].message.contains("invalid type"), "{}", errs[0]);
@@ -183,7 +296,10 @@ fn type_mismatch() {
 
 #[test]
 fn array_shape_mismatch() {
-    let bad = VALID.replace("parameters = { nx = 4, nz = 2, gain", "parameters = { nx = 5, nz = 2, gain");
+    let bad = VALID.replace(
+        "parameters = { nx = 4, nz = 2, gain",
+        "parameters = { nx = 5, nz = 2, gain",
+    );
     expect_error(
         &bad,
         "",
@@ -191,64 +307,160 @@ fn array_shape_mismatch() {
         "connection[0].to",
         "array shape mismatch: 'source.value' is an array [2, 4] but 'relay.input' is an array [2, 5]",
     );
-    let bad = VALID.replace("native = \"mock_gain\"", "native = \"mock_gain\"\ninputs = { x = [1.0, 2.0] }");
-    let bad = bad.replace("[[connection]]\nfrom = \"integrator.x\"\nto = \"gain.x\"\n", "");
-    expect_error(&bad, "mock_gain", "[1.0, 2.0]", "unit.gain.inputs.x", "array shape mismatch: 'x' has 1 values, the scene gives 2");
+    let bad = VALID.replace(
+        "native = \"mock_gain\"",
+        "native = \"mock_gain\"\ninputs = { x = [1.0, 2.0] }",
+    );
+    let bad = bad.replace(
+        "[[connection]]\nfrom = \"integrator.x\"\nto = \"gain.x\"\n",
+        "",
+    );
+    expect_error(
+        &bad,
+        "mock_gain",
+        "[1.0, 2.0]",
+        "unit.gain.inputs.x",
+        "array shape mismatch: 'x' has 1 values, the scene gives 2",
+    );
     let bad = VALID.replace("\"relay.output[3]\"", "\"relay.output[8]\"");
-    expect_error(&bad, "", "\"relay.output[8]\"", "output.csv[0].variables[0]", "index 8 is out of range: 'relay.output' has 8 values");
+    expect_error(
+        &bad,
+        "",
+        "\"relay.output[8]\"",
+        "output.csv[0].variables[0]",
+        "index 8 is out of range: 'relay.output' has 8 values",
+    );
     let bad = VALID.replace("\"relay.output[3]\"", "\"relay.output\"");
-    expect_error(&bad, "[[output.csv]]", "\"relay.output\"", "output.csv[0].variables[0]", "pick an element");
+    expect_error(
+        &bad,
+        "[[output.csv]]",
+        "\"relay.output\"",
+        "output.csv[0].variables[0]",
+        "pick an element",
+    );
 }
 
 #[test]
 fn too_large_arrays_are_refused() {
-    let bad = VALID.replace("parameters = { nx = 4, nz = 2 }", "parameters = { nx = 4000000000000, nz = 2 }");
+    let bad = VALID.replace(
+        "parameters = { nx = 4, nz = 2 }",
+        "parameters = { nx = 4000000000000, nz = 2 }",
+    );
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
-    assert!(errs.iter().any(|e| e.message.contains("more than the")), "{errs:?}");
+    assert!(
+        errs.iter().any(|e| e.message.contains("more than the")),
+        "{errs:?}"
+    );
 }
 
 #[test]
 fn cycles_the_algorithm_cannot_order() {
     let bad = VALID.replace("lagged = true\n", "");
-    expect_error(&bad, "[[connection]]\nfrom = \"integrator.x\"", "[[connection]]", "connection[1]", "cycle the rokkam algorithm cannot order: integrator -> gain -> integrator");
+    expect_error(
+        &bad,
+        "[[connection]]\nfrom = \"integrator.x\"",
+        "[[connection]]",
+        "connection[1]",
+        "cycle the rokkam algorithm cannot order: integrator -> gain -> integrator",
+    );
     // Jacobi needs no order.
-    check_str(Path::new("ok.toml"), &bad.replace("kind = \"rokkam\"", "kind = \"jacobi\"")).unwrap();
+    check_str(
+        Path::new("ok.toml"),
+        &bad.replace("kind = \"rokkam\"", "kind = \"jacobi\""),
+    )
+    .unwrap();
     // An explicit order with a backward connection that is not lagged.
-    let bad = VALID.replace("step = 0.01", "step = 0.01\norder = [\"source\", \"relay\", \"gain\", \"integrator\"]");
-    expect_error(&bad, "from = \"source.value\"", "[[connection]]", "connection[1]", "goes against algorithm.order");
-    let bad = VALID.replace("step = 0.01", "step = 0.01\norder = [\"source\", \"relay\", \"gain\"]");
-    expect_error(&bad, "", "[\"source\", \"relay\", \"gain\"]", "algorithm.order", "unit 'integrator' is missing from the order");
+    let bad = VALID.replace(
+        "step = 0.01",
+        "step = 0.01\norder = [\"source\", \"relay\", \"gain\", \"integrator\"]",
+    );
+    expect_error(
+        &bad,
+        "from = \"source.value\"",
+        "[[connection]]",
+        "connection[1]",
+        "goes against algorithm.order",
+    );
+    let bad = VALID.replace(
+        "step = 0.01",
+        "step = 0.01\norder = [\"source\", \"relay\", \"gain\"]",
+    );
+    expect_error(
+        &bad,
+        "",
+        "[\"source\", \"relay\", \"gain\"]",
+        "algorithm.order",
+        "unit 'integrator' is missing from the order",
+    );
 }
 
 #[test]
 fn times_and_steps() {
     let bad = VALID.replace("step = 0.01", "step = 1e-10");
-    expect_error(&bad, "[algorithm]", "1e-10", "algorithm.step", "not a whole number of nanoseconds");
+    expect_error(
+        &bad,
+        "[algorithm]",
+        "1e-10",
+        "algorithm.step",
+        "not a whole number of nanoseconds",
+    );
     let bad = VALID.replace("stop_time = 0.1", "stop_time = -1.0");
     expect_error(&bad, "", "-1.0", "scene.stop_time", "negative");
-    let bad = VALID.replace("native = \"mock_gain\"", "native = \"mock_gain\"\nstep = 0.015");
-    expect_error(&bad, "mock_gain", "0.015", "unit.gain.step", "is not an integer multiple of algorithm.step (0.01 s)");
+    let bad = VALID.replace(
+        "native = \"mock_gain\"",
+        "native = \"mock_gain\"\nstep = 0.015",
+    );
+    expect_error(
+        &bad,
+        "mock_gain",
+        "0.015",
+        "unit.gain.step",
+        "is not an integer multiple of algorithm.step (0.01 s)",
+    );
     let bad = VALID.replace("kind = \"rokkam\"", "kind = \"gauss\"");
-    expect_error(&bad, "", "\"gauss\"", "algorithm.kind", "unknown algorithm 'gauss'");
+    expect_error(
+        &bad,
+        "",
+        "\"gauss\"",
+        "algorithm.kind",
+        "unknown algorithm 'gauss'",
+    );
 }
 
 #[test]
 fn duplicates() {
     let bad = VALID.replace("name = \"gain\"", "name = \"relay\"");
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
-    assert!(errs.iter().any(|e| e.message.contains("duplicate unit name (first defined at line 15")), "{errs:?}");
-    let bad = VALID.replace("from = \"integrator.x\"\nto = \"gain.x\"", "from = \"source.value\"\nto = \"relay.input\"");
+    assert!(
+        errs.iter().any(|e| e
+            .message
+            .contains("duplicate unit name (first defined at line 15")),
+        "{errs:?}"
+    );
+    let bad = VALID.replace(
+        "from = \"integrator.x\"\nto = \"gain.x\"",
+        "from = \"source.value\"\nto = \"relay.input\"",
+    );
     // The second feed is the error: the last occurrence of the input's name.
     let off = bad.rfind("\"relay.input\"").unwrap();
     let line = bad[..off].matches('\n').count() + 1;
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
-    let e = errs.iter().find(|e| e.message.contains("already fed by connection[0]")).expect("duplicate feed reported");
-    assert_eq!((e.line, e.column, e.key.as_str()), (line, 6, "connection[1].to"), "{e}");
+    let e = errs
+        .iter()
+        .find(|e| e.message.contains("already fed by connection[0]"))
+        .expect("duplicate feed reported");
+    assert_eq!(
+        (e.line, e.column, e.key.as_str()),
+        (line, 6, "connection[1].to"),
+        "{e}"
+    );
 }
 
 #[test]
 fn every_error_is_reported_not_just_the_first() {
-    let bad = VALID.replace("from = \"source.value\"", "from = \"sorce.value\"").replace("gain = 2.0 }", "gian = 2.0 }");
+    let bad = VALID
+        .replace("from = \"source.value\"", "from = \"sorce.value\"")
+        .replace("gain = 2.0 }", "gian = 2.0 }");
     let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
     assert!(errs.len() >= 2, "{errs:?}");
 }
@@ -257,7 +469,28 @@ fn every_error_is_reported_not_just_the_first() {
 fn random_mutations_never_panic() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);
-    let pieces = ["=", "\"", "[", "]", "{", "}", ",", ".", "\n", "0", "-1", "1e400", "nan", "inf", "[[unit]]", "x", "é", "#", "'", "4000000000000"];
+    let pieces = [
+        "=",
+        "\"",
+        "[",
+        "]",
+        "{",
+        "}",
+        ",",
+        ".",
+        "\n",
+        "0",
+        "-1",
+        "1e400",
+        "nan",
+        "inf",
+        "[[unit]]",
+        "x",
+        "é",
+        "#",
+        "'",
+        "4000000000000",
+    ];
     let lines: Vec<&str> = VALID.lines().collect();
     let mut accepted = 0;
     for _ in 0..3000 {
@@ -275,7 +508,9 @@ fn random_mutations_never_panic() {
                     let chars: Vec<char> = text.chars().collect();
                     let a = rng.random_range(0..=chars.len());
                     let p = pieces[rng.random_range(0..pieces.len())];
-                    text = chars[..a].iter().collect::<String>() + p + &chars[a..].iter().collect::<String>();
+                    text = chars[..a].iter().collect::<String>()
+                        + p
+                        + &chars[a..].iter().collect::<String>();
                 }
                 2 => {
                     // Duplicate a line somewhere.
@@ -288,11 +523,25 @@ fn random_mutations_never_panic() {
                 }
                 3 => {
                     // Replace a number with a strange one.
-                    let strange = ["0", "-3", "1e300", "0.0000000001", "3.5", "18446744073709551615", "nan", "\"2\""];
+                    let strange = [
+                        "0",
+                        "-3",
+                        "1e300",
+                        "0.0000000001",
+                        "3.5",
+                        "18446744073709551615",
+                        "nan",
+                        "\"2\"",
+                    ];
                     let s = strange[rng.random_range(0..strange.len())];
                     for n in ["0.1", "0.01", "2.0", "= 4", "= 2 "] {
                         if rng.random_bool(0.3) {
-                            text = text.replacen(n, &n.replace(|c: char| c.is_ascii_digit() || c == '.', "").replace("= ", &format!("= {s}")), 1);
+                            text = text.replacen(
+                                n,
+                                &n.replace(|c: char| c.is_ascii_digit() || c == '.', "")
+                                    .replace("= ", &format!("= {s}")),
+                                1,
+                            );
                         }
                     }
                 }

@@ -1,12 +1,20 @@
-//! Placeholder subcommand (being implemented).
+//! `tribobed check scene.toml`: validates a scene without running it and
+//! prints what a run would do.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
+use std::path::PathBuf;
 
 /// Arguments.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+}
 
 /// Runs the subcommand.
-pub fn exec(_args: Args) -> Result<()> {
-    bail!("not implemented yet")
+pub fn exec(args: Args) -> Result<()> {
+    let plan = orchestrator::check_file(&args.scene)?;
+    print!("{plan}");
+    println!("scene OK");
+    Ok(())
 }

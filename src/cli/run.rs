@@ -1,12 +1,38 @@
-//! Placeholder subcommand (being implemented).
+//! `tribobed run scene.toml`: checks a scene and runs it, with a progress bar,
+//! outputs, plots and checkpoints.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
+use orchestrator::algorithm::{run_file, RunOptions};
+use std::path::PathBuf;
 
 /// Arguments.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The scene file (TOML), e.g. scenes/poisson.toml.
+    pub scene: PathBuf,
+    /// Continue from this checkpoint (written by an earlier run of the same scene).
+    #[arg(long)]
+    pub restart: Option<PathBuf>,
+    /// Output folder (default: the scene's `output.dir`, else out/<scene name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Stop at this time [s] instead of the scene's stop_time.
+    #[arg(long)]
+    pub stop_time: Option<f64>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Runs the subcommand.
-pub fn exec(_args: Args) -> Result<()> {
-    bail!("not implemented yet")
+pub fn exec(args: Args) -> Result<()> {
+    let options = RunOptions {
+        out_dir: args.out,
+        restart: args.restart,
+        progress: !args.quiet,
+        stop_time: args.stop_time,
+    };
+    let summary = run_file(&args.scene, &options)?;
+    print!("{summary}");
+    Ok(())
 }

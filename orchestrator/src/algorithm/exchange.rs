@@ -22,7 +22,11 @@ impl Exchange {
             return s;
         }
         let len = var.len();
-        let start = info.variables.iter().find(|v| v.vr == var.vr).map(|v| &v.start);
+        let start = info
+            .variables
+            .iter()
+            .find(|v| v.vr == var.vr)
+            .map(|v| &v.start);
         let init = match start {
             Some(Start::Float64(s)) if s.len() == len => s.clone(),
             Some(Start::Float64(s)) if s.len() == 1 => vec![s[0]; len],
@@ -52,11 +56,19 @@ impl Exchange {
     /// Replaces every slot's values; lengths must match.
     pub fn restore(&mut self, slots: &[Vec<f64>]) -> Result<(), String> {
         if slots.len() != self.slots.len() {
-            return Err(format!("{} exchanged variables saved, the scene has {}", slots.len(), self.slots.len()));
+            return Err(format!(
+                "{} exchanged variables saved, the scene has {}",
+                slots.len(),
+                self.slots.len()
+            ));
         }
         for (i, (dst, src)) in self.slots.iter_mut().zip(slots).enumerate() {
             if dst.len() != src.len() {
-                return Err(format!("exchanged variable {i} has {} values saved, {} expected", src.len(), dst.len()));
+                return Err(format!(
+                    "exchanged variable {i} has {} values saved, {} expected",
+                    src.len(),
+                    dst.len()
+                ));
             }
             dst.copy_from_slice(src);
         }

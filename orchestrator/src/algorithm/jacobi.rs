@@ -7,10 +7,16 @@ use super::simulation::{StepFailure, UnitRuntime};
 use crate::time::Ticks;
 
 /// One macro step ending at `end`; `due[i]` says which units step.
-pub fn macro_step(units: &mut [UnitRuntime], exchange: &mut Exchange, due: &[bool], end: Ticks) -> Result<(), StepFailure> {
+pub fn macro_step(
+    units: &mut [UnitRuntime],
+    exchange: &mut Exchange,
+    due: &[bool],
+    end: Ticks,
+) -> Result<(), StepFailure> {
     for (i, u) in units.iter_mut().enumerate() {
         if due[i] {
-            u.write_inputs(exchange).map_err(|e| StepFailure { unit: i, error: e })?;
+            u.write_inputs(exchange)
+                .map_err(|e| StepFailure { unit: i, error: e })?;
         }
     }
     for (i, u) in units.iter_mut().enumerate() {
@@ -20,7 +26,8 @@ pub fn macro_step(units: &mut [UnitRuntime], exchange: &mut Exchange, due: &[boo
     }
     for (i, u) in units.iter_mut().enumerate() {
         if due[i] {
-            u.read_outputs(exchange).map_err(|e| StepFailure { unit: i, error: e })?;
+            u.read_outputs(exchange)
+                .map_err(|e| StepFailure { unit: i, error: e })?;
         }
     }
     Ok(())

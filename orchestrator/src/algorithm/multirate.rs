@@ -18,7 +18,11 @@ pub struct UnitClock {
 impl UnitClock {
     /// A clock at `start`.
     pub fn new(every: u64, start: Ticks) -> Self {
-        Self { every, since: 0, reached: start }
+        Self {
+            every,
+            since: 0,
+            reached: start,
+        }
     }
 
     /// Whether the unit steps in the macro step ending at `end` (the last macro

@@ -11,14 +11,21 @@ use super::simulation::{StepFailure, UnitRuntime};
 use crate::time::Ticks;
 
 /// One macro step ending at `end`; `due[i]` says which units step.
-pub fn macro_step(units: &mut [UnitRuntime], exchange: &mut Exchange, due: &[bool], end: Ticks) -> Result<(), StepFailure> {
+pub fn macro_step(
+    units: &mut [UnitRuntime],
+    exchange: &mut Exchange,
+    due: &[bool],
+    end: Ticks,
+) -> Result<(), StepFailure> {
     for (i, u) in units.iter_mut().enumerate() {
         if !due[i] {
             continue;
         }
-        u.write_inputs(exchange).map_err(|e| StepFailure { unit: i, error: e })?;
+        u.write_inputs(exchange)
+            .map_err(|e| StepFailure { unit: i, error: e })?;
         u.step(end).map_err(|e| StepFailure { unit: i, error: e })?;
-        u.read_outputs(exchange).map_err(|e| StepFailure { unit: i, error: e })?;
+        u.read_outputs(exchange)
+            .map_err(|e| StepFailure { unit: i, error: e })?;
     }
     Ok(())
 }

@@ -57,7 +57,13 @@ impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, self.t_end, self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
         for u in &self.skip.units {
-            writeln!(f, "  unit {}: {} steps, {:.3} s wall in steps", u.name, u.steps, (u.solve_wall + u.skip_wall).as_secs_f64())?;
+            writeln!(
+                f,
+                "  unit {}: {} steps, {:.3} s wall in steps",
+                u.name,
+                u.steps,
+                (u.solve_wall + u.skip_wall).as_secs_f64()
+            )?;
         }
         writeln!(f, "skipped:")?;
         write!(f, "{}", self.skip)?;
@@ -160,12 +166,19 @@ impl Simulation {
     /// Instantiates and initializes the active units of `plan` (and restores
     /// a checkpoint if asked).
     pub fn new(plan: Plan, registry: &Registry, options: &RunOptions) -> Result<Self, RunError> {
-        let out_dir = options.out_dir.clone().unwrap_or_else(|| plan.outputs.dir.clone());
+        let out_dir = options
+            .out_dir
+            .clone()
+            .unwrap_or_else(|| plan.outputs.dir.clone());
         let stop = match options.stop_time {
             Some(s) => {
-                let t = crate::time::seconds_to_ticks(s).map_err(|m| RunError::io("--stop-time", m))?;
+                let t =
+                    crate::time::seconds_to_ticks(s).map_err(|m| RunError::io("--stop-time", m))?;
                 if t <= plan.start {
-                    return Err(RunError::io("--stop-time", "the stop time must be after the start time"));
+                    return Err(RunError::io(
+                        "--stop-time",
+                        "the stop time must be after the start time",
+                    ));
                 }
                 t
             }
@@ -189,11 +202,19 @@ impl Simulation {
         }
         let mut observers: Vec<Box<dyn Observer>> = Vec::new();
         for c in &plan.outputs.csv {
-            let slots = c.columns.iter().map(|(_, p)| need(&mut exchange, p.var())).collect();
+            let slots = c
+                .columns
+                .iter()
+                .map(|(_, p)| need(&mut exchange, p.var()))
+                .collect();
             observers.push(Box::new(CsvObserver::new(c, &out_dir, slots, plan.start)));
         }
         for v in &plan.outputs.vtk {
-            let slots = v.variables.iter().map(|var| need(&mut exchange, var)).collect();
+            let slots = v
+                .variables
+                .iter()
+                .map(|var| need(&mut exchange, var))
+                .collect();
             observers.push(Box::new(VtkObserver::new(v, &out_dir, slots, plan.start)));
         }
         for p in &plan.outputs.profiles {
@@ -211,23 +232,34 @@ impl Simulation {
             let name = up.name.clone();
             let fail = |action: &str, e: UnitError| RunError::unit(&name, action, e);
             for (vr, v) in &up.uint_params {
-                unit.set_uint64(*vr, *v).map_err(|e| fail("setting a parameter", e))?;
+                unit.set_uint64(*vr, *v)
+                    .map_err(|e| fail("setting a parameter", e))?;
             }
             for (vr, v) in &up.bool_params {
-                unit.set_boolean(*vr, *v).map_err(|e| fail("setting a parameter", e))?;
+                unit.set_boolean(*vr, *v)
+                    .map_err(|e| fail("setting a parameter", e))?;
             }
             // Scalars before initialization (the unit may use them there);
             // arrays after (they are allocated by enter_initialization).
-            let is_array = |vr: &ValueRef| up.info.variables.iter().any(|v| v.vr == *vr && !v.dimensions.is_empty());
+            let is_array = |vr: &ValueRef| {
+                up.info
+                    .variables
+                    .iter()
+                    .any(|v| v.vr == *vr && !v.dimensions.is_empty())
+            };
             for (vr, v) in up.float_params.iter().filter(|(vr, _)| !is_array(vr)) {
-                unit.set_float64(*vr, v).map_err(|e| fail("setting a parameter", e))?;
+                unit.set_float64(*vr, v)
+                    .map_err(|e| fail("setting a parameter", e))?;
             }
-            unit.enter_initialization(start_s).map_err(|e| fail("entering initialization", e))?;
+            unit.enter_initialization(start_s)
+                .map_err(|e| fail("entering initialization", e))?;
             for (vr, v) in up.float_params.iter().filter(|(vr, _)| is_array(vr)) {
-                unit.set_float64(*vr, v).map_err(|e| fail("setting a parameter", e))?;
+                unit.set_float64(*vr, v)
+                    .map_err(|e| fail("setting a parameter", e))?;
             }
             for (vr, v) in &up.input_defaults {
-                unit.set_float64(*vr, v).map_err(|e| fail("setting an input default", e))?;
+                unit.set_float64(*vr, v)
+                    .map_err(|e| fail("setting an input default", e))?;
             }
             units.push(UnitRuntime {
                 name: up.name.clone(),
@@ -235,16 +267,23 @@ impl Simulation {
                 clock: UnitClock::new(up.every, plan.start),
                 inputs: std::mem::take(&mut inputs_of[ui]),
                 outputs: std::mem::take(&mut outputs_of[ui]),
-                stats: UnitStats { name: up.name.clone(), ..Default::default() },
+                stats: UnitStats {
+                    name: up.name.clone(),
+                    ..Default::default()
+                },
                 pending: None,
             });
         }
         // Initial exchange, in order: each unit sees the initial outputs of the
         // units before it (and start values of later ones).
         for u in &mut units {
-            u.write_inputs(&exchange).map_err(|e| RunError::unit(&u.name, "setting initial inputs", e))?;
-            u.unit.exit_initialization().map_err(|e| RunError::unit(&u.name, "leaving initialization", e))?;
-            u.read_outputs(&mut exchange).map_err(|e| RunError::unit(&u.name, "reading initial outputs", e))?;
+            u.write_inputs(&exchange)
+                .map_err(|e| RunError::unit(&u.name, "setting initial inputs", e))?;
+            u.unit
+                .exit_initialization()
+                .map_err(|e| RunError::unit(&u.name, "leaving initialization", e))?;
+            u.read_outputs(&mut exchange)
+                .map_err(|e| RunError::unit(&u.name, "reading initial outputs", e))?;
         }
         let next_checkpoint = plan.checkpoint.as_ref().map(|c| plan.start + c.every);
         let mut sim = Self {
@@ -284,23 +323,35 @@ impl Simulation {
     }
 
     fn restore(&mut self, path: &Path) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint { path: path.to_path_buf(), message: m };
+        let bad = |m: String| RunError::Checkpoint {
+            path: path.to_path_buf(),
+            message: m,
+        };
         let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
         let c = Checkpoint::decode(&bytes).map_err(bad)?;
         if c.fingerprint != self.plan.fingerprint() {
             return Err(bad("it was written by a different scene (units, parameters, connections or algorithm changed)".into()));
         }
         if c.t >= self.stop {
-            return Err(bad(format!("it is at t = {} s, not before the stop time {} s", ticks_to_seconds(c.t), ticks_to_seconds(self.stop))));
+            return Err(bad(format!(
+                "it is at t = {} s, not before the stop time {} s",
+                ticks_to_seconds(c.t),
+                ticks_to_seconds(self.stop)
+            )));
         }
         if c.units.len() != self.units.len() || c.observers.len() != self.observers.len() {
             return Err(bad("it does not match the scene's units and outputs".into()));
         }
         for (u, s) in self.units.iter_mut().zip(&c.units) {
             if u.name != s.name {
-                return Err(bad(format!("unit '{}' expected, found '{}'", u.name, s.name)));
+                return Err(bad(format!(
+                    "unit '{}' expected, found '{}'",
+                    u.name, s.name
+                )));
             }
-            u.unit.restore_state(&s.state).map_err(|e| unit_err(u, "restoring its state", e))?;
+            u.unit
+                .restore_state(&s.state)
+                .map_err(|e| unit_err(u, "restoring its state", e))?;
             u.clock.since = s.since;
             u.clock.reached = s.reached;
             u.stats.steps = s.steps;
@@ -319,11 +370,23 @@ impl Simulation {
     }
 
     fn write_checkpoint(&mut self) -> Result<(), RunError> {
-        let Some(cp) = self.plan.checkpoint.clone() else { return Ok(()) };
+        let Some(cp) = self.plan.checkpoint.clone() else {
+            return Ok(());
+        };
         let mut units = Vec::new();
         for u in &mut self.units {
-            let state = u.unit.save_state().map_err(|e| RunError::unit(&u.name, "saving its state", e))?;
-            units.push(UnitCheckpoint { name: u.name.clone(), since: u.clock.since, reached: u.clock.reached, steps: u.stats.steps, skipped: u.stats.skipped, state });
+            let state = u
+                .unit
+                .save_state()
+                .map_err(|e| RunError::unit(&u.name, "saving its state", e))?;
+            units.push(UnitCheckpoint {
+                name: u.name.clone(),
+                since: u.clock.since,
+                reached: u.clock.reached,
+                steps: u.stats.steps,
+                skipped: u.stats.skipped,
+                state,
+            });
         }
         let mut observers = Vec::new();
         for o in &mut self.observers {
@@ -344,7 +407,10 @@ impl Simulation {
             slots: self.exchange.slots().to_vec(),
             observers,
         };
-        let path = self.out_dir.join(&cp.dir).join(format!("checkpoint_{:020}.ckpt", self.t));
+        let path = self
+            .out_dir
+            .join(&cp.dir)
+            .join(format!("checkpoint_{:020}.ckpt", self.t));
         write_atomic(&path, &c.encode())?;
         self.checkpoints.push_back(path);
         while self.checkpoints.len() > cp.keep as usize {
@@ -359,15 +425,22 @@ impl Simulation {
         match (&self.plan.adaptive, self.adaptive_slot) {
             (Some(a), Some(slot)) => {
                 let published = self.exchange.get(slot)[0];
-                step_size::adaptive(self.t, self.stop, a, published).map_err(|m| RunError::StepFailed {
-                    unit: self.plan.units[a.from.unit].name.clone(),
-                    t: ticks_to_seconds(self.t),
-                    dt: 0.0,
-                    retries: 0,
-                    message: m,
+                step_size::adaptive(self.t, self.stop, a, published).map_err(|m| {
+                    RunError::StepFailed {
+                        unit: self.plan.units[a.from.unit].name.clone(),
+                        t: ticks_to_seconds(self.t),
+                        dt: 0.0,
+                        retries: 0,
+                        message: m,
+                    }
                 })
             }
-            _ => Ok(step_size::fixed(self.t, self.plan.start, self.plan.step, self.stop)),
+            _ => Ok(step_size::fixed(
+                self.t,
+                self.plan.start,
+                self.plan.step,
+                self.stop,
+            )),
         }
     }
 
@@ -379,19 +452,35 @@ impl Simulation {
         let mut attempt = 0;
         loop {
             let end = self.t + h;
-            let due: Vec<bool> = self.units.iter().map(|u| u.clock.due(end, self.stop)).collect();
+            let due: Vec<bool> = self
+                .units
+                .iter()
+                .map(|u| u.clock.due(end, self.stop))
+                .collect();
             let saved = if retry_on {
                 let mut states = Vec::new();
                 for (i, u) in self.units.iter_mut().enumerate() {
-                    states.push(if due[i] { Some(u.unit.save_state().map_err(|e| unit_err(u, "saving its state", e))?) } else { None });
+                    states.push(if due[i] {
+                        Some(
+                            u.unit
+                                .save_state()
+                                .map_err(|e| unit_err(u, "saving its state", e))?,
+                        )
+                    } else {
+                        None
+                    });
                 }
                 Some((states, self.exchange.clone()))
             } else {
                 None
             };
             let result = match self.plan.algorithm {
-                AlgorithmKind::Rokkam => rokkam::macro_step(&mut self.units, &mut self.exchange, &due, end),
-                AlgorithmKind::Jacobi => jacobi::macro_step(&mut self.units, &mut self.exchange, &due, end),
+                AlgorithmKind::Rokkam => {
+                    rokkam::macro_step(&mut self.units, &mut self.exchange, &due, end)
+                }
+                AlgorithmKind::Jacobi => {
+                    jacobi::macro_step(&mut self.units, &mut self.exchange, &due, end)
+                }
             };
             match result {
                 Ok(()) => {
@@ -404,18 +493,37 @@ impl Simulation {
                 }
                 Err(StepFailure { unit, error }) => {
                     let u = &self.units[unit];
-                    let (t, dt) = (ticks_to_seconds(u.clock.reached), ticks_to_seconds(end - u.clock.reached));
+                    let (t, dt) = (
+                        ticks_to_seconds(u.clock.reached),
+                        ticks_to_seconds(end - u.clock.reached),
+                    );
                     let UnitError::StepFailed(message) = error else {
-                        return Err(RunError::unit(&u.name, format!("stepping from t = {t} s"), error));
+                        return Err(RunError::unit(
+                            &u.name,
+                            format!("stepping from t = {t} s"),
+                            error,
+                        ));
                     };
-                    let smaller = if retry_on { step_size::retry(h, attempt, &self.plan.retry, min_step) } else { None };
+                    let smaller = if retry_on {
+                        step_size::retry(h, attempt, &self.plan.retry, min_step)
+                    } else {
+                        None
+                    };
                     let (Some(smaller), Some((states, ex))) = (smaller, saved) else {
-                        return Err(RunError::StepFailed { unit: u.name.clone(), t, dt, retries: attempt, message });
+                        return Err(RunError::StepFailed {
+                            unit: u.name.clone(),
+                            t,
+                            dt,
+                            retries: attempt,
+                            message,
+                        });
                     };
                     for (i, s) in states.iter().enumerate() {
                         if let Some(s) = s {
                             let u = &mut self.units[i];
-                            u.unit.restore_state(s).map_err(|e| unit_err(u, "restoring its state for a retry", e))?;
+                            u.unit
+                                .restore_state(s)
+                                .map_err(|e| unit_err(u, "restoring its state for a retry", e))?;
                             u.pending = None;
                         }
                     }
@@ -432,16 +540,30 @@ impl Simulation {
     pub fn run(&mut self, progress: bool) -> Result<RunSummary, RunError> {
         let wall = Instant::now();
         std::fs::create_dir_all(&self.out_dir).map_err(|e| RunError::io(&self.out_dir, e))?;
-        let bar = Progress::new(self.plan.start, self.stop, progress && self.plan.outputs.progress);
+        let bar = Progress::new(
+            self.plan.start,
+            self.stop,
+            progress && self.plan.outputs.progress,
+        );
         if !self.restarted {
-            let s = Sample { t: self.t, dt: 0, last: false, exchange: &self.exchange };
+            let s = Sample {
+                t: self.t,
+                dt: 0,
+                last: false,
+                exchange: &self.exchange,
+            };
             for o in &mut self.observers {
                 o.start(&s)?;
             }
         }
         while self.t < self.stop {
             let h = self.macro_step()?;
-            let s = Sample { t: self.t, dt: h, last: self.t >= self.stop, exchange: &self.exchange };
+            let s = Sample {
+                t: self.t,
+                dt: h,
+                last: self.t >= self.stop,
+                exchange: &self.exchange,
+            };
             for o in &mut self.observers {
                 o.observe(&s)?;
             }
@@ -467,7 +589,10 @@ impl Simulation {
             t_end: ticks_to_seconds(self.t),
             macro_steps: self.macro_steps,
             rejected: self.rejected,
-            skip: SkipReport { not_instantiated: self.plan.skipped_units.clone(), units: self.units.iter().map(|u| u.stats.clone()).collect() },
+            skip: SkipReport {
+                not_instantiated: self.plan.skipped_units.clone(),
+                units: self.units.iter().map(|u| u.stats.clone()).collect(),
+            },
             files,
             checkpoints: self.checkpoints.iter().cloned().collect(),
             warnings,

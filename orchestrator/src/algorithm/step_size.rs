@@ -12,13 +12,28 @@ pub fn fixed(t: Ticks, start: Ticks, step: Ticks, stop: Ticks) -> Ticks {
 }
 
 /// The next adaptive macro step from the published stable step [s].
-pub fn adaptive(t: Ticks, stop: Ticks, plan: &AdaptivePlan, published: f64) -> Result<Ticks, String> {
+pub fn adaptive(
+    t: Ticks,
+    stop: Ticks,
+    plan: &AdaptivePlan,
+    published: f64,
+) -> Result<Ticks, String> {
     if published.is_nan() || published <= 0.0 {
-        return Err(format!("'{}' published {published} s as its largest stable step", plan.from.name));
+        return Err(format!(
+            "'{}' published {published} s as its largest stable step",
+            plan.from.name
+        ));
     }
     let want = published * plan.safety * TICKS_PER_SECOND as f64;
-    let ticks = if want >= plan.max_step as f64 { plan.max_step } else { (want.floor() as Ticks).max(plan.min_step) };
-    Ok(ticks.clamp(plan.min_step, plan.max_step).min(stop - t).max(1))
+    let ticks = if want >= plan.max_step as f64 {
+        plan.max_step
+    } else {
+        (want.floor() as Ticks).max(plan.min_step)
+    };
+    Ok(ticks
+        .clamp(plan.min_step, plan.max_step)
+        .min(stop - t)
+        .max(1))
 }
 
 /// The step to retry with after a failure, or None when no retry is left.
@@ -46,7 +61,12 @@ mod tests {
     #[test]
     fn adaptive_clamps() {
         let plan = AdaptivePlan {
-            from: VarRef { unit: 0, vr: 0, name: "u.h".into(), shape: vec![] },
+            from: VarRef {
+                unit: 0,
+                vr: 0,
+                name: "u.h".into(),
+                shape: vec![],
+            },
             safety: 0.5,
             min_step: 1_000,
             max_step: 1_000_000,
@@ -61,7 +81,10 @@ mod tests {
 
     #[test]
     fn retry_halves_until_exhausted() {
-        let plan = RetryPlan { max_retries: 2, factor: 0.5 };
+        let plan = RetryPlan {
+            max_retries: 2,
+            factor: 0.5,
+        };
         assert_eq!(retry(100, 0, &plan, 1), Some(50));
         assert_eq!(retry(50, 1, &plan, 1), Some(25));
         assert_eq!(retry(25, 2, &plan, 1), None);

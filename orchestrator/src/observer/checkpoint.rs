@@ -72,7 +72,9 @@ impl Checkpoint {
         let mut r = Reader::new(&bytes[8..]);
         let version = r.u64()?;
         if version != VERSION {
-            return Err(format!("checkpoint format {version}, this build reads {VERSION}"));
+            return Err(format!(
+                "checkpoint format {version}, this build reads {VERSION}"
+            ));
         }
         let fingerprint = r.u64()?;
         let t = r.u64()?;
@@ -102,7 +104,16 @@ impl Checkpoint {
             observers.push(r.bytes()?.to_vec());
         }
         r.finish()?;
-        Ok(Self { fingerprint, t, macro_steps, rejected, next_checkpoint, units, slots, observers })
+        Ok(Self {
+            fingerprint,
+            t,
+            macro_steps,
+            rejected,
+            next_checkpoint,
+            units,
+            slots,
+            observers,
+        })
     }
 }
 
@@ -118,7 +129,14 @@ mod tests {
             macro_steps: 3,
             rejected: 1,
             next_checkpoint: 2_000,
-            units: vec![UnitCheckpoint { name: "a".into(), since: 1, reached: 900, steps: 2, skipped: 0, state: vec![1, 2, 3] }],
+            units: vec![UnitCheckpoint {
+                name: "a".into(),
+                since: 1,
+                reached: 900,
+                steps: 2,
+                skipped: 0,
+                state: vec![1, 2, 3],
+            }],
             slots: vec![vec![0.5, -1.0]],
             observers: vec![vec![9; 4]],
         };

@@ -33,11 +33,18 @@ impl CsvObserver {
     /// A writer for `plan` in `dir`; slots are the exchange slots of the probes.
     pub fn new(plan: &CsvPlan, dir: &std::path::Path, slots: Vec<usize>, start: Ticks) -> Self {
         let titles: Vec<String> = plan.columns.iter().map(|(h, _)| h.clone()).collect();
-        let header = std::iter::once("time".to_string()).chain(titles.iter().cloned()).collect::<Vec<_>>().join(",") + "\n";
+        let header = std::iter::once("time".to_string())
+            .chain(titles.iter().cloned())
+            .collect::<Vec<_>>()
+            .join(",")
+            + "\n";
         Self {
             path: dir.join(&plan.file),
             header,
-            columns: slots.into_iter().zip(plan.columns.iter().map(|(_, p)| p.clone())).collect(),
+            columns: slots
+                .into_iter()
+                .zip(plan.columns.iter().map(|(_, p)| p.clone()))
+                .collect(),
             every: plan.every,
             next: plan.every.map(|e| start + e),
             writer: None,
@@ -66,8 +73,12 @@ impl CsvObserver {
             let _ = write!(self.line, ",{x:e}");
         }
         self.line.push('\n');
-        let w = self.writer.as_mut().ok_or_else(|| RunError::io(&self.path, "not open"))?;
-        w.write_all(self.line.as_bytes()).map_err(|e| RunError::io(&self.path, e))?;
+        let w = self
+            .writer
+            .as_mut()
+            .ok_or_else(|| RunError::io(&self.path, "not open"))?;
+        w.write_all(self.line.as_bytes())
+            .map_err(|e| RunError::io(&self.path, e))?;
         self.written += self.line.len() as u64;
         Ok(())
     }
@@ -81,7 +92,8 @@ impl Observer for CsvObserver {
         }
         let f = File::create(&partial).map_err(|e| RunError::io(&partial, e))?;
         let mut w = BufWriter::new(f);
-        w.write_all(self.header.as_bytes()).map_err(|e| RunError::io(&partial, e))?;
+        w.write_all(self.header.as_bytes())
+            .map_err(|e| RunError::io(&partial, e))?;
         self.written = self.header.len() as u64;
         self.writer = Some(w);
         self.row(s.t, s.exchange)
@@ -98,7 +110,9 @@ impl Observer for CsvObserver {
         let partial = partial_path(&self.path);
         if let Some(mut w) = self.writer.take() {
             w.flush().map_err(|e| RunError::io(&partial, e))?;
-            w.get_ref().sync_all().map_err(|e| RunError::io(&partial, e))?;
+            w.get_ref()
+                .sync_all()
+                .map_err(|e| RunError::io(&partial, e))?;
         }
         std::fs::rename(&partial, &self.path).map_err(|e| RunError::io(&self.path, e))?;
         let mut files = vec![self.path.clone()];
@@ -123,7 +137,10 @@ impl Observer for CsvObserver {
     }
 
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint { path: self.path.clone(), message: m };
+        let bad = |m: String| RunError::Checkpoint {
+            path: self.path.clone(),
+            message: m,
+        };
         let mut r = Reader::new(state);
         let written = r.u64().map_err(bad)?;
         let next = r.u64().map_err(bad)?;
@@ -141,10 +158,16 @@ impl Observer for CsvObserver {
                 message: format!("the time series written up to the checkpoint ({written} bytes) is missing or shorter ({len} bytes): restart with the same output folder"),
             });
         }
-        let f = OpenOptions::new().write(true).open(&partial).map_err(|e| RunError::io(&partial, e))?;
+        let f = OpenOptions::new()
+            .write(true)
+            .open(&partial)
+            .map_err(|e| RunError::io(&partial, e))?;
         f.set_len(written).map_err(|e| RunError::io(&partial, e))?;
         drop(f);
-        let f = OpenOptions::new().append(true).open(&partial).map_err(|e| RunError::io(&partial, e))?;
+        let f = OpenOptions::new()
+            .append(true)
+            .open(&partial)
+            .map_err(|e| RunError::io(&partial, e))?;
         self.writer = Some(BufWriter::new(f));
         self.written = written;
         self.next = if next == u64::MAX { None } else { Some(next) };

@@ -72,7 +72,10 @@ pub(crate) fn due(next: &mut Option<Ticks>, every: Option<Ticks>, t: Ticks) -> b
 
 /// The path where a stream is written while the run goes on.
 pub fn partial_path(path: &std::path::Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".partial");
     path.with_file_name(name)
 }

@@ -7,9 +7,15 @@ use viz::{Series, SeriesStyle, XyPlot};
 
 /// Reads a CSV written by the observers: header and numeric columns.
 fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
-    let text = std::fs::read_to_string(csv).map_err(|e| format!("plot of {}: {e}", csv.display()))?;
+    let text =
+        std::fs::read_to_string(csv).map_err(|e| format!("plot of {}: {e}", csv.display()))?;
     let mut lines = text.lines();
-    let header: Vec<String> = lines.next().unwrap_or("").split(',').map(str::to_string).collect();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::to_string)
+        .collect();
     let mut cols = vec![Vec::new(); header.len()];
     for line in lines {
         for (c, v) in line.split(',').enumerate() {
@@ -28,13 +34,22 @@ pub fn time_series(csv: &Path, png: &Path) -> Result<(), String> {
         return Err(format!("plot {}: nothing to plot", png.display()));
     }
     let plot = XyPlot {
-        title: csv.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        title: csv
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         x_label: "time [s]".into(),
         y_label: "value".into(),
         series: header[1..]
             .iter()
             .zip(&cols[1..])
-            .map(|(h, y)| Series { label: h.clone(), x: cols[0].clone(), y: y.clone(), y_err: None, style: SeriesStyle::Line })
+            .map(|(h, y)| Series {
+                label: h.clone(),
+                x: cols[0].clone(),
+                y: y.clone(),
+                y_err: None,
+                style: SeriesStyle::Line,
+            })
             .collect(),
         log_x: false,
         log_y: false,
@@ -55,7 +70,13 @@ pub fn profiles(csv: &Path, png: &Path, variable: &str) -> Result<(), String> {
         series: header[1..]
             .iter()
             .zip(&cols[1..])
-            .map(|(h, y)| Series { label: h.clone(), x: cols[0].clone(), y: y.clone(), y_err: None, style: SeriesStyle::LineAndPoints })
+            .map(|(h, y)| Series {
+                label: h.clone(),
+                x: cols[0].clone(),
+                y: y.clone(),
+                y_err: None,
+                style: SeriesStyle::LineAndPoints,
+            })
             .collect(),
         log_x: false,
         log_y: false,

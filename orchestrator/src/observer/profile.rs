@@ -45,7 +45,11 @@ impl ProfileObserver {
 
     /// The averaged field of the chosen phase (NaN where nothing was averaged).
     pub fn average(&self) -> Vec<f64> {
-        self.numerator.iter().zip(&self.denominator).map(|(n, d)| if *d > 0.0 { n / d } else { f64::NAN }).collect()
+        self.numerator
+            .iter()
+            .zip(&self.denominator)
+            .map(|(n, d)| if *d > 0.0 { n / d } else { f64::NAN })
+            .collect()
     }
 
     fn csv(&self) -> String {
@@ -85,14 +89,14 @@ impl Observer for ProfileObserver {
         match self.weight_slot {
             Some(w) => {
                 let a = &s.exchange.get(w)[off..off + cells];
-                for c in 0..cells {
-                    self.numerator[c] += a[c] * phi[c] * dt;
-                    self.denominator[c] += a[c] * dt;
+                for (c, (a, phi)) in a.iter().zip(phi).enumerate() {
+                    self.numerator[c] += a * phi * dt;
+                    self.denominator[c] += a * dt;
                 }
             }
             None => {
-                for c in 0..cells {
-                    self.numerator[c] += phi[c] * dt;
+                for (c, phi) in phi.iter().enumerate() {
+                    self.numerator[c] += phi * dt;
                     self.denominator[c] += dt;
                 }
             }
@@ -118,7 +122,10 @@ impl Observer for ProfileObserver {
         Ok(w.0)
     }
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint { path: self.path.clone(), message: m };
+        let bad = |m: String| RunError::Checkpoint {
+            path: self.path.clone(),
+            message: m,
+        };
         let mut r = Reader::new(state);
         let n = r.f64s().map_err(bad)?;
         let d = r.f64s().map_err(bad)?;

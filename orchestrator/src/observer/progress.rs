@@ -15,10 +15,19 @@ impl Progress {
     pub fn new(start: Ticks, stop: Ticks, visible: bool) -> Self {
         // Position in microseconds of simulated time (fits u64 comfortably).
         let len = (stop - start) / 1000;
-        let bar = ProgressBar::with_draw_target(Some(len.max(1)), if visible { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() });
+        let bar = ProgressBar::with_draw_target(
+            Some(len.max(1)),
+            if visible {
+                ProgressDrawTarget::stderr()
+            } else {
+                ProgressDrawTarget::hidden()
+            },
+        );
         bar.set_style(
-            ProgressStyle::with_template("{bar:30} {msg}  wall {elapsed_precise}  left {eta_precise}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template(
+                "{bar:30} {msg}  wall {elapsed_precise}  left {eta_precise}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         Self { bar, start, stop }
     }
@@ -26,7 +35,11 @@ impl Progress {
     /// Shows the time reached.
     pub fn update(&self, t: Ticks) {
         self.bar.set_position((t - self.start) / 1000);
-        self.bar.set_message(format!("t = {:.6} s / {} s", ticks_to_seconds(t), ticks_to_seconds(self.stop)));
+        self.bar.set_message(format!(
+            "t = {:.6} s / {} s",
+            ticks_to_seconds(t),
+            ticks_to_seconds(self.stop)
+        ));
     }
 
     /// Removes the bar.

@@ -30,7 +30,12 @@ pub struct VtkObserver {
 impl VtkObserver {
     /// A writer for `plan` in `dir`.
     pub fn new(plan: &VtkPlan, dir: &Path, slots: Vec<usize>, start: Ticks) -> Self {
-        let fields = plan.variables.iter().zip(slots).map(|(v, s)| (v.name.replace('.', "_"), s)).collect();
+        let fields = plan
+            .variables
+            .iter()
+            .zip(slots)
+            .map(|(v, s)| (v.name.replace('.', "_"), s))
+            .collect();
         Self {
             dir: dir.to_path_buf(),
             name: plan.name.clone(),
@@ -58,7 +63,10 @@ pub fn vti(g: &GridPlan, fields: &[(String, usize)], s: &Sample) -> String {
     let cells = g.nx * g.nz;
     let mut out = String::new();
     let _ = writeln!(out, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(out, "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">");
+    let _ = writeln!(
+        out,
+        "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">"
+    );
     let _ = writeln!(
         out,
         "  <ImageData WholeExtent=\"0 {} 0 {} 0 0\" Origin=\"{:e} {:e} 0\" Spacing=\"{:e} {:e} 1\">",
@@ -71,8 +79,15 @@ pub fn vti(g: &GridPlan, fields: &[(String, usize)], s: &Sample) -> String {
         let v = s.exchange.get(*slot);
         let layers = v.len() / cells.max(1);
         for p in 0..layers {
-            let label = if layers > 1 { format!("{name}_{p}") } else { name.clone() };
-            let _ = writeln!(out, "        <DataArray type=\"Float64\" Name=\"{label}\" format=\"ascii\">");
+            let label = if layers > 1 {
+                format!("{name}_{p}")
+            } else {
+                name.clone()
+            };
+            let _ = writeln!(
+                out,
+                "        <DataArray type=\"Float64\" Name=\"{label}\" format=\"ascii\">"
+            );
             for row in v[p * cells..(p + 1) * cells].chunks(g.nx.max(1)) {
                 let line: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
                 let _ = writeln!(out, "          {}", line.join(" "));
@@ -89,9 +104,15 @@ pub fn vti(g: &GridPlan, fields: &[(String, usize)], s: &Sample) -> String {
 
 /// The .pvd collection text.
 pub fn pvd(written: &[(Ticks, String)]) -> String {
-    let mut out = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
+    let mut out = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n",
+    );
     for (t, f) in written {
-        let _ = writeln!(out, "    <DataSet timestep=\"{:e}\" part=\"0\" file=\"{f}\"/>", ticks_to_seconds(*t));
+        let _ = writeln!(
+            out,
+            "    <DataSet timestep=\"{:e}\" part=\"0\" file=\"{f}\"/>",
+            ticks_to_seconds(*t)
+        );
     }
     out.push_str("  </Collection>\n</VTKFile>\n");
     out
@@ -131,7 +152,10 @@ impl Observer for VtkObserver {
     }
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
         let path = self.dir.join(&self.name);
-        let bad = |m: String| RunError::Checkpoint { path: path.clone(), message: m };
+        let bad = |m: String| RunError::Checkpoint {
+            path: path.clone(),
+            message: m,
+        };
         let mut r = Reader::new(state);
         let next = r.u64().map_err(bad)?;
         let last = r.u64().map_err(bad)?;

@@ -19,11 +19,17 @@ pub fn read(path: &Path) -> Result<SourceText, SceneErrors> {
             message,
         }])
     };
-    let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
     if meta.len() > MAX_SCENE_BYTES {
-        return Err(fail(format!("scene file is {} bytes, more than the {} allowed", meta.len(), MAX_SCENE_BYTES)));
+        return Err(fail(format!(
+            "scene file is {} bytes, more than the {} allowed",
+            meta.len(),
+            MAX_SCENE_BYTES
+        )));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
     Ok(SourceText::new(path, text))
 }
 
@@ -39,7 +45,10 @@ pub fn parse(source: &SourceText) -> Result<SceneFile, SceneErrors> {
 
 /// The key a serde message names (`unknown field `x``, `missing field `y``).
 fn key_of_message(message: &str) -> Option<String> {
-    if !(message.starts_with("unknown field") || message.starts_with("missing field") || message.starts_with("duplicate key")) {
+    if !(message.starts_with("unknown field")
+        || message.starts_with("missing field")
+        || message.starts_with("duplicate key"))
+    {
         return None;
     }
     let start = message.find('`')? + 1;
@@ -55,10 +64,15 @@ fn key_at(source: &SourceText, offset: usize) -> String {
     while start > 0 && source.text.as_bytes()[start - 1] != b'\n' {
         start -= 1;
     }
-    let end = source.text[start..].find('\n').map_or(source.text.len(), |i| start + i);
+    let end = source.text[start..]
+        .find('\n')
+        .map_or(source.text.len(), |i| start + i);
     let line = source.text[start..end].trim();
     if line.starts_with('[') {
-        return line.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+        return line
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string();
     }
     match line.split_once('=') {
         Some((k, _)) => k.trim().to_string(),

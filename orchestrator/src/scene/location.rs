@@ -96,11 +96,7 @@ pub struct SceneErrors(pub Vec<SceneError>);
 impl fmt::Display for SceneErrors {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let n = self.0.len();
-        writeln!(
-            f,
-            "scene has {n} error{}:",
-            if n == 1 { "" } else { "s" }
-        )?;
+        writeln!(f, "scene has {n} error{}:", if n == 1 { "" } else { "s" })?;
         for (i, e) in self.0.iter().enumerate() {
             if i + 1 < n {
                 writeln!(f, "  {e}")?;

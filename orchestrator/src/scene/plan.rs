@@ -209,11 +209,21 @@ impl Plan {
     /// parameters, connections, algorithm), to refuse restarting a checkpoint
     /// with a different scene. FNV-1a of a canonical description.
     pub fn fingerprint(&self) -> u64 {
-        let mut text = format!("{:?}|{:?}|{}|{:?}|{:?}", self.algorithm, self.order, self.step, self.adaptive, self.retry);
+        let mut text = format!(
+            "{:?}|{:?}|{}|{:?}|{:?}",
+            self.algorithm, self.order, self.step, self.adaptive, self.retry
+        );
         for u in &self.units {
             text.push_str(&format!(
                 "|{}:{:?}:{}:{:?}:{:?}:{:?}:{:?}:{}",
-                u.name, u.source, u.every, u.uint_params, u.float_params, u.bool_params, u.input_defaults, u.active
+                u.name,
+                u.source,
+                u.every,
+                u.uint_params,
+                u.float_params,
+                u.bool_params,
+                u.input_defaults,
+                u.active
             ));
         }
         for c in &self.connections {
@@ -231,4 +241,103 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
     h
+}
+
+impl std::fmt::Display for Plan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::time::ticks_to_seconds as s;
+        writeln!(
+            f,
+            "scene '{}' ({}): t = {} s to {} s, algorithm {:?}",
+            self.name,
+            self.file.display(),
+            s(self.start),
+            s(self.stop),
+            self.algorithm
+        )?;
+        match &self.adaptive {
+            Some(a) => writeln!(
+                f,
+                "  macro step: adaptive from {} x {} ({} s to {} s), first {} s",
+                a.from.name,
+                a.safety,
+                s(a.min_step),
+                s(a.max_step),
+                s(self.step)
+            )?,
+            None => writeln!(f, "  macro step: {} s", s(self.step))?,
+        }
+        if self.retry.max_retries > 0 {
+            writeln!(
+                f,
+                "  failed steps: retried up to {} times, step x {}",
+                self.retry.max_retries, self.retry.factor
+            )?;
+        }
+        let order: Vec<&str> = self
+            .order
+            .iter()
+            .map(|&u| self.units[u].name.as_str())
+            .collect();
+        writeln!(f, "  order: {}", order.join(" -> "))?;
+        writeln!(f, "units:")?;
+        for u in &self.units {
+            let src = match &u.source {
+                UnitSource::Native(n) => format!("native {n}"),
+                UnitSource::Fmu(p) => format!("fmu {}", p.display()),
+            };
+            let rate = if u.every > 1 {
+                format!(", every {} macro steps", u.every)
+            } else {
+                String::new()
+            };
+            let state = if u.active {
+                ""
+            } else {
+                " [not instantiated: nothing reads it]"
+            };
+            writeln!(f, "  {} ({src}{rate}){state}", u.name)?;
+        }
+        writeln!(f, "connections:")?;
+        for c in &self.connections {
+            let shape = if c.from.shape.is_empty() {
+                "scalar".to_string()
+            } else {
+                format!("{:?}", c.from.shape)
+            };
+            writeln!(
+                f,
+                "  {} -> {} ({shape}){}",
+                c.from.name,
+                c.to.name,
+                if c.lagged { ", lagged" } else { "" }
+            )?;
+        }
+        writeln!(f, "outputs in {}:", self.outputs.dir.display())?;
+        for c in &self.outputs.csv {
+            writeln!(f, "  {} ({} columns)", c.file, c.columns.len())?;
+        }
+        for v in &self.outputs.vtk {
+            writeln!(
+                f,
+                "  {}_*.vti + {}.pvd ({} fields, {} x {} cells)",
+                v.name,
+                v.name,
+                v.variables.len(),
+                v.grid.nx,
+                v.grid.nz
+            )?;
+        }
+        for p in &self.outputs.profiles {
+            writeln!(
+                f,
+                "  {} (<{}> at z = {:?} m)",
+                p.file, p.variable.name, p.heights
+            )?;
+        }
+        if let Some(c) = &self.checkpoint {
+            writeln!(f, "  checkpoints every {} s in {}/", s(c.every), c.dir)?;
+        }
+        Ok(())
+    }
 }

@@ -23,7 +23,10 @@ pub const MAX_ARRAY_VALUES: u64 = 1 << 27;
 /// Validates a scene and resolves it into a [`Plan`].
 pub fn validate(source: &SourceText, registry: &Registry) -> Result<Plan, SceneErrors> {
     let file = load::parse(source)?;
-    let mut v = Validator { source, errors: Vec::new() };
+    let mut v = Validator {
+        source,
+        errors: Vec::new(),
+    };
     let plan = v.scene(&file, registry);
     if v.errors.is_empty() {
         if let Some(plan) = plan {
@@ -64,9 +67,12 @@ fn shape_of(var: &Variable, sizes: &HashMap<u32, u64>) -> Result<Vec<usize>, Str
     for d in &var.dimensions {
         let n = match d {
             Dimension::Fixed(n) => *n,
-            Dimension::Structural(vr) => *sizes
-                .get(vr)
-                .ok_or_else(|| format!("dimension of '{}' refers to unknown structural parameter vr {vr}", var.name))?,
+            Dimension::Structural(vr) => *sizes.get(vr).ok_or_else(|| {
+                format!(
+                    "dimension of '{}' refers to unknown structural parameter vr {vr}",
+                    var.name
+                )
+            })?,
         };
         total = total.saturating_mul(n);
         shape.push(n as usize);
@@ -145,9 +151,15 @@ impl Validator<'_> {
         let scene = file.scene.get_ref();
         let name = scene.name.get_ref().clone();
         if name.is_empty()
-            || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
         {
-            self.err(scene.name.span(), "scene.name", "a scene name uses only letters, digits, '_' and '-' (it names the output folder)");
+            self.err(
+                scene.name.span(),
+                "scene.name",
+                "a scene name uses only letters, digits, '_' and '-' (it names the output folder)",
+            );
         }
         let start = match &scene.start_time {
             Some(s) => self.time(s, "scene.start_time"),
@@ -156,7 +168,14 @@ impl Validator<'_> {
         let stop = self.time(&scene.stop_time, "scene.stop_time");
         if let (Some(a), Some(b)) = (start, stop) {
             if b <= a {
-                self.err(scene.stop_time.span(), "scene.stop_time", format!("stop_time must be after start_time ({} s)", crate::time::ticks_to_seconds(a)));
+                self.err(
+                    scene.stop_time.span(),
+                    "scene.stop_time",
+                    format!(
+                        "stop_time must be after start_time ({} s)",
+                        crate::time::ticks_to_seconds(a)
+                    ),
+                );
             }
         }
 
@@ -165,7 +184,11 @@ impl Validator<'_> {
             "rokkam" => Some(AlgorithmKind::Rokkam),
             "jacobi" => Some(AlgorithmKind::Jacobi),
             other => {
-                self.err(alg.kind.span(), "algorithm.kind", format!("unknown algorithm '{other}' (use \"rokkam\" or \"jacobi\")"));
+                self.err(
+                    alg.kind.span(),
+                    "algorithm.kind",
+                    format!("unknown algorithm '{other}' (use \"rokkam\" or \"jacobi\")"),
+                );
                 None
             }
         };
@@ -175,10 +198,21 @@ impl Validator<'_> {
         let mut drafts: Vec<Draft> = Vec::new();
         let mut seen: BTreeMap<String, Range<usize>> = BTreeMap::new();
         for (i, u) in file.units.iter().enumerate() {
-            if let Some(d) = self.unit(i, u.get_ref(), u.span(), registry, step, alg.adaptive.is_some()) {
+            if let Some(d) = self.unit(
+                i,
+                u.get_ref(),
+                u.span(),
+                registry,
+                step,
+                alg.adaptive.is_some(),
+            ) {
                 if let Some(first) = seen.get(&d.name) {
                     let (l, c) = self.source.line_column(first.start);
-                    self.err(d.name_span.clone(), &format!("unit.{}", d.name), format!("duplicate unit name (first defined at line {l}, column {c})"));
+                    self.err(
+                        d.name_span.clone(),
+                        &format!("unit.{}", d.name),
+                        format!("duplicate unit name (first defined at line {l}, column {c})"),
+                    );
                     continue;
                 }
                 seen.insert(d.name.clone(), d.name_span.clone());
@@ -188,7 +222,11 @@ impl Validator<'_> {
         if file.units.is_empty() {
             self.err(file.scene.span(), "unit", "the scene has no [[unit]]");
         }
-        let index: HashMap<String, usize> = drafts.iter().enumerate().map(|(i, d)| (d.name.clone(), i)).collect();
+        let index: HashMap<String, usize> = drafts
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (d.name.clone(), i))
+            .collect();
 
         // Connections.
         let mut connections: Vec<(ConnectionPlan, Range<usize>)> = Vec::new();
@@ -196,15 +234,45 @@ impl Validator<'_> {
         for (i, c) in file.connections.iter().enumerate() {
             let c_ref = c.get_ref();
             let key = format!("connection[{i}]");
-            let from = self.resolve(&drafts, &index, &c_ref.from, &format!("{key}.from"), &[Causality::Output], "an output");
-            let to = self.resolve(&drafts, &index, &c_ref.to, &format!("{key}.to"), &[Causality::Input], "an input");
-            let (Some((from, fty)), Some((to, tty))) = (from, to) else { continue };
+            let from = self.resolve(
+                &drafts,
+                &index,
+                &c_ref.from,
+                &format!("{key}.from"),
+                &[Causality::Output],
+                "an output",
+            );
+            let to = self.resolve(
+                &drafts,
+                &index,
+                &c_ref.to,
+                &format!("{key}.to"),
+                &[Causality::Input],
+                "an input",
+            );
+            let (Some((from, fty)), Some((to, tty))) = (from, to) else {
+                continue;
+            };
             if fty != tty {
-                self.err(c_ref.to.span(), &format!("{key}.to"), format!("type mismatch: '{}' is {fty:?} but '{}' is {tty:?}", from.name, to.name));
+                self.err(
+                    c_ref.to.span(),
+                    &format!("{key}.to"),
+                    format!(
+                        "type mismatch: '{}' is {fty:?} but '{}' is {tty:?}",
+                        from.name, to.name
+                    ),
+                );
                 continue;
             }
             if fty != VarType::Float64 {
-                self.err(c_ref.from.span(), &format!("{key}.from"), format!("'{}' is {fty:?}: connections carry Float64 values only", from.name));
+                self.err(
+                    c_ref.from.span(),
+                    &format!("{key}.from"),
+                    format!(
+                        "'{}' is {fty:?}: connections carry Float64 values only",
+                        from.name
+                    ),
+                );
                 continue;
             }
             if from.shape != to.shape {
@@ -219,11 +287,19 @@ impl Validator<'_> {
                 continue;
             }
             if from.unit == to.unit {
-                self.err(c_ref.to.span(), &format!("{key}.to"), "a unit cannot feed its own input");
+                self.err(
+                    c_ref.to.span(),
+                    &format!("{key}.to"),
+                    "a unit cannot feed its own input",
+                );
                 continue;
             }
             if let Some(prev) = fed.get(&(to.unit, to.vr)) {
-                self.err(c_ref.to.span(), &format!("{key}.to"), format!("input '{}' is already fed by connection[{prev}]", to.name));
+                self.err(
+                    c_ref.to.span(),
+                    &format!("{key}.to"),
+                    format!("input '{}' is already fed by connection[{prev}]", to.name),
+                );
                 continue;
             }
             fed.insert((to.unit, to.vr), i);
@@ -233,14 +309,19 @@ impl Validator<'_> {
 
         // Every input connected or defaulted.
         for (ui, d) in drafts.iter().enumerate() {
-            let defaulted: BTreeSet<u32> = d.plan.input_defaults.iter().map(|(vr, _)| *vr).collect();
+            let defaulted: BTreeSet<u32> =
+                d.plan.input_defaults.iter().map(|(vr, _)| *vr).collect();
             let missing: Vec<(String, u32)> = d
                 .plan
                 .info
                 .variables
                 .iter()
                 .filter(|v| v.causality == Causality::Input)
-                .filter(|v| !fed.contains_key(&(ui, v.vr)) && !defaulted.contains(&v.vr) && v.start == Start::None)
+                .filter(|v| {
+                    !fed.contains_key(&(ui, v.vr))
+                        && !defaulted.contains(&v.vr)
+                        && v.start == Start::None
+                })
                 .map(|v| (v.name.clone(), v.vr))
                 .collect();
             for (var, vr) in missing {
@@ -256,7 +337,13 @@ impl Validator<'_> {
             }
             for (vr, _) in &d.plan.input_defaults {
                 if let Some(c) = fed.get(&(ui, *vr)) {
-                    let var = d.plan.info.variables.iter().find(|v| v.vr == *vr).map_or("?".into(), |v| v.name.clone());
+                    let var = d
+                        .plan
+                        .info
+                        .variables
+                        .iter()
+                        .find(|v| v.vr == *vr)
+                        .map_or("?".into(), |v| v.name.clone());
                     self.err(d.name_span.clone(), &format!("unit.{}.inputs.{var}", d.name), format!("input '{var}' has a default but is also fed by connection[{c}]: remove one"));
                 }
             }
@@ -266,17 +353,29 @@ impl Validator<'_> {
         let order = kind.and_then(|k| self.order(k, alg, &drafts, &index, &connections));
 
         // Adaptive and retry.
-        let adaptive = alg.adaptive.as_ref().and_then(|a| self.adaptive(a.get_ref(), &drafts, &index, step));
+        let adaptive = alg
+            .adaptive
+            .as_ref()
+            .and_then(|a| self.adaptive(a.get_ref(), &drafts, &index, step));
         let retry = self.retry(alg.retry.as_ref().map(|r| r.get_ref()));
 
         // Outputs.
-        let outputs = self.outputs(file.output.as_ref().map(|o| o.get_ref()), &name, &drafts, &index);
-        let checkpoint = file.checkpoint.as_ref().and_then(|c| self.checkpoint(c.get_ref()));
+        let outputs = self.outputs(
+            file.output.as_ref().map(|o| o.get_ref()),
+            &name,
+            &drafts,
+            &index,
+        );
+        let checkpoint = file
+            .checkpoint
+            .as_ref()
+            .and_then(|c| self.checkpoint(c.get_ref()));
 
         if !self.errors.is_empty() {
             return None;
         }
-        let (kind, step, start, stop, order, outputs) = (kind?, step?, start?, stop?, order?, outputs?);
+        let (kind, step, start, stop, order, outputs) =
+            (kind?, step?, start?, stop?, order?, outputs?);
 
         // Skipping: a unit is instantiated only if an observer (or the adaptive
         // step) reads it, or it feeds a unit that is.
@@ -319,11 +418,18 @@ impl Validator<'_> {
         for (i, u) in units.iter_mut().enumerate() {
             u.active = active[i];
             if !u.active {
-                skipped_units.push((u.name.clone(), "no observer reads its outputs, directly or through other units".to_string()));
+                skipped_units.push((
+                    u.name.clone(),
+                    "no observer reads its outputs, directly or through other units".to_string(),
+                ));
             }
         }
         let order: Vec<usize> = order.into_iter().filter(|u| active[*u]).collect();
-        let connections: Vec<ConnectionPlan> = connections.into_iter().map(|(c, _)| c).filter(|c| active[c.to.unit]).collect();
+        let connections: Vec<ConnectionPlan> = connections
+            .into_iter()
+            .map(|(c, _)| c)
+            .filter(|c| active[c.to.unit])
+            .collect();
         Some(Plan {
             name,
             file: self.source.path.clone(),
@@ -333,7 +439,10 @@ impl Validator<'_> {
             algorithm: kind,
             order,
             adaptive,
-            retry: retry.unwrap_or(RetryPlan { max_retries: 0, factor: 0.5 }),
+            retry: retry.unwrap_or(RetryPlan {
+                max_retries: 0,
+                factor: 0.5,
+            }),
             units,
             connections,
             outputs,
@@ -353,20 +462,42 @@ impl Validator<'_> {
         adaptive: bool,
     ) -> Option<Draft> {
         let name = u.name.get_ref().clone();
-        let key = if name.is_empty() { format!("unit[{i}]") } else { format!("unit.{name}") };
-        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') || name.starts_with(|c: char| c.is_ascii_digit()) {
-            self.err(u.name.span(), &format!("{key}.name"), "a unit name is an identifier (letters, digits, '_'; no '.')");
+        let key = if name.is_empty() {
+            format!("unit[{i}]")
+        } else {
+            format!("unit.{name}")
+        };
+        if name.is_empty()
+            || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            || name.starts_with(|c: char| c.is_ascii_digit())
+        {
+            self.err(
+                u.name.span(),
+                &format!("{key}.name"),
+                "a unit name is an identifier (letters, digits, '_'; no '.')",
+            );
             return None;
         }
         let (source, info, native) = match (&u.native, &u.fmu) {
             (Some(n), None) => {
                 let model = n.get_ref();
                 if let Some(msg) = registry.planned(model) {
-                    self.err(n.span(), &format!("{key}.native"), format!("native unit '{model}': {msg}"));
+                    self.err(
+                        n.span(),
+                        &format!("{key}.native"),
+                        format!("native unit '{model}': {msg}"),
+                    );
                     return None;
                 }
                 let Some(ctor) = registry.get(model) else {
-                    self.err(n.span(), &format!("{key}.native"), format!("unknown native unit '{model}' (available: {})", registry.names().join(", ")));
+                    self.err(
+                        n.span(),
+                        &format!("{key}.native"),
+                        format!(
+                            "unknown native unit '{model}' (available: {})",
+                            registry.names().join(", ")
+                        ),
+                    );
                     return None;
                 };
                 let unit = ctor();
@@ -384,11 +515,19 @@ impl Validator<'_> {
                 }
             }
             (Some(_), Some(f)) => {
-                self.err(f.span(), &format!("{key}.fmu"), "give either `native` or `fmu`, not both");
+                self.err(
+                    f.span(),
+                    &format!("{key}.fmu"),
+                    "give either `native` or `fmu`, not both",
+                );
                 return None;
             }
             (None, None) => {
-                self.err(span, &key, "a unit needs `native = \"...\"` or `fmu = \"path.fmu\"`");
+                self.err(
+                    span,
+                    &key,
+                    "a unit needs `native = \"...\"` or `fmu = \"path.fmu\"`",
+                );
                 return None;
             }
         };
@@ -407,13 +546,27 @@ impl Validator<'_> {
 
         // Multirate.
         match (&u.step, &u.every) {
-            (Some(_), Some(e)) => self.err(e.span(), &format!("{key}.every"), "give either `step` or `every`, not both"),
+            (Some(_), Some(e)) => self.err(
+                e.span(),
+                &format!("{key}.every"),
+                "give either `step` or `every`, not both",
+            ),
             (Some(s), None) => {
                 if adaptive {
                     self.err(s.span(), &format!("{key}.step"), "with an adaptive algorithm step, a unit's rate is given as `every` (macro steps)");
-                } else if let (Some(t), Some(base)) = (self.positive_time(s, &format!("{key}.step")), step) {
+                } else if let (Some(t), Some(base)) =
+                    (self.positive_time(s, &format!("{key}.step")), step)
+                {
                     if t % base != 0 {
-                        self.err(s.span(), &format!("{key}.step"), format!("{} s is not an integer multiple of algorithm.step ({} s)", s.get_ref(), crate::time::ticks_to_seconds(base)));
+                        self.err(
+                            s.span(),
+                            &format!("{key}.step"),
+                            format!(
+                                "{} s is not an integer multiple of algorithm.step ({} s)",
+                                s.get_ref(),
+                                crate::time::ticks_to_seconds(base)
+                            ),
+                        );
                     } else {
                         plan.every = t / base;
                     }
@@ -422,7 +575,11 @@ impl Validator<'_> {
             (None, Some(e)) => {
                 let n = *e.get_ref();
                 if n == 0 || n > 1_000_000_000 {
-                    self.err(e.span(), &format!("{key}.every"), "every is a number of macro steps, 1 to 1e9");
+                    self.err(
+                        e.span(),
+                        &format!("{key}.every"),
+                        "every is a number of macro steps, 1 to 1e9",
+                    );
                 } else {
                     plan.every = n;
                 }
@@ -442,19 +599,54 @@ impl Validator<'_> {
         let mut params: Vec<(&Spanned<String>, &Spanned<toml::Value>, Variable)> = Vec::new();
         for (k, value) in &u.parameters {
             let pkey = format!("{key}.parameters.{}", k.get_ref());
-            let Some(var) = plan.info.variables.iter().find(|v| v.name == *k.get_ref()).cloned() else {
-                let known = list(plan.info.variables.iter().filter(|v| matches!(v.causality, Causality::Parameter | Causality::StructuralParameter)).map(|v| v.name.clone()));
-                self.err(k.span(), &pkey, format!("unknown parameter '{}' of unit '{name}' (parameters: {known})", k.get_ref()));
+            let Some(var) = plan
+                .info
+                .variables
+                .iter()
+                .find(|v| v.name == *k.get_ref())
+                .cloned()
+            else {
+                let known = list(
+                    plan.info
+                        .variables
+                        .iter()
+                        .filter(|v| {
+                            matches!(
+                                v.causality,
+                                Causality::Parameter | Causality::StructuralParameter
+                            )
+                        })
+                        .map(|v| v.name.clone()),
+                );
+                self.err(
+                    k.span(),
+                    &pkey,
+                    format!(
+                        "unknown parameter '{}' of unit '{name}' (parameters: {known})",
+                        k.get_ref()
+                    ),
+                );
                 continue;
             };
             match var.causality {
                 Causality::Parameter | Causality::StructuralParameter => {}
                 Causality::Input => {
-                    self.err(k.span(), &pkey, format!("'{}' is an input: give its value under [unit.inputs] (or connect it)", var.name));
+                    self.err(
+                        k.span(),
+                        &pkey,
+                        format!(
+                            "'{}' is an input: give its value under [unit.inputs] (or connect it)",
+                            var.name
+                        ),
+                    );
                     continue;
                 }
                 c => {
-                    self.err(k.span(), &pkey, format!("'{}' is {} and cannot be set", var.name, causality_name(c)));
+                    self.err(
+                        k.span(),
+                        &pkey,
+                        format!("'{}' is {} and cannot be set", var.name, causality_name(c)),
+                    );
                     continue;
                 }
             }
@@ -464,7 +656,14 @@ impl Validator<'_> {
                         sizes.insert(var.vr, *n as u64);
                     }
                     _ => {
-                        self.err(value.span(), &pkey, format!("structural parameter '{}' is a non-negative integer", var.name));
+                        self.err(
+                            value.span(),
+                            &pkey,
+                            format!(
+                                "structural parameter '{}' is a non-negative integer",
+                                var.name
+                            ),
+                        );
                         continue;
                     }
                 }
@@ -490,7 +689,14 @@ impl Validator<'_> {
                         native.as_mut().map(|u| u.set_uint64(var.vr, *n as u64))
                     }
                     _ => {
-                        self.err(value.span(), &pkey, format!("type mismatch: '{}' is UInt64, give a non-negative integer", var.name));
+                        self.err(
+                            value.span(),
+                            &pkey,
+                            format!(
+                                "type mismatch: '{}' is UInt64, give a non-negative integer",
+                                var.name
+                            ),
+                        );
                         continue;
                     }
                 },
@@ -500,7 +706,14 @@ impl Validator<'_> {
                         native.as_mut().map(|u| u.set_boolean(var.vr, *b))
                     }
                     _ => {
-                        self.err(value.span(), &pkey, format!("type mismatch: '{}' is Boolean, give true or false", var.name));
+                        self.err(
+                            value.span(),
+                            &pkey,
+                            format!(
+                                "type mismatch: '{}' is Boolean, give true or false",
+                                var.name
+                            ),
+                        );
                         continue;
                     }
                 },
@@ -513,12 +726,20 @@ impl Validator<'_> {
                 },
             };
             if let Some(Err(e)) = applied {
-                self.err(value.span(), &pkey, format!("unit '{name}' refuses this value: {e}"));
+                self.err(
+                    value.span(),
+                    &pkey,
+                    format!("unit '{name}' refuses this value: {e}"),
+                );
             }
         }
         // Structural parameters must be set before the others.
         plan.uint_params.sort_by_key(|(vr, _)| {
-            let structural = plan.info.variables.iter().any(|v| v.vr == *vr && v.causality == Causality::StructuralParameter);
+            let structural = plan
+                .info
+                .variables
+                .iter()
+                .any(|v| v.vr == *vr && v.causality == Causality::StructuralParameter);
             (!structural, *vr)
         });
         // Every array size must be within bounds.
@@ -533,30 +754,78 @@ impl Validator<'_> {
             if unit.enter_initialization(0.0).is_ok() {
                 for (vr, vals) in &plan.float_params {
                     if let Err(e) = unit.set_float64(*vr, vals) {
-                        let pname = plan.info.variables.iter().find(|v| v.vr == *vr).map_or(String::new(), |v| v.name.clone());
-                        let span = u.parameters.iter().find(|(k, _)| *k.get_ref() == pname).map_or(span.clone(), |(_, v)| v.span());
-                        self.err(span, &format!("{key}.parameters.{pname}"), format!("unit '{name}' refuses this value: {e}"));
+                        let pname = plan
+                            .info
+                            .variables
+                            .iter()
+                            .find(|v| v.vr == *vr)
+                            .map_or(String::new(), |v| v.name.clone());
+                        let span = u
+                            .parameters
+                            .iter()
+                            .find(|(k, _)| *k.get_ref() == pname)
+                            .map_or(span.clone(), |(_, v)| v.span());
+                        self.err(
+                            span,
+                            &format!("{key}.parameters.{pname}"),
+                            format!("unit '{name}' refuses this value: {e}"),
+                        );
                     }
                 }
             }
         }
 
         // Inputs given in the scene.
-        let draft = Draft { name: name.clone(), name_span: u.name.span(), plan, sizes };
+        let draft = Draft {
+            name: name.clone(),
+            name_span: u.name.span(),
+            plan,
+            sizes,
+        };
         let mut defaults = Vec::new();
         for (k, value) in &u.inputs {
             let ikey = format!("{key}.inputs.{}", k.get_ref());
             let Some(var) = draft.var(k.get_ref()) else {
-                let known = list(draft.plan.info.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()));
-                self.err(k.span(), &ikey, format!("unknown input '{}' of unit '{name}' (inputs: {known})", k.get_ref()));
+                let known = list(
+                    draft
+                        .plan
+                        .info
+                        .variables
+                        .iter()
+                        .filter(|v| v.causality == Causality::Input)
+                        .map(|v| v.name.clone()),
+                );
+                self.err(
+                    k.span(),
+                    &ikey,
+                    format!(
+                        "unknown input '{}' of unit '{name}' (inputs: {known})",
+                        k.get_ref()
+                    ),
+                );
                 continue;
             };
             if var.causality != Causality::Input {
-                self.err(k.span(), &ikey, format!("'{}' is {}, not an input", var.name, causality_name(var.causality)));
+                self.err(
+                    k.span(),
+                    &ikey,
+                    format!(
+                        "'{}' is {}, not an input",
+                        var.name,
+                        causality_name(var.causality)
+                    ),
+                );
                 continue;
             }
             if var.ty != VarType::Float64 {
-                self.err(k.span(), &ikey, format!("'{}' is {:?}: only Float64 inputs take defaults", var.name, var.ty));
+                self.err(
+                    k.span(),
+                    &ikey,
+                    format!(
+                        "'{}' is {:?}: only Float64 inputs take defaults",
+                        var.name, var.ty
+                    ),
+                );
                 continue;
             }
             let len: usize = draft.shape(var).map(|s| s.iter().product()).unwrap_or(1);
@@ -573,7 +842,13 @@ impl Validator<'_> {
 
     /// A Float64 value: a number (broadcast to every element) or an array of
     /// exactly `len` numbers.
-    fn floats(&mut self, value: &Spanned<toml::Value>, len: usize, key: &str, var: &str) -> Option<Vec<f64>> {
+    fn floats(
+        &mut self,
+        value: &Spanned<toml::Value>,
+        len: usize,
+        key: &str,
+        var: &str,
+    ) -> Option<Vec<f64>> {
         let num = |v: &toml::Value| match v {
             toml::Value::Float(f) => Some(*f),
             toml::Value::Integer(i) => Some(*i as f64),
@@ -582,7 +857,14 @@ impl Validator<'_> {
         let vals = match value.get_ref() {
             toml::Value::Array(a) => {
                 if a.len() != len {
-                    self.err(value.span(), key, format!("array shape mismatch: '{var}' has {len} values, the scene gives {}", a.len()));
+                    self.err(
+                        value.span(),
+                        key,
+                        format!(
+                            "array shape mismatch: '{var}' has {len} values, the scene gives {}",
+                            a.len()
+                        ),
+                    );
                     return None;
                 }
                 let mut out = Vec::with_capacity(a.len());
@@ -590,7 +872,14 @@ impl Validator<'_> {
                     match num(x) {
                         Some(f) => out.push(f),
                         None => {
-                            self.err(value.span(), key, format!("type mismatch: '{var}' is Float64, the array holds {}", x.type_str()));
+                            self.err(
+                                value.span(),
+                                key,
+                                format!(
+                                    "type mismatch: '{var}' is Float64, the array holds {}",
+                                    x.type_str()
+                                ),
+                            );
                             return None;
                         }
                     }
@@ -600,13 +889,21 @@ impl Validator<'_> {
             v => match num(v) {
                 Some(f) => vec![f; len],
                 None => {
-                    self.err(value.span(), key, format!("type mismatch: '{var}' is Float64, got {}", v.type_str()));
+                    self.err(
+                        value.span(),
+                        key,
+                        format!("type mismatch: '{var}' is Float64, got {}", v.type_str()),
+                    );
                     return None;
                 }
             },
         };
         if let Some(bad) = vals.iter().find(|x| !x.is_finite()) {
-            self.err(value.span(), key, format!("'{var}' must be finite, got {bad}"));
+            self.err(
+                value.span(),
+                key,
+                format!("'{var}' must be finite, got {bad}"),
+            );
             return None;
         }
         Some(vals)
@@ -624,7 +921,11 @@ impl Validator<'_> {
     ) -> Option<(VarRef, VarType)> {
         let (r, sel) = self.resolve_any(drafts, index, text, key, allowed, what)?;
         if sel != Selector::Whole {
-            self.err(text.span(), key, "connections copy whole variables: drop the index or reduction");
+            self.err(
+                text.span(),
+                key,
+                "connections copy whole variables: drop the index or reduction",
+            );
             return None;
         }
         Some(r)
@@ -647,20 +948,47 @@ impl Validator<'_> {
             }
         };
         let Some(&ui) = index.get(parsed.unit) else {
-            self.err(text.span(), key, format!("unknown unit '{}' (units: {})", parsed.unit, list(drafts.iter().map(|d| d.name.clone()))));
+            self.err(
+                text.span(),
+                key,
+                format!(
+                    "unknown unit '{}' (units: {})",
+                    parsed.unit,
+                    list(drafts.iter().map(|d| d.name.clone()))
+                ),
+            );
             return None;
         };
         let d = &drafts[ui];
         let Some(var) = d.var(parsed.variable) else {
-            let known = list(d.plan.info.variables.iter().filter(|v| allowed.contains(&v.causality)).map(|v| v.name.clone()));
-            self.err(text.span(), key, format!("unknown variable '{}' of unit '{}' ({what}s: {known})", parsed.variable, d.name));
+            let known = list(
+                d.plan
+                    .info
+                    .variables
+                    .iter()
+                    .filter(|v| allowed.contains(&v.causality))
+                    .map(|v| v.name.clone()),
+            );
+            self.err(
+                text.span(),
+                key,
+                format!(
+                    "unknown variable '{}' of unit '{}' ({what}s: {known})",
+                    parsed.variable, d.name
+                ),
+            );
             return None;
         };
         if !allowed.contains(&var.causality) {
             self.err(
                 text.span(),
                 key,
-                format!("causality: '{}.{}' is {}, here it must be {what}", d.name, var.name, causality_name(var.causality)),
+                format!(
+                    "causality: '{}.{}' is {}, here it must be {what}",
+                    d.name,
+                    var.name,
+                    causality_name(var.causality)
+                ),
             );
             return None;
         }
@@ -672,7 +1000,15 @@ impl Validator<'_> {
             }
         };
         Some((
-            (VarRef { unit: ui, vr: var.vr, name: format!("{}.{}", d.name, var.name), shape }, var.ty),
+            (
+                VarRef {
+                    unit: ui,
+                    vr: var.vr,
+                    name: format!("{}.{}", d.name, var.name),
+                    shape,
+                },
+                var.ty,
+            ),
             parsed.selector,
         ))
     }
@@ -691,20 +1027,33 @@ impl Validator<'_> {
             for name in order.get_ref() {
                 match index.get(name.get_ref()) {
                     Some(&i) if seen.insert(i) => out.push(i),
-                    Some(_) => self.err(name.span(), "algorithm.order", format!("unit '{}' appears twice", name.get_ref())),
-                    None => self.err(name.span(), "algorithm.order", format!("unknown unit '{}'", name.get_ref())),
+                    Some(_) => self.err(
+                        name.span(),
+                        "algorithm.order",
+                        format!("unit '{}' appears twice", name.get_ref()),
+                    ),
+                    None => self.err(
+                        name.span(),
+                        "algorithm.order",
+                        format!("unknown unit '{}'", name.get_ref()),
+                    ),
                 }
             }
             for (i, d) in drafts.iter().enumerate() {
                 if !seen.contains(&i) {
-                    self.err(order.span(), "algorithm.order", format!("unit '{}' is missing from the order", d.name));
+                    self.err(
+                        order.span(),
+                        "algorithm.order",
+                        format!("unit '{}' is missing from the order", d.name),
+                    );
                 }
             }
             if out.len() != drafts.len() {
                 return None;
             }
             if kind == AlgorithmKind::Rokkam {
-                let pos: HashMap<usize, usize> = out.iter().enumerate().map(|(p, u)| (*u, p)).collect();
+                let pos: HashMap<usize, usize> =
+                    out.iter().enumerate().map(|(p, u)| (*u, p)).collect();
                 for (ci, (c, span)) in connections.iter().enumerate() {
                     if !c.lagged && pos[&c.from.unit] > pos[&c.to.unit] {
                         self.err(
@@ -739,7 +1088,9 @@ impl Validator<'_> {
         let mut done = vec![false; n];
         let mut out = Vec::with_capacity(n);
         while out.len() < n {
-            let Some(next) = (0..n).find(|&u| !done[u] && indegree[u] == 0) else { break };
+            let Some(next) = (0..n).find(|&u| !done[u] && indegree[u] == 0) else {
+                break;
+            };
             done[next] = true;
             out.push(next);
             for &(a, b, _) in &edges {
@@ -756,11 +1107,14 @@ impl Validator<'_> {
         let mut path = vec![start];
         let mut via: Vec<usize> = Vec::new();
         let mut cur = start;
-        loop {
-            let Some(&(_, b, ci)) = edges.iter().find(|&&(a, b, _)| a == cur && !done[b]) else { break };
+        while let Some(&(_, b, ci)) = edges.iter().find(|&&(a, b, _)| a == cur && !done[b]) {
             via.push(ci);
             if let Some(p) = path.iter().position(|&u| u == b) {
-                let cycle: Vec<String> = path[p..].iter().chain(std::iter::once(&b)).map(|&u| drafts[u].name.clone()).collect();
+                let cycle: Vec<String> = path[p..]
+                    .iter()
+                    .chain(std::iter::once(&b))
+                    .map(|&u| drafts[u].name.clone())
+                    .collect();
                 let first_conn = via[p];
                 let (_, span) = &connections[first_conn];
                 self.err(
@@ -779,15 +1133,39 @@ impl Validator<'_> {
                 break;
             }
         }
-        self.err(alg.kind.span(), "algorithm", "the connections form a cycle the rokkam algorithm cannot order");
+        self.err(
+            alg.kind.span(),
+            "algorithm",
+            "the connections form a cycle the rokkam algorithm cannot order",
+        );
         None
     }
 
-    fn adaptive(&mut self, a: &schema::AdaptiveSection, drafts: &[Draft], index: &HashMap<String, usize>, step: Option<Ticks>) -> Option<AdaptivePlan> {
+    fn adaptive(
+        &mut self,
+        a: &schema::AdaptiveSection,
+        drafts: &[Draft],
+        index: &HashMap<String, usize>,
+        step: Option<Ticks>,
+    ) -> Option<AdaptivePlan> {
         let key = "algorithm.adaptive.from";
-        let ((from, ty), sel) = self.resolve_any(drafts, index, &a.from, key, &[Causality::Output], "an output")?;
+        let ((from, ty), sel) = self.resolve_any(
+            drafts,
+            index,
+            &a.from,
+            key,
+            &[Causality::Output],
+            "an output",
+        )?;
         if sel != Selector::Whole || !from.shape.is_empty() || ty != VarType::Float64 {
-            self.err(a.from.span(), key, format!("'{}' must be a scalar Float64 output [s] (the largest stable step)", from.name));
+            self.err(
+                a.from.span(),
+                key,
+                format!(
+                    "'{}' must be a scalar Float64 output [s] (the largest stable step)",
+                    from.name
+                ),
+            );
             return None;
         }
         let safety = a.safety.as_ref().map_or(1.0, |s| *s.get_ref());
@@ -804,24 +1182,48 @@ impl Validator<'_> {
             None => step?,
         };
         if min_step > max_step {
-            let span = a.min_step.as_ref().map(|s| s.span()).unwrap_or(a.from.span());
-            self.err(span, "algorithm.adaptive.min_step", "min_step is larger than max_step");
+            let span = a
+                .min_step
+                .as_ref()
+                .map(|s| s.span())
+                .unwrap_or(a.from.span());
+            self.err(
+                span,
+                "algorithm.adaptive.min_step",
+                "min_step is larger than max_step",
+            );
             return None;
         }
-        Some(AdaptivePlan { from, safety, min_step, max_step })
+        Some(AdaptivePlan {
+            from,
+            safety,
+            min_step,
+            max_step,
+        })
     }
 
     fn retry(&mut self, r: Option<&schema::RetrySection>) -> Option<RetryPlan> {
         let r = r?;
         let max_retries = r.max_retries.as_ref().map_or(4, |m| *m.get_ref());
         if max_retries > 60 {
-            self.err(r.max_retries.as_ref().map(|m| m.span()).unwrap_or(0..0), "algorithm.retry.max_retries", "at most 60 retries");
+            self.err(
+                r.max_retries.as_ref().map(|m| m.span()).unwrap_or(0..0),
+                "algorithm.retry.max_retries",
+                "at most 60 retries",
+            );
         }
         let factor = r.factor.as_ref().map_or(0.5, |f| *f.get_ref());
         if !(factor > 0.0 && factor < 1.0) {
-            self.err(r.factor.as_ref().map(|f| f.span()).unwrap_or(0..0), "algorithm.retry.factor", "the retry factor is in (0, 1)");
+            self.err(
+                r.factor.as_ref().map(|f| f.span()).unwrap_or(0..0),
+                "algorithm.retry.factor",
+                "the retry factor is in (0, 1)",
+            );
         }
-        Some(RetryPlan { max_retries, factor })
+        Some(RetryPlan {
+            max_retries,
+            factor,
+        })
     }
 
     fn file_name(&mut self, s: &Spanned<String>, key: &str) -> Option<String> {
@@ -833,27 +1235,57 @@ impl Validator<'_> {
         }
     }
 
-    fn grid(&mut self, shape: &[usize], spacing: &Spanned<Vec<f64>>, origin: Option<&Spanned<Vec<f64>>>, key: &str) -> Option<GridPlan> {
+    fn grid(
+        &mut self,
+        shape: &[usize],
+        spacing: &Spanned<Vec<f64>>,
+        origin: Option<&Spanned<Vec<f64>>>,
+        key: &str,
+    ) -> Option<GridPlan> {
         let sp = spacing.get_ref();
         if sp.len() != 2 || sp.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
-            self.err(spacing.span(), &format!("{key}.spacing"), "spacing is [dx, dz] in m, both > 0");
+            self.err(
+                spacing.span(),
+                &format!("{key}.spacing"),
+                "spacing is [dx, dz] in m, both > 0",
+            );
             return None;
         }
         let (x0, z0) = match origin {
-            Some(o) if o.get_ref().len() == 2 && o.get_ref().iter().all(|x| x.is_finite()) => (o.get_ref()[0], o.get_ref()[1]),
+            Some(o) if o.get_ref().len() == 2 && o.get_ref().iter().all(|x| x.is_finite()) => {
+                (o.get_ref()[0], o.get_ref()[1])
+            }
             Some(o) => {
-                self.err(o.span(), &format!("{key}.origin"), "origin is [x0, z0] in m");
+                self.err(
+                    o.span(),
+                    &format!("{key}.origin"),
+                    "origin is [x0, z0] in m",
+                );
                 return None;
             }
             None => (0.0, 0.0),
         };
         let n = shape.len();
-        Some(GridPlan { nx: shape[n - 1], nz: shape[n - 2], dx: sp[0], dz: sp[1], x0, z0 })
+        Some(GridPlan {
+            nx: shape[n - 1],
+            nz: shape[n - 2],
+            dx: sp[0],
+            dz: sp[1],
+            x0,
+            z0,
+        })
     }
 
-    fn field(&mut self, drafts: &[Draft], index: &HashMap<String, usize>, text: &Spanned<String>, key: &str) -> Option<VarRef> {
+    fn field(
+        &mut self,
+        drafts: &[Draft],
+        index: &HashMap<String, usize>,
+        text: &Spanned<String>,
+        key: &str,
+    ) -> Option<VarRef> {
         let readable = [Causality::Output, Causality::Local];
-        let ((var, ty), sel) = self.resolve_any(drafts, index, text, key, &readable, "an output or local")?;
+        let ((var, ty), sel) =
+            self.resolve_any(drafts, index, text, key, &readable, "an output or local")?;
         if sel != Selector::Whole || ty != VarType::Float64 || !(2..=3).contains(&var.shape.len()) {
             self.err(text.span(), key, format!("'{}' must be a Float64 field with dimensions [nz, nx] or [nphase, nz, nx] (it is {})", var.name, describe_shape(&var.shape)));
             return None;
@@ -861,8 +1293,20 @@ impl Validator<'_> {
         Some(var)
     }
 
-    fn outputs(&mut self, o: Option<&schema::OutputSection>, scene: &str, drafts: &[Draft], index: &HashMap<String, usize>) -> Option<OutputPlan> {
-        let mut plan = OutputPlan { dir: PathBuf::from("out").join(scene), progress: true, csv: vec![], vtk: vec![], profiles: vec![] };
+    fn outputs(
+        &mut self,
+        o: Option<&schema::OutputSection>,
+        scene: &str,
+        drafts: &[Draft],
+        index: &HashMap<String, usize>,
+    ) -> Option<OutputPlan> {
+        let mut plan = OutputPlan {
+            dir: PathBuf::from("out").join(scene),
+            progress: true,
+            csv: vec![],
+            vtk: vec![],
+            profiles: vec![],
+        };
         let Some(o) = o else { return Some(plan) };
         if let Some(d) = &o.dir {
             if d.get_ref().is_empty() {
@@ -876,7 +1320,11 @@ impl Validator<'_> {
         let mut claim = |v: &mut Self, s: &Spanned<String>, key: &str| {
             let f = v.file_name(s, key)?;
             if !files.insert(f.clone()) {
-                v.err(s.span(), key, format!("'{f}' is written by another output too"));
+                v.err(
+                    s.span(),
+                    key,
+                    format!("'{f}' is written by another output too"),
+                );
                 return None;
             }
             Some(f)
@@ -888,20 +1336,51 @@ impl Validator<'_> {
             let mut columns = Vec::new();
             for (j, text) in c.variables.iter().enumerate() {
                 let vkey = format!("{key}.variables[{j}]");
-                let Some(((var, ty), sel)) = self.resolve_any(drafts, index, text, &vkey, &readable, "an output, local or parameter") else { continue };
+                let Some(((var, ty), sel)) = self.resolve_any(
+                    drafts,
+                    index,
+                    text,
+                    &vkey,
+                    &readable,
+                    "an output, local or parameter",
+                ) else {
+                    continue;
+                };
                 if ty != VarType::Float64 {
-                    self.err(text.span(), &vkey, format!("'{}' is {ty:?}: CSV columns are Float64", var.name));
+                    self.err(
+                        text.span(),
+                        &vkey,
+                        format!("'{}' is {ty:?}: CSV columns are Float64", var.name),
+                    );
                     continue;
                 }
                 let probe = match sel {
                     Selector::Whole if var.len() == 1 => Probe::Element(var, 0),
                     Selector::Whole => {
-                        self.err(text.span(), &vkey, format!("'{}' is {}: pick an element \"{}[i]\" or a reduction \"{}:max\"", var.name, describe_shape(&var.shape), var.name, var.name));
+                        self.err(
+                            text.span(),
+                            &vkey,
+                            format!(
+                                "'{}' is {}: pick an element \"{}[i]\" or a reduction \"{}:max\"",
+                                var.name,
+                                describe_shape(&var.shape),
+                                var.name,
+                                var.name
+                            ),
+                        );
                         continue;
                     }
                     Selector::Element(k) if k < var.len() => Probe::Element(var, k),
                     Selector::Element(k) => {
-                        self.err(text.span(), &vkey, format!("index {k} is out of range: '{}' has {} values", var.name, var.len()));
+                        self.err(
+                            text.span(),
+                            &vkey,
+                            format!(
+                                "index {k} is out of range: '{}' has {} values",
+                                var.name,
+                                var.len()
+                            ),
+                        );
                         continue;
                     }
                     Selector::Reduce(r) => Probe::Reduce(var, r),
@@ -909,33 +1388,67 @@ impl Validator<'_> {
                 columns.push((text.get_ref().clone(), probe));
             }
             if c.variables.is_empty() {
-                self.err(c.file.span(), &format!("{key}.variables"), "no variables to record");
+                self.err(
+                    c.file.span(),
+                    &format!("{key}.variables"),
+                    "no variables to record",
+                );
             }
             let every = match &c.every {
                 Some(e) => self.positive_time(e, &format!("{key}.every")),
                 None => None,
             };
-            let plot = c.plot.as_ref().and_then(|p| claim(self, p, &format!("{key}.plot")));
+            let plot = c
+                .plot
+                .as_ref()
+                .and_then(|p| claim(self, p, &format!("{key}.plot")));
             if let Some(file) = file {
-                plan.csv.push(CsvPlan { file, columns, every, plot });
+                plan.csv.push(CsvPlan {
+                    file,
+                    columns,
+                    every,
+                    plot,
+                });
             }
         }
         for (i, v) in o.vtk.iter().enumerate() {
             let v = v.get_ref();
             let key = format!("output.vtk[{i}]");
-            let name_ok = !v.name.get_ref().is_empty() && v.name.get_ref().chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            let name_ok = !v.name.get_ref().is_empty()
+                && v.name
+                    .get_ref()
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
             if !name_ok {
-                self.err(v.name.span(), &format!("{key}.name"), "a snapshot name uses letters, digits, '_' and '-'");
+                self.err(
+                    v.name.span(),
+                    &format!("{key}.name"),
+                    "a snapshot name uses letters, digits, '_' and '-'",
+                );
             }
-            let _ = claim(self, &Spanned::new(v.name.span(), format!("{}.pvd", v.name.get_ref())), &format!("{key}.name"));
+            let _ = claim(
+                self,
+                &Spanned::new(v.name.span(), format!("{}.pvd", v.name.get_ref())),
+                &format!("{key}.name"),
+            );
             let mut vars: Vec<VarRef> = Vec::new();
             for (j, text) in v.variables.iter().enumerate() {
                 let vkey = format!("{key}.variables[{j}]");
                 if let Some(var) = self.field(drafts, index, text, &vkey) {
                     if let Some(first) = vars.first() {
-                        let (a, b) = (&first.shape[first.shape.len() - 2..], &var.shape[var.shape.len() - 2..]);
+                        let (a, b) = (
+                            &first.shape[first.shape.len() - 2..],
+                            &var.shape[var.shape.len() - 2..],
+                        );
                         if a != b {
-                            self.err(text.span(), &vkey, format!("array shape mismatch: '{}' is on a {b:?} grid, '{}' on {a:?}", var.name, first.name));
+                            self.err(
+                                text.span(),
+                                &vkey,
+                                format!(
+                                    "array shape mismatch: '{}' is on a {b:?} grid, '{}' on {a:?}",
+                                    var.name, first.name
+                                ),
+                            );
                             continue;
                         }
                     }
@@ -943,7 +1456,11 @@ impl Validator<'_> {
                 }
             }
             if v.variables.is_empty() {
-                self.err(v.name.span(), &format!("{key}.variables"), "no fields to write");
+                self.err(
+                    v.name.span(),
+                    &format!("{key}.variables"),
+                    "no fields to write",
+                );
             }
             let every = match &v.every {
                 Some(e) => self.positive_time(e, &format!("{key}.every")),
@@ -952,7 +1469,12 @@ impl Validator<'_> {
             if let Some(first) = vars.first() {
                 if let Some(grid) = self.grid(&first.shape, &v.spacing, v.origin.as_ref(), &key) {
                     if name_ok {
-                        plan.vtk.push(VtkPlan { name: v.name.get_ref().clone(), variables: vars, grid, every });
+                        plan.vtk.push(VtkPlan {
+                            name: v.name.get_ref().clone(),
+                            variables: vars,
+                            grid,
+                            every,
+                        });
                     }
                 }
             }
@@ -961,12 +1483,24 @@ impl Validator<'_> {
             let p = p.get_ref();
             let key = format!("output.profile[{i}]");
             let file = claim(self, &p.file, &format!("{key}.file"));
-            let Some(var) = self.field(drafts, index, &p.variable, &format!("{key}.variable")) else { continue };
+            let Some(var) = self.field(drafts, index, &p.variable, &format!("{key}.variable"))
+            else {
+                continue;
+            };
             let weight = match &p.weight {
                 Some(w) => {
-                    let Some(wv) = self.field(drafts, index, w, &format!("{key}.weight")) else { continue };
+                    let Some(wv) = self.field(drafts, index, w, &format!("{key}.weight")) else {
+                        continue;
+                    };
                     if wv.shape != var.shape {
-                        self.err(w.span(), &format!("{key}.weight"), format!("array shape mismatch: weight '{}' is {:?}, variable '{}' is {:?}", wv.name, wv.shape, var.name, var.shape));
+                        self.err(
+                            w.span(),
+                            &format!("{key}.weight"),
+                            format!(
+                                "array shape mismatch: weight '{}' is {:?}, variable '{}' is {:?}",
+                                wv.name, wv.shape, var.name, var.shape
+                            ),
+                        );
                         continue;
                     }
                     Some(wv)
@@ -974,31 +1508,69 @@ impl Validator<'_> {
                 None => None,
             };
             let phase = p.phase.as_ref().map_or(0, |x| *x.get_ref() as usize);
-            let nphase = if var.shape.len() == 3 { var.shape[0] } else { 1 };
+            let nphase = if var.shape.len() == 3 {
+                var.shape[0]
+            } else {
+                1
+            };
             if phase >= nphase {
-                self.err(p.phase.as_ref().map(|x| x.span()).unwrap_or(p.variable.span()), &format!("{key}.phase"), format!("phase {phase} is out of range: '{}' has {nphase}", var.name));
+                self.err(
+                    p.phase
+                        .as_ref()
+                        .map(|x| x.span())
+                        .unwrap_or(p.variable.span()),
+                    &format!("{key}.phase"),
+                    format!("phase {phase} is out of range: '{}' has {nphase}", var.name),
+                );
                 continue;
             }
-            let Some(grid) = self.grid(&var.shape, &p.spacing, p.origin.as_ref(), &key) else { continue };
+            let Some(grid) = self.grid(&var.shape, &p.spacing, p.origin.as_ref(), &key) else {
+                continue;
+            };
             let mut rows = Vec::new();
             for &z in p.heights.get_ref() {
                 let row = (z - grid.z0) / grid.dz;
                 if !(row.is_finite() && row >= 0.0 && row < grid.nz as f64) {
-                    self.err(p.heights.span(), &format!("{key}.heights"), format!("height {z} m is outside the grid ({} to {} m)", grid.z0, grid.z0 + grid.nz as f64 * grid.dz));
+                    self.err(
+                        p.heights.span(),
+                        &format!("{key}.heights"),
+                        format!(
+                            "height {z} m is outside the grid ({} to {} m)",
+                            grid.z0,
+                            grid.z0 + grid.nz as f64 * grid.dz
+                        ),
+                    );
                     continue;
                 }
                 rows.push(row.floor() as usize);
             }
             if p.heights.get_ref().is_empty() {
-                self.err(p.heights.span(), &format!("{key}.heights"), "no heights given");
+                self.err(
+                    p.heights.span(),
+                    &format!("{key}.heights"),
+                    "no heights given",
+                );
             }
             let start = match &p.start {
                 Some(s) => self.time(s, &format!("{key}.start")),
                 None => Some(0),
             };
-            let plot = p.plot.as_ref().and_then(|x| claim(self, x, &format!("{key}.plot")));
+            let plot = p
+                .plot
+                .as_ref()
+                .and_then(|x| claim(self, x, &format!("{key}.plot")));
             if let (Some(file), Some(start)) = (file, start) {
-                plan.profiles.push(ProfilePlan { file, variable: var, weight, phase, heights: p.heights.get_ref().clone(), rows, grid, start, plot });
+                plan.profiles.push(ProfilePlan {
+                    file,
+                    variable: var,
+                    weight,
+                    phase,
+                    heights: p.heights.get_ref().clone(),
+                    rows,
+                    grid,
+                    start,
+                    plot,
+                });
             }
         }
         Some(plan)
@@ -1012,7 +1584,11 @@ impl Validator<'_> {
         };
         let keep = c.keep.as_ref().map_or(2, |k| *k.get_ref());
         if keep == 0 {
-            self.err(c.keep.as_ref().map(|k| k.span()).unwrap_or(c.every.span()), "checkpoint.keep", "keep at least 1 checkpoint");
+            self.err(
+                c.keep.as_ref().map(|k| k.span()).unwrap_or(c.every.span()),
+                "checkpoint.keep",
+                "keep at least 1 checkpoint",
+            );
             return None;
         }
         Some(CheckpointPlan { every, dir, keep })

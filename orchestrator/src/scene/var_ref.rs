@@ -51,14 +51,21 @@ pub fn parse(text: &str) -> Result<ParsedRef<'_>, String> {
             "max" => Reduction::Max,
             "mean" => Reduction::Mean,
             "sum" => Reduction::Sum,
-            _ => return Err(format!("unknown reduction ':{red}' in '{text}' (use :min, :max, :mean or :sum)")),
+            _ => {
+                return Err(format!(
+                    "unknown reduction ':{red}' in '{text}' (use :min, :max, :mean or :sum)"
+                ))
+            }
         };
         (v, Selector::Reduce(r))
     } else if let Some(open) = rest.find('[') {
         let Some(inner) = rest[open + 1..].strip_suffix(']') else {
             return Err(format!("'{text}': an index is written [i] at the end"));
         };
-        let i: usize = inner.trim().parse().map_err(|_| format!("'{text}': index '{inner}' is not a non-negative integer"))?;
+        let i: usize = inner
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{text}': index '{inner}' is not a non-negative integer"))?;
         (&rest[..open], Selector::Element(i))
     } else {
         (rest, Selector::Whole)
@@ -66,7 +73,11 @@ pub fn parse(text: &str) -> Result<ParsedRef<'_>, String> {
     if variable.is_empty() {
         return Err(format!("'{text}' has an empty variable name"));
     }
-    Ok(ParsedRef { unit, variable, selector })
+    Ok(ParsedRef {
+        unit,
+        variable,
+        selector,
+    })
 }
 
 #[cfg(test)]
@@ -75,9 +86,19 @@ mod tests {
 
     #[test]
     fn forms() {
-        assert_eq!(parse("a.b").unwrap(), ParsedRef { unit: "a", variable: "b", selector: Selector::Whole });
+        assert_eq!(
+            parse("a.b").unwrap(),
+            ParsedRef {
+                unit: "a",
+                variable: "b",
+                selector: Selector::Whole
+            }
+        );
         assert_eq!(parse("a.b[3]").unwrap().selector, Selector::Element(3));
-        assert_eq!(parse("a.b:max").unwrap().selector, Selector::Reduce(Reduction::Max));
+        assert_eq!(
+            parse("a.b:max").unwrap().selector,
+            Selector::Reduce(Reduction::Max)
+        );
         assert!(parse("ab").is_err());
         assert!(parse(".b").is_err());
         assert!(parse("a.").is_err());

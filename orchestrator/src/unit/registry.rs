@@ -17,7 +17,10 @@ pub struct Registry {
 impl Registry {
     /// An empty registry.
     pub fn empty() -> Self {
-        Self { units: BTreeMap::new(), planned: BTreeMap::new() }
+        Self {
+            units: BTreeMap::new(),
+            planned: BTreeMap::new(),
+        }
     }
 
     /// Every built-in unit: the physics units that exist and the mock units.
@@ -25,9 +28,13 @@ impl Registry {
         let mut r = Self::empty();
         r.register("mock_source", || Box::new(mock::source::Source::default()));
         r.register("mock_relay", || Box::new(mock::relay::Relay::default()));
-        r.register("mock_integrator", || Box::new(mock::integrator::Integrator::default()));
+        r.register("mock_integrator", || {
+            Box::new(mock::integrator::Integrator::default())
+        });
         r.register("mock_gain", || Box::new(mock::gain::Gain::default()));
-        r.register("mock_counter", || Box::new(mock::counter::Counter::default()));
+        r.register("mock_counter", || {
+            Box::new(mock::counter::Counter::default())
+        });
         r.register("mock_stiff", || Box::new(mock::stiff::Stiff::default()));
         r.plan(
             "cfd",

@@ -30,17 +30,51 @@ impl CoSimUnit for Counter {
             description: "counts steps".into(),
             default_step: 1e-3,
             variables: vec![
-                float_var("calls", VR_CALLS, Causality::Output, None, vec![], None, "number of steps"),
-                float_var("time", VR_TIME, Causality::Output, None, vec![], Some("s"), "time reached"),
-                float_var("gaps", VR_GAPS, Causality::Output, None, vec![], None, "steps not starting where the last ended"),
-                float_var("input", VR_INPUT, Causality::Input, Some(0.0), vec![], None, "ignored input"),
+                float_var(
+                    "calls",
+                    VR_CALLS,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    None,
+                    "number of steps",
+                ),
+                float_var(
+                    "time",
+                    VR_TIME,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    Some("s"),
+                    "time reached",
+                ),
+                float_var(
+                    "gaps",
+                    VR_GAPS,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    None,
+                    "steps not starting where the last ended",
+                ),
+                float_var(
+                    "input",
+                    VR_INPUT,
+                    Causality::Input,
+                    Some(0.0),
+                    vec![],
+                    None,
+                    "ignored input",
+                ),
             ],
         }
     }
     fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
         match vr {
             VR_INPUT => self.input = super::scalar("input", vr, values)?,
-            VR_CALLS | VR_TIME | VR_GAPS => return Err(UnitError::NotAllowed("outputs cannot be set".into())),
+            VR_CALLS | VR_TIME | VR_GAPS => {
+                return Err(UnitError::NotAllowed("outputs cannot be set".into()))
+            }
             _ => return Err(UnitError::UnknownValueReference(vr)),
         }
         Ok(())
@@ -79,14 +113,22 @@ impl CoSimUnit for Counter {
     }
     fn serialize_state(&self) -> Vec<u8> {
         let mut w = StateWriter::default();
-        w.u64(self.calls).f64(self.time).u64(self.gaps).f64(self.input);
+        w.u64(self.calls)
+            .f64(self.time)
+            .u64(self.gaps)
+            .f64(self.input);
         w.0
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);
         let (calls, time, gaps, input) = (r.u64()?, r.f64()?, r.u64()?, r.f64()?);
         r.finish()?;
-        *self = Self { calls, time, gaps, input };
+        *self = Self {
+            calls,
+            time,
+            gaps,
+            input,
+        };
         Ok(())
     }
 }

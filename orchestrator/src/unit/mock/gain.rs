@@ -18,7 +18,11 @@ pub struct Gain {
 
 impl Default for Gain {
     fn default() -> Self {
-        Self { k: 1.0, x: 0.0, rate: 0.0 }
+        Self {
+            k: 1.0,
+            x: 0.0,
+            rate: 0.0,
+        }
     }
 }
 
@@ -30,9 +34,33 @@ impl CoSimUnit for Gain {
             description: "rate = -k x".into(),
             default_step: 1e-3,
             variables: vec![
-                float_var("k", VR_K, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "decay rate"),
-                float_var("x", VR_X, Causality::Input, None, vec![], None, "state of the integrator"),
-                float_var("rate", VR_RATE, Causality::Output, None, vec![], Some("1/s"), "-k x"),
+                float_var(
+                    "k",
+                    VR_K,
+                    Causality::Parameter,
+                    Some(1.0),
+                    vec![],
+                    Some("1/s"),
+                    "decay rate",
+                ),
+                float_var(
+                    "x",
+                    VR_X,
+                    Causality::Input,
+                    None,
+                    vec![],
+                    None,
+                    "state of the integrator",
+                ),
+                float_var(
+                    "rate",
+                    VR_RATE,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    Some("1/s"),
+                    "-k x",
+                ),
             ],
         }
     }

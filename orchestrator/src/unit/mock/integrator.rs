@@ -26,8 +26,24 @@ impl CoSimUnit for Integrator {
             description: "dx/dt = rate".into(),
             default_step: 1e-3,
             variables: vec![
-                float_var("x0", VR_X0, Causality::Parameter, Some(0.0), vec![], None, "initial x"),
-                float_var("rate", VR_RATE, Causality::Input, None, vec![], Some("1/s"), "dx/dt"),
+                float_var(
+                    "x0",
+                    VR_X0,
+                    Causality::Parameter,
+                    Some(0.0),
+                    vec![],
+                    None,
+                    "initial x",
+                ),
+                float_var(
+                    "rate",
+                    VR_RATE,
+                    Causality::Input,
+                    None,
+                    vec![],
+                    Some("1/s"),
+                    "dx/dt",
+                ),
                 float_var("x", VR_X, Causality::Output, None, vec![], None, "state"),
             ],
         }

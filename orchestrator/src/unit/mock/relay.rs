@@ -33,7 +33,18 @@ pub struct Relay {
 
 impl Default for Relay {
     fn default() -> Self {
-        Self { n: 4, nz: 1, gain: 1.0, tolerance: 0.0, work: 0.0, input: vec![], solved_input: vec![], output: vec![], solves: 0.0, initialized: false }
+        Self {
+            n: 4,
+            nz: 1,
+            gain: 1.0,
+            tolerance: 0.0,
+            work: 0.0,
+            input: vec![],
+            solved_input: vec![],
+            output: vec![],
+            solves: 0.0,
+            initialized: false,
+        }
     }
 }
 
@@ -62,12 +73,60 @@ impl CoSimUnit for Relay {
             variables: vec![
                 size_var("nx", VR_N, 4, "cells along x"),
                 size_var("nz", VR_NZ, 1, "cells along z"),
-                float_var("gain", VR_GAIN, Causality::Parameter, Some(1.0), vec![], None, "output / input"),
-                float_var("input", VR_INPUT, Causality::Input, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "input field [nz, nx]"),
-                float_var("output", VR_OUTPUT, Causality::Output, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "gain * input"),
-                float_var("tolerance", VR_TOLERANCE, Causality::Parameter, Some(0.0), vec![], None, "skip when max |input change| <= tolerance (0: never skip)"),
-                float_var("solves", VR_SOLVES, Causality::Local, None, vec![], None, "number of solves so far"),
-                float_var("work", VR_WORK, Causality::Parameter, Some(0.0), vec![], None, "busy-work iterations per solve"),
+                float_var(
+                    "gain",
+                    VR_GAIN,
+                    Causality::Parameter,
+                    Some(1.0),
+                    vec![],
+                    None,
+                    "output / input",
+                ),
+                float_var(
+                    "input",
+                    VR_INPUT,
+                    Causality::Input,
+                    None,
+                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
+                    None,
+                    "input field [nz, nx]",
+                ),
+                float_var(
+                    "output",
+                    VR_OUTPUT,
+                    Causality::Output,
+                    None,
+                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
+                    None,
+                    "gain * input",
+                ),
+                float_var(
+                    "tolerance",
+                    VR_TOLERANCE,
+                    Causality::Parameter,
+                    Some(0.0),
+                    vec![],
+                    None,
+                    "skip when max |input change| <= tolerance (0: never skip)",
+                ),
+                float_var(
+                    "solves",
+                    VR_SOLVES,
+                    Causality::Local,
+                    None,
+                    vec![],
+                    None,
+                    "number of solves so far",
+                ),
+                float_var(
+                    "work",
+                    VR_WORK,
+                    Causality::Parameter,
+                    Some(0.0),
+                    vec![],
+                    None,
+                    "busy-work iterations per solve",
+                ),
             ],
         }
     }
@@ -78,7 +137,10 @@ impl CoSimUnit for Relay {
             VR_WORK => {
                 let w = scalar("work", vr, values)?;
                 if !(0.0..=1e9).contains(&w) {
-                    return Err(UnitError::InvalidValue { name: "work".into(), reason: format!("{w} outside 0..=1e9") });
+                    return Err(UnitError::InvalidValue {
+                        name: "work".into(),
+                        reason: format!("{w} outside 0..=1e9"),
+                    });
                 }
                 self.work = w;
             }
@@ -87,7 +149,12 @@ impl CoSimUnit for Relay {
                     return Err(UnitError::NotAllowed("input before initialization".into()));
                 }
                 if values.len() != self.input.len() {
-                    return Err(UnitError::WrongLength { name: "input".into(), vr, expected: self.input.len(), got: values.len() });
+                    return Err(UnitError::WrongLength {
+                        name: "input".into(),
+                        vr,
+                        expected: self.input.len(),
+                        got: values.len(),
+                    });
                 }
                 self.input.copy_from_slice(values);
             }
@@ -116,7 +183,10 @@ impl CoSimUnit for Relay {
         }
         let other = if vr == VR_N { self.nz } else { self.n };
         if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue { name: "nx/nz".into(), reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none") });
+            return Err(UnitError::InvalidValue {
+                name: "nx/nz".into(),
+                reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none"),
+            });
         }
         if vr == VR_N {
             self.n = value;
@@ -145,7 +215,12 @@ impl CoSimUnit for Relay {
     }
     fn do_step(&mut self, _t: f64, _dt: f64) -> Result<StepReport, UnitError> {
         if self.tolerance > 0.0 {
-            let change = self.input.iter().zip(&self.solved_input).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let change = self
+                .input
+                .iter()
+                .zip(&self.solved_input)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             if change <= self.tolerance {
                 return Ok(StepReport { skipped: true });
             }
@@ -155,7 +230,10 @@ impl CoSimUnit for Relay {
     }
     fn serialize_state(&self) -> Vec<u8> {
         let mut w = StateWriter::default();
-        w.f64s(&self.input).f64s(&self.solved_input).f64s(&self.output).f64(self.solves);
+        w.f64s(&self.input)
+            .f64s(&self.solved_input)
+            .f64s(&self.output)
+            .f64(self.solves);
         w.0
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {

@@ -4,9 +4,7 @@
 
 use super::state::{StateReader, StateWriter};
 use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
-use fmu_glue::{
-    Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef,
-};
+use fmu_glue::{Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_N: u32 = 0;
 const VR_OFFSET: u32 = 1;
@@ -58,10 +56,42 @@ impl CoSimUnit for Source {
             variables: vec![
                 size_var("nx", VR_N, 4, "cells along x"),
                 size_var("nz", VR_NZ, 1, "cells along z"),
-                float_var("offset", VR_OFFSET, Causality::Parameter, Some(0.0), vec![], None, "value at t = 0"),
-                float_var("rate", VR_RATE, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "growth rate"),
-                float_var("value", VR_VALUE, Causality::Output, None, vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)], None, "the published array [nz, nx]"),
-                float_var("total", VR_TOTAL, Causality::Output, None, vec![], None, "sum of value"),
+                float_var(
+                    "offset",
+                    VR_OFFSET,
+                    Causality::Parameter,
+                    Some(0.0),
+                    vec![],
+                    None,
+                    "value at t = 0",
+                ),
+                float_var(
+                    "rate",
+                    VR_RATE,
+                    Causality::Parameter,
+                    Some(1.0),
+                    vec![],
+                    Some("1/s"),
+                    "growth rate",
+                ),
+                float_var(
+                    "value",
+                    VR_VALUE,
+                    Causality::Output,
+                    None,
+                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
+                    None,
+                    "the published array [nz, nx]",
+                ),
+                float_var(
+                    "total",
+                    VR_TOTAL,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    None,
+                    "sum of value",
+                ),
             ],
         }
     }
@@ -69,7 +99,9 @@ impl CoSimUnit for Source {
         match vr {
             VR_OFFSET => self.offset = scalar("offset", vr, values)?,
             VR_RATE => self.rate = scalar("rate", vr, values)?,
-            VR_VALUE | VR_TOTAL => return Err(UnitError::NotAllowed("outputs cannot be set".into())),
+            VR_VALUE | VR_TOTAL => {
+                return Err(UnitError::NotAllowed("outputs cannot be set".into()))
+            }
             _ => return Err(UnitError::UnknownValueReference(vr)),
         }
         Ok(())
@@ -92,7 +124,10 @@ impl CoSimUnit for Source {
         }
         let other = if vr == VR_N { self.nz } else { self.n };
         if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue { name: "nx/nz".into(), reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none") });
+            return Err(UnitError::InvalidValue {
+                name: "nx/nz".into(),
+                reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none"),
+            });
         }
         if vr == VR_N {
             self.n = value;

@@ -29,7 +29,14 @@ pub struct Stiff {
 
 impl Default for Stiff {
     fn default() -> Self {
-        Self { lambda: 100.0, x0: 1.0, x: 1.0, fail_at: -1.0, safety_fraction: 0.9, steps: 0.0 }
+        Self {
+            lambda: 100.0,
+            x0: 1.0,
+            x: 1.0,
+            fail_at: -1.0,
+            safety_fraction: 0.9,
+            steps: 0.0,
+        }
     }
 }
 
@@ -41,13 +48,61 @@ impl CoSimUnit for Stiff {
             description: "explicit Euler decay, fails above 2/lambda".into(),
             default_step: 1e-3,
             variables: vec![
-                float_var("lambda", VR_LAMBDA, Causality::Parameter, Some(100.0), vec![], Some("1/s"), "decay rate"),
-                float_var("x0", VR_X0, Causality::Parameter, Some(1.0), vec![], None, "initial x"),
+                float_var(
+                    "lambda",
+                    VR_LAMBDA,
+                    Causality::Parameter,
+                    Some(100.0),
+                    vec![],
+                    Some("1/s"),
+                    "decay rate",
+                ),
+                float_var(
+                    "x0",
+                    VR_X0,
+                    Causality::Parameter,
+                    Some(1.0),
+                    vec![],
+                    None,
+                    "initial x",
+                ),
                 float_var("x", VR_X, Causality::Output, None, vec![], None, "state"),
-                float_var("max_stable_step", VR_MAX_STEP, Causality::Output, None, vec![], Some("s"), "largest stable step"),
-                float_var("fail_at", VR_FAIL_AT, Causality::Parameter, Some(-1.0), vec![], Some("s"), "steps ending after this time fail (< 0: never)"),
-                float_var("steps", VR_STEPS, Causality::Output, None, vec![], None, "accepted steps"),
-                float_var("safety_fraction", VR_SAFETY, Causality::Parameter, Some(0.9), vec![], None, "max_stable_step / (2/lambda)"),
+                float_var(
+                    "max_stable_step",
+                    VR_MAX_STEP,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    Some("s"),
+                    "largest stable step",
+                ),
+                float_var(
+                    "fail_at",
+                    VR_FAIL_AT,
+                    Causality::Parameter,
+                    Some(-1.0),
+                    vec![],
+                    Some("s"),
+                    "steps ending after this time fail (< 0: never)",
+                ),
+                float_var(
+                    "steps",
+                    VR_STEPS,
+                    Causality::Output,
+                    None,
+                    vec![],
+                    None,
+                    "accepted steps",
+                ),
+                float_var(
+                    "safety_fraction",
+                    VR_SAFETY,
+                    Causality::Parameter,
+                    Some(0.9),
+                    vec![],
+                    None,
+                    "max_stable_step / (2/lambda)",
+                ),
             ],
         }
     }
@@ -56,14 +111,19 @@ impl CoSimUnit for Stiff {
             VR_LAMBDA => {
                 let l = scalar("lambda", vr, values)?;
                 if l <= 0.0 {
-                    return Err(UnitError::InvalidValue { name: "lambda".into(), reason: "must be > 0".into() });
+                    return Err(UnitError::InvalidValue {
+                        name: "lambda".into(),
+                        reason: "must be > 0".into(),
+                    });
                 }
                 self.lambda = l;
             }
             VR_X0 => self.x0 = scalar("x0", vr, values)?,
             VR_FAIL_AT => self.fail_at = scalar("fail_at", vr, values)?,
             VR_SAFETY => self.safety_fraction = scalar("safety_fraction", vr, values)?,
-            VR_X | VR_MAX_STEP | VR_STEPS => return Err(UnitError::NotAllowed("outputs cannot be set".into())),
+            VR_X | VR_MAX_STEP | VR_STEPS => {
+                return Err(UnitError::NotAllowed("outputs cannot be set".into()))
+            }
             _ => return Err(UnitError::UnknownValueReference(vr)),
         }
         Ok(())
@@ -73,7 +133,12 @@ impl CoSimUnit for Stiff {
             VR_LAMBDA => copy_out("lambda", vr, &[self.lambda], out),
             VR_X0 => copy_out("x0", vr, &[self.x0], out),
             VR_X => copy_out("x", vr, &[self.x], out),
-            VR_MAX_STEP => copy_out("max_stable_step", vr, &[self.safety_fraction * 2.0 / self.lambda], out),
+            VR_MAX_STEP => copy_out(
+                "max_stable_step",
+                vr,
+                &[self.safety_fraction * 2.0 / self.lambda],
+                out,
+            ),
             VR_FAIL_AT => copy_out("fail_at", vr, &[self.fail_at], out),
             VR_STEPS => copy_out("steps", vr, &[self.steps], out),
             VR_SAFETY => copy_out("safety_fraction", vr, &[self.safety_fraction], out),
@@ -95,7 +160,10 @@ impl CoSimUnit for Stiff {
     }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
         if self.fail_at >= 0.0 && t + dt > self.fail_at {
-            return Err(UnitError::StepFailed(format!("asked to fail after t = {} s", self.fail_at)));
+            return Err(UnitError::StepFailed(format!(
+                "asked to fail after t = {} s",
+                self.fail_at
+            )));
         }
         if dt > 2.0 / self.lambda {
             return Err(UnitError::StepFailed(format!(
