@@ -1,16 +1,194 @@
-//! `cargo xtask fmus`: build and zip every FMU (placeholder, see issue 4).
+//! `cargo xtask fmus`: build every FMU in release and zip it into
+//! `<target>/fmus/<name>.fmu`; `fmpy_checks`: validate and simulate each one
+//! with fmpy and compare with the native model (issue 4).
+//!
+//! An FMU is: `modelDescription.xml` (printed by the crate's describe
+//! binary from the unit's variable table), `binaries/x86_64-linux/<id>.so`
+//! (the crate's cdylib example, the only place `export_fmu!` is invoked) and
+//! `documentation/index.html` (same table). `decay` is the glue's reference
+//! unit with an exact solution; it proves the FMI path independently of the
+//! physics.
 
-use anyhow::Result;
-use std::path::PathBuf;
+use crate::util::{cargo, root, run_cmd};
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-/// Builds every FMU into target/fmus/<name>.fmu and returns their paths.
-pub fn build_all() -> Result<Vec<PathBuf>> {
-    eprintln!("xtask: no FMUs are packaged yet");
-    Ok(Vec::new())
+/// One FMU: model identifier (= .fmu and .so name), the cargo package, the
+/// built library's file name and the describe program.
+struct FmuSpec {
+    id: &'static str,
+    package: &'static str,
+    /// Path of the cdylib below `<target>/release`.
+    library: &'static str,
+    /// Path of the describe binary below `<target>/release`.
+    describe: &'static str,
 }
 
-/// Runs fmpy validation and simulation checks on every FMU.
+const FMUS: &[FmuSpec] = &[
+    FmuSpec {
+        id: "decay",
+        package: "fmu-glue",
+        library: "examples/libdecay.so",
+        describe: "examples/decay_describe",
+    },
+    FmuSpec {
+        id: "electrostatics",
+        package: "fmu-electrostatics",
+        library: "examples/libelectrostatics_fmu.so",
+        describe: "describe-electrostatics",
+    },
+    FmuSpec {
+        id: "tribocharging",
+        package: "fmu-tribocharging",
+        library: "examples/libtribocharging_fmu.so",
+        describe: "describe-tribocharging",
+    },
+];
+
+/// The cargo target directory (CARGO_TARGET_DIR, relative to the workspace
+/// root if relative; default `<root>/target`).
+pub fn target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) if !d.is_empty() => {
+            let d = PathBuf::from(d);
+            if d.is_absolute() {
+                d
+            } else {
+                root().join(d)
+            }
+        }
+        _ => root().join("target"),
+    }
+}
+
+fn describe(program: &Path, arg: Option<&str>) -> Result<String> {
+    let mut cmd = Command::new(program);
+    if let Some(a) = arg {
+        cmd.arg(a);
+    }
+    let out = cmd
+        .output()
+        .with_context(|| format!("could not run {}", program.display()))?;
+    if !out.status.success() {
+        bail!(
+            "{} {} failed: {}",
+            program.display(),
+            arg.unwrap_or(""),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    String::from_utf8(out.stdout).context("describe output is not UTF-8")
+}
+
+fn zip_fmu(path: &Path, xml: &str, library: &Path, id: &str, html: &str) -> Result<()> {
+    use zip::write::SimpleFileOptions;
+    let so = std::fs::read(library).with_context(|| format!("reading {}", library.display()))?;
+    let tmp = path.with_extension("fmu.partial");
+    let file =
+        std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("modelDescription.xml", opts)?;
+    zip.write_all(xml.as_bytes())?;
+    zip.start_file(
+        format!("binaries/x86_64-linux/{id}.so"),
+        opts.unix_permissions(0o755),
+    )?;
+    zip.write_all(&so)?;
+    zip.start_file("documentation/index.html", opts)?;
+    zip.write_all(html.as_bytes())?;
+    zip.finish()?;
+    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
+    Ok(())
+}
+
+/// Builds every FMU into `<target>/fmus/<name>.fmu` and returns their paths.
+pub fn build_all() -> Result<Vec<PathBuf>> {
+    run_cmd(cargo().args([
+        "build",
+        "--release",
+        "-p",
+        "fmu-glue",
+        "--example",
+        "decay",
+        "--example",
+        "decay_describe",
+    ]))?;
+    run_cmd(cargo().args([
+        "build",
+        "--release",
+        "-p",
+        "fmu-electrostatics",
+        "-p",
+        "fmu-tribocharging",
+        "--examples",
+        "--bins",
+    ]))?;
+    let release = target_dir().join("release");
+    let out_dir = target_dir().join("fmus");
+    std::fs::create_dir_all(&out_dir)?;
+    let mut paths = Vec::new();
+    for spec in FMUS {
+        let program = release.join(spec.describe);
+        let xml = describe(&program, None)?;
+        let html = describe(&program, Some("--html"))?;
+        let needle = format!("modelIdentifier=\"{}\"", spec.id);
+        if !xml.contains(&needle) {
+            bail!("{}: modelDescription.xml lacks {needle}", spec.package);
+        }
+        let path = out_dir.join(format!("{}.fmu", spec.id));
+        zip_fmu(&path, &xml, &release.join(spec.library), spec.id, &html)
+            .with_context(|| format!("packaging {}", path.display()))?;
+        eprintln!("xtask: packaged {}", path.display());
+        paths.push(path);
+    }
+    Ok(paths)
+}
+
+/// Creates (once) the fmpy virtual environment; returns its python.
+fn fmpy_venv() -> Result<PathBuf> {
+    let requirements = root().join("tests/fmpy/requirements.txt");
+    let venv = target_dir().join("fmpy-venv");
+    let python = venv.join("bin/python");
+    let stamp = venv.join("requirements.installed");
+    let wanted = std::fs::read_to_string(&requirements)
+        .with_context(|| format!("reading {}", requirements.display()))?;
+    if python.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(&wanted) {
+        return Ok(python);
+    }
+    run_cmd(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
+    run_cmd(
+        Command::new(&python)
+            .args(["-m", "pip", "install", "--quiet", "-r"])
+            .arg(&requirements),
+    )?;
+    std::fs::write(&stamp, wanted)?;
+    Ok(python)
+}
+
+/// Runs fmpy validation and a simulation checked against the native model
+/// (to 1e-12) on every FMU; fails on the first problem.
 pub fn fmpy_checks() -> Result<()> {
-    eprintln!("xtask: no fmpy checks yet");
+    let python = fmpy_venv()?;
+    let release = target_dir().join("release");
+    let out_dir = target_dir().join("fmus");
+    for spec in FMUS {
+        let fmu = out_dir.join(format!("{}.fmu", spec.id));
+        if !fmu.exists() {
+            bail!("{} is missing: run `cargo xtask fmus` first", fmu.display());
+        }
+        let reference = describe(&release.join(spec.describe), Some("--reference"))?;
+        let ref_path = out_dir.join(format!("{}.reference.json", spec.id));
+        std::fs::write(&ref_path, reference)?;
+        run_cmd(
+            Command::new(&python)
+                .arg(root().join("tests/fmpy/check_fmu.py"))
+                .arg(&fmu)
+                .arg(&ref_path),
+        )
+        .with_context(|| format!("fmpy check of {}", fmu.display()))?;
+    }
     Ok(())
 }

@@ -384,7 +384,7 @@ pub unsafe fn enter_initialization_mode<U: CoSimUnit + 'static>(
 ) -> c::fmi3Status {
     unsafe {
         with::<U, _>(instance, "fmi3EnterInitializationMode", |i| {
-            if stop_time_defined && !(stop_time >= start_time) {
+            if stop_time_defined && (stop_time.is_nan() || stop_time < start_time) {
                 return Err(format!(
                     "stop time {stop_time} is before start time {start_time}"
                 ));
@@ -429,7 +429,8 @@ pub unsafe fn do_step<U: CoSimUnit + 'static>(
                 *last_successful_time = i.core.time();
             }
             if skipped {
-                i.logger.event("fmi3DoStep: inputs unchanged, solve skipped");
+                i.logger
+                    .event("fmi3DoStep: inputs unchanged, solve skipped");
             }
             Ok(())
         })

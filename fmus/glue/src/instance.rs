@@ -59,9 +59,17 @@ pub struct SavedState {
 }
 
 /// Prefix of a serialized FMU state; followed by the token length (u32 LE),
-/// the instantiation token, the machine state byte, the time (f64 LE) and the
-/// unit's bytes.
+/// the instantiation token, the machine state byte, the time (f64 LE), the
+/// unit's byte count (u64 LE), its FNV-1a checksum (u64 LE) and the unit's
+/// bytes.
 const MAGIC: &[u8; 8] = b"TBFMUST1";
+
+/// 64-bit FNV-1a hash (detects truncated or corrupted serialized states).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
 
 /// The call was refused; the message says why.
 pub type CallResult<T> = Result<T, String>;
@@ -258,7 +266,9 @@ impl<U: CoSimUnit> Instance<U> {
             if v.causality == Causality::Independent {
                 out[0] = self.time;
             } else {
-                self.unit.get_float64(v.vr, out).map_err(|e| e.to_string())?;
+                self.unit
+                    .get_float64(v.vr, out)
+                    .map_err(|e| e.to_string())?;
             }
             offset += len;
         }
@@ -308,11 +318,11 @@ impl<U: CoSimUnit> Instance<U> {
         let plan = self.plan(vrs, VarType::UInt64, values.len(), true)?;
         for (k, &(i, _)) in plan.iter().enumerate() {
             let v = &self.info.variables[i];
-            let sizes_arrays = self.info.variables.iter().any(|w| {
-                w.dimensions
-                    .iter()
-                    .any(|d| *d == Dimension::Structural(v.vr))
-            });
+            let sizes_arrays = self
+                .info
+                .variables
+                .iter()
+                .any(|w| w.dimensions.contains(&Dimension::Structural(v.vr)));
             if sizes_arrays && values[k] == 0 {
                 return Err(format!("'{}' sizes arrays and must be > 0", v.name));
             }
@@ -378,10 +388,7 @@ impl<U: CoSimUnit> Instance<U> {
 
     /// fmi3EnterInitializationMode.
     pub fn enter_initialization_mode(&mut self, start_time: f64) -> CallResult<()> {
-        self.expect_state(
-            "fmi3EnterInitializationMode",
-            &[MachineState::Instantiated],
-        )?;
+        self.expect_state("fmi3EnterInitializationMode", &[MachineState::Instantiated])?;
         if !start_time.is_finite() {
             return Err(format!("start time {start_time} is not finite"));
         }
@@ -468,6 +475,8 @@ impl<U: CoSimUnit> Instance<U> {
         out.extend_from_slice(token);
         out.push(saved.machine.to_byte());
         out.extend_from_slice(&saved.time.to_le_bytes());
+        out.extend_from_slice(&(saved.unit.len() as u64).to_le_bytes());
+        out.extend_from_slice(&fnv1a(&saved.unit).to_le_bytes());
         out.extend_from_slice(&saved.unit);
         out
     }
@@ -484,20 +493,31 @@ impl<U: CoSimUnit> Instance<U> {
         }
         let (len, rest) = rest.split_at(4);
         let len = u32::from_le_bytes(len.try_into().expect("4 bytes")) as usize;
-        if rest.len() < len + 9 {
+        if rest.len() < len + 25 {
             return Err(bad("truncated"));
         }
         let (token, rest) = rest.split_at(len);
         if token != self.info.instantiation_token.as_bytes() {
-            return Err(bad("it belongs to another model (instantiation token differs)"));
+            return Err(bad(
+                "it belongs to another model (instantiation token differs)",
+            ));
         }
         let machine =
             MachineState::from_byte(rest[0]).ok_or_else(|| bad("unknown machine state"))?;
         let time = f64::from_le_bytes(rest[1..9].try_into().expect("8 bytes"));
+        let n = u64::from_le_bytes(rest[9..17].try_into().expect("8 bytes"));
+        let sum = u64::from_le_bytes(rest[17..25].try_into().expect("8 bytes"));
+        let unit = &rest[25..];
+        if unit.len() as u64 != n {
+            return Err(bad("truncated or padded (byte count differs)"));
+        }
+        if fnv1a(unit) != sum {
+            return Err(bad("corrupted (checksum differs)"));
+        }
         Ok(SavedState {
             machine,
             time,
-            unit: rest[9..].to_vec(),
+            unit: unit.to_vec(),
         })
     }
 }

@@ -11,8 +11,9 @@
 //! - [`reference`]: a small exact unit ([`reference::Decay`]) that proves the
 //!   C API, the XML, the packaging and the fmpy path independently of the
 //!   physics.
-//! - [`error`]: [`UnitError`].
+//! - [`error`]: the [`UnitError`] enum.
 
+pub mod describe;
 pub mod error;
 pub mod export;
 pub mod ffi;
@@ -20,6 +21,7 @@ pub mod instance;
 pub mod logger;
 pub mod model_description;
 pub mod reference;
+pub mod scenario;
 pub mod si_unit;
 pub mod state_bytes;
 pub mod unit;
@@ -36,15 +38,5 @@ pub use variable::{
     Causality, Dimension, Initial, Start, ValueRef, VarType, Variability, Variable,
 };
 
-/// Entry point of an FMU crate's `describe` binary: prints the
-/// modelDescription.xml of `U` (its default instance) for the shared library
-/// `model_identifier`, or exits with status 1 and the reason.
-pub fn describe_main<U: CoSimUnit + Default>(model_identifier: &str) {
-    match model_description_xml(&U::default().info(), model_identifier) {
-        Ok(xml) => println!("{xml}"),
-        Err(e) => {
-            eprintln!("modelDescription.xml for '{model_identifier}': {e}");
-            std::process::exit(1);
-        }
-    }
-}
+pub use describe::{describe_main, documentation_html};
+pub use scenario::Scenario;

@@ -5,8 +5,14 @@ use std::ffi::CString;
 
 /// Log categories declared in modelDescription.xml: (name, description).
 pub const CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusError", "Calls that return fmi3Error, with the reason"),
-    ("logEvents", "Life-cycle calls and steps (only when logging is on)"),
+    (
+        "logStatusError",
+        "Calls that return fmi3Error, with the reason",
+    ),
+    (
+        "logEvents",
+        "Life-cycle calls and steps (only when logging is on)",
+    ),
 ];
 
 /// Where an instance's messages go. Errors are always reported when a
@@ -52,7 +58,14 @@ impl Logger {
             let message = c_string(message);
             // SAFETY: the importer gave this callback for this purpose; the
             // strings live until it returns.
-            unsafe { cb(self.environment, status, category.as_ptr(), message.as_ptr()) };
+            unsafe {
+                cb(
+                    self.environment,
+                    status,
+                    category.as_ptr(),
+                    message.as_ptr(),
+                )
+            };
         }
     }
 

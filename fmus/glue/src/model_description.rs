@@ -66,7 +66,10 @@ pub fn validate_info(info: &UnitInfo) -> Result<(), DescriptionError> {
             return Err(var_err(&v.name, "duplicate name"));
         }
         if !vrs.insert(v.vr) {
-            return Err(var_err(&v.name, format!("duplicate value reference {}", v.vr)));
+            return Err(var_err(
+                &v.name,
+                format!("duplicate value reference {}", v.vr),
+            ));
         }
         if let Some(u) = &v.unit {
             parse_si_unit(u).map_err(|e| var_err(&v.name, e.to_string()))?;
@@ -98,7 +101,10 @@ pub fn validate_info(info: &UnitInfo) -> Result<(), DescriptionError> {
                     return Err(var_err(&v.name, "structural parameters are scalar UInt64"));
                 }
                 if !matches!(v.variability, Variability::Fixed | Variability::Tunable) {
-                    return Err(var_err(&v.name, "structural parameters are fixed or tunable"));
+                    return Err(var_err(
+                        &v.name,
+                        "structural parameters are fixed or tunable",
+                    ));
                 }
                 if v.initial != Some(Initial::Exact) {
                     return Err(var_err(&v.name, "structural parameters have initial=exact"));
@@ -297,6 +303,16 @@ pub fn model_description(
         .map(|u| {
             let e = parse_si_unit(u).map_err(|e| DescriptionError::Table(e.to_string()))?;
             let nz = |x: i32| (x != 0).then_some(x);
+            // fmi-schema 0.8 spells the ampere and kelvin exponents "a" and
+            // "k" (the FMI 3.0 schema: "A" and "K"), and parses strictly, so
+            // neither spelling works for both fmpy and the `fmi` crate: such
+            // units are declared by name only (allowed by the schema).
+            if e.a != 0 || e.k != 0 {
+                return Ok(s::Fmi3Unit {
+                    name: u.clone(),
+                    ..Default::default()
+                });
+            }
             Ok(s::Fmi3Unit {
                 name: u.clone(),
                 base_unit: Some(s::BaseUnit {
@@ -429,9 +445,8 @@ pub fn model_description(
         unit_definitions: (!unit_definitions.is_empty()).then_some(s::UnitDefinitions {
             units: unit_definitions,
         }),
-        type_definitions: (!type_definitions.is_empty()).then_some(s::TypeDefinitions {
-            type_definitions,
-        }),
+        type_definitions: (!type_definitions.is_empty())
+            .then_some(s::TypeDefinitions { type_definitions }),
         log_categories: Some(s::LogCategories {
             categories: crate::logger::CATEGORIES
                 .iter()

@@ -8,7 +8,7 @@
 use crate::error::UnitError;
 use crate::state_bytes::{StateReader, StateWriter};
 use crate::unit::{CoSimUnit, StepReport, UnitInfo};
-use crate::variable::{Dimension, ValueRef, VarType, Variable, Variability};
+use crate::variable::{Dimension, ValueRef, VarType, Variability, Variable};
 
 /// Value references of [`Decay`].
 pub mod vr {
@@ -124,12 +124,7 @@ impl CoSimUnit for Decay {
                 Variable::input(vr::U, "u", vec![0.0], None, vec![n], "Target values"),
                 Variable::output(vr::X, "x", None, vec![n], "Relaxing values"),
                 Variable::output(vr::X_SUM, "x_sum", None, vec![], "Sum of x"),
-                Variable::discrete_output(
-                    vr::STEPS,
-                    "steps",
-                    VarType::UInt64,
-                    "Steps taken",
-                ),
+                Variable::discrete_output(vr::STEPS, "steps", VarType::UInt64, "Steps taken"),
                 Variable::discrete_output(
                     vr::SKIPPED,
                     "skipped",
@@ -309,5 +304,15 @@ impl CoSimUnit for Decay {
             panic_on_step,
         };
         Ok(())
+    }
+}
+
+/// The fmpy check of the reference FMU: non-default rate, mixed targets.
+pub fn fmpy_scenario() -> crate::scenario::Scenario {
+    crate::scenario::Scenario {
+        step: 0.05,
+        steps: 20,
+        parameters: vec![("k".into(), 3.5), ("x0".into(), -0.25)],
+        inputs: vec![("u".into(), vec![1.0, -2.0, 0.125])],
     }
 }

@@ -151,7 +151,10 @@ mod tests {
             parse_si_unit("m2/s2").unwrap(),
             BaseExponents::new(0, 2, -2, 0)
         );
-        assert_eq!(parse_si_unit("1/s").unwrap(), BaseExponents::new(0, 0, -1, 0));
+        assert_eq!(
+            parse_si_unit("1/s").unwrap(),
+            BaseExponents::new(0, 0, -1, 0)
+        );
         // F/m (permittivity) = kg-1 m-3 s4 A2; N/m3 = kg m-2 s-2.
         assert_eq!(
             parse_si_unit("F/m").unwrap(),
