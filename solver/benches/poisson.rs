@@ -1,7 +1,7 @@
 //! Poisson benchmark: multigrid vs faer sparse Cholesky vs CG (issue 2).
 //!
 //! Run with `cargo xtask bench poisson` (or `cargo bench -p solver --bench poisson`;
-//! pass `-- --quick` to stop at 256^2). Prints tables; every time is the best of
+//! pass `-- --quick` to stop at 256^2, `-- --sizes 512,1024` for chosen grids). Prints tables; every time is the best of
 //! several repetitions on the same machine in the same run, and every multigrid
 //! cost is also given in "sweep equivalents": solve time divided by the time of
 //! one red-black Gauss-Seidel sweep of the fine grid, measured here.
@@ -24,16 +24,48 @@ use solver::{Boundaries, Field, Geometry, Grid};
 use std::f64::consts::PI;
 use std::time::Instant;
 
-/// Best wall time [s] of `f` over repetitions lasting at least `budget` seconds
-/// in total (at least `min_reps`, at most 50 repetitions).
+/// CPU time [s] consumed by this thread (Linux `CLOCK_THREAD_CPUTIME_ID`):
+/// unlike wall time it does not count the time other processes on a shared
+/// machine hold the core. Everything timed here runs on this one thread.
+#[cfg(target_os = "linux")]
+fn thread_seconds() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        tv_sec: i64,
+        tv_nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux).
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// Elsewhere: wall time since the first call.
+#[cfg(not(target_os = "linux"))]
+fn thread_seconds() -> f64 {
+    use std::sync::OnceLock;
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_secs_f64()
+}
+
+/// Best time [s] of `f` over repetitions lasting at least `budget` seconds in
+/// total (at least `min_reps`, at most 50 repetitions).
 fn best_time(budget: f64, min_reps: usize, mut f: impl FnMut()) -> f64 {
     let mut best = f64::INFINITY;
     let start = Instant::now();
     let mut reps = 0;
     while reps < min_reps || (start.elapsed().as_secs_f64() < budget && reps < 50) {
-        let t = Instant::now();
+        let t = thread_seconds();
         f();
-        best = best.min(t.elapsed().as_secs_f64());
+        best = best.min(thread_seconds() - t);
         reps += 1;
     }
     best
@@ -105,18 +137,29 @@ fn manufactured_source(x: f64, z: f64) -> f64 {
 }
 
 fn main() {
-    let quick = std::env::args().any(|a| a == "--quick");
+    let args: Vec<String> = std::env::args().collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    // `--sizes 128,512` runs only those grids.
+    let chosen: Option<Vec<usize>> = args
+        .iter()
+        .position(|a| a == "--sizes")
+        .and_then(|i| args.get(i + 1))
+        .map(|list| {
+            list.split(',')
+                .filter_map(|v| v.trim().parse().ok())
+                .collect()
+        });
     // Compare single-threaded codes: multigrid runs on one core.
     faer::set_global_parallelism(faer::Par::Seq);
-    let sizes: &[usize] = if quick {
-        &[64, 128, 256]
-    } else {
-        &[64, 128, 256, 512, 1024]
+    let sizes: Vec<usize> = match chosen {
+        Some(v) => v,
+        None if quick => vec![64, 128, 256],
+        None => vec![64, 128, 256, 512, 1024],
     };
     let cg_cap = 4000;
     println!("Poisson benchmark (planar unit square, u = 0 on walls, from zero to 1e-8 relative residual)");
     println!(
-        "times: best of repeated runs [ms]; sweq = time / one red-black GS sweep of the fine grid"
+        "times: thread CPU time, best of repeated runs [ms]; sweq = time / one red-black GS sweep of the fine grid"
     );
     println!("MG = V(2,2) cycles (the default), MG1 = V(1,1), PCG = CG preconditioned by one symmetric V(2,2)");
     println!("faer = sparse Cholesky, sequential: analyse + factor + solve (and the solve alone, factor reused)");
@@ -132,7 +175,7 @@ fn main() {
     );
     let mut fmg_rows = Vec::new();
     let mut jump_rows = Vec::new();
-    for &n in sizes {
+    for &n in &sizes {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
         let f = Field::from_fn_cells(&g, manufactured_source);
@@ -230,6 +273,9 @@ fn main() {
         let e_alg = rel_diff(&xf, &xd);
         let mut r = vec![0.0; cells];
         op.residual(&xf, &b, &mut r);
+        // F-cycle solve to 1e-8: FMG, then V-cycles.
+        let (t_fsolve, s_fsolve) = time_solve(&mut fmg, &op, &b, &opts(100), budget);
+        let s_fsolve = s_fsolve.unwrap();
         fmg_rows.push((
             n,
             t_fmg,
@@ -238,6 +284,9 @@ fn main() {
             e_disc,
             e_alg,
             norm2(&r) / norm2(&b),
+            t_fsolve,
+            s_fsolve.iterations,
+            t_fsolve / sweep,
         ));
 
         // Convergence factors: constant eps vs a 5:1 jump at a bed surface.
@@ -265,6 +314,13 @@ fn main() {
                 row.push(last_ratio(&m));
                 row.push(s.iterations as f64);
             }
+            let mut xj = vec![0.0; cells];
+            let s = Cg::with_multigrid(MultigridConfig::default())
+                .solve(&opj, &bj, &mut xj, &opts(100))
+                .unwrap();
+            row.push(s.convergence_factor());
+            row.push(f64::NAN);
+            row.push(s.iterations as f64);
         }
         jump_rows.push(row);
     }
@@ -272,12 +328,22 @@ fn main() {
     println!();
     println!("Full multigrid (one F-cycle pass from the coarsest grid, V(2,2) per level), error vs the manufactured solution");
     println!(
-        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10}",
-        "n", "FMG ms", "sweq", "|e_FMG|", "|e_disc|", "ratio", "|u-u_h|", "resid"
+        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10} | {:>9} {:>4} {:>5}",
+        "n",
+        "FMG ms",
+        "sweq",
+        "|e_FMG|",
+        "|e_disc|",
+        "ratio",
+        "|u-u_h|",
+        "resid",
+        "F-solve",
+        "it",
+        "sweq"
     );
-    for (n, t, sweq, e_fmg, e_disc, e_alg, res) in fmg_rows {
+    for (n, t, sweq, e_fmg, e_disc, e_alg, res, t_fs, it_fs, sweq_fs) in fmg_rows {
         println!(
-            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e}",
+            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e} | {:>9.2} {:>4} {:>5.1}",
             format!("{n}^2"),
             t * 1e3,
             sweq,
@@ -285,35 +351,51 @@ fn main() {
             e_disc,
             e_fmg / e_disc,
             e_alg,
-            res
+            res,
+            t_fs * 1e3,
+            it_fs,
+            sweq_fs
         );
     }
     println!("(|e| relative L2 errors: e_FMG of the FMG result, e_disc of the exact discrete solution (faer);");
-    println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG)");
+    println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG;");
+    println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents)");
     println!();
     println!("Convergence factor per V-cycle, constant eps vs 5:1 jump at z = 0.4 (walls u = 0, inlet/outlet zero gradient)");
     println!("mean = (r_final / r_0)^(1/cycles) to 1e-8; last = residual ratio of the last cycle (asymptotic)");
     println!(
-        "{:>6} | {:>20} {:>20} | {:>20} {:>20}",
-        "n", "const V(2,2)", "const V(1,1)", "5:1 jump V(2,2)", "5:1 jump V(1,1)"
+        "{:>6} | {:>20} {:>20} {:>14} | {:>20} {:>20} {:>14}",
+        "n",
+        "const V(2,2)",
+        "const V(1,1)",
+        "const PCG",
+        "5:1 jump V(2,2)",
+        "5:1 jump V(1,1)",
+        "5:1 jump PCG"
     );
     for row in jump_rows {
         let cell = |j: usize| {
-            format!(
-                "{:.3} / {:.3} ({:>2})",
-                row[j],
-                row[j + 1],
-                row[j + 2] as usize
-            )
+            if row[j + 1].is_nan() {
+                format!("{:.3} ({:>2})", row[j], row[j + 2] as usize)
+            } else {
+                format!(
+                    "{:.3} / {:.3} ({:>2})",
+                    row[j],
+                    row[j + 1],
+                    row[j + 2] as usize
+                )
+            }
         };
         println!(
-            "{:>6} | {:>20} {:>20} | {:>20} {:>20}",
+            "{:>6} | {:>20} {:>20} {:>14} | {:>20} {:>20} {:>14}",
             format!("{}^2", row[0] as usize),
             cell(1),
             cell(4),
             cell(7),
-            cell(10)
+            cell(10),
+            cell(13),
+            cell(16)
         );
     }
-    println!("(entries: mean / last (cycles))");
+    println!("(entries: mean / last (cycles); PCG: mean reduction per iteration, each one symmetric V(2,2) cycle)");
 }

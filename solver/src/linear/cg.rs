@@ -59,10 +59,14 @@ impl LinearSolver for Cg {
             return Ok(stats);
         }
         let mut z = vec![0.0; n];
+        if let Some(mg) = self.preconditioner.as_mut() {
+            // One operator for the whole solve: check it once, not every iteration.
+            mg.prepare_for(op)?;
+        }
         let precondition =
             |pc: &mut Option<Multigrid>, r: &[f64], z: &mut [f64]| -> Result<(), SolverError> {
                 match pc {
-                    Some(mg) => mg.precondition(op, r, z),
+                    Some(mg) => mg.apply_preconditioner(r, z),
                     None => {
                         z.copy_from_slice(r);
                         Ok(())

@@ -4,6 +4,20 @@
 //! every model takes a `Backend` (or a `Box<dyn LinearSolver>`) and calls
 //! [`LinearSolver::solve`]. Residuals are measured in the 2-norm, relative to
 //! the norm of the right-hand side.
+//!
+//! - [`multigrid::Multigrid`]: geometric multigrid, V-cycles or FMG then
+//!   V-cycles ([`multigrid::Cycle`]); O(N). Keeps its hierarchy between solves
+//!   of the same operator.
+//! - [`cg::Cg`]: conjugate gradients, plain or preconditioned by one symmetric
+//!   multigrid V-cycle (the most robust choice for strongly varying coefficients).
+//! - [`direct::Direct`]: faer sparse Cholesky of the same assembled matrix, the
+//!   reference; keeps its factorisation between solves of the same operator.
+//!
+//! Every backend rejects a right-hand side or initial guess of the wrong length
+//! or with NaN/infinity, and reports [`SolverError::NotConverged`] instead of
+//! returning an unconverged result. A singular (pure-Neumann, see
+//! [`is_singular`]) operator is solved up to a constant by multigrid (zero-mean
+//! solution of the mean-free right-hand side) and rejected by the direct backend.
 
 pub mod cg;
 pub mod direct;

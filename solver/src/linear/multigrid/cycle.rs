@@ -5,8 +5,8 @@
 
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
-use super::smoother::sweep;
-use super::transfer::{prolong, restrict, Transfer};
+use super::smoother::{sweep_step, sweep_steps};
+use super::transfer::{prolong, prolong_row, restrict, restrict_row, Transfer};
 
 /// Smoothing of a cycle.
 #[derive(Debug, Clone, Copy)]
@@ -38,7 +38,7 @@ impl Smoothing {
 /// as fast per cycle for the cell-centred transfers used here).
 pub(crate) fn v_cycle(
     levels: &mut [Level],
-    transfers: &[Transfer],
+    transfers: &mut [Transfer],
     coarsest: &mut CoarsestSolver,
     smoothing: Smoothing,
 ) {
@@ -49,18 +49,36 @@ pub(crate) fn v_cycle(
         coarsest.solve(fine);
         return;
     }
-    for _ in 0..smoothing.pre {
-        sweep(fine, true);
-    }
+    let (transfer, coarser) = transfers
+        .split_first_mut()
+        .expect("one transfer per level pair");
     let coarse = &mut rest[0];
-    // After a forward sweep the black residuals vanish: restrict the red ones only.
-    let red_only = smoothing.pre > 0;
-    restrict(fine, coarse, &transfers[0], true, red_only);
+    // Pre-smoothing and residual restriction in one pass over the fine level:
+    // row k is restricted as soon as rows k - 1 ..= k + 1 are final. After a
+    // forward sweep the black residuals vanish: restrict the red ones only.
+    let pre = smoothing.pre;
+    let red_only = pre > 0;
+    coarse.f.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..fine.nz + 2 * pre {
+        sweep_step(fine, true, pre, j);
+        if let Some(k) = j.checked_sub(2 * pre) {
+            restrict_row(fine, coarse, transfer, k, true, red_only);
+        }
+    }
     coarse.u.iter_mut().for_each(|v| *v = 0.0);
-    v_cycle(rest, &transfers[1..], coarsest, smoothing);
-    prolong(&rest[0], fine, &transfers[0], true);
-    for _ in 0..smoothing.post {
-        sweep(fine, !smoothing.symmetric);
+    v_cycle(rest, coarser, coarsest, smoothing);
+    // Prolongation and post-smoothing in one pass: row k is corrected one step
+    // before the first sweep relaxes row k - 1.
+    let post = smoothing.post;
+    let forward = !smoothing.symmetric;
+    let steps = sweep_steps(fine, post);
+    for j in 0..fine.nz.max(steps + 1) {
+        if j < fine.nz {
+            prolong_row(&rest[0], fine, transfer, j, true);
+        }
+        if j >= 1 && j - 1 < steps {
+            sweep_step(fine, forward, post, j - 1);
+        }
     }
 }
 
@@ -71,19 +89,19 @@ pub(crate) fn v_cycle(
 /// discretisation error at the cost of about one and a half V-cycles.
 pub(crate) fn full_multigrid(
     levels: &mut [Level],
-    transfers: &[Transfer],
+    transfers: &mut [Transfer],
     coarsest: &mut CoarsestSolver,
     smoothing: Smoothing,
 ) {
     let n = levels.len();
     for l in 0..n - 1 {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        restrict(fine, &mut rest[0], &transfers[l], false, false);
+        restrict(fine, &mut rest[0], &mut transfers[l], false, false);
     }
     coarsest.solve(&mut levels[n - 1]);
     for l in (0..n - 1).rev() {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        prolong(&rest[0], fine, &transfers[l], false);
-        v_cycle(&mut levels[l..], &transfers[l..], coarsest, smoothing);
+        prolong(&rest[0], fine, &mut transfers[l], false);
+        v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, smoothing);
     }
 }

@@ -1,16 +1,27 @@
 //! Geometric multigrid for the cell-centred diffusion operator.
 //!
-//! - [`hierarchy`]: levels, coarsening of any grid size (`n -> ceil(n/2)`,
-//!   semi-coarsening of one-cell directions) and the coarse operators
-//!   (series/parallel combination of the fine transmissibilities).
-//! - [`smoother`]: red-black Gauss-Seidel.
-//! - [`transfer`]: bilinear prolongation and its transpose as restriction.
-//! - [`cycle`]: the V-cycle and full multigrid (FMG).
-//! - [`coarsest`]: dense Cholesky on the coarsest level.
+//! - `hierarchy`: levels, coarsening of any grid size (`n -> ceil(n/2)`, the
+//!   last cell unpaired for odd `n`; semi-coarsening of one-cell directions and
+//!   of the short direction of anisotropic cells) and the coarse operators
+//!   (series/parallel combination of the fine transmissibilities, so a
+//!   coefficient jump is averaged harmonically; a non-flux diagonal term such as
+//!   `V / dt` is summed).
+//! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory.
+//! - `transfer`: bilinear prolongation and its transpose as restriction.
+//! - `cycle`: the V-cycle and full multigrid (FMG).
+//! - `coarsest`: dense Cholesky on the coarsest level (at most
+//!   [`MultigridConfig::coarsest_cells`] cells).
+//!
+//! Measured (tests/linear_solvers.rs, `cargo xtask bench poisson`): about 0.09
+//! residual reduction per V(2,2) cycle for a constant coefficient and 0.12 to
+//! 0.21 with a 5:1 jump across a bed surface, independent of the grid size
+//! (grows slowly with it for the jump); one FMG pass is within the
+//! discretisation error.
 //!
 //! The hierarchy is built on the first solve and kept while the operator stays
-//! the same (checked on every solve by comparing the stencil, about the cost of
-//! one residual); [`Multigrid::setup`] builds it explicitly.
+//! the same (checked on every solve by comparing the stencil and the grid,
+//! about the cost of one residual); [`Multigrid::setup`] builds it explicitly.
+//! Nothing is allocated inside the cycles.
 //!
 //! Pure-Neumann operators (no Dirichlet side, no diagonal term) are singular:
 //! the solver then removes the mean of the right-hand side (its incompatible
@@ -276,7 +287,7 @@ impl Multigrid {
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], true);
         }
-        full_multigrid(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+        full_multigrid(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], false);
         }
@@ -323,9 +334,40 @@ impl Multigrid {
                 },
             });
         }
+        self.prepare(op)?;
+        self.apply_preconditioner(r, z)
+    }
+
+    /// Builds (or keeps) the hierarchy for `op`, for a sequence of
+    /// [`Multigrid::apply_preconditioner`] calls with that operator.
+    pub(crate) fn prepare_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.prepare(op).map(|_| ())
+    }
+
+    /// The symmetric V-cycle of [`Multigrid::precondition`] for the operator of
+    /// the last `prepare_for` / solve, without re-checking it (CG calls this
+    /// every iteration with one operator). `r` and `z` must have its length.
+    pub(crate) fn apply_preconditioner(
+        &mut self,
+        r: &[f64],
+        z: &mut [f64],
+    ) -> Result<(), SolverError> {
         let nu = self.config.pre_sweeps;
-        let h = self.prepare(op)?;
+        let h = self.hierarchy.as_mut().ok_or_else(|| {
+            SolverError::InvalidValue("multigrid preconditioner used before setup".into())
+        })?;
         let level = &mut h.levels[0];
+        if r.len() != level.n_cells() || z.len() != level.n_cells() {
+            return Err(SolverError::SizeMismatch {
+                what: "preconditioner vectors".into(),
+                expected: level.n_cells(),
+                got: if r.len() != level.n_cells() {
+                    r.len()
+                } else {
+                    z.len()
+                },
+            });
+        }
         let nx = level.nx;
         for k in 0..level.nz {
             let q = level.at(0, k);
@@ -337,7 +379,7 @@ impl Multigrid {
         }
         v_cycle(
             &mut h.levels,
-            &h.transfers,
+            &mut h.transfers,
             &mut h.coarsest,
             Smoothing {
                 pre: nu,
@@ -414,7 +456,7 @@ impl LinearSolver for Multigrid {
                         }
                     }
                 }
-                full_multigrid(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+                full_multigrid(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
                 if warm {
                     let fine = &mut h.levels[0];
                     let nx = fine.nx;
@@ -431,7 +473,7 @@ impl LinearSolver for Multigrid {
                     zero_colour = None;
                 }
             } else {
-                v_cycle(&mut h.levels, &h.transfers, &mut h.coarsest, smoothing);
+                v_cycle(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
             }
             if h.singular {
                 Hierarchy::remove_mean(&mut h.levels[0], false);

@@ -56,6 +56,33 @@ fn relax_row(
 
 /// One red-black sweep: red then black when `forward`, black then red otherwise.
 pub(crate) fn sweep(level: &mut Level, forward: bool) {
+    sweeps(level, forward, 1);
+}
+
+/// `count` red-black sweeps in one pass through memory: sweep `s` trails
+/// sweep `s - 1` by two rows, which is the closest that keeps every update
+/// reading exactly the values it reads in `count` separate sweeps (same
+/// result to the last bit), so the level's arrays stream through the cache
+/// once instead of `count` times.
+pub(crate) fn sweeps(level: &mut Level, forward: bool, count: usize) {
+    for j in 0..sweep_steps(level, count) {
+        sweep_step(level, forward, count, j);
+    }
+}
+
+/// Number of steps of [`sweep_step`] that `count` pipelined sweeps take.
+pub(crate) fn sweep_steps(level: &Level, count: usize) -> usize {
+    if count == 0 {
+        0
+    } else {
+        level.nz + 2 * count
+    }
+}
+
+/// Step `j` of `count` pipelined sweeps: sweep `s` relaxes the first colour on
+/// row `j - 2 s` and the second colour on row `j - 2 s - 1` (where those rows
+/// exist). After step `j`, rows `< j - 2 count + 2` hold their final values.
+pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usize) {
     let (first, second) = if forward { (0, 1) } else { (1, 0) };
     let (nx, nz) = (level.nx, level.nz);
     let Level {
@@ -66,13 +93,17 @@ pub(crate) fn sweep(level: &mut Level, forward: bool) {
         u,
         ..
     } = level;
-    for k in 0..nz {
-        relax_row(west, south, inv_diag, f, u, nx, k, first);
-        if k > 0 {
+    for s in 0..count {
+        let Some(k) = j.checked_sub(2 * s) else {
+            break;
+        };
+        if k < nz {
+            relax_row(west, south, inv_diag, f, u, nx, k, first);
+        }
+        if k >= 1 && k - 1 < nz {
             relax_row(west, south, inv_diag, f, u, nx, k - 1, second);
         }
     }
-    relax_row(west, south, inv_diag, f, u, nx, nz - 1, second);
 }
 
 /// Residual `f - A u` at cell `p` (padded index) of a level.
@@ -169,6 +200,16 @@ mod tests {
             if (p % nx + p / nx) % 2 == 1 {
                 assert!(residual_at(&l, q).abs() < 1e-12);
             }
+        }
+        // Fused multi-sweeps equal repeated single sweeps, bit for bit.
+        for forward in [true, false] {
+            let mut one = l.clone();
+            let mut fused = l.clone();
+            for _ in 0..3 {
+                sweep(&mut one, forward);
+            }
+            sweeps(&mut fused, forward, 3);
+            assert_eq!(one.u, fused.u);
         }
         // Residual norm agrees with the operator's own residual.
         let mut r = vec![0.0; n];

@@ -35,6 +35,8 @@ pub(crate) struct Transfer {
     pub x: Vec<Interp>,
     /// Per fine row.
     pub z: Vec<Interp>,
+    /// One coarse row of scratch space for the two-pass transfers.
+    pub row: Vec<f64>,
 }
 
 impl Transfer {
@@ -43,6 +45,7 @@ impl Transfer {
         Self {
             x: interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]),
             z: interp_1d(&fine.z_faces, &coarse.z_faces, kinds[2], kinds[3]),
+            row: vec![0.0; coarse.nx],
         }
     }
 }
@@ -108,52 +111,88 @@ fn interp_1d(fine: &[f64], coarse: &[f64], lo: SideKind, hi: SideKind) -> Vec<In
 pub(crate) fn restrict(
     fine: &Level,
     coarse: &mut Level,
-    t: &Transfer,
+    t: &mut Transfer,
     residual: bool,
     red_only: bool,
 ) {
     coarse.f.iter_mut().for_each(|v| *v = 0.0);
-    let cs = coarse.stride();
-    let step = if red_only { 2 } else { 1 };
     for k in 0..fine.nz {
-        let z = t.z[k];
-        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-        let row = fine.at(0, k);
-        let first = if red_only { k & 1 } else { 0 };
-        for i in (first..fine.nx).step_by(step) {
-            let x = t.x[i];
-            let p = row + i;
-            let r = if residual {
-                residual_at(fine, p)
-            } else {
-                fine.f[p]
-            };
-            let (a, b) = (x.w0 * r, x.w1 * r);
-            coarse.f[r0 + x.i0] += z.w0 * a;
-            coarse.f[r0 + x.i1] += z.w0 * b;
-            coarse.f[r1 + x.i0] += z.w1 * a;
-            coarse.f[r1 + x.i1] += z.w1 * b;
+        restrict_row(fine, coarse, t, k, residual, red_only);
+    }
+}
+
+/// Adds the contribution of fine row `k` to `coarse.f` (see [`restrict`]).
+///
+/// Two 1-D passes (along x into the transfer's row buffer, then along z onto
+/// the one or two coarse rows), half the scattered updates of the 2-D form.
+/// Needs the final values of `fine.u` on rows `k - 1 ..= k + 1`.
+pub(crate) fn restrict_row(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &mut Transfer,
+    k: usize,
+    residual: bool,
+    red_only: bool,
+) {
+    let cs = coarse.stride();
+    let cnx = coarse.nx;
+    let step = if red_only { 2 } else { 1 };
+    let Transfer { x: tx, z: tz, row } = t;
+    let row = &mut row[..cnx];
+    row.iter_mut().for_each(|v| *v = 0.0);
+    let base = fine.at(0, k);
+    let first = if red_only { k & 1 } else { 0 };
+    for i in (first..fine.nx).step_by(step) {
+        let x = tx[i];
+        let p = base + i;
+        let r = if residual {
+            residual_at(fine, p)
+        } else {
+            fine.f[p]
+        };
+        row[x.i0] += x.w0 * r;
+        row[x.i1] += x.w1 * r;
+    }
+    let z = tz[k];
+    let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
+    for (c, v) in coarse.f[r0..r0 + cnx].iter_mut().zip(row.iter()) {
+        *c += z.w0 * v;
+    }
+    if z.w1 != 0.0 {
+        for (c, v) in coarse.f[r1..r1 + cnx].iter_mut().zip(row.iter()) {
+            *c += z.w1 * v;
         }
     }
 }
 
 /// `fine.u += P coarse.u` when `add`, else `fine.u = P coarse.u`.
-pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &Transfer, add: bool) {
-    let cs = coarse.stride();
-    let uc = &coarse.u;
+pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &mut Transfer, add: bool) {
     for k in 0..fine.nz {
-        let z = t.z[k];
-        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-        let row = fine.at(0, k);
-        let u = &mut fine.u[row..row + fine.nx];
-        for (ui, x) in u.iter_mut().zip(&t.x) {
-            let v = z.w0 * (x.w0 * uc[r0 + x.i0] + x.w1 * uc[r0 + x.i1])
-                + z.w1 * (x.w0 * uc[r1 + x.i0] + x.w1 * uc[r1 + x.i1]);
-            if add {
-                *ui += v;
-            } else {
-                *ui = v;
-            }
+        prolong_row(coarse, fine, t, k, add);
+    }
+}
+
+/// Row `k` of [`prolong`]: z first, into the row buffer, then x.
+pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &mut Transfer, k: usize, add: bool) {
+    let cs = coarse.stride();
+    let cnx = coarse.nx;
+    let uc = &coarse.u;
+    let Transfer { x: tx, z: tz, row } = t;
+    let row = &mut row[..cnx];
+    let z = tz[k];
+    let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
+    for ((v, a), b) in row.iter_mut().zip(&uc[r0..r0 + cnx]).zip(&uc[r1..r1 + cnx]) {
+        *v = z.w0 * a + z.w1 * b;
+    }
+    let base = fine.at(0, k);
+    let u = &mut fine.u[base..base + fine.nx];
+    if add {
+        for (ui, x) in u.iter_mut().zip(tx.iter()) {
+            *ui += x.w0 * row[x.i0] + x.w1 * row[x.i1];
+        }
+    } else {
+        for (ui, x) in u.iter_mut().zip(tx.iter()) {
+            *ui = x.w0 * row[x.i0] + x.w1 * row[x.i1];
         }
     }
 }
