@@ -237,6 +237,9 @@ fn v_cycle_convergence_factors_meet_targets() {
     // Bed surface at z = 0.4 (not on a coarse-grid face), column boundary conditions.
     let g2 = Grid::uniform(Geometry::Planar, 128, 128, 1.0, 1.0, Boundaries::column()).unwrap();
     let jump = measured_factor(&operator(&g2, bed_jump(0.4), column_bc()));
+    // The jump factor must not degrade with the grid size.
+    let g4 = Grid::uniform(Geometry::Planar, 384, 384, 1.0, 1.0, Boundaries::column()).unwrap();
+    let jump_fine = measured_factor(&operator(&g4, bed_jump(0.4), column_bc()));
     let g3 = Grid::from_faces(
         Geometry::Axisymmetric,
         Grid::stretched_faces(96, 0.05, 0.99).unwrap(),
@@ -245,9 +248,10 @@ fn v_cycle_convergence_factors_meet_targets() {
     )
     .unwrap();
     let axi = measured_factor(&operator(&g3, bed_jump(0.13), column_bc()));
-    println!("V(2,2) convergence factor: constant {constant:.4}, 5:1 jump {jump:.4}, axisymmetric stretched jump {axi:.4}");
+    println!("V(2,2) convergence factor: constant {constant:.4}, 5:1 jump {jump:.4} (384^2: {jump_fine:.4}), axisymmetric stretched jump {axi:.4}");
     assert!(constant <= 0.1, "constant-coefficient factor {constant}");
     assert!(jump <= 0.2, "5:1 jump factor {jump}");
+    assert!(jump_fine <= 0.2, "5:1 jump factor at 384^2 {jump_fine}");
     assert!(axi <= 0.2, "axisymmetric jump factor {axi}");
 }
 

@@ -96,12 +96,12 @@ pub(crate) fn full_multigrid(
     let n = levels.len();
     for l in 0..n - 1 {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        restrict(fine, &mut rest[0], &mut transfers[l], false, false);
+        restrict(fine, &mut rest[0], &transfers[l], false, false);
     }
     coarsest.solve(&mut levels[n - 1]);
     for l in (0..n - 1).rev() {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        prolong(&rest[0], fine, &mut transfers[l], false);
+        prolong(&rest[0], fine, &transfers[l], false);
         v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, smoothing);
     }
 }

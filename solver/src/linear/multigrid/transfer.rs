@@ -1,10 +1,16 @@
 //! Grid transfers between a level and the next coarser one.
 //!
-//! Prolongation `P` is (bi)linear interpolation in the cell-centre
-//! coordinates (so it is exact for linear functions on stretched grids too),
-//! built as a tensor product of 1-D interpolations. Beyond the outermost coarse
-//! centre a fine centre is extrapolated towards zero at a Dirichlet wall (the
-//! correction vanishes there) and held constant at a Neumann side or an axis.
+//! Prolongation `P` is bilinear-type interpolation from the (up to) four
+//! nearest coarse centres, a product of 1-D weights per fine cell. The 1-D
+//! weights are operator-dependent: between two coarse centres the correction
+//! changes in proportion to the fine resistance `sum d / T` crossed (flux
+//! continuity), which is linear interpolation in the cell-centre coordinates
+//! for a constant coefficient (exact for linear functions on stretched grids)
+//! and keeps the kink of the correction at a coefficient jump (bed surface).
+//! Beyond the outermost coarse centre a fine centre is extrapolated towards
+//! zero at a Dirichlet wall (the correction vanishes there) and held constant
+//! at a Neumann side or an axis. The weights are stored in `f32`: they only
+//! need to define some good interpolation, and `R = P^T` uses the same values.
 //!
 //! Restriction is `R = P^T`: each fine residual is distributed to the coarse
 //! cells with the interpolation weights. Away from Dirichlet walls the weights
@@ -31,22 +37,133 @@ pub(crate) struct Interp {
 /// Interpolation tables between a fine level and the next coarser one.
 #[derive(Debug, Clone)]
 pub(crate) struct Transfer {
-    /// Per fine column.
+    /// Coarse neighbours (and geometric weights) per fine column.
     pub x: Vec<Interp>,
-    /// Per fine row.
+    /// Coarse neighbours (and geometric weights) per fine row.
     pub z: Vec<Interp>,
-    /// One coarse row of scratch space for the two-pass transfers.
-    pub row: Vec<f64>,
+    /// Operator-dependent x weights `[w0, w1]` per fine cell (row-major).
+    pub wx: Vec<[f32; 2]>,
+    /// Operator-dependent z weights `[w0, w1]` per fine cell (row-major).
+    pub wz: Vec<[f32; 2]>,
 }
 
 impl Transfer {
     /// Tables for `fine -> coarse`; `kinds` are the side kinds (west, east, south, north).
     pub fn new(fine: &Level, coarse: &Level, kinds: &[SideKind; 4]) -> Self {
-        Self {
-            x: interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]),
-            z: interp_1d(&fine.z_faces, &coarse.z_faces, kinds[2], kinds[3]),
-            row: vec![0.0; coarse.nx],
+        let x = interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]);
+        let z = interp_1d(&fine.z_faces, &coarse.z_faces, kinds[2], kinds[3]);
+        let (nx, nz) = (fine.nx, fine.nz);
+        let xc = centres(&coarse.x_faces);
+        let zc = centres(&coarse.z_faces);
+        let xf = centres(&fine.x_faces);
+        let zf = centres(&fine.z_faces);
+        let mut wx = vec![[0.0f32; 2]; nx * nz];
+        let mut wz = vec![[0.0f32; 2]; nx * nz];
+        for k in 0..nz {
+            // Transmissibility of x-face j (0..=nx) in row k.
+            let tx = |j: usize| {
+                if j == 0 {
+                    fine.boundary_t[0][k]
+                } else if j == nx {
+                    fine.boundary_t[1][k]
+                } else {
+                    fine.west[fine.at(j, k)]
+                }
+            };
+            for i in 0..nx {
+                wx[k * nx + i] = flux_weights(&fine.x_faces, &xf, &xc, i, &x[i], &tx);
+            }
         }
+        for i in 0..nx {
+            let tz = |j: usize| {
+                if j == 0 {
+                    fine.boundary_t[2][i]
+                } else if j == nz {
+                    fine.boundary_t[3][i]
+                } else {
+                    fine.south[fine.at(i, j)]
+                }
+            };
+            for k in 0..nz {
+                wz[k * nx + i] = flux_weights(&fine.z_faces, &zf, &zc, k, &z[k], &tz);
+            }
+        }
+        Self { x, z, wx, wz }
+    }
+}
+
+/// Resistance `sum_j overlap_j / len_j / T_j` of the fine spans between
+/// positions `a` and `b` (face `j` spans centre `j - 1` to centre `j`, or a
+/// boundary face to its centre), over the faces `range`; `None` if a span
+/// on the way conducts nothing.
+fn resistance(
+    faces: &[f64],
+    centres: &[f64],
+    range: std::ops::RangeInclusive<usize>,
+    a: f64,
+    b: f64,
+    t: &impl Fn(usize) -> f64,
+) -> Option<f64> {
+    let n = centres.len();
+    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+    let mut r = 0.0;
+    for j in range {
+        let s0 = if j == 0 { faces[0] } else { centres[j - 1] };
+        let s1 = if j == n { faces[n] } else { centres[j] };
+        let overlap = hi.min(s1) - lo.max(s0);
+        if overlap > 1e-14 * (s1 - s0) {
+            let tj = t(j);
+            if tj <= 0.0 {
+                return None;
+            }
+            r += overlap / (s1 - s0) / tj;
+        }
+    }
+    Some(r)
+}
+
+/// Operator-dependent (flux-continuous) 1-D interpolation weights of fine
+/// centre `i`: the correction varies between the two coarse centres in
+/// proportion to the resistance crossed, not the distance, so its kink at a
+/// coefficient jump is reproduced. For a constant coefficient these are the
+/// linear weights; a blocked path falls back to them.
+fn flux_weights(
+    faces: &[f64],
+    fine: &[f64],
+    coarse: &[f64],
+    i: usize,
+    w: &Interp,
+    t: &impl Fn(usize) -> f64,
+) -> [f32; 2] {
+    let n = fine.len();
+    let range = i.saturating_sub(3)..=(i + 4).min(n);
+    let x = fine[i];
+    let c0 = coarse[w.i0];
+    let geometric = [w.w0 as f32, w.w1 as f32];
+    if w.i1 != w.i0 {
+        let c1 = coarse[w.i1];
+        match (
+            resistance(faces, fine, range.clone(), c0, x, t),
+            resistance(faces, fine, range, c0, c1, t),
+        ) {
+            (Some(part), Some(total)) if total > 0.0 => {
+                let w1 = part / total;
+                [(1.0 - w1) as f32, w1 as f32]
+            }
+            _ => geometric,
+        }
+    } else if w.w0 < 1.0 {
+        // Towards a Dirichlet wall: the correction falls to zero at the wall.
+        let wall = if x < c0 { faces[0] } else { faces[n] };
+        match (
+            resistance(faces, fine, range.clone(), wall, x, t),
+            resistance(faces, fine, range, wall, c0, t),
+        ) {
+            (Some(part), Some(total)) if total > 0.0 => [(part / total) as f32, 0.0],
+            _ => geometric,
+        }
+    } else {
+        geometric
     }
 }
 
@@ -111,7 +228,7 @@ fn interp_1d(fine: &[f64], coarse: &[f64], lo: SideKind, hi: SideKind) -> Vec<In
 pub(crate) fn restrict(
     fine: &Level,
     coarse: &mut Level,
-    t: &mut Transfer,
+    t: &Transfer,
     residual: bool,
     red_only: bool,
 ) {
@@ -121,78 +238,67 @@ pub(crate) fn restrict(
     }
 }
 
-/// Adds the contribution of fine row `k` to `coarse.f` (see [`restrict`]).
-///
-/// Two 1-D passes (along x into the transfer's row buffer, then along z onto
-/// the one or two coarse rows), half the scattered updates of the 2-D form.
-/// Needs the final values of `fine.u` on rows `k - 1 ..= k + 1`.
+/// Adds the contribution of fine row `k` to `coarse.f` (see [`restrict`]);
+/// needs the final values of `fine.u` on rows `k - 1 ..= k + 1`.
 pub(crate) fn restrict_row(
     fine: &Level,
     coarse: &mut Level,
-    t: &mut Transfer,
+    t: &Transfer,
     k: usize,
     residual: bool,
     red_only: bool,
 ) {
     let cs = coarse.stride();
-    let cnx = coarse.nx;
+    let nx = fine.nx;
     let step = if red_only { 2 } else { 1 };
-    let Transfer { x: tx, z: tz, row } = t;
-    let row = &mut row[..cnx];
-    row.iter_mut().for_each(|v| *v = 0.0);
     let base = fine.at(0, k);
     let first = if red_only { k & 1 } else { 0 };
-    for i in (first..fine.nx).step_by(step) {
-        let x = tx[i];
-        let p = base + i;
-        let r = if residual {
-            residual_at(fine, p)
-        } else {
-            fine.f[p]
-        };
-        row[x.i0] += x.w0 * r;
-        row[x.i1] += x.w1 * r;
-    }
-    let z = tz[k];
+    let z = t.z[k];
     let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-    for (c, v) in coarse.f[r0..r0 + cnx].iter_mut().zip(row.iter()) {
-        *c += z.w0 * v;
-    }
-    if z.w1 != 0.0 {
-        for (c, v) in coarse.f[r1..r1 + cnx].iter_mut().zip(row.iter()) {
-            *c += z.w1 * v;
-        }
+    let (wx, wz) = (&t.wx[k * nx..(k + 1) * nx], &t.wz[k * nx..(k + 1) * nx]);
+    let cf = &mut coarse.f;
+    for i in (first..nx).step_by(step) {
+        let x = t.x[i];
+        let r = if residual {
+            residual_at(fine, base + i)
+        } else {
+            fine.f[base + i]
+        };
+        let (a, b) = (f64::from(wx[i][0]) * r, f64::from(wx[i][1]) * r);
+        let (z0, z1) = (f64::from(wz[i][0]), f64::from(wz[i][1]));
+        cf[r0 + x.i0] += z0 * a;
+        cf[r0 + x.i1] += z0 * b;
+        cf[r1 + x.i0] += z1 * a;
+        cf[r1 + x.i1] += z1 * b;
     }
 }
 
 /// `fine.u += P coarse.u` when `add`, else `fine.u = P coarse.u`.
-pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &mut Transfer, add: bool) {
+pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &Transfer, add: bool) {
     for k in 0..fine.nz {
         prolong_row(coarse, fine, t, k, add);
     }
 }
 
-/// Row `k` of [`prolong`]: z first, into the row buffer, then x.
-pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &mut Transfer, k: usize, add: bool) {
+/// Row `k` of [`prolong`], with the same per-cell weights as the restriction.
+pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &Transfer, k: usize, add: bool) {
     let cs = coarse.stride();
-    let cnx = coarse.nx;
+    let nx = fine.nx;
     let uc = &coarse.u;
-    let Transfer { x: tx, z: tz, row } = t;
-    let row = &mut row[..cnx];
-    let z = tz[k];
+    let z = t.z[k];
     let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-    for ((v, a), b) in row.iter_mut().zip(&uc[r0..r0 + cnx]).zip(&uc[r1..r1 + cnx]) {
-        *v = z.w0 * a + z.w1 * b;
-    }
+    let (wx, wz) = (&t.wx[k * nx..(k + 1) * nx], &t.wz[k * nx..(k + 1) * nx]);
     let base = fine.at(0, k);
-    let u = &mut fine.u[base..base + fine.nx];
-    if add {
-        for (ui, x) in u.iter_mut().zip(tx.iter()) {
-            *ui += x.w0 * row[x.i0] + x.w1 * row[x.i1];
-        }
-    } else {
-        for (ui, x) in u.iter_mut().zip(tx.iter()) {
-            *ui = x.w0 * row[x.i0] + x.w1 * row[x.i1];
+    let u = &mut fine.u[base..base + nx];
+    for i in 0..nx {
+        let x = t.x[i];
+        let (x0, x1) = (f64::from(wx[i][0]), f64::from(wx[i][1]));
+        let v = f64::from(wz[i][0]) * (x0 * uc[r0 + x.i0] + x1 * uc[r0 + x.i1])
+            + f64::from(wz[i][1]) * (x0 * uc[r1 + x.i0] + x1 * uc[r1 + x.i1]);
+        if add {
+            u[i] += v;
+        } else {
+            u[i] = v;
         }
     }
 }
@@ -200,6 +306,29 @@ pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &mut Transfer, k:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn flux_weights_follow_the_resistance_across_a_jump() {
+        // Uniform faces 0..8 (cells of width 1), coarse cells of two. Fine cell 3
+        // (centre 3.5) lies between coarse centres 3 and 5; fine face 4 (at the
+        // centre-to-centre span 3.5 .. 4.5) conducts 5x less than the others.
+        let fine: Vec<f64> = (0..=8).map(f64::from).collect();
+        let coarse: Vec<f64> = (0..=4).map(|j| 2.0 * f64::from(j)).collect();
+        let t = interp_1d(&fine, &coarse, SideKind::Neumann, SideKind::Neumann);
+        let trans = |j: usize| if j == 4 { 0.2 } else { 1.0 };
+        let (xf, xc) = (centres(&fine), centres(&coarse));
+        assert_eq!((t[3].i0, t[3].i1), (1, 2));
+        let w = flux_weights(&fine, &xf, &xc, 3, &t[3], &trans);
+        // From coarse centre 3 to 3.5: half of span 3 (2.5..3.5), resistance 0.5.
+        // From 3 to 5: half of span 3, all of span 4 (1 / 0.2 = 5), half of span 5: 6.
+        let w1 = 0.5 / 6.0;
+        assert!((f64::from(w[1]) - w1).abs() < 1e-7 && (f64::from(w[0]) - (1.0 - w1)).abs() < 1e-7);
+        // Fine cell 4 (centre 4.5), on the other side of the low-conductance span.
+        let w = flux_weights(&fine, &xf, &xc, 4, &t[4], &trans);
+        assert_eq!((t[4].i0, t[4].i1), (2, 1));
+        let w1 = 0.5 / 6.0; // from coarse centre 5 back to 4.5: half of span 5
+        assert!((f64::from(w[1]) - w1).abs() < 1e-7);
+    }
 
     #[test]
     fn interpolation_is_exact_for_linear_functions_inside() {
@@ -218,6 +347,20 @@ mod tests {
                 let v = w.w0 * lin(xc[w.i0]) + w.w1 * lin(xc[w.i1]);
                 assert!((v - lin(xf[i])).abs() < 1e-13, "fine {i}");
             }
+        }
+        // Flux weights for a constant coefficient (T = k A / d on every span)
+        // are the linear weights.
+        let span = |j: usize| {
+            let lo = if j == 0 { fine[0] } else { xf[j - 1] };
+            let hi = if j == xf.len() { fine[xf.len()] } else { xf[j] };
+            hi - lo
+        };
+        let t_const = |j: usize| 2.0 / span(j);
+        for (i, w) in t.iter().enumerate() {
+            let fw = flux_weights(&fine, &xf, &xc, i, w, &t_const);
+            assert!(
+                (f64::from(fw[0]) - w.w0).abs() < 1e-6 && (f64::from(fw[1]) - w.w1).abs() < 1e-6
+            );
         }
         // Dirichlet: the first fine centre is extrapolated towards zero at the wall.
         let d = interp_1d(&fine, &coarse, SideKind::Dirichlet, SideKind::Dirichlet);
