@@ -240,6 +240,19 @@ fn umf_on_the_lab_data_writes_table_csv_and_plots() {
     assert!(csv.lines().skip(1).all(|l| l.ends_with(",ok")));
     assert!(is_png(&d.0.join("umf_MGB_rh20.png")));
     no_temporaries(&d.0);
+    // The correlations with d50 instead of the Sauter diameter (physics.md 1.8 by hand:
+    // MGB d50 267 um gives Wen-Yu U_mf 0.05735 m/s).
+    let (ok, stdout, stderr) = run(
+        "umf",
+        &lab("umf_pressure_drop.csv"),
+        &d.0,
+        &["--diameter", "d50"],
+    );
+    assert!(ok, "{stderr}");
+    assert!(
+        stdout.contains("Wen-Yu 0.05735 m/s") && stdout.contains("d50 267 um"),
+        "{stdout}"
+    );
 }
 
 #[test]

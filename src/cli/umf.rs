@@ -100,7 +100,7 @@ pub fn exec(args: Args) -> Result<()> {
     )?;
     writeln!(
         table,
-        "correlations (physics.md 1.8) with {d_name}, rho_g {} kg/m^3, mu_g {} Pa s; bed m g / S = {:.2} mbar",
+        "correlations (physics.md 1.8) with {d_name}, rho_g {} kg/m^3, mu_g {:e} Pa s; bed m g / S = {:.2} mbar",
         args.rho_g, args.mu_g, w_over_a
     )?;
     writeln!(
