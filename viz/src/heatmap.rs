@@ -77,7 +77,7 @@ pub fn image_size(map: &Heatmap, opts: &HeatmapOptions) -> (u32, u32) {
     };
     let aspect = span(&map.x_faces) / span(&map.z_faces);
     let plot_h = opts.height.saturating_sub(EXTRA_H).max(50) as f64;
-    let plot_w = (plot_h * aspect).clamp(150.0, 1400.0);
+    let plot_w = (plot_h * aspect).clamp(220.0, 1400.0);
     (plot_w.round() as u32 + EXTRA_W + BAR_PANEL, opts.height)
 }
 
@@ -89,6 +89,10 @@ pub fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let e = |e: &dyn std::fmt::Display| e.to_string();
     root.fill(&WHITE).map_err(|x| e(&x))?;
+    // The title spans the whole image (cells and colour bar), not only the cells.
+    let root = root
+        .titled(&map.title, (FONT_FAMILY, 20))
+        .map_err(|x| e(&x))?;
     let (w, _) = root.dim_in_pixel();
     let (main, bar) = root.split_horizontally(w.saturating_sub(BAR_PANEL).max(1));
     let nx = map.x_faces.len() - 1;
@@ -96,7 +100,6 @@ pub fn draw<DB: DrawingBackend>(
     let nz = map.z_faces.len() - 1;
     let (z0, z1) = (map.z_faces[0], map.z_faces[nz]);
     let mut chart = ChartBuilder::on(&main)
-        .caption(&map.title, (FONT_FAMILY, 22))
         .margin(15)
         .x_label_area_size(55)
         .y_label_area_size(80)
@@ -131,7 +134,7 @@ pub fn draw<DB: DrawingBackend>(
     // Colour bar: 256 bands over [min, max], ticks on the right.
     let (vmin, vmax) = (scale.min, scale.max);
     let mut cb = ChartBuilder::on(&bar)
-        .margin_top(60)
+        .margin_top(15)
         .margin_bottom(70)
         .margin_left(30)
         .margin_right(5)

@@ -100,7 +100,7 @@ impl Default for XyOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeatmapOptions {
     /// Width [pixels]; 0 chooses it from `height` so that the cells keep the
-    /// domain's aspect ratio (within 150..1400 pixels for the plot area).
+    /// domain's aspect ratio (within 220..1400 pixels for the plot area).
     pub width: u32,
     /// Height [pixels].
     pub height: u32,
