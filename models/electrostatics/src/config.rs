@@ -22,13 +22,12 @@ pub struct ElectrostaticsConfig {
 }
 
 impl Default for ElectrostaticsConfig {
-    /// Bruggeman glass-in-air permittivity, CG backend (the multigrid backend
-    /// becomes the default once it is available), relative tolerance 1e-10,
-    /// no skipping.
+    /// Bruggeman glass-in-air permittivity, geometric multigrid backend,
+    /// relative tolerance 1e-10, no skipping.
     fn default() -> Self {
         Self {
             permittivity: PermittivityModel::bruggeman_glass_in_air(),
-            backend: Backend::Cg,
+            backend: Backend::Multigrid,
             rel_tol: 1e-10,
             max_iterations: 20_000,
             skip_tolerance: 0.0,
