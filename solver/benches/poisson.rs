@@ -99,9 +99,13 @@ fn time_solve(
     budget: f64,
 ) -> (f64, Result<SolveStats, String>) {
     let mut x = vec![0.0; op.len()];
-    // Warm-up: builds the hierarchy / factorisation, which later solves reuse.
-    let mut last = solver.solve(op, b, &mut x, o).map_err(|e| e.to_string());
-    let t = best_time(budget, 2, || {
+    // Warm-up: builds the hierarchy / factorisation, which later solves reuse
+    // (skipped with a zero budget: then one timed solve).
+    let mut last = Err("not run".to_string());
+    if budget > 0.0 {
+        last = solver.solve(op, b, &mut x, o).map_err(|e| e.to_string());
+    }
+    let t = best_time(budget, if budget > 0.0 { 2 } else { 1 }, || {
         x.iter_mut().for_each(|v| *v = 0.0);
         last = solver.solve(op, b, &mut x, o).map_err(|e| e.to_string());
     });
@@ -174,6 +178,7 @@ fn main() {
         "", "", "ns/cell", "ms", "", "mean", "cycle", "", "ms", "", "mean", "", "ms", "", "", "ms", "", "", "ms", "ms", "", ""
     );
     let mut fmg_rows = Vec::new();
+    let mut setup_rows = Vec::new();
     let mut jump_rows = Vec::new();
     for &n in &sizes {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
@@ -196,6 +201,10 @@ fn main() {
         let (t_mg, s_mg) = time_solve(&mut mg, &op, &b, &opts(100), budget);
         let s_mg = s_mg.unwrap();
         let last_mg = last_ratio(&mg);
+        // Hierarchy build (levels, coarse operators, transfer weights, coarsest
+        // factorisation): paid again whenever the operator changes.
+        let t_setup = best_time(budget, 2, || mg.setup(&op).unwrap());
+        setup_rows.push((n, t_setup, t_setup / sweep, t_mg));
         let mut mg3 = Multigrid::new(MultigridConfig {
             pre_sweeps: 1,
             post_sweeps: 1,
@@ -324,7 +333,7 @@ fn main() {
         }
         jump_rows.push(row);
     }
-    println!("(* CG stopped at {cg_cap} iterations without reaching 1e-8; at 512^2 and 1024^2 CG and faer are timed once)");
+    println!("(at 512^2 and 1024^2 CG and faer are timed once; * = CG stopped at {cg_cap} iterations without reaching 1e-8)");
     println!();
     println!("Full multigrid (one F-cycle pass from the coarsest grid, V(2,2) per level), error vs the manufactured solution");
     println!(
@@ -360,6 +369,21 @@ fn main() {
     println!("(|e| relative L2 errors: e_FMG of the FMG result, e_disc of the exact discrete solution (faer);");
     println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG;");
     println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents)");
+    println!();
+    println!("Multigrid setup (hierarchy build, paid again when the operator changes)");
+    println!(
+        "{:>6} | {:>9} {:>6} | {:>16}",
+        "n", "setup ms", "sweq", "setup + V solve"
+    );
+    for (n, t, sweq, t_mg) in setup_rows {
+        println!(
+            "{:>6} | {:>9.2} {:>6.1} | {:>13.2} ms",
+            format!("{n}^2"),
+            t * 1e3,
+            sweq,
+            (t + t_mg) * 1e3
+        );
+    }
     println!();
     println!("Convergence factor per V-cycle, constant eps vs 5:1 jump at z = 0.4 (walls u = 0, inlet/outlet zero gradient)");
     println!("mean = (r_final / r_0)^(1/cycles) to 1e-8; last = residual ratio of the last cycle (asymptotic)");
