@@ -100,7 +100,7 @@ pub struct Args {
     #[arg(long, default_value_t = 2.5)]
     pub eps_constant: f64,
     /// Linear solver.
-    #[arg(long, value_enum, default_value_t = LinearBackend::Cg)]
+    #[arg(long, value_enum, default_value_t = LinearBackend::Multigrid)]
     pub backend: LinearBackend,
     /// Relative residual of the linear solve [-].
     #[arg(long, default_value_t = 1e-10)]
@@ -130,8 +130,14 @@ pub fn exec(args: Args) -> Result<()> {
     if !(args.bed_height.is_finite() && args.bed_height >= 0.0) {
         bail!("--bed-height must be >= 0 m, got {}", args.bed_height);
     }
-    if !(args.density.is_finite() && args.density > 0.0) || !args.charge_per_mass.is_finite() {
-        bail!("--density must be positive and --charge-per-mass finite");
+    if !(args.density.is_finite() && args.density > 0.0) {
+        bail!("--density must be positive, got {}", args.density);
+    }
+    if !args.charge_per_mass.is_finite() {
+        bail!(
+            "--charge-per-mass must be finite, got {}",
+            args.charge_per_mass
+        );
     }
     let grid = Grid::uniform(
         Geometry::Planar,
