@@ -192,3 +192,15 @@ pub fn fmpy_checks() -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    /// The full fmpy path as `cargo xtask test` runs it (needs the FMUs from
+    /// `cargo xtask fmus` and, the first time, PyPI for the venv):
+    /// `cargo test -p xtask -- --ignored`.
+    #[test]
+    #[ignore = "needs `cargo xtask fmus` first and PyPI access for the venv"]
+    fn fmpy_checks_pass_on_the_built_fmus() {
+        super::fmpy_checks().unwrap();
+    }
+}
