@@ -35,7 +35,7 @@ pub use constants::VACUUM_PERMITTIVITY;
 pub use diagnostics::Diagnostics;
 pub use error::ElectrostaticsError;
 pub use field::ElectricField;
-pub use force::PhaseForce;
+pub use force::{PhaseFaceForce, PhaseForce};
 pub use model::{ElectrostaticsModel, ElectrostaticsSolution, ElectrostaticsState};
 pub use permittivity::PermittivityModel;
 pub use solver::linear::Backend;

@@ -6,7 +6,7 @@ use crate::config::ElectrostaticsConfig;
 use crate::diagnostics::{field_energy, gauss_law, Diagnostics};
 use crate::error::ElectrostaticsError;
 use crate::field::ElectricField;
-use crate::force::{lorentz_force, PhaseForce};
+use crate::force::{lorentz_force, lorentz_force_on_faces, PhaseFaceForce, PhaseForce};
 use crate::poisson::{assemble_poisson, poisson_rhs, potential_bc, solve_potential};
 use crate::wall_field::WallField;
 use serde::{Deserialize, Serialize};
@@ -27,6 +27,8 @@ pub struct ElectrostaticsSolution {
     pub field: ElectricField,
     /// Lorentz force F_es,s = q_s alpha_s E per phase, at cells [N/m^3].
     pub forces: Vec<PhaseForce>,
+    /// The same force's normal components on faces, per phase [N/m^3].
+    pub face_forces: Vec<PhaseFaceForce>,
     /// Outward wall-normal field E.n on every wall face [V/m].
     pub wall: WallField,
     /// Gauss residual, field energy, solver statistics, skip flag.
@@ -271,6 +273,7 @@ impl ElectrostaticsModel {
         let phi = self.state.phi.clone();
         let field = ElectricField::from_potential(&op, &phi);
         let forces = lorentz_force(alpha_s, q_s, &field);
+        let face_forces = lorentz_force_on_faces(&self.grid, alpha_s, q_s, &field);
         let wall = WallField::from_field(&self.grid, &field);
         let (total_charge, boundary_flux, gauss_residual) = gauss_law(&op, &phi, &op_q);
         let diagnostics = Diagnostics {
@@ -294,6 +297,7 @@ impl ElectrostaticsModel {
             charge_density: op_q,
             field,
             forces,
+            face_forces,
             wall,
             diagnostics,
         });
