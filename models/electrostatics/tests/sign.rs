@@ -66,6 +66,12 @@ fn check(geometry: Geometry, boundaries: Boundaries, x0_is_wall: bool) {
                 "positive particles at ({i},{k}) not pushed to the centre"
             );
         }
+        // On the wall faces too (face forces): into the wall for negative particles.
+        let ff = &s.face_forces[0].fx_faces;
+        assert!(ff.at(g.nx(), k) > 0.0);
+        if x0_is_wall {
+            assert!(ff.at(0, k) < 0.0);
+        }
     }
     // Above the bed no particles: no force there.
     let top = g.idx(3, g.nz() - 1);
