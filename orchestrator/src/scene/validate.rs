@@ -749,29 +749,45 @@ impl Validator<'_> {
                 return None;
             }
         }
-        // Now the arrays exist on the native instance: check Float64 values.
+        // Float64 values on the native instance, as the run sets them:
+        // scalars before initialization, arrays after (allocated there).
         if let Some(unit) = native.as_mut() {
+            let is_array = |vr: &u32| {
+                plan.info
+                    .variables
+                    .iter()
+                    .any(|v| v.vr == *vr && !v.dimensions.is_empty())
+            };
+            let mut refused = Vec::new();
+            for (vr, vals) in plan.float_params.iter().filter(|(vr, _)| !is_array(vr)) {
+                if let Err(e) = unit.set_float64(*vr, vals) {
+                    refused.push((*vr, e));
+                }
+            }
             if unit.enter_initialization(0.0).is_ok() {
-                for (vr, vals) in &plan.float_params {
+                for (vr, vals) in plan.float_params.iter().filter(|(vr, _)| is_array(vr)) {
                     if let Err(e) = unit.set_float64(*vr, vals) {
-                        let pname = plan
-                            .info
-                            .variables
-                            .iter()
-                            .find(|v| v.vr == *vr)
-                            .map_or(String::new(), |v| v.name.clone());
-                        let span = u
-                            .parameters
-                            .iter()
-                            .find(|(k, _)| *k.get_ref() == pname)
-                            .map_or(span.clone(), |(_, v)| v.span());
-                        self.err(
-                            span,
-                            &format!("{key}.parameters.{pname}"),
-                            format!("unit '{name}' refuses this value: {e}"),
-                        );
+                        refused.push((*vr, e));
                     }
                 }
+            }
+            for (vr, e) in refused {
+                let pname = plan
+                    .info
+                    .variables
+                    .iter()
+                    .find(|v| v.vr == vr)
+                    .map_or(String::new(), |v| v.name.clone());
+                let span = u
+                    .parameters
+                    .iter()
+                    .find(|(k, _)| *k.get_ref() == pname)
+                    .map_or(span.clone(), |(_, v)| v.span());
+                self.err(
+                    span,
+                    &format!("{key}.parameters.{pname}"),
+                    format!("unit '{name}' refuses this value: {e}"),
+                );
             }
         }
 

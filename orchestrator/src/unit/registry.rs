@@ -26,6 +26,13 @@ impl Registry {
     /// Every built-in unit: the physics units that exist and the mock units.
     pub fn builtin() -> Self {
         let mut r = Self::empty();
+        // The physics units (the same code their FMUs wrap).
+        r.register("electrostatics", || {
+            Box::new(fmu_electrostatics::ElectrostaticsUnit::default())
+        });
+        r.register("tribocharging", || {
+            Box::new(fmu_tribocharging::TribochargingUnit::default())
+        });
         r.register("mock_source", || Box::new(mock::source::Source::default()));
         r.register("mock_relay", || Box::new(mock::relay::Relay::default()));
         r.register("mock_integrator", || {
