@@ -5,6 +5,7 @@ use crate::VizError;
 use plotters::coord::Shift;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Largest accepted image side [pixels].
 const MAX_SIDE: u32 = 8000;
@@ -27,8 +28,11 @@ fn temp_path(path: &Path) -> Result<PathBuf, VizError> {
             path: path.display().to_string(),
             reason: "the path has no file name".into(),
         })?;
-    // Keep the .png extension: plotters picks the encoder from it.
-    Ok(path.with_file_name(format!(".{name}.tmp-{}.png", std::process::id())))
+    // Unique per process and call (threads may plot at once); keep the .png
+    // extension: plotters picks the encoder from it.
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    Ok(path.with_file_name(format!(".{name}.tmp-{}-{n}.png", std::process::id())))
 }
 
 /// Draws with `draw` into a temporary PNG of `size` pixels and renames it to
