@@ -466,3 +466,181 @@ fn packaged_model_descriptions_come_from_the_variable_tables() {
         assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, name);
     }
 }
+
+macro_rules! all_resolved {
+    ($b:expr, $($f:ident),* $(,)?) => {{
+        let mut missing = Vec::new();
+        $( if $b.$f.is_err() { missing.push(stringify!($f)); } )*
+        missing
+    }};
+}
+
+/// Every one of the 75 fmi3 functions is exported by every FMU's library
+/// (fmpy resolves them all at load time and refuses an FMU that lacks one).
+#[test]
+fn every_fmu_exports_all_75_fmi3_functions() {
+    assert_eq!(fmu_glue::export::FMI3_FUNCTIONS.len(), 75);
+    for name in ["decay", "electrostatics", "tribocharging"] {
+        let imp = import(name);
+        let b = raw(&imp, name);
+        let missing = all_resolved!(
+            b,
+            fmi3ActivateModelPartition,
+            fmi3CompletedIntegratorStep,
+            fmi3DeserializeFMUState,
+            fmi3DoStep,
+            fmi3EnterConfigurationMode,
+            fmi3EnterContinuousTimeMode,
+            fmi3EnterEventMode,
+            fmi3EnterInitializationMode,
+            fmi3EnterStepMode,
+            fmi3EvaluateDiscreteStates,
+            fmi3ExitConfigurationMode,
+            fmi3ExitInitializationMode,
+            fmi3FreeFMUState,
+            fmi3FreeInstance,
+            fmi3GetAdjointDerivative,
+            fmi3GetBinary,
+            fmi3GetBoolean,
+            fmi3GetClock,
+            fmi3GetContinuousStateDerivatives,
+            fmi3GetContinuousStates,
+            fmi3GetDirectionalDerivative,
+            fmi3GetEventIndicators,
+            fmi3GetFMUState,
+            fmi3GetFloat32,
+            fmi3GetFloat64,
+            fmi3GetInt16,
+            fmi3GetInt32,
+            fmi3GetInt64,
+            fmi3GetInt8,
+            fmi3GetIntervalDecimal,
+            fmi3GetIntervalFraction,
+            fmi3GetNominalsOfContinuousStates,
+            fmi3GetNumberOfContinuousStates,
+            fmi3GetNumberOfEventIndicators,
+            fmi3GetNumberOfVariableDependencies,
+            fmi3GetOutputDerivatives,
+            fmi3GetShiftDecimal,
+            fmi3GetShiftFraction,
+            fmi3GetString,
+            fmi3GetUInt16,
+            fmi3GetUInt32,
+            fmi3GetUInt64,
+            fmi3GetUInt8,
+            fmi3GetVariableDependencies,
+            fmi3GetVersion,
+            fmi3InstantiateCoSimulation,
+            fmi3InstantiateModelExchange,
+            fmi3InstantiateScheduledExecution,
+            fmi3Reset,
+            fmi3SerializeFMUState,
+            fmi3SerializedFMUStateSize,
+            fmi3SetBinary,
+            fmi3SetBoolean,
+            fmi3SetClock,
+            fmi3SetContinuousStates,
+            fmi3SetDebugLogging,
+            fmi3SetFMUState,
+            fmi3SetFloat32,
+            fmi3SetFloat64,
+            fmi3SetInt16,
+            fmi3SetInt32,
+            fmi3SetInt64,
+            fmi3SetInt8,
+            fmi3SetIntervalDecimal,
+            fmi3SetIntervalFraction,
+            fmi3SetShiftDecimal,
+            fmi3SetShiftFraction,
+            fmi3SetString,
+            fmi3SetTime,
+            fmi3SetUInt16,
+            fmi3SetUInt32,
+            fmi3SetUInt64,
+            fmi3SetUInt8,
+            fmi3Terminate,
+            fmi3UpdateDiscreteStates,
+        );
+        assert!(missing.is_empty(), "{name} lacks {missing:?}");
+    }
+}
+
+/// The basic misuse cases on every FMU's real library.
+#[test]
+fn every_fmu_refuses_basic_misuse() {
+    for (name, float_parameter) in [
+        ("decay", fmu_glue::reference::vr::K),
+        ("electrostatics", es::EPS_PARTICLE),
+        ("tribocharging", tc::RATE_DROPPED),
+    ] {
+        let imp = import(name);
+        let b = raw(&imp, name);
+        let token = imp.model_description().instantiation_token.clone();
+        unsafe {
+            let i = instantiate_raw(&b, &token);
+            assert!(!i.is_null(), "{name}");
+            let (mut f1, mut f2, mut f3, mut last) = (false, false, false, 0.0);
+            assert_eq!(
+                b.fmi3DoStep(i, 0.0, 1.0, true, &mut f1, &mut f2, &mut f3, &mut last),
+                ERR,
+                "{name}: doStep before initialization"
+            );
+            let nan = [f64::NAN];
+            assert_eq!(
+                b.fmi3SetFloat64(i, [float_parameter].as_ptr(), 1, nan.as_ptr(), 1),
+                ERR,
+                "{name}: NaN parameter"
+            );
+            let two = [1.0, 2.0];
+            assert_eq!(
+                b.fmi3SetFloat64(i, [float_parameter].as_ptr(), 1, two.as_ptr(), 2),
+                ERR,
+                "{name}: two values for a scalar"
+            );
+            assert_eq!(
+                b.fmi3SetFloat64(i, [77_777].as_ptr(), 1, two.as_ptr(), 1),
+                ERR,
+                "{name}: unknown value reference"
+            );
+            assert_eq!(
+                b.fmi3ExitInitializationMode(i),
+                ERR,
+                "{name}: exit before enter"
+            );
+            assert_eq!(
+                b.fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0),
+                OK
+            );
+            assert_eq!(
+                b.fmi3EnterInitializationMode(i, false, 0.0, 0.0, false, 0.0),
+                ERR
+            );
+            assert_eq!(
+                b.fmi3ExitInitializationMode(i),
+                OK,
+                "{name}: usable after refusals"
+            );
+            assert_eq!(
+                b.fmi3DoStep(i, 0.0, 1e-3, true, &mut f1, &mut f2, &mut f3, &mut last),
+                OK,
+                "{name}"
+            );
+            b.fmi3FreeInstance(i);
+            b.fmi3FreeInstance(i);
+            b.fmi3FreeInstance(null_mut());
+            assert!(
+                b.fmi3InstantiateModelExchange(
+                    c"me".as_ptr(),
+                    null(),
+                    null(),
+                    false,
+                    false,
+                    null_mut(),
+                    None
+                )
+                .is_null(),
+                "{name}: Model Exchange is not provided"
+            );
+        }
+    }
+}
