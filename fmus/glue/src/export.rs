@@ -1,4 +1,4 @@
-//! [`export_fmu!`]: the 75 fmi3 C functions of an FMU crate.
+//! [`export_fmu!`](crate::export_fmu): the 75 fmi3 C functions of an FMU crate.
 
 /// Generates every fmi3 function of the FMI 3.0 standard (75, with the C
 /// signatures from fmi-sys) as `#[no_mangle] extern "C"`, forwarding to the

@@ -1,6 +1,6 @@
 //! The FMI 3.0 Co-Simulation layer every tribobed FMU shares.
 //!
-//! - [`unit`]: the [`CoSimUnit`] trait a physics model implements to become a
+//! - [`unit`](mod@unit): the [`CoSimUnit`] trait a physics model implements to become a
 //!   co-simulation unit (in an FMU, or natively in the orchestrator).
 //! - [`variable`]: the typed variable table from which modelDescription.xml is
 //!   generated (never written by hand).
@@ -8,10 +8,27 @@
 //!   typed FMI 3.0 structs), with [`validate_info`] checking the FMI rules.
 //! - [`instance`]: the FMI 3.0 Co-Simulation state machine around a unit.
 //! - [`ffi`] + [`export_fmu!`]: the 75 fmi3 C entry points of an FMU crate.
-//! - [`reference`]: a small exact unit ([`reference::Decay`]) that proves the
+//! - [`reference`](mod@reference): a small exact unit ([`reference::Decay`]) that proves the
 //!   C API, the XML, the packaging and the fmpy path independently of the
 //!   physics.
 //! - [`error`]: the [`UnitError`] enum.
+//!
+//! # Making an FMU crate
+//! 1. implement [`CoSimUnit`] + `Default` (defaults = XML start values) for the
+//!    unit type in the crate's rlib, with a `Variable` table from [`CoSimUnit::info`];
+//! 2. a cdylib example (`[[example]] crate-type = ["cdylib"]`) whose only line
+//!    is `fmu_glue::export_fmu!(the_crate::TheUnit);` — kept out of the rlib so
+//!    several FMU crates can be linked into one program without duplicate
+//!    `fmi3*` symbols;
+//! 3. a `describe-<name>` binary calling [`describe_main`] with the model
+//!    identifier and the fmpy [`Scenario`];
+//! 4. an entry in `xtask/src/fmus.rs` (`FMUS`).
+//!
+//! The [`CoSimUnit`] trait itself is unchanged by this crate's FMI layer: the
+//! state machine ([`Instance`]) enforces the FMI call order, checks value
+//! references, types, array lengths (from the structural parameters' current
+//! values) and finiteness before the unit sees a call, and answers reads of
+//! the independent variable `time` itself.
 
 pub mod describe;
 pub mod error;
