@@ -70,8 +70,9 @@ impl Transfer {
                     fine.west[fine.at(j, k)]
                 }
             };
+            let mut cache = None;
             for i in 0..nx {
-                wx[k * nx + i] = flux_weights(&fine.x_faces, &xf, &xc, i, &x[i], &tx);
+                wx[k * nx + i] = flux_weights(&fine.x_faces, &xf, &xc, i, &x[i], &tx, &mut cache);
             }
         }
         for i in 0..nx {
@@ -84,8 +85,9 @@ impl Transfer {
                     fine.south[fine.at(i, j)]
                 }
             };
+            let mut cache = None;
             for k in 0..nz {
-                wz[k * nx + i] = flux_weights(&fine.z_faces, &zf, &zc, k, &z[k], &tz);
+                wz[k * nx + i] = flux_weights(&fine.z_faces, &zf, &zc, k, &z[k], &tz, &mut cache);
             }
         }
         Self { x, z, wx, wz }
@@ -127,6 +129,9 @@ fn resistance(
 /// proportion to the resistance crossed, not the distance, so its kink at a
 /// coefficient jump is reproduced. For a constant coefficient these are the
 /// linear weights; a blocked path falls back to them.
+/// The last coarse pair `(lo, hi)` and its centre-to-centre resistance.
+type PairCache = Option<((usize, usize), Option<f64>)>;
+
 fn flux_weights(
     faces: &[f64],
     fine: &[f64],
@@ -134,18 +139,29 @@ fn flux_weights(
     i: usize,
     w: &Interp,
     t: &impl Fn(usize) -> f64,
+    cache: &mut PairCache,
 ) -> [f32; 2] {
     let n = fine.len();
+    // Spans near fine centre i: its own coarse centre is within about one fine
+    // cell, the neighbouring coarse centre within about three.
+    let near = i.saturating_sub(1)..=(i + 2).min(n);
     let range = i.saturating_sub(3)..=(i + 4).min(n);
     let x = fine[i];
     let c0 = coarse[w.i0];
     let geometric = [w.w0 as f32, w.w1 as f32];
     if w.i1 != w.i0 {
         let c1 = coarse[w.i1];
-        match (
-            resistance(faces, fine, range.clone(), c0, x, t),
-            resistance(faces, fine, range, c0, c1, t),
-        ) {
+        // Neighbouring fine cells share a coarse pair: reuse its resistance.
+        let pair = (w.i0.min(w.i1), w.i0.max(w.i1));
+        let total = match cache {
+            Some((p, r)) if *p == pair => *r,
+            _ => {
+                let r = resistance(faces, fine, range, c0, c1, t);
+                *cache = Some((pair, r));
+                r
+            }
+        };
+        match (resistance(faces, fine, near, c0, x, t), total) {
             (Some(part), Some(total)) if total > 0.0 => {
                 let w1 = part / total;
                 [(1.0 - w1) as f32, w1 as f32]
@@ -156,7 +172,7 @@ fn flux_weights(
         // Towards a Dirichlet wall: the correction falls to zero at the wall.
         let wall = if x < c0 { faces[0] } else { faces[n] };
         match (
-            resistance(faces, fine, range.clone(), wall, x, t),
+            resistance(faces, fine, near, wall, x, t),
             resistance(faces, fine, range, wall, c0, t),
         ) {
             (Some(part), Some(total)) if total > 0.0 => [(part / total) as f32, 0.0],
@@ -318,13 +334,13 @@ mod tests {
         let trans = |j: usize| if j == 4 { 0.2 } else { 1.0 };
         let (xf, xc) = (centres(&fine), centres(&coarse));
         assert_eq!((t[3].i0, t[3].i1), (1, 2));
-        let w = flux_weights(&fine, &xf, &xc, 3, &t[3], &trans);
+        let w = flux_weights(&fine, &xf, &xc, 3, &t[3], &trans, &mut None);
         // From coarse centre 3 to 3.5: half of span 3 (2.5..3.5), resistance 0.5.
         // From 3 to 5: half of span 3, all of span 4 (1 / 0.2 = 5), half of span 5: 6.
         let w1 = 0.5 / 6.0;
         assert!((f64::from(w[1]) - w1).abs() < 1e-7 && (f64::from(w[0]) - (1.0 - w1)).abs() < 1e-7);
         // Fine cell 4 (centre 4.5), on the other side of the low-conductance span.
-        let w = flux_weights(&fine, &xf, &xc, 4, &t[4], &trans);
+        let w = flux_weights(&fine, &xf, &xc, 4, &t[4], &trans, &mut None);
         assert_eq!((t[4].i0, t[4].i1), (2, 1));
         let w1 = 0.5 / 6.0; // from coarse centre 5 back to 4.5: half of span 5
         assert!((f64::from(w[1]) - w1).abs() < 1e-7);
@@ -357,7 +373,7 @@ mod tests {
         };
         let t_const = |j: usize| 2.0 / span(j);
         for (i, w) in t.iter().enumerate() {
-            let fw = flux_weights(&fine, &xf, &xc, i, w, &t_const);
+            let fw = flux_weights(&fine, &xf, &xc, i, w, &t_const, &mut None);
             assert!(
                 (f64::from(fw[0]) - w.w0).abs() < 1e-6 && (f64::from(fw[1]) - w.w1).abs() < 1e-6
             );
