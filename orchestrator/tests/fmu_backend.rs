@@ -16,7 +16,11 @@ fn fmu(name: &str) -> Option<PathBuf> {
         std::env::var_os("CARGO_TARGET_DIR").map(|d| PathBuf::from(d).join("fmus")),
         Some(root.join("target").join("fmus")),
     ];
-    let found = dirs.into_iter().flatten().map(|d| d.join(format!("{name}.fmu"))).find(|p| p.exists());
+    let found = dirs
+        .into_iter()
+        .flatten()
+        .map(|d| d.join(format!("{name}.fmu")))
+        .find(|p| p.exists());
     if found.is_none() {
         eprintln!("NOT RUN: {name}.fmu not found (build it with `cargo xtask fmus`)");
     }
@@ -26,16 +30,46 @@ fn fmu(name: &str) -> Option<PathBuf> {
 fn compare(scene_file: &str, unit_line: &str, fmu_name: &str, tag: &str) {
     let Some(fmu) = fmu(fmu_name) else { return };
     let dir = temp_dir(tag);
-    let text = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes").join(scene_file)).unwrap();
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../scenes")
+            .join(scene_file),
+    )
+    .unwrap();
     assert!(text.contains(unit_line), "{unit_line} not in {scene_file}");
     let native = write_scene(&dir, "native.toml", &text, &dir);
-    let via_fmu = write_scene(&dir, "fmu.toml", &text.replace(unit_line, &format!("fmu = \"{}\"", fmu.display())), &dir);
+    let via_fmu = write_scene(
+        &dir,
+        "fmu.toml",
+        &text.replace(unit_line, &format!("fmu = \"{}\"", fmu.display())),
+        &dir,
+    );
     let (a, b) = (dir.join("native"), dir.join("fmu"));
     let plan = orchestrator::check_file(&via_fmu).unwrap();
-    assert!(matches!(plan.units[0].source, orchestrator::scene::plan::UnitSource::Fmu(_)));
-    run(&native, RunOptions { out_dir: Some(a.clone()), ..Default::default() }).unwrap();
-    run(&via_fmu, RunOptions { out_dir: Some(b.clone()), ..Default::default() }).unwrap();
-    let mut names: Vec<_> = std::fs::read_dir(&a).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(matches!(
+        plan.units[0].source,
+        orchestrator::scene::plan::UnitSource::Fmu(_)
+    ));
+    run(
+        &native,
+        RunOptions {
+            out_dir: Some(a.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    run(
+        &via_fmu,
+        RunOptions {
+            out_dir: Some(b.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mut names: Vec<_> = std::fs::read_dir(&a)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     names.sort();
     assert!(!names.is_empty());
     for n in names {
@@ -44,31 +78,64 @@ fn compare(scene_file: &str, unit_line: &str, fmu_name: &str, tag: &str) {
         if n.to_string_lossy().ends_with(".png") || a.join(&n).is_dir() {
             continue;
         }
-        let (x, y) = (std::fs::read(a.join(&n)).unwrap(), std::fs::read(b.join(&n)).unwrap_or_default());
-        assert!(x == y, "{} differs between the native and FMU backends", n.to_string_lossy());
+        let (x, y) = (
+            std::fs::read(a.join(&n)).unwrap(),
+            std::fs::read(b.join(&n)).unwrap_or_default(),
+        );
+        assert!(
+            x == y,
+            "{} differs between the native and FMU backends",
+            n.to_string_lossy()
+        );
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn poisson_scene_gives_identical_outputs_through_the_fmu() {
-    compare("poisson.toml", "native = \"electrostatics\"", "electrostatics", "fmu-b");
+    compare(
+        "poisson.toml",
+        "native = \"electrostatics\"",
+        "electrostatics",
+        "fmu-b",
+    );
 }
 
 #[test]
 fn charging_kinetics_scene_gives_identical_outputs_through_the_fmu() {
-    compare("charging_kinetics.toml", "native = \"tribocharging\"", "tribocharging", "fmu-f");
+    compare(
+        "charging_kinetics.toml",
+        "native = \"tribocharging\"",
+        "tribocharging",
+        "fmu-f",
+    );
 }
 
 #[test]
 fn a_missing_or_broken_fmu_is_a_clear_error() {
     let dir = temp_dir("fmu-bad");
-    let text = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/charging_kinetics.toml")).unwrap();
-    let scene = write_scene(&dir, "s.toml", &text.replace("native = \"tribocharging\"", "fmu = \"missing.fmu\""), &dir);
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/charging_kinetics.toml"),
+    )
+    .unwrap();
+    let scene = write_scene(
+        &dir,
+        "s.toml",
+        &text.replace("native = \"tribocharging\"", "fmu = \"missing.fmu\""),
+        &dir,
+    );
     let err = orchestrator::check_file(&scene).unwrap_err().to_string();
-    assert!(err.contains("no such FMU file") && err.contains("`unit.tribocharging.fmu`"), "{err}");
+    assert!(
+        err.contains("no such FMU file") && err.contains("`unit.tribocharging.fmu`"),
+        "{err}"
+    );
     std::fs::write(dir.join("broken.fmu"), b"not a zip").unwrap();
-    let scene = write_scene(&dir, "s.toml", &text.replace("native = \"tribocharging\"", "fmu = \"broken.fmu\""), &dir);
+    let scene = write_scene(
+        &dir,
+        "s.toml",
+        &text.replace("native = \"tribocharging\"", "fmu = \"broken.fmu\""),
+        &dir,
+    );
     let err = orchestrator::check_file(&scene).unwrap_err().to_string();
     assert!(err.contains("not a loadable FMI 3.0 FMU"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();

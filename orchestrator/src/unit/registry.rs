@@ -42,6 +42,7 @@ impl Registry {
         r.register("mock_counter", || {
             Box::new(mock::counter::Counter::default())
         });
+        r.register("mock_cfd", || Box::new(mock::cfd::MockCfd::default()));
         r.register("mock_stiff", || Box::new(mock::stiff::Stiff::default()));
         r.plan(
             "cfd",

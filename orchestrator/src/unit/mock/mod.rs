@@ -8,10 +8,13 @@
 //!   input changed less than a tolerance;
 //! - [`integrator::Integrator`] (`mock_integrator`) and [`gain::Gain`]
 //!   (`mock_gain`): coupled, they solve dx/dt = -k x (known solution);
+//! - [`cfd::MockCfd`] (`mock_cfd`): the CFD unit's coupling interface with
+//!   realistic array sizes (coupling bench, Rokkam order);
 //! - [`counter::Counter`] (`mock_counter`): counts its steps (multirate checks);
 //! - [`stiff::Stiff`] (`mock_stiff`): explicit Euler decay that fails above its
 //!   stability limit, publishes its largest stable step, and can fail on demand.
 
+pub mod cfd;
 pub mod counter;
 pub mod gain;
 pub mod integrator;
