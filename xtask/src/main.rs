@@ -3,6 +3,7 @@
 //! - `run`      run the default scene (the front door's first command)
 //! - `test`     every test: the Rust workspace in release, then the FMUs and fmpy checks
 //! - `fmus`     build and zip every FMU into target/fmus/<name>.fmu
+//! - `fmpy`     build the FMUs, then validate and simulate each one with fmpy
 //! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
 //! - `validate` long validations against the spec's cases (not part of CI)
 
@@ -14,7 +15,7 @@ mod util;
 
 use anyhow::{bail, Result};
 
-const USAGE: &str = "usage: cargo xtask <run|test|fmus|bench [name]|validate> [args...]";
+const USAGE: &str = "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate> [args...]";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -32,6 +33,7 @@ fn real_main() -> Result<()> {
         "run" => run::run(rest),
         "test" => test::test(rest),
         "fmus" => fmus::build_all().map(|_| ()),
+        "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
         "bench" => bench::bench(rest),
         "validate" => {
             bail!("no long validations exist yet (they arrive with the CFD unit and the scenes)")

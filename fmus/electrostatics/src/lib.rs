@@ -114,32 +114,8 @@ pub struct ElectrostaticsUnit {
     alpha_s: Vec<f64>,
     /// Charge density per phase and cell [C/m3 of particle volume].
     q_s: Vec<f64>,
-    model: Option<SendModel>,
+    model: Option<ElectrostaticsModel>,
     out: Outputs,
-}
-
-/// The model, marked `Send` for [`CoSimUnit`] (an FMU instance may be moved
-/// between threads, never shared). `ElectrostaticsModel` holds a
-/// `Box<dyn LinearSolver>` and the trait has no `Send` bound; the model only
-/// builds its solver from [`solver::linear::Backend::build`], whose concrete
-/// solvers are all `Send` (checked at compile time below). If a backend that
-/// is not `Send` is added, adding `: Send` to `LinearSolver` is the proper fix.
-struct SendModel(ElectrostaticsModel);
-
-// SAFETY: see the type's documentation and the assertions below.
-unsafe impl Send for SendModel {}
-
-const _: () = {
-    const fn assert_send<T: Send>() {}
-    assert_send::<solver::linear::cg::Cg>();
-    assert_send::<solver::linear::direct::Direct>();
-    assert_send::<solver::linear::multigrid::Multigrid>();
-};
-
-impl std::fmt::Debug for SendModel {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        self.0.fmt(f)
-    }
 }
 
 impl Default for ElectrostaticsUnit {
@@ -271,7 +247,7 @@ impl ElectrostaticsUnit {
             .model
             .as_mut()
             .ok_or_else(|| UnitError::NotAllowed("solve before initialization".into()))?;
-        let sol = model.0.solve(&alpha, &q).map_err(model_err)?;
+        let sol = model.solve(&alpha, &q).map_err(model_err)?;
         let mut out = Outputs {
             phi: sol.phi.clone(),
             ex: sol.field.ex.as_slice().to_vec(),
@@ -627,7 +603,7 @@ impl CoSimUnit for ElectrostaticsUnit {
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         let model = ElectrostaticsModel::new(self.grid()?, self.config())
             .map_err(|e| invalid("configuration", e.to_string()))?;
-        self.model = Some(SendModel(model));
+        self.model = Some(model);
         Ok(())
     }
 
@@ -651,7 +627,7 @@ impl CoSimUnit for ElectrostaticsUnit {
         let s = self
             .model
             .as_ref()
-            .map(|m| m.0.state().clone())
+            .map(|m| m.state().clone())
             .unwrap_or_default();
         w.f64s(&s.phi)
             .f64s(&s.last_eps_m)
@@ -712,7 +688,6 @@ impl CoSimUnit for ElectrostaticsUnit {
             .as_mut()
             .ok_or_else(|| UnitError::NotAllowed("restore before initialization".into()))?;
         model
-            .0
             .set_state(model_state)
             .map_err(|e| UnitError::InvalidState(e.to_string()))?;
         self.alpha_s = alpha_s;

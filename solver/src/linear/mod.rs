@@ -84,7 +84,7 @@ impl SolveStats {
 
 /// A linear solver for `A x = b`, holding whatever it precomputes (a multigrid
 /// hierarchy, a factorisation) between solves.
-pub trait LinearSolver {
+pub trait LinearSolver: Send {
     /// Short name for reports.
     fn name(&self) -> String;
     /// Solves `op x = b` starting from the given `x` (warm start), to the
