@@ -26,6 +26,7 @@ pub fn validate(source: &SourceText, registry: &Registry) -> Result<Plan, SceneE
     let mut v = Validator {
         source,
         errors: Vec::new(),
+        unavailable: BTreeSet::new(),
     };
     let plan = v.scene(&file, registry);
     if v.errors.is_empty() {
@@ -40,6 +41,9 @@ pub fn validate(source: &SourceText, registry: &Registry) -> Result<Plan, SceneE
 struct Validator<'a> {
     source: &'a SourceText,
     errors: Vec<SceneError>,
+    /// Units declared but not usable (their error is already reported):
+    /// references to them are not reported again.
+    unavailable: BTreeSet<String>,
 }
 
 /// A unit while its scene entry is checked.
@@ -198,14 +202,18 @@ impl Validator<'_> {
         let mut drafts: Vec<Draft> = Vec::new();
         let mut seen: BTreeMap<String, Range<usize>> = BTreeMap::new();
         for (i, u) in file.units.iter().enumerate() {
-            if let Some(d) = self.unit(
+            let draft = self.unit(
                 i,
                 u.get_ref(),
                 u.span(),
                 registry,
                 step,
                 alg.adaptive.is_some(),
-            ) {
+            );
+            if draft.is_none() {
+                self.unavailable.insert(u.get_ref().name.get_ref().clone());
+            }
+            if let Some(d) = draft {
                 if let Some(first) = seen.get(&d.name) {
                     let (l, c) = self.source.line_column(first.start);
                     self.err(
@@ -964,6 +972,9 @@ impl Validator<'_> {
             }
         };
         let Some(&ui) = index.get(parsed.unit) else {
+            if self.unavailable.contains(parsed.unit) {
+                return None;
+            }
             self.err(
                 text.span(),
                 key,
@@ -1048,6 +1059,7 @@ impl Validator<'_> {
                         "algorithm.order",
                         format!("unit '{}' appears twice", name.get_ref()),
                     ),
+                    None if self.unavailable.contains(name.get_ref()) => {}
                     None => self.err(
                         name.span(),
                         "algorithm.order",
