@@ -2,6 +2,7 @@
 //! the file, line, column and key; and random mutations of a valid scene
 //! never panic.
 
+use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::scene::{check_str, SceneError};
 use std::path::Path;
 
@@ -493,6 +494,8 @@ fn random_mutations_never_panic() {
     ];
     let lines: Vec<&str> = VALID.lines().collect();
     let mut accepted = 0;
+    let mut ran = 0;
+    let out = std::env::temp_dir().join(format!("tribobed-fuzz-{}", std::process::id()));
     for _ in 0..3000 {
         let mut text = VALID.to_string();
         for _ in 0..rng.random_range(1..4) {
@@ -556,8 +559,21 @@ fn random_mutations_never_panic() {
         if let Ok(plan) = check_str(Path::new("fuzz.toml"), &text) {
             accepted += 1;
             assert!(plan.stop > plan.start);
+            // Accepted scenes of bounded length also run (errors allowed, no panic).
+            if (plan.stop - plan.start) / plan.step <= 200 {
+                let registry = orchestrator::unit::registry::Registry::builtin();
+                let options = RunOptions {
+                    out_dir: Some(out.clone()),
+                    ..Default::default()
+                };
+                if let Ok(mut sim) = Simulation::new(plan, &registry, &options) {
+                    let _ = sim.run(false);
+                }
+                ran += 1;
+            }
         }
     }
     // Some mutations are harmless (comments, blank lines): not everything is refused.
-    assert!(accepted > 0);
+    assert!(accepted > 0 && ran > 0, "accepted {accepted}, ran {ran}");
+    let _ = std::fs::remove_dir_all(&out);
 }
