@@ -8,6 +8,9 @@
 //!
 //! Run: `TRIBOBED_FMUS=<dir with electrostatics.fmu> cargo bench -p orchestrator --bench coupling`
 //! (default: $CARGO_TARGET_DIR/fmus, then target/fmus; built by `cargo xtask fmus`).
+//! Build the FMUs from the same tree as the bench: an FMU built from older
+//! solver code measures the code difference, not the coupling (seen: +7 %
+//! with a 20-minute-old FMU, +1.6 % with a fresh one).
 //! Times the coupled stepping only (set-up, i.e. check and instantiate, is
 //! reported apart). Besides criterion's timings it prints the overhead from
 //! interleaved runs.
