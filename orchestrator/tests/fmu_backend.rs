@@ -1,15 +1,15 @@
 //! The FMU backend gives the same outputs as the native backend, bit for
 //! bit, for the same scene (the FMUs wrap the same code). Needs the packaged
 //! FMUs (`cargo xtask fmus`): looked up in $TRIBOBED_FMUS, then
-//! $CARGO_TARGET_DIR/fmus, then target/fmus; without them the comparison
-//! is reported as not run.
+//! $CARGO_TARGET_DIR/fmus, then target/fmus; without them the tests fail
+//! (`cargo xtask test` builds the FMUs before running the tests).
 
 mod common;
 use common::*;
 use orchestrator::algorithm::RunOptions;
 use std::path::PathBuf;
 
-fn fmu(name: &str) -> Option<PathBuf> {
+fn fmu(name: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let dirs = [
         std::env::var_os("TRIBOBED_FMUS").map(PathBuf::from),
@@ -21,14 +21,13 @@ fn fmu(name: &str) -> Option<PathBuf> {
         .flatten()
         .map(|d| d.join(format!("{name}.fmu")))
         .find(|p| p.exists());
-    if found.is_none() {
-        eprintln!("NOT RUN: {name}.fmu not found (build it with `cargo xtask fmus`)");
-    }
-    found
+    found.unwrap_or_else(|| {
+        panic!("{name}.fmu not found: build the FMUs with `cargo xtask fmus` (or run `cargo xtask test`)")
+    })
 }
 
 fn compare(scene_file: &str, unit_line: &str, fmu_name: &str, tag: &str) {
-    let Some(fmu) = fmu(fmu_name) else { return };
+    let fmu = fmu(fmu_name);
     let dir = temp_dir(tag);
     let text = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR"))

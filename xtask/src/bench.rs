@@ -3,14 +3,23 @@
 //! - `poisson`: multigrid (V, FMG, MG-PCG) vs faer sparse Cholesky vs plain CG
 //!   on the 2-D Poisson problem at 64^2 .. 1024^2 cells, printed as tables
 //!   (solver/benches/poisson.rs). `cargo xtask bench poisson --quick` stops at 256^2.
+//! - `coupling`: FMU-backend vs native-backend run time of the same coupled
+//!   scene (orchestrator/benches/coupling.rs, criterion); builds the FMUs first
+//!   so they come from the same tree as the native units.
 
 use crate::util::{cargo, run_cmd};
 use anyhow::{bail, Result};
 
-const BENCHES: &[(&str, &str)] = &[(
-    "poisson",
-    "multigrid vs faer direct vs CG on the Poisson problem, 64^2 .. 1024^2 cells",
-)];
+const BENCHES: &[(&str, &str)] = &[
+    (
+        "poisson",
+        "multigrid vs faer direct vs CG on the Poisson problem, 64^2 .. 1024^2 cells",
+    ),
+    (
+        "coupling",
+        "coupling overhead: FMU backend vs native backend on a 10^4-cell x 3-phase scene",
+    ),
+];
 
 /// Runs the named benchmark; extra arguments go to the benchmark binary.
 pub fn bench(args: &[String]) -> Result<()> {
@@ -30,6 +39,15 @@ pub fn bench(args: &[String]) -> Result<()> {
                 .args(["bench", "-p", "solver", "--bench", "poisson", "--"])
                 .args(rest),
         ),
+        "coupling" => {
+            crate::fmus::build_all()?;
+            run_cmd(
+                cargo()
+                    .env("TRIBOBED_FMUS", crate::fmus::target_dir().join("fmus"))
+                    .args(["bench", "-p", "orchestrator", "--bench", "coupling", "--"])
+                    .args(rest),
+            )
+        }
         other => bail!(
             "unknown benchmark '{other}'; known: {}",
             BENCHES
