@@ -5,7 +5,7 @@
 //! than rounding.
 
 use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var};
+use super::{copy_out, float_var, no_uint64_var};
 use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_CALLS: u32 = 0;
@@ -89,10 +89,10 @@ impl CoSimUnit for Counter {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         self.time = start_time;

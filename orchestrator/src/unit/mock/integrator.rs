@@ -2,8 +2,8 @@
 //! over the step (exact for a constant input). Coupled to [`super::gain::Gain`]
 //! (rate = -k x) it solves dx/dt = -k x.
 
-use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar};
+use super::state::{read_scalars, scalars_state};
+use super::{copy_out, float_var, no_uint64_var, scalar};
 use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_X0: u32 = 0;
@@ -66,10 +66,10 @@ impl CoSimUnit for Integrator {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         self.x = self.x0;
@@ -83,16 +83,10 @@ impl CoSimUnit for Integrator {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
-        w.f64(self.x).f64(self.rate);
-        w.0
+        scalars_state(&[self.x, self.rate])
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        let mut r = StateReader::new(state);
-        let (x, rate) = (r.f64()?, r.f64()?);
-        r.finish()?;
-        self.x = x;
-        self.rate = rate;
+        [self.x, self.rate] = read_scalars(state)?;
         Ok(())
     }
 }

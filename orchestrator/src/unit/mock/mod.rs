@@ -16,6 +16,7 @@
 
 pub mod cfd;
 pub mod counter;
+pub mod field_size;
 pub mod gain;
 pub mod integrator;
 pub mod relay;
@@ -74,6 +75,12 @@ pub(crate) fn size_var(name: &str, vr: u32, start: u64, description: &str) -> Va
         start: Start::UInt64(start),
         dimensions: vec![],
     }
+}
+
+/// The answer of a mock unit without UInt64 variables to any UInt64 get or
+/// set: `vr` is not one of its value references.
+pub(crate) fn no_uint64_var<T>(vr: fmu_glue::ValueRef) -> Result<T, fmu_glue::UnitError> {
+    Err(fmu_glue::UnitError::UnknownValueReference(vr))
 }
 
 /// Checks a scalar write.

@@ -4,9 +4,10 @@
 //! more than the tolerance since the last solve; `work` adds busy work per
 //! solve so that skipping saves measurable time.
 
+use super::field_size::FieldSize;
 use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
-use fmu_glue::{Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef};
+use super::{copy_out, float_var, scalar};
+use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_N: u32 = 0;
 const VR_GAIN: u32 = 1;
@@ -19,8 +20,7 @@ const VR_NZ: u32 = 7;
 
 /// Multiplies its input by a gain.
 pub struct Relay {
-    n: u64,
-    nz: u64,
+    size: FieldSize,
     gain: f64,
     tolerance: f64,
     work: f64,
@@ -34,8 +34,7 @@ pub struct Relay {
 impl Default for Relay {
     fn default() -> Self {
         Self {
-            n: 4,
-            nz: 1,
+            size: FieldSize::new(VR_N, VR_NZ),
             gain: 1.0,
             tolerance: 0.0,
             work: 0.0,
@@ -70,64 +69,67 @@ impl CoSimUnit for Relay {
             instantiation_token: "{mock-relay-1}".into(),
             description: "output = gain * input".into(),
             default_step: 1e-3,
-            variables: vec![
-                size_var("nx", VR_N, 4, "cells along x"),
-                size_var("nz", VR_NZ, 1, "cells along z"),
-                float_var(
-                    "gain",
-                    VR_GAIN,
-                    Causality::Parameter,
-                    Some(1.0),
-                    vec![],
-                    None,
-                    "output / input",
-                ),
-                float_var(
-                    "input",
-                    VR_INPUT,
-                    Causality::Input,
-                    None,
-                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
-                    None,
-                    "input field [nz, nx]",
-                ),
-                float_var(
-                    "output",
-                    VR_OUTPUT,
-                    Causality::Output,
-                    None,
-                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
-                    None,
-                    "gain * input",
-                ),
-                float_var(
-                    "tolerance",
-                    VR_TOLERANCE,
-                    Causality::Parameter,
-                    Some(0.0),
-                    vec![],
-                    None,
-                    "skip when max |input change| <= tolerance (0: never skip)",
-                ),
-                float_var(
-                    "solves",
-                    VR_SOLVES,
-                    Causality::Local,
-                    None,
-                    vec![],
-                    None,
-                    "number of solves so far",
-                ),
-                float_var(
-                    "work",
-                    VR_WORK,
-                    Causality::Parameter,
-                    Some(0.0),
-                    vec![],
-                    None,
-                    "busy-work iterations per solve",
-                ),
-            ],
+            variables: self
+                .size
+                .vars()
+                .into_iter()
+                .chain([
+                    float_var(
+                        "gain",
+                        VR_GAIN,
+                        Causality::Parameter,
+                        Some(1.0),
+                        vec![],
+                        None,
+                        "output / input",
+                    ),
+                    float_var(
+                        "input",
+                        VR_INPUT,
+                        Causality::Input,
+                        None,
+                        self.size.dimensions(),
+                        None,
+                        "input field [nz, nx]",
+                    ),
+                    float_var(
+                        "output",
+                        VR_OUTPUT,
+                        Causality::Output,
+                        None,
+                        self.size.dimensions(),
+                        None,
+                        "gain * input",
+                    ),
+                    float_var(
+                        "tolerance",
+                        VR_TOLERANCE,
+                        Causality::Parameter,
+                        Some(0.0),
+                        vec![],
+                        None,
+                        "skip when max |input change| <= tolerance (0: never skip)",
+                    ),
+                    float_var(
+                        "solves",
+                        VR_SOLVES,
+                        Causality::Local,
+                        None,
+                        vec![],
+                        None,
+                        "number of solves so far",
+                    ),
+                    float_var(
+                        "work",
+                        VR_WORK,
+                        Causality::Parameter,
+                        Some(0.0),
+                        vec![],
+                        None,
+                        "busy-work iterations per solve",
+                    ),
+                ])
+                .collect(),
         }
     }
     fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
@@ -175,35 +177,13 @@ impl CoSimUnit for Relay {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr != VR_N && vr != VR_NZ {
-            return Err(UnitError::UnknownValueReference(vr));
-        }
-        if self.initialized {
-            return Err(UnitError::NotAllowed("nx and nz are structural".into()));
-        }
-        let other = if vr == VR_N { self.nz } else { self.n };
-        if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue {
-                name: "nx/nz".into(),
-                reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none"),
-            });
-        }
-        if vr == VR_N {
-            self.n = value;
-        } else {
-            self.nz = value;
-        }
-        Ok(())
+        self.size.set(vr, value, self.initialized)
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            VR_N => Ok(self.n),
-            VR_NZ => Ok(self.nz),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        self.size.get(vr)
     }
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
-        let n = (self.n * self.nz) as usize;
+        let n = self.size.n_values();
         self.input = vec![0.0; n];
         self.output = vec![0.0; n];
         self.initialized = true;
@@ -237,7 +217,7 @@ impl CoSimUnit for Relay {
         w.0
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        let n = (self.n * self.nz) as usize;
+        let n = self.size.n_values();
         let mut r = StateReader::new(state);
         let input = r.f64s(n)?;
         let solved = r.f64s(n)?;

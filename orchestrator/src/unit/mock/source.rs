@@ -2,9 +2,10 @@
 //! `value[i] = offset + rate * (i + 1) * t` at its current time t [s], and
 //! `total = sum_i value[i]`.
 
-use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
-use fmu_glue::{Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef};
+use super::field_size::FieldSize;
+use super::state::{read_scalars, scalars_state};
+use super::{copy_out, float_var, scalar};
+use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_N: u32 = 0;
 const VR_OFFSET: u32 = 1;
@@ -15,8 +16,7 @@ const VR_NZ: u32 = 5;
 
 /// A unit publishing a known array as a function of time.
 pub struct Source {
-    n: u64,
-    nz: u64,
+    size: FieldSize,
     offset: f64,
     rate: f64,
     time: f64,
@@ -27,8 +27,7 @@ pub struct Source {
 impl Default for Source {
     fn default() -> Self {
         Self {
-            n: 4,
-            nz: 1,
+            size: FieldSize::new(VR_N, VR_NZ),
             offset: 0.0,
             rate: 1.0,
             time: 0.0,
@@ -53,46 +52,49 @@ impl CoSimUnit for Source {
             instantiation_token: "{mock-source-1}".into(),
             description: "publishes value[i] = offset + rate (i+1) t".into(),
             default_step: 1e-3,
-            variables: vec![
-                size_var("nx", VR_N, 4, "cells along x"),
-                size_var("nz", VR_NZ, 1, "cells along z"),
-                float_var(
-                    "offset",
-                    VR_OFFSET,
-                    Causality::Parameter,
-                    Some(0.0),
-                    vec![],
-                    None,
-                    "value at t = 0",
-                ),
-                float_var(
-                    "rate",
-                    VR_RATE,
-                    Causality::Parameter,
-                    Some(1.0),
-                    vec![],
-                    Some("1/s"),
-                    "growth rate",
-                ),
-                float_var(
-                    "value",
-                    VR_VALUE,
-                    Causality::Output,
-                    None,
-                    vec![Dimension::Structural(VR_NZ), Dimension::Structural(VR_N)],
-                    None,
-                    "the published array [nz, nx]",
-                ),
-                float_var(
-                    "total",
-                    VR_TOTAL,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    None,
-                    "sum of value",
-                ),
-            ],
+            variables: self
+                .size
+                .vars()
+                .into_iter()
+                .chain([
+                    float_var(
+                        "offset",
+                        VR_OFFSET,
+                        Causality::Parameter,
+                        Some(0.0),
+                        vec![],
+                        None,
+                        "value at t = 0",
+                    ),
+                    float_var(
+                        "rate",
+                        VR_RATE,
+                        Causality::Parameter,
+                        Some(1.0),
+                        vec![],
+                        Some("1/s"),
+                        "growth rate",
+                    ),
+                    float_var(
+                        "value",
+                        VR_VALUE,
+                        Causality::Output,
+                        None,
+                        self.size.dimensions(),
+                        None,
+                        "the published array [nz, nx]",
+                    ),
+                    float_var(
+                        "total",
+                        VR_TOTAL,
+                        Causality::Output,
+                        None,
+                        vec![],
+                        None,
+                        "sum of value",
+                    ),
+                ])
+                .collect(),
         }
     }
     fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
@@ -116,36 +118,14 @@ impl CoSimUnit for Source {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr != VR_N && vr != VR_NZ {
-            return Err(UnitError::UnknownValueReference(vr));
-        }
-        if self.initialized {
-            return Err(UnitError::NotAllowed("nx and nz are structural".into()));
-        }
-        let other = if vr == VR_N { self.nz } else { self.n };
-        if value == 0 || value.saturating_mul(other) > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue {
-                name: "nx/nz".into(),
-                reason: format!("{value} gives more than {MAX_MOCK_LEN} values or none"),
-            });
-        }
-        if vr == VR_N {
-            self.n = value;
-        } else {
-            self.nz = value;
-        }
-        Ok(())
+        self.size.set(vr, value, self.initialized)
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            VR_N => Ok(self.n),
-            VR_NZ => Ok(self.nz),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        self.size.get(vr)
     }
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         self.time = start_time;
-        self.value = vec![0.0; (self.n * self.nz) as usize];
+        self.value = vec![0.0; self.size.n_values()];
         self.initialized = true;
         self.update();
         Ok(())
@@ -160,17 +140,10 @@ impl CoSimUnit for Source {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
-        w.f64(self.time).f64(self.offset).f64(self.rate);
-        w.0
+        scalars_state(&[self.time, self.offset, self.rate])
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        let mut r = StateReader::new(state);
-        let (time, offset, rate) = (r.f64()?, r.f64()?, r.f64()?);
-        r.finish()?;
-        self.time = time;
-        self.offset = offset;
-        self.rate = rate;
+        [self.time, self.offset, self.rate] = read_scalars(state)?;
         self.update();
         Ok(())
     }

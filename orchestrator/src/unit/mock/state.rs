@@ -77,3 +77,24 @@ impl<'a> StateReader<'a> {
         }
     }
 }
+
+/// The state of a unit whose state is a few scalars: `values` in order.
+pub fn scalars_state(values: &[f64]) -> Vec<u8> {
+    let mut w = StateWriter::default();
+    for v in values {
+        w.f64(*v);
+    }
+    w.0
+}
+
+/// Reads back a state written by [`scalars_state`] with `N` values; fails if
+/// it holds fewer or more.
+pub fn read_scalars<const N: usize>(state: &[u8]) -> Result<[f64; N], UnitError> {
+    let mut r = StateReader::new(state);
+    let mut values = [0.0; N];
+    for v in &mut values {
+        *v = r.f64()?;
+    }
+    r.finish()?;
+    Ok(values)
+}

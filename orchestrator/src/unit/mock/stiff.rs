@@ -5,8 +5,8 @@
 //! for the adaptive communication step. `fail_at` [s] >= 0 makes every step
 //! that ends after that time fail (a unit that fails on demand).
 
-use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar};
+use super::state::{read_scalars, scalars_state};
+use super::{copy_out, float_var, no_uint64_var, scalar};
 use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
 
 const VR_LAMBDA: u32 = 0;
@@ -146,10 +146,10 @@ impl CoSimUnit for Stiff {
         }
     }
     fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        Err(UnitError::UnknownValueReference(vr))
+        no_uint64_var(vr)
     }
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         self.x = self.x0;
@@ -176,16 +176,10 @@ impl CoSimUnit for Stiff {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
-        w.f64(self.x).f64(self.steps);
-        w.0
+        scalars_state(&[self.x, self.steps])
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        let mut r = StateReader::new(state);
-        let (x, steps) = (r.f64()?, r.f64()?);
-        r.finish()?;
-        self.x = x;
-        self.steps = steps;
+        [self.x, self.steps] = read_scalars(state)?;
         Ok(())
     }
 }
