@@ -5,7 +5,8 @@
 //! one row-major array of cell- or face-centred values; [`operators`] are the
 //! conservative finite-volume gradient, divergence and variable-coefficient
 //! diffusion (Laplacian) operators; [`linear`] solves the systems they assemble
-//! (geometric multigrid, conjugate gradients, faer sparse direct).
+//! (geometric multigrid, conjugate gradients, faer sparse direct);
+//! [`two_fluid`] is the Euler-Euler gas + N solids CFD model built on them.
 //!
 //! Indexing convention everywhere: cell `(i, k)` with `i` along x (or r) and `k`
 //! along z; row-major with `i` fastest, `index = k * nx + i`.
@@ -16,6 +17,7 @@ pub mod field;
 pub mod grid;
 pub mod linear;
 pub mod operators;
+pub mod two_fluid;
 
 pub use boundary::{Boundaries, BoundaryKind, Side};
 pub use error::SolverError;

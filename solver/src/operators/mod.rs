@@ -1,5 +1,6 @@
 //! Conservative finite-volume operators on a [`crate::Grid`].
 //!
+//! - [`advection`]: TVD-limited upwind face values of a cell scalar.
 //! - [`bc`]: per-side scalar boundary conditions (Dirichlet, Neumann).
 //! - [`face_average`]: cell-to-face coefficient averaging (harmonic, for
 //!   conductivities such as the permittivity).
@@ -8,12 +9,14 @@
 //! - [`gradient`] and [`divergence`]: face gradients to cell gradients, and face
 //!   fluxes to the cell divergence.
 
+pub mod advection;
 pub mod bc;
 pub mod diffusion;
 pub mod divergence;
 pub mod face_average;
 pub mod gradient;
 
+pub use advection::Limiter;
 pub use bc::{BcValues, ScalarBc, SideBc};
 pub use diffusion::DiffusionOperator;
 pub use divergence::divergence;

@@ -1,0 +1,178 @@
+//! Advection: upwind-biased face values of a cell-centred scalar with a TVD
+//! limiter (flux-limited, bounded for explicit updates at Courant <= 1/2).
+//!
+//! The face value on the upwind side `U` of a face, with `UU` the cell behind
+//! it and `D` the cell across, is
+//!
+//! ```text
+//!   phi_f = phi_U + (1/2) psi(r) (phi_D - phi_U),   r = (phi_U - phi_UU) / (phi_D - phi_U)
+//! ```
+//!
+//! (Sweby 1984). psi = 0 is first-order upwind; van Leer and superbee lie in
+//! the second-order TVD region, so the scheme creates no new extrema.
+
+/// A flux limiter psi(r).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Limiter {
+    /// psi = 0: first-order upwind (the reference; most diffusive).
+    Upwind,
+    /// psi = (r + |r|) / (1 + |r|) (van Leer 1974; the default).
+    #[default]
+    VanLeer,
+    /// psi = max(0, min(2r, 1), min(r, 2)) (Roe 1985; the least diffusive TVD limiter).
+    Superbee,
+    /// psi = max(0, min(r, 1)).
+    Minmod,
+}
+
+impl Limiter {
+    /// psi(r) [-].
+    #[inline]
+    pub fn psi(self, r: f64) -> f64 {
+        match self {
+            Limiter::Upwind => 0.0,
+            Limiter::VanLeer => (r + r.abs()) / (1.0 + r.abs()),
+            Limiter::Superbee => 0.0f64.max((2.0 * r).min(1.0)).max(r.min(2.0)),
+            Limiter::Minmod => 0.0f64.max(r.min(1.0)),
+        }
+    }
+
+    /// The limited face value from the upwind-upwind, upwind and downwind
+    /// cell values (`phi_uu` may equal `phi_u` at a boundary: then r = 0 and
+    /// the face takes the upwind value).
+    #[inline]
+    pub fn face_value(self, phi_uu: f64, phi_u: f64, phi_d: f64) -> f64 {
+        if self == Limiter::Upwind {
+            return phi_u;
+        }
+        let jump = phi_d - phi_u;
+        if jump == 0.0 {
+            return phi_u;
+        }
+        let r = (phi_u - phi_uu) / jump;
+        phi_u + 0.5 * self.psi(r) * jump
+    }
+}
+
+/// Face values of a cell field `phi` (row-major, `nx * nz`) on the x-faces
+/// (`(nx+1) * nz`) and z-faces (`nx * (nz+1)`), upwinded by the sign of the
+/// face velocities `ux`, `uz`. Boundary faces take the adjacent cell's value
+/// for outflow and `inflow_value` for inflow.
+#[allow(clippy::too_many_arguments)]
+pub fn face_values(
+    limiter: Limiter,
+    nx: usize,
+    nz: usize,
+    phi: &[f64],
+    ux: &[f64],
+    uz: &[f64],
+    inflow_value: f64,
+    out_x: &mut [f64],
+    out_z: &mut [f64],
+) {
+    debug_assert_eq!(phi.len(), nx * nz);
+    let c = |i: usize, k: usize| phi[k * nx + i];
+    for k in 0..nz {
+        for f in 0..=nx {
+            let idx = k * (nx + 1) + f;
+            let u = ux[idx];
+            out_x[idx] = if f == 0 {
+                if u > 0.0 {
+                    inflow_value
+                } else {
+                    c(0, k)
+                }
+            } else if f == nx {
+                if u < 0.0 {
+                    inflow_value
+                } else {
+                    c(nx - 1, k)
+                }
+            } else if u >= 0.0 {
+                let uu = if f >= 2 { c(f - 2, k) } else { c(f - 1, k) };
+                limiter.face_value(uu, c(f - 1, k), c(f, k))
+            } else {
+                let uu = if f + 1 < nx { c(f + 1, k) } else { c(f, k) };
+                limiter.face_value(uu, c(f, k), c(f - 1, k))
+            };
+        }
+    }
+    for f in 0..=nz {
+        for i in 0..nx {
+            let idx = f * nx + i;
+            let u = uz[idx];
+            out_z[idx] = if f == 0 {
+                if u > 0.0 {
+                    inflow_value
+                } else {
+                    c(i, 0)
+                }
+            } else if f == nz {
+                if u < 0.0 {
+                    inflow_value
+                } else {
+                    c(i, nz - 1)
+                }
+            } else if u >= 0.0 {
+                let uu = if f >= 2 { c(i, f - 2) } else { c(i, f - 1) };
+                limiter.face_value(uu, c(i, f - 1), c(i, f))
+            } else {
+                let uu = if f + 1 < nz { c(i, f + 1) } else { c(i, f) };
+                limiter.face_value(uu, c(i, f), c(i, f - 1))
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn limiters_are_tvd_and_second_order() {
+        for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
+            // psi(1) = 1 (second order on smooth data), psi(r <= 0) = 0.
+            assert_eq!(lim.psi(1.0), 1.0, "{lim:?}");
+            assert_eq!(lim.psi(-0.5), 0.0);
+            assert_eq!(lim.psi(0.0), 0.0);
+            // Sweby region: 0 <= psi <= min(2r, 2).
+            for j in 1..200 {
+                let r = j as f64 * 0.05;
+                let p = lim.psi(r);
+                assert!(p >= 0.0 && p <= (2.0 * r).min(2.0) + 1e-15, "{lim:?} r {r} psi {p}");
+            }
+        }
+        assert_eq!(Limiter::Upwind.psi(1.0), 0.0);
+    }
+
+    #[test]
+    fn face_value_is_bounded_by_neighbours() {
+        for lim in [Limiter::VanLeer, Limiter::Superbee] {
+            for &(uu, u, d) in &[(0.0, 0.5, 1.0), (1.0, 0.2, 0.3), (0.3, 0.3, 0.9), (0.0, 1.0, 0.0)] {
+                let f: f64 = lim.face_value(uu, u, d);
+                assert!(f >= u.min(d) - 1e-15 && f <= u.max(d) + 1e-15);
+            }
+        }
+        // Linear data: exact midpoint value.
+        assert!((Limiter::VanLeer.face_value(0.0, 1.0, 2.0) - 1.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn field_face_values_follow_velocity_sign() {
+        let (nx, nz) = (4, 1);
+        let phi = [0.0, 1.0, 2.0, 3.0];
+        let ux = [1.0; 5];
+        let uz = [0.0; 8];
+        let mut fx = [0.0; 5];
+        let mut fz = [0.0; 8];
+        face_values(Limiter::VanLeer, nx, nz, &phi, &ux, &uz, 9.0, &mut fx, &mut fz);
+        assert_eq!(fx[0], 9.0); // inflow
+        assert_eq!(fx[1], 0.0); // first face: r = 0 -> upwind
+        assert!((fx[2] - 1.5).abs() < 1e-15);
+        assert_eq!(fx[4], 3.0); // outflow
+        let ux = [-1.0; 5];
+        face_values(Limiter::Upwind, nx, nz, &phi, &ux, &uz, 9.0, &mut fx, &mut fz);
+        assert_eq!(fx[2], 2.0);
+        assert_eq!(fx[4], 9.0);
+    }
+}

@@ -1,0 +1,231 @@
+//! The closure pass (cfd-algorithm.md step 1): every closure evaluated once
+//! per outer iteration into cell arrays, from the current iterate.
+
+use super::config::TwoFluidConfig;
+use super::drag::{exchange_coefficient, relaxation_time};
+use super::kinetic_theory as kt;
+use super::mesh::Mesh;
+use super::state::FlowState;
+
+/// Closure values per solid phase and cell (or face).
+#[derive(Debug, Clone)]
+pub struct Closures {
+    /// Gas-solid exchange coefficient K_gs at cells [kg/(m^3 s)], per solid.
+    pub drag: Vec<Vec<f64>>,
+    /// K_gs averaged to x-faces and z-faces.
+    pub drag_x: Vec<Vec<f64>>,
+    pub drag_z: Vec<Vec<f64>>,
+    /// Particle relaxation time tau_F [s].
+    pub tau_f: Vec<Vec<f64>>,
+    /// Radial distribution g0 of the total solids fraction [-].
+    pub g0: Vec<f64>,
+    /// Collision frequency 1/tau_c per solid [1/s].
+    pub inv_tau_c: Vec<Vec<f64>>,
+    /// Solids pressure, kinetic + frictional share [Pa].
+    pub solids_pressure: Vec<Vec<f64>>,
+    /// dP_s / da_s at fixed Theta [Pa] (for the implicit volume-fraction correction).
+    pub solids_pressure_derivative: Vec<Vec<f64>>,
+    /// Frictional pressure of the total solids fraction [Pa].
+    pub frictional_pressure: Vec<f64>,
+    /// Effective shear viscosity per phase (gas: a_g mu_g; solids: mu_s + frictional) [Pa s].
+    pub viscosity: Vec<Vec<f64>>,
+    /// Kinetic-collisional shear viscosity per solid (enters Theta production) [Pa s].
+    pub kinetic_viscosity: Vec<Vec<f64>>,
+    /// Bulk viscosity lambda_s per solid [Pa s].
+    pub bulk_viscosity: Vec<Vec<f64>>,
+    /// a_s rho_s (K_kin + K_col) per solid [kg/(m s)].
+    pub conductivity: Vec<Vec<f64>>,
+    /// Strain invariants of each solid phase at cells.
+    pub strain: Vec<Strain>,
+}
+
+/// Cell-centred velocity-gradient invariants of one phase.
+#[derive(Debug, Clone)]
+pub struct Strain {
+    /// div U [1/s] (finite-volume, exact in r-z).
+    pub divergence: Vec<f64>,
+    /// 2 S:S [1/s^2] (S the strain-rate tensor).
+    pub two_s_s: Vec<f64>,
+    /// Second invariant of the strain-rate deviator I_2D [1/s^2].
+    pub i2d: Vec<f64>,
+}
+
+impl Strain {
+    fn new(n: usize) -> Self {
+        Self {
+            divergence: vec![0.0; n],
+            two_s_s: vec![0.0; n],
+            i2d: vec![0.0; n],
+        }
+    }
+}
+
+impl Closures {
+    /// Allocates the arrays (once, when the model is built).
+    pub fn new(mesh: &Mesh, n_solids: usize) -> Self {
+        let (nc, nfx, nfz) = (mesh.n_cells(), mesh.n_xfaces(), mesh.n_zfaces());
+        let per = |n: usize, m: usize| vec![vec![0.0; n]; m];
+        Self {
+            drag: per(nc, n_solids),
+            drag_x: per(nfx, n_solids),
+            drag_z: per(nfz, n_solids),
+            tau_f: per(nc, n_solids),
+            g0: vec![1.0; nc],
+            inv_tau_c: per(nc, n_solids),
+            solids_pressure: per(nc, n_solids),
+            solids_pressure_derivative: per(nc, n_solids),
+            frictional_pressure: vec![0.0; nc],
+            viscosity: per(nc, n_solids + 1),
+            kinetic_viscosity: per(nc, n_solids),
+            bulk_viscosity: per(nc, n_solids),
+            conductivity: per(nc, n_solids),
+            strain: (0..n_solids).map(|_| Strain::new(nc)).collect(),
+        }
+    }
+
+    /// Evaluates every closure from `state`.
+    pub fn evaluate(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState) {
+        let n_s = cfg.n_solids();
+        let nc = mesh.n_cells();
+        let gas = &cfg.gas;
+        for c in 0..nc {
+            self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
+            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
+            self.g0[c] = kt::radial_distribution(alpha_t, cfg.alpha_max);
+            let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
+            self.frictional_pressure[c] = pf;
+            let dg0 = kt::radial_distribution_derivative(alpha_t, cfg.alpha_max);
+            let g0 = self.g0[c];
+            let (ug, wg) = cell_velocity(mesh, &state.u[0], &state.w[0], c);
+            for s in 0..n_s {
+                let ph = &cfg.solids[s];
+                let a = state.alpha[s + 1][c];
+                let th = state.theta[s][c].max(0.0);
+                let (us, ws) = cell_velocity(mesh, &state.u[s + 1], &state.w[s + 1], c);
+                let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
+                let a_g = state.alpha[0][c];
+                self.drag[s][c] = exchange_coefficient(
+                    cfg.drag,
+                    a.max(ALPHA_FLOOR),
+                    a_g,
+                    gas.density,
+                    gas.viscosity,
+                    ph.diameter,
+                    slip,
+                );
+                let tau_f = relaxation_time(
+                    cfg.drag,
+                    a_g,
+                    ph.density,
+                    gas.density,
+                    gas.viscosity,
+                    ph.diameter,
+                    slip,
+                );
+                self.tau_f[s][c] = tau_f;
+                let e = ph.restitution;
+                let itc = kt::collision_frequency(a, g0, ph.diameter, th);
+                self.inv_tau_c[s][c] = itc;
+                let share = if alpha_t > 0.0 { a / alpha_t } else { 0.0 };
+                self.solids_pressure[s][c] =
+                    kt::granular_pressure(a, ph.density, th, e, g0) + share * pf;
+                self.solids_pressure_derivative[s][c] =
+                    kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
+                let mu = kt::shear_viscosity(a, ph.density, ph.diameter, e, g0, th, tau_f, itc);
+                self.kinetic_viscosity[s][c] = mu;
+                self.bulk_viscosity[s][c] = kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
+                self.conductivity[s][c] = a
+                    * ph.density
+                    * kt::granular_conductivity(a, ph.diameter, e, g0, th, tau_f, itc);
+            }
+        }
+        for s in 0..n_s {
+            strain_invariants(mesh, &state.u[s + 1], &state.w[s + 1], &mut self.strain[s]);
+            for c in 0..nc {
+                let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
+                let share = if alpha_t > 0.0 {
+                    state.alpha[s + 1][c] / alpha_t
+                } else {
+                    0.0
+                };
+                let mu_f = cfg
+                    .frictional_viscosity
+                    .viscosity(share * self.frictional_pressure[c], self.strain[s].i2d[c]);
+                self.viscosity[s + 1][c] = self.kinetic_viscosity[s][c] + mu_f;
+            }
+            average_to_faces(mesh, &self.drag[s], &mut self.drag_x[s], &mut self.drag_z[s]);
+        }
+    }
+}
+
+/// Smallest volume fraction used in the momentum equations of a phase, so that
+/// a phase absent from a cell still has a defined (drag-dominated) velocity.
+/// Fluxes and masses always use the true volume fraction.
+pub const ALPHA_FLOOR: f64 = 1e-8;
+
+/// Cell-centre velocity (mean of the two faces in each direction) [m/s].
+#[inline]
+pub fn cell_velocity(mesh: &Mesh, u: &[f64], w: &[f64], c: usize) -> (f64, f64) {
+    let (i, k) = (c % mesh.nx, c / mesh.nx);
+    let uc = 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
+    let wc = 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
+    (uc, wc)
+}
+
+/// Arithmetic mean of a cell field onto interior faces; boundary faces take
+/// the adjacent cell's value.
+pub fn average_to_faces(mesh: &Mesh, cell: &[f64], fx: &mut [f64], fz: &mut [f64]) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    for k in 0..nz {
+        for i in 0..=nx {
+            let w = if i > 0 { cell[mesh.cell(i - 1, k)] } else { cell[mesh.cell(0, k)] };
+            let e = if i < nx { cell[mesh.cell(i, k)] } else { cell[mesh.cell(nx - 1, k)] };
+            fx[mesh.xface(i, k)] = 0.5 * (w + e);
+        }
+    }
+    for k in 0..=nz {
+        for i in 0..nx {
+            let s = if k > 0 { cell[mesh.cell(i, k - 1)] } else { cell[mesh.cell(i, 0)] };
+            let n = if k < nz { cell[mesh.cell(i, k)] } else { cell[mesh.cell(i, nz - 1)] };
+            fz[mesh.zface(i, k)] = 0.5 * (s + n);
+        }
+    }
+}
+
+/// Velocity-gradient invariants at cell centres from the face velocities.
+/// Normal rates from the two faces; shear rates from centred differences of
+/// the cell-centre velocities (one-sided at the boundaries).
+pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    let uc = |i: usize, k: usize| 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
+    let wc = |i: usize, k: usize| 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
+    for k in 0..nz {
+        for i in 0..nx {
+            let c = mesh.cell(i, k);
+            let ux = (u[mesh.xface(i + 1, k)] - u[mesh.xface(i, k)]) / mesh.dx[i];
+            let wz = (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]) / mesh.dz[k];
+            let hoop = if mesh.axisymmetric { uc(i, k) / mesh.xc[i] } else { 0.0 };
+            let div = (mesh.area_x[mesh.xface(i + 1, k)] * u[mesh.xface(i + 1, k)]
+                - mesh.area_x[mesh.xface(i, k)] * u[mesh.xface(i, k)]
+                + mesh.area_z[i] * (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]))
+                / mesh.volume[c];
+            let (k0, k1) = (k.saturating_sub(1), (k + 1).min(nz - 1));
+            let uz = if k1 > k0 {
+                (uc(i, k1) - uc(i, k0)) / (mesh.zc[k1] - mesh.zc[k0])
+            } else {
+                0.0
+            };
+            let (i0, i1) = (i.saturating_sub(1), (i + 1).min(nx - 1));
+            let wx = if i1 > i0 {
+                (wc(i1, k) - wc(i0, k)) / (mesh.xc[i1] - mesh.xc[i0])
+            } else {
+                0.0
+            };
+            let shear = uz + wx;
+            out.divergence[c] = div;
+            out.two_s_s[c] = 2.0 * (ux * ux + wz * wz + hoop * hoop) + shear * shear;
+            out.i2d[c] = ((ux - wz).powi(2) + (wz - hoop).powi(2) + (hoop - ux).powi(2)) / 6.0
+                + 0.25 * shear * shear;
+        }
+    }
+}

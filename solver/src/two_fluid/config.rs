@@ -1,0 +1,265 @@
+//! Configuration of the two-fluid model: phases, closures, boundary data,
+//! and the numerical policy. Every field has a documented default
+//! ([`TwoFluidConfig::bubbling_bed`] is scene A's set-up) and is validated by
+//! [`TwoFluidConfig::validate`], which names the offending key.
+
+use super::drag::DragLaw;
+use super::error::TwoFluidError;
+use super::friction::{FrictionModel, FrictionalViscosity};
+use super::time_step::TimeStepPolicy;
+use crate::linear::Backend;
+use crate::operators::Limiter;
+
+/// The continuous gas phase (laminar, incompressible).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GasPhase {
+    /// Density rho_g [kg/m^3] (default 1.18, air at ambient conditions).
+    pub density: f64,
+    /// Dynamic viscosity mu_g [Pa s] (default 1.8e-5).
+    pub viscosity: f64,
+}
+
+impl Default for GasPhase {
+    fn default() -> Self {
+        Self {
+            density: 1.18,
+            viscosity: 1.8e-5,
+        }
+    }
+}
+
+/// One solid phase (monodisperse spheres).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolidPhase {
+    /// Name used in outputs and messages.
+    pub name: String,
+    /// Particle density rho_s [kg/m^3].
+    pub density: f64,
+    /// Particle diameter d_s [m].
+    pub diameter: f64,
+    /// Particle-particle restitution coefficient e [-] (default 0.9).
+    pub restitution: f64,
+}
+
+impl SolidPhase {
+    /// MGB glass beads of cases.md: rho 2476.1 kg/m^3, d_Sauter 264 um, e 0.9.
+    pub fn mgb() -> Self {
+        Self {
+            name: "MGB".into(),
+            density: 2476.1,
+            diameter: 264e-6,
+            restitution: 0.9,
+        }
+    }
+}
+
+/// Gas inflow through the south side.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inlet {
+    /// Superficial gas velocity U0 = a_g U_g [m/s] (scene A: 0.1417).
+    pub superficial_velocity: f64,
+    /// Optional multiplier per inlet face (length nx), e.g. an off-centre jet;
+    /// its area-weighted mean need not be 1 (the inflow is U0 times it).
+    pub profile: Option<Vec<f64>>,
+}
+
+/// Outer-iteration controls of one time step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OuterIteration {
+    /// Most outer iterations per step before the step is rejected (default 12).
+    pub max_iterations: usize,
+    /// Convergence tolerance: the largest change of a volume fraction and the
+    /// largest mixture volume imbalance (as a volume fraction per step) [-] (default 1e-5).
+    pub tolerance: f64,
+    /// Convergence tolerance of the granular temperature: largest change in an
+    /// outer iteration relative to the largest Theta [-] (default 1e-4).
+    pub theta_tolerance: f64,
+    /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
+    pub momentum_sweeps: usize,
+    /// Under-relaxation of the pressure correction (default 1: the
+    /// transient term keeps the correction well scaled at Courant <= 1).
+    pub pressure_relaxation: f64,
+    /// Relative residual reduction of each pressure-correction solve (default 1e-3).
+    pub pressure_tolerance: f64,
+}
+
+impl Default for OuterIteration {
+    fn default() -> Self {
+        Self {
+            max_iterations: 12,
+            tolerance: 1e-5,
+            theta_tolerance: 1e-4,
+            momentum_sweeps: 2,
+            pressure_relaxation: 1.0,
+            pressure_tolerance: 1e-3,
+        }
+    }
+}
+
+/// Everything the two-fluid model needs besides the grid and initial state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwoFluidConfig {
+    pub gas: GasPhase,
+    /// The solid phases (1 to 3 in the scenes).
+    pub solids: Vec<SolidPhase>,
+    /// Maximum packing a_max [-] (default 0.64).
+    pub alpha_max: f64,
+    /// Gravitational acceleration along -z [m/s^2] (9.81; 0 switches gravity off).
+    pub gravity: f64,
+    pub drag: DragLaw,
+    pub friction: FrictionModel,
+    pub frictional_viscosity: FrictionalViscosity,
+    /// Limiter of the volume-fraction convection (default van Leer).
+    pub convection: Limiter,
+    /// Gas inflow (required when the south side is an inlet).
+    pub inlet: Option<Inlet>,
+    /// Tangential velocity of a north wall (a lid-driven cavity) [m/s] (default 0).
+    pub lid_velocity: f64,
+    pub time_step: TimeStepPolicy,
+    pub outer: OuterIteration,
+    /// Linear solver of the pressure correction (default multigrid).
+    pub pressure_backend: Backend,
+}
+
+impl TwoFluidConfig {
+    /// Scene A's physics: air, one MGB phase, U0 = 0.1417 m/s, gravity on,
+    /// Wen-Yu/Ergun drag, Johnson-Jackson friction from a_s = 0.5.
+    pub fn bubbling_bed() -> Self {
+        Self {
+            gas: GasPhase::default(),
+            solids: vec![SolidPhase::mgb()],
+            alpha_max: super::kinetic_theory::DEFAULT_ALPHA_MAX,
+            gravity: 9.81,
+            drag: DragLaw::default(),
+            friction: FrictionModel::default(),
+            frictional_viscosity: FrictionalViscosity::default(),
+            convection: Limiter::default(),
+            inlet: Some(Inlet {
+                superficial_velocity: 0.1417,
+                profile: None,
+            }),
+            lid_velocity: 0.0,
+            time_step: TimeStepPolicy::default(),
+            outer: OuterIteration::default(),
+            pressure_backend: Backend::Multigrid,
+        }
+    }
+
+    /// Number of solid phases.
+    pub fn n_solids(&self) -> usize {
+        self.solids.len()
+    }
+
+    /// Checks every value, naming the key of the first bad one.
+    pub fn validate(&self) -> Result<(), TwoFluidError> {
+        let pos = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(TwoFluidError::input(key, format!("must be positive and finite, got {v}")))
+            }
+        };
+        pos("gas.density", self.gas.density)?;
+        pos("gas.viscosity", self.gas.viscosity)?;
+        if self.solids.is_empty() || self.solids.len() > 8 {
+            return Err(TwoFluidError::input(
+                "solids",
+                format!("needs 1 to 8 solid phases, got {}", self.solids.len()),
+            ));
+        }
+        for (s, p) in self.solids.iter().enumerate() {
+            pos(&format!("solids[{s}].density"), p.density)?;
+            pos(&format!("solids[{s}].diameter"), p.diameter)?;
+            if !(p.restitution > 0.0 && p.restitution <= 1.0) {
+                return Err(TwoFluidError::input(
+                    format!("solids[{s}].restitution"),
+                    format!("must lie in (0, 1], got {}", p.restitution),
+                ));
+            }
+        }
+        if !(self.alpha_max > 0.0 && self.alpha_max < 1.0) {
+            return Err(TwoFluidError::input(
+                "alpha_max",
+                format!("must lie in (0, 1), got {}", self.alpha_max),
+            ));
+        }
+        if !(self.gravity.is_finite() && self.gravity >= 0.0) {
+            return Err(TwoFluidError::input(
+                "gravity",
+                format!("must be finite and >= 0, got {}", self.gravity),
+            ));
+        }
+        if !self.lid_velocity.is_finite() {
+            return Err(TwoFluidError::input("lid_velocity", "must be finite"));
+        }
+        match self.friction {
+            FrictionModel::None => {}
+            FrictionModel::JohnsonJackson { fr, r, s, alpha_min } => {
+                pos("friction.fr", fr)?;
+                pos("friction.r", r)?;
+                pos("friction.s", s)?;
+                if !(alpha_min > 0.0 && alpha_min < self.alpha_max) {
+                    return Err(TwoFluidError::input(
+                        "friction.alpha_min",
+                        format!("must lie in (0, alpha_max = {}), got {alpha_min}", self.alpha_max),
+                    ));
+                }
+            }
+            FrictionModel::PlasticPower {
+                coefficient,
+                exponent,
+                alpha_onset,
+            } => {
+                pos("friction.coefficient", coefficient)?;
+                pos("friction.exponent", exponent)?;
+                if !(alpha_onset > 0.0 && alpha_onset < self.alpha_max) {
+                    return Err(TwoFluidError::input(
+                        "friction.alpha_onset",
+                        format!("must lie in (0, alpha_max = {}), got {alpha_onset}", self.alpha_max),
+                    ));
+                }
+            }
+        }
+        pos("frictional_viscosity.max_viscosity", self.frictional_viscosity.max_viscosity)?;
+        if !(self.frictional_viscosity.angle_deg >= 0.0 && self.frictional_viscosity.angle_deg < 90.0) {
+            return Err(TwoFluidError::input(
+                "frictional_viscosity.angle_deg",
+                "must lie in [0, 90) degrees",
+            ));
+        }
+        if let Some(inlet) = &self.inlet {
+            if !(inlet.superficial_velocity.is_finite() && inlet.superficial_velocity >= 0.0) {
+                return Err(TwoFluidError::input(
+                    "inlet.superficial_velocity",
+                    format!("must be finite and >= 0, got {}", inlet.superficial_velocity),
+                ));
+            }
+            if let Some(p) = &inlet.profile {
+                if let Some(v) = p.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                    return Err(TwoFluidError::input(
+                        "inlet.profile",
+                        format!("multipliers must be finite and >= 0, got {v}"),
+                    ));
+                }
+            }
+        }
+        self.time_step.validate()?;
+        let o = &self.outer;
+        if o.max_iterations == 0 || o.momentum_sweeps == 0 {
+            return Err(TwoFluidError::input(
+                "outer.max_iterations / outer.momentum_sweeps",
+                "must be at least 1",
+            ));
+        }
+        pos("outer.tolerance", o.tolerance)?;
+        pos("outer.theta_tolerance", o.theta_tolerance)?;
+        pos("outer.pressure_tolerance", o.pressure_tolerance)?;
+        if !(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0) {
+            return Err(TwoFluidError::input(
+                "outer.pressure_relaxation",
+                format!("must lie in (0, 1], got {}", o.pressure_relaxation),
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,125 @@
+//! Gas-solid drag: the Wen-Yu / Ergun blend of physics.md 1.2 (NEPTUNE_CFD
+//! convention), in the cancelled form that stays finite at zero slip.
+
+/// Which drag law couples the gas to a solid phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DragLaw {
+    /// physics.md 1.2: Cd = Cd_WY for a_g >= 0.7, min(Cd_WY, Cd_Erg) below
+    /// (discontinuous at a_g = 0.7, as specified).
+    #[default]
+    WenYuErgun,
+    /// Wen-Yu alone at every voidage (a check; overpredicts drag in packed beds less).
+    WenYu,
+}
+
+/// |U_g - U_s| Cd [m/s] with the Re of Cd cancelled against |dU|.
+///
+/// `alpha_g` gas fraction [-], `rho_g` gas density [kg/m^3], `mu_g` gas
+/// viscosity [Pa s], `d` particle diameter [m], `slip` |U_g - U_s| [m/s].
+#[inline]
+pub fn slip_times_drag_coefficient(
+    law: DragLaw,
+    alpha_g: f64,
+    rho_g: f64,
+    mu_g: f64,
+    d: f64,
+    slip: f64,
+) -> f64 {
+    let alpha_g = alpha_g.max(1e-6);
+    let re = alpha_g * rho_g * slip * d / mu_g;
+    // |dU| / Re = mu_g / (a_g rho_g d).
+    let per_re = mu_g / (alpha_g * rho_g * d);
+    // a_g^-1.7 via exp/ln (cfd-algorithm.md: powers in hot loops).
+    let voidage = (-1.7 * alpha_g.ln()).exp();
+    let wen_yu = if re < 1000.0 {
+        24.0 * per_re * (1.0 + 0.15 * re.powf(0.687)) * voidage
+    } else {
+        0.44 * slip * voidage
+    };
+    if law == DragLaw::WenYu || alpha_g >= 0.7 {
+        return wen_yu;
+    }
+    let ergun = 200.0 * (1.0 - alpha_g) * per_re + 7.0 / 3.0 * slip;
+    wen_yu.min(ergun)
+}
+
+/// Momentum exchange coefficient K_gs = a_s rho_s / tau_F
+/// = (3/4) a_s rho_g Cd |dU| / d [kg/(m^3 s)] (physics.md 1.2).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub fn exchange_coefficient(
+    law: DragLaw,
+    alpha_s: f64,
+    alpha_g: f64,
+    rho_g: f64,
+    mu_g: f64,
+    d: f64,
+    slip: f64,
+) -> f64 {
+    0.75 * alpha_s * rho_g * slip_times_drag_coefficient(law, alpha_g, rho_g, mu_g, d, slip) / d
+}
+
+/// Particle relaxation time tau_F = rho_s / ((3/4) rho_g Cd |dU| / d) [s].
+#[inline]
+pub fn relaxation_time(
+    law: DragLaw,
+    alpha_g: f64,
+    rho_s: f64,
+    rho_g: f64,
+    mu_g: f64,
+    d: f64,
+    slip: f64,
+) -> f64 {
+    rho_s / (0.75 * rho_g * slip_times_drag_coefficient(law, alpha_g, rho_g, mu_g, d, slip) / d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const RHO_G: f64 = 1.18;
+    const MU_G: f64 = 1.8e-5;
+    const D: f64 = 264e-6;
+
+    #[test]
+    fn finite_at_zero_slip_and_continuous_there() {
+        let k0 = exchange_coefficient(DragLaw::WenYuErgun, 0.4, 0.6, RHO_G, MU_G, D, 0.0);
+        let k1 = exchange_coefficient(DragLaw::WenYuErgun, 0.4, 0.6, RHO_G, MU_G, D, 1e-9);
+        assert!(k0.is_finite() && k0 > 0.0);
+        assert!((k1 - k0).abs() < 1e-6 * k0);
+    }
+
+    #[test]
+    fn dilute_stokes_limit() {
+        // a_s -> 0, Re -> 0: K = 18 mu a_s / d^2 (Stokes), a_g^-2.7 -> 1.
+        let a = 1e-8;
+        let k = exchange_coefficient(DragLaw::WenYuErgun, a, 1.0 - a, RHO_G, MU_G, D, 0.0);
+        let stokes = 18.0 * MU_G * a / (D * D);
+        assert!((k / stokes - 1.0).abs() < 1e-6, "{k} vs {stokes}");
+    }
+
+    #[test]
+    fn dense_branch_equals_ergun_form() {
+        // physics.md 1.2 check: K_Ergun = 150 a_s^2 mu/(a_g d^2) + 1.75 a_s rho_g |dU|/d.
+        let (a_s, slip) = (0.55, 0.2);
+        let a_g = 1.0 - a_s;
+        let erg = 150.0 * a_s * a_s * MU_G / (a_g * D * D) + 1.75 * a_s * RHO_G * slip / D;
+        let k_erg_cd = 0.75 * a_s * RHO_G * (200.0 * a_s * MU_G / (a_g * RHO_G * D) + 7.0 / 3.0 * slip) / D;
+        assert!((erg - k_erg_cd).abs() < 1e-10 * erg);
+        let k = exchange_coefficient(DragLaw::WenYuErgun, a_s, a_g, RHO_G, MU_G, D, slip);
+        let wy = exchange_coefficient(DragLaw::WenYu, a_s, a_g, RHO_G, MU_G, D, slip);
+        assert!((k - erg.min(wy)).abs() < 1e-10 * erg);
+    }
+
+    #[test]
+    fn gidaspow_form_in_dilute_branch() {
+        // K = (3/4) Cd a_s a_g rho_g |dU| / d a_g^-2.7 with Cd = 24/Re(1+0.15Re^0.687).
+        let (a_s, slip) = (0.2, 0.5);
+        let a_g = 0.8;
+        let re = a_g * RHO_G * slip * D / MU_G;
+        let cd = 24.0 / re * (1.0 + 0.15 * re.powf(0.687));
+        let gid = 0.75 * cd * a_s * a_g * RHO_G * slip / D * a_g.powf(-2.7);
+        let k = exchange_coefficient(DragLaw::WenYuErgun, a_s, a_g, RHO_G, MU_G, D, slip);
+        assert!((k / gid - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,233 @@
+//! A five-point cell system `diag x_P - sum_nb a_nb x_nb = rhs` on the
+//! model's mesh (the volume-fraction correction and granular temperature
+//! equations), with the two solvers they need: Jacobi-preconditioned CG for
+//! the symmetric case and Gauss-Seidel for the upwind (non-symmetric) case.
+//! Workspace is allocated once.
+
+/// Coefficients (all >= 0) and right-hand side of a five-point system.
+#[derive(Debug, Clone)]
+pub struct FivePoint {
+    pub nx: usize,
+    pub nz: usize,
+    pub diag: Vec<f64>,
+    pub west: Vec<f64>,
+    pub east: Vec<f64>,
+    pub south: Vec<f64>,
+    pub north: Vec<f64>,
+    pub rhs: Vec<f64>,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl FivePoint {
+    pub fn new(nx: usize, nz: usize) -> Self {
+        let n = nx * nz;
+        let v = || vec![0.0; n];
+        Self {
+            nx,
+            nz,
+            diag: v(),
+            west: v(),
+            east: v(),
+            south: v(),
+            north: v(),
+            rhs: v(),
+            r: v(),
+            z: v(),
+            p: v(),
+            q: v(),
+        }
+    }
+
+    /// Zeroes every coefficient and the right-hand side.
+    pub fn clear(&mut self) {
+        for v in [
+            &mut self.diag,
+            &mut self.west,
+            &mut self.east,
+            &mut self.south,
+            &mut self.north,
+            &mut self.rhs,
+        ] {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        }
+    }
+
+    /// y = A x.
+    fn apply(&self, x: &[f64], y: &mut [f64]) {
+        let nx = self.nx;
+        for c in 0..x.len() {
+            let mut v = self.diag[c] * x[c];
+            if self.west[c] != 0.0 {
+                v -= self.west[c] * x[c - 1];
+            }
+            if self.east[c] != 0.0 {
+                v -= self.east[c] * x[c + 1];
+            }
+            if self.south[c] != 0.0 {
+                v -= self.south[c] * x[c - nx];
+            }
+            if self.north[c] != 0.0 {
+                v -= self.north[c] * x[c + nx];
+            }
+            y[c] = v;
+        }
+    }
+
+    /// Residual 2-norm ||rhs - A x||.
+    pub fn residual_norm(&mut self, x: &[f64]) -> f64 {
+        let mut y = std::mem::take(&mut self.q);
+        self.apply(x, &mut y);
+        let r = y
+            .iter()
+            .zip(&self.rhs)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        self.q = y;
+        r
+    }
+
+    /// Jacobi-preconditioned conjugate gradients for a symmetric positive
+    /// definite system, from the initial `x`, to `||r|| <= tol ||rhs||`.
+    /// Returns (iterations, relative residual).
+    pub fn solve_cg(&mut self, x: &mut [f64], tol: f64, max_iter: usize) -> (usize, f64) {
+        let n = x.len();
+        let mut q = std::mem::take(&mut self.q);
+        self.apply(x, &mut q);
+        let bnorm = self.rhs.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if bnorm == 0.0 {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            self.q = q;
+            return (0, 0.0);
+        }
+        for c in 0..n {
+            self.r[c] = self.rhs[c] - q[c];
+            self.z[c] = self.r[c] / self.diag[c];
+            self.p[c] = self.z[c];
+        }
+        let mut rz: f64 = self.r.iter().zip(&self.z).map(|(a, b)| a * b).sum();
+        let mut rel = self.r.iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+        let mut it = 0;
+        while rel > tol && it < max_iter {
+            let p = std::mem::take(&mut self.p);
+            self.apply(&p, &mut q);
+            self.p = p;
+            let pq: f64 = self.p.iter().zip(&q).map(|(a, b)| a * b).sum();
+            if pq <= 0.0 {
+                break;
+            }
+            let alpha = rz / pq;
+            for c in 0..n {
+                x[c] += alpha * self.p[c];
+                self.r[c] -= alpha * q[c];
+                self.z[c] = self.r[c] / self.diag[c];
+            }
+            let rz_new: f64 = self.r.iter().zip(&self.z).map(|(a, b)| a * b).sum();
+            let beta = rz_new / rz;
+            rz = rz_new;
+            for c in 0..n {
+                self.p[c] = self.z[c] + beta * self.p[c];
+            }
+            rel = self.r.iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+            it += 1;
+        }
+        self.q = q;
+        (it, rel)
+    }
+
+    /// Symmetric Gauss-Seidel sweeps (forward then backward) until the
+    /// relative residual is below `tol` or `max_sweeps` are done; for
+    /// diagonally dominant M-matrices (upwind convection-diffusion).
+    /// Returns (sweeps, relative residual).
+    pub fn solve_gauss_seidel(&mut self, x: &mut [f64], tol: f64, max_sweeps: usize) -> (usize, f64) {
+        let bnorm = self.rhs.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+        let nx = self.nx;
+        let n = x.len();
+        let update = |s: &Self, x: &mut [f64], c: usize| {
+            let mut v = s.rhs[c];
+            if s.west[c] != 0.0 {
+                v += s.west[c] * x[c - 1];
+            }
+            if s.east[c] != 0.0 {
+                v += s.east[c] * x[c + 1];
+            }
+            if s.south[c] != 0.0 {
+                v += s.south[c] * x[c - nx];
+            }
+            if s.north[c] != 0.0 {
+                v += s.north[c] * x[c + nx];
+            }
+            x[c] = v / s.diag[c];
+        };
+        let mut sweeps = 0;
+        let mut rel = self.residual_norm(x) / bnorm;
+        while rel > tol && sweeps < max_sweeps {
+            for c in 0..n {
+                update(self, x, c);
+            }
+            for c in (0..n).rev() {
+                update(self, x, c);
+            }
+            sweeps += 1;
+            rel = self.residual_norm(x) / bnorm;
+        }
+        (sweeps, rel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn laplacian_plus_mass(nx: usize, nz: usize, mass: f64) -> FivePoint {
+        let mut s = FivePoint::new(nx, nz);
+        for k in 0..nz {
+            for i in 0..nx {
+                let c = k * nx + i;
+                s.diag[c] = mass;
+                if i > 0 {
+                    s.west[c] = 1.0;
+                    s.diag[c] += 1.0;
+                }
+                if i + 1 < nx {
+                    s.east[c] = 1.0;
+                    s.diag[c] += 1.0;
+                }
+                if k > 0 {
+                    s.south[c] = 1.0;
+                    s.diag[c] += 1.0;
+                }
+                if k + 1 < nz {
+                    s.north[c] = 1.0;
+                    s.diag[c] += 1.0;
+                }
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn cg_and_gauss_seidel_solve_a_manufactured_system() {
+        let (nx, nz) = (13, 9);
+        let mut s = laplacian_plus_mass(nx, nz, 0.3);
+        let exact: Vec<f64> = (0..nx * nz).map(|c| ((c * 7) % 11) as f64 - 4.0).collect();
+        let mut b = vec![0.0; nx * nz];
+        s.apply(&exact, &mut b);
+        s.rhs.copy_from_slice(&b);
+        let mut x = vec![0.0; nx * nz];
+        let (_, rel) = s.solve_cg(&mut x, 1e-12, 500);
+        assert!(rel <= 1e-12);
+        for (a, e) in x.iter().zip(&exact) {
+            assert!((a - e).abs() < 1e-9);
+        }
+        let mut y = vec![0.0; nx * nz];
+        let (_, rel) = s.solve_gauss_seidel(&mut y, 1e-10, 2000);
+        assert!(rel <= 1e-10);
+        for (a, e) in y.iter().zip(&exact) {
+            assert!((a - e).abs() < 1e-7);
+        }
+    }
+}

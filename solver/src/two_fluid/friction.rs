@@ -1,0 +1,167 @@
+//! Frictional (plastic) solids stress near packing, so that a_s never reaches
+//! a_max (issue: "a frictional / plastic solids stress near packing").
+//!
+//! The frictional pressure acts on the total solids fraction a_t = sum_s a_s
+//! and is shared among the solid phases in proportion to a_s / a_t. Its
+//! derivative dP_f/da_t enters the implicit volume-fraction correction
+//! ([`super::volume_fraction`]), never explicitly, so its stiffness does not
+//! limit the time step.
+
+/// The frictional pressure law and its onset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrictionModel {
+    /// No frictional stress: only the kinetic pressure resists compaction (it
+    /// vanishes with Theta, so a settled bed can overpack: use for tests only).
+    None,
+    /// Johnson & Jackson (1987): P_f = Fr (a - a_min)^r / (a_max - a)^s for
+    /// a > a_min, diverging at a_max.
+    JohnsonJackson {
+        /// Fr [Pa] (default 0.05).
+        fr: f64,
+        /// Exponent r (default 2).
+        r: f64,
+        /// Exponent s (default 5).
+        s: f64,
+        /// Onset a_min [-] (default 0.5).
+        alpha_min: f64,
+    },
+    /// MFiX-style plastic pressure P* = A (a - a_onset)^n for a > a_onset
+    /// (MFiX: A = 1e25 dyn/cm^2 = 1e24 Pa, n = 10), with a cap at a_max by the
+    /// kinetic g0.
+    PlasticPower {
+        /// A [Pa] (default 1e24).
+        coefficient: f64,
+        /// n (default 10).
+        exponent: f64,
+        /// Onset a_onset [-] (default 0.6).
+        alpha_onset: f64,
+    },
+}
+
+impl Default for FrictionModel {
+    fn default() -> Self {
+        Self::JohnsonJackson {
+            fr: 0.05,
+            r: 2.0,
+            s: 5.0,
+            alpha_min: 0.5,
+        }
+    }
+}
+
+/// Frictional viscosity settings (Schaeffer 1987): mu_f = P_f sin(phi) / (2 sqrt(I_2D)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionalViscosity {
+    /// Internal friction angle phi [degrees] (default 28.5, glass beads).
+    pub angle_deg: f64,
+    /// Upper bound on mu_f [Pa s] (default 10; MFiX caps at 1000 poise = 100 Pa s).
+    pub max_viscosity: f64,
+}
+
+impl Default for FrictionalViscosity {
+    fn default() -> Self {
+        Self {
+            angle_deg: 28.5,
+            max_viscosity: 10.0,
+        }
+    }
+}
+
+impl FrictionModel {
+    /// (P_f [Pa], dP_f/da_t [Pa]) at total solids fraction `alpha_t`.
+    #[inline]
+    pub fn pressure(&self, alpha_t: f64, alpha_max: f64) -> (f64, f64) {
+        match *self {
+            FrictionModel::None => (0.0, 0.0),
+            FrictionModel::JohnsonJackson {
+                fr,
+                r,
+                s,
+                alpha_min,
+            } => {
+                if alpha_t <= alpha_min {
+                    return (0.0, 0.0);
+                }
+                let gap = (alpha_max - alpha_t).max(1e-12);
+                let x = alpha_t - alpha_min;
+                let p = fr * x.powf(r) / gap.powf(s);
+                let dp = p * (r / x + s / gap);
+                (p, dp)
+            }
+            FrictionModel::PlasticPower {
+                coefficient,
+                exponent,
+                alpha_onset,
+            } => {
+                if alpha_t <= alpha_onset {
+                    return (0.0, 0.0);
+                }
+                let x = alpha_t - alpha_onset;
+                let p = coefficient * x.powf(exponent);
+                (p, exponent * p / x)
+            }
+        }
+    }
+
+    /// Onset of the frictional regime (total solids fraction) [-].
+    pub fn onset(&self) -> Option<f64> {
+        match *self {
+            FrictionModel::None => None,
+            FrictionModel::JohnsonJackson { alpha_min, .. } => Some(alpha_min),
+            FrictionModel::PlasticPower { alpha_onset, .. } => Some(alpha_onset),
+        }
+    }
+}
+
+impl FrictionalViscosity {
+    /// mu_f [Pa s] for frictional pressure `p_f` [Pa] and the second invariant
+    /// of the strain-rate deviator `i2d` [1/s^2].
+    #[inline]
+    pub fn viscosity(&self, p_f: f64, i2d: f64) -> f64 {
+        if p_f <= 0.0 {
+            return 0.0;
+        }
+        let mu = p_f * self.angle_deg.to_radians().sin() / (2.0 * i2d.max(1e-12).sqrt());
+        mu.min(self.max_viscosity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn johnson_jackson_diverges_at_packing_and_derivative_is_exact() {
+        let m = FrictionModel::default();
+        assert_eq!(m.pressure(0.45, 0.64), (0.0, 0.0));
+        let (p1, _) = m.pressure(0.639999, 0.64);
+        assert!(p1 > 1e20);
+        for &a in &[0.52, 0.58, 0.63] {
+            let h = 1e-8;
+            let fd = (m.pressure(a + h, 0.64).0 - m.pressure(a - h, 0.64).0) / (2.0 * h);
+            let (_, dp) = m.pressure(a, 0.64);
+            assert!((fd - dp).abs() < 1e-5 * dp, "{a}: {fd} vs {dp}");
+        }
+    }
+
+    #[test]
+    fn plastic_power_value_and_derivative() {
+        let m = FrictionModel::PlasticPower {
+            coefficient: 1e24,
+            exponent: 10.0,
+            alpha_onset: 0.6,
+        };
+        let (p, dp) = m.pressure(0.62, 0.64);
+        assert!((p - 1e24 * 0.02f64.powi(10)).abs() < 1e-9 * p);
+        assert!((dp - 10.0 * 1e24 * 0.02f64.powi(9)).abs() < 1e-9 * dp);
+    }
+
+    #[test]
+    fn schaeffer_viscosity_is_capped() {
+        let v = FrictionalViscosity::default();
+        assert_eq!(v.viscosity(0.0, 1.0), 0.0);
+        let mu = v.viscosity(1.0, 1.0);
+        assert!((mu - 28.5f64.to_radians().sin() / 2.0).abs() < 1e-14);
+        assert_eq!(v.viscosity(1e9, 1e-6), v.max_viscosity);
+    }
+}

@@ -1,0 +1,49 @@
+//! Radial distribution function at contact (physics.md 1.3).
+
+/// g0 = (1 - a_s/a_max)^(-2.5 a_max) [-], for 0 <= a_s < a_max.
+///
+/// Returns +infinity at and above a_max: callers keep a_s below a_max (the
+/// frictional pressure of [`crate::two_fluid::friction`] makes sure of it).
+#[inline]
+pub fn radial_distribution(alpha_s: f64, alpha_max: f64) -> f64 {
+    let x = 1.0 - alpha_s / alpha_max;
+    if x <= 0.0 {
+        return f64::INFINITY;
+    }
+    x.powf(-2.5 * alpha_max)
+}
+
+/// d g0 / d a_s = 2.5 g0 / (a_max (1 - a_s/a_max)) * a_max = 2.5 g0 / (1 - a_s/a_max) [-].
+#[inline]
+pub fn radial_distribution_derivative(alpha_s: f64, alpha_max: f64) -> f64 {
+    let x = 1.0 - alpha_s / alpha_max;
+    if x <= 0.0 {
+        return f64::INFINITY;
+    }
+    2.5 * x.powf(-2.5 * alpha_max - 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dilute_limit_is_one_and_diverges_at_packing() {
+        assert_eq!(radial_distribution(0.0, 0.64), 1.0);
+        assert!(radial_distribution(0.6399999, 0.64) > 1e10);
+        assert!(radial_distribution(0.64, 0.64).is_infinite());
+        // Closed form at a_s = a_max / 2: 0.5^(-1.6) = 3.0314...
+        let g = radial_distribution(0.32, 0.64);
+        assert!((g - 0.5f64.powf(-1.6)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn derivative_matches_finite_difference() {
+        for &a in &[0.01, 0.1, 0.4, 0.6] {
+            let h = 1e-7;
+            let fd = (radial_distribution(a + h, 0.64) - radial_distribution(a - h, 0.64)) / (2.0 * h);
+            let ex = radial_distribution_derivative(a, 0.64);
+            assert!((fd - ex).abs() <= 1e-5 * ex.abs(), "a {a}: fd {fd} exact {ex}");
+        }
+    }
+}

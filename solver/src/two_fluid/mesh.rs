@@ -1,0 +1,132 @@
+//! The staggered (MAC) mesh metric the two-fluid equations use, cached from a
+//! [`Grid`]: cell volumes, face areas, centre distances, and the control
+//! volumes of the face-centred velocities.
+//!
+//! Velocity control volumes are half of each adjacent cell (`V_u = (V_W +
+//! V_E)/2`), half of the one cell at a boundary face; this keeps the momentum
+//! and mass control volumes consistent in r-z, where volumes carry r.
+
+use crate::boundary::{BoundaryKind, Side};
+use crate::grid::{Geometry, Grid};
+
+/// Cached metric of a grid for the two-fluid model. Indices as in
+/// [`crate::Location`]: cells `k*nx+i`, x-faces `k*(nx+1)+i`, z-faces `k*nx+i`.
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    pub nx: usize,
+    pub nz: usize,
+    pub axisymmetric: bool,
+    /// Cell volumes [m^3 or m^2 per m depth].
+    pub volume: Vec<f64>,
+    /// x-face areas, `(nx+1)*nz` [m^2 or m].
+    pub area_x: Vec<f64>,
+    /// z-face area of column i, `nx` [m^2 or m].
+    pub area_z: Vec<f64>,
+    /// Centre-to-centre distance across x-face i (centre-to-face at the ends), `nx+1` [m].
+    pub dist_x: Vec<f64>,
+    /// Same across z-face k, `nz+1` [m].
+    pub dist_z: Vec<f64>,
+    /// Cell widths dx_i [m] and heights dz_k [m].
+    pub dx: Vec<f64>,
+    pub dz: Vec<f64>,
+    /// Cell-centre x (or r) [m] and z [m].
+    pub xc: Vec<f64>,
+    pub zc: Vec<f64>,
+    /// Face x (or r) coordinates [m], `nx+1`.
+    pub xf: Vec<f64>,
+    /// Control volume of each x-face velocity [m^3], `(nx+1)*nz`.
+    pub volume_u: Vec<f64>,
+    /// Control volume of each z-face velocity [m^3], `nx*(nz+1)`.
+    pub volume_w: Vec<f64>,
+    /// Boundary kind per side (west, east, south, north).
+    pub sides: [BoundaryKind; 4],
+}
+
+impl Mesh {
+    /// Caches the metric of `grid`.
+    pub fn new(grid: &Grid) -> Self {
+        let (nx, nz) = (grid.nx(), grid.nz());
+        let mut volume = vec![0.0; nx * nz];
+        let mut area_x = vec![0.0; (nx + 1) * nz];
+        for k in 0..nz {
+            for i in 0..nx {
+                volume[k * nx + i] = grid.cell_volume(i, k);
+            }
+            for i in 0..=nx {
+                area_x[k * (nx + 1) + i] = grid.x_face_area(i, k);
+            }
+        }
+        let area_z = (0..nx).map(|i| grid.z_face_area(i)).collect();
+        let dist_x = (0..=nx).map(|i| grid.x_face_distance(i)).collect();
+        let dist_z = (0..=nz).map(|k| grid.z_face_distance(k)).collect();
+        let mut volume_u = vec![0.0; (nx + 1) * nz];
+        let mut volume_w = vec![0.0; nx * (nz + 1)];
+        for k in 0..nz {
+            for i in 0..=nx {
+                let w = if i > 0 { volume[k * nx + i - 1] } else { 0.0 };
+                let e = if i < nx { volume[k * nx + i] } else { 0.0 };
+                volume_u[k * (nx + 1) + i] = 0.5 * (w + e);
+            }
+        }
+        for k in 0..=nz {
+            for i in 0..nx {
+                let s = if k > 0 { volume[(k - 1) * nx + i] } else { 0.0 };
+                let n = if k < nz { volume[k * nx + i] } else { 0.0 };
+                volume_w[k * nx + i] = 0.5 * (s + n);
+            }
+        }
+        let b = grid.boundaries();
+        Self {
+            nx,
+            nz,
+            axisymmetric: grid.geometry() == Geometry::Axisymmetric,
+            volume,
+            area_x,
+            area_z,
+            dist_x,
+            dist_z,
+            dx: (0..nx).map(|i| grid.dx(i)).collect(),
+            dz: (0..nz).map(|k| grid.dz(k)).collect(),
+            xc: (0..nx).map(|i| grid.xc(i)).collect(),
+            zc: (0..nz).map(|k| grid.zc(k)).collect(),
+            xf: grid.x_faces().to_vec(),
+            volume_u,
+            volume_w,
+            sides: [b.west, b.east, b.south, b.north],
+        }
+    }
+
+    #[inline]
+    pub fn cell(&self, i: usize, k: usize) -> usize {
+        k * self.nx + i
+    }
+    #[inline]
+    pub fn xface(&self, i: usize, k: usize) -> usize {
+        k * (self.nx + 1) + i
+    }
+    #[inline]
+    pub fn zface(&self, i: usize, k: usize) -> usize {
+        k * self.nx + i
+    }
+    #[inline]
+    pub fn side(&self, side: Side) -> BoundaryKind {
+        self.sides[side.index()]
+    }
+    pub fn n_cells(&self) -> usize {
+        self.nx * self.nz
+    }
+    pub fn n_xfaces(&self) -> usize {
+        (self.nx + 1) * self.nz
+    }
+    pub fn n_zfaces(&self) -> usize {
+        self.nx * (self.nz + 1)
+    }
+    /// Whether the north side is a pressure outlet (its face velocities are solved).
+    pub fn has_outlet(&self) -> bool {
+        self.sides[3] == BoundaryKind::Outlet
+    }
+    /// Whether the south side is an inlet.
+    pub fn has_inlet(&self) -> bool {
+        self.sides[2] == BoundaryKind::Inlet
+    }
+}

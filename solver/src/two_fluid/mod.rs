@@ -1,0 +1,48 @@
+//! The two-fluid (Euler-Euler) CFD model: one gas and N solid phases with the
+//! kinetic theory of granular flow (physics.md sec. 1), on a staggered grid,
+//! 2-D planar or axisymmetric r-z. Organised by equation, as MFiX is:
+//!
+//! | file | what |
+//! |---|---|
+//! | [`config`] | phases, closures, boundary data, numerical policy (validated, keys named) |
+//! | [`kinetic_theory`] | g0, granular pressure, viscosities, conductivity, dissipation (physics.md 1.3) |
+//! | [`drag`] | Wen-Yu / Ergun drag in the cancelled form (physics.md 1.2) |
+//! | [`friction`] | frictional / plastic solids pressure and viscosity near packing |
+//! | [`closures`] | the closure pass: every closure once per outer iteration into arrays |
+//! | [`momentum`] | momentum predictor of every phase on the faces |
+//! | [`partial_elimination`] | the face-local drag elimination (Spalding) |
+//! | [`pressure_correction`] | mixture volume balance -> Poisson equation for p' |
+//! | [`volume_fraction`] | solids continuity with the implicit solids-pressure correction |
+//! | [`granular_energy`] | the Theta equation, implicit with linearised sinks |
+//! | [`time_step`] | the time-step policy (Courant target, growth, rejection) |
+//! | [`model`] | one step as outer iterations; rejection and retry; mass bookkeeping |
+//!
+//! Known simplifications (documented where they live): the transpose part of
+//! the viscous stress, div(mu (grad u)^T), is neglected; one g0 of the total
+//! solids fraction serves every solid phase; the frictional pressure is shared
+//! among solid phases in proportion to their volume fractions.
+
+pub mod closures;
+pub mod config;
+pub mod drag;
+pub mod error;
+pub mod five_point;
+pub mod friction;
+pub mod granular_energy;
+pub mod kinetic_theory;
+pub mod mesh;
+pub mod model;
+pub mod momentum;
+pub mod partial_elimination;
+pub mod pressure_correction;
+pub mod state;
+pub mod time_step;
+pub mod volume_fraction;
+
+pub use config::{GasPhase, Inlet, OuterIteration, SolidPhase, TwoFluidConfig};
+pub use drag::DragLaw;
+pub use error::TwoFluidError;
+pub use friction::{FrictionModel, FrictionalViscosity};
+pub use model::{InitialState, MassBalance, StepReport, TwoFluidModel};
+pub use state::FlowState;
+pub use time_step::TimeStepPolicy;

@@ -1,0 +1,694 @@
+//! The two-fluid model: one time step as outer iterations over the
+//! equations (cfd-algorithm.md "One time step"), and the step policy around
+//! it (rejection, retry, diagnosis).
+
+use super::closures::Closures;
+use super::config::TwoFluidConfig;
+use super::error::TwoFluidError;
+use super::five_point::FivePoint;
+use super::granular_energy::{solve_granular_temperature, ThetaInputs};
+use super::mesh::Mesh;
+use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
+use super::pressure_correction::{net_outflow, PressureCorrection};
+use super::state::FlowState;
+use super::volume_fraction::solve_solid_continuity;
+use crate::grid::Grid;
+use crate::operators::advection::face_values;
+
+/// The initial condition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialState {
+    /// a_s per solid phase and cell [-].
+    pub alpha_s: Vec<Vec<f64>>,
+    /// Theta per solid phase and cell [m^2/s^2].
+    pub theta: Vec<Vec<f64>>,
+}
+
+impl InitialState {
+    /// A uniform bed of `alpha_s` per phase up to height `bed_height` [m]
+    /// (empty above), with uniform `theta`.
+    pub fn layered(grid: &Grid, alpha_s: &[f64], bed_height: f64, theta: f64) -> Self {
+        let (nx, nz) = (grid.nx(), grid.nz());
+        let alpha = alpha_s
+            .iter()
+            .map(|a| {
+                (0..nx * nz)
+                    .map(|c| if grid.zc(c / nx) < bed_height { *a } else { 0.0 })
+                    .collect()
+            })
+            .collect();
+        Self {
+            alpha_s: alpha,
+            theta: vec![vec![theta; nx * nz]; alpha_s.len()],
+        }
+    }
+}
+
+/// What one accepted step did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepReport {
+    /// Accepted step [s].
+    pub dt: f64,
+    /// Outer iterations of the accepted attempt.
+    pub outer_iterations: usize,
+    /// Attempts rejected before it.
+    pub rejected: usize,
+    /// Outflow Courant number (max over cells and phases of dt sum_out |u| A / V).
+    pub courant: f64,
+    /// Largest mixture volume imbalance before the last pressure correction,
+    /// as a volume fraction per step [-].
+    pub mixture_residual: f64,
+    /// Largest volume-fraction change in the last outer iteration [-].
+    pub alpha_change: f64,
+}
+
+/// Mass bookkeeping of one solid phase [kg].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MassBalance {
+    /// Mass at t = 0.
+    pub initial: f64,
+    /// Mass now.
+    pub current: f64,
+    /// Integrated outflow through the outlet since t = 0 (inflow is zero: the
+    /// inlet is impermeable for solids).
+    pub outflow: f64,
+}
+
+impl MassBalance {
+    /// |dM + outflow| / M0, the relative conservation error [-].
+    pub fn relative_error(&self) -> f64 {
+        (self.current - self.initial + self.outflow).abs() / self.initial.max(f64::MIN_POSITIVE)
+    }
+}
+
+/// Why an attempt at a step failed.
+#[derive(Debug, Clone)]
+struct Failure(String);
+
+/// The Euler-Euler model of one gas and N solid phases on a staggered grid.
+pub struct TwoFluidModel {
+    cfg: TwoFluidConfig,
+    grid: Grid,
+    mesh: Mesh,
+    state: FlowState,
+    old: FlowState,
+    closures: Closures,
+    sys_x: FaceSystem,
+    sys_z: FaceSystem,
+    alpha_face_x: Vec<Vec<f64>>,
+    alpha_face_z: Vec<Vec<f64>>,
+    vol_x: Vec<Vec<f64>>,
+    vol_z: Vec<Vec<f64>>,
+    mass_x: Vec<Vec<f64>>,
+    mass_z: Vec<Vec<f64>>,
+    net: Vec<f64>,
+    pressure: PressureCorrection,
+    cell_system: FivePoint,
+    correction: Vec<f64>,
+    force_x: Vec<Vec<f64>>,
+    force_z: Vec<Vec<f64>>,
+    /// Superficial gas velocity per inlet face [m/s].
+    inlet_superficial: Vec<f64>,
+    time: f64,
+    dt_next: f64,
+    steps: usize,
+    rejected_total: usize,
+    balance: Vec<MassBalance>,
+    last: StepReport,
+}
+
+impl TwoFluidModel {
+    /// Builds the model; validates the configuration and the initial state,
+    /// naming the offending key.
+    pub fn new(grid: Grid, cfg: TwoFluidConfig, init: InitialState) -> Result<Self, TwoFluidError> {
+        cfg.validate()?;
+        let mesh = Mesh::new(&grid);
+        let (nx, nz) = (mesh.nx, mesh.nz);
+        if nx < 2 && nz < 2 {
+            return Err(TwoFluidError::input("grid", "needs at least 2 cells in one direction"));
+        }
+        use crate::boundary::BoundaryKind as B;
+        let sides = mesh.sides;
+        if sides[0] == B::Inlet || sides[0] == B::Outlet || sides[1] == B::Inlet || sides[1] == B::Outlet {
+            return Err(TwoFluidError::input(
+                "grid.boundaries",
+                "inlets and outlets are supported only on the south (inlet) and north (outlet) sides",
+            ));
+        }
+        if sides[2] == B::Outlet || sides[3] == B::Inlet {
+            return Err(TwoFluidError::input(
+                "grid.boundaries",
+                "the inlet must be the south side and the outlet the north side",
+            ));
+        }
+        let n_s = cfg.n_solids();
+        let nc = mesh.n_cells();
+        if init.alpha_s.len() != n_s || init.theta.len() != n_s {
+            return Err(TwoFluidError::input(
+                "initial.alpha_s",
+                format!("needs one field per solid phase ({n_s}), got {} / {}", init.alpha_s.len(), init.theta.len()),
+            ));
+        }
+        for s in 0..n_s {
+            if init.alpha_s[s].len() != nc || init.theta[s].len() != nc {
+                return Err(TwoFluidError::input(
+                    format!("initial.alpha_s[{s}]"),
+                    format!("needs {nc} cell values"),
+                ));
+            }
+            if let Some(v) = init.alpha_s[s].iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(TwoFluidError::input(
+                    format!("initial.alpha_s[{s}]"),
+                    format!("must be finite and >= 0, got {v}"),
+                ));
+            }
+            if let Some(v) = init.theta[s].iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(TwoFluidError::input(
+                    format!("initial.theta[{s}]"),
+                    format!("must be finite and >= 0, got {v}"),
+                ));
+            }
+        }
+        for c in 0..nc {
+            let sum: f64 = (0..n_s).map(|s| init.alpha_s[s][c]).sum();
+            if sum >= cfg.alpha_max {
+                return Err(TwoFluidError::input(
+                    "initial.alpha_s",
+                    format!(
+                        "sum of solids fractions {sum} in cell ({}, {}) is not below alpha_max = {}",
+                        c % nx,
+                        c / nx,
+                        cfg.alpha_max
+                    ),
+                ));
+            }
+        }
+        let inlet_superficial = if mesh.has_inlet() {
+            let inlet = cfg.inlet.as_ref().ok_or_else(|| {
+                TwoFluidError::input("inlet", "the south side is an inlet but no inlet velocity is given")
+            })?;
+            let prof = match &inlet.profile {
+                Some(p) if p.len() != nx => {
+                    return Err(TwoFluidError::input(
+                        "inlet.profile",
+                        format!("needs {nx} values (one per inlet face), got {}", p.len()),
+                    ))
+                }
+                Some(p) => p.clone(),
+                None => vec![1.0; nx],
+            };
+            // An inlet that would push more than the column's volume in one first step.
+            let u_max = prof.iter().cloned().fold(0.0, f64::max) * inlet.superficial_velocity;
+            if u_max * cfg.time_step.dt_initial > grid.lz() {
+                return Err(TwoFluidError::input(
+                    "inlet.superficial_velocity",
+                    format!(
+                        "{u_max} m/s would sweep the {} m column in one initial step of {} s",
+                        grid.lz(),
+                        cfg.time_step.dt_initial
+                    ),
+                ));
+            }
+            prof.iter().map(|p| p * inlet.superficial_velocity).collect()
+        } else {
+            vec![0.0; nx]
+        };
+        let mut state = FlowState::at_rest(nc, mesh.n_xfaces(), mesh.n_zfaces(), &init.alpha_s, &init.theta);
+        hydrostatic_pressure(&mesh, &cfg, &mut state);
+        let n_p = n_s + 1;
+        let solver = cfg.pressure_backend.build();
+        let pressure = PressureCorrection::new(&grid, &mesh, solver);
+        let mut model = Self {
+            closures: Closures::new(&mesh, n_s),
+            sys_x: FaceSystem::new(mesh.n_xfaces(), n_p),
+            sys_z: FaceSystem::new(mesh.n_zfaces(), n_p),
+            alpha_face_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
+            alpha_face_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
+            vol_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
+            vol_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
+            mass_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
+            mass_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
+            net: vec![0.0; nc],
+            pressure,
+            cell_system: FivePoint::new(nx, nz),
+            correction: vec![0.0; nc],
+            force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s],
+            force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s],
+            inlet_superficial,
+            time: 0.0,
+            dt_next: cfg.time_step.dt_initial,
+            steps: 0,
+            rejected_total: 0,
+            balance: vec![MassBalance::default(); n_s],
+            last: StepReport::default(),
+            old: state.clone(),
+            state,
+            mesh,
+            grid,
+            cfg,
+        };
+        model.set_inlet_velocity();
+        model.old.copy_from(&model.state);
+        for s in 0..n_s {
+            let m = model.solid_mass(s);
+            model.balance[s] = MassBalance {
+                initial: m,
+                current: m,
+                outflow: 0.0,
+            };
+        }
+        Ok(model)
+    }
+
+    /// Sets the velocity of the gas at the inlet faces from U0 and the gas
+    /// fraction of the first row (so that a_g u_g = U0 there).
+    fn set_inlet_velocity(&mut self) {
+        if !self.mesh.has_inlet() {
+            return;
+        }
+        for i in 0..self.mesh.nx {
+            let f = self.mesh.zface(i, 0);
+            let ag = self.state.alpha[0][self.mesh.cell(i, 0)];
+            self.state.w[0][f] = self.inlet_superficial[i] / ag;
+            for kp in 1..self.state.n_phases() {
+                self.state.w[kp][f] = 0.0;
+            }
+        }
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// The configuration.
+    pub fn config(&self) -> &TwoFluidConfig {
+        &self.cfg
+    }
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    /// The current flow state.
+    pub fn state(&self) -> &FlowState {
+        &self.state
+    }
+    /// The last accepted step.
+    pub fn last_step(&self) -> StepReport {
+        self.last
+    }
+    /// Accepted steps and rejected attempts so far.
+    pub fn step_counts(&self) -> (usize, usize) {
+        (self.steps, self.rejected_total)
+    }
+    /// The step the policy proposes next [s] (the `max_stable_step` the
+    /// orchestrator's adaptive exchange reads).
+    pub fn max_stable_step(&self) -> f64 {
+        self.dt_next
+    }
+    /// Mass bookkeeping of solid phase `s`.
+    pub fn mass_balance(&self, s: usize) -> MassBalance {
+        self.balance[s]
+    }
+    /// Final volume fluxes of phase `k` on the x- and z-faces of the last step [m^3/s].
+    pub fn volume_fluxes(&self, k: usize) -> (&[f64], &[f64]) {
+        (&self.vol_x[k], &self.vol_z[k])
+    }
+
+    /// Sets the external force density on solid phase `s` (the Lorentz force)
+    /// on the x- and z-faces [N/m^3]; it stays until changed.
+    pub fn set_external_force(&mut self, s: usize, fx: &[f64], fz: &[f64]) -> Result<(), TwoFluidError> {
+        if s >= self.force_x.len() {
+            return Err(TwoFluidError::input("external_force", format!("no solid phase {s}")));
+        }
+        if fx.len() != self.force_x[s].len() || fz.len() != self.force_z[s].len() {
+            return Err(TwoFluidError::input(
+                "external_force",
+                format!(
+                    "needs {} x-face and {} z-face values, got {} and {}",
+                    self.force_x[s].len(),
+                    self.force_z[s].len(),
+                    fx.len(),
+                    fz.len()
+                ),
+            ));
+        }
+        if fx.iter().chain(fz).any(|v| !v.is_finite()) {
+            return Err(TwoFluidError::input("external_force", "values must be finite"));
+        }
+        self.force_x[s].copy_from_slice(fx);
+        self.force_z[s].copy_from_slice(fz);
+        Ok(())
+    }
+
+    fn solid_mass(&self, s: usize) -> f64 {
+        let rho = self.cfg.solids[s].density;
+        self.state.alpha[s + 1]
+            .iter()
+            .zip(&self.mesh.volume)
+            .map(|(a, v)| rho * a * v)
+            .sum()
+    }
+
+    /// Advances to `t_end` [s] with as many accepted steps as needed.
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), TwoFluidError> {
+        while self.time < t_end * (1.0 - 1e-14) {
+            let dt_max = t_end - self.time;
+            self.step(dt_max)?;
+        }
+        Ok(())
+    }
+
+    /// One accepted step of at most `dt_max` [s]; failing attempts are
+    /// rejected and retried smaller, down to dt_min.
+    pub fn step(&mut self, dt_max: f64) -> Result<StepReport, TwoFluidError> {
+        let policy = self.cfg.time_step;
+        let mut dt = self.dt_next.min(dt_max);
+        let mut rejected = 0;
+        loop {
+            match self.attempt(dt) {
+                Ok(mut report) => {
+                    report.rejected = rejected;
+                    self.accept(&report);
+                    self.dt_next = policy.next(dt, report.courant);
+                    self.last = report;
+                    return Ok(report);
+                }
+                Err(Failure(why)) => {
+                    self.state.copy_from(&self.old);
+                    rejected += 1;
+                    self.rejected_total += 1;
+                    dt *= policy.shrink;
+                    if dt < policy.dt_min {
+                        return Err(TwoFluidError::StepFailed {
+                            time: self.time,
+                            dt,
+                            dt_min: policy.dt_min,
+                            diagnosis: why,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    fn accept(&mut self, report: &StepReport) {
+        self.time += report.dt;
+        self.steps += 1;
+        let nz = self.mesh.nz;
+        for s in 0..self.cfg.n_solids() {
+            if self.mesh.has_outlet() {
+                let out: f64 = (0..self.mesh.nx).map(|i| self.vol_z[s + 1][self.mesh.zface(i, nz)]).sum();
+                self.balance[s].outflow += report.dt * self.cfg.solids[s].density * out;
+            }
+            self.balance[s].current = self.solid_mass(s);
+        }
+        self.old.copy_from(&self.state);
+    }
+
+    /// Face volume fractions (TVD of a^n, upwinded by the current velocity)
+    /// and volume/mass fluxes of every phase.
+    fn update_fluxes(&mut self) {
+        let m = &self.mesh;
+        let (nx, nz) = (m.nx, m.nz);
+        for kp in 0..self.state.n_phases() {
+            let inflow = if kp == 0 { 1.0 } else { 0.0 };
+            face_values(
+                self.cfg.convection,
+                nx,
+                nz,
+                &self.old.alpha[kp],
+                &self.state.u[kp],
+                &self.state.w[kp],
+                inflow,
+                &mut self.alpha_face_x[kp],
+                &mut self.alpha_face_z[kp],
+            );
+            if m.has_inlet() {
+                for i in 0..nx {
+                    let f = m.zface(i, 0);
+                    self.alpha_face_z[kp][f] = if kp == 0 { self.state.alpha[0][m.cell(i, 0)] } else { 0.0 };
+                }
+            }
+            let rho = if kp == 0 { self.cfg.gas.density } else { self.cfg.solids[kp - 1].density };
+            for k in 0..nz {
+                for i in 0..=nx {
+                    let f = m.xface(i, k);
+                    let v = self.alpha_face_x[kp][f] * self.state.u[kp][f] * m.area_x[f];
+                    self.vol_x[kp][f] = v;
+                    self.mass_x[kp][f] = rho * v;
+                }
+            }
+            for k in 0..=nz {
+                for i in 0..nx {
+                    let f = m.zface(i, k);
+                    let v = self.alpha_face_z[kp][f] * self.state.w[kp][f] * m.area_z[i];
+                    self.vol_z[kp][f] = v;
+                    self.mass_z[kp][f] = rho * v;
+                }
+            }
+        }
+    }
+
+    /// One attempt at a step of size `dt` from `self.old`.
+    fn attempt(&mut self, dt: f64) -> Result<StepReport, Failure> {
+        let n_s = self.cfg.n_solids();
+        let outer = self.cfg.outer;
+        let mut report = StepReport {
+            dt,
+            ..Default::default()
+        };
+        let mut converged = false;
+        for it in 0..outer.max_iterations {
+            self.set_inlet_velocity();
+            self.closures.evaluate(&self.mesh, &self.cfg, &self.state);
+            self.update_fluxes();
+            {
+                let inp = MomentumInputs {
+                    mesh: &self.mesh,
+                    cfg: &self.cfg,
+                    closures: &self.closures,
+                    old: &self.old,
+                    mass_x: &self.mass_x,
+                    mass_z: &self.mass_z,
+                    force_x: &self.force_x,
+                    force_z: &self.force_z,
+                    dt,
+                };
+                assemble_x(&inp, &self.state, &mut self.sys_x);
+                assemble_z(&inp, &self.state, &mut self.sys_z);
+            }
+            for _ in 0..outer.momentum_sweeps {
+                sweep_x(&self.mesh, &self.sys_x, &self.state.pressure, &mut self.state.u);
+                sweep_z(&self.mesh, &self.sys_z, &self.state.pressure, &mut self.state.w);
+            }
+            self.sys_x.update_dhat();
+            self.sys_z.update_dhat();
+            // Mixture volume balance of the predicted velocities.
+            self.update_fluxes();
+            net_outflow(&self.mesh, &self.vol_x, &self.vol_z, &mut self.net);
+            let imbalance = self
+                .net
+                .iter()
+                .zip(&self.mesh.volume)
+                .map(|(n, v)| (n * dt / v).abs())
+                .fold(0.0, f64::max);
+            report.mixture_residual = imbalance;
+            self.pressure
+                .solve(
+                    &self.mesh,
+                    &self.net,
+                    &self.alpha_face_x,
+                    &self.alpha_face_z,
+                    &self.sys_x,
+                    &self.sys_z,
+                    outer.pressure_tolerance,
+                )
+                .map_err(|e| Failure(format!("pressure correction: {e}")))?;
+            self.apply_pressure_correction(outer.pressure_relaxation);
+            // Solids continuity with the implicit solids-pressure correction.
+            let mut alpha_change: f64 = 0.0;
+            for s in 0..n_s {
+                let kp = s + 1;
+                let rep = solve_solid_continuity(
+                    &self.mesh,
+                    s,
+                    dt,
+                    &self.old.alpha[kp],
+                    &mut self.state.alpha[kp],
+                    &self.alpha_face_x[kp],
+                    &self.alpha_face_z[kp],
+                    &mut self.state.u[kp],
+                    &mut self.state.w[kp],
+                    &self.closures.solids_pressure_derivative[s],
+                    &self.sys_x,
+                    &self.sys_z,
+                    &mut self.cell_system,
+                    &mut self.correction,
+                    &mut self.vol_x[kp],
+                    &mut self.vol_z[kp],
+                );
+                alpha_change = alpha_change.max(rep.max_change);
+            }
+            self.state.update_gas_fraction();
+            // Granular temperature.
+            let mut theta_change: f64 = 0.0;
+            for s in 0..n_s {
+                let mut theta = std::mem::take(&mut self.state.theta[s]);
+                let before_max = theta.iter().cloned().fold(0.0, f64::max);
+                self.correction.copy_from_slice(&theta);
+                let inp = ThetaInputs {
+                    mesh: &self.mesh,
+                    phase: &self.cfg.solids[s],
+                    s,
+                    closures: &self.closures,
+                    alpha_old: &self.old.alpha[s + 1],
+                    alpha: &self.state.alpha[s + 1],
+                    theta_old: &self.old.theta[s],
+                    vol_x: &self.vol_x[s + 1],
+                    vol_z: &self.vol_z[s + 1],
+                    dt,
+                };
+                solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
+                let scale = before_max.max(theta.iter().cloned().fold(0.0, f64::max)).max(1e-300);
+                for (a, b) in theta.iter().zip(&self.correction) {
+                    theta_change = theta_change.max((a - b).abs() / scale);
+                }
+                self.state.theta[s] = theta;
+            }
+            report.outer_iterations = it + 1;
+            report.alpha_change = alpha_change;
+            if it >= 1 && alpha_change < outer.tolerance && imbalance < outer.tolerance && theta_change < outer.theta_tolerance {
+                converged = true;
+                break;
+            }
+        }
+        self.check_state()?;
+        if !converged {
+            return Err(Failure(format!(
+                "outer iterations did not converge in {} (volume-fraction change {:.3e}, mixture imbalance {:.3e}, tolerance {:.1e})",
+                outer.max_iterations, report.alpha_change, report.mixture_residual, outer.tolerance
+            )));
+        }
+        report.courant = self.courant(dt);
+        if report.courant > self.cfg.time_step.courant_max {
+            return Err(Failure(format!(
+                "Courant number {:.3} above courant_max {}",
+                report.courant, self.cfg.time_step.courant_max
+            )));
+        }
+        Ok(report)
+    }
+
+    /// u_k -= d_k (p'_+ - p'_-) on every active face; p += relaxation p'.
+    fn apply_pressure_correction(&mut self, relaxation: f64) {
+        let m = &self.mesh;
+        let (nx, nz) = (m.nx, m.nz);
+        let pc = &self.pressure.correction;
+        for k in 0..nz {
+            for i in 1..nx {
+                let f = m.xface(i, k);
+                let dp = pc[m.cell(i, k)] - pc[m.cell(i - 1, k)];
+                for kp in 0..self.state.n_phases() {
+                    self.state.u[kp][f] -= self.sys_x.dhat[kp][f] * dp;
+                }
+            }
+        }
+        for k in 1..=nz {
+            for i in 0..nx {
+                let f = m.zface(i, k);
+                if !self.sys_z.active[f] {
+                    continue;
+                }
+                let pn = if k < nz { pc[m.cell(i, k)] } else { 0.0 };
+                let dp = pn - pc[m.cell(i, k - 1)];
+                for kp in 0..self.state.n_phases() {
+                    self.state.w[kp][f] -= self.sys_z.dhat[kp][f] * dp;
+                }
+            }
+        }
+        for (p, c) in self.state.pressure.iter_mut().zip(pc) {
+            *p += relaxation * c;
+        }
+    }
+
+    /// Outflow Courant number of the current velocities for a step `dt`.
+    fn courant(&self, dt: f64) -> f64 {
+        let m = &self.mesh;
+        let mut co: f64 = 0.0;
+        for kp in 0..self.state.n_phases() {
+            let (u, w) = (&self.state.u[kp], &self.state.w[kp]);
+            for k in 0..m.nz {
+                for i in 0..m.nx {
+                    let c = m.cell(i, k);
+                    let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
+                        + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
+                        + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0)) * m.area_z[i];
+                    co = co.max(out * dt / m.volume[c]);
+                }
+            }
+        }
+        co
+    }
+
+    /// Bounds and finiteness of the state (cfd-algorithm.md invariants).
+    fn check_state(&self) -> Result<(), Failure> {
+        let m = &self.mesh;
+        let n_s = self.cfg.n_solids();
+        let at = |c: usize| format!("cell ({}, {})", c % m.nx, c / m.nx);
+        for c in 0..m.n_cells() {
+            let mut sum = 0.0;
+            for s in 0..n_s {
+                let a = self.state.alpha[s + 1][c];
+                if !(a >= 0.0) {
+                    return Err(Failure(format!("alpha_s[{s}] = {a:e} < 0 in {}", at(c))));
+                }
+                sum += a;
+                let th = self.state.theta[s][c];
+                if !(th.is_finite() && th >= 0.0) {
+                    return Err(Failure(format!("theta[{s}] = {th:e} in {}", at(c))));
+                }
+            }
+            if !(sum < self.cfg.alpha_max) {
+                return Err(Failure(format!(
+                    "sum of alpha_s = {sum} reaches alpha_max {} in {}",
+                    self.cfg.alpha_max,
+                    at(c)
+                )));
+            }
+            let p = self.state.pressure[c];
+            if !p.is_finite() {
+                return Err(Failure(format!("pressure = {p} in {}", at(c))));
+            }
+        }
+        for kp in 0..self.state.n_phases() {
+            if let Some(v) = self.state.u[kp].iter().chain(&self.state.w[kp]).find(|v| !v.is_finite()) {
+                return Err(Failure(format!("velocity of phase {kp} = {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Hydrostatic initial pressure of the mixture, zero at the outlet face.
+fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    for i in 0..nx {
+        let mut p = 0.0;
+        for k in (0..nz).rev() {
+            let c = mesh.cell(i, k);
+            let rho_mix = state.alpha[0][c] * cfg.gas.density
+                + cfg
+                    .solids
+                    .iter()
+                    .enumerate()
+                    .map(|(s, ph)| state.alpha[s + 1][c] * ph.density)
+                    .sum::<f64>();
+            let upper = if k + 1 < nz { mesh.dist_z[k + 1] } else { mesh.dist_z[nz] };
+            let _ = upper;
+            // Half a cell above the centre, then half below at the next cell.
+            p += rho_mix * cfg.gravity * 0.5 * mesh.dz[k];
+            state.pressure[c] = p;
+            p += rho_mix * cfg.gravity * 0.5 * mesh.dz[k];
+        }
+    }
+}

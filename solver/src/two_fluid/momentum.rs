@@ -1,0 +1,435 @@
+//! Momentum predictor of every phase on the staggered faces
+//! (cfd-algorithm.md step 2), with the drag eliminated face by face
+//! ([`super::partial_elimination`]).
+//!
+//! Per phase k and face f (control volume V, centre distance d), in the
+//! non-conservative form (conservative convection minus u times continuity,
+//! upwind, physics.md 1.1):
+//!
+//! ```text
+//!   a_P u_P = sum_nb a_nb u_nb + b - a_f V (p_+ - p_-)/d + sum K_gs V (u_other - u_P)
+//!   a_P = rho a_f^n V/dt + sum_nb a_nb (+ 2 mu V / r^2 for u_r in r-z)
+//!   b   = rho a_f^n V/dt u^n + rho a_f g V + F_ext V - V (P_s+ - P_s-)/d
+//!         + V (q_+ - q_-)/d,   q = (lambda_s - 2/3 mu_s) div U_s   (solids)
+//! ```
+//!
+//! Viscous fluxes use the phase's effective viscosity (a_g mu_g for the gas,
+//! mu_s + frictional for solids): the Laplacian part div(mu grad u) is
+//! implicit; the bulk and -2/3 div parts are explicit (lagged). The transpose
+//! part div(mu grad u^T) is neglected (it vanishes for uniform mu and
+//! divergence-free flow; a known simplification, see the module docs of
+//! [`super`]). No-slip walls use a ghost value at half a cell; a north wall
+//! may move tangentially (lid). The inlet face carries the gas inflow and is
+//! impermeable for solids; the outlet face is solved on half a cell against
+//! the fixed outlet pressure with zero-gradient velocity.
+
+use super::closures::{Closures, ALPHA_FLOOR};
+use super::config::TwoFluidConfig;
+use super::mesh::Mesh;
+use super::partial_elimination::{solve_coupled, MAX_PHASES};
+use super::state::FlowState;
+use crate::boundary::{BoundaryKind, Side};
+
+/// The assembled momentum equations of all phases on one family of faces.
+#[derive(Debug, Clone)]
+pub struct FaceSystem {
+    /// Diagonal without drag, per phase and face [kg/s].
+    pub ap: Vec<Vec<f64>>,
+    /// Neighbour coefficients (west, east, south, north) [kg/s].
+    pub aw: Vec<Vec<f64>>,
+    pub ae: Vec<Vec<f64>>,
+    pub a_s: Vec<Vec<f64>>,
+    pub an: Vec<Vec<f64>>,
+    /// Source [N].
+    pub b: Vec<Vec<f64>>,
+    /// Pressure-gradient coefficient a_f V / d [m^2], per phase and face.
+    pub pcoef: Vec<Vec<f64>>,
+    /// Drag coupling K_gs V [kg/s], per solid and face.
+    pub drag: Vec<Vec<f64>>,
+    /// Whether the face velocity is solved (false: prescribed by a boundary).
+    pub active: Vec<bool>,
+    /// Velocity correction per unit pressure-correction difference, d_k [m/(s Pa)].
+    pub dhat: Vec<Vec<f64>>,
+}
+
+impl FaceSystem {
+    pub fn new(n_faces: usize, n_phases: usize) -> Self {
+        let per = || vec![vec![0.0; n_faces]; n_phases];
+        Self {
+            ap: per(),
+            aw: per(),
+            ae: per(),
+            a_s: per(),
+            an: per(),
+            b: per(),
+            pcoef: per(),
+            drag: vec![vec![0.0; n_faces]; n_phases - 1],
+            active: vec![false; n_faces],
+            dhat: per(),
+        }
+    }
+
+    /// Computes `dhat` from the diagonals, drag and pressure coefficients.
+    pub fn update_dhat(&mut self) {
+        let n_p = self.ap.len();
+        let mut a = [0.0; MAX_PHASES];
+        let mut bd = [0.0; MAX_PHASES];
+        let mut r = [0.0; MAX_PHASES];
+        let mut out = [0.0; MAX_PHASES];
+        for f in 0..self.active.len() {
+            if !self.active[f] {
+                for k in 0..n_p {
+                    self.dhat[k][f] = 0.0;
+                }
+                continue;
+            }
+            for k in 0..n_p {
+                a[k] = self.ap[k][f];
+                r[k] = self.pcoef[k][f];
+            }
+            for s in 0..n_p - 1 {
+                bd[s] = self.drag[s][f];
+            }
+            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
+            for k in 0..n_p {
+                self.dhat[k][f] = out[k];
+            }
+        }
+    }
+}
+
+/// Inputs of the momentum assembly besides the state.
+pub struct MomentumInputs<'a> {
+    pub mesh: &'a Mesh,
+    pub cfg: &'a TwoFluidConfig,
+    pub closures: &'a Closures,
+    /// State at the start of the step.
+    pub old: &'a FlowState,
+    /// Mass fluxes per phase [kg/s] on x- and z-faces (current iterate).
+    pub mass_x: &'a [Vec<f64>],
+    pub mass_z: &'a [Vec<f64>],
+    /// External force density per solid on x- and z-faces [N/m^3].
+    pub force_x: &'a [Vec<f64>],
+    pub force_z: &'a [Vec<f64>],
+    pub dt: f64,
+}
+
+fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
+    if k == 0 {
+        cfg.gas.density
+    } else {
+        cfg.solids[k - 1].density
+    }
+}
+
+/// Explicit normal-stress potential q = (lambda - 2/3 mu) div U of a solid
+/// phase at cell c [Pa].
+#[inline]
+fn normal_stress(cl: &Closures, k: usize, c: usize) -> f64 {
+    if k == 0 {
+        return 0.0;
+    }
+    let s = k - 1;
+    (cl.bulk_viscosity[s][c] - 2.0 / 3.0 * cl.kinetic_viscosity[s][c]) * cl.strain[s].divergence[c]
+}
+
+/// Assembles the x-face (u) equations of every phase.
+pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    let m = inp.mesh;
+    let (nx, nz) = (m.nx, m.nz);
+    let n_p = state.n_phases();
+    let south = m.side(Side::South);
+    let north = m.side(Side::North);
+    let cl = inp.closures;
+    for k in 0..nz {
+        for i in 0..=nx {
+            let f = m.xface(i, k);
+            let interior = i > 0 && i < nx;
+            sys.active[f] = interior;
+            if !interior {
+                continue;
+            }
+            let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
+            let v = m.volume_u[f];
+            let d = m.dist_x[i];
+            // x-normal area through the cell centres (the u-CV's east/west faces).
+            let acx = |ii: usize| {
+                if m.axisymmetric {
+                    2.0 * std::f64::consts::PI * m.xc[ii] * m.dz[k]
+                } else {
+                    m.dz[k]
+                }
+            };
+            let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
+            for kp in 0..n_p {
+                let rho = density(inp.cfg, kp);
+                let mu = &cl.viscosity[kp];
+                let fx = &inp.mass_x[kp];
+                let fz = &inp.mass_z[kp];
+                let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
+                let a_old = (0.5 * (inp.old.alpha[kp][cw] + inp.old.alpha[kp][ce])).max(floor);
+                let a_now = (0.5 * (state.alpha[kp][cw] + state.alpha[kp][ce])).max(floor);
+                let fe = 0.5 * (fx[f] + fx[f + 1]);
+                let fw = 0.5 * (fx[f - 1] + fx[f]);
+                let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
+                let fs = 0.5 * (fz[m.zface(i - 1, k)] + fz[m.zface(i, k)]);
+                let de = mu[ce] * acx(i) / m.dx[i];
+                let dw = mu[cw] * acx(i - 1) / m.dx[i - 1];
+                let ae = de + (-fe).max(0.0);
+                let aw = dw + fw.max(0.0);
+                let a0 = rho * a_old * v / inp.dt;
+                let mut ap = a0 + ae + aw;
+                let mut b = a0 * inp.old.u[kp][f];
+                // North neighbour or boundary.
+                let (an, ghost_n) = if k + 1 < nz {
+                    let mc = 0.25
+                        * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k + 1)] + mu[m.cell(i, k + 1)]);
+                    (mc * a_ns / m.dist_z[k + 1] + (-fn_).max(0.0), None)
+                } else {
+                    match north {
+                        BoundaryKind::Wall => {
+                            let mc = 0.5 * (mu[cw] + mu[ce]);
+                            (mc * a_ns / m.dist_z[nz] + (-fn_).max(0.0), Some(inp.cfg.lid_velocity))
+                        }
+                        _ => (0.0, None),
+                    }
+                };
+                let (a_s, ghost_s) = if k > 0 {
+                    let mc = 0.25
+                        * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k - 1)] + mu[m.cell(i, k - 1)]);
+                    (mc * a_ns / m.dist_z[k] + fs.max(0.0), None)
+                } else {
+                    match south {
+                        BoundaryKind::Wall | BoundaryKind::Inlet => {
+                            let mc = 0.5 * (mu[cw] + mu[ce]);
+                            (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
+                        }
+                        _ => (0.0, None),
+                    }
+                };
+                ap += an + a_s;
+                let (mut an_c, mut as_c) = (an, a_s);
+                if let Some(g) = ghost_n {
+                    b += an * g;
+                    an_c = 0.0;
+                }
+                if let Some(g) = ghost_s {
+                    b += a_s * g;
+                    as_c = 0.0;
+                }
+                if m.axisymmetric {
+                    let r = m.xf[i];
+                    ap += 2.0 * 0.5 * (mu[cw] + mu[ce]) * v / (r * r);
+                }
+                if kp > 0 {
+                    let s = kp - 1;
+                    let ps = &cl.solids_pressure[s];
+                    b -= v * (ps[ce] - ps[cw]) / d;
+                    b += v * (normal_stress(cl, kp, ce) - normal_stress(cl, kp, cw)) / d;
+                    b += v * inp.force_x[s][f];
+                    sys.drag[s][f] = 0.5 * (cl.drag[s][cw] + cl.drag[s][ce]).max(0.0) * v;
+                }
+                sys.ap[kp][f] = ap;
+                sys.ae[kp][f] = ae;
+                sys.aw[kp][f] = aw;
+                sys.an[kp][f] = an_c;
+                sys.a_s[kp][f] = as_c;
+                sys.b[kp][f] = b;
+                sys.pcoef[kp][f] = a_now * v / d;
+            }
+        }
+    }
+}
+
+/// Assembles the z-face (w) equations of every phase (interior faces and,
+/// with a north outlet, the outlet faces).
+pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    let m = inp.mesh;
+    let (nx, nz) = (m.nx, m.nz);
+    let n_p = state.n_phases();
+    let west = m.side(Side::West);
+    let east = m.side(Side::East);
+    let outlet = m.has_outlet();
+    let cl = inp.closures;
+    let g = inp.cfg.gravity;
+    for k in 0..=nz {
+        for i in 0..nx {
+            let f = m.zface(i, k);
+            let is_outlet = k == nz && outlet;
+            let active = (k > 0 && k < nz) || is_outlet;
+            sys.active[f] = active;
+            if !active {
+                continue;
+            }
+            let cs = m.cell(i, k - 1);
+            let cn = if is_outlet { cs } else { m.cell(i, k) };
+            let v = m.volume_w[f];
+            let d = m.dist_z[k];
+            // Rows whose x-faces bound this w-CV (one row at the outlet, half of it).
+            let (rows, half): (&[usize], f64) = if is_outlet {
+                (&[0], 0.5)
+            } else {
+                (&[0, 1], 0.5)
+            };
+            let row_k = |j: usize| k - 1 + j;
+            for kp in 0..n_p {
+                let rho = density(inp.cfg, kp);
+                let mu = &cl.viscosity[kp];
+                let fx = &inp.mass_x[kp];
+                let fz = &inp.mass_z[kp];
+                let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
+                let a_old = (0.5 * (inp.old.alpha[kp][cs] + inp.old.alpha[kp][cn])).max(floor);
+                let a_now = (0.5 * (state.alpha[kp][cs] + state.alpha[kp][cn])).max(floor);
+                let fs = 0.5 * (fz[f - nx] + fz[f]);
+                let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
+                let a0 = rho * a_old * v / inp.dt;
+                let a_s = ds + fs.max(0.0);
+                let (an, fn_) = if is_outlet {
+                    (0.0, 0.0)
+                } else {
+                    let fn_ = 0.5 * (fz[f] + fz[f + nx]);
+                    (mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0), fn_)
+                };
+                let _ = fn_;
+                // East / west: mass flux, viscous coefficient, area.
+                let mut fe = 0.0;
+                let mut fw = 0.0;
+                let mut area_e = 0.0;
+                let mut area_w = 0.0;
+                for &j in rows {
+                    fe += half * fx[m.xface(i + 1, row_k(j))];
+                    fw += half * fx[m.xface(i, row_k(j))];
+                    area_e += half * m.area_x[m.xface(i + 1, row_k(j))];
+                    area_w += half * m.area_x[m.xface(i, row_k(j))];
+                }
+                let mu_pair = |ii: usize| {
+                    if is_outlet {
+                        mu[m.cell(ii, k - 1)]
+                    } else {
+                        0.5 * (mu[m.cell(ii, k - 1)] + mu[m.cell(ii, k)])
+                    }
+                };
+                let mut ap = a0 + a_s + an;
+                let mut b = a0 * inp.old.w[kp][f];
+                let ae = if i + 1 < nx {
+                    let mc = 0.5 * (mu_pair(i) + mu_pair(i + 1));
+                    mc * area_e / m.dist_x[i + 1] + (-fe).max(0.0)
+                } else if east == BoundaryKind::Wall {
+                    ap += mu_pair(i) * area_e / m.dist_x[nx];
+                    0.0
+                } else {
+                    0.0
+                };
+                let aw = if i > 0 {
+                    let mc = 0.5 * (mu_pair(i) + mu_pair(i - 1));
+                    mc * area_w / m.dist_x[i] + fw.max(0.0)
+                } else if west == BoundaryKind::Wall {
+                    ap += mu_pair(i) * area_w / m.dist_x[0];
+                    0.0
+                } else {
+                    0.0
+                };
+                ap += ae + aw;
+                b -= rho * a_now * g * v;
+                if kp > 0 {
+                    let s = kp - 1;
+                    if !is_outlet {
+                        let ps = &cl.solids_pressure[s];
+                        b -= v * (ps[cn] - ps[cs]) / d;
+                        b += v * (normal_stress(cl, kp, cn) - normal_stress(cl, kp, cs)) / d;
+                    }
+                    b += v * inp.force_z[s][f];
+                    sys.drag[s][f] = 0.5 * (cl.drag[s][cs] + cl.drag[s][cn]).max(0.0) * v;
+                }
+                sys.ap[kp][f] = ap;
+                sys.ae[kp][f] = ae;
+                sys.aw[kp][f] = aw;
+                sys.an[kp][f] = an;
+                sys.a_s[kp][f] = a_s;
+                sys.b[kp][f] = b;
+                sys.pcoef[kp][f] = a_now * v / d;
+            }
+        }
+    }
+}
+
+/// One Gauss-Seidel sweep of the x-face equations (neighbours current,
+/// phases coupled exactly at each face), with pressure `p` [Pa].
+pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
+    let (nx, nz) = (m.nx, m.nz);
+    let n_p = u.len();
+    let stride = nx + 1;
+    let mut a = [0.0; MAX_PHASES];
+    let mut bd = [0.0; MAX_PHASES];
+    let mut r = [0.0; MAX_PHASES];
+    let mut out = [0.0; MAX_PHASES];
+    for k in 0..nz {
+        for i in 1..nx {
+            let f = m.xface(i, k);
+            let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
+            for kp in 0..n_p {
+                let uk = &u[kp];
+                let mut rhs = sys.b[kp][f] + sys.aw[kp][f] * uk[f - 1] + sys.ae[kp][f] * uk[f + 1]
+                    - sys.pcoef[kp][f] * dp;
+                if k > 0 {
+                    rhs += sys.a_s[kp][f] * uk[f - stride];
+                }
+                if k + 1 < nz {
+                    rhs += sys.an[kp][f] * uk[f + stride];
+                }
+                a[kp] = sys.ap[kp][f];
+                r[kp] = rhs;
+            }
+            for s in 0..n_p - 1 {
+                bd[s] = sys.drag[s][f];
+            }
+            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
+            for kp in 0..n_p {
+                u[kp][f] = out[kp];
+            }
+        }
+    }
+}
+
+/// One Gauss-Seidel sweep of the z-face equations; the outlet faces (if
+/// any) see the outlet pressure 0.
+pub fn sweep_z(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>]) {
+    let (nx, nz) = (m.nx, m.nz);
+    let n_p = w.len();
+    let mut a = [0.0; MAX_PHASES];
+    let mut bd = [0.0; MAX_PHASES];
+    let mut r = [0.0; MAX_PHASES];
+    let mut out = [0.0; MAX_PHASES];
+    for k in 1..=nz {
+        for i in 0..nx {
+            let f = m.zface(i, k);
+            if !sys.active[f] {
+                continue;
+            }
+            let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
+            let dp = p_n - p[m.cell(i, k - 1)];
+            for kp in 0..n_p {
+                let wk = &w[kp];
+                let mut rhs = sys.b[kp][f] + sys.a_s[kp][f] * wk[f - nx] - sys.pcoef[kp][f] * dp;
+                if k < nz {
+                    rhs += sys.an[kp][f] * wk[f + nx];
+                }
+                if i > 0 {
+                    rhs += sys.aw[kp][f] * wk[f - 1];
+                }
+                if i + 1 < nx {
+                    rhs += sys.ae[kp][f] * wk[f + 1];
+                }
+                a[kp] = sys.ap[kp][f];
+                r[kp] = rhs;
+            }
+            for s in 0..n_p - 1 {
+                bd[s] = sys.drag[s][f];
+            }
+            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
+            for kp in 0..n_p {
+                w[kp][f] = out[kp];
+            }
+        }
+    }
+}

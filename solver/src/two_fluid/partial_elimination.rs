@@ -1,0 +1,118 @@
+//! Partial elimination of the interphase drag (Spalding's PEA,
+//! cfd-algorithm.md step 3).
+//!
+//! At one velocity face the momentum equations of the gas (phase 0) and the
+//! solids (phases 1..=N) are coupled only through gas-solid drag (solid-solid
+//! drag is neglected, physics.md 1.1), so the (N+1) x (N+1) system
+//!
+//! ```text
+//!   (a_g + sum_s b_s) u_g - sum_s b_s u_s = r_g
+//!   (a_s + b_s) u_s - b_s u_g             = r_s        b_s = K_gs V
+//! ```
+//!
+//! is an arrow matrix, solved exactly in O(N) by eliminating each u_s.
+
+/// Maximum number of phases (gas + solids) at one face.
+pub const MAX_PHASES: usize = 9;
+
+/// Solves the drag-coupled face system for `u` (length N+1) given the
+/// diagonals `a` (transient + convection + viscous, no drag, > 0), the drag
+/// couplings `b` (length N, `K_gs V` >= 0) and right-hand sides `r`.
+#[inline]
+pub fn solve_coupled(a: &[f64], b: &[f64], r: &[f64], u: &mut [f64]) {
+    let n_s = b.len();
+    let mut a_gas = a[0];
+    let mut r_gas = r[0];
+    for s in 0..n_s {
+        let denom = a[s + 1] + b[s];
+        a_gas += b[s] - b[s] * b[s] / denom;
+        r_gas += b[s] * r[s + 1] / denom;
+    }
+    let ug = r_gas / a_gas;
+    u[0] = ug;
+    for s in 0..n_s {
+        u[s + 1] = (r[s + 1] + b[s] * ug) / (a[s + 1] + b[s]);
+    }
+}
+
+/// The response of the solid phase `s` (0-based) velocity to a unit force on
+/// that phase alone, (M^-1)_ss [s/kg] — the coefficient of the implicit
+/// solids-pressure correction.
+#[inline]
+pub fn solid_self_response(a: &[f64], b: &[f64], s: usize) -> f64 {
+    let n_s = b.len();
+    let mut a_gas = a[0];
+    for j in 0..n_s {
+        a_gas += b[j] - b[j] * b[j] / (a[j + 1] + b[j]);
+    }
+    let denom = a[s + 1] + b[s];
+    // r = e_s: u_g = (b_s / denom) / a_gas, u_s = (1 + b_s u_g) / denom.
+    let ug = b[s] / denom / a_gas;
+    (1.0 + b[s] * ug) / denom
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dense_solve(m: &mut [[f64; 4]; 4], r: &mut [f64; 4], n: usize) -> [f64; 4] {
+        for p in 0..n {
+            for q in p + 1..n {
+                let f = m[q][p] / m[p][p];
+                for j in p..n {
+                    m[q][j] -= f * m[p][j];
+                }
+                r[q] -= f * r[p];
+            }
+        }
+        let mut x = [0.0; 4];
+        for p in (0..n).rev() {
+            let mut s = r[p];
+            for j in p + 1..n {
+                s -= m[p][j] * x[j];
+            }
+            x[p] = s / m[p][p];
+        }
+        x
+    }
+
+    #[test]
+    fn equals_dense_gaussian_elimination_for_three_solids() {
+        let a = [0.3, 2.0, 0.01, 5.0];
+        let b = [1e3, 7.0, 1e-4];
+        let r = [1.0, -2.0, 0.5, 3.0];
+        let mut m = [[0.0; 4]; 4];
+        m[0][0] = a[0] + b.iter().sum::<f64>();
+        for s in 0..3 {
+            m[0][s + 1] = -b[s];
+            m[s + 1][0] = -b[s];
+            m[s + 1][s + 1] = a[s + 1] + b[s];
+        }
+        let mut rr = r;
+        let x = dense_solve(&mut m.clone(), &mut rr, 4);
+        let mut u = [0.0; 4];
+        solve_coupled(&a, &b, &r, &mut u);
+        for p in 0..4 {
+            assert!((u[p] - x[p]).abs() < 1e-12 * x[p].abs().max(1.0), "{p}: {} vs {}", u[p], x[p]);
+        }
+        // Self response = (M^-1)_ss: solve with a unit vector.
+        for s in 0..3 {
+            let mut e = [0.0; 4];
+            e[s + 1] = 1.0;
+            let col = dense_solve(&mut m.clone(), &mut e, 4);
+            let got = solid_self_response(&a, &b, s);
+            assert!((got - col[s + 1]).abs() < 1e-12 * col[s + 1].abs());
+        }
+    }
+
+    #[test]
+    fn infinite_drag_limit_moves_phases_together() {
+        // Very strong drag: both phases take the mixture velocity (r_g + r_s)/(a_g + a_s).
+        let a = [1.0, 3.0];
+        let b = [1e12];
+        let r = [2.0, 10.0];
+        let mut u = [0.0; 2];
+        solve_coupled(&a, &b, &r, &mut u);
+        assert!((u[0] - 3.0).abs() < 1e-9 && (u[1] - 3.0).abs() < 1e-9);
+    }
+}

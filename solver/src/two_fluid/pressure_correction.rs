@@ -1,0 +1,127 @@
+//! Pressure correction from the mixture volume balance (cfd-algorithm.md
+//! step 4): with both phases incompressible, sum_k div(a_k u_k) = 0, and
+//! u_k = u_k* - d_k grad p', the correction p' solves
+//!
+//! ```text
+//!   sum_f T_f (p'_P - p'_N) = - sum_f sum_k F*_k,f      T_f = A_f sum_k a_k,f d_k,f
+//! ```
+//!
+//! a variable-coefficient Poisson problem, assembled as a
+//! [`DiffusionOperator`] and solved by the configured backend (multigrid by
+//! default) to a loose relative tolerance per outer iteration. The outlet is
+//! Dirichlet (p' = 0 at the outlet face); every other side carries a fixed
+//! flux (Neumann). A closed box is pure Neumann: the solver removes the mean.
+
+use super::mesh::Mesh;
+use super::momentum::FaceSystem;
+use crate::error::SolverError;
+use crate::field::{Field, Location};
+use crate::grid::Grid;
+use crate::linear::{LinearSolver, SolveOptions, SolveStats};
+use crate::operators::{DiffusionOperator, ScalarBc, SideBc};
+
+/// Net volume outflow of every cell, sum over phases and faces [m^3/s].
+pub fn net_outflow(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mut [f64]) {
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for (fx, fz) in vol_x.iter().zip(vol_z) {
+        accumulate_outflow(mesh, fx, fz, out);
+    }
+}
+
+/// Adds the net outflow of one phase's volume fluxes to `out` [m^3/s].
+pub fn accumulate_outflow(mesh: &Mesh, fx: &[f64], fz: &[f64], out: &mut [f64]) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    for k in 0..nz {
+        for i in 0..nx {
+            let c = mesh.cell(i, k);
+            out[c] += fx[mesh.xface(i + 1, k)] - fx[mesh.xface(i, k)] + fz[mesh.zface(i, k + 1)]
+                - fz[mesh.zface(i, k)];
+        }
+    }
+}
+
+/// The pressure-correction problem and its workspace.
+pub struct PressureCorrection {
+    grid: Grid,
+    bc: ScalarBc,
+    coeff_x: Vec<f64>,
+    coeff_z: Vec<f64>,
+    rhs: Vec<f64>,
+    /// The latest correction p' [Pa].
+    pub correction: Vec<f64>,
+    solver: Box<dyn LinearSolver>,
+}
+
+impl PressureCorrection {
+    pub fn new(grid: &Grid, mesh: &Mesh, solver: Box<dyn LinearSolver>) -> Self {
+        let mut bc = ScalarBc::all(SideBc::zero_gradient());
+        if mesh.has_outlet() {
+            bc.north = SideBc::zero_value();
+        }
+        Self {
+            grid: grid.clone(),
+            bc,
+            coeff_x: vec![0.0; mesh.n_xfaces()],
+            coeff_z: vec![0.0; mesh.n_zfaces()],
+            rhs: vec![0.0; mesh.n_cells()],
+            correction: vec![0.0; mesh.n_cells()],
+            solver,
+        }
+    }
+
+    /// Solves for p' given the predicted volume fluxes' net outflow per cell
+    /// and the flux-weighted face volume fractions `alpha_x/z` per phase.
+    pub fn solve(
+        &mut self,
+        mesh: &Mesh,
+        net_outflow: &[f64],
+        alpha_x: &[Vec<f64>],
+        alpha_z: &[Vec<f64>],
+        sys_x: &FaceSystem,
+        sys_z: &FaceSystem,
+        tolerance: f64,
+    ) -> Result<SolveStats, SolverError> {
+        let (nx, nz) = (mesh.nx, mesh.nz);
+        self.coeff_x.iter_mut().for_each(|v| *v = 0.0);
+        self.coeff_z.iter_mut().for_each(|v| *v = 0.0);
+        for k in 0..nz {
+            for i in 0..=nx {
+                let f = mesh.xface(i, k);
+                if sys_x.active[f] {
+                    let s: f64 = (0..alpha_x.len()).map(|p| alpha_x[p][f] * sys_x.dhat[p][f]).sum();
+                    self.coeff_x[f] = s * mesh.dist_x[i];
+                }
+            }
+        }
+        for k in 0..=nz {
+            for i in 0..nx {
+                let f = mesh.zface(i, k);
+                if sys_z.active[f] {
+                    let s: f64 = (0..alpha_z.len()).map(|p| alpha_z[p][f] * sys_z.dhat[p][f]).sum();
+                    self.coeff_z[f] = s * mesh.dist_z[k];
+                }
+            }
+        }
+        for (r, o) in self.rhs.iter_mut().zip(net_outflow) {
+            *r = -o;
+        }
+        if !self.bc.has_dirichlet() {
+            // Pure Neumann: remove the round-off mean so the problem is compatible.
+            let mean = self.rhs.iter().sum::<f64>() / self.rhs.len() as f64;
+            self.rhs.iter_mut().for_each(|r| *r -= mean);
+        }
+        let op = DiffusionOperator::assemble(
+            &self.grid,
+            Field::from_vec(&self.grid, Location::FaceX, self.coeff_x.clone())?,
+            Field::from_vec(&self.grid, Location::FaceZ, self.coeff_z.clone())?,
+            self.bc.clone(),
+        )?;
+        self.correction.iter_mut().for_each(|v| *v = 0.0);
+        let opts = SolveOptions {
+            rel_tol: tolerance,
+            abs_tol: 1e-300,
+            max_iterations: 100,
+        };
+        self.solver.solve(&op, &self.rhs, &mut self.correction, &opts)
+    }
+}

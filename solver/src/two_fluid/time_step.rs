@@ -1,0 +1,115 @@
+//! The time-step policy (cfd-algorithm.md, "Time-step control"): a Courant
+//! target, growth after quick convergence, and shrinking on a rejected step.
+
+use super::error::TwoFluidError;
+
+/// How the model chooses and retries its time step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStepPolicy {
+    /// Target outflow Courant number (max over cells and phases of
+    /// dt sum_out |u| A / V) [-] (default 0.5).
+    pub courant_target: f64,
+    /// A converged step whose Courant number exceeds this is rejected (the
+    /// explicit volume-fraction update is positive only below 1) [-] (default 0.9).
+    pub courant_max: f64,
+    /// First step [s] (default 1e-4).
+    pub dt_initial: f64,
+    /// Largest step [s] (default 0.01).
+    pub dt_max: f64,
+    /// Below this the run stops with a diagnosis [s] (default 1e-7).
+    pub dt_min: f64,
+    /// Growth factor per accepted step (default 1.15).
+    pub growth: f64,
+    /// Factor applied to dt on a rejected step (default 0.5).
+    pub shrink: f64,
+}
+
+impl Default for TimeStepPolicy {
+    fn default() -> Self {
+        Self {
+            courant_target: 0.5,
+            courant_max: 0.9,
+            dt_initial: 1e-4,
+            dt_max: 1e-2,
+            dt_min: 1e-7,
+            growth: 1.15,
+            shrink: 0.5,
+        }
+    }
+}
+
+impl TimeStepPolicy {
+    /// Checks the policy, naming the bad key.
+    pub fn validate(&self) -> Result<(), TwoFluidError> {
+        let bad = |key: &str, msg: String| Err(TwoFluidError::input(format!("time_step.{key}"), msg));
+        if !(self.courant_target > 0.0 && self.courant_target <= self.courant_max) {
+            return bad(
+                "courant_target",
+                format!(
+                    "must lie in (0, courant_max = {}], got {}",
+                    self.courant_max, self.courant_target
+                ),
+            );
+        }
+        if !(self.courant_max > 0.0 && self.courant_max <= 1.0) {
+            return bad("courant_max", format!("must lie in (0, 1], got {}", self.courant_max));
+        }
+        if !(self.dt_min > 0.0 && self.dt_min <= self.dt_initial && self.dt_initial <= self.dt_max)
+            || !self.dt_max.is_finite()
+        {
+            return bad(
+                "dt_min / dt_initial / dt_max",
+                format!(
+                    "need 0 < dt_min <= dt_initial <= dt_max < inf, got {} / {} / {}",
+                    self.dt_min, self.dt_initial, self.dt_max
+                ),
+            );
+        }
+        if !(self.growth >= 1.0 && self.growth <= 2.0) {
+            return bad("growth", format!("must lie in [1, 2], got {}", self.growth));
+        }
+        if !(self.shrink > 0.0 && self.shrink < 1.0) {
+            return bad("shrink", format!("must lie in (0, 1), got {}", self.shrink));
+        }
+        Ok(())
+    }
+
+    /// The next step after an accepted one of size `dt` with Courant number
+    /// `courant`, within `dt_max`.
+    pub fn next(&self, dt: f64, courant: f64) -> f64 {
+        let by_courant = if courant > 0.0 {
+            dt * self.courant_target / courant
+        } else {
+            f64::INFINITY
+        };
+        (dt * self.growth).min(by_courant).min(self.dt_max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grows_slowly_and_respects_courant() {
+        let p = TimeStepPolicy::default();
+        assert!((p.next(1e-3, 0.0) - 1.15e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 1.0) - 0.5e-3).abs() < 1e-15);
+        assert_eq!(p.next(9.9e-3, 0.01), 1e-2);
+    }
+
+    #[test]
+    fn bad_policies_are_named() {
+        let p = TimeStepPolicy {
+            dt_min: 0.0,
+            ..Default::default()
+        };
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.contains("time_step.dt_min"), "{e}");
+        let p = TimeStepPolicy {
+            courant_target: 2.0,
+            ..Default::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("courant_target"));
+    }
+}

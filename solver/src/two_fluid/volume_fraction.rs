@@ -1,0 +1,181 @@
+//! Solids continuity with the implicit solids-pressure correction
+//! (cfd-algorithm.md step 5; MFiX's solids volume-fraction correction).
+//!
+//! Convection is explicit in the volume fraction (TVD face values of a_s^n,
+//! bounded at outflow Courant numbers below 1), implicit in the velocity of
+//! the current outer iteration. The solids pressure is linearised about the
+//! current iterate a_s^(m): a change a' = a_s^{n+1} - a_s^(m) changes the
+//! face velocity by -e_s dP_s/da_s (a'_N - a'_P)/d, with e_s the phase's own
+//! momentum response (its row of the eliminated face system). That gives the
+//! symmetric positive definite correction
+//!
+//! ```text
+//!   (V/dt) a'_P + sum_f G_f (a'_P - a'_N) = (V/dt)(a^n_P - a^(m)_P) - sum_f F*_f
+//!   G_f = a_f e_s,f A_f (dP_s/da_s)_f
+//! ```
+//!
+//! so a cell near packing, where dP_s/da_s is huge, resists further
+//! compaction without any explicit stiffness limit. The new volume fraction
+//! is then computed from the final face fluxes, a^{n+1} = a^n - dt/V sum_f F_f,
+//! so solids mass is conserved to round-off whatever the solver tolerance;
+//! nothing is clipped.
+
+use super::five_point::FivePoint;
+use super::mesh::Mesh;
+use super::momentum::FaceSystem;
+use super::partial_elimination::{solid_self_response, MAX_PHASES};
+
+/// What one volume-fraction solve did.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct VolumeFractionReport {
+    /// max |a^{n+1} - a^(m)| [-].
+    pub max_change: f64,
+    /// CG iterations of the correction.
+    pub iterations: usize,
+}
+
+/// Response coefficient e_s of solid `s` at a face (0 if inactive) [m/(s Pa)]
+/// multiplied out as e_s = (M^-1)_ss V / d.
+fn response(sys: &FaceSystem, s: usize, f: usize, volume: f64, dist: f64) -> f64 {
+    if !sys.active[f] {
+        return 0.0;
+    }
+    let n_p = sys.ap.len();
+    let mut a = [0.0; MAX_PHASES];
+    let mut b = [0.0; MAX_PHASES];
+    for k in 0..n_p {
+        a[k] = sys.ap[k][f];
+    }
+    for j in 0..n_p - 1 {
+        b[j] = sys.drag[j][f];
+    }
+    solid_self_response(&a[..n_p], &b[..n_p - 1], s) * volume / dist
+}
+
+/// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
+/// iterate a^(m), out: a^{n+1}), its face velocities `u`, `w` (corrected
+/// consistently) and its final volume fluxes `vol_x`, `vol_z` [m^3/s].
+#[allow(clippy::too_many_arguments)]
+pub fn solve_solid_continuity(
+    mesh: &Mesh,
+    s: usize,
+    dt: f64,
+    alpha_old: &[f64],
+    alpha: &mut [f64],
+    alpha_face_x: &[f64],
+    alpha_face_z: &[f64],
+    u: &mut [f64],
+    w: &mut [f64],
+    dps_dalpha: &[f64],
+    sys_x: &FaceSystem,
+    sys_z: &FaceSystem,
+    system: &mut FivePoint,
+    correction: &mut [f64],
+    vol_x: &mut [f64],
+    vol_z: &mut [f64],
+) -> VolumeFractionReport {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
+    // where the face velocity of a solid is zero).
+    for k in 0..nz {
+        for i in 0..=nx {
+            let f = mesh.xface(i, k);
+            vol_x[f] = alpha_face_x[f] * u[f] * mesh.area_x[f];
+        }
+    }
+    for k in 0..=nz {
+        for i in 0..nx {
+            let f = mesh.zface(i, k);
+            vol_z[f] = alpha_face_z[f] * w[f] * mesh.area_z[i];
+        }
+    }
+    system.clear();
+    // Assemble: diagonal V/dt, couplings G_f on interior faces.
+    for k in 0..nz {
+        for i in 0..nx {
+            let c = mesh.cell(i, k);
+            system.diag[c] = mesh.volume[c] / dt;
+            let out = vol_x[mesh.xface(i + 1, k)] - vol_x[mesh.xface(i, k)]
+                + vol_z[mesh.zface(i, k + 1)]
+                - vol_z[mesh.zface(i, k)];
+            system.rhs[c] = mesh.volume[c] / dt * (alpha_old[c] - alpha[c]) - out;
+        }
+    }
+    for k in 0..nz {
+        for i in 1..nx {
+            let f = mesh.xface(i, k);
+            let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
+            let g = alpha_face_x[f]
+                * response(sys_x, s, f, mesh.volume_u[f], mesh.dist_x[i])
+                * mesh.area_x[f]
+                * 0.5
+                * (dps_dalpha[cw] + dps_dalpha[ce]);
+            system.east[cw] = g;
+            system.west[ce] = g;
+            system.diag[cw] += g;
+            system.diag[ce] += g;
+        }
+    }
+    for k in 1..nz {
+        for i in 0..nx {
+            let f = mesh.zface(i, k);
+            let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
+            let g = alpha_face_z[f]
+                * response(sys_z, s, f, mesh.volume_w[f], mesh.dist_z[k])
+                * mesh.area_z[i]
+                * 0.5
+                * (dps_dalpha[cs] + dps_dalpha[cn]);
+            system.north[cs] = g;
+            system.south[cn] = g;
+            system.diag[cs] += g;
+            system.diag[cn] += g;
+        }
+    }
+    correction.iter_mut().for_each(|v| *v = 0.0);
+    let (iterations, _) = system.solve_cg(correction, 1e-10, 2000);
+    // Final fluxes and consistent velocity corrections.
+    for k in 0..nz {
+        for i in 1..nx {
+            let f = mesh.xface(i, k);
+            let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
+            let extra = system.west[ce] * (correction[cw] - correction[ce]);
+            if extra != 0.0 {
+                vol_x[f] += extra;
+                let af = alpha_face_x[f] * mesh.area_x[f];
+                if af > 0.0 {
+                    u[f] += extra / af;
+                }
+            }
+        }
+    }
+    for k in 1..nz {
+        for i in 0..nx {
+            let f = mesh.zface(i, k);
+            let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
+            let extra = system.south[cn] * (correction[cs] - correction[cn]);
+            if extra != 0.0 {
+                vol_z[f] += extra;
+                let af = alpha_face_z[f] * mesh.area_z[i];
+                if af > 0.0 {
+                    w[f] += extra / af;
+                }
+            }
+        }
+    }
+    let mut max_change: f64 = 0.0;
+    for k in 0..nz {
+        for i in 0..nx {
+            let c = mesh.cell(i, k);
+            let out = vol_x[mesh.xface(i + 1, k)] - vol_x[mesh.xface(i, k)]
+                + vol_z[mesh.zface(i, k + 1)]
+                - vol_z[mesh.zface(i, k)];
+            let new = alpha_old[c] - dt / mesh.volume[c] * out;
+            max_change = max_change.max((new - alpha[c]).abs());
+            alpha[c] = new;
+        }
+    }
+    VolumeFractionReport {
+        max_change,
+        iterations,
+    }
+}
