@@ -100,7 +100,7 @@ impl Default for OuterIteration {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TwoFluidConfig {
     pub gas: GasPhase,
-    /// The solid phases (1 to 3 in the scenes).
+    /// The solid phases (1 to 3 in the scenes; none for a gas-only verification case).
     pub solids: Vec<SolidPhase>,
     /// Maximum packing a_max [-] (default 0.64).
     pub alpha_max: f64,
@@ -161,10 +161,10 @@ impl TwoFluidConfig {
         };
         pos("gas.density", self.gas.density)?;
         pos("gas.viscosity", self.gas.viscosity)?;
-        if self.solids.is_empty() || self.solids.len() > 8 {
+        if self.solids.len() > 8 {
             return Err(TwoFluidError::input(
                 "solids",
-                format!("needs 1 to 8 solid phases, got {}", self.solids.len()),
+                format!("at most 8 solid phases, got {}", self.solids.len()),
             ));
         }
         for (s, p) in self.solids.iter().enumerate() {
@@ -244,6 +244,15 @@ impl TwoFluidConfig {
             }
         }
         self.time_step.validate()?;
+        if !self.solids.is_empty() && self.time_step.courant_max > 1.0 {
+            return Err(TwoFluidError::input(
+                "time_step.courant_max",
+                format!(
+                    "must be <= 1 with solid phases (the explicit volume-fraction update is positive only below 1), got {}",
+                    self.time_step.courant_max
+                ),
+            ));
+        }
         let o = &self.outer;
         if o.max_iterations == 0 || o.momentum_sweeps == 0 {
             return Err(TwoFluidError::input(

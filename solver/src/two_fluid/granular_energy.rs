@@ -21,6 +21,9 @@ use super::five_point::FivePoint;
 use super::mesh::Mesh;
 use std::f64::consts::PI;
 
+/// Below this solids fraction a cell has no shear production of Theta [-].
+pub const DILUTE: f64 = 1e-6;
+
 /// Inputs of one solid phase's Theta equation.
 pub struct ThetaInputs<'a> {
     pub mesh: &'a Mesh,
@@ -83,7 +86,12 @@ pub fn solve_granular_temperature(inp: &ThetaInputs, theta: &mut [f64], sys: &mu
             let div = st.divergence[c];
             let mu = cl.kinetic_viscosity[s][c];
             let lam = cl.bulk_viscosity[s][c];
-            let mut s_c = (2.0 / 3.0)
+            // No shear production where the phase is practically absent: there
+            // Theta only relaxes (drag sink, dissipation), so it cannot run away
+            // in near-empty cells where it has no physical meaning.
+            let present = if a >= DILUTE { 1.0 } else { 0.0 };
+            let mut s_c = present
+                * (2.0 / 3.0)
                 * (mu * (st.two_s_s[c] - 2.0 / 3.0 * div * div).max(0.0) + lam * div * div)
                 * v;
             let mut s_p = 0.0;
@@ -91,7 +99,7 @@ pub fn solve_granular_temperature(inp: &ThetaInputs, theta: &mut [f64], sys: &mu
             if div > 0.0 {
                 s_p += (2.0 / 3.0) * b_kin * div * v;
             } else {
-                s_c -= (2.0 / 3.0) * b_kin * div * th * v;
+                s_c -= present * (2.0 / 3.0) * b_kin * div * th * v;
             }
             let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cl.g0[c] / (d * PI.sqrt());
             s_c += 0.5 * c_diss * th.powf(1.5) * v;

@@ -43,6 +43,6 @@ pub use config::{GasPhase, Inlet, OuterIteration, SolidPhase, TwoFluidConfig};
 pub use drag::DragLaw;
 pub use error::TwoFluidError;
 pub use friction::{FrictionModel, FrictionalViscosity};
-pub use model::{InitialState, MassBalance, StepReport, TwoFluidModel};
+pub use model::{InitialState, MassBalance, StepReport, Timings, TwoFluidModel};
 pub use state::FlowState;
 pub use time_step::TimeStepPolicy;

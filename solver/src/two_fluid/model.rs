@@ -14,6 +14,11 @@ use super::state::FlowState;
 use super::volume_fraction::solve_solid_continuity;
 use crate::grid::Grid;
 use crate::operators::advection::face_values;
+use std::time::Instant;
+
+/// Volume fraction above which a phase counts as present in a cell for the
+/// Courant number [-].
+pub const PRESENT: f64 = 1e-3;
 
 /// The initial condition.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,6 +65,9 @@ pub struct StepReport {
     pub mixture_residual: f64,
     /// Largest volume-fraction change in the last outer iteration [-].
     pub alpha_change: f64,
+    /// Cells (summed over solid phases) where the positivity limiter of the
+    /// volume-fraction update acted in the last outer iteration.
+    pub limited_cells: usize,
 }
 
 /// Mass bookkeeping of one solid phase [kg].
@@ -79,6 +87,19 @@ impl MassBalance {
     pub fn relative_error(&self) -> f64 {
         (self.current - self.initial + self.outflow).abs() / self.initial.max(f64::MIN_POSITIVE)
     }
+}
+
+/// Wall-clock time spent per part of the step, summed over all attempts [s]
+/// (the breakdown `cargo xtask bench cfd` prints).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timings {
+    pub closures: f64,
+    pub momentum: f64,
+    pub pressure: f64,
+    pub volume_fraction: f64,
+    pub granular_temperature: f64,
+    /// Outer iterations summed over all attempts.
+    pub outer_iterations: usize,
 }
 
 /// Why an attempt at a step failed.
@@ -115,6 +136,7 @@ pub struct TwoFluidModel {
     rejected_total: usize,
     balance: Vec<MassBalance>,
     last: StepReport,
+    timings: Timings,
 }
 
 impl TwoFluidModel {
@@ -241,6 +263,7 @@ impl TwoFluidModel {
             rejected_total: 0,
             balance: vec![MassBalance::default(); n_s],
             last: StepReport::default(),
+            timings: Timings::default(),
             old: state.clone(),
             state,
             mesh,
@@ -304,6 +327,10 @@ impl TwoFluidModel {
     /// orchestrator's adaptive exchange reads).
     pub fn max_stable_step(&self) -> f64 {
         self.dt_next
+    }
+    /// Time spent per part of the step so far.
+    pub fn timings(&self) -> Timings {
+        self.timings
     }
     /// Mass bookkeeping of solid phase `s`.
     pub fn mass_balance(&self, s: usize) -> MassBalance {
@@ -374,6 +401,9 @@ impl TwoFluidModel {
                     return Ok(report);
                 }
                 Err(Failure(why)) => {
+                    if std::env::var("TF_DEBUG_REJECT").is_ok() {
+                        eprintln!("reject t {:.4} dt {dt:.3e}: {why}", self.time);
+                    }
                     self.state.copy_from(&self.old);
                     rejected += 1;
                     self.rejected_total += 1;
@@ -459,8 +489,12 @@ impl TwoFluidModel {
         };
         let mut converged = false;
         for it in 0..outer.max_iterations {
+            let t0 = Instant::now();
+            self.timings.outer_iterations += 1;
             self.set_inlet_velocity();
             self.closures.evaluate(&self.mesh, &self.cfg, &self.state);
+            let t1 = Instant::now();
+            self.timings.closures += (t1 - t0).as_secs_f64();
             self.update_fluxes();
             {
                 let inp = MomentumInputs {
@@ -493,6 +527,8 @@ impl TwoFluidModel {
                 .map(|(n, v)| (n * dt / v).abs())
                 .fold(0.0, f64::max);
             report.mixture_residual = imbalance;
+            let t2 = Instant::now();
+            self.timings.momentum += (t2 - t1).as_secs_f64();
             self.pressure
                 .solve(
                     &self.mesh,
@@ -505,8 +541,11 @@ impl TwoFluidModel {
                 )
                 .map_err(|e| Failure(format!("pressure correction: {e}")))?;
             self.apply_pressure_correction(outer.pressure_relaxation);
+            let t3 = Instant::now();
+            self.timings.pressure += (t3 - t2).as_secs_f64();
             // Solids continuity with the implicit solids-pressure correction.
             let mut alpha_change: f64 = 0.0;
+            let mut limited = 0;
             for s in 0..n_s {
                 let kp = s + 1;
                 let rep = solve_solid_continuity(
@@ -528,13 +567,15 @@ impl TwoFluidModel {
                     &mut self.vol_z[kp],
                 );
                 alpha_change = alpha_change.max(rep.max_change);
+                limited += rep.limited_cells;
             }
             self.state.update_gas_fraction();
+            let t4 = Instant::now();
+            self.timings.volume_fraction += (t4 - t3).as_secs_f64();
             // Granular temperature.
             let mut theta_change: f64 = 0.0;
             for s in 0..n_s {
                 let mut theta = std::mem::take(&mut self.state.theta[s]);
-                let before_max = theta.iter().cloned().fold(0.0, f64::max);
                 self.correction.copy_from_slice(&theta);
                 let inp = ThetaInputs {
                     mesh: &self.mesh,
@@ -549,14 +590,27 @@ impl TwoFluidModel {
                     dt,
                 };
                 solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
-                let scale = before_max.max(theta.iter().cloned().fold(0.0, f64::max)).max(1e-300);
-                for (a, b) in theta.iter().zip(&self.correction) {
-                    theta_change = theta_change.max((a - b).abs() / scale);
+                // Convergence of Theta where the phase is present, relative to its
+                // largest value there.
+                let alpha = &self.state.alpha[s + 1];
+                let mut scale: f64 = 1e-300;
+                let mut change: f64 = 0.0;
+                for c in 0..theta.len() {
+                    if alpha[c] >= PRESENT {
+                        scale = scale.max(theta[c]);
+                        change = change.max((theta[c] - self.correction[c]).abs());
+                    }
                 }
+                theta_change = theta_change.max(change / scale);
                 self.state.theta[s] = theta;
             }
+            self.timings.granular_temperature += t4.elapsed().as_secs_f64();
             report.outer_iterations = it + 1;
             report.alpha_change = alpha_change;
+            report.limited_cells = limited;
+            if std::env::var("TF_DEBUG").is_ok() {
+                eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} dtheta {theta_change:.2e}");
+            }
             if it >= 1 && alpha_change < outer.tolerance && imbalance < outer.tolerance && theta_change < outer.theta_tolerance {
                 converged = true;
                 break;
@@ -611,7 +665,10 @@ impl TwoFluidModel {
         }
     }
 
-    /// Outflow Courant number of the current velocities for a step `dt`.
+    /// Outflow Courant number of the current velocities for a step `dt`:
+    /// max over phases and over the cells where the phase is present
+    /// (a_k >= [`PRESENT`]) of dt sum_out |u| A / V. Where a phase is nearly
+    /// absent the positivity limiter keeps its update bounded instead.
     fn courant(&self, dt: f64) -> f64 {
         let m = &self.mesh;
         let mut co: f64 = 0.0;
@@ -620,6 +677,9 @@ impl TwoFluidModel {
             for k in 0..m.nz {
                 for i in 0..m.nx {
                     let c = m.cell(i, k);
+                    if self.old.alpha[kp][c] < PRESENT {
+                        continue;
+                    }
                     let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
                         + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
                         + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0)) * m.area_z[i];

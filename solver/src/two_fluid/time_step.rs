@@ -10,7 +10,8 @@ pub struct TimeStepPolicy {
     /// dt sum_out |u| A / V) [-] (default 0.5).
     pub courant_target: f64,
     /// A converged step whose Courant number exceeds this is rejected (the
-    /// explicit volume-fraction update is positive only below 1) [-] (default 0.9).
+    /// explicit volume-fraction update is positive only below 1, so with solid
+    /// phases it must be <= 1; gas-only runs may go higher) [-] (default 0.9).
     pub courant_max: f64,
     /// First step [s] (default 1e-4).
     pub dt_initial: f64,
@@ -51,8 +52,8 @@ impl TimeStepPolicy {
                 ),
             );
         }
-        if !(self.courant_max > 0.0 && self.courant_max <= 1.0) {
-            return bad("courant_max", format!("must lie in (0, 1], got {}", self.courant_max));
+        if !(self.courant_max > 0.0 && self.courant_max.is_finite()) {
+            return bad("courant_max", format!("must be positive, got {}", self.courant_max));
         }
         if !(self.dt_min > 0.0 && self.dt_min <= self.dt_initial && self.dt_initial <= self.dt_max)
             || !self.dt_max.is_finite()

@@ -32,6 +32,8 @@ pub struct VolumeFractionReport {
     pub max_change: f64,
     /// CG iterations of the correction.
     pub iterations: usize,
+    /// Cells whose outgoing fluxes the positivity limiter scaled down.
+    pub limited_cells: usize,
 }
 
 /// Response coefficient e_s of solid `s` at a face (0 if inactive) [m/(s Pa)]
@@ -162,6 +164,7 @@ pub fn solve_solid_continuity(
             }
         }
     }
+    let limited_cells = limit_for_positivity(mesh, dt, alpha_old, vol_x, vol_z, system);
     let mut max_change: f64 = 0.0;
     for k in 0..nz {
         for i in 0..nx {
@@ -177,5 +180,79 @@ pub fn solve_solid_continuity(
     VolumeFractionReport {
         max_change,
         iterations,
+        limited_cells,
     }
+}
+
+/// Solids fraction below which a cell counts as empty and sends no flux [-].
+pub const EMPTY: f64 = 1e-30;
+
+/// Positivity limiter of the explicit update: a cell may not send out more
+/// than it holds, dt sum_out F <= a^n V. Where it would, all its outgoing
+/// fluxes are scaled by lambda = a^n V / (dt sum_out F) < 1 (each face flux is
+/// outgoing from exactly one cell, so mass stays conserved to round-off and
+/// a^{n+1} >= 0 whatever the inflow). This acts only where a phase is nearly
+/// absent and moves fast (particles falling through the freeboard); the count
+/// is reported. `scratch` provides workspace (its `rhs` array is overwritten).
+fn limit_for_positivity(
+    mesh: &Mesh,
+    dt: f64,
+    alpha_old: &[f64],
+    vol_x: &mut [f64],
+    vol_z: &mut [f64],
+    scratch: &mut FivePoint,
+) -> usize {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    let lambda = &mut scratch.rhs;
+    let mut limited = 0;
+    for k in 0..nz {
+        for i in 0..nx {
+            let c = mesh.cell(i, k);
+            let out = vol_x[mesh.xface(i + 1, k)].max(0.0)
+                + (-vol_x[mesh.xface(i, k)]).max(0.0)
+                + vol_z[mesh.zface(i, k + 1)].max(0.0)
+                + (-vol_z[mesh.zface(i, k)]).max(0.0);
+            // A margin of 1e-12 keeps round-off from leaving -1e-30 behind; a
+            // practically empty cell (a < EMPTY) sends nothing, which also keeps
+            // subnormal numbers (slow, and round-off of zero) out of the field.
+            let held = alpha_old[c] * mesh.volume[c] * (1.0 - 1e-12);
+            lambda[c] = if alpha_old[c] < EMPTY {
+                if out > 0.0 {
+                    limited += 1;
+                }
+                0.0
+            } else if dt * out > held {
+                limited += 1;
+                held / (dt * out)
+            } else {
+                1.0
+            };
+        }
+    }
+    if limited == 0 {
+        return 0;
+    }
+    for k in 0..nz {
+        for i in 0..=nx {
+            let f = mesh.xface(i, k);
+            let v = vol_x[f];
+            if v > 0.0 && i > 0 {
+                vol_x[f] = v * lambda[mesh.cell(i - 1, k)];
+            } else if v < 0.0 && i < nx {
+                vol_x[f] = v * lambda[mesh.cell(i, k)];
+            }
+        }
+    }
+    for k in 0..=nz {
+        for i in 0..nx {
+            let f = mesh.zface(i, k);
+            let v = vol_z[f];
+            if v > 0.0 && k > 0 {
+                vol_z[f] = v * lambda[mesh.cell(i, k - 1)];
+            } else if v < 0.0 && k < nz {
+                vol_z[f] = v * lambda[mesh.cell(i, k)];
+            }
+        }
+    }
+    limited
 }

@@ -1,0 +1,89 @@
+//! A quick look at scene A (planar): MGB at a_s 0.4164 to 0.247 m in a
+//! 0.1 x 0.5 m column, U0 = 0.1417 m/s. Prints the step statistics.
+//! `cargo run -p solver --release --example bubbling_bed -- NX NZ T_END`
+
+use solver::two_fluid::{InitialState, TwoFluidConfig, TwoFluidModel};
+use solver::{Boundaries, Geometry, Grid};
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let nx: usize = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(40);
+    let nz: usize = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(167);
+    let t_end: f64 = args.get(3).map(|s| s.parse().unwrap()).unwrap_or(1.0);
+    let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column()).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    let env = |k: &str| std::env::var(k).ok().map(|v| v.parse::<f64>().unwrap());
+    if let Some(v) = env("TOL") {
+        cfg.outer.tolerance = v;
+    }
+    if let Some(v) = env("THTOL") {
+        cfg.outer.theta_tolerance = v;
+    }
+    if let Some(v) = env("MAXIT") {
+        cfg.outer.max_iterations = v as usize;
+    }
+    if let Some(v) = env("SWEEPS") {
+        cfg.outer.momentum_sweeps = v as usize;
+    }
+    if let Some(v) = env("PTOL") {
+        cfg.outer.pressure_tolerance = v;
+    }
+    if let Some(v) = env("CO") {
+        cfg.time_step.courant_target = v;
+    }
+    let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+    let start = Instant::now();
+    let mut next = 0.05;
+    while model.time() < t_end {
+        let rep = match model.step(t_end - model.time()) {
+            Ok(r) => r,
+            Err(e) => {
+                println!("FAILED: {e}");
+                break;
+            }
+        };
+        if model.time() >= next {
+            next += 0.05;
+            let st = model.state();
+            let p_bottom: f64 = (0..nx).map(|i| st.pressure[i]).sum::<f64>() / nx as f64;
+            let amax = st.alpha[1].iter().cloned().fold(0.0, f64::max);
+            let mb = model.mass_balance(0);
+            println!(
+                "t {:.3} dt {:.2e} it {} rej {} lim {} Co {:.2} p_bot {:.1} amax {:.4} mass err {:.2e} thmax {:.2e}",
+                model.time(),
+                rep.dt,
+                rep.outer_iterations,
+                model.step_counts().1,
+                rep.limited_cells,
+                rep.courant,
+                p_bottom,
+                amax,
+                mb.relative_error(),
+                st.theta[0].iter().cloned().fold(0.0, f64::max)
+            );
+        }
+    }
+    let el = start.elapsed().as_secs_f64();
+    let (steps, rej) = model.step_counts();
+    println!("{steps} steps, {rej} rejected, {el:.2} s wall, {:.2} s per simulated s", el / model.time());
+    println!("{:?}", model.timings());
+    let st = model.state();
+    for k in 0..st.n_phases() {
+        println!("phase {k}: max |u| at {:?}, max |w| at {:?}", where_max(&st.u[k], nx + 1), where_max(&st.w[k], nx));
+    }
+    let (i, kk, th) = where_max(&st.theta[0], nx);
+    println!("theta max {th:.3e} at ({i}, {kk}) alpha {:.3e}", st.alpha[1][kk * nx + i]);
+    for k in (0..nz).step_by(10) {
+        let a: f64 = (0..nx).map(|i| st.alpha[1][k * nx + i]).sum::<f64>() / nx as f64;
+        let t: f64 = (0..nx).map(|i| st.theta[0][k * nx + i]).sum::<f64>() / nx as f64;
+        println!("row {k}: mean alpha_s {a:.4} theta {t:.3e}");
+    }
+}
+
+#[allow(dead_code)]
+fn where_max(v: &[f64], nx1: usize) -> (usize, usize, f64) {
+    let (j, m) = v.iter().enumerate().fold((0, 0.0f64), |(j, m), (i, x)| if x.abs() > m { (i, x.abs()) } else { (j, m) });
+    (j % nx1, j / nx1, m)
+}
