@@ -16,6 +16,7 @@
 //! | [`granular_energy`] | the Theta equation, implicit with linearised sinks |
 //! | [`time_step`] | the time-step policy (Courant target, growth, rejection) |
 //! | [`model`] | one step as outer iterations; rejection and retry; mass bookkeeping |
+//! | [`diagnostics`] | bed pressure drop, taps, bed height, regime, batch-means averages |
 //!
 //! Known simplifications (documented where they live): the transpose part of
 //! the viscous stress, div(mu (grad u)^T), is neglected; one g0 of the total
@@ -24,6 +25,7 @@
 
 pub mod closures;
 pub mod config;
+pub mod diagnostics;
 pub mod drag;
 pub mod error;
 pub mod five_point;
@@ -40,9 +42,10 @@ pub mod time_step;
 pub mod volume_fraction;
 
 pub use config::{GasPhase, Inlet, OuterIteration, SolidPhase, TwoFluidConfig};
+pub use diagnostics::BatchMeans;
 pub use drag::DragLaw;
 pub use error::TwoFluidError;
 pub use friction::{FrictionModel, FrictionalViscosity};
-pub use model::{InitialState, MassBalance, StepReport, Timings, TwoFluidModel};
+pub use model::{InitialState, MassBalance, Snapshot, StepReport, Timings, TwoFluidModel};
 pub use state::FlowState;
 pub use time_step::TimeStepPolicy;

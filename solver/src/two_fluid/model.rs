@@ -102,6 +102,33 @@ pub struct Timings {
     pub outer_iterations: usize,
 }
 
+/// Everything needed to restart a model exactly where it was (the FMU's
+/// state get/set and the orchestrator's retry and checkpoint use it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub state: FlowState,
+    pub time: f64,
+    pub dt_next: f64,
+    pub steps: usize,
+    pub rejected: usize,
+    pub balance: Vec<MassBalance>,
+}
+
+impl Snapshot {
+    /// Flattens to numbers (counts as f64, exact below 2^53), for a byte codec.
+    pub fn to_values(&self) -> Vec<f64> {
+        let mut v = vec![self.time, self.dt_next, self.steps as f64, self.rejected as f64];
+        for b in &self.balance {
+            v.extend([b.initial, b.current, b.outflow]);
+        }
+        let st = &self.state;
+        for f in st.alpha.iter().chain(&st.u).chain(&st.w).chain(std::iter::once(&st.pressure)).chain(&st.theta) {
+            v.extend_from_slice(f);
+        }
+        v
+    }
+}
+
 /// Why an attempt at a step failed.
 #[derive(Debug, Clone)]
 struct Failure(String);
@@ -311,6 +338,10 @@ impl TwoFluidModel {
     pub fn grid(&self) -> &Grid {
         &self.grid
     }
+    /// The cached staggered-mesh metric.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
     /// The current flow state.
     pub fn state(&self) -> &FlowState {
         &self.state
@@ -339,6 +370,77 @@ impl TwoFluidModel {
     /// Final volume fluxes of phase `k` on the x- and z-faces of the last step [m^3/s].
     pub fn volume_fluxes(&self, k: usize) -> (&[f64], &[f64]) {
         (&self.vol_x[k], &self.vol_z[k])
+    }
+
+    /// A copy of the model's evolving state.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state.clone(),
+            time: self.time,
+            dt_next: self.dt_next,
+            steps: self.steps,
+            rejected: self.rejected_total,
+            balance: self.balance.clone(),
+        }
+    }
+
+    /// Returns to a snapshot taken from a model of the same grid and phases.
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), TwoFluidError> {
+        let same = snap.state.alpha.len() == self.state.alpha.len()
+            && snap.state.theta.len() == self.state.theta.len()
+            && snap.state.pressure.len() == self.state.pressure.len()
+            && snap.state.u.iter().zip(&self.state.u).all(|(a, b)| a.len() == b.len())
+            && snap.state.w.iter().zip(&self.state.w).all(|(a, b)| a.len() == b.len())
+            && snap.balance.len() == self.balance.len();
+        if !same {
+            return Err(TwoFluidError::input("state", "snapshot does not match this model's grid and phases"));
+        }
+        self.state.copy_from(&snap.state);
+        self.old.copy_from(&snap.state);
+        self.time = snap.time;
+        self.dt_next = snap.dt_next;
+        self.steps = snap.steps;
+        self.rejected_total = snap.rejected;
+        self.balance.clone_from(&snap.balance);
+        Ok(())
+    }
+
+    /// Rebuilds a snapshot from [`Snapshot::to_values`] for this model's sizes.
+    pub fn snapshot_from_values(&self, v: &[f64]) -> Result<Snapshot, TwoFluidError> {
+        let mut snap = self.snapshot();
+        let n_s = self.balance.len();
+        let need = snap.to_values().len();
+        if v.len() != need {
+            return Err(TwoFluidError::input("state", format!("expected {need} values, got {}", v.len())));
+        }
+        snap.time = v[0];
+        snap.dt_next = v[1];
+        snap.steps = v[2] as usize;
+        snap.rejected = v[3] as usize;
+        let mut at = 4;
+        for b in snap.balance.iter_mut() {
+            b.initial = v[at];
+            b.current = v[at + 1];
+            b.outflow = v[at + 2];
+            at += 3;
+        }
+        let st = &mut snap.state;
+        for f in st
+            .alpha
+            .iter_mut()
+            .chain(st.u.iter_mut())
+            .chain(st.w.iter_mut())
+            .chain(std::iter::once(&mut st.pressure))
+            .chain(st.theta.iter_mut())
+        {
+            let n = f.len();
+            f.copy_from_slice(&v[at..at + n]);
+            at += n;
+        }
+        if !(snap.time.is_finite() && snap.dt_next > 0.0) || v.iter().any(|x| !x.is_finite()) {
+            return Err(TwoFluidError::input("state", "non-finite or impossible values"));
+        }
+        Ok(snap)
     }
 
     /// Sets the external force density on solid phase `s` (the Lorentz force)

@@ -1,0 +1,284 @@
+//! Derived outputs of the two-fluid model (issue: "Outputs every step"):
+//! bed pressure drop, pressures at the lab's taps, bed height, regime
+//! measures, and time averages with their uncertainty (batch means).
+
+use super::closures::cell_velocity;
+use super::model::TwoFluidModel;
+
+/// Gas fraction above which a cell belongs to a bubble [-].
+pub const BUBBLE_GAS_FRACTION: f64 = 0.8;
+/// Lateral-mean solids fraction that marks the bed surface [-].
+pub const BED_SURFACE_ALPHA: f64 = 0.1;
+
+impl TwoFluidModel {
+    /// Lateral (area-weighted) mean of a cell field in row `k`.
+    pub fn row_mean(&self, field: &[f64], k: usize) -> f64 {
+        let g = self.grid();
+        let nx = g.nx();
+        let (mut s, mut a) = (0.0, 0.0);
+        for i in 0..nx {
+            let w = g.z_face_area(i);
+            s += w * field[k * nx + i];
+            a += w;
+        }
+        s / a
+    }
+
+    /// Lateral-mean gas pressure at height `z` [Pa], linear between cell
+    /// centres, extrapolated linearly to the distributor face below the first
+    /// centre, and 0 at the outlet face.
+    pub fn pressure_at(&self, z: f64) -> f64 {
+        let g = self.grid();
+        let nz = g.nz();
+        let p = &self.state().pressure;
+        let centre = |k: usize| (g.zc(k), self.row_mean(p, k));
+        if nz == 1 {
+            return centre(0).1;
+        }
+        if z <= g.zc(0) {
+            let (z0, p0) = centre(0);
+            let (z1, p1) = centre(1);
+            return p0 + (p1 - p0) * (z - z0) / (z1 - z0);
+        }
+        if z >= g.zc(nz - 1) {
+            let (z0, p0) = centre(nz - 1);
+            let top = g.z_faces()[nz];
+            return p0 * (top - z) / (top - z0);
+        }
+        let k = (0..nz - 1).find(|&k| g.zc(k + 1) >= z).unwrap_or(nz - 2);
+        let (z0, p0) = centre(k);
+        let (z1, p1) = centre(k + 1);
+        p0 + (p1 - p0) * (z - z0) / (z1 - z0)
+    }
+
+    /// Bed pressure drop [Pa]: distributor face to outlet, minus the gas
+    /// column rho_g g L (so a fully supported bed gives W/A).
+    pub fn pressure_drop(&self) -> f64 {
+        let g = self.grid();
+        let lz = g.lz();
+        self.pressure_at(g.z_faces()[0]) - self.config().gas.density * self.config().gravity * lz
+    }
+
+    /// Pressure drop from the first tap at `z_tap` [m] to the outlet, minus the
+    /// gas column above the tap, as the lab measures it [Pa].
+    pub fn pressure_drop_from(&self, z_tap: f64) -> f64 {
+        let top = self.grid().z_faces()[self.grid().nz()];
+        self.pressure_at(z_tap) - self.config().gas.density * self.config().gravity * (top - z_tap)
+    }
+
+    /// Heights of the lab's pressure taps inside the domain [m]: every 3 cm
+    /// from 3 to 30 cm, then every 10 cm (cases.md, facility).
+    pub fn tap_heights(&self) -> Vec<f64> {
+        let top = self.grid().z_faces()[self.grid().nz()];
+        let mut z: Vec<f64> = (1..=10).map(|j| 0.03 * j as f64).collect();
+        let mut h = 0.4;
+        while h < top + 1e-12 {
+            z.push(h);
+            h += 0.1;
+        }
+        z.retain(|&h| h <= top + 1e-12);
+        z
+    }
+
+    /// Lateral-mean total solids fraction per row [-].
+    pub fn solids_profile(&self) -> Vec<f64> {
+        let nz = self.grid().nz();
+        let n = self.grid().n_cells();
+        let st = self.state();
+        let total: Vec<f64> = (0..n).map(|c| 1.0 - st.alpha[0][c]).collect();
+        (0..nz).map(|k| self.row_mean(&total, k)).collect()
+    }
+
+    /// Bed height [m]: the highest height at which the lateral-mean total
+    /// solids fraction `profile` (instantaneous, or time-averaged by the
+    /// caller) falls below [`BED_SURFACE_ALPHA`], interpolated between centres.
+    pub fn bed_height_of(&self, profile: &[f64]) -> f64 {
+        let g = self.grid();
+        let nz = g.nz();
+        for k in (0..nz).rev() {
+            if profile[k] >= BED_SURFACE_ALPHA {
+                if k + 1 == nz {
+                    return g.z_faces()[nz];
+                }
+                let (a0, a1) = (profile[k], profile[k + 1]);
+                let t = (a0 - BED_SURFACE_ALPHA) / (a0 - a1);
+                return g.zc(k) + t * (g.zc(k + 1) - g.zc(k));
+            }
+        }
+        0.0
+    }
+
+    /// Instantaneous bed height [m] (see [`Self::bed_height_of`]).
+    pub fn bed_height(&self) -> f64 {
+        self.bed_height_of(&self.solids_profile())
+    }
+
+    /// Regime measures inside the bed (below the bed height): the variance of
+    /// the total solids fraction over its cells (volume-weighted) and the
+    /// number of bubbles, connected regions (4-neighbour) of a_g > 0.8.
+    pub fn regime(&self) -> (f64, usize) {
+        let g = self.grid();
+        let (nx, nz) = (g.nx(), g.nz());
+        let h = self.bed_height();
+        let st = self.state();
+        let rows = (0..nz).filter(|&k| g.zc(k) < h).count();
+        let (mut s1, mut s2, mut vol) = (0.0, 0.0, 0.0);
+        for k in 0..rows {
+            for i in 0..nx {
+                let v = g.cell_volume(i, k);
+                let a = 1.0 - st.alpha[0][k * nx + i];
+                s1 += v * a;
+                s2 += v * a * a;
+                vol += v;
+            }
+        }
+        let variance = if vol > 0.0 {
+            (s2 / vol - (s1 / vol).powi(2)).max(0.0)
+        } else {
+            0.0
+        };
+        let mut label = vec![false; nx * rows];
+        let mut bubbles = 0;
+        let mut stack = Vec::new();
+        for start in 0..nx * rows {
+            if label[start] || st.alpha[0][start] <= BUBBLE_GAS_FRACTION {
+                continue;
+            }
+            bubbles += 1;
+            label[start] = true;
+            stack.push(start);
+            while let Some(c) = stack.pop() {
+                let (i, k) = (c % nx, c / nx);
+                let mut visit = |n: usize| {
+                    if !label[n] && st.alpha[0][n] > BUBBLE_GAS_FRACTION {
+                        label[n] = true;
+                        stack.push(n);
+                    }
+                };
+                if i > 0 {
+                    visit(c - 1);
+                }
+                if i + 1 < nx {
+                    visit(c + 1);
+                }
+                if k > 0 {
+                    visit(c - nx);
+                }
+                if k + 1 < rows {
+                    visit(c + nx);
+                }
+            }
+        }
+        (variance, bubbles)
+    }
+
+    /// Cell-centre velocity components of phase `k` (0 gas, s + 1 solid s) [m/s].
+    pub fn cell_velocities(&self, k: usize) -> (Vec<f64>, Vec<f64>) {
+        let n = self.grid().n_cells();
+        let mesh = self.mesh();
+        let st = self.state();
+        let mut ux = vec![0.0; n];
+        let mut uz = vec![0.0; n];
+        for c in 0..n {
+            let (a, b) = cell_velocity(mesh, &st.u[k], &st.w[k], c);
+            ux[c] = a;
+            uz[c] = b;
+        }
+        (ux, uz)
+    }
+}
+
+/// A time average with its standard error from batch means: the samples
+/// (value, dt) are grouped into consecutive batches of equal duration, and
+/// the spread of the batch means gives the uncertainty of the mean even when
+/// successive samples are correlated (as long as a batch outlasts the
+/// correlation time).
+#[derive(Debug, Clone, Default)]
+pub struct BatchMeans {
+    samples: Vec<(f64, f64)>,
+}
+
+impl BatchMeans {
+    /// Adds a sample held for `dt` [s].
+    pub fn push(&mut self, value: f64, dt: f64) {
+        if dt > 0.0 && value.is_finite() {
+            self.samples.push((value, dt));
+        }
+    }
+    /// Total duration [s].
+    pub fn duration(&self) -> f64 {
+        self.samples.iter().map(|s| s.1).sum()
+    }
+    /// Time-weighted mean.
+    pub fn mean(&self) -> f64 {
+        let d = self.duration();
+        if d == 0.0 {
+            return f64::NAN;
+        }
+        self.samples.iter().map(|s| s.0 * s.1).sum::<f64>() / d
+    }
+    /// Time-weighted standard deviation of the samples.
+    pub fn std_dev(&self) -> f64 {
+        let m = self.mean();
+        let d = self.duration();
+        (self.samples.iter().map(|s| (s.0 - m).powi(2) * s.1).sum::<f64>() / d).sqrt()
+    }
+    /// (mean, standard error) from `n_batches` batches of equal duration
+    /// (standard error NaN with fewer than 2 batches).
+    pub fn mean_and_error(&self, n_batches: usize) -> (f64, f64) {
+        let d = self.duration();
+        if n_batches < 2 || d == 0.0 {
+            return (self.mean(), f64::NAN);
+        }
+        let per = d / n_batches as f64;
+        let mut means = Vec::with_capacity(n_batches);
+        let (mut acc, mut w, mut t) = (0.0, 0.0, 0.0);
+        for &(v, dt) in &self.samples {
+            let mut rest = dt;
+            while rest > 0.0 {
+                let room = per * (means.len() + 1) as f64 - t;
+                let take = rest.min(room.max(0.0));
+                acc += v * take;
+                w += take;
+                t += take;
+                rest -= take;
+                if room - take <= 1e-12 * per && means.len() < n_batches - 1 {
+                    means.push(acc / w);
+                    acc = 0.0;
+                    w = 0.0;
+                }
+                if take == 0.0 {
+                    break;
+                }
+            }
+        }
+        if w > 0.0 {
+            means.push(acc / w);
+        }
+        let nb = means.len() as f64;
+        let mean = means.iter().sum::<f64>() / nb;
+        let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (nb - 1.0);
+        (self.mean(), (var / nb).sqrt())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn batch_means_of_independent_batches() {
+        let mut b = BatchMeans::default();
+        // Four batches of 1 s with means 1, 2, 3, 4: mean 2.5, SE = std(1..4)/2.
+        for (j, v) in [1.0, 2.0, 3.0, 4.0].iter().enumerate() {
+            for _ in 0..10 {
+                b.push(*v, 0.1);
+            }
+            let _ = j;
+        }
+        let (m, e) = b.mean_and_error(4);
+        assert!((m - 2.5).abs() < 1e-12);
+        let sd = (((1.5f64).powi(2) * 2.0 + 0.25 * 2.0) / 3.0).sqrt();
+        assert!((e - sd / 2.0).abs() < 1e-9, "{e} vs {}", sd / 2.0);
+    }
+}
