@@ -408,7 +408,6 @@ impl TwoFluidModel {
     /// Rebuilds a snapshot from [`Snapshot::to_values`] for this model's sizes.
     pub fn snapshot_from_values(&self, v: &[f64]) -> Result<Snapshot, TwoFluidError> {
         let mut snap = self.snapshot();
-        let n_s = self.balance.len();
         let need = snap.to_values().len();
         if v.len() != need {
             return Err(TwoFluidError::input("state", format!("expected {need} values, got {}", v.len())));
