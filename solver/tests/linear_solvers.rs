@@ -444,6 +444,8 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
     // A diagonal term added to the operator (e.g. V / dt) is seen and carried to the coarse grids.
     let mut op3 = op1.clone();
     op3.diag.iter_mut().for_each(|d| *d += 50.0);
+    // A hand edit of the stencil must be announced (solvers track the revision).
+    op3.mark_modified();
     let b = op3.rhs(&source(&g)).unwrap();
     let (mut x, mut xd) = (vec![0.0; op3.len()], vec![0.0; op3.len()]);
     let s = mg.solve(&op3, &b, &mut x, &tight()).unwrap();
@@ -454,4 +456,78 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
         "factor {}",
         s.convergence_factor()
     );
+}
+
+#[test]
+fn warm_started_reduction_solve_reduces_the_initial_residual() {
+    let g = Grid::uniform(Geometry::Planar, 48, 80, 0.1, 0.3, Boundaries::column()).unwrap();
+    let op = operator(&g, bed_jump(0.11), column_bc());
+    let b = op.rhs(&source(&g)).unwrap();
+    let mut exact = vec![0.0; op.len()];
+    Direct::new().solve(&op, &b, &mut exact, &tight()).unwrap();
+    // Warm start: the exact solution plus a smooth and a rough perturbation.
+    let start: Vec<f64> = exact
+        .iter()
+        .enumerate()
+        .map(|(p, v)| v * (1.0 + 0.05 * (p as f64 * 0.01).sin()) + 1e-3 * ((p * 7919) % 17) as f64)
+        .collect();
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::Cg,
+        Backend::Direct,
+    ] {
+        let mut x = start.clone();
+        let s = backend
+            .build()
+            .solve_reduction(&op, &b, &mut x, 1e-2, &SolveOptions::default())
+            .unwrap();
+        let mut r = vec![0.0; op.len()];
+        op.residual(&x, &b, &mut r);
+        let r = norm2(&r);
+        println!(
+            "{backend:?}: 1e-2 reduction in {} iterations, {:.2e} of the initial residual",
+            s.iterations,
+            r / s.initial_residual
+        );
+        assert!(r <= 1e-2 * s.initial_residual * (1.0 + 1e-9), "{backend:?}");
+        assert!((r - s.final_residual).abs() <= 1e-6 * r.max(1e-300));
+        // About two digits per V(2,2) cycle: at most three cycles.
+        if backend != Backend::Cg {
+            assert!(
+                s.iterations <= 3,
+                "{backend:?}: {} iterations",
+                s.iterations
+            );
+        }
+    }
+    // Already converged to rel_tol: nothing to do.
+    let mut x = exact.clone();
+    let s = Backend::Multigrid
+        .build()
+        .solve_reduction(
+            &op,
+            &b,
+            &mut x,
+            1e-2,
+            &SolveOptions {
+                rel_tol: 1e-9,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(s.iterations, 0);
+    for bad in [-0.1, 1.5, f64::NAN] {
+        let mut x = start.clone();
+        assert!(matches!(
+            Backend::Multigrid.build().solve_reduction(
+                &op,
+                &b,
+                &mut x,
+                bad,
+                &SolveOptions::default()
+            ),
+            Err(SolverError::InvalidValue(_))
+        ));
+    }
 }

@@ -1,7 +1,10 @@
 //! Conjugate gradients, plain or preconditioned by a multigrid V-cycle.
 
 use super::multigrid::{Multigrid, MultigridConfig};
-use super::{check_system, dot, norm2, LinearSolver, SolveOptions, SolveStats};
+use super::{
+    check_reduction, check_system, dot, norm2, stopping_residual, LinearSolver, SolveOptions,
+    SolveStats,
+};
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 
@@ -23,6 +26,12 @@ impl Cg {
             preconditioner: Some(Multigrid::new(config)),
         }
     }
+    /// The multigrid preconditioner, if any (for its
+    /// [`Multigrid::setup_counts`]; it follows operator changes as the
+    /// standalone multigrid does).
+    pub fn multigrid(&self) -> Option<&Multigrid> {
+        self.preconditioner.as_ref()
+    }
 }
 
 impl LinearSolver for Cg {
@@ -41,13 +50,41 @@ impl LinearSolver for Cg {
         x: &mut [f64],
         opts: &SolveOptions,
     ) -> Result<SolveStats, SolverError> {
+        self.solve_to(op, b, x, opts, None)
+    }
+
+    /// Iterates until the residual is `reduction` times the initial one (or
+    /// the `opts` criteria hold); no extra residual evaluation.
+    fn solve_reduction(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        reduction: f64,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_reduction(reduction)?;
+        self.solve_to(op, b, x, opts, Some(reduction))
+    }
+}
+
+impl Cg {
+    /// The solve of [`LinearSolver::solve`] / [`LinearSolver::solve_reduction`].
+    fn solve_to(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &SolveOptions,
+        reduction: Option<f64>,
+    ) -> Result<SolveStats, SolverError> {
         check_system(op, b, x)?;
         let n = op.len();
         let mut r = vec![0.0; n];
         op.residual(x, b, &mut r);
         let rhs_norm = norm2(b);
         let r0 = norm2(&r);
-        let target = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
+        let target = stopping_residual(opts, rhs_norm, r0, reduction);
         let mut stats = SolveStats {
             method: self.name(),
             iterations: 0,

@@ -11,7 +11,9 @@
 //! A pure-Neumann operator (no Dirichlet side and no diagonal term) is singular;
 //! it is rejected with [`SolverError::Direct`] rather than factorised.
 
-use super::{check_system, is_singular, norm2, LinearSolver, SolveOptions, SolveStats};
+use super::{
+    check_reduction, check_system, is_singular, norm2, LinearSolver, SolveOptions, SolveStats,
+};
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use faer::linalg::solvers::Solve;
@@ -160,5 +162,18 @@ impl LinearSolver for Direct {
             final_residual: norm2(&r),
             rhs_norm: norm2(b),
         })
+    }
+
+    /// An exact solve: the reduction is met by construction.
+    fn solve_reduction(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        reduction: f64,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_reduction(reduction)?;
+        self.solve(op, b, x, opts)
     }
 }

@@ -97,6 +97,68 @@ pub trait LinearSolver: Send {
         x: &mut [f64],
         opts: &SolveOptions,
     ) -> Result<SolveStats, SolverError>;
+
+    /// Warm-started solve to a relative reduction of the *initial* residual,
+    /// the per-outer-iteration need of a pressure correction: stops as soon as
+    ///
+    /// ```text
+    ///   ||b - A x|| <= max(reduction * ||b - A x0||, opts.rel_tol * ||b||, opts.abs_tol)
+    /// ```
+    ///
+    /// (`x0` the given `x`), so e.g. `reduction = 1e-2` asks for two more
+    /// digits than the start, and a start that already meets the usual
+    /// `rel_tol` target costs nothing more. `opts.max_iterations` bounds the
+    /// iterations as in [`LinearSolver::solve`] (reaching it is
+    /// [`SolverError::NotConverged`]). `reduction` must be finite and in
+    /// `[0, 1]` (0: only the `opts` criteria). Direct solves ignore it.
+    ///
+    /// The default asks [`LinearSolver::solve`] for `abs_tol = reduction * ||b - A x0||`
+    /// (one extra residual evaluation); the iterative backends use the initial
+    /// residual they compute anyway.
+    fn solve_reduction(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        reduction: f64,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_reduction(reduction)?;
+        check_system(op, b, x)?;
+        let mut r = vec![0.0; op.len()];
+        op.residual(x, b, &mut r);
+        let opts = SolveOptions {
+            abs_tol: opts.abs_tol.max(reduction * norm2(&r)),
+            ..*opts
+        };
+        self.solve(op, b, x, &opts)
+    }
+}
+
+/// A reduction factor of [`LinearSolver::solve_reduction`] must lie in `[0, 1]`.
+pub(crate) fn check_reduction(reduction: f64) -> Result<(), SolverError> {
+    if reduction.is_finite() && (0.0..=1.0).contains(&reduction) {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidValue(format!(
+            "residual reduction must be in [0, 1], got {reduction}"
+        )))
+    }
+}
+
+/// The residual norm at which a solve stops: `max(rel_tol ||b||, abs_tol,
+/// reduction ||r0||)` (see [`LinearSolver::solve_reduction`]).
+pub(crate) fn stopping_residual(
+    opts: &SolveOptions,
+    rhs_norm: f64,
+    initial_residual: f64,
+    reduction: Option<f64>,
+) -> f64 {
+    let t = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
+    match reduction {
+        Some(f) => t.max(f * initial_residual),
+        None => t,
+    }
 }
 
 /// Which linear solver to use.

@@ -26,6 +26,7 @@ use crate::error::SolverError;
 use crate::field::{Field, Location};
 use crate::grid::Grid;
 use crate::operators::bc::{ScalarBc, SideBc};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The assembled operator `A = -div(k grad .)` (integrated over cells).
 #[derive(Debug, Clone)]
@@ -46,6 +47,26 @@ pub struct DiffusionOperator {
     pub north: Vec<f64>,
     /// Boundary part of the right-hand side, `sum_b T_b u_b + sum_n k_b g_b A_b`.
     boundary_rhs: Vec<f64>,
+    /// See [`DiffusionOperator::revision`].
+    revision: u64,
+}
+
+/// Source of [`DiffusionOperator::revision`] numbers (0 is never handed out).
+static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
+
+/// Face coefficients must be finite and non-negative.
+fn check_coefficients(coeff_x: &[f64], coeff_z: &[f64]) -> Result<(), SolverError> {
+    for (name, f) in [
+        ("x-face coefficient", coeff_x),
+        ("z-face coefficient", coeff_z),
+    ] {
+        if let Some(v) = f.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return Err(SolverError::InvalidValue(format!(
+                "{name} must be finite and non-negative, got {v}"
+            )));
+        }
+    }
+    Ok(())
 }
 
 impl DiffusionOperator {
@@ -60,19 +81,9 @@ impl DiffusionOperator {
     ) -> Result<Self, SolverError> {
         coeff_x.check_on(grid, Location::FaceX, "x-face coefficients")?;
         coeff_z.check_on(grid, Location::FaceZ, "z-face coefficients")?;
-        for (name, f) in [
-            ("x-face coefficient", &coeff_x),
-            ("z-face coefficient", &coeff_z),
-        ] {
-            if let Some(v) = f.as_slice().iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
-                return Err(SolverError::InvalidValue(format!(
-                    "{name} must be finite and non-negative, got {v}"
-                )));
-            }
-        }
+        check_coefficients(coeff_x.as_slice(), coeff_z.as_slice())?;
         bc.check(grid.nx(), grid.nz())?;
-        let (nx, nz) = (grid.nx(), grid.nz());
-        let n = nx * nz;
+        let n = grid.nx() * grid.nz();
         let mut op = Self {
             grid: grid.clone(),
             coeff_x,
@@ -84,7 +95,78 @@ impl DiffusionOperator {
             south: vec![0.0; n],
             north: vec![0.0; n],
             boundary_rhs: vec![0.0; n],
+            revision: 0,
         };
+        op.fill();
+        Ok(op)
+    }
+
+    /// Replaces the face coefficients (same grid, same boundary conditions)
+    /// and re-assembles the stencil and boundary arrays in place, without
+    /// allocating: the per-outer-iteration update of a pressure-correction
+    /// operator. `coeff_x` holds the FaceX values (`(nx + 1) * nz`, row-major),
+    /// `coeff_z` the FaceZ values (`nx * (nz + 1)`), in the units of
+    /// [`DiffusionOperator::assemble`]'s fields. Validated as `assemble` does
+    /// (lengths, finite, non-negative); on error the operator is unchanged.
+    /// Bumps [`DiffusionOperator::revision`], so a multigrid solver rebuilds
+    /// its hierarchy in place on its next solve.
+    pub fn set_face_coefficients(
+        &mut self,
+        coeff_x: &[f64],
+        coeff_z: &[f64],
+    ) -> Result<(), SolverError> {
+        let (nx, nz) = (self.grid.nx(), self.grid.nz());
+        for (what, v, expected) in [
+            ("x-face coefficients", coeff_x, (nx + 1) * nz),
+            ("z-face coefficients", coeff_z, nx * (nz + 1)),
+        ] {
+            if v.len() != expected {
+                return Err(SolverError::SizeMismatch {
+                    what: what.into(),
+                    expected,
+                    got: v.len(),
+                });
+            }
+        }
+        check_coefficients(coeff_x, coeff_z)?;
+        self.coeff_x.as_mut_slice().copy_from_slice(coeff_x);
+        self.coeff_z.as_mut_slice().copy_from_slice(coeff_z);
+        self.fill();
+        Ok(())
+    }
+
+    /// Identifies the operator's values: a number unique to every
+    /// [`DiffusionOperator::assemble`] and [`DiffusionOperator::set_face_coefficients`]
+    /// call in this process (a global counter), copied by `clone`. Solvers
+    /// compare it to decide whether what they precomputed (a multigrid
+    /// hierarchy) still holds, instead of comparing the whole stencil. Code
+    /// that writes the public stencil arrays directly must call
+    /// [`DiffusionOperator::mark_modified`] afterwards.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Gives the operator a new [`DiffusionOperator::revision`], after its
+    /// public stencil arrays were changed by hand.
+    pub fn mark_modified(&mut self) {
+        self.revision = NEXT_REVISION.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// (Re-)computes diag, neighbour and boundary arrays from the stored
+    /// coefficients, grid and boundary conditions, and bumps the revision.
+    fn fill(&mut self) {
+        let (nx, nz) = (self.grid.nx(), self.grid.nz());
+        for v in [
+            &mut self.diag,
+            &mut self.west,
+            &mut self.east,
+            &mut self.south,
+            &mut self.north,
+            &mut self.boundary_rhs,
+        ] {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        }
+        let op = self;
         let g = &op.grid;
         for k in 0..nz {
             for i in 0..nx {
@@ -141,7 +223,7 @@ impl DiffusionOperator {
                 }
             }
         }
-        Ok(op)
+        op.mark_modified();
     }
 
     /// Adds the contribution of a boundary face: `t` is its transmissibility,
@@ -404,5 +486,59 @@ mod tests {
         assert!(r.iter().all(|v| v.abs() < 1e-12), "{r:?}");
         // Outward flux: k du/dn: +6 at east, -6 at west -> net 0.
         assert!(a.boundary_outward_flux(&u).abs() < 1e-12);
+    }
+
+    #[test]
+    fn set_face_coefficients_equals_a_fresh_assembly() {
+        let b = Boundaries::axisymmetric_column();
+        let bc = ScalarBc {
+            west: SideBc::zero_gradient(),
+            east: SideBc::Dirichlet(crate::operators::BcValues::Uniform(1.5)),
+            south: SideBc::Neumann(crate::operators::BcValues::Uniform(-0.5)),
+            north: SideBc::zero_value(),
+        };
+        let mut a = op(Geometry::Axisymmetric, b, bc.clone());
+        let g = a.grid().clone();
+        let c2 = Field::from_fn_cells(&g, |x, z| 2.0 + (7.0 * x).sin() + z * z);
+        let (kx, kz) = harmonic_face_coefficients(&g, &c2).unwrap();
+        let fresh = DiffusionOperator::assemble(&g, kx.clone(), kz.clone(), bc).unwrap();
+        let before = a.revision();
+        a.set_face_coefficients(kx.as_slice(), kz.as_slice())
+            .unwrap();
+        assert_ne!(a.revision(), before);
+        assert_ne!(a.revision(), fresh.revision());
+        assert_eq!(
+            (&a.diag, &a.west, &a.east, &a.south, &a.north),
+            (
+                &fresh.diag,
+                &fresh.west,
+                &fresh.east,
+                &fresh.south,
+                &fresh.north
+            )
+        );
+        assert_eq!(a.boundary_rhs, fresh.boundary_rhs);
+        assert_eq!(a.coeff_x().as_slice(), kx.as_slice());
+        // Bad input: an error, and the operator (values and revision) unchanged.
+        let rev = a.revision();
+        let diag = a.diag.clone();
+        let mut bad = kx.as_slice().to_vec();
+        bad[3] = -1.0;
+        assert!(a.set_face_coefficients(&bad, kz.as_slice()).is_err());
+        bad[3] = f64::NAN;
+        assert!(a.set_face_coefficients(&bad, kz.as_slice()).is_err());
+        assert!(matches!(
+            a.set_face_coefficients(&bad[1..], kz.as_slice()),
+            Err(SolverError::SizeMismatch { .. })
+        ));
+        assert!(a
+            .set_face_coefficients(kz.as_slice(), kx.as_slice())
+            .is_err());
+        assert_eq!((a.revision(), &a.diag), (rev, &diag));
+        // Clones share the revision; a hand edit announced by mark_modified does not.
+        let mut c = a.clone();
+        assert_eq!(c.revision(), rev);
+        c.mark_modified();
+        assert_ne!(c.revision(), rev);
     }
 }

@@ -19,9 +19,17 @@
 //! discretisation error.
 //!
 //! The hierarchy is built on the first solve and kept while the operator stays
-//! the same (checked on every solve by comparing the stencil and the grid,
-//! about the cost of one residual); [`Multigrid::setup`] builds it explicitly.
-//! Nothing is allocated inside the cycles.
+//! the same. Change is detected by [`DiffusionOperator::revision`], a number
+//! that every `assemble` and `set_face_coefficients` call draws anew from a
+//! global counter (no stencil compare): the same revision reuses the
+//! hierarchy unchanged; a new revision on the same grid with the same
+//! Dirichlet/Neumann sides (a coefficient update) refreshes it in place,
+//! without allocating; anything else builds a new one. Whoever edits the
+//! operator's public stencil arrays by hand must call
+//! [`DiffusionOperator::mark_modified`]. [`Multigrid::setup`] builds the
+//! hierarchy explicitly, [`Multigrid::update`] brings it up to date, and
+//! [`Multigrid::setup_counts`] reports builds and refreshes. Nothing is
+//! allocated inside the cycles.
 //!
 //! Pure-Neumann operators (no Dirichlet side, no diagonal term) are singular:
 //! the solver then removes the mean of the right-hand side (its incompatible
@@ -34,7 +42,10 @@ mod hierarchy;
 mod smoother;
 mod transfer;
 
-use super::{check_system, is_singular, LinearSolver, SolveOptions, SolveStats};
+use super::{
+    check_reduction, check_system, is_singular, stopping_residual, LinearSolver, SolveOptions,
+    SolveStats,
+};
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use coarsest::CoarsestSolver;
@@ -93,6 +104,9 @@ struct Hierarchy {
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
+    /// [`DiffusionOperator::revision`] of the operator the values are from
+    /// (0, never a revision, while a refresh is incomplete).
+    revision: u64,
 }
 
 impl Hierarchy {
@@ -117,38 +131,33 @@ impl Hierarchy {
             coarsest,
             kinds,
             singular,
+            revision: op.revision(),
         })
     }
 
-    /// True if this hierarchy was built for exactly this operator.
-    fn matches(&self, op: &DiffusionOperator) -> bool {
+    /// True if the hierarchy's structure (grid levels, interpolation
+    /// stencils, boundary kinds) is that of `op`'s grid and boundary
+    /// conditions, so new values of `op` can be loaded in place.
+    fn fits(&self, op: &DiffusionOperator) -> bool {
         let l = &self.levels[0];
         let g = op.grid();
-        if l.nx != g.nx()
-            || l.nz != g.nz()
-            || l.x_faces != g.x_faces()
-            || l.z_faces != g.z_faces()
-            || self.kinds != side_kinds(op)
-        {
-            return false;
-        }
-        let (nx, s) = (l.nx, l.stride());
-        for k in 0..l.nz {
-            let row = k * nx;
-            let q0 = l.at(0, k);
-            for i in 0..nx {
-                let (p, q) = (row + i, q0 + i);
-                if op.diag[p] != l.diag[q]
-                    || op.west[p] != l.west[q]
-                    || op.south[p] != l.south[q]
-                    || op.east[p] != l.west[q + 1]
-                    || op.north[p] != l.south[q + s]
-                {
-                    return false;
-                }
-            }
-        }
-        true
+        l.nx == g.nx()
+            && l.nz == g.nz()
+            && l.x_faces == g.x_faces()
+            && l.z_faces == g.z_faces()
+            && self.kinds == side_kinds(op)
+    }
+
+    /// Loads new operator values into this hierarchy (same structure, see
+    /// [`Hierarchy::fits`]).
+    fn refresh(
+        &mut self,
+        op: &DiffusionOperator,
+        config: &MultigridConfig,
+    ) -> Result<(), SolverError> {
+        self.revision = 0;
+        *self = Self::build(op, config)?;
+        Ok(())
     }
 
     fn load(level: &mut Level, b: &[f64], x: &[f64]) {
@@ -207,14 +216,41 @@ impl Hierarchy {
     }
 }
 
-/// The hierarchy for `op`: the kept one if it matches, else a new one.
+/// How often a [`Multigrid`] solver prepared its hierarchy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SetupCounts {
+    /// Hierarchies built from scratch (first operator, or a new grid or new
+    /// boundary kinds): allocates.
+    pub builds: usize,
+    /// In-place refreshes for new values of an operator on the same grid with
+    /// the same boundary kinds (e.g. after
+    /// [`DiffusionOperator::set_face_coefficients`]): no allocation.
+    pub refreshes: usize,
+}
+
+/// The hierarchy for `op`: the kept one if it was built from this revision of
+/// the operator; the kept one refreshed in place with `op`'s values if the
+/// grid and boundary kinds are the same (a coefficient update); else a new one.
 fn prepare<'a>(
     hierarchy: &'a mut Option<Hierarchy>,
+    counts: &mut SetupCounts,
     config: &MultigridConfig,
     op: &DiffusionOperator,
 ) -> Result<&'a mut Hierarchy, SolverError> {
-    if !hierarchy.as_ref().is_some_and(|h| h.matches(op)) {
-        *hierarchy = Some(Hierarchy::build(op, config)?);
+    match hierarchy {
+        Some(h) if h.revision == op.revision() => {}
+        Some(h) if h.fits(op) => {
+            counts.refreshes += 1;
+            if let Err(e) = h.refresh(op, config) {
+                // Leave no half-updated hierarchy behind.
+                *hierarchy = None;
+                return Err(e);
+            }
+        }
+        _ => {
+            counts.builds += 1;
+            *hierarchy = Some(Hierarchy::build(op, config)?);
+        }
     }
     Ok(hierarchy.as_mut().expect("set up above"))
 }
@@ -224,6 +260,7 @@ fn prepare<'a>(
 pub struct Multigrid {
     config: MultigridConfig,
     hierarchy: Option<Hierarchy>,
+    counts: SetupCounts,
     /// Residual norm after each iteration of the last solve (index 0: initial).
     history: Vec<f64>,
 }
@@ -234,6 +271,7 @@ impl Multigrid {
         Self {
             config,
             hierarchy: None,
+            counts: SetupCounts::default(),
             history: Vec::new(),
         }
     }
@@ -246,8 +284,23 @@ impl Multigrid {
     /// Builds the hierarchy for `op` now (also done automatically by a solve
     /// when the operator differs from the one the hierarchy was built for).
     pub fn setup(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.counts.builds += 1;
         self.hierarchy = Some(Hierarchy::build(op, &self.config)?);
         Ok(())
+    }
+
+    /// Brings the hierarchy up to date with `op` as a solve would: nothing if
+    /// it was prepared for this [`DiffusionOperator::revision`], an in-place
+    /// refresh (no allocation) if only the operator's values changed, a build
+    /// otherwise. Lets a caller pay the refresh where it chooses.
+    pub fn update(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.prepare(op).map(|_| ())
+    }
+
+    /// How many hierarchies this solver built and refreshed in place so far
+    /// (a solve with an unchanged operator does neither).
+    pub fn setup_counts(&self) -> SetupCounts {
+        self.counts
     }
 
     /// Grid sizes `(nx, nz)` of the levels, finest first (empty before setup).
@@ -264,7 +317,7 @@ impl Multigrid {
     }
 
     fn prepare(&mut self, op: &DiffusionOperator) -> Result<&mut Hierarchy, SolverError> {
-        prepare(&mut self.hierarchy, &self.config, op)
+        prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)
     }
 
     /// One full-multigrid pass for `op x = b` (from the coarsest grid up, one
@@ -282,7 +335,7 @@ impl Multigrid {
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
         };
-        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], true);
@@ -306,7 +359,7 @@ impl Multigrid {
         sweeps: usize,
     ) -> Result<(), SolverError> {
         check_system(op, b, x)?;
-        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
         for _ in 0..sweeps {
             smoother::sweep(&mut h.levels[0], true);
@@ -413,6 +466,34 @@ impl LinearSolver for Multigrid {
         x: &mut [f64],
         opts: &SolveOptions,
     ) -> Result<SolveStats, SolverError> {
+        self.solve_to(op, b, x, opts, None)
+    }
+
+    /// Cycles until the residual is `reduction` times the initial one (or the
+    /// `opts` criteria hold); no extra residual evaluation.
+    fn solve_reduction(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        reduction: f64,
+        opts: &SolveOptions,
+    ) -> Result<SolveStats, SolverError> {
+        check_reduction(reduction)?;
+        self.solve_to(op, b, x, opts, Some(reduction))
+    }
+}
+
+impl Multigrid {
+    /// The solve of [`LinearSolver::solve`] / [`LinearSolver::solve_reduction`].
+    fn solve_to(
+        &mut self,
+        op: &DiffusionOperator,
+        b: &[f64],
+        x: &mut [f64],
+        opts: &SolveOptions,
+        reduction: Option<f64>,
+    ) -> Result<SolveStats, SolverError> {
         check_system(op, b, x)?;
         let method = self.name();
         let cycle = self.config.cycle;
@@ -423,14 +504,14 @@ impl LinearSolver for Multigrid {
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
-        let h = prepare(&mut self.hierarchy, &self.config, op)?;
+        let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], true);
         }
         let rhs_norm = h.rhs_norm();
-        let target = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
         let initial_residual = h.residual_norm(None);
+        let target = stopping_residual(opts, rhs_norm, initial_residual, reduction);
         self.history.push(initial_residual);
         let mut stats = SolveStats {
             method,
