@@ -20,11 +20,25 @@ pub(crate) struct CoarsestSolver {
 
 impl CoarsestSolver {
     /// Factorises the operator of `level`; `singular` adds the constant mode.
-    #[allow(clippy::needless_range_loop)]
     pub fn new(level: &Level, singular: bool) -> Result<Self, SolverError> {
+        let n = level.nx * level.nz;
+        let mut c = Self {
+            n,
+            l: vec![0.0; n * n],
+            buffer: vec![0.0; n],
+        };
+        c.factor(level, singular)?;
+        Ok(c)
+    }
+
+    /// Re-factorises in place for new values of `level` (same size).
+    #[allow(clippy::needless_range_loop)]
+    pub fn factor(&mut self, level: &Level, singular: bool) -> Result<(), SolverError> {
         let (nx, nz) = (level.nx, level.nz);
         let n = nx * nz;
-        let mut a = vec![0.0; n * n];
+        debug_assert_eq!(n, self.n);
+        let a = &mut self.l;
+        a.iter_mut().for_each(|v| *v = 0.0);
         let s = level.stride();
         for k in 0..nz {
             for i in 0..nx {
@@ -66,11 +80,7 @@ impl CoarsestSolver {
                 a[r * n + j] = v / d;
             }
         }
-        Ok(Self {
-            n,
-            l: a,
-            buffer: vec![0.0; n],
-        })
+        Ok(())
     }
 
     /// `level.u = A^-1 level.f`.

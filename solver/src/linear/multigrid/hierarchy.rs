@@ -28,6 +28,13 @@
 //! transmissibility is `k_b A_b / d_b`, as in the assembly); a diagonal term of
 //! the fine operator that is not a face flux (e.g. `V / dt`) is summed over the
 //! merged cells, as for a Galerkin mass term.
+//!
+//! Rebuild for new coefficients: everything that depends only on the grids
+//! (the coarse grids, the series paths with their span fractions in
+//! [`Coarsening`], the interpolation stencils) is made once; new values are
+//! loaded in place ([`Level::load_finest`], [`Level::coarsen_into`]) from the
+//! face resistances `1 / T` that each level keeps, so a refresh divides once
+//! per fine face and otherwise only multiplies and adds.
 
 use crate::boundary::{BoundaryKind, Side};
 use crate::error::SolverError;
@@ -64,6 +71,11 @@ pub(crate) struct Level {
     pub boundary_t: [Vec<f64>; 4],
     /// Diagonal part that is not a face flux (padded), summed onto coarse cells.
     pub extra_diag: Vec<f64>,
+    /// Resistance `1 / T` of x-face `j` (0..=nx, boundary faces included) in
+    /// row `k` at `k * (nx + 1) + j`; infinite where no flux passes.
+    pub rx: Vec<f64>,
+    /// Resistance of z-face `j` (0..=nz) in column `i` at `j * nx + i`.
+    pub rz: Vec<f64>,
     /// Current iterate (solution or correction), padded.
     pub u: Vec<f64>,
     /// Right-hand side, padded.
@@ -92,26 +104,46 @@ impl Level {
     /// The finest level, a copy of the assembled operator.
     pub fn finest(op: &DiffusionOperator) -> Result<Self, SolverError> {
         let g = op.grid();
-        let (nx, nz) = (g.nx(), g.nz());
+        let mut level = Self::empty(g.x_faces().to_vec(), g.z_faces().to_vec());
+        level.load_finest(op)?;
+        Ok(level)
+    }
+
+    /// A level on these faces with all values zero.
+    fn empty(x_faces: Vec<f64>, z_faces: Vec<f64>) -> Self {
+        let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
         let len = Self::padded_len(nx, nz);
-        let mut level = Self {
+        Self {
             nx,
             nz,
-            x_faces: g.x_faces().to_vec(),
-            z_faces: g.z_faces().to_vec(),
+            x_faces,
+            z_faces,
             west: vec![0.0; len],
             south: vec![0.0; len],
             diag: vec![0.0; len],
             inv_diag: vec![0.0; len],
             boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
             extra_diag: vec![0.0; len],
+            rx: vec![0.0; (nx + 1) * nz],
+            rz: vec![0.0; nx * (nz + 1)],
             u: vec![0.0; len],
             f: vec![0.0; len],
-        };
+        }
+    }
+
+    /// Copies the values of `op` (on this level's grid) into the level, in
+    /// place: stencil, Dirichlet boundary transmissibilities, the non-flux
+    /// diagonal part, `1 / A_PP` and the face resistances.
+    pub fn load_finest(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        let g = op.grid();
+        let (nx, nz) = (self.nx, self.nz);
+        debug_assert!(g.nx() == nx && g.nz() == nz);
         // Symmetry is what lets us store two of the four neighbours.
         for k in 0..nz {
+            let row = k * nx;
+            let q0 = self.at(0, k);
             for i in 0..nx {
-                let p = k * nx + i;
+                let p = row + i;
                 let sym_x = i + 1 >= nx || op.east[p] == op.west[p + 1];
                 let sym_z = k + 1 >= nz || op.north[p] == op.south[p + nx];
                 if !(sym_x && sym_z) {
@@ -119,52 +151,60 @@ impl Level {
                         "multigrid needs a symmetric operator; cell ({i}, {k}) is not"
                     )));
                 }
-                let q = level.at(i, k);
-                level.west[q] = op.west[p];
-                level.south[q] = op.south[p];
-                level.diag[q] = op.diag[p];
             }
+            let q = q0..q0 + nx;
+            self.west[q.clone()].copy_from_slice(&op.west[row..row + nx]);
+            self.south[q.clone()].copy_from_slice(&op.south[row..row + nx]);
+            self.diag[q].copy_from_slice(&op.diag[row..row + nx]);
         }
         // Dirichlet boundary transmissibilities, exactly as the assembly computes them.
         let kinds = side_kinds(op);
         for k in 0..nz {
             for (s, face) in [(Side::West, 0), (Side::East, nx)] {
-                if kinds[s.index()] == SideKind::Dirichlet {
-                    level.boundary_t[s.index()][k] =
-                        op.coeff_x().at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face);
-                }
+                self.boundary_t[s.index()][k] = if kinds[s.index()] == SideKind::Dirichlet {
+                    op.coeff_x().at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face)
+                } else {
+                    0.0
+                };
             }
         }
         for i in 0..nx {
             for (s, face) in [(Side::South, 0), (Side::North, nz)] {
-                if kinds[s.index()] == SideKind::Dirichlet {
-                    level.boundary_t[s.index()][i] =
-                        op.coeff_z().at(i, face) * g.z_face_area(i) / g.z_face_distance(face);
-                }
+                self.boundary_t[s.index()][i] = if kinds[s.index()] == SideKind::Dirichlet {
+                    op.coeff_z().at(i, face) * g.z_face_area(i) / g.z_face_distance(face)
+                } else {
+                    0.0
+                };
             }
         }
         // What remains of the diagonal after the face fluxes is a non-flux term.
         for k in 0..nz {
             for i in 0..nx {
-                let q = level.at(i, k);
-                let flux = level.face_sum(i, k);
-                let extra = level.diag[q] - flux;
-                if extra < -1e-10 * level.diag[q].abs().max(flux) {
+                let q = self.at(i, k);
+                let flux = self.face_sum(i, k);
+                let extra = self.diag[q] - flux;
+                if extra < -1e-10 * self.diag[q].abs().max(flux) {
                     return Err(SolverError::InvalidValue(format!(
                         "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
                          diagonal {} below its face transmissibilities {flux}",
-                        level.diag[q]
+                        self.diag[q]
                     )));
                 }
-                level.extra_diag[q] = if extra.abs() <= 1e-13 * flux {
+                self.extra_diag[q] = if extra.abs() <= 1e-13 * flux {
                     0.0
                 } else {
                     extra
                 };
             }
         }
-        level.finish()?;
-        Ok(level)
+        self.finish()
+    }
+
+    /// True when the level's operator has no Dirichlet face and no non-flux
+    /// diagonal term: constants are in its kernel (pure Neumann).
+    pub fn is_singular(&self) -> bool {
+        self.boundary_t.iter().all(|b| b.iter().all(|t| *t == 0.0))
+            && self.extra_diag.iter().all(|v| *v == 0.0)
     }
 
     /// Sum of the face transmissibilities of cell `(i, k)`, neighbours plus
@@ -188,27 +228,71 @@ impl Level {
         t
     }
 
-    /// Checks the diagonal and fills `inv_diag`.
+    /// Transmissibility of x-face `j` (0..=nx) in row `k`, boundary faces included.
+    #[inline]
+    pub fn tx(&self, j: usize, k: usize) -> f64 {
+        if j == 0 {
+            self.boundary_t[0][k]
+        } else if j == self.nx {
+            self.boundary_t[1][k]
+        } else {
+            self.west[self.at(j, k)]
+        }
+    }
+
+    /// Transmissibility of z-face `j` (0..=nz) in column `i`, boundary faces included.
+    #[inline]
+    pub fn tz(&self, i: usize, j: usize) -> f64 {
+        if j == 0 {
+            self.boundary_t[2][i]
+        } else if j == self.nz {
+            self.boundary_t[3][i]
+        } else {
+            self.south[self.at(i, j)]
+        }
+    }
+
+    /// Checks the diagonal, fills `inv_diag` and the face resistances
+    /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
     fn finish(&mut self) -> Result<(), SolverError> {
-        for k in 0..self.nz {
-            for i in 0..self.nx {
+        let (nx, nz) = (self.nx, self.nz);
+        for k in 0..nz {
+            for i in 0..nx {
                 let q = self.at(i, k);
                 let d = self.diag[q];
                 if !(d.is_finite() && d > 0.0) {
                     return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {}x{} level has {d}",
-                        self.nx, self.nz
+                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {nx}x{nz} level has {d}"
                     )));
                 }
                 self.inv_diag[q] = 1.0 / d;
+            }
+        }
+        let inv = |t: f64| if t > 0.0 { 1.0 / t } else { f64::INFINITY };
+        for k in 0..nz {
+            for j in 0..=nx {
+                self.rx[k * (nx + 1) + j] = inv(self.tx(j, k));
+            }
+        }
+        for j in 0..=nz {
+            for i in 0..nx {
+                self.rz[j * nx + i] = inv(self.tz(i, j));
             }
         }
         Ok(())
     }
 
     /// The next coarser level, or `None` if no direction can be coarsened.
-    #[allow(clippy::needless_range_loop)]
+    #[cfg(test)]
     pub fn coarsen(&self) -> Option<Self> {
+        let (mut c, plan) = self.coarse_structure()?;
+        self.coarsen_into(&plan, &mut c).ok()?;
+        Some(c)
+    }
+
+    /// The grid of the next coarser level (values zero) and the plan that
+    /// fills it from this one, or `None` if no direction can be coarsened.
+    pub fn coarse_structure(&self) -> Option<(Self, Coarsening)> {
         // Coarsen only the direction of the smaller cells while they are much
         // smaller than in the other direction: point smoothing fails on
         // anisotropic cells, and semi-coarsening restores the aspect ratio.
@@ -223,57 +307,37 @@ impl Level {
                 return None;
             }
         }
-        let x_faces = coarse_faces(&self.x_faces, cx);
-        let z_faces = coarse_faces(&self.z_faces, cz);
-        let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
-        let len = Self::padded_len(nx, nz);
-        let mut c = Self {
-            nx,
-            nz,
-            west: vec![0.0; len],
-            south: vec![0.0; len],
-            diag: vec![0.0; len],
-            inv_diag: vec![0.0; len],
-            boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
-            extra_diag: vec![0.0; len],
-            u: vec![0.0; len],
-            f: vec![0.0; len],
-            x_faces,
-            z_faces,
+        let c = Self::empty(
+            coarse_faces(&self.x_faces, cx),
+            coarse_faces(&self.z_faces, cz),
+        );
+        let plan = Coarsening {
+            cx,
+            cz,
+            path_x: series_paths(&self.x_faces, &c.x_faces),
+            path_z: series_paths(&self.z_faces, &c.z_faces),
         };
-        let path_x = series_paths(&self.x_faces, &c.x_faces);
-        let path_z = series_paths(&self.z_faces, &c.z_faces);
+        Some((c, plan))
+    }
+
+    /// Fills the coarse level `c` (made by [`Level::coarse_structure`] with
+    /// `plan`) from this level's values, in place.
+    #[allow(clippy::needless_range_loop)]
+    pub fn coarsen_into(&self, plan: &Coarsening, c: &mut Self) -> Result<(), SolverError> {
+        let (nx, nz) = (c.nx, c.nz);
+        let (fnx, fnz) = (self.nx, self.nz);
         let fine_x = |i: usize| {
-            if cx {
-                2 * i..(2 * i + 2).min(self.nx)
+            if plan.cx {
+                2 * i..(2 * i + 2).min(fnx)
             } else {
                 i..i + 1
             }
         };
         let fine_z = |k: usize| {
-            if cz {
-                2 * k..(2 * k + 2).min(self.nz)
+            if plan.cz {
+                2 * k..(2 * k + 2).min(fnz)
             } else {
                 k..k + 1
-            }
-        };
-        // Fine transmissibility of x-face j (0..=nx) in fine row k.
-        let tx = |j: usize, k: usize| -> f64 {
-            if j == 0 {
-                self.boundary_t[0][k]
-            } else if j == self.nx {
-                self.boundary_t[1][k]
-            } else {
-                self.west[self.at(j, k)]
-            }
-        };
-        let tz = |i: usize, j: usize| -> f64 {
-            if j == 0 {
-                self.boundary_t[2][i]
-            } else if j == self.nz {
-                self.boundary_t[3][i]
-            } else {
-                self.south[self.at(i, j)]
             }
         };
         // x-faces: series along each fine row, parallel over the merged rows.
@@ -281,7 +345,8 @@ impl Level {
             for jc in 0..=nx {
                 let mut t = 0.0;
                 for k in fine_z(kc) {
-                    t += series(&path_x[jc], |j| tx(j, k));
+                    let r = &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
+                    t += series(&plan.path_x[jc], |j| r[j]);
                 }
                 if jc == 0 {
                     c.boundary_t[0][kc] = t;
@@ -297,7 +362,7 @@ impl Level {
             for ic in 0..nx {
                 let mut t = 0.0;
                 for i in fine_x(ic) {
-                    t += series(&path_z[jc], |j| tz(i, j));
+                    t += series(&plan.path_z[jc], |j| self.rz[j * fnx + i]);
                 }
                 if jc == 0 {
                     c.boundary_t[2][ic] = t;
@@ -322,11 +387,21 @@ impl Level {
                 c.diag[q] = c.face_sum(ic, kc) + extra;
             }
         }
-        // A coarse diagonal can only vanish where every fine one was zero,
-        // which `finish` on the finest level already rejected.
-        c.finish().ok()?;
-        Some(c)
+        // A coarse diagonal vanishes only where a whole block conducts
+        // nothing to its surroundings; the caller then stops coarsening.
+        c.finish()
     }
+}
+
+/// What coarsening one level into the next needs besides the values: which
+/// directions halve, and for every coarse face the fine spans (and their
+/// weights) its series path crosses. Depends only on the grids.
+#[derive(Debug, Clone)]
+pub(crate) struct Coarsening {
+    cx: bool,
+    cz: bool,
+    path_x: Vec<Vec<(usize, f64)>>,
+    path_z: Vec<Vec<(usize, f64)>>,
 }
 
 /// Dirichlet / Neumann per side (west, east, south, north); an axis carries no flux.
@@ -386,17 +461,15 @@ fn series_paths(fine: &[f64], coarse: &[f64]) -> Vec<Vec<(usize, f64)>> {
         .collect()
 }
 
-/// Series transmissibility of a path: `1 / sum_j w_j / T_j` (zero if any span conducts nothing).
-fn series(path: &[(usize, f64)], t: impl Fn(usize) -> f64) -> f64 {
+/// Series transmissibility of a path: `1 / sum_j w_j R_j` with `R_j = 1 / T_j`
+/// the span resistances (zero if any span conducts nothing).
+#[inline]
+fn series(path: &[(usize, f64)], r: impl Fn(usize) -> f64) -> f64 {
     let mut resistance = 0.0;
     for &(j, w) in path {
-        let tj = t(j);
-        if tj <= 0.0 {
-            return 0.0;
-        }
-        resistance += w / tj;
+        resistance += w * r(j);
     }
-    if resistance > 0.0 {
+    if resistance > 0.0 && resistance.is_finite() {
         1.0 / resistance
     } else {
         0.0

@@ -43,14 +43,13 @@ mod smoother;
 mod transfer;
 
 use super::{
-    check_reduction, check_system, is_singular, stopping_residual, LinearSolver, SolveOptions,
-    SolveStats,
+    check_reduction, check_system, stopping_residual, LinearSolver, SolveOptions, SolveStats,
 };
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use coarsest::CoarsestSolver;
 use cycle::{full_multigrid, v_cycle, Smoothing};
-use hierarchy::{side_kinds, Level, SideKind};
+use hierarchy::{side_kinds, Coarsening, Level, SideKind};
 use transfer::Transfer;
 
 /// Which cycle a multigrid solve iterates.
@@ -101,6 +100,8 @@ impl Default for MultigridConfig {
 struct Hierarchy {
     levels: Vec<Level>,
     transfers: Vec<Transfer>,
+    /// How each level is coarsened into the next (grid-only plans).
+    coarsenings: Vec<Coarsening>,
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
@@ -112,22 +113,30 @@ struct Hierarchy {
 impl Hierarchy {
     fn build(op: &DiffusionOperator, config: &MultigridConfig) -> Result<Self, SolverError> {
         let kinds = side_kinds(op);
-        let singular = is_singular(op);
         let mut levels = vec![Level::finest(op)?];
         let mut transfers = Vec::new();
+        let mut coarsenings = Vec::new();
         loop {
             let fine = levels.last().expect("at least the finest level");
             if fine.n_cells() <= config.coarsest_cells.max(1) {
                 break;
             }
-            let Some(coarse) = fine.coarsen() else { break };
+            let Some((mut coarse, plan)) = fine.coarse_structure() else {
+                break;
+            };
+            if fine.coarsen_into(&plan, &mut coarse).is_err() {
+                break;
+            }
             transfers.push(Transfer::new(fine, &coarse, &kinds));
+            coarsenings.push(plan);
             levels.push(coarse);
         }
+        let singular = levels[0].is_singular();
         let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
         Ok(Self {
             levels,
             transfers,
+            coarsenings,
             coarsest,
             kinds,
             singular,
@@ -148,15 +157,24 @@ impl Hierarchy {
             && self.kinds == side_kinds(op)
     }
 
-    /// Loads new operator values into this hierarchy (same structure, see
-    /// [`Hierarchy::fits`]).
-    fn refresh(
-        &mut self,
-        op: &DiffusionOperator,
-        config: &MultigridConfig,
-    ) -> Result<(), SolverError> {
+    /// Loads new operator values into this hierarchy in place (same
+    /// structure, see [`Hierarchy::fits`]): the finest level, then level by
+    /// level the transfer weights and the coarse operator, then the coarsest
+    /// factorisation. Allocates nothing; the result is bit for bit what
+    /// [`Hierarchy::build`] gives. Fails (leaving the hierarchy unusable)
+    /// where `build` would fail or coarsen less.
+    fn refresh(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
         self.revision = 0;
-        *self = Self::build(op, config)?;
+        self.levels[0].load_finest(op)?;
+        for l in 0..self.transfers.len() {
+            let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
+            self.transfers[l].refresh(fine);
+            fine.coarsen_into(&self.coarsenings[l], &mut rest[0])?;
+        }
+        self.singular = self.levels[0].is_singular();
+        self.coarsest
+            .factor(self.levels.last().expect("non-empty"), self.singular)?;
+        self.revision = op.revision();
         Ok(())
     }
 
@@ -241,10 +259,13 @@ fn prepare<'a>(
         Some(h) if h.revision == op.revision() => {}
         Some(h) if h.fits(op) => {
             counts.refreshes += 1;
-            if let Err(e) = h.refresh(op, config) {
-                // Leave no half-updated hierarchy behind.
+            if h.refresh(op).is_err() {
+                // Leave no half-updated hierarchy behind; a fresh build
+                // reports the error, or coarsens less where a coarse level
+                // lost its diagonal.
+                counts.builds += 1;
                 *hierarchy = None;
-                return Err(e);
+                *hierarchy = Some(Hierarchy::build(op, config)?);
             }
         }
         _ => {

@@ -12,6 +12,10 @@
 //! at a Neumann side or an axis. The weights are stored in `f32`: they only
 //! need to define some good interpolation, and `R = P^T` uses the same values.
 //!
+//! The span fractions behind each weight depend only on the grids and are
+//! planned once (`WeightPlans`); [`Transfer::refresh`] recomputes the weights
+//! in place from the fine level's face resistances when the coefficients change.
+//!
 //! Restriction is `R = P^T`: each fine residual is distributed to the coarse
 //! cells with the interpolation weights. Away from Dirichlet walls the weights
 //! of a fine cell sum to one, so `R` conserves the integrated residual (the
@@ -45,141 +49,226 @@ pub(crate) struct Transfer {
     pub wx: Vec<[f32; 2]>,
     /// Operator-dependent z weights `[w0, w1]` per fine cell (row-major).
     pub wz: Vec<[f32; 2]>,
+    /// How the x weights of each fine column follow from the resistances.
+    plan_x: WeightPlans,
+    /// ... and the z weights of each fine row.
+    plan_z: WeightPlans,
+    /// Scratch: the z-pair resistance of every column of the current pair.
+    total_row: Vec<f64>,
+}
+
+/// The operator-dependent weights of one fine index (column or row).
+#[derive(Debug, Clone, Copy)]
+enum WeightRule {
+    /// Between two coarse centres: `w1 = R(c0 -> x) / R(c0 -> c1)`, with the
+    /// spans `part` and the pair `total` (an index into `totals`).
+    Pair { part: (usize, usize), total: usize },
+    /// Towards a Dirichlet wall: `w0 = R(wall -> x) / R(wall -> c0)`.
+    Wall {
+        part: (usize, usize),
+        total: (usize, usize),
+    },
+    /// The geometric weights (a coarse centre on the fine one, or a Neumann side).
+    Geometric,
+}
+
+/// Weight rules of one direction, with their span lists `(face, fraction)`:
+/// the resistance between two positions is `sum fraction * R_face`.
+#[derive(Debug, Clone)]
+struct WeightPlans {
+    rules: Vec<WeightRule>,
+    spans: Vec<(usize, f64)>,
+    /// Span ranges of the coarse-pair resistances `R(c0 -> c1)`.
+    totals: Vec<(usize, usize)>,
+}
+
+impl WeightPlans {
+    /// The plans for one direction: `faces` the fine faces, `fine` / `coarse`
+    /// the cell centres, `interp` the geometric interpolation per fine index.
+    fn new(faces: &[f64], fine: &[f64], coarse: &[f64], interp: &[Interp]) -> Self {
+        let n = fine.len();
+        let mut plans = Self {
+            rules: Vec::with_capacity(n),
+            spans: Vec::new(),
+            totals: Vec::new(),
+        };
+        let mut last_pair = None;
+        for (i, w) in interp.iter().enumerate() {
+            // Spans near fine centre i: its own coarse centre is within about
+            // one fine cell, the neighbouring coarse centre within about three.
+            let near = i.saturating_sub(1)..=(i + 2).min(n);
+            let range = i.saturating_sub(3)..=(i + 4).min(n);
+            let x = fine[i];
+            let c0 = coarse[w.i0];
+            let rule = if w.i1 != w.i0 {
+                let pair = (w.i0.min(w.i1), w.i0.max(w.i1));
+                // Neighbouring fine cells share a coarse pair: one total for both.
+                if last_pair != Some(pair) {
+                    let t = plans.push_spans(faces, fine, range, c0, coarse[w.i1]);
+                    plans.totals.push(t);
+                    last_pair = Some(pair);
+                }
+                let part = plans.push_spans(faces, fine, near, c0, x);
+                WeightRule::Pair {
+                    part,
+                    total: plans.totals.len() - 1,
+                }
+            } else if w.w0 < 1.0 {
+                let wall = if x < c0 { faces[0] } else { faces[n] };
+                let part = plans.push_spans(faces, fine, near, wall, x);
+                let total = plans.push_spans(faces, fine, range, wall, c0);
+                WeightRule::Wall { part, total }
+            } else {
+                WeightRule::Geometric
+            };
+            plans.rules.push(rule);
+        }
+        plans
+    }
+
+    /// Appends the fine spans between positions `a` and `b` (face `j` spans
+    /// centre `j - 1` to centre `j`, or a boundary face to its centre), among
+    /// the faces `range`, with the overlapping fraction of each; returns their
+    /// range in `spans`.
+    fn push_spans(
+        &mut self,
+        faces: &[f64],
+        centres: &[f64],
+        range: std::ops::RangeInclusive<usize>,
+        a: f64,
+        b: f64,
+    ) -> (usize, usize) {
+        let n = centres.len();
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        let start = self.spans.len();
+        for j in range {
+            let s0 = if j == 0 { faces[0] } else { centres[j - 1] };
+            let s1 = if j == n { faces[n] } else { centres[j] };
+            let overlap = hi.min(s1) - lo.max(s0);
+            if overlap > 1e-14 * (s1 - s0) {
+                self.spans.push((j, overlap / (s1 - s0)));
+            }
+        }
+        (start, self.spans.len())
+    }
+
+    /// Resistance of the spans `range` with face resistances `r`.
+    #[inline]
+    fn resistance(&self, range: (usize, usize), r: impl Fn(usize) -> f64) -> f64 {
+        self.spans[range.0..range.1]
+            .iter()
+            .map(|&(j, w)| w * r(j))
+            .sum()
+    }
+
+    /// The weights of fine index `i` given the pair total `total` (for a pair
+    /// rule) and the face resistances `r`; a blocked path (infinite
+    /// resistance) falls back to the geometric weights.
+    #[inline]
+    fn weights(&self, i: usize, w: &Interp, total: f64, r: impl Fn(usize) -> f64) -> [f32; 2] {
+        let geometric = [w.w0 as f32, w.w1 as f32];
+        let ok = |part: f64, total: f64| total > 0.0 && total.is_finite() && part.is_finite();
+        match self.rules[i] {
+            WeightRule::Pair { part, .. } => {
+                let part = self.resistance(part, r);
+                if ok(part, total) {
+                    let w1 = part / total;
+                    [(1.0 - w1) as f32, w1 as f32]
+                } else {
+                    geometric
+                }
+            }
+            WeightRule::Wall { part, total } => {
+                let (part, total) = (self.resistance(part, &r), self.resistance(total, &r));
+                if ok(part, total) {
+                    [(part / total) as f32, 0.0]
+                } else {
+                    geometric
+                }
+            }
+            WeightRule::Geometric => geometric,
+        }
+    }
 }
 
 impl Transfer {
-    /// Tables for `fine -> coarse`; `kinds` are the side kinds (west, east, south, north).
+    /// Tables for `fine -> coarse`; `kinds` are the side kinds (west, east,
+    /// south, north). The weights are those of `fine`'s current values.
     pub fn new(fine: &Level, coarse: &Level, kinds: &[SideKind; 4]) -> Self {
         let x = interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]);
         let z = interp_1d(&fine.z_faces, &coarse.z_faces, kinds[2], kinds[3]);
         let (nx, nz) = (fine.nx, fine.nz);
-        let xc = centres(&coarse.x_faces);
-        let zc = centres(&coarse.z_faces);
-        let xf = centres(&fine.x_faces);
-        let zf = centres(&fine.z_faces);
-        let mut wx = vec![[0.0f32; 2]; nx * nz];
-        let mut wz = vec![[0.0f32; 2]; nx * nz];
-        for k in 0..nz {
-            // Transmissibility of x-face j (0..=nx) in row k.
-            let tx = |j: usize| {
-                if j == 0 {
-                    fine.boundary_t[0][k]
-                } else if j == nx {
-                    fine.boundary_t[1][k]
-                } else {
-                    fine.west[fine.at(j, k)]
-                }
-            };
-            let mut cache = None;
-            for i in 0..nx {
-                wx[k * nx + i] = flux_weights(&fine.x_faces, &xf, &xc, i, &x[i], &tx, &mut cache);
-            }
-        }
-        for i in 0..nx {
-            let tz = |j: usize| {
-                if j == 0 {
-                    fine.boundary_t[2][i]
-                } else if j == nz {
-                    fine.boundary_t[3][i]
-                } else {
-                    fine.south[fine.at(i, j)]
-                }
-            };
-            let mut cache = None;
-            for k in 0..nz {
-                wz[k * nx + i] = flux_weights(&fine.z_faces, &zf, &zc, k, &z[k], &tz, &mut cache);
-            }
-        }
-        Self { x, z, wx, wz }
-    }
-}
-
-/// Resistance `sum_j overlap_j / len_j / T_j` of the fine spans between
-/// positions `a` and `b` (face `j` spans centre `j - 1` to centre `j`, or a
-/// boundary face to its centre), over the faces `range`; `None` if a span
-/// on the way conducts nothing.
-fn resistance(
-    faces: &[f64],
-    centres: &[f64],
-    range: std::ops::RangeInclusive<usize>,
-    a: f64,
-    b: f64,
-    t: &impl Fn(usize) -> f64,
-) -> Option<f64> {
-    let n = centres.len();
-    let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-    let mut r = 0.0;
-    for j in range {
-        let s0 = if j == 0 { faces[0] } else { centres[j - 1] };
-        let s1 = if j == n { faces[n] } else { centres[j] };
-        let overlap = hi.min(s1) - lo.max(s0);
-        if overlap > 1e-14 * (s1 - s0) {
-            let tj = t(j);
-            if tj <= 0.0 {
-                return None;
-            }
-            r += overlap / (s1 - s0) / tj;
-        }
-    }
-    Some(r)
-}
-
-/// Operator-dependent (flux-continuous) 1-D interpolation weights of fine
-/// centre `i`: the correction varies between the two coarse centres in
-/// proportion to the resistance crossed, not the distance, so its kink at a
-/// coefficient jump is reproduced. For a constant coefficient these are the
-/// linear weights; a blocked path falls back to them.
-/// The last coarse pair `(lo, hi)` and its centre-to-centre resistance.
-type PairCache = Option<((usize, usize), Option<f64>)>;
-
-fn flux_weights(
-    faces: &[f64],
-    fine: &[f64],
-    coarse: &[f64],
-    i: usize,
-    w: &Interp,
-    t: &impl Fn(usize) -> f64,
-    cache: &mut PairCache,
-) -> [f32; 2] {
-    let n = fine.len();
-    // Spans near fine centre i: its own coarse centre is within about one fine
-    // cell, the neighbouring coarse centre within about three.
-    let near = i.saturating_sub(1)..=(i + 2).min(n);
-    let range = i.saturating_sub(3)..=(i + 4).min(n);
-    let x = fine[i];
-    let c0 = coarse[w.i0];
-    let geometric = [w.w0 as f32, w.w1 as f32];
-    if w.i1 != w.i0 {
-        let c1 = coarse[w.i1];
-        // Neighbouring fine cells share a coarse pair: reuse its resistance.
-        let pair = (w.i0.min(w.i1), w.i0.max(w.i1));
-        let total = match cache {
-            Some((p, r)) if *p == pair => *r,
-            _ => {
-                let r = resistance(faces, fine, range, c0, c1, t);
-                *cache = Some((pair, r));
-                r
-            }
+        let plan_x = WeightPlans::new(
+            &fine.x_faces,
+            &centres(&fine.x_faces),
+            &centres(&coarse.x_faces),
+            &x,
+        );
+        let plan_z = WeightPlans::new(
+            &fine.z_faces,
+            &centres(&fine.z_faces),
+            &centres(&coarse.z_faces),
+            &z,
+        );
+        let mut t = Self {
+            x,
+            z,
+            wx: vec![[0.0f32; 2]; nx * nz],
+            wz: vec![[0.0f32; 2]; nx * nz],
+            plan_x,
+            plan_z,
+            total_row: vec![0.0; nx],
         };
-        match (resistance(faces, fine, near, c0, x, t), total) {
-            (Some(part), Some(total)) if total > 0.0 => {
-                let w1 = part / total;
-                [(1.0 - w1) as f32, w1 as f32]
+        t.refresh(fine);
+        t
+    }
+
+    /// Recomputes the operator-dependent weights from `fine`'s current face
+    /// resistances, in place (same grids as at construction).
+    pub fn refresh(&mut self, fine: &Level) {
+        let (nx, nz) = (fine.nx, fine.nz);
+        let px = &self.plan_x;
+        for k in 0..nz {
+            let r = &fine.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
+            let mut cached = (usize::MAX, 0.0);
+            let w = &mut self.wx[k * nx..(k + 1) * nx];
+            for (i, wi) in w.iter_mut().enumerate() {
+                let total = match px.rules[i] {
+                    WeightRule::Pair { total, .. } => {
+                        if cached.0 != total {
+                            cached = (total, px.resistance(px.totals[total], |j| r[j]));
+                        }
+                        cached.1
+                    }
+                    _ => 0.0,
+                };
+                *wi = px.weights(i, &self.x[i], total, |j| r[j]);
             }
-            _ => geometric,
         }
-    } else if w.w0 < 1.0 {
-        // Towards a Dirichlet wall: the correction falls to zero at the wall.
-        let wall = if x < c0 { faces[0] } else { faces[n] };
-        match (
-            resistance(faces, fine, near, wall, x, t),
-            resistance(faces, fine, range, wall, c0, t),
-        ) {
-            (Some(part), Some(total)) if total > 0.0 => [(part / total) as f32, 0.0],
-            _ => geometric,
+        let pz = &self.plan_z;
+        let mut cached = usize::MAX;
+        for k in 0..nz {
+            let rz = &fine.rz;
+            let total = match pz.rules[k] {
+                WeightRule::Pair { total, .. } => {
+                    if cached != total {
+                        cached = total;
+                        let range = pz.totals[total];
+                        for (i, t) in self.total_row.iter_mut().enumerate() {
+                            *t = pz.resistance(range, |j| rz[j * nx + i]);
+                        }
+                    }
+                    true
+                }
+                _ => false,
+            };
+            let z = &self.z[k];
+            let w = &mut self.wz[k * nx..(k + 1) * nx];
+            for i in 0..nx {
+                let t = if total { self.total_row[i] } else { 0.0 };
+                w[i] = pz.weights(k, z, t, |j| rz[j * nx + i]);
+            }
         }
-    } else {
-        geometric
     }
 }
 
@@ -323,6 +412,24 @@ pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &Transfer, k: usi
 mod tests {
     use super::*;
 
+    /// The operator-dependent weights of fine index `i` for face transmissibilities `t`.
+    fn flux_weights(
+        faces: &[f64],
+        fine: &[f64],
+        coarse: &[f64],
+        i: usize,
+        interp: &[Interp],
+        t: &impl Fn(usize) -> f64,
+    ) -> [f32; 2] {
+        let plans = WeightPlans::new(faces, fine, coarse, interp);
+        let r = |j: usize| 1.0 / t(j);
+        let total = match plans.rules[i] {
+            WeightRule::Pair { total, .. } => plans.resistance(plans.totals[total], r),
+            _ => 0.0,
+        };
+        plans.weights(i, &interp[i], total, r)
+    }
+
     #[test]
     fn flux_weights_follow_the_resistance_across_a_jump() {
         // Uniform faces 0..8 (cells of width 1), coarse cells of two. Fine cell 3
@@ -334,13 +441,13 @@ mod tests {
         let trans = |j: usize| if j == 4 { 0.2 } else { 1.0 };
         let (xf, xc) = (centres(&fine), centres(&coarse));
         assert_eq!((t[3].i0, t[3].i1), (1, 2));
-        let w = flux_weights(&fine, &xf, &xc, 3, &t[3], &trans, &mut None);
+        let w = flux_weights(&fine, &xf, &xc, 3, &t, &trans);
         // From coarse centre 3 to 3.5: half of span 3 (2.5..3.5), resistance 0.5.
         // From 3 to 5: half of span 3, all of span 4 (1 / 0.2 = 5), half of span 5: 6.
         let w1 = 0.5 / 6.0;
         assert!((f64::from(w[1]) - w1).abs() < 1e-7 && (f64::from(w[0]) - (1.0 - w1)).abs() < 1e-7);
         // Fine cell 4 (centre 4.5), on the other side of the low-conductance span.
-        let w = flux_weights(&fine, &xf, &xc, 4, &t[4], &trans, &mut None);
+        let w = flux_weights(&fine, &xf, &xc, 4, &t, &trans);
         assert_eq!((t[4].i0, t[4].i1), (2, 1));
         let w1 = 0.5 / 6.0; // from coarse centre 5 back to 4.5: half of span 5
         assert!((f64::from(w[1]) - w1).abs() < 1e-7);
@@ -373,7 +480,7 @@ mod tests {
         };
         let t_const = |j: usize| 2.0 / span(j);
         for (i, w) in t.iter().enumerate() {
-            let fw = flux_weights(&fine, &xf, &xc, i, w, &t_const, &mut None);
+            let fw = flux_weights(&fine, &xf, &xc, i, &t, &t_const);
             assert!(
                 (f64::from(fw[0]) - w.w0).abs() < 1e-6 && (f64::from(fw[1]) - w.w1).abs() < 1e-6
             );
