@@ -22,54 +22,9 @@ use solver::linear::{norm2, LinearSolver, SolveOptions, SolveStats};
 use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
 use solver::{Boundaries, Field, Geometry, Grid};
 use std::f64::consts::PI;
-use std::time::Instant;
+mod common;
 
-/// CPU time [s] consumed by this thread (Linux `CLOCK_THREAD_CPUTIME_ID`):
-/// unlike wall time it does not count the time other processes on a shared
-/// machine hold the core. Everything timed here runs on this one thread.
-#[cfg(target_os = "linux")]
-fn thread_seconds() -> f64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux).
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime failed");
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
-
-/// Elsewhere: wall time since the first call.
-#[cfg(not(target_os = "linux"))]
-fn thread_seconds() -> f64 {
-    use std::sync::OnceLock;
-    static START: OnceLock<Instant> = OnceLock::new();
-    START.get_or_init(Instant::now).elapsed().as_secs_f64()
-}
-
-/// Best time [s] of `f` over repetitions lasting at least `budget` seconds in
-/// total (at least `min_reps`, at most 50 repetitions).
-fn best_time(budget: f64, min_reps: usize, mut f: impl FnMut()) -> f64 {
-    let mut best = f64::INFINITY;
-    let start = Instant::now();
-    let mut reps = 0;
-    while reps < min_reps || (start.elapsed().as_secs_f64() < budget && reps < 50) {
-        let t = thread_seconds();
-        f();
-        best = best.min(thread_seconds() - t);
-        reps += 1;
-    }
-    best
-}
+use common::best_time;
 
 fn operator(grid: &Grid, eps: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> DiffusionOperator {
     let cell = Field::from_fn_cells(grid, eps);
@@ -204,7 +159,23 @@ fn main() {
         // Hierarchy build (levels, coarse operators, transfer weights, coarsest
         // factorisation): paid again whenever the operator changes.
         let t_setup = best_time(budget, 2, || mg.setup(&op).unwrap());
-        setup_rows.push((n, t_setup, t_setup / sweep, t_mg));
+        // In-place refresh for new coefficients on the same grid: alternate
+        // between two revisions of the operator, every update a full refresh.
+        let mut op_b = op.clone();
+        op_b.mark_modified();
+        mg.update(&op).unwrap();
+        let t_refresh = best_time(budget, 2, || {
+            mg.update(&op_b).unwrap();
+            mg.update(&op).unwrap();
+        }) / 2.0;
+        setup_rows.push((
+            n,
+            t_setup,
+            t_setup / sweep,
+            t_mg,
+            t_refresh,
+            t_refresh / sweep,
+        ));
         let mut mg3 = Multigrid::new(MultigridConfig {
             pre_sweeps: 1,
             post_sweeps: 1,
@@ -370,18 +341,20 @@ fn main() {
     println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG;");
     println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents)");
     println!();
-    println!("Multigrid setup (hierarchy build, paid again when the operator changes)");
+    println!("Multigrid setup: hierarchy build (new grid), and in-place refresh (new coefficients, same grid: what a coefficient change costs)");
     println!(
-        "{:>6} | {:>9} {:>6} | {:>16}",
-        "n", "setup ms", "sweq", "setup + V solve"
+        "{:>6} | {:>9} {:>6} | {:>16} | {:>10} {:>6}",
+        "n", "setup ms", "sweq", "setup + V solve", "refresh ms", "sweq"
     );
-    for (n, t, sweq, t_mg) in setup_rows {
+    for (n, t, sweq, t_mg, t_refresh, sweq_refresh) in setup_rows {
         println!(
-            "{:>6} | {:>9.2} {:>6.1} | {:>13.2} ms",
+            "{:>6} | {:>9.2} {:>6.1} | {:>13.2} ms | {:>10.3} {:>6.1}",
             format!("{n}^2"),
             t * 1e3,
             sweq,
-            (t + t_mg) * 1e3
+            (t + t_mg) * 1e3,
+            t_refresh * 1e3,
+            sweq_refresh
         );
     }
     println!();

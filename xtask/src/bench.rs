@@ -3,6 +3,10 @@
 //! - `poisson`: multigrid (V, FMG, MG-PCG) vs faer sparse Cholesky vs plain CG
 //!   on the 2-D Poisson problem at 64^2 .. 1024^2 cells, printed as tables
 //!   (solver/benches/poisson.rs). `cargo xtask bench poisson --quick` stops at 256^2.
+//! - `pressure`: multigrid and MG-PCG on bubbling-bed pressure-correction
+//!   operators, hierarchy refresh after a coefficient change, warm-started
+//!   1e-2 reduction solves (solver/benches/pressure_correction.rs;
+//!   `--quick` stops the square grids at 256^2).
 //! - `coupling`: FMU-backend vs native-backend run time of the same coupled
 //!   scene (orchestrator/benches/coupling.rs, criterion); builds the FMUs first
 //!   so they come from the same tree as the native units.
@@ -14,6 +18,10 @@ const BENCHES: &[(&str, &str)] = &[
     (
         "poisson",
         "multigrid vs faer direct vs CG on the Poisson problem, 64^2 .. 1024^2 cells",
+    ),
+    (
+        "pressure",
+        "multigrid on bubbling-bed pressure-correction operators: factors, refresh, warm 1e-2 solves",
     ),
     (
         "coupling",
@@ -37,6 +45,18 @@ pub fn bench(args: &[String]) -> Result<()> {
         "poisson" => run_cmd(
             cargo()
                 .args(["bench", "-p", "solver", "--bench", "poisson", "--"])
+                .args(rest),
+        ),
+        "pressure" => run_cmd(
+            cargo()
+                .args([
+                    "bench",
+                    "-p",
+                    "solver",
+                    "--bench",
+                    "pressure_correction",
+                    "--",
+                ])
                 .args(rest),
         ),
         "coupling" => {

@@ -12,6 +12,16 @@
 //!   multigrid V-cycle (the most robust choice for strongly varying coefficients).
 //! - [`direct::Direct`]: faer sparse Cholesky of the same assembled matrix, the
 //!   reference; keeps its factorisation between solves of the same operator.
+//! - [`bubbling_bed`]: seeded pressure-correction-like coefficient fields
+//!   (dense bed, bubbles, freeboard) for tests and benchmarks.
+//!
+//! For the pressure correction of a two-fluid solver (coefficients that change
+//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::MultigridCg`]:
+//! update the operator with [`DiffusionOperator::set_face_coefficients`] (the
+//! preconditioner's hierarchy then refreshes in place on the next solve) and
+//! solve with [`LinearSolver::solve_reduction`]. Standalone multigrid cycles
+//! ([`Backend::Multigrid`]) diverge on such operators from a contrast of about
+//! 1e5 (measured: tests/multigrid_bubbling_bed.rs, benches/pressure_correction.rs).
 //!
 //! Every backend rejects a right-hand side or initial guess of the wrong length
 //! or with NaN/infinity, and reports [`SolverError::NotConverged`] instead of
@@ -19,6 +29,7 @@
 //! [`is_singular`]) operator is solved up to a constant by multigrid (zero-mean
 //! solution of the mean-free right-hand side) and rejected by the direct backend.
 
+pub mod bubbling_bed;
 pub mod cg;
 pub mod direct;
 pub mod multigrid;

@@ -138,25 +138,6 @@ impl Level {
         let g = op.grid();
         let (nx, nz) = (self.nx, self.nz);
         debug_assert!(g.nx() == nx && g.nz() == nz);
-        // Symmetry is what lets us store two of the four neighbours.
-        for k in 0..nz {
-            let row = k * nx;
-            let q0 = self.at(0, k);
-            for i in 0..nx {
-                let p = row + i;
-                let sym_x = i + 1 >= nx || op.east[p] == op.west[p + 1];
-                let sym_z = k + 1 >= nz || op.north[p] == op.south[p + nx];
-                if !(sym_x && sym_z) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a symmetric operator; cell ({i}, {k}) is not"
-                    )));
-                }
-            }
-            let q = q0..q0 + nx;
-            self.west[q.clone()].copy_from_slice(&op.west[row..row + nx]);
-            self.south[q.clone()].copy_from_slice(&op.south[row..row + nx]);
-            self.diag[q].copy_from_slice(&op.diag[row..row + nx]);
-        }
         // Dirichlet boundary transmissibilities, exactly as the assembly computes them.
         let kinds = side_kinds(op);
         for k in 0..nz {
@@ -177,24 +158,72 @@ impl Level {
                 };
             }
         }
-        // What remains of the diagonal after the face fluxes is a non-flux term.
+        // One pass per row: symmetry (what lets us store two of the four
+        // neighbours), copies, and what remains of the diagonal after the face
+        // fluxes (a non-flux term such as V / dt).
+        let mut asymmetric = false;
+        let mut not_dominant = false;
         for k in 0..nz {
-            for i in 0..nx {
-                let q = self.at(i, k);
-                let flux = self.face_sum(i, k);
-                let extra = self.diag[q] - flux;
-                if extra < -1e-10 * self.diag[q].abs().max(flux) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
-                         diagonal {} below its face transmissibilities {flux}",
-                        self.diag[q]
-                    )));
+            let row = k * nx;
+            let q = self.at(0, k);
+            let (w, e) = (&op.west[row..row + nx], &op.east[row..row + nx]);
+            let (so, no) = (&op.south[row..row + nx], &op.north[row..row + nx]);
+            let d = &op.diag[row..row + nx];
+            for i in 0..nx - 1 {
+                asymmetric |= e[i] != w[i + 1];
+            }
+            if k + 1 < nz {
+                let so_next = &op.south[row + nx..row + 2 * nx];
+                for (n, s) in no.iter().zip(so_next) {
+                    asymmetric |= n != s;
                 }
-                self.extra_diag[q] = if extra.abs() <= 1e-13 * flux {
-                    0.0
-                } else {
-                    extra
-                };
+            }
+            self.west[q..q + nx].copy_from_slice(w);
+            self.south[q..q + nx].copy_from_slice(so);
+            self.diag[q..q + nx].copy_from_slice(d);
+            let extra = &mut self.extra_diag[q..q + nx];
+            for i in 0..nx {
+                let flux = w[i] + e[i] + so[i] + no[i];
+                let x = d[i] - flux;
+                not_dominant |= x < -1e-10 * d[i].abs().max(flux);
+                extra[i] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+            }
+        }
+        if asymmetric {
+            return Err(SolverError::InvalidValue(
+                "multigrid needs a symmetric operator".into(),
+            ));
+        }
+        // Boundary cells (the pass above left their Dirichlet faces in the
+        // remainder): recompute it with the boundary transmissibilities; all
+        // cells again, with the error message, if one was not dominant.
+        let fix = |level: &mut Self, i: usize, k: usize| -> Result<(), SolverError> {
+            let q = level.at(i, k);
+            let flux = level.face_sum(i, k);
+            let x = level.diag[q] - flux;
+            if x < -1e-10 * level.diag[q].abs().max(flux) {
+                return Err(SolverError::InvalidValue(format!(
+                    "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
+                     diagonal {} below its face transmissibilities {flux}",
+                    level.diag[q]
+                )));
+            }
+            level.extra_diag[q] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+            Ok(())
+        };
+        for k in 0..nz {
+            fix(self, 0, k)?;
+            fix(self, nx - 1, k)?;
+        }
+        for i in 0..nx {
+            fix(self, i, 0)?;
+            fix(self, i, nz - 1)?;
+        }
+        if not_dominant {
+            for k in 1..nz.saturating_sub(1) {
+                for i in 1..nx.saturating_sub(1) {
+                    fix(self, i, k)?;
+                }
             }
         }
         self.finish()
@@ -228,55 +257,47 @@ impl Level {
         t
     }
 
-    /// Transmissibility of x-face `j` (0..=nx) in row `k`, boundary faces included.
-    #[inline]
-    pub fn tx(&self, j: usize, k: usize) -> f64 {
-        if j == 0 {
-            self.boundary_t[0][k]
-        } else if j == self.nx {
-            self.boundary_t[1][k]
-        } else {
-            self.west[self.at(j, k)]
-        }
-    }
-
-    /// Transmissibility of z-face `j` (0..=nz) in column `i`, boundary faces included.
-    #[inline]
-    pub fn tz(&self, i: usize, j: usize) -> f64 {
-        if j == 0 {
-            self.boundary_t[2][i]
-        } else if j == self.nz {
-            self.boundary_t[3][i]
-        } else {
-            self.south[self.at(i, j)]
-        }
-    }
-
     /// Checks the diagonal, fills `inv_diag` and the face resistances
     /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
+    /// Row-slice loops without branches, so the divisions vectorise.
     fn finish(&mut self) -> Result<(), SolverError> {
         let (nx, nz) = (self.nx, self.nz);
-        for k in 0..nz {
-            for i in 0..nx {
-                let q = self.at(i, k);
-                let d = self.diag[q];
-                if !(d.is_finite() && d > 0.0) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {nx}x{nz} level has {d}"
-                    )));
-                }
-                self.inv_diag[q] = 1.0 / d;
-            }
-        }
         let inv = |t: f64| if t > 0.0 { 1.0 / t } else { f64::INFINITY };
+        let mut bad = false;
         for k in 0..nz {
-            for j in 0..=nx {
-                self.rx[k * (nx + 1) + j] = inv(self.tx(j, k));
+            let q = self.at(0, k);
+            let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
+            for (id, d) in id.iter_mut().zip(d) {
+                bad |= !(d.is_finite() && *d > 0.0);
+                *id = 1.0 / d;
+            }
+            let rx = &mut self.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
+            for (r, t) in rx[1..nx].iter_mut().zip(&self.west[q + 1..q + nx]) {
+                *r = inv(*t);
+            }
+            rx[0] = inv(self.boundary_t[0][k]);
+            rx[nx] = inv(self.boundary_t[1][k]);
+            if k > 0 {
+                let rz = &mut self.rz[k * nx..(k + 1) * nx];
+                for (r, t) in rz.iter_mut().zip(&self.south[q..q + nx]) {
+                    *r = inv(*t);
+                }
             }
         }
-        for j in 0..=nz {
-            for i in 0..nx {
-                self.rz[j * nx + i] = inv(self.tz(i, j));
+        for i in 0..nx {
+            self.rz[i] = inv(self.boundary_t[2][i]);
+            self.rz[nz * nx + i] = inv(self.boundary_t[3][i]);
+        }
+        if bad {
+            for k in 0..nz {
+                for i in 0..nx {
+                    let d = self.diag[self.at(i, k)];
+                    if !(d.is_finite() && d > 0.0) {
+                        return Err(SolverError::InvalidValue(format!(
+                            "multigrid needs a positive diagonal; cell ({i}, {k}) of a {nx}x{nz} level has {d}"
+                        )));
+                    }
+                }
             }
         }
         Ok(())
@@ -285,8 +306,8 @@ impl Level {
     /// The next coarser level, or `None` if no direction can be coarsened.
     #[cfg(test)]
     pub fn coarsen(&self) -> Option<Self> {
-        let (mut c, plan) = self.coarse_structure()?;
-        self.coarsen_into(&plan, &mut c).ok()?;
+        let (mut c, mut plan) = self.coarse_structure()?;
+        self.coarsen_into(&mut plan, &mut c).ok()?;
         Some(c)
     }
 
@@ -316,6 +337,7 @@ impl Level {
             cz,
             path_x: series_paths(&self.x_faces, &c.x_faces),
             path_z: series_paths(&self.z_faces, &c.z_faces),
+            column_r: vec![0.0; self.nx],
         };
         Some((c, plan))
     }
@@ -323,7 +345,7 @@ impl Level {
     /// Fills the coarse level `c` (made by [`Level::coarse_structure`] with
     /// `plan`) from this level's values, in place.
     #[allow(clippy::needless_range_loop)]
-    pub fn coarsen_into(&self, plan: &Coarsening, c: &mut Self) -> Result<(), SolverError> {
+    pub fn coarsen_into(&self, plan: &mut Coarsening, c: &mut Self) -> Result<(), SolverError> {
         let (nx, nz) = (c.nx, c.nz);
         let (fnx, fnz) = (self.nx, self.nz);
         let fine_x = |i: usize| {
@@ -342,27 +364,42 @@ impl Level {
         };
         // x-faces: series along each fine row, parallel over the merged rows.
         for kc in 0..nz {
-            for jc in 0..=nx {
-                let mut t = 0.0;
-                for k in fine_z(kc) {
-                    let r = &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
-                    t += series(&plan.path_x[jc], |j| r[j]);
-                }
-                if jc == 0 {
-                    c.boundary_t[0][kc] = t;
-                } else if jc == nx {
-                    c.boundary_t[1][kc] = t;
-                } else {
-                    let q = c.at(jc, kc);
-                    c.west[q] = t;
+            let q = c.at(0, kc);
+            c.west[q..q + nx].iter_mut().for_each(|t| *t = 0.0);
+            c.boundary_t[0][kc] = 0.0;
+            c.boundary_t[1][kc] = 0.0;
+            for k in fine_z(kc) {
+                let r = &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
+                for jc in 0..=nx {
+                    let t = series(&plan.path_x[jc], |j| r[j]);
+                    if jc == 0 {
+                        c.boundary_t[0][kc] += t;
+                    } else if jc == nx {
+                        c.boundary_t[1][kc] += t;
+                    } else {
+                        c.west[q + jc] += t;
+                    }
                 }
             }
         }
+        // z-faces: the series resistance of every fine column at once, then
+        // parallel over the merged columns.
+        let column_r = &mut plan.column_r;
         for jc in 0..=nz {
+            column_r.iter_mut().for_each(|v| *v = 0.0);
+            for &(j, w) in &plan.path_z[jc] {
+                let row = &self.rz[j * fnx..(j + 1) * fnx];
+                for (v, r) in column_r.iter_mut().zip(row) {
+                    *v += w * r;
+                }
+            }
             for ic in 0..nx {
                 let mut t = 0.0;
                 for i in fine_x(ic) {
-                    t += series(&plan.path_z[jc], |j| self.rz[j * fnx + i]);
+                    let r = column_r[i];
+                    if r > 0.0 && r.is_finite() {
+                        t += 1.0 / r;
+                    }
                 }
                 if jc == 0 {
                     c.boundary_t[2][ic] = t;
@@ -402,6 +439,8 @@ pub(crate) struct Coarsening {
     cz: bool,
     path_x: Vec<Vec<(usize, f64)>>,
     path_z: Vec<Vec<(usize, f64)>>,
+    /// Scratch: the series resistance of each fine column along one coarse z-face path.
+    column_r: Vec<f64>,
 }
 
 /// Dirichlet / Neumann per side (west, east, south, north); an axis carries no flux.

@@ -121,10 +121,10 @@ impl Hierarchy {
             if fine.n_cells() <= config.coarsest_cells.max(1) {
                 break;
             }
-            let Some((mut coarse, plan)) = fine.coarse_structure() else {
+            let Some((mut coarse, mut plan)) = fine.coarse_structure() else {
                 break;
             };
-            if fine.coarsen_into(&plan, &mut coarse).is_err() {
+            if fine.coarsen_into(&mut plan, &mut coarse).is_err() {
                 break;
             }
             transfers.push(Transfer::new(fine, &coarse, &kinds));
@@ -169,7 +169,7 @@ impl Hierarchy {
         for l in 0..self.transfers.len() {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
             self.transfers[l].refresh(fine);
-            fine.coarsen_into(&self.coarsenings[l], &mut rest[0])?;
+            fine.coarsen_into(&mut self.coarsenings[l], &mut rest[0])?;
         }
         self.singular = self.levels[0].is_singular();
         self.coarsest

@@ -55,6 +55,10 @@ pub(crate) struct Transfer {
     plan_z: WeightPlans,
     /// Scratch: the z-pair resistance of every column of the current pair.
     total_row: Vec<f64>,
+    /// Scratch: the x-pair resistances of the current row.
+    total_x: Vec<f64>,
+    /// Scratch: the z part resistances of the current row.
+    part_row: Vec<f64>,
 }
 
 /// The operator-dependent weights of one fine index (column or row).
@@ -160,35 +164,6 @@ impl WeightPlans {
             .map(|&(j, w)| w * r(j))
             .sum()
     }
-
-    /// The weights of fine index `i` given the pair total `total` (for a pair
-    /// rule) and the face resistances `r`; a blocked path (infinite
-    /// resistance) falls back to the geometric weights.
-    #[inline]
-    fn weights(&self, i: usize, w: &Interp, total: f64, r: impl Fn(usize) -> f64) -> [f32; 2] {
-        let geometric = [w.w0 as f32, w.w1 as f32];
-        let ok = |part: f64, total: f64| total > 0.0 && total.is_finite() && part.is_finite();
-        match self.rules[i] {
-            WeightRule::Pair { part, .. } => {
-                let part = self.resistance(part, r);
-                if ok(part, total) {
-                    let w1 = part / total;
-                    [(1.0 - w1) as f32, w1 as f32]
-                } else {
-                    geometric
-                }
-            }
-            WeightRule::Wall { part, total } => {
-                let (part, total) = (self.resistance(part, &r), self.resistance(total, &r));
-                if ok(part, total) {
-                    [(part / total) as f32, 0.0]
-                } else {
-                    geometric
-                }
-            }
-            WeightRule::Geometric => geometric,
-        }
-    }
 }
 
 impl Transfer {
@@ -210,14 +185,25 @@ impl Transfer {
             &centres(&coarse.z_faces),
             &z,
         );
+        // Geometric weights, kept where a rule says so (refresh skips them).
+        let mut wx = vec![[0.0f32; 2]; nx * nz];
+        let mut wz = vec![[0.0f32; 2]; nx * nz];
+        for k in 0..nz {
+            for i in 0..nx {
+                wx[k * nx + i] = [x[i].w0 as f32, x[i].w1 as f32];
+                wz[k * nx + i] = [z[k].w0 as f32, z[k].w1 as f32];
+            }
+        }
         let mut t = Self {
+            total_x: vec![0.0; plan_x.totals.len()],
             x,
             z,
-            wx: vec![[0.0f32; 2]; nx * nz],
-            wz: vec![[0.0f32; 2]; nx * nz],
+            wx,
+            wz,
             plan_x,
             plan_z,
             total_row: vec![0.0; nx],
+            part_row: vec![0.0; nx],
         };
         t.refresh(fine);
         t
@@ -228,47 +214,92 @@ impl Transfer {
     pub fn refresh(&mut self, fine: &Level) {
         let (nx, nz) = (fine.nx, fine.nz);
         let px = &self.plan_x;
+        let tot = &mut self.total_x;
         for k in 0..nz {
             let r = &fine.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
-            let mut cached = (usize::MAX, 0.0);
+            // Pair totals of this row first, then every cell's own part.
+            for (t, range) in tot.iter_mut().zip(&px.totals) {
+                *t = px.resistance(*range, |j| r[j]);
+            }
             let w = &mut self.wx[k * nx..(k + 1) * nx];
-            for (i, wi) in w.iter_mut().enumerate() {
-                let total = match px.rules[i] {
-                    WeightRule::Pair { total, .. } => {
-                        if cached.0 != total {
-                            cached = (total, px.resistance(px.totals[total], |j| r[j]));
-                        }
-                        cached.1
+            for (i, (wi, rule)) in w.iter_mut().zip(&px.rules).enumerate() {
+                *wi = match *rule {
+                    WeightRule::Pair { part, total } => {
+                        pair_weights(px.resistance(part, |j| r[j]), tot[total], &self.x[i])
                     }
-                    _ => 0.0,
+                    WeightRule::Wall { part, total } => wall_weights(
+                        px.resistance(part, |j| r[j]),
+                        px.resistance(total, |j| r[j]),
+                        &self.x[i],
+                    ),
+                    WeightRule::Geometric => continue,
                 };
-                *wi = px.weights(i, &self.x[i], total, |j| r[j]);
             }
         }
         let pz = &self.plan_z;
         let mut cached = usize::MAX;
+        let rz = &fine.rz;
         for k in 0..nz {
-            let rz = &fine.rz;
-            let total = match pz.rules[k] {
-                WeightRule::Pair { total, .. } => {
-                    if cached != total {
-                        cached = total;
-                        let range = pz.totals[total];
-                        for (i, t) in self.total_row.iter_mut().enumerate() {
-                            *t = pz.resistance(range, |j| rz[j * nx + i]);
-                        }
-                    }
-                    true
-                }
-                _ => false,
-            };
             let z = &self.z[k];
             let w = &mut self.wz[k * nx..(k + 1) * nx];
-            for i in 0..nx {
-                let t = if total { self.total_row[i] } else { 0.0 };
-                w[i] = pz.weights(k, z, t, |j| rz[j * nx + i]);
+            match pz.rules[k] {
+                WeightRule::Pair { part, total } => {
+                    if cached != total {
+                        cached = total;
+                        let (a, b) = pz.totals[total];
+                        self.total_row.iter_mut().for_each(|t| *t = 0.0);
+                        for &(j, f) in &pz.spans[a..b] {
+                            let row = &rz[j * nx..(j + 1) * nx];
+                            for (t, r) in self.total_row.iter_mut().zip(row) {
+                                *t += f * r;
+                            }
+                        }
+                    }
+                    let (a, b) = part;
+                    let part_row = &mut self.part_row;
+                    part_row.iter_mut().for_each(|p| *p = 0.0);
+                    for &(j, f) in &pz.spans[a..b] {
+                        let row = &rz[j * nx..(j + 1) * nx];
+                        for (p, r) in part_row.iter_mut().zip(row) {
+                            *p += f * r;
+                        }
+                    }
+                    for ((wi, p), t) in w.iter_mut().zip(part_row.iter()).zip(&self.total_row) {
+                        *wi = pair_weights(*p, *t, z);
+                    }
+                }
+                WeightRule::Wall { part, total } => {
+                    for (i, wi) in w.iter_mut().enumerate() {
+                        let r = |j: usize| rz[j * nx + i];
+                        *wi = wall_weights(pz.resistance(part, r), pz.resistance(total, r), z);
+                    }
+                }
+                WeightRule::Geometric => {}
             }
         }
+    }
+}
+
+/// `[1 - w1, w1]` with `w1 = part / total` (between two coarse centres), or
+/// the geometric weights where the path is blocked (infinite or zero resistance).
+#[inline]
+fn pair_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
+    let w1 = part / total;
+    if total.is_finite() && (0.0..=1.0).contains(&w1) {
+        [(1.0 - w1) as f32, w1 as f32]
+    } else {
+        [w.w0 as f32, w.w1 as f32]
+    }
+}
+
+/// `[part / total, 0]` towards a Dirichlet wall, or the geometric weights.
+#[inline]
+fn wall_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
+    let w0 = part / total;
+    if total.is_finite() && (0.0..=1.0).contains(&w0) {
+        [w0 as f32, 0.0]
+    } else {
+        [w.w0 as f32, w.w1 as f32]
     }
 }
 
@@ -427,7 +458,17 @@ mod tests {
             WeightRule::Pair { total, .. } => plans.resistance(plans.totals[total], r),
             _ => 0.0,
         };
-        plans.weights(i, &interp[i], total, r)
+        match plans.rules[i] {
+            WeightRule::Pair { part, .. } => {
+                pair_weights(plans.resistance(part, r), total, &interp[i])
+            }
+            WeightRule::Wall { part, total } => wall_weights(
+                plans.resistance(part, r),
+                plans.resistance(total, r),
+                &interp[i],
+            ),
+            WeightRule::Geometric => [interp[i].w0 as f32, interp[i].w1 as f32],
+        }
     }
 
     #[test]

@@ -1,0 +1,247 @@
+//! Pressure-correction benchmark (issue 9, items 2 to 4): multigrid on
+//! bubbling-bed coefficient fields, its in-place refresh after a coefficient
+//! change, and the warm-started 1e-2 reduction solve of every outer iteration.
+//!
+//! Run with `cargo xtask bench pressure` (or `cargo bench -p solver --bench
+//! pressure_correction`; `-- --quick` stops the square grids at 256^2,
+//! `-- --sizes 64,1024` picks them). Times are thread CPU time, best of
+//! repetitions; "sweq" = time / one red-black Gauss-Seidel sweep of the fine
+//! grid, measured here for each grid (as in the Poisson bench).
+//!
+//! Operators: [`solver::linear::bubbling_bed`] (seed 9: dense bed at
+//! alpha_s 0.6, bubbles of 1-2 cm at 0.05 covering 20% of the bed, gas
+//! freeboard; face coefficients with the given bubble/bed contrast), zero
+//! gradient on all sides but the top (p' = 0, the outlet). Grids: square
+//! 0.25 m planar boxes (bed 0.18 m) from 64^2 up; the 0.12 x 0.5 m column
+//! (bed 0.3 m) at 40 x 167 and 80 x 334, planar and r-z with the axis
+//! (radius 0.06 m); the column with x cells stretched 1.1x from a 0.3 mm wall
+//! cell (aspect ratio dz/dx = 10 at the wall).
+//!
+//! Columns: V(2,2) cycles from zero to 1e-8 (mean and last factor, or "div"
+//! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8;
+//! hierarchy build and in-place refresh; warm 1e-2: the bubbles rise 2 mm
+//! (the next outer iteration), the operator is updated with
+//! `set_face_coefficients`, and the solve starts from the previous solution
+//! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG and
+//! V(2,2), each including its refresh.
+
+mod common;
+
+use common::{best_time, thread_seconds};
+use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
+use solver::linear::cg::Cg;
+use solver::linear::multigrid::{Multigrid, MultigridConfig};
+use solver::linear::{LinearSolver, SolveOptions};
+use solver::operators::DiffusionOperator;
+use solver::{Boundaries, Geometry, Grid};
+
+struct Case {
+    name: String,
+    grid: Grid,
+    bed_height: f64,
+}
+
+fn opts(max_iterations: usize) -> SolveOptions {
+    SolveOptions {
+        rel_tol: 1e-8,
+        abs_tol: 0.0,
+        max_iterations,
+    }
+}
+
+fn cases(sizes: &[usize]) -> Vec<Case> {
+    let mut out = Vec::new();
+    for &n in sizes {
+        out.push(Case {
+            name: format!("square {n}^2"),
+            grid: Grid::uniform(Geometry::Planar, n, n, 0.25, 0.25, Boundaries::column()).unwrap(),
+            bed_height: 0.18,
+        });
+    }
+    for (nx, nz) in [(40, 167), (80, 334)] {
+        out.push(Case {
+            name: format!("column {nx}x{nz}"),
+            grid: Grid::uniform(Geometry::Planar, nx, nz, 0.12, 0.5, Boundaries::column()).unwrap(),
+            bed_height: 0.3,
+        });
+        out.push(Case {
+            name: format!("r-z {nx}x{nz}"),
+            grid: Grid::uniform(
+                Geometry::Axisymmetric,
+                nx,
+                nz,
+                0.06,
+                0.5,
+                Boundaries::axisymmetric_column(),
+            )
+            .unwrap(),
+            bed_height: 0.3,
+        });
+    }
+    out.push(Case {
+        name: "stretched AR10 39x167".into(),
+        grid: Grid::from_faces(
+            Geometry::Planar,
+            Grid::stretched_faces(39, 0.12, 1.1).unwrap(),
+            Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
+            Boundaries::column(),
+        )
+        .unwrap(),
+        bed_height: 0.3,
+    });
+    out
+}
+
+/// Mean and last-cycle factor of the last multigrid solve; None if it diverged.
+fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
+    let h = mg.residual_history();
+    let n = h.len();
+    if n < 2 || !h[n - 1].is_finite() || h[n - 1] > h[0] {
+        return None;
+    }
+    Some((
+        (h[n - 1] / h[0]).powf(1.0 / (n - 1) as f64),
+        h[n - 1] / h[n - 2],
+    ))
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let chosen: Option<Vec<usize>> = args
+        .iter()
+        .position(|a| a == "--sizes")
+        .and_then(|i| args.get(i + 1))
+        .map(|l| l.split(',').filter_map(|v| v.trim().parse().ok()).collect());
+    let sizes = chosen.unwrap_or(if quick {
+        vec![64, 128, 256]
+    } else {
+        vec![64, 128, 256, 512, 1024]
+    });
+    println!("Pressure-correction benchmark: bubbling-bed coefficients, Neumann on all sides but the outlet (top)");
+    println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
+    println!();
+    println!(
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>16}",
+        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "build", "refresh",
+        "warm PCG", "warm V", "cold PCG / V ms"
+    );
+    println!(
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "sweq", "sweq", "it sweq", "it sweq", ""
+    );
+    for case in cases(&sizes) {
+        let g = &case.grid;
+        let cells = g.n_cells();
+        let budget = if cells > 300_000 { 0.5 } else { 0.3 };
+        for contrast in [1e4, 1e6] {
+            let bed = BubblingBed {
+                bed_height: case.bed_height,
+                contrast,
+                ..Default::default()
+            };
+            let op = bed.operator(g).unwrap();
+            let b = mass_imbalance(g, 1);
+            let mut mg = Multigrid::new(MultigridConfig::default());
+            // One sweep: (21 sweeps - 1 sweep) / 20, copies in and out cancel.
+            let mut x = vec![0.0; cells];
+            mg.smooth(&op, &b, &mut x, 1).unwrap();
+            let t1 = best_time(0.2, 3, || mg.smooth(&op, &b, &mut x, 1).unwrap());
+            let t21 = best_time(0.3, 3, || mg.smooth(&op, &b, &mut x, 21).unwrap());
+            let sweep = ((t21 - t1) / 20.0).max(1e-12);
+
+            // Standalone V(2,2) from zero (may diverge at high contrast).
+            let mut x = vec![0.0; cells];
+            let v = mg.solve(&op, &b, &mut x, &opts(60));
+            let v_cell = match (v.as_ref().ok(), factors(&mg)) {
+                (Some(s), Some((mean, last))) => (
+                    format!("{:>6}", s.iterations),
+                    format!("{mean:.3} / {last:.3}"),
+                ),
+                _ => ("   div".into(), "-".into()),
+            };
+            let v_ok = v.is_ok();
+            let t_v = if v_ok {
+                best_time(budget, 2, || {
+                    x.iter_mut().for_each(|v| *v = 0.0);
+                    mg.solve(&op, &b, &mut x, &opts(60)).unwrap();
+                })
+            } else {
+                f64::NAN
+            };
+            // MG-PCG from zero.
+            let mut pcg = Cg::with_multigrid(MultigridConfig::default());
+            let mut xp = vec![0.0; cells];
+            let s = match pcg.solve(&op, &b, &mut xp, &opts(200)) {
+                Ok(s) => s,
+                Err(e) => {
+                    println!("{:>22} {contrast:>8.0e}: MG-PCG failed: {e}", case.name);
+                    continue;
+                }
+            };
+            let t_pcg = best_time(budget, 2, || {
+                xp.iter_mut().for_each(|v| *v = 0.0);
+                pcg.solve(&op, &b, &mut xp, &opts(200)).unwrap();
+            });
+            // Build and refresh of the hierarchy.
+            let t_build = best_time(budget, 2, || mg.setup(&op).unwrap());
+            let mut op_b = op.clone();
+            op_b.mark_modified();
+            mg.update(&op).unwrap();
+            let t_refresh = best_time(budget, 2, || {
+                mg.update(&op_b).unwrap();
+                mg.update(&op).unwrap();
+            }) / 2.0;
+            // Warm 1e-2: bubbles rise 2 mm; start from the old solution.
+            let risen = BubblingBed {
+                rise: 0.002,
+                ..bed.clone()
+            };
+            let (kx0, kz0) = (
+                op.coeff_x().as_slice().to_vec(),
+                op.coeff_z().as_slice().to_vec(),
+            );
+            let (kx1, kz1) = risen.face_coefficients(g).unwrap();
+            let mut op_w: DiffusionOperator = op.clone();
+            let warm = |solver: &mut dyn LinearSolver, op_w: &mut DiffusionOperator| {
+                let (mut best, mut its) = (f64::INFINITY, 0);
+                for _ in 0..5 {
+                    op_w.set_face_coefficients(&kx0, &kz0).unwrap();
+                    let mut xw = xp.clone();
+                    let t0 = thread_seconds();
+                    op_w.set_face_coefficients(&kx1, &kz1).unwrap();
+                    let s = solver.solve_reduction(op_w, &b, &mut xw, 1e-2, &opts(100));
+                    best = best.min(thread_seconds() - t0);
+                    its = s.map(|s| s.iterations).unwrap_or(usize::MAX);
+                }
+                (best, its)
+            };
+            let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
+            let warm_v = if v_ok {
+                let (t, it) = warm(&mut mg, &mut op_w);
+                format!("{it:>2} {:>6.1}", t / sweep)
+            } else {
+                "div".into()
+            };
+            println!(
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>9} | {:>7.2} / {:>6.2}",
+                case.name,
+                contrast,
+                sweep / cells as f64 * 1e9,
+                v_cell.0,
+                v_cell.1,
+                s.iterations,
+                s.convergence_factor(),
+                t_pcg / sweep,
+                t_build / sweep,
+                t_refresh / sweep,
+                it_wp,
+                t_wp / sweep,
+                warm_v,
+                t_pcg * 1e3,
+                t_v * 1e3,
+            );
+        }
+    }
+    println!("(warm columns: iterations and sweq of set_face_coefficients + hierarchy refresh + the 1e-2 solve, best of 5)");
+}
