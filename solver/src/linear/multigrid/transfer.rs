@@ -84,6 +84,10 @@ struct WeightPlans {
     spans: Vec<(usize, f64)>,
     /// Span ranges of the coarse-pair resistances `R(c0 -> c1)`.
     totals: Vec<(usize, usize)>,
+    /// Pair rules whose part is a single span: `(index, face, fraction, total)`.
+    single: Vec<(u32, u32, f64, u32)>,
+    /// Indices of the other rules that are not geometric.
+    general: Vec<u32>,
 }
 
 impl WeightPlans {
@@ -95,6 +99,8 @@ impl WeightPlans {
             rules: Vec::with_capacity(n),
             spans: Vec::new(),
             totals: Vec::new(),
+            single: Vec::new(),
+            general: Vec::new(),
         };
         let mut last_pair = None;
         for (i, w) in interp.iter().enumerate() {
@@ -126,6 +132,16 @@ impl WeightPlans {
                 WeightRule::Geometric
             };
             plans.rules.push(rule);
+        }
+        for (i, rule) in plans.rules.iter().enumerate() {
+            match *rule {
+                WeightRule::Pair { part, total } if part.1 == part.0 + 1 => {
+                    let (j, f) = plans.spans[part.0];
+                    plans.single.push((i as u32, j as u32, f, total as u32));
+                }
+                WeightRule::Geometric => {}
+                _ => plans.general.push(i as u32),
+            }
         }
         plans
     }
@@ -222,8 +238,14 @@ impl Transfer {
                 *t = px.resistance(*range, |j| r[j]);
             }
             let w = &mut self.wx[k * nx..(k + 1) * nx];
-            for (i, (wi, rule)) in w.iter_mut().zip(&px.rules).enumerate() {
-                *wi = match *rule {
+            // Most cells: a pair rule whose part is one span.
+            for &(i, j, f, total) in &px.single {
+                let i = i as usize;
+                w[i] = pair_weights(f * r[j as usize], tot[total as usize], &self.x[i]);
+            }
+            for &i in &px.general {
+                let i = i as usize;
+                w[i] = match px.rules[i] {
                     WeightRule::Pair { part, total } => {
                         pair_weights(px.resistance(part, |j| r[j]), tot[total], &self.x[i])
                     }
