@@ -28,6 +28,13 @@
 //! transmissibility is `k_b A_b / d_b`, as in the assembly); a diagonal term of
 //! the fine operator that is not a face flux (e.g. `V / dt`) is summed over the
 //! merged cells, as for a Galerkin mass term.
+//!
+//! Rebuild for new coefficients: everything that depends only on the grids
+//! (the coarse grids, the series paths with their span fractions in
+//! [`Coarsening`], the interpolation stencils) is made once; new values are
+//! loaded in place ([`Level::load_finest`], [`Level::coarsen_into`]) from the
+//! face resistances `1 / T` that each level keeps, so a refresh divides once
+//! per fine face and otherwise only multiplies and adds.
 
 use crate::boundary::{BoundaryKind, Side};
 use crate::error::SolverError;
@@ -64,6 +71,11 @@ pub(crate) struct Level {
     pub boundary_t: [Vec<f64>; 4],
     /// Diagonal part that is not a face flux (padded), summed onto coarse cells.
     pub extra_diag: Vec<f64>,
+    /// Resistance `1 / T` of x-face `j` (0..=nx, boundary faces included) in
+    /// row `k` at `k * (nx + 1) + j`; infinite where no flux passes.
+    pub rx: Vec<f64>,
+    /// Resistance of z-face `j` (0..=nz) in column `i` at `j * nx + i`.
+    pub rz: Vec<f64>,
     /// Current iterate (solution or correction), padded.
     pub u: Vec<f64>,
     /// Right-hand side, padded.
@@ -92,79 +104,136 @@ impl Level {
     /// The finest level, a copy of the assembled operator.
     pub fn finest(op: &DiffusionOperator) -> Result<Self, SolverError> {
         let g = op.grid();
-        let (nx, nz) = (g.nx(), g.nz());
+        let mut level = Self::empty(g.x_faces().to_vec(), g.z_faces().to_vec());
+        level.load_finest(op)?;
+        Ok(level)
+    }
+
+    /// A level on these faces with all values zero.
+    fn empty(x_faces: Vec<f64>, z_faces: Vec<f64>) -> Self {
+        let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
         let len = Self::padded_len(nx, nz);
-        let mut level = Self {
+        Self {
             nx,
             nz,
-            x_faces: g.x_faces().to_vec(),
-            z_faces: g.z_faces().to_vec(),
+            x_faces,
+            z_faces,
             west: vec![0.0; len],
             south: vec![0.0; len],
             diag: vec![0.0; len],
             inv_diag: vec![0.0; len],
             boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
             extra_diag: vec![0.0; len],
+            rx: vec![0.0; (nx + 1) * nz],
+            rz: vec![0.0; nx * (nz + 1)],
             u: vec![0.0; len],
             f: vec![0.0; len],
-        };
-        // Symmetry is what lets us store two of the four neighbours.
-        for k in 0..nz {
-            for i in 0..nx {
-                let p = k * nx + i;
-                let sym_x = i + 1 >= nx || op.east[p] == op.west[p + 1];
-                let sym_z = k + 1 >= nz || op.north[p] == op.south[p + nx];
-                if !(sym_x && sym_z) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a symmetric operator; cell ({i}, {k}) is not"
-                    )));
-                }
-                let q = level.at(i, k);
-                level.west[q] = op.west[p];
-                level.south[q] = op.south[p];
-                level.diag[q] = op.diag[p];
-            }
         }
+    }
+
+    /// Copies the values of `op` (on this level's grid) into the level, in
+    /// place: stencil, Dirichlet boundary transmissibilities, the non-flux
+    /// diagonal part, `1 / A_PP` and the face resistances.
+    pub fn load_finest(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        let g = op.grid();
+        let (nx, nz) = (self.nx, self.nz);
+        debug_assert!(g.nx() == nx && g.nz() == nz);
         // Dirichlet boundary transmissibilities, exactly as the assembly computes them.
         let kinds = side_kinds(op);
         for k in 0..nz {
             for (s, face) in [(Side::West, 0), (Side::East, nx)] {
-                if kinds[s.index()] == SideKind::Dirichlet {
-                    level.boundary_t[s.index()][k] =
-                        op.coeff_x().at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face);
-                }
+                self.boundary_t[s.index()][k] = if kinds[s.index()] == SideKind::Dirichlet {
+                    op.coeff_x().at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face)
+                } else {
+                    0.0
+                };
             }
         }
         for i in 0..nx {
             for (s, face) in [(Side::South, 0), (Side::North, nz)] {
-                if kinds[s.index()] == SideKind::Dirichlet {
-                    level.boundary_t[s.index()][i] =
-                        op.coeff_z().at(i, face) * g.z_face_area(i) / g.z_face_distance(face);
-                }
-            }
-        }
-        // What remains of the diagonal after the face fluxes is a non-flux term.
-        for k in 0..nz {
-            for i in 0..nx {
-                let q = level.at(i, k);
-                let flux = level.face_sum(i, k);
-                let extra = level.diag[q] - flux;
-                if extra < -1e-10 * level.diag[q].abs().max(flux) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
-                         diagonal {} below its face transmissibilities {flux}",
-                        level.diag[q]
-                    )));
-                }
-                level.extra_diag[q] = if extra.abs() <= 1e-13 * flux {
-                    0.0
+                self.boundary_t[s.index()][i] = if kinds[s.index()] == SideKind::Dirichlet {
+                    op.coeff_z().at(i, face) * g.z_face_area(i) / g.z_face_distance(face)
                 } else {
-                    extra
+                    0.0
                 };
             }
         }
-        level.finish()?;
-        Ok(level)
+        // One pass per row: symmetry (what lets us store two of the four
+        // neighbours), copies, and what remains of the diagonal after the face
+        // fluxes (a non-flux term such as V / dt).
+        let mut asymmetric = false;
+        let mut not_dominant = false;
+        for k in 0..nz {
+            let row = k * nx;
+            let q = self.at(0, k);
+            let (w, e) = (&op.west[row..row + nx], &op.east[row..row + nx]);
+            let (so, no) = (&op.south[row..row + nx], &op.north[row..row + nx]);
+            let d = &op.diag[row..row + nx];
+            for i in 0..nx - 1 {
+                asymmetric |= e[i] != w[i + 1];
+            }
+            if k + 1 < nz {
+                let so_next = &op.south[row + nx..row + 2 * nx];
+                for (n, s) in no.iter().zip(so_next) {
+                    asymmetric |= n != s;
+                }
+            }
+            self.west[q..q + nx].copy_from_slice(w);
+            self.south[q..q + nx].copy_from_slice(so);
+            self.diag[q..q + nx].copy_from_slice(d);
+            let extra = &mut self.extra_diag[q..q + nx];
+            for i in 0..nx {
+                let flux = w[i] + e[i] + so[i] + no[i];
+                let x = d[i] - flux;
+                not_dominant |= x < -1e-10 * d[i].abs().max(flux);
+                extra[i] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+            }
+        }
+        if asymmetric {
+            return Err(SolverError::InvalidValue(
+                "multigrid needs a symmetric operator".into(),
+            ));
+        }
+        // Boundary cells (the pass above left their Dirichlet faces in the
+        // remainder): recompute it with the boundary transmissibilities; all
+        // cells again, with the error message, if one was not dominant.
+        let fix = |level: &mut Self, i: usize, k: usize| -> Result<(), SolverError> {
+            let q = level.at(i, k);
+            let flux = level.face_sum(i, k);
+            let x = level.diag[q] - flux;
+            if x < -1e-10 * level.diag[q].abs().max(flux) {
+                return Err(SolverError::InvalidValue(format!(
+                    "multigrid needs a diagonally dominant operator; cell ({i}, {k}) has \
+                     diagonal {} below its face transmissibilities {flux}",
+                    level.diag[q]
+                )));
+            }
+            level.extra_diag[q] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+            Ok(())
+        };
+        for k in 0..nz {
+            fix(self, 0, k)?;
+            fix(self, nx - 1, k)?;
+        }
+        for i in 0..nx {
+            fix(self, i, 0)?;
+            fix(self, i, nz - 1)?;
+        }
+        if not_dominant {
+            for k in 1..nz.saturating_sub(1) {
+                for i in 1..nx.saturating_sub(1) {
+                    fix(self, i, k)?;
+                }
+            }
+        }
+        self.finish()
+    }
+
+    /// True when the level's operator has no Dirichlet face and no non-flux
+    /// diagonal term: constants are in its kernel (pure Neumann).
+    pub fn is_singular(&self) -> bool {
+        self.boundary_t.iter().all(|b| b.iter().all(|t| *t == 0.0))
+            && self.extra_diag.iter().all(|v| *v == 0.0)
     }
 
     /// Sum of the face transmissibilities of cell `(i, k)`, neighbours plus
@@ -188,27 +257,63 @@ impl Level {
         t
     }
 
-    /// Checks the diagonal and fills `inv_diag`.
+    /// Checks the diagonal, fills `inv_diag` and the face resistances
+    /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
+    /// Row-slice loops without branches, so the divisions vectorise.
     fn finish(&mut self) -> Result<(), SolverError> {
-        for k in 0..self.nz {
-            for i in 0..self.nx {
-                let q = self.at(i, k);
-                let d = self.diag[q];
-                if !(d.is_finite() && d > 0.0) {
-                    return Err(SolverError::InvalidValue(format!(
-                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {}x{} level has {d}",
-                        self.nx, self.nz
-                    )));
+        let (nx, nz) = (self.nx, self.nz);
+        let inv = |t: f64| if t > 0.0 { 1.0 / t } else { f64::INFINITY };
+        let mut bad = false;
+        for k in 0..nz {
+            let q = self.at(0, k);
+            let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
+            for (id, d) in id.iter_mut().zip(d) {
+                bad |= !(d.is_finite() && *d > 0.0);
+                *id = 1.0 / d;
+            }
+            let rx = &mut self.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
+            for (r, t) in rx[1..nx].iter_mut().zip(&self.west[q + 1..q + nx]) {
+                *r = inv(*t);
+            }
+            rx[0] = inv(self.boundary_t[0][k]);
+            rx[nx] = inv(self.boundary_t[1][k]);
+            if k > 0 {
+                let rz = &mut self.rz[k * nx..(k + 1) * nx];
+                for (r, t) in rz.iter_mut().zip(&self.south[q..q + nx]) {
+                    *r = inv(*t);
                 }
-                self.inv_diag[q] = 1.0 / d;
+            }
+        }
+        for i in 0..nx {
+            self.rz[i] = inv(self.boundary_t[2][i]);
+            self.rz[nz * nx + i] = inv(self.boundary_t[3][i]);
+        }
+        if bad {
+            for k in 0..nz {
+                for i in 0..nx {
+                    let d = self.diag[self.at(i, k)];
+                    if !(d.is_finite() && d > 0.0) {
+                        return Err(SolverError::InvalidValue(format!(
+                            "multigrid needs a positive diagonal; cell ({i}, {k}) of a {nx}x{nz} level has {d}"
+                        )));
+                    }
+                }
             }
         }
         Ok(())
     }
 
     /// The next coarser level, or `None` if no direction can be coarsened.
-    #[allow(clippy::needless_range_loop)]
+    #[cfg(test)]
     pub fn coarsen(&self) -> Option<Self> {
+        let (mut c, mut plan) = self.coarse_structure()?;
+        self.coarsen_into(&mut plan, &mut c).ok()?;
+        Some(c)
+    }
+
+    /// The grid of the next coarser level (values zero) and the plan that
+    /// fills it from this one, or `None` if no direction can be coarsened.
+    pub fn coarse_structure(&self) -> Option<(Self, Coarsening)> {
         // Coarsen only the direction of the smaller cells while they are much
         // smaller than in the other direction: point smoothing fails on
         // anisotropic cells, and semi-coarsening restores the aspect ratio.
@@ -223,81 +328,78 @@ impl Level {
                 return None;
             }
         }
-        let x_faces = coarse_faces(&self.x_faces, cx);
-        let z_faces = coarse_faces(&self.z_faces, cz);
-        let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
-        let len = Self::padded_len(nx, nz);
-        let mut c = Self {
-            nx,
-            nz,
-            west: vec![0.0; len],
-            south: vec![0.0; len],
-            diag: vec![0.0; len],
-            inv_diag: vec![0.0; len],
-            boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
-            extra_diag: vec![0.0; len],
-            u: vec![0.0; len],
-            f: vec![0.0; len],
-            x_faces,
-            z_faces,
+        let c = Self::empty(
+            coarse_faces(&self.x_faces, cx),
+            coarse_faces(&self.z_faces, cz),
+        );
+        let plan = Coarsening {
+            cx,
+            cz,
+            path_x: series_paths(&self.x_faces, &c.x_faces),
+            path_z: series_paths(&self.z_faces, &c.z_faces),
+            column_r: vec![0.0; self.nx],
         };
-        let path_x = series_paths(&self.x_faces, &c.x_faces);
-        let path_z = series_paths(&self.z_faces, &c.z_faces);
+        Some((c, plan))
+    }
+
+    /// Fills the coarse level `c` (made by [`Level::coarse_structure`] with
+    /// `plan`) from this level's values, in place.
+    #[allow(clippy::needless_range_loop)]
+    pub fn coarsen_into(&self, plan: &mut Coarsening, c: &mut Self) -> Result<(), SolverError> {
+        let (nx, nz) = (c.nx, c.nz);
+        let (fnx, fnz) = (self.nx, self.nz);
         let fine_x = |i: usize| {
-            if cx {
-                2 * i..(2 * i + 2).min(self.nx)
+            if plan.cx {
+                2 * i..(2 * i + 2).min(fnx)
             } else {
                 i..i + 1
             }
         };
         let fine_z = |k: usize| {
-            if cz {
-                2 * k..(2 * k + 2).min(self.nz)
+            if plan.cz {
+                2 * k..(2 * k + 2).min(fnz)
             } else {
                 k..k + 1
             }
         };
-        // Fine transmissibility of x-face j (0..=nx) in fine row k.
-        let tx = |j: usize, k: usize| -> f64 {
-            if j == 0 {
-                self.boundary_t[0][k]
-            } else if j == self.nx {
-                self.boundary_t[1][k]
-            } else {
-                self.west[self.at(j, k)]
-            }
-        };
-        let tz = |i: usize, j: usize| -> f64 {
-            if j == 0 {
-                self.boundary_t[2][i]
-            } else if j == self.nz {
-                self.boundary_t[3][i]
-            } else {
-                self.south[self.at(i, j)]
-            }
-        };
         // x-faces: series along each fine row, parallel over the merged rows.
         for kc in 0..nz {
-            for jc in 0..=nx {
-                let mut t = 0.0;
-                for k in fine_z(kc) {
-                    t += series(&path_x[jc], |j| tx(j, k));
-                }
-                if jc == 0 {
-                    c.boundary_t[0][kc] = t;
-                } else if jc == nx {
-                    c.boundary_t[1][kc] = t;
-                } else {
-                    let q = c.at(jc, kc);
-                    c.west[q] = t;
+            let q = c.at(0, kc);
+            c.west[q..q + nx].iter_mut().for_each(|t| *t = 0.0);
+            c.boundary_t[0][kc] = 0.0;
+            c.boundary_t[1][kc] = 0.0;
+            for k in fine_z(kc) {
+                let r = &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
+                for jc in 0..=nx {
+                    let t = series(&plan.path_x[jc], |j| r[j]);
+                    if jc == 0 {
+                        c.boundary_t[0][kc] += t;
+                    } else if jc == nx {
+                        c.boundary_t[1][kc] += t;
+                    } else {
+                        c.west[q + jc] += t;
+                    }
                 }
             }
         }
+        // z-faces: the series resistance of every fine column at once, then
+        // parallel over the merged columns.
+        let column_r = &mut plan.column_r;
         for jc in 0..=nz {
+            column_r.iter_mut().for_each(|v| *v = 0.0);
+            for &(j, w) in &plan.path_z[jc] {
+                let row = &self.rz[j * fnx..(j + 1) * fnx];
+                for (v, r) in column_r.iter_mut().zip(row) {
+                    *v += w * r;
+                }
+            }
             for ic in 0..nx {
                 let mut t = 0.0;
                 for i in fine_x(ic) {
-                    t += series(&path_z[jc], |j| tz(i, j));
+                    let r = column_r[i];
+                    if r > 0.0 && r.is_finite() {
+                        t += 1.0 / r;
+                    }
                 }
                 if jc == 0 {
                     c.boundary_t[2][ic] = t;
@@ -322,11 +424,23 @@ impl Level {
                 c.diag[q] = c.face_sum(ic, kc) + extra;
             }
         }
-        // A coarse diagonal can only vanish where every fine one was zero,
-        // which `finish` on the finest level already rejected.
-        c.finish().ok()?;
-        Some(c)
+        // A coarse diagonal vanishes only where a whole block conducts
+        // nothing to its surroundings; the caller then stops coarsening.
+        c.finish()
     }
+}
+
+/// What coarsening one level into the next needs besides the values: which
+/// directions halve, and for every coarse face the fine spans (and their
+/// weights) its series path crosses. Depends only on the grids.
+#[derive(Debug, Clone)]
+pub(crate) struct Coarsening {
+    cx: bool,
+    cz: bool,
+    path_x: Vec<Vec<(usize, f64)>>,
+    path_z: Vec<Vec<(usize, f64)>>,
+    /// Scratch: the series resistance of each fine column along one coarse z-face path.
+    column_r: Vec<f64>,
 }
 
 /// Dirichlet / Neumann per side (west, east, south, north); an axis carries no flux.
@@ -386,17 +500,15 @@ fn series_paths(fine: &[f64], coarse: &[f64]) -> Vec<Vec<(usize, f64)>> {
         .collect()
 }
 
-/// Series transmissibility of a path: `1 / sum_j w_j / T_j` (zero if any span conducts nothing).
-fn series(path: &[(usize, f64)], t: impl Fn(usize) -> f64) -> f64 {
+/// Series transmissibility of a path: `1 / sum_j w_j R_j` with `R_j = 1 / T_j`
+/// the span resistances (zero if any span conducts nothing).
+#[inline]
+fn series(path: &[(usize, f64)], r: impl Fn(usize) -> f64) -> f64 {
     let mut resistance = 0.0;
     for &(j, w) in path {
-        let tj = t(j);
-        if tj <= 0.0 {
-            return 0.0;
-        }
-        resistance += w / tj;
+        resistance += w * r(j);
     }
-    if resistance > 0.0 {
+    if resistance > 0.0 && resistance.is_finite() {
         1.0 / resistance
     } else {
         0.0
