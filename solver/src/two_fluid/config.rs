@@ -69,10 +69,12 @@ pub struct OuterIteration {
     /// Most outer iterations per step before the step is rejected (default 12).
     pub max_iterations: usize,
     /// Convergence tolerance: the largest change of a volume fraction and the
-    /// largest mixture volume imbalance (as a volume fraction per step) [-] (default 1e-5).
+    /// largest mixture volume imbalance (as a volume fraction per step) [-] (default 1e-3).
     pub tolerance: f64,
     /// Convergence tolerance of the granular temperature: largest change in an
-    /// outer iteration relative to the largest Theta [-] (default 1e-4).
+    /// outer iteration relative to the largest Theta where the phase is
+    /// present [-] (default 2e-2: Theta is a secondary variable, and its
+    /// convergence does not affect mass conservation).
     pub theta_tolerance: f64,
     /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
     pub momentum_sweeps: usize,
@@ -87,8 +89,8 @@ impl Default for OuterIteration {
     fn default() -> Self {
         Self {
             max_iterations: 12,
-            tolerance: 1e-5,
-            theta_tolerance: 1e-4,
+            tolerance: 1e-3,
+            theta_tolerance: 2e-2,
             momentum_sweeps: 2,
             pressure_relaxation: 1.0,
             pressure_tolerance: 1e-3,

@@ -164,6 +164,9 @@ pub struct TwoFluidModel {
     balance: Vec<MassBalance>,
     last: StepReport,
     timings: Timings,
+    /// Print outer-iteration and rejection traces to stderr (environment
+    /// variable TRIBOBED_CFD_TRACE set when the model was built).
+    trace: bool,
 }
 
 impl TwoFluidModel {
@@ -291,6 +294,7 @@ impl TwoFluidModel {
             balance: vec![MassBalance::default(); n_s],
             last: StepReport::default(),
             timings: Timings::default(),
+            trace: std::env::var_os("TRIBOBED_CFD_TRACE").is_some(),
             old: state.clone(),
             state,
             mesh,
@@ -502,7 +506,7 @@ impl TwoFluidModel {
                     return Ok(report);
                 }
                 Err(Failure(why)) => {
-                    if std::env::var("TF_DEBUG_REJECT").is_ok() {
+                    if self.trace {
                         eprintln!("reject t {:.4} dt {dt:.3e}: {why}", self.time);
                     }
                     self.state.copy_from(&self.old);
@@ -709,7 +713,7 @@ impl TwoFluidModel {
             report.outer_iterations = it + 1;
             report.alpha_change = alpha_change;
             report.limited_cells = limited;
-            if std::env::var("TF_DEBUG").is_ok() {
+            if self.trace {
                 eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} dtheta {theta_change:.2e}");
             }
             if it >= 1 && alpha_change < outer.tolerance && imbalance < outer.tolerance && theta_change < outer.theta_tolerance {

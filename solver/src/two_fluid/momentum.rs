@@ -69,7 +69,10 @@ impl FaceSystem {
         }
     }
 
-    /// Computes `dhat` from the diagonals, drag and pressure coefficients.
+    /// Computes `dhat` from the diagonals, drag and pressure coefficients, in
+    /// the SIMPLEC form: the neighbours' corrections are taken equal to the
+    /// face's own, so the diagonal is a_P - sum a_nb (transient, drag, wall
+    /// and hoop terms), which needs no pressure under-relaxation.
     pub fn update_dhat(&mut self) {
         let n_p = self.ap.len();
         let mut a = [0.0; MAX_PHASES];
@@ -84,7 +87,8 @@ impl FaceSystem {
                 continue;
             }
             for k in 0..n_p {
-                a[k] = self.ap[k][f];
+                let nb = self.aw[k][f] + self.ae[k][f] + self.a_s[k][f] + self.an[k][f];
+                a[k] = (self.ap[k][f] - nb).max(1e-12 * self.ap[k][f]);
                 r[k] = self.pcoef[k][f];
             }
             for s in 0..n_p - 1 {

@@ -47,6 +47,9 @@ pub struct PressureCorrection {
     coeff_x: Vec<f64>,
     coeff_z: Vec<f64>,
     rhs: Vec<f64>,
+    /// The operator, re-assembled in place each outer iteration (the
+    /// multigrid hierarchy is refreshed in place, not rebuilt).
+    operator: Option<DiffusionOperator>,
     /// The latest correction p' [Pa].
     pub correction: Vec<f64>,
     solver: Box<dyn LinearSolver>,
@@ -64,6 +67,7 @@ impl PressureCorrection {
             coeff_x: vec![0.0; mesh.n_xfaces()],
             coeff_z: vec![0.0; mesh.n_zfaces()],
             rhs: vec![0.0; mesh.n_cells()],
+            operator: None,
             correction: vec![0.0; mesh.n_cells()],
             solver,
         }
@@ -110,18 +114,24 @@ impl PressureCorrection {
             let mean = self.rhs.iter().sum::<f64>() / self.rhs.len() as f64;
             self.rhs.iter_mut().for_each(|r| *r -= mean);
         }
-        let op = DiffusionOperator::assemble(
-            &self.grid,
-            Field::from_vec(&self.grid, Location::FaceX, self.coeff_x.clone())?,
-            Field::from_vec(&self.grid, Location::FaceZ, self.coeff_z.clone())?,
-            self.bc.clone(),
-        )?;
+        let op = match &mut self.operator {
+            Some(op) => {
+                op.set_face_coefficients(&self.coeff_x, &self.coeff_z)?;
+                op
+            }
+            slot => slot.insert(DiffusionOperator::assemble(
+                &self.grid,
+                Field::from_vec(&self.grid, Location::FaceX, self.coeff_x.clone())?,
+                Field::from_vec(&self.grid, Location::FaceZ, self.coeff_z.clone())?,
+                self.bc.clone(),
+            )?),
+        };
         self.correction.iter_mut().for_each(|v| *v = 0.0);
         let opts = SolveOptions {
             rel_tol: tolerance,
             abs_tol: 1e-300,
             max_iterations: 100,
         };
-        self.solver.solve(&op, &self.rhs, &mut self.correction, &opts)
+        self.solver.solve(op, &self.rhs, &mut self.correction, &opts)
     }
 }
