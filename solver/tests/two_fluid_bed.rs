@@ -1,0 +1,138 @@
+//! Short bubbling-bed runs through the full two-fluid step: solids mass
+//! conserved to round-off (outflow from the face fluxes, nothing clipped),
+//! volume fractions bounded every step, the gas volume balance below the
+//! outer-iteration tolerance; three solid phases in one bed; a zero-gravity
+//! closed box of three phases stays at rest.
+
+use solver::two_fluid::{InitialState, Inlet, SolidPhase, TwoFluidConfig, TwoFluidModel};
+use solver::{Boundaries, Geometry, Grid};
+
+/// Scene A's bed on a coarse planar grid with a 3x off-centre jet over 10 %
+/// of the distributor (cases.md trigger).
+fn jet_bed(geometry: Geometry, nx: usize, nz: usize) -> TwoFluidModel {
+    let bounds = match geometry {
+        Geometry::Planar => Boundaries::column(),
+        Geometry::Axisymmetric => Boundaries::axisymmetric_column(),
+    };
+    let lx = if geometry == Geometry::Planar { 0.1 } else { 0.05 };
+    let grid = Grid::uniform(geometry, nx, nz, lx, 0.5, bounds).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    let mut profile = vec![1.0; nx];
+    let jet = (nx / 10).max(1);
+    for p in profile.iter_mut().take(jet + nx / 4).skip(nx / 4) {
+        *p = 3.0;
+    }
+    cfg.inlet = Some(Inlet {
+        superficial_velocity: 0.1417,
+        profile: Some(profile),
+    });
+    let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    TwoFluidModel::new(grid, cfg, init).unwrap()
+}
+
+fn check_run(model: &mut TwoFluidModel, t_end: f64) {
+    let alpha_max = model.config().alpha_max;
+    let tol = model.config().outer.tolerance;
+    let mut worst_mixture: f64 = 0.0;
+    while model.time() < t_end {
+        let rep = model.step(t_end - model.time()).unwrap();
+        worst_mixture = worst_mixture.max(rep.mixture_residual);
+        assert!(rep.mixture_residual < tol, "gas volume balance {:e} above tolerance", rep.mixture_residual);
+        let st = model.state();
+        for c in 0..st.pressure.len() {
+            let sum: f64 = (1..st.n_phases()).map(|k| st.alpha[k][c]).sum();
+            assert!(sum < alpha_max && st.alpha.iter().skip(1).all(|a| a[c] >= 0.0), "bounds broken in cell {c}");
+        }
+    }
+    let (steps, rejected) = model.step_counts();
+    for s in 0..model.config().n_solids() {
+        let mb = model.mass_balance(s);
+        let per_second = mb.relative_error() / model.time();
+        println!(
+            "phase {s}: M0 {:.6e} kg, dM {:.3e}, outflow {:.3e}, |dM + out|/M0 per s {per_second:.2e}; {steps} steps, {rejected} rejected, worst mixture residual {worst_mixture:.2e}",
+            mb.initial,
+            mb.current - mb.initial,
+            mb.outflow
+        );
+        assert!(per_second <= 1e-10, "solids mass not conserved: {per_second:e} per simulated second");
+    }
+}
+
+#[test]
+fn planar_jet_bed_conserves_mass_and_stays_bounded() {
+    let mut model = jet_bed(Geometry::Planar, 20, 84);
+    check_run(&mut model, 0.4);
+    // The bed is supported: the pressure drop is close to W/A (2498 Pa) once fluidized.
+    let dp = model.pressure_drop();
+    println!("planar bed dP {dp:.1} Pa, bed height {:.4} m", model.bed_height());
+    assert!((dp - 2498.0).abs() < 0.15 * 2498.0, "dP {dp}");
+}
+
+#[test]
+fn axisymmetric_jet_bed_conserves_mass_and_stays_bounded() {
+    let mut model = jet_bed(Geometry::Axisymmetric, 10, 84);
+    check_run(&mut model, 0.3);
+}
+
+/// Scene E's three solid phases (rho 843), on a coarse grid.
+fn three_phases() -> Vec<SolidPhase> {
+    [("dropped", 712.3e-6), ("wall", 364.4e-6), ("fines", 69.2e-6)]
+        .iter()
+        .map(|(n, d)| SolidPhase {
+            name: n.to_string(),
+            density: 843.0,
+            diameter: *d,
+            restitution: 0.9,
+        })
+        .collect()
+}
+
+#[test]
+fn three_solid_phases_in_one_bed() {
+    let grid = Grid::uniform(Geometry::Planar, 12, 60, 0.086, 0.5, Boundaries::column()).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.gas.density = 4.93;
+    cfg.solids = three_phases();
+    cfg.inlet = Some(Inlet {
+        superficial_velocity: 0.1965,
+        profile: None,
+    });
+    let init = InitialState::layered(&grid, &[0.6158 * 0.8, 0.0137, 0.00039], 0.2, 1e-4);
+    let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+    check_run(&mut model, 0.2);
+}
+
+#[test]
+fn zero_gravity_closed_box_stays_at_rest() {
+    let grid = Grid::uniform(Geometry::Planar, 16, 16, 0.4, 0.4, Boundaries::closed_box()).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.gravity = 0.0;
+    cfg.inlet = None;
+    cfg.gas.density = 22.1;
+    cfg.gas.viscosity = 1.427e-5;
+    cfg.solids = [523e-6, 1176e-6, 1751e-6]
+        .iter()
+        .map(|d| SolidPhase {
+            name: format!("d{d}"),
+            density: 843.0,
+            diameter: *d,
+            restitution: 0.9,
+        })
+        .collect();
+    let init = InitialState::layered(&cfg_grid(), &[0.00453, 0.1943, 0.31], 1.0, 1e-4);
+    let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+    model.advance_to(0.5).unwrap();
+    let st = model.state();
+    for k in 0..st.n_phases() {
+        let umax = st.u[k].iter().chain(&st.w[k]).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(umax < 1e-9, "phase {k} moves: {umax:e} m/s");
+        if k > 0 {
+            let a0 = st.alpha[k][0];
+            assert!(st.alpha[k].iter().all(|a| (a - a0).abs() < 1e-12), "phase {k} not uniform");
+        }
+    }
+}
+
+fn cfg_grid() -> Grid {
+    Grid::uniform(Geometry::Planar, 16, 16, 0.4, 0.4, Boundaries::closed_box()).unwrap()
+}
