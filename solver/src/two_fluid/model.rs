@@ -376,6 +376,25 @@ impl TwoFluidModel {
         (&self.vol_x[k], &self.vol_z[k])
     }
 
+    /// Changes the superficial gas velocity U0 of the inlet [m/s] (the
+    /// profile, if any, scales with it), e.g. for a velocity sweep.
+    pub fn set_superficial_velocity(&mut self, u0: f64) -> Result<(), TwoFluidError> {
+        if !(u0.is_finite() && u0 >= 0.0) {
+            return Err(TwoFluidError::input("inlet.superficial_velocity", format!("must be finite and >= 0, got {u0}")));
+        }
+        let inlet = self
+            .cfg
+            .inlet
+            .as_mut()
+            .ok_or_else(|| TwoFluidError::input("inlet", "this model has no inlet"))?;
+        inlet.superficial_velocity = u0;
+        for (i, v) in self.inlet_superficial.iter_mut().enumerate() {
+            let profile = inlet.profile.as_ref().map(|p| p[i]).unwrap_or(1.0);
+            *v = u0 * profile;
+        }
+        Ok(())
+    }
+
     /// A copy of the model's evolving state.
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
