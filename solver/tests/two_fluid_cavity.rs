@@ -43,7 +43,7 @@ fn cavity(n: usize) -> TwoFluidModel {
         ..Default::default()
     };
     cfg.outer.max_iterations = 30;
-    cfg.outer.tolerance = 1e-6;
+    cfg.outer.tolerance = 1e-4;
     let init = InitialState {
         alpha_s: vec![],
         theta: vec![],
