@@ -29,6 +29,15 @@ fn main() {
     if let Some(v) = env("PTOL") {
         cfg.outer.pressure_tolerance = v;
     }
+    if let Some(v) = env("MUMAX") {
+        cfg.frictional_viscosity.max_viscosity = v;
+    }
+    if std::env::var("SMOOTH").is_ok() {
+        cfg.drag = solver::two_fluid::DragLaw::SmoothBlend;
+    }
+    if std::env::var("FRICTION_NONE").is_ok() {
+        cfg.friction = solver::two_fluid::FrictionModel::None;
+    }
     if let Some(v) = env("CO") {
         cfg.time_step.courant_target = v;
     }

@@ -8,8 +8,12 @@ pub enum DragLaw {
     /// (discontinuous at a_g = 0.7, as specified).
     #[default]
     WenYuErgun,
-    /// Wen-Yu alone at every voidage (a check; overpredicts drag in packed beds less).
+    /// Wen-Yu alone at every voidage (a check).
     WenYu,
+    /// The same two laws joined smoothly (Huilin & Gidaspow 2003):
+    /// phi = 1/2 + arctan(262.5 (a_s - 0.2)) / pi, Cd|dU| = (1 - phi) WY + phi min-form Ergun,
+    /// an option for when the discontinuous switch stalls the outer iterations.
+    SmoothBlend,
 }
 
 /// |U_g - U_s| Cd [m/s] with the Re of Cd cancelled against |dU|.
@@ -36,10 +40,14 @@ pub fn slip_times_drag_coefficient(
     } else {
         0.44 * slip * voidage
     };
-    if law == DragLaw::WenYu || alpha_g >= 0.7 {
+    if law == DragLaw::WenYu || (law == DragLaw::WenYuErgun && alpha_g >= 0.7) {
         return wen_yu;
     }
     let ergun = 200.0 * (1.0 - alpha_g) * per_re + 7.0 / 3.0 * slip;
+    if law == DragLaw::SmoothBlend {
+        let phi = 0.5 + (262.5 * (1.0 - alpha_g - 0.2)).atan() / std::f64::consts::PI;
+        return (1.0 - phi) * wen_yu + phi * ergun;
+    }
     wen_yu.min(ergun)
 }
 

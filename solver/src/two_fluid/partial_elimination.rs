@@ -21,6 +21,15 @@ pub const MAX_PHASES: usize = 9;
 #[inline]
 pub fn solve_coupled(a: &[f64], b: &[f64], r: &[f64], u: &mut [f64]) {
     let n_s = b.len();
+    if n_s == 1 {
+        // Gas + one solid: Cramer's rule on the 2 x 2 system.
+        let (ag, as_, k) = (a[0] + b[0], a[1] + b[0], b[0]);
+        // det = (a_g + K)(a_s + K) - K^2, written without the cancellation.
+        let det = a[0] * a[1] + k * (a[0] + a[1]);
+        u[0] = (r[0] * as_ + k * r[1]) / det;
+        u[1] = (ag * r[1] + k * r[0]) / det;
+        return;
+    }
     let mut a_gas = a[0];
     let mut r_gas = r[0];
     for s in 0..n_s {

@@ -134,7 +134,18 @@ pub fn solve_solid_continuity(
         }
     }
     correction.iter_mut().for_each(|v| *v = 0.0);
-    let (iterations, _) = system.solve_cg(correction, 1e-10, 2000);
+    // The correction only sets the solids-pressure part of the fluxes (the
+    // update itself is conservative whatever its accuracy), so a relative
+    // residual of 1e-8 is ample; without any coupling it is a diagonal solve.
+    let coupled = system.east.iter().chain(&system.north).any(|g| *g > 0.0);
+    let iterations = if coupled {
+        system.solve_cg(correction, 1e-8, 2000).0
+    } else {
+        for (x, (r, d)) in correction.iter_mut().zip(system.rhs.iter().zip(&system.diag)) {
+            *x = r / d;
+        }
+        0
+    };
     // Final fluxes and consistent velocity corrections.
     for k in 0..nz {
         for i in 1..nx {
