@@ -29,6 +29,11 @@ fn main() {
     if let Some(v) = env("PTOL") {
         cfg.outer.pressure_tolerance = v;
     }
+    match std::env::var("BACKEND").as_deref() {
+        Ok("mgcg") => cfg.pressure_backend = solver::linear::Backend::MultigridCg,
+        Ok("direct") => cfg.pressure_backend = solver::linear::Backend::Direct,
+        _ => {}
+    }
     if let Some(v) = env("MUMAX") {
         cfg.frictional_viscosity.max_viscosity = v;
     }

@@ -7,6 +7,9 @@
 //!   operators, hierarchy refresh after a coefficient change, warm-started
 //!   1e-2 reduction solves (solver/benches/pressure_correction.rs;
 //!   `--quick` stops the square grids at 256^2).
+//! - `cfd`: the two-fluid unit alone on scene A's bed (solver/benches/cfd.rs):
+//!   CPU-s per simulated second, cell-updates per CPU-second, dt/Courant,
+//!   outer iterations, regime and breakdown; `--quick`, `--reference` (Courant 0.1 check).
 //! - `coupling`: FMU-backend vs native-backend run time of the same coupled
 //!   scene (orchestrator/benches/coupling.rs, criterion); builds the FMUs first
 //!   so they come from the same tree as the native units.
@@ -22,6 +25,10 @@ const BENCHES: &[(&str, &str)] = &[
     (
         "pressure",
         "multigrid on bubbling-bed pressure-correction operators: factors, refresh, warm 1e-2 solves",
+    ),
+    (
+        "cfd",
+        "the two-fluid unit alone on scene A's bed: CPU-s per simulated second, cell-updates/CPU-s, breakdown",
     ),
     (
         "coupling",
@@ -45,6 +52,11 @@ pub fn bench(args: &[String]) -> Result<()> {
         "poisson" => run_cmd(
             cargo()
                 .args(["bench", "-p", "solver", "--bench", "poisson", "--"])
+                .args(rest),
+        ),
+        "cfd" => run_cmd(
+            cargo()
+                .args(["bench", "-p", "solver", "--bench", "cfd", "--"])
                 .args(rest),
         ),
         "pressure" => run_cmd(

@@ -119,7 +119,9 @@ pub struct TwoFluidConfig {
     pub lid_velocity: f64,
     pub time_step: TimeStepPolicy,
     pub outer: OuterIteration,
-    /// Linear solver of the pressure correction (default multigrid).
+    /// Linear solver of the pressure correction (default multigrid-preconditioned
+    /// CG: plain V-cycles can stall on bubbling-bed coefficient contrasts, see
+    /// solver/src/linear docs).
     pub pressure_backend: Backend,
 }
 
@@ -143,7 +145,7 @@ impl TwoFluidConfig {
             lid_velocity: 0.0,
             time_step: TimeStepPolicy::default(),
             outer: OuterIteration::default(),
-            pressure_backend: Backend::Multigrid,
+            pressure_backend: Backend::MultigridCg,
         }
     }
 

@@ -49,6 +49,25 @@ impl InitialState {
     }
 }
 
+impl InitialState {
+    /// Multiplies every solids fraction by (1 + amplitude u), u uniform in
+    /// [-1, 1] from a seeded xorshift generator (scene A's "+-1 % noise"
+    /// trigger: amplitude 0.01), so a run is reproducible from its seed.
+    pub fn with_noise(mut self, seed: u64, amplitude: f64) -> Self {
+        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        for field in &mut self.alpha_s {
+            for a in field.iter_mut() {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                let u = (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+                *a *= 1.0 + amplitude * u;
+            }
+        }
+        self
+    }
+}
+
 /// What one accepted step did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepReport {

@@ -1,0 +1,197 @@
+//! `cargo xtask bench cfd`: the native two-fluid unit alone on scene A's bed
+//! (planar, MGB, U0 = 0.1417 m/s), one thread, no output writing.
+//!
+//! CPU-seconds are user + system time of the process (from /proc/self/stat)
+//! over simulated t in [t0, t1], median of `--runs` runs, for each mesh and
+//! trigger row: +-1 % seeded noise on the initial a_s, and a steady 3x inlet
+//! jet over 10 % of the distributor (cases.md). Each row prints CPU-s per
+//! simulated second, cell-updates per CPU-second (one cell through one
+//! accepted step), dt and Courant statistics, outer iterations per step,
+//! rejected steps, bytes per cell, the regime (a_s variance in the bed,
+//! bubble count, dP std) and the breakdown of the step. With `--reference`
+//! a run at Courant 0.1 on the same mesh is made and the row is marked valid
+//! only if its mean bed height agrees within 2 % and its dP std within 20 %.
+//!
+//! Options: --quick (t in [1, 2] s, meshes 20x84, 40x167), --t0 S --t1 S,
+//! --runs N, --meshes 20x84,40x167,80x334, --reference.
+
+use solver::two_fluid::{BatchMeans, InitialState, Inlet, TwoFluidConfig, TwoFluidModel};
+use solver::{Boundaries, Geometry, Grid};
+
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the ")" of the command name: utime is field 14, stime 15.
+    let rest = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Trigger {
+    Noise,
+    Jet3,
+}
+
+struct Row {
+    cpu_per_sim: f64,
+    updates_per_cpu: f64,
+    dt_mean: f64,
+    dt_min: f64,
+    courant_mean: f64,
+    outer_per_step: f64,
+    rejected: usize,
+    height: f64,
+    dp_mean: f64,
+    dp_std: f64,
+    variance: f64,
+    bubbles: f64,
+    breakdown: [f64; 5],
+}
+
+fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64) -> TwoFluidModel {
+    let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column()).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.time_step.courant_target = courant;
+    let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    match trigger {
+        Trigger::Noise => init = init.with_noise(1, 0.01),
+        Trigger::Jet3 => {
+            let mut p = vec![1.0; nx];
+            let w = (nx / 10).max(1);
+            for v in p.iter_mut().skip(nx / 4).take(w) {
+                *v = 3.0;
+            }
+            cfg.inlet = Some(Inlet {
+                superficial_velocity: 0.1417,
+                profile: Some(p),
+            });
+        }
+    }
+    TwoFluidModel::new(grid, cfg, init).unwrap()
+}
+
+fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, t0: f64, t1: f64) -> Row {
+    let mut m = model(nx, nz, trigger, courant);
+    m.advance_to(t0).expect("spin-up failed");
+    let (steps0, rej0) = m.step_counts();
+    let tim0 = m.timings();
+    let c0 = cpu_seconds();
+    let (mut dts, mut cos, mut outer) = (Vec::new(), Vec::new(), 0usize);
+    let (mut dp, mut var, mut bub, mut prof) = (BatchMeans::default(), BatchMeans::default(), BatchMeans::default(), vec![0.0; nz]);
+    while m.time() < t1 {
+        let r = m.step(t1 - m.time()).expect("step failed");
+        dts.push(r.dt);
+        cos.push(r.courant);
+        outer += r.outer_iterations;
+        dp.push(m.pressure_drop(), r.dt);
+        let (v, b) = m.regime();
+        var.push(v, r.dt);
+        bub.push(b as f64, r.dt);
+        for (p, a) in prof.iter_mut().zip(m.solids_profile()) {
+            *p += a * r.dt;
+        }
+    }
+    let cpu = cpu_seconds() - c0;
+    let (steps1, rej1) = m.step_counts();
+    let steps = steps1 - steps0;
+    let tim = m.timings();
+    let span = t1 - t0;
+    for p in prof.iter_mut() {
+        *p /= span;
+    }
+    Row {
+        cpu_per_sim: cpu / span,
+        updates_per_cpu: (steps * nx * nz) as f64 / cpu.max(1e-9),
+        dt_mean: span / steps as f64,
+        dt_min: dts.iter().cloned().fold(f64::INFINITY, f64::min),
+        courant_mean: cos.iter().sum::<f64>() / cos.len() as f64,
+        outer_per_step: outer as f64 / steps as f64,
+        rejected: rej1 - rej0,
+        height: m.bed_height_of(&prof),
+        dp_mean: dp.mean(),
+        dp_std: dp.std_dev(),
+        variance: var.mean(),
+        bubbles: bub.mean(),
+        breakdown: [
+            tim.closures - tim0.closures,
+            tim.momentum - tim0.momentum,
+            tim.pressure - tim0.pressure,
+            tim.volume_fraction - tim0.volume_fraction,
+            tim.granular_temperature - tim0.granular_temperature,
+        ],
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let get = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
+    let quick = args.iter().any(|a| a == "--quick");
+    let reference = args.iter().any(|a| a == "--reference");
+    let t0: f64 = get("--t0").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1.0 } else { 5.0 });
+    let t1: f64 = get("--t1").map(|v| v.parse().unwrap()).unwrap_or(if quick { 2.0 } else { 15.0 });
+    let runs: usize = get("--runs").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1 } else { 3 });
+    let meshes: Vec<(usize, usize)> = get("--meshes")
+        .unwrap_or_else(|| if quick { "20x84,40x167".into() } else { "20x84,40x167,80x334".into() })
+        .split(',')
+        .map(|m| {
+            let (a, b) = m.split_once('x').expect("mesh as NXxNZ");
+            (a.parse().unwrap(), b.parse().unwrap())
+        })
+        .collect();
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread");
+    println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
+    println!(
+        "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
+        "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "outer", "rej", "H [m]", "dP [Pa]", "dP std", "var a_s", "bub", "B/cell"
+    );
+    for &(nx, nz) in &meshes {
+        for trigger in [Trigger::Noise, Trigger::Jet3] {
+            let mut rows: Vec<Row> = (0..runs).map(|_| run(nx, nz, trigger, 0.5, t0, t1)).collect();
+            rows.sort_by(|a, b| a.cpu_per_sim.partial_cmp(&b.cpu_per_sim).unwrap());
+            let r = &rows[rows.len() / 2];
+            let valid = if reference {
+                let rf = run(nx, nz, trigger, 0.1, t0, t1);
+                let ok = (r.height - rf.height).abs() <= 0.02 * rf.height && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
+                format!("{} (Co 0.1: H {:.4}, dP std {:.1})", if ok { "yes" } else { "NO" }, rf.height, rf.dp_std)
+            } else {
+                "not checked (--reference)".into()
+            };
+            let total: f64 = r.breakdown.iter().sum::<f64>().max(1e-12);
+            // State + old state + closures + face systems, per cell (8 bytes each).
+            let bytes = bytes_per_cell(nx, nz);
+            println!(
+                "{:>8} {:>6} | {:>8.2} {:>10.3e} | {:>8.2e} {:>8.2e} {:>5.2} {:>6.2} {:>4} | {:>6.4} {:>7.1} {:>6.1} {:>8.2e} {:>5.2} | {:>5} | {:>4.0} {:>4.0} {:>4.0} {:>4.0} {:>4.0} | {valid}",
+                format!("{nx}x{nz}"),
+                if trigger == Trigger::Noise { "noise" } else { "jet3x" },
+                r.cpu_per_sim,
+                r.updates_per_cpu,
+                r.dt_mean,
+                r.dt_min,
+                r.courant_mean,
+                r.outer_per_step,
+                r.rejected,
+                r.height,
+                r.dp_mean,
+                r.dp_std,
+                r.variance,
+                r.bubbles,
+                bytes,
+                100.0 * r.breakdown[0] / total,
+                100.0 * r.breakdown[1] / total,
+                100.0 * r.breakdown[2] / total,
+                100.0 * r.breakdown[3] / total,
+                100.0 * r.breakdown[4] / total,
+            );
+        }
+    }
+}
+
+/// Resident field storage of the model per cell [bytes], from its array
+/// counts for one solid phase (cells and faces counted as cells).
+fn bytes_per_cell(_nx: usize, _nz: usize) -> usize {
+    // state (alpha 2, u 2, w 2, p 1, theta 1) x2 (old), closures ~20,
+    // face systems 2 x (9 x 2 + 1), fluxes 12, solver workspace ~20.
+    let doubles = 8 * 2 + 20 + 2 * 19 + 12 + 20;
+    doubles * 8
+}
