@@ -26,6 +26,9 @@ fn main() {
     if let Some(v) = env("SWEEPS") {
         cfg.outer.momentum_sweeps = v as usize;
     }
+    if let Some(v) = env("NCORR") {
+        cfg.outer.pressure_correctors = v as usize;
+    }
     if let Some(v) = env("PTOL") {
         cfg.outer.pressure_tolerance = v;
     }

@@ -78,6 +78,10 @@ pub struct OuterIteration {
     pub theta_tolerance: f64,
     /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
     pub momentum_sweeps: usize,
+    /// Pressure corrections per outer iteration, each after fresh momentum
+    /// sweeps with the same coefficients (PISO-like; default 1: on scene A a
+    /// second corrector cut the outer iterations by only 4 %).
+    pub pressure_correctors: usize,
     /// Under-relaxation of the pressure correction (default 1: the
     /// transient term keeps the correction well scaled at Courant <= 1).
     pub pressure_relaxation: f64,
@@ -92,6 +96,7 @@ impl Default for OuterIteration {
             tolerance: 1e-3,
             theta_tolerance: 2e-2,
             momentum_sweeps: 2,
+            pressure_correctors: 1,
             pressure_relaxation: 1.0,
             pressure_tolerance: 1e-3,
         }
@@ -258,9 +263,9 @@ impl TwoFluidConfig {
             ));
         }
         let o = &self.outer;
-        if o.max_iterations == 0 || o.momentum_sweeps == 0 {
+        if o.max_iterations == 0 || o.momentum_sweeps == 0 || o.pressure_correctors == 0 {
             return Err(TwoFluidError::input(
-                "outer.max_iterations / outer.momentum_sweeps",
+                "outer.max_iterations / outer.momentum_sweeps / outer.pressure_correctors",
                 "must be at least 1",
             ));
         }

@@ -654,37 +654,48 @@ impl TwoFluidModel {
                 assemble_x(&inp, &self.state, &mut self.sys_x);
                 assemble_z(&inp, &self.state, &mut self.sys_z);
             }
-            for _ in 0..outer.momentum_sweeps {
-                sweep_x(&self.mesh, &self.sys_x, &self.state.pressure, &mut self.state.u);
-                sweep_z(&self.mesh, &self.sys_z, &self.state.pressure, &mut self.state.w);
-            }
             self.sys_x.update_dhat();
             self.sys_z.update_dhat();
-            // Mixture volume balance of the predicted velocities.
-            self.update_fluxes();
-            net_outflow(&self.mesh, &self.vol_x, &self.vol_z, &mut self.net);
-            let imbalance = self
-                .net
-                .iter()
-                .zip(&self.mesh.volume)
-                .map(|(n, v)| (n * dt / v).abs())
-                .fold(0.0, f64::max);
-            report.mixture_residual = imbalance;
             let t2 = Instant::now();
             self.timings.momentum += (t2 - t1).as_secs_f64();
-            self.pressure
-                .solve(
-                    &self.mesh,
-                    &self.net,
-                    &self.alpha_face_x,
-                    &self.alpha_face_z,
-                    &self.sys_x,
-                    &self.sys_z,
-                    outer.pressure_tolerance,
-                )
-                .map_err(|e| Failure(format!("pressure correction: {e}")))?;
-            self.apply_pressure_correction(outer.pressure_relaxation);
+            let mut imbalance = 0.0;
+            // Momentum sweeps and pressure corrections, PISO-like: later
+            // correctors re-sweep the momentum equations with the same
+            // coefficients before correcting again (cheaper than another
+            // outer iteration: no closures, continuity or Theta).
+            for corrector in 0..outer.pressure_correctors {
+                for _ in 0..outer.momentum_sweeps {
+                    sweep_x(&self.mesh, &self.sys_x, &self.state.pressure, &mut self.state.u);
+                    sweep_z(&self.mesh, &self.sys_z, &self.state.pressure, &mut self.state.w);
+                }
+                // Mixture volume balance of the predicted velocities.
+                self.update_fluxes();
+                net_outflow(&self.mesh, &self.vol_x, &self.vol_z, &mut self.net);
+                let imbalance_now = self
+                    .net
+                    .iter()
+                    .zip(&self.mesh.volume)
+                    .map(|(n, v)| (n * dt / v).abs())
+                    .fold(0.0, f64::max);
+                if corrector == 0 {
+                    imbalance = imbalance_now;
+                    report.mixture_residual = imbalance;
+                }
+                self.pressure
+                    .solve(
+                        &self.mesh,
+                        &self.net,
+                        &self.alpha_face_x,
+                        &self.alpha_face_z,
+                        &self.sys_x,
+                        &self.sys_z,
+                        outer.pressure_tolerance,
+                    )
+                    .map_err(|e| Failure(format!("pressure correction: {e}")))?;
+                self.apply_pressure_correction(outer.pressure_relaxation);
+            }
             let t3 = Instant::now();
+            // Sweeps and pressure solves of the correctors, together.
             self.timings.pressure += (t3 - t2).as_secs_f64();
             // Solids continuity with the implicit solids-pressure correction.
             let mut alpha_change: f64 = 0.0;
