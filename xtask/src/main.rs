@@ -6,16 +6,22 @@
 //! - `fmpy`     build the FMUs, then validate and simulate each one with fmpy
 //! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
 //! - `validate` long validations against the spec's cases (not part of CI)
+//! - `doctor`   what the build found on this machine (libclang, gcc, python3) and where
+//!
+//! Every task that builds the FMI crates first makes sure a libclang exists
+//! (setup.rs): the system's, or a project-local copy from PyPI.
 
 mod bench;
 mod fmus;
 mod run;
+mod setup;
 mod test;
 mod util;
 
 use anyhow::{bail, Result};
 
-const USAGE: &str = "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate> [args...]";
+const USAGE: &str =
+    "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate|doctor> [args...]";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -29,8 +35,18 @@ fn real_main() -> Result<()> {
     let Some((task, rest)) = args.split_first() else {
         bail!("{USAGE}");
     };
+    if matches!(task.as_str(), "run" | "test" | "fmus" | "fmpy" | "bench") {
+        let clang = setup::ensure_libclang()?;
+        if clang.source == setup::Source::Wheel {
+            eprintln!(
+                "xtask: using the project-local libclang {}",
+                clang.library.display()
+            );
+        }
+    }
     match task.as_str() {
         "run" => run::run(rest),
+        "doctor" => setup::doctor(),
         "test" => test::test(rest),
         "fmus" => fmus::build_all().map(|_| ()),
         "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
