@@ -9,14 +9,19 @@
 //! 3. otherwise the `libclang` wheel from PyPI, installed without root into a
 //!    venv under `<root>/target/libclang/venv`.
 //!
-//! In case 3 `<root>/target/libclang` is laid out as an LLVM prefix:
-//! `lib/libclang.so` (a link to the wheel's library), `lib/clang/<major>/include`
-//! (a link to gcc's builtin headers: the wheel ships none, and libclang looks
-//! for its builtin headers there, next to itself) and `bin/llvm-config`, a
-//! script that prints that prefix. `.cargo/config.toml` sets `LLVM_CONFIG_PATH`
-//! to that script, so clang-sys finds the project-local copy in every cargo
-//! command, `cargo xtask` or plain `cargo build`. Where the script does not
-//! exist clang-sys skips it silently and searches the system as usual.
+//! In case 3 `<root>/target/libclang` holds `lib/libclang.so` (a link to the
+//! wheel's library), `bin/llvm-config` (a script that prints that prefix) and
+//! `include` (a link to gcc's builtin-header folder: the wheel ships no
+//! stddef.h and the like). `.cargo/config.toml` points `LLVM_CONFIG_PATH` at
+//! the script, so clang-sys finds the library, and `C_INCLUDE_PATH` at the
+//! headers, which libclang (and gcc, which drops its own folder as a
+//! duplicate) reads: every cargo command, `cargo xtask` or plain `cargo build`,
+//! gets both. These two variables, not `LIBCLANG_PATH` and
+//! `BINDGEN_EXTRA_CLANG_ARGS`, because config.toml can only hold fixed paths
+//! relative to the repository: clang-sys 1.9 searches nothing but
+//! `LIBCLANG_PATH` when it is set (so a fixed one would hide a system
+//! libclang before the first xtask run), and gcc's folder differs per machine.
+//! Where target/libclang does not exist both are skipped silently.
 
 use crate::util::{root, run_cmd};
 use anyhow::{bail, Context, Result};
@@ -25,8 +30,8 @@ use std::process::Command;
 
 /// The PyPI `libclang` wheel used when the system has none.
 const WHEEL: &str = "libclang==18.1.1";
-/// Its clang major version (the builtin-header folder is named after it).
-const WHEEL_MAJOR: &str = "18";
+/// Its clang version, as the llvm-config script reports it.
+const WHEEL_VERSION: &str = "18.1.1";
 
 /// Where libclang came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -93,7 +98,7 @@ pub fn find_libclang() -> Option<Libclang> {
 
 fn find_project_local() -> Option<Libclang> {
     let library = prefix().join("lib/libclang.so");
-    let headers = prefix().join(format!("lib/clang/{WHEEL_MAJOR}/include/stddef.h"));
+    let headers = prefix().join("include/stddef.h");
     (library.exists() && headers.exists() && llvm_config_script().exists()).then_some(Libclang {
         source: Source::Wheel,
         library,
@@ -246,12 +251,10 @@ fn install_wheel() -> Result<()> {
     ]))
     .context("installing libclang from PyPI")?;
     let library = wheel_library(&venv)?;
-    let lib = prefix.join("lib");
-    let resource = lib.join(format!("clang/{WHEEL_MAJOR}"));
-    std::fs::create_dir_all(&resource)?;
+    std::fs::create_dir_all(prefix.join("lib"))?;
     std::fs::create_dir_all(prefix.join("bin"))?;
-    relink(&library, &lib.join("libclang.so"))?;
-    relink(&include, &resource.join("include"))?;
+    relink(&library, &prefix.join("lib/libclang.so"))?;
+    relink(&include, &prefix.join("include"))?;
     let script = llvm_config_script();
     std::fs::write(
         &script,
@@ -264,7 +267,7 @@ fn install_wheel() -> Result<()> {
              --prefix) echo \"$prefix\" ;;\n\
              --libdir) echo \"$prefix/lib\" ;;\n\
              --bindir) echo \"$prefix/bin\" ;;\n\
-             --version) echo \"{WHEEL_MAJOR}\" ;;\n\
+             --version) echo \"{WHEEL_VERSION}\" ;;\n\
              *) exit 1 ;;\n\
              esac\n"
         ),
@@ -335,7 +338,7 @@ pub fn doctor() -> Result<()> {
             let how = match l.source {
                 Source::Env => "from LIBCLANG_PATH",
                 Source::System => "the system's",
-                Source::Wheel => "project-local, PyPI wheel (found through .cargo/config.toml LLVM_CONFIG_PATH)",
+                Source::Wheel => "project-local, PyPI wheel (found through LLVM_CONFIG_PATH and C_INCLUDE_PATH of .cargo/config.toml)",
             };
             format!("{} ({how})", l.library.display())
         }
