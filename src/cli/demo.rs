@@ -85,7 +85,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0.4164)]
     pub alpha: f64,
     /// Particle density rho_s [kg/m^3] (MGB glass beads).
-    #[arg(long, value_name = "KG_PER_M3", default_value_t = 2476.1)]
+    #[arg(long, value_name = "KG_PER_M3", default_value_t = materials::powders::MGB.density)]
     pub density: f64,
     /// Charge per mass chi [uC/kg] (negative: glass beads charge negatively).
     #[arg(long, value_name = "UC_PER_KG", default_value_t = -0.222, allow_hyphen_values = true)]
@@ -94,7 +94,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Permittivity::Bruggeman)]
     pub permittivity: Permittivity,
     /// Particle relative permittivity for Bruggeman [-] (glass ~6).
-    #[arg(long, default_value_t = electrostatics::permittivity::GLASS_PERMITTIVITY)]
+    #[arg(long, default_value_t = materials::glass::RELATIVE_PERMITTIVITY)]
     pub eps_particle: f64,
     /// Relative permittivity for --permittivity constant [-].
     #[arg(long, default_value_t = 2.5)]

@@ -5,16 +5,16 @@
 //! `fit_kinetics_points.csv` (every point used, with its error bar and residual) into the
 //! output folder, and with `--plot` one PNG per group (points with instrument error bars,
 //! fitted curve). Grouping, deduplication of series, starting values, convergence and
-//! standard errors are documented in `tribocharging::analysis::kinetics_fit`.
+//! standard errors are documented in `lab_analysis::kinetics_fit`.
 
 use anyhow::{Context, Result};
-use std::fmt::Write as _;
-use std::path::PathBuf;
-use tribocharging::analysis::atomic_write::write_atomic;
-use tribocharging::analysis::csv::read_charge_kinetics;
-use tribocharging::analysis::kinetics_fit::{
+use lab_analysis::atomic_write::write_atomic;
+use lab_analysis::csv::read_charge_kinetics;
+use lab_analysis::kinetics_fit::{
     fit_group, group_charge_samples, FitFailure, GroupFit, Weighting,
 };
+use std::fmt::Write as _;
+use std::path::PathBuf;
 
 /// Arguments of `tribobed fit-kinetics`.
 #[derive(clap::Args)]

@@ -3,24 +3,22 @@
 //!
 //! The measured U_mf is the intersection of the fixed-bed line through the origin and the
 //! fluidized plateau, with the split between the two chosen to minimise the total squared
-//! error (`tribocharging::analysis::umf`). Prints a table, writes `umf.csv` into the
+//! error (`lab_analysis::umf`). Prints a table, writes `umf.csv` into the
 //! output folder and, with `--plot`, one PNG per (material, RH): dp against u, the two
 //! fitted lines and the correlations' U_mf marked.
 
 use super::fit_kinetics::csv_text;
 use anyhow::{Context, Result};
-use std::fmt::Write as _;
-use std::path::PathBuf;
-use tribocharging::analysis::atomic_write::write_atomic;
-use tribocharging::analysis::csv::read_pressure_drop;
-use tribocharging::analysis::materials::{material, Material};
-use tribocharging::analysis::umf::{
+use lab_analysis::atomic_write::write_atomic;
+use lab_analysis::csv::read_pressure_drop;
+use lab_analysis::umf::{
     bed_weight_per_area_mbar, fit_umf, flow_consistency, group_pressure_drop, PressureDropCurve,
     UmfFit,
 };
-use tribocharging::analysis::umf_correlations::{
-    archimedes_number, UmfCorrelation, AIR_DENSITY_KG_PER_M3, AIR_VISCOSITY_PA_S,
-};
+use lab_analysis::umf_correlations::{archimedes_number, UmfCorrelation};
+use materials::{air, powder as material, Powder};
+use std::fmt::Write as _;
+use std::path::PathBuf;
 
 /// Which particle diameter the correlations use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -47,10 +45,10 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Diameter::Sauter)]
     pub diameter: Diameter,
     /// Gas density rho_g [kg/m^3] in the correlations.
-    #[arg(long, default_value_t = AIR_DENSITY_KG_PER_M3)]
+    #[arg(long, default_value_t = air::DENSITY)]
     pub rho_g: f64,
     /// Gas viscosity mu_g [Pa s] in the correlations.
-    #[arg(long, default_value_t = AIR_VISCOSITY_PA_S)]
+    #[arg(long, default_value_t = air::VISCOSITY)]
     pub mu_g: f64,
 }
 
@@ -62,12 +60,12 @@ struct Correlated {
     thonglimp: f64,
 }
 
-fn correlate(m: &Material, args: &Args) -> Correlated {
+fn correlate(m: &Powder, args: &Args) -> Correlated {
     let d_m = match args.diameter {
-        Diameter::Sauter => m.d_sauter_m,
-        Diameter::D50 => m.d50_m,
+        Diameter::Sauter => m.d_sauter,
+        Diameter::D50 => m.d50,
     };
-    let rho_s = m.density_kg_per_m3;
+    let rho_s = m.density;
     Correlated {
         d_m,
         archimedes: archimedes_number(args.rho_g, rho_s, d_m, args.mu_g),

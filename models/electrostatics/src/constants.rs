@@ -1,4 +1,3 @@
-//! Physical constants.
+//! Physical constants: the `materials` crate's, re-exported.
 
-/// Vacuum permittivity eps0 [F/m] (CODATA 2018).
-pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
+pub use materials::VACUUM_PERMITTIVITY;

@@ -8,10 +8,10 @@ use serde::{Deserialize, Serialize};
 pub const LINEAR_FIT_SLOPE: f64 = 4.2264;
 /// Intercept of the linear fit for glass beads, Tan et al. (2018) [-].
 pub const LINEAR_FIT_INTERCEPT: f64 = 0.7976;
-/// Relative permittivity of soda-lime glass beads [-] (typical value, ~6).
-pub const GLASS_PERMITTIVITY: f64 = 6.0;
 /// Relative permittivity of air at ambient conditions [-].
-pub const AIR_PERMITTIVITY: f64 = 1.0006;
+pub use materials::air::RELATIVE_PERMITTIVITY as AIR_PERMITTIVITY;
+/// Relative permittivity of soda-lime glass beads [-] (typical value, ~6).
+pub use materials::glass::RELATIVE_PERMITTIVITY as GLASS_PERMITTIVITY;
 
 /// How the mixture relative permittivity eps_m [-] follows from the total
 /// particle volume fraction `a_p = sum_s alpha_s` [-].

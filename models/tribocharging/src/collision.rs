@@ -15,9 +15,9 @@ use std::f64::consts::PI;
 /// Cut-off distance delta_c of the condenser model, physics.md 3.2 [m].
 pub const DEFAULT_CUTOFF_DISTANCE: f64 = 1e-7;
 /// Work function of glass (SiO2), physics.md 3.2 / cases.md [V].
-pub const GLASS_WORK_FUNCTION: f64 = 5.0;
+pub use materials::glass::WORK_FUNCTION as GLASS_WORK_FUNCTION;
 /// Work function of PMMA, physics.md 3.2 / cases.md [V].
-pub const PMMA_WORK_FUNCTION: f64 = 3.5;
+pub use materials::pmma::WORK_FUNCTION as PMMA_WORK_FUNCTION;
 
 /// The parameters of the condenser charging model (physics.md 3.2).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,4 @@
-//! Physical constants used by the tribocharge unit (physics.md, header).
+//! Physical constants used by the tribocharge unit (physics.md, header): the
+//! `materials` crate's, re-exported.
 
-/// Vacuum permittivity eps0 [F/m] (physics.md: 8.8541878128e-12 F/m).
-pub const VACUUM_PERMITTIVITY: f64 = 8.854_187_812_8e-12;
-
-/// Gravitational acceleration g [m/s^2] (physics.md: 9.81 m/s^2).
-pub const GRAVITY: f64 = 9.81;
+pub use materials::{GRAVITY, VACUUM_PERMITTIVITY};

@@ -58,8 +58,8 @@ impl Gas {
     /// Ambient air: rho_g = 1.18 kg/m^3, mu_g = 1.8e-5 Pa s (physics.md 1.1).
     pub fn ambient_air() -> Self {
         Self {
-            density: 1.18,
-            viscosity: 1.8e-5,
+            density: materials::air::DENSITY,
+            viscosity: materials::air::VISCOSITY,
         }
     }
 }

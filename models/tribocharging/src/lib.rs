@@ -12,9 +12,10 @@
 //! - [`zero_d`]: the 0-D charging model of dropped and wall charges (3.6, 3.7);
 //! - [`transport`]: the implicit charge transport field equation on a grid (3.5).
 //!
+//! Constants and material properties come from the `materials` crate (re-exported in
+//! [`constants`] and [`material`]); the lab-data analysis is the `lab-analysis` crate.
+//!
 //! Units are SI throughout; "charge" without qualifier is charge per mass chi [C/kg].
-
-pub mod analysis;
 
 pub mod collision;
 pub mod constants;

@@ -5,12 +5,12 @@ use crate::error::Result;
 use crate::validate::{poisson_ratio, positive};
 use std::f64::consts::PI;
 
-/// Young's modulus of the glass beads, cases.md [Pa].
-pub const GLASS_YOUNGS_MODULUS: f64 = 46.2e9;
-/// Poisson ratio of the glass beads, cases.md [-].
-pub const GLASS_POISSON_RATIO: f64 = 0.245;
 /// Density of the glass beads (SGB, MGB, CGB), cases.md [kg/m^3].
-pub const GLASS_DENSITY: f64 = 2476.1;
+pub use materials::glass::DENSITY as GLASS_DENSITY;
+/// Poisson ratio of the glass beads, cases.md [-].
+pub use materials::glass::POISSON_RATIO as GLASS_POISSON_RATIO;
+/// Young's modulus of the glass beads, cases.md [Pa].
+pub use materials::glass::YOUNGS_MODULUS as GLASS_YOUNGS_MODULUS;
 
 /// A spherical, elastic particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,8 +118,8 @@ impl ElasticWall {
     /// (physics.md 3.4: typical values, not given in the source).
     pub fn pmma() -> Self {
         Self {
-            youngs_modulus: 3.0e9,
-            poisson_ratio: 0.37,
+            youngs_modulus: materials::pmma::YOUNGS_MODULUS,
+            poisson_ratio: materials::pmma::POISSON_RATIO,
         }
     }
 

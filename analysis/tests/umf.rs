@@ -1,8 +1,8 @@
 //! Checks of the U_mf analysis: synthetic kinks and the lab data against cases.md.
 
+use lab_analysis::csv::read_pressure_drop;
+use lab_analysis::umf::{fit_umf, group_pressure_drop};
 use std::path::PathBuf;
-use tribocharging::analysis::csv::read_pressure_drop;
-use tribocharging::analysis::umf::{fit_umf, group_pressure_drop};
 
 /// A fixed sequence of pseudo-random numbers in [-1, 1) (SplitMix64).
 fn noise(seed: u64, n: usize) -> Vec<f64> {
@@ -49,8 +49,7 @@ fn noisy_kink_is_recovered() {
 #[test]
 fn mgb_umf_matches_scene_a_velocity() {
     // cases.md scene A: U0 = 2.2 Umf = 0.1417 m/s for MGB, i.e. Umf = 0.0644 m/s.
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/lab/umf_pressure_drop.csv");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/lab/umf_pressure_drop.csv");
     let curves = group_pressure_drop(&read_pressure_drop(&path).unwrap());
     let mgb: Vec<_> = curves.iter().filter(|c| c.material == "MGB").collect();
     assert_eq!(mgb.len(), 4);

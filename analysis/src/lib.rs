@@ -1,5 +1,7 @@
 //! Analysis of the lab measurements (physics.md 1.8, 3.7): charging-kinetics
-//! fits and minimum fluidization velocity.
+//! fits, minimum fluidization velocity from the pressure-drop curves, and the
+//! instrument error bars. Used by the CLI (`tribobed fit-kinetics`, `tribobed
+//! umf`); no FMI. The powders and the facility are in the `materials` crate.
 
 pub mod atomic_write;
 pub mod csv;
@@ -7,7 +9,6 @@ pub mod error;
 pub mod instrument_error;
 pub mod kinetics_fit;
 pub mod levenberg_marquardt;
-pub mod materials;
 pub mod umf;
 pub mod umf_correlations;
 

@@ -7,7 +7,7 @@
 //! accepted. Every error names the file, the 1-based line (header = line 1) and, for a
 //! field, the 1-based column and its header name.
 
-use super::error::AnalysisError;
+use crate::error::AnalysisError;
 use std::path::{Path, PathBuf};
 
 /// One data line of a CSV file: its 1-based line number and its trimmed fields.

@@ -3,11 +3,11 @@
 //! The random numbers come from a small seeded generator (SplitMix64 + Box-Muller)
 //! defined here, so the tests are reproducible and need no extra dependency.
 
-use std::path::PathBuf;
-use tribocharging::analysis::csv::read_charge_kinetics;
-use tribocharging::analysis::kinetics_fit::{
+use lab_analysis::csv::read_charge_kinetics;
+use lab_analysis::kinetics_fit::{
     fit_charging_curve, fit_group, group_charge_samples, ChargingCurveFit, FitFailure, Weighting,
 };
+use std::path::PathBuf;
 
 /// SplitMix64 (Steele, Lea, Flood 2014) with Box-Muller normals.
 struct Rng(u64);
@@ -228,7 +228,7 @@ fn standard_errors_match_a_finite_difference_covariance() {
 }
 
 fn lab_csv() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/lab/charge_kinetics.csv")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/lab/charge_kinetics.csv")
 }
 
 #[test]

@@ -13,7 +13,7 @@
 //! row copied into a second series is not counted twice.
 //!
 //! # Fit
-//! Levenberg-Marquardt ([`super::levenberg_marquardt`]) on p = (Q_eq, tau). Starting
+//! Levenberg-Marquardt ([`crate::levenberg_marquardt`]) on p = (Q_eq, tau). Starting
 //! values: tau from a scan of 400 log-spaced values between t_min/20 and 20 t_max with
 //! Q_eq profiled out (for fixed tau the model is linear in Q_eq), compared with the
 //! log-linear estimate (Q_eq from the mean at the latest time, tau from a fit of
@@ -33,9 +33,9 @@
 //!
 //! SE(Q_eq) = sqrt(cov_00), SE(tau) = sqrt(cov_11), t_eq = 5 tau, SE(t_eq) = 5 SE(tau).
 
-use super::csv::ChargeSample;
-use super::instrument_error::charge_per_mass_half_width;
-use super::levenberg_marquardt::{chi_squared, invert_spd, levenberg_marquardt, LmOptions, Model};
+use crate::csv::ChargeSample;
+use crate::instrument_error::charge_per_mass_half_width;
+use crate::levenberg_marquardt::{chi_squared, invert_spd, levenberg_marquardt, LmOptions, Model};
 use std::collections::HashMap;
 
 /// Identifies one kinetics experiment: the conditions every repeat shares.

@@ -7,17 +7,12 @@
 //! U_mf  = Re_mf mu_g / (rho_g d)
 //! ```
 
-/// Gravitational acceleration g [m/s^2] (physics.md constants).
-pub const GRAVITY_M_PER_S2: f64 = 9.81;
-/// Air density at ambient conditions rho_g [kg/m^3] (cases.md scene A).
-pub const AIR_DENSITY_KG_PER_M3: f64 = 1.18;
-/// Air dynamic viscosity mu_g [Pa s] (cases.md scene A).
-pub const AIR_VISCOSITY_PA_S: f64 = 1.8e-5;
+use materials::GRAVITY;
 
 /// Archimedes number Ar [-] for particle diameter `d_m` [m], densities [kg/m^3] and gas
 /// viscosity [Pa s] (physics.md 1.8).
 pub fn archimedes_number(rho_g: f64, rho_s: f64, d_m: f64, mu_g: f64) -> f64 {
-    rho_g * (rho_s - rho_g) * d_m.powi(3) * GRAVITY_M_PER_S2 / (mu_g * mu_g)
+    rho_g * (rho_s - rho_g) * d_m.powi(3) * GRAVITY / (mu_g * mu_g)
 }
 
 /// Which Re_mf(Ar) correlation.

@@ -13,8 +13,8 @@
 //! Partially fluidized transition points (wide size distributions) fall on whichever side
 //! costs less, so those curves are flagged by the inconsistency test or by their errors.
 
-use super::csv::PressureDropPoint;
-use super::error::AnalysisError;
+use crate::csv::PressureDropPoint;
+use crate::error::AnalysisError;
 
 /// The pressure-drop curve of one (material, RH) experiment, sorted by velocity.
 #[derive(Debug, Clone)]
@@ -146,9 +146,9 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
 /// Bed weight per cross-section m g / S [mbar] for the facility's 2 kg in D = 0.1 m
 /// (physics.md 1.8, wall friction neglected): 24.98 mbar.
 pub fn bed_weight_per_area_mbar() -> f64 {
-    use super::materials::{BED_MASS_KG, COLUMN_DIAMETER_M};
-    let area = std::f64::consts::PI * COLUMN_DIAMETER_M * COLUMN_DIAMETER_M / 4.0;
-    BED_MASS_KG * super::umf_correlations::GRAVITY_M_PER_S2 / area / 100.0
+    use materials::facility::{BED_MASS, COLUMN_DIAMETER};
+    let area = std::f64::consts::PI * COLUMN_DIAMETER * COLUMN_DIAMETER / 4.0;
+    BED_MASS * materials::GRAVITY / area / 100.0
 }
 
 /// How a material's flow columns relate: the factor flow_m3_per_s / (flow_nm3_per_h /
@@ -165,7 +165,7 @@ pub struct FlowConsistency {
 /// The flow consistency of every material (first-appearance order), rows with zero
 /// flow excluded.
 pub fn flow_consistency(points: &[PressureDropPoint]) -> Vec<FlowConsistency> {
-    let area = std::f64::consts::PI * super::materials::COLUMN_DIAMETER_M.powi(2) / 4.0;
+    let area = std::f64::consts::PI * materials::facility::COLUMN_DIAMETER.powi(2) / 4.0;
     let mut out: Vec<FlowConsistency> = Vec::new();
     for p in points {
         if p.flow_nm3_per_h <= 0.0 || p.flow_m3_per_s <= 0.0 {

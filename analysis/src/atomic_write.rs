@@ -1,7 +1,7 @@
 //! Writing output files atomically: to a temporary file in the same folder, then a rename,
 //! so a reader never sees a half-written file.
 
-use super::error::AnalysisError;
+use crate::error::AnalysisError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
