@@ -17,44 +17,8 @@
 
 use electrostatics::{ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel};
 use fmu_glue::state_bytes::{StateReader, StateWriter};
-use fmu_glue::{
-    CoSimUnit, Dimension, Scenario, Start, StepReport, UnitError, UnitInfo, ValueRef, VarType,
-    Variable,
-};
+use fmu_glue::{CoSimUnit, Dimension, ModelFacts, Scenario, StepReport, UnitError};
 use solver::{Boundaries, Geometry, Grid, Side};
-
-/// Value references.
-pub mod vr {
-    use fmu_glue::ValueRef;
-    pub const TIME: ValueRef = 0;
-    pub const NX: ValueRef = 1;
-    pub const NZ: ValueRef = 2;
-    pub const N_PHASES: ValueRef = 3;
-    pub const LX: ValueRef = 10;
-    pub const LZ: ValueRef = 11;
-    pub const EPS_PARTICLE: ValueRef = 12;
-    pub const EPS_GAS: ValueRef = 13;
-    pub const REL_TOL: ValueRef = 14;
-    pub const SKIP_TOLERANCE: ValueRef = 15;
-    pub const COLUMN: ValueRef = 16;
-    pub const AXISYMMETRIC: ValueRef = 17;
-    pub const ALPHA_S: ValueRef = 20;
-    pub const Q_S: ValueRef = 21;
-    pub const PHI: ValueRef = 30;
-    pub const EX: ValueRef = 31;
-    pub const EZ: ValueRef = 32;
-    pub const F_ES_X: ValueRef = 33;
-    pub const F_ES_Z: ValueRef = 34;
-    pub const E_WALL_WEST: ValueRef = 35;
-    pub const E_WALL_EAST: ValueRef = 36;
-    pub const E_WALL_SOUTH: ValueRef = 37;
-    pub const E_WALL_NORTH: ValueRef = 38;
-    pub const GAUSS_RESIDUAL: ValueRef = 39;
-    pub const TOTAL_CHARGE: ValueRef = 40;
-    pub const FIELD_ENERGY: ValueRef = 41;
-    pub const ITERATIONS: ValueRef = 42;
-    pub const SKIPPED: ValueRef = 43;
-}
 
 /// Default cells in x (or r).
 pub const DEFAULT_NX: u64 = 16;
@@ -127,7 +91,10 @@ impl Default for ElectrostaticsUnit {
                 eps_particle,
                 eps_gas,
             } => (eps_particle, eps_gas),
-            _ => (6.0, 1.0006),
+            _ => (
+                materials::glass::RELATIVE_PERMITTIVITY,
+                materials::air::RELATIVE_PERMITTIVITY,
+            ),
         };
         Self {
             nx: DEFAULT_NX,
@@ -160,37 +127,12 @@ fn model_err(e: electrostatics::ElectrostaticsError) -> UnitError {
     UnitError::StepFailed(e.to_string())
 }
 
-fn scalar(vr: ValueRef, name: &str, v: &[f64]) -> Result<f64, UnitError> {
-    match v {
-        [x] => Ok(*x),
-        _ => Err(UnitError::WrongLength {
-            name: name.into(),
-            vr,
-            expected: 1,
-            got: v.len(),
-        }),
-    }
-}
-
 fn positive(name: &str, x: f64) -> Result<f64, UnitError> {
     if x.is_finite() && x > 0.0 {
         Ok(x)
     } else {
         Err(invalid(name, format!("{x} must be finite and > 0")))
     }
-}
-
-fn copy_out(vr: ValueRef, name: &str, src: &[f64], out: &mut [f64]) -> Result<(), UnitError> {
-    if src.len() != out.len() {
-        return Err(UnitError::WrongLength {
-            name: name.into(),
-            vr,
-            expected: src.len(),
-            got: out.len(),
-        });
-    }
-    out.copy_from_slice(src);
-    Ok(())
 }
 
 impl ElectrostaticsUnit {
@@ -207,6 +149,49 @@ impl ElectrostaticsUnit {
     }
     fn initialized(&self) -> bool {
         self.model.is_some()
+    }
+    /// Parameters are fixed once the model is built (enterInitializationMode).
+    fn fixed(&self) -> Result<(), UnitError> {
+        if self.initialized() {
+            Err(UnitError::NotAllowed(
+                "parameter after initialization".into(),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+    /// The outputs of the last solve.
+    fn solved(&self) -> Result<&Outputs, UnitError> {
+        if self.out.phi.is_empty() {
+            Err(UnitError::NotAllowed(
+                "outputs are available after exitInitializationMode".into(),
+            ))
+        } else {
+            Ok(&self.out)
+        }
+    }
+    /// Sets the structural parameter `which` (nx, nz or n_phases) and resizes the inputs.
+    fn set_size(&mut self, which: fmu_glue::ValueRef, value: u64) -> Result<(), UnitError> {
+        if self.initialized() {
+            return Err(UnitError::NotAllowed(
+                "structural parameters after initialization".into(),
+            ));
+        }
+        let (name, max) = match which {
+            vr::NX => ("nx", MAX_CELLS_PER_SIDE),
+            vr::NZ => ("nz", MAX_CELLS_PER_SIDE),
+            _ => ("n_phases", MAX_PHASES),
+        };
+        if value == 0 || value > max {
+            return Err(invalid(name, format!("{value} must be in 1..={max}")));
+        }
+        match which {
+            vr::NX => self.nx = value,
+            vr::NZ => self.nz = value,
+            _ => self.n_phases = value,
+        }
+        self.resize_inputs();
+        Ok(())
     }
     fn config(&self) -> ElectrostaticsConfig {
         ElectrostaticsConfig {
@@ -287,318 +272,104 @@ impl ElectrostaticsUnit {
     }
 }
 
+/// Cells per phase (nz, nx) and cells per phase and phase (n_phases, nz, nx).
+fn cells() -> Vec<Dimension> {
+    vec![Dimension::Structural(vr::NZ), Dimension::Structural(vr::NX)]
+}
+fn phase_cells() -> Vec<Dimension> {
+    vec![
+        Dimension::Structural(vr::N_PHASES),
+        Dimension::Structural(vr::NZ),
+        Dimension::Structural(vr::NX),
+    ]
+}
+
+fmu_glue::variables! {
+    unit ElectrostaticsUnit, facts ModelFacts {
+        model_name: "electrostatics",
+        instantiation_token: "{tribobed-electrostatics-1}",
+        description: "Poisson for phi with eps_m(alpha), E = -grad phi, Lorentz force per solid phase (physics.md sec. 2)",
+        default_step: 1e-3,
+    };
+    TIME = 0 => time();
+    NX = 1 => structural("nx", "Cells in x (or r)", |u| Ok(u.nx), |u, n| u.set_size(vr::NX, n));
+    NZ = 2 => structural("nz", "Cells in z", |u| Ok(u.nz), |u, n| u.set_size(vr::NZ, n));
+    N_PHASES = 3 => structural("n_phases", "Solid phases", |u| Ok(u.n_phases), |u, n| u.set_size(vr::N_PHASES, n));
+    LX = 10 => parameter("lx", Some("m"), "Domain width (x or r)", |u| Ok(u.lx), |u, x| {
+        u.fixed()?;
+        u.lx = positive("lx", x)?;
+        Ok(())
+    });
+    LZ = 11 => parameter("lz", Some("m"), "Domain height", |u| Ok(u.lz), |u, x| {
+        u.fixed()?;
+        u.lz = positive("lz", x)?;
+        Ok(())
+    });
+    EPS_PARTICLE = 12 => parameter("eps_particle", None, "Particle relative permittivity (Bruggeman mixture)", |u| Ok(u.eps_particle), |u, x| {
+        u.fixed()?;
+        u.eps_particle = positive("eps_particle", x)?;
+        Ok(())
+    });
+    EPS_GAS = 13 => parameter("eps_gas", None, "Gas relative permittivity (Bruggeman mixture)", |u| Ok(u.eps_gas), |u, x| {
+        u.fixed()?;
+        u.eps_gas = positive("eps_gas", x)?;
+        Ok(())
+    });
+    REL_TOL = 14 => parameter("rel_tol", None, "Relative residual the Poisson solve must reach", |u| Ok(u.rel_tol), |u, x| {
+        u.fixed()?;
+        if !(x > 0.0 && x < 1.0) {
+            return Err(invalid("rel_tol", format!("{x} must be in (0, 1)")));
+        }
+        u.rel_tol = x;
+        Ok(())
+    });
+    SKIP_TOLERANCE = 15 => parameter("skip_tolerance", None, "Skip the solve when eps_m and q_v changed less than this (0: never)", |u| Ok(u.skip_tolerance), |u, x| {
+        u.fixed()?;
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(invalid("skip_tolerance", format!("{x} must be >= 0")));
+        }
+        u.skip_tolerance = x;
+        Ok(())
+    });
+    COLUMN = 16 => boolean_parameter("column", "true: walls west/east, inlet south, outlet north; false: walls all round", |u| Ok(u.column), |u, b| {
+        u.fixed()?;
+        u.column = b;
+        Ok(())
+    });
+    AXISYMMETRIC = 17 => boolean_parameter("axisymmetric", "true: r-z axisymmetric column (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| {
+        u.fixed()?;
+        u.axisymmetric = b;
+        Ok(())
+    });
+    ALPHA_S = 20 => input("alpha_s", None, phase_cells(), vec![0.0], "Solid volume fraction per phase and cell", |u| Ok(&u.alpha_s), |u, values| {
+        if let Some(p) = values.iter().position(|a| !(0.0..=1.0).contains(a)) {
+            return Err(invalid("alpha_s", format!("element {p} = {} is outside [0, 1]", values[p])));
+        }
+        u.alpha_s.copy_from_slice(values);
+        Ok(())
+    });
+    Q_S = 21 => input("q_s", Some("C/m3"), phase_cells(), vec![0.0], "Charge density of each solid phase (per particle volume, q_s = rho_s chi_s)", |u| Ok(&u.q_s), |u, values| {
+        u.q_s.copy_from_slice(values);
+        Ok(())
+    });
+    PHI = 30 => output("phi", Some("V"), cells(), "Potential", |u| Ok(&u.solved()?.phi));
+    EX = 31 => output("ex", Some("V/m"), cells(), "E_x at cells", |u| Ok(&u.solved()?.ex));
+    EZ = 32 => output("ez", Some("V/m"), cells(), "E_z at cells", |u| Ok(&u.solved()?.ez));
+    F_ES_X = 33 => output("f_es_x", Some("N/m3"), phase_cells(), "x component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_x));
+    F_ES_Z = 34 => output("f_es_z", Some("N/m3"), phase_cells(), "z component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_z));
+    E_WALL_WEST = 35 => output("e_wall_west", Some("V/m"), vec![Dimension::Structural(vr::NZ)], "Outward wall-normal field E.n on the west faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[0]));
+    E_WALL_EAST = 36 => output("e_wall_east", Some("V/m"), vec![Dimension::Structural(vr::NZ)], "Outward wall-normal field E.n on the east faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[1]));
+    E_WALL_SOUTH = 37 => output("e_wall_south", Some("V/m"), vec![Dimension::Structural(vr::NX)], "Outward wall-normal field E.n on the south faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[2]));
+    E_WALL_NORTH = 38 => output("e_wall_north", Some("V/m"), vec![Dimension::Structural(vr::NX)], "Outward wall-normal field E.n on the north faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[3]));
+    GAUSS_RESIDUAL = 39 => scalar_output("gauss_residual", None, "Relative residual of Gauss's law on the discrete fluxes", |u| Ok(u.solved()?.gauss_residual));
+    TOTAL_CHARGE = 40 => scalar_output("total_charge", Some("C"), "Total charge (per m depth in planar geometry)", |u| Ok(u.solved()?.total_charge));
+    FIELD_ENERGY = 41 => scalar_output("field_energy", Some("J"), "Field energy (per m depth in planar geometry)", |u| Ok(u.solved()?.field_energy));
+    ITERATIONS = 42 => uint64_output("iterations", "Linear-solver iterations of the last solve", |u| Ok(u.out.iterations));
+    SKIPPED = 43 => boolean_output("skipped", "The last step reused the previous potential (inputs changed less than skip_tolerance)", |u| Ok(u.out.skipped));
+}
+
 impl CoSimUnit for ElectrostaticsUnit {
-    fn info(&self) -> UnitInfo {
-        let cells = vec![Dimension::Structural(vr::NZ), Dimension::Structural(vr::NX)];
-        let phase_cells = vec![
-            Dimension::Structural(vr::N_PHASES),
-            Dimension::Structural(vr::NZ),
-            Dimension::Structural(vr::NX),
-        ];
-        let d = Self::default();
-        let mut column = Variable::parameter(
-            vr::COLUMN,
-            "column",
-            0.0,
-            None,
-            "true: walls west/east, inlet south, outlet north; false: walls all round",
-        );
-        column.ty = VarType::Boolean;
-        column.start = Start::Boolean(d.column);
-        let mut axisymmetric = Variable::parameter(
-            vr::AXISYMMETRIC,
-            "axisymmetric",
-            0.0,
-            None,
-            "true: r-z axisymmetric column (axis at r = 0 on the west side)",
-        );
-        axisymmetric.ty = VarType::Boolean;
-        axisymmetric.start = Start::Boolean(d.axisymmetric);
-        let wall = |vr, name: &str, dim: ValueRef, side: &str| {
-            Variable::output(
-                vr,
-                name,
-                Some("V/m"),
-                vec![Dimension::Structural(dim)],
-                &format!("Outward wall-normal field E.n on the {side} faces (0 if not a wall)"),
-            )
-        };
-        UnitInfo {
-            model_name: "electrostatics".into(),
-            instantiation_token: "{tribobed-electrostatics-1}".into(),
-            description: "Poisson for phi with eps_m(alpha), E = -grad phi, Lorentz force per solid phase (physics.md sec. 2)".into(),
-            default_step: 1e-3,
-            variables: vec![
-                Variable::time(vr::TIME),
-                Variable::structural(vr::NX, "nx", d.nx, "Cells in x (or r)"),
-                Variable::structural(vr::NZ, "nz", d.nz, "Cells in z"),
-                Variable::structural(vr::N_PHASES, "n_phases", d.n_phases, "Solid phases"),
-                Variable::parameter(vr::LX, "lx", d.lx, Some("m"), "Domain width (x or r)"),
-                Variable::parameter(vr::LZ, "lz", d.lz, Some("m"), "Domain height"),
-                Variable::parameter(
-                    vr::EPS_PARTICLE,
-                    "eps_particle",
-                    d.eps_particle,
-                    None,
-                    "Particle relative permittivity (Bruggeman mixture)",
-                ),
-                Variable::parameter(
-                    vr::EPS_GAS,
-                    "eps_gas",
-                    d.eps_gas,
-                    None,
-                    "Gas relative permittivity (Bruggeman mixture)",
-                ),
-                Variable::parameter(
-                    vr::REL_TOL,
-                    "rel_tol",
-                    d.rel_tol,
-                    None,
-                    "Relative residual the Poisson solve must reach",
-                ),
-                Variable::parameter(
-                    vr::SKIP_TOLERANCE,
-                    "skip_tolerance",
-                    d.skip_tolerance,
-                    None,
-                    "Skip the solve when eps_m and q_v changed less than this (0: never)",
-                ),
-                column,
-                axisymmetric,
-                Variable::input(
-                    vr::ALPHA_S,
-                    "alpha_s",
-                    vec![0.0],
-                    None,
-                    phase_cells.clone(),
-                    "Solid volume fraction per phase and cell",
-                ),
-                Variable::input(
-                    vr::Q_S,
-                    "q_s",
-                    vec![0.0],
-                    Some("C/m3"),
-                    phase_cells.clone(),
-                    "Charge density of each solid phase (per particle volume, q_s = rho_s chi_s)",
-                ),
-                Variable::output(vr::PHI, "phi", Some("V"), cells.clone(), "Potential"),
-                Variable::output(vr::EX, "ex", Some("V/m"), cells.clone(), "E_x at cells"),
-                Variable::output(vr::EZ, "ez", Some("V/m"), cells.clone(), "E_z at cells"),
-                Variable::output(
-                    vr::F_ES_X,
-                    "f_es_x",
-                    Some("N/m3"),
-                    phase_cells.clone(),
-                    "x component of the Lorentz force on each phase",
-                ),
-                Variable::output(
-                    vr::F_ES_Z,
-                    "f_es_z",
-                    Some("N/m3"),
-                    phase_cells,
-                    "z component of the Lorentz force on each phase",
-                ),
-                wall(vr::E_WALL_WEST, "e_wall_west", vr::NZ, "west"),
-                wall(vr::E_WALL_EAST, "e_wall_east", vr::NZ, "east"),
-                wall(vr::E_WALL_SOUTH, "e_wall_south", vr::NX, "south"),
-                wall(vr::E_WALL_NORTH, "e_wall_north", vr::NX, "north"),
-                Variable::output(
-                    vr::GAUSS_RESIDUAL,
-                    "gauss_residual",
-                    None,
-                    vec![],
-                    "Relative residual of Gauss's law on the discrete fluxes",
-                ),
-                Variable::output(
-                    vr::TOTAL_CHARGE,
-                    "total_charge",
-                    Some("C"),
-                    vec![],
-                    "Total charge (per m depth in planar geometry)",
-                ),
-                Variable::output(
-                    vr::FIELD_ENERGY,
-                    "field_energy",
-                    Some("J"),
-                    vec![],
-                    "Field energy (per m depth in planar geometry)",
-                ),
-                Variable::discrete_output(
-                    vr::ITERATIONS,
-                    "iterations",
-                    VarType::UInt64,
-                    "Linear-solver iterations of the last solve",
-                ),
-                Variable::discrete_output(
-                    vr::SKIPPED,
-                    "skipped",
-                    VarType::Boolean,
-                    "The last step reused the previous potential (inputs changed less than skip_tolerance)",
-                ),
-            ],
-        }
-    }
-
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        let fixed = |s: &Self| -> Result<(), UnitError> {
-            if s.initialized() {
-                Err(UnitError::NotAllowed(
-                    "parameter after initialization".into(),
-                ))
-            } else {
-                Ok(())
-            }
-        };
-        match vr {
-            vr::LX => {
-                fixed(self)?;
-                self.lx = positive("lx", scalar(vr, "lx", values)?)?
-            }
-            vr::LZ => {
-                fixed(self)?;
-                self.lz = positive("lz", scalar(vr, "lz", values)?)?
-            }
-            vr::EPS_PARTICLE => {
-                fixed(self)?;
-                self.eps_particle = positive("eps_particle", scalar(vr, "eps_particle", values)?)?
-            }
-            vr::EPS_GAS => {
-                fixed(self)?;
-                self.eps_gas = positive("eps_gas", scalar(vr, "eps_gas", values)?)?
-            }
-            vr::REL_TOL => {
-                fixed(self)?;
-                let x = scalar(vr, "rel_tol", values)?;
-                if !(x > 0.0 && x < 1.0) {
-                    return Err(invalid("rel_tol", format!("{x} must be in (0, 1)")));
-                }
-                self.rel_tol = x;
-            }
-            vr::SKIP_TOLERANCE => {
-                fixed(self)?;
-                let x = scalar(vr, "skip_tolerance", values)?;
-                if !(x.is_finite() && x >= 0.0) {
-                    return Err(invalid("skip_tolerance", format!("{x} must be >= 0")));
-                }
-                self.skip_tolerance = x;
-            }
-            vr::ALPHA_S | vr::Q_S => {
-                let n = self.phase_cells();
-                let name = if vr == vr::ALPHA_S { "alpha_s" } else { "q_s" };
-                if values.len() != n {
-                    return Err(UnitError::WrongLength {
-                        name: name.into(),
-                        vr,
-                        expected: n,
-                        got: values.len(),
-                    });
-                }
-                if vr == vr::ALPHA_S {
-                    if let Some(p) = values.iter().position(|a| !(0.0..=1.0).contains(a)) {
-                        return Err(invalid(
-                            "alpha_s",
-                            format!("element {p} = {} is outside [0, 1]", values[p]),
-                        ));
-                    }
-                    self.alpha_s.copy_from_slice(values);
-                } else {
-                    self.q_s.copy_from_slice(values);
-                }
-            }
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        let o = &self.out;
-        let needs_solution = matches!(vr, vr::PHI..=vr::FIELD_ENERGY);
-        if needs_solution && o.phi.is_empty() {
-            return Err(UnitError::NotAllowed(
-                "outputs are available after exitInitializationMode".into(),
-            ));
-        }
-        match vr {
-            vr::LX => copy_out(vr, "lx", &[self.lx], out),
-            vr::LZ => copy_out(vr, "lz", &[self.lz], out),
-            vr::EPS_PARTICLE => copy_out(vr, "eps_particle", &[self.eps_particle], out),
-            vr::EPS_GAS => copy_out(vr, "eps_gas", &[self.eps_gas], out),
-            vr::REL_TOL => copy_out(vr, "rel_tol", &[self.rel_tol], out),
-            vr::SKIP_TOLERANCE => copy_out(vr, "skip_tolerance", &[self.skip_tolerance], out),
-            vr::ALPHA_S => copy_out(vr, "alpha_s", &self.alpha_s, out),
-            vr::Q_S => copy_out(vr, "q_s", &self.q_s, out),
-            vr::PHI => copy_out(vr, "phi", &o.phi, out),
-            vr::EX => copy_out(vr, "ex", &o.ex, out),
-            vr::EZ => copy_out(vr, "ez", &o.ez, out),
-            vr::F_ES_X => copy_out(vr, "f_es_x", &o.f_es_x, out),
-            vr::F_ES_Z => copy_out(vr, "f_es_z", &o.f_es_z, out),
-            vr::E_WALL_WEST => copy_out(vr, "e_wall_west", &o.e_wall[0], out),
-            vr::E_WALL_EAST => copy_out(vr, "e_wall_east", &o.e_wall[1], out),
-            vr::E_WALL_SOUTH => copy_out(vr, "e_wall_south", &o.e_wall[2], out),
-            vr::E_WALL_NORTH => copy_out(vr, "e_wall_north", &o.e_wall[3], out),
-            vr::GAUSS_RESIDUAL => copy_out(vr, "gauss_residual", &[o.gauss_residual], out),
-            vr::TOTAL_CHARGE => copy_out(vr, "total_charge", &[o.total_charge], out),
-            vr::FIELD_ENERGY => copy_out(vr, "field_energy", &[o.field_energy], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if self.initialized() {
-            return Err(UnitError::NotAllowed(
-                "structural parameters after initialization".into(),
-            ));
-        }
-        let (name, max) = match vr {
-            vr::NX => ("nx", MAX_CELLS_PER_SIDE),
-            vr::NZ => ("nz", MAX_CELLS_PER_SIDE),
-            vr::N_PHASES => ("n_phases", MAX_PHASES),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        };
-        if value == 0 || value > max {
-            return Err(invalid(name, format!("{value} must be in 1..={max}")));
-        }
-        match vr {
-            vr::NX => self.nx = value,
-            vr::NZ => self.nz = value,
-            _ => self.n_phases = value,
-        }
-        self.resize_inputs();
-        Ok(())
-    }
-
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            vr::NX => Ok(self.nx),
-            vr::NZ => Ok(self.nz),
-            vr::N_PHASES => Ok(self.n_phases),
-            vr::ITERATIONS => Ok(self.out.iterations),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-
-    fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError> {
-        if self.initialized() {
-            return Err(UnitError::NotAllowed(
-                "parameter after initialization".into(),
-            ));
-        }
-        match vr {
-            vr::COLUMN => self.column = value,
-            vr::AXISYMMETRIC => self.axisymmetric = value,
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-
-    fn get_boolean(&self, vr: ValueRef) -> Result<bool, UnitError> {
-        match vr {
-            vr::COLUMN => Ok(self.column),
-            vr::AXISYMMETRIC => Ok(self.axisymmetric),
-            vr::SKIPPED => Ok(self.out.skipped),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
+    fmu_glue::dispatch_variables!();
 
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         let model = ElectrostaticsModel::new(self.grid()?, self.config())

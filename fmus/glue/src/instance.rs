@@ -466,6 +466,23 @@ impl<U: CoSimUnit> Instance<U> {
         Ok(())
     }
 
+    /// The unit's own state bytes, under fmi3GetFMUState's state check (the
+    /// orchestrator's native backend keeps these in its checkpoints).
+    pub fn save_unit_state(&self) -> CallResult<Vec<u8>> {
+        self.get_state().map(|saved| saved.unit)
+    }
+
+    /// Restores bytes from [`Instance::save_unit_state`] under
+    /// fmi3SetFMUState's state check; the machine state and time stay.
+    pub fn restore_unit_state(&mut self, bytes: &[u8]) -> CallResult<()> {
+        let saved = SavedState {
+            machine: self.state,
+            time: self.time,
+            unit: bytes.to_vec(),
+        };
+        self.set_state(&saved)
+    }
+
     /// Bytes of fmi3SerializeFMUState for `saved`.
     pub fn serialize(&self, saved: &SavedState) -> Vec<u8> {
         let token = self.info.instantiation_token.as_bytes();

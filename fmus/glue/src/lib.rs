@@ -6,7 +6,12 @@
 //!   generated (never written by hand).
 //! - [`model_description`]: the table -> modelDescription.xml (fmi-schema's
 //!   typed FMI 3.0 structs), with [`validate_info`] checking the FMI rules.
-//! - [`instance`]: the FMI 3.0 Co-Simulation state machine around a unit.
+//! - [`table`](mod@table) + [`variables!`] + [`dispatch_variables!`]: each variable
+//!   declared once (FMI facts and where its value lives), from which come the
+//!   value references, the variable table and the get/set dispatch
+//!   (fmus/glue/VARIABLES.md).
+//! - [`instance`]: the FMI 3.0 Co-Simulation state machine around a unit (the
+//!   exported FMU and the orchestrator's native backend both run it).
 //! - [`ffi`] + [`export_fmu!`]: the 75 fmi3 C entry points of an FMU crate.
 //! - [`reference`](mod@reference): a small exact unit ([`reference::Decay`]) that proves the
 //!   C API, the XML, the packaging and the fmpy path independently of the
@@ -15,7 +20,8 @@
 //!
 //! # Making an FMU crate
 //! 1. implement [`CoSimUnit`] + `Default` (defaults = XML start values) for the
-//!    unit type in the crate's rlib, with a `Variable` table from [`CoSimUnit::info`];
+//!    unit type in the crate's rlib, its variables declared once with
+//!    [`variables!`] and dispatched with [`dispatch_variables!`];
 //! 2. a cdylib example (`[[example]] crate-type = ["cdylib"]`) whose only line
 //!    is `fmu_glue::export_fmu!(the_crate::TheUnit);` — kept out of the rlib so
 //!    several FMU crates can be linked into one program without duplicate
@@ -41,6 +47,7 @@ pub mod reference;
 pub mod scenario;
 pub mod si_unit;
 pub mod state_bytes;
+pub mod table;
 pub mod unit;
 pub mod variable;
 
@@ -57,3 +64,4 @@ pub use variable::{
 
 pub use describe::{describe_main, documentation_html};
 pub use scenario::Scenario;
+pub use table::{Declared, ModelFacts, Place, Table};

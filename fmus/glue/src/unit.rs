@@ -79,3 +79,44 @@ pub trait CoSimUnit: Send {
     /// with the same structural parameters.
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError>;
 }
+
+/// A boxed unit is a unit (so [`crate::Instance`] can wrap any unit chosen at
+/// run time, as the orchestrator's native backend does).
+impl CoSimUnit for Box<dyn CoSimUnit> {
+    fn info(&self) -> UnitInfo {
+        (**self).info()
+    }
+    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
+        (**self).set_float64(vr, values)
+    }
+    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
+        (**self).get_float64(vr, out)
+    }
+    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
+        (**self).set_uint64(vr, value)
+    }
+    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
+        (**self).get_uint64(vr)
+    }
+    fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError> {
+        (**self).set_boolean(vr, value)
+    }
+    fn get_boolean(&self, vr: ValueRef) -> Result<bool, UnitError> {
+        (**self).get_boolean(vr)
+    }
+    fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
+        (**self).enter_initialization(start_time)
+    }
+    fn exit_initialization(&mut self) -> Result<(), UnitError> {
+        (**self).exit_initialization()
+    }
+    fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
+        (**self).do_step(t, dt)
+    }
+    fn serialize_state(&self) -> Vec<u8> {
+        (**self).serialize_state()
+    }
+    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
+        (**self).deserialize_state(state)
+    }
+}

@@ -15,31 +15,9 @@
 //! `transport`), which needs the CFD fields.
 
 use fmu_glue::state_bytes::{StateReader, StateWriter};
-use fmu_glue::{CoSimUnit, Scenario, Start, StepReport, UnitError, UnitInfo, ValueRef, Variable};
+use fmu_glue::{CoSimUnit, ModelFacts, Scenario, StepReport, UnitError};
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::zero_d::{ChargingCompartment, ZeroDConfig, ZeroDModel, ZeroDState};
-
-/// Value references.
-pub mod vr {
-    use fmu_glue::ValueRef;
-    pub const TIME: ValueRef = 0;
-    pub const FLUX_LAW: ValueRef = 1;
-    pub const RATE_DROPPED: ValueRef = 2;
-    pub const CHI_EQ_DROPPED: ValueRef = 3;
-    pub const CHI_LIMIT_DROPPED: ValueRef = 4;
-    pub const RATE_WALL: ValueRef = 5;
-    pub const CHI_EQ_WALL: ValueRef = 6;
-    pub const CHI_LIMIT_WALL: ValueRef = 7;
-    pub const DROPPED_MASS: ValueRef = 8;
-    pub const WALL_MASS: ValueRef = 9;
-    pub const CHI_DROPPED_START: ValueRef = 10;
-    pub const CHI_WALL_START: ValueRef = 11;
-    pub const CHI_DROPPED: ValueRef = 20;
-    pub const CHI_WALL: ValueRef = 21;
-    pub const Q_DROPPED: ValueRef = 22;
-    pub const Q_WALL: ValueRef = 23;
-    pub const Q_TOTAL: ValueRef = 24;
-}
 
 /// Measured equilibrium charge per mass of dropped MGB at RH 5 % [C/kg].
 pub const DEFAULT_CHI_EQ_DROPPED: f64 = -0.222e-6;
@@ -121,156 +99,110 @@ impl TribochargingUnit {
         Ok(config)
     }
 
+    /// Parameters are fixed once the model is built (enterInitializationMode).
+    fn fixed(&self) -> Result<(), UnitError> {
+        if self.model.is_some() {
+            Err(UnitError::NotAllowed(
+                "parameters after initialization".into(),
+            ))
+        } else {
+            Ok(())
+        }
+    }
+
     fn model(&self) -> Result<&ZeroDModel, UnitError> {
         self.model
             .as_ref()
             .ok_or_else(|| UnitError::NotAllowed("outputs before initialization".into()))
     }
+}
 
-    /// The parameter slot of a Float64 value reference.
-    fn slot(&mut self, vr: ValueRef) -> Option<&mut f64> {
-        Some(match vr {
-            vr::RATE_DROPPED => &mut self.rate[0],
-            vr::RATE_WALL => &mut self.rate[1],
-            vr::CHI_EQ_DROPPED => &mut self.chi_eq[0],
-            vr::CHI_EQ_WALL => &mut self.chi_eq[1],
-            vr::CHI_LIMIT_DROPPED => &mut self.chi_limit[0],
-            vr::CHI_LIMIT_WALL => &mut self.chi_limit[1],
-            vr::DROPPED_MASS => &mut self.mass[0],
-            vr::WALL_MASS => &mut self.mass[1],
-            vr::CHI_DROPPED_START => &mut self.chi_start[0],
-            vr::CHI_WALL_START => &mut self.chi_start[1],
-            _ => return None,
-        })
+/// A parameter's value, checked: finite, and >= 0 where `non_negative`.
+fn checked(
+    u: &TribochargingUnit,
+    name: &str,
+    x: f64,
+    non_negative: bool,
+) -> Result<f64, UnitError> {
+    u.fixed()?;
+    if !x.is_finite() || (non_negative && x < 0.0) {
+        return Err(UnitError::InvalidValue {
+            name: name.into(),
+            reason: format!(
+                "{x} must be finite{}",
+                if non_negative { " and >= 0" } else { "" }
+            ),
+        });
     }
+    Ok(x)
+}
+
+fmu_glue::variables! {
+    unit TribochargingUnit, facts ModelFacts {
+        model_name: "tribocharging",
+        instantiation_token: "{tribobed-tribocharging-0d-1}",
+        description: "0-D tribocharging of dropped and wall-layer particles (physics.md 3.6, 3.7; scene F)",
+        default_step: 1.0,
+    };
+    TIME = 0 => time();
+    FLUX_LAW = 1 => uint64_parameter("flux_law", "Wall flux law: 0 plain (physics.md 3.3), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, code| {
+        u.fixed()?;
+        law(code)?;
+        u.flux_law = code;
+        Ok(())
+    });
+    RATE_DROPPED = 2 => parameter("rate_dropped", Some("1/s"), "Wall-collision rate r = (S_wall/V) k of the dropped particles", |u| Ok(u.rate[0]), |u, x| {
+        u.rate[0] = checked(u, "rate_dropped", x, true)?;
+        Ok(())
+    });
+    CHI_EQ_DROPPED = 3 => parameter("chi_eq_dropped", Some("C/kg"), "Equilibrium charge per mass of the dropped particles", |u| Ok(u.chi_eq[0]), |u, x| {
+        u.chi_eq[0] = checked(u, "chi_eq_dropped", x, false)?;
+        Ok(())
+    });
+    CHI_LIMIT_DROPPED = 4 => parameter("chi_limit_dropped", Some("C/kg"), "Inhibition limit (q_wall of eq. 5.14/5.15) of the dropped particles", |u| Ok(u.chi_limit[0]), |u, x| {
+        u.chi_limit[0] = checked(u, "chi_limit_dropped", x, false)?;
+        Ok(())
+    });
+    RATE_WALL = 5 => parameter("rate_wall", Some("1/s"), "Wall-collision rate of the wall-layer particles", |u| Ok(u.rate[1]), |u, x| {
+        u.rate[1] = checked(u, "rate_wall", x, true)?;
+        Ok(())
+    });
+    CHI_EQ_WALL = 6 => parameter("chi_eq_wall", Some("C/kg"), "Equilibrium charge per mass of the wall-layer particles", |u| Ok(u.chi_eq[1]), |u, x| {
+        u.chi_eq[1] = checked(u, "chi_eq_wall", x, false)?;
+        Ok(())
+    });
+    CHI_LIMIT_WALL = 7 => parameter("chi_limit_wall", Some("C/kg"), "Inhibition limit of the wall-layer particles", |u| Ok(u.chi_limit[1]), |u, x| {
+        u.chi_limit[1] = checked(u, "chi_limit_wall", x, false)?;
+        Ok(())
+    });
+    DROPPED_MASS = 8 => parameter("dropped_mass", Some("kg"), "Mass of the dropped particles", |u| Ok(u.mass[0]), |u, x| {
+        u.mass[0] = checked(u, "dropped_mass", x, true)?;
+        Ok(())
+    });
+    WALL_MASS = 9 => parameter("wall_mass", Some("kg"), "Mass of the wall-layer particles", |u| Ok(u.mass[1]), |u, x| {
+        u.mass[1] = checked(u, "wall_mass", x, true)?;
+        Ok(())
+    });
+    CHI_DROPPED_START = 10 => parameter("chi_dropped_start", Some("C/kg"), "Initial charge per mass of the dropped particles", |u| Ok(u.chi_start[0]), |u, x| {
+        u.chi_start[0] = checked(u, "chi_dropped_start", x, false)?;
+        Ok(())
+    });
+    CHI_WALL_START = 11 => parameter("chi_wall_start", Some("C/kg"), "Initial charge per mass of the wall-layer particles", |u| Ok(u.chi_start[1]), |u, x| {
+        u.chi_start[1] = checked(u, "chi_wall_start", x, false)?;
+        Ok(())
+    });
+    CHI_DROPPED = 20 => scalar_output("chi_dropped", Some("C/kg"), "Bed-averaged charge per mass of the dropped particles", |u| Ok(u.model()?.state().chi_dropped));
+    CHI_WALL = 21 => scalar_output("chi_wall", Some("C/kg"), "Charge per mass of the wall-layer particles", |u| Ok(u.model()?.state().chi_wall));
+    Q_DROPPED = 22 => scalar_output("q_dropped", Some("C"), "Total charge of the dropped particles", |u| Ok(u.model()?.dropped_charge()));
+    Q_WALL = 23 => scalar_output("q_wall", Some("C"), "Total charge of the wall-layer particles", |u| Ok(u.model()?.wall_charge()));
+    Q_TOTAL = 24 => scalar_output("q_total", Some("C"), "Total charge of the bed Q(t)", |u| {
+        let m = u.model()?;
+        Ok(m.dropped_charge() + m.wall_charge())
+    });
 }
 
 impl CoSimUnit for TribochargingUnit {
-    fn info(&self) -> UnitInfo {
-        let d = Self::default();
-        let p = Variable::parameter;
-        let mut flux_law = p(
-            vr::FLUX_LAW,
-            "flux_law",
-            0.0,
-            None,
-            "Wall flux law: 0 plain (physics.md 3.3), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)",
-        );
-        flux_law.ty = fmu_glue::VarType::UInt64;
-        flux_law.start = Start::UInt64(d.flux_law);
-        let out = |vr, name: &str, unit: &str, description: &str| {
-            Variable::output(vr, name, Some(unit), vec![], description)
-        };
-        UnitInfo {
-            model_name: "tribocharging".into(),
-            instantiation_token: "{tribobed-tribocharging-0d-1}".into(),
-            description: "0-D tribocharging of dropped and wall-layer particles (physics.md 3.6, 3.7; scene F)".into(),
-            default_step: 1.0,
-            variables: vec![
-                Variable::time(vr::TIME),
-                flux_law,
-                p(vr::RATE_DROPPED, "rate_dropped", d.rate[0], Some("1/s"), "Wall-collision rate r = (S_wall/V) k of the dropped particles"),
-                p(vr::CHI_EQ_DROPPED, "chi_eq_dropped", d.chi_eq[0], Some("C/kg"), "Equilibrium charge per mass of the dropped particles"),
-                p(vr::CHI_LIMIT_DROPPED, "chi_limit_dropped", d.chi_limit[0], Some("C/kg"), "Inhibition limit (q_wall of eq. 5.14/5.15) of the dropped particles"),
-                p(vr::RATE_WALL, "rate_wall", d.rate[1], Some("1/s"), "Wall-collision rate of the wall-layer particles"),
-                p(vr::CHI_EQ_WALL, "chi_eq_wall", d.chi_eq[1], Some("C/kg"), "Equilibrium charge per mass of the wall-layer particles"),
-                p(vr::CHI_LIMIT_WALL, "chi_limit_wall", d.chi_limit[1], Some("C/kg"), "Inhibition limit of the wall-layer particles"),
-                p(vr::DROPPED_MASS, "dropped_mass", d.mass[0], Some("kg"), "Mass of the dropped particles"),
-                p(vr::WALL_MASS, "wall_mass", d.mass[1], Some("kg"), "Mass of the wall-layer particles"),
-                p(vr::CHI_DROPPED_START, "chi_dropped_start", d.chi_start[0], Some("C/kg"), "Initial charge per mass of the dropped particles"),
-                p(vr::CHI_WALL_START, "chi_wall_start", d.chi_start[1], Some("C/kg"), "Initial charge per mass of the wall-layer particles"),
-                out(vr::CHI_DROPPED, "chi_dropped", "C/kg", "Bed-averaged charge per mass of the dropped particles"),
-                out(vr::CHI_WALL, "chi_wall", "C/kg", "Charge per mass of the wall-layer particles"),
-                out(vr::Q_DROPPED, "q_dropped", "C", "Total charge of the dropped particles"),
-                out(vr::Q_WALL, "q_wall", "C", "Total charge of the wall-layer particles"),
-                out(vr::Q_TOTAL, "q_total", "C", "Total charge of the bed Q(t)"),
-            ],
-        }
-    }
-
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        if self.model.is_some() {
-            return Err(UnitError::NotAllowed(
-                "parameters after initialization".into(),
-            ));
-        }
-        let x = match values {
-            [x] => *x,
-            _ => {
-                return Err(UnitError::WrongLength {
-                    name: format!("vr {vr}"),
-                    vr,
-                    expected: 1,
-                    got: values.len(),
-                })
-            }
-        };
-        let non_negative = matches!(
-            vr,
-            vr::RATE_DROPPED | vr::RATE_WALL | vr::DROPPED_MASS | vr::WALL_MASS
-        );
-        if !x.is_finite() || (non_negative && x < 0.0) {
-            return Err(UnitError::InvalidValue {
-                name: format!("vr {vr}"),
-                reason: format!(
-                    "{x} must be finite{}",
-                    if non_negative { " and >= 0" } else { "" }
-                ),
-            });
-        }
-        *self.slot(vr).ok_or(UnitError::UnknownValueReference(vr))? = x;
-        Ok(())
-    }
-
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        let value = match vr {
-            vr::CHI_DROPPED => self.model()?.state().chi_dropped,
-            vr::CHI_WALL => self.model()?.state().chi_wall,
-            vr::Q_DROPPED => self.model()?.dropped_charge(),
-            vr::Q_WALL => self.model()?.wall_charge(),
-            vr::Q_TOTAL => {
-                let m = self.model()?;
-                m.dropped_charge() + m.wall_charge()
-            }
-            _ => *self
-                .clone()
-                .slot(vr)
-                .ok_or(UnitError::UnknownValueReference(vr))?,
-        };
-        match out {
-            [o] => {
-                *o = value;
-                Ok(())
-            }
-            _ => Err(UnitError::WrongLength {
-                name: format!("vr {vr}"),
-                vr,
-                expected: 1,
-                got: out.len(),
-            }),
-        }
-    }
-
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr != vr::FLUX_LAW {
-            return Err(UnitError::UnknownValueReference(vr));
-        }
-        if self.model.is_some() {
-            return Err(UnitError::NotAllowed(
-                "parameters after initialization".into(),
-            ));
-        }
-        law(value)?;
-        self.flux_law = value;
-        Ok(())
-    }
-
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            vr::FLUX_LAW => Ok(self.flux_law),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
+    fmu_glue::dispatch_variables!();
 
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         let state = ZeroDState {
