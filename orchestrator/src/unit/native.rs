@@ -146,3 +146,60 @@ impl Unit for NativeUnit {
     }
     fn refresh_info(&mut self) {}
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::unit::mock::stiff::Stiff;
+
+    #[test]
+    fn refuses_what_the_fmu_state_machine_refuses() {
+        let mut u = NativeUnit::new(Box::new(Stiff::default()));
+        // A step before initialization: the state machine refuses, the unit
+        // never sees it.
+        let e = u.do_step(0.0, 1e-3).unwrap_err();
+        assert!(
+            matches!(&e, UnitError::NotAllowed(m) if m.contains("fmi3DoStep is not allowed in state Instantiated")),
+            "{e}"
+        );
+        // A non-finite parameter is refused as by the FMU.
+        let e = u.set_float64(0, &[f64::NAN]).unwrap_err();
+        assert!(
+            matches!(&e, UnitError::NotAllowed(m) if m.contains("not a finite number")),
+            "{e}"
+        );
+        // Outputs cannot be set.
+        let e = u.set_float64(2, &[1.0]).unwrap_err();
+        assert!(
+            matches!(&e, UnitError::NotAllowed(m) if m.contains("can never be set")),
+            "{e}"
+        );
+        u.enter_initialization(0.0).unwrap();
+        u.exit_initialization().unwrap();
+        // Saving a state works in step mode and restores bit for bit.
+        let saved = u.save_state().unwrap();
+        u.do_step(0.0, 1e-3).unwrap();
+        u.restore_state(&saved).unwrap();
+        assert_eq!(u.save_state().unwrap(), saved);
+        // Initialization twice is refused.
+        let e = u.enter_initialization(0.0).unwrap_err();
+        assert!(
+            matches!(&e, UnitError::NotAllowed(m) if m.contains("fmi3EnterInitializationMode")),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn keeps_the_units_own_errors() {
+        let mut u = NativeUnit::new(Box::new(Stiff::default()));
+        u.enter_initialization(0.0).unwrap();
+        u.exit_initialization().unwrap();
+        // lambda = 100 1/s: Euler is unstable above 0.02 s; the unit's
+        // StepFailed comes through as StepFailed (the orchestrator retries it).
+        let e = u.do_step(0.0, 0.1).unwrap_err();
+        assert!(matches!(e, UnitError::StepFailed(_)), "{e}");
+        // A state the unit rejects stays InvalidState.
+        let e = u.restore_state(b"garbage").unwrap_err();
+        assert!(matches!(e, UnitError::InvalidState(_)), "{e}");
+    }
+}
