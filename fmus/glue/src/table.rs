@@ -63,6 +63,16 @@ impl<U> Declared<U> {
         }
     }
 
+    /// Any variable, written out by `variable` for value reference `vr`
+    /// (its `start` is taken as given), with any place.
+    pub fn custom(
+        vr: ValueRef,
+        variable: impl FnOnce(ValueRef) -> Variable,
+        place: Place<U>,
+    ) -> Self {
+        Self::new(variable(vr), place)
+    }
+
     fn from_default(variable: Variable, place: Place<U>) -> Self {
         Self {
             variable,

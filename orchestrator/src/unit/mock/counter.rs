@@ -5,13 +5,8 @@
 //! than rounding.
 
 use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, no_uint64_var};
-use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_CALLS: u32 = 0;
-const VR_TIME: u32 = 1;
-const VR_GAPS: u32 = 2;
-const VR_INPUT: u32 = 3;
+use super::{finite, float_var};
+use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Counts steps.
 #[derive(Default)]
@@ -22,78 +17,33 @@ pub struct Counter {
     input: f64,
 }
 
+fmu_glue::variables! {
+    unit Counter, facts ModelFacts {
+        model_name: "mock_counter",
+        instantiation_token: "{mock-counter-1}",
+        description: "counts steps",
+        default_step: 1e-3,
+    };
+    CALLS = 0 => custom(
+        |r| float_var("calls", r, Causality::Output, None, vec![], None, "number of steps"),
+        Place::Float64(|u| Ok(u.calls as f64), None),
+    );
+    TIME = 1 => custom(
+        |r| float_var("time", r, Causality::Output, None, vec![], Some("s"), "time reached"),
+        Place::Float64(|u| Ok(u.time), None),
+    );
+    GAPS = 2 => custom(
+        |r| float_var("gaps", r, Causality::Output, None, vec![], None, "steps not starting where the last ended"),
+        Place::Float64(|u| Ok(u.gaps as f64), None),
+    );
+    INPUT = 3 => custom(
+        |r| float_var("input", r, Causality::Input, Some(0.0), vec![], None, "ignored input"),
+        Place::Float64(|u| Ok(u.input), Some(|u, x| { u.input = finite("input", x)?; Ok(()) })),
+    );
+}
+
 impl CoSimUnit for Counter {
-    fn info(&self) -> UnitInfo {
-        UnitInfo {
-            model_name: "mock_counter".into(),
-            instantiation_token: "{mock-counter-1}".into(),
-            description: "counts steps".into(),
-            default_step: 1e-3,
-            variables: vec![
-                float_var(
-                    "calls",
-                    VR_CALLS,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    None,
-                    "number of steps",
-                ),
-                float_var(
-                    "time",
-                    VR_TIME,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    Some("s"),
-                    "time reached",
-                ),
-                float_var(
-                    "gaps",
-                    VR_GAPS,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    None,
-                    "steps not starting where the last ended",
-                ),
-                float_var(
-                    "input",
-                    VR_INPUT,
-                    Causality::Input,
-                    Some(0.0),
-                    vec![],
-                    None,
-                    "ignored input",
-                ),
-            ],
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_INPUT => self.input = super::scalar("input", vr, values)?,
-            VR_CALLS | VR_TIME | VR_GAPS => {
-                return Err(UnitError::NotAllowed("outputs cannot be set".into()))
-            }
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_CALLS => copy_out("calls", vr, &[self.calls as f64], out),
-            VR_TIME => copy_out("time", vr, &[self.time], out),
-            VR_GAPS => copy_out("gaps", vr, &[self.gaps as f64], out),
-            VR_INPUT => copy_out("input", vr, &[self.input], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        no_uint64_var(vr)
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        no_uint64_var(vr)
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         self.time = start_time;
         Ok(())

@@ -2,12 +2,8 @@
 //! (and at the end of initialization).
 
 use super::state::{read_scalars, scalars_state};
-use super::{copy_out, float_var, no_uint64_var, scalar};
-use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_K: u32 = 0;
-const VR_X: u32 = 1;
-const VR_RATE: u32 = 2;
+use super::{finite, float_var};
+use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// rate = -k x.
 pub struct Gain {
@@ -26,67 +22,29 @@ impl Default for Gain {
     }
 }
 
+fmu_glue::variables! {
+    unit Gain, facts ModelFacts {
+        model_name: "mock_gain",
+        instantiation_token: "{mock-gain-1}",
+        description: "rate = -k x",
+        default_step: 1e-3,
+    };
+    K = 0 => custom(
+        |r| float_var("k", r, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "decay rate"),
+        Place::Float64(|u| Ok(u.k), Some(|u, k| { u.k = finite("k", k)?; Ok(()) })),
+    );
+    X = 1 => custom(
+        |r| float_var("x", r, Causality::Input, None, vec![], None, "state of the integrator"),
+        Place::Float64(|u| Ok(u.x), Some(|u, x| { u.x = finite("x", x)?; Ok(()) })),
+    );
+    RATE = 2 => custom(
+        |r| float_var("rate", r, Causality::Output, None, vec![], Some("1/s"), "-k x"),
+        Place::Float64(|u| Ok(u.rate), None),
+    );
+}
+
 impl CoSimUnit for Gain {
-    fn info(&self) -> UnitInfo {
-        UnitInfo {
-            model_name: "mock_gain".into(),
-            instantiation_token: "{mock-gain-1}".into(),
-            description: "rate = -k x".into(),
-            default_step: 1e-3,
-            variables: vec![
-                float_var(
-                    "k",
-                    VR_K,
-                    Causality::Parameter,
-                    Some(1.0),
-                    vec![],
-                    Some("1/s"),
-                    "decay rate",
-                ),
-                float_var(
-                    "x",
-                    VR_X,
-                    Causality::Input,
-                    None,
-                    vec![],
-                    None,
-                    "state of the integrator",
-                ),
-                float_var(
-                    "rate",
-                    VR_RATE,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    Some("1/s"),
-                    "-k x",
-                ),
-            ],
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_K => self.k = scalar("k", vr, values)?,
-            VR_X => self.x = scalar("x", vr, values)?,
-            VR_RATE => return Err(UnitError::NotAllowed("rate is an output".into())),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_K => copy_out("k", vr, &[self.k], out),
-            VR_X => copy_out("x", vr, &[self.x], out),
-            VR_RATE => copy_out("rate", vr, &[self.rate], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        no_uint64_var(vr)
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        no_uint64_var(vr)
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         Ok(())
     }

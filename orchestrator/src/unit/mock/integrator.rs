@@ -3,12 +3,8 @@
 //! (rate = -k x) it solves dx/dt = -k x.
 
 use super::state::{read_scalars, scalars_state};
-use super::{copy_out, float_var, no_uint64_var, scalar};
-use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_X0: u32 = 0;
-const VR_RATE: u32 = 1;
-const VR_X: u32 = 2;
+use super::{finite, float_var};
+use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Integrates its input.
 #[derive(Default)]
@@ -18,59 +14,29 @@ pub struct Integrator {
     x: f64,
 }
 
+fmu_glue::variables! {
+    unit Integrator, facts ModelFacts {
+        model_name: "mock_integrator",
+        instantiation_token: "{mock-integrator-1}",
+        description: "dx/dt = rate",
+        default_step: 1e-3,
+    };
+    X0 = 0 => custom(
+        |r| float_var("x0", r, Causality::Parameter, Some(0.0), vec![], None, "initial x"),
+        Place::Float64(|u| Ok(u.x0), Some(|u, x| { u.x0 = finite("x0", x)?; Ok(()) })),
+    );
+    RATE = 1 => custom(
+        |r| float_var("rate", r, Causality::Input, None, vec![], Some("1/s"), "dx/dt"),
+        Place::Float64(|u| Ok(u.rate), Some(|u, x| { u.rate = finite("rate", x)?; Ok(()) })),
+    );
+    X = 2 => custom(
+        |r| float_var("x", r, Causality::Output, None, vec![], None, "state"),
+        Place::Float64(|u| Ok(u.x), None),
+    );
+}
+
 impl CoSimUnit for Integrator {
-    fn info(&self) -> UnitInfo {
-        UnitInfo {
-            model_name: "mock_integrator".into(),
-            instantiation_token: "{mock-integrator-1}".into(),
-            description: "dx/dt = rate".into(),
-            default_step: 1e-3,
-            variables: vec![
-                float_var(
-                    "x0",
-                    VR_X0,
-                    Causality::Parameter,
-                    Some(0.0),
-                    vec![],
-                    None,
-                    "initial x",
-                ),
-                float_var(
-                    "rate",
-                    VR_RATE,
-                    Causality::Input,
-                    None,
-                    vec![],
-                    Some("1/s"),
-                    "dx/dt",
-                ),
-                float_var("x", VR_X, Causality::Output, None, vec![], None, "state"),
-            ],
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_X0 => self.x0 = scalar("x0", vr, values)?,
-            VR_RATE => self.rate = scalar("rate", vr, values)?,
-            VR_X => return Err(UnitError::NotAllowed("x is an output".into())),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_X0 => copy_out("x0", vr, &[self.x0], out),
-            VR_RATE => copy_out("rate", vr, &[self.rate], out),
-            VR_X => copy_out("x", vr, &[self.x], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, _value: u64) -> Result<(), UnitError> {
-        no_uint64_var(vr)
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        no_uint64_var(vr)
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         self.x = self.x0;
         Ok(())

@@ -77,10 +77,16 @@ pub(crate) fn size_var(name: &str, vr: u32, start: u64, description: &str) -> Va
     }
 }
 
-/// The answer of a mock unit without UInt64 variables to any UInt64 get or
-/// set: `vr` is not one of its value references.
-pub(crate) fn no_uint64_var<T>(vr: fmu_glue::ValueRef) -> Result<T, fmu_glue::UnitError> {
-    Err(fmu_glue::UnitError::UnknownValueReference(vr))
+/// A finite value, or the reason it is refused.
+pub(crate) fn finite(name: &str, x: f64) -> Result<f64, fmu_glue::UnitError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(fmu_glue::UnitError::InvalidValue {
+            name: name.to_string(),
+            reason: format!("{x} is not finite"),
+        })
+    }
 }
 
 /// Checks a scalar write.
