@@ -1,8 +1,8 @@
 //! The structural sizes `nx`, `nz` of a mock unit that holds `[nz, nx]`
 //! fields, shared by [`super::source::Source`] and [`super::relay::Relay`].
 
-use super::{size_var, MAX_MOCK_LEN};
-use fmu_glue::{Dimension, UnitError, ValueRef, Variable};
+use super::MAX_MOCK_LEN;
+use fmu_glue::{Dimension, UnitError, ValueRef};
 
 /// Cells along x and z of a `[nz, nx]` field, with the value references of
 /// the two UInt64 structural parameters that set them.
@@ -31,20 +31,9 @@ impl FieldSize {
         (self.nx * self.nz) as usize
     }
 
-    /// The structural parameters `nx` and `nz`.
-    pub fn vars(&self) -> [Variable; 2] {
-        [
-            size_var("nx", self.vr_nx, 4, "cells along x"),
-            size_var("nz", self.vr_nz, 1, "cells along z"),
-        ]
-    }
-
-    /// The dimensions `[nz, nx]` of a field variable.
-    pub fn dimensions(&self) -> Vec<Dimension> {
-        vec![
-            Dimension::Structural(self.vr_nz),
-            Dimension::Structural(self.vr_nx),
-        ]
+    /// The dimensions `[nz, nx]` of a field variable sized by `vr_nx`, `vr_nz`.
+    pub fn dimensions(vr_nx: ValueRef, vr_nz: ValueRef) -> Vec<Dimension> {
+        vec![Dimension::Structural(vr_nz), Dimension::Structural(vr_nx)]
     }
 
     /// Sets `nx` or `nz` (before initialization only); at least one and at
@@ -69,16 +58,5 @@ impl FieldSize {
             self.nz = value;
         }
         Ok(())
-    }
-
-    /// Reads `nx` or `nz`.
-    pub fn get(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        if vr == self.vr_nx {
-            Ok(self.nx)
-        } else if vr == self.vr_nz {
-            Ok(self.nz)
-        } else {
-            Err(UnitError::UnknownValueReference(vr))
-        }
     }
 }

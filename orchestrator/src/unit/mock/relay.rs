@@ -6,17 +6,8 @@
 
 use super::field_size::FieldSize;
 use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar};
-use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_N: u32 = 0;
-const VR_GAIN: u32 = 1;
-const VR_INPUT: u32 = 2;
-const VR_OUTPUT: u32 = 3;
-const VR_TOLERANCE: u32 = 4;
-const VR_SOLVES: u32 = 5;
-const VR_WORK: u32 = 6;
-const VR_NZ: u32 = 7;
+use super::{finite, float_var, size_var};
+use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Multiplies its input by a gain.
 pub struct Relay {
@@ -34,7 +25,7 @@ pub struct Relay {
 impl Default for Relay {
     fn default() -> Self {
         Self {
-            size: FieldSize::new(VR_N, VR_NZ),
+            size: FieldSize::new(vr::N, vr::NZ),
             gain: 1.0,
             tolerance: 0.0,
             work: 0.0,
@@ -62,126 +53,70 @@ impl Relay {
     }
 }
 
+fmu_glue::variables! {
+    unit Relay, facts ModelFacts {
+        model_name: "mock_relay",
+        instantiation_token: "{mock-relay-1}",
+        description: "output = gain * input",
+        default_step: 1e-3,
+    };
+    N = 0 => custom(
+        |r| size_var("nx", r, 4, "cells along x"),
+        Place::UInt64(|u| Ok(u.size.nx), Some(|u, n| u.size.set(vr::N, n, u.initialized))),
+    );
+    GAIN = 1 => custom(
+        |r| float_var("gain", r, Causality::Parameter, Some(1.0), vec![], None, "output / input"),
+        Place::Float64(|u| Ok(u.gain), Some(|u, x| { u.gain = finite("gain", x)?; Ok(()) })),
+    );
+    INPUT = 2 => custom(
+        |r| float_var("input", r, Causality::Input, None, FieldSize::dimensions(vr::N, vr::NZ), None, "input field [nz, nx]"),
+        Place::Float64Array(
+            |u| {
+                if u.initialized {
+                    Ok(&u.input)
+                } else {
+                    Err(UnitError::NotAllowed("input before initialization".into()))
+                }
+            },
+            Some(|u, v| {
+                u.input.copy_from_slice(v);
+                Ok(())
+            }),
+        ),
+    );
+    OUTPUT = 3 => custom(
+        |r| float_var("output", r, Causality::Output, None, FieldSize::dimensions(vr::N, vr::NZ), None, "gain * input"),
+        Place::Float64Array(|u| Ok(&u.output), None),
+    );
+    TOLERANCE = 4 => custom(
+        |r| float_var("tolerance", r, Causality::Parameter, Some(0.0), vec![], None, "skip when max |input change| <= tolerance (0: never skip)"),
+        Place::Float64(|u| Ok(u.tolerance), Some(|u, x| { u.tolerance = finite("tolerance", x)?; Ok(()) })),
+    );
+    SOLVES = 5 => custom(
+        |r| float_var("solves", r, Causality::Local, None, vec![], None, "number of solves so far"),
+        Place::Float64(|u| Ok(u.solves), None),
+    );
+    WORK = 6 => custom(
+        |r| float_var("work", r, Causality::Parameter, Some(0.0), vec![], None, "busy-work iterations per solve"),
+        Place::Float64(|u| Ok(u.work), Some(|u, w| {
+            if !(0.0..=1e9).contains(&w) {
+                return Err(UnitError::InvalidValue {
+                    name: "work".into(),
+                    reason: format!("{w} outside 0..=1e9"),
+                });
+            }
+            u.work = w;
+            Ok(())
+        })),
+    );
+    NZ = 7 => custom(
+        |r| size_var("nz", r, 1, "cells along z"),
+        Place::UInt64(|u| Ok(u.size.nz), Some(|u, n| u.size.set(vr::NZ, n, u.initialized))),
+    );
+}
+
 impl CoSimUnit for Relay {
-    fn info(&self) -> UnitInfo {
-        UnitInfo {
-            model_name: "mock_relay".into(),
-            instantiation_token: "{mock-relay-1}".into(),
-            description: "output = gain * input".into(),
-            default_step: 1e-3,
-            variables: self
-                .size
-                .vars()
-                .into_iter()
-                .chain([
-                    float_var(
-                        "gain",
-                        VR_GAIN,
-                        Causality::Parameter,
-                        Some(1.0),
-                        vec![],
-                        None,
-                        "output / input",
-                    ),
-                    float_var(
-                        "input",
-                        VR_INPUT,
-                        Causality::Input,
-                        None,
-                        self.size.dimensions(),
-                        None,
-                        "input field [nz, nx]",
-                    ),
-                    float_var(
-                        "output",
-                        VR_OUTPUT,
-                        Causality::Output,
-                        None,
-                        self.size.dimensions(),
-                        None,
-                        "gain * input",
-                    ),
-                    float_var(
-                        "tolerance",
-                        VR_TOLERANCE,
-                        Causality::Parameter,
-                        Some(0.0),
-                        vec![],
-                        None,
-                        "skip when max |input change| <= tolerance (0: never skip)",
-                    ),
-                    float_var(
-                        "solves",
-                        VR_SOLVES,
-                        Causality::Local,
-                        None,
-                        vec![],
-                        None,
-                        "number of solves so far",
-                    ),
-                    float_var(
-                        "work",
-                        VR_WORK,
-                        Causality::Parameter,
-                        Some(0.0),
-                        vec![],
-                        None,
-                        "busy-work iterations per solve",
-                    ),
-                ])
-                .collect(),
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_GAIN => self.gain = scalar("gain", vr, values)?,
-            VR_TOLERANCE => self.tolerance = scalar("tolerance", vr, values)?,
-            VR_WORK => {
-                let w = scalar("work", vr, values)?;
-                if !(0.0..=1e9).contains(&w) {
-                    return Err(UnitError::InvalidValue {
-                        name: "work".into(),
-                        reason: format!("{w} outside 0..=1e9"),
-                    });
-                }
-                self.work = w;
-            }
-            VR_INPUT => {
-                if !self.initialized {
-                    return Err(UnitError::NotAllowed("input before initialization".into()));
-                }
-                if values.len() != self.input.len() {
-                    return Err(UnitError::WrongLength {
-                        name: "input".into(),
-                        vr,
-                        expected: self.input.len(),
-                        got: values.len(),
-                    });
-                }
-                self.input.copy_from_slice(values);
-            }
-            VR_OUTPUT | VR_SOLVES => return Err(UnitError::NotAllowed("not settable".into())),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_GAIN => copy_out("gain", vr, &[self.gain], out),
-            VR_TOLERANCE => copy_out("tolerance", vr, &[self.tolerance], out),
-            VR_WORK => copy_out("work", vr, &[self.work], out),
-            VR_INPUT => copy_out("input", vr, &self.input, out),
-            VR_OUTPUT => copy_out("output", vr, &self.output, out),
-            VR_SOLVES => copy_out("solves", vr, &[self.solves], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        self.size.set(vr, value, self.initialized)
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        self.size.get(vr)
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         let n = self.size.n_values();
         self.input = vec![0.0; n];

@@ -4,15 +4,8 @@
 
 use super::field_size::FieldSize;
 use super::state::{read_scalars, scalars_state};
-use super::{copy_out, float_var, scalar};
-use fmu_glue::{Causality, CoSimUnit, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_N: u32 = 0;
-const VR_OFFSET: u32 = 1;
-const VR_RATE: u32 = 2;
-const VR_VALUE: u32 = 3;
-const VR_TOTAL: u32 = 4;
-const VR_NZ: u32 = 5;
+use super::{finite, float_var, size_var};
+use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// A unit publishing a known array as a function of time.
 pub struct Source {
@@ -27,7 +20,7 @@ pub struct Source {
 impl Default for Source {
     fn default() -> Self {
         Self {
-            size: FieldSize::new(VR_N, VR_NZ),
+            size: FieldSize::new(vr::N, vr::NZ),
             offset: 0.0,
             rate: 1.0,
             time: 0.0,
@@ -45,84 +38,41 @@ impl Source {
     }
 }
 
+fmu_glue::variables! {
+    unit Source, facts ModelFacts {
+        model_name: "mock_source",
+        instantiation_token: "{mock-source-1}",
+        description: "publishes value[i] = offset + rate (i+1) t",
+        default_step: 1e-3,
+    };
+    N = 0 => custom(
+        |r| size_var("nx", r, 4, "cells along x"),
+        Place::UInt64(|u| Ok(u.size.nx), Some(|u, n| u.size.set(vr::N, n, u.initialized))),
+    );
+    OFFSET = 1 => custom(
+        |r| float_var("offset", r, Causality::Parameter, Some(0.0), vec![], None, "value at t = 0"),
+        Place::Float64(|u| Ok(u.offset), Some(|u, x| { u.offset = finite("offset", x)?; Ok(()) })),
+    );
+    RATE = 2 => custom(
+        |r| float_var("rate", r, Causality::Parameter, Some(1.0), vec![], Some("1/s"), "growth rate"),
+        Place::Float64(|u| Ok(u.rate), Some(|u, x| { u.rate = finite("rate", x)?; Ok(()) })),
+    );
+    VALUE = 3 => custom(
+        |r| float_var("value", r, Causality::Output, None, FieldSize::dimensions(vr::N, vr::NZ), None, "the published array [nz, nx]"),
+        Place::Float64Array(|u| Ok(&u.value), None),
+    );
+    TOTAL = 4 => custom(
+        |r| float_var("total", r, Causality::Output, None, vec![], None, "sum of value"),
+        Place::Float64(|u| Ok(u.value.iter().sum()), None),
+    );
+    NZ = 5 => custom(
+        |r| size_var("nz", r, 1, "cells along z"),
+        Place::UInt64(|u| Ok(u.size.nz), Some(|u, n| u.size.set(vr::NZ, n, u.initialized))),
+    );
+}
+
 impl CoSimUnit for Source {
-    fn info(&self) -> UnitInfo {
-        UnitInfo {
-            model_name: "mock_source".into(),
-            instantiation_token: "{mock-source-1}".into(),
-            description: "publishes value[i] = offset + rate (i+1) t".into(),
-            default_step: 1e-3,
-            variables: self
-                .size
-                .vars()
-                .into_iter()
-                .chain([
-                    float_var(
-                        "offset",
-                        VR_OFFSET,
-                        Causality::Parameter,
-                        Some(0.0),
-                        vec![],
-                        None,
-                        "value at t = 0",
-                    ),
-                    float_var(
-                        "rate",
-                        VR_RATE,
-                        Causality::Parameter,
-                        Some(1.0),
-                        vec![],
-                        Some("1/s"),
-                        "growth rate",
-                    ),
-                    float_var(
-                        "value",
-                        VR_VALUE,
-                        Causality::Output,
-                        None,
-                        self.size.dimensions(),
-                        None,
-                        "the published array [nz, nx]",
-                    ),
-                    float_var(
-                        "total",
-                        VR_TOTAL,
-                        Causality::Output,
-                        None,
-                        vec![],
-                        None,
-                        "sum of value",
-                    ),
-                ])
-                .collect(),
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_OFFSET => self.offset = scalar("offset", vr, values)?,
-            VR_RATE => self.rate = scalar("rate", vr, values)?,
-            VR_VALUE | VR_TOTAL => {
-                return Err(UnitError::NotAllowed("outputs cannot be set".into()))
-            }
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_OFFSET => copy_out("offset", vr, &[self.offset], out),
-            VR_RATE => copy_out("rate", vr, &[self.rate], out),
-            VR_VALUE => copy_out("value", vr, &self.value, out),
-            VR_TOTAL => copy_out("total", vr, &[self.value.iter().sum()], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        self.size.set(vr, value, self.initialized)
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        self.size.get(vr)
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         self.time = start_time;
         self.value = vec![0.0; self.size.n_values()];
