@@ -8,20 +8,8 @@
 //! `max_stable_step` [s].
 
 use super::state::{StateReader, StateWriter};
-use super::{copy_out, float_var, scalar, size_var, MAX_MOCK_LEN};
-use fmu_glue::{Causality, CoSimUnit, Dimension, StepReport, UnitError, UnitInfo, ValueRef};
-
-const VR_NX: u32 = 0;
-const VR_NZ: u32 = 1;
-const VR_NPH: u32 = 2;
-const VR_ALPHA_TOTAL: u32 = 3;
-const VR_Q: u32 = 4;
-const VR_ALPHA: u32 = 10;
-const VR_QS: u32 = 11;
-const VR_FX: u32 = 12;
-const VR_FZ: u32 = 13;
-const VR_IMPULSE: u32 = 14;
-const VR_MAX_STEP: u32 = 15;
+use super::{finite, float_var, size_var, MAX_MOCK_LEN};
+use fmu_glue::{Causality, CoSimUnit, Dimension, ModelFacts, Place, StepReport, UnitError};
 
 /// A CFD stand-in.
 pub struct MockCfd {
@@ -57,6 +45,31 @@ impl Default for MockCfd {
 }
 
 impl MockCfd {
+    /// Sets the structural size `which` (nx, nz or n_phases): 1..=65536, at
+    /// most MAX_MOCK_LEN values per array.
+    fn set_size(&mut self, which: fmu_glue::ValueRef, value: u64) -> Result<(), UnitError> {
+        if value == 0 || value > 1 << 16 {
+            return Err(UnitError::InvalidValue {
+                name: "size".into(),
+                reason: format!("{value} outside 1..=65536"),
+            });
+        }
+        let (mut nx, mut nz, mut n_phases) = (self.nx, self.nz, self.n_phases);
+        match which {
+            vr::NX => nx = value,
+            vr::NZ => nz = value,
+            _ => n_phases = value,
+        }
+        if nx * nz * n_phases > MAX_MOCK_LEN {
+            return Err(UnitError::InvalidValue {
+                name: "size".into(),
+                reason: "too many cells".into(),
+            });
+        }
+        (self.nx, self.nz, self.n_phases) = (nx, nz, n_phases);
+        Ok(())
+    }
+
     fn update(&mut self) {
         let (nx, nz) = (self.nx as usize, self.nz as usize);
         let per = self.alpha_total / self.n_phases as f64;
@@ -72,163 +85,70 @@ impl MockCfd {
     }
 }
 
+/// (n_phases, nz, nx).
+fn cells() -> Vec<Dimension> {
+    vec![
+        Dimension::Structural(vr::NPH),
+        Dimension::Structural(vr::NZ),
+        Dimension::Structural(vr::NX),
+    ]
+}
+
+fmu_glue::variables! {
+    unit MockCfd, facts ModelFacts {
+        model_name: "mock_cfd",
+        instantiation_token: "{mock-cfd-1}",
+        description: "CFD stand-in with the coupling interface",
+        default_step: 1e-3,
+    };
+    NX = 0 => custom(
+        |r| size_var("nx", r, 16, "cells in x"),
+        Place::UInt64(|u| Ok(u.nx), Some(|u, n| u.set_size(vr::NX, n))),
+    );
+    NZ = 1 => custom(
+        |r| size_var("nz", r, 16, "cells in z"),
+        Place::UInt64(|u| Ok(u.nz), Some(|u, n| u.set_size(vr::NZ, n))),
+    );
+    NPH = 2 => custom(
+        |r| size_var("n_phases", r, 1, "solid phases"),
+        Place::UInt64(|u| Ok(u.n_phases), Some(|u, n| u.set_size(vr::NPH, n))),
+    );
+    ALPHA_TOTAL = 3 => custom(
+        |r| float_var("alpha_total", r, Causality::Parameter, Some(0.4), vec![], None, "total solid volume fraction"),
+        Place::Float64(|u| Ok(u.alpha_total), Some(|u, x| { u.alpha_total = finite("alpha_total", x)?; Ok(()) })),
+    );
+    Q = 4 => custom(
+        |r| float_var("q", r, Causality::Parameter, Some(-5.5e-4), vec![], Some("C/m3"), "charge density of every phase"),
+        Place::Float64(|u| Ok(u.q), Some(|u, x| { u.q = finite("q", x)?; Ok(()) })),
+    );
+    ALPHA = 10 => custom(
+        |r| float_var("alpha_s", r, Causality::Output, None, cells(), None, "solid volume fraction per phase and cell"),
+        Place::Float64Array(|u| Ok(&u.alpha), None),
+    );
+    QS = 11 => custom(
+        |r| float_var("q_s", r, Causality::Output, None, cells(), Some("C/m3"), "charge density per phase and cell"),
+        Place::Float64Array(|u| Ok(&u.q_s), None),
+    );
+    FX = 12 => custom(
+        |r| float_var("f_es_x", r, Causality::Input, Some(0.0), cells(), Some("N/m3"), "electrostatic force, x"),
+        Place::Float64Array(|u| Ok(&u.f_x), Some(|u, v| { u.f_x.copy_from_slice(v); Ok(()) })),
+    );
+    FZ = 13 => custom(
+        |r| float_var("f_es_z", r, Causality::Input, Some(0.0), cells(), Some("N/m3"), "electrostatic force, z"),
+        Place::Float64Array(|u| Ok(&u.f_z), Some(|u, v| { u.f_z.copy_from_slice(v); Ok(()) })),
+    );
+    IMPULSE = 14 => custom(
+        |r| float_var("impulse", r, Causality::Output, None, vec![], Some("N s/m3"), "sum over cells and steps of |f| dt"),
+        Place::Float64(|u| Ok(u.impulse), None),
+    );
+    MAX_STEP = 15 => custom(
+        |r| float_var("max_stable_step", r, Causality::Output, None, vec![], Some("s"), "largest stable step"),
+        Place::Float64(|_| Ok(1e-3), None),
+    );
+}
+
 impl CoSimUnit for MockCfd {
-    fn info(&self) -> UnitInfo {
-        let cells = vec![
-            Dimension::Structural(VR_NPH),
-            Dimension::Structural(VR_NZ),
-            Dimension::Structural(VR_NX),
-        ];
-        UnitInfo {
-            model_name: "mock_cfd".into(),
-            instantiation_token: "{mock-cfd-1}".into(),
-            description: "CFD stand-in with the coupling interface".into(),
-            default_step: 1e-3,
-            variables: vec![
-                size_var("nx", VR_NX, 16, "cells in x"),
-                size_var("nz", VR_NZ, 16, "cells in z"),
-                size_var("n_phases", VR_NPH, 1, "solid phases"),
-                float_var(
-                    "alpha_total",
-                    VR_ALPHA_TOTAL,
-                    Causality::Parameter,
-                    Some(0.4),
-                    vec![],
-                    None,
-                    "total solid volume fraction",
-                ),
-                float_var(
-                    "q",
-                    VR_Q,
-                    Causality::Parameter,
-                    Some(-5.5e-4),
-                    vec![],
-                    Some("C/m3"),
-                    "charge density of every phase",
-                ),
-                float_var(
-                    "alpha_s",
-                    VR_ALPHA,
-                    Causality::Output,
-                    None,
-                    cells.clone(),
-                    None,
-                    "solid volume fraction per phase and cell",
-                ),
-                float_var(
-                    "q_s",
-                    VR_QS,
-                    Causality::Output,
-                    None,
-                    cells.clone(),
-                    Some("C/m3"),
-                    "charge density per phase and cell",
-                ),
-                float_var(
-                    "f_es_x",
-                    VR_FX,
-                    Causality::Input,
-                    Some(0.0),
-                    cells.clone(),
-                    Some("N/m3"),
-                    "electrostatic force, x",
-                ),
-                float_var(
-                    "f_es_z",
-                    VR_FZ,
-                    Causality::Input,
-                    Some(0.0),
-                    cells,
-                    Some("N/m3"),
-                    "electrostatic force, z",
-                ),
-                float_var(
-                    "impulse",
-                    VR_IMPULSE,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    Some("N s/m3"),
-                    "sum over cells and steps of |f| dt",
-                ),
-                float_var(
-                    "max_stable_step",
-                    VR_MAX_STEP,
-                    Causality::Output,
-                    None,
-                    vec![],
-                    Some("s"),
-                    "largest stable step",
-                ),
-            ],
-        }
-    }
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_ALPHA_TOTAL => self.alpha_total = scalar("alpha_total", vr, values)?,
-            VR_Q => self.q = scalar("q", vr, values)?,
-            VR_FX | VR_FZ => {
-                let dst = if vr == VR_FX {
-                    &mut self.f_x
-                } else {
-                    &mut self.f_z
-                };
-                if values.len() != dst.len() {
-                    return Err(UnitError::WrongLength {
-                        name: "f_es".into(),
-                        vr,
-                        expected: dst.len(),
-                        got: values.len(),
-                    });
-                }
-                dst.copy_from_slice(values);
-            }
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        match vr {
-            VR_ALPHA => copy_out("alpha_s", vr, &self.alpha, out),
-            VR_QS => copy_out("q_s", vr, &self.q_s, out),
-            VR_FX => copy_out("f_es_x", vr, &self.f_x, out),
-            VR_FZ => copy_out("f_es_z", vr, &self.f_z, out),
-            VR_IMPULSE => copy_out("impulse", vr, &[self.impulse], out),
-            VR_MAX_STEP => copy_out("max_stable_step", vr, &[1e-3], out),
-            VR_ALPHA_TOTAL => copy_out("alpha_total", vr, &[self.alpha_total], out),
-            VR_Q => copy_out("q", vr, &[self.q], out),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if value == 0 || value > 1 << 16 {
-            return Err(UnitError::InvalidValue {
-                name: "size".into(),
-                reason: format!("{value} outside 1..=65536"),
-            });
-        }
-        match vr {
-            VR_NX => self.nx = value,
-            VR_NZ => self.nz = value,
-            VR_NPH => self.n_phases = value,
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        if self.nx * self.nz * self.n_phases > MAX_MOCK_LEN {
-            return Err(UnitError::InvalidValue {
-                name: "size".into(),
-                reason: "too many cells".into(),
-            });
-        }
-        Ok(())
-    }
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            VR_NX => Ok(self.nx),
-            VR_NZ => Ok(self.nz),
-            VR_NPH => Ok(self.n_phases),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
+    fmu_glue::dispatch_variables!();
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         let n = (self.nx * self.nz * self.n_phases) as usize;
         self.time = start_time;
