@@ -77,46 +77,14 @@ pub(crate) fn size_var(name: &str, vr: u32, start: u64, description: &str) -> Va
     }
 }
 
-/// The answer of a mock unit without UInt64 variables to any UInt64 get or
-/// set: `vr` is not one of its value references.
-pub(crate) fn no_uint64_var<T>(vr: fmu_glue::ValueRef) -> Result<T, fmu_glue::UnitError> {
-    Err(fmu_glue::UnitError::UnknownValueReference(vr))
-}
-
-/// Checks a scalar write.
-pub(crate) fn scalar(name: &str, vr: u32, values: &[f64]) -> Result<f64, fmu_glue::UnitError> {
-    if values.len() != 1 {
-        return Err(fmu_glue::UnitError::WrongLength {
+/// A finite value, or the reason it is refused.
+pub(crate) fn finite(name: &str, x: f64) -> Result<f64, fmu_glue::UnitError> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(fmu_glue::UnitError::InvalidValue {
             name: name.to_string(),
-            vr,
-            expected: 1,
-            got: values.len(),
-        });
+            reason: format!("{x} is not finite"),
+        })
     }
-    if !values[0].is_finite() {
-        return Err(fmu_glue::UnitError::InvalidValue {
-            name: name.to_string(),
-            reason: format!("{} is not finite", values[0]),
-        });
-    }
-    Ok(values[0])
-}
-
-/// Copies `src` into `out` after a length check.
-pub(crate) fn copy_out(
-    name: &str,
-    vr: u32,
-    src: &[f64],
-    out: &mut [f64],
-) -> Result<(), fmu_glue::UnitError> {
-    if src.len() != out.len() {
-        return Err(fmu_glue::UnitError::WrongLength {
-            name: name.to_string(),
-            vr,
-            expected: src.len(),
-            got: out.len(),
-        });
-    }
-    out.copy_from_slice(src);
-    Ok(())
 }
