@@ -7,6 +7,10 @@
 //!   operators, hierarchy refresh after a coefficient change, warm-started
 //!   1e-2 reduction solves (solver/benches/pressure_correction.rs;
 //!   `--quick` stops the square grids at 256^2).
+//! - `pareto-poisson`: time vs error (against the manufactured solution) of
+//!   every mesh x tolerance x cycle x backend; writes report/pareto-poisson.csv
+//!   and .png with the front and the chosen defaults marked
+//!   (solver/benches/pareto_poisson.rs).
 //! - `coupling`: FMU-backend vs native-backend run time of the same coupled
 //!   scene (orchestrator/benches/coupling.rs, criterion); builds the FMUs first
 //!   so they come from the same tree as the native units.
@@ -22,6 +26,10 @@ const BENCHES: &[(&str, &str)] = &[
     (
         "pressure",
         "multigrid on bubbling-bed pressure-correction operators: factors, refresh, warm 1e-2 solves",
+    ),
+    (
+        "pareto-poisson",
+        "time/error front of the Poisson solve: report/pareto-poisson.csv and .png",
     ),
     (
         "coupling",
@@ -57,6 +65,11 @@ pub fn bench(args: &[String]) -> Result<()> {
                     "pressure_correction",
                     "--",
                 ])
+                .args(rest),
+        ),
+        "pareto-poisson" => run_cmd(
+            cargo()
+                .args(["bench", "-p", "solver", "--bench", "pareto_poisson", "--"])
                 .args(rest),
         ),
         "coupling" => {

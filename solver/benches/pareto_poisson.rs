@@ -1,0 +1,271 @@
+//! Time/error front of the Poisson solve (issue 9, item 5): every combination
+//! of mesh, tolerance, cycle type and backend, timed and compared with the
+//! exact (manufactured) solution in one run.
+//!
+//! Run with `cargo xtask bench pareto-poisson` (or `cargo bench -p solver
+//! --bench pareto_poisson -- --out DIR`; `--quick` stops at 256^2). Writes
+//! `DIR/pareto-poisson.csv` and `DIR/pareto-poisson.png` (DIR defaults to
+//! `report/` of the workspace).
+//!
+//! Problem: as benches/poisson.rs, `div grad u = f` on the unit square, `u = 0`
+//! on the walls, `u = e^x sin(pi x) e^(z/2) sin(pi z)`. Error: relative L2
+//! norm of `u_h - u` over the cells. Time: thread CPU time of the solve from
+//! zero (hierarchy / factorisation built beforehand, as when the operator is
+//! kept between solves), best of repetitions. A point is on the front when no
+//! other point has both a smaller time and a smaller error. The CSV marks the
+//! electrostatics unit's present default (multigrid V(2,2) to rel_tol 1e-10)
+//! with `default` and the fastest point on the front whose error is within 1%
+//! of the discretisation error with `recommended`.
+
+mod common;
+
+use common::best_time;
+use solver::linear::cg::Cg;
+use solver::linear::direct::Direct;
+use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
+use solver::linear::{norm2, LinearSolver, SolveOptions};
+use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use solver::{Boundaries, Field, Geometry, Grid};
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+fn mode(a: f64, s: f64) -> (f64, f64) {
+    let e = (a * s).exp();
+    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
+    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
+}
+
+struct Point {
+    n: usize,
+    method: String,
+    tolerance: f64,
+    time: f64,
+    error: f64,
+    iterations: usize,
+    front: bool,
+    mark: &'static str,
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let out = args
+        .iter()
+        .position(|a| a == "--out")
+        .and_then(|i| args.get(i + 1))
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../report"));
+    faer::set_global_parallelism(faer::Par::Seq);
+    let sizes: Vec<usize> = if quick {
+        vec![32, 64, 128, 256]
+    } else {
+        vec![32, 64, 128, 256, 512]
+    };
+    let tolerances = [1e-2, 1e-4, 1e-6, 1e-8, 1e-10];
+    let mut points = Vec::new();
+    let mut disc_error = Vec::new();
+    for &n in &sizes {
+        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        let cell = Field::from_fn_cells(&g, |_, _| 1.0);
+        let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
+        let op =
+            DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+        let f = Field::from_fn_cells(&g, |x, z| {
+            let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
+            xpp * zv + xv * zpp
+        });
+        let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
+        let b = op.rhs(&f).unwrap();
+        let error = |x: &[f64]| {
+            let d: Vec<f64> = x.iter().zip(exact.as_slice()).map(|(a, e)| a - e).collect();
+            norm2(&d) / norm2(exact.as_slice())
+        };
+        let budget = 0.3;
+        let mut run = |name: &str, tol: f64, solver: &mut dyn LinearSolver, cap: usize| {
+            let o = SolveOptions {
+                rel_tol: tol,
+                abs_tol: 0.0,
+                max_iterations: cap,
+            };
+            let mut x = vec![0.0; op.len()];
+            let Ok(s) = solver.solve(&op, &b, &mut x, &o) else {
+                return;
+            };
+            let t = best_time(budget, 2, || {
+                x.iter_mut().for_each(|v| *v = 0.0);
+                solver.solve(&op, &b, &mut x, &o).unwrap();
+            });
+            points.push(Point {
+                n,
+                method: name.into(),
+                tolerance: tol,
+                time: t,
+                error: error(&x),
+                iterations: s.iterations,
+                front: false,
+                mark: "",
+            });
+        };
+        for &tol in &tolerances {
+            let v22 = MultigridConfig::default();
+            let v11 = MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 1,
+                ..Default::default()
+            };
+            let fmg = MultigridConfig {
+                cycle: Cycle::F,
+                ..Default::default()
+            };
+            run("MG V(2,2)", tol, &mut Multigrid::new(v22.clone()), 100);
+            run("MG V(1,1)", tol, &mut Multigrid::new(v11.clone()), 100);
+            run("MG F+V(2,2)", tol, &mut Multigrid::new(fmg), 100);
+            run("MG-PCG V(2,2)", tol, &mut Cg::with_multigrid(v22), 100);
+            run("MG-PCG V(1,1)", tol, &mut Cg::with_multigrid(v11), 100);
+            if n <= 128 {
+                run("CG", tol, &mut Cg::plain(), 20_000);
+            }
+        }
+        // One FMG pass (no tolerance) and the direct solve (exact to rounding).
+        let mut mg = Multigrid::new(MultigridConfig::default());
+        let mut x = vec![0.0; op.len()];
+        mg.full_multigrid(&op, &b, &mut x).unwrap();
+        let t = best_time(budget, 2, || mg.full_multigrid(&op, &b, &mut x).unwrap());
+        points.push(Point {
+            n,
+            method: "FMG pass".into(),
+            tolerance: f64::NAN,
+            time: t,
+            error: error(&x),
+            iterations: 1,
+            front: false,
+            mark: "",
+        });
+        let mut d = Direct::new();
+        let mut xd = vec![0.0; op.len()];
+        d.solve(&op, &b, &mut xd, &SolveOptions::default()).unwrap();
+        let t = best_time(budget, 2, || {
+            let mut fresh = Direct::new();
+            fresh
+                .solve(&op, &b, &mut xd, &SolveOptions::default())
+                .unwrap();
+        });
+        let e = error(&xd);
+        disc_error.push((n, e));
+        points.push(Point {
+            n,
+            method: "faer (factor + solve)".into(),
+            tolerance: 0.0,
+            time: t,
+            error: e,
+            iterations: 1,
+            front: false,
+            mark: "",
+        });
+        eprintln!("{n}^2 done");
+    }
+    // The front and the marks.
+    for i in 0..points.len() {
+        let (t, e) = (points[i].time, points[i].error);
+        points[i].front = !points
+            .iter()
+            .any(|q| (q.time < t && q.error <= e) || (q.time <= t && q.error < e));
+    }
+    for p in points.iter_mut() {
+        if p.method == "MG V(2,2)" && p.tolerance == 1e-10 {
+            p.mark = "default";
+        }
+    }
+    for &(n, e_disc) in &disc_error {
+        let best = points
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.n == n && p.front && p.error <= 1.01 * e_disc)
+            .min_by(|a, b| a.1.time.total_cmp(&b.1.time))
+            .map(|(i, _)| i);
+        if let Some(i) = best {
+            points[i].mark = if points[i].mark.is_empty() {
+                "recommended"
+            } else {
+                "default+recommended"
+            };
+        }
+    }
+    std::fs::create_dir_all(&out).unwrap();
+    let mut csv =
+        String::from("n,cells,method,rel_tol,time_ms,error_l2,iterations,on_front,mark\n");
+    for p in &points {
+        writeln!(
+            csv,
+            "{},{},{},{},{:.6},{:.6e},{},{},{}",
+            p.n,
+            p.n * p.n,
+            p.method,
+            p.tolerance,
+            p.time * 1e3,
+            p.error,
+            p.iterations,
+            p.front,
+            p.mark
+        )
+        .unwrap();
+    }
+    let csv_path = out.join("pareto-poisson.csv");
+    std::fs::write(&csv_path, &csv).unwrap();
+    // PNG: every point by method, the front as a line, the marks as series.
+    let mut series = Vec::new();
+    let mut methods: Vec<&str> = points.iter().map(|p| p.method.as_str()).collect();
+    methods.dedup();
+    methods.sort();
+    methods.dedup();
+    for m in methods {
+        let pts: Vec<&Point> = points.iter().filter(|p| p.method == m).collect();
+        series.push(viz::Series {
+            label: m.into(),
+            x: pts.iter().map(|p| p.time * 1e3).collect(),
+            y: pts.iter().map(|p| p.error).collect(),
+            y_err: None,
+            style: viz::SeriesStyle::Points,
+        });
+    }
+    let mut front: Vec<&Point> = points.iter().filter(|p| p.front).collect();
+    front.sort_by(|a, b| a.time.total_cmp(&b.time));
+    series.push(viz::Series {
+        label: "front".into(),
+        x: front.iter().map(|p| p.time * 1e3).collect(),
+        y: front.iter().map(|p| p.error).collect(),
+        y_err: None,
+        style: viz::SeriesStyle::Line,
+    });
+    for (label, mark) in [
+        ("present default (V(2,2), 1e-10)", "default"),
+        ("recommended per mesh", "recommended"),
+    ] {
+        let pts: Vec<&Point> = points.iter().filter(|p| p.mark.contains(mark)).collect();
+        if !pts.is_empty() {
+            series.push(viz::Series {
+                label: label.into(),
+                x: pts.iter().map(|p| p.time * 1e3).collect(),
+                y: pts.iter().map(|p| p.error).collect(),
+                y_err: None,
+                style: viz::SeriesStyle::LineAndPoints,
+            });
+        }
+    }
+    let png_path = out.join("pareto-poisson.png");
+    viz::write_xy_png(
+        &png_path,
+        &viz::XyPlot {
+            title: "Poisson solve: time vs error against the manufactured solution".into(),
+            x_label: "solve time [ms] (thread CPU)".into(),
+            y_label: "relative L2 error".into(),
+            series,
+            log_x: true,
+            log_y: true,
+        },
+    )
+    .unwrap();
+    println!("{csv}");
+    println!("wrote {} and {}", csv_path.display(), png_path.display());
+}
