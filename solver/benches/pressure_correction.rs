@@ -23,13 +23,15 @@
 //! (the next outer iteration), the operator is updated with
 //! `set_face_coefficients`, and the solve starts from the previous solution
 //! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG and
-//! V(2,2), each including its refresh.
+//! V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
+//! the new coefficients (symbolic analysis kept) and solved, single-threaded.
 
 mod common;
 
 use common::{best_time, thread_seconds};
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
+use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig};
 use solver::linear::{LinearSolver, SolveOptions};
 use solver::operators::DiffusionOperator;
@@ -118,17 +120,19 @@ fn main() {
     } else {
         vec![64, 128, 256, 512, 1024]
     });
+    // Compare single-threaded codes: multigrid runs on one core.
+    faer::set_global_parallelism(faer::Par::Seq);
     println!("Pressure-correction benchmark: bubbling-bed coefficients, Neumann on all sides but the outlet (top)");
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>16}",
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>7} | {:>16}",
         "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "build", "refresh",
-        "warm PCG", "warm V", "cold PCG / V ms"
+        "warm PCG", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "sweq", "sweq", "it sweq", "it sweq", ""
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "sweq", "sweq", "it sweq", "it sweq", "sweq", ""
     );
     for case in cases(&sizes) {
         let g = &case.grid;
@@ -217,6 +221,17 @@ fn main() {
                 (best, its)
             };
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
+            // faer: numeric refactorisation (symbolic analysis kept) + solve,
+            // what a direct pressure solve costs per outer iteration.
+            let mut direct = Direct::new();
+            let mut op_r = op.clone();
+            op_r.set_face_coefficients(&kx1, &kz1).unwrap();
+            let mut xd = vec![0.0; cells];
+            direct.solve(&op, &b, &mut xd, &opts(1)).unwrap();
+            let t_faer = best_time(budget, 2, || {
+                direct.solve(&op_r, &b, &mut xd, &opts(1)).unwrap();
+                direct.solve(&op, &b, &mut xd, &opts(1)).unwrap();
+            }) / 2.0;
             let warm_v = if v_ok {
                 let (t, it) = warm(&mut mg, &mut op_w);
                 format!("{it:>2} {:>6.1}", t / sweep)
@@ -224,7 +239,7 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>9} | {:>7.2} / {:>6.2}",
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
@@ -238,10 +253,12 @@ fn main() {
                 it_wp,
                 t_wp / sweep,
                 warm_v,
+                t_faer / sweep,
                 t_pcg * 1e3,
                 t_v * 1e3,
             );
         }
     }
-    println!("(warm columns: iterations and sweq of set_face_coefficients + hierarchy refresh + the 1e-2 solve, best of 5)");
+    println!("(warm columns: iterations and sweq of set_face_coefficients + hierarchy refresh + the 1e-2 solve, best of 5;");
+    println!(" faer: numeric Cholesky refactorisation for the risen bed + exact solve, symbolic analysis reused)");
 }

@@ -531,3 +531,45 @@ fn warm_started_reduction_solve_reduces_the_initial_residual() {
         ));
     }
 }
+
+#[test]
+fn w_cycles_converge_faster_and_agree_with_faer() {
+    let g = Grid::uniform(Geometry::Planar, 96, 80, 0.1, 0.3, Boundaries::column()).unwrap();
+    let op = operator(&g, bed_jump(0.11), column_bc());
+    let b = op.rhs(&source(&g)).unwrap();
+    let o = SolveOptions {
+        rel_tol: 1e-11,
+        ..tight()
+    };
+    let mut xd = vec![0.0; op.len()];
+    Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+    let w = MultigridConfig {
+        cycle_index: 2,
+        ..Default::default()
+    };
+    let mut x = vec![0.0; op.len()];
+    let s = Multigrid::new(w.clone())
+        .solve(&op, &b, &mut x, &o)
+        .unwrap();
+    let mut xv = vec![0.0; op.len()];
+    let sv = Multigrid::new(MultigridConfig::default())
+        .solve(&op, &b, &mut xv, &o)
+        .unwrap();
+    let mut xp = vec![0.0; op.len()];
+    let sp = Cg::with_multigrid(w).solve(&op, &b, &mut xp, &o).unwrap();
+    println!(
+        "W(2,2) factor {:.3} ({} cycles), V(2,2) {:.3}, W-PCG {:.3}",
+        s.convergence_factor(),
+        s.iterations,
+        sv.convergence_factor(),
+        sp.convergence_factor()
+    );
+    assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
+    // Measured 0.019 (W) vs 0.124 (V) on this 5:1 jump.
+    assert!(s.convergence_factor() < 0.9 * sv.convergence_factor());
+    assert!(
+        s.convergence_factor() < 0.05,
+        "W factor {}",
+        s.convergence_factor()
+    );
+}

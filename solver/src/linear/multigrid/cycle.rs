@@ -16,6 +16,9 @@ pub(crate) struct Smoothing {
     /// Post-smoothing in the reverse colour order (black, red), which makes the
     /// cycle symmetric when `pre == post`; otherwise red, black as before.
     pub symmetric: bool,
+    /// Coarse-grid visits per level: 1 for a V-cycle, 2 for a W-cycle (the
+    /// coarse correction is then two cycles of the coarser problem).
+    pub gamma: usize,
 }
 
 impl Smoothing {
@@ -66,7 +69,15 @@ pub(crate) fn v_cycle(
         }
     }
     coarse.u.iter_mut().for_each(|v| *v = 0.0);
-    v_cycle(rest, coarser, coarsest, smoothing);
+    // The coarsest level is solved exactly: once is enough.
+    let visits = if rest.len() == 1 {
+        1
+    } else {
+        smoothing.gamma.max(1)
+    };
+    for _ in 0..visits {
+        v_cycle(rest, coarser, coarsest, smoothing);
+    }
     // Prolongation and post-smoothing in one pass: row k is corrected one step
     // before the first sweep relaxes row k - 1.
     let post = smoothing.post;

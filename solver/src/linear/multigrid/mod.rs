@@ -82,6 +82,11 @@ pub struct MultigridConfig {
     /// Stop coarsening once a level has at most this many cells; that level is
     /// solved exactly (dense Cholesky).
     pub coarsest_cells: usize,
+    /// Coarse-grid corrections per level and cycle: 1 is the V-cycle, 2 the
+    /// W-cycle (about 1.5 times the work per cycle in 2-D; closer to the
+    /// two-grid factor where errors accumulate over the levels, as on
+    /// high-contrast pressure-correction operators).
+    pub cycle_index: usize,
 }
 
 impl Default for MultigridConfig {
@@ -92,6 +97,7 @@ impl Default for MultigridConfig {
             post_sweeps: 2,
             symmetric_smoothing: false,
             coarsest_cells: 64,
+            cycle_index: 1,
         }
     }
 }
@@ -355,6 +361,7 @@ impl Multigrid {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
+            gamma: self.config.cycle_index,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -459,6 +466,7 @@ impl Multigrid {
                 pre: nu,
                 post: nu,
                 symmetric: true,
+                gamma: self.config.cycle_index,
             },
         );
         if h.singular {
@@ -522,6 +530,7 @@ impl Multigrid {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
+            gamma: self.config.cycle_index,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
