@@ -16,13 +16,20 @@
 //!   (dense bed, bubbles, freeboard) for tests and benchmarks.
 //!
 //! For the pressure correction of a two-fluid solver (coefficients that change
-//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::MultigridCg`]:
-//! update the operator with [`DiffusionOperator::set_face_coefficients`] (the
-//! preconditioner's hierarchy then refreshes in place on the next solve) and
-//! solve with [`LinearSolver::solve_reduction`]. Standalone multigrid cycles
-//! ([`Backend::Multigrid`]) diverge on such operators from a contrast of about
-//! 1e5 (measured: tests/multigrid_bubbling_bed.rs, benches/pressure_correction.rs).
-//!
+//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::MultigridCg`]
+//! or [`Backend::Direct`]: update the operator with
+//! [`DiffusionOperator::set_face_coefficients`] (the multigrid hierarchy then
+//! refreshes in place on the next solve; faer refactorises numerically, keeping
+//! its symbolic analysis) and solve with [`LinearSolver::solve_reduction`].
+//! Standalone multigrid cycles ([`Backend::Multigrid`]) diverge on bubbling-bed
+//! operators with many bubbles from a contrast of about 1e2 on (measured:
+//! tests/multigrid_bubbling_bed.rs, `cargo xtask bench pressure`): the
+//! re-discretised coarse operators are softer than the Galerkin ones that the
+//! (tensor-product, operator-dependent) interpolation implies, so exact coarse
+//! corrections overshoot (W-cycles are worse, not better). MG-PCG converges,
+//! at 0.3 to 0.9 per iteration; on the CFD's 40 x 167 and 80 x 334 grids a
+//! faer refactorisation costs about as much as a warm 1e-2 MG-PCG solve.
+
 //! Every backend rejects a right-hand side or initial guess of the wrong length
 //! or with NaN/infinity, and reports [`SolverError::NotConverged`] instead of
 //! returning an unconverged result. A singular (pure-Neumann, see
