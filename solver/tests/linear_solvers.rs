@@ -4,7 +4,7 @@
 
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
-use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
+use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig, Smoother};
 use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions};
 use solver::operators::{
     harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc,
@@ -572,4 +572,55 @@ fn w_cycles_converge_faster_and_agree_with_faer() {
         "W factor {}",
         s.convergence_factor()
     );
+}
+
+#[test]
+fn line_relaxation_is_robust_on_stretched_grids() {
+    // x cells stretched 1.1x and 1.2x from the wall: aspect ratio dz/dx 10 and
+    // 30 at the wall, about 1:4 the other way at the far side.
+    for (n, ratio, max_rb) in [(39, 1.1, 0.9), (30, 1.2, 1.1)] {
+        let g = Grid::from_faces(
+            Geometry::Planar,
+            Grid::stretched_faces(n, 0.12, ratio).unwrap(),
+            Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
+            Boundaries::column(),
+        )
+        .unwrap();
+        let op = operator(&g, bed_jump(0.2), column_bc());
+        let b = op.rhs(&source(&g)).unwrap();
+        let mut xd = vec![0.0; op.len()];
+        Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+        let lines = MultigridConfig {
+            smoother: Smoother::Lines,
+            ..Default::default()
+        };
+        let o = SolveOptions {
+            rel_tol: 1e-11,
+            ..tight()
+        };
+        let mut x = vec![0.0; op.len()];
+        let s = Multigrid::new(lines.clone())
+            .solve(&op, &b, &mut x, &o)
+            .unwrap();
+        let mut xp = vec![0.0; op.len()];
+        let sp = Cg::with_multigrid(lines)
+            .solve(&op, &b, &mut xp, &o)
+            .unwrap();
+        let rb = measured_factor(&op);
+        println!(
+            "stretch {ratio}: lines V(2,2) {:.3} ({} cycles), lines PCG {:.3}, red-black V(2,2) {rb:.3}",
+            s.convergence_factor(),
+            s.iterations,
+            sp.convergence_factor()
+        );
+        assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
+        // Measured 0.036-0.040 (lines V), 0.027 (lines PCG); red-black points 0.57-0.65.
+        assert!(
+            s.convergence_factor() < 0.06,
+            "lines factor {}",
+            s.convergence_factor()
+        );
+        assert!(sp.convergence_factor() < 0.06);
+        assert!(rb > 0.5 && rb < max_rb, "red-black factor {rb}");
+    }
 }

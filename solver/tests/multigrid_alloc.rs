@@ -1,7 +1,7 @@
 //! Zero allocations where the CFD pays per outer iteration: updating an
 //! operator's face coefficients, refreshing the multigrid hierarchy for them,
 //! and the cycles of a warm-started solve. Counted with a counting global
-//! allocator; this file holds one test so no other thread allocates meanwhile.
+//! allocator, per thread (the test harness's own threads allocate too).
 
 use solver::linear::cg::Cg;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, SetupCounts};
@@ -9,23 +9,30 @@ use solver::linear::{LinearSolver, SolveOptions};
 use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
 use solver::{Boundaries, Field, Geometry, Grid};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Const-initialised, no destructor: accessing it never allocates.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: forwards to the system allocator, only counting calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         System.alloc(layout)
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         System.dealloc(ptr, layout)
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         System.realloc(ptr, layout, new_size)
     }
 }
@@ -34,9 +41,9 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn allocations_in(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::Relaxed) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 #[test]
@@ -87,6 +94,8 @@ fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
     let mut xp = x.clone();
     pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
 
+    // The counter sees this thread's allocations.
+    assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 10]))) >= 1);
     let n = allocations_in(|| op.set_face_coefficients(&kx2, &kz2).unwrap());
     assert_eq!(n, 0, "set_face_coefficients allocated {n} times");
     let n = allocations_in(|| mg.update(&op).unwrap());

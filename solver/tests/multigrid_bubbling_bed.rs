@@ -10,12 +10,13 @@
 //! convergence factors are recorded with margin; they are far from the
 //! issue's 0.2 (see the asserts' comments): standalone V-cycles diverge on
 //! these operators and MG-PCG needs tens of iterations (hundreds on the
-//! stretched grid).
+//! stretched grid); line relaxation ([`Smoother::Lines`]) roughly halves the
+//! MG-PCG factor (0.15-0.42 measured).
 
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
-use solver::linear::multigrid::{Multigrid, MultigridConfig};
+use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
 use solver::linear::{norm2, LinearSolver, SolveOptions};
 use solver::{Boundaries, Geometry, Grid};
 
@@ -103,10 +104,35 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 sd.relative_residual()
             );
             assert!(e < tol, "{name} {contrast:e}: MG-PCG differs by {e:e}");
-            // Measured 0.30-0.87 per iteration here (issue target 0.2: missed).
+            // Measured 0.30-0.87 per iteration with red-black points (target 0.2: missed).
             assert!(
                 s.convergence_factor() < 0.9,
                 "{name} {contrast:e}: MG-PCG factor {}",
+                s.convergence_factor()
+            );
+            // MG-PCG with line relaxation: fewer iterations.
+            let lines = MultigridConfig {
+                smoother: Smoother::Lines,
+                ..Default::default()
+            };
+            let mut xl = vec![0.0; op.len()];
+            let sl = Cg::with_multigrid(lines)
+                .solve(&op, &b, &mut xl, &opts)
+                .unwrap();
+            let e = rel_diff(&xl, &xd);
+            println!(
+                "  MG-PCG (lines): {} iterations (factor {:.3}), vs faer {e:.1e}",
+                sl.iterations,
+                sl.convergence_factor()
+            );
+            assert!(
+                e < tol,
+                "{name} {contrast:e}: MG-PCG (lines) differs by {e:e}"
+            );
+            assert!(
+                sl.convergence_factor() < 0.75 * s.convergence_factor(),
+                "{name} {contrast:e}: lines {} vs points {}",
+                sl.convergence_factor(),
                 s.convergence_factor()
             );
             // Standalone V(2,2): converges at 1e4 on the column grids, diverges at 1e6;

@@ -5,7 +5,7 @@
 
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
-use super::smoother::{sweep_step, sweep_steps};
+use super::smoother::{line_sweep, sweep_step, sweep_steps};
 use super::transfer::{prolong, prolong_row, restrict, restrict_row, Transfer};
 
 /// Smoothing of a cycle.
@@ -19,12 +19,17 @@ pub(crate) struct Smoothing {
     /// Coarse-grid visits per level: 1 for a V-cycle, 2 for a W-cycle (the
     /// coarse correction is then two cycles of the coarser problem).
     pub gamma: usize,
+    /// Alternating zebra line relaxation instead of red-black points.
+    pub lines: bool,
 }
 
 impl Smoothing {
     /// The colour (0 red, 1 black) whose residual the cycle leaves at zero
     /// (the one updated last), if any.
     pub fn zero_residual_colour(&self) -> Option<usize> {
+        if self.lines {
+            return None;
+        }
         match (self.post, self.symmetric) {
             (0, _) if self.pre == 0 => None,
             (0, _) => Some(1),
@@ -56,6 +61,27 @@ pub(crate) fn v_cycle(
         .split_first_mut()
         .expect("one transfer per level pair");
     let coarse = &mut rest[0];
+    if smoothing.lines {
+        // Line relaxation: whole-level passes (no fusing with the transfers).
+        for _ in 0..smoothing.pre {
+            line_sweep(fine, true);
+        }
+        restrict(fine, coarse, transfer, true, false);
+        coarse.u.iter_mut().for_each(|v| *v = 0.0);
+        let visits = if rest.len() == 1 {
+            1
+        } else {
+            smoothing.gamma.max(1)
+        };
+        for _ in 0..visits {
+            v_cycle(rest, coarser, coarsest, smoothing);
+        }
+        prolong(&rest[0], fine, transfer, true);
+        for _ in 0..smoothing.post {
+            line_sweep(fine, !smoothing.symmetric);
+        }
+        return;
+    }
     // Pre-smoothing and residual restriction in one pass over the fine level:
     // row k is restricted as soon as rows k - 1 ..= k + 1 are final. After a
     // forward sweep the black residuals vanish: restrict the red ones only.

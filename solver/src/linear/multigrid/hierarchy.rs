@@ -80,6 +80,8 @@ pub(crate) struct Level {
     pub u: Vec<f64>,
     /// Right-hand side, padded.
     pub f: Vec<f64>,
+    /// Scratch of the line smoother (two lines of the longer direction).
+    pub line: Vec<f64>,
 }
 
 impl Level {
@@ -128,6 +130,7 @@ impl Level {
             rz: vec![0.0; nx * (nz + 1)],
             u: vec![0.0; len],
             f: vec![0.0; len],
+            line: vec![0.0; 2 * nx.max(nz)],
         }
     }
 

@@ -87,6 +87,23 @@ pub struct MultigridConfig {
     /// two-grid factor where errors accumulate over the levels, as on
     /// high-contrast pressure-correction operators).
     pub cycle_index: usize,
+    /// Relaxation of the cycles.
+    pub smoother: Smoother,
+}
+
+/// Relaxation used inside the cycles (the sweep-equivalent unit of the
+/// benchmarks stays one red-black point sweep).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Smoother {
+    /// Red-black point Gauss-Seidel, fused with the transfers (the fastest
+    /// per sweep; enough for cells of aspect ratio up to about 2).
+    #[default]
+    RedBlack,
+    /// Alternating zebra line Gauss-Seidel: exact tridiagonal solves along the
+    /// even then odd x-lines, then the even then odd z-lines. About three
+    /// times the cost of a point sweep; robust on stretched grids (cells 10:1
+    /// or more in either direction, anywhere in the grid).
+    Lines,
 }
 
 impl Default for MultigridConfig {
@@ -98,6 +115,7 @@ impl Default for MultigridConfig {
             symmetric_smoothing: false,
             coarsest_cells: 64,
             cycle_index: 1,
+            smoother: Smoother::RedBlack,
         }
     }
 }
@@ -362,6 +380,7 @@ impl Multigrid {
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
+            lines: self.config.smoother == Smoother::Lines,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -467,6 +486,7 @@ impl Multigrid {
                 post: nu,
                 symmetric: true,
                 gamma: self.config.cycle_index,
+                lines: self.config.smoother == Smoother::Lines,
             },
         );
         if h.singular {
@@ -531,6 +551,7 @@ impl Multigrid {
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
+            lines: self.config.smoother == Smoother::Lines,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
