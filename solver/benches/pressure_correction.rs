@@ -18,7 +18,8 @@
 //! cell (aspect ratio dz/dx = 10 at the wall).
 //!
 //! Columns: V(2,2) cycles from zero to 1e-8 (mean and last factor, or "div"
-//! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8;
+//! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
+//! with red-black point and with alternating line relaxation (`PCG lines`);
 //! hierarchy build and in-place refresh; warm 1e-2: the bubbles rise 2 mm
 //! (the next outer iteration), the operator is updated with
 //! `set_face_coefficients`, and the solve starts from the previous solution
@@ -32,7 +33,7 @@ use common::{best_time, thread_seconds};
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
-use solver::linear::multigrid::{Multigrid, MultigridConfig};
+use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
 use solver::linear::{LinearSolver, SolveOptions};
 use solver::operators::DiffusionOperator;
 use solver::{Boundaries, Geometry, Grid};
@@ -126,13 +127,13 @@ fn main() {
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>7} | {:>16}",
-        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "build", "refresh",
-        "warm PCG", "warm V", "faer", "cold PCG / V ms"
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "build", "refresh",
+        "warm PCG", "warm PCG-L", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>6} {:>7} | {:>9} {:>9} | {:>7} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "sweq", "sweq", "it sweq", "it sweq", "sweq", ""
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
     for case in cases(&sizes) {
         let g = &case.grid;
@@ -187,6 +188,31 @@ fn main() {
                 xp.iter_mut().for_each(|v| *v = 0.0);
                 pcg.solve(&op, &b, &mut xp, &opts(200)).unwrap();
             });
+            // MG-PCG with line relaxation from zero.
+            let lines = MultigridConfig {
+                smoother: Smoother::Lines,
+                ..Default::default()
+            };
+            let mut pcg_l = Cg::with_multigrid(lines);
+            let mut xl = vec![0.0; cells];
+            let sl = pcg_l.solve(&op, &b, &mut xl, &opts(200));
+            let t_pcg_l = if sl.is_ok() {
+                best_time(budget, 2, || {
+                    xl.iter_mut().for_each(|v| *v = 0.0);
+                    pcg_l.solve(&op, &b, &mut xl, &opts(200)).unwrap();
+                })
+            } else {
+                f64::NAN
+            };
+            let lines_cell = match &sl {
+                Ok(s) => format!(
+                    "{:>3} {:>6.3} {:>6.1}",
+                    s.iterations,
+                    s.convergence_factor(),
+                    t_pcg_l / sweep
+                ),
+                Err(_) => format!("{:>17}", "fail"),
+            };
             // Build and refresh of the hierarchy.
             let t_build = best_time(budget, 2, || mg.setup(&op).unwrap());
             let mut op_b = op.clone();
@@ -221,6 +247,7 @@ fn main() {
                 (best, its)
             };
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
+            let (t_wl, it_wl) = warm(&mut pcg_l, &mut op_w);
             // faer: numeric refactorisation (symbolic analysis kept) + solve,
             // what a direct pressure solve costs per outer iteration.
             let mut direct = Direct::new();
@@ -239,7 +266,7 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
@@ -248,10 +275,13 @@ fn main() {
                 s.iterations,
                 s.convergence_factor(),
                 t_pcg / sweep,
+                lines_cell,
                 t_build / sweep,
                 t_refresh / sweep,
                 it_wp,
                 t_wp / sweep,
+                it_wl,
+                t_wl / sweep,
                 warm_v,
                 t_faer / sweep,
                 t_pcg * 1e3,

@@ -80,8 +80,12 @@ pub(crate) struct Level {
     pub u: Vec<f64>,
     /// Right-hand side, padded.
     pub f: Vec<f64>,
-    /// Scratch of the line smoother (two lines of the longer direction).
-    pub line: Vec<f64>,
+    /// Line relaxation (empty unless used): the Thomas factors of every x-line
+    /// (`e`, `1 / m` per cell, padded) and of every z-line.
+    pub lx_e: Vec<f64>,
+    pub lx_inv: Vec<f64>,
+    pub lz_e: Vec<f64>,
+    pub lz_inv: Vec<f64>,
 }
 
 impl Level {
@@ -130,7 +134,10 @@ impl Level {
             rz: vec![0.0; nx * (nz + 1)],
             u: vec![0.0; len],
             f: vec![0.0; len],
-            line: vec![0.0; 2 * nx.max(nz)],
+            lx_e: Vec::new(),
+            lx_inv: Vec::new(),
+            lz_e: Vec::new(),
+            lz_inv: Vec::new(),
         }
     }
 
@@ -230,6 +237,46 @@ impl Level {
             }
         }
         self.finish()
+    }
+
+    /// Factorises the tridiagonal systems of all x-lines and z-lines for the
+    /// line smoother (allocates the factor arrays on first use). Line `j`
+    /// eliminates forward `m_j = d_j - lo_j e_{j-1}`, `e_j = hi_j / m_j`, so a
+    /// solve is `g_j = (r_j + lo_j g_{j-1}) / m_j`, `u_j = g_j + e_j u_{j+1}`.
+    pub fn factor_lines(&mut self) {
+        let len = self.diag.len();
+        for v in [
+            &mut self.lx_e,
+            &mut self.lx_inv,
+            &mut self.lz_e,
+            &mut self.lz_inv,
+        ] {
+            if v.len() != len {
+                *v = vec![0.0; len];
+            }
+        }
+        let (nx, nz, s) = (self.nx, self.nz, self.stride());
+        for k in 0..nz {
+            let mut e_prev = 0.0;
+            for i in 0..nx {
+                let q = self.at(i, k);
+                let (lo, hi) = (self.west[q], self.west[q + 1]);
+                let inv = 1.0 / (self.diag[q] - lo * e_prev);
+                e_prev = hi * inv;
+                self.lx_e[q] = e_prev;
+                self.lx_inv[q] = inv;
+            }
+        }
+        for k in 0..nz {
+            for i in 0..nx {
+                let q = self.at(i, k);
+                // The ghost row below holds zeros: e_{-1} = 0.
+                let (lo, hi) = (self.south[q], self.south[q + s]);
+                let inv = 1.0 / (self.diag[q] - lo * self.lz_e[q - s]);
+                self.lz_e[q] = hi * inv;
+                self.lz_inv[q] = inv;
+            }
+        }
     }
 
     /// True when the level's operator has no Dirichlet face and no non-flux

@@ -129,6 +129,8 @@ struct Hierarchy {
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
+    /// Line relaxation factors kept on every level.
+    lines: bool,
     /// [`DiffusionOperator::revision`] of the operator the values are from
     /// (0, never a revision, while a refresh is incomplete).
     revision: u64,
@@ -155,6 +157,10 @@ impl Hierarchy {
             coarsenings.push(plan);
             levels.push(coarse);
         }
+        let lines = config.smoother == Smoother::Lines;
+        if lines {
+            levels.iter_mut().for_each(Level::factor_lines);
+        }
         let singular = levels[0].is_singular();
         let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
         Ok(Self {
@@ -164,6 +170,7 @@ impl Hierarchy {
             coarsest,
             kinds,
             singular,
+            lines,
             revision: op.revision(),
         })
     }
@@ -194,6 +201,9 @@ impl Hierarchy {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
             self.transfers[l].refresh(fine);
             fine.coarsen_into(&mut self.coarsenings[l], &mut rest[0])?;
+        }
+        if self.lines {
+            self.levels.iter_mut().for_each(Level::factor_lines);
         }
         self.singular = self.levels[0].is_singular();
         self.coarsest

@@ -106,91 +106,61 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
     }
 }
 
-/// Forward elimination of the tridiagonal system of one line (Thomas
-/// algorithm): `d_j u_j - lo_j u_{j-1} - hi_j u_{j+1} = r_j`, `j` in `0..n`,
-/// coefficients read through `at(j) -> (lo, d, hi, r)`. Leaves `e_j` and `g_j`
-/// in `scratch[..n]`, `scratch[n..2n]` so that `u_j = g_j + e_j u_{j+1}`.
-#[inline]
-fn eliminate(n: usize, scratch: &mut [f64], at: impl Fn(usize) -> (f64, f64, f64, f64)) {
-    let (e, g) = scratch.split_at_mut(n);
-    let (mut e_prev, mut g_prev) = (0.0, 0.0);
-    for j in 0..n {
-        let (lo, d, hi, r) = at(j);
-        let inv = 1.0 / (d - lo * e_prev);
-        e_prev = hi * inv;
-        g_prev = (r + lo * g_prev) * inv;
-        e[j] = e_prev;
-        g[j] = g_prev;
-    }
-}
-
 /// Exact solves of the x-lines (rows) `k` with `k % 2 == parity`, the
-/// z-neighbours held at their current values (zebra line Gauss-Seidel).
+/// z-neighbours held at their current values (zebra line Gauss-Seidel), with
+/// the factors of [`Level::factor_lines`]. The forward pass stores `g` in `u`
+/// (a row's right-hand side reads only the neighbouring rows).
 fn x_lines(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
-        diag,
         f,
         u,
-        line,
+        lx_e,
+        lx_inv,
         ..
     } = level;
     for k in (parity..nz).step_by(2) {
         let q0 = (k + 1) * s + 1;
-        {
-            let uu = &*u;
-            eliminate(nx, line, |i| {
-                let q = q0 + i;
-                (
-                    west[q],
-                    diag[q],
-                    west[q + 1],
-                    f[q] + south[q] * uu[q - s] + south[q + s] * uu[q + s],
-                )
-            });
+        let mut g = 0.0;
+        for q in q0..q0 + nx {
+            let r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            g = (r + west[q] * g) * lx_inv[q];
+            u[q] = g;
         }
-        let (e, g) = line.split_at(nx);
         let mut next = 0.0;
-        for i in (0..nx).rev() {
-            next = g[i] + e[i] * next;
-            u[q0 + i] = next;
+        for q in (q0..q0 + nx).rev() {
+            next = u[q] + lx_e[q] * next;
+            u[q] = next;
         }
     }
 }
 
-/// Exact solves of the z-lines (columns) `i` with `i % 2 == parity`.
+/// Exact solves of the z-lines (columns) `i` with `i % 2 == parity`, all
+/// columns of that parity together row by row (contiguous memory).
 fn z_lines(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
-        diag,
         f,
         u,
-        line,
+        lz_e,
+        lz_inv,
         ..
     } = level;
-    for i in (parity..nx).step_by(2) {
-        let q0 = s + 1 + i;
-        {
-            let uu = &*u;
-            eliminate(nz, line, |k| {
-                let q = q0 + k * s;
-                (
-                    south[q],
-                    diag[q],
-                    south[q + s],
-                    f[q] + west[q] * uu[q - 1] + west[q + 1] * uu[q + 1],
-                )
-            });
+    for k in 0..nz {
+        let q0 = (k + 1) * s + 1;
+        for q in (q0 + parity..q0 + nx).step_by(2) {
+            let r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            u[q] = (r + south[q] * u[q - s]) * lz_inv[q];
         }
-        let (e, g) = line.split_at(nz);
-        let mut next = 0.0;
-        for k in (0..nz).rev() {
-            next = g[k] + e[k] * next;
-            u[q0 + k * s] = next;
+    }
+    for k in (0..nz).rev() {
+        let q0 = (k + 1) * s + 1;
+        for q in (q0 + parity..q0 + nx).step_by(2) {
+            u[q] += lz_e[q] * u[q + s];
         }
     }
 }
