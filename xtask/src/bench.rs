@@ -10,6 +10,10 @@
 //! - `cfd`: the two-fluid unit alone on scene A's bed (solver/benches/cfd.rs):
 //!   CPU-s per simulated second, cell-updates per CPU-second, dt/Courant,
 //!   outer iterations, regime and breakdown; `--quick`, `--reference` (Courant 0.1 check).
+//! - `pareto-poisson`: time vs error (against the manufactured solution) of
+//!   every mesh x tolerance x cycle x backend; writes report/pareto-poisson.csv
+//!   and .png with the front and the chosen defaults marked
+//!   (solver/benches/pareto_poisson.rs).
 //! - `coupling`: FMU-backend vs native-backend run time of the same coupled
 //!   scene (orchestrator/benches/coupling.rs, criterion); builds the FMUs first
 //!   so they come from the same tree as the native units.
@@ -29,6 +33,10 @@ const BENCHES: &[(&str, &str)] = &[
     (
         "cfd",
         "the two-fluid unit alone on scene A's bed: CPU-s per simulated second, cell-updates/CPU-s, breakdown",
+    ),
+    (
+        "pareto-poisson",
+        "time/error front of the Poisson solve: report/pareto-poisson.csv and .png",
     ),
     (
         "coupling",
@@ -69,6 +77,11 @@ pub fn bench(args: &[String]) -> Result<()> {
                     "pressure_correction",
                     "--",
                 ])
+                .args(rest),
+        ),
+        "pareto-poisson" => run_cmd(
+            cargo()
+                .args(["bench", "-p", "solver", "--bench", "pareto_poisson", "--"])
                 .args(rest),
         ),
         "coupling" => {

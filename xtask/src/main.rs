@@ -30,6 +30,22 @@ fn main() {
     }
 }
 
+/// `cargo xtask validate [scene-a] [args...]`: the long validations (not CI).
+fn validate(args: &[String]) -> Result<()> {
+    let (name, rest) = match args.split_first() {
+        Some((n, r)) if !n.starts_with('-') => (n.as_str(), r),
+        _ => ("scene-a", args),
+    };
+    match name {
+        "scene-a" => util::run_cmd(
+            util::cargo()
+                .args(["run", "--release", "-p", "solver", "--example", "validate_scene_a", "--"])
+                .args(rest),
+        ),
+        other => bail!("unknown validation '{other}' (available: scene-a [--quick] [--t-end S] [--t-avg S] [--mesh NXxNZ])"),
+    }
+}
+
 fn real_main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some((task, rest)) = args.split_first() else {
@@ -51,9 +67,7 @@ fn real_main() -> Result<()> {
         "fmus" => fmus::build_all().map(|_| ()),
         "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
         "bench" => bench::bench(rest),
-        "validate" => {
-            bail!("no long validations exist yet (they arrive with the CFD unit and the scenes)")
-        }
+        "validate" => validate(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             Ok(())

@@ -2,19 +2,22 @@
 //! g0 and tau_c (physics.md 1.3) and the gas-particle relaxation time tau_F of the
 //! Wen-Yu / Ergun blend (physics.md 1.2).
 //!
-//! These are minimal local closures so the tribocharge unit stands alone; the
-//! CFD unit will own the full set. The drag is written in the cancelled form
-//! physics.md 1.2 asks for: |dU| Cd is evaluated with the 1/Re of Cd cancelled
-//! against |dU|, so tau_F stays finite at zero slip.
+//! The formulas live once, in the two-fluid model's shared closures
+//! (`solver::two_fluid::kinetic_theory` and `solver::two_fluid::drag`), so the
+//! CFD and the tribocharge unit can never disagree; this module validates the
+//! inputs (the tribocharge unit is also called with user values) and
+//! delegates. The drag is the cancelled form of physics.md 1.2, finite at
+//! zero slip.
 
 use crate::error::Result;
 use crate::validate::{in_range, non_negative, positive};
-use std::f64::consts::PI;
+use solver::two_fluid::drag::{relaxation_time, DragLaw};
+use solver::two_fluid::kinetic_theory as shared;
 
 /// Maximum packing a_max of physics.md 1.3 [-].
-pub const DEFAULT_ALPHA_MAX: f64 = 0.64;
+pub const DEFAULT_ALPHA_MAX: f64 = shared::DEFAULT_ALPHA_MAX;
 /// Restitution coefficient e of physics.md 1.3 [-].
-pub const DEFAULT_RESTITUTION: f64 = 0.9;
+pub const DEFAULT_RESTITUTION: f64 = shared::DEFAULT_RESTITUTION;
 
 /// Radial distribution function g0 = (1 - a_s/a_max)^(-2.5 a_max) [-]
 /// (physics.md 1.3), for 0 <= a_s < a_max <= 1.
@@ -27,7 +30,7 @@ pub fn radial_distribution(alpha_s: f64, alpha_max: f64) -> Result<f64> {
         "must lie in (0, 1]",
     )?;
     let a = in_range("alpha_s", alpha_s, 0.0, a_max, "must lie in [0, alpha_max)")?;
-    Ok((1.0 - a / a_max).powf(-2.5 * a_max))
+    Ok(shared::radial_distribution(a, a_max))
 }
 
 /// Collision frequency 1/tau_c = 24 a_s g0 / d_s sqrt(Theta/pi) [1/s]
@@ -42,7 +45,7 @@ pub fn collision_frequency(
     let g0 = positive("radial_distribution", radial_distribution)?;
     let d = positive("particle_diameter", diameter)?;
     let theta = non_negative("granular_temperature", granular_temperature)?;
-    Ok(24.0 * a * g0 / d * (theta / PI).sqrt())
+    Ok(shared::collision_frequency(a, g0, d, theta))
 }
 
 /// A gas phase (physics.md 1.1 defaults: air at ambient conditions).
@@ -64,26 +67,6 @@ impl Gas {
     }
 }
 
-/// |U_g - U_s| Cd [m/s] of the Wen-Yu / Ergun blend (physics.md 1.2), with the
-/// Re in Cd cancelled against |dU| so the result is finite (and positive) at
-/// zero slip.
-fn slip_times_drag_coefficient(alpha_g: f64, gas: &Gas, diameter: f64, slip: f64) -> f64 {
-    let re = alpha_g * gas.density * slip * diameter / gas.viscosity;
-    // |dU| / Re = mu_g / (a_g rho_g d).
-    let per_re = gas.viscosity / (alpha_g * gas.density * diameter);
-    let wen_yu = if re < 1000.0 {
-        24.0 * per_re * (1.0 + 0.15 * re.powf(0.687)) * alpha_g.powf(-1.7)
-    } else {
-        0.44 * slip * alpha_g.powf(-1.7)
-    };
-    if alpha_g >= 0.7 {
-        wen_yu
-    } else {
-        let ergun = 200.0 * (1.0 - alpha_g) * per_re + 7.0 / 3.0 * slip;
-        wen_yu.min(ergun)
-    }
-}
-
 /// Gas-particle relaxation time tau_F [s] of physics.md 1.2,
 /// 1/tau_F = (3/4) (rho_g/rho_s) |U_g - U_s| Cd / d_s, for solid fraction
 /// `alpha_s` (a_g = 1 - a_s), particle density [kg/m^3] and diameter [m], and
@@ -102,8 +85,15 @@ pub fn drag_relaxation_time(
     positive("gas_density", gas.density)?;
     positive("gas_viscosity", gas.viscosity)?;
     let slip = non_negative("slip_velocity", slip)?;
-    let inv = 0.75 * gas.density / rho_s * slip_times_drag_coefficient(1.0 - a_s, gas, d, slip) / d;
-    Ok(1.0 / inv)
+    Ok(relaxation_time(
+        DragLaw::WenYuErgun,
+        1.0 - a_s,
+        rho_s,
+        gas.density,
+        gas.viscosity,
+        d,
+        slip,
+    ))
 }
 
 /// Drag coefficient K_gs = a_s rho_s / tau_F [kg/(m^3 s)] (physics.md 1.2).
@@ -121,6 +111,7 @@ pub fn drag_coefficient(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn radial_distribution_values() {

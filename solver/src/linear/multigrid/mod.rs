@@ -82,6 +82,28 @@ pub struct MultigridConfig {
     /// Stop coarsening once a level has at most this many cells; that level is
     /// solved exactly (dense Cholesky).
     pub coarsest_cells: usize,
+    /// Coarse-grid corrections per level and cycle: 1 is the V-cycle, 2 the
+    /// W-cycle (about 1.5 times the work per cycle in 2-D; closer to the
+    /// two-grid factor where errors accumulate over the levels, as on
+    /// high-contrast pressure-correction operators).
+    pub cycle_index: usize,
+    /// Relaxation of the cycles.
+    pub smoother: Smoother,
+}
+
+/// Relaxation used inside the cycles (the sweep-equivalent unit of the
+/// benchmarks stays one red-black point sweep).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Smoother {
+    /// Red-black point Gauss-Seidel, fused with the transfers (the fastest
+    /// per sweep; enough for cells of aspect ratio up to about 2).
+    #[default]
+    RedBlack,
+    /// Alternating zebra line Gauss-Seidel: exact tridiagonal solves along the
+    /// even then odd x-lines, then the even then odd z-lines. About three
+    /// times the cost of a point sweep; robust on stretched grids (cells 10:1
+    /// or more in either direction, anywhere in the grid).
+    Lines,
 }
 
 impl Default for MultigridConfig {
@@ -92,6 +114,8 @@ impl Default for MultigridConfig {
             post_sweeps: 2,
             symmetric_smoothing: false,
             coarsest_cells: 64,
+            cycle_index: 1,
+            smoother: Smoother::RedBlack,
         }
     }
 }
@@ -105,6 +129,8 @@ struct Hierarchy {
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
+    /// Line relaxation factors kept on every level.
+    lines: bool,
     /// [`DiffusionOperator::revision`] of the operator the values are from
     /// (0, never a revision, while a refresh is incomplete).
     revision: u64,
@@ -131,6 +157,10 @@ impl Hierarchy {
             coarsenings.push(plan);
             levels.push(coarse);
         }
+        let lines = config.smoother == Smoother::Lines;
+        if lines {
+            levels.iter_mut().for_each(Level::factor_lines);
+        }
         let singular = levels[0].is_singular();
         let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
         Ok(Self {
@@ -140,6 +170,7 @@ impl Hierarchy {
             coarsest,
             kinds,
             singular,
+            lines,
             revision: op.revision(),
         })
     }
@@ -170,6 +201,9 @@ impl Hierarchy {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
             self.transfers[l].refresh(fine);
             fine.coarsen_into(&mut self.coarsenings[l], &mut rest[0])?;
+        }
+        if self.lines {
+            self.levels.iter_mut().for_each(Level::factor_lines);
         }
         self.singular = self.levels[0].is_singular();
         self.coarsest
@@ -355,6 +389,8 @@ impl Multigrid {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
+            gamma: self.config.cycle_index,
+            lines: self.config.smoother == Smoother::Lines,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -459,6 +495,8 @@ impl Multigrid {
                 pre: nu,
                 post: nu,
                 symmetric: true,
+                gamma: self.config.cycle_index,
+                lines: self.config.smoother == Smoother::Lines,
             },
         );
         if h.singular {
@@ -522,6 +560,8 @@ impl Multigrid {
             pre: self.config.pre_sweeps,
             post: self.config.post_sweeps,
             symmetric: self.config.symmetric_smoothing,
+            gamma: self.config.cycle_index,
+            lines: self.config.smoother == Smoother::Lines,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);

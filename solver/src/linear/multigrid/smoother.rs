@@ -106,6 +106,84 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
     }
 }
 
+/// Exact solves of the x-lines (rows) `k` with `k % 2 == parity`, the
+/// z-neighbours held at their current values (zebra line Gauss-Seidel), with
+/// the factors of [`Level::factor_lines`]. The forward pass stores `g` in `u`
+/// (a row's right-hand side reads only the neighbouring rows).
+fn x_lines(level: &mut Level, parity: usize) {
+    let (nx, nz, s) = (level.nx, level.nz, level.stride());
+    let Level {
+        west,
+        south,
+        f,
+        u,
+        lx_e,
+        lx_inv,
+        ..
+    } = level;
+    for k in (parity..nz).step_by(2) {
+        let q0 = (k + 1) * s + 1;
+        let mut g = 0.0;
+        for q in q0..q0 + nx {
+            let r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            g = (r + west[q] * g) * lx_inv[q];
+            u[q] = g;
+        }
+        let mut next = 0.0;
+        for q in (q0..q0 + nx).rev() {
+            next = u[q] + lx_e[q] * next;
+            u[q] = next;
+        }
+    }
+}
+
+/// Exact solves of the z-lines (columns) `i` with `i % 2 == parity`, all
+/// columns of that parity together row by row (contiguous memory).
+fn z_lines(level: &mut Level, parity: usize) {
+    let (nx, nz, s) = (level.nx, level.nz, level.stride());
+    let Level {
+        west,
+        south,
+        f,
+        u,
+        lz_e,
+        lz_inv,
+        ..
+    } = level;
+    for k in 0..nz {
+        let q0 = (k + 1) * s + 1;
+        for q in (q0 + parity..q0 + nx).step_by(2) {
+            let r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            u[q] = (r + south[q] * u[q - s]) * lz_inv[q];
+        }
+    }
+    for k in (0..nz).rev() {
+        let q0 = (k + 1) * s + 1;
+        for q in (q0 + parity..q0 + nx).step_by(2) {
+            u[q] += lz_e[q] * u[q + s];
+        }
+    }
+}
+
+/// One alternating zebra line sweep: even then odd x-lines, then even then odd
+/// z-lines when `forward`; the exact reverse (its adjoint) otherwise, so that
+/// forward pre- and backward post-smoothing make a symmetric cycle. Robust
+/// where cells are much longer in one direction than the other (stretched
+/// grids), whichever direction that is.
+pub(crate) fn line_sweep(level: &mut Level, forward: bool) {
+    if forward {
+        x_lines(level, 0);
+        x_lines(level, 1);
+        z_lines(level, 0);
+        z_lines(level, 1);
+    } else {
+        z_lines(level, 1);
+        z_lines(level, 0);
+        x_lines(level, 1);
+        x_lines(level, 0);
+    }
+}
+
 /// Residual `f - A u` at cell `p` (padded index) of a level.
 #[inline(always)]
 pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {

@@ -1,0 +1,187 @@
+//! `cargo xtask validate scene-a`: scene A neutral (cases.md), the long
+//! validation of the two-fluid unit. For each trigger (none, +-1 % seeded
+//! a_s noise, 1.5x jet, 3x jet over 10 % of the distributor) x friction
+//! onset x Courant target on the planar mesh, and the default trigger on the
+//! r-z mesh: the bed pressure drop (distributor to outlet minus the gas
+//! column) averaged over [t_avg, t_end] with its batch-means standard error,
+//! against W/A = 2498 Pa; bed height from the time-averaged lateral-mean
+//! profile; the mean pressure gradient in the bed; P at the lab's taps; the
+//! regime (a_s variance in the bed, bubble count, dP std); dt statistics and
+//! every retried step. Prints a table and writes report/validate-scene-a.csv.
+//!
+//! `cargo run -p solver --release --example validate_scene_a -- [--t-end 30]
+//!  [--t-avg 10] [--mesh 40x167] [--quick]` (`--quick`: 3 s on 20 x 84, one
+//! friction onset and Courant 0.5, to see the table's shape in minutes).
+
+use solver::two_fluid::{BatchMeans, FrictionModel, InitialState, Inlet, TwoFluidConfig, TwoFluidModel};
+use solver::{Boundaries, Geometry, Grid};
+use std::fmt::Write as _;
+
+#[derive(Clone, Copy, Debug)]
+enum Trigger {
+    None,
+    Noise,
+    Jet(f64),
+}
+
+impl Trigger {
+    fn name(self) -> String {
+        match self {
+            Trigger::None => "none".into(),
+            Trigger::Noise => "noise1%".into(),
+            Trigger::Jet(f) => format!("jet{f}x"),
+        }
+    }
+}
+
+struct Case {
+    geometry: Geometry,
+    nx: usize,
+    nz: usize,
+    trigger: Trigger,
+    onset: f64,
+    courant: f64,
+}
+
+fn build(c: &Case) -> TwoFluidModel {
+    let (bounds, lx) = match c.geometry {
+        Geometry::Planar => (Boundaries::column(), 0.1),
+        Geometry::Axisymmetric => (Boundaries::axisymmetric_column(), 0.05),
+    };
+    let grid = Grid::uniform(c.geometry, c.nx, c.nz, lx, 0.5, bounds).unwrap();
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.time_step.courant_target = c.courant;
+    cfg.friction = FrictionModel::JohnsonJackson {
+        fr: 0.05,
+        r: 2.0,
+        s: 5.0,
+        alpha_min: c.onset,
+    };
+    let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    match c.trigger {
+        Trigger::None => {}
+        Trigger::Noise => init = init.with_noise(1, 0.01),
+        Trigger::Jet(f) => {
+            let mut p = vec![1.0; c.nx];
+            // Off-centre (a quarter of the width from the west side; in r-z, on the axis).
+            let start = if c.geometry == Geometry::Planar { c.nx / 4 } else { 0 };
+            for v in p.iter_mut().skip(start).take((c.nx / 10).max(1)) {
+                *v = f;
+            }
+            cfg.inlet = Some(Inlet {
+                superficial_velocity: 0.1417,
+                profile: Some(p),
+            });
+        }
+    }
+    TwoFluidModel::new(grid, cfg, init).unwrap()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let get = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
+    let quick = args.iter().any(|a| a == "--quick");
+    let t_end: f64 = get("--t-end").map(|v| v.parse().unwrap()).unwrap_or(if quick { 3.0 } else { 30.0 });
+    let t_avg: f64 = get("--t-avg").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1.0 } else { 10.0 });
+    let mesh = get("--mesh").unwrap_or_else(|| if quick { "20x84".into() } else { "40x167".into() });
+    let (nx, nz) = {
+        let (a, b) = mesh.split_once('x').expect("--mesh NXxNZ");
+        (a.parse::<usize>().unwrap(), b.parse::<usize>().unwrap())
+    };
+    let triggers = [Trigger::None, Trigger::Noise, Trigger::Jet(1.5), Trigger::Jet(3.0)];
+    let onsets: &[f64] = if quick { &[0.5] } else { &[0.5, 0.55] };
+    let courants: &[f64] = if quick { &[0.5] } else { &[0.5, 0.2] };
+    let mut cases = Vec::new();
+    for &trigger in &triggers {
+        for &onset in onsets {
+            for &courant in courants {
+                cases.push(Case { geometry: Geometry::Planar, nx, nz, trigger, onset, courant });
+            }
+        }
+    }
+    cases.push(Case { geometry: Geometry::Axisymmetric, nx: nx / 2, nz, trigger: Trigger::Noise, onset: 0.5, courant: 0.5 });
+    let weight = 2498.0;
+    let mut csv = String::from("geometry,mesh,trigger,friction_onset,courant,dp_mean_pa,dp_stderr_pa,dp_error_percent,dp_std_pa,bed_height_m,bed_gradient_pa_per_m,alpha_variance,bubbles,dt_mean_s,dt_min_s,steps,rejected,taps_pa\n");
+    println!("scene A neutral, t in [{t_avg}, {t_end}] s, W/A = {weight} Pa");
+    println!("{:>5} {:>7} {:>8} {:>5} {:>4} | {:>8} {:>6} {:>7} {:>6} | {:>6} {:>8} {:>8} {:>5} | {:>8} {:>8} {:>6} {:>4}", "geom", "mesh", "trigger", "onset", "Co", "dP [Pa]", "+-", "err %", "std", "H [m]", "dP/dz", "var a_s", "bub", "dt mean", "dt min", "steps", "rej");
+    for c in &cases {
+        let mut m = build(c);
+        let (mut dp, mut var, mut bub) = (BatchMeans::default(), BatchMeans::default(), BatchMeans::default());
+        let mut prof = vec![0.0; c.nz];
+        let taps = m.tap_heights();
+        let mut tap_sum = vec![0.0; taps.len()];
+        let (mut dt_min, mut span) = (f64::INFINITY, 0.0);
+        let mut failed = None;
+        while m.time() < t_end {
+            let r = match m.step(t_end - m.time()) {
+                Ok(r) => r,
+                Err(e) => {
+                    failed = Some(e.to_string());
+                    break;
+                }
+            };
+            if m.time() > t_avg {
+                dp.push(m.pressure_drop(), r.dt);
+                let (v, b) = m.regime();
+                var.push(v, r.dt);
+                bub.push(b as f64, r.dt);
+                for (p, a) in prof.iter_mut().zip(m.solids_profile()) {
+                    *p += a * r.dt;
+                }
+                for (s, z) in tap_sum.iter_mut().zip(&taps) {
+                    *s += m.pressure_at(*z) * r.dt;
+                }
+                span += r.dt;
+                dt_min = dt_min.min(r.dt);
+            }
+        }
+        let (steps, rejected) = m.step_counts();
+        if let Some(e) = failed {
+            println!("{:?} {} {}: FAILED at t = {:.3}: {e}", c.geometry, c.trigger.name(), c.onset, m.time());
+            continue;
+        }
+        for p in prof.iter_mut() {
+            *p /= span;
+        }
+        let h = m.bed_height_of(&prof);
+        let (mean, err) = dp.mean_and_error(10);
+        let taps_mean: Vec<f64> = tap_sum.iter().map(|s| s / span).collect();
+        // Mean gradient between the taps at 3 and 9 cm (inside the bed).
+        let grad = (taps_mean[0] - taps_mean[2]) / (taps[2] - taps[0]);
+        let geom = if c.geometry == Geometry::Planar { "xz" } else { "rz" };
+        println!(
+            "{geom:>5} {:>7} {:>8} {:>5.2} {:>4.1} | {mean:>8.1} {err:>6.1} {:>7.2} {:>6.1} | {h:>6.4} {grad:>8.0} {:>8.2e} {:>5.2} | {:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4}",
+            format!("{}x{}", c.nx, c.nz),
+            c.trigger.name(),
+            c.onset,
+            c.courant,
+            100.0 * (mean - weight) / weight,
+            dp.std_dev(),
+            var.mean(),
+            bub.mean(),
+            span / steps as f64,
+        );
+        let taps_s: Vec<String> = taps_mean.iter().map(|p| format!("{p:.1}")).collect();
+        let _ = writeln!(
+            csv,
+            "{geom},{}x{},{},{},{},{mean:.3},{err:.3},{:.4},{:.3},{h:.5},{grad:.1},{:.5e},{:.3},{:.4e},{dt_min:.4e},{steps},{rejected},{}",
+            c.nx,
+            c.nz,
+            c.trigger.name(),
+            c.onset,
+            c.courant,
+            100.0 * (mean - weight) / weight,
+            dp.std_dev(),
+            var.mean(),
+            bub.mean(),
+            span / steps as f64,
+            taps_s.join(";")
+        );
+    }
+    std::fs::create_dir_all("report").ok();
+    let path = "report/validate-scene-a.csv";
+    match std::fs::write(path, csv) {
+        Ok(()) => println!("wrote {path}"),
+        Err(e) => eprintln!("could not write {path}: {e}"),
+    }
+}
