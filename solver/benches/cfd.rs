@@ -78,7 +78,12 @@ fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, t0: f64, t1: f64) -
     let tim0 = m.timings();
     let c0 = cpu_seconds();
     let (mut dts, mut cos, mut outer) = (Vec::new(), Vec::new(), 0usize);
-    let (mut dp, mut var, mut bub, mut prof) = (BatchMeans::default(), BatchMeans::default(), BatchMeans::default(), vec![0.0; nz]);
+    let (mut dp, mut var, mut bub, mut prof) = (
+        BatchMeans::default(),
+        BatchMeans::default(),
+        BatchMeans::default(),
+        vec![0.0; nz],
+    );
     while m.time() < t1 {
         let r = m.step(t1 - m.time()).expect("step failed");
         dts.push(r.dt);
@@ -124,15 +129,35 @@ fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, t0: f64, t1: f64) -
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
-    let get = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| a != "--bench")
+        .collect();
+    let get = |k: &str| {
+        args.iter()
+            .position(|a| a == k)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
     let quick = args.iter().any(|a| a == "--quick");
     let reference = args.iter().any(|a| a == "--reference");
-    let t0: f64 = get("--t0").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1.0 } else { 5.0 });
-    let t1: f64 = get("--t1").map(|v| v.parse().unwrap()).unwrap_or(if quick { 2.0 } else { 15.0 });
-    let runs: usize = get("--runs").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1 } else { 3 });
+    let t0: f64 = get("--t0")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(if quick { 1.0 } else { 5.0 });
+    let t1: f64 = get("--t1")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(if quick { 2.0 } else { 15.0 });
+    let runs: usize = get("--runs")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(if quick { 1 } else { 3 });
     let meshes: Vec<(usize, usize)> = get("--meshes")
-        .unwrap_or_else(|| if quick { "20x84,40x167".into() } else { "20x84,40x167,80x334".into() })
+        .unwrap_or_else(|| {
+            if quick {
+                "20x84,40x167".into()
+            } else {
+                "20x84,40x167,80x334".into()
+            }
+        })
         .split(',')
         .map(|m| {
             let (a, b) = m.split_once('x').expect("mesh as NXxNZ");
@@ -147,13 +172,21 @@ fn main() {
     );
     for &(nx, nz) in &meshes {
         for trigger in [Trigger::Noise, Trigger::Jet3] {
-            let mut rows: Vec<Row> = (0..runs).map(|_| run(nx, nz, trigger, 0.5, t0, t1)).collect();
+            let mut rows: Vec<Row> = (0..runs)
+                .map(|_| run(nx, nz, trigger, 0.5, t0, t1))
+                .collect();
             rows.sort_by(|a, b| a.cpu_per_sim.partial_cmp(&b.cpu_per_sim).unwrap());
             let r = &rows[rows.len() / 2];
             let valid = if reference {
                 let rf = run(nx, nz, trigger, 0.1, t0, t1);
-                let ok = (r.height - rf.height).abs() <= 0.02 * rf.height && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
-                format!("{} (Co 0.1: H {:.4}, dP std {:.1})", if ok { "yes" } else { "NO" }, rf.height, rf.dp_std)
+                let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
+                    && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
+                format!(
+                    "{} (Co 0.1: H {:.4}, dP std {:.1})",
+                    if ok { "yes" } else { "NO" },
+                    rf.height,
+                    rf.dp_std
+                )
             } else {
                 "not checked (--reference)".into()
             };

@@ -84,14 +84,24 @@ fn main() {
     }
     let el = start.elapsed().as_secs_f64();
     let (steps, rej) = model.step_counts();
-    println!("{steps} steps, {rej} rejected, {el:.2} s wall, {:.2} s per simulated s", el / model.time());
+    println!(
+        "{steps} steps, {rej} rejected, {el:.2} s wall, {:.2} s per simulated s",
+        el / model.time()
+    );
     println!("{:?}", model.timings());
     let st = model.state();
     for k in 0..st.n_phases() {
-        println!("phase {k}: max |u| at {:?}, max |w| at {:?}", where_max(&st.u[k], nx + 1), where_max(&st.w[k], nx));
+        println!(
+            "phase {k}: max |u| at {:?}, max |w| at {:?}",
+            where_max(&st.u[k], nx + 1),
+            where_max(&st.w[k], nx)
+        );
     }
     let (i, kk, th) = where_max(&st.theta[0], nx);
-    println!("theta max {th:.3e} at ({i}, {kk}) alpha {:.3e}", st.alpha[1][kk * nx + i]);
+    println!(
+        "theta max {th:.3e} at ({i}, {kk}) alpha {:.3e}",
+        st.alpha[1][kk * nx + i]
+    );
     for k in (0..nz).step_by(10) {
         let a: f64 = (0..nx).map(|i| st.alpha[1][k * nx + i]).sum::<f64>() / nx as f64;
         let t: f64 = (0..nx).map(|i| st.theta[0][k * nx + i]).sum::<f64>() / nx as f64;
@@ -101,6 +111,10 @@ fn main() {
 
 #[allow(dead_code)]
 fn where_max(v: &[f64], nx1: usize) -> (usize, usize, f64) {
-    let (j, m) = v.iter().enumerate().fold((0, 0.0f64), |(j, m), (i, x)| if x.abs() > m { (i, x.abs()) } else { (j, m) });
+    let (j, m) =
+        v.iter().enumerate().fold(
+            (0, 0.0f64),
+            |(j, m), (i, x)| if x.abs() > m { (i, x.abs()) } else { (j, m) },
+        );
     (j % nx1, j / nx1, m)
 }

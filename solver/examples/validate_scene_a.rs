@@ -13,7 +13,9 @@
 //!  [--t-avg 10] [--mesh 40x167] [--quick]` (`--quick`: 3 s on 20 x 84, one
 //! friction onset and Courant 0.5, to see the table's shape in minutes).
 
-use solver::two_fluid::{BatchMeans, FrictionModel, InitialState, Inlet, TwoFluidConfig, TwoFluidModel};
+use solver::two_fluid::{
+    BatchMeans, FrictionModel, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
+};
 use solver::{Boundaries, Geometry, Grid};
 use std::fmt::Write as _;
 
@@ -64,7 +66,11 @@ fn build(c: &Case) -> TwoFluidModel {
         Trigger::Jet(f) => {
             let mut p = vec![1.0; c.nx];
             // Off-centre (a quarter of the width from the west side; in r-z, on the axis).
-            let start = if c.geometry == Geometry::Planar { c.nx / 4 } else { 0 };
+            let start = if c.geometry == Geometry::Planar {
+                c.nx / 4
+            } else {
+                0
+            };
             for v in p.iter_mut().skip(start).take((c.nx / 10).max(1)) {
                 *v = f;
             }
@@ -79,34 +85,72 @@ fn build(c: &Case) -> TwoFluidModel {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let get = |k: &str| args.iter().position(|a| a == k).and_then(|i| args.get(i + 1)).cloned();
+    let get = |k: &str| {
+        args.iter()
+            .position(|a| a == k)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
     let quick = args.iter().any(|a| a == "--quick");
-    let t_end: f64 = get("--t-end").map(|v| v.parse().unwrap()).unwrap_or(if quick { 3.0 } else { 30.0 });
-    let t_avg: f64 = get("--t-avg").map(|v| v.parse().unwrap()).unwrap_or(if quick { 1.0 } else { 10.0 });
-    let mesh = get("--mesh").unwrap_or_else(|| if quick { "20x84".into() } else { "40x167".into() });
+    let t_end: f64 = get("--t-end")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(if quick { 3.0 } else { 30.0 });
+    let t_avg: f64 = get("--t-avg")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(if quick { 1.0 } else { 10.0 });
+    let mesh = get("--mesh").unwrap_or_else(|| {
+        if quick {
+            "20x84".into()
+        } else {
+            "40x167".into()
+        }
+    });
     let (nx, nz) = {
         let (a, b) = mesh.split_once('x').expect("--mesh NXxNZ");
         (a.parse::<usize>().unwrap(), b.parse::<usize>().unwrap())
     };
-    let triggers = [Trigger::None, Trigger::Noise, Trigger::Jet(1.5), Trigger::Jet(3.0)];
+    let triggers = [
+        Trigger::None,
+        Trigger::Noise,
+        Trigger::Jet(1.5),
+        Trigger::Jet(3.0),
+    ];
     let onsets: &[f64] = if quick { &[0.5] } else { &[0.5, 0.55] };
     let courants: &[f64] = if quick { &[0.5] } else { &[0.5, 0.2] };
     let mut cases = Vec::new();
     for &trigger in &triggers {
         for &onset in onsets {
             for &courant in courants {
-                cases.push(Case { geometry: Geometry::Planar, nx, nz, trigger, onset, courant });
+                cases.push(Case {
+                    geometry: Geometry::Planar,
+                    nx,
+                    nz,
+                    trigger,
+                    onset,
+                    courant,
+                });
             }
         }
     }
-    cases.push(Case { geometry: Geometry::Axisymmetric, nx: nx / 2, nz, trigger: Trigger::Noise, onset: 0.5, courant: 0.5 });
+    cases.push(Case {
+        geometry: Geometry::Axisymmetric,
+        nx: nx / 2,
+        nz,
+        trigger: Trigger::Noise,
+        onset: 0.5,
+        courant: 0.5,
+    });
     let weight = 2498.0;
     let mut csv = String::from("geometry,mesh,trigger,friction_onset,courant,dp_mean_pa,dp_stderr_pa,dp_error_percent,dp_std_pa,bed_height_m,bed_gradient_pa_per_m,alpha_variance,bubbles,dt_mean_s,dt_min_s,steps,rejected,taps_pa\n");
     println!("scene A neutral, t in [{t_avg}, {t_end}] s, W/A = {weight} Pa");
     println!("{:>5} {:>7} {:>8} {:>5} {:>4} | {:>8} {:>6} {:>7} {:>6} | {:>6} {:>8} {:>8} {:>5} | {:>8} {:>8} {:>6} {:>4}", "geom", "mesh", "trigger", "onset", "Co", "dP [Pa]", "+-", "err %", "std", "H [m]", "dP/dz", "var a_s", "bub", "dt mean", "dt min", "steps", "rej");
     for c in &cases {
         let mut m = build(c);
-        let (mut dp, mut var, mut bub) = (BatchMeans::default(), BatchMeans::default(), BatchMeans::default());
+        let (mut dp, mut var, mut bub) = (
+            BatchMeans::default(),
+            BatchMeans::default(),
+            BatchMeans::default(),
+        );
         let mut prof = vec![0.0; c.nz];
         let taps = m.tap_heights();
         let mut tap_sum = vec![0.0; taps.len()];
@@ -137,7 +181,13 @@ fn main() {
         }
         let (steps, rejected) = m.step_counts();
         if let Some(e) = failed {
-            println!("{:?} {} {}: FAILED at t = {:.3}: {e}", c.geometry, c.trigger.name(), c.onset, m.time());
+            println!(
+                "{:?} {} {}: FAILED at t = {:.3}: {e}",
+                c.geometry,
+                c.trigger.name(),
+                c.onset,
+                m.time()
+            );
             continue;
         }
         for p in prof.iter_mut() {
@@ -148,7 +198,11 @@ fn main() {
         let taps_mean: Vec<f64> = tap_sum.iter().map(|s| s / span).collect();
         // Mean gradient between the taps at 3 and 9 cm (inside the bed).
         let grad = (taps_mean[0] - taps_mean[2]) / (taps[2] - taps[0]);
-        let geom = if c.geometry == Geometry::Planar { "xz" } else { "rz" };
+        let geom = if c.geometry == Geometry::Planar {
+            "xz"
+        } else {
+            "rz"
+        };
         println!(
             "{geom:>5} {:>7} {:>8} {:>5.2} {:>4.1} | {mean:>8.1} {err:>6.1} {:>7.2} {:>6.1} | {h:>6.4} {grad:>8.0} {:>8.2e} {:>5.2} | {:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4}",
             format!("{}x{}", c.nx, c.nz),

@@ -25,27 +25,54 @@ fn key_of(e: TwoFluidError) -> String {
 
 #[test]
 fn impossible_material_values_name_their_key() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut TwoFluidConfig)>)> = vec![
+    type Mutation = Box<dyn Fn(&mut TwoFluidConfig)>;
+    let cases: Vec<(&str, Mutation)> = vec![
         ("gas.density", Box::new(|c| c.gas.density = 0.0)),
         ("gas.viscosity", Box::new(|c| c.gas.viscosity = -1.8e-5)),
-        ("solids[0].density", Box::new(|c| c.solids[0].density = f64::NAN)),
-        ("solids[0].diameter", Box::new(|c| c.solids[0].diameter = 0.0)),
-        ("solids[0].restitution", Box::new(|c| c.solids[0].restitution = 1.5)),
+        (
+            "solids[0].density",
+            Box::new(|c| c.solids[0].density = f64::NAN),
+        ),
+        (
+            "solids[0].diameter",
+            Box::new(|c| c.solids[0].diameter = 0.0),
+        ),
+        (
+            "solids[0].restitution",
+            Box::new(|c| c.solids[0].restitution = 1.5),
+        ),
         ("alpha_max", Box::new(|c| c.alpha_max = 1.0)),
         ("alpha_max", Box::new(|c| c.alpha_max = 0.0)),
         ("gravity", Box::new(|c| c.gravity = -9.81)),
-        ("inlet.superficial_velocity", Box::new(|c| c.inlet.as_mut().unwrap().superficial_velocity = -0.1)),
-        ("time_step.dt_min / dt_initial / dt_max", Box::new(|c| c.time_step.dt_min = 1.0)),
-        ("time_step.courant_max", Box::new(|c| c.time_step.courant_max = 2.0)),
-        ("outer.pressure_relaxation", Box::new(|c| c.outer.pressure_relaxation = 0.0)),
+        (
+            "inlet.superficial_velocity",
+            Box::new(|c| c.inlet.as_mut().unwrap().superficial_velocity = -0.1),
+        ),
+        (
+            "time_step.dt_min / dt_initial / dt_max",
+            Box::new(|c| c.time_step.dt_min = 1.0),
+        ),
+        (
+            "time_step.courant_max",
+            Box::new(|c| c.time_step.courant_max = 2.0),
+        ),
+        (
+            "outer.pressure_relaxation",
+            Box::new(|c| c.outer.pressure_relaxation = 0.0),
+        ),
     ];
     for (key, mutate) in cases {
         let mut cfg = TwoFluidConfig::bubbling_bed();
         mutate(&mut cfg);
-        let err = build(cfg, bed()).err().unwrap_or_else(|| panic!("{key}: accepted"));
+        let err = build(cfg, bed())
+            .err()
+            .unwrap_or_else(|| panic!("{key}: accepted"));
         let got = key_of(err.clone());
         assert_eq!(got, key, "{err}");
-        assert!(err.to_string().contains(key), "message does not name the key: {err}");
+        assert!(
+            err.to_string().contains(key),
+            "message does not name the key: {err}"
+        );
     }
 }
 
@@ -65,15 +92,24 @@ fn impossible_initial_states_are_refused() {
     // Negative fraction, negative Theta, wrong count.
     let mut init = bed();
     init.alpha_s[0][3] = -0.1;
-    assert_eq!(key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()), "initial.alpha_s[0]");
+    assert_eq!(
+        key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()),
+        "initial.alpha_s[0]"
+    );
     let mut init = bed();
     init.theta[0][3] = f64::INFINITY;
-    assert_eq!(key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()), "initial.theta[0]");
+    assert_eq!(
+        key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()),
+        "initial.theta[0]"
+    );
     let init = InitialState {
         alpha_s: vec![],
         theta: vec![],
     };
-    assert_eq!(key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()), "initial.alpha_s");
+    assert_eq!(
+        key_of(build(TwoFluidConfig::bubbling_bed(), init).err().unwrap()),
+        "initial.alpha_s"
+    );
 }
 
 #[test]
@@ -81,7 +117,14 @@ fn grids_and_inlets_the_model_cannot_use() {
     // A single cell: no stencil.
     let g = Grid::uniform(Geometry::Planar, 1, 1, 0.1, 0.1, Boundaries::column()).unwrap();
     let init = InitialState::layered(&g, &[0.4], 1.0, 1e-4);
-    assert_eq!(key_of(TwoFluidModel::new(g, TwoFluidConfig::bubbling_bed(), init).err().unwrap()), "grid");
+    assert_eq!(
+        key_of(
+            TwoFluidModel::new(g, TwoFluidConfig::bubbling_bed(), init)
+                .err()
+                .unwrap()
+        ),
+        "grid"
+    );
     // A column without an inlet velocity.
     let mut cfg = TwoFluidConfig::bubbling_bed();
     cfg.inlet = None;
@@ -106,7 +149,14 @@ fn grids_and_inlets_the_model_cannot_use() {
     };
     let g = Grid::uniform(Geometry::Planar, 8, 20, 0.1, 0.5, b).unwrap();
     let init = InitialState::layered(&g, &[0.4], 0.2, 1e-4);
-    assert_eq!(key_of(TwoFluidModel::new(g, TwoFluidConfig::bubbling_bed(), init).err().unwrap()), "grid.boundaries");
+    assert_eq!(
+        key_of(
+            TwoFluidModel::new(g, TwoFluidConfig::bubbling_bed(), init)
+                .err()
+                .unwrap()
+        ),
+        "grid.boundaries"
+    );
 }
 
 #[test]
@@ -118,10 +168,16 @@ fn a_step_that_cannot_succeed_stops_with_a_diagnosis() {
     cfg.time_step.dt_min = cfg.time_step.dt_initial * 0.9;
     let mut model = build(cfg, bed()).unwrap();
     let before = model.state().clone();
-    let err = model.step(1.0).err().expect("one outer iteration cannot converge");
+    let Err(err) = model.step(1.0) else {
+        panic!("one outer iteration cannot converge, yet the step succeeded");
+    };
     let msg = err.to_string();
     assert!(matches!(err, TwoFluidError::StepFailed { .. }), "{msg}");
     assert!(msg.contains("outer iterations did not converge"), "{msg}");
-    assert_eq!(model.state(), &before, "a failed step must leave the last accepted state");
+    assert_eq!(
+        model.state(),
+        &before,
+        "a failed step must leave the last accepted state"
+    );
     assert_eq!(model.time(), 0.0);
 }

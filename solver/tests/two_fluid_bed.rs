@@ -14,7 +14,11 @@ fn jet_bed(geometry: Geometry, nx: usize, nz: usize) -> TwoFluidModel {
         Geometry::Planar => Boundaries::column(),
         Geometry::Axisymmetric => Boundaries::axisymmetric_column(),
     };
-    let lx = if geometry == Geometry::Planar { 0.1 } else { 0.05 };
+    let lx = if geometry == Geometry::Planar {
+        0.1
+    } else {
+        0.05
+    };
     let grid = Grid::uniform(geometry, nx, nz, lx, 0.5, bounds).unwrap();
     let mut cfg = TwoFluidConfig::bubbling_bed();
     let mut profile = vec![1.0; nx];
@@ -37,11 +41,18 @@ fn check_run(model: &mut TwoFluidModel, t_end: f64) {
     while model.time() < t_end {
         let rep = model.step(t_end - model.time()).unwrap();
         worst_mixture = worst_mixture.max(rep.mixture_residual);
-        assert!(rep.mixture_residual < tol, "gas volume balance {:e} above tolerance", rep.mixture_residual);
+        assert!(
+            rep.mixture_residual < tol,
+            "gas volume balance {:e} above tolerance",
+            rep.mixture_residual
+        );
         let st = model.state();
         for c in 0..st.pressure.len() {
             let sum: f64 = (1..st.n_phases()).map(|k| st.alpha[k][c]).sum();
-            assert!(sum < alpha_max && st.alpha.iter().skip(1).all(|a| a[c] >= 0.0), "bounds broken in cell {c}");
+            assert!(
+                sum < alpha_max && st.alpha.iter().skip(1).all(|a| a[c] >= 0.0),
+                "bounds broken in cell {c}"
+            );
         }
     }
     let (steps, rejected) = model.step_counts();
@@ -54,7 +65,10 @@ fn check_run(model: &mut TwoFluidModel, t_end: f64) {
             mb.current - mb.initial,
             mb.outflow
         );
-        assert!(per_second <= 1e-10, "solids mass not conserved: {per_second:e} per simulated second");
+        assert!(
+            per_second <= 1e-10,
+            "solids mass not conserved: {per_second:e} per simulated second"
+        );
     }
 }
 
@@ -64,7 +78,10 @@ fn planar_jet_bed_conserves_mass_and_stays_bounded() {
     check_run(&mut model, 0.4);
     // The bed is supported: the pressure drop is close to W/A (2498 Pa) once fluidized.
     let dp = model.pressure_drop();
-    println!("planar bed dP {dp:.1} Pa, bed height {:.4} m", model.bed_height());
+    println!(
+        "planar bed dP {dp:.1} Pa, bed height {:.4} m",
+        model.bed_height()
+    );
     assert!((dp - 2498.0).abs() < 0.15 * 2498.0, "dP {dp}");
 }
 
@@ -76,15 +93,19 @@ fn axisymmetric_jet_bed_conserves_mass_and_stays_bounded() {
 
 /// Scene E's three solid phases (rho 843), on a coarse grid.
 fn three_phases() -> Vec<SolidPhase> {
-    [("dropped", 712.3e-6), ("wall", 364.4e-6), ("fines", 69.2e-6)]
-        .iter()
-        .map(|(n, d)| SolidPhase {
-            name: n.to_string(),
-            density: 843.0,
-            diameter: *d,
-            restitution: 0.9,
-        })
-        .collect()
+    [
+        ("dropped", 712.3e-6),
+        ("wall", 364.4e-6),
+        ("fines", 69.2e-6),
+    ]
+    .iter()
+    .map(|(n, d)| SolidPhase {
+        name: n.to_string(),
+        density: 843.0,
+        diameter: *d,
+        restitution: 0.9,
+    })
+    .collect()
 }
 
 #[test]
@@ -124,11 +145,17 @@ fn zero_gravity_closed_box_stays_at_rest() {
     model.advance_to(0.5).unwrap();
     let st = model.state();
     for k in 0..st.n_phases() {
-        let umax = st.u[k].iter().chain(&st.w[k]).fold(0.0f64, |m, v| m.max(v.abs()));
+        let umax = st.u[k]
+            .iter()
+            .chain(&st.w[k])
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(umax < 1e-9, "phase {k} moves: {umax:e} m/s");
         if k > 0 {
             let a0 = st.alpha[k][0];
-            assert!(st.alpha[k].iter().all(|a| (a - a0).abs() < 1e-12), "phase {k} not uniform");
+            assert!(
+                st.alpha[k].iter().all(|a| (a - a0).abs() < 1e-12),
+                "phase {k} not uniform"
+            );
         }
     }
 }

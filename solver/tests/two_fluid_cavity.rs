@@ -21,7 +21,9 @@ fn ghia(profile: &str) -> Vec<(f64, f64)> {
 
 /// Linear interpolation of (x, y) samples (x increasing) at `x`.
 fn interpolate(samples: &[(f64, f64)], x: f64) -> f64 {
-    let j = samples.partition_point(|s| s.0 < x).clamp(1, samples.len() - 1);
+    let j = samples
+        .partition_point(|s| s.0 < x)
+        .clamp(1, samples.len() - 1);
     let (a, b) = (samples[j - 1], samples[j]);
     a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
 }
@@ -60,7 +62,12 @@ fn lid_driven_cavity_matches_ghia_at_re_100() {
     while model.time() < 60.0 {
         let rep = model.step(f64::INFINITY).unwrap();
         let u = &model.state().u[0];
-        let change = u.iter().zip(&prev).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / rep.dt;
+        let change = u
+            .iter()
+            .zip(&prev)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / rep.dt;
         prev.copy_from_slice(u);
         if model.time() > 5.0 && change < 1e-4 {
             steady = true;
@@ -68,7 +75,11 @@ fn lid_driven_cavity_matches_ghia_at_re_100() {
         }
     }
     let (steps, rejected) = model.step_counts();
-    println!("cavity {n}^2: t = {:.2}, {steps} steps, {rejected} rejected, last dt {:.3e}", model.time(), model.last_step().dt);
+    println!(
+        "cavity {n}^2: t = {:.2}, {steps} steps, {rejected} rejected, last dt {:.3e}",
+        model.time(),
+        model.last_step().dt
+    );
     assert!(steady, "no steady state by t = 60");
     let st = model.state();
     let h = 1.0 / n as f64;
@@ -87,12 +98,18 @@ fn lid_driven_cavity_matches_ghia_at_re_100() {
     let mut worst: f64 = 0.0;
     for (y, u_ref) in ghia("u_at_x0.5") {
         let e = (interpolate(&u_line, y) - u_ref).abs();
-        println!("u(0.5, {y:.4}) = {:+.5}  Ghia {u_ref:+.5}  |e| {e:.4}", interpolate(&u_line, y));
+        println!(
+            "u(0.5, {y:.4}) = {:+.5}  Ghia {u_ref:+.5}  |e| {e:.4}",
+            interpolate(&u_line, y)
+        );
         worst = worst.max(e);
     }
     for (x, v_ref) in ghia("v_at_y0.5") {
         let e = (interpolate(&v_line, x) - v_ref).abs();
-        println!("v({x:.4}, 0.5) = {:+.5}  Ghia {v_ref:+.5}  |e| {e:.4}", interpolate(&v_line, x));
+        println!(
+            "v({x:.4}, 0.5) = {:+.5}  Ghia {v_ref:+.5}  |e| {e:.4}",
+            interpolate(&v_line, x)
+        );
         worst = worst.max(e);
     }
     println!("worst |error| {worst:.4}");

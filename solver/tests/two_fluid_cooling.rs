@@ -4,7 +4,9 @@
 //! must fall at order >= 0.9 in dt (backward Euler).
 
 use solver::two_fluid::kinetic_theory::radial_distribution;
-use solver::two_fluid::{drag, FrictionModel, InitialState, TimeStepPolicy, TwoFluidConfig, TwoFluidModel};
+use solver::two_fluid::{
+    drag, FrictionModel, InitialState, TimeStepPolicy, TwoFluidConfig, TwoFluidModel,
+};
 use solver::{Boundaries, Geometry, Grid};
 use std::f64::consts::PI;
 
@@ -40,11 +42,18 @@ fn run(dt: f64, t_end: f64, drag_sink: bool) -> f64 {
     model.advance_to(t_end).unwrap();
     let th = &model.state().theta[0];
     // Uniform state stays uniform and at rest.
-    let spread = th.iter().cloned().fold(f64::MIN, f64::max) - th.iter().cloned().fold(f64::MAX, f64::min);
-    assert!(spread <= 1e-8 * th[0], "Theta not uniform: spread {spread:e}");
+    let spread =
+        th.iter().cloned().fold(f64::MIN, f64::max) - th.iter().cloned().fold(f64::MAX, f64::min);
+    assert!(
+        spread <= 1e-8 * th[0],
+        "Theta not uniform: spread {spread:e}"
+    );
     for u in model.state().u.iter().chain(&model.state().w) {
         let umax = u.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(umax < 1e-9, "a uniform box must stay at rest, max |u| {umax:e}");
+        assert!(
+            umax < 1e-9,
+            "a uniform box must stay at rest, max |u| {umax:e}"
+        );
     }
     th[0]
 }
@@ -104,7 +113,10 @@ fn haff_cooling_with_drag_sink_converges_at_first_order() {
     let exact = ((THETA0.powf(-0.5) + b / a) * (a * t_end / 2.0).exp() - b / a).powi(-2);
     let no_drag = THETA0 / 36.0;
     // The drag sink must matter at this scale, or the test would not test it.
-    assert!((exact - no_drag).abs() > 0.01 * exact, "drag sink negligible: {exact} vs {no_drag}");
+    assert!(
+        (exact - no_drag).abs() > 0.01 * exact,
+        "drag sink negligible: {exact} vs {no_drag}"
+    );
     let mut errors = Vec::new();
     for n in [20, 40, 80, 160] {
         let th = run(t_end / n as f64, t_end, true);

@@ -38,7 +38,15 @@ fn kynch_flux(cfg: &TwoFluidConfig, a: f64) -> f64 {
     let (mut lo, mut hi) = (0.0, 50.0);
     for _ in 0..200 {
         let s = 0.5 * (lo + hi);
-        let k = exchange_coefficient(cfg.drag, a, ag, cfg.gas.density, cfg.gas.viscosity, ph.diameter, s);
+        let k = exchange_coefficient(
+            cfg.drag,
+            a,
+            ag,
+            cfg.gas.density,
+            cfg.gas.viscosity,
+            ph.diameter,
+            s,
+        );
         if k * s > weight {
             hi = s;
         } else {
@@ -55,7 +63,10 @@ fn kynch_reference(cfg: &TwoFluidConfig, n: usize, t: f64, a_p: f64) -> Vec<f64>
     // Tabulate F for the Godunov min/max.
     let table: Vec<f64> = (0..=2000).map(|j| flux(a_p * j as f64 / 2000.0)).collect();
     let godunov = |al: f64, ar: f64| {
-        let (ja, jb) = ((al / a_p * 2000.0).round() as usize, (ar / a_p * 2000.0).round() as usize);
+        let (ja, jb) = (
+            (al / a_p * 2000.0).round() as usize,
+            (ar / a_p * 2000.0).round() as usize,
+        );
         let (lo, hi) = (ja.min(jb).min(2000), ja.max(jb).min(2000));
         let slice = &table[lo..=hi];
         if al <= ar {
@@ -66,7 +77,10 @@ fn kynch_reference(cfg: &TwoFluidConfig, n: usize, t: f64, a_p: f64) -> Vec<f64>
     };
     let dz = HEIGHT / n as f64;
     // Largest characteristic speed of the smooth part (the cap is a jump).
-    let smax = table[..1999].windows(2).map(|w| ((w[1] - w[0]) / (a_p / 2000.0)).abs()).fold(0.0, f64::max);
+    let smax = table[..1999]
+        .windows(2)
+        .map(|w| ((w[1] - w[0]) / (a_p / 2000.0)).abs())
+        .fold(0.0, f64::max);
     let dt = 0.4 * dz / smax;
     let mut a = vec![ALPHA0; n];
     let mut time = 0.0;
@@ -87,7 +101,11 @@ fn kynch_reference(cfg: &TwoFluidConfig, n: usize, t: f64, a_p: f64) -> Vec<f64>
 /// Height of the highest cell centre where `a` exceeds `level` [m].
 fn front(a: &[f64], level: f64) -> f64 {
     let dz = HEIGHT / a.len() as f64;
-    (0..a.len()).rev().find(|&k| a[k] > level).map(|k| (k as f64 + 1.0) * dz).unwrap_or(0.0)
+    (0..a.len())
+        .rev()
+        .find(|&k| a[k] > level)
+        .map(|k| (k as f64 + 1.0) * dz)
+        .unwrap_or(0.0)
 }
 
 /// Static sediment height of the frictional pressure: P_f(a) = buoyant
@@ -150,7 +168,9 @@ fn kynch_sedimentation_fronts_and_final_height() {
             "t {t:.2}: top front {:.4} (Kynch {:.4}) m, bottom front {:.4} (Kynch {:.4}) m",
             top.0, top.1, bottom.0, bottom.1
         );
-        worst = worst.max((top.0 - top.1).abs() / dz).max((bottom.0 - bottom.1).abs() / dz);
+        worst = worst
+            .max((top.0 - top.1).abs() / dz)
+            .max((bottom.0 - bottom.1).abs() / dz);
     }
     println!("worst front distance {worst:.2} cells");
     assert!(worst <= 2.0, "fronts {worst} cells from Kynch");
@@ -158,7 +178,13 @@ fn kynch_sedimentation_fronts_and_final_height() {
     let h = model.bed_height();
     let h_eq = equilibrium_height(&cfg);
     let mb = model.mass_balance(0);
-    println!("final sediment height {h:.5} m, static equilibrium {h_eq:.5} m, mass error {:.2e}", mb.relative_error());
+    println!(
+        "final sediment height {h:.5} m, static equilibrium {h_eq:.5} m, mass error {:.2e}",
+        mb.relative_error()
+    );
     assert!(mb.relative_error() < 1e-12);
-    assert!((h - h_eq).abs() <= 0.01 * h_eq, "final height {h} vs {h_eq}");
+    assert!(
+        (h - h_eq).abs() <= 0.01 * h_eq,
+        "final height {h} vs {h_eq}"
+    );
 }

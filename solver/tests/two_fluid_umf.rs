@@ -26,7 +26,8 @@ fn velocity_sweep_follows_ergun_and_saturates_at_the_weight() {
     let mut model = TwoFluidModel::new(grid, cfg.clone(), init).unwrap();
     let ph = cfg.solids[0].clone();
     let area = 0.01;
-    let weight = model.mass_balance(0).initial * (1.0 - cfg.gas.density / ph.density) * cfg.gravity / area;
+    let weight =
+        model.mass_balance(0).initial * (1.0 - cfg.gas.density / ph.density) * cfg.gravity / area;
     // Settle at rest first, then sweep up slowly.
     model.advance_to(0.6).unwrap();
     let velocities: Vec<f64> = (1..=14).map(|j| 0.01 * j as f64).collect();
@@ -40,7 +41,15 @@ fn velocity_sweep_follows_ergun_and_saturates_at_the_weight() {
             .filter(|a| **a > 0.1)
             .map(|&a| {
                 let eps = 1.0 - a;
-                exchange_coefficient(cfg.drag, a, eps, cfg.gas.density, cfg.gas.viscosity, ph.diameter, u / eps) * u
+                exchange_coefficient(
+                    cfg.drag,
+                    a,
+                    eps,
+                    cfg.gas.density,
+                    cfg.gas.viscosity,
+                    ph.diameter,
+                    u / eps,
+                ) * u
                     / (eps * eps)
                     * dz
             })
@@ -53,18 +62,32 @@ fn velocity_sweep_follows_ergun_and_saturates_at_the_weight() {
         let dp = model.pressure_drop();
         let profile = model.solids_profile();
         let erg = ergun(u, &profile);
-        println!("U0 {u:.3} m/s: dP {dp:8.2} Pa, Ergun of the profile {erg:8.2} Pa, W/A {weight:.2} Pa");
+        println!(
+            "U0 {u:.3} m/s: dP {dp:8.2} Pa, Ergun of the profile {erg:8.2} Pa, W/A {weight:.2} Pa"
+        );
         points.push((u, dp, profile));
     }
     let fixed: Vec<_> = points.iter().filter(|p| p.1 < 0.85 * weight).collect();
-    let plateau: Vec<_> = points.iter().filter(|p| ergun(p.0, &points[0].2) > 1.5 * weight).collect();
-    assert!(fixed.len() >= 3 && plateau.len() >= 3, "sweep does not bracket Umf");
+    let plateau: Vec<_> = points
+        .iter()
+        .filter(|p| ergun(p.0, &points[0].2) > 1.5 * weight)
+        .collect();
+    assert!(
+        fixed.len() >= 3 && plateau.len() >= 3,
+        "sweep does not bracket Umf"
+    );
     for (u, dp, prof) in &fixed {
         let e = ergun(*u, prof);
-        assert!((dp - e).abs() < 0.05 * e, "fixed bed at {u}: dP {dp} vs Ergun {e}");
+        assert!(
+            (dp - e).abs() < 0.05 * e,
+            "fixed bed at {u}: dP {dp} vs Ergun {e}"
+        );
     }
     for (u, dp, _) in &plateau {
-        assert!((dp - weight).abs() < 0.02 * weight, "fluidized at {u}: dP {dp} vs W/A {weight}");
+        assert!(
+            (dp - weight).abs() < 0.02 * weight,
+            "fluidized at {u}: dP {dp} vs W/A {weight}"
+        );
     }
     // Umf of the drag law at the simulated voidage (the profile of the last
     // fixed-bed point): Ergun(U) = W/A, by bisection.
@@ -79,18 +102,29 @@ fn velocity_sweep_follows_ergun_and_saturates_at_the_weight() {
         }
     }
     let umf_law = 0.5 * (lo + hi);
-    let eps = 1.0 - last_fixed.iter().filter(|a| **a > 0.1).sum::<f64>() / last_fixed.iter().filter(|a| **a > 0.1).count() as f64;
+    let eps = 1.0
+        - last_fixed.iter().filter(|a| **a > 0.1).sum::<f64>()
+            / last_fixed.iter().filter(|a| **a > 0.1).count() as f64;
     let height = last_fixed.iter().filter(|a| **a > 0.1).count() as f64 * dz;
     // Simulated Umf: the curve dP = c U + d U^2 fitted to the fixed-bed points
     // meets the plateau.
     let level = plateau.iter().map(|p| p.1).sum::<f64>() / plateau.len() as f64;
     let (s11, s12, s22, b1, b2) = fixed.iter().fold((0.0, 0.0, 0.0, 0.0, 0.0), |a, p| {
         let (u, y) = (p.0, p.1);
-        (a.0 + u * u, a.1 + u * u * u, a.2 + u.powi(4), a.3 + u * y, a.4 + u * u * y)
+        (
+            a.0 + u * u,
+            a.1 + u * u * u,
+            a.2 + u.powi(4),
+            a.3 + u * y,
+            a.4 + u * u * y,
+        )
     });
     let det = s11 * s22 - s12 * s12;
     let (c, d) = ((b1 * s22 - b2 * s12) / det, (s11 * b2 - s12 * b1) / det);
     let umf_sim = (-c + (c * c + 4.0 * d * level).sqrt()) / (2.0 * d);
     println!("voidage {eps:.4}, bed height {height:.4} m: Umf simulated {umf_sim:.5} m/s, drag law {umf_law:.5} m/s");
-    assert!((umf_sim - umf_law).abs() <= 0.05 * umf_law, "Umf {umf_sim} vs {umf_law}");
+    assert!(
+        (umf_sim - umf_law).abs() <= 0.05 * umf_law,
+        "Umf {umf_sim} vs {umf_law}"
+    );
 }

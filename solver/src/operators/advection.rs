@@ -139,7 +139,10 @@ mod tests {
             for j in 1..200 {
                 let r = j as f64 * 0.05;
                 let p = lim.psi(r);
-                assert!(p >= 0.0 && p <= (2.0 * r).min(2.0) + 1e-15, "{lim:?} r {r} psi {p}");
+                assert!(
+                    p >= 0.0 && p <= (2.0 * r).min(2.0) + 1e-15,
+                    "{lim:?} r {r} psi {p}"
+                );
             }
         }
         assert_eq!(Limiter::Upwind.psi(1.0), 0.0);
@@ -148,7 +151,12 @@ mod tests {
     #[test]
     fn face_value_is_bounded_by_neighbours() {
         for lim in [Limiter::VanLeer, Limiter::Superbee] {
-            for &(uu, u, d) in &[(0.0, 0.5, 1.0), (1.0, 0.2, 0.3), (0.3, 0.3, 0.9), (0.0, 1.0, 0.0)] {
+            for &(uu, u, d) in &[
+                (0.0, 0.5, 1.0),
+                (1.0, 0.2, 0.3),
+                (0.3, 0.3, 0.9),
+                (0.0, 1.0, 0.0),
+            ] {
                 let f: f64 = lim.face_value(uu, u, d);
                 assert!(f >= u.min(d) - 1e-15 && f <= u.max(d) + 1e-15);
             }
@@ -165,13 +173,33 @@ mod tests {
         let uz = [0.0; 8];
         let mut fx = [0.0; 5];
         let mut fz = [0.0; 8];
-        face_values(Limiter::VanLeer, nx, nz, &phi, &ux, &uz, 9.0, &mut fx, &mut fz);
+        face_values(
+            Limiter::VanLeer,
+            nx,
+            nz,
+            &phi,
+            &ux,
+            &uz,
+            9.0,
+            &mut fx,
+            &mut fz,
+        );
         assert_eq!(fx[0], 9.0); // inflow
         assert_eq!(fx[1], 0.0); // first face: r = 0 -> upwind
         assert!((fx[2] - 1.5).abs() < 1e-15);
         assert_eq!(fx[4], 3.0); // outflow
         let ux = [-1.0; 5];
-        face_values(Limiter::Upwind, nx, nz, &phi, &ux, &uz, 9.0, &mut fx, &mut fz);
+        face_values(
+            Limiter::Upwind,
+            nx,
+            nz,
+            &phi,
+            &ux,
+            &uz,
+            9.0,
+            &mut fx,
+            &mut fz,
+        );
         assert_eq!(fx[2], 2.0);
         assert_eq!(fx[4], 9.0);
     }

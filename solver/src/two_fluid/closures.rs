@@ -133,7 +133,8 @@ impl Closures {
                     kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
                 let mu = kt::shear_viscosity(a, ph.density, ph.diameter, e, g0, th, tau_f, itc);
                 self.kinetic_viscosity[s][c] = mu;
-                self.bulk_viscosity[s][c] = kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
+                self.bulk_viscosity[s][c] =
+                    kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
                 self.conductivity[s][c] = a
                     * ph.density
                     * kt::granular_conductivity(a, ph.diameter, e, g0, th, tau_f, itc);
@@ -153,7 +154,12 @@ impl Closures {
                     .viscosity(share * self.frictional_pressure[c], self.strain[s].i2d[c]);
                 self.viscosity[s + 1][c] = self.kinetic_viscosity[s][c] + mu_f;
             }
-            average_to_faces(mesh, &self.drag[s], &mut self.drag_x[s], &mut self.drag_z[s]);
+            average_to_faces(
+                mesh,
+                &self.drag[s],
+                &mut self.drag_x[s],
+                &mut self.drag_z[s],
+            );
         }
     }
 }
@@ -178,15 +184,31 @@ pub fn average_to_faces(mesh: &Mesh, cell: &[f64], fx: &mut [f64], fz: &mut [f64
     let (nx, nz) = (mesh.nx, mesh.nz);
     for k in 0..nz {
         for i in 0..=nx {
-            let w = if i > 0 { cell[mesh.cell(i - 1, k)] } else { cell[mesh.cell(0, k)] };
-            let e = if i < nx { cell[mesh.cell(i, k)] } else { cell[mesh.cell(nx - 1, k)] };
+            let w = if i > 0 {
+                cell[mesh.cell(i - 1, k)]
+            } else {
+                cell[mesh.cell(0, k)]
+            };
+            let e = if i < nx {
+                cell[mesh.cell(i, k)]
+            } else {
+                cell[mesh.cell(nx - 1, k)]
+            };
             fx[mesh.xface(i, k)] = 0.5 * (w + e);
         }
     }
     for k in 0..=nz {
         for i in 0..nx {
-            let s = if k > 0 { cell[mesh.cell(i, k - 1)] } else { cell[mesh.cell(i, 0)] };
-            let n = if k < nz { cell[mesh.cell(i, k)] } else { cell[mesh.cell(i, nz - 1)] };
+            let s = if k > 0 {
+                cell[mesh.cell(i, k - 1)]
+            } else {
+                cell[mesh.cell(i, 0)]
+            };
+            let n = if k < nz {
+                cell[mesh.cell(i, k)]
+            } else {
+                cell[mesh.cell(i, nz - 1)]
+            };
             fz[mesh.zface(i, k)] = 0.5 * (s + n);
         }
     }
@@ -204,7 +226,11 @@ pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain) {
             let c = mesh.cell(i, k);
             let ux = (u[mesh.xface(i + 1, k)] - u[mesh.xface(i, k)]) / mesh.dx[i];
             let wz = (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]) / mesh.dz[k];
-            let hoop = if mesh.axisymmetric { uc(i, k) / mesh.xc[i] } else { 0.0 };
+            let hoop = if mesh.axisymmetric {
+                uc(i, k) / mesh.xc[i]
+            } else {
+                0.0
+            };
             let div = (mesh.area_x[mesh.xface(i + 1, k)] * u[mesh.xface(i + 1, k)]
                 - mesh.area_x[mesh.xface(i, k)] * u[mesh.xface(i, k)]
                 + mesh.area_z[i] * (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]))

@@ -165,7 +165,10 @@ impl TwoFluidConfig {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(TwoFluidError::input(key, format!("must be positive and finite, got {v}")))
+                Err(TwoFluidError::input(
+                    key,
+                    format!("must be positive and finite, got {v}"),
+                ))
             }
         };
         pos("gas.density", self.gas.density)?;
@@ -203,14 +206,22 @@ impl TwoFluidConfig {
         }
         match self.friction {
             FrictionModel::None => {}
-            FrictionModel::JohnsonJackson { fr, r, s, alpha_min } => {
+            FrictionModel::JohnsonJackson {
+                fr,
+                r,
+                s,
+                alpha_min,
+            } => {
                 pos("friction.fr", fr)?;
                 pos("friction.r", r)?;
                 pos("friction.s", s)?;
                 if !(alpha_min > 0.0 && alpha_min < self.alpha_max) {
                     return Err(TwoFluidError::input(
                         "friction.alpha_min",
-                        format!("must lie in (0, alpha_max = {}), got {alpha_min}", self.alpha_max),
+                        format!(
+                            "must lie in (0, alpha_max = {}), got {alpha_min}",
+                            self.alpha_max
+                        ),
                     ));
                 }
             }
@@ -224,13 +235,21 @@ impl TwoFluidConfig {
                 if !(alpha_onset > 0.0 && alpha_onset < self.alpha_max) {
                     return Err(TwoFluidError::input(
                         "friction.alpha_onset",
-                        format!("must lie in (0, alpha_max = {}), got {alpha_onset}", self.alpha_max),
+                        format!(
+                            "must lie in (0, alpha_max = {}), got {alpha_onset}",
+                            self.alpha_max
+                        ),
                     ));
                 }
             }
         }
-        pos("frictional_viscosity.max_viscosity", self.frictional_viscosity.max_viscosity)?;
-        if !(self.frictional_viscosity.angle_deg >= 0.0 && self.frictional_viscosity.angle_deg < 90.0) {
+        pos(
+            "frictional_viscosity.max_viscosity",
+            self.frictional_viscosity.max_viscosity,
+        )?;
+        if !(self.frictional_viscosity.angle_deg >= 0.0
+            && self.frictional_viscosity.angle_deg < 90.0)
+        {
             return Err(TwoFluidError::input(
                 "frictional_viscosity.angle_deg",
                 "must lie in [0, 90) degrees",
@@ -240,7 +259,10 @@ impl TwoFluidConfig {
             if !(inlet.superficial_velocity.is_finite() && inlet.superficial_velocity >= 0.0) {
                 return Err(TwoFluidError::input(
                     "inlet.superficial_velocity",
-                    format!("must be finite and >= 0, got {}", inlet.superficial_velocity),
+                    format!(
+                        "must be finite and >= 0, got {}",
+                        inlet.superficial_velocity
+                    ),
                 ));
             }
             if let Some(p) = &inlet.profile {

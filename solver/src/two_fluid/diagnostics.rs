@@ -221,7 +221,13 @@ impl BatchMeans {
     pub fn std_dev(&self) -> f64 {
         let m = self.mean();
         let d = self.duration();
-        (self.samples.iter().map(|s| (s.0 - m).powi(2) * s.1).sum::<f64>() / d).sqrt()
+        (self
+            .samples
+            .iter()
+            .map(|s| (s.0 - m).powi(2) * s.1)
+            .sum::<f64>()
+            / d)
+            .sqrt()
     }
     /// (mean, standard error) from `n_batches` batches of equal duration
     /// (standard error NaN with fewer than 2 batches).

@@ -112,7 +112,8 @@ mod tests {
         let (a_s, slip) = (0.55, 0.2);
         let a_g = 1.0 - a_s;
         let erg = 150.0 * a_s * a_s * MU_G / (a_g * D * D) + 1.75 * a_s * RHO_G * slip / D;
-        let k_erg_cd = 0.75 * a_s * RHO_G * (200.0 * a_s * MU_G / (a_g * RHO_G * D) + 7.0 / 3.0 * slip) / D;
+        let k_erg_cd =
+            0.75 * a_s * RHO_G * (200.0 * a_s * MU_G / (a_g * RHO_G * D) + 7.0 / 3.0 * slip) / D;
         assert!((erg - k_erg_cd).abs() < 1e-10 * erg);
         let k = exchange_coefficient(DragLaw::WenYuErgun, a_s, a_g, RHO_G, MU_G, D, slip);
         let wy = exchange_coefficient(DragLaw::WenYu, a_s, a_g, RHO_G, MU_G, D, slip);

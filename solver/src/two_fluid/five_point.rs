@@ -147,8 +147,19 @@ impl FivePoint {
     /// relative residual is below `tol` or `max_sweeps` are done; for
     /// diagonally dominant M-matrices (upwind convection-diffusion).
     /// Returns (sweeps, relative residual).
-    pub fn solve_gauss_seidel(&mut self, x: &mut [f64], tol: f64, max_sweeps: usize) -> (usize, f64) {
-        let bnorm = self.rhs.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+    pub fn solve_gauss_seidel(
+        &mut self,
+        x: &mut [f64],
+        tol: f64,
+        max_sweeps: usize,
+    ) -> (usize, f64) {
+        let bnorm = self
+            .rhs
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt()
+            .max(1e-300);
         let nx = self.nx;
         let n = x.len();
         let update = |s: &Self, x: &mut [f64], c: usize| {

@@ -43,7 +43,11 @@ pub struct ThetaInputs<'a> {
 
 /// Solves the Theta equation in place (`theta`: in the iterate Theta*, out
 /// the new value). Returns the Gauss-Seidel sweeps used.
-pub fn solve_granular_temperature(inp: &ThetaInputs, theta: &mut [f64], sys: &mut FivePoint) -> usize {
+pub fn solve_granular_temperature(
+    inp: &ThetaInputs,
+    theta: &mut [f64],
+    sys: &mut FivePoint,
+) -> usize {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let cl = inp.closures;
@@ -53,7 +57,13 @@ pub fn solve_granular_temperature(inp: &ThetaInputs, theta: &mut [f64], sys: &mu
     let d = inp.phase.diameter;
     sys.clear();
     let cond = &cl.conductivity[s];
-    let harmonic = |a: f64, b: f64| if a + b > 0.0 { 2.0 * a * b / (a + b) } else { 0.0 };
+    let harmonic = |a: f64, b: f64| {
+        if a + b > 0.0 {
+            2.0 * a * b / (a + b)
+        } else {
+            0.0
+        }
+    };
     // Interior faces: diffusion + upwind convection (non-conservative form).
     for k in 0..nz {
         for i in 1..nx {

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)] // index loops over cells and faces are the clearest form of a stencil
 //! The two-fluid (Euler-Euler) CFD model: one gas and N solid phases with the
 //! kinetic theory of granular flow (physics.md sec. 1), on a staggered grid,
 //! 2-D planar or axisymmetric r-z. Organised by equation, as MFiX is:

@@ -38,7 +38,13 @@ impl InitialState {
             .iter()
             .map(|a| {
                 (0..nx * nz)
-                    .map(|c| if grid.zc(c / nx) < bed_height { *a } else { 0.0 })
+                    .map(|c| {
+                        if grid.zc(c / nx) < bed_height {
+                            *a
+                        } else {
+                            0.0
+                        }
+                    })
                     .collect()
             })
             .collect();
@@ -136,12 +142,24 @@ pub struct Snapshot {
 impl Snapshot {
     /// Flattens to numbers (counts as f64, exact below 2^53), for a byte codec.
     pub fn to_values(&self) -> Vec<f64> {
-        let mut v = vec![self.time, self.dt_next, self.steps as f64, self.rejected as f64];
+        let mut v = vec![
+            self.time,
+            self.dt_next,
+            self.steps as f64,
+            self.rejected as f64,
+        ];
         for b in &self.balance {
             v.extend([b.initial, b.current, b.outflow]);
         }
         let st = &self.state;
-        for f in st.alpha.iter().chain(&st.u).chain(&st.w).chain(std::iter::once(&st.pressure)).chain(&st.theta) {
+        for f in st
+            .alpha
+            .iter()
+            .chain(&st.u)
+            .chain(&st.w)
+            .chain(std::iter::once(&st.pressure))
+            .chain(&st.theta)
+        {
             v.extend_from_slice(f);
         }
         v
@@ -196,11 +214,18 @@ impl TwoFluidModel {
         let mesh = Mesh::new(&grid);
         let (nx, nz) = (mesh.nx, mesh.nz);
         if nx < 2 && nz < 2 {
-            return Err(TwoFluidError::input("grid", "needs at least 2 cells in one direction"));
+            return Err(TwoFluidError::input(
+                "grid",
+                "needs at least 2 cells in one direction",
+            ));
         }
         use crate::boundary::BoundaryKind as B;
         let sides = mesh.sides;
-        if sides[0] == B::Inlet || sides[0] == B::Outlet || sides[1] == B::Inlet || sides[1] == B::Outlet {
+        if sides[0] == B::Inlet
+            || sides[0] == B::Outlet
+            || sides[1] == B::Inlet
+            || sides[1] == B::Outlet
+        {
             return Err(TwoFluidError::input(
                 "grid.boundaries",
                 "inlets and outlets are supported only on the south (inlet) and north (outlet) sides",
@@ -217,7 +242,11 @@ impl TwoFluidModel {
         if init.alpha_s.len() != n_s || init.theta.len() != n_s {
             return Err(TwoFluidError::input(
                 "initial.alpha_s",
-                format!("needs one field per solid phase ({n_s}), got {} / {}", init.alpha_s.len(), init.theta.len()),
+                format!(
+                    "needs one field per solid phase ({n_s}), got {} / {}",
+                    init.alpha_s.len(),
+                    init.theta.len()
+                ),
             ));
         }
         for s in 0..n_s {
@@ -227,13 +256,19 @@ impl TwoFluidModel {
                     format!("needs {nc} cell values"),
                 ));
             }
-            if let Some(v) = init.alpha_s[s].iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            if let Some(v) = init.alpha_s[s]
+                .iter()
+                .find(|v| !(v.is_finite() && **v >= 0.0))
+            {
                 return Err(TwoFluidError::input(
                     format!("initial.alpha_s[{s}]"),
                     format!("must be finite and >= 0, got {v}"),
                 ));
             }
-            if let Some(v) = init.theta[s].iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            if let Some(v) = init.theta[s]
+                .iter()
+                .find(|v| !(v.is_finite() && **v >= 0.0))
+            {
                 return Err(TwoFluidError::input(
                     format!("initial.theta[{s}]"),
                     format!("must be finite and >= 0, got {v}"),
@@ -256,7 +291,10 @@ impl TwoFluidModel {
         }
         let inlet_superficial = if mesh.has_inlet() {
             let inlet = cfg.inlet.as_ref().ok_or_else(|| {
-                TwoFluidError::input("inlet", "the south side is an inlet but no inlet velocity is given")
+                TwoFluidError::input(
+                    "inlet",
+                    "the south side is an inlet but no inlet velocity is given",
+                )
             })?;
             let prof = match &inlet.profile {
                 Some(p) if p.len() != nx => {
@@ -280,11 +318,19 @@ impl TwoFluidModel {
                     ),
                 ));
             }
-            prof.iter().map(|p| p * inlet.superficial_velocity).collect()
+            prof.iter()
+                .map(|p| p * inlet.superficial_velocity)
+                .collect()
         } else {
             vec![0.0; nx]
         };
-        let mut state = FlowState::at_rest(nc, mesh.n_xfaces(), mesh.n_zfaces(), &init.alpha_s, &init.theta);
+        let mut state = FlowState::at_rest(
+            nc,
+            mesh.n_xfaces(),
+            mesh.n_zfaces(),
+            &init.alpha_s,
+            &init.theta,
+        );
         hydrostatic_pressure(&mesh, &cfg, &mut state);
         let n_p = n_s + 1;
         let solver = cfg.pressure_backend.build();
@@ -399,7 +445,10 @@ impl TwoFluidModel {
     /// profile, if any, scales with it), e.g. for a velocity sweep.
     pub fn set_superficial_velocity(&mut self, u0: f64) -> Result<(), TwoFluidError> {
         if !(u0.is_finite() && u0 >= 0.0) {
-            return Err(TwoFluidError::input("inlet.superficial_velocity", format!("must be finite and >= 0, got {u0}")));
+            return Err(TwoFluidError::input(
+                "inlet.superficial_velocity",
+                format!("must be finite and >= 0, got {u0}"),
+            ));
         }
         let inlet = self
             .cfg
@@ -431,11 +480,24 @@ impl TwoFluidModel {
         let same = snap.state.alpha.len() == self.state.alpha.len()
             && snap.state.theta.len() == self.state.theta.len()
             && snap.state.pressure.len() == self.state.pressure.len()
-            && snap.state.u.iter().zip(&self.state.u).all(|(a, b)| a.len() == b.len())
-            && snap.state.w.iter().zip(&self.state.w).all(|(a, b)| a.len() == b.len())
+            && snap
+                .state
+                .u
+                .iter()
+                .zip(&self.state.u)
+                .all(|(a, b)| a.len() == b.len())
+            && snap
+                .state
+                .w
+                .iter()
+                .zip(&self.state.w)
+                .all(|(a, b)| a.len() == b.len())
             && snap.balance.len() == self.balance.len();
         if !same {
-            return Err(TwoFluidError::input("state", "snapshot does not match this model's grid and phases"));
+            return Err(TwoFluidError::input(
+                "state",
+                "snapshot does not match this model's grid and phases",
+            ));
         }
         self.state.copy_from(&snap.state);
         self.old.copy_from(&snap.state);
@@ -452,7 +514,10 @@ impl TwoFluidModel {
         let mut snap = self.snapshot();
         let need = snap.to_values().len();
         if v.len() != need {
-            return Err(TwoFluidError::input("state", format!("expected {need} values, got {}", v.len())));
+            return Err(TwoFluidError::input(
+                "state",
+                format!("expected {need} values, got {}", v.len()),
+            ));
         }
         snap.time = v[0];
         snap.dt_next = v[1];
@@ -479,16 +544,27 @@ impl TwoFluidModel {
             at += n;
         }
         if !(snap.time.is_finite() && snap.dt_next > 0.0) || v.iter().any(|x| !x.is_finite()) {
-            return Err(TwoFluidError::input("state", "non-finite or impossible values"));
+            return Err(TwoFluidError::input(
+                "state",
+                "non-finite or impossible values",
+            ));
         }
         Ok(snap)
     }
 
     /// Sets the external force density on solid phase `s` (the Lorentz force)
     /// on the x- and z-faces [N/m^3]; it stays until changed.
-    pub fn set_external_force(&mut self, s: usize, fx: &[f64], fz: &[f64]) -> Result<(), TwoFluidError> {
+    pub fn set_external_force(
+        &mut self,
+        s: usize,
+        fx: &[f64],
+        fz: &[f64],
+    ) -> Result<(), TwoFluidError> {
         if s >= self.force_x.len() {
-            return Err(TwoFluidError::input("external_force", format!("no solid phase {s}")));
+            return Err(TwoFluidError::input(
+                "external_force",
+                format!("no solid phase {s}"),
+            ));
         }
         if fx.len() != self.force_x[s].len() || fz.len() != self.force_z[s].len() {
             return Err(TwoFluidError::input(
@@ -503,7 +579,10 @@ impl TwoFluidModel {
             ));
         }
         if fx.iter().chain(fz).any(|v| !v.is_finite()) {
-            return Err(TwoFluidError::input("external_force", "values must be finite"));
+            return Err(TwoFluidError::input(
+                "external_force",
+                "values must be finite",
+            ));
         }
         self.force_x[s].copy_from_slice(fx);
         self.force_z[s].copy_from_slice(fz);
@@ -570,7 +649,9 @@ impl TwoFluidModel {
         let nz = self.mesh.nz;
         for s in 0..self.cfg.n_solids() {
             if self.mesh.has_outlet() {
-                let out: f64 = (0..self.mesh.nx).map(|i| self.vol_z[s + 1][self.mesh.zface(i, nz)]).sum();
+                let out: f64 = (0..self.mesh.nx)
+                    .map(|i| self.vol_z[s + 1][self.mesh.zface(i, nz)])
+                    .sum();
                 self.balance[s].outflow += report.dt * self.cfg.solids[s].density * out;
             }
             self.balance[s].current = self.solid_mass(s);
@@ -599,10 +680,18 @@ impl TwoFluidModel {
             if m.has_inlet() {
                 for i in 0..nx {
                     let f = m.zface(i, 0);
-                    self.alpha_face_z[kp][f] = if kp == 0 { self.state.alpha[0][m.cell(i, 0)] } else { 0.0 };
+                    self.alpha_face_z[kp][f] = if kp == 0 {
+                        self.state.alpha[0][m.cell(i, 0)]
+                    } else {
+                        0.0
+                    };
                 }
             }
-            let rho = if kp == 0 { self.cfg.gas.density } else { self.cfg.solids[kp - 1].density };
+            let rho = if kp == 0 {
+                self.cfg.gas.density
+            } else {
+                self.cfg.solids[kp - 1].density
+            };
             for k in 0..nz {
                 for i in 0..=nx {
                     let f = m.xface(i, k);
@@ -665,8 +754,18 @@ impl TwoFluidModel {
             // outer iteration: no closures, continuity or Theta).
             for corrector in 0..outer.pressure_correctors {
                 for _ in 0..outer.momentum_sweeps {
-                    sweep_x(&self.mesh, &self.sys_x, &self.state.pressure, &mut self.state.u);
-                    sweep_z(&self.mesh, &self.sys_z, &self.state.pressure, &mut self.state.w);
+                    sweep_x(
+                        &self.mesh,
+                        &self.sys_x,
+                        &self.state.pressure,
+                        &mut self.state.u,
+                    );
+                    sweep_z(
+                        &self.mesh,
+                        &self.sys_z,
+                        &self.state.pressure,
+                        &mut self.state.w,
+                    );
                 }
                 // Mixture volume balance of the predicted velocities.
                 self.update_fluxes();
@@ -765,7 +864,11 @@ impl TwoFluidModel {
             if self.trace {
                 eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} dtheta {theta_change:.2e}");
             }
-            if it >= 1 && alpha_change < outer.tolerance && imbalance < outer.tolerance && theta_change < outer.theta_tolerance {
+            if it >= 1
+                && alpha_change < outer.tolerance
+                && imbalance < outer.tolerance
+                && theta_change < outer.theta_tolerance
+            {
                 converged = true;
                 break;
             }
@@ -836,7 +939,8 @@ impl TwoFluidModel {
                     }
                     let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
                         + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
-                        + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0)) * m.area_z[i];
+                        + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0))
+                            * m.area_z[i];
                     co = co.max(out * dt / m.volume[c]);
                 }
             }
@@ -853,7 +957,7 @@ impl TwoFluidModel {
             let mut sum = 0.0;
             for s in 0..n_s {
                 let a = self.state.alpha[s + 1][c];
-                if !(a >= 0.0) {
+                if a.is_nan() || a < 0.0 {
                     return Err(Failure(format!("alpha_s[{s}] = {a:e} < 0 in {}", at(c))));
                 }
                 sum += a;
@@ -862,7 +966,7 @@ impl TwoFluidModel {
                     return Err(Failure(format!("theta[{s}] = {th:e} in {}", at(c))));
                 }
             }
-            if !(sum < self.cfg.alpha_max) {
+            if sum.is_nan() || sum >= self.cfg.alpha_max {
                 return Err(Failure(format!(
                     "sum of alpha_s = {sum} reaches alpha_max {} in {}",
                     self.cfg.alpha_max,
@@ -875,7 +979,11 @@ impl TwoFluidModel {
             }
         }
         for kp in 0..self.state.n_phases() {
-            if let Some(v) = self.state.u[kp].iter().chain(&self.state.w[kp]).find(|v| !v.is_finite()) {
+            if let Some(v) = self.state.u[kp]
+                .iter()
+                .chain(&self.state.w[kp])
+                .find(|v| !v.is_finite())
+            {
                 return Err(Failure(format!("velocity of phase {kp} = {v}")));
             }
         }
@@ -897,7 +1005,11 @@ fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState
                     .enumerate()
                     .map(|(s, ph)| state.alpha[s + 1][c] * ph.density)
                     .sum::<f64>();
-            let upper = if k + 1 < nz { mesh.dist_z[k + 1] } else { mesh.dist_z[nz] };
+            let upper = if k + 1 < nz {
+                mesh.dist_z[k + 1]
+            } else {
+                mesh.dist_z[nz]
+            };
             let _ = upper;
             // Half a cell above the centre, then half below at the next cell.
             p += rho_mix * cfg.gravity * 0.5 * mesh.dz[k];

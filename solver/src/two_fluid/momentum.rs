@@ -186,21 +186,24 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let mut b = a0 * inp.old.u[kp][f];
                 // North neighbour or boundary.
                 let (an, ghost_n) = if k + 1 < nz {
-                    let mc = 0.25
-                        * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k + 1)] + mu[m.cell(i, k + 1)]);
+                    let mc =
+                        0.25 * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k + 1)] + mu[m.cell(i, k + 1)]);
                     (mc * a_ns / m.dist_z[k + 1] + (-fn_).max(0.0), None)
                 } else {
                     match north {
                         BoundaryKind::Wall => {
                             let mc = 0.5 * (mu[cw] + mu[ce]);
-                            (mc * a_ns / m.dist_z[nz] + (-fn_).max(0.0), Some(inp.cfg.lid_velocity))
+                            (
+                                mc * a_ns / m.dist_z[nz] + (-fn_).max(0.0),
+                                Some(inp.cfg.lid_velocity),
+                            )
                         }
                         _ => (0.0, None),
                     }
                 };
                 let (a_s, ghost_s) = if k > 0 {
-                    let mc = 0.25
-                        * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k - 1)] + mu[m.cell(i, k - 1)]);
+                    let mc =
+                        0.25 * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k - 1)] + mu[m.cell(i, k - 1)]);
                     (mc * a_ns / m.dist_z[k] + fs.max(0.0), None)
                 } else {
                     match south {

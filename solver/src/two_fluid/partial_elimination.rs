@@ -102,7 +102,12 @@ mod tests {
         let mut u = [0.0; 4];
         solve_coupled(&a, &b, &r, &mut u);
         for p in 0..4 {
-            assert!((u[p] - x[p]).abs() < 1e-12 * x[p].abs().max(1.0), "{p}: {} vs {}", u[p], x[p]);
+            assert!(
+                (u[p] - x[p]).abs() < 1e-12 * x[p].abs().max(1.0),
+                "{p}: {} vs {}",
+                u[p],
+                x[p]
+            );
         }
         // Self response = (M^-1)_ss: solve with a unit vector.
         for s in 0..3 {

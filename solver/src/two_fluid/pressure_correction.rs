@@ -75,6 +75,7 @@ impl PressureCorrection {
 
     /// Solves for p' given the predicted volume fluxes' net outflow per cell
     /// and the flux-weighted face volume fractions `alpha_x/z` per phase.
+    #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
         mesh: &Mesh,
@@ -92,7 +93,9 @@ impl PressureCorrection {
             for i in 0..=nx {
                 let f = mesh.xface(i, k);
                 if sys_x.active[f] {
-                    let s: f64 = (0..alpha_x.len()).map(|p| alpha_x[p][f] * sys_x.dhat[p][f]).sum();
+                    let s: f64 = (0..alpha_x.len())
+                        .map(|p| alpha_x[p][f] * sys_x.dhat[p][f])
+                        .sum();
                     self.coeff_x[f] = s * mesh.dist_x[i];
                 }
             }
@@ -101,7 +104,9 @@ impl PressureCorrection {
             for i in 0..nx {
                 let f = mesh.zface(i, k);
                 if sys_z.active[f] {
-                    let s: f64 = (0..alpha_z.len()).map(|p| alpha_z[p][f] * sys_z.dhat[p][f]).sum();
+                    let s: f64 = (0..alpha_z.len())
+                        .map(|p| alpha_z[p][f] * sys_z.dhat[p][f])
+                        .sum();
                     self.coeff_z[f] = s * mesh.dist_z[k];
                 }
             }
@@ -132,6 +137,7 @@ impl PressureCorrection {
             abs_tol: 1e-300,
             max_iterations: 100,
         };
-        self.solver.solve(op, &self.rhs, &mut self.correction, &opts)
+        self.solver
+            .solve(op, &self.rhs, &mut self.correction, &opts)
     }
 }

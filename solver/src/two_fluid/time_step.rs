@@ -42,7 +42,8 @@ impl Default for TimeStepPolicy {
 impl TimeStepPolicy {
     /// Checks the policy, naming the bad key.
     pub fn validate(&self) -> Result<(), TwoFluidError> {
-        let bad = |key: &str, msg: String| Err(TwoFluidError::input(format!("time_step.{key}"), msg));
+        let bad =
+            |key: &str, msg: String| Err(TwoFluidError::input(format!("time_step.{key}"), msg));
         if !(self.courant_target > 0.0 && self.courant_target <= self.courant_max) {
             return bad(
                 "courant_target",
@@ -53,11 +54,16 @@ impl TimeStepPolicy {
             );
         }
         if !(self.courant_max > 0.0 && self.courant_max.is_finite()) {
-            return bad("courant_max", format!("must be positive, got {}", self.courant_max));
+            return bad(
+                "courant_max",
+                format!("must be positive, got {}", self.courant_max),
+            );
         }
-        if !(self.dt_min > 0.0 && self.dt_min <= self.dt_initial && self.dt_initial <= self.dt_max)
-            || !self.dt_max.is_finite()
-        {
+        let ordered = self.dt_min > 0.0
+            && self.dt_min <= self.dt_initial
+            && self.dt_initial <= self.dt_max
+            && self.dt_max.is_finite();
+        if !ordered {
             return bad(
                 "dt_min / dt_initial / dt_max",
                 format!(
@@ -111,6 +117,10 @@ mod tests {
             courant_target: 2.0,
             ..Default::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("courant_target"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("courant_target"));
     }
 }

@@ -141,7 +141,10 @@ pub fn solve_solid_continuity(
     let iterations = if coupled {
         system.solve_cg(correction, 1e-8, 2000).0
     } else {
-        for (x, (r, d)) in correction.iter_mut().zip(system.rhs.iter().zip(&system.diag)) {
+        for (x, (r, d)) in correction
+            .iter_mut()
+            .zip(system.rhs.iter().zip(&system.diag))
+        {
             *x = r / d;
         }
         0

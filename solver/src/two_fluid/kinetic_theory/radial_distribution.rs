@@ -41,9 +41,13 @@ mod tests {
     fn derivative_matches_finite_difference() {
         for &a in &[0.01, 0.1, 0.4, 0.6] {
             let h = 1e-7;
-            let fd = (radial_distribution(a + h, 0.64) - radial_distribution(a - h, 0.64)) / (2.0 * h);
+            let fd =
+                (radial_distribution(a + h, 0.64) - radial_distribution(a - h, 0.64)) / (2.0 * h);
             let ex = radial_distribution_derivative(a, 0.64);
-            assert!((fd - ex).abs() <= 1e-5 * ex.abs(), "a {a}: fd {fd} exact {ex}");
+            assert!(
+                (fd - ex).abs() <= 1e-5 * ex.abs(),
+                "a {a}: fd {fd} exact {ex}"
+            );
         }
     }
 }
