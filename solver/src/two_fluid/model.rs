@@ -31,22 +31,16 @@ pub struct InitialState {
 
 impl InitialState {
     /// A uniform bed of `alpha_s` per phase up to height `bed_height` [m]
-    /// (empty above), with uniform `theta`.
+    /// (empty above), with uniform `theta`. The cell that holds the bed
+    /// surface gets the fraction of `alpha_s` it would hold if the surface
+    /// were flat, so the inventory is exactly `alpha_s bed_height` per area.
     pub fn layered(grid: &Grid, alpha_s: &[f64], bed_height: f64, theta: f64) -> Self {
         let (nx, nz) = (grid.nx(), grid.nz());
+        let zf = grid.z_faces();
+        let filled = |k: usize| ((bed_height - zf[k]) / (zf[k + 1] - zf[k])).clamp(0.0, 1.0);
         let alpha = alpha_s
             .iter()
-            .map(|a| {
-                (0..nx * nz)
-                    .map(|c| {
-                        if grid.zc(c / nx) < bed_height {
-                            *a
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect()
-            })
+            .map(|a| (0..nx * nz).map(|c| a * filled(c / nx)).collect())
             .collect();
         Self {
             alpha_s: alpha,
