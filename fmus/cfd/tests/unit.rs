@@ -1,0 +1,201 @@
+//! The CFD shell through its CoSimUnit interface: exact landing on t + dt,
+//! bit-exact state save/restore, bad input naming the key, the force input
+//! on the faces, and the seeded trigger.
+
+use fmu_cfd::{vr, CfdUnit};
+use fmu_glue::{CoSimUnit, UnitError};
+
+const NX: u64 = 6;
+const NZ: u64 = 20;
+
+fn get(u: &CfdUnit, r: u32, n: usize) -> Vec<f64> {
+    let mut v = vec![0.0; n];
+    u.get_float64(r, &mut v).unwrap();
+    v
+}
+
+/// A small column (6 x 20 cells, 0.1 x 0.5 m, scene A's physics).
+fn column(noise: f64) -> CfdUnit {
+    let mut u = CfdUnit::default();
+    u.set_uint64(vr::NX, NX).unwrap();
+    u.set_uint64(vr::NZ, NZ).unwrap();
+    u.set_float64(vr::NOISE, &[noise]).unwrap();
+    u.enter_initialization(0.0).unwrap();
+    u.exit_initialization().unwrap();
+    u
+}
+
+#[test]
+fn do_step_lands_on_t_plus_dt_and_conserves_mass() {
+    let mut u = column(0.01);
+    let n = (NX * NZ) as usize;
+    let m0 = get(&u, vr::MASS, 1)[0];
+    // 0.4164 x 2476.1 over the rows below 0.247 m (10 rows of 25 mm), per m depth.
+    let expected = 0.4164 * 2476.1 * 0.1 * 0.25;
+    assert!((m0 / expected - 1.0).abs() < 0.011, "{m0} vs {expected}");
+    let mut t = 0.0;
+    for _ in 0..4 {
+        u.do_step(t, 0.02).unwrap();
+        t += 0.02;
+        let tf = u.two_fluid().unwrap();
+        assert!((tf.time() - t).abs() < 1e-12, "{} vs {t}", tf.time());
+        let err = get(&u, vr::MASS_ERROR, 1)[0];
+        assert!(err < 1e-12, "mass error {err}");
+        let a = get(&u, vr::ALPHA_S, n);
+        assert!(a.iter().all(|x| *x >= 0.0 && *x < 0.64), "bounds");
+        assert!(get(&u, vr::MAX_STABLE_STEP, 1)[0] > 0.0);
+    }
+    // Several internal CFD steps per exchange step at the start (dt from 1e-4).
+    assert!(get(&u, vr::CFD_STEPS, 1)[0] > 4.0);
+    // The bed is supported: dP within 20 % of its buoyant weight per area.
+    let dp = get(&u, vr::PRESSURE_DROP, 1)[0];
+    let w = m0 / 0.1 * 9.81 * (1.0 - 1.18 / 2476.1);
+    assert!((dp / w - 1.0).abs() < 0.2, "dP {dp} vs W/A {w}");
+    // The tap at 3 cm sees less than the distributor.
+    assert!(get(&u, vr::PRESSURE_DROP_TAP, 1)[0] < dp);
+}
+
+#[test]
+fn a_restored_state_continues_bit_for_bit() {
+    let mut a = column(0.01);
+    a.do_step(0.0, 0.01).unwrap();
+    let saved = a.serialize_state();
+    a.do_step(0.01, 0.01).unwrap();
+    let n = (NX * NZ) as usize;
+    let after = get(&a, vr::ALPHA_S, n);
+    let mut b = column(0.01);
+    b.deserialize_state(&saved).unwrap();
+    b.do_step(0.01, 0.01).unwrap();
+    assert_eq!(after, get(&b, vr::ALPHA_S, n));
+    assert_eq!(get(&a, vr::PRESSURE, n), get(&b, vr::PRESSURE, n));
+    assert_eq!(get(&a, vr::DT, 1), get(&b, vr::DT, 1));
+    // A state of another grid is refused.
+    let mut c = CfdUnit::default();
+    c.enter_initialization(0.0).unwrap();
+    c.exit_initialization().unwrap();
+    assert!(matches!(
+        c.deserialize_state(&saved),
+        Err(UnitError::InvalidState(_))
+    ));
+}
+
+#[test]
+fn the_seeded_noise_is_reproducible_and_bounded() {
+    let n = (NX * NZ) as usize;
+    let a = get(&column(0.01), vr::ALPHA_S, n);
+    let b = get(&column(0.01), vr::ALPHA_S, n);
+    assert_eq!(a, b);
+    let bed: Vec<f64> = a.iter().copied().filter(|x| *x > 0.0).collect();
+    assert_eq!(bed.len(), 10 * NX as usize);
+    assert!(bed.iter().all(|x| (x / 0.4164 - 1.0).abs() <= 0.01));
+    assert!(bed.iter().any(|x| (x / 0.4164 - 1.0).abs() > 0.005));
+    let plain = get(&column(0.0), vr::ALPHA_S, n);
+    assert!(plain.iter().all(|x| *x == 0.0 || *x == 0.4164));
+}
+
+#[test]
+fn bad_input_names_the_key() {
+    let fails = |f: &dyn Fn(&mut CfdUnit) -> Result<(), UnitError>, key: &str| {
+        let mut u = CfdUnit::default();
+        let e = f(&mut u)
+            .and_then(|_| u.enter_initialization(0.0))
+            .and_then(|_| u.exit_initialization())
+            .unwrap_err();
+        assert!(e.to_string().contains(key), "{key}: {e}");
+    };
+    fails(&|u| u.set_float64(vr::DENSITY, &[-1.0]), "density[0]");
+    fails(&|u| u.set_float64(vr::DIAMETER, &[0.0]), "diameter[0]");
+    fails(
+        &|u| u.set_float64(vr::GAS_VISCOSITY, &[0.0]),
+        "gas_viscosity",
+    );
+    fails(&|u| u.set_float64(vr::ALPHA_MAX, &[1.2]), "alpha_max");
+    fails(&|u| u.set_float64(vr::ALPHA_INIT, &[0.7]), "alpha_init");
+    fails(
+        &|u| u.set_float64(vr::FRICTION_ONSET, &[0.7]),
+        "friction_onset",
+    );
+    fails(&|u| u.set_float64(vr::U0, &[-0.1]), "U0");
+    fails(&|u| u.set_float64(vr::NOISE, &[1.5]), "noise");
+    fails(&|u| u.set_boolean(vr::HALVES, true), "halves");
+    fails(&|u| u.set_uint64(vr::N_PHASES, 4), "n_phases");
+    fails(&|u| u.set_uint64(vr::NZ, 1), "nz");
+    fails(&|u| u.set_float64(vr::LX, &[f64::NAN]), "lx");
+    // A wrong force length names the input.
+    let mut u = column(0.0);
+    let e = u.set_float64(vr::F_ES_Z, &[1.0; 3]).unwrap_err();
+    assert!(e.to_string().contains("f_es_z"), "{e}");
+    // Parameters are fixed after initialization.
+    assert!(matches!(
+        u.set_float64(vr::U0, &[0.2]),
+        Err(UnitError::NotAllowed(_))
+    ));
+    // A step from the wrong time is refused.
+    assert!(u.do_step(1.0, 0.01).is_err());
+}
+
+#[test]
+fn an_upward_force_lifts_a_closed_box_bed() {
+    // Closed box, gravity on: the bed settles; an upward force on the solids
+    // larger than their weight moves them up (momentum input on the faces).
+    // The force density is per mixture volume (q_s a_s E for the Lorentz
+    // force): `fz` per unit solids fraction, applied in the bed's rows.
+    let run = |fz: f64| {
+        let mut u = CfdUnit::default();
+        u.set_uint64(vr::NX, 4).unwrap();
+        u.set_uint64(vr::NZ, 16).unwrap();
+        u.set_boolean(vr::CLOSED, true).unwrap();
+        u.set_float64(vr::LZ, &[0.2]).unwrap();
+        u.set_float64(vr::BED_HEIGHT_INIT, &[0.1]).unwrap();
+        u.set_float64(vr::ALPHA_INIT, &[0.3]).unwrap();
+        u.enter_initialization(0.0).unwrap();
+        let n = 64;
+        let f: Vec<f64> = (0..n)
+            .map(|c| if c / 4 < 8 { 0.3 * fz } else { 0.0 })
+            .collect();
+        u.set_float64(vr::F_ES_Z, &f).unwrap();
+        u.exit_initialization().unwrap();
+        u.do_step(0.0, 0.02).unwrap();
+        let a = get(&u, vr::ALPHA_S, n);
+        let w = get(&u, vr::W_S, n);
+        let mass: f64 = a.iter().sum();
+        let zbar: f64 = a
+            .iter()
+            .enumerate()
+            .map(|(c, x)| x * ((c / 4) as f64 + 0.5))
+            .sum::<f64>()
+            / mass;
+        let wbar: f64 = a.iter().zip(&w).map(|(x, w)| x * w).sum::<f64>() / mass;
+        (zbar, wbar, get(&u, vr::MASS_ERROR, 1)[0])
+    };
+    let (z0, w0, e0) = run(0.0);
+    // 0.3 x 2476 x 9.81 = 7287 N/m3 is the weight density of the bed: push with twice that.
+    let (z1, w1, e1) = run(2.0 * 2476.1 * 9.81);
+    assert!(
+        w0 < 0.0 && w1 > 0.0,
+        "mean w: {w0} without, {w1} with the force"
+    );
+    assert!(z1 > z0, "centroid {z1} vs {z0} rows");
+    assert!(e0 < 1e-12 && e1 < 1e-12);
+}
+
+#[test]
+fn the_variable_table_is_a_valid_model_description_and_the_fmpy_scenario_runs() {
+    let info = CfdUnit::default().info();
+    fmu_glue::validate_info(&info).unwrap();
+    let names: Vec<&str> = info.variables.iter().map(|v| v.name.as_str()).collect();
+    for n in [
+        "alpha_s",
+        "w_s",
+        "pressure_drop",
+        "bed_height",
+        "max_stable_step",
+        "f_es_x",
+        "f_es_z",
+        "q_s",
+    ] {
+        assert!(names.contains(&n), "{n}");
+    }
+    let json = fmu_glue::scenario::reference_json::<CfdUnit>(&fmu_cfd::fmpy_scenario()).unwrap();
+    assert!(json.contains("\"pressure_drop\""));
+}
