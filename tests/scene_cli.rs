@@ -40,14 +40,18 @@ fn check_accepts_the_runnable_scenes() {
 }
 
 #[test]
-fn check_says_the_cfd_unit_is_not_available_yet() {
-    let path = root().join("scenes/permanent_regime.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let line = text.lines().position(|l| l == "native = \"cfd\"").unwrap() + 1;
-    let (ok, _, err) = output(tribobed().arg("check").arg(&path));
-    assert!(!ok);
-    let expected = format!("permanent_regime.toml:{line}:10: `unit.cfd.native`: native unit 'cfd': the CFD (two-fluid) unit is not available yet");
-    assert!(err.contains(&expected), "expected {expected}\ngot {err}");
+fn check_accepts_the_cfd_scenes() {
+    for s in [
+        "scenes/permanent_regime.toml",
+        "scenes/segregation.toml",
+        "scenes/attraction.toml",
+        "scenes/repulsion.toml",
+        "scenes/rokkam2013.toml",
+    ] {
+        let (ok, out, err) = output(tribobed().arg("check").arg(root().join(s)));
+        assert!(ok, "{s}: {err}");
+        assert!(out.contains("scene OK"), "{out}");
+    }
 }
 
 #[test]

@@ -105,3 +105,61 @@ fn time_does_not_drift_over_a_million_steps() {
     assert_eq!(last[6], 0.0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A unit with a later `start` is not stepped before it: the macro step is
+/// cut to land on the start, its outputs stay at their start values (zero)
+/// until its first step, which runs from the start time; the summary says so.
+#[test]
+fn a_unit_with_a_later_start_is_not_stepped_before_it() {
+    let dir = temp_dir("unit-start");
+    let text = r#"
+[scene]
+name = "late"
+stop_time = 0.1
+
+[algorithm]
+kind = "rokkam"
+step = 0.03
+
+[[unit]]
+name = "early"
+native = "mock_counter"
+
+[[unit]]
+name = "late"
+native = "mock_counter"
+start = 0.05
+
+[output]
+dir = "@OUT@"
+progress = false
+
+[[output.csv]]
+file = "c.csv"
+variables = ["early.calls", "late.calls", "late.time", "late.gaps"]
+"#;
+    let out = dir.join("out");
+    let path = write_scene(&dir, "late.toml", text, &out);
+    let summary = run(&path, RunOptions::default()).unwrap();
+    assert_eq!(summary.starts, vec![("late".to_string(), 0.05)]);
+    assert!(summary
+        .to_string()
+        .contains("unit late: not stepped before t = 0.05 s"));
+    let (_, rows) = read_csv(&out.join("c.csv"));
+    let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    // 0.03, cut at the start 0.05, then back on the 0.03 grid: 0.06, 0.09, 0.1.
+    let expected = [0.0, 0.03, 0.05, 0.06, 0.09, 0.1];
+    assert_eq!(times.len(), expected.len(), "{times:?}");
+    for (t, e) in times.iter().zip(expected) {
+        assert!((t - e).abs() < 1e-12, "{times:?}");
+    }
+    let late: Vec<f64> = rows.iter().map(|r| r[2]).collect();
+    assert_eq!(late, vec![0.0, 0.0, 0.0, 1.0, 2.0, 3.0]);
+    let early: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(early, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    // Its first step starts at 0.05 (one jump from its initialization at 0).
+    let last = rows.last().unwrap();
+    assert!((last[3] - 0.1).abs() < 1e-12);
+    assert_eq!(last[4], 1.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,6 @@
 //! The scenes in scenes/: B and F validate and run with the units that exist
-//! (checked against physics facts); A, C, D and E validate up to the CFD
-//! unit, and say so clearly.
+//! (checked against physics facts); A, C, D and E validate (their short
+//! variants run in scenes_cfd.rs).
 
 mod common;
 use common::*;
@@ -78,25 +78,30 @@ fn charging_kinetics_scene_f_approaches_the_measured_equilibrium() {
 }
 
 #[test]
-fn scenes_needing_the_cfd_unit_say_so() {
+fn the_cfd_scenes_validate() {
     for name in [
         "permanent_regime.toml",
         "segregation.toml",
         "attraction.toml",
+        "repulsion.toml",
         "rokkam2013.toml",
+        "short/permanent_regime.toml",
+        "short/segregation.toml",
+        "short/attraction.toml",
+        "short/rokkam2013.toml",
     ] {
-        let err = orchestrator::check_file(&scene(name)).unwrap_err();
-        let text = err.to_string();
-        assert!(
-            text.contains("the CFD (two-fluid) unit is not available yet"),
-            "{name}: {text}"
-        );
-        // The only problems are the missing unit (and what depends on it).
-        assert!(
-            err.0
-                .iter()
-                .all(|e| e.message.contains("CFD") || e.message.contains("unknown unit 'cfd'")),
-            "{name}: {text}"
-        );
+        let plan = orchestrator::check_file(&scene(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(plan.units.iter().all(|u| u.active), "{name}");
     }
+    // Scene A: 40 x 167 cells, the charge on at 10 s, no cap of the exchange
+    // step below the CFD's own largest step.
+    let plan = orchestrator::check_file(&scene("permanent_regime.toml")).unwrap();
+    let es = plan
+        .units
+        .iter()
+        .find(|u| u.name == "electrostatics")
+        .unwrap();
+    assert_eq!(es.start, Some(10_000_000_000));
+    let a = plan.adaptive.as_ref().unwrap();
+    assert_eq!(a.max_step, 10_000_000);
 }

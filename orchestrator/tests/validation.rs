@@ -184,7 +184,7 @@ fn unknown_variable() {
 }
 
 #[test]
-fn unknown_native_unit_and_unavailable_cfd() {
+fn unknown_native_unit_and_a_planned_unit() {
     let bad = VALID.replace("native = \"mock_gain\"", "native = \"mock_gian\"");
     expect_error(
         &bad,
@@ -193,13 +193,49 @@ fn unknown_native_unit_and_unavailable_cfd() {
         "unit.gain.native",
         "unknown native unit 'mock_gian' (available: ",
     );
-    let bad = VALID.replace("native = \"mock_gain\"", "native = \"cfd\"");
+    // A unit the registry declares as planned is refused with its message.
+    let mut registry = orchestrator::unit::registry::Registry::builtin();
+    registry.plan("future", "the future unit is not available yet");
+    let bad = VALID.replace("native = \"mock_gain\"", "native = \"future\"");
+    let source = orchestrator::scene::SourceText::new(Path::new("scenes/bad.toml"), bad);
+    let err = orchestrator::scene::validate::validate(&source, &registry).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("the future unit is not available yet"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_units_start_lies_in_the_run() {
+    let at = |t: &str| {
+        VALID.replace(
+            "name = \"relay\"\nnative = \"mock_relay\"",
+            &format!("name = \"relay\"\nnative = \"mock_relay\"\nstart = {t}"),
+        )
+    };
+    let plan = check_str(Path::new("scenes/ok.toml"), &at("0.05")).unwrap();
+    let relay = plan.units.iter().find(|u| u.name == "relay").unwrap();
+    assert_eq!(relay.start, Some(50_000_000));
+    for t in ["0.1", "0.2", "-0.01"] {
+        expect_error(
+            &at(t),
+            "name = \"relay\"",
+            t,
+            "unit.relay.start",
+            if t.starts_with('-') {
+                ""
+            } else {
+                "a unit's start must lie in [start_time, stop_time)"
+            },
+        );
+    }
     expect_error(
-        &bad,
+        &at("1e-10"),
+        "name = \"relay\"",
+        "1e-10",
+        "unit.relay.start",
         "",
-        "\"cfd\"",
-        "unit.gain.native",
-        "the CFD (two-fluid) unit is not available yet",
     );
 }
 

@@ -148,5 +148,79 @@ pub fn write_heatmap_png_with(
     write::atomic_png(path, size, |root| heatmap::draw(root, map, &prepared))
 }
 
+/// Writes an animated GIF of heat maps (one frame each, in order) to `path`,
+/// all on one colour scale (the range over every frame), `delay_cs`
+/// hundredths of a second per frame, looping. Each frame is drawn as
+/// [`write_heatmap_png_with`] draws it (cells, title, colour bar), at the
+/// size of the first frame under `opts`. Written to a temporary file and
+/// renamed: on error `path` is untouched.
+pub fn write_heatmap_gif(
+    path: &Path,
+    frames: &[Heatmap],
+    opts: &HeatmapOptions,
+    delay_cs: u16,
+) -> Result<(), VizError> {
+    let first = frames
+        .first()
+        .ok_or_else(|| VizError::BadData("an animation needs at least one frame".into()))?;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for f in frames {
+        heatmap::Prepared::new(f, opts.colormap)?;
+        lo = f.values.iter().copied().fold(lo, f64::min);
+        hi = f.values.iter().copied().fold(hi, f64::max);
+    }
+    let prepared = heatmap::Prepared {
+        scale: colormap::ColorScale::new(opts.colormap, lo, hi),
+    };
+    let (w, h) = heatmap::image_size(first, opts);
+    let (w, h) = write::checked_size(w, h)?;
+    if w > u16::MAX as u32 || h > u16::MAX as u32 {
+        return Err(VizError::BadData(format!(
+            "GIF frames are at most 65535 pixels, got {w}x{h}"
+        )));
+    }
+    font::ensure_font()?;
+    let write_err = |reason: String| VizError::Write {
+        path: path.display().to_string(),
+        reason,
+    };
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| write_err("the path has no file name".into()))?;
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}.gif", std::process::id()));
+    let result = (|| -> Result<(), String> {
+        let file = std::fs::File::create(&tmp).map_err(|e| e.to_string())?;
+        let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &[])
+            .map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite)
+            .map_err(|e| e.to_string())?;
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        for f in frames {
+            {
+                use plotters::prelude::IntoDrawingArea;
+                let root = plotters::prelude::BitMapBackend::with_buffer(&mut buf, (w, h))
+                    .into_drawing_area();
+                heatmap::draw(&root, f, &prepared)?;
+                root.present().map_err(|e| e.to_string())?;
+            }
+            let mut frame = gif::Frame::from_rgb_speed(w as u16, h as u16, &buf, 10);
+            frame.delay = delay_cs;
+            enc.write_frame(&frame).map_err(|e| e.to_string())?;
+        }
+        let mut out = enc.into_inner().map_err(|e| e.to_string())?;
+        std::io::Write::flush(&mut out).map_err(|e| e.to_string())?;
+        Ok(())
+    })();
+    match result {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| write_err(e.to_string())),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(write_err(e))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests;

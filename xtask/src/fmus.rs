@@ -45,6 +45,12 @@ const FMUS: &[FmuSpec] = &[
         library: "examples/libtribocharging_fmu.so",
         describe: "describe-tribocharging",
     },
+    FmuSpec {
+        id: "cfd",
+        package: "fmu-cfd",
+        library: "examples/libcfd_fmu.so",
+        describe: "describe-cfd",
+    },
 ];
 
 /// The cargo target directory (CARGO_TARGET_DIR, relative to the workspace
@@ -123,6 +129,8 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         "fmu-electrostatics",
         "-p",
         "fmu-tribocharging",
+        "-p",
+        "fmu-cfd",
         "--examples",
         "--bins",
     ]))?;

@@ -496,9 +496,9 @@ impl CfdUnit {
                 format!("{} must be >= 0", self.jet_factor),
             ));
         }
-        if !(0.0..=1.0).contains(&self.jet_start)
-            || !(self.jet_width > 0.0 && self.jet_width <= 1.0)
-        {
+        let jet_ok =
+            (0.0..=1.0).contains(&self.jet_start) && self.jet_width > 0.0 && self.jet_width <= 1.0;
+        if !jet_ok {
             return Err(invalid(
                 "jet_start/jet_width",
                 format!(

@@ -51,6 +51,8 @@ pub struct RunSummary {
     pub checkpoints: Vec<PathBuf>,
     pub warnings: Vec<String>,
     pub wall: Duration,
+    /// Units with a later start (`[[unit]] start`): name and start [s].
+    pub starts: Vec<(String, f64)>,
 }
 
 impl fmt::Display for RunSummary {
@@ -63,6 +65,12 @@ impl fmt::Display for RunSummary {
                 u.name,
                 u.steps,
                 (u.solve_wall + u.skip_wall).as_secs_f64()
+            )?;
+        }
+        for (name, t) in &self.starts {
+            writeln!(
+                f,
+                "  unit {name}: not stepped before t = {t} s (its `start`); until then the inputs it feeds kept their start values"
             )?;
         }
         writeln!(f, "skipped:")?;
@@ -86,6 +94,8 @@ pub struct UnitRuntime {
     pub name: String,
     pub unit: Box<dyn Unit>,
     pub clock: UnitClock,
+    /// The unit is not stepped before this time [ticks].
+    pub start: Ticks,
     inputs: Vec<(ValueRef, usize)>,
     outputs: Vec<(ValueRef, usize)>,
     pub stats: UnitStats,
@@ -127,8 +137,15 @@ impl UnitRuntime {
         Ok(())
     }
 
+    /// Whether the unit's start time has come for a macro step beginning at `t`.
+    pub fn started(&self, t: Ticks) -> bool {
+        t >= self.start
+    }
+
     fn commit(&mut self, end: Ticks, stepped: bool) {
-        self.clock.advance(end, stepped);
+        // Before its start a unit's clock follows the run without stepping.
+        let waiting = !stepped && end <= self.start;
+        self.clock.advance(end, stepped || waiting);
         if let Some((report, wall)) = self.pending.take() {
             self.stats.steps += 1;
             if report.skipped {
@@ -265,6 +282,7 @@ impl Simulation {
                 name: up.name.clone(),
                 unit,
                 clock: UnitClock::new(up.every, plan.start),
+                start: up.start.unwrap_or(plan.start).max(plan.start),
                 inputs: std::mem::take(&mut inputs_of[ui]),
                 outputs: std::mem::take(&mut outputs_of[ui]),
                 stats: UnitStats {
@@ -275,15 +293,18 @@ impl Simulation {
             });
         }
         // Initial exchange, in order: each unit sees the initial outputs of the
-        // units before it (and start values of later ones).
+        // units before it (and start values of later ones). A unit with a
+        // later start publishes nothing until its first step.
         for u in &mut units {
             u.write_inputs(&exchange)
                 .map_err(|e| RunError::unit(&u.name, "setting initial inputs", e))?;
             u.unit
                 .exit_initialization()
                 .map_err(|e| RunError::unit(&u.name, "leaving initialization", e))?;
-            u.read_outputs(&mut exchange)
-                .map_err(|e| RunError::unit(&u.name, "reading initial outputs", e))?;
+            if u.started(plan.start) {
+                u.read_outputs(&mut exchange)
+                    .map_err(|e| RunError::unit(&u.name, "reading initial outputs", e))?;
+            }
         }
         let next_checkpoint = plan.checkpoint.as_ref().map(|c| plan.start + c.every);
         let mut sim = Self {
@@ -422,6 +443,18 @@ impl Simulation {
     }
 
     fn next_step(&self) -> Result<Ticks, RunError> {
+        let h = self.next_step_unclipped()?;
+        // Land exactly on the next unit start, so a unit starts at its time.
+        let to_start = self
+            .units
+            .iter()
+            .filter(|u| u.start > self.t)
+            .map(|u| u.start - self.t)
+            .min();
+        Ok(to_start.map_or(h, |d| h.min(d)))
+    }
+
+    fn next_step_unclipped(&self) -> Result<Ticks, RunError> {
         match (&self.plan.adaptive, self.adaptive_slot) {
             (Some(a), Some(slot)) => {
                 let published = self.exchange.get(slot)[0];
@@ -455,7 +488,7 @@ impl Simulation {
             let due: Vec<bool> = self
                 .units
                 .iter()
-                .map(|u| u.clock.due(end, self.stop))
+                .map(|u| u.started(self.t) && u.clock.due(end, self.stop))
                 .collect();
             let saved = if retry_on {
                 let mut states = Vec::new();
@@ -597,6 +630,12 @@ impl Simulation {
             checkpoints: self.checkpoints.iter().cloned().collect(),
             warnings,
             wall: wall.elapsed(),
+            starts: self
+                .units
+                .iter()
+                .filter(|u| u.start > self.plan.start)
+                .map(|u| (u.name.clone(), ticks_to_seconds(u.start)))
+                .collect(),
         })
     }
 }

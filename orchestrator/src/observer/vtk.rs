@@ -25,6 +25,12 @@ pub struct VtkObserver {
     /// (time [ticks], file name) of each snapshot written.
     written: Vec<(Ticks, String)>,
     last_t: Ticks,
+    /// The first variable's name and the image files asked for.
+    image_var: String,
+    png: Option<String>,
+    gif: Option<String>,
+    /// (time, first variable summed over phases) of each snapshot, for the images.
+    frames: Vec<(Ticks, Vec<f64>)>,
 }
 
 impl VtkObserver {
@@ -45,7 +51,79 @@ impl VtkObserver {
             next: plan.every.map(|e| start + e),
             written: vec![],
             last_t: start,
+            image_var: plan
+                .variables
+                .first()
+                .map(|v| v.name.clone())
+                .unwrap_or_default(),
+            png: plan.png.clone(),
+            gif: plan.gif.clone(),
+            frames: vec![],
         }
+    }
+
+    fn keep_frame(&mut self, s: &Sample) {
+        if self.png.is_none() && self.gif.is_none() {
+            return;
+        }
+        let Some((_, slot)) = self.fields.first() else {
+            return;
+        };
+        let cells = self.grid.nx * self.grid.nz;
+        let v = s.exchange.get(*slot);
+        let mut sum = vec![0.0; cells];
+        for layer in v.chunks(cells.max(1)) {
+            for (a, b) in sum.iter_mut().zip(layer) {
+                *a += b;
+            }
+        }
+        self.frames.push((s.t, sum));
+    }
+
+    fn heatmap(&self, t: Ticks, values: &[f64]) -> viz::Heatmap {
+        let g = &self.grid;
+        viz::Heatmap {
+            title: format!("{} at t = {:.3} s", self.image_var, ticks_to_seconds(t)),
+            x_label: "x [m]".into(),
+            z_label: "z [m]".into(),
+            value_label: self.image_var.clone(),
+            x_faces: (0..=g.nx).map(|i| g.x0 + i as f64 * g.dx).collect(),
+            z_faces: (0..=g.nz).map(|k| g.z0 + k as f64 * g.dz).collect(),
+            values: values.to_vec(),
+        }
+    }
+
+    /// Writes the PNG and GIF asked for; problems become warnings.
+    fn images(&self) -> (Vec<PathBuf>, Vec<String>) {
+        let (mut files, mut warnings) = (vec![], vec![]);
+        let opts = viz::HeatmapOptions {
+            colormap: viz::colormap::Colormap::Viridis,
+            ..Default::default()
+        };
+        if let (Some(png), Some((t, v))) = (&self.png, self.frames.last()) {
+            let path = self.dir.join(png);
+            match viz::write_heatmap_png_with(&path, &self.heatmap(*t, v), &opts) {
+                Ok(()) => files.push(path),
+                Err(e) => warnings.push(format!("{}: {e}", path.display())),
+            }
+        }
+        if let Some(gif) = &self.gif {
+            let path = self.dir.join(gif);
+            let frames: Vec<viz::Heatmap> = self
+                .frames
+                .iter()
+                .map(|(t, v)| self.heatmap(*t, v))
+                .collect();
+            let small = viz::HeatmapOptions {
+                height: 480,
+                ..opts
+            };
+            match viz::write_heatmap_gif(&path, &frames, &small, 10) {
+                Ok(()) => files.push(path),
+                Err(e) => warnings.push(format!("{}: {e}", path.display())),
+            }
+        }
+        (files, warnings)
     }
 
     fn snapshot(&mut self, s: &Sample) -> Result<(), RunError> {
@@ -54,6 +132,7 @@ impl VtkObserver {
         write_atomic(&self.dir.join(&file), text.as_bytes())?;
         self.written.push((s.t, file));
         self.last_t = s.t;
+        self.keep_frame(s);
         Ok(())
     }
 }
@@ -137,7 +216,9 @@ impl Observer for VtkObserver {
         write_atomic(&pvd_path, pvd(&self.written).as_bytes())?;
         let mut files: Vec<PathBuf> = self.written.iter().map(|(_, f)| self.dir.join(f)).collect();
         files.push(pvd_path);
-        Ok((files, vec![]))
+        let (images, warnings) = self.images();
+        files.extend(images);
+        Ok((files, warnings))
     }
     fn save(&mut self) -> Result<Vec<u8>, RunError> {
         let mut w = Writer::default();
@@ -147,6 +228,11 @@ impl Observer for VtkObserver {
         for (t, f) in &self.written {
             w.u64(*t);
             w.str(f);
+        }
+        w.u64(self.frames.len() as u64);
+        for (t, v) in &self.frames {
+            w.u64(*t);
+            w.f64s(v);
         }
         Ok(w.0)
     }
@@ -166,7 +252,14 @@ impl Observer for VtkObserver {
             let f = r.str().map_err(bad)?;
             written.push((t, f));
         }
+        let n = r.u64().map_err(bad)?;
+        let mut frames = Vec::new();
+        for _ in 0..n {
+            let t = r.u64().map_err(bad)?;
+            frames.push((t, r.f64s().map_err(bad)?));
+        }
         r.finish().map_err(bad)?;
+        self.frames = frames;
         self.next = if next == u64::MAX { None } else { Some(next) };
         self.last_t = last;
         self.written = written;

@@ -25,6 +25,10 @@ pub struct UnitPlan {
     pub source: UnitSource,
     /// The unit steps every `every` macro steps.
     pub every: u64,
+    /// The unit is not stepped before this time [ticks] (None: from the
+    /// scene's start); until its first step the exchange keeps the start
+    /// values of its outputs, so the inputs it feeds keep theirs.
+    pub start: Option<Ticks>,
     /// Variable table with the scene's structural parameters applied.
     pub info: UnitInfo,
     /// Structural parameters (set first) and UInt64 parameters.
@@ -146,6 +150,10 @@ pub struct VtkPlan {
     pub variables: Vec<VarRef>,
     pub grid: GridPlan,
     pub every: Option<Ticks>,
+    /// PNG heat map of the first variable at the last snapshot.
+    pub png: Option<String>,
+    /// Animated GIF of the first variable, one frame per snapshot.
+    pub gif: Option<String>,
 }
 
 /// `[[output.profile]]`.
@@ -215,10 +223,11 @@ impl Plan {
         );
         for u in &self.units {
             text.push_str(&format!(
-                "|{}:{:?}:{}:{:?}:{:?}:{:?}:{:?}:{}",
+                "|{}:{:?}:{}:{:?}:{:?}:{:?}:{:?}:{:?}:{}",
                 u.name,
                 u.source,
                 u.every,
+                u.start,
                 u.uint_params,
                 u.float_params,
                 u.bool_params,

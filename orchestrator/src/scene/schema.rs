@@ -112,6 +112,10 @@ pub struct UnitSection {
     /// Alternatively, step every N macro steps (default 1).
     #[serde(default)]
     pub every: Option<Spanned<u64>>,
+    /// Time [s] before which the unit is not stepped (default: the scene's
+    /// start). Until then the inputs it feeds keep their start values.
+    #[serde(default)]
+    pub start: Option<Spanned<f64>>,
     /// Parameter and structural parameter values by variable name.
     #[serde(default)]
     pub parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
@@ -188,6 +192,14 @@ pub struct VtkSection {
     /// Snapshot interval [s], default only at start and end.
     #[serde(default)]
     pub every: Option<Spanned<f64>>,
+    /// Also a PNG heat map of the first variable (summed over its phases) at
+    /// the last snapshot.
+    #[serde(default)]
+    pub png: Option<Spanned<String>>,
+    /// Also an animated GIF of the first variable (summed over its phases),
+    /// one frame per snapshot.
+    #[serde(default)]
+    pub gif: Option<Spanned<String>>,
 }
 
 /// `[[output.profile]]`: phase-weighted time averages (physics.md 1.7).

@@ -230,6 +230,33 @@ impl Validator<'_> {
         if file.units.is_empty() {
             self.err(file.scene.span(), "unit", "the scene has no [[unit]]");
         }
+        // Per-unit start times lie in [start_time, stop_time).
+        if let (Some(a), Some(b)) = (start, stop) {
+            for d in &drafts {
+                let Some(t) = d.plan.start else { continue };
+                let Some(u) = file
+                    .units
+                    .iter()
+                    .find(|u| *u.get_ref().name.get_ref() == d.name)
+                else {
+                    continue;
+                };
+                let Some(span) = u.get_ref().start.as_ref().map(|s| s.span()) else {
+                    continue;
+                };
+                if t < a || t >= b {
+                    self.err(
+                        span,
+                        &format!("unit.{}.start", d.name),
+                        format!(
+                            "a unit's start must lie in [start_time, stop_time) = [{} s, {} s)",
+                            crate::time::ticks_to_seconds(a),
+                            crate::time::ticks_to_seconds(b)
+                        ),
+                    );
+                }
+            }
+        }
         let index: HashMap<String, usize> = drafts
             .iter()
             .enumerate()
@@ -544,6 +571,7 @@ impl Validator<'_> {
             name: name.clone(),
             source,
             every: 1,
+            start: None,
             info,
             uint_params: vec![],
             float_params: vec![],
@@ -593,6 +621,10 @@ impl Validator<'_> {
                 }
             }
             (None, None) => {}
+        }
+
+        if let Some(st) = &u.start {
+            plan.start = self.time(st, &format!("{key}.start"));
         }
 
         // Structural parameters first: they size the arrays.
@@ -1494,6 +1526,21 @@ impl Validator<'_> {
                 Some(e) => self.positive_time(e, &format!("{key}.every")),
                 None => None,
             };
+            let mut image = |v: &mut Self, s: &Option<Spanned<String>>, what: &str| {
+                let s = s.as_ref()?;
+                let k = format!("{key}.{what}");
+                if !s
+                    .get_ref()
+                    .to_ascii_lowercase()
+                    .ends_with(&format!(".{what}"))
+                {
+                    v.err(s.span(), &k, format!("the file name must end in .{what}"));
+                    return None;
+                }
+                claim(v, s, &k)
+            };
+            let png = image(self, &v.png, "png");
+            let gif = image(self, &v.gif, "gif");
             if let Some(first) = vars.first() {
                 if let Some(grid) = self.grid(&first.shape, &v.spacing, v.origin.as_ref(), &key) {
                     if name_ok {
@@ -1502,6 +1549,8 @@ impl Validator<'_> {
                             variables: vars,
                             grid,
                             every,
+                            png,
+                            gif,
                         });
                     }
                 }

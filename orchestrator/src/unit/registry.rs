@@ -33,6 +33,7 @@ impl Registry {
         r.register("tribocharging", || {
             Box::new(fmu_tribocharging::TribochargingUnit::default())
         });
+        r.register("cfd", || Box::new(fmu_cfd::CfdUnit::default()));
         r.register("mock_source", || Box::new(mock::source::Source::default()));
         r.register("mock_relay", || Box::new(mock::relay::Relay::default()));
         r.register("mock_integrator", || {
@@ -44,11 +45,6 @@ impl Registry {
         });
         r.register("mock_cfd", || Box::new(mock::cfd::MockCfd::default()));
         r.register("mock_stiff", || Box::new(mock::stiff::Stiff::default()));
-        r.plan(
-            "cfd",
-            "the CFD (two-fluid) unit is not available yet: scenes A, C, D and E need it \
-             (their structure is ready; they run once the unit lands)",
-        );
         r
     }
 
