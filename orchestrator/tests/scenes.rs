@@ -89,6 +89,7 @@ fn the_cfd_scenes_validate() {
         "short/segregation.toml",
         "short/attraction.toml",
         "short/rokkam2013.toml",
+        "short/bubbling_demo.toml",
     ] {
         let plan = orchestrator::check_file(&scene(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(plan.units.iter().all(|u| u.active), "{name}");
