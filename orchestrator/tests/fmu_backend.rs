@@ -139,3 +139,15 @@ fn a_missing_or_broken_fmu_is_a_clear_error() {
     assert!(err.contains("not a loadable FMI 3.0 FMU"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn short_scene_a_gives_identical_outputs_through_the_cfd_fmu() {
+    // The CFD unit as cfd.fmu (state save/restore for retries goes through
+    // the glue's serialize), coupled to the native electrostatics unit.
+    compare(
+        "short/permanent_regime.toml",
+        "native = \"cfd\"",
+        "cfd",
+        "fmu-a",
+    );
+}
