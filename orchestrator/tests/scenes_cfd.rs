@@ -159,6 +159,14 @@ fn short_scene_c_without_charge_stays_at_rest_and_with_charge_moves() {
     check_mass_and_bounds(&dir1.join("out/box.csv"), 3);
     // The small, positive phase gathers at the centre (phi < 0 inside draws it in).
     let centre = |a: &[f64]| (a[5 * 12 + 5] + a[5 * 12 + 6] + a[6 * 12 + 5] + a[6 * 12 + 6]) / 4.0;
+    if std::env::var("CFD_TEST_PRINT").is_ok() {
+        println!(
+            "scene C centre a_s: small {} medium {} large {}",
+            centre(&moved[..144]),
+            centre(&moved[144..288]),
+            centre(&moved[288..])
+        );
+    }
     assert!(
         centre(&moved[..144]) > 0.00453,
         "small phase at the centre: {}",
@@ -211,6 +219,9 @@ fn short_scene_d_halves_attract_with_opposite_and_repel_with_same_charges() {
     let g1 = centroids(&opposite, 16, 2);
     let g2 = centroids(&repel, 16, 2);
     let (gap1, gap2) = (g1[1] - g1[0], g2[1] - g2[0]);
+    if std::env::var("CFD_TEST_PRINT").is_ok() {
+        println!("scene D centroid gap [cells]: start {gap0}, opposite {gap1}, same {gap2}");
+    }
     assert!(
         gap1 < gap0 - 0.01,
         "opposite charges: centroid gap {gap1} cells (from {gap0})"
