@@ -81,6 +81,7 @@ fn charging_kinetics_scene_f_approaches_the_measured_equilibrium() {
 fn the_cfd_scenes_validate() {
     for name in [
         "permanent_regime.toml",
+        "permanent_regime_rz.toml",
         "segregation.toml",
         "attraction.toml",
         "repulsion.toml",

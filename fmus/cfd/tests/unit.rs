@@ -199,3 +199,26 @@ fn the_variable_table_is_a_valid_model_description_and_the_fmpy_scenario_runs() 
     let json = fmu_glue::scenario::reference_json::<CfdUnit>(&fmu_cfd::fmpy_scenario()).unwrap();
     assert!(json.contains("\"pressure_drop\""));
 }
+
+#[test]
+fn an_axisymmetric_column_conserves_mass_and_carries_its_weight() {
+    // r-z: radius 0.05 m (the lab's 0.1 m column), 5 x 20 cells, 0.06 s.
+    let mut u = CfdUnit::default();
+    u.set_uint64(vr::NX, 5).unwrap();
+    u.set_uint64(vr::NZ, 20).unwrap();
+    u.set_boolean(vr::AXISYMMETRIC, true).unwrap();
+    u.set_float64(vr::LX, &[0.05]).unwrap();
+    u.enter_initialization(0.0).unwrap();
+    u.exit_initialization().unwrap();
+    let m0 = get(&u, vr::MASS, 1)[0];
+    // 2 pi r dr dz volumes: the mass of a 0.05 m cylinder, 10 rows of 25 mm.
+    let expected = 0.4164 * 2476.1 * std::f64::consts::PI * 0.05f64.powi(2) * 0.25;
+    assert!((m0 / expected - 1.0).abs() < 1e-9, "{m0} vs {expected}");
+    for j in 0..3 {
+        u.do_step(j as f64 * 0.02, 0.02).unwrap();
+        assert!(get(&u, vr::MASS_ERROR, 1)[0] < 1e-12);
+    }
+    let dp = get(&u, vr::PRESSURE_DROP, 1)[0];
+    let w = 0.4164 * (2476.1 - 1.18) * 9.81 * 0.25;
+    assert!((dp / w - 1.0).abs() < 0.2, "dP {dp} vs {w}");
+}
