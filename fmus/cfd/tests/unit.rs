@@ -222,3 +222,32 @@ fn an_axisymmetric_column_conserves_mass_and_carries_its_weight() {
     let w = 0.4164 * (2476.1 - 1.18) * 9.81 * 0.25;
     assert!((dp / w - 1.0).abs() < 0.2, "dP {dp} vs {w}");
 }
+
+#[test]
+fn a_failing_model_step_is_an_error_and_leaves_the_state_unchanged() {
+    // An absurd force (1e15 N/m3 on the bed) cannot be followed: the model
+    // rejects and retries down to its minimum step, and the unit reports
+    // StepFailed with the model's diagnosis, its state as before the step.
+    let mut u = column(0.0);
+    u.do_step(0.0, 0.01).unwrap();
+    let n = (NX * NZ) as usize;
+    let before = u.serialize_state();
+    let alpha = get(&u, vr::ALPHA_S, n);
+    u.set_float64(vr::F_ES_X, &vec![1e15; n]).unwrap();
+    match u.do_step(0.01, 0.01) {
+        Err(UnitError::StepFailed(m)) => assert!(m.contains("CFD step from t = "), "{m}"),
+        other => panic!("expected StepFailed, got {other:?}"),
+    }
+    assert_eq!(get(&u, vr::ALPHA_S, n), alpha);
+    let mut after = u.serialize_state();
+    // Only the force inputs differ from the saved state.
+    let mut r = CfdUnit::default();
+    r.set_uint64(vr::NX, NX).unwrap();
+    r.set_uint64(vr::NZ, NZ).unwrap();
+    r.enter_initialization(0.0).unwrap();
+    r.exit_initialization().unwrap();
+    r.deserialize_state(&after).unwrap();
+    r.set_float64(vr::F_ES_X, &vec![0.0; n]).unwrap();
+    after = r.serialize_state();
+    assert_eq!(after, before);
+}
