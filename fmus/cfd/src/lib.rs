@@ -51,6 +51,7 @@ pub mod vr {
     pub const NZ: ValueRef = 2;
     pub const N_PHASES: ValueRef = 3;
     pub const SEED: ValueRef = 4;
+    pub const MAX_OUTER: ValueRef = 5;
     pub const LX: ValueRef = 10;
     pub const LZ: ValueRef = 11;
     pub const GRAVITY: ValueRef = 12;
@@ -69,6 +70,8 @@ pub mod vr {
     pub const AXISYMMETRIC: ValueRef = 25;
     pub const CLOSED: ValueRef = 26;
     pub const HALVES: ValueRef = 27;
+    pub const OUTER_TOLERANCE: ValueRef = 28;
+    pub const THETA_TOLERANCE: ValueRef = 29;
     pub const DENSITY: ValueRef = 30;
     pub const DIAMETER: ValueRef = 31;
     pub const RESTITUTION: ValueRef = 32;
@@ -161,6 +164,9 @@ pub struct CfdUnit {
     nz: u64,
     n_phases: u64,
     seed: u64,
+    max_outer: u64,
+    outer_tolerance: f64,
+    theta_tolerance: f64,
     lx: f64,
     lz: f64,
     gravity: f64,
@@ -201,6 +207,9 @@ impl Default for CfdUnit {
             nz: DEFAULT_NZ,
             n_phases: DEFAULT_N_PHASES,
             seed: 1,
+            max_outer: cfg.outer.max_iterations as u64,
+            outer_tolerance: cfg.outer.tolerance,
+            theta_tolerance: cfg.outer.theta_tolerance,
             lx: 0.1,
             lz: 0.5,
             gravity: cfg.gravity,
@@ -388,6 +397,9 @@ impl CfdUnit {
             *alpha_min = self.friction_onset;
         }
         cfg.time_step.courant_target = self.courant_target;
+        cfg.outer.max_iterations = self.max_outer as usize;
+        cfg.outer.tolerance = self.outer_tolerance;
+        cfg.outer.theta_tolerance = self.theta_tolerance;
         cfg.time_step.dt_max = self.dt_max;
         cfg.time_step.dt_initial = cfg.time_step.dt_initial.min(self.dt_max);
         cfg.inlet = if self.closed {
@@ -460,6 +472,14 @@ impl CfdUnit {
         pos("gas_viscosity", self.gas_viscosity)?;
         pos("courant_target", self.courant_target)?;
         pos("dt_max", self.dt_max)?;
+        pos("outer_tolerance", self.outer_tolerance)?;
+        pos("theta_tolerance", self.theta_tolerance)?;
+        if self.max_outer == 0 || self.max_outer > 1000 {
+            return Err(invalid(
+                "max_outer_iterations",
+                format!("{} must be in 1..=1000", self.max_outer),
+            ));
+        }
         if self.gravity < 0.0 {
             return Err(invalid("gravity", format!("{} must be >= 0", self.gravity)));
         }
@@ -666,6 +686,13 @@ impl CoSimUnit for CfdUnit {
             "Seed of the SplitMix64 stream behind `noise` (the r of cell c is its c-th draw, phase by phase)",
         );
         seed.causality = Causality::Parameter;
+        let mut max_outer = Variable::structural(
+            vr::MAX_OUTER,
+            "max_outer_iterations",
+            d.max_outer,
+            "Most outer iterations of one CFD step before it is rejected and retried smaller",
+        );
+        max_outer.causality = Causality::Parameter;
         UnitInfo {
             model_name: "cfd".into(),
             instantiation_token: "{tribobed-cfd-1}".into(),
@@ -677,6 +704,7 @@ impl CoSimUnit for CfdUnit {
                 Variable::structural(vr::NZ, "nz", d.nz, "Cells in z"),
                 Variable::structural(vr::N_PHASES, "n_phases", d.n_phases, "Solid phases (1..3)"),
                 seed,
+                max_outer,
                 Variable::parameter(vr::LX, "lx", d.lx, Some("m"), "Domain width (x, or radius r)"),
                 Variable::parameter(vr::LZ, "lz", d.lz, Some("m"), "Domain height"),
                 Variable::parameter(vr::GRAVITY, "gravity", d.gravity, Some("m/s2"), "Gravitational acceleration along -z (0: off)"),
@@ -694,6 +722,8 @@ impl CoSimUnit for CfdUnit {
                 Variable::parameter(vr::JET_WIDTH, "jet_width", d.jet_width, None, "Width of the jet as a fraction of the distributor width"),
                 boolean(vr::AXISYMMETRIC, "axisymmetric", d.axisymmetric, "true: r-z axisymmetric (axis at r = 0 on the west side)"),
                 boolean(vr::CLOSED, "closed", d.closed, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above"),
+                Variable::parameter(vr::OUTER_TOLERANCE, "outer_tolerance", d.outer_tolerance, None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step"),
+                Variable::parameter(vr::THETA_TOLERANCE, "theta_tolerance", d.theta_tolerance, None, "Outer-iteration tolerance of Theta, relative to the largest Theta"),
                 boolean(vr::HALVES, "halves", d.halves, "true: phase 0 fills the left half and phase 1 the right half (scene D); further phases everywhere"),
                 per_phase(vr::DENSITY, "density", dp.density[0], Some("kg/m3"), "Particle density per solid phase"),
                 per_phase(vr::DIAMETER, "diameter", dp.diameter[0], Some("m"), "Particle diameter per solid phase"),
@@ -786,6 +816,8 @@ impl CoSimUnit for CfdUnit {
             vr::JET_FACTOR => ("jet_factor", &mut self.jet_factor),
             vr::JET_START => ("jet_start", &mut self.jet_start),
             vr::JET_WIDTH => ("jet_width", &mut self.jet_width),
+            vr::OUTER_TOLERANCE => ("outer_tolerance", &mut self.outer_tolerance),
+            vr::THETA_TOLERANCE => ("theta_tolerance", &mut self.theta_tolerance),
             _ => return Err(UnitError::UnknownValueReference(vr)),
         };
         *slot = scalar(vr, name, values)?;
@@ -810,6 +842,8 @@ impl CoSimUnit for CfdUnit {
             vr::JET_FACTOR => vec![self.jet_factor],
             vr::JET_START => vec![self.jet_start],
             vr::JET_WIDTH => vec![self.jet_width],
+            vr::OUTER_TOLERANCE => vec![self.outer_tolerance],
+            vr::THETA_TOLERANCE => vec![self.theta_tolerance],
             vr::DENSITY => p.density.clone(),
             vr::DIAMETER => p.diameter.clone(),
             vr::RESTITUTION => p.restitution.clone(),
@@ -918,6 +952,15 @@ impl CoSimUnit for CfdUnit {
             self.seed = value;
             return Ok(());
         }
+        if vr == vr::MAX_OUTER {
+            if self.model.is_some() {
+                return Err(UnitError::NotAllowed(
+                    "parameter after initialization".into(),
+                ));
+            }
+            self.max_outer = value;
+            return Ok(());
+        }
         if self.configured {
             return Err(UnitError::NotAllowed(
                 "structural parameters after initialization".into(),
@@ -947,6 +990,7 @@ impl CoSimUnit for CfdUnit {
             vr::NZ => Ok(self.nz),
             vr::N_PHASES => Ok(self.n_phases),
             vr::SEED => Ok(self.seed),
+            vr::MAX_OUTER => Ok(self.max_outer),
             _ => Err(UnitError::UnknownValueReference(vr)),
         }
     }

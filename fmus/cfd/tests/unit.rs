@@ -121,6 +121,15 @@ fn bad_input_names_the_key() {
     fails(&|u| u.set_uint64(vr::N_PHASES, 4), "n_phases");
     fails(&|u| u.set_uint64(vr::NZ, 1), "nz");
     fails(&|u| u.set_float64(vr::LX, &[f64::NAN]), "lx");
+    fails(&|u| u.set_uint64(vr::MAX_OUTER, 0), "max_outer_iterations");
+    fails(
+        &|u| u.set_float64(vr::THETA_TOLERANCE, &[0.0]),
+        "theta_tolerance",
+    );
+    fails(
+        &|u| u.set_float64(vr::OUTER_TOLERANCE, &[-1.0]),
+        "outer_tolerance",
+    );
     // A wrong force length names the input.
     let mut u = column(0.0);
     let e = u.set_float64(vr::F_ES_Z, &[1.0; 3]).unwrap_err();
