@@ -78,6 +78,16 @@ fn short_scene_a_bubbling_bed_with_the_charge_on_late() {
     assert!(summary.to_string().contains("not stepped before t = 0.1 s"));
     let csv = dir.join("out/bed.csv");
     check_mass_and_bounds(&csv, 1);
+    // The heat map of the solids fraction and its animation (4 snapshots).
+    let png = std::fs::read(dir.join("out/alpha.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let gif = std::fs::read(dir.join("out/alpha.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    assert_eq!(
+        gif.windows(3).filter(|w| w == &[0x21, 0xF9, 0x04]).count(),
+        4
+    );
+    assert!(summary.files.iter().any(|f| f.ends_with("alpha.gif")));
     let (h, rows) = read_csv(&csv);
     let (phi, fz) = (
         column(&h, "electrostatics.phi:min"),

@@ -207,6 +207,34 @@ fn unknown_native_unit_and_a_planned_unit() {
 }
 
 #[test]
+fn vtk_images_need_their_extension_and_a_free_name() {
+    let with = |extra: &str| {
+        format!(
+            "{VALID}\n[[output.vtk]]\nname = \"f\"\nvariables = [\"source.value\"]\nspacing = [0.1, 0.1]\n{extra}\n"
+        )
+    };
+    check_str(
+        Path::new("scenes/ok.toml"),
+        &with("png = \"a.png\"\ngif = \"a.gif\""),
+    )
+    .unwrap();
+    expect_error(
+        &with("gif = \"a.png\""),
+        "[[output.vtk]]",
+        "\"a.png\"",
+        "output.vtk[0].gif",
+        "the file name must end in .gif",
+    );
+    expect_error(
+        &with("png = \"s.csv\""),
+        "[[output.vtk]]",
+        "\"s.csv\"",
+        "output.vtk[0].png",
+        "the file name must end in .png",
+    );
+}
+
+#[test]
 fn a_units_start_lies_in_the_run() {
     let at = |t: &str| {
         VALID.replace(

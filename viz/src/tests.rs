@@ -251,3 +251,35 @@ fn bad_heatmap_data_is_an_error_and_writes_nothing() {
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn heatmap_gif_has_one_frame_per_map_and_refuses_no_frames() {
+    let dir = scratch_dir("gif");
+    let path = dir.join("anim.gif");
+    let a = sample_map(4, 6);
+    let mut b = a.clone();
+    for v in b.values.iter_mut() {
+        *v *= 2.0;
+    }
+    let opts = HeatmapOptions {
+        height: 200,
+        ..Default::default()
+    };
+    write_heatmap_gif(&path, &[a.clone(), b, a], &opts, 10).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    // One graphic control extension (delay) per frame.
+    let frames = bytes
+        .windows(3)
+        .filter(|w| w == &[0x21, 0xF9, 0x04])
+        .count();
+    assert_eq!(frames, 3);
+    let (w, h) = (
+        u16::from_le_bytes([bytes[6], bytes[7]]) as u32,
+        u16::from_le_bytes([bytes[8], bytes[9]]) as u32,
+    );
+    assert_eq!((w, h), heatmap::image_size(&sample_map(4, 6), &opts));
+    let none = dir.join("none.gif");
+    assert!(write_heatmap_gif(&none, &[], &opts, 10).is_err());
+    assert!(!none.exists());
+}
