@@ -89,7 +89,11 @@ fn main() {
         el / model.time()
     );
     println!("{:?}", model.timings());
-    println!("final dP {:.1} Pa, bed height {:.4} m", model.pressure_drop(), model.bed_height());
+    println!(
+        "final dP {:.1} Pa, bed height {:.4} m",
+        model.pressure_drop(),
+        model.bed_height()
+    );
     let st = model.state();
     for k in 0..st.n_phases() {
         println!(
