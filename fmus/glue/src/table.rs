@@ -30,6 +30,9 @@ pub type GetArray<U> = for<'a> fn(&'a U) -> Result<&'a [f64], UnitError>;
 /// Validates and stores a Float64 array; the table has checked its length.
 pub type SetArray<U> = for<'a> fn(&mut U, &'a [f64]) -> Result<(), UnitError>;
 
+/// The getter and setter of a scalar place.
+type Accessors<U, T> = (Get<U, T>, Option<Set<U, T>>);
+
 /// Where a variable's value lives.
 pub enum Place<U> {
     /// The independent variable: the FMI state machine answers it.
@@ -312,36 +315,49 @@ impl<U> Table<U> {
         }
     }
 
+    /// The getter and setter of a scalar of type `T`, picked by `pick`.
+    fn scalar<T>(
+        &self,
+        vr: ValueRef,
+        pick: fn(&Place<U>) -> Option<Accessors<U, T>>,
+    ) -> Result<Accessors<U, T>, UnitError> {
+        pick(&self.entry(vr)?.place).ok_or(UnitError::UnknownValueReference(vr))
+    }
+
+    fn uint64(p: &Place<U>) -> Option<Accessors<U, u64>> {
+        match p {
+            Place::UInt64(get, set) => Some((*get, *set)),
+            _ => None,
+        }
+    }
+
+    fn boolean(p: &Place<U>) -> Option<Accessors<U, bool>> {
+        match p {
+            Place::Boolean(get, set) => Some((*get, *set)),
+            _ => None,
+        }
+    }
+
     /// Reads UInt64 variable `vr`.
     pub fn get_uint64(&self, unit: &U, vr: ValueRef) -> Result<u64, UnitError> {
-        match &self.entry(vr)?.place {
-            Place::UInt64(get, _) => get(unit),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        (self.scalar(vr, Self::uint64)?.0)(unit)
     }
 
     /// Sets UInt64 variable `vr`.
     pub fn set_uint64(&self, unit: &mut U, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        match &self.entry(vr)?.place {
-            Place::UInt64(_, Some(set)) => set(unit, value),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        let set = self.scalar(vr, Self::uint64)?.1;
+        set.ok_or(UnitError::UnknownValueReference(vr))?(unit, value)
     }
 
     /// Reads Boolean variable `vr`.
     pub fn get_boolean(&self, unit: &U, vr: ValueRef) -> Result<bool, UnitError> {
-        match &self.entry(vr)?.place {
-            Place::Boolean(get, _) => get(unit),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        (self.scalar(vr, Self::boolean)?.0)(unit)
     }
 
     /// Sets Boolean variable `vr`.
     pub fn set_boolean(&self, unit: &mut U, vr: ValueRef, value: bool) -> Result<(), UnitError> {
-        match &self.entry(vr)?.place {
-            Place::Boolean(_, Some(set)) => set(unit, value),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
+        let set = self.scalar(vr, Self::boolean)?.1;
+        set.ok_or(UnitError::UnknownValueReference(vr))?(unit, value)
     }
 }
 
