@@ -364,7 +364,7 @@ impl<U> Table<U> {
 /// Declares a unit's variables once: generates `pub mod vr` (one constant per
 /// variable) and `UNIT::variable_table()`, the [`Table`] built once.
 ///
-/// ```ignore
+/// ```text
 /// fmu_glue::variables! {
 ///     unit Decay, facts ModelFacts { model_name: "decay", .. };
 ///     TIME = 0 => time();
