@@ -23,7 +23,6 @@ pub mod contact;
 pub mod dispersion;
 pub mod enhanced_flux;
 pub mod error;
-mod five_point_system;
 pub mod gamma;
 pub mod kinetic_theory;
 pub mod material;

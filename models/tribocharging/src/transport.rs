@@ -40,7 +40,7 @@
 
 use crate::enhanced_flux::WallFluxLaw;
 use crate::error::{Result, TribochargingError};
-use crate::five_point_system::{FivePointSystem, SparseLuSolver};
+use solver::linear::sparse_lu::{FivePointSystem, SparseLu};
 use crate::validate::{finite, non_negative, nonzero, positive};
 use crate::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
 use solver::{BoundaryKind, Field, Grid, Location, Side};
@@ -203,7 +203,7 @@ impl TransportStepReport {
 pub struct ChargeTransport {
     grid: Grid,
     config: ChargeTransportConfig,
-    lu: SparseLuSolver,
+    lu: SparseLu,
 }
 
 /// Distance-weighted harmonic mean of two non-negative values (0 if either is 0).
@@ -222,7 +222,7 @@ impl ChargeTransport {
         Ok(Self {
             grid,
             config,
-            lu: SparseLuSolver::default(),
+            lu: SparseLu::default(),
         })
     }
 
@@ -495,7 +495,10 @@ impl ChargeTransport {
                 sys.rhs[p] = m_old(i, k) * vol / dt * chi.at(i, k) + wall_gt[p];
             }
         }
-        let (x, rel) = self.lu.solve(&sys)?;
+        let (x, rel) = self
+            .lu
+            .solve(&sys)
+            .map_err(|e| TribochargingError::LinearSolve(e.to_string()))?;
         if rel.is_nan() || rel > cfg.max_relative_residual {
             return Err(TribochargingError::LinearSolve(format!(
                 "charge transport: relative residual {rel:e} above {:e}",

@@ -45,6 +45,7 @@ pub mod bubbling_bed;
 pub mod cg;
 pub mod direct;
 pub mod multigrid;
+pub mod sparse_lu;
 
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
