@@ -40,9 +40,9 @@
 
 use crate::enhanced_flux::WallFluxLaw;
 use crate::error::{Result, TribochargingError};
-use solver::linear::sparse_lu::{FivePointSystem, SparseLu};
 use crate::validate::{finite, non_negative, nonzero, positive};
 use crate::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
+use solver::linear::sparse_lu::{FivePointSystem, SparseLu};
 use solver::{BoundaryKind, Field, Grid, Location, Side};
 
 /// How the wall flux enters the wall-cell balance (physics.md 3.3).
