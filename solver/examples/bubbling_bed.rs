@@ -26,6 +26,9 @@ fn main() {
     if let Some(v) = env("SWEEPS") {
         cfg.outer.momentum_sweeps = v as usize;
     }
+    if let Some(v) = env("THRELAX") {
+        cfg.outer.theta_relaxation = v;
+    }
     if let Some(v) = env("NCORR") {
         cfg.outer.pressure_correctors = v as usize;
     }
@@ -46,10 +49,23 @@ fn main() {
     if std::env::var("FRICTION_NONE").is_ok() {
         cfg.friction = solver::two_fluid::FrictionModel::None;
     }
+    if let Some(f) = env("JET") {
+        let mut p = vec![1.0; nx];
+        for v in p.iter_mut().skip(nx / 4).take((nx / 10).max(1)) {
+            *v = f;
+        }
+        cfg.inlet = Some(solver::two_fluid::Inlet {
+            superficial_velocity: 0.1417,
+            profile: Some(p),
+        });
+    }
     if let Some(v) = env("CO") {
         cfg.time_step.courant_target = v;
     }
-    let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    if std::env::var("NOISE").is_ok() {
+        init = init.with_noise(1, 0.01);
+    }
     let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
     let start = Instant::now();
     let mut next = 0.05;

@@ -76,6 +76,8 @@ pub struct OuterIteration {
     /// present [-] (default 2e-2: Theta is a secondary variable, and its
     /// convergence does not affect mass conservation).
     pub theta_tolerance: f64,
+    /// Under-relaxation of Theta between outer iterations, in (0, 1] (default 1).
+    pub theta_relaxation: f64,
     /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
     pub momentum_sweeps: usize,
     /// Pressure corrections per outer iteration, each after fresh momentum
@@ -95,6 +97,7 @@ impl Default for OuterIteration {
             max_iterations: 12,
             tolerance: 1e-3,
             theta_tolerance: 2e-2,
+            theta_relaxation: 1.0,
             momentum_sweeps: 2,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
@@ -294,6 +297,12 @@ impl TwoFluidConfig {
         pos("outer.tolerance", o.tolerance)?;
         pos("outer.theta_tolerance", o.theta_tolerance)?;
         pos("outer.pressure_tolerance", o.pressure_tolerance)?;
+        if !(o.theta_relaxation > 0.0 && o.theta_relaxation <= 1.0) {
+            return Err(TwoFluidError::input(
+                "outer.theta_relaxation",
+                format!("must lie in (0, 1], got {}", o.theta_relaxation),
+            ));
+        }
         if !(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0) {
             return Err(TwoFluidError::input(
                 "outer.pressure_relaxation",

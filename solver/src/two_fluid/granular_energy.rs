@@ -21,8 +21,14 @@ use super::five_point::FivePoint;
 use super::mesh::Mesh;
 use std::f64::consts::PI;
 
-/// Below this solids fraction a cell has no shear production of Theta [-].
-pub const DILUTE: f64 = 1e-6;
+/// Below this solids fraction a cell has no shear production of Theta [-]
+/// (a dilute-cell treatment, as MFiX has one): in the laminar baseline the
+/// kinetic viscosity and the drag sink both scale with a_s, so where collisions
+/// are rare, production beats the sinks once tau_F times the shear rate exceeds
+/// about 2, and Theta runs away (scene A with a 3x jet at 40 x 167 reached
+/// Theta ~ 2.5 m^2/s^2 in near-empty cells with a threshold of 1e-6, and the outer
+/// iterations then diverged at any dt).
+pub const DILUTE: f64 = 1e-3;
 
 /// Inputs of one solid phase's Theta equation.
 pub struct ThetaInputs<'a> {

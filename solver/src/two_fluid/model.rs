@@ -837,6 +837,14 @@ impl TwoFluidModel {
                     dt,
                 };
                 solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
+                // Under-relaxation of Theta between outer iterations (damps the
+                // Theta - solids stress - strain feedback of the iteration).
+                let w = outer.theta_relaxation;
+                if w < 1.0 {
+                    for (t, prev) in theta.iter_mut().zip(&self.correction) {
+                        *t = prev + w * (*t - prev);
+                    }
+                }
                 // Convergence of Theta where the phase is present, relative to its
                 // largest value there.
                 let alpha = &self.state.alpha[s + 1];
