@@ -181,3 +181,12 @@ fn a_step_that_cannot_succeed_stops_with_a_diagnosis() {
     );
     assert_eq!(model.time(), 0.0);
 }
+
+#[test]
+fn a_step_without_positive_room_is_refused() {
+    let mut model = build(TwoFluidConfig::bubbling_bed(), bed()).unwrap();
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert_eq!(key_of(model.step(bad).err().unwrap()), "dt_max");
+    }
+    assert_eq!(model.time(), 0.0);
+}

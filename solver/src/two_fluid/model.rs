@@ -604,6 +604,12 @@ impl TwoFluidModel {
     /// One accepted step of at most `dt_max` [s]; failing attempts are
     /// rejected and retried smaller, down to dt_min.
     pub fn step(&mut self, dt_max: f64) -> Result<StepReport, TwoFluidError> {
+        if dt_max.is_nan() || dt_max <= 0.0 {
+            return Err(TwoFluidError::input(
+                "dt_max",
+                format!("a step needs a positive bound, got {dt_max}"),
+            ));
+        }
         let policy = self.cfg.time_step;
         let mut dt = self.dt_next.min(dt_max);
         let mut rejected = 0;
