@@ -13,7 +13,8 @@
 //! only if its mean bed height agrees within 2 % and its dP std within 20 %.
 //!
 //! Options: --quick (t in [1, 2] s, meshes 20x84, 40x167), --t0 S --t1 S,
-//! --runs N, --meshes 20x84,40x167,80x334, --reference.
+//! --runs N, --meshes 20x84,40x167,80x334, --reference, --tolerance T (the
+//! outer-iteration tolerance of the measured runs; the reference keeps 1e-3).
 
 use solver::two_fluid::{BatchMeans, InitialState, Inlet, TwoFluidConfig, TwoFluidModel};
 use solver::{Boundaries, Geometry, Grid};
@@ -49,10 +50,11 @@ struct Row {
     breakdown: [f64; 5],
 }
 
-fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64) -> TwoFluidModel {
+fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64) -> TwoFluidModel {
     let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column()).unwrap();
     let mut cfg = TwoFluidConfig::bubbling_bed();
     cfg.time_step.courant_target = courant;
+    cfg.outer.tolerance = tol;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -71,8 +73,8 @@ fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64) -> TwoFluidModel 
     TwoFluidModel::new(grid, cfg, init).unwrap()
 }
 
-fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, t0: f64, t1: f64) -> Row {
-    let mut m = model(nx, nz, trigger, courant);
+fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64, t0: f64, t1: f64) -> Row {
+    let mut m = model(nx, nz, trigger, courant, tol);
     m.advance_to(t0).expect("spin-up failed");
     let (steps0, rej0) = m.step_counts();
     let tim0 = m.timings();
@@ -147,6 +149,9 @@ fn main() {
     let t1: f64 = get("--t1")
         .map(|v| v.parse().unwrap())
         .unwrap_or(if quick { 2.0 } else { 15.0 });
+    let tol: f64 = get("--tolerance")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(1e-3);
     let runs: usize = get("--runs")
         .map(|v| v.parse().unwrap())
         .unwrap_or(if quick { 1 } else { 3 });
@@ -164,7 +169,7 @@ fn main() {
             (a.parse().unwrap(), b.parse().unwrap())
         })
         .collect();
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
@@ -173,12 +178,12 @@ fn main() {
     for &(nx, nz) in &meshes {
         for trigger in [Trigger::Noise, Trigger::Jet3] {
             let mut rows: Vec<Row> = (0..runs)
-                .map(|_| run(nx, nz, trigger, 0.5, t0, t1))
+                .map(|_| run(nx, nz, trigger, 0.5, tol, t0, t1))
                 .collect();
             rows.sort_by(|a, b| a.cpu_per_sim.partial_cmp(&b.cpu_per_sim).unwrap());
             let r = &rows[rows.len() / 2];
             let valid = if reference {
-                let rf = run(nx, nz, trigger, 0.1, t0, t1);
+                let rf = run(nx, nz, trigger, 0.1, 1e-3, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
                     && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
                 format!(
