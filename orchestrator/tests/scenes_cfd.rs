@@ -115,9 +115,9 @@ fn short_scene_a_bubbling_bed_with_the_charge_on_late() {
     // A row lands exactly on the start time (the macro step is cut there).
     assert!(rows.iter().any(|r| (r[0] - 0.1).abs() < 1e-12));
     // The bed is supported by the gas: from 0.1 s on, the pressure drop
-    // carries its buoyant weight per area (2 kg on the 0.1 m column: 20 rows
-    // of 12.5 mm at a_s 0.4164) within 10 %.
-    let w = 0.4164 * (2476.1 - 1.18) * 9.81 * 0.25;
+    // carries its buoyant weight per area (2 kg on the 0.1 m column: a_s
+    // 0.4164 up to a flat surface at 0.247 m) within 10 %.
+    let w = 0.4164 * (2476.1 - 1.18) * 9.81 * 0.247;
     for r in rows.iter().filter(|r| r[0] >= 0.1) {
         assert!(
             (r[dp] / w - 1.0).abs() < 0.1,
@@ -134,14 +134,17 @@ fn short_scene_a_bubbling_bed_with_the_charge_on_late() {
         );
     }
     // The off-centre 3x jet disturbs the bed: the a_s variance inside it
-    // grows far above the +-1 % seeded noise it started with.
+    // grows far above that of the +-1 % seeded noise it started with,
+    // (0.4164 x 0.01)^2 / 3 for a uniform r in [-1, 1). (The first row's
+    // variance also holds the partly filled surface row, so it is not the
+    // noise's.)
     let var = column(&h, "cfd.alpha_variance");
     let last = rows.last().unwrap();
+    let noise_variance = (0.4164f64 * 0.01).powi(2) / 3.0;
     assert!(
-        last[var] > 100.0 * rows[0][var],
-        "variance {} from {}",
-        last[var],
-        rows[0][var]
+        last[var] > 100.0 * noise_variance,
+        "variance {} against the seeded noise's {noise_variance}",
+        last[var]
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -17,6 +17,7 @@ pub mod field;
 pub mod grid;
 pub mod linear;
 pub mod operators;
+pub mod random;
 pub mod two_fluid;
 
 pub use boundary::{Boundaries, BoundaryKind, Side};

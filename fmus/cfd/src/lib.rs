@@ -275,23 +275,6 @@ fn copy_out(vr: ValueRef, name: &str, src: &[f64], out: &mut [f64]) -> Result<()
     Ok(())
 }
 
-/// SplitMix64: the documented, dependency-free stream behind `noise`.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [-1, 1).
-    fn symmetric(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
-
 /// Cell-centred values of one phase interpolated to the x-faces ((nx+1) nz)
 /// and z-faces (nx (nz+1)).
 fn cells_to_faces(nx: usize, nz: usize, fx: &[f64], fz: &[f64]) -> (Vec<f64>, Vec<f64>) {
@@ -430,20 +413,20 @@ impl CfdUnit {
     pub fn initial_state(&self, grid: &Grid) -> InitialState {
         let (nx, nz) = (grid.nx(), grid.nz());
         let p = &self.phases;
-        let mut rng = SplitMix64(self.seed);
         let alpha_s = (0..self.n())
             .map(|s| {
                 (0..nx * nz)
                     .map(|c| {
                         let (i, k) = (c % nx, c / nx);
-                        let inside = grid.zc(k) < p.bed_height[s];
                         let half_ok = !self.halves
                             || s >= 2
                             || (s == 0 && 2 * i < nx)
                             || (s == 1 && 2 * i >= nx);
-                        let r = rng.symmetric();
-                        if inside && half_ok {
-                            p.alpha_init[s] * (1.0 + self.noise * r)
+                        // The surface row is filled in part, so the inventory
+                        // is exactly alpha_init * bed_height per area.
+                        let fill = InitialState::fill_fraction(grid, k, p.bed_height[s]);
+                        if half_ok {
+                            p.alpha_init[s] * fill
                         } else {
                             0.0
                         }
@@ -455,6 +438,7 @@ impl CfdUnit {
             alpha_s,
             theta: vec![vec![self.theta0; nx * nz]; self.n()],
         }
+        .with_noise(self.seed, self.noise)
     }
 
     /// Checks the scalar parameters, naming the key.

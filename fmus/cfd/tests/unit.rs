@@ -30,8 +30,9 @@ fn do_step_lands_on_t_plus_dt_and_conserves_mass() {
     let mut u = column(0.01);
     let n = (NX * NZ) as usize;
     let m0 = get(&u, vr::MASS, 1)[0];
-    // 0.4164 x 2476.1 over the rows below 0.247 m (10 rows of 25 mm), per m depth.
-    let expected = 0.4164 * 2476.1 * 0.1 * 0.25;
+    // 0.4164 x 2476.1 up to the flat surface at 0.247 m (the surface row is
+    // filled in part), per m depth.
+    let expected = 0.4164 * 2476.1 * 0.1 * 0.247;
     assert!((m0 / expected - 1.0).abs() < 0.011, "{m0} vs {expected}");
     let mut t = 0.0;
     for _ in 0..4 {
@@ -85,12 +86,22 @@ fn the_seeded_noise_is_reproducible_and_bounded() {
     let a = get(&column(0.01), vr::ALPHA_S, n);
     let b = get(&column(0.01), vr::ALPHA_S, n);
     assert_eq!(a, b);
-    let bed: Vec<f64> = a.iter().copied().filter(|x| *x > 0.0).collect();
+    // Rows of 25 mm up to the flat surface at 0.247 m: the tenth row is 88 % full.
+    let fill = |c: usize| ((0.247 - 0.025 * (c / NX as usize) as f64) / 0.025).clamp(0.0, 1.0);
+    let bed: Vec<(f64, f64)> = a
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| **x > 0.0)
+        .map(|(c, x)| (*x, 0.4164 * fill(c)))
+        .collect();
     assert_eq!(bed.len(), 10 * NX as usize);
-    assert!(bed.iter().all(|x| (x / 0.4164 - 1.0).abs() <= 0.01));
-    assert!(bed.iter().any(|x| (x / 0.4164 - 1.0).abs() > 0.005));
+    assert!(bed.iter().all(|(x, e)| (x / e - 1.0).abs() <= 0.01));
+    assert!(bed.iter().any(|(x, e)| (x / e - 1.0).abs() > 0.005));
     let plain = get(&column(0.0), vr::ALPHA_S, n);
-    assert!(plain.iter().all(|x| *x == 0.0 || *x == 0.4164));
+    assert!(plain
+        .iter()
+        .enumerate()
+        .all(|(c, x)| (*x - 0.4164 * fill(c)).abs() <= 1e-15));
 }
 
 #[test]
@@ -220,8 +231,9 @@ fn an_axisymmetric_column_conserves_mass_and_carries_its_weight() {
     u.enter_initialization(0.0).unwrap();
     u.exit_initialization().unwrap();
     let m0 = get(&u, vr::MASS, 1)[0];
-    // 2 pi r dr dz volumes: the mass of a 0.05 m cylinder, 10 rows of 25 mm.
-    let expected = 0.4164 * 2476.1 * std::f64::consts::PI * 0.05f64.powi(2) * 0.25;
+    // 2 pi r dr dz volumes: the mass of a 0.05 m cylinder filled to 0.247 m
+    // (2 kg, cases.md scene A).
+    let expected = 0.4164 * 2476.1 * std::f64::consts::PI * 0.05f64.powi(2) * 0.247;
     assert!((m0 / expected - 1.0).abs() < 1e-9, "{m0} vs {expected}");
     for j in 0..3 {
         u.do_step(j as f64 * 0.02, 0.02).unwrap();

@@ -30,6 +30,7 @@ use crate::error::SolverError;
 use crate::field::Field;
 use crate::grid::Grid;
 use crate::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use crate::random::SplitMix64;
 
 /// A seeded bubbling-bed coefficient field (see the module documentation).
 #[derive(Debug, Clone, PartialEq)]
@@ -68,27 +69,10 @@ impl Default for BubblingBed {
     }
 }
 
-/// SplitMix64: a small, fixed, well-mixed generator (no dependency).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 impl BubblingBed {
     /// The bubbles `(x, z, radius)` [m] in a domain `[x0, x1] x [z0, z1]`.
     pub fn bubbles(&self, x: (f64, f64), z: (f64, f64)) -> Vec<(f64, f64, f64)> {
-        let mut rng = SplitMix64(self.seed);
+        let mut rng = SplitMix64::new(self.seed);
         let top = (z.0 + self.bed_height).min(z.1);
         let bed_area = (x.1 - x.0) * (top - z.0);
         let mut covered = 0.0;
@@ -154,7 +138,7 @@ impl BubblingBed {
 /// Row-major cell field of a rough, deterministic mass imbalance in [-1, 1)
 /// per unit volume, times the cell volumes: a pressure-correction right-hand side.
 pub fn mass_imbalance(grid: &Grid, seed: u64) -> Vec<f64> {
-    let mut rng = SplitMix64(seed);
+    let mut rng = SplitMix64::new(seed);
     let mut b = Vec::with_capacity(grid.n_cells());
     for k in 0..grid.nz() {
         for i in 0..grid.nx() {

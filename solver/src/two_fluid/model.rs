@@ -36,11 +36,13 @@ impl InitialState {
     /// were flat, so the inventory is exactly `alpha_s bed_height` per area.
     pub fn layered(grid: &Grid, alpha_s: &[f64], bed_height: f64, theta: f64) -> Self {
         let (nx, nz) = (grid.nx(), grid.nz());
-        let zf = grid.z_faces();
-        let filled = |k: usize| ((bed_height - zf[k]) / (zf[k + 1] - zf[k])).clamp(0.0, 1.0);
         let alpha = alpha_s
             .iter()
-            .map(|a| (0..nx * nz).map(|c| a * filled(c / nx)).collect())
+            .map(|a| {
+                (0..nx * nz)
+                    .map(|c| a * Self::fill_fraction(grid, c / nx, bed_height))
+                    .collect()
+            })
             .collect();
         Self {
             alpha_s: alpha,
@@ -50,21 +52,25 @@ impl InitialState {
 }
 
 impl InitialState {
-    /// Multiplies every solids fraction by (1 + amplitude u), u uniform in
-    /// [-1, 1] from a seeded xorshift generator (scene A's "+-1 % noise"
-    /// trigger: amplitude 0.01), so a run is reproducible from its seed.
+    /// Multiplies every solids fraction by (1 + amplitude r), r uniform in
+    /// [-1, 1) from [`crate::random::SplitMix64`] started at `seed`, one draw
+    /// per cell (empty cells included), phase after phase (scene A's "+-1 %
+    /// noise" trigger: amplitude 0.01), so a run is reproducible from its seed.
     pub fn with_noise(mut self, seed: u64, amplitude: f64) -> Self {
-        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut rng = crate::random::SplitMix64::new(seed);
         for field in &mut self.alpha_s {
             for a in field.iter_mut() {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                let u = (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
-                *a *= 1.0 + amplitude * u;
+                *a *= 1.0 + amplitude * rng.symmetric();
             }
         }
         self
+    }
+
+    /// The fraction of cell row `k` below `height` [m]: 1 under it, 0 above,
+    /// partial in the row holding it (a flat surface).
+    pub fn fill_fraction(grid: &Grid, k: usize, height: f64) -> f64 {
+        let zf = grid.z_faces();
+        ((height - zf[k]) / (zf[k + 1] - zf[k])).clamp(0.0, 1.0)
     }
 }
 
