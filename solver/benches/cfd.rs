@@ -58,17 +58,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64) -> TwoF
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
-        Trigger::Jet3 => {
-            let mut p = vec![1.0; nx];
-            let w = (nx / 10).max(1);
-            for v in p.iter_mut().skip(nx / 4).take(w) {
-                *v = 3.0;
-            }
-            cfg.inlet = Some(Inlet {
-                superficial_velocity: 0.1417,
-                profile: Some(p),
-            });
-        }
+        Trigger::Jet3 => cfg.inlet = Some(Inlet::with_jet(0.1417, nx, 0.25, 0.1, 3.0)),
     }
     TwoFluidModel::new(grid, cfg, init).unwrap()
 }

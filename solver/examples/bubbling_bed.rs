@@ -130,7 +130,6 @@ fn main() {
     }
 }
 
-#[allow(dead_code)]
 fn where_max(v: &[f64], nx1: usize) -> (usize, usize, f64) {
     let (j, m) =
         v.iter().enumerate().fold(

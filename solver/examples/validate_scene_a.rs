@@ -64,20 +64,13 @@ fn build(c: &Case) -> TwoFluidModel {
         Trigger::None => {}
         Trigger::Noise => init = init.with_noise(1, 0.01),
         Trigger::Jet(f) => {
-            let mut p = vec![1.0; c.nx];
             // Off-centre (a quarter of the width from the west side; in r-z, on the axis).
             let start = if c.geometry == Geometry::Planar {
-                c.nx / 4
+                0.25
             } else {
-                0
+                0.0
             };
-            for v in p.iter_mut().skip(start).take((c.nx / 10).max(1)) {
-                *v = f;
-            }
-            cfg.inlet = Some(Inlet {
-                superficial_velocity: 0.1417,
-                profile: Some(p),
-            });
+            cfg.inlet = Some(Inlet::with_jet(0.1417, c.nx, start, 0.1, f));
         }
     }
     TwoFluidModel::new(grid, cfg, init).unwrap()

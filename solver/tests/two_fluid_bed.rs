@@ -21,15 +21,7 @@ fn jet_bed(geometry: Geometry, nx: usize, nz: usize) -> TwoFluidModel {
     };
     let grid = Grid::uniform(geometry, nx, nz, lx, 0.5, bounds).unwrap();
     let mut cfg = TwoFluidConfig::bubbling_bed();
-    let mut profile = vec![1.0; nx];
-    let jet = (nx / 10).max(1);
-    for p in profile.iter_mut().take(jet + nx / 4).skip(nx / 4) {
-        *p = 3.0;
-    }
-    cfg.inlet = Some(Inlet {
-        superficial_velocity: 0.1417,
-        profile: Some(profile),
-    });
+    cfg.inlet = Some(Inlet::with_jet(0.1417, nx, 0.25, 0.1, 3.0));
     let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     TwoFluidModel::new(grid, cfg, init).unwrap()
 }

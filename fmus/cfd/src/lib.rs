@@ -389,21 +389,13 @@ impl CfdUnit {
             None
         } else {
             let nx = self.nx as usize;
-            let profile = (self.jet_factor != 1.0).then(|| {
-                (0..nx)
-                    .map(|i| {
-                        let x = (i as f64 + 0.5) / nx as f64;
-                        if x >= self.jet_start && x < self.jet_start + self.jet_width {
-                            self.jet_factor
-                        } else {
-                            1.0
-                        }
-                    })
-                    .collect()
-            });
-            Some(Inlet {
-                superficial_velocity: self.u0,
-                profile,
+            Some(if self.jet_factor != 1.0 {
+                Inlet::with_jet(self.u0, nx, self.jet_start, self.jet_width, self.jet_factor)
+            } else {
+                Inlet {
+                    superficial_velocity: self.u0,
+                    profile: None,
+                }
             })
         };
         cfg

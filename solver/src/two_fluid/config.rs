@@ -63,6 +63,34 @@ pub struct Inlet {
     pub profile: Option<Vec<f64>>,
 }
 
+impl Inlet {
+    /// U0 [m/s] with a steady jet (cases.md scene A trigger): the faces of the
+    /// `nx` whose centres lie in `[start, start + width)` of the distributor
+    /// width (fractions, 0..1) get `factor` times U0, the others U0.
+    pub fn with_jet(
+        superficial_velocity: f64,
+        nx: usize,
+        start: f64,
+        width: f64,
+        factor: f64,
+    ) -> Self {
+        let profile = (0..nx)
+            .map(|i| {
+                let x = (i as f64 + 0.5) / nx as f64;
+                if x >= start && x < start + width {
+                    factor
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        Self {
+            superficial_velocity,
+            profile: Some(profile),
+        }
+    }
+}
+
 /// Outer-iteration controls of one time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OuterIteration {

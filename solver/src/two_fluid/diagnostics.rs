@@ -276,11 +276,10 @@ mod tests {
     fn batch_means_of_independent_batches() {
         let mut b = BatchMeans::default();
         // Four batches of 1 s with means 1, 2, 3, 4: mean 2.5, SE = std(1..4)/2.
-        for (j, v) in [1.0, 2.0, 3.0, 4.0].iter().enumerate() {
+        for v in [1.0, 2.0, 3.0, 4.0] {
             for _ in 0..10 {
-                b.push(*v, 0.1);
+                b.push(v, 0.1);
             }
-            let _ = j;
         }
         let (m, e) = b.mean_and_error(4);
         assert!((m - 2.5).abs() < 1e-12);

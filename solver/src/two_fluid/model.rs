@@ -1019,12 +1019,6 @@ fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState
                     .enumerate()
                     .map(|(s, ph)| state.alpha[s + 1][c] * ph.density)
                     .sum::<f64>();
-            let upper = if k + 1 < nz {
-                mesh.dist_z[k + 1]
-            } else {
-                mesh.dist_z[nz]
-            };
-            let _ = upper;
             // Half a cell above the centre, then half below at the next cell.
             p += rho_mix * cfg.gravity * 0.5 * mesh.dz[k];
             state.pressure[c] = p;

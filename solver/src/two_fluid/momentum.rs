@@ -272,12 +272,9 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let cn = if is_outlet { cs } else { m.cell(i, k) };
             let v = m.volume_w[f];
             let d = m.dist_z[k];
-            // Rows whose x-faces bound this w-CV (one row at the outlet, half of it).
-            let (rows, half): (&[usize], f64) = if is_outlet {
-                (&[0], 0.5)
-            } else {
-                (&[0, 1], 0.5)
-            };
+            // Rows whose x-faces bound this w-CV, half of each (one row at the outlet).
+            let rows: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
+            let half = 0.5;
             let row_k = |j: usize| k - 1 + j;
             for kp in 0..n_p {
                 let rho = density(inp.cfg, kp);
@@ -291,13 +288,12 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = rho * a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
-                let (an, fn_) = if is_outlet {
-                    (0.0, 0.0)
+                let an = if is_outlet {
+                    0.0
                 } else {
                     let fn_ = 0.5 * (fz[f] + fz[f + nx]);
-                    (mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0), fn_)
+                    mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0)
                 };
-                let _ = fn_;
                 // East / west: mass flux, viscous coefficient, area.
                 let mut fe = 0.0;
                 let mut fw = 0.0;
