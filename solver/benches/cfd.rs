@@ -14,9 +14,14 @@
 //!
 //! Options: --quick (t in [1, 2] s, meshes 20x84, 40x167), --t0 S --t1 S,
 //! --runs N, --meshes 20x84,40x167,80x334, --reference, --tolerance T (the
-//! outer-iteration tolerance of the measured runs; the reference keeps 1e-3).
+//! outer-iteration tolerance of the measured runs; the reference keeps 1e-3),
+//! --courant C and --gas-courant G (the Courant targets of the solids and of
+//! the gas; the reference runs both at 0.1), --closures solids-pressure|every
+//! (which closures follow the outer iterations; the reference: every).
 
-use solver::two_fluid::{BatchMeans, InitialState, Inlet, TwoFluidConfig, TwoFluidModel};
+use solver::two_fluid::{
+    BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
+};
 use solver::{Boundaries, Geometry, Grid};
 
 fn cpu_seconds() -> f64 {
@@ -40,6 +45,7 @@ struct Row {
     dt_mean: f64,
     dt_min: f64,
     courant_mean: f64,
+    gas_courant_mean: f64,
     outer_per_step: f64,
     rejected: usize,
     height: f64,
@@ -50,11 +56,27 @@ struct Row {
     breakdown: [f64; 5],
 }
 
-fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64) -> TwoFluidModel {
+/// The step settings of one run.
+#[derive(Clone, Copy)]
+struct Knobs {
+    /// Courant target of the solids.
+    courant: f64,
+    /// Courant target of the gas.
+    gas_courant: f64,
+    /// Outer-iteration tolerance.
+    tol: f64,
+    /// Which closures follow the outer iterations.
+    closures: ClosureUpdate,
+}
+
+fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column()).unwrap();
     let mut cfg = TwoFluidConfig::bubbling_bed();
-    cfg.time_step.courant_target = courant;
-    cfg.outer.tolerance = tol;
+    cfg.time_step.courant_target = k.courant;
+    cfg.time_step.courant_max = cfg.time_step.courant_max.max(k.courant);
+    cfg.time_step.gas_courant_target = k.gas_courant;
+    cfg.outer.tolerance = k.tol;
+    cfg.outer.closure_update = k.closures;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -63,13 +85,13 @@ fn model(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64) -> TwoF
     TwoFluidModel::new(grid, cfg, init).unwrap()
 }
 
-fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64, t0: f64, t1: f64) -> Row {
-    let mut m = model(nx, nz, trigger, courant, tol);
+fn run(nx: usize, nz: usize, trigger: Trigger, k: Knobs, t0: f64, t1: f64) -> Row {
+    let mut m = model(nx, nz, trigger, k);
     m.advance_to(t0).expect("spin-up failed");
     let (steps0, rej0) = m.step_counts();
     let tim0 = m.timings();
     let c0 = cpu_seconds();
-    let (mut dts, mut cos, mut outer) = (Vec::new(), Vec::new(), 0usize);
+    let (mut dts, mut cos, mut gas_cos, mut outer) = (Vec::new(), Vec::new(), Vec::new(), 0usize);
     let (mut dp, mut var, mut bub, mut prof) = (
         BatchMeans::default(),
         BatchMeans::default(),
@@ -80,6 +102,7 @@ fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64, t0: f64, 
         let r = m.step(t1 - m.time()).expect("step failed");
         dts.push(r.dt);
         cos.push(r.courant);
+        gas_cos.push(r.gas_courant);
         outer += r.outer_iterations;
         dp.push(m.pressure_drop(), r.dt);
         let (v, b) = m.regime();
@@ -103,6 +126,7 @@ fn run(nx: usize, nz: usize, trigger: Trigger, courant: f64, tol: f64, t0: f64, 
         dt_mean: span / steps as f64,
         dt_min: dts.iter().cloned().fold(f64::INFINITY, f64::min),
         courant_mean: cos.iter().sum::<f64>() / cos.len() as f64,
+        gas_courant_mean: gas_cos.iter().sum::<f64>() / gas_cos.len() as f64,
         outer_per_step: outer as f64 / steps as f64,
         rejected: rej1 - rej0,
         height: m.bed_height_of(&prof),
@@ -142,6 +166,21 @@ fn main() {
     let tol: f64 = get("--tolerance")
         .map(|v| v.parse().unwrap())
         .unwrap_or(1e-3);
+    let courant: f64 = get("--courant").map(|v| v.parse().unwrap()).unwrap_or(0.5);
+    let gas_courant: f64 = get("--gas-courant")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(TwoFluidConfig::bubbling_bed().time_step.gas_courant_target);
+    let closures = match get("--closures").as_deref() {
+        Some("solids-pressure") => ClosureUpdate::SolidsPressureOnly,
+        None | Some("every") => ClosureUpdate::EveryIteration,
+        Some(other) => panic!("--closures: 'solids-pressure' or 'every', got '{other}'"),
+    };
+    let knobs = Knobs {
+        courant,
+        gas_courant,
+        tol,
+        closures,
+    };
     let runs: usize = get("--runs")
         .map(|v| v.parse().unwrap())
         .unwrap_or(if quick { 1 } else { 3 });
@@ -159,21 +198,27 @@ fn main() {
             (a.parse().unwrap(), b.parse().unwrap())
         })
         .collect();
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e}");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
-        "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
-        "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "outer", "rej", "H [m]", "dP [Pa]", "dP std", "var a_s", "bub", "B/cell"
+        "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
+        "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "Co_g", "outer", "rej", "H [m]", "dP [Pa]", "dP std", "var a_s", "bub", "B/cell"
     );
     for &(nx, nz) in &meshes {
         for trigger in [Trigger::Noise, Trigger::Jet3] {
             let mut rows: Vec<Row> = (0..runs)
-                .map(|_| run(nx, nz, trigger, 0.5, tol, t0, t1))
+                .map(|_| run(nx, nz, trigger, knobs, t0, t1))
                 .collect();
             rows.sort_by(|a, b| a.cpu_per_sim.partial_cmp(&b.cpu_per_sim).unwrap());
             let r = &rows[rows.len() / 2];
             let valid = if reference {
-                let rf = run(nx, nz, trigger, 0.1, 1e-3, t0, t1);
+                let fine = Knobs {
+                    courant: 0.1,
+                    gas_courant: 0.1,
+                    tol: 1e-3,
+                    closures: ClosureUpdate::EveryIteration,
+                };
+                let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
                     && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
                 format!(
@@ -189,7 +234,7 @@ fn main() {
             // State + old state + closures + face systems, per cell (8 bytes each).
             let bytes = bytes_per_cell(nx, nz);
             println!(
-                "{:>8} {:>6} | {:>8.2} {:>10.3e} | {:>8.2e} {:>8.2e} {:>5.2} {:>6.2} {:>4} | {:>6.4} {:>7.1} {:>6.1} {:>8.2e} {:>5.2} | {:>5} | {:>4.0} {:>4.0} {:>4.0} {:>4.0} {:>4.0} | {valid}",
+                "{:>8} {:>6} | {:>8.2} {:>10.3e} | {:>8.2e} {:>8.2e} {:>5.2} {:>5.2} {:>6.2} {:>4} | {:>6.4} {:>7.1} {:>6.1} {:>8.2e} {:>5.2} | {:>5} | {:>4.0} {:>4.0} {:>4.0} {:>4.0} {:>4.0} | {valid}",
                 format!("{nx}x{nz}"),
                 if trigger == Trigger::Noise { "noise" } else { "jet3x" },
                 r.cpu_per_sim,
@@ -197,6 +242,7 @@ fn main() {
                 r.dt_mean,
                 r.dt_min,
                 r.courant_mean,
+                r.gas_courant_mean,
                 r.outer_per_step,
                 r.rejected,
                 r.height,

@@ -32,6 +32,18 @@ fn main() {
     if let Some(v) = env("NCORR") {
         cfg.outer.pressure_correctors = v as usize;
     }
+    if let Some(v) = env("DPTOL") {
+        cfg.outer.pressure_change_tolerance = v;
+    }
+    if std::env::var("CLOSURES_EVERY").is_ok() {
+        cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::EveryIteration;
+    }
+    if let Some(v) = env("GCO") {
+        cfg.time_step.gas_courant_target = v;
+    }
+    if std::env::var("PS_SOLIDS_ONLY").is_ok() {
+        cfg.outer.solids_pressure_response = solver::two_fluid::SolidsPressureResponse::SolidsOnly;
+    }
     if let Some(v) = env("PTOL") {
         cfg.outer.pressure_tolerance = v;
     }

@@ -31,13 +31,29 @@ fn check_run(model: &mut TwoFluidModel, t_end: f64) {
     let tol = model.config().outer.tolerance;
     let mut worst_mixture: f64 = 0.0;
     while model.time() < t_end {
+        let gas_before = model.state().alpha[0].clone();
         let rep = model.step(t_end - model.time()).unwrap();
-        worst_mixture = worst_mixture.max(rep.mixture_residual);
+        // The gas volume balance of the accepted step, from the state and the
+        // gas fluxes: a_g^{n+1} - a_g^n + dt/V sum_out F_g.
+        let m = model.mesh();
+        let (fx, fz) = model.volume_fluxes(0);
+        let mut worst: f64 = 0.0;
+        for k in 0..m.nz {
+            for i in 0..m.nx {
+                let c = m.cell(i, k);
+                let out = fx[m.xface(i + 1, k)] - fx[m.xface(i, k)] + fz[m.zface(i, k + 1)]
+                    - fz[m.zface(i, k)];
+                let r = model.state().alpha[0][c] - gas_before[c] + rep.dt / m.volume[c] * out;
+                worst = worst.max(r.abs());
+            }
+        }
         assert!(
-            rep.mixture_residual < tol,
-            "gas volume balance {:e} above tolerance",
-            rep.mixture_residual
+            (worst - rep.gas_residual).abs() <= 1e-9 + 1e-6 * worst,
+            "reported gas residual {:e}, recomputed {worst:e}",
+            rep.gas_residual
         );
+        worst_mixture = worst_mixture.max(worst);
+        assert!(worst < tol, "gas volume balance {worst:e} above tolerance");
         let st = model.state();
         for c in 0..st.pressure.len() {
             let sum: f64 = (1..st.n_phases()).map(|k| st.alpha[k][c]).sum();

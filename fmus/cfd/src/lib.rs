@@ -738,7 +738,7 @@ impl CoSimUnit for CfdUnit {
                 scalar_out(vr::CFD_STEPS, "cfd_steps", None, "Accepted internal CFD steps so far"),
                 scalar_out(vr::ALPHA_VARIANCE, "alpha_variance", None, "Variance of the total a_s inside the bed (regime)"),
                 scalar_out(vr::BUBBLE_COUNT, "bubble_count", None, "Connected regions of a_g > 0.8 inside the bed"),
-                scalar_out(vr::MIXTURE_RESIDUAL, "mixture_residual", None, "Mixture volume imbalance of the last step (volume fraction per step)"),
+                scalar_out(vr::MIXTURE_RESIDUAL, "mixture_residual", None, "Gas volume balance residual of the last accepted step (largest per cell, volume fraction per step)"),
             ],
         }
     }
@@ -1041,7 +1041,7 @@ impl CoSimUnit for CfdUnit {
                         dt: r.dt,
                         courant: r.courant,
                         outer_iterations: r.outer_iterations as f64,
-                        mixture_residual: r.mixture_residual,
+                        mixture_residual: r.gas_residual,
                     };
                 }
                 Err(e) => {

@@ -164,6 +164,35 @@ impl Closures {
     }
 }
 
+impl Closures {
+    /// Re-evaluates only g0, the frictional pressure and each solid's
+    /// pressure P_s and dP_s/da_s from `state` (the closures that must follow
+    /// the iterate for the implicit volume-fraction correction to converge to
+    /// the nonlinear P_s; the others stay as last evaluated).
+    pub fn update_solids_pressure(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState) {
+        let n_s = cfg.n_solids();
+        for c in 0..mesh.n_cells() {
+            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
+            let g0 = kt::radial_distribution(alpha_t, cfg.alpha_max);
+            self.g0[c] = g0;
+            let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
+            self.frictional_pressure[c] = pf;
+            let dg0 = kt::radial_distribution_derivative(alpha_t, cfg.alpha_max);
+            for s in 0..n_s {
+                let ph = &cfg.solids[s];
+                let a = state.alpha[s + 1][c];
+                let th = state.theta[s][c].max(0.0);
+                let e = ph.restitution;
+                let share = if alpha_t > 0.0 { a / alpha_t } else { 0.0 };
+                self.solids_pressure[s][c] =
+                    kt::granular_pressure(a, ph.density, th, e, g0) + share * pf;
+                self.solids_pressure_derivative[s][c] =
+                    kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
+            }
+        }
+    }
+}
+
 /// Smallest volume fraction used in the momentum equations of a phase, so that
 /// a phase absent from a cell still has a defined (drag-dominated) velocity.
 /// Fluxes and masses always use the true volume fraction.

@@ -96,9 +96,14 @@ impl Inlet {
 pub struct OuterIteration {
     /// Most outer iterations per step before the step is rejected (default 12).
     pub max_iterations: usize,
-    /// Convergence tolerance: the largest change of a volume fraction and the
-    /// largest mixture volume imbalance (as a volume fraction per step) [-] (default 1e-3).
+    /// Convergence tolerance: the largest change of a volume fraction in an
+    /// outer iteration and the largest gas volume balance residual of the
+    /// result (both as a volume fraction per step) [-] (default 1e-3).
     pub tolerance: f64,
+    /// Convergence tolerance of the pressure: the largest pressure correction
+    /// of an outer iteration relative to the pressure range of the domain [-]
+    /// (default 1e-4: 0.25 Pa in scene A's 2.5 kPa bed).
+    pub pressure_change_tolerance: f64,
     /// Convergence tolerance of the granular temperature: largest change in an
     /// outer iteration relative to the largest Theta where the phase is
     /// present [-] (default 2e-2: Theta is a secondary variable, and its
@@ -117,6 +122,51 @@ pub struct OuterIteration {
     pub pressure_relaxation: f64,
     /// Relative residual reduction of each pressure-correction solve (default 1e-3).
     pub pressure_tolerance: f64,
+    /// Relative residual reduction of the implicit solids-pressure
+    /// correction's CG solve (default 1e-4; mass conservation does not depend
+    /// on it).
+    pub volume_fraction_tolerance: f64,
+    /// Which closures follow the outer iterations (default
+    /// [`ClosureUpdate::EveryIteration`]).
+    pub closure_update: ClosureUpdate,
+    /// How the implicit solids-pressure correction moves the phases
+    /// (default [`SolidsPressureResponse::MixtureConstrained`]).
+    pub solids_pressure_response: SolidsPressureResponse,
+}
+
+/// Which closures are re-evaluated in the outer iterations after the first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ClosureUpdate {
+    /// Only g0 and the solids pressure P_s with dP_s/da_s follow the iterate
+    /// (the implicit volume-fraction correction converges to the nonlinear
+    /// P_s, whose stiffness near packing keeps a_s below a_max); drag,
+    /// viscosities, conductivities and the strain invariants are those of the
+    /// step's first iteration, i.e. of the start of the step (a semi-implicit
+    /// step, first order in time like the rest). Cheaper outer iterations
+    /// (scene A, 20 x 84: closures 15 % -> 7 % of the step), but as many of
+    /// them: their slow convergence comes from the nonlinear P_s, not from
+    /// the drag.
+    SolidsPressureOnly,
+    /// Every closure is re-evaluated from each iterate (fully implicit).
+    #[default]
+    EveryIteration,
+}
+
+/// How a solids-pressure correction in the volume-fraction step changes the
+/// face velocities (volume_fraction.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolidsPressureResponse {
+    /// The solids move relative to the gas at a fixed mixture volume flux per
+    /// face (the gas and the other solids take the counter-flow): the
+    /// correction does not undo the pressure correction's mixture balance,
+    /// and near packing the response is the drag-limited (Darcy) one. On
+    /// scene A it cuts the outer iterations per step severalfold.
+    #[default]
+    MixtureConstrained,
+    /// Only the corrected solid phase moves, by its own response (M^-1)_ss
+    /// (MFiX's form); the next pressure correction restores the mixture
+    /// balance, at the cost of more outer iterations where drag is strong.
+    SolidsOnly,
 }
 
 impl Default for OuterIteration {
@@ -124,12 +174,16 @@ impl Default for OuterIteration {
         Self {
             max_iterations: 12,
             tolerance: 1e-3,
+            pressure_change_tolerance: 1e-4,
             theta_tolerance: 2e-2,
             theta_relaxation: 1.0,
             momentum_sweeps: 2,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
             pressure_tolerance: 1e-3,
+            solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
+            closure_update: ClosureUpdate::EveryIteration,
+            volume_fraction_tolerance: 1e-4,
         }
     }
 }
@@ -324,6 +378,14 @@ impl TwoFluidConfig {
         }
         pos("outer.tolerance", o.tolerance)?;
         pos("outer.theta_tolerance", o.theta_tolerance)?;
+        pos(
+            "outer.pressure_change_tolerance",
+            o.pressure_change_tolerance,
+        )?;
+        pos(
+            "outer.volume_fraction_tolerance",
+            o.volume_fraction_tolerance,
+        )?;
         pos("outer.pressure_tolerance", o.pressure_tolerance)?;
         if !(o.theta_relaxation > 0.0 && o.theta_relaxation <= 1.0) {
             return Err(TwoFluidError::input(

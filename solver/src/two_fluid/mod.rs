@@ -42,7 +42,10 @@ pub mod state;
 pub mod time_step;
 pub mod volume_fraction;
 
-pub use config::{GasPhase, Inlet, OuterIteration, SolidPhase, TwoFluidConfig};
+pub use config::{
+    ClosureUpdate, GasPhase, Inlet, OuterIteration, SolidPhase, SolidsPressureResponse,
+    TwoFluidConfig,
+};
 pub use diagnostics::BatchMeans;
 pub use drag::DragLaw;
 pub use error::TwoFluidError;

@@ -3,7 +3,7 @@
 //! it (rejection, retry, diagnosis).
 
 use super::closures::Closures;
-use super::config::TwoFluidConfig;
+use super::config::{ClosureUpdate, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
 use super::granular_energy::{solve_granular_temperature, ThetaInputs};
@@ -83,13 +83,26 @@ pub struct StepReport {
     pub outer_iterations: usize,
     /// Attempts rejected before it.
     pub rejected: usize,
-    /// Outflow Courant number (max over cells and phases of dt sum_out |u| A / V).
+    /// Outflow Courant number (max over cells of dt sum_out |u| A / V) of the
+    /// solid phases where present (of the gas in a gas-only run).
     pub courant: f64,
+    /// The same for the gas where solid phases exist (0 in a gas-only run).
+    pub gas_courant: f64,
     /// Largest mixture volume imbalance before the last pressure correction,
     /// as a volume fraction per step [-].
     pub mixture_residual: f64,
     /// Largest volume-fraction change in the last outer iteration [-].
     pub alpha_change: f64,
+    /// Largest gas volume balance residual of the accepted state,
+    /// |a_g^{n+1} - a_g^n + dt/V sum_f a_g,f u_g A| (= the mixture volume
+    /// imbalance after the last correction), as a volume fraction per step [-].
+    pub gas_residual: f64,
+    /// Largest pressure correction of the last outer iteration relative to
+    /// the pressure range of the domain [-].
+    pub pressure_change: f64,
+    /// Largest Theta change of the last outer iteration relative to the
+    /// largest Theta where the phase is present [-].
+    pub theta_change: f64,
     /// Cells (summed over solid phases) where the positivity limiter of the
     /// volume-fraction update acted in the last outer iteration.
     pub limited_cells: usize,
@@ -624,7 +637,7 @@ impl TwoFluidModel {
                 Ok(mut report) => {
                     report.rejected = rejected;
                     self.accept(&report);
-                    self.dt_next = policy.next(dt, report.courant);
+                    self.dt_next = policy.next(dt, report.courant, report.gas_courant);
                     self.last = report;
                     return Ok(report);
                 }
@@ -730,7 +743,12 @@ impl TwoFluidModel {
             let t0 = Instant::now();
             self.timings.outer_iterations += 1;
             self.set_inlet_velocity();
-            self.closures.evaluate(&self.mesh, &self.cfg, &self.state);
+            if it == 0 || outer.closure_update == ClosureUpdate::EveryIteration {
+                self.closures.evaluate(&self.mesh, &self.cfg, &self.state);
+            } else {
+                self.closures
+                    .update_solids_pressure(&self.mesh, &self.cfg, &self.state);
+            }
             let t1 = Instant::now();
             self.timings.closures += (t1 - t0).as_secs_f64();
             self.update_fluxes();
@@ -754,6 +772,7 @@ impl TwoFluidModel {
             let t2 = Instant::now();
             self.timings.momentum += (t2 - t1).as_secs_f64();
             let mut imbalance = 0.0;
+            let mut pressure_change: f64 = 0.0;
             // Momentum sweeps and pressure corrections, PISO-like: later
             // correctors re-sweep the momentum equations with the same
             // coefficients before correcting again (cheaper than another
@@ -797,8 +816,14 @@ impl TwoFluidModel {
                         outer.pressure_tolerance,
                     )
                     .map_err(|e| Failure(format!("pressure correction: {e}")))?;
+                pressure_change += self
+                    .pressure
+                    .correction
+                    .iter()
+                    .fold(0.0, |m: f64, v| m.max(v.abs()));
                 self.apply_pressure_correction(outer.pressure_relaxation);
             }
+            pressure_change /= self.pressure_scale();
             let t3 = Instant::now();
             // Sweeps and pressure solves of the correctors, together.
             self.timings.pressure += (t3 - t2).as_secs_f64();
@@ -811,24 +836,27 @@ impl TwoFluidModel {
                     &self.mesh,
                     s,
                     dt,
+                    outer.solids_pressure_response,
                     &self.old.alpha[kp],
                     &mut self.state.alpha[kp],
-                    &self.alpha_face_x[kp],
-                    &self.alpha_face_z[kp],
-                    &mut self.state.u[kp],
-                    &mut self.state.w[kp],
+                    &self.alpha_face_x,
+                    &self.alpha_face_z,
+                    &mut self.state.u,
+                    &mut self.state.w,
                     &self.closures.solids_pressure_derivative[s],
                     &self.sys_x,
                     &self.sys_z,
                     &mut self.cell_system,
                     &mut self.correction,
-                    &mut self.vol_x[kp],
-                    &mut self.vol_z[kp],
+                    &mut self.vol_x,
+                    &mut self.vol_z,
+                    outer.volume_fraction_tolerance,
                 );
                 alpha_change = alpha_change.max(rep.max_change);
                 limited += rep.limited_cells;
             }
             self.state.update_gas_fraction();
+            let gas_residual = self.gas_volume_residual(dt);
             let t4 = Instant::now();
             self.timings.volume_fraction += (t4 - t3).as_secs_f64();
             // Granular temperature.
@@ -874,13 +902,17 @@ impl TwoFluidModel {
             self.timings.granular_temperature += t4.elapsed().as_secs_f64();
             report.outer_iterations = it + 1;
             report.alpha_change = alpha_change;
+            report.gas_residual = gas_residual;
+            report.pressure_change = pressure_change;
+            report.theta_change = theta_change;
             report.limited_cells = limited;
             if self.trace {
-                eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} dtheta {theta_change:.2e}");
+                eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e}");
             }
             if it >= 1
                 && alpha_change < outer.tolerance
-                && imbalance < outer.tolerance
+                && gas_residual < outer.tolerance
+                && pressure_change < outer.pressure_change_tolerance
                 && theta_change < outer.theta_tolerance
             {
                 converged = true;
@@ -890,11 +922,18 @@ impl TwoFluidModel {
         self.check_state()?;
         if !converged {
             return Err(Failure(format!(
-                "outer iterations did not converge in {} (volume-fraction change {:.3e}, mixture imbalance {:.3e}, tolerance {:.1e})",
-                outer.max_iterations, report.alpha_change, report.mixture_residual, outer.tolerance
+                "outer iterations did not converge in {} (volume-fraction change {:.3e} and gas volume residual {:.3e}, tolerance {:.1e}; pressure change {:.3e}, tolerance {:.1e}; Theta change {:.3e}, tolerance {:.1e})",
+                outer.max_iterations,
+                report.alpha_change,
+                report.gas_residual,
+                outer.tolerance,
+                report.pressure_change,
+                outer.pressure_change_tolerance,
+                report.theta_change,
+                outer.theta_tolerance
             )));
         }
-        report.courant = self.courant(dt);
+        (report.courant, report.gas_courant) = self.courant(dt);
         if report.courant > self.cfg.time_step.courant_max {
             return Err(Failure(format!(
                 "Courant number {:.3} above courant_max {}",
@@ -902,6 +941,59 @@ impl TwoFluidModel {
             )));
         }
         Ok(report)
+    }
+
+    /// The pressure scale of the convergence test: the range of p over the
+    /// cells (the bed's weight per area in a fluidized bed), at least 1e-12 Pa
+    /// [Pa].
+    fn pressure_scale(&self) -> f64 {
+        let (lo, hi) = self
+            .state
+            .pressure
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(*p), b.max(*p))
+            });
+        (hi - lo).max(1e-12)
+    }
+
+    /// Recomputes the gas volume fluxes from the final gas velocities and
+    /// returns the largest gas volume balance residual per cell as a volume
+    /// fraction per step (a_g = 1 - sum a_s, so it is the mixture imbalance
+    /// of the final fluxes) [-].
+    fn gas_volume_residual(&mut self, dt: f64) -> f64 {
+        let m = &self.mesh;
+        let (nx, nz) = (m.nx, m.nz);
+        let rho = self.cfg.gas.density;
+        for k in 0..nz {
+            for i in 0..=nx {
+                let f = m.xface(i, k);
+                let v = self.alpha_face_x[0][f] * self.state.u[0][f] * m.area_x[f];
+                self.vol_x[0][f] = v;
+                self.mass_x[0][f] = rho * v;
+            }
+        }
+        for k in 0..=nz {
+            for i in 0..nx {
+                let f = m.zface(i, k);
+                let v = self.alpha_face_z[0][f] * self.state.w[0][f] * m.area_z[i];
+                self.vol_z[0][f] = v;
+                self.mass_z[0][f] = rho * v;
+            }
+        }
+        self.net.iter_mut().for_each(|v| *v = 0.0);
+        super::pressure_correction::accumulate_outflow(
+            m,
+            &self.vol_x[0],
+            &self.vol_z[0],
+            &mut self.net,
+        );
+        let mut worst: f64 = 0.0;
+        for c in 0..m.n_cells() {
+            let r = self.state.alpha[0][c] - self.old.alpha[0][c] + dt / m.volume[c] * self.net[c];
+            worst = worst.max(r.abs());
+        }
+        worst
     }
 
     /// u_k -= d_k (p'_+ - p'_-) on every active face; p += relaxation p'.
@@ -936,14 +1028,28 @@ impl TwoFluidModel {
         }
     }
 
-    /// Outflow Courant number of the current velocities for a step `dt`:
-    /// max over phases and over the cells where the phase is present
-    /// (a_k >= [`PRESENT`]) of dt sum_out |u| A / V. Where a phase is nearly
-    /// absent the positivity limiter keeps its update bounded instead.
-    fn courant(&self, dt: f64) -> f64 {
+    /// Outflow Courant numbers of the current velocities for a step `dt`:
+    /// max over the cells where the phase is present (a_k >= [`PRESENT`]) of
+    /// dt sum_out |u| A / V, (over the solid phases, of the gas); in a
+    /// gas-only run (gas, 0). Where a phase is nearly absent the positivity
+    /// limiter keeps its update bounded instead.
+    fn courant(&self, dt: f64) -> (f64, f64) {
+        let n_p = self.state.n_phases();
+        let gas = self.phase_courant(0, dt);
+        if n_p == 1 {
+            return (gas, 0.0);
+        }
+        let solids = (1..n_p)
+            .map(|kp| self.phase_courant(kp, dt))
+            .fold(0.0, f64::max);
+        (solids, gas)
+    }
+
+    /// Outflow Courant number of phase `kp` where it is present.
+    fn phase_courant(&self, kp: usize, dt: f64) -> f64 {
         let m = &self.mesh;
         let mut co: f64 = 0.0;
-        for kp in 0..self.state.n_phases() {
+        {
             let (u, w) = (&self.state.u[kp], &self.state.w[kp]);
             for k in 0..m.nz {
                 for i in 0..m.nx {

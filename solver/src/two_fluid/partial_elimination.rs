@@ -60,6 +60,49 @@ pub fn solid_self_response(a: &[f64], b: &[f64], s: usize) -> f64 {
     (1.0 + b[s] * ug) / denom
 }
 
+/// The response of the face velocities to a unit force on solid `s`
+/// (0-based) when the volume flux of the gas and that solid through the face
+/// is held fixed, phi_g du_g + phi_s du_s = 0 (phi: the face volume fractions
+/// of the fluxes), by a local pressure-like multiplier acting on both in
+/// proportion to phi; the other solids keep their velocities (their drag on
+/// the gas then adds to the gas diagonal). Solving the 3 x 3 system
+///
+/// ```text
+///   (a_g + K) du_g - K du_s + phi_g q = 0
+///   (a_s + K) du_s - K du_g + phi_s q = 1,   phi_g du_g + phi_s du_s = 0
+/// ```
+///
+/// gives du_s = phi_g^2 / (phi_g^2 a_s + phi_s^2 a_g + K (phi_g + phi_s)^2)
+/// [s/kg] (no cancellation, >= 0) and du_g = -(phi_s / phi_g) du_s, written
+/// into `share` (zero for the other phases). The solids pressure can then only
+/// move the solids relative to the gas, through the pores: in a packed bed
+/// compaction must push the gas out, and the response is the drag-limited one.
+#[inline]
+pub fn mixture_constrained_response(
+    a: &[f64],
+    b: &[f64],
+    phi: &[f64],
+    s: usize,
+    share: &mut [f64],
+) -> f64 {
+    share.iter_mut().for_each(|v| *v = 0.0);
+    let a_gas = a[0]
+        + b.iter()
+            .enumerate()
+            .filter(|(j, _)| *j != s)
+            .map(|(_, v)| v)
+            .sum::<f64>();
+    let (pg, ps, k, a_s) = (phi[0], phi[s + 1], b[s], a[s + 1]);
+    let den = pg * pg * a_s + ps * ps * a_gas + k * (pg + ps) * (pg + ps);
+    if !(den > 0.0 && pg > 0.0) {
+        return 0.0;
+    }
+    let e = pg * pg / den;
+    share[s + 1] = e;
+    share[0] = -ps / pg * e;
+    e
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,6 +159,42 @@ mod tests {
             let col = dense_solve(&mut m.clone(), &mut e, 4);
             let got = solid_self_response(&a, &b, s);
             assert!((got - col[s + 1]).abs() < 1e-12 * col[s + 1].abs());
+        }
+    }
+
+    #[test]
+    fn constrained_response_solves_the_bordered_system() {
+        // Gas + three solids: for each solid s, the 3 x 3 bordered system of
+        // gas and s (other solids fixed: their drag on the gas diagonal).
+        let a = [0.3, 2.0, 0.01, 5.0];
+        let b = [1e3, 7.0, 1e-4];
+        let phi = [0.5, 0.3, 0.1, 0.1];
+        let mut sh = [0.0; 4];
+        for s in 0..3 {
+            let e = mixture_constrained_response(&a, &b, &phi, s, &mut sh);
+            let ag = a[0] + (0..3).filter(|j| *j != s).map(|j| b[j]).sum::<f64>();
+            let mut m = [[0.0; 4]; 4];
+            m[0][0] = ag + b[s];
+            m[0][1] = -b[s];
+            m[1][0] = -b[s];
+            m[1][1] = a[s + 1] + b[s];
+            m[0][2] = phi[0];
+            m[1][2] = phi[s + 1];
+            m[2][0] = phi[0];
+            m[2][1] = phi[s + 1];
+            let mut r = [0.0, 1.0, 0.0, 0.0];
+            let x = dense_solve(&mut m, &mut r, 3);
+            assert!((x[1] - e).abs() < 1e-12 * e, "{s}: {} vs {e}", x[1]);
+            assert!((x[0] - sh[0]).abs() < 1e-12 * e);
+            // The gas-solid volume flux is unchanged; other solids stay.
+            assert!((phi[0] * sh[0] + phi[s + 1] * sh[s + 1]).abs() < 1e-15);
+            for j in 0..3 {
+                if j != s {
+                    assert_eq!(sh[j + 1], 0.0);
+                }
+            }
+            // Never above the unconstrained self response.
+            assert!(e > 0.0 && e <= solid_self_response(&a, &b, s) * (1.0 + 1e-12));
         }
     }
 

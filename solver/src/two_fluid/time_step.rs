@@ -6,13 +6,19 @@ use super::error::TwoFluidError;
 /// How the model chooses and retries its time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeStepPolicy {
-    /// Target outflow Courant number (max over cells and phases of
-    /// dt sum_out |u| A / V) [-] (default 0.5).
+    /// Target outflow Courant number (max over cells of dt sum_out |u| A / V)
+    /// of the solid phases, whose volume fractions are advanced explicitly
+    /// (of the gas in a gas-only run) [-] (default 0.5).
     pub courant_target: f64,
     /// A converged step whose Courant number exceeds this is rejected (the
     /// explicit volume-fraction update is positive only below 1, so with solid
     /// phases it must be <= 1; gas-only runs may go higher) [-] (default 0.9).
     pub courant_max: f64,
+    /// Target outflow Courant number of the gas where solid phases exist [-]
+    /// (default 1.0). The gas fraction is 1 - sum a_s and its momentum is
+    /// implicit, so no bound depends on it: this limit is for accuracy only
+    /// and a step above it is never rejected.
+    pub gas_courant_target: f64,
     /// First step [s] (default 1e-4).
     pub dt_initial: f64,
     /// Largest step [s] (default 0.01).
@@ -30,6 +36,7 @@ impl Default for TimeStepPolicy {
         Self {
             courant_target: 0.5,
             courant_max: 0.9,
+            gas_courant_target: 1.0,
             dt_initial: 1e-4,
             dt_max: 1e-2,
             dt_min: 1e-7,
@@ -59,6 +66,15 @@ impl TimeStepPolicy {
                 format!("must be positive, got {}", self.courant_max),
             );
         }
+        if !(self.gas_courant_target > 0.0 && self.gas_courant_target.is_finite()) {
+            return bad(
+                "gas_courant_target",
+                format!(
+                    "must be positive and finite, got {}",
+                    self.gas_courant_target
+                ),
+            );
+        }
         let ordered = self.dt_min > 0.0
             && self.dt_min <= self.dt_initial
             && self.dt_initial <= self.dt_max
@@ -82,14 +98,20 @@ impl TimeStepPolicy {
     }
 
     /// The next step after an accepted one of size `dt` with Courant number
-    /// `courant`, within `dt_max`.
-    pub fn next(&self, dt: f64, courant: f64) -> f64 {
-        let by_courant = if courant > 0.0 {
-            dt * self.courant_target / courant
-        } else {
-            f64::INFINITY
+    /// `courant` (of the solids; of the gas in a gas-only run) and gas Courant
+    /// number `gas_courant` (0 in a gas-only run), within `dt_max`.
+    pub fn next(&self, dt: f64, courant: f64, gas_courant: f64) -> f64 {
+        let by = |co: f64, target: f64| {
+            if co > 0.0 {
+                dt * target / co
+            } else {
+                f64::INFINITY
+            }
         };
-        (dt * self.growth).min(by_courant).min(self.dt_max)
+        (dt * self.growth)
+            .min(by(courant, self.courant_target))
+            .min(by(gas_courant, self.gas_courant_target))
+            .min(self.dt_max)
     }
 }
 
@@ -100,9 +122,12 @@ mod tests {
     #[test]
     fn grows_slowly_and_respects_courant() {
         let p = TimeStepPolicy::default();
-        assert!((p.next(1e-3, 0.0) - 1.15e-3).abs() < 1e-15);
-        assert!((p.next(1e-3, 1.0) - 0.5e-3).abs() < 1e-15);
-        assert_eq!(p.next(9.9e-3, 0.01), 1e-2);
+        assert!((p.next(1e-3, 0.0, 0.0) - 1.15e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 1.0, 0.0) - 0.5e-3).abs() < 1e-15);
+        assert_eq!(p.next(9.9e-3, 0.01, 0.0), 1e-2);
+        // The gas limits only through its own target.
+        assert!((p.next(1e-3, 0.1, 2.0) - 0.5e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 0.4, 0.5) - 1.15e-3).abs() < 1e-15);
     }
 
     #[test]

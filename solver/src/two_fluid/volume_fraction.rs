@@ -20,10 +20,11 @@
 //! so solids mass is conserved to round-off whatever the solver tolerance;
 //! nothing is clipped.
 
+use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
 use super::mesh::Mesh;
 use super::momentum::FaceSystem;
-use super::partial_elimination::{solid_self_response, MAX_PHASES};
+use super::partial_elimination::{mixture_constrained_response, solid_self_response, MAX_PHASES};
 
 /// What one volume-fraction solve did.
 #[derive(Debug, Clone, Copy, Default)]
@@ -36,59 +37,100 @@ pub struct VolumeFractionReport {
     pub limited_cells: usize,
 }
 
-/// Response coefficient e_s of solid `s` at a face (0 if inactive) [m/(s Pa)]
-/// multiplied out as e_s = (M^-1)_ss V / d.
-fn response(sys: &FaceSystem, s: usize, f: usize, volume: f64, dist: f64) -> f64 {
+/// Response of the face velocities to a unit solids-pressure force on solid
+/// `s` at face `f`, multiplied by V / d: returns e_s for the solid and writes
+/// the per-phase velocity changes (per unit force, times V / d) into `share`
+/// (0 on an inactive face) [m/(s Pa)].
+#[allow(clippy::too_many_arguments)]
+fn response(
+    sys: &FaceSystem,
+    mode: SolidsPressureResponse,
+    alpha_face: &[Vec<f64>],
+    s: usize,
+    f: usize,
+    volume: f64,
+    dist: f64,
+    share: &mut [f64; MAX_PHASES],
+) -> f64 {
+    let n_p = sys.ap.len();
     if !sys.active[f] {
+        share[..n_p].iter_mut().for_each(|v| *v = 0.0);
         return 0.0;
     }
-    let n_p = sys.ap.len();
     let mut a = [0.0; MAX_PHASES];
     let mut b = [0.0; MAX_PHASES];
+    let mut phi = [0.0; MAX_PHASES];
     for k in 0..n_p {
         a[k] = sys.ap[k][f];
+        phi[k] = alpha_face[k][f];
     }
     for j in 0..n_p - 1 {
         b[j] = sys.drag[j][f];
     }
-    solid_self_response(&a[..n_p], &b[..n_p - 1], s) * volume / dist
+    let scale = volume / dist;
+    match mode {
+        SolidsPressureResponse::SolidsOnly => {
+            share[..n_p].iter_mut().for_each(|v| *v = 0.0);
+            share[s + 1] = solid_self_response(&a[..n_p], &b[..n_p - 1], s) * scale;
+        }
+        SolidsPressureResponse::MixtureConstrained => {
+            mixture_constrained_response(
+                &a[..n_p],
+                &b[..n_p - 1],
+                &phi[..n_p],
+                s,
+                &mut share[..n_p],
+            );
+            share[..n_p].iter_mut().for_each(|v| *v *= scale);
+        }
+    }
+    share[s + 1]
 }
 
 /// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
-/// iterate a^(m), out: a^{n+1}), its face velocities `u`, `w` (corrected
-/// consistently) and its final volume fluxes `vol_x`, `vol_z` [m^3/s].
+/// iterate a^(m), out: a^{n+1}), the face velocities `u`, `w` (indexed by
+/// phase, gas 0; the solid's and, with
+/// [`SolidsPressureResponse::MixtureConstrained`], every phase's, corrected
+/// consistently) and the final volume fluxes `vol_x`, `vol_z` [m^3/s]
+/// (likewise per phase). `tolerance` is the relative residual of the CG
+/// solve of the correction.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_solid_continuity(
     mesh: &Mesh,
     s: usize,
     dt: f64,
+    mode: SolidsPressureResponse,
     alpha_old: &[f64],
     alpha: &mut [f64],
-    alpha_face_x: &[f64],
-    alpha_face_z: &[f64],
-    u: &mut [f64],
-    w: &mut [f64],
+    alpha_face_x: &[Vec<f64>],
+    alpha_face_z: &[Vec<f64>],
+    u: &mut [Vec<f64>],
+    w: &mut [Vec<f64>],
     dps_dalpha: &[f64],
     sys_x: &FaceSystem,
     sys_z: &FaceSystem,
     system: &mut FivePoint,
     correction: &mut [f64],
-    vol_x: &mut [f64],
-    vol_z: &mut [f64],
+    vol_x: &mut [Vec<f64>],
+    vol_z: &mut [Vec<f64>],
+    tolerance: f64,
 ) -> VolumeFractionReport {
     let (nx, nz) = (mesh.nx, mesh.nz);
+    let kp = s + 1;
+    let n_p = u.len();
+    let mut share = [0.0; MAX_PHASES];
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
     // where the face velocity of a solid is zero).
     for k in 0..nz {
         for i in 0..=nx {
             let f = mesh.xface(i, k);
-            vol_x[f] = alpha_face_x[f] * u[f] * mesh.area_x[f];
+            vol_x[kp][f] = alpha_face_x[kp][f] * u[kp][f] * mesh.area_x[f];
         }
     }
     for k in 0..=nz {
         for i in 0..nx {
             let f = mesh.zface(i, k);
-            vol_z[f] = alpha_face_z[f] * w[f] * mesh.area_z[i];
+            vol_z[kp][f] = alpha_face_z[kp][f] * w[kp][f] * mesh.area_z[i];
         }
     }
     system.clear();
@@ -97,9 +139,9 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let c = mesh.cell(i, k);
             system.diag[c] = mesh.volume[c] / dt;
-            let out = vol_x[mesh.xface(i + 1, k)] - vol_x[mesh.xface(i, k)]
-                + vol_z[mesh.zface(i, k + 1)]
-                - vol_z[mesh.zface(i, k)];
+            let out = vol_x[kp][mesh.xface(i + 1, k)] - vol_x[kp][mesh.xface(i, k)]
+                + vol_z[kp][mesh.zface(i, k + 1)]
+                - vol_z[kp][mesh.zface(i, k)];
             system.rhs[c] = mesh.volume[c] / dt * (alpha_old[c] - alpha[c]) - out;
         }
     }
@@ -107,11 +149,18 @@ pub fn solve_solid_continuity(
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let g = alpha_face_x[f]
-                * response(sys_x, s, f, mesh.volume_u[f], mesh.dist_x[i])
-                * mesh.area_x[f]
-                * 0.5
-                * (dps_dalpha[cw] + dps_dalpha[ce]);
+            let e = response(
+                sys_x,
+                mode,
+                alpha_face_x,
+                s,
+                f,
+                mesh.volume_u[f],
+                mesh.dist_x[i],
+                &mut share,
+            );
+            let g =
+                alpha_face_x[kp][f] * e * mesh.area_x[f] * 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]);
             system.east[cw] = g;
             system.west[ce] = g;
             system.diag[cw] += g;
@@ -122,11 +171,18 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let g = alpha_face_z[f]
-                * response(sys_z, s, f, mesh.volume_w[f], mesh.dist_z[k])
-                * mesh.area_z[i]
-                * 0.5
-                * (dps_dalpha[cs] + dps_dalpha[cn]);
+            let e = response(
+                sys_z,
+                mode,
+                alpha_face_z,
+                s,
+                f,
+                mesh.volume_w[f],
+                mesh.dist_z[k],
+                &mut share,
+            );
+            let g =
+                alpha_face_z[kp][f] * e * mesh.area_z[i] * 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]);
             system.north[cs] = g;
             system.south[cn] = g;
             system.diag[cs] += g;
@@ -136,10 +192,12 @@ pub fn solve_solid_continuity(
     correction.iter_mut().for_each(|v| *v = 0.0);
     // The correction only sets the solids-pressure part of the fluxes (the
     // update itself is conservative whatever its accuracy), so a relative
-    // residual of 1e-8 is ample; without any coupling it is a diagonal solve.
+    // residual of `tolerance` (1e-4 by default: on scene A 1e-8 gave the same
+    // steps and outer iterations at 40 % more cost) is ample; without any
+    // coupling it is a diagonal solve.
     let coupled = system.east.iter().chain(&system.north).any(|g| *g > 0.0);
     let iterations = if coupled {
-        system.solve_cg(correction, 1e-8, 2000).0
+        system.solve_cg(correction, tolerance, 2000).0
     } else {
         for (x, (r, d)) in correction
             .iter_mut()
@@ -149,18 +207,32 @@ pub fn solve_solid_continuity(
         }
         0
     };
-    // Final fluxes and consistent velocity corrections.
+    // Final fluxes and consistent velocity corrections: the solid's face
+    // velocity changes by du_s = e_s dP_s/da (a'_- - a'_+), every other
+    // phase k by its share du_k (zero unless mixture-constrained).
     for k in 0..nz {
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let extra = system.west[ce] * (correction[cw] - correction[ce]);
-            if extra != 0.0 {
-                vol_x[f] += extra;
-                let af = alpha_face_x[f] * mesh.area_x[f];
-                if af > 0.0 {
-                    u[f] += extra / af;
-                }
+            let g = system.west[ce];
+            if g == 0.0 {
+                continue;
+            }
+            let dpf = 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]) * (correction[cw] - correction[ce]);
+            response(
+                sys_x,
+                mode,
+                alpha_face_x,
+                s,
+                f,
+                mesh.volume_u[f],
+                mesh.dist_x[i],
+                &mut share,
+            );
+            for q in 0..n_p {
+                let du = share[q] * dpf;
+                u[q][f] += du;
+                vol_x[q][f] += alpha_face_x[q][f] * du * mesh.area_x[f];
             }
         }
     }
@@ -168,24 +240,37 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let extra = system.south[cn] * (correction[cs] - correction[cn]);
-            if extra != 0.0 {
-                vol_z[f] += extra;
-                let af = alpha_face_z[f] * mesh.area_z[i];
-                if af > 0.0 {
-                    w[f] += extra / af;
-                }
+            let g = system.south[cn];
+            if g == 0.0 {
+                continue;
+            }
+            let dpf = 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]) * (correction[cs] - correction[cn]);
+            response(
+                sys_z,
+                mode,
+                alpha_face_z,
+                s,
+                f,
+                mesh.volume_w[f],
+                mesh.dist_z[k],
+                &mut share,
+            );
+            for q in 0..n_p {
+                let du = share[q] * dpf;
+                w[q][f] += du;
+                vol_z[q][f] += alpha_face_z[q][f] * du * mesh.area_z[i];
             }
         }
     }
-    let limited_cells = limit_for_positivity(mesh, dt, alpha_old, vol_x, vol_z, system);
+    let limited_cells =
+        limit_for_positivity(mesh, dt, alpha_old, &mut vol_x[kp], &mut vol_z[kp], system);
     let mut max_change: f64 = 0.0;
     for k in 0..nz {
         for i in 0..nx {
             let c = mesh.cell(i, k);
-            let out = vol_x[mesh.xface(i + 1, k)] - vol_x[mesh.xface(i, k)]
-                + vol_z[mesh.zface(i, k + 1)]
-                - vol_z[mesh.zface(i, k)];
+            let out = vol_x[kp][mesh.xface(i + 1, k)] - vol_x[kp][mesh.xface(i, k)]
+                + vol_z[kp][mesh.zface(i, k + 1)]
+                - vol_z[kp][mesh.zface(i, k)];
             let new = alpha_old[c] - dt / mesh.volume[c] * out;
             max_change = max_change.max((new - alpha[c]).abs());
             alpha[c] = new;
