@@ -9,12 +9,21 @@
 //! the model's cell order; dimensions are the structural parameters
 //! `n_phases`, `nz`, `nx`.
 //!
+//! The mixture permittivity eps_m(a_p) (physics.md sec. 2) is chosen by the
+//! parameter `permittivity_model`: 0 the linear law `linear_slope a_p +
+//! linear_intercept` (default, with Tan et al.'s 4.2264 and 0.7976: the model
+//! the source used in all its simulations), 1 Bruggeman with `eps_particle`
+//! in `eps_gas` (eps_particle has no default: neither the source nor
+//! physics.md gives the particle permittivity, so it must be set), 2 a
+//! constant `eps_constant`. A scene sets them as unit parameters.
+//!
 //! The library is an rlib (so tests and the orchestrator's native backend can
 //! use [`ElectrostaticsUnit`] directly); the FMU's shared library is the
 //! `electrostatics_fmu` cdylib example (examples/electrostatics_fmu.rs), which
 //! holds the only `export_fmu!` call, so linking several FMU crates into one
 //! program never duplicates the fmi3 symbols.
 
+use electrostatics::permittivity::{LINEAR_FIT_INTERCEPT, LINEAR_FIT_SLOPE};
 use electrostatics::{ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel};
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{CoSimUnit, Dimension, ModelFacts, Scenario, StepReport, UnitError};
@@ -30,6 +39,18 @@ pub const DEFAULT_N_PHASES: u64 = 1;
 pub const DEFAULT_LX: f64 = 0.4;
 /// Default domain height [m].
 pub const DEFAULT_LZ: f64 = 0.4;
+
+/// `permittivity_model` code of the linear law eps_m = linear_slope a_p +
+/// linear_intercept (default: Tan et al.'s fit, the source's model, physics.md sec. 2).
+pub const PERMITTIVITY_LINEAR: u64 = 0;
+/// `permittivity_model` code of Bruggeman (eps_particle in eps_gas).
+pub const PERMITTIVITY_BRUGGEMAN: u64 = 1;
+/// `permittivity_model` code of a constant eps_m = eps_constant.
+pub const PERMITTIVITY_CONSTANT: u64 = 2;
+
+fn permittivity_code_reason(code: u64) -> String {
+    format!("{code} is not 0 (linear fit), 1 (Bruggeman) or 2 (constant)")
+}
 
 const MAX_CELLS_PER_SIDE: u64 = 4096;
 const MAX_PHASES: u64 = 16;
@@ -62,10 +83,20 @@ pub struct ElectrostaticsUnit {
     lx: f64,
     /// Domain height [m].
     lz: f64,
-    /// Particle relative permittivity (Bruggeman) [-].
+    /// Mixture permittivity model (physics.md sec. 2): 0 linear fit (default,
+    /// the source's), 1 Bruggeman, 2 constant.
+    permittivity_model: u64,
+    /// Slope of the linear law eps_m = slope a_p + intercept [-] (Tan et al. 2018: 4.2264).
+    linear_slope: f64,
+    /// Intercept of the linear law [-] (Tan et al. 2018: 0.7976).
+    linear_intercept: f64,
+    /// Particle relative permittivity (Bruggeman) [-]; 0 = not set: no
+    /// default, since neither the source nor physics.md gives one.
     eps_particle: f64,
-    /// Gas relative permittivity (Bruggeman) [-].
+    /// Gas relative permittivity (Bruggeman) [-] (air, 1.0006).
     eps_gas: f64,
+    /// eps_m of the constant model [-]; 0 = not set.
+    eps_constant: f64,
     /// Relative residual of the Poisson solve [-].
     rel_tol: f64,
     /// Skip tolerance on the relative input change [-] (0: never skip).
@@ -86,24 +117,18 @@ impl Default for ElectrostaticsUnit {
     fn default() -> Self {
         let cells = (DEFAULT_NX * DEFAULT_NZ * DEFAULT_N_PHASES) as usize;
         let config = ElectrostaticsConfig::default();
-        let (eps_particle, eps_gas) = match config.permittivity {
-            PermittivityModel::Bruggeman {
-                eps_particle,
-                eps_gas,
-            } => (eps_particle, eps_gas),
-            _ => (
-                materials::glass::RELATIVE_PERMITTIVITY,
-                materials::air::RELATIVE_PERMITTIVITY,
-            ),
-        };
         Self {
             nx: DEFAULT_NX,
             nz: DEFAULT_NZ,
             n_phases: DEFAULT_N_PHASES,
             lx: DEFAULT_LX,
             lz: DEFAULT_LZ,
-            eps_particle,
-            eps_gas,
+            permittivity_model: PERMITTIVITY_LINEAR,
+            linear_slope: LINEAR_FIT_SLOPE,
+            linear_intercept: LINEAR_FIT_INTERCEPT,
+            eps_particle: 0.0,
+            eps_gas: materials::air::RELATIVE_PERMITTIVITY,
+            eps_constant: 0.0,
             rel_tol: config.rel_tol,
             skip_tolerance: config.skip_tolerance,
             column: false,
@@ -193,16 +218,59 @@ impl ElectrostaticsUnit {
         self.resize_inputs();
         Ok(())
     }
-    fn config(&self) -> ElectrostaticsConfig {
-        ElectrostaticsConfig {
-            permittivity: PermittivityModel::Bruggeman {
-                eps_particle: self.eps_particle,
-                eps_gas: self.eps_gas,
+    /// The permittivity model the parameters select (physics.md sec. 2);
+    /// errors name the parameter at fault.
+    pub fn permittivity(&self) -> Result<PermittivityModel, UnitError> {
+        let model = match self.permittivity_model {
+            PERMITTIVITY_LINEAR => PermittivityModel::Linear {
+                slope: self.linear_slope,
+                intercept: self.linear_intercept,
             },
+            PERMITTIVITY_BRUGGEMAN => {
+                if self.eps_particle == 0.0 {
+                    return Err(invalid(
+                        "eps_particle",
+                        "permittivity_model = 1 (Bruggeman) needs the particle relative permittivity: it has no default (neither the source nor physics.md gives one)",
+                    ));
+                }
+                PermittivityModel::Bruggeman {
+                    eps_particle: self.eps_particle,
+                    eps_gas: self.eps_gas,
+                }
+            }
+            PERMITTIVITY_CONSTANT => {
+                if self.eps_constant == 0.0 {
+                    return Err(invalid(
+                        "eps_constant",
+                        "permittivity_model = 2 (constant) needs eps_constant > 0",
+                    ));
+                }
+                PermittivityModel::Constant(self.eps_constant)
+            }
+            other => {
+                return Err(invalid(
+                    "permittivity_model",
+                    permittivity_code_reason(other),
+                ))
+            }
+        };
+        model.validate().map_err(|e| {
+            let name = match self.permittivity_model {
+                PERMITTIVITY_LINEAR => "linear_slope, linear_intercept",
+                PERMITTIVITY_BRUGGEMAN => "eps_particle, eps_gas",
+                _ => "eps_constant",
+            };
+            invalid(name, e.to_string())
+        })?;
+        Ok(model)
+    }
+    fn config(&self) -> Result<ElectrostaticsConfig, UnitError> {
+        Ok(ElectrostaticsConfig {
+            permittivity: self.permittivity()?,
             rel_tol: self.rel_tol,
             skip_tolerance: self.skip_tolerance,
             ..ElectrostaticsConfig::default()
-        }
+        })
     }
     fn grid(&self) -> Result<Grid, UnitError> {
         let (geometry, boundaries) = if self.axisymmetric {
@@ -305,12 +373,38 @@ fmu_glue::variables! {
         u.lz = positive("lz", x)?;
         Ok(())
     });
-    EPS_PARTICLE = 12 => parameter("eps_particle", None, "Particle relative permittivity (Bruggeman mixture)", |u| Ok(u.eps_particle), |u, x| {
+    PERMITTIVITY_MODEL = 4 => uint64_parameter("permittivity_model", "Mixture permittivity eps_m(a_p) (physics.md sec. 2): 0 linear law linear_slope a_p + linear_intercept (default: the Tan et al. 2018 fit the source used), 1 Bruggeman (eps_particle, eps_gas), 2 constant (eps_constant)", |u| Ok(u.permittivity_model), |u, code| {
+        u.fixed()?;
+        if code > PERMITTIVITY_CONSTANT {
+            return Err(invalid("permittivity_model", permittivity_code_reason(code)));
+        }
+        u.permittivity_model = code;
+        Ok(())
+    });
+    LINEAR_SLOPE = 5 => parameter("linear_slope", None, "Slope of the linear permittivity law (permittivity_model 0; Tan et al. 2018: 4.2264)", |u| Ok(u.linear_slope), |u, x| {
+        u.fixed()?;
+        if !x.is_finite() {
+            return Err(invalid("linear_slope", format!("{x} must be finite")));
+        }
+        u.linear_slope = x;
+        Ok(())
+    });
+    LINEAR_INTERCEPT = 6 => parameter("linear_intercept", None, "Intercept of the linear permittivity law, eps_m at a_p = 0 (permittivity_model 0; Tan et al. 2018: 0.7976)", |u| Ok(u.linear_intercept), |u, x| {
+        u.fixed()?;
+        u.linear_intercept = positive("linear_intercept", x)?;
+        Ok(())
+    });
+    EPS_CONSTANT = 7 => parameter("eps_constant", None, "Mixture relative permittivity of the constant model (permittivity_model 2); 0 = not set", |u| Ok(u.eps_constant), |u, x| {
+        u.fixed()?;
+        u.eps_constant = positive("eps_constant", x)?;
+        Ok(())
+    });
+    EPS_PARTICLE = 12 => parameter("eps_particle", None, "Particle relative permittivity (Bruggeman, permittivity_model 1); 0 = not set: no default, neither the source nor physics.md gives one", |u| Ok(u.eps_particle), |u, x| {
         u.fixed()?;
         u.eps_particle = positive("eps_particle", x)?;
         Ok(())
     });
-    EPS_GAS = 13 => parameter("eps_gas", None, "Gas relative permittivity (Bruggeman mixture)", |u| Ok(u.eps_gas), |u, x| {
+    EPS_GAS = 13 => parameter("eps_gas", None, "Gas relative permittivity (Bruggeman, permittivity_model 1; air 1.0006)", |u| Ok(u.eps_gas), |u, x| {
         u.fixed()?;
         u.eps_gas = positive("eps_gas", x)?;
         Ok(())
@@ -372,7 +466,7 @@ impl CoSimUnit for ElectrostaticsUnit {
     fmu_glue::dispatch_variables!();
 
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
-        let model = ElectrostaticsModel::new(self.grid()?, self.config())
+        let model = ElectrostaticsModel::new(self.grid()?, self.config()?)
             .map_err(|e| invalid("configuration", e.to_string()))?;
         self.model = Some(model);
         Ok(())

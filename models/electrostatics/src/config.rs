@@ -22,11 +22,12 @@ pub struct ElectrostaticsConfig {
 }
 
 impl Default for ElectrostaticsConfig {
-    /// Bruggeman glass-in-air permittivity, geometric multigrid backend,
-    /// relative tolerance 1e-10, no skipping.
+    /// The linear fit of Tan et al. (the source's permittivity model,
+    /// physics.md sec. 2), geometric multigrid backend, relative tolerance
+    /// 1e-10, no skipping.
     fn default() -> Self {
         Self {
-            permittivity: PermittivityModel::bruggeman_glass_in_air(),
+            permittivity: PermittivityModel::LinearFit,
             backend: Backend::Multigrid,
             rel_tol: 1e-10,
             max_iterations: 20_000,

@@ -10,7 +10,9 @@ pub const LINEAR_FIT_SLOPE: f64 = 4.2264;
 pub const LINEAR_FIT_INTERCEPT: f64 = 0.7976;
 /// Relative permittivity of air at ambient conditions [-].
 pub use materials::air::RELATIVE_PERMITTIVITY as AIR_PERMITTIVITY;
-/// Relative permittivity of soda-lime glass beads [-] (typical value, ~6).
+/// An assumed relative permittivity of soda-lime glass beads [-] (6). Neither
+/// the source nor physics.md gives one: it only serves
+/// [`PermittivityModel::bruggeman_glass_in_air`]; no unit defaults to it.
 pub use materials::glass::RELATIVE_PERMITTIVITY as GLASS_PERMITTIVITY;
 
 /// How the mixture relative permittivity eps_m [-] follows from the total
@@ -18,12 +20,23 @@ pub use materials::glass::RELATIVE_PERMITTIVITY as GLASS_PERMITTIVITY;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum PermittivityModel {
     /// Linear fit for glass beads (Tan et al. 2018):
-    /// `eps_m = 4.2264 a_p + 0.7976`.
+    /// `eps_m = 4.2264 a_p + 0.7976` (physics.md sec. 2), the model the source
+    /// used in all its simulations.
     ///
     /// **Valid only in the dense range** (a bed, a_p of roughly 0.3 to 0.64): it
     /// gives 0.80 < 1 in pure gas, which is unphysical, so do not trust it in a
     /// freeboard or a bubble.
     LinearFit,
+    /// A linear law `eps_m = slope a_p + intercept` [-] with other constants
+    /// than Tan et al.'s (e.g. a fit to another powder); positive at a_p = 0
+    /// and a_p = 1, so positive on [0, 1]. With Tan's constants it is
+    /// [`PermittivityModel::LinearFit`] bit for bit.
+    Linear {
+        /// d eps_m / d a_p [-].
+        slope: f64,
+        /// eps_m at a_p = 0 [-].
+        intercept: f64,
+    },
     /// Bruggeman effective medium (see [`crate::bruggeman`]), solved per cell:
     /// one root between `eps_gas` and `eps_particle`, monotone in a_p.
     Bruggeman {
@@ -37,7 +50,8 @@ pub enum PermittivityModel {
 }
 
 impl PermittivityModel {
-    /// Bruggeman for glass beads in air.
+    /// Bruggeman for glass beads in air, with the *assumed* glass permittivity
+    /// [`GLASS_PERMITTIVITY`] = 6 (not from the source or physics.md; see there).
     pub fn bruggeman_glass_in_air() -> Self {
         Self::Bruggeman {
             eps_particle: GLASS_PERMITTIVITY,
@@ -49,6 +63,16 @@ impl PermittivityModel {
     pub fn validate(&self) -> Result<(), ElectrostaticsError> {
         match *self {
             PermittivityModel::LinearFit => Ok(()),
+            PermittivityModel::Linear { slope, intercept } => {
+                let ends = [intercept, slope + intercept];
+                if slope.is_finite() && intercept.is_finite() && ends.iter().all(|e| *e > 0.0) {
+                    Ok(())
+                } else {
+                    Err(ElectrostaticsError::InvalidPermittivity(format!(
+                        "linear permittivity slope {slope} and intercept {intercept} must be finite with eps_m > 0 at a_p = 0 and 1"
+                    )))
+                }
+            }
             PermittivityModel::Bruggeman {
                 eps_particle,
                 eps_gas,
@@ -98,6 +122,7 @@ impl PermittivityModel {
     fn eval_unchecked(&self, alpha_p: f64) -> f64 {
         match *self {
             PermittivityModel::LinearFit => LINEAR_FIT_SLOPE * alpha_p + LINEAR_FIT_INTERCEPT,
+            PermittivityModel::Linear { slope, intercept } => slope * alpha_p + intercept,
             PermittivityModel::Bruggeman {
                 eps_particle,
                 eps_gas,
@@ -134,6 +159,36 @@ mod tests {
         assert!(f[1] > 1.0 && f[1] < 6.0);
         // Below the volume average (Bruggeman lies under the parallel bound).
         assert!(f[1] < 0.4164 * 6.0 + (1.0 - 0.4164));
+    }
+
+    #[test]
+    fn linear_with_tan_constants_is_the_linear_fit() {
+        let tan = PermittivityModel::Linear {
+            slope: LINEAR_FIT_SLOPE,
+            intercept: LINEAR_FIT_INTERCEPT,
+        };
+        let a: Vec<f64> = (0..=20).map(|j| j as f64 / 20.0).collect();
+        assert_eq!(
+            tan.mixture_permittivity_field(&a).unwrap(),
+            PermittivityModel::LinearFit
+                .mixture_permittivity_field(&a)
+                .unwrap()
+        );
+        let other = PermittivityModel::Linear {
+            slope: 2.0,
+            intercept: 1.0,
+        };
+        assert_eq!(other.mixture_permittivity(0.25).unwrap(), 1.5);
+        for (slope, intercept) in [
+            (1.0, 0.0),
+            (-2.0, 1.5),
+            (f64::NAN, 1.0),
+            (1.0, f64::INFINITY),
+        ] {
+            assert!(PermittivityModel::Linear { slope, intercept }
+                .validate()
+                .is_err());
+        }
     }
 
     #[test]
