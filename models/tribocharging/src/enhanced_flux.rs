@@ -53,8 +53,12 @@ pub fn enhanced_flux(k: f64, q: f64, q_eq: f64, q_wall: f64) -> Result<f64> {
     Ok(k * q_eq * (1.0 - (q / q_eq).max(q / q_wall)))
 }
 
-/// Eq. 5.15: J = k (q_eq/q_wall)(q_wall - q) (physics.md 3.6); errors when
-/// |q_eq| < |q_wall|, where the reduction of 5.14 does not hold.
+/// Eq. 5.15: J = k (q_eq/q_wall)(q_wall - q) (physics.md 3.6), the reduction
+/// of 5.14 for a charge q of the sign of q_eq and q_wall (or zero) with
+/// |q_eq| >= |q_wall|. Errors where the reduction does not hold: when
+/// |q_eq| < |q_wall|, and when q is non-zero and of the opposite sign (there
+/// 5.14 is the plain flux; use [`enhanced_flux`]), instead of returning a branch
+/// silently.
 pub fn reduced_flux(k: f64, q: f64, q_eq: f64, q_wall: f64) -> Result<f64> {
     let k = non_negative("charging_velocity", k)?;
     let q = finite("q", q)?;
@@ -62,6 +66,11 @@ pub fn reduced_flux(k: f64, q: f64, q_eq: f64, q_wall: f64) -> Result<f64> {
     if q_eq.abs() < q_wall.abs() {
         return Err(TribochargingError::OutOfValidity(format!(
             "eq. 5.15 needs |q_eq| >= |q_wall|, got q_eq = {q_eq:e}, q_wall = {q_wall:e}"
+        )));
+    }
+    if q != 0.0 && q.signum() != q_eq.signum() {
+        return Err(TribochargingError::OutOfValidity(format!(
+            "eq. 5.15 needs the charge q of the sign of q_eq (or zero), got q = {q:e}, q_eq = {q_eq:e}: for opposite signs use eq. 5.14"
         )));
     }
     Ok(k * (q_eq / q_wall) * (q_wall - q))
@@ -110,16 +119,39 @@ mod tests {
         let j = enhanced_flux(k, 0.5, q_eq, q_wall).unwrap();
         assert!((j - plain_flux(k, 0.5, q_eq).unwrap()).abs() < 1e-15);
         // Mirror: J(-q; -q_eq, -q_wall) = -J(q; q_eq, q_wall).
-        for q in [0.3, -0.05, -0.7, -2.0] {
+        for q in [0.3, 0.0, -0.05, -0.7, -2.0] {
             for law in [
                 WallFluxLaw::Plain,
                 WallFluxLaw::Enhanced5_14,
                 WallFluxLaw::Reduced5_15,
             ] {
+                if law == WallFluxLaw::Reduced5_15 && q > 0.0 {
+                    continue; // refused: see below
+                }
                 let a = wall_flux(law, k, q, q_eq, q_wall).unwrap();
                 let b = wall_flux(law, k, -q, -q_eq, -q_wall).unwrap();
                 assert!((a + b).abs() < 1e-15);
             }
+        }
+    }
+
+    #[test]
+    fn reduced_flux_refuses_a_charge_of_the_opposite_sign() {
+        // 5.15 is 5.14's branch for q of the sign of q_eq; q = 0 is allowed (both agree).
+        let (k, q_eq, q_wall) = (2.0, -1.0, -0.1);
+        let (r0, e0) = (
+            reduced_flux(k, 0.0, q_eq, q_wall).unwrap(),
+            enhanced_flux(k, 0.0, q_eq, q_wall).unwrap(),
+        );
+        assert!((r0 - e0).abs() < 1e-15, "{r0} vs {e0}");
+        assert!((reduced_flux(k, -0.0, q_eq, q_wall).unwrap() - k * q_eq).abs() < 1e-15);
+        for (q, q_eq, q_wall) in [(0.3, -1.0, -0.1), (-1e-30, 1.0, 0.1)] {
+            let e = reduced_flux(k, q, q_eq, q_wall).unwrap_err().to_string();
+            assert!(e.contains("5.15") && e.contains("sign"), "{e}");
+            assert!(wall_flux(WallFluxLaw::Reduced5_15, k, q, q_eq, q_wall).is_err());
+            // 5.14 is defined there: the plain flux.
+            let j = enhanced_flux(k, q, q_eq, q_wall).unwrap();
+            assert_eq!(j, plain_flux(k, q, q_eq).unwrap());
         }
     }
 

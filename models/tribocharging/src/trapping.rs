@@ -165,11 +165,26 @@ impl TrappingBed {
             / self.particle.diameter)
     }
 
+    /// Refuses a charge `q` (named `name`, in `unit`) strictly of the opposite
+    /// sign to a non-zero q*_eq: the trapping law relates charges of the sign of
+    /// the equilibrium charge (physics.md 3.6); zero is allowed.
+    fn check_sign(&self, name: &str, q: f64, unit: &str) -> Result<()> {
+        let q_eq = self.equilibrium_particle_charge;
+        if q != 0.0 && q_eq != 0.0 && q.signum() != q_eq.signum() {
+            return Err(TribochargingError::OutOfValidity(format!(
+                "trapping law: {name} = {q:e} {unit} and the equilibrium particle charge q*_eq = {q_eq:e} C have opposite signs (a wall layer charges with the sign of q*_eq; zero is allowed)"
+            )));
+        }
+        Ok(())
+    }
+
     /// The wall-layer particle charge for dropped charge density `q_drop`
-    /// [C/m^3] (physics.md 3.6, eq. 5.10), with the validity fallback.
+    /// [C/m^3] (physics.md 3.6, eq. 5.10), with the validity fallback. A
+    /// `q_drop` strictly of the opposite sign to q*_eq is an error (zero is allowed).
     pub fn wall_layer_charge(&self, q_drop: f64) -> Result<WallLayerCharges> {
         let k = self.trapping_product()?;
         let q_drop = finite("q_drop", q_drop)?;
+        self.check_sign("q_drop", q_drop, "C/m^3")?;
         let q_star_drop = q_drop * self.particle.volume();
         let q_eq = self.equilibrium_particle_charge.abs();
         // |q*_wall| = K / |q_drop| <= |q*_eq|  <=>  K <= |q*_eq| |q_drop| (no division by 0).
@@ -193,10 +208,12 @@ impl TrappingBed {
     /// The inverse: the dropped charge density for wall-layer particle charge
     /// `q_wall` [C] (physics.md 3.6). Uses the trapping branch
     /// q_drop = C_trap K / q*_wall when |q*_eq| >= |q*_wall|; otherwise no wall
-    /// layer can carry q*_wall and the fallback q*_drop = q*_wall applies.
+    /// layer can carry q*_wall and the fallback q*_drop = q*_wall applies. A
+    /// `q_wall` of the opposite sign to q*_eq is an error.
     pub fn dropped_charge_density(&self, q_wall: f64) -> Result<WallLayerCharges> {
         let k = self.trapping_product()?;
         let q_wall = nonzero("q_wall", q_wall)?;
+        self.check_sign("q_wall", q_wall, "C")?;
         let v = self.particle.volume();
         if q_wall.abs() <= self.equilibrium_particle_charge.abs() && k > 0.0 {
             let q_drop = k / q_wall;
@@ -311,6 +328,11 @@ mod tests {
             let q_min = k / b.equilibrium_particle_charge.abs(); // smallest trapped |q_drop|
             for factor in [1.0, 1.5, 10.0, 1e3] {
                 for sign in [-1.0, 1.0] {
+                    // The mirror bed (positive q*_eq) for positive charges.
+                    let b = TrappingBed {
+                        equilibrium_particle_charge: -sign * b.equilibrium_particle_charge,
+                        ..b
+                    };
                     let q_drop = sign * factor * q_min;
                     let fwd = b.wall_layer_charge(q_drop).unwrap();
                     assert_eq!(fwd.regime, WallLayerRegime::Trapped);
@@ -400,6 +422,29 @@ mod tests {
             .unwrap();
         assert_eq!(over.regime, WallLayerRegime::NoWallLayer);
         assert!(b.dropped_charge_density(0.0).is_err());
+    }
+
+    #[test]
+    fn opposite_signs_to_the_equilibrium_charge_are_refused() {
+        let b = mgb_bed(WallFieldEstimate::Slab);
+        assert!(b.equilibrium_particle_charge < 0.0);
+        let q_min = b.trapping_product().unwrap() / b.equilibrium_particle_charge.abs();
+        // Positive bed charge, negative q*_eq: an error naming both, for either branch.
+        for q_drop in [1e-9, 10.0 * q_min] {
+            let e = b.wall_layer_charge(q_drop).unwrap_err().to_string();
+            assert!(e.contains("q_drop") && e.contains("q*_eq"), "{e}");
+        }
+        let e = b.dropped_charge_density(1e-15).unwrap_err().to_string();
+        assert!(e.contains("q_wall") && e.contains("opposite"), "{e}");
+        // Zero is allowed: zero bed charge, no layer; and a zero q*_eq refuses nothing.
+        assert_eq!(b.wall_layer_charge(0.0).unwrap().wall_particle_charge, 0.0);
+        assert_eq!(b.wall_layer_charge(-0.0).unwrap().wall_particle_charge, 0.0);
+        let zero_eq = TrappingBed {
+            equilibrium_particle_charge: 0.0,
+            ..b
+        };
+        let w = zero_eq.wall_layer_charge(1e-9).unwrap();
+        assert_eq!(w.regime, WallLayerRegime::NoWallLayer);
     }
 
     #[test]
