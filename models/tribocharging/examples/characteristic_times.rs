@@ -4,6 +4,7 @@
 //!
 //! `cargo run -p tribocharging --example characteristic_times --release`
 
+use tribocharging::contact::HertzBracket;
 use tribocharging::times::CharacteristicTimeInputs;
 use tribocharging::wall_flux::{corrected_coefficient, source_y_bc};
 
@@ -11,13 +12,19 @@ fn main() -> Result<(), tribocharging::TribochargingError> {
     println!("Wall-flux coefficients (physics.md 3.3)");
     println!(
         "  corrected C_bc            = {:.6}",
-        corrected_coefficient()
+        corrected_coefficient(HertzBracket::Hertz16)
     );
-    println!("  source Y_bc               = {:.6}", source_y_bc());
-    println!("  source C_bc = Y_bc / 2    = {:.6}", 0.5 * source_y_bc());
+    println!(
+        "  source Y_bc               = {:.6}",
+        source_y_bc(HertzBracket::Hertz16)
+    );
+    println!(
+        "  source C_bc = Y_bc / 2    = {:.6}",
+        0.5 * source_y_bc(HertzBracket::Hertz16)
+    );
     println!(
         "  ratio corrected / source  = {:.4} (2^(12/5) = {:.4})",
-        corrected_coefficient() / (0.5 * source_y_bc()),
+        corrected_coefficient(HertzBracket::Hertz16) / (0.5 * source_y_bc(HertzBracket::Hertz16)),
         2f64.powf(2.4)
     );
 

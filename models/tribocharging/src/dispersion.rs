@@ -2,7 +2,7 @@
 //! charge transport equation of physics.md 3.5.
 //!
 //! ```text
-//!   beta  = eps0 pi d_p (15 m_p / (16 Y sqrt(d_p/2)))^(2/5),   gamma = pi eps0 d_p^2
+//!   beta  = eps0 pi d_p (15 m_p / (C Y sqrt(d_p/2)))^(2/5),   gamma = pi eps0 d_p^2,   C = 16 (or 32)
 //!   D_coll   = d_p^4 (beta/gamma) g0 n_p Theta^(9/10) Y11
 //!   D_kin    = (Theta [+ second term, see KineticNumerator]) / ((1/3)(1+e)/tau_c + 1/tau_F + (2/5)(3-e)/tau_xi)
 //!   eta_coll = (3/2) d_p^3 (beta/gamma) g0 n_p Theta^(2/5) Y22
@@ -14,8 +14,11 @@
 //! evaluate `Y` as the same effective modulus Y* the contact law uses (for the
 //! physics.md 3.4 parameter set Y* = Y/(2(1-nu^2))). Using Y = 46.2 GPa instead
 //! changes beta/gamma by (Y*/Y)^(2/5) ~ 0.78 and with it only the negligible
-//! terms D_coll, eta_coll and 1/tau_xi.
+//! terms D_coll, eta_coll and 1/tau_xi. For the same reason beta holds the
+//! constant C of the A_max bracket (16 in physics.md 3.4; Kolehmainen's 32,
+//! physics.md 3.1, multiplies beta by 2^(-2/5), like A_max, C_bc and k).
 
+use crate::contact::HertzBracket;
 use crate::error::{Result, TribochargingError};
 use crate::gamma::gamma;
 use crate::kinetic_theory::{collision_frequency, radial_distribution};
@@ -79,6 +82,8 @@ pub struct DispersionInputs {
     pub particle: Particle,
     /// Modulus used in beta [Pa] (the contact's Y*, see the module docs).
     pub effective_modulus: f64,
+    /// The A_max bracket constant in beta (physics.md 3.1; the contact's).
+    pub bracket: HertzBracket,
     /// Solid volume fraction a_p [-], in [0, alpha_max).
     pub alpha_p: f64,
     /// Maximum packing a_max [-] (physics.md 1.3: 0.64).
@@ -151,8 +156,9 @@ pub fn montilla_dispersion(
     }
     let d = p.diameter;
     let n_p = 6.0 * inputs.alpha_p / (PI * d.powi(3));
-    // beta/gamma = (1/d_p) (15 m_p / (16 Y sqrt(d_p/2)))^(2/5).
-    let beta_over_gamma = (15.0 * p.mass() / (16.0 * y * (0.5 * d).sqrt())).powf(0.4) / d;
+    // beta/gamma = (1/d_p) (15 m_p / (C Y sqrt(d_p/2)))^(2/5) (physics.md 3.4, C of 3.1).
+    let beta_over_gamma =
+        (15.0 * p.mass() / (inputs.bracket.value() * y * (0.5 * d).sqrt())).powf(0.4) / d;
     let theta_9_10 = theta.powf(0.9);
     let inv_tau_c = collision_frequency(inputs.alpha_p, g0, d, theta)?;
     let inv_tau_xi = constants.y31 * d * d * beta_over_gamma * n_p * g0 * theta_9_10;
@@ -212,6 +218,7 @@ mod tests {
         DispersionInputs {
             particle: p,
             effective_modulus: 46.2e9 / (2.0 * (1.0 - 0.245f64.powi(2))),
+            bracket: HertzBracket::Hertz16,
             alpha_p,
             alpha_max: 0.64,
             granular_temperature: theta,

@@ -6,7 +6,12 @@
 //!   1/tau_Q,wall = a_p (S_wall/V_bed) (Y_bc/2) (rho_p/Y*)^(2/5) Theta^(9/10)   (source)
 //!   1/tau_D      = (D_coll + (1 + eta_coll) D_kin) / L^2
 //! ```
+//!
+//! k holds the constant of the A_max bracket (physics.md 3.1): Kolehmainen's
+//! 32 instead of 16 multiplies k by 2^(-2/5), so tau_Q,wall by 2^(2/5) (and
+//! beta of the dispersion by 2^(-2/5)).
 
+use crate::contact::HertzBracket;
 use crate::dispersion::{
     montilla_dispersion, DispersionCoefficients, DispersionInputs, KineticNumerator,
     MontillaConstants,
@@ -35,9 +40,11 @@ pub fn side_wall_surface_to_volume(column_diameter: f64) -> Result<f64> {
 /// Wall charging time tau_Q,wall [s] (physics.md 3.4) for wall area per bed
 /// volume `surface_to_volume` [1/m], solid fraction `alpha_p` (used by the
 /// source form only), density [kg/m^3], effective modulus Y* [Pa] and Theta
-/// [m^2/s^2]. Infinite at Theta = 0.
+/// [m^2/s^2], with k from the A_max bracket `bracket` (physics.md 3.1).
+/// Infinite at Theta = 0.
 pub fn wall_charging_time(
     form: ChargingTimeForm,
+    bracket: HertzBracket,
     surface_to_volume: f64,
     alpha_p: f64,
     particle_density: f64,
@@ -50,6 +57,7 @@ pub fn wall_charging_time(
         ChargingTimeForm::Corrected => {
             s_v * charging_velocity(
                 ChargingVelocityCoefficient::Corrected,
+                bracket,
                 particle_density,
                 effective_modulus,
                 granular_temperature,
@@ -59,6 +67,7 @@ pub fn wall_charging_time(
             a * s_v
                 * charging_velocity(
                     ChargingVelocityCoefficient::Source,
+                    bracket,
                     particle_density,
                     effective_modulus,
                     granular_temperature,
@@ -83,6 +92,8 @@ pub struct CharacteristicTimeInputs {
     pub particle: Particle,
     /// Effective particle-wall modulus Y* [Pa] (also used in the dispersion's beta).
     pub effective_modulus: f64,
+    /// The A_max bracket constant (physics.md 3.1), in k and in the dispersion's beta.
+    pub bracket: HertzBracket,
     /// Column diameter D [m] (S_wall/V_bed = 4/D).
     pub column_diameter: f64,
     /// Dispersion length L [m].
@@ -126,6 +137,7 @@ impl CharacteristicTimeInputs {
                 poisson_ratio: nu,
             },
             effective_modulus: y / (2.0 * (1.0 - nu * nu)),
+            bracket: HertzBracket::Hertz16,
             column_diameter: 0.1,
             length: 0.05,
             restitution: DEFAULT_RESTITUTION,
@@ -140,6 +152,12 @@ impl CharacteristicTimeInputs {
         }
     }
 
+    /// The same inputs with another A_max bracket constant (physics.md 3.1).
+    pub fn with_bracket(mut self, bracket: HertzBracket) -> Self {
+        self.bracket = bracket;
+        self
+    }
+
     /// The same inputs at another granular temperature [m^2/s^2].
     pub fn at_granular_temperature(mut self, granular_temperature: f64) -> Self {
         self.granular_temperature = granular_temperature;
@@ -152,6 +170,7 @@ impl CharacteristicTimeInputs {
         let tau_q = |form| {
             wall_charging_time(
                 form,
+                self.bracket,
                 s_v,
                 self.alpha_p_charging,
                 self.particle.density,
@@ -170,6 +189,7 @@ impl CharacteristicTimeInputs {
             &DispersionInputs {
                 particle: self.particle,
                 effective_modulus: self.effective_modulus,
+                bracket: self.bracket,
                 alpha_p: self.alpha_p_dispersion,
                 alpha_max: self.alpha_max,
                 granular_temperature: self.granular_temperature,
@@ -219,11 +239,17 @@ mod tests {
         // Ratio source/corrected = 2^(12/5) / a_p.
         let r = a.wall_charging_source / a.wall_charging_corrected;
         assert!((r - 2f64.powf(2.4) / 0.4).abs() < 1e-10);
-        assert!(
-            wall_charging_time(ChargingTimeForm::Corrected, 40.0, 0.4, 2476.0, 2e10, 0.0)
-                .unwrap()
-                .is_infinite()
-        );
+        assert!(wall_charging_time(
+            ChargingTimeForm::Corrected,
+            HertzBracket::Hertz16,
+            40.0,
+            0.4,
+            2476.0,
+            2e10,
+            0.0
+        )
+        .unwrap()
+        .is_infinite());
         assert!(dispersion_time(-1.0, 0.05).is_err());
         assert!(side_wall_surface_to_volume(0.0).is_err());
         assert!((side_wall_surface_to_volume(0.1).unwrap() - 40.0).abs() < 1e-12);

@@ -5,8 +5,8 @@
 //! ```
 //!
 //! with n_p m_p = a_p rho_p =: M [kg/m^3], the wall flux of physics.md 3.3 (or
-//! eq. 5.15 of 3.6) on wall faces and zero flux at inlet, outlet (except the
-//! solids that leave), axis and symmetry sides.
+//! eq. 5.14 or 5.15 of 3.6) on wall faces and zero flux at inlet, outlet (except
+//! the solids that leave), axis and symmetry sides.
 //!
 //! Discretisation (finite volume, cell-centred, backward Euler; the dispersion
 //! and wall-flux coefficients are stiff):
@@ -25,7 +25,15 @@
 //!   chi_face = (D/dn chi_P + k chi_target)/(D/dn + k) eliminated implicitly; never an
 //!   explicit extrapolation), or k_t = k when the flux is imposed directly.
 //!   Plain: k from Theta of the wall cell, target chi_eq; eq. 5.15: rate
-//!   k chi_eq/chi_wall, target chi_wall.
+//!   k chi_eq/chi_wall, target chi_wall. Eq. 5.14,
+//!   J = k chi_eq [1 - max(chi/chi_eq, chi/chi_wall)], is the larger of those two
+//!   linear laws (they meet at chi = 0): the 5.15 branch where the wall charge
+//!   chi (the face value, or chi_P for the direct flux) has the sign of chi_eq
+//!   and |chi_wall| <= |chi_eq|, the plain branch otherwise. The face value has
+//!   the sign of chi_eq exactly when (D/dn chi'_P + k chi_eq) does (chi'_P for
+//!   the direct flux), so the branch of each wall face is chosen from chi'_P and
+//!   the step is re-solved until no branch changes (policy iteration on a
+//!   convex piecewise-linear law: finite, usually none or one re-solve).
 //! - R_P = (M' - M) V/dt + sum_f F_f A_f is the discrete solid continuity residual.
 //!   [`AdvectionForm::Conservative`] omits the bracketed term: the charge
 //!   integral sum M chi V then changes by exactly the wall inflow minus the
@@ -38,6 +46,7 @@
 //!
 //! The nonsymmetric system is solved with faer's sparse LU.
 
+use crate::contact::HertzBracket;
 use crate::enhanced_flux::WallFluxLaw;
 use crate::error::{Result, TribochargingError};
 use crate::validate::{finite, non_negative, nonzero, positive};
@@ -68,18 +77,20 @@ pub enum AdvectionForm {
 /// The wall charge flux law on wall faces.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallChargeBoundary {
-    /// [`WallFluxLaw::Plain`] or [`WallFluxLaw::Reduced5_15`] (5.14 is nonlinear:
-    /// not offered here).
+    /// [`WallFluxLaw::Plain`] (3.3), [`WallFluxLaw::Enhanced5_14`] or
+    /// [`WallFluxLaw::Reduced5_15`] (3.6).
     pub law: WallFluxLaw,
     /// Coefficient of the charging velocity k.
     pub coefficient: ChargingVelocityCoefficient,
+    /// The A_max bracket constant in k (physics.md 3.1; 32 gives 2^(-2/5) k).
+    pub bracket: HertzBracket,
     /// Particle density rho_p [kg/m^3].
     pub particle_density: f64,
     /// Effective particle-wall modulus Y* [Pa].
     pub effective_modulus: f64,
     /// Equilibrium charge per mass chi_eq [C/kg].
     pub chi_eq: f64,
-    /// Wall-layer charge per mass chi_wall of eq. 5.15 [C/kg] (unused by Plain).
+    /// Wall-layer charge per mass chi_wall of eq. 5.14 / 5.15 [C/kg] (unused by Plain).
     pub chi_wall: f64,
 }
 
@@ -104,25 +115,60 @@ impl WallChargeBoundary {
                 }
                 Ok(())
             }
-            WallFluxLaw::Enhanced5_14 => Err(TribochargingError::OutOfValidity(
-                "the transport equation takes the plain wall flux or eq. 5.15 (linear); 5.14 is for the 0-D model".into(),
-            )),
+            WallFluxLaw::Enhanced5_14 => {
+                nonzero("chi_eq", self.chi_eq)?;
+                nonzero("chi_wall", self.chi_wall)?;
+                if self.chi_eq.signum() != self.chi_wall.signum() {
+                    return Err(TribochargingError::OutOfValidity(format!(
+                        "eq. 5.14 needs chi_eq and chi_wall of one sign, got {:e}, {:e}",
+                        self.chi_eq, self.chi_wall
+                    )));
+                }
+                Ok(())
+            }
         }
     }
 
-    /// (rate velocity [m/s], target charge [C/kg]) on a wall face whose cell has
-    /// granular temperature `theta` [m^2/s^2].
-    fn rate_and_target(&self, theta: f64) -> Result<(f64, f64)> {
-        let k = charging_velocity(
+    /// The charging velocity k [m/s] on a wall face whose cell has granular
+    /// temperature `theta` [m^2/s^2] (physics.md 3.3).
+    fn charging_velocity(&self, theta: f64) -> Result<f64> {
+        charging_velocity(
             self.coefficient,
+            self.bracket,
             self.particle_density,
             self.effective_modulus,
             theta,
-        )?;
-        Ok(match self.law {
-            WallFluxLaw::Reduced5_15 => (k * self.chi_eq / self.chi_wall, self.chi_wall),
-            _ => (k, self.chi_eq),
-        })
+        )
+    }
+
+    /// Whether a wall face takes the inhibited (5.15) branch: always for 5.15,
+    /// never for the plain flux; for 5.14 when |chi_wall| <= |chi_eq| and the
+    /// wall charge has the sign of chi_eq, i.e. (h chi_P + k chi_eq) for the
+    /// Robin face value with h = D/dn [m/s], chi_P for the direct flux (`h` None).
+    fn inhibited(&self, h: Option<f64>, k: f64, chi_p: f64) -> bool {
+        match self.law {
+            WallFluxLaw::Plain => false,
+            WallFluxLaw::Reduced5_15 => true,
+            WallFluxLaw::Enhanced5_14 => {
+                let wall_charge_sign = match h {
+                    Some(h) => h * chi_p + k * self.chi_eq,
+                    None => chi_p,
+                };
+                self.chi_wall.abs() <= self.chi_eq.abs()
+                    && wall_charge_sign * self.chi_eq.signum() > 0.0
+            }
+        }
+    }
+
+    /// (rate velocity [m/s], target charge [C/kg]) of a wall face with
+    /// charging velocity `k` [m/s]: (k chi_eq/chi_wall, chi_wall) on the
+    /// inhibited branch (5.15), (k, chi_eq) on the plain one (3.3).
+    fn rate_and_target(&self, k: f64, inhibited: bool) -> (f64, f64) {
+        if inhibited {
+            (k * self.chi_eq / self.chi_wall, self.chi_wall)
+        } else {
+            (k, self.chi_eq)
+        }
     }
 }
 
@@ -196,6 +242,26 @@ impl TransportStepReport {
             - self.charge_before
             - (self.wall_charge_in - self.outlet_charge_out + self.continuity_source)
     }
+}
+
+/// Re-solves of one step allowed while the 5.14 branches settle.
+const MAX_BRANCH_ITERATIONS: usize = 100;
+
+/// The assembled system of one step and what the report needs.
+struct Assembly {
+    sys: FivePointSystem,
+    /// Per cell: sum of wall conductances G_w [kg/s] and of G_w chi_target [C/s].
+    wall_g: Vec<f64>,
+    wall_gt: Vec<f64>,
+    /// Per cell: outlet outflow coefficient [kg/s].
+    outlet: Vec<f64>,
+    /// Per cell: the discrete solid continuity residual R_P [kg/s].
+    residual_r: Vec<f64>,
+    /// Per wall face in assembly order: (cell, h = D/dn [m/s] or None for the
+    /// direct flux, k [m/s]).
+    wall_faces: Vec<(usize, Option<f64>, f64)>,
+    /// The branch each wall face used (see [`WallChargeBoundary::inhibited`]).
+    inhibited: Vec<bool>,
 }
 
 /// The implicit charge transport operator on one grid.
@@ -307,6 +373,85 @@ impl ChargeTransport {
     ) -> Result<TransportStepReport> {
         let dt = positive("dt", dt)?;
         self.check_inputs(chi, inputs)?;
+        let cfg = self.config;
+        // Branches of 5.14 first from the old charge, then from the solution
+        // until they settle (plain and 5.15: one solve).
+        let mut a = self.assemble(chi, inputs, dt, None)?;
+        let mut resolves = 0;
+        let (x, rel) = loop {
+            let (x, rel) = self
+                .lu
+                .solve(&a.sys)
+                .map_err(|e| TribochargingError::LinearSolve(e.to_string()))?;
+            if rel.is_nan() || rel > cfg.max_relative_residual {
+                return Err(TribochargingError::LinearSolve(format!(
+                    "charge transport: relative residual {rel:e} above {:e}",
+                    cfg.max_relative_residual
+                )));
+            }
+            let next: Vec<bool> = a
+                .wall_faces
+                .iter()
+                .map(|&(p, h, k)| cfg.wall.inhibited(h, k, x[p]))
+                .collect();
+            if next == a.inhibited {
+                break (x, rel);
+            }
+            resolves += 1;
+            if resolves > MAX_BRANCH_ITERATIONS {
+                return Err(TribochargingError::LinearSolve(format!(
+                    "charge transport: the eq. 5.14 wall-flux branches did not settle in {MAX_BRANCH_ITERATIONS} re-solves"
+                )));
+            }
+            a = self.assemble(chi, inputs, dt, Some(&next))?;
+        };
+        let g = &self.grid;
+        let (nx, nz) = (g.nx(), g.nz());
+        let floor = cfg.min_mass_concentration;
+        let m_old = |i, k| inputs.mass_concentration_old.at(i, k).max(floor);
+        let m_new = |i, k| inputs.mass_concentration_new.at(i, k).max(floor);
+        let Assembly {
+            wall_g,
+            wall_gt,
+            outlet,
+            residual_r,
+            ..
+        } = a;
+        let mut report = TransportStepReport {
+            charge_before: 0.0,
+            charge_after: 0.0,
+            wall_charge_in: 0.0,
+            outlet_charge_out: 0.0,
+            continuity_source: 0.0,
+            relative_residual: rel,
+        };
+        for k in 0..nz {
+            for i in 0..nx {
+                let p = g.idx(i, k);
+                let vol = g.cell_volume(i, k);
+                report.charge_before += m_old(i, k) * chi.at(i, k) * vol;
+                report.charge_after += m_new(i, k) * x[p] * vol;
+                report.wall_charge_in += dt * (wall_gt[p] - wall_g[p] * x[p]);
+                report.outlet_charge_out += dt * outlet[p] * x[p];
+                if cfg.advection_form == AdvectionForm::ContinuityCorrected {
+                    report.continuity_source += dt * residual_r[p] * x[p];
+                }
+            }
+        }
+        chi.as_mut_slice().copy_from_slice(&x);
+        Ok(report)
+    }
+
+    /// Assembles the backward-Euler system of one step; `branches` gives the
+    /// 5.14 branch of each wall face (in assembly order), None chooses them
+    /// from the old charge.
+    fn assemble(
+        &self,
+        chi: &Field,
+        inputs: &TransportInputs,
+        dt: f64,
+        branches: Option<&[bool]>,
+    ) -> Result<Assembly> {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
         let cfg = self.config;
@@ -365,6 +510,8 @@ impl ChargeTransport {
         let mut wall_gt = vec![0.0; nx * nz];
         let mut outlet = vec![0.0; nx * nz];
         let mut residual_r = vec![0.0; nx * nz];
+        let mut wall_faces = Vec::new();
+        let mut inhibited = Vec::new();
         for k in 0..nz {
             for i in 0..nx {
                 let p = g.idx(i, k);
@@ -450,23 +597,28 @@ impl ChargeTransport {
                         match g.boundaries().get(side) {
                             BoundaryKind::Wall => {
                                 let theta = inputs.granular_temperature.at(i, k);
-                                let (rate, target) = cfg.wall.rate_and_target(theta)?;
+                                let k_wall = cfg.wall.charging_velocity(theta)?;
                                 let dn = match side {
                                     Side::West => g.x_face_distance(0),
                                     Side::East => g.x_face_distance(nx),
                                     Side::South => g.z_face_distance(0),
                                     Side::North => g.z_face_distance(nz),
                                 };
-                                let kt = match cfg.wall_flux_form {
-                                    WallFluxForm::DirectFlux => rate,
-                                    WallFluxForm::Robin => {
-                                        let h = inputs.dispersion.at(i, k) / dn;
-                                        if h + rate > 0.0 {
-                                            h * rate / (h + rate)
-                                        } else {
-                                            0.0
-                                        }
-                                    }
+                                let h = match cfg.wall_flux_form {
+                                    WallFluxForm::DirectFlux => None,
+                                    WallFluxForm::Robin => Some(inputs.dispersion.at(i, k) / dn),
+                                };
+                                let inh = match branches {
+                                    Some(b) => b[wall_faces.len()],
+                                    None => cfg.wall.inhibited(h, k_wall, chi.at(i, k)),
+                                };
+                                wall_faces.push((p, h, k_wall));
+                                inhibited.push(inh);
+                                let (rate, target) = cfg.wall.rate_and_target(k_wall, inh);
+                                let kt = match h {
+                                    None => rate,
+                                    Some(h) if h + rate > 0.0 => h * rate / (h + rate),
+                                    Some(_) => 0.0,
                                 };
                                 let gw = area * m_actual(i, k) * kt;
                                 wall_g[p] += gw;
@@ -495,38 +647,14 @@ impl ChargeTransport {
                 sys.rhs[p] = m_old(i, k) * vol / dt * chi.at(i, k) + wall_gt[p];
             }
         }
-        let (x, rel) = self
-            .lu
-            .solve(&sys)
-            .map_err(|e| TribochargingError::LinearSolve(e.to_string()))?;
-        if rel.is_nan() || rel > cfg.max_relative_residual {
-            return Err(TribochargingError::LinearSolve(format!(
-                "charge transport: relative residual {rel:e} above {:e}",
-                cfg.max_relative_residual
-            )));
-        }
-        let mut report = TransportStepReport {
-            charge_before: 0.0,
-            charge_after: 0.0,
-            wall_charge_in: 0.0,
-            outlet_charge_out: 0.0,
-            continuity_source: 0.0,
-            relative_residual: rel,
-        };
-        for k in 0..nz {
-            for i in 0..nx {
-                let p = g.idx(i, k);
-                let vol = g.cell_volume(i, k);
-                report.charge_before += m_old(i, k) * chi.at(i, k) * vol;
-                report.charge_after += m_new(i, k) * x[p] * vol;
-                report.wall_charge_in += dt * (wall_gt[p] - wall_g[p] * x[p]);
-                report.outlet_charge_out += dt * outlet[p] * x[p];
-                if cfg.advection_form == AdvectionForm::ContinuityCorrected {
-                    report.continuity_source += dt * residual_r[p] * x[p];
-                }
-            }
-        }
-        chi.as_mut_slice().copy_from_slice(&x);
-        Ok(report)
+        Ok(Assembly {
+            sys,
+            wall_g,
+            wall_gt,
+            outlet,
+            residual_r,
+            wall_faces,
+            inhibited,
+        })
     }
 }

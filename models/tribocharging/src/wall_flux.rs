@@ -14,9 +14,14 @@
 //!   k = (beta'/d_p) int_0^inf c^(9/5) exp(-c^2/(2 Theta)) dc / sqrt(2 pi Theta)
 //!     = 2^(9/10) Gamma(2/5)/(5 sqrt(pi)) (5 pi/(16 sqrt 2))^(2/5) (rho_p/Y*)^(2/5) Theta^(9/10)
 //! ```
+//!
+//! The 16 is the constant of the A_max bracket (physics.md 3.1, [`HertzBracket`]):
+//! with Kolehmainen's 32, A_max and so C_bc and k are multiplied by
+//! (16/32)^(2/5) = 2^(-2/5), so every function here takes the bracket.
 
 use crate::collision::CondenserModel;
 use crate::constants::VACUUM_PERMITTIVITY;
+use crate::contact::HertzBracket;
 use crate::error::Result;
 use crate::gamma::gamma;
 use crate::material::Particle;
@@ -34,39 +39,42 @@ pub enum ChargingVelocityCoefficient {
 }
 
 impl ChargingVelocityCoefficient {
-    /// The value of C_bc [-].
-    pub fn value(self) -> f64 {
+    /// The value of C_bc [-] with the A_max bracket constant `bracket`
+    /// (physics.md 3.1: 16, or Kolehmainen's 32, which multiplies C_bc by 2^(-2/5)).
+    pub fn value(self, bracket: HertzBracket) -> f64 {
         match self {
-            ChargingVelocityCoefficient::Corrected => corrected_coefficient(),
-            ChargingVelocityCoefficient::Source => 0.5 * source_y_bc(),
+            ChargingVelocityCoefficient::Corrected => corrected_coefficient(bracket),
+            ChargingVelocityCoefficient::Source => 0.5 * source_y_bc(bracket),
         }
     }
 }
 
-/// (5 pi / (16 sqrt 2))^(2/5), the bracket of beta'/d_p per (rho_p/Y*)^(2/5)
-/// (physics.md 3.1 with m_p = rho_p pi d_p^3 / 6).
-fn bracket_factor() -> f64 {
-    (5.0 * PI / (16.0 * SQRT_2)).powf(0.4)
+/// (5 pi / (C sqrt 2))^(2/5), C = 16 or 32: the bracket of beta'/d_p per
+/// (rho_p/Y*)^(2/5) (physics.md 3.1 with m_p = rho_p pi d_p^3 / 6).
+fn bracket_factor(bracket: HertzBracket) -> f64 {
+    (5.0 * PI / (bracket.value() * SQRT_2)).powf(0.4)
 }
 
-/// Corrected coefficient C_bc = 2^(9/10) Gamma(2/5)/(5 sqrt(pi)) (5 pi/(16 sqrt 2))^(2/5)
-/// ~ 0.404 [-] (physics.md 3.3, [fix]).
-pub fn corrected_coefficient() -> f64 {
-    2f64.powf(0.9) * gamma(0.4) / (5.0 * PI.sqrt()) * bracket_factor()
+/// Corrected coefficient C_bc = 2^(9/10) Gamma(2/5)/(5 sqrt(pi)) (5 pi/(C sqrt 2))^(2/5)
+/// [-] (physics.md 3.3, [fix]): ~0.404 with C = 16, 2^(-2/5) of that with 32.
+pub fn corrected_coefficient(bracket: HertzBracket) -> f64 {
+    2f64.powf(0.9) * gamma(0.4) / (5.0 * PI.sqrt()) * bracket_factor(bracket)
 }
 
-/// The source's Y_bc = Gamma(2/5)/(5 sqrt(2) sqrt(pi)) (5 pi/(16 sqrt 2))^(2/5)
-/// ~ 0.153 [-] (physics.md 3.3); the source's coefficient is Y_bc / 2.
-pub fn source_y_bc() -> f64 {
-    gamma(0.4) / (5.0 * SQRT_2 * PI.sqrt()) * bracket_factor()
+/// The source's Y_bc = Gamma(2/5)/(5 sqrt(2) sqrt(pi)) (5 pi/(C sqrt 2))^(2/5)
+/// [-] (physics.md 3.3; ~0.153 with C = 16); the source's coefficient is Y_bc / 2.
+pub fn source_y_bc(bracket: HertzBracket) -> f64 {
+    gamma(0.4) / (5.0 * SQRT_2 * PI.sqrt()) * bracket_factor(bracket)
 }
 
 /// Charging velocity k = C_bc (rho_p / Y*)^(2/5) Theta^(9/10) [m/s]
 /// (physics.md 3.3), for particle density `particle_density` [kg/m^3],
 /// effective modulus `effective_modulus` Y* [Pa] and granular temperature
-/// `granular_temperature` Theta [m^2/s^2] (k = 0 at Theta = 0).
+/// `granular_temperature` Theta [m^2/s^2] (k = 0 at Theta = 0); C_bc with the
+/// A_max bracket constant `bracket` (physics.md 3.1).
 pub fn charging_velocity(
     coefficient: ChargingVelocityCoefficient,
+    bracket: HertzBracket,
     particle_density: f64,
     effective_modulus: f64,
     granular_temperature: f64,
@@ -74,20 +82,21 @@ pub fn charging_velocity(
     let rho = positive("particle_density", particle_density)?;
     let y = positive("effective_modulus", effective_modulus)?;
     let theta = non_negative("granular_temperature", granular_temperature)?;
-    Ok(coefficient.value() * (rho / y).powf(0.4) * theta.powf(0.9))
+    Ok(coefficient.value(bracket) * (rho / y).powf(0.4) * theta.powf(0.9))
 }
 
-/// Equilibrium charge per mass [C/kg] (physics.md 3.3),
-/// chi_eq = (pi d_p^2/m_p) eps0 (dPhi_wp/delta_c + sigma_wall/(2 eps0)):
-/// the fixed point of the single-collision law of 3.2. Negative for glass in
-/// PMMA (~ -1.2e-3 C/kg for MGB).
-pub fn equilibrium_charge_per_mass(particle: &Particle, model: &CondenserModel) -> Result<f64> {
+/// Equilibrium charge per mass chi_eq = q*_eq / m_p [C/kg] (physics.md 3.3)
+/// in the selected q*_eq form ([`equilibrium_particle_charge`]). The condenser
+/// form is chi_eq = (pi d_p^2/m_p) eps0 (dPhi_wp/delta_c + sigma_wall/(2 eps0)),
+/// the fixed point of the single-collision law of 3.2 (~ -1.2e-3 C/kg for MGB
+/// in PMMA); Kolehmainen's is half of it.
+pub fn equilibrium_charge_per_mass(
+    particle: &Particle,
+    model: &CondenserModel,
+    form: EquilibriumChargeForm,
+) -> Result<f64> {
     particle.validate()?;
-    model.validate()?;
-    Ok(PI * particle.diameter.powi(2) / particle.mass()
-        * VACUUM_PERMITTIVITY
-        * (model.work_function_difference / model.cutoff_distance
-            + model.wall_surface_charge / (2.0 * VACUUM_PERMITTIVITY)))
+    Ok(equilibrium_particle_charge(form, particle.diameter, model)? / particle.mass())
 }
 
 /// Which equilibrium particle charge q*_eq to use (physics.md 3.3).
@@ -182,8 +191,10 @@ pub fn wall_face_charge(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::{particle_wall_modulus, wall_max_contact_area, HertzBracket};
+    use crate::contact::{particle_wall_modulus, wall_max_contact_area};
     use crate::material::ElasticWall;
+
+    const H16: HertzBracket = HertzBracket::Hertz16;
 
     #[test]
     fn coefficients_match_their_formulas() {
@@ -192,21 +203,27 @@ mod tests {
         let bracket = (5.0 * PI / (16.0 * 2f64.sqrt())).powf(0.4);
         let corrected = 2f64.powf(0.9) * g / (5.0 * PI.sqrt()) * bracket;
         let y_bc = g / (5.0 * 2f64.sqrt() * PI.sqrt()) * bracket;
-        assert!((corrected_coefficient() - corrected).abs() < 1e-14);
-        assert!((source_y_bc() - y_bc).abs() < 1e-14);
+        assert!((corrected_coefficient(H16) - corrected).abs() < 1e-14);
+        assert!((source_y_bc(H16) - y_bc).abs() < 1e-14);
         // The spec's rounded values (3 significant digits).
-        assert!((corrected_coefficient() - 0.404).abs() < 5e-4);
-        assert!((source_y_bc() - 0.153).abs() < 5e-4);
-        // Ratio corrected / source = 2^(12/5) ~ 5.28 (physics.md 3.3).
-        let ratio = ChargingVelocityCoefficient::Corrected.value()
-            / ChargingVelocityCoefficient::Source.value();
-        assert!((ratio - 2f64.powf(2.4)).abs() < 1e-12);
+        assert!((corrected_coefficient(H16) - 0.404).abs() < 5e-4);
+        assert!((source_y_bc(H16) - 0.153).abs() < 5e-4);
+        // Ratio corrected / source = 2^(12/5) ~ 5.28 (physics.md 3.3), for either bracket.
+        for b in [H16, HertzBracket::Kolehmainen32] {
+            let ratio = ChargingVelocityCoefficient::Corrected.value(b)
+                / ChargingVelocityCoefficient::Source.value(b);
+            assert!((ratio - 2f64.powf(2.4)).abs() < 1e-12);
+        }
+        // Kolehmainen's 32 in the bracket: C_bc from the formula with 32.
+        let bracket32 = (5.0 * PI / (32.0 * 2f64.sqrt())).powf(0.4);
+        let corrected32 = 2f64.powf(0.9) * g / (5.0 * PI.sqrt()) * bracket32;
+        assert!((corrected_coefficient(HertzBracket::Kolehmainen32) - corrected32).abs() < 1e-14);
         println!(
             "C_bc corrected = {:.6}, Y_bc = {:.6}, source C_bc = Y_bc/2 = {:.6}, ratio = {:.4}",
-            corrected_coefficient(),
-            source_y_bc(),
-            0.5 * source_y_bc(),
-            ratio
+            corrected_coefficient(H16),
+            source_y_bc(H16),
+            0.5 * source_y_bc(H16),
+            2f64.powf(2.4)
         );
     }
 
@@ -214,9 +231,17 @@ mod tests {
     fn equilibrium_charge_of_mgb() {
         let p = Particle::glass_bead(267e-6).unwrap();
         let m = CondenserModel::glass_in_pmma();
-        let chi_eq = equilibrium_charge_per_mass(&p, &m).unwrap();
+        let chi_eq = equilibrium_charge_per_mass(&p, &m, EquilibriumChargeForm::Condenser).unwrap();
         // physics.md 3.3: chi_eq ~ -1.2e-3 C/kg for MGB.
         assert!((chi_eq / -1.2e-3 - 1.0).abs() < 0.05, "{chi_eq}");
+        // The selected form: Kolehmainen's chi_eq is half, with or without sigma_wall.
+        for sigma in [0.0, 2e-6] {
+            let ms = CondenserModel::new(-1.5, 1e-7, sigma).unwrap();
+            let c = equilibrium_charge_per_mass(&p, &ms, EquilibriumChargeForm::Condenser).unwrap();
+            let k =
+                equilibrium_charge_per_mass(&p, &ms, EquilibriumChargeForm::Kolehmainen).unwrap();
+            assert_eq!(k, 0.5 * c);
+        }
         let q =
             equilibrium_particle_charge(EquilibriumChargeForm::Condenser, p.diameter, &m).unwrap();
         assert!((q / p.mass() - chi_eq).abs() < 1e-12 * chi_eq.abs());
@@ -284,7 +309,7 @@ mod tests {
                     |c: f64| (-c * c / (2.0 * theta)).exp() / (2.0 * PI * theta).sqrt();
                 let integrand = |s: f64| {
                     let c = s.powi(5);
-                    let a = wall_max_contact_area(&p, y_star, c, HertzBracket::Hertz16).unwrap();
+                    let a = wall_max_contact_area(&p, y_star, c, H16).unwrap();
                     c * a / (PI * p.diameter.powi(2)) * maxwellian(c) * 5.0 * s.powi(4)
                 };
                 // exp(-c^2/2Theta) < 1e-40 beyond c = 13.6 sigma.
@@ -292,6 +317,7 @@ mod tests {
                 let quad = gauss_legendre(integrand, 0.0, s_max, 40, 12);
                 let closed = charging_velocity(
                     ChargingVelocityCoefficient::Corrected,
+                    H16,
                     p.density,
                     y_star,
                     theta,
@@ -331,17 +357,28 @@ mod tests {
         let j = wall_charge_flux(0.4, 2476.0, 2e-8, -1.2e-3, 0.0).unwrap();
         assert!(j < 0.0);
         assert!((j - 0.4 * 2476.0 * 2e-8 * -1.2e-3).abs() < 1e-20);
+        assert!(charging_velocity(
+            ChargingVelocityCoefficient::Corrected,
+            H16,
+            2476.0,
+            0.0,
+            1e-5
+        )
+        .is_err());
         assert!(
-            charging_velocity(ChargingVelocityCoefficient::Corrected, 2476.0, 0.0, 1e-5).is_err()
+            charging_velocity(ChargingVelocityCoefficient::Corrected, H16, -1.0, 1e9, 1e-5)
+                .is_err()
         );
-        assert!(
-            charging_velocity(ChargingVelocityCoefficient::Corrected, -1.0, 1e9, 1e-5).is_err()
-        );
-        assert!(
-            charging_velocity(ChargingVelocityCoefficient::Corrected, 2476.0, 1e9, -1e-5).is_err()
-        );
+        assert!(charging_velocity(
+            ChargingVelocityCoefficient::Corrected,
+            H16,
+            2476.0,
+            1e9,
+            -1e-5
+        )
+        .is_err());
         assert_eq!(
-            charging_velocity(ChargingVelocityCoefficient::Source, 2476.0, 1e9, 0.0).unwrap(),
+            charging_velocity(ChargingVelocityCoefficient::Source, H16, 2476.0, 1e9, 0.0).unwrap(),
             0.0
         );
         assert!(wall_charge_flux(0.4, 2476.0, 2e-8, f64::NAN, 0.0).is_err());

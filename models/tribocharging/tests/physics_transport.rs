@@ -7,6 +7,7 @@
 
 use solver::{Boundaries, BoundaryKind, Field, Geometry, Grid, Location};
 use std::f64::consts::PI;
+use tribocharging::contact::HertzBracket;
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::transport::{
     AdvectionForm, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
@@ -22,6 +23,7 @@ fn wall(law: WallFluxLaw) -> WallChargeBoundary {
     WallChargeBoundary {
         law,
         coefficient: ChargingVelocityCoefficient::Corrected,
+        bracket: HertzBracket::Hertz16,
         particle_density: RHO_P,
         effective_modulus: Y_STAR,
         chi_eq: CHI_EQ,
@@ -558,8 +560,14 @@ fn well_mixed_column_charges_with_the_bulk_time_constant() {
     )
     .unwrap();
     let theta = 1e-2;
-    let k =
-        charging_velocity(ChargingVelocityCoefficient::Corrected, RHO_P, Y_STAR, theta).unwrap();
+    let k = charging_velocity(
+        ChargingVelocityCoefficient::Corrected,
+        HertzBracket::Hertz16,
+        RHO_P,
+        Y_STAR,
+        theta,
+    )
+    .unwrap();
     let tau = radius / (2.0 * k);
     for (law, target, rate) in [
         (WallFluxLaw::Plain, CHI_EQ, k),
@@ -613,16 +621,203 @@ fn bad_inputs_are_errors() {
     let other = column(Geometry::Planar, 5, 5);
     let mismatched = Inputs::still(&other, 1000.0, 1e-6, 1e-2);
     assert!(t.step(&mut chi, &mismatched.view(), 1.0).is_err());
-    // 5.15 outside its validity and 5.14 are configuration errors.
+    // 5.15 outside its validity, 5.14 with opposite signs or a zero charge
+    // are configuration errors; 5.14 with |chi_wall| > |chi_eq| is allowed.
     let mut w = wall(WallFluxLaw::Reduced5_15);
     w.chi_wall = -1e-2;
     assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_err());
-    assert!(ChargeTransport::new(
-        g.clone(),
-        ChargeTransportConfig::new(wall(WallFluxLaw::Enhanced5_14))
-    )
-    .is_err());
+    let mut w = wall(WallFluxLaw::Enhanced5_14);
+    w.chi_wall = -1e-2;
+    assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_ok());
+    for (chi_eq, chi_wall) in [(-1.2e-3, 6e-5), (0.0, -6e-5), (-1.2e-3, 0.0)] {
+        let mut w = wall(WallFluxLaw::Enhanced5_14);
+        (w.chi_eq, w.chi_wall) = (chi_eq, chi_wall);
+        assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_err());
+    }
     let mut w = wall(WallFluxLaw::Plain);
     w.particle_density = -1.0;
     assert!(ChargeTransport::new(g, ChargeTransportConfig::new(w)).is_err());
+}
+
+/// Eq. 5.14 of physics.md 3.6 through the field transport: (a) with charges of
+/// the sign of chi_eq and |chi_wall| <= |chi_eq| it is 5.15, (b) with
+/// |chi_wall| > |chi_eq| it is the plain flux, on a stretched grid with a
+/// recirculating flow and a Theta gradient, in both wall forms.
+#[test]
+fn enhanced_5_14_is_5_15_or_plain_where_its_max_says() {
+    let g = column(Geometry::Planar, 6, 5);
+    let mut inputs = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
+    let (ux, uz) = recirculation(&g, &inputs.m_new, 1e-3);
+    (inputs.ux, inputs.uz) = (ux, uz);
+    for (p, v) in inputs.theta.as_mut_slice().iter_mut().enumerate() {
+        *v = 1e-3 * (1.0 + p as f64); // a Theta gradient: k differs per wall face
+    }
+    let run = |law: WallFluxLaw, chi_wall: f64, form: WallFluxForm| {
+        let mut w = wall(law);
+        w.chi_wall = chi_wall;
+        let mut config = ChargeTransportConfig::new(w);
+        config.wall_flux_form = form;
+        let mut t = ChargeTransport::new(g.clone(), config).unwrap();
+        let mut chi = Field::zeros(&g, Location::Cell);
+        for _ in 0..20 {
+            let r = t.step(&mut chi, &inputs.view(), 50.0).unwrap();
+            assert!(r.balance_error().abs() <= 1e-12 * r.charge_after.abs().max(1e-30));
+        }
+        chi
+    };
+    for form in [WallFluxForm::Robin, WallFluxForm::DirectFlux] {
+        let a = run(WallFluxLaw::Enhanced5_14, -6e-5, form);
+        let b = run(WallFluxLaw::Reduced5_15, -6e-5, form);
+        let c = run(WallFluxLaw::Plain, -6e-5, form);
+        let scale = a.as_slice().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 1e-7, "the bed charged: {scale}");
+        let diff = |x: &Field, y: &Field| {
+            x.as_slice()
+                .iter()
+                .zip(y.as_slice())
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()))
+        };
+        assert!(
+            diff(&a, &b) <= 1e-14 * scale,
+            "5.14 vs 5.15 ({form:?}): {}",
+            diff(&a, &b)
+        );
+        assert!(
+            diff(&a, &c) > 1e-3 * scale,
+            "5.15 must differ from plain here"
+        );
+        // |chi_wall| > |chi_eq|: max picks chi/chi_eq, the plain flux.
+        let d = run(WallFluxLaw::Enhanced5_14, -1e-2, form);
+        assert!(diff(&d, &c) <= 1e-14 * scale, "5.14 vs plain ({form:?})");
+    }
+}
+
+/// A charge of the opposite sign crossing zero within one step: the backward-Euler
+/// step of one closed cell satisfies (chi' - chi) V/dt = A J_5.14(chi_w) with the
+/// library's [`tribocharging::enhanced_flux::enhanced_flux`], chi_w the wall
+/// charge (chi' for the direct flux, the Robin face value otherwise), whichever
+/// branch the step ends on; neither linear law alone does when the branch changes.
+#[test]
+fn enhanced_5_14_step_solves_the_piecewise_law_across_zero() {
+    use tribocharging::enhanced_flux::enhanced_flux;
+    let h_len = 0.01;
+    let g = Grid::uniform(
+        Geometry::Planar,
+        1,
+        1,
+        h_len,
+        h_len,
+        Boundaries::closed_box(),
+    )
+    .unwrap();
+    let a_over_v = 4.0 / h_len; // four wall faces of area h per m depth, V = h^2
+    let theta = 1e-2;
+    let k = charging_velocity(
+        ChargingVelocityCoefficient::Corrected,
+        HertzBracket::Hertz16,
+        RHO_P,
+        Y_STAR,
+        theta,
+    )
+    .unwrap();
+    let chi_wall = -6e-5;
+    let chi0 = 2e-4; // positive: opposite to chi_eq < 0
+    let d = 1e-7;
+    let h = d / (0.5 * h_len); // D/dn, centre to face
+    let inputs = Inputs::still(&g, 1000.0, d, theta);
+    // (dt such that A/V k dt = a): a = 0.01 stays positive (plain branch), a = 1 crosses.
+    for a in [0.01, 1.0, 30.0] {
+        let dt = a / (a_over_v * k);
+        for form in [WallFluxForm::DirectFlux, WallFluxForm::Robin] {
+            let mut w = wall(WallFluxLaw::Enhanced5_14);
+            w.chi_wall = chi_wall;
+            let mut config = ChargeTransportConfig::new(w);
+            config.wall_flux_form = form;
+            let mut t = ChargeTransport::new(g.clone(), config).unwrap();
+            let mut chi = Field::constant(&g, Location::Cell, chi0);
+            let r = t.step(&mut chi, &inputs.view(), dt).unwrap();
+            let x = chi.at(0, 0);
+            // The wall charge chi_w: chi' itself, or the Robin face value solving
+            // h (chi_w - chi') = J_5.14(chi_w) (branch by its sign).
+            let chi_w = match form {
+                WallFluxForm::DirectFlux => x,
+                WallFluxForm::Robin => {
+                    let r1 = k * CHI_EQ / chi_wall;
+                    let inhibited = (h * x + r1 * chi_wall) / (h + r1);
+                    if inhibited < 0.0 {
+                        inhibited
+                    } else {
+                        (h * x + k * CHI_EQ) / (h + k)
+                    }
+                }
+            };
+            let j = enhanced_flux(k, chi_w, CHI_EQ, chi_wall).unwrap();
+            if form == WallFluxForm::Robin {
+                assert!((h * (chi_w - x) - j).abs() <= 1e-12 * j.abs(), "face value");
+            }
+            let lhs = (x - chi0) / dt;
+            let rhs = a_over_v * j;
+            assert!(
+                (lhs - rhs).abs() <= 1e-10 * rhs.abs(),
+                "a {a}, {form:?}: (chi' - chi)/dt = {lhs:e} vs (A/V) J_5.14 = {rhs:e}"
+            );
+            // Charge bookkeeping of the step: the wall inflow is A M J dt.
+            let inflow = 4.0 * h_len * 1000.0 * j * dt;
+            assert!((r.wall_charge_in - inflow).abs() <= 1e-10 * inflow.abs());
+            println!("5.14, a = {a}, {form:?}: chi {chi0:e} -> {x:e} (wall charge {chi_w:e})");
+            if a >= 1.0 && form == WallFluxForm::DirectFlux {
+                assert!(x < 0.0, "crossed zero");
+                // Neither linear law alone solves this step.
+                let plain = (chi0 + a * CHI_EQ) / (1.0 + a);
+                let r1 = a * CHI_EQ / chi_wall;
+                let reduced = (chi0 + r1 * chi_wall) / (1.0 + r1);
+                assert!(
+                    (x - reduced).abs() < 1e-12 * x.abs() && (x - plain).abs() > 1e-3 * x.abs()
+                );
+            }
+            if a < 0.1 {
+                assert!(x > 0.0, "stays on the plain branch");
+            }
+        }
+    }
+}
+
+/// Mixed signs on a real grid: a positive charge near one wall, negative
+/// elsewhere, charging under 5.14; the charge balance closes every step.
+#[test]
+fn enhanced_5_14_conserves_charge_with_mixed_signs() {
+    let g = column(Geometry::Axisymmetric, 8, 6);
+    let mut inputs = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
+    let (ux, uz) = recirculation(&g, &inputs.m_new, 1e-3);
+    (inputs.ux, inputs.uz) = (ux, uz);
+    let mut w = wall(WallFluxLaw::Enhanced5_14);
+    w.chi_wall = -6e-5;
+    let mut t = ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).unwrap();
+    let noise = pseudo_random(48, 7);
+    let mut chi = Field::zeros(&g, Location::Cell);
+    for k in 0..6 {
+        for i in 0..8 {
+            // Positive towards the wall (east), negative near the axis.
+            *chi.at_mut(i, k) = 1e-4 * (i as f64 / 7.0 - 0.5) + 1e-5 * noise[i + 8 * k];
+        }
+    }
+    let mut crossed = false;
+    for _ in 0..40 {
+        let before_positive = (0..6).any(|k| chi.at(7, k) > 0.0);
+        let r = t.step(&mut chi, &inputs.view(), 20.0).unwrap();
+        let scale = r
+            .charge_before
+            .abs()
+            .max(r.charge_after.abs())
+            .max(r.wall_charge_in.abs());
+        assert!(
+            r.balance_error().abs() <= 1e-12 * scale,
+            "balance {:e}",
+            r.balance_error()
+        );
+        if before_positive && (0..6).all(|k| chi.at(7, k) < 0.0) {
+            crossed = true;
+        }
+    }
+    assert!(crossed, "the wall cells changed sign during the run");
 }

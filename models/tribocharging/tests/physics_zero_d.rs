@@ -17,7 +17,7 @@ use tribocharging::zero_d::{ChargingCompartment, ZeroDConfig, ZeroDModel};
 fn fitted_kinetics_are_reproduced_and_the_trapping_law_closes() {
     let p = Particle::glass_bead(264e-6).unwrap();
     let model = CondenserModel::glass_in_pmma();
-    let chi_eq = equilibrium_charge_per_mass(&p, &model).unwrap();
+    let chi_eq = equilibrium_charge_per_mass(&p, &model, EquilibriumChargeForm::Condenser).unwrap();
     // Synthetic fit values of the size the lab data give for MGB (physics.md 3.6, 3.7):
     // dropped -0.222 uC/kg with tau 225 s, wall 300 x that with tau 300 s.
     let (q_drop_fit, tau_drop) = (-0.222e-6, 225.0);
