@@ -173,6 +173,78 @@ fn electrostatics_fmu_equals_native_on_several_grids() {
     }
 }
 
+/// Each permittivity model (physics.md sec. 2), chosen by the parameters
+/// `permittivity_model` and its constants, gives through the packaged FMU the
+/// native unit's phi bit for bit (the native unit equals the library: tests/unit.rs),
+/// and the models give different potentials.
+#[test]
+fn electrostatics_fmu_permittivity_models_equal_native() {
+    let imp = import("electrostatics");
+    let (nx, nz, np) = (8u64, 12u64, 1u64);
+    let models: [(u64, Vec<(u32, f64)>); 4] = [
+        (0, vec![]),
+        (
+            0,
+            vec![(es::LINEAR_SLOPE, 3.0), (es::LINEAR_INTERCEPT, 1.2)],
+        ),
+        (1, vec![(es::EPS_PARTICLE, 7.0), (es::EPS_GAS, 1.0006)]),
+        (2, vec![(es::EPS_CONSTANT, 3.0)]),
+    ];
+    let (a, q) = es_inputs(nx as usize, nz as usize, np as usize);
+    let mut phis: Vec<Vec<f64>> = Vec::new();
+    for (code, params) in &models {
+        let mut inst = imp
+            .instantiate_cs("es", false, false, false, false, &[])
+            .expect("instantiate");
+        inst.set_uint64(&[es::NX, es::NZ, es::N_PHASES], &[nx, nz, np])
+            .unwrap();
+        inst.set_uint64(&[es::PERMITTIVITY_MODEL], &[*code])
+            .unwrap();
+        let mut native = Instance::<ElectrostaticsUnit>::new();
+        native
+            .set_uint64(&[es::NX, es::NZ, es::N_PHASES], &[nx, nz, np])
+            .unwrap();
+        native
+            .set_uint64(&[es::PERMITTIVITY_MODEL], &[*code])
+            .unwrap();
+        for (r, x) in params {
+            inst.set_float64(&[*r], &[*x]).unwrap();
+            native.set_float64(&[*r], &[*x]).unwrap();
+        }
+        inst.enter_initialization_mode(None, 0.0, None).unwrap();
+        inst.set_float64(&[es::ALPHA_S, es::Q_S], &[a.clone(), q.clone()].concat())
+            .unwrap();
+        inst.exit_initialization_mode().unwrap();
+        native.enter_initialization_mode(0.0).unwrap();
+        native
+            .set_float64(&[es::ALPHA_S, es::Q_S], &[a.clone(), q.clone()].concat())
+            .unwrap();
+        native.exit_initialization_mode().unwrap();
+        let n = (nx * nz) as usize;
+        let (mut got, mut want) = (vec![0.0; n], vec![0.0; n]);
+        inst.get_float64(&[es::PHI], &mut got).unwrap();
+        native.get_float64(&[es::PHI], &mut want).unwrap();
+        assert!(
+            same_bits(&got, &want),
+            "model {code} {params:?}: FMU phi differs from native (a stale .fmu? run `cargo xtask fmus`)"
+        );
+        phis.push(got);
+    }
+    for i in 0..phis.len() {
+        for j in 0..i {
+            assert!(
+                !same_bits(&phis[i], &phis[j]),
+                "models {i} and {j} gave one phi"
+            );
+        }
+    }
+    // An unknown model code is refused through the C API too.
+    let mut bad = imp
+        .instantiate_cs("es", false, false, false, false, &[])
+        .expect("instantiate");
+    assert!(bad.set_uint64(&[es::PERMITTIVITY_MODEL], &[7]).is_err());
+}
+
 /// Two instances of one FMU in one process, different grids, interleaved:
 /// each equals its own native run.
 #[test]
