@@ -160,6 +160,16 @@ fn positive(name: &str, x: f64) -> Result<f64, UnitError> {
     }
 }
 
+/// A parameter whose start value 0 means "not set" (so setting it to its
+/// start is allowed): 0 or finite and > 0.
+fn unset_or_positive(name: &str, x: f64) -> Result<f64, UnitError> {
+    if x == 0.0 {
+        Ok(0.0)
+    } else {
+        positive(name, x)
+    }
+}
+
 impl ElectrostaticsUnit {
     fn cells(&self) -> usize {
         (self.nx * self.nz) as usize
@@ -396,12 +406,12 @@ fmu_glue::variables! {
     });
     EPS_CONSTANT = 7 => parameter("eps_constant", None, "Mixture relative permittivity of the constant model (permittivity_model 2); 0 = not set", |u| Ok(u.eps_constant), |u, x| {
         u.fixed()?;
-        u.eps_constant = positive("eps_constant", x)?;
+        u.eps_constant = unset_or_positive("eps_constant", x)?;
         Ok(())
     });
     EPS_PARTICLE = 12 => parameter("eps_particle", None, "Particle relative permittivity (Bruggeman, permittivity_model 1); 0 = not set: no default, neither the source nor physics.md gives one", |u| Ok(u.eps_particle), |u, x| {
         u.fixed()?;
-        u.eps_particle = positive("eps_particle", x)?;
+        u.eps_particle = unset_or_positive("eps_particle", x)?;
         Ok(())
     });
     EPS_GAS = 13 => parameter("eps_gas", None, "Gas relative permittivity (Bruggeman, permittivity_model 1; air 1.0006)", |u| Ok(u.eps_gas), |u, x| {

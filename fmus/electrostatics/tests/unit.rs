@@ -278,6 +278,10 @@ mod permittivity_models {
         assert!(i.set_float64(&[vr::LINEAR_INTERCEPT], &[0.0]).is_err());
         assert!(i.set_float64(&[vr::LINEAR_SLOPE], &[f64::NAN]).is_err());
         assert!(i.set_float64(&[vr::EPS_CONSTANT], &[-1.0]).is_err());
+        assert!(i.set_float64(&[vr::EPS_PARTICLE], &[f64::NAN]).is_err());
+        // The start values (0 = not set) may be set back.
+        i.set_float64(&[vr::EPS_PARTICLE, vr::EPS_CONSTANT], &[0.0, 0.0])
+            .unwrap();
         // Bruggeman without eps_particle: refused at initialization, naming it.
         i.set_uint64(&[vr::PERMITTIVITY_MODEL], &[1]).unwrap();
         let e = i.enter_initialization_mode(0.0).unwrap_err();

@@ -160,6 +160,25 @@ impl WallChargeBoundary {
         }
     }
 
+    /// The branch a wall face takes next after a solve gave `chi_p`, on
+    /// `current` before: [`Self::inhibited`], except that a wall charge within
+    /// round-off of zero (the kink, where both branches give the same flux)
+    /// keeps `current`, so that the re-solves cannot alternate on round-off.
+    fn next_branch(&self, h: Option<f64>, k: f64, chi_p: f64, current: bool) -> bool {
+        let (v, scale) = match h {
+            Some(h) => (
+                h * chi_p + k * self.chi_eq,
+                (h * chi_p).abs() + (k * self.chi_eq).abs(),
+            ),
+            None => (chi_p, self.chi_wall.abs()),
+        };
+        if self.law == WallFluxLaw::Enhanced5_14 && v.abs() <= 1e-12 * scale {
+            current
+        } else {
+            self.inhibited(h, k, chi_p)
+        }
+    }
+
     /// (rate velocity [m/s], target charge [C/kg]) of a wall face with
     /// charging velocity `k` [m/s]: (k chi_eq/chi_wall, chi_wall) on the
     /// inhibited branch (5.15), (k, chi_eq) on the plain one (3.3).
@@ -392,7 +411,8 @@ impl ChargeTransport {
             let next: Vec<bool> = a
                 .wall_faces
                 .iter()
-                .map(|&(p, h, k)| cfg.wall.inhibited(h, k, x[p]))
+                .zip(&a.inhibited)
+                .map(|(&(p, h, k), &current)| cfg.wall.next_branch(h, k, x[p], current))
                 .collect();
             if next == a.inhibited {
                 break (x, rel);

@@ -821,3 +821,45 @@ fn enhanced_5_14_conserves_charge_with_mixed_signs() {
     }
     assert!(crossed, "the wall cells changed sign during the run");
 }
+
+/// A 5.14 step that ends on the kink (chi' = 0, where both branches give the
+/// same flux) settles instead of alternating between the branches on round-off.
+#[test]
+fn enhanced_5_14_step_ending_on_the_kink_settles() {
+    let h_len = 0.01;
+    let g = Grid::uniform(
+        Geometry::Planar,
+        1,
+        1,
+        h_len,
+        h_len,
+        Boundaries::closed_box(),
+    )
+    .unwrap();
+    let theta = 1e-2;
+    let k = charging_velocity(
+        ChargingVelocityCoefficient::Corrected,
+        HertzBracket::Hertz16,
+        RHO_P,
+        Y_STAR,
+        theta,
+    )
+    .unwrap();
+    let inputs = Inputs::still(&g, 1000.0, 1e-7, theta);
+    let mut w = wall(WallFluxLaw::Enhanced5_14);
+    w.chi_wall = -6e-5;
+    let mut config = ChargeTransportConfig::new(w);
+    config.wall_flux_form = WallFluxForm::DirectFlux;
+    for a in [0.3, 1.0, 7.0] {
+        // chi0 = -a chi_eq: the plain step lands on 0, and so does the 5.15 one.
+        let dt = a / (4.0 / h_len * k);
+        let mut t = ChargeTransport::new(g.clone(), config).unwrap();
+        let mut chi = Field::constant(&g, Location::Cell, -a * CHI_EQ);
+        t.step(&mut chi, &inputs.view(), dt).unwrap();
+        assert!(
+            chi.at(0, 0).abs() <= 1e-15 * CHI_EQ.abs() * a,
+            "{}",
+            chi.at(0, 0)
+        );
+    }
+}
