@@ -13,7 +13,9 @@
 //!
 //! Every file is written to a temporary name and renamed into place. The
 //! default permittivity is Bruggeman with glass eps_p = 6 in air (the linear
-//! fit of Tan et al. gives eps_m = 0.80 < 1 in the gas above the bed).
+//! fit of Tan et al. gives eps_m = 0.80 < 1 in the gas above the bed). The 6
+//! is an assumed value (`materials::glass`), given neither by the source nor
+//! by physics.md; the electrostatics unit and the scenes use the linear fit.
 
 use anyhow::{bail, Context, Result};
 use electrostatics::{
@@ -93,7 +95,7 @@ pub struct Args {
     /// Mixture permittivity model.
     #[arg(long, value_enum, default_value_t = Permittivity::Bruggeman)]
     pub permittivity: Permittivity,
-    /// Particle relative permittivity for Bruggeman [-] (glass ~6).
+    /// Particle relative permittivity for Bruggeman [-] (default 6: an assumed value for glass, not from the source).
     #[arg(long, default_value_t = materials::glass::RELATIVE_PERMITTIVITY)]
     pub eps_particle: f64,
     /// Relative permittivity for --permittivity constant [-].
