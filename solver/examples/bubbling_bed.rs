@@ -35,6 +35,9 @@ fn main() {
     if let Some(v) = env("DPTOL") {
         cfg.outer.pressure_change_tolerance = v;
     }
+    if std::env::var("THETA_ALGEBRAIC").is_ok() {
+        cfg.granular_temperature = solver::two_fluid::GranularTemperatureModel::Algebraic;
+    }
     if std::env::var("CLOSURES_EVERY").is_ok() {
         cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::EveryIteration;
     }

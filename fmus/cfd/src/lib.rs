@@ -39,7 +39,8 @@ use fmu_glue::{
     VarType, Variable,
 };
 use solver::two_fluid::{
-    FrictionModel, InitialState, Inlet, SolidPhase, TwoFluidConfig, TwoFluidModel,
+    FrictionModel, GranularTemperatureModel, InitialState, Inlet, SolidPhase, TwoFluidConfig,
+    TwoFluidModel,
 };
 use solver::{Boundaries, BoundaryKind, Geometry, Grid};
 
@@ -78,6 +79,8 @@ pub mod vr {
     pub const ALPHA_INIT: ValueRef = 33;
     pub const BED_HEIGHT_INIT: ValueRef = 34;
     pub const CHARGE: ValueRef = 35;
+    pub const GAS_COURANT_TARGET: ValueRef = 36;
+    pub const ALGEBRAIC_THETA: ValueRef = 37;
     pub const F_ES_X: ValueRef = 40;
     pub const F_ES_Z: ValueRef = 41;
     pub const ALPHA_S: ValueRef = 50;
@@ -176,6 +179,8 @@ pub struct CfdUnit {
     alpha_max: f64,
     friction_onset: f64,
     courant_target: f64,
+    /// Target Courant number of the gas (accuracy only, never a rejection) [-].
+    gas_courant_target: f64,
     dt_max: f64,
     theta0: f64,
     noise: f64,
@@ -183,6 +188,8 @@ pub struct CfdUnit {
     jet_start: f64,
     jet_width: f64,
     axisymmetric: bool,
+    /// Local-equilibrium (algebraic) Theta instead of its transport equation.
+    algebraic_theta: bool,
     closed: bool,
     halves: bool,
     phases: Phases,
@@ -222,6 +229,7 @@ impl Default for CfdUnit {
             alpha_max: cfg.alpha_max,
             friction_onset: cfg.friction.onset().unwrap_or(0.5),
             courant_target: cfg.time_step.courant_target,
+            gas_courant_target: cfg.time_step.gas_courant_target,
             dt_max: cfg.time_step.dt_max,
             theta0: 1e-4,
             noise: 0.0,
@@ -229,6 +237,7 @@ impl Default for CfdUnit {
             jet_start: 0.25,
             jet_width: 0.1,
             axisymmetric: false,
+            algebraic_theta: false,
             closed: false,
             halves: false,
             phases: Phases::defaults(n),
@@ -380,6 +389,10 @@ impl CfdUnit {
             *alpha_min = self.friction_onset;
         }
         cfg.time_step.courant_target = self.courant_target;
+        cfg.time_step.gas_courant_target = self.gas_courant_target;
+        if self.algebraic_theta {
+            cfg.granular_temperature = GranularTemperatureModel::Algebraic;
+        }
         cfg.outer.max_iterations = self.max_outer as usize;
         cfg.outer.tolerance = self.outer_tolerance;
         cfg.outer.theta_tolerance = self.theta_tolerance;
@@ -447,6 +460,7 @@ impl CfdUnit {
         pos("gas_density", self.gas_density)?;
         pos("gas_viscosity", self.gas_viscosity)?;
         pos("courant_target", self.courant_target)?;
+        pos("gas_courant_target", self.gas_courant_target)?;
         pos("dt_max", self.dt_max)?;
         pos("outer_tolerance", self.outer_tolerance)?;
         pos("theta_tolerance", self.theta_tolerance)?;
@@ -689,7 +703,8 @@ impl CoSimUnit for CfdUnit {
                 Variable::parameter(vr::GAS_VISCOSITY, "gas_viscosity", d.gas_viscosity, Some("Pa.s"), "Gas dynamic viscosity"),
                 Variable::parameter(vr::ALPHA_MAX, "alpha_max", d.alpha_max, None, "Maximum packing"),
                 Variable::parameter(vr::FRICTION_ONSET, "friction_onset", d.friction_onset, None, "Total solids fraction where the Johnson-Jackson frictional pressure starts"),
-                Variable::parameter(vr::COURANT_TARGET, "courant_target", d.courant_target, None, "Target outflow Courant number of the CFD's own step"),
+                Variable::parameter(vr::COURANT_TARGET, "courant_target", d.courant_target, None, "Target outflow Courant number of the solids in the CFD's own step"),
+                Variable::parameter(vr::GAS_COURANT_TARGET, "gas_courant_target", d.gas_courant_target, None, "Target outflow Courant number of the gas (accuracy only: a step above it is not rejected)"),
                 Variable::parameter(vr::DT_MAX, "dt_max", d.dt_max, Some("s"), "Largest internal CFD step"),
                 Variable::parameter(vr::THETA0, "theta0", d.theta0, Some("m2/s2"), "Initial granular temperature"),
                 Variable::parameter(vr::NOISE, "noise", d.noise, None, "Bubbling trigger: relative seeded noise on the initial a_s (0.01: +-1 %)"),
@@ -697,6 +712,7 @@ impl CoSimUnit for CfdUnit {
                 Variable::parameter(vr::JET_START, "jet_start", d.jet_start, None, "Start of the jet as a fraction of the distributor width"),
                 Variable::parameter(vr::JET_WIDTH, "jet_width", d.jet_width, None, "Width of the jet as a fraction of the distributor width"),
                 boolean(vr::AXISYMMETRIC, "axisymmetric", d.axisymmetric, "true: r-z axisymmetric (axis at r = 0 on the west side)"),
+                boolean(vr::ALGEBRAIC_THETA, "algebraic_theta", d.algebraic_theta, "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)"),
                 boolean(vr::CLOSED, "closed", d.closed, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above"),
                 Variable::parameter(vr::OUTER_TOLERANCE, "outer_tolerance", d.outer_tolerance, None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step"),
                 Variable::parameter(vr::THETA_TOLERANCE, "theta_tolerance", d.theta_tolerance, None, "Outer-iteration tolerance of Theta, relative to the largest Theta"),
@@ -786,6 +802,7 @@ impl CoSimUnit for CfdUnit {
             vr::ALPHA_MAX => ("alpha_max", &mut self.alpha_max),
             vr::FRICTION_ONSET => ("friction_onset", &mut self.friction_onset),
             vr::COURANT_TARGET => ("courant_target", &mut self.courant_target),
+            vr::GAS_COURANT_TARGET => ("gas_courant_target", &mut self.gas_courant_target),
             vr::DT_MAX => ("dt_max", &mut self.dt_max),
             vr::THETA0 => ("theta0", &mut self.theta0),
             vr::NOISE => ("noise", &mut self.noise),
@@ -812,6 +829,7 @@ impl CoSimUnit for CfdUnit {
             vr::ALPHA_MAX => vec![self.alpha_max],
             vr::FRICTION_ONSET => vec![self.friction_onset],
             vr::COURANT_TARGET => vec![self.courant_target],
+            vr::GAS_COURANT_TARGET => vec![self.gas_courant_target],
             vr::DT_MAX => vec![self.dt_max],
             vr::THETA0 => vec![self.theta0],
             vr::NOISE => vec![self.noise],
@@ -979,6 +997,7 @@ impl CoSimUnit for CfdUnit {
         }
         match vr {
             vr::AXISYMMETRIC => self.axisymmetric = value,
+            vr::ALGEBRAIC_THETA => self.algebraic_theta = value,
             vr::CLOSED => self.closed = value,
             vr::HALVES => self.halves = value,
             _ => return Err(UnitError::UnknownValueReference(vr)),
@@ -989,6 +1008,7 @@ impl CoSimUnit for CfdUnit {
     fn get_boolean(&self, vr: ValueRef) -> Result<bool, UnitError> {
         match vr {
             vr::AXISYMMETRIC => Ok(self.axisymmetric),
+            vr::ALGEBRAIC_THETA => Ok(self.algebraic_theta),
             vr::CLOSED => Ok(self.closed),
             vr::HALVES => Ok(self.halves),
             _ => Err(UnitError::UnknownValueReference(vr)),

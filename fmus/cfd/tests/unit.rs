@@ -272,3 +272,45 @@ fn a_failing_model_step_is_an_error_and_leaves_the_state_unchanged() {
     after = r.serialize_state();
     assert_eq!(after, before);
 }
+
+#[test]
+fn the_theta_model_and_the_gas_courant_target_reach_the_model() {
+    use solver::two_fluid::GranularTemperatureModel;
+    let mut u = CfdUnit::default();
+    assert_eq!(
+        u.config().granular_temperature,
+        GranularTemperatureModel::Transport
+    );
+    u.set_uint64(vr::NX, NX).unwrap();
+    u.set_uint64(vr::NZ, NZ).unwrap();
+    u.set_boolean(vr::ALGEBRAIC_THETA, true).unwrap();
+    u.set_float64(vr::GAS_COURANT_TARGET, &[0.7]).unwrap();
+    assert!(u.get_boolean(vr::ALGEBRAIC_THETA).unwrap());
+    assert_eq!(get(&u, vr::GAS_COURANT_TARGET, 1), vec![0.7]);
+    let cfg = u.config();
+    assert_eq!(
+        cfg.granular_temperature,
+        GranularTemperatureModel::Algebraic
+    );
+    assert_eq!(cfg.time_step.gas_courant_target, 0.7);
+    // A bed with the algebraic Theta steps and keeps Theta >= 0.
+    u.enter_initialization(0.0).unwrap();
+    u.exit_initialization().unwrap();
+    u.do_step(0.0, 0.02).unwrap();
+    let theta = get(&u, vr::THETA, (NX * NZ) as usize);
+    assert!(theta.iter().all(|t| t.is_finite() && *t >= 0.0));
+    // A non-positive gas target is refused, naming the key.
+    let mut bad = CfdUnit::default();
+    bad.set_float64(vr::GAS_COURANT_TARGET, &[0.0]).unwrap();
+    let e = bad
+        .enter_initialization(0.0)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    let e2 = if e.is_empty() {
+        bad.exit_initialization().unwrap_err().to_string()
+    } else {
+        e
+    };
+    assert!(e2.contains("gas_courant_target"), "{e2}");
+}

@@ -134,6 +134,20 @@ pub struct OuterIteration {
     pub solids_pressure_response: SolidsPressureResponse,
 }
 
+/// The granular-temperature model (physics.md 1.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GranularTemperatureModel {
+    /// The Theta transport equation: accumulation, convection, conduction,
+    /// shear production, compression work, dissipation, drag sink.
+    #[default]
+    Transport,
+    /// Local equilibrium (physics.md 1.3's "algebraic Theta"): production
+    /// by shear and compression balances collisional dissipation and the
+    /// drag sink in each cell, with no accumulation, convection or
+    /// conduction; cheaper, and Theta has no memory between steps.
+    Algebraic,
+}
+
 /// Which closures are re-evaluated in the outer iterations after the first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ClosureUpdate {
@@ -203,6 +217,8 @@ pub struct TwoFluidConfig {
     pub frictional_viscosity: FrictionalViscosity,
     /// Limiter of the volume-fraction convection (default van Leer).
     pub convection: Limiter,
+    /// How Theta is found (default the transport equation).
+    pub granular_temperature: GranularTemperatureModel,
     /// Gas inflow (required when the south side is an inlet).
     pub inlet: Option<Inlet>,
     /// Tangential velocity of a north wall (a lid-driven cavity) [m/s] (default 0).
@@ -228,6 +244,7 @@ impl TwoFluidConfig {
             friction: FrictionModel::default(),
             frictional_viscosity: FrictionalViscosity::default(),
             convection: Limiter::default(),
+            granular_temperature: GranularTemperatureModel::default(),
             inlet: Some(Inlet {
                 superficial_velocity: 0.1417,
                 profile: None,

@@ -47,6 +47,69 @@ pub struct ThetaInputs<'a> {
     pub dt: f64,
 }
 
+/// Production, compression and sink coefficients of Theta's source in cell
+/// `c`, linearised about `th` >= 0 as S = S_c - S_p Theta (per unit volume):
+/// returns (S_c, S_p), both >= 0, with the dissipation c Theta^{3/2} by Newton.
+#[inline]
+fn local_source(inp: &ThetaInputs, c: usize, th: f64) -> (f64, f64) {
+    let cl = inp.closures;
+    let s = inp.s;
+    let rho = inp.phase.density;
+    let e = inp.phase.restitution;
+    let d = inp.phase.diameter;
+    let a = inp.alpha[c];
+    let st = &cl.strain[s];
+    let div = st.divergence[c];
+    let mu = cl.kinetic_viscosity[s][c];
+    let lam = cl.bulk_viscosity[s][c];
+    // No shear production where the phase is practically absent: there
+    // Theta only relaxes (drag sink, dissipation), so it cannot run away
+    // in near-empty cells where it has no physical meaning.
+    let present = if a >= DILUTE { 1.0 } else { 0.0 };
+    let mut s_c = present
+        * (2.0 / 3.0)
+        * (mu * (st.two_s_s[c] - 2.0 / 3.0 * div * div).max(0.0) + lam * div * div);
+    let mut s_p = 0.0;
+    let b_kin = a * rho * (1.0 + 2.0 * (1.0 + e) * a * cl.g0[c]);
+    if div > 0.0 {
+        s_p += (2.0 / 3.0) * b_kin * div;
+    } else {
+        s_c -= present * (2.0 / 3.0) * b_kin * div * th;
+    }
+    let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cl.g0[c] / (d * PI.sqrt());
+    s_c += 0.5 * c_diss * th.powf(1.5);
+    s_p += 1.5 * c_diss * th.sqrt();
+    s_p += 2.0 * cl.drag[s][c];
+    (s_c, s_p)
+}
+
+/// The algebraic (local-equilibrium) Theta of physics.md 1.3, in place: in
+/// each cell the root of production + compression work = dissipation + drag
+/// sink, with the closures (mu_s, lambda_s, g0, K_gs, strain) of the current
+/// outer iteration, by Newton iteration on S_c(Theta) - S_p(Theta) Theta = 0
+/// from the current value (monotone: the sink grows faster than the
+/// production). Returns the largest number of Newton steps a cell took.
+pub fn solve_algebraic_granular_temperature(inp: &ThetaInputs, theta: &mut [f64]) -> usize {
+    let mut worst = 0;
+    for (c, t) in theta.iter_mut().enumerate() {
+        let mut th = t.max(0.0);
+        let mut steps = 0;
+        for _ in 0..50 {
+            steps += 1;
+            let (s_c, s_p) = local_source(inp, c, th);
+            let next = if s_p > 0.0 { s_c / s_p } else { 0.0 };
+            let done = (next - th).abs() <= 1e-12 * next.max(1e-300);
+            th = next;
+            if done {
+                break;
+            }
+        }
+        worst = worst.max(steps);
+        *t = th;
+    }
+    worst
+}
+
 /// Solves the Theta equation in place (`theta`: in the iterate Theta*, out
 /// the new value). Returns the Gauss-Seidel sweeps used.
 pub fn solve_granular_temperature(
@@ -59,8 +122,6 @@ pub fn solve_granular_temperature(
     let cl = inp.closures;
     let s = inp.s;
     let rho = inp.phase.density;
-    let e = inp.phase.restitution;
-    let d = inp.phase.diameter;
     sys.clear();
     let cond = &cl.conductivity[s];
     let harmonic = |a: f64, b: f64| {
@@ -95,36 +156,86 @@ pub fn solve_granular_temperature(
         for i in 0..nx {
             let c = m.cell(i, k);
             let v = m.volume[c];
-            let a = inp.alpha[c];
             let a0 = rho * inp.alpha_old[c].max(ALPHA_FLOOR) * v / inp.dt;
-            let th = theta[c].max(0.0);
-            let st = &cl.strain[s];
-            let div = st.divergence[c];
-            let mu = cl.kinetic_viscosity[s][c];
-            let lam = cl.bulk_viscosity[s][c];
-            // No shear production where the phase is practically absent: there
-            // Theta only relaxes (drag sink, dissipation), so it cannot run away
-            // in near-empty cells where it has no physical meaning.
-            let present = if a >= DILUTE { 1.0 } else { 0.0 };
-            let mut s_c = present
-                * (2.0 / 3.0)
-                * (mu * (st.two_s_s[c] - 2.0 / 3.0 * div * div).max(0.0) + lam * div * div)
-                * v;
-            let mut s_p = 0.0;
-            let b_kin = a * rho * (1.0 + 2.0 * (1.0 + e) * a * cl.g0[c]);
-            if div > 0.0 {
-                s_p += (2.0 / 3.0) * b_kin * div * v;
-            } else {
-                s_c -= present * (2.0 / 3.0) * b_kin * div * th * v;
-            }
-            let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cl.g0[c] / (d * PI.sqrt());
-            s_c += 0.5 * c_diss * th.powf(1.5) * v;
-            s_p += 1.5 * c_diss * th.sqrt() * v;
-            s_p += 2.0 * cl.drag[s][c] * v;
+            let (s_c, s_p) = local_source(inp, c, theta[c].max(0.0));
+            let (s_c, s_p) = (s_c * v, s_p * v);
             sys.diag[c] = a0 + s_p + sys.west[c] + sys.east[c] + sys.south[c] + sys.north[c];
             sys.rhs[c] = a0 * inp.theta_old[c] + s_c;
         }
     }
     let (sweeps, _) = sys.solve_gauss_seidel(theta, 1e-9, 200);
     sweeps
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundaries, Geometry, Grid};
+
+    /// A uniform sheared bed with fixed closures: the algebraic Theta is the
+    /// root of production = dissipation + drag sink, and the transport
+    /// equation, stepped to its steady state with no fluxes, reaches the same
+    /// value (its conduction and accumulation vanish for a uniform field).
+    #[test]
+    fn algebraic_theta_is_the_steady_uniform_transport_solution() {
+        let grid =
+            Grid::uniform(Geometry::Planar, 4, 4, 0.01, 0.01, Boundaries::closed_box()).unwrap();
+        let mesh = Mesh::new(&grid);
+        let nc = mesh.n_cells();
+        let mut cl = Closures::new(&mesh, 1);
+        let (a, mu, shear, k_gs, g0) = (0.4, 0.05, 30.0, 2.0e4, 3.0);
+        for c in 0..nc {
+            cl.kinetic_viscosity[0][c] = mu;
+            cl.bulk_viscosity[0][c] = 0.02;
+            cl.conductivity[0][c] = 0.01;
+            cl.drag[0][c] = k_gs;
+            cl.g0[c] = g0;
+            cl.strain[0].two_s_s[c] = shear * shear;
+            cl.strain[0].divergence[c] = 0.0;
+        }
+        let phase = SolidPhase::mgb();
+        let alpha = vec![a; nc];
+        let zeros_x = vec![0.0; mesh.n_xfaces()];
+        let zeros_z = vec![0.0; mesh.n_zfaces()];
+        let theta_old = vec![1e-4; nc];
+        let inp = ThetaInputs {
+            mesh: &mesh,
+            phase: &phase,
+            s: 0,
+            closures: &cl,
+            alpha_old: &alpha,
+            alpha: &alpha,
+            theta_old: &theta_old,
+            vol_x: &zeros_x,
+            vol_z: &zeros_z,
+            dt: 1e6,
+        };
+        let mut algebraic = vec![0.0; nc];
+        solve_algebraic_granular_temperature(&inp, &mut algebraic);
+        // The local balance, evaluated directly.
+        let rho = phase.density;
+        let e = phase.restitution;
+        let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * g0 / (phase.diameter * PI.sqrt());
+        let th = algebraic[0];
+        let production = 2.0 / 3.0 * mu * shear * shear;
+        let sinks = c_diss * th.powf(1.5) + 2.0 * k_gs * th;
+        assert!(th > 0.0);
+        assert!(
+            (production - sinks).abs() <= 1e-10 * production,
+            "production {production:e} vs sinks {sinks:e}"
+        );
+        assert!(algebraic.iter().all(|t| (t - th).abs() <= 1e-14 * th));
+        // Transport to steady state: re-linearise until it stops changing.
+        let mut theta = theta_old.clone();
+        let mut sys = FivePoint::new(mesh.nx, mesh.nz);
+        for _ in 0..100 {
+            solve_granular_temperature(&inp, &mut theta, &mut sys);
+        }
+        for t in &theta {
+            assert!(
+                (t - th).abs() <= 1e-8 * th,
+                "transport {t:e} vs algebraic {th:e}"
+            );
+        }
+    }
 }

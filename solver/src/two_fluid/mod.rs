@@ -43,8 +43,8 @@ pub mod time_step;
 pub mod volume_fraction;
 
 pub use config::{
-    ClosureUpdate, GasPhase, Inlet, OuterIteration, SolidPhase, SolidsPressureResponse,
-    TwoFluidConfig,
+    ClosureUpdate, GasPhase, GranularTemperatureModel, Inlet, OuterIteration, SolidPhase,
+    SolidsPressureResponse, TwoFluidConfig,
 };
 pub use diagnostics::BatchMeans;
 pub use drag::DragLaw;

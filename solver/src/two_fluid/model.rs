@@ -3,10 +3,12 @@
 //! it (rejection, retry, diagnosis).
 
 use super::closures::Closures;
-use super::config::{ClosureUpdate, TwoFluidConfig};
+use super::config::{ClosureUpdate, GranularTemperatureModel, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
-use super::granular_energy::{solve_granular_temperature, ThetaInputs};
+use super::granular_energy::{
+    solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
+};
 use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
@@ -876,7 +878,14 @@ impl TwoFluidModel {
                     vol_z: &self.vol_z[s + 1],
                     dt,
                 };
-                solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
+                match self.cfg.granular_temperature {
+                    GranularTemperatureModel::Transport => {
+                        solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
+                    }
+                    GranularTemperatureModel::Algebraic => {
+                        solve_algebraic_granular_temperature(&inp, &mut theta);
+                    }
+                }
                 // Under-relaxation of Theta between outer iterations (damps the
                 // Theta - solids stress - strain feedback of the iteration).
                 let w = outer.theta_relaxation;
