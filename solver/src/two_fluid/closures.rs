@@ -2,7 +2,7 @@
 //! per outer iteration into cell arrays, from the current iterate.
 
 use super::config::TwoFluidConfig;
-use super::drag::{exchange_coefficient, relaxation_time};
+use super::drag::slip_times_drag_coefficient;
 use super::kinetic_theory as kt;
 use super::mesh::Mesh;
 use super::state::FlowState;
@@ -91,11 +91,10 @@ impl Closures {
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            self.g0[c] = kt::radial_distribution(alpha_t, cfg.alpha_max);
+            let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
+            self.g0[c] = g0;
             let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
             self.frictional_pressure[c] = pf;
-            let dg0 = kt::radial_distribution_derivative(alpha_t, cfg.alpha_max);
-            let g0 = self.g0[c];
             let (ug, wg) = cell_velocity(mesh, &state.u[0], &state.w[0], c);
             for s in 0..n_s {
                 let ph = &cfg.solids[s];
@@ -104,24 +103,19 @@ impl Closures {
                 let (us, ws) = cell_velocity(mesh, &state.u[s + 1], &state.w[s + 1], c);
                 let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
                 let a_g = state.alpha[0][c];
-                self.drag[s][c] = exchange_coefficient(
+                // One drag evaluation serves K_gs and tau_F (drag.rs:
+                // K = (3/4) a_s rho_g X / d, tau_F = rho_s / ((3/4) rho_g X / d)).
+                let x = slip_times_drag_coefficient(
                     cfg.drag,
-                    a.max(ALPHA_FLOOR),
                     a_g,
                     gas.density,
                     gas.viscosity,
                     ph.diameter,
                     slip,
                 );
-                let tau_f = relaxation_time(
-                    cfg.drag,
-                    a_g,
-                    ph.density,
-                    gas.density,
-                    gas.viscosity,
-                    ph.diameter,
-                    slip,
-                );
+                let per_volume = 0.75 * gas.density * x / ph.diameter;
+                self.drag[s][c] = a.max(ALPHA_FLOOR) * per_volume;
+                let tau_f = ph.density / per_volume;
                 self.tau_f[s][c] = tau_f;
                 let e = ph.restitution;
                 let itc = kt::collision_frequency(a, g0, ph.diameter, th);
@@ -173,11 +167,10 @@ impl Closures {
         let n_s = cfg.n_solids();
         for c in 0..mesh.n_cells() {
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            let g0 = kt::radial_distribution(alpha_t, cfg.alpha_max);
+            let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
             self.g0[c] = g0;
             let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
             self.frictional_pressure[c] = pf;
-            let dg0 = kt::radial_distribution_derivative(alpha_t, cfg.alpha_max);
             for s in 0..n_s {
                 let ph = &cfg.solids[s];
                 let a = state.alpha[s + 1][c];

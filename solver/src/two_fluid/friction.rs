@@ -67,6 +67,17 @@ impl Default for FrictionalViscosity {
     }
 }
 
+/// x^n, by repeated multiplication when n is a small whole number (the
+/// defaults r = 2, s = 5, n = 10: cheaper than `powf` in the closure loop).
+#[inline]
+fn power(x: f64, n: f64) -> f64 {
+    if n.fract() == 0.0 && (0.0..=16.0).contains(&n) {
+        x.powi(n as i32)
+    } else {
+        x.powf(n)
+    }
+}
+
 impl FrictionModel {
     /// (P_f [Pa], dP_f/da_t [Pa]) at total solids fraction `alpha_t`.
     #[inline]
@@ -84,7 +95,7 @@ impl FrictionModel {
                 }
                 let gap = (alpha_max - alpha_t).max(1e-12);
                 let x = alpha_t - alpha_min;
-                let p = fr * x.powf(r) / gap.powf(s);
+                let p = fr * power(x, r) / power(gap, s);
                 let dp = p * (r / x + s / gap);
                 (p, dp)
             }
@@ -97,7 +108,7 @@ impl FrictionModel {
                     return (0.0, 0.0);
                 }
                 let x = alpha_t - alpha_onset;
-                let p = coefficient * x.powf(exponent);
+                let p = coefficient * power(x, exponent);
                 (p, exponent * p / x)
             }
         }

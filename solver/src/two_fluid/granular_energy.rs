@@ -77,8 +77,9 @@ fn local_source(inp: &ThetaInputs, c: usize, th: f64) -> (f64, f64) {
         s_c -= present * (2.0 / 3.0) * b_kin * div * th;
     }
     let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cl.g0[c] / (d * PI.sqrt());
-    s_c += 0.5 * c_diss * th.powf(1.5);
-    s_p += 1.5 * c_diss * th.sqrt();
+    let sqrt_th = th.sqrt();
+    s_c += 0.5 * c_diss * th * sqrt_th;
+    s_p += 1.5 * c_diss * sqrt_th;
     s_p += 2.0 * cl.drag[s][c];
     (s_c, s_p)
 }

@@ -37,11 +37,10 @@ pub struct VolumeFractionReport {
     pub limited_cells: usize,
 }
 
-/// Response of the face velocities to a unit solids-pressure force on solid
-/// `s` at face `f`, multiplied by V / d: returns e_s for the solid and writes
-/// the per-phase velocity changes (per unit force, times V / d) into `share`
-/// (0 on an inactive face) [m/(s Pa)].
-#[allow(clippy::too_many_arguments)]
+/// Response e_s of solid `s`'s face velocity to a unit solids-pressure force
+/// at face `f`, multiplied by V / d (0 on an inactive face) [m/(s Pa)]: its
+/// own (M^-1)_ss, or with the mixture constraint the drag-limited
+/// [`mixture_constrained_response`].
 fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
@@ -50,41 +49,37 @@ fn response(
     f: usize,
     volume: f64,
     dist: f64,
-    share: &mut [f64; MAX_PHASES],
 ) -> f64 {
-    let n_p = sys.ap.len();
     if !sys.active[f] {
-        share[..n_p].iter_mut().for_each(|v| *v = 0.0);
         return 0.0;
     }
+    let n_p = sys.ap.len();
     let mut a = [0.0; MAX_PHASES];
     let mut b = [0.0; MAX_PHASES];
-    let mut phi = [0.0; MAX_PHASES];
     for k in 0..n_p {
         a[k] = sys.ap[k][f];
-        phi[k] = alpha_face[k][f];
     }
     for j in 0..n_p - 1 {
         b[j] = sys.drag[j][f];
     }
-    let scale = volume / dist;
-    match mode {
-        SolidsPressureResponse::SolidsOnly => {
-            share[..n_p].iter_mut().for_each(|v| *v = 0.0);
-            share[s + 1] = solid_self_response(&a[..n_p], &b[..n_p - 1], s) * scale;
-        }
+    let e = match mode {
+        SolidsPressureResponse::SolidsOnly => solid_self_response(&a[..n_p], &b[..n_p - 1], s),
         SolidsPressureResponse::MixtureConstrained => {
+            let mut phi = [0.0; MAX_PHASES];
+            for k in 0..n_p {
+                phi[k] = alpha_face[k][f];
+            }
+            let mut share = [0.0; MAX_PHASES];
             mixture_constrained_response(
                 &a[..n_p],
                 &b[..n_p - 1],
                 &phi[..n_p],
                 s,
                 &mut share[..n_p],
-            );
-            share[..n_p].iter_mut().for_each(|v| *v *= scale);
+            )
         }
-    }
-    share[s + 1]
+    };
+    e * volume / dist
 }
 
 /// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
@@ -117,8 +112,6 @@ pub fn solve_solid_continuity(
 ) -> VolumeFractionReport {
     let (nx, nz) = (mesh.nx, mesh.nz);
     let kp = s + 1;
-    let n_p = u.len();
-    let mut share = [0.0; MAX_PHASES];
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
     // where the face velocity of a solid is zero).
     for k in 0..nz {
@@ -157,7 +150,6 @@ pub fn solve_solid_continuity(
                 f,
                 mesh.volume_u[f],
                 mesh.dist_x[i],
-                &mut share,
             );
             let g =
                 alpha_face_x[kp][f] * e * mesh.area_x[f] * 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]);
@@ -179,7 +171,6 @@ pub fn solve_solid_continuity(
                 f,
                 mesh.volume_w[f],
                 mesh.dist_z[k],
-                &mut share,
             );
             let g =
                 alpha_face_z[kp][f] * e * mesh.area_z[i] * 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]);
@@ -207,32 +198,36 @@ pub fn solve_solid_continuity(
         }
         0
     };
-    // Final fluxes and consistent velocity corrections: the solid's face
-    // velocity changes by du_s = e_s dP_s/da (a'_- - a'_+), every other
-    // phase k by its share du_k (zero unless mixture-constrained).
+    // Final fluxes and consistent velocity corrections. The solid's flux
+    // changes by G_f (a'_- - a'_+) (= phi_s A du_s); with the mixture
+    // constraint the gas takes the opposite volume flux (phi_g du_g = -phi_s
+    // du_s, partial_elimination::mixture_constrained_response), the other
+    // solids none.
+    let counter_flow = mode == SolidsPressureResponse::MixtureConstrained;
+    let apply = |vol: &mut [Vec<f64>],
+                 vel: &mut [Vec<f64>],
+                 f: usize,
+                 area: f64,
+                 extra: f64,
+                 faces: &[Vec<f64>]| {
+        vol[kp][f] += extra;
+        let a_s = faces[kp][f] * area;
+        if a_s > 0.0 {
+            vel[kp][f] += extra / a_s;
+        }
+        let a_g = faces[0][f] * area;
+        if counter_flow && a_g > 0.0 {
+            vol[0][f] -= extra;
+            vel[0][f] -= extra / a_g;
+        }
+    };
     for k in 0..nz {
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let g = system.west[ce];
-            if g == 0.0 {
-                continue;
-            }
-            let dpf = 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]) * (correction[cw] - correction[ce]);
-            response(
-                sys_x,
-                mode,
-                alpha_face_x,
-                s,
-                f,
-                mesh.volume_u[f],
-                mesh.dist_x[i],
-                &mut share,
-            );
-            for q in 0..n_p {
-                let du = share[q] * dpf;
-                u[q][f] += du;
-                vol_x[q][f] += alpha_face_x[q][f] * du * mesh.area_x[f];
+            let extra = system.west[ce] * (correction[cw] - correction[ce]);
+            if extra != 0.0 {
+                apply(vol_x, u, f, mesh.area_x[f], extra, alpha_face_x);
             }
         }
     }
@@ -240,25 +235,9 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let g = system.south[cn];
-            if g == 0.0 {
-                continue;
-            }
-            let dpf = 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]) * (correction[cs] - correction[cn]);
-            response(
-                sys_z,
-                mode,
-                alpha_face_z,
-                s,
-                f,
-                mesh.volume_w[f],
-                mesh.dist_z[k],
-                &mut share,
-            );
-            for q in 0..n_p {
-                let du = share[q] * dpf;
-                w[q][f] += du;
-                vol_z[q][f] += alpha_face_z[q][f] * du * mesh.area_z[i];
+            let extra = system.south[cn] * (correction[cs] - correction[cn]);
+            if extra != 0.0 {
+                apply(vol_z, w, f, mesh.area_z[i], extra, alpha_face_z);
             }
         }
     }

@@ -20,7 +20,9 @@ pub mod viscosity;
 pub use conductivity::granular_conductivity;
 pub use dissipation::{collision_frequency, collisional_dissipation_rate};
 pub use pressure::{granular_pressure, granular_pressure_derivative};
-pub use radial_distribution::{radial_distribution, radial_distribution_derivative};
+pub use radial_distribution::{
+    radial_distribution, radial_distribution_and_derivative, radial_distribution_derivative,
+};
 pub use viscosity::{bulk_viscosity, shear_viscosity};
 
 /// Restitution coefficient of physics.md 1.3 (baseline) [-].

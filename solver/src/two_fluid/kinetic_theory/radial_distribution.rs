@@ -23,9 +23,30 @@ pub fn radial_distribution_derivative(alpha_s: f64, alpha_max: f64) -> f64 {
     2.5 * x.powf(-2.5 * alpha_max - 1.0)
 }
 
+/// (g0, d g0 / d a_s) with one power: d g0 / d a_s = 2.5 g0 / (1 - a_s/a_max).
+#[inline]
+pub fn radial_distribution_and_derivative(alpha_s: f64, alpha_max: f64) -> (f64, f64) {
+    let x = 1.0 - alpha_s / alpha_max;
+    if x <= 0.0 {
+        return (f64::INFINITY, f64::INFINITY);
+    }
+    let g0 = x.powf(-2.5 * alpha_max);
+    (g0, 2.5 * g0 / x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_pair_equals_the_separate_functions() {
+        for a in [0.0, 0.1, 0.4, 0.6, 0.639] {
+            let (g, dg) = radial_distribution_and_derivative(a, 0.64);
+            assert!((g - radial_distribution(a, 0.64)).abs() <= 1e-14 * g);
+            let d = radial_distribution_derivative(a, 0.64);
+            assert!((dg - d).abs() <= 1e-13 * d, "{a}: {dg} vs {d}");
+        }
+    }
 
     #[test]
     fn dilute_limit_is_one_and_diverges_at_packing() {
