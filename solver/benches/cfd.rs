@@ -17,7 +17,9 @@
 //! outer-iteration tolerance of the measured runs; the reference keeps 1e-3),
 //! --courant C and --gas-courant G (the Courant targets of the solids and of
 //! the gas; the reference runs both at 0.1), --closures solids-pressure|every
-//! (which closures follow the outer iterations; the reference: every).
+//! (which closures follow the outer iterations; the reference: every),
+//! --dp-tolerance T (the outer iterations' pressure-change tolerance; the
+//! reference keeps the default).
 
 use solver::two_fluid::{
     BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
@@ -67,6 +69,8 @@ struct Knobs {
     tol: f64,
     /// Which closures follow the outer iterations.
     closures: ClosureUpdate,
+    /// Pressure-change tolerance of the outer iterations.
+    dp_tol: f64,
 }
 
 fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
@@ -77,6 +81,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.time_step.gas_courant_target = k.gas_courant;
     cfg.outer.tolerance = k.tol;
     cfg.outer.closure_update = k.closures;
+    cfg.outer.pressure_change_tolerance = k.dp_tol;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -175,11 +180,18 @@ fn main() {
         None | Some("every") => ClosureUpdate::EveryIteration,
         Some(other) => panic!("--closures: 'solids-pressure' or 'every', got '{other}'"),
     };
+    let default_dp = TwoFluidConfig::bubbling_bed()
+        .outer
+        .pressure_change_tolerance;
+    let dp_tol: f64 = get("--dp-tolerance")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(default_dp);
     let knobs = Knobs {
         courant,
         gas_courant,
         tol,
         closures,
+        dp_tol,
     };
     let runs: usize = get("--runs")
         .map(|v| v.parse().unwrap())
@@ -198,7 +210,7 @@ fn main() {
             (a.parse().unwrap(), b.parse().unwrap())
         })
         .collect();
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
@@ -217,6 +229,7 @@ fn main() {
                     gas_courant: 0.1,
                     tol: 1e-3,
                     closures: ClosureUpdate::EveryIteration,
+                    dp_tol: default_dp,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height

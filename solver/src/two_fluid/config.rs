@@ -102,7 +102,9 @@ pub struct OuterIteration {
     pub tolerance: f64,
     /// Convergence tolerance of the pressure: the largest pressure correction
     /// of an outer iteration relative to the pressure range of the domain [-]
-    /// (default 1e-4: 0.25 Pa in scene A's 2.5 kPa bed).
+    /// (default 3e-4: 0.75 Pa in scene A's 2.5 kPa bed, against a dP std of
+    /// 8-75 Pa; on scene A 20 x 84, t in [2, 6] s, 1e-4 took 14 % more outer
+    /// iterations for the same bed height and dP std within 10 %).
     pub pressure_change_tolerance: f64,
     /// Convergence tolerance of the granular temperature: largest change in an
     /// outer iteration relative to the largest Theta where the phase is
@@ -188,7 +190,7 @@ impl Default for OuterIteration {
         Self {
             max_iterations: 12,
             tolerance: 1e-3,
-            pressure_change_tolerance: 1e-4,
+            pressure_change_tolerance: 3e-4,
             theta_tolerance: 2e-2,
             theta_relaxation: 1.0,
             momentum_sweeps: 2,
