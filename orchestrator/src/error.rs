@@ -35,6 +35,9 @@ pub enum RunError {
     /// A checkpoint cannot be used.
     #[error("checkpoint {path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
+    /// Another process is running into the same output folder.
+    #[error("output folder {dir} is in use by another run ({}); wait for it to end or choose another folder (--out)", match pid { Some(p) => format!("process {p}"), None => "process id unknown".to_string() })]
+    OutputInUse { dir: PathBuf, pid: Option<u32> },
     /// Loading or calling an FMU failed.
     #[error("FMU '{unit}': {message}")]
     Fmu { unit: String, message: String },

@@ -9,6 +9,7 @@ use super::{jacobi, rokkam, step_size};
 use crate::error::RunError;
 use crate::observer::checkpoint::{Checkpoint, UnitCheckpoint};
 use crate::observer::csv::CsvObserver;
+use crate::observer::output_lock::OutputLock;
 use crate::observer::profile::ProfileObserver;
 use crate::observer::progress::Progress;
 use crate::observer::vtk::VtkObserver;
@@ -173,6 +174,8 @@ pub struct Simulation {
     adaptive_slot: Option<usize>,
     checkpoints: VecDeque<PathBuf>,
     restarted: bool,
+    /// The exclusive hold on `out_dir` (released when the simulation is dropped).
+    _lock: OutputLock,
 }
 
 fn unit_err(u: &UnitRuntime, action: &str, e: UnitError) -> RunError {
@@ -201,6 +204,10 @@ impl Simulation {
             }
             None => plan.stop,
         };
+        // The folder is this simulation's while it exists (a restart rewrites
+        // the streams in it; the observers and checkpoints write there).
+        std::fs::create_dir_all(&out_dir).map_err(|e| RunError::io(&out_dir, e))?;
+        let lock = OutputLock::acquire(&out_dir)?;
         let mut exchange = Exchange::default();
         let mut units: Vec<UnitRuntime> = Vec::new();
         // Slots: connection sources, observed variables, the adaptive step.
@@ -321,6 +328,7 @@ impl Simulation {
             adaptive_slot,
             checkpoints: VecDeque::new(),
             restarted: false,
+            _lock: lock,
         };
         if let Some(path) = &options.restart {
             sim.restore(path)?;

@@ -9,11 +9,13 @@
 //! - [`profile`]: phase-weighted time averages at chosen heights (physics.md 1.7);
 //! - [`plot`]: PNG plots of time series and profiles (through `viz`);
 //! - [`progress`]: the progress bar;
-//! - [`checkpoint`]: the checkpoint file format.
+//! - [`checkpoint`]: the checkpoint file format;
+//! - [`output_lock`]: the run's exclusive hold on its output folder.
 
 pub mod atomic_file;
 pub mod checkpoint;
 pub mod csv;
+pub mod output_lock;
 pub mod plot;
 pub mod profile;
 pub mod progress;

@@ -1,0 +1,129 @@
+//! A run owns its output folder (issue 12, class 3): while one simulation
+//! holds the folder, a second run into it is refused before it writes
+//! anything, naming the process that holds it, and the first run's outputs
+//! come out as if it had been alone.
+
+mod common;
+
+use common::{run, temp_dir, write_scene};
+use orchestrator::algorithm::{RunOptions, Simulation};
+use orchestrator::observer::output_lock::LOCK_FILE;
+use orchestrator::unit::registry::Registry;
+use orchestrator::RunError;
+use std::path::Path;
+
+const SCENE: &str = r#"[scene]
+name = "owned"
+stop_time = 1.0
+
+[algorithm]
+kind = "rokkam"
+step = 0.01
+
+[[unit]]
+name = "integrator"
+native = "mock_integrator"
+
+[[unit]]
+name = "gain"
+native = "mock_gain"
+
+[[connection]]
+from = "integrator.x"
+to = "gain.x"
+
+[[connection]]
+from = "gain.rate"
+to = "integrator.rate"
+lagged = true
+
+[output]
+dir = "@OUT@"
+progress = false
+
+[[output.csv]]
+file = "s.csv"
+variables = ["integrator.x", "gain.rate"]
+
+[checkpoint]
+every = 0.25
+keep = 2
+"#;
+
+/// Every file under `dir` (relative name, bytes), sorted; the lock file left out.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(e.path());
+            } else if e.file_name() != LOCK_FILE {
+                let name = e.path().strip_prefix(dir).unwrap().display().to_string();
+                out.push((name, std::fs::read(e.path()).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
+    let dir = temp_dir("owned");
+    let out = dir.join("out");
+    let scene = write_scene(&dir, "s.toml", SCENE, &out);
+    let alone = dir.join("alone");
+    run(
+        &scene,
+        RunOptions {
+            out_dir: Some(alone.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let want = files(&alone);
+    assert!(want.iter().any(|(n, _)| n == "s.csv"), "{want:?}");
+    assert!(
+        want.iter().any(|(n, _)| n.starts_with("checkpoints")),
+        "{want:?}"
+    );
+
+    // The first run holds the folder from its start to its end.
+    let registry = Registry::builtin();
+    let plan = orchestrator::scene::check_file_with(&scene, &registry).unwrap();
+    let mut first = Simulation::new(plan, &registry, &RunOptions::default()).unwrap();
+    first.macro_step().unwrap();
+    let second = run(&scene, RunOptions::default());
+    match &second {
+        Err(RunError::OutputInUse { dir: d, pid }) => {
+            assert_eq!(d, &out);
+            assert_eq!(*pid, Some(std::process::id()));
+        }
+        other => panic!("the second run was not refused: {other:?}"),
+    }
+    let message = second.unwrap_err().to_string();
+    let expected = format!(
+        "output folder {} is in use by another run (process {})",
+        out.display(),
+        std::process::id()
+    );
+    assert!(message.starts_with(&expected), "{message}");
+    drop(first);
+
+    // Undisturbed, the first run's outputs equal a run alone.
+    let plan = orchestrator::scene::check_file_with(&scene, &registry).unwrap();
+    let mut first = Simulation::new(plan, &registry, &RunOptions::default()).unwrap();
+    assert!(matches!(
+        run(&scene, RunOptions::default()),
+        Err(RunError::OutputInUse { .. })
+    ));
+    first.run(false).unwrap();
+    drop(first);
+    assert_eq!(files(&out), want);
+    // Released at the end: the next run may use the folder.
+    run(&scene, RunOptions::default()).unwrap();
+    assert_eq!(files(&out), want);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
