@@ -37,8 +37,17 @@ fn main() {
         Command::FitKinetics(a) => cli::fit_kinetics::exec(a),
         Command::Umf(a) => cli::umf::exec(a),
     };
+    // The results files are written whatever happened to stdout; a broken
+    // stdout is reported after the command (cli::output).
+    let stdout = cli::output::finish();
     if let Err(e) = result {
-        eprintln!("tribobed: error: {e:#}");
+        cli::output::warn(format_args!("tribobed: error: {e:#}"));
+        std::process::exit(1);
+    }
+    if let cli::output::Stdout::Failed(e) = stdout {
+        cli::output::warn(format_args!(
+            "tribobed: error: writing to standard output: {e} (the output files were written; only the printed report is incomplete)"
+        ));
         std::process::exit(1);
     }
 }

@@ -14,7 +14,7 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn exec(args: Args) -> Result<()> {
     let plan = orchestrator::check_file(&args.scene)?;
-    print!("{plan}");
-    println!("scene OK");
+    out!("{plan}");
+    outln!("scene OK");
     Ok(())
 }

@@ -237,34 +237,43 @@ pub fn exec(args: Args) -> Result<()> {
         .on_side(Side::West)
         .next()
         .map_or(0.0, |f| f.e_normal);
-    println!("tribobed demo: electrostatics of a charged bed of glass beads (planar slab)");
-    println!(
+    outln!("tribobed demo: electrostatics of a charged bed of glass beads (planar slab)");
+    outln!(
         "  grid {} x {} cells, {} m x {} m; bed alpha_s {} up to {} m; q_s = {:.4e} C/m^3",
-        args.nx, args.nz, args.width, args.height, args.alpha, args.bed_height, q_s
+        args.nx,
+        args.nz,
+        args.width,
+        args.height,
+        args.alpha,
+        args.bed_height,
+        q_s
     );
-    println!(
+    outln!(
         "  permittivity {:?}: eps_m in the bed {:.4}",
-        permittivity, eps_bed
+        permittivity,
+        eps_bed
     );
-    println!(
+    outln!(
         "  max |phi|        = {max_phi:.4e} V   (1-D slab estimate q_v D^2/(8 eps_m eps0) = {slab_phi:.4e} V)"
     );
-    println!(
+    outln!(
         "  max |E.n| at wall = {max_wall:.4e} V/m (slab estimate D q_v/(2 eps_m eps0) = {slab_wall:.4e} V/m; bottom west face {wall_low:.4e} V/m)"
     );
-    println!(
+    outln!(
         "  Gauss residual   = {:.2e} (total charge {:.4e} C per m depth, boundary flux {:.4e} C)",
-        d.gauss_residual, d.total_charge, d.boundary_flux
+        d.gauss_residual,
+        d.total_charge,
+        d.boundary_flux
     );
-    println!("  field energy     = {:.4e} J per m depth", d.field_energy);
-    println!(
+    outln!("  field energy     = {:.4e} J per m depth", d.field_energy);
+    outln!(
         "  solver {}: {} iterations, relative residual {:.2e}, {:.3} s",
         d.method,
         d.iterations,
         d.relative_residual,
         solve_time.as_secs_f64()
     );
-    println!(
+    outln!(
         "  wrote {}, {}, {} ({:.2} s total)",
         csv_path.display(),
         wall_path.display(),

@@ -209,7 +209,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                     "{prefix},{status},,,,,,,,,,,,,,,{}",
                     csv_text(&notes.join("; "))
                 )?;
-                eprintln!("tribobed fit-kinetics: group {k}: {e}");
+                warnln!("tribobed fit-kinetics: group {k}: {e}");
             }
         }
         for (i, s) in f.group.samples.iter().enumerate() {
@@ -237,7 +237,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
             )?;
         }
     }
-    print!("{table}");
+    out!("{table}");
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating output folder {}", args.out.display()))?;
@@ -245,7 +245,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
     write_atomic(&csv_path, csv.as_bytes())?;
     let points_path = args.out.join("fit_kinetics_points.csv");
     write_atomic(&points_path, points.as_bytes())?;
-    println!("wrote {} and {}", csv_path.display(), points_path.display());
+    outln!("wrote {} and {}", csv_path.display(), points_path.display());
 
     if args.plot {
         let mut written = 0;
@@ -256,7 +256,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                 Err(e) => return Err(e).with_context(|| format!("plotting group {}", f.group.key)),
             }
         }
-        println!("wrote {written} PNG(s) into {}", args.out.display());
+        outln!("wrote {written} PNG(s) into {}", args.out.display());
     }
     Ok(())
 }

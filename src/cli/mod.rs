@@ -1,4 +1,7 @@
-//! One file per subcommand.
+//! One file per subcommand; [`output`] carries everything they print.
+
+#[macro_use]
+pub mod output;
 
 pub mod check;
 pub mod demo;

@@ -33,6 +33,6 @@ pub fn exec(args: Args) -> Result<()> {
         stop_time: args.stop_time,
     };
     let summary = run_file(&args.scene, &options)?;
-    print!("{summary}");
+    out!("{summary}");
     Ok(())
 }

@@ -191,9 +191,10 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
                     c.rh_percent,
                     c.u_m_per_s.len()
                 )?;
-                eprintln!(
+                warnln!(
                     "tribobed umf: curve {} RH {} %: {e}",
-                    c.material, c.rh_percent
+                    c.material,
+                    c.rh_percent
                 );
                 writeln!(
                     csv,
@@ -263,13 +264,13 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
             100.0 * fc.max_u_deviation
         )?;
     }
-    print!("{table}");
+    out!("{table}");
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating output folder {}", args.out.display()))?;
     let csv_path = args.out.join("umf.csv");
     write_atomic(&csv_path, csv.as_bytes())?;
-    println!("wrote {}", csv_path.display());
+    outln!("wrote {}", csv_path.display());
 
     if args.plot {
         for (c, f, corr) in &fitted {
@@ -287,7 +288,7 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
             viz::write_xy_png(&path, &plot_of(c, f, corr.as_ref()))
                 .with_context(|| format!("plotting {} RH {} %", c.material, c.rh_percent))?;
         }
-        println!("wrote {} PNG(s) into {}", fitted.len(), args.out.display());
+        outln!("wrote {} PNG(s) into {}", fitted.len(), args.out.display());
     }
     Ok(())
 }

@@ -1,0 +1,169 @@
+//! The CLI under hostile conditions (issue 12): a broken stdout (closed pipe,
+//! full disk) neither panics nor costs the results files; an output folder in
+//! use by another process is refused, naming that process.
+
+use orchestrator::observer::output_lock::OutputLock;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn tribobed() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tribobed"))
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh, empty temporary folder for one test (removed when dropped).
+struct TempDir(PathBuf);
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("tribobed-rel-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        TempDir(p)
+    }
+}
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Runs with stdout connected to a pipe whose reading end is closed before
+/// the command writes anything.
+fn with_closed_stdout(cmd: &mut Command) -> Output {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    child.wait_with_output().unwrap()
+}
+
+/// Runs with stdout on /dev/full (every write fails with ENOSPC).
+fn with_full_stdout(cmd: &mut Command) -> Output {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    cmd.stdout(full).stderr(Stdio::piped()).output().unwrap()
+}
+
+/// The folder's files (name, bytes), sorted; the lock file left out.
+fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.file_type().unwrap().is_file())
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .filter(|(n, _)| n != ".tribobed.lock")
+        .map(|(n, p)| (n, std::fs::read(p).unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+fn charging(out: &Path) -> Command {
+    let mut c = tribobed();
+    c.args(["run", "--quiet", "--out"])
+        .arg(out)
+        .arg(root().join("scenes/charging_kinetics.toml"));
+    c
+}
+
+fn fit_kinetics(out: &Path) -> Command {
+    let mut c = tribobed();
+    c.arg("fit-kinetics")
+        .arg(root().join("data/lab/charge_kinetics.csv"))
+        .arg("--out")
+        .arg(out);
+    c
+}
+
+// ---- Class 2: a broken stdout ----
+
+#[test]
+fn a_closed_stdout_costs_neither_the_run_nor_its_files() {
+    let d = TempDir::new("pipe");
+    let reference = d.0.join("reference");
+    let o = charging(&reference).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("reached t = 1200 s"));
+    let want = files(&reference);
+    assert!(want.iter().any(|(n, _)| n == "charge.csv"), "{want:?}");
+
+    let out = d.0.join("closed");
+    let o = with_closed_stdout(&mut charging(&out));
+    let err = text(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_ne!(o.status.code(), Some(101), "{err}");
+    // The reader went away: not an error (as for any filter in a pipe).
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert_eq!(files(&out), want, "outputs differ from a run with a stdout");
+
+    // fit-kinetics prints its table before it writes its files.
+    let reference = d.0.join("fit-reference");
+    assert!(fit_kinetics(&reference).output().unwrap().status.success());
+    let out = d.0.join("fit-closed");
+    let o = with_closed_stdout(&mut fit_kinetics(&out));
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(files(&out), files(&reference));
+    assert!(files(&out).iter().any(|(n, _)| n == "fit_kinetics.csv"));
+}
+
+#[test]
+fn a_full_stdout_is_reported_and_the_files_are_written() {
+    let d = TempDir::new("full");
+    let reference = d.0.join("reference");
+    assert!(charging(&reference).output().unwrap().status.success());
+    let out = d.0.join("full");
+    let o = with_full_stdout(&mut charging(&out));
+    let err = text(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("tribobed: error: writing to standard output: No space left on device"),
+        "{err}"
+    );
+    assert!(err.contains("the output files were written"), "{err}");
+    assert_eq!(files(&out), files(&reference));
+
+    let reference = d.0.join("fit-reference");
+    assert!(fit_kinetics(&reference).output().unwrap().status.success());
+    let out = d.0.join("fit-full");
+    let o = with_full_stdout(&mut fit_kinetics(&out));
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert_eq!(files(&out), files(&reference));
+}
+
+// ---- Class 3: an output folder in use ----
+
+#[test]
+fn a_folder_held_by_another_process_is_refused_with_its_pid() {
+    let d = TempDir::new("lock");
+    let out = d.0.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    // This test process holds the folder as a running `tribobed run` would.
+    let held = OutputLock::acquire(&out).unwrap();
+    let o = charging(&out).output().unwrap();
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let expected = format!(
+        "tribobed: error: output folder {} is in use by another run (process {})",
+        out.display(),
+        std::process::id()
+    );
+    assert!(err.contains(&expected), "expected {expected}\ngot {err}");
+    // Refused before writing anything.
+    assert!(files(&out).is_empty(), "{:?}", files(&out));
+    drop(held);
+    let o = charging(&out).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(out.join("charge.csv").exists());
+}
