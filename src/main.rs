@@ -28,6 +28,21 @@ enum Command {
     Umf(cli::umf::Args),
 }
 
+/// The error and its causes, `a: b: c`, each said once: a cause whose text its
+/// error already shows (`#[error("{path}: {source}")]` with `#[source]`, or
+/// `{0}` of a wrapped error) is not repeated.
+fn report(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !text.contains(&c) {
+            text.push_str(": ");
+            text.push_str(&c);
+        }
+    }
+    text
+}
+
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -41,7 +56,7 @@ fn main() {
     // stdout is reported after the command (cli::output).
     let stdout = cli::output::finish();
     if let Err(e) = result {
-        cli::output::warn(format_args!("tribobed: error: {e:#}"));
+        cli::output::warn(format_args!("tribobed: error: {}", report(&e)));
         std::process::exit(1);
     }
     if let cli::output::Stdout::Failed(e) = stdout {
@@ -49,5 +64,26 @@ fn main() {
             "tribobed: error: writing to standard output: {e} (the output files were written; only the printed report is incomplete)"
         ));
         std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::report;
+
+    #[test]
+    fn a_cause_is_said_once() {
+        let io = || std::io::Error::from_raw_os_error(21);
+        // `{path}: {source}` with `#[source]`: shown and chained.
+        let e = anyhow::Error::new(lab_analysis::error::AnalysisError::Io {
+            path: "data/x".into(),
+            source: io(),
+        });
+        let text = report(&e);
+        assert_eq!(text.matches("os error 21").count(), 1, "{text}");
+        assert!(text.starts_with("data/x: "), "{text}");
+        // A context that does not show its cause still gets it.
+        let e = anyhow::Error::new(io()).context("creating out/x");
+        assert_eq!(report(&e), format!("creating out/x: {}", io()));
     }
 }

@@ -1,6 +1,7 @@
 //! The CLI under hostile conditions (issue 12): a broken stdout (closed pipe,
 //! full disk) neither panics nor costs the results files; an output folder in
-//! use by another process is refused, naming that process.
+//! use by another process is refused, naming that process; every message is
+//! said once, with its path.
 
 use orchestrator::observer::output_lock::OutputLock;
 use std::path::{Path, PathBuf};
@@ -166,4 +167,74 @@ fn a_folder_held_by_another_process_is_refused_with_its_pid() {
     let o = charging(&out).output().unwrap();
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert!(out.join("charge.csv").exists());
+}
+
+// ---- Class 8: messages ----
+
+#[test]
+fn run_says_each_scene_error_once() {
+    let d = TempDir::new("twice");
+    let scene = d.0.join("bad.toml");
+    let good = std::fs::read_to_string(root().join("scenes/charging_kinetics.toml")).unwrap();
+    std::fs::write(&scene, good.replace("step = 1.0", "step = \"one\"")).unwrap();
+    for sub in ["check", "run"] {
+        let o = tribobed().arg(sub).arg(&scene).output().unwrap();
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert_eq!(
+            err.matches("invalid type: string \"one\"").count(),
+            1,
+            "{sub}: {err}"
+        );
+        assert_eq!(err.matches("scene has 1 error").count(), 1, "{sub}: {err}");
+    }
+}
+
+#[test]
+fn os_errors_name_their_path_once() {
+    let d = TempDir::new("oserr");
+    let dir = d.0.join("a-folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = d.0.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let cases: Vec<(Command, String)> = vec![
+        {
+            let mut c = tribobed();
+            c.arg("fit-kinetics").arg(&dir);
+            (
+                c,
+                format!("{}: Is a directory (os error 21)", dir.display()),
+            )
+        },
+        {
+            let mut c = tribobed();
+            c.arg("umf").arg(&dir);
+            (
+                c,
+                format!("{}: Is a directory (os error 21)", dir.display()),
+            )
+        },
+        (
+            charging(&file),
+            format!("{}: File exists (os error 17)", file.display()),
+        ),
+        {
+            let mut c = fit_kinetics(&file);
+            c.arg("--plot");
+            (
+                c,
+                format!(
+                    "creating output folder {}: File exists (os error 17)",
+                    file.display()
+                ),
+            )
+        },
+    ];
+    for (mut cmd, expected) in cases {
+        let o = cmd.output().unwrap();
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(&expected), "expected {expected}\ngot {err}");
+        assert_eq!(err.matches("(os error").count(), 1, "{err}");
+    }
 }

@@ -9,7 +9,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RunError {
     /// The scene file is invalid (every problem, with file, line, column, key).
-    #[error("{0}")]
+    #[error(transparent)]
     Scene(#[from] SceneErrors),
     /// A unit refused a call outside stepping (configuration, initialization,
     /// state save/restore, reading or writing a variable).
