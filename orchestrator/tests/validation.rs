@@ -531,6 +531,84 @@ fn every_error_is_reported_not_just_the_first() {
 }
 
 #[test]
+fn every_type_error_is_reported_not_just_the_first() {
+    // serde stops at the first wrong type; every one is reported, in file
+    // order, each at its value, with a wrong key and a missing one beside.
+    let bad = VALID
+        .replace("stop_time = 0.1", "stop_time = \"long\"\nstopp = 1")
+        .replace("step = 0.01", "step = [0.01]")
+        .replace("native = \"mock_gain\"", "native = 7")
+        .replace("lagged = true", "lagged = \"yes\"")
+        .replace("dir = \"out/valid\"\n", "dir = false\n")
+        .replace("file = \"s.csv\"\n", "");
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    let listing: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
+    let listing = listing.join("\n");
+    for (after, needle, key, fragment) in [
+        (
+            "[scene]",
+            "\"long\"",
+            "stop_time",
+            "invalid type: string \"long\", expected f64",
+        ),
+        ("[scene]", "stopp", "stopp", "unknown field `stopp`"),
+        (
+            "[algorithm]",
+            "[0.01]",
+            "step",
+            "invalid type: sequence, expected f64",
+        ),
+        (
+            "name = \"gain\"",
+            "7",
+            "native",
+            "invalid type: integer `7`, expected a string",
+        ),
+        (
+            "lagged",
+            "\"yes\"",
+            "lagged",
+            "invalid type: string \"yes\", expected a boolean",
+        ),
+        (
+            "[output]",
+            "false",
+            "dir",
+            "invalid type: boolean `false`, expected a string",
+        ),
+        (
+            "[[output.csv]]",
+            "[[output.csv]]",
+            "file",
+            "missing field `file`",
+        ),
+    ] {
+        expect_error(&bad, after, needle, key, fragment);
+    }
+    assert_eq!(errs.len(), 7, "{listing}");
+    let mut sorted = errs.clone();
+    sorted.sort_by_key(|e| (e.line, e.column));
+    assert_eq!(sorted, errs, "in file order");
+}
+
+#[test]
+fn schema_errors_stop_at_the_limit() {
+    let mut bad = VALID.to_string();
+    for _ in 0..80 {
+        bad.push_str("\n[[connection]]\nfrom = 1\nto = \"gain.x\"\n");
+    }
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(
+        errs.len(),
+        orchestrator::scene::load::MAX_SCHEMA_ERRORS,
+        "{errs:?}"
+    );
+    assert!(errs
+        .iter()
+        .all(|e| e.key == "from" && e.message.contains("expected a string")));
+}
+
+#[test]
 fn random_mutations_never_panic() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);
