@@ -609,6 +609,31 @@ fn schema_errors_stop_at_the_limit() {
 }
 
 #[test]
+fn a_self_connection_is_one_clear_error() {
+    let bad = VALID.replace(
+        "from = \"source.value\"\nto = \"relay.input\"",
+        "from = \"relay.output\"\nto = \"relay.input\"",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(
+        &bad,
+        "[[connection]]",
+        "\"relay.input\"",
+        "connection[0].to",
+        "connection from 'relay.output' to 'relay.input' links unit 'relay' to itself",
+    );
+    // A refused connection does not also leave its input "not connected".
+    let bad = VALID.replace(
+        "from = \"source.value\"\nto = \"relay.input\"",
+        "from = \"source.valu\"\nto = \"relay.input\"",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert!(errs[0].message.contains("unknown variable"), "{}", errs[0]);
+}
+
+#[test]
 fn random_mutations_never_panic() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);

@@ -266,6 +266,9 @@ impl Validator<'_> {
         // Connections.
         let mut connections: Vec<(ConnectionPlan, Range<usize>)> = Vec::new();
         let mut fed: HashMap<(usize, u32), usize> = HashMap::new();
+        // Inputs some connection names, valid or not: a refused connection is
+        // reported once, not again as an input that is "not connected".
+        let mut named: BTreeSet<(usize, u32)> = BTreeSet::new();
         for (i, c) in file.connections.iter().enumerate() {
             let c_ref = c.get_ref();
             let key = format!("connection[{i}]");
@@ -285,9 +288,25 @@ impl Validator<'_> {
                 &[Causality::Input],
                 "an input",
             );
+            if let Some((to, _)) = &to {
+                named.insert((to.unit, to.vr));
+            }
             let (Some((from, fty)), Some((to, tty))) = (from, to) else {
                 continue;
             };
+            if from.unit == to.unit {
+                self.err(
+                    c_ref.to.span(),
+                    &format!("{key}.to"),
+                    format!(
+                        "connection from '{}' to '{}' links unit '{}' to itself: a unit cannot feed its own input (give the value under [unit.inputs] instead)",
+                        c_ref.from.get_ref(),
+                        c_ref.to.get_ref(),
+                        drafts[to.unit].name
+                    ),
+                );
+                continue;
+            }
             if fty != tty {
                 self.err(
                     c_ref.to.span(),
@@ -321,14 +340,6 @@ impl Validator<'_> {
                 );
                 continue;
             }
-            if from.unit == to.unit {
-                self.err(
-                    c_ref.to.span(),
-                    &format!("{key}.to"),
-                    "a unit cannot feed its own input",
-                );
-                continue;
-            }
             if let Some(prev) = fed.get(&(to.unit, to.vr)) {
                 self.err(
                     c_ref.to.span(),
@@ -354,6 +365,7 @@ impl Validator<'_> {
                 .filter(|v| v.causality == Causality::Input)
                 .filter(|v| {
                     !fed.contains_key(&(ui, v.vr))
+                        && !named.contains(&(ui, v.vr))
                         && !defaulted.contains(&v.vr)
                         && v.start == Start::None
                 })
