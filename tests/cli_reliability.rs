@@ -1,7 +1,7 @@
 //! The CLI under hostile conditions (issue 12): a broken stdout (closed pipe,
 //! full disk) neither panics nor costs the results files; an output folder in
 //! use by another process is refused, naming that process; every message is
-//! said once, with its path.
+//! said once, with its path, and numbers stay compact.
 
 use orchestrator::observer::output_lock::OutputLock;
 use std::path::{Path, PathBuf};
@@ -237,4 +237,51 @@ fn os_errors_name_their_path_once() {
         assert!(err.contains(&expected), "expected {expected}\ngot {err}");
         assert_eq!(err.matches("(os error").count(), 1, "{err}");
     }
+}
+
+#[test]
+fn huge_numbers_are_printed_compactly() {
+    let d = TempDir::new("huge");
+    let scene = d.0.join("huge.toml");
+    let good = std::fs::read_to_string(root().join("scenes/charging_kinetics.toml")).unwrap();
+    std::fs::write(
+        &scene,
+        good.replace("stop_time = 1200.0", "stop_time = 1e300"),
+    )
+    .unwrap();
+    let o = tribobed().arg("check").arg(&scene).output().unwrap();
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("1e300 s is too long"), "{err}");
+    assert!(!err.contains("0000000000"), "{err}");
+    let o = tribobed()
+        .args([
+            "demo", "--nx", "8", "--nz", "8", "--alpha", "1e300", "--out",
+        ])
+        .arg(d.0.join("demo"))
+        .output()
+        .unwrap();
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("got 1e300"), "{err}");
+    assert!(!err.contains("0000000000"), "{err}");
+    // A valid huge value in the report printed on stdout.
+    let o = tribobed()
+        .args([
+            "demo",
+            "--nx",
+            "8",
+            "--nz",
+            "8",
+            "--bed-height",
+            "1e300",
+            "--out",
+        ])
+        .arg(d.0.join("demo"))
+        .output()
+        .unwrap();
+    let out = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(out.contains("up to 1e300 m"), "{out}");
+    assert!(!out.contains("0000000000"), "{out}");
 }

@@ -1,5 +1,6 @@
 //! The orchestrator's error type.
 
+use crate::number::num;
 use crate::scene::SceneErrors;
 use fmu_glue::UnitError;
 use std::path::PathBuf;
@@ -21,7 +22,7 @@ pub enum RunError {
         source: UnitError,
     },
     /// A unit failed a step and no retry was left.
-    #[error("unit '{unit}' failed the step from t = {t} s (dt = {dt} s) after {retries} retries: {message}")]
+    #[error("unit '{unit}' failed the step from t = {} s (dt = {} s) after {retries} retries: {message}", num(*t), num(*dt))]
     StepFailed {
         unit: String,
         t: f64,

@@ -8,11 +8,13 @@
 //!   integer ticks, step rejection and adaptive steps, and the run loop;
 //! - [`observer`]: CSV, VTK, profiles, plots, progress, checkpoints (observers
 //!   watch, they do not steer);
-//! - [`skipping`]: what the run did not need to compute.
+//! - [`skipping`]: what the run did not need to compute;
+//! - [`number`]: numbers in messages, compact and exact.
 
 pub mod algorithm;
 pub mod codec;
 pub mod error;
+pub mod number;
 pub mod observer;
 pub mod scene;
 pub mod skipping;

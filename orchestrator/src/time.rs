@@ -22,20 +22,21 @@ pub fn ticks_to_seconds(ticks: Ticks) -> f64 {
 /// ~584 years, and a whole number of nanoseconds (to 1e-3 tick, so that decimal
 /// inputs such as 1e-3 s, which are not exact in binary, are accepted).
 pub fn seconds_to_ticks(seconds: f64) -> Result<Ticks, String> {
+    let shown = crate::number::num(seconds);
     if !seconds.is_finite() {
-        return Err(format!("{seconds} s is not a finite time"));
+        return Err(format!("{shown} s is not a finite time"));
     }
     if seconds < 0.0 {
-        return Err(format!("{seconds} s is negative"));
+        return Err(format!("{shown} s is negative"));
     }
     let ticks = seconds * TICKS_PER_SECOND as f64;
     if ticks >= u64::MAX as f64 / 2.0 {
-        return Err(format!("{seconds} s is too long (at most ~292 years)"));
+        return Err(format!("{shown} s is too long (at most ~292 years)"));
     }
     let rounded = ticks.round();
     if (ticks - rounded).abs() > 1e-3_f64.max(ticks * 1e-12) {
         return Err(format!(
-            "{seconds} s is not a whole number of nanoseconds (time is counted in 1 ns ticks)"
+            "{shown} s is not a whole number of nanoseconds (time is counted in 1 ns ticks)"
         ));
     }
     Ok(rounded as Ticks)

@@ -634,6 +634,31 @@ fn a_self_connection_is_one_clear_error() {
 }
 
 #[test]
+fn huge_and_tiny_numbers_are_printed_compactly() {
+    let cases = [
+        (
+            "stop_time = 0.1",
+            "stop_time = 1e300",
+            "1e300 s is too long",
+        ),
+        (
+            "step = 0.01",
+            "step = 2.5e-10",
+            "2.5e-10 s is not a whole number",
+        ),
+    ];
+    for (from, to, fragment) in cases {
+        let bad = VALID.replace(from, to);
+        let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+        let listing: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
+        let listing = listing.join("\n");
+        assert!(listing.contains(fragment), "{listing}");
+        assert!(!listing.contains("0000000000"), "{listing}");
+        assert!(!listing.contains("0.0000"), "{listing}");
+    }
+}
+
+#[test]
 fn random_mutations_never_panic() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);

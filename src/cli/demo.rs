@@ -22,6 +22,7 @@ use electrostatics::{
     charge_density_from_charge_per_mass, Backend, ElectrostaticsConfig, ElectrostaticsModel,
     PermittivityModel, VACUUM_PERMITTIVITY,
 };
+use orchestrator::number::num;
 use solver::{Boundaries, Geometry, Grid, Side};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -127,18 +128,18 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 pub fn exec(args: Args) -> Result<()> {
     let start = Instant::now();
     if !(args.alpha.is_finite() && (0.0..=1.0).contains(&args.alpha)) {
-        bail!("--alpha must be in [0, 1], got {}", args.alpha);
+        bail!("--alpha must be in [0, 1], got {}", num(args.alpha));
     }
     if !(args.bed_height.is_finite() && args.bed_height >= 0.0) {
-        bail!("--bed-height must be >= 0 m, got {}", args.bed_height);
+        bail!("--bed-height must be >= 0 m, got {}", num(args.bed_height));
     }
     if !(args.density.is_finite() && args.density > 0.0) {
-        bail!("--density must be positive, got {}", args.density);
+        bail!("--density must be positive, got {}", num(args.density));
     }
     if !args.charge_per_mass.is_finite() {
         bail!(
             "--charge-per-mass must be finite, got {}",
-            args.charge_per_mass
+            num(args.charge_per_mass)
         );
     }
     let grid = Grid::uniform(
@@ -215,7 +216,7 @@ pub fn exec(args: Args) -> Result<()> {
     write_atomic(&wall_path, &wall_csv)?;
     let png_path = args.out.join("phi.png");
     let map = viz::Heatmap {
-        title: format!("phi, glass bed chi = {} uC/kg", args.charge_per_mass),
+        title: format!("phi, glass bed chi = {} uC/kg", num(args.charge_per_mass)),
         x_label: "x [m]".into(),
         z_label: "z [m]".into(),
         value_label: "phi [V]".into(),
@@ -242,10 +243,10 @@ pub fn exec(args: Args) -> Result<()> {
         "  grid {} x {} cells, {} m x {} m; bed alpha_s {} up to {} m; q_s = {:.4e} C/m^3",
         args.nx,
         args.nz,
-        args.width,
-        args.height,
-        args.alpha,
-        args.bed_height,
+        num(args.width),
+        num(args.height),
+        num(args.alpha),
+        num(args.bed_height),
         q_s
     );
     outln!(

@@ -7,6 +7,7 @@ use super::exchange::Exchange;
 use super::multirate::UnitClock;
 use super::{jacobi, rokkam, step_size};
 use crate::error::RunError;
+use crate::number::num;
 use crate::observer::checkpoint::{Checkpoint, UnitCheckpoint};
 use crate::observer::csv::CsvObserver;
 use crate::observer::output_lock::OutputLock;
@@ -58,7 +59,7 @@ pub struct RunSummary {
 
 impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, self.t_end, self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
+        writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, num(self.t_end), self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
         for u in &self.skip.units {
             writeln!(
                 f,

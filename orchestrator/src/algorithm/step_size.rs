@@ -20,8 +20,9 @@ pub fn adaptive(
 ) -> Result<Ticks, String> {
     if published.is_nan() || published <= 0.0 {
         return Err(format!(
-            "'{}' published {published} s as its largest stable step",
-            plan.from.name
+            "'{}' published {} s as its largest stable step",
+            plan.from.name,
+            crate::number::num(published)
         ));
     }
     let want = published * plan.safety * TICKS_PER_SECOND as f64;

@@ -8,6 +8,7 @@ use super::location::{SceneError, SceneErrors, SourceText};
 use super::plan::*;
 use super::schema::{self, SceneFile};
 use super::var_ref::{self, Selector};
+use crate::number::num;
 use crate::time::{seconds_to_ticks, Ticks};
 use crate::unit::registry::Registry;
 use fmu_glue::{Causality, Dimension, Start, UnitInfo, VarType, Variable};
@@ -611,7 +612,7 @@ impl Validator<'_> {
                             &format!("{key}.step"),
                             format!(
                                 "{} s is not an integer multiple of algorithm.step ({} s)",
-                                s.get_ref(),
+                                num(*s.get_ref()),
                                 crate::time::ticks_to_seconds(base)
                             ),
                         );
@@ -1624,9 +1625,10 @@ impl Validator<'_> {
                         p.heights.span(),
                         &format!("{key}.heights"),
                         format!(
-                            "height {z} m is outside the grid ({} to {} m)",
-                            grid.z0,
-                            grid.z0 + grid.nz as f64 * grid.dz
+                            "height {} m is outside the grid ({} to {} m)",
+                            num(z),
+                            num(grid.z0),
+                            num(grid.z0 + grid.nz as f64 * grid.dz)
                         ),
                     );
                     continue;
