@@ -61,7 +61,7 @@ fn main() {
     }
     if let cli::output::Stdout::Failed(e) = stdout {
         cli::output::warn(format_args!(
-            "tribobed: error: writing to standard output: {e} (the output files were written; only the printed report is incomplete)"
+            "tribobed: error: writing to standard output: {e} (the report printed on stdout is incomplete; the command's files, if any, were written in full)"
         ));
         std::process::exit(1);
     }

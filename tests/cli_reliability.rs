@@ -132,7 +132,10 @@ fn a_full_stdout_is_reported_and_the_files_are_written() {
         err.contains("tribobed: error: writing to standard output: No space left on device"),
         "{err}"
     );
-    assert!(err.contains("the output files were written"), "{err}");
+    assert!(
+        err.contains("the command's files, if any, were written in full"),
+        "{err}"
+    );
     assert_eq!(files(&out), files(&reference));
 
     let reference = d.0.join("fit-reference");
