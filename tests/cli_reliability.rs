@@ -166,6 +166,22 @@ fn a_folder_held_by_another_process_is_refused_with_its_pid() {
     assert!(err.contains(&expected), "expected {expected}\ngot {err}");
     // Refused before writing anything.
     assert!(files(&out).is_empty(), "{:?}", files(&out));
+    // The other commands that write a folder hold it the same way.
+    let mut umf = tribobed();
+    umf.arg("umf")
+        .arg(root().join("data/lab/umf_pressure_drop.csv"))
+        .arg("--out")
+        .arg(&out);
+    let mut demo = tribobed();
+    demo.args(["demo", "--nx", "8", "--nz", "8", "--out"])
+        .arg(&out);
+    for mut cmd in [fit_kinetics(&out), umf, demo] {
+        let o = cmd.output().unwrap();
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains(&expected), "expected {expected}\ngot {err}");
+        assert!(files(&out).is_empty(), "{:?}", files(&out));
+    }
     drop(held);
     let o = charging(&out).output().unwrap();
     assert!(o.status.success(), "{}", text(&o.stderr));

@@ -47,12 +47,15 @@ fn demo_writes_csv_and_png() {
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     assert!(bytes.len() > 5000);
-    // No temporary files are left behind.
+    // No temporary files are left behind; the folder's lock file is empty
+    // (released).
     let names: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".tribobed.lock")
         .collect();
     assert_eq!(names.len(), 3, "{names:?}");
+    assert_eq!(std::fs::read(out.join(".tribobed.lock")).unwrap(), b"");
     std::fs::remove_dir_all(&out).unwrap();
 }
 

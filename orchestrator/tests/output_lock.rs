@@ -127,3 +127,20 @@ fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
     assert_eq!(files(&out), want);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn no_output_may_take_the_lock_files_name() {
+    let bad = SCENE.replace("file = \"s.csv\"", "file = \".tribobed.lock\"");
+    let errs = orchestrator::scene::check_str(Path::new("bad.toml"), &bad)
+        .unwrap_err()
+        .0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert_eq!(errs[0].key, "output.csv[0].file");
+    assert!(
+        errs[0]
+            .message
+            .contains("the name of the output folder's lock file"),
+        "{}",
+        errs[0]
+    );
+}

@@ -190,6 +190,8 @@ pub fn exec(args: Args) -> Result<()> {
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
+    // The folder is this command's until its files are written.
+    let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let mut csv = String::from("x_m,z_m,phi_V,Ex_V_per_m,Ez_V_per_m,alpha\n");
     for k in 0..grid.nz() {
         for i in 0..grid.nx() {

@@ -241,6 +241,8 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating output folder {}", args.out.display()))?;
+    // The folder is this command's until its files are written.
+    let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let csv_path = args.out.join("fit_kinetics.csv");
     write_atomic(&csv_path, csv.as_bytes())?;
     let points_path = args.out.join("fit_kinetics_points.csv");

@@ -268,6 +268,8 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating output folder {}", args.out.display()))?;
+    // The folder is this command's until its files are written.
+    let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let csv_path = args.out.join("umf.csv");
     write_atomic(&csv_path, csv.as_bytes())?;
     outln!("wrote {}", csv_path.display());

@@ -9,6 +9,7 @@ use super::plan::*;
 use super::schema::{self, SceneFile};
 use super::var_ref::{self, Selector};
 use crate::number::num;
+use crate::observer::output_lock::LOCK_FILE;
 use crate::time::{seconds_to_ticks, Ticks};
 use crate::unit::registry::Registry;
 use fmu_glue::{Causality, Dimension, Start, UnitInfo, VarType, Variable};
@@ -1392,6 +1393,14 @@ impl Validator<'_> {
         let mut files = BTreeSet::new();
         let mut claim = |v: &mut Self, s: &Spanned<String>, key: &str| {
             let f = v.file_name(s, key)?;
+            if f == LOCK_FILE {
+                v.err(
+                    s.span(),
+                    key,
+                    format!("'{f}' is the name of the output folder's lock file: choose another"),
+                );
+                return None;
+            }
             if !files.insert(f.clone()) {
                 v.err(
                     s.span(),
