@@ -592,6 +592,23 @@ fn every_type_error_is_reported_not_just_the_first() {
 }
 
 #[test]
+fn a_wrong_table_is_one_error_not_also_its_missing_keys() {
+    let bad = VALID.replace("[[output.csv]]\nfile = \"s.csv\"\nvariables = [\"relay.output[3]\", \"integrator.x\", \"source.value:max\"]\n", "csv = 5\n");
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(&bad, "[output]", "5", "csv", "invalid type: integer `5`");
+    // A struct given as a number: its placeholder's missing keys are not
+    // reported.
+    let bad = VALID.replace(
+        "[scene]\nname = \"valid\"\nstop_time = 0.1\n",
+        "scene = 5\n",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(&bad, "", "5", "scene", "invalid type: integer `5`");
+}
+
+#[test]
 fn schema_errors_stop_at_the_limit() {
     let mut bad = VALID.to_string();
     for _ in 0..80 {

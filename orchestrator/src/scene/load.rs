@@ -53,7 +53,8 @@ pub fn parse(source: &SourceText) -> Result<SceneFile, SceneErrors> {
         DeTable::parse(&source.text).map_err(|e| SceneErrors(vec![scene_error(source, &e)]))?;
     let mut errors = Vec::new();
     let mut result = deserialize(&root);
-    loop {
+    // Errors inside placeholders are not counted: bound the passes as well.
+    for _ in 0..4 * MAX_SCHEMA_ERRORS {
         let e = match result {
             Ok(file) if errors.is_empty() => return Ok(file),
             Ok(_) => break,
