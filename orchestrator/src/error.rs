@@ -1,5 +1,6 @@
 //! The orchestrator's error type.
 
+use crate::number::num;
 use crate::scene::SceneErrors;
 use fmu_glue::UnitError;
 use std::path::PathBuf;
@@ -9,7 +10,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RunError {
     /// The scene file is invalid (every problem, with file, line, column, key).
-    #[error("{0}")]
+    #[error(transparent)]
     Scene(#[from] SceneErrors),
     /// A unit refused a call outside stepping (configuration, initialization,
     /// state save/restore, reading or writing a variable).
@@ -21,7 +22,7 @@ pub enum RunError {
         source: UnitError,
     },
     /// A unit failed a step and no retry was left.
-    #[error("unit '{unit}' failed the step from t = {t} s (dt = {dt} s) after {retries} retries: {message}")]
+    #[error("unit '{unit}' failed the step from t = {} s (dt = {} s) after {retries} retries: {message}", num(*t), num(*dt))]
     StepFailed {
         unit: String,
         t: f64,
@@ -35,6 +36,9 @@ pub enum RunError {
     /// A checkpoint cannot be used.
     #[error("checkpoint {path}: {message}")]
     Checkpoint { path: PathBuf, message: String },
+    /// Another process is running into the same output folder.
+    #[error("output folder {dir} is in use by another run ({}); wait for it to end or choose another folder (--out)", match pid { Some(p) => format!("process {p}"), None => "process id unknown".to_string() })]
+    OutputInUse { dir: PathBuf, pid: Option<u32> },
     /// Loading or calling an FMU failed.
     #[error("FMU '{unit}': {message}")]
     Fmu { unit: String, message: String },

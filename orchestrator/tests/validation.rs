@@ -531,6 +531,151 @@ fn every_error_is_reported_not_just_the_first() {
 }
 
 #[test]
+fn every_type_error_is_reported_not_just_the_first() {
+    // serde stops at the first wrong type; every one is reported, in file
+    // order, each at its value, with a wrong key and a missing one beside.
+    let bad = VALID
+        .replace("stop_time = 0.1", "stop_time = \"long\"\nstopp = 1")
+        .replace("step = 0.01", "step = [0.01]")
+        .replace("native = \"mock_gain\"", "native = 7")
+        .replace("lagged = true", "lagged = \"yes\"")
+        .replace("dir = \"out/valid\"\n", "dir = false\n")
+        .replace("file = \"s.csv\"\n", "");
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    let listing: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
+    let listing = listing.join("\n");
+    for (after, needle, key, fragment) in [
+        (
+            "[scene]",
+            "\"long\"",
+            "stop_time",
+            "invalid type: string \"long\", expected f64",
+        ),
+        ("[scene]", "stopp", "stopp", "unknown field `stopp`"),
+        (
+            "[algorithm]",
+            "[0.01]",
+            "step",
+            "invalid type: sequence, expected f64",
+        ),
+        (
+            "name = \"gain\"",
+            "7",
+            "native",
+            "invalid type: integer `7`, expected a string",
+        ),
+        (
+            "lagged",
+            "\"yes\"",
+            "lagged",
+            "invalid type: string \"yes\", expected a boolean",
+        ),
+        (
+            "[output]",
+            "false",
+            "dir",
+            "invalid type: boolean `false`, expected a string",
+        ),
+        (
+            "[[output.csv]]",
+            "[[output.csv]]",
+            "file",
+            "missing field `file`",
+        ),
+    ] {
+        expect_error(&bad, after, needle, key, fragment);
+    }
+    assert_eq!(errs.len(), 7, "{listing}");
+    let mut sorted = errs.clone();
+    sorted.sort_by_key(|e| (e.line, e.column));
+    assert_eq!(sorted, errs, "in file order");
+}
+
+#[test]
+fn a_wrong_table_is_one_error_not_also_its_missing_keys() {
+    let bad = VALID.replace("[[output.csv]]\nfile = \"s.csv\"\nvariables = [\"relay.output[3]\", \"integrator.x\", \"source.value:max\"]\n", "csv = 5\n");
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(&bad, "[output]", "5", "csv", "invalid type: integer `5`");
+    // A struct given as a number: its placeholder's missing keys are not
+    // reported.
+    let bad = VALID.replace(
+        "[scene]\nname = \"valid\"\nstop_time = 0.1\n",
+        "scene = 5\n",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(&bad, "", "5", "scene", "invalid type: integer `5`");
+}
+
+#[test]
+fn schema_errors_stop_at_the_limit() {
+    let mut bad = VALID.to_string();
+    for _ in 0..80 {
+        bad.push_str("\n[[connection]]\nfrom = 1\nto = \"gain.x\"\n");
+    }
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(
+        errs.len(),
+        orchestrator::scene::load::MAX_SCHEMA_ERRORS,
+        "{errs:?}"
+    );
+    assert!(errs
+        .iter()
+        .all(|e| e.key == "from" && e.message.contains("expected a string")));
+}
+
+#[test]
+fn a_self_connection_is_one_clear_error() {
+    let bad = VALID.replace(
+        "from = \"source.value\"\nto = \"relay.input\"",
+        "from = \"relay.output\"\nto = \"relay.input\"",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    expect_error(
+        &bad,
+        "[[connection]]",
+        "\"relay.input\"",
+        "connection[0].to",
+        "connection from 'relay.output' to 'relay.input' links unit 'relay' to itself",
+    );
+    // A refused connection does not also leave its input "not connected".
+    let bad = VALID.replace(
+        "from = \"source.value\"\nto = \"relay.input\"",
+        "from = \"source.valu\"\nto = \"relay.input\"",
+    );
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert!(errs[0].message.contains("unknown variable"), "{}", errs[0]);
+}
+
+#[test]
+fn huge_and_tiny_numbers_are_printed_compactly() {
+    let cases = [
+        (
+            "stop_time = 0.1",
+            "stop_time = 1e300",
+            "1e300 s is too long",
+        ),
+        (
+            "step = 0.01",
+            "step = 2.5e-10",
+            "2.5e-10 s is not a whole number",
+        ),
+    ];
+    for (from, to, fragment) in cases {
+        let bad = VALID.replace(from, to);
+        let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+        let listing: Vec<String> = errs.iter().map(|e| e.to_string()).collect();
+        let listing = listing.join("\n");
+        assert!(listing.contains(fragment), "{listing}");
+        assert!(!listing.contains("0000000000"), "{listing}");
+        assert!(!listing.contains("0.0000"), "{listing}");
+    }
+}
+
+#[test]
 fn random_mutations_never_panic() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);

@@ -22,6 +22,7 @@ use electrostatics::{
     charge_density_from_charge_per_mass, Backend, ElectrostaticsConfig, ElectrostaticsModel,
     PermittivityModel, VACUUM_PERMITTIVITY,
 };
+use orchestrator::number::num;
 use solver::{Boundaries, Geometry, Grid, Side};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -127,18 +128,18 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
 pub fn exec(args: Args) -> Result<()> {
     let start = Instant::now();
     if !(args.alpha.is_finite() && (0.0..=1.0).contains(&args.alpha)) {
-        bail!("--alpha must be in [0, 1], got {}", args.alpha);
+        bail!("--alpha must be in [0, 1], got {}", num(args.alpha));
     }
     if !(args.bed_height.is_finite() && args.bed_height >= 0.0) {
-        bail!("--bed-height must be >= 0 m, got {}", args.bed_height);
+        bail!("--bed-height must be >= 0 m, got {}", num(args.bed_height));
     }
     if !(args.density.is_finite() && args.density > 0.0) {
-        bail!("--density must be positive, got {}", args.density);
+        bail!("--density must be positive, got {}", num(args.density));
     }
     if !args.charge_per_mass.is_finite() {
         bail!(
             "--charge-per-mass must be finite, got {}",
-            args.charge_per_mass
+            num(args.charge_per_mass)
         );
     }
     let grid = Grid::uniform(
@@ -189,6 +190,8 @@ pub fn exec(args: Args) -> Result<()> {
 
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
+    // The folder is this command's until its files are written.
+    let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let mut csv = String::from("x_m,z_m,phi_V,Ex_V_per_m,Ez_V_per_m,alpha\n");
     for k in 0..grid.nz() {
         for i in 0..grid.nx() {
@@ -215,7 +218,7 @@ pub fn exec(args: Args) -> Result<()> {
     write_atomic(&wall_path, &wall_csv)?;
     let png_path = args.out.join("phi.png");
     let map = viz::Heatmap {
-        title: format!("phi, glass bed chi = {} uC/kg", args.charge_per_mass),
+        title: format!("phi, glass bed chi = {} uC/kg", num(args.charge_per_mass)),
         x_label: "x [m]".into(),
         z_label: "z [m]".into(),
         value_label: "phi [V]".into(),
@@ -237,34 +240,43 @@ pub fn exec(args: Args) -> Result<()> {
         .on_side(Side::West)
         .next()
         .map_or(0.0, |f| f.e_normal);
-    println!("tribobed demo: electrostatics of a charged bed of glass beads (planar slab)");
-    println!(
+    outln!("tribobed demo: electrostatics of a charged bed of glass beads (planar slab)");
+    outln!(
         "  grid {} x {} cells, {} m x {} m; bed alpha_s {} up to {} m; q_s = {:.4e} C/m^3",
-        args.nx, args.nz, args.width, args.height, args.alpha, args.bed_height, q_s
+        args.nx,
+        args.nz,
+        num(args.width),
+        num(args.height),
+        num(args.alpha),
+        num(args.bed_height),
+        q_s
     );
-    println!(
+    outln!(
         "  permittivity {:?}: eps_m in the bed {:.4}",
-        permittivity, eps_bed
+        permittivity,
+        eps_bed
     );
-    println!(
+    outln!(
         "  max |phi|        = {max_phi:.4e} V   (1-D slab estimate q_v D^2/(8 eps_m eps0) = {slab_phi:.4e} V)"
     );
-    println!(
+    outln!(
         "  max |E.n| at wall = {max_wall:.4e} V/m (slab estimate D q_v/(2 eps_m eps0) = {slab_wall:.4e} V/m; bottom west face {wall_low:.4e} V/m)"
     );
-    println!(
+    outln!(
         "  Gauss residual   = {:.2e} (total charge {:.4e} C per m depth, boundary flux {:.4e} C)",
-        d.gauss_residual, d.total_charge, d.boundary_flux
+        d.gauss_residual,
+        d.total_charge,
+        d.boundary_flux
     );
-    println!("  field energy     = {:.4e} J per m depth", d.field_energy);
-    println!(
+    outln!("  field energy     = {:.4e} J per m depth", d.field_energy);
+    outln!(
         "  solver {}: {} iterations, relative residual {:.2e}, {:.3} s",
         d.method,
         d.iterations,
         d.relative_residual,
         solve_time.as_secs_f64()
     );
-    println!(
+    outln!(
         "  wrote {}, {}, {} ({:.2} s total)",
         csv_path.display(),
         wall_path.display(),

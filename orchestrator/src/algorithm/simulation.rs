@@ -7,8 +7,10 @@ use super::exchange::Exchange;
 use super::multirate::UnitClock;
 use super::{jacobi, rokkam, step_size};
 use crate::error::RunError;
+use crate::number::num;
 use crate::observer::checkpoint::{Checkpoint, UnitCheckpoint};
 use crate::observer::csv::CsvObserver;
+use crate::observer::output_lock::OutputLock;
 use crate::observer::profile::ProfileObserver;
 use crate::observer::progress::Progress;
 use crate::observer::vtk::VtkObserver;
@@ -57,7 +59,7 @@ pub struct RunSummary {
 
 impl fmt::Display for RunSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, self.t_end, self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
+        writeln!(f, "scene '{}': reached t = {} s in {} macro steps ({} rejected and retried), wall {:.3} s", self.scene, num(self.t_end), self.macro_steps, self.rejected, self.wall.as_secs_f64())?;
         for u in &self.skip.units {
             writeln!(
                 f,
@@ -173,6 +175,8 @@ pub struct Simulation {
     adaptive_slot: Option<usize>,
     checkpoints: VecDeque<PathBuf>,
     restarted: bool,
+    /// The exclusive hold on `out_dir` (released when the simulation is dropped).
+    _lock: OutputLock,
 }
 
 fn unit_err(u: &UnitRuntime, action: &str, e: UnitError) -> RunError {
@@ -201,6 +205,10 @@ impl Simulation {
             }
             None => plan.stop,
         };
+        // The folder is this simulation's while it exists (a restart rewrites
+        // the streams in it; the observers and checkpoints write there).
+        std::fs::create_dir_all(&out_dir).map_err(|e| RunError::io(&out_dir, e))?;
+        let lock = OutputLock::acquire(&out_dir)?;
         let mut exchange = Exchange::default();
         let mut units: Vec<UnitRuntime> = Vec::new();
         // Slots: connection sources, observed variables, the adaptive step.
@@ -321,6 +329,7 @@ impl Simulation {
             adaptive_slot,
             checkpoints: VecDeque::new(),
             restarted: false,
+            _lock: lock,
         };
         if let Some(path) = &options.restart {
             sim.restore(path)?;

@@ -8,6 +8,8 @@ use super::location::{SceneError, SceneErrors, SourceText};
 use super::plan::*;
 use super::schema::{self, SceneFile};
 use super::var_ref::{self, Selector};
+use crate::number::num;
+use crate::observer::output_lock::LOCK_FILE;
 use crate::time::{seconds_to_ticks, Ticks};
 use crate::unit::registry::Registry;
 use fmu_glue::{Causality, Dimension, Start, UnitInfo, VarType, Variable};
@@ -266,6 +268,9 @@ impl Validator<'_> {
         // Connections.
         let mut connections: Vec<(ConnectionPlan, Range<usize>)> = Vec::new();
         let mut fed: HashMap<(usize, u32), usize> = HashMap::new();
+        // Inputs some connection names, valid or not: a refused connection is
+        // reported once, not again as an input that is "not connected".
+        let mut named: BTreeSet<(usize, u32)> = BTreeSet::new();
         for (i, c) in file.connections.iter().enumerate() {
             let c_ref = c.get_ref();
             let key = format!("connection[{i}]");
@@ -285,9 +290,25 @@ impl Validator<'_> {
                 &[Causality::Input],
                 "an input",
             );
+            if let Some((to, _)) = &to {
+                named.insert((to.unit, to.vr));
+            }
             let (Some((from, fty)), Some((to, tty))) = (from, to) else {
                 continue;
             };
+            if from.unit == to.unit {
+                self.err(
+                    c_ref.to.span(),
+                    &format!("{key}.to"),
+                    format!(
+                        "connection from '{}' to '{}' links unit '{}' to itself: a unit cannot feed its own input (give the value under [unit.inputs] instead)",
+                        c_ref.from.get_ref(),
+                        c_ref.to.get_ref(),
+                        drafts[to.unit].name
+                    ),
+                );
+                continue;
+            }
             if fty != tty {
                 self.err(
                     c_ref.to.span(),
@@ -321,14 +342,6 @@ impl Validator<'_> {
                 );
                 continue;
             }
-            if from.unit == to.unit {
-                self.err(
-                    c_ref.to.span(),
-                    &format!("{key}.to"),
-                    "a unit cannot feed its own input",
-                );
-                continue;
-            }
             if let Some(prev) = fed.get(&(to.unit, to.vr)) {
                 self.err(
                     c_ref.to.span(),
@@ -354,6 +367,7 @@ impl Validator<'_> {
                 .filter(|v| v.causality == Causality::Input)
                 .filter(|v| {
                     !fed.contains_key(&(ui, v.vr))
+                        && !named.contains(&(ui, v.vr))
                         && !defaulted.contains(&v.vr)
                         && v.start == Start::None
                 })
@@ -599,7 +613,7 @@ impl Validator<'_> {
                             &format!("{key}.step"),
                             format!(
                                 "{} s is not an integer multiple of algorithm.step ({} s)",
-                                s.get_ref(),
+                                num(*s.get_ref()),
                                 crate::time::ticks_to_seconds(base)
                             ),
                         );
@@ -1379,6 +1393,14 @@ impl Validator<'_> {
         let mut files = BTreeSet::new();
         let mut claim = |v: &mut Self, s: &Spanned<String>, key: &str| {
             let f = v.file_name(s, key)?;
+            if f == LOCK_FILE {
+                v.err(
+                    s.span(),
+                    key,
+                    format!("'{f}' is the name of the output folder's lock file: choose another"),
+                );
+                return None;
+            }
             if !files.insert(f.clone()) {
                 v.err(
                     s.span(),
@@ -1612,9 +1634,10 @@ impl Validator<'_> {
                         p.heights.span(),
                         &format!("{key}.heights"),
                         format!(
-                            "height {z} m is outside the grid ({} to {} m)",
-                            grid.z0,
-                            grid.z0 + grid.nz as f64 * grid.dz
+                            "height {} m is outside the grid ({} to {} m)",
+                            num(z),
+                            num(grid.z0),
+                            num(grid.z0 + grid.nz as f64 * grid.dz)
                         ),
                     );
                     continue;
