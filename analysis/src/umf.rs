@@ -12,9 +12,18 @@
 //! consistent when U_mf lies between the last fixed-bed and the first plateau velocity.
 //! Partially fluidized transition points (wide size distributions) fall on whichever side
 //! costs less, so those curves are flagged by the inconsistency test or by their errors.
+//!
+//! Cost: O(n) per curve (after the O(n log n) sort). The total of every split comes from
+//! prefix sums (sum u^2, sum u dp, sum dp^2, and sum dp, sum dp^2 of the plateau), with a
+//! rounding bound of a few (n eps) times the sums of squares on how far it can lie from
+//! the total summed term by term. Only the splits whose lower bound reaches the lowest
+//! upper bound (as a rule one; more only on near-ties) are then summed term by term, and the lowest such total
+//! wins (the first on a tie), so the result is bit for bit the one of trying every split
+//! term by term (O(n^2)). Values whose sums of squares are not finite are refused.
 
 use crate::csv::PressureDropPoint;
 use crate::error::AnalysisError;
+use std::collections::HashMap;
 
 /// The pressure-drop curve of one (material, RH) experiment, sorted by velocity.
 #[derive(Debug, Clone)]
@@ -29,45 +38,57 @@ pub struct PressureDropCurve {
 }
 
 /// Groups points into curves by (material, RH); materials in first-appearance order,
-/// RH ascending within a material.
+/// RH ascending within a material. RH values are compared with `==` (so 0 and -0 are one
+/// curve, named by its first row). O(n log n) (hash look-ups, then sorts).
 pub fn group_pressure_drop(points: &[PressureDropPoint]) -> Vec<PressureDropCurve> {
-    let mut materials: Vec<&str> = Vec::new();
-    let mut curves: Vec<PressureDropCurve> = Vec::new();
+    let mut materials: HashMap<&str, usize> = HashMap::new();
+    let mut index: HashMap<(usize, u64), usize> = HashMap::new();
+    // (material's first-appearance rank, curve) in creation order.
+    let mut curves: Vec<(usize, PressureDropCurve)> = Vec::new();
     for p in points {
-        if !materials.contains(&p.material.as_str()) {
-            materials.push(&p.material);
-        }
-        let i = match curves
-            .iter()
-            .position(|c| c.material == p.material && c.rh_percent == p.rh_percent)
-        {
-            Some(i) => i,
-            None => {
-                curves.push(PressureDropCurve {
+        let next = materials.len();
+        let m = *materials.entry(p.material.as_str()).or_insert(next);
+        let new_curve = |curves: &mut Vec<(usize, PressureDropCurve)>| {
+            curves.push((
+                m,
+                PressureDropCurve {
                     material: p.material.clone(),
                     rh_percent: p.rh_percent,
                     u_m_per_s: Vec::new(),
                     dp_mbar: Vec::new(),
-                });
-                curves.len() - 1
+                },
+            ));
+            curves.len() - 1
+        };
+        let i = if p.rh_percent.is_nan() {
+            // NaN equals nothing: a curve of its own, as with `==`.
+            new_curve(&mut curves)
+        } else {
+            let rh = if p.rh_percent == 0.0 {
+                0
+            } else {
+                p.rh_percent.to_bits()
+            };
+            match index.get(&(m, rh)) {
+                Some(&i) => i,
+                None => {
+                    let i = new_curve(&mut curves);
+                    index.insert((m, rh), i);
+                    i
+                }
             }
         };
-        curves[i].u_m_per_s.push(p.u_superficial_m_per_s);
-        curves[i].dp_mbar.push(p.dp_mbar);
+        curves[i].1.u_m_per_s.push(p.u_superficial_m_per_s);
+        curves[i].1.dp_mbar.push(p.dp_mbar);
     }
-    for c in &mut curves {
+    for (_, c) in &mut curves {
         let mut idx: Vec<usize> = (0..c.u_m_per_s.len()).collect();
         idx.sort_by(|&a, &b| c.u_m_per_s[a].total_cmp(&c.u_m_per_s[b]));
         c.u_m_per_s = idx.iter().map(|&i| c.u_m_per_s[i]).collect();
         c.dp_mbar = idx.iter().map(|&i| c.dp_mbar[i]).collect();
     }
-    let order = |m: &str| materials.iter().position(|x| *x == m).unwrap_or(0);
-    curves.sort_by(|a, b| {
-        order(&a.material)
-            .cmp(&order(&b.material))
-            .then(a.rh_percent.total_cmp(&b.rh_percent))
-    });
-    curves
+    curves.sort_by(|(ma, a), (mb, b)| ma.cmp(mb).then(a.rh_percent.total_cmp(&b.rh_percent)));
+    curves.into_iter().map(|(_, c)| c).collect()
 }
 
 /// The fixed-bed line / plateau fit of one curve.
@@ -112,35 +133,88 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
             "velocities must be finite, positive and sorted ascending (dp finite)".into(),
         ));
     }
-    let mut best: Option<(f64, UmfFit)> = None;
+    // Each split's total from prefix sums (O(1) per split), with a bound on how far it
+    // can lie from the total summed term by term; only the splits that can be the
+    // minimum are then evaluated term by term (module doc, "Cost").
+    let eps = f64::EPSILON;
+    let mut fixed = vec![[0.0; 4]; n + 1]; // sum u^2, u dp, |u dp|, dp^2 over i < k
+    for i in 0..n {
+        let [suu, sud, sad, sdd] = fixed[i];
+        let (ui, di) = (u[i], dp[i]);
+        fixed[i + 1] = [
+            suu + ui * ui,
+            sud + ui * di,
+            sad + (ui * di).abs(),
+            sdd + di * di,
+        ];
+    }
+    let mut plateau = vec![[0.0; 2]; n + 1]; // sum dp, dp^2 over i >= k
+    for i in (0..n).rev() {
+        let [sd, sdd] = plateau[i + 1];
+        plateau[i] = [sd + dp[i], sdd + dp[i] * dp[i]];
+    }
+    // (k, total - bound) of each split with a positive slope.
+    let mut candidates: Vec<(usize, f64)> = Vec::new();
+    let mut lowest_upper = f64::INFINITY;
     for k in 2..=n - 2 {
-        let (suu, sud) = (0..k).fold((0.0, 0.0), |(a, b), i| (a + u[i] * u[i], b + u[i] * dp[i]));
+        let [suu, sud, sad, sdd] = fixed[k];
+        // Bit for bit the slope of the term-by-term sums (same additions in the same order).
         let slope = sud / suu;
-        let sse_fixed: f64 = (0..k).map(|i| (dp[i] - slope * u[i]).powi(2)).sum();
-        let plateau = dp[k..].iter().sum::<f64>() / (n - k) as f64;
-        let sse_plateau: f64 = dp[k..].iter().map(|d| (d - plateau).powi(2)).sum();
-        let total = sse_fixed + sse_plateau;
-        if slope <= 0.0 || best.as_ref().is_some_and(|(b, _)| total >= *b) {
+        if slope <= 0.0 {
             continue;
         }
-        let umf = plateau / slope;
-        best = Some((
-            total,
-            UmfFit {
-                n_fixed: k,
-                n_plateau: n - k,
-                slope_mbar_s_per_m: slope,
-                plateau_mbar: plateau,
-                umf_m_per_s: umf,
-                rms_fixed_mbar: (sse_fixed / k as f64).sqrt(),
-                rms_plateau_mbar: (sse_plateau / (n - k) as f64).sqrt(),
-                consistent: umf >= u[k - 1] && umf <= u[k],
-            },
-        ));
+        let m = (n - k) as f64;
+        let [sd, sdd_p] = plateau[k];
+        let total = (sdd - 2.0 * slope * sud + slope * slope * suu) + (sdd_p - sd * sd / m);
+        let scale_fixed = sdd + 2.0 * slope * sad + slope * slope * suu;
+        let bound = 4.0 * eps * ((k as f64 + 8.0) * scale_fixed + 2.0 * (m + 8.0) * sdd_p);
+        if !(total.is_finite() && bound.is_finite()) {
+            return Err(AnalysisError::BadFitInput(
+                "values out of range: their sums of squares over- or underflow".into(),
+            ));
+        }
+        lowest_upper = lowest_upper.min(total + bound);
+        candidates.push((k, total - bound));
+    }
+    let mut best: Option<(f64, UmfFit)> = None;
+    for &(k, lower) in &candidates {
+        if lower > lowest_upper {
+            continue;
+        }
+        let (total, fit) = split_fit(u, dp, k);
+        if best.as_ref().is_some_and(|(b, _)| total >= *b) {
+            continue;
+        }
+        best = Some((total, fit));
     }
     best.map(|(_, f)| f).ok_or_else(|| {
         AnalysisError::BadFitInput("no split gives a positive fixed-bed slope".into())
     })
+}
+
+/// The fit of the split with the `k` lowest points as fixed bed, summed term by term,
+/// and its total squared error.
+fn split_fit(u: &[f64], dp: &[f64], k: usize) -> (f64, UmfFit) {
+    let n = u.len();
+    let (suu, sud) = (0..k).fold((0.0, 0.0), |(a, b), i| (a + u[i] * u[i], b + u[i] * dp[i]));
+    let slope = sud / suu;
+    let sse_fixed: f64 = (0..k).map(|i| (dp[i] - slope * u[i]).powi(2)).sum();
+    let plateau = dp[k..].iter().sum::<f64>() / (n - k) as f64;
+    let sse_plateau: f64 = dp[k..].iter().map(|d| (d - plateau).powi(2)).sum();
+    let umf = plateau / slope;
+    (
+        sse_fixed + sse_plateau,
+        UmfFit {
+            n_fixed: k,
+            n_plateau: n - k,
+            slope_mbar_s_per_m: slope,
+            plateau_mbar: plateau,
+            umf_m_per_s: umf,
+            rms_fixed_mbar: (sse_fixed / k as f64).sqrt(),
+            rms_plateau_mbar: (sse_plateau / (n - k) as f64).sqrt(),
+            consistent: umf >= u[k - 1] && umf <= u[k],
+        },
+    )
 }
 
 /// Bed weight per cross-section m g / S [mbar] for the facility's 2 kg in D = 0.1 m
@@ -167,24 +241,28 @@ pub struct FlowConsistency {
 pub fn flow_consistency(points: &[PressureDropPoint]) -> Vec<FlowConsistency> {
     let area = std::f64::consts::PI * materials::facility::COLUMN_DIAMETER.powi(2) / 4.0;
     let mut out: Vec<FlowConsistency> = Vec::new();
+    let mut index: HashMap<&str, usize> = HashMap::new();
     for p in points {
         if p.flow_nm3_per_h <= 0.0 || p.flow_m3_per_s <= 0.0 {
             continue;
         }
         let factor = p.flow_m3_per_s / (p.flow_nm3_per_h / 3600.0);
         let dev = (p.u_superficial_m_per_s / (p.flow_m3_per_s / area) - 1.0).abs();
-        match out.iter_mut().find(|c| c.material == p.material) {
+        match index.get(p.material.as_str()).map(|&i| &mut out[i]) {
             Some(c) => {
                 c.factor_min = c.factor_min.min(factor);
                 c.factor_max = c.factor_max.max(factor);
                 c.max_u_deviation = c.max_u_deviation.max(dev);
             }
-            None => out.push(FlowConsistency {
-                material: p.material.clone(),
-                factor_min: factor,
-                factor_max: factor,
-                max_u_deviation: dev,
-            }),
+            None => {
+                index.insert(&p.material, out.len());
+                out.push(FlowConsistency {
+                    material: p.material.clone(),
+                    factor_min: factor,
+                    factor_max: factor,
+                    max_u_deviation: dev,
+                });
+            }
         }
     }
     out
@@ -209,6 +287,156 @@ mod tests {
     fn bed_weight() {
         // 2 kg * 9.81 / (pi 0.05^2) = 2498.1 Pa (cases.md scene A: 2498 Pa).
         assert!((bed_weight_per_area_mbar() - 24.981).abs() < 1e-3);
+    }
+
+    /// The search before prefix sums: every split summed term by term (O(n^2)).
+    fn fit_umf_every_split(u: &[f64], dp: &[f64]) -> Option<UmfFit> {
+        let n = u.len();
+        let mut best: Option<(f64, UmfFit)> = None;
+        for k in 2..=n - 2 {
+            let (suu, sud) =
+                (0..k).fold((0.0, 0.0), |(a, b), i| (a + u[i] * u[i], b + u[i] * dp[i]));
+            let slope = sud / suu;
+            let sse_fixed: f64 = (0..k).map(|i| (dp[i] - slope * u[i]).powi(2)).sum();
+            let plateau = dp[k..].iter().sum::<f64>() / (n - k) as f64;
+            let sse_plateau: f64 = dp[k..].iter().map(|d| (d - plateau).powi(2)).sum();
+            let total = sse_fixed + sse_plateau;
+            if slope <= 0.0 || best.as_ref().is_some_and(|(b, _)| total >= *b) {
+                continue;
+            }
+            let umf = plateau / slope;
+            best = Some((
+                total,
+                UmfFit {
+                    n_fixed: k,
+                    n_plateau: n - k,
+                    slope_mbar_s_per_m: slope,
+                    plateau_mbar: plateau,
+                    umf_m_per_s: umf,
+                    rms_fixed_mbar: (sse_fixed / k as f64).sqrt(),
+                    rms_plateau_mbar: (sse_plateau / (n - k) as f64).sqrt(),
+                    consistent: umf >= u[k - 1] && umf <= u[k],
+                },
+            ));
+        }
+        best.map(|(_, f)| f)
+    }
+
+    /// SplitMix64 in [-1, 1).
+    fn noise(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        2.0 * ((z >> 11) as f64 / (1u64 << 53) as f64) - 1.0
+    }
+
+    #[test]
+    fn prefix_sums_give_the_split_of_the_term_by_term_search_bit_for_bit() {
+        let mut state = 7;
+        let mut cases: Vec<(Vec<f64>, Vec<f64>)> = Vec::new();
+        // Noisy kinks of every size from 4 to 120 points, noise from 0 to 2 mbar.
+        for n in 4..=120 {
+            for amp in [0.0, 1e-9, 0.05, 2.0] {
+                let u: Vec<f64> = (1..=n).map(|i| 0.12 * i as f64 / n as f64).collect();
+                let dp = u
+                    .iter()
+                    .map(|&u| (330.0 * u).min(20.0) + amp * noise(&mut state))
+                    .collect();
+                cases.push((u, dp));
+            }
+        }
+        // Exact ties: the kink on a data point fits with it on either side; which split
+        // wins is decided by rounding alone.
+        for n in 5..=40 {
+            for kink in 2..n - 2 {
+                let (a, b) = (0.1 + 0.37 * noise(&mut state), 3.0 + noise(&mut state));
+                let u = (1..=n).map(|i| a.abs() * i as f64).collect();
+                let dp = (1..=n).map(|i| b * i.min(kink) as f64).collect();
+                cases.push((u, dp));
+            }
+        }
+        // Near-ties: a flat curve, repeated velocities, a straight line, negative dp.
+        cases.push((vec![0.01, 0.02, 0.03, 0.04, 0.05, 0.06], vec![5.0; 6]));
+        cases.push((
+            vec![0.01, 0.01, 0.02, 0.02, 0.03, 0.03, 0.04, 0.04],
+            vec![3.0, 3.1, 6.0, 6.2, 7.0, 6.9, 7.0, 7.1],
+        ));
+        cases.push((
+            (1..=30).map(|i| i as f64).collect(),
+            (1..=30).map(|i| 2.0 * i as f64).collect(),
+        ));
+        cases.push((
+            vec![0.01, 0.02, 0.03, 0.04, 0.05],
+            vec![-1.0, 2.0, -3.0, 1.0, 1.0],
+        ));
+        cases.push((
+            vec![0.01, 0.02, 0.03, 0.04, 0.05],
+            vec![-1.0, -2.0, -3.0, -4.0, -5.0],
+        ));
+        let mut compared = 0;
+        for (u, dp) in &cases {
+            let new = fit_umf(u, dp).ok();
+            assert_eq!(new, fit_umf_every_split(u, dp), "u {u:?} dp {dp:?}");
+            compared += usize::from(new.is_some());
+        }
+        assert!(compared > 400, "{compared}");
+    }
+
+    #[test]
+    fn sums_that_overflow_are_refused() {
+        let e = fit_umf(&[0.01, 0.02, 0.03, 0.04], &[1e200, 2e200, 2e200, 2e200]).unwrap_err();
+        assert!(e.to_string().contains("out of range"), "{e}");
+    }
+
+    fn point(material: &str, rh: f64, u: f64, dp: f64) -> PressureDropPoint {
+        PressureDropPoint {
+            material: material.into(),
+            rh_percent: rh,
+            flow_nm3_per_h: 0.5,
+            flow_m3_per_s: 1.4e-4,
+            u_superficial_m_per_s: u,
+            dp_mbar: dp,
+            line: 0,
+        }
+    }
+
+    #[test]
+    fn grouping_keeps_material_order_rh_order_and_point_order() {
+        let pts = vec![
+            point("MGB", 20.0, 0.03, 3.0),
+            point("SGB", 5.0, 0.02, 2.0),
+            point("MGB", 5.0, 0.01, 1.0),
+            point("MGB", 20.0, 0.01, 1.5),
+            point("SGB", -0.0, 0.02, 4.0),
+            point("SGB", 0.0, 0.01, 5.0),
+            point("MGB", 20.0, 0.02, 2.5),
+        ];
+        let c = group_pressure_drop(&pts);
+        let keys: Vec<(&str, f64, usize)> = c
+            .iter()
+            .map(|c| (c.material.as_str(), c.rh_percent, c.u_m_per_s.len()))
+            .collect();
+        assert_eq!(
+            keys,
+            vec![
+                ("MGB", 5.0, 1),
+                ("MGB", 20.0, 3),
+                ("SGB", -0.0, 2),
+                ("SGB", 5.0, 1)
+            ]
+        );
+        assert!(c[2].rh_percent.is_sign_negative(), "named by its first row");
+        assert_eq!(c[1].u_m_per_s, vec![0.01, 0.02, 0.03]);
+        assert_eq!(c[1].dp_mbar, vec![1.5, 2.5, 3.0]);
+        assert_eq!(c[2].dp_mbar, vec![5.0, 4.0]);
+        let f = flow_consistency(&pts);
+        assert_eq!(f.len(), 2);
+        assert_eq!(
+            (f[0].material.as_str(), f[1].material.as_str()),
+            ("MGB", "SGB")
+        );
     }
 
     #[test]
