@@ -8,6 +8,8 @@
 //! field, the 1-based column and its header name.
 
 use crate::error::AnalysisError;
+use std::fs::File;
+use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 
 /// One data line of a CSV file: its 1-based line number and its trimmed fields.
@@ -28,57 +30,28 @@ pub struct CsvTable {
 impl CsvTable {
     /// Parses `text` as the content of the file `path` (the path is only used in errors).
     pub fn parse(path: &Path, text: &str) -> Result<Self, AnalysisError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let mut lines = text.lines().enumerate();
-        let header = loop {
-            match lines.next() {
-                None => {
-                    return Err(AnalysisError::EmptyFile {
-                        path: path.to_path_buf(),
-                    })
-                }
-                Some((_, l)) if l.trim().is_empty() => continue,
-                Some((_, l)) => break split_fields(l),
-            }
-        };
-        let mut rows = Vec::new();
-        for (i, l) in lines {
-            if l.trim().is_empty() {
-                continue;
-            }
-            let fields = split_fields(l);
-            if fields.len() != header.len() {
-                return Err(AnalysisError::FieldCount {
-                    path: path.to_path_buf(),
-                    line: i + 1,
-                    expected: header.len(),
-                    found: fields.len(),
-                });
-            }
-            rows.push(CsvRow {
-                line: i + 1,
-                fields,
-            });
-        }
-        if rows.is_empty() {
-            return Err(AnalysisError::NoData {
-                path: path.to_path_buf(),
-            });
-        }
-        Ok(Self {
-            path: path.to_path_buf(),
-            header,
-            rows,
-        })
+        Self::from_reader(CsvReader::new(path, text.as_bytes())?)
     }
 
     /// Reads and parses the file at `path`.
     pub fn read(path: &Path) -> Result<Self, AnalysisError> {
-        let text = std::fs::read_to_string(path).map_err(|source| AnalysisError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::parse(path, &text)
+        Self::from_reader(CsvReader::open(path)?)
+    }
+
+    fn from_reader<R: BufRead>(mut r: CsvReader<R>) -> Result<Self, AnalysisError> {
+        let mut rows = Vec::new();
+        while let Some(l) = r.next_line()? {
+            rows.push(CsvRow {
+                line: l.line,
+                fields: (0..l.len()).map(|c| l.field(c).to_string()).collect(),
+            });
+        }
+        let CsvHeader { path, names } = r.header;
+        Ok(Self {
+            path,
+            header: names,
+            rows,
+        })
     }
 
     /// 0-based index of the column named `name` (exact, case-sensitive).
@@ -100,58 +73,317 @@ impl CsvTable {
 
     /// The field of `row` in column `col` (0-based) as a finite number.
     pub fn number(&self, row: &CsvRow, col: usize) -> Result<f64, AnalysisError> {
-        let value = &row.fields[col];
-        match value.parse::<f64>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            _ => Err(AnalysisError::NotANumber {
-                path: self.path.clone(),
-                line: row.line,
-                column: col + 1,
-                name: self.header[col].clone(),
-                value: value.clone(),
-            }),
-        }
+        number(&self.path, &self.header, row.line, col, &row.fields[col])
     }
 
     /// An error for the field of `row` in column `col` (0-based) with a reason.
     pub fn bad_value(&self, row: &CsvRow, col: usize, reason: impl Into<String>) -> AnalysisError {
-        AnalysisError::BadValue {
-            path: self.path.clone(),
-            line: row.line,
-            column: col + 1,
-            name: self.header[col].clone(),
-            reason: reason.into(),
-        }
+        bad_value(&self.path, &self.header, row.line, col, reason)
     }
 
     /// The field of `row` in column `col` as a number that must be > 0.
     fn positive(&self, row: &CsvRow, col: usize) -> Result<f64, AnalysisError> {
-        let x = self.number(row, col)?;
-        if x > 0.0 {
-            Ok(x)
-        } else {
-            Err(self.bad_value(row, col, format!("{x} must be > 0")))
-        }
+        positive(&self.path, &self.header, row.line, col, &row.fields[col])
     }
 
     /// The field of `row` in column `col` as a number that must be >= 0.
     fn non_negative(&self, row: &CsvRow, col: usize) -> Result<f64, AnalysisError> {
-        let x = self.number(row, col)?;
-        if x >= 0.0 {
-            Ok(x)
-        } else {
-            Err(self.bad_value(row, col, format!("{x} must be >= 0")))
-        }
+        non_negative(&self.path, &self.header, row.line, col, &row.fields[col])
     }
 
     /// The field of `row` in column `col` as a non-empty label.
     fn label(&self, row: &CsvRow, col: usize) -> Result<String, AnalysisError> {
-        let s = self.text(row, col);
-        if s.is_empty() {
-            Err(self.bad_value(row, col, "empty field"))
-        } else {
-            Ok(s.to_string())
+        label(&self.path, &self.header, row.line, col, &row.fields[col]).map(str::to_string)
+    }
+}
+
+/// `value` (line `line`, column `col` 0-based, of the file `path` with header `names`) as
+/// a finite number.
+fn number(
+    path: &Path,
+    names: &[String],
+    line: usize,
+    col: usize,
+    value: &str,
+) -> Result<f64, AnalysisError> {
+    match value.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(AnalysisError::NotANumber {
+            path: path.to_path_buf(),
+            line,
+            column: col + 1,
+            name: names[col].clone(),
+            value: value.to_string(),
+        }),
+    }
+}
+
+fn bad_value(
+    path: &Path,
+    names: &[String],
+    line: usize,
+    col: usize,
+    reason: impl Into<String>,
+) -> AnalysisError {
+    AnalysisError::BadValue {
+        path: path.to_path_buf(),
+        line,
+        column: col + 1,
+        name: names[col].clone(),
+        reason: reason.into(),
+    }
+}
+
+fn positive(
+    path: &Path,
+    names: &[String],
+    line: usize,
+    col: usize,
+    value: &str,
+) -> Result<f64, AnalysisError> {
+    let x = number(path, names, line, col, value)?;
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(bad_value(
+            path,
+            names,
+            line,
+            col,
+            format!("{x} must be > 0"),
+        ))
+    }
+}
+
+fn non_negative(
+    path: &Path,
+    names: &[String],
+    line: usize,
+    col: usize,
+    value: &str,
+) -> Result<f64, AnalysisError> {
+    let x = number(path, names, line, col, value)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(bad_value(
+            path,
+            names,
+            line,
+            col,
+            format!("{x} must be >= 0"),
+        ))
+    }
+}
+
+fn label<'a>(
+    path: &Path,
+    names: &[String],
+    line: usize,
+    col: usize,
+    value: &'a str,
+) -> Result<&'a str, AnalysisError> {
+    if value.is_empty() {
+        Err(bad_value(path, names, line, col, "empty field"))
+    } else {
+        Ok(value)
+    }
+}
+
+/// The header line of a CSV file: the file's path (for messages) and the column names.
+#[derive(Debug, Clone)]
+pub struct CsvHeader {
+    pub path: PathBuf,
+    pub names: Vec<String>,
+}
+
+impl CsvHeader {
+    /// 0-based index of the column named `name` (exact, case-sensitive).
+    pub fn column(&self, name: &str) -> Result<usize, AnalysisError> {
+        self.names
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| AnalysisError::MissingColumn {
+                path: self.path.clone(),
+                column: name.to_string(),
+                found: self.names.join(","),
+            })
+    }
+}
+
+/// Reads a CSV file one line at a time (the rules of the module doc), holding only the
+/// current line: for files too large to hold as a [`CsvTable`].
+pub struct CsvReader<R> {
+    header: CsvHeader,
+    input: R,
+    /// The current line (line end removed) and its number (1-based).
+    buf: String,
+    line: usize,
+    /// Byte ranges of the current line's trimmed fields.
+    fields: Vec<(usize, usize)>,
+    rows: usize,
+}
+
+/// One data line of a [`CsvReader`], borrowed from its buffer.
+pub struct CsvLine<'a> {
+    header: &'a CsvHeader,
+    /// 1-based line number (header = line 1).
+    pub line: usize,
+    text: &'a str,
+    fields: &'a [(usize, usize)],
+}
+
+impl CsvLine<'_> {
+    /// Number of fields (the header's).
+    pub fn len(&self) -> usize {
+        self.fields.len()
+    }
+
+    /// True for a line without fields (never: a line has at least one).
+    pub fn is_empty(&self) -> bool {
+        self.fields.is_empty()
+    }
+
+    /// The trimmed field in column `col` (0-based).
+    pub fn field(&self, col: usize) -> &str {
+        let (a, b) = self.fields[col];
+        &self.text[a..b]
+    }
+
+    /// The field in column `col` as a finite number.
+    pub fn number(&self, col: usize) -> Result<f64, AnalysisError> {
+        let h = self.header;
+        number(&h.path, &h.names, self.line, col, self.field(col))
+    }
+
+    /// The field in column `col` as a number that must be > 0.
+    pub fn positive(&self, col: usize) -> Result<f64, AnalysisError> {
+        let h = self.header;
+        positive(&h.path, &h.names, self.line, col, self.field(col))
+    }
+
+    /// The field in column `col` as a number that must be >= 0.
+    pub fn non_negative(&self, col: usize) -> Result<f64, AnalysisError> {
+        let h = self.header;
+        non_negative(&h.path, &h.names, self.line, col, self.field(col))
+    }
+
+    /// The field in column `col` as a non-empty label.
+    pub fn label(&self, col: usize) -> Result<&str, AnalysisError> {
+        let h = self.header;
+        label(&h.path, &h.names, self.line, col, self.field(col))
+    }
+}
+
+impl CsvReader<BufReader<File>> {
+    /// Opens the file at `path` and reads its header.
+    pub fn open(path: &Path) -> Result<Self, AnalysisError> {
+        let f = File::open(path).map_err(|source| AnalysisError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::new(path, BufReader::new(f))
+    }
+}
+
+impl<R: BufRead> CsvReader<R> {
+    /// Reads the header from `input`, the content of the file `path` (used in errors).
+    pub fn new(path: &Path, input: R) -> Result<Self, AnalysisError> {
+        let mut r = Self {
+            header: CsvHeader {
+                path: path.to_path_buf(),
+                names: Vec::new(),
+            },
+            input,
+            buf: String::new(),
+            line: 0,
+            fields: Vec::new(),
+            rows: 0,
+        };
+        loop {
+            if !r.read_line()? {
+                return Err(AnalysisError::EmptyFile {
+                    path: path.to_path_buf(),
+                });
+            }
+            if !r.buf.trim().is_empty() {
+                break;
+            }
         }
+        r.header.names = split_fields(&r.buf);
+        Ok(r)
+    }
+
+    /// The header.
+    pub fn header(&self) -> &CsvHeader {
+        &self.header
+    }
+
+    /// Reads the next line into `buf` without its line end (and, on line 1, without a
+    /// byte-order mark); false at the end of the input.
+    fn read_line(&mut self) -> Result<bool, AnalysisError> {
+        self.buf.clear();
+        let n = self
+            .input
+            .read_line(&mut self.buf)
+            .map_err(|source| AnalysisError::Io {
+                path: self.header.path.clone(),
+                source,
+            })?;
+        if n == 0 {
+            return Ok(false);
+        }
+        self.line += 1;
+        if self.buf.ends_with('\n') {
+            self.buf.pop();
+            if self.buf.ends_with('\r') {
+                self.buf.pop();
+            }
+        }
+        if self.line == 1 && self.buf.starts_with('\u{feff}') {
+            self.buf.drain(..'\u{feff}'.len_utf8());
+        }
+        Ok(true)
+    }
+
+    /// The next data line (blank lines skipped); `None` at the end of the file, an error
+    /// if the file has no data line at all or a line has the wrong number of fields.
+    pub fn next_line(&mut self) -> Result<Option<CsvLine<'_>>, AnalysisError> {
+        loop {
+            if !self.read_line()? {
+                if self.rows == 0 {
+                    return Err(AnalysisError::NoData {
+                        path: self.header.path.clone(),
+                    });
+                }
+                return Ok(None);
+            }
+            if !self.buf.trim().is_empty() {
+                break;
+            }
+        }
+        self.fields.clear();
+        let base = self.buf.as_ptr() as usize;
+        for f in self.buf.split(',') {
+            let t = f.trim();
+            let a = t.as_ptr() as usize - base;
+            self.fields.push((a, a + t.len()));
+        }
+        if self.fields.len() != self.header.names.len() {
+            return Err(AnalysisError::FieldCount {
+                path: self.header.path.clone(),
+                line: self.line,
+                expected: self.header.names.len(),
+                found: self.fields.len(),
+            });
+        }
+        self.rows += 1;
+        Ok(Some(CsvLine {
+            header: &self.header,
+            line: self.line,
+            text: &self.buf,
+            fields: &self.fields,
+        }))
     }
 }
 
@@ -192,7 +424,77 @@ impl ChargeSample {
 /// Reads `charge_kinetics.csv` (columns: material, category, rh_percent, u_over_umf,
 /// fluidization_time_min, charge_nC, sample_mass_g, series).
 pub fn read_charge_kinetics(path: &Path) -> Result<Vec<ChargeSample>, AnalysisError> {
-    parse_charge_kinetics(&CsvTable::read(path)?)
+    let mut samples = Vec::new();
+    for_each_charge_row(path, |r| {
+        samples.push(r.to_sample());
+        Ok(())
+    })?;
+    Ok(samples)
+}
+
+/// One row of `charge_kinetics.csv` as [`ChargeSample`], its labels borrowed from the
+/// line being read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChargeRow<'a> {
+    pub material: &'a str,
+    pub category: &'a str,
+    pub rh_percent: f64,
+    pub u_over_umf: f64,
+    pub fluidization_time_min: f64,
+    pub charge_nc: f64,
+    pub sample_mass_g: f64,
+    pub series: &'a str,
+    pub line: usize,
+}
+
+impl ChargeRow<'_> {
+    /// The row as an owned sample.
+    pub fn to_sample(&self) -> ChargeSample {
+        ChargeSample {
+            material: self.material.to_string(),
+            category: self.category.to_string(),
+            rh_percent: self.rh_percent,
+            u_over_umf: self.u_over_umf,
+            fluidization_time_min: self.fluidization_time_min,
+            charge_nc: self.charge_nc,
+            sample_mass_g: self.sample_mass_g,
+            series: self.series.to_string(),
+            line: self.line,
+        }
+    }
+}
+
+/// Reads `charge_kinetics.csv` one line at a time (nothing but the current line is held)
+/// and hands each row, validated as by [`read_charge_kinetics`], to `each`; stops at the
+/// first error (of the file or of `each`).
+pub fn for_each_charge_row(
+    path: &Path,
+    mut each: impl FnMut(ChargeRow<'_>) -> Result<(), AnalysisError>,
+) -> Result<(), AnalysisError> {
+    let mut r = CsvReader::open(path)?;
+    let h = r.header();
+    let c_mat = h.column("material")?;
+    let c_cat = h.column("category")?;
+    let c_rh = h.column("rh_percent")?;
+    let c_u = h.column("u_over_umf")?;
+    let c_t = h.column("fluidization_time_min")?;
+    let c_q = h.column("charge_nC")?;
+    let c_m = h.column("sample_mass_g")?;
+    let c_s = h.column("series")?;
+    while let Some(l) = r.next_line()? {
+        each(ChargeRow {
+            material: l.label(c_mat)?,
+            category: l.label(c_cat)?,
+            rh_percent: l.non_negative(c_rh)?,
+            u_over_umf: l.positive(c_u)?,
+            fluidization_time_min: l.non_negative(c_t)?,
+            charge_nc: l.number(c_q)?,
+            sample_mass_g: l.positive(c_m)?,
+            series: l.label(c_s)?,
+            line: l.line,
+        })?;
+    }
+    Ok(())
 }
 
 /// Converts a parsed table into charge samples (see [`read_charge_kinetics`]).
@@ -245,7 +547,27 @@ pub struct PressureDropPoint {
 /// Reads `umf_pressure_drop.csv` (columns: material, rh_percent, flow_nm3_per_h,
 /// flow_m3_per_s, u_superficial_m_per_s, dp_mbar).
 pub fn read_pressure_drop(path: &Path) -> Result<Vec<PressureDropPoint>, AnalysisError> {
-    parse_pressure_drop(&CsvTable::read(path)?)
+    let mut r = CsvReader::open(path)?;
+    let h = r.header();
+    let c_mat = h.column("material")?;
+    let c_rh = h.column("rh_percent")?;
+    let c_fn = h.column("flow_nm3_per_h")?;
+    let c_fs = h.column("flow_m3_per_s")?;
+    let c_u = h.column("u_superficial_m_per_s")?;
+    let c_dp = h.column("dp_mbar")?;
+    let mut points = Vec::new();
+    while let Some(l) = r.next_line()? {
+        points.push(PressureDropPoint {
+            material: l.label(c_mat)?.to_string(),
+            rh_percent: l.non_negative(c_rh)?,
+            flow_nm3_per_h: l.non_negative(c_fn)?,
+            flow_m3_per_s: l.non_negative(c_fs)?,
+            u_superficial_m_per_s: l.positive(c_u)?,
+            dp_mbar: l.number(c_dp)?,
+            line: l.line,
+        });
+    }
+    Ok(points)
 }
 
 /// Converts a parsed table into pressure-drop points (see [`read_pressure_drop`]).

@@ -33,10 +33,10 @@
 //!
 //! SE(Q_eq) = sqrt(cov_00), SE(tau) = sqrt(cov_11), t_eq = 5 tau, SE(t_eq) = 5 SE(tau).
 
-use crate::csv::ChargeSample;
+use crate::csv::{ChargeRow, ChargeSample};
 use crate::instrument_error::charge_per_mass_half_width;
+use crate::kinetics_table::{ChargeTable, Measurement};
 use crate::levenberg_marquardt::{chi_squared, invert_spd, levenberg_marquardt, LmOptions, Model};
-use std::collections::HashMap;
 
 /// Identifies one kinetics experiment: the conditions every repeat shares.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,66 +78,39 @@ pub struct KineticsGroup {
 /// dropping cross-series duplicates (module doc). Groups are ordered by material in order
 /// of first appearance, then category, RH and u/Umf ascending.
 pub fn group_charge_samples(samples: &[ChargeSample]) -> Vec<KineticsGroup> {
-    let mut material_order: Vec<&str> = Vec::new();
-    let mut groups: Vec<KineticsGroup> = Vec::new();
-    // Per group: counts of each measurement tuple per series, and counts kept.
-    type Tuple = (u64, u64, u64);
-    let mut seen: Vec<HashMap<(String, Tuple), usize>> = Vec::new();
-    let mut kept: Vec<HashMap<Tuple, usize>> = Vec::new();
-    for s in samples {
-        if !material_order.contains(&s.material.as_str()) {
-            material_order.push(&s.material);
-        }
-        let key = GroupKey {
-            material: s.material.clone(),
-            category: s.category.clone(),
+    // The one grouping rule is `ChargeTable`'s; rows are numbered by their position here
+    // (the slice order is the file order).
+    let mut table = ChargeTable::default();
+    for (i, s) in samples.iter().enumerate() {
+        let row = ChargeRow {
+            material: &s.material,
+            category: &s.category,
             rh_percent: s.rh_percent,
             u_over_umf: s.u_over_umf,
+            fluidization_time_min: s.fluidization_time_min,
+            charge_nc: s.charge_nc,
+            sample_mass_g: s.sample_mass_g,
+            series: &s.series,
+            line: i,
         };
-        let gi = match groups.iter().position(|g| g.key == key) {
-            Some(i) => i,
-            None => {
-                groups.push(KineticsGroup {
-                    key,
-                    samples: Vec::new(),
-                    series: Vec::new(),
-                    rows_read: 0,
-                    duplicates_dropped: 0,
-                });
-                seen.push(HashMap::new());
-                kept.push(HashMap::new());
-                groups.len() - 1
-            }
-        };
-        let g = &mut groups[gi];
-        g.rows_read += 1;
-        if !g.series.contains(&s.series) {
-            g.series.push(s.series.clone());
-        }
-        let tuple = (
-            s.fluidization_time_min.to_bits(),
-            s.charge_nc.to_bits(),
-            s.sample_mass_g.to_bits(),
-        );
-        let in_series = seen[gi].entry((s.series.clone(), tuple)).or_insert(0);
-        *in_series += 1;
-        let k = kept[gi].entry(tuple).or_insert(0);
-        if *in_series > *k {
-            *k += 1;
-            g.samples.push(s.clone());
-        } else {
-            g.duplicates_dropped += 1;
-        }
+        table.push(&row);
     }
-    let order = |m: &str| material_order.iter().position(|x| *x == m).unwrap_or(0);
-    groups.sort_by(|a, b| {
-        order(&a.key.material)
-            .cmp(&order(&b.key.material))
-            .then_with(|| a.key.category.cmp(&b.key.category))
-            .then_with(|| a.key.rh_percent.total_cmp(&b.key.rh_percent))
-            .then_with(|| a.key.u_over_umf.total_cmp(&b.key.u_over_umf))
-    });
-    groups
+    let grouped = table.into_groups();
+    grouped
+        .groups
+        .iter()
+        .map(|g| KineticsGroup {
+            key: g.key.clone(),
+            samples: grouped
+                .kept(g)
+                .iter()
+                .map(|m| samples[m.line as usize].clone())
+                .collect(),
+            series: g.series.clone(),
+            rows_read: g.rows_read,
+            duplicates_dropped: g.duplicates_dropped,
+        })
+        .collect()
 }
 
 /// How the points are weighted in the fit.
@@ -412,21 +385,59 @@ pub struct GroupFit {
 
 /// Fits one group (times converted from minutes to seconds).
 pub fn fit_group(group: &KineticsGroup, weighting: Weighting) -> GroupFit {
-    let t_s: Vec<f64> = group
-        .samples
-        .iter()
-        .map(|s| 60.0 * s.fluidization_time_min)
-        .collect();
-    let q: Vec<f64> = group
-        .samples
-        .iter()
-        .map(|s| s.charge_per_mass_uc_per_kg())
-        .collect();
-    let h: Vec<Option<f64>> = group
-        .samples
-        .iter()
-        .map(|s| charge_per_mass_half_width(s.charge_nc, s.sample_mass_g))
-        .collect();
+    let p = fit_points(
+        group
+            .samples
+            .iter()
+            .map(|s| (s.fluidization_time_min, s.charge_nc, s.sample_mass_g)),
+        weighting,
+    );
+    GroupFit {
+        group: group.clone(),
+        t_s: p.t_s,
+        charge_per_mass_uc_per_kg: p.charge_per_mass_uc_per_kg,
+        half_width_uc_per_kg: p.half_width_uc_per_kg,
+        weighting,
+        result: p.result,
+    }
+}
+
+/// The fit of one group's points, with the points (the fields of [`GroupFit`] without
+/// the group's samples).
+#[derive(Debug, Clone)]
+pub struct PointsFit {
+    pub t_s: Vec<f64>,
+    pub charge_per_mass_uc_per_kg: Vec<f64>,
+    pub half_width_uc_per_kg: Vec<Option<f64>>,
+    pub weighting: Weighting,
+    pub result: Result<ChargingCurveFit, FitFailure>,
+}
+
+/// Fits the kept rows of a group of a `GroupedCharges` (as [`fit_group`]).
+pub fn fit_measurements(rows: &[Measurement], weighting: Weighting) -> PointsFit {
+    fit_points(
+        rows.iter()
+            .map(|m| (m.fluidization_time_min, m.charge_nc, m.sample_mass_g)),
+        weighting,
+    )
+}
+
+/// Fits points given as (time [min], charge [nC], mass [g]).
+fn fit_points(
+    points: impl ExactSizeIterator<Item = (f64, f64, f64)>,
+    weighting: Weighting,
+) -> PointsFit {
+    let n = points.len();
+    let (mut t_s, mut q, mut h) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for (t_min, charge_nc, mass_g) in points {
+        t_s.push(60.0 * t_min);
+        q.push(charge_nc / mass_g);
+        h.push(charge_per_mass_half_width(charge_nc, mass_g));
+    }
     let result = match weighting {
         Weighting::Unweighted => fit_charging_curve(&t_s, &q, None),
         Weighting::InstrumentError => match h.iter().copied().collect::<Option<Vec<f64>>>() {
@@ -436,8 +447,7 @@ pub fn fit_group(group: &KineticsGroup, weighting: Weighting) -> GroupFit {
             )),
         },
     };
-    GroupFit {
-        group: group.clone(),
+    PointsFit {
         t_s,
         charge_per_mass_uc_per_kg: q,
         half_width_uc_per_kg: h,
@@ -449,6 +459,7 @@ pub fn fit_group(group: &KineticsGroup, weighting: Weighting) -> GroupFit {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::HashMap;
 
     fn sample(series: &str, t: f64, q: f64, m: f64) -> ChargeSample {
         ChargeSample {
@@ -462,6 +473,115 @@ mod tests {
             series: series.into(),
             line: 0,
         }
+    }
+
+    /// The grouping before `ChargeTable` (hash maps of every tuple per series and group).
+    fn group_with_hash_maps(samples: &[ChargeSample]) -> Vec<KineticsGroup> {
+        let mut material_order: Vec<&str> = Vec::new();
+        let mut groups: Vec<KineticsGroup> = Vec::new();
+        // Per group: counts of each measurement tuple per series, and counts kept.
+        type Tuple = (u64, u64, u64);
+        let mut seen: Vec<HashMap<(String, Tuple), usize>> = Vec::new();
+        let mut kept: Vec<HashMap<Tuple, usize>> = Vec::new();
+        for s in samples {
+            if !material_order.contains(&s.material.as_str()) {
+                material_order.push(&s.material);
+            }
+            let key = GroupKey {
+                material: s.material.clone(),
+                category: s.category.clone(),
+                rh_percent: s.rh_percent,
+                u_over_umf: s.u_over_umf,
+            };
+            let gi = match groups.iter().position(|g| g.key == key) {
+                Some(i) => i,
+                None => {
+                    groups.push(KineticsGroup {
+                        key,
+                        samples: Vec::new(),
+                        series: Vec::new(),
+                        rows_read: 0,
+                        duplicates_dropped: 0,
+                    });
+                    seen.push(HashMap::new());
+                    kept.push(HashMap::new());
+                    groups.len() - 1
+                }
+            };
+            let g = &mut groups[gi];
+            g.rows_read += 1;
+            if !g.series.contains(&s.series) {
+                g.series.push(s.series.clone());
+            }
+            let tuple = (
+                s.fluidization_time_min.to_bits(),
+                s.charge_nc.to_bits(),
+                s.sample_mass_g.to_bits(),
+            );
+            let in_series = seen[gi].entry((s.series.clone(), tuple)).or_insert(0);
+            *in_series += 1;
+            let k = kept[gi].entry(tuple).or_insert(0);
+            if *in_series > *k {
+                *k += 1;
+                g.samples.push(s.clone());
+            } else {
+                g.duplicates_dropped += 1;
+            }
+        }
+        let order = |m: &str| material_order.iter().position(|x| *x == m).unwrap_or(0);
+        groups.sort_by(|a, b| {
+            order(&a.key.material)
+                .cmp(&order(&b.key.material))
+                .then_with(|| a.key.category.cmp(&b.key.category))
+                .then_with(|| a.key.rh_percent.total_cmp(&b.key.rh_percent))
+                .then_with(|| a.key.u_over_umf.total_cmp(&b.key.u_over_umf))
+        });
+        groups
+    }
+
+    #[test]
+    fn grouping_by_sorting_keeps_exactly_the_rows_of_the_hash_map_rule() {
+        // Pseudo-random rows from few values, so that groups interleave, tuples repeat
+        // within and across series, and RH 0 appears as -0 too.
+        let mut state = 3u64;
+        let mut next = |n: u64| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) % n
+        };
+        let mut rows = Vec::new();
+        for i in 0..3000 {
+            let mut s = sample(["rh", "vel", "extra"][next(3) as usize], 0.0, 0.0, 0.0);
+            s.material = ["MGB", "SGB", "CB"][next(3) as usize].into();
+            s.category = ["wall", "dropped"][next(2) as usize].into();
+            s.rh_percent = [0.0, -0.0, 20.0][next(3) as usize];
+            s.u_over_umf = [2.2, 1.9][next(2) as usize];
+            s.fluidization_time_min = [2.0, 5.0, 13.0][next(3) as usize];
+            s.charge_nc = [-4.0, -75.0][next(2) as usize];
+            s.sample_mass_g = [0.4, 1.4][next(2) as usize];
+            s.line = i + 2;
+            rows.push(s);
+        }
+        let (new, old) = (group_charge_samples(&rows), group_with_hash_maps(&rows));
+        assert_eq!(new.len(), old.len());
+        let mut dropped = 0;
+        for (a, b) in new.iter().zip(&old) {
+            assert_eq!(a.key, b.key);
+            assert_eq!(a.key.rh_percent.to_bits(), b.key.rh_percent.to_bits());
+            assert_eq!(a.series, b.series);
+            assert_eq!(
+                (a.rows_read, a.duplicates_dropped),
+                (b.rows_read, b.duplicates_dropped)
+            );
+            assert_eq!(a.samples, b.samples, "{}", a.key);
+            dropped += a.duplicates_dropped;
+        }
+        assert!(
+            dropped > 100 && new.len() == 24,
+            "{dropped} dropped, {} groups",
+            new.len()
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@ pub mod csv;
 pub mod error;
 pub mod instrument_error;
 pub mod kinetics_fit;
+pub mod kinetics_table;
 pub mod levenberg_marquardt;
 pub mod umf;
 pub mod umf_correlations;

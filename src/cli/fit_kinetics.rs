@@ -8,11 +8,9 @@
 //! standard errors are documented in `lab_analysis::kinetics_fit`.
 
 use anyhow::{Context, Result};
-use lab_analysis::atomic_write::write_atomic;
-use lab_analysis::csv::read_charge_kinetics;
-use lab_analysis::kinetics_fit::{
-    fit_group, group_charge_samples, FitFailure, GroupFit, Weighting,
-};
+use lab_analysis::atomic_write::AtomicFile;
+use lab_analysis::kinetics_fit::{fit_measurements, FitFailure, GroupKey, PointsFit, Weighting};
+use lab_analysis::kinetics_table::ChargeTable;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -51,8 +49,7 @@ pub(crate) fn csv_text(s: &str) -> String {
     s.replace(',', ";").replace('\n', " ")
 }
 
-fn file_stem(f: &GroupFit) -> String {
-    let k = &f.group.key;
+fn file_stem(k: &GroupKey) -> String {
     format!(
         "kinetics_{}_{}_rh{}_u{}",
         k.material, k.category, k.rh_percent, k.u_over_umf
@@ -68,16 +65,20 @@ fn file_stem(f: &GroupFit) -> String {
     .collect()
 }
 
-/// Runs the subcommand.
+/// Runs the subcommand. The rows are held compactly (`ChargeTable`, 48 bytes a row),
+/// each group's points only while it is fitted, and both CSVs are streamed to their
+/// temporary files (renamed at the end), so the memory used stays about the size of the
+/// input (more with `--plot`, which keeps every group's points for the images).
 pub fn exec(args: Args) -> Result<()> {
-    let samples = read_charge_kinetics(&args.csv)?;
+    let table = ChargeTable::read(&args.csv)?;
+    let n_rows = table.len();
+    let grouped = table.into_groups();
+    let groups = &grouped.groups;
     let weighting = if args.weighted {
         Weighting::InstrumentError
     } else {
         Weighting::Unweighted
     };
-    let groups = group_charge_samples(&samples);
-    let fits: Vec<GroupFit> = groups.iter().map(|g| fit_group(g, weighting)).collect();
     let dropped: usize = groups.iter().map(|g| g.duplicates_dropped).sum();
 
     let mut table = String::new();
@@ -85,7 +86,7 @@ pub fn exec(args: Args) -> Result<()> {
         table,
         "fit-kinetics: {} ({} rows, {} groups, {} rows dropped as copies of another series' rows)",
         args.csv.display(),
-        samples.len(),
+        n_rows,
         groups.len(),
         dropped
     )?;
@@ -116,27 +117,39 @@ pub fn exec(args: Args) -> Result<()> {
             Weighting::InstrumentError => "chi2/dof",
         }
     )?;
-    let mut csv = String::from(
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating output folder {}", args.out.display()))?;
+    let csv_path = args.out.join("fit_kinetics.csv");
+    let points_path = args.out.join("fit_kinetics_points.csv");
+    let mut csv = AtomicFile::create(&csv_path)?;
+    csv.write(
         "material,category,rh_percent,u_over_umf,series,rows_read,duplicates_dropped,n_points,weighting,status,\
 q_eq_uc_per_kg,q_eq_se_uc_per_kg,tau_s,tau_se_s,tau_min,tau_se_min,t_eq_s,t_eq_se_s,t_eq_min,t_eq_se_min,\
-correlation_q_eq_tau,residual_rms_uc_per_kg,reduced_chi2,iterations,notes\n",
-    );
-    let mut points = String::from(
+correlation_q_eq_tau,residual_rms_uc_per_kg,reduced_chi2,iterations,notes\n"
+            .as_bytes(),
+    )?;
+    let mut points = AtomicFile::create(&points_path)?;
+    points.write(
         "material,category,rh_percent,u_over_umf,csv_line,series,fluidization_time_min,charge_per_mass_uc_per_kg,\
-instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
-    );
+instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
+            .as_bytes(),
+    )?;
+    let mut line = String::new();
+    let mut plots: Vec<(&GroupKey, PointsFit)> = Vec::new();
     let weighting_name = match weighting {
         Weighting::Unweighted => "unweighted",
         Weighting::InstrumentError => "instrument_error",
     };
-    for f in &fits {
-        let k = &f.group.key;
+    for g in groups {
+        let kept = grouped.kept(g);
+        let f = fit_measurements(kept, weighting);
+        let k = &g.key;
         let mut notes: Vec<String> = Vec::new();
-        if f.group.series.len() > 1 {
+        if g.series.len() > 1 {
             notes.push(format!(
                 "merged series {} ({} copies dropped)",
-                f.group.series.join("+"),
-                f.group.duplicates_dropped
+                g.series.join("+"),
+                g.duplicates_dropped
             ));
         }
         let lead = format!(
@@ -145,7 +158,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
             k.category,
             k.rh_percent,
             k.u_over_umf,
-            f.group.samples.len()
+            kept.len()
         );
         let prefix = format!(
             "{},{},{},{},{},{},{},{},{}",
@@ -153,10 +166,10 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
             csv_text(&k.category),
             k.rh_percent,
             k.u_over_umf,
-            csv_text(&f.group.series.join("+")),
-            f.group.rows_read,
-            f.group.duplicates_dropped,
-            f.group.samples.len(),
+            csv_text(&g.series.join("+")),
+            g.rows_read,
+            g.duplicates_dropped,
+            kept.len(),
             weighting_name
         );
         match &f.result {
@@ -177,8 +190,9 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                     },
                     notes.join("; ")
                 )?;
+                line.clear();
                 writeln!(
-                    csv,
+                    line,
                     "{prefix},ok,{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.q_eq_uc_per_kg,
                     r.q_eq_se_uc_per_kg,
@@ -196,6 +210,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                     r.iterations,
                     csv_text(&notes.join("; "))
                 )?;
+                csv.write(line.as_bytes())?;
             }
             Err(e) => {
                 let (status, shout, reason) = match e {
@@ -204,15 +219,17 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                 };
                 writeln!(table, "{lead}  {shout}: {reason} (group {k})")?;
                 notes.insert(0, e.to_string());
+                line.clear();
                 writeln!(
-                    csv,
+                    line,
                     "{prefix},{status},,,,,,,,,,,,,,,{}",
                     csv_text(&notes.join("; "))
                 )?;
+                csv.write(line.as_bytes())?;
                 eprintln!("tribobed fit-kinetics: group {k}: {e}");
             }
         }
-        for (i, s) in f.group.samples.iter().enumerate() {
+        for (i, s) in kept.iter().enumerate() {
             let q = f.charge_per_mass_uc_per_kg[i];
             let h = f.half_width_uc_per_kg[i]
                 .map(|h| h.to_string())
@@ -224,36 +241,36 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
                 }
                 Err(_) => (String::new(), String::new()),
             };
+            line.clear();
             writeln!(
-                points,
+                line,
                 "{},{},{},{},{},{},{},{q},{h},{fitted},{resid}",
                 csv_text(&k.material),
                 csv_text(&k.category),
                 k.rh_percent,
                 k.u_over_umf,
                 s.line,
-                csv_text(&s.series),
+                csv_text(grouped.series_of(s)),
                 s.fluidization_time_min
             )?;
+            points.write(line.as_bytes())?;
+        }
+        if args.plot {
+            plots.push((k, f));
         }
     }
     print!("{table}");
-
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating output folder {}", args.out.display()))?;
-    let csv_path = args.out.join("fit_kinetics.csv");
-    write_atomic(&csv_path, csv.as_bytes())?;
-    let points_path = args.out.join("fit_kinetics_points.csv");
-    write_atomic(&points_path, points.as_bytes())?;
+    csv.commit()?;
+    points.commit()?;
     println!("wrote {} and {}", csv_path.display(), points_path.display());
 
     if args.plot {
         let mut written = 0;
-        for f in &fits {
-            let path = args.out.join(format!("{}.png", file_stem(f)));
-            match viz::write_xy_png(&path, &plot_of(f)) {
+        for (k, f) in &plots {
+            let path = args.out.join(format!("{}.png", file_stem(k)));
+            match viz::write_xy_png(&path, &plot_of(k, f)) {
                 Ok(()) => written += 1,
-                Err(e) => return Err(e).with_context(|| format!("plotting group {}", f.group.key)),
+                Err(e) => return Err(e).with_context(|| format!("plotting group {k}")),
             }
         }
         println!("wrote {written} PNG(s) into {}", args.out.display());
@@ -262,7 +279,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n",
 }
 
 /// Points with error bars (physics.md 3.7) and, if fitted, the curve.
-fn plot_of(f: &GroupFit) -> viz::XyPlot {
+fn plot_of(key: &GroupKey, f: &PointsFit) -> viz::XyPlot {
     let t_min: Vec<f64> = f.t_s.iter().map(|t| t / 60.0).collect();
     let err: Vec<f64> = f
         .half_width_uc_per_kg
@@ -276,7 +293,7 @@ fn plot_of(f: &GroupFit) -> viz::XyPlot {
         y_err: Some(err),
         style: viz::SeriesStyle::Points,
     }];
-    let mut title = format!("{}", f.group.key);
+    let mut title = format!("{key}");
     if let Ok(r) = &f.result {
         let t_end = t_min.iter().copied().fold(0.0, f64::max) * 1.05;
         let x: Vec<f64> = (0..=200).map(|i| t_end * i as f64 / 200.0).collect();
