@@ -293,3 +293,44 @@ fn group_with_too_few_points_is_skipped_by_name() {
         other => panic!("expected a skip, got {other:?}"),
     }
 }
+
+#[test]
+fn compact_table_groups_and_fits_like_the_samples() {
+    // The CLI's path (rows read one line at a time into 48-byte rows, groups by sorting)
+    // against the owned samples of `read_charge_kinetics` + `group_charge_samples`.
+    use lab_analysis::kinetics_fit::fit_measurements;
+    use lab_analysis::kinetics_table::{ChargeTable, Measurement};
+    assert!(std::mem::size_of::<Measurement>() <= 48);
+    let samples = read_charge_kinetics(&lab_csv()).unwrap();
+    let groups = group_charge_samples(&samples);
+    let table = ChargeTable::read(&lab_csv()).unwrap();
+    assert_eq!(table.len(), samples.len());
+    let grouped = table.into_groups();
+    assert_eq!(grouped.groups.len(), groups.len());
+    for (c, g) in grouped.groups.iter().zip(&groups) {
+        assert_eq!(c.key, g.key);
+        assert_eq!(c.series, g.series);
+        assert_eq!(
+            (c.rows_read, c.duplicates_dropped),
+            (g.rows_read, g.duplicates_dropped)
+        );
+        let kept = grouped.kept(c);
+        let lines: Vec<(u64, &str)> = kept
+            .iter()
+            .map(|m| (m.line, grouped.series_of(m)))
+            .collect();
+        let expected: Vec<(u64, &str)> = g
+            .samples
+            .iter()
+            .map(|s| (s.line as u64, s.series.as_str()))
+            .collect();
+        assert_eq!(lines, expected, "{}", g.key);
+        for w in [Weighting::Unweighted, Weighting::InstrumentError] {
+            let (a, b) = (fit_measurements(kept, w), fit_group(g, w));
+            assert_eq!(a.t_s, b.t_s);
+            assert_eq!(a.charge_per_mass_uc_per_kg, b.charge_per_mass_uc_per_kg);
+            assert_eq!(a.half_width_uc_per_kg, b.half_width_uc_per_kg);
+            assert_eq!(format!("{:?}", a.result), format!("{:?}", b.result));
+        }
+    }
+}
