@@ -14,12 +14,14 @@
 //! costs less, so those curves are flagged by the inconsistency test or by their errors.
 //!
 //! Cost: O(n) per curve (after the O(n log n) sort). The total of every split comes from
-//! prefix sums (sum u^2, sum u dp, sum dp^2, and sum dp, sum dp^2 of the plateau), with a
-//! rounding bound of a few (n eps) times the sums of squares on how far it can lie from
-//! the total summed term by term. Only the splits whose lower bound reaches the lowest
-//! upper bound (as a rule one; more only on near-ties) are then summed term by term, and the lowest such total
-//! wins (the first on a tie), so the result is bit for bit the one of trying every split
-//! term by term (O(n^2)). Values whose sums of squares are not finite are refused.
+//! prefix sums in double-double (sum u^2, sum u dp, sum dp^2, and sum dp, sum dp^2 of
+//! the plateau), with a bound on how far it can lie from the total summed term by term
+//! (about n eps times the split's squared error, far below the differences between
+//! splits). Only the splits whose lower bound reaches the lowest upper bound (as a rule
+//! one or a few; more only on near-ties) are then summed term by term, and the lowest
+//! such total wins (the first on a tie), so the result is bit for bit the one of trying
+//! every split term by term (O(n^2)). Values outside 1e-140..1e140 in magnitude (other
+//! than 0), where the double-double products would under- or overflow, are refused.
 
 use crate::csv::PressureDropPoint;
 use crate::error::AnalysisError;
@@ -133,41 +135,99 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
             "velocities must be finite, positive and sorted ascending (dp finite)".into(),
         ));
     }
+    if u.iter()
+        .chain(dp)
+        .any(|v| *v != 0.0 && !(1e-140..=1e140).contains(&v.abs()))
+    {
+        return Err(AnalysisError::BadFitInput(
+            "values out of range: |u| and |dp| must be 0 or between 1e-140 and 1e140".into(),
+        ));
+    }
     // Each split's total from prefix sums (O(1) per split), with a bound on how far it
     // can lie from the total summed term by term; only the splits that can be the
     // minimum are then evaluated term by term (module doc, "Cost").
-    let eps = f64::EPSILON;
-    let mut fixed = vec![[0.0; 4]; n + 1]; // sum u^2, u dp, |u dp|, dp^2 over i < k
-    for i in 0..n {
-        let [suu, sud, sad, sdd] = fixed[i];
-        let (ui, di) = (u[i], dp[i]);
-        fixed[i + 1] = [
-            suu + ui * ui,
-            sud + ui * di,
-            sad + (ui * di).abs(),
-            sdd + di * di,
-        ];
+    let eps = f64::EPSILON / 2.0; // unit roundoff
+                                  // Running over i < k: sum u^2, u dp (plain, as the slope is summed), and in
+                                  // double-double sum u^2, u dp, dp^2; |u dp| for the bound.
+    #[derive(Clone, Copy)]
+    struct Fixed {
+        suu: f64,
+        sud: f64,
+        dd_uu: Dd,
+        dd_ud: Dd,
+        dd_dd: Dd,
+        sad: f64,
     }
-    let mut plateau = vec![[0.0; 2]; n + 1]; // sum dp, dp^2 over i >= k
+    let mut f = Fixed {
+        suu: 0.0,
+        sud: 0.0,
+        dd_uu: Dd::ZERO,
+        dd_ud: Dd::ZERO,
+        dd_dd: Dd::ZERO,
+        sad: 0.0,
+    };
+    let mut added = 0; // points in `f`
+                       // Over i >= k, in double-double: sum dp, dp^2; sum |dp| for the bound.
+    let mut plateau = vec![(Dd::ZERO, Dd::ZERO, 0.0); n + 1];
     for i in (0..n).rev() {
-        let [sd, sdd] = plateau[i + 1];
-        plateau[i] = [sd + dp[i], sdd + dp[i] * dp[i]];
+        let (sd, sdd, sa) = plateau[i + 1];
+        plateau[i] = (
+            sd.add(Dd::from(dp[i])),
+            sdd.add(Dd::prod(dp[i], dp[i])),
+            sa + dp[i].abs(),
+        );
     }
     // (k, total - bound) of each split with a positive slope.
     let mut candidates: Vec<(usize, f64)> = Vec::new();
     let mut lowest_upper = f64::INFINITY;
     for k in 2..=n - 2 {
-        let [suu, sud, sad, sdd] = fixed[k];
+        while added < k {
+            let (ui, di) = (u[added], dp[added]);
+            f.suu += ui * ui;
+            f.sud += ui * di;
+            f.dd_uu = f.dd_uu.add(Dd::prod(ui, ui));
+            f.dd_ud = f.dd_ud.add(Dd::prod(ui, di));
+            f.dd_dd = f.dd_dd.add(Dd::prod(di, di));
+            f.sad += (ui * di).abs();
+            added += 1;
+        }
+        let Fixed {
+            suu,
+            sud,
+            dd_uu,
+            dd_ud,
+            dd_dd,
+            sad,
+        } = f;
         // Bit for bit the slope of the term-by-term sums (same additions in the same order).
         let slope = sud / suu;
         if slope <= 0.0 {
             continue;
         }
-        let m = (n - k) as f64;
-        let [sd, sdd_p] = plateau[k];
-        let total = (sdd - 2.0 * slope * sud + slope * slope * suu) + (sdd_p - sd * sd / m);
-        let scale_fixed = sdd + 2.0 * slope * sad + slope * slope * suu;
-        let bound = 4.0 * eps * ((k as f64 + 8.0) * scale_fixed + 2.0 * (m + 8.0) * sdd_p);
+        let (kf, m) = (k as f64, (n - k) as f64);
+        let (sd, sdd_p, sa) = plateau[k];
+        // sum (dp - s u)^2 = sum dp^2 - 2 s sum u dp + s^2 sum u^2 and
+        // sum (dp - mean)^2 = sum dp^2 - (sum dp)^2 / m, in double-double.
+        let t_fixed = dd_dd
+            .add(dd_ud.mul(-2.0 * slope))
+            .add(dd_uu.mul(slope).mul(slope))
+            .value();
+        let t_plateau = sdd_p.add(sd.square().div(m).neg()).value();
+        let total = t_fixed + t_plateau;
+        let s2uu = slope * slope * suu;
+        let scale_fixed = dd_dd.value() + 2.0 * slope * sad + s2uu;
+        let scale_plateau = sdd_p.value();
+        // The double-double totals: rounding to f64, and the n eps^2 of the sums.
+        let fast_f = eps * t_fixed.abs() + (4.0 * n as f64 + 64.0) * eps * eps * scale_fixed;
+        let fast_p = eps * t_plateau.abs() + (8.0 * n as f64 + 128.0) * eps * eps * scale_plateau;
+        // The term-by-term sums (first order in eps, twice over).
+        let (hi_f, hi_p) = (t_fixed.max(0.0) + fast_f, t_plateau.max(0.0) + fast_p);
+        let old_f = 2.0
+            * ((kf + 4.0) * eps * hi_f
+                + 2.0 * eps * (hi_f * s2uu).sqrt()
+                + 2.0 * eps * eps * (hi_f + s2uu));
+        let old_p = 2.0 * ((m + 3.0) * eps * hi_p + (m + 1.0).powi(2) * eps * eps * sa * sa / m);
+        let bound = fast_f + fast_p + old_f + old_p + 2.0 * eps * (hi_f + hi_p);
         if !(total.is_finite() && bound.is_finite()) {
             return Err(AnalysisError::BadFitInput(
                 "values out of range: their sums of squares over- or underflow".into(),
@@ -190,6 +250,81 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
     best.map(|(_, f)| f).ok_or_else(|| {
         AnalysisError::BadFitInput("no split gives a positive fixed-bed slope".into())
     })
+}
+
+/// A double-double number hi + lo (|lo| <= ulp(hi) / 2): about 106 bits, enough that
+/// sums of squares of a curve are exact to far below the rounding of term-by-term sums.
+#[derive(Debug, Clone, Copy)]
+struct Dd {
+    hi: f64,
+    lo: f64,
+}
+
+impl Dd {
+    const ZERO: Dd = Dd { hi: 0.0, lo: 0.0 };
+
+    fn from(x: f64) -> Dd {
+        Dd { hi: x, lo: 0.0 }
+    }
+
+    /// a + b exactly (Knuth's two-sum).
+    fn two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        let bb = s - a;
+        Dd {
+            hi: s,
+            lo: (a - (s - bb)) + (b - bb),
+        }
+    }
+
+    /// a b exactly (fused multiply-add; no under- or overflow in the range allowed).
+    fn prod(a: f64, b: f64) -> Dd {
+        let p = a * b;
+        Dd {
+            hi: p,
+            lo: a.mul_add(b, -p),
+        }
+    }
+
+    fn normalized(hi: f64, lo: f64) -> Dd {
+        let s = hi + lo;
+        Dd {
+            hi: s,
+            lo: lo - (s - hi),
+        }
+    }
+
+    fn add(self, o: Dd) -> Dd {
+        let s = Dd::two_sum(self.hi, o.hi);
+        Dd::normalized(s.hi, s.lo + self.lo + o.lo)
+    }
+
+    fn neg(self) -> Dd {
+        Dd {
+            hi: -self.hi,
+            lo: -self.lo,
+        }
+    }
+
+    fn mul(self, b: f64) -> Dd {
+        let p = Dd::prod(self.hi, b);
+        Dd::normalized(p.hi, p.lo + self.lo * b)
+    }
+
+    fn square(self) -> Dd {
+        let p = Dd::prod(self.hi, self.hi);
+        Dd::normalized(p.hi, p.lo + 2.0 * self.hi * self.lo)
+    }
+
+    fn div(self, b: f64) -> Dd {
+        let q1 = self.hi / b;
+        let r = self.add(Dd::prod(q1, b).neg());
+        Dd::normalized(q1, r.hi / b)
+    }
+
+    fn value(self) -> f64 {
+        self.hi + self.lo
+    }
 }
 
 /// The fit of the split with the `k` lowest points as fixed bed, summed term by term,
@@ -357,6 +492,16 @@ mod tests {
                 cases.push((u, dp));
             }
         }
+        // Longer curves: dense noisy points and dense exact ties.
+        for n in [500, 2000] {
+            let u: Vec<f64> = (1..=n).map(|i| 0.12 * i as f64 / n as f64).collect();
+            let noisy = u
+                .iter()
+                .map(|&u| (330.0 * u).min(20.0) + 0.1 * noise(&mut state));
+            cases.push((u.clone(), noisy.collect()));
+            let kink = (1..=n).map(|i| 0.3 * i.min(n / 3) as f64);
+            cases.push(((1..=n).map(|i| 0.01 * i as f64).collect(), kink.collect()));
+        }
         // Near-ties: a flat curve, repeated velocities, a straight line, negative dp.
         cases.push((vec![0.01, 0.02, 0.03, 0.04, 0.05, 0.06], vec![5.0; 6]));
         cases.push((
@@ -388,6 +533,9 @@ mod tests {
     fn sums_that_overflow_are_refused() {
         let e = fit_umf(&[0.01, 0.02, 0.03, 0.04], &[1e200, 2e200, 2e200, 2e200]).unwrap_err();
         assert!(e.to_string().contains("out of range"), "{e}");
+        let e = fit_umf(&[1e-150, 0.02, 0.03, 0.04], &[1.0, 2.0, 2.0, 2.0]).unwrap_err();
+        assert!(e.to_string().contains("between 1e-140 and 1e140"), "{e}");
+        assert!(fit_umf(&[0.01, 0.02, 0.03, 0.04], &[1.0, 2.0, 0.0, 2.0]).is_ok());
     }
 
     fn point(material: &str, rh: f64, u: f64, dp: f64) -> PressureDropPoint {
