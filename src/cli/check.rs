@@ -1,5 +1,6 @@
 //! `tribobed check scene.toml`: validates a scene without running it and
-//! prints what a run would do.
+//! prints what a run would do, with an estimate of its macro steps and output
+//! size (warned about above the thresholds of `orchestrator::scene::estimate`).
 
 use anyhow::Result;
 use std::path::PathBuf;
@@ -15,6 +16,11 @@ pub struct Args {
 pub fn exec(args: Args) -> Result<()> {
     let plan = orchestrator::check_file(&args.scene)?;
     print!("{plan}");
+    let work = orchestrator::scene::estimate::Workload::of(&plan);
+    print!("{work}");
+    for w in work.warnings() {
+        eprintln!("tribobed: warning: {w}");
+    }
     println!("scene OK");
     Ok(())
 }

@@ -2,7 +2,10 @@
 //! outputs, plots and checkpoints.
 
 use anyhow::Result;
-use orchestrator::algorithm::{run_file, RunOptions};
+use orchestrator::algorithm::{RunOptions, Simulation};
+use orchestrator::scene::estimate::Workload;
+use orchestrator::unit::registry::Registry;
+use orchestrator::RunError;
 use std::path::PathBuf;
 
 /// Arguments.
@@ -32,7 +35,16 @@ pub fn exec(args: Args) -> Result<()> {
         progress: !args.quiet,
         stop_time: args.stop_time,
     };
-    let summary = run_file(&args.scene, &options)?;
+    // As `orchestrator::algorithm::run_file`, with the work estimate's warnings
+    // before the first step (from the restart's time to the stop time).
+    let registry = Registry::builtin();
+    let plan =
+        orchestrator::scene::check_file_with(&args.scene, &registry).map_err(RunError::from)?;
+    let mut sim = Simulation::new(plan, &registry, &options)?;
+    for w in Workload::between(sim.plan(), sim.time(), sim.stop()).warnings() {
+        eprintln!("tribobed: warning: {w}");
+    }
+    let summary = sim.run(options.progress)?;
     print!("{summary}");
     Ok(())
 }

@@ -328,6 +328,16 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// The time the run stops at [ticks] (the scene's, or `--stop-time`).
+    pub fn stop(&self) -> Ticks {
+        self.stop
+    }
+
+    /// The plan being run.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
     /// The time reached [ticks].
     pub fn time(&self) -> Ticks {
         self.t

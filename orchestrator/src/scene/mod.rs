@@ -1,6 +1,7 @@
 //! Scenes: the TOML schema ([`schema`]), loading with positions ([`load`]),
 //! validation ([`validate`]) into a [`Plan`] ([`plan`]).
 
+pub mod estimate;
 pub mod load;
 pub mod location;
 pub mod plan;
