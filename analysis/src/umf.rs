@@ -180,7 +180,7 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
     // (k, total - bound) of each split with a positive slope.
     let mut candidates: Vec<(usize, f64)> = Vec::new();
     let mut lowest_upper = f64::INFINITY;
-    for k in 2..=n - 2 {
+    for (k, &(sd, sdd_p, sa)) in plateau.iter().enumerate().take(n - 1).skip(2) {
         while added < k {
             let (ui, di) = (u[added], dp[added]);
             f.suu += ui * ui;
@@ -205,7 +205,6 @@ pub fn fit_umf(u: &[f64], dp: &[f64]) -> Result<UmfFit, AnalysisError> {
             continue;
         }
         let (kf, m) = (k as f64, (n - k) as f64);
-        let (sd, sdd_p, sa) = plateau[k];
         // sum (dp - s u)^2 = sum dp^2 - 2 s sum u dp + s^2 sum u^2 and
         // sum (dp - mean)^2 = sum dp^2 - (sum dp)^2 / m, in double-double.
         let t_fixed = dd_dd

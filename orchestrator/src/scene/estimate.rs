@@ -57,11 +57,6 @@ pub struct Workload {
     pub outputs: Vec<OutputEstimate>,
 }
 
-/// `a / b` rounded up, for b > 0.
-fn div_ceil(a: Ticks, b: Ticks) -> u64 {
-    a / b + u64::from(a % b != 0)
-}
-
 /// Samples taken by an observer sampling every `every` (None: every macro step)
 /// over `span`, never more than one per macro step.
 fn samples(span: Ticks, every: Option<Ticks>, steps: u64) -> f64 {
@@ -80,7 +75,7 @@ impl Workload {
             Some(a) => a.max_step.max(1),
             None => plan.step.max(1),
         };
-        let steps = div_ceil(span, step);
+        let steps = span.div_ceil(step);
         let mut outputs = Vec::new();
         for c in &plan.outputs.csv {
             let rows = 1.0 + samples(span, c.every, steps);
