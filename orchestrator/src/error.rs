@@ -22,13 +22,15 @@ pub enum RunError {
         source: UnitError,
     },
     /// A unit failed a step and no retry was left.
-    #[error("unit '{unit}' failed the step from t = {} s (dt = {} s) after {retries} retries: {message}", num(*t), num(*dt))]
+    #[error("unit '{unit}' failed the step from t = {} s (dt = {} s) after {retries} retries: {message}{recovery}", num(*t), num(*dt))]
     StepFailed {
         unit: String,
         t: f64,
         dt: f64,
         retries: u32,
         message: String,
+        /// What the run left to continue from (a failure checkpoint), or empty.
+        recovery: String,
     },
     /// Reading or writing a file failed.
     #[error("{path}: {message}")]

@@ -118,3 +118,50 @@ fn the_adaptive_step_follows_the_published_stable_step() {
     assert!((rows.last().unwrap()[1] - exact).abs() < 1e-15);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_failed_run_leaves_its_rows_and_a_checkpoint_of_the_last_accepted_step() {
+    let dir = temp_dir("fail-checkpoint");
+    let out = dir.join("out");
+    // Five accepted 10 ms steps, then every step fails (retries exhausted).
+    let scene = stiff_scene(0.01, "retry = { max_retries = 1 }", ", fail_at = 0.05");
+    let path = write_scene(&dir, "s.toml", &scene, &out);
+    let err = run(&path, RunOptions::default()).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, RunError::StepFailed { .. }), "{msg}");
+    let ckpt = out
+        .join("checkpoints")
+        .join(format!("checkpoint_{:020}.ckpt", 50_000_000u64));
+    assert!(
+        msg.contains("the outputs hold every step up to t = 0.05 s")
+            && msg.contains(&ckpt.display().to_string()),
+        "{msg}"
+    );
+    assert!(ckpt.exists(), "{}", ckpt.display());
+    // The partial stream holds every accepted row: t = 0 .. 0.05 s.
+    let (_, rows) = read_csv(&out.join("x.csv.partial"));
+    assert_eq!(rows.last().unwrap()[0], 0.05);
+    let exact = (1.0f64 - 100.0 * 0.01).powi(5);
+    assert!((rows.last().unwrap()[1] - exact).abs() < 1e-15);
+    // The checkpoint restarts: the continued run loads it (fingerprint,
+    // states, streams), meets the same failure at the same step, and leaves
+    // the same rows.
+    let saved = dir.join("failed.ckpt");
+    std::fs::copy(&ckpt, &saved).unwrap();
+    let again = run(
+        &path,
+        RunOptions {
+            restart: Some(saved),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    let again_msg = again.to_string();
+    assert!(
+        again_msg.contains("failed the step from t = 0.05 s"),
+        "{again_msg}"
+    );
+    let (_, rows_again) = read_csv(&out.join("x.csv.partial"));
+    assert_eq!(rows_again, rows);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -174,6 +174,9 @@ pub struct Simulation {
     out_dir: PathBuf,
     adaptive_slot: Option<usize>,
     checkpoints: VecDeque<PathBuf>,
+    /// Whether the units and the exchange hold the last accepted macro step
+    /// after a failed one (their saved states restored).
+    at_accepted_step: bool,
     restarted: bool,
     /// The exclusive hold on `out_dir` (released when the simulation is dropped).
     _lock: OutputLock,
@@ -328,6 +331,7 @@ impl Simulation {
             out_dir,
             adaptive_slot,
             checkpoints: VecDeque::new(),
+            at_accepted_step: false,
             restarted: false,
             _lock: lock,
         };
@@ -409,10 +413,9 @@ impl Simulation {
         Ok(())
     }
 
-    fn write_checkpoint(&mut self) -> Result<(), RunError> {
-        let Some(cp) = self.plan.checkpoint.clone() else {
-            return Ok(());
-        };
+    /// The checkpoint of the current state, with `next` as the next
+    /// checkpoint time.
+    fn checkpoint_now(&mut self, next: Ticks) -> Result<Checkpoint, RunError> {
         let mut units = Vec::new();
         for u in &mut self.units {
             let state = u
@@ -432,12 +435,7 @@ impl Simulation {
         for o in &mut self.observers {
             observers.push(o.save()?);
         }
-        let mut next = self.next_checkpoint.unwrap_or(self.t);
-        while next <= self.t {
-            next += cp.every;
-        }
-        self.next_checkpoint = Some(next);
-        let c = Checkpoint {
+        Ok(Checkpoint {
             fingerprint: self.plan.fingerprint(),
             t: self.t,
             macro_steps: self.macro_steps,
@@ -446,7 +444,19 @@ impl Simulation {
             units,
             slots: self.exchange.slots().to_vec(),
             observers,
+        })
+    }
+
+    fn write_checkpoint(&mut self) -> Result<(), RunError> {
+        let Some(cp) = self.plan.checkpoint.clone() else {
+            return Ok(());
         };
+        let mut next = self.next_checkpoint.unwrap_or(self.t);
+        while next <= self.t {
+            next += cp.every;
+        }
+        self.next_checkpoint = Some(next);
+        let c = self.checkpoint_now(next)?;
         let path = self
             .out_dir
             .join(&cp.dir)
@@ -459,6 +469,75 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// Restores the units' saved states (those that were due) and the
+    /// exchange after a failed macro step; false if a unit refused.
+    fn restore_saved(&mut self, states: &[Option<Vec<u8>>], exchange: &Exchange) -> bool {
+        for (u, s) in self.units.iter_mut().zip(states) {
+            if let Some(s) = s {
+                if u.unit.restore_state(s).is_err() {
+                    return false;
+                }
+                u.pending = None;
+            }
+        }
+        self.exchange = exchange.clone();
+        true
+    }
+
+    /// After a failed step that left the run at its last accepted macro
+    /// step: writes a checkpoint of that step (into the scene's checkpoint
+    /// folder, `checkpoints` without one; kept whatever `keep` says) and adds
+    /// its path to the error, so the run can be continued with `--restart`
+    /// once the cause is fixed. The observers' streams stay `.partial`, with
+    /// every row up to that step.
+    fn fail(&mut self, err: RunError) -> RunError {
+        let RunError::StepFailed {
+            unit,
+            t,
+            dt,
+            retries,
+            message,
+            ..
+        } = err
+        else {
+            return err;
+        };
+        let t_ok = ticks_to_seconds(self.t);
+        let recovery = if !self.at_accepted_step {
+            String::new()
+        } else {
+            let dir = self
+                .plan
+                .checkpoint
+                .as_ref()
+                .map_or_else(|| "checkpoints".to_string(), |c| c.dir.clone());
+            let next = self.next_checkpoint.unwrap_or(self.t);
+            let path = self
+                .out_dir
+                .join(dir)
+                .join(format!("checkpoint_{:020}.ckpt", self.t));
+            match self
+                .checkpoint_now(next)
+                .and_then(|c| write_atomic(&path, &c.encode()))
+            {
+                Ok(()) => format!(
+                    "; the outputs hold every step up to t = {} s, and {} restarts from there (--restart)",
+                    num(t_ok),
+                    path.display()
+                ),
+                Err(e) => format!("; no failure checkpoint could be written: {e}"),
+            }
+        };
+        RunError::StepFailed {
+            unit,
+            t,
+            dt,
+            retries,
+            message,
+            recovery,
+        }
     }
 
     fn next_step(&self) -> Result<Ticks, RunError> {
@@ -484,6 +563,7 @@ impl Simulation {
                         dt: 0.0,
                         retries: 0,
                         message: m,
+                        recovery: String::new(),
                     }
                 })
             }
@@ -509,7 +589,10 @@ impl Simulation {
                 .iter()
                 .map(|u| u.started(self.t) && u.clock.due(end, self.stop))
                 .collect();
-            let saved = if retry_on {
+            // Saved every macro step: a retry restores it, and so does a final
+            // failure, so that the run stops at its last accepted step (and its
+            // failure checkpoint, `run`, is that step's state).
+            let saved = {
                 let mut states = Vec::new();
                 for (i, u) in self.units.iter_mut().enumerate() {
                     states.push(if due[i] {
@@ -522,9 +605,7 @@ impl Simulation {
                         None
                     });
                 }
-                Some((states, self.exchange.clone()))
-            } else {
-                None
+                (states, self.exchange.clone())
             };
             let result = match self.plan.algorithm {
                 AlgorithmKind::Rokkam => {
@@ -550,26 +631,29 @@ impl Simulation {
                         ticks_to_seconds(end - u.clock.reached),
                     );
                     let UnitError::StepFailed(message) = error else {
-                        return Err(RunError::unit(
-                            &u.name,
-                            format!("stepping from t = {t} s"),
-                            error,
-                        ));
+                        let err =
+                            RunError::unit(&u.name, format!("stepping from t = {t} s"), error);
+                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1);
+                        return Err(err);
                     };
                     let smaller = if retry_on {
                         step_size::retry(h, attempt, &self.plan.retry, min_step)
                     } else {
                         None
                     };
-                    let (Some(smaller), Some((states, ex))) = (smaller, saved) else {
-                        return Err(RunError::StepFailed {
+                    let Some(smaller) = smaller else {
+                        let err = RunError::StepFailed {
                             unit: u.name.clone(),
                             t,
                             dt,
                             retries: attempt,
                             message,
-                        });
+                            recovery: String::new(),
+                        };
+                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1);
+                        return Err(err);
                     };
+                    let (states, ex) = saved;
                     for (i, s) in states.iter().enumerate() {
                         if let Some(s) = s {
                             let u = &mut self.units[i];
@@ -609,7 +693,10 @@ impl Simulation {
             }
         }
         while self.t < self.stop {
-            let h = self.macro_step()?;
+            let h = match self.macro_step() {
+                Ok(h) => h,
+                Err(e) => return Err(self.fail(e)),
+            };
             let s = Sample {
                 t: self.t,
                 dt: h,
