@@ -30,7 +30,7 @@ fn main() {
     }
 }
 
-/// `cargo xtask validate [scene-a] [args...]`: the long validations (not CI).
+/// `cargo xtask validate [scene-a|umf] [args...]`: the long validations (not CI).
 fn validate(args: &[String]) -> Result<()> {
     let (name, rest) = match args.split_first() {
         Some((n, r)) if !n.starts_with('-') => (n.as_str(), r),
@@ -42,7 +42,12 @@ fn validate(args: &[String]) -> Result<()> {
                 .args(["run", "--release", "-p", "solver", "--example", "validate_scene_a", "--"])
                 .args(rest),
         ),
-        other => bail!("unknown validation '{other}' (available: scene-a [--quick] [--t-end S] [--t-avg S] [--mesh NXxNZ])"),
+        "umf" => util::run_cmd(
+            util::cargo()
+                .args(["run", "--release", "-p", "solver", "--example", "umf_sweep", "--"])
+                .args(rest),
+        ),
+        other => bail!("unknown validation '{other}' (available: scene-a [--quick] [--t-end S] [--t-avg S] [--mesh NXxNZ]; umf)"),
     }
 }
 
