@@ -80,21 +80,6 @@ impl CsvTable {
     pub fn bad_value(&self, row: &CsvRow, col: usize, reason: impl Into<String>) -> AnalysisError {
         bad_value(&self.path, &self.header, row.line, col, reason)
     }
-
-    /// The field of `row` in column `col` as a number that must be > 0.
-    fn positive(&self, row: &CsvRow, col: usize) -> Result<f64, AnalysisError> {
-        positive(&self.path, &self.header, row.line, col, &row.fields[col])
-    }
-
-    /// The field of `row` in column `col` as a number that must be >= 0.
-    fn non_negative(&self, row: &CsvRow, col: usize) -> Result<f64, AnalysisError> {
-        non_negative(&self.path, &self.header, row.line, col, &row.fields[col])
-    }
-
-    /// The field of `row` in column `col` as a non-empty label.
-    fn label(&self, row: &CsvRow, col: usize) -> Result<String, AnalysisError> {
-        label(&self.path, &self.header, row.line, col, &row.fields[col]).map(str::to_string)
-    }
 }
 
 /// `value` (line `line`, column `col` 0-based, of the file `path` with header `names`) as
@@ -469,9 +454,25 @@ impl ChargeRow<'_> {
 /// first error (of the file or of `each`).
 pub fn for_each_charge_row(
     path: &Path,
+    each: impl FnMut(ChargeRow<'_>) -> Result<(), AnalysisError>,
+) -> Result<(), AnalysisError> {
+    charge_rows(CsvReader::open(path)?, each)
+}
+
+/// Reads the samples of `charge_kinetics.csv` text (`path` names it in errors).
+pub fn parse_charge_kinetics(path: &Path, text: &str) -> Result<Vec<ChargeSample>, AnalysisError> {
+    let mut samples = Vec::new();
+    charge_rows(CsvReader::new(path, text.as_bytes())?, |r| {
+        samples.push(r.to_sample());
+        Ok(())
+    })?;
+    Ok(samples)
+}
+
+fn charge_rows<R: BufRead>(
+    mut r: CsvReader<R>,
     mut each: impl FnMut(ChargeRow<'_>) -> Result<(), AnalysisError>,
 ) -> Result<(), AnalysisError> {
-    let mut r = CsvReader::open(path)?;
     let h = r.header();
     let c_mat = h.column("material")?;
     let c_cat = h.column("category")?;
@@ -497,34 +498,6 @@ pub fn for_each_charge_row(
     Ok(())
 }
 
-/// Converts a parsed table into charge samples (see [`read_charge_kinetics`]).
-pub fn parse_charge_kinetics(t: &CsvTable) -> Result<Vec<ChargeSample>, AnalysisError> {
-    let c_mat = t.column("material")?;
-    let c_cat = t.column("category")?;
-    let c_rh = t.column("rh_percent")?;
-    let c_u = t.column("u_over_umf")?;
-    let c_t = t.column("fluidization_time_min")?;
-    let c_q = t.column("charge_nC")?;
-    let c_m = t.column("sample_mass_g")?;
-    let c_s = t.column("series")?;
-    t.rows
-        .iter()
-        .map(|r| {
-            Ok(ChargeSample {
-                material: t.label(r, c_mat)?,
-                category: t.label(r, c_cat)?,
-                rh_percent: t.non_negative(r, c_rh)?,
-                u_over_umf: t.positive(r, c_u)?,
-                fluidization_time_min: t.non_negative(r, c_t)?,
-                charge_nc: t.number(r, c_q)?,
-                sample_mass_g: t.positive(r, c_m)?,
-                series: t.label(r, c_s)?,
-                line: r.line,
-            })
-        })
-        .collect()
-}
-
 /// One row of `umf_pressure_drop.csv`: bed pressure drop at one superficial velocity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PressureDropPoint {
@@ -547,7 +520,20 @@ pub struct PressureDropPoint {
 /// Reads `umf_pressure_drop.csv` (columns: material, rh_percent, flow_nm3_per_h,
 /// flow_m3_per_s, u_superficial_m_per_s, dp_mbar).
 pub fn read_pressure_drop(path: &Path) -> Result<Vec<PressureDropPoint>, AnalysisError> {
-    let mut r = CsvReader::open(path)?;
+    pressure_drop_rows(CsvReader::open(path)?)
+}
+
+/// Reads the points of `umf_pressure_drop.csv` text (`path` names it in errors).
+pub fn parse_pressure_drop(
+    path: &Path,
+    text: &str,
+) -> Result<Vec<PressureDropPoint>, AnalysisError> {
+    pressure_drop_rows(CsvReader::new(path, text.as_bytes())?)
+}
+
+fn pressure_drop_rows<R: BufRead>(
+    mut r: CsvReader<R>,
+) -> Result<Vec<PressureDropPoint>, AnalysisError> {
     let h = r.header();
     let c_mat = h.column("material")?;
     let c_rh = h.column("rh_percent")?;
@@ -570,30 +556,6 @@ pub fn read_pressure_drop(path: &Path) -> Result<Vec<PressureDropPoint>, Analysi
     Ok(points)
 }
 
-/// Converts a parsed table into pressure-drop points (see [`read_pressure_drop`]).
-pub fn parse_pressure_drop(t: &CsvTable) -> Result<Vec<PressureDropPoint>, AnalysisError> {
-    let c_mat = t.column("material")?;
-    let c_rh = t.column("rh_percent")?;
-    let c_fn = t.column("flow_nm3_per_h")?;
-    let c_fs = t.column("flow_m3_per_s")?;
-    let c_u = t.column("u_superficial_m_per_s")?;
-    let c_dp = t.column("dp_mbar")?;
-    t.rows
-        .iter()
-        .map(|r| {
-            Ok(PressureDropPoint {
-                material: t.label(r, c_mat)?,
-                rh_percent: t.non_negative(r, c_rh)?,
-                flow_nm3_per_h: t.non_negative(r, c_fn)?,
-                flow_m3_per_s: t.non_negative(r, c_fs)?,
-                u_superficial_m_per_s: t.positive(r, c_u)?,
-                dp_mbar: t.number(r, c_dp)?,
-                line: r.line,
-            })
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -605,8 +567,7 @@ mod tests {
     #[test]
     fn reads_columns_in_any_order_with_blank_lines_and_crlf() {
         let text = "\u{feff}dp_mbar,material,rh_percent,flow_nm3_per_h,flow_m3_per_s,u_superficial_m_per_s\r\n\r\n1.5, MGB ,5,0.1,1e-4,0.0127\r\n";
-        let t = CsvTable::parse(p(), text).unwrap();
-        let pts = parse_pressure_drop(&t).unwrap();
+        let pts = parse_pressure_drop(p(), text).unwrap();
         assert_eq!(pts.len(), 1);
         assert_eq!(pts[0].material, "MGB");
         assert_eq!(pts[0].dp_mbar, 1.5);
@@ -617,8 +578,7 @@ mod tests {
     #[test]
     fn errors_name_file_line_and_column() {
         let text = "material,rh_percent,flow_nm3_per_h,flow_m3_per_s,u_superficial_m_per_s,dp_mbar\nMGB,5,0.1,1e-4,0.01,abc\n";
-        let t = CsvTable::parse(p(), text).unwrap();
-        let e = parse_pressure_drop(&t).unwrap_err().to_string();
+        let e = parse_pressure_drop(p(), text).unwrap_err().to_string();
         assert!(e.contains("x.csv") && e.contains("line 2") && e.contains("column 6"));
         assert!(e.contains("dp_mbar") && e.contains("abc"), "{e}");
 
@@ -627,13 +587,13 @@ mod tests {
             .to_string();
         assert!(e.contains("line 2") && e.contains("expected 2") && e.contains("found 3"));
 
-        let t = CsvTable::parse(p(), "material,rh_percent\nMGB,5\n").unwrap();
-        let e = parse_pressure_drop(&t).unwrap_err().to_string();
+        let e = parse_pressure_drop(p(), "material,rh_percent\nMGB,5\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing column `flow_nm3_per_h`"), "{e}");
 
         let text = "material,category,rh_percent,u_over_umf,fluidization_time_min,charge_nC,sample_mass_g,series\nMGB,wall,5,2.2,2,-3,0,rh\n";
-        let t = CsvTable::parse(p(), text).unwrap();
-        let e = parse_charge_kinetics(&t).unwrap_err().to_string();
+        let e = parse_charge_kinetics(p(), text).unwrap_err().to_string();
         assert!(
             e.contains("line 2, column 7") && e.contains("must be > 0"),
             "{e}"
