@@ -1,13 +1,17 @@
 //! The checkpoint file: everything needed to continue a run bit for bit — the
 //! time, each unit's clock and serialized state, the exchanged values and each
 //! observer's state — with the scene's fingerprint so that a checkpoint is not
-//! restarted with a different scene. Written atomically.
+//! restarted with a different scene, and an FNV-1a checksum of all of it at
+//! the end, so that a corrupted file (one flipped bit, a truncated copy) is
+//! refused rather than restarted from. Written atomically.
 
 use crate::codec::{Reader, Writer};
+use crate::scene::plan::fnv1a;
 use crate::time::Ticks;
 
 const MAGIC: &[u8; 8] = b"TRIBOCKP";
-const VERSION: u64 = 1;
+/// Format 2: format 1 followed by the checksum (u64 LE) of everything before it.
+const VERSION: u64 = 2;
 
 /// One unit in a checkpoint.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,6 +65,8 @@ impl Checkpoint {
         for o in &self.observers {
             w.bytes(o);
         }
+        let sum = fnv1a(&w.0);
+        w.0.extend_from_slice(&sum.to_le_bytes());
         w.0
     }
 
@@ -76,6 +82,19 @@ impl Checkpoint {
                 "checkpoint format {version}, this build reads {VERSION}"
             ));
         }
+        if bytes.len() < 24 {
+            return Err("truncated".into());
+        }
+        let (content, tail) = bytes.split_at(bytes.len() - 8);
+        let mut sum = [0u8; 8];
+        sum.copy_from_slice(tail);
+        if fnv1a(content) != u64::from_le_bytes(sum) {
+            return Err(
+                "corrupted or truncated (the checksum differs): the file was changed or cut short"
+                    .into(),
+            );
+        }
+        let mut r = Reader::new(&content[16..]);
         let fingerprint = r.u64()?;
         let t = r.u64()?;
         let macro_steps = r.u64()?;
@@ -148,5 +167,22 @@ mod tests {
         let mut extra = b.clone();
         extra.push(0);
         assert!(Checkpoint::decode(&extra).is_err());
+        // Any one flipped bit, in the header, a unit's state, a slot or the
+        // checksum itself, is refused.
+        for byte in 0..b.len() {
+            for bit in [0, 3, 7] {
+                let mut bad = b.clone();
+                bad[byte] ^= 1 << bit;
+                assert!(
+                    Checkpoint::decode(&bad).is_err(),
+                    "flip of bit {bit} in byte {byte} accepted"
+                );
+            }
+        }
+        // Past the magic and format number, the error says why.
+        let mut bad = b.clone();
+        bad[b.len() / 2] ^= 1;
+        let e = Checkpoint::decode(&bad).unwrap_err();
+        assert!(e.contains("checksum"), "{e}");
     }
 }
