@@ -206,6 +206,23 @@ fn a_checkpoint_of_another_scene_is_refused() {
     .unwrap_err()
     .to_string();
     assert!(err.contains("written by a different scene"), "{err}");
+    // Other CSV columns would mix two column sets into one file: refused too.
+    let fewer = write_scene(
+        &dir,
+        "c.toml",
+        &scene.replace(", \"source.total\"", ""),
+        &out,
+    );
+    let err = run(
+        &fewer,
+        RunOptions {
+            restart: Some(ckpt.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("written by a different scene"), "{err}");
     // A corrupt checkpoint is an error, not a panic.
     let bytes = std::fs::read(&ckpt).unwrap();
     std::fs::write(&ckpt, &bytes[..bytes.len() / 2]).unwrap();

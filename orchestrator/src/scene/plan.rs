@@ -214,8 +214,12 @@ pub struct Plan {
 
 impl Plan {
     /// A fingerprint of what determines the computed values (units,
-    /// parameters, connections, algorithm), to refuse restarting a checkpoint
-    /// with a different scene. FNV-1a of a canonical description.
+    /// parameters, connections, algorithm) and what the observers write
+    /// (CSV columns and cadence, snapshots, profiles and their start), to
+    /// refuse restarting a checkpoint with a different scene: a continued run
+    /// must not mix two column sets into one file. The stop time, the output
+    /// folder and the progress bar may change. FNV-1a of a canonical
+    /// description.
     pub fn fingerprint(&self) -> u64 {
         let mut text = format!(
             "{:?}|{:?}|{}|{:?}|{:?}",
@@ -238,6 +242,11 @@ impl Plan {
         for c in &self.connections {
             text.push_str(&format!("|{}->{}", c.from.name, c.to.name));
         }
+        let o = &self.outputs;
+        text.push_str(&format!(
+            "|csv {:?}|vtk {:?}|profiles {:?}",
+            o.csv, o.vtk, o.profiles
+        ));
         fnv1a(text.as_bytes())
     }
 }
