@@ -180,6 +180,47 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
 }
 
 #[test]
+fn keep_counts_the_checkpoints_of_the_run_before_a_restart() {
+    let dir = temp_dir("restart-keep");
+    let head = SCENE.split("[output]").next().unwrap();
+    let scene = format!("{head}{FIELD_SCENE_TAIL}")
+        .replace(", \"stiff.x\"", "")
+        .replace("keep = 3", "keep = 2");
+    // Uninterrupted: checkpoints at 0.25, 0.5 and 0.75 s, the last two kept.
+    let full_out = dir.join("full");
+    let full = write_scene(&dir, "full.toml", &scene, &full_out);
+    run(&full, RunOptions::default()).unwrap();
+    // Stopped at 0.6 s (0.25 and 0.5 s written), continued from 0.5 s.
+    let part_out = dir.join("part");
+    let part = write_scene(&dir, "part.toml", &scene, &part_out);
+    let first = run(
+        &part,
+        RunOptions {
+            stop_time: Some(0.6),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    run(
+        &part,
+        RunOptions {
+            restart: first.checkpoints.last().cloned(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let names = |d: &Path| -> Vec<String> {
+        files(&d.join("checkpoints"))
+            .into_iter()
+            .map(|f| f.0)
+            .collect()
+    };
+    assert_eq!(names(&full_out).len(), 2, "{:?}", names(&full_out));
+    assert_eq!(names(&part_out), names(&full_out));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_checkpoint_of_another_scene_is_refused() {
     let dir = temp_dir("restart-other");
     let head = SCENE.split("[output]").next().unwrap();

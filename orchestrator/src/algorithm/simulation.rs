@@ -374,7 +374,7 @@ impl Simulation {
         let bytes = std::fs::read(path).map_err(|e| bad(e.to_string()))?;
         let c = Checkpoint::decode(&bytes).map_err(bad)?;
         if c.fingerprint != self.plan.fingerprint() {
-            return Err(bad("it was written by a different scene (units, parameters, connections or algorithm changed)".into()));
+            return Err(bad("it was written by a different scene (units, parameters, connections, algorithm or outputs changed)".into()));
         }
         if c.t >= self.stop {
             return Err(bad(format!(
@@ -410,7 +410,36 @@ impl Simulation {
         self.rejected = c.rejected;
         self.next_checkpoint = self.plan.checkpoint.as_ref().map(|_| c.next_checkpoint);
         self.restarted = true;
+        self.adopt_earlier_checkpoints();
         Ok(())
+    }
+
+    /// After a restart: the checkpoints the earlier run left in the folder, up
+    /// to the restart time and oldest first, join the ones this run writes, so
+    /// that `keep` counts them all (later ones belong to the abandoned
+    /// continuation and are rewritten, identical, as the run passes them).
+    fn adopt_earlier_checkpoints(&mut self) {
+        let Some(cp) = &self.plan.checkpoint else {
+            return;
+        };
+        let dir = self.out_dir.join(&cp.dir);
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            return;
+        };
+        let mut found: Vec<(Ticks, PathBuf)> = entries
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let name = e.file_name().into_string().ok()?;
+                let t: Ticks = name
+                    .strip_prefix("checkpoint_")?
+                    .strip_suffix(".ckpt")?
+                    .parse()
+                    .ok()?;
+                (t <= self.t).then(|| (t, e.path()))
+            })
+            .collect();
+        found.sort();
+        self.checkpoints = found.into_iter().map(|(_, p)| p).collect();
     }
 
     /// The checkpoint of the current state, with `next` as the next
