@@ -221,6 +221,53 @@ fn keep_counts_the_checkpoints_of_the_run_before_a_restart() {
 }
 
 #[test]
+fn a_restart_that_stops_sooner_leaves_no_stale_snapshots() {
+    let dir = temp_dir("restart-sooner");
+    let head = SCENE.split("[output]").next().unwrap();
+    let scene = format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "");
+    // A finished run to 1 s, then continued again from its first kept
+    // checkpoint (0.5 s) but stopped at 0.6 s: the folder must hold the
+    // snapshots a run to 0.6 s writes.
+    let out = dir.join("out");
+    let path = write_scene(&dir, "a.toml", &scene, &out);
+    let full = run(&path, RunOptions::default()).unwrap();
+    let vti = |d: &Path| -> Vec<(String, Vec<u8>)> {
+        files(d)
+            .into_iter()
+            .filter(|f| f.0.ends_with(".vti") || f.0.ends_with(".pvd"))
+            .collect()
+    };
+    let before = vti(&out).len();
+    run(
+        &path,
+        RunOptions {
+            restart: Some(full.checkpoints[0].clone()),
+            stop_time: Some(0.6),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let short_out = dir.join("short");
+    let short = write_scene(&dir, "b.toml", &scene, &short_out);
+    run(
+        &short,
+        RunOptions {
+            stop_time: Some(0.6),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let (got, want) = (vti(&out), vti(&short_out));
+    assert!(before > want.len(), "{before} vs {}", want.len());
+    assert_eq!(
+        got.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        want.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    assert!(got == want, "snapshot contents differ");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_checkpoint_of_another_scene_is_refused() {
     let dir = temp_dir("restart-other");
     let head = SCENE.split("[output]").next().unwrap();

@@ -263,6 +263,17 @@ impl Observer for VtkObserver {
         self.next = if next == u64::MAX { None } else { Some(next) };
         self.last_t = last;
         self.written = written;
+        // Snapshots past the checkpoint belong to the earlier run's later
+        // part: the continued run rewrites those it reaches, and none may stay
+        // stale if it stops sooner.
+        let mut k = self.written.len();
+        loop {
+            let stale = self.dir.join(format!("{}_{:06}.vti", self.name, k));
+            if std::fs::remove_file(&stale).is_err() {
+                break;
+            }
+            k += 1;
+        }
         Ok(())
     }
 }
