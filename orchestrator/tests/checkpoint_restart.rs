@@ -264,6 +264,13 @@ fn a_restart_that_stops_sooner_leaves_no_stale_snapshots() {
         want.iter().map(|f| &f.0).collect::<Vec<_>>()
     );
     assert!(got == want, "snapshot contents differ");
+    // And every other output (CSV series, profile) is the shorter run's.
+    let (all_got, all_want) = (files(&out), files(&short_out));
+    assert_eq!(all_got.len(), all_want.len());
+    for ((na, ba), (nb, bb)) in all_got.iter().zip(&all_want) {
+        assert_eq!(na, nb);
+        assert!(ba == bb, "{na} differs");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
