@@ -91,10 +91,7 @@ impl Closures {
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
-            self.g0[c] = g0;
-            let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
-            self.frictional_pressure[c] = pf;
+            let g0 = self.solids_pressure_at(cfg, state, c, alpha_t);
             let (ug, wg) = cell_velocity(mesh, &state.u[0], &state.w[0], c);
             for s in 0..n_s {
                 let ph = &cfg.solids[s];
@@ -120,11 +117,6 @@ impl Closures {
                 let e = ph.restitution;
                 let itc = kt::collision_frequency(a, g0, ph.diameter, th);
                 self.inv_tau_c[s][c] = itc;
-                let share = if alpha_t > 0.0 { a / alpha_t } else { 0.0 };
-                self.solids_pressure[s][c] =
-                    kt::granular_pressure(a, ph.density, th, e, g0) + share * pf;
-                self.solids_pressure_derivative[s][c] =
-                    kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
                 let mu = kt::shear_viscosity(a, ph.density, ph.diameter, e, g0, th, tau_f, itc);
                 self.kinetic_viscosity[s][c] = mu;
                 self.bulk_viscosity[s][c] =
@@ -167,22 +159,35 @@ impl Closures {
         let n_s = cfg.n_solids();
         for c in 0..mesh.n_cells() {
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
-            self.g0[c] = g0;
-            let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
-            self.frictional_pressure[c] = pf;
-            for s in 0..n_s {
-                let ph = &cfg.solids[s];
-                let a = state.alpha[s + 1][c];
-                let th = state.theta[s][c].max(0.0);
-                let e = ph.restitution;
-                let share = if alpha_t > 0.0 { a / alpha_t } else { 0.0 };
-                self.solids_pressure[s][c] =
-                    kt::granular_pressure(a, ph.density, th, e, g0) + share * pf;
-                self.solids_pressure_derivative[s][c] =
-                    kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
-            }
+            self.solids_pressure_at(cfg, state, c, alpha_t);
         }
+    }
+
+    /// g0, the frictional pressure of the total solids fraction `alpha_t`
+    /// and each solid's P_s (kinetic + its a_s / a_t share of the frictional)
+    /// with dP_s/da_s at fixed Theta, in cell `c`; returns g0.
+    fn solids_pressure_at(
+        &mut self,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        c: usize,
+        alpha_t: f64,
+    ) -> f64 {
+        let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
+        self.g0[c] = g0;
+        let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
+        self.frictional_pressure[c] = pf;
+        for (s, ph) in cfg.solids.iter().enumerate() {
+            let a = state.alpha[s + 1][c];
+            let th = state.theta[s][c].max(0.0);
+            let e = ph.restitution;
+            let share = if alpha_t > 0.0 { a / alpha_t } else { 0.0 };
+            self.solids_pressure[s][c] =
+                kt::granular_pressure(a, ph.density, th, e, g0) + share * pf;
+            self.solids_pressure_derivative[s][c] =
+                kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
+        }
+        g0
     }
 }
 

@@ -13,7 +13,7 @@ use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::state::FlowState;
-use super::volume_fraction::solve_solid_continuity;
+use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
 use crate::operators::advection::face_values;
 use std::time::Instant;
@@ -683,9 +683,9 @@ impl TwoFluidModel {
     /// Face volume fractions (TVD of a^n, upwinded by the current velocity)
     /// and volume/mass fluxes of every phase.
     fn update_fluxes(&mut self) {
-        let m = &self.mesh;
-        let (nx, nz) = (m.nx, m.nz);
+        let (nx, nz) = (self.mesh.nx, self.mesh.nz);
         for kp in 0..self.state.n_phases() {
+            let m = &self.mesh;
             let inflow = if kp == 0 { 1.0 } else { 0.0 };
             face_values(
                 self.cfg.convection,
@@ -708,27 +708,32 @@ impl TwoFluidModel {
                     };
                 }
             }
-            let rho = if kp == 0 {
-                self.cfg.gas.density
-            } else {
-                self.cfg.solids[kp - 1].density
-            };
-            for k in 0..nz {
-                for i in 0..=nx {
-                    let f = m.xface(i, k);
-                    let v = self.alpha_face_x[kp][f] * self.state.u[kp][f] * m.area_x[f];
-                    self.vol_x[kp][f] = v;
-                    self.mass_x[kp][f] = rho * v;
-                }
-            }
-            for k in 0..=nz {
-                for i in 0..nx {
-                    let f = m.zface(i, k);
-                    let v = self.alpha_face_z[kp][f] * self.state.w[kp][f] * m.area_z[i];
-                    self.vol_z[kp][f] = v;
-                    self.mass_z[kp][f] = rho * v;
-                }
-            }
+            self.phase_fluxes(kp);
+        }
+    }
+
+    /// Volume and mass fluxes of phase `kp` from its current face volume
+    /// fractions and face velocities.
+    fn phase_fluxes(&mut self, kp: usize) {
+        face_volume_fluxes(
+            &self.mesh,
+            &self.alpha_face_x[kp],
+            &self.alpha_face_z[kp],
+            &self.state.u[kp],
+            &self.state.w[kp],
+            &mut self.vol_x[kp],
+            &mut self.vol_z[kp],
+        );
+        let rho = if kp == 0 {
+            self.cfg.gas.density
+        } else {
+            self.cfg.solids[kp - 1].density
+        };
+        for (mass, vol) in self.mass_x[kp].iter_mut().zip(&self.vol_x[kp]) {
+            *mass = rho * vol;
+        }
+        for (mass, vol) in self.mass_z[kp].iter_mut().zip(&self.vol_z[kp]) {
+            *mass = rho * vol;
         }
     }
 
@@ -971,25 +976,8 @@ impl TwoFluidModel {
     /// fraction per step (a_g = 1 - sum a_s, so it is the mixture imbalance
     /// of the final fluxes) [-].
     fn gas_volume_residual(&mut self, dt: f64) -> f64 {
+        self.phase_fluxes(0);
         let m = &self.mesh;
-        let (nx, nz) = (m.nx, m.nz);
-        let rho = self.cfg.gas.density;
-        for k in 0..nz {
-            for i in 0..=nx {
-                let f = m.xface(i, k);
-                let v = self.alpha_face_x[0][f] * self.state.u[0][f] * m.area_x[f];
-                self.vol_x[0][f] = v;
-                self.mass_x[0][f] = rho * v;
-            }
-        }
-        for k in 0..=nz {
-            for i in 0..nx {
-                let f = m.zface(i, k);
-                let v = self.alpha_face_z[0][f] * self.state.w[0][f] * m.area_z[i];
-                self.vol_z[0][f] = v;
-                self.mass_z[0][f] = rho * v;
-            }
-        }
         self.net.iter_mut().for_each(|v| *v = 0.0);
         super::pressure_correction::accumulate_outflow(
             m,
@@ -1058,20 +1046,17 @@ impl TwoFluidModel {
     fn phase_courant(&self, kp: usize, dt: f64) -> f64 {
         let m = &self.mesh;
         let mut co: f64 = 0.0;
-        {
-            let (u, w) = (&self.state.u[kp], &self.state.w[kp]);
-            for k in 0..m.nz {
-                for i in 0..m.nx {
-                    let c = m.cell(i, k);
-                    if self.old.alpha[kp][c] < PRESENT {
-                        continue;
-                    }
-                    let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
-                        + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
-                        + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0))
-                            * m.area_z[i];
-                    co = co.max(out * dt / m.volume[c]);
+        let (u, w) = (&self.state.u[kp], &self.state.w[kp]);
+        for k in 0..m.nz {
+            for i in 0..m.nx {
+                let c = m.cell(i, k);
+                if self.old.alpha[kp][c] < PRESENT {
+                    continue;
                 }
+                let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
+                    + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
+                    + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0)) * m.area_z[i];
+                co = co.max(out * dt / m.volume[c]);
             }
         }
         co

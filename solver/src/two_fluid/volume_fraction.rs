@@ -114,18 +114,15 @@ pub fn solve_solid_continuity(
     let kp = s + 1;
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
     // where the face velocity of a solid is zero).
-    for k in 0..nz {
-        for i in 0..=nx {
-            let f = mesh.xface(i, k);
-            vol_x[kp][f] = alpha_face_x[kp][f] * u[kp][f] * mesh.area_x[f];
-        }
-    }
-    for k in 0..=nz {
-        for i in 0..nx {
-            let f = mesh.zface(i, k);
-            vol_z[kp][f] = alpha_face_z[kp][f] * w[kp][f] * mesh.area_z[i];
-        }
-    }
+    face_volume_fluxes(
+        mesh,
+        &alpha_face_x[kp],
+        &alpha_face_z[kp],
+        &u[kp],
+        &w[kp],
+        &mut vol_x[kp],
+        &mut vol_z[kp],
+    );
     system.clear();
     // Assemble: diagonal V/dt, couplings G_f on interior faces.
     for k in 0..nz {
@@ -259,6 +256,32 @@ pub fn solve_solid_continuity(
         max_change,
         iterations,
         limited_cells,
+    }
+}
+
+/// The volume fluxes a_f u A of one phase through every x- and z-face, from
+/// its face volume fractions and face velocities [m^3/s].
+pub fn face_volume_fluxes(
+    mesh: &Mesh,
+    alpha_face_x: &[f64],
+    alpha_face_z: &[f64],
+    u: &[f64],
+    w: &[f64],
+    vol_x: &mut [f64],
+    vol_z: &mut [f64],
+) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    for k in 0..nz {
+        for i in 0..=nx {
+            let f = mesh.xface(i, k);
+            vol_x[f] = alpha_face_x[f] * u[f] * mesh.area_x[f];
+        }
+    }
+    for k in 0..=nz {
+        for i in 0..nx {
+            let f = mesh.zface(i, k);
+            vol_z[f] = alpha_face_z[f] * w[f] * mesh.area_z[i];
+        }
     }
 }
 

@@ -16,11 +16,7 @@ pub fn radial_distribution(alpha_s: f64, alpha_max: f64) -> f64 {
 /// d g0 / d a_s = 2.5 g0 / (a_max (1 - a_s/a_max)) * a_max = 2.5 g0 / (1 - a_s/a_max) [-].
 #[inline]
 pub fn radial_distribution_derivative(alpha_s: f64, alpha_max: f64) -> f64 {
-    let x = 1.0 - alpha_s / alpha_max;
-    if x <= 0.0 {
-        return f64::INFINITY;
-    }
-    2.5 * x.powf(-2.5 * alpha_max - 1.0)
+    radial_distribution_and_derivative(alpha_s, alpha_max).1
 }
 
 /// (g0, d g0 / d a_s) with one power: d g0 / d a_s = 2.5 g0 / (1 - a_s/a_max).
@@ -43,7 +39,8 @@ mod tests {
         for a in [0.0, 0.1, 0.4, 0.6, 0.639] {
             let (g, dg) = radial_distribution_and_derivative(a, 0.64);
             assert!((g - radial_distribution(a, 0.64)).abs() <= 1e-14 * g);
-            let d = radial_distribution_derivative(a, 0.64);
+            // The closed form 2.5 (1 - a/a_max)^(-2.5 a_max - 1).
+            let d = 2.5 * (1.0 - a / 0.64f64).powf(-2.5 * 0.64 - 1.0);
             assert!((dg - d).abs() <= 1e-13 * d, "{a}: {dg} vs {d}");
         }
     }
