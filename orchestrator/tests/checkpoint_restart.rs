@@ -76,6 +76,13 @@ every = 0.25
 keep = 3
 "#;
 
+/// The scene with the field outputs (snapshots, profile) and without the
+/// stiff unit.
+fn field_scene() -> String {
+    let head = SCENE.split("[output]").next().unwrap();
+    format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "")
+}
+
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .unwrap()
@@ -182,10 +189,7 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
 #[test]
 fn keep_counts_the_checkpoints_of_the_run_before_a_restart() {
     let dir = temp_dir("restart-keep");
-    let head = SCENE.split("[output]").next().unwrap();
-    let scene = format!("{head}{FIELD_SCENE_TAIL}")
-        .replace(", \"stiff.x\"", "")
-        .replace("keep = 3", "keep = 2");
+    let scene = field_scene().replace("keep = 3", "keep = 2");
     // Uninterrupted: checkpoints at 0.25, 0.5 and 0.75 s, the last two kept.
     let full_out = dir.join("full");
     let full = write_scene(&dir, "full.toml", &scene, &full_out);
@@ -223,8 +227,7 @@ fn keep_counts_the_checkpoints_of_the_run_before_a_restart() {
 #[test]
 fn a_restart_that_stops_sooner_leaves_no_stale_snapshots() {
     let dir = temp_dir("restart-sooner");
-    let head = SCENE.split("[output]").next().unwrap();
-    let scene = format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "");
+    let scene = field_scene();
     // A finished run to 1 s, then continued again from its first kept
     // checkpoint (0.5 s) but stopped at 0.6 s: the folder must hold the
     // snapshots a run to 0.6 s writes.
@@ -277,8 +280,7 @@ fn a_restart_that_stops_sooner_leaves_no_stale_snapshots() {
 #[test]
 fn a_checkpoint_of_another_scene_is_refused() {
     let dir = temp_dir("restart-other");
-    let head = SCENE.split("[output]").next().unwrap();
-    let scene = format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "");
+    let scene = field_scene();
     let out = dir.join("out");
     let path = write_scene(&dir, "a.toml", &scene, &out);
     let s = run(

@@ -15,7 +15,7 @@ use crate::observer::profile::ProfileObserver;
 use crate::observer::progress::Progress;
 use crate::observer::vtk::VtkObserver;
 use crate::observer::{atomic_file::write_atomic, Observer, Sample};
-use crate::scene::plan::{AlgorithmKind, Plan};
+use crate::scene::plan::{AlgorithmKind, Plan, DEFAULT_CHECKPOINT_DIR};
 use crate::skipping::{SkipReport, UnitStats};
 use crate::time::{ticks_to_seconds, Ticks};
 use crate::unit::registry::Registry;
@@ -486,10 +486,7 @@ impl Simulation {
         }
         self.next_checkpoint = Some(next);
         let c = self.checkpoint_now(next)?;
-        let path = self
-            .out_dir
-            .join(&cp.dir)
-            .join(format!("checkpoint_{:020}.ckpt", self.t));
+        let path = self.checkpoint_path(&cp.dir);
         write_atomic(&path, &c.encode())?;
         self.checkpoints.push_back(path);
         while self.checkpoints.len() > cp.keep as usize {
@@ -500,19 +497,31 @@ impl Simulation {
         Ok(())
     }
 
+    /// The checkpoint file of the current time in the folder `dir` of the
+    /// output folder.
+    fn checkpoint_path(&self, dir: &str) -> PathBuf {
+        self.out_dir
+            .join(dir)
+            .join(format!("checkpoint_{:020}.ckpt", self.t))
+    }
+
     /// Restores the units' saved states (those that were due) and the
-    /// exchange after a failed macro step; false if a unit refused.
-    fn restore_saved(&mut self, states: &[Option<Vec<u8>>], exchange: &Exchange) -> bool {
+    /// exchange after a failed macro step attempt.
+    fn restore_saved(
+        &mut self,
+        states: &[Option<Vec<u8>>],
+        exchange: &Exchange,
+    ) -> Result<(), RunError> {
         for (u, s) in self.units.iter_mut().zip(states) {
             if let Some(s) = s {
-                if u.unit.restore_state(s).is_err() {
-                    return false;
-                }
+                u.unit
+                    .restore_state(s)
+                    .map_err(|e| unit_err(u, "restoring its state for a retry", e))?;
                 u.pending = None;
             }
         }
         self.exchange = exchange.clone();
-        true
+        Ok(())
     }
 
     /// After a failed step that left the run at its last accepted macro
@@ -541,12 +550,10 @@ impl Simulation {
                 .plan
                 .checkpoint
                 .as_ref()
-                .map_or_else(|| "checkpoints".to_string(), |c| c.dir.clone());
+                .map_or(DEFAULT_CHECKPOINT_DIR, |c| c.dir.as_str())
+                .to_string();
             let next = self.next_checkpoint.unwrap_or(self.t);
-            let path = self
-                .out_dir
-                .join(dir)
-                .join(format!("checkpoint_{:020}.ckpt", self.t));
+            let path = self.checkpoint_path(&dir);
             match self
                 .checkpoint_now(next)
                 .and_then(|c| write_atomic(&path, &c.encode()))
@@ -662,7 +669,7 @@ impl Simulation {
                     let UnitError::StepFailed(message) = error else {
                         let err =
                             RunError::unit(&u.name, format!("stepping from t = {t} s"), error);
-                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1);
+                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1).is_ok();
                         return Err(err);
                     };
                     let smaller = if retry_on {
@@ -679,20 +686,10 @@ impl Simulation {
                             message,
                             recovery: String::new(),
                         };
-                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1);
+                        self.at_accepted_step = self.restore_saved(&saved.0, &saved.1).is_ok();
                         return Err(err);
                     };
-                    let (states, ex) = saved;
-                    for (i, s) in states.iter().enumerate() {
-                        if let Some(s) = s {
-                            let u = &mut self.units[i];
-                            u.unit
-                                .restore_state(s)
-                                .map_err(|e| unit_err(u, "restoring its state for a retry", e))?;
-                            u.pending = None;
-                        }
-                    }
-                    self.exchange = ex;
+                    self.restore_saved(&saved.0, &saved.1)?;
                     self.rejected += 1;
                     attempt += 1;
                     h = smaller;

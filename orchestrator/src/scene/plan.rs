@@ -181,6 +181,10 @@ pub struct OutputPlan {
     pub profiles: Vec<ProfilePlan>,
 }
 
+/// Checkpoint folder inside the output folder when a scene names none (and
+/// of the checkpoint a failed run writes without a `[checkpoint]`).
+pub const DEFAULT_CHECKPOINT_DIR: &str = "checkpoints";
+
 /// `[checkpoint]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckpointPlan {

@@ -1680,7 +1680,7 @@ impl Validator<'_> {
         let every = self.positive_time(&c.every, "checkpoint.every")?;
         let dir = match &c.dir {
             Some(d) => self.file_name(d, "checkpoint.dir")?,
-            None => "checkpoints".to_string(),
+            None => DEFAULT_CHECKPOINT_DIR.to_string(),
         };
         let keep = c.keep.as_ref().map_or(2, |k| *k.get_ref());
         if keep == 0 {
