@@ -16,34 +16,12 @@ use std::path::Path;
 
 /// Lab points of one material: (RH %, U [m/s], dP [Pa]).
 fn lab_points(path: &Path, material: &str) -> Result<Vec<(f64, f64, f64)>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h.trim() == name)
-            .ok_or_else(|| format!("{}: no column '{name}'", path.display()))
-    };
-    let (cm, crh, cu, cdp) = (
-        col("material")?,
-        col("rh_percent")?,
-        col("u_superficial_m_per_s")?,
-        col("dp_mbar")?,
-    );
-    let mut out = Vec::new();
-    for (n, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.get(cm).map(|m| m.trim()) != Some(material) {
-            continue;
-        }
-        let num = |i: usize| {
-            f.get(i)
-                .and_then(|v| v.trim().parse::<f64>().ok())
-                .ok_or_else(|| format!("{}: line {}: bad number", path.display(), n + 2))
-        };
-        out.push((num(crh)?, num(cu)?, 100.0 * num(cdp)?));
-    }
+    let out: Vec<_> = lab_analysis::csv::read_pressure_drop(path)
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .filter(|p| p.material == material)
+        .map(|p| (p.rh_percent, p.u_superficial_m_per_s, 100.0 * p.dp_mbar))
+        .collect();
     if out.is_empty() {
         return Err(format!("{}: no {material} rows", path.display()));
     }
