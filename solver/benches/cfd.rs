@@ -19,7 +19,8 @@
 //! the gas; the reference runs both at 0.1), --closures solids-pressure|every
 //! (which closures follow the outer iterations; the reference: every),
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance; the
-//! reference keeps the default).
+//! reference keeps the default), --theta-tolerance T and --max-iterations N
+//! (likewise; the reference keeps the defaults).
 
 use solver::two_fluid::{
     BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
@@ -71,6 +72,10 @@ struct Knobs {
     closures: ClosureUpdate,
     /// Pressure-change tolerance of the outer iterations.
     dp_tol: f64,
+    /// Theta-change tolerance of the outer iterations.
+    theta_tol: f64,
+    /// Largest number of outer iterations per step.
+    max_iterations: usize,
 }
 
 fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
@@ -82,6 +87,8 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.tolerance = k.tol;
     cfg.outer.closure_update = k.closures;
     cfg.outer.pressure_change_tolerance = k.dp_tol;
+    cfg.outer.theta_tolerance = k.theta_tol;
+    cfg.outer.max_iterations = k.max_iterations;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -186,12 +193,21 @@ fn main() {
     let dp_tol: f64 = get("--dp-tolerance")
         .map(|v| v.parse().unwrap())
         .unwrap_or(default_dp);
+    let defaults = TwoFluidConfig::bubbling_bed().outer;
+    let theta_tol: f64 = get("--theta-tolerance")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(defaults.theta_tolerance);
+    let max_iterations: usize = get("--max-iterations")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(defaults.max_iterations);
     let knobs = Knobs {
         courant,
         gas_courant,
         tol,
         closures,
         dp_tol,
+        theta_tol,
+        max_iterations,
     };
     let runs: usize = get("--runs")
         .map(|v| v.parse().unwrap())
@@ -230,6 +246,8 @@ fn main() {
                     tol: 1e-3,
                     closures: ClosureUpdate::EveryIteration,
                     dp_tol: default_dp,
+                    theta_tol: defaults.theta_tolerance,
+                    max_iterations: defaults.max_iterations,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height

@@ -60,6 +60,10 @@ fn impossible_material_values_name_their_key() {
             "outer.pressure_relaxation",
             Box::new(|c| c.outer.pressure_relaxation = 0.0),
         ),
+        (
+            "outer.divergence_limit",
+            Box::new(|c| c.outer.divergence_limit = 0.0),
+        ),
     ];
     for (key, mutate) in cases {
         let mut cfg = TwoFluidConfig::bubbling_bed();
@@ -180,6 +184,30 @@ fn a_step_that_cannot_succeed_stops_with_a_diagnosis() {
         "a failed step must leave the last accepted state"
     );
     assert_eq!(model.time(), 0.0);
+}
+
+/// An attempt whose gas volume residual passes the divergence limit after
+/// its second iteration is abandoned there (not after max_iterations), and
+/// the step is retried smaller; here the limit is set so low that every
+/// attempt counts as diverging, so the run stops with that diagnosis after
+/// exactly two outer iterations per attempt.
+#[test]
+fn a_diverging_attempt_is_abandoned_at_once() {
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.outer.divergence_limit = 1e-300;
+    cfg.time_step.dt_min = cfg.time_step.dt_initial * 0.3;
+    let mut model = build(cfg, bed()).unwrap();
+    let before = model.state().clone();
+    let Err(err) = model.step(1.0) else {
+        panic!("every attempt diverges by definition, yet the step succeeded");
+    };
+    let msg = err.to_string();
+    assert!(matches!(err, TwoFluidError::StepFailed { .. }), "{msg}");
+    assert!(msg.contains("outer iterations diverge"), "{msg}");
+    // Attempts at dt_initial and dt_initial / 2; the next, dt_initial / 4,
+    // falls below dt_min and is not made.
+    assert_eq!(model.timings().outer_iterations, 2 * 2, "{msg}");
+    assert_eq!(model.state(), &before);
 }
 
 #[test]

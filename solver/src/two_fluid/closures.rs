@@ -3,6 +3,7 @@
 
 use super::config::TwoFluidConfig;
 use super::drag::slip_times_drag_coefficient;
+use super::friction::PACKING_GAP;
 use super::kinetic_theory as kt;
 use super::mesh::Mesh;
 use super::state::FlowState;
@@ -173,7 +174,10 @@ impl Closures {
         c: usize,
         alpha_t: f64,
     ) -> f64 {
-        let (g0, dg0) = kt::radial_distribution_and_derivative(alpha_t, cfg.alpha_max);
+        // g0 diverges at a_max: an iterate that overshoots it takes g0 (and
+        // its slope, for the implicit correction) at a_max - PACKING_GAP.
+        let g0_fraction = alpha_t.min(cfg.alpha_max - PACKING_GAP);
+        let (g0, dg0) = kt::radial_distribution_and_derivative(g0_fraction, cfg.alpha_max);
         self.g0[c] = g0;
         let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
         self.frictional_pressure[c] = pf;
@@ -280,5 +284,47 @@ pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain) {
             out.i2d[c] = ((ux - wz).powi(2) + (wz - hoop).powi(2) + (hoop - ux).powi(2)) / 6.0
                 + 0.25 * shear * shear;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundaries, Geometry, Grid};
+
+    /// An outer-iteration iterate at or above a_max (which the step's bound
+    /// check never accepts) still gets finite closures with a solids
+    /// pressure and slope that keep rising with a_s, so the next correction
+    /// pushes it back instead of the step failing on a NaN.
+    #[test]
+    fn closures_stay_finite_and_rising_past_packing() {
+        let grid =
+            Grid::uniform(Geometry::Planar, 4, 1, 0.04, 0.01, Boundaries::closed_box()).unwrap();
+        let mesh = Mesh::new(&grid);
+        let cfg = TwoFluidConfig::bubbling_bed();
+        let a_max = cfg.alpha_max;
+        let alpha = vec![vec![0.55, a_max - 1e-3, a_max, a_max + 0.02]];
+        let theta = vec![vec![1e-3; 4]];
+        let state = FlowState::at_rest(4, mesh.n_xfaces(), mesh.n_zfaces(), &alpha, &theta);
+        let mut cl = Closures::new(&mesh, 1);
+        cl.evaluate(&mesh, &cfg, &state);
+        for c in 0..4 {
+            for v in [
+                cl.solids_pressure[0][c],
+                cl.solids_pressure_derivative[0][c],
+                cl.g0[c],
+                cl.viscosity[1][c],
+                cl.conductivity[0][c],
+                cl.drag[0][c],
+            ] {
+                assert!(v.is_finite(), "cell {c}: {v}");
+            }
+            if c > 0 {
+                assert!(cl.solids_pressure[0][c] > cl.solids_pressure[0][c - 1]);
+                assert!(cl.solids_pressure_derivative[0][c] > 0.0);
+            }
+        }
+        // Far above the bed weight per area of any scene (2.5 kPa in scene A).
+        assert!(cl.solids_pressure[0][1] > 1e7);
     }
 }

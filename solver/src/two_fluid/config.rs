@@ -134,6 +134,13 @@ pub struct OuterIteration {
     /// How the implicit solids-pressure correction moves the phases
     /// (default [`SolidsPressureResponse::MixtureConstrained`]).
     pub solids_pressure_response: SolidsPressureResponse,
+    /// Divergence limit: from the second outer iteration on, a gas volume
+    /// balance residual above this (a volume fraction per step) ends the
+    /// attempt at once; the step is rejected and retried smaller without
+    /// spending the remaining iterations [-] (default 0.05, 50x the
+    /// tolerance; on scene A converging steps show 1e-4 or less from the
+    /// second iteration, diverging ones 0.1 to 1e6).
+    pub divergence_limit: f64,
 }
 
 /// The granular-temperature model (physics.md 1.3).
@@ -200,6 +207,7 @@ impl Default for OuterIteration {
             solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
             closure_update: ClosureUpdate::EveryIteration,
             volume_fraction_tolerance: 1e-4,
+            divergence_limit: 0.05,
         }
     }
 }
@@ -406,6 +414,7 @@ impl TwoFluidConfig {
             o.volume_fraction_tolerance,
         )?;
         pos("outer.pressure_tolerance", o.pressure_tolerance)?;
+        pos("outer.divergence_limit", o.divergence_limit)?;
         if !(o.theta_relaxation > 0.0 && o.theta_relaxation <= 1.0) {
             return Err(TwoFluidError::input(
                 "outer.theta_relaxation",

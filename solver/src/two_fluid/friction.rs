@@ -14,7 +14,10 @@ pub enum FrictionModel {
     /// vanishes with Theta, so a settled bed can overpack: use for tests only).
     None,
     /// Johnson & Jackson (1987): P_f = Fr (a - a_min)^r / (a_max - a)^s for
-    /// a > a_min, diverging at a_max.
+    /// a > a_min, rising without bound towards a_max; within
+    /// [`PACKING_GAP`] of a_max it is continued linearly (C1), so that an
+    /// outer-iteration iterate that overshoots a_max still sees a finite,
+    /// steeply rising pressure that pushes it back.
     JohnsonJackson {
         /// Fr [Pa] (default 0.05).
         fr: f64,
@@ -67,6 +70,16 @@ impl Default for FrictionalViscosity {
     }
 }
 
+/// Distance below a_max [-] from which the closures are continued instead of
+/// diverging: the Johnson-Jackson pressure linearly (C1), and the radial
+/// distribution function held at its value at a_max - PACKING_GAP
+/// ([`super::closures`]). Only outer-iteration iterates reach this range:
+/// with the defaults P_f there is already ~2.5e8 Pa (10^5 times scene A's
+/// bed weight per area), and an accepted state must keep a_s < a_max
+/// anyway (the step's bound check). Without it an iterate at or above a_max
+/// made g0 infinite and the step was rejected on a NaN.
+pub const PACKING_GAP: f64 = 5e-3;
+
 /// x^n, by repeated multiplication when n is a small whole number (the
 /// defaults r = 2, s = 5, n = 10: cheaper than `powf` in the closure loop).
 #[inline]
@@ -93,11 +106,18 @@ impl FrictionModel {
                 if alpha_t <= alpha_min {
                     return (0.0, 0.0);
                 }
-                let gap = (alpha_max - alpha_t).max(1e-12);
-                let x = alpha_t - alpha_min;
-                let p = fr * power(x, r) / power(gap, s);
-                let dp = p * (r / x + s / gap);
-                (p, dp)
+                let gap = alpha_max - alpha_t;
+                let law = |gap: f64, x: f64| {
+                    let p = fr * power(x, r) / power(gap, s);
+                    (p, p * (r / x + s / gap))
+                };
+                if gap >= PACKING_GAP || alpha_max - PACKING_GAP <= alpha_min {
+                    return law(gap.max(1e-12), alpha_t - alpha_min);
+                }
+                // Linear continuation from a_c = a_max - PACKING_GAP.
+                let a_c = alpha_max - PACKING_GAP;
+                let (p_c, dp_c) = law(PACKING_GAP, a_c - alpha_min);
+                (p_c + dp_c * (alpha_t - a_c), dp_c)
             }
             FrictionModel::PlasticPower {
                 coefficient,
@@ -142,16 +162,35 @@ mod tests {
     use super::*;
 
     #[test]
-    fn johnson_jackson_diverges_at_packing_and_derivative_is_exact() {
+    fn johnson_jackson_rises_steeply_at_packing_and_derivative_is_exact() {
         let m = FrictionModel::default();
         assert_eq!(m.pressure(0.45, 0.64), (0.0, 0.0));
-        let (p1, _) = m.pressure(0.639999, 0.64);
-        assert!(p1 > 1e20);
-        for &a in &[0.52, 0.58, 0.63] {
+        let (p1, _) = m.pressure(0.634, 0.64);
+        assert!(p1 > 1e8, "{p1}");
+        for &a in &[0.52, 0.58, 0.63, 0.6375, 0.65] {
             let h = 1e-8;
             let fd = (m.pressure(a + h, 0.64).0 - m.pressure(a - h, 0.64).0) / (2.0 * h);
             let (_, dp) = m.pressure(a, 0.64);
             assert!((fd - dp).abs() < 1e-5 * dp, "{a}: {fd} vs {dp}");
+        }
+    }
+
+    /// Within PACKING_GAP of a_max (and beyond it) the law is the tangent at
+    /// a_c = a_max - PACKING_GAP: continuous in value and slope there, finite
+    /// and increasing above a_max.
+    #[test]
+    fn johnson_jackson_is_continued_linearly_near_packing() {
+        let m = FrictionModel::default();
+        let a_c = 0.64 - PACKING_GAP;
+        let (p_below, dp_below) = m.pressure(a_c - 1e-12, 0.64);
+        let (p_c, dp_c) = m.pressure(a_c + 1e-12, 0.64);
+        assert!((p_c - p_below).abs() <= 1e-6 * p_c);
+        assert!((dp_c - dp_below).abs() <= 1e-6 * dp_c);
+        for &a in &[0.638, 0.64, 0.70, 1.0] {
+            let (p, dp) = m.pressure(a, 0.64);
+            assert!(p.is_finite() && dp.is_finite());
+            assert!((p - (p_c + dp_c * (a - a_c))).abs() <= 1e-9 * p, "{a}");
+            assert!((dp - dp_c).abs() <= 1e-9 * dp_c);
         }
     }
 

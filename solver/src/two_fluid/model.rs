@@ -923,6 +923,15 @@ impl TwoFluidModel {
             if self.trace {
                 eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e}");
             }
+            // NaN counts as diverging.
+            let within = gas_residual <= outer.divergence_limit;
+            if it >= 1 && !within {
+                return Err(Failure(format!(
+                    "outer iterations diverge: gas volume residual {gas_residual:.3e} after iteration {} (divergence limit {:.1e}; volume-fraction change {alpha_change:.3e}, pressure change {pressure_change:.3e})",
+                    it + 1,
+                    outer.divergence_limit
+                )));
+            }
             if it >= 1
                 && alpha_change < outer.tolerance
                 && gas_residual < outer.tolerance

@@ -238,8 +238,28 @@ pub fn solve_solid_continuity(
             }
         }
     }
-    let limited_cells =
-        limit_for_positivity(mesh, dt, alpha_old, &mut vol_x[kp], &mut vol_z[kp], system);
+    let limited_cells = {
+        let (gas_x, solid_x) = vol_x.split_at_mut(kp);
+        let (gas_z, solid_z) = vol_z.split_at_mut(kp);
+        let (gas_u, gas_w) = (&mut u[0], &mut w[0]);
+        let counter = counter_flow.then_some(CounterFlow {
+            vol_x: &mut gas_x[0],
+            vol_z: &mut gas_z[0],
+            u: gas_u,
+            w: gas_w,
+            alpha_face_x: &alpha_face_x[0],
+            alpha_face_z: &alpha_face_z[0],
+        });
+        limit_for_positivity(
+            mesh,
+            dt,
+            alpha_old,
+            &mut solid_x[0],
+            &mut solid_z[0],
+            counter,
+            system,
+        )
+    };
     let mut max_change: f64 = 0.0;
     for k in 0..nz {
         for i in 0..nx {
@@ -294,13 +314,17 @@ pub const EMPTY: f64 = 1e-30;
 /// outgoing from exactly one cell, so mass stays conserved to round-off and
 /// a^{n+1} >= 0 whatever the inflow). This acts only where a phase is nearly
 /// absent and moves fast (particles falling through the freeboard); the count
-/// is reported. `scratch` provides workspace (its `rhs` array is overwritten).
+/// is reported. With `counter` (the mixture-constrained response) the gas
+/// takes back every volume flux the limiter removes, through its flux and
+/// face velocity, so the mixture volume balance of the pressure correction
+/// still holds. `scratch` provides workspace (its `rhs` array is overwritten).
 fn limit_for_positivity(
     mesh: &Mesh,
     dt: f64,
     alpha_old: &[f64],
     vol_x: &mut [f64],
     vol_z: &mut [f64],
+    mut counter: Option<CounterFlow>,
     scratch: &mut FivePoint,
 ) -> usize {
     let (nx, nz) = (mesh.nx, mesh.nz);
@@ -337,10 +361,18 @@ fn limit_for_positivity(
         for i in 0..=nx {
             let f = mesh.xface(i, k);
             let v = vol_x[f];
-            if v > 0.0 && i > 0 {
-                vol_x[f] = v * lambda[mesh.cell(i - 1, k)];
+            let scale = if v > 0.0 && i > 0 {
+                lambda[mesh.cell(i - 1, k)]
             } else if v < 0.0 && i < nx {
-                vol_x[f] = v * lambda[mesh.cell(i, k)];
+                lambda[mesh.cell(i, k)]
+            } else {
+                1.0
+            };
+            if scale < 1.0 {
+                vol_x[f] = v * scale;
+                if let Some(g) = counter.as_mut() {
+                    g.take_back_x(f, v * (1.0 - scale), mesh.area_x[f]);
+                }
             }
         }
     }
@@ -348,12 +380,123 @@ fn limit_for_positivity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let v = vol_z[f];
-            if v > 0.0 && k > 0 {
-                vol_z[f] = v * lambda[mesh.cell(i, k - 1)];
+            let scale = if v > 0.0 && k > 0 {
+                lambda[mesh.cell(i, k - 1)]
             } else if v < 0.0 && k < nz {
-                vol_z[f] = v * lambda[mesh.cell(i, k)];
+                lambda[mesh.cell(i, k)]
+            } else {
+                1.0
+            };
+            if scale < 1.0 {
+                vol_z[f] = v * scale;
+                if let Some(g) = counter.as_mut() {
+                    g.take_back_z(f, v * (1.0 - scale), mesh.area_z[i]);
+                }
             }
         }
     }
     limited
+}
+
+/// The gas's share of a limited solids flux: its volume fluxes and face
+/// velocities, and its face volume fractions.
+struct CounterFlow<'a> {
+    vol_x: &'a mut [f64],
+    vol_z: &'a mut [f64],
+    u: &'a mut [f64],
+    w: &'a mut [f64],
+    alpha_face_x: &'a [f64],
+    alpha_face_z: &'a [f64],
+}
+
+impl CounterFlow<'_> {
+    /// The gas takes `removed` [m^3/s] (the solids flux the limiter took off
+    /// x-face `f` of area `area`).
+    fn take_back_x(&mut self, f: usize, removed: f64, area: f64) {
+        let a_g = self.alpha_face_x[f] * area;
+        if a_g > 0.0 {
+            self.vol_x[f] += removed;
+            self.u[f] += removed / a_g;
+        }
+    }
+
+    /// As [`Self::take_back_x`] on z-face `f`.
+    fn take_back_z(&mut self, f: usize, removed: f64, area: f64) {
+        let a_g = self.alpha_face_z[f] * area;
+        if a_g > 0.0 {
+            self.vol_z[f] += removed;
+            self.w[f] += removed / a_g;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundaries, Geometry, Grid};
+
+    /// A cell that would send out more solids than it holds has its outgoing
+    /// solids fluxes scaled down to what it holds; with the counter-flow the
+    /// gas takes back exactly the removed volume flux on those faces, through
+    /// a face velocity consistent with its flux, so the mixture volume flux of
+    /// every face is unchanged; faces of unlimited cells are untouched.
+    #[test]
+    fn limited_solids_flux_is_taken_back_by_the_gas() {
+        let grid =
+            Grid::uniform(Geometry::Planar, 3, 1, 0.03, 0.01, Boundaries::closed_box()).unwrap();
+        let mesh = Mesh::new(&grid);
+        let nfx = mesh.n_xfaces();
+        let nfz = mesh.n_zfaces();
+        let dt = 1.0;
+        let alpha_old = [0.1, 0.3, 0.3];
+        // Cell 0 sends 3x what it holds through its east face; cell 1 sends a
+        // little through its east face (no limit there).
+        let held0 = alpha_old[0] * mesh.volume[0];
+        let mut sx = vec![0.0; nfx];
+        sx[mesh.xface(1, 0)] = 3.0 * held0 / dt;
+        sx[mesh.xface(2, 0)] = 0.01 * held0 / dt;
+        let mut sz = vec![0.0; nfz];
+        let phi_g = vec![0.8; nfx];
+        let phi_gz = vec![0.8; nfz];
+        let mut gu: Vec<f64> = (0..nfx).map(|f| 0.1 * f as f64).collect();
+        let mut gw = vec![0.0; nfz];
+        let mut gx: Vec<f64> = (0..nfx)
+            .map(|f| phi_g[f] * gu[f] * mesh.area_x[f])
+            .collect();
+        let mut gz = vec![0.0; nfz];
+        let mixture_before: Vec<f64> = (0..nfx).map(|f| sx[f] + gx[f]).collect();
+        let sx_before = sx.clone();
+        let mut scratch = FivePoint::new(3, 1);
+        let limited = limit_for_positivity(
+            &mesh,
+            dt,
+            &alpha_old,
+            &mut sx,
+            &mut sz,
+            Some(CounterFlow {
+                vol_x: &mut gx,
+                vol_z: &mut gz,
+                u: &mut gu,
+                w: &mut gw,
+                alpha_face_x: &phi_g,
+                alpha_face_z: &phi_gz,
+            }),
+            &mut scratch,
+        );
+        assert_eq!(limited, 1);
+        let f1 = mesh.xface(1, 0);
+        assert!((sx[f1] * dt - held0 * (1.0 - 1e-12)).abs() <= 1e-15 * held0);
+        assert_eq!(sx[mesh.xface(2, 0)], sx_before[mesh.xface(2, 0)]);
+        for f in 0..nfx {
+            let mixture = sx[f] + gx[f];
+            assert!(
+                (mixture - mixture_before[f]).abs() <= 1e-14 * mixture_before[f].abs().max(1e-30),
+                "face {f}: {mixture} vs {}",
+                mixture_before[f]
+            );
+            let consistent = phi_g[f] * gu[f] * mesh.area_x[f];
+            assert!((gx[f] - consistent).abs() <= 1e-14 * gx[f].abs().max(1e-30));
+        }
+        assert!(gx[f1] > mixture_before[f1] - sx_before[f1]);
+    }
 }
