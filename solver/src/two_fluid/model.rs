@@ -7,7 +7,7 @@ use super::config::{ClosureUpdate, GranularTemperatureModel, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
 use super::granular_energy::{
-    solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
+    inner_tolerance, solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
 use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
@@ -885,7 +885,12 @@ impl TwoFluidModel {
                 };
                 match self.cfg.granular_temperature {
                     GranularTemperatureModel::Transport => {
-                        solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
+                        solve_granular_temperature(
+                            &inp,
+                            &mut theta,
+                            &mut self.cell_system,
+                            inner_tolerance(outer.theta_tolerance),
+                        );
                     }
                     GranularTemperatureModel::Algebraic => {
                         solve_algebraic_granular_temperature(&inp, &mut theta);
