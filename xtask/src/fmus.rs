@@ -46,6 +46,12 @@ const FMUS: &[FmuSpec] = &[
         describe: "describe-tribocharging",
     },
     FmuSpec {
+        id: "tribocharge_field",
+        package: "fmu-tribocharge-field",
+        library: "examples/libtribocharge_field_fmu.so",
+        describe: "describe-tribocharge-field",
+    },
+    FmuSpec {
         id: "cfd",
         package: "fmu-cfd",
         library: "examples/libcfd_fmu.so",
@@ -129,6 +135,8 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         "fmu-electrostatics",
         "-p",
         "fmu-tribocharging",
+        "-p",
+        "fmu-tribocharge-field",
         "-p",
         "fmu-cfd",
         "--examples",

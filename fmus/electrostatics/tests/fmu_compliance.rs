@@ -14,6 +14,7 @@ use fmi::fmi3::{binding as c, CoSimulation, Common, Fmi3Model, GetSet};
 use fmi::traits::FmiImport;
 use fmu_electrostatics::{vr as es, ElectrostaticsUnit};
 use fmu_glue::{CoSimUnit, Instance};
+use fmu_tribocharge_field::{vr as tf, TribochargeFieldUnit};
 use fmu_tribocharging::{vr as tc, TribochargingUnit};
 use std::path::PathBuf;
 use std::ptr::{null, null_mut};
@@ -300,6 +301,92 @@ fn tribocharging_fmu_follows_the_charging_kinetics() {
     );
 }
 
+/// The tribocharge field FMU equals the native unit bit for bit on a
+/// two-phase 5 x 7 column with a wall-normal gradient, wall fields and the
+/// wall's own charge on (its state round trip: fmus/tribocharge-field/tests/unit.rs).
+#[test]
+fn tribocharge_field_fmu_equals_native() {
+    let (nx, nz, np) = (5usize, 7usize, 2usize);
+    let n = nx * nz;
+    let mut alpha = vec![0.0; n * np];
+    let mut theta = vec![0.0; n * np];
+    let mut w = vec![0.0; n * np];
+    for s in 0..np {
+        for k in 0..nz {
+            for i in 0..nx {
+                let c = s * n + k * nx + i;
+                alpha[c] = (0.15 + 0.03 * i as f64) / (s + 1) as f64;
+                theta[c] = 1e-3 * (1.0 + i as f64 + k as f64);
+                w[c] = if k > 0 { 0.01 * (i as f64 - 2.0) } else { 0.0 };
+            }
+        }
+    }
+    let e_west: Vec<f64> = (0..nz).map(|k| 1e5 * (k as f64 - 3.0)).collect();
+    let sizes = [nx as u64, nz as u64, np as u64];
+    let imp = import("tribocharge_field");
+    let mut inst = imp
+        .instantiate_cs("tf", false, false, false, false, &[])
+        .unwrap();
+    let mut native = Instance::<TribochargeFieldUnit>::new();
+    inst.set_uint64(&[tf::NX, tf::NZ, tf::N_PHASES], &sizes)
+        .unwrap();
+    native
+        .set_uint64(&[tf::NX, tf::NZ, tf::N_PHASES], &sizes)
+        .unwrap();
+    inst.set_boolean(&[tf::WALL_CHARGE_FEEDBACK], &[true])
+        .unwrap();
+    native
+        .set_boolean(&[tf::WALL_CHARGE_FEEDBACK], &[true])
+        .unwrap();
+    inst.set_float64(&[tf::DIAMETER], &[267e-6, 150e-6])
+        .unwrap();
+    native
+        .set_float64(&[tf::DIAMETER], &[267e-6, 150e-6])
+        .unwrap();
+    inst.enter_initialization_mode(None, 0.0, None).unwrap();
+    native.enter_initialization_mode(0.0).unwrap();
+    for (r, v) in [
+        (tf::ALPHA_S, &alpha),
+        (tf::THETA, &theta),
+        (tf::W_FACE, &w),
+        (tf::E_WALL_WEST, &e_west),
+    ] {
+        inst.set_float64(&[r], v).unwrap();
+        native.set_float64(&[r], v).unwrap();
+    }
+    inst.exit_initialization_mode().unwrap();
+    native.exit_initialization_mode().unwrap();
+    let outputs = |get: &mut dyn FnMut(u32, &mut [f64])| {
+        let mut all = Vec::new();
+        for (r, len) in [
+            (tf::CHI, n * np),
+            (tf::Q_S, n * np),
+            (tf::SIGMA_WALL_WEST, nz),
+            (tf::J_WALL_EAST, nz),
+            (tf::Q_TOTAL, 1),
+            (tf::Q_WALL_SURFACE, 1),
+            (tf::TRAP_RATIO_MAX, np),
+            (tf::C_TRAP_IMPLIED, np),
+        ] {
+            let mut v = vec![0.0; len];
+            get(r, &mut v);
+            all.extend(v);
+        }
+        all
+    };
+    let dt = 5.0;
+    for m in 0..8 {
+        let (mut a, mut b, mut e, mut l) = (false, false, false, 0.0);
+        inst.do_step(m as f64 * dt, dt, true, &mut a, &mut b, &mut e, &mut l)
+            .unwrap();
+        native.do_step(m as f64 * dt, dt).unwrap();
+    }
+    let got = outputs(&mut |r, v| inst.get_float64(&[r], v).unwrap());
+    let want = outputs(&mut |r, v| native.get_float64(&[r], v).unwrap());
+    assert!(same_bits(&got, &want));
+    assert!(got[0] < 0.0, "charged negative: {}", got[0]);
+}
+
 /// The reference FMU through the `fmi` crate: the exact relaxation.
 #[test]
 fn decay_fmu_through_the_fmi_crate() {
@@ -524,6 +611,7 @@ fn packaged_model_descriptions_come_from_the_variable_tables() {
     for (name, info) in [
         ("electrostatics", ElectrostaticsUnit::default().info()),
         ("tribocharging", TribochargingUnit::default().info()),
+        ("tribocharge_field", TribochargeFieldUnit::default().info()),
     ] {
         let imp = import(name);
         let xml = std::fs::read_to_string(imp.archive_path().join("modelDescription.xml")).unwrap();
@@ -552,7 +640,12 @@ macro_rules! all_resolved {
 #[test]
 fn every_fmu_exports_all_75_fmi3_functions() {
     assert_eq!(fmu_glue::export::FMI3_FUNCTIONS.len(), 75);
-    for name in ["decay", "electrostatics", "tribocharging"] {
+    for name in [
+        "decay",
+        "electrostatics",
+        "tribocharging",
+        "tribocharge_field",
+    ] {
         let imp = import(name);
         let b = raw(&imp, name);
         let missing = all_resolved!(
@@ -644,6 +737,7 @@ fn every_fmu_refuses_basic_misuse() {
         ("decay", fmu_glue::reference::vr::K),
         ("electrostatics", es::EPS_PARTICLE),
         ("tribocharging", tc::RATE_DROPPED),
+        ("tribocharge_field", tf::BREAKDOWN_FIELD),
     ] {
         let imp = import(name);
         let b = raw(&imp, name);

@@ -10,13 +10,16 @@
 //! - [`trapping`], [`enhanced_flux`]: the wall-layer trapping law, eq. 5.10, and the
 //!   inhibited wall fluxes 5.14 / 5.15 (3.6);
 //! - [`zero_d`]: the 0-D charging model of dropped and wall charges (3.6, 3.7);
-//! - [`transport`]: the implicit charge transport field equation on a grid (3.5).
+//! - [`transport`]: the implicit charge transport field equation on a grid (3.5);
+//! - [`charge_field`]: the field model of the tribocharge field unit: chi per phase with
+//!   the wall's own charge, air breakdown and the trapping diagnostics (3.2-3.6).
 //!
 //! Constants and material properties come from the `materials` crate (re-exported in
 //! [`constants`] and [`material`]); the lab-data analysis is the `lab-analysis` crate.
 //!
 //! Units are SI throughout; "charge" without qualifier is charge per mass chi [C/kg].
 
+pub mod charge_field;
 pub mod collision;
 pub mod constants;
 pub mod contact;

@@ -145,17 +145,18 @@ impl WallChargeBoundary {
     /// never for the plain flux; for 5.14 when |chi_wall| <= |chi_eq| and the
     /// wall charge has the sign of chi_eq, i.e. (h chi_P + k chi_eq) for the
     /// Robin face value with h = D/dn [m/s], chi_P for the direct flux (`h` None).
-    fn inhibited(&self, h: Option<f64>, k: f64, chi_p: f64) -> bool {
+    /// `chi_eq` is the face's equilibrium charge (the boundary's own, or
+    /// the per-face value of [`WallFaceInputs`]).
+    fn inhibited(&self, h: Option<f64>, k: f64, chi_p: f64, chi_eq: f64) -> bool {
         match self.law {
             WallFluxLaw::Plain => false,
             WallFluxLaw::Reduced5_15 => true,
             WallFluxLaw::Enhanced5_14 => {
                 let wall_charge_sign = match h {
-                    Some(h) => h * chi_p + k * self.chi_eq,
+                    Some(h) => h * chi_p + k * chi_eq,
                     None => chi_p,
                 };
-                self.chi_wall.abs() <= self.chi_eq.abs()
-                    && wall_charge_sign * self.chi_eq.signum() > 0.0
+                self.chi_wall.abs() <= chi_eq.abs() && wall_charge_sign * chi_eq.signum() > 0.0
             }
         }
     }
@@ -164,29 +165,53 @@ impl WallChargeBoundary {
     /// `current` before: [`Self::inhibited`], except that a wall charge within
     /// round-off of zero (the kink, where both branches give the same flux)
     /// keeps `current`, so that the re-solves cannot alternate on round-off.
-    fn next_branch(&self, h: Option<f64>, k: f64, chi_p: f64, current: bool) -> bool {
+    fn next_branch(&self, h: Option<f64>, k: f64, chi_p: f64, chi_eq: f64, current: bool) -> bool {
         let (v, scale) = match h {
             Some(h) => (
-                h * chi_p + k * self.chi_eq,
-                (h * chi_p).abs() + (k * self.chi_eq).abs(),
+                h * chi_p + k * chi_eq,
+                (h * chi_p).abs() + (k * chi_eq).abs(),
             ),
             None => (chi_p, self.chi_wall.abs()),
         };
         if self.law == WallFluxLaw::Enhanced5_14 && v.abs() <= 1e-12 * scale {
             current
         } else {
-            self.inhibited(h, k, chi_p)
+            self.inhibited(h, k, chi_p, chi_eq)
         }
     }
 
     /// (rate velocity [m/s], target charge [C/kg]) of a wall face with
     /// charging velocity `k` [m/s]: (k chi_eq/chi_wall, chi_wall) on the
     /// inhibited branch (5.15), (k, chi_eq) on the plain one (3.3).
-    fn rate_and_target(&self, k: f64, inhibited: bool) -> (f64, f64) {
+    fn rate_and_target(&self, k: f64, inhibited: bool, chi_eq: f64) -> (f64, f64) {
         if inhibited {
-            (k * self.chi_eq / self.chi_wall, self.chi_wall)
+            (k * chi_eq / self.chi_wall, self.chi_wall)
         } else {
-            (k, self.chi_eq)
+            (k, chi_eq)
+        }
+    }
+
+    /// Checks a per-face equilibrium charge `chi_eq` [C/kg] of wall face
+    /// `face` against the law (as [`Self::validate`] does the boundary's own).
+    fn check_face_chi_eq(&self, face: usize, chi_eq: f64) -> Result<()> {
+        let bad = |why: &str| {
+            Err(TribochargingError::OutOfValidity(format!(
+                "wall face {face}: chi_eq = {chi_eq:e} C/kg {why} (chi_wall = {:e} C/kg)",
+                self.chi_wall
+            )))
+        };
+        if !chi_eq.is_finite() {
+            return bad("is not finite");
+        }
+        match self.law {
+            WallFluxLaw::Plain => Ok(()),
+            _ if chi_eq == 0.0 || chi_eq.signum() != self.chi_wall.signum() => {
+                bad("is zero or of the opposite sign to chi_wall: the inhibited laws 5.14 / 5.15 need one sign (the wall charge has cancelled the contact potential)")
+            }
+            WallFluxLaw::Reduced5_15 if chi_eq.abs() < self.chi_wall.abs() => {
+                bad("is below |chi_wall|: eq. 5.15 needs |chi_eq| >= |chi_wall|")
+            }
+            _ => Ok(()),
         }
     }
 }
@@ -263,6 +288,106 @@ impl TransportStepReport {
     }
 }
 
+/// One wall face of the grid, in the canonical order of [`wall_faces`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallFace {
+    /// The side of the domain.
+    pub side: Side,
+    /// Position along the side: k on west/east, i on south/north.
+    pub index: usize,
+    /// The cell (i, k) the face belongs to.
+    pub cell: (usize, usize),
+    /// Face area [m^2] (per metre of depth on a planar grid: [m]).
+    pub area: f64,
+}
+
+/// The grid's wall faces in the canonical order: west (k = 0..nz), east
+/// (k), south (i = 0..nx), north (i), for the sides that are walls (the order
+/// of the electrostatics unit's `e_wall_*` outputs, side by side).
+pub fn wall_faces(grid: &Grid) -> Vec<WallFace> {
+    let (nx, nz) = (grid.nx(), grid.nz());
+    let mut faces = Vec::new();
+    for side in [Side::West, Side::East, Side::South, Side::North] {
+        if grid.boundaries().get(side) != BoundaryKind::Wall {
+            continue;
+        }
+        let n = match side {
+            Side::West | Side::East => nz,
+            Side::South | Side::North => nx,
+        };
+        for index in 0..n {
+            let (cell, area) = match side {
+                Side::West => ((0, index), grid.x_face_area(0, index)),
+                Side::East => ((nx - 1, index), grid.x_face_area(nx, index)),
+                Side::South => ((index, 0), grid.z_face_area(index)),
+                Side::North => ((index, nz - 1), grid.z_face_area(index)),
+            };
+            faces.push(WallFace {
+                side,
+                index,
+                cell,
+                area,
+            });
+        }
+    }
+    faces
+}
+
+/// The canonical position of the wall face on `side` at `index` (see [`wall_faces`]).
+fn wall_face_position(grid: &Grid, side: Side, index: usize) -> usize {
+    let mut offset = 0;
+    for s in [Side::West, Side::East, Side::South, Side::North] {
+        if s == side {
+            return offset + index;
+        }
+        if grid.boundaries().get(s) == BoundaryKind::Wall {
+            offset += match s {
+                Side::West | Side::East => grid.nz(),
+                Side::South | Side::North => grid.nx(),
+            };
+        }
+    }
+    offset + index
+}
+
+/// Per-wall-face values of one step, in the order of [`wall_faces`].
+#[derive(Debug, Clone, Copy)]
+pub struct WallFaceInputs<'a> {
+    /// chi_eq of each face [C/kg], e.g. moved by the wall's own charge
+    /// sigma_wall (physics.md 3.2-3.3); replaces the boundary's chi_eq.
+    pub chi_eq: &'a [f64],
+    /// false: the face takes no charge this step (k = 0), e.g. where charging
+    /// is capped at air breakdown.
+    pub active: &'a [bool],
+    /// b_f = dt dchi_eq/dsigma_wall [m^2 s/kg] of a wall whose own charge
+    /// follows the flux, sigma' = sigma - dt J (0: no feedback). On the
+    /// branches with target chi_eq the face's chi_eq is then taken at the end
+    /// of the step, chi_eq + (dchi_eq/dsigma)(sigma' - sigma), eliminated
+    /// exactly: J = g (chi_eq - chi_P)/(1 + b g), g = M k_t [kg/(m^2 s)]
+    /// (a lagged sigma would be unstable once b g > 2).
+    pub feedback: &'a [f64],
+}
+
+/// One wall face as assembled.
+#[derive(Debug, Clone, Copy)]
+struct AssembledFace {
+    /// Cell index.
+    cell: usize,
+    /// h = D/dn [m/s], or None for the direct flux.
+    h: Option<f64>,
+    /// Charging velocity k [m/s].
+    k: f64,
+    /// The face's chi_eq [C/kg].
+    chi_eq: f64,
+    /// Canonical position (see [`wall_faces`]).
+    position: usize,
+    /// Conductance G_w [kg/s] and target [C/kg] of the branch used.
+    conductance: f64,
+    target: f64,
+    /// Face area [m^2].
+    area: f64,
+}
+
 /// Re-solves of one step allowed while the 5.14 branches settle.
 const MAX_BRANCH_ITERATIONS: usize = 100;
 
@@ -276,9 +401,8 @@ struct Assembly {
     outlet: Vec<f64>,
     /// Per cell: the discrete solid continuity residual R_P [kg/s].
     residual_r: Vec<f64>,
-    /// Per wall face in assembly order: (cell, h = D/dn [m/s] or None for the
-    /// direct flux, k [m/s]).
-    wall_faces: Vec<(usize, Option<f64>, f64)>,
+    /// The wall faces in assembly order.
+    wall_faces: Vec<AssembledFace>,
     /// The branch each wall face used (see [`WallChargeBoundary::inhibited`]).
     inhibited: Vec<bool>,
 }
@@ -390,12 +514,46 @@ impl ChargeTransport {
         inputs: &TransportInputs,
         dt: f64,
     ) -> Result<TransportStepReport> {
+        self.step_with_walls(chi, inputs, dt, None)
+            .map(|(report, _)| report)
+    }
+
+    /// [`Self::step`] with per-face wall values (`walls`, None: the
+    /// boundary's chi_eq on every face, all active); also returns the charge
+    /// flux into the solids J_w [C/(m^2 s)] of each wall face over the step,
+    /// in the order of [`wall_faces`] (J_w A_w dt summed is the report's
+    /// `wall_charge_in`).
+    pub fn step_with_walls(
+        &mut self,
+        chi: &mut Field,
+        inputs: &TransportInputs,
+        dt: f64,
+        walls: Option<&WallFaceInputs>,
+    ) -> Result<(TransportStepReport, Vec<f64>)> {
         let dt = positive("dt", dt)?;
         self.check_inputs(chi, inputs)?;
+        let n_faces = wall_faces(&self.grid).len();
+        if let Some(w) = walls {
+            if w.chi_eq.len() != n_faces || w.active.len() != n_faces || w.feedback.len() != n_faces
+            {
+                return Err(TribochargingError::OutOfValidity(format!(
+                    "per-face wall values: {} chi_eq, {} flags and {} feedbacks for {n_faces} wall faces",
+                    w.chi_eq.len(),
+                    w.active.len(),
+                    w.feedback.len()
+                )));
+            }
+            if let Some(b) = w.feedback.iter().find(|b| !(b.is_finite() && **b >= 0.0)) {
+                non_negative("wall charge feedback", *b)?;
+            }
+            for (face, &c) in w.chi_eq.iter().enumerate() {
+                self.config.wall.check_face_chi_eq(face, c)?;
+            }
+        }
         let cfg = self.config;
         // Branches of 5.14 first from the old charge, then from the solution
         // until they settle (plain and 5.15: one solve).
-        let mut a = self.assemble(chi, inputs, dt, None)?;
+        let mut a = self.assemble(chi, inputs, dt, None, walls)?;
         let mut resolves = 0;
         let (x, rel) = loop {
             let (x, rel) = self
@@ -412,7 +570,7 @@ impl ChargeTransport {
                 .wall_faces
                 .iter()
                 .zip(&a.inhibited)
-                .map(|(&(p, h, k), &current)| cfg.wall.next_branch(h, k, x[p], current))
+                .map(|(f, &current)| cfg.wall.next_branch(f.h, f.k, x[f.cell], f.chi_eq, current))
                 .collect();
             if next == a.inhibited {
                 break (x, rel);
@@ -423,7 +581,7 @@ impl ChargeTransport {
                     "charge transport: the eq. 5.14 wall-flux branches did not settle in {MAX_BRANCH_ITERATIONS} re-solves"
                 )));
             }
-            a = self.assemble(chi, inputs, dt, Some(&next))?;
+            a = self.assemble(chi, inputs, dt, Some(&next), walls)?;
         };
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
@@ -435,8 +593,13 @@ impl ChargeTransport {
             wall_gt,
             outlet,
             residual_r,
+            wall_faces: assembled_faces,
             ..
         } = a;
+        let mut face_flux = vec![0.0; n_faces];
+        for f in &assembled_faces {
+            face_flux[f.position] = f.conductance * (f.target - x[f.cell]) / f.area;
+        }
         let mut report = TransportStepReport {
             charge_before: 0.0,
             charge_after: 0.0,
@@ -459,18 +622,20 @@ impl ChargeTransport {
             }
         }
         chi.as_mut_slice().copy_from_slice(&x);
-        Ok(report)
+        Ok((report, face_flux))
     }
 
     /// Assembles the backward-Euler system of one step; `branches` gives the
     /// 5.14 branch of each wall face (in assembly order), None chooses them
-    /// from the old charge.
+    /// from the old charge; `walls` the per-face values (None: the
+    /// boundary's chi_eq, every face active).
     fn assemble(
         &self,
         chi: &Field,
         inputs: &TransportInputs,
         dt: f64,
         branches: Option<&[bool]>,
+        walls: Option<&WallFaceInputs>,
     ) -> Result<Assembly> {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
@@ -616,13 +781,26 @@ impl ChargeTransport {
                     } else {
                         match g.boundaries().get(side) {
                             BoundaryKind::Wall => {
+                                let (dn, along) = match side {
+                                    Side::West => (g.x_face_distance(0), k),
+                                    Side::East => (g.x_face_distance(nx), k),
+                                    Side::South => (g.z_face_distance(0), i),
+                                    Side::North => (g.z_face_distance(nz), i),
+                                };
+                                let position = wall_face_position(g, side, along);
+                                let (chi_eq, active, feedback) = match walls {
+                                    Some(w) => (
+                                        w.chi_eq[position],
+                                        w.active[position],
+                                        w.feedback[position],
+                                    ),
+                                    None => (cfg.wall.chi_eq, true, 0.0),
+                                };
                                 let theta = inputs.granular_temperature.at(i, k);
-                                let k_wall = cfg.wall.charging_velocity(theta)?;
-                                let dn = match side {
-                                    Side::West => g.x_face_distance(0),
-                                    Side::East => g.x_face_distance(nx),
-                                    Side::South => g.z_face_distance(0),
-                                    Side::North => g.z_face_distance(nz),
+                                let k_wall = if active {
+                                    cfg.wall.charging_velocity(theta)?
+                                } else {
+                                    0.0
                                 };
                                 let h = match cfg.wall_flux_form {
                                     WallFluxForm::DirectFlux => None,
@@ -630,17 +808,32 @@ impl ChargeTransport {
                                 };
                                 let inh = match branches {
                                     Some(b) => b[wall_faces.len()],
-                                    None => cfg.wall.inhibited(h, k_wall, chi.at(i, k)),
+                                    None => cfg.wall.inhibited(h, k_wall, chi.at(i, k), chi_eq),
                                 };
-                                wall_faces.push((p, h, k_wall));
                                 inhibited.push(inh);
-                                let (rate, target) = cfg.wall.rate_and_target(k_wall, inh);
+                                let (rate, target) = cfg.wall.rate_and_target(k_wall, inh, chi_eq);
                                 let kt = match h {
                                     None => rate,
                                     Some(h) if h + rate > 0.0 => h * rate / (h + rate),
                                     Some(_) => 0.0,
                                 };
-                                let gw = area * m_actual(i, k) * kt;
+                                let g_face = m_actual(i, k) * kt;
+                                let g_face = if inh {
+                                    g_face
+                                } else {
+                                    g_face / (1.0 + feedback * g_face)
+                                };
+                                let gw = area * g_face;
+                                wall_faces.push(AssembledFace {
+                                    cell: p,
+                                    h,
+                                    k: k_wall,
+                                    chi_eq,
+                                    position,
+                                    conductance: gw,
+                                    target,
+                                    area,
+                                });
                                 wall_g[p] += gw;
                                 wall_gt[p] += gw * target;
                             }

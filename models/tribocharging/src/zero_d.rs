@@ -189,6 +189,24 @@ impl ChargingCompartment {
         piece.advance(chi, dt)
     }
 
+    /// One backward-Euler step of `dt` [s] from `chi` [C/kg]:
+    /// chi' = chi + dt r F(chi'), with F's linear piece chosen from the sign
+    /// of chi' (5.14: the piece on chi's side first, the other one if its
+    /// solution lands across zero). The integrator of the field unit
+    /// (physics.md 3.5, [`crate::transport`]); [`Self::advance`] is exact.
+    pub fn advance_backward_euler(&self, chi: f64, dt: f64) -> f64 {
+        let solve = |p: LinearPiece| (chi + dt * p.lambda * p.target) / (1.0 + dt * p.lambda);
+        let first = self.piece(chi);
+        let x = solve(first);
+        if self.law == WallFluxLaw::Enhanced5_14
+            && (x * self.chi_eq < 0.0) != (chi * self.chi_eq < 0.0)
+        {
+            solve(self.piece(x))
+        } else {
+            x
+        }
+    }
+
     /// Relaxation time [s] of the piece that holds from zero charge (tau of the fit).
     pub fn relaxation_time(&self) -> f64 {
         1.0 / self.piece(0.0).lambda

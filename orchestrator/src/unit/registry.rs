@@ -33,6 +33,9 @@ impl Registry {
         r.register("tribocharging", || {
             Box::new(fmu_tribocharging::TribochargingUnit::default())
         });
+        r.register("tribocharge_field", || {
+            Box::new(fmu_tribocharge_field::TribochargeFieldUnit::default())
+        });
         r.register("cfd", || Box::new(fmu_cfd::CfdUnit::default()));
         r.register("mock_source", || Box::new(mock::source::Source::default()));
         r.register("mock_relay", || Box::new(mock::relay::Relay::default()));
@@ -45,6 +48,7 @@ impl Registry {
         });
         r.register("mock_cfd", || Box::new(mock::cfd::MockCfd::default()));
         r.register("mock_stiff", || Box::new(mock::stiff::Stiff::default()));
+        r.register("mock_bed", || Box::new(mock::bed::MockBed::default()));
         r
     }
 

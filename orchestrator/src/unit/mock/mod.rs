@@ -10,10 +10,14 @@
 //!   (`mock_gain`): coupled, they solve dx/dt = -k x (known solution);
 //! - [`cfd::MockCfd`] (`mock_cfd`): the CFD unit's coupling interface with
 //!   realistic array sizes (coupling bench, Rokkam order);
+//! - [`bed::MockBed`] (`mock_bed`): steady bubbling-bed fields (a_s, solid face
+//!   velocities of a divergence-free circulation, Theta) under the CFD unit's
+//!   output names, for the tribocharge field unit;
 //! - [`counter::Counter`] (`mock_counter`): counts its steps (multirate checks);
 //! - [`stiff::Stiff`] (`mock_stiff`): explicit Euler decay that fails above its
 //!   stability limit, publishes its largest stable step, and can fail on demand.
 
+pub mod bed;
 pub mod cfd;
 pub mod counter;
 pub mod field_size;

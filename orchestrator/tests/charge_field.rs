@@ -1,0 +1,96 @@
+//! Scene F's field variant: the tribocharge field unit on the mock bed with
+//! the electrostatics unit (scenes/short/charging_field.toml): the charge
+//! of particles and wall is conserved to round-off, the steady bed's mirror
+//! symmetry is kept, and the scene with the CFD unit validates.
+
+mod common;
+use common::*;
+use orchestrator::algorithm::RunOptions;
+use std::path::PathBuf;
+
+fn scene(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenes")
+        .join(path)
+}
+
+#[test]
+fn scene_f_field_conserves_charge_and_keeps_the_beds_symmetry() {
+    let dir = temp_dir("charge-field");
+    // The short scene, with mirror pairs of chi in row k = 3 (nx = 6) and
+    // k = 10 logged as well.
+    let pairs = [(18, 23), (19, 22), (20, 21), (60, 65), (61, 64)];
+    let extra: Vec<String> = pairs
+        .iter()
+        .flat_map(|(a, b)| {
+            [
+                format!("\"charge.chi[{a}]\""),
+                format!("\"charge.chi[{b}]\""),
+            ]
+        })
+        .collect();
+    let text = std::fs::read_to_string(scene("short/charging_field.toml"))
+        .unwrap()
+        .replace(
+            "\"electrostatics.phi:min\"]",
+            &format!("\"electrostatics.phi:min\", {}]", extra.join(", ")),
+        );
+    let path = write_scene(&dir, "scene.toml", &text, &dir);
+    let summary = run(
+        &path,
+        RunOptions {
+            out_dir: Some(dir.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(summary.t_end, 60.0);
+    let (header, rows) = read_csv(&dir.join("charge.csv"));
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (bulk, layer, wall, total, err) = (
+        col("charge.q_bulk"),
+        col("charge.q_wall_layer"),
+        col("charge.q_wall_surface"),
+        col("charge.q_total"),
+        col("charge.charge_balance_error"),
+    );
+    let mut worst: f64 = 0.0;
+    for row in &rows[1..] {
+        let particles = row[bulk] + row[layer];
+        assert!(particles < 0.0 && row[wall] > 0.0, "{row:?}");
+        let rel = row[total].abs() / particles.abs();
+        worst = worst.max(rel);
+        assert!(
+            rel < 1e-12,
+            "t = {}: total {:e}, particles {particles:e}",
+            row[0],
+            row[total]
+        );
+        assert!(row[err].abs() < 1e-12 * particles.abs());
+    }
+    eprintln!("scene F field (short): worst |q_total| / |particle charge| = {worst:e}");
+    let last = rows.last().unwrap();
+    // No breakdown in this weakly charged bed.
+    assert_eq!(last[col("charge.breakdown_time")], -1.0);
+    for (a, b) in pairs {
+        let (x, y) = (
+            last[col(&format!("charge.chi[{a}]"))],
+            last[col(&format!("charge.chi[{b}]"))],
+        );
+        assert!(
+            x < 0.0 && ((x - y) / x).abs() < 1e-9,
+            "chi[{a}] {x} vs chi[{b}] {y}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn scene_f_with_the_cfd_unit_and_the_full_field_variant_validate() {
+    let registry = orchestrator::unit::registry::Registry::builtin();
+    for name in ["charging_bed.toml", "charging_field.toml"] {
+        orchestrator::scene::check_file_with(&scene(name), &registry)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
