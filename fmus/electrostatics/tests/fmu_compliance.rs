@@ -381,7 +381,9 @@ fn tribocharge_field_fmu_equals_native() {
             .unwrap();
         native.do_step(m as f64 * dt, dt).unwrap();
     }
-    let got = outputs(&mut |r, v| inst.get_float64(&[r], v).unwrap());
+    let got = outputs(&mut |r, v| {
+        inst.get_float64(&[r], v).unwrap();
+    });
     let want = outputs(&mut |r, v| native.get_float64(&[r], v).unwrap());
     assert!(same_bits(&got, &want));
     assert!(got[0] < 0.0, "charged negative: {}", got[0]);

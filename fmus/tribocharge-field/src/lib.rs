@@ -768,10 +768,10 @@ fmu_glue::variables! {
     });
     CHI = 80 => output("chi", Some("C/kg"), phase_cells(), "Charge per mass per phase and cell", |u| Ok(&u.solved()?.chi));
     Q_S = 81 => output("q_s", Some("C/m3"), phase_cells(), "Charge density per particle volume q_s = rho_s chi (to electrostatics.q_s)", |u| Ok(&u.solved()?.q_s));
-    J_WALL_WEST = 82 => output("j_wall_west", Some("C/(m2.s)"), vec![s(vr::NZ)], "Charge flux into the solids on the west wall faces over the last step, all phases (0 if not a wall)", |u| Ok(&u.solved()?.j_wall[0]));
-    J_WALL_EAST = 83 => output("j_wall_east", Some("C/(m2.s)"), vec![s(vr::NZ)], "Charge flux into the solids on the east wall faces", |u| Ok(&u.solved()?.j_wall[1]));
-    J_WALL_SOUTH = 84 => output("j_wall_south", Some("C/(m2.s)"), vec![s(vr::NX)], "Charge flux into the solids on the south wall faces", |u| Ok(&u.solved()?.j_wall[2]));
-    J_WALL_NORTH = 85 => output("j_wall_north", Some("C/(m2.s)"), vec![s(vr::NX)], "Charge flux into the solids on the north wall faces", |u| Ok(&u.solved()?.j_wall[3]));
+    J_WALL_WEST = 82 => output("j_wall_west", Some("C/m2.s"), vec![s(vr::NZ)], "Charge flux into the solids on the west wall faces over the last step, all phases (0 if not a wall)", |u| Ok(&u.solved()?.j_wall[0]));
+    J_WALL_EAST = 83 => output("j_wall_east", Some("C/m2.s"), vec![s(vr::NZ)], "Charge flux into the solids on the east wall faces", |u| Ok(&u.solved()?.j_wall[1]));
+    J_WALL_SOUTH = 84 => output("j_wall_south", Some("C/m2.s"), vec![s(vr::NX)], "Charge flux into the solids on the south wall faces", |u| Ok(&u.solved()?.j_wall[2]));
+    J_WALL_NORTH = 85 => output("j_wall_north", Some("C/m2.s"), vec![s(vr::NX)], "Charge flux into the solids on the north wall faces", |u| Ok(&u.solved()?.j_wall[3]));
     SIGMA_WALL_WEST = 86 => output("sigma_wall_west", Some("C/m2"), vec![s(vr::NZ)], "The wall's own surface charge on the west faces (minus the charge the particles took there)", |u| Ok(&u.solved()?.sigma_wall[0]));
     SIGMA_WALL_EAST = 87 => output("sigma_wall_east", Some("C/m2"), vec![s(vr::NZ)], "The wall's own surface charge on the east faces", |u| Ok(&u.solved()?.sigma_wall[1]));
     SIGMA_WALL_SOUTH = 88 => output("sigma_wall_south", Some("C/m2"), vec![s(vr::NX)], "The wall's own surface charge on the south faces", |u| Ok(&u.solved()?.sigma_wall[2]));
@@ -949,17 +949,25 @@ impl CoSimUnit for TribochargeFieldUnit {
 }
 
 /// The fmpy check on the default grid (a column, one phase): a bed in the
-/// lower half, solids rising in the middle and falling at the walls, Theta
-/// 5e-3 m^2/s^2, a wall field of 1e5 V/m; 5 steps of 1 s.
+/// lower half, solids rising in the middle columns and falling at the walls,
+/// Theta growing toward the middle; 5 steps of 1 s. (fmpy stacks the inputs
+/// of one type into one table, so the scenario sets only the cell arrays;
+/// the wall-field inputs keep their start 0.)
 pub fn fmpy_scenario() -> Scenario {
     let (nx, nz) = (DEFAULT_NX as usize, DEFAULT_NZ as usize);
     let mut alpha = vec![0.0; nx * nz];
     let mut theta = vec![0.0; nx * nz];
+    let mut w = vec![0.0; nx * nz];
     for k in 0..nz {
         for i in 0..nx {
-            let z = (k as f64 + 0.5) / nz as f64;
+            let (x, z) = ((i as f64 + 0.5) / nx as f64, (k as f64 + 0.5) / nz as f64);
             alpha[i + nx * k] = if z < 0.5 { 0.45 } else { 0.01 };
-            theta[i + nx * k] = 5e-3;
+            theta[i + nx * k] = 1e-3 + 9e-3 * (std::f64::consts::PI * x).sin();
+            w[i + nx * k] = if k > 0 && z < 0.5 {
+                0.02 * (std::f64::consts::PI * 2.0 * x).cos()
+            } else {
+                0.0
+            };
         }
     }
     Scenario {
@@ -969,8 +977,7 @@ pub fn fmpy_scenario() -> Scenario {
         inputs: vec![
             ("alpha_s".into(), alpha),
             ("theta".into(), theta),
-            ("e_wall_west".into(), vec![1e5; nz]),
-            ("e_wall_east".into(), vec![2.5e5; nz]),
+            ("w_face".into(), w),
         ],
     }
 }

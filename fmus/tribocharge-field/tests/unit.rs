@@ -325,3 +325,12 @@ fn bad_parameters_are_refused_naming_the_key() {
     i.exit_initialization_mode().unwrap();
     assert!(i.do_step(0.0, 1.0).is_ok());
 }
+
+#[test]
+fn the_variable_table_gives_a_model_description() {
+    // Every unit string parses and every array is bound to the structural parameters.
+    let info = fmu_glue::CoSimUnit::info(&TribochargeFieldUnit::default());
+    let xml = fmu_glue::model_description_xml(&info, "tribocharge_field").unwrap();
+    assert!(xml.contains("modelIdentifier=\"tribocharge_field\""));
+    assert!(xml.contains("name=\"j_wall_west\""));
+}

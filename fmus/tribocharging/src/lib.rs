@@ -11,8 +11,9 @@
 //! library is the `tribocharging_fmu` cdylib example (see fmu-electrostatics
 //! for why).
 //!
-//! Not yet exposed: the charge transport field equation (models/tribocharging
-//! `transport`), which needs the CFD fields.
+//! The field form (charge transport on the grid, physics.md 3.5, with the
+//! wall's own charge) is the separate tribocharge field unit,
+//! fmus/tribocharge-field; this 0-D unit stays as scene F's quick variant.
 
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{CoSimUnit, ModelFacts, Scenario, StepReport, UnitError};
