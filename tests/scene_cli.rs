@@ -32,7 +32,12 @@ fn output(cmd: &mut Command) -> (bool, String, String) {
 
 #[test]
 fn check_accepts_the_runnable_scenes() {
-    for s in ["scenes/poisson.toml", "scenes/charging_kinetics.toml"] {
+    for s in [
+        "scenes/poisson.toml",
+        "scenes/charging_kinetics.toml",
+        "scenes/charging_field.toml",
+        "scenes/short/charging_field.toml",
+    ] {
         let (ok, out, err) = output(tribobed().arg("check").arg(root().join(s)));
         assert!(ok, "{s}: {err}");
         assert!(out.contains("scene OK"), "{out}");
@@ -47,6 +52,7 @@ fn check_accepts_the_cfd_scenes() {
         "scenes/attraction.toml",
         "scenes/repulsion.toml",
         "scenes/rokkam2013.toml",
+        "scenes/charging_bed.toml",
     ] {
         let (ok, out, err) = output(tribobed().arg("check").arg(root().join(s)));
         assert!(ok, "{s}: {err}");
@@ -106,10 +112,11 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     v
 }
 
-#[test]
-fn run_writes_outputs_and_restart_continues_bit_for_bit() {
-    let dir = temp("run");
-    let scene = root().join("scenes/charging_kinetics.toml");
+/// Runs `scene` to its end and again stopped at 700 s, continued from its
+/// 600 s checkpoint: the continued `charge.csv` equals the full one.
+fn restart_continues_bit_for_bit(tag: &str, scene: &str, end: &str) {
+    let dir = temp(tag);
+    let scene = root().join(scene);
     let full = dir.join("full");
     let (ok, out, err) = output(
         tribobed()
@@ -118,7 +125,7 @@ fn run_writes_outputs_and_restart_continues_bit_for_bit() {
             .arg(&scene),
     );
     assert!(ok, "{err}");
-    assert!(out.contains("reached t = 1200 s"), "{out}");
+    assert!(out.contains(&format!("reached t = {end} s")), "{out}");
     assert!(full.join("charge.csv").exists());
     // Stopped at 700 s (a checkpoint at 600 s), then continued from it.
     let part = dir.join("part");
@@ -148,4 +155,16 @@ fn run_writes_outputs_and_restart_continues_bit_for_bit() {
         |v: &[(String, Vec<u8>)]| v.iter().find(|(n, _)| n == "charge.csv").unwrap().1.clone();
     assert!(csv(&a) == csv(&b), "charge.csv differs after restart");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn run_writes_outputs_and_restart_continues_bit_for_bit() {
+    restart_continues_bit_for_bit("run", "scenes/charging_kinetics.toml", "1200");
+}
+
+/// The same through the tribocharge field unit's saved state (scene F's
+/// field variant: mock bed, charge field, electrostatics).
+#[test]
+fn the_field_scene_restarts_bit_for_bit() {
+    restart_continues_bit_for_bit("run-field", "scenes/charging_field.toml", "1200");
 }
