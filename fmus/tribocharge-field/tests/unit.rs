@@ -334,3 +334,41 @@ fn the_variable_table_gives_a_model_description() {
     assert!(xml.contains("modelIdentifier=\"tribocharge_field\""));
     assert!(xml.contains("name=\"j_wall_west\""));
 }
+
+#[test]
+fn an_axisymmetric_column_with_two_phases_conserves_charge() {
+    // r-z: the axis (west) takes no charge, the side wall (east) does; the
+    // inlet and outlet are closed to charge; two phases share the wall charge.
+    let (nx, nz, np) = (5usize, 8usize, 2usize);
+    let n = nx * nz;
+    let mut i = Instance::<TribochargeFieldUnit>::new();
+    i.set_uint64(
+        &[vr::NX, vr::NZ, vr::N_PHASES],
+        &[nx as u64, nz as u64, np as u64],
+    )
+    .unwrap();
+    i.set_boolean(&[vr::AXISYMMETRIC, vr::WALL_CHARGE_FEEDBACK], &[true, true])
+        .unwrap();
+    i.set_float64(&[vr::LX, vr::LZ], &[0.05, 0.2]).unwrap();
+    i.enter_initialization_mode(0.0).unwrap();
+    i.set_float64(&[vr::DIAMETER], &[267e-6, 120e-6]).unwrap();
+    let alpha: Vec<f64> = (0..n * np).map(|c| 0.1 + 0.01 * (c % nx) as f64).collect();
+    let theta: Vec<f64> = (0..n * np).map(|c| 2e-3 + 1e-3 * (c % 3) as f64).collect();
+    i.set_float64(&[vr::ALPHA_S], &alpha).unwrap();
+    i.set_float64(&[vr::THETA], &theta).unwrap();
+    i.exit_initialization_mode().unwrap();
+    for m in 0..30 {
+        i.do_step(m as f64 * 20.0, 20.0).unwrap();
+    }
+    let [bulk, layer, wall, total] = totals(&i);
+    assert!(
+        bulk < 0.0 && layer < 0.0 && wall > 0.0,
+        "{bulk} {layer} {wall}"
+    );
+    assert!(total.abs() <= 1e-13 * (bulk + layer).abs(), "{total:e}");
+    assert_eq!(get(&i, vr::SIGMA_WALL_WEST, nz), vec![0.0; nz]);
+    assert!(get(&i, vr::SIGMA_WALL_EAST, nz).iter().all(|s| *s > 0.0));
+    // The finer phase charges more per mass (chi_eq ~ 1/d_p).
+    let chi = get(&i, vr::CHI_WALL_LAYER, 2);
+    assert!(chi[1] < chi[0] && chi[0] < 0.0, "{chi:?}");
+}
