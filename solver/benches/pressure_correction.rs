@@ -33,7 +33,7 @@ use common::{best_time, thread_seconds};
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
-use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
+use solver::linear::multigrid::{CoarseOperator, Multigrid, MultigridConfig, Smoother};
 use solver::linear::{LinearSolver, SolveOptions};
 use solver::operators::DiffusionOperator;
 use solver::{Boundaries, Geometry, Grid};
@@ -95,6 +95,23 @@ fn cases(sizes: &[usize]) -> Vec<Case> {
     out
 }
 
+/// The Galerkin (black-box interpolation) hierarchy with W-cycles, the
+/// configuration of [`solver::linear::Backend::MultigridCg`].
+fn galerkin_config() -> MultigridConfig {
+    MultigridConfig {
+        coarse_operator: CoarseOperator::Galerkin,
+        cycle_index: std::env::var("GAL_GAMMA")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(2),
+        pre_sweeps: std::env::var("GAL_NU")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(2),
+        ..Default::default()
+    }
+}
+
 /// Mean and last-cycle factor of the last multigrid solve; None if it diverged.
 fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
     let h = mg.residual_history();
@@ -127,13 +144,13 @@ fn main() {
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "build", "refresh",
-        "warm PCG", "warm PCG-L", "warm V", "faer", "cold PCG / V ms"
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "PCG Galerkin W", "build", "refresh", "G bld", "G refr",
+        "warm PCG", "warm PCG-L", "warm PCG-G", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
     for case in cases(&sizes) {
         let g = &case.grid;
@@ -204,6 +221,36 @@ fn main() {
             } else {
                 f64::NAN
             };
+            // MG-PCG with the Galerkin hierarchy (the MultigridCg backend).
+            let mut pcg_g = Cg::with_multigrid(galerkin_config());
+            let mut xg = vec![0.0; cells];
+            let sg = pcg_g.solve(&op, &b, &mut xg, &opts(200));
+            let t_pcg_g = if sg.is_ok() {
+                best_time(budget, 2, || {
+                    xg.iter_mut().for_each(|v| *v = 0.0);
+                    pcg_g.solve(&op, &b, &mut xg, &opts(200)).unwrap();
+                })
+            } else {
+                f64::NAN
+            };
+            let gal_cell = match &sg {
+                Ok(s) => format!(
+                    "{:>3} {:>6.3} {:>6.1}",
+                    s.iterations,
+                    s.convergence_factor(),
+                    t_pcg_g / sweep
+                ),
+                Err(_) => format!("{:>17}", "fail"),
+            };
+            let mut mg_g = Multigrid::new(galerkin_config());
+            let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
+            let mut op_b = op.clone();
+            op_b.mark_modified();
+            mg_g.update(&op).unwrap();
+            let t_refresh_g = best_time(budget, 2, || {
+                mg_g.update(&op_b).unwrap();
+                mg_g.update(&op).unwrap();
+            }) / 2.0;
             let lines_cell = match &sl {
                 Ok(s) => format!(
                     "{:>3} {:>6.3} {:>6.1}",
@@ -248,6 +295,7 @@ fn main() {
             };
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
             let (t_wl, it_wl) = warm(&mut pcg_l, &mut op_w);
+            let (t_wg, it_wg) = warm(&mut pcg_g, &mut op_w);
             // faer: numeric refactorisation (symbolic analysis kept) + solve,
             // what a direct pressure solve costs per outer iteration.
             let mut direct = Direct::new();
@@ -266,7 +314,7 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
@@ -276,12 +324,17 @@ fn main() {
                 s.convergence_factor(),
                 t_pcg / sweep,
                 lines_cell,
+                gal_cell,
                 t_build / sweep,
                 t_refresh / sweep,
+                t_build_g / sweep,
+                t_refresh_g / sweep,
                 it_wp,
                 t_wp / sweep,
                 it_wl,
                 t_wl / sweep,
+                it_wg,
+                t_wg / sweep,
                 warm_v,
                 t_faer / sweep,
                 t_pcg * 1e3,

@@ -181,22 +181,49 @@ fn multigrid_and_pcg_agree_with_faer_cholesky() {
                 p.name
             );
         }
-        let mut x = vec![0.0; n];
-        let s = Cg::with_multigrid(MultigridConfig::default())
-            .solve(&p.op, &p.b, &mut x, &tight())
-            .unwrap();
-        let e = rel_diff(&x, &x_direct);
-        println!(
-            "{:36} MG-PCG: {:2} iterations, difference {e:.2e}",
-            p.name, s.iterations
-        );
-        assert!(e < 1e-9, "{} (MG-PCG): relative difference {e:e}", p.name);
-        assert!(
-            s.iterations <= 20,
-            "{}: MG-PCG took {} iterations",
-            p.name,
-            s.iterations
-        );
+        // The Galerkin hierarchy: V and FMG with W(2,2) cycles.
+        for cycle in [Cycle::V, Cycle::F] {
+            let mut mg = Multigrid::new(MultigridConfig {
+                cycle,
+                ..MultigridConfig::galerkin()
+            });
+            let mut x = vec![0.0; n];
+            let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
+            let e = rel_diff(&x, &x_direct);
+            println!(
+                "{:36} Galerkin {:?}: {:2} cycles, factor {:.3}, difference {e:.2e}",
+                p.name,
+                cycle,
+                s.iterations,
+                s.convergence_factor()
+            );
+            assert!(
+                e < 1e-9,
+                "{} (Galerkin {cycle:?}): relative difference {e:e}",
+                p.name
+            );
+        }
+        for (what, config) in [
+            ("MG-PCG", MultigridConfig::default()),
+            ("MG-PCG Galerkin", MultigridConfig::galerkin()),
+        ] {
+            let mut x = vec![0.0; n];
+            let s = Cg::with_multigrid(config)
+                .solve(&p.op, &p.b, &mut x, &tight())
+                .unwrap();
+            let e = rel_diff(&x, &x_direct);
+            println!(
+                "{:36} {what}: {:2} iterations, difference {e:.2e}",
+                p.name, s.iterations
+            );
+            assert!(e < 1e-9, "{} ({what}): relative difference {e:e}", p.name);
+            assert!(
+                s.iterations <= 20,
+                "{}: {what} took {} iterations",
+                p.name,
+                s.iterations
+            );
+        }
     }
 }
 

@@ -135,6 +135,48 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 sl.convergence_factor(),
                 s.convergence_factor()
             );
+            // MG-PCG with the Galerkin hierarchy and W-cycles (the MultigridCg
+            // backend): flat in the contrast on the uniform grids.
+            let mut xg = vec![0.0; op.len()];
+            let sg = Cg::with_multigrid(MultigridConfig::galerkin())
+                .solve(&op, &b, &mut xg, &opts)
+                .unwrap();
+            let e = rel_diff(&xg, &xd);
+            println!(
+                "  MG-PCG (Galerkin W): {} iterations (factor {:.3}), vs faer {e:.1e}",
+                sg.iterations,
+                sg.convergence_factor()
+            );
+            assert!(
+                e < tol,
+                "{name} {contrast:e}: MG-PCG (Galerkin) differs by {e:e}"
+            );
+            if !name.starts_with("stretched") {
+                // Measured 0.04-0.07 (target 0.2).
+                assert!(
+                    sg.convergence_factor() < 0.12,
+                    "{name} {contrast:e}: Galerkin factor {}",
+                    sg.convergence_factor()
+                );
+            }
+            // Standalone Galerkin W(2,2) cycles agree too.
+            let mut xw = vec![0.0; op.len()];
+            let sw = Multigrid::new(MultigridConfig::galerkin()).solve(&op, &b, &mut xw, &opts);
+            match sw {
+                Ok(s) => {
+                    let e = rel_diff(&xw, &xd);
+                    println!(
+                        "  Galerkin W(2,2): {} cycles (factor {:.3}), vs faer {e:.1e}",
+                        s.iterations,
+                        s.convergence_factor()
+                    );
+                    assert!(
+                        e < tol,
+                        "{name} {contrast:e}: Galerkin W-cycles differ by {e:e}"
+                    );
+                }
+                Err(err) => println!("  Galerkin W(2,2): {err}"),
+            }
             // Standalone V(2,2): converges at 1e4 on the column grids, diverges at 1e6;
             // where it converges it must agree too.
             let mut mg = Multigrid::new(MultigridConfig::default());

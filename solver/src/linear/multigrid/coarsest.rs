@@ -52,6 +52,19 @@ impl CoarsestSolver {
                 if k + 1 < nz {
                     a[p * n + p + nx] = -level.south[q + s];
                     a[(p + nx) * n + p] = -level.south[q + s];
+                    if level.is_nine_point() {
+                        // North-east and north-west couplings.
+                        if i + 1 < nx {
+                            let v = -level.sw[q + s + 1];
+                            a[p * n + p + nx + 1] = v;
+                            a[(p + nx + 1) * n + p] = v;
+                        }
+                        if i > 0 {
+                            let v = -level.se[q + s - 1];
+                            a[p * n + p + nx - 1] = v;
+                            a[(p + nx - 1) * n + p] = v;
+                        }
+                    }
                 }
             }
         }

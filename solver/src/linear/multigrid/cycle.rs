@@ -5,7 +5,7 @@
 
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
-use super::smoother::{line_sweep, sweep_step, sweep_steps};
+use super::smoother::{colour_sweep, line_sweep, residual_at9, sweep, sweep_step, sweep_steps};
 use super::transfer::{prolong, prolong_row, restrict, restrict_row, Transfer};
 
 /// Smoothing of a cycle.
@@ -21,6 +21,9 @@ pub(crate) struct Smoothing {
     pub gamma: usize,
     /// Alternating zebra line relaxation instead of red-black points.
     pub lines: bool,
+    /// Scale every coarse-grid correction that comes from an inexact coarse
+    /// solve by the energy-minimising step (Galerkin hierarchies only).
+    pub scaled: bool,
 }
 
 impl Smoothing {
@@ -61,10 +64,11 @@ pub(crate) fn v_cycle(
         .split_first_mut()
         .expect("one transfer per level pair");
     let coarse = &mut rest[0];
-    if smoothing.lines {
-        // Line relaxation: whole-level passes (no fusing with the transfers).
+    if smoothing.lines || fine.is_nine_point() {
+        // Line relaxation or a nine-point level: whole-level passes (no
+        // fusing with the transfers).
         for _ in 0..smoothing.pre {
-            line_sweep(fine, true);
+            relax(fine, true, smoothing.lines);
         }
         restrict(fine, coarse, transfer, true, false);
         coarse.u.iter_mut().for_each(|v| *v = 0.0);
@@ -76,9 +80,10 @@ pub(crate) fn v_cycle(
         for _ in 0..visits {
             v_cycle(rest, coarser, coarsest, smoothing);
         }
-        prolong(&rest[0], fine, transfer, true);
+        let alpha = correction_scale(rest, smoothing);
+        prolong(&rest[0], fine, transfer, true, alpha);
         for _ in 0..smoothing.post {
-            line_sweep(fine, !smoothing.symmetric);
+            relax(fine, !smoothing.symmetric, smoothing.lines);
         }
         return;
     }
@@ -106,17 +111,73 @@ pub(crate) fn v_cycle(
     }
     // Prolongation and post-smoothing in one pass: row k is corrected one step
     // before the first sweep relaxes row k - 1.
+    let alpha = correction_scale(rest, smoothing);
     let post = smoothing.post;
     let forward = !smoothing.symmetric;
     let steps = sweep_steps(fine, post);
     for j in 0..fine.nz.max(steps + 1) {
         if j < fine.nz {
-            prolong_row(&rest[0], fine, transfer, j, true);
+            prolong_row(&rest[0], fine, transfer, j, true, alpha);
         }
         if j >= 1 && j - 1 < steps {
             sweep_step(fine, forward, post, j - 1);
         }
     }
+}
+
+/// One relaxation sweep of a level: four-colour points on a nine-point
+/// level, alternating lines if asked, red-black points otherwise.
+fn relax(level: &mut Level, forward: bool, lines: bool) {
+    if level.is_nine_point() {
+        colour_sweep(level, forward);
+    } else if lines {
+        line_sweep(level, forward);
+    } else {
+        sweep(level, forward);
+    }
+}
+
+/// The factor of the coarse-grid correction: 1, or with `smoothing.scaled`
+/// (a Galerkin hierarchy, `A_c = P^T A P`, `R = P^T`) and an inexact coarse
+/// solve (`rest` has more than the coarsest level) the step that minimises
+/// the fine energy error `||e - alpha P u_c||_A`:
+///
+/// ```text
+///   alpha = (r, P u_c) / (P u_c, A P u_c) = (f_c, u_c) / (u_c, A_c u_c)
+/// ```
+///
+/// computed on the coarse level alone (falls back to 1 if not positive and finite).
+fn correction_scale(rest: &[Level], smoothing: Smoothing) -> f64 {
+    if !smoothing.scaled || rest.len() < 2 {
+        return 1.0;
+    }
+    let (fu, uau) = energy_products(&rest[0]);
+    let alpha = fu / uau;
+    if alpha.is_finite() && alpha > 0.0 {
+        alpha
+    } else {
+        1.0
+    }
+}
+
+/// `((f, u), (u, A u))` over the cells of a level (`A u = f - r`).
+pub(crate) fn energy_products(level: &Level) -> (f64, f64) {
+    let (mut fu, mut uau) = (0.0, 0.0);
+    let nine = level.is_nine_point();
+    for k in 0..level.nz {
+        let q0 = level.at(0, k);
+        for p in q0..q0 + level.nx {
+            let r = if nine {
+                residual_at9(level, p)
+            } else {
+                super::smoother::residual_at(level, p)
+            };
+            let (f, u) = (level.f[p], level.u[p]);
+            fu += f * u;
+            uau += u * (f - r);
+        }
+    }
+    (fu, uau)
 }
 
 /// Full multigrid for `levels[0].f`, overwriting `levels[0].u`: the
@@ -138,7 +199,7 @@ pub(crate) fn full_multigrid(
     coarsest.solve(&mut levels[n - 1]);
     for l in (0..n - 1).rev() {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        prolong(&rest[0], fine, &transfers[l], false);
+        prolong(&rest[0], fine, &transfers[l], false, 1.0);
         v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, smoothing);
     }
 }

@@ -80,6 +80,13 @@ pub(crate) struct Level {
     pub u: Vec<f64>,
     /// Right-hand side, padded.
     pub f: Vec<f64>,
+    /// Nine-point levels (Galerkin coarse levels; empty on five-point ones):
+    /// the couplings to the south-west (`p - stride - 1`) and south-east
+    /// (`p - stride + 1`) neighbours, padded; the north-east one of `p` is the
+    /// south-west one of `p + stride + 1`, the north-west one the south-east
+    /// one of `p + stride - 1`.
+    pub sw: Vec<f64>,
+    pub se: Vec<f64>,
     /// Line relaxation (empty unless used): the Thomas factors of every x-line
     /// (`e`, `1 / m` per cell, padded) and of every z-line.
     pub lx_e: Vec<f64>,
@@ -89,6 +96,11 @@ pub(crate) struct Level {
 }
 
 impl Level {
+    /// True on a nine-point (Galerkin coarse) level.
+    #[inline]
+    pub fn is_nine_point(&self) -> bool {
+        !self.sw.is_empty()
+    }
     /// Row stride of the padded layout.
     #[inline]
     pub fn stride(&self) -> usize {
@@ -134,6 +146,8 @@ impl Level {
             rz: vec![0.0; nx * (nz + 1)],
             u: vec![0.0; len],
             f: vec![0.0; len],
+            sw: Vec::new(),
+            se: Vec::new(),
             lx_e: Vec::new(),
             lx_inv: Vec::new(),
             lz_e: Vec::new(),
@@ -244,6 +258,10 @@ impl Level {
     /// eliminates forward `m_j = d_j - lo_j e_{j-1}`, `e_j = hi_j / m_j`, so a
     /// solve is `g_j = (r_j + lo_j g_{j-1}) / m_j`, `u_j = g_j + e_j u_{j+1}`.
     pub fn factor_lines(&mut self) {
+        if self.is_nine_point() {
+            // Nine-point levels relax by points (four colours).
+            return;
+        }
         let len = self.diag.len();
         for v in [
             &mut self.lx_e,
@@ -307,6 +325,23 @@ impl Level {
         t
     }
 
+    /// Checks that every diagonal entry is positive and finite (a Galerkin
+    /// coarse level, whose values come from the fine one).
+    pub fn check_diagonal(&self) -> Result<(), SolverError> {
+        for k in 0..self.nz {
+            for i in 0..self.nx {
+                let d = self.diag[self.at(i, k)];
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(SolverError::InvalidValue(format!(
+                        "multigrid needs a positive diagonal; cell ({i}, {k}) of a {}x{} level has {d}",
+                        self.nx, self.nz
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Checks the diagonal, fills `inv_diag` and the face resistances
     /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
     /// Row-slice loops without branches, so the divisions vectorise.
@@ -356,14 +391,16 @@ impl Level {
     /// The next coarser level, or `None` if no direction can be coarsened.
     #[cfg(test)]
     pub fn coarsen(&self) -> Option<Self> {
-        let (mut c, mut plan) = self.coarse_structure()?;
+        let (mut c, mut plan) = self.coarse_structure(false)?;
         self.coarsen_into(&mut plan, &mut c).ok()?;
         Some(c)
     }
 
     /// The grid of the next coarser level (values zero) and the plan that
-    /// fills it from this one, or `None` if no direction can be coarsened.
-    pub fn coarse_structure(&self) -> Option<(Self, Coarsening)> {
+    /// fills it from this one, or `None` if no direction can be coarsened;
+    /// `galerkin`: the coarse level is a nine-point level for a Galerkin
+    /// operator (`galerkin.rs`; the plan is then only used for its grid).
+    pub fn coarse_structure(&self, galerkin: bool) -> Option<(Self, Coarsening)> {
         // Coarsen only the direction of the smaller cells while they are much
         // smaller than in the other direction: point smoothing fails on
         // anisotropic cells, and semi-coarsening restores the aspect ratio.
@@ -378,10 +415,14 @@ impl Level {
                 return None;
             }
         }
-        let c = Self::empty(
+        let mut c = Self::empty(
             coarse_faces(&self.x_faces, cx),
             coarse_faces(&self.z_faces, cz),
         );
+        if galerkin {
+            c.sw = vec![0.0; c.diag.len()];
+            c.se = vec![0.0; c.diag.len()];
+        }
         let plan = Coarsening {
             cx,
             cz,

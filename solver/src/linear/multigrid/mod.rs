@@ -38,6 +38,7 @@
 
 mod coarsest;
 mod cycle;
+mod galerkin;
 mod hierarchy;
 mod smoother;
 mod transfer;
@@ -89,6 +90,28 @@ pub struct MultigridConfig {
     pub cycle_index: usize,
     /// Relaxation of the cycles.
     pub smoother: Smoother,
+    /// How the coarse operators and the transfers are made.
+    pub coarse_operator: CoarseOperator,
+}
+
+/// Coarse operators and transfers of the hierarchy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CoarseOperator {
+    /// Re-discretisation: series/parallel sums of the fine transmissibilities
+    /// and operator-dependent bilinear interpolation (fastest on smooth
+    /// coefficients: about 0.09 per V(2,2) cycle on Poisson).
+    #[default]
+    Rediscretised,
+    /// Galerkin `A_c = P^T A P` with black-box (Dendy) operator-dependent
+    /// interpolation `P` and `R = P^T` (nine-point coarse stencils,
+    /// four-colour Gauss-Seidel on the coarse levels; see `galerkin.rs`).
+    /// Each coarse-grid correction that comes from an inexact coarse solve
+    /// is scaled by the energy-minimising step
+    /// `alpha = (f_c, u_c) / (u_c, A_c u_c)` (exact in the fine A-norm
+    /// because `A_c` is Galerkin), so no cycle can increase the energy error
+    /// whatever the coefficient contrast. The scaling makes the cycle
+    /// nonlinear: CG then uses the flexible (Polak-Ribiere) update.
+    Galerkin,
 }
 
 /// Relaxation used inside the cycles (the sweep-equivalent unit of the
@@ -106,6 +129,20 @@ pub enum Smoother {
     Lines,
 }
 
+impl MultigridConfig {
+    /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
+    /// cycles: the robust choice for pressure-correction operators
+    /// (coefficient contrasts up to 1e6 and more; the preconditioner of
+    /// [`super::Backend::MultigridCg`]).
+    pub fn galerkin() -> Self {
+        Self {
+            coarse_operator: CoarseOperator::Galerkin,
+            cycle_index: 2,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for MultigridConfig {
     fn default() -> Self {
         Self {
@@ -116,6 +153,7 @@ impl Default for MultigridConfig {
             coarsest_cells: 64,
             cycle_index: 1,
             smoother: Smoother::RedBlack,
+            coarse_operator: CoarseOperator::Rediscretised,
         }
     }
 }
@@ -147,13 +185,15 @@ impl Hierarchy {
             if fine.n_cells() <= config.coarsest_cells.max(1) {
                 break;
             }
-            let Some((mut coarse, mut plan)) = fine.coarse_structure() else {
+            let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
+            let Some((mut coarse, mut plan)) = fine.coarse_structure(galerkin) else {
                 break;
             };
-            if fine.coarsen_into(&mut plan, &mut coarse).is_err() {
+            let mut transfer = Transfer::new(fine, &coarse, &kinds, galerkin);
+            if transfer.coarsen(fine, &mut plan, &mut coarse).is_err() {
                 break;
             }
-            transfers.push(Transfer::new(fine, &coarse, &kinds));
+            transfers.push(transfer);
             coarsenings.push(plan);
             levels.push(coarse);
         }
@@ -200,7 +240,7 @@ impl Hierarchy {
         for l in 0..self.transfers.len() {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
             self.transfers[l].refresh(fine);
-            fine.coarsen_into(&mut self.coarsenings[l], &mut rest[0])?;
+            self.transfers[l].coarsen(fine, &mut self.coarsenings[l], &mut rest[0])?;
         }
         if self.lines {
             self.levels.iter_mut().for_each(Level::factor_lines);
@@ -391,6 +431,7 @@ impl Multigrid {
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
+            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -448,6 +489,13 @@ impl Multigrid {
         self.apply_preconditioner(r, z)
     }
 
+    /// True when a cycle is a nonlinear function of its right-hand side
+    /// (the energy-scaled Galerkin corrections): CG must then use the
+    /// flexible update.
+    pub(crate) fn is_nonlinear(&self) -> bool {
+        self.config.coarse_operator == CoarseOperator::Galerkin
+    }
+
     /// Builds (or keeps) the hierarchy for `op`, for a sequence of
     /// [`Multigrid::apply_preconditioner`] calls with that operator.
     pub(crate) fn prepare_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
@@ -497,6 +545,7 @@ impl Multigrid {
                 symmetric: true,
                 gamma: self.config.cycle_index,
                 lines: self.config.smoother == Smoother::Lines,
+                scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
             },
         );
         if h.singular {
@@ -562,6 +611,7 @@ impl Multigrid {
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
+            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);

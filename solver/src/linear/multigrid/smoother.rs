@@ -196,6 +196,38 @@ pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {
         + so[p + s] * u[p + s]
 }
 
+/// Residual `f - A u` at cell `p` of a nine-point level.
+#[inline(always)]
+pub(crate) fn residual_at9(level: &Level, p: usize) -> f64 {
+    let s = level.stride();
+    let (sw, se, u) = (&level.sw, &level.se, &level.u);
+    residual_at(level, p)
+        + sw[p] * u[p - s - 1]
+        + se[p] * u[p - s + 1]
+        + sw[p + s + 1] * u[p + s + 1]
+        + se[p + s - 1] * u[p + s - 1]
+}
+
+/// One Gauss-Seidel sweep of a nine-point level in four colours (cell
+/// `(i, k)` has colour `(i mod 2) + 2 (k mod 2)`; no two cells of one colour
+/// are neighbours in a nine-point stencil): colours 0 to 3 when `forward`,
+/// 3 to 0 otherwise (the adjoint, for symmetric cycles).
+pub(crate) fn colour_sweep(level: &mut Level, forward: bool) {
+    let order = if forward { [0, 1, 2, 3] } else { [3, 2, 1, 0] };
+    let (nx, nz, s) = (level.nx, level.nz, level.stride());
+    for c in order {
+        let (ci, ck) = (c & 1, c >> 1);
+        for k in (ck..nz).step_by(2) {
+            let row = (k + 1) * s + 1;
+            for i in (ci..nx).step_by(2) {
+                let p = row + i;
+                let r = residual_at9(level, p);
+                level.u[p] += r * level.inv_diag[p];
+            }
+        }
+    }
+}
+
 /// Squared 2-norm of the residual `f - A u` over the level's cells; with
 /// `zero_colour = Some(c)` the cells of colour `c` (0 red, 1 black) are known
 /// to have zero residual (they were relaxed last) and are skipped.

@@ -26,8 +26,10 @@
 //! more than the operator's order two, the condition for a
 //! mesh-independent cell-centred multigrid convergence factor.
 
-use super::hierarchy::{Level, SideKind};
-use super::smoother::residual_at;
+use super::galerkin::BoxWeights;
+use super::hierarchy::{Coarsening, Level, SideKind};
+use super::smoother::{residual_at, residual_at9};
+use crate::error::SolverError;
 
 /// Linear interpolation of one fine index from (up to) two coarse indices.
 #[derive(Debug, Clone, Copy)]
@@ -59,6 +61,9 @@ pub(crate) struct Transfer {
     total_x: Vec<f64>,
     /// Scratch: the z part resistances of the current row.
     part_row: Vec<f64>,
+    /// Black-box interpolation with a Galerkin coarse operator (replaces the
+    /// tensor-product weights above when present).
+    boxw: Option<BoxWeights>,
 }
 
 /// The operator-dependent weights of one fine index (column or row).
@@ -91,6 +96,16 @@ struct WeightPlans {
 }
 
 impl WeightPlans {
+    fn empty() -> Self {
+        Self {
+            rules: Vec::new(),
+            spans: Vec::new(),
+            totals: Vec::new(),
+            single: Vec::new(),
+            general: Vec::new(),
+        }
+    }
+
     /// The plans for one direction: `faces` the fine faces, `fine` / `coarse`
     /// the cell centres, `interp` the geometric interpolation per fine index.
     fn new(faces: &[f64], fine: &[f64], coarse: &[f64], interp: &[Interp]) -> Self {
@@ -185,7 +200,37 @@ impl WeightPlans {
 impl Transfer {
     /// Tables for `fine -> coarse`; `kinds` are the side kinds (west, east,
     /// south, north). The weights are those of `fine`'s current values.
-    pub fn new(fine: &Level, coarse: &Level, kinds: &[SideKind; 4]) -> Self {
+    ///
+    /// With `galerkin`, `P` is the black-box interpolation of `galerkin.rs`
+    /// instead, and [`Transfer::coarsen`] makes the Galerkin coarse operator.
+    pub fn new(fine: &Level, coarse: &Level, kinds: &[SideKind; 4], galerkin: bool) -> Self {
+        if galerkin {
+            let base = |nf: usize, nc: usize| -> Vec<Interp> {
+                (0..nf)
+                    .map(|i| {
+                        let i0 = if nc < nf { i / 2 } else { i };
+                        Interp {
+                            i0,
+                            i1: i0 + 1,
+                            w0: 1.0,
+                            w1: 0.0,
+                        }
+                    })
+                    .collect()
+            };
+            return Self {
+                x: base(fine.nx, coarse.nx),
+                z: base(fine.nz, coarse.nz),
+                wx: Vec::new(),
+                wz: Vec::new(),
+                plan_x: WeightPlans::empty(),
+                plan_z: WeightPlans::empty(),
+                total_row: Vec::new(),
+                total_x: Vec::new(),
+                part_row: Vec::new(),
+                boxw: Some(BoxWeights::new(fine, coarse)),
+            };
+        }
         let x = interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]);
         let z = interp_1d(&fine.z_faces, &coarse.z_faces, kinds[2], kinds[3]);
         let (nx, nz) = (fine.nx, fine.nz);
@@ -220,6 +265,7 @@ impl Transfer {
             plan_z,
             total_row: vec![0.0; nx],
             part_row: vec![0.0; nx],
+            boxw: None,
         };
         t.refresh(fine);
         t
@@ -228,6 +274,10 @@ impl Transfer {
     /// Recomputes the operator-dependent weights from `fine`'s current face
     /// resistances, in place (same grids as at construction).
     pub fn refresh(&mut self, fine: &Level) {
+        if let Some(b) = self.boxw.as_mut() {
+            b.refresh(fine);
+            return;
+        }
         let (nx, nz) = (fine.nx, fine.nz);
         let px = &self.plan_x;
         let tot = &mut self.total_x;
@@ -298,6 +348,26 @@ impl Transfer {
                 }
                 WeightRule::Geometric => {}
             }
+        }
+    }
+}
+
+impl Transfer {
+    /// Fills the coarse level's operator from `fine`'s current values (and,
+    /// for a Galerkin transfer, these weights, so [`Transfer::refresh`] first):
+    /// the Galerkin product, or the series/parallel re-discretisation of `plan`.
+    pub fn coarsen(
+        &mut self,
+        fine: &Level,
+        plan: &mut Coarsening,
+        coarse: &mut Level,
+    ) -> Result<(), SolverError> {
+        match self.boxw.as_mut() {
+            Some(b) => {
+                b.galerkin(fine, coarse);
+                coarse.check_diagonal()
+            }
+            None => fine.coarsen_into(plan, coarse),
         }
     }
 }
@@ -406,6 +476,9 @@ pub(crate) fn restrict_row(
     residual: bool,
     red_only: bool,
 ) {
+    if let Some(bw) = &t.boxw {
+        return restrict_row_box(fine, coarse, t, bw, k, residual, red_only);
+    }
     let cs = coarse.stride();
     let nx = fine.nx;
     let step = if red_only { 2 } else { 1 };
@@ -432,14 +505,25 @@ pub(crate) fn restrict_row(
 }
 
 /// `fine.u += P coarse.u` when `add`, else `fine.u = P coarse.u`.
-pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &Transfer, add: bool) {
+pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &Transfer, add: bool, scale: f64) {
     for k in 0..fine.nz {
-        prolong_row(coarse, fine, t, k, add);
+        prolong_row(coarse, fine, t, k, add, scale);
     }
 }
 
-/// Row `k` of [`prolong`], with the same per-cell weights as the restriction.
-pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &Transfer, k: usize, add: bool) {
+/// Row `k` of [`prolong`], with the same per-cell weights as the restriction;
+/// the interpolated values are multiplied by `scale`.
+pub(crate) fn prolong_row(
+    coarse: &Level,
+    fine: &mut Level,
+    t: &Transfer,
+    k: usize,
+    add: bool,
+    scale: f64,
+) {
+    if let Some(bw) = &t.boxw {
+        return prolong_row_box(coarse, fine, t, bw, k, add, scale);
+    }
     let cs = coarse.stride();
     let nx = fine.nx;
     let uc = &coarse.u;
@@ -451,8 +535,76 @@ pub(crate) fn prolong_row(coarse: &Level, fine: &mut Level, t: &Transfer, k: usi
     for i in 0..nx {
         let x = t.x[i];
         let (x0, x1) = (f64::from(wx[i][0]), f64::from(wx[i][1]));
-        let v = f64::from(wz[i][0]) * (x0 * uc[r0 + x.i0] + x1 * uc[r0 + x.i1])
-            + f64::from(wz[i][1]) * (x0 * uc[r1 + x.i0] + x1 * uc[r1 + x.i1]);
+        let v = scale
+            * (f64::from(wz[i][0]) * (x0 * uc[r0 + x.i0] + x1 * uc[r0 + x.i1])
+                + f64::from(wz[i][1]) * (x0 * uc[r1 + x.i0] + x1 * uc[r1 + x.i1]));
+        if add {
+            u[i] += v;
+        } else {
+            u[i] = v;
+        }
+    }
+}
+
+/// [`restrict_row`] with black-box weights: each fine residual goes to its
+/// (up to) four coarse points.
+fn restrict_row_box(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    bw: &BoxWeights,
+    k: usize,
+    residual: bool,
+    red_only: bool,
+) {
+    let cs = coarse.stride();
+    let nx = fine.nx;
+    let step = if red_only { 2 } else { 1 };
+    let base = fine.at(0, k);
+    let first = if red_only { k & 1 } else { 0 };
+    let row0 = (t.z[k].i0 + 1) * cs + 1;
+    let w = &bw.w[k * nx..(k + 1) * nx];
+    let nine = fine.is_nine_point();
+    let cf = &mut coarse.f;
+    for i in (first..nx).step_by(step) {
+        let r = if !residual {
+            fine.f[base + i]
+        } else if nine {
+            residual_at9(fine, base + i)
+        } else {
+            residual_at(fine, base + i)
+        };
+        let q = row0 + t.x[i].i0;
+        let wi = w[i];
+        cf[q] += wi[0] * r;
+        cf[q + 1] += wi[1] * r;
+        cf[q + cs] += wi[2] * r;
+        cf[q + cs + 1] += wi[3] * r;
+    }
+}
+
+/// [`prolong_row`] with black-box weights.
+fn prolong_row_box(
+    coarse: &Level,
+    fine: &mut Level,
+    t: &Transfer,
+    bw: &BoxWeights,
+    k: usize,
+    add: bool,
+    scale: f64,
+) {
+    let cs = coarse.stride();
+    let nx = fine.nx;
+    let uc = &coarse.u;
+    let row0 = (t.z[k].i0 + 1) * cs + 1;
+    let w = &bw.w[k * nx..(k + 1) * nx];
+    let base = fine.at(0, k);
+    let u = &mut fine.u[base..base + nx];
+    for i in 0..nx {
+        let q = row0 + t.x[i].i0;
+        let wi = w[i];
+        let v = scale
+            * (wi[0] * uc[q] + wi[1] * uc[q + 1] + wi[2] * uc[q + cs] + wi[3] * uc[q + cs + 1]);
         if add {
             u[i] += v;
         } else {
