@@ -48,80 +48,83 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 
 #[test]
 fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
-    // r-z column with the axis, a pressure-outlet-like top.
-    let g = Grid::from_faces(
-        Geometry::Axisymmetric,
-        Grid::stretched_faces(40, 0.05, 1.0).unwrap(),
-        Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
-        Boundaries::axisymmetric_column(),
-    )
-    .unwrap();
-    let bc = ScalarBc {
-        west: SideBc::zero_gradient(),
-        east: SideBc::zero_gradient(),
-        south: SideBc::zero_gradient(),
-        north: SideBc::zero_value(),
-    };
-    let coefficients = |contrast: f64| {
-        let cell = Field::from_fn_cells(&g, |r, z| {
-            if (r - 0.02).powi(2) + (z - 0.15).powi(2) < 0.01f64.powi(2) || z > 0.3 {
-                1.0
-            } else {
-                contrast
-            }
-        });
-        let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
-        (kx.into_vec(), kz.into_vec())
-    };
-    let (kx1, kz1) = coefficients(1e3);
-    // (Standalone V-cycles diverge from contrast 1e5 on; MG-PCG does not.)
-    let (kx2, kz2) = coefficients(1e4);
-    let mut op = DiffusionOperator::assemble(
-        &g,
-        Field::from_vec(&g, solver::Location::FaceX, kx1.clone()).unwrap(),
-        Field::from_vec(&g, solver::Location::FaceZ, kz1.clone()).unwrap(),
-        bc,
-    )
-    .unwrap();
-    let b: Vec<f64> = (0..op.len())
-        .map(|p| ((p * 37) % 11) as f64 - 5.0)
-        .collect();
-    let mut x = vec![0.0; op.len()];
-    let mut mg = Multigrid::new(MultigridConfig::default());
-    let mut pcg = Cg::with_multigrid(MultigridConfig::default());
-    let opts = SolveOptions::default();
-    mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
-    let mut xp = x.clone();
-    pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
+    // The re-discretised hierarchy and the Galerkin one (MultigridCg's).
+    for config in [MultigridConfig::default(), MultigridConfig::galerkin()] {
+        // r-z column with the axis, a pressure-outlet-like top.
+        let g = Grid::from_faces(
+            Geometry::Axisymmetric,
+            Grid::stretched_faces(40, 0.05, 1.0).unwrap(),
+            Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
+            Boundaries::axisymmetric_column(),
+        )
+        .unwrap();
+        let bc = ScalarBc {
+            west: SideBc::zero_gradient(),
+            east: SideBc::zero_gradient(),
+            south: SideBc::zero_gradient(),
+            north: SideBc::zero_value(),
+        };
+        let coefficients = |contrast: f64| {
+            let cell = Field::from_fn_cells(&g, |r, z| {
+                if (r - 0.02).powi(2) + (z - 0.15).powi(2) < 0.01f64.powi(2) || z > 0.3 {
+                    1.0
+                } else {
+                    contrast
+                }
+            });
+            let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
+            (kx.into_vec(), kz.into_vec())
+        };
+        let (kx1, kz1) = coefficients(1e3);
+        // (Standalone V-cycles diverge from contrast 1e5 on; MG-PCG does not.)
+        let (kx2, kz2) = coefficients(1e4);
+        let mut op = DiffusionOperator::assemble(
+            &g,
+            Field::from_vec(&g, solver::Location::FaceX, kx1.clone()).unwrap(),
+            Field::from_vec(&g, solver::Location::FaceZ, kz1.clone()).unwrap(),
+            bc,
+        )
+        .unwrap();
+        let b: Vec<f64> = (0..op.len())
+            .map(|p| ((p * 37) % 11) as f64 - 5.0)
+            .collect();
+        let mut x = vec![0.0; op.len()];
+        let mut mg = Multigrid::new(config.clone());
+        let mut pcg = Cg::with_multigrid(config.clone());
+        let opts = SolveOptions::default();
+        mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
+        let mut xp = x.clone();
+        pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
 
-    // The counter sees this thread's allocations.
-    assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 10]))) >= 1);
-    let n = allocations_in(|| op.set_face_coefficients(&kx2, &kz2).unwrap());
-    assert_eq!(n, 0, "set_face_coefficients allocated {n} times");
-    let n = allocations_in(|| mg.update(&op).unwrap());
-    assert_eq!(n, 0, "hierarchy refresh allocated {n} times");
-    assert_eq!(
-        mg.setup_counts(),
-        SetupCounts {
-            builds: 1,
-            refreshes: 1
-        }
-    );
-    // A warm-started multigrid solve: only the method name of its stats.
-    let n = allocations_in(|| {
-        mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
-    });
-    assert!(n <= 1, "multigrid solve allocated {n} times");
-    // Back and forth, through the solve itself: still refreshes, no builds.
-    op.set_face_coefficients(&kx1, &kz1).unwrap();
-    let n = allocations_in(|| {
-        mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
-    });
-    assert!(n <= 1, "refresh + solve allocated {n} times");
-    assert_eq!(mg.setup_counts().builds, 1);
-    assert_eq!(mg.setup_counts().refreshes, 2);
-    // MG-PCG: the preconditioner's refresh allocates nothing either (CG's own
-    // work vectors are allocated per solve).
-    pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
-    assert_eq!(pcg.multigrid().unwrap().setup_counts().refreshes, 1);
+        // The counter sees this thread's allocations.
+        assert!(allocations_in(|| drop(std::hint::black_box(vec![1u8; 10]))) >= 1);
+        let n = allocations_in(|| op.set_face_coefficients(&kx2, &kz2).unwrap());
+        assert_eq!(n, 0, "set_face_coefficients allocated {n} times");
+        let n = allocations_in(|| mg.update(&op).unwrap());
+        assert_eq!(n, 0, "hierarchy refresh allocated {n} times");
+        assert_eq!(
+            mg.setup_counts(),
+            SetupCounts {
+                builds: 1,
+                refreshes: 1
+            }
+        );
+        // A warm-started multigrid solve: only the method name of its stats.
+        let n = allocations_in(|| {
+            mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
+        });
+        assert!(n <= 1, "multigrid solve allocated {n} times");
+        // Back and forth, through the solve itself: still refreshes, no builds.
+        op.set_face_coefficients(&kx1, &kz1).unwrap();
+        let n = allocations_in(|| {
+            mg.solve_reduction(&op, &b, &mut x, 1e-2, &opts).unwrap();
+        });
+        assert!(n <= 1, "refresh + solve allocated {n} times");
+        assert_eq!(mg.setup_counts().builds, 1);
+        assert_eq!(mg.setup_counts().refreshes, 2);
+        // MG-PCG: the preconditioner's refresh allocates nothing either (CG's own
+        // work vectors are allocated per solve).
+        pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
+        assert_eq!(pcg.multigrid().unwrap().setup_counts().refreshes, 1);
+    }
 }

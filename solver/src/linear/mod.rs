@@ -191,7 +191,9 @@ pub enum Backend {
     /// Geometric multigrid cycles (the default: O(N)).
     #[default]
     Multigrid,
-    /// Conjugate gradients preconditioned by one multigrid V-cycle.
+    /// Conjugate gradients preconditioned by one Galerkin multigrid W(2,2)
+    /// cycle ([`multigrid::MultigridConfig::galerkin`]): robust on
+    /// pressure-correction operators (coefficient contrasts to 1e6).
     MultigridCg,
     /// Unpreconditioned conjugate gradients (for comparison).
     Cg,
@@ -206,9 +208,9 @@ impl Backend {
             Backend::Multigrid => Box::new(multigrid::Multigrid::new(
                 multigrid::MultigridConfig::default(),
             )),
-            Backend::MultigridCg => {
-                Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
-            }
+            Backend::MultigridCg => Box::new(cg::Cg::with_multigrid(
+                multigrid::MultigridConfig::galerkin(),
+            )),
             Backend::Cg => Box::new(cg::Cg::plain()),
             Backend::Direct => Box::new(direct::Direct::new()),
         }

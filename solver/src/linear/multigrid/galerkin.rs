@@ -46,13 +46,15 @@ pub(crate) struct BoxWeights {
     pub cx: bool,
     /// The z direction is coarsened.
     pub cz: bool,
-    /// Per fine point (row-major `nx * nz`): the weights of the coarse points
+    /// Per fine point (padded like the level, zero in the ghosts): the weights of the coarse points
     /// `(I0, K0)`, `(I0 + 1, K0)`, `(I0, K0 + 1)`, `(I0 + 1, K0 + 1)`, with
     /// `I0 = i / 2` (or `i`), `K0 = k / 2` (or `k`).
     pub w: Vec<[f64; 4]>,
     /// Scratch: the coarse stencil while it is summed, per padded coarse
     /// point, offsets `(dx, dz)` at `3 (dz + 1) + dx + 1`.
     stencil: Vec<[f64; 9]>,
+    /// Row stride of the coarse level (`coarse.nx + 2`).
+    coarse_stride: usize,
 }
 
 /// Couplings `t_q >= 0` of padded point `p` to its eight neighbours, in the
@@ -91,15 +93,16 @@ impl BoxWeights {
         let mut b = Self {
             cx: coarse.nx < fine.nx,
             cz: coarse.nz < fine.nz,
-            w: vec![[0.0; 4]; fine.nx * fine.nz],
+            w: vec![[0.0; 4]; fine.diag.len()],
             stencil: vec![[0.0; 9]; coarse.diag.len()],
+            coarse_stride: coarse.stride(),
         };
         b.refresh(fine);
         b
     }
 
     /// Coarse base indices `(I0, K0)` of fine point `(i, k)`.
-    #[inline(always)]
+    #[cfg(test)]
     pub fn base(&self, i: usize, k: usize) -> (usize, usize) {
         (
             if self.cx { i / 2 } else { i },
@@ -124,7 +127,7 @@ impl BoxWeights {
             for i in 0..nx {
                 let ei = cx && i % 2 == 1;
                 let t = stencil_at(fine, fine.at(i, k));
-                self.w[k * nx + i] = match (ei, ek) {
+                self.w[fine.at(i, k)] = match (ei, ek) {
                     (false, false) => [1.0, 0.0, 0.0, 0.0],
                     (true, false) => {
                         let c = t[4] - t[1] - t[7];
@@ -159,15 +162,11 @@ impl BoxWeights {
                 if d <= 0.0 {
                     continue;
                 }
-                let edge = |ii: usize, kk: usize| {
-                    if ii < nx && kk < nz {
-                        self.w[kk * nx + ii]
-                    } else {
-                        [0.0; 4]
-                    }
-                };
-                let (ww, we) = (edge(i - 1, k), edge(i + 1, k));
-                let (ws, wn) = (edge(i, k - 1), edge(i, k + 1));
+                // Neighbours beyond the grid are ghosts with zero weights.
+                let p = fine.at(i, k);
+                let s = fine.stride();
+                let (ww, we) = (self.w[p - 1], self.w[p + 1]);
+                let (ws, wn) = (self.w[p - s], self.w[p + s]);
                 // W (i-1, k) interpolates from (I0, K0) [0] and (I0, K0+1) [2];
                 // E (i+1, k) from (I0+1, K0) [0] and (I0+1, K0+1) [2];
                 // S (i, k-1) from (I0, K0) [0] and (I0+1, K0) [1];
@@ -176,7 +175,7 @@ impl BoxWeights {
                 let w10 = t[5] * we[0] + t[1] * ws[1] + t[2];
                 let w01 = t[3] * ww[2] + t[7] * wn[0] + t[6];
                 let w11 = t[5] * we[2] + t[7] * wn[1] + t[8];
-                self.w[k * nx + i] = [ratio(w00, d), ratio(w10, d), ratio(w01, d), ratio(w11, d)];
+                self.w[p] = [ratio(w00, d), ratio(w10, d), ratio(w01, d), ratio(w11, d)];
             }
         }
     }
@@ -184,69 +183,47 @@ impl BoxWeights {
     /// The Galerkin operator `coarse = P^T A P` of the fine level's operator
     /// and these weights, in place: stencil (`west`, `south`, `sw`, `se`),
     /// diagonal; then `1 / A_PP`.
+    ///
+    /// Fine point by fine point: the row `(A P)(p, .)` is gathered into a
+    /// 4 x 4 block of coarse points around `p`'s base point (the neighbours'
+    /// weights, with fixed offsets), then `P(p, I) (A P)(p, J)` is added to
+    /// the coarse stencil of each parent `I` of `p`, over the 3 x 3 `J`
+    /// around `I` (a product with `|J - I| > 1` vanishes: `P(p, I) != 0`
+    /// puts `p` within one fine point of `I`, `(A P)(p, J) != 0` within two
+    /// of `J`).
     pub fn galerkin(&mut self, fine: &Level, coarse: &mut Level) {
-        let (nx, nz) = (fine.nx, fine.nz);
-        let cs = coarse.stride();
         self.stencil.iter_mut().for_each(|v| *v = [0.0; 9]);
-        let fs = fine.stride();
-        let nine = !fine.sw.is_empty();
-        // Offsets of the fine neighbours, in stencil order.
-        let offsets: [(isize, isize); 9] = [
-            (-1, -1),
-            (0, -1),
-            (1, -1),
-            (-1, 0),
-            (0, 0),
-            (1, 0),
-            (-1, 1),
-            (0, 1),
-            (1, 1),
-        ];
-        for k in 0..nz {
-            for i in 0..nx {
-                let p = fine.at(i, k);
-                let t = stencil_at(fine, p);
-                let wp = self.w[k * nx + i];
-                let (i0, k0) = self.base(i, k);
-                for (n, &(dx, dz)) in offsets.iter().enumerate() {
-                    let a = if n == 4 { t[4] } else { -t[n] };
-                    if a == 0.0 || (!nine && dx != 0 && dz != 0) {
-                        continue;
-                    }
-                    let (qi, qk) = (i as isize + dx, k as isize + dz);
-                    if qi < 0 || qk < 0 || qi as usize >= nx || qk as usize >= nz {
-                        continue;
-                    }
-                    let (qi, qk) = (qi as usize, qk as usize);
-                    let _ = fs;
-                    let wq = self.w[qk * nx + qi];
-                    let (j0, l0) = self.base(qi, qk);
-                    for (m, &wpm) in wp.iter().enumerate() {
-                        if wpm == 0.0 {
-                            continue;
+        // The parity of a point along each direction fixes where its
+        // neighbours' coarse points lie: one instance per combination.
+        let nine = fine.is_nine_point();
+        let modes = |coarsened: bool| if coarsened { [EVEN, ODD] } else { [KEEP, KEEP] };
+        let (mx, mz) = (modes(self.cx), modes(self.cz));
+        for k in 0..fine.nz {
+            let mzk = mz[k % 2];
+            let mut i = 0;
+            while i < fine.nx {
+                let mxi = mx[i % 2];
+                macro_rules! call {
+                    ($($x:literal, $z:literal);*) => {
+                        match (mxi, mzk, nine) {
+                            $(
+                                ($x, $z, false) => galerkin_point::<$x, $z, false>(self, fine, i, k),
+                                ($x, $z, true) => galerkin_point::<$x, $z, true>(self, fine, i, k),
+                            )*
+                            _ => unreachable!(),
                         }
-                        let (ci, ck) = (i0 + (m & 1), k0 + (m >> 1));
-                        let row = &mut self.stencil[(ck + 1) * cs + ci + 1];
-                        let f = wpm * a;
-                        for (m2, &wqm) in wq.iter().enumerate() {
-                            if wqm == 0.0 {
-                                continue;
-                            }
-                            let (cj, cl) = (j0 + (m2 & 1), l0 + (m2 >> 1));
-                            let ox = cj as isize - ci as isize;
-                            let oz = cl as isize - ck as isize;
-                            debug_assert!(ox.abs() <= 1 && oz.abs() <= 1);
-                            row[(3 * (oz + 1) + ox + 1) as usize] += f * wqm;
-                        }
-                    }
+                    };
                 }
+                call!(0, 0; 0, 1; 0, 2; 1, 0; 1, 1; 1, 2; 2, 0; 2, 1; 2, 2);
+                i += 1;
             }
         }
+        let stencil = &self.stencil;
         let (cnx, cnz) = (coarse.nx, coarse.nz);
         for kc in 0..cnz {
             for ic in 0..cnx {
                 let q = coarse.at(ic, kc);
-                let st = &self.stencil[q];
+                let st = &stencil[q];
                 coarse.diag[q] = st[4];
                 coarse.inv_diag[q] = 1.0 / st[4];
                 coarse.west[q] = if ic > 0 { -st[3] } else { 0.0 };
@@ -256,6 +233,98 @@ impl BoxWeights {
             }
         }
     }
+}
+
+/// A direction that is not coarsened: every point is a coarse point.
+const KEEP: u8 = 0;
+/// A coarsened direction, even index: a coarse point (`I = i / 2`).
+const EVEN: u8 = 1;
+/// A coarsened direction, odd index: between coarse points `i / 2` and `i / 2 + 1`.
+const ODD: u8 = 2;
+
+/// Position of the base coarse point of the neighbour at `d` (-1, 0, 1)
+/// relative to this point's base coarse point, plus one, for the mode of
+/// this point along one direction.
+#[inline(always)]
+const fn neighbour_base(mode: u8, d: isize) -> usize {
+    match mode {
+        KEEP => (d + 1) as usize,
+        EVEN => {
+            if d < 0 {
+                0
+            } else {
+                1
+            }
+        }
+        _ => {
+            if d > 0 {
+                2
+            } else {
+                1
+            }
+        }
+    }
+}
+
+/// Adds the Galerkin contributions `P(p, I) A(p, q) P(q, J)` of fine point
+/// `p = (i, k)` (modes `MX`, `MZ`; nine-point fine stencil if `NINE`) to the
+/// coarse stencil scratch (see [`BoxWeights::galerkin`]).
+#[inline(always)]
+fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
+    b: &mut BoxWeights,
+    fine: &Level,
+    i: usize,
+    k: usize,
+) {
+    let fs = fine.stride();
+    let p = fine.at(i, k);
+    let t = stencil_at(fine, p);
+    let w = &b.w;
+    // (A P)(p, J) at local[J_z - K0 + 1][J_x - I0 + 1].
+    let mut local = [[0.0f64; 4]; 4];
+    let mut add = |dx: isize, dz: isize, a: f64| {
+        let q = (p as isize + dz * fs as isize + dx) as usize;
+        let (bx, bz) = (neighbour_base(MX, dx), neighbour_base(MZ, dz));
+        let wq = w[q];
+        local[bz][bx] += a * wq[0];
+        local[bz][bx + 1] += a * wq[1];
+        local[bz + 1][bx] += a * wq[2];
+        local[bz + 1][bx + 1] += a * wq[3];
+    };
+    add(0, 0, t[4]);
+    add(-1, 0, -t[3]);
+    add(1, 0, -t[5]);
+    add(0, -1, -t[1]);
+    add(0, 1, -t[7]);
+    if NINE {
+        add(-1, -1, -t[0]);
+        add(1, -1, -t[2]);
+        add(-1, 1, -t[6]);
+        add(1, 1, -t[8]);
+    }
+    let wp = w[p];
+    let i0 = if MX == KEEP { i } else { i / 2 };
+    let k0 = if MZ == KEEP { k } else { k / 2 };
+    let cs = fine_to_coarse_stride(b);
+    let na = if MX == ODD { 2 } else { 1 };
+    let nb = if MZ == ODD { 2 } else { 1 };
+    for bb in 0..nb {
+        for a in 0..na {
+            let wm = wp[a + 2 * bb];
+            let dest = &mut b.stencil[(k0 + bb + 1) * cs + i0 + a + 1];
+            for oz in 0..3 {
+                for ox in 0..3 {
+                    dest[3 * oz + ox] += wm * local[bb + oz][a + ox];
+                }
+            }
+        }
+    }
+}
+
+/// Row stride of the coarse level the scratch stencil is laid out for.
+#[inline(always)]
+fn fine_to_coarse_stride(b: &BoxWeights) -> usize {
+    b.coarse_stride
 }
 
 #[cfg(test)]
@@ -322,7 +391,7 @@ mod tests {
         for k in 0..nz {
             for i in 0..nx {
                 let (i0, k0) = b.base(i, k);
-                for (m, w) in b.w[k * nx + i].iter().enumerate() {
+                for (m, w) in b.w[fine.at(i, k)].iter().enumerate() {
                     let (ci, ck) = (i0 + (m & 1), k0 + (m >> 1));
                     if ci >= coarse.nx || ck >= coarse.nz {
                         assert_eq!(*w, 0.0, "weight to a missing coarse point");
@@ -390,6 +459,9 @@ mod tests {
         let (_, b2) = coarsen(&c);
         for w in b.w.iter().chain(&b2.w) {
             let s: f64 = w.iter().sum();
+            if s == 0.0 {
+                continue; // ghost
+            }
             assert!((s - 1.0).abs() < 1e-12, "weights {w:?}");
         }
         // 1-D (one row) with jumps: a fine point between two coarse points
@@ -406,7 +478,7 @@ mod tests {
         for i in (1..9).step_by(2) {
             let p = fine.at(i, 0);
             let (tw, te) = (fine.west[p], fine.west[p + 1]);
-            let w = b.w[i];
+            let w = b.w[fine.at(i, 0)];
             assert!((w[0] - tw / (tw + te)).abs() < 1e-14 && (w[1] - te / (tw + te)).abs() < 1e-14);
             assert_eq!((w[2], w[3]), (0.0, 0.0));
         }

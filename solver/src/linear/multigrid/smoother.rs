@@ -215,14 +215,52 @@ pub(crate) fn residual_at9(level: &Level, p: usize) -> f64 {
 pub(crate) fn colour_sweep(level: &mut Level, forward: bool) {
     let order = if forward { [0, 1, 2, 3] } else { [3, 2, 1, 0] };
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
+    let Level {
+        west,
+        south,
+        sw,
+        se,
+        inv_diag,
+        f,
+        u,
+        ..
+    } = level;
+    let len = u.len();
+    assert!(
+        [
+            west.len(),
+            south.len(),
+            sw.len(),
+            se.len(),
+            inv_diag.len(),
+            f.len()
+        ]
+        .iter()
+        .all(|l| *l == len)
+            && len == s * (nz + 2),
+        "level arrays must share the padded layout"
+    );
     for c in order {
         let (ci, ck) = (c & 1, c >> 1);
         for k in (ck..nz).step_by(2) {
             let row = (k + 1) * s + 1;
-            for i in (ci..nx).step_by(2) {
-                let p = row + i;
-                let r = residual_at9(level, p);
-                level.u[p] += r * level.inv_diag[p];
+            for p in (row + ci..row + nx).step_by(2) {
+                // SAFETY: p is an interior cell of the padded layout
+                // (row >= s + 1, p < row + nx <= (nz + 1) s - 1), so
+                // p - s - 1 >= 0 and p + s + 1 < (nz + 2) s = len.
+                unsafe {
+                    let g = |v: &Vec<f64>, q: usize| *v.get_unchecked(q);
+                    let x = g(f, p)
+                        + g(west, p) * g(u, p - 1)
+                        + g(west, p + 1) * g(u, p + 1)
+                        + g(south, p) * g(u, p - s)
+                        + g(south, p + s) * g(u, p + s)
+                        + g(sw, p) * g(u, p - s - 1)
+                        + g(se, p) * g(u, p - s + 1)
+                        + g(sw, p + s + 1) * g(u, p + s + 1)
+                        + g(se, p + s - 1) * g(u, p + s - 1);
+                    *u.get_unchecked_mut(p) = x * g(inv_diag, p);
+                }
             }
         }
     }

@@ -563,7 +563,7 @@ fn restrict_row_box(
     let base = fine.at(0, k);
     let first = if red_only { k & 1 } else { 0 };
     let row0 = (t.z[k].i0 + 1) * cs + 1;
-    let w = &bw.w[k * nx..(k + 1) * nx];
+    let w = &bw.w[base..base + nx];
     let nine = fine.is_nine_point();
     let cf = &mut coarse.f;
     for i in (first..nx).step_by(step) {
@@ -596,9 +596,9 @@ fn prolong_row_box(
     let cs = coarse.stride();
     let nx = fine.nx;
     let uc = &coarse.u;
-    let row0 = (t.z[k].i0 + 1) * cs + 1;
-    let w = &bw.w[k * nx..(k + 1) * nx];
     let base = fine.at(0, k);
+    let row0 = (t.z[k].i0 + 1) * cs + 1;
+    let w = &bw.w[base..base + nx];
     let u = &mut fine.u[base..base + nx];
     for i in 0..nx {
         let q = row0 + t.x[i].i0;
