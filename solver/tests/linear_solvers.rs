@@ -345,7 +345,11 @@ fn full_multigrid_reaches_discretisation_accuracy() {
 fn not_converged_is_reported() {
     let g = Grid::uniform(Geometry::Planar, 64, 64, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let op = operator(&g, |_, _| 1.0, walls_zero());
-    let b = op.rhs(&source(&g)).unwrap();
+    // A rough right-hand side: a smooth one (close to an eigenvector) lets
+    // Galerkin MG-PCG reach rounding in two iterations.
+    let b: Vec<f64> = (0..op.len())
+        .map(|p| ((p * 37) % 11) as f64 - 5.0)
+        .collect();
     let opts = SolveOptions {
         rel_tol: 1e-14,
         abs_tol: 0.0,

@@ -7,11 +7,16 @@
 //! the faer reference itself go), agrees with faer's solution to 1e-9, or to
 //! 100 times faer's own forward error where the conditioning (about
 //! contrast x n^2) makes 1e-9 unreachable in double precision. The
-//! convergence factors are recorded with margin; they are far from the
-//! issue's 0.2 (see the asserts' comments): standalone V-cycles diverge on
-//! these operators and MG-PCG needs tens of iterations (hundreds on the
-//! stretched grid); line relaxation ([`Smoother::Lines`]) roughly halves the
-//! MG-PCG factor (0.15-0.42 measured).
+//! convergence factors are recorded with margin (see the asserts' comments).
+//! The re-discretised hierarchy is far from the 0.2: its standalone
+//! V-cycles diverge on these operators and its MG-PCG needs tens of
+//! iterations (hundreds on the stretched grid); line relaxation
+//! ([`Smoother::Lines`]) roughly halves its MG-PCG factor (0.15-0.42
+//! measured). The Galerkin hierarchy ([`MultigridConfig::galerkin`], the
+//! `MultigridCg` backend) meets it on the uniform grids, planar and r-z, at
+//! both contrasts (0.03-0.07 per PCG iteration), and its standalone W-cycles
+//! converge (0.05-0.11); on the stretched grid it does not (no line
+//! relaxation on its nine-point levels).
 
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;

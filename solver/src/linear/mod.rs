@@ -16,24 +16,24 @@
 //!   (dense bed, bubbles, freeboard) for tests and benchmarks.
 //!
 //! For the pressure correction of a two-fluid solver (coefficients that change
-//! every outer iteration, contrasts of 1e3 to 1e6) use MG-PCG with line
-//! relaxation, `Cg::with_multigrid(MultigridConfig { smoother: Smoother::Lines,
-//! ..Default::default() })` ([`cg::Cg`], [`multigrid::Smoother`]), or
-//! [`Backend::Direct`]: update the operator with
-//! [`DiffusionOperator::set_face_coefficients`] (the multigrid hierarchy then
-//! refreshes in place on the next solve; faer refactorises numerically, keeping
-//! its symbolic analysis) and solve with [`LinearSolver::solve_reduction`].
-//! Measured (tests/multigrid_bubbling_bed.rs, `cargo xtask bench pressure`):
-//! MG-PCG with lines converges at 0.15-0.2 per iteration at contrast 1e4 and
-//! 0.3-0.63 at 1e6, with red-black points at 0.3-0.5 and 0.7-0.9.
-//! Standalone multigrid cycles ([`Backend::Multigrid`]) diverge on bubbling-bed
-//! operators with many bubbles from a contrast of about 1e2 on: the
-//! re-discretised coarse operators are softer than the Galerkin ones that the
-//! (tensor-product, operator-dependent) interpolation implies, so exact coarse
-//! corrections overshoot (W-cycles are worse, not better; deflating the
-//! bubbles' indicator vectors and a geometric mean of the series/parallel
-//! bounds did not help either). On the CFD's 40 x 167 and 80 x 334 grids a
-//! faer refactorisation costs about as much as a warm 1e-2 MG-PCG solve.
+//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::MultigridCg`]:
+//! CG preconditioned by one W(2,2) cycle of the Galerkin hierarchy
+//! ([`multigrid::MultigridConfig::galerkin`], [`multigrid::CoarseOperator::Galerkin`]:
+//! black-box operator-dependent interpolation, `A_c = P^T A P`). Update the
+//! operator with [`DiffusionOperator::set_face_coefficients`] (the hierarchy
+//! then refreshes in place, without allocating, on the next solve; faer
+//! refactorises numerically, keeping its symbolic analysis).
+//! Measured (tests/multigrid_bubbling_bed.rs, `cargo xtask bench pressure`,
+//! docs/multigrid.md): Galerkin MG-PCG converges at 0.03-0.07 per iteration
+//! on the planar bubbling beds at contrasts 1e4 and 1e6 (0.16 on the r-z
+//! 80 x 334 column), against 0.3-0.9 for the re-discretised hierarchy with
+//! red-black points and 0.15-0.65 with lines. The re-discretised coarse
+//! operators (series/parallel sums) are softer than the interpolation implies
+//! and their standalone cycles diverge on bubbling beds from a contrast of
+//! about 1e2; the Galerkin coarse-grid correction is an energy projection and
+//! cannot. Cells stretched to aspect ratio 10 still need line relaxation
+//! (`Smoother::Lines` with the re-discretised hierarchy): the Galerkin
+//! hierarchy relaxes its nine-point coarse levels by points.
 
 //! Every backend rejects a right-hand side or initial guess of the wrong length
 //! or with NaN/infinity, and reports [`SolverError::NotConverged`] instead of

@@ -282,14 +282,34 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
     let w = &b.w;
     // (A P)(p, J) at local[J_z - K0 + 1][J_x - I0 + 1].
     let mut local = [[0.0f64; 4]; 4];
+    // Mode of the neighbour at offset d along a direction of mode `m`: its
+    // parity flips with an odd offset. Its weights beyond [0] are nonzero
+    // only along directions where it lies between two coarse points (known
+    // here at compile time, so the zero products are not formed).
+    const fn flip(m: u8, d: isize) -> u8 {
+        if d == 0 || m == KEEP {
+            m
+        } else if m == EVEN {
+            ODD
+        } else {
+            EVEN
+        }
+    }
     let mut add = |dx: isize, dz: isize, a: f64| {
         let q = (p as isize + dz * fs as isize + dx) as usize;
         let (bx, bz) = (neighbour_base(MX, dx), neighbour_base(MZ, dz));
+        let (ox, oz) = (flip(MX, dx) == ODD, flip(MZ, dz) == ODD);
         let wq = w[q];
         local[bz][bx] += a * wq[0];
-        local[bz][bx + 1] += a * wq[1];
-        local[bz + 1][bx] += a * wq[2];
-        local[bz + 1][bx + 1] += a * wq[3];
+        if ox {
+            local[bz][bx + 1] += a * wq[1];
+        }
+        if oz {
+            local[bz + 1][bx] += a * wq[2];
+        }
+        if ox && oz {
+            local[bz + 1][bx + 1] += a * wq[3];
+        }
     };
     add(0, 0, t[4]);
     add(-1, 0, -t[3]);

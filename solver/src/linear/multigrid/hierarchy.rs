@@ -96,6 +96,14 @@ pub(crate) struct Level {
 }
 
 impl Level {
+    /// Frees the face resistances, which only the re-discretised coarsening
+    /// and its interpolation read: a Galerkin hierarchy's finest level then
+    /// skips their divisions on every refresh.
+    pub fn drop_resistances(&mut self) {
+        self.rx = Vec::new();
+        self.rz = Vec::new();
+    }
+
     /// True on a nine-point (Galerkin coarse) level.
     #[inline]
     pub fn is_nine_point(&self) -> bool {
@@ -344,17 +352,23 @@ impl Level {
 
     /// Checks the diagonal, fills `inv_diag` and the face resistances
     /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
-    /// Row-slice loops without branches, so the divisions vectorise.
+    /// Row-slice loops without branches, so the divisions vectorise. A level
+    /// without resistance arrays (the finest level of a Galerkin hierarchy,
+    /// see [`Level::drop_resistances`]) skips them.
     fn finish(&mut self) -> Result<(), SolverError> {
         let (nx, nz) = (self.nx, self.nz);
         let inv = |t: f64| if t > 0.0 { 1.0 / t } else { f64::INFINITY };
         let mut bad = false;
+        let resistances = !self.rx.is_empty();
         for k in 0..nz {
             let q = self.at(0, k);
             let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
             for (id, d) in id.iter_mut().zip(d) {
                 bad |= !(d.is_finite() && *d > 0.0);
                 *id = 1.0 / d;
+            }
+            if !resistances {
+                continue;
             }
             let rx = &mut self.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
             for (r, t) in rx[1..nx].iter_mut().zip(&self.west[q + 1..q + nx]) {
@@ -369,9 +383,11 @@ impl Level {
                 }
             }
         }
-        for i in 0..nx {
-            self.rz[i] = inv(self.boundary_t[2][i]);
-            self.rz[nz * nx + i] = inv(self.boundary_t[3][i]);
+        if resistances {
+            for i in 0..nx {
+                self.rz[i] = inv(self.boundary_t[2][i]);
+                self.rz[nz * nx + i] = inv(self.boundary_t[3][i]);
+            }
         }
         if bad {
             for k in 0..nz {

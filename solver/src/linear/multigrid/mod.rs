@@ -9,6 +9,11 @@
 //! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory.
 //! - `transfer`: bilinear prolongation and its transpose as restriction.
 //! - `cycle`: the V-cycle and full multigrid (FMG).
+//! - `galerkin`: the alternative Galerkin hierarchy
+//!   ([`CoarseOperator::Galerkin`]): black-box (Dendy) operator-dependent
+//!   interpolation from the stencil, `A_c = P^T A P` (nine-point coarse
+//!   stencils, relaxed by four-colour Gauss-Seidel), energy-scaled coarse
+//!   corrections; robust on high-contrast pressure-correction operators.
 //! - `coarsest`: dense Cholesky on the coarsest level (at most
 //!   [`MultigridConfig::coarsest_cells`] cells).
 //!
@@ -177,7 +182,11 @@ struct Hierarchy {
 impl Hierarchy {
     fn build(op: &DiffusionOperator, config: &MultigridConfig) -> Result<Self, SolverError> {
         let kinds = side_kinds(op);
+        let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
         let mut levels = vec![Level::finest(op)?];
+        if galerkin {
+            levels[0].drop_resistances();
+        }
         let mut transfers = Vec::new();
         let mut coarsenings = Vec::new();
         loop {
@@ -185,7 +194,6 @@ impl Hierarchy {
             if fine.n_cells() <= config.coarsest_cells.max(1) {
                 break;
             }
-            let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
             let Some((mut coarse, mut plan)) = fine.coarse_structure(galerkin) else {
                 break;
             };
