@@ -110,14 +110,6 @@ impl Cg {
                     }
                 }
             };
-        // A nonlinear preconditioner (energy-scaled Galerkin cycles) needs the
-        // flexible (Polak-Ribiere) beta = (z_new, r_new - r_old) / (z_old, r_old);
-        // for a fixed linear one it equals the usual (z_new, r_new) / (z_old, r_old).
-        let flexible = self
-            .preconditioner
-            .as_ref()
-            .is_some_and(Multigrid::is_nonlinear);
-        let mut r_old = if flexible { r.clone() } else { Vec::new() };
         precondition(&mut self.preconditioner, &r, &mut z)?;
         let mut p = z.clone();
         let mut ap = vec![0.0; n];
@@ -143,13 +135,7 @@ impl Cg {
             }
             precondition(&mut self.preconditioner, &r, &mut z)?;
             let rz_new = dot(&r, &z);
-            let beta = if flexible {
-                let beta = (rz_new - dot(&r_old, &z)) / rz;
-                r_old.copy_from_slice(&r);
-                beta
-            } else {
-                rz_new / rz
-            };
+            let beta = rz_new / rz;
             rz = rz_new;
             for j in 0..n {
                 p[j] = z[j] + beta * p[j];

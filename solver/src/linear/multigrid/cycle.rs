@@ -24,6 +24,8 @@ pub(crate) struct Smoothing {
     /// Scale every coarse-grid correction that comes from an inexact coarse
     /// solve by the energy-minimising step (Galerkin hierarchies only).
     pub scaled: bool,
+    /// The hierarchy is a Galerkin one (see [`visits`]).
+    pub galerkin: bool,
 }
 
 impl Smoothing {
@@ -124,7 +126,7 @@ pub(crate) fn v_cycle(
 /// 0.16 per PCG iteration instead of 0.07, at 32 instead of 87 sweq).
 fn visits(fine: &Level, rest: &[Level], smoothing: Smoothing) -> usize {
     let semi = 3 * rest[0].n_cells() > fine.n_cells();
-    if rest.len() == 1 || (smoothing.scaled && semi) {
+    if rest.len() == 1 || (smoothing.galerkin && semi) {
         1
     } else {
         smoothing.gamma.max(1)

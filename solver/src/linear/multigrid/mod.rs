@@ -110,12 +110,15 @@ pub enum CoarseOperator {
     /// Galerkin `A_c = P^T A P` with black-box (Dendy) operator-dependent
     /// interpolation `P` and `R = P^T` (nine-point coarse stencils,
     /// four-colour Gauss-Seidel on the coarse levels; see `galerkin.rs`).
-    /// Each coarse-grid correction that comes from an inexact coarse solve
-    /// is scaled by the energy-minimising step
+    /// In standalone solves each coarse-grid correction that comes from an
+    /// inexact coarse solve is scaled by the energy-minimising step
     /// `alpha = (f_c, u_c) / (u_c, A_c u_c)` (exact in the fine A-norm
     /// because `A_c` is Galerkin), so no cycle can increase the energy error
-    /// whatever the coefficient contrast. The scaling makes the cycle
-    /// nonlinear: CG then uses the flexible (Polak-Ribiere) update.
+    /// whatever the coefficient contrast (W(2,2) on the 40 x 167 bubbling
+    /// beds: 0.07-0.11 per cycle instead of 0.12-0.22). The CG
+    /// preconditioner does not scale (it must stay a fixed linear operator;
+    /// flexible CG with the scaled cycle measured 0.34 per iteration at
+    /// 1024^2 and contrast 1e6 against 0.15 for plain PCG).
     Galerkin,
 }
 
@@ -440,6 +443,7 @@ impl Multigrid {
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
             scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
+            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -497,13 +501,6 @@ impl Multigrid {
         self.apply_preconditioner(r, z)
     }
 
-    /// True when a cycle is a nonlinear function of its right-hand side
-    /// (the energy-scaled Galerkin corrections): CG must then use the
-    /// flexible update.
-    pub(crate) fn is_nonlinear(&self) -> bool {
-        self.config.coarse_operator == CoarseOperator::Galerkin
-    }
-
     /// Builds (or keeps) the hierarchy for `op`, for a sequence of
     /// [`Multigrid::apply_preconditioner`] calls with that operator.
     pub(crate) fn prepare_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
@@ -553,7 +550,10 @@ impl Multigrid {
                 symmetric: true,
                 gamma: self.config.cycle_index,
                 lines: self.config.smoother == Smoother::Lines,
-                scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
+                // A fixed linear (and symmetric) preconditioner for CG: no
+                // energy scaling, which is a nonlinear function of `r`.
+                scaled: false,
+                galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
             },
         );
         if h.singular {
@@ -620,6 +620,7 @@ impl Multigrid {
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
             scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
+            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
