@@ -19,12 +19,15 @@
 //!
 //! Columns: V(2,2) cycles from zero to 1e-8 (mean and last factor, or "div"
 //! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
-//! with red-black point and with alternating line relaxation (`PCG lines`);
-//! hierarchy build and in-place refresh; warm 1e-2: the bubbles rise 2 mm
+//! with red-black point and with alternating line relaxation (`PCG lines`),
+//! and with one W(2,2) cycle of the Galerkin hierarchy (`PCG Galerkin W`,
+//! [`MultigridConfig::galerkin`], the `MultigridCg` backend); hierarchy
+//! build and in-place refresh (re-discretised, then Galerkin: `G bld`,
+//! `G refr`); warm 1e-2: the bubbles rise 2 mm
 //! (the next outer iteration), the operator is updated with
 //! `set_face_coefficients`, and the solve starts from the previous solution
-//! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG and
-//! V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
+//! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG
+//! (points, lines, Galerkin) and V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
 //! the new coefficients (symbolic analysis kept) and solved, single-threaded.
 
 mod common;
@@ -33,7 +36,7 @@ use common::{best_time, thread_seconds};
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
-use solver::linear::multigrid::{CoarseOperator, Multigrid, MultigridConfig, Smoother};
+use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
 use solver::linear::{LinearSolver, SolveOptions};
 use solver::operators::DiffusionOperator;
 use solver::{Boundaries, Geometry, Grid};
@@ -93,23 +96,6 @@ fn cases(sizes: &[usize]) -> Vec<Case> {
         bed_height: 0.3,
     });
     out
-}
-
-/// The Galerkin (black-box interpolation) hierarchy with W-cycles, the
-/// configuration of [`solver::linear::Backend::MultigridCg`].
-fn galerkin_config() -> MultigridConfig {
-    MultigridConfig {
-        coarse_operator: CoarseOperator::Galerkin,
-        cycle_index: std::env::var("GAL_GAMMA")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(2),
-        pre_sweeps: std::env::var("GAL_NU")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(2),
-        ..Default::default()
-    }
 }
 
 /// Mean and last-cycle factor of the last multigrid solve; None if it diverged.
@@ -222,7 +208,7 @@ fn main() {
                 f64::NAN
             };
             // MG-PCG with the Galerkin hierarchy (the MultigridCg backend).
-            let mut pcg_g = Cg::with_multigrid(galerkin_config());
+            let mut pcg_g = Cg::with_multigrid(MultigridConfig::galerkin());
             let mut xg = vec![0.0; cells];
             let sg = pcg_g.solve(&op, &b, &mut xg, &opts(200));
             let t_pcg_g = if sg.is_ok() {
@@ -242,7 +228,7 @@ fn main() {
                 ),
                 Err(_) => format!("{:>17}", "fail"),
             };
-            let mut mg_g = Multigrid::new(galerkin_config());
+            let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
             let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
             let mut op_b = op.clone();
             op_b.mark_modified();
