@@ -21,7 +21,7 @@
 //! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
 //! with red-black point and with alternating line relaxation (`PCG lines`),
 //! and with one W(2,2) cycle of the Galerkin hierarchy (`PCG Galerkin W`,
-//! [`MultigridConfig::galerkin`], the `MultigridCg` backend); hierarchy
+//! [`MultigridConfig::galerkin`], the `GalerkinCg` backend); hierarchy
 //! build and in-place refresh (re-discretised, then Galerkin: `G bld`,
 //! `G refr`); warm 1e-2: the bubbles rise 2 mm
 //! (the next outer iteration), the operator is updated with
@@ -207,7 +207,7 @@ fn main() {
             } else {
                 f64::NAN
             };
-            // MG-PCG with the Galerkin hierarchy (the MultigridCg backend).
+            // MG-PCG with the Galerkin hierarchy (the GalerkinCg backend).
             let mut pcg_g = Cg::with_multigrid(MultigridConfig::galerkin());
             let mut xg = vec![0.0; cells];
             let sg = pcg_g.solve(&op, &b, &mut xg, &opts(200));

@@ -355,7 +355,12 @@ fn not_converged_is_reported() {
         abs_tol: 0.0,
         max_iterations: 2,
     };
-    for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg] {
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::GalerkinCg,
+        Backend::Cg,
+    ] {
         let mut x = vec![0.0; op.len()];
         match backend.build().solve(&op, &b, &mut x, &opts) {
             Err(SolverError::NotConverged {
@@ -379,6 +384,7 @@ fn bad_inputs_are_errors() {
     for backend in [
         Backend::Multigrid,
         Backend::MultigridCg,
+        Backend::GalerkinCg,
         Backend::Cg,
         Backend::Direct,
     ] {
@@ -505,6 +511,7 @@ fn warm_started_reduction_solve_reduces_the_initial_residual() {
     for backend in [
         Backend::Multigrid,
         Backend::MultigridCg,
+        Backend::GalerkinCg,
         Backend::Cg,
         Backend::Direct,
     ] {

@@ -48,7 +48,7 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 
 #[test]
 fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
-    // The re-discretised hierarchy and the Galerkin one (MultigridCg's).
+    // The re-discretised hierarchy and the Galerkin one (GalerkinCg's).
     for config in [MultigridConfig::default(), MultigridConfig::galerkin()] {
         // r-z column with the axis, a pressure-outlet-like top.
         let g = Grid::from_faces(

@@ -13,7 +13,7 @@
 //! iterations (hundreds on the stretched grid); line relaxation
 //! ([`Smoother::Lines`]) roughly halves its MG-PCG factor (0.15-0.42
 //! measured). The Galerkin hierarchy ([`MultigridConfig::galerkin`], the
-//! `MultigridCg` backend) meets it on the uniform grids, planar and r-z, at
+//! `GalerkinCg` backend) meets it on the uniform grids, planar and r-z, at
 //! both contrasts (0.03-0.07 per PCG iteration), and its standalone W-cycles
 //! converge (0.05-0.11); on the stretched grid it does not (no line
 //! relaxation on its nine-point levels).
@@ -140,7 +140,7 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 sl.convergence_factor(),
                 s.convergence_factor()
             );
-            // MG-PCG with the Galerkin hierarchy and W-cycles (the MultigridCg
+            // MG-PCG with the Galerkin hierarchy and W-cycles (the GalerkinCg
             // backend): flat in the contrast on the uniform grids.
             let mut xg = vec![0.0; op.len()];
             let sg = Cg::with_multigrid(MultigridConfig::galerkin())

@@ -41,7 +41,7 @@ fn outlet_bc() -> ScalarBc {
 
 #[test]
 fn coefficient_updates_refresh_the_hierarchy_in_place_and_stay_exact() {
-    // The re-discretised hierarchy and the Galerkin one (MultigridCg's).
+    // The re-discretised hierarchy and the Galerkin one (GalerkinCg's).
     for config in [MultigridConfig::default(), MultigridConfig::galerkin()] {
         let g = Grid::uniform(Geometry::Planar, 40, 67, 0.1, 0.25, Boundaries::column()).unwrap();
         let (kx, kz) = faces(&g, |_, _| 1.0);

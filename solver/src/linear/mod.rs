@@ -16,7 +16,7 @@
 //!   (dense bed, bubbles, freeboard) for tests and benchmarks.
 //!
 //! For the pressure correction of a two-fluid solver (coefficients that change
-//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::MultigridCg`]:
+//! every outer iteration, contrasts of 1e3 to 1e6) use [`Backend::GalerkinCg`]:
 //! CG preconditioned by one W(2,2) cycle of the Galerkin hierarchy
 //! ([`multigrid::MultigridConfig::galerkin`], [`multigrid::CoarseOperator::Galerkin`]:
 //! black-box operator-dependent interpolation, `A_c = P^T A P`). Update the
@@ -191,10 +191,15 @@ pub enum Backend {
     /// Geometric multigrid cycles (the default: O(N)).
     #[default]
     Multigrid,
+    /// Conjugate gradients preconditioned by one multigrid V-cycle of the
+    /// re-discretised hierarchy.
+    MultigridCg,
     /// Conjugate gradients preconditioned by one Galerkin multigrid W(2,2)
     /// cycle ([`multigrid::MultigridConfig::galerkin`]): robust on
-    /// pressure-correction operators (coefficient contrasts to 1e6).
-    MultigridCg,
+    /// pressure-correction operators (0.05-0.13 per iteration on bubbling
+    /// beds at contrasts 1e4 and 1e6, 64^2 to 1024^2), at about twice the
+    /// cost per iteration of `MultigridCg`.
+    GalerkinCg,
     /// Unpreconditioned conjugate gradients (for comparison).
     Cg,
     /// faer sparse Cholesky factorisation (the reference).
@@ -208,7 +213,10 @@ impl Backend {
             Backend::Multigrid => Box::new(multigrid::Multigrid::new(
                 multigrid::MultigridConfig::default(),
             )),
-            Backend::MultigridCg => Box::new(cg::Cg::with_multigrid(
+            Backend::MultigridCg => {
+                Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
+            }
+            Backend::GalerkinCg => Box::new(cg::Cg::with_multigrid(
                 multigrid::MultigridConfig::galerkin(),
             )),
             Backend::Cg => Box::new(cg::Cg::plain()),

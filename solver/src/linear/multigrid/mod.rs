@@ -141,7 +141,7 @@ impl MultigridConfig {
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
     /// cycles: the robust choice for pressure-correction operators
     /// (coefficient contrasts up to 1e6 and more; the preconditioner of
-    /// [`super::Backend::MultigridCg`]).
+    /// [`super::Backend::GalerkinCg`]).
     pub fn galerkin() -> Self {
         Self {
             coarse_operator: CoarseOperator::Galerkin,
