@@ -19,12 +19,15 @@
 //!
 //! Columns: V(2,2) cycles from zero to 1e-8 (mean and last factor, or "div"
 //! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
-//! with red-black point and with alternating line relaxation (`PCG lines`);
-//! hierarchy build and in-place refresh; warm 1e-2: the bubbles rise 2 mm
+//! with red-black point and with alternating line relaxation (`PCG lines`),
+//! and with one W(2,2) cycle of the Galerkin hierarchy (`PCG Galerkin W`,
+//! [`MultigridConfig::galerkin`], the `GalerkinCg` backend); hierarchy
+//! build and in-place refresh (re-discretised, then Galerkin: `G bld`,
+//! `G refr`); warm 1e-2: the bubbles rise 2 mm
 //! (the next outer iteration), the operator is updated with
 //! `set_face_coefficients`, and the solve starts from the previous solution
-//! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG and
-//! V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
+//! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG
+//! (points, lines, Galerkin) and V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
 //! the new coefficients (symbolic analysis kept) and solved, single-threaded.
 
 mod common;
@@ -127,13 +130,13 @@ fn main() {
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "build", "refresh",
-        "warm PCG", "warm PCG-L", "warm V", "faer", "cold PCG / V ms"
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "PCG Galerkin W", "build", "refresh", "G bld", "G refr",
+        "warm PCG", "warm PCG-L", "warm PCG-G", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>6} {:>7} | {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
     for case in cases(&sizes) {
         let g = &case.grid;
@@ -204,6 +207,36 @@ fn main() {
             } else {
                 f64::NAN
             };
+            // MG-PCG with the Galerkin hierarchy (the GalerkinCg backend).
+            let mut pcg_g = Cg::with_multigrid(MultigridConfig::galerkin());
+            let mut xg = vec![0.0; cells];
+            let sg = pcg_g.solve(&op, &b, &mut xg, &opts(200));
+            let t_pcg_g = if sg.is_ok() {
+                best_time(budget, 2, || {
+                    xg.iter_mut().for_each(|v| *v = 0.0);
+                    pcg_g.solve(&op, &b, &mut xg, &opts(200)).unwrap();
+                })
+            } else {
+                f64::NAN
+            };
+            let gal_cell = match &sg {
+                Ok(s) => format!(
+                    "{:>3} {:>6.3} {:>6.1}",
+                    s.iterations,
+                    s.convergence_factor(),
+                    t_pcg_g / sweep
+                ),
+                Err(_) => format!("{:>17}", "fail"),
+            };
+            let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
+            let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
+            let mut op_b = op.clone();
+            op_b.mark_modified();
+            mg_g.update(&op).unwrap();
+            let t_refresh_g = best_time(budget, 2, || {
+                mg_g.update(&op_b).unwrap();
+                mg_g.update(&op).unwrap();
+            }) / 2.0;
             let lines_cell = match &sl {
                 Ok(s) => format!(
                     "{:>3} {:>6.3} {:>6.1}",
@@ -248,6 +281,7 @@ fn main() {
             };
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
             let (t_wl, it_wl) = warm(&mut pcg_l, &mut op_w);
+            let (t_wg, it_wg) = warm(&mut pcg_g, &mut op_w);
             // faer: numeric refactorisation (symbolic analysis kept) + solve,
             // what a direct pressure solve costs per outer iteration.
             let mut direct = Direct::new();
@@ -266,7 +300,7 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
@@ -276,12 +310,17 @@ fn main() {
                 s.convergence_factor(),
                 t_pcg / sweep,
                 lines_cell,
+                gal_cell,
                 t_build / sweep,
                 t_refresh / sweep,
+                t_build_g / sweep,
+                t_refresh_g / sweep,
                 it_wp,
                 t_wp / sweep,
                 it_wl,
                 t_wl / sweep,
+                it_wg,
+                t_wg / sweep,
                 warm_v,
                 t_faer / sweep,
                 t_pcg * 1e3,

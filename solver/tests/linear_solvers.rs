@@ -181,22 +181,49 @@ fn multigrid_and_pcg_agree_with_faer_cholesky() {
                 p.name
             );
         }
-        let mut x = vec![0.0; n];
-        let s = Cg::with_multigrid(MultigridConfig::default())
-            .solve(&p.op, &p.b, &mut x, &tight())
-            .unwrap();
-        let e = rel_diff(&x, &x_direct);
-        println!(
-            "{:36} MG-PCG: {:2} iterations, difference {e:.2e}",
-            p.name, s.iterations
-        );
-        assert!(e < 1e-9, "{} (MG-PCG): relative difference {e:e}", p.name);
-        assert!(
-            s.iterations <= 20,
-            "{}: MG-PCG took {} iterations",
-            p.name,
-            s.iterations
-        );
+        // The Galerkin hierarchy: V and FMG with W(2,2) cycles.
+        for cycle in [Cycle::V, Cycle::F] {
+            let mut mg = Multigrid::new(MultigridConfig {
+                cycle,
+                ..MultigridConfig::galerkin()
+            });
+            let mut x = vec![0.0; n];
+            let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
+            let e = rel_diff(&x, &x_direct);
+            println!(
+                "{:36} Galerkin {:?}: {:2} cycles, factor {:.3}, difference {e:.2e}",
+                p.name,
+                cycle,
+                s.iterations,
+                s.convergence_factor()
+            );
+            assert!(
+                e < 1e-9,
+                "{} (Galerkin {cycle:?}): relative difference {e:e}",
+                p.name
+            );
+        }
+        for (what, config) in [
+            ("MG-PCG", MultigridConfig::default()),
+            ("MG-PCG Galerkin", MultigridConfig::galerkin()),
+        ] {
+            let mut x = vec![0.0; n];
+            let s = Cg::with_multigrid(config)
+                .solve(&p.op, &p.b, &mut x, &tight())
+                .unwrap();
+            let e = rel_diff(&x, &x_direct);
+            println!(
+                "{:36} {what}: {:2} iterations, difference {e:.2e}",
+                p.name, s.iterations
+            );
+            assert!(e < 1e-9, "{} ({what}): relative difference {e:e}", p.name);
+            assert!(
+                s.iterations <= 20,
+                "{}: {what} took {} iterations",
+                p.name,
+                s.iterations
+            );
+        }
     }
 }
 
@@ -318,13 +345,22 @@ fn full_multigrid_reaches_discretisation_accuracy() {
 fn not_converged_is_reported() {
     let g = Grid::uniform(Geometry::Planar, 64, 64, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let op = operator(&g, |_, _| 1.0, walls_zero());
-    let b = op.rhs(&source(&g)).unwrap();
+    // A rough right-hand side: a smooth one (close to an eigenvector) lets
+    // Galerkin MG-PCG reach rounding in two iterations.
+    let b: Vec<f64> = (0..op.len())
+        .map(|p| ((p * 37) % 11) as f64 - 5.0)
+        .collect();
     let opts = SolveOptions {
         rel_tol: 1e-14,
         abs_tol: 0.0,
         max_iterations: 2,
     };
-    for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg] {
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::GalerkinCg,
+        Backend::Cg,
+    ] {
         let mut x = vec![0.0; op.len()];
         match backend.build().solve(&op, &b, &mut x, &opts) {
             Err(SolverError::NotConverged {
@@ -348,6 +384,7 @@ fn bad_inputs_are_errors() {
     for backend in [
         Backend::Multigrid,
         Backend::MultigridCg,
+        Backend::GalerkinCg,
         Backend::Cg,
         Backend::Direct,
     ] {
@@ -474,6 +511,7 @@ fn warm_started_reduction_solve_reduces_the_initial_residual() {
     for backend in [
         Backend::Multigrid,
         Backend::MultigridCg,
+        Backend::GalerkinCg,
         Backend::Cg,
         Backend::Direct,
     ] {

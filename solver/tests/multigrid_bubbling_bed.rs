@@ -7,11 +7,16 @@
 //! the faer reference itself go), agrees with faer's solution to 1e-9, or to
 //! 100 times faer's own forward error where the conditioning (about
 //! contrast x n^2) makes 1e-9 unreachable in double precision. The
-//! convergence factors are recorded with margin; they are far from the
-//! issue's 0.2 (see the asserts' comments): standalone V-cycles diverge on
-//! these operators and MG-PCG needs tens of iterations (hundreds on the
-//! stretched grid); line relaxation ([`Smoother::Lines`]) roughly halves the
-//! MG-PCG factor (0.15-0.42 measured).
+//! convergence factors are recorded with margin (see the asserts' comments).
+//! The re-discretised hierarchy is far from the 0.2: its standalone
+//! V-cycles diverge on these operators and its MG-PCG needs tens of
+//! iterations (hundreds on the stretched grid); line relaxation
+//! ([`Smoother::Lines`]) roughly halves its MG-PCG factor (0.15-0.42
+//! measured). The Galerkin hierarchy ([`MultigridConfig::galerkin`], the
+//! `GalerkinCg` backend) meets it on the uniform grids, planar and r-z, at
+//! both contrasts (0.03-0.07 per PCG iteration), and its standalone W-cycles
+//! converge (0.05-0.11); on the stretched grid it does not (no line
+//! relaxation on its nine-point levels).
 
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
@@ -135,6 +140,48 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 sl.convergence_factor(),
                 s.convergence_factor()
             );
+            // MG-PCG with the Galerkin hierarchy and W-cycles (the GalerkinCg
+            // backend): flat in the contrast on the uniform grids.
+            let mut xg = vec![0.0; op.len()];
+            let sg = Cg::with_multigrid(MultigridConfig::galerkin())
+                .solve(&op, &b, &mut xg, &opts)
+                .unwrap();
+            let e = rel_diff(&xg, &xd);
+            println!(
+                "  MG-PCG (Galerkin W): {} iterations (factor {:.3}), vs faer {e:.1e}",
+                sg.iterations,
+                sg.convergence_factor()
+            );
+            assert!(
+                e < tol,
+                "{name} {contrast:e}: MG-PCG (Galerkin) differs by {e:e}"
+            );
+            if !name.starts_with("stretched") {
+                // Measured 0.04-0.07 (target 0.2).
+                assert!(
+                    sg.convergence_factor() < 0.12,
+                    "{name} {contrast:e}: Galerkin factor {}",
+                    sg.convergence_factor()
+                );
+            }
+            // Standalone Galerkin W(2,2) cycles agree too.
+            let mut xw = vec![0.0; op.len()];
+            let sw = Multigrid::new(MultigridConfig::galerkin()).solve(&op, &b, &mut xw, &opts);
+            match sw {
+                Ok(s) => {
+                    let e = rel_diff(&xw, &xd);
+                    println!(
+                        "  Galerkin W(2,2): {} cycles (factor {:.3}), vs faer {e:.1e}",
+                        s.iterations,
+                        s.convergence_factor()
+                    );
+                    assert!(
+                        e < tol,
+                        "{name} {contrast:e}: Galerkin W-cycles differ by {e:e}"
+                    );
+                }
+                Err(err) => println!("  Galerkin W(2,2): {err}"),
+            }
             // Standalone V(2,2): converges at 1e4 on the column grids, diverges at 1e6;
             // where it converges it must agree too.
             let mut mg = Multigrid::new(MultigridConfig::default());

@@ -9,6 +9,11 @@
 //! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory.
 //! - `transfer`: bilinear prolongation and its transpose as restriction.
 //! - `cycle`: the V-cycle and full multigrid (FMG).
+//! - `galerkin`: the alternative Galerkin hierarchy
+//!   ([`CoarseOperator::Galerkin`]): black-box (Dendy) operator-dependent
+//!   interpolation from the stencil, `A_c = P^T A P` (nine-point coarse
+//!   stencils, relaxed by four-colour Gauss-Seidel), energy-scaled coarse
+//!   corrections; robust on high-contrast pressure-correction operators.
 //! - `coarsest`: dense Cholesky on the coarsest level (at most
 //!   [`MultigridConfig::coarsest_cells`] cells).
 //!
@@ -38,6 +43,7 @@
 
 mod coarsest;
 mod cycle;
+mod galerkin;
 mod hierarchy;
 mod smoother;
 mod transfer;
@@ -89,6 +95,31 @@ pub struct MultigridConfig {
     pub cycle_index: usize,
     /// Relaxation of the cycles.
     pub smoother: Smoother,
+    /// How the coarse operators and the transfers are made.
+    pub coarse_operator: CoarseOperator,
+}
+
+/// Coarse operators and transfers of the hierarchy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CoarseOperator {
+    /// Re-discretisation: series/parallel sums of the fine transmissibilities
+    /// and operator-dependent bilinear interpolation (fastest on smooth
+    /// coefficients: about 0.09 per V(2,2) cycle on Poisson).
+    #[default]
+    Rediscretised,
+    /// Galerkin `A_c = P^T A P` with black-box (Dendy) operator-dependent
+    /// interpolation `P` and `R = P^T` (nine-point coarse stencils,
+    /// four-colour Gauss-Seidel on the coarse levels; see `galerkin.rs`).
+    /// In standalone solves each coarse-grid correction that comes from an
+    /// inexact coarse solve is scaled by the energy-minimising step
+    /// `alpha = (f_c, u_c) / (u_c, A_c u_c)` (exact in the fine A-norm
+    /// because `A_c` is Galerkin), so no cycle can increase the energy error
+    /// whatever the coefficient contrast (W(2,2) on the 40 x 167 bubbling
+    /// beds: 0.07-0.11 per cycle instead of 0.12-0.22). The CG
+    /// preconditioner does not scale (it must stay a fixed linear operator;
+    /// flexible CG with the scaled cycle measured 0.34 per iteration at
+    /// 1024^2 and contrast 1e6 against 0.15 for plain PCG).
+    Galerkin,
 }
 
 /// Relaxation used inside the cycles (the sweep-equivalent unit of the
@@ -106,6 +137,20 @@ pub enum Smoother {
     Lines,
 }
 
+impl MultigridConfig {
+    /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
+    /// cycles: the robust choice for pressure-correction operators
+    /// (coefficient contrasts up to 1e6 and more; the preconditioner of
+    /// [`super::Backend::GalerkinCg`]).
+    pub fn galerkin() -> Self {
+        Self {
+            coarse_operator: CoarseOperator::Galerkin,
+            cycle_index: 2,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for MultigridConfig {
     fn default() -> Self {
         Self {
@@ -116,6 +161,7 @@ impl Default for MultigridConfig {
             coarsest_cells: 64,
             cycle_index: 1,
             smoother: Smoother::RedBlack,
+            coarse_operator: CoarseOperator::Rediscretised,
         }
     }
 }
@@ -139,7 +185,11 @@ struct Hierarchy {
 impl Hierarchy {
     fn build(op: &DiffusionOperator, config: &MultigridConfig) -> Result<Self, SolverError> {
         let kinds = side_kinds(op);
+        let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
         let mut levels = vec![Level::finest(op)?];
+        if galerkin {
+            levels[0].drop_resistances();
+        }
         let mut transfers = Vec::new();
         let mut coarsenings = Vec::new();
         loop {
@@ -147,13 +197,14 @@ impl Hierarchy {
             if fine.n_cells() <= config.coarsest_cells.max(1) {
                 break;
             }
-            let Some((mut coarse, mut plan)) = fine.coarse_structure() else {
+            let Some((mut coarse, mut plan)) = fine.coarse_structure(galerkin) else {
                 break;
             };
-            if fine.coarsen_into(&mut plan, &mut coarse).is_err() {
+            let mut transfer = Transfer::new(fine, &coarse, &kinds, galerkin);
+            if transfer.coarsen(fine, &mut plan, &mut coarse).is_err() {
                 break;
             }
-            transfers.push(Transfer::new(fine, &coarse, &kinds));
+            transfers.push(transfer);
             coarsenings.push(plan);
             levels.push(coarse);
         }
@@ -200,7 +251,7 @@ impl Hierarchy {
         for l in 0..self.transfers.len() {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
             self.transfers[l].refresh(fine);
-            fine.coarsen_into(&mut self.coarsenings[l], &mut rest[0])?;
+            self.transfers[l].coarsen(fine, &mut self.coarsenings[l], &mut rest[0])?;
         }
         if self.lines {
             self.levels.iter_mut().for_each(Level::factor_lines);
@@ -391,6 +442,8 @@ impl Multigrid {
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
+            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
+            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
@@ -497,6 +550,10 @@ impl Multigrid {
                 symmetric: true,
                 gamma: self.config.cycle_index,
                 lines: self.config.smoother == Smoother::Lines,
+                // A fixed linear (and symmetric) preconditioner for CG: no
+                // energy scaling, which is a nonlinear function of `r`.
+                scaled: false,
+                galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
             },
         );
         if h.singular {
@@ -562,6 +619,8 @@ impl Multigrid {
             symmetric: self.config.symmetric_smoothing,
             gamma: self.config.cycle_index,
             lines: self.config.smoother == Smoother::Lines,
+            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
+            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
         };
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
