@@ -111,26 +111,12 @@ pub fn solve_algebraic_granular_temperature(inp: &ThetaInputs, theta: &mut [f64]
     worst
 }
 
-/// Relative residual of the Gauss-Seidel solve of the Theta equation in each
-/// outer iteration for an outer-iteration Theta tolerance `theta_tolerance`
-/// [-]: 5e-5 of it, within [1e-9, 1e-6]. The outer iterations converge
-/// Theta only to that tolerance (2e-2 by default, giving 1e-6), so a tighter
-/// inner solve buys nothing: on scene A 40 x 167, t in [1, 2] s, 1e-6 gave
-/// the same steps, outer iterations, bed height, dP mean and std as 1e-9,
-/// and cut the Theta share of the step from 11 % to 8 %. A run that asks for
-/// a tight Theta (the cooling test: 1e-12) gets the tightest, 1e-9.
-pub fn inner_tolerance(theta_tolerance: f64) -> f64 {
-    (theta_tolerance * 5e-5).clamp(1e-9, 1e-6)
-}
-
 /// Solves the Theta equation in place (`theta`: in the iterate Theta*, out
-/// the new value) to the relative residual `tolerance`. Returns the
-/// Gauss-Seidel sweeps used.
+/// the new value). Returns the Gauss-Seidel sweeps used.
 pub fn solve_granular_temperature(
     inp: &ThetaInputs,
     theta: &mut [f64],
     sys: &mut FivePoint,
-    tolerance: f64,
 ) -> usize {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
@@ -178,7 +164,7 @@ pub fn solve_granular_temperature(
             sys.rhs[c] = a0 * inp.theta_old[c] + s_c;
         }
     }
-    let (sweeps, _) = sys.solve_gauss_seidel(theta, tolerance, 200);
+    let (sweeps, _) = sys.solve_gauss_seidel(theta, 1e-9, 200);
     sweeps
 }
 
@@ -244,7 +230,7 @@ mod tests {
         let mut theta = theta_old.clone();
         let mut sys = FivePoint::new(mesh.nx, mesh.nz);
         for _ in 0..100 {
-            solve_granular_temperature(&inp, &mut theta, &mut sys, 1e-12);
+            solve_granular_temperature(&inp, &mut theta, &mut sys);
         }
         for t in &theta {
             assert!(

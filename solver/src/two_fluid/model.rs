@@ -7,7 +7,7 @@ use super::config::{ClosureUpdate, GranularTemperatureModel, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
 use super::granular_energy::{
-    inner_tolerance, solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
+    solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
 use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
@@ -885,12 +885,7 @@ impl TwoFluidModel {
                 };
                 match self.cfg.granular_temperature {
                     GranularTemperatureModel::Transport => {
-                        solve_granular_temperature(
-                            &inp,
-                            &mut theta,
-                            &mut self.cell_system,
-                            inner_tolerance(outer.theta_tolerance),
-                        );
+                        solve_granular_temperature(&inp, &mut theta, &mut self.cell_system);
                     }
                     GranularTemperatureModel::Algebraic => {
                         solve_algebraic_granular_temperature(&inp, &mut theta);
