@@ -340,6 +340,33 @@ fn not_converged_is_reported() {
     }
 }
 
+/// A right-hand side whose squares overflow f64 (finite values near 1e200)
+/// is an error on every backend, never an untouched initial guess reported
+/// as converged (inf <= inf) with a NaN relative residual.
+#[test]
+fn overflowing_right_hand_side_is_an_error_not_a_converged_zero() {
+    let g = Grid::uniform(Geometry::Planar, 16, 16, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let op = operator(&g, |_, _| 1.0, walls_zero());
+    let b = vec![1e200; op.len()];
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::Cg,
+        Backend::Direct,
+    ] {
+        let mut x = vec![0.0; op.len()];
+        match backend
+            .build()
+            .solve(&op, &b, &mut x, &SolveOptions::default())
+        {
+            Err(SolverError::InvalidValue(m)) => {
+                assert!(m.contains("too large for f64"), "{backend:?}: {m}")
+            }
+            other => panic!("{backend:?}: expected InvalidValue, got {other:?}"),
+        }
+    }
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     let g = Grid::uniform(Geometry::Planar, 8, 6, 1.0, 1.0, Boundaries::closed_box()).unwrap();

@@ -2,8 +2,8 @@
 
 use super::multigrid::{Multigrid, MultigridConfig};
 use super::{
-    check_reduction, check_system, dot, norm2, stopping_residual, LinearSolver, SolveOptions,
-    SolveStats,
+    check_finite_norm, check_reduction, check_system, dot, norm2, stopping_residual, LinearSolver,
+    SolveOptions, SolveStats,
 };
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
@@ -84,7 +84,7 @@ impl Cg {
         op.residual(x, b, &mut r);
         let rhs_norm = norm2(b);
         let r0 = norm2(&r);
-        let target = stopping_residual(opts, rhs_norm, r0, reduction);
+        let target = stopping_residual(opts, rhs_norm, r0, reduction)?;
         let mut stats = SolveStats {
             method: self.name(),
             iterations: 0,
@@ -130,6 +130,7 @@ impl Cg {
             let rn = norm2(&r);
             stats.iterations = it;
             stats.final_residual = rn;
+            check_finite_norm("residual", rn)?;
             if rn <= target {
                 return Ok(stats);
             }

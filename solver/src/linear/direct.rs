@@ -12,7 +12,8 @@
 //! it is rejected with [`SolverError::Direct`] rather than factorised.
 
 use super::{
-    check_reduction, check_system, is_singular, norm2, LinearSolver, SolveOptions, SolveStats,
+    check_finite_norm, check_reduction, check_system, is_singular, norm2, LinearSolver,
+    SolveOptions, SolveStats,
 };
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
@@ -155,12 +156,15 @@ impl LinearSolver for Direct {
             ));
         }
         op.residual(x, b, &mut r);
+        let (final_residual, rhs_norm) = (norm2(&r), norm2(b));
+        check_finite_norm("right-hand side", rhs_norm)?;
+        check_finite_norm("residual", final_residual)?;
         Ok(SolveStats {
             method: self.name(),
             iterations: 1,
             initial_residual,
-            final_residual: norm2(&r),
-            rhs_norm: norm2(b),
+            final_residual,
+            rhs_norm,
         })
     }
 

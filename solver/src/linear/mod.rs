@@ -172,16 +172,33 @@ pub(crate) fn check_reduction(reduction: f64) -> Result<(), SolverError> {
 
 /// The residual norm at which a solve stops: `max(rel_tol ||b||, abs_tol,
 /// reduction ||r0||)` (see [`LinearSolver::solve_reduction`]).
+///
+/// A norm that is not finite is an error: with finite values it means their
+/// squares overflow f64 (|b| above about 1e154), and `inf <= inf` would
+/// otherwise accept the untouched initial guess as converged.
 pub(crate) fn stopping_residual(
     opts: &SolveOptions,
     rhs_norm: f64,
     initial_residual: f64,
     reduction: Option<f64>,
-) -> f64 {
+) -> Result<f64, SolverError> {
+    check_finite_norm("right-hand side", rhs_norm)?;
+    check_finite_norm("initial residual", initial_residual)?;
     let t = (opts.rel_tol * rhs_norm).max(opts.abs_tol);
-    match reduction {
+    Ok(match reduction {
         Some(f) => t.max(f * initial_residual),
         None => t,
+    })
+}
+
+/// A norm a solve relies on must be finite (see [`stopping_residual`]).
+pub(crate) fn check_finite_norm(what: &str, norm: f64) -> Result<(), SolverError> {
+    if norm.is_finite() {
+        Ok(())
+    } else {
+        Err(SolverError::InvalidValue(format!(
+            "the 2-norm of the {what} is {norm}: its values are too large for f64 arithmetic (their squares overflow)"
+        )))
     }
 }
 

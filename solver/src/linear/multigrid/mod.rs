@@ -572,7 +572,7 @@ impl Multigrid {
         }
         let rhs_norm = h.rhs_norm();
         let initial_residual = h.residual_norm(None);
-        let target = stopping_residual(opts, rhs_norm, initial_residual, reduction);
+        let target = stopping_residual(opts, rhs_norm, initial_residual, reduction)?;
         self.history.push(initial_residual);
         let mut stats = SolveStats {
             method,
