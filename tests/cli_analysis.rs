@@ -227,6 +227,34 @@ fn fit_kinetics_skips_small_group_by_name_and_fits_the_rest() {
     );
 }
 
+/// Every group skipped (or not converged): the files say why per group, and
+/// the exit status is a failure, not a success with no answer.
+#[test]
+fn fit_kinetics_fails_when_no_group_could_be_fitted() {
+    let d = TempDir::new("fk-none");
+    let mut text = format!("{KINETICS_HEADER}\n");
+    text += "CB,wall,5,1.7,1.0,-67.0,1.9,rh_sweep\nCB,wall,5,1.7,2.0,-122.0,2.3,rh_sweep\n";
+    text += "CB,dropped,60,1.7,5.0,-631.0,2468.0,rh_sweep\nCB,dropped,60,1.7,5.0,-640.0,2468.0,rh_sweep\nCB,dropped,60,1.7,5.0,-620.0,2468.0,rh_sweep\n";
+    let p = d.write("k.csv", &text);
+    let (ok, _, stderr) = run("fit-kinetics", &p, &d.0, &[]);
+    assert!(!ok, "{stderr}");
+    assert!(
+        stderr.contains("no group of")
+            && stderr.contains("could be fitted (2 groups: 2 skipped, 0 not converged"),
+        "{stderr}"
+    );
+    let csv = std::fs::read_to_string(d.0.join("fit_kinetics.csv")).unwrap();
+    assert_eq!(
+        csv.lines()
+            .skip(1)
+            .filter(|l| l.contains(",skipped,"))
+            .count(),
+        2,
+        "{csv}"
+    );
+    no_temporaries(&d.0);
+}
+
 #[test]
 fn umf_on_the_lab_data_writes_table_csv_and_plots() {
     let d = TempDir::new("umf-lab");

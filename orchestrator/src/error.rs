@@ -41,6 +41,11 @@ pub enum RunError {
     /// Another process is running into the same output folder.
     #[error("output folder {dir} is in use by another run ({}); wait for it to end or choose another folder (--out)", match pid { Some(p) => format!("process {p}"), None => "process id unknown".to_string() })]
     OutputInUse { dir: PathBuf, pid: Option<u32> },
+    /// The outputs cannot all be written below this folder (names that
+    /// collide, are too long, or something in the way); found before the
+    /// first step.
+    #[error("output folder {dir}: {}", problems.join("; "))]
+    OutputPaths { dir: PathBuf, problems: Vec<String> },
     /// Loading or calling an FMU failed.
     #[error("FMU '{unit}': {message}")]
     Fmu { unit: String, message: String },

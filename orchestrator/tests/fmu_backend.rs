@@ -140,6 +140,48 @@ fn a_missing_or_broken_fmu_is_a_clear_error() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// An FMU whose modelDescription.xml says FMI 2.0 is refused by the FMI 3.0
+/// backend, naming the version, although the file would parse (it carries
+/// the FMI 3.0 attributes too).
+#[test]
+fn an_fmi_2_model_description_is_refused() {
+    use std::io::Write;
+    let dir = temp_dir("fmu-fmi2");
+    let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="old" instantiationToken="{old}">
+  <CoSimulation modelIdentifier="old"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
+  </ModelVariables>
+  <ModelStructure/>
+</fmiModelDescription>
+"#;
+    let path = dir.join("old.fmu");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+    let opts =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    z.start_file("modelDescription.xml", opts).unwrap();
+    z.write_all(xml.as_bytes()).unwrap();
+    z.finish().unwrap();
+    let text = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/charging_kinetics.toml"),
+    )
+    .unwrap();
+    let scene = write_scene(
+        &dir,
+        "s.toml",
+        &text.replace("native = \"tribocharging\"", "fmu = \"old.fmu\""),
+        &dir,
+    );
+    let err = orchestrator::check_file(&scene).unwrap_err().to_string();
+    assert!(
+        err.contains("fmiVersion = \"2.0\": this backend loads FMI 3.0 FMUs only")
+            && err.contains("`unit.tribocharging.fmu`"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn short_scene_a_gives_identical_outputs_through_the_cfd_fmu() {
     // The CFD unit as cfd.fmu (state save/restore for retries goes through

@@ -28,6 +28,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// Largest --nx and --nz (the electrostatics unit's limit per side).
+pub const MAX_CELLS_PER_SIDE: usize = 4096;
+
+/// Bytes of phi.csv text per cell (six numbers of up to 16 characters),
+/// held in memory before the file is written, and the cell's alpha.
+const CSV_BYTES_PER_CELL: u64 = 112;
+
 /// Mixture permittivity model (physics.md sec. 2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Permittivity {
@@ -69,10 +76,10 @@ pub struct Args {
     /// Output folder for phi.csv, wall_field.csv and phi.png (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out/demo")]
     pub out: PathBuf,
-    /// Cells across the width (x).
+    /// Cells across the width (x), 1 to 4096.
     #[arg(long, default_value_t = 40)]
     pub nx: usize,
-    /// Cells along the height (z).
+    /// Cells along the height (z), 1 to 4096.
     #[arg(long, default_value_t = 200)]
     pub nz: usize,
     /// Slab width between the grounded walls [m].
@@ -142,6 +149,20 @@ pub fn exec(args: Args) -> Result<()> {
             num(args.charge_per_mass)
         );
     }
+    // The grid limit of the electrostatics unit, and the memory the solve
+    // and the CSV text would need, before anything of that size exists.
+    for (flag, n) in [("--nx", args.nx), ("--nz", args.nz)] {
+        if n == 0 || n > MAX_CELLS_PER_SIDE {
+            bail!("{flag} must be in 1..={MAX_CELLS_PER_SIDE}, got {n}");
+        }
+    }
+    let cells = (args.nx * args.nz) as u64;
+    fmu_glue::memory_budget::check(
+        &format!("demo on {} x {} cells", args.nx, args.nz),
+        electrostatics::memory::model_bytes(args.nx as u64, args.nz as u64, 1)
+            .saturating_add(cells.saturating_mul(CSV_BYTES_PER_CELL)),
+    )
+    .map_err(anyhow::Error::msg)?;
     let grid = Grid::uniform(
         Geometry::Planar,
         args.nx,

@@ -69,6 +69,8 @@ fn file_stem(k: &GroupKey) -> String {
 /// each group's points only while it is fitted, and both CSVs are streamed to their
 /// temporary files (renamed at the end), so the memory used stays about the size of the
 /// input (more with `--plot`, which keeps every group's points for the images).
+/// When no group could be fitted the files are still written (they say why per
+/// group) and the command fails.
 pub fn exec(args: Args) -> Result<()> {
     let table = ChargeTable::read(&args.csv)?;
     let n_rows = table.len();
@@ -142,6 +144,8 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
         Weighting::Unweighted => "unweighted",
         Weighting::InstrumentError => "instrument_error",
     };
+    // Groups fitted, skipped, not converged: a run that fitted none fails.
+    let (mut fitted, mut skipped, mut not_converged) = (0usize, 0usize, 0usize);
     for g in groups {
         let kept = grouped.kept(g);
         let f = fit_measurements(kept, weighting);
@@ -176,6 +180,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
         );
         match &f.result {
             Ok(r) => {
+                fitted += 1;
                 notes.extend(r.warnings.iter().cloned());
                 writeln!(
                     table,
@@ -216,8 +221,14 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
             }
             Err(e) => {
                 let (status, shout, reason) = match e {
-                    FitFailure::Skipped(r) => ("skipped", "SKIPPED", r),
-                    FitFailure::NotConverged(r) => ("not_converged", "NOT CONVERGED", r),
+                    FitFailure::Skipped(r) => {
+                        skipped += 1;
+                        ("skipped", "SKIPPED", r)
+                    }
+                    FitFailure::NotConverged(r) => {
+                        not_converged += 1;
+                        ("not_converged", "NOT CONVERGED", r)
+                    }
                 };
                 writeln!(table, "{lead}  {shout}: {reason} (group {k})")?;
                 notes.insert(0, e.to_string());
@@ -276,6 +287,15 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
             }
         }
         outln!("wrote {written} PNG(s) into {}", args.out.display());
+    }
+    if fitted == 0 {
+        // The files say why per group; the exit status must not say "done".
+        anyhow::bail!(
+            "no group of {} could be fitted ({} groups: {skipped} skipped, {not_converged} not converged; see {})",
+            args.csv.display(),
+            groups.len(),
+            csv_path.display()
+        );
     }
     Ok(())
 }

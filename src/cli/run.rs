@@ -41,6 +41,26 @@ pub fn exec(args: Args) -> Result<()> {
     let plan =
         orchestrator::scene::check_file_with(&args.scene, &registry).map_err(RunError::from)?;
     let mut sim = Simulation::new(plan, &registry, &options)?;
+    let list = |paths: &[std::path::PathBuf]| {
+        paths
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if !sim.replaced_results().is_empty() {
+        warnln!(
+            "tribobed: notice: this restart replaces the finished results of the earlier run from t = {} s on: {}",
+            orchestrator::number::num(orchestrator::time::ticks_to_seconds(sim.time())),
+            list(sim.replaced_results())
+        );
+    }
+    if !sim.swept_temporaries().is_empty() {
+        warnln!(
+            "tribobed: notice: removed temporary files of interrupted runs: {}",
+            list(sim.swept_temporaries())
+        );
+    }
     for w in Workload::between(sim.plan(), sim.time(), sim.stop()).warnings() {
         warnln!("tribobed: warning: {w}");
     }

@@ -24,6 +24,9 @@ struct FmuSpec {
     library: &'static str,
     /// Path of the describe binary below `<target>/release`.
     describe: &'static str,
+    /// Structural parameters at the unit's limits, for the fmpy check under
+    /// a 3 GB address-space limit (tests/fmpy/check_limits.py); empty: none.
+    limits: &'static [(&'static str, u64)],
 }
 
 const FMUS: &[FmuSpec] = &[
@@ -32,24 +35,28 @@ const FMUS: &[FmuSpec] = &[
         package: "fmu-glue",
         library: "examples/libdecay.so",
         describe: "examples/decay_describe",
+        limits: &[],
     },
     FmuSpec {
         id: "electrostatics",
         package: "fmu-electrostatics",
         library: "examples/libelectrostatics_fmu.so",
         describe: "describe-electrostatics",
+        limits: &[("nx", 4096), ("nz", 4096), ("n_phases", 16)],
     },
     FmuSpec {
         id: "tribocharging",
         package: "fmu-tribocharging",
         library: "examples/libtribocharging_fmu.so",
         describe: "describe-tribocharging",
+        limits: &[],
     },
     FmuSpec {
         id: "cfd",
         package: "fmu-cfd",
         library: "examples/libcfd_fmu.so",
         describe: "describe-cfd",
+        limits: &[("nx", 4096), ("nz", 4096), ("n_phases", 3)],
     },
 ];
 
@@ -177,7 +184,9 @@ fn fmpy_venv() -> Result<PathBuf> {
 }
 
 /// Runs fmpy validation and a simulation checked against the native model
-/// (to 1e-12) on every FMU; fails on the first problem.
+/// (to 1e-12) on every FMU, and, for an FMU with structural parameters, the
+/// check at its size limits under a 3 GB address-space limit; fails on the
+/// first problem.
 pub fn fmpy_checks() -> Result<()> {
     let python = fmpy_venv()?;
     let release = target_dir().join("release");
@@ -197,6 +206,20 @@ pub fn fmpy_checks() -> Result<()> {
                 .arg(&ref_path),
         )
         .with_context(|| format!("fmpy check of {}", fmu.display()))?;
+        if !spec.limits.is_empty() {
+            // Sizes at the unit's limits under `ulimit -v` (3 GB): fmi3Error
+            // (or a working unit), and the Python process lives on.
+            let mut cmd = Command::new("sh");
+            cmd.args(["-c", "ulimit -v 3000000 && exec \"$0\" \"$@\""])
+                .arg(&python)
+                .arg(root().join("tests/fmpy/check_limits.py"))
+                .arg(&fmu);
+            for (name, value) in spec.limits {
+                cmd.arg(format!("{name}={value}"));
+            }
+            run_cmd(&mut cmd)
+                .with_context(|| format!("fmpy check at the size limits of {}", fmu.display()))?;
+        }
     }
     Ok(())
 }

@@ -73,6 +73,17 @@ struct Outputs {
     skipped: bool,
 }
 
+/// Estimated peak bytes of the unit on `nx` x `nz` cells with `n_phases`
+/// phases: the model ([`electrostatics::memory::model_bytes`]) plus the
+/// shell's inputs (alpha_s, q_s) and outputs (phi, E, forces per phase),
+/// and one output array read back by the FMI layer's finiteness check.
+pub fn unit_bytes(nx: u64, nz: u64, n_phases: u64) -> u64 {
+    let cells = nx.saturating_mul(nz);
+    let shell_values = cells.saturating_mul(5u64.saturating_mul(n_phases).saturating_add(3));
+    electrostatics::memory::model_bytes(nx, nz, n_phases)
+        .saturating_add(shell_values.saturating_mul(8))
+}
+
 /// The electrostatics unit behind the FMI interface.
 #[derive(Debug)]
 pub struct ElectrostaticsUnit {
@@ -177,10 +188,16 @@ impl ElectrostaticsUnit {
     fn phase_cells(&self) -> usize {
         self.cells() * self.n_phases as usize
     }
-    fn resize_inputs(&mut self) {
+    /// Resizes the inputs to the current sizes, fallibly (the caller has
+    /// checked the memory budget; a failed allocation is still an error).
+    fn resize_inputs(&mut self) -> Result<(), UnitError> {
         let n = self.phase_cells();
-        self.alpha_s = vec![0.0; n];
-        self.q_s = vec![0.0; n];
+        let fail = |m: String| invalid("alpha_s, q_s", m);
+        self.alpha_s = Vec::new();
+        self.q_s = Vec::new();
+        self.alpha_s = fmu_glue::memory_budget::zeroed("alpha_s", n).map_err(fail)?;
+        self.q_s = fmu_glue::memory_budget::zeroed("q_s", n).map_err(fail)?;
+        Ok(())
     }
     fn initialized(&self) -> bool {
         self.model.is_some()
@@ -220,12 +237,30 @@ impl ElectrostaticsUnit {
         if value == 0 || value > max {
             return Err(invalid(name, format!("{value} must be in 1..={max}")));
         }
+        let old = (self.nx, self.nz, self.n_phases);
+        let mut new = old;
         match which {
-            vr::NX => self.nx = value,
-            vr::NZ => self.nz = value,
-            _ => self.n_phases = value,
+            vr::NX => new.0 = value,
+            vr::NZ => new.1 = value,
+            _ => new.2 = value,
         }
-        self.resize_inputs();
+        // The budget is checked here too (not only by the FMI state
+        // machine), so that the scene check, which calls the unit directly,
+        // is protected; a refused size leaves the unit as it was.
+        fmu_glue::memory_budget::check(
+            &format!(
+                "electrostatics with nx = {}, nz = {}, n_phases = {}",
+                new.0, new.1, new.2
+            ),
+            unit_bytes(new.0, new.1, new.2),
+        )
+        .map_err(|m| invalid(name, m))?;
+        (self.nx, self.nz, self.n_phases) = new;
+        if let Err(e) = self.resize_inputs() {
+            (self.nx, self.nz, self.n_phases) = old;
+            self.resize_inputs()?;
+            return Err(e);
+        }
         Ok(())
     }
     /// The permittivity model the parameters select (physics.md sec. 2);
@@ -474,6 +509,15 @@ fmu_glue::variables! {
 
 impl CoSimUnit for ElectrostaticsUnit {
     fmu_glue::dispatch_variables!();
+
+    fn memory_need(&self, size: &dyn Fn(fmu_glue::ValueRef) -> Option<u64>) -> u64 {
+        let get = |vr, current| size(vr).unwrap_or(current);
+        unit_bytes(
+            get(vr::NX, self.nx),
+            get(vr::NZ, self.nz),
+            get(vr::N_PHASES, self.n_phases),
+        )
+    }
 
     fn enter_initialization(&mut self, _start_time: f64) -> Result<(), UnitError> {
         let model = ElectrostaticsModel::new(self.grid()?, self.config()?)

@@ -81,6 +81,8 @@ pub struct Instance<U: CoSimUnit> {
     index: HashMap<ValueRef, usize>,
     state: MachineState,
     time: f64,
+    /// Scratch for reading outputs back ([`Instance::check_outputs`]).
+    scratch: Vec<f64>,
 }
 
 impl<U: CoSimUnit + Default> Instance<U> {
@@ -117,6 +119,7 @@ impl<U: CoSimUnit> Instance<U> {
             index,
             state: MachineState::Instantiated,
             time: 0.0,
+            scratch: Vec::new(),
         }
     }
 
@@ -327,6 +330,23 @@ impl<U: CoSimUnit> Instance<U> {
                 return Err(format!("'{}' sizes arrays and must be > 0", v.name));
             }
         }
+        // The new sizes must fit the memory budget before the unit allocates
+        // anything of that size.
+        let structural: Vec<(ValueRef, u64)> = plan
+            .iter()
+            .enumerate()
+            .map(|(k, &(i, _))| (&self.info.variables[i], values[k]))
+            .filter(|(v, _)| v.causality == Causality::StructuralParameter)
+            .map(|(v, x)| (v.vr, x))
+            .collect();
+        if !structural.is_empty() {
+            let what = structural
+                .iter()
+                .map(|(vr, x)| format!("'{}' = {x}", self.info.variables[self.index[vr]].name))
+                .collect::<Vec<_>>()
+                .join(", ");
+            self.check_memory(&what, &structural)?;
+        }
         for (k, (i, _)) in plan.into_iter().enumerate() {
             let vr = self.info.variables[i].vr;
             self.unit
@@ -334,6 +354,21 @@ impl<U: CoSimUnit> Instance<U> {
                 .map_err(|e| e.to_string())?;
         }
         Ok(())
+    }
+
+    /// Checks the unit's memory need with the structural parameters
+    /// `changed` (vr, value) and the current values of the others against
+    /// the memory budget; `what` names the sizes in the refusal.
+    fn check_memory(&self, what: &str, changed: &[(ValueRef, u64)]) -> CallResult<()> {
+        let size = |vr: ValueRef| {
+            changed
+                .iter()
+                .find(|(c, _)| *c == vr)
+                .map(|(_, x)| *x)
+                .or_else(|| self.unit.get_uint64(vr).ok())
+        };
+        let need = self.unit.memory_need(&size);
+        crate::memory_budget::check(&format!("{} with {what}", self.info.model_name), need)
     }
 
     /// fmi3GetBoolean (only scalars exist).
@@ -392,6 +427,9 @@ impl<U: CoSimUnit> Instance<U> {
         if !start_time.is_finite() {
             return Err(format!("start time {start_time} is not finite"));
         }
+        // The unit allocates its model now: memory may have gone elsewhere
+        // since its sizes were set.
+        self.check_memory("its structural parameters", &[])?;
         self.unit
             .enter_initialization(start_time)
             .map_err(|e| e.to_string())?;
@@ -407,12 +445,55 @@ impl<U: CoSimUnit> Instance<U> {
             &[MachineState::InitializationMode],
         )?;
         self.unit.exit_initialization().map_err(|e| e.to_string())?;
+        self.check_outputs()
+            .map_err(|m| format!("fmi3ExitInitializationMode: {m}"))?;
         self.state = MachineState::StepMode;
         Ok(())
     }
 
+    /// Every Float64 output must be finite once computed: a unit whose
+    /// result holds NaN or infinity has failed, whatever it reported. The
+    /// message names the first output and element at fault.
+    fn check_outputs(&mut self) -> CallResult<()> {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let mut result = Ok(());
+        for v in self
+            .info
+            .variables
+            .iter()
+            .filter(|v| v.ty == VarType::Float64 && v.causality == Causality::Output)
+        {
+            let len = match self.len_of(v) {
+                Ok(n) => n,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            };
+            scratch.clear();
+            scratch.resize(len, 0.0);
+            if let Err(e) = self.unit.get_float64(v.vr, &mut scratch) {
+                result = Err(format!("reading output '{}': {e}", v.name));
+                break;
+            }
+            if let Some(p) = scratch.iter().position(|x| !x.is_finite()) {
+                result = Err(format!(
+                    "the unit's result is not finite: output '{}'[{p}] = {}",
+                    v.name, scratch[p]
+                ));
+                break;
+            }
+        }
+        self.scratch = scratch;
+        result
+    }
+
     /// fmi3DoStep from `t` to `t + dt`; returns whether the unit skipped
-    /// the solve. On a model failure the state is unchanged.
+    /// the solve. On a model failure the state is unchanged. A step that
+    /// the unit reports as done but whose outputs are not all finite is
+    /// refused too, and the instance moves to [`MachineState::Error`] (the
+    /// unit has advanced to a state that is no result): only a restored
+    /// state (fmi3SetFMUState), Reset, Terminate or reads are allowed then.
     pub fn do_step(&mut self, t: f64, dt: f64) -> CallResult<bool> {
         self.expect_state("fmi3DoStep", &[MachineState::StepMode])?;
         if !t.is_finite() || !dt.is_finite() || dt <= 0.0 {
@@ -421,6 +502,12 @@ impl<U: CoSimUnit> Instance<U> {
             ));
         }
         let report = self.unit.do_step(t, dt).map_err(|e| e.to_string())?;
+        if let Err(m) = self.check_outputs() {
+            self.state = MachineState::Error;
+            return Err(format!(
+                "fmi3DoStep from t = {t} s: {m} (step rejected; restore a saved state to go on)"
+            ));
+        }
         self.time = t + dt;
         Ok(report.skipped)
     }
@@ -475,8 +562,14 @@ impl<U: CoSimUnit> Instance<U> {
     /// Restores bytes from [`Instance::save_unit_state`] under
     /// fmi3SetFMUState's state check; the machine state and time stay.
     pub fn restore_unit_state(&mut self, bytes: &[u8]) -> CallResult<()> {
+        // Such bytes come from Step Mode (or Terminated): restored after a
+        // rejected step (Error), the instance is back in Step Mode.
+        let machine = match self.state {
+            MachineState::Error => MachineState::StepMode,
+            s => s,
+        };
         let saved = SavedState {
-            machine: self.state,
+            machine,
             time: self.time,
             unit: bytes.to_vec(),
         };

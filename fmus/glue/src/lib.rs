@@ -42,6 +42,7 @@ pub mod export;
 pub mod ffi;
 pub mod instance;
 pub mod logger;
+pub mod memory_budget;
 pub mod model_description;
 pub mod reference;
 pub mod scenario;

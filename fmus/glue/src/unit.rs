@@ -73,6 +73,18 @@ pub trait CoSimUnit: Send {
     /// state (the orchestrator retries smaller from a saved state).
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError>;
 
+    /// Estimated bytes the unit holds once initialized with the structural
+    /// parameter values `size(vr)` (its arrays, model and solver work
+    /// space). [`crate::Instance`] checks it against the memory budget
+    /// ([`crate::memory_budget`]) before a structural parameter changes and
+    /// when initialization starts. Default:
+    /// [`crate::memory_budget::DEFAULT_WORKING_SET_FACTOR`] times the
+    /// declared Float64 variables; a unit that knows better overrides it.
+    fn memory_need(&self, size: &dyn Fn(ValueRef) -> Option<u64>) -> u64 {
+        crate::memory_budget::declared_bytes(&self.info(), size)
+            .saturating_mul(crate::memory_budget::DEFAULT_WORKING_SET_FACTOR)
+    }
+
     /// The complete internal state (everything `do_step` depends on), as bytes.
     fn serialize_state(&self) -> Vec<u8>;
     /// Restores a state produced by [`CoSimUnit::serialize_state`] of a unit
@@ -112,6 +124,9 @@ impl CoSimUnit for Box<dyn CoSimUnit> {
     }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
         (**self).do_step(t, dt)
+    }
+    fn memory_need(&self, size: &dyn Fn(ValueRef) -> Option<u64>) -> u64 {
+        (**self).memory_need(size)
     }
     fn serialize_state(&self) -> Vec<u8> {
         (**self).serialize_state()

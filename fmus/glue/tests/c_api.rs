@@ -470,6 +470,36 @@ fn a_panic_inside_the_unit_becomes_fmi3_error_and_the_instance_recovers() {
     free(i);
 }
 
+/// A step the unit reports as done but whose outputs are not all finite is
+/// fmi3Error, naming the output (issue 12, class 6): x_i tends to u_i =
+/// f64::MAX, so their sum overflows. The instance is then in the Error
+/// state (stepping refused) until a saved state is restored.
+#[test]
+fn a_step_with_a_non_finite_output_is_fmi3_error_until_a_state_is_restored() {
+    let log = Log::default();
+    let i = ready(&log, 3, 1.0, &[f64::MAX; 3]);
+    let mut saved: c::fmi3FMUState = null_mut();
+    assert_eq!(unsafe { fmu::fmi3GetFMUState(i, &mut saved) }, OK);
+    assert_eq!(step(i, 0.0, 100.0), ERR);
+    assert!(
+        log.last_error()
+            .contains("the unit's result is not finite: output 'x_sum'[0] = inf"),
+        "{}",
+        log.last_error()
+    );
+    assert_eq!(step(i, 0.0, 100.0), ERR);
+    assert!(
+        log.last_error().contains("not allowed in state Error"),
+        "{}",
+        log.last_error()
+    );
+    assert_eq!(unsafe { fmu::fmi3SetFMUState(i, saved) }, OK);
+    assert_eq!(set_f64(i, &[vr::U], &[0.5; 3]), OK);
+    assert_eq!(step(i, 0.0, 100.0), OK, "{}", log.last_error());
+    assert_eq!(unsafe { fmu::fmi3FreeFMUState(i, &mut saved) }, OK);
+    free(i);
+}
+
 /// Two instances with different sizes and parameters, stepped interleaved:
 /// each follows its own exact solution.
 #[test]

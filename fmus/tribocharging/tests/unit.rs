@@ -79,3 +79,18 @@ fn bad_parameters_are_refused_and_the_instance_stays_usable() {
     i.exit_initialization_mode().unwrap();
     assert!(i.do_step(0.0, 1.0).is_ok());
 }
+
+/// A result that overflows f64 is refused, never published (issue 12,
+/// class 6): 1e300 kg charged at 1e10 C/kg gives a total charge of 1e310 C.
+#[test]
+fn an_overflowing_charge_is_an_error_not_an_output() {
+    let mut i = Instance::<TribochargingUnit>::new();
+    i.set_float64(&[vr::DROPPED_MASS, vr::CHI_DROPPED_START], &[1e300, 1e10])
+        .unwrap();
+    i.enter_initialization_mode(0.0).unwrap();
+    let e = i.exit_initialization_mode().unwrap_err();
+    assert!(
+        e.contains("the unit's result is not finite: output 'q_dropped'[0] = inf"),
+        "{e}"
+    );
+}

@@ -16,6 +16,10 @@ pub enum ElectrostaticsError {
     /// A configuration value is unusable (tolerance, grid without a wall, ...).
     #[error("invalid electrostatics configuration: {0}")]
     InvalidConfig(String),
+    /// A solve gave a non-finite value (its inputs are too large for f64):
+    /// the result is refused and the state stays that of the last good solve.
+    #[error("electrostatics solve gave a non-finite result: {0}")]
+    NonFinite(String),
     /// The grid, the operator or the linear solve failed.
     #[error(transparent)]
     Solver(#[from] SolverError),

@@ -14,6 +14,7 @@
 //! - [`poisson`]: boundary conditions, assembly, right-hand side, solve.
 //! - [`field`], [`force`], [`wall_field`]: E, F_es,s, E.n on walls.
 //! - [`diagnostics`]: Gauss's law on the discrete fluxes, field energy.
+//! - [`memory`]: the memory a model of a given size needs, before it is built.
 
 pub mod bruggeman;
 pub mod charge;
@@ -23,6 +24,7 @@ pub mod diagnostics;
 pub mod error;
 pub mod field;
 pub mod force;
+pub mod memory;
 pub mod model;
 pub mod permittivity;
 pub mod poisson;

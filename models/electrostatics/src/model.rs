@@ -260,9 +260,10 @@ impl ElectrostaticsModel {
             (eps_m, q_v)
         };
         let op = assemble_poisson(&self.grid, &op_eps)?;
-        let (method, iterations, relative_residual) = if skip {
+        let (phi, method, iterations, relative_residual) = if skip {
             let prev = self.solution.as_ref().map(|s| &s.diagnostics);
             (
+                self.state.phi.clone(),
                 prev.map_or_else(|| self.linear.name(), |d| d.method.clone()),
                 0,
                 prev.map_or(0.0, |d| d.relative_residual),
@@ -270,7 +271,6 @@ impl ElectrostaticsModel {
         } else {
             self.solve_phi(&op, &op_q)?
         };
-        let phi = self.state.phi.clone();
         let field = ElectricField::from_potential(&op, &phi);
         let forces = lorentz_force(alpha_s, q_s, &field);
         let face_forces = lorentz_force_on_faces(&self.grid, alpha_s, q_s, &field);
@@ -287,11 +287,7 @@ impl ElectrostaticsModel {
             skipped: skip,
             input_change: change,
         };
-        if !skip {
-            self.state.last_eps_m = op_eps.clone();
-            self.state.last_charge_density = op_q.clone();
-        }
-        self.solution = Some(ElectrostaticsSolution {
+        let solution = ElectrostaticsSolution {
             phi,
             eps_m: op_eps,
             charge_density: op_q,
@@ -300,31 +296,111 @@ impl ElectrostaticsModel {
             face_forces,
             wall,
             diagnostics,
-        });
+        };
+        // A result with any non-finite value is an error, and the state stays
+        // that of the last good solve.
+        check_finite(&solution, self.grid.nx())?;
+        if !skip {
+            self.state.last_eps_m = solution.eps_m.clone();
+            self.state.last_charge_density = solution.charge_density.clone();
+        }
+        self.state.phi = solution.phi.clone();
+        self.solution = Some(solution);
         Ok(self.solution.as_ref().expect("just stored"))
     }
 
-    /// One linear solve into `state.phi`; returns (method, iterations, relative residual).
+    /// One linear solve from the state's phi (the warm start); returns (phi,
+    /// method, iterations, relative residual). The state is not touched.
     fn solve_phi(
         &mut self,
         op: &DiffusionOperator,
         q_v: &[f64],
-    ) -> Result<(String, usize, f64), ElectrostaticsError> {
+    ) -> Result<(Vec<f64>, String, usize, f64), ElectrostaticsError> {
         if q_v.iter().all(|q| *q == 0.0) {
             // No charge: phi = 0 exactly (grounded walls, no-flux elsewhere).
-            self.state.phi.iter_mut().for_each(|p| *p = 0.0);
-            return Ok(("none".into(), 0, 0.0));
+            return Ok((vec![0.0; q_v.len()], "none".into(), 0, 0.0));
         }
         let b = poisson_rhs(op, q_v)?;
+        if !solver::linear::norm2(&b).is_finite() {
+            let q_max = q_v.iter().fold(0.0f64, |m, q| m.max(q.abs()));
+            return Err(non_finite(
+                &format!("2-norm of the Poisson right-hand side (|q_v| up to {q_max:e} C/m3)"),
+                f64::INFINITY,
+            ));
+        }
         let opts = self.config.solve_options();
         let mut phi = self.state.phi.clone();
-        // On failure the previous potential stays in the state untouched.
         let stats = solve_potential(self.linear.as_mut(), op, &b, &mut phi, &opts)?;
-        self.state.phi = phi;
         Ok((
+            phi,
             stats.method.clone(),
             stats.iterations,
             stats.relative_residual(),
         ))
     }
+}
+
+/// Every value of a solution must be finite: huge (but finite) inputs can
+/// overflow in the field, the force or the diagnostics. The error names the
+/// first quantity at fault and, for a cell array, the cell (i, k).
+fn check_finite(s: &ElectrostaticsSolution, nx: usize) -> Result<(), ElectrostaticsError> {
+    let cell = |p: usize| format!(" in cell ({}, {})", p % nx.max(1), p / nx.max(1));
+    let mut arrays: Vec<(String, &[f64], bool)> = vec![
+        ("potential phi".into(), &s.phi, true),
+        ("field E_x".into(), s.field.ex.as_slice(), true),
+        ("field E_z".into(), s.field.ez.as_slice(), true),
+        ("face field E_x".into(), s.field.ex_faces.as_slice(), false),
+        ("face field E_z".into(), s.field.ez_faces.as_slice(), false),
+    ];
+    for (k, f) in s.forces.iter().enumerate() {
+        arrays.push((format!("phase {k}: force F_x"), &f.fx, true));
+        arrays.push((format!("phase {k}: force F_z"), &f.fz, true));
+    }
+    for (k, f) in s.face_forces.iter().enumerate() {
+        arrays.push((
+            format!("phase {k}: face force F_x"),
+            f.fx_faces.as_slice(),
+            false,
+        ));
+        arrays.push((
+            format!("phase {k}: face force F_z"),
+            f.fz_faces.as_slice(),
+            false,
+        ));
+    }
+    for (what, values, on_cells) in arrays {
+        if let Some(p) = values.iter().position(|v| !v.is_finite()) {
+            let at = if on_cells {
+                cell(p)
+            } else {
+                format!(" at face {p}")
+            };
+            return Err(non_finite(&format!("{what}{at}"), values[p]));
+        }
+    }
+    if let Some(w) = s.wall.faces.iter().find(|w| !w.e_normal.is_finite()) {
+        return Err(non_finite(
+            &format!("wall field E.n on the {:?} side, face {}", w.side, w.index),
+            w.e_normal,
+        ));
+    }
+    let d = &s.diagnostics;
+    for (what, v) in [
+        ("total charge", d.total_charge),
+        ("boundary flux", d.boundary_flux),
+        ("Gauss residual", d.gauss_residual),
+        ("field energy", d.field_energy),
+        ("relative residual of the solve", d.relative_residual),
+    ] {
+        if !v.is_finite() {
+            return Err(non_finite(what, v));
+        }
+    }
+    Ok(())
+}
+
+fn non_finite(what: &str, value: f64) -> ElectrostaticsError {
+    ElectrostaticsError::NonFinite(format!(
+        "the {what} is {value}: the inputs (charge density, volume fractions) give values f64 cannot hold"
+    ))
 }

@@ -140,3 +140,45 @@ fn an_unconverged_solve_is_an_error_and_keeps_the_old_potential() {
     assert!(matches!(r, Err(ElectrostaticsError::Solver(_))), "{r:?}");
     assert!(m.state().phi.iter().all(|p| *p == 0.0));
 }
+
+/// A charge so large that the solve or its result overflows f64 is an
+/// error naming the quantity (never phi = 0 with a NaN residual), on every
+/// backend; the state stays that of the last good solve, so the next
+/// solve with sane inputs warm-starts as before.
+#[test]
+fn overflowing_charge_is_an_error_and_keeps_the_state() {
+    let n = 20;
+    let alpha = vec![vec![0.3; n]];
+    for backend in [
+        Backend::Multigrid,
+        Backend::MultigridCg,
+        Backend::Cg,
+        Backend::Direct,
+    ] {
+        let cfg = ElectrostaticsConfig {
+            backend: backend.clone(),
+            ..ElectrostaticsConfig::default()
+        };
+        let mut m = ElectrostaticsModel::new(grid(), cfg).unwrap();
+        m.solve(&alpha, &[vec![-1e-4; n]]).unwrap();
+        let good = m.state().clone();
+        // 1e200: the right-hand side's squares overflow; 1e152: phi is
+        // about 1e160 V, so the force q alpha E overflows (or, with MG-PCG,
+        // already the preconditioned residual's inner products).
+        for (q, what) in [(1e200, "right-hand side"), (1e152, "force F_")] {
+            let r = m.solve(&alpha, &[vec![q; n]]);
+            match r {
+                Err(ElectrostaticsError::NonFinite(msg)) => {
+                    assert!(msg.contains(what), "{backend:?}, q = {q}: {msg}")
+                }
+                Err(ElectrostaticsError::Solver(solver::SolverError::InvalidValue(msg)))
+                    if q < 1e200 =>
+                {
+                    assert!(msg.contains("too large for f64"), "{backend:?}: {msg}")
+                }
+                other => panic!("{backend:?}, q = {q:e}: expected NonFinite, got {other:?}"),
+            }
+            assert_eq!(m.state(), &good, "{backend:?}, q = {q}: state changed");
+        }
+    }
+}

@@ -178,6 +178,10 @@ pub struct Simulation {
     /// after a failed one (their saved states restored).
     at_accepted_step: bool,
     restarted: bool,
+    /// Finished results of an earlier run that this restart rewrites.
+    replaced: Vec<PathBuf>,
+    /// Temporary files of interrupted writers removed at the start.
+    swept: Vec<PathBuf>,
     /// The exclusive hold on `out_dir` (released when the simulation is dropped).
     _lock: OutputLock,
 }
@@ -208,10 +212,25 @@ impl Simulation {
             }
             None => plan.stop,
         };
+        // Every output must be writable below the folder this run writes,
+        // known before the first step (not found out after the last).
+        let problems = crate::scene::output_paths::problems(&plan, &out_dir, true);
+        if !problems.is_empty() {
+            return Err(RunError::OutputPaths {
+                dir: out_dir,
+                problems: problems
+                    .into_iter()
+                    .map(|(key, m)| format!("`{key}`: {m}"))
+                    .collect(),
+            });
+        }
         // The folder is this simulation's while it exists (a restart rewrites
         // the streams in it; the observers and checkpoints write there).
         std::fs::create_dir_all(&out_dir).map_err(|e| RunError::io(&out_dir, e))?;
         let lock = OutputLock::acquire(&out_dir)?;
+        // The folder is ours: temporary files of writers that were
+        // interrupted (their process is gone) go now.
+        let swept = crate::observer::stale_temp::sweep(&out_dir);
         let mut exchange = Exchange::default();
         let mut units: Vec<UnitRuntime> = Vec::new();
         // Slots: connection sources, observed variables, the adaptive step.
@@ -333,12 +352,43 @@ impl Simulation {
             checkpoints: VecDeque::new(),
             at_accepted_step: false,
             restarted: false,
+            replaced: Vec::new(),
+            swept,
             _lock: lock,
         };
         if let Some(path) = &options.restart {
             sim.restore(path)?;
         }
         Ok(sim)
+    }
+
+    /// The finished results of an earlier run that this restart replaces
+    /// (rewrites from the checkpoint's time on), for a notice before the
+    /// first step; empty when not restarted or nothing was finished.
+    pub fn replaced_results(&self) -> &[PathBuf] {
+        &self.replaced
+    }
+
+    /// Temporary files of interrupted writers (processes that no longer
+    /// run) removed from the output folder at the start.
+    pub fn swept_temporaries(&self) -> &[PathBuf] {
+        &self.swept
+    }
+
+    /// The finished result files of this plan's outputs present in the
+    /// output folder.
+    fn finished_results(&self) -> Vec<PathBuf> {
+        let o = &self.plan.outputs;
+        let names = o
+            .csv
+            .iter()
+            .map(|c| c.file.clone())
+            .chain(o.profiles.iter().map(|p| p.file.clone()))
+            .chain(o.vtk.iter().map(|v| format!("{}.pvd", v.name)));
+        names
+            .map(|n| self.out_dir.join(n))
+            .filter(|p| p.is_file())
+            .collect()
     }
 
     /// The time the run stops at [ticks] (the scene's, or `--stop-time`).
@@ -402,6 +452,9 @@ impl Simulation {
             u.stats.skipped = s.skipped;
         }
         self.exchange.restore(&c.slots).map_err(bad)?;
+        // A finished run's results (the files, not their `.partial`
+        // streams) are rewritten from the checkpoint's time on: say so.
+        self.replaced = self.finished_results();
         for (o, s) in self.observers.iter_mut().zip(&c.observers) {
             o.restore(s)?;
         }

@@ -10,7 +10,8 @@
 //! - [`plot`]: PNG plots of time series and profiles (through `viz`);
 //! - [`progress`]: the progress bar;
 //! - [`checkpoint`]: the checkpoint file format;
-//! - [`output_lock`]: the run's exclusive hold on its output folder.
+//! - [`output_lock`]: the run's exclusive hold on its output folder;
+//! - [`stale_temp`]: temporary files of interrupted writers, removed at the start.
 
 pub mod atomic_file;
 pub mod checkpoint;
@@ -19,6 +20,7 @@ pub mod output_lock;
 pub mod plot;
 pub mod profile;
 pub mod progress;
+pub mod stale_temp;
 pub mod vtk;
 
 use crate::algorithm::exchange::Exchange;

@@ -4,6 +4,7 @@
 pub mod estimate;
 pub mod load;
 pub mod location;
+pub mod output_paths;
 pub mod plan;
 pub mod schema;
 pub mod validate;

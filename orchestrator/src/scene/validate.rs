@@ -12,7 +12,7 @@ use crate::number::num;
 use crate::observer::output_lock::LOCK_FILE;
 use crate::time::{seconds_to_ticks, Ticks};
 use crate::unit::registry::Registry;
-use fmu_glue::{Causality, Dimension, Start, UnitInfo, VarType, Variable};
+use fmu_glue::{memory_budget, Causality, Dimension, Start, UnitInfo, VarType, Variable};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
@@ -55,6 +55,24 @@ struct Draft {
     plan: UnitPlan,
     /// Resolved structural parameter values (vr -> value).
     sizes: HashMap<u32, u64>,
+    /// Estimated bytes the unit needs at these sizes.
+    memory_need: u64,
+}
+
+/// "unit 'es' (nx = 4096, nz = 4096, n_phases = 8)": a unit and the
+/// structural parameters that size it, for memory refusals.
+fn describe_sizes(name: &str, info: &UnitInfo, sizes: &HashMap<u32, u64>) -> String {
+    let given: Vec<String> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::StructuralParameter)
+        .filter_map(|v| sizes.get(&v.vr).map(|n| format!("{} = {n}", v.name)))
+        .collect();
+    if given.is_empty() {
+        format!("unit '{name}'")
+    } else {
+        format!("unit '{name}' ({})", given.join(", "))
+    }
 }
 
 impl Draft {
@@ -231,6 +249,23 @@ impl Validator<'_> {
         }
         if file.units.is_empty() {
             self.err(file.scene.span(), "unit", "the scene has no [[unit]]");
+        }
+        // All units live at once: their needs add up.
+        if drafts.len() > 1 {
+            let total = drafts
+                .iter()
+                .fold(0u64, |t, d| t.saturating_add(d.memory_need));
+            if let Err(m) = memory_budget::check(
+                &format!("the scene's {} units together", drafts.len()),
+                total,
+            ) {
+                if drafts
+                    .iter()
+                    .all(|d| memory_budget::check("", d.memory_need).is_ok())
+                {
+                    self.err(file.scene.span(), "unit", m);
+                }
+            }
         }
         // Per-unit start times lie in [start_time, stop_time).
         if let (Some(a), Some(b)) = (start, stop) {
@@ -479,7 +514,7 @@ impl Validator<'_> {
             .map(|(c, _)| c)
             .filter(|c| active[c.to.unit])
             .collect();
-        Some(Plan {
+        let plan = Plan {
             name,
             file: self.source.path.clone(),
             start,
@@ -497,7 +532,19 @@ impl Validator<'_> {
             outputs,
             checkpoint,
             skipped_units,
-        })
+        };
+        // The outputs' paths must all be writable at once below the scene's
+        // folder (`run` checks again on the folder it writes).
+        let problems = super::output_paths::problems(&plan, &plan.outputs.dir, false);
+        for (key, message) in problems {
+            let span = match (&file.checkpoint, &file.output) {
+                (Some(c), _) if key.starts_with("checkpoint") => c.span(),
+                (_, Some(o)) => o.span(),
+                _ => file.scene.span(),
+            };
+            self.err(span, &key, message);
+        }
+        Some(plan)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -724,6 +771,34 @@ impl Validator<'_> {
             }
             params.push((k, value, var));
         }
+        // The unit at these sizes must fit the memory budget; otherwise
+        // nothing of that size is built, not even here.
+        let mut need = 0;
+        if plan
+            .info
+            .variables
+            .iter()
+            .all(|v| shape_of(v, &sizes).is_ok())
+        {
+            let size = |vr: u32| sizes.get(&vr).copied();
+            need = match native.as_ref() {
+                Some(unit) => unit.memory_need(&size),
+                None => memory_budget::declared_bytes(&plan.info, &size)
+                    .saturating_mul(memory_budget::DEFAULT_WORKING_SET_FACTOR),
+            };
+            // The plan holds the scene's input defaults expanded to arrays.
+            for k in u.inputs.keys() {
+                if let Some(v) = plan.info.variables.iter().find(|v| v.name == *k.get_ref()) {
+                    let n = v.len_with(size).map_or(u64::MAX, |n| n as u64);
+                    need = need.saturating_add(n.saturating_mul(8));
+                }
+            }
+            if let Err(m) = memory_budget::check(&describe_sizes(&name, &plan.info, &sizes), need) {
+                // Nothing of that size is built, not even the inputs' defaults.
+                self.err(u.name.span(), &key, m);
+                return None;
+            }
+        }
         // Apply on a native instance too, so that values the unit refuses are
         // reported here, at the value, before any run.
         for (k, value, var) in params {
@@ -851,6 +926,7 @@ impl Validator<'_> {
             name_span: u.name.span(),
             plan,
             sizes,
+            memory_need: need,
         };
         let mut defaults = Vec::new();
         for (k, value) in &u.inputs {

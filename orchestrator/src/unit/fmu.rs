@@ -98,8 +98,26 @@ fn unpack(path: &Path) -> Result<Fmi3Import, String> {
             path.display()
         ));
     }
-    fmi::import::from_path::<Fmi3Import>(path)
-        .map_err(|e| format!("{}: not a loadable FMI 3.0 FMU: {e}", path.display()))
+    let import = fmi::import::from_path::<Fmi3Import>(path)
+        .map_err(|e| format!("{}: not a loadable FMI 3.0 FMU: {e}", path.display()))?;
+    check_fmi_version(&import.model_description().fmi_version)
+        .map_err(|m| format!("{}: {m}", path.display()))?;
+    Ok(import)
+}
+
+/// This backend speaks FMI 3.0 only: a modelDescription.xml of another
+/// major version (FMI 1.0 and 2.0 share the root element, and an FMI 3.0
+/// parser reads their files without error but misses their variables) is
+/// refused, naming the version it gives.
+pub fn check_fmi_version(fmi_version: &str) -> Result<(), String> {
+    let major = fmi_version.trim().split(['.', '-']).next().unwrap_or("");
+    if major == "3" {
+        Ok(())
+    } else {
+        Err(format!(
+            "modelDescription.xml says fmiVersion = \"{fmi_version}\": this backend loads FMI 3.0 FMUs only"
+        ))
+    }
 }
 
 fn causality(c: Option<s::Causality>) -> Causality {

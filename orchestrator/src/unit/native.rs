@@ -4,7 +4,7 @@
 //! FMU refuses.
 
 use super::Unit;
-use fmu_glue::{CoSimUnit, Instance, StepReport, UnitError, UnitInfo, ValueRef};
+use fmu_glue::{CoSimUnit, Instance, MachineState, StepReport, UnitError, UnitInfo, ValueRef};
 use std::sync::Mutex;
 
 /// A unit that remembers the last error it returned, so that the native
@@ -135,7 +135,14 @@ impl Unit for NativeUnit {
         self.call(|i| i.exit_initialization_mode())
     }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
-        let skipped = self.call(|i| i.do_step(t, dt))?;
+        let skipped = self.call(|i| i.do_step(t, dt)).map_err(|e| {
+            // A step the state machine rejected after the unit ran it (a
+            // non-finite result) is a failed step, retried like the unit's own.
+            match (e, self.instance.state()) {
+                (UnitError::NotAllowed(m), MachineState::Error) => UnitError::StepFailed(m),
+                (e, _) => e,
+            }
+        })?;
         Ok(StepReport { skipped })
     }
     fn save_state(&mut self) -> Result<Vec<u8>, UnitError> {
