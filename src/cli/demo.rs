@@ -159,8 +159,13 @@ pub fn exec(args: Args) -> Result<()> {
     let cells = (args.nx * args.nz) as u64;
     fmu_glue::memory_budget::check(
         &format!("demo on {} x {} cells", args.nx, args.nz),
-        electrostatics::memory::model_bytes(args.nx as u64, args.nz as u64, 1)
-            .saturating_add(cells.saturating_mul(CSV_BYTES_PER_CELL)),
+        electrostatics::memory::model_bytes_with(
+            args.nx as u64,
+            args.nz as u64,
+            1,
+            &args.backend.backend(),
+        )
+        .saturating_add(cells.saturating_mul(CSV_BYTES_PER_CELL)),
     )
     .map_err(anyhow::Error::msg)?;
     let grid = Grid::uniform(
