@@ -46,6 +46,9 @@ pub enum RunError {
     /// first step.
     #[error("output folder {dir}: {}", problems.join("; "))]
     OutputPaths { dir: PathBuf, problems: Vec<String> },
+    /// The run was stopped by a signal after an accepted macro step.
+    #[error("interrupted by {signal} at t = {} s: the outputs' .partial streams hold every step up to there; continue from a checkpoint with --restart", num(*t))]
+    Interrupted { signal: &'static str, t: f64 },
     /// Loading or calling an FMU failed.
     #[error("FMU '{unit}': {message}")]
     Fmu { unit: String, message: String },

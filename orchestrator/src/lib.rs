@@ -14,6 +14,7 @@
 pub mod algorithm;
 pub mod codec;
 pub mod error;
+pub mod interrupt;
 pub mod number;
 pub mod observer;
 pub mod scene;

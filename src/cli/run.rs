@@ -41,6 +41,9 @@ pub fn exec(args: Args) -> Result<()> {
     let plan =
         orchestrator::scene::check_file_with(&args.scene, &registry).map_err(RunError::from)?;
     let mut sim = Simulation::new(plan, &registry, &options)?;
+    // SIGINT/SIGTERM stop the run after the step in progress, so that what
+    // it holds (an FMU's unpacked folder) is cleaned up.
+    orchestrator::interrupt::install();
     let list = |paths: &[std::path::PathBuf]| {
         paths
             .iter()

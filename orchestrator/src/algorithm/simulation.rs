@@ -789,6 +789,13 @@ impl Simulation {
             if self.next_checkpoint.is_some_and(|n| self.t >= n) {
                 self.write_checkpoint()?;
             }
+            if let Some(signal) = crate::interrupt::requested() {
+                bar.finish();
+                return Err(RunError::Interrupted {
+                    signal,
+                    t: ticks_to_seconds(self.t),
+                });
+            }
         }
         bar.finish();
         let mut files = Vec::new();
