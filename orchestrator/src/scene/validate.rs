@@ -22,6 +22,11 @@ use toml::Spanned;
 /// (protects against structural parameters such as nx = 1e12).
 pub const MAX_ARRAY_VALUES: u64 = 1 << 27;
 
+/// Above this estimated memory need [bytes], `check` does not build a
+/// native unit at the scene's sizes to try its parameter values (see
+/// `Validator::unit`): it validates the sizes without allocating the fields.
+pub const PROBE_BYTES: u64 = 256 << 20;
+
 /// Validates a scene and resolves it into a [`Plan`].
 pub fn validate(source: &SourceText, registry: &Registry) -> Result<Plan, SceneErrors> {
     let file = load::parse(source)?;
@@ -574,6 +579,8 @@ impl Validator<'_> {
             );
             return None;
         }
+        // The native unit's constructor, for probes at its default sizes.
+        let mut probe_ctor = None;
         let (source, info, native) = match (&u.native, &u.fmu) {
             (Some(n), None) => {
                 let model = n.get_ref();
@@ -597,6 +604,7 @@ impl Validator<'_> {
                     return None;
                 };
                 let unit = ctor();
+                probe_ctor = Some(ctor);
                 (UnitSource::Native(model.clone()), unit.info(), Some(unit))
             }
             (None, Some(f)) => {
@@ -800,7 +808,12 @@ impl Validator<'_> {
             }
         }
         // Apply on a native instance too, so that values the unit refuses are
-        // reported here, at the value, before any run.
+        // reported here, at the value, before any run. A unit that would
+        // need more than PROBE_BYTES is not built at the scene's sizes: each
+        // structural parameter is tried alone on a fresh instance (the
+        // others at their defaults), the other values on an instance at the
+        // default sizes, and array values are checked for length only.
+        let small = need <= PROBE_BYTES;
         for (k, value, var) in params {
             let pkey = format!("{key}.parameters.{}", k.get_ref());
             let shape = match shape_of(&var, &sizes) {
@@ -815,7 +828,11 @@ impl Validator<'_> {
                 VarType::UInt64 => match value.get_ref() {
                     toml::Value::Integer(n) if *n >= 0 => {
                         plan.uint_params.push((var.vr, *n as u64));
-                        native.as_mut().map(|u| u.set_uint64(var.vr, *n as u64))
+                        if small || var.causality != Causality::StructuralParameter {
+                            native.as_mut().map(|u| u.set_uint64(var.vr, *n as u64))
+                        } else {
+                            probe_ctor.map(|ctor| ctor().set_uint64(var.vr, *n as u64))
+                        }
                     }
                     _ => {
                         self.err(
@@ -893,7 +910,7 @@ impl Validator<'_> {
                     refused.push((*vr, e));
                 }
             }
-            if unit.enter_initialization(0.0).is_ok() {
+            if unit.enter_initialization(0.0).is_ok() && small {
                 for (vr, vals) in plan.float_params.iter().filter(|(vr, _)| is_array(vr)) {
                     if let Err(e) = unit.set_float64(*vr, vals) {
                         refused.push((*vr, e));
