@@ -41,6 +41,14 @@ pub enum RunError {
     /// Another process is running into the same output folder.
     #[error("output folder {dir} is in use by another run ({}); wait for it to end or choose another folder (--out)", match pid { Some(p) => format!("process {p}"), None => "process id unknown".to_string() })]
     OutputInUse { dir: PathBuf, pid: Option<u32> },
+    /// The outputs cannot all be written below this folder (names that
+    /// collide, are too long, or something in the way); found before the
+    /// first step.
+    #[error("output folder {dir}: {}", problems.join("; "))]
+    OutputPaths { dir: PathBuf, problems: Vec<String> },
+    /// The run was stopped by a signal after an accepted macro step.
+    #[error("interrupted by {signal} at t = {} s: the outputs' .partial streams hold every step up to there; continue from a checkpoint with --restart", num(*t))]
+    Interrupted { signal: &'static str, t: f64 },
     /// Loading or calling an FMU failed.
     #[error("FMU '{unit}': {message}")]
     Fmu { unit: String, message: String },

@@ -12,7 +12,7 @@ use crate::number::num;
 use crate::observer::output_lock::LOCK_FILE;
 use crate::time::{seconds_to_ticks, Ticks};
 use crate::unit::registry::Registry;
-use fmu_glue::{Causality, Dimension, Start, UnitInfo, VarType, Variable};
+use fmu_glue::{memory_budget, Causality, Dimension, Start, UnitInfo, VarType, Variable};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::ops::Range;
 use std::path::{Component, Path, PathBuf};
@@ -21,6 +21,11 @@ use toml::Spanned;
 /// Largest array any variable may have (values); larger is a scene error
 /// (protects against structural parameters such as nx = 1e12).
 pub const MAX_ARRAY_VALUES: u64 = 1 << 27;
+
+/// Above this estimated memory need [bytes], `check` does not build a
+/// native unit at the scene's sizes to try its parameter values (see
+/// `Validator::unit`): it validates the sizes without allocating the fields.
+pub const PROBE_BYTES: u64 = 256 << 20;
 
 /// Validates a scene and resolves it into a [`Plan`].
 pub fn validate(source: &SourceText, registry: &Registry) -> Result<Plan, SceneErrors> {
@@ -55,6 +60,24 @@ struct Draft {
     plan: UnitPlan,
     /// Resolved structural parameter values (vr -> value).
     sizes: HashMap<u32, u64>,
+    /// Estimated bytes the unit needs at these sizes.
+    memory_need: u64,
+}
+
+/// "unit 'es' (nx = 4096, nz = 4096, n_phases = 8)": a unit and the
+/// structural parameters that size it, for memory refusals.
+fn describe_sizes(name: &str, info: &UnitInfo, sizes: &HashMap<u32, u64>) -> String {
+    let given: Vec<String> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::StructuralParameter)
+        .filter_map(|v| sizes.get(&v.vr).map(|n| format!("{} = {n}", v.name)))
+        .collect();
+    if given.is_empty() {
+        format!("unit '{name}'")
+    } else {
+        format!("unit '{name}' ({})", given.join(", "))
+    }
 }
 
 impl Draft {
@@ -231,6 +254,23 @@ impl Validator<'_> {
         }
         if file.units.is_empty() {
             self.err(file.scene.span(), "unit", "the scene has no [[unit]]");
+        }
+        // All units live at once: their needs add up.
+        if drafts.len() > 1 {
+            let total = drafts
+                .iter()
+                .fold(0u64, |t, d| t.saturating_add(d.memory_need));
+            if let Err(m) = memory_budget::check(
+                &format!("the scene's {} units together", drafts.len()),
+                total,
+            ) {
+                if drafts
+                    .iter()
+                    .all(|d| memory_budget::check("", d.memory_need).is_ok())
+                {
+                    self.err(file.scene.span(), "unit", m);
+                }
+            }
         }
         // Per-unit start times lie in [start_time, stop_time).
         if let (Some(a), Some(b)) = (start, stop) {
@@ -479,7 +519,7 @@ impl Validator<'_> {
             .map(|(c, _)| c)
             .filter(|c| active[c.to.unit])
             .collect();
-        Some(Plan {
+        let plan = Plan {
             name,
             file: self.source.path.clone(),
             start,
@@ -497,7 +537,19 @@ impl Validator<'_> {
             outputs,
             checkpoint,
             skipped_units,
-        })
+        };
+        // The outputs' paths must all be writable at once below the scene's
+        // folder (`run` checks again on the folder it writes).
+        let problems = super::output_paths::problems(&plan, &plan.outputs.dir, false);
+        for (key, message) in problems {
+            let span = match (&file.checkpoint, &file.output) {
+                (Some(c), _) if key.starts_with("checkpoint") => c.span(),
+                (_, Some(o)) => o.span(),
+                _ => file.scene.span(),
+            };
+            self.err(span, &key, message);
+        }
+        Some(plan)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -527,6 +579,8 @@ impl Validator<'_> {
             );
             return None;
         }
+        // The native unit's constructor, for probes at its default sizes.
+        let mut probe_ctor = None;
         let (source, info, native) = match (&u.native, &u.fmu) {
             (Some(n), None) => {
                 let model = n.get_ref();
@@ -550,6 +604,7 @@ impl Validator<'_> {
                     return None;
                 };
                 let unit = ctor();
+                probe_ctor = Some(ctor);
                 (UnitSource::Native(model.clone()), unit.info(), Some(unit))
             }
             (None, Some(f)) => {
@@ -724,8 +779,41 @@ impl Validator<'_> {
             }
             params.push((k, value, var));
         }
+        // The unit at these sizes must fit the memory budget; otherwise
+        // nothing of that size is built, not even here.
+        let mut need = 0;
+        if plan
+            .info
+            .variables
+            .iter()
+            .all(|v| shape_of(v, &sizes).is_ok())
+        {
+            let size = |vr: u32| sizes.get(&vr).copied();
+            need = match native.as_ref() {
+                Some(unit) => unit.memory_need(&size),
+                None => memory_budget::declared_bytes(&plan.info, &size)
+                    .saturating_mul(memory_budget::DEFAULT_WORKING_SET_FACTOR),
+            };
+            // The plan holds the scene's input defaults expanded to arrays.
+            for k in u.inputs.keys() {
+                if let Some(v) = plan.info.variables.iter().find(|v| v.name == *k.get_ref()) {
+                    let n = v.len_with(size).map_or(u64::MAX, |n| n as u64);
+                    need = need.saturating_add(n.saturating_mul(8));
+                }
+            }
+            if let Err(m) = memory_budget::check(&describe_sizes(&name, &plan.info, &sizes), need) {
+                // Nothing of that size is built, not even the inputs' defaults.
+                self.err(u.name.span(), &key, m);
+                return None;
+            }
+        }
         // Apply on a native instance too, so that values the unit refuses are
-        // reported here, at the value, before any run.
+        // reported here, at the value, before any run. A unit that would
+        // need more than PROBE_BYTES is not built at the scene's sizes: each
+        // structural parameter is tried alone on a fresh instance (the
+        // others at their defaults), the other values on an instance at the
+        // default sizes, and array values are checked for length only.
+        let small = need <= PROBE_BYTES;
         for (k, value, var) in params {
             let pkey = format!("{key}.parameters.{}", k.get_ref());
             let shape = match shape_of(&var, &sizes) {
@@ -740,7 +828,11 @@ impl Validator<'_> {
                 VarType::UInt64 => match value.get_ref() {
                     toml::Value::Integer(n) if *n >= 0 => {
                         plan.uint_params.push((var.vr, *n as u64));
-                        native.as_mut().map(|u| u.set_uint64(var.vr, *n as u64))
+                        if small || var.causality != Causality::StructuralParameter {
+                            native.as_mut().map(|u| u.set_uint64(var.vr, *n as u64))
+                        } else {
+                            probe_ctor.map(|ctor| ctor().set_uint64(var.vr, *n as u64))
+                        }
                     }
                     _ => {
                         self.err(
@@ -818,7 +910,7 @@ impl Validator<'_> {
                     refused.push((*vr, e));
                 }
             }
-            if unit.enter_initialization(0.0).is_ok() {
+            if unit.enter_initialization(0.0).is_ok() && small {
                 for (vr, vals) in plan.float_params.iter().filter(|(vr, _)| is_array(vr)) {
                     if let Err(e) = unit.set_float64(*vr, vals) {
                         refused.push((*vr, e));
@@ -851,6 +943,7 @@ impl Validator<'_> {
             name_span: u.name.span(),
             plan,
             sizes,
+            memory_need: need,
         };
         let mut defaults = Vec::new();
         for (k, value) in &u.inputs {
