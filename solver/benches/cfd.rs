@@ -292,11 +292,9 @@ fn main() {
     }
 }
 
-/// Resident field storage of the model per cell [bytes], from its array
-/// counts for one solid phase (cells and faces counted as cells).
-fn bytes_per_cell(_nx: usize, _nz: usize) -> usize {
-    // state (alpha 2, u 2, w 2, p 1, theta 1) x2 (old), closures ~20,
-    // face systems 2 x (9 x 2 + 1), fluxes 12, solver workspace ~20.
-    let doubles = 8 * 2 + 20 + 2 * 19 + 12 + 20;
-    doubles * 8
+/// Resident field storage of the model per cell [bytes]
+/// (solver::two_fluid::memory::estimated_bytes, one solid).
+fn bytes_per_cell(nx: usize, nz: usize) -> usize {
+    let n = (nx * nz) as u64;
+    (solver::two_fluid::memory::estimated_bytes(n, 1) / n) as usize
 }

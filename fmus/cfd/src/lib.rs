@@ -652,6 +652,18 @@ fn boolean(vr: ValueRef, name: &str, default: bool, description: &str) -> Variab
 }
 
 impl CoSimUnit for CfdUnit {
+    /// The model's arrays (solver::two_fluid::memory::estimated_bytes) plus
+    /// twice the declared input and output arrays (the unit's buffers and
+    /// the values the model copies into them) [bytes].
+    fn memory_need(&self, size: &dyn Fn(fmu_glue::ValueRef) -> Option<u64>) -> u64 {
+        let get = |vr, current| size(vr).unwrap_or(current);
+        let cells = get(vr::NX, self.nx).saturating_mul(get(vr::NZ, self.nz));
+        let model =
+            solver::two_fluid::memory::estimated_bytes(cells, get(vr::N_PHASES, self.n_phases));
+        let io = fmu_glue::memory_budget::declared_bytes(&self.info(), size);
+        model.saturating_add(io.saturating_mul(2))
+    }
+
     fn info(&self) -> UnitInfo {
         let s = Dimension::Structural;
         let cells = vec![s(vr::NZ), s(vr::NX)];

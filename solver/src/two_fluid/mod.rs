@@ -33,6 +33,7 @@ pub mod five_point;
 pub mod friction;
 pub mod granular_energy;
 pub mod kinetic_theory;
+pub mod memory;
 pub mod mesh;
 pub mod model;
 pub mod momentum;
