@@ -56,6 +56,7 @@ const FMUS: &[FmuSpec] = &[
         package: "fmu-tribocharge-field",
         library: "examples/libtribocharge_field_fmu.so",
         describe: "describe-tribocharge-field",
+        limits: &[("nx", 4096), ("nz", 4096), ("n_phases", 16)],
     },
     FmuSpec {
         id: "cfd",
