@@ -2,6 +2,7 @@
 
 use crate::error::ElectrostaticsError;
 use crate::permittivity::PermittivityModel;
+use crate::wall_bc::WallModel;
 use solver::linear::{Backend, SolveOptions};
 
 /// Settings of an [`crate::ElectrostaticsModel`].
@@ -19,12 +20,15 @@ pub struct ElectrostaticsConfig {
     /// at most this relative amount (max norm) since the last solve [-];
     /// 0 never skips.
     pub skip_tolerance: f64,
+    /// The potential on the grid's walls: grounded (phi = 0, default) or an
+    /// insulating dielectric wall with its own charge (see [`crate::wall_bc`]).
+    pub wall: WallModel,
 }
 
 impl Default for ElectrostaticsConfig {
     /// The linear fit of Tan et al. (the source's permittivity model,
     /// physics.md sec. 2), geometric multigrid backend, relative tolerance
-    /// 1e-10, no skipping.
+    /// 1e-10, no skipping, grounded walls.
     fn default() -> Self {
         Self {
             permittivity: PermittivityModel::LinearFit,
@@ -32,6 +36,7 @@ impl Default for ElectrostaticsConfig {
             rel_tol: 1e-10,
             max_iterations: 20_000,
             skip_tolerance: 0.0,
+            wall: WallModel::Grounded,
         }
     }
 }
@@ -40,6 +45,7 @@ impl ElectrostaticsConfig {
     /// Checks every setting.
     pub fn validate(&self) -> Result<(), ElectrostaticsError> {
         self.permittivity.validate()?;
+        self.wall.validate()?;
         if !(self.rel_tol.is_finite() && self.rel_tol > 0.0 && self.rel_tol < 1.0) {
             return Err(ElectrostaticsError::InvalidConfig(format!(
                 "relative tolerance must be in (0, 1), got {}",

@@ -12,6 +12,7 @@
 //! - [`permittivity`] and [`bruggeman`]: eps_m (linear fit, Bruggeman, constant).
 //! - [`charge`]: q_v = sum_s q_s alpha_s, q_s = rho_s chi_s.
 //! - [`poisson`]: boundary conditions, assembly, right-hand side, solve.
+//! - [`wall_bc`]: grounded or insulating (charged dielectric, Robin) walls.
 //! - [`field`], [`force`], [`wall_field`]: E, F_es,s, E.n on walls.
 //! - [`diagnostics`]: Gauss's law on the discrete fluxes, field energy.
 
@@ -26,6 +27,7 @@ pub mod force;
 pub mod model;
 pub mod permittivity;
 pub mod poisson;
+pub mod wall_bc;
 pub mod wall_field;
 
 pub use bruggeman::bruggeman_permittivity;
@@ -39,4 +41,5 @@ pub use force::{PhaseFaceForce, PhaseForce};
 pub use model::{ElectrostaticsModel, ElectrostaticsSolution, ElectrostaticsState};
 pub use permittivity::PermittivityModel;
 pub use solver::linear::Backend;
+pub use wall_bc::{WallCharge, WallModel};
 pub use wall_field::{WallFace, WallField};

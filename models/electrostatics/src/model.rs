@@ -3,11 +3,12 @@
 
 use crate::charge::volume_charge_density;
 use crate::config::ElectrostaticsConfig;
-use crate::diagnostics::{field_energy, gauss_law, Diagnostics};
+use crate::diagnostics::{field_energy_walls, gauss_law, Diagnostics};
 use crate::error::ElectrostaticsError;
 use crate::field::ElectricField;
 use crate::force::{lorentz_force, lorentz_force_on_faces, PhaseFaceForce, PhaseForce};
-use crate::poisson::{assemble_poisson, poisson_rhs, potential_bc, solve_potential};
+use crate::poisson::{assemble_poisson_walls, poisson_rhs, potential_bc, solve_potential};
+use crate::wall_bc::WallCharge;
 use crate::wall_field::WallField;
 use serde::{Deserialize, Serialize};
 use solver::linear::LinearSolver;
@@ -46,11 +47,17 @@ pub struct ElectrostaticsState {
     pub last_eps_m: Vec<f64>,
     /// q_v of the last solve per cell [C/m^3] (empty before the first solve).
     pub last_charge_density: Vec<f64>,
+    /// The wall surface charge of the last solve with insulating walls, all
+    /// sides flattened (west, east, south, north) [C/m^2] (empty otherwise).
+    #[serde(default)]
+    pub last_wall_charge: Vec<f64>,
 }
 
 /// The electrostatics unit (physics.md sec. 2): given per-phase volume
 /// fractions alpha_s [-] and charge densities q_s [C/m^3 of particle volume],
-/// solves `div(eps0 eps_m grad phi) = -q_v` with phi = 0 on walls and zero
+/// solves `div(eps0 eps_m grad phi) = -q_v` with phi = 0 on walls (or, with
+/// an insulating [`crate::WallModel`], the Robin condition of a charged
+/// dielectric wall, the charge set by [`Self::set_wall_charge`]) and zero
 /// normal gradient on inlet, outlet, symmetry and axis sides, and returns phi,
 /// E, the force on each phase, the wall-normal field and diagnostics.
 ///
@@ -61,6 +68,8 @@ pub struct ElectrostaticsModel {
     config: ElectrostaticsConfig,
     linear: Box<dyn LinearSolver>,
     state: ElectrostaticsState,
+    /// The wall's own surface charge (insulating walls only).
+    wall_charge: WallCharge,
     solution: Option<ElectrostaticsSolution>,
 }
 
@@ -109,6 +118,7 @@ impl ElectrostaticsModel {
                 phi: vec![0.0; n],
                 ..Default::default()
             },
+            wall_charge: WallCharge::default(),
             solution: None,
         })
     }
@@ -125,6 +135,18 @@ impl ElectrostaticsModel {
     pub fn solution(&self) -> Option<&ElectrostaticsSolution> {
         self.solution.as_ref()
     }
+    /// Sets the wall's own surface charge sigma [C/m^2] per wall face for the
+    /// next solves (acts with an insulating wall only; see [`WallCharge`] for
+    /// the face order). Checked (lengths, finite); on error nothing changes.
+    pub fn set_wall_charge(&mut self, charge: WallCharge) -> Result<(), ElectrostaticsError> {
+        charge.check(&self.grid)?;
+        self.wall_charge = charge;
+        Ok(())
+    }
+    /// The wall surface charge set by [`Self::set_wall_charge`].
+    pub fn wall_charge(&self) -> &WallCharge {
+        &self.wall_charge
+    }
     /// The restartable state (potential and last inputs).
     pub fn state(&self) -> &ElectrostaticsState {
         &self.state
@@ -137,6 +159,8 @@ impl ElectrostaticsModel {
         if state.phi.len() != n
             || !(state.last_eps_m.is_empty() || state.last_eps_m.len() == n)
             || state.last_eps_m.len() != state.last_charge_density.len()
+            || !(state.last_wall_charge.is_empty()
+                || state.last_wall_charge.len() == 2 * (self.grid.nx() + self.grid.nz()))
         {
             return Err(ElectrostaticsError::InvalidInput(format!(
                 "state arrays do not fit a grid of {n} cells (phi {}, eps_m {}, q_v {})",
@@ -150,6 +174,7 @@ impl ElectrostaticsModel {
             .iter()
             .chain(&state.last_eps_m)
             .chain(&state.last_charge_density)
+            .chain(&state.last_wall_charge)
             .any(|v| !v.is_finite())
         {
             return Err(ElectrostaticsError::InvalidInput(
@@ -243,23 +268,57 @@ impl ElectrostaticsModel {
             .permittivity
             .mixture_permittivity_field(&alpha_p)?;
         let q_v = volume_charge_density(self.grid.n_cells(), alpha_s, q_s);
-        let change = relative_change(&eps_m, &self.state.last_eps_m)
+        // The wall charge acts only on an insulating wall (empty: grounded).
+        let sigma = if self.config.wall.is_insulating() {
+            let mut s = self.wall_charge.clone();
+            for (side, n) in [
+                (&mut s.west, self.grid.nz()),
+                (&mut s.east, self.grid.nz()),
+                (&mut s.south, self.grid.nx()),
+                (&mut s.north, self.grid.nx()),
+            ] {
+                if side.is_empty() {
+                    *side = vec![0.0; n];
+                }
+            }
+            s
+        } else {
+            WallCharge::default()
+        };
+        let sigma_flat = sigma.flat();
+        let mut change = relative_change(&eps_m, &self.state.last_eps_m)
             .max(relative_change(&q_v, &self.state.last_charge_density));
+        if !self.state.last_eps_m.is_empty() {
+            change = change.max(relative_change(&sigma_flat, &self.state.last_wall_charge));
+        }
         let skip = self.config.skip_tolerance > 0.0
             && !self.state.last_eps_m.is_empty()
             && change <= self.config.skip_tolerance;
 
         // Skipping keeps the operator of the last solve, so the field and the
         // diagnostics stay those of the potential actually solved for.
-        let (op_eps, op_q) = if skip {
+        let (op_eps, op_q, op_sigma) = if skip {
+            let mut last = WallCharge::default();
+            if !self.state.last_wall_charge.is_empty() {
+                let (nx, nz) = (self.grid.nx(), self.grid.nz());
+                let v = &self.state.last_wall_charge;
+                last = WallCharge {
+                    west: v[..nz].to_vec(),
+                    east: v[nz..2 * nz].to_vec(),
+                    south: v[2 * nz..2 * nz + nx].to_vec(),
+                    north: v[2 * nz + nx..].to_vec(),
+                };
+            }
             (
                 self.state.last_eps_m.clone(),
                 self.state.last_charge_density.clone(),
+                last,
             )
         } else {
-            (eps_m, q_v)
+            (eps_m, q_v, sigma)
         };
-        let op = assemble_poisson(&self.grid, &op_eps)?;
+        let (op, walls) =
+            assemble_poisson_walls(&self.grid, &op_eps, &self.config.wall, &op_sigma)?;
         let (method, iterations, relative_residual) = if skip {
             let prev = self.solution.as_ref().map(|s| &s.diagnostics);
             (
@@ -268,19 +327,20 @@ impl ElectrostaticsModel {
                 prev.map_or(0.0, |d| d.relative_residual),
             )
         } else {
-            self.solve_phi(&op, &op_q)?
+            self.solve_phi(&op, &op_q, op_sigma.flat().iter().all(|s| *s == 0.0))?
         };
         let phi = self.state.phi.clone();
-        let field = ElectricField::from_potential(&op, &phi);
+        let field = ElectricField::from_potential_walls(&op, &phi, &walls);
         let forces = lorentz_force(alpha_s, q_s, &field);
         let face_forces = lorentz_force_on_faces(&self.grid, alpha_s, q_s, &field);
-        let wall = WallField::from_field(&self.grid, &field);
+        let wall = WallField::from_field_walls(&self.grid, &field, &walls);
         let (total_charge, boundary_flux, gauss_residual) = gauss_law(&op, &phi, &op_q);
         let diagnostics = Diagnostics {
             total_charge,
             boundary_flux,
             gauss_residual,
-            field_energy: field_energy(&op, &phi),
+            field_energy: field_energy_walls(&op, &phi, &walls),
+            wall_charge: walls.total_charge(),
             method,
             iterations,
             relative_residual,
@@ -290,6 +350,7 @@ impl ElectrostaticsModel {
         if !skip {
             self.state.last_eps_m = op_eps.clone();
             self.state.last_charge_density = op_q.clone();
+            self.state.last_wall_charge = sigma_flat;
         }
         self.solution = Some(ElectrostaticsSolution {
             phi,
@@ -309,9 +370,11 @@ impl ElectrostaticsModel {
         &mut self,
         op: &DiffusionOperator,
         q_v: &[f64],
+        uncharged_walls: bool,
     ) -> Result<(String, usize, f64), ElectrostaticsError> {
-        if q_v.iter().all(|q| *q == 0.0) {
-            // No charge: phi = 0 exactly (grounded walls, no-flux elsewhere).
+        if uncharged_walls && q_v.iter().all(|q| *q == 0.0) {
+            // No charge in the bed nor on the walls: phi = 0 exactly (grounded
+            // or uncharged insulating walls, no-flux elsewhere).
             self.state.phi.iter_mut().for_each(|p| *p = 0.0);
             return Ok(("none".into(), 0, 0.0));
         }

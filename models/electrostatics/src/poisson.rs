@@ -8,22 +8,37 @@
 //! `A = -div(eps0 eps_m grad .)` of [`solver::operators::DiffusionOperator`],
 //! with the face permittivity the distance-weighted harmonic mean of the two
 //! cells (flux-continuous across a bed surface). Boundary conditions follow the
-//! grid's boundary kinds: phi = 0 on a (grounded) `Wall`; zero normal gradient
+//! grid's boundary kinds: phi = 0 on a (grounded) `Wall`, or with
+//! [`WallModel::Insulating`] the Robin condition of a charged dielectric wall
+//! (see [`crate::wall_bc`], eqs. W1-W3); zero normal gradient
 //! at `Inlet`, `Outlet` and `Symmetry`; an `Axis` carries no flux (zero area).
 //! At least one side must be a wall, otherwise phi is defined only up to a
 //! constant (and a net charge has no solution).
 
 use crate::constants::VACUUM_PERMITTIVITY;
 use crate::error::ElectrostaticsError;
+use crate::wall_bc::{WallBc, WallCharge, WallModel};
 use solver::linear::{LinearSolver, SolveOptions, SolveStats};
-use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use solver::operators::{
+    harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc,
+};
 use solver::{BoundaryKind, Field, Grid, Location, Side};
 
-/// The potential's boundary conditions from the grid's boundary kinds.
+/// The potential's boundary conditions from the grid's boundary kinds
+/// (grounded walls).
 pub fn potential_bc(grid: &Grid) -> Result<ScalarBc, ElectrostaticsError> {
+    potential_bc_walls(grid, &WallBc::default())
+}
+
+/// The potential's boundary conditions with the wall faces of `walls`:
+/// Dirichlet `sigma R_w` on an insulating side (W3), phi = 0 on a grounded one.
+pub fn potential_bc_walls(grid: &Grid, walls: &WallBc) -> Result<ScalarBc, ElectrostaticsError> {
     let b = grid.boundaries();
     let side_bc = |side: Side| match b.get(side) {
-        BoundaryKind::Wall => SideBc::zero_value(),
+        BoundaryKind::Wall => match walls.dirichlet_values(side) {
+            Some(v) => SideBc::Dirichlet(BcValues::PerFace(v)),
+            None => SideBc::zero_value(),
+        },
         BoundaryKind::Inlet
         | BoundaryKind::Outlet
         | BoundaryKind::Symmetry
@@ -49,6 +64,21 @@ pub fn assemble_poisson(
     grid: &Grid,
     eps_m: &[f64],
 ) -> Result<DiffusionOperator, ElectrostaticsError> {
+    Ok(assemble_poisson_walls(grid, eps_m, &WallModel::Grounded, &WallCharge::default())?.0)
+}
+
+/// As [`assemble_poisson`], with the wall model `wall` and the wall's own
+/// surface charge `charge` [C/m^2] (used by an insulating wall only): on an
+/// insulating wall face the coefficient is `k_eff = k h / (h + k R_w)` and the
+/// Dirichlet value `sigma R_w` (W3). Returns the operator and the insulating
+/// faces (empty for grounded walls, whose operator is [`assemble_poisson`]'s).
+pub fn assemble_poisson_walls(
+    grid: &Grid,
+    eps_m: &[f64],
+    wall: &WallModel,
+    charge: &WallCharge,
+) -> Result<(DiffusionOperator, WallBc), ElectrostaticsError> {
+    wall.validate()?;
     if eps_m.len() != grid.n_cells() {
         return Err(ElectrostaticsError::InvalidInput(format!(
             "eps_m has {} values for {} cells",
@@ -64,13 +94,10 @@ pub fn assemble_poisson(
     }
     let absolute: Vec<f64> = eps_m.iter().map(|e| VACUUM_PERMITTIVITY * e).collect();
     let cell = Field::from_vec(grid, Location::Cell, absolute)?;
-    let (kx, kz) = harmonic_face_coefficients(grid, &cell)?;
-    Ok(DiffusionOperator::assemble(
-        grid,
-        kx,
-        kz,
-        potential_bc(grid)?,
-    )?)
+    let (mut kx, mut kz) = harmonic_face_coefficients(grid, &cell)?;
+    let walls = WallBc::apply(grid, wall, charge, &mut kx, &mut kz)?;
+    let bc = potential_bc_walls(grid, &walls)?;
+    Ok((DiffusionOperator::assemble(grid, kx, kz, bc)?, walls))
 }
 
 /// Right-hand side `b` of `A phi = b` for the volume charge density `q_v`

@@ -18,6 +18,7 @@ pub fn config(
         rel_tol,
         max_iterations: 100_000,
         skip_tolerance: 0.0,
+        wall: electrostatics::WallModel::Grounded,
     }
 }
 
