@@ -17,6 +17,15 @@
 //! physics.md gives the particle permittivity, so it must be set), 2 a
 //! constant `eps_constant`. A scene sets them as unit parameters.
 //!
+//! The walls are grounded (phi = 0, `wall_model` 0, the default) or, with
+//! `wall_model` 1, insulating: a dielectric layer of `wall_thickness` [m] and
+//! relative permittivity `wall_permittivity`, grounded outside, carrying the
+//! surface charge of the inputs `sigma_wall_west/east/south/north` [C/m2]
+//! (the tribocharge field unit's outputs of the same names, connected one to
+//! one) — the Robin condition of `electrostatics::wall_bc`. The outputs
+//! `phi_wall_*` give the wall surface potential, `wall_charge` the wall's
+//! own charge sum sigma A.
+//!
 //! The library is an rlib (so tests and the orchestrator's native backend can
 //! use [`ElectrostaticsUnit`] directly); the FMU's shared library is the
 //! `electrostatics_fmu` cdylib example (examples/electrostatics_fmu.rs), which
@@ -24,7 +33,9 @@
 //! program never duplicates the fmi3 symbols.
 
 use electrostatics::permittivity::{LINEAR_FIT_INTERCEPT, LINEAR_FIT_SLOPE};
-use electrostatics::{ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel};
+use electrostatics::{
+    ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel, WallCharge, WallModel,
+};
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{CoSimUnit, Dimension, ModelFacts, Scenario, StepReport, UnitError};
 use solver::{Boundaries, Geometry, Grid, Side};
@@ -52,6 +63,16 @@ fn permittivity_code_reason(code: u64) -> String {
     format!("{code} is not 0 (linear fit), 1 (Bruggeman) or 2 (constant)")
 }
 
+/// `wall_model` code of grounded walls, phi = 0 (default).
+pub const WALL_GROUNDED: u64 = 0;
+/// `wall_model` code of insulating walls (dielectric layer grounded outside,
+/// with its own surface charge).
+pub const WALL_INSULATING: u64 = 1;
+
+fn wall_code_reason(code: u64) -> String {
+    format!("{code} is not 0 (grounded) or 1 (insulating)")
+}
+
 const MAX_CELLS_PER_SIDE: u64 = 4096;
 const MAX_PHASES: u64 = 16;
 
@@ -66,6 +87,10 @@ struct Outputs {
     f_es_z: Vec<f64>,
     /// E.n per side (west, east, south, north); zeros on non-wall sides.
     e_wall: [Vec<f64>; 4],
+    /// Wall surface potential per side [V]; zeros on grounded and non-wall sides.
+    phi_wall: [Vec<f64>; 4],
+    /// The wall's own charge sum sigma A on insulating walls [C].
+    wall_charge: f64,
     gauss_residual: f64,
     total_charge: f64,
     field_energy: f64,
@@ -105,6 +130,14 @@ pub struct ElectrostaticsUnit {
     column: bool,
     /// Axisymmetric r-z (axis at r = 0 on the west side; implies a column).
     axisymmetric: bool,
+    /// Wall model: 0 grounded (default), 1 insulating.
+    wall_model: u64,
+    /// Insulating wall thickness [m]; 0 = not set.
+    wall_thickness: f64,
+    /// Insulating wall relative permittivity [-]; 0 = not set.
+    wall_permittivity: f64,
+    /// The wall's own surface charge per side (west, east, south, north) [C/m2].
+    sigma_wall: [Vec<f64>; 4],
     /// Solid volume fraction per phase and cell [-].
     alpha_s: Vec<f64>,
     /// Charge density per phase and cell [C/m3 of particle volume].
@@ -133,6 +166,15 @@ impl Default for ElectrostaticsUnit {
             skip_tolerance: config.skip_tolerance,
             column: false,
             axisymmetric: false,
+            wall_model: WALL_GROUNDED,
+            wall_thickness: 0.0,
+            wall_permittivity: 0.0,
+            sigma_wall: [
+                vec![0.0; DEFAULT_NZ as usize],
+                vec![0.0; DEFAULT_NZ as usize],
+                vec![0.0; DEFAULT_NX as usize],
+                vec![0.0; DEFAULT_NX as usize],
+            ],
             alpha_s: vec![0.0; cells],
             q_s: vec![0.0; cells],
             model: None,
@@ -181,6 +223,8 @@ impl ElectrostaticsUnit {
         let n = self.phase_cells();
         self.alpha_s = vec![0.0; n];
         self.q_s = vec![0.0; n];
+        let (nx, nz) = (self.nx as usize, self.nz as usize);
+        self.sigma_wall = [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]];
     }
     fn initialized(&self) -> bool {
         self.model.is_some()
@@ -274,9 +318,37 @@ impl ElectrostaticsUnit {
         })?;
         Ok(model)
     }
+    /// The wall model the parameters select; errors name the parameter at fault.
+    pub fn wall(&self) -> Result<WallModel, UnitError> {
+        match self.wall_model {
+            WALL_GROUNDED => Ok(WallModel::Grounded),
+            WALL_INSULATING => {
+                for (name, v) in [
+                    ("wall_thickness", self.wall_thickness),
+                    ("wall_permittivity", self.wall_permittivity),
+                ] {
+                    if v == 0.0 {
+                        return Err(invalid(
+                            name,
+                            "wall_model = 1 (insulating) needs wall_thickness [m] and wall_permittivity, both > 0: they have no default",
+                        ));
+                    }
+                }
+                let w = WallModel::Insulating {
+                    thickness: self.wall_thickness,
+                    permittivity: self.wall_permittivity,
+                };
+                w.validate()
+                    .map_err(|e| invalid("wall_thickness, wall_permittivity", e.to_string()))?;
+                Ok(w)
+            }
+            other => Err(invalid("wall_model", wall_code_reason(other))),
+        }
+    }
     fn config(&self) -> Result<ElectrostaticsConfig, UnitError> {
         Ok(ElectrostaticsConfig {
             permittivity: self.permittivity()?,
+            wall: self.wall()?,
             rel_tol: self.rel_tol,
             skip_tolerance: self.skip_tolerance,
             ..ElectrostaticsConfig::default()
@@ -310,6 +382,15 @@ impl ElectrostaticsUnit {
             .model
             .as_mut()
             .ok_or_else(|| UnitError::NotAllowed("solve before initialization".into()))?;
+        let [west, east, south, north] = self.sigma_wall.clone();
+        model
+            .set_wall_charge(WallCharge {
+                west,
+                east,
+                south,
+                north,
+            })
+            .map_err(model_err)?;
         let sol = model.solve(&alpha, &q).map_err(model_err)?;
         let mut out = Outputs {
             phi: sol.phi.clone(),
@@ -328,6 +409,7 @@ impl ElectrostaticsUnit {
             gauss_residual: sol.diagnostics.gauss_residual,
             total_charge: sol.diagnostics.total_charge,
             field_energy: sol.diagnostics.field_energy,
+            wall_charge: sol.diagnostics.wall_charge,
             iterations: sol.diagnostics.iterations as u64,
             skipped: sol.diagnostics.skipped,
             ..Outputs::default()
@@ -344,10 +426,29 @@ impl ElectrostaticsUnit {
         {
             let v = sol.wall.normal_field_on(side);
             out.e_wall[slot] = if v.is_empty() { vec![0.0; len] } else { v };
+            let v = sol.wall.surface_potential_on(side);
+            out.phi_wall[slot] = if v.is_empty() { vec![0.0; len] } else { v };
         }
         self.out = out;
         Ok(())
     }
+}
+
+/// Sets one side's wall charge input (finite values only).
+fn set_sigma(
+    u: &mut ElectrostaticsUnit,
+    slot: usize,
+    name: &str,
+    values: &[f64],
+) -> Result<(), UnitError> {
+    if let Some(p) = values.iter().position(|s| !s.is_finite()) {
+        return Err(invalid(
+            name,
+            format!("element {p} = {} is not finite", values[p]),
+        ));
+    }
+    u.sigma_wall[slot].copy_from_slice(values);
+    Ok(())
 }
 
 /// Cells per phase (nz, nx) and cells per phase and phase (n_phases, nz, nx).
@@ -445,6 +546,24 @@ fmu_glue::variables! {
         u.axisymmetric = b;
         Ok(())
     });
+    WALL_MODEL = 18 => uint64_parameter("wall_model", "Potential on the walls: 0 grounded, phi = 0 (default); 1 insulating: a dielectric layer (wall_thickness, wall_permittivity) grounded outside, carrying the surface charge sigma_wall_* (a Robin condition)", |u| Ok(u.wall_model), |u, code| {
+        u.fixed()?;
+        if code > WALL_INSULATING {
+            return Err(invalid("wall_model", wall_code_reason(code)));
+        }
+        u.wall_model = code;
+        Ok(())
+    });
+    WALL_THICKNESS = 19 => parameter("wall_thickness", Some("m"), "Insulating wall thickness (wall_model 1); 0 = not set", |u| Ok(u.wall_thickness), |u, x| {
+        u.fixed()?;
+        u.wall_thickness = unset_or_positive("wall_thickness", x)?;
+        Ok(())
+    });
+    WALL_PERMITTIVITY = 8 => parameter("wall_permittivity", None, "Insulating wall relative permittivity (wall_model 1); 0 = not set", |u| Ok(u.wall_permittivity), |u, x| {
+        u.fixed()?;
+        u.wall_permittivity = unset_or_positive("wall_permittivity", x)?;
+        Ok(())
+    });
     ALPHA_S = 20 => input("alpha_s", None, phase_cells(), vec![0.0], "Solid volume fraction per phase and cell", |u| Ok(&u.alpha_s), |u, values| {
         if let Some(p) = values.iter().position(|a| !(0.0..=1.0).contains(a)) {
             return Err(invalid("alpha_s", format!("element {p} = {} is outside [0, 1]", values[p])));
@@ -456,6 +575,10 @@ fmu_glue::variables! {
         u.q_s.copy_from_slice(values);
         Ok(())
     });
+    SIGMA_WALL_WEST = 22 => input("sigma_wall_west", Some("C/m2"), vec![Dimension::Structural(vr::NZ)], vec![0.0], "The wall's own surface charge on the west faces (insulating walls only; the tribocharge field unit's output of the same name)", |u| Ok(&u.sigma_wall[0]), |u, values| set_sigma(u, 0, "sigma_wall_west", values));
+    SIGMA_WALL_EAST = 23 => input("sigma_wall_east", Some("C/m2"), vec![Dimension::Structural(vr::NZ)], vec![0.0], "The wall's own surface charge on the east faces (insulating walls only)", |u| Ok(&u.sigma_wall[1]), |u, values| set_sigma(u, 1, "sigma_wall_east", values));
+    SIGMA_WALL_SOUTH = 24 => input("sigma_wall_south", Some("C/m2"), vec![Dimension::Structural(vr::NX)], vec![0.0], "The wall's own surface charge on the south faces (insulating walls only)", |u| Ok(&u.sigma_wall[2]), |u, values| set_sigma(u, 2, "sigma_wall_south", values));
+    SIGMA_WALL_NORTH = 25 => input("sigma_wall_north", Some("C/m2"), vec![Dimension::Structural(vr::NX)], vec![0.0], "The wall's own surface charge on the north faces (insulating walls only)", |u| Ok(&u.sigma_wall[3]), |u, values| set_sigma(u, 3, "sigma_wall_north", values));
     PHI = 30 => output("phi", Some("V"), cells(), "Potential", |u| Ok(&u.solved()?.phi));
     EX = 31 => output("ex", Some("V/m"), cells(), "E_x at cells", |u| Ok(&u.solved()?.ex));
     EZ = 32 => output("ez", Some("V/m"), cells(), "E_z at cells", |u| Ok(&u.solved()?.ez));
@@ -468,6 +591,11 @@ fmu_glue::variables! {
     GAUSS_RESIDUAL = 39 => scalar_output("gauss_residual", None, "Relative residual of Gauss's law on the discrete fluxes", |u| Ok(u.solved()?.gauss_residual));
     TOTAL_CHARGE = 40 => scalar_output("total_charge", Some("C"), "Total charge (per m depth in planar geometry)", |u| Ok(u.solved()?.total_charge));
     FIELD_ENERGY = 41 => scalar_output("field_energy", Some("J"), "Field energy (per m depth in planar geometry)", |u| Ok(u.solved()?.field_energy));
+    PHI_WALL_WEST = 44 => output("phi_wall_west", Some("V"), vec![Dimension::Structural(vr::NZ)], "Potential of the west wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[0]));
+    PHI_WALL_EAST = 45 => output("phi_wall_east", Some("V"), vec![Dimension::Structural(vr::NZ)], "Potential of the east wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[1]));
+    PHI_WALL_SOUTH = 46 => output("phi_wall_south", Some("V"), vec![Dimension::Structural(vr::NX)], "Potential of the south wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[2]));
+    PHI_WALL_NORTH = 47 => output("phi_wall_north", Some("V"), vec![Dimension::Structural(vr::NX)], "Potential of the north wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[3]));
+    WALL_CHARGE = 48 => scalar_output("wall_charge", Some("C"), "The insulating walls' own charge, sum sigma_wall A (0 if grounded; per m depth in planar geometry)", |u| Ok(u.solved()?.wall_charge));
     ITERATIONS = 42 => uint64_output("iterations", "Linear-solver iterations of the last solve", |u| Ok(u.out.iterations));
     SKIPPED = 43 => boolean_output("skipped", "The last step reused the previous potential (inputs changed less than skip_tolerance)", |u| Ok(u.out.skipped));
 }
@@ -499,6 +627,9 @@ impl CoSimUnit for ElectrostaticsUnit {
         let mut w = StateWriter::new();
         w.u64(self.nx).u64(self.nz).u64(self.n_phases);
         w.f64s(&self.alpha_s).f64s(&self.q_s);
+        for side in &self.sigma_wall {
+            w.f64s(side);
+        }
         let s = self
             .model
             .as_ref()
@@ -506,17 +637,19 @@ impl CoSimUnit for ElectrostaticsUnit {
             .unwrap_or_default();
         w.f64s(&s.phi)
             .f64s(&s.last_eps_m)
-            .f64s(&s.last_charge_density);
+            .f64s(&s.last_charge_density)
+            .f64s(&s.last_wall_charge);
         let o = &self.out;
         w.f64s(&o.phi)
             .f64s(&o.ex)
             .f64s(&o.ez)
             .f64s(&o.f_es_x)
             .f64s(&o.f_es_z);
-        for side in &o.e_wall {
+        for side in o.e_wall.iter().chain(&o.phi_wall) {
             w.f64s(side);
         }
-        w.f64(o.gauss_residual)
+        w.f64(o.wall_charge)
+            .f64(o.gauss_residual)
             .f64(o.total_charge)
             .f64(o.field_energy)
             .u64(o.iterations)
@@ -536,10 +669,18 @@ impl CoSimUnit for ElectrostaticsUnit {
         let (n, np) = (self.cells(), self.phase_cells());
         let alpha_s = r.f64s(Some(np))?;
         let q_s = r.f64s(Some(np))?;
+        let (nx, nz) = (self.nx as usize, self.nz as usize);
+        let sigma_wall = [
+            r.f64s(Some(nz))?,
+            r.f64s(Some(nz))?,
+            r.f64s(Some(nx))?,
+            r.f64s(Some(nx))?,
+        ];
         let model_state = electrostatics::ElectrostaticsState {
             phi: r.f64s(Some(n))?,
             last_eps_m: r.f64s(None)?,
             last_charge_density: r.f64s(None)?,
+            last_wall_charge: r.f64s(None)?,
         };
         let mut out = Outputs {
             phi: r.f64s(None)?,
@@ -549,9 +690,10 @@ impl CoSimUnit for ElectrostaticsUnit {
             f_es_z: r.f64s(None)?,
             ..Outputs::default()
         };
-        for side in out.e_wall.iter_mut() {
+        for side in out.e_wall.iter_mut().chain(out.phi_wall.iter_mut()) {
             *side = r.f64s(None)?;
         }
+        out.wall_charge = r.f64()?;
         out.gauss_residual = r.f64()?;
         out.total_charge = r.f64()?;
         out.field_energy = r.f64()?;
@@ -567,6 +709,7 @@ impl CoSimUnit for ElectrostaticsUnit {
             .map_err(|e| UnitError::InvalidState(e.to_string()))?;
         self.alpha_s = alpha_s;
         self.q_s = q_s;
+        self.sigma_wall = sigma_wall;
         self.out = out;
         Ok(())
     }
@@ -592,6 +735,12 @@ pub fn fmpy_scenario() -> Scenario {
         step: 1e-3,
         steps: 5,
         parameters: vec![("lx".into(), 0.3), ("rel_tol".into(), 1e-11)],
-        inputs: vec![("alpha_s".into(), alpha), ("q_s".into(), q)],
+        // sigma_wall_west is set too (the input path through fmpy); with the
+        // default grounded walls it does not act on phi.
+        inputs: vec![
+            ("alpha_s".into(), alpha),
+            ("q_s".into(), q),
+            ("sigma_wall_west".into(), vec![-1e-6; nz]),
+        ],
     }
 }

@@ -246,6 +246,87 @@ fn electrostatics_fmu_permittivity_models_equal_native() {
     assert!(bad.set_uint64(&[es::PERMITTIVITY_MODEL], &[7]).is_err());
 }
 
+/// The insulating wall (wall_model 1) through the C API: the same phi,
+/// wall field and wall surface potential as the native unit, bit for bit,
+/// over steps whose wall charge changes.
+#[test]
+fn electrostatics_fmu_insulating_wall_equals_native() {
+    let imp = import("electrostatics");
+    let (nx, nz, np) = (7u64, 11u64, 1u64);
+    let (a, q) = es_inputs(nx as usize, nz as usize, np as usize);
+    let mut inst = imp
+        .instantiate_cs("es", false, false, false, false, &[])
+        .expect("instantiate");
+    let mut native = Instance::<ElectrostaticsUnit>::new();
+    let params = [es::WALL_THICKNESS, es::WALL_PERMITTIVITY];
+    let values = [4e-3, 3.2];
+    inst.set_uint64(
+        &[es::NX, es::NZ, es::N_PHASES, es::WALL_MODEL],
+        &[nx, nz, np, 1],
+    )
+    .unwrap();
+    inst.set_float64(&params, &values).unwrap();
+    native
+        .set_uint64(
+            &[es::NX, es::NZ, es::N_PHASES, es::WALL_MODEL],
+            &[nx, nz, np, 1],
+        )
+        .unwrap();
+    native.set_float64(&params, &values).unwrap();
+    inst.enter_initialization_mode(None, 0.0, None).unwrap();
+    native.enter_initialization_mode(0.0).unwrap();
+    let sigma = |m: usize| -> Vec<f64> {
+        let side =
+            |n: u64, a: f64| (0..n).map(move |j| a * (1.0 + 0.1 * j as f64) * (m + 1) as f64);
+        side(nz, -1e-6)
+            .chain(side(nz, 2e-7))
+            .chain(side(nx, -5e-7))
+            .chain(side(nx, 1e-7))
+            .collect()
+    };
+    let sigma_vrs = [
+        es::SIGMA_WALL_WEST,
+        es::SIGMA_WALL_EAST,
+        es::SIGMA_WALL_SOUTH,
+        es::SIGMA_WALL_NORTH,
+    ];
+    let all = [a, q, sigma(0)].concat();
+    let vrs = [&[es::ALPHA_S, es::Q_S][..], &sigma_vrs[..]].concat();
+    inst.set_float64(&vrs, &all).unwrap();
+    native.set_float64(&vrs, &all).unwrap();
+    inst.exit_initialization_mode().unwrap();
+    native.exit_initialization_mode().unwrap();
+    let n = (nx * nz) as usize;
+    for m in 0..3 {
+        let s = sigma(m + 1);
+        inst.set_float64(&sigma_vrs, &s).unwrap();
+        native.set_float64(&sigma_vrs, &s).unwrap();
+        es_fmu_step(&mut inst, m);
+        native.do_step(m as f64 * 1e-3, 1e-3).unwrap();
+        for (r, len) in [
+            (es::PHI, n),
+            (es::E_WALL_SOUTH, nx as usize),
+            (es::PHI_WALL_WEST, nz as usize),
+            (es::PHI_WALL_NORTH, nx as usize),
+            (es::WALL_CHARGE, 1),
+        ] {
+            let (mut got, mut want) = (vec![0.0; len], vec![0.0; len]);
+            inst.get_float64(&[r], &mut got).unwrap();
+            native.get_float64(&[r], &mut want).unwrap();
+            assert!(
+                same_bits(&got, &want),
+                "vr {r} step {m}: FMU differs from native (a stale .fmu? run `cargo xtask fmus`)"
+            );
+            assert!(want.iter().any(|v| *v != 0.0), "vr {r}: all zero");
+        }
+    }
+    let mut bad = imp
+        .instantiate_cs("es", false, false, false, false, &[])
+        .expect("instantiate");
+    assert!(bad.set_uint64(&[es::WALL_MODEL], &[2]).is_err());
+    assert!(bad.set_float64(&[es::WALL_THICKNESS], &[-1.0]).is_err());
+}
+
 /// Two instances of one FMU in one process, different grids, interleaved:
 /// each equals its own native run.
 #[test]

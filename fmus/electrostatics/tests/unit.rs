@@ -301,3 +301,223 @@ mod permittivity_models {
         assert!(e.to_string().contains("linear_slope"), "{e}");
     }
 }
+
+mod insulating_wall {
+    //! The insulating wall as unit parameters and inputs (wall_model 1,
+    //! wall_thickness, wall_permittivity, sigma_wall_*): the unit equals the
+    //! library's model bit for bit, the wall charge reaches the potential, and
+    //! bad settings are refused naming the parameter.
+
+    use electrostatics::{
+        ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel, WallCharge, WallModel,
+    };
+    use fmu_electrostatics::{vr, ElectrostaticsUnit};
+    use fmu_glue::Instance;
+    use solver::{Boundaries, Geometry, Grid, Side};
+
+    const NX: usize = 6;
+    const NZ: usize = 10;
+    const T: f64 = 3e-3;
+    const EPS_W: f64 = 3.5;
+
+    fn inputs() -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let n = NX * NZ;
+        let alpha: Vec<f64> = (0..n)
+            .map(|c| 0.1 + 0.3 * (c % NX) as f64 / NX as f64)
+            .collect();
+        let q: Vec<f64> = (0..n)
+            .map(|c| -2e-4 * (1.0 + (c / NX) as f64 / NZ as f64))
+            .collect();
+        let west: Vec<f64> = (0..NZ).map(|k| -1e-6 * (1.0 + k as f64)).collect();
+        let east: Vec<f64> = (0..NZ).map(|k| 0.5e-6 * k as f64).collect();
+        (alpha, q, west, east)
+    }
+
+    fn unit(wall_model: u64, sigma: bool) -> Instance<ElectrostaticsUnit> {
+        let (alpha, q, west, east) = inputs();
+        let mut i = Instance::<ElectrostaticsUnit>::new();
+        i.set_uint64(
+            &[vr::NX, vr::NZ, vr::WALL_MODEL],
+            &[NX as u64, NZ as u64, wall_model],
+        )
+        .unwrap();
+        i.set_float64(
+            &[
+                vr::LX,
+                vr::LZ,
+                vr::REL_TOL,
+                vr::WALL_THICKNESS,
+                vr::WALL_PERMITTIVITY,
+            ],
+            &[0.1, 0.4, 1e-12, T, EPS_W],
+        )
+        .unwrap();
+        i.set_boolean(&[vr::COLUMN], &[true]).unwrap();
+        i.enter_initialization_mode(0.0).unwrap();
+        i.set_float64(&[vr::ALPHA_S, vr::Q_S], &[alpha, q].concat())
+            .unwrap();
+        if sigma {
+            i.set_float64(
+                &[vr::SIGMA_WALL_WEST, vr::SIGMA_WALL_EAST],
+                &[west, east].concat(),
+            )
+            .unwrap();
+        }
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    fn get(i: &Instance<ElectrostaticsUnit>, r: u32, n: usize) -> Vec<f64> {
+        let mut v = vec![0.0; n];
+        i.get_float64(&[r], &mut v).unwrap();
+        v
+    }
+
+    #[test]
+    fn the_unit_equals_the_library_and_the_wall_charge_acts() {
+        let (alpha, q, west, east) = inputs();
+        let grid = Grid::uniform(Geometry::Planar, NX, NZ, 0.1, 0.4, Boundaries::column()).unwrap();
+        let config = ElectrostaticsConfig {
+            permittivity: PermittivityModel::LinearFit,
+            rel_tol: 1e-12,
+            wall: WallModel::Insulating {
+                thickness: T,
+                permittivity: EPS_W,
+            },
+            ..ElectrostaticsConfig::default()
+        };
+        let mut m = ElectrostaticsModel::new(grid, config).unwrap();
+        m.set_wall_charge(WallCharge {
+            west,
+            east,
+            ..WallCharge::default()
+        })
+        .unwrap();
+        let lib = m.solve(&[&alpha], &[&q]).unwrap().clone();
+        let u = unit(1, true);
+        assert_eq!(get(&u, vr::PHI, NX * NZ), lib.phi);
+        assert_eq!(
+            get(&u, vr::E_WALL_WEST, NZ),
+            lib.wall.normal_field_on(Side::West)
+        );
+        assert_eq!(
+            get(&u, vr::PHI_WALL_EAST, NZ),
+            lib.wall.surface_potential_on(Side::East)
+        );
+        assert_eq!(get(&u, vr::WALL_CHARGE, 1)[0], lib.diagnostics.wall_charge);
+        assert!(lib.diagnostics.wall_charge != 0.0);
+        // The wall charge acts on an insulating wall, not on a grounded one.
+        let uncharged = unit(1, false);
+        assert_ne!(get(&uncharged, vr::PHI, NX * NZ), lib.phi);
+        let (g_charged, g_plain) = (unit(0, true), unit(0, false));
+        assert_eq!(
+            get(&g_charged, vr::PHI, NX * NZ),
+            get(&g_plain, vr::PHI, NX * NZ)
+        );
+        assert!(get(&g_charged, vr::PHI_WALL_WEST, NZ)
+            .iter()
+            .all(|p| *p == 0.0));
+        assert_eq!(get(&g_charged, vr::WALL_CHARGE, 1)[0], 0.0);
+    }
+
+    #[test]
+    fn bad_wall_settings_are_refused_naming_the_parameter() {
+        let mut i = Instance::<ElectrostaticsUnit>::new();
+        let e = i.set_uint64(&[vr::WALL_MODEL], &[2]).unwrap_err();
+        assert!(e.contains("wall_model"), "{e}");
+        for (r, x, key) in [
+            (vr::WALL_THICKNESS, -1e-3, "wall_thickness"),
+            (vr::WALL_THICKNESS, f64::NAN, "wall_thickness"),
+            (vr::WALL_PERMITTIVITY, f64::INFINITY, "wall_permittivity"),
+            (vr::WALL_PERMITTIVITY, -3.0, "wall_permittivity"),
+        ] {
+            let e = i.set_float64(&[r], &[x]).unwrap_err();
+            assert!(e.contains(key), "{e}");
+        }
+        // Insulating without its constants: refused at initialization, naming them.
+        for (set, missing) in [
+            (Some(vr::WALL_PERMITTIVITY), "wall_thickness"),
+            (Some(vr::WALL_THICKNESS), "wall_permittivity"),
+            (None, "wall_thickness"),
+        ] {
+            let mut i = Instance::<ElectrostaticsUnit>::new();
+            i.set_uint64(&[vr::WALL_MODEL], &[1]).unwrap();
+            if let Some(r) = set {
+                i.set_float64(&[r], &[2.0]).unwrap();
+            }
+            let e = i.enter_initialization_mode(0.0).unwrap_err();
+            assert!(e.contains(missing), "{e}");
+        }
+        let mut i = unit(1, true);
+        let e = i
+            .set_float64(
+                &[vr::SIGMA_WALL_NORTH],
+                &[0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0],
+            )
+            .unwrap_err();
+        assert!(e.contains("sigma_wall_north"), "{e}");
+        assert!(i.set_float64(&[vr::SIGMA_WALL_WEST], &[0.0; 3]).is_err());
+        i.do_step(0.0, 1.0).unwrap();
+    }
+
+    /// Save after two steps, run four with changing wall charge (skipping on,
+    /// so the saved last wall charge matters), restore through bytes, replay:
+    /// the same phi and phi_wall bit for bit.
+    #[test]
+    fn state_round_trip_with_wall_charge_is_bit_exact() {
+        let mut i = Instance::<ElectrostaticsUnit>::new();
+        i.set_uint64(
+            &[vr::NX, vr::NZ, vr::WALL_MODEL],
+            &[NX as u64, NZ as u64, 1],
+        )
+        .unwrap();
+        i.set_float64(
+            &[
+                vr::WALL_THICKNESS,
+                vr::WALL_PERMITTIVITY,
+                vr::SKIP_TOLERANCE,
+            ],
+            &[T, EPS_W, 1e-9],
+        )
+        .unwrap();
+        i.enter_initialization_mode(0.0).unwrap();
+        let (alpha, q, west, _) = inputs();
+        i.set_float64(&[vr::ALPHA_S, vr::Q_S], &[alpha, q].concat())
+            .unwrap();
+        i.exit_initialization_mode().unwrap();
+        let run = |i: &mut Instance<ElectrostaticsUnit>, from: usize, to: usize| -> Vec<u64> {
+            let mut out = Vec::new();
+            for m in from..to {
+                // Steps 3 and 4 repeat the same sigma: the second is a skip.
+                let scale = (m.min(3)) as f64;
+                let w: Vec<f64> = west.iter().map(|s| s * scale).collect();
+                i.set_float64(&[vr::SIGMA_WALL_WEST], &w).unwrap();
+                i.do_step(m as f64, 1.0).unwrap();
+                for r in [vr::PHI, vr::PHI_WALL_WEST] {
+                    let n = if r == vr::PHI { NX * NZ } else { NZ };
+                    out.extend(get(i, r, n).iter().map(|x| x.to_bits()));
+                }
+                let mut sk = [false];
+                i.get_boolean(&[vr::SKIPPED], &mut sk).unwrap();
+                out.push(sk[0] as u64);
+            }
+            out
+        };
+        run(&mut i, 0, 2);
+        let saved = i.get_state().unwrap();
+        let bytes = i.serialize(&saved);
+        let original = run(&mut i, 2, 6);
+        let restored = i.deserialize(&bytes).unwrap();
+        i.set_state(&restored).unwrap();
+        assert_eq!(run(&mut i, 2, 6), original);
+        let skips: Vec<u64> = original
+            .chunks(NX * NZ + NZ + 1)
+            .map(|c| c[c.len() - 1])
+            .collect();
+        assert_eq!(
+            skips,
+            vec![0, 0, 1, 1],
+            "unchanged sigma is skipped, changed is not"
+        );
+    }
+}
