@@ -735,12 +735,6 @@ pub fn fmpy_scenario() -> Scenario {
         step: 1e-3,
         steps: 5,
         parameters: vec![("lx".into(), 0.3), ("rel_tol".into(), 1e-11)],
-        // sigma_wall_west is set too (the input path through fmpy); with the
-        // default grounded walls it does not act on phi.
-        inputs: vec![
-            ("alpha_s".into(), alpha),
-            ("q_s".into(), q),
-            ("sigma_wall_west".into(), vec![-1e-6; nz]),
-        ],
+        inputs: vec![("alpha_s".into(), alpha), ("q_s".into(), q)],
     }
 }

@@ -409,3 +409,53 @@ fn cylindrical_wall_uses_the_shell_resistance() {
     let planar = t / (VACUUM_PERMITTIVITY * EPS_W);
     assert!((planar / r_w - 1.0) > 0.15);
 }
+
+/// The multigrid backends (whose hierarchy reads the boundary-face
+/// coefficients, here k_eff) reach the direct solve's phi with insulating
+/// walls, thin and thick (k R_w / h from 0.4 to 70 on this grid).
+#[test]
+fn multigrid_backends_agree_with_the_direct_solve() {
+    let g = Grid::uniform(Geometry::Planar, 40, 56, 0.2, 0.3, Boundaries::closed_box()).unwrap();
+    let alpha = common::cells(&g, |x, z| if z < 0.15 { 0.4 + 0.2 * x } else { 0.02 });
+    let q = common::cells(&g, |x, z| -1e-4 * (1.0 + 3.0 * x - z));
+    let sigma = WallCharge {
+        west: vec![-2e-6; 56],
+        north: vec![1e-6; 40],
+        ..WallCharge::default()
+    };
+    for t in [1e-3, 0.2] {
+        let solve = |backend: Backend| {
+            let cfg = ElectrostaticsConfig {
+                wall: WallModel::Insulating {
+                    thickness: t,
+                    permittivity: 3.0,
+                },
+                ..config(PermittivityModel::LinearFit, backend, 1e-12)
+            };
+            let mut m = ElectrostaticsModel::new(g.clone(), cfg).unwrap();
+            m.set_wall_charge(sigma.clone()).unwrap();
+            m.solve(&[&alpha], &[&q]).unwrap().clone()
+        };
+        let direct = solve(Backend::Direct);
+        let scale = direct.phi.iter().fold(0.0f64, |m, p| m.max(p.abs()));
+        for backend in [
+            Backend::Multigrid,
+            Backend::MultigridCg,
+            Backend::GalerkinCg,
+        ] {
+            let name = format!("{backend:?}");
+            let s = solve(backend);
+            let d = s
+                .phi
+                .iter()
+                .zip(&direct.phi)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+                / scale;
+            println!(
+                "t {t}: {name} {} iterations, max diff {d:.2e}",
+                s.diagnostics.iterations
+            );
+            assert!(d < 1e-9, "{name}: {d}");
+        }
+    }
+}
