@@ -37,6 +37,8 @@ fn check_accepts_the_runnable_scenes() {
         "scenes/charging_kinetics.toml",
         "scenes/charging_field.toml",
         "scenes/short/charging_field.toml",
+        "scenes/charging_field_insulating.toml",
+        "scenes/short/charging_field_insulating.toml",
     ] {
         let (ok, out, err) = output(tribobed().arg("check").arg(root().join(s)));
         assert!(ok, "{s}: {err}");
