@@ -234,8 +234,9 @@ fn slot(side: Side) -> usize {
     }
 }
 
-/// Layer resistance `R_w` [m^2/F] on `side` (W1); `r_face` is the wall's
-/// radius in r-z geometry.
+/// Layer resistance `R_w` [m^2/F] on `side` (W1): planar, or in r-z the
+/// cylindrical shell outside the east wall (inner radius R = the last x face)
+/// or inside a west wall off the axis (outer radius R = the first x face).
 fn layer_resistance(
     grid: &Grid,
     side: Side,
