@@ -12,43 +12,20 @@ use orchestrator::unit::registry::Registry;
 use orchestrator::RunError;
 use std::path::Path;
 
-const SCENE: &str = r#"[scene]
-name = "owned"
-stop_time = 1.0
-
-[algorithm]
-kind = "rokkam"
-step = 0.01
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
-[[output.csv]]
+/// The loop scene with its outputs.
+fn scene() -> String {
+    common::loop_scene(
+        "owned",
+        r#"[[output.csv]]
 file = "s.csv"
 variables = ["integrator.x", "gain.rate"]
 
 [checkpoint]
 every = 0.25
 keep = 2
-"#;
+"#,
+    )
+}
 
 /// Every file under `dir` (relative name, bytes), sorted; the lock file left out.
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -73,7 +50,7 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
     let dir = temp_dir("owned");
     let out = dir.join("out");
-    let scene = write_scene(&dir, "s.toml", SCENE, &out);
+    let scene = write_scene(&dir, "s.toml", &scene(), &out);
     let alone = dir.join("alone");
     run(
         &scene,
@@ -130,7 +107,7 @@ fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
 
 #[test]
 fn no_output_may_take_the_lock_files_name() {
-    let bad = SCENE.replace("file = \"s.csv\"", "file = \".tribobed.lock\"");
+    let bad = scene().replace("file = \"s.csv\"", "file = \".tribobed.lock\"");
     let errs = orchestrator::scene::check_str(Path::new("bad.toml"), &bad)
         .unwrap_err()
         .0;

@@ -9,36 +9,11 @@ use common::{run, temp_dir, write_scene};
 use orchestrator::algorithm::RunOptions;
 use orchestrator::RunError;
 
-const SCENE: &str = r#"[scene]
-name = "paths"
-stop_time = 1.0
-
-[algorithm]
-kind = "rokkam"
-step = 0.01
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
-[[output.csv]]
+/// The loop scene with two CSV outputs named `csv` and `csv2`.
+fn scene(csv: &str, csv2: &str) -> String {
+    common::loop_scene(
+        "paths",
+        r#"[[output.csv]]
 file = "@CSV@"
 variables = ["integrator.x", "gain.rate"]
 
@@ -48,10 +23,10 @@ variables = ["integrator.x"]
 
 [checkpoint]
 every = 0.25
-"#;
-
-fn scene(csv: &str, csv2: &str) -> String {
-    SCENE.replace("@CSV@", csv).replace("@CSV2@", csv2)
+"#,
+    )
+    .replace("@CSV@", csv)
+    .replace("@CSV2@", csv2)
 }
 
 fn check_error(tag: &str, text: &str) -> String {

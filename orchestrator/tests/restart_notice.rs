@@ -10,49 +10,26 @@ use common::{run, temp_dir, write_scene};
 use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::unit::registry::Registry;
 
-const SCENE: &str = r#"[scene]
-name = "notice"
-stop_time = 1.0
-
-[algorithm]
-kind = "rokkam"
-step = 0.01
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
-[[output.csv]]
+/// The loop scene with its outputs.
+fn scene() -> String {
+    common::loop_scene(
+        "notice",
+        r#"[[output.csv]]
 file = "s.csv"
 variables = ["integrator.x", "gain.rate"]
 
 [checkpoint]
 every = 0.25
 keep = 4
-"#;
+"#,
+    )
+}
 
 #[test]
 fn a_restart_names_the_finished_results_it_replaces() {
     let dir = temp_dir("notice");
     let out = dir.join("out");
-    let scene = write_scene(&dir, "s.toml", SCENE, &out);
+    let scene = write_scene(&dir, "s.toml", &scene(), &out);
     let summary = run(&scene, RunOptions::default()).unwrap();
     let first = summary.checkpoints.first().cloned().unwrap();
     let registry = Registry::builtin();
@@ -80,7 +57,7 @@ fn a_restart_names_the_finished_results_it_replaces() {
 fn temporary_files_of_dead_writers_are_removed_at_the_start() {
     let dir = temp_dir("sweep");
     let out = dir.join("out");
-    let scene = write_scene(&dir, "s.toml", SCENE, &out);
+    let scene = write_scene(&dir, "s.toml", &scene(), &out);
     std::fs::create_dir_all(out.join("checkpoints")).unwrap();
     // pid 4294967 is above Linux's largest pid (4194304): no such process.
     let dead = [

@@ -13,6 +13,45 @@ pub fn temp_dir(tag: &str) -> PathBuf {
     d
 }
 
+/// The feedback loop most orchestrator tests run: a mock integrator and a
+/// mock gain (rate = -k x, lagged back), Rokkam with a 0.01 s step to
+/// t = 1 s, outputs in `@OUT@` without a progress bar; `tail` adds the
+/// output files, checkpoints and the like (TOML sections).
+pub fn loop_scene(name: &str, tail: &str) -> String {
+    format!(
+        r#"[scene]
+name = "{name}"
+stop_time = 1.0
+
+[algorithm]
+kind = "rokkam"
+step = 0.01
+
+[[unit]]
+name = "integrator"
+native = "mock_integrator"
+
+[[unit]]
+name = "gain"
+native = "mock_gain"
+
+[[connection]]
+from = "integrator.x"
+to = "gain.x"
+
+[[connection]]
+from = "gain.rate"
+to = "integrator.rate"
+lagged = true
+
+[output]
+dir = "@OUT@"
+progress = false
+
+{tail}"#
+    )
+}
+
 /// Writes a scene (with `@OUT@` replaced by `out`) and returns its path.
 pub fn write_scene(dir: &Path, name: &str, text: &str, out: &Path) -> PathBuf {
     let p = dir.join(name);
