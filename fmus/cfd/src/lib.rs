@@ -332,11 +332,18 @@ impl CfdUnit {
     fn phase_cells(&self) -> usize {
         self.cells() * self.n()
     }
-    fn resize(&mut self) {
+    /// Resizes the Lorentz-force inputs to the current sizes, fallibly (the
+    /// glue has checked the memory budget; a failed allocation is still an
+    /// error, never an abort).
+    fn resize(&mut self) -> Result<(), UnitError> {
         let n = self.phase_cells();
-        self.f_es_x = vec![0.0; n];
-        self.f_es_z = vec![0.0; n];
+        let fail = |m: String| invalid("f_es_x, f_es_z", m);
+        self.f_es_x = Vec::new();
+        self.f_es_z = Vec::new();
+        self.f_es_x = fmu_glue::memory_budget::zeroed("f_es_x", n).map_err(fail)?;
+        self.f_es_z = fmu_glue::memory_budget::zeroed("f_es_z", n).map_err(fail)?;
         self.phases = Phases::defaults(self.n());
+        Ok(())
     }
     fn model(&self) -> Result<&TwoFluidModel, UnitError> {
         self.model.as_ref().ok_or_else(|| {
@@ -986,8 +993,7 @@ impl CoSimUnit for CfdUnit {
             vr::NZ => self.nz = value,
             _ => self.n_phases = value,
         }
-        self.resize();
-        Ok(())
+        self.resize()
     }
 
     fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
@@ -1109,13 +1115,7 @@ impl CoSimUnit for CfdUnit {
 
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);
-        let dims = (r.u64()?, r.u64()?, r.u64()?);
-        if dims != (self.nx, self.nz, self.n_phases) {
-            return Err(UnitError::InvalidState(format!(
-                "state is for (nx, nz, n_phases) = {dims:?}, this instance has ({}, {}, {})",
-                self.nx, self.nz, self.n_phases
-            )));
-        }
+        r.expect_sizes((self.nx, self.nz, self.n_phases))?;
         let np = self.phase_cells();
         let fx = r.f64s(Some(np))?;
         let fz = r.f64s(Some(np))?;

@@ -703,13 +703,7 @@ impl CoSimUnit for ElectrostaticsUnit {
 
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);
-        let dims = (r.u64()?, r.u64()?, r.u64()?);
-        if dims != (self.nx, self.nz, self.n_phases) {
-            return Err(UnitError::InvalidState(format!(
-                "state is for (nx, nz, n_phases) = {dims:?}, this instance has ({}, {}, {})",
-                self.nx, self.nz, self.n_phases
-            )));
-        }
+        r.expect_sizes((self.nx, self.nz, self.n_phases))?;
         let (n, np) = (self.cells(), self.phase_cells());
         let alpha_s = r.f64s(Some(np))?;
         let q_s = r.f64s(Some(np))?;

@@ -57,6 +57,17 @@ impl<'a> StateReader<'a> {
         self.bytes = tail;
         Ok(head)
     }
+    /// Reads the grid sizes (nx, nz, n_phases) a state was saved with and
+    /// refuses a state of other sizes than `expected`, this instance's.
+    pub fn expect_sizes(&mut self, expected: (u64, u64, u64)) -> Result<(), UnitError> {
+        let dims = (self.u64()?, self.u64()?, self.u64()?);
+        if dims != expected {
+            return Err(UnitError::InvalidState(format!(
+                "state is for (nx, nz, n_phases) = {dims:?}, this instance has {expected:?}"
+            )));
+        }
+        Ok(())
+    }
     pub fn u64(&mut self) -> Result<u64, UnitError> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8")))
     }

@@ -876,13 +876,7 @@ impl CoSimUnit for TribochargeFieldUnit {
 
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);
-        let dims = (r.u64()?, r.u64()?, r.u64()?);
-        if dims != (self.nx, self.nz, self.n_phases) {
-            return Err(UnitError::InvalidState(format!(
-                "state is for (nx, nz, n_phases) = {dims:?}, this instance has ({}, {}, {})",
-                self.nx, self.nz, self.n_phases
-            )));
-        }
+        r.expect_sizes((self.nx, self.nz, self.n_phases))?;
         let mut inputs = Vec::new();
         for len in [
             self.alpha_s.len(),
