@@ -3,32 +3,16 @@
 //! use by another process is refused, naming that process; every message is
 //! said once, with its path, and numbers stay compact.
 
+mod common;
+
+use common::{root, TempDir};
+
 use orchestrator::observer::output_lock::OutputLock;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 fn tribobed() -> Command {
     Command::new(env!("CARGO_BIN_EXE_tribobed"))
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A fresh, empty temporary folder for one test (removed when dropped).
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("tribobed-rel-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 fn text(b: &[u8]) -> String {

@@ -4,28 +4,12 @@
 //! address-space limit, `ulimit -v`, so the test is the same on every
 //! machine), and the process ends with an error, not SIGABRT.
 
+mod common;
+
+use common::{root, TempDir};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A fresh, empty temporary folder for one test (removed when dropped).
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("tribobed-mem-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// `tribobed args...` under `ulimit -v 3000000` (3 GB of address space).
 fn tribobed_in_3gb(args: &[&str]) -> Output {
