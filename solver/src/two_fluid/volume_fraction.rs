@@ -243,12 +243,16 @@ pub fn solve_solid_continuity(
         let (gas_z, solid_z) = vol_z.split_at_mut(kp);
         let (gas_u, gas_w) = (&mut u[0], &mut w[0]);
         let counter = counter_flow.then_some(CounterFlow {
-            vol_x: &mut gas_x[0],
-            vol_z: &mut gas_z[0],
-            u: gas_u,
-            w: gas_w,
-            alpha_face_x: &alpha_face_x[0],
-            alpha_face_z: &alpha_face_z[0],
+            x: GasFaces {
+                vol: &mut gas_x[0],
+                vel: gas_u,
+                alpha_face: &alpha_face_x[0],
+            },
+            z: GasFaces {
+                vol: &mut gas_z[0],
+                vel: gas_w,
+                alpha_face: &alpha_face_z[0],
+            },
         });
         limit_for_positivity(
             mesh,
@@ -371,7 +375,7 @@ fn limit_for_positivity(
             if scale < 1.0 {
                 vol_x[f] = v * scale;
                 if let Some(g) = counter.as_mut() {
-                    g.take_back_x(f, v * (1.0 - scale), mesh.area_x[f]);
+                    g.x.take_back(f, v * (1.0 - scale), mesh.area_x[f]);
                 }
             }
         }
@@ -390,7 +394,7 @@ fn limit_for_positivity(
             if scale < 1.0 {
                 vol_z[f] = v * scale;
                 if let Some(g) = counter.as_mut() {
-                    g.take_back_z(f, v * (1.0 - scale), mesh.area_z[i]);
+                    g.z.take_back(f, v * (1.0 - scale), mesh.area_z[i]);
                 }
             }
         }
@@ -398,34 +402,28 @@ fn limit_for_positivity(
     limited
 }
 
-/// The gas's share of a limited solids flux: its volume fluxes and face
-/// velocities, and its face volume fractions.
+/// The gas's share of a limited solids flux, on the x- and on the z-faces.
 struct CounterFlow<'a> {
-    vol_x: &'a mut [f64],
-    vol_z: &'a mut [f64],
-    u: &'a mut [f64],
-    w: &'a mut [f64],
-    alpha_face_x: &'a [f64],
-    alpha_face_z: &'a [f64],
+    x: GasFaces<'a>,
+    z: GasFaces<'a>,
 }
 
-impl CounterFlow<'_> {
-    /// The gas takes `removed` [m^3/s] (the solids flux the limiter took off
-    /// x-face `f` of area `area`).
-    fn take_back_x(&mut self, f: usize, removed: f64, area: f64) {
-        let a_g = self.alpha_face_x[f] * area;
-        if a_g > 0.0 {
-            self.vol_x[f] += removed;
-            self.u[f] += removed / a_g;
-        }
-    }
+/// The gas's volume fluxes, face velocities and face volume fractions on one
+/// family of faces.
+struct GasFaces<'a> {
+    vol: &'a mut [f64],
+    vel: &'a mut [f64],
+    alpha_face: &'a [f64],
+}
 
-    /// As [`Self::take_back_x`] on z-face `f`.
-    fn take_back_z(&mut self, f: usize, removed: f64, area: f64) {
-        let a_g = self.alpha_face_z[f] * area;
+impl GasFaces<'_> {
+    /// The gas takes `removed` [m^3/s] (the solids flux the limiter took off
+    /// face `f` of area `area`), through its flux and its face velocity.
+    fn take_back(&mut self, f: usize, removed: f64, area: f64) {
+        let a_g = self.alpha_face[f] * area;
         if a_g > 0.0 {
-            self.vol_z[f] += removed;
-            self.w[f] += removed / a_g;
+            self.vol[f] += removed;
+            self.vel[f] += removed / a_g;
         }
     }
 }
@@ -474,12 +472,16 @@ mod tests {
             &mut sx,
             &mut sz,
             Some(CounterFlow {
-                vol_x: &mut gx,
-                vol_z: &mut gz,
-                u: &mut gu,
-                w: &mut gw,
-                alpha_face_x: &phi_g,
-                alpha_face_z: &phi_gz,
+                x: GasFaces {
+                    vol: &mut gx,
+                    vel: &mut gu,
+                    alpha_face: &phi_g,
+                },
+                z: GasFaces {
+                    vol: &mut gz,
+                    vel: &mut gw,
+                    alpha_face: &phi_gz,
+                },
             }),
             &mut scratch,
         );
