@@ -20,7 +20,10 @@
 //! (which closures follow the outer iterations; the reference: every),
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance; the
 //! reference keeps the default), --theta-tolerance T and --max-iterations N
-//! (likewise; the reference keeps the defaults).
+//! (likewise; the reference keeps the defaults), --solve-freeboard (solve the
+//! solids in every row instead of skipping the solids-free freeboard,
+//! solids_region.rs), --freeboard-ratio (also run each row with every row
+//! solved and print the CPU ratio of the two, side by side).
 
 use solver::two_fluid::{
     BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
@@ -74,6 +77,8 @@ struct Knobs {
     dp_tol: f64,
     /// Theta-change tolerance of the outer iterations.
     theta_tol: f64,
+    /// Skip the solids work in the solids-free freeboard.
+    skip_freeboard: bool,
     /// Largest number of outer iterations per step.
     max_iterations: usize,
 }
@@ -89,6 +94,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.pressure_change_tolerance = k.dp_tol;
     cfg.outer.theta_tolerance = k.theta_tol;
     cfg.outer.max_iterations = k.max_iterations;
+    cfg.outer.skip_solids_free_rows = k.skip_freeboard;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -208,7 +214,9 @@ fn main() {
         dp_tol,
         theta_tol,
         max_iterations,
+        skip_freeboard: !args.iter().any(|a| a == "--solve-freeboard"),
     };
+    let freeboard_ratio = args.iter().any(|a| a == "--freeboard-ratio");
     let runs: usize = get("--runs")
         .map(|v| v.parse().unwrap())
         .unwrap_or(if quick { 1 } else { 3 });
@@ -248,6 +256,7 @@ fn main() {
                     dp_tol: default_dp,
                     theta_tol: defaults.theta_tolerance,
                     max_iterations: defaults.max_iterations,
+                    skip_freeboard: true,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
@@ -260,6 +269,22 @@ fn main() {
                 )
             } else {
                 "not checked (--reference)".into()
+            };
+            let valid = if freeboard_ratio {
+                // The same row solving every row, measured in the same run.
+                let full = Knobs {
+                    skip_freeboard: false,
+                    ..knobs
+                };
+                let rf = run(nx, nz, trigger, full, t0, t1);
+                format!(
+                    "{valid}; every row solved: {:.2} CPU-s/s, {:.2} outer/step (skip saves x{:.2})",
+                    rf.cpu_per_sim,
+                    rf.outer_per_step,
+                    rf.cpu_per_sim / r.cpu_per_sim
+                )
+            } else {
+                valid
             };
             let total: f64 = r.breakdown.iter().sum::<f64>().max(1e-12);
             // State + old state + closures + face systems, per cell (8 bytes each).

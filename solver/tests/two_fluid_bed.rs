@@ -171,3 +171,66 @@ fn zero_gravity_closed_box_stays_at_rest() {
 fn cfg_grid() -> Grid {
     Grid::uniform(Geometry::Planar, 16, 16, 0.4, 0.4, Boundaries::closed_box()).unwrap()
 }
+
+/// Skipping the solids-free freeboard (solids_region) solves the same bed:
+/// the rows above the live ones stay exactly solids-free every step, the
+/// freeboard's solids velocities are really left alone (so the skip acted),
+/// and the state matches a run that solves every row (a_s to 1e-8, p to
+/// 1e-6 of the bed weight, the gas velocity to 1e-5 m/s: the freeboard gas no
+/// longer feels the ALPHA_FLOOR drag of absent solids), with the same steps
+/// and outer iterations.
+#[test]
+fn skipping_the_solids_free_freeboard_solves_the_same_bed() {
+    use solver::two_fluid::solids_region::solids_rows;
+    let mut skip = jet_bed(Geometry::Planar, 20, 84);
+    let mut full = {
+        let grid = skip.grid().clone();
+        let mut cfg = skip.config().clone();
+        cfg.outer.skip_solids_free_rows = false;
+        let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+        TwoFluidModel::new(grid, cfg, init).unwrap()
+    };
+    assert!(skip.config().outer.skip_solids_free_rows, "default is on");
+    let (nx, nz) = (skip.mesh().nx, skip.mesh().nz);
+    let t_end = 0.3;
+    let mut skipped_rows = 0;
+    while skip.time() < t_end {
+        let rows = solids_rows(nx, nz, &skip.state().alpha[1..]);
+        skip.step(t_end - skip.time()).unwrap();
+        // Nothing reached the rows that were not solved.
+        let a = &skip.state().alpha[1];
+        assert!(
+            a[rows.min(nz) * nx..].iter().all(|v| *v == 0.0),
+            "solids above the live rows ({rows}) at t = {}",
+            skip.time()
+        );
+        skipped_rows = skipped_rows.max(nz - rows);
+    }
+    full.advance_to(t_end).unwrap();
+    assert!(skipped_rows > nz / 3, "only {skipped_rows} rows skipped");
+    assert_eq!(skip.step_counts(), full.step_counts());
+    assert_eq!(
+        skip.timings().outer_iterations,
+        full.timings().outer_iterations
+    );
+    let (s, f) = (skip.state(), full.state());
+    let worst = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let d_alpha = worst(&s.alpha[1], &f.alpha[1]);
+    let d_p = worst(&s.pressure, &f.pressure);
+    let d_ug = worst(&s.w[0], &f.w[0]);
+    println!("skip vs full at t = {t_end}: |d a_s| {d_alpha:.2e}, |d p| {d_p:.2e} Pa, |d w_g| {d_ug:.2e} m/s");
+    assert!(d_alpha <= 1e-8, "a_s differs by {d_alpha:e}");
+    assert!(d_p <= 1e-6 * 2498.0, "p differs by {d_p:e} Pa");
+    // The gas in the freeboard no longer feels the floor drag of absent solids.
+    assert!(d_ug <= 1e-5, "w_g differs by {d_ug:e} m/s (U0 0.14 m/s)");
+    // The top row's solids velocity: never solved with the skip (still at
+    // rest), drag-dominated (falling) without it.
+    let top = skip.mesh().zface(nx / 2, nz - 1);
+    assert_eq!(s.w[1][top], 0.0);
+    assert!(f.w[1][top] < 0.0, "full run's top-row w_s {}", f.w[1][top]);
+}

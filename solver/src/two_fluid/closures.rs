@@ -38,6 +38,10 @@ pub struct Closures {
     pub conductivity: Vec<Vec<f64>>,
     /// Strain invariants of each solid phase at cells.
     pub strain: Vec<Strain>,
+    /// Cell rows (from the bottom) whose solids closures were evaluated last;
+    /// every row above holds the absent values of [`Closures::new`]
+    /// ([`super::solids_region`]).
+    live_rows: usize,
 }
 
 /// Cell-centred velocity-gradient invariants of one phase.
@@ -81,16 +85,46 @@ impl Closures {
             bulk_viscosity: per(nc, n_solids),
             conductivity: per(nc, n_solids),
             strain: (0..n_solids).map(|_| Strain::new(nc)).collect(),
+            live_rows: 0,
         }
     }
 
-    /// Evaluates every closure from `state`.
-    pub fn evaluate(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState) {
+    /// Puts the absent values of [`Closures::new`] (no solids) into the
+    /// solids closures of the rows from `rows` up to the last evaluated ones,
+    /// and records `rows` as the evaluated extent.
+    fn set_live_rows(&mut self, mesh: &Mesh, rows: usize) {
+        if rows < self.live_rows {
+            let cells = rows * mesh.nx..self.live_rows * mesh.nx;
+            let zero = |v: &mut Vec<f64>| v[cells.clone()].iter_mut().for_each(|x| *x = 0.0);
+            for s in 0..self.drag.len() {
+                zero(&mut self.drag[s]);
+                zero(&mut self.tau_f[s]);
+                zero(&mut self.inv_tau_c[s]);
+                zero(&mut self.solids_pressure[s]);
+                zero(&mut self.solids_pressure_derivative[s]);
+                zero(&mut self.viscosity[s + 1]);
+                zero(&mut self.kinetic_viscosity[s]);
+                zero(&mut self.bulk_viscosity[s]);
+                zero(&mut self.conductivity[s]);
+            }
+            zero(&mut self.frictional_pressure);
+            self.g0[cells].iter_mut().for_each(|x| *x = 1.0);
+        }
+        self.live_rows = rows;
+    }
+
+    /// Evaluates every closure from `state`: the gas's everywhere, the
+    /// solids' in the first `rows` cell rows (the rows the solids can reach
+    /// this step, [`super::solids_region::solids_rows`]; `mesh.nz` for all).
+    pub fn evaluate(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState, rows: usize) {
         let n_s = cfg.n_solids();
         let nc = mesh.n_cells();
+        let live = rows.min(mesh.nz) * mesh.nx;
         let gas = &cfg.gas;
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
+        }
+        for c in 0..live {
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
             let g0 = self.solids_pressure_at(cfg, state, c, alpha_t);
             let (ug, wg) = cell_velocity(mesh, &state.u[0], &state.w[0], c);
@@ -129,7 +163,7 @@ impl Closures {
         }
         for s in 0..n_s {
             strain_invariants(mesh, &state.u[s + 1], &state.w[s + 1], &mut self.strain[s]);
-            for c in 0..nc {
+            for c in 0..live {
                 let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
                 let share = if alpha_t > 0.0 {
                     state.alpha[s + 1][c] / alpha_t
@@ -148,6 +182,7 @@ impl Closures {
                 &mut self.drag_z[s],
             );
         }
+        self.set_live_rows(mesh, rows.min(mesh.nz));
     }
 }
 
@@ -155,13 +190,21 @@ impl Closures {
     /// Re-evaluates only g0, the frictional pressure and each solid's
     /// pressure P_s and dP_s/da_s from `state` (the closures that must follow
     /// the iterate for the implicit volume-fraction correction to converge to
-    /// the nonlinear P_s; the others stay as last evaluated).
-    pub fn update_solids_pressure(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState) {
+    /// the nonlinear P_s; the others stay as last evaluated), in the first
+    /// `rows` cell rows (those of the last [`Closures::evaluate`] of the step).
+    pub fn update_solids_pressure(
+        &mut self,
+        mesh: &Mesh,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        rows: usize,
+    ) {
         let n_s = cfg.n_solids();
-        for c in 0..mesh.n_cells() {
+        for c in 0..rows.min(mesh.nz) * mesh.nx {
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
             self.solids_pressure_at(cfg, state, c, alpha_t);
         }
+        self.set_live_rows(mesh, rows.min(mesh.nz));
     }
 
     /// g0, the frictional pressure of the total solids fraction `alpha_t`
@@ -307,7 +350,7 @@ mod tests {
         let theta = vec![vec![1e-3; 4]];
         let state = FlowState::at_rest(4, mesh.n_xfaces(), mesh.n_zfaces(), &alpha, &theta);
         let mut cl = Closures::new(&mesh, 1);
-        cl.evaluate(&mesh, &cfg, &state);
+        cl.evaluate(&mesh, &cfg, &state, mesh.nz);
         for c in 0..4 {
             for v in [
                 cl.solids_pressure[0][c],

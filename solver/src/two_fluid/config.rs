@@ -141,6 +141,12 @@ pub struct OuterIteration {
     /// tolerance; on scene A converging steps show 1e-4 or less from the
     /// second iteration, diverging ones 0.1 to 1e6).
     pub divergence_limit: f64,
+    /// Skip the solids work (closures, solids momentum, continuity, Theta)
+    /// in the cell rows above the highest row holding solids plus
+    /// [`super::solids_region::MARGIN`]: those rows stay exactly solids-free
+    /// through the step ([`super::solids_region`] says why). Default true;
+    /// false solves every row (for comparison).
+    pub skip_solids_free_rows: bool,
 }
 
 /// The granular-temperature model (physics.md 1.3).
@@ -208,6 +214,7 @@ impl Default for OuterIteration {
             closure_update: ClosureUpdate::EveryIteration,
             volume_fraction_tolerance: 1e-4,
             divergence_limit: 0.05,
+            skip_solids_free_rows: true,
         }
     }
 }

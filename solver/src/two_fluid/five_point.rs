@@ -9,6 +9,9 @@
 pub struct FivePoint {
     pub nx: usize,
     pub nz: usize,
+    /// Cell rows (from the bottom) the solvers work on; the cells above are
+    /// left as they are and do not couple (default `nz`).
+    rows: usize,
     pub diag: Vec<f64>,
     pub west: Vec<f64>,
     pub east: Vec<f64>,
@@ -28,6 +31,7 @@ impl FivePoint {
         Self {
             nx,
             nz,
+            rows: nz,
             diag: v(),
             west: v(),
             east: v(),
@@ -39,6 +43,13 @@ impl FivePoint {
             p: v(),
             q: v(),
         }
+    }
+
+    /// Restricts the solvers to the first `rows` cell rows (at most `nz`):
+    /// the system of those rows with every coupling to the rows above
+    /// dropped (the caller makes those couplings zero).
+    pub fn set_active_rows(&mut self, rows: usize) {
+        self.rows = rows.min(self.nz);
     }
 
     /// Zeroes every coefficient and the right-hand side.
@@ -58,7 +69,7 @@ impl FivePoint {
     /// y = A x (coefficients towards missing neighbours are zero; rows are
     /// split so the interior loop carries no branch).
     fn apply(&self, x: &[f64], y: &mut [f64]) {
-        let (nx, nz) = (self.nx, self.nz);
+        let (nx, nz) = (self.nx, self.rows);
         for k in 0..nz {
             let row = k * nx;
             for i in 0..nx {
@@ -85,9 +96,10 @@ impl FivePoint {
     pub fn residual_norm(&mut self, x: &[f64]) -> f64 {
         let mut y = std::mem::take(&mut self.q);
         self.apply(x, &mut y);
-        let r = y
+        let n = self.rows * self.nx;
+        let r = y[..n]
             .iter()
-            .zip(&self.rhs)
+            .zip(&self.rhs[..n])
             .map(|(a, b)| (b - a) * (b - a))
             .sum::<f64>()
             .sqrt();
@@ -99,10 +111,11 @@ impl FivePoint {
     /// definite system, from the initial `x`, to `||r|| <= tol ||rhs||`.
     /// Returns (iterations, relative residual).
     pub fn solve_cg(&mut self, x: &mut [f64], tol: f64, max_iter: usize) -> (usize, f64) {
-        let n = x.len();
+        let n = self.rows * self.nx;
+        let x = &mut x[..n];
         let mut q = std::mem::take(&mut self.q);
         self.apply(x, &mut q);
-        let bnorm = self.rhs.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let bnorm = self.rhs[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
         if bnorm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
             self.q = q;
@@ -113,14 +126,18 @@ impl FivePoint {
             self.z[c] = self.r[c] / self.diag[c];
             self.p[c] = self.z[c];
         }
-        let mut rz: f64 = self.r.iter().zip(&self.z).map(|(a, b)| a * b).sum();
-        let mut rel = self.r.iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+        let mut rz: f64 = self.r[..n]
+            .iter()
+            .zip(&self.z[..n])
+            .map(|(a, b)| a * b)
+            .sum();
+        let mut rel = self.r[..n].iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
         let mut it = 0;
         while rel > tol && it < max_iter {
             let p = std::mem::take(&mut self.p);
             self.apply(&p, &mut q);
             self.p = p;
-            let pq: f64 = self.p.iter().zip(&q).map(|(a, b)| a * b).sum();
+            let pq: f64 = self.p[..n].iter().zip(&q[..n]).map(|(a, b)| a * b).sum();
             if pq <= 0.0 {
                 break;
             }
@@ -130,13 +147,17 @@ impl FivePoint {
                 self.r[c] -= alpha * q[c];
                 self.z[c] = self.r[c] / self.diag[c];
             }
-            let rz_new: f64 = self.r.iter().zip(&self.z).map(|(a, b)| a * b).sum();
+            let rz_new: f64 = self.r[..n]
+                .iter()
+                .zip(&self.z[..n])
+                .map(|(a, b)| a * b)
+                .sum();
             let beta = rz_new / rz;
             rz = rz_new;
             for c in 0..n {
                 self.p[c] = self.z[c] + beta * self.p[c];
             }
-            rel = self.r.iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+            rel = self.r[..n].iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
             it += 1;
         }
         self.q = q;
@@ -153,15 +174,14 @@ impl FivePoint {
         tol: f64,
         max_sweeps: usize,
     ) -> (usize, f64) {
-        let bnorm = self
-            .rhs
+        let nx = self.nx;
+        let n = self.rows * nx;
+        let bnorm = self.rhs[..n]
             .iter()
             .map(|v| v * v)
             .sum::<f64>()
             .sqrt()
             .max(1e-300);
-        let nx = self.nx;
-        let n = x.len();
         let update = |s: &Self, x: &mut [f64], c: usize| {
             let mut v = s.rhs[c];
             if s.west[c] != 0.0 {

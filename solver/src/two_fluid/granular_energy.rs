@@ -45,6 +45,9 @@ pub struct ThetaInputs<'a> {
     pub vol_x: &'a [f64],
     pub vol_z: &'a [f64],
     pub dt: f64,
+    /// Cell rows (from the bottom) in which Theta is solved; above them the
+    /// phase is absent all step and Theta is kept ([`super::solids_region`]).
+    pub rows: usize,
 }
 
 /// Production, compression and sink coefficients of Theta's source in cell
@@ -92,7 +95,8 @@ fn local_source(inp: &ThetaInputs, c: usize, th: f64) -> (f64, f64) {
 /// production). Returns the largest number of Newton steps a cell took.
 pub fn solve_algebraic_granular_temperature(inp: &ThetaInputs, theta: &mut [f64]) -> usize {
     let mut worst = 0;
-    for (c, t) in theta.iter_mut().enumerate() {
+    let live = inp.rows.min(inp.mesh.nz) * inp.mesh.nx;
+    for (c, t) in theta[..live].iter_mut().enumerate() {
         let mut th = t.max(0.0);
         let mut steps = 0;
         for _ in 0..50 {
@@ -119,11 +123,14 @@ pub fn solve_granular_temperature(
     sys: &mut FivePoint,
 ) -> usize {
     let m = inp.mesh;
-    let (nx, nz) = (m.nx, m.nz);
+    // Only the live rows; the faces to the rows above are left out (zero
+    // flux there: the conductivity and the solids flux vanish with a_s).
+    let (nx, nz) = (m.nx, inp.rows.min(m.nz));
     let cl = inp.closures;
     let s = inp.s;
     let rho = inp.phase.density;
     sys.clear();
+    sys.set_active_rows(nz);
     let cond = &cl.conductivity[s];
     let harmonic = |a: f64, b: f64| {
         if a + b > 0.0 {
@@ -210,6 +217,7 @@ mod tests {
             vol_x: &zeros_x,
             vol_z: &zeros_z,
             dt: 1e6,
+            rows: mesh.nz,
         };
         let mut algebraic = vec![0.0; nc];
         solve_algebraic_granular_temperature(&inp, &mut algebraic);

@@ -15,6 +15,7 @@
 //! | [`pressure_correction`] | mixture volume balance -> Poisson equation for p' |
 //! | [`volume_fraction`] | solids continuity with the implicit solids-pressure correction |
 //! | [`granular_energy`] | the Theta equation, implicit with linearised sinks |
+//! | [`solids_region`] | the rows the solids can reach in a step (the freeboard above is skipped) |
 //! | [`time_step`] | the time-step policy (Courant target, growth, rejection) |
 //! | [`model`] | one step as outer iterations; rejection and retry; mass bookkeeping |
 //! | [`diagnostics`] | bed pressure drop, taps, bed height, regime, batch-means averages |
@@ -39,6 +40,7 @@ pub mod model;
 pub mod momentum;
 pub mod partial_elimination;
 pub mod pressure_correction;
+pub mod solids_region;
 pub mod state;
 pub mod time_step;
 pub mod volume_fraction;

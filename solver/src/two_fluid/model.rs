@@ -12,6 +12,7 @@ use super::granular_energy::{
 use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
+use super::solids_region::solids_rows;
 use super::state::FlowState;
 use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
@@ -746,15 +747,27 @@ impl TwoFluidModel {
             ..Default::default()
         };
         let mut converged = false;
+        // The rows the solids can reach this step (all of them unless the
+        // freeboard is skipped).
+        let solids_rows = if outer.skip_solids_free_rows {
+            solids_rows(self.mesh.nx, self.mesh.nz, &self.old.alpha[1..])
+        } else {
+            self.mesh.nz
+        };
         for it in 0..outer.max_iterations {
             let t0 = Instant::now();
             self.timings.outer_iterations += 1;
             self.set_inlet_velocity();
             if it == 0 || outer.closure_update == ClosureUpdate::EveryIteration {
-                self.closures.evaluate(&self.mesh, &self.cfg, &self.state);
-            } else {
                 self.closures
-                    .update_solids_pressure(&self.mesh, &self.cfg, &self.state);
+                    .evaluate(&self.mesh, &self.cfg, &self.state, solids_rows);
+            } else {
+                self.closures.update_solids_pressure(
+                    &self.mesh,
+                    &self.cfg,
+                    &self.state,
+                    solids_rows,
+                );
             }
             let t1 = Instant::now();
             self.timings.closures += (t1 - t0).as_secs_f64();
@@ -770,6 +783,7 @@ impl TwoFluidModel {
                     force_x: &self.force_x,
                     force_z: &self.force_z,
                     dt,
+                    solids_rows,
                 };
                 assemble_x(&inp, &self.state, &mut self.sys_x);
                 assemble_z(&inp, &self.state, &mut self.sys_z);
@@ -858,6 +872,7 @@ impl TwoFluidModel {
                     &mut self.vol_x,
                     &mut self.vol_z,
                     outer.volume_fraction_tolerance,
+                    solids_rows,
                 );
                 alpha_change = alpha_change.max(rep.max_change);
                 limited += rep.limited_cells;
@@ -882,6 +897,7 @@ impl TwoFluidModel {
                     vol_x: &self.vol_x[s + 1],
                     vol_z: &self.vol_z[s + 1],
                     dt,
+                    rows: solids_rows,
                 };
                 match self.cfg.granular_temperature {
                     GranularTemperatureModel::Transport => {

@@ -116,6 +116,24 @@ pub struct MomentumInputs<'a> {
     pub force_x: &'a [Vec<f64>],
     pub force_z: &'a [Vec<f64>],
     pub dt: f64,
+    /// Cell rows (from the bottom) in which the solid phases are solved; on
+    /// faces above them the solids keep their velocity
+    /// ([`super::solids_region`]).
+    pub solids_rows: usize,
+}
+
+/// The equation u = u_now of a solid phase on a face of the solids-free
+/// freeboard ([`super::solids_region`]): no neighbours, no pressure, no drag,
+/// so the sweeps keep the velocity and the gas there is solved on its own.
+fn keep_velocity(sys: &mut FaceSystem, kp: usize, f: usize, u_now: f64) {
+    sys.ap[kp][f] = 1.0;
+    sys.ae[kp][f] = 0.0;
+    sys.aw[kp][f] = 0.0;
+    sys.an[kp][f] = 0.0;
+    sys.a_s[kp][f] = 0.0;
+    sys.b[kp][f] = u_now;
+    sys.pcoef[kp][f] = 0.0;
+    sys.drag[kp - 1][f] = 0.0;
 }
 
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
@@ -165,7 +183,12 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 }
             };
             let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
+            let solids_free = k >= inp.solids_rows;
             for kp in 0..n_p {
+                if kp > 0 && solids_free {
+                    keep_velocity(sys, kp, f, state.u[kp][f]);
+                    continue;
+                }
                 let rho = density(inp.cfg, kp);
                 let mu = &cl.viscosity[kp];
                 let fx = &inp.mass_x[kp];
@@ -276,7 +299,14 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let rows: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
             let half = 0.5;
             let row_k = |j: usize| k - 1 + j;
+            // The face between rows k - 1 and k: solids-free when both rows
+            // are (the outlet face k = nz is solved when the top row is live).
+            let solids_free = k > inp.solids_rows;
             for kp in 0..n_p {
+                if kp > 0 && solids_free {
+                    keep_velocity(sys, kp, f, state.w[kp][f]);
+                    continue;
+                }
                 let rho = density(inp.cfg, kp);
                 let mu = &cl.viscosity[kp];
                 let fx = &inp.mass_x[kp];

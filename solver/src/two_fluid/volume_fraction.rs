@@ -88,7 +88,9 @@ fn response(
 /// [`SolidsPressureResponse::MixtureConstrained`], every phase's, corrected
 /// consistently) and the final volume fluxes `vol_x`, `vol_z` [m^3/s]
 /// (likewise per phase). `tolerance` is the relative residual of the CG
-/// solve of the correction.
+/// solve of the correction. Only the first `rows` cell rows are solved: the
+/// rows above hold no solids and receive none this step
+/// ([`super::solids_region`]), so their a_s stays zero.
 #[allow(clippy::too_many_arguments)]
 pub fn solve_solid_continuity(
     mesh: &Mesh,
@@ -109,8 +111,9 @@ pub fn solve_solid_continuity(
     vol_x: &mut [Vec<f64>],
     vol_z: &mut [Vec<f64>],
     tolerance: f64,
+    rows: usize,
 ) -> VolumeFractionReport {
-    let (nx, nz) = (mesh.nx, mesh.nz);
+    let (nx, nz) = (mesh.nx, rows.min(mesh.nz));
     let kp = s + 1;
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
     // where the face velocity of a solid is zero).
@@ -124,7 +127,9 @@ pub fn solve_solid_continuity(
         &mut vol_z[kp],
     );
     system.clear();
-    // Assemble: diagonal V/dt, couplings G_f on interior faces.
+    system.set_active_rows(nz);
+    // Assemble: diagonal V/dt, couplings G_f on interior faces (not the
+    // faces to the solids-free rows above, where the face fraction is zero).
     for k in 0..nz {
         for i in 0..nx {
             let c = mesh.cell(i, k);
@@ -183,11 +188,15 @@ pub fn solve_solid_continuity(
     // residual of `tolerance` (1e-4 by default: on scene A 1e-8 gave the same
     // steps and outer iterations at 40 % more cost) is ample; without any
     // coupling it is a diagonal solve.
-    let coupled = system.east.iter().chain(&system.north).any(|g| *g > 0.0);
+    let live = nz * nx;
+    let coupled = system.east[..live]
+        .iter()
+        .chain(&system.north[..live])
+        .any(|g| *g > 0.0);
     let iterations = if coupled {
         system.solve_cg(correction, tolerance, 2000).0
     } else {
-        for (x, (r, d)) in correction
+        for (x, (r, d)) in correction[..live]
             .iter_mut()
             .zip(system.rhs.iter().zip(&system.diag))
         {
