@@ -208,6 +208,9 @@ pub struct TwoFluidModel {
     correction: Vec<f64>,
     force_x: Vec<Vec<f64>>,
     force_z: Vec<Vec<f64>>,
+    /// The pressure the external forces could hold up across the domain,
+    /// max |f| times the domain's extent along f, over phases [Pa].
+    force_pressure: f64,
     /// Superficial gas velocity per inlet face [m/s].
     inlet_superficial: Vec<f64>,
     time: f64,
@@ -367,6 +370,7 @@ impl TwoFluidModel {
             correction: vec![0.0; nc],
             force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s],
             force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s],
+            force_pressure: 0.0,
             inlet_superficial,
             time: 0.0,
             dt_next: cfg.time_step.dt_initial,
@@ -602,6 +606,12 @@ impl TwoFluidModel {
         }
         self.force_x[s].copy_from_slice(fx);
         self.force_z[s].copy_from_slice(fz);
+        let largest = |f: &[Vec<f64>]| f.iter().flatten().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let (lx, lz) = (
+            self.mesh.dx.iter().sum::<f64>(),
+            self.mesh.dz.iter().sum::<f64>(),
+        );
+        self.force_pressure = (largest(&self.force_x) * lx).max(largest(&self.force_z) * lz);
         Ok(())
     }
 
@@ -937,7 +947,7 @@ impl TwoFluidModel {
             report.theta_change = theta_change;
             report.limited_cells = limited;
             if self.trace {
-                eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e}");
+                eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e} limited {limited}");
             }
             // NaN counts as diverging.
             let within = gas_residual <= outer.divergence_limit;
@@ -983,7 +993,10 @@ impl TwoFluidModel {
     }
 
     /// The pressure scale of the convergence test: the range of p over the
-    /// cells (the bed's weight per area in a fluidized bed), at least 1e-12 Pa
+    /// cells (the bed's weight per area in a fluidized bed), and at least the
+    /// pressure the external forces could hold up across the domain (in a
+    /// closed box without gravity, scene D, the range is only the flow's
+    /// own, a small fraction of what the Lorentz force drives), and 1e-12 Pa
     /// [Pa].
     fn pressure_scale(&self) -> f64 {
         let (lo, hi) = self
@@ -993,7 +1006,7 @@ impl TwoFluidModel {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
                 (a.min(*p), b.max(*p))
             });
-        (hi - lo).max(1e-12)
+        (hi - lo).max(self.force_pressure).max(1e-12)
     }
 
     /// Recomputes the gas volume fluxes from the final gas velocities and
@@ -1149,5 +1162,37 @@ fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState
             state.pressure[c] = p;
             p += rho_mix * cfg.gravity * 0.5 * mesh.dz[k];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundaries, Geometry};
+
+    /// The pressure scale of the convergence test is the pressure range,
+    /// but at least what the external force could hold up across the box.
+    #[test]
+    fn the_pressure_scale_counts_the_external_force() {
+        let grid =
+            Grid::uniform(Geometry::Planar, 8, 4, 0.4, 0.2, Boundaries::closed_box()).unwrap();
+        let mut cfg = TwoFluidConfig::bubbling_bed();
+        cfg.gravity = 0.0;
+        cfg.inlet = None;
+        let init = InitialState::layered(&grid, &[0.3], 1.0, 1e-4);
+        let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+        // At rest without gravity: no range, the floor.
+        assert_eq!(model.pressure_scale(), 1e-12);
+        let (nxf, nzf) = (model.mesh().n_xfaces(), model.mesh().n_zfaces());
+        let mut fx = vec![0.0; nxf];
+        fx[3] = -2e3;
+        let mut fz = vec![0.0; nzf];
+        fz[5] = 1e3;
+        model.set_external_force(0, &fx, &fz).unwrap();
+        // max(2e3 N/m^3 x 0.4 m, 1e3 N/m^3 x 0.2 m).
+        assert!((model.pressure_scale() - 800.0).abs() < 1e-9);
+        // A pressure range above it wins.
+        model.state.pressure[0] = 1e4;
+        assert!((model.pressure_scale() - 1e4).abs() < 1e-9);
     }
 }
