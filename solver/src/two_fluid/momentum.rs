@@ -386,11 +386,29 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     }
 }
 
+/// Calls `$sweep` with the phase count as a literal for the common counts
+/// (gas + 1..3 solids), so that inlining turns the per-face phase loops and
+/// the drag elimination into straight-line code.
+macro_rules! with_phase_count {
+    ($sweep:ident, $m:expr, $sys:expr, $p:expr, $u:expr) => {
+        match $u.len() {
+            2 => $sweep($m, $sys, $p, $u, 2),
+            3 => $sweep($m, $sys, $p, $u, 3),
+            4 => $sweep($m, $sys, $p, $u, 4),
+            n => $sweep($m, $sys, $p, $u, n),
+        }
+    };
+}
+
 /// One Gauss-Seidel sweep of the x-face equations (neighbours current,
 /// phases coupled exactly at each face), with pressure `p` [Pa].
 pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
+    with_phase_count!(sweep_x_phases, m, sys, p, u)
+}
+
+#[inline(always)]
+fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p: usize) {
     let (nx, nz) = (m.nx, m.nz);
-    let n_p = u.len();
     let stride = nx + 1;
     let mut a = [0.0; MAX_PHASES];
     let mut bd = [0.0; MAX_PHASES];
@@ -427,8 +445,12 @@ pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
 /// One Gauss-Seidel sweep of the z-face equations; the outlet faces (if
 /// any) see the outlet pressure 0.
 pub fn sweep_z(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>]) {
+    with_phase_count!(sweep_z_phases, m, sys, p, w)
+}
+
+#[inline(always)]
+fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p: usize) {
     let (nx, nz) = (m.nx, m.nz);
-    let n_p = w.len();
     let mut a = [0.0; MAX_PHASES];
     let mut bd = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];

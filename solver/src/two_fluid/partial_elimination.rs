@@ -18,7 +18,7 @@ pub const MAX_PHASES: usize = 9;
 /// Solves the drag-coupled face system for `u` (length N+1) given the
 /// diagonals `a` (transient + convection + viscous, no drag, > 0), the drag
 /// couplings `b` (length N, `K_gs V` >= 0) and right-hand sides `r`.
-#[inline]
+#[inline(always)]
 pub fn solve_coupled(a: &[f64], b: &[f64], r: &[f64], u: &mut [f64]) {
     let n_s = b.len();
     if n_s == 1 {
