@@ -23,7 +23,9 @@
 //! (likewise; the reference keeps the defaults), --solve-freeboard (solve the
 //! solids in every row instead of skipping the solids-free freeboard,
 //! solids_region.rs), --freeboard-ratio (also run each row with every row
-//! solved and print the CPU ratio of the two, side by side).
+//! solved and print the CPU ratio of the two, side by side),
+//! --transpose-stress (add the transpose part of the viscous stress, in
+//! the measured and the reference runs).
 
 use solver::two_fluid::{
     BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
@@ -79,6 +81,8 @@ struct Knobs {
     theta_tol: f64,
     /// Skip the solids work in the solids-free freeboard.
     skip_freeboard: bool,
+    /// The transpose part of the viscous stress.
+    full_stress: bool,
     /// Largest number of outer iterations per step.
     max_iterations: usize,
 }
@@ -95,6 +99,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.theta_tolerance = k.theta_tol;
     cfg.outer.max_iterations = k.max_iterations;
     cfg.outer.skip_solids_free_rows = k.skip_freeboard;
+    cfg.full_viscous_stress = k.full_stress;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
         Trigger::Noise => init = init.with_noise(1, 0.01),
@@ -215,6 +220,7 @@ fn main() {
         theta_tol,
         max_iterations,
         skip_freeboard: !args.iter().any(|a| a == "--solve-freeboard"),
+        full_stress: args.iter().any(|a| a == "--transpose-stress"),
     };
     let freeboard_ratio = args.iter().any(|a| a == "--freeboard-ratio");
     let runs: usize = get("--runs")
@@ -257,6 +263,7 @@ fn main() {
                     theta_tol: defaults.theta_tolerance,
                     max_iterations: defaults.max_iterations,
                     skip_freeboard: true,
+                    full_stress: knobs.full_stress,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height

@@ -47,6 +47,9 @@ fn main() {
     if std::env::var("PS_SOLIDS_ONLY").is_ok() {
         cfg.outer.solids_pressure_response = solver::two_fluid::SolidsPressureResponse::SolidsOnly;
     }
+    if std::env::var("TRANSPOSE").is_ok() {
+        cfg.full_viscous_stress = true;
+    }
     if std::env::var("NOSKIP").is_ok() {
         cfg.outer.skip_solids_free_rows = false;
     }

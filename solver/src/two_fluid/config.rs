@@ -246,6 +246,17 @@ pub struct TwoFluidConfig {
     /// CG: plain V-cycles can stall on bubbling-bed coefficient contrasts, see
     /// solver/src/linear docs).
     pub pressure_backend: Backend,
+    /// The full viscous stress of physics.md 1.1, mu (grad U + grad U^T)
+    /// plus (lam - 2/3 mu) div U I, with the transpose part div(mu grad U^T)
+    /// explicit ([`super::viscous_transpose`]). Default false (the transpose
+    /// part dropped): on scene A 40 x 167 (t in [1, 2] s, `cargo bench -p
+    /// solver --bench cfd -- --quick` with and without
+    /// `--transpose-stress`, one run each) the explicit transpose part
+    /// with the frictional viscosity took 18 and 13 rejected steps against
+    /// 0 and 1, 45 % and 34 % more CPU, and moved the mean bed dP from
+    /// 2503.5 / 2490.5 Pa to 2488.2 / 2461.6 Pa (noise / 3x jet; W/A =
+    /// 2498). It needs an implicit or better-damped treatment first.
+    pub full_viscous_stress: bool,
 }
 
 impl TwoFluidConfig {
@@ -270,6 +281,7 @@ impl TwoFluidConfig {
             time_step: TimeStepPolicy::default(),
             outer: OuterIteration::default(),
             pressure_backend: Backend::MultigridCg,
+            full_viscous_stress: false,
         }
     }
 

@@ -11,6 +11,7 @@
 //! | [`friction`] | frictional / plastic solids pressure and viscosity near packing |
 //! | [`closures`] | the closure pass: every closure once per outer iteration into arrays |
 //! | [`momentum`] | momentum predictor of every phase on the faces |
+//! | [`viscous_transpose`] | the transpose part of the viscous stress, explicit |
 //! | [`partial_elimination`] | the face-local drag elimination (Spalding) |
 //! | [`pressure_correction`] | mixture volume balance -> Poisson equation for p' |
 //! | [`volume_fraction`] | solids continuity with the implicit solids-pressure correction |
@@ -20,8 +21,10 @@
 //! | [`model`] | one step as outer iterations; rejection and retry; mass bookkeeping |
 //! | [`diagnostics`] | bed pressure drop, taps, bed height, regime, batch-means averages |
 //!
-//! Known simplifications (documented where they live): the transpose part of
-//! the viscous stress, div(mu (grad u)^T), is neglected; one g0 of the total
+//! Known simplifications (documented where they live): by default the
+//! transpose part of the viscous stress, div(mu (grad u)^T), is left out
+//! (`full_viscous_stress` adds it, explicitly; on scene A that costs
+//! rejected steps and moves the bed dP, see its documentation); one g0 of the total
 //! solids fraction serves every solid phase; the frictional pressure is shared
 //! among solid phases in proportion to their volume fractions.
 
@@ -43,6 +46,7 @@ pub mod pressure_correction;
 pub mod solids_region;
 pub mod state;
 pub mod time_step;
+pub mod viscous_transpose;
 pub mod volume_fraction;
 
 pub use config::{

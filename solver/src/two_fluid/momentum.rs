@@ -15,10 +15,9 @@
 //!
 //! Viscous fluxes use the phase's effective viscosity (a_g mu_g for the gas,
 //! mu_s + frictional for solids): the Laplacian part div(mu grad u) is
-//! implicit; the bulk and -2/3 div parts are explicit (lagged). The transpose
-//! part div(mu grad u^T) is neglected (it vanishes for uniform mu and
-//! divergence-free flow; a known simplification, see the module docs of
-//! [`super`]). No-slip walls use a ghost value at half a cell; a north wall
+//! implicit; the bulk and -2/3 div parts are explicit (lagged), and so is
+//! the transpose part div(mu grad u^T) ([`super::viscous_transpose`]) when
+//! `full_viscous_stress` is on (off by default: see its documentation). No-slip walls use a ghost value at half a cell; a north wall
 //! may move tangentially (lid). The inlet face carries the gas inflow and is
 //! impermeable for solids; the outlet face is solved on half a cell against
 //! the fixed outlet pressure with zero-gradient velocity.
@@ -28,6 +27,7 @@ use super::config::TwoFluidConfig;
 use super::mesh::Mesh;
 use super::partial_elimination::{solve_coupled, MAX_PHASES};
 use super::state::FlowState;
+use super::viscous_transpose;
 use crate::boundary::{BoundaryKind, Side};
 
 /// The assembled momentum equations of all phases on one family of faces.
@@ -251,6 +251,9 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     let r = m.xf[i];
                     ap += 2.0 * 0.5 * (mu[cw] + mu[ce]) * v / (r * r);
                 }
+                if inp.cfg.full_viscous_stress {
+                    b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
+                }
                 if kp > 0 {
                     let s = kp - 1;
                     let ps = &cl.solids_pressure[s];
@@ -364,6 +367,9 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 };
                 ap += ae + aw;
                 b -= rho * a_now * g * v;
+                if inp.cfg.full_viscous_stress && !is_outlet {
+                    b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
+                }
                 if kp > 0 {
                     let s = kp - 1;
                     if !is_outlet {
