@@ -1,10 +1,74 @@
-//! What the run did not compute: units that were not instantiated because
-//! nothing reads their outputs, and steps a unit skipped because its inputs
-//! changed less than its tolerance (`StepReport::skipped`), with the wall time
-//! that saved (estimated from the unit's mean time per solved step).
+//! What the run does not compute: units that are not instantiated because
+//! nothing reads their outputs ([`read_units`], decided when the scene is
+//! checked), and steps a unit skipped because its inputs changed less than
+//! its tolerance (`StepReport::skipped`), with the wall time that saved
+//! (estimated from the unit's mean time per solved step).
 
+use crate::scene::plan::Plan;
 use std::fmt;
 use std::time::Duration;
+
+/// Why a unit that nothing reads is not instantiated.
+pub const NOT_READ: &str = "no observer reads its outputs, directly or through other units";
+
+/// The units the run needs (true at their index in `plan.units`): those an
+/// observer or the adaptive step reads, and the units that feed them,
+/// directly or through other units.
+pub fn read_units(plan: &Plan) -> Vec<bool> {
+    let mut active = vec![false; plan.units.len()];
+    let mut stack: Vec<usize> = Vec::new();
+    let mut mark = |u: usize, stack: &mut Vec<usize>| {
+        if !active[u] {
+            active[u] = true;
+            stack.push(u);
+        }
+    };
+    let outputs = &plan.outputs;
+    for c in &outputs.csv {
+        for (_, p) in &c.columns {
+            mark(p.var().unit, &mut stack);
+        }
+    }
+    for v in &outputs.vtk {
+        for var in &v.variables {
+            mark(var.unit, &mut stack);
+        }
+    }
+    for p in &outputs.profiles {
+        mark(p.variable.unit, &mut stack);
+        if let Some(w) = &p.weight {
+            mark(w.unit, &mut stack);
+        }
+    }
+    if let Some(a) = &plan.adaptive {
+        mark(a.from.unit, &mut stack);
+    }
+    while let Some(u) = stack.pop() {
+        for c in &plan.connections {
+            if c.to.unit == u {
+                mark(c.from.unit, &mut stack);
+            }
+        }
+    }
+    active
+}
+
+/// The plan without the units nothing reads ([`read_units`]): they are
+/// marked inactive and listed in `skipped_units` with why, and leave the
+/// stepping order and the connections.
+pub fn skip_unread(mut plan: Plan) -> Plan {
+    let active = read_units(&plan);
+    for (u, &a) in plan.units.iter_mut().zip(&active) {
+        u.active = a;
+        if !a {
+            plan.skipped_units
+                .push((u.name.clone(), NOT_READ.to_string()));
+        }
+    }
+    plan.order.retain(|u| active[*u]);
+    plan.connections.retain(|c| active[c.to.unit]);
+    plan
+}
 
 /// Step statistics of one unit.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -18,6 +18,7 @@ use crate::observer::{atomic_file::write_atomic, Observer, Sample};
 use crate::scene::plan::{AlgorithmKind, Plan, DEFAULT_CHECKPOINT_DIR};
 use crate::skipping::{SkipReport, UnitStats};
 use crate::time::{ticks_to_seconds, Ticks};
+use crate::unit::configure::{configure, Refusal, Scope};
 use crate::unit::registry::Registry;
 use crate::unit::{instantiate, Unit};
 use fmu_glue::{Causality, StepReport, UnitError, ValueRef};
@@ -278,32 +279,12 @@ impl Simulation {
             let mut unit = instantiate(up, registry)?;
             let name = up.name.clone();
             let fail = |action: &str, e: UnitError| RunError::unit(&name, action, e);
-            for (vr, v) in &up.uint_params {
-                unit.set_uint64(*vr, *v)
-                    .map_err(|e| fail("setting a parameter", e))?;
-            }
-            for (vr, v) in &up.bool_params {
-                unit.set_boolean(*vr, *v)
-                    .map_err(|e| fail("setting a parameter", e))?;
-            }
-            // Scalars before initialization (the unit may use them there);
-            // arrays after (they are allocated by enter_initialization).
-            let is_array = |vr: &ValueRef| {
-                up.info
-                    .variables
-                    .iter()
-                    .any(|v| v.vr == *vr && !v.dimensions.is_empty())
-            };
-            for (vr, v) in up.float_params.iter().filter(|(vr, _)| !is_array(vr)) {
-                unit.set_float64(*vr, v)
-                    .map_err(|e| fail("setting a parameter", e))?;
-            }
-            unit.enter_initialization(start_s)
-                .map_err(|e| fail("entering initialization", e))?;
-            for (vr, v) in up.float_params.iter().filter(|(vr, _)| is_array(vr)) {
-                unit.set_float64(*vr, v)
-                    .map_err(|e| fail("setting a parameter", e))?;
-            }
+            configure(unit.as_mut(), up, start_s, Scope::RUN, |refusal| {
+                Err(match refusal {
+                    Refusal::Parameter(_, e) => fail("setting a parameter", e),
+                    Refusal::Initialization(e) => fail("entering initialization", e),
+                })
+            })?;
             for (vr, v) in &up.input_defaults {
                 unit.set_float64(*vr, v)
                     .map_err(|e| fail("setting an input default", e))?;

@@ -3,12 +3,15 @@
 //! - [`native::NativeUnit`]: a `Box<dyn CoSimUnit>` in-process (the same code the
 //!   FMU wraps, for tests and overhead measurements);
 //! - [`fmu::FmuUnit`]: a .fmu file loaded through the `fmi` crate;
+//! - [`configure`]: setting a unit's parameters from its plan, in the one
+//!   order `check` and the run share;
 //! - [`mock`]: small units with known behaviour that make the orchestrator
 //!   testable without any physics unit (libcosim's habit).
 //!
 //! Unlike `CoSimUnit`, [`Unit`] is not `Send`: an FMU instance must live on the
 //! thread that created it, and the orchestrator steps every unit on one thread.
 
+pub mod configure;
 pub mod fmu;
 pub mod mock;
 pub mod native;
