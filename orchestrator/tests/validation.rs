@@ -2,7 +2,9 @@
 //! the file, line, column and key; and random mutations of a valid scene
 //! never panic.
 
-use orchestrator::algorithm::{RunOptions, Simulation};
+#[path = "validation/fuzz.rs"]
+mod fuzz;
+
 use orchestrator::scene::{check_str, SceneError};
 use std::path::Path;
 
@@ -677,112 +679,37 @@ fn huge_and_tiny_numbers_are_printed_compactly() {
 
 #[test]
 fn random_mutations_never_panic() {
-    use rand::{Rng, SeedableRng};
-    let mut rng = rand::rngs::StdRng::seed_from_u64(20261214);
-    let pieces = [
-        "=",
-        "\"",
-        "[",
-        "]",
-        "{",
-        "}",
-        ",",
-        ".",
-        "\n",
-        "0",
-        "-1",
-        "1e400",
-        "nan",
-        "inf",
-        "[[unit]]",
-        "x",
-        "é",
-        "#",
-        "'",
-        "4000000000000",
-    ];
-    let lines: Vec<&str> = VALID.lines().collect();
-    let mut accepted = 0;
-    let mut ran = 0;
-    let out = std::env::temp_dir().join(format!("tribobed-fuzz-{}", std::process::id()));
-    for _ in 0..3000 {
-        let mut text = VALID.to_string();
-        for _ in 0..rng.random_range(1..4) {
-            match rng.random_range(0..5) {
-                0 => {
-                    // Delete a range of characters (on char boundaries).
-                    let chars: Vec<char> = text.chars().collect();
-                    let a = rng.random_range(0..chars.len());
-                    let b = (a + rng.random_range(1..20)).min(chars.len());
-                    text = chars[..a].iter().chain(&chars[b..]).collect();
-                }
-                1 => {
-                    let chars: Vec<char> = text.chars().collect();
-                    let a = rng.random_range(0..=chars.len());
-                    let p = pieces[rng.random_range(0..pieces.len())];
-                    text = chars[..a].iter().collect::<String>()
-                        + p
-                        + &chars[a..].iter().collect::<String>();
-                }
-                2 => {
-                    // Duplicate a line somewhere.
-                    let mut ls: Vec<&str> = text.lines().collect();
-                    if !ls.is_empty() {
-                        let l = ls[rng.random_range(0..ls.len())];
-                        ls.insert(rng.random_range(0..=ls.len()), l);
-                    }
-                    text = ls.join("\n");
-                }
-                3 => {
-                    // Replace a number with a strange one.
-                    let strange = [
-                        "0",
-                        "-3",
-                        "1e300",
-                        "0.0000000001",
-                        "3.5",
-                        "18446744073709551615",
-                        "nan",
-                        "\"2\"",
-                    ];
-                    let s = strange[rng.random_range(0..strange.len())];
-                    for n in ["0.1", "0.01", "2.0", "= 4", "= 2 "] {
-                        if rng.random_bool(0.3) {
-                            text = text.replacen(
-                                n,
-                                &n.replace(|c: char| c.is_ascii_digit() || c == '.', "")
-                                    .replace("= ", &format!("= {s}")),
-                                1,
-                            );
-                        }
-                    }
-                }
-                _ => {
-                    // Drop a random line.
-                    let mut ls: Vec<&str> = lines.clone();
-                    ls.remove(rng.random_range(0..ls.len()));
-                    text = ls.join("\n");
-                }
-            }
-        }
-        if let Ok(plan) = check_str(Path::new("fuzz.toml"), &text) {
-            accepted += 1;
-            assert!(plan.stop > plan.start);
-            // Accepted scenes of bounded length also run (errors allowed, no panic).
-            if (plan.stop - plan.start) / plan.step <= 200 {
-                let registry = orchestrator::unit::registry::Registry::builtin();
-                let options = RunOptions {
-                    out_dir: Some(out.clone()),
-                    ..Default::default()
-                };
-                if let Ok(mut sim) = Simulation::new(plan, &registry, &options) {
-                    let _ = sim.run(false);
-                }
-                ran += 1;
-            }
-        }
-    }
-    // Some mutations are harmless (comments, blank lines): not everything is refused.
-    assert!(accepted > 0 && ran > 0, "accepted {accepted}, ran {ran}");
-    let _ = std::fs::remove_dir_all(&out);
+    fuzz::run(VALID, 3000, 20261214).assert_sound();
+}
+
+/// `cargo xtask fuzz [--mutations N] [--seed S]`: many more mutations
+/// (TRIBOBED_FUZZ_MUTATIONS, default 10000; TRIBOBED_FUZZ_SEED, default 1).
+#[test]
+#[ignore = "long: run by cargo xtask fuzz"]
+fn many_random_mutations() {
+    let env = |name: &str, default: u64| {
+        std::env::var(name).map_or(default, |v| {
+            v.parse()
+                .unwrap_or_else(|_| panic!("{name} = '{v}' is not a whole number"))
+        })
+    };
+    let n = env("TRIBOBED_FUZZ_MUTATIONS", 10_000);
+    let seed = env("TRIBOBED_FUZZ_SEED", 1);
+    let counts = fuzz::run(VALID, n, seed);
+    println!("seed {seed}: {counts}");
+    counts.assert_sound();
+}
+
+#[test]
+fn a_line_that_names_no_key_is_reported_as_syntax() {
+    let bad = VALID.replace("progress = false", "= false");
+    let errs = check_str(Path::new("scenes/bad.toml"), &bad).unwrap_err().0;
+    let e = &errs[0];
+    assert_eq!(e.key, "<syntax>", "{e}");
+    assert!(e.message.contains("keys cannot be empty"), "{e}");
+    assert_eq!(
+        (e.line, e.column),
+        position(&bad, "[output]", "= false"),
+        "{e}"
+    );
 }

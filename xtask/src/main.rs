@@ -6,6 +6,7 @@
 //! - `fmpy`     build the FMUs, then validate and simulate each one with fmpy
 //! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
 //! - `validate` long validations against the spec's cases (not part of CI)
+//! - `fuzz`     random mutations of a valid scene through check and a short run (not CI)
 //! - `doctor`   what the build found on this machine (libclang, gcc, python3) and where
 //!
 //! Every task that builds the FMI crates first makes sure a libclang exists
@@ -13,6 +14,7 @@
 
 mod bench;
 mod fmus;
+mod fuzz;
 mod run;
 mod setup;
 mod test;
@@ -21,7 +23,7 @@ mod util;
 use anyhow::{bail, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate|doctor> [args...]";
+    "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate|fuzz|doctor> [args...]";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -56,7 +58,10 @@ fn real_main() -> Result<()> {
     let Some((task, rest)) = args.split_first() else {
         bail!("{USAGE}");
     };
-    if matches!(task.as_str(), "run" | "test" | "fmus" | "fmpy" | "bench") {
+    if matches!(
+        task.as_str(),
+        "run" | "test" | "fmus" | "fmpy" | "bench" | "fuzz"
+    ) {
         let clang = setup::ensure_libclang()?;
         if clang.source == setup::Source::Wheel {
             eprintln!(
@@ -73,6 +78,7 @@ fn real_main() -> Result<()> {
         "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
         "bench" => bench::bench(rest),
         "validate" => validate(rest),
+        "fuzz" => fuzz::fuzz(rest),
         "-h" | "--help" | "help" => {
             println!("{USAGE}");
             Ok(())

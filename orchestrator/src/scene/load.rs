@@ -259,14 +259,15 @@ fn key_at(source: &SourceText, offset: usize) -> String {
         .find('\n')
         .map_or(source.text.len(), |i| start + i);
     let line = source.text[start..end].trim();
-    if line.starts_with('[') {
-        return line
-            .trim_matches(|c| c == '[' || c == ']')
-            .trim()
-            .to_string();
-    }
-    match line.split_once('=') {
-        Some((k, _)) => k.trim().to_string(),
-        None => "<syntax>".to_string(),
+    let key = if line.starts_with('[') {
+        line.trim_matches(|c| c == '[' || c == ']').trim()
+    } else {
+        line.split_once('=').map_or("", |(k, _)| k.trim())
+    };
+    // A line such as `= 4` or `[]` names no key.
+    if key.is_empty() {
+        "<syntax>".to_string()
+    } else {
+        key.to_string()
     }
 }
