@@ -588,7 +588,13 @@ mod tests {
 
     #[test]
     fn rejects_too_few_points() {
-        assert!(fit_umf(&[0.01, 0.02, 0.03], &[1.0, 2.0, 2.0]).is_err());
-        assert!(fit_umf(&[0.03, 0.02, 0.01, 0.04], &[1.0, 2.0, 2.0, 2.0]).is_err());
+        assert!(matches!(
+            fit_umf(&[0.01, 0.02, 0.03], &[1.0, 2.0, 2.0]),
+            Err(e) if e.to_string().contains("cannot fit: 3 points, at least 4 needed")
+        ));
+        assert!(matches!(
+            fit_umf(&[0.03, 0.02, 0.01, 0.04], &[1.0, 2.0, 2.0, 2.0]),
+            Err(e) if e.to_string().contains("cannot fit: velocities must be finite")
+        ));
     }
 }

@@ -62,9 +62,18 @@ mod tests {
         assert_eq!(seconds_to_ticks(0.1).unwrap(), 100_000_000);
         assert_eq!(seconds_to_ticks(420.0).unwrap(), 420 * TICKS_PER_SECOND);
         assert_eq!(seconds_to_ticks(2.5e-9).ok(), None);
-        assert!(seconds_to_ticks(-1.0).is_err());
-        assert!(seconds_to_ticks(f64::NAN).is_err());
-        assert!(seconds_to_ticks(1e300).is_err());
+        assert!(matches!(
+            seconds_to_ticks(-1.0),
+            Err(e) if e.to_string().contains("-1 s is negative")
+        ));
+        assert!(matches!(
+            seconds_to_ticks(f64::NAN),
+            Err(e) if e.to_string().contains("NaN s is not a finite time")
+        ));
+        assert!(matches!(
+            seconds_to_ticks(1e300),
+            Err(e) if e.to_string().contains("1e300 s is too long")
+        ));
     }
 
     #[test]

@@ -184,7 +184,10 @@ mod tests {
         assert_eq!(Field::zeros(&g, Location::FaceZ).len(), 16);
         let f = Field::from_fn_cells(&g, |x, z| x + 10.0 * z);
         assert!((f.at(1, 2) - (0.375 + 10.0 * 2.5 / 3.0)).abs() < 1e-14);
-        assert!(Field::from_vec(&g, Location::Cell, vec![0.0; 5]).is_err());
+        assert!(matches!(
+            Field::from_vec(&g, Location::Cell, vec![0.0; 5]),
+            Err(e) if e.to_string().contains("size mismatch for Cell field on a 4x3 grid")
+        ));
         let mut bad = f.clone();
         *bad.at_mut(2, 1) = f64::NAN;
         let e = bad.check_finite("alpha").unwrap_err().to_string();

@@ -331,14 +331,30 @@ mod tests {
     #[test]
     fn bad_grids_are_errors() {
         let b = Boundaries::closed_box();
-        assert!(Grid::uniform(Geometry::Planar, 0, 5, 1.0, 1.0, b).is_err());
-        assert!(Grid::uniform(Geometry::Planar, 5, 5, -1.0, 1.0, b).is_err());
-        assert!(Grid::uniform(Geometry::Planar, 5, 5, f64::NAN, 1.0, b).is_err());
-        assert!(
-            Grid::from_faces(Geometry::Planar, vec![0.0, 1.0, 0.5], vec![0.0, 1.0], b).is_err()
-        );
+        assert!(matches!(
+            Grid::uniform(Geometry::Planar, 0, 5, 1.0, 1.0, b),
+            Err(e) if e.to_string().contains("invalid grid: cell counts must be")
+        ));
+        assert!(matches!(
+            Grid::uniform(Geometry::Planar, 5, 5, -1.0, 1.0, b),
+            Err(e) if e.to_string().contains("invalid grid: domain lengths must be")
+        ));
+        assert!(matches!(
+            Grid::uniform(Geometry::Planar, 5, 5, f64::NAN, 1.0, b),
+            Err(e) if e.to_string().contains("invalid grid: domain lengths must be")
+        ));
+        assert!(matches!(
+            Grid::from_faces(Geometry::Planar, vec![0.0, 1.0, 0.5], vec![0.0, 1.0], b),
+            Err(e) if e.to_string().contains("invalid grid: x face coordinates must")
+        ));
         // Axisymmetric with a wall at r = 0 is inconsistent.
-        assert!(Grid::uniform(Geometry::Axisymmetric, 4, 4, 1.0, 1.0, b).is_err());
-        assert!(Grid::stretched_faces(4, 1.0, 0.0).is_err());
+        assert!(matches!(
+            Grid::uniform(Geometry::Axisymmetric, 4, 4, 1.0, 1.0, b),
+            Err(e) if e.to_string().contains("invalid boundary condition: axisymmetric grid: the west side is on the axis")
+        ));
+        assert!(matches!(
+            Grid::stretched_faces(4, 1.0, 0.0),
+            Err(e) if e.to_string().contains("invalid grid: stretched faces need")
+        ));
     }
 }

@@ -441,9 +441,10 @@ fn bad_inputs_are_errors() {
         ));
     }
     let mut mg = Multigrid::new(MultigridConfig::default());
-    assert!(mg
-        .precondition(&op, &vec![1.0; n], &mut vec![0.0; n - 1])
-        .is_err());
+    assert!(matches!(
+        mg .precondition(&op, &vec![1.0; n], &mut vec![0.0; n - 1]),
+        Err(e) if e.to_string().contains("size mismatch for preconditioner vectors")
+    ));
 }
 
 #[test]

@@ -151,7 +151,10 @@ fn bad_input_names_the_key() {
         Err(UnitError::NotAllowed(_))
     ));
     // A step from the wrong time is refused.
-    assert!(u.do_step(1.0, 0.01).is_err());
+    assert!(matches!(
+        u.do_step(1.0, 0.01),
+        Err(e) if e.to_string().contains("but the CFD state is at t = 0 s")
+    ));
 }
 
 #[test]

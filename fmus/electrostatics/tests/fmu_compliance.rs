@@ -170,7 +170,10 @@ fn electrostatics_fmu_equals_native_on_several_grids() {
         assert!(gauss[0] < 1e-6, "Gauss residual {}", gauss[0]);
         // Wrong array length for this grid is refused through fmi too.
         let mut short = vec![0.0; (nx * nz) as usize - 1];
-        assert!(inst.get_float64(&[es::PHI], &mut short).is_err());
+        assert!(matches!(
+            inst.get_float64(&[es::PHI], &mut short),
+            Err(fmi::fmi3::Fmi3Error::Error)
+        ));
     }
 }
 
@@ -243,7 +246,10 @@ fn electrostatics_fmu_permittivity_models_equal_native() {
     let mut bad = imp
         .instantiate_cs("es", false, false, false, false, &[])
         .expect("instantiate");
-    assert!(bad.set_uint64(&[es::PERMITTIVITY_MODEL], &[7]).is_err());
+    assert!(matches!(
+        bad.set_uint64(&[es::PERMITTIVITY_MODEL], &[7]),
+        Err(fmi::fmi3::Fmi3Error::Error)
+    ));
 }
 
 /// The insulating wall (wall_model 1) through the C API: the same phi,
@@ -323,8 +329,14 @@ fn electrostatics_fmu_insulating_wall_equals_native() {
     let mut bad = imp
         .instantiate_cs("es", false, false, false, false, &[])
         .expect("instantiate");
-    assert!(bad.set_uint64(&[es::WALL_MODEL], &[2]).is_err());
-    assert!(bad.set_float64(&[es::WALL_THICKNESS], &[-1.0]).is_err());
+    assert!(matches!(
+        bad.set_uint64(&[es::WALL_MODEL], &[2]),
+        Err(fmi::fmi3::Fmi3Error::Error)
+    ));
+    assert!(matches!(
+        bad.set_float64(&[es::WALL_THICKNESS], &[-1.0]),
+        Err(fmi::fmi3::Fmi3Error::Error)
+    ));
 }
 
 /// Two instances of one FMU in one process, different grids, interleaved:

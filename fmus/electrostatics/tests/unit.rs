@@ -76,20 +76,41 @@ fn charge_makes_a_potential_that_obeys_gauss_and_no_charge_none() {
 #[test]
 fn bad_parameters_and_inputs_are_refused() {
     let mut i = Instance::<ElectrostaticsUnit>::new();
-    assert!(i.set_float64(&[vr::LZ], &[0.0]).is_err());
-    assert!(i.set_float64(&[vr::REL_TOL], &[1.5]).is_err());
-    assert!(i.set_float64(&[vr::EPS_GAS], &[-1.0]).is_err());
-    assert!(i.set_uint64(&[vr::N_PHASES], &[17]).is_err());
-    assert!(i.set_uint64(&[vr::NX], &[5000]).is_err());
+    assert!(matches!(
+        i.set_float64(&[vr::LZ], &[0.0]),
+        Err(e) if e.to_string().contains("invalid value for 'lz'")
+    ));
+    assert!(matches!(
+        i.set_float64(&[vr::REL_TOL], &[1.5]),
+        Err(e) if e.to_string().contains("invalid value for 'rel_tol'")
+    ));
+    assert!(matches!(
+        i.set_float64(&[vr::EPS_GAS], &[-1.0]),
+        Err(e) if e.to_string().contains("invalid value for 'eps_gas'")
+    ));
+    assert!(matches!(
+        i.set_uint64(&[vr::N_PHASES], &[17]),
+        Err(e) if e.to_string().contains("invalid value for 'n_phases'")
+    ));
+    assert!(matches!(
+        i.set_uint64(&[vr::NX], &[5000]),
+        Err(e) if e.to_string().contains("invalid value for 'nx'")
+    ));
     i.enter_initialization_mode(0.0).unwrap();
-    assert!(i.set_float64(&[vr::ALPHA_S], &vec![-0.1; 256]).is_err());
+    assert!(matches!(
+        i.set_float64(&[vr::ALPHA_S], &vec![-0.1; 256]),
+        Err(e) if e.to_string().contains("invalid value for 'alpha_s'")
+    ));
     // Two phases summing above one in a cell: the model refuses the solve,
     // and the instance stays usable.
     let mut two = Instance::<ElectrostaticsUnit>::new();
     two.set_uint64(&[vr::N_PHASES], &[2]).unwrap();
     two.enter_initialization_mode(0.0).unwrap();
     two.set_float64(&[vr::ALPHA_S], &vec![0.6; 512]).unwrap();
-    assert!(two.exit_initialization_mode().is_err());
+    assert!(matches!(
+        two.exit_initialization_mode(),
+        Err(e) if e.to_string().contains("step failed: invalid electrostatics input: sum of solid volume fractions")
+    ));
     two.set_float64(&[vr::ALPHA_S], &vec![0.3; 512]).unwrap();
     two.exit_initialization_mode().unwrap();
 }
@@ -275,10 +296,22 @@ mod permittivity_models {
         let mut i = Instance::<ElectrostaticsUnit>::new();
         let e = i.set_uint64(&[vr::PERMITTIVITY_MODEL], &[3]).unwrap_err();
         assert!(e.to_string().contains("permittivity_model"), "{e}");
-        assert!(i.set_float64(&[vr::LINEAR_INTERCEPT], &[0.0]).is_err());
-        assert!(i.set_float64(&[vr::LINEAR_SLOPE], &[f64::NAN]).is_err());
-        assert!(i.set_float64(&[vr::EPS_CONSTANT], &[-1.0]).is_err());
-        assert!(i.set_float64(&[vr::EPS_PARTICLE], &[f64::NAN]).is_err());
+        assert!(matches!(
+            i.set_float64(&[vr::LINEAR_INTERCEPT], &[0.0]),
+            Err(e) if e.to_string().contains("invalid value for 'linear_intercept'")
+        ));
+        assert!(matches!(
+            i.set_float64(&[vr::LINEAR_SLOPE], &[f64::NAN]),
+            Err(e) if e.to_string().contains("'linear_slope'[0] = NaN is not a finite number")
+        ));
+        assert!(matches!(
+            i.set_float64(&[vr::EPS_CONSTANT], &[-1.0]),
+            Err(e) if e.to_string().contains("invalid value for 'eps_constant'")
+        ));
+        assert!(matches!(
+            i.set_float64(&[vr::EPS_PARTICLE], &[f64::NAN]),
+            Err(e) if e.to_string().contains("'eps_particle'[0] = NaN is not a finite number")
+        ));
         // The start values (0 = not set) may be set back.
         i.set_float64(&[vr::EPS_PARTICLE, vr::EPS_CONSTANT], &[0.0, 0.0])
             .unwrap();
@@ -456,7 +489,10 @@ mod insulating_wall {
             )
             .unwrap_err();
         assert!(e.contains("sigma_wall_north"), "{e}");
-        assert!(i.set_float64(&[vr::SIGMA_WALL_WEST], &[0.0; 3]).is_err());
+        assert!(matches!(
+            i.set_float64(&[vr::SIGMA_WALL_WEST], &[0.0; 3]),
+            Err(e) if e.to_string().contains("hold 10 values")
+        ));
         i.do_step(0.0, 1.0).unwrap();
     }
 

@@ -182,7 +182,10 @@ mod tests {
     #[test]
     fn garbage_is_an_error() {
         for bad in ["", "m/s/s", "furlong", "m^2", "C / m3", "mx"] {
-            assert!(parse_si_unit(bad).is_err(), "{bad} accepted");
+            assert!(
+                matches!(parse_si_unit(bad), Err(e) if e.unit == bad),
+                "{bad} accepted"
+            );
         }
     }
 }

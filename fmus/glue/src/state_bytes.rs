@@ -134,12 +134,19 @@ mod tests {
     #[test]
     fn truncated_wrong_length_and_trailing_bytes_are_errors() {
         let bytes = StateWriter::new().f64s(&[1.0, 2.0]).finish();
-        assert!(StateReader::new(&bytes[..bytes.len() - 1])
-            .f64s(None)
-            .is_err());
-        assert!(StateReader::new(&bytes).f64s(Some(3)).is_err());
+        assert!(matches!(
+            StateReader::new(&bytes[..bytes.len() - 1]) .f64s(None),
+            Err(e) if e.to_string().contains("invalid state: truncated state")
+        ));
+        assert!(matches!(
+            StateReader::new(&bytes).f64s(Some(3)),
+            Err(e) if e.to_string().contains("invalid state: array of 2 values, this instance needs 3")
+        ));
         let mut r = StateReader::new(&bytes);
         r.u64().unwrap();
-        assert!(r.finish().is_err());
+        assert!(matches!(
+            r.finish(),
+            Err(e) if e.to_string().contains("invalid state: 16 trailing bytes")
+        ));
     }
 }

@@ -88,7 +88,10 @@ fn rejected(info: &UnitInfo, needle: &str) {
         .expect_err("must be refused")
         .to_string();
     assert!(err.contains(needle), "'{err}' should mention '{needle}'");
-    assert!(model_description_xml(info, "decay").is_err());
+    assert!(matches!(
+        model_description_xml(info, "decay"),
+        Err(e) if e.to_string().contains(needle)
+    ));
 }
 
 #[test]
@@ -163,7 +166,10 @@ fn tables_that_break_fmi_rules_are_refused() {
     rejected(&t, "default step");
 
     assert!(
-        model_description_xml(&base(), "9lives").is_err(),
+        matches!(
+            model_description_xml(&base(), "9lives"),
+            Err(e) if e.to_string().contains("model identifier '9lives' is not a C identifier")
+        ),
         "not a C identifier"
     );
 }

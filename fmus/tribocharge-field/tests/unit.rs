@@ -282,12 +282,18 @@ fn a_restored_state_continues_bit_for_bit() {
         .iter()
         .zip(&second)
         .all(|(a, b)| a.to_bits() == b.to_bits()));
-    assert!(i.restore_unit_state(b"garbage").is_err());
+    assert!(matches!(
+        i.restore_unit_state(b"garbage"),
+        Err(e) if e.to_string().contains("invalid state: truncated state")
+    ));
     // A state of another grid is refused.
     let mut other = Instance::<TribochargeFieldUnit>::new();
     other.enter_initialization_mode(0.0).unwrap();
     other.exit_initialization_mode().unwrap();
-    assert!(other.restore_unit_state(&saved).is_err());
+    assert!(matches!(
+        other.restore_unit_state(&saved),
+        Err(e) if e.to_string().contains("invalid state: state is for (nx, nz, n_phases)")
+    ));
 }
 
 #[test]
@@ -320,8 +326,14 @@ fn bad_parameters_are_refused_naming_the_key() {
     assert!(e.contains("5.15"), "{e}");
     i.set_float64(&[vr::CHI_LIMIT], &[-1e-5]).unwrap();
     // Inputs out of range are refused; the instance stays usable.
-    assert!(i.set_float64(&[vr::ALPHA_S], &[1.5; 128]).is_err());
-    assert!(i.set_float64(&[vr::THETA], &[-1.0; 128]).is_err());
+    assert!(matches!(
+        i.set_float64(&[vr::ALPHA_S], &[1.5; 128]),
+        Err(e) if e.to_string().contains("invalid value for 'alpha_s'")
+    ));
+    assert!(matches!(
+        i.set_float64(&[vr::THETA], &[-1.0; 128]),
+        Err(e) if e.to_string().contains("invalid value for 'theta'")
+    ));
     i.exit_initialization_mode().unwrap();
     assert!(i.do_step(0.0, 1.0).is_ok());
 }

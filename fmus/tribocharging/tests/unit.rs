@@ -67,13 +67,25 @@ fn total_charge_is_the_mass_weighted_sum() {
 #[test]
 fn bad_parameters_are_refused_and_the_instance_stays_usable() {
     let mut i = Instance::<TribochargingUnit>::new();
-    assert!(i.set_uint64(&[vr::FLUX_LAW], &[3]).is_err());
-    assert!(i.set_float64(&[vr::RATE_WALL], &[-1.0]).is_err());
-    assert!(i.set_float64(&[vr::WALL_MASS], &[f64::NAN]).is_err());
+    assert!(matches!(
+        i.set_uint64(&[vr::FLUX_LAW], &[3]),
+        Err(e) if e.to_string().contains("invalid value for 'flux_law'")
+    ));
+    assert!(matches!(
+        i.set_float64(&[vr::RATE_WALL], &[-1.0]),
+        Err(e) if e.to_string().contains("invalid value for 'rate_wall'")
+    ));
+    assert!(matches!(
+        i.set_float64(&[vr::WALL_MASS], &[f64::NAN]),
+        Err(e) if e.to_string().contains("'wall_mass'[0] = NaN is not a finite number")
+    ));
     // 5.14 with chi_eq and chi_lim of opposite signs: refused at initialization.
     i.set_uint64(&[vr::FLUX_LAW], &[1]).unwrap();
     i.set_float64(&[vr::CHI_LIMIT_DROPPED], &[1e-6]).unwrap();
-    assert!(i.enter_initialization_mode(0.0).is_err());
+    assert!(matches!(
+        i.enter_initialization_mode(0.0),
+        Err(e) if e.to_string().contains("invalid value for 'charging parameters'")
+    ));
     i.set_float64(&[vr::CHI_LIMIT_DROPPED], &[-1e-6]).unwrap();
     i.enter_initialization_mode(0.0).unwrap();
     i.exit_initialization_mode().unwrap();

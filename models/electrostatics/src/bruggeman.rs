@@ -161,12 +161,30 @@ mod tests {
 
     #[test]
     fn bad_parameters_are_errors() {
-        assert!(bruggeman_permittivity(f64::NAN, 6.0, 1.0).is_err());
-        assert!(bruggeman_permittivity(-0.1, 6.0, 1.0).is_err());
-        assert!(bruggeman_permittivity(1.1, 6.0, 1.0).is_err());
-        assert!(bruggeman_permittivity(0.5, 0.5, 1.0).is_err());
-        assert!(bruggeman_permittivity(0.5, 6.0, 0.0).is_err());
-        assert!(bruggeman_permittivity(0.5, f64::INFINITY, 1.0).is_err());
+        assert!(matches!(
+            bruggeman_permittivity(f64::NAN, 6.0, 1.0),
+            Err(e) if e.to_string().contains("invalid electrostatics input: Bruggeman: particle volume fraction")
+        ));
+        assert!(matches!(
+            bruggeman_permittivity(-0.1, 6.0, 1.0),
+            Err(e) if e.to_string().contains("invalid electrostatics input: Bruggeman: particle volume fraction")
+        ));
+        assert!(matches!(
+            bruggeman_permittivity(1.1, 6.0, 1.0),
+            Err(e) if e.to_string().contains("invalid electrostatics input: Bruggeman: particle volume fraction")
+        ));
+        assert!(matches!(
+            bruggeman_permittivity(0.5, 0.5, 1.0),
+            Err(e) if e.to_string().contains("invalid permittivity: Bruggeman: particle relative permittivity")
+        ));
+        assert!(matches!(
+            bruggeman_permittivity(0.5, 6.0, 0.0),
+            Err(e) if e.to_string().contains("invalid permittivity: Bruggeman: gas relative permittivity")
+        ));
+        assert!(matches!(
+            bruggeman_permittivity(0.5, f64::INFINITY, 1.0),
+            Err(e) if e.to_string().contains("invalid permittivity: Bruggeman: particle relative permittivity")
+        ));
         assert_eq!(bruggeman_permittivity(0.3, 2.0, 2.0).unwrap(), 2.0);
     }
 }

@@ -185,25 +185,41 @@ mod tests {
             (f64::NAN, 1.0),
             (1.0, f64::INFINITY),
         ] {
-            assert!(PermittivityModel::Linear { slope, intercept }
-                .validate()
-                .is_err());
+            assert!(matches!(
+                PermittivityModel::Linear { slope, intercept } .validate(),
+                Err(e) if e.to_string().contains("invalid permittivity: linear permittivity slope")
+            ));
         }
     }
 
     #[test]
     fn bad_models_and_fractions_are_errors() {
         for bad in [0.0, -2.0, f64::NAN, f64::INFINITY] {
-            assert!(PermittivityModel::Constant(bad).validate().is_err());
+            assert!(matches!(
+                PermittivityModel::Constant(bad).validate(),
+                Err(e) if e.to_string().contains("invalid permittivity: constant relative permittivity")
+            ));
         }
         let m = PermittivityModel::Constant(3.0);
-        assert!(m.mixture_permittivity(-0.01).is_err());
-        assert!(m.mixture_permittivity(f64::NAN).is_err());
-        assert!(m.mixture_permittivity_field(&[0.2, 1.5]).is_err());
+        assert!(matches!(
+            m.mixture_permittivity(-0.01),
+            Err(e) if e.to_string().contains("invalid electrostatics input: particle volume fraction must")
+        ));
+        assert!(matches!(
+            m.mixture_permittivity(f64::NAN),
+            Err(e) if e.to_string().contains("invalid electrostatics input: particle volume fraction must")
+        ));
+        assert!(matches!(
+            m.mixture_permittivity_field(&[0.2, 1.5]),
+            Err(e) if e.to_string().contains("invalid electrostatics input: particle volume fraction in")
+        ));
         let b = PermittivityModel::Bruggeman {
             eps_particle: 1.0,
             eps_gas: 2.0,
         };
-        assert!(b.mixture_permittivity(0.3).is_err());
+        assert!(matches!(
+            b.mixture_permittivity(0.3),
+            Err(e) if e.to_string().contains("invalid permittivity: Bruggeman: particle relative permittivity")
+        ));
     }
 }

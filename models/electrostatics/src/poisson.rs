@@ -146,8 +146,17 @@ mod tests {
     #[test]
     fn bad_permittivity_is_an_error() {
         let g = Grid::uniform(Geometry::Planar, 2, 2, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-        assert!(assemble_poisson(&g, &[1.0, 1.0, 0.0, 1.0]).is_err());
-        assert!(assemble_poisson(&g, &[1.0, 1.0, f64::NAN, 1.0]).is_err());
-        assert!(assemble_poisson(&g, &[1.0, 1.0, 1.0]).is_err());
+        assert!(matches!(
+            assemble_poisson(&g, &[1.0, 1.0, 0.0, 1.0]),
+            Err(e) if e.to_string().contains("invalid permittivity: mixture permittivity in cell")
+        ));
+        assert!(matches!(
+            assemble_poisson(&g, &[1.0, 1.0, f64::NAN, 1.0]),
+            Err(e) if e.to_string().contains("invalid permittivity: mixture permittivity in cell")
+        ));
+        assert!(matches!(
+            assemble_poisson(&g, &[1.0, 1.0, 1.0]),
+            Err(e) if e.to_string().contains("invalid electrostatics input: eps_m has 3 values for 4 cells")
+        ));
     }
 }

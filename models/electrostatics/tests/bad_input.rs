@@ -69,7 +69,10 @@ fn bad_volume_fractions_are_errors() {
     // Non-finite charge.
     let mut qq = vec![0.0; n];
     qq[2] = f64::INFINITY;
-    assert!(m.solve(&[vec![0.2; n]], &[qq]).is_err());
+    assert!(matches!(
+        m.solve(&[vec![0.2; n]], &[qq]),
+        Err(e) if e.to_string().contains("invalid electrostatics input: phase 0: charge density in cell (2, 0) is not finite")
+    ));
     // The model still works after the errors.
     let ok = m.solve(&[vec![0.4; n]], &q).unwrap();
     assert!(ok.phi.iter().all(|p| *p < 0.0));

@@ -94,10 +94,16 @@ fn restored_state_reproduces_the_run() {
     // A state of the wrong size or with NaN is refused.
     let mut bad = saved.clone();
     bad.phi.pop();
-    assert!(m3.set_state(bad).is_err());
+    assert!(matches!(
+        m3.set_state(bad),
+        Err(e) if e.to_string().contains("invalid electrostatics input: state arrays do not")
+    ));
     let mut bad = saved;
     bad.phi[0] = f64::NAN;
-    assert!(m3.set_state(bad).is_err());
+    assert!(matches!(
+        m3.set_state(bad),
+        Err(e) if e.to_string().contains("invalid electrostatics input: state contains NaN or")
+    ));
 }
 
 #[test]

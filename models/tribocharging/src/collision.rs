@@ -172,8 +172,17 @@ mod tests {
     fn bad_input_is_an_error() {
         let (p, a) = setup();
         let m = CondenserModel::glass_in_pmma();
-        assert!(charge_after_wall_collision(&p, &m, -a, 0.0).is_err());
-        assert!(charge_after_wall_collision(&p, &m, a, f64::NAN).is_err());
-        assert!(CondenserModel::new(-1.5, 0.0, 0.0).is_err());
+        assert!(matches!(
+            charge_after_wall_collision(&p, &m, -a, 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `contact_area`")
+        ));
+        assert!(matches!(
+            charge_after_wall_collision(&p, &m, a, f64::NAN),
+            Err(e) if e.to_string().contains("invalid parameter `chi_minus`")
+        ));
+        assert!(matches!(
+            CondenserModel::new(-1.5, 0.0, 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `cutoff_distance`")
+        ));
     }
 }

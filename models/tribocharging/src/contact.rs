@@ -163,7 +163,10 @@ mod tests {
         // Against a PMMA wall, physics.md 3.4 says Y* ~ 3.2 GPa.
         let y_pmma = particle_wall_modulus(&p, &ElasticWall::pmma()).unwrap();
         assert!((y_pmma / 1e9 - 3.2).abs() < 0.05, "{y_pmma}");
-        assert!(effective_modulus(1e9, 0.3, -1e9, 0.3).is_err());
+        assert!(matches!(
+            effective_modulus(1e9, 0.3, -1e9, 0.3),
+            Err(e) if e.to_string().contains("invalid parameter `wall_youngs_modulus`")
+        ));
     }
 
     #[test]
@@ -216,9 +219,21 @@ mod tests {
     #[test]
     fn bad_input_is_an_error() {
         let p = mgb();
-        assert!(wall_max_contact_area(&p, 0.0, 1.0, HertzBracket::Hertz16).is_err());
-        assert!(wall_max_contact_area(&p, 1e9, f64::NAN, HertzBracket::Hertz16).is_err());
-        assert!(reduced_mass(-1.0, 1.0).is_err());
-        assert!(effective_radius(1.0, f64::NAN).is_err());
+        assert!(matches!(
+            wall_max_contact_area(&p, 0.0, 1.0, HertzBracket::Hertz16),
+            Err(e) if e.to_string().contains("invalid parameter `effective_modulus`")
+        ));
+        assert!(matches!(
+            wall_max_contact_area(&p, 1e9, f64::NAN, HertzBracket::Hertz16),
+            Err(e) if e.to_string().contains("invalid parameter `normal_speed`")
+        ));
+        assert!(matches!(
+            reduced_mass(-1.0, 1.0),
+            Err(e) if e.to_string().contains("invalid parameter `mass_p`")
+        ));
+        assert!(matches!(
+            effective_radius(1.0, f64::NAN),
+            Err(e) if e.to_string().contains("invalid parameter `radius_q`")
+        ));
     }
 }

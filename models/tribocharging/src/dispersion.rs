@@ -210,7 +210,10 @@ mod tests {
         assert!((c.y31 - y31).abs() < 1e-13 * y31);
         assert!((c.y11 - y11).abs() < 1e-13 * y11);
         assert!((c.y21 - y22 / y31).abs() < 1e-13);
-        assert!(MontillaConstants::with_y11(-1.0).is_err());
+        assert!(matches!(
+            MontillaConstants::with_y11(-1.0),
+            Err(e) if e.to_string().contains("invalid parameter `y11`")
+        ));
     }
 
     fn inputs(alpha_p: f64, theta: f64) -> DispersionInputs {
@@ -251,11 +254,20 @@ mod tests {
         // No collisions and no drag: unbounded, an error rather than inf.
         let mut free = inputs(0.0, 1e-3);
         free.inverse_drag_relaxation_time = 0.0;
-        assert!(montilla_dispersion(&free, &c, KineticNumerator::Drop).is_err());
+        assert!(matches!(
+            montilla_dispersion(&free, &c, KineticNumerator::Drop),
+            Err(e) if e.to_string().contains("outside the validity range: D_kin is unbounded")
+        ));
         let mut bad = inputs(0.7, 1e-3);
-        assert!(montilla_dispersion(&bad, &c, KineticNumerator::Drop).is_err());
+        assert!(matches!(
+            montilla_dispersion(&bad, &c, KineticNumerator::Drop),
+            Err(e) if e.to_string().contains("invalid parameter `alpha_s`")
+        ));
         bad.alpha_p = 0.4;
         bad.granular_temperature = f64::NAN;
-        assert!(montilla_dispersion(&bad, &c, KineticNumerator::Drop).is_err());
+        assert!(matches!(
+            montilla_dispersion(&bad, &c, KineticNumerator::Drop),
+            Err(e) if e.to_string().contains("invalid parameter `granular_temperature`")
+        ));
     }
 }

@@ -148,7 +148,10 @@ mod tests {
         for (q, q_eq, q_wall) in [(0.3, -1.0, -0.1), (-1e-30, 1.0, 0.1)] {
             let e = reduced_flux(k, q, q_eq, q_wall).unwrap_err().to_string();
             assert!(e.contains("5.15") && e.contains("sign"), "{e}");
-            assert!(wall_flux(WallFluxLaw::Reduced5_15, k, q, q_eq, q_wall).is_err());
+            assert!(matches!(
+                wall_flux(WallFluxLaw::Reduced5_15, k, q, q_eq, q_wall),
+                Err(e) if e.to_string().contains("outside the validity range: eq. 5.15 needs the charge q of the sign of q_eq")
+            ));
             // 5.14 is defined there: the plain flux.
             let j = enhanced_flux(k, q, q_eq, q_wall).unwrap();
             assert_eq!(j, plain_flux(k, q, q_eq).unwrap());
@@ -157,11 +160,26 @@ mod tests {
 
     #[test]
     fn invalid_inputs_are_errors() {
-        assert!(enhanced_flux(1.0, 0.0, -1.0, 0.1).is_err());
-        assert!(enhanced_flux(1.0, 0.0, -1.0, 0.0).is_err());
-        assert!(reduced_flux(1.0, 0.0, -0.1, -1.0).is_err());
-        assert!(plain_flux(-1.0, 0.0, 1.0).is_err());
-        assert!(enhanced_flux(1.0, f64::NAN, -1.0, -0.1).is_err());
+        assert!(matches!(
+            enhanced_flux(1.0, 0.0, -1.0, 0.1),
+            Err(e) if e.to_string().contains("outside the validity range: wall flux with inhibition")
+        ));
+        assert!(matches!(
+            enhanced_flux(1.0, 0.0, -1.0, 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `q_wall`")
+        ));
+        assert!(matches!(
+            reduced_flux(1.0, 0.0, -0.1, -1.0),
+            Err(e) if e.to_string().contains("outside the validity range: eq. 5.15 needs |q_eq| >= |q_wall|")
+        ));
+        assert!(matches!(
+            plain_flux(-1.0, 0.0, 1.0),
+            Err(e) if e.to_string().contains("invalid parameter `charging_velocity`")
+        ));
+        assert!(matches!(
+            enhanced_flux(1.0, f64::NAN, -1.0, -0.1),
+            Err(e) if e.to_string().contains("invalid parameter `q`")
+        ));
         // Where |q_wall| > |q_eq| 5.14 is still defined: it is the plain flux for same-sign q.
         let j = enhanced_flux(1.0, -0.2, -0.5, -1.0).unwrap();
         assert!((j - plain_flux(1.0, -0.2, -0.5).unwrap()).abs() < 1e-15);

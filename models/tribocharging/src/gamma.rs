@@ -107,8 +107,14 @@ mod tests {
     fn poles_are_errors() {
         assert!(gamma(0.0).is_nan());
         assert!(gamma(-3.0).is_nan());
-        assert!(try_gamma(-2.0).is_err());
-        assert!(try_gamma(f64::NAN).is_err());
+        assert!(matches!(
+            try_gamma(-2.0),
+            Err(e) if e.to_string().contains("invalid parameter `gamma_argument`")
+        ));
+        assert!(matches!(
+            try_gamma(f64::NAN),
+            Err(e) if e.to_string().contains("invalid parameter `gamma_argument`")
+        ));
         assert!(try_gamma(2.0).is_ok());
     }
 }

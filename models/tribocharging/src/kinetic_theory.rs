@@ -118,9 +118,18 @@ mod tests {
         assert_eq!(radial_distribution(0.0, 0.64).unwrap(), 1.0);
         let g = radial_distribution(0.5, 0.64).unwrap();
         assert!((g - (1.0 - 0.5 / 0.64_f64).powf(-1.6)).abs() < 1e-13);
-        assert!(radial_distribution(0.64, 0.64).is_err());
-        assert!(radial_distribution(-0.1, 0.64).is_err());
-        assert!(radial_distribution(f64::NAN, 0.64).is_err());
+        assert!(matches!(
+            radial_distribution(0.64, 0.64),
+            Err(e) if e.to_string().contains("invalid parameter `alpha_s`")
+        ));
+        assert!(matches!(
+            radial_distribution(-0.1, 0.64),
+            Err(e) if e.to_string().contains("invalid parameter `alpha_s`")
+        ));
+        assert!(matches!(
+            radial_distribution(f64::NAN, 0.64),
+            Err(e) if e.to_string().contains("invalid parameter `alpha_s`")
+        ));
     }
 
     #[test]
@@ -163,7 +172,13 @@ mod tests {
         let f = collision_frequency(0.5, 2.0, 1e-4, 1e-2).unwrap();
         assert!((f - 24.0 * 0.5 * 2.0 / 1e-4 * (1e-2 / PI).sqrt()).abs() < 1e-9);
         assert_eq!(collision_frequency(0.0, 1.0, 1e-4, 1e-2).unwrap(), 0.0);
-        assert!(collision_frequency(0.5, 1.0, 0.0, 1e-2).is_err());
-        assert!(drag_relaxation_time(1.0, 2476.0, 1e-4, &Gas::ambient_air(), 0.0).is_err());
+        assert!(matches!(
+            collision_frequency(0.5, 1.0, 0.0, 1e-2),
+            Err(e) if e.to_string().contains("invalid parameter `particle_diameter`")
+        ));
+        assert!(matches!(
+            drag_relaxation_time(1.0, 2476.0, 1e-4, &Gas::ambient_air(), 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `alpha_s`")
+        ));
     }
 }

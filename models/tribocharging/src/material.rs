@@ -143,13 +143,31 @@ mod tests {
 
     #[test]
     fn bad_particles_are_errors() {
-        assert!(Particle::glass_bead(0.0).is_err());
-        assert!(Particle::glass_bead(f64::NAN).is_err());
-        assert!(Particle::new(1e-4, -1.0, 1e9, 0.3).is_err());
-        assert!(Particle::new(1e-4, 1000.0, 1e9, 0.7).is_err());
-        assert!(ElasticWall::new(0.0, 0.3).is_err());
+        assert!(matches!(
+            Particle::glass_bead(0.0),
+            Err(e) if e.to_string().contains("invalid parameter `particle_diameter`")
+        ));
+        assert!(matches!(
+            Particle::glass_bead(f64::NAN),
+            Err(e) if e.to_string().contains("invalid parameter `particle_diameter`")
+        ));
+        assert!(matches!(
+            Particle::new(1e-4, -1.0, 1e9, 0.3),
+            Err(e) if e.to_string().contains("invalid parameter `particle_density`")
+        ));
+        assert!(matches!(
+            Particle::new(1e-4, 1000.0, 1e9, 0.7),
+            Err(e) if e.to_string().contains("invalid parameter `particle_poisson_ratio`")
+        ));
+        assert!(matches!(
+            ElasticWall::new(0.0, 0.3),
+            Err(e) if e.to_string().contains("invalid parameter `wall_youngs_modulus`")
+        ));
         let mut p = Particle::glass_bead(1e-4).unwrap();
         p.density = f64::INFINITY;
-        assert!(p.validate().is_err());
+        assert!(matches!(
+            p.validate(),
+            Err(e) if e.to_string().contains("invalid parameter `particle_density`")
+        ));
     }
 }

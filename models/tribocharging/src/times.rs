@@ -250,8 +250,14 @@ mod tests {
         )
         .unwrap()
         .is_infinite());
-        assert!(dispersion_time(-1.0, 0.05).is_err());
-        assert!(side_wall_surface_to_volume(0.0).is_err());
+        assert!(matches!(
+            dispersion_time(-1.0, 0.05),
+            Err(e) if e.to_string().contains("invalid parameter `total_dispersion`")
+        ));
+        assert!(matches!(
+            side_wall_surface_to_volume(0.0),
+            Err(e) if e.to_string().contains("invalid parameter `column_diameter`")
+        ));
         assert!((side_wall_surface_to_volume(0.1).unwrap() - 40.0).abs() < 1e-12);
     }
 }

@@ -421,7 +421,10 @@ mod tests {
             .dropped_charge_density(2.0 * b.equilibrium_particle_charge)
             .unwrap();
         assert_eq!(over.regime, WallLayerRegime::NoWallLayer);
-        assert!(b.dropped_charge_density(0.0).is_err());
+        assert!(matches!(
+            b.dropped_charge_density(0.0),
+            Err(e) if e.to_string().contains("invalid parameter `q_wall`")
+        ));
     }
 
     #[test]
@@ -458,7 +461,10 @@ mod tests {
         assert_eq!(w.regime, WallLayerRegime::Trapped);
         assert!(((w.wall_particle_charge - q_wall) / q_wall).abs() < 1e-13);
         println!("MGB, Theta 1e-2, slab: C_trap for a wall layer charged 300 x the bulk = {c:.4}");
-        assert!(b.calibrate_c_trap(q_drop, -q_wall).is_err());
+        assert!(matches!(
+            b.calibrate_c_trap(q_drop, -q_wall),
+            Err(e) if e.to_string().contains("outside the validity range: trapping law: q_drop")
+        ));
         let q = dropped_total_charge(q_drop, 0.1, 0.4164, 0.247).unwrap();
         assert!((q - q_drop * PI / 4.0 * 0.01 * 0.4164 * 0.247).abs() < 1e-20);
         let n = wall_particle_count(0.02, &b.particle).unwrap();
@@ -468,9 +474,15 @@ mod tests {
         );
         let mut bad = b;
         bad.column_diameter = -0.1;
-        assert!(bad.wall_layer_charge(1.0).is_err());
+        assert!(matches!(
+            bad.wall_layer_charge(1.0),
+            Err(e) if e.to_string().contains("invalid parameter `column_diameter`")
+        ));
         bad = b;
         bad.c_trap = f64::NAN;
-        assert!(bad.trapping_product().is_err());
+        assert!(matches!(
+            bad.trapping_product(),
+            Err(e) if e.to_string().contains("invalid parameter `c_trap`")
+        ));
     }
 }

@@ -96,18 +96,36 @@ mod tests {
     fn checks_reject_what_they_should() {
         assert!(positive("d", 1.0).is_ok());
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-            assert!(positive("d", bad).is_err());
+            assert!(matches!(
+                positive("d", bad),
+                Err(e) if e.to_string().contains("invalid parameter `d`")
+            ));
         }
         assert!(non_negative("x", 0.0).is_ok());
-        assert!(non_negative("x", -1e-300).is_err());
+        assert!(matches!(
+            non_negative("x", -1e-300),
+            Err(e) if e.to_string().contains("invalid parameter `x`")
+        ));
         assert!(finite("x", -3.0).is_ok());
-        assert!(finite("x", f64::NEG_INFINITY).is_err());
-        assert!(nonzero("q", 0.0).is_err());
+        assert!(matches!(
+            finite("x", f64::NEG_INFINITY),
+            Err(e) if e.to_string().contains("invalid parameter `x`")
+        ));
+        assert!(matches!(
+            nonzero("q", 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `q`")
+        ));
         assert!(nonzero("q", -2.0).is_ok());
-        assert!(in_range("a", 0.64, 0.0, 0.64, "r").is_err());
+        assert!(matches!(
+            in_range("a", 0.64, 0.0, 0.64, "r"),
+            Err(e) if e.to_string().contains("invalid parameter `a`")
+        ));
         assert!(in_range("a", 0.0, 0.0, 0.64, "r").is_ok());
         assert!(poisson_ratio("nu", 0.5).is_ok());
-        assert!(poisson_ratio("nu", -1.0).is_err());
+        assert!(matches!(
+            poisson_ratio("nu", -1.0),
+            Err(e) if e.to_string().contains("invalid parameter `nu`")
+        ));
         let e = positive("particle_diameter", -2.0).unwrap_err().to_string();
         assert!(e.contains("particle_diameter") && e.contains("-2"), "{e}");
     }

@@ -348,7 +348,10 @@ mod tests {
         }
         assert_eq!(wall_face_charge(0.0, 1e-3, 0.0, 2.0, 5.0).unwrap(), 2.0);
         assert_eq!(wall_transfer_velocity(0.0, 1e-3, 1.0).unwrap(), 0.0);
-        assert!(wall_face_charge(1e-8, 0.0, 1e-5, 0.0, 1.0).is_err());
+        assert!(matches!(
+            wall_face_charge(1e-8, 0.0, 1e-5, 0.0, 1.0),
+            Err(e) if e.to_string().contains("invalid parameter `wall_distance`")
+        ));
     }
 
     #[test]
@@ -357,30 +360,25 @@ mod tests {
         let j = wall_charge_flux(0.4, 2476.0, 2e-8, -1.2e-3, 0.0).unwrap();
         assert!(j < 0.0);
         assert!((j - 0.4 * 2476.0 * 2e-8 * -1.2e-3).abs() < 1e-20);
-        assert!(charging_velocity(
-            ChargingVelocityCoefficient::Corrected,
-            H16,
-            2476.0,
-            0.0,
-            1e-5
-        )
-        .is_err());
-        assert!(
-            charging_velocity(ChargingVelocityCoefficient::Corrected, H16, -1.0, 1e9, 1e-5)
-                .is_err()
-        );
-        assert!(charging_velocity(
-            ChargingVelocityCoefficient::Corrected,
-            H16,
-            2476.0,
-            1e9,
-            -1e-5
-        )
-        .is_err());
+        assert!(matches!(
+            charging_velocity( ChargingVelocityCoefficient::Corrected, H16, 2476.0, 0.0, 1e-5 ),
+            Err(e) if e.to_string().contains("invalid parameter `effective_modulus`")
+        ));
+        assert!(matches!(
+            charging_velocity(ChargingVelocityCoefficient::Corrected, H16, -1.0, 1e9, 1e-5),
+            Err(e) if e.to_string().contains("invalid parameter `particle_density`")
+        ));
+        assert!(matches!(
+            charging_velocity( ChargingVelocityCoefficient::Corrected, H16, 2476.0, 1e9, -1e-5 ),
+            Err(e) if e.to_string().contains("invalid parameter `granular_temperature`")
+        ));
         assert_eq!(
             charging_velocity(ChargingVelocityCoefficient::Source, H16, 2476.0, 1e9, 0.0).unwrap(),
             0.0
         );
-        assert!(wall_charge_flux(0.4, 2476.0, 2e-8, f64::NAN, 0.0).is_err());
+        assert!(matches!(
+            wall_charge_flux(0.4, 2476.0, 2e-8, f64::NAN, 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `chi_eq`")
+        ));
     }
 }

@@ -460,30 +460,34 @@ mod tests {
         assert_eq!(ZeroDState::from_array(s.to_array()).unwrap(), s);
         assert!((m.dropped_charge() - s.chi_dropped * 1.98).abs() < 1e-25);
         assert!(m.wall_charge() < 0.0);
-        assert!(m.step(-1.0).is_err());
-        assert!(m.step(f64::NAN).is_err());
-        assert!(ZeroDState::from_array([0.0, f64::NAN, 0.0]).is_err());
+        assert!(matches!(m.step(-1.0), Err(e) if e.to_string().contains("invalid parameter `dt`")));
+        assert!(matches!(
+            m.step(f64::NAN),
+            Err(e) if e.to_string().contains("invalid parameter `dt`")
+        ));
+        assert!(matches!(
+            ZeroDState::from_array([0.0, f64::NAN, 0.0]),
+            Err(e) if e.to_string().contains("invalid parameter `chi_dropped`")
+        ));
         // Fit values that 5.15 cannot reproduce.
-        assert!(ChargingCompartment::from_kinetics_fit(
-            WallFluxLaw::Reduced5_15,
-            -1e-2,
-            100.0,
-            -1.2e-3
-        )
-        .is_err());
-        assert!(ChargingCompartment::from_kinetics_fit(
-            WallFluxLaw::Reduced5_15,
-            1e-6,
-            100.0,
-            -1.2e-3
-        )
-        .is_err());
-        assert!(
-            ChargingCompartment::from_kinetics_fit(WallFluxLaw::Plain, -1e-6, 0.0, 0.0).is_err()
-        );
+        assert!(matches!(
+            ChargingCompartment::from_kinetics_fit( WallFluxLaw::Reduced5_15, -1e-2, 100.0, -1.2e-3 ),
+            Err(e) if e.to_string().contains("outside the validity range: inhibited flux from a fit needs chi_eq of the same sign")
+        ));
+        assert!(matches!(
+            ChargingCompartment::from_kinetics_fit( WallFluxLaw::Reduced5_15, 1e-6, 100.0, -1.2e-3 ),
+            Err(e) if e.to_string().contains("outside the validity range: inhibited flux from a fit needs chi_eq of the same sign")
+        ));
+        assert!(matches!(
+            ChargingCompartment::from_kinetics_fit(WallFluxLaw::Plain, -1e-6, 0.0, 0.0),
+            Err(e) if e.to_string().contains("invalid parameter `tau_fit`")
+        ));
         let mut bad = config;
         bad.dropped.rate = -1.0;
-        assert!(m.set_config(bad).is_err());
+        assert!(matches!(
+            m.set_config(bad),
+            Err(e) if e.to_string().contains("invalid parameter `rate`")
+        ));
         // Physics route: r = (S/V) k.
         let p = ChargingCompartment::from_physics(WallFluxLaw::Plain, 40.0, 2e-8, -1.2e-3, -1.2e-3)
             .unwrap();

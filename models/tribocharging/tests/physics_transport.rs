@@ -608,35 +608,70 @@ fn bad_inputs_are_errors() {
     )
     .unwrap();
     let mut chi = Field::zeros(&g, Location::Cell);
-    assert!(t.step(&mut chi, &inputs.view(), 0.0).is_err());
-    assert!(t.step(&mut chi, &inputs.view(), f64::NAN).is_err());
+    assert!(matches!(
+        t.step(&mut chi, &inputs.view(), 0.0),
+        Err(e) if e.to_string().contains("invalid parameter `dt`")
+    ));
+    assert!(matches!(
+        t.step(&mut chi, &inputs.view(), f64::NAN),
+        Err(e) if e.to_string().contains("invalid parameter `dt`")
+    ));
     let mut wrong = Field::zeros(&g, Location::FaceX);
-    assert!(t.step(&mut wrong, &inputs.view(), 1.0).is_err());
+    assert!(matches!(
+        t.step(&mut wrong, &inputs.view(), 1.0),
+        Err(e) if e.to_string().contains("size mismatch for charge per mass")
+    ));
     let mut bad = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
     *bad.d.at_mut(1, 1) = -1.0;
-    assert!(t.step(&mut chi, &bad.view(), 1.0).is_err());
+    assert!(matches!(
+        t.step(&mut chi, &bad.view(), 1.0),
+        Err(e) if e.to_string().contains("invalid parameter `dispersion`")
+    ));
     let mut bad = Inputs::still(&g, 1000.0, 1e-6, 1e-2);
     *bad.m_new.at_mut(0, 0) = f64::NAN;
-    assert!(t.step(&mut chi, &bad.view(), 1.0).is_err());
+    assert!(matches!(
+        t.step(&mut chi, &bad.view(), 1.0),
+        Err(e) if e.to_string().contains("invalid value: mass concentration (new) is")
+    ));
     let other = column(Geometry::Planar, 5, 5);
     let mismatched = Inputs::still(&other, 1000.0, 1e-6, 1e-2);
-    assert!(t.step(&mut chi, &mismatched.view(), 1.0).is_err());
+    assert!(matches!(
+        t.step(&mut chi, &mismatched.view(), 1.0),
+        Err(e) if e.to_string().contains("size mismatch for mass concentration (old)")
+    ));
     // 5.15 outside its validity, 5.14 with opposite signs or a zero charge
     // are configuration errors; 5.14 with |chi_wall| > |chi_eq| is allowed.
     let mut w = wall(WallFluxLaw::Reduced5_15);
     w.chi_wall = -1e-2;
-    assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_err());
+    assert!(matches!(
+        ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)),
+        Err(e) if e.to_string().contains("outside the validity range: eq. 5.15 needs chi_eq and chi_wall of one sign")
+    ));
     let mut w = wall(WallFluxLaw::Enhanced5_14);
     w.chi_wall = -1e-2;
     assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_ok());
-    for (chi_eq, chi_wall) in [(-1.2e-3, 6e-5), (0.0, -6e-5), (-1.2e-3, 0.0)] {
+    for (chi_eq, chi_wall, why) in [
+        (
+            -1.2e-3,
+            6e-5,
+            "eq. 5.14 needs chi_eq and chi_wall of one sign",
+        ),
+        (0.0, -6e-5, "invalid parameter `chi_eq`"),
+        (-1.2e-3, 0.0, "invalid parameter `chi_wall`"),
+    ] {
         let mut w = wall(WallFluxLaw::Enhanced5_14);
         (w.chi_eq, w.chi_wall) = (chi_eq, chi_wall);
-        assert!(ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)).is_err());
+        assert!(matches!(
+            ChargeTransport::new(g.clone(), ChargeTransportConfig::new(w)),
+            Err(e) if e.to_string().contains(why)
+        ));
     }
     let mut w = wall(WallFluxLaw::Plain);
     w.particle_density = -1.0;
-    assert!(ChargeTransport::new(g, ChargeTransportConfig::new(w)).is_err());
+    assert!(matches!(
+        ChargeTransport::new(g, ChargeTransportConfig::new(w)),
+        Err(e) if e.to_string().contains("invalid parameter `particle_density`")
+    ));
 }
 
 /// Eq. 5.14 of physics.md 3.6 through the field transport: (a) with charges of

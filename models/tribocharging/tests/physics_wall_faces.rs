@@ -140,9 +140,10 @@ fn face_fluxes_add_up_and_follow_their_per_face_values() {
         active: &active,
         feedback: &feedback,
     };
-    assert!(t
-        .step_with_walls(&mut a, &inputs.view(), dt, Some(&short))
-        .is_err());
+    assert!(matches!(
+        t .step_with_walls(&mut a, &inputs.view(), dt, Some(&short)),
+        Err(e) if e.to_string().contains("outside the validity range: per-face wall values")
+    ));
     let mut t15 = ChargeTransport::new(
         g.clone(),
         ChargeTransportConfig::new(boundary(WallFluxLaw::Reduced5_15)),

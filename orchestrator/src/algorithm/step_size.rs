@@ -76,8 +76,14 @@ mod tests {
         assert_eq!(adaptive(0, u64::MAX, &plan, 1.0).unwrap(), 1_000_000);
         assert_eq!(adaptive(0, u64::MAX, &plan, 1e-12).unwrap(), 1_000);
         assert_eq!(adaptive(0, 300, &plan, 1.0).unwrap(), 300);
-        assert!(adaptive(0, 300, &plan, f64::NAN).is_err());
-        assert!(adaptive(0, 300, &plan, -1.0).is_err());
+        assert!(matches!(
+            adaptive(0, 300, &plan, f64::NAN),
+            Err(e) if e.to_string().contains("published NaN s as its largest stable step")
+        ));
+        assert!(matches!(
+            adaptive(0, 300, &plan, -1.0),
+            Err(e) if e.to_string().contains("published -1 s as its largest stable step")
+        ));
     }
 
     #[test]

@@ -99,12 +99,24 @@ mod tests {
             parse("a.b:max").unwrap().selector,
             Selector::Reduce(Reduction::Max)
         );
-        assert!(parse("ab").is_err());
-        assert!(parse(".b").is_err());
-        assert!(parse("a.").is_err());
-        assert!(parse("a.b[x]").is_err());
-        assert!(parse("a.b[1").is_err());
-        assert!(parse("a.b:median").is_err());
+        assert!(matches!(parse("ab"), Err(e) if e.to_string().contains("is not of the form")));
+        assert!(matches!(parse(".b"), Err(e) if e.to_string().contains("has an empty unit name")));
+        assert!(matches!(
+            parse("a."),
+            Err(e) if e.to_string().contains("has an empty variable name")
+        ));
+        assert!(matches!(
+            parse("a.b[x]"),
+            Err(e) if e.to_string().contains("index 'x' is not a non-negative integer")
+        ));
+        assert!(matches!(
+            parse("a.b[1"),
+            Err(e) if e.to_string().contains("an index is written [i] at the end")
+        ));
+        assert!(matches!(
+            parse("a.b:median"),
+            Err(e) if e.to_string().contains("unknown reduction ':median'")
+        ));
     }
 
     #[test]

@@ -524,16 +524,23 @@ mod tests {
         let diag = a.diag.clone();
         let mut bad = kx.as_slice().to_vec();
         bad[3] = -1.0;
-        assert!(a.set_face_coefficients(&bad, kz.as_slice()).is_err());
+        assert!(matches!(
+            a.set_face_coefficients(&bad, kz.as_slice()),
+            Err(e) if e.to_string().contains("invalid value: x-face coefficient must be")
+        ));
         bad[3] = f64::NAN;
-        assert!(a.set_face_coefficients(&bad, kz.as_slice()).is_err());
+        assert!(matches!(
+            a.set_face_coefficients(&bad, kz.as_slice()),
+            Err(e) if e.to_string().contains("invalid value: x-face coefficient must be")
+        ));
         assert!(matches!(
             a.set_face_coefficients(&bad[1..], kz.as_slice()),
             Err(SolverError::SizeMismatch { .. })
         ));
-        assert!(a
-            .set_face_coefficients(kz.as_slice(), kx.as_slice())
-            .is_err());
+        assert!(matches!(
+            a .set_face_coefficients(kz.as_slice(), kx.as_slice()),
+            Err(e) if e.to_string().contains("size mismatch for x-face coefficients")
+        ));
         assert_eq!((a.revision(), &a.diag), (rev, &diag));
         // Clones share the revision; a hand edit announced by mark_modified does not.
         let mut c = a.clone();

@@ -75,6 +75,9 @@ mod tests {
         assert_eq!(kx.at(0, 0), 1.0);
         assert_eq!(kx.at(2, 0), 5.0);
         let bad = Field::from_vec(&g, Location::Cell, vec![1.0, -5.0]).unwrap();
-        assert!(harmonic_face_coefficients(&g, &bad).is_err());
+        assert!(matches!(
+            harmonic_face_coefficients(&g, &bad),
+            Err(e) if e.to_string().contains("invalid value: diffusion coefficient must be")
+        ));
     }
 }
