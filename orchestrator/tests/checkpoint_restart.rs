@@ -123,6 +123,9 @@ heights = [0.01, 0.05]
 spacing = [0.01, 0.02]
 start = 0.2
 
+[output.snapshots]
+times = [0.3, 0.8]
+
 [checkpoint]
 every = 0.25
 keep = 3
@@ -172,6 +175,11 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
         assert_eq!(u.steps, v.steps, "unit {}", u.name);
     }
     let (a, b) = (files(&full_out), files(&part_out));
+    // The snapshot PNGs at 0.3 s (before the checkpoint) and 0.8 s (after) are compared too.
+    for t in ["0.3", "0.8"] {
+        let name = format!("snapshot_relay_output_t{t}s.png");
+        assert!(b.iter().any(|f| f.0 == name), "no {name}");
+    }
     assert_eq!(a.len(), b.len());
     for ((na, ba), (nb, bb)) in a.iter().zip(&b) {
         assert_eq!(na, nb);

@@ -1,18 +1,20 @@
 //! PNG plots (plotters, bitmap backend, embedded font: no system font needed).
 //!
-//! Two kinds: [`XyPlot`] (lines and/or points with optional error bars, optional
-//! log axes) and [`Heatmap`] (a cell field on a structured grid with a labelled
+//! Three kinds: [`XyPlot`] (lines and/or points with optional error bars, optional
+//! log axes), [`XyPanels`] (x-y plots stacked one above the other, e.g. one
+//! per physical unit, so that no axis mixes units) and [`Heatmap`] (a cell field on a structured grid with a labelled
 //! colour bar). Inputs are validated first (lengths, finite values, empty data:
 //! [`VizError::BadData`]); the PNG is drawn into a temporary file beside the
 //! target and renamed into place, so a failed plot never leaves a corrupt PNG.
 //!
 //! - [`font`]: the embedded DejaVu Sans, registered once with plotters.
 //! - [`colormap`]: viridis (sequential) and cool-warm (diverging, for signed data).
-//! - [`xy`] and [`heatmap`]: drawing, generic over the plotters backend.
+//! - [`xy`], [`panels`] and [`heatmap`]: drawing, generic over the plotters backend.
 
 pub mod colormap;
 pub mod font;
 pub mod heatmap;
+pub mod panels;
 pub mod ticks;
 mod write;
 pub mod xy;
@@ -61,6 +63,15 @@ pub struct XyPlot {
     pub series: Vec<Series>,
     pub log_x: bool,
     pub log_y: bool,
+}
+
+/// x-y plots stacked top to bottom under one title, each with its own y axis
+/// (and label with its unit): the way to show quantities of different units
+/// against one x without flattening all but the largest.
+#[derive(Debug, Clone, Default)]
+pub struct XyPanels {
+    pub title: String,
+    pub panels: Vec<XyPlot>,
 }
 
 /// A cell field on a structured grid, drawn as coloured cells with a colour bar.
@@ -128,6 +139,19 @@ pub fn write_xy_png_with(path: &Path, plot: &XyPlot, opts: &XyOptions) -> Result
     let prepared = xy::Prepared::new(plot)?;
     let size = write::checked_size(opts.width, opts.height)?;
     write::atomic_png(path, size, |root| xy::draw(root, plot, &prepared))
+}
+
+/// Writes stacked panels to `path` (PNG): `opts.width` wide, each panel
+/// [`panels::PANEL_HEIGHT`] pixels high (less when many panels would pass
+/// the largest image, never under [`panels::MIN_PANEL_HEIGHT`]).
+pub fn write_xy_panels_png(
+    path: &Path,
+    panels: &XyPanels,
+    opts: &XyOptions,
+) -> Result<(), VizError> {
+    let prepared = panels::Prepared::new(panels)?;
+    let size = write::checked_size(opts.width, panels::image_height(panels.panels.len()))?;
+    write::atomic_png(path, size, |root| panels::draw(root, panels, &prepared))
 }
 
 /// Writes a heat map with colour bar to `path` (PNG) with the default options

@@ -283,3 +283,95 @@ fn heatmap_gif_has_one_frame_per_map_and_refuses_no_frames() {
     assert!(write_heatmap_gif(&none, &[], &opts, 10).is_err());
     assert!(!none.exists());
 }
+
+/// Rows of the image `w` pixels wide in `rows` holding colour `c`.
+fn rows_with_color(buf: &[u8], w: u32, rows: std::ops::Range<u32>, c: (u8, u8, u8)) -> usize {
+    rows.filter(|&r| {
+        let row = &buf[(r * w * 3) as usize..((r + 1) * w * 3) as usize];
+        count_color(row, c) > 0
+    })
+    .count()
+}
+
+#[test]
+fn panels_give_each_unit_its_own_y_axis() {
+    // A potential of hundreds of volts and a charge of nanocoulombs: on one
+    // axis the charge would be a flat line at zero.
+    let t: Vec<f64> = (0..50).map(|j| j as f64 * 0.1).collect();
+    let panel = |label: &str, y_label: &str, y: Vec<f64>| XyPlot {
+        y_label: y_label.into(),
+        x_label: "time [s]".into(),
+        series: vec![Series {
+            label: label.into(),
+            x: t.clone(),
+            y,
+            y_err: None,
+            style: SeriesStyle::Line,
+        }],
+        ..Default::default()
+    };
+    let panels = XyPanels {
+        title: "scalars".into(),
+        panels: vec![
+            panel("phi", "phi [V]", t.iter().map(|x| 400.0 * x).collect()),
+            panel("q", "q [C]", t.iter().map(|x| 1e-9 * x * x).collect()),
+        ],
+    };
+    let dir = scratch_dir("panels");
+    let path = dir.join("panels.png");
+    write_xy_panels_png(&path, &panels, &XyOptions::default()).unwrap();
+    let h = panels::image_height(2);
+    assert_eq!(h, panels::TITLE_HEIGHT + 2 * panels::PANEL_HEIGHT);
+    assert_eq!(png_size(&path), (900, h));
+
+    // Drawn into memory: in each panel the curve spans most of the panel's
+    // height (its own range), not one flat row.
+    let w = 900u32;
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        font::ensure_font().unwrap();
+        let prep = panels::Prepared::new(&panels).unwrap();
+        panels::draw(&root, &panels, &prep).unwrap();
+        root.present().unwrap();
+    }
+    let c = xy::series_color(0);
+    let top = panels::TITLE_HEIGHT..panels::TITLE_HEIGHT + panels::PANEL_HEIGHT;
+    let bottom = top.end..h;
+    for (name, rows) in [("top", top), ("bottom", bottom)] {
+        let n = rows_with_color(&buf, w, rows, (c.0, c.1, c.2));
+        assert!(n > 150, "{name} panel: the curve covers only {n} rows");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn panels_without_data_are_an_error_and_many_panels_shrink_to_fit() {
+    let dir = scratch_dir("panelsbad");
+    let path = dir.join("bad.png");
+    let none = XyPanels {
+        title: "empty".into(),
+        panels: vec![],
+    };
+    let r = write_xy_panels_png(&path, &none, &XyOptions::default());
+    assert!(
+        matches!(r, Err(VizError::BadData(ref m)) if m.contains("no panels")),
+        "{r:?}"
+    );
+    let mut bad = sample_plot();
+    bad.series[0].y[0] = f64::INFINITY;
+    let one_bad = XyPanels {
+        title: "bad".into(),
+        panels: vec![sample_plot(), bad],
+    };
+    let r = write_xy_panels_png(&path, &one_bad, &XyOptions::default());
+    assert!(
+        matches!(r, Err(VizError::BadData(ref m)) if m.contains("not finite")),
+        "{r:?}"
+    );
+    assert!(!path.exists());
+    // 40 panels fit the largest image with smaller panels; 60 do not fit.
+    assert!(panels::image_height(40) <= write::MAX_SIDE);
+    assert!(panels::image_height(60) > write::MAX_SIDE);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Largest accepted image side [pixels].
-const MAX_SIDE: u32 = 8000;
+pub(crate) const MAX_SIDE: u32 = 8000;
 
 /// Checks an image size.
 pub(crate) fn checked_size(width: u32, height: u32) -> Result<(u32, u32), VizError> {

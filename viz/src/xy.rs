@@ -163,8 +163,12 @@ where
     let e = |e: &dyn std::fmt::Display| e.to_string();
     let (x_span, y_span) = (prep.x.1 - prep.x.0, prep.y.1 - prep.y.0);
     root.fill(&WHITE).map_err(|x| e(&x))?;
-    let mut chart = ChartBuilder::on(root)
-        .caption(&plot.title, (FONT_FAMILY, 24))
+    let mut builder = ChartBuilder::on(root);
+    // An untitled plot (a panel under a shared title) gives the space to the data.
+    if !plot.title.is_empty() {
+        builder.caption(&plot.title, (FONT_FAMILY, 24));
+    }
+    let mut chart = builder
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(80)

@@ -13,6 +13,7 @@ use crate::observer::csv::CsvObserver;
 use crate::observer::output_lock::OutputLock;
 use crate::observer::profile::ProfileObserver;
 use crate::observer::progress::Progress;
+use crate::observer::snapshot::SnapshotObserver;
 use crate::observer::vtk::VtkObserver;
 use crate::observer::{atomic_file::write_atomic, Observer, Sample};
 use crate::scene::plan::{AlgorithmKind, Plan, DEFAULT_CHECKPOINT_DIR};
@@ -254,7 +255,14 @@ impl Simulation {
                 .iter()
                 .map(|(_, p)| need(&mut exchange, p.var()))
                 .collect();
-            observers.push(Box::new(CsvObserver::new(c, &out_dir, slots, plan.start)));
+            let units = c
+                .columns
+                .iter()
+                .map(|(_, p)| plan.unit_of(p.var()).map(str::to_string))
+                .collect();
+            observers.push(Box::new(CsvObserver::new(
+                c, &out_dir, slots, plan.start, units,
+            )));
         }
         for v in &plan.outputs.vtk {
             let slots = v
@@ -262,12 +270,29 @@ impl Simulation {
                 .iter()
                 .map(|var| need(&mut exchange, var))
                 .collect();
-            observers.push(Box::new(VtkObserver::new(v, &out_dir, slots, plan.start)));
+            let unit = v
+                .variables
+                .first()
+                .and_then(|var| plan.unit_of(var))
+                .map(str::to_string);
+            observers.push(Box::new(VtkObserver::new(
+                v, &out_dir, slots, plan.start, unit,
+            )));
+        }
+        let snapshots = &plan.outputs.snapshots;
+        if !snapshots.fields.is_empty() {
+            let slots = snapshots
+                .fields
+                .iter()
+                .map(|f| need(&mut exchange, &f.variable))
+                .collect();
+            observers.push(Box::new(SnapshotObserver::new(snapshots, &out_dir, slots)));
         }
         for p in &plan.outputs.profiles {
             let s = need(&mut exchange, &p.variable);
             let w = p.weight.as_ref().map(|w| need(&mut exchange, w));
-            observers.push(Box::new(ProfileObserver::new(p, &out_dir, s, w)));
+            let unit = plan.unit_of(&p.variable).map(str::to_string);
+            observers.push(Box::new(ProfileObserver::new(p, &out_dir, s, w, unit)));
         }
         let adaptive_slot = plan.adaptive.as_ref().map(|a| need(&mut exchange, &a.from));
 

@@ -27,11 +27,20 @@ pub struct CsvObserver {
     /// Plot requested (PNG path) and column headers.
     pub plot: Option<PathBuf>,
     pub titles: Vec<String>,
+    /// The unit of each column (its variable's declaration), for the plot.
+    pub units: Vec<Option<String>>,
 }
 
 impl CsvObserver {
-    /// A writer for `plan` in `dir`; slots are the exchange slots of the probes.
-    pub fn new(plan: &CsvPlan, dir: &std::path::Path, slots: Vec<usize>, start: Ticks) -> Self {
+    /// A writer for `plan` in `dir`; slots are the exchange slots of the
+    /// probes, units the units of their variables (one per column).
+    pub fn new(
+        plan: &CsvPlan,
+        dir: &std::path::Path,
+        slots: Vec<usize>,
+        start: Ticks,
+        units: Vec<Option<String>>,
+    ) -> Self {
         let titles: Vec<String> = plan.columns.iter().map(|(h, _)| h.clone()).collect();
         let header = std::iter::once("time".to_string())
             .chain(titles.iter().cloned())
@@ -52,6 +61,7 @@ impl CsvObserver {
             line: String::new(),
             plot: plan.plot.as_ref().map(|p| dir.join(p)),
             titles,
+            units,
         }
     }
 
@@ -118,7 +128,7 @@ impl Observer for CsvObserver {
         let mut files = vec![self.path.clone()];
         let mut warnings = vec![];
         if let Some(png) = &self.plot {
-            match super::plot::time_series(&self.path, png) {
+            match super::plot::time_series(&self.path, png, &self.units) {
                 Ok(()) => files.push(png.clone()),
                 Err(w) => warnings.push(w),
             }

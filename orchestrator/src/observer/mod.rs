@@ -7,7 +7,8 @@
 //! - [`csv`]: time series of scalars (and elements / reductions of arrays);
 //! - [`vtk`]: field snapshots (.vti ImageData + a .pvd collection for ParaView);
 //! - [`profile`]: phase-weighted time averages at chosen heights (physics.md 1.7);
-//! - [`plot`]: PNG plots of time series and profiles (through `viz`);
+//! - [`plot`]: PNG plots of time series (one panel per unit) and profiles (through `viz`);
+//! - [`snapshot`]: PNG heat maps of chosen fields at chosen times;
 //! - [`progress`]: the progress bar;
 //! - [`checkpoint`]: the checkpoint file format;
 //! - [`output_lock`]: the run's exclusive hold on its output folder;
@@ -20,6 +21,7 @@ pub mod output_lock;
 pub mod plot;
 pub mod profile;
 pub mod progress;
+pub mod snapshot;
 pub mod stale_temp;
 pub mod vtk;
 

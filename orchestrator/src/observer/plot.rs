@@ -1,5 +1,7 @@
 //! PNG plots through the `viz` crate: a CSV time series (every column against
-//! time) and profile CSVs (one series per height). A plot that cannot be drawn
+//! time, one panel per unit so that no axis mixes units) and profile CSVs
+//! (one series per height). Axis labels carry the units of the variables'
+//! declarations. A plot that cannot be drawn
 //! is a warning in the run summary, never a failed run.
 
 use std::path::Path;
@@ -27,38 +29,108 @@ fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     Ok((header, cols))
 }
 
-/// Plots every column of a time-series CSV against its `time` column.
-pub fn time_series(csv: &Path, png: &Path) -> Result<(), String> {
+/// The panels of a time series, in the order their first column appears:
+/// the columns that share a unit (from the variables' declarations) on one
+/// panel, and each column without a unit (dimensionless or a count, whose
+/// magnitudes have nothing in common) on its own. Indices are into `units`.
+pub fn unit_groups(units: &[Option<String>]) -> Vec<(Option<&str>, Vec<usize>)> {
+    let mut groups: Vec<(Option<&str>, Vec<usize>)> = Vec::new();
+    for (j, unit) in units.iter().enumerate() {
+        let unit = unit.as_deref();
+        match groups
+            .iter_mut()
+            .find(|(u, _)| unit.is_some() && *u == unit)
+        {
+            Some((_, cols)) => cols.push(j),
+            None => groups.push((unit, vec![j])),
+        }
+    }
+    groups
+}
+
+/// `name [unit]`, with `[-]` for a quantity without a unit.
+pub fn axis_label(name: &str, unit: Option<&str>) -> String {
+    format!("{name} [{}]", unit.unwrap_or("-"))
+}
+
+/// The plot of time-series columns against `time`: one panel per unit
+/// ([`unit_groups`]), its y axis labelled with the unit (and the variable's
+/// name when the panel holds one column; a legend when it holds several).
+/// `header` and `cols` include the time column first; `units` has one entry
+/// per column after it.
+pub fn time_series_panels(
+    title: &str,
+    header: &[String],
+    cols: &[Vec<f64>],
+    units: &[Option<String>],
+) -> viz::XyPanels {
+    let (time, data) = (&cols[0], &cols[1..]);
+    let panels = unit_groups(units)
+        .into_iter()
+        .map(|(unit, members)| {
+            let single = members.len() == 1;
+            let y_label = if single {
+                axis_label(&header[members[0] + 1], unit)
+            } else {
+                axis_label("value", unit)
+            };
+            XyPlot {
+                title: String::new(),
+                x_label: "time [s]".into(),
+                y_label,
+                series: members
+                    .iter()
+                    .map(|&j| Series {
+                        label: if single {
+                            String::new()
+                        } else {
+                            header[j + 1].clone()
+                        },
+                        x: time.clone(),
+                        y: data[j].clone(),
+                        y_err: None,
+                        style: SeriesStyle::Line,
+                    })
+                    .collect(),
+                log_x: false,
+                log_y: false,
+            }
+        })
+        .collect();
+    viz::XyPanels {
+        title: title.to_string(),
+        panels,
+    }
+}
+
+/// Plots every column of a time-series CSV against its `time` column, one
+/// panel per unit ([`time_series_panels`]); `units` has one entry per column
+/// after `time`.
+pub fn time_series(csv: &Path, png: &Path, units: &[Option<String>]) -> Result<(), String> {
     let (header, cols) = read_columns(csv)?;
     if cols.len() < 2 {
         return Err(format!("plot {}: nothing to plot", png.display()));
     }
-    let plot = XyPlot {
-        title: csv
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        x_label: "time [s]".into(),
-        y_label: "value".into(),
-        series: header[1..]
-            .iter()
-            .zip(&cols[1..])
-            .map(|(h, y)| Series {
-                label: h.clone(),
-                x: cols[0].clone(),
-                y: y.clone(),
-                y_err: None,
-                style: SeriesStyle::Line,
-            })
-            .collect(),
-        log_x: false,
-        log_y: false,
-    };
-    viz::write_xy_png(png, &plot).map_err(|e| format!("plot {}: {e}", png.display()))
+    if units.len() + 1 != cols.len() {
+        return Err(format!(
+            "plot {}: {} columns but {} units",
+            png.display(),
+            cols.len() - 1,
+            units.len()
+        ));
+    }
+    let title = csv
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let panels = time_series_panels(&title, &header, &cols, units);
+    viz::write_xy_panels_png(png, &panels, &viz::XyOptions::default())
+        .map_err(|e| format!("plot {}: {e}", png.display()))
 }
 
-/// Plots a profile CSV: one line per height against x.
-pub fn profiles(csv: &Path, png: &Path, variable: &str) -> Result<(), String> {
+/// Plots a profile CSV: one line per height against x; the y axis carries
+/// the variable's unit.
+pub fn profiles(csv: &Path, png: &Path, variable: &str, unit: Option<&str>) -> Result<(), String> {
     let (header, cols) = read_columns(csv)?;
     if cols.len() < 2 {
         return Err(format!("plot {}: nothing to plot", png.display()));
@@ -66,7 +138,7 @@ pub fn profiles(csv: &Path, png: &Path, variable: &str) -> Result<(), String> {
     let plot = XyPlot {
         title: format!("time-averaged {variable}"),
         x_label: "x [m]".into(),
-        y_label: variable.to_string(),
+        y_label: axis_label(variable, unit),
         series: header[1..]
             .iter()
             .zip(&cols[1..])
@@ -82,4 +154,82 @@ pub fn profiles(csv: &Path, png: &Path, variable: &str) -> Result<(), String> {
         log_y: false,
     };
     viz::write_xy_png(png, &plot).map_err(|e| format!("plot {}: {e}", png.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn units(list: &[Option<&str>]) -> Vec<Option<String>> {
+        list.iter().map(|u| u.map(str::to_string)).collect()
+    }
+
+    #[test]
+    fn columns_of_one_unit_share_a_panel_and_other_units_get_their_own() {
+        // Scene B's columns: phi:min, phi:max [V], gauss_residual [-],
+        // total_charge [C], field_energy [J].
+        let u = units(&[Some("V"), Some("V"), None, Some("C"), Some("J")]);
+        let groups = unit_groups(&u);
+        let got: Vec<(Option<&str>, Vec<usize>)> = groups;
+        assert_eq!(
+            got,
+            vec![
+                (Some("V"), vec![0, 1]),
+                (None, vec![2]),
+                (Some("C"), vec![3]),
+                (Some("J"), vec![4]),
+            ]
+        );
+        // Quantities without a unit never share a panel (a count and a
+        // fraction have nothing in common); a unit seen again joins its panel.
+        let u = units(&[None, Some("m"), None, Some("m")]);
+        assert_eq!(
+            unit_groups(&u),
+            vec![(None, vec![0]), (Some("m"), vec![1, 3]), (None, vec![2])]
+        );
+    }
+
+    #[test]
+    fn a_mixed_unit_time_series_is_several_panels_labelled_with_their_units() {
+        let header: Vec<String> = ["time", "es.phi:min", "es.phi:max", "es.q", "es.w"]
+            .map(str::to_string)
+            .to_vec();
+        let t = vec![0.0, 1.0, 2.0];
+        let cols = vec![
+            t.clone(),
+            vec![-7e3, -7.1e3, -7.2e3],
+            vec![0.0, 0.0, 0.0],
+            vec![-2e-6, -2e-6, -2e-6],
+            vec![3e-3, 3e-3, 3e-3],
+        ];
+        let u = units(&[Some("V"), Some("V"), Some("C"), Some("J")]);
+        let p = time_series_panels("b", &header, &cols, &u);
+        assert_eq!(p.panels.len(), 3);
+        let labels: Vec<&str> = p.panels.iter().map(|x| x.y_label.as_str()).collect();
+        assert_eq!(labels, ["value [V]", "es.q [C]", "es.w [J]"]);
+        // The shared panel has a legend with both names; a single one needs none.
+        let names: Vec<&str> = p.panels[0]
+            .series
+            .iter()
+            .map(|s| s.label.as_str())
+            .collect();
+        assert_eq!(names, ["es.phi:min", "es.phi:max"]);
+        assert_eq!(p.panels[1].series[0].label, "");
+        assert!(p.panels.iter().all(|x| x.x_label == "time [s]"));
+        assert_eq!(p.panels[2].series[0].y, cols[4]);
+    }
+
+    #[test]
+    fn a_plot_whose_units_do_not_match_its_columns_is_an_error() {
+        let dir = std::env::temp_dir().join(format!("tribobed-plot-units-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = dir.join("s.csv");
+        std::fs::write(&csv, "time,a,b\n0,1,2\n1,2,3\n").unwrap();
+        let png = dir.join("s.png");
+        let e = time_series(&csv, &png, &units(&[Some("V")])).unwrap_err();
+        assert!(e.contains("2 columns but 1 units"), "{e}");
+        time_series(&csv, &png, &units(&[Some("V"), Some("C")])).unwrap();
+        assert!(png.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -21,6 +21,8 @@ pub struct ProfileObserver {
     plan: ProfilePlan,
     path: PathBuf,
     plot: Option<PathBuf>,
+    /// The averaged variable's unit (its declaration), for the plot's axis.
+    unit: Option<String>,
     slot: usize,
     weight_slot: Option<usize>,
     /// sum a phi dt and sum a dt per cell of the chosen phase.
@@ -29,13 +31,20 @@ pub struct ProfileObserver {
 }
 
 impl ProfileObserver {
-    /// An averager for `plan` in `dir`.
-    pub fn new(plan: &ProfilePlan, dir: &Path, slot: usize, weight_slot: Option<usize>) -> Self {
+    /// An averager for `plan` in `dir`; `unit` is the averaged variable's.
+    pub fn new(
+        plan: &ProfilePlan,
+        dir: &Path,
+        slot: usize,
+        weight_slot: Option<usize>,
+        unit: Option<String>,
+    ) -> Self {
         let cells = plan.grid.nx * plan.grid.nz;
         Self {
             path: dir.join(&plan.file),
             plot: plan.plot.as_ref().map(|p| dir.join(p)),
             plan: plan.clone(),
+            unit,
             slot,
             weight_slot,
             numerator: vec![0.0; cells],
@@ -108,7 +117,12 @@ impl Observer for ProfileObserver {
         let mut files = vec![self.path.clone()];
         let mut warnings = vec![];
         if let Some(png) = &self.plot {
-            match super::plot::profiles(&self.path, png, &self.plan.variable.name) {
+            match super::plot::profiles(
+                &self.path,
+                png,
+                &self.plan.variable.name,
+                self.unit.as_deref(),
+            ) {
                 Ok(()) => files.push(png.clone()),
                 Err(w) => warnings.push(w),
             }

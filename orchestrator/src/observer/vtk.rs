@@ -25,8 +25,9 @@ pub struct VtkObserver {
     /// (time [ticks], file name) of each snapshot written.
     written: Vec<(Ticks, String)>,
     last_t: Ticks,
-    /// The first variable's name and the image files asked for.
+    /// The first variable's name and unit, and the image files asked for.
     image_var: String,
+    image_unit: Option<String>,
     png: Option<String>,
     gif: Option<String>,
     /// (time, first variable summed over phases) of each snapshot, for the images.
@@ -34,8 +35,15 @@ pub struct VtkObserver {
 }
 
 impl VtkObserver {
-    /// A writer for `plan` in `dir`.
-    pub fn new(plan: &VtkPlan, dir: &Path, slots: Vec<usize>, start: Ticks) -> Self {
+    /// A writer for `plan` in `dir`; `image_unit` is the first variable's
+    /// unit (the colour bar's of the PNG and GIF).
+    pub fn new(
+        plan: &VtkPlan,
+        dir: &Path,
+        slots: Vec<usize>,
+        start: Ticks,
+        image_unit: Option<String>,
+    ) -> Self {
         let fields = plan
             .variables
             .iter()
@@ -56,6 +64,7 @@ impl VtkObserver {
                 .first()
                 .map(|v| v.name.clone())
                 .unwrap_or_default(),
+            image_unit,
             png: plan.png.clone(),
             gif: plan.gif.clone(),
             frames: vec![],
@@ -81,16 +90,13 @@ impl VtkObserver {
     }
 
     fn heatmap(&self, t: Ticks, values: &[f64]) -> viz::Heatmap {
-        let g = &self.grid;
-        viz::Heatmap {
-            title: format!("{} at t = {:.3} s", self.image_var, ticks_to_seconds(t)),
-            x_label: "x [m]".into(),
-            z_label: "z [m]".into(),
-            value_label: self.image_var.clone(),
-            x_faces: (0..=g.nx).map(|i| g.x0 + i as f64 * g.dx).collect(),
-            z_faces: (0..=g.nz).map(|k| g.z0 + k as f64 * g.dz).collect(),
-            values: values.to_vec(),
-        }
+        super::snapshot::field_heatmap(
+            &self.grid,
+            &self.image_var,
+            self.image_unit.as_deref(),
+            t,
+            values,
+        )
     }
 
     /// Writes the PNG and GIF asked for; problems become warnings.

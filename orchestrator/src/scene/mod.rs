@@ -1,5 +1,6 @@
 //! Scenes: the TOML schema ([`schema`]), loading with positions ([`load`]),
-//! validation ([`validate`]) into a [`Plan`] ([`plan`]).
+//! validation ([`validate`]) into a [`Plan`] ([`plan`]), whose field
+//! snapshots ([`snapshots`]) are resolved last, from the other outputs.
 
 pub mod estimate;
 pub mod load;
@@ -7,6 +8,7 @@ pub mod location;
 pub mod output_paths;
 pub mod plan;
 pub mod schema;
+pub mod snapshots;
 pub mod validate;
 pub mod var_ref;
 
@@ -24,11 +26,11 @@ pub fn check_file(path: &Path) -> Result<Plan, SceneErrors> {
 /// Loads and validates a scene file with the given native units.
 pub fn check_file_with(path: &Path, registry: &Registry) -> Result<Plan, SceneErrors> {
     let source = load::read(path)?;
-    validate::validate(&source, registry)
+    snapshots::complete(&source, validate::validate(&source, registry)?)
 }
 
 /// Validates scene text (as if read from `path`) with the built-in units.
 pub fn check_str(path: &Path, text: &str) -> Result<Plan, SceneErrors> {
     let source = SourceText::new(path, text.to_string());
-    validate::validate(&source, &Registry::builtin())
+    snapshots::complete(&source, validate::validate(&source, &Registry::builtin())?)
 }

@@ -78,6 +78,9 @@ fn claims(plan: &Plan) -> Vec<Claim> {
             }
         }
     }
+    for f in plan.outputs.snapshots.files() {
+        file(&f, FILE_SUFFIX, "output.snapshots".into());
+    }
     for (i, p) in plan.outputs.profiles.iter().enumerate() {
         file(&p.file, FILE_SUFFIX, format!("output.profile[{i}].file"));
         if let Some(x) = &p.plot {

@@ -3,7 +3,7 @@
 //! execution).
 
 use super::var_ref::Reduction;
-use crate::time::Ticks;
+use crate::time::{ticks_to_seconds, Ticks};
 use fmu_glue::{UnitInfo, ValueRef};
 use std::path::PathBuf;
 
@@ -156,6 +156,85 @@ pub struct VtkPlan {
     pub gif: Option<String>,
 }
 
+/// When a snapshot is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SnapshotTime {
+    /// The first sample at or after this time [ticks].
+    At(Ticks),
+    /// The run's last sample (the stop time, or `--stop-time`).
+    End,
+}
+
+/// One field drawn by the snapshots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SnapshotField {
+    pub variable: VarRef,
+    /// Its unit as declared (e.g. `"V"`); None: dimensionless.
+    pub unit: Option<String>,
+    /// The grid of the `[[output.vtk]]` that writes it.
+    pub grid: GridPlan,
+}
+
+/// `[output.snapshots]`: PNG heat maps of `fields` at `times`, one per
+/// field, phase and time; no fields: none.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SnapshotPlan {
+    pub fields: Vec<SnapshotField>,
+    pub times: Vec<SnapshotTime>,
+}
+
+impl SnapshotField {
+    /// Number of phases (the first dimension of a 3-D field; 1 for 2-D).
+    pub fn phases(&self) -> usize {
+        match self.variable.shape.as_slice() {
+            [p, _, _] => *p,
+            _ => 1,
+        }
+    }
+}
+
+impl SnapshotPlan {
+    /// The PNG file of `field` (phase `phase` of a 3-D field) at `time`:
+    /// `snapshot_<unit>_<var>[_<phase>]_t<seconds>s.png`, or `..._end.png`.
+    pub fn file_name(field: &SnapshotField, phase: Option<usize>, time: SnapshotTime) -> String {
+        let mut name = format!("snapshot_{}", field.variable.name.replace('.', "_"));
+        if let Some(p) = phase {
+            name.push_str(&format!("_{p}"));
+        }
+        match time {
+            SnapshotTime::At(t) => name.push_str(&format!(
+                "_t{}s.png",
+                crate::number::num(ticks_to_seconds(t))
+            )),
+            SnapshotTime::End => name.push_str("_end.png"),
+        }
+        name
+    }
+
+    /// Every file the snapshots write, with the field and phase of each.
+    pub fn files(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for &time in &self.times {
+            for f in &self.fields {
+                for phase in Self::phase_indices(f) {
+                    out.push(Self::file_name(f, phase, time));
+                }
+            }
+        }
+        out
+    }
+
+    /// The phase index of each layer of `field` (None for a 2-D field or
+    /// one phase, named as the VTK arrays are).
+    pub fn phase_indices(field: &SnapshotField) -> Vec<Option<usize>> {
+        if field.phases() > 1 {
+            (0..field.phases()).map(Some).collect()
+        } else {
+            vec![None]
+        }
+    }
+}
+
 /// `[[output.profile]]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProfilePlan {
@@ -179,6 +258,9 @@ pub struct OutputPlan {
     pub csv: Vec<CsvPlan>,
     pub vtk: Vec<VtkPlan>,
     pub profiles: Vec<ProfilePlan>,
+    /// PNG heat maps of fields at chosen times (`[output.snapshots]`,
+    /// filled in by [`super::snapshots`] after the other outputs).
+    pub snapshots: SnapshotPlan,
 }
 
 /// Checkpoint folder inside the output folder when a scene names none (and
@@ -217,6 +299,19 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// The unit of a variable as its unit declares it (e.g. `"V"`,
+    /// `"C/m3"`); None for a dimensionless quantity or a count.
+    pub fn unit_of(&self, var: &VarRef) -> Option<&str> {
+        self.units
+            .get(var.unit)?
+            .info
+            .variables
+            .iter()
+            .find(|v| v.vr == var.vr)?
+            .unit
+            .as_deref()
+    }
+
     /// A fingerprint of what determines the computed values (units,
     /// parameters, connections, algorithm) and what the observers write
     /// (CSV columns and cadence, snapshots, profiles and their start), to
@@ -251,6 +346,11 @@ impl Plan {
             "|csv {:?}|vtk {:?}|profiles {:?}",
             o.csv, o.vtk, o.profiles
         ));
+        // Appended only when present: checkpoints of scenes without
+        // snapshots keep their fingerprint.
+        if !o.snapshots.fields.is_empty() {
+            text.push_str(&format!("|snapshots {:?}", o.snapshots));
+        }
         fnv1a(text.as_bytes())
     }
 }
@@ -355,6 +455,28 @@ impl std::fmt::Display for Plan {
                 f,
                 "  {} (<{}> at z = {:?} m)",
                 p.file, p.variable.name, p.heights
+            )?;
+        }
+        let snap = &self.outputs.snapshots;
+        if !snap.fields.is_empty() {
+            let times: Vec<String> = snap
+                .times
+                .iter()
+                .map(|t| match t {
+                    SnapshotTime::At(t) => format!("{} s", s(*t)),
+                    SnapshotTime::End => "the end".into(),
+                })
+                .collect();
+            let fields: Vec<&str> = snap
+                .fields
+                .iter()
+                .map(|f| f.variable.name.as_str())
+                .collect();
+            writeln!(
+                f,
+                "  snapshot_*.png (heat maps of {} at {})",
+                fields.join(", "),
+                times.join(", ")
             )?;
         }
         if let Some(c) = &self.checkpoint {

@@ -157,6 +157,23 @@ pub struct OutputSection {
     /// Time-averaged profiles.
     #[serde(default)]
     pub profile: Vec<Spanned<ProfileSection>>,
+    /// PNG heat maps of fields at chosen times (default: every VTK field at
+    /// the end of the run).
+    #[serde(default)]
+    pub snapshots: Option<Spanned<SnapshotsSection>>,
+}
+
+/// `[output.snapshots]` (or `snapshots = { ... }` in `[output]`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SnapshotsSection {
+    /// Fields `"unit.var"` that an `[[output.vtk]]` writes (drawn on its
+    /// grid); default all of them; an empty list: no snapshots.
+    #[serde(default)]
+    pub fields: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Times [s]: the first sample at or after each; default the end of the run.
+    #[serde(default)]
+    pub times: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// `[[output.csv]]`.

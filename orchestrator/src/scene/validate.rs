@@ -1473,6 +1473,7 @@ impl Validator<'_> {
             csv: vec![],
             vtk: vec![],
             profiles: vec![],
+            snapshots: Default::default(),
         };
         let Some(o) = o else { return Some(plan) };
         if let Some(d) = &o.dir {
