@@ -1,6 +1,9 @@
 //! `cargo xtask fmus`: build every FMU in release and zip it into
 //! `<target>/fmus/<name>.fmu`; `fmpy_checks`: validate and simulate each one
-//! with fmpy and compare with the native model (issue 4).
+//! with fmpy and compare with its committed regression reference
+//! (`<crate>/tests/data/<id>_in.csv`, `<id>_ref.csv`, within the tolerance
+//! its scenario states); `cargo xtask references`: rewrite those references
+//! from a native run (fmu_glue::reference_csv).
 //!
 //! An FMU is: `modelDescription.xml` (printed by the crate's describe
 //! binary from the unit's variable table), `binaries/x86_64-linux/<id>.so`
@@ -19,6 +22,8 @@ use std::process::Command;
 /// built library's file name and the describe program.
 struct FmuSpec {
     id: &'static str,
+    /// The crate's folder (its references are in `tests/data`).
+    crate_dir: &'static str,
     package: &'static str,
     /// Path of the cdylib below `<target>/release`.
     library: &'static str,
@@ -32,6 +37,7 @@ struct FmuSpec {
 const FMUS: &[FmuSpec] = &[
     FmuSpec {
         id: "decay",
+        crate_dir: "fmus/glue",
         package: "fmu-glue",
         library: "examples/libdecay.so",
         describe: "examples/decay_describe",
@@ -39,6 +45,7 @@ const FMUS: &[FmuSpec] = &[
     },
     FmuSpec {
         id: "electrostatics",
+        crate_dir: "fmus/electrostatics",
         package: "fmu-electrostatics",
         library: "examples/libelectrostatics_fmu.so",
         describe: "describe-electrostatics",
@@ -46,6 +53,7 @@ const FMUS: &[FmuSpec] = &[
     },
     FmuSpec {
         id: "tribocharging",
+        crate_dir: "fmus/tribocharging",
         package: "fmu-tribocharging",
         library: "examples/libtribocharging_fmu.so",
         describe: "describe-tribocharging",
@@ -53,6 +61,7 @@ const FMUS: &[FmuSpec] = &[
     },
     FmuSpec {
         id: "tribocharge_field",
+        crate_dir: "fmus/tribocharge-field",
         package: "fmu-tribocharge-field",
         library: "examples/libtribocharge_field_fmu.so",
         describe: "describe-tribocharge-field",
@@ -60,6 +69,7 @@ const FMUS: &[FmuSpec] = &[
     },
     FmuSpec {
         id: "cfd",
+        crate_dir: "fmus/cfd",
         package: "fmu-cfd",
         library: "examples/libcfd_fmu.so",
         describe: "describe-cfd",
@@ -83,19 +93,16 @@ pub fn target_dir() -> PathBuf {
     }
 }
 
-fn describe(program: &Path, arg: Option<&str>) -> Result<String> {
-    let mut cmd = Command::new(program);
-    if let Some(a) = arg {
-        cmd.arg(a);
-    }
-    let out = cmd
+fn describe(program: &Path, args: &[&str]) -> Result<String> {
+    let out = Command::new(program)
+        .args(args)
         .output()
         .with_context(|| format!("could not run {}", program.display()))?;
     if !out.status.success() {
         bail!(
             "{} {} failed: {}",
             program.display(),
-            arg.unwrap_or(""),
+            args.join(" "),
             String::from_utf8_lossy(&out.stderr)
         );
     }
@@ -124,8 +131,13 @@ fn zip_fmu(path: &Path, xml: &str, library: &Path, id: &str, html: &str) -> Resu
     Ok(())
 }
 
-/// Builds every FMU into `<target>/fmus/<name>.fmu` and returns their paths.
-pub fn build_all() -> Result<Vec<PathBuf>> {
+/// The folder of an FMU's committed regression reference.
+fn data_dir(spec: &FmuSpec) -> PathBuf {
+    root().join(spec.crate_dir).join("tests/data")
+}
+
+/// Builds the FMU libraries and describe programs of every FMU crate.
+fn build_programs() -> Result<()> {
     run_cmd(cargo().args([
         "build",
         "--release",
@@ -149,15 +161,41 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         "fmu-cfd",
         "--examples",
         "--bins",
-    ]))?;
+    ]))
+}
+
+/// `cargo xtask references`: runs each FMU's fixed scenario natively and
+/// rewrites its committed reference (`<crate>/tests/data/<id>_in.csv`,
+/// `<id>_ref.csv`). Run it when a change moves a result on purpose, and say
+/// why in the same commit.
+pub fn write_references() -> Result<()> {
+    build_programs()?;
+    let release = target_dir().join("release");
+    for spec in FMUS {
+        let dir = data_dir(spec);
+        let dir_text = dir.to_string_lossy().into_owned();
+        let written = describe(
+            &release.join(spec.describe),
+            &["--write-reference", dir_text.as_str()],
+        )?;
+        for line in written.lines() {
+            eprintln!("xtask: wrote {line}");
+        }
+    }
+    Ok(())
+}
+
+/// Builds every FMU into `<target>/fmus/<name>.fmu` and returns their paths.
+pub fn build_all() -> Result<Vec<PathBuf>> {
+    build_programs()?;
     let release = target_dir().join("release");
     let out_dir = target_dir().join("fmus");
     std::fs::create_dir_all(&out_dir)?;
     let mut paths = Vec::new();
     for spec in FMUS {
         let program = release.join(spec.describe);
-        let xml = describe(&program, None)?;
-        let html = describe(&program, Some("--html"))?;
+        let xml = describe(&program, &[])?;
+        let html = describe(&program, &["--html"])?;
         let needle = format!("modelIdentifier=\"{}\"", spec.id);
         if !xml.contains(&needle) {
             bail!("{}: modelDescription.xml lacks {needle}", spec.package);
@@ -192,10 +230,10 @@ fn fmpy_venv() -> Result<PathBuf> {
     Ok(python)
 }
 
-/// Runs fmpy validation and a simulation checked against the native model
-/// (to 1e-12) on every FMU, and, for an FMU with structural parameters, the
-/// check at its size limits under a 3 GB address-space limit; fails on the
-/// first problem.
+/// Runs fmpy validation and a simulation of the FMU's fixed scenario checked
+/// against its committed reference (within the scenario's tolerance) on
+/// every FMU, and, for an FMU with structural parameters, the check at its
+/// size limits under a 3 GB address-space limit; fails on the first problem.
 pub fn fmpy_checks() -> Result<()> {
     let python = fmpy_venv()?;
     let release = target_dir().join("release");
@@ -205,14 +243,15 @@ pub fn fmpy_checks() -> Result<()> {
         if !fmu.exists() {
             bail!("{} is missing: run `cargo xtask fmus` first", fmu.display());
         }
-        let reference = describe(&release.join(spec.describe), Some("--reference"))?;
-        let ref_path = out_dir.join(format!("{}.reference.json", spec.id));
-        std::fs::write(&ref_path, reference)?;
+        let tolerance = describe(&release.join(spec.describe), &["--tolerance"])?;
+        let data = data_dir(spec);
         run_cmd(
             Command::new(&python)
                 .arg(root().join("tests/fmpy/check_fmu.py"))
                 .arg(&fmu)
-                .arg(&ref_path),
+                .arg(data.join(format!("{}_in.csv", spec.id)))
+                .arg(data.join(format!("{}_ref.csv", spec.id)))
+                .arg(tolerance.trim()),
         )
         .with_context(|| format!("fmpy check of {}", fmu.display()))?;
         if !spec.limits.is_empty() {

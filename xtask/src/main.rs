@@ -4,6 +4,8 @@
 //! - `test`     every test: the Rust workspace in release, then the FMUs and fmpy checks
 //! - `fmus`     build and zip every FMU into target/fmus/<name>.fmu
 //! - `fmpy`     build the FMUs, then validate and simulate each one with fmpy
+//!   against its committed regression reference
+//! - `references` rewrite each FMU crate's regression reference (tests/data/*.csv)
 //! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
 //! - `validate` long validations against the spec's cases (not part of CI)
 //! - `doctor`   what the build found on this machine (libclang, gcc, python3) and where
@@ -21,7 +23,7 @@ mod util;
 use anyhow::{bail, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate|doctor> [args...]";
+    "usage: cargo xtask <run|test|fmus|fmpy|references|bench [name]|validate|doctor> [args...]";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -56,7 +58,10 @@ fn real_main() -> Result<()> {
     let Some((task, rest)) = args.split_first() else {
         bail!("{USAGE}");
     };
-    if matches!(task.as_str(), "run" | "test" | "fmus" | "fmpy" | "bench") {
+    if matches!(
+        task.as_str(),
+        "run" | "test" | "fmus" | "fmpy" | "references" | "bench"
+    ) {
         let clang = setup::ensure_libclang()?;
         if clang.source == setup::Source::Wheel {
             eprintln!(
@@ -71,6 +76,7 @@ fn real_main() -> Result<()> {
         "test" => test::test(rest),
         "fmus" => fmus::build_all().map(|_| ()),
         "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
+        "references" => fmus::write_references(),
         "bench" => bench::bench(rest),
         "validate" => validate(rest),
         "-h" | "--help" | "help" => {

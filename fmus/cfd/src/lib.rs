@@ -1151,12 +1151,17 @@ impl CfdUnit {
     }
 }
 
-/// The fmpy check: the default column (10 x 40 cells) with +-1 % seeded noise and a
-/// uniform downward force, five exchange steps of 2 ms.
-pub fn fmpy_scenario() -> Scenario {
+/// The regression reference (tests/data/cfd_*.csv, native and fmpy): the
+/// default column (10 x 40 cells) with +-1 % seeded noise and a uniform
+/// downward force, two exchange steps of 2 ms (tiny: the reference is kept
+/// small and moves with every change of the two-fluid numerics). Tolerance
+/// 1e-6 of each variable's largest magnitude: far above the round-off of the
+/// outer iterations, far below any change of the discretisation.
+pub fn reference_scenario() -> Scenario {
     Scenario {
         step: 2e-3,
-        steps: 5,
+        steps: 2,
+        tolerance: 1e-6,
         parameters: vec![("noise".into(), 0.01)],
         inputs: vec![
             (

@@ -200,7 +200,7 @@ fn an_upward_force_lifts_a_closed_box_bed() {
 }
 
 #[test]
-fn the_variable_table_is_a_valid_model_description_and_the_fmpy_scenario_runs() {
+fn the_variable_table_is_a_valid_model_description_and_the_reference_scenario_runs() {
     let info = CfdUnit::default().info();
     fmu_glue::validate_info(&info).unwrap();
     let names: Vec<&str> = info.variables.iter().map(|v| v.name.as_str()).collect();
@@ -216,8 +216,8 @@ fn the_variable_table_is_a_valid_model_description_and_the_fmpy_scenario_runs() 
     ] {
         assert!(names.contains(&n), "{n}");
     }
-    let json = fmu_glue::scenario::reference_json::<CfdUnit>(&fmu_cfd::fmpy_scenario()).unwrap();
-    assert!(json.contains("\"pressure_drop\""));
+    let run = fmu_glue::scenario::run::<CfdUnit>(&fmu_cfd::reference_scenario()).unwrap();
+    assert!(run.outputs.iter().any(|(name, _)| name == "pressure_drop"));
 }
 
 #[test]

@@ -753,9 +753,11 @@ impl CoSimUnit for ElectrostaticsUnit {
     }
 }
 
-/// The fmpy check on the default grid (one phase): a dense blob in a
-/// dilute bed, with a charge density that changes sign across the box.
-pub fn fmpy_scenario() -> Scenario {
+/// The regression reference (tests/data/electrostatics_*.csv, native and
+/// fmpy) on the default grid (one phase): a dense blob in a dilute bed, with
+/// a charge density that changes sign across the box. Tolerance 1e-9 of each
+/// variable's largest magnitude (the solve stops at rel_tol 1e-11).
+pub fn reference_scenario() -> Scenario {
     let (nx, nz) = (DEFAULT_NX as usize, DEFAULT_NZ as usize);
     let cells = nx * nz;
     let n_phases = DEFAULT_N_PHASES as usize;
@@ -772,6 +774,7 @@ pub fn fmpy_scenario() -> Scenario {
     Scenario {
         step: 1e-3,
         steps: 5,
+        tolerance: 1e-9,
         parameters: vec![("lx".into(), 0.3), ("rel_tol".into(), 1e-11)],
         inputs: vec![("alpha_s".into(), alpha), ("q_s".into(), q)],
     }

@@ -1,9 +1,10 @@
 //! The `describe` entry point of every FMU crate: modelDescription.xml,
-//! documentation/index.html and the fmpy reference run, all from the unit's
-//! variable table (used by `cargo xtask fmus` and `fmpy_checks`).
+//! documentation/index.html, both from the unit's variable table, and the
+//! unit's regression reference (used by `cargo xtask fmus`, `references`
+//! and `fmpy_checks`).
 
 use crate::model_description::model_description_xml;
-use crate::scenario::{reference_json, Scenario};
+use crate::scenario::Scenario;
 use crate::unit::{CoSimUnit, UnitInfo};
 use crate::variable::Start;
 
@@ -70,17 +71,33 @@ pub fn documentation_html(info: &UnitInfo, model_identifier: &str) -> String {
 
 /// Main of an FMU crate's describe binary. Arguments:
 /// none: print modelDescription.xml; `--html`: print documentation/index.html;
-/// `--reference`: run `scenario()` natively and print the JSON for fmpy.
-/// Exits with status 1 and the reason on any error.
+/// `--write-reference DIR`: run `scenario()` natively and write its
+/// regression reference (`DIR/<id>_in.csv`, `DIR/<id>_ref.csv`,
+/// [`crate::reference_csv`]); `--tolerance`: print the scenario's relative
+/// tolerance. Exits with status 1 and the reason on any error.
 pub fn describe_main<U: CoSimUnit + Default>(model_identifier: &str, scenario: fn() -> Scenario) {
     let info = U::default().info();
-    let mode = std::env::args().nth(1).unwrap_or_default();
-    let result = match mode.as_str() {
-        "" => model_description_xml(&info, model_identifier).map_err(|e| e.to_string()),
-        "--html" => Ok(documentation_html(&info, model_identifier)),
-        "--reference" => reference_json::<U>(&scenario()),
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
+        [] => model_description_xml(&info, model_identifier).map_err(|e| e.to_string()),
+        ["--html"] => Ok(documentation_html(&info, model_identifier)),
+        ["--write-reference", dir] => crate::reference_csv::write::<U>(
+            std::path::Path::new(dir),
+            model_identifier,
+            &scenario(),
+        )
+        .map(|paths| {
+            let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+            names.join("\n")
+        }),
+        ["--tolerance"] => Ok(format!("{:e}", scenario().tolerance)),
         other => Err(format!(
-            "unknown argument '{other}' (none, --html or --reference)"
+            "unknown arguments {other:?} (none, --html, --write-reference DIR or --tolerance)"
         )),
     };
     match result {

@@ -45,6 +45,7 @@ pub mod logger;
 pub mod memory_budget;
 pub mod model_description;
 pub mod reference;
+pub mod reference_csv;
 pub mod scenario;
 pub mod si_unit;
 pub mod state_bytes;

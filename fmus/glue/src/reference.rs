@@ -307,11 +307,14 @@ impl CoSimUnit for Decay {
     }
 }
 
-/// The fmpy check of the reference FMU: non-default rate, mixed targets.
-pub fn fmpy_scenario() -> crate::scenario::Scenario {
+/// The regression reference of the reference FMU (tests/data/decay_*.csv,
+/// native and fmpy): non-default rate, mixed targets; exact solution, so a
+/// tolerance of 1e-12 of each variable's largest magnitude.
+pub fn reference_scenario() -> crate::scenario::Scenario {
     crate::scenario::Scenario {
         step: 0.05,
         steps: 20,
+        tolerance: 1e-12,
         parameters: vec![("k".into(), 3.5), ("x0".into(), -0.25)],
         inputs: vec![("u".into(), vec![1.0, -2.0, 0.125])],
     }

@@ -1,5 +1,6 @@
-//! The fmpy check scenario of an FMU and its native (in-process) reference
-//! run, written as JSON for tests/fmpy/check_fmu.py.
+//! The fixed scenario of an FMU's regression reference and its native
+//! (in-process) run; [`crate::reference_csv`] keeps the result as CSV beside
+//! the FMU crate, and tests/fmpy/check_fmu.py runs the same scenario in fmpy.
 //!
 //! The native run drives the same [`Instance`] state machine the C API
 //! uses, with the call sequence of fmpy 0.3.32's `simulateCS`: parameters in
@@ -11,7 +12,6 @@
 use crate::instance::Instance;
 use crate::unit::CoSimUnit;
 use crate::variable::{Causality, VarType};
-use std::fmt::Write;
 
 /// What fmpy is asked to do, with values by variable name.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,27 +24,30 @@ pub struct Scenario {
     pub parameters: Vec<(String, f64)>,
     /// Float64 inputs (full arrays at the default sizes), held constant.
     pub inputs: Vec<(String, Vec<f64>)>,
+    /// Relative tolerance of the comparison with the committed reference:
+    /// a value passes when it is within `tolerance` times the largest
+    /// magnitude of its variable in the reference (see
+    /// [`crate::reference_csv`]).
+    pub tolerance: f64,
 }
 
-fn json_f64(x: f64) -> String {
-    // Rust's shortest round-trip representation; Python's float() reads it
-    // back bit for bit. JSON has no NaN/inf: they are an error upstream.
-    if x.is_finite() {
-        format!("{x:?}")
-    } else {
-        "null".into()
-    }
+/// The native run of a scenario: every output at every communication point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioRun {
+    /// The unit's model name.
+    pub model_name: String,
+    /// Communication points t_m = 0 + m * step [s], m = 0..=steps.
+    pub times: Vec<f64>,
+    /// Every output (causality output), in value-reference order: its name
+    /// and its values at each communication point (row-major for arrays;
+    /// Booleans as 0 or 1, UInt64 as f64).
+    pub outputs: Vec<(String, Vec<Vec<f64>>)>,
 }
 
-fn json_list(xs: &[f64]) -> String {
-    let items: Vec<String> = xs.iter().map(|&x| json_f64(x)).collect();
-    format!("[{}]", items.join(","))
-}
-
-/// Runs the scenario natively and returns the JSON document
-/// `{ "step", "steps", "stop_time", "parameters": {..}, "inputs": {..},
-///    "outputs": { name: [row per communication point: [values..]] } }`.
-pub fn reference_json<U: CoSimUnit + Default>(scenario: &Scenario) -> Result<String, String> {
+/// Runs the scenario natively through [`Instance`] (see the module docs for
+/// the call sequence) and records every output at every communication
+/// point. A non-finite Float64 output is an error.
+pub fn run<U: CoSimUnit + Default>(scenario: &Scenario) -> Result<ScenarioRun, String> {
     let mut inst = Instance::<U>::new();
     let vr_of = |inst: &Instance<U>, name: &str| {
         inst.info()
@@ -79,8 +82,8 @@ pub fn reference_json<U: CoSimUnit + Default>(scenario: &Scenario) -> Result<Str
         .filter(|v| v.causality == Causality::Output)
         .cloned()
         .collect();
-    let mut rows: Vec<Vec<String>> = vec![Vec::new(); outputs.len()];
-    let record = |inst: &Instance<U>, rows: &mut Vec<Vec<String>>| -> Result<(), String> {
+    let mut rows: Vec<Vec<Vec<f64>>> = vec![Vec::new(); outputs.len()];
+    let record = |inst: &Instance<U>, rows: &mut Vec<Vec<Vec<f64>>>| -> Result<(), String> {
         for (k, v) in outputs.iter().enumerate() {
             let row = match v.ty {
                 VarType::Float64 => {
@@ -89,17 +92,17 @@ pub fn reference_json<U: CoSimUnit + Default>(scenario: &Scenario) -> Result<Str
                     if let Some(bad) = buf.iter().find(|x| !x.is_finite()) {
                         return Err(format!("output '{}' is not finite: {bad}", v.name));
                     }
-                    json_list(&buf)
+                    buf
                 }
                 VarType::UInt64 => {
                     let mut buf = [0u64];
                     inst.get_uint64(&[v.vr], &mut buf)?;
-                    format!("[{}]", buf[0])
+                    vec![buf[0] as f64]
                 }
                 VarType::Boolean => {
                     let mut buf = [false];
                     inst.get_boolean(&[v.vr], &mut buf)?;
-                    format!("[{}]", buf[0])
+                    vec![f64::from(u8::from(buf[0]))]
                 }
             };
             rows[k].push(row);
@@ -107,41 +110,22 @@ pub fn reference_json<U: CoSimUnit + Default>(scenario: &Scenario) -> Result<Str
         Ok(())
     };
     record(&inst, &mut rows)?;
+    let mut times = vec![0.0];
     for m in 0..scenario.steps {
         let t = 0.0 + m as f64 * scenario.step;
         let next = 0.0 + (m + 1) as f64 * scenario.step;
         apply(&mut inst)?;
         inst.do_step(t, next - t)?;
         record(&inst, &mut rows)?;
+        times.push(next);
     }
-    let mut out = String::new();
-    let stop = scenario.steps as f64 * scenario.step;
-    write!(
-        out,
-        "{{\"model\":\"{}\",\"step\":{},\"steps\":{},\"stop_time\":{},",
-        inst.info().model_name,
-        json_f64(scenario.step),
-        scenario.steps,
-        json_f64(stop)
-    )
-    .expect("write to String");
-    let params: Vec<String> = scenario
-        .parameters
-        .iter()
-        .map(|(n, v)| format!("\"{n}\":{}", json_f64(*v)))
-        .collect();
-    write!(out, "\"parameters\":{{{}}},", params.join(",")).expect("write");
-    let ins: Vec<String> = scenario
-        .inputs
-        .iter()
-        .map(|(n, v)| format!("\"{n}\":{}", json_list(v)))
-        .collect();
-    write!(out, "\"inputs\":{{{}}},", ins.join(",")).expect("write");
-    let outs: Vec<String> = outputs
-        .iter()
-        .zip(&rows)
-        .map(|(v, r)| format!("\"{}\":[{}]", v.name, r.join(",")))
-        .collect();
-    write!(out, "\"outputs\":{{{}}}}}", outs.join(",")).expect("write");
-    Ok(out)
+    Ok(ScenarioRun {
+        model_name: inst.info().model_name.clone(),
+        times,
+        outputs: outputs
+            .iter()
+            .zip(rows)
+            .map(|(v, r)| (v.name.clone(), r))
+            .collect(),
+    })
 }

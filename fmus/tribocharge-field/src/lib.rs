@@ -942,12 +942,14 @@ impl CoSimUnit for TribochargeFieldUnit {
     }
 }
 
-/// The fmpy check on the default grid (a column, one phase): a bed in the
+/// The regression reference (tests/data/tribocharge_field_*.csv, native and
+/// fmpy; tolerance 1e-9 of each variable's largest magnitude) on the default
+/// grid (a column, one phase): a bed in the
 /// lower half, solids rising in the middle columns and falling at the walls,
 /// Theta growing toward the middle; 5 steps of 1 s. (fmpy stacks the inputs
 /// of one type into one table, so the scenario sets only the cell arrays;
 /// the wall-field inputs keep their start 0.)
-pub fn fmpy_scenario() -> Scenario {
+pub fn reference_scenario() -> Scenario {
     let (nx, nz) = (DEFAULT_NX as usize, DEFAULT_NZ as usize);
     let mut alpha = vec![0.0; nx * nz];
     let mut theta = vec![0.0; nx * nz];
@@ -967,6 +969,7 @@ pub fn fmpy_scenario() -> Scenario {
     Scenario {
         step: 1.0,
         steps: 5,
+        tolerance: 1e-9,
         parameters: vec![("breakdown_field".into(), 2e5)],
         inputs: vec![
             ("alpha_s".into(), alpha),

@@ -258,11 +258,14 @@ impl CoSimUnit for TribochargingUnit {
     }
 }
 
-/// The fmpy check: faster charging from a non-zero start, 30 steps of 10 s.
-pub fn fmpy_scenario() -> Scenario {
+/// The regression reference (tests/data/tribocharging_*.csv, native and
+/// fmpy): faster charging from a non-zero start, 30 steps of 10 s; closed-form
+/// kinetics, so a tolerance of 1e-12 of each variable's largest magnitude.
+pub fn reference_scenario() -> Scenario {
     Scenario {
         step: 10.0,
         steps: 30,
+        tolerance: 1e-12,
         parameters: vec![
             ("rate_dropped".into(), 1.0 / 120.0),
             ("chi_dropped_start".into(), 0.05e-6),

@@ -1,6 +1,6 @@
 //! Prints modelDescription.xml (no argument), documentation (`--html`) or
-//! the native fmpy reference run (`--reference`) of the CFD FMU.
+//! the regression reference (`--write-reference DIR`, `--tolerance`) of the CFD FMU.
 
 fn main() {
-    fmu_glue::describe_main::<fmu_cfd::CfdUnit>("cfd", fmu_cfd::fmpy_scenario);
+    fmu_glue::describe_main::<fmu_cfd::CfdUnit>("cfd", fmu_cfd::reference_scenario);
 }

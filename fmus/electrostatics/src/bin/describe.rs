@@ -1,9 +1,9 @@
 //! Prints modelDescription.xml (no argument), documentation (`--html`) or
-//! the native fmpy reference run (`--reference`) of the electrostatics FMU.
+//! the regression reference (`--write-reference DIR`, `--tolerance`) of the electrostatics FMU.
 
 fn main() {
     fmu_glue::describe_main::<fmu_electrostatics::ElectrostaticsUnit>(
         "electrostatics",
-        fmu_electrostatics::fmpy_scenario,
+        fmu_electrostatics::reference_scenario,
     );
 }

@@ -1,0 +1,11 @@
+//! The committed regression reference (tests/data/tribocharging_in.csv and
+//! tribocharging_ref.csv) is reproduced by a native run of the fixed scenario,
+//! within its stated tolerance (`fmu_tribocharging::reference_scenario`). A change that
+//! moves it regenerates it with `cargo xtask references` in the same commit
+//! and says why (docs/regression-references.md).
+
+fmu_glue::reference_test!(
+    fmu_tribocharging::TribochargingUnit,
+    "tribocharging",
+    fmu_tribocharging::reference_scenario
+);
