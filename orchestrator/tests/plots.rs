@@ -1,5 +1,5 @@
 //! Plots people can read: scene B's time-series plot has one panel per unit
-//! (the potential, the charge and the energy each on its own axis), and the
+//! and magnitude (the potential, the charge and the energy each on its own axis), and the
 //! snapshot observer draws heat maps of the asked fields at the asked times
 //! (by default every VTK field at the end), sized to the grid; bad snapshot
 //! keys are refused with file:line:col.
@@ -59,9 +59,10 @@ fn scene_b_plots_each_unit_on_its_own_panel_and_snapshots_every_vtk_field_at_the
     let summary = run_in(&dir, &scene_b());
     assert!(summary.warnings.is_empty(), "{:?}", summary.warnings);
     let out = dir.join("out");
-    // Columns phi:min, phi:max [V], gauss_residual [-], total_charge [C],
-    // field_energy [J]: four panels of 300 pixels under a 40-pixel title.
-    assert_eq!(png_size(&out.join("poisson.png")), (900, 40 + 4 * 300));
+    // Columns phi:min (-7351 V), phi:max (-69 V, a hundred times smaller:
+    // its own panel), gauss_residual [-], total_charge [C], field_energy
+    // [J]: five panels of 300 pixels under a 40-pixel title.
+    assert_eq!(png_size(&out.join("poisson.png")), (900, 40 + 5 * 300));
     // Default snapshots: the VTK output's three fields, at the end.
     assert_eq!(plan.outputs.snapshots.times, vec![SnapshotTime::End]);
     assert_eq!(

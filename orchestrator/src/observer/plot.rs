@@ -29,23 +29,47 @@ fn read_columns(csv: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
     Ok((header, cols))
 }
 
+/// Largest ratio of magnitudes on one panel: a column more than this much
+/// smaller than another of its unit would be a flat line beside it, so it
+/// gets a panel of its own.
+pub const MAX_MAGNITUDE_RATIO: f64 = 10.0;
+
 /// The panels of a time series, in the order their first column appears:
-/// the columns that share a unit (from the variables' declarations) on one
-/// panel, and each column without a unit (dimensionless or a count, whose
-/// magnitudes have nothing in common) on its own. Indices are into `units`.
-pub fn unit_groups(units: &[Option<String>]) -> Vec<(Option<&str>, Vec<usize>)> {
-    let mut groups: Vec<(Option<&str>, Vec<usize>)> = Vec::new();
+/// the columns that share a unit (from the variables' declarations) and
+/// whose largest magnitudes (`magnitudes`, max |value| of each column) lie
+/// within [`MAX_MAGNITUDE_RATIO`] of each other on one panel (an all-zero
+/// column joins the first panel of its unit), and each column without a
+/// unit (dimensionless or a count, whose magnitudes have nothing in common)
+/// on its own. Indices are into `units`.
+pub fn unit_groups<'a>(
+    units: &'a [Option<String>],
+    magnitudes: &[f64],
+) -> Vec<(Option<&'a str>, Vec<usize>)> {
+    // Per panel: unit, columns, smallest and largest non-zero magnitude.
+    let mut groups: Vec<(Option<&str>, Vec<usize>, f64, f64)> = Vec::new();
     for (j, unit) in units.iter().enumerate() {
         let unit = unit.as_deref();
-        match groups
-            .iter_mut()
-            .find(|(u, _)| unit.is_some() && *u == unit)
-        {
-            Some((_, cols)) => cols.push(j),
-            None => groups.push((unit, vec![j])),
+        let m = magnitudes.get(j).copied().unwrap_or(0.0);
+        let fits = |&(u, _, lo, hi): &(Option<&str>, Vec<usize>, f64, f64)| {
+            unit.is_some()
+                && u == unit
+                && (m == 0.0 || hi == 0.0 || m.max(hi) <= MAX_MAGNITUDE_RATIO * m.min(lo))
+        };
+        match groups.iter_mut().find(|g| fits(g)) {
+            Some((_, cols, lo, hi)) => {
+                cols.push(j);
+                if m > 0.0 {
+                    *lo = if *hi == 0.0 { m } else { lo.min(m) };
+                    *hi = hi.max(m);
+                }
+            }
+            None => groups.push((unit, vec![j], m, m)),
         }
     }
     groups
+        .into_iter()
+        .map(|(u, cols, _, _)| (u, cols))
+        .collect()
 }
 
 /// `name [unit]`, with `[-]` for a quantity without a unit.
@@ -53,8 +77,8 @@ pub fn axis_label(name: &str, unit: Option<&str>) -> String {
     format!("{name} [{}]", unit.unwrap_or("-"))
 }
 
-/// The plot of time-series columns against `time`: one panel per unit
-/// ([`unit_groups`]), its y axis labelled with the unit (and the variable's
+/// The plot of time-series columns against `time`: one panel per unit and
+/// magnitude ([`unit_groups`]), its y axis labelled with the unit (and the variable's
 /// name when the panel holds one column; a legend when it holds several).
 /// `header` and `cols` include the time column first; `units` has one entry
 /// per column after it.
@@ -65,7 +89,15 @@ pub fn time_series_panels(
     units: &[Option<String>],
 ) -> viz::XyPanels {
     let (time, data) = (&cols[0], &cols[1..]);
-    let panels = unit_groups(units)
+    let magnitudes: Vec<f64> = data
+        .iter()
+        .map(|c| {
+            c.iter()
+                .filter(|x| x.is_finite())
+                .fold(0.0, |m: f64, x| m.max(x.abs()))
+        })
+        .collect();
+    let panels = unit_groups(units, &magnitudes)
         .into_iter()
         .map(|(unit, members)| {
             let single = members.len() == 1;
@@ -165,27 +197,50 @@ mod tests {
     }
 
     #[test]
-    fn columns_of_one_unit_share_a_panel_and_other_units_get_their_own() {
+    fn columns_of_one_unit_and_magnitude_share_a_panel_and_others_get_their_own() {
         // Scene B's columns: phi:min, phi:max [V], gauss_residual [-],
-        // total_charge [C], field_energy [J].
-        let u = units(&[Some("V"), Some("V"), None, Some("C"), Some("J")]);
-        let groups = unit_groups(&u);
-        let got: Vec<(Option<&str>, Vec<usize>)> = groups;
+        // total_charge [C], field_energy [J], a second charge.
+        let u = units(&[Some("V"), Some("V"), None, Some("C"), Some("J"), Some("C")]);
+        let m = [7351.0, 2000.0, 8e-12, 2.2e-6, 3.9e-3, 1e-6];
         assert_eq!(
-            got,
+            unit_groups(&u, &m),
             vec![
                 (Some("V"), vec![0, 1]),
                 (None, vec![2]),
-                (Some("C"), vec![3]),
+                (Some("C"), vec![3, 5]),
+                (Some("J"), vec![4]),
+            ]
+        );
+        // phi:max at -69 V beside phi:min at -7351 V would be flat at zero:
+        // its own panel, still labelled V. An all-zero column joins its unit.
+        let m = [7351.0, 69.0, 8e-12, 2.2e-6, 3.9e-3, 0.0];
+        assert_eq!(
+            unit_groups(&u, &m),
+            vec![
+                (Some("V"), vec![0]),
+                (Some("V"), vec![1]),
+                (None, vec![2]),
+                (Some("C"), vec![3, 5]),
                 (Some("J"), vec![4]),
             ]
         );
         // Quantities without a unit never share a panel (a count and a
-        // fraction have nothing in common); a unit seen again joins its panel.
-        let u = units(&[None, Some("m"), None, Some("m")]);
+        // fraction have nothing in common); a unit seen again joins its
+        // panel, also when a zero column opened it.
+        let u = units(&[None, Some("m"), None, Some("m"), Some("m")]);
         assert_eq!(
-            unit_groups(&u),
-            vec![(None, vec![0]), (Some("m"), vec![1, 3]), (None, vec![2])]
+            unit_groups(&u, &[1.0, 0.0, 1.0, 0.3, 0.1]),
+            vec![(None, vec![0]), (Some("m"), vec![1, 3, 4]), (None, vec![2])]
+        );
+        // The ratio is checked against the whole panel, not only its last member.
+        assert_eq!(
+            unit_groups(&u, &[1.0, 1.0, 1.0, 8.0, 0.15]),
+            vec![
+                (None, vec![0]),
+                (Some("m"), vec![1, 3]),
+                (None, vec![2]),
+                (Some("m"), vec![4])
+            ]
         );
     }
 
@@ -198,7 +253,7 @@ mod tests {
         let cols = vec![
             t.clone(),
             vec![-7e3, -7.1e3, -7.2e3],
-            vec![0.0, 0.0, 0.0],
+            vec![-1e3, -1.2e3, -1.1e3],
             vec![-2e-6, -2e-6, -2e-6],
             vec![3e-3, 3e-3, 3e-3],
         ];
