@@ -4,6 +4,8 @@
 //! - `test`     every test: the Rust workspace in release, then the FMUs and fmpy checks
 //! - `fmus`     build and zip every FMU into target/fmus/<name>.fmu
 //! - `fmpy`     build the FMUs, then validate and simulate each one with fmpy
+//!   against its committed regression reference
+//! - `references` rewrite each FMU crate's regression reference (tests/data/*.csv)
 //! - `bench`    benchmarks (`cargo xtask bench poisson`, ...)
 //! - `validate` long validations against the spec's cases (not part of CI)
 //! - `fuzz`     random mutations of a valid scene through check and a short run (not CI)
@@ -23,7 +25,7 @@ mod util;
 use anyhow::{bail, Result};
 
 const USAGE: &str =
-    "usage: cargo xtask <run|test|fmus|fmpy|bench [name]|validate|fuzz|doctor> [args...]";
+    "usage: cargo xtask <run|test|fmus|fmpy|references|bench [name]|validate|fuzz|doctor> [args...]";
 
 fn main() {
     if let Err(e) = real_main() {
@@ -60,7 +62,7 @@ fn real_main() -> Result<()> {
     };
     if matches!(
         task.as_str(),
-        "run" | "test" | "fmus" | "fmpy" | "bench" | "fuzz"
+        "run" | "test" | "fmus" | "fmpy" | "references" | "bench" | "fuzz"
     ) {
         let clang = setup::ensure_libclang()?;
         if clang.source == setup::Source::Wheel {
@@ -76,6 +78,7 @@ fn real_main() -> Result<()> {
         "test" => test::test(rest),
         "fmus" => fmus::build_all().map(|_| ()),
         "fmpy" => fmus::build_all().and_then(|_| fmus::fmpy_checks()),
+        "references" => fmus::write_references(),
         "bench" => bench::bench(rest),
         "validate" => validate(rest),
         "fuzz" => fuzz::fuzz(rest),
