@@ -41,6 +41,17 @@ fn lab(name: &str) -> PathBuf {
 const KINETICS_HEADER: &str =
     "material,category,rh_percent,u_over_umf,fluidization_time_min,charge_nC,sample_mass_g,series";
 
+/// The records of a CSV the CLI wrote (header first), read with the `csv` crate.
+fn records(path: &Path) -> Vec<Vec<String>> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap().iter().map(str::to_string).collect())
+        .collect()
+}
+
 fn no_temporaries(dir: &Path) {
     for e in std::fs::read_dir(dir).unwrap() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
@@ -65,23 +76,21 @@ fn fit_kinetics_on_the_lab_data_writes_table_csv_and_plots() {
     );
     assert!(ok, "{stderr}");
     // 32 groups, all fitted; the MGB RH 20 % series were merged without double counting.
-    let csv = std::fs::read_to_string(d.0.join("fit_kinetics.csv")).unwrap();
-    let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 33, "{csv}");
-    assert!(
-        lines[1..].iter().all(|l| l.split(',').nth(9) == Some("ok")),
-        "{csv}"
-    );
-    let header: Vec<&str> = lines[0].split(',').collect();
-    assert!(lines.iter().all(|l| l.split(',').count() == header.len()));
-    let mgb20 = lines
+    // Every record as long as the header (the csv reader refuses others).
+    let rows = records(&d.0.join("fit_kinetics.csv"));
+    assert_eq!(rows.len(), 33, "{rows:?}");
+    assert_eq!((rows[0][9].as_str(), rows[0].len()), ("status", 25));
+    assert!(rows[1..].iter().all(|r| r[9] == "ok"), "{rows:?}");
+    let mgb20 = rows
         .iter()
-        .find(|l| l.starts_with("MGB,dropped,20,2.2,"))
+        .find(|r| r[..4] == ["MGB", "dropped", "20", "2.2"])
         .unwrap();
-    assert!(mgb20.contains(",24,9,15,"), "{mgb20}");
+    assert_eq!(mgb20[5..8], ["24", "9", "15"], "{mgb20:?}");
     assert!(stdout.contains("merged series rh_sweep+velocity_sweep (9 copies dropped)"));
-    let points = std::fs::read_to_string(d.0.join("fit_kinetics_points.csv")).unwrap();
-    assert_eq!(points.lines().count(), 1 + 272 - 26);
+    assert_eq!(
+        records(&d.0.join("fit_kinetics_points.csv")).len(),
+        1 + 272 - 26
+    );
     let pngs = std::fs::read_dir(&d.0)
         .unwrap()
         .filter(|e| {
@@ -246,9 +255,10 @@ fn umf_on_the_lab_data_writes_table_csv_and_plots() {
     for m in ["SGB", "MGB", "CGB", "CB"] {
         assert!(stdout.contains(&format!("  {m:<6} U_mf ")), "{stdout}");
     }
-    let csv = std::fs::read_to_string(d.0.join("umf.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 12);
-    assert!(csv.lines().skip(1).all(|l| l.ends_with(",ok")));
+    let rows = records(&d.0.join("umf.csv"));
+    assert_eq!(rows.len(), 12);
+    assert!(rows.iter().all(|r| r.len() == 18), "{rows:?}");
+    assert!(rows[1..].iter().all(|r| r[17] == "ok"), "{rows:?}");
     assert!(is_png(&d.0.join("umf_MGB_rh20.png")));
     no_temporaries(&d.0);
     // The correlations with d50 instead of the Sauter diameter (physics.md 1.8 by hand:
@@ -303,4 +313,38 @@ fn umf_reports_bad_input_with_file_line_and_column() {
         stderr.contains("curve MGB RH 5 %: cannot fit: 2 points"),
         "{stderr}"
     );
+}
+
+#[test]
+fn a_label_with_a_comma_is_quoted_in_and_out_not_rewritten() {
+    // RFC 4180 quoting through the csv crate, both ways: the material
+    // "X,Y" is read as one field and written back quoted, not as "X;Y".
+    let d = TempDir::new("fk-quoted");
+    let mut text = format!("{KINETICS_HEADER}\n");
+    for (t, q) in [
+        (1.0, -67.0),
+        (2.0, -122.0),
+        (5.0, -200.0),
+        (13.0, -230.0),
+        (30.0, -240.0),
+    ] {
+        text += &format!("\"X,Y\",wall,5,1.7,{t},{q},1.9,rh_sweep\n");
+    }
+    let input = d.write("k.csv", &text);
+    let out = d.0.join("out");
+    let (_, _, stderr) = run("fit-kinetics", &input, &out, &[]);
+    let fits = std::fs::read_to_string(out.join("fit_kinetics.csv"))
+        .unwrap_or_else(|e| panic!("{e}: {stderr}"));
+    assert!(
+        fits.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("\"X,Y\",wall,5,1.7,"),
+        "{fits}"
+    );
+    let rows = records(&out.join("fit_kinetics.csv"));
+    assert_eq!((rows.len(), rows[1][0].as_str()), (2, "X,Y"));
+    let points = records(&out.join("fit_kinetics_points.csv"));
+    assert_eq!(points.len(), 6);
+    assert!(points[1..].iter().all(|r| r[0] == "X,Y" && r.len() == 11));
 }

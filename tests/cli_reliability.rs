@@ -40,14 +40,15 @@ fn with_full_stdout(cmd: &mut Command) -> Output {
     cmd.stdout(full).stderr(Stdio::piped()).output().unwrap()
 }
 
-/// The folder's files (name, bytes), sorted; the lock file left out.
+/// The folder's files (name, bytes), sorted; the lock file and the run
+/// manifest (its times, paths and command line are the run's own) left out.
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut v: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap())
         .filter(|e| e.file_type().unwrap().is_file())
         .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
-        .filter(|(n, _)| n != ".tribobed.lock")
+        .filter(|(n, _)| n != ".tribobed.lock" && n != "manifest.json")
         .map(|(n, p)| (n, std::fs::read(p).unwrap()))
         .collect();
     v.sort();

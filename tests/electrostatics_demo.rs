@@ -23,14 +23,19 @@ fn demo_writes_csv_and_png() {
     );
     assert!(stdout.contains("Gauss residual"), "{stdout}");
 
-    let csv = std::fs::read_to_string(out.join("phi.csv")).unwrap();
-    let mut lines = csv.lines();
+    let mut csv = csv::Reader::from_path(out.join("phi.csv")).unwrap();
     assert_eq!(
-        lines.next().unwrap(),
-        "x_m,z_m,phi_V,Ex_V_per_m,Ez_V_per_m,alpha"
+        csv.headers().unwrap(),
+        vec!["x_m", "z_m", "phi_V", "Ex_V_per_m", "Ez_V_per_m", "alpha"]
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+    let rows: Vec<Vec<f64>> = csv
+        .records()
+        .map(|r| {
+            r.unwrap()
+                .iter()
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect()
+        })
         .collect();
     assert_eq!(rows.len(), 16 * 80);
     assert!(rows.iter().all(|r| r.len() == 6 && r[2] < 0.0));

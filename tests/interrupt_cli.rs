@@ -88,5 +88,17 @@ fn sigint_stops_a_run_and_removes_its_temporary_files() {
     assert!(temps.is_empty(), "{temps:?}");
     let rows = std::fs::read_to_string(&partial).unwrap().lines().count();
     assert!(rows > 1, "the stream lost its rows");
+    // The run manifest says so, and names the FMU it ran.
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["exit"]["state"], "interrupted", "{m}");
+    assert!(m["exit"]["diagnosis"]
+        .as_str()
+        .unwrap()
+        .contains("interrupted by SIGINT"));
+    let u = &m["parameters"]["units"][0];
+    assert_eq!(u["backend"], "fmu", "{m}");
+    assert_eq!(u["fmu_sha256"].as_str().unwrap().len(), 64, "{m}");
+    assert_eq!(u["model_version"], env!("CARGO_PKG_VERSION"), "{m}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,15 +1,16 @@
 //! Readers for the two lab CSV formats (data/lab/README.md).
 //!
-//! The files are plain comma-separated text with one header line, no quoting and no
-//! embedded commas, so a small hand-written reader is enough (no `csv` dependency).
-//! Columns are found by their header name (order free, extra columns ignored); blank
+//! The files are comma-separated text with one header line, read with the `csv`
+//! crate (the workspace's one CSV layer: RFC 4180 quoting is understood, so a quoted
+//! field may hold a comma). Columns are found by their header name (order free, extra columns ignored); blank
 //! lines are skipped, fields are trimmed, a UTF-8 byte-order mark and CR line ends are
 //! accepted. Every error names the file, the 1-based line (header = line 1) and, for a
 //! field, the 1-based column and its header name.
 
 use crate::error::AnalysisError;
+use std::collections::VecDeque;
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::{BufReader, Read};
 use std::path::{Path, PathBuf};
 
 /// One data line of a CSV file: its 1-based line number and its trimmed fields.
@@ -38,7 +39,7 @@ impl CsvTable {
         Self::from_reader(CsvReader::open(path)?)
     }
 
-    fn from_reader<R: BufRead>(mut r: CsvReader<R>) -> Result<Self, AnalysisError> {
+    fn from_reader<R: Read>(mut r: CsvReader<R>) -> Result<Self, AnalysisError> {
         let mut rows = Vec::new();
         while let Some(l) = r.next_line()? {
             rows.push(CsvRow {
@@ -196,16 +197,50 @@ impl CsvHeader {
     }
 }
 
-/// Reads a CSV file one line at a time (the rules of the module doc), holding only the
-/// current line: for files too large to hold as a [`CsvTable`].
+/// The input, noting the offsets of its line ends as the parser reads it: the `csv`
+/// crate's own line count does not count the blank lines it skips, so a record's line
+/// is found from its byte position here. Holds the offsets read ahead of the record
+/// being parsed (at most the parser's buffer), not all of them.
+struct LineEnds<R> {
+    input: R,
+    /// Bytes read so far.
+    read: u64,
+    /// Offsets of the `\n` bytes read but not yet passed by [`LineEnds::line_of`].
+    ahead: VecDeque<u64>,
+    /// `\n` bytes passed.
+    passed: u64,
+}
+
+impl<R: Read> Read for LineEnds<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.input.read(buf)?;
+        let at = self.read;
+        let ends = buf[..n].iter().enumerate().filter(|(_, b)| **b == b'\n');
+        self.ahead.extend(ends.map(|(i, _)| at + i as u64));
+        self.read += n as u64;
+        Ok(n)
+    }
+}
+
+impl<R> LineEnds<R> {
+    /// The 1-based line of the byte at `offset` (asked in increasing order).
+    fn line_of(&mut self, offset: u64) -> usize {
+        while self.ahead.front().is_some_and(|&e| e < offset) {
+            self.ahead.pop_front();
+            self.passed += 1;
+        }
+        self.passed as usize + 1
+    }
+}
+
+/// Reads a CSV file one record at a time (the rules of the module doc), holding only
+/// the current record: for files too large to hold as a [`CsvTable`].
 pub struct CsvReader<R> {
     header: CsvHeader,
-    input: R,
-    /// The current line (line end removed) and its number (1-based).
-    buf: String,
+    input: csv::Reader<LineEnds<R>>,
+    /// The current record and the 1-based line it starts on.
+    record: csv::StringRecord,
     line: usize,
-    /// Byte ranges of the current line's trimmed fields.
-    fields: Vec<(usize, usize)>,
     rows: usize,
 }
 
@@ -214,25 +249,23 @@ pub struct CsvLine<'a> {
     header: &'a CsvHeader,
     /// 1-based line number (header = line 1).
     pub line: usize,
-    text: &'a str,
-    fields: &'a [(usize, usize)],
+    record: &'a csv::StringRecord,
 }
 
 impl CsvLine<'_> {
     /// Number of fields (the header's).
     pub fn len(&self) -> usize {
-        self.fields.len()
+        self.record.len()
     }
 
     /// True for a line without fields (never: a line has at least one).
     pub fn is_empty(&self) -> bool {
-        self.fields.is_empty()
+        self.record.is_empty()
     }
 
     /// The trimmed field in column `col` (0-based).
     pub fn field(&self, col: usize) -> &str {
-        let (a, b) = self.fields[col];
-        &self.text[a..b]
+        &self.record[col]
     }
 
     /// The field in column `col` as a finite number.
@@ -271,31 +304,41 @@ impl CsvReader<BufReader<File>> {
     }
 }
 
-impl<R: BufRead> CsvReader<R> {
+impl<R: Read> CsvReader<R> {
     /// Reads the header from `input`, the content of the file `path` (used in errors).
     pub fn new(path: &Path, input: R) -> Result<Self, AnalysisError> {
+        let input = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(LineEnds {
+                input,
+                read: 0,
+                ahead: VecDeque::new(),
+                passed: 0,
+            });
         let mut r = Self {
             header: CsvHeader {
                 path: path.to_path_buf(),
                 names: Vec::new(),
             },
             input,
-            buf: String::new(),
+            record: csv::StringRecord::new(),
             line: 0,
-            fields: Vec::new(),
             rows: 0,
         };
-        loop {
-            if !r.read_line()? {
-                return Err(AnalysisError::EmptyFile {
-                    path: path.to_path_buf(),
-                });
-            }
-            if !r.buf.trim().is_empty() {
-                break;
+        if !r.read_record()? {
+            return Err(AnalysisError::EmptyFile {
+                path: path.to_path_buf(),
+            });
+        }
+        r.header.names = r.record.iter().map(str::to_string).collect();
+        if let Some(first) = r.header.names.first_mut() {
+            // A byte-order mark (csv strips whitespace, not U+FEFF).
+            if let Some(rest) = first.strip_prefix('\u{feff}') {
+                *first = rest.trim().to_string();
             }
         }
-        r.header.names = split_fields(&r.buf);
         Ok(r)
     }
 
@@ -304,76 +347,68 @@ impl<R: BufRead> CsvReader<R> {
         &self.header
     }
 
-    /// Reads the next line into `buf` without its line end (and, on line 1, without a
-    /// byte-order mark); false at the end of the input.
-    fn read_line(&mut self) -> Result<bool, AnalysisError> {
-        self.buf.clear();
-        let n = self
-            .input
-            .read_line(&mut self.buf)
-            .map_err(|source| AnalysisError::Io {
-                path: self.header.path.clone(),
-                source,
+    /// Reads the next non-blank record into `record` (`csv` skips empty lines; a line
+    /// of blanks is one empty field here); false at the end of the input.
+    fn read_record(&mut self) -> Result<bool, AnalysisError> {
+        loop {
+            let more = self.input.read_record(&mut self.record).map_err(|e| {
+                let line = e.position().map(|p| p.line() as usize);
+                AnalysisError::Io {
+                    path: self.header.path.clone(),
+                    source: match e.into_kind() {
+                        csv::ErrorKind::Io(io) => io,
+                        other => std::io::Error::new(
+                            std::io::ErrorKind::InvalidData,
+                            match line {
+                                Some(l) => format!("line {l}: {other:?}"),
+                                None => format!("{other:?}"),
+                            },
+                        ),
+                    },
+                }
             })?;
-        if n == 0 {
-            return Ok(false);
-        }
-        self.line += 1;
-        if self.buf.ends_with('\n') {
-            self.buf.pop();
-            if self.buf.ends_with('\r') {
-                self.buf.pop();
+            if !more {
+                return Ok(false);
+            }
+            // The parser stops after the record's terminator's first byte (or at the
+            // end): that byte is on the record's last line; less the line ends inside
+            // its quoted fields, its first.
+            let end = self.input.position().byte().saturating_sub(1);
+            let inside: usize = self.record.iter().map(|f| f.matches('\n').count()).sum();
+            self.line = self.input.get_mut().line_of(end).saturating_sub(inside);
+            let blank = self.record.len() == 1 && self.record[0].trim().is_empty();
+            if !blank {
+                return Ok(true);
             }
         }
-        if self.line == 1 && self.buf.starts_with('\u{feff}') {
-            self.buf.drain(..'\u{feff}'.len_utf8());
-        }
-        Ok(true)
     }
 
     /// The next data line (blank lines skipped); `None` at the end of the file, an error
     /// if the file has no data line at all or a line has the wrong number of fields.
     pub fn next_line(&mut self) -> Result<Option<CsvLine<'_>>, AnalysisError> {
-        loop {
-            if !self.read_line()? {
-                if self.rows == 0 {
-                    return Err(AnalysisError::NoData {
-                        path: self.header.path.clone(),
-                    });
-                }
-                return Ok(None);
+        if !self.read_record()? {
+            if self.rows == 0 {
+                return Err(AnalysisError::NoData {
+                    path: self.header.path.clone(),
+                });
             }
-            if !self.buf.trim().is_empty() {
-                break;
-            }
+            return Ok(None);
         }
-        self.fields.clear();
-        let base = self.buf.as_ptr() as usize;
-        for f in self.buf.split(',') {
-            let t = f.trim();
-            let a = t.as_ptr() as usize - base;
-            self.fields.push((a, a + t.len()));
-        }
-        if self.fields.len() != self.header.names.len() {
+        if self.record.len() != self.header.names.len() {
             return Err(AnalysisError::FieldCount {
                 path: self.header.path.clone(),
                 line: self.line,
                 expected: self.header.names.len(),
-                found: self.fields.len(),
+                found: self.record.len(),
             });
         }
         self.rows += 1;
         Ok(Some(CsvLine {
             header: &self.header,
             line: self.line,
-            text: &self.buf,
-            fields: &self.fields,
+            record: &self.record,
         }))
     }
-}
-
-fn split_fields(line: &str) -> Vec<String> {
-    line.split(',').map(|f| f.trim().to_string()).collect()
 }
 
 /// One row of `charge_kinetics.csv`: a Faraday-cup measurement of one sample.
@@ -469,7 +504,7 @@ pub fn parse_charge_kinetics(path: &Path, text: &str) -> Result<Vec<ChargeSample
     Ok(samples)
 }
 
-fn charge_rows<R: BufRead>(
+fn charge_rows<R: Read>(
     mut r: CsvReader<R>,
     mut each: impl FnMut(ChargeRow<'_>) -> Result<(), AnalysisError>,
 ) -> Result<(), AnalysisError> {
@@ -531,7 +566,7 @@ pub fn parse_pressure_drop(
     pressure_drop_rows(CsvReader::new(path, text.as_bytes())?)
 }
 
-fn pressure_drop_rows<R: BufRead>(
+fn pressure_drop_rows<R: Read>(
     mut r: CsvReader<R>,
 ) -> Result<Vec<PressureDropPoint>, AnalysisError> {
     let h = r.header();
@@ -608,5 +643,22 @@ mod tests {
         ));
         let e = CsvTable::parse(p(), "a\nNaN\n").unwrap();
         assert!(e.number(&e.rows[0], 0).is_err());
+    }
+
+    #[test]
+    fn quoted_fields_may_hold_commas_and_lines_count_from_the_header() {
+        let t = CsvTable::parse(p(), "name,x\n  \n\"a, b\",2\n\nc,3\n").unwrap();
+        assert_eq!(t.rows.len(), 2);
+        assert_eq!(t.text(&t.rows[0], 0), "a, b");
+        assert_eq!((t.rows[0].line, t.rows[1].line), (3, 5));
+        let e = CsvTable::parse(p(), "a,b\n1,2\n\n3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 4") && e.contains("found 1"), "{e}");
+        // CR LF line ends, blank lines, a quoted field over two lines, no final line end.
+        let t = CsvTable::parse(p(), "a,b\r\n\r\n1,2\r\n\"x\ny\",3\r\n\r\n4,5").unwrap();
+        let lines: Vec<usize> = t.rows.iter().map(|r| r.line).collect();
+        assert_eq!(lines, [3, 4, 7]);
+        assert_eq!(t.text(&t.rows[1], 0), "x\ny");
     }
 }

@@ -3,7 +3,6 @@
 //! instrument error bars. Used by the CLI (`tribobed fit-kinetics`, `tribobed
 //! umf`); no FMI. The powders and the facility are in the `materials` crate.
 
-pub mod atomic_write;
 pub mod csv;
 pub mod error;
 pub mod instrument_error;

@@ -54,6 +54,12 @@ pub enum RunError {
     Fmu { unit: String, message: String },
 }
 
+impl From<atomic_write::AtomicError> for RunError {
+    fn from(e: atomic_write::AtomicError) -> Self {
+        RunError::io(e.path, e.source)
+    }
+}
+
 impl RunError {
     /// An I/O error on a path.
     pub fn io(path: impl Into<PathBuf>, e: impl std::fmt::Display) -> Self {

@@ -12,7 +12,6 @@
 //! - [`number`]: numbers in messages, compact and exact.
 
 pub mod algorithm;
-pub mod codec;
 pub mod error;
 pub mod interrupt;
 pub mod number;

@@ -105,19 +105,26 @@ fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-#[test]
-fn no_output_may_take_the_lock_files_name() {
-    let bad = scene().replace("file = \"s.csv\"", "file = \".tribobed.lock\"");
+/// A scene whose CSV is named `name` is refused, the message saying `says`.
+fn refused_name(name: &str, says: &str) {
+    let bad = scene().replace("file = \"s.csv\"", &format!("file = \"{name}\""));
     let errs = orchestrator::scene::check_str(Path::new("bad.toml"), &bad)
         .unwrap_err()
         .0;
     assert_eq!(errs.len(), 1, "{errs:?}");
     assert_eq!(errs[0].key, "output.csv[0].file");
-    assert!(
-        errs[0]
-            .message
-            .contains("the name of the output folder's lock file"),
-        "{}",
-        errs[0]
+    assert!(errs[0].message.contains(says), "{}", errs[0]);
+}
+
+#[test]
+fn no_output_may_take_the_lock_files_name() {
+    refused_name(
+        ".tribobed.lock",
+        "the name of the output folder's lock file",
     );
+}
+
+#[test]
+fn no_output_may_take_the_run_manifests_name() {
+    refused_name("manifest.json", "the name of the run manifest");
 }

@@ -61,11 +61,12 @@ fn a_file_where_another_output_needs_a_folder_is_a_scene_error() {
 
 #[test]
 fn names_and_paths_too_long_for_the_file_system_are_scene_errors() {
-    // 250 bytes: within NAME_MAX alone, not with `.partial` / `.tmp<pid>`.
+    // 250 bytes: within NAME_MAX alone, not with the atomic writer's
+    // `.` + `.tmp-<pid>.<random>` (1 + 19 bytes).
     let long = "x".repeat(250);
     let e = check_error("name", &scene(&long, "b.csv"));
     assert!(
-        e.contains("`output.csv[0].file`: 'xxxx") && e.contains("is 250 bytes long (with the 11 bytes the writer appends): a file name may have at most 255"),
+        e.contains("`output.csv[0].file`: 'xxxx") && e.contains("is 250 bytes long (with the 20 bytes the writer appends): a file name may have at most 255"),
         "{e}"
     );
     // Twenty-one folders of 200 bytes: every name fits, the whole path does not.

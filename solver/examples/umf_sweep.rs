@@ -97,15 +97,33 @@ fn main() -> Result<(), String> {
         None => println!("Umf: the sweep does not bracket it"),
     }
     std::fs::create_dir_all("report").map_err(|e| format!("report: {e}"))?;
-    let mut csv = String::from("source,rh_percent,u_superficial_m_per_s,dp_pa\n");
-    for (u, dp) in &sim {
-        csv.push_str(&format!("simulated,,{u},{dp}\n"));
-    }
-    for (rh, u, dp) in &lab {
-        csv.push_str(&format!("lab,{rh},{u},{dp}\n"));
-    }
-    std::fs::write("report/umf-sweep.csv", csv)
-        .map_err(|e| format!("report/umf-sweep.csv: {e}"))?;
+    let write_csv = || -> Result<(), atomic_write::AtomicError> {
+        use atomic_write::csv_file::{commit, create, record};
+        let mut csv = create(Path::new("report/umf-sweep.csv"))?;
+        record(
+            &mut csv,
+            ["source", "rh_percent", "u_superficial_m_per_s", "dp_pa"],
+        )?;
+        for (u, dp) in &sim {
+            record(
+                &mut csv,
+                [
+                    "simulated".into(),
+                    String::new(),
+                    u.to_string(),
+                    dp.to_string(),
+                ],
+            )?;
+        }
+        for (rh, u, dp) in &lab {
+            record(
+                &mut csv,
+                ["lab".into(), rh.to_string(), u.to_string(), dp.to_string()],
+            )?;
+        }
+        commit(csv)
+    };
+    write_csv().map_err(|e| e.to_string())?;
     let mut series = vec![viz::Series {
         label: "two-fluid model (Wen-Yu/Ergun, 1-D)".into(),
         x: sim.iter().map(|p| p.0).collect(),

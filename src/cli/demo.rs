@@ -18,22 +18,22 @@
 //! by physics.md; the electrostatics unit and the scenes use the linear fit.
 
 use anyhow::{bail, Context, Result};
+use atomic_write::csv_file;
 use electrostatics::{
     charge_density_from_charge_per_mass, Backend, ElectrostaticsConfig, ElectrostaticsModel,
     PermittivityModel, VACUUM_PERMITTIVITY,
 };
 use orchestrator::number::num;
 use solver::{Boundaries, Geometry, Grid, Side};
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Largest --nx and --nz (the electrostatics unit's limit per side).
 pub const MAX_CELLS_PER_SIDE: usize = 4096;
 
-/// Bytes of phi.csv text per cell (six numbers of up to 16 characters),
-/// held in memory before the file is written, and the cell's alpha.
-const CSV_BYTES_PER_CELL: u64 = 112;
+/// Bytes per cell besides the model: the alpha and charge arrays (f64
+/// each; phi.csv is streamed to its file, not held).
+const INPUT_BYTES_PER_CELL: u64 = 16;
 
 /// Mixture permittivity model (physics.md sec. 2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -117,20 +117,6 @@ pub struct Args {
     pub tol: f64,
 }
 
-/// Writes `text` to `path` through a temporary file in the same folder.
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .context("output path has no file name")?;
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("renaming {} to {}", tmp.display(), path.display())
-    })
-}
-
 /// Runs the demo.
 pub fn exec(args: Args) -> Result<()> {
     let start = Instant::now();
@@ -165,7 +151,7 @@ pub fn exec(args: Args) -> Result<()> {
             1,
             &args.backend.backend(),
         )
-        .saturating_add(cells.saturating_mul(CSV_BYTES_PER_CELL)),
+        .saturating_add(cells.saturating_mul(INPUT_BYTES_PER_CELL)),
     )
     .map_err(anyhow::Error::msg)?;
     let grid = Grid::uniform(
@@ -218,30 +204,43 @@ pub fn exec(args: Args) -> Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     // The folder is this command's until its files are written.
     let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
-    let mut csv = String::from("x_m,z_m,phi_V,Ex_V_per_m,Ez_V_per_m,alpha\n");
+    let csv_path = args.out.join("phi.csv");
+    let mut csv = csv_file::create(&csv_path)?;
+    csv_file::record(
+        &mut csv,
+        ["x_m", "z_m", "phi_V", "Ex_V_per_m", "Ez_V_per_m", "alpha"],
+    )?;
     for k in 0..grid.nz() {
         for i in 0..grid.nx() {
             let p = grid.idx(i, k);
-            writeln!(
-                csv,
-                "{:.6e},{:.6e},{:.9e},{:.9e},{:.9e},{}",
-                grid.xc(i),
-                grid.zc(k),
-                sol.phi[p],
-                sol.field.ex.as_slice()[p],
-                sol.field.ez.as_slice()[p],
-                alpha[p]
+            csv_file::record(
+                &mut csv,
+                [
+                    format!("{:.6e}", grid.xc(i)),
+                    format!("{:.6e}", grid.zc(k)),
+                    format!("{:.9e}", sol.phi[p]),
+                    format!("{:.9e}", sol.field.ex.as_slice()[p]),
+                    format!("{:.9e}", sol.field.ez.as_slice()[p]),
+                    alpha[p].to_string(),
+                ],
             )?;
         }
     }
-    let csv_path = args.out.join("phi.csv");
-    write_atomic(&csv_path, &csv)?;
-    let mut wall_csv = String::from("side,z_m,En_V_per_m\n");
-    for f in &sol.wall.faces {
-        writeln!(wall_csv, "{:?},{:.6e},{:.9e}", f.side, f.z, f.e_normal)?;
-    }
+    csv_file::commit(csv)?;
     let wall_path = args.out.join("wall_field.csv");
-    write_atomic(&wall_path, &wall_csv)?;
+    let mut wall_csv = csv_file::create(&wall_path)?;
+    csv_file::record(&mut wall_csv, ["side", "z_m", "En_V_per_m"])?;
+    for f in &sol.wall.faces {
+        csv_file::record(
+            &mut wall_csv,
+            [
+                format!("{:?}", f.side),
+                format!("{:.6e}", f.z),
+                format!("{:.9e}", f.e_normal),
+            ],
+        )?;
+    }
+    csv_file::commit(wall_csv)?;
     let png_path = args.out.join("phi.png");
     let map = viz::Heatmap {
         title: format!("phi, glass bed chi = {} uC/kg", num(args.charge_per_mass)),

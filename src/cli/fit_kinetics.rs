@@ -8,7 +8,7 @@
 //! standard errors are documented in `lab_analysis::kinetics_fit`.
 
 use anyhow::{Context, Result};
-use lab_analysis::atomic_write::AtomicFile;
+use atomic_write::csv_file;
 use lab_analysis::kinetics_fit::{fit_measurements, FitFailure, GroupKey, PointsFit, Weighting};
 use lab_analysis::kinetics_table::ChargeTable;
 use std::fmt::Write as _;
@@ -42,11 +42,6 @@ pub(crate) fn with_error(value: f64, se: f64) -> String {
     }
     let decimals = (1 - se.log10().floor() as i32).clamp(0, 12) as usize;
     format!("{value:.decimals$} ± {se:.decimals$}")
-}
-
-/// A CSV text field: commas (the separator) replaced by semicolons.
-pub(crate) fn csv_text(s: &str) -> String {
-    s.replace(',', ";").replace('\n', " ")
 }
 
 fn file_stem(k: &GroupKey) -> String {
@@ -125,20 +120,54 @@ pub fn exec(args: Args) -> Result<()> {
     let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let csv_path = args.out.join("fit_kinetics.csv");
     let points_path = args.out.join("fit_kinetics_points.csv");
-    let mut csv = AtomicFile::create(&csv_path)?;
-    csv.write(
-        "material,category,rh_percent,u_over_umf,series,rows_read,duplicates_dropped,n_points,weighting,status,\
-q_eq_uc_per_kg,q_eq_se_uc_per_kg,tau_s,tau_se_s,tau_min,tau_se_min,t_eq_s,t_eq_se_s,t_eq_min,t_eq_se_min,\
-correlation_q_eq_tau,residual_rms_uc_per_kg,reduced_chi2,iterations,notes\n"
-            .as_bytes(),
+    let mut csv = csv_file::create(&csv_path)?;
+    csv_file::record(
+        &mut csv,
+        [
+            "material",
+            "category",
+            "rh_percent",
+            "u_over_umf",
+            "series",
+            "rows_read",
+            "duplicates_dropped",
+            "n_points",
+            "weighting",
+            "status",
+            "q_eq_uc_per_kg",
+            "q_eq_se_uc_per_kg",
+            "tau_s",
+            "tau_se_s",
+            "tau_min",
+            "tau_se_min",
+            "t_eq_s",
+            "t_eq_se_s",
+            "t_eq_min",
+            "t_eq_se_min",
+            "correlation_q_eq_tau",
+            "residual_rms_uc_per_kg",
+            "reduced_chi2",
+            "iterations",
+            "notes",
+        ],
     )?;
-    let mut points = AtomicFile::create(&points_path)?;
-    points.write(
-        "material,category,rh_percent,u_over_umf,csv_line,series,fluidization_time_min,charge_per_mass_uc_per_kg,\
-instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
-            .as_bytes(),
+    let mut points = csv_file::create(&points_path)?;
+    csv_file::record(
+        &mut points,
+        [
+            "material",
+            "category",
+            "rh_percent",
+            "u_over_umf",
+            "csv_line",
+            "series",
+            "fluidization_time_min",
+            "charge_per_mass_uc_per_kg",
+            "instrument_half_width_uc_per_kg",
+            "fitted_uc_per_kg",
+            "residual_uc_per_kg",
+        ],
     )?;
-    let mut line = String::new();
     let mut plots: Vec<(&GroupKey, PointsFit)> = Vec::new();
     let weighting_name = match weighting {
         Weighting::Unweighted => "unweighted",
@@ -166,18 +195,17 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
             k.u_over_umf,
             kept.len()
         );
-        let prefix = format!(
-            "{},{},{},{},{},{},{},{},{}",
-            csv_text(&k.material),
-            csv_text(&k.category),
-            k.rh_percent,
-            k.u_over_umf,
-            csv_text(&g.series.join("+")),
-            g.rows_read,
-            g.duplicates_dropped,
-            kept.len(),
-            weighting_name
-        );
+        let prefix = [
+            k.material.clone(),
+            k.category.clone(),
+            k.rh_percent.to_string(),
+            k.u_over_umf.to_string(),
+            g.series.join("+"),
+            g.rows_read.to_string(),
+            g.duplicates_dropped.to_string(),
+            kept.len().to_string(),
+            weighting_name.to_string(),
+        ];
         match &f.result {
             Ok(r) => {
                 fitted += 1;
@@ -197,10 +225,7 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
                     },
                     notes.join("; ")
                 )?;
-                line.clear();
-                writeln!(
-                    line,
-                    "{prefix},ok,{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                let values = [
                     r.q_eq_uc_per_kg,
                     r.q_eq_se_uc_per_kg,
                     r.tau_s,
@@ -214,10 +239,14 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
                     r.correlation,
                     r.residual_rms_uc_per_kg,
                     r.reduced_chi2,
-                    r.iterations,
-                    csv_text(&notes.join("; "))
-                )?;
-                csv.write(line.as_bytes())?;
+                ];
+                let fields = prefix
+                    .iter()
+                    .cloned()
+                    .chain(["ok".to_string()])
+                    .chain(values.iter().map(f64::to_string))
+                    .chain([r.iterations.to_string(), notes.join("; ")]);
+                csv_file::record(&mut csv, fields)?;
             }
             Err(e) => {
                 let (status, shout, reason) = match e {
@@ -232,13 +261,14 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
                 };
                 writeln!(table, "{lead}  {shout}: {reason} (group {k})")?;
                 notes.insert(0, e.to_string());
-                line.clear();
-                writeln!(
-                    line,
-                    "{prefix},{status},,,,,,,,,,,,,,,{}",
-                    csv_text(&notes.join("; "))
-                )?;
-                csv.write(line.as_bytes())?;
+                // No values: the 14 result columns stay empty.
+                let fields = prefix
+                    .iter()
+                    .cloned()
+                    .chain([status.to_string()])
+                    .chain(std::iter::repeat_n(String::new(), 14))
+                    .chain([notes.join("; ")]);
+                csv_file::record(&mut csv, fields)?;
                 warnln!("tribobed fit-kinetics: group {k}: {e}");
             }
         }
@@ -254,27 +284,30 @@ instrument_half_width_uc_per_kg,fitted_uc_per_kg,residual_uc_per_kg\n"
                 }
                 Err(_) => (String::new(), String::new()),
             };
-            line.clear();
-            writeln!(
-                line,
-                "{},{},{},{},{},{},{},{q},{h},{fitted},{resid}",
-                csv_text(&k.material),
-                csv_text(&k.category),
-                k.rh_percent,
-                k.u_over_umf,
-                s.line,
-                csv_text(grouped.series_of(s)),
-                s.fluidization_time_min
+            csv_file::record(
+                &mut points,
+                [
+                    k.material.clone(),
+                    k.category.clone(),
+                    k.rh_percent.to_string(),
+                    k.u_over_umf.to_string(),
+                    s.line.to_string(),
+                    grouped.series_of(s).to_string(),
+                    s.fluidization_time_min.to_string(),
+                    q.to_string(),
+                    h,
+                    fitted,
+                    resid,
+                ],
             )?;
-            points.write(line.as_bytes())?;
         }
         if args.plot {
             plots.push((k, f));
         }
     }
     out!("{table}");
-    csv.commit()?;
-    points.commit()?;
+    csv_file::commit(csv)?;
+    csv_file::commit(points)?;
     outln!("wrote {} and {}", csv_path.display(), points_path.display());
 
     if args.plot {

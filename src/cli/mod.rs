@@ -6,5 +6,7 @@ pub mod output;
 pub mod check;
 pub mod demo;
 pub mod fit_kinetics;
+pub mod manifest;
+pub mod process_time;
 pub mod run;
 pub mod umf;

@@ -1,6 +1,8 @@
 //! `tribobed run scene.toml`: checks a scene and runs it, with a progress bar,
-//! outputs, plots and checkpoints.
+//! outputs, plots and checkpoints, and the run manifest (`manifest.json`,
+//! [`super::manifest`]) in the output folder.
 
+use super::manifest::{took_folder, Exit, Manifest};
 use anyhow::Result;
 use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::scene::estimate::Workload;
@@ -40,7 +42,19 @@ pub fn exec(args: Args) -> Result<()> {
     let registry = Registry::builtin();
     let plan =
         orchestrator::scene::check_file_with(&args.scene, &registry).map_err(RunError::from)?;
-    let mut sim = Simulation::new(plan, &registry, &options)?;
+    let out_dir = options.out_dir_for(&plan);
+    let manifest = Manifest::begin(&args.scene, &plan, &options, &out_dir);
+    let mut sim = match Simulation::new(plan, &registry, &options) {
+        Ok(sim) => sim,
+        Err(e) => {
+            if took_folder(&e) {
+                write_manifest(&manifest, &Exit::from_error(&e));
+            }
+            return Err(e.into());
+        }
+    };
+    // "running" until the end: a run killed by SIGKILL is told by that.
+    write_manifest(&manifest, &Exit::Running);
     // SIGINT/SIGTERM stop the run after the step in progress, so that what
     // it holds (an FMU's unpacked folder) is cleaned up.
     orchestrator::interrupt::install();
@@ -67,7 +81,27 @@ pub fn exec(args: Args) -> Result<()> {
     for w in Workload::between(sim.plan(), sim.time(), sim.stop()).warnings() {
         warnln!("tribobed: warning: {w}");
     }
-    let summary = sim.run(options.progress)?;
+    let result = sim.run(options.progress);
+    // Written while the folder is still this run's (the lock goes with sim).
+    let written = manifest.write(&Exit::of(&result));
+    let summary = match (result, written) {
+        (Ok(summary), Ok(())) => summary,
+        (Ok(_), Err(e)) => return Err(e.into()),
+        (Err(e), written) => {
+            if let Err(w) = written {
+                warnln!("tribobed: warning: writing the run manifest: {w}");
+            }
+            return Err(e.into());
+        }
+    };
     out!("{summary}");
     Ok(())
+}
+
+/// Writes the manifest; a failure is a warning (the run's own error, if
+/// any, is the one to report).
+fn write_manifest(manifest: &Manifest, exit: &Exit) {
+    if let Err(e) = manifest.write(exit) {
+        warnln!("tribobed: warning: writing the run manifest: {e}");
+    }
 }

@@ -7,9 +7,8 @@
 //! output folder and, with `--plot`, one PNG per (material, RH): dp against u, the two
 //! fitted lines and the correlations' U_mf marked.
 
-use super::fit_kinetics::csv_text;
 use anyhow::{Context, Result};
-use lab_analysis::atomic_write::write_atomic;
+use atomic_write::csv_file;
 use lab_analysis::csv::read_pressure_drop;
 use lab_analysis::umf::{
     bed_weight_per_area_mbar, fit_umf, flow_consistency, group_pressure_drop, PressureDropCurve,
@@ -116,11 +115,29 @@ pub fn exec(args: Args) -> Result<()> {
         "Thongl[m/s]",
         "meas/WY"
     )?;
-    let mut csv = String::from(
-        "material,rh_percent,n_points,n_fixed,n_plateau,slope_mbar_s_per_m,plateau_mbar,plateau_over_bed_weight,\
-rms_fixed_mbar,rms_plateau_mbar,umf_m_per_s,split_consistent,diameter_kind,diameter_m,archimedes,\
-umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
-    );
+    // Rows of umf.csv, written once the table is printed.
+    let mut rows: Vec<Vec<String>> = vec![[
+        "material",
+        "rh_percent",
+        "n_points",
+        "n_fixed",
+        "n_plateau",
+        "slope_mbar_s_per_m",
+        "plateau_mbar",
+        "plateau_over_bed_weight",
+        "rms_fixed_mbar",
+        "rms_plateau_mbar",
+        "umf_m_per_s",
+        "split_consistent",
+        "diameter_kind",
+        "diameter_m",
+        "archimedes",
+        "umf_wen_yu_m_per_s",
+        "umf_thonglimp_m_per_s",
+        "status",
+    ]
+    .map(String::from)
+    .to_vec()];
     let mut fitted: Vec<(&PressureDropCurve, UmfFit, Option<Correlated>)> = Vec::new();
     for c in &curves {
         let corr = material(&c.material).map(|m| correlate(m, &args));
@@ -132,13 +149,12 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
             ),
             None => ("-".into(), "-".into(), f64::NAN),
         };
-        let corr_csv = match &corr {
-            Some(k) => format!(
-                "{d_name},{},{},{},{}",
-                k.d_m, k.archimedes, k.wen_yu, k.thonglimp
-            ),
-            None => format!("{d_name},,,,"),
-        };
+        let corr_fields: Vec<String> = std::iter::once(d_name.to_string())
+            .chain(match &corr {
+                Some(k) => [k.d_m, k.archimedes, k.wen_yu, k.thonglimp].map(|x| x.to_string()),
+                None => Default::default(),
+            })
+            .collect();
         match fit_umf(&c.u_m_per_s, &c.dp_mbar) {
             Ok(f) => {
                 let mut notes = Vec::new();
@@ -148,39 +164,37 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
                 if corr.is_none() {
                     notes.push("material not in cases.md: no correlation".to_string());
                 }
+                // The fit's numbers, in the order of the table and of umf.csv.
+                let fit_values = [
+                    f.slope_mbar_s_per_m,
+                    f.plateau_mbar,
+                    f.plateau_mbar / w_over_a,
+                    f.rms_fixed_mbar,
+                    f.rms_plateau_mbar,
+                    f.umf_m_per_s,
+                ];
+                let [slope, plateau, plateau_ratio, rms_fixed, rms_plateau, umf] = fit_values;
                 writeln!(
                     table,
-                    "{:<8} {:>4} {:>9} {:>12.1} {:>13.2} {:>11.3} {:>4.2}/{:<4.2} {:>12.5} {:>12} {:>11} {:>10.3}  {}",
+                    "{:<8} {:>4} {:>9} {slope:>12.1} {plateau:>13.2} {plateau_ratio:>11.3} {rms_fixed:>4.2}/{rms_plateau:<4.2} {umf:>12.5} {wy:>12} {th:>11} {:>10.3}  {}",
                     c.material,
                     c.rh_percent,
                     format!("{}+{}", f.n_fixed, f.n_plateau),
-                    f.slope_mbar_s_per_m,
-                    f.plateau_mbar,
-                    f.plateau_mbar / w_over_a,
-                    f.rms_fixed_mbar,
-                    f.rms_plateau_mbar,
-                    f.umf_m_per_s,
-                    wy,
-                    th,
-                    f.umf_m_per_s / ratio,
+                    umf / ratio,
                     notes.join("; ")
                 )?;
-                writeln!(
-                    csv,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{corr_csv},ok",
-                    csv_text(&c.material),
-                    c.rh_percent,
-                    c.u_m_per_s.len(),
-                    f.n_fixed,
-                    f.n_plateau,
-                    f.slope_mbar_s_per_m,
-                    f.plateau_mbar,
-                    f.plateau_mbar / w_over_a,
-                    f.rms_fixed_mbar,
-                    f.rms_plateau_mbar,
-                    f.umf_m_per_s,
-                    f.consistent
-                )?;
+                let mut row = vec![
+                    c.material.clone(),
+                    c.rh_percent.to_string(),
+                    c.u_m_per_s.len().to_string(),
+                    f.n_fixed.to_string(),
+                    f.n_plateau.to_string(),
+                ];
+                row.extend(fit_values.map(|x| x.to_string()));
+                row.push(f.consistent.to_string());
+                row.extend(corr_fields);
+                row.push("ok".into());
+                rows.push(row);
                 fitted.push((c, f, corr));
             }
             Err(e) => {
@@ -196,14 +210,16 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
                     c.material,
                     c.rh_percent
                 );
-                writeln!(
-                    csv,
-                    "{},{},{},,,,,,,,,,{corr_csv},{}",
-                    csv_text(&c.material),
-                    c.rh_percent,
-                    c.u_m_per_s.len(),
-                    csv_text(&format!("skipped: {e}"))
-                )?;
+                // No fit: its 9 columns (n_fixed .. split_consistent) stay empty.
+                let mut row = vec![
+                    c.material.clone(),
+                    c.rh_percent.to_string(),
+                    c.u_m_per_s.len().to_string(),
+                ];
+                row.extend(std::iter::repeat_n(String::new(), 9));
+                row.extend(corr_fields);
+                row.push(format!("skipped: {e}"));
+                rows.push(row);
             }
         }
     }
@@ -271,7 +287,11 @@ umf_wen_yu_m_per_s,umf_thonglimp_m_per_s,status\n",
     // The folder is this command's until its files are written.
     let _lock = orchestrator::observer::output_lock::OutputLock::acquire(&args.out)?;
     let csv_path = args.out.join("umf.csv");
-    write_atomic(&csv_path, csv.as_bytes())?;
+    let mut csv = csv_file::create(&csv_path)?;
+    for row in &rows {
+        csv_file::record(&mut csv, row)?;
+    }
+    csv_file::commit(csv)?;
     outln!("wrote {}", csv_path.display());
 
     if args.plot {

@@ -33,6 +33,15 @@ pub enum VizError {
     Write { path: String, reason: String },
 }
 
+impl From<atomic_write::AtomicError> for VizError {
+    fn from(e: atomic_write::AtomicError) -> Self {
+        VizError::Write {
+            path: e.path.display().to_string(),
+            reason: e.source.to_string(),
+        }
+    }
+}
+
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SeriesStyle {
@@ -185,41 +194,32 @@ pub fn write_heatmap_gif(
         path: path.display().to_string(),
         reason,
     };
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .ok_or_else(|| write_err("the path has no file name".into()))?;
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}.gif", std::process::id()));
-    let result = (|| -> Result<(), String> {
-        let file = std::fs::File::create(&tmp).map_err(|e| e.to_string())?;
-        let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &[])
-            .map_err(|e| e.to_string())?;
-        enc.set_repeat(gif::Repeat::Infinite)
-            .map_err(|e| e.to_string())?;
-        let mut buf = vec![0u8; (w * h * 3) as usize];
-        for f in frames {
-            {
-                use plotters::prelude::IntoDrawingArea;
-                let root = plotters::prelude::BitMapBackend::with_buffer(&mut buf, (w, h))
-                    .into_drawing_area();
-                heatmap::draw(&root, f, &prepared)?;
-                root.present().map_err(|e| e.to_string())?;
+    atomic_write::write_via_temporary(path, |tmp| {
+        let encode = || -> Result<(), String> {
+            let file = std::fs::File::create(tmp).map_err(|e| e.to_string())?;
+            let mut enc = gif::Encoder::new(std::io::BufWriter::new(file), w as u16, h as u16, &[])
+                .map_err(|e| e.to_string())?;
+            enc.set_repeat(gif::Repeat::Infinite)
+                .map_err(|e| e.to_string())?;
+            let mut buf = vec![0u8; (w * h * 3) as usize];
+            for f in frames {
+                {
+                    use plotters::prelude::IntoDrawingArea;
+                    let root = plotters::prelude::BitMapBackend::with_buffer(&mut buf, (w, h))
+                        .into_drawing_area();
+                    heatmap::draw(&root, f, &prepared)?;
+                    root.present().map_err(|e| e.to_string())?;
+                }
+                let mut frame = gif::Frame::from_rgb_speed(w as u16, h as u16, &buf, 10);
+                frame.delay = delay_cs;
+                enc.write_frame(&frame).map_err(|e| e.to_string())?;
             }
-            let mut frame = gif::Frame::from_rgb_speed(w as u16, h as u16, &buf, 10);
-            frame.delay = delay_cs;
-            enc.write_frame(&frame).map_err(|e| e.to_string())?;
-        }
-        let mut out = enc.into_inner().map_err(|e| e.to_string())?;
-        std::io::Write::flush(&mut out).map_err(|e| e.to_string())?;
-        Ok(())
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| write_err(e.to_string())),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(write_err(e))
-        }
-    }
+            let mut out = enc.into_inner().map_err(|e| e.to_string())?;
+            std::io::Write::flush(&mut out).map_err(|e| e.to_string())?;
+            Ok(())
+        };
+        encode().map_err(write_err)
+    })
 }
 
 #[cfg(test)]

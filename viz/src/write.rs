@@ -1,11 +1,11 @@
-//! Atomic PNG output: draw into a temporary file beside the target, then rename.
+//! Atomic PNG output: draw into a temporary file beside the target, then rename
+//! (the workspace's one atomic writer, `atomic_write`).
 
 use crate::font::ensure_font;
 use crate::VizError;
 use plotters::coord::Shift;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::path::Path;
 
 /// Largest accepted image side [pixels].
 const MAX_SIDE: u32 = 8000;
@@ -18,21 +18,6 @@ pub(crate) fn checked_size(width: u32, height: u32) -> Result<(u32, u32), VizErr
         )));
     }
     Ok((width, height))
-}
-
-fn temp_path(path: &Path) -> Result<PathBuf, VizError> {
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .ok_or_else(|| VizError::Write {
-            path: path.display().to_string(),
-            reason: "the path has no file name".into(),
-        })?;
-    // Unique per process and call (threads may plot at once); keep the .png
-    // extension: plotters picks the encoder from it.
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    Ok(path.with_file_name(format!(".{name}.tmp-{}-{n}.png", std::process::id())))
 }
 
 /// Draws with `draw` into a temporary PNG of `size` pixels and renames it to
@@ -53,22 +38,13 @@ where
     if !ext_ok {
         return Err(write_err("the file name must end in .png".into()));
     }
-    let tmp = temp_path(path)?;
-    let result = (|| {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        draw(&root)?;
-        root.present().map_err(|e| e.to_string())
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            write_err(format!("renaming {} into place: {e}", tmp.display()))
-        }),
-        Err(reason) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(write_err(reason))
-        }
-    }
+    // The temporary name keeps the .png extension: plotters picks the
+    // encoder from it.
+    atomic_write::write_via_temporary(path, |tmp| {
+        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+        draw(&root).map_err(write_err)?;
+        root.present().map_err(|e| write_err(e.to_string()))
+    })
 }
 
 /// Checks that every value is finite, naming the first bad one.

@@ -105,23 +105,24 @@ fn describe(program: &Path, arg: Option<&str>) -> Result<String> {
 fn zip_fmu(path: &Path, xml: &str, library: &Path, id: &str, html: &str) -> Result<()> {
     use zip::write::SimpleFileOptions;
     let so = std::fs::read(library).with_context(|| format!("reading {}", library.display()))?;
-    let tmp = path.with_extension("fmu.partial");
-    let file =
-        std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    zip.start_file("modelDescription.xml", opts)?;
-    zip.write_all(xml.as_bytes())?;
-    zip.start_file(
-        format!("binaries/x86_64-linux/{id}.so"),
-        opts.unix_permissions(0o755),
-    )?;
-    zip.write_all(&so)?;
-    zip.start_file("documentation/index.html", opts)?;
-    zip.write_all(html.as_bytes())?;
-    zip.finish()?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-    Ok(())
+    atomic_write::write_via_temporary(path, |tmp| -> Result<()> {
+        let file =
+            std::fs::File::create(tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let opts =
+            SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", opts)?;
+        zip.write_all(xml.as_bytes())?;
+        zip.start_file(
+            format!("binaries/x86_64-linux/{id}.so"),
+            opts.unix_permissions(0o755),
+        )?;
+        zip.write_all(&so)?;
+        zip.start_file("documentation/index.html", opts)?;
+        zip.write_all(html.as_bytes())?;
+        zip.finish()?;
+        Ok(())
+    })
 }
 
 /// Builds every FMU into `<target>/fmus/<name>.fmu` and returns their paths.

@@ -43,9 +43,12 @@ pub fn run(args: &[String]) -> Result<()> {
 
 /// "Did it bubble, and why" from bed.csv (columns by name).
 pub fn regime_report(csv: &str) -> String {
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name);
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map(|h| h.iter().map(str::to_string).collect())
+        .unwrap_or_default();
+    let col = |name: &str| header.iter().position(|h| h == name);
     let (Some(b), Some(v), Some(dt)) = (
         col("cfd.bubble_count"),
         col("cfd.alpha_variance"),
@@ -53,8 +56,11 @@ pub fn regime_report(csv: &str) -> String {
     ) else {
         return "regime: bed.csv lacks cfd.bubble_count / cfd.alpha_variance / cfd.dt".into();
     };
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').filter_map(|x| x.parse().ok()).collect())
+    // Rows of another length than the header's are errors here: skipped.
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .filter_map(Result::ok)
+        .map(|r| r.iter().filter_map(|x| x.parse().ok()).collect())
         .filter(|r: &Vec<f64>| r.len() == header.len())
         .collect();
     let bubbly = rows.iter().filter(|r| r[b] > 0.0).count();

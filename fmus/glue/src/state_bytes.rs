@@ -1,6 +1,9 @@
 //! Bit-exact little-endian encoding of unit states, for
 //! [`CoSimUnit::serialize_state`](crate::CoSimUnit::serialize_state) /
-//! `deserialize_state` implementations.
+//! `deserialize_state` implementations: the workspace's one byte codec, also
+//! used by the orchestrator's mock units, observer states and checkpoint
+//! files (u64 and f64 as 8 bytes LE, arrays, byte strings and text with a
+//! u64 length before them).
 
 use crate::error::UnitError;
 
@@ -33,6 +36,25 @@ impl StateWriter {
             self.f64(x);
         }
         self
+    }
+    /// Length-prefixed bytes.
+    pub fn bytes(&mut self, xs: &[u8]) -> &mut Self {
+        self.u64(xs.len() as u64);
+        self.bytes.extend_from_slice(xs);
+        self
+    }
+    /// Length-prefixed UTF-8 text.
+    pub fn str(&mut self, s: &str) -> &mut Self {
+        self.bytes(s.as_bytes())
+    }
+    /// Bytes as they are, without a length (a file's magic number).
+    pub fn raw(&mut self, xs: &[u8]) -> &mut Self {
+        self.bytes.extend_from_slice(xs);
+        self
+    }
+    /// What was written so far (e.g. to checksum it).
+    pub fn as_slice(&self) -> &[u8] {
+        &self.bytes
     }
     pub fn finish(&mut self) -> Vec<u8> {
         std::mem::take(&mut self.bytes)
@@ -96,6 +118,21 @@ impl<'a> StateReader<'a> {
         }
         (0..n).map(|_| self.f64()).collect()
     }
+    /// Length-prefixed bytes (as written by [`StateWriter::bytes`]).
+    pub fn bytes(&mut self) -> Result<&'a [u8], UnitError> {
+        let n = self.u64()?;
+        if n > self.bytes.len() as u64 {
+            return Err(UnitError::InvalidState(
+                "truncated state (length beyond the end)".into(),
+            ));
+        }
+        self.take(n as usize)
+    }
+    /// Length-prefixed UTF-8 text.
+    pub fn str(&mut self) -> Result<String, UnitError> {
+        String::from_utf8(self.bytes()?.to_vec())
+            .map_err(|_| UnitError::InvalidState("invalid UTF-8 text".into()))
+    }
     /// Fails unless every byte was read.
     pub fn finish(self) -> Result<(), UnitError> {
         if self.bytes.is_empty() {
@@ -107,6 +144,27 @@ impl<'a> StateReader<'a> {
             )))
         }
     }
+}
+
+/// The state of a unit whose state is a few scalars: `values` in order.
+pub fn scalars_state(values: &[f64]) -> Vec<u8> {
+    let mut w = StateWriter::new();
+    for v in values {
+        w.f64(*v);
+    }
+    w.finish()
+}
+
+/// Reads back a state written by [`scalars_state`] with `N` values; fails if
+/// it holds fewer or more.
+pub fn read_scalars<const N: usize>(state: &[u8]) -> Result<[f64; N], UnitError> {
+    let mut r = StateReader::new(state);
+    let mut values = [0.0; N];
+    for v in &mut values {
+        *v = r.f64()?;
+    }
+    r.finish()?;
+    Ok(values)
 }
 
 #[cfg(test)]
@@ -129,6 +187,38 @@ mod tests {
         assert!(r.bool().unwrap());
         assert_eq!(r.f64().unwrap(), 2.5);
         r.finish().unwrap();
+    }
+
+    #[test]
+    fn bytes_text_and_scalars_round_trip_and_every_cut_is_an_error() {
+        let bytes = StateWriter::new()
+            .raw(b"MAGIC")
+            .str("ab")
+            .bytes(&[1, 2, 3])
+            .f64s(&[1.5, f64::NAN])
+            .finish();
+        assert_eq!(&bytes[..5], b"MAGIC");
+        let mut r = StateReader::new(&bytes[5..]);
+        assert_eq!(r.str().unwrap(), "ab");
+        assert_eq!(r.bytes().unwrap(), &[1, 2, 3]);
+        let v = r.f64s(None).unwrap();
+        assert!(v[0] == 1.5 && v[1].is_nan());
+        r.finish().unwrap();
+        for cut in 5..bytes.len() {
+            let mut r = StateReader::new(&bytes[5..cut]);
+            let ok = r
+                .str()
+                .and_then(|_| r.bytes().map(|_| ()))
+                .and_then(|_| r.f64s(None));
+            assert!(ok.is_err(), "cut at {cut}");
+        }
+        let bad = StateWriter::new().bytes(&[0xff]).finish();
+        let e = StateReader::new(&bad).str().unwrap_err().to_string();
+        assert!(e.contains("UTF-8"), "{e}");
+        let s = scalars_state(&[2.0, -0.0]);
+        let [a, b] = read_scalars::<2>(&s).unwrap();
+        assert!(a == 2.0 && b.to_bits() == (-0.0f64).to_bits());
+        assert!(read_scalars::<3>(&s).is_err() && read_scalars::<1>(&s).is_err());
     }
 
     #[test]

@@ -14,12 +14,13 @@ use crate::observer::output_lock::OutputLock;
 use crate::observer::profile::ProfileObserver;
 use crate::observer::progress::Progress;
 use crate::observer::vtk::VtkObserver;
-use crate::observer::{atomic_file::write_atomic, Observer, Sample};
+use crate::observer::{Observer, Sample};
 use crate::scene::plan::{AlgorithmKind, Plan, DEFAULT_CHECKPOINT_DIR};
 use crate::skipping::{SkipReport, UnitStats};
 use crate::time::{ticks_to_seconds, Ticks};
 use crate::unit::registry::Registry;
 use crate::unit::{instantiate, Unit};
+use atomic_write::write_atomic;
 use fmu_glue::{Causality, StepReport, UnitError, ValueRef};
 use std::collections::VecDeque;
 use std::fmt;
@@ -37,6 +38,15 @@ pub struct RunOptions {
     pub progress: bool,
     /// Stop at this time [s] instead of the scene's stop time.
     pub stop_time: Option<f64>,
+}
+
+impl RunOptions {
+    /// The folder a run of `plan` writes: `out_dir`, else the scene's `output.dir`.
+    pub fn out_dir_for(&self, plan: &Plan) -> PathBuf {
+        self.out_dir
+            .clone()
+            .unwrap_or_else(|| plan.outputs.dir.clone())
+    }
 }
 
 /// What a run did.
@@ -194,10 +204,7 @@ impl Simulation {
     /// Instantiates and initializes the active units of `plan` (and restores
     /// a checkpoint if asked).
     pub fn new(plan: Plan, registry: &Registry, options: &RunOptions) -> Result<Self, RunError> {
-        let out_dir = options
-            .out_dir
-            .clone()
-            .unwrap_or_else(|| plan.outputs.dir.clone());
+        let out_dir = options.out_dir_for(&plan);
         let stop = match options.stop_time {
             Some(s) => {
                 let t =
@@ -609,7 +616,7 @@ impl Simulation {
             let path = self.checkpoint_path(&dir);
             match self
                 .checkpoint_now(next)
-                .and_then(|c| write_atomic(&path, &c.encode()))
+                .and_then(|c| Ok(write_atomic(&path, &c.encode())?))
             {
                 Ok(()) => format!(
                     "; the outputs hold every step up to t = {} s, and {} restarts from there (--restart)",

@@ -5,9 +5,10 @@
 //! the end, so that a corrupted file (one flipped bit, a truncated copy) is
 //! refused rather than restarted from. Written atomically.
 
-use crate::codec::{Reader, Writer};
 use crate::scene::plan::fnv1a;
 use crate::time::Ticks;
+use fmu_glue::state_bytes::{StateReader, StateWriter};
+use fmu_glue::UnitError;
 
 const MAGIC: &[u8; 8] = b"TRIBOCKP";
 /// Format 2: format 1 followed by the checksum (u64 LE) of everything before it.
@@ -40,8 +41,8 @@ pub struct Checkpoint {
 impl Checkpoint {
     /// Encodes to bytes.
     pub fn encode(&self) -> Vec<u8> {
-        let mut w = Writer::default();
-        w.0.extend_from_slice(MAGIC);
+        let mut w = StateWriter::new();
+        w.raw(MAGIC);
         w.u64(VERSION);
         w.u64(self.fingerprint);
         w.u64(self.t);
@@ -65,9 +66,9 @@ impl Checkpoint {
         for o in &self.observers {
             w.bytes(o);
         }
-        let sum = fnv1a(&w.0);
-        w.0.extend_from_slice(&sum.to_le_bytes());
-        w.0
+        let sum = fnv1a(w.as_slice());
+        w.u64(sum);
+        w.finish()
     }
 
     /// Decodes; a message says what is wrong with a corrupt file.
@@ -75,8 +76,9 @@ impl Checkpoint {
         if bytes.len() < 8 || &bytes[..8] != MAGIC {
             return Err("not a tribobed checkpoint".into());
         }
-        let mut r = Reader::new(&bytes[8..]);
-        let version = r.u64()?;
+        let version = StateReader::new(&bytes[8..])
+            .u64()
+            .map_err(|e| e.to_string())?;
         if version != VERSION {
             return Err(format!(
                 "checkpoint format {version}, this build reads {VERSION}"
@@ -94,7 +96,12 @@ impl Checkpoint {
                     .into(),
             );
         }
-        let mut r = Reader::new(&content[16..]);
+        Self::decode_fields(&content[16..]).map_err(|e| e.to_string())
+    }
+
+    /// The fields after the magic number and the version, checksum removed.
+    fn decode_fields(content: &[u8]) -> Result<Self, UnitError> {
+        let mut r = StateReader::new(content);
         let fingerprint = r.u64()?;
         let t = r.u64()?;
         let macro_steps = r.u64()?;
@@ -115,7 +122,7 @@ impl Checkpoint {
         let n = r.u64()?;
         let mut slots = Vec::new();
         for _ in 0..n.min(1 << 20) {
-            slots.push(r.f64s()?);
+            slots.push(r.f64s(None)?);
         }
         let n = r.u64()?;
         let mut observers = Vec::new();

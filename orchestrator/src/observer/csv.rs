@@ -1,29 +1,50 @@
 //! CSV time series: a `time` column [s] and one column per probe, one row at
 //! the start and then every `every` seconds of simulated time (default every
 //! macro step). Values are written with Rust's shortest round-trip format, so
-//! the file holds the exact f64 values.
+//! the file holds the exact f64 values. Records go through the `csv` crate
+//! (quoting a header only where it needs it), streamed to `<file>.partial`.
 
 use super::{due, partial_path, Observer, Sample};
 use crate::algorithm::exchange::Exchange;
-use crate::codec::{Reader, Writer};
 use crate::error::RunError;
 use crate::scene::plan::{CsvPlan, Probe};
 use crate::time::{ticks_to_seconds, Ticks};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use std::fs::{File, OpenOptions};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::PathBuf;
+
+/// A file that counts the bytes written to it (the stream's length at a
+/// checkpoint, to cut it back there on a restart).
+struct Counted {
+    file: File,
+    bytes: u64,
+}
+
+impl Write for Counted {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
 
 /// A CSV time-series writer.
 pub struct CsvObserver {
     path: PathBuf,
-    header: String,
+    /// `time` and the column titles.
+    header: Vec<String>,
     /// Slot and what to take from it, per column.
     columns: Vec<(usize, Probe)>,
     every: Option<Ticks>,
     next: Option<Ticks>,
-    writer: Option<BufWriter<File>>,
-    written: u64,
-    line: String,
+    writer: Option<::csv::Writer<Counted>>,
+    /// The record being written and the text of one field.
+    record: ::csv::ByteRecord,
+    field: String,
     /// Plot requested (PNG path) and column headers.
     pub plot: Option<PathBuf>,
     pub titles: Vec<String>,
@@ -35,9 +56,7 @@ impl CsvObserver {
         let titles: Vec<String> = plan.columns.iter().map(|(h, _)| h.clone()).collect();
         let header = std::iter::once("time".to_string())
             .chain(titles.iter().cloned())
-            .collect::<Vec<_>>()
-            .join(",")
-            + "\n";
+            .collect();
         Self {
             path: dir.join(&plan.file),
             header,
@@ -48,8 +67,8 @@ impl CsvObserver {
             every: plan.every,
             next: plan.every.map(|e| start + e),
             writer: None,
-            written: 0,
-            line: String::new(),
+            record: ::csv::ByteRecord::new(),
+            field: String::new(),
             plot: plan.plot.as_ref().map(|p| dir.join(p)),
             titles,
         }
@@ -62,25 +81,31 @@ impl CsvObserver {
 
     fn row(&mut self, t: Ticks, ex: &Exchange) -> Result<(), RunError> {
         use std::fmt::Write as _;
-        self.line.clear();
-        let _ = write!(self.line, "{}", ticks_to_seconds(t));
+        self.record.clear();
+        self.field.clear();
+        let _ = write!(self.field, "{}", ticks_to_seconds(t));
+        self.record.push_field(self.field.as_bytes());
         for (slot, probe) in &self.columns {
             let v = ex.get(*slot);
             let x = match probe {
                 Probe::Element(_, i) => v[*i],
                 Probe::Reduce(_, r) => r.apply(v),
             };
-            let _ = write!(self.line, ",{x:e}");
+            self.field.clear();
+            let _ = write!(self.field, "{x:e}");
+            self.record.push_field(self.field.as_bytes());
         }
-        self.line.push('\n');
         let w = self
             .writer
             .as_mut()
             .ok_or_else(|| RunError::io(&self.path, "not open"))?;
-        w.write_all(self.line.as_bytes())
-            .map_err(|e| RunError::io(&self.path, e))?;
-        self.written += self.line.len() as u64;
-        Ok(())
+        w.write_byte_record(&self.record)
+            .map_err(|e| RunError::io(&self.path, e))
+    }
+
+    /// A CSV writer appending to `file`, which holds `bytes` already.
+    fn open(file: File, bytes: u64) -> ::csv::Writer<Counted> {
+        ::csv::Writer::from_writer(Counted { file, bytes })
     }
 }
 
@@ -91,10 +116,9 @@ impl Observer for CsvObserver {
             std::fs::create_dir_all(d).map_err(|e| RunError::io(d, e))?;
         }
         let f = File::create(&partial).map_err(|e| RunError::io(&partial, e))?;
-        let mut w = BufWriter::new(f);
-        w.write_all(self.header.as_bytes())
+        let mut w = Self::open(f, 0);
+        w.write_record(&self.header)
             .map_err(|e| RunError::io(&partial, e))?;
-        self.written = self.header.len() as u64;
         self.writer = Some(w);
         self.row(s.t, s.exchange)
     }
@@ -108,9 +132,12 @@ impl Observer for CsvObserver {
 
     fn finish(&mut self) -> Result<(Vec<PathBuf>, Vec<String>), RunError> {
         let partial = partial_path(&self.path);
-        if let Some(mut w) = self.writer.take() {
-            w.flush().map_err(|e| RunError::io(&partial, e))?;
-            w.get_ref()
+        if let Some(w) = self.writer.take() {
+            let counted = w
+                .into_inner()
+                .map_err(|e| RunError::io(&partial, e.error()))?;
+            counted
+                .file
                 .sync_all()
                 .map_err(|e| RunError::io(&partial, e))?;
         }
@@ -127,21 +154,25 @@ impl Observer for CsvObserver {
     }
 
     fn save(&mut self) -> Result<Vec<u8>, RunError> {
-        if let Some(w) = self.writer.as_mut() {
-            w.flush().map_err(|e| RunError::io(&self.path, e))?;
-        }
-        let mut out = Writer::default();
-        out.u64(self.written);
+        let written = match self.writer.as_mut() {
+            Some(w) => {
+                w.flush().map_err(|e| RunError::io(&self.path, e))?;
+                w.get_ref().bytes
+            }
+            None => 0,
+        };
+        let mut out = StateWriter::new();
+        out.u64(written);
         out.u64(self.next.unwrap_or(u64::MAX));
-        Ok(out.0)
+        Ok(out.finish())
     }
 
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint {
+        let bad = |e: fmu_glue::UnitError| RunError::Checkpoint {
             path: self.path.clone(),
-            message: m,
+            message: e.to_string(),
         };
-        let mut r = Reader::new(state);
+        let mut r = StateReader::new(state);
         let written = r.u64().map_err(bad)?;
         let next = r.u64().map_err(bad)?;
         r.finish().map_err(bad)?;
@@ -168,8 +199,7 @@ impl Observer for CsvObserver {
             .append(true)
             .open(&partial)
             .map_err(|e| RunError::io(&partial, e))?;
-        self.writer = Some(BufWriter::new(f));
-        self.written = written;
+        self.writer = Some(Self::open(f, written));
         self.next = if next == u64::MAX { None } else { Some(next) };
         Ok(())
     }

@@ -2,7 +2,7 @@
 //! is told about the initial state and every completed macro step, can save
 //! and restore its own state for checkpoints, and writes its files so that a
 //! crash leaves no corrupt output (streams go to `<file>.partial`, renamed when
-//! the run ends; whole files are written to a temporary name and renamed).
+//! the run ends; whole files go through the workspace's one atomic writer, `atomic_write`).
 //!
 //! - [`csv`]: time series of scalars (and elements / reductions of arrays);
 //! - [`vtk`]: field snapshots (.vti ImageData + a .pvd collection for ParaView);
@@ -13,7 +13,6 @@
 //! - [`output_lock`]: the run's exclusive hold on its output folder;
 //! - [`stale_temp`]: temporary files of interrupted writers, removed at the start.
 
-pub mod atomic_file;
 pub mod checkpoint;
 pub mod csv;
 pub mod output_lock;

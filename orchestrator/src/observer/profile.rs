@@ -4,16 +4,15 @@
 //!     <phi>_k = sum_i a_k^i phi^i dt^i / sum_i a_k^i dt^i,
 //! and the plain time average sum_i phi^i dt^i / sum_i dt^i without a weight
 //! (volume fraction, pressure). The values at the end of each macro step stand
-//! for the whole step. Written as CSV: `x` [m] (cell centres) and one column
-//! per height.
+//! for the whole step. Written as CSV (atomically, through the `csv` crate):
+//! `x` [m] (cell centres) and one column per height.
 
-use super::atomic_file::write_atomic;
 use super::{Observer, Sample};
-use crate::codec::{Reader, Writer};
 use crate::error::RunError;
 use crate::scene::plan::ProfilePlan;
 use crate::time::{ticks_to_seconds, Ticks};
-use std::fmt::Write as _;
+use atomic_write::csv_file;
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use std::path::{Path, PathBuf};
 
 /// Accumulates phase-weighted time averages over the whole field.
@@ -52,22 +51,22 @@ impl ProfileObserver {
             .collect()
     }
 
-    fn csv(&self) -> String {
+    /// Writes the averages to the CSV file.
+    fn write_csv(&self) -> Result<(), RunError> {
         let g = &self.plan.grid;
         let avg = self.average();
-        let mut out = String::from("x");
-        for z in &self.plan.heights {
-            let _ = write!(out, ",z={z}");
-        }
-        out.push('\n');
+        let mut out = csv_file::create(&self.path)?;
+        let header = std::iter::once("x".to_string())
+            .chain(self.plan.heights.iter().map(|z| format!("z={z}")));
+        csv_file::record(&mut out, header)?;
         for i in 0..g.nx {
-            let _ = write!(out, "{:e}", g.x0 + (i as f64 + 0.5) * g.dx);
-            for &row in &self.plan.rows {
-                let _ = write!(out, ",{:e}", avg[row * g.nx + i]);
-            }
-            out.push('\n');
+            let x = g.x0 + (i as f64 + 0.5) * g.dx;
+            let row = std::iter::once(x)
+                .chain(self.plan.rows.iter().map(|&row| avg[row * g.nx + i]))
+                .map(|v| format!("{v:e}"));
+            csv_file::record(&mut out, row)?;
         }
-        out
+        Ok(csv_file::commit(out)?)
     }
 }
 
@@ -104,7 +103,7 @@ impl Observer for ProfileObserver {
         Ok(())
     }
     fn finish(&mut self) -> Result<(Vec<PathBuf>, Vec<String>), RunError> {
-        write_atomic(&self.path, self.csv().as_bytes())?;
+        self.write_csv()?;
         let mut files = vec![self.path.clone()];
         let mut warnings = vec![];
         if let Some(png) = &self.plot {
@@ -116,22 +115,24 @@ impl Observer for ProfileObserver {
         Ok((files, warnings))
     }
     fn save(&mut self) -> Result<Vec<u8>, RunError> {
-        let mut w = Writer::default();
+        let mut w = StateWriter::new();
         w.f64s(&self.numerator);
         w.f64s(&self.denominator);
-        Ok(w.0)
+        Ok(w.finish())
     }
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint {
+        let bad = |e: fmu_glue::UnitError| RunError::Checkpoint {
             path: self.path.clone(),
-            message: m,
+            message: e.to_string(),
         };
-        let mut r = Reader::new(state);
-        let n = r.f64s().map_err(bad)?;
-        let d = r.f64s().map_err(bad)?;
+        let mut r = StateReader::new(state);
+        let n = r.f64s(None).map_err(bad)?;
+        let d = r.f64s(None).map_err(bad)?;
         r.finish().map_err(bad)?;
         if n.len() != self.numerator.len() || d.len() != self.denominator.len() {
-            return Err(bad("profile accumulators have the wrong size".into()));
+            return Err(bad(fmu_glue::UnitError::InvalidState(
+                "profile accumulators have the wrong size".into(),
+            )));
         }
         self.numerator = n;
         self.denominator = d;

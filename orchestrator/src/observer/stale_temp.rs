@@ -1,6 +1,7 @@
 //! Temporary files that interrupted writers left behind: the atomic
-//! writers name theirs after their process (`<name>.tmp<pid>`, and the
-//! CLI's `.<name>.tmp-<pid><.ext>`), so a run that holds its output folder
+//! writer (crate `atomic_write`) names its files after their process
+//! (`.<name>.tmp-<pid>.<random><.ext>`; older builds wrote `<name>.tmp<pid>`
+//! and `.<name>.tmp-<pid><.ext>`, still recognised), so a run that holds its output folder
 //! (the lock of [`super::output_lock`]) removes, before it writes, those
 //! whose process no longer runs (killed by SIGKILL, or interrupted before
 //! it could clean up). Files of a process that still runs are left alone.
@@ -71,6 +72,8 @@ mod tests {
     fn temporary_names_give_their_pid() {
         assert_eq!(temp_pid("s.csv.tmp1234"), Some(1234));
         assert_eq!(temp_pid(".phi.csv.tmp-77.csv"), Some(77));
+        assert_eq!(temp_pid(".s.csv.tmp-4242.aB3xYz.csv"), Some(4242));
+        assert_eq!(temp_pid(".s.tmp-9.Zq81Rt"), Some(9));
         assert_eq!(temp_pid("s.csv"), None);
         assert_eq!(temp_pid("a.tmpl"), None);
         assert_eq!(temp_pid("x.tmp12abc"), None);

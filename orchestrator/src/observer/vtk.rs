@@ -4,12 +4,12 @@
 //! maps to VTK's x-y plane; arrays `[nphase, nz, nx]` become one cell array
 //! per phase (`alpha_s_0`, `alpha_s_1`, ...).
 
-use super::atomic_file::write_atomic;
 use super::{due, Observer, Sample};
-use crate::codec::{Reader, Writer};
 use crate::error::RunError;
 use crate::scene::plan::{GridPlan, VtkPlan};
 use crate::time::{ticks_to_seconds, Ticks};
+use atomic_write::write_atomic;
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -221,7 +221,7 @@ impl Observer for VtkObserver {
         Ok((files, warnings))
     }
     fn save(&mut self) -> Result<Vec<u8>, RunError> {
-        let mut w = Writer::default();
+        let mut w = StateWriter::new();
         w.u64(self.next.unwrap_or(u64::MAX));
         w.u64(self.last_t);
         w.u64(self.written.len() as u64);
@@ -234,15 +234,15 @@ impl Observer for VtkObserver {
             w.u64(*t);
             w.f64s(v);
         }
-        Ok(w.0)
+        Ok(w.finish())
     }
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
         let path = self.dir.join(&self.name);
-        let bad = |m: String| RunError::Checkpoint {
+        let bad = |e: fmu_glue::UnitError| RunError::Checkpoint {
             path: path.clone(),
-            message: m,
+            message: e.to_string(),
         };
-        let mut r = Reader::new(state);
+        let mut r = StateReader::new(state);
         let next = r.u64().map_err(bad)?;
         let last = r.u64().map_err(bad)?;
         let n = r.u64().map_err(bad)?;
@@ -256,7 +256,7 @@ impl Observer for VtkObserver {
         let mut frames = Vec::new();
         for _ in 0..n {
             let t = r.u64().map_err(bad)?;
-            frames.push((t, r.f64s().map_err(bad)?));
+            frames.push((t, r.f64s(None).map_err(bad)?));
         }
         r.finish().map_err(bad)?;
         self.frames = frames;

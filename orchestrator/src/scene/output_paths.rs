@@ -2,9 +2,10 @@
 //! can all exist at once: no name claimed as a file and as a folder (a CSV
 //! named like the checkpoints folder, a file where another output needs a
 //! folder), no name component longer than the file system allows
-//! ([`NAME_MAX`], counting the suffixes the writers add: `.partial`,
-//! `.tmp<pid>`, `_000000.vti`), no path longer than [`PATH_MAX`] once
-//! joined to the output folder, and nothing in the way on disk (a file
+//! ([`NAME_MAX`], counting what the writers add: `.partial`, the atomic
+//! writer's temporary name, `_000000.vti`), no path longer than
+//! [`PATH_MAX`] once joined to the output folder, no output named as the
+//! run manifest, and nothing in the way on disk (a file
 //! where a folder is needed). `check` runs it on the scene's folder and
 //! `run` again on the folder it writes (`--out`), before the first step.
 
@@ -13,14 +14,23 @@ use crate::observer::output_lock::LOCK_FILE;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The run manifest `tribobed run` writes into the output folder (the
+/// CLI's src/cli/manifest.rs): no output may take its name.
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+const MANIFEST_KEY: &str = "the run manifest";
+
 /// Longest file name component (bytes), as on Linux file systems.
 pub const NAME_MAX: usize = 255;
 /// Longest path (bytes, without the final NUL), as on Linux.
 pub const PATH_MAX: usize = 4095;
 
-/// Bytes the writers may append to a file's name: `.tmp` and a pid of up
-/// to 7 digits (the atomic writer), or `.partial` (the CSV streams).
-const FILE_SUFFIX: usize = 11;
+/// Bytes the writers may add to a file's name: the atomic writer's
+/// temporary name (longer than the CSV streams' `.partial`).
+fn file_suffix(path: &str) -> usize {
+    let name = Path::new(path).file_name().unwrap_or_default();
+    atomic_write::added_bytes(&name.to_string_lossy()).max(".partial".len())
+}
 /// Digits a snapshot number may gain past `_000000` (a million snapshots
 /// and more), besides the writer's suffix.
 const SNAPSHOT_DIGITS: usize = 2;
@@ -54,34 +64,45 @@ fn claims(plan: &Plan) -> Vec<Claim> {
         })
     };
     file(LOCK_FILE, 0, "the output folder's lock file".into());
+    file(
+        MANIFEST_FILE,
+        file_suffix(MANIFEST_FILE),
+        MANIFEST_KEY.into(),
+    );
     for (i, c) in plan.outputs.csv.iter().enumerate() {
-        file(&c.file, FILE_SUFFIX, format!("output.csv[{i}].file"));
+        file(
+            &c.file,
+            file_suffix(&c.file),
+            format!("output.csv[{i}].file"),
+        );
         if let Some(p) = &c.plot {
-            file(p, FILE_SUFFIX, format!("output.csv[{i}].plot"));
+            file(p, file_suffix(p), format!("output.csv[{i}].plot"));
         }
     }
     for (i, v) in plan.outputs.vtk.iter().enumerate() {
         let key = format!("output.vtk[{i}]");
+        let pvd = format!("{}.pvd", v.name);
+        file(&pvd, file_suffix(&pvd), format!("{key}.name"));
+        let vti = format!("{}_000000.vti", v.name);
         file(
-            &format!("{}.pvd", v.name),
-            FILE_SUFFIX,
-            format!("{key}.name"),
-        );
-        file(
-            &format!("{}_000000.vti", v.name),
-            SNAPSHOT_DIGITS + FILE_SUFFIX,
+            &vti,
+            SNAPSHOT_DIGITS + file_suffix(&vti),
             format!("{key}.name"),
         );
         for (what, p) in [("png", &v.png), ("gif", &v.gif)] {
             if let Some(p) = p {
-                file(p, FILE_SUFFIX, format!("{key}.{what}"));
+                file(p, file_suffix(p), format!("{key}.{what}"));
             }
         }
     }
     for (i, p) in plan.outputs.profiles.iter().enumerate() {
-        file(&p.file, FILE_SUFFIX, format!("output.profile[{i}].file"));
+        file(
+            &p.file,
+            file_suffix(&p.file),
+            format!("output.profile[{i}].file"),
+        );
         if let Some(x) = &p.plot {
-            file(x, FILE_SUFFIX, format!("output.profile[{i}].plot"));
+            file(x, file_suffix(x), format!("output.profile[{i}].plot"));
         }
     }
     if let Some(c) = &plan.checkpoint {
@@ -92,7 +113,8 @@ fn claims(plan: &Plan) -> Vec<Claim> {
         };
         // Its files, named by time (20 digits); the folder follows below.
         let first = Path::new(&c.dir).join(format!("checkpoint_{:020}.ckpt", 0));
-        file(&first.to_string_lossy(), FILE_SUFFIX, key);
+        let first = first.to_string_lossy();
+        file(&first, file_suffix(&first), key);
     }
     // Every parent of a claimed path is a folder.
     let parents: Vec<Claim> = out
@@ -127,6 +149,15 @@ pub fn problems(plan: &Plan, out_dir: &Path, on_disk: bool) -> Vec<(String, Stri
         let e = kinds.entry(&c.path).or_insert((c, None));
         if e.0.kind != c.kind && e.1.is_none() {
             e.1 = Some(c);
+        }
+    }
+    // An output named as the manifest.
+    for c in &claims {
+        if c.path == Path::new(MANIFEST_FILE) && c.key != MANIFEST_KEY {
+            found.push((
+                c.key.clone(),
+                format!("'{MANIFEST_FILE}' is the name of the run manifest: choose another"),
+            ));
         }
     }
     for (path, (a, b)) in &kinds {

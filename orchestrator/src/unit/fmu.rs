@@ -241,6 +241,12 @@ pub fn describe(path: &Path) -> Result<UnitInfo, String> {
     Ok(info_of(md))
 }
 
+/// The model version an FMU's modelDescription.xml states (its `version`
+/// attribute; None where it has none), for the run manifest.
+pub fn model_version(path: &Path) -> Result<Option<String>, String> {
+    Ok(unpack(path)?.model_description().version.clone())
+}
+
 /// A loaded and instantiated FMU.
 pub struct FmuUnit {
     instance: b::fmi3Instance,

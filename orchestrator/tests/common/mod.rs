@@ -67,18 +67,23 @@ pub fn run(path: &Path, options: RunOptions) -> Result<RunSummary, orchestrator:
     sim.run(false)
 }
 
-/// Reads a CSV into its header and rows of f64.
+/// Reads a CSV (with the `csv` crate) into its header and rows of f64.
 pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text.lines();
-    let header = lines
-        .next()
+    let fail = |e: csv::Error| format!("{}: {e}", path.display());
+    let mut r = csv::Reader::from_path(path).map_err(fail).unwrap();
+    let header = r
+        .headers()
+        .map_err(fail)
         .unwrap()
-        .split(',')
+        .iter()
         .map(str::to_string)
         .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+    let rows = r
+        .records()
+        .map(|rec| {
+            let rec = rec.map_err(fail).unwrap();
+            rec.iter().map(|v| v.parse::<f64>().unwrap()).collect()
+        })
         .collect();
     (header, rows)
 }

@@ -20,8 +20,8 @@
 //!
 //! Every phase gets the same fields divided by n_phases (a_s) or equal (u, w, Theta).
 
-use super::state::{StateReader, StateWriter};
 use super::{finite, float_var, size_var, MAX_MOCK_LEN};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, Dimension, ModelFacts, Place, StepReport, UnitError};
 use std::f64::consts::PI;
 
@@ -328,9 +328,9 @@ impl CoSimUnit for MockBed {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
+        let mut w = StateWriter::new();
         w.f64(self.time);
-        w.0
+        w.finish()
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);

@@ -7,8 +7,8 @@
 //! give (`impulse` [N s/m3], sum over cells), and publishes a stable step
 //! `max_stable_step` [s].
 
-use super::state::{StateReader, StateWriter};
 use super::{finite, float_var, size_var, MAX_MOCK_LEN};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, Dimension, ModelFacts, Place, StepReport, UnitError};
 
 /// A CFD stand-in.
@@ -177,18 +177,18 @@ impl CoSimUnit for MockCfd {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
+        let mut w = StateWriter::new();
         w.f64(self.time)
             .f64(self.impulse)
             .f64s(&self.f_x)
             .f64s(&self.f_z);
-        w.0
+        w.finish()
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let n = self.f_x.len();
         let mut r = StateReader::new(state);
         let (time, impulse) = (r.f64()?, r.f64()?);
-        let (fx, fz) = (r.f64s(n)?, r.f64s(n)?);
+        let (fx, fz) = (r.f64s(Some(n))?, r.f64s(Some(n))?);
         r.finish()?;
         self.time = time;
         self.impulse = impulse;

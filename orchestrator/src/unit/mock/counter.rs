@@ -4,8 +4,8 @@
 //! of steps whose start t differed from the previous step's end by more
 //! than rounding.
 
-use super::state::{StateReader, StateWriter};
 use super::{finite, float_var};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Counts steps.
@@ -62,12 +62,12 @@ impl CoSimUnit for Counter {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
+        let mut w = StateWriter::new();
         w.u64(self.calls)
             .f64(self.time)
             .u64(self.gaps)
             .f64(self.input);
-        w.0
+        w.finish()
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let mut r = StateReader::new(state);

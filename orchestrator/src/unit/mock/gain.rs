@@ -1,8 +1,8 @@
 //! `mock_gain`: rate = -k x [1/s], from the input x as set before the step
 //! (and at the end of initialization).
 
-use super::state::{read_scalars, scalars_state};
 use super::{finite, float_var};
+use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// rate = -k x.

@@ -2,8 +2,8 @@
 //! over the step (exact for a constant input). Coupled to [`super::gain::Gain`]
 //! (rate = -k x) it solves dx/dt = -k x.
 
-use super::state::{read_scalars, scalars_state};
 use super::{finite, float_var};
+use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Integrates its input.

@@ -25,7 +25,6 @@ pub mod gain;
 pub mod integrator;
 pub mod relay;
 pub mod source;
-pub mod state;
 pub mod stiff;
 
 use fmu_glue::{Causality, Dimension, Initial, Start, VarType, Variability, Variable};

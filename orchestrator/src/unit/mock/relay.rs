@@ -5,8 +5,8 @@
 //! solve so that skipping saves measurable time.
 
 use super::field_size::FieldSize;
-use super::state::{StateReader, StateWriter};
 use super::{finite, float_var, size_var};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Multiplies its input by a gain.
@@ -144,19 +144,19 @@ impl CoSimUnit for Relay {
         Ok(StepReport::default())
     }
     fn serialize_state(&self) -> Vec<u8> {
-        let mut w = StateWriter::default();
+        let mut w = StateWriter::new();
         w.f64s(&self.input)
             .f64s(&self.solved_input)
             .f64s(&self.output)
             .f64(self.solves);
-        w.0
+        w.finish()
     }
     fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
         let n = self.size.n_values();
         let mut r = StateReader::new(state);
-        let input = r.f64s(n)?;
-        let solved = r.f64s(n)?;
-        let output = r.f64s(n)?;
+        let input = r.f64s(Some(n))?;
+        let solved = r.f64s(Some(n))?;
+        let output = r.f64s(Some(n))?;
         let solves = r.f64()?;
         r.finish()?;
         self.input = input;

@@ -3,8 +3,8 @@
 //! `total = sum_i value[i]`.
 
 use super::field_size::FieldSize;
-use super::state::{read_scalars, scalars_state};
 use super::{finite, float_var, size_var};
+use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// A unit publishing a known array as a function of time.

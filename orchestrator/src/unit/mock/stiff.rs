@@ -5,8 +5,8 @@
 //! for the adaptive communication step. `fail_at` [s] >= 0 makes every step
 //! that ends after that time fail (a unit that fails on demand).
 
-use super::state::{read_scalars, scalars_state};
 use super::{finite, float_var};
+use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// A stiff decay with a stability limit.
