@@ -29,7 +29,9 @@ fn main() {
     };
     println!("cargo:rustc-env=TRIBOBED_GIT_COMMIT={commit}");
     // Again when HEAD moves, the index changes or a source changes (a
-    // folder is scanned as a whole); target/ is left out, it always changes.
+    // folder is scanned as a whole); the ignored build and run folders
+    // (.gitignore: target/, targets/, out/) are left out, they change with
+    // every build and run.
     for p in ["HEAD", "index"] {
         if let Some(f) = git(&["rev-parse", "--git-path", p]) {
             println!("cargo:rerun-if-changed={f}");
@@ -44,7 +46,8 @@ fn main() {
     if let Ok(entries) = std::fs::read_dir(root) {
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
-            if name != "target" && !name.starts_with('.') {
+            let ignored = ["target", "targets", "out"].contains(&name.as_str());
+            if !ignored && !name.starts_with('.') {
                 println!("cargo:rerun-if-changed={}", e.path().display());
             }
         }
