@@ -97,16 +97,17 @@ pub fn outputs_table(r: &ScenarioRun) -> Table {
     Table { header, rows }
 }
 
-/// Writes a table (shortest round-trip numbers).
+/// Writes a table (shortest round-trip numbers), atomically: a failed write
+/// leaves the previous reference in place.
 pub fn write_table(path: &Path, t: &Table) -> Result<(), String> {
+    use atomic_write::csv_file;
     let fail = |e: &dyn std::fmt::Display| format!("writing {}: {e}", path.display());
-    let mut w = csv::Writer::from_path(path).map_err(|e| fail(&e))?;
-    w.write_record(&t.header).map_err(|e| fail(&e))?;
+    let mut w = csv_file::create(path).map_err(|e| fail(&e))?;
+    csv_file::record(&mut w, &t.header).map_err(|e| fail(&e))?;
     for row in &t.rows {
-        w.write_record(row.iter().map(|x| format!("{x:?}")))
-            .map_err(|e| fail(&e))?;
+        csv_file::record(&mut w, row.iter().map(|x| format!("{x:?}"))).map_err(|e| fail(&e))?;
     }
-    w.flush().map_err(|e| fail(&e))
+    csv_file::commit(w).map_err(|e| fail(&e))
 }
 
 /// Reads a table; an error names the file, line and column.

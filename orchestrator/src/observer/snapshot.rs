@@ -7,10 +7,10 @@
 //! failed run.
 
 use super::{Observer, Sample};
-use crate::codec::{Reader, Writer};
 use crate::error::RunError;
 use crate::scene::plan::{GridPlan, SnapshotPlan, SnapshotTime};
 use crate::time::{ticks_to_seconds, Ticks};
+use fmu_glue::state_bytes::{StateReader, StateWriter};
 use std::path::{Path, PathBuf};
 
 /// The heat map of one layer of a field at time `t`: cells on `grid`,
@@ -135,7 +135,7 @@ impl Observer for SnapshotObserver {
         Ok((files, std::mem::take(&mut self.warnings)))
     }
     fn save(&mut self) -> Result<Vec<u8>, RunError> {
-        let mut w = Writer::default();
+        let mut w = StateWriter::new();
         w.u64(self.taken.len() as u64);
         for &t in &self.taken {
             w.u64(u64::from(t));
@@ -146,20 +146,24 @@ impl Observer for SnapshotObserver {
                 w.str(f);
             }
         }
-        Ok(w.0)
+        Ok(w.finish())
     }
     fn restore(&mut self, state: &[u8]) -> Result<(), RunError> {
-        let bad = |m: String| RunError::Checkpoint {
-            path: self.dir.join("snapshot_*.png"),
-            message: m,
+        let path = self.dir.join("snapshot_*.png");
+        let bad = |e: fmu_glue::UnitError| RunError::Checkpoint {
+            path: path.clone(),
+            message: e.to_string(),
         };
-        let mut r = Reader::new(state);
+        let mut r = StateReader::new(state);
         let n = r.u64().map_err(bad)? as usize;
         if n != self.plan.times.len() {
-            return Err(bad(format!(
-                "the checkpoint has {n} snapshot times, the scene {}",
-                self.plan.times.len()
-            )));
+            return Err(RunError::Checkpoint {
+                path: path.clone(),
+                message: format!(
+                    "the checkpoint has {n} snapshot times, the scene {}",
+                    self.plan.times.len()
+                ),
+            });
         }
         let mut taken = Vec::with_capacity(n);
         for _ in 0..n {

@@ -96,7 +96,7 @@ fn claims(plan: &Plan) -> Vec<Claim> {
         }
     }
     for f in plan.outputs.snapshots.files() {
-        file(&f, FILE_SUFFIX, "output.snapshots".into());
+        file(&f, file_suffix(&f), "output.snapshots".into());
     }
     for (i, p) in plan.outputs.profiles.iter().enumerate() {
         file(
