@@ -18,8 +18,9 @@
 //! implicit; the bulk and -2/3 div parts are explicit (lagged), and so is
 //! the transpose part div(mu grad u^T) ([`super::viscous_transpose`]) when
 //! `full_viscous_stress` is on (off by default: see its documentation). No-slip walls use a ghost value at half a cell; a north wall
-//! may move tangentially (lid). The inlet face carries the gas inflow and is
-//! impermeable for solids; the outlet face is solved on half a cell against
+//! may move tangentially (lid). The inlet face carries the gas inflow (no
+//! slip for the gas along it) and is impermeable for solids, which slip
+//! along it (physics.md 1.4); the outlet face is solved on half a cell against
 //! the fixed outlet pressure with zero-gradient velocity.
 
 use super::closures::{Closures, ALPHA_FLOOR};
@@ -229,12 +230,16 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                         0.25 * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k - 1)] + mu[m.cell(i, k - 1)]);
                     (mc * a_ns / m.dist_z[k] + fs.max(0.0), None)
                 } else {
-                    match south {
-                        BoundaryKind::Wall | BoundaryKind::Inlet => {
-                            let mc = 0.5 * (mu[cw] + mu[ce]);
-                            (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
-                        }
-                        _ => (0.0, None),
+                    // No slip on a wall, and for the gas at the inlet (its
+                    // inflow is normal); the solids slip along the
+                    // distributor (physics.md 1.4: impermeable, slip).
+                    let no_slip =
+                        south == BoundaryKind::Wall || (south == BoundaryKind::Inlet && kp == 0);
+                    if no_slip {
+                        let mc = 0.5 * (mu[cw] + mu[ce]);
+                        (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
+                    } else {
+                        (0.0, None)
                     }
                 };
                 ap += an + a_s;
