@@ -2,11 +2,10 @@
 
 use super::multigrid::{Multigrid, MultigridConfig};
 use super::{
-    check_finite_norm, check_reduction, check_system, dot, norm2, stopping_residual, LinearSolver,
-    SolveOptions, SolveStats,
+    check_finite_norm, check_system, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
+    SolveStats,
 };
 use crate::error::SolverError;
-use crate::operators::DiffusionOperator;
 
 /// Conjugate gradients for the symmetric positive definite diffusion operator.
 pub struct Cg {
@@ -43,48 +42,18 @@ impl LinearSolver for Cg {
         }
     }
 
-    fn solve(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
-        self.solve_to(op, b, x, opts, None)
-    }
-
-    /// Iterates until the residual is `reduction` times the initial one (or
-    /// the `opts` criteria hold); no extra residual evaluation.
-    fn solve_reduction(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        reduction: f64,
-        opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
-        check_reduction(reduction)?;
-        self.solve_to(op, b, x, opts, Some(reduction))
-    }
-}
-
-impl Cg {
-    /// The solve of [`LinearSolver::solve`] / [`LinearSolver::solve_reduction`].
-    fn solve_to(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        opts: &SolveOptions,
-        reduction: Option<f64>,
-    ) -> Result<SolveStats, SolverError> {
+    /// See [`LinearSolver::solve_reduction`]: with a reduction, iterates
+    /// until the residual is `reduction` times the initial one (or the
+    /// `opts` criteria hold).
+    fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
+        let (op, b, x) = (request.op, request.b, request.x);
         check_system(op, b, x)?;
         let n = op.len();
         let mut r = vec![0.0; n];
         op.residual(x, b, &mut r);
         let rhs_norm = norm2(b);
         let r0 = norm2(&r);
-        let target = stopping_residual(opts, rhs_norm, r0, reduction)?;
+        let target = stopping_residual(request.opts, rhs_norm, r0, request.reduction)?;
         let mut stats = SolveStats {
             method: self.name(),
             iterations: 0,
@@ -114,7 +83,7 @@ impl Cg {
         let mut p = z.clone();
         let mut ap = vec![0.0; n];
         let mut rz = dot(&r, &z);
-        for it in 1..=opts.max_iterations {
+        for it in 1..=request.opts.max_iterations {
             op.apply(&p, &mut ap);
             let pap = dot(&p, &ap);
             if pap.is_nan() || pap <= 0.0 {

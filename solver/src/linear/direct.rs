@@ -12,8 +12,7 @@
 //! it is rejected with [`SolverError::Direct`] rather than factorised.
 
 use super::{
-    check_finite_norm, check_reduction, check_system, is_singular, norm2, LinearSolver,
-    SolveOptions, SolveStats,
+    check_finite_norm, check_system, is_singular, norm2, LinearSolver, SolveRequest, SolveStats,
 };
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
@@ -129,15 +128,11 @@ impl LinearSolver for Direct {
     }
 
     /// Solves `op x = b` exactly (to rounding); `x` on entry is ignored except
-    /// for the reported initial residual. `opts` is not used: a direct solve
-    /// has no iterations to stop.
-    fn solve(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        _opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
+    /// for the reported initial residual. The options and the reduction are
+    /// not used: a direct solve has no iterations to stop, and meets any
+    /// reduction by construction.
+    fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
+        let (op, b, x) = (request.op, request.b, request.x);
         check_system(op, b, x)?;
         let n = op.len();
         let mut r = vec![0.0; n];
@@ -166,18 +161,5 @@ impl LinearSolver for Direct {
             final_residual,
             rhs_norm,
         })
-    }
-
-    /// An exact solve: the reduction is met by construction.
-    fn solve_reduction(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        reduction: f64,
-        opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
-        check_reduction(reduction)?;
-        self.solve(op, b, x, opts)
     }
 }

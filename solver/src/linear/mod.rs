@@ -120,7 +120,15 @@ pub trait LinearSolver: Send {
         b: &[f64],
         x: &mut [f64],
         opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError>;
+    ) -> Result<SolveStats, SolverError> {
+        self.solve_request(SolveRequest {
+            op,
+            b,
+            x,
+            opts,
+            reduction: None,
+        })
+    }
 
     /// Warm-started solve to a relative reduction of the *initial* residual,
     /// the per-outer-iteration need of a pressure correction: stops as soon as
@@ -135,10 +143,8 @@ pub trait LinearSolver: Send {
     /// iterations as in [`LinearSolver::solve`] (reaching it is
     /// [`SolverError::NotConverged`]). `reduction` must be finite and in
     /// `[0, 1]` (0: only the `opts` criteria). Direct solves ignore it.
-    ///
-    /// The default asks [`LinearSolver::solve`] for `abs_tol = reduction * ||b - A x0||`
-    /// (one extra residual evaluation); the iterative backends use the initial
-    /// residual they compute anyway.
+    /// The iterative backends use the initial residual they compute anyway
+    /// (no extra residual evaluation).
     fn solve_reduction(
         &mut self,
         op: &DiffusionOperator,
@@ -148,15 +154,36 @@ pub trait LinearSolver: Send {
         opts: &SolveOptions,
     ) -> Result<SolveStats, SolverError> {
         check_reduction(reduction)?;
-        check_system(op, b, x)?;
-        let mut r = vec![0.0; op.len()];
-        op.residual(x, b, &mut r);
-        let opts = SolveOptions {
-            abs_tol: opts.abs_tol.max(reduction * norm2(&r)),
-            ..*opts
-        };
-        self.solve(op, b, x, &opts)
+        self.solve_request(SolveRequest {
+            reduction: Some(reduction),
+            op,
+            b,
+            x,
+            opts,
+        })
     }
+
+    /// The one solve each backend implements, behind both
+    /// [`LinearSolver::solve`] and [`LinearSolver::solve_reduction`] (which
+    /// has checked the reduction factor).
+    fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError>;
+}
+
+/// One solve of `op x = b` as a backend receives it from
+/// [`LinearSolver::solve`] or [`LinearSolver::solve_reduction`].
+pub struct SolveRequest<'a> {
+    /// The operator `A`.
+    pub op: &'a DiffusionOperator,
+    /// The right-hand side `b`.
+    pub b: &'a [f64],
+    /// The initial guess on entry (warm start), the last iterate on exit.
+    pub x: &'a mut [f64],
+    /// Tolerances and the iteration limit.
+    pub opts: &'a SolveOptions,
+    /// `Some(f)`: also stop at `f` times the initial residual (from
+    /// [`LinearSolver::solve_reduction`], checked to lie in `[0, 1]`);
+    /// `None` from [`LinearSolver::solve`].
+    pub reduction: Option<f64>,
 }
 
 /// A reduction factor of [`LinearSolver::solve_reduction`] must lie in `[0, 1]`.

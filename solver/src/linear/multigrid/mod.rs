@@ -48,9 +48,7 @@ mod hierarchy;
 mod smoother;
 mod transfer;
 
-use super::{
-    check_reduction, check_system, stopping_residual, LinearSolver, SolveOptions, SolveStats,
-};
+use super::{check_system, stopping_residual, LinearSolver, SolveRequest, SolveStats};
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use coarsest::CoarsestSolver;
@@ -572,44 +570,13 @@ impl LinearSolver for Multigrid {
         }
     }
 
-    /// Multigrid cycles until `||b - A x|| <= max(rel_tol ||b||, abs_tol)`;
-    /// [`SolverError::NotConverged`] after `max_iterations` cycles (then `x`
-    /// holds the last iterate).
-    fn solve(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
-        self.solve_to(op, b, x, opts, None)
-    }
-
-    /// Cycles until the residual is `reduction` times the initial one (or the
-    /// `opts` criteria hold); no extra residual evaluation.
-    fn solve_reduction(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        reduction: f64,
-        opts: &SolveOptions,
-    ) -> Result<SolveStats, SolverError> {
-        check_reduction(reduction)?;
-        self.solve_to(op, b, x, opts, Some(reduction))
-    }
-}
-
-impl Multigrid {
-    /// The solve of [`LinearSolver::solve`] / [`LinearSolver::solve_reduction`].
-    fn solve_to(
-        &mut self,
-        op: &DiffusionOperator,
-        b: &[f64],
-        x: &mut [f64],
-        opts: &SolveOptions,
-        reduction: Option<f64>,
-    ) -> Result<SolveStats, SolverError> {
+    /// Multigrid cycles until `||b - A x|| <= max(rel_tol ||b||, abs_tol)`
+    /// (and, with a reduction, `reduction` times the initial residual; see
+    /// [`LinearSolver::solve_reduction`]); [`SolverError::NotConverged`]
+    /// after `max_iterations` cycles (then `x` holds the last iterate).
+    fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
+        let (op, b, x) = (request.op, request.b, request.x);
+        let opts = request.opts;
         check_system(op, b, x)?;
         let method = self.name();
         let cycle = self.config.cycle;
@@ -631,7 +598,7 @@ impl Multigrid {
         }
         let rhs_norm = h.rhs_norm();
         let initial_residual = h.residual_norm(None);
-        let target = stopping_residual(opts, rhs_norm, initial_residual, reduction)?;
+        let target = stopping_residual(opts, rhs_norm, initial_residual, request.reduction)?;
         self.history.push(initial_residual);
         let mut stats = SolveStats {
             method,
