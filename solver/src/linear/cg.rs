@@ -2,7 +2,7 @@
 
 use super::multigrid::{Multigrid, MultigridConfig};
 use super::{
-    check_finite_norm, check_system, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
+    check_finite_norm, checked_residual, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
     SolveStats,
 };
 use crate::error::SolverError;
@@ -47,10 +47,8 @@ impl LinearSolver for Cg {
     /// `opts` criteria hold).
     fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
         let (op, b, x) = (request.op, request.b, request.x);
-        check_system(op, b, x)?;
+        let mut r = checked_residual(op, b, x)?;
         let n = op.len();
-        let mut r = vec![0.0; n];
-        op.residual(x, b, &mut r);
         let rhs_norm = norm2(b);
         let r0 = norm2(&r);
         let target = stopping_residual(request.opts, rhs_norm, r0, request.reduction)?;

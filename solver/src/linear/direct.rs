@@ -12,7 +12,7 @@
 //! it is rejected with [`SolverError::Direct`] rather than factorised.
 
 use super::{
-    check_finite_norm, check_system, is_singular, norm2, LinearSolver, SolveRequest, SolveStats,
+    check_finite_norm, checked_residual, is_singular, norm2, LinearSolver, SolveRequest, SolveStats,
 };
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
@@ -133,11 +133,9 @@ impl LinearSolver for Direct {
     /// reduction by construction.
     fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
         let (op, b, x) = (request.op, request.b, request.x);
-        check_system(op, b, x)?;
-        let n = op.len();
-        let mut r = vec![0.0; n];
-        op.residual(x, b, &mut r);
+        let mut r = checked_residual(op, b, x)?;
         let initial_residual = norm2(&r);
+        let n = op.len();
         if !self.is_factorisation_of(op) {
             self.factorize(op)?;
         }

@@ -289,6 +289,18 @@ pub fn is_singular(op: &DiffusionOperator) -> bool {
     })
 }
 
+/// The initial residual `b - A x` of a checked system (see [`check_system`]).
+pub(crate) fn checked_residual(
+    op: &DiffusionOperator,
+    b: &[f64],
+    x: &[f64],
+) -> Result<Vec<f64>, SolverError> {
+    check_system(op, b, x)?;
+    let mut r = vec![0.0; op.len()];
+    op.residual(x, b, &mut r);
+    Ok(r)
+}
+
 /// Checks that `b` and `x` match the operator and are finite.
 pub(crate) fn check_system(
     op: &DiffusionOperator,
