@@ -15,6 +15,10 @@
 //! reported apart). Besides criterion's timings it prints the overhead from
 //! interleaved runs.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::CFD_ELECTROSTATICS_CONNECTIONS;
 use criterion::{criterion_group, Criterion};
 use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::unit::registry::Registry;
@@ -45,24 +49,7 @@ name = "electrostatics"
 {electrostatics}
 parameters = {{ nx = 100, nz = 100, n_phases = 3, lx = 0.1, lz = 0.1, column = true }}
 
-[[connection]]
-from = "cfd.alpha_s"
-to = "electrostatics.alpha_s"
-
-[[connection]]
-from = "cfd.q_s"
-to = "electrostatics.q_s"
-
-[[connection]]
-from = "electrostatics.f_es_x"
-to = "cfd.f_es_x"
-lagged = true
-
-[[connection]]
-from = "electrostatics.f_es_z"
-to = "cfd.f_es_z"
-lagged = true
-
+{CFD_ELECTROSTATICS_CONNECTIONS}
 [output]
 dir = "{out}"
 progress = false

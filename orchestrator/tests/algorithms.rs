@@ -6,53 +6,20 @@ mod common;
 use common::*;
 use fmu_glue::CoSimUnit;
 use orchestrator::algorithm::RunOptions;
-use orchestrator::unit::mock::{gain::Gain, integrator::Integrator};
-
-const VR_X0: u32 = 0;
-const VR_RATE_IN: u32 = 1;
-const VR_X: u32 = 2;
-const VR_K: u32 = 0;
-const VR_GAIN_X: u32 = 1;
-const VR_GAIN_RATE: u32 = 2;
+use orchestrator::unit::mock::gain::{vr as gain_vr, Gain};
+use orchestrator::unit::mock::integrator::{vr as integrator_vr, Integrator};
 
 fn decay_scene(kind: &str, step: f64, k: f64) -> String {
     format!(
         r#"
-[scene]
-name = "decay"
-stop_time = 1.0
-
-[algorithm]
-kind = "{kind}"
-step = {step}
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-parameters = {{ x0 = 1.0 }}
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-parameters = {{ k = {k} }}
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
+{}{}
+{OUTPUT_HEAD}
 [[output.csv]]
 file = "x.csv"
 variables = ["integrator.x", "gain.rate"]
-"#
+"#,
+        scene_head("decay", "1.0", kind, step),
+        feedback_units("{ x0 = 1.0 }", &format!("{{ k = {k} }}"))
     )
 }
 
@@ -66,33 +33,34 @@ fn get(u: &dyn CoSimUnit, vr: u32) -> f64 {
 fn hand_loop(jacobi: bool, n: usize, dt: f64, k: f64) -> Vec<(f64, f64)> {
     let mut integ = Integrator::default();
     let mut gain = Gain::default();
-    integ.set_float64(VR_X0, &[1.0]).unwrap();
-    gain.set_float64(VR_K, &[k]).unwrap();
+    integ.set_float64(integrator_vr::X0, &[1.0]).unwrap();
+    gain.set_float64(gain_vr::K, &[k]).unwrap();
     integ.enter_initialization(0.0).unwrap();
     gain.enter_initialization(0.0).unwrap();
     // Initialization in order: integrator sees rate 0 (no value yet), the gain sees x0.
-    integ.set_float64(VR_RATE_IN, &[0.0]).unwrap();
+    integ.set_float64(integrator_vr::RATE, &[0.0]).unwrap();
     integ.exit_initialization().unwrap();
-    let mut x = get(&integ, VR_X);
-    gain.set_float64(VR_GAIN_X, &[x]).unwrap();
+    let mut x = get(&integ, integrator_vr::X);
+    gain.set_float64(gain_vr::X, &[x]).unwrap();
     gain.exit_initialization().unwrap();
-    let mut rate = get(&gain, VR_GAIN_RATE);
+    let mut rate = get(&gain, gain_vr::RATE);
     let mut out = Vec::new();
     for i in 0..n {
         let t = i as f64 * dt;
         if jacobi {
-            integ.set_float64(VR_RATE_IN, &[rate]).unwrap();
-            gain.set_float64(VR_GAIN_X, &[x]).unwrap();
+            integ.set_float64(integrator_vr::RATE, &[rate]).unwrap();
+            gain.set_float64(gain_vr::X, &[x]).unwrap();
             integ.do_step(t, dt).unwrap();
             gain.do_step(t, dt).unwrap();
         } else {
-            integ.set_float64(VR_RATE_IN, &[rate]).unwrap();
+            integ.set_float64(integrator_vr::RATE, &[rate]).unwrap();
             integ.do_step(t, dt).unwrap();
-            gain.set_float64(VR_GAIN_X, &[get(&integ, VR_X)]).unwrap();
+            gain.set_float64(gain_vr::X, &[get(&integ, integrator_vr::X)])
+                .unwrap();
             gain.do_step(t, dt).unwrap();
         }
-        x = get(&integ, VR_X);
-        rate = get(&gain, VR_GAIN_RATE);
+        x = get(&integ, integrator_vr::X);
+        rate = get(&gain, gain_vr::RATE);
         out.push((x, rate));
     }
     out
@@ -110,13 +78,8 @@ fn orchestrated(kind: &str, step: f64, k: f64, tag: &str) -> Vec<Vec<f64>> {
     rows
 }
 
-#[test]
-fn rokkam_equals_the_hand_written_gauss_seidel_loop_bit_for_bit() {
-    let (dt, k) = (0.01, 2.0);
-    let rows = orchestrated("rokkam", dt, k, "gs");
-    let hand = hand_loop(false, 100, dt, k);
-    assert_eq!(rows.len(), 101);
-    assert_eq!(rows[0][1], 1.0);
+/// Rows after the first hold the hand loop's (x, rate), bit for bit.
+fn assert_rows_are(rows: &[Vec<f64>], hand: &[(f64, f64)]) {
     for (i, (x, rate)) in hand.iter().enumerate() {
         assert_eq!(rows[i + 1][1].to_bits(), x.to_bits(), "x at step {}", i + 1);
         assert_eq!(
@@ -126,6 +89,16 @@ fn rokkam_equals_the_hand_written_gauss_seidel_loop_bit_for_bit() {
             i + 1
         );
     }
+}
+
+#[test]
+fn rokkam_equals_the_hand_written_gauss_seidel_loop_bit_for_bit() {
+    let (dt, k) = (0.01, 2.0);
+    let rows = orchestrated("rokkam", dt, k, "gs");
+    let hand = hand_loop(false, 100, dt, k);
+    assert_eq!(rows.len(), 101);
+    assert_eq!(rows[0][1], 1.0);
+    assert_rows_are(&rows, &hand);
     // Gauss-Seidel here is explicit Euler: x_n = (1 - k dt)^n exactly (to rounding).
     for (n, row) in rows.iter().enumerate() {
         let exact = (1.0 - k * dt).powi(n as i32);
@@ -147,15 +120,7 @@ fn jacobi_equals_the_hand_written_jacobi_loop_bit_for_bit() {
     let (dt, k) = (0.01, 2.0);
     let rows = orchestrated("jacobi", dt, k, "jac");
     let hand = hand_loop(true, 100, dt, k);
-    for (i, (x, rate)) in hand.iter().enumerate() {
-        assert_eq!(rows[i + 1][1].to_bits(), x.to_bits(), "x at step {}", i + 1);
-        assert_eq!(
-            rows[i + 1][2].to_bits(),
-            rate.to_bits(),
-            "rate at step {}",
-            i + 1
-        );
-    }
+    assert_rows_are(&rows, &hand);
     // Jacobi lags the rate by one more step than Gauss-Seidel: the results differ.
     let gs = hand_loop(false, 100, dt, k);
     assert_ne!(gs[99].0, hand[99].0);

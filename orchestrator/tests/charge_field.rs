@@ -5,7 +5,6 @@
 
 mod common;
 use common::*;
-use orchestrator::algorithm::RunOptions;
 use std::path::PathBuf;
 
 fn scene(path: &str) -> PathBuf {
@@ -37,14 +36,7 @@ fn scene_f_field_conserves_charge_and_keeps_the_beds_symmetry() {
             &format!("\"electrostatics.phi:min\", {}]", extra.join(", ")),
         );
     let path = write_scene(&dir, "scene.toml", &text, &dir);
-    let summary = run(
-        &path,
-        RunOptions {
-            out_dir: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let summary = run_into(&path, dir.clone()).unwrap();
     assert_eq!(summary.t_end, 60.0);
     let (header, rows) = read_csv(&dir.join("charge.csv"));
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -104,14 +96,7 @@ fn run_short(name: &str, tag: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let dir = temp_dir(tag);
     let text = std::fs::read_to_string(scene(name)).unwrap();
     let path = write_scene(&dir, "scene.toml", &text, &dir);
-    let summary = run(
-        &path,
-        RunOptions {
-            out_dir: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let summary = run_into(&path, dir.clone()).unwrap();
     assert_eq!(summary.t_end, 60.0);
     let csv = read_csv(&dir.join("charge.csv"));
     std::fs::remove_dir_all(&dir).unwrap();

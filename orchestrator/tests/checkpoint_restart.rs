@@ -6,80 +6,25 @@ use common::*;
 use orchestrator::algorithm::RunOptions;
 use std::path::Path;
 
-const SCENE: &str = r#"
-[scene]
-name = "restartable"
-stop_time = 1.0
-
-[algorithm]
-kind = "rokkam"
-step = 0.01
-
-[[unit]]
-name = "source"
-native = "mock_source"
-parameters = { nx = 4, nz = 3, rate = 0.5, offset = 0.1 }
-
-[[unit]]
-name = "relay"
-native = "mock_relay"
-every = 3
-parameters = { nx = 4, nz = 3, gain = -2.0 }
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-parameters = { x0 = 1.0 }
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-parameters = { k = 3.0 }
-
-[[connection]]
-from = "source.value"
-to = "relay.input"
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
-[[output.csv]]
-file = "series.csv"
-variables = ["integrator.x", "gain.rate", "relay.output[5]", "relay.output:mean", "source.total"]
-
-[[output.vtk]]
-name = "relay"
-variables = ["relay.output"]
-spacing = [0.01, 0.02]
-every = 0.1
-
-[[output.profile]]
-file = "profile.csv"
-variable = "relay.output"
-weight = "source.value"
-heights = [0.01, 0.05]
-spacing = [0.01, 0.02]
-start = 0.2
-
-[checkpoint]
-every = 0.25
-keep = 3
-"#;
+/// The scene's units and connections: a field source read by a relay that
+/// steps every third macro step, beside the feedback loop (outputs and
+/// checkpoints are added by each test).
+fn units() -> String {
+    format!(
+        "\n{}{}{}",
+        scene_head("restartable", "1.0", "rokkam", "0.01"),
+        source_relay_units(
+            "parameters = { nx = 4, nz = 3, rate = 0.5, offset = 0.1 }",
+            "every = 3\nparameters = { nx = 4, nz = 3, gain = -2.0 }"
+        ),
+        feedback_units("{ x0 = 1.0 }", "{ k = 3.0 }")
+    )
+}
 
 /// The scene with the field outputs (snapshots, profile) and without the
 /// stiff unit.
 fn field_scene() -> String {
-    let head = SCENE.split("[output]").next().unwrap();
+    let head = units();
     format!("{head}{FIELD_SCENE_TAIL}").replace(", \"stiff.x\"", "")
 }
 
@@ -134,7 +79,7 @@ keep = 3
 #[test]
 fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
     let dir = temp_dir("restart2");
-    let head = SCENE.split("[output]").next().unwrap();
+    let head = units();
     let scene = format!(
         "{head}\n[[unit]]\nname = \"stiff\"\nnative = \"mock_stiff\"\nevery = 2\nparameters = {{ lambda = 5.0 }}\n{FIELD_SCENE_TAIL}"
     );
@@ -146,14 +91,7 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
     // The same scene stopped at 0.6 s (after the checkpoints at 0.25 and 0.5 s) ...
     let part_out = dir.join("part");
     let part_scene = write_scene(&dir, "part.toml", &scene, &part_out);
-    let part = run(
-        &part_scene,
-        RunOptions {
-            stop_time: Some(0.6),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let part = run_until(&part_scene, 0.6).unwrap();
     let ckpt = part.checkpoints.last().unwrap().clone();
     assert!(
         ckpt.to_string_lossy()
@@ -162,14 +100,7 @@ fn restart_from_a_checkpoint_reproduces_the_uninterrupted_run_bit_for_bit() {
         ckpt.display()
     );
     // ... continued from the 0.5 s checkpoint to the end.
-    let cont = run(
-        &part_scene,
-        RunOptions {
-            restart: Some(ckpt),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let cont = run_from(&part_scene, ckpt).unwrap();
     assert_eq!(cont.macro_steps, full.macro_steps);
     for (u, v) in cont.skip.units.iter().zip(&full.skip.units) {
         assert_eq!(u.steps, v.steps, "unit {}", u.name);
@@ -205,22 +136,8 @@ fn keep_counts_the_checkpoints_of_the_run_before_a_restart() {
     // Stopped at 0.6 s (0.25 and 0.5 s written), continued from 0.5 s.
     let part_out = dir.join("part");
     let part = write_scene(&dir, "part.toml", &scene, &part_out);
-    let first = run(
-        &part,
-        RunOptions {
-            stop_time: Some(0.6),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    run(
-        &part,
-        RunOptions {
-            restart: first.checkpoints.last().cloned(),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let first = run_until(&part, 0.6).unwrap();
+    run_from(&part, first.checkpoints.last().cloned().unwrap()).unwrap();
     let names = |d: &Path| -> Vec<String> {
         files(&d.join("checkpoints"))
             .into_iter()
@@ -260,14 +177,7 @@ fn a_restart_that_stops_sooner_leaves_no_stale_snapshots() {
     .unwrap();
     let short_out = dir.join("short");
     let short = write_scene(&dir, "b.toml", &scene, &short_out);
-    run(
-        &short,
-        RunOptions {
-            stop_time: Some(0.6),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    run_until(&short, 0.6).unwrap();
     let (got, want) = (vti(&out), vti(&short_out));
     assert!(before > want.len(), "{before} vs {}", want.len());
     assert_eq!(
@@ -291,25 +201,10 @@ fn a_checkpoint_of_another_scene_is_refused() {
     let scene = field_scene();
     let out = dir.join("out");
     let path = write_scene(&dir, "a.toml", &scene, &out);
-    let s = run(
-        &path,
-        RunOptions {
-            stop_time: Some(0.3),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let s = run_until(&path, 0.3).unwrap();
     let ckpt = s.checkpoints[0].clone();
     let other = write_scene(&dir, "b.toml", &scene.replace("k = 3.0", "k = 4.0"), &out);
-    let err = run(
-        &other,
-        RunOptions {
-            restart: Some(ckpt.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let err = run_from(&other, ckpt.clone()).unwrap_err().to_string();
     assert!(err.contains("written by a different scene"), "{err}");
     // Other CSV columns would mix two column sets into one file: refused too.
     let fewer = write_scene(
@@ -318,28 +213,12 @@ fn a_checkpoint_of_another_scene_is_refused() {
         &scene.replace(", \"source.total\"", ""),
         &out,
     );
-    let err = run(
-        &fewer,
-        RunOptions {
-            restart: Some(ckpt.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let err = run_from(&fewer, ckpt.clone()).unwrap_err().to_string();
     assert!(err.contains("written by a different scene"), "{err}");
     // A corrupt checkpoint is an error, not a panic.
     let bytes = std::fs::read(&ckpt).unwrap();
     std::fs::write(&ckpt, &bytes[..bytes.len() / 2]).unwrap();
-    let err = run(
-        &path,
-        RunOptions {
-            restart: Some(ckpt),
-            ..Default::default()
-        },
-    )
-    .unwrap_err()
-    .to_string();
+    let err = run_from(&path, ckpt).unwrap_err().to_string();
     assert!(err.contains("truncated"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

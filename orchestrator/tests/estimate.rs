@@ -12,43 +12,17 @@ use std::path::Path;
 fn scene(stop: &str, step: &str, outputs: &str) -> String {
     format!(
         r#"
-[scene]
-name = "estimated"
-stop_time = {stop}
-
-[algorithm]
-kind = "rokkam"
-step = {step}
-
+{}
 [[unit]]
 name = "source"
 native = "mock_source"
 parameters = {{ nx = 20, nz = 10, rate = 0.5, offset = 0.1 }}
 
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-parameters = {{ x0 = 1.0 }}
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-parameters = {{ k = 3.0 }}
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-{outputs}
-"#
+{}
+{OUTPUT_HEAD}{outputs}
+"#,
+        scene_head("estimated", stop, "rokkam", step),
+        feedback_units("{ x0 = 1.0 }", "{ k = 3.0 }")
     )
 }
 

@@ -6,8 +6,7 @@
 
 mod common;
 use common::*;
-use orchestrator::algorithm::RunOptions;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn fmu(name: &str) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -49,22 +48,8 @@ fn compare(scene_file: &str, unit_line: &str, fmu_name: &str, tag: &str) {
         plan.units[0].source,
         orchestrator::scene::plan::UnitSource::Fmu(_)
     ));
-    run(
-        &native,
-        RunOptions {
-            out_dir: Some(a.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    run(
-        &via_fmu,
-        RunOptions {
-            out_dir: Some(b.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    run_into(&native, a.clone()).unwrap();
+    run_into(&via_fmu, b.clone()).unwrap();
     let mut names: Vec<_> = std::fs::read_dir(&a)
         .unwrap()
         .map(|e| e.unwrap().file_name())
@@ -110,32 +95,32 @@ fn charging_kinetics_scene_gives_identical_outputs_through_the_fmu() {
     );
 }
 
-#[test]
-fn a_missing_or_broken_fmu_is_a_clear_error() {
-    let dir = temp_dir("fmu-bad");
+/// The error of checking scenes/charging_kinetics.toml (written to `dir`)
+/// with its tribocharging unit loaded from the FMU file `fmu` instead.
+fn checked_with_fmu(dir: &Path, fmu: &str) -> String {
     let text = std::fs::read_to_string(
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/charging_kinetics.toml"),
     )
     .unwrap();
     let scene = write_scene(
-        &dir,
+        dir,
         "s.toml",
-        &text.replace("native = \"tribocharging\"", "fmu = \"missing.fmu\""),
-        &dir,
+        &text.replace("native = \"tribocharging\"", &format!("fmu = \"{fmu}\"")),
+        dir,
     );
-    let err = orchestrator::check_file(&scene).unwrap_err().to_string();
+    orchestrator::check_file(&scene).unwrap_err().to_string()
+}
+
+#[test]
+fn a_missing_or_broken_fmu_is_a_clear_error() {
+    let dir = temp_dir("fmu-bad");
+    let err = checked_with_fmu(&dir, "missing.fmu");
     assert!(
         err.contains("no such FMU file") && err.contains("`unit.tribocharging.fmu`"),
         "{err}"
     );
     std::fs::write(dir.join("broken.fmu"), b"not a zip").unwrap();
-    let scene = write_scene(
-        &dir,
-        "s.toml",
-        &text.replace("native = \"tribocharging\"", "fmu = \"broken.fmu\""),
-        &dir,
-    );
-    let err = orchestrator::check_file(&scene).unwrap_err().to_string();
+    let err = checked_with_fmu(&dir, "broken.fmu");
     assert!(err.contains("not a loadable FMI 3.0 FMU"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -163,17 +148,7 @@ fn an_fmi_2_model_description_is_refused() {
     z.start_file("modelDescription.xml", opts).unwrap();
     z.write_all(xml.as_bytes()).unwrap();
     z.finish().unwrap();
-    let text = std::fs::read_to_string(
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/charging_kinetics.toml"),
-    )
-    .unwrap();
-    let scene = write_scene(
-        &dir,
-        "s.toml",
-        &text.replace("native = \"tribocharging\"", "fmu = \"old.fmu\""),
-        &dir,
-    );
-    let err = orchestrator::check_file(&scene).unwrap_err().to_string();
+    let err = checked_with_fmu(&dir, "old.fmu");
     assert!(
         err.contains("fmiVersion = \"2.0\": this backend loads FMI 3.0 FMUs only")
             && err.contains("`unit.tribocharging.fmu`"),

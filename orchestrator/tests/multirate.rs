@@ -8,14 +8,7 @@ use orchestrator::algorithm::RunOptions;
 fn scene(step: f64, stop: f64, slow: &str, every_csv: f64) -> String {
     format!(
         r#"
-[scene]
-name = "clocks"
-stop_time = {stop}
-
-[algorithm]
-kind = "rokkam"
-step = {step}
-
+{}
 [[unit]]
 name = "fast"
 native = "mock_counter"
@@ -25,15 +18,13 @@ name = "slow"
 native = "mock_counter"
 {slow}
 
-[output]
-dir = "@OUT@"
-progress = false
-
+{OUTPUT_HEAD}
 [[output.csv]]
 file = "clocks.csv"
 every = {every_csv}
 variables = ["fast.calls", "fast.time", "fast.gaps", "slow.calls", "slow.time", "slow.gaps"]
-"#
+"#,
+        scene_head("clocks", stop, "rokkam", step)
     )
 }
 
@@ -112,15 +103,9 @@ fn time_does_not_drift_over_a_million_steps() {
 #[test]
 fn a_unit_with_a_later_start_is_not_stepped_before_it() {
     let dir = temp_dir("unit-start");
-    let text = r#"
-[scene]
-name = "late"
-stop_time = 0.1
-
-[algorithm]
-kind = "rokkam"
-step = 0.03
-
+    let text = format!(
+        r#"
+{}
 [[unit]]
 name = "early"
 native = "mock_counter"
@@ -130,16 +115,15 @@ name = "late"
 native = "mock_counter"
 start = 0.05
 
-[output]
-dir = "@OUT@"
-progress = false
-
+{OUTPUT_HEAD}
 [[output.csv]]
 file = "c.csv"
 variables = ["early.calls", "late.calls", "late.time", "late.gaps"]
-"#;
+"#,
+        scene_head("late", "0.1", "rokkam", "0.03")
+    );
     let out = dir.join("out");
-    let path = write_scene(&dir, "late.toml", text, &out);
+    let path = write_scene(&dir, "late.toml", &text, &out);
     let summary = run(&path, RunOptions::default()).unwrap();
     assert_eq!(summary.starts, vec![("late".to_string(), 0.05)]);
     assert!(summary

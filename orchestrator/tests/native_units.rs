@@ -7,7 +7,7 @@ use common::*;
 use fmu_electrostatics::{vr as es, ElectrostaticsUnit};
 use fmu_glue::CoSimUnit;
 use orchestrator::algorithm::RunOptions;
-use orchestrator::unit::mock::cfd::MockCfd;
+use orchestrator::unit::mock::cfd::{vr as cfd_vr, MockCfd};
 
 const NX: u64 = 8;
 const NZ: u64 = 10;
@@ -15,27 +15,11 @@ const NPH: u64 = 2;
 const N: usize = (NX * NZ * NPH) as usize;
 const STEPS: usize = 6;
 const DT: f64 = 0.01;
-// mock_cfd value references.
-const CFD_NX: u32 = 0;
-const CFD_NZ: u32 = 1;
-const CFD_NPH: u32 = 2;
-const CFD_ALPHA: u32 = 10;
-const CFD_QS: u32 = 11;
-const CFD_FX: u32 = 12;
-const CFD_FZ: u32 = 13;
-const CFD_IMPULSE: u32 = 14;
 
 fn scene(kind: &str) -> String {
     format!(
         r#"
-[scene]
-name = "native_pair"
-stop_time = {stop}
-
-[algorithm]
-kind = "{kind}"
-step = {DT}
-order = ["cfd", "electrostatics"]
+{}order = ["cfd", "electrostatics"]
 
 [[unit]]
 name = "cfd"
@@ -47,33 +31,13 @@ name = "electrostatics"
 native = "electrostatics"
 parameters = {{ nx = {NX}, nz = {NZ}, n_phases = {NPH}, lx = 0.1, lz = 0.125, column = false }}
 
-[[connection]]
-from = "cfd.alpha_s"
-to = "electrostatics.alpha_s"
-
-[[connection]]
-from = "cfd.q_s"
-to = "electrostatics.q_s"
-
-[[connection]]
-from = "electrostatics.f_es_x"
-to = "cfd.f_es_x"
-lagged = true
-
-[[connection]]
-from = "electrostatics.f_es_z"
-to = "cfd.f_es_z"
-lagged = true
-
-[output]
-dir = "@OUT@"
-progress = false
-
+{CFD_ELECTROSTATICS_CONNECTIONS}
+{OUTPUT_HEAD}
 [[output.csv]]
 file = "pair.csv"
 variables = ["cfd.impulse", "electrostatics.phi:min", "electrostatics.phi[17]", "electrostatics.f_es_z[33]"]
 "#,
-        stop = DT * STEPS as f64
+        scene_head("native_pair", DT * STEPS as f64, kind, DT)
     )
 }
 
@@ -86,7 +50,7 @@ fn get(u: &dyn CoSimUnit, vr: u32, n: usize) -> Vec<f64> {
 /// The hand-written loop; returns per step (impulse, phi min, phi[17], f_es_z[33]).
 fn hand_loop(jacobi: bool) -> Vec<[f64; 4]> {
     let mut cfd = MockCfd::default();
-    for (vr, v) in [(CFD_NX, NX), (CFD_NZ, NZ), (CFD_NPH, NPH)] {
+    for (vr, v) in [(cfd_vr::NX, NX), (cfd_vr::NZ, NZ), (cfd_vr::NPH, NPH)] {
         cfd.set_uint64(vr, v).unwrap();
     }
     let mut e = ElectrostaticsUnit::default();
@@ -99,10 +63,10 @@ fn hand_loop(jacobi: bool) -> Vec<[f64; 4]> {
     cfd.enter_initialization(0.0).unwrap();
     e.enter_initialization(0.0).unwrap();
     // Initialization in order: the CFD unit sees the force start values (0).
-    cfd.set_float64(CFD_FX, &vec![0.0; N]).unwrap();
-    cfd.set_float64(CFD_FZ, &vec![0.0; N]).unwrap();
+    cfd.set_float64(cfd_vr::FX, &vec![0.0; N]).unwrap();
+    cfd.set_float64(cfd_vr::FZ, &vec![0.0; N]).unwrap();
     cfd.exit_initialization().unwrap();
-    let (mut alpha, mut q) = (get(&cfd, CFD_ALPHA, N), get(&cfd, CFD_QS, N));
+    let (mut alpha, mut q) = (get(&cfd, cfd_vr::ALPHA, N), get(&cfd, cfd_vr::QS, N));
     e.set_float64(es::ALPHA_S, &alpha).unwrap();
     e.set_float64(es::Q_S, &q).unwrap();
     e.exit_initialization().unwrap();
@@ -111,27 +75,27 @@ fn hand_loop(jacobi: bool) -> Vec<[f64; 4]> {
     for i in 0..STEPS {
         let t = i as f64 * DT;
         if jacobi {
-            cfd.set_float64(CFD_FX, &fx).unwrap();
-            cfd.set_float64(CFD_FZ, &fz).unwrap();
+            cfd.set_float64(cfd_vr::FX, &fx).unwrap();
+            cfd.set_float64(cfd_vr::FZ, &fz).unwrap();
             e.set_float64(es::ALPHA_S, &alpha).unwrap();
             e.set_float64(es::Q_S, &q).unwrap();
             cfd.do_step(t, DT).unwrap();
             e.do_step(t, DT).unwrap();
         } else {
-            cfd.set_float64(CFD_FX, &fx).unwrap();
-            cfd.set_float64(CFD_FZ, &fz).unwrap();
+            cfd.set_float64(cfd_vr::FX, &fx).unwrap();
+            cfd.set_float64(cfd_vr::FZ, &fz).unwrap();
             cfd.do_step(t, DT).unwrap();
-            e.set_float64(es::ALPHA_S, &get(&cfd, CFD_ALPHA, N))
+            e.set_float64(es::ALPHA_S, &get(&cfd, cfd_vr::ALPHA, N))
                 .unwrap();
-            e.set_float64(es::Q_S, &get(&cfd, CFD_QS, N)).unwrap();
+            e.set_float64(es::Q_S, &get(&cfd, cfd_vr::QS, N)).unwrap();
             e.do_step(t, DT).unwrap();
         }
-        alpha = get(&cfd, CFD_ALPHA, N);
-        q = get(&cfd, CFD_QS, N);
+        alpha = get(&cfd, cfd_vr::ALPHA, N);
+        q = get(&cfd, cfd_vr::QS, N);
         fx = get(&e, es::F_ES_X, N);
         fz = get(&e, es::F_ES_Z, N);
         let phi = get(&e, es::PHI, (NX * NZ) as usize);
-        let impulse = get(&cfd, CFD_IMPULSE, 1)[0];
+        let impulse = get(&cfd, cfd_vr::IMPULSE, 1)[0];
         out.push([
             impulse,
             phi.iter().copied().fold(f64::INFINITY, f64::min),

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{run, temp_dir, write_scene};
+use common::{run, run_into, temp_dir, write_scene};
 use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::observer::output_lock::LOCK_FILE;
 use orchestrator::unit::registry::Registry;
@@ -14,17 +14,7 @@ use std::path::Path;
 
 /// The loop scene with its outputs.
 fn scene() -> String {
-    common::loop_scene(
-        "owned",
-        r#"[[output.csv]]
-file = "s.csv"
-variables = ["integrator.x", "gain.rate"]
-
-[checkpoint]
-every = 0.25
-keep = 2
-"#,
-    )
+    common::checkpointed_loop_scene("owned", 2)
 }
 
 /// Every file under `dir` (relative name, bytes), sorted; the lock file left out.
@@ -52,14 +42,7 @@ fn a_second_run_into_a_held_folder_is_refused_and_the_first_is_intact() {
     let out = dir.join("out");
     let scene = write_scene(&dir, "s.toml", &scene(), &out);
     let alone = dir.join("alone");
-    run(
-        &scene,
-        RunOptions {
-            out_dir: Some(alone.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    run_into(&scene, alone.clone()).unwrap();
     let want = files(&alone);
     assert!(want.iter().any(|(n, _)| n == "s.csv"), "{want:?}");
     assert!(

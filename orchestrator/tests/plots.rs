@@ -6,7 +6,6 @@
 
 mod common;
 use common::*;
-use orchestrator::algorithm::RunOptions;
 use orchestrator::scene::check_str;
 use orchestrator::scene::plan::SnapshotTime;
 use std::path::{Path, PathBuf};
@@ -31,14 +30,7 @@ fn png_size(path: &Path) -> (u32, u32) {
 
 fn run_in(dir: &Path, text: &str) -> orchestrator::algorithm::RunSummary {
     let path = write_scene(dir, "scene.toml", text, &dir.join("out"));
-    run(
-        &path,
-        RunOptions {
-            out_dir: Some(dir.join("out")),
-            ..Default::default()
-        },
-    )
-    .unwrap()
+    run_into(&path, dir.join("out")).unwrap()
 }
 
 /// The PNG names in `dir` that start with `snapshot_`, sorted.

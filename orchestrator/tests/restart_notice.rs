@@ -12,17 +12,7 @@ use orchestrator::unit::registry::Registry;
 
 /// The loop scene with its outputs.
 fn scene() -> String {
-    common::loop_scene(
-        "notice",
-        r#"[[output.csv]]
-file = "s.csv"
-variables = ["integrator.x", "gain.rate"]
-
-[checkpoint]
-every = 0.25
-keep = 4
-"#,
-    )
+    common::checkpointed_loop_scene("notice", 4)
 }
 
 #[test]

@@ -17,14 +17,7 @@ fn scene(name: &str) -> PathBuf {
 #[test]
 fn poisson_scene_b_runs_and_satisfies_gauss_and_the_sign_check() {
     let dir = temp_dir("scene-b");
-    let summary = run(
-        &scene("poisson.toml"),
-        RunOptions {
-            out_dir: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let summary = run_into(&scene("poisson.toml"), dir.clone()).unwrap();
     assert_eq!(summary.t_end, 0.05);
     let (header, rows) = read_csv(&dir.join("poisson.csv"));
     assert_eq!(header[1], "electrostatics.phi:min");
@@ -54,14 +47,7 @@ fn poisson_scene_b_runs_and_satisfies_gauss_and_the_sign_check() {
 #[test]
 fn charging_kinetics_scene_f_approaches_the_measured_equilibrium() {
     let dir = temp_dir("scene-f");
-    let summary = run(
-        &scene("charging_kinetics.toml"),
-        RunOptions {
-            out_dir: Some(dir.clone()),
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let summary = run_into(&scene("charging_kinetics.toml"), dir.clone()).unwrap();
     assert_eq!(summary.t_end, 1200.0);
     let (_, rows) = read_csv(&dir.join("charge.csv"));
     assert_eq!(rows[0][1], 0.0);

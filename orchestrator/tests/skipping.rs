@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use fmu_glue::CoSimUnit;
-use orchestrator::algorithm::{RunOptions, Simulation};
+use orchestrator::algorithm::{RunOptions, RunSummary, Simulation};
 use orchestrator::unit::mock::relay::Relay;
 use orchestrator::unit::registry::Registry;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -77,19 +77,19 @@ fn unread_units_are_not_instantiated_and_unchanged_inputs_skip_the_solve() {
     assert_eq!(summary.skip.not_instantiated[0].0, "unread");
     // The source is constant (rate 0): the relay solves once at initialization,
     // then skips all 100 steps; its output (gain 1) sums to 4 x 2.0.
-    let used = summary
-        .skip
-        .units
-        .iter()
-        .find(|u| u.name == "used")
-        .unwrap();
-    assert_eq!((used.steps, used.skipped), (100, 100));
+    assert_eq!(steps_and_skips(&summary, "used"), (100, 100));
     let (_, rows) = read_csv(&out.join("s.csv"));
     assert!(rows.iter().all(|r| r[1] == 8.0 && r[2] == 1.0), "{rows:?}");
     let text = summary.to_string();
     assert!(text.contains("not instantiated: unread"), "{text}");
     assert!(text.contains("used: skipped 100 of 100 steps"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The steps and skipped steps of the unit `name` in a run.
+fn steps_and_skips(summary: &RunSummary, name: &str) -> (u64, u64) {
+    let unit = summary.skip.units.iter().find(|u| u.name == name).unwrap();
+    (unit.steps, unit.skipped)
 }
 
 #[test]
@@ -109,13 +109,7 @@ fn a_changing_input_is_solved_every_step() {
         .unwrap()
         .run(false)
         .unwrap();
-    let used = summary
-        .skip
-        .units
-        .iter()
-        .find(|u| u.name == "used")
-        .unwrap();
-    assert_eq!((used.steps, used.skipped), (100, 0));
+    assert_eq!(steps_and_skips(&summary, "used"), (100, 0));
     let (_, rows) = read_csv(&out.join("s.csv"));
     // One solve at initialization plus one per step.
     assert_eq!(rows.last().unwrap()[2], 101.0);

@@ -148,14 +148,7 @@ fn a_failed_run_leaves_its_rows_and_a_checkpoint_of_the_last_accepted_step() {
     // the same rows.
     let saved = dir.join("failed.ckpt");
     std::fs::copy(&ckpt, &saved).unwrap();
-    let again = run(
-        &path,
-        RunOptions {
-            restart: Some(saved),
-            ..Default::default()
-        },
-    )
-    .unwrap_err();
+    let again = run_from(&path, saved).unwrap_err();
     let again_msg = again.to_string();
     assert!(
         again_msg.contains("failed the step from t = 0.05 s"),

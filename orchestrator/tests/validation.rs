@@ -5,48 +5,25 @@
 #[path = "validation/fuzz.rs"]
 mod fuzz;
 
+mod common;
+use common::{feedback_units, source_relay_units};
+
 use orchestrator::scene::{check_str, SceneError};
 use std::path::Path;
+use std::sync::LazyLock;
 
-const VALID: &str = r#"[scene]
+/// The valid scene every test mutates: a field source and relay beside the
+/// feedback loop, a CSV output.
+static VALID: LazyLock<String> = LazyLock::new(|| {
+    format!(
+        r#"[scene]
 name = "valid"
 stop_time = 0.1
 
 [algorithm]
 kind = "rokkam"
 step = 0.01
-
-[[unit]]
-name = "source"
-native = "mock_source"
-parameters = { nx = 4, nz = 2 }
-
-[[unit]]
-name = "relay"
-native = "mock_relay"
-parameters = { nx = 4, nz = 2, gain = 2.0 }
-
-[[unit]]
-name = "integrator"
-native = "mock_integrator"
-
-[[unit]]
-name = "gain"
-native = "mock_gain"
-
-[[connection]]
-from = "source.value"
-to = "relay.input"
-
-[[connection]]
-from = "integrator.x"
-to = "gain.x"
-
-[[connection]]
-from = "gain.rate"
-to = "integrator.rate"
-lagged = true
-
+{}{}
 [output]
 dir = "out/valid"
 progress = false
@@ -54,7 +31,14 @@ progress = false
 [[output.csv]]
 file = "s.csv"
 variables = ["relay.output[3]", "integrator.x", "source.value:max"]
-"#;
+"#,
+        source_relay_units(
+            "parameters = { nx = 4, nz = 2 }",
+            "parameters = { nx = 4, nz = 2, gain = 2.0 }"
+        ),
+        feedback_units("", "")
+    )
+});
 
 /// 1-based line and column of the first occurrence of `needle` at or after
 /// the first occurrence of `after`.
@@ -101,7 +85,7 @@ fn expect_error(text: &str, after: &str, needle: &str, key: &str, fragment: &str
 
 #[test]
 fn the_valid_scene_is_accepted_and_resolved() {
-    let plan = check_str(Path::new("valid.toml"), VALID).unwrap();
+    let plan = check_str(Path::new("valid.toml"), &VALID).unwrap();
     assert_eq!(plan.units.len(), 4);
     assert_eq!(plan.connections.len(), 3);
     assert_eq!(plan.step, 10_000_000);
@@ -212,7 +196,8 @@ fn unknown_native_unit_and_a_planned_unit() {
 fn vtk_images_need_their_extension_and_a_free_name() {
     let with = |extra: &str| {
         format!(
-            "{VALID}\n[[output.vtk]]\nname = \"f\"\nvariables = [\"source.value\"]\nspacing = [0.1, 0.1]\n{extra}\n"
+            "{}\n[[output.vtk]]\nname = \"f\"\nvariables = [\"source.value\"]\nspacing = [0.1, 0.1]\n{extra}\n",
+            *VALID
         )
     };
     check_str(
@@ -679,7 +664,7 @@ fn huge_and_tiny_numbers_are_printed_compactly() {
 
 #[test]
 fn random_mutations_never_panic() {
-    fuzz::run(VALID, 3000, 20261214).assert_sound();
+    fuzz::run(&VALID, 3000, 20261214).assert_sound();
 }
 
 /// `cargo xtask fuzz [--mutations N] [--seed S]`: many more mutations
@@ -695,7 +680,7 @@ fn many_random_mutations() {
     };
     let n = env("TRIBOBED_FUZZ_MUTATIONS", 10_000);
     let seed = env("TRIBOBED_FUZZ_SEED", 1);
-    let counts = fuzz::run(VALID, n, seed);
+    let counts = fuzz::run(&VALID, n, seed);
     println!("seed {seed}: {counts}");
     counts.assert_sound();
 }
