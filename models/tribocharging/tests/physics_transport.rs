@@ -5,31 +5,16 @@
 //! Run with `cargo test -p tribocharging --release --test physics_transport -- --nocapture`
 //! to see the measured errors and orders.
 
+mod common;
+use common::*;
+
 use solver::{Boundaries, BoundaryKind, Field, Geometry, Grid, Location};
 use std::f64::consts::PI;
-use tribocharging::contact::HertzBracket;
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::transport::{
     AdvectionForm, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
     WallFluxForm,
 };
-use tribocharging::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
-
-const RHO_P: f64 = 2476.0;
-const Y_STAR: f64 = 24.6e9;
-const CHI_EQ: f64 = -1.2e-3;
-
-fn wall(law: WallFluxLaw) -> WallChargeBoundary {
-    WallChargeBoundary {
-        law,
-        coefficient: ChargingVelocityCoefficient::Corrected,
-        bracket: HertzBracket::Hertz16,
-        particle_density: RHO_P,
-        effective_modulus: Y_STAR,
-        chi_eq: CHI_EQ,
-        chi_wall: -6e-5,
-    }
-}
 
 struct Inputs {
     m_old: Field,
@@ -560,14 +545,7 @@ fn well_mixed_column_charges_with_the_bulk_time_constant() {
     )
     .unwrap();
     let theta = 1e-2;
-    let k = charging_velocity(
-        ChargingVelocityCoefficient::Corrected,
-        HertzBracket::Hertz16,
-        RHO_P,
-        Y_STAR,
-        theta,
-    )
-    .unwrap();
+    let k = wall_charging_velocity(theta);
     let tau = radius / (2.0 * k);
     for (law, target, rate) in [
         (WallFluxLaw::Plain, CHI_EQ, k),
@@ -736,25 +714,10 @@ fn enhanced_5_14_is_5_15_or_plain_where_its_max_says() {
 fn enhanced_5_14_step_solves_the_piecewise_law_across_zero() {
     use tribocharging::enhanced_flux::enhanced_flux;
     let h_len = 0.01;
-    let g = Grid::uniform(
-        Geometry::Planar,
-        1,
-        1,
-        h_len,
-        h_len,
-        Boundaries::closed_box(),
-    )
-    .unwrap();
+    let g = closed_cell(h_len);
     let a_over_v = 4.0 / h_len; // four wall faces of area h per m depth, V = h^2
     let theta = 1e-2;
-    let k = charging_velocity(
-        ChargingVelocityCoefficient::Corrected,
-        HertzBracket::Hertz16,
-        RHO_P,
-        Y_STAR,
-        theta,
-    )
-    .unwrap();
+    let k = wall_charging_velocity(theta);
     let chi_wall = -6e-5;
     let chi0 = 2e-4; // positive: opposite to chi_eq < 0
     let d = 1e-7;
@@ -862,24 +825,9 @@ fn enhanced_5_14_conserves_charge_with_mixed_signs() {
 #[test]
 fn enhanced_5_14_step_ending_on_the_kink_settles() {
     let h_len = 0.01;
-    let g = Grid::uniform(
-        Geometry::Planar,
-        1,
-        1,
-        h_len,
-        h_len,
-        Boundaries::closed_box(),
-    )
-    .unwrap();
+    let g = closed_cell(h_len);
     let theta = 1e-2;
-    let k = charging_velocity(
-        ChargingVelocityCoefficient::Corrected,
-        HertzBracket::Hertz16,
-        RHO_P,
-        Y_STAR,
-        theta,
-    )
-    .unwrap();
+    let k = wall_charging_velocity(theta);
     let inputs = Inputs::still(&g, 1000.0, 1e-7, theta);
     let mut w = wall(WallFluxLaw::Enhanced5_14);
     w.chi_wall = -6e-5;

@@ -4,31 +4,16 @@
 //! the exact elimination of an end-of-step chi_eq, and the 0-D backward-Euler
 //! step converges to the exact solution at first order.
 
+mod common;
+use common::*;
+
 use solver::{Boundaries, Field, Geometry, Grid, Location, Side};
-use tribocharging::contact::HertzBracket;
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::transport::{
     wall_faces, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
     WallFaceInputs, WallFluxForm,
 };
-use tribocharging::wall_flux::{charging_velocity, ChargingVelocityCoefficient};
 use tribocharging::zero_d::ChargingCompartment;
-
-const RHO_P: f64 = 2476.0;
-const Y_STAR: f64 = 24.6e9;
-const CHI_EQ: f64 = -1.2e-3;
-
-fn boundary(law: WallFluxLaw) -> WallChargeBoundary {
-    WallChargeBoundary {
-        law,
-        coefficient: ChargingVelocityCoefficient::Corrected,
-        bracket: HertzBracket::Hertz16,
-        particle_density: RHO_P,
-        effective_modulus: Y_STAR,
-        chi_eq: CHI_EQ,
-        chi_wall: -6e-5,
-    }
-}
 
 struct Still {
     m: Field,
@@ -94,7 +79,7 @@ fn face_fluxes_add_up_and_follow_their_per_face_values() {
     };
     let mut t = ChargeTransport::new(
         g.clone(),
-        ChargeTransportConfig::new(boundary(WallFluxLaw::Plain)),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Plain)),
     )
     .unwrap();
     let mut chi = Field::zeros(&g, Location::Cell);
@@ -146,7 +131,7 @@ fn face_fluxes_add_up_and_follow_their_per_face_values() {
     ));
     let mut t15 = ChargeTransport::new(
         g.clone(),
-        ChargeTransportConfig::new(boundary(WallFluxLaw::Reduced5_15)),
+        ChargeTransportConfig::new(wall(WallFluxLaw::Reduced5_15)),
     )
     .unwrap();
     let tiny = vec![-1e-6; faces.len()];
@@ -173,7 +158,7 @@ fn the_feedback_is_the_exact_end_of_step_chi_eq() {
     let (lx, lz) = (0.02, 0.03);
     let g = Grid::uniform(Geometry::Planar, 1, 1, lx, lz, Boundaries::closed_box()).unwrap();
     let inputs = Still::new(&g);
-    let mut cfg = ChargeTransportConfig::new(boundary(WallFluxLaw::Plain));
+    let mut cfg = ChargeTransportConfig::new(wall(WallFluxLaw::Plain));
     cfg.wall_flux_form = WallFluxForm::DirectFlux;
     let mut t = ChargeTransport::new(g.clone(), cfg).unwrap();
     let (dt, c) = (100.0, 4.5);
@@ -195,14 +180,7 @@ fn the_feedback_is_the_exact_end_of_step_chi_eq() {
         )
         .unwrap();
     let m = inputs.m.at(0, 0);
-    let k = charging_velocity(
-        ChargingVelocityCoefficient::Corrected,
-        HertzBracket::Hertz16,
-        RHO_P,
-        Y_STAR,
-        inputs.theta.at(0, 0),
-    )
-    .unwrap();
+    let k = wall_charging_velocity(inputs.theta.at(0, 0));
     let x = chi.at(0, 0);
     for jf in &j {
         // Every face: J = M k (chi_eq + c (-dt J) - chi').
