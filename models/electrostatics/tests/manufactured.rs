@@ -40,6 +40,36 @@ fn report(name: &str, l2: &[f64], max: &[f64]) {
     }
 }
 
+/// Solves the single-phase problem with volume fraction `alpha` and charge
+/// density `q_v` (C/m3), functions of (x, z) in m, on the grids `grid(n)`
+/// for n in [`RESOLUTIONS`] (CG to 1e-12, `model` permittivity), and
+/// reports and checks the orders of the errors against the exact `phi` (V).
+fn measure_orders(
+    name: &str,
+    grid: impl Fn(usize) -> Grid,
+    model: PermittivityModel,
+    alpha: impl Fn(f64, f64) -> f64,
+    q_v: impl Fn(f64, f64) -> f64,
+    phi: impl Fn(f64, f64) -> f64,
+) {
+    let (mut l2, mut mx) = (Vec::new(), Vec::new());
+    for &n in &RESOLUTIONS {
+        let g = grid(n);
+        let a = cells(&g, &alpha);
+        let q: Vec<f64> = cells(&g, &q_v).iter().zip(&a).map(|(q, a)| q / a).collect();
+        let sol = solve_one_phase(&g, config(model, Backend::Cg, 1e-12), a, q);
+        assert!(
+            sol.diagnostics.gauss_residual < 1e-8,
+            "{:?}",
+            sol.diagnostics
+        );
+        let (e2, em) = error_norms(&g, &sol.phi, &cells(&g, &phi));
+        l2.push(e2);
+        mx.push(em);
+    }
+    report(name, &l2, &mx);
+}
+
 /// Planar closed box 0.1 m x 0.1 m (scene B), phi = PHI0 sin(pi x/L) sin(pi z/L),
 /// alpha = 0.3 + 0.2 (x/L)(z/L) + 0.05 sin(2 pi x / L), linear-fit eps_m (variable).
 #[test]
@@ -61,27 +91,14 @@ fn planar_manufactured_solution_is_second_order() {
         let ez = LINEAR_FIT_SLOPE * dalpha_dz(x, z);
         -EPS0 * (eps(x, z) * lap + ex * px + ez * pz)
     };
-    let (mut l2, mut mx) = (Vec::new(), Vec::new());
-    for &n in &RESOLUTIONS {
-        let g = Grid::uniform(Geometry::Planar, n, n, l, l, Boundaries::closed_box()).unwrap();
-        let a = cells(&g, alpha);
-        let q: Vec<f64> = cells(&g, q_v).iter().zip(&a).map(|(q, a)| q / a).collect();
-        let sol = solve_one_phase(
-            &g,
-            config(PermittivityModel::LinearFit, Backend::Cg, 1e-12),
-            a,
-            q,
-        );
-        assert!(
-            sol.diagnostics.gauss_residual < 1e-8,
-            "{:?}",
-            sol.diagnostics
-        );
-        let (e2, em) = error_norms(&g, &sol.phi, &cells(&g, phi));
-        l2.push(e2);
-        mx.push(em);
-    }
-    report("planar 0.1 m box, linear-fit eps_m", &l2, &mx);
+    measure_orders(
+        "planar 0.1 m box, linear-fit eps_m",
+        |n| Grid::uniform(Geometry::Planar, n, n, l, l, Boundaries::closed_box()).unwrap(),
+        PermittivityModel::LinearFit,
+        &alpha,
+        &q_v,
+        &phi,
+    );
 }
 
 /// Axisymmetric column R = 0.05 m, H = 0.2 m (axis, wall at R, zero gradient
@@ -116,40 +133,25 @@ fn axisymmetric_manufactured_solution_is_second_order() {
         let div = e * (prr + pr / r + pzz) + de * (da_dr(r, z) * pr + da_dz(r, z) * pz);
         -EPS0 * div
     };
-    let (mut l2, mut mx) = (Vec::new(), Vec::new());
-    for &n in &RESOLUTIONS {
-        let g = Grid::uniform(
-            Geometry::Axisymmetric,
-            n,
-            2 * n,
-            rr,
-            h,
-            Boundaries::axisymmetric_column(),
-        )
-        .unwrap();
-        let a = cells(&g, alpha);
-        let q: Vec<f64> = cells(&g, q_v).iter().zip(&a).map(|(q, a)| q / a).collect();
-        let sol = solve_one_phase(
-            &g,
-            config(
-                PermittivityModel::Bruggeman {
-                    eps_particle: eps_p,
-                    eps_gas: eps_g,
-                },
-                Backend::Cg,
-                1e-12,
-            ),
-            a,
-            q,
-        );
-        assert!(
-            sol.diagnostics.gauss_residual < 1e-8,
-            "{:?}",
-            sol.diagnostics
-        );
-        let (e2, em) = error_norms(&g, &sol.phi, &cells(&g, phi));
-        l2.push(e2);
-        mx.push(em);
-    }
-    report("axisymmetric column, Bruggeman eps_m", &l2, &mx);
+    measure_orders(
+        "axisymmetric column, Bruggeman eps_m",
+        |n| {
+            Grid::uniform(
+                Geometry::Axisymmetric,
+                n,
+                2 * n,
+                rr,
+                h,
+                Boundaries::axisymmetric_column(),
+            )
+            .unwrap()
+        },
+        PermittivityModel::Bruggeman {
+            eps_particle: eps_p,
+            eps_gas: eps_g,
+        },
+        &alpha,
+        &q_v,
+        &phi,
+    );
 }
