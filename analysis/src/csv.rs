@@ -57,14 +57,7 @@ impl CsvTable {
 
     /// 0-based index of the column named `name` (exact, case-sensitive).
     pub fn column(&self, name: &str) -> Result<usize, AnalysisError> {
-        self.header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| AnalysisError::MissingColumn {
-                path: self.path.clone(),
-                column: name.to_string(),
-                found: self.header.join(","),
-            })
+        column_index(&self.path, &self.header, name)
     }
 
     /// The field of `row` in column `col` (0-based) as text.
@@ -120,15 +113,19 @@ fn bad_value(
     }
 }
 
-fn positive(
+/// `value` as a finite number `x` for which `holds(x)`; else the error
+/// "{x} must be {rule}".
+fn bounded(
     path: &Path,
     names: &[String],
     line: usize,
     col: usize,
     value: &str,
+    holds: impl Fn(f64) -> bool,
+    rule: &str,
 ) -> Result<f64, AnalysisError> {
     let x = number(path, names, line, col, value)?;
-    if x > 0.0 {
+    if holds(x) {
         Ok(x)
     } else {
         Err(bad_value(
@@ -136,28 +133,7 @@ fn positive(
             names,
             line,
             col,
-            format!("{x} must be > 0"),
-        ))
-    }
-}
-
-fn non_negative(
-    path: &Path,
-    names: &[String],
-    line: usize,
-    col: usize,
-    value: &str,
-) -> Result<f64, AnalysisError> {
-    let x = number(path, names, line, col, value)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(bad_value(
-            path,
-            names,
-            line,
-            col,
-            format!("{x} must be >= 0"),
+            format!("{x} must be {rule}"),
         ))
     }
 }
@@ -186,15 +162,31 @@ pub struct CsvHeader {
 impl CsvHeader {
     /// 0-based index of the column named `name` (exact, case-sensitive).
     pub fn column(&self, name: &str) -> Result<usize, AnalysisError> {
-        self.names
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| AnalysisError::MissingColumn {
-                path: self.path.clone(),
-                column: name.to_string(),
-                found: self.names.join(","),
-            })
+        column_index(&self.path, &self.names, name)
     }
+
+    /// 0-based indices of the columns `names`, in that order (the first
+    /// missing one is the error).
+    pub fn columns<const N: usize>(&self, names: [&str; N]) -> Result<[usize; N], AnalysisError> {
+        let mut cols = [0; N];
+        for (col, name) in cols.iter_mut().zip(names) {
+            *col = self.column(name)?;
+        }
+        Ok(cols)
+    }
+}
+
+/// 0-based index of the column `name` among `names` (the header of the file
+/// at `path`); [`AnalysisError::MissingColumn`] lists the columns found.
+fn column_index(path: &Path, names: &[String], name: &str) -> Result<usize, AnalysisError> {
+    names
+        .iter()
+        .position(|h| h == name)
+        .ok_or_else(|| AnalysisError::MissingColumn {
+            path: path.to_path_buf(),
+            column: name.to_string(),
+            found: names.join(","),
+        })
 }
 
 /// The input, noting the offsets of its line ends as the parser reads it: the `csv`
@@ -277,13 +269,15 @@ impl CsvLine<'_> {
     /// The field in column `col` as a number that must be > 0.
     pub fn positive(&self, col: usize) -> Result<f64, AnalysisError> {
         let h = self.header;
-        positive(&h.path, &h.names, self.line, col, self.field(col))
+        let (line, value) = (self.line, self.field(col));
+        bounded(&h.path, &h.names, line, col, value, |x| x > 0.0, "> 0")
     }
 
     /// The field in column `col` as a number that must be >= 0.
     pub fn non_negative(&self, col: usize) -> Result<f64, AnalysisError> {
         let h = self.header;
-        non_negative(&h.path, &h.names, self.line, col, self.field(col))
+        let (line, value) = (self.line, self.field(col));
+        bounded(&h.path, &h.names, line, col, value, |x| x >= 0.0, ">= 0")
     }
 
     /// The field in column `col` as a non-empty label.
@@ -508,15 +502,16 @@ fn charge_rows<R: Read>(
     mut r: CsvReader<R>,
     mut each: impl FnMut(ChargeRow<'_>) -> Result<(), AnalysisError>,
 ) -> Result<(), AnalysisError> {
-    let h = r.header();
-    let c_mat = h.column("material")?;
-    let c_cat = h.column("category")?;
-    let c_rh = h.column("rh_percent")?;
-    let c_u = h.column("u_over_umf")?;
-    let c_t = h.column("fluidization_time_min")?;
-    let c_q = h.column("charge_nC")?;
-    let c_m = h.column("sample_mass_g")?;
-    let c_s = h.column("series")?;
+    let [c_mat, c_cat, c_rh, c_u, c_t, c_q, c_m, c_s] = r.header().columns([
+        "material",
+        "category",
+        "rh_percent",
+        "u_over_umf",
+        "fluidization_time_min",
+        "charge_nC",
+        "sample_mass_g",
+        "series",
+    ])?;
     while let Some(l) = r.next_line()? {
         each(ChargeRow {
             material: l.label(c_mat)?,
@@ -569,13 +564,14 @@ pub fn parse_pressure_drop(
 fn pressure_drop_rows<R: Read>(
     mut r: CsvReader<R>,
 ) -> Result<Vec<PressureDropPoint>, AnalysisError> {
-    let h = r.header();
-    let c_mat = h.column("material")?;
-    let c_rh = h.column("rh_percent")?;
-    let c_fn = h.column("flow_nm3_per_h")?;
-    let c_fs = h.column("flow_m3_per_s")?;
-    let c_u = h.column("u_superficial_m_per_s")?;
-    let c_dp = h.column("dp_mbar")?;
+    let [c_mat, c_rh, c_fn, c_fs, c_u, c_dp] = r.header().columns([
+        "material",
+        "rh_percent",
+        "flow_nm3_per_h",
+        "flow_m3_per_s",
+        "u_superficial_m_per_s",
+        "dp_mbar",
+    ])?;
     let mut points = Vec::new();
     while let Some(l) = r.next_line()? {
         points.push(PressureDropPoint {

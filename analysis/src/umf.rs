@@ -428,30 +428,11 @@ mod tests {
         let n = u.len();
         let mut best: Option<(f64, UmfFit)> = None;
         for k in 2..=n - 2 {
-            let (suu, sud) =
-                (0..k).fold((0.0, 0.0), |(a, b), i| (a + u[i] * u[i], b + u[i] * dp[i]));
-            let slope = sud / suu;
-            let sse_fixed: f64 = (0..k).map(|i| (dp[i] - slope * u[i]).powi(2)).sum();
-            let plateau = dp[k..].iter().sum::<f64>() / (n - k) as f64;
-            let sse_plateau: f64 = dp[k..].iter().map(|d| (d - plateau).powi(2)).sum();
-            let total = sse_fixed + sse_plateau;
-            if slope <= 0.0 || best.as_ref().is_some_and(|(b, _)| total >= *b) {
+            let (total, fit) = split_fit(u, dp, k);
+            if fit.slope_mbar_s_per_m <= 0.0 || best.as_ref().is_some_and(|(b, _)| total >= *b) {
                 continue;
             }
-            let umf = plateau / slope;
-            best = Some((
-                total,
-                UmfFit {
-                    n_fixed: k,
-                    n_plateau: n - k,
-                    slope_mbar_s_per_m: slope,
-                    plateau_mbar: plateau,
-                    umf_m_per_s: umf,
-                    rms_fixed_mbar: (sse_fixed / k as f64).sqrt(),
-                    rms_plateau_mbar: (sse_plateau / (n - k) as f64).sqrt(),
-                    consistent: umf >= u[k - 1] && umf <= u[k],
-                },
-            ));
+            best = Some((total, fit));
         }
         best.map(|(_, f)| f)
     }
