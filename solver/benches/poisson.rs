@@ -24,20 +24,12 @@ use solver::{Boundaries, Field, Geometry, Grid};
 use std::f64::consts::PI;
 mod common;
 
-use common::best_time;
+use common::{best_time, grid_sizes, opts, refresh_time};
 
 fn operator(grid: &Grid, eps: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> DiffusionOperator {
     let cell = Field::from_fn_cells(grid, eps);
     let (kx, kz) = harmonic_face_coefficients(grid, &cell).unwrap();
     DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
-}
-
-fn opts(max_iterations: usize) -> SolveOptions {
-    SolveOptions {
-        rel_tol: 1e-8,
-        abs_tol: 0.0,
-        max_iterations,
-    }
 }
 
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -97,24 +89,9 @@ fn manufactured_source(x: f64, z: f64) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    // `--sizes 128,512` runs only those grids.
-    let chosen: Option<Vec<usize>> = args
-        .iter()
-        .position(|a| a == "--sizes")
-        .and_then(|i| args.get(i + 1))
-        .map(|list| {
-            list.split(',')
-                .filter_map(|v| v.trim().parse().ok())
-                .collect()
-        });
     // Compare single-threaded codes: multigrid runs on one core.
     faer::set_global_parallelism(faer::Par::Seq);
-    let sizes: Vec<usize> = match chosen {
-        Some(v) => v,
-        None if quick => vec![64, 128, 256],
-        None => vec![64, 128, 256, 512, 1024],
-    };
+    let sizes = grid_sizes(&args);
     let cg_cap = 4000;
     println!("Poisson benchmark (planar unit square, u = 0 on walls, from zero to 1e-8 relative residual)");
     println!(
@@ -159,15 +136,8 @@ fn main() {
         // Hierarchy build (levels, coarse operators, transfer weights, coarsest
         // factorisation): paid again whenever the operator changes.
         let t_setup = best_time(budget, 2, || mg.setup(&op).unwrap());
-        // In-place refresh for new coefficients on the same grid: alternate
-        // between two revisions of the operator, every update a full refresh.
-        let mut op_b = op.clone();
-        op_b.mark_modified();
-        mg.update(&op).unwrap();
-        let t_refresh = best_time(budget, 2, || {
-            mg.update(&op_b).unwrap();
-            mg.update(&op).unwrap();
-        }) / 2.0;
+        // In-place refresh for new coefficients on the same grid.
+        let t_refresh = refresh_time(&mut mg, &op, budget);
         setup_rows.push((
             n,
             t_setup,

@@ -32,12 +32,12 @@
 
 mod common;
 
-use common::{best_time, thread_seconds};
+use common::{best_time, grid_sizes, opts, refresh_time, thread_seconds};
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
-use solver::linear::{LinearSolver, SolveOptions};
+use solver::linear::LinearSolver;
 use solver::operators::DiffusionOperator;
 use solver::{Boundaries, Geometry, Grid};
 
@@ -45,14 +45,6 @@ struct Case {
     name: String,
     grid: Grid,
     bed_height: f64,
-}
-
-fn opts(max_iterations: usize) -> SolveOptions {
-    SolveOptions {
-        rel_tol: 1e-8,
-        abs_tol: 0.0,
-        max_iterations,
-    }
 }
 
 fn cases(sizes: &[usize]) -> Vec<Case> {
@@ -113,17 +105,7 @@ fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    let chosen: Option<Vec<usize>> = args
-        .iter()
-        .position(|a| a == "--sizes")
-        .and_then(|i| args.get(i + 1))
-        .map(|l| l.split(',').filter_map(|v| v.trim().parse().ok()).collect());
-    let sizes = chosen.unwrap_or(if quick {
-        vec![64, 128, 256]
-    } else {
-        vec![64, 128, 256, 512, 1024]
-    });
+    let sizes = grid_sizes(&args);
     // Compare single-threaded codes: multigrid runs on one core.
     faer::set_global_parallelism(faer::Par::Seq);
     println!("Pressure-correction benchmark: bubbling-bed coefficients, Neumann on all sides but the outlet (top)");
@@ -230,13 +212,7 @@ fn main() {
             };
             let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
             let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
-            let mut op_b = op.clone();
-            op_b.mark_modified();
-            mg_g.update(&op).unwrap();
-            let t_refresh_g = best_time(budget, 2, || {
-                mg_g.update(&op_b).unwrap();
-                mg_g.update(&op).unwrap();
-            }) / 2.0;
+            let t_refresh_g = refresh_time(&mut mg_g, &op, budget);
             let lines_cell = match &sl {
                 Ok(s) => format!(
                     "{:>3} {:>6.3} {:>6.1}",
@@ -248,13 +224,7 @@ fn main() {
             };
             // Build and refresh of the hierarchy.
             let t_build = best_time(budget, 2, || mg.setup(&op).unwrap());
-            let mut op_b = op.clone();
-            op_b.mark_modified();
-            mg.update(&op).unwrap();
-            let t_refresh = best_time(budget, 2, || {
-                mg.update(&op_b).unwrap();
-                mg.update(&op).unwrap();
-            }) / 2.0;
+            let t_refresh = refresh_time(&mut mg, &op, budget);
             // Warm 1e-2: bubbles rise 2 mm; start from the old solution.
             let risen = BubblingBed {
                 rise: 0.002,

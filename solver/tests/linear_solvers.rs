@@ -160,48 +160,33 @@ fn multigrid_and_pcg_agree_with_faer_cholesky() {
             p.name,
             sd.relative_residual()
         );
-        for cycle in [Cycle::V, Cycle::F] {
-            let mut mg = Multigrid::new(MultigridConfig {
-                cycle,
-                ..Default::default()
-            });
-            let mut x = vec![0.0; n];
-            let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
-            let e = rel_diff(&x, &x_direct);
-            println!(
-                "{:36} {:?}: {:2} cycles, factor {:.3}, |x_mg - x_direct| / |x_direct| = {e:.2e}",
-                p.name,
-                cycle,
-                s.iterations,
-                s.convergence_factor()
-            );
-            assert!(
-                e < 1e-9,
-                "{} ({cycle:?}): relative difference {e:e}",
-                p.name
-            );
-        }
-        // The Galerkin hierarchy: V and FMG with W(2,2) cycles.
-        for cycle in [Cycle::V, Cycle::F] {
-            let mut mg = Multigrid::new(MultigridConfig {
-                cycle,
-                ..MultigridConfig::galerkin()
-            });
-            let mut x = vec![0.0; n];
-            let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
-            let e = rel_diff(&x, &x_direct);
-            println!(
-                "{:36} Galerkin {:?}: {:2} cycles, factor {:.3}, difference {e:.2e}",
-                p.name,
-                cycle,
-                s.iterations,
-                s.convergence_factor()
-            );
-            assert!(
-                e < 1e-9,
-                "{} (Galerkin {cycle:?}): relative difference {e:e}",
-                p.name
-            );
+        // The re-discretised hierarchy and the Galerkin one (W(2,2) cycles):
+        // V and FMG.
+        for (label, base) in [
+            ("", MultigridConfig::default()),
+            ("Galerkin ", MultigridConfig::galerkin()),
+        ] {
+            for cycle in [Cycle::V, Cycle::F] {
+                let mut mg = Multigrid::new(MultigridConfig {
+                    cycle,
+                    ..base.clone()
+                });
+                let mut x = vec![0.0; n];
+                let s = mg.solve(&p.op, &p.b, &mut x, &tight()).unwrap();
+                let e = rel_diff(&x, &x_direct);
+                println!(
+                    "{:36} {label}{:?}: {:2} cycles, factor {:.3}, |x_mg - x_direct| / |x_direct| = {e:.2e}",
+                    p.name,
+                    cycle,
+                    s.iterations,
+                    s.convergence_factor()
+                );
+                assert!(
+                    e < 1e-9,
+                    "{} ({label}{cycle:?}): relative difference {e:e}",
+                    p.name
+                );
+            }
         }
         for (what, config) in [
             ("MG-PCG", MultigridConfig::default()),

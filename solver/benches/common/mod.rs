@@ -1,7 +1,11 @@
-//! Timing shared by the solver benchmarks: thread CPU time, best of repetitions.
+//! Timing shared by the solver benchmarks: thread CPU time, best of
+//! repetitions, and the multigrid set-up times they report.
 
 #![allow(dead_code)]
 
+use solver::linear::multigrid::Multigrid;
+use solver::linear::SolveOptions;
+use solver::operators::DiffusionOperator;
 use std::time::Instant;
 
 /// CPU time [s] consumed by this thread (Linux `CLOCK_THREAD_CPUTIME_ID`):
@@ -49,4 +53,46 @@ pub fn best_time(budget: f64, min_reps: usize, mut f: impl FnMut()) -> f64 {
         reps += 1;
     }
     best
+}
+
+/// Solve options of the benchmarks: relative tolerance 1e-8, no absolute one.
+pub fn opts(max_iterations: usize) -> SolveOptions {
+    SolveOptions {
+        rel_tol: 1e-8,
+        abs_tol: 0.0,
+        max_iterations,
+    }
+}
+
+/// Best time [s] of an in-place refresh of `mg`'s hierarchy for new
+/// coefficients on the same grid: alternates between `op` and a second
+/// revision of it, every update a full refresh (`mg` is left set up for `op`).
+pub fn refresh_time(mg: &mut Multigrid, op: &DiffusionOperator, budget: f64) -> f64 {
+    let mut op_b = op.clone();
+    op_b.mark_modified();
+    mg.update(op).unwrap();
+    best_time(budget, 2, || {
+        mg.update(&op_b).unwrap();
+        mg.update(op).unwrap();
+    }) / 2.0
+}
+
+/// The square grid sizes of a benchmark run: those of `--sizes 128,512`,
+/// else 64 to 256 with `--quick`, else 64 to 1024 (doubling).
+pub fn grid_sizes(args: &[String]) -> Vec<usize> {
+    let quick = args.iter().any(|a| a == "--quick");
+    let chosen: Option<Vec<usize>> = args
+        .iter()
+        .position(|a| a == "--sizes")
+        .and_then(|i| args.get(i + 1))
+        .map(|list| {
+            list.split(',')
+                .filter_map(|v| v.trim().parse().ok())
+                .collect()
+        });
+    chosen.unwrap_or(if quick {
+        vec![64, 128, 256]
+    } else {
+        vec![64, 128, 256, 512, 1024]
+    })
 }
