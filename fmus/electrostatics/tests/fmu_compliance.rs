@@ -63,6 +63,24 @@ fn es_inputs(nx: usize, nz: usize, n_phases: usize) -> (Vec<f64>, Vec<f64>) {
     (alpha, q)
 }
 
+/// phi, f_es_x, e_wall_west and iterations of an instance with `nx`, `nz`
+/// and `np`: the native [`Instance`] and the imported FMU's have the same
+/// getters, on two types.
+macro_rules! es_outputs {
+    ($inst:expr, $nx:expr, $nz:expr, $np:expr) => {{
+        let n = ($nx * $nz) as usize;
+        let mut phi = vec![0.0; n];
+        let mut f = vec![0.0; n * $np as usize];
+        let mut w = vec![0.0; $nz as usize];
+        $inst.get_float64(&[es::PHI], &mut phi).unwrap();
+        $inst.get_float64(&[es::F_ES_X], &mut f).unwrap();
+        $inst.get_float64(&[es::E_WALL_WEST], &mut w).unwrap();
+        let mut it = [0];
+        $inst.get_uint64(&[es::ITERATIONS], &mut it).unwrap();
+        (phi, f, w, it[0])
+    }};
+}
+
 /// phi, f_es_x, e_wall_west and iterations after `steps` steps, natively.
 fn es_native(nx: u64, nz: u64, np: u64, steps: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, u64) {
     let mut inst = Instance::<ElectrostaticsUnit>::new();
@@ -76,16 +94,7 @@ fn es_native(nx: u64, nz: u64, np: u64, steps: usize) -> (Vec<f64>, Vec<f64>, Ve
     for m in 0..steps {
         inst.do_step(m as f64 * 1e-3, 1e-3).unwrap();
     }
-    let n = (nx * nz) as usize;
-    let mut phi = vec![0.0; n];
-    let mut f = vec![0.0; n * np as usize];
-    let mut w = vec![0.0; nz as usize];
-    inst.get_float64(&[es::PHI], &mut phi).unwrap();
-    inst.get_float64(&[es::F_ES_X], &mut f).unwrap();
-    inst.get_float64(&[es::E_WALL_WEST], &mut w).unwrap();
-    let mut it = [0];
-    inst.get_uint64(&[es::ITERATIONS], &mut it).unwrap();
-    (phi, f, w, it[0])
+    es_outputs!(inst, nx, nz, np)
 }
 
 type EsInstance = <Fmi3Import as Fmi3Model>::InstanceCS;
@@ -124,16 +133,7 @@ fn es_fmu_outputs(
     nz: u64,
     np: u64,
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>, u64) {
-    let n = (nx * nz) as usize;
-    let mut phi = vec![0.0; n];
-    let mut f = vec![0.0; n * np as usize];
-    let mut w = vec![0.0; nz as usize];
-    inst.get_float64(&[es::PHI], &mut phi).unwrap();
-    inst.get_float64(&[es::F_ES_X], &mut f).unwrap();
-    inst.get_float64(&[es::E_WALL_WEST], &mut w).unwrap();
-    let mut it = [0];
-    inst.get_uint64(&[es::ITERATIONS], &mut it).unwrap();
-    (phi, f, w, it[0])
+    es_outputs!(inst, nx, nz, np)
 }
 
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
