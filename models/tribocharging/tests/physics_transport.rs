@@ -12,8 +12,7 @@ use solver::{Boundaries, BoundaryKind, Field, Geometry, Grid, Location};
 use std::f64::consts::PI;
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::transport::{
-    AdvectionForm, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
-    WallFluxForm,
+    AdvectionForm, ChargeTransport, ChargeTransportConfig, TransportInputs, WallFluxForm,
 };
 
 struct Inputs {

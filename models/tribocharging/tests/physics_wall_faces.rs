@@ -10,8 +10,8 @@ use common::*;
 use solver::{Boundaries, Field, Geometry, Grid, Location, Side};
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::transport::{
-    wall_faces, ChargeTransport, ChargeTransportConfig, TransportInputs, WallChargeBoundary,
-    WallFaceInputs, WallFluxForm,
+    wall_faces, ChargeTransport, ChargeTransportConfig, TransportInputs, WallFaceInputs,
+    WallFluxForm,
 };
 use tribocharging::zero_d::ChargingCompartment;
 
