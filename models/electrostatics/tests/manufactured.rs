@@ -95,9 +95,9 @@ fn planar_manufactured_solution_is_second_order() {
         "planar 0.1 m box, linear-fit eps_m",
         |n| Grid::uniform(Geometry::Planar, n, n, l, l, Boundaries::closed_box()).unwrap(),
         PermittivityModel::LinearFit,
-        &alpha,
-        &q_v,
-        &phi,
+        alpha,
+        q_v,
+        phi,
     );
 }
 
@@ -150,8 +150,8 @@ fn axisymmetric_manufactured_solution_is_second_order() {
             eps_particle: eps_p,
             eps_gas: eps_g,
         },
-        &alpha,
-        &q_v,
-        &phi,
+        alpha,
+        q_v,
+        phi,
     );
 }
