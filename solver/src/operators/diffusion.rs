@@ -171,19 +171,33 @@ impl DiffusionOperator {
         for k in 0..nz {
             for i in 0..nx {
                 let p = g.idx(i, k);
-                // x-faces: west face i, east face i + 1.
-                for (face, side, neighbour) in
-                    [(i, Side::West, i > 0), (i + 1, Side::East, i + 1 < nx)]
-                {
-                    let t =
-                        op.coeff_x.at(face, k) * g.x_face_area(face, k) / g.x_face_distance(face);
+                // Per face: the transmissibility t, the coefficient times the
+                // face area, and the face's index along its side.
+                let x_face = |face: usize| {
+                    let ka = op.coeff_x.at(face, k) * g.x_face_area(face, k);
+                    (ka / g.x_face_distance(face), ka, k)
+                };
+                let z_face = |face: usize| {
+                    let ka = op.coeff_z.at(i, face) * g.z_face_area(i);
+                    (ka / g.z_face_distance(face), ka, i)
+                };
+                // West face i, east face i + 1, south face k, north face k + 1.
+                let faces = [
+                    (Side::West, i > 0, x_face(i)),
+                    (Side::East, i + 1 < nx, x_face(i + 1)),
+                    (Side::South, k > 0, z_face(k)),
+                    (Side::North, k + 1 < nz, z_face(k + 1)),
+                ];
+                for (side, neighbour, (t, ka, along)) in faces {
                     if neighbour {
                         op.diag[p] += t;
-                        if side == Side::West {
-                            op.west[p] = t;
-                        } else {
-                            op.east[p] = t;
-                        }
+                        let to_neighbour = match side {
+                            Side::West => &mut op.west,
+                            Side::East => &mut op.east,
+                            Side::South => &mut op.south,
+                            Side::North => &mut op.north,
+                        };
+                        to_neighbour[p] = t;
                     } else {
                         Self::add_boundary(
                             &mut op.diag[p],
@@ -191,33 +205,9 @@ impl DiffusionOperator {
                             &op.bc,
                             g,
                             side,
-                            k,
+                            along,
                             t,
-                            op.coeff_x.at(face, k) * g.x_face_area(face, k),
-                        );
-                    }
-                }
-                for (face, side, neighbour) in
-                    [(k, Side::South, k > 0), (k + 1, Side::North, k + 1 < nz)]
-                {
-                    let t = op.coeff_z.at(i, face) * g.z_face_area(i) / g.z_face_distance(face);
-                    if neighbour {
-                        op.diag[p] += t;
-                        if side == Side::South {
-                            op.south[p] = t;
-                        } else {
-                            op.north[p] = t;
-                        }
-                    } else {
-                        Self::add_boundary(
-                            &mut op.diag[p],
-                            &mut op.boundary_rhs[p],
-                            &op.bc,
-                            g,
-                            side,
-                            i,
-                            t,
-                            op.coeff_z.at(i, face) * g.z_face_area(i),
+                            ka,
                         );
                     }
                 }

@@ -136,6 +136,21 @@ pub enum Smoother {
 }
 
 impl MultigridConfig {
+    /// The smoothing of a solve's cycles (and of a full-multigrid pass):
+    /// these sweeps and cycle index, energy-scaled corrections on the
+    /// Galerkin hierarchy.
+    fn smoothing(&self) -> Smoothing {
+        Smoothing {
+            pre: self.pre_sweeps,
+            post: self.post_sweeps,
+            symmetric: self.symmetric_smoothing,
+            gamma: self.cycle_index,
+            lines: self.smoother == Smoother::Lines,
+            scaled: self.coarse_operator == CoarseOperator::Galerkin,
+            galerkin: self.coarse_operator == CoarseOperator::Galerkin,
+        }
+    }
+
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
     /// cycles: the robust choice for pressure-correction operators
     /// (coefficient contrasts up to 1e6 and more; the preconditioner of
@@ -434,15 +449,7 @@ impl Multigrid {
         x: &mut [f64],
     ) -> Result<(), SolverError> {
         check_system(op, b, x)?;
-        let smoothing = Smoothing {
-            pre: self.config.pre_sweeps,
-            post: self.config.post_sweeps,
-            symmetric: self.config.symmetric_smoothing,
-            gamma: self.config.cycle_index,
-            lines: self.config.smoother == Smoother::Lines,
-            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
-            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
-        };
+        let smoothing = self.config.smoothing();
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         Hierarchy::load(&mut h.levels[0], b, x);
         if h.singular {
@@ -484,17 +491,7 @@ impl Multigrid {
         r: &[f64],
         z: &mut [f64],
     ) -> Result<(), SolverError> {
-        if r.len() != op.len() || z.len() != op.len() {
-            return Err(SolverError::SizeMismatch {
-                what: "preconditioner vectors".into(),
-                expected: op.len(),
-                got: if r.len() != op.len() {
-                    r.len()
-                } else {
-                    z.len()
-                },
-            });
-        }
+        check_preconditioner_vectors(op.len(), r, z)?;
         self.prepare(op)?;
         self.apply_preconditioner(r, z)
     }
@@ -518,17 +515,7 @@ impl Multigrid {
             SolverError::InvalidValue("multigrid preconditioner used before setup".into())
         })?;
         let level = &mut h.levels[0];
-        if r.len() != level.n_cells() || z.len() != level.n_cells() {
-            return Err(SolverError::SizeMismatch {
-                what: "preconditioner vectors".into(),
-                expected: level.n_cells(),
-                got: if r.len() != level.n_cells() {
-                    r.len()
-                } else {
-                    z.len()
-                },
-            });
-        }
+        check_preconditioner_vectors(level.n_cells(), r, z)?;
         let nx = level.nx;
         for k in 0..level.nz {
             let q = level.at(0, k);
@@ -562,6 +549,18 @@ impl Multigrid {
     }
 }
 
+/// `r` and `z` of a preconditioner application must both have `n` values.
+fn check_preconditioner_vectors(n: usize, r: &[f64], z: &[f64]) -> Result<(), SolverError> {
+    if r.len() != n || z.len() != n {
+        return Err(SolverError::SizeMismatch {
+            what: "preconditioner vectors".into(),
+            expected: n,
+            got: if r.len() != n { r.len() } else { z.len() },
+        });
+    }
+    Ok(())
+}
+
 impl LinearSolver for Multigrid {
     fn name(&self) -> String {
         match self.config.cycle {
@@ -580,15 +579,7 @@ impl LinearSolver for Multigrid {
         check_system(op, b, x)?;
         let method = self.name();
         let cycle = self.config.cycle;
-        let smoothing = Smoothing {
-            pre: self.config.pre_sweeps,
-            post: self.config.post_sweeps,
-            symmetric: self.config.symmetric_smoothing,
-            gamma: self.config.cycle_index,
-            lines: self.config.smoother == Smoother::Lines,
-            scaled: self.config.coarse_operator == CoarseOperator::Galerkin,
-            galerkin: self.config.coarse_operator == CoarseOperator::Galerkin,
-        };
+        let smoothing = self.config.smoothing();
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
