@@ -64,20 +64,9 @@ pub(crate) fn float_var(
     }
 }
 
-/// A UInt64 structural parameter of a mock unit.
+/// A UInt64 structural parameter of a mock unit ([`Variable::structural`]).
 pub(crate) fn size_var(name: &str, vr: u32, start: u64, description: &str) -> Variable {
-    Variable {
-        name: name.to_string(),
-        vr,
-        causality: Causality::StructuralParameter,
-        variability: Variability::Fixed,
-        initial: Some(Initial::Exact),
-        ty: VarType::UInt64,
-        unit: None,
-        description: description.to_string(),
-        start: Start::UInt64(start),
-        dimensions: vec![],
-    }
+    Variable::structural(vr, name, start, description)
 }
 
 /// A finite value, or the reason it is refused.
