@@ -167,39 +167,22 @@ mod tests {
 
     #[test]
     fn field_face_values_follow_velocity_sign() {
-        let (nx, nz) = (4, 1);
-        let phi = [0.0, 1.0, 2.0, 3.0];
-        let ux = [1.0; 5];
-        let uz = [0.0; 8];
-        let mut fx = [0.0; 5];
-        let mut fz = [0.0; 8];
-        face_values(
-            Limiter::VanLeer,
-            nx,
-            nz,
-            &phi,
-            &ux,
-            &uz,
-            9.0,
-            &mut fx,
-            &mut fz,
-        );
+        // The x-face values of a 4 x 1 row (inflow value 9) with uniform
+        // velocity `u`.
+        let x_faces = |limiter: Limiter, u: f64| {
+            let phi = [0.0, 1.0, 2.0, 3.0];
+            let (mut fx, mut fz) = ([0.0; 5], [0.0; 8]);
+            face_values(
+                limiter, 4, 1, &phi, &[u; 5], &[0.0; 8], 9.0, &mut fx, &mut fz,
+            );
+            fx
+        };
+        let fx = x_faces(Limiter::VanLeer, 1.0);
         assert_eq!(fx[0], 9.0); // inflow
         assert_eq!(fx[1], 0.0); // first face: r = 0 -> upwind
         assert!((fx[2] - 1.5).abs() < 1e-15);
         assert_eq!(fx[4], 3.0); // outflow
-        let ux = [-1.0; 5];
-        face_values(
-            Limiter::Upwind,
-            nx,
-            nz,
-            &phi,
-            &ux,
-            &uz,
-            9.0,
-            &mut fx,
-            &mut fz,
-        );
+        let fx = x_faces(Limiter::Upwind, -1.0);
         assert_eq!(fx[2], 2.0);
         assert_eq!(fx[4], 9.0);
     }
