@@ -119,7 +119,8 @@ impl Closures {
     pub fn evaluate(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState, rows: usize) {
         let n_s = cfg.n_solids();
         let nc = mesh.n_cells();
-        let live = rows.min(mesh.nz) * mesh.nx;
+        let rows = rows.min(mesh.nz);
+        let live = rows * mesh.nx;
         let gas = &cfg.gas;
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
@@ -182,7 +183,7 @@ impl Closures {
                 &mut self.drag_z[s],
             );
         }
-        self.set_live_rows(mesh, rows.min(mesh.nz));
+        self.set_live_rows(mesh, rows);
     }
 }
 
@@ -200,11 +201,12 @@ impl Closures {
         rows: usize,
     ) {
         let n_s = cfg.n_solids();
-        for c in 0..rows.min(mesh.nz) * mesh.nx {
+        let rows = rows.min(mesh.nz);
+        for c in 0..rows * mesh.nx {
             let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
             self.solids_pressure_at(cfg, state, c, alpha_t);
         }
-        self.set_live_rows(mesh, rows.min(mesh.nz));
+        self.set_live_rows(mesh, rows);
     }
 
     /// g0, the frictional pressure of the total solids fraction `alpha_t`

@@ -104,6 +104,16 @@ impl Mesh {
     pub fn xface(&self, i: usize, k: usize) -> usize {
         k * (self.nx + 1) + i
     }
+    /// The x-normal area through the centre of cell (i, k) [m^2 or m]: the
+    /// east/west faces of the u control volumes around it (2 pi r dz in r-z).
+    #[inline]
+    pub fn centre_area_x(&self, i: usize, k: usize) -> f64 {
+        if self.axisymmetric {
+            2.0 * std::f64::consts::PI * self.xc[i] * self.dz[k]
+        } else {
+            self.dz[k]
+        }
+    }
     #[inline]
     pub fn zface(&self, i: usize, k: usize) -> usize {
         k * self.nx + i

@@ -176,13 +176,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let v = m.volume_u[f];
             let d = m.dist_x[i];
             // x-normal area through the cell centres (the u-CV's east/west faces).
-            let acx = |ii: usize| {
-                if m.axisymmetric {
-                    2.0 * std::f64::consts::PI * m.xc[ii] * m.dz[k]
-                } else {
-                    m.dz[k]
-                }
-            };
+            let acx = |ii: usize| m.centre_area_x(ii, k);
             let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
             let solids_free = k >= inp.solids_rows;
             for kp in 0..n_p {

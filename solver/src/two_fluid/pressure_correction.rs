@@ -10,8 +10,7 @@
 //! [`DiffusionOperator`] and solved by the configured backend (multigrid by
 //! default) to a loose relative tolerance per outer iteration. The outlet is
 //! Dirichlet (p' = 0 at the outlet face); every other side carries a fixed
-//! flux (Neumann). A closed box is pure Neumann: the mean is removed from the
-//! right-hand side (compatibility) and from p' (its level is arbitrary).
+//! flux (Neumann). A closed box is pure Neumann: the solver removes the mean.
 
 use super::mesh::Mesh;
 use super::momentum::FaceSystem;
@@ -138,25 +137,7 @@ impl PressureCorrection {
             abs_tol: 1e-300,
             max_iterations: 100,
         };
-        let stats = self
-            .solver
-            .solve(op, &self.rhs, &mut self.correction, &opts)?;
-        if !self.bc.has_dirichlet() {
-            // Pure Neumann: p' is defined up to a constant, which the
-            // preconditioned solve may pick up; only its gradient moves the
-            // flow. Remove its volume-weighted mean, so that p' (and the
-            // outer iterations' pressure-change test, which looks at
-            // max |p'|) sees the correction and not a drifting level.
-            let volume: f64 = mesh.volume.iter().sum();
-            let mean = self
-                .correction
-                .iter()
-                .zip(&mesh.volume)
-                .map(|(p, v)| p * v)
-                .sum::<f64>()
-                / volume;
-            self.correction.iter_mut().for_each(|p| *p -= mean);
-        }
-        Ok(stats)
+        self.solver
+            .solve(op, &self.rhs, &mut self.correction, &opts)
     }
 }

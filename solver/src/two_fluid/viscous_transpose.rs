@@ -31,13 +31,7 @@ use super::mesh::Mesh;
 pub fn x_face_source(m: &Mesh, mu: &[f64], u: &[f64], w: &[f64], i: usize, k: usize) -> f64 {
     let nz = m.nz;
     let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
-    let acx = |ii: usize| {
-        if m.axisymmetric {
-            2.0 * std::f64::consts::PI * m.xc[ii] * m.dz[k]
-        } else {
-            m.dz[k]
-        }
-    };
+    let acx = |ii: usize| m.centre_area_x(ii, k);
     let dudx = |ii: usize| (u[m.xface(ii + 1, k)] - u[m.xface(ii, k)]) / m.dx[ii];
     let normal = mu[ce] * dudx(i) * acx(i) - mu[cw] * dudx(i - 1) * acx(i - 1);
     // Corner at z-face level kk: the viscosity as the implicit part's
