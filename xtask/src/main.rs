@@ -34,7 +34,7 @@ fn main() {
     }
 }
 
-/// `cargo xtask validate [scene-a|umf] [args...]`: the long validations (not CI).
+/// `cargo xtask validate [scene-a|umf|mms] [args...]`: the long validations (not CI).
 fn validate(args: &[String]) -> Result<()> {
     let (name, rest) = match args.split_first() {
         Some((n, r)) if !n.starts_with('-') => (n.as_str(), r),
@@ -51,7 +51,19 @@ fn validate(args: &[String]) -> Result<()> {
                 .args(["run", "--release", "-p", "solver", "--example", "umf_sweep", "--"])
                 .args(rest),
         ),
-        other => bail!("unknown validation '{other}' (available: scene-a [--quick] [--t-end S] [--t-avg S] [--mesh NXxNZ]; umf)"),
+        // The two-fluid manufactured solution up to 128^2, planar and r-z.
+        "mms" => util::run_cmd(util::cargo().args([
+            "test",
+            "--release",
+            "-p",
+            "solver",
+            "--test",
+            "two_fluid_manufactured",
+            "--",
+            "--ignored",
+            "--nocapture",
+        ])),
+        other => bail!("unknown validation '{other}' (available: scene-a [--quick] [--t-end S] [--t-avg S] [--mesh NXxNZ]; umf; mms)"),
     }
 }
 

@@ -161,6 +161,13 @@ pub enum GranularTemperatureModel {
     /// drag sink in each cell, with no accumulation, convection or
     /// conduction; cheaper, and Theta has no memory between steps.
     Algebraic,
+    /// Theta held at its initial field for the whole run (no transport, no
+    /// equilibrium): a granular temperature imposed from outside. For
+    /// verification (the manufactured-solution test prescribes a smooth
+    /// Theta(x, z) so that the solids pressure and viscosity are known
+    /// closures of the manufactured fields) and for studies of the flow at
+    /// a given granular temperature.
+    Prescribed,
 }
 
 /// Which closures are re-evaluated in the outer iterations after the first.
@@ -234,6 +241,15 @@ pub struct TwoFluidConfig {
     pub frictional_viscosity: FrictionalViscosity,
     /// Limiter of the volume-fraction convection (default van Leer).
     pub convection: Limiter,
+    /// Limiter of the momentum convection (default upwind). Anything but
+    /// upwind adds the limited face velocities by deferred correction: the
+    /// upwind part stays implicit and the difference to the limited face
+    /// value, from the current iterate, goes into the source, so the
+    /// matrices and their diagonal dominance are those of upwind and the
+    /// converged step is second order in smooth flow (the manufactured-
+    /// solution test, solver/tests/two_fluid_manufactured.rs, needs it). The
+    /// bed scenes keep upwind, their measured baseline.
+    pub momentum_convection: Limiter,
     /// How Theta is found (default the transport equation).
     pub granular_temperature: GranularTemperatureModel,
     /// Gas inflow (required when the south side is an inlet).
@@ -272,6 +288,7 @@ impl TwoFluidConfig {
             friction: FrictionModel::default(),
             frictional_viscosity: FrictionalViscosity::default(),
             convection: Limiter::default(),
+            momentum_convection: Limiter::Upwind,
             granular_temperature: GranularTemperatureModel::default(),
             inlet: Some(Inlet {
                 superficial_velocity: 0.1417,

@@ -11,6 +11,7 @@
 //! | [`friction`] | frictional / plastic solids pressure and viscosity near packing |
 //! | [`closures`] | the closure pass: every closure once per outer iteration into arrays |
 //! | [`momentum`] | momentum predictor of every phase on the faces |
+//! | [`momentum_convection`] | limited momentum convection by deferred correction |
 //! | [`viscous_transpose`] | the transpose part of the viscous stress, explicit |
 //! | [`partial_elimination`] | the face-local drag elimination (Spalding) |
 //! | [`pressure_correction`] | mixture volume balance -> Poisson equation for p' |
@@ -41,6 +42,7 @@ pub mod memory;
 pub mod mesh;
 pub mod model;
 pub mod momentum;
+pub mod momentum_convection;
 pub mod partial_elimination;
 pub mod pressure_correction;
 pub mod solids_region;

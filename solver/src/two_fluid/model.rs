@@ -368,8 +368,8 @@ impl TwoFluidModel {
             pressure,
             cell_system: FivePoint::new(nx, nz),
             correction: vec![0.0; nc],
-            force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s],
-            force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s],
+            force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s + 1],
+            force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s + 1],
             force_pressure: 0.0,
             inlet_superficial,
             time: 0.0,
@@ -580,19 +580,41 @@ impl TwoFluidModel {
         fx: &[f64],
         fz: &[f64],
     ) -> Result<(), TwoFluidError> {
-        if s >= self.force_x.len() {
+        if s >= self.cfg.n_solids() {
             return Err(TwoFluidError::input(
                 "external_force",
                 format!("no solid phase {s}"),
             ));
         }
-        if fx.len() != self.force_x[s].len() || fz.len() != self.force_z[s].len() {
+        self.set_phase_force(s + 1, fx, fz)
+    }
+
+    /// Sets the external force density on phase `k` (0 the gas, 1.. the
+    /// solids) on the x- and z-faces [N/m^3]: a body-force source in the
+    /// phase's momentum equation (physics.md 1.1's F term), e.g. the
+    /// momentum source of a manufactured solution; it stays until changed.
+    pub fn set_phase_force(
+        &mut self,
+        k: usize,
+        fx: &[f64],
+        fz: &[f64],
+    ) -> Result<(), TwoFluidError> {
+        if k >= self.force_x.len() {
+            return Err(TwoFluidError::input(
+                "external_force",
+                format!(
+                    "no phase {k} (0 is the gas, 1..={} the solids)",
+                    self.cfg.n_solids()
+                ),
+            ));
+        }
+        if fx.len() != self.force_x[k].len() || fz.len() != self.force_z[k].len() {
             return Err(TwoFluidError::input(
                 "external_force",
                 format!(
                     "needs {} x-face and {} z-face values, got {} and {}",
-                    self.force_x[s].len(),
-                    self.force_z[s].len(),
+                    self.force_x[k].len(),
+                    self.force_z[k].len(),
                     fx.len(),
                     fz.len()
                 ),
@@ -604,8 +626,8 @@ impl TwoFluidModel {
                 "values must be finite",
             ));
         }
-        self.force_x[s].copy_from_slice(fx);
-        self.force_z[s].copy_from_slice(fz);
+        self.force_x[k].copy_from_slice(fx);
+        self.force_z[k].copy_from_slice(fz);
         let largest = |f: &[Vec<f64>]| f.iter().flatten().fold(0.0, |m: f64, v| m.max(v.abs()));
         let (lx, lz) = (
             self.mesh.dx.iter().sum::<f64>(),
@@ -916,6 +938,7 @@ impl TwoFluidModel {
                     GranularTemperatureModel::Algebraic => {
                         solve_algebraic_granular_temperature(&inp, &mut theta);
                     }
+                    GranularTemperatureModel::Prescribed => {}
                 }
                 // Under-relaxation of Theta between outer iterations (damps the
                 // Theta - solids stress - strain feedback of the iteration).
@@ -1194,5 +1217,34 @@ mod tests {
         // A pressure range above it wins.
         model.state.pressure[0] = 1e4;
         assert!((model.pressure_scale() - 1e4).abs() < 1e-9);
+    }
+
+    /// A body force on the gas (phase 0) counts like a solid's; a phase or
+    /// a length that does not exist is refused, naming what was wrong, and
+    /// leaves the forces as they were.
+    #[test]
+    fn phase_forces_reach_the_gas_and_bad_ones_are_refused() {
+        let grid =
+            Grid::uniform(Geometry::Planar, 8, 4, 0.4, 0.2, Boundaries::closed_box()).unwrap();
+        let mut cfg = TwoFluidConfig::bubbling_bed();
+        cfg.gravity = 0.0;
+        cfg.inlet = None;
+        let init = InitialState::layered(&grid, &[0.3], 1.0, 1e-4);
+        let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+        let (nxf, nzf) = (model.mesh().n_xfaces(), model.mesh().n_zfaces());
+        let mut fz = vec![0.0; nzf];
+        fz[5] = 1e3;
+        model.set_phase_force(0, &vec![0.0; nxf], &fz).unwrap();
+        assert!((model.pressure_scale() - 200.0).abs() < 1e-9);
+        let e = model.set_phase_force(2, &vec![0.0; nxf], &fz).unwrap_err();
+        assert!(e.to_string().contains("no phase 2"), "{e}");
+        let e = model.set_phase_force(1, &[0.0; 3], &fz).unwrap_err();
+        assert!(e.to_string().contains("needs 36 x-face"), "{e}");
+        let e = model
+            .set_external_force(1, &vec![0.0; nxf], &fz)
+            .unwrap_err();
+        assert!(e.to_string().contains("no solid phase 1"), "{e}");
+        assert_eq!(model.force_z[0][5], 1e3);
+        assert!(model.force_z[1].iter().all(|f| *f == 0.0));
     }
 }

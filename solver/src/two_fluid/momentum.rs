@@ -4,12 +4,13 @@
 //!
 //! Per phase k and face f (control volume V, centre distance d), in the
 //! non-conservative form (conservative convection minus u times continuity,
-//! upwind, physics.md 1.1):
+//! upwind, physics.md 1.1; a limited scheme adds its difference to upwind
+//! to b by deferred correction, [`super::momentum_convection`]):
 //!
 //! ```text
 //!   a_P u_P = sum_nb a_nb u_nb + b - a_f V (p_+ - p_-)/d + sum K_gs V (u_other - u_P)
 //!   a_P = rho a_f^n V/dt + sum_nb a_nb (+ 2 mu V / r^2 for u_r in r-z)
-//!   b   = rho a_f^n V/dt u^n + rho a_f g V + F_ext V - V (P_s+ - P_s-)/d
+//!   b   = rho a_f^n V/dt u^n + rho a_f g V + F_ext V - V (P_s+ - P_s-)/d   (F_ext: every phase)
 //!         + V (q_+ - q_-)/d,   q = (lambda_s - 2/3 mu_s) div U_s   (solids)
 //! ```
 //!
@@ -26,10 +27,12 @@
 use super::closures::{Closures, ALPHA_FLOOR};
 use super::config::TwoFluidConfig;
 use super::mesh::Mesh;
+use super::momentum_convection;
 use super::partial_elimination::{solve_coupled, MAX_PHASES};
 use super::state::FlowState;
 use super::viscous_transpose;
 use crate::boundary::{BoundaryKind, Side};
+use crate::operators::Limiter;
 
 /// The assembled momentum equations of all phases on one family of faces.
 #[derive(Debug, Clone)]
@@ -113,7 +116,7 @@ pub struct MomentumInputs<'a> {
     /// Mass fluxes per phase [kg/s] on x- and z-faces (current iterate).
     pub mass_x: &'a [Vec<f64>],
     pub mass_z: &'a [Vec<f64>],
-    /// External force density per solid on x- and z-faces [N/m^3].
+    /// External force density per phase (gas first) on x- and z-faces [N/m^3].
     pub force_x: &'a [Vec<f64>],
     pub force_z: &'a [Vec<f64>],
     pub dt: f64,
@@ -253,14 +256,27 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 if inp.cfg.full_viscous_stress {
                     b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
+                if inp.cfg.momentum_convection != Limiter::Upwind {
+                    b += momentum_convection::x_face_source(
+                        inp.cfg.momentum_convection,
+                        m,
+                        &state.u[kp],
+                        i,
+                        k,
+                        fe,
+                        fw,
+                        fn_,
+                        fs,
+                    );
+                }
                 if kp > 0 {
                     let s = kp - 1;
                     let ps = &cl.solids_pressure[s];
                     b -= v * (ps[ce] - ps[cw]) / d;
                     b += v * (normal_stress(cl, kp, ce) - normal_stress(cl, kp, cw)) / d;
-                    b += v * inp.force_x[s][f];
                     sys.drag[s][f] = 0.5 * (cl.drag[s][cw] + cl.drag[s][ce]).max(0.0) * v;
                 }
+                b += v * inp.force_x[kp][f];
                 sys.ap[kp][f] = ap;
                 sys.ae[kp][f] = ae;
                 sys.aw[kp][f] = aw;
@@ -320,10 +336,14 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = rho * a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
+                let fn_ = if is_outlet {
+                    0.0
+                } else {
+                    0.5 * (fz[f] + fz[f + nx])
+                };
                 let an = if is_outlet {
                     0.0
                 } else {
-                    let fn_ = 0.5 * (fz[f] + fz[f + nx]);
                     mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0)
                 };
                 // East / west: mass flux, viscous coefficient, area.
@@ -369,6 +389,19 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 if inp.cfg.full_viscous_stress && !is_outlet {
                     b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
+                if inp.cfg.momentum_convection != Limiter::Upwind && !is_outlet {
+                    b += momentum_convection::z_face_source(
+                        inp.cfg.momentum_convection,
+                        m,
+                        &state.w[kp],
+                        i,
+                        k,
+                        fe,
+                        fw,
+                        fn_,
+                        fs,
+                    );
+                }
                 if kp > 0 {
                     let s = kp - 1;
                     if !is_outlet {
@@ -376,9 +409,9 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                         b -= v * (ps[cn] - ps[cs]) / d;
                         b += v * (normal_stress(cl, kp, cn) - normal_stress(cl, kp, cs)) / d;
                     }
-                    b += v * inp.force_z[s][f];
                     sys.drag[s][f] = 0.5 * (cl.drag[s][cs] + cl.drag[s][cn]).max(0.0) * v;
                 }
+                b += v * inp.force_z[kp][f];
                 sys.ap[kp][f] = ap;
                 sys.ae[kp][f] = ae;
                 sys.aw[kp][f] = aw;

@@ -1,0 +1,177 @@
+//! Higher-order momentum convection by deferred correction (physics.md 1.1's
+//! div(a rho U U), in the momentum assembly's non-conservative form).
+//!
+//! The momentum assembly ([`super::momentum`]) writes the convection of a
+//! face velocity u_P over its control volume as sum_f F_f (u_f - u_P), F_f
+//! the outward mass flux [kg/s], with the upwind face value implicit (the
+//! a_nb = max(-F, 0) coefficients). With a limiter other than upwind the
+//! face value is the limited one, u_f = u_U + psi(r)/2 (u_D - u_U), and
+//! the difference is deferred to the source, from the current iterate:
+//!
+//! ```text
+//!   b -= sum_f F_f (u_f^limited - u_f^upwind)
+//! ```
+//!
+//! The matrix stays the upwind one (diagonally dominant, so the sweeps and
+//! the SIMPLEC d-coefficients are unchanged) and the converged outer
+//! iterations give the limited scheme: second order where the flow is
+//! smooth. Where a control-volume face has no second upwind neighbour (next
+//! to a boundary) the face takes the upwind value (r = 0).
+
+use super::mesh::Mesh;
+use crate::operators::Limiter;
+
+/// F (u_f^limited - u_f^upwind) on one control-volume face, with `flux_out`
+/// the mass flux out of the control volume through it [kg/s], `u_p` the
+/// control volume's own velocity, `u_n` the neighbour's across the face,
+/// and `u_pp`, `u_nn` the next ones beyond P and beyond N along the same
+/// line (equal to `u_p`, `u_n` where there are none) [m/s]; in [N].
+#[inline]
+fn face_correction(lim: Limiter, flux_out: f64, u_pp: f64, u_p: f64, u_n: f64, u_nn: f64) -> f64 {
+    if flux_out > 0.0 {
+        flux_out * (lim.face_value(u_pp, u_p, u_n) - u_p)
+    } else {
+        flux_out * (lim.face_value(u_nn, u_n, u_p) - u_n)
+    }
+}
+
+/// The deferred-correction source of the x-face velocity (i, k) (interior:
+/// 0 < i < nx) with the east, west, north and south mass fluxes of its
+/// control volume in the positive x and z directions [kg/s]; add it to b [N].
+#[allow(clippy::too_many_arguments)]
+pub fn x_face_source(
+    lim: Limiter,
+    m: &Mesh,
+    u: &[f64],
+    i: usize,
+    k: usize,
+    fe: f64,
+    fw: f64,
+    fn_: f64,
+    fs: f64,
+) -> f64 {
+    let (nx, nz) = (m.nx, m.nz);
+    let at = |ii: usize, kk: usize| u[m.xface(ii, kk)];
+    let up = at(i, k);
+    // Along x the boundary faces (i = 0, nx) carry the wall velocity, a valid value.
+    let (ue, uw) = (at(i + 1, k), at(i - 1, k));
+    let uee = if i + 2 <= nx { at(i + 2, k) } else { ue };
+    let uww = if i >= 2 { at(i - 2, k) } else { uw };
+    let mut c =
+        face_correction(lim, fe, uw, up, ue, uee) + face_correction(lim, -fw, ue, up, uw, uww);
+    // Along z the rows end at the wall (a ghost, no value on the grid): the
+    // faces next to it take the upwind value.
+    if k + 1 < nz {
+        let un = at(i, k + 1);
+        let unn = if k + 2 < nz { at(i, k + 2) } else { un };
+        let us_ = if k >= 1 { at(i, k - 1) } else { up };
+        c += face_correction(lim, fn_, us_, up, un, unn);
+    }
+    if k >= 1 {
+        let us_ = at(i, k - 1);
+        let uss = if k >= 2 { at(i, k - 2) } else { us_ };
+        let un = if k + 1 < nz { at(i, k + 1) } else { up };
+        c += face_correction(lim, -fs, un, up, us_, uss);
+    }
+    -c
+}
+
+/// The deferred-correction source of the interior z-face velocity (i, k)
+/// (0 < k < nz) with its control volume's mass fluxes as in
+/// [`x_face_source`]; add it to b [N].
+#[allow(clippy::too_many_arguments)]
+pub fn z_face_source(
+    lim: Limiter,
+    m: &Mesh,
+    w: &[f64],
+    i: usize,
+    k: usize,
+    fe: f64,
+    fw: f64,
+    fn_: f64,
+    fs: f64,
+) -> f64 {
+    let (nx, nz) = (m.nx, m.nz);
+    let at = |ii: usize, kk: usize| w[m.zface(ii, kk)];
+    let wp = at(i, k);
+    // Along z the boundary faces (k = 0, nz) carry their velocity.
+    let (wn, ws) = (at(i, k + 1), at(i, k - 1));
+    let wnn = if k + 2 <= nz { at(i, k + 2) } else { wn };
+    let wss = if k >= 2 { at(i, k - 2) } else { ws };
+    let mut c =
+        face_correction(lim, fn_, ws, wp, wn, wnn) + face_correction(lim, -fs, wn, wp, ws, wss);
+    // Along x the columns end at the wall (a ghost).
+    if i + 1 < nx {
+        let we = at(i + 1, k);
+        let wee = if i + 2 < nx { at(i + 2, k) } else { we };
+        let ww = if i >= 1 { at(i - 1, k) } else { wp };
+        c += face_correction(lim, fe, ww, wp, we, wee);
+    }
+    if i >= 1 {
+        let ww = at(i - 1, k);
+        let www = if i >= 2 { at(i - 2, k) } else { ww };
+        let we = if i + 1 < nx { at(i + 1, k) } else { wp };
+        c += face_correction(lim, -fw, we, wp, ww, www);
+    }
+    -c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Boundaries, Geometry, Grid};
+
+    fn mesh(n: usize) -> Mesh {
+        let grid =
+            Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+        Mesh::new(&grid)
+    }
+
+    /// Upwind adds nothing; on a linear velocity profile the limited face
+    /// value is the exact (central) one, so the correction is F times half
+    /// the jump, with the sign of the outward flux.
+    #[test]
+    fn the_correction_vanishes_for_upwind_and_is_exact_on_a_linear_profile() {
+        let m = mesh(8);
+        let mut u = vec![0.0; m.n_xfaces()];
+        for k in 0..8 {
+            for i in 0..=8 {
+                u[m.xface(i, k)] = 0.1 * i as f64;
+            }
+        }
+        let (i, k) = (4, 3);
+        assert_eq!(
+            x_face_source(Limiter::Upwind, &m, &u, i, k, 2.0, 1.5, 0.0, 0.0),
+            0.0
+        );
+        for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
+            // Outflow east (F = 2): face value u_P + 0.05, F (u_f - u_P) = 0.1.
+            // Inflow west (F_out = -1.5): upwind u_W, limited u_W + 0.05: -1.5 * 0.05.
+            let s = x_face_source(lim, &m, &u, i, k, 2.0, 1.5, 0.0, 0.0);
+            let want = -(2.0 * 0.05 + (-1.5) * 0.05);
+            assert!((s - want).abs() < 1e-14, "{lim:?}: {s} vs {want}");
+        }
+        // A uniform velocity gives no correction whatever the fluxes.
+        let w = vec![0.3; m.n_zfaces()];
+        assert_eq!(
+            z_face_source(Limiter::VanLeer, &m, &w, 3, 4, 1.0, -2.0, 0.5, 0.7),
+            0.0
+        );
+    }
+
+    /// At an extremum (r < 0) the TVD limiters fall back to upwind.
+    #[test]
+    fn an_extremum_takes_the_upwind_value() {
+        let m = mesh(8);
+        let mut w = vec![0.0; m.n_zfaces()];
+        for k in 0..=8 {
+            for i in 0..8 {
+                // A peak at column 3.
+                w[m.zface(i, k)] = -((i as f64 - 3.0).powi(2));
+            }
+        }
+        // East face of column 3, outflow: upwind P (the peak), r < 0.
+        let s = z_face_source(Limiter::VanLeer, &m, &w, 3, 4, 1.0, 0.0, 0.0, 0.0);
+        assert_eq!(s, 0.0);
+    }
+}
