@@ -50,6 +50,9 @@ fn main() {
     if std::env::var("TRANSPOSE").is_ok() {
         cfg.full_viscous_stress = true;
     }
+    if std::env::var("MOMENTUM_VANLEER").is_ok() {
+        cfg.momentum_convection = solver::operators::Limiter::VanLeer;
+    }
     if std::env::var("NOSKIP").is_ok() {
         cfg.outer.skip_solids_free_rows = false;
     }
