@@ -113,6 +113,15 @@ pub struct OuterIteration {
     pub theta_tolerance: f64,
     /// Under-relaxation of Theta between outer iterations, in (0, 1] (default 1).
     pub theta_relaxation: f64,
+    /// Under-relaxation of Theta for the rest of a step's outer iterations
+    /// once Theta oscillates (from the third iteration on, while its change
+    /// is above `theta_tolerance`, an iterate lies closer to the one two
+    /// iterations back than to the last one): it removes the period-2
+    /// cycle Theta's iteration can lock into (scene D to 0.5 s: the 2 steps
+    /// rejected for a Theta change of 0.3 with everything else converged)
+    /// and leaves monotone convergence alone. 1 switches it off [-]
+    /// (default 0.5).
+    pub theta_stall_relaxation: f64,
     /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
     pub momentum_sweeps: usize,
     /// Pressure corrections per outer iteration, each after fresh momentum
@@ -213,6 +222,7 @@ impl Default for OuterIteration {
             pressure_change_tolerance: 3e-4,
             theta_tolerance: 2e-2,
             theta_relaxation: 1.0,
+            theta_stall_relaxation: 0.5,
             momentum_sweeps: 2,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
@@ -455,6 +465,12 @@ impl TwoFluidConfig {
             return Err(TwoFluidError::input(
                 "outer.theta_relaxation",
                 format!("must lie in (0, 1], got {}", o.theta_relaxation),
+            ));
+        }
+        if !(o.theta_stall_relaxation > 0.0 && o.theta_stall_relaxation <= 1.0) {
+            return Err(TwoFluidError::input(
+                "outer.theta_stall_relaxation",
+                format!("must lie in (0, 1], got {}", o.theta_stall_relaxation),
             ));
         }
         if !(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0) {

@@ -6,7 +6,7 @@
 /// cells) [bytes]:
 ///
 /// - the state and the start-of-step state: a, u, w per phase, p, Theta per
-///   solid, twice;
+///   solid, twice, and Theta two outer iterations back;
 /// - the closures: ~20 arrays per solid;
 /// - the momentum face systems of both face families: 8 arrays per phase and
 ///   the drag per solid;
@@ -14,12 +14,12 @@
 /// - solver workspace (the cell systems, the pressure correction and its
 ///   multigrid hierarchy): ~40.
 ///
-/// One solid: 122 doubles, 976 bytes per cell; measured peak RSS of scene A
+/// One solid: 123 doubles, 984 bytes per cell; measured (with 122) peak RSS of scene A
 /// at 200 x 835 (167 000 cells) after one step: 990 bytes per cell above the
 /// process's baseline.
 pub fn estimated_bytes(n_cells: u64, n_solids: u64) -> u64 {
     let n_p = n_solids + 1;
-    let state = 2 * (3 * n_p + 1 + n_solids);
+    let state = 2 * (3 * n_p + 1 + n_solids) + n_solids;
     let closures = 20 * n_solids;
     let face_systems = 2 * (8 * n_p + n_solids);
     let fluxes = 6 * n_p;
@@ -33,9 +33,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn one_solid_is_976_bytes_per_cell_and_sizes_saturate() {
-        assert_eq!(estimated_bytes(1, 1), 976);
-        assert_eq!(estimated_bytes(1000, 1), 976_000);
+    fn one_solid_is_984_bytes_per_cell_and_sizes_saturate() {
+        assert_eq!(estimated_bytes(1, 1), 984);
+        assert_eq!(estimated_bytes(1000, 1), 984_000);
         assert!(estimated_bytes(1, 3) > estimated_bytes(1, 1));
         assert_eq!(estimated_bytes(u64::MAX, 3), u64::MAX);
     }

@@ -19,6 +19,16 @@ use crate::grid::Grid;
 use crate::operators::advection::face_values;
 use std::time::Instant;
 
+/// Whether an iteration oscillates slowly, from its last change |x_k -
+/// x_(k-1)| and its distance |x_k - x_(k-2)| to the iterate two back (any
+/// norm, the same for both). For a linear iteration e_(k+1) = lambda e_k
+/// this holds exactly when lambda < -2/3: a slow oscillation, which an
+/// under-relaxation w = 1/2 turns into a factor (1 + lambda)/2 in (-1/6, 0);
+/// it never holds for monotone convergence (lambda > 0), however slow.
+fn oscillates(change: f64, return_to: f64) -> bool {
+    return_to < 0.5 * change
+}
+
 /// Volume fraction above which a phase counts as present in a cell for the
 /// Courant number [-].
 pub const PRESENT: f64 = 1e-3;
@@ -206,6 +216,8 @@ pub struct TwoFluidModel {
     pressure: PressureCorrection,
     cell_system: FivePoint,
     correction: Vec<f64>,
+    /// Theta per solid two outer iterations back (to tell a two-cycle).
+    theta_two_back: Vec<Vec<f64>>,
     force_x: Vec<Vec<f64>>,
     force_z: Vec<Vec<f64>>,
     /// The pressure the external forces could hold up across the domain,
@@ -368,6 +380,7 @@ impl TwoFluidModel {
             pressure,
             cell_system: FivePoint::new(nx, nz),
             correction: vec![0.0; nc],
+            theta_two_back: vec![vec![0.0; nc]; n_s],
             force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s + 1],
             force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s + 1],
             force_pressure: 0.0,
@@ -779,6 +792,14 @@ impl TwoFluidModel {
             ..Default::default()
         };
         let mut converged = false;
+        // Theta's iteration can lock into a period-2 cycle (scene D: Theta
+        // alternating between two fields 30 % apart while everything else
+        // has converged). Once an iterate is closer to the one two
+        // iterations back than to the last one, Theta is under-relaxed by
+        // `outer.theta_stall_relaxation` for the rest of the attempt, which
+        // removes a two-cycle (a factor -1 becomes 1 - 2 w = 0) and leaves
+        // monotone convergence alone.
+        let mut theta_damped = false;
         // The rows the solids can reach this step (all of them unless the
         // freeboard is skipped).
         let solids_rows = if outer.skip_solids_free_rows {
@@ -942,7 +963,11 @@ impl TwoFluidModel {
                 }
                 // Under-relaxation of Theta between outer iterations (damps the
                 // Theta - solids stress - strain feedback of the iteration).
-                let w = outer.theta_relaxation;
+                let w = if theta_damped {
+                    outer.theta_relaxation.min(outer.theta_stall_relaxation)
+                } else {
+                    outer.theta_relaxation
+                };
                 if w < 1.0 {
                     for (t, prev) in theta.iter_mut().zip(&self.correction) {
                         *t = prev + w * (*t - prev);
@@ -951,15 +976,25 @@ impl TwoFluidModel {
                 // Convergence of Theta where the phase is present, relative to its
                 // largest value there.
                 let alpha = &self.state.alpha[s + 1];
+                let back = &mut self.theta_two_back[s];
                 let mut scale: f64 = 1e-300;
                 let mut change: f64 = 0.0;
+                let mut return_to: f64 = 0.0;
                 for c in 0..theta.len() {
                     if alpha[c] >= PRESENT {
                         scale = scale.max(theta[c]);
                         change = change.max((theta[c] - self.correction[c]).abs());
+                        return_to = return_to.max((theta[c] - back[c]).abs());
                     }
                 }
+                back.copy_from_slice(&self.correction);
                 theta_change = theta_change.max(change / scale);
+                if it >= 2
+                    && change / scale >= outer.theta_tolerance
+                    && oscillates(change, return_to)
+                {
+                    theta_damped = true;
+                }
                 self.state.theta[s] = theta;
             }
             self.timings.granular_temperature += t4.elapsed().as_secs_f64();
@@ -968,6 +1003,7 @@ impl TwoFluidModel {
             report.gas_residual = gas_residual;
             report.pressure_change = pressure_change;
             report.theta_change = theta_change;
+
             report.limited_cells = limited;
             if self.trace {
                 eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e} limited {limited}");
@@ -1217,6 +1253,23 @@ mod tests {
         // A pressure range above it wins.
         model.state.pressure[0] = 1e4;
         assert!((model.pressure_scale() - 1e4).abs() < 1e-9);
+    }
+
+    /// The oscillation test of Theta's iteration, on linear iterations
+    /// e_(k+1) = lambda e_k: it fires for lambda below -2/3 only.
+    #[test]
+    fn only_slow_oscillations_count_as_oscillating() {
+        let fires = |lambda: f64| {
+            // Errors of three successive iterates from e = 1.
+            let (e0, e1, e2) = (1.0, lambda, lambda * lambda);
+            oscillates((e2 - e1).abs(), (e2 - e0).abs())
+        };
+        for lambda in [-1.0, -0.95, -0.8, -0.7] {
+            assert!(fires(lambda), "lambda {lambda}");
+        }
+        for lambda in [-0.6, -0.3, 0.0, 0.3, 0.55, 0.8, 0.95, 0.999] {
+            assert!(!fires(lambda), "lambda {lambda}");
+        }
     }
 
     /// A body force on the gas (phase 0) counts like a solid's; a phase or
