@@ -140,24 +140,26 @@ pub fn solve_granular_temperature(
         }
     };
     // Interior faces: diffusion + upwind convection (non-conservative form).
+    // The couplings (to the upper neighbour, to the lower) of the face
+    // between cells lo and hi with area A, centre distance d and volume
+    // flux q (lo -> hi).
+    let face = |lo: usize, hi: usize, area: f64, d: f64, q: f64| {
+        let g = harmonic(cond[lo], cond[hi]) * area / d;
+        let flux = rho * q;
+        (g + (-flux).max(0.0), g + flux.max(0.0))
+    };
     for k in 0..nz {
         for i in 1..nx {
             let f = m.xface(i, k);
             let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
-            let g = harmonic(cond[cw], cond[ce]) * m.area_x[f] / m.dist_x[i];
-            let flux = rho * inp.vol_x[f];
-            sys.east[cw] = g + (-flux).max(0.0);
-            sys.west[ce] = g + flux.max(0.0);
+            (sys.east[cw], sys.west[ce]) = face(cw, ce, m.area_x[f], m.dist_x[i], inp.vol_x[f]);
         }
     }
     for k in 1..nz {
         for i in 0..nx {
             let f = m.zface(i, k);
             let (cs, cn) = (m.cell(i, k - 1), m.cell(i, k));
-            let g = harmonic(cond[cs], cond[cn]) * m.area_z[i] / m.dist_z[k];
-            let flux = rho * inp.vol_z[f];
-            sys.north[cs] = g + (-flux).max(0.0);
-            sys.south[cn] = g + flux.max(0.0);
+            (sys.north[cs], sys.south[cn]) = face(cs, cn, m.area_z[i], m.dist_z[k], inp.vol_z[f]);
         }
     }
     for k in 0..nz {

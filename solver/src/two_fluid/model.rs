@@ -287,23 +287,13 @@ impl TwoFluidModel {
                     format!("needs {nc} cell values"),
                 ));
             }
-            if let Some(v) = init.alpha_s[s]
-                .iter()
-                .find(|v| !(v.is_finite() && **v >= 0.0))
-            {
-                return Err(TwoFluidError::input(
-                    format!("initial.alpha_s[{s}]"),
-                    format!("must be finite and >= 0, got {v}"),
-                ));
-            }
-            if let Some(v) = init.theta[s]
-                .iter()
-                .find(|v| !(v.is_finite() && **v >= 0.0))
-            {
-                return Err(TwoFluidError::input(
-                    format!("initial.theta[{s}]"),
-                    format!("must be finite and >= 0, got {v}"),
-                ));
+            for (name, values) in [("alpha_s", &init.alpha_s[s]), ("theta", &init.theta[s])] {
+                if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                    return Err(TwoFluidError::input(
+                        format!("initial.{name}[{s}]"),
+                        format!("must be finite and >= 0, got {v}"),
+                    ));
+                }
             }
         }
         for c in 0..nc {

@@ -27,7 +27,7 @@
 use super::closures::{Closures, ALPHA_FLOOR};
 use super::config::TwoFluidConfig;
 use super::mesh::Mesh;
-use super::momentum_convection;
+use super::momentum_convection::{self, CvFluxes};
 use super::partial_elimination::{solve_coupled, MAX_PHASES};
 use super::state::FlowState;
 use super::viscous_transpose;
@@ -167,6 +167,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     let south = m.side(Side::South);
     let north = m.side(Side::North);
     let cl = inp.closures;
+    let lim = inp.cfg.momentum_convection;
     for k in 0..nz {
         for i in 0..=nx {
             let f = m.xface(i, k);
@@ -256,18 +257,14 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 if inp.cfg.full_viscous_stress {
                     b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
-                if inp.cfg.momentum_convection != Limiter::Upwind {
-                    b += momentum_convection::x_face_source(
-                        inp.cfg.momentum_convection,
-                        m,
-                        &state.u[kp],
-                        i,
-                        k,
-                        fe,
-                        fw,
-                        fn_,
-                        fs,
-                    );
+                if lim != Limiter::Upwind {
+                    let f4 = CvFluxes {
+                        east: fe,
+                        west: fw,
+                        north: fn_,
+                        south: fs,
+                    };
+                    b += momentum_convection::x_face_source(lim, m, &state.u[kp], (i, k), f4);
                 }
                 if kp > 0 {
                     let s = kp - 1;
@@ -299,6 +296,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     let east = m.side(Side::East);
     let outlet = m.has_outlet();
     let cl = inp.closures;
+    let lim = inp.cfg.momentum_convection;
     let g = inp.cfg.gravity;
     for k in 0..=nz {
         for i in 0..nx {
@@ -389,18 +387,14 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 if inp.cfg.full_viscous_stress && !is_outlet {
                     b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
-                if inp.cfg.momentum_convection != Limiter::Upwind && !is_outlet {
-                    b += momentum_convection::z_face_source(
-                        inp.cfg.momentum_convection,
-                        m,
-                        &state.w[kp],
-                        i,
-                        k,
-                        fe,
-                        fw,
-                        fn_,
-                        fs,
-                    );
+                if lim != Limiter::Upwind && !is_outlet {
+                    let f4 = CvFluxes {
+                        east: fe,
+                        west: fw,
+                        north: fn_,
+                        south: fs,
+                    };
+                    b += momentum_convection::z_face_source(lim, m, &state.w[kp], (i, k), f4);
                 }
                 if kp > 0 {
                     let s = kp - 1;

@@ -21,6 +21,16 @@
 use super::mesh::Mesh;
 use crate::operators::Limiter;
 
+/// The mass fluxes through the four faces of a velocity control volume, in
+/// the positive x and z directions [kg/s].
+#[derive(Debug, Clone, Copy)]
+pub struct CvFluxes {
+    pub east: f64,
+    pub west: f64,
+    pub north: f64,
+    pub south: f64,
+}
+
 /// F (u_f^limited - u_f^upwind) on one control-volume face, with `flux_out`
 /// the mass flux out of the control volume through it [kg/s], `u_p` the
 /// control volume's own velocity, `u_n` the neighbour's across the face,
@@ -36,19 +46,13 @@ fn face_correction(lim: Limiter, flux_out: f64, u_pp: f64, u_p: f64, u_n: f64, u
 }
 
 /// The deferred-correction source of the x-face velocity (i, k) (interior:
-/// 0 < i < nx) with the east, west, north and south mass fluxes of its
-/// control volume in the positive x and z directions [kg/s]; add it to b [N].
-#[allow(clippy::too_many_arguments)]
+/// 0 < i < nx) with the mass fluxes `f` of its control volume; add it to b [N].
 pub fn x_face_source(
     lim: Limiter,
     m: &Mesh,
     u: &[f64],
-    i: usize,
-    k: usize,
-    fe: f64,
-    fw: f64,
-    fn_: f64,
-    fs: f64,
+    (i, k): (usize, usize),
+    f: CvFluxes,
 ) -> f64 {
     let (nx, nz) = (m.nx, m.nz);
     let at = |ii: usize, kk: usize| u[m.xface(ii, kk)];
@@ -57,39 +61,33 @@ pub fn x_face_source(
     let (ue, uw) = (at(i + 1, k), at(i - 1, k));
     let uee = if i + 2 <= nx { at(i + 2, k) } else { ue };
     let uww = if i >= 2 { at(i - 2, k) } else { uw };
-    let mut c =
-        face_correction(lim, fe, uw, up, ue, uee) + face_correction(lim, -fw, ue, up, uw, uww);
+    let mut c = face_correction(lim, f.east, uw, up, ue, uee)
+        + face_correction(lim, -f.west, ue, up, uw, uww);
     // Along z the rows end at the wall (a ghost, no value on the grid): the
     // faces next to it take the upwind value.
     if k + 1 < nz {
         let un = at(i, k + 1);
         let unn = if k + 2 < nz { at(i, k + 2) } else { un };
         let us_ = if k >= 1 { at(i, k - 1) } else { up };
-        c += face_correction(lim, fn_, us_, up, un, unn);
+        c += face_correction(lim, f.north, us_, up, un, unn);
     }
     if k >= 1 {
         let us_ = at(i, k - 1);
         let uss = if k >= 2 { at(i, k - 2) } else { us_ };
         let un = if k + 1 < nz { at(i, k + 1) } else { up };
-        c += face_correction(lim, -fs, un, up, us_, uss);
+        c += face_correction(lim, -f.south, un, up, us_, uss);
     }
     -c
 }
 
 /// The deferred-correction source of the interior z-face velocity (i, k)
-/// (0 < k < nz) with its control volume's mass fluxes as in
-/// [`x_face_source`]; add it to b [N].
-#[allow(clippy::too_many_arguments)]
+/// (0 < k < nz) with the mass fluxes `f` of its control volume; add it to b [N].
 pub fn z_face_source(
     lim: Limiter,
     m: &Mesh,
     w: &[f64],
-    i: usize,
-    k: usize,
-    fe: f64,
-    fw: f64,
-    fn_: f64,
-    fs: f64,
+    (i, k): (usize, usize),
+    f: CvFluxes,
 ) -> f64 {
     let (nx, nz) = (m.nx, m.nz);
     let at = |ii: usize, kk: usize| w[m.zface(ii, kk)];
@@ -98,20 +96,20 @@ pub fn z_face_source(
     let (wn, ws) = (at(i, k + 1), at(i, k - 1));
     let wnn = if k + 2 <= nz { at(i, k + 2) } else { wn };
     let wss = if k >= 2 { at(i, k - 2) } else { ws };
-    let mut c =
-        face_correction(lim, fn_, ws, wp, wn, wnn) + face_correction(lim, -fs, wn, wp, ws, wss);
+    let mut c = face_correction(lim, f.north, ws, wp, wn, wnn)
+        + face_correction(lim, -f.south, wn, wp, ws, wss);
     // Along x the columns end at the wall (a ghost).
     if i + 1 < nx {
         let we = at(i + 1, k);
         let wee = if i + 2 < nx { at(i + 2, k) } else { we };
         let ww = if i >= 1 { at(i - 1, k) } else { wp };
-        c += face_correction(lim, fe, ww, wp, we, wee);
+        c += face_correction(lim, f.east, ww, wp, we, wee);
     }
     if i >= 1 {
         let ww = at(i - 1, k);
         let www = if i >= 2 { at(i - 2, k) } else { ww };
         let we = if i + 1 < nx { at(i + 1, k) } else { wp };
-        c += face_correction(lim, -fw, we, wp, ww, www);
+        c += face_correction(lim, -f.west, we, wp, ww, www);
     }
     -c
 }
@@ -120,6 +118,15 @@ pub fn z_face_source(
 mod tests {
     use super::*;
     use crate::{Boundaries, Geometry, Grid};
+
+    fn flux(east: f64, west: f64, north: f64, south: f64) -> CvFluxes {
+        CvFluxes {
+            east,
+            west,
+            north,
+            south,
+        }
+    }
 
     fn mesh(n: usize) -> Mesh {
         let grid =
@@ -139,24 +146,20 @@ mod tests {
                 u[m.xface(i, k)] = 0.1 * i as f64;
             }
         }
-        let (i, k) = (4, 3);
-        assert_eq!(
-            x_face_source(Limiter::Upwind, &m, &u, i, k, 2.0, 1.5, 0.0, 0.0),
-            0.0
-        );
+        let at = (4, 3);
+        let f = flux(2.0, 1.5, 0.0, 0.0);
+        assert_eq!(x_face_source(Limiter::Upwind, &m, &u, at, f), 0.0);
         for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
             // Outflow east (F = 2): face value u_P + 0.05, F (u_f - u_P) = 0.1.
             // Inflow west (F_out = -1.5): upwind u_W, limited u_W + 0.05: -1.5 * 0.05.
-            let s = x_face_source(lim, &m, &u, i, k, 2.0, 1.5, 0.0, 0.0);
+            let s = x_face_source(lim, &m, &u, at, f);
             let want = -(2.0 * 0.05 + (-1.5) * 0.05);
             assert!((s - want).abs() < 1e-14, "{lim:?}: {s} vs {want}");
         }
         // A uniform velocity gives no correction whatever the fluxes.
         let w = vec![0.3; m.n_zfaces()];
-        assert_eq!(
-            z_face_source(Limiter::VanLeer, &m, &w, 3, 4, 1.0, -2.0, 0.5, 0.7),
-            0.0
-        );
+        let f = flux(1.0, -2.0, 0.5, 0.7);
+        assert_eq!(z_face_source(Limiter::VanLeer, &m, &w, (3, 4), f), 0.0);
     }
 
     /// At an extremum (r < 0) the TVD limiters fall back to upwind.
@@ -171,7 +174,7 @@ mod tests {
             }
         }
         // East face of column 3, outflow: upwind P (the peak), r < 0.
-        let s = z_face_source(Limiter::VanLeer, &m, &w, 3, 4, 1.0, 0.0, 0.0, 0.0);
+        let s = z_face_source(Limiter::VanLeer, &m, &w, (3, 4), flux(1.0, 0.0, 0.0, 0.0));
         assert_eq!(s, 0.0);
     }
 }
