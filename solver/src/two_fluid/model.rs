@@ -1219,17 +1219,22 @@ mod tests {
     use super::*;
     use crate::{Boundaries, Geometry};
 
-    /// The pressure scale of the convergence test is the pressure range,
-    /// but at least what the external force could hold up across the box.
-    #[test]
-    fn the_pressure_scale_counts_the_external_force() {
+    /// A 0.4 m x 0.2 m closed box on 8 x 4 cells, a_s = 0.3 at rest, no gravity.
+    fn closed_box_without_gravity() -> TwoFluidModel {
         let grid =
             Grid::uniform(Geometry::Planar, 8, 4, 0.4, 0.2, Boundaries::closed_box()).unwrap();
         let mut cfg = TwoFluidConfig::bubbling_bed();
         cfg.gravity = 0.0;
         cfg.inlet = None;
         let init = InitialState::layered(&grid, &[0.3], 1.0, 1e-4);
-        let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+        TwoFluidModel::new(grid, cfg, init).unwrap()
+    }
+
+    /// The pressure scale of the convergence test is the pressure range,
+    /// but at least what the external force could hold up across the box.
+    #[test]
+    fn the_pressure_scale_counts_the_external_force() {
+        let mut model = closed_box_without_gravity();
         // At rest without gravity: no range, the floor.
         assert_eq!(model.pressure_scale(), 1e-12);
         let (nxf, nzf) = (model.mesh().n_xfaces(), model.mesh().n_zfaces());
@@ -1267,13 +1272,7 @@ mod tests {
     /// leaves the forces as they were.
     #[test]
     fn phase_forces_reach_the_gas_and_bad_ones_are_refused() {
-        let grid =
-            Grid::uniform(Geometry::Planar, 8, 4, 0.4, 0.2, Boundaries::closed_box()).unwrap();
-        let mut cfg = TwoFluidConfig::bubbling_bed();
-        cfg.gravity = 0.0;
-        cfg.inlet = None;
-        let init = InitialState::layered(&grid, &[0.3], 1.0, 1e-4);
-        let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
+        let mut model = closed_box_without_gravity();
         let (nxf, nzf) = (model.mesh().n_xfaces(), model.mesh().n_zfaces());
         let mut fz = vec![0.0; nzf];
         fz[5] = 1e3;

@@ -106,6 +106,32 @@ impl FaceSystem {
     }
 }
 
+/// One assembled face equation of one phase (the coefficients of
+/// [`FaceSystem`] but the drag).
+struct Row {
+    ap: f64,
+    ae: f64,
+    aw: f64,
+    an: f64,
+    a_s: f64,
+    b: f64,
+    pcoef: f64,
+}
+
+impl FaceSystem {
+    /// Stores phase `kp`'s equation at face `f`.
+    #[inline]
+    fn set_row(&mut self, kp: usize, f: usize, r: Row) {
+        self.ap[kp][f] = r.ap;
+        self.ae[kp][f] = r.ae;
+        self.aw[kp][f] = r.aw;
+        self.an[kp][f] = r.an;
+        self.a_s[kp][f] = r.a_s;
+        self.b[kp][f] = r.b;
+        self.pcoef[kp][f] = r.pcoef;
+    }
+}
+
 /// Inputs of the momentum assembly besides the state.
 pub struct MomentumInputs<'a> {
     pub mesh: &'a Mesh,
@@ -274,13 +300,21 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     sys.drag[s][f] = 0.5 * (cl.drag[s][cw] + cl.drag[s][ce]).max(0.0) * v;
                 }
                 b += v * inp.force_x[kp][f];
-                sys.ap[kp][f] = ap;
-                sys.ae[kp][f] = ae;
-                sys.aw[kp][f] = aw;
-                sys.an[kp][f] = an_c;
-                sys.a_s[kp][f] = as_c;
-                sys.b[kp][f] = b;
-                sys.pcoef[kp][f] = a_now * v / d;
+                let (an, a_s) = (an_c, as_c);
+                let pcoef = a_now * v / d;
+                sys.set_row(
+                    kp,
+                    f,
+                    Row {
+                        ap,
+                        ae,
+                        aw,
+                        an,
+                        a_s,
+                        b,
+                        pcoef,
+                    },
+                );
             }
         }
     }
@@ -406,13 +440,20 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     sys.drag[s][f] = 0.5 * (cl.drag[s][cs] + cl.drag[s][cn]).max(0.0) * v;
                 }
                 b += v * inp.force_z[kp][f];
-                sys.ap[kp][f] = ap;
-                sys.ae[kp][f] = ae;
-                sys.aw[kp][f] = aw;
-                sys.an[kp][f] = an;
-                sys.a_s[kp][f] = a_s;
-                sys.b[kp][f] = b;
-                sys.pcoef[kp][f] = a_now * v / d;
+                let pcoef = a_now * v / d;
+                sys.set_row(
+                    kp,
+                    f,
+                    Row {
+                        ap,
+                        ae,
+                        aw,
+                        an,
+                        a_s,
+                        b,
+                        pcoef,
+                    },
+                );
             }
         }
     }
