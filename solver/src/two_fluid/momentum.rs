@@ -120,7 +120,7 @@ struct Row {
 
 impl FaceSystem {
     /// Stores phase `kp`'s equation at face `f`.
-    #[inline]
+    #[inline(always)]
     fn set_row(&mut self, kp: usize, f: usize, r: Row) {
         self.ap[kp][f] = r.ap;
         self.ae[kp][f] = r.ae;
@@ -164,6 +164,41 @@ fn keep_velocity(sys: &mut FaceSystem, kp: usize, f: usize, u_now: f64) {
     sys.b[kp][f] = u_now;
     sys.pcoef[kp][f] = 0.0;
     sys.drag[kp - 1][f] = 0.0;
+}
+
+/// What the face equation of phase `kp` between cells c0 and c1 reads of
+/// the phase.
+struct PhaseAt<'a> {
+    /// Density [kg/m^3].
+    rho: f64,
+    /// Effective viscosity per cell [Pa s].
+    mu: &'a [f64],
+    /// Mass fluxes on x- and z-faces [kg/s].
+    fx: &'a [f64],
+    fz: &'a [f64],
+    /// Face volume fraction at the start of the step and now (solids
+    /// floored at ALPHA_FLOOR) [-].
+    a_old: f64,
+    a_now: f64,
+}
+
+#[inline(always)]
+fn phase_at<'a>(
+    inp: &'a MomentumInputs,
+    state: &FlowState,
+    kp: usize,
+    c0: usize,
+    c1: usize,
+) -> PhaseAt<'a> {
+    let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
+    PhaseAt {
+        rho: density(inp.cfg, kp),
+        mu: &inp.closures.viscosity[kp],
+        fx: &inp.mass_x[kp],
+        fz: &inp.mass_z[kp],
+        a_old: (0.5 * (inp.old.alpha[kp][c0] + inp.old.alpha[kp][c1])).max(floor),
+        a_now: (0.5 * (state.alpha[kp][c0] + state.alpha[kp][c1])).max(floor),
+    }
 }
 
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
@@ -214,13 +249,14 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.u[kp][f]);
                     continue;
                 }
-                let rho = density(inp.cfg, kp);
-                let mu = &cl.viscosity[kp];
-                let fx = &inp.mass_x[kp];
-                let fz = &inp.mass_z[kp];
-                let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
-                let a_old = (0.5 * (inp.old.alpha[kp][cw] + inp.old.alpha[kp][ce])).max(floor);
-                let a_now = (0.5 * (state.alpha[kp][cw] + state.alpha[kp][ce])).max(floor);
+                let PhaseAt {
+                    rho,
+                    mu,
+                    fx,
+                    fz,
+                    a_old,
+                    a_now,
+                } = phase_at(inp, state, kp, cw, ce);
                 let fe = 0.5 * (fx[f] + fx[f + 1]);
                 let fw = 0.5 * (fx[f - 1] + fx[f]);
                 let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
@@ -357,13 +393,14 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.w[kp][f]);
                     continue;
                 }
-                let rho = density(inp.cfg, kp);
-                let mu = &cl.viscosity[kp];
-                let fx = &inp.mass_x[kp];
-                let fz = &inp.mass_z[kp];
-                let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
-                let a_old = (0.5 * (inp.old.alpha[kp][cs] + inp.old.alpha[kp][cn])).max(floor);
-                let a_now = (0.5 * (state.alpha[kp][cs] + state.alpha[kp][cn])).max(floor);
+                let PhaseAt {
+                    rho,
+                    mu,
+                    fx,
+                    fz,
+                    a_old,
+                    a_now,
+                } = phase_at(inp, state, kp, cs, cn);
                 let fs = 0.5 * (fz[f - nx] + fz[f]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = rho * a_old * v / inp.dt;

@@ -41,6 +41,7 @@ pub struct VolumeFractionReport {
 /// at face `f`, multiplied by V / d (0 on an inactive face) [m/(s Pa)]: its
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
 /// [`mixture_constrained_response`].
+#[inline(always)]
 fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
