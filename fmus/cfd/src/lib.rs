@@ -33,87 +33,17 @@
 //! [`CfdUnit`] directly); the FMU's shared library is the `cfd_fmu` cdylib
 //! example, which holds the only `export_fmu!` call.
 
+use fmu_glue::checks::{finite, invalid, not_initialized, positive};
+use fmu_glue::grid::Domain;
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{
-    Causality, CoSimUnit, Dimension, Scenario, Start, StepReport, UnitError, UnitInfo, ValueRef,
-    VarType, Variable,
+    CoSimUnit, Dimension, ModelFacts, Place, Scenario, StepReport, UnitError, ValueRef, Variable,
 };
 use solver::two_fluid::{
     FrictionModel, GranularTemperatureModel, InitialState, Inlet, SolidPhase, TwoFluidConfig,
     TwoFluidModel,
 };
-use solver::{Boundaries, BoundaryKind, Geometry, Grid};
-
-/// Value references.
-pub mod vr {
-    use fmu_glue::ValueRef;
-    pub const TIME: ValueRef = 0;
-    pub const NX: ValueRef = 1;
-    pub const NZ: ValueRef = 2;
-    pub const N_PHASES: ValueRef = 3;
-    pub const SEED: ValueRef = 4;
-    pub const MAX_OUTER: ValueRef = 5;
-    pub const LX: ValueRef = 10;
-    pub const LZ: ValueRef = 11;
-    pub const GRAVITY: ValueRef = 12;
-    pub const U0: ValueRef = 13;
-    pub const GAS_DENSITY: ValueRef = 14;
-    pub const GAS_VISCOSITY: ValueRef = 15;
-    pub const ALPHA_MAX: ValueRef = 16;
-    pub const FRICTION_ONSET: ValueRef = 17;
-    pub const COURANT_TARGET: ValueRef = 18;
-    pub const DT_MAX: ValueRef = 19;
-    pub const THETA0: ValueRef = 20;
-    pub const NOISE: ValueRef = 21;
-    pub const JET_FACTOR: ValueRef = 22;
-    pub const JET_START: ValueRef = 23;
-    pub const JET_WIDTH: ValueRef = 24;
-    pub const AXISYMMETRIC: ValueRef = 25;
-    pub const CLOSED: ValueRef = 26;
-    pub const HALVES: ValueRef = 27;
-    pub const OUTER_TOLERANCE: ValueRef = 28;
-    pub const THETA_TOLERANCE: ValueRef = 29;
-    pub const DENSITY: ValueRef = 30;
-    pub const DIAMETER: ValueRef = 31;
-    pub const RESTITUTION: ValueRef = 32;
-    pub const ALPHA_INIT: ValueRef = 33;
-    pub const BED_HEIGHT_INIT: ValueRef = 34;
-    pub const CHARGE: ValueRef = 35;
-    pub const GAS_COURANT_TARGET: ValueRef = 36;
-    pub const ALGEBRAIC_THETA: ValueRef = 37;
-    pub const F_ES_X: ValueRef = 40;
-    pub const F_ES_Z: ValueRef = 41;
-    pub const ALPHA_S: ValueRef = 50;
-    pub const U_S: ValueRef = 51;
-    pub const W_S: ValueRef = 52;
-    pub const U_FACE: ValueRef = 53;
-    pub const U_FACE_EAST: ValueRef = 54;
-    pub const W_FACE: ValueRef = 55;
-    pub const W_FACE_NORTH: ValueRef = 56;
-    pub const THETA: ValueRef = 57;
-    pub const Q_S: ValueRef = 58;
-    pub const ALPHA_G: ValueRef = 60;
-    pub const U_G: ValueRef = 61;
-    pub const W_G: ValueRef = 62;
-    pub const PRESSURE: ValueRef = 63;
-    pub const PRESSURE_DROP: ValueRef = 70;
-    pub const PRESSURE_DROP_TAP: ValueRef = 71;
-    pub const BED_HEIGHT: ValueRef = 72;
-    pub const MAX_STABLE_STEP: ValueRef = 73;
-    pub const MASS: ValueRef = 74;
-    pub const MASS_ERROR: ValueRef = 75;
-    pub const ALPHA_S_MIN: ValueRef = 76;
-    pub const ALPHA_S_MAX: ValueRef = 77;
-    pub const ALPHA_TOTAL_MAX: ValueRef = 78;
-    pub const DT: ValueRef = 79;
-    pub const COURANT: ValueRef = 80;
-    pub const OUTER_ITERATIONS: ValueRef = 81;
-    pub const REJECTED_STEPS: ValueRef = 82;
-    pub const CFD_STEPS: ValueRef = 83;
-    pub const ALPHA_VARIANCE: ValueRef = 84;
-    pub const BUBBLE_COUNT: ValueRef = 85;
-    pub const MIXTURE_RESIDUAL: ValueRef = 86;
-}
+use solver::Grid;
 
 /// Default cells in x (or r).
 pub const DEFAULT_NX: u64 = 10;
@@ -251,39 +181,6 @@ impl Default for CfdUnit {
     }
 }
 
-fn invalid(name: &str, reason: impl Into<String>) -> UnitError {
-    UnitError::InvalidValue {
-        name: name.into(),
-        reason: reason.into(),
-    }
-}
-
-fn scalar(vr: ValueRef, name: &str, v: &[f64]) -> Result<f64, UnitError> {
-    match v {
-        [x] if x.is_finite() => Ok(*x),
-        [x] => Err(invalid(name, format!("{x} must be finite"))),
-        _ => Err(UnitError::WrongLength {
-            name: name.into(),
-            vr,
-            expected: 1,
-            got: v.len(),
-        }),
-    }
-}
-
-fn copy_out(vr: ValueRef, name: &str, src: &[f64], out: &mut [f64]) -> Result<(), UnitError> {
-    if src.len() != out.len() {
-        return Err(UnitError::WrongLength {
-            name: name.into(),
-            vr,
-            expected: src.len(),
-            got: out.len(),
-        });
-    }
-    out.copy_from_slice(src);
-    Ok(())
-}
-
 /// Cell-centred values of one phase interpolated to the x-faces ((nx+1) nz)
 /// and z-faces (nx (nz+1)).
 fn cells_to_faces(nx: usize, nz: usize, fx: &[f64], fz: &[f64]) -> (Vec<f64>, Vec<f64>) {
@@ -337,11 +234,10 @@ impl CfdUnit {
     /// error, never an abort).
     fn resize(&mut self) -> Result<(), UnitError> {
         let n = self.phase_cells();
-        let fail = |m: String| invalid("f_es_x, f_es_z", m);
-        self.f_es_x = Vec::new();
-        self.f_es_z = Vec::new();
-        self.f_es_x = fmu_glue::memory_budget::zeroed("f_es_x", n).map_err(fail)?;
-        self.f_es_z = fmu_glue::memory_budget::zeroed("f_es_z", n).map_err(fail)?;
+        fmu_glue::memory_budget::rezero(
+            &mut [("f_es_x", &mut self.f_es_x), ("f_es_z", &mut self.f_es_z)],
+            n,
+        )?;
         self.phases = Phases::defaults(self.n());
         Ok(())
     }
@@ -353,27 +249,9 @@ impl CfdUnit {
 
     /// The grid the scene's parameters describe.
     pub fn grid(&self) -> Result<Grid, UnitError> {
-        let (geometry, boundaries) = match (self.axisymmetric, self.closed) {
-            (false, false) => (Geometry::Planar, Boundaries::column()),
-            (false, true) => (Geometry::Planar, Boundaries::closed_box()),
-            (true, false) => (Geometry::Axisymmetric, Boundaries::axisymmetric_column()),
-            (true, true) => (
-                Geometry::Axisymmetric,
-                Boundaries {
-                    west: BoundaryKind::Axis,
-                    ..Boundaries::closed_box()
-                },
-            ),
-        };
-        Grid::uniform(
-            geometry,
-            self.nx as usize,
-            self.nz as usize,
-            self.lx,
-            self.lz,
-            boundaries,
-        )
-        .map_err(|e| invalid("nx/nz/lx/lz", e.to_string()))
+        let (cells, lengths) = ((self.nx, self.nz), (self.lx, self.lz));
+        let column = !self.closed;
+        Domain::new(cells, lengths, self.axisymmetric, column).grid("nx/nz/lx/lz")
     }
 
     /// The model configuration the parameters describe.
@@ -455,22 +333,15 @@ impl CfdUnit {
 
     /// Checks the scalar parameters, naming the key.
     fn check_scalars(&self) -> Result<(), UnitError> {
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(name, format!("{v} must be finite and > 0")))
-            }
-        };
-        pos("lx", self.lx)?;
-        pos("lz", self.lz)?;
-        pos("gas_density", self.gas_density)?;
-        pos("gas_viscosity", self.gas_viscosity)?;
-        pos("courant_target", self.courant_target)?;
-        pos("gas_courant_target", self.gas_courant_target)?;
-        pos("dt_max", self.dt_max)?;
-        pos("outer_tolerance", self.outer_tolerance)?;
-        pos("theta_tolerance", self.theta_tolerance)?;
+        positive("lx", self.lx)?;
+        positive("lz", self.lz)?;
+        positive("gas_density", self.gas_density)?;
+        positive("gas_viscosity", self.gas_viscosity)?;
+        positive("courant_target", self.courant_target)?;
+        positive("gas_courant_target", self.gas_courant_target)?;
+        positive("dt_max", self.dt_max)?;
+        positive("outer_tolerance", self.outer_tolerance)?;
+        positive("theta_tolerance", self.theta_tolerance)?;
         if self.max_outer == 0 || self.max_outer > 1000 {
             return Err(invalid(
                 "max_outer_iterations",
@@ -538,17 +409,10 @@ impl CfdUnit {
 
     /// Checks the per-phase parameters, naming the key.
     fn check_phases(&self) -> Result<(), UnitError> {
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(name, format!("{v} must be finite and > 0")))
-            }
-        };
         let p = &self.phases;
         for s in 0..self.n() {
-            pos(&format!("density[{s}]"), p.density[s])?;
-            pos(&format!("diameter[{s}]"), p.diameter[s])?;
+            positive(&format!("density[{s}]"), p.density[s])?;
+            positive(&format!("diameter[{s}]"), p.diameter[s])?;
             if !(p.restitution[s] > 0.0 && p.restitution[s] <= 1.0) {
                 return Err(invalid(
                     &format!("restitution[{s}]"),
@@ -621,48 +485,235 @@ impl CfdUnit {
         Ok((0..self.n()).flat_map(|s| f(m, s)).collect())
     }
 
-    fn phase_param(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        let (name, slot) = match vr {
-            vr::DENSITY => ("density", &mut self.phases.density),
-            vr::DIAMETER => ("diameter", &mut self.phases.diameter),
-            vr::RESTITUTION => ("restitution", &mut self.phases.restitution),
-            vr::ALPHA_INIT => ("alpha_init", &mut self.phases.alpha_init),
-            vr::BED_HEIGHT_INIT => ("bed_height_init", &mut self.phases.bed_height),
-            _ => ("charge", &mut self.phases.charge),
-        };
-        let n = slot.len();
-        let v: Vec<f64> = match values.len() {
-            1 => vec![values[0]; n],
-            l if l == n => values.to_vec(),
-            l => {
-                return Err(UnitError::WrongLength {
-                    name: name.into(),
-                    vr,
-                    expected: n,
-                    got: l,
-                })
-            }
-        };
-        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+    /// A scalar Float64 parameter, finite, fixed after initialization.
+    fn set(
+        &mut self,
+        name: &str,
+        x: f64,
+        slot: fn(&mut Self) -> &mut f64,
+    ) -> Result<(), UnitError> {
+        not_initialized(self.model.is_some())?;
+        *slot(self) = finite(name, x)?;
+        Ok(())
+    }
+
+    /// A Boolean or UInt64 parameter, fixed after initialization.
+    fn set_fixed<T>(&mut self, x: T, slot: fn(&mut Self) -> &mut T) -> Result<(), UnitError> {
+        not_initialized(self.model.is_some())?;
+        *slot(self) = x;
+        Ok(())
+    }
+
+    /// A per-phase parameter array (the table has checked its length),
+    /// finite, fixed after initialization; ranges are checked on building.
+    fn set_phase(
+        &mut self,
+        name: &str,
+        values: &[f64],
+        slot: fn(&mut Phases) -> &mut Vec<f64>,
+    ) -> Result<(), UnitError> {
+        not_initialized(self.model.is_some())?;
+        if let Some(x) = values.iter().find(|x| !x.is_finite()) {
             return Err(invalid(name, format!("{x} must be finite")));
         }
-        *slot = v;
+        slot(&mut self.phases).copy_from_slice(values);
         Ok(())
+    }
+
+    /// A structural size (nx, nz, n_phases), before initialization only;
+    /// resizes the inputs and resets the per-phase parameters.
+    fn set_size(&mut self, which: ValueRef, value: u64) -> Result<(), UnitError> {
+        let (name, min, max) = match which {
+            vr::NX => ("nx", 1, MAX_CELLS_PER_SIDE),
+            vr::NZ => ("nz", 2, MAX_CELLS_PER_SIDE),
+            _ => ("n_phases", 1, MAX_PHASES),
+        };
+        let value = fmu_glue::checks::size(self.configured, name, value, min..=max)?;
+        match which {
+            vr::NX => self.nx = value,
+            vr::NZ => self.nz = value,
+            _ => self.n_phases = value,
+        }
+        self.resize()
+    }
+
+    /// A Lorentz-force input (the table has checked its length); applied to
+    /// the model's faces at once.
+    fn set_force(&mut self, name: &str, values: &[f64], z: bool) -> Result<(), UnitError> {
+        if let Some(p) = values.iter().position(|x| !x.is_finite()) {
+            return Err(invalid(
+                name,
+                format!("element {p} = {} is not finite", values[p]),
+            ));
+        }
+        if z {
+            self.f_es_z.copy_from_slice(values);
+        } else {
+            self.f_es_x.copy_from_slice(values);
+        }
+        self.apply_forces()
+    }
+
+    /// The `charge` parameter broadcast to every cell of its phase [C/m3].
+    fn q_s(&self) -> Vec<f64> {
+        let n = self.cells();
+        self.phases
+            .charge
+            .iter()
+            .flat_map(|q| std::iter::repeat_n(*q, n))
+            .collect()
+    }
+
+    /// Solids x velocity on the west faces (`east`: on the east boundary
+    /// face of each row) per phase [m/s].
+    fn u_face(&self, east: bool) -> Result<Vec<f64>, UnitError> {
+        let (nx, nz) = (self.nx as usize, self.nz as usize);
+        self.per_phase(|m, s| {
+            let u = &m.state().u[s + 1];
+            (0..nz)
+                .flat_map(|k| {
+                    let row = &u[k * (nx + 1)..(k + 1) * (nx + 1)];
+                    if east {
+                        row[nx..].to_vec()
+                    } else {
+                        row[..nx].to_vec()
+                    }
+                })
+                .collect()
+        })
+    }
+
+    /// Solids z velocity on the south faces (`north`: on the top boundary
+    /// face of each column) per phase [m/s].
+    fn w_face(&self, north: bool) -> Result<Vec<f64>, UnitError> {
+        let (nx, nz) = (self.nx as usize, self.nz as usize);
+        self.per_phase(|m, s| {
+            let w = &m.state().w[s + 1];
+            if north {
+                w[nz * nx..].to_vec()
+            } else {
+                w[..nz * nx].to_vec()
+            }
+        })
+    }
+
+    /// The mass balance of each solid phase: current mass [kg] or relative error.
+    fn mass_balance(&self, error: bool) -> Result<Vec<f64>, UnitError> {
+        let m = self.model()?;
+        Ok((0..self.n())
+            .map(|s| {
+                let b = m.mass_balance(s);
+                if error {
+                    b.relative_error()
+                } else {
+                    b.current
+                }
+            })
+            .collect())
+    }
+
+    /// The smallest (`min`) or largest a_s over phases and cells.
+    fn alpha_s_extreme(&self, min: bool) -> Result<f64, UnitError> {
+        let st = self.model()?.state();
+        let it = st.alpha[1..].iter().flatten().copied();
+        Ok(if min {
+            it.fold(f64::INFINITY, f64::min)
+        } else {
+            it.fold(f64::NEG_INFINITY, f64::max)
+        })
+    }
+
+    /// A quantity of the last accepted CFD step (after initialization).
+    fn last_step(&self, pick: fn(&LastStep) -> f64) -> Result<f64, UnitError> {
+        self.model().map(|_| pick(&self.last))
     }
 }
 
-fn boolean(vr: ValueRef, name: &str, default: bool, description: &str) -> Variable {
-    let mut v = Variable::parameter(vr, name, 0.0, None, description);
-    v.ty = VarType::Boolean;
-    v.start = Start::Boolean(default);
-    v
+/// The shapes of the arrays: (n_phases, nz, nx), (nz, nx) and (n_phases).
+const PHASE_CELLS: &[ValueRef] = &[vr::N_PHASES, vr::NZ, vr::NX];
+const CELLS: &[ValueRef] = &[vr::NZ, vr::NX];
+const PER_PHASE: &[ValueRef] = &[vr::N_PHASES];
+
+fmu_glue::variables! {
+    unit CfdUnit, facts ModelFacts {
+        model_name: "cfd",
+        instantiation_token: "{tribobed-cfd-1}",
+        description: "Two-fluid (Euler-Euler) CFD: gas + N solids, kinetic theory, friction, staggered 2-D grid (physics.md sec. 1)",
+        default_step: 1e-3,
+    };
+    TIME = 0 => time();
+    NX = 1 => structural("nx", "Cells in x (or r)", |u| Ok(u.nx), |u, n| u.set_size(vr::NX, n));
+    NZ = 2 => structural("nz", "Cells in z", |u| Ok(u.nz), |u, n| u.set_size(vr::NZ, n));
+    N_PHASES = 3 => structural("n_phases", "Solid phases (1..3)", |u| Ok(u.n_phases), |u, n| u.set_size(vr::N_PHASES, n));
+    SEED = 4 => uint64_parameter("seed", "Seed of the SplitMix64 stream behind `noise` (the r of cell c is its c-th draw, phase by phase)", |u| Ok(u.seed), |u, x| u.set_fixed(x, |u| &mut u.seed));
+    MAX_OUTER = 5 => uint64_parameter("max_outer_iterations", "Most outer iterations of one CFD step before it is rejected and retried smaller", |u| Ok(u.max_outer), |u, x| u.set_fixed(x, |u| &mut u.max_outer));
+    LX = 10 => parameter("lx", Some("m"), "Domain width (x, or radius r)", |u| Ok(u.lx), |u, x| u.set("lx", x, |u| &mut u.lx));
+    LZ = 11 => parameter("lz", Some("m"), "Domain height", |u| Ok(u.lz), |u, x| u.set("lz", x, |u| &mut u.lz));
+    GRAVITY = 12 => parameter("gravity", Some("m/s2"), "Gravitational acceleration along -z (0: off)", |u| Ok(u.gravity), |u, x| u.set("gravity", x, |u| &mut u.gravity));
+    U0 = 13 => parameter("U0", Some("m/s"), "Superficial gas velocity at the distributor (column only)", |u| Ok(u.u0), |u, x| u.set("U0", x, |u| &mut u.u0));
+    GAS_DENSITY = 14 => parameter("gas_density", Some("kg/m3"), "Gas density", |u| Ok(u.gas_density), |u, x| u.set("gas_density", x, |u| &mut u.gas_density));
+    GAS_VISCOSITY = 15 => parameter("gas_viscosity", Some("Pa.s"), "Gas dynamic viscosity", |u| Ok(u.gas_viscosity), |u, x| u.set("gas_viscosity", x, |u| &mut u.gas_viscosity));
+    ALPHA_MAX = 16 => parameter("alpha_max", None, "Maximum packing", |u| Ok(u.alpha_max), |u, x| u.set("alpha_max", x, |u| &mut u.alpha_max));
+    FRICTION_ONSET = 17 => parameter("friction_onset", None, "Total solids fraction where the Johnson-Jackson frictional pressure starts", |u| Ok(u.friction_onset), |u, x| u.set("friction_onset", x, |u| &mut u.friction_onset));
+    COURANT_TARGET = 18 => parameter("courant_target", None, "Target outflow Courant number of the solids in the CFD's own step", |u| Ok(u.courant_target), |u, x| u.set("courant_target", x, |u| &mut u.courant_target));
+    GAS_COURANT_TARGET = 36 => parameter("gas_courant_target", None, "Target outflow Courant number of the gas (accuracy only: a step above it is not rejected)", |u| Ok(u.gas_courant_target), |u, x| u.set("gas_courant_target", x, |u| &mut u.gas_courant_target));
+    DT_MAX = 19 => parameter("dt_max", Some("s"), "Largest internal CFD step", |u| Ok(u.dt_max), |u, x| u.set("dt_max", x, |u| &mut u.dt_max));
+    THETA0 = 20 => parameter("theta0", Some("m2/s2"), "Initial granular temperature", |u| Ok(u.theta0), |u, x| u.set("theta0", x, |u| &mut u.theta0));
+    NOISE = 21 => parameter("noise", None, "Bubbling trigger: relative seeded noise on the initial a_s (0.01: +-1 %)", |u| Ok(u.noise), |u, x| u.set("noise", x, |u| &mut u.noise));
+    JET_FACTOR = 22 => parameter("jet_factor", None, "Bubbling trigger: inlet velocity multiplier over the jet (1: no jet; cases.md: 1.5, 3)", |u| Ok(u.jet_factor), |u, x| u.set("jet_factor", x, |u| &mut u.jet_factor));
+    JET_START = 23 => parameter("jet_start", None, "Start of the jet as a fraction of the distributor width", |u| Ok(u.jet_start), |u, x| u.set("jet_start", x, |u| &mut u.jet_start));
+    JET_WIDTH = 24 => parameter("jet_width", None, "Width of the jet as a fraction of the distributor width", |u| Ok(u.jet_width), |u, x| u.set("jet_width", x, |u| &mut u.jet_width));
+    AXISYMMETRIC = 25 => boolean_parameter("axisymmetric", "true: r-z axisymmetric (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| u.set_fixed(b, |u| &mut u.axisymmetric));
+    ALGEBRAIC_THETA = 37 => boolean_parameter("algebraic_theta", "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)", |u| Ok(u.algebraic_theta), |u, b| u.set_fixed(b, |u| &mut u.algebraic_theta));
+    CLOSED = 26 => boolean_parameter("closed", "true: walls all round (scenes C, D); false: a column with inlet below and outlet above", |u| Ok(u.closed), |u, b| u.set_fixed(b, |u| &mut u.closed));
+    OUTER_TOLERANCE = 28 => parameter("outer_tolerance", None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step", |u| Ok(u.outer_tolerance), |u, x| u.set("outer_tolerance", x, |u| &mut u.outer_tolerance));
+    THETA_TOLERANCE = 29 => parameter("theta_tolerance", None, "Outer-iteration tolerance of Theta, relative to the largest Theta", |u| Ok(u.theta_tolerance), |u, x| u.set("theta_tolerance", x, |u| &mut u.theta_tolerance));
+    HALVES = 27 => boolean_parameter("halves", "true: phase 0 fills the left half and phase 1 the right half (scene D); further phases everywhere", |u| Ok(u.halves), |u, b| u.set_fixed(b, |u| &mut u.halves));
+    DENSITY = 30 => array_parameter("density", Some("kg/m3"), "Particle density per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.density), |u, v| u.set_phase("density", v, |p| &mut p.density));
+    DIAMETER = 31 => array_parameter("diameter", Some("m"), "Particle diameter per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.diameter), |u, v| u.set_phase("diameter", v, |p| &mut p.diameter));
+    RESTITUTION = 32 => array_parameter("restitution", None, "Particle-particle restitution per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.restitution), |u, v| u.set_phase("restitution", v, |p| &mut p.restitution));
+    ALPHA_INIT = 33 => array_parameter("alpha_init", None, "Initial volume fraction per solid phase (below bed_height_init)", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.alpha_init), |u, v| u.set_phase("alpha_init", v, |p| &mut p.alpha_init));
+    BED_HEIGHT_INIT = 34 => array_parameter("bed_height_init", Some("m"), "Initial bed height per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.bed_height), |u, v| u.set_phase("bed_height_init", v, |p| &mut p.bed_height));
+    CHARGE = 35 => array_parameter("charge", Some("C/m3"), "Charge density per solid phase (per particle volume), published as q_s", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.charge), |u, v| u.set_phase("charge", v, |p| &mut p.charge));
+    F_ES_X = 40 => input("f_es_x", Some("N/m3"), Dimension::shape(PHASE_CELLS), vec![0.0], "x component of the Lorentz force on each phase, at cell centres (interpolated to the faces)", |u| Ok(&u.f_es_x), |u, v| u.set_force("f_es_x", v, false));
+    F_ES_Z = 41 => input("f_es_z", Some("N/m3"), Dimension::shape(PHASE_CELLS), vec![0.0], "z component of the Lorentz force on each phase, at cell centres (interpolated to the faces)", |u| Ok(&u.f_es_z), |u, v| u.set_force("f_es_z", v, true));
+    ALPHA_S = 50 => custom(|r| Variable::output(r, "alpha_s", None, Dimension::shape(PHASE_CELLS), "Solid volume fraction per phase and cell"), Place::Float64Computed(|u| u.per_phase(|m, s| m.state().alpha[s + 1].clone())));
+    U_S = 51 => custom(|r| Variable::output(r, "u_s", Some("m/s"), Dimension::shape(PHASE_CELLS), "Solids x (r) velocity per phase at cell centres"), Place::Float64Computed(|u| u.per_phase(|m, s| m.cell_velocities(s + 1).0)));
+    W_S = 52 => custom(|r| Variable::output(r, "w_s", Some("m/s"), Dimension::shape(PHASE_CELLS), "Solids z velocity per phase at cell centres"), Place::Float64Computed(|u| u.per_phase(|m, s| m.cell_velocities(s + 1).1)));
+    U_FACE = 53 => custom(|r| Variable::output(r, "u_face", Some("m/s"), Dimension::shape(PHASE_CELLS), "Solids x velocity on the west face of each cell"), Place::Float64Computed(|u| u.u_face(false)));
+    U_FACE_EAST = 54 => custom(|r| Variable::output(r, "u_face_east", Some("m/s"), Dimension::shape(&[vr::N_PHASES, vr::NZ]), "Solids x velocity on the east boundary face of each row"), Place::Float64Computed(|u| u.u_face(true)));
+    W_FACE = 55 => custom(|r| Variable::output(r, "w_face", Some("m/s"), Dimension::shape(PHASE_CELLS), "Solids z velocity on the south face of each cell"), Place::Float64Computed(|u| u.w_face(false)));
+    W_FACE_NORTH = 56 => custom(|r| Variable::output(r, "w_face_north", Some("m/s"), Dimension::shape(&[vr::N_PHASES, vr::NX]), "Solids z velocity on the top boundary face of each column"), Place::Float64Computed(|u| u.w_face(true)));
+    THETA = 57 => custom(|r| Variable::output(r, "theta", Some("m2/s2"), Dimension::shape(PHASE_CELLS), "Granular temperature per phase"), Place::Float64Computed(|u| u.per_phase(|m, s| m.state().theta[s].clone())));
+    Q_S = 58 => custom(|r| Variable::output(r, "q_s", Some("C/m3"), Dimension::shape(PHASE_CELLS), "Charge density per phase and cell (the `charge` parameter, broadcast)"), Place::Float64Computed(|u| Ok(u.q_s())));
+    ALPHA_G = 60 => custom(|r| Variable::output(r, "alpha_g", None, Dimension::shape(CELLS), "Gas volume fraction"), Place::Float64Computed(|u| Ok(u.model()?.state().alpha[0].clone())));
+    U_G = 61 => custom(|r| Variable::output(r, "u_g", Some("m/s"), Dimension::shape(CELLS), "Gas x velocity at cell centres"), Place::Float64Computed(|u| Ok(u.model()?.cell_velocities(0).0)));
+    W_G = 62 => custom(|r| Variable::output(r, "w_g", Some("m/s"), Dimension::shape(CELLS), "Gas z velocity at cell centres"), Place::Float64Computed(|u| Ok(u.model()?.cell_velocities(0).1)));
+    PRESSURE = 63 => custom(|r| Variable::output(r, "pressure", Some("Pa"), Dimension::shape(CELLS), "Gas pressure (0 at the outlet)"), Place::Float64Computed(|u| Ok(u.model()?.state().pressure.clone())));
+    PRESSURE_DROP = 70 => scalar_output("pressure_drop", Some("Pa"), "Bed pressure drop, distributor to outlet, minus the gas column", |u| Ok(u.model()?.pressure_drop()));
+    PRESSURE_DROP_TAP = 71 => scalar_output("pressure_drop_tap", Some("Pa"), "Pressure drop from the first tap (z = 3 cm) to the outlet, minus the gas column", |u| Ok(u.model()?.pressure_drop_from(TAP_HEIGHT)));
+    BED_HEIGHT = 72 => scalar_output("bed_height", Some("m"), "Where the lateral-mean total a_s falls below 0.1 (instantaneous)", |u| Ok(u.model()?.bed_height()));
+    MAX_STABLE_STEP = 73 => scalar_output("max_stable_step", Some("s"), "The step the CFD's Courant policy proposes next", |u| Ok(u.model()?.max_stable_step()));
+    MASS = 74 => custom(|r| Variable::output(r, "mass", Some("kg"), Dimension::shape(PER_PHASE), "Mass of each solid phase (per m depth in planar geometry)"), Place::Float64Computed(|u| u.mass_balance(false)));
+    MASS_ERROR = 75 => custom(|r| Variable::output(r, "mass_error", None, Dimension::shape(PER_PHASE), "|dM + outflow| / M0 per solid phase"), Place::Float64Computed(|u| u.mass_balance(true)));
+    ALPHA_S_MIN = 76 => scalar_output("alpha_s_min", None, "Smallest a_s over phases and cells", |u| u.alpha_s_extreme(true));
+    ALPHA_S_MAX = 77 => scalar_output("alpha_s_max", None, "Largest a_s over phases and cells", |u| u.alpha_s_extreme(false));
+    ALPHA_TOTAL_MAX = 78 => scalar_output("alpha_total_max", None, "Largest total solids fraction over cells", |u| Ok(u.model()?.state().alpha[0].iter().map(|g| 1.0 - g).fold(0.0, f64::max)));
+    DT = 79 => scalar_output("dt", Some("s"), "Last accepted internal CFD step", |u| u.last_step(|l| l.dt));
+    COURANT = 80 => scalar_output("courant", None, "Courant number of the last accepted CFD step", |u| u.last_step(|l| l.courant));
+    OUTER_ITERATIONS = 81 => scalar_output("outer_iterations", None, "Outer iterations of the last accepted CFD step", |u| u.last_step(|l| l.outer_iterations));
+    REJECTED_STEPS = 82 => scalar_output("rejected_steps", None, "CFD step attempts rejected and retried so far", |u| Ok(u.model()?.step_counts().1 as f64));
+    CFD_STEPS = 83 => scalar_output("cfd_steps", None, "Accepted internal CFD steps so far", |u| Ok(u.model()?.step_counts().0 as f64));
+    ALPHA_VARIANCE = 84 => scalar_output("alpha_variance", None, "Variance of the total a_s inside the bed (regime)", |u| Ok(u.model()?.regime().0));
+    BUBBLE_COUNT = 85 => scalar_output("bubble_count", None, "Connected regions of a_g > 0.8 inside the bed", |u| Ok(u.model()?.regime().1 as f64));
+    MIXTURE_RESIDUAL = 86 => scalar_output("mixture_residual", None, "Gas volume balance residual of the last accepted step (largest per cell, volume fraction per step)", |u| u.last_step(|l| l.mixture_residual));
 }
 
 impl CoSimUnit for CfdUnit {
     /// The model's arrays (solver::two_fluid::memory::estimated_bytes) plus
     /// twice the declared input and output arrays (the unit's buffers and
     /// the values the model copies into them) [bytes].
-    fn memory_need(&self, size: &dyn Fn(fmu_glue::ValueRef) -> Option<u64>) -> u64 {
+    fn memory_need(&self, size: &dyn Fn(ValueRef) -> Option<u64>) -> u64 {
         let get = |vr, current| size(vr).unwrap_or(current);
         let cells = get(vr::NX, self.nx).saturating_mul(get(vr::NZ, self.nz));
         let model =
@@ -671,367 +722,7 @@ impl CoSimUnit for CfdUnit {
         model.saturating_add(io.saturating_mul(2))
     }
 
-    fn info(&self) -> UnitInfo {
-        let s = Dimension::Structural;
-        let cells = vec![s(vr::NZ), s(vr::NX)];
-        let pc = vec![s(vr::N_PHASES), s(vr::NZ), s(vr::NX)];
-        let d = Self::default();
-        let dp = &d.phases;
-        let per_phase = |vr, name: &str, default: f64, unit: Option<&str>, desc: &str| {
-            let mut v = Variable::parameter(vr, name, default, unit, desc);
-            v.dimensions = vec![s(vr::N_PHASES)];
-            v
-        };
-        let out = |vr, name: &str, unit: Option<&str>, dims: &Vec<Dimension>, desc: &str| {
-            Variable::output(vr, name, unit, dims.clone(), desc)
-        };
-        let scalar_out = |vr, name: &str, unit: Option<&str>, desc: &str| {
-            Variable::output(vr, name, unit, vec![], desc)
-        };
-        let mut seed = Variable::structural(
-            vr::SEED,
-            "seed",
-            d.seed,
-            "Seed of the SplitMix64 stream behind `noise` (the r of cell c is its c-th draw, phase by phase)",
-        );
-        seed.causality = Causality::Parameter;
-        let mut max_outer = Variable::structural(
-            vr::MAX_OUTER,
-            "max_outer_iterations",
-            d.max_outer,
-            "Most outer iterations of one CFD step before it is rejected and retried smaller",
-        );
-        max_outer.causality = Causality::Parameter;
-        UnitInfo {
-            model_name: "cfd".into(),
-            instantiation_token: "{tribobed-cfd-1}".into(),
-            description: "Two-fluid (Euler-Euler) CFD: gas + N solids, kinetic theory, friction, staggered 2-D grid (physics.md sec. 1)".into(),
-            default_step: 1e-3,
-            variables: vec![
-                Variable::time(vr::TIME),
-                Variable::structural(vr::NX, "nx", d.nx, "Cells in x (or r)"),
-                Variable::structural(vr::NZ, "nz", d.nz, "Cells in z"),
-                Variable::structural(vr::N_PHASES, "n_phases", d.n_phases, "Solid phases (1..3)"),
-                seed,
-                max_outer,
-                Variable::parameter(vr::LX, "lx", d.lx, Some("m"), "Domain width (x, or radius r)"),
-                Variable::parameter(vr::LZ, "lz", d.lz, Some("m"), "Domain height"),
-                Variable::parameter(vr::GRAVITY, "gravity", d.gravity, Some("m/s2"), "Gravitational acceleration along -z (0: off)"),
-                Variable::parameter(vr::U0, "U0", d.u0, Some("m/s"), "Superficial gas velocity at the distributor (column only)"),
-                Variable::parameter(vr::GAS_DENSITY, "gas_density", d.gas_density, Some("kg/m3"), "Gas density"),
-                Variable::parameter(vr::GAS_VISCOSITY, "gas_viscosity", d.gas_viscosity, Some("Pa.s"), "Gas dynamic viscosity"),
-                Variable::parameter(vr::ALPHA_MAX, "alpha_max", d.alpha_max, None, "Maximum packing"),
-                Variable::parameter(vr::FRICTION_ONSET, "friction_onset", d.friction_onset, None, "Total solids fraction where the Johnson-Jackson frictional pressure starts"),
-                Variable::parameter(vr::COURANT_TARGET, "courant_target", d.courant_target, None, "Target outflow Courant number of the solids in the CFD's own step"),
-                Variable::parameter(vr::GAS_COURANT_TARGET, "gas_courant_target", d.gas_courant_target, None, "Target outflow Courant number of the gas (accuracy only: a step above it is not rejected)"),
-                Variable::parameter(vr::DT_MAX, "dt_max", d.dt_max, Some("s"), "Largest internal CFD step"),
-                Variable::parameter(vr::THETA0, "theta0", d.theta0, Some("m2/s2"), "Initial granular temperature"),
-                Variable::parameter(vr::NOISE, "noise", d.noise, None, "Bubbling trigger: relative seeded noise on the initial a_s (0.01: +-1 %)"),
-                Variable::parameter(vr::JET_FACTOR, "jet_factor", d.jet_factor, None, "Bubbling trigger: inlet velocity multiplier over the jet (1: no jet; cases.md: 1.5, 3)"),
-                Variable::parameter(vr::JET_START, "jet_start", d.jet_start, None, "Start of the jet as a fraction of the distributor width"),
-                Variable::parameter(vr::JET_WIDTH, "jet_width", d.jet_width, None, "Width of the jet as a fraction of the distributor width"),
-                boolean(vr::AXISYMMETRIC, "axisymmetric", d.axisymmetric, "true: r-z axisymmetric (axis at r = 0 on the west side)"),
-                boolean(vr::ALGEBRAIC_THETA, "algebraic_theta", d.algebraic_theta, "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)"),
-                boolean(vr::CLOSED, "closed", d.closed, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above"),
-                Variable::parameter(vr::OUTER_TOLERANCE, "outer_tolerance", d.outer_tolerance, None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step"),
-                Variable::parameter(vr::THETA_TOLERANCE, "theta_tolerance", d.theta_tolerance, None, "Outer-iteration tolerance of Theta, relative to the largest Theta"),
-                boolean(vr::HALVES, "halves", d.halves, "true: phase 0 fills the left half and phase 1 the right half (scene D); further phases everywhere"),
-                per_phase(vr::DENSITY, "density", dp.density[0], Some("kg/m3"), "Particle density per solid phase"),
-                per_phase(vr::DIAMETER, "diameter", dp.diameter[0], Some("m"), "Particle diameter per solid phase"),
-                per_phase(vr::RESTITUTION, "restitution", dp.restitution[0], None, "Particle-particle restitution per solid phase"),
-                per_phase(vr::ALPHA_INIT, "alpha_init", dp.alpha_init[0], None, "Initial volume fraction per solid phase (below bed_height_init)"),
-                per_phase(vr::BED_HEIGHT_INIT, "bed_height_init", dp.bed_height[0], Some("m"), "Initial bed height per solid phase"),
-                per_phase(vr::CHARGE, "charge", dp.charge[0], Some("C/m3"), "Charge density per solid phase (per particle volume), published as q_s"),
-                Variable::input(vr::F_ES_X, "f_es_x", vec![0.0], Some("N/m3"), pc.clone(), "x component of the Lorentz force on each phase, at cell centres (interpolated to the faces)"),
-                Variable::input(vr::F_ES_Z, "f_es_z", vec![0.0], Some("N/m3"), pc.clone(), "z component of the Lorentz force on each phase, at cell centres (interpolated to the faces)"),
-                out(vr::ALPHA_S, "alpha_s", None, &pc, "Solid volume fraction per phase and cell"),
-                out(vr::U_S, "u_s", Some("m/s"), &pc, "Solids x (r) velocity per phase at cell centres"),
-                out(vr::W_S, "w_s", Some("m/s"), &pc, "Solids z velocity per phase at cell centres"),
-                out(vr::U_FACE, "u_face", Some("m/s"), &pc, "Solids x velocity on the west face of each cell"),
-                out(vr::U_FACE_EAST, "u_face_east", Some("m/s"), &vec![s(vr::N_PHASES), s(vr::NZ)], "Solids x velocity on the east boundary face of each row"),
-                out(vr::W_FACE, "w_face", Some("m/s"), &pc, "Solids z velocity on the south face of each cell"),
-                out(vr::W_FACE_NORTH, "w_face_north", Some("m/s"), &vec![s(vr::N_PHASES), s(vr::NX)], "Solids z velocity on the top boundary face of each column"),
-                out(vr::THETA, "theta", Some("m2/s2"), &pc, "Granular temperature per phase"),
-                out(vr::Q_S, "q_s", Some("C/m3"), &pc, "Charge density per phase and cell (the `charge` parameter, broadcast)"),
-                out(vr::ALPHA_G, "alpha_g", None, &cells, "Gas volume fraction"),
-                out(vr::U_G, "u_g", Some("m/s"), &cells, "Gas x velocity at cell centres"),
-                out(vr::W_G, "w_g", Some("m/s"), &cells, "Gas z velocity at cell centres"),
-                out(vr::PRESSURE, "pressure", Some("Pa"), &cells, "Gas pressure (0 at the outlet)"),
-                scalar_out(vr::PRESSURE_DROP, "pressure_drop", Some("Pa"), "Bed pressure drop, distributor to outlet, minus the gas column"),
-                scalar_out(vr::PRESSURE_DROP_TAP, "pressure_drop_tap", Some("Pa"), "Pressure drop from the first tap (z = 3 cm) to the outlet, minus the gas column"),
-                scalar_out(vr::BED_HEIGHT, "bed_height", Some("m"), "Where the lateral-mean total a_s falls below 0.1 (instantaneous)"),
-                scalar_out(vr::MAX_STABLE_STEP, "max_stable_step", Some("s"), "The step the CFD's Courant policy proposes next"),
-                out(vr::MASS, "mass", Some("kg"), &vec![s(vr::N_PHASES)], "Mass of each solid phase (per m depth in planar geometry)"),
-                out(vr::MASS_ERROR, "mass_error", None, &vec![s(vr::N_PHASES)], "|dM + outflow| / M0 per solid phase"),
-                scalar_out(vr::ALPHA_S_MIN, "alpha_s_min", None, "Smallest a_s over phases and cells"),
-                scalar_out(vr::ALPHA_S_MAX, "alpha_s_max", None, "Largest a_s over phases and cells"),
-                scalar_out(vr::ALPHA_TOTAL_MAX, "alpha_total_max", None, "Largest total solids fraction over cells"),
-                scalar_out(vr::DT, "dt", Some("s"), "Last accepted internal CFD step"),
-                scalar_out(vr::COURANT, "courant", None, "Courant number of the last accepted CFD step"),
-                scalar_out(vr::OUTER_ITERATIONS, "outer_iterations", None, "Outer iterations of the last accepted CFD step"),
-                scalar_out(vr::REJECTED_STEPS, "rejected_steps", None, "CFD step attempts rejected and retried so far"),
-                scalar_out(vr::CFD_STEPS, "cfd_steps", None, "Accepted internal CFD steps so far"),
-                scalar_out(vr::ALPHA_VARIANCE, "alpha_variance", None, "Variance of the total a_s inside the bed (regime)"),
-                scalar_out(vr::BUBBLE_COUNT, "bubble_count", None, "Connected regions of a_g > 0.8 inside the bed"),
-                scalar_out(vr::MIXTURE_RESIDUAL, "mixture_residual", None, "Gas volume balance residual of the last accepted step (largest per cell, volume fraction per step)"),
-            ],
-        }
-    }
-
-    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-        if matches!(vr, vr::F_ES_X | vr::F_ES_Z) {
-            let n = self.phase_cells();
-            let name = if vr == vr::F_ES_X { "f_es_x" } else { "f_es_z" };
-            if values.len() != n {
-                return Err(UnitError::WrongLength {
-                    name: name.into(),
-                    vr,
-                    expected: n,
-                    got: values.len(),
-                });
-            }
-            if let Some(p) = values.iter().position(|x| !x.is_finite()) {
-                return Err(invalid(
-                    name,
-                    format!("element {p} = {} is not finite", values[p]),
-                ));
-            }
-            if vr == vr::F_ES_X {
-                self.f_es_x.copy_from_slice(values);
-            } else {
-                self.f_es_z.copy_from_slice(values);
-            }
-            return self.apply_forces();
-        }
-        if self.model.is_some() {
-            return Err(UnitError::NotAllowed(
-                "parameter after initialization".into(),
-            ));
-        }
-        if matches!(vr, vr::DENSITY..=vr::CHARGE) {
-            return self.phase_param(vr, values);
-        }
-        let (name, slot) = match vr {
-            vr::LX => ("lx", &mut self.lx),
-            vr::LZ => ("lz", &mut self.lz),
-            vr::GRAVITY => ("gravity", &mut self.gravity),
-            vr::U0 => ("U0", &mut self.u0),
-            vr::GAS_DENSITY => ("gas_density", &mut self.gas_density),
-            vr::GAS_VISCOSITY => ("gas_viscosity", &mut self.gas_viscosity),
-            vr::ALPHA_MAX => ("alpha_max", &mut self.alpha_max),
-            vr::FRICTION_ONSET => ("friction_onset", &mut self.friction_onset),
-            vr::COURANT_TARGET => ("courant_target", &mut self.courant_target),
-            vr::GAS_COURANT_TARGET => ("gas_courant_target", &mut self.gas_courant_target),
-            vr::DT_MAX => ("dt_max", &mut self.dt_max),
-            vr::THETA0 => ("theta0", &mut self.theta0),
-            vr::NOISE => ("noise", &mut self.noise),
-            vr::JET_FACTOR => ("jet_factor", &mut self.jet_factor),
-            vr::JET_START => ("jet_start", &mut self.jet_start),
-            vr::JET_WIDTH => ("jet_width", &mut self.jet_width),
-            vr::OUTER_TOLERANCE => ("outer_tolerance", &mut self.outer_tolerance),
-            vr::THETA_TOLERANCE => ("theta_tolerance", &mut self.theta_tolerance),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        };
-        *slot = scalar(vr, name, values)?;
-        Ok(())
-    }
-
-    fn get_float64(&self, vr: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
-        let p = &self.phases;
-        let v: Vec<f64> = match vr {
-            vr::LX => vec![self.lx],
-            vr::LZ => vec![self.lz],
-            vr::GRAVITY => vec![self.gravity],
-            vr::U0 => vec![self.u0],
-            vr::GAS_DENSITY => vec![self.gas_density],
-            vr::GAS_VISCOSITY => vec![self.gas_viscosity],
-            vr::ALPHA_MAX => vec![self.alpha_max],
-            vr::FRICTION_ONSET => vec![self.friction_onset],
-            vr::COURANT_TARGET => vec![self.courant_target],
-            vr::GAS_COURANT_TARGET => vec![self.gas_courant_target],
-            vr::DT_MAX => vec![self.dt_max],
-            vr::THETA0 => vec![self.theta0],
-            vr::NOISE => vec![self.noise],
-            vr::JET_FACTOR => vec![self.jet_factor],
-            vr::JET_START => vec![self.jet_start],
-            vr::JET_WIDTH => vec![self.jet_width],
-            vr::OUTER_TOLERANCE => vec![self.outer_tolerance],
-            vr::THETA_TOLERANCE => vec![self.theta_tolerance],
-            vr::DENSITY => p.density.clone(),
-            vr::DIAMETER => p.diameter.clone(),
-            vr::RESTITUTION => p.restitution.clone(),
-            vr::ALPHA_INIT => p.alpha_init.clone(),
-            vr::BED_HEIGHT_INIT => p.bed_height.clone(),
-            vr::CHARGE => p.charge.clone(),
-            vr::F_ES_X => self.f_es_x.clone(),
-            vr::F_ES_Z => self.f_es_z.clone(),
-            vr::Q_S => {
-                let n = self.cells();
-                p.charge
-                    .iter()
-                    .flat_map(|q| std::iter::repeat_n(*q, n))
-                    .collect()
-            }
-            vr::ALPHA_S => self.per_phase(|m, s| m.state().alpha[s + 1].clone())?,
-            vr::U_S => self.per_phase(|m, s| m.cell_velocities(s + 1).0)?,
-            vr::W_S => self.per_phase(|m, s| m.cell_velocities(s + 1).1)?,
-            vr::THETA => self.per_phase(|m, s| m.state().theta[s].clone())?,
-            vr::U_FACE | vr::U_FACE_EAST => {
-                let (nx, nz) = (self.nx as usize, self.nz as usize);
-                let east = vr == vr::U_FACE_EAST;
-                self.per_phase(|m, s| {
-                    let u = &m.state().u[s + 1];
-                    (0..nz)
-                        .flat_map(|k| {
-                            let row = &u[k * (nx + 1)..(k + 1) * (nx + 1)];
-                            if east {
-                                row[nx..].to_vec()
-                            } else {
-                                row[..nx].to_vec()
-                            }
-                        })
-                        .collect()
-                })?
-            }
-            vr::W_FACE | vr::W_FACE_NORTH => {
-                let (nx, nz) = (self.nx as usize, self.nz as usize);
-                let north = vr == vr::W_FACE_NORTH;
-                self.per_phase(|m, s| {
-                    let w = &m.state().w[s + 1];
-                    if north {
-                        w[nz * nx..].to_vec()
-                    } else {
-                        w[..nz * nx].to_vec()
-                    }
-                })?
-            }
-            vr::ALPHA_G => self.model()?.state().alpha[0].clone(),
-            vr::U_G => self.model()?.cell_velocities(0).0,
-            vr::W_G => self.model()?.cell_velocities(0).1,
-            vr::PRESSURE => self.model()?.state().pressure.clone(),
-            vr::PRESSURE_DROP => vec![self.model()?.pressure_drop()],
-            vr::PRESSURE_DROP_TAP => vec![self.model()?.pressure_drop_from(TAP_HEIGHT)],
-            vr::BED_HEIGHT => vec![self.model()?.bed_height()],
-            vr::MAX_STABLE_STEP => vec![self.model()?.max_stable_step()],
-            vr::MASS => {
-                let m = self.model()?;
-                (0..self.n()).map(|s| m.mass_balance(s).current).collect()
-            }
-            vr::MASS_ERROR => {
-                let m = self.model()?;
-                (0..self.n())
-                    .map(|s| m.mass_balance(s).relative_error())
-                    .collect()
-            }
-            vr::ALPHA_S_MIN | vr::ALPHA_S_MAX => {
-                let st = self.model()?.state();
-                let it = st.alpha[1..].iter().flatten().copied();
-                vec![if vr == vr::ALPHA_S_MIN {
-                    it.fold(f64::INFINITY, f64::min)
-                } else {
-                    it.fold(f64::NEG_INFINITY, f64::max)
-                }]
-            }
-            vr::ALPHA_TOTAL_MAX => {
-                let st = self.model()?.state();
-                vec![st.alpha[0].iter().map(|g| 1.0 - g).fold(0.0, f64::max)]
-            }
-            vr::DT => vec![self.model().map(|_| self.last.dt)?],
-            vr::COURANT => vec![self.model().map(|_| self.last.courant)?],
-            vr::OUTER_ITERATIONS => vec![self.model().map(|_| self.last.outer_iterations)?],
-            vr::MIXTURE_RESIDUAL => vec![self.model().map(|_| self.last.mixture_residual)?],
-            vr::REJECTED_STEPS => vec![self.model()?.step_counts().1 as f64],
-            vr::CFD_STEPS => vec![self.model()?.step_counts().0 as f64],
-            vr::ALPHA_VARIANCE => vec![self.model()?.regime().0],
-            vr::BUBBLE_COUNT => vec![self.model()?.regime().1 as f64],
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        };
-        let name = self
-            .info()
-            .variables
-            .iter()
-            .find(|x| x.vr == vr)
-            .map_or_else(|| vr.to_string(), |x| x.name.clone());
-        copy_out(vr, &name, &v, out)
-    }
-
-    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-        if vr == vr::SEED {
-            if self.model.is_some() {
-                return Err(UnitError::NotAllowed(
-                    "parameter after initialization".into(),
-                ));
-            }
-            self.seed = value;
-            return Ok(());
-        }
-        if vr == vr::MAX_OUTER {
-            if self.model.is_some() {
-                return Err(UnitError::NotAllowed(
-                    "parameter after initialization".into(),
-                ));
-            }
-            self.max_outer = value;
-            return Ok(());
-        }
-        if self.configured {
-            return Err(UnitError::NotAllowed(
-                "structural parameters after initialization".into(),
-            ));
-        }
-        let (name, min, max) = match vr {
-            vr::NX => ("nx", 1, MAX_CELLS_PER_SIDE),
-            vr::NZ => ("nz", 2, MAX_CELLS_PER_SIDE),
-            vr::N_PHASES => ("n_phases", 1, MAX_PHASES),
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        };
-        if value < min || value > max {
-            return Err(invalid(name, format!("{value} must be in {min}..={max}")));
-        }
-        match vr {
-            vr::NX => self.nx = value,
-            vr::NZ => self.nz = value,
-            _ => self.n_phases = value,
-        }
-        self.resize()
-    }
-
-    fn get_uint64(&self, vr: ValueRef) -> Result<u64, UnitError> {
-        match vr {
-            vr::NX => Ok(self.nx),
-            vr::NZ => Ok(self.nz),
-            vr::N_PHASES => Ok(self.n_phases),
-            vr::SEED => Ok(self.seed),
-            vr::MAX_OUTER => Ok(self.max_outer),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
-
-    fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError> {
-        if self.model.is_some() {
-            return Err(UnitError::NotAllowed(
-                "parameter after initialization".into(),
-            ));
-        }
-        match vr {
-            vr::AXISYMMETRIC => self.axisymmetric = value,
-            vr::ALGEBRAIC_THETA => self.algebraic_theta = value,
-            vr::CLOSED => self.closed = value,
-            vr::HALVES => self.halves = value,
-            _ => return Err(UnitError::UnknownValueReference(vr)),
-        }
-        Ok(())
-    }
-
-    fn get_boolean(&self, vr: ValueRef) -> Result<bool, UnitError> {
-        match vr {
-            vr::AXISYMMETRIC => Ok(self.axisymmetric),
-            vr::ALGEBRAIC_THETA => Ok(self.algebraic_theta),
-            vr::CLOSED => Ok(self.closed),
-            vr::HALVES => Ok(self.halves),
-            _ => Err(UnitError::UnknownValueReference(vr)),
-        }
-    }
+    fmu_glue::dispatch_variables!();
 
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
         if !start_time.is_finite() {

@@ -16,7 +16,9 @@
 //! - [`reference`](mod@reference): a small exact unit ([`reference::Decay`]) that proves the
 //!   C API, the XML, the packaging and the fmpy path independently of the
 //!   physics.
-//! - [`error`]: the [`UnitError`] enum.
+//! - [`error`]: the [`UnitError`] enum; [`checks`]: the value checks every
+//!   shell makes (finite, positive, fixed after initialization, sizes);
+//!   [`grid`](mod@grid): the uniform grid of a shell's domain parameters.
 //!
 //! # Making an FMU crate
 //! 1. implement [`CoSimUnit`] + `Default` (defaults = XML start values) for the
@@ -36,10 +38,12 @@
 //! values) and finiteness before the unit sees a call, and answers reads of
 //! the independent variable `time` itself.
 
+pub mod checks;
 pub mod describe;
 pub mod error;
 pub mod export;
 pub mod ffi;
+pub mod grid;
 pub mod instance;
 pub mod logger;
 pub mod memory_budget;

@@ -17,6 +17,7 @@
 //! Where none of these can be read (not Linux), nothing is refused up front
 //! and [`zeroed`] still turns a failed allocation into an error.
 
+use crate::error::UnitError;
 use crate::unit::UnitInfo;
 use crate::variable::{ValueRef, VarType};
 use std::path::{Path, PathBuf};
@@ -164,6 +165,20 @@ pub fn zeroed(what: &str, n: usize) -> Result<Vec<f64>, String> {
     Ok(v)
 }
 
+/// Replaces each of a unit's `arrays` (name, array) by `n` zeros, fallibly:
+/// all the old arrays are freed first (so a resize never holds both), and a
+/// failed allocation is an invalid value naming every array and the size.
+pub fn rezero(arrays: &mut [(&str, &mut Vec<f64>)], n: usize) -> Result<(), UnitError> {
+    let names: Vec<&str> = arrays.iter().map(|(name, _)| *name).collect();
+    for (_, a) in arrays.iter_mut() {
+        **a = Vec::new();
+    }
+    for (name, a) in arrays.iter_mut() {
+        **a = zeroed(name, n).map_err(|m| crate::checks::invalid(&names.join(", "), m))?;
+    }
+    Ok(())
+}
+
 /// Bytes of a unit's declared Float64 arrays and scalars, with the
 /// structural parameters' values from `size` (saturating: a size that
 /// overflows gives `u64::MAX`, which no budget holds).
@@ -222,5 +237,20 @@ mod tests {
         let e = zeroed("alpha_s", usize::MAX / 8).unwrap_err();
         assert!(e.starts_with("alpha_s: cannot allocate"), "{e}");
         assert_eq!(zeroed("x", 3).unwrap(), vec![0.0; 3]);
+    }
+
+    #[test]
+    fn rezero_resizes_every_array_or_names_them_all() {
+        let (mut a, mut b) = (vec![1.0; 2], vec![2.0; 5]);
+        rezero(&mut [("a", &mut a), ("b", &mut b)], 3).unwrap();
+        assert_eq!((a.as_slice(), b.as_slice()), (&[0.0; 3][..], &[0.0; 3][..]));
+        let e = rezero(&mut [("a", &mut a), ("b", &mut b)], usize::MAX / 8).unwrap_err();
+        match e {
+            UnitError::InvalidValue { name, reason } => {
+                assert_eq!(name, "a, b");
+                assert!(reason.starts_with("a: cannot allocate"), "{reason}");
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -29,6 +29,8 @@ pub type Set<U, T> = fn(&mut U, T) -> Result<(), UnitError>;
 pub type GetArray<U> = for<'a> fn(&'a U) -> Result<&'a [f64], UnitError>;
 /// Validates and stores a Float64 array; the table has checked its length.
 pub type SetArray<U> = for<'a> fn(&mut U, &'a [f64]) -> Result<(), UnitError>;
+/// Computes a Float64 array (row-major) from the unit's state when it is read.
+pub type Compute<U> = fn(&U) -> Result<Vec<f64>, UnitError>;
 
 /// The getter and setter of a scalar place.
 type Accessors<U, T> = (Get<U, T>, Option<Set<U, T>>);
@@ -41,6 +43,10 @@ pub enum Place<U> {
     Float64(Get<U, f64>, Option<Set<U, f64>>),
     /// A Float64 array.
     Float64Array(GetArray<U>, Option<SetArray<U>>),
+    /// A Float64 array output computed when it is read (a quantity the
+    /// model derives from its state rather than stores); declared with
+    /// [`Declared::custom`] and [`Variable::output`].
+    Float64Computed(Compute<U>),
     /// A UInt64 scalar.
     UInt64(Get<U, u64>, Option<Set<U, u64>>),
     /// A Boolean scalar.
@@ -162,6 +168,23 @@ impl<U> Declared<U> {
         )
     }
 
+    /// A Float64 array parameter (variability fixed; a [`parameter`](Self::parameter)
+    /// with `dimensions`, e.g. one value per phase); its start is the whole
+    /// default array, read from `Default`.
+    pub fn array_parameter(
+        vr: ValueRef,
+        name: &str,
+        unit: Option<&str>,
+        description: &str,
+        dimensions: Vec<Dimension>,
+        get: GetArray<U>,
+        set: SetArray<U>,
+    ) -> Self {
+        let mut v = Variable::parameter(vr, name, 0.0, unit, description);
+        v.dimensions = dimensions;
+        Self::from_default(v, Place::Float64Array(get, Some(set)))
+    }
+
     /// A Float64 array output.
     pub fn output(
         vr: ValueRef,
@@ -238,7 +261,7 @@ impl<U: Default> Table<U> {
                 Place::Float64Array(get, _) => {
                     get(&d).map_or(Start::None, |x| Start::Float64(x.to_vec()))
                 }
-                Place::Time => Start::None,
+                Place::Time | Place::Float64Computed(_) => Start::None,
             };
         }
         Self { facts, entries }
@@ -285,16 +308,18 @@ impl<U> Table<U> {
                 }
                 _ => Err(self.wrong_length(vr, 1, out.len())),
             },
-            Place::Float64Array(get, _) => {
-                let src = get(unit)?;
-                if src.len() != out.len() {
-                    return Err(self.wrong_length(vr, src.len(), out.len()));
-                }
-                out.copy_from_slice(src);
-                Ok(())
-            }
+            Place::Float64Array(get, _) => self.copy_out(vr, get(unit)?, out),
+            Place::Float64Computed(compute) => self.copy_out(vr, &compute(unit)?, out),
             _ => Err(UnitError::UnknownValueReference(vr)),
         }
+    }
+
+    fn copy_out(&self, vr: ValueRef, src: &[f64], out: &mut [f64]) -> Result<(), UnitError> {
+        if src.len() != out.len() {
+            return Err(self.wrong_length(vr, src.len(), out.len()));
+        }
+        out.copy_from_slice(src);
+        Ok(())
     }
 
     /// Sets Float64 variable `vr`.
@@ -450,7 +475,7 @@ macro_rules! dispatch_variables {
 
 #[cfg(test)]
 mod tests {
-    use crate::{Dimension, ModelFacts, Start, UnitError};
+    use crate::{Dimension, ModelFacts, Place, Start, UnitError, Variable};
 
     #[derive(Default)]
     struct Toy {
@@ -458,6 +483,7 @@ mod tests {
         k: f64,
         on: bool,
         input: Vec<f64>,
+        weights: Vec<f64>,
     }
 
     impl Toy {
@@ -467,6 +493,7 @@ mod tests {
                 k: 0.5,
                 on: true,
                 input: vec![0.0; 2],
+                weights: vec![1.0, 2.0],
             }
         }
     }
@@ -500,6 +527,11 @@ mod tests {
             Ok(())
         });
         SUM = 5 => scalar_output("sum", None, "sum of input", |u| Ok(u.input.iter().sum()));
+        SQUARES = 6 => custom(|r| Variable::output(r, "squares", None, vec![Dimension::Structural(vr::N)], "input squared"), Place::Float64Computed(|u| Ok(u.input.iter().map(|x| x * x).collect())));
+        WEIGHTS = 7 => array_parameter("weights", Some("kg"), "per element", vec![Dimension::Structural(vr::N)], |u| Ok(&u.weights), |u, v| {
+            u.weights.copy_from_slice(v);
+            Ok(())
+        });
     }
 
     #[test]
@@ -508,13 +540,20 @@ mod tests {
         let info = t.info();
         assert_eq!(info.model_name, "toy");
         let names: Vec<&str> = info.variables.iter().map(|v| v.name.as_str()).collect();
-        assert_eq!(names, ["time", "n", "k", "on", "input", "sum"]);
+        assert_eq!(
+            names,
+            ["time", "n", "k", "on", "input", "sum", "squares", "weights"]
+        );
         assert_eq!(info.variables[1].vr, vr::N);
         // Starts come from Default.
         assert_eq!(info.variables[1].start, Start::UInt64(0));
         assert_eq!(info.variables[2].start, Start::Float64(vec![0.0]));
         assert_eq!(info.variables[3].start, Start::Boolean(false));
         assert_eq!(info.variables[4].start, Start::Float64(vec![0.0]));
+        // A computed output has no start; an array parameter the default array.
+        assert_eq!(info.variables[6].start, Start::None);
+        assert_eq!(info.variables[7].start, Start::Float64(vec![]));
+        assert_eq!(info.variables[7].dimensions, [Dimension::Structural(vr::N)]);
 
         let mut u = Toy::with_n();
         t.set_uint64(&mut u, vr::N, 3).unwrap();
@@ -522,6 +561,23 @@ mod tests {
         let mut out = [0.0];
         t.get_float64(&u, vr::SUM, &mut out).unwrap();
         assert_eq!(out, [6.0]);
+        let mut squares = [0.0; 3];
+        t.get_float64(&u, vr::SQUARES, &mut squares).unwrap();
+        assert_eq!(squares, [1.0, 4.0, 9.0]);
+        assert!(matches!(
+            t.get_float64(&u, vr::SQUARES, &mut out).unwrap_err(),
+            UnitError::WrongLength {
+                expected: 3,
+                got: 1,
+                ..
+            }
+        ));
+        assert!(matches!(
+            t.set_float64(&mut u, vr::SQUARES, &[1.0; 3]).unwrap_err(),
+            UnitError::UnknownValueReference(vr::SQUARES)
+        ));
+        t.set_float64(&mut u, vr::WEIGHTS, &[3.0, 4.0]).unwrap();
+        assert_eq!(u.weights, [3.0, 4.0]);
         t.set_boolean(&mut u, vr::ON, false).unwrap();
         assert!(!t.get_boolean(&u, vr::ON).unwrap());
         t.set_float64(&mut u, vr::K, &[2.0]).unwrap();

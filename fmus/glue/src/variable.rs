@@ -63,6 +63,14 @@ pub enum Dimension {
     Structural(ValueRef),
 }
 
+impl Dimension {
+    /// An array's dimensions, each the current value of one of the
+    /// structural parameters `sizes` (slowest first).
+    pub fn shape(sizes: &[ValueRef]) -> Vec<Dimension> {
+        sizes.iter().map(|&v| Dimension::Structural(v)).collect()
+    }
+}
+
 /// One variable of a unit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variable {
