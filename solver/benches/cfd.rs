@@ -27,6 +27,9 @@
 //! --transpose-stress (add the transpose part of the viscous stress, in
 //! the measured and the reference runs).
 
+#[path = "../examples/support/args.rs"]
+mod args;
+use args::Args;
 use solver::two_fluid::{
     BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
 };
@@ -168,31 +171,18 @@ fn run(nx: usize, nz: usize, trigger: Trigger, k: Knobs, t0: f64, t1: f64) -> Ro
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args()
-        .skip(1)
-        .filter(|a| a != "--bench")
-        .collect();
-    let get = |k: &str| {
-        args.iter()
-            .position(|a| a == k)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let quick = args.iter().any(|a| a == "--quick");
-    let reference = args.iter().any(|a| a == "--reference");
-    let t0: f64 = get("--t0")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(if quick { 1.0 } else { 5.0 });
-    let t1: f64 = get("--t1")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(if quick { 2.0 } else { 15.0 });
-    let tol: f64 = get("--tolerance")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(1e-3);
-    let courant: f64 = get("--courant").map(|v| v.parse().unwrap()).unwrap_or(0.5);
-    let gas_courant: f64 = get("--gas-courant")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(TwoFluidConfig::bubbling_bed().time_step.gas_courant_target);
+    let args = Args::from_env();
+    let get = |k: &str| args.text(k);
+    let quick = args.flag("--quick");
+    let reference = args.flag("--reference");
+    let t0: f64 = args.value("--t0", if quick { 1.0 } else { 5.0 });
+    let t1: f64 = args.value("--t1", if quick { 2.0 } else { 15.0 });
+    let tol: f64 = args.value("--tolerance", 1e-3);
+    let courant: f64 = args.value("--courant", 0.5);
+    let gas_courant: f64 = args.value(
+        "--gas-courant",
+        TwoFluidConfig::bubbling_bed().time_step.gas_courant_target,
+    );
     let closures = match get("--closures").as_deref() {
         Some("solids-pressure") => ClosureUpdate::SolidsPressureOnly,
         None | Some("every") => ClosureUpdate::EveryIteration,
@@ -201,16 +191,10 @@ fn main() {
     let default_dp = TwoFluidConfig::bubbling_bed()
         .outer
         .pressure_change_tolerance;
-    let dp_tol: f64 = get("--dp-tolerance")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(default_dp);
+    let dp_tol: f64 = args.value("--dp-tolerance", default_dp);
     let defaults = TwoFluidConfig::bubbling_bed().outer;
-    let theta_tol: f64 = get("--theta-tolerance")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(defaults.theta_tolerance);
-    let max_iterations: usize = get("--max-iterations")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(defaults.max_iterations);
+    let theta_tol: f64 = args.value("--theta-tolerance", defaults.theta_tolerance);
+    let max_iterations: usize = args.value("--max-iterations", defaults.max_iterations);
     let knobs = Knobs {
         courant,
         gas_courant,
@@ -219,13 +203,11 @@ fn main() {
         dp_tol,
         theta_tol,
         max_iterations,
-        skip_freeboard: !args.iter().any(|a| a == "--solve-freeboard"),
-        full_stress: args.iter().any(|a| a == "--transpose-stress"),
+        skip_freeboard: !args.flag("--solve-freeboard"),
+        full_stress: args.flag("--transpose-stress"),
     };
-    let freeboard_ratio = args.iter().any(|a| a == "--freeboard-ratio");
-    let runs: usize = get("--runs")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(if quick { 1 } else { 3 });
+    let freeboard_ratio = args.flag("--freeboard-ratio");
+    let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
     let meshes: Vec<(usize, usize)> = get("--meshes")
         .unwrap_or_else(|| {
             if quick {

@@ -13,11 +13,15 @@
 //!  [--t-avg 10] [--mesh 40x167] [--quick]` (`--quick`: 3 s on 20 x 84, one
 //! friction onset and Courant 0.5, to see the table's shape in minutes).
 
+mod support {
+    pub mod args;
+}
 use solver::two_fluid::{
     BatchMeans, FrictionModel, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
 };
 use solver::{Boundaries, Geometry, Grid};
 use std::fmt::Write as _;
+use support::args::Args;
 
 #[derive(Clone, Copy, Debug)]
 enum Trigger {
@@ -77,21 +81,11 @@ fn build(c: &Case) -> TwoFluidModel {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let get = |k: &str| {
-        args.iter()
-            .position(|a| a == k)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let quick = args.iter().any(|a| a == "--quick");
-    let t_end: f64 = get("--t-end")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(if quick { 3.0 } else { 30.0 });
-    let t_avg: f64 = get("--t-avg")
-        .map(|v| v.parse().unwrap())
-        .unwrap_or(if quick { 1.0 } else { 10.0 });
-    let mesh = get("--mesh").unwrap_or_else(|| {
+    let args = Args::from_env();
+    let quick = args.flag("--quick");
+    let t_end: f64 = args.value("--t-end", if quick { 3.0 } else { 30.0 });
+    let t_avg: f64 = args.value("--t-avg", if quick { 1.0 } else { 10.0 });
+    let mesh = args.text("--mesh").unwrap_or_else(|| {
         if quick {
             "20x84".into()
         } else {
@@ -196,32 +190,17 @@ fn main() {
         } else {
             "rz"
         };
+        let cells = format!("{}x{}", c.nx, c.nz);
+        let (trigger, onset, courant) = (c.trigger.name(), c.onset, c.courant);
+        let (dp_err, dp_std) = (100.0 * (mean - weight) / weight, dp.std_dev());
+        let (var_mean, bub_mean, dt_mean) = (var.mean(), bub.mean(), span / steps as f64);
         println!(
-            "{geom:>5} {:>7} {:>8} {:>5.2} {:>4.1} | {mean:>8.1} {err:>6.1} {:>7.2} {:>6.1} | {h:>6.4} {grad:>8.0} {:>8.2e} {:>5.2} | {:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4}",
-            format!("{}x{}", c.nx, c.nz),
-            c.trigger.name(),
-            c.onset,
-            c.courant,
-            100.0 * (mean - weight) / weight,
-            dp.std_dev(),
-            var.mean(),
-            bub.mean(),
-            span / steps as f64,
+            "{geom:>5} {cells:>7} {trigger:>8} {onset:>5.2} {courant:>4.1} | {mean:>8.1} {err:>6.1} {dp_err:>7.2} {dp_std:>6.1} | {h:>6.4} {grad:>8.0} {var_mean:>8.2e} {bub_mean:>5.2} | {dt_mean:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4}"
         );
         let taps_s: Vec<String> = taps_mean.iter().map(|p| format!("{p:.1}")).collect();
         let _ = writeln!(
             csv,
-            "{geom},{}x{},{},{},{},{mean:.3},{err:.3},{:.4},{:.3},{h:.5},{grad:.1},{:.5e},{:.3},{:.4e},{dt_min:.4e},{steps},{rejected},{}",
-            c.nx,
-            c.nz,
-            c.trigger.name(),
-            c.onset,
-            c.courant,
-            100.0 * (mean - weight) / weight,
-            dp.std_dev(),
-            var.mean(),
-            bub.mean(),
-            span / steps as f64,
+            "{geom},{cells},{trigger},{onset},{courant},{mean:.3},{err:.3},{dp_err:.4},{dp_std:.3},{h:.5},{grad:.1},{var_mean:.5e},{bub_mean:.3},{dt_mean:.4e},{dt_min:.4e},{steps},{rejected},{}",
             taps_s.join(";")
         );
     }

@@ -36,9 +36,11 @@ use electrostatics::permittivity::{LINEAR_FIT_INTERCEPT, LINEAR_FIT_SLOPE};
 use electrostatics::{
     ElectrostaticsConfig, ElectrostaticsModel, PermittivityModel, WallCharge, WallModel,
 };
+use fmu_glue::checks::{invalid, not_initialized, positive};
+use fmu_glue::grid::Domain;
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{CoSimUnit, Dimension, ModelFacts, Scenario, StepReport, UnitError};
-use solver::{Boundaries, Geometry, Grid, Side};
+use solver::{Grid, Side};
 
 /// Default cells in x (or r).
 pub const DEFAULT_NX: u64 = 16;
@@ -194,23 +196,8 @@ impl Default for ElectrostaticsUnit {
     }
 }
 
-fn invalid(name: &str, reason: impl Into<String>) -> UnitError {
-    UnitError::InvalidValue {
-        name: name.into(),
-        reason: reason.into(),
-    }
-}
-
 fn model_err(e: electrostatics::ElectrostaticsError) -> UnitError {
     UnitError::StepFailed(e.to_string())
-}
-
-fn positive(name: &str, x: f64) -> Result<f64, UnitError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(invalid(name, format!("{x} must be finite and > 0")))
-    }
 }
 
 /// A parameter whose start value 0 means "not set" (so setting it to its
@@ -234,11 +221,10 @@ impl ElectrostaticsUnit {
     /// checked the memory budget; a failed allocation is still an error).
     fn resize_inputs(&mut self) -> Result<(), UnitError> {
         let n = self.phase_cells();
-        let fail = |m: String| invalid("alpha_s, q_s", m);
-        self.alpha_s = Vec::new();
-        self.q_s = Vec::new();
-        self.alpha_s = fmu_glue::memory_budget::zeroed("alpha_s", n).map_err(fail)?;
-        self.q_s = fmu_glue::memory_budget::zeroed("q_s", n).map_err(fail)?;
+        fmu_glue::memory_budget::rezero(
+            &mut [("alpha_s", &mut self.alpha_s), ("q_s", &mut self.q_s)],
+            n,
+        )?;
         let (nx, nz) = (self.nx as usize, self.nz as usize);
         self.sigma_wall = [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]];
         Ok(())
@@ -248,13 +234,7 @@ impl ElectrostaticsUnit {
     }
     /// Parameters are fixed once the model is built (enterInitializationMode).
     fn fixed(&self) -> Result<(), UnitError> {
-        if self.initialized() {
-            Err(UnitError::NotAllowed(
-                "parameter after initialization".into(),
-            ))
-        } else {
-            Ok(())
-        }
+        not_initialized(self.initialized())
     }
     /// The outputs of the last solve.
     fn solved(&self) -> Result<&Outputs, UnitError> {
@@ -268,19 +248,12 @@ impl ElectrostaticsUnit {
     }
     /// Sets the structural parameter `which` (nx, nz or n_phases) and resizes the inputs.
     fn set_size(&mut self, which: fmu_glue::ValueRef, value: u64) -> Result<(), UnitError> {
-        if self.initialized() {
-            return Err(UnitError::NotAllowed(
-                "structural parameters after initialization".into(),
-            ));
-        }
         let (name, max) = match which {
             vr::NX => ("nx", MAX_CELLS_PER_SIDE),
             vr::NZ => ("nz", MAX_CELLS_PER_SIDE),
             _ => ("n_phases", MAX_PHASES),
         };
-        if value == 0 || value > max {
-            return Err(invalid(name, format!("{value} must be in 1..={max}")));
-        }
+        let value = fmu_glue::checks::size(self.initialized(), name, value, 1..=max)?;
         let old = (self.nx, self.nz, self.n_phases);
         let mut new = old;
         match which {
@@ -389,23 +362,11 @@ impl ElectrostaticsUnit {
             ..ElectrostaticsConfig::default()
         })
     }
+    /// The grid (an axisymmetric domain is always a column here).
     fn grid(&self) -> Result<Grid, UnitError> {
-        let (geometry, boundaries) = if self.axisymmetric {
-            (Geometry::Axisymmetric, Boundaries::axisymmetric_column())
-        } else if self.column {
-            (Geometry::Planar, Boundaries::column())
-        } else {
-            (Geometry::Planar, Boundaries::closed_box())
-        };
-        Grid::uniform(
-            geometry,
-            self.nx as usize,
-            self.nz as usize,
-            self.lx,
-            self.lz,
-            boundaries,
-        )
-        .map_err(|e| invalid("grid", e.to_string()))
+        let (cells, lengths) = ((self.nx, self.nz), (self.lx, self.lz));
+        let column = self.column || self.axisymmetric;
+        Domain::new(cells, lengths, self.axisymmetric, column).grid("grid")
     }
 
     /// One Poisson solve with the current inputs; fills the outputs.
@@ -486,17 +447,9 @@ fn set_sigma(
     Ok(())
 }
 
-/// Cells per phase (nz, nx) and cells per phase and phase (n_phases, nz, nx).
-fn cells() -> Vec<Dimension> {
-    vec![Dimension::Structural(vr::NZ), Dimension::Structural(vr::NX)]
-}
-fn phase_cells() -> Vec<Dimension> {
-    vec![
-        Dimension::Structural(vr::N_PHASES),
-        Dimension::Structural(vr::NZ),
-        Dimension::Structural(vr::NX),
-    ]
-}
+/// The shapes of the cell arrays: (nz, nx) and (n_phases, nz, nx).
+const CELLS: &[fmu_glue::ValueRef] = &[vr::NZ, vr::NX];
+const PHASE_CELLS: &[fmu_glue::ValueRef] = &[vr::N_PHASES, vr::NZ, vr::NX];
 
 fmu_glue::variables! {
     unit ElectrostaticsUnit, facts ModelFacts {
@@ -599,37 +552,37 @@ fmu_glue::variables! {
         u.wall_permittivity = unset_or_positive("wall_permittivity", x)?;
         Ok(())
     });
-    ALPHA_S = 20 => input("alpha_s", None, phase_cells(), vec![0.0], "Solid volume fraction per phase and cell", |u| Ok(&u.alpha_s), |u, values| {
+    ALPHA_S = 20 => input("alpha_s", None, Dimension::shape(PHASE_CELLS), vec![0.0], "Solid volume fraction per phase and cell", |u| Ok(&u.alpha_s), |u, values| {
         if let Some(p) = values.iter().position(|a| !(0.0..=1.0).contains(a)) {
             return Err(invalid("alpha_s", format!("element {p} = {} is outside [0, 1]", values[p])));
         }
         u.alpha_s.copy_from_slice(values);
         Ok(())
     });
-    Q_S = 21 => input("q_s", Some("C/m3"), phase_cells(), vec![0.0], "Charge density of each solid phase (per particle volume, q_s = rho_s chi_s)", |u| Ok(&u.q_s), |u, values| {
+    Q_S = 21 => input("q_s", Some("C/m3"), Dimension::shape(PHASE_CELLS), vec![0.0], "Charge density of each solid phase (per particle volume, q_s = rho_s chi_s)", |u| Ok(&u.q_s), |u, values| {
         u.q_s.copy_from_slice(values);
         Ok(())
     });
-    SIGMA_WALL_WEST = 22 => input("sigma_wall_west", Some("C/m2"), vec![Dimension::Structural(vr::NZ)], vec![0.0], "The wall's own surface charge on the west faces (insulating walls only; the tribocharge field unit's output of the same name)", |u| Ok(&u.sigma_wall[0]), |u, values| set_sigma(u, 0, "sigma_wall_west", values));
-    SIGMA_WALL_EAST = 23 => input("sigma_wall_east", Some("C/m2"), vec![Dimension::Structural(vr::NZ)], vec![0.0], "The wall's own surface charge on the east faces (insulating walls only)", |u| Ok(&u.sigma_wall[1]), |u, values| set_sigma(u, 1, "sigma_wall_east", values));
-    SIGMA_WALL_SOUTH = 24 => input("sigma_wall_south", Some("C/m2"), vec![Dimension::Structural(vr::NX)], vec![0.0], "The wall's own surface charge on the south faces (insulating walls only)", |u| Ok(&u.sigma_wall[2]), |u, values| set_sigma(u, 2, "sigma_wall_south", values));
-    SIGMA_WALL_NORTH = 25 => input("sigma_wall_north", Some("C/m2"), vec![Dimension::Structural(vr::NX)], vec![0.0], "The wall's own surface charge on the north faces (insulating walls only)", |u| Ok(&u.sigma_wall[3]), |u, values| set_sigma(u, 3, "sigma_wall_north", values));
-    PHI = 30 => output("phi", Some("V"), cells(), "Potential", |u| Ok(&u.solved()?.phi));
-    EX = 31 => output("ex", Some("V/m"), cells(), "E_x at cells", |u| Ok(&u.solved()?.ex));
-    EZ = 32 => output("ez", Some("V/m"), cells(), "E_z at cells", |u| Ok(&u.solved()?.ez));
-    F_ES_X = 33 => output("f_es_x", Some("N/m3"), phase_cells(), "x component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_x));
-    F_ES_Z = 34 => output("f_es_z", Some("N/m3"), phase_cells(), "z component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_z));
-    E_WALL_WEST = 35 => output("e_wall_west", Some("V/m"), vec![Dimension::Structural(vr::NZ)], "Outward wall-normal field E.n on the west faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[0]));
-    E_WALL_EAST = 36 => output("e_wall_east", Some("V/m"), vec![Dimension::Structural(vr::NZ)], "Outward wall-normal field E.n on the east faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[1]));
-    E_WALL_SOUTH = 37 => output("e_wall_south", Some("V/m"), vec![Dimension::Structural(vr::NX)], "Outward wall-normal field E.n on the south faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[2]));
-    E_WALL_NORTH = 38 => output("e_wall_north", Some("V/m"), vec![Dimension::Structural(vr::NX)], "Outward wall-normal field E.n on the north faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[3]));
+    SIGMA_WALL_WEST = 22 => input("sigma_wall_west", Some("C/m2"), Dimension::shape(&[vr::NZ]), vec![0.0], "The wall's own surface charge on the west faces (insulating walls only; the tribocharge field unit's output of the same name)", |u| Ok(&u.sigma_wall[0]), |u, values| set_sigma(u, 0, "sigma_wall_west", values));
+    SIGMA_WALL_EAST = 23 => input("sigma_wall_east", Some("C/m2"), Dimension::shape(&[vr::NZ]), vec![0.0], "The wall's own surface charge on the east faces (insulating walls only)", |u| Ok(&u.sigma_wall[1]), |u, values| set_sigma(u, 1, "sigma_wall_east", values));
+    SIGMA_WALL_SOUTH = 24 => input("sigma_wall_south", Some("C/m2"), Dimension::shape(&[vr::NX]), vec![0.0], "The wall's own surface charge on the south faces (insulating walls only)", |u| Ok(&u.sigma_wall[2]), |u, values| set_sigma(u, 2, "sigma_wall_south", values));
+    SIGMA_WALL_NORTH = 25 => input("sigma_wall_north", Some("C/m2"), Dimension::shape(&[vr::NX]), vec![0.0], "The wall's own surface charge on the north faces (insulating walls only)", |u| Ok(&u.sigma_wall[3]), |u, values| set_sigma(u, 3, "sigma_wall_north", values));
+    PHI = 30 => output("phi", Some("V"), Dimension::shape(CELLS), "Potential", |u| Ok(&u.solved()?.phi));
+    EX = 31 => output("ex", Some("V/m"), Dimension::shape(CELLS), "E_x at cells", |u| Ok(&u.solved()?.ex));
+    EZ = 32 => output("ez", Some("V/m"), Dimension::shape(CELLS), "E_z at cells", |u| Ok(&u.solved()?.ez));
+    F_ES_X = 33 => output("f_es_x", Some("N/m3"), Dimension::shape(PHASE_CELLS), "x component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_x));
+    F_ES_Z = 34 => output("f_es_z", Some("N/m3"), Dimension::shape(PHASE_CELLS), "z component of the Lorentz force on each phase", |u| Ok(&u.solved()?.f_es_z));
+    E_WALL_WEST = 35 => output("e_wall_west", Some("V/m"), Dimension::shape(&[vr::NZ]), "Outward wall-normal field E.n on the west faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[0]));
+    E_WALL_EAST = 36 => output("e_wall_east", Some("V/m"), Dimension::shape(&[vr::NZ]), "Outward wall-normal field E.n on the east faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[1]));
+    E_WALL_SOUTH = 37 => output("e_wall_south", Some("V/m"), Dimension::shape(&[vr::NX]), "Outward wall-normal field E.n on the south faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[2]));
+    E_WALL_NORTH = 38 => output("e_wall_north", Some("V/m"), Dimension::shape(&[vr::NX]), "Outward wall-normal field E.n on the north faces (0 if not a wall)", |u| Ok(&u.solved()?.e_wall[3]));
     GAUSS_RESIDUAL = 39 => scalar_output("gauss_residual", None, "Relative residual of Gauss's law on the discrete fluxes", |u| Ok(u.solved()?.gauss_residual));
     TOTAL_CHARGE = 40 => scalar_output("total_charge", Some("C"), "Total charge (per m depth in planar geometry)", |u| Ok(u.solved()?.total_charge));
     FIELD_ENERGY = 41 => scalar_output("field_energy", Some("J"), "Field energy (per m depth in planar geometry)", |u| Ok(u.solved()?.field_energy));
-    PHI_WALL_WEST = 44 => output("phi_wall_west", Some("V"), vec![Dimension::Structural(vr::NZ)], "Potential of the west wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[0]));
-    PHI_WALL_EAST = 45 => output("phi_wall_east", Some("V"), vec![Dimension::Structural(vr::NZ)], "Potential of the east wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[1]));
-    PHI_WALL_SOUTH = 46 => output("phi_wall_south", Some("V"), vec![Dimension::Structural(vr::NX)], "Potential of the south wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[2]));
-    PHI_WALL_NORTH = 47 => output("phi_wall_north", Some("V"), vec![Dimension::Structural(vr::NX)], "Potential of the north wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[3]));
+    PHI_WALL_WEST = 44 => output("phi_wall_west", Some("V"), Dimension::shape(&[vr::NZ]), "Potential of the west wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[0]));
+    PHI_WALL_EAST = 45 => output("phi_wall_east", Some("V"), Dimension::shape(&[vr::NZ]), "Potential of the east wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[1]));
+    PHI_WALL_SOUTH = 46 => output("phi_wall_south", Some("V"), Dimension::shape(&[vr::NX]), "Potential of the south wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[2]));
+    PHI_WALL_NORTH = 47 => output("phi_wall_north", Some("V"), Dimension::shape(&[vr::NX]), "Potential of the north wall's inner surface (0 if grounded or not a wall)", |u| Ok(&u.solved()?.phi_wall[3]));
     WALL_CHARGE = 48 => scalar_output("wall_charge", Some("C"), "The insulating walls' own charge, sum sigma_wall A (0 if grounded; per m depth in planar geometry)", |u| Ok(u.solved()?.wall_charge));
     ITERATIONS = 42 => uint64_output("iterations", "Linear-solver iterations of the last solve", |u| Ok(u.out.iterations));
     SKIPPED = 43 => boolean_output("skipped", "The last step reused the previous potential (inputs changed less than skip_tolerance)", |u| Ok(u.out.skipped));

@@ -35,6 +35,15 @@ fn var_err(name: &str, reason: impl Into<String>) -> DescriptionError {
     }
 }
 
+/// The index of each variable in the table, by value reference.
+fn index_by_vr(info: &UnitInfo) -> HashMap<ValueRef, usize> {
+    info.variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (v.vr, i))
+        .collect()
+}
+
 /// Checks the FMI 3.0 rules the glue and the XML rely on: unique names and
 /// value references, exactly one independent `time`, dimensions bound to
 /// UInt64 structural parameters, start values present exactly where FMI
@@ -43,12 +52,7 @@ fn var_err(name: &str, reason: impl Into<String>) -> DescriptionError {
 pub fn validate_info(info: &UnitInfo) -> Result<(), DescriptionError> {
     let mut names = BTreeSet::new();
     let mut vrs = BTreeSet::new();
-    let by_vr: HashMap<ValueRef, usize> = info
-        .variables
-        .iter()
-        .enumerate()
-        .map(|(i, v)| (v.vr, i))
-        .collect();
+    let by_vr = index_by_vr(info);
     let mut n_independent = 0;
     if info.model_name.is_empty() || info.instantiation_token.is_empty() {
         return Err(DescriptionError::Table(
@@ -284,12 +288,7 @@ pub fn model_description(
             "model identifier '{model_identifier}' is not a C identifier"
         )));
     }
-    let by_vr: HashMap<ValueRef, usize> = info
-        .variables
-        .iter()
-        .enumerate()
-        .map(|(i, v)| (v.vr, i))
-        .collect();
+    let by_vr = index_by_vr(info);
 
     // Units used, in a stable order.
     let units: BTreeMap<String, ()> = info
@@ -349,6 +348,23 @@ pub fn model_description(
         let description = (!v.description.is_empty()).then(|| v.description.clone());
         let dims: Vec<s::Dimension> = v.dimensions.iter().map(dimension).collect();
         let init = v.initial.map(initial);
+        // The fields every typed variable of fmi-schema has; `$ty` the
+        // struct, with its own start and extra fields.
+        macro_rules! typed {
+            ($ty:ident { $($field:ident: $value:expr),* }) => {
+                s::$ty {
+                    name: v.name.clone(),
+                    value_reference: v.vr,
+                    description,
+                    causality: Some(causality(v.causality)),
+                    variability: Some(variability(v.variability)),
+                    dimensions: dims,
+                    initial: init,
+                    $($field: $value,)*
+                    ..Default::default()
+                }
+            };
+        }
         let var = match v.ty {
             VarType::Float64 => {
                 let start = match &v.start {
@@ -364,47 +380,23 @@ pub fn model_description(
                     }
                     _ => None,
                 };
-                s::Variable::Float64(s::FmiFloat64 {
-                    name: v.name.clone(),
-                    value_reference: v.vr,
-                    description,
-                    causality: Some(causality(v.causality)),
-                    variability: Some(variability(v.variability)),
+                s::Variable::Float64(typed!(FmiFloat64 {
                     declared_type: v.unit.as_deref().map(type_name_for_unit),
-                    dimensions: dims,
-                    start,
-                    initial: init,
-                    ..Default::default()
-                })
+                    start: start
+                }))
             }
-            VarType::UInt64 => s::Variable::UInt64(s::FmiUInt64 {
-                name: v.name.clone(),
-                value_reference: v.vr,
-                description,
-                causality: Some(causality(v.causality)),
-                variability: Some(variability(v.variability)),
-                dimensions: dims,
+            VarType::UInt64 => s::Variable::UInt64(typed!(FmiUInt64 {
                 start: match v.start {
                     Start::UInt64(n) => Some(AttrList(vec![n])),
                     _ => None,
-                },
-                initial: init,
-                ..Default::default()
-            }),
-            VarType::Boolean => s::Variable::Boolean(s::FmiBoolean {
-                name: v.name.clone(),
-                value_reference: v.vr,
-                description,
-                causality: Some(causality(v.causality)),
-                variability: Some(variability(v.variability)),
-                dimensions: dims,
+                }
+            })),
+            VarType::Boolean => s::Variable::Boolean(typed!(FmiBoolean {
                 start: match v.start {
                     Start::Boolean(b) => Some(AttrList(vec![b])),
                     _ => None,
-                },
-                initial: init,
-                ..Default::default()
-            }),
+                }
+            })),
         };
         variables.push(var);
         if v.causality == Causality::Output {

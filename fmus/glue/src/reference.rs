@@ -240,10 +240,6 @@ impl CoSimUnit for Decay {
         Ok(())
     }
 
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
-        Ok(())
-    }
-
     fn do_step(&mut self, _t: f64, dt: f64) -> Result<StepReport, UnitError> {
         if self.panic_on_step {
             panic!("deliberate panic (panic_on_step = true)");

@@ -66,8 +66,11 @@ pub trait CoSimUnit: Send {
     /// Structural parameters and parameters are final: validate them and
     /// allocate the model. `start_time` in s.
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError>;
-    /// Inputs are set: compute the initial outputs.
-    fn exit_initialization(&mut self) -> Result<(), UnitError>;
+    /// Inputs are set: compute the initial outputs. Default: nothing to
+    /// do (a unit whose outputs follow from its state alone).
+    fn exit_initialization(&mut self) -> Result<(), UnitError> {
+        Ok(())
+    }
     /// Advances from `t` to `t + dt` [s] with the inputs as currently set.
     /// On error the unit's state must be unchanged or restorable from a saved
     /// state (the orchestrator retries smaller from a saved state).

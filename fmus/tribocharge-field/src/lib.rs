@@ -29,11 +29,11 @@
 //! `tribocharge_field_fmu` cdylib example (see fmu-electrostatics for why).
 
 use electrostatics::permittivity::{LINEAR_FIT_INTERCEPT, LINEAR_FIT_SLOPE};
+use fmu_glue::checks::{invalid, not_initialized, positive};
+use fmu_glue::grid::Domain;
 use fmu_glue::state_bytes::{StateReader, StateWriter};
-use fmu_glue::{
-    CoSimUnit, Dimension, ModelFacts, Place, Scenario, StepReport, UnitError, ValueRef, Variable,
-};
-use solver::{Boundaries, Field, Geometry, Grid, Location, Side};
+use fmu_glue::{CoSimUnit, Dimension, ModelFacts, Scenario, StepReport, UnitError, ValueRef};
+use solver::{Field, Grid, Location, Side};
 use tribocharging::charge_field::{
     ChargeField, ChargeFieldConfig, ChargeFieldState, DispersionModel, FieldPhase, PhaseFields,
 };
@@ -198,21 +198,6 @@ impl Default for TribochargeFieldUnit {
     }
 }
 
-fn invalid(name: &str, reason: impl Into<String>) -> UnitError {
-    UnitError::InvalidValue {
-        name: name.into(),
-        reason: reason.into(),
-    }
-}
-
-fn positive(name: &str, x: f64) -> Result<f64, UnitError> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(invalid(name, format!("{x} must be finite and > 0")))
-    }
-}
-
 fn code(name: &str, x: u64, allowed: &[u64], meaning: &str) -> Result<u64, UnitError> {
     if allowed.contains(&x) {
         Ok(x)
@@ -263,28 +248,15 @@ impl TribochargeFieldUnit {
         self.e_wall = [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]];
     }
     fn fixed(&self) -> Result<(), UnitError> {
-        if self.model.is_some() {
-            Err(UnitError::NotAllowed(
-                "parameter after initialization".into(),
-            ))
-        } else {
-            Ok(())
-        }
+        not_initialized(self.model.is_some())
     }
     fn set_size(&mut self, which: ValueRef, value: u64) -> Result<(), UnitError> {
-        if self.model.is_some() {
-            return Err(UnitError::NotAllowed(
-                "structural parameters after initialization".into(),
-            ));
-        }
         let (name, max) = match which {
             vr::NX => ("nx", MAX_CELLS_PER_SIDE),
             vr::NZ => ("nz", MAX_CELLS_PER_SIDE),
             _ => ("n_phases", MAX_PHASES),
         };
-        if value == 0 || value > max {
-            return Err(invalid(name, format!("{value} must be in 1..={max}")));
-        }
+        let value = fmu_glue::checks::size(self.model.is_some(), name, value, 1..=max)?;
         match which {
             vr::NX => self.nx = value,
             vr::NZ => self.nz = value,
@@ -318,23 +290,11 @@ impl TribochargeFieldUnit {
         Ok(())
     }
 
+    /// The grid (an axisymmetric domain is always a column here).
     fn grid(&self) -> Result<Grid, UnitError> {
-        let (geometry, boundaries) = if self.axisymmetric {
-            (Geometry::Axisymmetric, Boundaries::axisymmetric_column())
-        } else if self.column {
-            (Geometry::Planar, Boundaries::column())
-        } else {
-            (Geometry::Planar, Boundaries::closed_box())
-        };
-        Grid::uniform(
-            geometry,
-            self.nx as usize,
-            self.nz as usize,
-            self.lx,
-            self.lz,
-            boundaries,
-        )
-        .map_err(|e| invalid("grid", e.to_string()))
+        let (cells, lengths) = ((self.nx, self.nz), (self.lx, self.lz));
+        let column = self.column || self.axisymmetric;
+        Domain::new(cells, lengths, self.axisymmetric, column).grid("grid")
     }
 
     /// The model configuration the parameters select; errors name the key.
@@ -539,29 +499,9 @@ fn side_slot(side: Side) -> usize {
     }
 }
 
-fn s(v: ValueRef) -> Dimension {
-    Dimension::Structural(v)
-}
-/// (n_phases, nz, nx).
-fn phase_cells() -> Vec<Dimension> {
-    vec![s(vr::N_PHASES), s(vr::NZ), s(vr::NX)]
-}
-/// (n_phases).
-fn per_phase() -> Vec<Dimension> {
-    vec![s(vr::N_PHASES)]
-}
-/// A per-phase Float64 parameter array.
-fn phase_parameter(
-    r: ValueRef,
-    name: &str,
-    start: f64,
-    unit: Option<&str>,
-    description: &str,
-) -> Variable {
-    let mut v = Variable::parameter(r, name, start, unit, description);
-    v.dimensions = per_phase();
-    v
-}
+/// The shapes of the arrays: (n_phases, nz, nx) and (n_phases).
+const PHASE_CELLS: &[ValueRef] = &[vr::N_PHASES, vr::NZ, vr::NX];
+const PER_PHASE: &[ValueRef] = &[vr::N_PHASES];
 
 fmu_glue::variables! {
     unit TribochargeFieldUnit, facts ModelFacts {
@@ -594,22 +534,10 @@ fmu_glue::variables! {
         u.axisymmetric = b;
         Ok(())
     });
-    DENSITY = 20 => custom(
-        |r| phase_parameter(r, "density", materials::glass::DENSITY, Some("kg/m3"), "Particle density per solid phase (default glass, 2476.1)"),
-        Place::Float64Array(|u| Ok(&u.density), Some(|u, v| u.set_phase(vr::DENSITY, v))),
-    );
-    DIAMETER = 21 => custom(
-        |r| phase_parameter(r, "diameter", DEFAULT_DIAMETER, Some("m"), "Particle diameter per solid phase (default MGB d50, 267 um)"),
-        Place::Float64Array(|u| Ok(&u.diameter), Some(|u, v| u.set_phase(vr::DIAMETER, v))),
-    );
-    CHI_LIMIT = 22 => custom(
-        |r| phase_parameter(r, "chi_limit", DEFAULT_CHI_LIMIT, Some("C/kg"), "Wall-layer charge per mass chi_wall of eqs. 5.14/5.15 per phase (flux_law 1, 2; default 300 x -0.222 uC/kg, the measured MGB wall layer, physics.md 3.7)"),
-        Place::Float64Array(|u| Ok(&u.chi_limit), Some(|u, v| u.set_phase(vr::CHI_LIMIT, v))),
-    );
-    CHI_START = 23 => custom(
-        |r| phase_parameter(r, "chi_start", 0.0, Some("C/kg"), "Initial charge per mass per phase, uniform"),
-        Place::Float64Array(|u| Ok(&u.chi_start), Some(|u, v| u.set_phase(vr::CHI_START, v))),
-    );
+    DENSITY = 20 => array_parameter("density", Some("kg/m3"), "Particle density per solid phase (default glass, 2476.1)", Dimension::shape(PER_PHASE), |u| Ok(&u.density), |u, v| u.set_phase(vr::DENSITY, v));
+    DIAMETER = 21 => array_parameter("diameter", Some("m"), "Particle diameter per solid phase (default MGB d50, 267 um)", Dimension::shape(PER_PHASE), |u| Ok(&u.diameter), |u, v| u.set_phase(vr::DIAMETER, v));
+    CHI_LIMIT = 22 => array_parameter("chi_limit", Some("C/kg"), "Wall-layer charge per mass chi_wall of eqs. 5.14/5.15 per phase (flux_law 1, 2; default 300 x -0.222 uC/kg, the measured MGB wall layer, physics.md 3.7)", Dimension::shape(PER_PHASE), |u| Ok(&u.chi_limit), |u, v| u.set_phase(vr::CHI_LIMIT, v));
+    CHI_START = 23 => array_parameter("chi_start", Some("C/kg"), "Initial charge per mass per phase, uniform", Dimension::shape(PER_PHASE), |u| Ok(&u.chi_start), |u, v| u.set_phase(vr::CHI_START, v));
     FLUX_LAW = 30 => uint64_parameter("flux_law", "Wall flux law: 0 plain (physics.md 3.3, default), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, x| {
         u.fixed()?;
         u.flux_law = code("flux_law", x, &[0, 1, 2], "0 (plain), 1 (eq. 5.14) or 2 (eq. 5.15)")?;
@@ -720,62 +648,62 @@ fmu_glue::variables! {
         u.cap_at_breakdown = b;
         Ok(())
     });
-    ALPHA_S = 60 => input("alpha_s", None, phase_cells(), vec![0.0], "Solid volume fraction per phase and cell (cfd.alpha_s)", |u| Ok(&u.alpha_s), |u, v| {
+    ALPHA_S = 60 => input("alpha_s", None, Dimension::shape(PHASE_CELLS), vec![0.0], "Solid volume fraction per phase and cell (cfd.alpha_s)", |u| Ok(&u.alpha_s), |u, v| {
         if let Some(p) = v.iter().position(|a| !(0.0..=1.0).contains(a)) {
             return Err(invalid("alpha_s", format!("element {p} = {} is outside [0, 1]", v[p])));
         }
         u.alpha_s.copy_from_slice(v);
         Ok(())
     });
-    U_FACE = 61 => input("u_face", Some("m/s"), phase_cells(), vec![0.0], "Solids x velocity on the west face of each cell (cfd.u_face)", |u| Ok(&u.u_face), |u, v| {
+    U_FACE = 61 => input("u_face", Some("m/s"), Dimension::shape(PHASE_CELLS), vec![0.0], "Solids x velocity on the west face of each cell (cfd.u_face)", |u| Ok(&u.u_face), |u, v| {
         u.u_face.copy_from_slice(v);
         Ok(())
     });
-    U_FACE_EAST = 62 => input("u_face_east", Some("m/s"), vec![s(vr::N_PHASES), s(vr::NZ)], vec![0.0], "Solids x velocity on the east boundary face of each row (cfd.u_face_east)", |u| Ok(&u.u_face_east), |u, v| {
+    U_FACE_EAST = 62 => input("u_face_east", Some("m/s"), Dimension::shape(&[vr::N_PHASES, vr::NZ]), vec![0.0], "Solids x velocity on the east boundary face of each row (cfd.u_face_east)", |u| Ok(&u.u_face_east), |u, v| {
         u.u_face_east.copy_from_slice(v);
         Ok(())
     });
-    W_FACE = 63 => input("w_face", Some("m/s"), phase_cells(), vec![0.0], "Solids z velocity on the south face of each cell (cfd.w_face)", |u| Ok(&u.w_face), |u, v| {
+    W_FACE = 63 => input("w_face", Some("m/s"), Dimension::shape(PHASE_CELLS), vec![0.0], "Solids z velocity on the south face of each cell (cfd.w_face)", |u| Ok(&u.w_face), |u, v| {
         u.w_face.copy_from_slice(v);
         Ok(())
     });
-    W_FACE_NORTH = 64 => input("w_face_north", Some("m/s"), vec![s(vr::N_PHASES), s(vr::NX)], vec![0.0], "Solids z velocity on the top boundary face of each column (cfd.w_face_north)", |u| Ok(&u.w_face_north), |u, v| {
+    W_FACE_NORTH = 64 => input("w_face_north", Some("m/s"), Dimension::shape(&[vr::N_PHASES, vr::NX]), vec![0.0], "Solids z velocity on the top boundary face of each column (cfd.w_face_north)", |u| Ok(&u.w_face_north), |u, v| {
         u.w_face_north.copy_from_slice(v);
         Ok(())
     });
-    THETA = 65 => input("theta", Some("m2/s2"), phase_cells(), vec![0.0], "Granular temperature per phase and cell (cfd.theta); sets k on wall faces", |u| Ok(&u.theta), |u, v| {
+    THETA = 65 => input("theta", Some("m2/s2"), Dimension::shape(PHASE_CELLS), vec![0.0], "Granular temperature per phase and cell (cfd.theta); sets k on wall faces", |u| Ok(&u.theta), |u, v| {
         if let Some(p) = v.iter().position(|t| *t < 0.0) {
             return Err(invalid("theta", format!("element {p} = {} is negative", v[p])));
         }
         u.theta.copy_from_slice(v);
         Ok(())
     });
-    E_WALL_WEST = 66 => input("e_wall_west", Some("V/m"), vec![s(vr::NZ)], vec![0.0], "Outward wall-normal field E.n on the west faces (electrostatics.e_wall_west)", |u| Ok(&u.e_wall[0]), |u, v| {
+    E_WALL_WEST = 66 => input("e_wall_west", Some("V/m"), Dimension::shape(&[vr::NZ]), vec![0.0], "Outward wall-normal field E.n on the west faces (electrostatics.e_wall_west)", |u| Ok(&u.e_wall[0]), |u, v| {
         u.e_wall[0].copy_from_slice(v);
         Ok(())
     });
-    E_WALL_EAST = 67 => input("e_wall_east", Some("V/m"), vec![s(vr::NZ)], vec![0.0], "Outward wall-normal field E.n on the east faces (electrostatics.e_wall_east)", |u| Ok(&u.e_wall[1]), |u, v| {
+    E_WALL_EAST = 67 => input("e_wall_east", Some("V/m"), Dimension::shape(&[vr::NZ]), vec![0.0], "Outward wall-normal field E.n on the east faces (electrostatics.e_wall_east)", |u| Ok(&u.e_wall[1]), |u, v| {
         u.e_wall[1].copy_from_slice(v);
         Ok(())
     });
-    E_WALL_SOUTH = 68 => input("e_wall_south", Some("V/m"), vec![s(vr::NX)], vec![0.0], "Outward wall-normal field E.n on the south faces (electrostatics.e_wall_south)", |u| Ok(&u.e_wall[2]), |u, v| {
+    E_WALL_SOUTH = 68 => input("e_wall_south", Some("V/m"), Dimension::shape(&[vr::NX]), vec![0.0], "Outward wall-normal field E.n on the south faces (electrostatics.e_wall_south)", |u| Ok(&u.e_wall[2]), |u, v| {
         u.e_wall[2].copy_from_slice(v);
         Ok(())
     });
-    E_WALL_NORTH = 69 => input("e_wall_north", Some("V/m"), vec![s(vr::NX)], vec![0.0], "Outward wall-normal field E.n on the north faces (electrostatics.e_wall_north)", |u| Ok(&u.e_wall[3]), |u, v| {
+    E_WALL_NORTH = 69 => input("e_wall_north", Some("V/m"), Dimension::shape(&[vr::NX]), vec![0.0], "Outward wall-normal field E.n on the north faces (electrostatics.e_wall_north)", |u| Ok(&u.e_wall[3]), |u, v| {
         u.e_wall[3].copy_from_slice(v);
         Ok(())
     });
-    CHI = 80 => output("chi", Some("C/kg"), phase_cells(), "Charge per mass per phase and cell", |u| Ok(&u.solved()?.chi));
-    Q_S = 81 => output("q_s", Some("C/m3"), phase_cells(), "Charge density per particle volume q_s = rho_s chi (to electrostatics.q_s)", |u| Ok(&u.solved()?.q_s));
-    J_WALL_WEST = 82 => output("j_wall_west", Some("C/m2.s"), vec![s(vr::NZ)], "Charge flux into the solids on the west wall faces over the last step, all phases (0 if not a wall)", |u| Ok(&u.solved()?.j_wall[0]));
-    J_WALL_EAST = 83 => output("j_wall_east", Some("C/m2.s"), vec![s(vr::NZ)], "Charge flux into the solids on the east wall faces", |u| Ok(&u.solved()?.j_wall[1]));
-    J_WALL_SOUTH = 84 => output("j_wall_south", Some("C/m2.s"), vec![s(vr::NX)], "Charge flux into the solids on the south wall faces", |u| Ok(&u.solved()?.j_wall[2]));
-    J_WALL_NORTH = 85 => output("j_wall_north", Some("C/m2.s"), vec![s(vr::NX)], "Charge flux into the solids on the north wall faces", |u| Ok(&u.solved()?.j_wall[3]));
-    SIGMA_WALL_WEST = 86 => output("sigma_wall_west", Some("C/m2"), vec![s(vr::NZ)], "The wall's own surface charge on the west faces (minus the charge the particles took there)", |u| Ok(&u.solved()?.sigma_wall[0]));
-    SIGMA_WALL_EAST = 87 => output("sigma_wall_east", Some("C/m2"), vec![s(vr::NZ)], "The wall's own surface charge on the east faces", |u| Ok(&u.solved()?.sigma_wall[1]));
-    SIGMA_WALL_SOUTH = 88 => output("sigma_wall_south", Some("C/m2"), vec![s(vr::NX)], "The wall's own surface charge on the south faces", |u| Ok(&u.solved()?.sigma_wall[2]));
-    SIGMA_WALL_NORTH = 89 => output("sigma_wall_north", Some("C/m2"), vec![s(vr::NX)], "The wall's own surface charge on the north faces", |u| Ok(&u.solved()?.sigma_wall[3]));
+    CHI = 80 => output("chi", Some("C/kg"), Dimension::shape(PHASE_CELLS), "Charge per mass per phase and cell", |u| Ok(&u.solved()?.chi));
+    Q_S = 81 => output("q_s", Some("C/m3"), Dimension::shape(PHASE_CELLS), "Charge density per particle volume q_s = rho_s chi (to electrostatics.q_s)", |u| Ok(&u.solved()?.q_s));
+    J_WALL_WEST = 82 => output("j_wall_west", Some("C/m2.s"), Dimension::shape(&[vr::NZ]), "Charge flux into the solids on the west wall faces over the last step, all phases (0 if not a wall)", |u| Ok(&u.solved()?.j_wall[0]));
+    J_WALL_EAST = 83 => output("j_wall_east", Some("C/m2.s"), Dimension::shape(&[vr::NZ]), "Charge flux into the solids on the east wall faces", |u| Ok(&u.solved()?.j_wall[1]));
+    J_WALL_SOUTH = 84 => output("j_wall_south", Some("C/m2.s"), Dimension::shape(&[vr::NX]), "Charge flux into the solids on the south wall faces", |u| Ok(&u.solved()?.j_wall[2]));
+    J_WALL_NORTH = 85 => output("j_wall_north", Some("C/m2.s"), Dimension::shape(&[vr::NX]), "Charge flux into the solids on the north wall faces", |u| Ok(&u.solved()?.j_wall[3]));
+    SIGMA_WALL_WEST = 86 => output("sigma_wall_west", Some("C/m2"), Dimension::shape(&[vr::NZ]), "The wall's own surface charge on the west faces (minus the charge the particles took there)", |u| Ok(&u.solved()?.sigma_wall[0]));
+    SIGMA_WALL_EAST = 87 => output("sigma_wall_east", Some("C/m2"), Dimension::shape(&[vr::NZ]), "The wall's own surface charge on the east faces", |u| Ok(&u.solved()?.sigma_wall[1]));
+    SIGMA_WALL_SOUTH = 88 => output("sigma_wall_south", Some("C/m2"), Dimension::shape(&[vr::NX]), "The wall's own surface charge on the south faces", |u| Ok(&u.solved()?.sigma_wall[2]));
+    SIGMA_WALL_NORTH = 89 => output("sigma_wall_north", Some("C/m2"), Dimension::shape(&[vr::NX]), "The wall's own surface charge on the north faces", |u| Ok(&u.solved()?.sigma_wall[3]));
     Q_BULK = 90 => scalar_output("q_bulk", Some("C"), "Charge of the particles in the cells without a wall face (per m depth in planar geometry)", |u| Ok(u.solved()?.q_bulk));
     Q_WALL_LAYER = 91 => scalar_output("q_wall_layer", Some("C"), "Charge of the particles in the cells next to a wall (the wall layer)", |u| Ok(u.solved()?.q_wall_layer));
     Q_WALL_SURFACE = 92 => scalar_output("q_wall_surface", Some("C"), "The wall's own charge, sum of sigma_wall A", |u| Ok(u.solved()?.q_wall_surface));
@@ -789,11 +717,11 @@ fmu_glue::variables! {
     BREAKDOWN_TIME = 97 => scalar_output("breakdown_time", Some("s"), "Start of the step in which a wall face first reached breakdown (-1: never)", |u| Ok(u.solved()?.breakdown_time));
     BREAKDOWN_X = 98 => scalar_output("breakdown_x", Some("m"), "x (r) of the first wall face that reached breakdown (-1: none)", |u| Ok(u.solved()?.breakdown_x));
     BREAKDOWN_Z = 99 => scalar_output("breakdown_z", Some("m"), "z of the first wall face that reached breakdown (-1: none)", |u| Ok(u.solved()?.breakdown_z));
-    CHI_BULK = 100 => output("chi_bulk", Some("C/kg"), per_phase(), "Mass-weighted mean chi of the bulk cells per phase (the 0-D model's chi_dropped)", |u| Ok(&u.solved()?.chi_bulk));
-    CHI_WALL_LAYER = 101 => output("chi_wall_layer", Some("C/kg"), per_phase(), "Mass-weighted mean chi of the wall-layer cells per phase (the 0-D model's chi_wall)", |u| Ok(&u.solved()?.chi_wall_layer));
-    TRAP_RATIO_MAX = 102 => output("trap_ratio_max", None, per_phase(), "Largest q* E.n / F over the wall faces, F = (9/4) e_w^2 Theta m_p a_p/d_p the force that stops a particle within one mean free path (physics.md 3.6): >= 1 traps", |u| Ok(&u.solved()?.trap_ratio_max));
-    TRAPPED_FRACTION = 103 => output("trapped_fraction", None, per_phase(), "Wall area fraction where q* E.n >= F (physics.md 3.6)", |u| Ok(&u.solved()?.trapped_fraction));
-    C_TRAP_IMPLIED = 104 => output("c_trap_implied", None, per_phase(), "q_drop q*_wall over the trapping law's product at C_trap = 1 (slab, eps_m of the linear fit at the bulk a_p; physics.md 3.6): the C_trap the run implies (0 if undefined)", |u| Ok(&u.solved()?.c_trap_implied));
+    CHI_BULK = 100 => output("chi_bulk", Some("C/kg"), Dimension::shape(PER_PHASE), "Mass-weighted mean chi of the bulk cells per phase (the 0-D model's chi_dropped)", |u| Ok(&u.solved()?.chi_bulk));
+    CHI_WALL_LAYER = 101 => output("chi_wall_layer", Some("C/kg"), Dimension::shape(PER_PHASE), "Mass-weighted mean chi of the wall-layer cells per phase (the 0-D model's chi_wall)", |u| Ok(&u.solved()?.chi_wall_layer));
+    TRAP_RATIO_MAX = 102 => output("trap_ratio_max", None, Dimension::shape(PER_PHASE), "Largest q* E.n / F over the wall faces, F = (9/4) e_w^2 Theta m_p a_p/d_p the force that stops a particle within one mean free path (physics.md 3.6): >= 1 traps", |u| Ok(&u.solved()?.trap_ratio_max));
+    TRAPPED_FRACTION = 103 => output("trapped_fraction", None, Dimension::shape(PER_PHASE), "Wall area fraction where q* E.n >= F (physics.md 3.6)", |u| Ok(&u.solved()?.trapped_fraction));
+    C_TRAP_IMPLIED = 104 => output("c_trap_implied", None, Dimension::shape(PER_PHASE), "q_drop q*_wall over the trapping law's product at C_trap = 1 (slab, eps_m of the linear fit at the bulk a_p; physics.md 3.6): the C_trap the run implies (0 if undefined)", |u| Ok(&u.solved()?.c_trap_implied));
 }
 
 impl CoSimUnit for TribochargeFieldUnit {

@@ -220,10 +220,6 @@ impl CoSimUnit for TribochargingUnit {
         Ok(())
     }
 
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
-        Ok(())
-    }
-
     fn do_step(&mut self, _t: f64, dt: f64) -> Result<StepReport, UnitError> {
         let model = self
             .model

@@ -130,17 +130,8 @@ mod tests {
         let bc = potential_bc(&g).unwrap();
         assert!(bc.west.is_dirichlet() && bc.east.is_dirichlet());
         assert!(!bc.south.is_dirichlet() && !bc.north.is_dirichlet());
-        let open = Boundaries {
-            west: BoundaryKind::Symmetry,
-            east: BoundaryKind::Symmetry,
-            south: BoundaryKind::Inlet,
-            north: BoundaryKind::Outlet,
-        };
-        let g = Grid::uniform(Geometry::Planar, 4, 4, 1.0, 1.0, open).unwrap();
-        assert!(matches!(
-            potential_bc(&g),
-            Err(ElectrostaticsError::InvalidConfig(_))
-        ));
+        // A domain without a grounded wall is refused: tests/bad_input.rs
+        // (ElectrostaticsModel::new checks it here first).
     }
 
     #[test]

@@ -2,33 +2,12 @@
 //! exchange (all inputs are set before any unit steps), then all step, then
 //! all publish. Order does not change the result.
 
-use super::exchange::Exchange;
-use super::simulation::{StepFailure, UnitRuntime};
-use crate::time::Ticks;
+use super::macro_step::{each_due, MacroStep};
+use super::simulation::StepFailure;
 
-/// One macro step ending at `end`; `due[i]` says which units step.
-pub fn macro_step(
-    units: &mut [UnitRuntime],
-    exchange: &mut Exchange,
-    due: &[bool],
-    end: Ticks,
-) -> Result<(), StepFailure> {
-    for (i, u) in units.iter_mut().enumerate() {
-        if due[i] {
-            u.write_inputs(exchange)
-                .map_err(|e| StepFailure { unit: i, error: e })?;
-        }
-    }
-    for (i, u) in units.iter_mut().enumerate() {
-        if due[i] {
-            u.step(end).map_err(|e| StepFailure { unit: i, error: e })?;
-        }
-    }
-    for (i, u) in units.iter_mut().enumerate() {
-        if due[i] {
-            u.read_outputs(exchange)
-                .map_err(|e| StepFailure { unit: i, error: e })?;
-        }
-    }
-    Ok(())
+/// One macro step: all due units read, then all step, then all publish.
+pub fn macro_step(s: MacroStep<'_>) -> Result<(), StepFailure> {
+    each_due(s.units, s.due, |u| u.write_inputs(s.exchange))?;
+    each_due(s.units, s.due, |u| u.step(s.end))?;
+    each_due(s.units, s.due, |u| u.read_outputs(s.exchange))
 }

@@ -6,26 +6,15 @@
 //! solved with both, and the force (a `lagged` connection back to the CFD
 //! unit) is applied in the next CFD step.
 
-use super::exchange::Exchange;
-use super::simulation::{StepFailure, UnitRuntime};
-use crate::time::Ticks;
+use super::macro_step::{each_due, MacroStep};
+use super::simulation::StepFailure;
 
-/// One macro step ending at `end`; `due[i]` says which units step.
-pub fn macro_step(
-    units: &mut [UnitRuntime],
-    exchange: &mut Exchange,
-    due: &[bool],
-    end: Ticks,
-) -> Result<(), StepFailure> {
-    for (i, u) in units.iter_mut().enumerate() {
-        if !due[i] {
-            continue;
-        }
-        u.write_inputs(exchange)
-            .map_err(|e| StepFailure { unit: i, error: e })?;
-        u.step(end).map_err(|e| StepFailure { unit: i, error: e })?;
-        u.read_outputs(exchange)
-            .map_err(|e| StepFailure { unit: i, error: e })?;
-    }
-    Ok(())
+/// One macro step: each due unit in turn reads the newest values, steps and
+/// publishes.
+pub fn macro_step(s: MacroStep<'_>) -> Result<(), StepFailure> {
+    each_due(s.units, s.due, |u| {
+        u.write_inputs(s.exchange)?;
+        u.step(s.end)?;
+        u.read_outputs(s.exchange)
+    })
 }

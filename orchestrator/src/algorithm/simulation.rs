@@ -4,6 +4,7 @@
 //! the observers and writing checkpoints; or continue from a checkpoint.
 
 use super::exchange::Exchange;
+use super::macro_step::MacroStep;
 use super::multirate::UnitClock;
 use super::{jacobi, rokkam, step_size};
 use crate::error::RunError;
@@ -709,13 +710,15 @@ impl Simulation {
                 }
                 (states, self.exchange.clone())
             };
+            let step = MacroStep {
+                units: &mut self.units,
+                exchange: &mut self.exchange,
+                due: &due,
+                end,
+            };
             let result = match self.plan.algorithm {
-                AlgorithmKind::Rokkam => {
-                    rokkam::macro_step(&mut self.units, &mut self.exchange, &due, end)
-                }
-                AlgorithmKind::Jacobi => {
-                    jacobi::macro_step(&mut self.units, &mut self.exchange, &due, end)
-                }
+                AlgorithmKind::Rokkam => rokkam::macro_step(step),
+                AlgorithmKind::Jacobi => jacobi::macro_step(step),
             };
             match result {
                 Ok(()) => {

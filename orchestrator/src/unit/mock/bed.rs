@@ -20,7 +20,7 @@
 //!
 //! Every phase gets the same fields divided by n_phases (a_s) or equal (u, w, Theta).
 
-use super::{finite, float_var, size_var, MAX_MOCK_LEN};
+use super::{finite, float_var, MAX_MOCK_LEN};
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, Dimension, ModelFacts, Place, StepReport, UnitError};
 use std::f64::consts::PI;
@@ -160,13 +160,7 @@ impl MockBed {
 }
 
 /// (n_phases, nz, nx).
-fn cells() -> Vec<Dimension> {
-    vec![
-        Dimension::Structural(vr::NPH),
-        Dimension::Structural(vr::NZ),
-        Dimension::Structural(vr::NX),
-    ]
-}
+const CELLS: &[fmu_glue::ValueRef] = &[vr::NPH, vr::NZ, vr::NX];
 
 fn parameter(
     name: &str,
@@ -203,18 +197,9 @@ fmu_glue::variables! {
         description: "Steady bubbling-bed fields with the CFD unit's output names",
         default_step: 1e-2,
     };
-    NX = 0 => custom(
-        |r| size_var("nx", r, 8, "cells in x"),
-        Place::UInt64(|u| Ok(u.nx), Some(|u, n| u.set_size(vr::NX, n))),
-    );
-    NZ = 1 => custom(
-        |r| size_var("nz", r, 16, "cells in z"),
-        Place::UInt64(|u| Ok(u.nz), Some(|u, n| u.set_size(vr::NZ, n))),
-    );
-    NPH = 2 => custom(
-        |r| size_var("n_phases", r, 1, "solid phases"),
-        Place::UInt64(|u| Ok(u.n_phases), Some(|u, n| u.set_size(vr::NPH, n))),
-    );
+    NX = 0 => structural("nx", "cells in x", |u| Ok(u.nx), |u, n| u.set_size(vr::NX, n));
+    NZ = 1 => structural("nz", "cells in z", |u| Ok(u.nz), |u, n| u.set_size(vr::NZ, n));
+    NPH = 2 => structural("n_phases", "solid phases", |u| Ok(u.n_phases), |u, n| u.set_size(vr::NPH, n));
     LX = 3 => custom(
         |r| parameter("lx", r, 0.1, Some("m"), "domain width"),
         Place::Float64(|u| Ok(u.lx), Some(|u, x| { u.lx = positive("lx", x)?; Ok(()) })),
@@ -248,11 +233,11 @@ fmu_glue::variables! {
         Place::Float64(|u| Ok(u.theta_wall), Some(|u, x| { u.theta_wall = non_negative("theta_wall", x)?; Ok(()) })),
     );
     ALPHA = 20 => custom(
-        |r| output("alpha_s", r, cells(), None, "solid volume fraction per phase and cell"),
+        |r| output("alpha_s", r, Dimension::shape(CELLS), None, "solid volume fraction per phase and cell"),
         Place::Float64Array(|u| Ok(&u.alpha), None),
     );
     U_FACE = 21 => custom(
-        |r| output("u_face", r, cells(), Some("m/s"), "solids x velocity on the west face of each cell"),
+        |r| output("u_face", r, Dimension::shape(CELLS), Some("m/s"), "solids x velocity on the west face of each cell"),
         Place::Float64Array(|u| Ok(&u.u_face), None),
     );
     U_FACE_EAST = 22 => custom(
@@ -260,7 +245,7 @@ fmu_glue::variables! {
         Place::Float64Array(|u| Ok(&u.u_face_east), None),
     );
     W_FACE = 23 => custom(
-        |r| output("w_face", r, cells(), Some("m/s"), "solids z velocity on the south face of each cell"),
+        |r| output("w_face", r, Dimension::shape(CELLS), Some("m/s"), "solids z velocity on the south face of each cell"),
         Place::Float64Array(|u| Ok(&u.w_face), None),
     );
     W_FACE_NORTH = 24 => custom(
@@ -268,7 +253,7 @@ fmu_glue::variables! {
         Place::Float64Array(|u| Ok(&u.w_face_north), None),
     );
     THETA = 25 => custom(
-        |r| output("theta", r, cells(), Some("m2/s2"), "granular temperature per phase and cell"),
+        |r| output("theta", r, Dimension::shape(CELLS), Some("m2/s2"), "granular temperature per phase and cell"),
         Place::Float64Array(|u| Ok(&u.theta), None),
     );
 }
@@ -318,9 +303,6 @@ impl CoSimUnit for MockBed {
         self.u_face_east = vec![0.0; np * nz];
         self.w_face_north = vec![0.0; np * nx];
         self.fill();
-        Ok(())
-    }
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
         Ok(())
     }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {

@@ -7,7 +7,7 @@
 //! give (`impulse` [N s/m3], sum over cells), and publishes a stable step
 //! `max_stable_step` [s].
 
-use super::{finite, float_var, size_var, MAX_MOCK_LEN};
+use super::{finite, float_var, MAX_MOCK_LEN};
 use fmu_glue::state_bytes::{StateReader, StateWriter};
 use fmu_glue::{Causality, CoSimUnit, Dimension, ModelFacts, Place, StepReport, UnitError};
 
@@ -86,13 +86,7 @@ impl MockCfd {
 }
 
 /// (n_phases, nz, nx).
-fn cells() -> Vec<Dimension> {
-    vec![
-        Dimension::Structural(vr::NPH),
-        Dimension::Structural(vr::NZ),
-        Dimension::Structural(vr::NX),
-    ]
-}
+const CELLS: &[fmu_glue::ValueRef] = &[vr::NPH, vr::NZ, vr::NX];
 
 fmu_glue::variables! {
     unit MockCfd, facts ModelFacts {
@@ -101,18 +95,9 @@ fmu_glue::variables! {
         description: "CFD stand-in with the coupling interface",
         default_step: 1e-3,
     };
-    NX = 0 => custom(
-        |r| size_var("nx", r, 16, "cells in x"),
-        Place::UInt64(|u| Ok(u.nx), Some(|u, n| u.set_size(vr::NX, n))),
-    );
-    NZ = 1 => custom(
-        |r| size_var("nz", r, 16, "cells in z"),
-        Place::UInt64(|u| Ok(u.nz), Some(|u, n| u.set_size(vr::NZ, n))),
-    );
-    NPH = 2 => custom(
-        |r| size_var("n_phases", r, 1, "solid phases"),
-        Place::UInt64(|u| Ok(u.n_phases), Some(|u, n| u.set_size(vr::NPH, n))),
-    );
+    NX = 0 => structural("nx", "cells in x", |u| Ok(u.nx), |u, n| u.set_size(vr::NX, n));
+    NZ = 1 => structural("nz", "cells in z", |u| Ok(u.nz), |u, n| u.set_size(vr::NZ, n));
+    NPH = 2 => structural("n_phases", "solid phases", |u| Ok(u.n_phases), |u, n| u.set_size(vr::NPH, n));
     ALPHA_TOTAL = 3 => custom(
         |r| float_var("alpha_total", r, Causality::Parameter, Some(0.4), vec![], None, "total solid volume fraction"),
         Place::Float64(|u| Ok(u.alpha_total), Some(|u, x| { u.alpha_total = finite("alpha_total", x)?; Ok(()) })),
@@ -122,19 +107,19 @@ fmu_glue::variables! {
         Place::Float64(|u| Ok(u.q), Some(|u, x| { u.q = finite("q", x)?; Ok(()) })),
     );
     ALPHA = 10 => custom(
-        |r| float_var("alpha_s", r, Causality::Output, None, cells(), None, "solid volume fraction per phase and cell"),
+        |r| float_var("alpha_s", r, Causality::Output, None, Dimension::shape(CELLS), None, "solid volume fraction per phase and cell"),
         Place::Float64Array(|u| Ok(&u.alpha), None),
     );
     QS = 11 => custom(
-        |r| float_var("q_s", r, Causality::Output, None, cells(), Some("C/m3"), "charge density per phase and cell"),
+        |r| float_var("q_s", r, Causality::Output, None, Dimension::shape(CELLS), Some("C/m3"), "charge density per phase and cell"),
         Place::Float64Array(|u| Ok(&u.q_s), None),
     );
     FX = 12 => custom(
-        |r| float_var("f_es_x", r, Causality::Input, Some(0.0), cells(), Some("N/m3"), "electrostatic force, x"),
+        |r| float_var("f_es_x", r, Causality::Input, Some(0.0), Dimension::shape(CELLS), Some("N/m3"), "electrostatic force, x"),
         Place::Float64Array(|u| Ok(&u.f_x), Some(|u, v| { u.f_x.copy_from_slice(v); Ok(()) })),
     );
     FZ = 13 => custom(
-        |r| float_var("f_es_z", r, Causality::Input, Some(0.0), cells(), Some("N/m3"), "electrostatic force, z"),
+        |r| float_var("f_es_z", r, Causality::Input, Some(0.0), Dimension::shape(CELLS), Some("N/m3"), "electrostatic force, z"),
         Place::Float64Array(|u| Ok(&u.f_z), Some(|u, v| { u.f_z.copy_from_slice(v); Ok(()) })),
     );
     IMPULSE = 14 => custom(

@@ -48,9 +48,6 @@ impl CoSimUnit for Counter {
         self.time = start_time;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
-        Ok(())
-    }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
         // A gap is more than rounding: the orchestrator converts integer ticks
         // to seconds once per call, so t and the previous end agree to ~1 ulp.

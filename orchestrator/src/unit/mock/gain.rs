@@ -2,7 +2,6 @@
 //! (and at the end of initialization).
 
 use super::{finite, float_var};
-use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// rate = -k x.
@@ -56,11 +55,5 @@ impl CoSimUnit for Gain {
         self.rate = -self.k * self.x;
         Ok(StepReport::default())
     }
-    fn serialize_state(&self) -> Vec<u8> {
-        scalars_state(&[self.x, self.rate])
-    }
-    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        [self.x, self.rate] = read_scalars(state)?;
-        Ok(())
-    }
+    super::scalar_state!(x, rate);
 }

@@ -3,7 +3,6 @@
 //! (rate = -k x) it solves dx/dt = -k x.
 
 use super::{finite, float_var};
-use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// Integrates its input.
@@ -41,18 +40,9 @@ impl CoSimUnit for Integrator {
         self.x = self.x0;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
-        Ok(())
-    }
     fn do_step(&mut self, _t: f64, dt: f64) -> Result<StepReport, UnitError> {
         self.x += dt * self.rate;
         Ok(StepReport::default())
     }
-    fn serialize_state(&self) -> Vec<u8> {
-        scalars_state(&[self.x, self.rate])
-    }
-    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        [self.x, self.rate] = read_scalars(state)?;
-        Ok(())
-    }
+    super::scalar_state!(x, rate);
 }

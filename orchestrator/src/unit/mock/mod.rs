@@ -80,3 +80,18 @@ pub(crate) fn finite(name: &str, x: f64) -> Result<f64, fmu_glue::UnitError> {
         })
     }
 }
+
+/// Inside `impl CoSimUnit`: `serialize_state` and `deserialize_state` of a
+/// mock unit whose state is the named `f64` fields, in order.
+macro_rules! scalar_state {
+    ($($field:ident),+) => {
+        fn serialize_state(&self) -> Vec<u8> {
+            fmu_glue::state_bytes::scalars_state(&[$(self.$field),+])
+        }
+        fn deserialize_state(&mut self, state: &[u8]) -> Result<(), fmu_glue::UnitError> {
+            [$(self.$field),+] = fmu_glue::state_bytes::read_scalars(state)?;
+            Ok(())
+        }
+    };
+}
+pub(crate) use scalar_state;

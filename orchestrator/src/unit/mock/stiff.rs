@@ -6,7 +6,6 @@
 //! that ends after that time fail (a unit that fails on demand).
 
 use super::{finite, float_var};
-use fmu_glue::state_bytes::{read_scalars, scalars_state};
 use fmu_glue::{Causality, CoSimUnit, ModelFacts, Place, StepReport, UnitError};
 
 /// A stiff decay with a stability limit.
@@ -84,9 +83,6 @@ impl CoSimUnit for Stiff {
         self.x = self.x0;
         Ok(())
     }
-    fn exit_initialization(&mut self) -> Result<(), UnitError> {
-        Ok(())
-    }
     fn do_step(&mut self, t: f64, dt: f64) -> Result<StepReport, UnitError> {
         if self.fail_at >= 0.0 && t + dt > self.fail_at {
             return Err(UnitError::StepFailed(format!(
@@ -104,11 +100,5 @@ impl CoSimUnit for Stiff {
         self.steps += 1.0;
         Ok(StepReport::default())
     }
-    fn serialize_state(&self) -> Vec<u8> {
-        scalars_state(&[self.x, self.steps])
-    }
-    fn deserialize_state(&mut self, state: &[u8]) -> Result<(), UnitError> {
-        [self.x, self.steps] = read_scalars(state)?;
-        Ok(())
-    }
+    super::scalar_state!(x, steps);
 }
