@@ -638,7 +638,11 @@ mod tests {
             Err(AnalysisError::NoData { .. })
         ));
         let e = CsvTable::parse(p(), "a\nNaN\n").unwrap();
-        assert!(e.number(&e.rows[0], 0).is_err());
+        assert!(matches!(
+            e.number(&e.rows[0], 0),
+            Err(AnalysisError::NotANumber { line: 2, column: 1, name, value, .. })
+                if name == "a" && value == "NaN"
+        ));
     }
 
     #[test]

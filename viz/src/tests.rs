@@ -161,8 +161,14 @@ fn bad_xy_data_is_an_error_and_writes_nothing() {
         width: 0,
         height: 10,
     };
-    assert!(write_xy_png_with(&path, &plot, &tiny).is_err());
-    assert!(write_xy_png(&dir.join("plot.jpg"), &plot).is_err());
+    assert!(matches!(
+        write_xy_png_with(&path, &plot, &tiny),
+        Err(VizError::BadData(m)) if m.starts_with("image size 0x10 pixels is outside 16..=")
+    ));
+    assert!(matches!(
+        write_xy_png(&dir.join("plot.jpg"), &plot),
+        Err(VizError::Write { reason, .. }) if reason == "the file name must end in .png"
+    ));
     // A folder that does not exist: a Write error, no panic.
     assert!(matches!(
         write_xy_png(&dir.join("missing").join("p.png"), &plot),
@@ -280,7 +286,10 @@ fn heatmap_gif_has_one_frame_per_map_and_refuses_no_frames() {
     );
     assert_eq!((w, h), heatmap::image_size(&sample_map(4, 6), &opts));
     let none = dir.join("none.gif");
-    assert!(write_heatmap_gif(&none, &[], &opts, 10).is_err());
+    assert!(matches!(
+        write_heatmap_gif(&none, &[], &opts, 10),
+        Err(VizError::BadData(m)) if m == "an animation needs at least one frame"
+    ));
     assert!(!none.exists());
 }
 

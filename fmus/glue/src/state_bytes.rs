@@ -206,11 +206,15 @@ mod tests {
         r.finish().unwrap();
         for cut in 5..bytes.len() {
             let mut r = StateReader::new(&bytes[5..cut]);
-            let ok = r
+            let e = r
                 .str()
                 .and_then(|_| r.bytes().map(|_| ()))
-                .and_then(|_| r.f64s(None));
-            assert!(ok.is_err(), "cut at {cut}");
+                .and_then(|_| r.f64s(None))
+                .unwrap_err();
+            assert!(
+                matches!(&e, UnitError::InvalidState(m) if m.starts_with("truncated state")),
+                "cut at {cut}: {e}"
+            );
         }
         let bad = StateWriter::new().bytes(&[0xff]).finish();
         let e = StateReader::new(&bad).str().unwrap_err().to_string();
@@ -218,7 +222,14 @@ mod tests {
         let s = scalars_state(&[2.0, -0.0]);
         let [a, b] = read_scalars::<2>(&s).unwrap();
         assert!(a == 2.0 && b.to_bits() == (-0.0f64).to_bits());
-        assert!(read_scalars::<3>(&s).is_err() && read_scalars::<1>(&s).is_err());
+        assert_eq!(
+            read_scalars::<3>(&s),
+            Err(UnitError::InvalidState("truncated state".into()))
+        );
+        assert_eq!(
+            read_scalars::<1>(&s),
+            Err(UnitError::InvalidState("8 trailing bytes".into()))
+        );
     }
 
     #[test]

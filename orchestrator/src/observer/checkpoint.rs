@@ -168,21 +168,37 @@ mod tests {
         };
         let b = c.encode();
         assert_eq!(Checkpoint::decode(&b).unwrap(), c);
-        for cut in [0, 7, 8, 20, b.len() - 1] {
-            assert!(Checkpoint::decode(&b[..cut]).is_err());
+        let why = |bytes: &[u8]| Checkpoint::decode(bytes).unwrap_err();
+        let checksum = "corrupted or truncated (the checksum differs)";
+        for (cut, message) in [
+            (0, "not a tribobed checkpoint"),
+            (7, "not a tribobed checkpoint"),
+            (8, "invalid state: truncated state"),
+            (20, "truncated"),
+            (b.len() - 1, checksum),
+        ] {
+            let e = why(&b[..cut]);
+            assert!(e.starts_with(message), "cut at {cut}: {e}");
         }
         let mut extra = b.clone();
         extra.push(0);
-        assert!(Checkpoint::decode(&extra).is_err());
+        assert!(why(&extra).starts_with(checksum));
         // Any one flipped bit, in the header, a unit's state, a slot or the
-        // checksum itself, is refused.
+        // checksum itself, is refused: as another file in the magic number,
+        // as another format in the version, by the checksum elsewhere.
         for byte in 0..b.len() {
             for bit in [0, 3, 7] {
                 let mut bad = b.clone();
                 bad[byte] ^= 1 << bit;
+                let e = why(&bad);
+                let expected = match byte {
+                    0..=7 => "not a tribobed checkpoint",
+                    8..=15 => "checkpoint format ",
+                    _ => checksum,
+                };
                 assert!(
-                    Checkpoint::decode(&bad).is_err(),
-                    "flip of bit {bit} in byte {byte} accepted"
+                    e.starts_with(expected),
+                    "flip of bit {bit} in byte {byte}: {e}"
                 );
             }
         }
