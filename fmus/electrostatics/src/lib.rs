@@ -262,8 +262,9 @@ impl ElectrostaticsUnit {
             _ => new.2 = value,
         }
         // The budget is checked here too (not only by the FMI state
-        // machine), so that the scene check, which calls the unit directly,
-        // is protected; a refused size leaves the unit as it was.
+        // machine), so that a caller of the bare unit (a program linking
+        // the rlib, tests) is protected; a refused size leaves the unit as
+        // it was.
         fmu_glue::memory_budget::check(
             &format!(
                 "electrostatics with nx = {}, nz = {}, n_phases = {}",

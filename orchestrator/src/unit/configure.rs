@@ -7,10 +7,11 @@
 
 use super::Unit;
 use crate::scene::plan::UnitPlan;
-use fmu_glue::{Causality, CoSimUnit, UnitError, UnitInfo, ValueRef};
+use fmu_glue::{Causality, UnitError, UnitInfo, ValueRef};
 
-/// The calls configuring makes: the run's [`Unit`] and `check`'s bare
-/// [`CoSimUnit`] both answer them.
+/// The calls configuring makes. Only the run's [`Unit`] answers them (a
+/// native unit behind the FMI state machine, or an FMU), so neither `check`
+/// nor the run can configure a bare [`fmu_glue::CoSimUnit`] around the state machine.
 pub trait Settable {
     fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError>;
     fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError>;
@@ -19,26 +20,20 @@ pub trait Settable {
     fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError>;
 }
 
-macro_rules! settable {
-    ($unit:ty, $trait:ident) => {
-        impl Settable for $unit {
-            fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
-                $trait::set_uint64(self, vr, value)
-            }
-            fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError> {
-                $trait::set_boolean(self, vr, value)
-            }
-            fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
-                $trait::set_float64(self, vr, values)
-            }
-            fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
-                $trait::enter_initialization(self, start_time)
-            }
-        }
-    };
+impl Settable for dyn Unit {
+    fn set_uint64(&mut self, vr: ValueRef, value: u64) -> Result<(), UnitError> {
+        Unit::set_uint64(self, vr, value)
+    }
+    fn set_boolean(&mut self, vr: ValueRef, value: bool) -> Result<(), UnitError> {
+        Unit::set_boolean(self, vr, value)
+    }
+    fn set_float64(&mut self, vr: ValueRef, values: &[f64]) -> Result<(), UnitError> {
+        Unit::set_float64(self, vr, values)
+    }
+    fn enter_initialization(&mut self, start_time: f64) -> Result<(), UnitError> {
+        Unit::enter_initialization(self, start_time)
+    }
 }
-settable!(dyn Unit, Unit);
-settable!(dyn CoSimUnit, CoSimUnit);
 
 /// How far [`configure`] goes, in its order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -290,5 +285,82 @@ mod tests {
         });
         assert_eq!(r, Err(0));
         assert_eq!(unit.calls, ["u0=3"]);
+    }
+
+    /// A unit that accepts every call: whatever is refused below is refused
+    /// by the FMI state machine around it.
+    struct Lenient(UnitInfo);
+
+    impl fmu_glue::CoSimUnit for Lenient {
+        fn info(&self) -> UnitInfo {
+            self.0.clone()
+        }
+        fn set_float64(&mut self, _: ValueRef, _: &[f64]) -> Result<(), UnitError> {
+            Ok(())
+        }
+        fn get_float64(&self, _: ValueRef, out: &mut [f64]) -> Result<(), UnitError> {
+            out.fill(0.0);
+            Ok(())
+        }
+        fn set_uint64(&mut self, _: ValueRef, _: u64) -> Result<(), UnitError> {
+            Ok(())
+        }
+        fn get_uint64(&self, _: ValueRef) -> Result<u64, UnitError> {
+            Ok(3)
+        }
+        fn set_boolean(&mut self, _: ValueRef, _: bool) -> Result<(), UnitError> {
+            Ok(())
+        }
+        fn enter_initialization(&mut self, _: f64) -> Result<(), UnitError> {
+            Ok(())
+        }
+        fn do_step(&mut self, _: f64, _: f64) -> Result<fmu_glue::StepReport, UnitError> {
+            Ok(fmu_glue::StepReport::default())
+        }
+        fn serialize_state(&self) -> Vec<u8> {
+            Vec::new()
+        }
+        fn deserialize_state(&mut self, _: &[u8]) -> Result<(), UnitError> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn configuring_goes_through_the_fmi_state_machine() {
+        use crate::unit::native::NativeUnit;
+        use fmu_glue::CoSimUnit;
+        let mut p = plan();
+        let mut flag = Variable::parameter(4, "flag", 0.0, None, "flag");
+        flag.ty = fmu_glue::VarType::Boolean;
+        flag.start = fmu_glue::Start::Boolean(false);
+        p.info.variables.push(flag);
+        // The unit alone takes a size of 0 and a size after initialization.
+        let mut bare = Lenient(p.info.clone());
+        assert!(bare.set_uint64(0, 0).is_ok());
+        bare.enter_initialization(0.0).unwrap();
+        assert!(bare.set_uint64(0, 5).is_ok());
+        // Configured as check and the run configure it (through NativeUnit),
+        // the same calls are refused as an FMU refuses them.
+        let mut native = NativeUnit::new(Box::new(Lenient(p.info.clone())));
+        let unit: &mut dyn Unit = &mut native;
+        let mut refusals = Vec::new();
+        p.uint_params[0].1 = 0;
+        let _ = configure(unit, &p, 0.0, Scope::RUN, |r| {
+            refusals.push(r);
+            Ok::<(), ()>(())
+        });
+        assert!(
+            matches!(&refusals[..], [Refusal::Parameter(0, UnitError::NotAllowed(m))]
+                if m == "'nx' sizes arrays and must be > 0"),
+            "{refusals:?}"
+        );
+        // In initialization mode now: a structural parameter is refused.
+        let e = unit.set_uint64(0, 5).unwrap_err();
+        assert_eq!(
+            e,
+            UnitError::NotAllowed(
+                "'nx' (StructuralParameter) cannot be set in state InitializationMode".into()
+            )
+        );
     }
 }

@@ -1,16 +1,19 @@
 //! A unit's `[unit.parameters]`: each names a parameter or structural
 //! parameter of the right type; the structural ones size the arrays, which
 //! must stay within bounds and the memory budget; then the values are set on
-//! the native instance through [`configure`] (the order the run uses), so
-//! that values the unit refuses are reported here, at the value, before any
-//! run.
+//! the native instance through [`configure`] (the order the run uses), behind
+//! the same FMI state machine as the run ([`NativeUnit`]), so that values the
+//! unit or the state machine refuses are reported here, at the value, before
+//! any run.
 
 use super::draft::{describe_sizes, shape_of};
 use super::{causality_name, list, Draft, Validator, PROBE_BYTES};
 use crate::scene::plan::UnitPlan;
 use crate::scene::schema;
 use crate::unit::configure::{configure, is_structural, Refusal, Scope, Stage};
+use crate::unit::native::NativeUnit;
 use crate::unit::registry::Constructor;
+use crate::unit::Unit;
 use fmu_glue::{
     memory_budget, Causality, CoSimUnit, Start, UnitError, UnitInfo, VarType, Variable,
 };
@@ -245,7 +248,7 @@ impl Validator<'_> {
     #[allow(clippy::too_many_arguments)]
     fn try_on_unit(
         &mut self,
-        mut unit: Box<dyn CoSimUnit>,
+        unit: Box<dyn CoSimUnit>,
         ctor: Constructor,
         plan: &UnitPlan,
         u: &schema::UnitSection,
@@ -254,11 +257,14 @@ impl Validator<'_> {
         small: bool,
         bounds_ok: bool,
     ) {
+        // Through the FMI state machine, as the run (and the FMU) calls the
+        // unit: check refuses what the run would refuse, nothing else.
+        let mut unit = NativeUnit::new(unit);
         let mut refused: Vec<(u32, UnitError)> = Vec::new();
         if !small {
             for (vr, n) in &plan.uint_params {
                 if is_structural(&plan.info, *vr) {
-                    if let Err(e) = ctor().set_uint64(*vr, *n) {
+                    if let Err(e) = NativeUnit::new(ctor()).set_uint64(*vr, *n) {
                         refused.push((*vr, e));
                     }
                 }
@@ -273,7 +279,7 @@ impl Validator<'_> {
             structural: small,
             through,
         };
-        let _ = configure(unit.as_mut(), plan, 0.0, scope, |r| {
+        let _ = configure(&mut unit as &mut dyn Unit, plan, 0.0, scope, |r| {
             // A unit that cannot initialize at these values has refused
             // one of them (reported), or fails in the run.
             if let Refusal::Parameter(vr, e) = r {
