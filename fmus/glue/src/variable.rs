@@ -89,38 +89,57 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// A variable with no unit, start, dimensions or `initial`; the
+    /// constructors below fill in what their kind has.
+    fn kind(
+        (vr, name, description): (ValueRef, &str, &str),
+        causality: Causality,
+        variability: Variability,
+        ty: VarType,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            vr,
+            causality,
+            variability,
+            initial: None,
+            ty,
+            unit: None,
+            description: description.into(),
+            start: Start::None,
+            dimensions: Vec::new(),
+        }
+    }
+
     /// The independent variable `time` [s] (causality independent,
     /// variability continuous, no start). The glue answers reads of it from
     /// the FMU's own clock.
     pub fn time(vr: ValueRef) -> Self {
+        let id = (vr, "time", "Simulation time");
         Self {
-            name: "time".into(),
-            vr,
-            causality: Causality::Independent,
-            variability: Variability::Continuous,
-            initial: None,
-            ty: VarType::Float64,
             unit: Some("s".into()),
-            description: "Simulation time".into(),
-            start: Start::None,
-            dimensions: Vec::new(),
+            ..Self::kind(
+                id,
+                Causality::Independent,
+                Variability::Continuous,
+                VarType::Float64,
+            )
         }
     }
 
     /// A UInt64 structural parameter (grid size, phase count): variability
     /// fixed, initial exact, start = the unit's default.
     pub fn structural(vr: ValueRef, name: &str, default: u64, description: &str) -> Self {
+        let id = (vr, name, description);
         Self {
-            name: name.into(),
-            vr,
-            causality: Causality::StructuralParameter,
-            variability: Variability::Fixed,
             initial: Some(Initial::Exact),
-            ty: VarType::UInt64,
-            unit: None,
-            description: description.into(),
             start: Start::UInt64(default),
-            dimensions: Vec::new(),
+            ..Self::kind(
+                id,
+                Causality::StructuralParameter,
+                Variability::Fixed,
+                VarType::UInt64,
+            )
         }
     }
 
@@ -132,17 +151,17 @@ impl Variable {
         unit: Option<&str>,
         description: &str,
     ) -> Self {
+        let id = (vr, name, description);
         Self {
-            name: name.into(),
-            vr,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
             initial: Some(Initial::Exact),
-            ty: VarType::Float64,
             unit: unit.map(str::to_string),
-            description: description.into(),
             start: Start::Float64(vec![default]),
-            dimensions: Vec::new(),
+            ..Self::kind(
+                id,
+                Causality::Parameter,
+                Variability::Fixed,
+                VarType::Float64,
+            )
         }
     }
 
@@ -157,17 +176,17 @@ impl Variable {
         dimensions: Vec<Dimension>,
         description: &str,
     ) -> Self {
+        let id = (vr, name, description);
         Self {
-            name: name.into(),
-            vr,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            ty: VarType::Float64,
-            unit: unit.map(str::to_string),
-            description: description.into(),
             start: Start::Float64(start),
+            unit: unit.map(str::to_string),
             dimensions,
+            ..Self::kind(
+                id,
+                Causality::Input,
+                Variability::Continuous,
+                VarType::Float64,
+            )
         }
     }
 
@@ -180,34 +199,27 @@ impl Variable {
         dimensions: Vec<Dimension>,
         description: &str,
     ) -> Self {
+        let id = (vr, name, description);
         Self {
-            name: name.into(),
-            vr,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
             initial: Some(Initial::Calculated),
-            ty: VarType::Float64,
             unit: unit.map(str::to_string),
-            description: description.into(),
-            start: Start::None,
             dimensions,
+            ..Self::kind(
+                id,
+                Causality::Output,
+                Variability::Continuous,
+                VarType::Float64,
+            )
         }
     }
 
     /// A discrete output of another type (UInt64 counters, Boolean flags):
     /// variability discrete, initial calculated.
     pub fn discrete_output(vr: ValueRef, name: &str, ty: VarType, description: &str) -> Self {
+        let id = (vr, name, description);
         Self {
-            name: name.into(),
-            vr,
-            causality: Causality::Output,
-            variability: Variability::Discrete,
             initial: Some(Initial::Calculated),
-            ty,
-            unit: None,
-            description: description.into(),
-            start: Start::None,
-            dimensions: Vec::new(),
+            ..Self::kind(id, Causality::Output, Variability::Discrete, ty)
         }
     }
 
