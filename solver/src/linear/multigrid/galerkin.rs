@@ -49,10 +49,15 @@ pub(crate) struct BoxWeights {
     /// Per fine point (padded like the level, zero in the ghosts): the weights of the coarse points
     /// `(I0, K0)`, `(I0 + 1, K0)`, `(I0, K0 + 1)`, `(I0 + 1, K0 + 1)`, with
     /// `I0 = i / 2` (or `i`), `K0 = k / 2` (or `k`).
-    pub w: Vec<[f64; 4]>,
-    /// Scratch: the coarse stencil while it is summed, per padded coarse
-    /// point, offsets `(dx, dz)` at `3 (dz + 1) + dx + 1`.
-    stencil: Vec<[f64; 9]>,
+    /// Stored in `f32`, like the re-discretised transfers' weights: `P` only
+    /// needs to be some good interpolation, and `R = P^T` and `A_c = P^T A P`
+    /// are formed with the stored values, so the hierarchy stays exactly
+    /// Galerkin; half the memory traffic of refreshes and cycles.
+    pub w: Vec<[f32; 4]>,
+    /// Scratch: the stored half of the coarse stencil while it is summed,
+    /// per padded coarse point: offsets `(dx, dz)` at `3 (dz + 1) + dx + 1`
+    /// for SW, S, SE, W and the centre (the first five of the nine).
+    stencil: Vec<[f64; 5]>,
     /// Row stride of the coarse level (`coarse.nx + 2`).
     coarse_stride: usize,
 }
@@ -86,6 +91,50 @@ pub(crate) fn stencil_at(level: &Level, p: usize) -> [f64; 9] {
     ]
 }
 
+/// [`stencil_at`] for a level known to be nine-point (`NINE`) or five-point.
+#[inline(always)]
+fn stencil<const NINE: bool>(level: &Level, p: usize) -> [f64; 9] {
+    if NINE {
+        stencil_at(level, p)
+    } else {
+        let (w, so, s) = (&level.west, &level.south, level.stride());
+        [
+            0.0,
+            so[p],
+            0.0,
+            w[p],
+            level.diag[p],
+            w[p + 1],
+            0.0,
+            so[p + s],
+            0.0,
+        ]
+    }
+}
+
+/// `1 / den` for a positive `den`, else 0 (a weight's denominator: a point
+/// that conducts nothing along the direction interpolates nothing).
+#[inline(always)]
+fn positive_inverse(den: f64) -> f64 {
+    // (A subnormal denominator counts as zero: its inverse would overflow.)
+    if den >= f64::MIN_POSITIVE {
+        1.0 / den
+    } else {
+        0.0
+    }
+}
+
+/// An interpolation weight `num / den` from `inv = 1 / den` (0 where the
+/// denominator was not positive), clamped to `[0, 1]`, as stored (`f32`).
+#[inline(always)]
+fn ratio(num: f64, inv: f64) -> f32 {
+    if inv > 0.0 {
+        (num * inv).clamp(0.0, 1.0) as f32
+    } else {
+        0.0
+    }
+}
+
 impl BoxWeights {
     /// Weights for `fine -> coarse` (coarse sizes decide which directions
     /// are coarsened), computed from `fine`'s current values.
@@ -94,7 +143,7 @@ impl BoxWeights {
             cx: coarse.nx < fine.nx,
             cz: coarse.nz < fine.nz,
             w: vec![[0.0; 4]; fine.diag.len()],
-            stencil: vec![[0.0; 9]; coarse.diag.len()],
+            stencil: vec![[0.0; 5]; coarse.diag.len()],
             coarse_stride: coarse.stride(),
         };
         b.refresh(fine);
@@ -110,73 +159,95 @@ impl BoxWeights {
         )
     }
 
-    /// Recomputes the interpolation weights from `fine`'s values, in place.
+    /// Recomputes the interpolation weights from `fine`'s values, in place,
+    /// in one pass over the rows: an odd (edge) row needs the weights of the
+    /// even rows on both sides, so row `k + 1` is done before row `k`.
     pub fn refresh(&mut self, fine: &Level) {
-        let (nx, nz) = (fine.nx, fine.nz);
-        let (cx, cz) = (self.cx, self.cz);
-        let ratio = |num: f64, den: f64| {
-            if den > 0.0 {
-                (num / den).clamp(0.0, 1.0)
+        let nine = fine.is_nine_point();
+        let row = |b: &mut Self, k: usize| {
+            if nine {
+                b.refresh_row::<true>(fine, k);
             } else {
-                0.0
+                b.refresh_row::<false>(fine, k);
             }
         };
-        // Coarse points and edge points first.
-        for k in 0..nz {
-            let ek = cz && k % 2 == 1;
-            for i in 0..nx {
-                let ei = cx && i % 2 == 1;
-                let t = stencil_at(fine, fine.at(i, k));
-                self.w[fine.at(i, k)] = match (ei, ek) {
-                    (false, false) => [1.0, 0.0, 0.0, 0.0],
-                    (true, false) => {
-                        let c = t[4] - t[1] - t[7];
-                        [
-                            ratio(t[0] + t[3] + t[6], c),
-                            ratio(t[2] + t[5] + t[8], c),
-                            0.0,
-                            0.0,
-                        ]
-                    }
-                    (false, true) => {
-                        let c = t[4] - t[3] - t[5];
-                        [
-                            ratio(t[0] + t[1] + t[2], c),
-                            0.0,
-                            ratio(t[6] + t[7] + t[8], c),
-                            0.0,
-                        ]
-                    }
-                    (true, true) => [0.0; 4],
-                };
-            }
-        }
-        if !(cx && cz) {
+        if !self.cz {
+            (0..fine.nz).for_each(|k| row(self, k));
             return;
         }
-        // Interior points from their row and the edge / coarse neighbours.
-        for k in (1..nz).step_by(2) {
-            for i in (1..nx).step_by(2) {
-                let t = stencil_at(fine, fine.at(i, k));
-                let d = t[4];
-                if d <= 0.0 {
-                    continue;
-                }
-                // Neighbours beyond the grid are ghosts with zero weights.
-                let p = fine.at(i, k);
-                let s = fine.stride();
-                let (ww, we) = (self.w[p - 1], self.w[p + 1]);
-                let (ws, wn) = (self.w[p - s], self.w[p + s]);
-                // W (i-1, k) interpolates from (I0, K0) [0] and (I0, K0+1) [2];
-                // E (i+1, k) from (I0+1, K0) [0] and (I0+1, K0+1) [2];
-                // S (i, k-1) from (I0, K0) [0] and (I0+1, K0) [1];
-                // N (i, k+1) from (I0, K0+1) [0] and (I0+1, K0+1) [1].
-                let w00 = t[3] * ww[0] + t[1] * ws[0] + t[0];
-                let w10 = t[5] * we[0] + t[1] * ws[1] + t[2];
-                let w01 = t[3] * ww[2] + t[7] * wn[0] + t[6];
-                let w11 = t[5] * we[2] + t[7] * wn[1] + t[8];
-                self.w[p] = [ratio(w00, d), ratio(w10, d), ratio(w01, d), ratio(w11, d)];
+        row(self, 0);
+        for k in (1..fine.nz).step_by(2) {
+            if k + 1 < fine.nz {
+                row(self, k + 1);
             }
+            row(self, k);
+        }
+    }
+
+    /// The weights of fine row `k` (see the module doc): coarse points and
+    /// x-edge points on a coarse row; z-edge points, then the interior
+    /// points (from their own row and the edge points around them) on an
+    /// edge row, whose neighbouring rows must be done.
+    fn refresh_row<const NINE: bool>(&mut self, fine: &Level, k: usize) {
+        let nx = fine.nx;
+        let q0 = fine.at(0, k);
+        let s = fine.stride();
+        let odd_x = |i: usize| self.cx && i % 2 == 1;
+        let w = &mut self.w;
+        if !(self.cz && k % 2 == 1) {
+            for i in 0..nx {
+                let p = q0 + i;
+                w[p] = if odd_x(i) {
+                    let t = stencil::<NINE>(fine, p);
+                    let inv = positive_inverse(t[4] - t[1] - t[7]);
+                    [
+                        ratio(t[0] + t[3] + t[6], inv),
+                        ratio(t[2] + t[5] + t[8], inv),
+                        0.0,
+                        0.0,
+                    ]
+                } else {
+                    [1.0, 0.0, 0.0, 0.0]
+                };
+            }
+            return;
+        }
+        for i in (0..nx).filter(|i| !odd_x(*i)) {
+            let p = q0 + i;
+            let t = stencil::<NINE>(fine, p);
+            let inv = positive_inverse(t[4] - t[3] - t[5]);
+            w[p] = [
+                ratio(t[0] + t[1] + t[2], inv),
+                0.0,
+                ratio(t[6] + t[7] + t[8], inv),
+                0.0,
+            ];
+        }
+        if !self.cx {
+            return;
+        }
+        for i in (1..nx).step_by(2) {
+            let p = q0 + i;
+            let t = stencil::<NINE>(fine, p);
+            let inv = positive_inverse(t[4]);
+            // Neighbours beyond the grid are ghosts with zero weights.
+            let at = |q: usize| w[q].map(f64::from);
+            let (ww, we) = (at(p - 1), at(p + 1));
+            let (ws, wn) = (at(p - s), at(p + s));
+            // W (i-1, k) interpolates from (I0, K0) [0] and (I0, K0+1) [2];
+            // E (i+1, k) from (I0+1, K0) [0] and (I0+1, K0+1) [2];
+            // S (i, k-1) from (I0, K0) [0] and (I0+1, K0) [1];
+            // N (i, k+1) from (I0, K0+1) [0] and (I0+1, K0+1) [1].
+            let w00 = t[3] * ww[0] + t[1] * ws[0] + t[0];
+            let w10 = t[5] * we[0] + t[1] * ws[1] + t[2];
+            let w01 = t[3] * ww[2] + t[7] * wn[0] + t[6];
+            let w11 = t[5] * we[2] + t[7] * wn[1] + t[8];
+            w[p] = [
+                ratio(w00, inv),
+                ratio(w10, inv),
+                ratio(w01, inv),
+                ratio(w11, inv),
+            ];
         }
     }
 
@@ -192,31 +263,29 @@ impl BoxWeights {
     /// puts `p` within one fine point of `I`, `(A P)(p, J) != 0` within two
     /// of `J`).
     pub fn galerkin(&mut self, fine: &Level, coarse: &mut Level) {
-        self.stencil.iter_mut().for_each(|v| *v = [0.0; 9]);
+        self.stencil.iter_mut().for_each(|v| *v = [0.0; 5]);
         // The parity of a point along each direction fixes where its
-        // neighbours' coarse points lie: one instance per combination.
+        // neighbours' coarse points lie: one instance per combination,
+        // chosen per row.
         let nine = fine.is_nine_point();
-        let modes = |coarsened: bool| if coarsened { [EVEN, ODD] } else { [KEEP, KEEP] };
-        let (mx, mz) = (modes(self.cx), modes(self.cz));
         for k in 0..fine.nz {
-            let mzk = mz[k % 2];
-            let mut i = 0;
-            while i < fine.nx {
-                let mxi = mx[i % 2];
-                macro_rules! call {
-                    ($($x:literal, $z:literal);*) => {
-                        match (mxi, mzk, nine) {
-                            $(
-                                ($x, $z, false) => galerkin_point::<$x, $z, false>(self, fine, i, k),
-                                ($x, $z, true) => galerkin_point::<$x, $z, true>(self, fine, i, k),
-                            )*
-                            _ => unreachable!(),
-                        }
-                    };
-                }
-                call!(0, 0; 0, 1; 0, 2; 1, 0; 1, 1; 1, 2; 2, 0; 2, 1; 2, 2);
-                i += 1;
+            let mz = match (self.cz, k % 2) {
+                (false, _) => KEEP,
+                (true, 0) => EVEN,
+                _ => ODD,
+            };
+            macro_rules! row {
+                ($($z:literal),*) => {
+                    match (mz, nine) {
+                        $(
+                            ($z, false) => galerkin_row::<$z, false>(self, fine, k),
+                            ($z, true) => galerkin_row::<$z, true>(self, fine, k),
+                        )*
+                        _ => unreachable!(),
+                    }
+                };
             }
+            row!(0, 1, 2);
         }
         let stencil = &self.stencil;
         let (cnx, cnz) = (coarse.nx, coarse.nz);
@@ -266,6 +335,35 @@ const fn neighbour_base(mode: u8, d: isize) -> usize {
     }
 }
 
+/// [`galerkin_point`] over fine row `k` (mode `MZ` along z).
+#[inline(always)]
+fn galerkin_row<const MZ: u8, const NINE: bool>(b: &mut BoxWeights, fine: &Level, k: usize) {
+    let nx = fine.nx;
+    if !b.cx {
+        for i in 0..nx {
+            galerkin_point::<KEEP, MZ, NINE>(b, fine, i, k);
+        }
+        return;
+    }
+    for i in (0..nx).step_by(2) {
+        galerkin_point::<EVEN, MZ, NINE>(b, fine, i, k);
+        if i + 1 < nx {
+            galerkin_point::<ODD, MZ, NINE>(b, fine, i + 1, k);
+        }
+    }
+}
+
+/// Range `lo..=hi` of the local `(A P)` indices (see [`galerkin_point`])
+/// that can be nonzero along a direction of mode `m`: the neighbours of an
+/// odd point interpolate from its two coarse points only.
+const fn local_range(m: u8) -> (usize, usize) {
+    if m == ODD {
+        (1, 2)
+    } else {
+        (0, 2)
+    }
+}
+
 /// Adds the Galerkin contributions `P(p, I) A(p, q) P(q, J)` of fine point
 /// `p = (i, k)` (modes `MX`, `MZ`; nine-point fine stencil if `NINE`) to the
 /// coarse stencil scratch (see [`BoxWeights::galerkin`]).
@@ -278,7 +376,7 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
 ) {
     let fs = fine.stride();
     let p = fine.at(i, k);
-    let t = stencil_at(fine, p);
+    let t = stencil::<NINE>(fine, p);
     let w = &b.w;
     // (A P)(p, J) at local[J_z - K0 + 1][J_x - I0 + 1].
     let mut local = [[0.0f64; 4]; 4];
@@ -299,7 +397,7 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
         let q = (p as isize + dz * fs as isize + dx) as usize;
         let (bx, bz) = (neighbour_base(MX, dx), neighbour_base(MZ, dz));
         let (ox, oz) = (flip(MX, dx) == ODD, flip(MZ, dz) == ODD);
-        let wq = w[q];
+        let wq = w[q].map(f64::from);
         local[bz][bx] += a * wq[0];
         if ox {
             local[bz][bx + 1] += a * wq[1];
@@ -322,18 +420,25 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
         add(-1, 1, -t[6]);
         add(1, 1, -t[8]);
     }
-    let wp = w[p];
+    let wp = w[p].map(f64::from);
     let i0 = if MX == KEEP { i } else { i / 2 };
     let k0 = if MZ == KEEP { k } else { k / 2 };
     let cs = fine_to_coarse_stride(b);
     let na = if MX == ODD { 2 } else { 1 };
     let nb = if MZ == ODD { 2 } else { 1 };
+    // Only the local entries that can be nonzero (parent `a` reads
+    // local[a + o] for offsets o in 0..3), and only the stencil entries the
+    // coarse level stores: the centre, W, SW, S and SE (the others are those
+    // of the neighbours, by symmetry).
+    let (lx, hx) = local_range(MX);
+    let (lz, hz) = local_range(MZ);
     for bb in 0..nb {
         for a in 0..na {
             let wm = wp[a + 2 * bb];
             let dest = &mut b.stencil[(k0 + bb + 1) * cs + i0 + a + 1];
-            for oz in 0..3 {
-                for ox in 0..3 {
+            for oz in lz.saturating_sub(bb)..=(hz - bb).min(1) {
+                let last = if oz == 1 { 1 } else { 2 };
+                for ox in lx.saturating_sub(a)..=(hx - a).min(last) {
                     dest[3 * oz + ox] += wm * local[bb + oz][a + ox];
                 }
             }
@@ -417,7 +522,7 @@ mod tests {
                         assert_eq!(*w, 0.0, "weight to a missing coarse point");
                         continue;
                     }
-                    p[k * nx + i][ck * coarse.nx + ci] += w;
+                    p[k * nx + i][ck * coarse.nx + ci] += f64::from(*w);
                 }
             }
         }
@@ -473,16 +578,17 @@ mod tests {
 
     #[test]
     fn interpolation_keeps_constants_where_neumann_and_follows_flux_in_1d() {
-        // Pure Neumann: every fine point's weights sum to one (P 1 = 1).
+        // Pure Neumann: every fine point's weights sum to one (P 1 = 1), to
+        // the f32 rounding of the stored weights (2^-24 each).
         let fine = Level::finest(&jumpy(10, 9, false)).unwrap();
         let (c, b) = coarsen(&fine);
         let (_, b2) = coarsen(&c);
         for w in b.w.iter().chain(&b2.w) {
-            let s: f64 = w.iter().sum();
+            let s: f64 = w.iter().map(|v| f64::from(*v)).sum();
             if s == 0.0 {
                 continue; // ghost
             }
-            assert!((s - 1.0).abs() < 1e-12, "weights {w:?}");
+            assert!((s - 1.0).abs() < 2.5e-7, "weights {w:?}");
         }
         // 1-D (one row) with jumps: a fine point between two coarse points
         // takes the value of the discrete solution of its own row with zero
@@ -498,8 +604,10 @@ mod tests {
         for i in (1..9).step_by(2) {
             let p = fine.at(i, 0);
             let (tw, te) = (fine.west[p], fine.west[p + 1]);
-            let w = b.w[fine.at(i, 0)];
-            assert!((w[0] - tw / (tw + te)).abs() < 1e-14 && (w[1] - te / (tw + te)).abs() < 1e-14);
+            let w = b.w[fine.at(i, 0)].map(f64::from);
+            // The f32 rounding of the exact weights.
+            let f32_close = |a: f64, b: f64| (a - b).abs() <= 6e-8 * b.max(1e-30);
+            assert!(f32_close(w[0], tw / (tw + te)) && f32_close(w[1], te / (tw + te)));
             assert_eq!((w[2], w[3]), (0.0, 0.0));
         }
     }

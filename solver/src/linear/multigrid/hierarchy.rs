@@ -357,7 +357,9 @@ impl Level {
     /// see [`Level::drop_resistances`]) skips them.
     fn finish(&mut self) -> Result<(), SolverError> {
         let (nx, nz) = (self.nx, self.nz);
-        let inv = |t: f64| if t > 0.0 { 1.0 / t } else { f64::INFINITY };
+        // Transmissibilities are >= 0 (or -0): 1 / t is infinite for a face
+        // that conducts nothing, and the division vectorises without a branch.
+        let inv = |t: f64| 1.0 / t;
         let mut bad = false;
         let resistances = !self.rx.is_empty();
         for k in 0..nz {

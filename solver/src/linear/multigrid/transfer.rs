@@ -575,7 +575,7 @@ fn restrict_row_box(
             residual_at(fine, base + i)
         };
         let q = row0 + t.x[i].i0;
-        let wi = w[i];
+        let wi = w[i].map(f64::from);
         cf[q] += wi[0] * r;
         cf[q + 1] += wi[1] * r;
         cf[q + cs] += wi[2] * r;
@@ -602,7 +602,7 @@ fn prolong_row_box(
     let u = &mut fine.u[base..base + nx];
     for i in 0..nx {
         let q = row0 + t.x[i].i0;
-        let wi = w[i];
+        let wi = w[i].map(f64::from);
         let v = scale
             * (wi[0] * uc[q] + wi[1] * uc[q + 1] + wi[2] * uc[q + cs] + wi[3] * uc[q + cs + 1]);
         if add {
