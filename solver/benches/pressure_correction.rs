@@ -27,7 +27,8 @@
 //! (the next outer iteration), the operator is updated with
 //! `set_face_coefficients`, and the solve starts from the previous solution
 //! and stops at 1e-2 of its initial residual (`solve_reduction`): MG-PCG
-//! (points, lines, Galerkin) and V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
+//! (points, lines, Galerkin W(2,2), Galerkin V(2,2) and V(1,1): `PCG-G V22`,
+//! `PCG-G V11`) and V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
 //! the new coefficients (symbolic analysis kept) and solved, single-threaded.
 
 mod common;
@@ -90,6 +91,16 @@ fn cases(sizes: &[usize]) -> Vec<Case> {
     out
 }
 
+/// The Galerkin hierarchy with one V(nu, nu) cycle as the CG preconditioner.
+fn galerkin_v(nu: usize) -> MultigridConfig {
+    MultigridConfig {
+        pre_sweeps: nu,
+        post_sweeps: nu,
+        cycle_index: 1,
+        ..MultigridConfig::galerkin()
+    }
+}
+
 /// Mean and last-cycle factor of the last multigrid solve; None if it diverged.
 fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
     let h = mg.residual_history();
@@ -112,13 +123,13 @@ fn main() {
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
         "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "PCG Galerkin W", "build", "refresh", "G bld", "G refr",
-        "warm PCG", "warm PCG-L", "warm PCG-G", "warm V", "faer", "cold PCG / V ms"
+        "warm PCG", "warm PCG-L", "warm PCG-G", "PCG-G V22", "PCG-G V11", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
+        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
     for case in cases(&sizes) {
         let g = &case.grid;
@@ -252,6 +263,9 @@ fn main() {
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
             let (t_wl, it_wl) = warm(&mut pcg_l, &mut op_w);
             let (t_wg, it_wg) = warm(&mut pcg_g, &mut op_w);
+            // Cheaper Galerkin preconditioners: one V(2,2) or V(1,1) cycle.
+            let (t_wv2, it_wv2) = warm(&mut Cg::with_multigrid(galerkin_v(2)), &mut op_w);
+            let (t_wv1, it_wv1) = warm(&mut Cg::with_multigrid(galerkin_v(1)), &mut op_w);
             // faer: numeric refactorisation (symbolic analysis kept) + solve,
             // what a direct pressure solve costs per outer iteration.
             let mut direct = Direct::new();
@@ -270,7 +284,7 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
+                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
@@ -291,6 +305,10 @@ fn main() {
                 t_wl / sweep,
                 it_wg,
                 t_wg / sweep,
+                it_wv2,
+                t_wv2 / sweep,
+                it_wv1,
+                t_wv1 / sweep,
                 warm_v,
                 t_faer / sweep,
                 t_pcg * 1e3,

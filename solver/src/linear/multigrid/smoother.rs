@@ -212,8 +212,32 @@ pub(crate) fn residual_at9(level: &Level, p: usize) -> f64 {
 /// `(i, k)` has colour `(i mod 2) + 2 (k mod 2)`; no two cells of one colour
 /// are neighbours in a nine-point stencil): colours 0 to 3 when `forward`,
 /// 3 to 0 otherwise (the adjoint, for symmetric cycles).
+///
+/// In one pass through memory, with exactly the four-pass result: a cell's
+/// neighbours of other colours on its own row have the other colour of that
+/// row, and those on the rows above and below have the colours of the other
+/// row parity. So both colours of a row are relaxed together, and a row of
+/// the second parity follows as soon as the rows on both sides of it are done
+/// (forward: even row `2j`, then odd row `2j - 1`; backward: odd row
+/// `2j + 1`, then even row `2j`).
 pub(crate) fn colour_sweep(level: &mut Level, forward: bool) {
-    let order = if forward { [0, 1, 2, 3] } else { [3, 2, 1, 0] };
+    let nz = level.nz;
+    // Rows of the leading parity (even forward, odd backward) go first; the
+    // row below each follows it.
+    let lead = usize::from(!forward);
+    for m in (lead..=nz).step_by(2) {
+        if m < nz {
+            colour_row(level, m, forward);
+        }
+        if m >= 1 {
+            colour_row(level, m - 1, forward);
+        }
+    }
+}
+
+/// Both colours of row `k` of a nine-point level: even then odd cells when
+/// `forward`, odd then even otherwise.
+fn colour_row(level: &mut Level, k: usize, forward: bool) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
@@ -237,30 +261,29 @@ pub(crate) fn colour_sweep(level: &mut Level, forward: bool) {
         ]
         .iter()
         .all(|l| *l == len)
-            && len == s * (nz + 2),
+            && len == s * (nz + 2)
+            && k < nz,
         "level arrays must share the padded layout"
     );
-    for c in order {
-        let (ci, ck) = (c & 1, c >> 1);
-        for k in (ck..nz).step_by(2) {
-            let row = (k + 1) * s + 1;
-            for p in (row + ci..row + nx).step_by(2) {
-                // SAFETY: p is an interior cell of the padded layout
-                // (row >= s + 1, p < row + nx <= (nz + 1) s - 1), so
-                // p - s - 1 >= 0 and p + s + 1 < (nz + 2) s = len.
-                unsafe {
-                    let g = |v: &Vec<f64>, q: usize| *v.get_unchecked(q);
-                    let x = g(f, p)
-                        + g(west, p) * g(u, p - 1)
-                        + g(west, p + 1) * g(u, p + 1)
-                        + g(south, p) * g(u, p - s)
-                        + g(south, p + s) * g(u, p + s)
-                        + g(sw, p) * g(u, p - s - 1)
-                        + g(se, p) * g(u, p - s + 1)
-                        + g(sw, p + s + 1) * g(u, p + s + 1)
-                        + g(se, p + s - 1) * g(u, p + s - 1);
-                    *u.get_unchecked_mut(p) = x * g(inv_diag, p);
-                }
+    let order = if forward { [0, 1] } else { [1, 0] };
+    let row = (k + 1) * s + 1;
+    for ci in order {
+        for p in (row + ci..row + nx).step_by(2) {
+            // SAFETY: p is an interior cell of the padded layout
+            // (row >= s + 1, p < row + nx <= (nz + 1) s - 1), so
+            // p - s - 1 >= 0 and p + s + 1 < (nz + 2) s = len.
+            unsafe {
+                let g = |v: &Vec<f64>, q: usize| *v.get_unchecked(q);
+                let x = g(f, p)
+                    + g(west, p) * g(u, p - 1)
+                    + g(west, p + 1) * g(u, p + 1)
+                    + g(south, p) * g(u, p - s)
+                    + g(south, p + s) * g(u, p + s)
+                    + g(sw, p) * g(u, p - s - 1)
+                    + g(se, p) * g(u, p - s + 1)
+                    + g(sw, p + s + 1) * g(u, p + s + 1)
+                    + g(se, p + s - 1) * g(u, p + s - 1);
+                *u.get_unchecked_mut(p) = x * g(inv_diag, p);
             }
         }
     }
@@ -301,6 +324,53 @@ mod tests {
             DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
         let l = Level::finest(&op).unwrap();
         (op, l)
+    }
+
+    /// The four-colour sweep as four separate passes (the definition).
+    fn four_pass_colour_sweep(level: &mut Level, forward: bool) {
+        let order = if forward { [0, 1, 2, 3] } else { [3, 2, 1, 0] };
+        for c in order {
+            for k in ((c >> 1)..level.nz).step_by(2) {
+                for i in ((c & 1)..level.nx).step_by(2) {
+                    let p = level.at(i, k);
+                    // f - A u + A_PP u_P = f + sum of the couplings.
+                    let x = super::residual_at9(level, p) + level.diag[p] * level.u[p];
+                    level.u[p] = x * level.inv_diag[p];
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_pass_colour_sweep_equals_four_colour_passes() {
+        use super::super::hierarchy::SideKind;
+        use super::super::transfer::Transfer;
+        // Nine-point Galerkin coarse levels of even and odd sizes.
+        for (nx, nz) in [(14, 11), (13, 16), (9, 9)] {
+            let (_, fine) = level(nx, nz);
+            let (mut c, mut plan) = fine.coarse_structure(true).unwrap();
+            let mut t = Transfer::new(&fine, &c, &[SideKind::Dirichlet; 4], true);
+            t.coarsen(&fine, &mut plan, &mut c).unwrap();
+            assert!(c.is_nine_point());
+            for k in 0..c.nz {
+                for i in 0..c.nx {
+                    let q = c.at(i, k);
+                    c.f[q] = ((q * 7919) % 13) as f64 - 6.0;
+                    c.u[q] = ((q * 104_729) % 11) as f64 * 0.1;
+                }
+            }
+            for forward in [true, false] {
+                let (mut one, mut four) = (c.clone(), c.clone());
+                colour_sweep(&mut one, forward);
+                four_pass_colour_sweep(&mut four, forward);
+                // Same updates in the same order (the reference sums a
+                // cell's couplings in another order: rounding only).
+                let diff = one.u.iter().zip(&four.u).map(|(a, b)| (a - b).abs());
+                let diff = diff.fold(0.0, f64::max);
+                assert!(diff < 1e-13, "{nx}x{nz} forward {forward}: {diff}");
+                assert_ne!(one.u, c.u);
+            }
+        }
     }
 
     #[test]

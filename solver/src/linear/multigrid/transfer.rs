@@ -547,7 +547,8 @@ pub(crate) fn prolong_row(
 }
 
 /// [`restrict_row`] with black-box weights: each fine residual goes to its
-/// (up to) four coarse points.
+/// (up to) four coarse points; only the weights that can be nonzero are
+/// used (a coarse point has one, an edge point two, an interior point four).
 fn restrict_row_box(
     fine: &Level,
     coarse: &mut Level,
@@ -557,34 +558,124 @@ fn restrict_row_box(
     residual: bool,
     red_only: bool,
 ) {
-    let cs = coarse.stride();
-    let nx = fine.nx;
-    let step = if red_only { 2 } else { 1 };
-    let base = fine.at(0, k);
-    let first = if red_only { k & 1 } else { 0 };
-    let row0 = (t.z[k].i0 + 1) * cs + 1;
-    let w = &bw.w[base..base + nx];
+    let odd_row = bw.cz && k % 2 == 1;
     let nine = fine.is_nine_point();
-    let cf = &mut coarse.f;
-    for i in (first..nx).step_by(step) {
-        let r = if !residual {
-            fine.f[base + i]
-        } else if nine {
-            residual_at9(fine, base + i)
-        } else {
-            residual_at(fine, base + i)
-        };
-        let q = row0 + t.x[i].i0;
-        let wi = w[i].map(f64::from);
-        cf[q] += wi[0] * r;
-        cf[q + 1] += wi[1] * r;
-        cf[q + cs] += wi[2] * r;
-        cf[q + cs + 1] += wi[3] * r;
+    match (odd_row, bw.cx, residual, nine) {
+        (false, false, false, _) => {
+            restrict_box::<false, false, 0>(fine, coarse, t, bw, k, red_only)
+        }
+        (false, false, true, false) => {
+            restrict_box::<false, false, 1>(fine, coarse, t, bw, k, red_only)
+        }
+        (false, false, true, true) => {
+            restrict_box::<false, false, 2>(fine, coarse, t, bw, k, red_only)
+        }
+        (false, true, false, _) => restrict_box::<false, true, 0>(fine, coarse, t, bw, k, red_only),
+        (false, true, true, false) => {
+            restrict_box::<false, true, 1>(fine, coarse, t, bw, k, red_only)
+        }
+        (false, true, true, true) => {
+            restrict_box::<false, true, 2>(fine, coarse, t, bw, k, red_only)
+        }
+        (true, false, false, _) => restrict_box::<true, false, 0>(fine, coarse, t, bw, k, red_only),
+        (true, false, true, false) => {
+            restrict_box::<true, false, 1>(fine, coarse, t, bw, k, red_only)
+        }
+        (true, false, true, true) => {
+            restrict_box::<true, false, 2>(fine, coarse, t, bw, k, red_only)
+        }
+        (true, true, false, _) => restrict_box::<true, true, 0>(fine, coarse, t, bw, k, red_only),
+        (true, true, true, false) => {
+            restrict_box::<true, true, 1>(fine, coarse, t, bw, k, red_only)
+        }
+        (true, true, true, true) => restrict_box::<true, true, 2>(fine, coarse, t, bw, k, red_only),
     }
 }
 
-/// [`prolong_row`] with black-box weights.
+/// The value a fine point restricts: `fine.f` (`WHAT` 0), or its residual
+/// on a five-point (1) or nine-point (2) level.
+#[inline(always)]
+fn restricted<const WHAT: u8>(fine: &Level, p: usize) -> f64 {
+    match WHAT {
+        0 => fine.f[p],
+        1 => residual_at(fine, p),
+        _ => residual_at9(fine, p),
+    }
+}
+
+/// [`restrict_row_box`] for a row between two coarse rows (`ODD_ROW`) or
+/// on one, with the x direction coarsened (`CX`) or not.
+#[inline(always)]
+fn restrict_box<const ODD_ROW: bool, const CX: bool, const WHAT: u8>(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    bw: &BoxWeights,
+    k: usize,
+    red_only: bool,
+) {
+    let cs = coarse.stride();
+    let nx = fine.nx;
+    let base = fine.at(0, k);
+    let row0 = (t.z[k].i0 + 1) * cs + 1;
+    let w = &bw.w[base..base + nx];
+    let cf = &mut coarse.f;
+    let mut add = |i: usize, odd_col: bool| {
+        let r = restricted::<WHAT>(fine, base + i);
+        let q = row0 + t.x[i].i0;
+        let wi = w[i].map(f64::from);
+        cf[q] += wi[0] * r;
+        if odd_col {
+            cf[q + 1] += wi[1] * r;
+        }
+        if ODD_ROW {
+            cf[q + cs] += wi[2] * r;
+            if odd_col {
+                cf[q + cs + 1] += wi[3] * r;
+            }
+        }
+    };
+    if red_only {
+        // One parity per row: the red cells of row k start at i = k % 2.
+        let first = k & 1;
+        let odd_col = CX && first == 1;
+        for i in (first..nx).step_by(2) {
+            add(i, odd_col);
+        }
+    } else if CX {
+        for i in (0..nx).step_by(2) {
+            add(i, false);
+            if i + 1 < nx {
+                add(i + 1, true);
+            }
+        }
+    } else {
+        (0..nx).for_each(|i| add(i, false));
+    }
+}
+
+/// [`prolong_row`] with black-box weights (only those that can be nonzero).
 fn prolong_row_box(
+    coarse: &Level,
+    fine: &mut Level,
+    t: &Transfer,
+    bw: &BoxWeights,
+    k: usize,
+    add: bool,
+    scale: f64,
+) {
+    match (bw.cz && k % 2 == 1, bw.cx) {
+        (false, false) => prolong_box::<false, false>(coarse, fine, t, bw, k, add, scale),
+        (false, true) => prolong_box::<false, true>(coarse, fine, t, bw, k, add, scale),
+        (true, false) => prolong_box::<true, false>(coarse, fine, t, bw, k, add, scale),
+        (true, true) => prolong_box::<true, true>(coarse, fine, t, bw, k, add, scale),
+    }
+}
+
+/// [`prolong_row_box`] for a row between two coarse rows (`ODD_ROW`) or on
+/// one, with the x direction coarsened (`CX`) or not.
+#[inline(always)]
+fn prolong_box<const ODD_ROW: bool, const CX: bool>(
     coarse: &Level,
     fine: &mut Level,
     t: &Transfer,
@@ -603,8 +694,18 @@ fn prolong_row_box(
     for i in 0..nx {
         let q = row0 + t.x[i].i0;
         let wi = w[i].map(f64::from);
-        let v = scale
-            * (wi[0] * uc[q] + wi[1] * uc[q + 1] + wi[2] * uc[q + cs] + wi[3] * uc[q + cs + 1]);
+        let odd_col = CX && i % 2 == 1;
+        let mut v = wi[0] * uc[q];
+        if odd_col {
+            v += wi[1] * uc[q + 1];
+        }
+        if ODD_ROW {
+            v += wi[2] * uc[q + cs];
+            if odd_col {
+                v += wi[3] * uc[q + cs + 1];
+            }
+        }
+        let v = scale * v;
         if add {
             u[i] += v;
         } else {
