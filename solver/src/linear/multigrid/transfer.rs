@@ -31,6 +31,20 @@ use super::hierarchy::{Coarsening, Level, SideKind};
 use super::smoother::{residual_at, residual_at9};
 use crate::error::SolverError;
 
+/// Calls `f::<ODD_ROW, CX>(args)` for fine row `k` of black-box weights
+/// `bw`: `ODD_ROW` when the row lies between two coarse rows, `CX` when the
+/// x direction is coarsened.
+macro_rules! by_row_parity {
+    ($bw:expr, $k:expr, $f:ident($($arg:expr),*)) => {
+        match ($bw.cz && $k % 2 == 1, $bw.cx) {
+            (false, false) => $f::<false, false>($($arg),*),
+            (false, true) => $f::<false, true>($($arg),*),
+            (true, false) => $f::<true, false>($($arg),*),
+            (true, true) => $f::<true, true>($($arg),*),
+        }
+    };
+}
+
 /// Linear interpolation of one fine index from (up to) two coarse indices.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Interp {
@@ -522,7 +536,7 @@ pub(crate) fn prolong_row(
     scale: f64,
 ) {
     if let Some(bw) = &t.boxw {
-        return prolong_row_box(coarse, fine, t, bw, k, add, scale);
+        return by_row_parity!(bw, k, prolong_box(coarse, fine, t, bw, k, add, scale));
     }
     let cs = coarse.stride();
     let nx = fine.nx;
@@ -558,61 +572,42 @@ fn restrict_row_box(
     residual: bool,
     red_only: bool,
 ) {
-    let odd_row = bw.cz && k % 2 == 1;
     let nine = fine.is_nine_point();
-    match (odd_row, bw.cx, residual, nine) {
-        (false, false, false, _) => {
-            restrict_box::<false, false, 0>(fine, coarse, t, bw, k, red_only)
-        }
-        (false, false, true, false) => {
-            restrict_box::<false, false, 1>(fine, coarse, t, bw, k, red_only)
-        }
-        (false, false, true, true) => {
-            restrict_box::<false, false, 2>(fine, coarse, t, bw, k, red_only)
-        }
-        (false, true, false, _) => restrict_box::<false, true, 0>(fine, coarse, t, bw, k, red_only),
-        (false, true, true, false) => {
-            restrict_box::<false, true, 1>(fine, coarse, t, bw, k, red_only)
-        }
-        (false, true, true, true) => {
-            restrict_box::<false, true, 2>(fine, coarse, t, bw, k, red_only)
-        }
-        (true, false, false, _) => restrict_box::<true, false, 0>(fine, coarse, t, bw, k, red_only),
-        (true, false, true, false) => {
-            restrict_box::<true, false, 1>(fine, coarse, t, bw, k, red_only)
-        }
-        (true, false, true, true) => {
-            restrict_box::<true, false, 2>(fine, coarse, t, bw, k, red_only)
-        }
-        (true, true, false, _) => restrict_box::<true, true, 0>(fine, coarse, t, bw, k, red_only),
-        (true, true, true, false) => {
-            restrict_box::<true, true, 1>(fine, coarse, t, bw, k, red_only)
-        }
-        (true, true, true, true) => restrict_box::<true, true, 2>(fine, coarse, t, bw, k, red_only),
+    let args = (bw, k, red_only);
+    if !residual {
+        restrict_box_row(fine, coarse, t, args, |p| fine.f[p]);
+    } else if nine {
+        restrict_box_row(fine, coarse, t, args, |p| residual_at9(fine, p));
+    } else {
+        restrict_box_row(fine, coarse, t, args, |p| residual_at(fine, p));
     }
 }
 
-/// The value a fine point restricts: `fine.f` (`WHAT` 0), or its residual
-/// on a five-point (1) or nine-point (2) level.
+/// [`restrict_row_box`] of the values `value(p)` (right-hand side or
+/// residual at padded fine index `p`), for the parity of the row.
 #[inline(always)]
-fn restricted<const WHAT: u8>(fine: &Level, p: usize) -> f64 {
-    match WHAT {
-        0 => fine.f[p],
-        1 => residual_at(fine, p),
-        _ => residual_at9(fine, p),
-    }
+fn restrict_box_row(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    (bw, k, red_only): (&BoxWeights, usize, bool),
+    value: impl Fn(usize) -> f64,
+) {
+    by_row_parity!(bw, k, restrict_box(fine, coarse, t, bw, k, red_only, value))
 }
 
 /// [`restrict_row_box`] for a row between two coarse rows (`ODD_ROW`) or
 /// on one, with the x direction coarsened (`CX`) or not.
 #[inline(always)]
-fn restrict_box<const ODD_ROW: bool, const CX: bool, const WHAT: u8>(
+#[allow(clippy::too_many_arguments)]
+fn restrict_box<const ODD_ROW: bool, const CX: bool>(
     fine: &Level,
     coarse: &mut Level,
     t: &Transfer,
     bw: &BoxWeights,
     k: usize,
     red_only: bool,
+    value: impl Fn(usize) -> f64,
 ) {
     let cs = coarse.stride();
     let nx = fine.nx;
@@ -621,7 +616,7 @@ fn restrict_box<const ODD_ROW: bool, const CX: bool, const WHAT: u8>(
     let w = &bw.w[base..base + nx];
     let cf = &mut coarse.f;
     let mut add = |i: usize, odd_col: bool| {
-        let r = restricted::<WHAT>(fine, base + i);
+        let r = value(base + i);
         let q = row0 + t.x[i].i0;
         let wi = w[i].map(f64::from);
         cf[q] += wi[0] * r;
@@ -654,26 +649,9 @@ fn restrict_box<const ODD_ROW: bool, const CX: bool, const WHAT: u8>(
     }
 }
 
-/// [`prolong_row`] with black-box weights (only those that can be nonzero).
-fn prolong_row_box(
-    coarse: &Level,
-    fine: &mut Level,
-    t: &Transfer,
-    bw: &BoxWeights,
-    k: usize,
-    add: bool,
-    scale: f64,
-) {
-    match (bw.cz && k % 2 == 1, bw.cx) {
-        (false, false) => prolong_box::<false, false>(coarse, fine, t, bw, k, add, scale),
-        (false, true) => prolong_box::<false, true>(coarse, fine, t, bw, k, add, scale),
-        (true, false) => prolong_box::<true, false>(coarse, fine, t, bw, k, add, scale),
-        (true, true) => prolong_box::<true, true>(coarse, fine, t, bw, k, add, scale),
-    }
-}
-
-/// [`prolong_row_box`] for a row between two coarse rows (`ODD_ROW`) or on
-/// one, with the x direction coarsened (`CX`) or not.
+/// [`prolong_row`] with black-box weights (only those that can be nonzero),
+/// for a row between two coarse rows (`ODD_ROW`) or on one, with the x
+/// direction coarsened (`CX`) or not.
 #[inline(always)]
 fn prolong_box<const ODD_ROW: bool, const CX: bool>(
     coarse: &Level,
