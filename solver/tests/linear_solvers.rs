@@ -5,7 +5,7 @@
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig, Smoother};
-use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions};
+use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions, SolveStats};
 use solver::operators::{
     harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc,
 };
@@ -136,6 +136,12 @@ fn problems() -> Vec<Problem> {
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     norm2(&d) / norm2(b)
+}
+
+/// Asserts the mean residual reduction per iteration of a solve.
+fn assert_factor_below(s: &SolveStats, bound: f64, what: &str) {
+    let f = s.convergence_factor();
+    assert!(f < bound, "{what}: factor {f} (bound {bound})");
 }
 
 fn tight() -> SolveOptions {
@@ -501,11 +507,7 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
     let s = mg.solve(&op3, &b, &mut x, &tight()).unwrap();
     direct.solve(&op3, &b, &mut xd, &tight()).unwrap();
     assert!(rel_diff(&x, &xd) < 1e-9);
-    assert!(
-        s.convergence_factor() < 0.1,
-        "factor {}",
-        s.convergence_factor()
-    );
+    assert_factor_below(&s, 0.1, "V(2,2)");
 }
 
 #[test]
@@ -618,11 +620,7 @@ fn w_cycles_converge_faster_and_agree_with_faer() {
     assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
     // Measured 0.019 (W) vs 0.124 (V) on this 5:1 jump.
     assert!(s.convergence_factor() < 0.9 * sv.convergence_factor());
-    assert!(
-        s.convergence_factor() < 0.05,
-        "W factor {}",
-        s.convergence_factor()
-    );
+    assert_factor_below(&s, 0.05, "W(2,2)");
 }
 
 #[test]
@@ -666,12 +664,8 @@ fn line_relaxation_is_robust_on_stretched_grids() {
         );
         assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
         // Measured 0.036-0.040 (lines V), 0.027 (lines PCG); red-black points 0.57-0.65.
-        assert!(
-            s.convergence_factor() < 0.06,
-            "lines factor {}",
-            s.convergence_factor()
-        );
-        assert!(sp.convergence_factor() < 0.06);
+        assert_factor_below(&s, 0.06, "lines V");
+        assert_factor_below(&sp, 0.06, "lines PCG");
         assert!(rb > 0.5 && rb < max_rb, "red-black factor {rb}");
     }
 }

@@ -387,33 +387,23 @@ mod tests {
         }
         sweep(&mut l, true);
         // Reference: plain two-pass red-black GS on the unpadded operator.
+        // The cells of one colour are not neighbours, so relaxing a colour
+        // is x_P += r_P / A_PP with one residual r = b - A x for all of them.
         let mut x = vec![0.0; n];
         let nx = l.nx;
+        let mut r = vec![0.0; n];
         for colour in 0..2 {
-            for p in 0..n {
-                let (i, k) = (p % nx, p / nx);
-                if (i + k) % 2 != colour {
-                    continue;
-                }
-                let mut v = b[p];
-                if i > 0 {
-                    v += op.west[p] * x[p - 1];
-                }
-                if i + 1 < nx {
-                    v += op.east[p] * x[p + 1];
-                }
-                if k > 0 {
-                    v += op.south[p] * x[p - nx];
-                }
-                if p + nx < n {
-                    v += op.north[p] * x[p + nx];
-                }
-                x[p] = v / op.diag[p];
+            op.residual(&x, &b, &mut r);
+            for p in (0..n).filter(|p| (p % nx + p / nx) % 2 == colour) {
+                x[p] += r[p] / op.diag[p];
             }
         }
         for p in 0..n {
             let q = l.at(p % nx, p / nx);
-            assert!((l.u[q] - x[p]).abs() < 1e-14, "cell {p}");
+            assert!(
+                (l.u[q] - x[p]).abs() < 1e-13 * x[p].abs().max(1.0),
+                "cell {p}"
+            );
             // Black cells were updated last: their residual vanishes.
             if (p % nx + p / nx) % 2 == 1 {
                 assert!(residual_at(&l, q).abs() < 1e-12);
