@@ -30,6 +30,18 @@ fn operator(grid: &Grid, k: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> Diffusion
     DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
 }
 
+/// An axisymmetric column (axis west) with cells stretched geometrically in
+/// both directions: `(cells, length [m], ratio)` along r, then z.
+fn stretched_rz(r: (usize, f64, f64), z: (usize, f64, f64)) -> Grid {
+    Grid::from_faces(
+        Geometry::Axisymmetric,
+        Grid::stretched_faces(r.0, r.1, r.2).unwrap(),
+        Grid::stretched_faces(z.0, z.1, z.2).unwrap(),
+        Boundaries::axisymmetric_column(),
+    )
+    .unwrap()
+}
+
 fn walls_zero() -> ScalarBc {
     ScalarBc::all(SideBc::zero_value())
 }
@@ -88,13 +100,7 @@ fn problems() -> Vec<Problem> {
     };
     push("planar 41x64 jump mixed", operator(&g, bed_jump(0.113), bc));
     // Axisymmetric, stretched in both directions, variable coefficient with a jump.
-    let g = Grid::from_faces(
-        Geometry::Axisymmetric,
-        Grid::stretched_faces(29, 0.05, 0.97).unwrap(),
-        Grid::stretched_faces(45, 0.4, 1.03).unwrap(),
-        Boundaries::axisymmetric_column(),
-    )
-    .unwrap();
+    let g = stretched_rz((29, 0.05, 0.97), (45, 0.4, 1.03));
     push(
         "axisymmetric 29x45 stretched jump",
         operator(
@@ -258,13 +264,7 @@ fn v_cycle_convergence_factors_meet_targets() {
     // The jump factor must not degrade with the grid size.
     let g4 = Grid::uniform(Geometry::Planar, 384, 384, 1.0, 1.0, Boundaries::column()).unwrap();
     let jump_fine = measured_factor(&operator(&g4, bed_jump(0.4), column_bc()));
-    let g3 = Grid::from_faces(
-        Geometry::Axisymmetric,
-        Grid::stretched_faces(96, 0.05, 0.99).unwrap(),
-        Grid::stretched_faces(150, 0.3, 1.0).unwrap(),
-        Boundaries::axisymmetric_column(),
-    )
-    .unwrap();
+    let g3 = stretched_rz((96, 0.05, 0.99), (150, 0.3, 1.0));
     let axi = measured_factor(&operator(&g3, bed_jump(0.13), column_bc()));
     println!("V(2,2) convergence factor: constant {constant:.4}, 5:1 jump {jump:.4} (384^2: {jump_fine:.4}), axisymmetric stretched jump {axi:.4}");
     assert!(constant <= 0.1, "constant-coefficient factor {constant}");
