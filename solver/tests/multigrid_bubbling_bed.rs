@@ -30,11 +30,20 @@ fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     norm2(&d) / norm2(b)
 }
 
-fn grids() -> Vec<(&'static str, Grid)> {
+/// The grids, each with its bed height [m].
+fn grids() -> Vec<(&'static str, Grid, f64)> {
     vec![
+        (
+            // The bench's square box: at contrast 1e6 it caught Galerkin
+            // interpolation weights stored in f32 (0.26 per iteration).
+            "square 64^2",
+            Grid::uniform(Geometry::Planar, 64, 64, 0.25, 0.25, Boundaries::column()).unwrap(),
+            0.18,
+        ),
         (
             "planar 40x167",
             Grid::uniform(Geometry::Planar, 40, 167, 0.12, 0.5, Boundaries::column()).unwrap(),
+            0.3,
         ),
         (
             "r-z 40x167",
@@ -47,6 +56,7 @@ fn grids() -> Vec<(&'static str, Grid)> {
                 Boundaries::axisymmetric_column(),
             )
             .unwrap(),
+            0.3,
         ),
         (
             "stretched AR10 39x167",
@@ -57,13 +67,14 @@ fn grids() -> Vec<(&'static str, Grid)> {
                 Boundaries::column(),
             )
             .unwrap(),
+            0.3,
         ),
     ]
 }
 
 #[test]
 fn all_backends_agree_with_faer_on_bubbling_beds() {
-    for (name, g) in grids() {
+    for (name, g, bed_height) in grids() {
         // On the stretched grid MG-PCG needs 155 iterations at 1e4 and more
         // than 400 at 1e6 (point smoothing on cells of aspect ratio 10): 1e4 only.
         let contrasts: &[f64] = if name.starts_with("stretched") {
@@ -74,6 +85,7 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
         for &contrast in contrasts {
             let bed = BubblingBed {
                 contrast,
+                bed_height,
                 ..Default::default()
             };
             let op = bed.operator(&g).unwrap();

@@ -49,11 +49,11 @@ pub(crate) struct BoxWeights {
     /// Per fine point (padded like the level, zero in the ghosts): the weights of the coarse points
     /// `(I0, K0)`, `(I0 + 1, K0)`, `(I0, K0 + 1)`, `(I0 + 1, K0 + 1)`, with
     /// `I0 = i / 2` (or `i`), `K0 = k / 2` (or `k`).
-    /// Stored in `f32`, like the re-discretised transfers' weights: `P` only
-    /// needs to be some good interpolation, and `R = P^T` and `A_c = P^T A P`
-    /// are formed with the stored values, so the hierarchy stays exactly
-    /// Galerkin; half the memory traffic of refreshes and cycles.
-    pub w: Vec<[f32; 4]>,
+    /// Kept in `f64`: at high contrast a weight's small complement (1 - w
+    /// ~ 1e-7 across a strongly conducting face) carries the coarse
+    /// operator's energy, and `f32` weights lost it (bubbling bed 64^2 at
+    /// contrast 1e6: 0.26 per PCG iteration instead of 0.09).
+    pub w: Vec<[f64; 4]>,
     /// Scratch: the stored half of the coarse stencil while it is summed,
     /// per padded coarse point: offsets `(dx, dz)` at `3 (dz + 1) + dx + 1`
     /// for SW, S, SE, W and the centre (the first five of the nine).
@@ -125,11 +125,11 @@ fn positive_inverse(den: f64) -> f64 {
 }
 
 /// An interpolation weight `num / den` from `inv = 1 / den` (0 where the
-/// denominator was not positive), clamped to `[0, 1]`, as stored (`f32`).
+/// denominator was not positive), clamped to `[0, 1]`.
 #[inline(always)]
-fn ratio(num: f64, inv: f64) -> f32 {
+fn ratio(num: f64, inv: f64) -> f64 {
     if inv > 0.0 {
-        (num * inv).clamp(0.0, 1.0) as f32
+        (num * inv).clamp(0.0, 1.0)
     } else {
         0.0
     }
@@ -231,7 +231,7 @@ impl BoxWeights {
             let t = stencil::<NINE>(fine, p);
             let inv = positive_inverse(t[4]);
             // Neighbours beyond the grid are ghosts with zero weights.
-            let at = |q: usize| w[q].map(f64::from);
+            let at = |q: usize| w[q];
             let (ww, we) = (at(p - 1), at(p + 1));
             let (ws, wn) = (at(p - s), at(p + s));
             // W (i-1, k) interpolates from (I0, K0) [0] and (I0, K0+1) [2];
@@ -397,7 +397,7 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
         let q = (p as isize + dz * fs as isize + dx) as usize;
         let (bx, bz) = (neighbour_base(MX, dx), neighbour_base(MZ, dz));
         let (ox, oz) = (flip(MX, dx) == ODD, flip(MZ, dz) == ODD);
-        let wq = w[q].map(f64::from);
+        let wq = w[q];
         local[bz][bx] += a * wq[0];
         if ox {
             local[bz][bx + 1] += a * wq[1];
@@ -420,7 +420,7 @@ fn galerkin_point<const MX: u8, const MZ: u8, const NINE: bool>(
         add(-1, 1, -t[6]);
         add(1, 1, -t[8]);
     }
-    let wp = w[p].map(f64::from);
+    let wp = w[p];
     let i0 = if MX == KEEP { i } else { i / 2 };
     let k0 = if MZ == KEEP { k } else { k / 2 };
     let cs = fine_to_coarse_stride(b);
@@ -522,7 +522,7 @@ mod tests {
                         assert_eq!(*w, 0.0, "weight to a missing coarse point");
                         continue;
                     }
-                    p[k * nx + i][ck * coarse.nx + ci] += f64::from(*w);
+                    p[k * nx + i][ck * coarse.nx + ci] += w;
                 }
             }
         }
@@ -578,17 +578,16 @@ mod tests {
 
     #[test]
     fn interpolation_keeps_constants_where_neumann_and_follows_flux_in_1d() {
-        // Pure Neumann: every fine point's weights sum to one (P 1 = 1), to
-        // the f32 rounding of the stored weights (2^-24 each).
+        // Pure Neumann: every fine point's weights sum to one (P 1 = 1).
         let fine = Level::finest(&jumpy(10, 9, false)).unwrap();
         let (c, b) = coarsen(&fine);
         let (_, b2) = coarsen(&c);
         for w in b.w.iter().chain(&b2.w) {
-            let s: f64 = w.iter().map(|v| f64::from(*v)).sum();
+            let s: f64 = w.iter().sum();
             if s == 0.0 {
                 continue; // ghost
             }
-            assert!((s - 1.0).abs() < 2.5e-7, "weights {w:?}");
+            assert!((s - 1.0).abs() < 1e-12, "weights {w:?}");
         }
         // 1-D (one row) with jumps: a fine point between two coarse points
         // takes the value of the discrete solution of its own row with zero
@@ -604,10 +603,8 @@ mod tests {
         for i in (1..9).step_by(2) {
             let p = fine.at(i, 0);
             let (tw, te) = (fine.west[p], fine.west[p + 1]);
-            let w = b.w[fine.at(i, 0)].map(f64::from);
-            // The f32 rounding of the exact weights.
-            let f32_close = |a: f64, b: f64| (a - b).abs() <= 6e-8 * b.max(1e-30);
-            assert!(f32_close(w[0], tw / (tw + te)) && f32_close(w[1], te / (tw + te)));
+            let w = b.w[fine.at(i, 0)];
+            assert!((w[0] - tw / (tw + te)).abs() < 1e-14 && (w[1] - te / (tw + te)).abs() < 1e-14);
             assert_eq!((w[2], w[3]), (0.0, 0.0));
         }
     }

@@ -618,7 +618,7 @@ fn restrict_box<const ODD_ROW: bool, const CX: bool>(
     let mut add = |i: usize, odd_col: bool| {
         let r = value(base + i);
         let q = row0 + t.x[i].i0;
-        let wi = w[i].map(f64::from);
+        let wi = w[i];
         cf[q] += wi[0] * r;
         if odd_col {
             cf[q + 1] += wi[1] * r;
@@ -671,7 +671,7 @@ fn prolong_box<const ODD_ROW: bool, const CX: bool>(
     let u = &mut fine.u[base..base + nx];
     for i in 0..nx {
         let q = row0 + t.x[i].i0;
-        let wi = w[i].map(f64::from);
+        let wi = w[i];
         let odd_col = CX && i % 2 == 1;
         let mut v = wi[0] * uc[q];
         if odd_col {
