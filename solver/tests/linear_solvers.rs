@@ -5,7 +5,7 @@
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig, Smoother};
-use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions};
+use solver::linear::{is_singular, norm2, Backend, LinearSolver, SolveOptions, SolveStats};
 use solver::operators::{
     harmonic_face_coefficients, BcValues, DiffusionOperator, ScalarBc, SideBc,
 };
@@ -28,6 +28,18 @@ fn operator(grid: &Grid, k: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> Diffusion
     let cell = Field::from_fn_cells(grid, k);
     let (kx, kz) = harmonic_face_coefficients(grid, &cell).unwrap();
     DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
+}
+
+/// An axisymmetric column (axis west) with cells stretched geometrically in
+/// both directions: `(cells, length [m], ratio)` along r, then z.
+fn stretched_rz(r: (usize, f64, f64), z: (usize, f64, f64)) -> Grid {
+    Grid::from_faces(
+        Geometry::Axisymmetric,
+        Grid::stretched_faces(r.0, r.1, r.2).unwrap(),
+        Grid::stretched_faces(z.0, z.1, z.2).unwrap(),
+        Boundaries::axisymmetric_column(),
+    )
+    .unwrap()
 }
 
 fn walls_zero() -> ScalarBc {
@@ -88,13 +100,7 @@ fn problems() -> Vec<Problem> {
     };
     push("planar 41x64 jump mixed", operator(&g, bed_jump(0.113), bc));
     // Axisymmetric, stretched in both directions, variable coefficient with a jump.
-    let g = Grid::from_faces(
-        Geometry::Axisymmetric,
-        Grid::stretched_faces(29, 0.05, 0.97).unwrap(),
-        Grid::stretched_faces(45, 0.4, 1.03).unwrap(),
-        Boundaries::axisymmetric_column(),
-    )
-    .unwrap();
+    let g = stretched_rz((29, 0.05, 0.97), (45, 0.4, 1.03));
     push(
         "axisymmetric 29x45 stretched jump",
         operator(
@@ -136,6 +142,12 @@ fn problems() -> Vec<Problem> {
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     norm2(&d) / norm2(b)
+}
+
+/// Asserts the mean residual reduction per iteration of a solve.
+fn assert_factor_below(s: &SolveStats, bound: f64, what: &str) {
+    let f = s.convergence_factor();
+    assert!(f < bound, "{what}: factor {f} (bound {bound})");
 }
 
 fn tight() -> SolveOptions {
@@ -252,13 +264,7 @@ fn v_cycle_convergence_factors_meet_targets() {
     // The jump factor must not degrade with the grid size.
     let g4 = Grid::uniform(Geometry::Planar, 384, 384, 1.0, 1.0, Boundaries::column()).unwrap();
     let jump_fine = measured_factor(&operator(&g4, bed_jump(0.4), column_bc()));
-    let g3 = Grid::from_faces(
-        Geometry::Axisymmetric,
-        Grid::stretched_faces(96, 0.05, 0.99).unwrap(),
-        Grid::stretched_faces(150, 0.3, 1.0).unwrap(),
-        Boundaries::axisymmetric_column(),
-    )
-    .unwrap();
+    let g3 = stretched_rz((96, 0.05, 0.99), (150, 0.3, 1.0));
     let axi = measured_factor(&operator(&g3, bed_jump(0.13), column_bc()));
     println!("V(2,2) convergence factor: constant {constant:.4}, 5:1 jump {jump:.4} (384^2: {jump_fine:.4}), axisymmetric stretched jump {axi:.4}");
     assert!(constant <= 0.1, "constant-coefficient factor {constant}");
@@ -501,11 +507,7 @@ fn hierarchy_and_factorisation_follow_operator_changes() {
     let s = mg.solve(&op3, &b, &mut x, &tight()).unwrap();
     direct.solve(&op3, &b, &mut xd, &tight()).unwrap();
     assert!(rel_diff(&x, &xd) < 1e-9);
-    assert!(
-        s.convergence_factor() < 0.1,
-        "factor {}",
-        s.convergence_factor()
-    );
+    assert_factor_below(&s, 0.1, "V(2,2)");
 }
 
 #[test]
@@ -618,11 +620,7 @@ fn w_cycles_converge_faster_and_agree_with_faer() {
     assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
     // Measured 0.019 (W) vs 0.124 (V) on this 5:1 jump.
     assert!(s.convergence_factor() < 0.9 * sv.convergence_factor());
-    assert!(
-        s.convergence_factor() < 0.05,
-        "W factor {}",
-        s.convergence_factor()
-    );
+    assert_factor_below(&s, 0.05, "W(2,2)");
 }
 
 #[test]
@@ -666,12 +664,8 @@ fn line_relaxation_is_robust_on_stretched_grids() {
         );
         assert!(rel_diff(&x, &xd) < 1e-9 && rel_diff(&xp, &xd) < 1e-9);
         // Measured 0.036-0.040 (lines V), 0.027 (lines PCG); red-black points 0.57-0.65.
-        assert!(
-            s.convergence_factor() < 0.06,
-            "lines factor {}",
-            s.convergence_factor()
-        );
-        assert!(sp.convergence_factor() < 0.06);
+        assert_factor_below(&s, 0.06, "lines V");
+        assert_factor_below(&sp, 0.06, "lines PCG");
         assert!(rb > 0.5 && rb < max_rb, "red-black factor {rb}");
     }
 }

@@ -31,6 +31,20 @@ use super::hierarchy::{Coarsening, Level, SideKind};
 use super::smoother::{residual_at, residual_at9};
 use crate::error::SolverError;
 
+/// Calls `f::<ODD_ROW, CX>(args)` for fine row `k` of black-box weights
+/// `bw`: `ODD_ROW` when the row lies between two coarse rows, `CX` when the
+/// x direction is coarsened.
+macro_rules! by_row_parity {
+    ($bw:expr, $k:expr, $f:ident($($arg:expr),*)) => {
+        match ($bw.cz && $k % 2 == 1, $bw.cx) {
+            (false, false) => $f::<false, false>($($arg),*),
+            (false, true) => $f::<false, true>($($arg),*),
+            (true, false) => $f::<true, false>($($arg),*),
+            (true, true) => $f::<true, true>($($arg),*),
+        }
+    };
+}
+
 /// Linear interpolation of one fine index from (up to) two coarse indices.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Interp {
@@ -522,7 +536,7 @@ pub(crate) fn prolong_row(
     scale: f64,
 ) {
     if let Some(bw) = &t.boxw {
-        return prolong_row_box(coarse, fine, t, bw, k, add, scale);
+        return by_row_parity!(bw, k, prolong_box(coarse, fine, t, bw, k, add, scale));
     }
     let cs = coarse.stride();
     let nx = fine.nx;
@@ -547,7 +561,8 @@ pub(crate) fn prolong_row(
 }
 
 /// [`restrict_row`] with black-box weights: each fine residual goes to its
-/// (up to) four coarse points.
+/// (up to) four coarse points; only the weights that can be nonzero are
+/// used (a coarse point has one, an edge point two, an interior point four).
 fn restrict_row_box(
     fine: &Level,
     coarse: &mut Level,
@@ -557,34 +572,88 @@ fn restrict_row_box(
     residual: bool,
     red_only: bool,
 ) {
-    let cs = coarse.stride();
-    let nx = fine.nx;
-    let step = if red_only { 2 } else { 1 };
-    let base = fine.at(0, k);
-    let first = if red_only { k & 1 } else { 0 };
-    let row0 = (t.z[k].i0 + 1) * cs + 1;
-    let w = &bw.w[base..base + nx];
     let nine = fine.is_nine_point();
-    let cf = &mut coarse.f;
-    for i in (first..nx).step_by(step) {
-        let r = if !residual {
-            fine.f[base + i]
-        } else if nine {
-            residual_at9(fine, base + i)
-        } else {
-            residual_at(fine, base + i)
-        };
-        let q = row0 + t.x[i].i0;
-        let wi = w[i];
-        cf[q] += wi[0] * r;
-        cf[q + 1] += wi[1] * r;
-        cf[q + cs] += wi[2] * r;
-        cf[q + cs + 1] += wi[3] * r;
+    let args = (bw, k, red_only);
+    if !residual {
+        restrict_box_row(fine, coarse, t, args, |p| fine.f[p]);
+    } else if nine {
+        restrict_box_row(fine, coarse, t, args, |p| residual_at9(fine, p));
+    } else {
+        restrict_box_row(fine, coarse, t, args, |p| residual_at(fine, p));
     }
 }
 
-/// [`prolong_row`] with black-box weights.
-fn prolong_row_box(
+/// [`restrict_row_box`] of the values `value(p)` (right-hand side or
+/// residual at padded fine index `p`), for the parity of the row.
+#[inline(always)]
+fn restrict_box_row(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    (bw, k, red_only): (&BoxWeights, usize, bool),
+    value: impl Fn(usize) -> f64,
+) {
+    by_row_parity!(bw, k, restrict_box(fine, coarse, t, bw, k, red_only, value))
+}
+
+/// [`restrict_row_box`] for a row between two coarse rows (`ODD_ROW`) or
+/// on one, with the x direction coarsened (`CX`) or not.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn restrict_box<const ODD_ROW: bool, const CX: bool>(
+    fine: &Level,
+    coarse: &mut Level,
+    t: &Transfer,
+    bw: &BoxWeights,
+    k: usize,
+    red_only: bool,
+    value: impl Fn(usize) -> f64,
+) {
+    let cs = coarse.stride();
+    let nx = fine.nx;
+    let base = fine.at(0, k);
+    let row0 = (t.z[k].i0 + 1) * cs + 1;
+    let w = &bw.w[base..base + nx];
+    let cf = &mut coarse.f;
+    let mut add = |i: usize, odd_col: bool| {
+        let r = value(base + i);
+        let q = row0 + t.x[i].i0;
+        let wi = w[i];
+        cf[q] += wi[0] * r;
+        if odd_col {
+            cf[q + 1] += wi[1] * r;
+        }
+        if ODD_ROW {
+            cf[q + cs] += wi[2] * r;
+            if odd_col {
+                cf[q + cs + 1] += wi[3] * r;
+            }
+        }
+    };
+    if red_only {
+        // One parity per row: the red cells of row k start at i = k % 2.
+        let first = k & 1;
+        let odd_col = CX && first == 1;
+        for i in (first..nx).step_by(2) {
+            add(i, odd_col);
+        }
+    } else if CX {
+        for i in (0..nx).step_by(2) {
+            add(i, false);
+            if i + 1 < nx {
+                add(i + 1, true);
+            }
+        }
+    } else {
+        (0..nx).for_each(|i| add(i, false));
+    }
+}
+
+/// [`prolong_row`] with black-box weights (only those that can be nonzero),
+/// for a row between two coarse rows (`ODD_ROW`) or on one, with the x
+/// direction coarsened (`CX`) or not.
+#[inline(always)]
+fn prolong_box<const ODD_ROW: bool, const CX: bool>(
     coarse: &Level,
     fine: &mut Level,
     t: &Transfer,
@@ -603,8 +672,18 @@ fn prolong_row_box(
     for i in 0..nx {
         let q = row0 + t.x[i].i0;
         let wi = w[i];
-        let v = scale
-            * (wi[0] * uc[q] + wi[1] * uc[q + 1] + wi[2] * uc[q + cs] + wi[3] * uc[q + cs + 1]);
+        let odd_col = CX && i % 2 == 1;
+        let mut v = wi[0] * uc[q];
+        if odd_col {
+            v += wi[1] * uc[q + 1];
+        }
+        if ODD_ROW {
+            v += wi[2] * uc[q + cs];
+            if odd_col {
+                v += wi[3] * uc[q + cs + 1];
+            }
+        }
+        let v = scale * v;
         if add {
             u[i] += v;
         } else {
