@@ -41,7 +41,6 @@ pub struct VolumeFractionReport {
 /// at face `f`, multiplied by V / d (0 on an inactive face) [m/(s Pa)]: its
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
 /// [`mixture_constrained_response`].
-#[inline(always)]
 fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
@@ -141,17 +140,21 @@ pub fn solve_solid_continuity(
             system.rhs[c] = mesh.volume[c] / dt * (alpha_old[c] - alpha[c]) - out;
         }
     }
-    // G_f of a face between cells c0 and c1.
-    let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, volume, dist, area, c0, c1| {
-        let e = response(sys, mode, alpha_face, s, f, volume, dist);
-        alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[c0] + dps_dalpha[c1])
-    };
     for k in 0..nz {
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let (v, d, a) = (mesh.volume_u[f], mesh.dist_x[i], mesh.area_x[f]);
-            let g = coupling(sys_x, alpha_face_x, f, v, d, a, cw, ce);
+            let e = response(
+                sys_x,
+                mode,
+                alpha_face_x,
+                s,
+                f,
+                mesh.volume_u[f],
+                mesh.dist_x[i],
+            );
+            let g =
+                alpha_face_x[kp][f] * e * mesh.area_x[f] * 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]);
             system.east[cw] = g;
             system.west[ce] = g;
             system.diag[cw] += g;
@@ -162,8 +165,17 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let (v, d, a) = (mesh.volume_w[f], mesh.dist_z[k], mesh.area_z[i]);
-            let g = coupling(sys_z, alpha_face_z, f, v, d, a, cs, cn);
+            let e = response(
+                sys_z,
+                mode,
+                alpha_face_z,
+                s,
+                f,
+                mesh.volume_w[f],
+                mesh.dist_z[k],
+            );
+            let g =
+                alpha_face_z[kp][f] * e * mesh.area_z[i] * 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]);
             system.north[cs] = g;
             system.south[cn] = g;
             system.diag[cs] += g;
