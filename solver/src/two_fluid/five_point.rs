@@ -223,23 +223,20 @@ mod tests {
         for k in 0..nz {
             for i in 0..nx {
                 let c = k * nx + i;
-                s.diag[c] = mass;
-                if i > 0 {
-                    s.west[c] = 1.0;
-                    s.diag[c] += 1.0;
+                let mut diag = mass;
+                let neighbours = [
+                    (i > 0, &mut s.west),
+                    (i + 1 < nx, &mut s.east),
+                    (k > 0, &mut s.south),
+                    (k + 1 < nz, &mut s.north),
+                ];
+                for (present, coef) in neighbours {
+                    if present {
+                        coef[c] = 1.0;
+                        diag += 1.0;
+                    }
                 }
-                if i + 1 < nx {
-                    s.east[c] = 1.0;
-                    s.diag[c] += 1.0;
-                }
-                if k > 0 {
-                    s.south[c] = 1.0;
-                    s.diag[c] += 1.0;
-                }
-                if k + 1 < nz {
-                    s.north[c] = 1.0;
-                    s.diag[c] += 1.0;
-                }
+                s.diag[c] = diag;
             }
         }
         s

@@ -249,14 +249,9 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.u[kp][f]);
                     continue;
                 }
-                let PhaseAt {
-                    rho,
-                    mu,
-                    fx,
-                    fz,
-                    a_old,
-                    a_now,
-                } = phase_at(inp, state, kp, cw, ce);
+                let ph = phase_at(inp, state, kp, cw, ce);
+                let (rho, mu, fx, fz, a_old, a_now) =
+                    (ph.rho, ph.mu, ph.fx, ph.fz, ph.a_old, ph.a_now);
                 let fe = 0.5 * (fx[f] + fx[f + 1]);
                 let fw = 0.5 * (fx[f - 1] + fx[f]);
                 let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
@@ -393,14 +388,9 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.w[kp][f]);
                     continue;
                 }
-                let PhaseAt {
-                    rho,
-                    mu,
-                    fx,
-                    fz,
-                    a_old,
-                    a_now,
-                } = phase_at(inp, state, kp, cs, cn);
+                let ph = phase_at(inp, state, kp, cs, cn);
+                let (rho, mu, fx, fz, a_old, a_now) =
+                    (ph.rho, ph.mu, ph.fx, ph.fz, ph.a_old, ph.a_now);
                 let fs = 0.5 * (fz[f - nx] + fz[f]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = rho * a_old * v / inp.dt;
