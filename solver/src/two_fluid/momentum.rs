@@ -118,6 +118,22 @@ struct Row {
     pcoef: f64,
 }
 
+impl Row {
+    /// The row from its coefficients in the order of the fields.
+    #[inline(always)]
+    fn new(ap: f64, ae: f64, aw: f64, an: f64, a_s: f64, b: f64, pcoef: f64) -> Self {
+        Self {
+            ap,
+            ae,
+            aw,
+            an,
+            a_s,
+            b,
+            pcoef,
+        }
+    }
+}
+
 impl FaceSystem {
     /// Stores phase `kp`'s equation at face `f`.
     #[inline(always)]
@@ -315,12 +331,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
                 if lim != Limiter::Upwind {
-                    let f4 = CvFluxes {
-                        east: fe,
-                        west: fw,
-                        north: fn_,
-                        south: fs,
-                    };
+                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
                     b += momentum_convection::x_face_source(lim, m, &state.u[kp], (i, k), f4);
                 }
                 if kp > 0 {
@@ -333,19 +344,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 b += v * inp.force_x[kp][f];
                 let (an, a_s) = (an_c, as_c);
                 let pcoef = a_now * v / d;
-                sys.set_row(
-                    kp,
-                    f,
-                    Row {
-                        ap,
-                        ae,
-                        aw,
-                        an,
-                        a_s,
-                        b,
-                        pcoef,
-                    },
-                );
+                sys.set_row(kp, f, Row::new(ap, ae, aw, an, a_s, b, pcoef));
             }
         }
     }
@@ -449,12 +448,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
                 if lim != Limiter::Upwind && !is_outlet {
-                    let f4 = CvFluxes {
-                        east: fe,
-                        west: fw,
-                        north: fn_,
-                        south: fs,
-                    };
+                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
                     b += momentum_convection::z_face_source(lim, m, &state.w[kp], (i, k), f4);
                 }
                 if kp > 0 {
@@ -468,19 +462,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 }
                 b += v * inp.force_z[kp][f];
                 let pcoef = a_now * v / d;
-                sys.set_row(
-                    kp,
-                    f,
-                    Row {
-                        ap,
-                        ae,
-                        aw,
-                        an,
-                        a_s,
-                        b,
-                        pcoef,
-                    },
-                );
+                sys.set_row(kp, f, Row::new(ap, ae, aw, an, a_s, b, pcoef));
             }
         }
     }

@@ -31,6 +31,18 @@ pub struct CvFluxes {
     pub south: f64,
 }
 
+impl CvFluxes {
+    /// The fluxes through the east, west, north and south faces.
+    pub fn new(east: f64, west: f64, north: f64, south: f64) -> Self {
+        Self {
+            east,
+            west,
+            north,
+            south,
+        }
+    }
+}
+
 /// F (u_f^limited - u_f^upwind) on one control-volume face, with `flux_out`
 /// the mass flux out of the control volume through it [kg/s], `u_p` the
 /// control volume's own velocity, `u_n` the neighbour's across the face,
@@ -119,15 +131,6 @@ mod tests {
     use super::*;
     use crate::{Boundaries, Geometry, Grid};
 
-    fn flux(east: f64, west: f64, north: f64, south: f64) -> CvFluxes {
-        CvFluxes {
-            east,
-            west,
-            north,
-            south,
-        }
-    }
-
     fn mesh(n: usize) -> Mesh {
         let grid =
             Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
@@ -147,7 +150,7 @@ mod tests {
             }
         }
         let at = (4, 3);
-        let f = flux(2.0, 1.5, 0.0, 0.0);
+        let f = CvFluxes::new(2.0, 1.5, 0.0, 0.0);
         assert_eq!(x_face_source(Limiter::Upwind, &m, &u, at, f), 0.0);
         for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
             // Outflow east (F = 2): face value u_P + 0.05, F (u_f - u_P) = 0.1.
@@ -158,7 +161,7 @@ mod tests {
         }
         // A uniform velocity gives no correction whatever the fluxes.
         let w = vec![0.3; m.n_zfaces()];
-        let f = flux(1.0, -2.0, 0.5, 0.7);
+        let f = CvFluxes::new(1.0, -2.0, 0.5, 0.7);
         assert_eq!(z_face_source(Limiter::VanLeer, &m, &w, (3, 4), f), 0.0);
     }
 
@@ -174,7 +177,13 @@ mod tests {
             }
         }
         // East face of column 3, outflow: upwind P (the peak), r < 0.
-        let s = z_face_source(Limiter::VanLeer, &m, &w, (3, 4), flux(1.0, 0.0, 0.0, 0.0));
+        let s = z_face_source(
+            Limiter::VanLeer,
+            &m,
+            &w,
+            (3, 4),
+            CvFluxes::new(1.0, 0.0, 0.0, 0.0),
+        );
         assert_eq!(s, 0.0);
     }
 }
