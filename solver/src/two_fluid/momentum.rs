@@ -482,6 +482,22 @@ macro_rules! with_phase_count {
     };
 }
 
+/// Solves the drag-coupled equations of every phase at face `f` (diagonals
+/// `a`, right-hand sides `r`, one per phase) and stores the velocities.
+#[inline(always)]
+fn store_coupled(sys: &FaceSystem, f: usize, a: &[f64], r: &[f64], vel: &mut [Vec<f64>]) {
+    let n_p = a.len();
+    let mut bd = [0.0; MAX_PHASES];
+    let mut out = [0.0; MAX_PHASES];
+    for s in 0..n_p - 1 {
+        bd[s] = sys.drag[s][f];
+    }
+    solve_coupled(a, &bd[..n_p - 1], r, &mut out[..n_p]);
+    for kp in 0..n_p {
+        vel[kp][f] = out[kp];
+    }
+}
+
 /// One Gauss-Seidel sweep of the x-face equations (neighbours current,
 /// phases coupled exactly at each face), with pressure `p` [Pa].
 pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
@@ -493,9 +509,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
     let (nx, nz) = (m.nx, m.nz);
     let stride = nx + 1;
     let mut a = [0.0; MAX_PHASES];
-    let mut bd = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    let mut out = [0.0; MAX_PHASES];
     for k in 0..nz {
         for i in 1..nx {
             let f = m.xface(i, k);
@@ -513,13 +527,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
                 a[kp] = sys.ap[kp][f];
                 r[kp] = rhs;
             }
-            for s in 0..n_p - 1 {
-                bd[s] = sys.drag[s][f];
-            }
-            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
-            for kp in 0..n_p {
-                u[kp][f] = out[kp];
-            }
+            store_coupled(sys, f, &a[..n_p], &r[..n_p], u);
         }
     }
 }
@@ -534,9 +542,7 @@ pub fn sweep_z(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>]) {
 fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p: usize) {
     let (nx, nz) = (m.nx, m.nz);
     let mut a = [0.0; MAX_PHASES];
-    let mut bd = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    let mut out = [0.0; MAX_PHASES];
     for k in 1..=nz {
         for i in 0..nx {
             let f = m.zface(i, k);
@@ -560,13 +566,7 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
                 a[kp] = sys.ap[kp][f];
                 r[kp] = rhs;
             }
-            for s in 0..n_p - 1 {
-                bd[s] = sys.drag[s][f];
-            }
-            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
-            for kp in 0..n_p {
-                w[kp][f] = out[kp];
-            }
+            store_coupled(sys, f, &a[..n_p], &r[..n_p], w);
         }
     }
 }
