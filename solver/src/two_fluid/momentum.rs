@@ -78,11 +78,20 @@ impl FaceSystem {
     /// face's own, so the diagonal is a_P - sum a_nb (transient, drag, wall
     /// and hoop terms), which needs no pressure under-relaxation.
     pub fn update_dhat(&mut self) {
-        let n_p = self.ap.len();
+        // The phase count as a literal for the common counts, so the phase
+        // loops and the elimination unroll (as in the sweeps).
+        match self.ap.len() {
+            2 => self.update_dhat_phases(2),
+            3 => self.update_dhat_phases(3),
+            4 => self.update_dhat_phases(4),
+            n => self.update_dhat_phases(n),
+        }
+    }
+
+    #[inline(always)]
+    fn update_dhat_phases(&mut self, n_p: usize) {
         let mut a = [0.0; MAX_PHASES];
-        let mut bd = [0.0; MAX_PHASES];
         let mut r = [0.0; MAX_PHASES];
-        let mut out = [0.0; MAX_PHASES];
         for f in 0..self.active.len() {
             if !self.active[f] {
                 for k in 0..n_p {
@@ -95,13 +104,7 @@ impl FaceSystem {
                 a[k] = (self.ap[k][f] - nb).max(1e-12 * self.ap[k][f]);
                 r[k] = self.pcoef[k][f];
             }
-            for s in 0..n_p - 1 {
-                bd[s] = self.drag[s][f];
-            }
-            solve_coupled(&a[..n_p], &bd[..n_p - 1], &r[..n_p], &mut out[..n_p]);
-            for k in 0..n_p {
-                self.dhat[k][f] = out[k];
-            }
+            store_coupled(&self.drag, f, &a[..n_p], &r[..n_p], &mut self.dhat);
         }
     }
 }
@@ -483,18 +486,19 @@ macro_rules! with_phase_count {
 }
 
 /// Solves the drag-coupled equations of every phase at face `f` (diagonals
-/// `a`, right-hand sides `r`, one per phase) and stores the velocities.
+/// `a`, right-hand sides `r`, one per phase; `drag` the K_gs V per solid and
+/// face) and stores the solution per phase in `out_field`.
 #[inline(always)]
-fn store_coupled(sys: &FaceSystem, f: usize, a: &[f64], r: &[f64], vel: &mut [Vec<f64>]) {
+fn store_coupled(drag: &[Vec<f64>], f: usize, a: &[f64], r: &[f64], out_field: &mut [Vec<f64>]) {
     let n_p = a.len();
     let mut bd = [0.0; MAX_PHASES];
     let mut out = [0.0; MAX_PHASES];
     for s in 0..n_p - 1 {
-        bd[s] = sys.drag[s][f];
+        bd[s] = drag[s][f];
     }
     solve_coupled(a, &bd[..n_p - 1], r, &mut out[..n_p]);
     for kp in 0..n_p {
-        vel[kp][f] = out[kp];
+        out_field[kp][f] = out[kp];
     }
 }
 
@@ -527,7 +531,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
                 a[kp] = sys.ap[kp][f];
                 r[kp] = rhs;
             }
-            store_coupled(sys, f, &a[..n_p], &r[..n_p], u);
+            store_coupled(&sys.drag, f, &a[..n_p], &r[..n_p], u);
         }
     }
 }
@@ -566,7 +570,7 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
                 a[kp] = sys.ap[kp][f];
                 r[kp] = rhs;
             }
-            store_coupled(sys, f, &a[..n_p], &r[..n_p], w);
+            store_coupled(&sys.drag, f, &a[..n_p], &r[..n_p], w);
         }
     }
 }
