@@ -38,8 +38,8 @@ fn main() {
     if std::env::var("THETA_ALGEBRAIC").is_ok() {
         cfg.granular_temperature = solver::two_fluid::GranularTemperatureModel::Algebraic;
     }
-    if std::env::var("CLOSURES_EVERY").is_ok() {
-        cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::EveryIteration;
+    if std::env::var("CLOSURES_SOLIDS_PRESSURE").is_ok() {
+        cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::SolidsPressureOnly;
     }
     if let Some(v) = env("GCO") {
         cfg.time_step.gas_courant_target = v;

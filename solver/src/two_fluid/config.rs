@@ -188,9 +188,11 @@ pub enum ClosureUpdate {
     /// viscosities, conductivities and the strain invariants are those of the
     /// step's first iteration, i.e. of the start of the step (a semi-implicit
     /// step, first order in time like the rest). Cheaper outer iterations
-    /// (scene A, 20 x 84: closures 15 % -> 7 % of the step), but as many of
-    /// them: their slow convergence comes from the nonlinear P_s, not from
-    /// the drag.
+    /// (scene A, 20 x 84: closures 15 % -> 7 % of the step), but more of
+    /// them and smaller steps: with the +-1 % noise to t = 3 s
+    /// (`NOISE=1 [CLOSURES_SOLIDS_PRESSURE=1] bubbling_bed 20 84 3`) 623
+    /// steps, 15 rejected and 4775 outer iterations against 506, 7 and 3664,
+    /// and 17 % more CPU.
     SolidsPressureOnly,
     /// Every closure is re-evaluated from each iterate (fully implicit).
     #[default]
