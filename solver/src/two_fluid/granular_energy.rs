@@ -30,15 +30,6 @@ use std::f64::consts::PI;
 /// iterations then diverged at any dt).
 pub const DILUTE: f64 = 1e-3;
 
-/// The relative residual to which the Theta system is solved in an outer
-/// iteration: a thousandth of the outer iterations' relative Theta tolerance,
-/// and at most 1e-6 [-]. (It was 1e-9 whatever the tolerance; on scene A
-/// 20 x 84 to 3 s, 1e-6 gave the same steps, outer iterations, dP and bed
-/// height to the printed digits, with 24 % less Theta time.)
-pub fn linear_tolerance(theta_tolerance: f64) -> f64 {
-    (1e-3 * theta_tolerance).min(1e-6)
-}
-
 /// Inputs of one solid phase's Theta equation.
 pub struct ThetaInputs<'a> {
     pub mesh: &'a Mesh,
@@ -57,9 +48,6 @@ pub struct ThetaInputs<'a> {
     /// Cell rows (from the bottom) in which Theta is solved; above them the
     /// phase is absent all step and Theta is kept ([`super::solids_region`]).
     pub rows: usize,
-    /// Relative residual to which the implicit Theta system is solved [-]
-    /// ([`linear_tolerance`] of the outer iterations' Theta tolerance).
-    pub linear_tolerance: f64,
 }
 
 /// Production, compression and sink coefficients of Theta's source in cell
@@ -185,7 +173,7 @@ pub fn solve_granular_temperature(
             sys.rhs[c] = a0 * inp.theta_old[c] + s_c;
         }
     }
-    let (sweeps, _) = sys.solve_gauss_seidel(theta, inp.linear_tolerance, 200);
+    let (sweeps, _) = sys.solve_gauss_seidel(theta, 1e-9, 200);
     sweeps
 }
 
@@ -232,7 +220,6 @@ mod tests {
             vol_z: &zeros_z,
             dt: 1e6,
             rows: mesh.nz,
-            linear_tolerance: 1e-9,
         };
         let mut algebraic = vec![0.0; nc];
         solve_algebraic_granular_temperature(&inp, &mut algebraic);

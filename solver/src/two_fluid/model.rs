@@ -7,8 +7,7 @@ use super::config::{ClosureUpdate, GranularTemperatureModel, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
 use super::granular_energy::{
-    linear_tolerance as theta_linear_tolerance, solve_algebraic_granular_temperature,
-    solve_granular_temperature, ThetaInputs,
+    solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
 use super::mesh::Mesh;
 use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
@@ -942,7 +941,6 @@ impl TwoFluidModel {
                     vol_z: &self.vol_z[s + 1],
                     dt,
                     rows: solids_rows,
-                    linear_tolerance: theta_linear_tolerance(outer.theta_tolerance),
                 };
                 match self.cfg.granular_temperature {
                     GranularTemperatureModel::Transport => {
