@@ -993,7 +993,6 @@ impl TwoFluidModel {
             report.gas_residual = gas_residual;
             report.pressure_change = pressure_change;
             report.theta_change = theta_change;
-
             report.limited_cells = limited;
             if self.trace {
                 eprintln!("  it {it}: dalpha {alpha_change:.2e} imbalance {imbalance:.2e} gas residual {gas_residual:.2e} dp {pressure_change:.2e} dtheta {theta_change:.2e} limited {limited}");

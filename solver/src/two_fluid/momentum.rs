@@ -121,22 +121,6 @@ struct Row {
     pcoef: f64,
 }
 
-impl Row {
-    /// The row from its coefficients in the order of the fields.
-    #[inline(always)]
-    fn new(ap: f64, ae: f64, aw: f64, an: f64, a_s: f64, b: f64, pcoef: f64) -> Self {
-        Self {
-            ap,
-            ae,
-            aw,
-            an,
-            a_s,
-            b,
-            pcoef,
-        }
-    }
-}
-
 impl FaceSystem {
     /// Stores phase `kp`'s equation at face `f`.
     #[inline(always)]
@@ -268,9 +252,14 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.u[kp][f]);
                     continue;
                 }
-                let ph = phase_at(inp, state, kp, cw, ce);
-                let (rho, mu, fx, fz, a_old, a_now) =
-                    (ph.rho, ph.mu, ph.fx, ph.fz, ph.a_old, ph.a_now);
+                let PhaseAt {
+                    rho,
+                    mu,
+                    fx,
+                    fz,
+                    a_old,
+                    a_now,
+                } = phase_at(inp, state, kp, cw, ce);
                 let fe = 0.5 * (fx[f] + fx[f + 1]);
                 let fw = 0.5 * (fx[f - 1] + fx[f]);
                 let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
@@ -334,7 +323,12 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
                 if lim != Limiter::Upwind {
-                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
+                    let f4 = CvFluxes {
+                        east: fe,
+                        west: fw,
+                        north: fn_,
+                        south: fs,
+                    };
                     b += momentum_convection::x_face_source(lim, m, &state.u[kp], (i, k), f4);
                 }
                 if kp > 0 {
@@ -345,9 +339,20 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     sys.drag[s][f] = 0.5 * (cl.drag[s][cw] + cl.drag[s][ce]).max(0.0) * v;
                 }
                 b += v * inp.force_x[kp][f];
-                let (an, a_s) = (an_c, as_c);
                 let pcoef = a_now * v / d;
-                sys.set_row(kp, f, Row::new(ap, ae, aw, an, a_s, b, pcoef));
+                sys.set_row(
+                    kp,
+                    f,
+                    Row {
+                        ap,
+                        ae,
+                        aw,
+                        an: an_c,
+                        a_s: as_c,
+                        b,
+                        pcoef,
+                    },
+                );
             }
         }
     }
@@ -390,22 +395,24 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     keep_velocity(sys, kp, f, state.w[kp][f]);
                     continue;
                 }
-                let ph = phase_at(inp, state, kp, cs, cn);
-                let (rho, mu, fx, fz, a_old, a_now) =
-                    (ph.rho, ph.mu, ph.fx, ph.fz, ph.a_old, ph.a_now);
+                let PhaseAt {
+                    rho,
+                    mu,
+                    fx,
+                    fz,
+                    a_old,
+                    a_now,
+                } = phase_at(inp, state, kp, cs, cn);
                 let fs = 0.5 * (fz[f - nx] + fz[f]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = rho * a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
-                let fn_ = if is_outlet {
-                    0.0
+                // North mass flux and coefficient (none through the outlet face's CV top).
+                let (fn_, an) = if is_outlet {
+                    (0.0, 0.0)
                 } else {
-                    0.5 * (fz[f] + fz[f + nx])
-                };
-                let an = if is_outlet {
-                    0.0
-                } else {
-                    mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0)
+                    let fn_ = 0.5 * (fz[f] + fz[f + nx]);
+                    (fn_, mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0))
                 };
                 // East / west: mass flux, viscous coefficient, area.
                 let mut fe = 0.0;
@@ -451,7 +458,12 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
                 }
                 if lim != Limiter::Upwind && !is_outlet {
-                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
+                    let f4 = CvFluxes {
+                        east: fe,
+                        west: fw,
+                        north: fn_,
+                        south: fs,
+                    };
                     b += momentum_convection::z_face_source(lim, m, &state.w[kp], (i, k), f4);
                 }
                 if kp > 0 {
@@ -465,7 +477,19 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 }
                 b += v * inp.force_z[kp][f];
                 let pcoef = a_now * v / d;
-                sys.set_row(kp, f, Row::new(ap, ae, aw, an, a_s, b, pcoef));
+                sys.set_row(
+                    kp,
+                    f,
+                    Row {
+                        ap,
+                        ae,
+                        aw,
+                        an,
+                        a_s,
+                        b,
+                        pcoef,
+                    },
+                );
             }
         }
     }

@@ -31,18 +31,6 @@ pub struct CvFluxes {
     pub south: f64,
 }
 
-impl CvFluxes {
-    /// The fluxes through the east, west, north and south faces.
-    pub fn new(east: f64, west: f64, north: f64, south: f64) -> Self {
-        Self {
-            east,
-            west,
-            north,
-            south,
-        }
-    }
-}
-
 /// F (u_f^limited - u_f^upwind) on one control-volume face, with `flux_out`
 /// the mass flux out of the control volume through it [kg/s], `u_p` the
 /// control volume's own velocity, `u_n` the neighbour's across the face,
@@ -66,30 +54,15 @@ pub fn x_face_source(
     (i, k): (usize, usize),
     f: CvFluxes,
 ) -> f64 {
-    let (nx, nz) = (m.nx, m.nz);
-    let at = |ii: usize, kk: usize| u[m.xface(ii, kk)];
-    let up = at(i, k);
-    // Along x the boundary faces (i = 0, nx) carry the wall velocity, a valid value.
-    let (ue, uw) = (at(i + 1, k), at(i - 1, k));
-    let uee = if i + 2 <= nx { at(i + 2, k) } else { ue };
-    let uww = if i >= 2 { at(i - 2, k) } else { uw };
-    let mut c = face_correction(lim, f.east, uw, up, ue, uee)
-        + face_correction(lim, -f.west, ue, up, uw, uww);
-    // Along z the rows end at the wall (a ghost, no value on the grid): the
-    // faces next to it take the upwind value.
-    if k + 1 < nz {
-        let un = at(i, k + 1);
-        let unn = if k + 2 < nz { at(i, k + 2) } else { un };
-        let us_ = if k >= 1 { at(i, k - 1) } else { up };
-        c += face_correction(lim, f.north, us_, up, un, unn);
-    }
-    if k >= 1 {
-        let us_ = at(i, k - 1);
-        let uss = if k >= 2 { at(i, k - 2) } else { us_ };
-        let un = if k + 1 < nz { at(i, k + 1) } else { up };
-        c += face_correction(lim, -f.south, un, up, us_, uss);
-    }
-    -c
+    let at = |along: usize, across: usize| u[m.xface(along, across)];
+    line_source(
+        lim,
+        at,
+        (i, k),
+        (m.nx, m.nz),
+        (f.east, f.west),
+        (f.north, f.south),
+    )
 }
 
 /// The deferred-correction source of the interior z-face velocity (i, k)
@@ -101,27 +74,54 @@ pub fn z_face_source(
     (i, k): (usize, usize),
     f: CvFluxes,
 ) -> f64 {
-    let (nx, nz) = (m.nx, m.nz);
-    let at = |ii: usize, kk: usize| w[m.zface(ii, kk)];
-    let wp = at(i, k);
-    // Along z the boundary faces (k = 0, nz) carry their velocity.
-    let (wn, ws) = (at(i, k + 1), at(i, k - 1));
-    let wnn = if k + 2 <= nz { at(i, k + 2) } else { wn };
-    let wss = if k >= 2 { at(i, k - 2) } else { ws };
-    let mut c = face_correction(lim, f.north, ws, wp, wn, wnn)
-        + face_correction(lim, -f.south, wn, wp, ws, wss);
-    // Along x the columns end at the wall (a ghost).
-    if i + 1 < nx {
-        let we = at(i + 1, k);
-        let wee = if i + 2 < nx { at(i + 2, k) } else { we };
-        let ww = if i >= 1 { at(i - 1, k) } else { wp };
-        c += face_correction(lim, f.east, ww, wp, we, wee);
+    let at = |along: usize, across: usize| w[m.zface(across, along)];
+    line_source(
+        lim,
+        at,
+        (k, i),
+        (m.nz, m.nx),
+        (f.north, f.south),
+        (f.east, f.west),
+    )
+}
+
+/// The source of either family, in the face's own coordinates: `at(j, l)`
+/// is the velocity at index j along its own direction (faces 0..=n_along;
+/// the boundary ones carry their velocity, a valid value) and l across it
+/// (0..n_across; the sides across are walls, a ghost with no value on the
+/// grid, so the control-volume faces next to them take the upwind value).
+/// `along` and `across` are the control volume's mass fluxes in the positive
+/// direction through its (positive-side, negative-side) faces.
+#[inline]
+fn line_source(
+    lim: Limiter,
+    at: impl Fn(usize, usize) -> f64,
+    (j, l): (usize, usize),
+    (n_along, n_across): (usize, usize),
+    along: (f64, f64),
+    across: (f64, f64),
+) -> f64 {
+    let up = at(j, l);
+    let (u_plus, u_minus) = (at(j + 1, l), at(j - 1, l));
+    let u_plus2 = if j + 2 <= n_along {
+        at(j + 2, l)
+    } else {
+        u_plus
+    };
+    let u_minus2 = if j >= 2 { at(j - 2, l) } else { u_minus };
+    let mut c = face_correction(lim, along.0, u_minus, up, u_plus, u_plus2)
+        + face_correction(lim, -along.1, u_plus, up, u_minus, u_minus2);
+    if l + 1 < n_across {
+        let un = at(j, l + 1);
+        let unn = if l + 2 < n_across { at(j, l + 2) } else { un };
+        let us_ = if l >= 1 { at(j, l - 1) } else { up };
+        c += face_correction(lim, across.0, us_, up, un, unn);
     }
-    if i >= 1 {
-        let ww = at(i - 1, k);
-        let www = if i >= 2 { at(i - 2, k) } else { ww };
-        let we = if i + 1 < nx { at(i + 1, k) } else { wp };
-        c += face_correction(lim, -f.west, we, wp, ww, www);
+    if l >= 1 {
+        let us_ = at(j, l - 1);
+        let uss = if l >= 2 { at(j, l - 2) } else { us_ };
+        let un = if l + 1 < n_across { at(j, l + 1) } else { up };
+        c += face_correction(lim, -across.1, un, up, us_, uss);
     }
     -c
 }
@@ -130,6 +130,16 @@ pub fn z_face_source(
 mod tests {
     use super::*;
     use crate::{Boundaries, Geometry, Grid};
+
+    /// The control-volume fluxes (east, west, north, south).
+    fn flux(east: f64, west: f64, north: f64, south: f64) -> CvFluxes {
+        CvFluxes {
+            east,
+            west,
+            north,
+            south,
+        }
+    }
 
     fn mesh(n: usize) -> Mesh {
         let grid =
@@ -150,7 +160,7 @@ mod tests {
             }
         }
         let at = (4, 3);
-        let f = CvFluxes::new(2.0, 1.5, 0.0, 0.0);
+        let f = flux(2.0, 1.5, 0.0, 0.0);
         assert_eq!(x_face_source(Limiter::Upwind, &m, &u, at, f), 0.0);
         for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
             // Outflow east (F = 2): face value u_P + 0.05, F (u_f - u_P) = 0.1.
@@ -161,7 +171,7 @@ mod tests {
         }
         // A uniform velocity gives no correction whatever the fluxes.
         let w = vec![0.3; m.n_zfaces()];
-        let f = CvFluxes::new(1.0, -2.0, 0.5, 0.7);
+        let f = flux(1.0, -2.0, 0.5, 0.7);
         assert_eq!(z_face_source(Limiter::VanLeer, &m, &w, (3, 4), f), 0.0);
     }
 
@@ -177,13 +187,7 @@ mod tests {
             }
         }
         // East face of column 3, outflow: upwind P (the peak), r < 0.
-        let s = z_face_source(
-            Limiter::VanLeer,
-            &m,
-            &w,
-            (3, 4),
-            CvFluxes::new(1.0, 0.0, 0.0, 0.0),
-        );
+        let s = z_face_source(Limiter::VanLeer, &m, &w, (3, 4), flux(1.0, 0.0, 0.0, 0.0));
         assert_eq!(s, 0.0);
     }
 }
