@@ -237,7 +237,9 @@ impl Manufactured {
             cfg.solids[0].density
         };
         let pt = self.point(x, z);
-        let comp = move |p: &Point| if along_x { p.u[k] } else { p.w[k] };
+        // The velocity component along the source's direction of phase j.
+        let comp_of = move |p: &Point, j: usize| if along_x { p.u[j] } else { p.w[j] };
+        let comp = move |p: &Point| comp_of(p, k);
         let d_along =
             |f: &dyn Fn(f64, f64) -> f64| if along_x { ddx(f, x, z) } else { ddz(f, x, z) };
         let c = comp(&pt);
@@ -250,8 +252,7 @@ impl Manufactured {
             viscous -= 2.0 * pt.mu[k] * c / (x * x);
         }
         let pressure = -pt.a[k] * d_along(&|x, z| self.pressure(x, z));
-        let other = 1 - k;
-        let drag = pt.k_gs * (comp(&pt_other(&pt, other)) - c);
+        let drag = pt.k_gs * (comp_of(&pt, 1 - k) - c);
         let gravity = if along_x {
             0.0
         } else {
@@ -267,15 +268,6 @@ impl Manufactured {
         }
         convection - rhs
     }
-}
-
-/// The point with phase `other`'s velocity in phase 0's and 1's slots (for
-/// the drag term: only the velocity of `other` is read).
-fn pt_other(p: &Point, other: usize) -> Point {
-    let mut o = *p;
-    o.u = [p.u[other]; 2];
-    o.w = [p.w[other]; 2];
-    o
 }
 
 /// Finite-difference step of the source evaluation [m].
