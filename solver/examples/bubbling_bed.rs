@@ -92,10 +92,40 @@ fn main() {
     }
     let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
     let start = Instant::now();
+    // STATS_FROM: also report the cost from this time on (the developed bed).
+    let stats_from = env("STATS_FROM");
+    let mut from: Option<(Instant, f64, usize, usize, usize)> = None;
     let mut next = 0.05;
+    // Steps whose next dt was set by growth, the solids' and the gas's Courant.
+    let mut limit_counts = [0usize; 3];
     while model.time() < t_end {
+        if from.is_none() && stats_from.is_some_and(|t| model.time() >= t) {
+            let (s, r) = model.step_counts();
+            from = Some((
+                Instant::now(),
+                model.time(),
+                s,
+                r,
+                model.timings().outer_iterations,
+            ));
+        }
         let rep = match model.step(t_end - model.time()) {
-            Ok(r) => r,
+            Ok(r) => {
+                if from.is_some() {
+                    let p = model.config().time_step;
+                    let by_s = r.courant / p.courant_target;
+                    let by_g = r.gas_courant / p.gas_courant_target;
+                    let i = if by_s.max(by_g) < 1.0 / p.growth {
+                        0
+                    } else if by_s >= by_g {
+                        1
+                    } else {
+                        2
+                    };
+                    limit_counts[i] += 1;
+                }
+                r
+            }
             Err(e) => {
                 println!("FAILED: {e}");
                 break;
@@ -129,6 +159,22 @@ fn main() {
         el / model.time()
     );
     println!("{:?}", model.timings());
+    if let Some((t0, time0, s0, r0, it0)) = from {
+        let (s, r) = model.step_counts();
+        let span = model.time() - time0;
+        println!(
+            "from t {time0:.3}: {} steps, {} rejected, {:.2} outer iterations per step, mean dt {:.3e} s, {:.2} s wall per simulated s",
+            s - s0,
+            r - r0,
+            (model.timings().outer_iterations - it0) as f64 / (s - s0) as f64,
+            span / (s - s0) as f64,
+            t0.elapsed().as_secs_f64() / span
+        );
+        println!(
+            "next dt set by: growth {}, solids Courant {}, gas Courant {}",
+            limit_counts[0], limit_counts[1], limit_counts[2]
+        );
+    }
     println!(
         "final dP {:.1} Pa, bed height {:.4} m",
         model.pressure_drop(),
