@@ -196,7 +196,18 @@ impl Manufactured {
             w,
             mu: [
                 a[0] * cfg.gas.viscosity,
-                kt::shear_viscosity(a_s, ph.density, ph.diameter, e, g0, th, tau_f, itc),
+                kt::shear_viscosity(
+                    kt::CollisionalState {
+                        alpha_s: a_s,
+                        g0,
+                        theta: th,
+                        tau_f,
+                        inv_tau_c: itc,
+                    },
+                    ph.density,
+                    ph.diameter,
+                    e,
+                ),
             ],
             k_gs: a_s * per_volume,
             p_s: kt::granular_pressure(a_s, ph.density, th, e, g0),

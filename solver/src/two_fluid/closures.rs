@@ -153,13 +153,19 @@ impl Closures {
                 let e = ph.restitution;
                 let itc = kt::collision_frequency(a, g0, ph.diameter, th);
                 self.inv_tau_c[s][c] = itc;
-                let mu = kt::shear_viscosity(a, ph.density, ph.diameter, e, g0, th, tau_f, itc);
+                let st = kt::CollisionalState {
+                    alpha_s: a,
+                    g0,
+                    theta: th,
+                    tau_f,
+                    inv_tau_c: itc,
+                };
+                let mu = kt::shear_viscosity(st, ph.density, ph.diameter, e);
                 self.kinetic_viscosity[s][c] = mu;
                 self.bulk_viscosity[s][c] =
                     kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
-                self.conductivity[s][c] = a
-                    * ph.density
-                    * kt::granular_conductivity(a, ph.diameter, e, g0, th, tau_f, itc);
+                self.conductivity[s][c] =
+                    a * ph.density * kt::granular_conductivity(st, ph.diameter, e);
             }
         }
         for s in 0..n_s {

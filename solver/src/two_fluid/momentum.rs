@@ -27,7 +27,7 @@
 use super::closures::{Closures, ALPHA_FLOOR};
 use super::config::TwoFluidConfig;
 use super::mesh::Mesh;
-use super::momentum_convection::{self, CvFluxes};
+use super::momentum_convection::{self, CvFluxes, FaceFamily};
 use super::partial_elimination::{solve_coupled, MAX_PHASES};
 use super::state::FlowState;
 use super::viscous_transpose;
@@ -169,8 +169,8 @@ fn keep_velocity(sys: &mut FaceSystem, kp: usize, f: usize, u_now: f64) {
     sys.drag[kp - 1][f] = 0.0;
 }
 
-/// What the face equation of phase `kp` between cells c0 and c1 reads of
-/// the phase.
+/// What the face equation of phase `kp` on a face between cells lo and hi
+/// reads of the phase.
 struct PhaseAt<'a> {
     /// Density [kg/m^3].
     rho: f64,
@@ -185,23 +185,33 @@ struct PhaseAt<'a> {
     a_now: f64,
 }
 
+/// Phase `kp`'s data on face `cv`, or None where the phase is a solid and
+/// the face is `solids_free`: then its equation keeps the velocity `vel[f]`
+/// (keep_velocity) and there is nothing to assemble.
 #[inline(always)]
-fn phase_at<'a>(
+fn live_phase<'a>(
     inp: &'a MomentumInputs,
     state: &FlowState,
     kp: usize,
-    c0: usize,
-    c1: usize,
-) -> PhaseAt<'a> {
+    cv: FaceCv,
+    solids_free: bool,
+    sys: &mut FaceSystem,
+    vel: &[f64],
+) -> Option<PhaseAt<'a>> {
+    if kp > 0 && solids_free {
+        keep_velocity(sys, kp, cv.f, vel[cv.f]);
+        return None;
+    }
+    let (c0, c1) = (cv.lo, cv.hi);
     let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
-    PhaseAt {
+    Some(PhaseAt {
         rho: density(inp.cfg, kp),
         mu: &inp.closures.viscosity[kp],
         fx: &inp.mass_x[kp],
         fz: &inp.mass_z[kp],
         a_old: (0.5 * (inp.old.alpha[kp][c0] + inp.old.alpha[kp][c1])).max(floor),
         a_now: (0.5 * (state.alpha[kp][c0] + state.alpha[kp][c1])).max(floor),
-    }
+    })
 }
 
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
@@ -223,6 +233,82 @@ fn normal_stress(cl: &Closures, k: usize, c: usize) -> f64 {
     (cl.bulk_viscosity[s][c] - 2.0 / 3.0 * cl.kinetic_viscosity[s][c]) * cl.strain[s].divergence[c]
 }
 
+/// The control volume of a face equation: face `f` between cells `lo` and
+/// `hi` (lower and higher index along the face normal), its volume `v`
+/// [m^3] and the centre distance `d` [m].
+#[derive(Clone, Copy)]
+struct FaceCv {
+    f: usize,
+    lo: usize,
+    hi: usize,
+    v: f64,
+    d: f64,
+}
+
+/// Completes and stores phase `kp`'s equation on face `cv`: for a solid,
+/// minus the solids-pressure gradient and plus the gradient of the normal
+/// viscous stress across the face (physics.md 1.1; left out when not
+/// `gradients`, e.g. on the outlet face) and its drag coefficient beta V;
+/// the external force per volume `force` [N/m^3] times V; and the pressure
+/// coefficient a_k V / d of the velocity correction.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn close_row(
+    sys: &mut FaceSystem,
+    cl: &Closures,
+    kp: usize,
+    cv: FaceCv,
+    gradients: bool,
+    a_now: f64,
+    force: f64,
+    mut row: Row,
+) {
+    let FaceCv { f, lo, hi, v, d } = cv;
+    if kp > 0 {
+        let s = kp - 1;
+        if gradients {
+            let ps = &cl.solids_pressure[s];
+            row.b -= v * (ps[hi] - ps[lo]) / d;
+            row.b += v * (normal_stress(cl, kp, hi) - normal_stress(cl, kp, lo)) / d;
+        }
+        sys.drag[s][f] = 0.5 * (cl.drag[s][lo] + cl.drag[s][hi]).max(0.0) * v;
+    }
+    row.b += v * force;
+    row.pcoef = a_now * v / d;
+    sys.set_row(kp, f, row);
+}
+
+/// Adds to `b` the sources lagged from the current iterate on the interior
+/// face (i, k) of `family`: the transpose part of the viscous stress (with
+/// `full_viscous_stress`, viscous_transpose.rs) and the deferred correction
+/// of limited momentum convection (momentum_convection.rs), whose control
+/// volume passes the mass fluxes `f4` [N].
+#[inline(always)]
+fn lagged_sources(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    kp: usize,
+    family: FaceFamily,
+    (i, k): (usize, usize),
+    f4: CvFluxes,
+    b: &mut f64,
+) {
+    let m = inp.mesh;
+    let (u, w) = (&state.u[kp], &state.w[kp]);
+    if inp.cfg.full_viscous_stress {
+        let mu = &inp.closures.viscosity[kp];
+        *b += match family {
+            FaceFamily::X => viscous_transpose::x_face_source(m, mu, u, w, i, k),
+            FaceFamily::Z => viscous_transpose::z_face_source(m, mu, u, w, i, k),
+        };
+    }
+    let lim = inp.cfg.momentum_convection;
+    if lim != Limiter::Upwind {
+        let vel = if family == FaceFamily::X { u } else { w };
+        *b += momentum_convection::face_source(lim, m, family, vel, (i, k), f4);
+    }
+}
+
 /// Assembles the x-face (u) equations of every phase.
 pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
@@ -231,7 +317,6 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     let south = m.side(Side::South);
     let north = m.side(Side::North);
     let cl = inp.closures;
-    let lim = inp.cfg.momentum_convection;
     for k in 0..nz {
         for i in 0..=nx {
             let f = m.xface(i, k);
@@ -243,23 +328,23 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
             let v = m.volume_u[f];
             let d = m.dist_x[i];
+            let face = FaceCv {
+                f,
+                lo: cw,
+                hi: ce,
+                v,
+                d,
+            };
             // x-normal area through the cell centres (the u-CV's east/west faces).
             let acx = |ii: usize| m.centre_area_x(ii, k);
             let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
             let solids_free = k >= inp.solids_rows;
             for kp in 0..n_p {
-                if kp > 0 && solids_free {
-                    keep_velocity(sys, kp, f, state.u[kp][f]);
+                let Some(ph) = live_phase(inp, state, kp, face, solids_free, sys, &state.u[kp])
+                else {
                     continue;
-                }
-                let PhaseAt {
-                    rho,
-                    mu,
-                    fx,
-                    fz,
-                    a_old,
-                    a_now,
-                } = phase_at(inp, state, kp, cw, ce);
+                };
+                let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
                 let fe = 0.5 * (fx[f] + fx[f + 1]);
                 let fw = 0.5 * (fx[f - 1] + fx[f]);
                 let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
@@ -268,7 +353,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let dw = mu[cw] * acx(i - 1) / m.dx[i - 1];
                 let ae = de + (-fe).max(0.0);
                 let aw = dw + fw.max(0.0);
-                let a0 = rho * a_old * v / inp.dt;
+                let a0 = ph.rho * ph.a_old * v / inp.dt;
                 let mut ap = a0 + ae + aw;
                 let mut b = a0 * inp.old.u[kp][f];
                 // North neighbour or boundary.
@@ -319,40 +404,23 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     let r = m.xf[i];
                     ap += 2.0 * 0.5 * (mu[cw] + mu[ce]) * v / (r * r);
                 }
-                if inp.cfg.full_viscous_stress {
-                    b += viscous_transpose::x_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
-                }
-                if lim != Limiter::Upwind {
-                    let f4 = CvFluxes {
-                        east: fe,
-                        west: fw,
-                        north: fn_,
-                        south: fs,
-                    };
-                    b += momentum_convection::x_face_source(lim, m, &state.u[kp], (i, k), f4);
-                }
-                if kp > 0 {
-                    let s = kp - 1;
-                    let ps = &cl.solids_pressure[s];
-                    b -= v * (ps[ce] - ps[cw]) / d;
-                    b += v * (normal_stress(cl, kp, ce) - normal_stress(cl, kp, cw)) / d;
-                    sys.drag[s][f] = 0.5 * (cl.drag[s][cw] + cl.drag[s][ce]).max(0.0) * v;
-                }
-                b += v * inp.force_x[kp][f];
-                let pcoef = a_now * v / d;
-                sys.set_row(
-                    kp,
-                    f,
-                    Row {
-                        ap,
-                        ae,
-                        aw,
-                        an: an_c,
-                        a_s: as_c,
-                        b,
-                        pcoef,
-                    },
-                );
+                let f4 = CvFluxes {
+                    east: fe,
+                    west: fw,
+                    north: fn_,
+                    south: fs,
+                };
+                lagged_sources(inp, state, kp, FaceFamily::X, (i, k), f4, &mut b);
+                let row = Row {
+                    ap,
+                    ae,
+                    aw,
+                    an: an_c,
+                    a_s: as_c,
+                    b,
+                    pcoef: 0.0,
+                };
+                close_row(sys, cl, kp, face, true, ph.a_now, inp.force_x[kp][f], row);
             }
         }
     }
@@ -368,7 +436,6 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     let east = m.side(Side::East);
     let outlet = m.has_outlet();
     let cl = inp.closures;
-    let lim = inp.cfg.momentum_convection;
     let g = inp.cfg.gravity;
     for k in 0..=nz {
         for i in 0..nx {
@@ -383,6 +450,13 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let cn = if is_outlet { cs } else { m.cell(i, k) };
             let v = m.volume_w[f];
             let d = m.dist_z[k];
+            let face = FaceCv {
+                f,
+                lo: cs,
+                hi: cn,
+                v,
+                d,
+            };
             // Rows whose x-faces bound this w-CV, half of each (one row at the outlet).
             let rows: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
             let half = 0.5;
@@ -391,21 +465,14 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             // are (the outlet face k = nz is solved when the top row is live).
             let solids_free = k > inp.solids_rows;
             for kp in 0..n_p {
-                if kp > 0 && solids_free {
-                    keep_velocity(sys, kp, f, state.w[kp][f]);
+                let Some(ph) = live_phase(inp, state, kp, face, solids_free, sys, &state.w[kp])
+                else {
                     continue;
-                }
-                let PhaseAt {
-                    rho,
-                    mu,
-                    fx,
-                    fz,
-                    a_old,
-                    a_now,
-                } = phase_at(inp, state, kp, cs, cn);
+                };
+                let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
                 let fs = 0.5 * (fz[f - nx] + fz[f]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
-                let a0 = rho * a_old * v / inp.dt;
+                let a0 = ph.rho * ph.a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
                 // North mass flux and coefficient (none through the outlet face's CV top).
                 let (fn_, an) = if is_outlet {
@@ -453,42 +520,34 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     0.0
                 };
                 ap += ae + aw;
-                b -= rho * a_now * g * v;
-                if inp.cfg.full_viscous_stress && !is_outlet {
-                    b += viscous_transpose::z_face_source(m, mu, &state.u[kp], &state.w[kp], i, k);
-                }
-                if lim != Limiter::Upwind && !is_outlet {
+                b -= ph.rho * ph.a_now * g * v;
+                if !is_outlet {
                     let f4 = CvFluxes {
                         east: fe,
                         west: fw,
                         north: fn_,
                         south: fs,
                     };
-                    b += momentum_convection::z_face_source(lim, m, &state.w[kp], (i, k), f4);
+                    lagged_sources(inp, state, kp, FaceFamily::Z, (i, k), f4, &mut b);
                 }
-                if kp > 0 {
-                    let s = kp - 1;
-                    if !is_outlet {
-                        let ps = &cl.solids_pressure[s];
-                        b -= v * (ps[cn] - ps[cs]) / d;
-                        b += v * (normal_stress(cl, kp, cn) - normal_stress(cl, kp, cs)) / d;
-                    }
-                    sys.drag[s][f] = 0.5 * (cl.drag[s][cs] + cl.drag[s][cn]).max(0.0) * v;
-                }
-                b += v * inp.force_z[kp][f];
-                let pcoef = a_now * v / d;
-                sys.set_row(
+                let row = Row {
+                    ap,
+                    ae,
+                    aw,
+                    an,
+                    a_s,
+                    b,
+                    pcoef: 0.0,
+                };
+                close_row(
+                    sys,
+                    cl,
                     kp,
-                    f,
-                    Row {
-                        ap,
-                        ae,
-                        aw,
-                        an,
-                        a_s,
-                        b,
-                        pcoef,
-                    },
+                    face,
+                    !is_outlet,
+                    ph.a_now,
+                    inp.force_z[kp][f],
+                    row,
                 );
             }
         }

@@ -45,44 +45,36 @@ fn face_correction(lim: Limiter, flux_out: f64, u_pp: f64, u_p: f64, u_n: f64, u
     }
 }
 
-/// The deferred-correction source of the x-face velocity (i, k) (interior:
-/// 0 < i < nx) with the mass fluxes `f` of its control volume; add it to b [N].
-pub fn x_face_source(
-    lim: Limiter,
-    m: &Mesh,
-    u: &[f64],
-    (i, k): (usize, usize),
-    f: CvFluxes,
-) -> f64 {
-    let at = |along: usize, across: usize| u[m.xface(along, across)];
-    line_source(
-        lim,
-        at,
-        (i, k),
-        (m.nx, m.nz),
-        (f.east, f.west),
-        (f.north, f.south),
-    )
+/// The two face families of the staggered grid: x-faces carry u, z-faces w.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FaceFamily {
+    X,
+    Z,
 }
 
-/// The deferred-correction source of the interior z-face velocity (i, k)
-/// (0 < k < nz) with the mass fluxes `f` of its control volume; add it to b [N].
-pub fn z_face_source(
+/// The deferred-correction source of the interior face velocity (i, k) of
+/// `family` (x-faces 0 < i < nx, z-faces 0 < k < nz), `vel` the family's
+/// velocities, with the mass fluxes `f` of its control volume; add it to b
+/// [N].
+pub fn face_source(
     lim: Limiter,
     m: &Mesh,
-    w: &[f64],
+    family: FaceFamily,
+    vel: &[f64],
     (i, k): (usize, usize),
     f: CvFluxes,
 ) -> f64 {
-    let at = |along: usize, across: usize| w[m.zface(across, along)];
-    line_source(
-        lim,
-        at,
-        (k, i),
-        (m.nz, m.nx),
-        (f.north, f.south),
-        (f.east, f.west),
-    )
+    let (ew, ns) = ((f.east, f.west), (f.north, f.south));
+    match family {
+        FaceFamily::X => {
+            let at = |along: usize, across: usize| vel[m.xface(along, across)];
+            line_source(lim, at, (i, k), (m.nx, m.nz), ew, ns)
+        }
+        FaceFamily::Z => {
+            let at = |along: usize, across: usize| vel[m.zface(across, along)];
+            line_source(lim, at, (k, i), (m.nz, m.nx), ns, ew)
+        }
+    }
 }
 
 /// The source of either family, in the face's own coordinates: `at(j, l)`
@@ -161,18 +153,24 @@ mod tests {
         }
         let at = (4, 3);
         let f = flux(2.0, 1.5, 0.0, 0.0);
-        assert_eq!(x_face_source(Limiter::Upwind, &m, &u, at, f), 0.0);
+        assert_eq!(
+            face_source(Limiter::Upwind, &m, FaceFamily::X, &u, at, f),
+            0.0
+        );
         for lim in [Limiter::VanLeer, Limiter::Superbee, Limiter::Minmod] {
             // Outflow east (F = 2): face value u_P + 0.05, F (u_f - u_P) = 0.1.
             // Inflow west (F_out = -1.5): upwind u_W, limited u_W + 0.05: -1.5 * 0.05.
-            let s = x_face_source(lim, &m, &u, at, f);
+            let s = face_source(lim, &m, FaceFamily::X, &u, at, f);
             let want = -(2.0 * 0.05 + (-1.5) * 0.05);
             assert!((s - want).abs() < 1e-14, "{lim:?}: {s} vs {want}");
         }
         // A uniform velocity gives no correction whatever the fluxes.
         let w = vec![0.3; m.n_zfaces()];
         let f = flux(1.0, -2.0, 0.5, 0.7);
-        assert_eq!(z_face_source(Limiter::VanLeer, &m, &w, (3, 4), f), 0.0);
+        assert_eq!(
+            face_source(Limiter::VanLeer, &m, FaceFamily::Z, &w, (3, 4), f),
+            0.0
+        );
     }
 
     /// At an extremum (r < 0) the TVD limiters fall back to upwind.
@@ -187,7 +185,14 @@ mod tests {
             }
         }
         // East face of column 3, outflow: upwind P (the peak), r < 0.
-        let s = z_face_source(Limiter::VanLeer, &m, &w, (3, 4), flux(1.0, 0.0, 0.0, 0.0));
+        let s = face_source(
+            Limiter::VanLeer,
+            &m,
+            FaceFamily::Z,
+            &w,
+            (3, 4),
+            flux(1.0, 0.0, 0.0, 0.0),
+        );
         assert_eq!(s, 0.0);
     }
 }

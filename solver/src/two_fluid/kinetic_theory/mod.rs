@@ -25,6 +25,24 @@ pub use radial_distribution::{
 };
 pub use viscosity::{bulk_viscosity, shear_viscosity};
 
+/// The local state of a solid phase that its kinetic-theory transport
+/// coefficients (shear viscosity, Theta conductivity) depend on, besides the
+/// grain's own properties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionalState {
+    /// Solids volume fraction a_s [-].
+    pub alpha_s: f64,
+    /// Radial distribution function g0 at contact [-].
+    pub g0: f64,
+    /// Granular temperature Theta [m^2/s^2].
+    pub theta: f64,
+    /// Particle relaxation time tau_F (the cancelled drag form, finite at
+    /// zero slip) [s].
+    pub tau_f: f64,
+    /// Collision frequency 1/tau_c [1/s].
+    pub inv_tau_c: f64,
+}
+
 /// Restitution coefficient of physics.md 1.3 (baseline) [-].
 pub const DEFAULT_RESTITUTION: f64 = 0.9;
 /// Maximum packing a_max of physics.md 1.3 [-].
