@@ -131,7 +131,10 @@ pub struct OuterIteration {
     /// Under-relaxation of the pressure correction (default 1: the
     /// transient term keeps the correction well scaled at Courant <= 1).
     pub pressure_relaxation: f64,
-    /// Relative residual reduction of each pressure-correction solve (default 1e-3).
+    /// Relative residual reduction of each pressure-correction solve
+    /// (default 1e-2: the correction is solved afresh in each outer
+    /// iteration; on scene A 1e-3 took the same steps and outer iterations
+    /// with 1.5x the solver iterations, docs/two-fluid.md).
     pub pressure_tolerance: f64,
     /// Relative residual reduction of the implicit solids-pressure
     /// correction's CG solve (default 1e-4; mass conservation does not depend
@@ -228,7 +231,7 @@ impl Default for OuterIteration {
             momentum_sweeps: 2,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
-            pressure_tolerance: 1e-3,
+            pressure_tolerance: 1e-2,
             solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
             closure_update: ClosureUpdate::EveryIteration,
             volume_fraction_tolerance: 1e-4,

@@ -151,6 +151,9 @@ pub struct Timings {
     pub granular_temperature: f64,
     /// Outer iterations summed over all attempts.
     pub outer_iterations: usize,
+    /// Iterations (cycles) of the pressure-correction solver summed over
+    /// all solves and attempts.
+    pub pressure_iterations: usize,
 }
 
 /// Everything needed to restart a model exactly where it was (the FMU's
@@ -869,7 +872,8 @@ impl TwoFluidModel {
                     imbalance = imbalance_now;
                     report.mixture_residual = imbalance;
                 }
-                self.pressure
+                let stats = self
+                    .pressure
                     .solve(
                         &self.mesh,
                         &self.net,
@@ -880,6 +884,7 @@ impl TwoFluidModel {
                         outer.pressure_tolerance,
                     )
                     .map_err(|e| Failure(format!("pressure correction: {e}")))?;
+                self.timings.pressure_iterations += stats.iterations;
                 pressure_change += self
                     .pressure
                     .correction
