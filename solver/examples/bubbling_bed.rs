@@ -56,6 +56,9 @@ fn main() {
     if std::env::var("NOSKIP").is_ok() {
         cfg.outer.skip_solids_free_rows = false;
     }
+    if let Some(v) = env("PRELAX") {
+        cfg.outer.pressure_relaxation = v;
+    }
     if let Some(v) = env("VFTOL") {
         cfg.outer.volume_fraction_tolerance = v;
     }

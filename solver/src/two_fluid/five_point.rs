@@ -142,22 +142,24 @@ impl FivePoint {
                 break;
             }
             let alpha = rz / pq;
+            // The update and both dot products in one pass (the sums in
+            // the same order as separate passes would take).
+            let (mut rz_new, mut rr) = (0.0, 0.0);
             for c in 0..n {
                 x[c] += alpha * self.p[c];
-                self.r[c] -= alpha * q[c];
-                self.z[c] = self.r[c] / self.diag[c];
+                let r = self.r[c] - alpha * q[c];
+                let z = r / self.diag[c];
+                self.r[c] = r;
+                self.z[c] = z;
+                rz_new += r * z;
+                rr += r * r;
             }
-            let rz_new: f64 = self.r[..n]
-                .iter()
-                .zip(&self.z[..n])
-                .map(|(a, b)| a * b)
-                .sum();
             let beta = rz_new / rz;
             rz = rz_new;
             for c in 0..n {
                 self.p[c] = self.z[c] + beta * self.p[c];
             }
-            rel = self.r[..n].iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+            rel = rr.sqrt() / bnorm;
             it += 1;
         }
         self.q = q;
@@ -182,18 +184,23 @@ impl FivePoint {
             .sum::<f64>()
             .sqrt()
             .max(1e-300);
-        let update = |s: &Self, x: &mut [f64], c: usize| {
+        let rows = self.rows;
+        // One cell's update; the neighbour tests are on the indices (well
+        // predicted), and a coefficient of zero towards an existing
+        // neighbour adds nothing.
+        let update = |s: &Self, x: &mut [f64], i: usize, k: usize| {
+            let c = k * nx + i;
             let mut v = s.rhs[c];
-            if s.west[c] != 0.0 {
+            if i > 0 {
                 v += s.west[c] * x[c - 1];
             }
-            if s.east[c] != 0.0 {
+            if i + 1 < nx {
                 v += s.east[c] * x[c + 1];
             }
-            if s.south[c] != 0.0 {
+            if k > 0 {
                 v += s.south[c] * x[c - nx];
             }
-            if s.north[c] != 0.0 {
+            if k + 1 < rows {
                 v += s.north[c] * x[c + nx];
             }
             x[c] = v / s.diag[c];
@@ -201,11 +208,15 @@ impl FivePoint {
         let mut sweeps = 0;
         let mut rel = self.residual_norm(x) / bnorm;
         while rel > tol && sweeps < max_sweeps {
-            for c in 0..n {
-                update(self, x, c);
+            for k in 0..rows {
+                for i in 0..nx {
+                    update(self, x, i, k);
+                }
             }
-            for c in (0..n).rev() {
-                update(self, x, c);
+            for k in (0..rows).rev() {
+                for i in (0..nx).rev() {
+                    update(self, x, i, k);
+                }
             }
             sweeps += 1;
             rel = self.residual_norm(x) / bnorm;
