@@ -150,6 +150,15 @@ fn assert_factor_below(s: &SolveStats, bound: f64, what: &str) {
     assert!(f < bound, "{what}: factor {f} (bound {bound})");
 }
 
+/// Every backend: the tests that check all of them loop over this list.
+const BACKENDS: [Backend; 5] = [
+    Backend::Multigrid,
+    Backend::MultigridCg,
+    Backend::GalerkinCg,
+    Backend::Cg,
+    Backend::Direct,
+];
+
 fn tight() -> SolveOptions {
     SolveOptions {
         rel_tol: 1e-13,
@@ -346,12 +355,8 @@ fn not_converged_is_reported() {
         abs_tol: 0.0,
         max_iterations: 2,
     };
-    for backend in [
-        Backend::Multigrid,
-        Backend::MultigridCg,
-        Backend::GalerkinCg,
-        Backend::Cg,
-    ] {
+    // A direct solve has no iterations to run out of.
+    for backend in BACKENDS.into_iter().filter(|b| *b != Backend::Direct) {
         let mut x = vec![0.0; op.len()];
         match backend.build().solve(&op, &b, &mut x, &opts) {
             Err(SolverError::NotConverged {
@@ -375,12 +380,7 @@ fn overflowing_right_hand_side_is_an_error_not_a_converged_zero() {
     let g = Grid::uniform(Geometry::Planar, 16, 16, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let op = operator(&g, |_, _| 1.0, walls_zero());
     let b = vec![1e200; op.len()];
-    for backend in [
-        Backend::Multigrid,
-        Backend::MultigridCg,
-        Backend::Cg,
-        Backend::Direct,
-    ] {
+    for backend in BACKENDS {
         let mut x = vec![0.0; op.len()];
         match backend
             .build()
@@ -399,13 +399,7 @@ fn bad_inputs_are_errors() {
     let g = Grid::uniform(Geometry::Planar, 8, 6, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let op = operator(&g, |_, _| 1.0, walls_zero());
     let n = op.len();
-    for backend in [
-        Backend::Multigrid,
-        Backend::MultigridCg,
-        Backend::GalerkinCg,
-        Backend::Cg,
-        Backend::Direct,
-    ] {
+    for backend in BACKENDS {
         let mut s = backend.build();
         let opts = SolveOptions::default();
         let mut x = vec![0.0; n];
@@ -523,13 +517,7 @@ fn warm_started_reduction_solve_reduces_the_initial_residual() {
         .enumerate()
         .map(|(p, v)| v * (1.0 + 0.05 * (p as f64 * 0.01).sin()) + 1e-3 * ((p * 7919) % 17) as f64)
         .collect();
-    for backend in [
-        Backend::Multigrid,
-        Backend::MultigridCg,
-        Backend::GalerkinCg,
-        Backend::Cg,
-        Backend::Direct,
-    ] {
+    for backend in BACKENDS {
         let mut x = start.clone();
         let s = backend
             .build()
