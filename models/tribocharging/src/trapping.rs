@@ -23,10 +23,12 @@
 //! the trapping branch, and on the no-layer branch whenever |q*_drop| > |q*_eq|
 //! could not be trapped (the inverse's fallback).
 
+use crate::collision::CondenserModel;
 use crate::constants::VACUUM_PERMITTIVITY;
 use crate::error::{Result, TribochargingError};
 use crate::material::Particle;
 use crate::validate::{finite, in_range, non_negative, nonzero, positive};
+use crate::wall_flux::{equilibrium_particle_charge, EquilibriumChargeForm};
 use std::f64::consts::PI;
 
 /// Which estimate of the wall field of the charged bed (physics.md 3.6).
@@ -97,6 +99,31 @@ pub struct WallLayerCharges {
 }
 
 impl TrappingBed {
+    /// An example bed of the size the lab data give (used by the tests and the
+    /// 0-D checks): MGB (264 um glass beads) at the settled a_p = 0.4164 in the
+    /// 0.1 m PMMA column, e_w = 0.9, Theta = 1e-2 m^2/s^2, Tan et al.'s linear
+    /// eps_m = 4.2264 a_p + 0.7976 (physics.md sec. 2), C_trap = 1 and the
+    /// condenser q*_eq of glass in PMMA (physics.md 3.3).
+    pub fn mgb_example(field_estimate: WallFieldEstimate) -> Result<Self> {
+        let particle = Particle::glass_bead(264e-6)?;
+        let alpha_p = 0.4164;
+        Ok(Self {
+            column_diameter: 0.1,
+            alpha_p,
+            particle,
+            wall_restitution: 0.9,
+            granular_temperature: 1e-2,
+            mixture_permittivity: 4.2264 * alpha_p + 0.7976,
+            c_trap: 1.0,
+            field_estimate,
+            equilibrium_particle_charge: equilibrium_particle_charge(
+                EquilibriumChargeForm::Condenser,
+                particle.diameter,
+                &CondenserModel::glass_in_pmma(),
+            )?,
+        })
+    }
+
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         positive("column_diameter", self.column_diameter)?;
@@ -283,27 +310,9 @@ pub fn wall_particle_count(wall_mass: f64, particle: &Particle) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::CondenserModel;
-    use crate::wall_flux::{equilibrium_particle_charge, EquilibriumChargeForm};
 
     fn mgb_bed(field_estimate: WallFieldEstimate) -> TrappingBed {
-        let p = Particle::glass_bead(264e-6).unwrap();
-        TrappingBed {
-            column_diameter: 0.1,
-            alpha_p: 0.4164,
-            particle: p,
-            wall_restitution: 0.9,
-            granular_temperature: 1e-2,
-            mixture_permittivity: 4.2264 * 0.4164 + 0.7976,
-            c_trap: 1.0,
-            field_estimate,
-            equilibrium_particle_charge: equilibrium_particle_charge(
-                EquilibriumChargeForm::Condenser,
-                p.diameter,
-                &CondenserModel::glass_in_pmma(),
-            )
-            .unwrap(),
-        }
+        TrappingBed::mgb_example(field_estimate).unwrap()
     }
 
     #[test]

@@ -8,9 +8,7 @@ use tribocharging::collision::CondenserModel;
 use tribocharging::enhanced_flux::WallFluxLaw;
 use tribocharging::material::Particle;
 use tribocharging::trapping::{TrappingBed, WallFieldEstimate, WallLayerRegime};
-use tribocharging::wall_flux::{
-    equilibrium_charge_per_mass, equilibrium_particle_charge, EquilibriumChargeForm,
-};
+use tribocharging::wall_flux::{equilibrium_charge_per_mass, EquilibriumChargeForm};
 use tribocharging::zero_d::{ChargingCompartment, ZeroDConfig, ZeroDModel};
 
 #[test]
@@ -68,22 +66,8 @@ fn fitted_kinetics_are_reproduced_and_the_trapping_law_closes() {
 
     // Calibrate C_trap on the fitted equilibria, then the law maps the dropped
     // charge to the wall charge (and back).
-    let mut bed = TrappingBed {
-        column_diameter: 0.1,
-        alpha_p: 0.4164,
-        particle: p,
-        wall_restitution: 0.9,
-        granular_temperature: 1e-2,
-        mixture_permittivity: 4.2264 * 0.4164 + 0.7976,
-        c_trap: 1.0,
-        field_estimate: WallFieldEstimate::Slab,
-        equilibrium_particle_charge: equilibrium_particle_charge(
-            EquilibriumChargeForm::Condenser,
-            p.diameter,
-            &model,
-        )
-        .unwrap(),
-    };
+    let mut bed = TrappingBed::mgb_example(WallFieldEstimate::Slab).unwrap();
+    assert_eq!(bed.particle, p);
     let q_drop = q_drop_fit * p.density;
     let q_wall = q_wall_fit * p.mass();
     bed.c_trap = bed.calibrate_c_trap(q_drop, q_wall).unwrap();
