@@ -96,18 +96,6 @@ pub fn drag_relaxation_time(
     ))
 }
 
-/// Drag coefficient K_gs = a_s rho_s / tau_F [kg/(m^3 s)] (physics.md 1.2).
-pub fn drag_coefficient(
-    alpha_s: f64,
-    particle_density: f64,
-    diameter: f64,
-    gas: &Gas,
-    slip: f64,
-) -> Result<f64> {
-    Ok(alpha_s * particle_density
-        / drag_relaxation_time(alpha_s, particle_density, diameter, gas, slip)?)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,6 +124,10 @@ mod tests {
     fn stokes_limit_and_ergun_check() {
         let air = Gas::ambient_air();
         let (rho, d) = (2476.0, 267e-6);
+        // The drag coefficient K_gs = a_s rho_s / tau_F [kg/(m^3 s)] (physics.md 1.2).
+        let drag_coefficient = |a_s: f64, slip: f64| {
+            a_s * rho / drag_relaxation_time(a_s, rho, d, &air, slip).unwrap()
+        };
         // Dilute, zero slip: Stokes, 1/tau_F = 18 mu / (rho d^2).
         let tau = drag_relaxation_time(0.0, rho, d, &air, 0.0).unwrap();
         let stokes = rho * d * d / (18.0 * air.viscosity);
@@ -148,7 +140,7 @@ mod tests {
         // At a_s = 0.55, slip 1 m/s, Ergun is the smaller Cd.
         let (a_s, slip) = (0.55, 1.0);
         let a_g: f64 = 1.0 - a_s;
-        let k = drag_coefficient(a_s, rho, d, &air, slip).unwrap();
+        let k = drag_coefficient(a_s, slip);
         let ergun =
             150.0 * a_s * a_s * air.viscosity / (a_g * d * d) + 1.75 * a_s * air.density * slip / d;
         let re = a_g * air.density * slip * d / air.viscosity;
@@ -163,7 +155,7 @@ mod tests {
         let re = a_g * air.density * slip * d / air.viscosity;
         let cd_single = 24.0 / re * (1.0 + 0.15 * re.powf(0.687));
         let gidaspow = 0.75 * cd_single * a_s * a_g * air.density * slip / d * a_g.powf(-2.7);
-        let k = drag_coefficient(a_s, rho, d, &air, slip).unwrap();
+        let k = drag_coefficient(a_s, slip);
         assert!(((k - gidaspow) / gidaspow).abs() < 1e-12);
     }
 
