@@ -405,13 +405,15 @@ impl<R: Read> CsvReader<R> {
     }
 }
 
-/// One row of `charge_kinetics.csv`: a Faraday-cup measurement of one sample.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ChargeSample {
+/// One row of `charge_kinetics.csv`: a Faraday-cup measurement of one sample. Its
+/// labels `S` are owned (`String`), or borrowed from the line being read in a
+/// [`ChargeRow`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChargeSample<S = String> {
     /// Material name (SGB, MGB, CGB, CB; cases.md).
-    pub material: String,
+    pub material: S,
     /// "dropped" or "wall" (physics.md 3.7).
-    pub category: String,
+    pub category: S,
     /// Relative humidity of the fluidizing air [%].
     pub rh_percent: f64,
     /// Superficial velocity over the minimum fluidization velocity [-].
@@ -423,15 +425,35 @@ pub struct ChargeSample {
     /// Mass of the sample [g].
     pub sample_mass_g: f64,
     /// Name of the measurement series (rh_sweep, velocity_sweep).
-    pub series: String,
+    pub series: S,
     /// 1-based line in the file (for messages).
     pub line: usize,
 }
 
-impl ChargeSample {
+/// One row of `charge_kinetics.csv` as [`ChargeSample`], its labels borrowed from the
+/// line being read.
+pub type ChargeRow<'a> = ChargeSample<&'a str>;
+
+impl<S> ChargeSample<S> {
     /// Charge per mass Q_m = charge / mass [uC/kg] (nC/g = uC/kg; physics.md 3.7).
     pub fn charge_per_mass_uc_per_kg(&self) -> f64 {
         self.charge_nc / self.sample_mass_g
+    }
+
+    /// The same sample with each label given by `label` (borrowed from an owned
+    /// sample, or owned from a borrowed row).
+    pub fn map_labels<'a, T>(&'a self, label: impl Fn(&'a S) -> T) -> ChargeSample<T> {
+        ChargeSample {
+            material: label(&self.material),
+            category: label(&self.category),
+            rh_percent: self.rh_percent,
+            u_over_umf: self.u_over_umf,
+            fluidization_time_min: self.fluidization_time_min,
+            charge_nc: self.charge_nc,
+            sample_mass_g: self.sample_mass_g,
+            series: label(&self.series),
+            line: self.line,
+        }
     }
 }
 
@@ -446,35 +468,10 @@ pub fn read_charge_kinetics(path: &Path) -> Result<Vec<ChargeSample>, AnalysisEr
     Ok(samples)
 }
 
-/// One row of `charge_kinetics.csv` as [`ChargeSample`], its labels borrowed from the
-/// line being read.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ChargeRow<'a> {
-    pub material: &'a str,
-    pub category: &'a str,
-    pub rh_percent: f64,
-    pub u_over_umf: f64,
-    pub fluidization_time_min: f64,
-    pub charge_nc: f64,
-    pub sample_mass_g: f64,
-    pub series: &'a str,
-    pub line: usize,
-}
-
 impl ChargeRow<'_> {
     /// The row as an owned sample.
     pub fn to_sample(&self) -> ChargeSample {
-        ChargeSample {
-            material: self.material.to_string(),
-            category: self.category.to_string(),
-            rh_percent: self.rh_percent,
-            u_over_umf: self.u_over_umf,
-            fluidization_time_min: self.fluidization_time_min,
-            charge_nc: self.charge_nc,
-            sample_mass_g: self.sample_mass_g,
-            series: self.series.to_string(),
-            line: self.line,
-        }
+        self.map_labels(|label| label.to_string())
     }
 }
 

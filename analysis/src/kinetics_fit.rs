@@ -83,15 +83,8 @@ pub fn group_charge_samples(samples: &[ChargeSample]) -> Vec<KineticsGroup> {
     let mut table = ChargeTable::default();
     for (i, s) in samples.iter().enumerate() {
         let row = ChargeRow {
-            material: &s.material,
-            category: &s.category,
-            rh_percent: s.rh_percent,
-            u_over_umf: s.u_over_umf,
-            fluidization_time_min: s.fluidization_time_min,
-            charge_nc: s.charge_nc,
-            sample_mass_g: s.sample_mass_g,
-            series: &s.series,
             line: i,
+            ..s.map_labels(String::as_str)
         };
         table.push(&row);
     }
