@@ -5,7 +5,7 @@
 
 use fmu_glue::fmi_sys::fmi3 as c;
 use fmu_glue::reference::{vr, Decay, DEFAULT_K, DEFAULT_X0};
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
@@ -51,10 +51,21 @@ unsafe extern "C" fn log_cb(
     log.0.lock().unwrap().push((status, cat, msg));
 }
 
-fn instantiate_with(log: &Log, token: &CStr, name: &CStr, event_mode: bool) -> c::fmi3Instance {
+/// fmi3InstantiateCoSimulation with instance name `name` (NULL allowed), logging
+/// to `log` (None: no instance environment and no callback).
+fn instantiate_with(
+    log: Option<&Log>,
+    token: &CStr,
+    name: *const c_char,
+    event_mode: bool,
+) -> c::fmi3Instance {
+    let (environment, callback): (*mut c_void, c::fmi3LogMessageCallback) = match log {
+        Some(log) => (log as *const Log as *mut c_void, Some(log_cb)),
+        None => (null_mut(), None),
+    };
     unsafe {
         fmu::fmi3InstantiateCoSimulation(
-            name.as_ptr(),
+            name,
             token.as_ptr(),
             c"/tmp/".as_ptr(),
             false,
@@ -63,15 +74,15 @@ fn instantiate_with(log: &Log, token: &CStr, name: &CStr, event_mode: bool) -> c
             false,
             null(),
             0,
-            log as *const Log as *mut c_void,
-            Some(log_cb),
+            environment,
+            callback,
             None,
         )
     }
 }
 
 fn instantiate(log: &Log) -> c::fmi3Instance {
-    let i = instantiate_with(log, TOKEN, c"decay", false);
+    let i = instantiate_with(Some(log), TOKEN, c"decay".as_ptr(), false);
     assert!(!i.is_null(), "instantiation failed: {:?}", log.errors());
     i
 }
@@ -418,27 +429,12 @@ fn null_foreign_and_freed_instances_are_harmless() {
 #[test]
 fn instantiation_checks_its_arguments() {
     let log = Log::default();
-    assert!(instantiate_with(&log, c"{wrong-token}", c"decay", false).is_null());
+    assert!(instantiate_with(Some(&log), c"{wrong-token}", c"decay".as_ptr(), false).is_null());
     assert!(log.last_error().contains("instantiationToken"));
-    assert!(instantiate_with(&log, TOKEN, c"  ", false).is_null());
-    assert!(instantiate_with(&log, TOKEN, c"decay", true).is_null());
+    assert!(instantiate_with(Some(&log), TOKEN, c"  ".as_ptr(), false).is_null());
+    assert!(instantiate_with(Some(&log), TOKEN, c"decay".as_ptr(), true).is_null());
     assert!(log.last_error().contains("Event Mode"));
-    let null_name = unsafe {
-        fmu::fmi3InstantiateCoSimulation(
-            null(),
-            TOKEN.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        )
-    };
+    let null_name = instantiate_with(None, TOKEN, null(), false);
     assert!(
         null_name.is_null(),
         "NULL name, no logger: refused, no crash"
@@ -675,7 +671,7 @@ fn get_fmu_state_reuses_an_existing_state() {
 fn instance_name_is_in_error_messages() {
     let log = Log::default();
     let name = CString::new("my_decay_7").unwrap();
-    let i = instantiate_with(&log, TOKEN, &name, false);
+    let i = instantiate_with(Some(&log), TOKEN, name.as_ptr(), false);
     assert_eq!(step(i, 0.0, 1.0), ERR);
     assert!(log.last_error().starts_with("my_decay_7: fmi3DoStep"));
     free(i);
