@@ -645,8 +645,8 @@ fmu_glue::variables! {
     NX = 1 => structural("nx", "Cells in x (or r)", |u| Ok(u.nx), |u, n| u.set_size(vr::NX, n));
     NZ = 2 => structural("nz", "Cells in z", |u| Ok(u.nz), |u, n| u.set_size(vr::NZ, n));
     N_PHASES = 3 => structural("n_phases", "Solid phases (1..3)", |u| Ok(u.n_phases), |u, n| u.set_size(vr::N_PHASES, n));
-    SEED = 4 => uint64_parameter("seed", "Seed of the SplitMix64 stream behind `noise` (the r of cell c is its c-th draw, phase by phase)", |u| Ok(u.seed), |u, x| u.set_fixed(x, |u| &mut u.seed));
-    MAX_OUTER = 5 => uint64_parameter("max_outer_iterations", "Most outer iterations of one CFD step before it is rejected and retried smaller", |u| Ok(u.max_outer), |u, x| u.set_fixed(x, |u| &mut u.max_outer));
+    SEED = 4 => parameter("seed", None, "Seed of the SplitMix64 stream behind `noise` (the r of cell c is its c-th draw, phase by phase)", |u| Ok(u.seed), |u, x| u.set_fixed(x, |u| &mut u.seed));
+    MAX_OUTER = 5 => parameter("max_outer_iterations", None, "Most outer iterations of one CFD step before it is rejected and retried smaller", |u| Ok(u.max_outer), |u, x| u.set_fixed(x, |u| &mut u.max_outer));
     LX = 10 => parameter("lx", Some("m"), "Domain width (x, or radius r)", |u| Ok(u.lx), |u, x| u.set("lx", x, |u| &mut u.lx));
     LZ = 11 => parameter("lz", Some("m"), "Domain height", |u| Ok(u.lz), |u, x| u.set("lz", x, |u| &mut u.lz));
     GRAVITY = 12 => parameter("gravity", Some("m/s2"), "Gravitational acceleration along -z (0: off)", |u| Ok(u.gravity), |u, x| u.set("gravity", x, |u| &mut u.gravity));
@@ -663,12 +663,12 @@ fmu_glue::variables! {
     JET_FACTOR = 22 => parameter("jet_factor", None, "Bubbling trigger: inlet velocity multiplier over the jet (1: no jet; cases.md: 1.5, 3)", |u| Ok(u.jet_factor), |u, x| u.set("jet_factor", x, |u| &mut u.jet_factor));
     JET_START = 23 => parameter("jet_start", None, "Start of the jet as a fraction of the distributor width", |u| Ok(u.jet_start), |u, x| u.set("jet_start", x, |u| &mut u.jet_start));
     JET_WIDTH = 24 => parameter("jet_width", None, "Width of the jet as a fraction of the distributor width", |u| Ok(u.jet_width), |u, x| u.set("jet_width", x, |u| &mut u.jet_width));
-    AXISYMMETRIC = 25 => boolean_parameter("axisymmetric", "true: r-z axisymmetric (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| u.set_fixed(b, |u| &mut u.axisymmetric));
-    ALGEBRAIC_THETA = 37 => boolean_parameter("algebraic_theta", "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)", |u| Ok(u.algebraic_theta), |u, b| u.set_fixed(b, |u| &mut u.algebraic_theta));
-    CLOSED = 26 => boolean_parameter("closed", "true: walls all round (scenes C, D); false: a column with inlet below and outlet above", |u| Ok(u.closed), |u, b| u.set_fixed(b, |u| &mut u.closed));
+    AXISYMMETRIC = 25 => parameter("axisymmetric", None, "true: r-z axisymmetric (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| u.set_fixed(b, |u| &mut u.axisymmetric));
+    ALGEBRAIC_THETA = 37 => parameter("algebraic_theta", None, "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)", |u| Ok(u.algebraic_theta), |u, b| u.set_fixed(b, |u| &mut u.algebraic_theta));
+    CLOSED = 26 => parameter("closed", None, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above", |u| Ok(u.closed), |u, b| u.set_fixed(b, |u| &mut u.closed));
     OUTER_TOLERANCE = 28 => parameter("outer_tolerance", None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step", |u| Ok(u.outer_tolerance), |u, x| u.set("outer_tolerance", x, |u| &mut u.outer_tolerance));
     THETA_TOLERANCE = 29 => parameter("theta_tolerance", None, "Outer-iteration tolerance of Theta, relative to the largest Theta", |u| Ok(u.theta_tolerance), |u, x| u.set("theta_tolerance", x, |u| &mut u.theta_tolerance));
-    HALVES = 27 => boolean_parameter("halves", "true: phase 0 fills the left half and phase 1 the right half (scene D); further phases everywhere", |u| Ok(u.halves), |u, b| u.set_fixed(b, |u| &mut u.halves));
+    HALVES = 27 => parameter("halves", None, "true: phase 0 fills the left half and phase 1 the right half (scene D); further phases everywhere", |u| Ok(u.halves), |u, b| u.set_fixed(b, |u| &mut u.halves));
     DENSITY = 30 => array_parameter("density", Some("kg/m3"), "Particle density per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.density), |u, v| u.set_phase("density", v, |p| &mut p.density));
     DIAMETER = 31 => array_parameter("diameter", Some("m"), "Particle diameter per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.diameter), |u, v| u.set_phase("diameter", v, |p| &mut p.diameter));
     RESTITUTION = 32 => array_parameter("restitution", None, "Particle-particle restitution per solid phase", Dimension::shape(PER_PHASE), |u| Ok(&u.phases.restitution), |u, v| u.set_phase("restitution", v, |p| &mut p.restitution));

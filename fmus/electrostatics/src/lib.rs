@@ -473,7 +473,7 @@ fmu_glue::variables! {
         u.lz = positive("lz", x)?;
         Ok(())
     });
-    PERMITTIVITY_MODEL = 4 => uint64_parameter("permittivity_model", "Mixture permittivity eps_m(a_p) (physics.md sec. 2): 0 linear law linear_slope a_p + linear_intercept (default: the Tan et al. 2018 fit the source used), 1 Bruggeman (eps_particle, eps_gas), 2 constant (eps_constant)", |u| Ok(u.permittivity_model), |u, code| {
+    PERMITTIVITY_MODEL = 4 => parameter("permittivity_model", None, "Mixture permittivity eps_m(a_p) (physics.md sec. 2): 0 linear law linear_slope a_p + linear_intercept (default: the Tan et al. 2018 fit the source used), 1 Bruggeman (eps_particle, eps_gas), 2 constant (eps_constant)", |u| Ok(u.permittivity_model), |u, code| {
         u.fixed()?;
         if code > PERMITTIVITY_CONSTANT {
             return Err(invalid("permittivity_model", permittivity_code_reason(code)));
@@ -525,17 +525,17 @@ fmu_glue::variables! {
         u.skip_tolerance = x;
         Ok(())
     });
-    COLUMN = 16 => boolean_parameter("column", "true: walls west/east, inlet south, outlet north; false: walls all round", |u| Ok(u.column), |u, b| {
+    COLUMN = 16 => parameter("column", None, "true: walls west/east, inlet south, outlet north; false: walls all round", |u| Ok(u.column), |u, b| {
         u.fixed()?;
         u.column = b;
         Ok(())
     });
-    AXISYMMETRIC = 17 => boolean_parameter("axisymmetric", "true: r-z axisymmetric column (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| {
+    AXISYMMETRIC = 17 => parameter("axisymmetric", None, "true: r-z axisymmetric column (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| {
         u.fixed()?;
         u.axisymmetric = b;
         Ok(())
     });
-    WALL_MODEL = 18 => uint64_parameter("wall_model", "Potential on the walls: 0 grounded, phi = 0 (default); 1 insulating: a dielectric layer (wall_thickness, wall_permittivity) grounded outside, carrying the surface charge sigma_wall_* (a Robin condition)", |u| Ok(u.wall_model), |u, code| {
+    WALL_MODEL = 18 => parameter("wall_model", None, "Potential on the walls: 0 grounded, phi = 0 (default); 1 insulating: a dielectric layer (wall_thickness, wall_permittivity) grounded outside, carrying the surface charge sigma_wall_* (a Robin condition)", |u| Ok(u.wall_model), |u, code| {
         u.fixed()?;
         if code > WALL_INSULATING {
             return Err(invalid("wall_model", wall_code_reason(code)));

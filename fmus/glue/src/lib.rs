@@ -70,4 +70,4 @@ pub use variable::{
 
 pub use describe::{describe_main, documentation_html};
 pub use scenario::Scenario;
-pub use table::{Declared, ModelFacts, Place, Table};
+pub use table::{Declared, ModelFacts, Place, Scalar, Table};

@@ -53,6 +53,28 @@ pub enum Place<U> {
     Boolean(Get<U, bool>, Option<Set<U, bool>>),
 }
 
+/// A type a scalar variable may have: its FMI type and its [`Place`].
+pub trait Scalar: Sized {
+    /// The FMI type.
+    const TYPE: VarType;
+    /// The place of a scalar of this type.
+    fn place<U>(get: Get<U, Self>, set: Option<Set<U, Self>>) -> Place<U>;
+}
+
+/// `Scalar` for each FMI type, whose `Place` variant has the `VarType`'s name.
+macro_rules! scalar {
+    ($($t:ty => $variant:ident),*) => {$(
+        impl Scalar for $t {
+            const TYPE: VarType = VarType::$variant;
+            fn place<U>(get: Get<U, $t>, set: Option<Set<U, $t>>) -> Place<U> {
+                Place::$variant(get, set)
+            }
+        }
+    )*};
+}
+
+scalar!(f64 => Float64, u64 => UInt64, bool => Boolean);
+
 /// One declared variable: its FMI facts and where its value lives.
 pub struct Declared<U> {
     pub variable: Variable,
@@ -109,45 +131,20 @@ impl<U> Declared<U> {
         )
     }
 
-    /// A scalar Float64 parameter (variability fixed).
-    pub fn parameter(
+    /// A scalar parameter (variability fixed) of type `T`: a Float64
+    /// quantity, a UInt64 code (a choice among options) or a Boolean switch;
+    /// `unit` is None for codes and switches.
+    pub fn parameter<T: Scalar>(
         vr: ValueRef,
         name: &str,
         unit: Option<&str>,
         description: &str,
-        get: Get<U, f64>,
-        set: Set<U, f64>,
+        get: Get<U, T>,
+        set: Set<U, T>,
     ) -> Self {
-        Self::from_default(
-            Variable::parameter(vr, name, 0.0, unit, description),
-            Place::Float64(get, Some(set)),
-        )
-    }
-
-    /// A UInt64 parameter (a choice among codes; variability fixed).
-    pub fn uint64_parameter(
-        vr: ValueRef,
-        name: &str,
-        description: &str,
-        get: Get<U, u64>,
-        set: Set<U, u64>,
-    ) -> Self {
-        let mut v = Variable::parameter(vr, name, 0.0, None, description);
-        v.ty = VarType::UInt64;
-        Self::from_default(v, Place::UInt64(get, Some(set)))
-    }
-
-    /// A Boolean parameter (variability fixed).
-    pub fn boolean_parameter(
-        vr: ValueRef,
-        name: &str,
-        description: &str,
-        get: Get<U, bool>,
-        set: Set<U, bool>,
-    ) -> Self {
-        let mut v = Variable::parameter(vr, name, 0.0, None, description);
-        v.ty = VarType::Boolean;
-        Self::from_default(v, Place::Boolean(get, Some(set)))
+        let mut v = Variable::parameter(vr, name, 0.0, unit, description);
+        v.ty = T::TYPE;
+        Self::from_default(v, T::place(get, Some(set)))
     }
 
     /// A Float64 array input; `start` as in [`Variable::input`].
@@ -518,7 +515,7 @@ mod tests {
             u.k = k;
             Ok(())
         });
-        ON = 3 => boolean_parameter("on", "flag", |u| Ok(u.on), |u, b| {
+        ON = 3 => parameter("on", None, "flag", |u| Ok(u.on), |u, b| {
             u.on = b;
             Ok(())
         });

@@ -524,12 +524,12 @@ fmu_glue::variables! {
         u.lz = positive("lz", x)?;
         Ok(())
     });
-    COLUMN = 12 => boolean_parameter("column", "true (default): walls west/east, inlet south, outlet north; false: walls all round", |u| Ok(u.column), |u, b| {
+    COLUMN = 12 => parameter("column", None, "true (default): walls west/east, inlet south, outlet north; false: walls all round", |u| Ok(u.column), |u, b| {
         u.fixed()?;
         u.column = b;
         Ok(())
     });
-    AXISYMMETRIC = 13 => boolean_parameter("axisymmetric", "true: r-z axisymmetric column (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| {
+    AXISYMMETRIC = 13 => parameter("axisymmetric", None, "true: r-z axisymmetric column (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| {
         u.fixed()?;
         u.axisymmetric = b;
         Ok(())
@@ -538,37 +538,37 @@ fmu_glue::variables! {
     DIAMETER = 21 => array_parameter("diameter", Some("m"), "Particle diameter per solid phase (default MGB d50, 267 um)", Dimension::shape(PER_PHASE), |u| Ok(&u.diameter), |u, v| u.set_phase(vr::DIAMETER, v));
     CHI_LIMIT = 22 => array_parameter("chi_limit", Some("C/kg"), "Wall-layer charge per mass chi_wall of eqs. 5.14/5.15 per phase (flux_law 1, 2; default 300 x -0.222 uC/kg, the measured MGB wall layer, physics.md 3.7)", Dimension::shape(PER_PHASE), |u| Ok(&u.chi_limit), |u, v| u.set_phase(vr::CHI_LIMIT, v));
     CHI_START = 23 => array_parameter("chi_start", Some("C/kg"), "Initial charge per mass per phase, uniform", Dimension::shape(PER_PHASE), |u| Ok(&u.chi_start), |u, v| u.set_phase(vr::CHI_START, v));
-    FLUX_LAW = 30 => uint64_parameter("flux_law", "Wall flux law: 0 plain (physics.md 3.3, default), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, x| {
+    FLUX_LAW = 30 => parameter("flux_law", None, "Wall flux law: 0 plain (physics.md 3.3, default), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, x| {
         u.fixed()?;
         u.flux_law = code("flux_law", x, &[0, 1, 2], "0 (plain), 1 (eq. 5.14) or 2 (eq. 5.15)")?;
         Ok(())
     });
-    COEFFICIENT = 31 => uint64_parameter("coefficient", "C_bc of the charging velocity k (physics.md 3.3): 0 corrected (default, ~0.404), 1 the source's (~0.0765)", |u| Ok(u.coefficient), |u, x| {
+    COEFFICIENT = 31 => parameter("coefficient", None, "C_bc of the charging velocity k (physics.md 3.3): 0 corrected (default, ~0.404), 1 the source's (~0.0765)", |u| Ok(u.coefficient), |u, x| {
         u.fixed()?;
         u.coefficient = code("coefficient", x, &[0, 1], "0 (corrected) or 1 (source)")?;
         Ok(())
     });
-    BRACKET = 32 => uint64_parameter("bracket", "Constant of the A_max bracket (physics.md 3.1): 16 (default) or Kolehmainen's 32", |u| Ok(u.bracket), |u, x| {
+    BRACKET = 32 => parameter("bracket", None, "Constant of the A_max bracket (physics.md 3.1): 16 (default) or Kolehmainen's 32", |u| Ok(u.bracket), |u, x| {
         u.fixed()?;
         u.bracket = code("bracket", x, &[16, 32], "16 or 32")?;
         Ok(())
     });
-    EQUILIBRIUM_FORM = 33 => uint64_parameter("equilibrium_form", "q*_eq (physics.md 3.3): 0 condenser (default), 1 Kolehmainen (half)", |u| Ok(u.equilibrium_form), |u, x| {
+    EQUILIBRIUM_FORM = 33 => parameter("equilibrium_form", None, "q*_eq (physics.md 3.3): 0 condenser (default), 1 Kolehmainen (half)", |u| Ok(u.equilibrium_form), |u, x| {
         u.fixed()?;
         u.equilibrium_form = code("equilibrium_form", x, &[0, 1], "0 (condenser) or 1 (Kolehmainen)")?;
         Ok(())
     });
-    WALL_FLUX_FORM = 34 => uint64_parameter("wall_flux_form", "Wall-face treatment (physics.md 3.3): 0 implicit Robin face value (default), 1 the flux imposed directly with the wall-cell charge", |u| Ok(u.wall_flux_form), |u, x| {
+    WALL_FLUX_FORM = 34 => parameter("wall_flux_form", None, "Wall-face treatment (physics.md 3.3): 0 implicit Robin face value (default), 1 the flux imposed directly with the wall-cell charge", |u| Ok(u.wall_flux_form), |u, x| {
         u.fixed()?;
         u.wall_flux_form = code("wall_flux_form", x, &[0, 1], "0 (Robin) or 1 (direct flux)")?;
         Ok(())
     });
-    ADVECTION_FORM = 35 => uint64_parameter("advection_form", "0 continuity-corrected advective form (default, bounded for any inputs), 1 conservative (charge conserved to round-off for any inputs)", |u| Ok(u.advection_form), |u, x| {
+    ADVECTION_FORM = 35 => parameter("advection_form", None, "0 continuity-corrected advective form (default, bounded for any inputs), 1 conservative (charge conserved to round-off for any inputs)", |u| Ok(u.advection_form), |u, x| {
         u.fixed()?;
         u.advection_form = code("advection_form", x, &[0, 1], "0 (continuity-corrected) or 1 (conservative)")?;
         Ok(())
     });
-    DISPERSION_MODEL = 36 => uint64_parameter("dispersion_model", "Dispersion D of physics.md 3.5: 0 Montilla (physics.md 3.4) from a_s and Theta (default), 1 the constant `dispersion`", |u| Ok(u.dispersion_model), |u, x| {
+    DISPERSION_MODEL = 36 => parameter("dispersion_model", None, "Dispersion D of physics.md 3.5: 0 Montilla (physics.md 3.4) from a_s and Theta (default), 1 the constant `dispersion`", |u| Ok(u.dispersion_model), |u, x| {
         u.fixed()?;
         u.dispersion_model = code("dispersion_model", x, &[0, 1], "0 (Montilla) or 1 (constant)")?;
         Ok(())
@@ -638,12 +638,12 @@ fmu_glue::variables! {
         u.breakdown_field = positive("breakdown_field", x)?;
         Ok(())
     });
-    WALL_CHARGE_FEEDBACK = 50 => boolean_parameter("wall_charge_feedback", "true: the wall's own charge sigma_wall enters chi_eq (physics.md 3.2-3.3); false (default, the source's model): sigma_wall is only accumulated and reported", |u| Ok(u.wall_charge_feedback), |u, b| {
+    WALL_CHARGE_FEEDBACK = 50 => parameter("wall_charge_feedback", None, "true: the wall's own charge sigma_wall enters chi_eq (physics.md 3.2-3.3); false (default, the source's model): sigma_wall is only accumulated and reported", |u| Ok(u.wall_charge_feedback), |u, b| {
         u.fixed()?;
         u.wall_charge_feedback = b;
         Ok(())
     });
-    CAP_AT_BREAKDOWN = 51 => boolean_parameter("cap_at_breakdown", "true: a wall face at breakdown takes no further charge (k = 0) while |E.n| >= E_b", |u| Ok(u.cap_at_breakdown), |u, b| {
+    CAP_AT_BREAKDOWN = 51 => parameter("cap_at_breakdown", None, "true: a wall face at breakdown takes no further charge (k = 0) while |E.n| >= E_b", |u| Ok(u.cap_at_breakdown), |u, b| {
         u.fixed()?;
         u.cap_at_breakdown = b;
         Ok(())

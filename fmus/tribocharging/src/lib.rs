@@ -146,7 +146,7 @@ fmu_glue::variables! {
         default_step: 1.0,
     };
     TIME = 0 => time();
-    FLUX_LAW = 1 => uint64_parameter("flux_law", "Wall flux law: 0 plain (physics.md 3.3), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, code| {
+    FLUX_LAW = 1 => parameter("flux_law", None, "Wall flux law: 0 plain (physics.md 3.3), 1 enhanced (eq. 5.14), 2 reduced (eq. 5.15)", |u| Ok(u.flux_law), |u, code| {
         u.fixed()?;
         law(code)?;
         u.flux_law = code;
