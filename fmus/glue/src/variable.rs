@@ -179,14 +179,7 @@ impl Variable {
         let id = (vr, name, description);
         Self {
             start: Start::Float64(start),
-            unit: unit.map(str::to_string),
-            dimensions,
-            ..Self::kind(
-                id,
-                Causality::Input,
-                Variability::Continuous,
-                VarType::Float64,
-            )
+            ..Self::continuous(id, Causality::Input, unit, dimensions)
         }
     }
 
@@ -202,14 +195,22 @@ impl Variable {
         let id = (vr, name, description);
         Self {
             initial: Some(Initial::Calculated),
+            ..Self::continuous(id, Causality::Output, unit, dimensions)
+        }
+    }
+
+    /// A continuous Float64 (an input or an output) with its unit and
+    /// dimensions; no start or `initial`.
+    fn continuous(
+        id: (ValueRef, &str, &str),
+        causality: Causality,
+        unit: Option<&str>,
+        dimensions: Vec<Dimension>,
+    ) -> Self {
+        Self {
             unit: unit.map(str::to_string),
             dimensions,
-            ..Self::kind(
-                id,
-                Causality::Output,
-                Variability::Continuous,
-                VarType::Float64,
-            )
+            ..Self::kind(id, causality, Variability::Continuous, VarType::Float64)
         }
     }
 
