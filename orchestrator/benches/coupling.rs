@@ -18,7 +18,7 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::CFD_ELECTROSTATICS_CONNECTIONS;
+use common::{scene_head, temp_dir, write_scene, CFD_ELECTROSTATICS_CONNECTIONS, OUTPUT_HEAD};
 use criterion::{criterion_group, Criterion};
 use orchestrator::algorithm::{RunOptions, Simulation};
 use orchestrator::unit::registry::Registry;
@@ -27,17 +27,9 @@ use std::time::{Duration, Instant};
 
 const STEPS: u32 = 20;
 
-fn scene(electrostatics: &str, out: &Path) -> String {
+fn scene(electrostatics: &str) -> String {
     format!(
-        r#"
-[scene]
-name = "coupling_bench"
-stop_time = {stop}
-
-[algorithm]
-kind = "rokkam"
-step = 0.001
-order = ["cfd", "electrostatics"]
+        r#"{head}order = ["cfd", "electrostatics"]
 
 [[unit]]
 name = "cfd"
@@ -50,16 +42,12 @@ name = "electrostatics"
 parameters = {{ nx = 100, nz = 100, n_phases = 3, lx = 0.1, lz = 0.1, column = true }}
 
 {CFD_ELECTROSTATICS_CONNECTIONS}
-[output]
-dir = "{out}"
-progress = false
-
+{OUTPUT_HEAD}
 [[output.csv]]
 file = "impulse.csv"
 variables = ["cfd.impulse"]
 "#,
-        stop = 0.001 * f64::from(STEPS),
-        out = out.display()
+        head = scene_head("coupling_bench", 0.001 * f64::from(STEPS), "rokkam", 0.001),
     )
 }
 
@@ -77,11 +65,8 @@ fn fmu_path() -> Option<PathBuf> {
 }
 
 fn prepare(tag: &str, electrostatics: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tribobed-bench-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("scene.toml");
-    std::fs::write(&path, scene(electrostatics, &dir.join("out"))).unwrap();
-    path
+    let dir = temp_dir(&format!("bench-{tag}"));
+    write_scene(&dir, "scene.toml", &scene(electrostatics), &dir.join("out"))
 }
 
 /// Checks and instantiates (untimed: unzipping an FMU is a one-off set-up
