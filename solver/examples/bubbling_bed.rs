@@ -104,6 +104,8 @@ fn main() {
     let mut next = 0.05;
     // Steps whose next dt was set by growth, the solids' and the gas's Courant.
     let mut limit_counts = [0usize; 3];
+    // Time integrals of dP and of the walls' support after STATS_FROM [Pa s].
+    let (mut dp_int, mut wall_int, mut span_int) = (0.0, 0.0, 0.0);
     while model.time() < t_end {
         if from.is_none() && stats_from.is_some_and(|t| model.time() >= t) {
             let (s, r) = model.step_counts();
@@ -129,6 +131,9 @@ fn main() {
                         2
                     };
                     limit_counts[i] += 1;
+                    dp_int += model.pressure_drop() * r.dt;
+                    wall_int += model.wall_support() * r.dt;
+                    span_int += r.dt;
                 }
                 r
             }
@@ -175,6 +180,12 @@ fn main() {
             (model.timings().outer_iterations - it0) as f64 / (s - s0) as f64,
             span / (s - s0) as f64,
             t0.elapsed().as_secs_f64() / span
+        );
+        println!(
+            "time-averaged dP {:.1} Pa, wall support {:.1} Pa, sum {:.1} Pa",
+            dp_int / span_int,
+            wall_int / span_int,
+            (dp_int + wall_int) / span_int
         );
         println!(
             "next dt set by: growth {}, solids Courant {}, gas Courant {}",

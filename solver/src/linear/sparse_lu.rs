@@ -12,6 +12,7 @@
 //! errors as [`SolverError`], inputs checked before anything is assembled).
 
 use crate::error::SolverError;
+use crate::operators::stencil::{neighbour_sum, Neighbours};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, Triplet};
@@ -103,23 +104,11 @@ impl FivePointSystem {
         }
         let (nx, nz) = (self.nx, self.nz);
         let mut y = vec![0.0; self.len()];
+        let nb = Neighbours::new(&self.west, &self.east, &self.south, &self.north);
         for k in 0..nz {
             for i in 0..nx {
                 let p = k * nx + i;
-                let mut v = self.diag[p] * x[p];
-                if i > 0 {
-                    v += self.west[p] * x[p - 1];
-                }
-                if i + 1 < nx {
-                    v += self.east[p] * x[p + 1];
-                }
-                if k > 0 {
-                    v += self.south[p] * x[p - nx];
-                }
-                if k + 1 < nz {
-                    v += self.north[p] * x[p + nx];
-                }
-                y[p] = v;
+                y[p] = neighbour_sum(nb, x, (i, k), (nx, nz), self.diag[p] * x[p], 1.0);
             }
         }
         Ok(y)

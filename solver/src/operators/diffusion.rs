@@ -26,6 +26,7 @@ use crate::error::SolverError;
 use crate::field::{Field, Location};
 use crate::grid::Grid;
 use crate::operators::bc::{ScalarBc, SideBc};
+use crate::operators::stencil::{neighbour_sum, Neighbours};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The assembled operator `A = -div(k grad .)` (integrated over cells).
@@ -272,23 +273,11 @@ impl DiffusionOperator {
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         let nx = self.grid.nx();
         let nz = self.grid.nz();
+        let nb = Neighbours::new(&self.west, &self.east, &self.south, &self.north);
         for k in 0..nz {
             for i in 0..nx {
                 let p = k * nx + i;
-                let mut v = self.diag[p] * x[p];
-                if i > 0 {
-                    v -= self.west[p] * x[p - 1];
-                }
-                if i + 1 < nx {
-                    v -= self.east[p] * x[p + 1];
-                }
-                if k > 0 {
-                    v -= self.south[p] * x[p - nx];
-                }
-                if k + 1 < nz {
-                    v -= self.north[p] * x[p + nx];
-                }
-                y[p] = v;
+                y[p] = neighbour_sum(nb, x, (i, k), (nx, nz), self.diag[p] * x[p], -1.0);
             }
         }
     }

@@ -6,6 +6,8 @@
 //!   conductivities such as the permittivity).
 //! - [`diffusion`]: the assembled variable-coefficient Laplacian
 //!   `div(k grad u)` (five-point, symmetric positive definite after sign flip).
+//! - [`stencil`]: the neighbour sum of a five-point cell system, shared by
+//!   every system on the grid.
 //! - [`gradient`] and [`divergence`]: face gradients to cell gradients, and face
 //!   fluxes to the cell divergence.
 
@@ -15,6 +17,7 @@ pub mod diffusion;
 pub mod divergence;
 pub mod face_average;
 pub mod gradient;
+pub mod stencil;
 
 pub use advection::Limiter;
 pub use bc::{BcValues, ScalarBc, SideBc};

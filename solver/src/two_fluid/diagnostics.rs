@@ -80,6 +80,42 @@ impl TwoFluidModel {
         z
     }
 
+    /// The weight per cross-section area that the side walls carry, from the
+    /// viscous (and frictional) shear of every phase on them [Pa]: the sum
+    /// over the z-faces next to a wall of -mu (w - 0) A / (dx/2), exactly the
+    /// wall term of the momentum assembly (momentum.rs, no slip), divided by
+    /// the column's cross-section. Positive where the phases slide down the
+    /// walls. In a statistically steady bed, time-averaged, the distributor
+    /// carries the rest: dP + wall support = W/A (a momentum balance of the
+    /// whole column; the momentum flux through the outlet is negligible).
+    pub fn wall_support(&self) -> f64 {
+        use crate::boundary::{BoundaryKind, Side};
+        let m = self.mesh();
+        let (nx, nz) = (m.nx, m.nz);
+        let mu = &self.closures().viscosity;
+        let st = self.state();
+        let mut force = 0.0;
+        for (side, i, face_i, dist) in [
+            (Side::West, 0, 0, m.dist_x[0]),
+            (Side::East, nx - 1, nx, m.dist_x[nx]),
+        ] {
+            if m.side(side) != BoundaryKind::Wall {
+                continue;
+            }
+            for k in 1..nz {
+                let f = m.zface(i, k);
+                // The w-CV's wall area: half of each row's x-face.
+                let area = 0.5 * (m.area_x[m.xface(face_i, k - 1)] + m.area_x[m.xface(face_i, k)]);
+                for (kp, w) in st.w.iter().enumerate() {
+                    let mu_pair = 0.5 * (mu[kp][m.cell(i, k - 1)] + mu[kp][m.cell(i, k)]);
+                    force -= mu_pair * area / dist * w[f];
+                }
+            }
+        }
+        let cross: f64 = (0..nx).map(|i| m.area_z[i]).sum();
+        force / cross
+    }
+
     /// Lateral-mean total solids fraction per row [-].
     pub fn solids_profile(&self) -> Vec<f64> {
         let nz = self.grid().nz();

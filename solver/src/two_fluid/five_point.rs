@@ -4,6 +4,8 @@
 //! the symmetric case and Gauss-Seidel for the upwind (non-symmetric) case.
 //! Workspace is allocated once.
 
+use crate::operators::stencil::{neighbour_sum, Neighbours};
+
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
 #[derive(Debug, Clone)]
 pub struct FivePoint {
@@ -66,28 +68,19 @@ impl FivePoint {
         }
     }
 
-    /// y = A x (coefficients towards missing neighbours are zero; rows are
-    /// split so the interior loop carries no branch).
+    /// The neighbour coefficients, for [`neighbour_sum`].
+    fn neighbours(&self) -> Neighbours<'_> {
+        Neighbours::new(&self.west, &self.east, &self.south, &self.north)
+    }
+
+    /// y = A x over the active rows.
     fn apply(&self, x: &[f64], y: &mut [f64]) {
         let (nx, nz) = (self.nx, self.rows);
+        let nb = self.neighbours();
         for k in 0..nz {
-            let row = k * nx;
             for i in 0..nx {
-                let c = row + i;
-                let mut v = self.diag[c] * x[c];
-                if i > 0 {
-                    v -= self.west[c] * x[c - 1];
-                }
-                if i + 1 < nx {
-                    v -= self.east[c] * x[c + 1];
-                }
-                if k > 0 {
-                    v -= self.south[c] * x[c - nx];
-                }
-                if k + 1 < nz {
-                    v -= self.north[c] * x[c + nx];
-                }
-                y[c] = v;
+                let c = k * nx + i;
+                y[c] = neighbour_sum(nb, x, (i, k), (nx, nz), self.diag[c] * x[c], -1.0);
             }
         }
     }
@@ -185,25 +178,9 @@ impl FivePoint {
             .sqrt()
             .max(1e-300);
         let rows = self.rows;
-        // One cell's update; the neighbour tests are on the indices (well
-        // predicted), and a coefficient of zero towards an existing
-        // neighbour adds nothing.
         let update = |s: &Self, x: &mut [f64], i: usize, k: usize| {
             let c = k * nx + i;
-            let mut v = s.rhs[c];
-            if i > 0 {
-                v += s.west[c] * x[c - 1];
-            }
-            if i + 1 < nx {
-                v += s.east[c] * x[c + 1];
-            }
-            if k > 0 {
-                v += s.south[c] * x[c - nx];
-            }
-            if k + 1 < rows {
-                v += s.north[c] * x[c + nx];
-            }
-            x[c] = v / s.diag[c];
+            x[c] = neighbour_sum(s.neighbours(), x, (i, k), (nx, rows), s.rhs[c], 1.0) / s.diag[c];
         };
         let mut sweeps = 0;
         let mut rel = self.residual_norm(x) / bnorm;

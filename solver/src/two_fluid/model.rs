@@ -434,6 +434,11 @@ impl TwoFluidModel {
         &self.grid
     }
     /// The cached staggered-mesh metric.
+    /// The closures of the last outer iteration.
+    pub(crate) fn closures(&self) -> &Closures {
+        &self.closures
+    }
+
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
     }
