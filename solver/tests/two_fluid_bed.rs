@@ -234,3 +234,34 @@ fn skipping_the_solids_free_freeboard_solves_the_same_bed() {
     assert_eq!(s.w[1][top], 0.0);
     assert!(f.w[1][top] < 0.0, "full run's top-row w_s {}", f.w[1][top]);
 }
+
+/// The column's momentum balance, time-averaged: the distributor and the
+/// side walls together carry the bed's buoyant weight, dP + wall support =
+/// (rho_s - rho_g) g a_s H. With the 3x jet the solids circulate, rising in
+/// the jet and sliding down the walls, and the walls carry about 1 % of the
+/// weight, which the distributor's dP then lacks (docs/two-fluid.md, the
+/// jets' dP). Measured on 10 x 42 over t in [1, 4] s: dP 2474.7 Pa, wall
+/// support 23.9 Pa, sum 2498.7 Pa against 2497.0 Pa.
+#[test]
+fn distributor_and_walls_together_carry_the_weight_of_a_jetted_bed() {
+    let mut m = jet_bed(Geometry::Planar, 10, 42);
+    let cfg = m.config().clone();
+    let weight = (cfg.solids[0].density - cfg.gas.density) * cfg.gravity * 0.4164 * 0.247;
+    m.advance_to(1.0).unwrap();
+    let (mut dp, mut wall, mut span) = (0.0, 0.0, 0.0);
+    while m.time() < 4.0 - 1e-12 {
+        let r = m.step(4.0 - m.time()).unwrap();
+        dp += m.pressure_drop() * r.dt;
+        wall += m.wall_support() * r.dt;
+        span += r.dt;
+    }
+    let (dp, wall) = (dp / span, wall / span);
+    let balance = (dp + wall - weight) / weight;
+    assert!(
+        balance.abs() < 2e-3,
+        "dP {dp:.1} + wall {wall:.1} Pa against W/A {weight:.1} Pa: {balance:.2e}"
+    );
+    // The walls carry a measurable share, and it is what dP misses.
+    assert!(wall > 4e-3 * weight, "wall support {wall:.1} Pa");
+    assert!(balance.abs() < 0.25 * (dp - weight).abs() / weight);
+}
