@@ -113,10 +113,8 @@ impl FaceSystem {
 /// [`FaceSystem`] but the drag).
 struct Row {
     ap: f64,
-    ae: f64,
-    aw: f64,
-    an: f64,
-    a_s: f64,
+    /// The neighbour coefficients [a_e, a_w, a_n, a_s].
+    nb: [f64; 4],
     b: f64,
     pcoef: f64,
 }
@@ -125,11 +123,12 @@ impl FaceSystem {
     /// Stores phase `kp`'s equation at face `f`.
     #[inline(always)]
     fn set_row(&mut self, kp: usize, f: usize, r: Row) {
+        let [ae, aw, an, a_s] = r.nb;
         self.ap[kp][f] = r.ap;
-        self.ae[kp][f] = r.ae;
-        self.aw[kp][f] = r.aw;
-        self.an[kp][f] = r.an;
-        self.a_s[kp][f] = r.a_s;
+        self.ae[kp][f] = ae;
+        self.aw[kp][f] = aw;
+        self.an[kp][f] = an;
+        self.a_s[kp][f] = a_s;
         self.b[kp][f] = r.b;
         self.pcoef[kp][f] = r.pcoef;
     }
@@ -404,19 +403,11 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     let r = m.xf[i];
                     ap += 2.0 * 0.5 * (mu[cw] + mu[ce]) * v / (r * r);
                 }
-                let f4 = CvFluxes {
-                    east: fe,
-                    west: fw,
-                    north: fn_,
-                    south: fs,
-                };
+                let f4 = CvFluxes::new(fe, fw, fn_, fs);
                 lagged_sources(inp, state, kp, FaceFamily::X, (i, k), f4, &mut b);
                 let row = Row {
                     ap,
-                    ae,
-                    aw,
-                    an: an_c,
-                    a_s: as_c,
+                    nb: [ae, aw, an_c, as_c],
                     b,
                     pcoef: 0.0,
                 };
@@ -522,20 +513,12 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 ap += ae + aw;
                 b -= ph.rho * ph.a_now * g * v;
                 if !is_outlet {
-                    let f4 = CvFluxes {
-                        east: fe,
-                        west: fw,
-                        north: fn_,
-                        south: fs,
-                    };
+                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
                     lagged_sources(inp, state, kp, FaceFamily::Z, (i, k), f4, &mut b);
                 }
                 let row = Row {
                     ap,
-                    ae,
-                    aw,
-                    an,
-                    a_s,
+                    nb: [ae, aw, an, a_s],
                     b,
                     pcoef: 0.0,
                 };

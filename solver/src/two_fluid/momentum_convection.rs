@@ -31,6 +31,18 @@ pub struct CvFluxes {
     pub south: f64,
 }
 
+impl CvFluxes {
+    /// The fluxes in the order east, west, north, south.
+    pub fn new(east: f64, west: f64, north: f64, south: f64) -> Self {
+        Self {
+            east,
+            west,
+            north,
+            south,
+        }
+    }
+}
+
 /// F (u_f^limited - u_f^upwind) on one control-volume face, with `flux_out`
 /// the mass flux out of the control volume through it [kg/s], `u_p` the
 /// control volume's own velocity, `u_n` the neighbour's across the face,
