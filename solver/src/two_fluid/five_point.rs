@@ -6,6 +6,13 @@
 
 use crate::operators::stencil::{neighbour_sum, Neighbours};
 
+/// The two grid directions, x (or r) and z.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    X,
+    Z,
+}
+
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
 #[derive(Debug, Clone)]
 pub struct FivePoint {
@@ -52,6 +59,25 @@ impl FivePoint {
     /// dropped (the caller makes those couplings zero).
     pub fn set_active_rows(&mut self, rows: usize) {
         self.rows = rows.min(self.nz);
+    }
+
+    /// Couples cells `lo` and `hi`, neighbours along `axis` (lo the west or
+    /// south one), by the symmetric coefficient `g`: the two off-diagonal
+    /// entries and g on both diagonals.
+    #[inline]
+    pub fn couple(&mut self, axis: Axis, (lo, hi): (usize, usize), g: f64) {
+        match axis {
+            Axis::X => {
+                self.east[lo] = g;
+                self.west[hi] = g;
+            }
+            Axis::Z => {
+                self.north[lo] = g;
+                self.south[hi] = g;
+            }
+        }
+        self.diag[lo] += g;
+        self.diag[hi] += g;
     }
 
     /// Zeroes every coefficient and the right-hand side.

@@ -21,7 +21,7 @@
 //! nothing is clipped.
 
 use super::config::SolidsPressureResponse;
-use super::five_point::FivePoint;
+use super::five_point::{Axis, FivePoint};
 use super::mesh::Mesh;
 use super::momentum::FaceSystem;
 use super::partial_elimination::{mixture_constrained_response, solid_self_response, MAX_PHASES};
@@ -140,46 +140,32 @@ pub fn solve_solid_continuity(
             system.rhs[c] = mesh.volume[c] / dt * (alpha_old[c] - alpha[c]) - out;
         }
     }
+    // The coupling of a face's two cells `lo` and `hi` through the
+    // solids-pressure response, a_f e A dP_s/da_s (the two cells' mean)
+    // [m^3/s], for face `f` of volume `v`, centre distance `d` and area `area`.
+    let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v, d, area), (lo, hi)| {
+        let e = response(sys, mode, alpha_face, s, f, v, d);
+        alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
+    };
     for k in 0..nz {
         for i in 1..nx {
             let f = mesh.xface(i, k);
-            let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let e = response(
-                sys_x,
-                mode,
-                alpha_face_x,
-                s,
-                f,
-                mesh.volume_u[f],
-                mesh.dist_x[i],
-            );
-            let g =
-                alpha_face_x[kp][f] * e * mesh.area_x[f] * 0.5 * (dps_dalpha[cw] + dps_dalpha[ce]);
-            system.east[cw] = g;
-            system.west[ce] = g;
-            system.diag[cw] += g;
-            system.diag[ce] += g;
+            let cells = (mesh.cell(i - 1, k), mesh.cell(i, k));
+            let geometry = (mesh.volume_u[f], mesh.dist_x[i], mesh.area_x[f]);
+            let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
+            system.couple(Axis::X, cells, g);
         }
     }
     for k in 1..nz {
         for i in 0..nx {
             let f = mesh.zface(i, k);
-            let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let e = response(
-                sys_z,
-                mode,
-                alpha_face_z,
-                s,
-                f,
-                mesh.volume_w[f],
-                mesh.dist_z[k],
+            let cells = (mesh.cell(i, k - 1), mesh.cell(i, k));
+            let geometry = (mesh.volume_w[f], mesh.dist_z[k], mesh.area_z[i]);
+            system.couple(
+                Axis::Z,
+                cells,
+                coupling(sys_z, alpha_face_z, f, geometry, cells),
             );
-            let g =
-                alpha_face_z[kp][f] * e * mesh.area_z[i] * 0.5 * (dps_dalpha[cs] + dps_dalpha[cn]);
-            system.north[cs] = g;
-            system.south[cn] = g;
-            system.diag[cs] += g;
-            system.diag[cn] += g;
         }
     }
     correction.iter_mut().for_each(|v| *v = 0.0);
