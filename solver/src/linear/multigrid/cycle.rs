@@ -6,7 +6,7 @@
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
 use super::smoother::{colour_sweep, line_sweep, residual_at9, sweep, sweep_step, sweep_steps};
-use super::transfer::{prolong, prolong_row, restrict, restrict_row, Transfer};
+use super::transfer::{Prolonged, Restricted, Transfer};
 
 /// Smoothing of a cycle.
 #[derive(Debug, Clone, Copy)]
@@ -72,14 +72,14 @@ pub(crate) fn v_cycle(
         for _ in 0..smoothing.pre {
             relax(fine, true, smoothing.lines);
         }
-        restrict(fine, coarse, transfer, true, false);
+        transfer.restrict(fine, coarse, Restricted::Residual);
         coarse.u.iter_mut().for_each(|v| *v = 0.0);
         let visits = visits(fine, rest, smoothing);
         for _ in 0..visits {
             v_cycle(rest, coarser, coarsest, smoothing);
         }
         let alpha = correction_scale(rest, smoothing);
-        prolong(&rest[0], fine, transfer, true, alpha);
+        transfer.prolong(&rest[0], fine, Prolonged::AddScaled(alpha));
         for _ in 0..smoothing.post {
             relax(fine, !smoothing.symmetric, smoothing.lines);
         }
@@ -89,12 +89,16 @@ pub(crate) fn v_cycle(
     // row k is restricted as soon as rows k - 1 ..= k + 1 are final. After a
     // forward sweep the black residuals vanish: restrict the red ones only.
     let pre = smoothing.pre;
-    let red_only = pre > 0;
+    let what = if pre > 0 {
+        Restricted::RedResidual
+    } else {
+        Restricted::Residual
+    };
     coarse.f.iter_mut().for_each(|v| *v = 0.0);
     for j in 0..fine.nz + 2 * pre {
         sweep_step(fine, true, pre, j);
         if let Some(k) = j.checked_sub(2 * pre) {
-            restrict_row(fine, coarse, transfer, k, true, red_only);
+            transfer.restrict_row(fine, coarse, k, what);
         }
     }
     coarse.u.iter_mut().for_each(|v| *v = 0.0);
@@ -111,7 +115,7 @@ pub(crate) fn v_cycle(
     let steps = sweep_steps(fine, post);
     for j in 0..fine.nz.max(steps + 1) {
         if j < fine.nz {
-            prolong_row(&rest[0], fine, transfer, j, true, alpha);
+            transfer.prolong_row(&rest[0], fine, j, Prolonged::AddScaled(alpha));
         }
         if j >= 1 && j - 1 < steps {
             sweep_step(fine, forward, post, j - 1);
@@ -202,12 +206,12 @@ pub(crate) fn full_multigrid(
     let n = levels.len();
     for l in 0..n - 1 {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        restrict(fine, &mut rest[0], &transfers[l], false, false);
+        transfers[l].restrict(fine, &mut rest[0], Restricted::Rhs);
     }
     coarsest.solve(&mut levels[n - 1]);
     for l in (0..n - 1).rev() {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
-        prolong(&rest[0], fine, &transfers[l], false, 1.0);
+        transfers[l].prolong(&rest[0], fine, Prolonged::Replace);
         v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, smoothing);
     }
 }

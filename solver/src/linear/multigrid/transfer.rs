@@ -464,103 +464,136 @@ fn interp_1d(fine: &[f64], coarse: &[f64], lo: SideKind, hi: SideKind) -> Vec<In
         .collect()
 }
 
-/// `coarse.f = R (fine.f - A fine.u)` when `residual`, else `coarse.f = R fine.f`.
-/// With `red_only` only the red cells (`i + k` even) contribute: right after a
-/// forward red-black sweep the black residuals are zero (to rounding).
-pub(crate) fn restrict(
-    fine: &Level,
-    coarse: &mut Level,
-    t: &Transfer,
-    residual: bool,
-    red_only: bool,
-) {
-    coarse.f.iter_mut().for_each(|v| *v = 0.0);
-    for k in 0..fine.nz {
-        restrict_row(fine, coarse, t, k, residual, red_only);
-    }
+/// What a restriction carries to the coarse level.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Restricted {
+    /// The right-hand side, `R fine.f`.
+    Rhs,
+    /// The residual, `R (fine.f - A fine.u)`.
+    Residual,
+    /// The residual of the red cells (`i + k` even) only: right after a
+    /// forward red-black sweep the black residuals are zero (to rounding).
+    RedResidual,
 }
 
-/// Adds the contribution of fine row `k` to `coarse.f` (see [`restrict`]);
-/// needs the final values of `fine.u` on rows `k - 1 ..= k + 1`.
-pub(crate) fn restrict_row(
-    fine: &Level,
-    coarse: &mut Level,
-    t: &Transfer,
-    k: usize,
-    residual: bool,
-    red_only: bool,
-) {
-    if let Some(bw) = &t.boxw {
-        return restrict_row_box(fine, coarse, t, bw, k, residual, red_only);
-    }
-    let cs = coarse.stride();
-    let nx = fine.nx;
-    let step = if red_only { 2 } else { 1 };
-    let base = fine.at(0, k);
-    let first = if red_only { k & 1 } else { 0 };
-    let z = t.z[k];
-    let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-    let (wx, wz) = (&t.wx[k * nx..(k + 1) * nx], &t.wz[k * nx..(k + 1) * nx]);
-    let cf = &mut coarse.f;
-    for i in (first..nx).step_by(step) {
-        let x = t.x[i];
-        let r = if residual {
-            residual_at(fine, base + i)
-        } else {
-            fine.f[base + i]
-        };
-        let (a, b) = (f64::from(wx[i][0]) * r, f64::from(wx[i][1]) * r);
-        let (z0, z1) = (f64::from(wz[i][0]), f64::from(wz[i][1]));
-        cf[r0 + x.i0] += z0 * a;
-        cf[r0 + x.i1] += z0 * b;
-        cf[r1 + x.i0] += z1 * a;
-        cf[r1 + x.i1] += z1 * b;
-    }
+/// How a prolongation meets the fine iterate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Prolonged {
+    /// `fine.u = P coarse.u`.
+    Replace,
+    /// `fine.u += scale P coarse.u`.
+    AddScaled(f64),
 }
 
-/// `fine.u += P coarse.u` when `add`, else `fine.u = P coarse.u`.
-pub(crate) fn prolong(coarse: &Level, fine: &mut Level, t: &Transfer, add: bool, scale: f64) {
-    for k in 0..fine.nz {
-        prolong_row(coarse, fine, t, k, add, scale);
-    }
-}
-
-/// Row `k` of [`prolong`], with the same per-cell weights as the restriction;
-/// the interpolated values are multiplied by `scale`.
-pub(crate) fn prolong_row(
-    coarse: &Level,
-    fine: &mut Level,
-    t: &Transfer,
-    k: usize,
-    add: bool,
-    scale: f64,
-) {
-    if let Some(bw) = &t.boxw {
-        return by_row_parity!(bw, k, prolong_box(coarse, fine, t, bw, k, add, scale));
-    }
-    let cs = coarse.stride();
-    let nx = fine.nx;
-    let uc = &coarse.u;
-    let z = t.z[k];
-    let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-    let (wx, wz) = (&t.wx[k * nx..(k + 1) * nx], &t.wz[k * nx..(k + 1) * nx]);
-    let base = fine.at(0, k);
-    let u = &mut fine.u[base..base + nx];
-    for i in 0..nx {
-        let x = t.x[i];
-        let (x0, x1) = (f64::from(wx[i][0]), f64::from(wx[i][1]));
-        let v = scale
-            * (f64::from(wz[i][0]) * (x0 * uc[r0 + x.i0] + x1 * uc[r0 + x.i1])
-                + f64::from(wz[i][1]) * (x0 * uc[r1 + x.i0] + x1 * uc[r1 + x.i1]));
-        if add {
-            u[i] += v;
-        } else {
-            u[i] = v;
+impl Prolonged {
+    /// `(add, scale)` of the row kernels.
+    #[inline]
+    fn add_scale(self) -> (bool, f64) {
+        match self {
+            Self::Replace => (false, 1.0),
+            Self::AddScaled(scale) => (true, scale),
         }
     }
 }
 
-/// [`restrict_row`] with black-box weights: each fine residual goes to its
+impl Transfer {
+    /// Visits the fine cells `cells` of row `k` (of a fine level `nx` wide,
+    /// coarse row stride `cs`) with what both tensor-product transfers use:
+    /// `f(i, q, wx, wz)`, `q` the padded coarse indices of the four points
+    /// the cell touches (`[row0 + i0, row0 + i1, row1 + i0, row1 + i1]`, the
+    /// rows and columns of its [`Interp`]s) and `wx`, `wz` its weights.
+    #[inline(always)]
+    fn for_each_in_row(
+        &self,
+        (k, nx, cs): (usize, usize, usize),
+        cells: impl Iterator<Item = usize>,
+        mut f: impl FnMut(usize, [usize; 4], [f64; 2], [f64; 2]),
+    ) {
+        let z = self.z[k];
+        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
+        let (wx, wz) = (
+            &self.wx[k * nx..(k + 1) * nx],
+            &self.wz[k * nx..(k + 1) * nx],
+        );
+        for i in cells {
+            let x = self.x[i];
+            let q = [r0 + x.i0, r0 + x.i1, r1 + x.i0, r1 + x.i1];
+            let weights = |w: [f32; 2]| [f64::from(w[0]), f64::from(w[1])];
+            f(i, q, weights(wx[i]), weights(wz[i]));
+        }
+    }
+}
+
+impl Transfer {
+    /// `coarse.f = R v` with `v` what `of` names (see [`Restricted`]).
+    pub(crate) fn restrict(&self, fine: &Level, coarse: &mut Level, of: Restricted) {
+        coarse.f.iter_mut().for_each(|v| *v = 0.0);
+        for k in 0..fine.nz {
+            self.restrict_row(fine, coarse, k, of);
+        }
+    }
+
+    /// Adds the contribution of fine row `k` to `coarse.f` (see
+    /// [`Transfer::restrict`]); needs the final values of `fine.u` on rows
+    /// `k - 1 ..= k + 1`.
+    pub(crate) fn restrict_row(&self, fine: &Level, coarse: &mut Level, k: usize, of: Restricted) {
+        if let Some(bw) = &self.boxw {
+            return restrict_row_box(fine, coarse, self, bw, k, of);
+        }
+        let nx = fine.nx;
+        let red_only = of == Restricted::RedResidual;
+        let cells = (if red_only { k & 1 } else { 0 }..nx).step_by(if red_only { 2 } else { 1 });
+        let (base, cs) = (fine.at(0, k), coarse.stride());
+        let cf = &mut coarse.f;
+        self.for_each_in_row((k, nx, cs), cells, |i, q, [x0, x1], [z0, z1]| {
+            let r = if of == Restricted::Rhs {
+                fine.f[base + i]
+            } else {
+                residual_at(fine, base + i)
+            };
+            let (a, b) = (x0 * r, x1 * r);
+            cf[q[0]] += z0 * a;
+            cf[q[1]] += z0 * b;
+            cf[q[2]] += z1 * a;
+            cf[q[3]] += z1 * b;
+        });
+    }
+
+    /// `fine.u = P coarse.u` or `fine.u += scale P coarse.u` (see [`Prolonged`]).
+    pub(crate) fn prolong(&self, coarse: &Level, fine: &mut Level, how: Prolonged) {
+        for k in 0..fine.nz {
+            self.prolong_row(coarse, fine, k, how);
+        }
+    }
+
+    /// Row `k` of [`Transfer::prolong`], with the same per-cell weights as
+    /// the restriction.
+    pub(crate) fn prolong_row(&self, coarse: &Level, fine: &mut Level, k: usize, how: Prolonged) {
+        let (add, scale) = how.add_scale();
+        if let Some(bw) = &self.boxw {
+            return by_row_parity!(bw, k, prolong_box(coarse, fine, self, bw, k, add, scale));
+        }
+        let nx = fine.nx;
+        let uc = &coarse.u;
+        let base = fine.at(0, k);
+        let u = &mut fine.u[base..base + nx];
+        self.for_each_in_row(
+            (k, nx, coarse.stride()),
+            0..nx,
+            |i, q, [x0, x1], [z0, z1]| {
+                let v = scale
+                    * (z0 * (x0 * uc[q[0]] + x1 * uc[q[1]]) + z1 * (x0 * uc[q[2]] + x1 * uc[q[3]]));
+                if add {
+                    u[i] += v;
+                } else {
+                    u[i] = v;
+                }
+            },
+        );
+    }
+}
+
+/// [`Transfer::restrict_row`] with black-box weights: each fine residual goes to its
 /// (up to) four coarse points; only the weights that can be nonzero are
 /// used (a coarse point has one, an edge point two, an interior point four).
 fn restrict_row_box(
@@ -569,12 +602,11 @@ fn restrict_row_box(
     t: &Transfer,
     bw: &BoxWeights,
     k: usize,
-    residual: bool,
-    red_only: bool,
+    what: Restricted,
 ) {
     let nine = fine.is_nine_point();
-    let args = (bw, k, red_only);
-    if !residual {
+    let args = (bw, k, what == Restricted::RedResidual);
+    if what == Restricted::Rhs {
         restrict_box_row(fine, coarse, t, args, |p| fine.f[p]);
     } else if nine {
         restrict_box_row(fine, coarse, t, args, |p| residual_at9(fine, p));
@@ -649,7 +681,7 @@ fn restrict_box<const ODD_ROW: bool, const CX: bool>(
     }
 }
 
-/// [`prolong_row`] with black-box weights (only those that can be nonzero),
+/// [`Transfer::prolong_row`] with black-box weights (only those that can be nonzero),
 /// for a row between two coarse rows (`ODD_ROW`) or on one, with the x
 /// direction coarsened (`CX`) or not.
 #[inline(always)]
