@@ -84,17 +84,18 @@ impl DiffusionOperator {
         check_coefficients(coeff_x.as_slice(), coeff_z.as_slice())?;
         bc.check(grid.nx(), grid.nz())?;
         let n = grid.nx() * grid.nz();
+        let [diag, west, east, south, north, boundary_rhs] = std::array::from_fn(|_| vec![0.0; n]);
         let mut op = Self {
             grid: grid.clone(),
             coeff_x,
             coeff_z,
             bc,
-            diag: vec![0.0; n],
-            west: vec![0.0; n],
-            east: vec![0.0; n],
-            south: vec![0.0; n],
-            north: vec![0.0; n],
-            boundary_rhs: vec![0.0; n],
+            diag,
+            west,
+            east,
+            south,
+            north,
+            boundary_rhs,
             revision: 0,
         };
         op.fill();

@@ -139,21 +139,23 @@ impl Level {
     fn empty(x_faces: Vec<f64>, z_faces: Vec<f64>) -> Self {
         let (nx, nz) = (x_faces.len() - 1, z_faces.len() - 1);
         let len = Self::padded_len(nx, nz);
+        let [west, south, diag, inv_diag, extra_diag, u, f] =
+            std::array::from_fn(|_| vec![0.0; len]);
         Self {
             nx,
             nz,
             x_faces,
             z_faces,
-            west: vec![0.0; len],
-            south: vec![0.0; len],
-            diag: vec![0.0; len],
-            inv_diag: vec![0.0; len],
+            west,
+            south,
+            diag,
+            inv_diag,
             boundary_t: [vec![0.0; nz], vec![0.0; nz], vec![0.0; nx], vec![0.0; nx]],
-            extra_diag: vec![0.0; len],
+            extra_diag,
             rx: vec![0.0; (nx + 1) * nz],
             rz: vec![0.0; nx * (nz + 1)],
-            u: vec![0.0; len],
-            f: vec![0.0; len],
+            u,
+            f,
             sw: Vec::new(),
             se: Vec::new(),
             lx_e: Vec::new(),
