@@ -122,9 +122,13 @@ fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
         assert!(n <= 1, "refresh + solve allocated {n} times");
         assert_eq!(mg.setup_counts().builds, 1);
         assert_eq!(mg.setup_counts().refreshes, 2);
-        // MG-PCG: the preconditioner's refresh allocates nothing either (CG's own
-        // work vectors are allocated per solve).
-        pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
+        // MG-PCG: the preconditioner's refresh allocates nothing either, and
+        // CG keeps its work vectors from the last solve on this grid: only the
+        // method name of its stats.
+        let n = allocations_in(|| {
+            pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
+        });
+        assert!(n <= 1, "refresh + MG-PCG solve allocated {n} times");
         assert_eq!(pcg.multigrid().unwrap().setup_counts().refreshes, 1);
     }
 }

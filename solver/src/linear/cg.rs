@@ -2,7 +2,7 @@
 
 use super::multigrid::{Multigrid, MultigridConfig};
 use super::{
-    check_finite_norm, checked_residual, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
+    check_finite_norm, check_system, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
     SolveStats,
 };
 use crate::error::SolverError;
@@ -10,6 +10,21 @@ use crate::error::SolverError;
 /// Conjugate gradients for the symmetric positive definite diffusion operator.
 pub struct Cg {
     preconditioner: Option<Multigrid>,
+    work: Work,
+}
+
+/// CG's vectors, kept between solves: a solve on the grid of the last one
+/// allocates nothing (every solve overwrites them before reading).
+#[derive(Default)]
+struct Work {
+    /// Residual `b - A x`.
+    r: Vec<f64>,
+    /// Preconditioned residual.
+    z: Vec<f64>,
+    /// Search direction.
+    p: Vec<f64>,
+    /// `A p`.
+    ap: Vec<f64>,
 }
 
 impl Cg {
@@ -17,12 +32,14 @@ impl Cg {
     pub fn plain() -> Self {
         Self {
             preconditioner: None,
+            work: Work::default(),
         }
     }
     /// CG preconditioned by one multigrid V-cycle per iteration.
     pub fn with_multigrid(config: MultigridConfig) -> Self {
         Self {
             preconditioner: Some(Multigrid::new(config)),
+            work: Work::default(),
         }
     }
     /// The multigrid preconditioner, if any (for its
@@ -47,13 +64,22 @@ impl LinearSolver for Cg {
     /// `opts` criteria hold).
     fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError> {
         let (op, b, x) = (request.op, request.b, request.x);
-        let mut r = checked_residual(op, b, x)?;
+        check_system(op, b, x)?;
+        let method = self.name();
+        let Self {
+            preconditioner,
+            work: Work { r, z, p, ap },
+        } = self;
         let n = op.len();
+        for v in [&mut *r, &mut *z, &mut *p, &mut *ap] {
+            v.resize(n, 0.0);
+        }
+        op.residual(x, b, r);
         let rhs_norm = norm2(b);
-        let r0 = norm2(&r);
+        let r0 = norm2(r);
         let target = stopping_residual(request.opts, rhs_norm, r0, request.reduction)?;
         let mut stats = SolveStats {
-            method: self.name(),
+            method,
             iterations: 0,
             initial_residual: r0,
             final_residual: r0,
@@ -62,8 +88,7 @@ impl LinearSolver for Cg {
         if r0 <= target {
             return Ok(stats);
         }
-        let mut z = vec![0.0; n];
-        if let Some(mg) = self.preconditioner.as_mut() {
+        if let Some(mg) = preconditioner.as_mut() {
             // One operator for the whole solve: check it once, not every iteration.
             mg.prepare_for(op)?;
         }
@@ -77,13 +102,12 @@ impl LinearSolver for Cg {
                     }
                 }
             };
-        precondition(&mut self.preconditioner, &r, &mut z)?;
-        let mut p = z.clone();
-        let mut ap = vec![0.0; n];
-        let mut rz = dot(&r, &z);
+        precondition(preconditioner, r, z)?;
+        p.copy_from_slice(z);
+        let mut rz = dot(r, z);
         for it in 1..=request.opts.max_iterations {
-            op.apply(&p, &mut ap);
-            let pap = dot(&p, &ap);
+            op.apply(p, ap);
+            let pap = dot(p, ap);
             if pap.is_nan() || pap <= 0.0 {
                 return Err(SolverError::InvalidValue(format!(
                     "CG breakdown: p.Ap = {pap} (operator not positive definite?)"
@@ -94,15 +118,15 @@ impl LinearSolver for Cg {
                 x[j] += alpha * p[j];
                 r[j] -= alpha * ap[j];
             }
-            let rn = norm2(&r);
+            let rn = norm2(r);
             stats.iterations = it;
             stats.final_residual = rn;
             check_finite_norm("residual", rn)?;
             if rn <= target {
                 return Ok(stats);
             }
-            precondition(&mut self.preconditioner, &r, &mut z)?;
-            let rz_new = dot(&r, &z);
+            precondition(preconditioner, r, z)?;
+            let rz_new = dot(r, z);
             let beta = rz_new / rz;
             rz = rz_new;
             for j in 0..n {

@@ -315,7 +315,8 @@ pub(crate) fn check_system(
                 got: v.len(),
             });
         }
-        if v.iter().any(|x| !x.is_finite()) {
+        // Branch-free (it vectorises): every iterative solve runs this check.
+        if !v.iter().fold(true, |ok, x| ok & x.is_finite()) {
             return Err(SolverError::InvalidValue(format!(
                 "{what} contains NaN or infinity"
             )));

@@ -56,11 +56,17 @@ static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
 
 /// Face coefficients must be finite and non-negative.
 fn check_coefficients(coeff_x: &[f64], coeff_z: &[f64]) -> Result<(), SolverError> {
+    let valid = |v: &f64| v.is_finite() && *v >= 0.0;
     for (name, f) in [
         ("x-face coefficient", coeff_x),
         ("z-face coefficient", coeff_z),
     ] {
-        if let Some(v) = f.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+        // A branch-free pass first (it vectorises: the check runs on every
+        // coefficient update), the search for the culprit only on failure.
+        if f.iter().fold(true, |ok, v| ok & valid(v)) {
+            continue;
+        }
+        if let Some(v) = f.iter().find(|v| !valid(v)) {
             return Err(SolverError::InvalidValue(format!(
                 "{name} must be finite and non-negative, got {v}"
             )));
@@ -155,66 +161,71 @@ impl DiffusionOperator {
 
     /// (Re-)computes diag, neighbour and boundary arrays from the stored
     /// coefficients, grid and boundary conditions, and bumps the revision.
+    ///
+    /// Every entry is written once (no zeroing pass), and every face's
+    /// transmissibility is computed once: a cell takes its west one from its
+    /// west neighbour's east face and its south one from the row below. The
+    /// values and the order of the sums are those of a cell-by-cell assembly.
     fn fill(&mut self) {
-        let (nx, nz) = (self.grid.nx(), self.grid.nz());
-        for v in [
-            &mut self.diag,
-            &mut self.west,
-            &mut self.east,
-            &mut self.south,
-            &mut self.north,
-            &mut self.boundary_rhs,
-        ] {
-            v.iter_mut().for_each(|x| *x = 0.0);
-        }
-        let op = self;
-        let g = &op.grid;
+        let g = &self.grid;
+        let (nx, nz) = (g.nx(), g.nz());
+        // Per face: the transmissibility t and the coefficient times the face
+        // area (the closures borrow only the grid and the coefficients).
+        let x_face = |face: usize, k: usize| {
+            let ka = self.coeff_x.at(face, k) * g.x_face_area(face, k);
+            (ka / g.x_face_distance(face), ka)
+        };
+        let z_face = |i: usize, face: usize| {
+            let ka = self.coeff_z.at(i, face) * g.z_face_area(i);
+            (ka / g.z_face_distance(face), ka)
+        };
         for k in 0..nz {
+            // West face i, east face i + 1, south face k, north face k + 1.
+            let mut west_face = x_face(0, k);
             for i in 0..nx {
                 let p = g.idx(i, k);
-                // Per face: the transmissibility t, the coefficient times the
-                // face area, and the face's index along its side.
-                let x_face = |face: usize| {
-                    let ka = op.coeff_x.at(face, k) * g.x_face_area(face, k);
-                    (ka / g.x_face_distance(face), ka, k)
+                let east_face = x_face(i + 1, k);
+                let north_face = z_face(i, k + 1);
+                // An interior south face is the north face of the cell below.
+                let south_face = if k > 0 {
+                    (self.south[p], 0.0)
+                } else {
+                    z_face(i, 0)
                 };
-                let z_face = |face: usize| {
-                    let ka = op.coeff_z.at(i, face) * g.z_face_area(i);
-                    (ka / g.z_face_distance(face), ka, i)
-                };
-                // West face i, east face i + 1, south face k, north face k + 1.
                 let faces = [
-                    (Side::West, i > 0, x_face(i)),
-                    (Side::East, i + 1 < nx, x_face(i + 1)),
-                    (Side::South, k > 0, z_face(k)),
-                    (Side::North, k + 1 < nz, z_face(k + 1)),
+                    (Side::West, i > 0, west_face, k),
+                    (Side::East, i + 1 < nx, east_face, k),
+                    (Side::South, k > 0, south_face, i),
+                    (Side::North, k + 1 < nz, north_face, i),
                 ];
-                for (side, neighbour, (t, ka, along)) in faces {
+                let (mut d, mut rhs) = (0.0, 0.0);
+                for (side, neighbour, (t, ka), along) in faces {
                     if neighbour {
-                        op.diag[p] += t;
-                        let to_neighbour = match side {
-                            Side::West => &mut op.west,
-                            Side::East => &mut op.east,
-                            Side::South => &mut op.south,
-                            Side::North => &mut op.north,
-                        };
-                        to_neighbour[p] = t;
+                        d += t;
                     } else {
-                        Self::add_boundary(
-                            &mut op.diag[p],
-                            &mut op.boundary_rhs[p],
-                            &op.bc,
-                            g,
-                            side,
-                            along,
-                            t,
-                            ka,
-                        );
+                        Self::add_boundary(&mut d, &mut rhs, &self.bc, g, side, along, t, ka);
                     }
                 }
+                let interior = |(_, neighbour, (t, _), _): (Side, bool, (f64, f64), usize)| {
+                    if neighbour {
+                        t
+                    } else {
+                        0.0
+                    }
+                };
+                self.diag[p] = d;
+                self.boundary_rhs[p] = rhs;
+                self.west[p] = interior(faces[0]);
+                self.east[p] = interior(faces[1]);
+                self.south[p] = interior(faces[2]);
+                self.north[p] = interior(faces[3]);
+                if k + 1 < nz {
+                    self.south[p + nx] = north_face.0;
+                }
+                west_face = east_face;
             }
         }
-        op.mark_modified();
+        self.mark_modified();
     }
 
     /// Adds the contribution of a boundary face: `t` is its transmissibility,
