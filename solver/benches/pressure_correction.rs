@@ -30,6 +30,9 @@
 //! (points, lines, Galerkin W(2,2), Galerkin V(2,2) and V(1,1): `PCG-G V22`,
 //! `PCG-G V11`) and V(2,2), each including its refresh. faer: sparse Cholesky refactorised for
 //! the new coefficients (symbolic analysis kept) and solved, single-threaded.
+//! A last table splits the `PCG-G V22` warm solve into its parts: the
+//! coefficient update, the refresh, one preconditioner cycle and one operator
+//! application (each timed alone), and the rest of CG.
 
 mod common;
 
@@ -131,6 +134,7 @@ fn main() {
         "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
         "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
+    let mut breakdown_rows = Vec::new();
     for case in cases(&sizes) {
         let g = &case.grid;
         let cells = g.n_cells();
@@ -265,6 +269,26 @@ fn main() {
             let (t_wg, it_wg) = warm(&mut pcg_g, &mut op_w);
             // Cheaper Galerkin preconditioners: one V(2,2) or V(1,1) cycle.
             let (t_wv2, it_wv2) = warm(&mut Cg::with_multigrid(galerkin_v(2)), &mut op_w);
+            // Where the PCG-G V22 warm solve spends its time (op_w now holds
+            // the risen bed): the coefficient update, the refresh, one
+            // preconditioner cycle and one operator application.
+            let t_set = best_time(budget, 5, || {
+                op_w.set_face_coefficients(&kx1, &kz1).unwrap();
+            });
+            let mut mg_v2 = Multigrid::new(galerkin_v(2));
+            let t_refresh_v2 = refresh_time(&mut mg_v2, &op_w, budget);
+            let mut r = vec![0.0; cells];
+            op_w.residual(&xp, &b, &mut r);
+            let mut z = vec![0.0; cells];
+            let t_cycle = best_time(budget, 5, || mg_v2.precondition(&op_w, &r, &mut z).unwrap());
+            let mut az = vec![0.0; cells];
+            let t_apply = best_time(budget, 5, || op_w.apply(&z, &mut az));
+            breakdown_rows.push((
+                format!("{} {contrast:.0e}", case.name),
+                it_wv2,
+                t_wv2 / sweep,
+                [t_set, t_refresh_v2, t_cycle, t_apply].map(|t| t / sweep),
+            ));
             let (t_wv1, it_wv1) = warm(&mut Cg::with_multigrid(galerkin_v(1)), &mut op_w);
             // faer: numeric refactorisation (symbolic analysis kept) + solve,
             // what a direct pressure solve costs per outer iteration.
@@ -318,4 +342,17 @@ fn main() {
     }
     println!("(warm columns: iterations and sweq of set_face_coefficients + hierarchy refresh + the 1e-2 solve, best of 5;");
     println!(" faer: numeric Cholesky refactorisation for the risen bed + exact solve, symbolic analysis reused)");
+    println!();
+    println!("Warm 1e-2 PCG-G V22, where it goes [sweq]: set_face_coefficients, hierarchy refresh, one preconditioner cycle, one operator application;");
+    println!("rest = warm - set - refresh - it * (cycle + apply): CG's initial residual, norms, vector updates, copies");
+    println!(
+        "{:>28} | {:>2} {:>6} | {:>6} {:>7} {:>6} {:>6} | {:>6}",
+        "operator", "it", "warm", "set", "refresh", "cycle", "apply", "rest"
+    );
+    for (name, it, warm, [set, refresh, cycle, apply]) in breakdown_rows {
+        println!(
+            "{name:>28} | {it:>2} {warm:>6.1} | {set:>6.1} {refresh:>7.1} {cycle:>6.1} {apply:>6.2} | {:>6.1}",
+            warm - set - refresh - it as f64 * (cycle + apply)
+        );
+    }
 }
