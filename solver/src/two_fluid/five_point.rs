@@ -4,14 +4,8 @@
 //! the symmetric case and Gauss-Seidel for the upwind (non-symmetric) case.
 //! Workspace is allocated once.
 
+use super::mesh::FaceFamily;
 use crate::operators::stencil::{neighbour_sum, Neighbours};
-
-/// The two grid directions, x (or r) and z.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Axis {
-    X,
-    Z,
-}
 
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
 #[derive(Debug, Clone)]
@@ -61,17 +55,17 @@ impl FivePoint {
         self.rows = rows.min(self.nz);
     }
 
-    /// Couples cells `lo` and `hi`, neighbours along `axis` (lo the west or
-    /// south one), by the symmetric coefficient `g`: the two off-diagonal
-    /// entries and g on both diagonals.
+    /// Couples cells `lo` and `hi`, the two sides of a face of `family` (lo
+    /// the west or south one), by the symmetric coefficient `g`: the two
+    /// off-diagonal entries and g on both diagonals.
     #[inline]
-    pub fn couple(&mut self, axis: Axis, (lo, hi): (usize, usize), g: f64) {
-        match axis {
-            Axis::X => {
+    pub fn couple(&mut self, family: FaceFamily, (lo, hi): (usize, usize), g: f64) {
+        match family {
+            FaceFamily::X => {
                 self.east[lo] = g;
                 self.west[hi] = g;
             }
-            Axis::Z => {
+            FaceFamily::Z => {
                 self.north[lo] = g;
                 self.south[hi] = g;
             }

@@ -9,6 +9,14 @@
 use crate::boundary::{BoundaryKind, Side};
 use crate::grid::{Geometry, Grid};
 
+/// The two face families of the staggered grid: x-faces carry u (and
+/// separate x-neighbours), z-faces carry w (and separate z-neighbours).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FaceFamily {
+    X,
+    Z,
+}
+
 /// Cached metric of a grid for the two-fluid model. Indices as in
 /// [`crate::Location`]: cells `k*nx+i`, x-faces `k*(nx+1)+i`, z-faces `k*nx+i`.
 #[derive(Debug, Clone)]

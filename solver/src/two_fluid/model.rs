@@ -433,12 +433,11 @@ impl TwoFluidModel {
     pub fn grid(&self) -> &Grid {
         &self.grid
     }
-    /// The cached staggered-mesh metric.
     /// The closures of the last outer iteration.
     pub(crate) fn closures(&self) -> &Closures {
         &self.closures
     }
-
+    /// The cached staggered-mesh metric.
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
     }

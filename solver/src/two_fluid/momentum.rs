@@ -26,8 +26,8 @@
 
 use super::closures::{Closures, ALPHA_FLOOR};
 use super::config::TwoFluidConfig;
-use super::mesh::Mesh;
-use super::momentum_convection::{self, CvFluxes, FaceFamily};
+use super::mesh::{FaceFamily, Mesh};
+use super::momentum_convection::{self, CvFluxes};
 use super::partial_elimination::{solve_coupled, MAX_PHASES};
 use super::state::FlowState;
 use super::viscous_transpose;

@@ -18,7 +18,7 @@
 //! smooth. Where a control-volume face has no second upwind neighbour (next
 //! to a boundary) the face takes the upwind value (r = 0).
 
-use super::mesh::Mesh;
+use super::mesh::{FaceFamily, Mesh};
 use crate::operators::Limiter;
 
 /// The mass fluxes through the four faces of a velocity control volume, in
@@ -55,13 +55,6 @@ fn face_correction(lim: Limiter, flux_out: f64, u_pp: f64, u_p: f64, u_n: f64, u
     } else {
         flux_out * (lim.face_value(u_nn, u_n, u_p) - u_n)
     }
-}
-
-/// The two face families of the staggered grid: x-faces carry u, z-faces w.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FaceFamily {
-    X,
-    Z,
 }
 
 /// The deferred-correction source of the interior face velocity (i, k) of

@@ -21,8 +21,8 @@
 //! nothing is clipped.
 
 use super::config::SolidsPressureResponse;
-use super::five_point::{Axis, FivePoint};
-use super::mesh::Mesh;
+use super::five_point::FivePoint;
+use super::mesh::{FaceFamily, Mesh};
 use super::momentum::FaceSystem;
 use super::partial_elimination::{mixture_constrained_response, solid_self_response, MAX_PHASES};
 
@@ -153,7 +153,7 @@ pub fn solve_solid_continuity(
             let cells = (mesh.cell(i - 1, k), mesh.cell(i, k));
             let geometry = (mesh.volume_u[f], mesh.dist_x[i], mesh.area_x[f]);
             let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
-            system.couple(Axis::X, cells, g);
+            system.couple(FaceFamily::X, cells, g);
         }
     }
     for k in 1..nz {
@@ -161,11 +161,8 @@ pub fn solve_solid_continuity(
             let f = mesh.zface(i, k);
             let cells = (mesh.cell(i, k - 1), mesh.cell(i, k));
             let geometry = (mesh.volume_w[f], mesh.dist_z[k], mesh.area_z[i]);
-            system.couple(
-                Axis::Z,
-                cells,
-                coupling(sys_z, alpha_face_z, f, geometry, cells),
-            );
+            let g = coupling(sys_z, alpha_face_z, f, geometry, cells);
+            system.couple(FaceFamily::Z, cells, g);
         }
     }
     correction.iter_mut().for_each(|v| *v = 0.0);
