@@ -70,56 +70,118 @@ pub fn face_values(
     out_x: &mut [f64],
     out_z: &mut [f64],
 ) {
-    debug_assert_eq!(phi.len(), nx * nz);
-    let c = |i: usize, k: usize| phi[k * nx + i];
-    for k in 0..nz {
-        for f in 0..=nx {
-            let idx = k * (nx + 1) + f;
-            let u = ux[idx];
-            out_x[idx] = if f == 0 {
-                if u > 0.0 {
-                    inflow_value
-                } else {
-                    c(0, k)
-                }
-            } else if f == nx {
-                if u < 0.0 {
-                    inflow_value
-                } else {
-                    c(nx - 1, k)
-                }
-            } else if u >= 0.0 {
-                let uu = if f >= 2 { c(f - 2, k) } else { c(f - 1, k) };
-                limiter.face_value(uu, c(f - 1, k), c(f, k))
-            } else {
-                let uu = if f + 1 < nx { c(f + 1, k) } else { c(f, k) };
-                limiter.face_value(uu, c(f, k), c(f - 1, k))
-            };
+    let mut candidates = UpwindCandidates::new(nx, nz);
+    candidates.compute(limiter, phi, inflow_value);
+    candidates.select(ux, uz, out_x, out_z);
+}
+
+/// Both possible limited face values of a cell field on every face: the one
+/// for a flow in the positive direction (from the lower-index cell) and the
+/// one for the negative direction. They depend on the field alone, so a
+/// field held fixed while the velocities iterate (a^n through a step's outer
+/// iterations) needs them once; [`UpwindCandidates::select`] then picks by
+/// the velocity sign what [`face_values`] would compute.
+#[derive(Debug, Clone)]
+pub struct UpwindCandidates {
+    nx: usize,
+    nz: usize,
+    /// Face values for u >= 0 and u < 0 on the x-faces (`(nx+1) * nz`).
+    pos_x: Vec<f64>,
+    neg_x: Vec<f64>,
+    /// The same on the z-faces (`nx * (nz+1)`).
+    pos_z: Vec<f64>,
+    neg_z: Vec<f64>,
+}
+
+impl UpwindCandidates {
+    /// Zeroed candidates for an `nx` x `nz` grid.
+    pub fn new(nx: usize, nz: usize) -> Self {
+        let (n_x, n_z) = ((nx + 1) * nz, nx * (nz + 1));
+        Self {
+            nx,
+            nz,
+            pos_x: vec![0.0; n_x],
+            neg_x: vec![0.0; n_x],
+            pos_z: vec![0.0; n_z],
+            neg_z: vec![0.0; n_z],
         }
     }
-    for f in 0..=nz {
-        for i in 0..nx {
-            let idx = f * nx + i;
-            let u = uz[idx];
-            out_z[idx] = if f == 0 {
-                if u > 0.0 {
-                    inflow_value
+
+    /// Fills both candidates of every face from `phi` (row-major, `nx * nz`);
+    /// a boundary face's inflow candidate is `inflow_value`, its outflow
+    /// candidate the adjacent cell's value.
+    pub fn compute(&mut self, limiter: Limiter, phi: &[f64], inflow_value: f64) {
+        let (nx, nz) = (self.nx, self.nz);
+        assert_eq!(phi.len(), nx * nz, "cell field of the wrong size");
+        let c = |i: usize, k: usize| phi[k * nx + i];
+        for k in 0..nz {
+            for f in 0..=nx {
+                let idx = k * (nx + 1) + f;
+                let (pos, neg) = if f == 0 {
+                    (inflow_value, c(0, k))
+                } else if f == nx {
+                    (c(nx - 1, k), inflow_value)
                 } else {
-                    c(i, 0)
-                }
-            } else if f == nz {
-                if u < 0.0 {
-                    inflow_value
+                    let uu = if f >= 2 { c(f - 2, k) } else { c(f - 1, k) };
+                    let dd = if f + 1 < nx { c(f + 1, k) } else { c(f, k) };
+                    (
+                        limiter.face_value(uu, c(f - 1, k), c(f, k)),
+                        limiter.face_value(dd, c(f, k), c(f - 1, k)),
+                    )
+                };
+                self.pos_x[idx] = pos;
+                self.neg_x[idx] = neg;
+            }
+        }
+        for f in 0..=nz {
+            for i in 0..nx {
+                let idx = f * nx + i;
+                let (pos, neg) = if f == 0 {
+                    (inflow_value, c(i, 0))
+                } else if f == nz {
+                    (c(i, nz - 1), inflow_value)
                 } else {
-                    c(i, nz - 1)
-                }
-            } else if u >= 0.0 {
-                let uu = if f >= 2 { c(i, f - 2) } else { c(i, f - 1) };
-                limiter.face_value(uu, c(i, f - 1), c(i, f))
+                    let uu = if f >= 2 { c(i, f - 2) } else { c(i, f - 1) };
+                    let dd = if f + 1 < nz { c(i, f + 1) } else { c(i, f) };
+                    (
+                        limiter.face_value(uu, c(i, f - 1), c(i, f)),
+                        limiter.face_value(dd, c(i, f), c(i, f - 1)),
+                    )
+                };
+                self.pos_z[idx] = pos;
+                self.neg_z[idx] = neg;
+            }
+        }
+    }
+
+    /// The face values for the face velocities `ux`, `uz`: the positive
+    /// candidate where u >= 0 (u > 0 on the west and south boundary faces,
+    /// whose positive candidate is the inflow value), else the negative one.
+    pub fn select(&self, ux: &[f64], uz: &[f64], out_x: &mut [f64], out_z: &mut [f64]) {
+        let (nx, nz) = (self.nx, self.nz);
+        let pick = |u: f64, inflow_face: bool, pos: f64, neg: f64| {
+            if u > 0.0 || (u == 0.0 && !inflow_face) {
+                pos
             } else {
-                let uu = if f + 1 < nz { c(i, f + 1) } else { c(i, f) };
-                limiter.face_value(uu, c(i, f), c(i, f - 1))
-            };
+                neg
+            }
+        };
+        let row = nx + 1;
+        for k in 0..nz {
+            let r = k * row..(k + 1) * row;
+            let (u, o) = (&ux[r.clone()], &mut out_x[r.clone()]);
+            let (p, n) = (&self.pos_x[r.clone()], &self.neg_x[r]);
+            for f in 0..row {
+                o[f] = pick(u[f], f == 0, p[f], n[f]);
+            }
+        }
+        for f in 0..=nz {
+            let r = f * nx..(f + 1) * nx;
+            let (u, o) = (&uz[r.clone()], &mut out_z[r.clone()]);
+            let (p, n) = (&self.pos_z[r.clone()], &self.neg_z[r]);
+            for i in 0..nx {
+                o[i] = pick(u[i], f == 0, p[i], n[i]);
+            }
         }
     }
 }

@@ -16,7 +16,7 @@ use super::solids_region::solids_rows;
 use super::state::FlowState;
 use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
-use crate::operators::advection::face_values;
+use crate::operators::advection::UpwindCandidates;
 use std::time::Instant;
 
 /// Whether an iteration oscillates slowly, from its last change |x_k -
@@ -209,6 +209,9 @@ pub struct TwoFluidModel {
     closures: Closures,
     sys_x: FaceSystem,
     sys_z: FaceSystem,
+    /// Both limited face values of a^n per phase and face, for either
+    /// flow direction (fixed through a step; `update_fluxes` picks by sign).
+    alpha_candidates: Vec<UpwindCandidates>,
     alpha_face_x: Vec<Vec<f64>>,
     alpha_face_z: Vec<Vec<f64>>,
     vol_x: Vec<Vec<f64>>,
@@ -363,6 +366,7 @@ impl TwoFluidModel {
             closures: Closures::new(&mesh, n_s),
             sys_x: FaceSystem::new(mesh.n_xfaces(), n_p),
             sys_z: FaceSystem::new(mesh.n_zfaces(), n_p),
+            alpha_candidates: vec![UpwindCandidates::new(mesh.nx, mesh.nz); n_p],
             alpha_face_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
             alpha_face_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
             vol_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
@@ -726,18 +730,12 @@ impl TwoFluidModel {
     /// Face volume fractions (TVD of a^n, upwinded by the current velocity)
     /// and volume/mass fluxes of every phase.
     fn update_fluxes(&mut self) {
-        let (nx, nz) = (self.mesh.nx, self.mesh.nz);
+        let nx = self.mesh.nx;
         for kp in 0..self.state.n_phases() {
             let m = &self.mesh;
-            let inflow = if kp == 0 { 1.0 } else { 0.0 };
-            face_values(
-                self.cfg.convection,
-                nx,
-                nz,
-                &self.old.alpha[kp],
+            self.alpha_candidates[kp].select(
                 &self.state.u[kp],
                 &self.state.w[kp],
-                inflow,
                 &mut self.alpha_face_x[kp],
                 &mut self.alpha_face_z[kp],
             );
@@ -797,6 +795,10 @@ impl TwoFluidModel {
         // removes a two-cycle (a factor -1 becomes 1 - 2 w = 0) and leaves
         // monotone convergence alone.
         let mut theta_damped = false;
+        for (kp, candidates) in self.alpha_candidates.iter_mut().enumerate() {
+            let inflow = if kp == 0 { 1.0 } else { 0.0 };
+            candidates.compute(self.cfg.convection, &self.old.alpha[kp], inflow);
+        }
         // The rows the solids can reach this step (all of them unless the
         // freeboard is skipped).
         let solids_rows = if outer.skip_solids_free_rows {

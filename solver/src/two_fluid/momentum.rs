@@ -568,6 +568,66 @@ fn store_coupled(drag: &[Vec<f64>], f: usize, a: &[f64], r: &[f64], out_field: &
     }
 }
 
+/// Checks that every coefficient array of `sys` and every velocity array has
+/// `n_faces` entries (and that there is one drag array per solid), so the
+/// sweeps may index them unchecked at any face below `n_faces`.
+fn assert_sweep_shapes(sys: &FaceSystem, vel: &[Vec<f64>], n_faces: usize) {
+    let n_p = vel.len();
+    let per_phase = [
+        &sys.ap, &sys.ae, &sys.aw, &sys.an, &sys.a_s, &sys.b, &sys.pcoef,
+    ];
+    assert!(
+        (2..=MAX_PHASES).contains(&n_p)
+            && per_phase.iter().all(|c| c.len() == n_p)
+            && sys.drag.len() == n_p - 1
+            && sys.active.len() == n_faces,
+        "face system and velocities must have one array per phase"
+    );
+    assert!(
+        per_phase
+            .iter()
+            .flat_map(|c| c.iter())
+            .chain(sys.drag.iter())
+            .chain(vel.iter())
+            .all(|v| v.len() == n_faces),
+        "face system and velocity arrays must have one entry per face"
+    );
+}
+
+/// Coefficient `c[kp][f]` without bounds checks.
+///
+/// SAFETY: the caller has checked `kp < c.len()` and `f < c[kp].len()`
+/// (`assert_sweep_shapes`).
+#[inline(always)]
+unsafe fn at(c: &[Vec<f64>], kp: usize, f: usize) -> f64 {
+    *c.get_unchecked(kp).get_unchecked(f)
+}
+
+/// Solves the drag-coupled equations of every phase at face `f` (see
+/// [`store_coupled`]) without bounds checks.
+///
+/// SAFETY: `drag` has `a.len() - 1` arrays and `out_field` `a.len()`, each
+/// longer than `f` (`assert_sweep_shapes`).
+#[inline(always)]
+unsafe fn store_coupled_unchecked(
+    drag: &[Vec<f64>],
+    f: usize,
+    a: &[f64],
+    r: &[f64],
+    out_field: &mut [Vec<f64>],
+) {
+    let n_p = a.len();
+    let mut bd = [0.0; MAX_PHASES];
+    let mut out = [0.0; MAX_PHASES];
+    for s in 0..n_p - 1 {
+        bd[s] = at(drag, s, f);
+    }
+    solve_coupled(a, &bd[..n_p - 1], r, &mut out[..n_p]);
+    for kp in 0..n_p {
+        *out_field.get_unchecked_mut(kp).get_unchecked_mut(f) = out[kp];
+    }
+}
+
 /// One Gauss-Seidel sweep of the x-face equations (neighbours current,
 /// phases coupled exactly at each face), with pressure `p` [Pa].
 pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
@@ -578,26 +638,35 @@ pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
 fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p: usize) {
     let (nx, nz) = (m.nx, m.nz);
     let stride = nx + 1;
+    assert_sweep_shapes(sys, u, stride * nz);
+    assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
     for k in 0..nz {
         for i in 1..nx {
             let f = m.xface(i, k);
             let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
-            for kp in 0..n_p {
-                let uk = &u[kp];
-                let mut rhs = sys.b[kp][f] + sys.aw[kp][f] * uk[f - 1] + sys.ae[kp][f] * uk[f + 1]
-                    - sys.pcoef[kp][f] * dp;
-                if k > 0 {
-                    rhs += sys.a_s[kp][f] * uk[f - stride];
+            // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
+            // f + 1 and (with the row tests) f - stride and f + stride lie in
+            // 0..stride nz, the length of every array (assert_sweep_shapes).
+            unsafe {
+                for kp in 0..n_p {
+                    let uk = u.get_unchecked(kp);
+                    let mut rhs = at(&sys.b, kp, f)
+                        + at(&sys.aw, kp, f) * uk.get_unchecked(f - 1)
+                        + at(&sys.ae, kp, f) * uk.get_unchecked(f + 1)
+                        - at(&sys.pcoef, kp, f) * dp;
+                    if k > 0 {
+                        rhs += at(&sys.a_s, kp, f) * uk.get_unchecked(f - stride);
+                    }
+                    if k + 1 < nz {
+                        rhs += at(&sys.an, kp, f) * uk.get_unchecked(f + stride);
+                    }
+                    a[kp] = at(&sys.ap, kp, f);
+                    r[kp] = rhs;
                 }
-                if k + 1 < nz {
-                    rhs += sys.an[kp][f] * uk[f + stride];
-                }
-                a[kp] = sys.ap[kp][f];
-                r[kp] = rhs;
+                store_coupled_unchecked(&sys.drag, f, &a[..n_p], &r[..n_p], u);
             }
-            store_coupled(&sys.drag, f, &a[..n_p], &r[..n_p], u);
         }
     }
 }
@@ -611,6 +680,8 @@ pub fn sweep_z(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>]) {
 #[inline(always)]
 fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p: usize) {
     let (nx, nz) = (m.nx, m.nz);
+    assert_sweep_shapes(sys, w, nx * (nz + 1));
+    assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
     for k in 1..=nz {
@@ -621,22 +692,28 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
             }
             let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
             let dp = p_n - p[m.cell(i, k - 1)];
-            for kp in 0..n_p {
-                let wk = &w[kp];
-                let mut rhs = sys.b[kp][f] + sys.a_s[kp][f] * wk[f - nx] - sys.pcoef[kp][f] * dp;
-                if k < nz {
-                    rhs += sys.an[kp][f] * wk[f + nx];
+            // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx
+            // and (with the tests) f + nx, f - 1 and f + 1 lie in
+            // 0..nx (nz + 1), the length of every array (assert_sweep_shapes).
+            unsafe {
+                for kp in 0..n_p {
+                    let wk = w.get_unchecked(kp);
+                    let mut rhs = at(&sys.b, kp, f) + at(&sys.a_s, kp, f) * wk.get_unchecked(f - nx)
+                        - at(&sys.pcoef, kp, f) * dp;
+                    if k < nz {
+                        rhs += at(&sys.an, kp, f) * wk.get_unchecked(f + nx);
+                    }
+                    if i > 0 {
+                        rhs += at(&sys.aw, kp, f) * wk.get_unchecked(f - 1);
+                    }
+                    if i + 1 < nx {
+                        rhs += at(&sys.ae, kp, f) * wk.get_unchecked(f + 1);
+                    }
+                    a[kp] = at(&sys.ap, kp, f);
+                    r[kp] = rhs;
                 }
-                if i > 0 {
-                    rhs += sys.aw[kp][f] * wk[f - 1];
-                }
-                if i + 1 < nx {
-                    rhs += sys.ae[kp][f] * wk[f + 1];
-                }
-                a[kp] = sys.ap[kp][f];
-                r[kp] = rhs;
+                store_coupled_unchecked(&sys.drag, f, &a[..n_p], &r[..n_p], w);
             }
-            store_coupled(&sys.drag, f, &a[..n_p], &r[..n_p], w);
         }
     }
 }
