@@ -119,18 +119,157 @@ struct Row {
     pcoef: f64,
 }
 
+/// Phase `kp`'s rows of a [`FaceSystem`], borrowed for the assembly (one
+/// bounds check per access instead of two).
+struct PhaseRows<'a> {
+    ap: &'a mut [f64],
+    ae: &'a mut [f64],
+    aw: &'a mut [f64],
+    an: &'a mut [f64],
+    a_s: &'a mut [f64],
+    b: &'a mut [f64],
+    pcoef: &'a mut [f64],
+    /// K_gs V of this solid (None for the gas) [kg/s].
+    drag: Option<&'a mut [f64]>,
+}
+
 impl FaceSystem {
-    /// Stores phase `kp`'s equation at face `f`.
+    fn phase_rows(&mut self, kp: usize) -> PhaseRows<'_> {
+        PhaseRows {
+            ap: &mut self.ap[kp],
+            ae: &mut self.ae[kp],
+            aw: &mut self.aw[kp],
+            an: &mut self.an[kp],
+            a_s: &mut self.a_s[kp],
+            b: &mut self.b[kp],
+            pcoef: &mut self.pcoef[kp],
+            drag: if kp > 0 {
+                Some(&mut self.drag[kp - 1])
+            } else {
+                None
+            },
+        }
+    }
+}
+
+impl PhaseRows<'_> {
+    /// Stores the equation at face `f`.
     #[inline(always)]
-    fn set_row(&mut self, kp: usize, f: usize, r: Row) {
+    fn set(&mut self, f: usize, r: Row) {
         let [ae, aw, an, a_s] = r.nb;
-        self.ap[kp][f] = r.ap;
-        self.ae[kp][f] = ae;
-        self.aw[kp][f] = aw;
-        self.an[kp][f] = an;
-        self.a_s[kp][f] = a_s;
-        self.b[kp][f] = r.b;
-        self.pcoef[kp][f] = r.pcoef;
+        self.ap[f] = r.ap;
+        self.ae[f] = ae;
+        self.aw[f] = aw;
+        self.an[f] = an;
+        self.a_s[f] = a_s;
+        self.b[f] = r.b;
+        self.pcoef[f] = r.pcoef;
+    }
+
+    /// The equation u = u_now of a solid phase on a face of the solids-free
+    /// freeboard ([`super::solids_region`]): no neighbours, no pressure, no
+    /// drag, so the sweeps keep the velocity and the gas there is solved on
+    /// its own.
+    #[inline(always)]
+    fn keep_velocity(&mut self, f: usize, u_now: f64) {
+        self.set(
+            f,
+            Row {
+                ap: 1.0,
+                nb: [0.0; 4],
+                b: u_now,
+                pcoef: 0.0,
+            },
+        );
+        if let Some(drag) = self.drag.as_deref_mut() {
+            drag[f] = 0.0;
+        }
+    }
+}
+
+/// What the face equations of one phase read of it, as slices.
+struct PhaseFields<'a> {
+    /// Density [kg/m^3].
+    rho: f64,
+    /// Floor of the face volume fraction (ALPHA_FLOOR for solids, 0 gas) [-].
+    floor: f64,
+    /// Effective viscosity per cell [Pa s].
+    mu: &'a [f64],
+    /// Mass fluxes on x- and z-faces [kg/s].
+    fx: &'a [f64],
+    fz: &'a [f64],
+    /// Volume fraction per cell at the start of the step and now [-].
+    alpha_old: &'a [f64],
+    alpha_now: &'a [f64],
+    /// The face velocity of this family at the start of the step and now [m/s].
+    vel_old: &'a [f64],
+    vel: &'a [f64],
+    /// External force density on this family's faces [N/m^3].
+    force: &'a [f64],
+    /// The solid's stresses (None for the gas).
+    solid: Option<SolidStress<'a>>,
+}
+
+/// A solid phase's cell closures that enter its face equations.
+struct SolidStress<'a> {
+    /// Solids pressure P_s [Pa].
+    pressure: &'a [f64],
+    /// Drag coefficient beta per volume [kg/(m^3 s)].
+    drag: &'a [f64],
+    /// Bulk and kinetic shear viscosity [Pa s] and div U_s [1/s].
+    bulk: &'a [f64],
+    kinetic: &'a [f64],
+    divergence: &'a [f64],
+}
+
+impl SolidStress<'_> {
+    /// Explicit normal-stress potential q = (lambda - 2/3 mu) div U at cell
+    /// c [Pa].
+    #[inline(always)]
+    fn normal_stress(&self, c: usize) -> f64 {
+        (self.bulk[c] - 2.0 / 3.0 * self.kinetic[c]) * self.divergence[c]
+    }
+}
+
+impl<'a> PhaseFields<'a> {
+    fn new(inp: &'a MomentumInputs, state: &'a FlowState, kp: usize, family: FaceFamily) -> Self {
+        let cl = inp.closures;
+        let (vel_old, vel, force) = match family {
+            FaceFamily::X => (&inp.old.u[kp], &state.u[kp], &inp.force_x[kp]),
+            FaceFamily::Z => (&inp.old.w[kp], &state.w[kp], &inp.force_z[kp]),
+        };
+        Self {
+            rho: density(inp.cfg, kp),
+            floor: if kp == 0 { 0.0 } else { ALPHA_FLOOR },
+            mu: &cl.viscosity[kp],
+            fx: &inp.mass_x[kp],
+            fz: &inp.mass_z[kp],
+            alpha_old: &inp.old.alpha[kp],
+            alpha_now: &state.alpha[kp],
+            vel_old,
+            vel,
+            force,
+            solid: (kp > 0).then(|| {
+                let s = kp - 1;
+                SolidStress {
+                    pressure: &cl.solids_pressure[s],
+                    drag: &cl.drag[s],
+                    bulk: &cl.bulk_viscosity[s],
+                    kinetic: &cl.kinetic_viscosity[s],
+                    divergence: &cl.strain[s].divergence,
+                }
+            }),
+        }
+    }
+
+    /// The face volume fractions between cells lo and hi at the start of the
+    /// step and now, floored [-].
+    #[inline(always)]
+    fn face_fractions(&self, lo: usize, hi: usize) -> (f64, f64) {
+        (
+            (0.5 * (self.alpha_old[lo] + self.alpha_old[hi])).max(self.floor),
+            (0.5 * (self.alpha_now[lo] + self.alpha_now[hi])).max(self.floor),
+        )
     }
 }
 
@@ -154,82 +293,12 @@ pub struct MomentumInputs<'a> {
     pub solids_rows: usize,
 }
 
-/// The equation u = u_now of a solid phase on a face of the solids-free
-/// freeboard ([`super::solids_region`]): no neighbours, no pressure, no drag,
-/// so the sweeps keep the velocity and the gas there is solved on its own.
-fn keep_velocity(sys: &mut FaceSystem, kp: usize, f: usize, u_now: f64) {
-    sys.ap[kp][f] = 1.0;
-    sys.ae[kp][f] = 0.0;
-    sys.aw[kp][f] = 0.0;
-    sys.an[kp][f] = 0.0;
-    sys.a_s[kp][f] = 0.0;
-    sys.b[kp][f] = u_now;
-    sys.pcoef[kp][f] = 0.0;
-    sys.drag[kp - 1][f] = 0.0;
-}
-
-/// What the face equation of phase `kp` on a face between cells lo and hi
-/// reads of the phase.
-struct PhaseAt<'a> {
-    /// Density [kg/m^3].
-    rho: f64,
-    /// Effective viscosity per cell [Pa s].
-    mu: &'a [f64],
-    /// Mass fluxes on x- and z-faces [kg/s].
-    fx: &'a [f64],
-    fz: &'a [f64],
-    /// Face volume fraction at the start of the step and now (solids
-    /// floored at ALPHA_FLOOR) [-].
-    a_old: f64,
-    a_now: f64,
-}
-
-/// Phase `kp`'s data on face `cv`, or None where the phase is a solid and
-/// the face is `solids_free`: then its equation keeps the velocity `vel[f]`
-/// (keep_velocity) and there is nothing to assemble.
-#[inline(always)]
-fn live_phase<'a>(
-    inp: &'a MomentumInputs,
-    state: &FlowState,
-    kp: usize,
-    cv: FaceCv,
-    solids_free: bool,
-    sys: &mut FaceSystem,
-    vel: &[f64],
-) -> Option<PhaseAt<'a>> {
-    if kp > 0 && solids_free {
-        keep_velocity(sys, kp, cv.f, vel[cv.f]);
-        return None;
-    }
-    let (c0, c1) = (cv.lo, cv.hi);
-    let floor = if kp == 0 { 0.0 } else { ALPHA_FLOOR };
-    Some(PhaseAt {
-        rho: density(inp.cfg, kp),
-        mu: &inp.closures.viscosity[kp],
-        fx: &inp.mass_x[kp],
-        fz: &inp.mass_z[kp],
-        a_old: (0.5 * (inp.old.alpha[kp][c0] + inp.old.alpha[kp][c1])).max(floor),
-        a_now: (0.5 * (state.alpha[kp][c0] + state.alpha[kp][c1])).max(floor),
-    })
-}
-
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
     if k == 0 {
         cfg.gas.density
     } else {
         cfg.solids[k - 1].density
     }
-}
-
-/// Explicit normal-stress potential q = (lambda - 2/3 mu) div U of a solid
-/// phase at cell c [Pa].
-#[inline]
-fn normal_stress(cl: &Closures, k: usize, c: usize) -> f64 {
-    if k == 0 {
-        return 0.0;
-    }
-    let s = k - 1;
-    (cl.bulk_viscosity[s][c] - 2.0 / 3.0 * cl.kinetic_viscosity[s][c]) * cl.strain[s].divergence[c]
 }
 
 /// The control volume of a face equation: face `f` between cells `lo` and
@@ -244,37 +313,34 @@ struct FaceCv {
     d: f64,
 }
 
-/// Completes and stores phase `kp`'s equation on face `cv`: for a solid,
+/// Completes and stores the phase's equation on face `cv`: for a solid,
 /// minus the solids-pressure gradient and plus the gradient of the normal
 /// viscous stress across the face (physics.md 1.1; left out when not
 /// `gradients`, e.g. on the outlet face) and its drag coefficient beta V;
-/// the external force per volume `force` [N/m^3] times V; and the pressure
-/// coefficient a_k V / d of the velocity correction.
+/// the external force per volume times V; and the pressure coefficient
+/// a_k V / d of the velocity correction.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn close_row(
-    sys: &mut FaceSystem,
-    cl: &Closures,
-    kp: usize,
+    rows: &mut PhaseRows,
+    ph: &PhaseFields,
     cv: FaceCv,
     gradients: bool,
     a_now: f64,
-    force: f64,
     mut row: Row,
 ) {
     let FaceCv { f, lo, hi, v, d } = cv;
-    if kp > 0 {
-        let s = kp - 1;
+    if let Some(sd) = &ph.solid {
         if gradients {
-            let ps = &cl.solids_pressure[s];
-            row.b -= v * (ps[hi] - ps[lo]) / d;
-            row.b += v * (normal_stress(cl, kp, hi) - normal_stress(cl, kp, lo)) / d;
+            row.b -= v * (sd.pressure[hi] - sd.pressure[lo]) / d;
+            row.b += v * (sd.normal_stress(hi) - sd.normal_stress(lo)) / d;
         }
-        sys.drag[s][f] = 0.5 * (cl.drag[s][lo] + cl.drag[s][hi]).max(0.0) * v;
+        if let Some(drag) = rows.drag.as_deref_mut() {
+            drag[f] = 0.5 * (sd.drag[lo] + sd.drag[hi]).max(0.0) * v;
+        }
     }
-    row.b += v * force;
+    row.b += v * ph.force[f];
     row.pcoef = a_now * v / d;
-    sys.set_row(kp, f, row);
+    rows.set(f, row);
 }
 
 /// Adds to `b` the sources lagged from the current iterate on the interior
@@ -312,38 +378,39 @@ fn lagged_sources(
 pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
-    let n_p = state.n_phases();
     let south = m.side(Side::South);
     let north = m.side(Side::North);
-    let cl = inp.closures;
     for k in 0..nz {
         for i in 0..=nx {
-            let f = m.xface(i, k);
-            let interior = i > 0 && i < nx;
-            sys.active[f] = interior;
-            if !interior {
-                continue;
-            }
-            let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
-            let v = m.volume_u[f];
-            let d = m.dist_x[i];
-            let face = FaceCv {
-                f,
-                lo: cw,
-                hi: ce,
-                v,
-                d,
-            };
-            // x-normal area through the cell centres (the u-CV's east/west faces).
-            let acx = |ii: usize| m.centre_area_x(ii, k);
-            let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
-            let solids_free = k >= inp.solids_rows;
-            for kp in 0..n_p {
-                let Some(ph) = live_phase(inp, state, kp, face, solids_free, sys, &state.u[kp])
-                else {
+            sys.active[m.xface(i, k)] = i > 0 && i < nx;
+        }
+    }
+    for kp in 0..state.n_phases() {
+        let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
+        let mut rows = sys.phase_rows(kp);
+        let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
+        for k in 0..nz {
+            let solids_free = kp > 0 && k >= inp.solids_rows;
+            for i in 1..nx {
+                let f = m.xface(i, k);
+                if solids_free {
+                    rows.keep_velocity(f, ph.vel[f]);
                     continue;
+                }
+                let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
+                let v = m.volume_u[f];
+                let d = m.dist_x[i];
+                let face = FaceCv {
+                    f,
+                    lo: cw,
+                    hi: ce,
+                    v,
+                    d,
                 };
-                let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
+                // x-normal area through the cell centres (the u-CV's east/west faces).
+                let acx = |ii: usize| m.centre_area_x(ii, k);
+                let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
+                let (a_old, a_now) = ph.face_fractions(cw, ce);
                 let fe = 0.5 * (fx[f] + fx[f + 1]);
                 let fw = 0.5 * (fx[f - 1] + fx[f]);
                 let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
@@ -352,9 +419,9 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let dw = mu[cw] * acx(i - 1) / m.dx[i - 1];
                 let ae = de + (-fe).max(0.0);
                 let aw = dw + fw.max(0.0);
-                let a0 = ph.rho * ph.a_old * v / inp.dt;
+                let a0 = ph.rho * a_old * v / inp.dt;
                 let mut ap = a0 + ae + aw;
-                let mut b = a0 * inp.old.u[kp][f];
+                let mut b = a0 * ph.vel_old[f];
                 // North neighbour or boundary.
                 let (an, ghost_n) = if k + 1 < nz {
                     let mc =
@@ -411,7 +478,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b,
                     pcoef: 0.0,
                 };
-                close_row(sys, cl, kp, face, true, ph.a_now, inp.force_x[kp][f], row);
+                close_row(&mut rows, &ph, face, true, a_now, row);
             }
         }
     }
@@ -422,48 +489,51 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
 pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
-    let n_p = state.n_phases();
     let west = m.side(Side::West);
     let east = m.side(Side::East);
     let outlet = m.has_outlet();
-    let cl = inp.closures;
     let g = inp.cfg.gravity;
     for k in 0..=nz {
         for i in 0..nx {
-            let f = m.zface(i, k);
-            let is_outlet = k == nz && outlet;
-            let active = (k > 0 && k < nz) || is_outlet;
-            sys.active[f] = active;
-            if !active {
-                continue;
-            }
-            let cs = m.cell(i, k - 1);
-            let cn = if is_outlet { cs } else { m.cell(i, k) };
-            let v = m.volume_w[f];
-            let d = m.dist_z[k];
-            let face = FaceCv {
-                f,
-                lo: cs,
-                hi: cn,
-                v,
-                d,
-            };
-            // Rows whose x-faces bound this w-CV, half of each (one row at the outlet).
-            let rows: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
-            let half = 0.5;
-            let row_k = |j: usize| k - 1 + j;
+            sys.active[m.zface(i, k)] = (k > 0 && k < nz) || (k == nz && outlet);
+        }
+    }
+    // The solved rows of faces: the interior ones and the outlet's.
+    let top = if outlet { nz } else { nz - 1 };
+    for kp in 0..state.n_phases() {
+        let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
+        let mut rows = sys.phase_rows(kp);
+        let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
+        for k in 1..=top {
+            let is_outlet = k == nz;
             // The face between rows k - 1 and k: solids-free when both rows
             // are (the outlet face k = nz is solved when the top row is live).
-            let solids_free = k > inp.solids_rows;
-            for kp in 0..n_p {
-                let Some(ph) = live_phase(inp, state, kp, face, solids_free, sys, &state.w[kp])
-                else {
+            let solids_free = kp > 0 && k > inp.solids_rows;
+            // Rows whose x-faces bound this w-CV, half of each (one row at the outlet).
+            let rows_cv: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
+            let half = 0.5;
+            let row_k = |j: usize| k - 1 + j;
+            for i in 0..nx {
+                let f = m.zface(i, k);
+                if solids_free {
+                    rows.keep_velocity(f, ph.vel[f]);
                     continue;
+                }
+                let cs = m.cell(i, k - 1);
+                let cn = if is_outlet { cs } else { m.cell(i, k) };
+                let v = m.volume_w[f];
+                let d = m.dist_z[k];
+                let face = FaceCv {
+                    f,
+                    lo: cs,
+                    hi: cn,
+                    v,
+                    d,
                 };
-                let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
+                let (a_old, a_now) = ph.face_fractions(cs, cn);
                 let fs = 0.5 * (fz[f - nx] + fz[f]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
-                let a0 = ph.rho * ph.a_old * v / inp.dt;
+                let a0 = ph.rho * a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
                 // North mass flux and coefficient (none through the outlet face's CV top).
                 let (fn_, an) = if is_outlet {
@@ -477,7 +547,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let mut fw = 0.0;
                 let mut area_e = 0.0;
                 let mut area_w = 0.0;
-                for &j in rows {
+                for &j in rows_cv {
                     fe += half * fx[m.xface(i + 1, row_k(j))];
                     fw += half * fx[m.xface(i, row_k(j))];
                     area_e += half * m.area_x[m.xface(i + 1, row_k(j))];
@@ -491,7 +561,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     }
                 };
                 let mut ap = a0 + a_s + an;
-                let mut b = a0 * inp.old.w[kp][f];
+                let mut b = a0 * ph.vel_old[f];
                 let ae = if i + 1 < nx {
                     let mc = 0.5 * (mu_pair(i) + mu_pair(i + 1));
                     mc * area_e / m.dist_x[i + 1] + (-fe).max(0.0)
@@ -511,7 +581,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     0.0
                 };
                 ap += ae + aw;
-                b -= ph.rho * ph.a_now * g * v;
+                b -= ph.rho * a_now * g * v;
                 if !is_outlet {
                     let f4 = CvFluxes::new(fe, fw, fn_, fs);
                     lagged_sources(inp, state, kp, FaceFamily::Z, (i, k), f4, &mut b);
@@ -522,16 +592,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     b,
                     pcoef: 0.0,
                 };
-                close_row(
-                    sys,
-                    cl,
-                    kp,
-                    face,
-                    !is_outlet,
-                    ph.a_now,
-                    inp.force_z[kp][f],
-                    row,
-                );
+                close_row(&mut rows, &ph, face, !is_outlet, a_now, row);
             }
         }
     }
