@@ -39,19 +39,38 @@ pub fn neighbour_sum(
     start: f64,
     sign: f64,
 ) -> f64 {
+    // One check that the whole block lies inside every array; inlined into a
+    // sweep over the block, it is loop-invariant and leaves the loop, so the
+    // per-neighbour indexing below needs no bounds checks.
+    let n = nx.checked_mul(nz).expect("block size overflows");
+    assert!(
+        i < nx
+            && k < nz
+            && x.len() >= n
+            && nb.west.len() >= n
+            && nb.east.len() >= n
+            && nb.south.len() >= n
+            && nb.north.len() >= n,
+        "cell ({i}, {k}) or the arrays outside the {nx} x {nz} block"
+    );
     let p = k * nx + i;
     let mut v = start;
-    if i > 0 {
-        v += sign * (nb.west[p] * x[p - 1]);
-    }
-    if i + 1 < nx {
-        v += sign * (nb.east[p] * x[p + 1]);
-    }
-    if k > 0 {
-        v += sign * (nb.south[p] * x[p - nx]);
-    }
-    if k + 1 < nz {
-        v += sign * (nb.north[p] * x[p + nx]);
+    // SAFETY: p < nx nz <= every array's length (asserted above), and each
+    // neighbour is read only when it lies inside the block: p - 1 for i > 0,
+    // p + 1 for i + 1 < nx, p - nx for k > 0, p + nx < nx nz for k + 1 < nz.
+    unsafe {
+        if i > 0 {
+            v += sign * (nb.west.get_unchecked(p) * x.get_unchecked(p - 1));
+        }
+        if i + 1 < nx {
+            v += sign * (nb.east.get_unchecked(p) * x.get_unchecked(p + 1));
+        }
+        if k > 0 {
+            v += sign * (nb.south.get_unchecked(p) * x.get_unchecked(p - nx));
+        }
+        if k + 1 < nz {
+            v += sign * (nb.north.get_unchecked(p) * x.get_unchecked(p + nx));
+        }
     }
     v
 }

@@ -90,22 +90,32 @@ impl FaceSystem {
 
     #[inline(always)]
     fn update_dhat_phases(&mut self, n_p: usize) {
+        let n_faces = self.active.len();
+        let mut dhat = std::mem::take(&mut self.dhat);
+        assert_sweep_shapes(self, &dhat, n_faces);
         let mut a = [0.0; MAX_PHASES];
         let mut r = [0.0; MAX_PHASES];
-        for f in 0..self.active.len() {
-            if !self.active[f] {
-                for k in 0..n_p {
-                    self.dhat[k][f] = 0.0;
+        for f in 0..n_faces {
+            // SAFETY: f < n_faces, the length of every array of self and of
+            // dhat, which has n_p arrays (assert_sweep_shapes).
+            unsafe {
+                if !self.active.get_unchecked(f) {
+                    for dk in dhat.iter_mut().take(n_p) {
+                        *dk.get_unchecked_mut(f) = 0.0;
+                    }
+                    continue;
                 }
-                continue;
+                for k in 0..n_p {
+                    let nb = at(&self.aw, k, f) + at(&self.ae, k, f) + at(&self.a_s, k, f)
+                        + at(&self.an, k, f);
+                    let ap = at(&self.ap, k, f);
+                    a[k] = (ap - nb).max(1e-12 * ap);
+                    r[k] = at(&self.pcoef, k, f);
+                }
+                store_coupled_unchecked(&self.drag, f, &a[..n_p], &r[..n_p], &mut dhat);
             }
-            for k in 0..n_p {
-                let nb = self.aw[k][f] + self.ae[k][f] + self.a_s[k][f] + self.an[k][f];
-                a[k] = (self.ap[k][f] - nb).max(1e-12 * self.ap[k][f]);
-                r[k] = self.pcoef[k][f];
-            }
-            store_coupled(&self.drag, f, &a[..n_p], &r[..n_p], &mut self.dhat);
         }
+        self.dhat = dhat;
     }
 }
 
@@ -612,23 +622,6 @@ macro_rules! with_phase_count {
     };
 }
 
-/// Solves the drag-coupled equations of every phase at face `f` (diagonals
-/// `a`, right-hand sides `r`, one per phase; `drag` the K_gs V per solid and
-/// face) and stores the solution per phase in `out_field`.
-#[inline(always)]
-fn store_coupled(drag: &[Vec<f64>], f: usize, a: &[f64], r: &[f64], out_field: &mut [Vec<f64>]) {
-    let n_p = a.len();
-    let mut bd = [0.0; MAX_PHASES];
-    let mut out = [0.0; MAX_PHASES];
-    for s in 0..n_p - 1 {
-        bd[s] = drag[s][f];
-    }
-    solve_coupled(a, &bd[..n_p - 1], r, &mut out[..n_p]);
-    for kp in 0..n_p {
-        out_field[kp][f] = out[kp];
-    }
-}
-
 /// Checks that every coefficient array of `sys` and every velocity array has
 /// `n_faces` entries (and that there is one drag array per solid), so the
 /// sweeps may index them unchecked at any face below `n_faces`.
@@ -664,8 +657,10 @@ unsafe fn at(c: &[Vec<f64>], kp: usize, f: usize) -> f64 {
     *c.get_unchecked(kp).get_unchecked(f)
 }
 
-/// Solves the drag-coupled equations of every phase at face `f` (see
-/// [`store_coupled`]) without bounds checks.
+/// Solves the drag-coupled equations of every phase at face `f` (diagonals
+/// `a`, right-hand sides `r`, one per phase; `drag` the K_gs V per solid and
+/// face) and stores the solution per phase in `out_field`, without bounds
+/// checks.
 ///
 /// SAFETY: `drag` has `a.len() - 1` arrays and `out_field` `a.len()`, each
 /// longer than `f` (`assert_sweep_shapes`).
