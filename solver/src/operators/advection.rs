@@ -248,4 +248,42 @@ mod tests {
         assert_eq!(fx[2], 2.0);
         assert_eq!(fx[4], 9.0);
     }
+
+    #[test]
+    fn candidates_pick_what_a_direct_upwinding_would() {
+        // A 3 x 2 field, inflow value 9; face velocities +1, -1 and exact
+        // zeros (both signs). At u = 0 the west/south boundary face takes the
+        // cell (no inflow), an interior face the positive-direction value.
+        let (nx, nz) = (3, 2);
+        let phi = [0.1, 0.5, 0.2, 0.9, 0.3, 0.7];
+        let mut cand = UpwindCandidates::new(nx, nz);
+        cand.compute(Limiter::VanLeer, &phi, 9.0);
+        let c = |i: usize, k: usize| phi[k * nx + i];
+        for u in [1.0, -1.0, 0.0, -0.0] {
+            let (ux, uz) = ([u; 8], [u; 9]);
+            let (mut fx, mut fz) = ([0.0; 8], [0.0; 9]);
+            cand.select(&ux, &uz, &mut fx, &mut fz);
+            for k in 0..nz {
+                let row = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
+                let west = if u > 0.0 { 9.0 } else { c(0, k) };
+                let east = if u < 0.0 { 9.0 } else { c(nx - 1, k) };
+                assert_eq!((row[0], row[nx]), (west, east), "u {u} row {k}");
+                // Interior face 1 (between cells 0 and 1): van Leer from the
+                // upwind side, the upwind cell's value when r <= 0.
+                let expect = if u >= 0.0 {
+                    Limiter::VanLeer.face_value(c(0, k), c(0, k), c(1, k))
+                } else {
+                    Limiter::VanLeer.face_value(c(2, k), c(1, k), c(0, k))
+                };
+                assert_eq!(row[1], expect, "u {u} row {k}");
+            }
+            for i in 0..nx {
+                let south = if u > 0.0 { 9.0 } else { c(i, 0) };
+                let north = if u < 0.0 { 9.0 } else { c(i, nz - 1) };
+                assert_eq!((fz[i], fz[nz * nx + i]), (south, north), "u {u} column {i}");
+                let mid = if u >= 0.0 { c(i, 0) } else { c(i, 1) };
+                assert_eq!(fz[nx + i], mid, "u {u} column {i}");
+            }
+        }
+    }
 }

@@ -13,9 +13,6 @@ use super::state::FlowState;
 pub struct Closures {
     /// Gas-solid exchange coefficient K_gs at cells [kg/(m^3 s)], per solid.
     pub drag: Vec<Vec<f64>>,
-    /// K_gs averaged to x-faces and z-faces.
-    pub drag_x: Vec<Vec<f64>>,
-    pub drag_z: Vec<Vec<f64>>,
     /// Particle relaxation time tau_F [s].
     pub tau_f: Vec<Vec<f64>>,
     /// Radial distribution g0 of the total solids fraction [-].
@@ -68,12 +65,10 @@ impl Strain {
 impl Closures {
     /// Allocates the arrays (once, when the model is built).
     pub fn new(mesh: &Mesh, n_solids: usize) -> Self {
-        let (nc, nfx, nfz) = (mesh.n_cells(), mesh.n_xfaces(), mesh.n_zfaces());
+        let nc = mesh.n_cells();
         let per = |n: usize, m: usize| vec![vec![0.0; n]; m];
         Self {
             drag: per(nc, n_solids),
-            drag_x: per(nfx, n_solids),
-            drag_z: per(nfz, n_solids),
             tau_f: per(nc, n_solids),
             g0: vec![1.0; nc],
             inv_tau_c: per(nc, n_solids),
@@ -182,12 +177,6 @@ impl Closures {
                     .viscosity(share * self.frictional_pressure[c], self.strain[s].i2d[c]);
                 self.viscosity[s + 1][c] = self.kinetic_viscosity[s][c] + mu_f;
             }
-            average_to_faces(
-                mesh,
-                &self.drag[s],
-                &mut self.drag_x[s],
-                &mut self.drag_z[s],
-            );
         }
         self.set_live_rows(mesh, rows);
     }
@@ -258,42 +247,6 @@ pub fn cell_velocity(mesh: &Mesh, u: &[f64], w: &[f64], c: usize) -> (f64, f64) 
     let uc = 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
     let wc = 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
     (uc, wc)
-}
-
-/// Arithmetic mean of a cell field onto interior faces; boundary faces take
-/// the adjacent cell's value.
-pub fn average_to_faces(mesh: &Mesh, cell: &[f64], fx: &mut [f64], fz: &mut [f64]) {
-    let (nx, nz) = (mesh.nx, mesh.nz);
-    for k in 0..nz {
-        for i in 0..=nx {
-            let w = if i > 0 {
-                cell[mesh.cell(i - 1, k)]
-            } else {
-                cell[mesh.cell(0, k)]
-            };
-            let e = if i < nx {
-                cell[mesh.cell(i, k)]
-            } else {
-                cell[mesh.cell(nx - 1, k)]
-            };
-            fx[mesh.xface(i, k)] = 0.5 * (w + e);
-        }
-    }
-    for k in 0..=nz {
-        for i in 0..nx {
-            let s = if k > 0 {
-                cell[mesh.cell(i, k - 1)]
-            } else {
-                cell[mesh.cell(i, 0)]
-            };
-            let n = if k < nz {
-                cell[mesh.cell(i, k)]
-            } else {
-                cell[mesh.cell(i, nz - 1)]
-            };
-            fz[mesh.zface(i, k)] = 0.5 * (s + n);
-        }
-    }
 }
 
 /// Velocity-gradient invariants at cell centres from the face velocities.
