@@ -62,6 +62,9 @@ fn main() {
     if let Some(v) = env("VFTOL") {
         cfg.outer.volume_fraction_tolerance = v;
     }
+    if let Some(v) = env("THLIN") {
+        cfg.outer.theta_solver_tolerance = v;
+    }
     if let Some(v) = env("PTOL") {
         cfg.outer.pressure_tolerance = v;
     }

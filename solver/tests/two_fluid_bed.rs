@@ -159,10 +159,18 @@ fn zero_gravity_closed_box_stays_at_rest() {
             .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(umax < 1e-9, "phase {k} moves: {umax:e} m/s");
         if k > 0 {
+            // Uniform to 1e-9 (a_s 0.005-0.31). The Theta solve stops at a
+            // relative residual of outer.theta_solver_tolerance, and its
+            // Gauss-Seidel ordering leaves Theta uniform only to that level;
+            // the largest a_s deviation at t = 0.5 s scales with it: below
+            // 1e-12 at 1e-9, 4.5e-12 at 1e-6, 2.2e-10 at the default 1e-4.
             let a0 = st.alpha[k][0];
             assert!(
-                st.alpha[k].iter().all(|a| (a - a0).abs() < 1e-12),
-                "phase {k} not uniform"
+                st.alpha[k].iter().all(|a| (a - a0).abs() < 1e-9),
+                "phase {k} not uniform: {:e}",
+                st.alpha[k]
+                    .iter()
+                    .fold(0.0f64, |m, a| m.max((a - a0).abs()))
             );
         }
     }

@@ -31,6 +31,11 @@ fn config(dt: f64, drag_sink: bool) -> TwoFluidConfig {
         ..Default::default()
     };
     cfg.outer.theta_tolerance = 1e-12;
+    // A verification of the time discretisation: the Theta solves tight too
+    // (1e-9, the former fixed value; 1e-12 sits at the round-off floor, the
+    // outer test of 1e-12 then fails at the coarsest dt and the step is retried
+    // smaller).
+    cfg.outer.theta_solver_tolerance = 1e-9;
     cfg.outer.max_iterations = 50;
     cfg
 }

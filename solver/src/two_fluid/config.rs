@@ -140,6 +140,13 @@ pub struct OuterIteration {
     /// correction's CG solve (default 1e-4; mass conservation does not depend
     /// on it).
     pub volume_fraction_tolerance: f64,
+    /// Relative residual of each Theta solve, by symmetric Gauss-Seidel
+    /// sweeps (default 1e-4; Theta is iterated to `theta_tolerance` by the
+    /// outer iterations anyway). On scene A 20 x 84 to 0.5 s (`NOISE=1
+    /// THLIN=T target/release/examples/bubbling_bed 20 84 0.5`) 1e-4 took
+    /// 1.0 sweeps per solve against 2.5 with the former 1e-9, and the same
+    /// 89 steps, 705 outer iterations, dP and bed height.
+    pub theta_solver_tolerance: f64,
     /// Which closures follow the outer iterations (default
     /// [`ClosureUpdate::EveryIteration`]).
     pub closure_update: ClosureUpdate,
@@ -235,6 +242,7 @@ impl Default for OuterIteration {
             solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
             closure_update: ClosureUpdate::EveryIteration,
             volume_fraction_tolerance: 1e-4,
+            theta_solver_tolerance: 1e-4,
             divergence_limit: 0.05,
             skip_solids_free_rows: true,
         }
@@ -465,6 +473,7 @@ impl TwoFluidConfig {
             o.volume_fraction_tolerance,
         )?;
         pos("outer.pressure_tolerance", o.pressure_tolerance)?;
+        pos("outer.theta_solver_tolerance", o.theta_solver_tolerance)?;
         pos("outer.divergence_limit", o.divergence_limit)?;
         if !(o.theta_relaxation > 0.0 && o.theta_relaxation <= 1.0) {
             return Err(TwoFluidError::input(

@@ -48,6 +48,8 @@ pub struct ThetaInputs<'a> {
     /// Cell rows (from the bottom) in which Theta is solved; above them the
     /// phase is absent all step and Theta is kept ([`super::solids_region`]).
     pub rows: usize,
+    /// Relative residual of the Gauss-Seidel solve (`outer.theta_solver_tolerance`).
+    pub tolerance: f64,
 }
 
 /// Production, compression and sink coefficients of Theta's source in cell
@@ -173,7 +175,7 @@ pub fn solve_granular_temperature(
             sys.rhs[c] = a0 * inp.theta_old[c] + s_c;
         }
     }
-    let (sweeps, _) = sys.solve_gauss_seidel(theta, 1e-9, 200);
+    let (sweeps, _) = sys.solve_gauss_seidel(theta, inp.tolerance, 200);
     sweeps
 }
 
@@ -220,6 +222,7 @@ mod tests {
             vol_z: &zeros_z,
             dt: 1e6,
             rows: mesh.nz,
+            tolerance: 1e-12,
         };
         let mut algebraic = vec![0.0; nc];
         solve_algebraic_granular_temperature(&inp, &mut algebraic);

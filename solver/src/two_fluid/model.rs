@@ -952,6 +952,7 @@ impl TwoFluidModel {
                     vol_z: &self.vol_z[s + 1],
                     dt,
                     rows: solids_rows,
+                    tolerance: outer.theta_solver_tolerance,
                 };
                 match self.cfg.granular_temperature {
                     GranularTemperatureModel::Transport => {

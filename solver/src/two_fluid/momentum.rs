@@ -106,7 +106,9 @@ impl FaceSystem {
                     continue;
                 }
                 for k in 0..n_p {
-                    let nb = at(&self.aw, k, f) + at(&self.ae, k, f) + at(&self.a_s, k, f)
+                    let nb = at(&self.aw, k, f)
+                        + at(&self.ae, k, f)
+                        + at(&self.a_s, k, f)
                         + at(&self.an, k, f);
                     let ap = at(&self.ap, k, f);
                     a[k] = (ap - nb).max(1e-12 * ap);
@@ -631,7 +633,7 @@ fn assert_sweep_shapes(sys: &FaceSystem, vel: &[Vec<f64>], n_faces: usize) {
         &sys.ap, &sys.ae, &sys.aw, &sys.an, &sys.a_s, &sys.b, &sys.pcoef,
     ];
     assert!(
-        (2..=MAX_PHASES).contains(&n_p)
+        (1..=MAX_PHASES).contains(&n_p)
             && per_phase.iter().all(|c| c.len() == n_p)
             && sys.drag.len() == n_p - 1
             && sys.active.len() == n_faces,
@@ -754,7 +756,8 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
             unsafe {
                 for kp in 0..n_p {
                     let wk = w.get_unchecked(kp);
-                    let mut rhs = at(&sys.b, kp, f) + at(&sys.a_s, kp, f) * wk.get_unchecked(f - nx)
+                    let mut rhs = at(&sys.b, kp, f)
+                        + at(&sys.a_s, kp, f) * wk.get_unchecked(f - nx)
                         - at(&sys.pcoef, kp, f) * dp;
                     if k < nz {
                         rhs += at(&sys.an, kp, f) * wk.get_unchecked(f + nx);
