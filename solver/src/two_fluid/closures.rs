@@ -120,47 +120,51 @@ impl Closures {
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
         }
-        for c in 0..live {
-            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            let g0 = self.solids_pressure_at(cfg, state, c, alpha_t);
-            let (ug, wg) = cell_velocity(mesh, &state.u[0], &state.w[0], c);
-            for s in 0..n_s {
-                let ph = &cfg.solids[s];
-                let a = state.alpha[s + 1][c];
-                let th = state.theta[s][c].max(0.0);
-                let (us, ws) = cell_velocity(mesh, &state.u[s + 1], &state.w[s + 1], c);
-                let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
-                let a_g = state.alpha[0][c];
-                // One drag evaluation serves K_gs and tau_F (drag.rs:
-                // K = (3/4) a_s rho_g X / d, tau_F = rho_s / ((3/4) rho_g X / d)).
-                let x = slip_times_drag_coefficient(
-                    cfg.drag,
-                    a_g,
-                    gas.density,
-                    gas.viscosity,
-                    ph.diameter,
-                    slip,
-                );
-                let per_volume = 0.75 * gas.density * x / ph.diameter;
-                self.drag[s][c] = a.max(ALPHA_FLOOR) * per_volume;
-                let tau_f = ph.density / per_volume;
-                self.tau_f[s][c] = tau_f;
-                let e = ph.restitution;
-                let itc = kt::collision_frequency(a, g0, ph.diameter, th);
-                self.inv_tau_c[s][c] = itc;
-                let st = kt::CollisionalState {
-                    alpha_s: a,
-                    g0,
-                    theta: th,
-                    tau_f,
-                    inv_tau_c: itc,
-                };
-                let mu = kt::shear_viscosity(st, ph.density, ph.diameter, e);
-                self.kinetic_viscosity[s][c] = mu;
-                self.bulk_viscosity[s][c] =
-                    kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
-                self.conductivity[s][c] =
-                    a * ph.density * kt::granular_conductivity(st, ph.diameter, e);
+        // Cell by row and column (no division per cell).
+        for k in 0..rows {
+            for i in 0..mesh.nx {
+                let c = mesh.cell(i, k);
+                let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
+                let g0 = self.solids_pressure_at(cfg, state, c, alpha_t);
+                let (ug, wg) = cell_velocity_at(mesh, &state.u[0], &state.w[0], (i, k));
+                for s in 0..n_s {
+                    let ph = &cfg.solids[s];
+                    let a = state.alpha[s + 1][c];
+                    let th = state.theta[s][c].max(0.0);
+                    let (us, ws) = cell_velocity_at(mesh, &state.u[s + 1], &state.w[s + 1], (i, k));
+                    let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
+                    let a_g = state.alpha[0][c];
+                    // One drag evaluation serves K_gs and tau_F (drag.rs:
+                    // K = (3/4) a_s rho_g X / d, tau_F = rho_s / ((3/4) rho_g X / d)).
+                    let x = slip_times_drag_coefficient(
+                        cfg.drag,
+                        a_g,
+                        gas.density,
+                        gas.viscosity,
+                        ph.diameter,
+                        slip,
+                    );
+                    let per_volume = 0.75 * gas.density * x / ph.diameter;
+                    self.drag[s][c] = a.max(ALPHA_FLOOR) * per_volume;
+                    let tau_f = ph.density / per_volume;
+                    self.tau_f[s][c] = tau_f;
+                    let e = ph.restitution;
+                    let itc = kt::collision_frequency(a, g0, ph.diameter, th);
+                    self.inv_tau_c[s][c] = itc;
+                    let st = kt::CollisionalState {
+                        alpha_s: a,
+                        g0,
+                        theta: th,
+                        tau_f,
+                        inv_tau_c: itc,
+                    };
+                    let mu = kt::shear_viscosity(st, ph.density, ph.diameter, e);
+                    self.kinetic_viscosity[s][c] = mu;
+                    self.bulk_viscosity[s][c] =
+                        kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
+                    self.conductivity[s][c] =
+                        a * ph.density * kt::granular_conductivity(st, ph.diameter, e);
+                }
             }
         }
         for s in 0..n_s {
@@ -243,7 +247,12 @@ pub const ALPHA_FLOOR: f64 = 1e-8;
 /// Cell-centre velocity (mean of the two faces in each direction) [m/s].
 #[inline]
 pub fn cell_velocity(mesh: &Mesh, u: &[f64], w: &[f64], c: usize) -> (f64, f64) {
-    let (i, k) = (c % mesh.nx, c / mesh.nx);
+    cell_velocity_at(mesh, u, w, (c % mesh.nx, c / mesh.nx))
+}
+
+/// Cell-centre velocity of cell (i, k), as [`cell_velocity`] [m/s].
+#[inline]
+pub fn cell_velocity_at(mesh: &Mesh, u: &[f64], w: &[f64], (i, k): (usize, usize)) -> (f64, f64) {
     let uc = 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
     let wc = 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
     (uc, wc)

@@ -627,7 +627,7 @@ macro_rules! with_phase_count {
 /// Checks that every coefficient array of `sys` and every velocity array has
 /// `n_faces` entries (and that there is one drag array per solid), so the
 /// sweeps may index them unchecked at any face below `n_faces`.
-fn assert_sweep_shapes(sys: &FaceSystem, vel: &[Vec<f64>], n_faces: usize) {
+pub(super) fn assert_sweep_shapes(sys: &FaceSystem, vel: &[Vec<f64>], n_faces: usize) {
     let n_p = vel.len();
     let per_phase = [
         &sys.ap, &sys.ae, &sys.aw, &sys.an, &sys.a_s, &sys.b, &sys.pcoef,
@@ -655,7 +655,7 @@ fn assert_sweep_shapes(sys: &FaceSystem, vel: &[Vec<f64>], n_faces: usize) {
 /// SAFETY: the caller has checked `kp < c.len()` and `f < c[kp].len()`
 /// (`assert_sweep_shapes`).
 #[inline(always)]
-unsafe fn at(c: &[Vec<f64>], kp: usize, f: usize) -> f64 {
+pub(super) unsafe fn at(c: &[Vec<f64>], kp: usize, f: usize) -> f64 {
     *c.get_unchecked(kp).get_unchecked(f)
 }
 

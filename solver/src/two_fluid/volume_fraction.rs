@@ -23,7 +23,7 @@
 use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
 use super::mesh::{FaceFamily, Mesh};
-use super::momentum::FaceSystem;
+use super::momentum::{assert_sweep_shapes, at, FaceSystem};
 use super::partial_elimination::{mixture_constrained_response, solid_self_response, MAX_PHASES};
 
 /// What one volume-fraction solve did.
@@ -41,7 +41,11 @@ pub struct VolumeFractionReport {
 /// at face `f`, multiplied by V / d (0 on an inactive face) [m/(s Pa)]: its
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
 /// [`mixture_constrained_response`].
-fn response(
+///
+/// # Safety
+/// `sys` and `alpha_face` must have passed [`assert_sweep_shapes`] (the
+/// caller checks once per solve): the face's entries are read unchecked.
+unsafe fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
     alpha_face: &[Vec<f64>],
@@ -56,19 +60,22 @@ fn response(
     let n_p = sys.ap.len();
     let mut a = [0.0; MAX_PHASES];
     let mut b = [0.0; MAX_PHASES];
-    for k in 0..n_p {
-        a[k] = sys.ap[k][f];
-    }
-    for j in 0..n_p - 1 {
-        b[j] = sys.drag[j][f];
+    let mut phi = [0.0; MAX_PHASES];
+    // SAFETY: f < sys.active.len() (indexed, so checked, above), the length
+    // of every array of sys and of alpha_face, which have n_p (drag n_p - 1)
+    // arrays: the caller's contract.
+    unsafe {
+        for k in 0..n_p {
+            a[k] = at(&sys.ap, k, f);
+            phi[k] = at(alpha_face, k, f);
+        }
+        for j in 0..n_p - 1 {
+            b[j] = at(&sys.drag, j, f);
+        }
     }
     let e = match mode {
         SolidsPressureResponse::SolidsOnly => solid_self_response(&a[..n_p], &b[..n_p - 1], s),
         SolidsPressureResponse::MixtureConstrained => {
-            let mut phi = [0.0; MAX_PHASES];
-            for k in 0..n_p {
-                phi[k] = alpha_face[k][f];
-            }
             let mut share = [0.0; MAX_PHASES];
             mixture_constrained_response(
                 &a[..n_p],
@@ -115,6 +122,8 @@ pub fn solve_solid_continuity(
 ) -> VolumeFractionReport {
     let (nx, nz) = (mesh.nx, rows.min(mesh.nz));
     let kp = s + 1;
+    assert_sweep_shapes(sys_x, alpha_face_x, mesh.n_xfaces());
+    assert_sweep_shapes(sys_z, alpha_face_z, mesh.n_zfaces());
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
     // where the face velocity of a solid is zero).
     face_volume_fluxes(
@@ -144,7 +153,9 @@ pub fn solve_solid_continuity(
     // solids-pressure response, a_f e A dP_s/da_s (the two cells' mean)
     // [m^3/s], for face `f` of volume `v`, centre distance `d` and area `area`.
     let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v, d, area), (lo, hi)| {
-        let e = response(sys, mode, alpha_face, s, f, v, d);
+        // SAFETY: both face systems and face-fraction sets passed
+        // assert_sweep_shapes at the top of this function.
+        let e = unsafe { response(sys, mode, alpha_face, s, f, v, d) };
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
     for k in 0..nz {
