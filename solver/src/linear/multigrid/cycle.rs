@@ -137,13 +137,14 @@ fn visits(fine: &Level, rest: &[Level], smoothing: Smoothing) -> usize {
     }
 }
 
-/// One relaxation sweep of a level: four-colour points on a nine-point
-/// level, alternating lines if asked, red-black points otherwise.
+/// One relaxation sweep of a level: alternating lines if asked (five- or
+/// nine-point), else four-colour points on a nine-point level and red-black
+/// points on a five-point one.
 fn relax(level: &mut Level, forward: bool, lines: bool) {
-    if level.is_nine_point() {
-        colour_sweep(level, forward);
-    } else if lines {
+    if lines {
         line_sweep(level, forward);
+    } else if level.is_nine_point() {
+        colour_sweep(level, forward);
     } else {
         sweep(level, forward);
     }

@@ -267,11 +267,10 @@ impl Level {
     /// line smoother (allocates the factor arrays on first use). Line `j`
     /// eliminates forward `m_j = d_j - lo_j e_{j-1}`, `e_j = hi_j / m_j`, so a
     /// solve is `g_j = (r_j + lo_j g_{j-1}) / m_j`, `u_j = g_j + e_j u_{j+1}`.
+    /// On a nine-point level the lines are the same (the west/south
+    /// couplings along them); its diagonal couplings go to the right-hand
+    /// side of the line solves.
     pub fn factor_lines(&mut self) {
-        if self.is_nine_point() {
-            // Nine-point levels relax by points (four colours).
-            return;
-        }
         let len = self.diag.len();
         for v in [
             &mut self.lx_e,

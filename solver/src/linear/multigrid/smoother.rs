@@ -109,12 +109,16 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
 /// Exact solves of the x-lines (rows) `k` with `k % 2 == parity`, the
 /// z-neighbours held at their current values (zebra line Gauss-Seidel), with
 /// the factors of [`Level::factor_lines`]. The forward pass stores `g` in `u`
-/// (a row's right-hand side reads only the neighbouring rows).
-fn x_lines(level: &mut Level, parity: usize) {
+/// (a row's right-hand side reads only the neighbouring rows). `NINE`: a
+/// nine-point level, whose diagonal couplings also reach only the
+/// neighbouring rows, so the zebra order is the same.
+fn x_lines<const NINE: bool>(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
+        sw,
+        se,
         f,
         u,
         lx_e,
@@ -125,7 +129,13 @@ fn x_lines(level: &mut Level, parity: usize) {
         let q0 = (k + 1) * s + 1;
         let mut g = 0.0;
         for q in q0..q0 + nx {
-            let r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            let mut r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            if NINE {
+                r += sw[q] * u[q - s - 1]
+                    + se[q] * u[q - s + 1]
+                    + sw[q + s + 1] * u[q + s + 1]
+                    + se[q + s - 1] * u[q + s - 1];
+            }
             g = (r + west[q] * g) * lx_inv[q];
             u[q] = g;
         }
@@ -138,12 +148,16 @@ fn x_lines(level: &mut Level, parity: usize) {
 }
 
 /// Exact solves of the z-lines (columns) `i` with `i % 2 == parity`, all
-/// columns of that parity together row by row (contiguous memory).
-fn z_lines(level: &mut Level, parity: usize) {
+/// columns of that parity together row by row (contiguous memory). `NINE`:
+/// as in [`x_lines`], the diagonal couplings reach only the neighbouring
+/// columns.
+fn z_lines<const NINE: bool>(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
+        sw,
+        se,
         f,
         u,
         lz_e,
@@ -153,7 +167,13 @@ fn z_lines(level: &mut Level, parity: usize) {
     for k in 0..nz {
         let q0 = (k + 1) * s + 1;
         for q in (q0 + parity..q0 + nx).step_by(2) {
-            let r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            let mut r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            if NINE {
+                r += sw[q] * u[q - s - 1]
+                    + se[q] * u[q - s + 1]
+                    + sw[q + s + 1] * u[q + s + 1]
+                    + se[q + s - 1] * u[q + s - 1];
+            }
             u[q] = (r + south[q] * u[q - s]) * lz_inv[q];
         }
     }
@@ -169,18 +189,26 @@ fn z_lines(level: &mut Level, parity: usize) {
 /// z-lines when `forward`; the exact reverse (its adjoint) otherwise, so that
 /// forward pre- and backward post-smoothing make a symmetric cycle. Robust
 /// where cells are much longer in one direction than the other (stretched
-/// grids), whichever direction that is.
+/// grids), whichever direction that is. Five- and nine-point levels.
 pub(crate) fn line_sweep(level: &mut Level, forward: bool) {
-    if forward {
-        x_lines(level, 0);
-        x_lines(level, 1);
-        z_lines(level, 0);
-        z_lines(level, 1);
+    if level.is_nine_point() {
+        line_sweep_of::<true>(level, forward);
     } else {
-        z_lines(level, 1);
-        z_lines(level, 0);
-        x_lines(level, 1);
-        x_lines(level, 0);
+        line_sweep_of::<false>(level, forward);
+    }
+}
+
+fn line_sweep_of<const NINE: bool>(level: &mut Level, forward: bool) {
+    if forward {
+        x_lines::<NINE>(level, 0);
+        x_lines::<NINE>(level, 1);
+        z_lines::<NINE>(level, 0);
+        z_lines::<NINE>(level, 1);
+    } else {
+        z_lines::<NINE>(level, 1);
+        z_lines::<NINE>(level, 0);
+        x_lines::<NINE>(level, 1);
+        x_lines::<NINE>(level, 0);
     }
 }
 
