@@ -24,6 +24,10 @@
 //!   `u_p = sum_q t_q (P u_c)_q / d`, from its eight neighbours (four edge
 //!   points interpolated as above, four coarse points).
 //!
+//! On a nine-point level the weights are computed from the stencil with
+//! its wrong-sign couplings (`t_q < 0`) lumped into `d` (see
+//! [`weight_stencil`]); the Galerkin product uses the level as it is.
+//!
 //! The coarse operator is the Galerkin product `A_c = P^T A P`, with the
 //! restriction `R = P^T`; for a five- or nine-point fine stencil it is a
 //! nine-point stencil on the coarse points, symmetric and positive definite
@@ -112,6 +116,30 @@ fn stencil<const NINE: bool>(level: &Level, p: usize) -> [f64; 9] {
     }
 }
 
+/// The stencil that the interpolation weights are computed from: the
+/// level's own, except that on a nine-point level a wrong-sign coupling
+/// (`t_q < 0`, a positive off-diagonal entry of a Galerkin operator) is
+/// lumped into the diagonal, as classical AMG does. Galerkin operators of
+/// stretched cells across coefficient jumps have many (about one in six
+/// entries on the aspect-ratio-10 bubbling beds, down to `t_q = -1.9 d`):
+/// collapsed into the flux weights they made the weights of the next level
+/// meaningless, and the cycle lost its two-grid rate from the third level
+/// on (0.96 per standalone cycle on a stretched 64^2 bed at contrast 1e4,
+/// 0.5-0.7 per PCG iteration growing with n; lumped: 0.04-0.08, flat in n).
+#[inline(always)]
+fn weight_stencil<const NINE: bool>(level: &Level, p: usize) -> [f64; 9] {
+    let mut t = stencil::<NINE>(level, p);
+    if NINE {
+        for j in [0, 1, 2, 3, 5, 6, 7, 8] {
+            if t[j] < 0.0 {
+                t[4] -= t[j];
+                t[j] = 0.0;
+            }
+        }
+    }
+    t
+}
+
 /// `1 / den` for a positive `den`, else 0 (a weight's denominator: a point
 /// that conducts nothing along the direction interpolates nothing).
 #[inline(always)]
@@ -198,7 +226,7 @@ impl BoxWeights {
             for i in 0..nx {
                 let p = q0 + i;
                 w[p] = if odd_x(i) {
-                    let t = stencil::<NINE>(fine, p);
+                    let t = weight_stencil::<NINE>(fine, p);
                     let inv = positive_inverse(t[4] - t[1] - t[7]);
                     [
                         ratio(t[0] + t[3] + t[6], inv),
@@ -214,7 +242,7 @@ impl BoxWeights {
         }
         for i in (0..nx).filter(|i| !odd_x(*i)) {
             let p = q0 + i;
-            let t = stencil::<NINE>(fine, p);
+            let t = weight_stencil::<NINE>(fine, p);
             let inv = positive_inverse(t[4] - t[3] - t[5]);
             w[p] = [
                 ratio(t[0] + t[1] + t[2], inv),
@@ -228,7 +256,7 @@ impl BoxWeights {
         }
         for i in (1..nx).step_by(2) {
             let p = q0 + i;
-            let t = stencil::<NINE>(fine, p);
+            let t = weight_stencil::<NINE>(fine, p);
             let inv = positive_inverse(t[4]);
             // Neighbours beyond the grid are ghosts with zero weights.
             let at = |q: usize| w[q];

@@ -401,6 +401,65 @@ mod tests {
         }
     }
 
+    /// Residual at every cell of rows (`x_lines`) or columns of `parity`.
+    fn line_residual(level: &Level, rows: bool, parity: usize) -> f64 {
+        let mut worst = 0.0f64;
+        for k in 0..level.nz {
+            for i in 0..level.nx {
+                if (if rows { k } else { i }) % 2 == parity {
+                    let p = level.at(i, k);
+                    let r = if level.is_nine_point() {
+                        residual_at9(level, p)
+                    } else {
+                        residual_at(level, p)
+                    };
+                    worst = worst.max(r.abs());
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn line_solves_zero_the_residual_on_their_lines_on_five_and_nine_point_levels() {
+        use super::super::hierarchy::SideKind;
+        use super::super::transfer::Transfer;
+        for (nx, nz) in [(14, 11), (13, 16)] {
+            let (_, fine) = level(nx, nz);
+            let (mut c, mut plan) = fine.coarse_structure(true).unwrap();
+            let mut t = Transfer::new(&fine, &c, &[SideKind::Dirichlet; 4], true);
+            t.coarsen(&fine, &mut plan, &mut c).unwrap();
+            for mut l in [fine, c] {
+                l.factor_lines();
+                for k in 0..l.nz {
+                    for i in 0..l.nx {
+                        let q = l.at(i, k);
+                        l.f[q] = ((q * 7919) % 13) as f64 - 6.0;
+                        l.u[q] = ((q * 104_729) % 11) as f64 * 0.1;
+                    }
+                }
+                let scale = l.f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for parity in [0, 1] {
+                    let before = line_residual(&l, true, parity);
+                    if l.is_nine_point() {
+                        x_lines::<true>(&mut l, parity);
+                    } else {
+                        x_lines::<false>(&mut l, parity);
+                    }
+                    let after = line_residual(&l, true, parity);
+                    assert!(after < 1e-12 * scale && before > 1e-3 * scale, "x {parity}: {after}");
+                    if l.is_nine_point() {
+                        z_lines::<true>(&mut l, parity);
+                    } else {
+                        z_lines::<false>(&mut l, parity);
+                    }
+                    let after = line_residual(&l, false, parity);
+                    assert!(after < 1e-12 * scale, "z {parity}: {after}");
+                }
+            }
+        }
+    }
+
     #[test]
     #[allow(clippy::needless_range_loop)]
     fn fused_sweep_equals_two_colour_passes_and_zeroes_last_colour_residual() {
