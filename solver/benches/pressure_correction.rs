@@ -15,10 +15,14 @@
 //! 0.25 m planar boxes (bed 0.18 m) from 64^2 up; the 0.12 x 0.5 m column
 //! (bed 0.3 m) at 40 x 167 and 80 x 334, planar and r-z with the axis
 //! (radius 0.06 m); the column with x cells stretched 1.1x from a 0.3 mm wall
-//! cell (aspect ratio dz/dx = 10 at the wall).
+//! cell (aspect ratio dz/dx = 10 at the wall), planar and r-z (small cells
+//! at the outer wall), and its refinements 78x334 and 156x668 (stretched
+//! 1.1^(1/2) and 1.1^(1/4), the same wall aspect ratio); square 0.25 m boxes
+//! with x cells stretched from an aspect-ratio-10 wall cell, one per size.
 //!
 //! Columns: V(2,2) cycles from zero to 1e-8 (mean and last factor, or "div"
-//! when the residual grows); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
+//! when the residual grows); standalone Galerkin W(2,2) cycles from zero
+//! (`G W(2,2)`: cycles, mean factor); MG-PCG (CG with one symmetric V(2,2)) to 1e-8,
 //! with red-black point and with alternating line relaxation (`PCG lines`),
 //! and with one W(2,2) cycle of the Galerkin hierarchy (`PCG Galerkin W`,
 //! [`MultigridConfig::galerkin`], the `GalerkinCg` backend); hierarchy
@@ -33,6 +37,10 @@
 //! A last table splits the `PCG-G V22` warm solve into its parts: the
 //! coefficient update, the refresh, one preconditioner cycle and one operator
 //! application (each timed alone), and the rest of CG.
+//!
+//! `-- --diagnosis` prints only a table that takes the standalone V(2,2)
+//! apart on the 40 x 167 column (two- and three-grid cycles, the coarse-grid
+//! correction alone, all sides Dirichlet): why it diverges there.
 
 mod common;
 
@@ -80,18 +88,84 @@ fn cases(sizes: &[usize]) -> Vec<Case> {
             bed_height: 0.3,
         });
     }
-    out.push(Case {
-        name: "stretched AR10 39x167".into(),
-        grid: Grid::from_faces(
+    for m in [1, 2, 4] {
+        for rz in [false, true] {
+            if rz && m == 4 {
+                continue;
+            }
+            out.push(Case {
+                name: format!(
+                    "stretched {}AR10 {}x{}",
+                    if rz { "r-z " } else { "" },
+                    39 * m,
+                    167 * m
+                ),
+                grid: stretched_column(m, rz),
+                bed_height: 0.3,
+            });
+        }
+    }
+    for &n in sizes {
+        out.push(Case {
+            name: format!("stretched AR10 {n}^2"),
+            grid: Grid::from_faces(
+                Geometry::Planar,
+                Grid::stretched_faces(n, 0.25, ratio_for_wall_aspect(n, 10.0)).unwrap(),
+                Grid::stretched_faces(n, 0.25, 1.0).unwrap(),
+                Boundaries::column(),
+            )
+            .unwrap(),
+            bed_height: 0.18,
+        });
+    }
+    out
+}
+
+/// The 0.12 m (planar) or 0.06 m radius (r-z) x 0.5 m column with `39 m x
+/// 167 m` cells, x (r) cells stretched by `1.1^(1/m)` from a wall cell of
+/// aspect ratio dz/dx = 10 (planar: the west wall; r-z: the outer wall),
+/// uniform in z: `m = 1` the grid of the earlier benches, `m = 2, 4` its
+/// refinements (same wall aspect ratio).
+fn stretched_column(m: usize, rz: bool) -> Grid {
+    let ratio = 1.1f64.powf(1.0 / m as f64);
+    let (nx, nz) = (39 * m, 167 * m);
+    let z = Grid::stretched_faces(nz, 0.5, 1.0).unwrap();
+    if rz {
+        let r_max = 0.06;
+        let f = Grid::stretched_faces(nx, r_max, ratio).unwrap();
+        let x: Vec<f64> = f.iter().rev().map(|v| r_max - v).collect();
+        Grid::from_faces(
+            Geometry::Axisymmetric,
+            x,
+            z,
+            Boundaries::axisymmetric_column(),
+        )
+        .unwrap()
+    } else {
+        Grid::from_faces(
             Geometry::Planar,
-            Grid::stretched_faces(39, 0.12, 1.1).unwrap(),
-            Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
+            Grid::stretched_faces(nx, 0.12, ratio).unwrap(),
+            z,
             Boundaries::column(),
         )
-        .unwrap(),
-        bed_height: 0.3,
-    });
-    out
+        .unwrap()
+    }
+}
+
+/// The growth ratio of `n` geometric cells whose first one is `1 / aspect`
+/// of the mean width (a square n^2 box whose wall cells have dz/dx = aspect).
+fn ratio_for_wall_aspect(n: usize, aspect: f64) -> f64 {
+    let (mut lo, mut hi) = (1.0f64, 2.0f64);
+    for _ in 0..100 {
+        let r = 0.5 * (lo + hi);
+        // First width / mean width = n (r - 1) / (r^n - 1), falling in r.
+        if n as f64 * (r - 1.0) / (r.powi(n as i32) - 1.0) > 1.0 / aspect {
+            lo = r;
+        } else {
+            hi = r;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 /// The Galerkin hierarchy with one V(nu, nu) cycle as the CG preconditioner.
@@ -117,22 +191,154 @@ fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
     ))
 }
 
+/// Mean residual factor per cycle of the last multigrid solve, up to the
+/// cycle where the residual fell below 1e-10 of the start (rounding
+/// stalls the rest); the factor is above 1 where it diverged.
+fn mean_factor(mg: &Multigrid) -> f64 {
+    let h = mg.residual_history();
+    let n = h
+        .iter()
+        .position(|v| *v < 1e-10 * h[0])
+        .unwrap_or(h.len() - 1);
+    (h[n] / h[0]).powf(1.0 / n.max(1) as f64)
+}
+
+/// Why the standalone V(2,2) of the re-discretised hierarchy diverges on
+/// bubbling beds: the 40 x 167 column at contrasts 1e2 to 1e6, the cycle
+/// taken apart. A two-grid cycle solves the first coarse level exactly
+/// (`coarsest_cells` above its size), so what is left is the coarse-grid
+/// correction itself (V(0,0): no smoothing) and the smoother with it;
+/// three grids add one inexact level. The same for the Galerkin hierarchy,
+/// whose coarse-grid correction is an energy projection.
+fn standalone_diagnosis() {
+    use solver::operators::{harmonic_face_coefficients, ScalarBc, SideBc};
+    let g = Grid::uniform(Geometry::Planar, 40, 167, 0.12, 0.5, Boundaries::column()).unwrap();
+    let two = g.n_cells() / 4 + 100;
+    let three = g.n_cells() / 16 + 50;
+    let o = solver::linear::SolveOptions {
+        rel_tol: 1e-11,
+        abs_tol: 0.0,
+        max_iterations: 30,
+    };
+    let rd = MultigridConfig::default();
+    let ga = MultigridConfig::galerkin();
+    let configs = [
+        (
+            "2-grid V(0,0)",
+            MultigridConfig {
+                coarsest_cells: two,
+                pre_sweeps: 0,
+                post_sweeps: 0,
+                ..rd.clone()
+            },
+        ),
+        (
+            "2-grid V(2,2)",
+            MultigridConfig {
+                coarsest_cells: two,
+                ..rd.clone()
+            },
+        ),
+        (
+            "2-grid V(8,8)",
+            MultigridConfig {
+                coarsest_cells: two,
+                pre_sweeps: 8,
+                post_sweeps: 8,
+                ..rd.clone()
+            },
+        ),
+        (
+            "3-grid V(2,2)",
+            MultigridConfig {
+                coarsest_cells: three,
+                ..rd.clone()
+            },
+        ),
+        ("V(2,2)", rd.clone()),
+        (
+            "G 2-grid V(0,0)",
+            MultigridConfig {
+                coarsest_cells: two,
+                pre_sweeps: 0,
+                post_sweeps: 0,
+                ..ga.clone()
+            },
+        ),
+        (
+            "G 3-grid V(2,2)",
+            MultigridConfig {
+                coarsest_cells: three,
+                cycle_index: 1,
+                ..ga.clone()
+            },
+        ),
+        ("G W(2,2)", ga.clone()),
+    ];
+    println!("Why the standalone V(2,2) diverges: column 40x167, mean residual factor per cycle (to 1e-10 or 30 cycles; > 1: diverges)");
+    println!("re-discretised hierarchy (RD) and Galerkin (G); 2-grid = first coarse level solved exactly; V(0,0) = the coarse-grid correction alone");
+    print!("{:>30}", "contrast / boundaries");
+    for (name, _) in &configs {
+        print!(" {name:>15}");
+    }
+    println!();
+    for dirichlet_all in [false, true] {
+        for contrast in [1e2, 1e4, 1e6] {
+            let bed = BubblingBed {
+                contrast,
+                ..Default::default()
+            };
+            let op = if dirichlet_all {
+                let (kx, kz) = harmonic_face_coefficients(&g, &bed.cell_coefficients(&g)).unwrap();
+                DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value()))
+                    .unwrap()
+            } else {
+                bed.operator(&g).unwrap()
+            };
+            let b = mass_imbalance(&g, 1);
+            print!(
+                "{:>30}",
+                format!(
+                    "{contrast:.0e} {}",
+                    if dirichlet_all {
+                        "all Dirichlet"
+                    } else {
+                        "outlet only"
+                    }
+                )
+            );
+            for (_, config) in &configs {
+                let mut mg = Multigrid::new(config.clone());
+                let mut x = vec![0.0; op.len()];
+                let _ = mg.solve(&op, &b, &mut x, &o);
+                print!(" {:>15.3}", mean_factor(&mg));
+            }
+            println!();
+        }
+    }
+    println!();
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let sizes = grid_sizes(&args);
+    if args.iter().any(|a| a == "--diagnosis") {
+        standalone_diagnosis();
+        return;
+    }
     // Compare single-threaded codes: multigrid runs on one core.
     faer::set_global_parallelism(faer::Par::Seq);
     println!("Pressure-correction benchmark: bubbling-bed coefficients, Neumann on all sides but the outlet (top)");
     println!("times: thread CPU time, best of repeated runs; sweq = time / one red-black GS sweep of the fine grid");
     println!();
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "operator", "contrast", "sweep", "V(2,2)", "factor", "PCG", "factor", "sweq", "PCG lines", "PCG Galerkin W", "build", "refresh", "G bld", "G refr",
+        "{:>26} {:>8} {:>8} | {:>6} {:>13} | {:>13} | {:>17} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "operator", "contrast", "sweep", "V(2,2)", "factor", "G W(2,2)", "PCG points", "PCG lines", "PCG Galerkin W", "build", "refresh", "G bld", "G refr",
         "warm PCG", "warm PCG-L", "warm PCG-G", "PCG-G V22", "PCG-G V11", "warm V", "faer", "cold PCG / V ms"
     );
     println!(
-        "{:>22} {:>8} {:>8} | {:>6} {:>13} | {:>3} {:>6} {:>6} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
-        "", "", "ns/cell", "cycles", "mean / last", "it", "mean", "", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
+        "{:>26} {:>8} {:>8} | {:>6} {:>13} | {:>13} | {:>17} | {:>17} | {:>17} | {:>6} {:>7} | {:>6} {:>7} | {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | {:>7} | {:>16}",
+        "", "", "ns/cell", "cycles", "mean / last", "cyc  mean", "it  mean   sweq", "it  mean   sweq", "it  mean   sweq", "sweq", "sweq", "sweq", "sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "it sweq", "sweq", ""
     );
     let mut breakdown_rows = Vec::new();
     for case in cases(&sizes) {
@@ -177,17 +383,24 @@ fn main() {
             // MG-PCG from zero.
             let mut pcg = Cg::with_multigrid(MultigridConfig::default());
             let mut xp = vec![0.0; cells];
-            let s = match pcg.solve(&op, &b, &mut xp, &opts(200)) {
-                Ok(s) => s,
-                Err(e) => {
-                    println!("{:>22} {contrast:>8.0e}: MG-PCG failed: {e}", case.name);
-                    continue;
-                }
+            let sp = pcg.solve(&op, &b, &mut xp, &opts(200));
+            let t_pcg = if sp.is_ok() {
+                best_time(budget, 2, || {
+                    xp.iter_mut().for_each(|v| *v = 0.0);
+                    pcg.solve(&op, &b, &mut xp, &opts(200)).unwrap();
+                })
+            } else {
+                f64::NAN
             };
-            let t_pcg = best_time(budget, 2, || {
-                xp.iter_mut().for_each(|v| *v = 0.0);
-                pcg.solve(&op, &b, &mut xp, &opts(200)).unwrap();
-            });
+            let pcg_cell = match &sp {
+                Ok(s) => format!(
+                    "{:>3} {:>6.3} {:>6.1}",
+                    s.iterations,
+                    s.convergence_factor(),
+                    t_pcg / sweep
+                ),
+                Err(_) => format!("{:>17}", "fail"),
+            };
             // MG-PCG with line relaxation from zero.
             let lines = MultigridConfig {
                 smoother: Smoother::Lines,
@@ -225,7 +438,16 @@ fn main() {
                 ),
                 Err(_) => format!("{:>17}", "fail"),
             };
+            // Standalone Galerkin W(2,2) cycles from zero.
             let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
+            let mut xs = vec![0.0; cells];
+            let gw_cell = match mg_g.solve(&op, &b, &mut xs, &opts(100)) {
+                Ok(s) => format!("{:>4} {:>8.3}", s.iterations, s.convergence_factor()),
+                Err(_) => match factors(&mg_g) {
+                    Some((mean, _)) => format!("{:>4} {:>8.3}", ">100", mean),
+                    None => format!("{:>13}", "div"),
+                },
+            };
             let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
             let t_refresh_g = refresh_time(&mut mg_g, &op, budget);
             let lines_cell = match &sl {
@@ -251,6 +473,9 @@ fn main() {
             );
             let (kx1, kz1) = risen.face_coefficients(g).unwrap();
             let mut op_w: DiffusionOperator = op.clone();
+            // The warm solves start from the cold solution (Galerkin PCG's
+            // where the re-discretised PCG failed).
+            let xp = if sp.is_ok() { xp } else { xg.clone() };
             let warm = |solver: &mut dyn LinearSolver, op_w: &mut DiffusionOperator| {
                 let (mut best, mut its) = (f64::INFINITY, 0);
                 for _ in 0..5 {
@@ -308,15 +533,14 @@ fn main() {
                 "div".into()
             };
             println!(
-                "{:>22} {:>8.0e} {:>8.2} | {} {:>13} | {:>3} {:>6.3} {:>6.1} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
+                "{:>26} {:>8.0e} {:>8.2} | {} {:>13} | {:>13} | {} | {} | {} | {:>6.1} {:>7.1} | {:>6.1} {:>7.1} | {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>2} {:>6.1} {:>9} | {:>7.1} | {:>7.2} / {:>6.2}",
                 case.name,
                 contrast,
                 sweep / cells as f64 * 1e9,
                 v_cell.0,
                 v_cell.1,
-                s.iterations,
-                s.convergence_factor(),
-                t_pcg / sweep,
+                gw_cell,
+                pcg_cell,
                 lines_cell,
                 gal_cell,
                 t_build / sweep,

@@ -1,7 +1,7 @@
 //! Pressure-correction-like operators (issue 9, item 3): bubbling-bed
 //! coefficient fields ([`solver::linear::bubbling_bed`]) with contrasts 1e4 and
-//! 1e6, planar and r-z with the axis, a column grid and a stretched
-//! (aspect ratio 10 at the wall) grid, Neumann on all sides but the outlet.
+//! 1e6, planar and r-z with the axis, a column grid and stretched
+//! (aspect ratio 10 at the wall) grids, Neumann on all sides but the outlet.
 //!
 //! Every backend that converges, solved to 1e-12 (or as far as rounding lets
 //! the faer reference itself go), agrees with faer's solution to 1e-9, or to
@@ -13,10 +13,11 @@
 //! iterations (hundreds on the stretched grid); line relaxation
 //! ([`Smoother::Lines`]) roughly halves its MG-PCG factor (0.15-0.42
 //! measured). The Galerkin hierarchy ([`MultigridConfig::galerkin`], the
-//! `GalerkinCg` backend) meets it on the uniform grids, planar and r-z, at
-//! both contrasts (0.03-0.07 per PCG iteration), and its standalone W-cycles
-//! converge (0.05-0.11); on the stretched grid it does not (no line
-//! relaxation on its nine-point levels).
+//! `GalerkinCg` backend) meets it on every grid here, planar and r-z, at
+//! both contrasts (0.03-0.09 per PCG iteration), and its standalone W-cycles
+//! converge (0.05-0.2); on stretched grids it relaxes by lines
+//! ([`Smoother::Auto`]), and the factor stays flat as the stretched grids
+//! are refined (`galerkin_pcg_is_flat_under_refinement_of_stretched_beds`).
 
 use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
@@ -58,31 +59,51 @@ fn grids() -> Vec<(&'static str, Grid, f64)> {
             .unwrap(),
             0.3,
         ),
-        (
-            "stretched AR10 39x167",
-            Grid::from_faces(
-                Geometry::Planar,
-                Grid::stretched_faces(39, 0.12, 1.1).unwrap(),
-                Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
-                Boundaries::column(),
-            )
-            .unwrap(),
-            0.3,
-        ),
+        ("stretched AR10 39x167", stretched_column(1, false), 0.3),
+        ("stretched r-z AR10 39x167", stretched_column(1, true), 0.3),
     ]
+}
+
+/// The 0.12 m (planar) or 0.06 m radius (r-z) x 0.5 m column with `39 m x
+/// 167 m` cells, x (r) cells stretched by `1.1^(1/m)` from a wall cell of
+/// aspect ratio dz/dx = 10 (the planar grid's west wall; the r-z grid's
+/// outer wall, the axis west), uniform in z: `m = 1` is the bench's
+/// stretched grid, `m = 2` its refinement.
+fn stretched_column(m: usize, rz: bool) -> Grid {
+    let ratio = 1.1f64.powf(1.0 / m as f64);
+    let (nx, nz) = (39 * m, 167 * m);
+    let z = Grid::stretched_faces(nz, 0.5, 1.0).unwrap();
+    if rz {
+        // Small cells at the outer wall r = R: mirror the stretched faces.
+        let r_max = 0.06;
+        let f = Grid::stretched_faces(nx, r_max, ratio).unwrap();
+        let x: Vec<f64> = f.iter().rev().map(|v| r_max - v).collect();
+        Grid::from_faces(
+            Geometry::Axisymmetric,
+            x,
+            z,
+            Boundaries::axisymmetric_column(),
+        )
+        .unwrap()
+    } else {
+        Grid::from_faces(
+            Geometry::Planar,
+            Grid::stretched_faces(nx, 0.12, ratio).unwrap(),
+            z,
+            Boundaries::column(),
+        )
+        .unwrap()
+    }
 }
 
 #[test]
 fn all_backends_agree_with_faer_on_bubbling_beds() {
     for (name, g, bed_height) in grids() {
-        // On the stretched grid MG-PCG needs 155 iterations at 1e4 and more
-        // than 400 at 1e6 (point smoothing on cells of aspect ratio 10): 1e4 only.
-        let contrasts: &[f64] = if name.starts_with("stretched") {
-            &[1e4]
-        } else {
-            &[1e4, 1e6]
-        };
-        for &contrast in contrasts {
+        for contrast in [1e4, 1e6] {
+            // On the stretched grids the re-discretised MG-PCG needs 155
+            // iterations at 1e4 and more than 400 at 1e6 (points) or fails
+            // its factor bound (lines): the Galerkin backends only at 1e6.
+            let rediscretised = !(name.starts_with("stretched") && contrast > 1e4);
             let bed = BubblingBed {
                 contrast,
                 bed_height,
@@ -110,48 +131,50 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 abs_tol: 10.0 * sd.final_residual,
                 max_iterations: 400,
             };
-            let mut x = vec![0.0; op.len()];
-            let mut pcg = Cg::with_multigrid(MultigridConfig::default());
-            let s = pcg.solve(&op, &b, &mut x, &opts).unwrap();
-            let e = rel_diff(&x, &xd);
-            println!(
-                "{name} contrast {contrast:e}: MG-PCG {} iterations (factor {:.3}), vs faer {e:.1e}; faer residual {:.1e}, forward error {faer_error:.1e}",
-                s.iterations,
-                s.convergence_factor(),
-                sd.relative_residual()
-            );
-            assert!(e < tol, "{name} {contrast:e}: MG-PCG differs by {e:e}");
-            // Measured 0.30-0.87 per iteration with red-black points (target 0.2: missed).
-            assert!(
-                s.convergence_factor() < 0.9,
-                "{name} {contrast:e}: MG-PCG factor {}",
-                s.convergence_factor()
-            );
-            // MG-PCG with line relaxation: fewer iterations.
-            let lines = MultigridConfig {
-                smoother: Smoother::Lines,
-                ..Default::default()
-            };
-            let mut xl = vec![0.0; op.len()];
-            let sl = Cg::with_multigrid(lines)
-                .solve(&op, &b, &mut xl, &opts)
-                .unwrap();
-            let e = rel_diff(&xl, &xd);
-            println!(
-                "  MG-PCG (lines): {} iterations (factor {:.3}), vs faer {e:.1e}",
-                sl.iterations,
-                sl.convergence_factor()
-            );
-            assert!(
-                e < tol,
-                "{name} {contrast:e}: MG-PCG (lines) differs by {e:e}"
-            );
-            assert!(
-                sl.convergence_factor() < 0.75 * s.convergence_factor(),
-                "{name} {contrast:e}: lines {} vs points {}",
-                sl.convergence_factor(),
-                s.convergence_factor()
-            );
+            if rediscretised {
+                let mut x = vec![0.0; op.len()];
+                let mut pcg = Cg::with_multigrid(MultigridConfig::default());
+                let s = pcg.solve(&op, &b, &mut x, &opts).unwrap();
+                let e = rel_diff(&x, &xd);
+                println!(
+                    "{name} contrast {contrast:e}: MG-PCG {} iterations (factor {:.3}), vs faer {e:.1e}; faer residual {:.1e}, forward error {faer_error:.1e}",
+                    s.iterations,
+                    s.convergence_factor(),
+                    sd.relative_residual()
+                );
+                assert!(e < tol, "{name} {contrast:e}: MG-PCG differs by {e:e}");
+                // Measured 0.30-0.87 per iteration with red-black points (target 0.2: missed).
+                assert!(
+                    s.convergence_factor() < 0.9,
+                    "{name} {contrast:e}: MG-PCG factor {}",
+                    s.convergence_factor()
+                );
+                // MG-PCG with line relaxation: fewer iterations.
+                let lines = MultigridConfig {
+                    smoother: Smoother::Lines,
+                    ..Default::default()
+                };
+                let mut xl = vec![0.0; op.len()];
+                let sl = Cg::with_multigrid(lines)
+                    .solve(&op, &b, &mut xl, &opts)
+                    .unwrap();
+                let e = rel_diff(&xl, &xd);
+                println!(
+                    "  MG-PCG (lines): {} iterations (factor {:.3}), vs faer {e:.1e}",
+                    sl.iterations,
+                    sl.convergence_factor()
+                );
+                assert!(
+                    e < tol,
+                    "{name} {contrast:e}: MG-PCG (lines) differs by {e:e}"
+                );
+                assert!(
+                    sl.convergence_factor() < 0.75 * s.convergence_factor(),
+                    "{name} {contrast:e}: lines {} vs points {}",
+                    sl.convergence_factor(),
+                    s.convergence_factor()
+                );
+            }
             // MG-PCG with the Galerkin hierarchy and W-cycles (the GalerkinCg
             // backend): flat in the contrast on the uniform grids.
             let mut xg = vec![0.0; op.len()];
@@ -168,14 +191,14 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 e < tol,
                 "{name} {contrast:e}: MG-PCG (Galerkin) differs by {e:e}"
             );
-            if !name.starts_with("stretched") {
-                // Measured 0.04-0.07 (target 0.2).
-                assert!(
-                    sg.convergence_factor() < 0.12,
-                    "{name} {contrast:e}: Galerkin factor {}",
-                    sg.convergence_factor()
-                );
-            }
+            // Measured 0.04-0.07 on the uniform grids, 0.05 on the
+            // stretched one (target 0.2); 0.63-0.71 on the stretched grid
+            // before the Galerkin hierarchy relaxed its levels by lines.
+            assert!(
+                sg.convergence_factor() < 0.12,
+                "{name} {contrast:e}: Galerkin factor {}",
+                sg.convergence_factor()
+            );
             // Standalone Galerkin W(2,2) cycles agree too.
             let mut xw = vec![0.0; op.len()];
             let sw = Multigrid::new(MultigridConfig::galerkin()).solve(&op, &b, &mut xw, &opts);
@@ -206,6 +229,53 @@ fn all_backends_agree_with_faer_on_bubbling_beds() {
                 }
                 Err(err) => println!("  V(2,2): {err}"),
             }
+        }
+    }
+}
+
+/// The Galerkin MG-PCG factor on the stretched columns (planar and r-z) at
+/// both contrasts, on the bench's grid and its refinement (twice the cells
+/// each way, same wall aspect ratio): below 0.15 on both, and not more than
+/// 0.04 worse on the finer one. Measured planar 0.053 / 0.073 (1e4) and
+/// 0.053 / 0.084 (1e6). Before the interpolation lumped the wrong-sign
+/// couplings of the nine-point levels, the refinement took 0.53 (1e4) and
+/// 0.67 (1e6): the first coarse levels' weights were the weak point, which
+/// only a grid with three or more levels of stretched cells shows.
+#[test]
+fn galerkin_pcg_is_flat_under_refinement_of_stretched_beds() {
+    let opts = SolveOptions {
+        rel_tol: 1e-10,
+        abs_tol: 0.0,
+        max_iterations: 60,
+    };
+    for rz in [false, true] {
+        for contrast in [1e4, 1e6] {
+            let factors: Vec<f64> = [1, 2]
+                .iter()
+                .map(|&m| {
+                    let g = stretched_column(m, rz);
+                    let bed = BubblingBed {
+                        contrast,
+                        ..Default::default()
+                    };
+                    let op = bed.operator(&g).unwrap();
+                    let b = mass_imbalance(&g, 3);
+                    let mut x = vec![0.0; op.len()];
+                    let s = Cg::with_multigrid(MultigridConfig::galerkin())
+                        .solve(&op, &b, &mut x, &opts)
+                        .unwrap();
+                    println!(
+                        "stretched (r-z {rz}) x{m} contrast {contrast:e}: {} iterations, factor {:.3}",
+                        s.iterations,
+                        s.convergence_factor()
+                    );
+                    s.convergence_factor()
+                })
+                .collect();
+            assert!(
+                factors.iter().all(|f| *f < 0.15) && factors[1] < factors[0] + 0.04,
+                "r-z {rz}, contrast {contrast:e}: factors {factors:?}"
+            );
         }
     }
 }

@@ -19,8 +19,6 @@ pub(crate) struct Smoothing {
     /// Coarse-grid visits per level: 1 for a V-cycle, 2 for a W-cycle (the
     /// coarse correction is then two cycles of the coarser problem).
     pub gamma: usize,
-    /// Alternating zebra line relaxation instead of red-black points.
-    pub lines: bool,
     /// Scale every coarse-grid correction that comes from an inexact coarse
     /// solve by the energy-minimising step (Galerkin hierarchies only).
     pub scaled: bool,
@@ -30,9 +28,9 @@ pub(crate) struct Smoothing {
 
 impl Smoothing {
     /// The colour (0 red, 1 black) whose residual the cycle leaves at zero
-    /// (the one updated last), if any.
-    pub fn zero_residual_colour(&self) -> Option<usize> {
-        if self.lines {
+    /// on the finest level `fine` (the one updated last), if any.
+    pub fn zero_residual_colour(&self, fine: &Level) -> Option<usize> {
+        if fine.lines {
             return None;
         }
         match (self.post, self.symmetric) {
@@ -66,11 +64,11 @@ pub(crate) fn v_cycle(
         .split_first_mut()
         .expect("one transfer per level pair");
     let coarse = &mut rest[0];
-    if smoothing.lines || fine.is_nine_point() {
+    if fine.lines || fine.is_nine_point() {
         // Line relaxation or a nine-point level: whole-level passes (no
         // fusing with the transfers).
         for _ in 0..smoothing.pre {
-            relax(fine, true, smoothing.lines);
+            relax(fine, true);
         }
         transfer.restrict(fine, coarse, Restricted::Residual);
         coarse.u.iter_mut().for_each(|v| *v = 0.0);
@@ -81,7 +79,7 @@ pub(crate) fn v_cycle(
         let alpha = correction_scale(rest, smoothing);
         transfer.prolong(&rest[0], fine, Prolonged::AddScaled(alpha));
         for _ in 0..smoothing.post {
-            relax(fine, !smoothing.symmetric, smoothing.lines);
+            relax(fine, !smoothing.symmetric);
         }
         return;
     }
@@ -137,11 +135,12 @@ fn visits(fine: &Level, rest: &[Level], smoothing: Smoothing) -> usize {
     }
 }
 
-/// One relaxation sweep of a level: alternating lines if asked (five- or
-/// nine-point), else four-colour points on a nine-point level and red-black
-/// points on a five-point one.
-fn relax(level: &mut Level, forward: bool, lines: bool) {
-    if lines {
+/// One relaxation sweep of a level: alternating lines where the level is
+/// relaxed by lines (five- or nine-point, [`Level::lines`]), else
+/// four-colour points on a nine-point level and red-black points on a
+/// five-point one.
+fn relax(level: &mut Level, forward: bool) {
+    if level.lines {
         line_sweep(level, forward);
     } else if level.is_nine_point() {
         colour_sweep(level, forward);

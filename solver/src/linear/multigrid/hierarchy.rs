@@ -93,6 +93,9 @@ pub(crate) struct Level {
     pub lx_inv: Vec<f64>,
     pub lz_e: Vec<f64>,
     pub lz_inv: Vec<f64>,
+    /// The cycles relax this level by alternating lines (its factors above
+    /// are kept), else by points.
+    pub lines: bool,
 }
 
 impl Level {
@@ -102,6 +105,21 @@ impl Level {
     pub fn drop_resistances(&mut self) {
         self.rx = Vec::new();
         self.rz = Vec::new();
+    }
+
+    /// The largest aspect ratio `max(dx / dz, dz / dx)` of the level's
+    /// cells (every column width meets every row height in some cell).
+    pub fn max_aspect_ratio(&self) -> f64 {
+        let widths = |f: &[f64]| {
+            f.windows(2)
+                .map(|w| w[1] - w[0])
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+                    (lo.min(d), hi.max(d))
+                })
+        };
+        let (x_min, x_max) = widths(&self.x_faces);
+        let (z_min, z_max) = widths(&self.z_faces);
+        (x_max / z_min).max(z_max / x_min)
     }
 
     /// True on a nine-point (Galerkin coarse) level.
@@ -162,6 +180,7 @@ impl Level {
             lx_inv: Vec::new(),
             lz_e: Vec::new(),
             lz_inv: Vec::new(),
+            lines: false,
         }
     }
 

@@ -133,6 +133,27 @@ pub enum Smoother {
     /// times the cost of a point sweep; robust on stretched grids (cells 10:1
     /// or more in either direction, anywhere in the grid).
     Lines,
+    /// Per level: lines where the level has cells of aspect ratio above
+    /// [`AUTO_LINES_ASPECT_RATIO`] (in either direction, anywhere), red-black
+    /// points elsewhere. The default of [`MultigridConfig::galerkin`]: on
+    /// uniform grids exactly the red-black cycle, on stretched ones lines
+    /// where the cells need them.
+    Auto,
+}
+
+/// Cell aspect ratio above which [`Smoother::Auto`] relaxes a level by lines
+/// (point Gauss-Seidel smooths well up to about 2).
+pub const AUTO_LINES_ASPECT_RATIO: f64 = 3.0;
+
+impl Smoother {
+    /// Whether a level with these faces is relaxed by lines.
+    fn lines_on(self, level: &Level) -> bool {
+        match self {
+            Smoother::RedBlack => false,
+            Smoother::Lines => true,
+            Smoother::Auto => level.max_aspect_ratio() > AUTO_LINES_ASPECT_RATIO,
+        }
+    }
 }
 
 impl MultigridConfig {
@@ -145,19 +166,20 @@ impl MultigridConfig {
             post: self.post_sweeps,
             symmetric: self.symmetric_smoothing,
             gamma: self.cycle_index,
-            lines: self.smoother == Smoother::Lines,
             scaled: self.coarse_operator == CoarseOperator::Galerkin,
             galerkin: self.coarse_operator == CoarseOperator::Galerkin,
         }
     }
 
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
-    /// cycles: the robust choice for pressure-correction operators
-    /// (coefficient contrasts up to 1e6 and more; the preconditioner of
-    /// [`super::Backend::GalerkinCg`]).
+    /// cycles and [`Smoother::Auto`] (lines on the levels with stretched
+    /// cells): the robust choice for pressure-correction operators
+    /// (coefficient contrasts up to 1e6 and more, cells up to aspect ratio 10
+    /// and beyond; the preconditioner of [`super::Backend::GalerkinCg`]).
     pub fn galerkin() -> Self {
         Self {
             coarse_operator: CoarseOperator::Galerkin,
+            smoother: Smoother::Auto,
             cycle_index: 2,
             ..Self::default()
         }
@@ -188,8 +210,6 @@ struct Hierarchy {
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
-    /// Line relaxation factors kept on every level.
-    lines: bool,
     /// [`DiffusionOperator::revision`] of the operator the values are from
     /// (0, never a revision, while a refresh is incomplete).
     revision: u64,
@@ -221,9 +241,11 @@ impl Hierarchy {
             coarsenings.push(plan);
             levels.push(coarse);
         }
-        let lines = config.smoother == Smoother::Lines;
-        if lines {
-            levels.iter_mut().for_each(Level::factor_lines);
+        for level in levels.iter_mut() {
+            level.lines = config.smoother.lines_on(level);
+            if level.lines {
+                level.factor_lines();
+            }
         }
         let singular = levels[0].is_singular();
         let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
@@ -234,7 +256,6 @@ impl Hierarchy {
             coarsest,
             kinds,
             singular,
-            lines,
             revision: op.revision(),
         })
     }
@@ -266,8 +287,8 @@ impl Hierarchy {
             self.transfers[l].refresh(fine);
             self.transfers[l].coarsen(fine, &mut self.coarsenings[l], &mut rest[0])?;
         }
-        if self.lines {
-            self.levels.iter_mut().for_each(Level::factor_lines);
+        for level in self.levels.iter_mut().filter(|l| l.lines) {
+            level.factor_lines();
         }
         self.singular = self.levels[0].is_singular();
         self.coarsest
@@ -534,7 +555,6 @@ impl Multigrid {
                 post: nu,
                 symmetric: true,
                 gamma: self.config.cycle_index,
-                lines: self.config.smoother == Smoother::Lines,
                 // A fixed linear (and symmetric) preconditioner for CG: no
                 // energy scaling, which is a nonlinear function of `r`.
                 scaled: false,
@@ -602,7 +622,7 @@ impl LinearSolver for Multigrid {
             return Ok(stats);
         }
         for it in 1..=opts.max_iterations {
-            let mut zero_colour = smoothing.zero_residual_colour();
+            let mut zero_colour = smoothing.zero_residual_colour(&h.levels[0]);
             if it == 1 && cycle == Cycle::F {
                 // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
                 let fine = &mut h.levels[0];

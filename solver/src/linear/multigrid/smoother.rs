@@ -447,7 +447,10 @@ mod tests {
                         x_lines::<false>(&mut l, parity);
                     }
                     let after = line_residual(&l, true, parity);
-                    assert!(after < 1e-12 * scale && before > 1e-3 * scale, "x {parity}: {after}");
+                    assert!(
+                        after < 1e-12 * scale && before > 1e-3 * scale,
+                        "x {parity}: {after}"
+                    );
                     if l.is_nine_point() {
                         z_lines::<true>(&mut l, parity);
                     } else {
