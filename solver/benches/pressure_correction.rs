@@ -192,13 +192,14 @@ fn factors(mg: &Multigrid) -> Option<(f64, f64)> {
 }
 
 /// Mean residual factor per cycle of the last multigrid solve, up to the
-/// cycle where the residual fell below 1e-10 of the start (rounding
-/// stalls the rest); the factor is above 1 where it diverged.
+/// cycle where the residual fell below 1e-6 of the start (at contrast 1e6
+/// rounding stalls the residual near 1e-8 of the right-hand side); the
+/// factor is above 1 where it diverged.
 fn mean_factor(mg: &Multigrid) -> f64 {
     let h = mg.residual_history();
     let n = h
         .iter()
-        .position(|v| *v < 1e-10 * h[0])
+        .position(|v| *v < 1e-6 * h[0])
         .unwrap_or(h.len() - 1);
     (h[n] / h[0]).powf(1.0 / n.max(1) as f64)
 }
@@ -275,7 +276,7 @@ fn standalone_diagnosis() {
         ),
         ("G W(2,2)", ga.clone()),
     ];
-    println!("Why the standalone V(2,2) diverges: column 40x167, mean residual factor per cycle (to 1e-10 or 30 cycles; > 1: diverges)");
+    println!("Why the standalone V(2,2) diverges: column 40x167, mean residual factor per cycle (to 1e-6 or 30 cycles; > 1: diverges)");
     println!("re-discretised hierarchy (RD) and Galerkin (G); 2-grid = first coarse level solved exactly; V(0,0) = the coarse-grid correction alone");
     print!("{:>30}", "contrast / boundaries");
     for (name, _) in &configs {
