@@ -442,12 +442,11 @@ fn main() {
             // Standalone Galerkin W(2,2) cycles from zero.
             let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
             let mut xs = vec![0.0; cells];
+            // Where rounding stalls the residual above 1e-8 (contrast 1e6 on
+            // the larger grids, near 2e-8), ">100" and the factor to 1e-6.
             let gw_cell = match mg_g.solve(&op, &b, &mut xs, &opts(100)) {
                 Ok(s) => format!("{:>4} {:>8.3}", s.iterations, s.convergence_factor()),
-                Err(_) => match factors(&mg_g) {
-                    Some((mean, _)) => format!("{:>4} {:>8.3}", ">100", mean),
-                    None => format!("{:>13}", "div"),
-                },
+                Err(_) => format!("{:>4} {:>8.3}", ">100", mean_factor(&mg_g)),
             };
             let t_build_g = best_time(budget, 2, || mg_g.setup(&op).unwrap());
             let t_refresh_g = refresh_time(&mut mg_g, &op, budget);
@@ -488,7 +487,10 @@ fn main() {
                     best = best.min(thread_seconds() - t0);
                     its = s.map(|s| s.iterations).unwrap_or(usize::MAX);
                 }
-                (best, its)
+                (
+                    if its == usize::MAX { f64::NAN } else { best },
+                    its.min(999),
+                )
             };
             let (t_wp, it_wp) = warm(&mut pcg, &mut op_w);
             let (t_wl, it_wl) = warm(&mut pcg_l, &mut op_w);
