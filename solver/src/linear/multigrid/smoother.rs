@@ -224,6 +224,25 @@ pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {
         + so[p + s] * u[p + s]
 }
 
+/// [`residual_at`] without bounds checks, for the hot transfer loops.
+///
+/// # Safety
+///
+/// `p` must be an interior cell of the padded layout (`p - stride` and
+/// `p + stride + 1` inside it), and `f`, `diag`, `west`, `south` and `u`
+/// must all have the padded length.
+#[inline(always)]
+pub(crate) unsafe fn residual_at_unchecked(level: &Level, p: usize) -> f64 {
+    let s = level.stride();
+    let g = |v: &Vec<f64>, q: usize| *v.get_unchecked(q);
+    let (w, so, u) = (&level.west, &level.south, &level.u);
+    g(&level.f, p) - g(&level.diag, p) * g(u, p)
+        + g(w, p) * g(u, p - 1)
+        + g(w, p + 1) * g(u, p + 1)
+        + g(so, p) * g(u, p - s)
+        + g(so, p + s) * g(u, p + s)
+}
+
 /// Residual `f - A u` at cell `p` of a nine-point level.
 #[inline(always)]
 pub(crate) fn residual_at9(level: &Level, p: usize) -> f64 {
@@ -321,15 +340,26 @@ fn colour_row(level: &mut Level, k: usize, forward: bool) {
 /// `zero_colour = Some(c)` the cells of colour `c` (0 red, 1 black) are known
 /// to have zero residual (they were relaxed last) and are skipped.
 pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64 {
+    assert!(
+        level.u.len() == level.stride() * (level.nz + 2)
+            && [&level.west, &level.south, &level.diag, &level.f]
+                .iter()
+                .all(|v| v.len() == level.u.len()),
+        "level arrays must share the padded layout"
+    );
     let mut sum = 0.0;
     let step = if zero_colour.is_some() { 2 } else { 1 };
     for k in 0..level.nz {
         let row = level.at(0, k);
         // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
         let first = zero_colour.map_or(0, |c| (k + c + 1) & 1);
-        for i in (first..level.nx).step_by(step) {
-            let r = residual_at(level, row + i);
+        let mut i = first;
+        while i < level.nx {
+            // SAFETY: row + i is an interior cell (i < nx, k < nz) and the
+            // arrays have the padded length (asserted above).
+            let r = unsafe { residual_at_unchecked(level, row + i) };
             sum += r * r;
+            i += step;
         }
     }
     sum

@@ -28,7 +28,7 @@
 
 use super::galerkin::BoxWeights;
 use super::hierarchy::{Coarsening, Level, SideKind};
-use super::smoother::{residual_at, residual_at9};
+use super::smoother::{residual_at, residual_at9, residual_at_unchecked};
 use crate::error::SolverError;
 
 /// Calls `f::<ODD_ROW, CX>(args)` for fine row `k` of black-box weights
@@ -269,6 +269,13 @@ impl Transfer {
                 wz[k * nx + i] = [z[k].w0 as f32, z[k].w1 as f32];
             }
         }
+        // The row kernels index the coarse level through these tables
+        // without bounds checks: every coarse index must be a coarse cell.
+        assert!(
+            x.iter().all(|w| w.i0 < coarse.nx && w.i1 < coarse.nx)
+                && z.iter().all(|w| w.i0 < coarse.nz && w.i1 < coarse.nz),
+            "interpolation tables must stay inside the coarse grid"
+        );
         let mut t = Self {
             total_x: vec![0.0; plan_x.totals.len()],
             x,
@@ -497,34 +504,6 @@ impl Prolonged {
 }
 
 impl Transfer {
-    /// Visits the fine cells `cells` of row `k` (of a fine level `nx` wide,
-    /// coarse row stride `cs`) with what both tensor-product transfers use:
-    /// `f(i, q, wx, wz)`, `q` the padded coarse indices of the four points
-    /// the cell touches (`[row0 + i0, row0 + i1, row1 + i0, row1 + i1]`, the
-    /// rows and columns of its [`Interp`]s) and `wx`, `wz` its weights.
-    #[inline(always)]
-    fn for_each_in_row(
-        &self,
-        (k, nx, cs): (usize, usize, usize),
-        cells: impl Iterator<Item = usize>,
-        mut f: impl FnMut(usize, [usize; 4], [f64; 2], [f64; 2]),
-    ) {
-        let z = self.z[k];
-        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
-        let (wx, wz) = (
-            &self.wx[k * nx..(k + 1) * nx],
-            &self.wz[k * nx..(k + 1) * nx],
-        );
-        for i in cells {
-            let x = self.x[i];
-            let q = [r0 + x.i0, r0 + x.i1, r1 + x.i0, r1 + x.i1];
-            let weights = |w: [f32; 2]| [f64::from(w[0]), f64::from(w[1])];
-            f(i, q, weights(wx[i]), weights(wz[i]));
-        }
-    }
-}
-
-impl Transfer {
     /// `coarse.f = R v` with `v` what `of` names (see [`Restricted`]).
     pub(crate) fn restrict(&self, fine: &Level, coarse: &mut Level, of: Restricted) {
         coarse.f.iter_mut().for_each(|v| *v = 0.0);
@@ -542,21 +521,48 @@ impl Transfer {
         }
         let nx = fine.nx;
         let red_only = of == Restricted::RedResidual;
-        let cells = (if red_only { k & 1 } else { 0 }..nx).step_by(if red_only { 2 } else { 1 });
+        let (first, step) = if red_only { (k & 1, 2) } else { (0, 1) };
         let (base, cs) = (fine.at(0, k), coarse.stride());
+        let z = self.z[k];
+        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
+        let (wx, wz, xs) = (
+            &self.wx[k * nx..(k + 1) * nx],
+            &self.wz[k * nx..(k + 1) * nx],
+            &self.x[..nx],
+        );
         let cf = &mut coarse.f;
-        self.for_each_in_row((k, nx, cs), cells, |i, q, [x0, x1], [z0, z1]| {
-            let r = if of == Restricted::Rhs {
-                fine.f[base + i]
-            } else {
-                residual_at(fine, base + i)
-            };
-            let (a, b) = (x0 * r, x1 * r);
-            cf[q[0]] += z0 * a;
-            cf[q[1]] += z0 * b;
-            cf[q[2]] += z1 * a;
-            cf[q[3]] += z1 * b;
-        });
+        // Bounds of the unchecked accesses below: the tables point inside
+        // the coarse grid (checked in `new`), whose padded rows r0, r1 start
+        // inside `cf`; fine cell `base + i` is interior, so its residual's
+        // neighbours are inside the fine level's arrays.
+        assert!(
+            k < fine.nz
+                && cf.len() == cs * (coarse.nz + 2)
+                && fine.u.len() == fine.stride() * (fine.nz + 2)
+                && [&fine.west, &fine.south, &fine.diag, &fine.f]
+                    .iter()
+                    .all(|v| v.len() == fine.u.len())
+        );
+        let mut i = first;
+        while i < nx {
+            // SAFETY: see the assert above; i < nx = xs.len() = wx.len() = wz.len().
+            unsafe {
+                let r = if of == Restricted::Rhs {
+                    *fine.f.get_unchecked(base + i)
+                } else {
+                    residual_at_unchecked(fine, base + i)
+                };
+                let x = *xs.get_unchecked(i);
+                let [x0, x1] = wx.get_unchecked(i).map(f64::from);
+                let [z0, z1] = wz.get_unchecked(i).map(f64::from);
+                let (a, b) = (x0 * r, x1 * r);
+                *cf.get_unchecked_mut(r0 + x.i0) += z0 * a;
+                *cf.get_unchecked_mut(r0 + x.i1) += z0 * b;
+                *cf.get_unchecked_mut(r1 + x.i0) += z1 * a;
+                *cf.get_unchecked_mut(r1 + x.i1) += z1 * b;
+            }
+            i += step;
+        }
     }
 
     /// `fine.u = P coarse.u` or `fine.u += scale P coarse.u` (see [`Prolonged`]).
@@ -577,19 +583,34 @@ impl Transfer {
         let uc = &coarse.u;
         let base = fine.at(0, k);
         let u = &mut fine.u[base..base + nx];
-        self.for_each_in_row(
-            (k, nx, coarse.stride()),
-            0..nx,
-            |i, q, [x0, x1], [z0, z1]| {
-                let v = scale
-                    * (z0 * (x0 * uc[q[0]] + x1 * uc[q[1]]) + z1 * (x0 * uc[q[2]] + x1 * uc[q[3]]));
-                if add {
-                    u[i] += v;
-                } else {
-                    u[i] = v;
-                }
-            },
+        let cs = coarse.stride();
+        let z = self.z[k];
+        let (r0, r1) = ((z.i0 + 1) * cs + 1, (z.i1 + 1) * cs + 1);
+        let (wx, wz, xs) = (
+            &self.wx[k * nx..(k + 1) * nx],
+            &self.wz[k * nx..(k + 1) * nx],
+            &self.x[..nx],
         );
+        // The tables point inside the coarse grid (checked in `new`).
+        assert!(uc.len() == cs * (coarse.nz + 2));
+        for (i, ui) in u.iter_mut().enumerate() {
+            // SAFETY: i < nx = xs.len() = wx.len() = wz.len(); the coarse
+            // indices are inside `uc` (assert above and `new`).
+            let v = unsafe {
+                let x = *xs.get_unchecked(i);
+                let [x0, x1] = wx.get_unchecked(i).map(f64::from);
+                let [z0, z1] = wz.get_unchecked(i).map(f64::from);
+                let g = |q: usize| *uc.get_unchecked(q);
+                scale
+                    * (z0 * (x0 * g(r0 + x.i0) + x1 * g(r0 + x.i1))
+                        + z1 * (x0 * g(r1 + x.i0) + x1 * g(r1 + x.i1)))
+            };
+            if add {
+                *ui += v;
+            } else {
+                *ui = v;
+            }
+        }
     }
 }
 
