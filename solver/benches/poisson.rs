@@ -237,6 +237,7 @@ fn main() {
             t_fsolve,
             s_fsolve.iterations,
             t_fsolve / sweep,
+            t_faer / t_fsolve,
         ));
 
         // Convergence factors: constant eps vs a 5:1 jump at a bed surface.
@@ -278,7 +279,7 @@ fn main() {
     println!();
     println!("Full multigrid (one F-cycle pass from the coarsest grid, V(2,2) per level), error vs the manufactured solution");
     println!(
-        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10} | {:>9} {:>4} {:>5}",
+        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10} | {:>9} {:>4} {:>5} | {:>7}",
         "n",
         "FMG ms",
         "sweq",
@@ -289,11 +290,12 @@ fn main() {
         "resid",
         "F-solve",
         "it",
-        "sweq"
+        "sweq",
+        "faer/F"
     );
-    for (n, t, sweq, e_fmg, e_disc, e_alg, res, t_fs, it_fs, sweq_fs) in fmg_rows {
+    for (n, t, sweq, e_fmg, e_disc, e_alg, res, t_fs, it_fs, sweq_fs, faer_ratio) in fmg_rows {
         println!(
-            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e} | {:>9.2} {:>4} {:>5.1}",
+            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e} | {:>9.2} {:>4} {:>5.1} | {:>7.1}",
             format!("{n}^2"),
             t * 1e3,
             sweq,
@@ -304,12 +306,16 @@ fn main() {
             res,
             t_fs * 1e3,
             it_fs,
-            sweq_fs
+            sweq_fs,
+            faer_ratio
         );
     }
     println!("(|e| relative L2 errors: e_FMG of the FMG result, e_disc of the exact discrete solution (faer);");
     println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG;");
-    println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents)");
+    println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents;");
+    println!(
+        " faer/F: faer's analyse + factor + solve of the first table over the F-solve, same run)"
+    );
     println!();
     println!("Multigrid setup: hierarchy build (new grid), and in-place refresh (new coefficients, same grid: what a coefficient change costs)");
     println!(

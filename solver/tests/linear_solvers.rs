@@ -657,3 +657,48 @@ fn line_relaxation_is_robust_on_stretched_grids() {
         assert!(rb > 0.5 && rb < max_rb, "red-black factor {rb}");
     }
 }
+
+/// The residual a multigrid solve reports (summed inside the cycle's last
+/// pass where it can be) is the true `||b - A x||` of the returned `x`, for
+/// every sweep count and colour order, even and odd grid sizes.
+#[test]
+fn reported_multigrid_residual_is_the_true_residual() {
+    for (nx, nz) in [(33, 20), (16, 45)] {
+        let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.8, Boundaries::column()).unwrap();
+        let op = operator(&g, bed_jump(0.4), column_bc());
+        let b = op.rhs(&source(&g)).unwrap();
+        for (pre, post, symmetric) in [
+            (2, 2, false),
+            (2, 2, true),
+            (1, 0, false),
+            (0, 1, false),
+            (1, 3, true),
+        ] {
+            let mut mg = Multigrid::new(MultigridConfig {
+                pre_sweeps: pre,
+                post_sweeps: post,
+                symmetric_smoothing: symmetric,
+                ..Default::default()
+            });
+            for max_iterations in [1, 2, 3] {
+                let mut x = vec![0.0; op.len()];
+                let o = SolveOptions {
+                    rel_tol: 1e-14,
+                    abs_tol: 0.0,
+                    max_iterations,
+                };
+                let reported = match mg.solve(&op, &b, &mut x, &o) {
+                    Ok(s) => s.final_residual,
+                    Err(_) => *mg.residual_history().last().unwrap(),
+                };
+                let mut r = vec![0.0; op.len()];
+                op.residual(&x, &b, &mut r);
+                let truth = norm2(&r);
+                assert!(
+                    (reported - truth).abs() <= 1e-9 * truth,
+                    "{nx}x{nz} V({pre},{post}) symmetric {symmetric}, {max_iterations} cycles: reported {reported:e}, true {truth:e}"
+                );
+            }
+        }
+    }
+}

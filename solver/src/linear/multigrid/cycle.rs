@@ -5,7 +5,10 @@
 
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
-use super::smoother::{colour_sweep, line_sweep, residual_at9, sweep, sweep_step, sweep_steps};
+use super::smoother::{
+    colour_sweep, line_sweep, residual_at9, residual_norm_sq, residual_row_sq, sweep, sweep_step,
+    sweep_steps,
+};
 use super::transfer::{Prolonged, Restricted, Transfer};
 
 /// Smoothing of a cycle.
@@ -33,9 +36,11 @@ impl Smoothing {
         if fine.lines {
             return None;
         }
+        // Without post-smoothing the coarse-grid correction comes last and
+        // leaves no colour at zero residual (this said black, which made
+        // V(nu, 0) solves report too small a residual and stop early).
         match (self.post, self.symmetric) {
-            (0, _) if self.pre == 0 => None,
-            (0, _) => Some(1),
+            (0, _) => None,
             (_, false) => Some(1),
             (_, true) => Some(0),
         }
@@ -53,12 +58,41 @@ pub(crate) fn v_cycle(
     coarsest: &mut CoarsestSolver,
     smoothing: Smoothing,
 ) {
+    cycle(levels, transfers, coarsest, smoothing, None);
+}
+
+/// [`v_cycle`], then the squared residual norm of `levels[0]` as
+/// [`residual_norm_sq`] with `zero_colour` gives it; on a five-point level
+/// relaxed by points it is summed inside the post-smoothing pass (each row
+/// as soon as its neighbours are final: one pass less through memory).
+pub(crate) fn v_cycle_residual(
+    levels: &mut [Level],
+    transfers: &mut [Transfer],
+    coarsest: &mut CoarsestSolver,
+    smoothing: Smoothing,
+    zero_colour: Option<usize>,
+) -> f64 {
+    match cycle(levels, transfers, coarsest, smoothing, Some(zero_colour)) {
+        Some(norm_sq) => norm_sq,
+        None => residual_norm_sq(&levels[0], zero_colour),
+    }
+}
+
+/// The cycle; with `norm_of = Some(zero_colour)` also the fused residual
+/// norm where the fused path runs (`None` where it does not).
+fn cycle(
+    levels: &mut [Level],
+    transfers: &mut [Transfer],
+    coarsest: &mut CoarsestSolver,
+    smoothing: Smoothing,
+    norm_of: Option<Option<usize>>,
+) -> Option<f64> {
     let Some((fine, rest)) = levels.split_first_mut() else {
-        return;
+        return None;
     };
     if rest.is_empty() {
         coarsest.solve(fine);
-        return;
+        return None;
     }
     let (transfer, coarser) = transfers
         .split_first_mut()
@@ -81,7 +115,7 @@ pub(crate) fn v_cycle(
         for _ in 0..smoothing.post {
             relax(fine, !smoothing.symmetric);
         }
-        return;
+        return None;
     }
     // Pre-smoothing and residual restriction in one pass over the fine level:
     // row k is restricted as soon as rows k - 1 ..= k + 1 are final. After a
@@ -111,14 +145,30 @@ pub(crate) fn v_cycle(
     let post = smoothing.post;
     let forward = !smoothing.symmetric;
     let steps = sweep_steps(fine, post);
+    // Fused residual norm: after sweep step `s` the rows below
+    // `s + 2 - 2 post` are final, so row `r` (which reads rows r +- 1) is.
+    let mut norm_sq = 0.0;
+    let mut next = 0;
     for j in 0..fine.nz.max(steps + 1) {
         if j < fine.nz {
             transfer.prolong_row(&rest[0], fine, j, Prolonged::AddScaled(alpha));
         }
         if j >= 1 && j - 1 < steps {
             sweep_step(fine, forward, post, j - 1);
+            if let Some(zero_colour) = norm_of {
+                let final_rows = (j + 1).saturating_sub(2 * post);
+                while next + 1 < final_rows.min(fine.nz + 1) && next < fine.nz {
+                    norm_sq += residual_row_sq(fine, next, zero_colour);
+                    next += 1;
+                }
+            }
         }
     }
+    let zero_colour = norm_of?;
+    for k in next..fine.nz {
+        norm_sq += residual_row_sq(fine, k, zero_colour);
+    }
+    Some(norm_sq)
 }
 
 /// Coarse-grid visits from `fine`: `gamma`, but once where the coarse level

@@ -52,7 +52,7 @@ use super::{check_system, stopping_residual, LinearSolver, SolveRequest, SolveSt
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use coarsest::CoarsestSolver;
-use cycle::{full_multigrid, v_cycle, Smoothing};
+use cycle::{full_multigrid, v_cycle, v_cycle_residual, Smoothing};
 use hierarchy::{side_kinds, Coarsening, Level, SideKind};
 use transfer::Transfer;
 
@@ -623,6 +623,7 @@ impl LinearSolver for Multigrid {
         }
         for it in 1..=opts.max_iterations {
             let mut zero_colour = smoothing.zero_residual_colour(&h.levels[0]);
+            let mut fused = None;
             if it == 1 && cycle == Cycle::F {
                 // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
                 let fine = &mut h.levels[0];
@@ -651,13 +652,25 @@ impl LinearSolver for Multigrid {
                     }
                     zero_colour = None;
                 }
+            } else if !h.singular {
+                // The residual norm summed inside the cycle's last pass.
+                fused = Some(v_cycle_residual(
+                    &mut h.levels,
+                    &mut h.transfers,
+                    &mut h.coarsest,
+                    smoothing,
+                    zero_colour,
+                ));
             } else {
                 v_cycle(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
             }
             if h.singular {
                 Hierarchy::remove_mean(&mut h.levels[0], false);
             }
-            let rn = h.residual_norm(zero_colour);
+            let rn = match fused.take() {
+                Some(norm_sq) => norm_sq.sqrt(),
+                None => h.residual_norm(zero_colour),
+            };
             self.history.push(rn);
             stats.iterations = it;
             stats.final_residual = rn;

@@ -340,8 +340,16 @@ fn colour_row(level: &mut Level, k: usize, forward: bool) {
 /// `zero_colour = Some(c)` the cells of colour `c` (0 red, 1 black) are known
 /// to have zero residual (they were relaxed last) and are skipped.
 pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64 {
+    (0..level.nz)
+        .map(|k| residual_row_sq(level, k, zero_colour))
+        .sum()
+}
+
+/// Row `k`'s part of [`residual_norm_sq`].
+pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize>) -> f64 {
     assert!(
-        level.u.len() == level.stride() * (level.nz + 2)
+        k < level.nz
+            && level.u.len() == level.stride() * (level.nz + 2)
             && [&level.west, &level.south, &level.diag, &level.f]
                 .iter()
                 .all(|v| v.len() == level.u.len()),
@@ -349,18 +357,15 @@ pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64
     );
     let mut sum = 0.0;
     let step = if zero_colour.is_some() { 2 } else { 1 };
-    for k in 0..level.nz {
-        let row = level.at(0, k);
-        // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
-        let first = zero_colour.map_or(0, |c| (k + c + 1) & 1);
-        let mut i = first;
-        while i < level.nx {
-            // SAFETY: row + i is an interior cell (i < nx, k < nz) and the
-            // arrays have the padded length (asserted above).
-            let r = unsafe { residual_at_unchecked(level, row + i) };
-            sum += r * r;
-            i += step;
-        }
+    let row = level.at(0, k);
+    // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
+    let mut i = zero_colour.map_or(0, |c| (k + c + 1) & 1);
+    while i < level.nx {
+        // SAFETY: row + i is an interior cell (i < nx, k < nz) and the
+        // arrays have the padded length (asserted above).
+        let r = unsafe { residual_at_unchecked(level, row + i) };
+        sum += r * r;
+        i += step;
     }
     sum
 }
