@@ -112,6 +112,7 @@ fn main() {
     let mut fmg_rows = Vec::new();
     let mut setup_rows = Vec::new();
     let mut jump_rows = Vec::new();
+    let mut omega_rows = Vec::new();
     for &n in &sizes {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
@@ -226,6 +227,33 @@ fn main() {
         // F-cycle solve to 1e-8: FMG, then V-cycles.
         let (t_fsolve, s_fsolve) = time_solve(&mut fmg, &op, &b, &opts(100), budget);
         let s_fsolve = s_fsolve.unwrap();
+        // The same with the red cells over-relaxed (omega 1.3).
+        let mut fmg_w = Multigrid::new(MultigridConfig {
+            cycle: Cycle::F,
+            red_over_relaxation: 1.3,
+            ..Default::default()
+        });
+        let (t_fsolve_w, s_fsolve_w) = time_solve(&mut fmg_w, &op, &b, &opts(100), budget);
+        let s_fsolve_w = s_fsolve_w.unwrap();
+        let mut mg_w = Multigrid::new(MultigridConfig {
+            red_over_relaxation: 1.3,
+            ..Default::default()
+        });
+        let (t_mg_w, s_mg_w) = time_solve(&mut mg_w, &op, &b, &opts(100), budget);
+        let s_mg_w = s_mg_w.unwrap();
+        omega_rows.push((
+            n,
+            [
+                (t_mg_w, s_mg_w.iterations, s_mg_w.convergence_factor()),
+                (
+                    t_fsolve_w,
+                    s_fsolve_w.iterations,
+                    s_fsolve_w.convergence_factor(),
+                ),
+            ],
+            sweep,
+            t_faer,
+        ));
         fmg_rows.push((
             n,
             t_fmg,
@@ -316,6 +344,39 @@ fn main() {
     println!(
         " faer/F: faer's analyse + factor + solve of the first table over the F-solve, same run)"
     );
+    println!();
+    println!("Red cells over-relaxed (MultigridConfig::red_over_relaxation = 1.3; black cells Gauss-Seidel), to 1e-8 from zero");
+    println!(
+        "{:>6} | {:>9} {:>3} {:>6} {:>5} {:>7} | {:>9} {:>3} {:>6} {:>5} {:>7}",
+        "n",
+        "V(2,2) ms",
+        "cyc",
+        "factor",
+        "sweq",
+        "faer/V",
+        "F ms",
+        "it",
+        "factor",
+        "sweq",
+        "faer/F"
+    );
+    for (n, [(t_v, it_v, f_v), (t_f, it_f, f_f)], sweep, t_faer) in omega_rows {
+        println!(
+            "{:>6} | {:>9.2} {:>3} {:>6.3} {:>5.1} {:>7.1} | {:>9.2} {:>3} {:>6.3} {:>5.1} {:>7.1}",
+            format!("{n}^2"),
+            t_v * 1e3,
+            it_v,
+            f_v,
+            t_v / sweep,
+            t_faer / t_v,
+            t_f * 1e3,
+            it_f,
+            f_f,
+            t_f / sweep,
+            t_faer / t_f
+        );
+    }
+    println!("(faer/V, faer/F: faer's analyse + factor + solve of the first table over these solves, same run)");
     println!();
     println!("Multigrid setup: hierarchy build (new grid), and in-place refresh (new coefficients, same grid: what a coefficient change costs)");
     println!(

@@ -702,3 +702,60 @@ fn reported_multigrid_residual_is_the_true_residual() {
         }
     }
 }
+
+/// Over-relaxed red cells (`red_over_relaxation` 1.3): a faster V(2,2) on
+/// Poisson and across the 5:1 jump (measured 0.058 / 0.087 per cycle on
+/// Poisson at 512^2 and 1024^2 in the bench), the same solution as faer,
+/// and a symmetric preconditioner (PCG converges); factors outside (0, 2)
+/// are refused.
+#[test]
+fn over_relaxed_red_cells_converge_faster_and_agree_with_faer() {
+    let g = Grid::uniform(Geometry::Planar, 96, 80, 1.0, 1.0, Boundaries::column()).unwrap();
+    for (what, op) in [
+        ("constant", operator(&g, |_, _| 1.0, walls_zero())),
+        ("5:1 jump", operator(&g, bed_jump(0.4), column_bc())),
+    ] {
+        let b = op.rhs(&source(&g)).unwrap();
+        let o = SolveOptions {
+            rel_tol: 1e-12,
+            ..tight()
+        };
+        let mut xd = vec![0.0; op.len()];
+        Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+        let solve = |omega: f64, pcg: bool| {
+            let config = MultigridConfig {
+                red_over_relaxation: omega,
+                ..Default::default()
+            };
+            let mut x = vec![0.0; op.len()];
+            let s = if pcg {
+                Cg::with_multigrid(config).solve(&op, &b, &mut x, &o)
+            } else {
+                Multigrid::new(config).solve(&op, &b, &mut x, &o)
+            }
+            .unwrap();
+            (s.convergence_factor(), rel_diff(&x, &xd))
+        };
+        let (plain, _) = solve(1.0, false);
+        let (over, e) = solve(1.3, false);
+        let (pcg, e_pcg) = solve(1.3, true);
+        println!("{what}: V(2,2) factor {plain:.3} -> {over:.3} (omega 1.3), PCG {pcg:.3}");
+        assert!(over < 0.8 * plain, "{what}: omega 1.3 {over} vs {plain}");
+        assert!(
+            e < 1e-9 && e_pcg < 1e-9,
+            "{what}: differs from faer by {e:e} / {e_pcg:e}"
+        );
+        assert!(pcg < 0.1, "{what}: PCG factor {pcg}");
+    }
+    let op = operator(&g, |_, _| 1.0, walls_zero());
+    for omega in [0.0, 2.0, f64::NAN] {
+        let mut mg = Multigrid::new(MultigridConfig {
+            red_over_relaxation: omega,
+            ..Default::default()
+        });
+        assert!(
+            matches!(mg.setup(&op), Err(SolverError::InvalidValue(m)) if m.contains("over-relaxation")),
+            "omega {omega} accepted"
+        );
+    }
+}

@@ -42,7 +42,9 @@ impl Smoothing {
         match (self.post, self.symmetric) {
             (0, _) => None,
             (_, false) => Some(1),
-            (_, true) => Some(0),
+            // Red last: zero only if not over-relaxed.
+            (_, true) if fine.red_omega == 1.0 => Some(0),
+            (_, true) => None,
         }
     }
 }

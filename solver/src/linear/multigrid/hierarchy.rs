@@ -96,6 +96,9 @@ pub(crate) struct Level {
     /// The cycles relax this level by alternating lines (its factors above
     /// are kept), else by points.
     pub lines: bool,
+    /// Over-relaxation factor of the red cells in red-black sweeps (1:
+    /// Gauss-Seidel; [`super::MultigridConfig::red_over_relaxation`]).
+    pub red_omega: f64,
 }
 
 impl Level {
@@ -181,6 +184,7 @@ impl Level {
             lz_e: Vec::new(),
             lz_inv: Vec::new(),
             lines: false,
+            red_omega: 1.0,
         }
     }
 

@@ -95,6 +95,12 @@ pub struct MultigridConfig {
     pub smoother: Smoother,
     /// How the coarse operators and the transfers are made.
     pub coarse_operator: CoarseOperator,
+    /// Over-relaxation factor `omega` of the red cells in the red-black
+    /// point sweeps (five-point levels; black cells stay plain
+    /// Gauss-Seidel). 1 (the default) is Gauss-Seidel; about 1.3 saves one
+    /// to two V-cycles in ten on Poisson (`cargo xtask bench poisson`);
+    /// must lie in (0, 2).
+    pub red_over_relaxation: f64,
 }
 
 /// Coarse operators and transfers of the hierarchy.
@@ -197,6 +203,7 @@ impl Default for MultigridConfig {
             cycle_index: 1,
             smoother: Smoother::RedBlack,
             coarse_operator: CoarseOperator::Rediscretised,
+            red_over_relaxation: 1.0,
         }
     }
 }
@@ -241,7 +248,14 @@ impl Hierarchy {
             coarsenings.push(plan);
             levels.push(coarse);
         }
+        let omega = config.red_over_relaxation;
+        if !(omega > 0.0 && omega < 2.0) {
+            return Err(SolverError::InvalidValue(format!(
+                "red over-relaxation factor must lie in (0, 2), got {omega}"
+            )));
+        }
         for level in levels.iter_mut() {
+            level.red_omega = omega;
             level.lines = config.smoother.lines_on(level);
             if level.lines {
                 level.factor_lines();

@@ -13,10 +13,12 @@
 use super::hierarchy::Level;
 
 /// Updates the cells of one colour (`colour` 0 = red, 1 = black) in row `k`:
-/// `u_P = (f_P + sum_N T_N u_N) / A_PP`.
+/// `u_P = (f_P + sum_N T_N u_N) / A_PP`; with `OVER`, over-relaxed,
+/// `u_P += omega (that - u_P)`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn relax_row(
+fn relax_row<const OVER: bool>(
+    omega: f64,
     west: &[f64],
     south: &[f64],
     inv_diag: &[f64],
@@ -48,7 +50,13 @@ fn relax_row(
                 + *west.get_unchecked(p + 1) * *u.get_unchecked(p + 1)
                 + *south.get_unchecked(p) * *u.get_unchecked(p - s)
                 + *south.get_unchecked(p + s) * *u.get_unchecked(p + s);
-            *u.get_unchecked_mut(p) = v * *inv_diag.get_unchecked(p);
+            let gs = v * *inv_diag.get_unchecked(p);
+            *u.get_unchecked_mut(p) = if OVER {
+                let old = *u.get_unchecked(p);
+                old + omega * (gs - old)
+            } else {
+                gs
+            };
         }
         i += 2;
     }
@@ -91,17 +99,28 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
         inv_diag,
         f,
         u,
+        red_omega,
         ..
     } = level;
+    let omega = *red_omega;
+    // Red (colour 0) is over-relaxed where asked; black stays plain
+    // Gauss-Seidel, so a forward sweep still leaves zero black residuals.
+    let row = |colour: usize, k: usize, u: &mut Vec<f64>| {
+        if colour == 0 && omega != 1.0 {
+            relax_row::<true>(omega, west, south, inv_diag, f, u, nx, k, colour);
+        } else {
+            relax_row::<false>(omega, west, south, inv_diag, f, u, nx, k, colour);
+        }
+    };
     for s in 0..count {
         let Some(k) = j.checked_sub(2 * s) else {
             break;
         };
         if k < nz {
-            relax_row(west, south, inv_diag, f, u, nx, k, first);
+            row(first, k, u);
         }
         if k >= 1 && k - 1 < nz {
-            relax_row(west, south, inv_diag, f, u, nx, k - 1, second);
+            row(second, k - 1, u);
         }
     }
 }
