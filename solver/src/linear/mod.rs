@@ -30,10 +30,13 @@
 //! red-black points and 0.15-0.65 with lines. The re-discretised coarse
 //! operators (series/parallel sums) are softer than the interpolation implies
 //! and their standalone cycles diverge on bubbling beds from a contrast of
-//! about 1e2; the Galerkin coarse-grid correction is an energy projection and
-//! cannot. Cells stretched to aspect ratio 10 still need line relaxation
-//! (`Smoother::Lines` with the re-discretised hierarchy): the Galerkin
-//! hierarchy relaxes its nine-point coarse levels by points.
+//! about 1e2 (their coarse-grid correction alone amplifies the error by
+//! about contrast / 33: `cargo bench -p solver --bench pressure_correction
+//! -- --diagnosis`); the Galerkin coarse-grid correction is an energy
+//! projection and cannot. On cells stretched to aspect ratio 10 the
+//! Galerkin hierarchy relaxes every level whose cells exceed aspect ratio 3
+//! by lines ([`multigrid::Smoother::Auto`]) and keeps 0.03-0.08 per PCG
+//! iteration, flat under refinement.
 
 //! Every backend rejects a right-hand side or initial guess of the wrong length
 //! or with NaN/infinity, and reports [`SolverError::NotConverged`] instead of
@@ -241,8 +244,9 @@ pub enum Backend {
     /// Conjugate gradients preconditioned by one Galerkin multigrid W(2,2)
     /// cycle ([`multigrid::MultigridConfig::galerkin`]): robust on
     /// pressure-correction operators (0.05-0.13 per iteration on bubbling
-    /// beds at contrasts 1e4 and 1e6, 64^2 to 1024^2), at about twice the
-    /// cost per iteration of `MultigridCg`.
+    /// beds at contrasts 1e4 and 1e6, 64^2 to 1024^2; 0.03-0.08 on grids
+    /// stretched to aspect ratio 10, relaxed by lines there), at about
+    /// twice the cost per iteration of `MultigridCg` (more with lines).
     GalerkinCg,
     /// Unpreconditioned conjugate gradients (for comparison).
     Cg,

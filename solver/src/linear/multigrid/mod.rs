@@ -6,7 +6,10 @@
 //!   (series/parallel combination of the fine transmissibilities, so a
 //!   coefficient jump is averaged harmonically; a non-flux diagonal term such as
 //!   `V / dt` is summed).
-//! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory.
+//! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory
+//!   (red cells optionally over-relaxed); alternating zebra line
+//!   Gauss-Seidel on five- and nine-point levels; four-colour Gauss-Seidel
+//!   on nine-point levels.
 //! - `transfer`: bilinear prolongation and its transpose as restriction.
 //! - `cycle`: the V-cycle and full multigrid (FMG).
 //! - `galerkin`: the alternative Galerkin hierarchy
@@ -137,7 +140,8 @@ pub enum Smoother {
     /// Alternating zebra line Gauss-Seidel: exact tridiagonal solves along the
     /// even then odd x-lines, then the even then odd z-lines. About three
     /// times the cost of a point sweep; robust on stretched grids (cells 10:1
-    /// or more in either direction, anywhere in the grid).
+    /// or more in either direction, anywhere in the grid). Every level, the
+    /// nine-point levels of a Galerkin hierarchy included.
     Lines,
     /// Per level: lines where the level has cells of aspect ratio above
     /// [`AUTO_LINES_ASPECT_RATIO`] (in either direction, anywhere), red-black
