@@ -89,9 +89,7 @@ fn cycle(
     smoothing: Smoothing,
     norm_of: Option<Option<usize>>,
 ) -> Option<f64> {
-    let Some((fine, rest)) = levels.split_first_mut() else {
-        return None;
-    };
+    let (fine, rest) = levels.split_first_mut()?;
     if rest.is_empty() {
         coarsest.solve(fine);
         return None;
