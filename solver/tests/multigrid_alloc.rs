@@ -48,12 +48,18 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 
 #[test]
 fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
-    // The re-discretised hierarchy and the Galerkin one (GalerkinCg's).
-    for config in [MultigridConfig::default(), MultigridConfig::galerkin()] {
+    // The re-discretised hierarchy and the Galerkin one (GalerkinCg's), the
+    // latter also on r cells stretched 1.1x (aspect ratio up to 26: every
+    // level relaxed by lines, whose factors a refresh recomputes in place).
+    for (config, ratio) in [
+        (MultigridConfig::default(), 1.0),
+        (MultigridConfig::galerkin(), 1.0),
+        (MultigridConfig::galerkin(), 1.1),
+    ] {
         // r-z column with the axis, a pressure-outlet-like top.
         let g = Grid::from_faces(
             Geometry::Axisymmetric,
-            Grid::stretched_faces(40, 0.05, 1.0).unwrap(),
+            Grid::stretched_faces(40, 0.05, ratio).unwrap(),
             Grid::stretched_faces(167, 0.5, 1.0).unwrap(),
             Boundaries::axisymmetric_column(),
         )
