@@ -112,6 +112,7 @@ fn main() {
     let mut fmg_rows = Vec::new();
     let mut setup_rows = Vec::new();
     let mut jump_rows = Vec::new();
+    let mut omega_rows = Vec::new();
     for &n in &sizes {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
@@ -226,6 +227,33 @@ fn main() {
         // F-cycle solve to 1e-8: FMG, then V-cycles.
         let (t_fsolve, s_fsolve) = time_solve(&mut fmg, &op, &b, &opts(100), budget);
         let s_fsolve = s_fsolve.unwrap();
+        // The same with the red cells over-relaxed (omega 1.3).
+        let mut fmg_w = Multigrid::new(MultigridConfig {
+            cycle: Cycle::F,
+            red_over_relaxation: 1.3,
+            ..Default::default()
+        });
+        let (t_fsolve_w, s_fsolve_w) = time_solve(&mut fmg_w, &op, &b, &opts(100), budget);
+        let s_fsolve_w = s_fsolve_w.unwrap();
+        let mut mg_w = Multigrid::new(MultigridConfig {
+            red_over_relaxation: 1.3,
+            ..Default::default()
+        });
+        let (t_mg_w, s_mg_w) = time_solve(&mut mg_w, &op, &b, &opts(100), budget);
+        let s_mg_w = s_mg_w.unwrap();
+        omega_rows.push((
+            n,
+            [
+                (t_mg_w, s_mg_w.iterations, s_mg_w.convergence_factor()),
+                (
+                    t_fsolve_w,
+                    s_fsolve_w.iterations,
+                    s_fsolve_w.convergence_factor(),
+                ),
+            ],
+            sweep,
+            t_faer,
+        ));
         fmg_rows.push((
             n,
             t_fmg,
@@ -237,6 +265,7 @@ fn main() {
             t_fsolve,
             s_fsolve.iterations,
             t_fsolve / sweep,
+            t_faer / t_fsolve,
         ));
 
         // Convergence factors: constant eps vs a 5:1 jump at a bed surface.
@@ -278,7 +307,7 @@ fn main() {
     println!();
     println!("Full multigrid (one F-cycle pass from the coarsest grid, V(2,2) per level), error vs the manufactured solution");
     println!(
-        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10} | {:>9} {:>4} {:>5}",
+        "{:>6} | {:>8} {:>5} | {:>10} {:>10} {:>6} | {:>10} {:>10} | {:>9} {:>4} {:>5} | {:>7}",
         "n",
         "FMG ms",
         "sweq",
@@ -289,11 +318,12 @@ fn main() {
         "resid",
         "F-solve",
         "it",
-        "sweq"
+        "sweq",
+        "faer/F"
     );
-    for (n, t, sweq, e_fmg, e_disc, e_alg, res, t_fs, it_fs, sweq_fs) in fmg_rows {
+    for (n, t, sweq, e_fmg, e_disc, e_alg, res, t_fs, it_fs, sweq_fs, faer_ratio) in fmg_rows {
         println!(
-            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e} | {:>9.2} {:>4} {:>5.1}",
+            "{:>6} | {:>8.2} {:>5.1} | {:>10.3e} {:>10.3e} {:>6.3} | {:>10.2e} {:>10.2e} | {:>9.2} {:>4} {:>5.1} | {:>7.1}",
             format!("{n}^2"),
             t * 1e3,
             sweq,
@@ -304,12 +334,49 @@ fn main() {
             res,
             t_fs * 1e3,
             it_fs,
-            sweq_fs
+            sweq_fs,
+            faer_ratio
         );
     }
     println!("(|e| relative L2 errors: e_FMG of the FMG result, e_disc of the exact discrete solution (faer);");
     println!(" |u-u_h|: FMG vs the exact discrete solution; resid: relative algebraic residual after FMG;");
-    println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents)");
+    println!(" F-solve: solve to 1e-8 starting with FMG, then V(2,2) cycles: ms, iterations, sweep equivalents;");
+    println!(
+        " faer/F: faer's analyse + factor + solve of the first table over the F-solve, same run)"
+    );
+    println!();
+    println!("Red cells over-relaxed (MultigridConfig::red_over_relaxation = 1.3; black cells Gauss-Seidel), to 1e-8 from zero");
+    println!(
+        "{:>6} | {:>9} {:>3} {:>6} {:>5} {:>7} | {:>9} {:>3} {:>6} {:>5} {:>7}",
+        "n",
+        "V(2,2) ms",
+        "cyc",
+        "factor",
+        "sweq",
+        "faer/V",
+        "F ms",
+        "it",
+        "factor",
+        "sweq",
+        "faer/F"
+    );
+    for (n, [(t_v, it_v, f_v), (t_f, it_f, f_f)], sweep, t_faer) in omega_rows {
+        println!(
+            "{:>6} | {:>9.2} {:>3} {:>6.3} {:>5.1} {:>7.1} | {:>9.2} {:>3} {:>6.3} {:>5.1} {:>7.1}",
+            format!("{n}^2"),
+            t_v * 1e3,
+            it_v,
+            f_v,
+            t_v / sweep,
+            t_faer / t_v,
+            t_f * 1e3,
+            it_f,
+            f_f,
+            t_f / sweep,
+            t_faer / t_f
+        );
+    }
+    println!("(faer/V, faer/F: faer's analyse + factor + solve of the first table over these solves, same run)");
     println!();
     println!("Multigrid setup: hierarchy build (new grid), and in-place refresh (new coefficients, same grid: what a coefficient change costs)");
     println!(

@@ -5,7 +5,10 @@
 
 use super::coarsest::CoarsestSolver;
 use super::hierarchy::Level;
-use super::smoother::{colour_sweep, line_sweep, residual_at9, sweep, sweep_step, sweep_steps};
+use super::smoother::{
+    colour_sweep, line_sweep, residual_at9, residual_norm_sq, residual_row_sq, sweep, sweep_step,
+    sweep_steps,
+};
 use super::transfer::{Prolonged, Restricted, Transfer};
 
 /// Smoothing of a cycle.
@@ -19,8 +22,6 @@ pub(crate) struct Smoothing {
     /// Coarse-grid visits per level: 1 for a V-cycle, 2 for a W-cycle (the
     /// coarse correction is then two cycles of the coarser problem).
     pub gamma: usize,
-    /// Alternating zebra line relaxation instead of red-black points.
-    pub lines: bool,
     /// Scale every coarse-grid correction that comes from an inexact coarse
     /// solve by the energy-minimising step (Galerkin hierarchies only).
     pub scaled: bool,
@@ -30,16 +31,20 @@ pub(crate) struct Smoothing {
 
 impl Smoothing {
     /// The colour (0 red, 1 black) whose residual the cycle leaves at zero
-    /// (the one updated last), if any.
-    pub fn zero_residual_colour(&self) -> Option<usize> {
-        if self.lines {
+    /// on the finest level `fine` (the one updated last), if any.
+    pub fn zero_residual_colour(&self, fine: &Level) -> Option<usize> {
+        if fine.lines {
             return None;
         }
+        // Without post-smoothing the coarse-grid correction comes last and
+        // leaves no colour at zero residual (this said black, which made
+        // V(nu, 0) solves report too small a residual and stop early).
         match (self.post, self.symmetric) {
-            (0, _) if self.pre == 0 => None,
-            (0, _) => Some(1),
+            (0, _) => None,
             (_, false) => Some(1),
-            (_, true) => Some(0),
+            // Red last: zero only if not over-relaxed.
+            (_, true) if fine.red_omega == 1.0 => Some(0),
+            (_, true) => None,
         }
     }
 }
@@ -55,22 +60,49 @@ pub(crate) fn v_cycle(
     coarsest: &mut CoarsestSolver,
     smoothing: Smoothing,
 ) {
-    let Some((fine, rest)) = levels.split_first_mut() else {
-        return;
-    };
+    cycle(levels, transfers, coarsest, smoothing, None);
+}
+
+/// [`v_cycle`], then the squared residual norm of `levels[0]` as
+/// [`residual_norm_sq`] with `zero_colour` gives it; on a five-point level
+/// relaxed by points it is summed inside the post-smoothing pass (each row
+/// as soon as its neighbours are final: one pass less through memory).
+pub(crate) fn v_cycle_residual(
+    levels: &mut [Level],
+    transfers: &mut [Transfer],
+    coarsest: &mut CoarsestSolver,
+    smoothing: Smoothing,
+    zero_colour: Option<usize>,
+) -> f64 {
+    match cycle(levels, transfers, coarsest, smoothing, Some(zero_colour)) {
+        Some(norm_sq) => norm_sq,
+        None => residual_norm_sq(&levels[0], zero_colour),
+    }
+}
+
+/// The cycle; with `norm_of = Some(zero_colour)` also the fused residual
+/// norm where the fused path runs (`None` where it does not).
+fn cycle(
+    levels: &mut [Level],
+    transfers: &mut [Transfer],
+    coarsest: &mut CoarsestSolver,
+    smoothing: Smoothing,
+    norm_of: Option<Option<usize>>,
+) -> Option<f64> {
+    let (fine, rest) = levels.split_first_mut()?;
     if rest.is_empty() {
         coarsest.solve(fine);
-        return;
+        return None;
     }
     let (transfer, coarser) = transfers
         .split_first_mut()
         .expect("one transfer per level pair");
     let coarse = &mut rest[0];
-    if smoothing.lines || fine.is_nine_point() {
+    if fine.lines || fine.is_nine_point() {
         // Line relaxation or a nine-point level: whole-level passes (no
         // fusing with the transfers).
         for _ in 0..smoothing.pre {
-            relax(fine, true, smoothing.lines);
+            relax(fine, true);
         }
         transfer.restrict(fine, coarse, Restricted::Residual);
         coarse.u.iter_mut().for_each(|v| *v = 0.0);
@@ -81,9 +113,9 @@ pub(crate) fn v_cycle(
         let alpha = correction_scale(rest, smoothing);
         transfer.prolong(&rest[0], fine, Prolonged::AddScaled(alpha));
         for _ in 0..smoothing.post {
-            relax(fine, !smoothing.symmetric, smoothing.lines);
+            relax(fine, !smoothing.symmetric);
         }
-        return;
+        return None;
     }
     // Pre-smoothing and residual restriction in one pass over the fine level:
     // row k is restricted as soon as rows k - 1 ..= k + 1 are final. After a
@@ -113,14 +145,30 @@ pub(crate) fn v_cycle(
     let post = smoothing.post;
     let forward = !smoothing.symmetric;
     let steps = sweep_steps(fine, post);
+    // Fused residual norm: after sweep step `s` the rows below
+    // `s + 2 - 2 post` are final, so row `r` (which reads rows r +- 1) is.
+    let mut norm_sq = 0.0;
+    let mut next = 0;
     for j in 0..fine.nz.max(steps + 1) {
         if j < fine.nz {
             transfer.prolong_row(&rest[0], fine, j, Prolonged::AddScaled(alpha));
         }
         if j >= 1 && j - 1 < steps {
             sweep_step(fine, forward, post, j - 1);
+            if let Some(zero_colour) = norm_of {
+                let final_rows = (j + 1).saturating_sub(2 * post);
+                while next + 1 < final_rows.min(fine.nz + 1) && next < fine.nz {
+                    norm_sq += residual_row_sq(fine, next, zero_colour);
+                    next += 1;
+                }
+            }
         }
     }
+    let zero_colour = norm_of?;
+    for k in next..fine.nz {
+        norm_sq += residual_row_sq(fine, k, zero_colour);
+    }
+    Some(norm_sq)
 }
 
 /// Coarse-grid visits from `fine`: `gamma`, but once where the coarse level
@@ -137,13 +185,15 @@ fn visits(fine: &Level, rest: &[Level], smoothing: Smoothing) -> usize {
     }
 }
 
-/// One relaxation sweep of a level: four-colour points on a nine-point
-/// level, alternating lines if asked, red-black points otherwise.
-fn relax(level: &mut Level, forward: bool, lines: bool) {
-    if level.is_nine_point() {
-        colour_sweep(level, forward);
-    } else if lines {
+/// One relaxation sweep of a level: alternating lines where the level is
+/// relaxed by lines (five- or nine-point, [`Level::lines`]), else
+/// four-colour points on a nine-point level and red-black points on a
+/// five-point one.
+fn relax(level: &mut Level, forward: bool) {
+    if level.lines {
         line_sweep(level, forward);
+    } else if level.is_nine_point() {
+        colour_sweep(level, forward);
     } else {
         sweep(level, forward);
     }

@@ -93,6 +93,12 @@ pub(crate) struct Level {
     pub lx_inv: Vec<f64>,
     pub lz_e: Vec<f64>,
     pub lz_inv: Vec<f64>,
+    /// The cycles relax this level by alternating lines (its factors above
+    /// are kept), else by points.
+    pub lines: bool,
+    /// Over-relaxation factor of the red cells in red-black sweeps (1:
+    /// Gauss-Seidel; [`super::MultigridConfig::red_over_relaxation`]).
+    pub red_omega: f64,
 }
 
 impl Level {
@@ -102,6 +108,21 @@ impl Level {
     pub fn drop_resistances(&mut self) {
         self.rx = Vec::new();
         self.rz = Vec::new();
+    }
+
+    /// The largest aspect ratio `max(dx / dz, dz / dx)` of the level's
+    /// cells (every column width meets every row height in some cell).
+    pub fn max_aspect_ratio(&self) -> f64 {
+        let widths = |f: &[f64]| {
+            f.windows(2)
+                .map(|w| w[1] - w[0])
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+                    (lo.min(d), hi.max(d))
+                })
+        };
+        let (x_min, x_max) = widths(&self.x_faces);
+        let (z_min, z_max) = widths(&self.z_faces);
+        (x_max / z_min).max(z_max / x_min)
     }
 
     /// True on a nine-point (Galerkin coarse) level.
@@ -162,6 +183,8 @@ impl Level {
             lx_inv: Vec::new(),
             lz_e: Vec::new(),
             lz_inv: Vec::new(),
+            lines: false,
+            red_omega: 1.0,
         }
     }
 
@@ -267,11 +290,10 @@ impl Level {
     /// line smoother (allocates the factor arrays on first use). Line `j`
     /// eliminates forward `m_j = d_j - lo_j e_{j-1}`, `e_j = hi_j / m_j`, so a
     /// solve is `g_j = (r_j + lo_j g_{j-1}) / m_j`, `u_j = g_j + e_j u_{j+1}`.
+    /// On a nine-point level the lines are the same (the west/south
+    /// couplings along them); its diagonal couplings go to the right-hand
+    /// side of the line solves.
     pub fn factor_lines(&mut self) {
-        if self.is_nine_point() {
-            // Nine-point levels relax by points (four colours).
-            return;
-        }
         let len = self.diag.len();
         for v in [
             &mut self.lx_e,

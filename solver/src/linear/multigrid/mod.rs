@@ -6,7 +6,10 @@
 //!   (series/parallel combination of the fine transmissibilities, so a
 //!   coefficient jump is averaged harmonically; a non-flux diagonal term such as
 //!   `V / dt` is summed).
-//! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory.
+//! - `smoother`: red-black Gauss-Seidel, both colours in one pass over memory
+//!   (red cells optionally over-relaxed); alternating zebra line
+//!   Gauss-Seidel on five- and nine-point levels; four-colour Gauss-Seidel
+//!   on nine-point levels.
 //! - `transfer`: bilinear prolongation and its transpose as restriction.
 //! - `cycle`: the V-cycle and full multigrid (FMG).
 //! - `galerkin`: the alternative Galerkin hierarchy
@@ -52,7 +55,7 @@ use super::{check_system, stopping_residual, LinearSolver, SolveRequest, SolveSt
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
 use coarsest::CoarsestSolver;
-use cycle::{full_multigrid, v_cycle, Smoothing};
+use cycle::{full_multigrid, v_cycle, v_cycle_residual, Smoothing};
 use hierarchy::{side_kinds, Coarsening, Level, SideKind};
 use transfer::Transfer;
 
@@ -95,6 +98,12 @@ pub struct MultigridConfig {
     pub smoother: Smoother,
     /// How the coarse operators and the transfers are made.
     pub coarse_operator: CoarseOperator,
+    /// Over-relaxation factor `omega` of the red cells in the red-black
+    /// point sweeps (five-point levels; black cells stay plain
+    /// Gauss-Seidel). 1 (the default) is Gauss-Seidel; about 1.3 saves one
+    /// to two V-cycles in ten on Poisson (`cargo xtask bench poisson`);
+    /// must lie in (0, 2).
+    pub red_over_relaxation: f64,
 }
 
 /// Coarse operators and transfers of the hierarchy.
@@ -131,8 +140,30 @@ pub enum Smoother {
     /// Alternating zebra line Gauss-Seidel: exact tridiagonal solves along the
     /// even then odd x-lines, then the even then odd z-lines. About three
     /// times the cost of a point sweep; robust on stretched grids (cells 10:1
-    /// or more in either direction, anywhere in the grid).
+    /// or more in either direction, anywhere in the grid). Every level, the
+    /// nine-point levels of a Galerkin hierarchy included.
     Lines,
+    /// Per level: lines where the level has cells of aspect ratio above
+    /// [`AUTO_LINES_ASPECT_RATIO`] (in either direction, anywhere), red-black
+    /// points elsewhere. The default of [`MultigridConfig::galerkin`]: on
+    /// uniform grids exactly the red-black cycle, on stretched ones lines
+    /// where the cells need them.
+    Auto,
+}
+
+/// Cell aspect ratio above which [`Smoother::Auto`] relaxes a level by lines
+/// (point Gauss-Seidel smooths well up to about 2).
+pub const AUTO_LINES_ASPECT_RATIO: f64 = 3.0;
+
+impl Smoother {
+    /// Whether a level with these faces is relaxed by lines.
+    fn lines_on(self, level: &Level) -> bool {
+        match self {
+            Smoother::RedBlack => false,
+            Smoother::Lines => true,
+            Smoother::Auto => level.max_aspect_ratio() > AUTO_LINES_ASPECT_RATIO,
+        }
+    }
 }
 
 impl MultigridConfig {
@@ -145,19 +176,20 @@ impl MultigridConfig {
             post: self.post_sweeps,
             symmetric: self.symmetric_smoothing,
             gamma: self.cycle_index,
-            lines: self.smoother == Smoother::Lines,
             scaled: self.coarse_operator == CoarseOperator::Galerkin,
             galerkin: self.coarse_operator == CoarseOperator::Galerkin,
         }
     }
 
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
-    /// cycles: the robust choice for pressure-correction operators
-    /// (coefficient contrasts up to 1e6 and more; the preconditioner of
-    /// [`super::Backend::GalerkinCg`]).
+    /// cycles and [`Smoother::Auto`] (lines on the levels with stretched
+    /// cells): the robust choice for pressure-correction operators
+    /// (coefficient contrasts up to 1e6 and more, cells up to aspect ratio 10
+    /// and beyond; the preconditioner of [`super::Backend::GalerkinCg`]).
     pub fn galerkin() -> Self {
         Self {
             coarse_operator: CoarseOperator::Galerkin,
+            smoother: Smoother::Auto,
             cycle_index: 2,
             ..Self::default()
         }
@@ -175,6 +207,7 @@ impl Default for MultigridConfig {
             cycle_index: 1,
             smoother: Smoother::RedBlack,
             coarse_operator: CoarseOperator::Rediscretised,
+            red_over_relaxation: 1.0,
         }
     }
 }
@@ -188,8 +221,6 @@ struct Hierarchy {
     coarsest: CoarsestSolver,
     kinds: [SideKind; 4],
     singular: bool,
-    /// Line relaxation factors kept on every level.
-    lines: bool,
     /// [`DiffusionOperator::revision`] of the operator the values are from
     /// (0, never a revision, while a refresh is incomplete).
     revision: u64,
@@ -221,9 +252,18 @@ impl Hierarchy {
             coarsenings.push(plan);
             levels.push(coarse);
         }
-        let lines = config.smoother == Smoother::Lines;
-        if lines {
-            levels.iter_mut().for_each(Level::factor_lines);
+        let omega = config.red_over_relaxation;
+        if !(omega > 0.0 && omega < 2.0) {
+            return Err(SolverError::InvalidValue(format!(
+                "red over-relaxation factor must lie in (0, 2), got {omega}"
+            )));
+        }
+        for level in levels.iter_mut() {
+            level.red_omega = omega;
+            level.lines = config.smoother.lines_on(level);
+            if level.lines {
+                level.factor_lines();
+            }
         }
         let singular = levels[0].is_singular();
         let coarsest = CoarsestSolver::new(levels.last().expect("non-empty"), singular)?;
@@ -234,7 +274,6 @@ impl Hierarchy {
             coarsest,
             kinds,
             singular,
-            lines,
             revision: op.revision(),
         })
     }
@@ -266,8 +305,8 @@ impl Hierarchy {
             self.transfers[l].refresh(fine);
             self.transfers[l].coarsen(fine, &mut self.coarsenings[l], &mut rest[0])?;
         }
-        if self.lines {
-            self.levels.iter_mut().for_each(Level::factor_lines);
+        for level in self.levels.iter_mut().filter(|l| l.lines) {
+            level.factor_lines();
         }
         self.singular = self.levels[0].is_singular();
         self.coarsest
@@ -534,7 +573,6 @@ impl Multigrid {
                 post: nu,
                 symmetric: true,
                 gamma: self.config.cycle_index,
-                lines: self.config.smoother == Smoother::Lines,
                 // A fixed linear (and symmetric) preconditioner for CG: no
                 // energy scaling, which is a nonlinear function of `r`.
                 scaled: false,
@@ -602,7 +640,8 @@ impl LinearSolver for Multigrid {
             return Ok(stats);
         }
         for it in 1..=opts.max_iterations {
-            let mut zero_colour = smoothing.zero_residual_colour();
+            let mut zero_colour = smoothing.zero_residual_colour(&h.levels[0]);
+            let mut fused = None;
             if it == 1 && cycle == Cycle::F {
                 // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
                 let fine = &mut h.levels[0];
@@ -631,13 +670,25 @@ impl LinearSolver for Multigrid {
                     }
                     zero_colour = None;
                 }
+            } else if !h.singular {
+                // The residual norm summed inside the cycle's last pass.
+                fused = Some(v_cycle_residual(
+                    &mut h.levels,
+                    &mut h.transfers,
+                    &mut h.coarsest,
+                    smoothing,
+                    zero_colour,
+                ));
             } else {
                 v_cycle(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
             }
             if h.singular {
                 Hierarchy::remove_mean(&mut h.levels[0], false);
             }
-            let rn = h.residual_norm(zero_colour);
+            let rn = match fused.take() {
+                Some(norm_sq) => norm_sq.sqrt(),
+                None => h.residual_norm(zero_colour),
+            };
             self.history.push(rn);
             stats.iterations = it;
             stats.final_residual = rn;

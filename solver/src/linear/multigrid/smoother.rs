@@ -13,10 +13,12 @@
 use super::hierarchy::Level;
 
 /// Updates the cells of one colour (`colour` 0 = red, 1 = black) in row `k`:
-/// `u_P = (f_P + sum_N T_N u_N) / A_PP`.
+/// `u_P = (f_P + sum_N T_N u_N) / A_PP`; with `OVER`, over-relaxed,
+/// `u_P += omega (that - u_P)`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn relax_row(
+fn relax_row<const OVER: bool>(
+    omega: f64,
     west: &[f64],
     south: &[f64],
     inv_diag: &[f64],
@@ -48,7 +50,13 @@ fn relax_row(
                 + *west.get_unchecked(p + 1) * *u.get_unchecked(p + 1)
                 + *south.get_unchecked(p) * *u.get_unchecked(p - s)
                 + *south.get_unchecked(p + s) * *u.get_unchecked(p + s);
-            *u.get_unchecked_mut(p) = v * *inv_diag.get_unchecked(p);
+            let gs = v * *inv_diag.get_unchecked(p);
+            *u.get_unchecked_mut(p) = if OVER {
+                let old = *u.get_unchecked(p);
+                old + omega * (gs - old)
+            } else {
+                gs
+            };
         }
         i += 2;
     }
@@ -91,17 +99,28 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
         inv_diag,
         f,
         u,
+        red_omega,
         ..
     } = level;
+    let omega = *red_omega;
+    // Red (colour 0) is over-relaxed where asked; black stays plain
+    // Gauss-Seidel, so a forward sweep still leaves zero black residuals.
+    let row = |colour: usize, k: usize, u: &mut Vec<f64>| {
+        if colour == 0 && omega != 1.0 {
+            relax_row::<true>(omega, west, south, inv_diag, f, u, nx, k, colour);
+        } else {
+            relax_row::<false>(omega, west, south, inv_diag, f, u, nx, k, colour);
+        }
+    };
     for s in 0..count {
         let Some(k) = j.checked_sub(2 * s) else {
             break;
         };
         if k < nz {
-            relax_row(west, south, inv_diag, f, u, nx, k, first);
+            row(first, k, u);
         }
         if k >= 1 && k - 1 < nz {
-            relax_row(west, south, inv_diag, f, u, nx, k - 1, second);
+            row(second, k - 1, u);
         }
     }
 }
@@ -109,12 +128,16 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
 /// Exact solves of the x-lines (rows) `k` with `k % 2 == parity`, the
 /// z-neighbours held at their current values (zebra line Gauss-Seidel), with
 /// the factors of [`Level::factor_lines`]. The forward pass stores `g` in `u`
-/// (a row's right-hand side reads only the neighbouring rows).
-fn x_lines(level: &mut Level, parity: usize) {
+/// (a row's right-hand side reads only the neighbouring rows). `NINE`: a
+/// nine-point level, whose diagonal couplings also reach only the
+/// neighbouring rows, so the zebra order is the same.
+fn x_lines<const NINE: bool>(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
+        sw,
+        se,
         f,
         u,
         lx_e,
@@ -125,7 +148,13 @@ fn x_lines(level: &mut Level, parity: usize) {
         let q0 = (k + 1) * s + 1;
         let mut g = 0.0;
         for q in q0..q0 + nx {
-            let r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            let mut r = f[q] + south[q] * u[q - s] + south[q + s] * u[q + s];
+            if NINE {
+                r += sw[q] * u[q - s - 1]
+                    + se[q] * u[q - s + 1]
+                    + sw[q + s + 1] * u[q + s + 1]
+                    + se[q + s - 1] * u[q + s - 1];
+            }
             g = (r + west[q] * g) * lx_inv[q];
             u[q] = g;
         }
@@ -138,12 +167,16 @@ fn x_lines(level: &mut Level, parity: usize) {
 }
 
 /// Exact solves of the z-lines (columns) `i` with `i % 2 == parity`, all
-/// columns of that parity together row by row (contiguous memory).
-fn z_lines(level: &mut Level, parity: usize) {
+/// columns of that parity together row by row (contiguous memory). `NINE`:
+/// as in [`x_lines`], the diagonal couplings reach only the neighbouring
+/// columns.
+fn z_lines<const NINE: bool>(level: &mut Level, parity: usize) {
     let (nx, nz, s) = (level.nx, level.nz, level.stride());
     let Level {
         west,
         south,
+        sw,
+        se,
         f,
         u,
         lz_e,
@@ -153,7 +186,13 @@ fn z_lines(level: &mut Level, parity: usize) {
     for k in 0..nz {
         let q0 = (k + 1) * s + 1;
         for q in (q0 + parity..q0 + nx).step_by(2) {
-            let r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            let mut r = f[q] + west[q] * u[q - 1] + west[q + 1] * u[q + 1];
+            if NINE {
+                r += sw[q] * u[q - s - 1]
+                    + se[q] * u[q - s + 1]
+                    + sw[q + s + 1] * u[q + s + 1]
+                    + se[q + s - 1] * u[q + s - 1];
+            }
             u[q] = (r + south[q] * u[q - s]) * lz_inv[q];
         }
     }
@@ -169,18 +208,26 @@ fn z_lines(level: &mut Level, parity: usize) {
 /// z-lines when `forward`; the exact reverse (its adjoint) otherwise, so that
 /// forward pre- and backward post-smoothing make a symmetric cycle. Robust
 /// where cells are much longer in one direction than the other (stretched
-/// grids), whichever direction that is.
+/// grids), whichever direction that is. Five- and nine-point levels.
 pub(crate) fn line_sweep(level: &mut Level, forward: bool) {
-    if forward {
-        x_lines(level, 0);
-        x_lines(level, 1);
-        z_lines(level, 0);
-        z_lines(level, 1);
+    if level.is_nine_point() {
+        line_sweep_of::<true>(level, forward);
     } else {
-        z_lines(level, 1);
-        z_lines(level, 0);
-        x_lines(level, 1);
-        x_lines(level, 0);
+        line_sweep_of::<false>(level, forward);
+    }
+}
+
+fn line_sweep_of<const NINE: bool>(level: &mut Level, forward: bool) {
+    if forward {
+        x_lines::<NINE>(level, 0);
+        x_lines::<NINE>(level, 1);
+        z_lines::<NINE>(level, 0);
+        z_lines::<NINE>(level, 1);
+    } else {
+        z_lines::<NINE>(level, 1);
+        z_lines::<NINE>(level, 0);
+        x_lines::<NINE>(level, 1);
+        x_lines::<NINE>(level, 0);
     }
 }
 
@@ -194,6 +241,25 @@ pub(crate) fn residual_at(level: &Level, p: usize) -> f64 {
         + w[p + 1] * u[p + 1]
         + so[p] * u[p - s]
         + so[p + s] * u[p + s]
+}
+
+/// [`residual_at`] without bounds checks, for the hot transfer loops.
+///
+/// # Safety
+///
+/// `p` must be an interior cell of the padded layout (`p - stride` and
+/// `p + stride + 1` inside it), and `f`, `diag`, `west`, `south` and `u`
+/// must all have the padded length.
+#[inline(always)]
+pub(crate) unsafe fn residual_at_unchecked(level: &Level, p: usize) -> f64 {
+    let s = level.stride();
+    let g = |v: &Vec<f64>, q: usize| *v.get_unchecked(q);
+    let (w, so, u) = (&level.west, &level.south, &level.u);
+    g(&level.f, p) - g(&level.diag, p) * g(u, p)
+        + g(w, p) * g(u, p - 1)
+        + g(w, p + 1) * g(u, p + 1)
+        + g(so, p) * g(u, p - s)
+        + g(so, p + s) * g(u, p + s)
 }
 
 /// Residual `f - A u` at cell `p` of a nine-point level.
@@ -293,16 +359,32 @@ fn colour_row(level: &mut Level, k: usize, forward: bool) {
 /// `zero_colour = Some(c)` the cells of colour `c` (0 red, 1 black) are known
 /// to have zero residual (they were relaxed last) and are skipped.
 pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64 {
+    (0..level.nz)
+        .map(|k| residual_row_sq(level, k, zero_colour))
+        .sum()
+}
+
+/// Row `k`'s part of [`residual_norm_sq`].
+pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize>) -> f64 {
+    assert!(
+        k < level.nz
+            && level.u.len() == level.stride() * (level.nz + 2)
+            && [&level.west, &level.south, &level.diag, &level.f]
+                .iter()
+                .all(|v| v.len() == level.u.len()),
+        "level arrays must share the padded layout"
+    );
     let mut sum = 0.0;
     let step = if zero_colour.is_some() { 2 } else { 1 };
-    for k in 0..level.nz {
-        let row = level.at(0, k);
-        // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
-        let first = zero_colour.map_or(0, |c| (k + c + 1) & 1);
-        for i in (first..level.nx).step_by(step) {
-            let r = residual_at(level, row + i);
-            sum += r * r;
-        }
+    let row = level.at(0, k);
+    // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
+    let mut i = zero_colour.map_or(0, |c| (k + c + 1) & 1);
+    while i < level.nx {
+        // SAFETY: row + i is an interior cell (i < nx, k < nz) and the
+        // arrays have the padded length (asserted above).
+        let r = unsafe { residual_at_unchecked(level, row + i) };
+        sum += r * r;
+        i += step;
     }
     sum
 }
@@ -369,6 +451,68 @@ mod tests {
                 let diff = diff.fold(0.0, f64::max);
                 assert!(diff < 1e-13, "{nx}x{nz} forward {forward}: {diff}");
                 assert_ne!(one.u, c.u);
+            }
+        }
+    }
+
+    /// Residual at every cell of rows (`x_lines`) or columns of `parity`.
+    fn line_residual(level: &Level, rows: bool, parity: usize) -> f64 {
+        let mut worst = 0.0f64;
+        for k in 0..level.nz {
+            for i in 0..level.nx {
+                if (if rows { k } else { i }) % 2 == parity {
+                    let p = level.at(i, k);
+                    let r = if level.is_nine_point() {
+                        residual_at9(level, p)
+                    } else {
+                        residual_at(level, p)
+                    };
+                    worst = worst.max(r.abs());
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn line_solves_zero_the_residual_on_their_lines_on_five_and_nine_point_levels() {
+        use super::super::hierarchy::SideKind;
+        use super::super::transfer::Transfer;
+        for (nx, nz) in [(14, 11), (13, 16)] {
+            let (_, fine) = level(nx, nz);
+            let (mut c, mut plan) = fine.coarse_structure(true).unwrap();
+            let mut t = Transfer::new(&fine, &c, &[SideKind::Dirichlet; 4], true);
+            t.coarsen(&fine, &mut plan, &mut c).unwrap();
+            for mut l in [fine, c] {
+                l.factor_lines();
+                for k in 0..l.nz {
+                    for i in 0..l.nx {
+                        let q = l.at(i, k);
+                        l.f[q] = ((q * 7919) % 13) as f64 - 6.0;
+                        l.u[q] = ((q * 104_729) % 11) as f64 * 0.1;
+                    }
+                }
+                let scale = l.f.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                for parity in [0, 1] {
+                    let before = line_residual(&l, true, parity);
+                    if l.is_nine_point() {
+                        x_lines::<true>(&mut l, parity);
+                    } else {
+                        x_lines::<false>(&mut l, parity);
+                    }
+                    let after = line_residual(&l, true, parity);
+                    assert!(
+                        after < 1e-12 * scale && before > 1e-3 * scale,
+                        "x {parity}: {after}"
+                    );
+                    if l.is_nine_point() {
+                        z_lines::<true>(&mut l, parity);
+                    } else {
+                        z_lines::<false>(&mut l, parity);
+                    }
+                    let after = line_residual(&l, false, parity);
+                    assert!(after < 1e-12 * scale, "z {parity}: {after}");
+                }
             }
         }
     }
