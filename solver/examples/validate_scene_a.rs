@@ -10,8 +10,13 @@
 //! every retried step. Prints a table and writes report/validate-scene-a.csv.
 //!
 //! `cargo run -p solver --release --example validate_scene_a -- [--t-end 30]
-//!  [--t-avg 10] [--mesh 40x167] [--quick]` (`--quick`: 3 s on 20 x 84, one
-//! friction onset and Courant 0.5, to see the table's shape in minutes).
+//!  [--t-avg 10] [--mesh 40x167] [--quick] [--triggers none,noise,jet1.5,jet3]
+//!  [--onsets 0.5,0.55] [--courants 0.5,0.2] [--rz with|without|only]
+//!  [--csv report/validate-scene-a.csv]` (`--quick`: 3 s on 20 x 84, one
+//! friction onset and Courant 0.5, to see the table's shape in minutes; the
+//! lists pick a part of the matrix, so that parts can run side by side into
+//! their own CSV files). The CSV is rewritten after every case, so a run cut
+//! off keeps the rows it finished.
 
 mod support {
     pub mod args;
@@ -47,6 +52,20 @@ struct Case {
     trigger: Trigger,
     onset: f64,
     courant: f64,
+}
+
+impl Case {
+    fn label(&self) -> String {
+        format!(
+            "{:?} {}x{} {} onset {} Co {}",
+            self.geometry,
+            self.nx,
+            self.nz,
+            self.trigger.name(),
+            self.onset,
+            self.courant
+        )
+    }
 }
 
 fn build(c: &Case) -> TwoFluidModel {
@@ -92,22 +111,45 @@ fn main() {
             "40x167".into()
         }
     });
-    let (nx, nz) = {
-        let (a, b) = mesh.split_once('x').expect("--mesh NXxNZ");
-        (a.parse::<usize>().unwrap(), b.parse::<usize>().unwrap())
+    let (nx, nz) = match mesh.split_once('x').map(|(a, b)| (a.parse(), b.parse())) {
+        Some((Ok(nx), Ok(nz))) if nx >= 4 && nz >= 4 => (nx, nz),
+        _ => fail(&format!("--mesh: '{mesh}' is not NXxNZ with NX, NZ >= 4")),
     };
-    let triggers = [
-        Trigger::None,
-        Trigger::Noise,
-        Trigger::Jet(1.5),
-        Trigger::Jet(3.0),
-    ];
-    let onsets: &[f64] = if quick { &[0.5] } else { &[0.5, 0.55] };
-    let courants: &[f64] = if quick { &[0.5] } else { &[0.5, 0.2] };
+    let triggers: Vec<Trigger> = list(&args, "--triggers", "none,noise,jet1.5,jet3")
+        .iter()
+        .map(|t| match t.as_str() {
+            "none" => Trigger::None,
+            "noise" => Trigger::Noise,
+            jet => match jet.strip_prefix("jet").map(str::parse::<f64>) {
+                Some(Ok(f)) if f > 0.0 => Trigger::Jet(f),
+                _ => fail(&format!(
+                    "--triggers: '{jet}' is none, noise or jet<factor> (e.g. jet1.5)"
+                )),
+            },
+        })
+        .collect();
+    let numbers = |key: &str, default: &str| -> Vec<f64> {
+        list(&args, key, default)
+            .iter()
+            .map(|v| match v.parse::<f64>() {
+                Ok(x) if x > 0.0 && x < 1.0 => x,
+                _ => fail(&format!("{key}: '{v}' is not a number in (0, 1)")),
+            })
+            .collect()
+    };
+    let onsets = numbers("--onsets", if quick { "0.5" } else { "0.5,0.55" });
+    let courants = numbers("--courants", if quick { "0.5" } else { "0.5,0.2" });
+    let rz = args.text("--rz").unwrap_or_else(|| "with".into());
+    if !matches!(rz.as_str(), "with" | "without" | "only") {
+        fail(&format!("--rz: '{rz}' is with, without or only"));
+    }
+    let path = args
+        .text("--csv")
+        .unwrap_or_else(|| "report/validate-scene-a.csv".into());
     let mut cases = Vec::new();
-    for &trigger in &triggers {
-        for &onset in onsets {
-            for &courant in courants {
+    for &trigger in triggers.iter().filter(|_| rz != "only") {
+        for &onset in &onsets {
+            for &courant in &courants {
                 cases.push(Case {
                     geometry: Geometry::Planar,
                     nx,
@@ -119,19 +161,27 @@ fn main() {
             }
         }
     }
-    cases.push(Case {
-        geometry: Geometry::Axisymmetric,
-        nx: nx / 2,
-        nz,
-        trigger: Trigger::Noise,
-        onset: 0.5,
-        courant: 0.5,
-    });
+    if rz != "without" {
+        cases.push(Case {
+            geometry: Geometry::Axisymmetric,
+            nx: nx / 2,
+            nz,
+            trigger: Trigger::Noise,
+            onset: 0.5,
+            courant: 0.5,
+        });
+    }
+    if let Some(dir) = std::path::Path::new(&path).parent() {
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            fail(&format!("--csv: cannot create {}: {e}", dir.display()));
+        }
+    }
     let weight = 2498.0;
-    let mut csv = String::from("geometry,mesh,trigger,friction_onset,courant,dp_mean_pa,dp_stderr_pa,dp_error_percent,dp_std_pa,bed_height_m,bed_gradient_pa_per_m,alpha_variance,bubbles,dt_mean_s,dt_min_s,steps,rejected,taps_pa\n");
+    let mut csv = String::from("geometry,mesh,trigger,friction_onset,courant,dp_mean_pa,dp_stderr_pa,dp_error_percent,dp_std_pa,bed_height_m,bed_gradient_pa_per_m,alpha_variance,bubbles,dt_mean_s,dt_min_s,steps,rejected,wall_s,taps_pa\n");
     println!("scene A neutral, t in [{t_avg}, {t_end}] s, W/A = {weight} Pa");
-    println!("{:>5} {:>7} {:>8} {:>5} {:>4} | {:>8} {:>6} {:>7} {:>6} | {:>6} {:>8} {:>8} {:>5} | {:>8} {:>8} {:>6} {:>4}", "geom", "mesh", "trigger", "onset", "Co", "dP [Pa]", "+-", "err %", "std", "H [m]", "dP/dz", "var a_s", "bub", "dt mean", "dt min", "steps", "rej");
+    println!("{:>5} {:>7} {:>8} {:>5} {:>4} | {:>8} {:>6} {:>7} {:>6} | {:>6} {:>8} {:>8} {:>5} | {:>8} {:>8} {:>6} {:>4} {:>6}", "geom", "mesh", "trigger", "onset", "Co", "dP [Pa]", "+-", "err %", "std", "H [m]", "dP/dz", "var a_s", "bub", "dt mean", "dt min", "steps", "rej", "wall s");
     for c in &cases {
+        let started = std::time::Instant::now();
         let mut m = build(c);
         let (mut dp, mut var, mut bub) = (
             BatchMeans::default(),
@@ -141,9 +191,14 @@ fn main() {
         let mut prof = vec![0.0; c.nz];
         let taps = m.tap_heights();
         let mut tap_sum = vec![0.0; taps.len()];
-        let (mut dt_min, mut span) = (f64::INFINITY, 0.0);
+        let (mut dt_min, mut span, mut window_steps) = (f64::INFINITY, 0.0, 0usize);
         let mut failed = None;
+        let mut next_report = 1.0;
         while m.time() < t_end {
+            if m.time() >= next_report {
+                eprintln!("  {}: t = {:.1} s", c.label(), m.time());
+                next_report += 1.0;
+            }
             let r = match m.step(t_end - m.time()) {
                 Ok(r) => r,
                 Err(e) => {
@@ -163,18 +218,13 @@ fn main() {
                     *s += m.pressure_at(*z) * r.dt;
                 }
                 span += r.dt;
+                window_steps += 1;
                 dt_min = dt_min.min(r.dt);
             }
         }
         let (steps, rejected) = m.step_counts();
         if let Some(e) = failed {
-            println!(
-                "{:?} {} {}: FAILED at t = {:.3}: {e}",
-                c.geometry,
-                c.trigger.name(),
-                c.onset,
-                m.time()
-            );
+            println!("{}: FAILED at t = {:.3}: {e}", c.label(), m.time());
             continue;
         }
         for p in prof.iter_mut() {
@@ -193,21 +243,40 @@ fn main() {
         let cells = format!("{}x{}", c.nx, c.nz);
         let (trigger, onset, courant) = (c.trigger.name(), c.onset, c.courant);
         let (dp_err, dp_std) = (100.0 * (mean - weight) / weight, dp.std_dev());
-        let (var_mean, bub_mean, dt_mean) = (var.mean(), bub.mean(), span / steps as f64);
+        // The mean accepted dt over the averaging window (steps and rejections:
+        // the whole run).
+        let (var_mean, bub_mean) = (var.mean(), bub.mean());
+        let dt_mean = span / window_steps.max(1) as f64;
+        let wall = started.elapsed().as_secs_f64();
         println!(
-            "{geom:>5} {cells:>7} {trigger:>8} {onset:>5.2} {courant:>4.1} | {mean:>8.1} {err:>6.1} {dp_err:>7.2} {dp_std:>6.1} | {h:>6.4} {grad:>8.0} {var_mean:>8.2e} {bub_mean:>5.2} | {dt_mean:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4}"
+            "{geom:>5} {cells:>7} {trigger:>8} {onset:>5.2} {courant:>4.1} | {mean:>8.1} {err:>6.1} {dp_err:>7.2} {dp_std:>6.1} | {h:>6.4} {grad:>8.0} {var_mean:>8.2e} {bub_mean:>5.2} | {dt_mean:>8.2e} {dt_min:>8.2e} {steps:>6} {rejected:>4} {wall:>6.0}"
         );
         let taps_s: Vec<String> = taps_mean.iter().map(|p| format!("{p:.1}")).collect();
         let _ = writeln!(
             csv,
-            "{geom},{cells},{trigger},{onset},{courant},{mean:.3},{err:.3},{dp_err:.4},{dp_std:.3},{h:.5},{grad:.1},{var_mean:.5e},{bub_mean:.3},{dt_mean:.4e},{dt_min:.4e},{steps},{rejected},{}",
+            "{geom},{cells},{trigger},{onset},{courant},{mean:.3},{err:.3},{dp_err:.4},{dp_std:.3},{h:.5},{grad:.1},{var_mean:.5e},{bub_mean:.3},{dt_mean:.4e},{dt_min:.4e},{steps},{rejected},{wall:.1},{}",
             taps_s.join(";")
         );
+        // Rewritten after every case: a run cut off keeps what it finished.
+        if let Err(e) = std::fs::write(&path, &csv) {
+            eprintln!("could not write {path}: {e}");
+        }
     }
-    std::fs::create_dir_all("report").ok();
-    let path = "report/validate-scene-a.csv";
-    match std::fs::write(path, csv) {
-        Ok(()) => println!("wrote {path}"),
-        Err(e) => eprintln!("could not write {path}: {e}"),
-    }
+    println!("wrote {path}");
+}
+
+/// Ends the program with `message` (exit code 2): a bad argument, never a panic.
+fn fail(message: &str) -> ! {
+    eprintln!("{message}");
+    std::process::exit(2)
+}
+
+/// The comma-separated list after `key`, or `default`.
+fn list(args: &Args, key: &str, default: &str) -> Vec<String> {
+    args.text(key)
+        .unwrap_or_else(|| default.into())
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect()
 }
