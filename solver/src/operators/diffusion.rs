@@ -48,8 +48,41 @@ pub struct DiffusionOperator {
     pub north: Vec<f64>,
     /// Boundary part of the right-hand side, `sum_b T_b u_b + sum_n k_b g_b A_b`.
     boundary_rhs: Vec<f64>,
+    /// The grid's face areas and centre distances, computed once.
+    geometry: FaceGeometry,
     /// See [`DiffusionOperator::revision`].
     revision: u64,
+}
+
+/// The grid-only factors of the transmissibilities `T_f = k_f A_f / d_f`:
+/// the values [`Grid::x_face_area`], [`Grid::z_face_area`],
+/// [`Grid::x_face_distance`] and [`Grid::z_face_distance`] return, kept so
+/// that a coefficient update ([`DiffusionOperator::set_face_coefficients`],
+/// every outer iteration of the CFD) does not recompute them per face.
+#[derive(Debug, Clone)]
+struct FaceGeometry {
+    /// Area of every x-face, row-major like FaceX (`(nx + 1) * nz`).
+    x_area: Vec<f64>,
+    /// Area of the z-faces of column `i` (`nx`).
+    z_area: Vec<f64>,
+    /// Centre distance across x-face column `i` (`nx + 1`).
+    x_dist: Vec<f64>,
+    /// Centre distance across z-face row `k` (`nz + 1`).
+    z_dist: Vec<f64>,
+}
+
+impl FaceGeometry {
+    fn of(g: &Grid) -> Self {
+        let (nx, nz) = (g.nx(), g.nz());
+        Self {
+            x_area: (0..nz)
+                .flat_map(|k| (0..=nx).map(move |i| g.x_face_area(i, k)))
+                .collect(),
+            z_area: (0..nx).map(|i| g.z_face_area(i)).collect(),
+            x_dist: (0..=nx).map(|i| g.x_face_distance(i)).collect(),
+            z_dist: (0..=nz).map(|k| g.z_face_distance(k)).collect(),
+        }
+    }
 }
 
 /// Source of [`DiffusionOperator::revision`] numbers (0 is never handed out).
@@ -103,6 +136,7 @@ impl DiffusionOperator {
             south,
             north,
             boundary_rhs,
+            geometry: FaceGeometry::of(grid),
             revision: 0,
         };
         op.fill();
@@ -170,89 +204,108 @@ impl DiffusionOperator {
     fn fill(&mut self) {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
-        // Per face: the transmissibility t and the coefficient times the face
-        // area (the closures borrow only the grid and the coefficients).
-        let x_face = |face: usize, k: usize| {
-            let ka = self.coeff_x.at(face, k) * g.x_face_area(face, k);
-            (ka / g.x_face_distance(face), ka)
+        let geo = &self.geometry;
+        let (cx, cz) = (self.coeff_x.as_slice(), self.coeff_z.as_slice());
+        assert!(
+            geo.x_area.len() == (nx + 1) * nz
+                && cx.len() == (nx + 1) * nz
+                && cz.len() == nx * (nz + 1)
+                && self.diag.len() == nx * nz,
+            "diffusion operator arrays do not match the grid"
+        );
+        // Does a boundary face of this side add its transmissibility to the
+        // diagonal (Dirichlet, not an axis)? Neumann and axis faces add 0,
+        // which leaves the sum exactly what skipping them gives.
+        let on_diagonal = |side: Side| {
+            g.boundaries().get(side) != BoundaryKind::Axis
+                && matches!(self.bc.get(side), SideBc::Dirichlet(_))
         };
-        let z_face = |i: usize, face: usize| {
-            let ka = self.coeff_z.at(i, face) * g.z_face_area(i);
-            (ka / g.z_face_distance(face), ka)
-        };
+        let [west_d, east_d, south_d, north_d] =
+            [Side::West, Side::East, Side::South, Side::North].map(on_diagonal);
         for k in 0..nz {
-            // West face i, east face i + 1, south face k, north face k + 1.
-            let mut west_face = x_face(0, k);
+            let xa = &geo.x_area[k * (nx + 1)..(k + 1) * (nx + 1)];
+            let cxr = &cx[k * (nx + 1)..(k + 1) * (nx + 1)];
+            let cz_south = &cz[k * nx..(k + 1) * nx];
+            let cz_north = &cz[(k + 1) * nx..(k + 2) * nx];
+            let (dist_south, dist_north) = (geo.z_dist[k], geo.z_dist[k + 1]);
+            // West face i, east face i + 1, south face k, north face k + 1;
+            // each face's T = (k_f A_f) / d_f computed once: a cell takes its
+            // west one from its west neighbour and its south one from the
+            // row below.
+            let mut t_west = cxr[0] * xa[0] / geo.x_dist[0];
             for i in 0..nx {
-                let p = g.idx(i, k);
-                let east_face = x_face(i + 1, k);
-                let north_face = z_face(i, k + 1);
-                // An interior south face is the north face of the cell below.
-                let south_face = if k > 0 {
-                    (self.south[p], 0.0)
+                let p = k * nx + i;
+                let t_east = cxr[i + 1] * xa[i + 1] / geo.x_dist[i + 1];
+                let t_south = if k > 0 {
+                    self.south[p]
                 } else {
-                    z_face(i, 0)
+                    cz_south[i] * geo.z_area[i] / dist_south
                 };
-                let faces = [
-                    (Side::West, i > 0, west_face, k),
-                    (Side::East, i + 1 < nx, east_face, k),
-                    (Side::South, k > 0, south_face, i),
-                    (Side::North, k + 1 < nz, north_face, i),
-                ];
-                let (mut d, mut rhs) = (0.0, 0.0);
-                for (side, neighbour, (t, ka), along) in faces {
-                    if neighbour {
-                        d += t;
-                    } else {
-                        Self::add_boundary(&mut d, &mut rhs, &self.bc, g, side, along, t, ka);
-                    }
-                }
-                let interior = |(_, neighbour, (t, _), _): (Side, bool, (f64, f64), usize)| {
-                    if neighbour {
-                        t
-                    } else {
-                        0.0
-                    }
-                };
+                let t_north = cz_north[i] * geo.z_area[i] / dist_north;
+                let (w, e, s, n) = (i > 0, i + 1 < nx, k > 0, k + 1 < nz);
+                let mut d = 0.0;
+                d += if w || west_d { t_west } else { 0.0 };
+                d += if e || east_d { t_east } else { 0.0 };
+                d += if s || south_d { t_south } else { 0.0 };
+                d += if n || north_d { t_north } else { 0.0 };
                 self.diag[p] = d;
-                self.boundary_rhs[p] = rhs;
-                self.west[p] = interior(faces[0]);
-                self.east[p] = interior(faces[1]);
-                self.south[p] = interior(faces[2]);
-                self.north[p] = interior(faces[3]);
-                if k + 1 < nz {
-                    self.south[p + nx] = north_face.0;
+                self.west[p] = if w { t_west } else { 0.0 };
+                self.east[p] = if e { t_east } else { 0.0 };
+                self.south[p] = if s { t_south } else { 0.0 };
+                self.north[p] = if n { t_north } else { 0.0 };
+                if n {
+                    self.south[p + nx] = t_north;
                 }
-                west_face = east_face;
+                t_west = t_east;
+            }
+        }
+        // The boundary right-hand side, side by side in the order west,
+        // east, south, north (a corner cell sums its two in that order).
+        self.boundary_rhs.iter_mut().for_each(|r| *r = 0.0);
+        for side in [Side::West, Side::East, Side::South, Side::North] {
+            let along = if matches!(side, Side::West | Side::East) {
+                nz
+            } else {
+                nx
+            };
+            for j in 0..along {
+                let (p, t, ka) = match side {
+                    Side::West | Side::East => {
+                        let (i, face) = if side == Side::West {
+                            (0, 0)
+                        } else {
+                            (nx - 1, nx)
+                        };
+                        let ka = cx[j * (nx + 1) + face] * geo.x_area[j * (nx + 1) + face];
+                        (j * nx + i, ka / geo.x_dist[face], ka)
+                    }
+                    Side::South | Side::North => {
+                        let (k, face) = if side == Side::South {
+                            (0, 0)
+                        } else {
+                            (nz - 1, nz)
+                        };
+                        let ka = cz[face * nx + j] * geo.z_area[j];
+                        (k * nx + j, ka / geo.z_dist[face], ka)
+                    }
+                };
+                self.boundary_rhs[p] += Self::boundary_rhs(&self.bc, g, side, j, t, ka);
             }
         }
         self.mark_modified();
     }
 
-    /// Adds the contribution of a boundary face: `t` is its transmissibility,
-    /// `ka` the coefficient times the face area, `j` the face index along the side.
-    #[allow(clippy::too_many_arguments)]
-    fn add_boundary(
-        diag: &mut f64,
-        rhs: &mut f64,
-        bc: &ScalarBc,
-        g: &Grid,
-        side: Side,
-        j: usize,
-        t: f64,
-        ka: f64,
-    ) {
+    /// The right-hand-side contribution of a boundary face: `t` is its
+    /// transmissibility, `ka` the coefficient times the face area, `j` the
+    /// face index along the side (a Dirichlet face also adds `t` to the
+    /// diagonal, see [`DiffusionOperator::fill`]; an axis face nothing).
+    fn boundary_rhs(bc: &ScalarBc, g: &Grid, side: Side, j: usize, t: f64, ka: f64) -> f64 {
         if g.boundaries().get(side) == BoundaryKind::Axis {
-            return;
+            return 0.0;
         }
         match bc.get(side) {
-            SideBc::Dirichlet(v) => {
-                *diag += t;
-                *rhs += t * v.at(j);
-            }
-            SideBc::Neumann(v) => {
-                *rhs += ka * v.at(j);
-            }
+            SideBc::Dirichlet(v) => t * v.at(j),
+            SideBc::Neumann(v) => ka * v.at(j),
         }
     }
 
