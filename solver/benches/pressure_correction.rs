@@ -41,6 +41,14 @@
 //! `-- --diagnosis` prints only a table that takes the standalone V(2,2)
 //! apart on the 40 x 167 column (two- and three-grid cycles, the coarse-grid
 //! correction alone, all sides Dirichlet): why it diverges there.
+//!
+//! `-- --cfd [--cfd-mesh 40x167] [--cfd-times 1,2,3]` prints only a table on
+//! the CFD's own operators: scene A's bed run with the two-fluid model
+//! ([`solver::two_fluid::samples`]) and its pressure-correction system taken
+//! at the given times: the largest transmissibility ratio within a cell,
+//! V(2,2), MG-PCG (the CFD's backend) and Galerkin PCG from zero to 1e-8,
+//! the CFD's own solve (p' from zero to 1e-2, the refresh included), and
+//! faer's refactorisation and solve.
 
 mod common;
 
@@ -51,6 +59,7 @@ use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
 use solver::linear::LinearSolver;
 use solver::operators::DiffusionOperator;
+use solver::two_fluid::samples::scene_a_pressure_samples;
 use solver::{Boundaries, Geometry, Grid};
 
 struct Case {
@@ -320,11 +329,190 @@ fn standalone_diagnosis() {
     println!();
 }
 
+/// The value after `key` in the arguments, if any.
+fn arg<'a>(args: &'a [String], key: &str) -> Option<&'a str> {
+    args.iter()
+        .position(|a| a == key)
+        .and_then(|i| args.get(i + 1))
+        .map(String::as_str)
+}
+
+/// Largest ratio between the transmissibilities of two faces of one cell.
+fn cell_contrast(op: &DiffusionOperator) -> f64 {
+    (0..op.len())
+        .map(|p| {
+            let t = [op.west[p], op.east[p], op.south[p], op.north[p]];
+            let hi = t.iter().fold(0.0f64, |m, v| m.max(*v));
+            let lo = t
+                .iter()
+                .filter(|v| **v > 0.0)
+                .fold(f64::INFINITY, |m, v| m.min(*v));
+            if hi > 0.0 {
+                hi / lo
+            } else {
+                1.0
+            }
+        })
+        .fold(1.0, f64::max)
+}
+
+/// `--cfd`: the table on the two-fluid model's own pressure corrections.
+fn cfd_operators(args: &[String]) {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let mesh = arg(args, "--cfd-mesh").unwrap_or("40x167");
+    let Some((nx, nz)) = mesh
+        .split_once('x')
+        .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)))
+    else {
+        eprintln!("--cfd-mesh: '{mesh}' is not NXxNZ");
+        std::process::exit(2);
+    };
+    let times: Vec<f64> = match arg(args, "--cfd-times")
+        .unwrap_or("1,2,3")
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<Vec<_>, _>>()
+    {
+        Ok(t) if !t.is_empty() && t.windows(2).all(|w| w[0] < w[1]) => t,
+        _ => {
+            eprintln!("--cfd-times: a comma-separated increasing list of times [s]");
+            std::process::exit(2);
+        }
+    };
+    println!(
+        "The CFD's own pressure corrections: scene A's bed, {mesh}, +-1 % noise, default closures"
+    );
+    println!("(run with the two-fluid model to each time; the system of that step's last outer iteration)");
+    let samples = match scene_a_pressure_samples(nx, nz, &times) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("the scene A run failed: {e}");
+            std::process::exit(1);
+        }
+    };
+    println!(
+        "{:>7} {:>9} {:>8} | {:>13} | {:>17} | {:>17} | {:>7} {:>7} | {:>11} | {:>7}",
+        "t [s]",
+        "contrast",
+        "sweep",
+        "V(2,2)",
+        "MG-PCG to 1e-8",
+        "G-PCG to 1e-8",
+        "refresh",
+        "G refr",
+        "CFD: 1e-2",
+        "faer"
+    );
+    println!(
+        "{:>7} {:>9} {:>8} | {:>13} | {:>17} | {:>17} | {:>7} {:>7} | {:>11} | {:>7}",
+        "",
+        "in a cell",
+        "ns/cell",
+        "cyc  mean",
+        "it  mean   sweq",
+        "it  mean   sweq",
+        "sweq",
+        "sweq",
+        "it   sweq",
+        "sweq"
+    );
+    for s in &samples {
+        let (op, b) = (&s.operator, s.rhs.as_slice());
+        let cells = op.len();
+        let mut mg = Multigrid::new(MultigridConfig::default());
+        let mut x = vec![0.0; cells];
+        mg.smooth(op, b, &mut x, 1).unwrap();
+        let t1 = best_time(0.2, 3, || mg.smooth(op, b, &mut x, 1).unwrap());
+        let t21 = best_time(0.3, 3, || mg.smooth(op, b, &mut x, 21).unwrap());
+        let sweep = ((t21 - t1) / 20.0).max(1e-12);
+        let mut x = vec![0.0; cells];
+        let v_cell = match mg.solve(op, b, &mut x, &opts(100)) {
+            Ok(st) => format!("{:>4} {:>8.3}", st.iterations, st.convergence_factor()),
+            Err(_) => format!("{:>13}", "fail"),
+        };
+        let pcg_row = |config: MultigridConfig| {
+            let mut pcg = Cg::with_multigrid(config);
+            let mut x = vec![0.0; cells];
+            match pcg.solve(op, b, &mut x, &opts(200)) {
+                Ok(st) => {
+                    let t = best_time(0.3, 2, || {
+                        x.iter_mut().for_each(|v| *v = 0.0);
+                        pcg.solve(op, b, &mut x, &opts(200)).unwrap();
+                    });
+                    format!(
+                        "{:>3} {:>6.3} {:>6.1}",
+                        st.iterations,
+                        st.convergence_factor(),
+                        t / sweep
+                    )
+                }
+                Err(_) => format!("{:>17}", "fail"),
+            }
+        };
+        let (pcg_cell, gal_cell) = (
+            pcg_row(MultigridConfig::default()),
+            pcg_row(MultigridConfig::galerkin()),
+        );
+        let t_refresh = refresh_time(&mut mg, op, 0.3);
+        let mut mg_g = Multigrid::new(MultigridConfig::galerkin());
+        let t_refresh_g = refresh_time(&mut mg_g, op, 0.3);
+        // The CFD's solve: a new revision of the operator (refresh
+        // included), p' from zero to 1e-2 of ||b||.
+        let mut pcg = Cg::with_multigrid(MultigridConfig::default());
+        let cfd_opts = solver::linear::SolveOptions {
+            rel_tol: 1e-2,
+            abs_tol: 1e-300,
+            max_iterations: 100,
+        };
+        let mut op_c = op.clone();
+        let mut x = vec![0.0; cells];
+        let its = pcg
+            .solve(&op_c, b, &mut x, &cfd_opts)
+            .map(|st| st.iterations);
+        let t_cfd = best_time(0.3, 5, || {
+            op_c.mark_modified();
+            x.iter_mut().for_each(|v| *v = 0.0);
+            pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
+        });
+        let mut direct = Direct::new();
+        let mut xd = vec![0.0; cells];
+        direct.solve(op, b, &mut xd, &opts(1)).unwrap();
+        // Refactorised every solve: two operators alternate (faer keeps a
+        // factorisation while the values stay the same).
+        let mut op_d = op.clone();
+        let scaled = |f: &[f64]| f.iter().map(|v| v * (1.0 + 1e-9)).collect::<Vec<f64>>();
+        op_d.set_face_coefficients(
+            &scaled(op.coeff_x().as_slice()),
+            &scaled(op.coeff_z().as_slice()),
+        )
+        .unwrap();
+        let t_faer = best_time(0.3, 2, || {
+            direct.solve(&op_d, b, &mut xd, &opts(1)).unwrap();
+            direct.solve(op, b, &mut xd, &opts(1)).unwrap();
+        }) / 2.0;
+        println!(
+            "{:>7.2} {:>9.1e} {:>8.2} | {v_cell} | {pcg_cell} | {gal_cell} | {:>7.1} {:>7.1} | {:>3} {:>6.1} | {:>7.1}",
+            s.time,
+            cell_contrast(op),
+            sweep / cells as f64 * 1e9,
+            t_refresh / sweep,
+            t_refresh_g / sweep,
+            its.map_or("fail".to_string(), |i| i.to_string()),
+            t_cfd / sweep,
+            t_faer / sweep,
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let sizes = grid_sizes(&args);
     if args.iter().any(|a| a == "--diagnosis") {
         standalone_diagnosis();
+        return;
+    }
+    if args.iter().any(|a| a == "--cfd") {
+        cfd_operators(&args);
         return;
     }
     // Compare single-threaded codes: multigrid runs on one core.

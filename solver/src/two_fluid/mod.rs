@@ -45,6 +45,7 @@ pub mod momentum;
 pub mod momentum_convection;
 pub mod partial_elimination;
 pub mod pressure_correction;
+pub mod samples;
 pub mod solids_region;
 pub mod state;
 pub mod time_step;

@@ -17,6 +17,7 @@ use super::state::FlowState;
 use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
 use crate::operators::advection::UpwindCandidates;
+use crate::operators::DiffusionOperator;
 use std::time::Instant;
 
 /// Whether an iteration oscillates slowly, from its last change |x_k -
@@ -452,6 +453,15 @@ impl TwoFluidModel {
     /// The last accepted step.
     pub fn last_step(&self) -> StepReport {
         self.last
+    }
+    /// The pressure-correction system `A p' = b` of the last outer iteration
+    /// (of the last attempt, accepted or not): the operator `sum_k a_k d_k`
+    /// on the faces with its boundary conditions, and `b`, minus the net
+    /// volume outflow per cell [m^3/s]. `None` before the first step. For
+    /// the linear-solver benches and tests, which take real operators of a
+    /// bubbling bed from here.
+    pub fn pressure_correction_system(&self) -> Option<(&DiffusionOperator, &[f64])> {
+        self.pressure.system()
     }
     /// Accepted steps and rejected attempts so far.
     pub fn step_counts(&self) -> (usize, usize) {

@@ -73,6 +73,11 @@ impl PressureCorrection {
         }
     }
 
+    /// The operator and right-hand side of the last solve (`None` before it).
+    pub fn system(&self) -> Option<(&DiffusionOperator, &[f64])> {
+        self.operator.as_ref().map(|op| (op, self.rhs.as_slice()))
+    }
+
     /// Solves for p' given the predicted volume fluxes' net outflow per cell
     /// and the flux-weighted face volume fractions `alpha_x/z` per phase.
     #[allow(clippy::too_many_arguments)]
