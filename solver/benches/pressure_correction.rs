@@ -53,7 +53,7 @@
 mod common;
 
 use common::{best_time, grid_sizes, opts, refresh_time, thread_seconds};
-use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
+use solver::linear::bubbling_bed::{self, mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
@@ -130,35 +130,9 @@ fn cases(sizes: &[usize]) -> Vec<Case> {
     out
 }
 
-/// The 0.12 m (planar) or 0.06 m radius (r-z) x 0.5 m column with `39 m x
-/// 167 m` cells, x (r) cells stretched by `1.1^(1/m)` from a wall cell of
-/// aspect ratio dz/dx = 10 (planar: the west wall; r-z: the outer wall),
-/// uniform in z: `m = 1` the grid of the earlier benches, `m = 2, 4` its
-/// refinements (same wall aspect ratio).
+/// [`solver::linear::bubbling_bed::stretched_column`] (valid `m`).
 fn stretched_column(m: usize, rz: bool) -> Grid {
-    let ratio = 1.1f64.powf(1.0 / m as f64);
-    let (nx, nz) = (39 * m, 167 * m);
-    let z = Grid::stretched_faces(nz, 0.5, 1.0).unwrap();
-    if rz {
-        let r_max = 0.06;
-        let f = Grid::stretched_faces(nx, r_max, ratio).unwrap();
-        let x: Vec<f64> = f.iter().rev().map(|v| r_max - v).collect();
-        Grid::from_faces(
-            Geometry::Axisymmetric,
-            x,
-            z,
-            Boundaries::axisymmetric_column(),
-        )
-        .unwrap()
-    } else {
-        Grid::from_faces(
-            Geometry::Planar,
-            Grid::stretched_faces(nx, 0.12, ratio).unwrap(),
-            z,
-            Boundaries::column(),
-        )
-        .unwrap()
-    }
+    bubbling_bed::stretched_column(m, rz).expect("a valid refinement")
 }
 
 /// The growth ratio of `n` geometric cells whose first one is `1 / aspect`

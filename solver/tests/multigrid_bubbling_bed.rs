@@ -19,7 +19,7 @@
 //! ([`Smoother::Auto`]), and the factor stays flat as the stretched grids
 //! are refined (`galerkin_pcg_is_flat_under_refinement_of_stretched_beds`).
 
-use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
+use solver::linear::bubbling_bed::{self, mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
@@ -64,36 +64,9 @@ fn grids() -> Vec<(&'static str, Grid, f64)> {
     ]
 }
 
-/// The 0.12 m (planar) or 0.06 m radius (r-z) x 0.5 m column with `39 m x
-/// 167 m` cells, x (r) cells stretched by `1.1^(1/m)` from a wall cell of
-/// aspect ratio dz/dx = 10 (the planar grid's west wall; the r-z grid's
-/// outer wall, the axis west), uniform in z: `m = 1` is the bench's
-/// stretched grid, `m = 2` its refinement.
+/// [`solver::linear::bubbling_bed::stretched_column`] (valid `m`).
 fn stretched_column(m: usize, rz: bool) -> Grid {
-    let ratio = 1.1f64.powf(1.0 / m as f64);
-    let (nx, nz) = (39 * m, 167 * m);
-    let z = Grid::stretched_faces(nz, 0.5, 1.0).unwrap();
-    if rz {
-        // Small cells at the outer wall r = R: mirror the stretched faces.
-        let r_max = 0.06;
-        let f = Grid::stretched_faces(nx, r_max, ratio).unwrap();
-        let x: Vec<f64> = f.iter().rev().map(|v| r_max - v).collect();
-        Grid::from_faces(
-            Geometry::Axisymmetric,
-            x,
-            z,
-            Boundaries::axisymmetric_column(),
-        )
-        .unwrap()
-    } else {
-        Grid::from_faces(
-            Geometry::Planar,
-            Grid::stretched_faces(nx, 0.12, ratio).unwrap(),
-            z,
-            Boundaries::column(),
-        )
-        .unwrap()
-    }
+    bubbling_bed::stretched_column(m, rz).expect("a valid refinement")
 }
 
 #[test]

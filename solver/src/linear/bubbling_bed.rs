@@ -26,9 +26,10 @@
 //! Positions are physical (metres), so the same seed gives the same bed on
 //! every grid of the same domain: convergence can be compared across `n`.
 
+use crate::boundary::Boundaries;
 use crate::error::SolverError;
 use crate::field::Field;
-use crate::grid::Grid;
+use crate::grid::{Geometry, Grid};
 use crate::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
 use crate::random::SplitMix64;
 
@@ -155,6 +156,42 @@ pub fn outlet_bc() -> ScalarBc {
         east: SideBc::zero_gradient(),
         south: SideBc::zero_gradient(),
         north: SideBc::zero_value(),
+    }
+}
+
+/// The 0.12 m (planar) or 0.06 m radius (r-z) x 0.5 m column with `39 m x
+/// 167 m` cells, x (r) cells stretched by `1.1^(1/m)` from a wall cell of
+/// aspect ratio dz/dx = 10 (the planar grid's west wall; the r-z grid's
+/// outer wall, the axis west), uniform in z: `m = 1` is the pressure
+/// bench's stretched grid, `m = 2, 4` its refinements (the same wall aspect
+/// ratio). `m` must be at least 1.
+pub fn stretched_column(m: usize, rz: bool) -> Result<Grid, SolverError> {
+    if m == 0 {
+        return Err(SolverError::InvalidValue(
+            "stretched column refinement m must be at least 1".into(),
+        ));
+    }
+    let ratio = 1.1f64.powf(1.0 / m as f64);
+    let (nx, nz) = (39 * m, 167 * m);
+    let z = Grid::stretched_faces(nz, 0.5, 1.0)?;
+    if rz {
+        // Small cells at the outer wall r = R: mirror the stretched faces.
+        let r_max = 0.06;
+        let f = Grid::stretched_faces(nx, r_max, ratio)?;
+        let x: Vec<f64> = f.iter().rev().map(|v| r_max - v).collect();
+        Grid::from_faces(
+            Geometry::Axisymmetric,
+            x,
+            z,
+            Boundaries::axisymmetric_column(),
+        )
+    } else {
+        Grid::from_faces(
+            Geometry::Planar,
+            Grid::stretched_faces(nx, 0.12, ratio)?,
+            z,
+            Boundaries::column(),
+        )
     }
 }
 
