@@ -162,10 +162,15 @@ fn short_scene_c_without_charge_stays_at_rest_and_with_charge_moves() {
             assert!(v.abs() < 1e-9, "t = {}: {c} = {v}", row[0]);
         }
     }
-    // The initial uniform fractions, unchanged.
+    // The initial uniform fractions, unchanged to 1e-9: the Theta solve
+    // stops at outer.theta_solver_tolerance (1e-4), so its iterate is not
+    // exactly uniform next to the walls, and the resulting solids-pressure
+    // differences move the fractions by round-off-sized amounts (8e-12
+    // measured here; 2.2e-10 in two_fluid_bed's zero-gravity box, which
+    // measures the scaling with the tolerance).
     for (s, a0) in [0.00453, 0.1943, 0.31].iter().enumerate() {
         for a in &rest[s * 144..(s + 1) * 144] {
-            assert!((a - a0).abs() < 1e-12, "phase {s}: {a} vs {a0}");
+            assert!((a - a0).abs() < 1e-9, "phase {s}: {a} vs {a0}");
         }
     }
     let (_, moved, dir1) = run_scene("segregation.toml", "cfd-c1", |s| s, n);
