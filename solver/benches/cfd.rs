@@ -208,20 +208,14 @@ fn main() {
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
     let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
-    let meshes: Vec<(usize, usize)> = get("--meshes")
-        .unwrap_or_else(|| {
-            if quick {
-                "20x84,40x167".into()
-            } else {
-                "20x84,40x167,80x334".into()
-            }
-        })
-        .split(',')
-        .map(|m| {
-            let (a, b) = m.split_once('x').expect("mesh as NXxNZ");
-            (a.parse().unwrap(), b.parse().unwrap())
-        })
-        .collect();
+    let meshes = args.meshes(
+        "--meshes",
+        if quick {
+            "20x84,40x167"
+        } else {
+            "20x84,40x167,80x334"
+        },
+    );
     println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(

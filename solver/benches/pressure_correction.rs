@@ -50,7 +50,12 @@
 //! the CFD's own solve (p' from zero to 1e-2, the refresh included), and
 //! faer's refactorisation and solve.
 
+// Shared with benches/cfd.rs and the examples; not every helper is used here.
+#[allow(dead_code)]
+#[path = "../examples/support/args.rs"]
+mod args;
 mod common;
+use args::{fail, Args};
 
 use common::{best_time, grid_sizes, opts, refresh_time, thread_seconds};
 use solver::linear::bubbling_bed::{self, mass_imbalance, BubblingBed};
@@ -303,56 +308,24 @@ fn standalone_diagnosis() {
     println!();
 }
 
-/// The value after `key` in the arguments, if any.
-fn arg<'a>(args: &'a [String], key: &str) -> Option<&'a str> {
-    args.iter()
-        .position(|a| a == key)
-        .and_then(|i| args.get(i + 1))
-        .map(String::as_str)
-}
-
-/// Largest ratio between the transmissibilities of two faces of one cell.
-fn cell_contrast(op: &DiffusionOperator) -> f64 {
-    (0..op.len())
-        .map(|p| {
-            let t = [op.west[p], op.east[p], op.south[p], op.north[p]];
-            let hi = t.iter().fold(0.0f64, |m, v| m.max(*v));
-            let lo = t
-                .iter()
-                .filter(|v| **v > 0.0)
-                .fold(f64::INFINITY, |m, v| m.min(*v));
-            if hi > 0.0 {
-                hi / lo
-            } else {
-                1.0
-            }
-        })
-        .fold(1.0, f64::max)
-}
-
 /// `--cfd`: the table on the two-fluid model's own pressure corrections.
-fn cfd_operators(args: &[String]) {
+fn cfd_operators() {
     faer::set_global_parallelism(faer::Par::Seq);
-    let mesh = arg(args, "--cfd-mesh").unwrap_or("40x167");
-    let Some((nx, nz)) = mesh
-        .split_once('x')
-        .and_then(|(a, b)| Some((a.parse().ok()?, b.parse().ok()?)))
-    else {
-        eprintln!("--cfd-mesh: '{mesh}' is not NXxNZ");
-        std::process::exit(2);
+    let args = Args::from_env();
+    let mesh = args.text("--cfd-mesh").unwrap_or_else(|| "40x167".into());
+    let (nx, nz) = match args.meshes("--cfd-mesh", "40x167")[..] {
+        [one] => one,
+        _ => fail("--cfd-mesh: one mesh NXxNZ"),
     };
-    let times: Vec<f64> = match arg(args, "--cfd-times")
-        .unwrap_or("1,2,3")
-        .split(',')
-        .map(|t| t.trim().parse::<f64>())
-        .collect::<Result<Vec<_>, _>>()
-    {
-        Ok(t) if !t.is_empty() && t.windows(2).all(|w| w[0] < w[1]) => t,
-        _ => {
-            eprintln!("--cfd-times: a comma-separated increasing list of times [s]");
-            std::process::exit(2);
-        }
-    };
+    // Positive and increasing: checked by scene_a_pressure_samples.
+    let times: Vec<f64> = args
+        .list("--cfd-times", "1,2,3")
+        .iter()
+        .map(|t| {
+            t.parse::<f64>()
+                .unwrap_or_else(|_| fail(&format!("--cfd-times: '{t}' is not a time [s]")))
+        })
+        .collect();
     println!(
         "The CFD's own pressure corrections: scene A's bed, {mesh}, +-1 % noise, default closures"
     );
@@ -467,7 +440,7 @@ fn cfd_operators(args: &[String]) {
         println!(
             "{:>7.2} {:>9.1e} {:>8.2} | {v_cell} | {pcg_cell} | {gal_cell} | {:>7.1} {:>7.1} | {:>3} {:>6.1} | {:>7.1}",
             s.time,
-            cell_contrast(op),
+            s.cell_contrast(),
             sweep / cells as f64 * 1e9,
             t_refresh / sweep,
             t_refresh_g / sweep,
@@ -486,7 +459,7 @@ fn main() {
         return;
     }
     if args.iter().any(|a| a == "--cfd") {
-        cfd_operators(&args);
+        cfd_operators();
         return;
     }
     // Compare single-threaded codes: multigrid runs on one core.

@@ -26,7 +26,7 @@ use solver::two_fluid::{
 };
 use solver::{Boundaries, Geometry, Grid};
 use std::fmt::Write as _;
-use support::args::Args;
+use support::args::{fail, Args};
 
 #[derive(Clone, Copy, Debug)]
 enum Trigger {
@@ -104,18 +104,13 @@ fn main() {
     let quick = args.flag("--quick");
     let t_end: f64 = args.value("--t-end", if quick { 3.0 } else { 30.0 });
     let t_avg: f64 = args.value("--t-avg", if quick { 1.0 } else { 10.0 });
-    let mesh = args.text("--mesh").unwrap_or_else(|| {
-        if quick {
-            "20x84".into()
-        } else {
-            "40x167".into()
-        }
-    });
-    let (nx, nz) = match mesh.split_once('x').map(|(a, b)| (a.parse(), b.parse())) {
-        Some((Ok(nx), Ok(nz))) if nx >= 4 && nz >= 4 => (nx, nz),
-        _ => fail(&format!("--mesh: '{mesh}' is not NXxNZ with NX, NZ >= 4")),
+    let default_mesh = if quick { "20x84" } else { "40x167" };
+    let (nx, nz) = match args.meshes("--mesh", default_mesh)[..] {
+        [one] => one,
+        _ => fail("--mesh: one mesh NXxNZ"),
     };
-    let triggers: Vec<Trigger> = list(&args, "--triggers", "none,noise,jet1.5,jet3")
+    let triggers: Vec<Trigger> = args
+        .list("--triggers", "none,noise,jet1.5,jet3")
         .iter()
         .map(|t| match t.as_str() {
             "none" => Trigger::None,
@@ -129,7 +124,7 @@ fn main() {
         })
         .collect();
     let numbers = |key: &str, default: &str| -> Vec<f64> {
-        list(&args, key, default)
+        args.list(key, default)
             .iter()
             .map(|v| match v.parse::<f64>() {
                 Ok(x) if x > 0.0 && x < 1.0 => x,
@@ -263,20 +258,4 @@ fn main() {
         }
     }
     println!("wrote {path}");
-}
-
-/// Ends the program with `message` (exit code 2): a bad argument, never a panic.
-fn fail(message: &str) -> ! {
-    eprintln!("{message}");
-    std::process::exit(2)
-}
-
-/// The comma-separated list after `key`, or `default`.
-fn list(args: &Args, key: &str, default: &str) -> Vec<String> {
-    args.text(key)
-        .unwrap_or_else(|| default.into())
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .collect()
 }

@@ -22,24 +22,6 @@ fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     norm2(&d) / norm2(b)
 }
 
-/// Largest ratio between the transmissibilities of two faces of one cell.
-fn contrast(op: &solver::operators::DiffusionOperator) -> f64 {
-    let mut worst: f64 = 1.0;
-    for p in 0..op.len() {
-        let t: Vec<f64> = [op.west[p], op.east[p], op.south[p], op.north[p]]
-            .into_iter()
-            .filter(|t| *t > 0.0)
-            .collect();
-        let (lo, hi) = t
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-        if hi > 0.0 {
-            worst = worst.max(hi / lo);
-        }
-    }
-    worst
-}
-
 #[test]
 fn every_backend_solves_the_cfds_own_pressure_corrections() {
     let samples = scene_a_pressure_samples(20, 84, &[0.1, 0.3, 0.6]).unwrap();
@@ -47,10 +29,10 @@ fn every_backend_solves_the_cfds_own_pressure_corrections() {
         let (op, b) = (&s.operator, &s.rhs);
         // Real jumps (bed against freeboard), not a smooth field.
         assert!(
-            contrast(op) > 10.0,
+            s.cell_contrast() > 10.0,
             "t = {:.2}: contrast {}",
             s.time,
-            contrast(op)
+            s.cell_contrast()
         );
         let tight = SolveOptions {
             rel_tol: 1e-12,
@@ -97,7 +79,7 @@ fn every_backend_solves_the_cfds_own_pressure_corrections() {
             println!(
                 "t = {:.2} s, contrast {:.1e}: {name:>16} {:>3} iterations, factor {:.3}, off faer {e:.1e}",
                 s.time,
-                contrast(op),
+                s.cell_contrast(),
                 st.iterations,
                 st.convergence_factor()
             );

@@ -46,3 +46,43 @@ impl Args {
         }
     }
 }
+
+impl Args {
+    /// The comma-separated list after `key` (or `default`), empty items
+    /// dropped.
+    pub fn list(&self, key: &str, default: &str) -> Vec<String> {
+        self.text(key)
+            .unwrap_or_else(|| default.into())
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .collect()
+    }
+
+    /// The comma-separated meshes `NXxNZ` after `key` (or `default`); a mesh
+    /// that does not parse, or has fewer than 4 cells a side, ends the
+    /// program naming the key.
+    pub fn meshes(&self, key: &str, default: &str) -> Vec<(usize, usize)> {
+        self.list(key, default)
+            .iter()
+            .map(|m| {
+                parse_mesh(m)
+                    .unwrap_or_else(|| fail(&format!("{key}: '{m}' is not NXxNZ with NX, NZ >= 4")))
+            })
+            .collect()
+    }
+}
+
+/// `NXxNZ` as `(nx, nz)`, both at least 4.
+pub fn parse_mesh(mesh: &str) -> Option<(usize, usize)> {
+    let (a, b) = mesh.split_once('x')?;
+    let (nx, nz) = (a.trim().parse().ok()?, b.trim().parse().ok()?);
+    (nx >= 4 && nz >= 4).then_some((nx, nz))
+}
+
+/// Ends the program with `message` (exit code 2): a bad argument, never a
+/// panic.
+pub fn fail(message: &str) -> ! {
+    eprintln!("{message}");
+    std::process::exit(2)
+}

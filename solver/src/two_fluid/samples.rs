@@ -24,13 +24,45 @@ pub struct PressureSample {
     pub rhs: Vec<f64>,
 }
 
+impl PressureSample {
+    /// The largest ratio between the transmissibilities of two faces of
+    /// one cell (boundary faces without a neighbour left out): how sharply
+    /// the coefficients jump.
+    pub fn cell_contrast(&self) -> f64 {
+        let op = &self.operator;
+        (0..op.len())
+            .map(|p| {
+                let t = [op.west[p], op.east[p], op.south[p], op.north[p]];
+                let hi = t.iter().fold(0.0f64, |m, v| m.max(*v));
+                let lo = t
+                    .iter()
+                    .filter(|v| **v > 0.0)
+                    .fold(f64::INFINITY, |m, v| m.min(*v));
+                if hi > 0.0 {
+                    hi / lo
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::max)
+    }
+}
+
 /// Runs scene A's bed (default closures) on `nx x nz` cells and takes the
-/// pressure-correction system at each of `times` [s] (increasing).
+/// pressure-correction system at each of `times` [s] (positive,
+/// increasing; anything else is an input error naming `times`).
 pub fn scene_a_pressure_samples(
     nx: usize,
     nz: usize,
     times: &[f64],
 ) -> Result<Vec<PressureSample>, TwoFluidError> {
+    let increasing = times.windows(2).all(|w| w[0] < w[1]);
+    if !(times.first().is_none_or(|t| *t > 0.0) && increasing) {
+        return Err(TwoFluidError::input(
+            "times",
+            format!("sample times must be positive and increasing, got {times:?}"),
+        ));
+    }
     let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column())?;
     let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4).with_noise(1, 0.01);
     let mut model = TwoFluidModel::new(grid, TwoFluidConfig::bubbling_bed(), init)?;
