@@ -5,17 +5,32 @@
 //! Run with `cargo xtask bench pareto-poisson` (or `cargo bench -p solver
 //! --bench pareto_poisson -- --out DIR`; `--quick` stops at 256^2). Writes
 //! `DIR/pareto-poisson.csv` and `DIR/pareto-poisson.png` (DIR defaults to
-//! `report/` of the workspace).
+//! `report/`; a relative DIR is taken from the workspace root).
 //!
 //! Problem: as benches/poisson.rs, `div grad u = f` on the unit square, `u = 0`
 //! on the walls, `u = e^x sin(pi x) e^(z/2) sin(pi z)`. Error: relative L2
 //! norm of `u_h - u` over the cells. Time: thread CPU time of the solve from
 //! zero (hierarchy / factorisation built beforehand, as when the operator is
 //! kept between solves), best of repetitions. A point is on the front when no
-//! other point has both a smaller time and a smaller error. The CSV marks the
-//! electrostatics unit's present default (multigrid V(2,2) to rel_tol 1e-10)
-//! with `default` and the fastest point on the front whose error is within 1%
-//! of the discretisation error with `recommended`.
+//! other point has both a smaller time and a smaller error. The CSV marks
+//! - `default`: the electrostatics unit's default (`Backend::MultigridFmg`,
+//!   an FMG first cycle then V(2,2), to rel_tol 1e-6; until 2026-12-17
+//!   V(2,2) to 1e-10, marked `former-default`);
+//! - `converged`: the fastest point whose algebraic error (its distance to
+//!   the discrete solution, faer's) is at most 1 % of the discretisation
+//!   error: an algebraically converged solve, whose error is the
+//!   discretisation's whatever the problem (the electrostatics default is
+//!   chosen among these);
+//! - `recommended`: the fastest point on the front whose error is at most
+//!   1.01 times the discretisation error (it may lie below it: on this smooth
+//!   problem the algebraic error of one FMG pass partly cancels the
+//!   discretisation error, which a default should not rely on).
+//!
+//! Then a warm-started series (what the electrostatics unit does in a coupled
+//! run): 20 solves, each from the previous solution, of a source that moves
+//! by 2 % of the domain per solve; per backend the mean time per solve and
+//! the largest algebraic error (against the direct solve of each step)
+//! relative to the discretisation error.
 
 mod common;
 
@@ -42,20 +57,118 @@ struct Point {
     tolerance: f64,
     time: f64,
     error: f64,
+    /// Relative L2 distance to the discrete solution (faer's).
+    algebraic: f64,
     iterations: usize,
     front: bool,
-    mark: &'static str,
+    /// Marks joined by `+` (see the module doc).
+    mark: String,
+}
+
+/// Adds `mark` to a point's marks.
+fn add_mark(marks: &mut String, mark: &str) {
+    if !marks.is_empty() {
+        marks.push('+');
+    }
+    marks.push_str(mark);
+}
+
+/// `div grad u` on the unit square of `n x n` cells, `u = 0` on every side.
+fn poisson_operator(n: usize) -> (Grid, DiffusionOperator) {
+    let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let cell = Field::from_fn_cells(&g, |_, _| 1.0);
+    let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
+    let op = DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+    (g, op)
+}
+
+/// Solves of the warm-started series (module doc).
+const WARM_STEPS: usize = 20;
+
+/// The warm-started series of the module doc on `n x n` cells: per solver,
+/// the mean time per solve [s] and the largest relative algebraic error
+/// `||x - x_direct|| / ||x_direct||` over the series.
+fn warm_series(n: usize, e_disc: f64) {
+    let (g, op) = poisson_operator(n);
+    // A Gaussian charge that rises by 2 % of the domain per solve.
+    let rhs = |step: usize| {
+        let z0 = 0.3 + 0.02 * step as f64;
+        let f = Field::from_fn_cells(&g, |x, z| {
+            (-((x - 0.45).powi(2) + (z - z0).powi(2)) / (2.0 * 0.1f64.powi(2))).exp()
+        });
+        op.rhs(&f).unwrap()
+    };
+    let rhs: Vec<Vec<f64>> = (0..=WARM_STEPS).map(rhs).collect();
+    let mut direct = Direct::new();
+    let exact: Vec<Vec<f64>> = rhs
+        .iter()
+        .map(|b| {
+            let mut x = vec![0.0; op.len()];
+            direct
+                .solve(&op, b, &mut x, &SolveOptions::default())
+                .unwrap();
+            x
+        })
+        .collect();
+    let fmg = |tol| {
+        (
+            MultigridConfig {
+                cycle: Cycle::F,
+                ..Default::default()
+            },
+            tol,
+        )
+    };
+    let cases = [
+        (
+            "MG V(2,2) 1e-10 (former default)",
+            (MultigridConfig::default(), 1e-10),
+        ),
+        ("MG F+V(2,2) 1e-6 (default)", fmg(1e-6)),
+        ("MG F+V(2,2) 1e-4", fmg(1e-4)),
+        ("MG F+V(2,2) 1e-2", fmg(1e-2)),
+    ];
+    for (name, (config, tol)) in cases {
+        let o = SolveOptions {
+            rel_tol: tol,
+            abs_tol: 0.0,
+            max_iterations: 100,
+        };
+        let mut mg = Multigrid::new(config);
+        let mut x = vec![0.0; op.len()];
+        mg.solve(&op, &rhs[0], &mut x, &o).unwrap();
+        let (mut time, mut cycles, mut worst) = (0.0, 0, 0.0f64);
+        for step in 1..=WARM_STEPS {
+            let t = common::thread_seconds();
+            let s = mg.solve(&op, &rhs[step], &mut x, &o).unwrap();
+            time += common::thread_seconds() - t;
+            cycles += s.iterations;
+            let d: Vec<f64> = x.iter().zip(&exact[step]).map(|(a, e)| a - e).collect();
+            worst = worst.max(norm2(&d) / norm2(&exact[step]));
+        }
+        println!(
+            "{n:>5}^2  {name:<34} {:>9.3} ms/solve {:>5.2} cycles/solve  algebraic error {:.2e} ({:.1e} of the discretisation error {:.2e})",
+            time / WARM_STEPS as f64 * 1e3,
+            cycles as f64 / WARM_STEPS as f64,
+            worst,
+            worst / e_disc,
+            e_disc
+        );
+    }
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let quick = args.iter().any(|a| a == "--quick");
+    // `cargo bench` runs this in the package's folder: a relative --out is
+    // taken from the workspace root, where the command is typed.
+    let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let out = args
         .iter()
         .position(|a| a == "--out")
         .and_then(|i| args.get(i + 1))
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../report"));
+        .map(|d| workspace.join(d))
+        .unwrap_or_else(|| workspace.join("report"));
     faer::set_global_parallelism(faer::Par::Seq);
     let sizes: Vec<usize> = if quick {
         vec![32, 64, 128, 256]
@@ -66,11 +179,7 @@ fn main() {
     let mut points = Vec::new();
     let mut disc_error = Vec::new();
     for &n in &sizes {
-        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-        let cell = Field::from_fn_cells(&g, |_, _| 1.0);
-        let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
-        let op =
-            DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+        let (g, op) = poisson_operator(n);
         let f = Field::from_fn_cells(&g, |x, z| {
             let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
             xpp * zv + xv * zpp
@@ -80,6 +189,17 @@ fn main() {
         let error = |x: &[f64]| {
             let d: Vec<f64> = x.iter().zip(exact.as_slice()).map(|(a, e)| a - e).collect();
             norm2(&d) / norm2(exact.as_slice())
+        };
+        // The discrete solution (faer, exact to rounding) and the algebraic
+        // error of an iterate against it.
+        let mut xd = vec![0.0; op.len()];
+        Direct::new()
+            .solve(&op, &b, &mut xd, &SolveOptions::default())
+            .unwrap();
+        let discrete = xd.clone();
+        let algebraic = |x: &[f64]| {
+            let d: Vec<f64> = x.iter().zip(&discrete).map(|(a, e)| a - e).collect();
+            norm2(&d) / norm2(&discrete)
         };
         let budget = 0.3;
         let mut run = |name: &str, tol: f64, solver: &mut dyn LinearSolver, cap: usize| {
@@ -102,9 +222,10 @@ fn main() {
                 tolerance: tol,
                 time: t,
                 error: error(&x),
+                algebraic: algebraic(&x),
                 iterations: s.iterations,
                 front: false,
-                mark: "",
+                mark: String::new(),
             });
         };
         for &tol in &tolerances {
@@ -138,13 +259,11 @@ fn main() {
             tolerance: f64::NAN,
             time: t,
             error: error(&x),
+            algebraic: algebraic(&x),
             iterations: 1,
             front: false,
-            mark: "",
+            mark: String::new(),
         });
-        let mut d = Direct::new();
-        let mut xd = vec![0.0; op.len()];
-        d.solve(&op, &b, &mut xd, &SolveOptions::default()).unwrap();
         let t = best_time(budget, 2, || {
             let mut fresh = Direct::new();
             fresh
@@ -159,9 +278,10 @@ fn main() {
             tolerance: 0.0,
             time: t,
             error: e,
+            algebraic: algebraic(&xd),
             iterations: 1,
             front: false,
-            mark: "",
+            mark: String::new(),
         });
         eprintln!("{n}^2 done");
     }
@@ -174,7 +294,21 @@ fn main() {
     }
     for p in points.iter_mut() {
         if p.method == "MG V(2,2)" && p.tolerance == 1e-10 {
-            p.mark = "default";
+            add_mark(&mut p.mark, "former-default");
+        }
+        if p.method == "MG F+V(2,2)" && p.tolerance == 1e-6 {
+            add_mark(&mut p.mark, "default");
+        }
+    }
+    for &(n, e_disc) in &disc_error {
+        let converged = points
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.n == n && p.algebraic <= 0.01 * e_disc)
+            .min_by(|a, b| a.1.time.total_cmp(&b.1.time))
+            .map(|(i, _)| i);
+        if let Some(i) = converged {
+            add_mark(&mut points[i].mark, "converged");
         }
     }
     for &(n, e_disc) in &disc_error {
@@ -185,26 +319,24 @@ fn main() {
             .min_by(|a, b| a.1.time.total_cmp(&b.1.time))
             .map(|(i, _)| i);
         if let Some(i) = best {
-            points[i].mark = if points[i].mark.is_empty() {
-                "recommended"
-            } else {
-                "default+recommended"
-            };
+            add_mark(&mut points[i].mark, "recommended");
         }
     }
     std::fs::create_dir_all(&out).unwrap();
-    let mut csv =
-        String::from("n,cells,method,rel_tol,time_ms,error_l2,iterations,on_front,mark\n");
+    let mut csv = String::from(
+        "n,cells,method,rel_tol,time_ms,error_l2,algebraic_error_l2,iterations,on_front,mark\n",
+    );
     for p in &points {
         writeln!(
             csv,
-            "{},{},{},{},{:.6},{:.6e},{},{},{}",
+            "{},{},\"{}\",{},{:.6},{:.6e},{:.3e},{},{},{}",
             p.n,
             p.n * p.n,
             p.method,
             p.tolerance,
             p.time * 1e3,
             p.error,
+            p.algebraic,
             p.iterations,
             p.front,
             p.mark
@@ -239,10 +371,15 @@ fn main() {
         style: viz::SeriesStyle::Line,
     });
     for (label, mark) in [
-        ("present default (V(2,2), 1e-10)", "default"),
+        ("former default (V(2,2), 1e-10)", "former-default"),
+        ("default (FMG + V(2,2), 1e-6)", "default"),
+        ("fastest converged per mesh", "converged"),
         ("recommended per mesh", "recommended"),
     ] {
-        let pts: Vec<&Point> = points.iter().filter(|p| p.mark.contains(mark)).collect();
+        let pts: Vec<&Point> = points
+            .iter()
+            .filter(|p| p.mark.split('+').any(|m| m == mark))
+            .collect();
         if !pts.is_empty() {
             series.push(viz::Series {
                 label: label.into(),
@@ -268,4 +405,10 @@ fn main() {
     .unwrap();
     println!("{csv}");
     println!("wrote {} and {}", csv_path.display(), png_path.display());
+    println!("\nwarm-started series ({WARM_STEPS} solves, each from the last solution, a Gaussian charge rising 2 % of the domain per solve):");
+    for &(n, e_disc) in &disc_error {
+        if n >= 64 {
+            warm_series(n, e_disc);
+        }
+    }
 }

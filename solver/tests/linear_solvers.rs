@@ -151,8 +151,9 @@ fn assert_factor_below(s: &SolveStats, bound: f64, what: &str) {
 }
 
 /// Every backend: the tests that check all of them loop over this list.
-const BACKENDS: [Backend; 5] = [
+const BACKENDS: [Backend; 6] = [
     Backend::Multigrid,
+    Backend::MultigridFmg,
     Backend::MultigridCg,
     Backend::GalerkinCg,
     Backend::Cg,

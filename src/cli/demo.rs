@@ -51,8 +51,11 @@ pub enum Permittivity {
 pub enum LinearBackend {
     /// Unpreconditioned conjugate gradients.
     Cg,
-    /// Geometric multigrid cycles.
+    /// Geometric multigrid V-cycles.
     Multigrid,
+    /// Geometric multigrid, an FMG pass first, then V-cycles (the
+    /// electrostatics unit's default).
+    MultigridFmg,
     /// Conjugate gradients preconditioned by a multigrid V-cycle.
     MultigridCg,
     /// faer sparse Cholesky.
@@ -64,6 +67,7 @@ impl LinearBackend {
         match self {
             LinearBackend::Cg => Backend::Cg,
             LinearBackend::Multigrid => Backend::Multigrid,
+            LinearBackend::MultigridFmg => Backend::MultigridFmg,
             LinearBackend::MultigridCg => Backend::MultigridCg,
             LinearBackend::Direct => Backend::Direct,
         }
@@ -109,11 +113,11 @@ pub struct Args {
     /// Relative permittivity for --permittivity constant [-].
     #[arg(long, default_value_t = 2.5)]
     pub eps_constant: f64,
-    /// Linear solver.
-    #[arg(long, value_enum, default_value_t = LinearBackend::Multigrid)]
+    /// Linear solver (default: the electrostatics unit's).
+    #[arg(long, value_enum, default_value_t = LinearBackend::MultigridFmg)]
     pub backend: LinearBackend,
-    /// Relative residual of the linear solve [-].
-    #[arg(long, default_value_t = 1e-10)]
+    /// Relative residual of the linear solve [-] (default: the electrostatics unit's).
+    #[arg(long, default_value_t = ElectrostaticsConfig::default().rel_tol)]
     pub tol: f64,
 }
 
@@ -309,4 +313,18 @@ pub fn exec(args: Args) -> Result<()> {
         start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The demo's default solver is the electrostatics unit's.
+    #[test]
+    fn default_backend_is_the_units() {
+        assert_eq!(
+            LinearBackend::MultigridFmg.backend(),
+            ElectrostaticsConfig::default().backend
+        );
+    }
 }

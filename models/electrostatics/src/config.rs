@@ -27,13 +27,22 @@ pub struct ElectrostaticsConfig {
 
 impl Default for ElectrostaticsConfig {
     /// The linear fit of Tan et al. (the source's permittivity model,
-    /// physics.md sec. 2), geometric multigrid backend, relative tolerance
-    /// 1e-10, no skipping, grounded walls.
+    /// physics.md sec. 2), geometric multigrid with an FMG first cycle
+    /// ([`Backend::MultigridFmg`]) to a relative residual of 1e-6, no
+    /// skipping, grounded walls.
+    ///
+    /// The solver setting is the fastest point of the time/error front
+    /// (`cargo xtask bench pareto-poisson`, report/pareto-poisson.csv) among
+    /// the solves whose error against the exact solution equals the
+    /// discretisation error (within 1 % of the direct solve's): 3.5x / 3.3x /
+    /// 1.5x faster than multigrid V-cycles to 1e-10 at 128^2 / 256^2 / 512^2,
+    /// with the same error to three digits (docs/multigrid.md
+    /// "Electrostatics defaults").
     fn default() -> Self {
         Self {
             permittivity: PermittivityModel::LinearFit,
-            backend: Backend::Multigrid,
-            rel_tol: 1e-10,
+            backend: Backend::MultigridFmg,
+            rel_tol: 1e-6,
             max_iterations: 20_000,
             skip_tolerance: 0.0,
             wall: WallModel::Grounded,

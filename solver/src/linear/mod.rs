@@ -238,6 +238,11 @@ pub enum Backend {
     /// Geometric multigrid cycles (the default: O(N)).
     #[default]
     Multigrid,
+    /// Geometric multigrid, full multigrid (FMG) on the defect as the first
+    /// cycle, then V-cycles ([`multigrid::Cycle::F`]): keeps a warm start and
+    /// reaches discretisation accuracy in about one pass (the electrostatics
+    /// unit's default; docs/multigrid.md "Electrostatics defaults").
+    MultigridFmg,
     /// Conjugate gradients preconditioned by one multigrid V-cycle of the
     /// re-discretised hierarchy.
     MultigridCg,
@@ -261,6 +266,12 @@ impl Backend {
             Backend::Multigrid => Box::new(multigrid::Multigrid::new(
                 multigrid::MultigridConfig::default(),
             )),
+            Backend::MultigridFmg => {
+                Box::new(multigrid::Multigrid::new(multigrid::MultigridConfig {
+                    cycle: multigrid::Cycle::F,
+                    ..Default::default()
+                }))
+            }
             Backend::MultigridCg => {
                 Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
             }
