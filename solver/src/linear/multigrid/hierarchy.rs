@@ -389,10 +389,17 @@ impl Level {
         for k in 0..nz {
             let q = self.at(0, k);
             let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
+            // `&` and `|` instead of `&&` (no branch: the loop vectorises);
+            // NaN fails both comparisons.
             for (id, d) in id.iter_mut().zip(d) {
-                bad |= !(d.is_finite() && *d > 0.0);
                 *id = 1.0 / d;
             }
+            // A count (an integer sum vectorises; NaN fails both comparisons).
+            let positive_finite = d
+                .iter()
+                .map(|d| ((*d > 0.0) & (*d < f64::INFINITY)) as usize)
+                .sum::<usize>();
+            bad |= positive_finite != nx;
             if !resistances {
                 continue;
             }
@@ -481,39 +488,32 @@ impl Level {
     pub fn coarsen_into(&self, plan: &mut Coarsening, c: &mut Self) -> Result<(), SolverError> {
         let (nx, nz) = (c.nx, c.nz);
         let (fnx, fnz) = (self.nx, self.nz);
-        let fine_x = |i: usize| {
-            if plan.cx {
-                2 * i..(2 * i + 2).min(fnx)
+        // The fine cells (first, count) that coarse cell i / k merges.
+        let span = |i: usize, coarsened: bool, n: usize| {
+            if coarsened {
+                (2 * i, (n - 2 * i).min(2))
             } else {
-                i..i + 1
+                (i, 1)
             }
         };
-        let fine_z = |k: usize| {
-            if plan.cz {
-                2 * k..(2 * k + 2).min(fnz)
-            } else {
-                k..k + 1
-            }
-        };
-        // x-faces: series along each fine row, parallel over the merged rows.
+        // x-faces: series along each fine row, parallel over the merged rows
+        // (in row order, as the sums were always taken).
         for kc in 0..nz {
             let q = c.at(0, kc);
-            c.west[q..q + nx].iter_mut().for_each(|t| *t = 0.0);
-            c.boundary_t[0][kc] = 0.0;
-            c.boundary_t[1][kc] = 0.0;
-            for k in fine_z(kc) {
+            let (k0, rows) = span(kc, plan.cz, fnz);
+            let (mut west_t, mut east_t) = (0.0, 0.0);
+            let cw = &mut c.west[q..q + nx];
+            cw.iter_mut().for_each(|t| *t = 0.0);
+            for k in k0..k0 + rows {
                 let r = &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
-                for jc in 0..=nx {
-                    let t = series(&plan.path_x[jc], |j| r[j]);
-                    if jc == 0 {
-                        c.boundary_t[0][kc] += t;
-                    } else if jc == nx {
-                        c.boundary_t[1][kc] += t;
-                    } else {
-                        c.west[q + jc] += t;
-                    }
+                west_t += series(&plan.path_x[0], r);
+                for (t, path) in cw[1..].iter_mut().zip(&plan.path_x[1..nx]) {
+                    *t += series(path, r);
                 }
+                east_t += series(&plan.path_x[nx], r);
             }
+            c.boundary_t[0][kc] = west_t;
+            c.boundary_t[1][kc] = east_t;
         }
         // z-faces: the series resistance of every fine column at once, then
         // parallel over the merged columns.
@@ -526,30 +526,39 @@ impl Level {
                     *v += w * r;
                 }
             }
-            for ic in 0..nx {
+            // A column that conducts nothing (R = 0 only for T = inf, which
+            // `finish` cannot make; R = inf for T = 0) adds nothing; a
+            // select instead of a branch.
+            let parallel = |i0: usize, n: usize| {
                 let mut t = 0.0;
-                for i in fine_x(ic) {
-                    let r = column_r[i];
-                    if r > 0.0 && r.is_finite() {
-                        t += 1.0 / r;
-                    }
+                for &r in &column_r[i0..i0 + n] {
+                    let conducts = (r > 0.0) & (r < f64::INFINITY);
+                    t += if conducts { 1.0 / r } else { 0.0 };
                 }
-                if jc == 0 {
-                    c.boundary_t[2][ic] = t;
-                } else if jc == nz {
-                    c.boundary_t[3][ic] = t;
-                } else {
-                    let q = c.at(ic, jc);
-                    c.south[q] = t;
-                }
+                t
+            };
+            let out: &mut [f64] = if jc == 0 {
+                &mut c.boundary_t[2][..nx]
+            } else if jc == nz {
+                &mut c.boundary_t[3][..nx]
+            } else {
+                let q = c.at(0, jc);
+                &mut c.south[q..q + nx]
+            };
+            for (ic, t) in out.iter_mut().enumerate() {
+                let (i0, n) = span(ic, plan.cx, fnx);
+                *t = parallel(i0, n);
             }
         }
         for kc in 0..nz {
+            let (k0, rows) = span(kc, plan.cz, fnz);
             for ic in 0..nx {
+                let (i0, n) = span(ic, plan.cx, fnx);
                 let mut extra = 0.0;
-                for k in fine_z(kc) {
-                    for i in fine_x(ic) {
-                        extra += self.extra_diag[self.at(i, k)];
+                for k in k0..k0 + rows {
+                    let p = self.at(i0, k);
+                    for v in &self.extra_diag[p..p + n] {
+                        extra += v;
                     }
                 }
                 let q = c.at(ic, kc);
@@ -636,12 +645,13 @@ fn series_paths(fine: &[f64], coarse: &[f64]) -> Vec<Vec<(usize, f64)>> {
 /// Series transmissibility of a path: `1 / sum_j w_j R_j` with `R_j = 1 / T_j`
 /// the span resistances (zero if any span conducts nothing).
 #[inline]
-fn series(path: &[(usize, f64)], r: impl Fn(usize) -> f64) -> f64 {
+fn series(path: &[(usize, f64)], r: &[f64]) -> f64 {
     let mut resistance = 0.0;
     for &(j, w) in path {
-        resistance += w * r(j);
+        resistance += w * r[j];
     }
-    if resistance > 0.0 && resistance.is_finite() {
+    let conducts = (resistance > 0.0) & (resistance < f64::INFINITY);
+    if conducts {
         1.0 / resistance
     } else {
         0.0
