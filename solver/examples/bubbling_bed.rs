@@ -71,6 +71,8 @@ fn main() {
     match std::env::var("BACKEND").as_deref() {
         Ok("mgcg") => cfg.pressure_backend = solver::linear::Backend::MultigridCg,
         Ok("direct") => cfg.pressure_backend = solver::linear::Backend::Direct,
+        Ok("mg") => cfg.pressure_backend = solver::linear::Backend::Multigrid,
+        Ok("galerkin") => cfg.pressure_backend = solver::linear::Backend::GalerkinCg,
         _ => {}
     }
     if let Some(v) = env("MUMAX") {
