@@ -14,7 +14,9 @@ use super::hierarchy::Level;
 
 /// Updates the cells of one colour (`colour` 0 = red, 1 = black) in row `k`:
 /// `u_P = (f_P + sum_N T_N u_N) / A_PP`; with `OVER`, over-relaxed,
-/// `u_P += omega (that - u_P)`.
+/// `u_P += omega (that - u_P)`. With `simd` (only where [`simd_available`]),
+/// the bulk of the row goes through the AVX2 kernel, which does the same
+/// operations in the same order (same bits).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn relax_row<const OVER: bool>(
@@ -27,6 +29,7 @@ fn relax_row<const OVER: bool>(
     nx: usize,
     k: usize,
     colour: usize,
+    simd: bool,
 ) {
     let s = nx + 2;
     let row = (k + 1) * s;
@@ -39,7 +42,19 @@ fn relax_row<const OVER: bool>(
         "level arrays must share the padded layout"
     );
     assert!(row >= s && row + 2 * s <= len);
+    #[allow(unused_mut)]
     let mut i = first;
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: AVX2 is available (the caller checked `simd_available`),
+        // and the bounds the kernel needs (row >= s, row + 2 s <= len, all
+        // arrays of length len, 1 <= first) are asserted above.
+        i = unsafe {
+            relax_row_avx2::<OVER>(omega, west, south, inv_diag, f, u, s, row, first, nx)
+        };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = simd;
     while i <= nx {
         let p = row + i;
         // SAFETY: s <= row, i in 1..=nx, and row + 2 s <= len, so p - s, p - 1,
@@ -60,6 +75,104 @@ fn relax_row<const OVER: bool>(
         }
         i += 2;
     }
+}
+
+/// Whether [`relax_row`]'s vector kernel can run on this CPU.
+#[inline]
+pub(crate) fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The cells `first, first + 2, ...` of the padded row starting at `row`,
+/// four updates (eight cells) at a time, as long as all eight are in the
+/// row (`i + 6 <= nx`); returns the first cell left to the scalar loop.
+///
+/// Eight consecutive values `x[p..p + 8]` are loaded as two vectors `a`, `b`;
+/// `unpacklo(a, b)` holds the cells `p, p + 4, p + 2, p + 6` (the colour's),
+/// `unpackhi(a, b)` the cells in between. Every operand is permuted alike, so
+/// each lane computes exactly the scalar expression of its cell, with the
+/// same roundings (multiplications and additions, no fused multiply-add).
+/// The new values are written as scalars, only to the colour's cells.
+///
+/// # Safety
+///
+/// AVX2 must be available; `west`, `south`, `inv_diag`, `f` and `u` must have
+/// one length `len` with `s <= row`, `row + 2 s <= len`, `s = nx + 2` and
+/// `first >= 1`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn relax_row_avx2<const OVER: bool>(
+    omega: f64,
+    west: &[f64],
+    south: &[f64],
+    inv_diag: &[f64],
+    f: &[f64],
+    u: &mut [f64],
+    s: usize,
+    row: usize,
+    first: usize,
+    nx: usize,
+) -> usize {
+    use std::arch::x86_64::*;
+    // Colour cells (lo) and the cells in between (hi) of x[q..q + 8].
+    macro_rules! pair {
+        ($x:expr, $q:expr) => {{
+            let a = _mm256_loadu_pd($x.add($q));
+            let b = _mm256_loadu_pd($x.add($q + 4));
+            (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
+        }};
+    }
+    macro_rules! lo {
+        ($x:expr, $q:expr) => {{
+            let a = _mm256_loadu_pd($x.add($q));
+            let b = _mm256_loadu_pd($x.add($q + 4));
+            _mm256_unpacklo_pd(a, b)
+        }};
+    }
+    let (wp, sp, dp, fp) = (west.as_ptr(), south.as_ptr(), inv_diag.as_ptr(), f.as_ptr());
+    let up = u.as_mut_ptr();
+    let mut i = first;
+    // SAFETY: for p = row + i with i >= first >= 1 and i + 6 <= nx, the
+    // lowest index read is p - s - 1 >= row - s >= 0 and the highest is
+    // p + s + 7 = row + s + i + 7 <= row + s + nx + 1 < row + 2 s <= len; the
+    // stores go to p, p + 2, p + 4, p + 6 <= row + nx < len. AVX2 is there
+    // (the caller's contract).
+    unsafe {
+        let om = _mm256_set1_pd(omega);
+        while i + 6 <= nx {
+            let p = row + i;
+            let (u_c, u_e) = pair!(up, p);
+            let (w_c, w_e) = pair!(wp, p);
+            let mut v = lo!(fp, p);
+            v = _mm256_add_pd(v, _mm256_mul_pd(w_c, lo!(up, p - 1)));
+            v = _mm256_add_pd(v, _mm256_mul_pd(w_e, u_e));
+            v = _mm256_add_pd(v, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
+            v = _mm256_add_pd(v, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
+            let gs = _mm256_mul_pd(v, lo!(dp, p));
+            let new = if OVER {
+                _mm256_add_pd(u_c, _mm256_mul_pd(om, _mm256_sub_pd(gs, u_c)))
+            } else {
+                gs
+            };
+            // Lanes: cells p, p + 4 (low half), p + 2, p + 6 (high half).
+            let low = _mm256_castpd256_pd128(new);
+            let high = _mm256_extractf128_pd::<1>(new);
+            _mm_storel_pd(up.add(p), low);
+            _mm_storeh_pd(up.add(p + 4), low);
+            _mm_storel_pd(up.add(p + 2), high);
+            _mm_storeh_pd(up.add(p + 6), high);
+            i += 8;
+        }
+    }
+    i
 }
 
 /// One red-black sweep: red then black when `forward`, black then red otherwise.
@@ -91,6 +204,13 @@ pub(crate) fn sweep_steps(level: &Level, count: usize) -> usize {
 /// row `j - 2 s` and the second colour on row `j - 2 s - 1` (where those rows
 /// exist). After step `j`, rows `< j - 2 count + 2` hold their final values.
 pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usize) {
+    sweep_step_with(level, forward, count, j, simd_available());
+}
+
+/// [`sweep_step`], with the vector kernel (`simd`, only where
+/// [`simd_available`]) or the scalar loop alone (the same bits).
+fn sweep_step_with(level: &mut Level, forward: bool, count: usize, j: usize, simd: bool) {
+    let simd = simd && simd_available();
     let (first, second) = if forward { (0, 1) } else { (1, 0) };
     let (nx, nz) = (level.nx, level.nz);
     let Level {
@@ -107,9 +227,9 @@ pub(crate) fn sweep_step(level: &mut Level, forward: bool, count: usize, j: usiz
     // Gauss-Seidel, so a forward sweep still leaves zero black residuals.
     let row = |colour: usize, k: usize, u: &mut Vec<f64>| {
         if colour == 0 && omega != 1.0 {
-            relax_row::<true>(omega, west, south, inv_diag, f, u, nx, k, colour);
+            relax_row::<true>(omega, west, south, inv_diag, f, u, nx, k, colour, simd);
         } else {
-            relax_row::<false>(omega, west, south, inv_diag, f, u, nx, k, colour);
+            relax_row::<false>(omega, west, south, inv_diag, f, u, nx, k, colour, simd);
         }
     };
     for s in 0..count {
@@ -512,6 +632,84 @@ mod tests {
                     }
                     let after = line_residual(&l, false, parity);
                     assert!(after < 1e-12 * scale, "z {parity}: {after}");
+                }
+            }
+        }
+    }
+
+    /// A level with pseudo-random coefficients (contrast ~100), right-hand
+    /// side and iterate; `seed` varies them.
+    fn random_level(nx: usize, nz: usize, seed: u64) -> Level {
+        let hash = move |a: f64, b: f64| {
+            let mut h = a.to_bits() ^ b.to_bits().rotate_left(29) ^ seed;
+            h ^= h >> 33;
+            h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+            h ^= h >> 33;
+            (h >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let g =
+            Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.7, Boundaries::closed_box()).unwrap();
+        let c = Field::from_fn_cells(&g, |x, z| 10f64.powf(2.0 * hash(x, z)));
+        let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+        let op =
+            DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+        let mut l = Level::finest(&op).unwrap();
+        for k in 0..nz {
+            for i in 0..nx {
+                let q = l.at(i, k);
+                l.f[q] = hash(q as f64, 1.5) - 0.5;
+                l.u[q] = hash(q as f64, -2.5) - 0.5;
+            }
+        }
+        l
+    }
+
+    #[test]
+    fn simd_sweeps_equal_scalar_sweeps_bit_for_bit() {
+        if !simd_available() {
+            eprintln!("no AVX2 here: only the scalar path runs");
+        }
+        let mut seed = 1;
+        // Even and odd sizes, rows shorter than one vector block (nx < 7)
+        // and rows with every remainder of the 8-cell blocks.
+        for (nx, nz) in [
+            (5, 4),
+            (6, 7),
+            (16, 9),
+            (37, 22),
+            (40, 31),
+            (33, 33),
+            (71, 8),
+        ] {
+            for omega in [1.0, 1.3] {
+                for forward in [true, false] {
+                    for count in [1, 2, 3] {
+                        seed += 1;
+                        let mut l = random_level(nx, nz, seed);
+                        l.red_omega = omega;
+                        let (mut simd, mut scalar) = (l.clone(), l.clone());
+                        for j in 0..sweep_steps(&l, count) {
+                            sweep_step_with(&mut simd, forward, count, j, true);
+                            sweep_step_with(&mut scalar, forward, count, j, false);
+                        }
+                        assert_ne!(simd.u, l.u);
+                        let same = simd
+                            .u
+                            .iter()
+                            .zip(&scalar.u)
+                            .all(|(a, b)| a.to_bits() == b.to_bits());
+                        assert!(
+                            same,
+                            "{nx}x{nz} omega {omega} forward {forward} count {count}"
+                        );
+                        // The public entry uses the vector kernel where it can.
+                        sweeps(&mut l, forward, count);
+                        assert!(l
+                            .u
+                            .iter()
+                            .zip(&scalar.u)
+                            .all(|(a, b)| a.to_bits() == b.to_bits()));
+                    }
                 }
             }
         }
