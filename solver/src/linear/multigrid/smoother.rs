@@ -510,7 +510,7 @@ pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::field::Field;
     use crate::grid::{Geometry, Grid};
@@ -639,7 +639,7 @@ mod tests {
 
     /// A level with pseudo-random coefficients (contrast ~100), right-hand
     /// side and iterate; `seed` varies them.
-    fn random_level(nx: usize, nz: usize, seed: u64) -> Level {
+    pub(crate) fn random_level(nx: usize, nz: usize, seed: u64) -> Level {
         let hash = move |a: f64, b: f64| {
             let mut h = a.to_bits() ^ b.to_bits().rotate_left(29) ^ seed;
             h ^= h >> 33;

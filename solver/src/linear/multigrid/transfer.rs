@@ -28,7 +28,7 @@
 
 use super::galerkin::BoxWeights;
 use super::hierarchy::{Coarsening, Level, SideKind};
-use super::smoother::{residual_at, residual_at9, residual_at_unchecked};
+use super::smoother::{residual_at, residual_at9, residual_at_unchecked, simd_available};
 use crate::error::SolverError;
 
 /// Calls `f::<ODD_ROW, CX>(args)` for fine row `k` of black-box weights
@@ -78,6 +78,9 @@ pub(crate) struct Transfer {
     /// Black-box interpolation with a Galerkin coarse operator (replaces the
     /// tensor-product weights above when present).
     boxw: Option<BoxWeights>,
+    /// The fine columns `run.0..run.1` follow the standard coarsening
+    /// pattern (see [`standard_run`]), which the vector row kernels use.
+    run: (usize, usize),
 }
 
 /// The operator-dependent weights of one fine index (column or row).
@@ -243,6 +246,7 @@ impl Transfer {
                 total_x: Vec::new(),
                 part_row: Vec::new(),
                 boxw: Some(BoxWeights::new(fine, coarse)),
+                run: (0, 0),
             };
         }
         let x = interp_1d(&fine.x_faces, &coarse.x_faces, kinds[0], kinds[1]);
@@ -276,7 +280,9 @@ impl Transfer {
                 && z.iter().all(|w| w.i0 < coarse.nz && w.i1 < coarse.nz),
             "interpolation tables must stay inside the coarse grid"
         );
+        let run = standard_run(&x);
         let mut t = Self {
+            run,
             total_x: vec![0.0; plan_x.totals.len()],
             x,
             z,
@@ -416,6 +422,36 @@ fn wall_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
     }
 }
 
+/// The longest run `a..b` of fine columns with the standard full-coarsening
+/// pattern: column `i` between coarse columns `i / 2` and `i / 2 - 1` (even
+/// `i`) or `i / 2 + 1` (odd `i`), so that four consecutive fine columns from
+/// an even one read four consecutive coarse ones. `(0, 0)` if none.
+fn standard_run(x: &[Interp]) -> (usize, usize) {
+    let fits = |i: usize| {
+        let m = i / 2;
+        x[i].i0 == m
+            && if i % 2 == 1 {
+                x[i].i1 == m + 1
+            } else {
+                m >= 1 && x[i].i1 == m - 1
+            }
+    };
+    let (mut best, mut start) = ((0, 0), None);
+    for i in 0..=x.len() {
+        match (i < x.len() && fits(i), start) {
+            (true, None) => start = Some(i),
+            (false, Some(a)) => {
+                if i - a > best.1 - best.0 {
+                    best = (a, i);
+                }
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    best
+}
+
 fn centres(faces: &[f64]) -> Vec<f64> {
     faces.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect()
 }
@@ -516,6 +552,20 @@ impl Transfer {
     /// [`Transfer::restrict`]); needs the final values of `fine.u` on rows
     /// `k - 1 ..= k + 1`.
     pub(crate) fn restrict_row(&self, fine: &Level, coarse: &mut Level, k: usize, of: Restricted) {
+        self.restrict_row_with(fine, coarse, k, of, simd_available());
+    }
+
+    /// [`Transfer::restrict_row`], with the vector kernel for the red
+    /// residuals on the standard run of columns (`simd`, only where
+    /// [`simd_available`]) or the scalar loop alone (the same bits).
+    fn restrict_row_with(
+        &self,
+        fine: &Level,
+        coarse: &mut Level,
+        k: usize,
+        of: Restricted,
+        simd: bool,
+    ) {
         if let Some(bw) = &self.boxw {
             return restrict_row_box(fine, coarse, self, bw, k, of);
         }
@@ -543,26 +593,64 @@ impl Transfer {
                     .iter()
                     .all(|v| v.len() == fine.u.len())
         );
-        let mut i = first;
-        while i < nx {
-            // SAFETY: see the assert above; i < nx = xs.len() = wx.len() = wz.len().
-            unsafe {
-                let r = if of == Restricted::Rhs {
-                    *fine.f.get_unchecked(base + i)
-                } else {
-                    residual_at_unchecked(fine, base + i)
-                };
-                let x = *xs.get_unchecked(i);
-                let [x0, x1] = wx.get_unchecked(i).map(f64::from);
-                let [z0, z1] = wz.get_unchecked(i).map(f64::from);
-                let (a, b) = (x0 * r, x1 * r);
-                *cf.get_unchecked_mut(r0 + x.i0) += z0 * a;
-                *cf.get_unchecked_mut(r0 + x.i1) += z0 * b;
-                *cf.get_unchecked_mut(r1 + x.i0) += z1 * a;
-                *cf.get_unchecked_mut(r1 + x.i1) += z1 * b;
+        let scalar = |cf: &mut [f64], mut i: usize, end: usize| {
+            while i < end {
+                // SAFETY: see the assert above; i < end <= nx = xs.len() =
+                // wx.len() = wz.len().
+                unsafe {
+                    let r = if of == Restricted::Rhs {
+                        *fine.f.get_unchecked(base + i)
+                    } else {
+                        residual_at_unchecked(fine, base + i)
+                    };
+                    let x = *xs.get_unchecked(i);
+                    let [x0, x1] = wx.get_unchecked(i).map(f64::from);
+                    let [z0, z1] = wz.get_unchecked(i).map(f64::from);
+                    let (a, b) = (x0 * r, x1 * r);
+                    *cf.get_unchecked_mut(r0 + x.i0) += z0 * a;
+                    *cf.get_unchecked_mut(r0 + x.i1) += z0 * b;
+                    *cf.get_unchecked_mut(r1 + x.i0) += z1 * a;
+                    *cf.get_unchecked_mut(r1 + x.i1) += z1 * b;
+                }
+                i += step;
             }
-            i += step;
+        };
+        // Vector blocks: four red cells i, i + 2, i + 4, i + 6 of the run,
+        // with the pairs of cells i ..= i + 7 in the row's tables. Rows on
+        // a single coarse row (r0 == r1) stay scalar: their second pair of
+        // updates goes to the same coarse cells.
+        let start = self.run.0 + ((self.run.0 + first) & 1);
+        let end = self.run.1.min(nx.saturating_sub(1));
+        let blocks = if end > start + 6 {
+            (end - start - 7) / 8 + 1
+        } else {
+            0
+        };
+        if !(red_only && simd && simd_available()) || r0 == r1 || blocks == 0 {
+            return scalar(cf, first, nx);
         }
+        scalar(cf, first, start);
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: AVX2 is available (checked above). For a block at fine
+        // cell i (i >= start, i + 7 < nx) the fine reads span base + i - s - 1
+        // ..= base + i + s + 7 < (k + 3) s <= len (k < nz), and the weight
+        // pairs of cells i ..= i + 7 are in the row's tables. All four red
+        // cells are in the standard run, so the coarse cells touched
+        // (m - 1 ..= m + 3 with i = 2 m + first, see the kernel) are the
+        // i0 / i1 of those cells, coarse cells of the rows r0 and r1, inside
+        // `cf` (assert above and `new`).
+        unsafe {
+            restrict_red_avx2(
+                fine,
+                cf.as_mut_ptr(),
+                (r0, r1),
+                (wx.as_ptr().cast(), wz.as_ptr().cast()),
+                base,
+                first,
+                (start, blocks),
+            );
+        }
+        scalar(cf, start + 8 * blocks, nx);
     }
 
     /// `fine.u = P coarse.u` or `fine.u += scale P coarse.u` (see [`Prolonged`]).
@@ -575,6 +663,20 @@ impl Transfer {
     /// Row `k` of [`Transfer::prolong`], with the same per-cell weights as
     /// the restriction.
     pub(crate) fn prolong_row(&self, coarse: &Level, fine: &mut Level, k: usize, how: Prolonged) {
+        self.prolong_row_with(coarse, fine, k, how, simd_available());
+    }
+
+    /// [`Transfer::prolong_row`], with the vector kernel on the standard
+    /// run of columns (`simd`, only where [`simd_available`]) or the scalar
+    /// loop alone (the same bits).
+    fn prolong_row_with(
+        &self,
+        coarse: &Level,
+        fine: &mut Level,
+        k: usize,
+        how: Prolonged,
+        simd: bool,
+    ) {
         let (add, scale) = how.add_scale();
         if let Some(bw) = &self.boxw {
             return by_row_parity!(bw, k, prolong_box(coarse, fine, self, bw, k, add, scale));
@@ -593,23 +695,239 @@ impl Transfer {
         );
         // The tables point inside the coarse grid (checked in `new`).
         assert!(uc.len() == cs * (coarse.nz + 2));
-        for (i, ui) in u.iter_mut().enumerate() {
-            // SAFETY: i < nx = xs.len() = wx.len() = wz.len(); the coarse
-            // indices are inside `uc` (assert above and `new`).
-            let v = unsafe {
-                let x = *xs.get_unchecked(i);
-                let [x0, x1] = wx.get_unchecked(i).map(f64::from);
-                let [z0, z1] = wz.get_unchecked(i).map(f64::from);
-                let g = |q: usize| *uc.get_unchecked(q);
-                scale
-                    * (z0 * (x0 * g(r0 + x.i0) + x1 * g(r0 + x.i1))
-                        + z1 * (x0 * g(r1 + x.i0) + x1 * g(r1 + x.i1)))
-            };
-            if add {
-                *ui += v;
-            } else {
-                *ui = v;
+        let scalar = |u: &mut [f64], range: std::ops::Range<usize>| {
+            for i in range {
+                // SAFETY: i < nx = u.len() = xs.len() = wx.len() = wz.len()
+                // (the ranges below stay in 0..nx); the coarse indices are
+                // inside `uc` (assert above and `new`).
+                unsafe {
+                    let x = *xs.get_unchecked(i);
+                    let [x0, x1] = wx.get_unchecked(i).map(f64::from);
+                    let [z0, z1] = wz.get_unchecked(i).map(f64::from);
+                    let g = |q: usize| *uc.get_unchecked(q);
+                    let v = scale
+                        * (z0 * (x0 * g(r0 + x.i0) + x1 * g(r0 + x.i1))
+                            + z1 * (x0 * g(r1 + x.i0) + x1 * g(r1 + x.i1)));
+                    let ui = u.get_unchecked_mut(i);
+                    if add {
+                        *ui += v;
+                    } else {
+                        *ui = v;
+                    }
+                }
             }
+        };
+        // Vector blocks of four columns from an even one inside the run.
+        let start = (self.run.0 + 1) & !1;
+        let blocks = self.run.1.saturating_sub(start) / 4;
+        if !(simd && simd_available()) || blocks == 0 {
+            return scalar(u, 0..nx);
+        }
+        let end = start + 4 * blocks;
+        scalar(u, 0..start);
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: AVX2 is available (checked above). Columns start..end are
+        // in the standard run (2 <= start, end <= nx), so for the block at
+        // i = 2 m the coarse columns m - 1 ..= m + 2 are coarse cells
+        // (m - 1 = the i1 of column i, m + 2 that of column i + 3), inside
+        // `uc` on the padded rows r0 and r1 (assert above); wx and wz hold
+        // the pairs of columns i ..= i + 3 < nx, u their values.
+        unsafe {
+            prolong_avx2(
+                uc.as_ptr(),
+                (r0, r1),
+                wx.as_ptr().cast(),
+                wz.as_ptr().cast(),
+                u.as_mut_ptr(),
+                (start, end),
+                add,
+                scale,
+            );
+        }
+        scalar(u, end..nx);
+    }
+}
+
+/// [`Transfer::restrict_row_with`]'s vector blocks for the red residuals
+/// of fine row `k` (`par = k % 2`, red cells `i = 2 m + par`): `blocks`
+/// blocks of four red cells from `i = start`, each a 4-lane residual (the
+/// eight cells `p..p + 8` deinterleaved as in the smoother, lanes `i, i + 4,
+/// i + 2, i + 6`, then put in order), times the weights.
+///
+/// In the standard run red cell `2 m + par` adds `A_m = z x0 r` to coarse
+/// column `m` and `B_m = z x1 r` to column `m - 1` (par 0) or `m + 1` (par
+/// 1). The scalar loop adds them cell by cell, so coarse column `c` gets
+/// `A_c` then `B_(c+1)` (par 0), or `B_(c-1)` then `A_c` (par 1). A block
+/// adds to four consecutive coarse columns in that order, with the value
+/// of the previous block's last lane shifted in (`-0.0` before the first
+/// block, the exact identity of `+`), and the last block's last lane is
+/// added after the loop, before the scalar cells that follow. Same sums,
+/// same order, same roundings (no FMA).
+///
+/// # Safety
+///
+/// AVX2 must be available, and the ranges of [`Transfer::restrict_row_with`]'s
+/// SAFETY note must hold for every block.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn restrict_red_avx2(
+    fine: &Level,
+    cf: *mut f64,
+    (r0, r1): (usize, usize),
+    (wx, wz): (*const f64, *const f64),
+    base: usize,
+    par: usize,
+    (start, blocks): (usize, usize),
+) {
+    use std::arch::x86_64::*;
+    let s = fine.stride();
+    let (fp, dp, wp, sp, up) = (
+        fine.f.as_ptr(),
+        fine.diag.as_ptr(),
+        fine.west.as_ptr(),
+        fine.south.as_ptr(),
+        fine.u.as_ptr(),
+    );
+    // SAFETY: the caller's contract covers every access below.
+    unsafe {
+        macro_rules! pair {
+            ($x:expr, $q:expr) => {{
+                let a = _mm256_loadu_pd($x.add($q));
+                let b = _mm256_loadu_pd($x.add($q + 4));
+                (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
+            }};
+        }
+        macro_rules! lo {
+            ($x:expr, $q:expr) => {
+                pair!($x, $q).0
+            };
+        }
+        // [w0, w1] pairs of cells i, i + 4, i + 2, i + 6 -> w0 of i, i + 2,
+        // i + 4, i + 6, then their w1.
+        let split = _mm256_setr_epi32(0, 4, 2, 6, 1, 5, 3, 7);
+        macro_rules! weights {
+            ($w:expr, $i:expr) => {{
+                let (pairs, _) = pair!($w, $i);
+                let w = _mm256_permutevar8x32_ps(_mm256_castpd_ps(pairs), split);
+                (
+                    _mm256_cvtps_pd(_mm256_castps256_ps128(w)),
+                    _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(w)),
+                )
+            }};
+        }
+        // [prev_3, cur_0, cur_1, cur_2].
+        macro_rules! shifted {
+            ($prev:expr, $cur:expr) => {
+                _mm256_shuffle_pd::<0b0101>(_mm256_permute2f128_pd::<0x21>($prev, $cur), $cur)
+            };
+        }
+        let mut prev = [_mm256_set1_pd(-0.0); 2];
+        let mut m = 0;
+        for b in 0..blocks {
+            let i = start + 8 * b;
+            let p = base + i;
+            m = i / 2;
+            let (u_c, u_e) = pair!(up, p);
+            let (w_c, w_e) = pair!(wp, p);
+            let mut r = _mm256_sub_pd(lo!(fp, p), _mm256_mul_pd(lo!(dp, p), u_c));
+            r = _mm256_add_pd(r, _mm256_mul_pd(w_c, lo!(up, p - 1)));
+            r = _mm256_add_pd(r, _mm256_mul_pd(w_e, u_e));
+            r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
+            r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
+            // Lanes i, i + 4, i + 2, i + 6 -> i, i + 2, i + 4, i + 6.
+            let r = _mm256_permute4x64_pd::<0b11_01_10_00>(r);
+            let (x0, x1) = weights!(wx, i);
+            let (z0, z1) = weights!(wz, i);
+            let (a, bb) = (_mm256_mul_pd(x0, r), _mm256_mul_pd(x1, r));
+            for (j, (row, z)) in [(r0, z0), (r1, z1)].into_iter().enumerate() {
+                let prev = &mut prev[j];
+                let (za, zb) = (_mm256_mul_pd(z, a), _mm256_mul_pd(z, bb));
+                if par == 0 {
+                    let q = cf.add(row + m - 1);
+                    let c = _mm256_add_pd(_mm256_loadu_pd(q), shifted!(*prev, za));
+                    _mm256_storeu_pd(q, _mm256_add_pd(c, zb));
+                    *prev = za;
+                } else {
+                    let q = cf.add(row + m);
+                    let c = _mm256_add_pd(_mm256_loadu_pd(q), shifted!(*prev, zb));
+                    _mm256_storeu_pd(q, _mm256_add_pd(c, za));
+                    *prev = zb;
+                }
+            }
+        }
+        // The last block's last lane: A to column m + 3 (par 0) or B to
+        // column m + 4 (par 1).
+        let last = |v: __m256d| {
+            let h = _mm256_extractf128_pd::<1>(v);
+            _mm_cvtsd_f64(_mm_unpackhi_pd(h, h))
+        };
+        let q = m + 3 + par;
+        *cf.add(r0 + q) += last(prev[0]);
+        *cf.add(r1 + q) += last(prev[1]);
+    }
+}
+
+/// [`Transfer::prolong_row_with`]'s vector blocks: fine columns `i..i + 4`
+/// (from an even `i = 2 m` in the standard run) interpolate from the coarse
+/// columns `m - 1 ..= m + 2` of the padded coarse rows starting at `r0`
+/// and `r1`: `i0 = m, m, m + 1, m + 1` and `i1 = m - 1, m + 1, m, m + 2`,
+/// two permutations of one load per row. Each lane computes the scalar
+/// expression of its column with the same roundings (no FMA).
+///
+/// # Safety
+///
+/// AVX2 must be available; `uc[r + m - 1 .. r + m + 3]` (for `r` = `r0`,
+/// `r1`), `wx[2 i .. 2 i + 8]`, `wz[2 i .. 2 i + 8]` and `u[i .. i + 4]`
+/// must be readable (and `u` writable) for every block start `i = 2 m` in
+/// `range` (`range.0 >= 2` even, `range.1 - range.0` a multiple of 4).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn prolong_avx2(
+    uc: *const f64,
+    (r0, r1): (usize, usize),
+    wx: *const f32,
+    wz: *const f32,
+    u: *mut f64,
+    (start, end): (usize, usize),
+    add: bool,
+    scale: f64,
+) {
+    use std::arch::x86_64::*;
+    // SAFETY: the caller's contract covers every access below.
+    unsafe {
+        // [w0, w1] pairs of four columns -> w0 of the four, then w1 of the four.
+        let split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+        let sc = _mm256_set1_pd(scale);
+        let mut i = start;
+        while i < end {
+            let m = i / 2;
+            let c0 = _mm256_loadu_pd(uc.add(r0 + m - 1));
+            let c1 = _mm256_loadu_pd(uc.add(r1 + m - 1));
+            // Lanes [m - 1, m, m + 1, m + 2] -> i0 = [1, 1, 2, 2], i1 = [0, 2, 1, 3].
+            let a00 = _mm256_permute4x64_pd::<0b10_10_01_01>(c0);
+            let a01 = _mm256_permute4x64_pd::<0b11_01_10_00>(c0);
+            let a10 = _mm256_permute4x64_pd::<0b10_10_01_01>(c1);
+            let a11 = _mm256_permute4x64_pd::<0b11_01_10_00>(c1);
+            let xw = _mm256_permutevar8x32_ps(_mm256_loadu_ps(wx.add(2 * i)), split);
+            let zw = _mm256_permutevar8x32_ps(_mm256_loadu_ps(wz.add(2 * i)), split);
+            let x0 = _mm256_cvtps_pd(_mm256_castps256_ps128(xw));
+            let x1 = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(xw));
+            let z0 = _mm256_cvtps_pd(_mm256_castps256_ps128(zw));
+            let z1 = _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(zw));
+            let t0 = _mm256_add_pd(_mm256_mul_pd(x0, a00), _mm256_mul_pd(x1, a01));
+            let t1 = _mm256_add_pd(_mm256_mul_pd(x0, a10), _mm256_mul_pd(x1, a11));
+            let v = _mm256_mul_pd(
+                sc,
+                _mm256_add_pd(_mm256_mul_pd(z0, t0), _mm256_mul_pd(z1, t1)),
+            );
+            let out = if add {
+                _mm256_add_pd(_mm256_loadu_pd(u.add(i)), v)
+            } else {
+                v
+            };
+            _mm256_storeu_pd(u.add(i), out);
+            i += 4;
         }
     }
 }
@@ -774,6 +1092,81 @@ mod tests {
                 &interp[i],
             ),
             WeightRule::Geometric => [interp[i].w0 as f32, interp[i].w1 as f32],
+        }
+    }
+
+    #[test]
+    fn simd_transfers_equal_scalar_transfers_bit_for_bit() {
+        use super::super::smoother::tests::random_level;
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        let mut seed = 100;
+        let kinds = [
+            [SideKind::Dirichlet; 4],
+            [SideKind::Neumann; 4],
+            [
+                SideKind::Dirichlet,
+                SideKind::Neumann,
+                SideKind::Neumann,
+                SideKind::Dirichlet,
+            ],
+        ];
+        // Even and odd sizes, rows shorter than one vector block, every
+        // remainder of the blocks.
+        for (nx, nz) in [
+            (6, 5),
+            (9, 8),
+            (16, 16),
+            (37, 22),
+            (40, 31),
+            (33, 33),
+            (75, 10),
+        ] {
+            for kind in &kinds {
+                seed += 1;
+                let mut fine = random_level(nx, nz, seed);
+                let (mut coarse, mut plan) = fine.coarse_structure(false).unwrap();
+                let mut t = Transfer::new(&fine, &coarse, kind, false);
+                t.coarsen(&fine, &mut plan, &mut coarse).unwrap();
+                if nx >= 16 {
+                    assert!(t.run.1 - t.run.0 >= nx - 3, "{nx}: run {:?}", t.run);
+                }
+                for q in 0..coarse.u.len() {
+                    coarse.u[q] = ((q * 7919) % 23) as f64 * 0.1 - 1.1;
+                }
+                for of in [
+                    Restricted::RedResidual,
+                    Restricted::Residual,
+                    Restricted::Rhs,
+                ] {
+                    let (mut simd, mut scalar) = (coarse.clone(), coarse.clone());
+                    simd.f.iter_mut().for_each(|v| *v = 0.0);
+                    scalar.f.iter_mut().for_each(|v| *v = 0.0);
+                    for k in 0..nz {
+                        t.restrict_row_with(&fine, &mut simd, k, of, true);
+                        t.restrict_row_with(&fine, &mut scalar, k, of, false);
+                    }
+                    assert!(simd.f.iter().any(|v| *v != 0.0));
+                    assert!(same(&simd.f, &scalar.f), "{nx}x{nz} {kind:?} {of:?}");
+                    // The public entry uses the vector kernel where it can.
+                    t.restrict(&fine, &mut coarse, of);
+                    assert!(same(&coarse.f, &scalar.f));
+                }
+                for how in [
+                    Prolonged::Replace,
+                    Prolonged::AddScaled(1.0),
+                    Prolonged::AddScaled(0.7),
+                ] {
+                    let (mut simd, mut scalar) = (fine.clone(), fine.clone());
+                    for k in 0..nz {
+                        t.prolong_row_with(&coarse, &mut simd, k, how, true);
+                        t.prolong_row_with(&coarse, &mut scalar, k, how, false);
+                    }
+                    assert_ne!(simd.u, fine.u);
+                    assert!(same(&simd.u, &scalar.u), "{nx}x{nz} {kind:?} {how:?}");
+                    t.prolong(&coarse, &mut fine, how);
+                    assert!(same(&fine.u, &scalar.u));
+                }
+            }
         }
     }
 
