@@ -486,6 +486,12 @@ pub(crate) fn residual_norm_sq(level: &Level, zero_colour: Option<usize>) -> f64
 
 /// Row `k`'s part of [`residual_norm_sq`].
 pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize>) -> f64 {
+    residual_row_sq_with(level, k, zero_colour, simd_available())
+}
+
+/// [`residual_row_sq`], with the vector kernel for one colour (`simd`, only
+/// where [`simd_available`]) or the scalar loop alone (the same bits).
+fn residual_row_sq_with(level: &Level, k: usize, zero_colour: Option<usize>, simd: bool) -> f64 {
     assert!(
         k < level.nz
             && level.u.len() == level.stride() * (level.nz + 2)
@@ -499,6 +505,17 @@ pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize
     let row = level.at(0, k);
     // First cell whose colour is not the zero one: colour of (i, k) is (i + k) % 2.
     let mut i = zero_colour.map_or(0, |c| (k + c + 1) & 1);
+    #[cfg(target_arch = "x86_64")]
+    if simd && zero_colour.is_some() && simd_available() {
+        // SAFETY: AVX2 is available; every block's cells i, i + 2, i + 4,
+        // i + 6 (i + 6 < nx) are interior and read p - s - 1 ..= p + s + 7
+        // with p = row + i, inside the padded arrays (asserted above).
+        unsafe {
+            (sum, i) = residual_sq_avx2(level, row, i, sum);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = simd;
     while i < level.nx {
         // SAFETY: row + i is an interior cell (i < nx, k < nz) and the
         // arrays have the padded length (asserted above).
@@ -507,6 +524,86 @@ pub(crate) fn residual_row_sq(level: &Level, k: usize, zero_colour: Option<usize
         i += step;
     }
     sum
+}
+
+/// Residuals `f - A u` of the four cells `p, p + 2, p + 4, p + 6` of a
+/// five-point level, in that order: the scalar expression of
+/// [`residual_at`] in every lane, same operations, same order (no FMA). The
+/// eight cells `p..p + 8` are loaded as two vectors and deinterleaved
+/// (`unpacklo` holds the lanes `p, p + 4, p + 2, p + 6`), then permuted.
+///
+/// # Safety
+///
+/// AVX2 must be available, and `p - stride - 1 ..= p + stride + 7` must be
+/// inside the level's padded arrays (`f`, `diag`, `west`, `south`, `u`).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn residual4_avx2(level: &Level, p: usize) -> std::arch::x86_64::__m256d {
+    use std::arch::x86_64::*;
+    let s = level.stride();
+    let (fp, dp, wp, sp, up) = (
+        level.f.as_ptr(),
+        level.diag.as_ptr(),
+        level.west.as_ptr(),
+        level.south.as_ptr(),
+        level.u.as_ptr(),
+    );
+    // SAFETY: the caller's contract covers every access below.
+    unsafe {
+        macro_rules! pair {
+            ($x:expr, $q:expr) => {{
+                let a = _mm256_loadu_pd($x.add($q));
+                let b = _mm256_loadu_pd($x.add($q + 4));
+                (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
+            }};
+        }
+        macro_rules! lo {
+            ($x:expr, $q:expr) => {
+                pair!($x, $q).0
+            };
+        }
+        let (u_c, u_e) = pair!(up, p);
+        let (w_c, w_e) = pair!(wp, p);
+        let mut r = _mm256_sub_pd(lo!(fp, p), _mm256_mul_pd(lo!(dp, p), u_c));
+        r = _mm256_add_pd(r, _mm256_mul_pd(w_c, lo!(up, p - 1)));
+        r = _mm256_add_pd(r, _mm256_mul_pd(w_e, u_e));
+        r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
+        r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
+        // Lanes p, p + 4, p + 2, p + 6 -> p, p + 2, p + 4, p + 6.
+        _mm256_permute4x64_pd::<0b11_01_10_00>(r)
+    }
+}
+
+/// [`residual_row_sq_with`]'s vector blocks: from cell `i` of the padded
+/// row starting at `row`, every other cell, four at a time while all four
+/// are in the row (`i + 6 < nx`); their squares are added to `sum` one by
+/// one in cell order (the scalar loop's sum). Returns the sum and the first
+/// cell left.
+///
+/// # Safety
+///
+/// AVX2 must be available; `row` must start an interior row of the level
+/// (`row = at(0, k)`, `k < nz`) and the level's arrays have the padded length.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn residual_sq_avx2(level: &Level, row: usize, mut i: usize, mut sum: f64) -> (f64, usize) {
+    use std::arch::x86_64::*;
+    // SAFETY: p = row + i with i + 6 < nx reads p - s - 1 >= 0 ..= p + s + 7
+    // <= row + s + nx < len, inside the padded arrays (caller's contract).
+    unsafe {
+        while i + 6 < level.nx {
+            let r = residual4_avx2(level, row + i);
+            let sq = _mm256_mul_pd(r, r);
+            let (a, b) = (_mm256_castpd256_pd128(sq), _mm256_extractf128_pd::<1>(sq));
+            sum += _mm_cvtsd_f64(a);
+            sum += _mm_cvtsd_f64(_mm_unpackhi_pd(a, a));
+            sum += _mm_cvtsd_f64(b);
+            sum += _mm_cvtsd_f64(_mm_unpackhi_pd(b, b));
+            i += 8;
+        }
+    }
+    (sum, i)
 }
 
 #[cfg(test)]
@@ -709,6 +806,15 @@ pub(crate) mod tests {
                             .iter()
                             .zip(&scalar.u)
                             .all(|(a, b)| a.to_bits() == b.to_bits()));
+                        // The fused residual norm of one colour, and of all cells.
+                        for k in 0..nz {
+                            for zero in [Some(0), Some(1), None] {
+                                let a = residual_row_sq_with(&l, k, zero, true);
+                                let b = residual_row_sq_with(&l, k, zero, false);
+                                assert_eq!(a.to_bits(), b.to_bits(), "{nx}x{nz} row {k}");
+                                assert_eq!(a.to_bits(), residual_row_sq(&l, k, zero).to_bits());
+                            }
+                        }
                     }
                 }
             }

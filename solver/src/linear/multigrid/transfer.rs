@@ -28,6 +28,8 @@
 
 use super::galerkin::BoxWeights;
 use super::hierarchy::{Coarsening, Level, SideKind};
+#[cfg(target_arch = "x86_64")]
+use super::smoother::residual4_avx2;
 use super::smoother::{residual_at, residual_at9, residual_at_unchecked, simd_available};
 use crate::error::SolverError;
 
@@ -780,14 +782,6 @@ unsafe fn restrict_red_avx2(
     (start, blocks): (usize, usize),
 ) {
     use std::arch::x86_64::*;
-    let s = fine.stride();
-    let (fp, dp, wp, sp, up) = (
-        fine.f.as_ptr(),
-        fine.diag.as_ptr(),
-        fine.west.as_ptr(),
-        fine.south.as_ptr(),
-        fine.u.as_ptr(),
-    );
     // SAFETY: the caller's contract covers every access below.
     unsafe {
         macro_rules! pair {
@@ -796,11 +790,6 @@ unsafe fn restrict_red_avx2(
                 let b = _mm256_loadu_pd($x.add($q + 4));
                 (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
             }};
-        }
-        macro_rules! lo {
-            ($x:expr, $q:expr) => {
-                pair!($x, $q).0
-            };
         }
         // [w0, w1] pairs of cells i, i + 4, i + 2, i + 6 -> w0 of i, i + 2,
         // i + 4, i + 6, then their w1.
@@ -827,15 +816,7 @@ unsafe fn restrict_red_avx2(
             let i = start + 8 * b;
             let p = base + i;
             m = i / 2;
-            let (u_c, u_e) = pair!(up, p);
-            let (w_c, w_e) = pair!(wp, p);
-            let mut r = _mm256_sub_pd(lo!(fp, p), _mm256_mul_pd(lo!(dp, p), u_c));
-            r = _mm256_add_pd(r, _mm256_mul_pd(w_c, lo!(up, p - 1)));
-            r = _mm256_add_pd(r, _mm256_mul_pd(w_e, u_e));
-            r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
-            r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
-            // Lanes i, i + 4, i + 2, i + 6 -> i, i + 2, i + 4, i + 6.
-            let r = _mm256_permute4x64_pd::<0b11_01_10_00>(r);
+            let r = residual4_avx2(fine, p);
             let (x0, x1) = weights!(wx, i);
             let (z0, z1) = weights!(wz, i);
             let (a, bb) = (_mm256_mul_pd(x0, r), _mm256_mul_pd(x1, r));
