@@ -10,7 +10,10 @@
 //! rejected steps, bytes per cell, the regime (a_s variance in the bed,
 //! bubble count, dP std) and the breakdown of the step. With `--reference`
 //! a run at Courant 0.1 on the same mesh is made and the row is marked valid
-//! only if its mean bed height agrees within 2 % and its dP std within 20 %.
+//! only if its mean bed height agrees within 2 % and its dP std within 20 %;
+//! the note also gives both runs' dP std of the signal averaged over 10-ms
+//! windows (per-step samples of a 10x shorter step see 10x higher
+//! frequencies).
 //!
 //! Options: --quick (t in [1, 2] s, meshes 20x84, 40x167), --t0 S --t1 S,
 //! --runs N, --meshes 20x84,40x167,80x334, --reference, --tolerance T (the
@@ -62,6 +65,9 @@ struct Row {
     height: f64,
     dp_mean: f64,
     dp_std: f64,
+    /// The dP std of the signal averaged over 10-ms windows (the same time
+    /// scale whatever the step).
+    dp_std_10ms: f64,
     variance: f64,
     bubbles: f64,
     breakdown: [f64; 5],
@@ -158,6 +164,7 @@ fn run(nx: usize, nz: usize, trigger: Trigger, k: Knobs, t0: f64, t1: f64) -> Ro
         height: m.bed_height_of(&prof),
         dp_mean: dp.mean(),
         dp_std: dp.std_dev(),
+        dp_std_10ms: dp.binned(0.01).std_dev(),
         variance: var.mean(),
         bubbles: bub.mean(),
         breakdown: [
@@ -245,10 +252,12 @@ fn main() {
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
                     && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
                 format!(
-                    "{} (Co 0.1: H {:.4}, dP std {:.1})",
+                    "{} (Co 0.1: H {:.4}, dP std {:.1}; 10-ms dP std {:.1} here, {:.1} at Co 0.1)",
                     if ok { "yes" } else { "NO" },
                     rf.height,
-                    rf.dp_std
+                    rf.dp_std,
+                    r.dp_std_10ms,
+                    rf.dp_std_10ms
                 )
             } else {
                 "not checked (--reference)".into()

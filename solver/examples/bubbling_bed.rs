@@ -111,6 +111,7 @@ fn main() {
     let mut limit_counts = [0usize; 3];
     // Time integrals of dP and of the walls' support after STATS_FROM [Pa s].
     let (mut dp_int, mut wall_int, mut span_int) = (0.0, 0.0, 0.0);
+    let mut dp_samples = solver::two_fluid::BatchMeans::default();
     while model.time() < t_end {
         if from.is_none() && stats_from.is_some_and(|t| model.time() >= t) {
             let (s, r) = model.step_counts();
@@ -137,6 +138,7 @@ fn main() {
                     };
                     limit_counts[i] += 1;
                     dp_int += model.pressure_drop() * r.dt;
+                    dp_samples.push(model.pressure_drop(), r.dt);
                     wall_int += model.wall_support() * r.dt;
                     span_int += r.dt;
                 }
@@ -191,6 +193,12 @@ fn main() {
             dp_int / span_int,
             wall_int / span_int,
             (dp_int + wall_int) / span_int
+        );
+        println!(
+            "dP std {:.2} Pa per step, {:.2} Pa over 10-ms windows, {:.2} Pa over 50-ms windows",
+            dp_samples.std_dev(),
+            dp_samples.binned(0.01).std_dev(),
+            dp_samples.binned(0.05).std_dev()
         );
         println!(
             "next dt set by: growth {}, solids Courant {}, gas Courant {}",

@@ -265,6 +265,42 @@ impl BatchMeans {
             / d)
             .sqrt()
     }
+    /// The means over consecutive windows of `width` seconds, each held for
+    /// its window (the last, partial one for what it covers); a sample that
+    /// straddles a boundary is split between the two windows. Its
+    /// [`Self::std_dev`] is the standard deviation of the signal low-passed
+    /// to `width`: with per-step samples it compares runs of different time
+    /// steps on the same time scale (a run with 10x shorter steps samples
+    /// 10x higher frequencies). `width` must be positive and finite; else
+    /// the samples are returned unchanged.
+    pub fn binned(&self, width: f64) -> BatchMeans {
+        if !(width.is_finite() && width > 0.0) {
+            return self.clone();
+        }
+        let mut out = BatchMeans::default();
+        let (mut acc, mut w, mut t, mut end) = (0.0, 0.0, 0.0, width);
+        for &(v, dt) in &self.samples {
+            let mut rest = dt;
+            while rest > 0.0 {
+                let take = rest.min(end - t);
+                acc += v * take;
+                w += take;
+                t += take;
+                rest -= take;
+                // (A window closes up to 1e-6 of its width early: the
+                // running sum of many steps drifts by rounding.)
+                if end - t <= 1e-6 * width {
+                    out.push(acc / w, w);
+                    (acc, w, t, end) = (0.0, 0.0, end, end + width);
+                }
+            }
+        }
+        if w > 1e-6 * width {
+            out.push(acc / w, w);
+        }
+        out
+    }
+
     /// (mean, standard error) from `n_batches` batches of equal duration
     /// (standard error NaN with fewer than 2 batches).
     pub fn mean_and_error(&self, n_batches: usize) -> (f64, f64) {
@@ -307,6 +343,44 @@ impl BatchMeans {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Binning to 10 ms keeps a 2 Hz oscillation (its std 1/sqrt(2) of the
+    /// amplitude) and removes an alternating +-3 between 1-ms steps; the
+    /// mean and the duration are unchanged.
+    #[test]
+    fn binned_samples_low_pass_the_signal() {
+        let mut b = BatchMeans::default();
+        let dt = 1e-3;
+        for n in 0..10_000 {
+            let t = (n as f64 + 0.5) * dt;
+            let fast = if n % 2 == 0 { 3.0 } else { -3.0 };
+            b.push((2.0 * std::f64::consts::PI * 2.0 * t).sin() + fast, dt);
+        }
+        let slow_std = 1.0 / 2f64.sqrt();
+        assert!((b.std_dev() - (slow_std.powi(2) + 9.0).sqrt()).abs() < 1e-3);
+        let binned = b.binned(0.01);
+        assert_eq!(binned.samples.len(), 1000);
+        assert!((binned.duration() - b.duration()).abs() < 1e-9);
+        assert!((binned.mean() - b.mean()).abs() < 1e-12);
+        // A 10-ms box filter damps 2 Hz by sinc(0.02 pi) = 0.99934.
+        assert!(
+            (binned.std_dev() - slow_std).abs() < 2e-3,
+            "{}",
+            binned.std_dev()
+        );
+        // Samples straddling the window ends (3 ms into 10 ms windows).
+        let mut c = BatchMeans::default();
+        for n in 0..10 {
+            c.push(n as f64, 3e-3);
+        }
+        let d = c.binned(0.01);
+        assert_eq!(d.samples.len(), 3);
+        assert!(
+            (d.samples[0].0 - (0.0 + 1.0 + 2.0 + 3.0 * (1.0 / 3.0)) * 3e-3 / 0.01).abs() < 1e-9
+        );
+        assert!((d.duration() - 0.03).abs() < 1e-12);
+        assert_eq!(c.binned(f64::NAN).samples.len(), 10);
+    }
 
     #[test]
     fn batch_means_of_independent_batches() {
