@@ -90,6 +90,29 @@ pub(crate) fn simd_available() -> bool {
     }
 }
 
+/// The eight values `x[q..q + 8]` split by colour: `.0` holds the cells
+/// `q, q + 4, q + 2, q + 6` (in that lane order), `.1` the cells in between,
+/// `q + 1, q + 5, q + 3, q + 7` (the AVX2 kernels' shared load).
+///
+/// # Safety
+///
+/// AVX2 must be available and `x.add(q) .. x.add(q + 8)` readable.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) unsafe fn split_colours(
+    x: *const f64,
+    q: usize,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    // SAFETY: the caller's contract.
+    unsafe {
+        let a = _mm256_loadu_pd(x.add(q));
+        let b = _mm256_loadu_pd(x.add(q + 4));
+        (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
+    }
+}
+
 /// The cells `first, first + 2, ...` of the padded row starting at `row`,
 /// four updates (eight cells) at a time, as long as all eight are in the
 /// row (`i + 6 <= nx`); returns the first cell left to the scalar loop.
@@ -122,21 +145,9 @@ unsafe fn relax_row_avx2<const OVER: bool>(
     nx: usize,
 ) -> usize {
     use std::arch::x86_64::*;
-    // Colour cells (lo) and the cells in between (hi) of x[q..q + 8].
-    macro_rules! pair {
-        ($x:expr, $q:expr) => {{
-            let a = _mm256_loadu_pd($x.add($q));
-            let b = _mm256_loadu_pd($x.add($q + 4));
-            (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
-        }};
-    }
-    macro_rules! lo {
-        ($x:expr, $q:expr) => {{
-            let a = _mm256_loadu_pd($x.add($q));
-            let b = _mm256_loadu_pd($x.add($q + 4));
-            _mm256_unpacklo_pd(a, b)
-        }};
-    }
+    // Colour cells (.0) and the cells in between (.1) of x[q..q + 8].
+    let pair = |x: *const f64, q: usize| split_colours(x, q);
+    let lo = |x: *const f64, q: usize| split_colours(x, q).0;
     let (wp, sp, dp, fp) = (west.as_ptr(), south.as_ptr(), inv_diag.as_ptr(), f.as_ptr());
     let up = u.as_mut_ptr();
     let mut i = first;
@@ -149,14 +160,14 @@ unsafe fn relax_row_avx2<const OVER: bool>(
         let om = _mm256_set1_pd(omega);
         while i + 6 <= nx {
             let p = row + i;
-            let (u_c, u_e) = pair!(up, p);
-            let (w_c, w_e) = pair!(wp, p);
-            let mut v = lo!(fp, p);
-            v = _mm256_add_pd(v, _mm256_mul_pd(w_c, lo!(up, p - 1)));
+            let (u_c, u_e) = pair(up, p);
+            let (w_c, w_e) = pair(wp, p);
+            let mut v = lo(fp, p);
+            v = _mm256_add_pd(v, _mm256_mul_pd(w_c, lo(up, p - 1)));
             v = _mm256_add_pd(v, _mm256_mul_pd(w_e, u_e));
-            v = _mm256_add_pd(v, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
-            v = _mm256_add_pd(v, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
-            let gs = _mm256_mul_pd(v, lo!(dp, p));
+            v = _mm256_add_pd(v, _mm256_mul_pd(lo(sp, p), lo(up, p - s)));
+            v = _mm256_add_pd(v, _mm256_mul_pd(lo(sp, p + s), lo(up, p + s)));
+            let gs = _mm256_mul_pd(v, lo(dp, p));
             let new = if OVER {
                 _mm256_add_pd(u_c, _mm256_mul_pd(om, _mm256_sub_pd(gs, u_c)))
             } else {
@@ -551,25 +562,15 @@ pub(crate) unsafe fn residual4_avx2(level: &Level, p: usize) -> std::arch::x86_6
     );
     // SAFETY: the caller's contract covers every access below.
     unsafe {
-        macro_rules! pair {
-            ($x:expr, $q:expr) => {{
-                let a = _mm256_loadu_pd($x.add($q));
-                let b = _mm256_loadu_pd($x.add($q + 4));
-                (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
-            }};
-        }
-        macro_rules! lo {
-            ($x:expr, $q:expr) => {
-                pair!($x, $q).0
-            };
-        }
-        let (u_c, u_e) = pair!(up, p);
-        let (w_c, w_e) = pair!(wp, p);
-        let mut r = _mm256_sub_pd(lo!(fp, p), _mm256_mul_pd(lo!(dp, p), u_c));
-        r = _mm256_add_pd(r, _mm256_mul_pd(w_c, lo!(up, p - 1)));
+        let pair = |x: *const f64, q: usize| split_colours(x, q);
+        let lo = |x: *const f64, q: usize| split_colours(x, q).0;
+        let (u_c, u_e) = pair(up, p);
+        let (w_c, w_e) = pair(wp, p);
+        let mut r = _mm256_sub_pd(lo(fp, p), _mm256_mul_pd(lo(dp, p), u_c));
+        r = _mm256_add_pd(r, _mm256_mul_pd(w_c, lo(up, p - 1)));
         r = _mm256_add_pd(r, _mm256_mul_pd(w_e, u_e));
-        r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p), lo!(up, p - s)));
-        r = _mm256_add_pd(r, _mm256_mul_pd(lo!(sp, p + s), lo!(up, p + s)));
+        r = _mm256_add_pd(r, _mm256_mul_pd(lo(sp, p), lo(up, p - s)));
+        r = _mm256_add_pd(r, _mm256_mul_pd(lo(sp, p + s), lo(up, p + s)));
         // Lanes p, p + 4, p + 2, p + 6 -> p, p + 2, p + 4, p + 6.
         _mm256_permute4x64_pd::<0b11_01_10_00>(r)
     }

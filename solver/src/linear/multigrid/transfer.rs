@@ -784,19 +784,13 @@ unsafe fn restrict_red_avx2(
     use std::arch::x86_64::*;
     // SAFETY: the caller's contract covers every access below.
     unsafe {
-        macro_rules! pair {
-            ($x:expr, $q:expr) => {{
-                let a = _mm256_loadu_pd($x.add($q));
-                let b = _mm256_loadu_pd($x.add($q + 4));
-                (_mm256_unpacklo_pd(a, b), _mm256_unpackhi_pd(a, b))
-            }};
-        }
+        let pair = |x: *const f64, q: usize| super::smoother::split_colours(x, q);
         // [w0, w1] pairs of cells i, i + 4, i + 2, i + 6 -> w0 of i, i + 2,
         // i + 4, i + 6, then their w1.
         let split = _mm256_setr_epi32(0, 4, 2, 6, 1, 5, 3, 7);
         macro_rules! weights {
             ($w:expr, $i:expr) => {{
-                let (pairs, _) = pair!($w, $i);
+                let (pairs, _) = pair($w, $i);
                 let w = _mm256_permutevar8x32_ps(_mm256_castpd_ps(pairs), split);
                 (
                     _mm256_cvtps_pd(_mm256_castps256_ps128(w)),
