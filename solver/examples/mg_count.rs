@@ -1,8 +1,10 @@
 //! Instruction-count driver for the multigrid Poisson solve (callgrind):
-//! `mg_count [n] [solves] [omega] [f]` builds the n^2 Poisson problem of the
-//! poisson bench and runs `solves` solves to 1e-8 from zero (V(2,2), or the
-//! F-solve with `f`), printing the iterations and a checksum of the result
-//! (the same checksum before and after a change means the same bits).
+//! `mg_count [n] [solves] [omega] [f|v] [refreshes]` builds the n^2 Poisson
+//! problem of the poisson bench and runs `solves` solves to 1e-8 from zero
+//! (V(2,2), or the F-solve with `f`), printing the iterations and a checksum
+//! of the result (the same checksum before and after a change means the
+//! same bits); then `refreshes` in-place refreshes of the hierarchy for a
+//! changed operator (what the bench's refresh column times).
 
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
 use solver::linear::{LinearSolver, SolveOptions};
@@ -16,6 +18,7 @@ fn main() {
     let solves: usize = a.get(2).map_or(2, |s| s.parse().expect("solves"));
     let omega: f64 = a.get(3).map_or(1.0, |s| s.parse().expect("omega"));
     let f_cycle = a.get(4).is_some_and(|s| s == "f");
+    let refreshes: usize = a.get(5).map_or(0, |s| s.parse().expect("refreshes"));
     let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let ones = Field::from_fn_cells(&g, |_, _| 1.0);
     let (kx, kz) = solver::operators::harmonic_face_coefficients(&g, &ones).unwrap();
@@ -48,4 +51,13 @@ fn main() {
     }
     let sum = x.iter().fold(0u64, |h, v| h.rotate_left(5) ^ v.to_bits());
     println!("n {n} iterations {it} checksum {sum:016x}");
+    let mut changed = op.clone();
+    for r in 0..refreshes {
+        if r % 2 == 0 {
+            changed.mark_modified();
+            mg.update(&changed).unwrap();
+        } else {
+            mg.update(&op).unwrap();
+        }
+    }
 }
