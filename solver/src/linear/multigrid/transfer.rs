@@ -406,22 +406,21 @@ impl Transfer {
 #[inline]
 fn pair_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
     let w1 = part / total;
-    if total.is_finite() && (0.0..=1.0).contains(&w1) {
-        [(1.0 - w1) as f32, w1 as f32]
-    } else {
-        [w.w0 as f32, w.w1 as f32]
-    }
+    // Selects, not branches (the row loops vectorise): `total` is >= 0 or
+    // +inf (a sum of resistances), and NaN fails every comparison.
+    let flux = (total < f64::INFINITY) & (0.0..=1.0).contains(&w1);
+    let (a, b) = if flux { (1.0 - w1, w1) } else { (w.w0, w.w1) };
+    [a as f32, b as f32]
 }
 
 /// `[part / total, 0]` towards a Dirichlet wall, or the geometric weights.
 #[inline]
 fn wall_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
     let w0 = part / total;
-    if total.is_finite() && (0.0..=1.0).contains(&w0) {
-        [w0 as f32, 0.0]
-    } else {
-        [w.w0 as f32, w.w1 as f32]
-    }
+    // Selects, as in `pair_weights`.
+    let flux = (total < f64::INFINITY) & (0.0..=1.0).contains(&w0);
+    let (a, b) = if flux { (w0, 0.0) } else { (w.w0, w.w1) };
+    [a as f32, b as f32]
 }
 
 /// The longest run `a..b` of fine columns with the standard full-coarsening
