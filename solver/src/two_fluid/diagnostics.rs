@@ -277,28 +277,9 @@ impl BatchMeans {
         if !(width.is_finite() && width > 0.0) {
             return self.clone();
         }
-        let mut out = BatchMeans::default();
-        let (mut acc, mut w, mut t, mut end) = (0.0, 0.0, 0.0, width);
-        for &(v, dt) in &self.samples {
-            let mut rest = dt;
-            while rest > 0.0 {
-                let take = rest.min(end - t);
-                acc += v * take;
-                w += take;
-                t += take;
-                rest -= take;
-                // (A window closes up to 1e-6 of its width early: the
-                // running sum of many steps drifts by rounding.)
-                if end - t <= 1e-6 * width {
-                    out.push(acc / w, w);
-                    (acc, w, t, end) = (0.0, 0.0, end, end + width);
-                }
-            }
+        BatchMeans {
+            samples: self.window_means(width, usize::MAX),
         }
-        if w > 1e-6 * width {
-            out.push(acc / w, w);
-        }
-        out
     }
 
     /// (mean, standard error) from `n_batches` batches of equal duration
@@ -308,35 +289,46 @@ impl BatchMeans {
         if n_batches < 2 || d == 0.0 {
             return (self.mean(), f64::NAN);
         }
-        let per = d / n_batches as f64;
-        let mut means = Vec::with_capacity(n_batches);
+        let means = self.window_means(d / n_batches as f64, n_batches);
+        let nb = means.len() as f64;
+        let mean = means.iter().map(|m| m.0).sum::<f64>() / nb;
+        let var = means.iter().map(|m| (m.0 - mean).powi(2)).sum::<f64>() / (nb - 1.0);
+        (self.mean(), (var / nb).sqrt())
+    }
+
+    /// (time mean, duration) of consecutive windows of `width` seconds
+    /// (window `j` ends at `(j + 1) width`), a sample that straddles a window
+    /// end split between the two; at most `max_windows` windows, the last
+    /// one taking the rest. A window closes when it lacks less than `1e-6
+    /// width` (the running sum of many steps drifts by rounding), and a
+    /// trailing window shorter than that is left out.
+    fn window_means(&self, width: f64, max_windows: usize) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
         let (mut acc, mut w, mut t) = (0.0, 0.0, 0.0);
         for &(v, dt) in &self.samples {
             let mut rest = dt;
             while rest > 0.0 {
-                let room = per * (means.len() + 1) as f64 - t;
-                let take = rest.min(room.max(0.0));
+                let last = out.len() + 1 >= max_windows;
+                let room = if last {
+                    f64::INFINITY
+                } else {
+                    width * (out.len() + 1) as f64 - t
+                };
+                let take = rest.min(room);
                 acc += v * take;
                 w += take;
                 t += take;
                 rest -= take;
-                if room - take <= 1e-12 * per && means.len() < n_batches - 1 {
-                    means.push(acc / w);
-                    acc = 0.0;
-                    w = 0.0;
-                }
-                if take == 0.0 {
-                    break;
+                if !last && room - take <= 1e-6 * width {
+                    out.push((acc / w, w));
+                    (acc, w) = (0.0, 0.0);
                 }
             }
         }
-        if w > 0.0 {
-            means.push(acc / w);
+        if w > 1e-6 * width {
+            out.push((acc / w, w));
         }
-        let nb = means.len() as f64;
-        let mean = means.iter().sum::<f64>() / nb;
-        let var = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (nb - 1.0);
-        (self.mean(), (var / nb).sqrt())
+        out
     }
 }
 

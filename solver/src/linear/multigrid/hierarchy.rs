@@ -389,8 +389,6 @@ impl Level {
         for k in 0..nz {
             let q = self.at(0, k);
             let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
-            // `&` and `|` instead of `&&` (no branch: the loop vectorises);
-            // NaN fails both comparisons.
             for (id, d) in id.iter_mut().zip(d) {
                 *id = 1.0 / d;
             }
