@@ -11,19 +11,25 @@
 //! bubble count, dP std) and the breakdown of the step. With `--reference`
 //! a run at Courant 0.1 on the same mesh is made and the row is marked valid
 //! only if its mean bed height agrees within 2 % and its dP std within 20 %;
-//! the note also gives both runs' dP std of the signal averaged over 10-ms
-//! windows (per-step samples of a 10x shorter step see 10x higher
-//! frequencies).
+//! the note also gives both runs' dP std with its sampling error (batch
+//! means over 1-s batches, `BatchMeans::std_dev_and_error`), how many of
+//! those errors the two stds lie apart, and the dP std of the signal
+//! averaged over 10-ms windows (per-step samples of a 10x shorter step see
+//! 10x higher frequencies).
 //!
 //! Options: --quick (t in [1, 2] s, meshes 20x84, 40x167), --t0 S --t1 S,
-//! --runs N, --meshes 20x84,40x167,80x334, --reference, --tolerance T (the
-//! outer-iteration tolerance of the measured runs; the reference keeps 1e-3),
+//! --runs N, --meshes 20x84,40x167,80x334, --rows noise,jet3x (which
+//! trigger rows), --reference, --tolerance T (the outer-iteration tolerance
+//! of the measured runs), --reference-tolerance T and
+//! --reference-dp-tolerance T (the reference's outer tolerances, 1e-4 and
+//! 3e-5 by default, with up to 30 outer iterations per step),
 //! --courant C and --gas-courant G (the Courant targets of the solids and of
 //! the gas; the reference runs both at 0.1), --closures solids-pressure|every
 //! (which closures follow the outer iterations; the reference: every),
-//! --dp-tolerance T (the outer iterations' pressure-change tolerance; the
-//! reference keeps the default), --theta-tolerance T and --max-iterations N
-//! (likewise; the reference keeps the defaults), --solve-freeboard (solve the
+//! --dp-tolerance T (the outer iterations' pressure-change tolerance),
+//! --theta-tolerance T and --max-iterations N, --iteration-target N
+//! (time_step.iteration_target of the measured runs; the reference: none)
+//! (the reference keeps the default Theta tolerance), --solve-freeboard (solve the
 //! solids in every row instead of skipping the solids-free freeboard,
 //! solids_region.rs), --freeboard-ratio (also run each row with every row
 //! solved and print the CPU ratio of the two, side by side),
@@ -68,6 +74,8 @@ struct Row {
     /// The dP std of the signal averaged over 10-ms windows (the same time
     /// scale whatever the step).
     dp_std_10ms: f64,
+    /// Sampling error of dp_std (batch means over 1-s batches).
+    dp_std_error: f64,
     variance: f64,
     bubbles: f64,
     breakdown: [f64; 5],
@@ -92,6 +100,8 @@ struct Knobs {
     skip_freeboard: bool,
     /// The transpose part of the viscous stress.
     full_stress: bool,
+    /// Outer iterations per step the time-step policy aims at.
+    iteration_target: Option<usize>,
     /// Largest number of outer iterations per step.
     max_iterations: usize,
 }
@@ -107,6 +117,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.pressure_change_tolerance = k.dp_tol;
     cfg.outer.theta_tolerance = k.theta_tol;
     cfg.outer.max_iterations = k.max_iterations;
+    cfg.time_step.iteration_target = k.iteration_target;
     cfg.outer.skip_solids_free_rows = k.skip_freeboard;
     cfg.full_viscous_stress = k.full_stress;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
@@ -165,6 +176,7 @@ fn run(nx: usize, nz: usize, trigger: Trigger, k: Knobs, t0: f64, t1: f64) -> Ro
         dp_mean: dp.mean(),
         dp_std: dp.std_dev(),
         dp_std_10ms: dp.binned(0.01).std_dev(),
+        dp_std_error: dp.std_dev_and_error(span.round().max(2.0) as usize).1,
         variance: var.mean(),
         bubbles: bub.mean(),
         breakdown: [
@@ -212,6 +224,9 @@ fn main() {
         max_iterations,
         skip_freeboard: !args.flag("--solve-freeboard"),
         full_stress: args.flag("--transpose-stress"),
+        iteration_target: args
+            .text("--iteration-target")
+            .map(|_| args.value("--iteration-target", 0)),
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
     let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
@@ -229,8 +244,22 @@ fn main() {
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
         "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "Co_g", "outer", "rej", "H [m]", "dP [Pa]", "dP std", "var a_s", "bub", "B/cell"
     );
+    let triggers: Vec<Trigger> = args
+        .list("--rows", "noise,jet3x")
+        .iter()
+        .map(|r| match r.as_str() {
+            "noise" => Trigger::Noise,
+            "jet3x" => Trigger::Jet3,
+            other => {
+                eprintln!("--rows: 'noise' or 'jet3x', got '{other}'");
+                std::process::exit(2)
+            }
+        })
+        .collect();
+    let reference_tol: f64 = args.value("--reference-tolerance", REFERENCE_TOLERANCE);
+    let reference_dp_tol: f64 = args.value("--reference-dp-tolerance", REFERENCE_DP_TOLERANCE);
     for &(nx, nz) in &meshes {
-        for trigger in [Trigger::Noise, Trigger::Jet3] {
+        for &trigger in &triggers {
             let mut rows: Vec<Row> = (0..runs)
                 .map(|_| run(nx, nz, trigger, knobs, t0, t1))
                 .collect();
@@ -240,22 +269,29 @@ fn main() {
                 let fine = Knobs {
                     courant: 0.1,
                     gas_courant: 0.1,
-                    tol: 1e-3,
+                    tol: reference_tol,
                     closures: ClosureUpdate::EveryIteration,
-                    dp_tol: default_dp,
+                    dp_tol: reference_dp_tol,
                     theta_tol: defaults.theta_tolerance,
-                    max_iterations: defaults.max_iterations,
+                    max_iterations: REFERENCE_MAX_ITERATIONS,
                     skip_freeboard: true,
                     full_stress: knobs.full_stress,
+                    iteration_target: None,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
                     && (r.dp_std - rf.dp_std).abs() <= 0.2 * rf.dp_std;
+                // How many sampling errors apart the two dP stds are.
+                let sigmas = (r.dp_std - rf.dp_std).abs() / r.dp_std_error.hypot(rf.dp_std_error);
                 format!(
-                    "{} (Co 0.1: H {:.4}, dP std {:.1}; 10-ms dP std {:.1} here, {:.1} at Co 0.1)",
+                    "{} (Co 0.1: H {:.4}, dP std {:.1} +- {:.1}, here {:.1} +- {:.1}: {:.1} sampling errors apart; 10-ms dP std {:.1} here, {:.1} at Co 0.1)",
                     if ok { "yes" } else { "NO" },
                     rf.height,
                     rf.dp_std,
+                    rf.dp_std_error,
+                    r.dp_std,
+                    r.dp_std_error,
+                    sigmas,
                     r.dp_std_10ms,
                     rf.dp_std_10ms
                 )
@@ -308,6 +344,16 @@ fn main() {
         }
     }
 }
+
+/// Outer-iteration tolerances of the Courant-0.1 reference run (volume
+/// fraction and gas residual; pressure change): tighter than the defaults,
+/// since the dP std still grows by ~10 % from the default 1e-3 / 3e-4 to
+/// these at Courant 0.1 (docs/two-fluid.md "Are the rows valid?"), and its
+/// iteration limit, so that the slower convergence to them is not paid in
+/// rejected steps.
+const REFERENCE_TOLERANCE: f64 = 1e-4;
+const REFERENCE_DP_TOLERANCE: f64 = 3e-5;
+const REFERENCE_MAX_ITERATIONS: usize = 30;
 
 /// Resident field storage of the model per cell [bytes]
 /// (solver::two_fluid::memory::estimated_bytes, one solid).

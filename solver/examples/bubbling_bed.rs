@@ -53,6 +53,9 @@ fn main() {
     if std::env::var("MOMENTUM_VANLEER").is_ok() {
         cfg.momentum_convection = solver::operators::Limiter::VanLeer;
     }
+    if let Some(v) = env("ITTARGET") {
+        cfg.time_step.iteration_target = Some(v as usize);
+    }
     if std::env::var("NOSKIP").is_ok() {
         cfg.outer.skip_solids_free_rows = false;
     }

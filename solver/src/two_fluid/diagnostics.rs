@@ -296,6 +296,27 @@ impl BatchMeans {
         (self.mean(), (var / nb).sqrt())
     }
 
+    /// (standard deviation, its standard error) from `n_batches` batches of
+    /// equal duration: the batch means of the squared deviation from the
+    /// overall mean give the variance and its error, and the error of the
+    /// standard deviation follows as err(var) / (2 std) (NaN with fewer than
+    /// 2 batches). A regime measure such as the dP std of a bubbling bed
+    /// carries ~10 % of sampling error over 10 s; compare two runs' stds
+    /// within their errors.
+    pub fn std_dev_and_error(&self, n_batches: usize) -> (f64, f64) {
+        let m = self.mean();
+        let squares = BatchMeans {
+            samples: self
+                .samples
+                .iter()
+                .map(|&(v, dt)| ((v - m).powi(2), dt))
+                .collect(),
+        };
+        let (var, var_err) = squares.mean_and_error(n_batches);
+        let std = var.sqrt();
+        (std, var_err / (2.0 * std))
+    }
+
     /// (time mean, duration) of consecutive windows of `width` seconds
     /// (window `j` ends at `(j + 1) width`), a sample that straddles a window
     /// end split between the two; at most `max_windows` windows, the last
@@ -339,6 +360,48 @@ mod tests {
     /// Binning to 10 ms keeps a 2 Hz oscillation (its std 1/sqrt(2) of the
     /// amplitude) and removes an alternating +-3 between 1-ms steps; the
     /// mean and the duration are unchanged.
+    /// The std of independent Gaussian samples comes with the error of a
+    /// sample std, sigma / sqrt(2 N); a signal whose amplitude doubles
+    /// halfway gets an error of the size of that change.
+    #[test]
+    fn std_dev_error_matches_the_sampling_error() {
+        // Box-Muller on a 64-bit LCG (deterministic).
+        let mut state: u64 = 12345;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        let (sigma, n) = (3.0, 20_000);
+        let mut b = BatchMeans::default();
+        for _ in 0..n {
+            let (u1, u2) = (uniform(), uniform());
+            let g = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
+            b.push(10.0 + sigma * g, 1e-3);
+        }
+        let (std, err) = b.std_dev_and_error(20);
+        let expected = sigma / (2.0 * n as f64).sqrt();
+        assert!((std - b.std_dev()).abs() < 1e-12);
+        assert!(
+            err > 0.5 * expected && err < 1.6 * expected,
+            "{err} vs {expected}"
+        );
+        assert!((std - sigma).abs() < 4.0 * expected, "{std}");
+        let mut c = BatchMeans::default();
+        for k in 0..10_000 {
+            let amplitude = if k < 5_000 { 1.0 } else { 2.0 };
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            c.push(amplitude * sign, 1e-3);
+        }
+        let (std, err) = c.std_dev_and_error(10);
+        // std sqrt(2.5); five batch variances of 1 and five of 4: their
+        // mean's error sqrt(2.5 / 10), so err(std) = 1 / (2 sqrt(10)).
+        assert!((std - 2.5f64.sqrt()).abs() < 1e-9);
+        assert!((err - 0.5 / 10f64.sqrt()).abs() < 1e-9, "{err}");
+        assert!(c.std_dev_and_error(1).1.is_nan());
+    }
+
     #[test]
     fn binned_samples_low_pass_the_signal() {
         let mut b = BatchMeans::default();

@@ -696,7 +696,12 @@ impl TwoFluidModel {
                 Ok(mut report) => {
                     report.rejected = rejected;
                     self.accept(&report);
-                    self.dt_next = policy.next(dt, report.courant, report.gas_courant);
+                    self.dt_next = policy.next(
+                        dt,
+                        report.courant,
+                        report.gas_courant,
+                        report.outer_iterations,
+                    );
                     self.last = report;
                     return Ok(report);
                 }

@@ -29,6 +29,11 @@ pub struct TimeStepPolicy {
     pub growth: f64,
     /// Factor applied to dt on a rejected step (default 0.5).
     pub shrink: f64,
+    /// Outer iterations per step to aim at: after a step that took more,
+    /// the next one is shortened in proportion, dt * target / iterations
+    /// (so the moments where the iteration struggles, a bubble erupting,
+    /// are resolved more finely); None: no such limit (default).
+    pub iteration_target: Option<usize>,
 }
 
 impl Default for TimeStepPolicy {
@@ -42,6 +47,7 @@ impl Default for TimeStepPolicy {
             dt_min: 1e-7,
             growth: 1.15,
             shrink: 0.5,
+            iteration_target: None,
         }
     }
 }
@@ -94,13 +100,24 @@ impl TimeStepPolicy {
         if !(self.shrink > 0.0 && self.shrink < 1.0) {
             return bad("shrink", format!("must lie in (0, 1), got {}", self.shrink));
         }
+        if self.iteration_target == Some(0) {
+            return bad(
+                "iteration_target",
+                "must be at least 1 outer iteration, got 0".into(),
+            );
+        }
         Ok(())
     }
 
     /// The next step after an accepted one of size `dt` with Courant number
-    /// `courant` (of the solids; of the gas in a gas-only run) and gas Courant
-    /// number `gas_courant` (0 in a gas-only run), within `dt_max`.
-    pub fn next(&self, dt: f64, courant: f64, gas_courant: f64) -> f64 {
+    /// `courant` (of the solids; of the gas in a gas-only run), gas Courant
+    /// number `gas_courant` (0 in a gas-only run) and `iterations` outer
+    /// iterations, within `dt_max`.
+    pub fn next(&self, dt: f64, courant: f64, gas_courant: f64, iterations: usize) -> f64 {
+        let by_iterations = match self.iteration_target {
+            Some(target) if iterations > target => dt * target as f64 / iterations as f64,
+            _ => f64::INFINITY,
+        };
         let by = |co: f64, target: f64| {
             if co > 0.0 {
                 dt * target / co
@@ -111,6 +128,7 @@ impl TimeStepPolicy {
         (dt * self.growth)
             .min(by(courant, self.courant_target))
             .min(by(gas_courant, self.gas_courant_target))
+            .min(by_iterations)
             .min(self.dt_max)
     }
 }
@@ -122,12 +140,34 @@ mod tests {
     #[test]
     fn grows_slowly_and_respects_courant() {
         let p = TimeStepPolicy::default();
-        assert!((p.next(1e-3, 0.0, 0.0) - 1.15e-3).abs() < 1e-15);
-        assert!((p.next(1e-3, 1.0, 0.0) - 0.5e-3).abs() < 1e-15);
-        assert_eq!(p.next(9.9e-3, 0.01, 0.0), 1e-2);
+        assert!((p.next(1e-3, 0.0, 0.0, 3) - 1.15e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 1.0, 0.0, 3) - 0.5e-3).abs() < 1e-15);
+        assert_eq!(p.next(9.9e-3, 0.01, 0.0, 3), 1e-2);
         // The gas limits only through its own target.
-        assert!((p.next(1e-3, 0.1, 2.0) - 0.5e-3).abs() < 1e-15);
-        assert!((p.next(1e-3, 0.4, 0.5) - 1.15e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 0.1, 2.0, 3) - 0.5e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 0.4, 0.5, 3) - 1.15e-3).abs() < 1e-15);
+    }
+
+    /// With an iteration target, a step that took more outer iterations
+    /// shortens the next in proportion; fewer leave the other limits alone.
+    #[test]
+    fn an_iteration_target_shortens_the_step_after_a_hard_one() {
+        let p = TimeStepPolicy {
+            iteration_target: Some(8),
+            ..Default::default()
+        };
+        assert!((p.next(1e-3, 0.1, 0.1, 16) - 0.5e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 0.1, 0.1, 8) - 1.15e-3).abs() < 1e-15);
+        // The Courant limit still wins where it is tighter.
+        assert!((p.next(1e-3, 2.0, 0.1, 10) - 0.25e-3).abs() < 1e-15);
+        let off = TimeStepPolicy::default();
+        assert!((off.next(1e-3, 0.1, 0.1, 30) - 1.15e-3).abs() < 1e-15);
+        let zero = TimeStepPolicy {
+            iteration_target: Some(0),
+            ..Default::default()
+        };
+        let e = zero.validate().unwrap_err().to_string();
+        assert!(e.contains("time_step.iteration_target"), "{e}");
     }
 
     #[test]
