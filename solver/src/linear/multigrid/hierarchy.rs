@@ -32,10 +32,11 @@
 //! Rebuild for new coefficients: everything that depends only on the grids
 //! (the coarse grids, the series paths with their span fractions in
 //! [`Coarsening`], the interpolation stencils) is made once; new values are
-//! loaded in place ([`Level::load_finest`], [`Level::coarsen_into`]) from the
+//! loaded in place ([`Level::load_finest`], [`Level::coarsen_into_with`]) from the
 //! face resistances `1 / T` that each level keeps, so a refresh divides once
 //! per fine face and otherwise only multiplies and adds.
 
+use super::smoother::simd_available;
 use crate::boundary::{BoundaryKind, Side};
 use crate::error::SolverError;
 use crate::operators::DiffusionOperator;
@@ -192,6 +193,19 @@ impl Level {
     /// place: stencil, Dirichlet boundary transmissibilities, the non-flux
     /// diagonal part, `1 / A_PP` and the face resistances.
     pub fn load_finest(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.load_finest_with(op, simd_available())
+    }
+
+    /// [`Level::load_finest`] with the AVX2 row kernel (`simd`, only where
+    /// [`simd_available`]), which does the copies, the remainder and
+    /// [`Level::finish`]'s divisions in one pass through memory with the
+    /// same operations per element (the same bits), or the scalar passes.
+    pub(crate) fn load_finest_with(
+        &mut self,
+        op: &DiffusionOperator,
+        simd: bool,
+    ) -> Result<(), SolverError> {
+        let simd = simd && simd_available();
         let g = op.grid();
         let (nx, nz) = (self.nx, self.nz);
         debug_assert!(g.nx() == nx && g.nz() == nz);
@@ -220,30 +234,37 @@ impl Level {
         // fluxes (a non-flux term such as V / dt).
         let mut asymmetric = false;
         let mut not_dominant = false;
-        for k in 0..nz {
-            let row = k * nx;
-            let q = self.at(0, k);
-            let (w, e) = (&op.west[row..row + nx], &op.east[row..row + nx]);
-            let (so, no) = (&op.south[row..row + nx], &op.north[row..row + nx]);
-            let d = &op.diag[row..row + nx];
-            for i in 0..nx - 1 {
-                asymmetric |= e[i] != w[i + 1];
-            }
-            if k + 1 < nz {
-                let so_next = &op.south[row + nx..row + 2 * nx];
-                for (n, s) in no.iter().zip(so_next) {
-                    asymmetric |= n != s;
+        // With `simd`, the pass also does `finish`'s rows (`bad`: a diagonal
+        // that is not positive and finite).
+        let mut bad = false;
+        if simd {
+            (asymmetric, not_dominant, bad) = self.load_rows_fused(op);
+        } else {
+            for k in 0..nz {
+                let row = k * nx;
+                let q = self.at(0, k);
+                let (w, e) = (&op.west[row..row + nx], &op.east[row..row + nx]);
+                let (so, no) = (&op.south[row..row + nx], &op.north[row..row + nx]);
+                let d = &op.diag[row..row + nx];
+                for i in 0..nx - 1 {
+                    asymmetric |= e[i] != w[i + 1];
                 }
-            }
-            self.west[q..q + nx].copy_from_slice(w);
-            self.south[q..q + nx].copy_from_slice(so);
-            self.diag[q..q + nx].copy_from_slice(d);
-            let extra = &mut self.extra_diag[q..q + nx];
-            for i in 0..nx {
-                let flux = w[i] + e[i] + so[i] + no[i];
-                let x = d[i] - flux;
-                not_dominant |= x < -1e-10 * d[i].abs().max(flux);
-                extra[i] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+                if k + 1 < nz {
+                    let so_next = &op.south[row + nx..row + 2 * nx];
+                    for (n, s) in no.iter().zip(so_next) {
+                        asymmetric |= n != s;
+                    }
+                }
+                self.west[q..q + nx].copy_from_slice(w);
+                self.south[q..q + nx].copy_from_slice(so);
+                self.diag[q..q + nx].copy_from_slice(d);
+                let extra = &mut self.extra_diag[q..q + nx];
+                for i in 0..nx {
+                    let flux = w[i] + e[i] + so[i] + no[i];
+                    let x = d[i] - flux;
+                    not_dominant |= x < -1e-10 * d[i].abs().max(flux);
+                    extra[i] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+                }
             }
         }
         if asymmetric {
@@ -283,7 +304,66 @@ impl Level {
                 }
             }
         }
-        self.finish()
+        if simd {
+            // `finish`'s rows were done in the pass above (they read
+            // nothing that the fixes change).
+            self.finish_boundary(bad)
+        } else {
+            self.finish_with(false)
+        }
+    }
+
+    /// The row pass of [`Level::load_finest`] fused with the row pass of
+    /// [`Level::finish`]: per row the AVX2 kernel, then the scalar loop for
+    /// the last cells; returns (asymmetric, not dominant, bad diagonal).
+    /// Needs AVX2 (the caller checked [`simd_available`]).
+    fn load_rows_fused(&mut self, op: &DiffusionOperator) -> (bool, bool, bool) {
+        let (nx, nz) = (self.nx, self.nz);
+        let resistances = !self.rx.is_empty();
+        let stride = self.stride();
+        let mut flags = (false, false, false);
+        for k in 0..nz {
+            let row = k * nx;
+            let q = (k + 1) * stride + 1;
+            let rows = RowIn {
+                w: &op.west[row..row + nx],
+                e: &op.east[row..row + nx],
+                so: &op.south[row..row + nx],
+                no: &op.north[row..row + nx],
+                so_next: (k + 1 < nz).then(|| &op.south[row + nx..row + 2 * nx]),
+                d: &op.diag[row..row + nx],
+            };
+            let (rx, rz): (&mut [f64], &mut [f64]) = if resistances {
+                let rx = &mut self.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
+                // Row 0 of rz holds the south boundary faces (set later).
+                let rz = if k > 0 {
+                    &mut self.rz[k * nx..(k + 1) * nx]
+                } else {
+                    &mut []
+                };
+                (rx, rz)
+            } else {
+                (&mut [], &mut [])
+            };
+            let mut out = RowOut {
+                west: &mut self.west[q..q + nx],
+                south: &mut self.south[q..q + nx],
+                diag: &mut self.diag[q..q + nx],
+                extra: &mut self.extra_diag[q..q + nx],
+                inv_diag: &mut self.inv_diag[q..q + nx],
+                rx,
+                rz,
+            };
+            // SAFETY: the caller checked that AVX2 is available; the
+            // slices have the lengths the kernel's contract asks for.
+            #[cfg(target_arch = "x86_64")]
+            let (i, a, n, b) = unsafe { load_row_avx2(&rows, &mut out) };
+            #[cfg(not(target_arch = "x86_64"))]
+            let (i, a, n, b) = (0, false, false, false);
+            let (a2, n2, b2) = load_row_scalar(&rows, &mut out, i);
+            flags = (flags.0 | a | a2, flags.1 | n | n2, flags.2 | b | b2);
+        }
+        flags
     }
 
     /// Factorises the tridiagonal systems of all x-lines and z-lines for the
@@ -376,10 +456,13 @@ impl Level {
 
     /// Checks the diagonal, fills `inv_diag` and the face resistances
     /// `rx`, `rz` (`1 / T`, infinite for a face that conducts nothing).
-    /// Row-slice loops without branches, so the divisions vectorise. A level
-    /// without resistance arrays (the finest level of a Galerkin hierarchy,
-    /// see [`Level::drop_resistances`]) skips them.
-    fn finish(&mut self) -> Result<(), SolverError> {
+    /// Row-slice loops without branches, so the divisions vectorise; with
+    /// `simd` (only where [`simd_available`]) the rows go through the AVX2
+    /// kernel of [`Level::load_finest`] (the same bits). A level without
+    /// resistance arrays (the finest level of a Galerkin hierarchy, see
+    /// [`Level::drop_resistances`]) skips them.
+    fn finish_with(&mut self, simd: bool) -> Result<(), SolverError> {
+        let simd = simd && simd_available();
         let (nx, nz) = (self.nx, self.nz);
         // Transmissibilities are >= 0 (or -0): 1 / t is infinite for a face
         // that conducts nothing, and the division vectorises without a branch.
@@ -388,6 +471,10 @@ impl Level {
         let resistances = !self.rx.is_empty();
         for k in 0..nz {
             let q = self.at(0, k);
+            if simd {
+                bad |= self.finish_row_fused(k);
+                continue;
+            }
             let (d, id) = (&self.diag[q..q + nx], &mut self.inv_diag[q..q + nx]);
             for (id, d) in id.iter_mut().zip(d) {
                 *id = 1.0 / d;
@@ -405,8 +492,6 @@ impl Level {
             for (r, t) in rx[1..nx].iter_mut().zip(&self.west[q + 1..q + nx]) {
                 *r = inv(*t);
             }
-            rx[0] = inv(self.boundary_t[0][k]);
-            rx[nx] = inv(self.boundary_t[1][k]);
             if k > 0 {
                 let rz = &mut self.rz[k * nx..(k + 1) * nx];
                 for (r, t) in rz.iter_mut().zip(&self.south[q..q + nx]) {
@@ -414,7 +499,70 @@ impl Level {
                 }
             }
         }
-        if resistances {
+        self.finish_boundary(bad)
+    }
+
+    /// Row `k` of [`Level::finish_with`] by the AVX2 kernel and a scalar
+    /// loop for the last cells (needs AVX2, checked by the caller); returns
+    /// whether a diagonal of the row is not positive and finite.
+    fn finish_row_fused(&mut self, k: usize) -> bool {
+        let nx = self.nx;
+        let q = self.at(0, k);
+        let resistances = !self.rx.is_empty();
+        let Self {
+            west,
+            south,
+            diag,
+            inv_diag,
+            rx,
+            rz,
+            ..
+        } = self;
+        let (west, south) = (&west[q..q + nx], &south[q..q + nx]);
+        let (diag, inv_diag) = (&diag[q..q + nx], &mut inv_diag[q..q + nx]);
+        // Interior x-faces at 1..nx (0 and nx are set by `finish_boundary`);
+        // row 0 of rz holds the south boundary faces.
+        let rx: &mut [f64] = if resistances {
+            &mut rx[k * (nx + 1)..(k + 1) * (nx + 1)]
+        } else {
+            &mut []
+        };
+        let rz: &mut [f64] = if resistances && k > 0 {
+            &mut rz[k * nx..(k + 1) * nx]
+        } else {
+            &mut []
+        };
+        // SAFETY: the caller checked AVX2; the slices have the lengths the
+        // kernel's contract asks for.
+        #[cfg(target_arch = "x86_64")]
+        let (i, mut bad) = unsafe { finish_row_avx2(west, south, diag, inv_diag, rx, rz) };
+        #[cfg(not(target_arch = "x86_64"))]
+        let (i, mut bad) = (0, false);
+        for i in i..nx {
+            inv_diag[i] = 1.0 / diag[i];
+            bad |= !((diag[i] > 0.0) & (diag[i] < f64::INFINITY));
+            if !rx.is_empty() && i > 0 {
+                rx[i] = 1.0 / west[i];
+            }
+            if !rz.is_empty() {
+                rz[i] = 1.0 / south[i];
+            }
+        }
+        bad
+    }
+
+    /// The end of [`Level::finish_with`] once its rows are done: the
+    /// resistances of the boundary faces, and the error for a diagonal
+    /// that is not positive and finite (`bad`).
+    fn finish_boundary(&mut self, bad: bool) -> Result<(), SolverError> {
+        let (nx, nz) = (self.nx, self.nz);
+        let inv = |t: f64| 1.0 / t;
+        if !self.rx.is_empty() {
+            for k in 0..nz {
+                let rx = &mut self.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
+                rx[0] = inv(self.boundary_t[0][k]);
+                rx[nx] = inv(self.boundary_t[1][k]);
+            }
             for i in 0..nx {
                 self.rz[i] = inv(self.boundary_t[2][i]);
                 self.rz[nz * nx + i] = inv(self.boundary_t[3][i]);
@@ -470,20 +618,47 @@ impl Level {
             c.sw = vec![0.0; c.diag.len()];
             c.se = vec![0.0; c.diag.len()];
         }
+        let path_x = series_paths(&self.x_faces, &c.x_faces);
+        let nx = c.nx;
+        let lists: Vec<&[(usize, f64)]> = path_x[..nx].iter().map(|p| &p[..]).collect();
+        let x_blocks = SpanBlocks::new(&lists, 1);
         let plan = Coarsening {
             cx,
             cz,
-            path_x: series_paths(&self.x_faces, &c.x_faces),
             path_z: series_paths(&self.z_faces, &c.z_faces),
+            path_x,
             column_r: vec![0.0; self.nx],
+            fine: (self.nx, self.nz),
+            x_blocks,
         };
         Some((c, plan))
     }
 
     /// Fills the coarse level `c` (made by [`Level::coarse_structure`] with
     /// `plan`) from this level's values, in place.
-    #[allow(clippy::needless_range_loop)]
+    #[cfg(test)]
     pub fn coarsen_into(&self, plan: &mut Coarsening, c: &mut Self) -> Result<(), SolverError> {
+        self.coarsen_into_with(plan, c, simd_available())
+    }
+
+    /// [`Level::coarsen_into`] with the AVX2 kernels (`simd`, only where
+    /// [`simd_available`]; the same operations per value, so the same bits)
+    /// or the scalar loops alone.
+    #[allow(clippy::needless_range_loop)]
+    pub(crate) fn coarsen_into_with(
+        &self,
+        plan: &mut Coarsening,
+        c: &mut Self,
+        simd: bool,
+    ) -> Result<(), SolverError> {
+        assert!(
+            plan.fine == (self.nx, self.nz),
+            "a coarsening plan fills the level it was made for"
+        );
+        if simd && simd_available() {
+            self.coarsen_fused(plan, c);
+            return c.finish_with(true);
+        }
         let (nx, nz) = (c.nx, c.nz);
         let (fnx, fnz) = (self.nx, self.nz);
         // The fine cells (first, count) that coarse cell i / k merges.
@@ -566,7 +741,128 @@ impl Level {
         }
         // A coarse diagonal vanishes only where a whole block conducts
         // nothing to its surroundings; the caller then stops coarsening.
-        c.finish()
+        c.finish_with(false)
+    }
+
+    /// The values of [`Level::coarsen_into_with`] by the AVX2 kernels, with
+    /// scalar loops where a kernel's block does not fit (needs AVX2, checked
+    /// by the caller). Every coarse value is summed in the scalar loops'
+    /// order, but the passes are fused: the x-faces of a coarse row sum
+    /// their fine rows at once, and the z-faces sum each coarse face's
+    /// series path and its parallel columns without the `column_r` scratch.
+    #[allow(clippy::needless_range_loop)]
+    fn coarsen_fused(&self, plan: &Coarsening, c: &mut Self) {
+        let (nx, nz) = (c.nx, c.nz);
+        let (fnx, fnz) = (self.nx, self.nz);
+        let span = |i: usize, coarsened: bool, n: usize| {
+            if coarsened {
+                (2 * i, (n - 2 * i).min(2))
+            } else {
+                (i, 1)
+            }
+        };
+        let fine_row = |k: usize| &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
+        // x-faces: series along each fine row, parallel over the merged rows.
+        for kc in 0..nz {
+            let q = c.at(0, kc);
+            let (k0, rows) = span(kc, plan.cz, fnz);
+            let r = [fine_row(k0), fine_row(k0 + rows - 1)];
+            let r = &r[..rows];
+            let (mut west_t, mut east_t) = (0.0, 0.0);
+            for r in r {
+                west_t += series(&plan.path_x[0], r);
+                east_t += series(&plan.path_x[nx], r);
+            }
+            let cw = &mut c.west[q..q + nx];
+            let face = |cw: &mut [f64], jc: usize| {
+                let mut t = 0.0;
+                for r in r {
+                    t += series(&plan.path_x[jc], r);
+                }
+                cw[jc] = t;
+            };
+            cw[0] = 0.0;
+            // SAFETY: AVX2 is there (the caller's check); the kernel
+            // asserts the bounds it needs.
+            #[cfg(target_arch = "x86_64")]
+            unsafe {
+                x_faces_avx2(r, &plan.x_blocks, cw);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            for &(first, _, _) in &plan.x_blocks.blocks {
+                for jc in first as usize..first as usize + 4 {
+                    face(cw, jc);
+                }
+            }
+            for &jc in &plan.x_blocks.rest {
+                face(cw, jc as usize);
+            }
+            c.boundary_t[0][kc] = west_t;
+            c.boundary_t[1][kc] = east_t;
+        }
+        // z-faces: the series resistance of each fine column, then parallel
+        // over the merged columns.
+        for jc in 0..=nz {
+            let path = &plan.path_z[jc];
+            let out: &mut [f64] = if jc == 0 {
+                &mut c.boundary_t[2][..nx]
+            } else if jc == nz {
+                &mut c.boundary_t[3][..nx]
+            } else {
+                let q = c.at(0, jc);
+                &mut c.south[q..q + nx]
+            };
+            // SAFETY: AVX2 is there (the caller's check); the kernel
+            // asserts the bounds it needs.
+            #[cfg(target_arch = "x86_64")]
+            let ic = unsafe { z_faces_avx2(&self.rz, fnx, path, out, plan.cx) };
+            #[cfg(not(target_arch = "x86_64"))]
+            let ic = 0;
+            for ic in ic..nx {
+                let (i0, n) = span(ic, plan.cx, fnx);
+                let mut t = 0.0;
+                for i in i0..i0 + n {
+                    let mut v = 0.0;
+                    for &(j, w) in path {
+                        v += w * self.rz[j * fnx + i];
+                    }
+                    let conducts = (v > 0.0) & (v < f64::INFINITY);
+                    t += if conducts { 1.0 / v } else { 0.0 };
+                }
+                out[ic] = t;
+            }
+        }
+        // The diagonal: face sums plus the merged non-flux parts.
+        for kc in 0..nz {
+            let (k0, rows) = span(kc, plan.cz, fnz);
+            let cell = |c: &mut Self, ic: usize| {
+                let (i0, n) = span(ic, plan.cx, fnx);
+                let mut extra = 0.0;
+                for k in k0..k0 + rows {
+                    let p = self.at(i0, k);
+                    for v in &self.extra_diag[p..p + n] {
+                        extra += v;
+                    }
+                }
+                let q = c.at(ic, kc);
+                c.extra_diag[q] = extra;
+                c.diag[q] = c.face_sum(ic, kc) + extra;
+            };
+            cell(c, 0);
+            let e = [self.at(0, k0), self.at(0, k0 + rows - 1)];
+            // SAFETY: AVX2 is there (the caller's check); `c` is the coarse
+            // level of this one (cx from the plan), `e` the rows it merges.
+            #[cfg(target_arch = "x86_64")]
+            let ic = unsafe { diag_avx2(self, &e[..rows], plan.cx, c, kc) };
+            #[cfg(not(target_arch = "x86_64"))]
+            let ic = {
+                let _ = e;
+                1
+            };
+            for ic in ic..nx {
+                cell(c, ic);
+            }
+        }
     }
 }
 
@@ -581,6 +877,58 @@ pub(crate) struct Coarsening {
     path_z: Vec<Vec<(usize, f64)>>,
     /// Scratch: the series resistance of each fine column along one coarse z-face path.
     column_r: Vec<f64>,
+    /// The fine level's `(nx, nz)` (the vector kernels index its arrays by
+    /// the paths without bounds checks).
+    fine: (usize, usize),
+    /// The series paths of the interior coarse x-faces `1..nx` in blocks
+    /// (the vector kernel's).
+    x_blocks: SpanBlocks,
+}
+
+/// Span lists `(face, weight)` of consecutive outputs (coarse faces, pair
+/// totals) regrouped for the vector kernels: blocks of four consecutive
+/// outputs whose lists have one length, by list step and lane.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SpanBlocks {
+    /// `(first output, list length, offset into steps)`.
+    pub blocks: Vec<(u32, u32, u32)>,
+    /// Per block and list step: the four lanes' faces and weights.
+    pub steps: Vec<([u32; 4], [f64; 4])>,
+    /// The outputs outside the blocks.
+    pub rest: Vec<u32>,
+    /// The largest face in `steps` (0 if none).
+    pub max_face: usize,
+}
+
+impl SpanBlocks {
+    /// Blocks of the outputs `first..lists.len()` (greedily from `first`:
+    /// four consecutive outputs whose lists have one non-zero length).
+    #[allow(clippy::needless_range_loop)]
+    pub fn new(lists: &[&[(usize, f64)]], first: usize) -> Self {
+        let n = lists.len();
+        let mut b = Self::default();
+        let mut o = first;
+        while o < n {
+            let len = lists[o].len();
+            if o + 4 > n || len == 0 || lists[o..o + 4].iter().any(|p| p.len() != len) {
+                b.rest.push(o as u32);
+                o += 1;
+                continue;
+            }
+            b.blocks.push((o as u32, len as u32, b.steps.len() as u32));
+            for s in 0..len {
+                let step = |l: usize| lists[o + l][s];
+                b.steps.push((
+                    std::array::from_fn(|l| step(l).0 as u32),
+                    std::array::from_fn(|l| step(l).1),
+                ));
+            }
+            o += 4;
+        }
+        let faces = b.steps.iter().flat_map(|(j, _)| j.iter());
+        b.max_face = faces.fold(0, |m, &j| m.max(j as usize));
+        b
+    }
 }
 
 /// Dirichlet / Neumann per side (west, east, south, north); an axis carries no flux.
@@ -654,6 +1002,387 @@ fn series(path: &[(usize, f64)], r: &[f64]) -> f64 {
     } else {
         0.0
     }
+}
+
+/// The operator rows that [`Level::load_finest`]'s pass reads for one grid
+/// row (each `nx` long; `so_next` the next row's south couplings).
+struct RowIn<'a> {
+    w: &'a [f64],
+    e: &'a [f64],
+    so: &'a [f64],
+    no: &'a [f64],
+    so_next: Option<&'a [f64]>,
+    d: &'a [f64],
+}
+
+/// What the fused row pass writes: the level's rows (each `nx` long), the
+/// row's x-face resistances (`nx + 1`; empty without resistances) and its
+/// z-face resistances (`nx`; empty without, or on the first row).
+struct RowOut<'a> {
+    west: &'a mut [f64],
+    south: &'a mut [f64],
+    diag: &'a mut [f64],
+    extra: &'a mut [f64],
+    inv_diag: &'a mut [f64],
+    rx: &'a mut [f64],
+    rz: &'a mut [f64],
+}
+
+/// The fused row pass for cells `start..nx`, one at a time: the scalar
+/// loops' operations of [`Level::load_finest`] and [`Level::finish_with`]
+/// for each cell (`rx[0]` gets `1 / w[0]`, which `finish_boundary`
+/// replaces); returns (asymmetric, not dominant, bad diagonal).
+fn load_row_scalar(r: &RowIn, o: &mut RowOut, start: usize) -> (bool, bool, bool) {
+    let nx = r.d.len();
+    let (mut asymmetric, mut not_dominant, mut bad) = (false, false, false);
+    for i in start..nx {
+        if i + 1 < nx {
+            asymmetric |= r.e[i] != r.w[i + 1];
+        }
+        if let Some(so_next) = r.so_next {
+            asymmetric |= r.no[i] != so_next[i];
+        }
+        let (w, e, so, no, d) = (r.w[i], r.e[i], r.so[i], r.no[i], r.d[i]);
+        o.west[i] = w;
+        o.south[i] = so;
+        o.diag[i] = d;
+        let flux = w + e + so + no;
+        let x = d - flux;
+        not_dominant |= x < -1e-10 * d.abs().max(flux);
+        o.extra[i] = if x.abs() <= 1e-13 * flux { 0.0 } else { x };
+        o.inv_diag[i] = 1.0 / d;
+        bad |= !((d > 0.0) & (d < f64::INFINITY));
+        if !o.rx.is_empty() {
+            o.rx[i] = 1.0 / w;
+        }
+        if !o.rz.is_empty() {
+            o.rz[i] = 1.0 / so;
+        }
+    }
+    (asymmetric, not_dominant, bad)
+}
+
+/// [`load_row_scalar`] four cells at a time from the row start, as long as
+/// the east-west check's load `w[i + 1..i + 5]` fits (`i + 5 <= nx`);
+/// returns the first cell left and the three flags. Each lane does its
+/// cell's scalar operations (IEEE division, no FMA): the same bits. The
+/// flags are comparisons only: `max(|d|, flux)` may differ from `f64::max`
+/// only where `x = d - flux` is NaN, whose comparison fails either way.
+///
+/// # Safety
+///
+/// AVX2 must be available; the slices must have the lengths [`RowIn`] and
+/// [`RowOut`] describe.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn load_row_avx2(r: &RowIn, o: &mut RowOut) -> (usize, bool, bool, bool) {
+    use std::arch::x86_64::*;
+    let nx = r.d.len();
+    assert!(
+        [r.w, r.e, r.so, r.no].iter().all(|v| v.len() == nx)
+            && r.so_next.is_none_or(|v| v.len() == nx)
+            && [&o.west, &o.south, &o.diag, &o.extra, &o.inv_diag]
+                .iter()
+                .all(|v| v.len() == nx)
+            && (o.rx.is_empty() || o.rx.len() == nx + 1)
+            && (o.rz.is_empty() || o.rz.len() == nx)
+    );
+    let mut i = 0;
+    // SAFETY: every load and store is at i..i + 4 < nx, or i + 1..i + 5 <=
+    // nx for `w` (asserted lengths), and AVX2 is there.
+    unsafe {
+        let ld = |v: &[f64], i: usize| _mm256_loadu_pd(v.as_ptr().add(i));
+        let zero = _mm256_setzero_pd();
+        let one = _mm256_set1_pd(1.0);
+        let inf = _mm256_set1_pd(f64::INFINITY);
+        let sign = _mm256_set1_pd(-0.0);
+        let (lo, tiny) = (_mm256_set1_pd(-1e-10), _mm256_set1_pd(1e-13));
+        let (mut asym, mut weak, mut good) = (zero, zero, _mm256_cmp_pd::<_CMP_EQ_OQ>(one, one));
+        while i + 5 <= nx {
+            let (w, e, so, no, d) = (ld(r.w, i), ld(r.e, i), ld(r.so, i), ld(r.no, i), ld(r.d, i));
+            // `!=` is true for NaN: not-equal, unordered.
+            asym = _mm256_or_pd(asym, _mm256_cmp_pd::<_CMP_NEQ_UQ>(e, ld(r.w, i + 1)));
+            if let Some(so_next) = r.so_next {
+                asym = _mm256_or_pd(asym, _mm256_cmp_pd::<_CMP_NEQ_UQ>(no, ld(so_next, i)));
+            }
+            _mm256_storeu_pd(o.west.as_mut_ptr().add(i), w);
+            _mm256_storeu_pd(o.south.as_mut_ptr().add(i), so);
+            _mm256_storeu_pd(o.diag.as_mut_ptr().add(i), d);
+            let flux = _mm256_add_pd(_mm256_add_pd(_mm256_add_pd(w, e), so), no);
+            let x = _mm256_sub_pd(d, flux);
+            let big = _mm256_max_pd(_mm256_andnot_pd(sign, d), flux);
+            weak = _mm256_or_pd(weak, _mm256_cmp_pd::<_CMP_LT_OQ>(x, _mm256_mul_pd(lo, big)));
+            let small =
+                _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_andnot_pd(sign, x), _mm256_mul_pd(tiny, flux));
+            _mm256_storeu_pd(o.extra.as_mut_ptr().add(i), _mm256_andnot_pd(small, x));
+            _mm256_storeu_pd(o.inv_diag.as_mut_ptr().add(i), _mm256_div_pd(one, d));
+            let ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(d, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(d, inf),
+            );
+            good = _mm256_and_pd(good, ok);
+            if !o.rx.is_empty() {
+                _mm256_storeu_pd(o.rx.as_mut_ptr().add(i), _mm256_div_pd(one, w));
+            }
+            if !o.rz.is_empty() {
+                _mm256_storeu_pd(o.rz.as_mut_ptr().add(i), _mm256_div_pd(one, so));
+            }
+            i += 4;
+        }
+        (
+            i,
+            _mm256_movemask_pd(asym) != 0,
+            _mm256_movemask_pd(weak) != 0,
+            _mm256_movemask_pd(good) != 0xF,
+        )
+    }
+}
+
+/// The rows of [`Level::finish_with`] four cells at a time (`i + 4 <= nx`):
+/// `1 / d`, the diagonal check, `rx[i] = 1 / west[i]` (also at `i = 0`,
+/// which `finish_boundary` replaces) unless `rx` is empty, and `rz[i] =
+/// 1 / south[i]` unless `rz` is empty; returns the first cell left and
+/// whether a diagonal is not positive and finite.
+///
+/// # Safety
+///
+/// AVX2 must be available; `west`, `south`, `diag`, `inv_diag` (and `rz`
+/// unless empty) of one length `nx`, `rx` empty or `nx + 1` long.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn finish_row_avx2(
+    west: &[f64],
+    south: &[f64],
+    diag: &[f64],
+    inv_diag: &mut [f64],
+    rx: &mut [f64],
+    rz: &mut [f64],
+) -> (usize, bool) {
+    use std::arch::x86_64::*;
+    let nx = diag.len();
+    assert!(
+        west.len() == nx
+            && south.len() == nx
+            && inv_diag.len() == nx
+            && (rx.is_empty() || rx.len() == nx + 1)
+            && (rz.is_empty() || rz.len() == nx)
+    );
+    let mut i = 0;
+    // SAFETY: every access is at i..i + 4 <= nx (asserted lengths), and
+    // AVX2 is there.
+    unsafe {
+        let zero = _mm256_setzero_pd();
+        let one = _mm256_set1_pd(1.0);
+        let inf = _mm256_set1_pd(f64::INFINITY);
+        let mut good = _mm256_cmp_pd::<_CMP_EQ_OQ>(one, one);
+        while i + 4 <= nx {
+            let d = _mm256_loadu_pd(diag.as_ptr().add(i));
+            _mm256_storeu_pd(inv_diag.as_mut_ptr().add(i), _mm256_div_pd(one, d));
+            let ok = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(d, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(d, inf),
+            );
+            good = _mm256_and_pd(good, ok);
+            if !rx.is_empty() {
+                let w = _mm256_loadu_pd(west.as_ptr().add(i));
+                _mm256_storeu_pd(rx.as_mut_ptr().add(i), _mm256_div_pd(one, w));
+            }
+            if !rz.is_empty() {
+                let s = _mm256_loadu_pd(south.as_ptr().add(i));
+                _mm256_storeu_pd(rz.as_mut_ptr().add(i), _mm256_div_pd(one, s));
+            }
+            i += 4;
+        }
+        (i, _mm256_movemask_pd(good) != 0xF)
+    }
+}
+
+/// Series transmissibilities of the interior coarse x-faces in the blocks
+/// of `b` ([`Coarsening::x_blocks`]) summed over the fine rows `r` in
+/// order, into `cw`: lane `l` does [`series`] of its face per row and the
+/// scalar sum over the rows, starting at 0 (the same bits).
+///
+/// # Safety
+///
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn x_faces_avx2(r: &[&[f64]], b: &SpanBlocks, cw: &mut [f64]) {
+    use std::arch::x86_64::*;
+    assert!(
+        r.iter().all(|r| b.max_face < r.len())
+            && b.blocks.iter().all(|&(o, len, at)| {
+                o as usize + 4 <= cw.len() && (at + len) as usize <= b.steps.len()
+            })
+    );
+    // SAFETY: the span faces index every row, the blocks' outputs are in
+    // `cw` and their steps in `b.steps` (asserted); AVX2 is there.
+    unsafe {
+        let zero = _mm256_setzero_pd();
+        let one = _mm256_set1_pd(1.0);
+        let inf = _mm256_set1_pd(f64::INFINITY);
+        for &(o, len, at) in &b.blocks {
+            let steps = b.steps.get_unchecked(at as usize..(at + len) as usize);
+            let mut t = zero;
+            for r in r {
+                let mut resistance = zero;
+                for (j, w) in steps {
+                    let g = |l: usize| *r.get_unchecked(j[l] as usize);
+                    let rj = _mm256_setr_pd(g(0), g(1), g(2), g(3));
+                    resistance =
+                        _mm256_add_pd(resistance, _mm256_mul_pd(_mm256_loadu_pd(w.as_ptr()), rj));
+                }
+                let conducts = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(resistance, zero),
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(resistance, inf),
+                );
+                let series = _mm256_and_pd(conducts, _mm256_div_pd(one, resistance));
+                t = _mm256_add_pd(t, series);
+            }
+            _mm256_storeu_pd(cw.as_mut_ptr().add(o as usize), t);
+        }
+    }
+}
+
+/// `[x0, x2, x4, x6]` and `[x1, x3, x5, x7]` of `a = x[0..4]`, `b = x[4..8]`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn deinterleave(
+    a: std::arch::x86_64::__m256d,
+    b: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    (
+        _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpacklo_pd(a, b)),
+        _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpackhi_pd(a, b)),
+    )
+}
+
+/// One coarse z-face (series `path` over the fine z-faces, parallel over
+/// the merged fine columns, `cx`: columns pairs) for the coarse cells
+/// `0..ic` in blocks of four, as long as they merge whole pairs
+/// (`2 ic + 8 <= fnx` when `cx`); returns the first coarse cell left. Each
+/// fine column's resistance and each coarse sum are the scalar loop's.
+///
+/// # Safety
+///
+/// AVX2 must be available; every path face `j` must have its row
+/// `rz[j * fnx..(j + 1) * fnx]`; `out.len() <= fnx` (one value per coarse cell).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn z_faces_avx2(
+    rz: &[f64],
+    fnx: usize,
+    path: &[(usize, f64)],
+    out: &mut [f64],
+    cx: bool,
+) -> usize {
+    use std::arch::x86_64::*;
+    let nx = out.len();
+    assert!(nx <= fnx && path.iter().all(|&(j, _)| (j + 1) * fnx <= rz.len()));
+    let mut ic = 0;
+    // SAFETY: the fine columns read are < fnx in rows of the path (asserted),
+    // the stores at ic..ic + 4 <= nx, and AVX2 is there.
+    unsafe {
+        let zero = _mm256_setzero_pd();
+        let one = _mm256_set1_pd(1.0);
+        let inf = _mm256_set1_pd(f64::INFINITY);
+        let column = |i: usize| {
+            let mut v = zero;
+            for &(j, w) in path {
+                let r = _mm256_loadu_pd(rz.as_ptr().add(j * fnx + i));
+                v = _mm256_add_pd(v, _mm256_mul_pd(_mm256_set1_pd(w), r));
+            }
+            let conducts = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(v, zero),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(v, inf),
+            );
+            _mm256_and_pd(conducts, _mm256_div_pd(one, v))
+        };
+        if cx {
+            while ic + 4 <= nx && 2 * ic + 8 <= fnx {
+                let (even, odd) = deinterleave(column(2 * ic), column(2 * ic + 4));
+                let t = _mm256_add_pd(_mm256_add_pd(zero, even), odd);
+                _mm256_storeu_pd(out.as_mut_ptr().add(ic), t);
+                ic += 4;
+            }
+        } else {
+            while ic + 4 <= nx {
+                let t = _mm256_add_pd(zero, column(ic));
+                _mm256_storeu_pd(out.as_mut_ptr().add(ic), t);
+                ic += 4;
+            }
+        }
+    }
+    ic
+}
+
+/// The diagonal of coarse row `kc` (extra parts merged from the fine rows
+/// starting at padded index `e`, in order; face sums) for the cells
+/// `1..ic` in blocks of four that keep off the last cell (whose face sum
+/// has a west or east boundary term) and, with `cx`, merge whole pairs;
+/// returns the first cell left. Each value is summed in the scalar order.
+///
+/// # Safety
+///
+/// AVX2 must be available; `fine` and `c` a level and its coarse level
+/// (`cx`: x coarsened), `e` the padded starts of the fine rows that coarse
+/// row `kc` merges.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn diag_avx2(fine: &Level, e: &[usize], cx: bool, c: &mut Level, kc: usize) -> usize {
+    use std::arch::x86_64::*;
+    let (nx, nz, s) = (c.nx, c.nz, c.stride());
+    let fnx = fine.nx;
+    assert!(
+        kc < nz
+            && e.iter().all(|&p| p + fnx <= fine.extra_diag.len())
+            && c.boundary_t[2].len() == nx
+            && c.boundary_t[3].len() == nx
+    );
+    let q0 = c.at(0, kc);
+    let mut ic = 1;
+    // SAFETY: the fine reads are at p + i .. p + i + 8 <= p + fnx (cx) or
+    // p + i + 4 <= p + nx = p + fnx, inside the row (asserted); the coarse
+    // cells ic..ic + 4 < nx are in row kc, whose padded neighbours
+    // (q + 1, q + s) are in the arrays; AVX2 is there.
+    unsafe {
+        let ld = |v: &[f64], p: usize| _mm256_loadu_pd(v.as_ptr().add(p));
+        let zero = _mm256_setzero_pd();
+        while ic + 4 < nx && (!cx || 2 * ic + 8 <= fnx) {
+            let mut extra = zero;
+            for &p in e {
+                if cx {
+                    let (even, odd) = deinterleave(
+                        ld(&fine.extra_diag, p + 2 * ic),
+                        ld(&fine.extra_diag, p + 2 * ic + 4),
+                    );
+                    extra = _mm256_add_pd(_mm256_add_pd(extra, even), odd);
+                } else {
+                    extra = _mm256_add_pd(extra, ld(&fine.extra_diag, p + ic));
+                }
+            }
+            let q = q0 + ic;
+            let mut t = _mm256_add_pd(
+                _mm256_add_pd(
+                    _mm256_add_pd(ld(&c.west, q), ld(&c.west, q + 1)),
+                    ld(&c.south, q),
+                ),
+                ld(&c.south, q + s),
+            );
+            if kc == 0 {
+                t = _mm256_add_pd(t, ld(&c.boundary_t[2], ic));
+            }
+            if kc + 1 == nz {
+                t = _mm256_add_pd(t, ld(&c.boundary_t[3], ic));
+            }
+            _mm256_storeu_pd(c.extra_diag.as_mut_ptr().add(q), extra);
+            _mm256_storeu_pd(c.diag.as_mut_ptr().add(q), _mm256_add_pd(t, extra));
+            ic += 4;
+        }
+    }
+    ic
 }
 
 #[cfg(test)]

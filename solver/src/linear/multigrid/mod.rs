@@ -298,12 +298,19 @@ impl Hierarchy {
     /// [`Hierarchy::build`] gives. Fails (leaving the hierarchy unusable)
     /// where `build` would fail or coarsen less.
     fn refresh(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        self.refresh_with(op, smoother::simd_available())
+    }
+
+    /// [`Hierarchy::refresh`] with the AVX2 kernels of the finest level's
+    /// load, the transfer weights and the coarsening (`simd`, only where
+    /// [`smoother::simd_available`]) or their scalar loops: the same bits.
+    fn refresh_with(&mut self, op: &DiffusionOperator, simd: bool) -> Result<(), SolverError> {
         self.revision = 0;
-        self.levels[0].load_finest(op)?;
+        self.levels[0].load_finest_with(op, simd)?;
         for l in 0..self.transfers.len() {
             let (fine, rest) = self.levels[l..].split_first_mut().expect("l < levels");
-            self.transfers[l].refresh(fine);
-            self.transfers[l].coarsen(fine, &mut self.coarsenings[l], &mut rest[0])?;
+            self.transfers[l].refresh_with(fine, simd);
+            self.transfers[l].coarsen_with(fine, &mut self.coarsenings[l], &mut rest[0], simd)?;
         }
         for level in self.levels.iter_mut().filter(|l| l.lines) {
             level.factor_lines();
@@ -708,5 +715,198 @@ impl LinearSolver for Multigrid {
             iterations: stats.iterations,
             relative_residual: stats.relative_residual(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::{Field, Location};
+    use crate::grid::{Geometry, Grid};
+    use crate::operators::{harmonic_face_coefficients, ScalarBc, SideBc};
+    use crate::Boundaries;
+
+    /// A pseudo-random number in [0, 1) of `(a, b)` and `seed`.
+    fn hash(a: f64, b: f64, seed: u64) -> f64 {
+        let mut h = a.to_bits() ^ b.to_bits().rotate_left(29) ^ seed;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        (h >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Every level's arrays and every transfer's weights, bit for bit.
+    fn assert_same(a: &Hierarchy, b: &Hierarchy, what: &str) {
+        let same = |x: &[f64], y: &[f64]| {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())
+        };
+        let same_w = |x: &[[f32; 2]], y: &[[f32; 2]]| {
+            x.len() == y.len()
+                && x.iter().zip(y).all(|(p, q)| {
+                    p[0].to_bits() == q[0].to_bits() && p[1].to_bits() == q[1].to_bits()
+                })
+        };
+        assert_eq!(a.levels.len(), b.levels.len(), "{what}");
+        for (l, (x, y)) in a.levels.iter().zip(&b.levels).enumerate() {
+            let arrays = |v: &Level| {
+                [
+                    v.west.clone(),
+                    v.south.clone(),
+                    v.diag.clone(),
+                    v.inv_diag.clone(),
+                    v.extra_diag.clone(),
+                    v.rx.clone(),
+                    v.rz.clone(),
+                    v.sw.clone(),
+                    v.se.clone(),
+                    v.boundary_t.concat(),
+                ]
+            };
+            for (n, (p, q)) in arrays(x).iter().zip(&arrays(y)).enumerate() {
+                assert!(
+                    same(p, q),
+                    "{what}: level {l} ({}x{}) array {n}",
+                    x.nx,
+                    x.nz
+                );
+            }
+        }
+        for (l, (x, y)) in a.transfers.iter().zip(&b.transfers).enumerate() {
+            assert!(same_w(&x.wx, &y.wx), "{what}: transfer {l} wx");
+            assert!(same_w(&x.wz, &y.wz), "{what}: transfer {l} wz");
+        }
+    }
+
+    #[test]
+    fn simd_refresh_equals_scalar_refresh_bit_for_bit() {
+        if !smoother::simd_available() {
+            eprintln!("no AVX2 here: only the scalar path runs");
+        }
+        let dirichlet = ScalarBc::all(SideBc::zero_value());
+        let neumann = ScalarBc::all(SideBc::zero_gradient());
+        let mixed = ScalarBc {
+            west: SideBc::zero_gradient(),
+            east: SideBc::zero_value(),
+            south: SideBc::zero_gradient(),
+            north: SideBc::zero_value(),
+        };
+        // (geometry, boundaries, bc, stretched): planar Dirichlet, Neumann
+        // (singular) and mixed; the r-z axis (west) with walls elsewhere.
+        let cases = [
+            (
+                Geometry::Planar,
+                Boundaries::closed_box(),
+                &dirichlet,
+                false,
+            ),
+            (Geometry::Planar, Boundaries::closed_box(), &neumann, false),
+            (Geometry::Planar, Boundaries::column(), &mixed, true),
+            (
+                Geometry::Axisymmetric,
+                Boundaries::axisymmetric_column(),
+                &dirichlet,
+                false,
+            ),
+            (
+                Geometry::Axisymmetric,
+                Boundaries::axisymmetric_column(),
+                &mixed,
+                true,
+            ),
+        ];
+        // Even and odd sizes, rows shorter than a vector block, every
+        // remainder of the blocks, and anisotropic cells (semi-coarsening
+        // along z, then along x).
+        let sizes = [
+            (6, 5, 1.0, 0.8),
+            (9, 8, 1.0, 0.8),
+            (16, 16, 1.0, 1.0),
+            (37, 22, 1.0, 0.6),
+            (40, 31, 1.0, 0.7),
+            (33, 33, 1.0, 1.0),
+            (75, 10, 1.0, 0.15),
+            (24, 40, 0.1, 1.0),
+        ];
+        let configs = [
+            MultigridConfig {
+                coarsest_cells: 4,
+                ..Default::default()
+            },
+            MultigridConfig {
+                coarsest_cells: 4,
+                ..MultigridConfig::galerkin()
+            },
+        ];
+        let mut seed = 7;
+        let mut checked = 0;
+        for (geometry, boundaries, bc, stretched) in cases {
+            for (nx, nz, lx, lz) in sizes {
+                let (xf, zf) = if stretched {
+                    (
+                        Grid::stretched_faces(nx, lx, 1.07).unwrap(),
+                        Grid::stretched_faces(nz, lz, 0.95).unwrap(),
+                    )
+                } else {
+                    let f = |n: usize, l: f64| (0..=n).map(|j| l * j as f64 / n as f64).collect();
+                    (f(nx, lx), f(nz, lz))
+                };
+                let g = Grid::from_faces(geometry, xf, zf, boundaries).unwrap();
+                // Coefficients of contrast 100; with `holes`, faces that
+                // conduct nothing (and a non-flux diagonal term V / dt, so
+                // that no cell is cut off).
+                let op = |seed: u64, holes: bool| {
+                    let c = Field::from_fn_cells(&g, |x, z| 10f64.powf(2.0 * hash(x, z, seed)));
+                    let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+                    let (mut kx, mut kz) = (kx.into_vec(), kz.into_vec());
+                    if holes {
+                        for (j, k) in kx.iter_mut().chain(kz.iter_mut()).enumerate() {
+                            if hash(j as f64, 0.5, seed) < 0.2 {
+                                *k = 0.0;
+                            }
+                        }
+                    }
+                    let mut op = DiffusionOperator::assemble(
+                        &g,
+                        Field::from_vec(&g, Location::FaceX, kx).unwrap(),
+                        Field::from_vec(&g, Location::FaceZ, kz).unwrap(),
+                        bc.clone(),
+                    )
+                    .unwrap();
+                    if holes {
+                        for (p, d) in op.diag.iter_mut().enumerate() {
+                            *d += 0.5 * hash(p as f64, 1.5, seed) * g.cell_volume(p % nx, p / nx);
+                        }
+                    }
+                    op
+                };
+                for config in &configs {
+                    for holes in [false, true] {
+                        seed += 2;
+                        let (op1, op2) = (op(seed, holes), op(seed + 1, !holes));
+                        let what = format!(
+                            "{geometry:?} {bc:?} {nx}x{nz} stretched {stretched} holes {holes} \
+                             {:?}",
+                            config.coarse_operator
+                        );
+                        let mut simd = Hierarchy::build(&op1, config).unwrap();
+                        let mut scalar = Hierarchy::build(&op1, config).unwrap();
+                        assert!(simd.levels.len() >= 2, "{what}");
+                        // New values, then the first ones again: every array
+                        // is rewritten by each path.
+                        for next in [&op2, &op1] {
+                            simd.refresh_with(next, true).unwrap();
+                            scalar.refresh_with(next, false).unwrap();
+                            assert_same(&simd, &scalar, &what);
+                            // A build (the vector kernels where there are)
+                            // gives the same as well.
+                            let built = Hierarchy::build(next, config).unwrap();
+                            assert_same(&built, &scalar, &what);
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 5 * 8 * 2 * 2 * 2);
     }
 }

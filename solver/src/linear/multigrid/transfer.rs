@@ -27,7 +27,7 @@
 //! mesh-independent cell-centred multigrid convergence factor.
 
 use super::galerkin::BoxWeights;
-use super::hierarchy::{Coarsening, Level, SideKind};
+use super::hierarchy::{Coarsening, Level, SideKind, SpanBlocks};
 #[cfg(target_arch = "x86_64")]
 use super::smoother::residual4_avx2;
 use super::smoother::{residual_at, residual_at9, residual_at_unchecked, simd_available};
@@ -112,6 +112,27 @@ struct WeightPlans {
     single: Vec<(u32, u32, f64, u32)>,
     /// Indices of the other rules that are not geometric.
     general: Vec<u32>,
+    /// `single` in blocks of four consecutive indices (the vector kernel's).
+    single_blocks: Vec<SingleBlock>,
+    /// The span lists of `totals` in blocks (the vector kernel's).
+    total_blocks: SpanBlocks,
+    /// The end of the cells, the largest face and the largest total of
+    /// `single_blocks` (what their kernel checks).
+    single_bounds: (usize, usize, usize),
+    /// The entries of `single` outside `single_blocks`.
+    single_rest: Vec<(u32, u32, f64, u32)>,
+}
+
+/// Four entries of [`WeightPlans::single`] for the indices `i..i + 4`, by
+/// lane: the part's face and fraction, the pair total, the geometric weights.
+#[derive(Debug, Clone)]
+struct SingleBlock {
+    i: usize,
+    face: [u32; 4],
+    total: [u32; 4],
+    fraction: [f64; 4],
+    w0: [f64; 4],
+    w1: [f64; 4],
 }
 
 impl WeightPlans {
@@ -122,6 +143,10 @@ impl WeightPlans {
             totals: Vec::new(),
             single: Vec::new(),
             general: Vec::new(),
+            single_blocks: Vec::new(),
+            single_rest: Vec::new(),
+            total_blocks: SpanBlocks::default(),
+            single_bounds: (0, 0, 0),
         }
     }
 
@@ -135,6 +160,10 @@ impl WeightPlans {
             totals: Vec::new(),
             single: Vec::new(),
             general: Vec::new(),
+            single_blocks: Vec::new(),
+            single_rest: Vec::new(),
+            total_blocks: SpanBlocks::default(),
+            single_bounds: (0, 0, 0),
         };
         let mut last_pair = None;
         for (i, w) in interp.iter().enumerate() {
@@ -177,6 +206,37 @@ impl WeightPlans {
                 _ => plans.general.push(i as u32),
             }
         }
+        let single = &plans.single;
+        let mut b = 0;
+        while b < single.len() {
+            let i = single[b].0;
+            if b + 4 <= single.len() && (1..4).all(|l| single[b + l].0 == i + l as u32) {
+                let lane = |l: usize| single[b + l];
+                let geo = |l: usize| interp[i as usize + l];
+                plans.single_blocks.push(SingleBlock {
+                    i: i as usize,
+                    face: std::array::from_fn(|l| lane(l).1),
+                    total: std::array::from_fn(|l| lane(l).3),
+                    fraction: std::array::from_fn(|l| lane(l).2),
+                    w0: std::array::from_fn(|l| geo(l).w0),
+                    w1: std::array::from_fn(|l| geo(l).w1),
+                });
+                b += 4;
+            } else {
+                plans.single_rest.push(single[b]);
+                b += 1;
+            }
+        }
+        let lists: Vec<&[(usize, f64)]> = plans
+            .totals
+            .iter()
+            .map(|&(a, b)| &plans.spans[a..b])
+            .collect();
+        plans.total_blocks = SpanBlocks::new(&lists, 0);
+        plans.single_bounds = plans.single_blocks.iter().fold((0, 0, 0), |(c, f, t), b| {
+            let max = |v: &[u32; 4]| v.iter().fold(0, |m, &x| m.max(x as usize));
+            (c.max(b.i + 4), f.max(max(&b.face)), t.max(max(&b.total)))
+        });
         plans
     }
 
@@ -303,22 +363,64 @@ impl Transfer {
     /// Recomputes the operator-dependent weights from `fine`'s current face
     /// resistances, in place (same grids as at construction).
     pub fn refresh(&mut self, fine: &Level) {
+        self.refresh_with(fine, simd_available());
+    }
+
+    /// [`Transfer::refresh`] with the AVX2 kernels (`simd`, only where
+    /// [`simd_available`]; the same operations per weight, so the same bits)
+    /// or the scalar loops alone.
+    pub(crate) fn refresh_with(&mut self, fine: &Level, simd: bool) {
         if let Some(b) = self.boxw.as_mut() {
             b.refresh(fine);
             return;
         }
+        let simd = simd && simd_available();
         let (nx, nz) = (fine.nx, fine.nz);
         let px = &self.plan_x;
         let tot = &mut self.total_x;
         for k in 0..nz {
             let r = &fine.rx[k * (nx + 1)..(k + 1) * (nx + 1)];
-            // Pair totals of this row first, then every cell's own part.
-            for (t, range) in tot.iter_mut().zip(&px.totals) {
-                *t = px.resistance(*range, |j| r[j]);
-            }
             let w = &mut self.wx[k * nx..(k + 1) * nx];
+            // Pair totals of this row first, then every cell's own part.
             // Most cells: a pair rule whose part is one span.
-            for &(i, j, f, total) in &px.single {
+            let single = if simd {
+                // SAFETY: AVX2 is there (checked above); the kernels assert
+                // the bounds they need.
+                #[cfg(target_arch = "x86_64")]
+                unsafe {
+                    totals_avx2(r, &px.total_blocks, tot);
+                }
+                #[cfg(not(target_arch = "x86_64"))]
+                for &(o, _, _) in &px.total_blocks.blocks {
+                    for t in o as usize..o as usize + 4 {
+                        tot[t] = px.resistance(px.totals[t], |j| r[j]);
+                    }
+                }
+                for &t in &px.total_blocks.rest {
+                    let t = t as usize;
+                    tot[t] = px.resistance(px.totals[t], |j| r[j]);
+                }
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                unsafe {
+                    singles_avx2((&px.single_blocks, px.single_bounds), r, tot, w);
+                }
+                #[cfg(not(target_arch = "x86_64"))]
+                for b in &px.single_blocks {
+                    for l in 0..4 {
+                        let i = b.i + l;
+                        let part = b.fraction[l] * r[b.face[l] as usize];
+                        w[i] = pair_weights(part, tot[b.total[l] as usize], &self.x[i]);
+                    }
+                }
+                &px.single_rest
+            } else {
+                for (t, range) in tot.iter_mut().zip(&px.totals) {
+                    *t = px.resistance(*range, |j| r[j]);
+                }
+                &px.single
+            };
+            for &(i, j, f, total) in single {
                 let i = i as usize;
                 w[i] = pair_weights(f * r[j as usize], tot[total as usize], &self.x[i]);
             }
@@ -344,6 +446,33 @@ impl Transfer {
             let z = &self.z[k];
             let w = &mut self.wz[k * nx..(k + 1) * nx];
             match pz.rules[k] {
+                WeightRule::Pair { part, total } if simd => {
+                    let fresh = cached != total;
+                    cached = total;
+                    let (a, b) = pz.totals[total];
+                    let spans = (&pz.spans[a..b], &pz.spans[part.0..part.1]);
+                    // SAFETY: AVX2 is there (checked above); the kernel
+                    // asserts the bounds it needs.
+                    #[cfg(target_arch = "x86_64")]
+                    let i = unsafe { z_pair_avx2(rz, nx, spans, fresh, &mut self.total_row, z, w) };
+                    #[cfg(not(target_arch = "x86_64"))]
+                    let i = 0;
+                    for i in i..nx {
+                        let r = |(j, f): &(usize, f64)| f * rz[j * nx + i];
+                        if fresh {
+                            let mut t = 0.0;
+                            for s in spans.0 {
+                                t += r(s);
+                            }
+                            self.total_row[i] = t;
+                        }
+                        let mut p = 0.0;
+                        for s in spans.1 {
+                            p += r(s);
+                        }
+                        w[i] = pair_weights(p, self.total_row[i], z);
+                    }
+                }
                 WeightRule::Pair { part, total } => {
                     if cached != total {
                         cached = total;
@@ -391,12 +520,24 @@ impl Transfer {
         plan: &mut Coarsening,
         coarse: &mut Level,
     ) -> Result<(), SolverError> {
+        self.coarsen_with(fine, plan, coarse, simd_available())
+    }
+
+    /// [`Transfer::coarsen`], the re-discretisation with its AVX2 kernels
+    /// (`simd`, see [`Level::coarsen_into_with`]) or without.
+    pub(crate) fn coarsen_with(
+        &mut self,
+        fine: &Level,
+        plan: &mut Coarsening,
+        coarse: &mut Level,
+        simd: bool,
+    ) -> Result<(), SolverError> {
         match self.boxw.as_mut() {
             Some(b) => {
                 b.galerkin(fine, coarse);
                 coarse.check_diagonal()
             }
-            None => fine.coarsen_into(plan, coarse),
+            None => fine.coarsen_into_with(plan, coarse, simd),
         }
     }
 }
@@ -421,6 +562,177 @@ fn wall_weights(part: f64, total: f64, w: &Interp) -> [f32; 2] {
     let flux = (total < f64::INFINITY) & (0.0..=1.0).contains(&w0);
     let (a, b) = if flux { (w0, 0.0) } else { (w.w0, w.w1) };
     [a as f32, b as f32]
+}
+
+/// [`pair_weights`] of four cells: `w1 = part / total`, the flux weights
+/// `[1 - w1, w1]` where `total < inf` and `0 <= w1 <= 1` (ordered
+/// comparisons: false for NaN, as the scalar ones), else the geometric
+/// `[g0, g1]`; rounded to `f32` as `as f32` does (to nearest). Returns the
+/// `w0` and `w1` of the four lanes.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn pair_weights4(
+    part: std::arch::x86_64::__m256d,
+    total: std::arch::x86_64::__m256d,
+    g0: std::arch::x86_64::__m256d,
+    g1: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m128, std::arch::x86_64::__m128) {
+    use std::arch::x86_64::*;
+    let one = _mm256_set1_pd(1.0);
+    let w1 = _mm256_div_pd(part, total);
+    let flux = _mm256_and_pd(
+        _mm256_cmp_pd::<_CMP_LT_OQ>(total, _mm256_set1_pd(f64::INFINITY)),
+        _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_GE_OQ>(w1, _mm256_setzero_pd()),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(w1, one),
+        ),
+    );
+    let a = _mm256_blendv_pd(g0, _mm256_sub_pd(one, w1), flux);
+    let b = _mm256_blendv_pd(g1, w1, flux);
+    (_mm256_cvtpd_ps(a), _mm256_cvtpd_ps(b))
+}
+
+/// Stores the `[w0, w1]` pairs of four cells at `w[0..4]`.
+///
+/// # Safety
+///
+/// AVX2 must be available and `w.add(0..4)` writable.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn store_pairs(
+    w: *mut [f32; 2],
+    a: std::arch::x86_64::__m128,
+    b: std::arch::x86_64::__m128,
+) {
+    use std::arch::x86_64::*;
+    // SAFETY: the caller's contract ([f32; 2] is two packed f32).
+    unsafe {
+        let w = w.cast::<f32>();
+        _mm_storeu_ps(w, _mm_unpacklo_ps(a, b));
+        _mm_storeu_ps(w.add(4), _mm_unpackhi_ps(a, b));
+    }
+}
+
+/// The x weights of the [`SingleBlock`]s in fine row `r` (face
+/// resistances) with the row's pair totals `tot`: each lane the scalar
+/// `pair_weights(f * r[j], tot[total], ..)` of its cell. `bounds`:
+/// [`WeightPlans::single_bounds`] of the blocks.
+///
+/// # Safety
+///
+/// AVX2 must be available, and `bounds` those of `blocks`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn singles_avx2(
+    (blocks, bounds): (&[SingleBlock], (usize, usize, usize)),
+    r: &[f64],
+    tot: &[f64],
+    w: &mut [[f32; 2]],
+) {
+    use std::arch::x86_64::*;
+    let (cells, faces, totals) = bounds;
+    assert!(blocks.is_empty() || (cells <= w.len() && faces < r.len() && totals < tot.len()));
+    // SAFETY: the blocks' cells index `w`, their faces `r` and their totals
+    // `tot` (asserted); AVX2 is there.
+    unsafe {
+        let at = |v: &[f64], j: &[u32; 4]| {
+            let g = |l: usize| *v.get_unchecked(j[l] as usize);
+            _mm256_setr_pd(g(0), g(1), g(2), g(3))
+        };
+        let ld = |v: &[f64; 4]| _mm256_loadu_pd(v.as_ptr());
+        for b in blocks {
+            let part = _mm256_mul_pd(ld(&b.fraction), at(r, &b.face));
+            let (a, c) = pair_weights4(part, at(tot, &b.total), ld(&b.w0), ld(&b.w1));
+            store_pairs(w.as_mut_ptr().add(b.i), a, c);
+        }
+    }
+}
+
+/// The pair totals of the blocks of `b` ([`WeightPlans::total_blocks`]) in
+/// fine row `r`: each lane the scalar `resistance` of its total, a sum
+/// from -0 (as `Iterator::sum`) of `w * r[j]` in list order.
+///
+/// # Safety
+///
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn totals_avx2(r: &[f64], b: &SpanBlocks, tot: &mut [f64]) {
+    use std::arch::x86_64::*;
+    assert!(
+        b.max_face < r.len()
+            && b.blocks.iter().all(|&(o, len, at)| {
+                o as usize + 4 <= tot.len() && (at + len) as usize <= b.steps.len()
+            })
+    );
+    // SAFETY: the faces index `r`, the blocks' outputs are in `tot` and
+    // their steps in `b.steps` (asserted); AVX2 is there.
+    unsafe {
+        for &(o, len, at) in &b.blocks {
+            let mut t = _mm256_set1_pd(-0.0);
+            for (j, w) in b.steps.get_unchecked(at as usize..(at + len) as usize) {
+                let g = |l: usize| *r.get_unchecked(j[l] as usize);
+                let rj = _mm256_setr_pd(g(0), g(1), g(2), g(3));
+                t = _mm256_add_pd(t, _mm256_mul_pd(_mm256_loadu_pd(w.as_ptr()), rj));
+            }
+            _mm256_storeu_pd(tot.as_mut_ptr().add(o as usize), t);
+        }
+    }
+}
+
+/// The z weights of a fine row under a pair rule, four columns at a time
+/// (`i + 4 <= nx`): with `fresh`, first the pair totals into `total_row`
+/// (spans `spans.0`), else the kept ones; the parts (spans `spans.1`);
+/// then [`pair_weights`]. Each sum starts at 0 and adds `f * r` span by
+/// span, as the scalar rows do. Returns the first column left.
+///
+/// # Safety
+///
+/// AVX2 must be available.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::type_complexity)]
+unsafe fn z_pair_avx2(
+    rz: &[f64],
+    nx: usize,
+    spans: (&[(usize, f64)], &[(usize, f64)]),
+    fresh: bool,
+    total_row: &mut [f64],
+    z: &Interp,
+    w: &mut [[f32; 2]],
+) -> usize {
+    use std::arch::x86_64::*;
+    let fits = |s: &[(usize, f64)]| s.iter().all(|&(j, _)| (j + 1) * nx <= rz.len());
+    assert!(total_row.len() == nx && w.len() == nx && fits(spans.0) && fits(spans.1));
+    let mut i = 0;
+    // SAFETY: the rows read are in rz (asserted), the columns i..i + 4 <= nx
+    // in every row and in `total_row` and `w`; AVX2 is there.
+    unsafe {
+        let sum = |s: &[(usize, f64)], i: usize| {
+            let mut v = _mm256_setzero_pd();
+            for &(j, f) in s {
+                let r = _mm256_loadu_pd(rz.as_ptr().add(j * nx + i));
+                v = _mm256_add_pd(v, _mm256_mul_pd(_mm256_set1_pd(f), r));
+            }
+            v
+        };
+        let (g0, g1) = (_mm256_set1_pd(z.w0), _mm256_set1_pd(z.w1));
+        while i + 4 <= nx {
+            let t = if fresh {
+                let t = sum(spans.0, i);
+                _mm256_storeu_pd(total_row.as_mut_ptr().add(i), t);
+                t
+            } else {
+                _mm256_loadu_pd(total_row.as_ptr().add(i))
+            };
+            let (a, b) = pair_weights4(sum(spans.1, i), t, g0, g1);
+            store_pairs(w.as_mut_ptr().add(i), a, b);
+            i += 4;
+        }
+    }
+    i
 }
 
 /// The longest run `a..b` of fine columns with the standard full-coarsening
