@@ -27,9 +27,11 @@
 //! the gas; the reference runs both at 0.1), --closures solids-pressure|every
 //! (which closures follow the outer iterations; the reference: every),
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance),
-//! --theta-tolerance T and --max-iterations N, --iteration-target N
-//! (time_step.iteration_target of the measured runs; the reference: none)
-//! (the reference keeps the default Theta tolerance), --solve-freeboard (solve the
+//! --theta-tolerance T and --max-iterations N (the reference keeps the
+//! default Theta tolerance), --iteration-target N
+//! (time_step.iteration_target of the measured runs; the reference: none),
+//! --seed N (of the noise row's initial noise, 1 by default; the reference
+//! takes the same), --solve-freeboard (solve the
 //! solids in every row instead of skipping the solids-free freeboard,
 //! solids_region.rs), --freeboard-ratio (also run each row with every row
 //! solved and print the CPU ratio of the two, side by side),
@@ -102,6 +104,8 @@ struct Knobs {
     full_stress: bool,
     /// Outer iterations per step the time-step policy aims at.
     iteration_target: Option<usize>,
+    /// Seed of the noise row's initial +-1 % noise.
+    seed: u64,
     /// Largest number of outer iterations per step.
     max_iterations: usize,
 }
@@ -122,7 +126,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.full_viscous_stress = k.full_stress;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
     match trigger {
-        Trigger::Noise => init = init.with_noise(1, 0.01),
+        Trigger::Noise => init = init.with_noise(k.seed, 0.01),
         Trigger::Jet3 => cfg.inlet = Some(Inlet::with_jet(0.1417, nx, 0.25, 0.1, 3.0)),
     }
     TwoFluidModel::new(grid, cfg, init).unwrap()
@@ -227,6 +231,7 @@ fn main() {
         iteration_target: args
             .text("--iteration-target")
             .map(|_| args.value("--iteration-target", 0)),
+        seed: args.value("--seed", 1),
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
     let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
@@ -241,8 +246,8 @@ fn main() {
     println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
-        "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>6} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
-        "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "Co_g", "outer", "rej", "H [m]", "dP [Pa]", "dP std", "var a_s", "bub", "B/cell"
+        "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>11} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
+        "mesh", "row", "CPU-s/s", "upd/CPU-s", "dt mean", "dt min", "Co", "Co_g", "outer", "rej", "H [m]", "dP [Pa]", "dP std [Pa]", "var a_s", "bub", "B/cell"
     );
     let triggers: Vec<Trigger> = args
         .list("--rows", "noise,jet3x")
@@ -277,6 +282,7 @@ fn main() {
                     skip_freeboard: true,
                     full_stress: knobs.full_stress,
                     iteration_target: None,
+                    seed: knobs.seed,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height
@@ -318,7 +324,7 @@ fn main() {
             // State + old state + closures + face systems, per cell (8 bytes each).
             let bytes = bytes_per_cell(nx, nz);
             println!(
-                "{:>8} {:>6} | {:>8.2} {:>10.3e} | {:>8.2e} {:>8.2e} {:>5.2} {:>5.2} {:>6.2} {:>4} | {:>6.4} {:>7.1} {:>6.1} {:>8.2e} {:>5.2} | {:>5} | {:>4.0} {:>4.0} {:>4.0} {:>4.0} {:>4.0} | {valid}",
+                "{:>8} {:>6} | {:>8.2} {:>10.3e} | {:>8.2e} {:>8.2e} {:>5.2} {:>5.2} {:>6.2} {:>4} | {:>6.4} {:>7.1} {:>11} {:>8.2e} {:>5.2} | {:>5} | {:>4.0} {:>4.0} {:>4.0} {:>4.0} {:>4.0} | {valid}",
                 format!("{nx}x{nz}"),
                 if trigger == Trigger::Noise { "noise" } else { "jet3x" },
                 r.cpu_per_sim,
@@ -331,7 +337,7 @@ fn main() {
                 r.rejected,
                 r.height,
                 r.dp_mean,
-                r.dp_std,
+                format!("{:.1} +- {:.1}", r.dp_std, r.dp_std_error),
                 r.variance,
                 r.bubbles,
                 bytes,
