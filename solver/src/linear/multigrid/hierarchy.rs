@@ -727,13 +727,7 @@ impl Level {
             let (k0, rows) = span(kc, plan.cz, fnz);
             for ic in 0..nx {
                 let (i0, n) = span(ic, plan.cx, fnx);
-                let mut extra = 0.0;
-                for k in k0..k0 + rows {
-                    let p = self.at(i0, k);
-                    for v in &self.extra_diag[p..p + n] {
-                        extra += v;
-                    }
-                }
+                let extra = self.merged_extra(i0, n, k0, rows);
                 let q = c.at(ic, kc);
                 c.extra_diag[q] = extra;
                 c.diag[q] = c.face_sum(ic, kc) + extra;
@@ -742,6 +736,19 @@ impl Level {
         // A coarse diagonal vanishes only where a whole block conducts
         // nothing to its surroundings; the caller then stops coarsening.
         c.finish_with(false)
+    }
+
+    /// The non-flux diagonal part of the fine cells i0..i0 + n of rows
+    /// k0..k0 + rows, summed row by row (a coarse cell's `extra_diag`).
+    fn merged_extra(&self, i0: usize, n: usize, k0: usize, rows: usize) -> f64 {
+        let mut extra = 0.0;
+        for k in k0..k0 + rows {
+            let p = self.at(i0, k);
+            for v in &self.extra_diag[p..p + n] {
+                extra += v;
+            }
+        }
+        extra
     }
 
     /// The values of [`Level::coarsen_into_with`] by the AVX2 kernels, with
@@ -837,13 +844,7 @@ impl Level {
             let (k0, rows) = span(kc, plan.cz, fnz);
             let cell = |c: &mut Self, ic: usize| {
                 let (i0, n) = span(ic, plan.cx, fnx);
-                let mut extra = 0.0;
-                for k in k0..k0 + rows {
-                    let p = self.at(i0, k);
-                    for v in &self.extra_diag[p..p + n] {
-                        extra += v;
-                    }
-                }
+                let extra = self.merged_extra(i0, n, k0, rows);
                 let q = c.at(ic, kc);
                 c.extra_diag[q] = extra;
                 c.diag[q] = c.face_sum(ic, kc) + extra;
