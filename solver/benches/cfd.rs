@@ -200,22 +200,18 @@ fn main() {
     let reference = args.flag("--reference");
     let t0: f64 = args.value("--t0", if quick { 1.0 } else { 5.0 });
     let t1: f64 = args.value("--t1", if quick { 2.0 } else { 15.0 });
-    let tol: f64 = args.value("--tolerance", 1e-3);
-    let courant: f64 = args.value("--courant", 0.5);
-    let gas_courant: f64 = args.value(
-        "--gas-courant",
-        TwoFluidConfig::bubbling_bed().time_step.gas_courant_target,
-    );
+    // Every knob defaults to the model's own default.
+    let bed = TwoFluidConfig::bubbling_bed();
+    let tol: f64 = args.value("--tolerance", bed.outer.tolerance);
+    let courant: f64 = args.value("--courant", bed.time_step.courant_target);
+    let gas_courant: f64 = args.value("--gas-courant", bed.time_step.gas_courant_target);
     let closures = match get("--closures").as_deref() {
         Some("solids-pressure") => ClosureUpdate::SolidsPressureOnly,
         None | Some("every") => ClosureUpdate::EveryIteration,
         Some(other) => panic!("--closures: 'solids-pressure' or 'every', got '{other}'"),
     };
-    let default_dp = TwoFluidConfig::bubbling_bed()
-        .outer
-        .pressure_change_tolerance;
-    let dp_tol: f64 = args.value("--dp-tolerance", default_dp);
-    let defaults = TwoFluidConfig::bubbling_bed().outer;
+    let defaults = bed.outer;
+    let dp_tol: f64 = args.value("--dp-tolerance", defaults.pressure_change_tolerance);
     let theta_tol: f64 = args.value("--theta-tolerance", defaults.theta_tolerance);
     let max_iterations: usize = args.value("--max-iterations", defaults.max_iterations);
     let knobs = Knobs {

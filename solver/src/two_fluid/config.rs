@@ -94,17 +94,26 @@ impl Inlet {
 /// Outer-iteration controls of one time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OuterIteration {
-    /// Most outer iterations per step before the step is rejected (default 12).
+    /// Most outer iterations per step before the step is rejected (default
+    /// 30). An attempt that diverges is abandoned at once
+    /// (`divergence_limit`), so this limit only meets slowly converging
+    /// steps, which a retry at half the step pays for twice: on scene A 20 x
+    /// 84 to 1 s, 12 rejected 7 steps and took 7 % more outer iterations
+    /// than 30 (62 % more at a tolerance of 1e-4).
     pub max_iterations: usize,
     /// Convergence tolerance: the largest change of a volume fraction in an
     /// outer iteration and the largest gas volume balance residual of the
-    /// result (both as a volume fraction per step) [-] (default 1e-3).
+    /// result (both as a volume fraction per step) [-] (default 3e-3; with
+    /// the gas Courant target 0.5 the bench's rows then match a Courant-0.1
+    /// run converged to 1e-4, docs/two-fluid.md "Are the rows valid?").
     pub tolerance: f64,
     /// Convergence tolerance of the pressure: the largest pressure correction
     /// of an outer iteration relative to the pressure range of the domain [-]
-    /// (default 3e-4: 0.75 Pa in scene A's 2.5 kPa bed, against a dP std of
-    /// 8-75 Pa; on scene A 20 x 84, t in [2, 6] s, 1e-4 took 14 % more outer
-    /// iterations for the same bed height and dP std within 10 %).
+    /// (default 3e-3: 7.5 Pa in scene A's 2.5 kPa bed, against a dP std of
+    /// 9-75 Pa. At the gas Courant target 0.5 it is what ends most steps'
+    /// iterations; with 3e-3 / 3e-3 instead of 1e-3 / 3e-4 scene A on 20 x 84
+    /// took 4.08 instead of 5.39 outer iterations per step for the same dP
+    /// std within its sampling error).
     pub pressure_change_tolerance: f64,
     /// Convergence tolerance of the granular temperature: largest change in an
     /// outer iteration relative to the largest Theta where the phase is
@@ -229,9 +238,9 @@ pub enum SolidsPressureResponse {
 impl Default for OuterIteration {
     fn default() -> Self {
         Self {
-            max_iterations: 12,
-            tolerance: 1e-3,
-            pressure_change_tolerance: 3e-4,
+            max_iterations: 30,
+            tolerance: 3e-3,
+            pressure_change_tolerance: 3e-3,
             theta_tolerance: 2e-2,
             theta_relaxation: 1.0,
             theta_stall_relaxation: 0.5,

@@ -15,9 +15,12 @@ pub struct TimeStepPolicy {
     /// phases it must be <= 1; gas-only runs may go higher) [-] (default 0.9).
     pub courant_max: f64,
     /// Target outflow Courant number of the gas where solid phases exist [-]
-    /// (default 1.0). The gas fraction is 1 - sum a_s and its momentum is
+    /// (default 0.5). The gas fraction is 1 - sum a_s and its momentum is
     /// implicit, so no bound depends on it: this limit is for accuracy only
-    /// and a step above it is never rejected.
+    /// and a step above it is never rejected. At 1.0 the noise-triggered
+    /// bed of scene A bubbles too weakly (dP std 40 % below the Courant-0.1
+    /// run on 20 x 84, 30 % on 40 x 167; docs/two-fluid.md "Are the rows
+    /// valid?").
     pub gas_courant_target: f64,
     /// First step [s] (default 1e-4).
     pub dt_initial: f64,
@@ -41,7 +44,7 @@ impl Default for TimeStepPolicy {
         Self {
             courant_target: 0.5,
             courant_max: 0.9,
-            gas_courant_target: 1.0,
+            gas_courant_target: 0.5,
             dt_initial: 1e-4,
             dt_max: 1e-2,
             dt_min: 1e-7,
@@ -143,9 +146,9 @@ mod tests {
         assert!((p.next(1e-3, 0.0, 0.0, 3) - 1.15e-3).abs() < 1e-15);
         assert!((p.next(1e-3, 1.0, 0.0, 3) - 0.5e-3).abs() < 1e-15);
         assert_eq!(p.next(9.9e-3, 0.01, 0.0, 3), 1e-2);
-        // The gas limits only through its own target.
-        assert!((p.next(1e-3, 0.1, 2.0, 3) - 0.5e-3).abs() < 1e-15);
-        assert!((p.next(1e-3, 0.4, 0.5, 3) - 1.15e-3).abs() < 1e-15);
+        // The gas limits only through its own target (0.5).
+        assert!((p.next(1e-3, 0.1, 2.0, 3) - 0.25e-3).abs() < 1e-15);
+        assert!((p.next(1e-3, 0.4, 0.4, 3) - 1.15e-3).abs() < 1e-15);
     }
 
     /// With an iteration target, a step that took more outer iterations
