@@ -93,28 +93,30 @@ impl FaceSystem {
         let n_faces = self.active.len();
         let mut dhat = std::mem::take(&mut self.dhat);
         assert_sweep_shapes(self, &dhat, n_faces);
-        let mut a = [0.0; MAX_PHASES];
-        let mut r = [0.0; MAX_PHASES];
-        for f in 0..n_faces {
-            // SAFETY: f < n_faces, the length of every array of self and of
-            // dhat, which has n_p arrays (assert_sweep_shapes).
-            unsafe {
-                if !self.active.get_unchecked(f) {
-                    for dk in dhat.iter_mut().take(n_p) {
-                        *dk.get_unchecked_mut(f) = 0.0;
+        {
+            let c = SweepRows::new(self, n_p);
+            let mut d = velocity_rows(&mut dhat);
+            let mut a = [0.0; MAX_PHASES];
+            let mut r = [0.0; MAX_PHASES];
+            for f in 0..n_faces {
+                // SAFETY: f < n_faces, the length of every array of self and
+                // of dhat, which has n_p arrays (assert_sweep_shapes).
+                unsafe {
+                    if !self.active.get_unchecked(f) {
+                        for dk in d.iter_mut().take(n_p) {
+                            *dk.get_unchecked_mut(f) = 0.0;
+                        }
+                        continue;
                     }
-                    continue;
+                    for k in 0..n_p {
+                        let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(k).get_unchecked(f);
+                        let nb = at(&c.aw) + at(&c.ae) + at(&c.a_s) + at(&c.an);
+                        let ap = at(&c.ap);
+                        a[k] = (ap - nb).max(1e-12 * ap);
+                        r[k] = at(&c.pcoef);
+                    }
+                    store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut d);
                 }
-                for k in 0..n_p {
-                    let nb = at(&self.aw, k, f)
-                        + at(&self.ae, k, f)
-                        + at(&self.a_s, k, f)
-                        + at(&self.an, k, f);
-                    let ap = at(&self.ap, k, f);
-                    a[k] = (ap - nb).max(1e-12 * ap);
-                    r[k] = at(&self.pcoef, k, f);
-                }
-                store_coupled_unchecked(&self.drag, f, &a[..n_p], &r[..n_p], &mut dhat);
             }
         }
         self.dhat = dhat;
@@ -659,26 +661,74 @@ pub(super) unsafe fn at(c: &[Vec<f64>], kp: usize, f: usize) -> f64 {
     *c.get_unchecked(kp).get_unchecked(f)
 }
 
+/// The coefficient arrays of a face system as slices, one per phase (gas
+/// first; `drag` one per solid), taken once per sweep: indexing
+/// `Vec<Vec<f64>>` at every face reloads each inner array's pointer after
+/// every velocity store, which the compiler cannot prove leaves it alone.
+struct SweepRows<'a> {
+    ap: [&'a [f64]; MAX_PHASES],
+    aw: [&'a [f64]; MAX_PHASES],
+    ae: [&'a [f64]; MAX_PHASES],
+    a_s: [&'a [f64]; MAX_PHASES],
+    an: [&'a [f64]; MAX_PHASES],
+    b: [&'a [f64]; MAX_PHASES],
+    pcoef: [&'a [f64]; MAX_PHASES],
+    drag: [&'a [f64]; MAX_PHASES],
+}
+
+impl<'a> SweepRows<'a> {
+    /// The slices of `sys` for its `n_p` phases (`n_p <= MAX_PHASES`,
+    /// checked by [`assert_sweep_shapes`]).
+    fn new(sys: &'a FaceSystem, n_p: usize) -> Self {
+        let take = |c: &'a [Vec<f64>]| {
+            let mut out: [&'a [f64]; MAX_PHASES] = [&[]; MAX_PHASES];
+            for (o, v) in out.iter_mut().zip(c).take(n_p) {
+                *o = v.as_slice();
+            }
+            out
+        };
+        Self {
+            ap: take(&sys.ap),
+            aw: take(&sys.aw),
+            ae: take(&sys.ae),
+            a_s: take(&sys.a_s),
+            an: take(&sys.an),
+            b: take(&sys.b),
+            pcoef: take(&sys.pcoef),
+            drag: take(&sys.drag),
+        }
+    }
+}
+
+/// The velocity arrays of every phase as mutable slices (see [`SweepRows`]).
+fn velocity_rows(vel: &mut [Vec<f64>]) -> [&mut [f64]; MAX_PHASES] {
+    let mut out: [&mut [f64]; MAX_PHASES] = Default::default();
+    for (o, v) in out.iter_mut().zip(vel.iter_mut()) {
+        *o = v.as_mut_slice();
+    }
+    out
+}
+
 /// Solves the drag-coupled equations of every phase at face `f` (diagonals
 /// `a`, right-hand sides `r`, one per phase; `drag` the K_gs V per solid and
 /// face) and stores the solution per phase in `out_field`, without bounds
 /// checks.
 ///
-/// SAFETY: `drag` has `a.len() - 1` arrays and `out_field` `a.len()`, each
-/// longer than `f` (`assert_sweep_shapes`).
+/// SAFETY: `drag` has at least `a.len() - 1` slices and `out_field` at
+/// least `a.len()`, each of them longer than `f` (`assert_sweep_shapes`).
 #[inline(always)]
 unsafe fn store_coupled_unchecked(
-    drag: &[Vec<f64>],
+    drag: &[&[f64]],
     f: usize,
     a: &[f64],
     r: &[f64],
-    out_field: &mut [Vec<f64>],
+    out_field: &mut [&mut [f64]],
 ) {
     let n_p = a.len();
     let mut bd = [0.0; MAX_PHASES];
     let mut out = [0.0; MAX_PHASES];
     for s in 0..n_p - 1 {
-        bd[s] = at(drag, s, f);
+        bd[s] = *drag.get_unchecked(s).get_unchecked(f);
     }
     solve_coupled(a, &bd[..n_p - 1], r, &mut out[..n_p]);
     for kp in 0..n_p {
@@ -698,6 +748,8 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
     let stride = nx + 1;
     assert_sweep_shapes(sys, u, stride * nz);
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
+    let c = SweepRows::new(sys, n_p);
+    let mut u = velocity_rows(u);
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
     for k in 0..nz {
@@ -706,24 +758,26 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
             let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
             // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
             // f + 1 and (with the row tests) f - stride and f + stride lie in
-            // 0..stride nz, the length of every array (assert_sweep_shapes).
+            // 0..stride nz, the length of every array of the n_p phases
+            // (assert_sweep_shapes).
             unsafe {
                 for kp in 0..n_p {
                     let uk = u.get_unchecked(kp);
-                    let mut rhs = at(&sys.b, kp, f)
-                        + at(&sys.aw, kp, f) * uk.get_unchecked(f - 1)
-                        + at(&sys.ae, kp, f) * uk.get_unchecked(f + 1)
-                        - at(&sys.pcoef, kp, f) * dp;
+                    let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(kp).get_unchecked(f);
+                    let mut rhs = at(&c.b)
+                        + at(&c.aw) * uk.get_unchecked(f - 1)
+                        + at(&c.ae) * uk.get_unchecked(f + 1)
+                        - at(&c.pcoef) * dp;
                     if k > 0 {
-                        rhs += at(&sys.a_s, kp, f) * uk.get_unchecked(f - stride);
+                        rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
                     }
                     if k + 1 < nz {
-                        rhs += at(&sys.an, kp, f) * uk.get_unchecked(f + stride);
+                        rhs += at(&c.an) * uk.get_unchecked(f + stride);
                     }
-                    a[kp] = at(&sys.ap, kp, f);
+                    a[kp] = at(&c.ap);
                     r[kp] = rhs;
                 }
-                store_coupled_unchecked(&sys.drag, f, &a[..n_p], &r[..n_p], u);
+                store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut u);
             }
         }
     }
@@ -740,6 +794,8 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
     let (nx, nz) = (m.nx, m.nz);
     assert_sweep_shapes(sys, w, nx * (nz + 1));
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
+    let c = SweepRows::new(sys, n_p);
+    let mut w = velocity_rows(w);
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
     for k in 1..=nz {
@@ -752,26 +808,27 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
             let dp = p_n - p[m.cell(i, k - 1)];
             // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx
             // and (with the tests) f + nx, f - 1 and f + 1 lie in
-            // 0..nx (nz + 1), the length of every array (assert_sweep_shapes).
+            // 0..nx (nz + 1), the length of every array of the n_p phases
+            // (assert_sweep_shapes).
             unsafe {
                 for kp in 0..n_p {
                     let wk = w.get_unchecked(kp);
-                    let mut rhs = at(&sys.b, kp, f)
-                        + at(&sys.a_s, kp, f) * wk.get_unchecked(f - nx)
-                        - at(&sys.pcoef, kp, f) * dp;
+                    let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(kp).get_unchecked(f);
+                    let mut rhs =
+                        at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
                     if k < nz {
-                        rhs += at(&sys.an, kp, f) * wk.get_unchecked(f + nx);
+                        rhs += at(&c.an) * wk.get_unchecked(f + nx);
                     }
                     if i > 0 {
-                        rhs += at(&sys.aw, kp, f) * wk.get_unchecked(f - 1);
+                        rhs += at(&c.aw) * wk.get_unchecked(f - 1);
                     }
                     if i + 1 < nx {
-                        rhs += at(&sys.ae, kp, f) * wk.get_unchecked(f + 1);
+                        rhs += at(&c.ae) * wk.get_unchecked(f + 1);
                     }
-                    a[kp] = at(&sys.ap, kp, f);
+                    a[kp] = at(&c.ap);
                     r[kp] = rhs;
                 }
-                store_coupled_unchecked(&sys.drag, f, &a[..n_p], &r[..n_p], w);
+                store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut w);
             }
         }
     }
