@@ -131,8 +131,7 @@ pub fn solve_granular_temperature(
     let cl = inp.closures;
     let s = inp.s;
     let rho = inp.phase.density;
-    sys.clear();
-    sys.set_active_rows(nz);
+    sys.reset(nz);
     let cond = &cl.conductivity[s];
     let harmonic = |a: f64, b: f64| {
         if a + b > 0.0 {

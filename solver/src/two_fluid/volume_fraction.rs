@@ -135,8 +135,7 @@ pub fn solve_solid_continuity(
         &mut vol_x[kp],
         &mut vol_z[kp],
     );
-    system.clear();
-    system.set_active_rows(nz);
+    system.reset(nz);
     // Assemble: diagonal V/dt, couplings G_f on interior faces (not the
     // faces to the solids-free rows above, where the face fraction is zero).
     for k in 0..nz {
