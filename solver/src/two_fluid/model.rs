@@ -1111,25 +1111,32 @@ impl TwoFluidModel {
         let m = &self.mesh;
         let (nx, nz) = (m.nx, m.nz);
         let pc = &self.pressure.correction;
-        for k in 0..nz {
-            for i in 1..nx {
-                let f = m.xface(i, k);
-                let dp = pc[m.cell(i, k)] - pc[m.cell(i - 1, k)];
-                for kp in 0..self.state.n_phases() {
-                    self.state.u[kp][f] -= self.sys_x.dhat[kp][f] * dp;
+        // Phase by phase over row slices (each face velocity changes once, so
+        // the order does not matter; the rows index without checks per face).
+        for (u, d) in self.state.u.iter_mut().zip(&self.sys_x.dhat) {
+            for k in 0..nz {
+                let (u, d) = (
+                    &mut u[k * (nx + 1)..(k + 1) * (nx + 1)],
+                    &d[k * (nx + 1)..(k + 1) * (nx + 1)],
+                );
+                let p = &pc[k * nx..(k + 1) * nx];
+                for i in 1..nx {
+                    u[i] -= d[i] * (p[i] - p[i - 1]);
                 }
             }
         }
-        for k in 1..=nz {
-            for i in 0..nx {
-                let f = m.zface(i, k);
-                if !self.sys_z.active[f] {
-                    continue;
-                }
-                let pn = if k < nz { pc[m.cell(i, k)] } else { 0.0 };
-                let dp = pn - pc[m.cell(i, k - 1)];
-                for kp in 0..self.state.n_phases() {
-                    self.state.w[kp][f] -= self.sys_z.dhat[kp][f] * dp;
+        for (w, d) in self.state.w.iter_mut().zip(&self.sys_z.dhat) {
+            for k in 1..=nz {
+                let faces = k * nx..(k + 1) * nx;
+                let (w, d) = (&mut w[faces.clone()], &d[faces.clone()]);
+                let active = &self.sys_z.active[faces];
+                let below = &pc[(k - 1) * nx..k * nx];
+                for i in 0..nx {
+                    if !active[i] {
+                        continue;
+                    }
+                    let pn = if k < nz { pc[k * nx + i] } else { 0.0 };
+                    w[i] -= d[i] * (pn - below[i]);
                 }
             }
         }
