@@ -40,6 +40,34 @@ pub fn accumulate_outflow(mesh: &Mesh, fx: &[f64], fz: &[f64], out: &mut [f64]) 
     }
 }
 
+/// T_f / A_f = d_f sum_k a_k,f d_k,f on every active face of one family
+/// (0 elsewhere), `dist(f)` the face's centre distance [m], phase by phase
+/// over whole arrays (the sum over phases in phase order, as one face at a
+/// time would add it).
+fn face_coefficients(
+    alpha: &[Vec<f64>],
+    sys: &FaceSystem,
+    dist: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) {
+    let n = out.len();
+    assert!(
+        sys.active.len() == n
+            && alpha.len() == sys.dhat.len()
+            && alpha.iter().chain(&sys.dhat).all(|v| v.len() == n),
+        "face arrays must have one entry per face"
+    );
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for (a, d) in alpha.iter().zip(&sys.dhat) {
+        for ((o, a), d) in out.iter_mut().zip(a).zip(d) {
+            *o += a * d;
+        }
+    }
+    for (f, (o, active)) in out.iter_mut().zip(&sys.active).enumerate() {
+        *o = if *active { *o * dist(f) } else { 0.0 };
+    }
+}
+
 /// The pressure-correction problem and its workspace.
 pub struct PressureCorrection {
     grid: Grid,
@@ -92,30 +120,14 @@ impl PressureCorrection {
         tolerance: f64,
     ) -> Result<SolveStats, SolverError> {
         let (nx, nz) = (mesh.nx, mesh.nz);
-        self.coeff_x.iter_mut().for_each(|v| *v = 0.0);
-        self.coeff_z.iter_mut().for_each(|v| *v = 0.0);
-        for k in 0..nz {
-            for i in 0..=nx {
-                let f = mesh.xface(i, k);
-                if sys_x.active[f] {
-                    let s: f64 = (0..alpha_x.len())
-                        .map(|p| alpha_x[p][f] * sys_x.dhat[p][f])
-                        .sum();
-                    self.coeff_x[f] = s * mesh.dist_x[i];
-                }
-            }
-        }
-        for k in 0..=nz {
-            for i in 0..nx {
-                let f = mesh.zface(i, k);
-                if sys_z.active[f] {
-                    let s: f64 = (0..alpha_z.len())
-                        .map(|p| alpha_z[p][f] * sys_z.dhat[p][f])
-                        .sum();
-                    self.coeff_z[f] = s * mesh.dist_z[k];
-                }
-            }
-        }
+        face_coefficients(
+            alpha_x,
+            sys_x,
+            |f| mesh.dist_x[f % (nx + 1)],
+            &mut self.coeff_x,
+        );
+        face_coefficients(alpha_z, sys_z, |f| mesh.dist_z[f / nx], &mut self.coeff_z);
+        debug_assert_eq!(self.coeff_z.len(), nx * (nz + 1));
         for (r, o) in self.rhs.iter_mut().zip(net_outflow) {
             *r = -o;
         }
