@@ -297,16 +297,26 @@ pub fn face_volume_fluxes(
     vol_z: &mut [f64],
 ) {
     let (nx, nz) = (mesh.nx, mesh.nz);
-    for k in 0..nz {
-        for i in 0..=nx {
-            let f = mesh.xface(i, k);
-            vol_x[f] = alpha_face_x[f] * u[f] * mesh.area_x[f];
-        }
+    let n_x = mesh.n_xfaces();
+    assert!(
+        [alpha_face_x.len(), u.len(), vol_x.len()]
+            .iter()
+            .all(|&l| l == n_x)
+            && [alpha_face_z.len(), w.len(), vol_z.len()]
+                .iter()
+                .all(|&l| l == nx * (nz + 1)),
+        "face arrays must have one entry per face"
+    );
+    for (((v, a), u), area) in vol_x.iter_mut().zip(alpha_face_x).zip(u).zip(&mesh.area_x) {
+        *v = a * u * area;
     }
-    for k in 0..=nz {
-        for i in 0..nx {
-            let f = mesh.zface(i, k);
-            vol_z[f] = alpha_face_z[f] * w[f] * mesh.area_z[i];
+    for ((v, a), w) in vol_z
+        .chunks_exact_mut(nx)
+        .zip(alpha_face_z.chunks_exact(nx))
+        .zip(w.chunks_exact(nx))
+    {
+        for (((v, a), w), area) in v.iter_mut().zip(a).zip(w).zip(&mesh.area_z) {
+            *v = a * w * area;
         }
     }
 }
