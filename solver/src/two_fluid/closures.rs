@@ -168,7 +168,11 @@ impl Closures {
             }
         }
         for s in 0..n_s {
-            strain_invariants(mesh, &state.u[s + 1], &state.w[s + 1], &mut self.strain[s]);
+            // The row above the solved ones too: the solids' z-faces at
+            // their top read its divergence (solids_region.rs).
+            let strain_rows = (rows + 1).min(mesh.nz);
+            let (u, w) = (&state.u[s + 1], &state.w[s + 1]);
+            strain_invariants(mesh, u, w, &mut self.strain[s], strain_rows);
             for c in 0..live {
                 let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
                 let share = if alpha_t > 0.0 {
@@ -258,14 +262,15 @@ pub fn cell_velocity_at(mesh: &Mesh, u: &[f64], w: &[f64], (i, k): (usize, usize
     (uc, wc)
 }
 
-/// Velocity-gradient invariants at cell centres from the face velocities.
-/// Normal rates from the two faces; shear rates from centred differences of
-/// the cell-centre velocities (one-sided at the boundaries).
-pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain) {
+/// Velocity-gradient invariants at cell centres from the face velocities,
+/// in the first `rows` cell rows (the rest keep what they held). Normal
+/// rates from the two faces; shear rates from centred differences of the
+/// cell-centre velocities (one-sided at the boundaries).
+pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain, rows: usize) {
     let (nx, nz) = (mesh.nx, mesh.nz);
     let uc = |i: usize, k: usize| 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
     let wc = |i: usize, k: usize| 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
-    for k in 0..nz {
+    for k in 0..rows.min(nz) {
         for i in 0..nx {
             let c = mesh.cell(i, k);
             let ux = (u[mesh.xface(i + 1, k)] - u[mesh.xface(i, k)]) / mesh.dx[i];
