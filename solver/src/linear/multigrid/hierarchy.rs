@@ -661,14 +661,7 @@ impl Level {
         }
         let (nx, nz) = (c.nx, c.nz);
         let (fnx, fnz) = (self.nx, self.nz);
-        // The fine cells (first, count) that coarse cell i / k merges.
-        let span = |i: usize, coarsened: bool, n: usize| {
-            if coarsened {
-                (2 * i, (n - 2 * i).min(2))
-            } else {
-                (i, 1)
-            }
-        };
+        let span = merged_span;
         // x-faces: series along each fine row, parallel over the merged rows
         // (in row order, as the sums were always taken).
         for kc in 0..nz {
@@ -761,13 +754,7 @@ impl Level {
     fn coarsen_fused(&self, plan: &Coarsening, c: &mut Self) {
         let (nx, nz) = (c.nx, c.nz);
         let (fnx, fnz) = (self.nx, self.nz);
-        let span = |i: usize, coarsened: bool, n: usize| {
-            if coarsened {
-                (2 * i, (n - 2 * i).min(2))
-            } else {
-                (i, 1)
-            }
-        };
+        let span = merged_span;
         let fine_row = |k: usize| &self.rx[k * (fnx + 1)..(k + 1) * (fnx + 1)];
         // x-faces: series along each fine row, parallel over the merged rows.
         for kc in 0..nz {
@@ -1014,6 +1001,17 @@ struct RowIn<'a> {
     no: &'a [f64],
     so_next: Option<&'a [f64]>,
     d: &'a [f64],
+}
+
+/// The fine cells (first, count) that coarse cell `i` merges along a
+/// direction of `n` fine cells: two (one at an odd end) where that direction
+/// is `coarsened`, else the one cell `i`.
+fn merged_span(i: usize, coarsened: bool, n: usize) -> (usize, usize) {
+    if coarsened {
+        (2 * i, (n - 2 * i).min(2))
+    } else {
+        (i, 1)
+    }
 }
 
 /// What the fused row pass writes: the level's rows (each `nx` long), the
