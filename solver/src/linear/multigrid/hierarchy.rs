@@ -703,14 +703,7 @@ impl Level {
                 }
                 t
             };
-            let out: &mut [f64] = if jc == 0 {
-                &mut c.boundary_t[2][..nx]
-            } else if jc == nz {
-                &mut c.boundary_t[3][..nx]
-            } else {
-                let q = c.at(0, jc);
-                &mut c.south[q..q + nx]
-            };
+            let out = c.z_face_row(jc);
             for (ic, t) in out.iter_mut().enumerate() {
                 let (i0, n) = span(ic, plan.cx, fnx);
                 *t = parallel(i0, n);
@@ -729,6 +722,21 @@ impl Level {
         // A coarse diagonal vanishes only where a whole block conducts
         // nothing to its surroundings; the caller then stops coarsening.
         c.finish_with(false)
+    }
+
+    /// The transmissibilities of z-face row `jc` (0..=nz): the south and
+    /// north boundary faces at the ends, else the `south` entries of row
+    /// `jc`.
+    fn z_face_row(&mut self, jc: usize) -> &mut [f64] {
+        let (nx, nz) = (self.nx, self.nz);
+        if jc == 0 {
+            &mut self.boundary_t[2][..nx]
+        } else if jc == nz {
+            &mut self.boundary_t[3][..nx]
+        } else {
+            let q = self.at(0, jc);
+            &mut self.south[q..q + nx]
+        }
     }
 
     /// The non-flux diagonal part of the fine cells i0..i0 + n of rows
@@ -798,14 +806,7 @@ impl Level {
         // over the merged columns.
         for jc in 0..=nz {
             let path = &plan.path_z[jc];
-            let out: &mut [f64] = if jc == 0 {
-                &mut c.boundary_t[2][..nx]
-            } else if jc == nz {
-                &mut c.boundary_t[3][..nx]
-            } else {
-                let q = c.at(0, jc);
-                &mut c.south[q..q + nx]
-            };
+            let out = c.z_face_row(jc);
             // SAFETY: AVX2 is there (the caller's check); the kernel
             // asserts the bounds it needs.
             #[cfg(target_arch = "x86_64")]
