@@ -224,9 +224,7 @@ fn main() {
         max_iterations,
         skip_freeboard: !args.flag("--solve-freeboard"),
         full_stress: args.flag("--transpose-stress"),
-        iteration_target: args
-            .text("--iteration-target")
-            .map(|_| args.value("--iteration-target", 0)),
+        iteration_target: args.optional("--iteration-target"),
         seed: args.value("--seed", 1),
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
@@ -349,8 +347,8 @@ fn main() {
 
 /// Outer-iteration tolerances of the Courant-0.1 reference run (volume
 /// fraction and gas residual; pressure change): tighter than the defaults,
-/// since the dP std still grows by ~10 % from the default 1e-3 / 3e-4 to
-/// these at Courant 0.1 (docs/two-fluid.md "Are the rows valid?"), and its
+/// since at Courant 0.1 the dP std still moved by ~10 % between the former
+/// defaults 1e-3 / 3e-4 and these (docs/two-fluid.md "Run time"), and its
 /// iteration limit, so that the slower convergence to them is not paid in
 /// rejected steps.
 const REFERENCE_TOLERANCE: f64 = 1e-4;

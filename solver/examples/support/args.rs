@@ -34,16 +34,20 @@ impl Args {
 
     /// The value after `key` parsed as `T`, or `default` when not given.
     pub fn value<T: FromStr>(&self, key: &str, default: T) -> T {
-        match self.text(key) {
-            None => default,
-            Some(v) => v.parse().unwrap_or_else(|_| {
+        self.optional(key).unwrap_or(default)
+    }
+
+    /// The value after `key` parsed as `T`, or None when not given.
+    pub fn optional<T: FromStr>(&self, key: &str) -> Option<T> {
+        self.text(key).map(|v| {
+            v.parse().unwrap_or_else(|_| {
                 eprintln!(
                     "{key}: cannot read '{v}' as a {}",
                     std::any::type_name::<T>()
                 );
                 std::process::exit(2)
-            }),
-        }
+            })
+        })
     }
 }
 

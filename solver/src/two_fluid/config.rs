@@ -105,7 +105,7 @@ pub struct OuterIteration {
     /// outer iteration and the largest gas volume balance residual of the
     /// result (both as a volume fraction per step) [-] (default 3e-3; with
     /// the gas Courant target 0.5 the bench's rows then match a Courant-0.1
-    /// run converged to 1e-4, docs/two-fluid.md "Are the rows valid?").
+    /// run converged to 1e-4, docs/two-fluid.md "Run time", its "Defaults" part).
     pub tolerance: f64,
     /// Convergence tolerance of the pressure: the largest pressure correction
     /// of an outer iteration relative to the pressure range of the domain [-]

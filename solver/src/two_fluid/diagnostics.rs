@@ -357,9 +357,6 @@ impl BatchMeans {
 mod tests {
     use super::*;
 
-    /// Binning to 10 ms keeps a 2 Hz oscillation (its std 1/sqrt(2) of the
-    /// amplitude) and removes an alternating +-3 between 1-ms steps; the
-    /// mean and the duration are unchanged.
     /// The std of independent Gaussian samples comes with the error of a
     /// sample std, sigma / sqrt(2 N); a signal whose amplitude doubles
     /// halfway gets an error of the size of that change.
@@ -402,6 +399,9 @@ mod tests {
         assert!(c.std_dev_and_error(1).1.is_nan());
     }
 
+    /// Binning to 10 ms keeps a 2 Hz oscillation (its std 1/sqrt(2) of the
+    /// amplitude) and removes an alternating +-3 between 1-ms steps; the
+    /// mean and the duration are unchanged.
     #[test]
     fn binned_samples_low_pass_the_signal() {
         let mut b = BatchMeans::default();

@@ -109,7 +109,7 @@ impl FaceSystem {
                         continue;
                     }
                     for k in 0..n_p {
-                        let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(k).get_unchecked(f);
+                        let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, k, f);
                         let nb = at(&c.aw) + at(&c.ae) + at(&c.a_s) + at(&c.an);
                         let ap = at(&c.ap);
                         a[k] = (ap - nb).max(1e-12 * ap);
@@ -700,6 +700,16 @@ impl<'a> SweepRows<'a> {
     }
 }
 
+/// Entry `f` of phase `kp`'s slice in a [`SweepRows`] field, without
+/// bounds checks.
+///
+/// SAFETY: `kp` is below the system's phase count and `f` below its face
+/// count (`assert_sweep_shapes`).
+#[inline(always)]
+unsafe fn row_at(c: &[&[f64]; MAX_PHASES], kp: usize, f: usize) -> f64 {
+    *c.get_unchecked(kp).get_unchecked(f)
+}
+
 /// The velocity arrays of every phase as mutable slices (see [`SweepRows`]).
 fn velocity_rows(vel: &mut [Vec<f64>]) -> [&mut [f64]; MAX_PHASES] {
     let mut out: [&mut [f64]; MAX_PHASES] = Default::default();
@@ -763,7 +773,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
             unsafe {
                 for kp in 0..n_p {
                     let uk = u.get_unchecked(kp);
-                    let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(kp).get_unchecked(f);
+                    let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
                     let mut rhs = at(&c.b)
                         + at(&c.aw) * uk.get_unchecked(f - 1)
                         + at(&c.ae) * uk.get_unchecked(f + 1)
@@ -813,7 +823,7 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
             unsafe {
                 for kp in 0..n_p {
                     let wk = w.get_unchecked(kp);
-                    let at = |c: &[&[f64]; MAX_PHASES]| *c.get_unchecked(kp).get_unchecked(f);
+                    let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
                     let mut rhs =
                         at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
                     if k < nz {

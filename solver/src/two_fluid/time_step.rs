@@ -19,8 +19,8 @@ pub struct TimeStepPolicy {
     /// implicit, so no bound depends on it: this limit is for accuracy only
     /// and a step above it is never rejected. At 1.0 the noise-triggered
     /// bed of scene A bubbles too weakly (dP std 40 % below the Courant-0.1
-    /// run on 20 x 84, 30 % on 40 x 167; docs/two-fluid.md "Are the rows
-    /// valid?").
+    /// run on 20 x 84, 30 % on 40 x 167; docs/two-fluid.md "Run time", its
+    /// "Defaults" part).
     pub gas_courant_target: f64,
     /// First step [s] (default 1e-4).
     pub dt_initial: f64,

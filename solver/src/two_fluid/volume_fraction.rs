@@ -296,15 +296,15 @@ pub fn face_volume_fluxes(
     vol_x: &mut [f64],
     vol_z: &mut [f64],
 ) {
-    let (nx, nz) = (mesh.nx, mesh.nz);
-    let n_x = mesh.n_xfaces();
+    let nx = mesh.nx;
+    let (n_x, n_z) = (mesh.n_xfaces(), mesh.n_zfaces());
     assert!(
         [alpha_face_x.len(), u.len(), vol_x.len()]
             .iter()
             .all(|&l| l == n_x)
             && [alpha_face_z.len(), w.len(), vol_z.len()]
                 .iter()
-                .all(|&l| l == nx * (nz + 1)),
+                .all(|&l| l == n_z),
         "face arrays must have one entry per face"
     );
     for (((v, a), u), area) in vol_x.iter_mut().zip(alpha_face_x).zip(u).zip(&mesh.area_x) {
