@@ -449,6 +449,90 @@ fn cfd_operators() {
             t_faer / sweep,
         );
     }
+    cfd_preconditioners(&samples);
+}
+
+/// The CFD's 1e-2 solve (p' from zero to 1e-2 of ||b||) with other
+/// preconditioner cycles: CG iterations, and the cost in sweq with the
+/// refresh of a new operator revision included and without it (the same
+/// hierarchy, solved again).
+fn cfd_preconditioners(samples: &[solver::two_fluid::samples::PressureSample]) {
+    let variants: Vec<(&str, MultigridConfig)> = vec![
+        ("V(2,2)", MultigridConfig::default()),
+        (
+            "V(1,1)",
+            MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 1,
+                ..MultigridConfig::default()
+            },
+        ),
+        (
+            "V(1,1) w1.3",
+            MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 1,
+                red_over_relaxation: 1.3,
+                ..MultigridConfig::default()
+            },
+        ),
+        (
+            "V(2,2) w1.3",
+            MultigridConfig {
+                red_over_relaxation: 1.3,
+                ..MultigridConfig::default()
+            },
+        ),
+    ];
+    println!();
+    println!(
+        "The CFD's 1e-2 solve by preconditioner: CG iterations, sweq with the refresh / without it"
+    );
+    print!("{:>7}", "t [s]");
+    for (name, _) in &variants {
+        print!(" | {:>18}", name);
+    }
+    println!();
+    let cfd_opts = solver::linear::SolveOptions {
+        rel_tol: 1e-2,
+        abs_tol: 1e-300,
+        max_iterations: 100,
+    };
+    for s in samples {
+        let (op, b) = (&s.operator, s.rhs.as_slice());
+        let cells = op.len();
+        let mut mg = Multigrid::new(MultigridConfig::default());
+        let mut x = vec![0.0; cells];
+        mg.smooth(op, b, &mut x, 1).unwrap();
+        let t1 = best_time(0.2, 3, || mg.smooth(op, b, &mut x, 1).unwrap());
+        let t21 = best_time(0.3, 3, || mg.smooth(op, b, &mut x, 21).unwrap());
+        let sweep = ((t21 - t1) / 20.0).max(1e-12);
+        print!("{:>7.2}", s.time);
+        for (_, config) in &variants {
+            let mut pcg = Cg::with_multigrid(config.clone());
+            let mut op_c = op.clone();
+            let mut x = vec![0.0; cells];
+            let its = pcg
+                .solve(&op_c, b, &mut x, &cfd_opts)
+                .map(|st| st.iterations);
+            let t_with = best_time(0.3, 5, || {
+                op_c.mark_modified();
+                x.iter_mut().for_each(|v| *v = 0.0);
+                pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
+            });
+            let t_without = best_time(0.3, 5, || {
+                x.iter_mut().for_each(|v| *v = 0.0);
+                pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
+            });
+            print!(
+                " | {:>4} {:>6.1} {:>6.1}",
+                its.map_or("fail".to_string(), |i| i.to_string()),
+                t_with / sweep,
+                t_without / sweep
+            );
+        }
+        println!();
+    }
 }
 
 fn main() {

@@ -74,7 +74,13 @@ impl LinearSolver for Cg {
         for v in [&mut *r, &mut *z, &mut *p, &mut *ap] {
             v.resize(n, 0.0);
         }
-        op.residual(x, b, r);
+        if x.iter().all(|v| v.to_bits() == 0) {
+            // From zero (the CFD's pressure correction): r = b - A 0 = b
+            // exactly, without the product.
+            r.copy_from_slice(b);
+        } else {
+            op.residual(x, b, r);
+        }
         let rhs_norm = norm2(b);
         let r0 = norm2(r);
         let target = stopping_residual(request.opts, rhs_norm, r0, request.reduction)?;
@@ -114,11 +120,14 @@ impl LinearSolver for Cg {
                 )));
             }
             let alpha = rz / pap;
-            for j in 0..n {
-                x[j] += alpha * p[j];
-                r[j] -= alpha * ap[j];
+            // The updates and ||r||^2 in one pass (the sum in norm2's order).
+            let mut rr = 0.0;
+            for (((xj, rj), pj), apj) in x.iter_mut().zip(r.iter_mut()).zip(&*p).zip(&*ap) {
+                *xj += alpha * pj;
+                *rj -= alpha * apj;
+                rr += *rj * *rj;
             }
-            let rn = norm2(r);
+            let rn = rr.sqrt();
             stats.iterations = it;
             stats.final_residual = rn;
             check_finite_norm("residual", rn)?;
@@ -129,8 +138,8 @@ impl LinearSolver for Cg {
             let rz_new = dot(r, z);
             let beta = rz_new / rz;
             rz = rz_new;
-            for j in 0..n {
-                p[j] = z[j] + beta * p[j];
+            for (pj, zj) in p.iter_mut().zip(&*z) {
+                *pj = zj + beta * *pj;
             }
         }
         Err(SolverError::NotConverged {

@@ -26,7 +26,7 @@ use crate::error::SolverError;
 use crate::field::{Field, Location};
 use crate::grid::Grid;
 use crate::operators::bc::{ScalarBc, SideBc};
-use crate::operators::stencil::{neighbour_sum, Neighbours};
+use crate::operators::stencil::{apply_block, Neighbours};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The assembled operator `A = -div(k grad .)` (integrated over cells).
@@ -339,12 +339,7 @@ impl DiffusionOperator {
         let nx = self.grid.nx();
         let nz = self.grid.nz();
         let nb = Neighbours::new(&self.west, &self.east, &self.south, &self.north);
-        for k in 0..nz {
-            for i in 0..nx {
-                let p = k * nx + i;
-                y[p] = neighbour_sum(nb, x, (i, k), (nx, nz), self.diag[p] * x[p], -1.0);
-            }
-        }
+        apply_block(nb, &self.diag, x, y, (nx, nz));
     }
 
     /// `r = b - A x`.

@@ -75,9 +75,147 @@ pub fn neighbour_sum(
     v
 }
 
+/// `y = diag x - sum_nb a_nb x_nb` over the whole `nx` x `nz` block: the
+/// product of a five-point system (diagonal `diag`, neighbour coefficients
+/// `nb`, a neighbour outside the block skipped) with `x`, to the last bit
+/// what [`neighbour_sum`] gives cell by cell with `start = diag[p] x[p]` and
+/// `sign = -1` (the same products, subtracted in the same order west, east,
+/// south, north), but row by row, so that the interior of a row has no
+/// branch and vectorises.
+pub fn apply_block(
+    nb: Neighbours,
+    diag: &[f64],
+    x: &[f64],
+    y: &mut [f64],
+    (nx, nz): (usize, usize),
+) {
+    let n = nx.checked_mul(nz).expect("block size overflows");
+    assert!(
+        x.len() >= n
+            && y.len() >= n
+            && diag.len() >= n
+            && nb.west.len() >= n
+            && nb.east.len() >= n
+            && nb.south.len() >= n
+            && nb.north.len() >= n,
+        "the arrays are smaller than the {nx} x {nz} block"
+    );
+    for k in 0..nz {
+        let row = k * nx..(k + 1) * nx;
+        let cells = RowCells {
+            diag: &diag[row.clone()],
+            west: &nb.west[row.clone()],
+            east: &nb.east[row.clone()],
+            south: &nb.south[row.clone()],
+            north: &nb.north[row.clone()],
+            x: &x[row.clone()],
+            // A row without a south (north) neighbour row reads its own
+            // x there, never used: the const flag below leaves the term out.
+            x_south: if k > 0 {
+                &x[row.start - nx..row.end - nx]
+            } else {
+                &x[row.clone()]
+            },
+            x_north: if k + 1 < nz {
+                &x[row.start + nx..row.end + nx]
+            } else {
+                &x[row.clone()]
+            },
+        };
+        let y_row = &mut y[row];
+        match (k > 0, k + 1 < nz) {
+            (true, true) => apply_row::<true, true>(&cells, y_row),
+            (true, false) => apply_row::<true, false>(&cells, y_row),
+            (false, true) => apply_row::<false, true>(&cells, y_row),
+            (false, false) => apply_row::<false, false>(&cells, y_row),
+        }
+    }
+}
+
+/// One row's slices for [`apply_row`] (all of the row's length).
+struct RowCells<'a> {
+    diag: &'a [f64],
+    west: &'a [f64],
+    east: &'a [f64],
+    south: &'a [f64],
+    north: &'a [f64],
+    x: &'a [f64],
+    x_south: &'a [f64],
+    x_north: &'a [f64],
+}
+
+/// `y = diag x - west x_w - east x_e [- south x_s] [- north x_n]` along one
+/// row (`SOUTH`, `NORTH`: whether the row below / above is in the block); the
+/// first cell has no west and the last no east neighbour.
+#[inline(always)]
+fn apply_row<const SOUTH: bool, const NORTH: bool>(c: &RowCells, y: &mut [f64]) {
+    let nx = y.len();
+    let (d, w, e, s, n) = (c.diag, c.west, c.east, c.south, c.north);
+    let (x, xs, xn) = (c.x, c.x_south, c.x_north);
+    assert!(
+        [d, w, e, s, n, x, xs, xn].iter().all(|v| v.len() == nx),
+        "row slices of unequal length"
+    );
+    let vertical = |i: usize, mut v: f64| {
+        if SOUTH {
+            v -= s[i] * xs[i];
+        }
+        if NORTH {
+            v -= n[i] * xn[i];
+        }
+        v
+    };
+    if nx == 1 {
+        y[0] = vertical(0, d[0] * x[0]);
+        return;
+    }
+    y[0] = vertical(0, d[0] * x[0] - e[0] * x[1]);
+    for i in 1..nx - 1 {
+        y[i] = vertical(i, d[i] * x[i] - w[i] * x[i - 1] - e[i] * x[i + 1]);
+    }
+    let l = nx - 1;
+    y[l] = vertical(l, d[l] * x[l] - w[l] * x[l - 1]);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn apply_block_is_neighbour_sum_to_the_bit() {
+        // Every block shape with a single row or column, and larger ones;
+        // irrational-ish values so that any change of order shows in the bits.
+        for (nx, nz) in [(1, 1), (1, 4), (4, 1), (2, 2), (3, 5), (7, 6), (9, 2)] {
+            let n = nx * nz;
+            let val = |seed: f64| -> Vec<f64> {
+                (0..n)
+                    .map(|p| ((p as f64 + 1.0) * seed).sin() + 1.5)
+                    .collect()
+            };
+            let (d, w, e, s, no, x) = (
+                val(0.37),
+                val(1.13),
+                val(2.71),
+                val(0.59),
+                val(1.61),
+                val(3.3),
+            );
+            let nb = Neighbours::new(&w, &e, &s, &no);
+            let mut y = vec![f64::NAN; n];
+            apply_block(nb, &d, &x, &mut y, (nx, nz));
+            for k in 0..nz {
+                for i in 0..nx {
+                    let p = k * nx + i;
+                    let by_cell = neighbour_sum(nb, &x, (i, k), (nx, nz), d[p] * x[p], -1.0);
+                    assert_eq!(
+                        y[p].to_bits(),
+                        by_cell.to_bits(),
+                        "cell ({i}, {k}) of {nx} x {nz}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn sums_only_the_neighbours_inside_the_block() {

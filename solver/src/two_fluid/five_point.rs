@@ -5,7 +5,7 @@
 //! Workspace is allocated once.
 
 use super::mesh::FaceFamily;
-use crate::operators::stencil::{neighbour_sum, Neighbours};
+use crate::operators::stencil::{apply_block, neighbour_sum, Neighbours};
 
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
 #[derive(Debug, Clone)]
@@ -106,13 +106,7 @@ impl FivePoint {
     /// y = A x over the active rows.
     fn apply(&self, x: &[f64], y: &mut [f64]) {
         let (nx, nz) = (self.nx, self.rows);
-        let nb = self.neighbours();
-        for k in 0..nz {
-            for i in 0..nx {
-                let c = k * nx + i;
-                y[c] = neighbour_sum(nb, x, (i, k), (nx, nz), self.diag[c] * x[c], -1.0);
-            }
-        }
+        apply_block(self.neighbours(), &self.diag, x, y, (nx, nz));
     }
 
     /// Residual 2-norm ||rhs - A x||.
