@@ -54,6 +54,8 @@ pub struct FaceSystem {
     pub active: Vec<bool>,
     /// Velocity correction per unit pressure-correction difference, d_k [m/(s Pa)].
     pub dhat: Vec<Vec<f64>>,
+    /// Scratch of the assembly: one row's control-volume viscosities [Pa s].
+    mu_pairs: Vec<f64>,
 }
 
 impl FaceSystem {
@@ -70,6 +72,7 @@ impl FaceSystem {
             drag: vec![vec![0.0; n_faces]; n_phases - 1],
             active: vec![false; n_faces],
             dhat: per(),
+            mu_pairs: Vec::new(),
         }
     }
 
@@ -388,7 +391,8 @@ fn lagged_sources(
     }
 }
 
-/// Assembles the x-face (u) equations of every phase.
+/// Assembles the x-face (u) equations of every phase, row of faces by row
+/// (the fields read through row slices).
 pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
@@ -399,18 +403,43 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             sys.active[m.xface(i, k)] = i > 0 && i < nx;
         }
     }
+    let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
     for kp in 0..state.n_phases() {
         let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
         let mut rows = sys.phase_rows(kp);
         let (mu, fx, fz) = (ph.mu, ph.fx, ph.fz);
+        // No slip on a wall, and for the gas at the inlet (its inflow is
+        // normal); the solids slip along the distributor (physics.md 1.4:
+        // impermeable, slip).
+        let no_slip_south =
+            south == BoundaryKind::Wall || (south == BoundaryKind::Inlet && kp == 0);
         for k in 0..nz {
-            let solids_free = kp > 0 && k >= inp.solids_rows;
+            if kp > 0 && k >= inp.solids_rows {
+                for i in 1..nx {
+                    let f = m.xface(i, k);
+                    rows.keep_velocity(f, ph.vel[f]);
+                }
+                continue;
+            }
+            // This row's cells and the rows below and above (this row's
+            // again where there is none: not read then), and the z-faces
+            // below and above it.
+            let mu_here = &mu[k * nx..(k + 1) * nx];
+            let mu_below = if k > 0 {
+                &mu[(k - 1) * nx..k * nx]
+            } else {
+                mu_here
+            };
+            let mu_above = if k + 1 < nz {
+                &mu[(k + 1) * nx..(k + 2) * nx]
+            } else {
+                mu_here
+            };
+            let fz_below = &fz[k * nx..(k + 1) * nx];
+            let fz_above = &fz[(k + 1) * nx..(k + 2) * nx];
+            let fx_row = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
             for i in 1..nx {
                 let f = m.xface(i, k);
-                if solids_free {
-                    rows.keep_velocity(f, ph.vel[f]);
-                    continue;
-                }
                 let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
                 let v = m.volume_u[f];
                 let d = m.dist_x[i];
@@ -425,12 +454,13 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let acx = |ii: usize| m.centre_area_x(ii, k);
                 let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
                 let (a_old, a_now) = ph.face_fractions(cw, ce);
-                let fe = 0.5 * (fx[f] + fx[f + 1]);
-                let fw = 0.5 * (fx[f - 1] + fx[f]);
-                let fn_ = 0.5 * (fz[m.zface(i - 1, k + 1)] + fz[m.zface(i, k + 1)]);
-                let fs = 0.5 * (fz[m.zface(i - 1, k)] + fz[m.zface(i, k)]);
-                let de = mu[ce] * acx(i) / m.dx[i];
-                let dw = mu[cw] * acx(i - 1) / m.dx[i - 1];
+                let fe = 0.5 * (fx_row[i] + fx_row[i + 1]);
+                let fw = 0.5 * (fx_row[i - 1] + fx_row[i]);
+                let fn_ = 0.5 * (fz_above[i - 1] + fz_above[i]);
+                let fs = 0.5 * (fz_below[i - 1] + fz_below[i]);
+                let (mu_w, mu_e) = (mu_here[i - 1], mu_here[i]);
+                let de = mu_e * acx(i) / m.dx[i];
+                let dw = mu_w * acx(i - 1) / m.dx[i - 1];
                 let ae = de + (-fe).max(0.0);
                 let aw = dw + fw.max(0.0);
                 let a0 = ph.rho * a_old * v / inp.dt;
@@ -438,13 +468,12 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let mut b = a0 * ph.vel_old[f];
                 // North neighbour or boundary.
                 let (an, ghost_n) = if k + 1 < nz {
-                    let mc =
-                        0.25 * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k + 1)] + mu[m.cell(i, k + 1)]);
+                    let mc = 0.25 * (mu_w + mu_e + mu_above[i - 1] + mu_above[i]);
                     (mc * a_ns / m.dist_z[k + 1] + (-fn_).max(0.0), None)
                 } else {
                     match north {
                         BoundaryKind::Wall => {
-                            let mc = 0.5 * (mu[cw] + mu[ce]);
+                            let mc = 0.5 * (mu_w + mu_e);
                             (
                                 mc * a_ns / m.dist_z[nz] + (-fn_).max(0.0),
                                 Some(inp.cfg.lid_velocity),
@@ -454,21 +483,13 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     }
                 };
                 let (a_s, ghost_s) = if k > 0 {
-                    let mc =
-                        0.25 * (mu[cw] + mu[ce] + mu[m.cell(i - 1, k - 1)] + mu[m.cell(i, k - 1)]);
+                    let mc = 0.25 * (mu_w + mu_e + mu_below[i - 1] + mu_below[i]);
                     (mc * a_ns / m.dist_z[k] + fs.max(0.0), None)
+                } else if no_slip_south {
+                    let mc = 0.5 * (mu_w + mu_e);
+                    (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
                 } else {
-                    // No slip on a wall, and for the gas at the inlet (its
-                    // inflow is normal); the solids slip along the
-                    // distributor (physics.md 1.4: impermeable, slip).
-                    let no_slip =
-                        south == BoundaryKind::Wall || (south == BoundaryKind::Inlet && kp == 0);
-                    if no_slip {
-                        let mc = 0.5 * (mu[cw] + mu[ce]);
-                        (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
-                    } else {
-                        (0.0, None)
-                    }
+                    (0.0, None)
                 };
                 ap += an + a_s;
                 let (mut an_c, mut as_c) = (an, a_s);
@@ -482,10 +503,12 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 }
                 if m.axisymmetric {
                     let r = m.xf[i];
-                    ap += 2.0 * 0.5 * (mu[cw] + mu[ce]) * v / (r * r);
+                    ap += 2.0 * 0.5 * (mu_w + mu_e) * v / (r * r);
                 }
-                let f4 = CvFluxes::new(fe, fw, fn_, fs);
-                lagged_sources(inp, state, kp, FaceFamily::X, (i, k), f4, &mut b);
+                if lagged {
+                    let f4 = CvFluxes::new(fe, fw, fn_, fs);
+                    lagged_sources(inp, state, kp, FaceFamily::X, (i, k), f4, &mut b);
+                }
                 let row = Row {
                     ap,
                     nb: [ae, aw, an_c, as_c],
@@ -499,7 +522,9 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
 }
 
 /// Assembles the z-face (w) equations of every phase (interior faces and,
-/// with a north outlet, the outlet faces).
+/// with a north outlet, the outlet faces), row of faces by row: each row's
+/// cell-pair viscosities are formed once into `sys.mu_pairs`, and the
+/// fields are read through row slices.
 pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
@@ -512,6 +537,9 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             sys.active[m.zface(i, k)] = (k > 0 && k < nz) || (k == nz && outlet);
         }
     }
+    let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
+    let mut mu_pair = std::mem::take(&mut sys.mu_pairs);
+    mu_pair.resize(nx, 0.0);
     // The solved rows of faces: the interior ones and the outlet's.
     let top = if outlet { nz } else { nz - 1 };
     for kp in 0..state.n_phases() {
@@ -522,21 +550,43 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let is_outlet = k == nz;
             // The face between rows k - 1 and k: solids-free when both rows
             // are (the outlet face k = nz is solved when the top row is live).
-            let solids_free = kp > 0 && k > inp.solids_rows;
-            // Rows whose x-faces bound this w-CV, half of each (one row at the outlet).
-            let rows_cv: &[usize] = if is_outlet { &[0] } else { &[0, 1] };
+            if kp > 0 && k > inp.solids_rows {
+                for i in 0..nx {
+                    let f = m.zface(i, k);
+                    rows.keep_velocity(f, ph.vel[f]);
+                }
+                continue;
+            }
+            // The viscosity of each column's w-CV: the mean of its two
+            // cells (the lower cell alone at the outlet).
+            let mu_lo = &mu[(k - 1) * nx..k * nx];
+            if is_outlet {
+                mu_pair.copy_from_slice(mu_lo);
+            } else {
+                let mu_hi = &mu[k * nx..(k + 1) * nx];
+                for ((mp, lo), hi) in mu_pair.iter_mut().zip(mu_lo).zip(mu_hi) {
+                    *mp = 0.5 * (lo + hi);
+                }
+            }
+            // The z-faces below, at and above this row, and the x-faces
+            // of the rows k - 1 and k that bound the w-CVs (half of each;
+            // only row k - 1 at the outlet).
+            let fz_below = &fz[(k - 1) * nx..k * nx];
+            let fz_here = &fz[k * nx..(k + 1) * nx];
+            let fz_above = if is_outlet {
+                fz_here
+            } else {
+                &fz[(k + 1) * nx..(k + 2) * nx]
+            };
+            let x_rows = [(k - 1) * (nx + 1), k * (nx + 1)];
+            let x_rows = if is_outlet { &x_rows[..1] } else { &x_rows[..] };
             let half = 0.5;
-            let row_k = |j: usize| k - 1 + j;
+            let d = m.dist_z[k];
             for i in 0..nx {
                 let f = m.zface(i, k);
-                if solids_free {
-                    rows.keep_velocity(f, ph.vel[f]);
-                    continue;
-                }
                 let cs = m.cell(i, k - 1);
                 let cn = if is_outlet { cs } else { m.cell(i, k) };
                 let v = m.volume_w[f];
-                let d = m.dist_z[k];
                 let face = FaceCv {
                     f,
                     lo: cs,
@@ -545,7 +595,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     d,
                 };
                 let (a_old, a_now) = ph.face_fractions(cs, cn);
-                let fs = 0.5 * (fz[f - nx] + fz[f]);
+                let fs = 0.5 * (fz_below[i] + fz_here[i]);
                 let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
                 let a0 = ph.rho * a_old * v / inp.dt;
                 let a_s = ds + fs.max(0.0);
@@ -553,7 +603,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let (fn_, an) = if is_outlet {
                     (0.0, 0.0)
                 } else {
-                    let fn_ = 0.5 * (fz[f] + fz[f + nx]);
+                    let fn_ = 0.5 * (fz_here[i] + fz_above[i]);
                     (fn_, mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0))
                 };
                 // East / west: mass flux, viscous coefficient, area.
@@ -561,42 +611,35 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let mut fw = 0.0;
                 let mut area_e = 0.0;
                 let mut area_w = 0.0;
-                for &j in rows_cv {
-                    fe += half * fx[m.xface(i + 1, row_k(j))];
-                    fw += half * fx[m.xface(i, row_k(j))];
-                    area_e += half * m.area_x[m.xface(i + 1, row_k(j))];
-                    area_w += half * m.area_x[m.xface(i, row_k(j))];
+                for &row in x_rows {
+                    fe += half * fx[row + i + 1];
+                    fw += half * fx[row + i];
+                    area_e += half * m.area_x[row + i + 1];
+                    area_w += half * m.area_x[row + i];
                 }
-                let mu_pair = |ii: usize| {
-                    if is_outlet {
-                        mu[m.cell(ii, k - 1)]
-                    } else {
-                        0.5 * (mu[m.cell(ii, k - 1)] + mu[m.cell(ii, k)])
-                    }
-                };
                 let mut ap = a0 + a_s + an;
                 let mut b = a0 * ph.vel_old[f];
                 let ae = if i + 1 < nx {
-                    let mc = 0.5 * (mu_pair(i) + mu_pair(i + 1));
+                    let mc = 0.5 * (mu_pair[i] + mu_pair[i + 1]);
                     mc * area_e / m.dist_x[i + 1] + (-fe).max(0.0)
                 } else if east == BoundaryKind::Wall {
-                    ap += mu_pair(i) * area_e / m.dist_x[nx];
+                    ap += mu_pair[i] * area_e / m.dist_x[nx];
                     0.0
                 } else {
                     0.0
                 };
                 let aw = if i > 0 {
-                    let mc = 0.5 * (mu_pair(i) + mu_pair(i - 1));
+                    let mc = 0.5 * (mu_pair[i] + mu_pair[i - 1]);
                     mc * area_w / m.dist_x[i] + fw.max(0.0)
                 } else if west == BoundaryKind::Wall {
-                    ap += mu_pair(i) * area_w / m.dist_x[0];
+                    ap += mu_pair[i] * area_w / m.dist_x[0];
                     0.0
                 } else {
                     0.0
                 };
                 ap += ae + aw;
                 b -= ph.rho * a_now * g * v;
-                if !is_outlet {
+                if lagged && !is_outlet {
                     let f4 = CvFluxes::new(fe, fw, fn_, fs);
                     lagged_sources(inp, state, kp, FaceFamily::Z, (i, k), f4, &mut b);
                 }
@@ -610,6 +653,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             }
         }
     }
+    sys.mu_pairs = mu_pair;
 }
 
 /// Calls `$sweep` with the phase count as a literal for the common counts
