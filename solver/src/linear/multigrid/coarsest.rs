@@ -10,9 +10,17 @@ use super::hierarchy::Level;
 use crate::error::SolverError;
 
 /// Dense Cholesky factor of the coarsest operator, plus solve buffers.
+///
+/// Cells are numbered row by row (p = k nx + i), so the matrix couples p
+/// only to p +- 1, p +- nx (and p +- (nx +- 1) on nine-point levels): it is
+/// banded with half-bandwidth `band` = nx (nx + 1), and so is its Cholesky
+/// factor. The loops visit only the band; the entries outside it are zero
+/// and would only add exact zeros.
 #[derive(Debug, Clone)]
 pub(crate) struct CoarsestSolver {
     n: usize,
+    /// Half-bandwidth of the matrix and of its factor.
+    band: usize,
     /// Lower triangle, row-major `n * n`.
     l: Vec<f64>,
     buffer: Vec<f64>,
@@ -24,6 +32,7 @@ impl CoarsestSolver {
         let n = level.nx * level.nz;
         let mut c = Self {
             n,
+            band: 0,
             l: vec![0.0; n * n],
             buffer: vec![0.0; n],
         };
@@ -68,14 +77,23 @@ impl CoarsestSolver {
                 }
             }
         }
+        // A singular hierarchy's constant mode fills the matrix.
+        let band = if singular {
+            n
+        } else if level.is_nine_point() {
+            nx + 1
+        } else {
+            nx
+        };
+        self.band = band;
         if singular {
             let c = (0..n).map(|p| a[p * n + p]).sum::<f64>() / (n * n) as f64;
             a.iter_mut().for_each(|v| *v += c);
         }
-        // In-place Cholesky, lower triangle.
+        // In-place Cholesky, lower triangle, within the band.
         for j in 0..n {
             let mut d = a[j * n + j];
-            for m in 0..j {
+            for m in j.saturating_sub(band)..j {
                 d -= a[j * n + m] * a[j * n + m];
             }
             if d.is_nan() || d <= 0.0 {
@@ -85,9 +103,9 @@ impl CoarsestSolver {
             }
             let d = d.sqrt();
             a[j * n + j] = d;
-            for r in j + 1..n {
+            for r in j + 1..(j + band + 1).min(n) {
                 let mut v = a[r * n + j];
-                for m in 0..j {
+                for m in r.saturating_sub(band)..j {
                     v -= a[r * n + m] * a[j * n + m];
                 }
                 a[r * n + j] = v / d;
@@ -105,16 +123,17 @@ impl CoarsestSolver {
         for (p, yp) in y.iter_mut().enumerate() {
             *yp = level.f[level.at(p % nx, p / nx)];
         }
+        let band = self.band;
         for r in 0..n {
             let mut v = y[r];
-            for m in 0..r {
+            for m in r.saturating_sub(band)..r {
                 v -= self.l[r * n + m] * y[m];
             }
             y[r] = v / self.l[r * n + r];
         }
         for r in (0..n).rev() {
             let mut v = y[r];
-            for m in r + 1..n {
+            for m in r + 1..(r + band + 1).min(n) {
                 v -= self.l[m * n + r] * y[m];
             }
             y[r] = v / self.l[r * n + r];
