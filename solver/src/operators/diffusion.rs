@@ -228,35 +228,53 @@ impl DiffusionOperator {
             let cz_south = &cz[k * nx..(k + 1) * nx];
             let cz_north = &cz[(k + 1) * nx..(k + 2) * nx];
             let (dist_south, dist_north) = (geo.z_dist[k], geo.z_dist[k + 1]);
-            // West face i, east face i + 1, south face k, north face k + 1;
-            // each face's T = (k_f A_f) / d_f computed once: a cell takes its
-            // west one from its west neighbour and its south one from the
-            // row below.
-            let mut t_west = cxr[0] * xa[0] / geo.x_dist[0];
+            let (s_in, n_in) = (k > 0, k + 1 < nz);
+            let row = k * nx..(k + 1) * nx;
+            // Each face's T = (k_f A_f) / d_f, computed once: the x-faces
+            // between the row's cells go to `east` and from there to
+            // `west`; the north faces go to `north` and to the next row's
+            // `south`. A boundary face's T is kept only for the diagonal.
+            let t_x = |j: usize| cxr[j] * xa[j] / geo.x_dist[j];
+            let (t_west_side, t_east_side) = (t_x(0), t_x(nx));
+            let east = &mut self.east[row.clone()];
+            for (i, e) in east[..nx - 1].iter_mut().enumerate() {
+                *e = t_x(i + 1);
+            }
+            east[nx - 1] = 0.0;
+            let west = &mut self.west[row.clone()];
+            west[0] = 0.0;
+            west[1..].copy_from_slice(&east[..nx - 1]);
+            let south = &mut self.south[row.clone()];
+            if !s_in {
+                for (i, t) in south.iter_mut().enumerate() {
+                    *t = cz_south[i] * geo.z_area[i] / dist_south;
+                }
+            }
+            let north = &mut self.north[row.clone()];
+            for (i, t) in north.iter_mut().enumerate() {
+                *t = cz_north[i] * geo.z_area[i] / dist_north;
+            }
+            let (s_used, n_used) = (s_in || south_d, n_in || north_d);
+            let diag = &mut self.diag[row.clone()];
             for i in 0..nx {
-                let p = k * nx + i;
-                let t_east = cxr[i + 1] * xa[i + 1] / geo.x_dist[i + 1];
-                let t_south = if k > 0 {
-                    self.south[p]
-                } else {
-                    cz_south[i] * geo.z_area[i] / dist_south
-                };
-                let t_north = cz_north[i] * geo.z_area[i] / dist_north;
-                let (w, e, s, n) = (i > 0, i + 1 < nx, k > 0, k + 1 < nz);
+                let (w, e) = (i > 0, i + 1 < nx);
+                let t_west = if w { west[i] } else { t_west_side };
+                let t_east = if e { east[i] } else { t_east_side };
                 let mut d = 0.0;
                 d += if w || west_d { t_west } else { 0.0 };
                 d += if e || east_d { t_east } else { 0.0 };
-                d += if s || south_d { t_south } else { 0.0 };
-                d += if n || north_d { t_north } else { 0.0 };
-                self.diag[p] = d;
-                self.west[p] = if w { t_west } else { 0.0 };
-                self.east[p] = if e { t_east } else { 0.0 };
-                self.south[p] = if s { t_south } else { 0.0 };
-                self.north[p] = if n { t_north } else { 0.0 };
-                if n {
-                    self.south[p + nx] = t_north;
-                }
-                t_west = t_east;
+                d += if s_used { south[i] } else { 0.0 };
+                d += if n_used { north[i] } else { 0.0 };
+                diag[i] = d;
+            }
+            if !s_in {
+                south.iter_mut().for_each(|t| *t = 0.0);
+            }
+            if n_in {
+                let next = row.start + nx..row.end + nx;
+                self.south[next].copy_from_slice(&self.north[row]);
+            } else {
+                self.north[row].iter_mut().for_each(|t| *t = 0.0);
             }
         }
         // The boundary right-hand side, side by side in the order west,
