@@ -138,10 +138,16 @@ impl FivePoint {
             self.q = q;
             return (0, 0.0);
         }
-        for c in 0..n {
-            self.r[c] = self.rhs[c] - q[c];
-            self.z[c] = self.r[c] / self.diag[c];
-            self.p[c] = self.z[c];
+        for ((((r, z), p), (rhs, q)), d) in self.r[..n]
+            .iter_mut()
+            .zip(&mut self.z[..n])
+            .zip(&mut self.p[..n])
+            .zip(self.rhs[..n].iter().zip(&q[..n]))
+            .zip(&self.diag[..n])
+        {
+            *r = rhs - q;
+            *z = *r / d;
+            *p = *z;
         }
         let mut rz: f64 = self.r[..n]
             .iter()
@@ -162,19 +168,25 @@ impl FivePoint {
             // The update and both dot products in one pass (the sums in
             // the same order as separate passes would take).
             let (mut rz_new, mut rr) = (0.0, 0.0);
-            for c in 0..n {
-                x[c] += alpha * self.p[c];
-                let r = self.r[c] - alpha * q[c];
-                let z = r / self.diag[c];
-                self.r[c] = r;
-                self.z[c] = z;
-                rz_new += r * z;
-                rr += r * r;
+            for ((((x, p), q), (r, z)), d) in x
+                .iter_mut()
+                .zip(&self.p[..n])
+                .zip(&q[..n])
+                .zip(self.r[..n].iter_mut().zip(&mut self.z[..n]))
+                .zip(&self.diag[..n])
+            {
+                *x += alpha * p;
+                let rn = *r - alpha * q;
+                let zn = rn / d;
+                *r = rn;
+                *z = zn;
+                rz_new += rn * zn;
+                rr += rn * rn;
             }
             let beta = rz_new / rz;
             rz = rz_new;
-            for c in 0..n {
-                self.p[c] = self.z[c] + beta * self.p[c];
+            for (p, z) in self.p[..n].iter_mut().zip(&self.z[..n]) {
+                *p = z + beta * *p;
             }
             rel = rr.sqrt() / bnorm;
             it += 1;
