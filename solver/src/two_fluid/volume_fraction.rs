@@ -42,9 +42,14 @@ pub struct VolumeFractionReport {
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
 /// [`mixture_constrained_response`].
 ///
+/// `n_p` is the phase count, `sys.ap.len()`: inlined with a literal (see
+/// the caller), the phase loops unroll.
+///
 /// # Safety
 /// `sys` and `alpha_face` must have passed [`assert_sweep_shapes`] (the
 /// caller checks once per solve): the face's entries are read unchecked.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
 unsafe fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
@@ -53,11 +58,12 @@ unsafe fn response(
     f: usize,
     volume: f64,
     dist: f64,
+    n_p: usize,
 ) -> f64 {
     if !sys.active[f] {
         return 0.0;
     }
-    let n_p = sys.ap.len();
+    debug_assert_eq!(n_p, sys.ap.len());
     let mut a = [0.0; MAX_PHASES];
     let mut b = [0.0; MAX_PHASES];
     let mut phi = [0.0; MAX_PHASES];
@@ -154,7 +160,16 @@ pub fn solve_solid_continuity(
     let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v, d, area), (lo, hi)| {
         // SAFETY: both face systems and face-fraction sets passed
         // assert_sweep_shapes at the top of this function.
-        let e = unsafe { response(sys, mode, alpha_face, s, f, v, d) };
+        // The phase count as a literal for the common counts (gas + 1..3
+        // solids), so that the inlined response unrolls its loops.
+        let e = unsafe {
+            match sys.ap.len() {
+                2 => response(sys, mode, alpha_face, s, f, v, d, 2),
+                3 => response(sys, mode, alpha_face, s, f, v, d, 3),
+                4 => response(sys, mode, alpha_face, s, f, v, d, 4),
+                n => response(sys, mode, alpha_face, s, f, v, d, n),
+            }
+        };
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
     for k in 0..nz {
