@@ -120,37 +120,65 @@ impl Closures {
         for c in 0..nc {
             self.viscosity[0][c] = state.alpha[0][c] * gas.viscosity;
         }
-        // Cell by row and column (no division per cell).
-        for k in 0..rows {
-            for i in 0..mesh.nx {
-                let c = mesh.cell(i, k);
-                let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-                let g0 = self.solids_pressure_at(cfg, state, c, alpha_t);
-                let (ug, wg) = cell_velocity_at(mesh, &state.u[0], &state.w[0], (i, k));
-                for s in 0..n_s {
-                    let ph = &cfg.solids[s];
-                    let a = state.alpha[s + 1][c];
-                    let th = state.theta[s][c].max(0.0);
-                    let (us, ws) = cell_velocity_at(mesh, &state.u[s + 1], &state.w[s + 1], (i, k));
+        // g0, the frictional pressure and each solid's P_s, cell by cell;
+        // then each solid's transport closures, row by row over slices
+        // (the same values in the same order as one pass per cell).
+        for c in 0..live {
+            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
+            self.solids_pressure_at(cfg, state, c, alpha_t);
+        }
+        let nx = mesh.nx;
+        for s in 0..n_s {
+            let ph = &cfg.solids[s];
+            let e = ph.restitution;
+            let (u_g, w_g) = (&state.u[0], &state.w[0]);
+            let (u_s, w_s) = (&state.u[s + 1], &state.w[s + 1]);
+            for k in 0..rows {
+                let cells = k * nx..k * nx + nx;
+                let u_faces = k * (nx + 1)..k * (nx + 1) + nx + 1;
+                let (w_lo, w_hi) = (k * nx..k * nx + nx, (k + 1) * nx..(k + 1) * nx + nx);
+                let (ug_row, wg_lo, wg_hi) = (
+                    &u_g[u_faces.clone()],
+                    &w_g[w_lo.clone()],
+                    &w_g[w_hi.clone()],
+                );
+                let (us_row, ws_lo, ws_hi) = (&u_s[u_faces], &w_s[w_lo], &w_s[w_hi]);
+                let a_row = &state.alpha[s + 1][cells.clone()];
+                let a_g_row = &state.alpha[0][cells.clone()];
+                let theta_row = &state.theta[s][cells.clone()];
+                let g0_row = &self.g0[cells.clone()];
+                let drag = &mut self.drag[s][cells.clone()];
+                let tau_f_row = &mut self.tau_f[s][cells.clone()];
+                let itc_row = &mut self.inv_tau_c[s][cells.clone()];
+                let kinetic = &mut self.kinetic_viscosity[s][cells.clone()];
+                let bulk = &mut self.bulk_viscosity[s][cells.clone()];
+                let conductivity = &mut self.conductivity[s][cells];
+                for i in 0..nx {
+                    // Cell-centre velocities (cell_velocity_at, per row).
+                    let ug = 0.5 * (ug_row[i] + ug_row[i + 1]);
+                    let wg = 0.5 * (wg_lo[i] + wg_hi[i]);
+                    let us = 0.5 * (us_row[i] + us_row[i + 1]);
+                    let ws = 0.5 * (ws_lo[i] + ws_hi[i]);
+                    let g0 = g0_row[i];
+                    let a = a_row[i];
+                    let th = theta_row[i].max(0.0);
                     let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
-                    let a_g = state.alpha[0][c];
                     // One drag evaluation serves K_gs and tau_F (drag.rs:
                     // K = (3/4) a_s rho_g X / d, tau_F = rho_s / ((3/4) rho_g X / d)).
                     let x = slip_times_drag_coefficient(
                         cfg.drag,
-                        a_g,
+                        a_g_row[i],
                         gas.density,
                         gas.viscosity,
                         ph.diameter,
                         slip,
                     );
                     let per_volume = 0.75 * gas.density * x / ph.diameter;
-                    self.drag[s][c] = a.max(ALPHA_FLOOR) * per_volume;
+                    drag[i] = a.max(ALPHA_FLOOR) * per_volume;
                     let tau_f = ph.density / per_volume;
-                    self.tau_f[s][c] = tau_f;
-                    let e = ph.restitution;
+                    tau_f_row[i] = tau_f;
                     let itc = kt::collision_frequency(a, g0, ph.diameter, th);
-                    self.inv_tau_c[s][c] = itc;
+                    itc_row[i] = itc;
                     let st = kt::CollisionalState {
                         alpha_s: a,
                         g0,
@@ -158,11 +186,9 @@ impl Closures {
                         tau_f,
                         inv_tau_c: itc,
                     };
-                    let mu = kt::shear_viscosity(st, ph.density, ph.diameter, e);
-                    self.kinetic_viscosity[s][c] = mu;
-                    self.bulk_viscosity[s][c] =
-                        kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
-                    self.conductivity[s][c] =
+                    kinetic[i] = kt::shear_viscosity(st, ph.density, ph.diameter, e);
+                    bulk[i] = kt::bulk_viscosity(a, ph.density, ph.diameter, e, g0, th);
+                    conductivity[i] =
                         a * ph.density * kt::granular_conductivity(st, ph.diameter, e);
                 }
             }
