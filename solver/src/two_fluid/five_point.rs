@@ -5,7 +5,7 @@
 //! Workspace is allocated once.
 
 use super::mesh::FaceFamily;
-use crate::operators::stencil::{apply_block, neighbour_sum, Neighbours};
+use crate::operators::stencil::{apply_block, Neighbours};
 
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
 #[derive(Debug, Clone)]
@@ -214,27 +214,97 @@ impl FivePoint {
             .sqrt()
             .max(1e-300);
         let rows = self.rows;
-        let update = |s: &Self, x: &mut [f64], i: usize, k: usize| {
-            let c = k * nx + i;
-            x[c] = neighbour_sum(s.neighbours(), x, (i, k), (nx, rows), s.rhs[c], 1.0) / s.diag[c];
-        };
         let mut sweeps = 0;
         let mut rel = self.residual_norm(x) / bnorm;
         while rel > tol && sweeps < max_sweeps {
             for k in 0..rows {
-                for i in 0..nx {
-                    update(self, x, i, k);
-                }
+                self.gauss_seidel_row(x, k, true);
             }
             for k in (0..rows).rev() {
-                for i in (0..nx).rev() {
-                    update(self, x, i, k);
-                }
+                self.gauss_seidel_row(x, k, false);
             }
             sweeps += 1;
             rel = self.residual_norm(x) / bnorm;
         }
         (sweeps, rel)
+    }
+
+    /// Gauss-Seidel update of every cell of row `k`, west to east
+    /// (`forward`) or back: x_P = (rhs + sum_nb a_nb x_nb) / diag over the
+    /// neighbours inside the active rows, added in the order west, east,
+    /// south, north (to the bit what
+    /// [`crate::operators::stencil::neighbour_sum`] gives cell by cell).
+    fn gauss_seidel_row(&self, x: &mut [f64], k: usize, forward: bool) {
+        let (nx, rows) = (self.nx, self.rows);
+        let (below, rest) = x.split_at_mut(k * nx);
+        let (row, above) = rest.split_at_mut(nx);
+        let x_south = if k > 0 {
+            &below[(k - 1) * nx..]
+        } else {
+            &[][..]
+        };
+        let x_north = if k + 1 < rows { &above[..nx] } else { &[][..] };
+        match (k > 0, k + 1 < rows) {
+            (true, true) => {
+                self.gauss_seidel_row_with::<true, true>(row, x_south, x_north, k, forward)
+            }
+            (true, false) => {
+                self.gauss_seidel_row_with::<true, false>(row, x_south, x_north, k, forward)
+            }
+            (false, true) => {
+                self.gauss_seidel_row_with::<false, true>(row, x_south, x_north, k, forward)
+            }
+            (false, false) => {
+                self.gauss_seidel_row_with::<false, false>(row, x_south, x_north, k, forward)
+            }
+        }
+    }
+
+    /// [`Self::gauss_seidel_row`] with the presence of the rows below and
+    /// above as constants.
+    #[inline(always)]
+    fn gauss_seidel_row_with<const SOUTH: bool, const NORTH: bool>(
+        &self,
+        row: &mut [f64],
+        x_south: &[f64],
+        x_north: &[f64],
+        k: usize,
+        forward: bool,
+    ) {
+        let nx = row.len();
+        let cells = k * nx..(k + 1) * nx;
+        let (rhs, diag) = (&self.rhs[cells.clone()], &self.diag[cells.clone()]);
+        let (w, e) = (&self.west[cells.clone()], &self.east[cells.clone()]);
+        let (s, n) = (&self.south[cells.clone()], &self.north[cells]);
+        let (xs, xn) = (
+            &x_south[..if SOUTH { nx } else { 0 }],
+            &x_north[..if NORTH { nx } else { 0 }],
+        );
+        let update = |row: &mut [f64], i: usize| {
+            let mut v = rhs[i];
+            if i > 0 {
+                v += w[i] * row[i - 1];
+            }
+            if i + 1 < nx {
+                v += e[i] * row[i + 1];
+            }
+            if SOUTH {
+                v += s[i] * xs[i];
+            }
+            if NORTH {
+                v += n[i] * xn[i];
+            }
+            row[i] = v / diag[i];
+        };
+        if forward {
+            for i in 0..nx {
+                update(row, i);
+            }
+        } else {
+            for i in (0..nx).rev() {
+                update(row, i);
+            }
+        }
     }
 }
 
