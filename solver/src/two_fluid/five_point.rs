@@ -98,7 +98,7 @@ impl FivePoint {
         }
     }
 
-    /// The neighbour coefficients, for [`neighbour_sum`].
+    /// The neighbour coefficients, for [`apply_block`].
     fn neighbours(&self) -> Neighbours<'_> {
         Neighbours::new(&self.west, &self.east, &self.south, &self.north)
     }
