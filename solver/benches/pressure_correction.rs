@@ -367,11 +367,7 @@ fn cfd_operators() {
         let (op, b) = (&s.operator, s.rhs.as_slice());
         let cells = op.len();
         let mut mg = Multigrid::new(MultigridConfig::default());
-        let mut x = vec![0.0; cells];
-        mg.smooth(op, b, &mut x, 1).unwrap();
-        let t1 = best_time(0.2, 3, || mg.smooth(op, b, &mut x, 1).unwrap());
-        let t21 = best_time(0.3, 3, || mg.smooth(op, b, &mut x, 21).unwrap());
-        let sweep = ((t21 - t1) / 20.0).max(1e-12);
+        let sweep = sweep_time(op, b);
         let mut x = vec![0.0; cells];
         let v_cell = match mg.solve(op, b, &mut x, &opts(100)) {
             Ok(st) => format!("{:>4} {:>8.3}", st.iterations, st.convergence_factor()),
@@ -405,22 +401,8 @@ fn cfd_operators() {
         let t_refresh_g = refresh_time(&mut mg_g, op, 0.3);
         // The CFD's solve: a new revision of the operator (refresh
         // included), p' from zero to 1e-2 of ||b||.
-        let mut pcg = Cg::with_multigrid(MultigridConfig::default());
-        let cfd_opts = solver::linear::SolveOptions {
-            rel_tol: 1e-2,
-            abs_tol: 1e-300,
-            max_iterations: 100,
-        };
-        let mut op_c = op.clone();
-        let mut x = vec![0.0; cells];
-        let its = pcg
-            .solve(&op_c, b, &mut x, &cfd_opts)
-            .map(|st| st.iterations);
-        let t_cfd = best_time(0.3, 5, || {
-            op_c.mark_modified();
-            x.iter_mut().for_each(|v| *v = 0.0);
-            pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
-        });
+        let cfd = cfd_solve(op, b, MultigridConfig::default());
+        let (its, t_cfd) = (cfd.iterations, cfd.with_refresh);
         let mut direct = Direct::new();
         let mut xd = vec![0.0; cells];
         direct.solve(op, b, &mut xd, &opts(1)).unwrap();
@@ -493,45 +475,68 @@ fn cfd_preconditioners(samples: &[solver::two_fluid::samples::PressureSample]) {
         print!(" | {:>18}", name);
     }
     println!();
-    let cfd_opts = solver::linear::SolveOptions {
+    for s in samples {
+        let (op, b) = (&s.operator, s.rhs.as_slice());
+        let sweep = sweep_time(op, b);
+        print!("{:>7.2}", s.time);
+        for (_, config) in &variants {
+            let cfd = cfd_solve(op, b, config.clone());
+            print!(
+                " | {:>4} {:>6.1} {:>6.1}",
+                cfd.iterations.map_or("fail".to_string(), |i| i.to_string()),
+                cfd.with_refresh / sweep,
+                cfd.without_refresh / sweep
+            );
+        }
+        println!();
+    }
+}
+
+/// Best time [s] of one red-black sweep of `op`'s fine grid (the sweq
+/// unit): 21 sweeps minus one, over 20.
+fn sweep_time(op: &DiffusionOperator, b: &[f64]) -> f64 {
+    let mut mg = Multigrid::new(MultigridConfig::default());
+    let mut x = vec![0.0; op.len()];
+    mg.smooth(op, b, &mut x, 1).unwrap();
+    let t1 = best_time(0.2, 3, || mg.smooth(op, b, &mut x, 1).unwrap());
+    let t21 = best_time(0.3, 3, || mg.smooth(op, b, &mut x, 21).unwrap());
+    ((t21 - t1) / 20.0).max(1e-12)
+}
+
+/// The CFD's pressure solve, p' from zero to 1e-2 of ||b||, by MG-PCG
+/// with the preconditioner `config`.
+struct CfdSolve {
+    /// CG iterations (an error if it did not converge).
+    iterations: Result<usize, solver::SolverError>,
+    /// Best time [s] with a new operator revision each time (refresh included).
+    with_refresh: f64,
+    /// Best time [s] of the solve alone (the same hierarchy).
+    without_refresh: f64,
+}
+
+fn cfd_solve(op: &DiffusionOperator, b: &[f64], config: MultigridConfig) -> CfdSolve {
+    let opts = solver::linear::SolveOptions {
         rel_tol: 1e-2,
         abs_tol: 1e-300,
         max_iterations: 100,
     };
-    for s in samples {
-        let (op, b) = (&s.operator, s.rhs.as_slice());
-        let cells = op.len();
-        let mut mg = Multigrid::new(MultigridConfig::default());
-        let mut x = vec![0.0; cells];
-        mg.smooth(op, b, &mut x, 1).unwrap();
-        let t1 = best_time(0.2, 3, || mg.smooth(op, b, &mut x, 1).unwrap());
-        let t21 = best_time(0.3, 3, || mg.smooth(op, b, &mut x, 21).unwrap());
-        let sweep = ((t21 - t1) / 20.0).max(1e-12);
-        print!("{:>7.2}", s.time);
-        for (_, config) in &variants {
-            let mut pcg = Cg::with_multigrid(config.clone());
-            let mut op_c = op.clone();
-            let mut x = vec![0.0; cells];
-            let its = pcg
-                .solve(&op_c, b, &mut x, &cfd_opts)
-                .map(|st| st.iterations);
-            let t_with = best_time(0.3, 5, || {
-                op_c.mark_modified();
-                x.iter_mut().for_each(|v| *v = 0.0);
-                pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
-            });
-            let t_without = best_time(0.3, 5, || {
-                x.iter_mut().for_each(|v| *v = 0.0);
-                pcg.solve(&op_c, b, &mut x, &cfd_opts).unwrap();
-            });
-            print!(
-                " | {:>4} {:>6.1} {:>6.1}",
-                its.map_or("fail".to_string(), |i| i.to_string()),
-                t_with / sweep,
-                t_without / sweep
-            );
-        }
-        println!();
+    let mut pcg = Cg::with_multigrid(config);
+    let mut op_c = op.clone();
+    let mut x = vec![0.0; op.len()];
+    let iterations = pcg.solve(&op_c, b, &mut x, &opts).map(|st| st.iterations);
+    let with_refresh = best_time(0.3, 5, || {
+        op_c.mark_modified();
+        x.iter_mut().for_each(|v| *v = 0.0);
+        pcg.solve(&op_c, b, &mut x, &opts).unwrap();
+    });
+    let without_refresh = best_time(0.3, 5, || {
+        x.iter_mut().for_each(|v| *v = 0.0);
+        pcg.solve(&op_c, b, &mut x, &opts).unwrap();
+    });
+    CfdSolve {
+        iterations,
+        with_refresh,
+        without_refresh,
     }
 }
 
