@@ -48,7 +48,9 @@
 //! at the given times: the largest transmissibility ratio within a cell,
 //! V(2,2), MG-PCG (the CFD's backend) and Galerkin PCG from zero to 1e-8,
 //! the CFD's own solve (p' from zero to 1e-2, the refresh included), and
-//! faer's refactorisation and solve.
+//! faer's refactorisation and solve; then the CFD's solve by other
+//! preconditioner cycles (V(2,2), V(1,1), each with red over-relaxation
+//! 1.3 too): CG iterations and sweq with and without the refresh.
 
 // Shared with benches/cfd.rs and the examples; not every helper is used here.
 #[allow(dead_code)]
