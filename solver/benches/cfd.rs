@@ -28,7 +28,8 @@
 //! (which closures follow the outer iterations; the reference: every),
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance),
 //! --theta-tolerance T and --max-iterations N (the reference keeps the
-//! default Theta tolerance), --iteration-target N
+//! default Theta tolerance), --pressure-tolerance T (the relative reduction
+//! of each pressure-correction solve; the reference: 1e-2), --iteration-target N
 //! (time_step.iteration_target of the measured runs; the reference: none),
 //! --seed N (of the noise row's initial noise, 1 by default; the reference
 //! takes the same), --solve-freeboard (solve the
@@ -98,6 +99,8 @@ struct Knobs {
     dp_tol: f64,
     /// Theta-change tolerance of the outer iterations.
     theta_tol: f64,
+    /// Relative residual reduction of each pressure-correction solve.
+    pressure_tol: f64,
     /// Skip the solids work in the solids-free freeboard.
     skip_freeboard: bool,
     /// The transpose part of the viscous stress.
@@ -120,6 +123,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.closure_update = k.closures;
     cfg.outer.pressure_change_tolerance = k.dp_tol;
     cfg.outer.theta_tolerance = k.theta_tol;
+    cfg.outer.pressure_tolerance = k.pressure_tol;
     cfg.outer.max_iterations = k.max_iterations;
     cfg.time_step.iteration_target = k.iteration_target;
     cfg.outer.skip_solids_free_rows = k.skip_freeboard;
@@ -213,6 +217,7 @@ fn main() {
     let defaults = bed.outer;
     let dp_tol: f64 = args.value("--dp-tolerance", defaults.pressure_change_tolerance);
     let theta_tol: f64 = args.value("--theta-tolerance", defaults.theta_tolerance);
+    let pressure_tol: f64 = args.value("--pressure-tolerance", defaults.pressure_tolerance);
     let max_iterations: usize = args.value("--max-iterations", defaults.max_iterations);
     let knobs = Knobs {
         courant,
@@ -221,6 +226,7 @@ fn main() {
         closures,
         dp_tol,
         theta_tol,
+        pressure_tol,
         max_iterations,
         skip_freeboard: !args.flag("--solve-freeboard"),
         full_stress: args.flag("--transpose-stress"),
@@ -237,7 +243,7 @@ fn main() {
             "20x84,40x167,80x334"
         },
     );
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), pressure solves to {pressure_tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>11} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
@@ -272,6 +278,7 @@ fn main() {
                     closures: ClosureUpdate::EveryIteration,
                     dp_tol: reference_dp_tol,
                     theta_tol: defaults.theta_tolerance,
+                    pressure_tol: REFERENCE_PRESSURE_TOLERANCE,
                     max_iterations: REFERENCE_MAX_ITERATIONS,
                     skip_freeboard: true,
                     full_stress: knobs.full_stress,
@@ -354,6 +361,10 @@ fn main() {
 const REFERENCE_TOLERANCE: f64 = 1e-4;
 const REFERENCE_DP_TOLERANCE: f64 = 3e-5;
 const REFERENCE_MAX_ITERATIONS: usize = 30;
+/// The reference's pressure-correction solves: 1e-2 of their initial
+/// residual, the tolerance its runs were first made with (with outer
+/// tolerances of 1e-4 the outer iterations converge the pressure anyway).
+const REFERENCE_PRESSURE_TOLERANCE: f64 = 1e-2;
 
 /// Resident field storage of the model per cell [bytes]
 /// (solver::two_fluid::memory::estimated_bytes, one solid).
