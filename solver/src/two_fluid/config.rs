@@ -141,9 +141,11 @@ pub struct OuterIteration {
     /// transient term keeps the correction well scaled at Courant <= 1).
     pub pressure_relaxation: f64,
     /// Relative residual reduction of each pressure-correction solve
-    /// (default 1e-2: the correction is solved afresh in each outer
-    /// iteration; on scene A 1e-3 took the same steps and outer iterations
-    /// with 1.5x the solver iterations, docs/two-fluid.md).
+    /// (default 1e-1, about one MG-PCG iteration: the correction is solved
+    /// afresh in each outer iteration; on scene A with the defaults 1e-1 took
+    /// the same steps and 0.3-1.7 % more outer iterations than 1e-2, with
+    /// half the solver iterations and the same regime statistics within
+    /// their sampling errors, docs/two-fluid.md "Run time").
     pub pressure_tolerance: f64,
     /// Relative residual reduction of the implicit solids-pressure
     /// correction's CG solve (default 1e-4; mass conservation does not depend
@@ -247,7 +249,7 @@ impl Default for OuterIteration {
             momentum_sweeps: 2,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
-            pressure_tolerance: 1e-2,
+            pressure_tolerance: 1e-1,
             solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
             closure_update: ClosureUpdate::EveryIteration,
             volume_fraction_tolerance: 1e-4,
