@@ -777,6 +777,77 @@ mod tests {
         }
     }
 
+    /// The coarsest level's banded Cholesky solves its level exactly:
+    /// five-point (re-discretised) and nine-point (Galerkin) coarsest
+    /// levels, Dirichlet and singular pure-Neumann, with coefficients of
+    /// contrast 100 (a band too narrow would leave a residual of the order of
+    /// the dropped fill, not round-off).
+    #[test]
+    fn the_coarsest_factor_solves_its_level_exactly() {
+        let g =
+            Grid::uniform(Geometry::Planar, 28, 36, 1.0, 1.2, Boundaries::closed_box()).unwrap();
+        let c = Field::from_fn_cells(&g, |x, z| 10f64.powf(2.0 * hash(x, z, 3)));
+        let (kx, kz) = harmonic_face_coefficients(&g, &c).unwrap();
+        for bc in [
+            ScalarBc::all(SideBc::zero_value()),
+            ScalarBc::all(SideBc::zero_gradient()),
+        ] {
+            let op = DiffusionOperator::assemble(&g, kx.clone(), kz.clone(), bc).unwrap();
+            for config in [
+                MultigridConfig {
+                    coarsest_cells: 80,
+                    ..Default::default()
+                },
+                MultigridConfig {
+                    coarsest_cells: 80,
+                    ..MultigridConfig::galerkin()
+                },
+            ] {
+                let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
+                let mut h = Hierarchy::build(&op, &config).unwrap();
+                let level = h.levels.last_mut().unwrap();
+                assert!(
+                    level.n_cells() > 20 && level.nx > 2,
+                    "a coarsest level with a band"
+                );
+                assert_eq!(level.is_nine_point(), galerkin);
+                // A right-hand side with zero sum (compatible when singular).
+                let cells: Vec<usize> = (0..level.nz)
+                    .flat_map(|k| (0..level.nx).map(move |i| (i, k)))
+                    .map(|(i, k)| level.at(i, k))
+                    .collect();
+                let mut f: Vec<f64> = cells
+                    .iter()
+                    .map(|&q| hash(q as f64, 0.25, 5) - 0.5)
+                    .collect();
+                let mean = f.iter().sum::<f64>() / f.len() as f64;
+                f.iter_mut().for_each(|v| *v -= mean);
+                for (&q, v) in cells.iter().zip(&f) {
+                    level.f[q] = *v;
+                }
+                h.coarsest.solve(level);
+                let residual = |q: usize| {
+                    if galerkin {
+                        smoother::residual_at9(level, q)
+                    } else {
+                        smoother::residual_at(level, q)
+                    }
+                };
+                let r = cells
+                    .iter()
+                    .map(|&q| residual(q).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let fnorm = f.iter().map(|v| v * v).sum::<f64>().sqrt();
+                assert!(
+                    r <= 1e-11 * fnorm,
+                    "galerkin {galerkin}, singular {}: residual {r:e} of {fnorm:e}",
+                    h.singular
+                );
+            }
+        }
+    }
+
     #[test]
     fn simd_refresh_equals_scalar_refresh_bit_for_bit() {
         if !smoother::simd_available() {
