@@ -294,38 +294,48 @@ pub fn cell_velocity_at(mesh: &Mesh, u: &[f64], w: &[f64], (i, k): (usize, usize
 /// cell-centre velocities (one-sided at the boundaries).
 pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain, rows: usize) {
     let (nx, nz) = (mesh.nx, mesh.nz);
-    let uc = |i: usize, k: usize| 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
-    let wc = |i: usize, k: usize| 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
+    // Row slices: the x-faces of row k (nx + 1) and the z-faces below and
+    // above it (nx each).
+    let u_row = |k: usize| &u[k * (nx + 1)..(k + 1) * (nx + 1)];
+    let w_row = |k: usize| &w[k * nx..(k + 1) * nx];
     for k in 0..rows.min(nz) {
+        let (k0, k1) = (k.saturating_sub(1), (k + 1).min(nz - 1));
+        let (uk, u0, u1) = (u_row(k), u_row(k0), u_row(k1));
+        let (w_s, w_n) = (w_row(k), w_row(k + 1));
+        let ax = &mesh.area_x[k * (nx + 1)..(k + 1) * (nx + 1)];
+        let cells = k * nx..(k + 1) * nx;
+        let volume = &mesh.volume[cells.clone()];
+        let divergence = &mut out.divergence[cells.clone()];
+        let two_s_s = &mut out.two_s_s[cells.clone()];
+        let i2d = &mut out.i2d[cells];
+        // Cell-centre velocities: u of cell i in a row, w of cell i in row k.
+        let uc = |row: &[f64], i: usize| 0.5 * (row[i] + row[i + 1]);
+        let wc = |i: usize| 0.5 * (w_s[i] + w_n[i]);
         for i in 0..nx {
-            let c = mesh.cell(i, k);
-            let ux = (u[mesh.xface(i + 1, k)] - u[mesh.xface(i, k)]) / mesh.dx[i];
-            let wz = (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]) / mesh.dz[k];
+            let ux = (uk[i + 1] - uk[i]) / mesh.dx[i];
+            let wz = (w_n[i] - w_s[i]) / mesh.dz[k];
             let hoop = if mesh.axisymmetric {
-                uc(i, k) / mesh.xc[i]
+                uc(uk, i) / mesh.xc[i]
             } else {
                 0.0
             };
-            let div = (mesh.area_x[mesh.xface(i + 1, k)] * u[mesh.xface(i + 1, k)]
-                - mesh.area_x[mesh.xface(i, k)] * u[mesh.xface(i, k)]
-                + mesh.area_z[i] * (w[mesh.zface(i, k + 1)] - w[mesh.zface(i, k)]))
-                / mesh.volume[c];
-            let (k0, k1) = (k.saturating_sub(1), (k + 1).min(nz - 1));
+            let div = (ax[i + 1] * uk[i + 1] - ax[i] * uk[i] + mesh.area_z[i] * (w_n[i] - w_s[i]))
+                / volume[i];
             let uz = if k1 > k0 {
-                (uc(i, k1) - uc(i, k0)) / (mesh.zc[k1] - mesh.zc[k0])
+                (uc(u1, i) - uc(u0, i)) / (mesh.zc[k1] - mesh.zc[k0])
             } else {
                 0.0
             };
             let (i0, i1) = (i.saturating_sub(1), (i + 1).min(nx - 1));
             let wx = if i1 > i0 {
-                (wc(i1, k) - wc(i0, k)) / (mesh.xc[i1] - mesh.xc[i0])
+                (wc(i1) - wc(i0)) / (mesh.xc[i1] - mesh.xc[i0])
             } else {
                 0.0
             };
             let shear = uz + wx;
-            out.divergence[c] = div;
-            out.two_s_s[c] = 2.0 * (ux * ux + wz * wz + hoop * hoop) + shear * shear;
-            out.i2d[c] = ((ux - wz).powi(2) + (wz - hoop).powi(2) + (hoop - ux).powi(2)) / 6.0
+            divergence[i] = div;
+            two_s_s[i] = 2.0 * (ux * ux + wz * wz + hoop * hoop) + shear * shear;
+            i2d[i] = ((ux - wz).powi(2) + (wz - hoop).powi(2) + (hoop - ux).powi(2)) / 6.0
                 + 0.25 * shear * shear;
         }
     }
