@@ -154,11 +154,11 @@ impl Closures {
                 let bulk = &mut self.bulk_viscosity[s][cells.clone()];
                 let conductivity = &mut self.conductivity[s][cells];
                 for i in 0..nx {
-                    // Cell-centre velocities (cell_velocity_at, per row).
-                    let ug = 0.5 * (ug_row[i] + ug_row[i + 1]);
-                    let wg = 0.5 * (wg_lo[i] + wg_hi[i]);
-                    let us = 0.5 * (us_row[i] + us_row[i + 1]);
-                    let ws = 0.5 * (ws_lo[i] + ws_hi[i]);
+                    // Cell-centre velocities (as cell_velocity_at).
+                    let ug = x_face_mean(ug_row, i);
+                    let wg = z_face_mean(wg_lo, wg_hi, i);
+                    let us = x_face_mean(us_row, i);
+                    let ws = z_face_mean(ws_lo, ws_hi, i);
                     let g0 = g0_row[i];
                     let a = a_row[i];
                     let th = theta_row[i].max(0.0);
@@ -283,9 +283,24 @@ pub fn cell_velocity(mesh: &Mesh, u: &[f64], w: &[f64], c: usize) -> (f64, f64) 
 /// Cell-centre velocity of cell (i, k), as [`cell_velocity`] [m/s].
 #[inline]
 pub fn cell_velocity_at(mesh: &Mesh, u: &[f64], w: &[f64], (i, k): (usize, usize)) -> (f64, f64) {
-    let uc = 0.5 * (u[mesh.xface(i, k)] + u[mesh.xface(i + 1, k)]);
-    let wc = 0.5 * (w[mesh.zface(i, k)] + w[mesh.zface(i, k + 1)]);
+    let (nx, row) = (mesh.nx, k * (mesh.nx + 1));
+    let uc = x_face_mean(&u[row..row + nx + 1], i);
+    let wc = z_face_mean(&w[k * nx..(k + 1) * nx], &w[(k + 1) * nx..(k + 2) * nx], i);
     (uc, wc)
+}
+
+/// The cell-centre value of cell `i` of a row from the row's x-face values
+/// (`nx + 1` of them): the mean of its west and east faces.
+#[inline(always)]
+fn x_face_mean(x_faces: &[f64], i: usize) -> f64 {
+    0.5 * (x_faces[i] + x_faces[i + 1])
+}
+
+/// The cell-centre value of cell `i` of a row from the z-face values below
+/// and above the row: the mean of its south and north faces.
+#[inline(always)]
+fn z_face_mean(south: &[f64], north: &[f64], i: usize) -> f64 {
+    0.5 * (south[i] + north[i])
 }
 
 /// Velocity-gradient invariants at cell centres from the face velocities,
@@ -309,8 +324,8 @@ pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain, ro
         let two_s_s = &mut out.two_s_s[cells.clone()];
         let i2d = &mut out.i2d[cells];
         // Cell-centre velocities: u of cell i in a row, w of cell i in row k.
-        let uc = |row: &[f64], i: usize| 0.5 * (row[i] + row[i + 1]);
-        let wc = |i: usize| 0.5 * (w_s[i] + w_n[i]);
+        let uc = x_face_mean;
+        let wc = |i: usize| z_face_mean(w_s, w_n, i);
         for i in 0..nx {
             let ux = (uk[i + 1] - uk[i]) / mesh.dx[i];
             let wz = (w_n[i] - w_s[i]) / mesh.dz[k];
