@@ -29,6 +29,32 @@
 //! solids fraction serves every solid phase; the frictional pressure is shared
 //! among solid phases in proportion to their volume fractions.
 
+/// Evaluates `$body` with `$n` bound to `$count` (a phase count, gas
+/// included), as a literal for the common counts (gas + 1..3 solids), so
+/// that inlining turns the per-face phase loops of `$body` and the drag
+/// elimination into straight-line code: the momentum sweeps, the dhat
+/// update and the volume fraction's solids-pressure response. Defined
+/// before the modules so that all of them see it.
+macro_rules! with_phase_count {
+    ($count:expr, |$n:ident| $body:expr) => {
+        match $count {
+            2 => {
+                let $n = 2;
+                $body
+            }
+            3 => {
+                let $n = 3;
+                $body
+            }
+            4 => {
+                let $n = 4;
+                $body
+            }
+            $n => $body,
+        }
+    };
+}
+
 pub mod closures;
 pub mod config;
 pub mod diagnostics;

@@ -81,14 +81,7 @@ impl FaceSystem {
     /// face's own, so the diagonal is a_P - sum a_nb (transient, drag, wall
     /// and hoop terms), which needs no pressure under-relaxation.
     pub fn update_dhat(&mut self) {
-        // The phase count as a literal for the common counts, so the phase
-        // loops and the elimination unroll (as in the sweeps).
-        match self.ap.len() {
-            2 => self.update_dhat_phases(2),
-            3 => self.update_dhat_phases(3),
-            4 => self.update_dhat_phases(4),
-            n => self.update_dhat_phases(n),
-        }
+        with_phase_count!(self.ap.len(), |n_p| self.update_dhat_phases(n_p))
     }
 
     #[inline(always)]
@@ -656,20 +649,6 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     sys.mu_pairs = mu_pair;
 }
 
-/// Calls `$sweep` with the phase count as a literal for the common counts
-/// (gas + 1..3 solids), so that inlining turns the per-face phase loops and
-/// the drag elimination into straight-line code.
-macro_rules! with_phase_count {
-    ($sweep:ident, $m:expr, $sys:expr, $p:expr, $u:expr) => {
-        match $u.len() {
-            2 => $sweep($m, $sys, $p, $u, 2),
-            3 => $sweep($m, $sys, $p, $u, 3),
-            4 => $sweep($m, $sys, $p, $u, 4),
-            n => $sweep($m, $sys, $p, $u, n),
-        }
-    };
-}
-
 /// Checks that every coefficient array of `sys` and every velocity array has
 /// `n_faces` entries (and that there is one drag array per solid), so the
 /// sweeps may index them unchecked at any face below `n_faces`.
@@ -793,7 +772,7 @@ unsafe fn store_coupled_unchecked(
 /// One Gauss-Seidel sweep of the x-face equations (neighbours current,
 /// phases coupled exactly at each face), with pressure `p` [Pa].
 pub fn sweep_x(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>]) {
-    with_phase_count!(sweep_x_phases, m, sys, p, u)
+    with_phase_count!(u.len(), |n_p| sweep_x_phases(m, sys, p, u, n_p))
 }
 
 #[inline(always)]
@@ -840,7 +819,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
 /// One Gauss-Seidel sweep of the z-face equations; the outlet faces (if
 /// any) see the outlet pressure 0.
 pub fn sweep_z(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>]) {
-    with_phase_count!(sweep_z_phases, m, sys, p, w)
+    with_phase_count!(w.len(), |n_p| sweep_z_phases(m, sys, p, w, n_p))
 }
 
 #[inline(always)]

@@ -160,16 +160,9 @@ pub fn solve_solid_continuity(
     let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v, d, area), (lo, hi)| {
         // SAFETY: both face systems and face-fraction sets passed
         // assert_sweep_shapes at the top of this function.
-        // The phase count as a literal for the common counts (gas + 1..3
-        // solids), so that the inlined response unrolls its loops.
-        let e = unsafe {
-            match sys.ap.len() {
-                2 => response(sys, mode, alpha_face, s, f, v, d, 2),
-                3 => response(sys, mode, alpha_face, s, f, v, d, 3),
-                4 => response(sys, mode, alpha_face, s, f, v, d, 4),
-                n => response(sys, mode, alpha_face, s, f, v, d, n),
-            }
-        };
+        let e = with_phase_count!(sys.ap.len(), |n_p| unsafe {
+            response(sys, mode, alpha_face, s, f, v, d, n_p)
+        });
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
     for k in 0..nz {
