@@ -37,13 +37,17 @@
 //! solids_region.rs), --freeboard-ratio (also run each row with every row
 //! solved and print the CPU ratio of the two, side by side),
 //! --transpose-stress (add the transpose part of the viscous stress, in
-//! the measured and the reference runs).
+//! the measured and the reference runs), --momentum-scheme euler|bdf2 (the
+//! momentum equations' time discretisation of the measured runs;
+//! --reference-momentum-scheme the reference's; both default to the
+//! model's, implicit Euler).
 
 #[path = "../examples/support/args.rs"]
 mod args;
 use args::Args;
 use solver::two_fluid::{
-    BatchMeans, ClosureUpdate, InitialState, Inlet, TwoFluidConfig, TwoFluidModel,
+    BatchMeans, ClosureUpdate, InitialState, Inlet, MomentumTimeScheme, TwoFluidConfig,
+    TwoFluidModel,
 };
 use solver::{Boundaries, Geometry, Grid};
 
@@ -111,6 +115,8 @@ struct Knobs {
     seed: u64,
     /// Largest number of outer iterations per step.
     max_iterations: usize,
+    /// Time discretisation of the momentum equations.
+    scheme: MomentumTimeScheme,
 }
 
 fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
@@ -126,6 +132,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.pressure_tolerance = k.pressure_tol;
     cfg.outer.max_iterations = k.max_iterations;
     cfg.time_step.iteration_target = k.iteration_target;
+    cfg.time_step.momentum_scheme = k.scheme;
     cfg.outer.skip_solids_free_rows = k.skip_freeboard;
     cfg.full_viscous_stress = k.full_stress;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
@@ -219,6 +226,17 @@ fn main() {
     let theta_tol: f64 = args.value("--theta-tolerance", defaults.theta_tolerance);
     let pressure_tol: f64 = args.value("--pressure-tolerance", defaults.pressure_tolerance);
     let max_iterations: usize = args.value("--max-iterations", defaults.max_iterations);
+    let scheme_option = |key: &str| match get(key).as_deref() {
+        None => bed.time_step.momentum_scheme,
+        Some("bdf2") => MomentumTimeScheme::Bdf2,
+        Some("euler") => MomentumTimeScheme::ImplicitEuler,
+        Some(other) => {
+            eprintln!("{key}: 'euler' or 'bdf2', got '{other}'");
+            std::process::exit(2)
+        }
+    };
+    let scheme = scheme_option("--momentum-scheme");
+    let reference_scheme = scheme_option("--reference-momentum-scheme");
     let knobs = Knobs {
         courant,
         gas_courant,
@@ -232,6 +250,7 @@ fn main() {
         full_stress: args.flag("--transpose-stress"),
         iteration_target: args.optional("--iteration-target"),
         seed: args.value("--seed", 1),
+        scheme,
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
     let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
@@ -243,7 +262,7 @@ fn main() {
             "20x84,40x167,80x334"
         },
     );
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), pressure solves to {pressure_tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), pressure solves to {pressure_tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}, momentum {scheme:?} (reference {reference_scheme:?})");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>11} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
@@ -284,6 +303,7 @@ fn main() {
                     full_stress: knobs.full_stress,
                     iteration_target: None,
                     seed: knobs.seed,
+                    scheme: reference_scheme,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height

@@ -40,8 +40,8 @@ use fmu_glue::{
     CoSimUnit, Dimension, ModelFacts, Place, Scenario, StepReport, UnitError, ValueRef, Variable,
 };
 use solver::two_fluid::{
-    FrictionModel, GranularTemperatureModel, InitialState, Inlet, SolidPhase, TwoFluidConfig,
-    TwoFluidModel,
+    FrictionModel, GranularTemperatureModel, InitialState, Inlet, MomentumTimeScheme, SolidPhase,
+    TwoFluidConfig, TwoFluidModel,
 };
 use solver::Grid;
 
@@ -120,6 +120,8 @@ pub struct CfdUnit {
     axisymmetric: bool,
     /// Local-equilibrium (algebraic) Theta instead of its transport equation.
     algebraic_theta: bool,
+    /// BDF2 (true) or implicit Euler (false) in the momentum equations.
+    momentum_bdf2: bool,
     closed: bool,
     halves: bool,
     phases: Phases,
@@ -168,6 +170,7 @@ impl Default for CfdUnit {
             jet_width: 0.1,
             axisymmetric: false,
             algebraic_theta: false,
+            momentum_bdf2: cfg.time_step.momentum_scheme == MomentumTimeScheme::Bdf2,
             closed: false,
             halves: false,
             phases: Phases::defaults(n),
@@ -278,6 +281,11 @@ impl CfdUnit {
         if self.algebraic_theta {
             cfg.granular_temperature = GranularTemperatureModel::Algebraic;
         }
+        cfg.time_step.momentum_scheme = if self.momentum_bdf2 {
+            MomentumTimeScheme::Bdf2
+        } else {
+            MomentumTimeScheme::ImplicitEuler
+        };
         cfg.outer.max_iterations = self.max_outer as usize;
         cfg.outer.tolerance = self.outer_tolerance;
         cfg.outer.theta_tolerance = self.theta_tolerance;
@@ -665,6 +673,7 @@ fmu_glue::variables! {
     JET_WIDTH = 24 => parameter("jet_width", None, "Width of the jet as a fraction of the distributor width", |u| Ok(u.jet_width), |u, x| u.set("jet_width", x, |u| &mut u.jet_width));
     AXISYMMETRIC = 25 => parameter("axisymmetric", None, "true: r-z axisymmetric (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| u.set_fixed(b, |u| &mut u.axisymmetric));
     ALGEBRAIC_THETA = 37 => parameter("algebraic_theta", None, "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)", |u| Ok(u.algebraic_theta), |u, b| u.set_fixed(b, |u| &mut u.algebraic_theta));
+    MOMENTUM_BDF2 = 38 => parameter("momentum_bdf2", None, "true: second-order backward differences (variable-step BDF2) for the momentum equations' time derivative; false: implicit Euler", |u| Ok(u.momentum_bdf2), |u, b| u.set_fixed(b, |u| &mut u.momentum_bdf2));
     CLOSED = 26 => parameter("closed", None, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above", |u| Ok(u.closed), |u, b| u.set_fixed(b, |u| &mut u.closed));
     OUTER_TOLERANCE = 28 => parameter("outer_tolerance", None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step", |u| Ok(u.outer_tolerance), |u, x| u.set("outer_tolerance", x, |u| &mut u.outer_tolerance));
     THETA_TOLERANCE = 29 => parameter("theta_tolerance", None, "Outer-iteration tolerance of Theta, relative to the largest Theta", |u| Ok(u.theta_tolerance), |u, x| u.set("theta_tolerance", x, |u| &mut u.theta_tolerance));

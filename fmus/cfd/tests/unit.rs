@@ -80,6 +80,51 @@ fn a_restored_state_continues_bit_for_bit() {
     ));
 }
 
+/// With BDF2 in the momentum equations the state carries step n - 1 too
+/// (its face velocities and dt): a restored unit continues bit for bit,
+/// and not like a fresh start (which would take an implicit Euler step).
+#[test]
+fn a_restored_bdf2_state_continues_bit_for_bit() {
+    use solver::two_fluid::MomentumTimeScheme;
+    let scheme_column = |bdf2: bool| {
+        let mut u = CfdUnit::default();
+        u.set_uint64(vr::NX, NX).unwrap();
+        u.set_uint64(vr::NZ, NZ).unwrap();
+        u.set_float64(vr::NOISE, &[0.01]).unwrap();
+        u.set_boolean(vr::MOMENTUM_BDF2, bdf2).unwrap();
+        u.enter_initialization(0.0).unwrap();
+        u.exit_initialization().unwrap();
+        u
+    };
+    assert_eq!(
+        CfdUnit::default().config().time_step.momentum_scheme,
+        MomentumTimeScheme::ImplicitEuler
+    );
+    let bdf2_column = || scheme_column(true);
+    let mut a = bdf2_column();
+    assert!(a.get_boolean(vr::MOMENTUM_BDF2).unwrap());
+    assert_eq!(
+        a.config().time_step.momentum_scheme,
+        MomentumTimeScheme::Bdf2
+    );
+    a.do_step(0.0, 0.01).unwrap();
+    let saved = a.serialize_state();
+    a.do_step(0.01, 0.01).unwrap();
+    let n = (NX * NZ) as usize;
+    let mut b = bdf2_column();
+    b.deserialize_state(&saved).unwrap();
+    b.do_step(0.01, 0.01).unwrap();
+    assert_eq!(get(&a, vr::ALPHA_S, n), get(&b, vr::ALPHA_S, n));
+    assert_eq!(get(&a, vr::PRESSURE, n), get(&b, vr::PRESSURE, n));
+    // The scheme shows within the step: implicit Euler from the same
+    // state ends elsewhere, so the equality above needs step n - 1.
+    let mut c = scheme_column(false);
+    c.deserialize_state(&saved).unwrap();
+    c.do_step(0.01, 0.01).unwrap();
+    assert_ne!(get(&a, vr::PRESSURE, n), get(&c, vr::PRESSURE, n));
+    assert!(b.two_fluid().unwrap().snapshot().previous.dt > 0.0);
+}
+
 #[test]
 fn the_seeded_noise_is_reproducible_and_bounded() {
     let n = (NX * NZ) as usize;

@@ -86,6 +86,8 @@ pub use diagnostics::BatchMeans;
 pub use drag::DragLaw;
 pub use error::TwoFluidError;
 pub use friction::{FrictionModel, FrictionalViscosity};
-pub use model::{InitialState, MassBalance, Snapshot, StepReport, Timings, TwoFluidModel};
+pub use model::{
+    InitialState, MassBalance, PreviousStep, Snapshot, StepReport, Timings, TwoFluidModel,
+};
 pub use state::FlowState;
-pub use time_step::TimeStepPolicy;
+pub use time_step::{MomentumTimeScheme, TimeStepPolicy};

@@ -14,6 +14,7 @@ use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, Mome
 use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::solids_region::solids_rows;
 use super::state::FlowState;
+use super::time_step::MomentumTimeScheme;
 use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
 use crate::operators::advection::UpwindCandidates;
@@ -167,6 +168,35 @@ pub struct Snapshot {
     pub steps: usize,
     pub rejected: usize,
     pub balance: Vec<MassBalance>,
+    /// Step n - 1 (the BDF2 momentum transient needs it to continue
+    /// exactly).
+    pub previous: PreviousStep,
+}
+
+/// The face velocities at the start of the last accepted step, u^(n-1) per
+/// phase (gas first), and that step's size: what a BDF2 step needs besides
+/// the state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviousStep {
+    pub u: Vec<Vec<f64>>,
+    pub w: Vec<Vec<f64>>,
+    /// The last accepted step [s]; 0 when there is none (the next step is
+    /// then implicit Euler).
+    pub dt: f64,
+}
+
+impl PreviousStep {
+    /// Keeps the face velocities of `start`, the start of a step of `dt`
+    /// that was just accepted.
+    fn remember(&mut self, start: &FlowState, dt: f64) {
+        for (p, o) in self.u.iter_mut().zip(&start.u) {
+            p.copy_from_slice(o);
+        }
+        for (p, o) in self.w.iter_mut().zip(&start.w) {
+            p.copy_from_slice(o);
+        }
+        self.dt = dt;
+    }
 }
 
 impl Snapshot {
@@ -177,6 +207,7 @@ impl Snapshot {
             self.dt_next,
             self.steps as f64,
             self.rejected as f64,
+            self.previous.dt,
         ];
         for b in &self.balance {
             v.extend([b.initial, b.current, b.outflow]);
@@ -189,11 +220,18 @@ impl Snapshot {
             .chain(&st.w)
             .chain(std::iter::once(&st.pressure))
             .chain(&st.theta)
+            .chain(&self.previous.u)
+            .chain(&self.previous.w)
         {
             v.extend_from_slice(f);
         }
         v
     }
+}
+
+/// Whether two sets of per-phase arrays have the same count and lengths.
+fn same_shapes(a: &[Vec<f64>], b: &[Vec<f64>]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.len() == y.len())
 }
 
 /// Why an attempt at a step failed.
@@ -242,6 +280,8 @@ pub struct TwoFluidModel {
     /// Print outer-iteration and rejection traces to stderr (environment
     /// variable TRIBOBED_CFD_TRACE set when the model was built).
     trace: bool,
+    /// Step n - 1 for the BDF2 momentum transient.
+    previous: PreviousStep,
 }
 
 impl TwoFluidModel {
@@ -391,6 +431,11 @@ impl TwoFluidModel {
             last: StepReport::default(),
             timings: Timings::default(),
             trace: std::env::var_os("TRIBOBED_CFD_TRACE").is_some(),
+            previous: PreviousStep {
+                u: state.u.clone(),
+                w: state.w.clone(),
+                dt: 0.0,
+            },
             old: state.clone(),
             state,
             mesh,
@@ -516,6 +561,7 @@ impl TwoFluidModel {
             steps: self.steps,
             rejected: self.rejected_total,
             balance: self.balance.clone(),
+            previous: self.previous.clone(),
         }
     }
 
@@ -536,7 +582,9 @@ impl TwoFluidModel {
                 .iter()
                 .zip(&self.state.w)
                 .all(|(a, b)| a.len() == b.len())
-            && snap.balance.len() == self.balance.len();
+            && snap.balance.len() == self.balance.len()
+            && same_shapes(&snap.previous.u, &self.state.u)
+            && same_shapes(&snap.previous.w, &self.state.w);
         if !same {
             return Err(TwoFluidError::input(
                 "state",
@@ -545,6 +593,7 @@ impl TwoFluidModel {
         }
         self.state.copy_from(&snap.state);
         self.old.copy_from(&snap.state);
+        self.previous.clone_from(&snap.previous);
         self.time = snap.time;
         self.dt_next = snap.dt_next;
         self.steps = snap.steps;
@@ -567,7 +616,8 @@ impl TwoFluidModel {
         snap.dt_next = v[1];
         snap.steps = v[2] as usize;
         snap.rejected = v[3] as usize;
-        let mut at = 4;
+        snap.previous.dt = v[4];
+        let mut at = 5;
         for b in snap.balance.iter_mut() {
             b.initial = v[at];
             b.current = v[at + 1];
@@ -582,12 +632,16 @@ impl TwoFluidModel {
             .chain(st.w.iter_mut())
             .chain(std::iter::once(&mut st.pressure))
             .chain(st.theta.iter_mut())
+            .chain(snap.previous.u.iter_mut())
+            .chain(snap.previous.w.iter_mut())
         {
             let n = f.len();
             f.copy_from_slice(&v[at..at + n]);
             at += n;
         }
-        if !(snap.time.is_finite() && snap.dt_next > 0.0) || v.iter().any(|x| !x.is_finite()) {
+        if !(snap.time.is_finite() && snap.dt_next > 0.0 && snap.previous.dt >= 0.0)
+            || v.iter().any(|x| !x.is_finite())
+        {
             return Err(TwoFluidError::input(
                 "state",
                 "non-finite or impossible values",
@@ -739,6 +793,7 @@ impl TwoFluidModel {
             }
             self.balance[s].current = self.solid_mass(s);
         }
+        self.previous.remember(&self.old, report.dt);
         self.old.copy_from(&self.state);
     }
 
@@ -851,6 +906,12 @@ impl TwoFluidModel {
                     force_z: &self.force_z,
                     dt,
                     solids_rows,
+                    bdf2: (self.cfg.time_step.momentum_scheme == MomentumTimeScheme::Bdf2
+                        && self.previous.dt > 0.0)
+                        .then(|| {
+                            let p = &self.previous;
+                            (&p.u[..], &p.w[..], dt / p.dt)
+                        }),
                 };
                 assemble_x(&inp, &self.state, &mut self.sys_x);
                 assemble_z(&inp, &self.state, &mut self.sys_z);

@@ -14,6 +14,10 @@
 //!         + V (q_+ - q_-)/d,   q = (lambda_s - 2/3 mu_s) div U_s   (solids)
 //! ```
 //!
+//! (implicit Euler; with `time_step.momentum_scheme = Bdf2` the transient
+//! pair rho a_f^n V/dt and its u^n source take the BDF2 weights, see
+//! `transient`).
+//!
 //! Viscous fluxes use the phase's effective viscosity (a_g mu_g for the gas,
 //! mu_s + frictional for solids): the Laplacian part div(mu grad u) is
 //! implicit; the bulk and -2/3 div parts are explicit (lagged), and so is
@@ -301,6 +305,9 @@ pub struct MomentumInputs<'a> {
     /// faces above them the solids keep their velocity
     /// ([`super::solids_region`]).
     pub solids_rows: usize,
+    /// BDF2: the x- and z-face velocities of step n-1 per phase and the
+    /// step ratio omega = dt_n / dt_(n-1) (None: implicit Euler).
+    pub bdf2: Option<(&'a [Vec<f64>], &'a [Vec<f64>], f64)>,
 }
 
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
@@ -384,6 +391,33 @@ fn lagged_sources(
     }
 }
 
+/// The transient coefficient and source: implicit Euler (a0, a0 u^n), or
+/// BDF2 with step ratio omega, ((1 + 2 omega) / (1 + omega) a0,
+/// a0 ((1 + omega) u^n - omega^2 / (1 + omega) u^(n-1))).
+#[inline(always)]
+fn transient(
+    inp: &MomentumInputs,
+    kp: usize,
+    family: FaceFamily,
+    f: usize,
+    a0: f64,
+    u_n: f64,
+) -> (f64, f64) {
+    match inp.bdf2 {
+        None => (a0, a0 * u_n),
+        Some((px, pz, om)) => {
+            let u_nm1 = if family == FaceFamily::X {
+                px[kp][f]
+            } else {
+                pz[kp][f]
+            };
+            let c0 = (1.0 + 2.0 * om) / (1.0 + om);
+            let c2 = om * om / (1.0 + om);
+            (c0 * a0, a0 * ((1.0 + om) * u_n - c2 * u_nm1))
+        }
+    }
+}
+
 /// Assembles the x-face (u) equations of every phase, row of faces by row
 /// (the fields read through row slices).
 pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
@@ -457,8 +491,8 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let ae = de + (-fe).max(0.0);
                 let aw = dw + fw.max(0.0);
                 let a0 = ph.rho * a_old * v / inp.dt;
+                let (a0, mut b) = transient(inp, kp, FaceFamily::X, f, a0, ph.vel_old[f]);
                 let mut ap = a0 + ae + aw;
-                let mut b = a0 * ph.vel_old[f];
                 // North neighbour or boundary.
                 let (an, ghost_n) = if k + 1 < nz {
                     let mc = 0.25 * (mu_w + mu_e + mu_above[i - 1] + mu_above[i]);
@@ -610,8 +644,8 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     area_e += half * m.area_x[row + i + 1];
                     area_w += half * m.area_x[row + i];
                 }
+                let (a0, mut b) = transient(inp, kp, FaceFamily::Z, f, a0, ph.vel_old[f]);
                 let mut ap = a0 + a_s + an;
-                let mut b = a0 * ph.vel_old[f];
                 let ae = if i + 1 < nx {
                     let mc = 0.5 * (mu_pair[i] + mu_pair[i + 1]);
                     mc * area_e / m.dist_x[i + 1] + (-fe).max(0.0)
@@ -797,18 +831,18 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
                 for kp in 0..n_p {
                     let uk = u.get_unchecked(kp);
                     let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
-                    let mut rhs = at(&c.b)
-                        + at(&c.aw) * uk.get_unchecked(f - 1)
-                        + at(&c.ae) * uk.get_unchecked(f + 1)
-                        - at(&c.pcoef) * dp;
+                    let mut rhs =
+                        at(&c.b) + at(&c.ae) * uk.get_unchecked(f + 1) - at(&c.pcoef) * dp;
                     if k > 0 {
                         rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
                     }
                     if k + 1 < nz {
                         rhs += at(&c.an) * uk.get_unchecked(f + stride);
                     }
+                    // The value just solved at f - 1 last: the only term on
+                    // the sweep's face-to-face dependency chain.
                     a[kp] = at(&c.ap);
-                    r[kp] = rhs;
+                    r[kp] = rhs + at(&c.aw) * uk.get_unchecked(f - 1);
                 }
                 store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut u);
             }
@@ -852,11 +886,12 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
                     if k < nz {
                         rhs += at(&c.an) * wk.get_unchecked(f + nx);
                     }
-                    if i > 0 {
-                        rhs += at(&c.aw) * wk.get_unchecked(f - 1);
-                    }
                     if i + 1 < nx {
                         rhs += at(&c.ae) * wk.get_unchecked(f + 1);
+                    }
+                    // The value just solved at f - 1 last (see sweep_x).
+                    if i > 0 {
+                        rhs += at(&c.aw) * wk.get_unchecked(f - 1);
                     }
                     a[kp] = at(&c.ap);
                     r[kp] = rhs;

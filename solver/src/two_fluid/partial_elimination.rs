@@ -18,6 +18,12 @@ pub const MAX_PHASES: usize = 9;
 /// Solves the drag-coupled face system for `u` (length N+1) given the
 /// diagonals `a` (transient + convection + viscous, no drag, > 0), the drag
 /// couplings `b` (length N, `K_gs V` >= 0) and right-hand sides `r`.
+///
+/// Every division is of coefficients only (reciprocals), and the right-hand
+/// sides are only multiplied and added: in a Gauss-Seidel sweep, where `r`
+/// depends on the value just solved at the previous face, no division lies
+/// on that face-to-face dependency chain (the reciprocals of the next faces
+/// are computed while the chain runs).
 #[inline(always)]
 pub fn solve_coupled(a: &[f64], b: &[f64], r: &[f64], u: &mut [f64]) {
     let n_s = b.len();
@@ -25,22 +31,26 @@ pub fn solve_coupled(a: &[f64], b: &[f64], r: &[f64], u: &mut [f64]) {
         // Gas + one solid: Cramer's rule on the 2 x 2 system.
         let (ag, as_, k) = (a[0] + b[0], a[1] + b[0], b[0]);
         // det = (a_g + K)(a_s + K) - K^2, written without the cancellation.
-        let det = a[0] * a[1] + k * (a[0] + a[1]);
-        u[0] = (r[0] * as_ + k * r[1]) / det;
-        u[1] = (ag * r[1] + k * r[0]) / det;
+        let inv_det = 1.0 / (a[0] * a[1] + k * (a[0] + a[1]));
+        u[0] = (r[0] * as_ + k * r[1]) * inv_det;
+        u[1] = (ag * r[1] + k * r[0]) * inv_det;
         return;
     }
+    let mut inv_denom = [0.0; MAX_PHASES];
     let mut a_gas = a[0];
+    for s in 0..n_s {
+        inv_denom[s] = 1.0 / (a[s + 1] + b[s]);
+        a_gas += b[s] - b[s] * b[s] * inv_denom[s];
+    }
+    let inv_a_gas = 1.0 / a_gas;
     let mut r_gas = r[0];
     for s in 0..n_s {
-        let denom = a[s + 1] + b[s];
-        a_gas += b[s] - b[s] * b[s] / denom;
-        r_gas += b[s] * r[s + 1] / denom;
+        r_gas += b[s] * r[s + 1] * inv_denom[s];
     }
-    let ug = r_gas / a_gas;
+    let ug = r_gas * inv_a_gas;
     u[0] = ug;
     for s in 0..n_s {
-        u[s + 1] = (r[s + 1] + b[s] * ug) / (a[s + 1] + b[s]);
+        u[s + 1] = (r[s + 1] + b[s] * ug) * inv_denom[s];
     }
 }
 

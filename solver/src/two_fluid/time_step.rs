@@ -3,6 +3,25 @@
 
 use super::error::TwoFluidError;
 
+/// The time discretisation of the momentum equations' transient term
+/// rho a_f (u^(n+1) - u^n) / dt (the volume fractions stay explicit-TVD,
+/// first order, volume_fraction.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MomentumTimeScheme {
+    /// Implicit (backward) Euler: first order; its damping of the solids'
+    /// motion grows with dt (the default: the scenes' measured baseline).
+    #[default]
+    ImplicitEuler,
+    /// Second-order backward differences with the step ratio
+    /// omega = dt_n / dt_(n-1) (variable-step BDF2):
+    /// rho a_f ((1 + 2 omega) / (1 + omega) u^(n+1) - (1 + omega) u^n
+    /// + omega^2 / (1 + omega) u^(n-1)) / dt_n. The first step of a run and
+    /// the first after a restart from a snapshot without step n - 1 are
+    /// implicit Euler. Zero-stable for omega < 1 + sqrt 2 (the policy grows
+    /// dt by at most `growth` <= 2 per step).
+    Bdf2,
+}
+
 /// How the model chooses and retries its time step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeStepPolicy {
@@ -37,6 +56,9 @@ pub struct TimeStepPolicy {
     /// (so the moments where the iteration struggles, a bubble erupting,
     /// are resolved more finely); None: no such limit (default).
     pub iteration_target: Option<usize>,
+    /// Time discretisation of the momentum equations (default implicit
+    /// Euler; docs/two-fluid.md "Time step" has what BDF2 does on scene A).
+    pub momentum_scheme: MomentumTimeScheme,
 }
 
 impl Default for TimeStepPolicy {
@@ -51,6 +73,7 @@ impl Default for TimeStepPolicy {
             growth: 1.15,
             shrink: 0.5,
             iteration_target: None,
+            momentum_scheme: MomentumTimeScheme::default(),
         }
     }
 }
