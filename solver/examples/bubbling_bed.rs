@@ -50,6 +50,9 @@ fn main() {
     if std::env::var("TRANSPOSE").is_ok() {
         cfg.full_viscous_stress = true;
     }
+    if std::env::var("BDF2").is_ok() {
+        cfg.time_step.momentum_scheme = solver::two_fluid::MomentumTimeScheme::Bdf2;
+    }
     if std::env::var("MOMENTUM_VANLEER").is_ok() {
         cfg.momentum_convection = solver::operators::Limiter::VanLeer;
     }

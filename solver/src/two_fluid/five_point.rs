@@ -280,29 +280,43 @@ impl FivePoint {
             &x_south[..if SOUTH { nx } else { 0 }],
             &x_north[..if NORTH { nx } else { 0 }],
         );
-        let update = |row: &mut [f64], i: usize| {
+        // The neighbour just updated (west going forward, east going
+        // backward) is added last and the diagonal's reciprocal is formed
+        // apart, so that only one multiply-add and one multiplication lie on
+        // the dependency chain from cell to cell.
+        let update = |row: &mut [f64], i: usize, forward: bool| {
+            let inv_diag = 1.0 / diag[i];
             let mut v = rhs[i];
-            if i > 0 {
-                v += w[i] * row[i - 1];
-            }
-            if i + 1 < nx {
-                v += e[i] * row[i + 1];
-            }
             if SOUTH {
                 v += s[i] * xs[i];
             }
             if NORTH {
                 v += n[i] * xn[i];
             }
-            row[i] = v / diag[i];
+            if forward {
+                if i + 1 < nx {
+                    v += e[i] * row[i + 1];
+                }
+                if i > 0 {
+                    v += w[i] * row[i - 1];
+                }
+            } else {
+                if i > 0 {
+                    v += w[i] * row[i - 1];
+                }
+                if i + 1 < nx {
+                    v += e[i] * row[i + 1];
+                }
+            }
+            row[i] = v * inv_diag;
         };
         if forward {
             for i in 0..nx {
-                update(row, i);
+                update(row, i, true);
             }
         } else {
             for i in (0..nx).rev() {
-                update(row, i);
+                update(row, i, false);
             }
         }
     }

@@ -48,6 +48,23 @@ pub struct Mesh {
     pub volume_w: Vec<f64>,
     /// Boundary kind per side (west, east, south, north).
     pub sides: [BoundaryKind; 4],
+    /// Reciprocals of `dist_x`, `dist_z`, `dx` and `dz` [1/m] (the momentum
+    /// assembly multiplies by them instead of dividing).
+    pub inv_dist_x: Vec<f64>,
+    pub inv_dist_z: Vec<f64>,
+    pub inv_dx: Vec<f64>,
+    pub inv_dz: Vec<f64>,
+    /// Viscous conductance geometry of each cell centre for the u-CVs:
+    /// `centre_area_x(i, k) / dx_i` [m or 1], per cell.
+    pub centre_conductance_x: Vec<f64>,
+    /// `volume_u / dist_x` per x-face and `volume_w / dist_z` per z-face
+    /// [m^2 or m]: a face-normal gradient's force on the face's control
+    /// volume per unit difference.
+    pub volume_per_dist_u: Vec<f64>,
+    pub volume_per_dist_w: Vec<f64>,
+    /// `volume_u / r^2` per x-face in r-z (the hoop term of u_r; 0 on the
+    /// axis and in planar geometry) [m].
+    pub hoop_u: Vec<f64>,
 }
 
 impl Mesh {
@@ -84,13 +101,16 @@ impl Mesh {
             }
         }
         let b = grid.boundaries();
-        Self {
+        let recip = |v: &Vec<f64>| v.iter().map(|x| 1.0 / x).collect::<Vec<f64>>();
+        let mut m = Self {
             nx,
             nz,
             axisymmetric: grid.geometry() == Geometry::Axisymmetric,
             volume,
             area_x,
             area_z,
+            inv_dist_x: recip(&dist_x),
+            inv_dist_z: recip(&dist_z),
             dist_x,
             dist_z,
             dx: (0..nx).map(|i| grid.dx(i)).collect(),
@@ -101,7 +121,36 @@ impl Mesh {
             volume_u,
             volume_w,
             sides: [b.west, b.east, b.south, b.north],
-        }
+            inv_dx: Vec::new(),
+            inv_dz: Vec::new(),
+            centre_conductance_x: Vec::new(),
+            volume_per_dist_u: Vec::new(),
+            volume_per_dist_w: Vec::new(),
+            hoop_u: Vec::new(),
+        };
+        m.inv_dx = recip(&m.dx);
+        m.inv_dz = recip(&m.dz);
+        m.centre_conductance_x = (0..nz)
+            .flat_map(|k| (0..nx).map(move |i| (i, k)))
+            .map(|(i, k)| m.centre_area_x(i, k) / m.dx[i])
+            .collect();
+        m.volume_per_dist_u = (0..m.n_xfaces())
+            .map(|f| m.volume_u[f] / m.dist_x[f % (nx + 1)])
+            .collect();
+        m.volume_per_dist_w = (0..m.n_zfaces())
+            .map(|f| m.volume_w[f] / m.dist_z[f / nx])
+            .collect();
+        m.hoop_u = (0..m.n_xfaces())
+            .map(|f| {
+                let r = m.xf[f % (nx + 1)];
+                if m.axisymmetric && r > 0.0 {
+                    m.volume_u[f] / (r * r)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        m
     }
 
     #[inline]

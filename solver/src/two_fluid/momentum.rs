@@ -320,14 +320,15 @@ fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
 
 /// The control volume of a face equation: face `f` between cells `lo` and
 /// `hi` (lower and higher index along the face normal), its volume `v`
-/// [m^3] and the centre distance `d` [m].
+/// [m^3] over the centre distance d [m], `v_per_d` [m^2]
+/// ([`Mesh::volume_per_dist_u`] / `_w`).
 #[derive(Clone, Copy)]
 struct FaceCv {
     f: usize,
     lo: usize,
     hi: usize,
     v: f64,
-    d: f64,
+    v_per_d: f64,
 }
 
 /// Completes and stores the phase's equation on face `cv`: for a solid,
@@ -345,18 +346,24 @@ fn close_row(
     a_now: f64,
     mut row: Row,
 ) {
-    let FaceCv { f, lo, hi, v, d } = cv;
+    let FaceCv {
+        f,
+        lo,
+        hi,
+        v,
+        v_per_d,
+    } = cv;
     if let Some(sd) = &ph.solid {
         if gradients {
-            row.b -= v * (sd.pressure[hi] - sd.pressure[lo]) / d;
-            row.b += v * (sd.normal_stress(hi) - sd.normal_stress(lo)) / d;
+            row.b -= v_per_d * (sd.pressure[hi] - sd.pressure[lo]);
+            row.b += v_per_d * (sd.normal_stress(hi) - sd.normal_stress(lo));
         }
         if let Some(drag) = rows.drag.as_deref_mut() {
             drag[f] = 0.5 * (sd.drag[lo] + sd.drag[hi]).max(0.0) * v;
         }
     }
     row.b += v * ph.force[f];
-    row.pcoef = a_now * v / d;
+    row.pcoef = a_now * v_per_d;
     rows.set(f, row);
 }
 
@@ -431,6 +438,7 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
         }
     }
     let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
+    let inv_dt = 1.0 / inp.dt;
     for kp in 0..state.n_phases() {
         let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
         let mut rows = sys.phase_rows(kp);
@@ -469,16 +477,13 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let f = m.xface(i, k);
                 let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
                 let v = m.volume_u[f];
-                let d = m.dist_x[i];
                 let face = FaceCv {
                     f,
                     lo: cw,
                     hi: ce,
                     v,
-                    d,
+                    v_per_d: m.volume_per_dist_u[f],
                 };
-                // x-normal area through the cell centres (the u-CV's east/west faces).
-                let acx = |ii: usize| m.centre_area_x(ii, k);
                 let a_ns = 0.5 * (m.area_z[i - 1] + m.area_z[i]);
                 let (a_old, a_now) = ph.face_fractions(cw, ce);
                 let fe = 0.5 * (fx_row[i] + fx_row[i + 1]);
@@ -486,23 +491,24 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let fn_ = 0.5 * (fz_above[i - 1] + fz_above[i]);
                 let fs = 0.5 * (fz_below[i - 1] + fz_below[i]);
                 let (mu_w, mu_e) = (mu_here[i - 1], mu_here[i]);
-                let de = mu_e * acx(i) / m.dx[i];
-                let dw = mu_w * acx(i - 1) / m.dx[i - 1];
+                // Through the cell centres (the u-CV's east/west faces).
+                let de = mu_e * m.centre_conductance_x[ce];
+                let dw = mu_w * m.centre_conductance_x[cw];
                 let ae = de + (-fe).max(0.0);
                 let aw = dw + fw.max(0.0);
-                let a0 = ph.rho * a_old * v / inp.dt;
+                let a0 = ph.rho * a_old * v * inv_dt;
                 let (a0, mut b) = transient(inp, kp, FaceFamily::X, f, a0, ph.vel_old[f]);
                 let mut ap = a0 + ae + aw;
                 // North neighbour or boundary.
                 let (an, ghost_n) = if k + 1 < nz {
                     let mc = 0.25 * (mu_w + mu_e + mu_above[i - 1] + mu_above[i]);
-                    (mc * a_ns / m.dist_z[k + 1] + (-fn_).max(0.0), None)
+                    (mc * a_ns * m.inv_dist_z[k + 1] + (-fn_).max(0.0), None)
                 } else {
                     match north {
                         BoundaryKind::Wall => {
                             let mc = 0.5 * (mu_w + mu_e);
                             (
-                                mc * a_ns / m.dist_z[nz] + (-fn_).max(0.0),
+                                mc * a_ns * m.inv_dist_z[nz] + (-fn_).max(0.0),
                                 Some(inp.cfg.lid_velocity),
                             )
                         }
@@ -511,10 +517,10 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 };
                 let (a_s, ghost_s) = if k > 0 {
                     let mc = 0.25 * (mu_w + mu_e + mu_below[i - 1] + mu_below[i]);
-                    (mc * a_ns / m.dist_z[k] + fs.max(0.0), None)
+                    (mc * a_ns * m.inv_dist_z[k] + fs.max(0.0), None)
                 } else if no_slip_south {
                     let mc = 0.5 * (mu_w + mu_e);
-                    (mc * a_ns / m.dist_z[0] + fs.max(0.0), Some(0.0))
+                    (mc * a_ns * m.inv_dist_z[0] + fs.max(0.0), Some(0.0))
                 } else {
                     (0.0, None)
                 };
@@ -529,8 +535,8 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     as_c = 0.0;
                 }
                 if m.axisymmetric {
-                    let r = m.xf[i];
-                    ap += 2.0 * 0.5 * (mu_w + mu_e) * v / (r * r);
+                    // 2 mu V / r^2 of u_r (physics.md 1.1 in r-z).
+                    ap += 2.0 * 0.5 * (mu_w + mu_e) * m.hoop_u[f];
                 }
                 if lagged {
                     let f4 = CvFluxes::new(fe, fw, fn_, fs);
@@ -569,6 +575,7 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
     mu_pair.resize(nx, 0.0);
     // The solved rows of faces: the interior ones and the outlet's.
     let top = if outlet { nz } else { nz - 1 };
+    let inv_dt = 1.0 / inp.dt;
     for kp in 0..state.n_phases() {
         let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
         let mut rows = sys.phase_rows(kp);
@@ -608,7 +615,6 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             let x_rows = [(k - 1) * (nx + 1), k * (nx + 1)];
             let x_rows = if is_outlet { &x_rows[..1] } else { &x_rows[..] };
             let half = 0.5;
-            let d = m.dist_z[k];
             for i in 0..nx {
                 let f = m.zface(i, k);
                 let cs = m.cell(i, k - 1);
@@ -619,19 +625,19 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                     lo: cs,
                     hi: cn,
                     v,
-                    d,
+                    v_per_d: m.volume_per_dist_w[f],
                 };
                 let (a_old, a_now) = ph.face_fractions(cs, cn);
                 let fs = 0.5 * (fz_below[i] + fz_here[i]);
-                let ds = mu[cs] * m.area_z[i] / m.dz[k - 1];
-                let a0 = ph.rho * a_old * v / inp.dt;
+                let ds = mu[cs] * m.area_z[i] * m.inv_dz[k - 1];
+                let a0 = ph.rho * a_old * v * inv_dt;
                 let a_s = ds + fs.max(0.0);
                 // North mass flux and coefficient (none through the outlet face's CV top).
                 let (fn_, an) = if is_outlet {
                     (0.0, 0.0)
                 } else {
                     let fn_ = 0.5 * (fz_here[i] + fz_above[i]);
-                    (fn_, mu[cn] * m.area_z[i] / m.dz[k] + (-fn_).max(0.0))
+                    (fn_, mu[cn] * m.area_z[i] * m.inv_dz[k] + (-fn_).max(0.0))
                 };
                 // East / west: mass flux, viscous coefficient, area.
                 let mut fe = 0.0;
@@ -648,18 +654,18 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
                 let mut ap = a0 + a_s + an;
                 let ae = if i + 1 < nx {
                     let mc = 0.5 * (mu_pair[i] + mu_pair[i + 1]);
-                    mc * area_e / m.dist_x[i + 1] + (-fe).max(0.0)
+                    mc * area_e * m.inv_dist_x[i + 1] + (-fe).max(0.0)
                 } else if east == BoundaryKind::Wall {
-                    ap += mu_pair[i] * area_e / m.dist_x[nx];
+                    ap += mu_pair[i] * area_e * m.inv_dist_x[nx];
                     0.0
                 } else {
                     0.0
                 };
                 let aw = if i > 0 {
                     let mc = 0.5 * (mu_pair[i] + mu_pair[i - 1]);
-                    mc * area_w / m.dist_x[i] + fw.max(0.0)
+                    mc * area_w * m.inv_dist_x[i] + fw.max(0.0)
                 } else if west == BoundaryKind::Wall {
-                    ap += mu_pair[i] * area_w / m.dist_x[0];
+                    ap += mu_pair[i] * area_w * m.inv_dist_x[0];
                     0.0
                 } else {
                     0.0
