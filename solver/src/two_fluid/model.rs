@@ -10,7 +10,9 @@ use super::granular_energy::{
     solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
 use super::mesh::Mesh;
-use super::momentum::{assemble_x, assemble_z, sweep_x, sweep_z, FaceSystem, MomentumInputs};
+use super::momentum::{
+    assemble_x, assemble_z, sweep_x, sweep_z, Bdf2History, FaceSystem, MomentumInputs,
+};
 use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::solids_region::solids_rows;
 use super::state::FlowState;
@@ -908,9 +910,10 @@ impl TwoFluidModel {
                     solids_rows,
                     bdf2: (self.cfg.time_step.momentum_scheme == MomentumTimeScheme::Bdf2
                         && self.previous.dt > 0.0)
-                        .then(|| {
-                            let p = &self.previous;
-                            (&p.u[..], &p.w[..], dt / p.dt)
+                        .then(|| Bdf2History {
+                            u: &self.previous.u,
+                            w: &self.previous.w,
+                            omega: dt / self.previous.dt,
                         }),
                 };
                 assemble_x(&inp, &self.state, &mut self.sys_x);

@@ -305,9 +305,18 @@ pub struct MomentumInputs<'a> {
     /// faces above them the solids keep their velocity
     /// ([`super::solids_region`]).
     pub solids_rows: usize,
-    /// BDF2: the x- and z-face velocities of step n-1 per phase and the
-    /// step ratio omega = dt_n / dt_(n-1) (None: implicit Euler).
-    pub bdf2: Option<(&'a [Vec<f64>], &'a [Vec<f64>], f64)>,
+    /// Step n - 1 for the BDF2 transient (None: implicit Euler).
+    pub bdf2: Option<Bdf2History<'a>>,
+}
+
+/// What a BDF2 step needs of step n - 1.
+#[derive(Clone, Copy)]
+pub struct Bdf2History<'a> {
+    /// The x- and z-face velocities at its start, u^(n-1), per phase [m/s].
+    pub u: &'a [Vec<f64>],
+    pub w: &'a [Vec<f64>],
+    /// The step ratio omega = dt_n / dt_(n-1) [-].
+    pub omega: f64,
 }
 
 fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
@@ -412,11 +421,12 @@ fn transient(
 ) -> (f64, f64) {
     match inp.bdf2 {
         None => (a0, a0 * u_n),
-        Some((px, pz, om)) => {
+        Some(h) => {
+            let om = h.omega;
             let u_nm1 = if family == FaceFamily::X {
-                px[kp][f]
+                h.u[kp][f]
             } else {
-                pz[kp][f]
+                h.w[kp][f]
             };
             let c0 = (1.0 + 2.0 * om) / (1.0 + om);
             let c2 = om * om / (1.0 + om);

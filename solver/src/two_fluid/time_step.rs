@@ -14,11 +14,16 @@ pub enum MomentumTimeScheme {
     ImplicitEuler,
     /// Second-order backward differences with the step ratio
     /// omega = dt_n / dt_(n-1) (variable-step BDF2):
+    ///
+    /// ```text
     /// rho a_f ((1 + 2 omega) / (1 + omega) u^(n+1) - (1 + omega) u^n
-    /// + omega^2 / (1 + omega) u^(n-1)) / dt_n. The first step of a run and
-    /// the first after a restart from a snapshot without step n - 1 are
-    /// implicit Euler. Zero-stable for omega < 1 + sqrt 2 (the policy grows
-    /// dt by at most `growth` <= 2 per step).
+    ///          + omega^2 / (1 + omega) u^(n-1)) / dt_n
+    /// ```
+    ///
+    /// The first step of a run, and the first after a restart from a
+    /// snapshot without step n - 1, are implicit Euler. Zero-stable for
+    /// omega < 1 + sqrt 2 (the policy grows dt by at most `growth` <= 2 per
+    /// step).
     Bdf2,
 }
 
