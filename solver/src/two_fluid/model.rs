@@ -572,18 +572,8 @@ impl TwoFluidModel {
         let same = snap.state.alpha.len() == self.state.alpha.len()
             && snap.state.theta.len() == self.state.theta.len()
             && snap.state.pressure.len() == self.state.pressure.len()
-            && snap
-                .state
-                .u
-                .iter()
-                .zip(&self.state.u)
-                .all(|(a, b)| a.len() == b.len())
-            && snap
-                .state
-                .w
-                .iter()
-                .zip(&self.state.w)
-                .all(|(a, b)| a.len() == b.len())
+            && same_shapes(&snap.state.u, &self.state.u)
+            && same_shapes(&snap.state.w, &self.state.w)
             && snap.balance.len() == self.balance.len()
             && same_shapes(&snap.previous.u, &self.state.u)
             && same_shapes(&snap.previous.w, &self.state.w);
