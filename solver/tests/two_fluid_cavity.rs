@@ -3,8 +3,9 @@
 //! centre line within 0.01 of Ghia et al. (1982) at all 17 + 17 points of
 //! data/reference/cavity_ghia1982_re100.csv.
 
-use solver::two_fluid::{InitialState, TimeStepPolicy, TwoFluidConfig, TwoFluidModel};
-use solver::{Boundaries, Geometry, Grid};
+use solver::two_fluid::{TimeStepPolicy, TwoFluidModel};
+
+mod common;
 
 const GHIA: &str = include_str!("../../data/reference/cavity_ghia1982_re100.csv");
 
@@ -29,14 +30,7 @@ fn interpolate(samples: &[(f64, f64)], x: f64) -> f64 {
 }
 
 fn cavity(n: usize) -> TwoFluidModel {
-    let grid = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-    let mut cfg = TwoFluidConfig::bubbling_bed();
-    cfg.solids.clear();
-    cfg.inlet = None;
-    cfg.gravity = 0.0;
-    cfg.gas.density = 1.0;
-    cfg.gas.viscosity = 0.01; // Re = rho U L / mu = 100
-    cfg.lid_velocity = 1.0;
+    let (grid, mut cfg, init) = common::re100_cavity(n);
     cfg.time_step = TimeStepPolicy {
         courant_target: 2.0,
         courant_max: 4.0,
@@ -46,10 +40,6 @@ fn cavity(n: usize) -> TwoFluidModel {
     };
     cfg.outer.max_iterations = 30;
     cfg.outer.tolerance = 1e-4;
-    let init = InitialState {
-        alpha_s: vec![],
-        theta: vec![],
-    };
     TwoFluidModel::new(grid, cfg, init).unwrap()
 }
 

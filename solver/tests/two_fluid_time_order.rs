@@ -6,24 +6,16 @@
 //! iterations are converged to 1e-10, far below it): implicit Euler must
 //! show order 1, BDF2 order 2.
 
-use solver::two_fluid::{
-    InitialState, MomentumTimeScheme, TimeStepPolicy, TwoFluidConfig, TwoFluidModel,
-};
-use solver::{Boundaries, Geometry, Grid};
+use solver::two_fluid::{MomentumTimeScheme, TimeStepPolicy, TwoFluidModel};
+
+mod common;
 
 const N: usize = 16;
 const T_END: f64 = 0.2;
 
 /// The face velocities (u then w) at T_END with constant step `dt`.
 fn spin_up(scheme: MomentumTimeScheme, dt: f64) -> Vec<f64> {
-    let grid = Grid::uniform(Geometry::Planar, N, N, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-    let mut cfg = TwoFluidConfig::bubbling_bed();
-    cfg.solids.clear();
-    cfg.inlet = None;
-    cfg.gravity = 0.0;
-    cfg.gas.density = 1.0;
-    cfg.gas.viscosity = 0.01;
-    cfg.lid_velocity = 1.0;
+    let (grid, mut cfg, init) = common::re100_cavity(N);
     cfg.time_step = TimeStepPolicy {
         courant_target: 100.0,
         courant_max: 100.0,
@@ -37,10 +29,6 @@ fn spin_up(scheme: MomentumTimeScheme, dt: f64) -> Vec<f64> {
     cfg.outer.tolerance = 1e-10;
     cfg.outer.pressure_change_tolerance = 1e-10;
     cfg.outer.pressure_tolerance = 1e-10;
-    let init = InitialState {
-        alpha_s: vec![],
-        theta: vec![],
-    };
     let mut model = TwoFluidModel::new(grid, cfg, init).unwrap();
     let steps = (T_END / dt).round() as usize;
     for _ in 0..steps {

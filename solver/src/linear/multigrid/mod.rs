@@ -777,6 +777,21 @@ mod tests {
         }
     }
 
+    /// The default (re-discretised) and the Galerkin configurations, each
+    /// coarsening down to `coarsest_cells`.
+    fn both_coarse_operators(coarsest_cells: usize) -> [MultigridConfig; 2] {
+        [
+            MultigridConfig {
+                coarsest_cells,
+                ..Default::default()
+            },
+            MultigridConfig {
+                coarsest_cells,
+                ..MultigridConfig::galerkin()
+            },
+        ]
+    }
+
     /// The coarsest level's banded Cholesky solves its level exactly:
     /// five-point (re-discretised) and nine-point (Galerkin) coarsest
     /// levels, Dirichlet and singular pure-Neumann, with coefficients of
@@ -793,16 +808,7 @@ mod tests {
             ScalarBc::all(SideBc::zero_gradient()),
         ] {
             let op = DiffusionOperator::assemble(&g, kx.clone(), kz.clone(), bc).unwrap();
-            for config in [
-                MultigridConfig {
-                    coarsest_cells: 80,
-                    ..Default::default()
-                },
-                MultigridConfig {
-                    coarsest_cells: 80,
-                    ..MultigridConfig::galerkin()
-                },
-            ] {
+            for config in both_coarse_operators(80) {
                 let galerkin = config.coarse_operator == CoarseOperator::Galerkin;
                 let mut h = Hierarchy::build(&op, &config).unwrap();
                 let level = h.levels.last_mut().unwrap();
@@ -898,16 +904,7 @@ mod tests {
             (75, 10, 1.0, 0.15),
             (24, 40, 0.1, 1.0),
         ];
-        let configs = [
-            MultigridConfig {
-                coarsest_cells: 4,
-                ..Default::default()
-            },
-            MultigridConfig {
-                coarsest_cells: 4,
-                ..MultigridConfig::galerkin()
-            },
-        ];
+        let configs = both_coarse_operators(4);
         let mut seed = 7;
         let mut checked = 0;
         for (geometry, boundaries, bc, stretched) in cases {
