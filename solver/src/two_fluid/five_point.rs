@@ -231,9 +231,9 @@ impl FivePoint {
 
     /// Gauss-Seidel update of every cell of row `k`, west to east
     /// (`forward`) or back: x_P = (rhs + sum_nb a_nb x_nb) / diag over the
-    /// neighbours inside the active rows, added in the order west, east,
-    /// south, north (to the bit what
-    /// [`crate::operators::stencil::neighbour_sum`] gives cell by cell).
+    /// neighbours inside the active rows, the neighbour updated just before
+    /// added last and the division taken as a multiplication by 1 / diag
+    /// (see `gauss_seidel_row_with`).
     fn gauss_seidel_row(&self, x: &mut [f64], k: usize, forward: bool) {
         let (nx, rows) = (self.nx, self.rows);
         let (below, rest) = x.split_at_mut(k * nx);

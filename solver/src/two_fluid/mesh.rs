@@ -48,11 +48,11 @@ pub struct Mesh {
     pub volume_w: Vec<f64>,
     /// Boundary kind per side (west, east, south, north).
     pub sides: [BoundaryKind; 4],
-    /// Reciprocals of `dist_x`, `dist_z`, `dx` and `dz` [1/m] (the momentum
-    /// assembly multiplies by them instead of dividing).
+    /// Reciprocals of `dist_x`, `dist_z` and `dz` [1/m] (the momentum
+    /// assembly multiplies by them instead of dividing; along x it needs
+    /// `dx` only in `centre_conductance_x`).
     pub inv_dist_x: Vec<f64>,
     pub inv_dist_z: Vec<f64>,
-    pub inv_dx: Vec<f64>,
     pub inv_dz: Vec<f64>,
     /// Viscous conductance geometry of each cell centre for the u-CVs:
     /// `centre_area_x(i, k) / dx_i` [m or 1], per cell.
@@ -82,8 +82,8 @@ impl Mesh {
             }
         }
         let area_z = (0..nx).map(|i| grid.z_face_area(i)).collect();
-        let dist_x = (0..=nx).map(|i| grid.x_face_distance(i)).collect();
-        let dist_z = (0..=nz).map(|k| grid.z_face_distance(k)).collect();
+        let dist_x: Vec<f64> = (0..=nx).map(|i| grid.x_face_distance(i)).collect();
+        let dist_z: Vec<f64> = (0..=nz).map(|k| grid.z_face_distance(k)).collect();
         let mut volume_u = vec![0.0; (nx + 1) * nz];
         let mut volume_w = vec![0.0; nx * (nz + 1)];
         for k in 0..nz {
@@ -101,54 +101,56 @@ impl Mesh {
             }
         }
         let b = grid.boundaries();
-        let recip = |v: &Vec<f64>| v.iter().map(|x| 1.0 / x).collect::<Vec<f64>>();
+        let axisymmetric = grid.geometry() == Geometry::Axisymmetric;
+        let dx: Vec<f64> = (0..nx).map(|i| grid.dx(i)).collect();
+        let dz: Vec<f64> = (0..nz).map(|k| grid.dz(k)).collect();
+        let xf = grid.x_faces().to_vec();
+        let recip = |v: &[f64]| v.iter().map(|x| 1.0 / x).collect::<Vec<f64>>();
+        let volume_per_dist_u = (0..volume_u.len())
+            .map(|f| volume_u[f] / dist_x[f % (nx + 1)])
+            .collect();
+        let volume_per_dist_w = (0..volume_w.len())
+            .map(|f| volume_w[f] / dist_z[f / nx])
+            .collect();
+        let hoop_u = (0..volume_u.len())
+            .map(|f| {
+                let r = xf[f % (nx + 1)];
+                if axisymmetric && r > 0.0 {
+                    volume_u[f] / (r * r)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let mut m = Self {
             nx,
             nz,
-            axisymmetric: grid.geometry() == Geometry::Axisymmetric,
+            axisymmetric,
             volume,
             area_x,
             area_z,
             inv_dist_x: recip(&dist_x),
             inv_dist_z: recip(&dist_z),
+            inv_dz: recip(&dz),
             dist_x,
             dist_z,
-            dx: (0..nx).map(|i| grid.dx(i)).collect(),
-            dz: (0..nz).map(|k| grid.dz(k)).collect(),
+            dx,
+            dz,
             xc: (0..nx).map(|i| grid.xc(i)).collect(),
             zc: (0..nz).map(|k| grid.zc(k)).collect(),
-            xf: grid.x_faces().to_vec(),
+            xf,
             volume_u,
             volume_w,
             sides: [b.west, b.east, b.south, b.north],
-            inv_dx: Vec::new(),
-            inv_dz: Vec::new(),
             centre_conductance_x: Vec::new(),
-            volume_per_dist_u: Vec::new(),
-            volume_per_dist_w: Vec::new(),
-            hoop_u: Vec::new(),
+            volume_per_dist_u,
+            volume_per_dist_w,
+            hoop_u,
         };
-        m.inv_dx = recip(&m.dx);
-        m.inv_dz = recip(&m.dz);
+        // Through the method that defines the centre area (r-z: 2 pi r dz).
         m.centre_conductance_x = (0..nz)
             .flat_map(|k| (0..nx).map(move |i| (i, k)))
             .map(|(i, k)| m.centre_area_x(i, k) / m.dx[i])
-            .collect();
-        m.volume_per_dist_u = (0..m.n_xfaces())
-            .map(|f| m.volume_u[f] / m.dist_x[f % (nx + 1)])
-            .collect();
-        m.volume_per_dist_w = (0..m.n_zfaces())
-            .map(|f| m.volume_w[f] / m.dist_z[f / nx])
-            .collect();
-        m.hoop_u = (0..m.n_xfaces())
-            .map(|f| {
-                let r = m.xf[f % (nx + 1)];
-                if m.axisymmetric && r > 0.0 {
-                    m.volume_u[f] / (r * r)
-                } else {
-                    0.0
-                }
-            })
             .collect();
         m
     }
