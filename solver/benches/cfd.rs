@@ -24,7 +24,7 @@
 //! --reference-dp-tolerance T (the reference's outer tolerances, 1e-4 and
 //! 3e-5 by default, with up to 30 outer iterations per step),
 //! --courant C and --gas-courant G (the Courant targets of the solids and of
-//! the gas; the reference runs both at 0.1), --closures solids-pressure|every
+//! the gas; the reference runs both at 0.1), --closures every|drag-and-solids-pressure|solids-pressure
 //! (which closures follow the outer iterations; the reference: every),
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance),
 //! --theta-tolerance T and --max-iterations N (the reference keeps the
@@ -217,9 +217,13 @@ fn main() {
     let courant: f64 = args.value("--courant", bed.time_step.courant_target);
     let gas_courant: f64 = args.value("--gas-courant", bed.time_step.gas_courant_target);
     let closures = match get("--closures").as_deref() {
+        None => bed.outer.closure_update,
         Some("solids-pressure") => ClosureUpdate::SolidsPressureOnly,
-        None | Some("every") => ClosureUpdate::EveryIteration,
-        Some(other) => panic!("--closures: 'solids-pressure' or 'every', got '{other}'"),
+        Some("drag-and-solids-pressure") => ClosureUpdate::DragAndSolidsPressure,
+        Some("every") => ClosureUpdate::EveryIteration,
+        Some(other) => panic!(
+            "--closures: 'every', 'drag-and-solids-pressure' or 'solids-pressure', got '{other}'"
+        ),
     };
     let defaults = bed.outer;
     let dp_tol: f64 = args.value("--dp-tolerance", defaults.pressure_change_tolerance);

@@ -265,6 +265,7 @@ fn distributor_and_walls_together_carry_the_weight_of_a_jetted_bed() {
     }
     let (dp, wall) = (dp / span, wall / span);
     let balance = (dp + wall - weight) / weight;
+    println!("dP {dp:.1} + wall {wall:.1} Pa against W/A {weight:.1} Pa: {balance:.2e}");
     assert!(
         balance.abs() < 2e-3,
         "dP {dp:.1} + wall {wall:.1} Pa against W/A {weight:.1} Pa: {balance:.2e}"

@@ -4,9 +4,11 @@
 //! run against the same mesh at dt / 16 with BDF2. The gas fraction is 1
 //! everywhere, so the only time error is the momentum equations' (the outer
 //! iterations are converged to 1e-10, far below it): implicit Euler must
-//! show order 1, BDF2 order 2.
+//! show order 1, with the coefficients linearised once per step (the
+//! default `ClosureUpdate::DragAndSolidsPressure`) as with every iteration,
+//! and BDF2 order 2 (the default falls back to every iteration under it).
 
-use solver::two_fluid::{MomentumTimeScheme, TimeStepPolicy, TwoFluidModel};
+use solver::two_fluid::{ClosureUpdate, MomentumTimeScheme, TimeStepPolicy, TwoFluidModel};
 
 mod common;
 
@@ -14,8 +16,9 @@ const N: usize = 16;
 const T_END: f64 = 0.2;
 
 /// The face velocities (u then w) at T_END with constant step `dt`.
-fn spin_up(scheme: MomentumTimeScheme, dt: f64) -> Vec<f64> {
+fn spin_up((scheme, closures): (MomentumTimeScheme, ClosureUpdate), dt: f64) -> Vec<f64> {
     let (grid, mut cfg, init) = common::re100_cavity(N);
+    cfg.outer.closure_update = closures;
     cfg.time_step = TimeStepPolicy {
         courant_target: 100.0,
         courant_max: 100.0,
@@ -53,10 +56,22 @@ fn max_difference(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn implicit_euler_is_first_and_bdf2_second_order_in_time() {
     let dts = [0.02, 0.01, 0.005];
-    let reference = spin_up(MomentumTimeScheme::Bdf2, dts[2] / 16.0);
+    let lagged = ClosureUpdate::default();
+    assert_eq!(lagged, ClosureUpdate::DragAndSolidsPressure);
+    let euler = (MomentumTimeScheme::ImplicitEuler, lagged);
+    let bdf2 = (MomentumTimeScheme::Bdf2, lagged);
+    let reference = spin_up(bdf2, dts[2] / 16.0);
     for (scheme, order_min, order_max) in [
-        (MomentumTimeScheme::ImplicitEuler, 0.85, 1.3),
-        (MomentumTimeScheme::Bdf2, 1.8, 2.5),
+        (euler, 0.85, 1.3),
+        (
+            (
+                MomentumTimeScheme::ImplicitEuler,
+                ClosureUpdate::EveryIteration,
+            ),
+            0.85,
+            1.3,
+        ),
+        (bdf2, 1.8, 2.5),
     ] {
         let errors: Vec<f64> = dts
             .iter()
@@ -74,11 +89,11 @@ fn implicit_euler_is_first_and_bdf2_second_order_in_time() {
     }
     // BDF2 is also the more accurate at every dt here.
     for &dt in &dts {
-        let euler = max_difference(&spin_up(MomentumTimeScheme::ImplicitEuler, dt), &reference);
-        let bdf2 = max_difference(&spin_up(MomentumTimeScheme::Bdf2, dt), &reference);
+        let e_euler = max_difference(&spin_up(euler, dt), &reference);
+        let e_bdf2 = max_difference(&spin_up(bdf2, dt), &reference);
         assert!(
-            bdf2 < euler,
-            "dt {dt}: BDF2 {bdf2:e} against Euler {euler:e}"
+            e_bdf2 < e_euler,
+            "dt {dt}: BDF2 {e_bdf2:e} against Euler {e_euler:e}"
         );
     }
 }

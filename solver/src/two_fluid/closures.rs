@@ -162,20 +162,9 @@ impl Closures {
                     let g0 = g0_row[i];
                     let a = a_row[i];
                     let th = theta_row[i].max(0.0);
-                    let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
-                    // One drag evaluation serves K_gs and tau_F (drag.rs:
-                    // K = (3/4) a_s rho_g X / d, tau_F = rho_s / ((3/4) rho_g X / d)).
-                    let x = slip_times_drag_coefficient(
-                        cfg.drag,
-                        a_g_row[i],
-                        gas.density,
-                        gas.viscosity,
-                        ph.diameter,
-                        slip,
-                    );
-                    let per_volume = 0.75 * gas.density * x / ph.diameter;
-                    drag[i] = a.max(ALPHA_FLOOR) * per_volume;
-                    let tau_f = ph.density / per_volume;
+                    let (k_gs, tau_f) =
+                        drag_and_relaxation_time(cfg, s, a, a_g_row[i], (ug, wg), (us, ws));
+                    drag[i] = k_gs;
                     tau_f_row[i] = tau_f;
                     let itc = kt::collision_frequency(a, g0, ph.diameter, th);
                     itc_row[i] = itc;
@@ -217,6 +206,45 @@ impl Closures {
 }
 
 impl Closures {
+    /// Re-evaluates g0, P_s with dP_s/da_s, and the drag (K_gs and tau_F)
+    /// from `state`; the transport closures stay as last evaluated.
+    pub fn update_drag_and_solids_pressure(
+        &mut self,
+        mesh: &Mesh,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        rows: usize,
+    ) {
+        self.update_solids_pressure(mesh, cfg, state, rows);
+        let rows = rows.min(mesh.nz);
+        let nx = mesh.nx;
+        for s in 0..cfg.n_solids() {
+            let (u_g, w_g) = (&state.u[0], &state.w[0]);
+            let (u_s, w_s) = (&state.u[s + 1], &state.w[s + 1]);
+            for k in 0..rows {
+                let cells = k * nx..k * nx + nx;
+                let u_faces = k * (nx + 1)..k * (nx + 1) + nx + 1;
+                let (w_lo, w_hi) = (k * nx..k * nx + nx, (k + 1) * nx..(k + 1) * nx + nx);
+                let (ug_row, wg_lo, wg_hi) = (
+                    &u_g[u_faces.clone()],
+                    &w_g[w_lo.clone()],
+                    &w_g[w_hi.clone()],
+                );
+                let (us_row, ws_lo, ws_hi) = (&u_s[u_faces], &w_s[w_lo], &w_s[w_hi]);
+                let a_row = &state.alpha[s + 1][cells.clone()];
+                let a_g_row = &state.alpha[0][cells.clone()];
+                let drag = &mut self.drag[s][cells.clone()];
+                let tau_f_row = &mut self.tau_f[s][cells];
+                for i in 0..nx {
+                    let gas = (x_face_mean(ug_row, i), z_face_mean(wg_lo, wg_hi, i));
+                    let solid = (x_face_mean(us_row, i), z_face_mean(ws_lo, ws_hi, i));
+                    (drag[i], tau_f_row[i]) =
+                        drag_and_relaxation_time(cfg, s, a_row[i], a_g_row[i], gas, solid);
+                }
+            }
+        }
+    }
+
     /// Re-evaluates only g0, the frictional pressure and each solid's
     /// pressure P_s and dP_s/da_s from `state` (the closures that must follow
     /// the iterate for the implicit volume-fraction correction to converge to
@@ -267,6 +295,28 @@ impl Closures {
         }
         g0
     }
+}
+
+/// The gas-solid exchange coefficient K_gs [kg/(m^3 s)] and the particle
+/// relaxation time tau_F [s] of solid `s` at volume fraction `a`, gas
+/// fraction `a_g` and the cell-centre velocities of the gas and the solid
+/// [m/s]: one drag evaluation serves both (drag.rs: K = (3/4) a_s rho_g X /
+/// d, tau_F = rho_s / ((3/4) rho_g X / d)).
+#[inline(always)]
+fn drag_and_relaxation_time(
+    cfg: &TwoFluidConfig,
+    s: usize,
+    a: f64,
+    a_g: f64,
+    (ug, wg): (f64, f64),
+    (us, ws): (f64, f64),
+) -> (f64, f64) {
+    let (gas, ph) = (&cfg.gas, &cfg.solids[s]);
+    let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
+    let x =
+        slip_times_drag_coefficient(cfg.drag, a_g, gas.density, gas.viscosity, ph.diameter, slip);
+    let per_volume = 0.75 * gas.density * x / ph.diameter;
+    (a.max(ALPHA_FLOOR) * per_volume, ph.density / per_volume)
 }
 
 /// Smallest volume fraction used in the momentum equations of a phase, so that

@@ -159,6 +159,7 @@ pub struct OuterIteration {
     /// 89 steps, 705 outer iterations, dP and bed height.
     pub theta_solver_tolerance: f64,
     /// Which closures follow the outer iterations (default
+    /// [`ClosureUpdate::DragAndSolidsPressure`]; until 2026-12-17
     /// [`ClosureUpdate::EveryIteration`]).
     pub closure_update: ClosureUpdate,
     /// How the implicit solids-pressure correction moves the phases
@@ -216,8 +217,22 @@ pub enum ClosureUpdate {
     /// and 17 % more CPU.
     SolidsPressureOnly,
     /// Every closure is re-evaluated from each iterate (fully implicit).
-    #[default]
     EveryIteration,
+    /// g0, the solids pressure P_s with dP_s/da_s, and the drag follow the
+    /// iterate; the transport closures (viscosities, conductivities, strain
+    /// invariants) and, with them, the momentum equations' convection and
+    /// viscous coefficients and lagged sources are those of the step's first
+    /// outer iteration. The later iterations renew only what follows the
+    /// iterate in the face equations (the solids-pressure gradient, the
+    /// weight, the pressure coefficient and the drag:
+    /// `momentum::refresh_iterate_terms`) instead of assembling them again:
+    /// the coefficients are linearised once per step, as in OpenFOAM's
+    /// PIMPLE with one outer corrector, and the step stays first order in
+    /// time. Under BDF2 (`time_step.momentum_scheme`), which a once-per-step
+    /// linearisation would take down to first order, the model uses
+    /// [`ClosureUpdate::EveryIteration`] instead.
+    #[default]
+    DragAndSolidsPressure,
 }
 
 /// How a solids-pressure correction in the volume-fraction step changes the
@@ -251,7 +266,7 @@ impl Default for OuterIteration {
             pressure_relaxation: 1.0,
             pressure_tolerance: 1e-1,
             solids_pressure_response: SolidsPressureResponse::MixtureConstrained,
-            closure_update: ClosureUpdate::EveryIteration,
+            closure_update: ClosureUpdate::DragAndSolidsPressure,
             volume_fraction_tolerance: 1e-4,
             theta_solver_tolerance: 1e-4,
             divergence_limit: 0.05,

@@ -11,6 +11,7 @@
 //! | [`friction`] | frictional / plastic solids pressure and viscosity near packing |
 //! | [`closures`] | the closure pass: every closure once per outer iteration into arrays |
 //! | [`momentum`] | momentum predictor of every phase on the faces |
+//! | [`lagged_coefficients`] | the later outer iterations' face equations from the first one's coefficients (the default) |
 //! | [`momentum_convection`] | limited momentum convection by deferred correction |
 //! | [`viscous_transpose`] | the transpose part of the viscous stress, explicit |
 //! | [`partial_elimination`] | the face-local drag elimination (Spalding) |
@@ -64,6 +65,7 @@ pub mod five_point;
 pub mod friction;
 pub mod granular_energy;
 pub mod kinetic_theory;
+pub mod lagged_coefficients;
 pub mod memory;
 pub mod mesh;
 pub mod model;

@@ -9,6 +9,7 @@ use super::five_point::FivePoint;
 use super::granular_energy::{
     solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
+use super::lagged_coefficients::{self, LaggedFaces};
 use super::mesh::Mesh;
 use super::momentum::{
     assemble_x, assemble_z, sweep_x, sweep_z, Bdf2History, FaceSystem, MomentumInputs,
@@ -259,6 +260,10 @@ pub struct TwoFluidModel {
     vol_z: Vec<Vec<f64>>,
     mass_x: Vec<Vec<f64>>,
     mass_z: Vec<Vec<f64>>,
+    /// The first outer iteration's face equations, kept for the later ones
+    /// (`ClosureUpdate::DragAndSolidsPressure`).
+    lagged_x: LaggedFaces,
+    lagged_z: LaggedFaces,
     net: Vec<f64>,
     pressure: PressureCorrection,
     cell_system: FivePoint,
@@ -416,6 +421,8 @@ impl TwoFluidModel {
             vol_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
             mass_x: vec![vec![0.0; mesh.n_xfaces()]; n_p],
             mass_z: vec![vec![0.0; mesh.n_zfaces()]; n_p],
+            lagged_x: LaggedFaces::default(),
+            lagged_z: LaggedFaces::default(),
             net: vec![0.0; nc],
             pressure,
             cell_system: FivePoint::new(nx, nz),
@@ -868,13 +875,26 @@ impl TwoFluidModel {
         } else {
             self.mesh.nz
         };
+        // The coefficients linearised once per step (ClosureUpdate::
+        // DragAndSolidsPressure; not under BDF2, see there).
+        let lag = outer.closure_update == ClosureUpdate::DragAndSolidsPressure
+            && self.cfg.time_step.momentum_scheme == MomentumTimeScheme::ImplicitEuler;
+        let every_iteration = outer.closure_update == ClosureUpdate::EveryIteration
+            || (outer.closure_update == ClosureUpdate::DragAndSolidsPressure && !lag);
         for it in 0..outer.max_iterations {
             let t0 = Instant::now();
             self.timings.outer_iterations += 1;
             self.set_inlet_velocity();
-            if it == 0 || outer.closure_update == ClosureUpdate::EveryIteration {
+            if it == 0 || every_iteration {
                 self.closures
                     .evaluate(&self.mesh, &self.cfg, &self.state, solids_rows);
+            } else if lag {
+                self.closures.update_drag_and_solids_pressure(
+                    &self.mesh,
+                    &self.cfg,
+                    &self.state,
+                    solids_rows,
+                );
             } else {
                 self.closures.update_solids_pressure(
                     &self.mesh,
@@ -906,8 +926,27 @@ impl TwoFluidModel {
                             omega: dt / self.previous.dt,
                         }),
                 };
-                assemble_x(&inp, &self.state, &mut self.sys_x);
-                assemble_z(&inp, &self.state, &mut self.sys_z);
+                let lagged = (&mut self.lagged_x, &mut self.lagged_z);
+                if lag && it > 0 {
+                    let kept = (&*lagged.0, &*lagged.1);
+                    lagged_coefficients::refresh(
+                        &inp,
+                        &self.state,
+                        (&mut self.sys_x, &mut self.sys_z),
+                        kept,
+                    );
+                } else {
+                    assemble_x(&inp, &self.state, &mut self.sys_x);
+                    assemble_z(&inp, &self.state, &mut self.sys_z);
+                    if lag {
+                        lagged_coefficients::store(
+                            &inp,
+                            &self.state,
+                            (&self.sys_x, &self.sys_z),
+                            lagged,
+                        );
+                    }
+                }
             }
             self.sys_x.update_dhat();
             self.sys_z.update_dhat();

@@ -319,7 +319,7 @@ pub struct Bdf2History<'a> {
     pub omega: f64,
 }
 
-fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
+pub(super) fn density(cfg: &TwoFluidConfig, k: usize) -> f64 {
     if k == 0 {
         cfg.gas.density
     } else {

@@ -4,7 +4,7 @@
 //! item 3): what the CFD's pressure solve really meets, beside the synthetic
 //! fields of [`crate::linear::bubbling_bed`].
 
-use super::config::TwoFluidConfig;
+use super::config::{ClosureUpdate, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::model::{InitialState, TwoFluidModel};
 use crate::boundary::Boundaries;
@@ -48,7 +48,10 @@ impl PressureSample {
     }
 }
 
-/// Runs scene A's bed (default closures) on `nx x nz` cells and takes the
+/// Runs scene A's bed (default closures, but every closure re-evaluated in
+/// every outer iteration, `ClosureUpdate::EveryIteration`, so that the
+/// sampled systems stay those the multigrid benches and tests were measured
+/// on when the CFD's default moved on) on `nx x nz` cells and takes the
 /// pressure-correction system at each of `times` [s] (positive,
 /// increasing; anything else is an input error naming `times`).
 pub fn scene_a_pressure_samples(
@@ -65,7 +68,9 @@ pub fn scene_a_pressure_samples(
     }
     let grid = Grid::uniform(Geometry::Planar, nx, nz, 0.1, 0.5, Boundaries::column())?;
     let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4).with_noise(1, 0.01);
-    let mut model = TwoFluidModel::new(grid, TwoFluidConfig::bubbling_bed(), init)?;
+    let mut cfg = TwoFluidConfig::bubbling_bed();
+    cfg.outer.closure_update = ClosureUpdate::EveryIteration;
+    let mut model = TwoFluidModel::new(grid, cfg, init)?;
     let mut out = Vec::with_capacity(times.len());
     for &t in times {
         while model.time() < t {

@@ -38,7 +38,8 @@ pub struct VolumeFractionReport {
 }
 
 /// Response e_s of solid `s`'s face velocity to a unit solids-pressure force
-/// at face `f`, multiplied by V / d (0 on an inactive face) [m/(s Pa)]: its
+/// at face `f`, multiplied by `v_per_d`, the face's V / d (0 on an inactive
+/// face) [m/(s Pa)]: its
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
 /// [`mixture_constrained_response`].
 ///
@@ -49,15 +50,13 @@ pub struct VolumeFractionReport {
 /// `sys` and `alpha_face` must have passed [`assert_sweep_shapes`] (the
 /// caller checks once per solve): the face's entries are read unchecked.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 unsafe fn response(
     sys: &FaceSystem,
     mode: SolidsPressureResponse,
     alpha_face: &[Vec<f64>],
     s: usize,
     f: usize,
-    volume: f64,
-    dist: f64,
+    v_per_d: f64,
     n_p: usize,
 ) -> f64 {
     if !sys.active[f] {
@@ -92,7 +91,7 @@ unsafe fn response(
             )
         }
     };
-    e * volume / dist
+    e * v_per_d
 }
 
 /// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
@@ -156,12 +155,13 @@ pub fn solve_solid_continuity(
     }
     // The coupling of a face's two cells `lo` and `hi` through the
     // solids-pressure response, a_f e A dP_s/da_s (the two cells' mean)
-    // [m^3/s], for face `f` of volume `v`, centre distance `d` and area `area`.
-    let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v, d, area), (lo, hi)| {
+    // [m^3/s], for face `f` of volume per centre distance `v_per_d` and area
+    // `area`.
+    let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v_per_d, area), (lo, hi)| {
         // SAFETY: both face systems and face-fraction sets passed
         // assert_sweep_shapes at the top of this function.
         let e = with_phase_count!(sys.ap.len(), |n_p| unsafe {
-            response(sys, mode, alpha_face, s, f, v, d, n_p)
+            response(sys, mode, alpha_face, s, f, v_per_d, n_p)
         });
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
@@ -169,7 +169,7 @@ pub fn solve_solid_continuity(
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let cells = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let geometry = (mesh.volume_u[f], mesh.dist_x[i], mesh.area_x[f]);
+            let geometry = (mesh.volume_per_dist_u[f], mesh.area_x[f]);
             let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
             system.couple(FaceFamily::X, cells, g);
         }
@@ -178,7 +178,7 @@ pub fn solve_solid_continuity(
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let cells = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let geometry = (mesh.volume_w[f], mesh.dist_z[k], mesh.area_z[i]);
+            let geometry = (mesh.volume_per_dist_w[f], mesh.area_z[i]);
             let g = coupling(sys_z, alpha_face_z, f, geometry, cells);
             system.couple(FaceFamily::Z, cells, g);
         }
