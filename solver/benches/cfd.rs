@@ -6,7 +6,7 @@
 //! trigger row: +-1 % seeded noise on the initial a_s, and a steady 3x inlet
 //! jet over 10 % of the distributor (cases.md). Each row prints CPU-s per
 //! simulated second, cell-updates per CPU-second (one cell through one
-//! accepted step), dt and Courant statistics, outer iterations per step,
+//! accepted step), dt and Courant statistics (dt min leaves out the last step, cut to end at t1), outer iterations per step,
 //! rejected steps, bytes per cell, the regime (a_s variance in the bed,
 //! bubble count, dP std) and the breakdown of the step. With `--reference`
 //! a run at Courant 0.1 on the same mesh is made and the row is marked valid
@@ -182,7 +182,11 @@ fn run(nx: usize, nz: usize, trigger: Trigger, k: Knobs, t0: f64, t1: f64) -> Ro
         cpu_per_sim: cpu / span,
         updates_per_cpu: (steps * nx * nz) as f64 / cpu.max(1e-9),
         dt_mean: span / steps as f64,
-        dt_min: dts.iter().cloned().fold(f64::INFINITY, f64::min),
+        // The last step is cut to end at t1: not a step the policy chose.
+        dt_min: dts[..dts.len().saturating_sub(1).max(1)]
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min),
         courant_mean: cos.iter().sum::<f64>() / cos.len() as f64,
         gas_courant_mean: gas_cos.iter().sum::<f64>() / gas_cos.len() as f64,
         outer_per_step: outer as f64 / steps as f64,

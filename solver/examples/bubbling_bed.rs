@@ -124,6 +124,9 @@ fn main() {
     // Time integrals of dP and of the walls' support after STATS_FROM [Pa s].
     let (mut dp_int, mut wall_int, mut span_int) = (0.0, 0.0, 0.0);
     let mut dp_samples = solver::two_fluid::BatchMeans::default();
+    // COSPIKE=C: report every step whose solids or gas Courant number
+    // exceeds C, with where each phase's fastest face velocity sits.
+    let spike = env("COSPIKE");
     while model.time() < t_end {
         if from.is_none() && stats_from.is_some_and(|t| model.time() >= t) {
             let (s, r) = model.step_counts();
@@ -161,6 +164,25 @@ fn main() {
                 break;
             }
         };
+        if spike.is_some_and(|c| rep.courant.max(rep.gas_courant) > c) {
+            let st = model.state();
+            println!(
+                "spike t {:.4} dt {:.2e} Co {:.2} Co_g {:.2} it {}",
+                model.time(),
+                rep.dt,
+                rep.courant,
+                rep.gas_courant,
+                rep.outer_iterations
+            );
+            for k in 0..st.n_phases() {
+                let (i, kk, w) = where_max(&st.w[k], nx);
+                let a = st.alpha[k][kk.min(nz - 1) * nx + i];
+                println!(
+                    "  phase {k}: max |u| at {:?}, max |w| at ({i}, {kk}, {w:.3}) alpha below {a:.2e}",
+                    where_max(&st.u[k], nx + 1)
+                );
+            }
+        }
         if model.time() >= next {
             next += 0.05;
             let st = model.state();
