@@ -36,7 +36,8 @@ pub fn slip_times_drag_coefficient(
     // a_g^-1.7 via exp/ln (cfd-algorithm.md: powers in hot loops).
     let voidage = (-1.7 * alpha_g.ln()).exp();
     let wen_yu = if re < 1000.0 {
-        24.0 * per_re * (1.0 + 0.15 * re.powf(0.687)) * voidage
+        // Re^0.687 by exp/ln as the voidage (0 at zero slip: exp(-inf)).
+        24.0 * per_re * (1.0 + 0.15 * (0.687 * re.ln()).exp()) * voidage
     } else {
         0.44 * slip * voidage
     };

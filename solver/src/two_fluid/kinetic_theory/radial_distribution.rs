@@ -10,7 +10,9 @@ pub fn radial_distribution(alpha_s: f64, alpha_max: f64) -> f64 {
     if x <= 0.0 {
         return f64::INFINITY;
     }
-    x.powf(-2.5 * alpha_max)
+    // x^(-2.5 a_max) by exp/ln (cfd-algorithm.md: powers in hot loops;
+    // cheaper than powf).
+    (-2.5 * alpha_max * x.ln()).exp()
 }
 
 /// d g0 / d a_s = 2.5 g0 / (a_max (1 - a_s/a_max)) * a_max = 2.5 g0 / (1 - a_s/a_max) [-].
@@ -26,7 +28,7 @@ pub fn radial_distribution_and_derivative(alpha_s: f64, alpha_max: f64) -> (f64,
     if x <= 0.0 {
         return (f64::INFINITY, f64::INFINITY);
     }
-    let g0 = x.powf(-2.5 * alpha_max);
+    let g0 = (-2.5 * alpha_max * x.ln()).exp();
     (g0, 2.5 * g0 / x)
 }
 
