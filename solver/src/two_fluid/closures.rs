@@ -131,18 +131,9 @@ impl Closures {
         for s in 0..n_s {
             let ph = &cfg.solids[s];
             let e = ph.restitution;
-            let (u_g, w_g) = (&state.u[0], &state.w[0]);
-            let (u_s, w_s) = (&state.u[s + 1], &state.w[s + 1]);
             for k in 0..rows {
                 let cells = k * nx..k * nx + nx;
-                let u_faces = k * (nx + 1)..k * (nx + 1) + nx + 1;
-                let (w_lo, w_hi) = (k * nx..k * nx + nx, (k + 1) * nx..(k + 1) * nx + nx);
-                let (ug_row, wg_lo, wg_hi) = (
-                    &u_g[u_faces.clone()],
-                    &w_g[w_lo.clone()],
-                    &w_g[w_hi.clone()],
-                );
-                let (us_row, ws_lo, ws_hi) = (&u_s[u_faces], &w_s[w_lo], &w_s[w_hi]);
+                let velocities = RowVelocities::of(state, s, k, nx);
                 let a_row = &state.alpha[s + 1][cells.clone()];
                 let a_g_row = &state.alpha[0][cells.clone()];
                 let theta_row = &state.theta[s][cells.clone()];
@@ -154,16 +145,11 @@ impl Closures {
                 let bulk = &mut self.bulk_viscosity[s][cells.clone()];
                 let conductivity = &mut self.conductivity[s][cells];
                 for i in 0..nx {
-                    // Cell-centre velocities (as cell_velocity_at).
-                    let ug = x_face_mean(ug_row, i);
-                    let wg = z_face_mean(wg_lo, wg_hi, i);
-                    let us = x_face_mean(us_row, i);
-                    let ws = z_face_mean(ws_lo, ws_hi, i);
                     let g0 = g0_row[i];
                     let a = a_row[i];
                     let th = theta_row[i].max(0.0);
-                    let (k_gs, tau_f) =
-                        drag_and_relaxation_time(cfg, s, a, a_g_row[i], (ug, wg), (us, ws));
+                    let (gas, solid) = velocities.at(i);
+                    let (k_gs, tau_f) = drag_and_relaxation_time(cfg, s, a, a_g_row[i], gas, solid);
                     drag[i] = k_gs;
                     tau_f_row[i] = tau_f;
                     let itc = kt::collision_frequency(a, g0, ph.diameter, th);
@@ -219,25 +205,15 @@ impl Closures {
         let rows = rows.min(mesh.nz);
         let nx = mesh.nx;
         for s in 0..cfg.n_solids() {
-            let (u_g, w_g) = (&state.u[0], &state.w[0]);
-            let (u_s, w_s) = (&state.u[s + 1], &state.w[s + 1]);
             for k in 0..rows {
                 let cells = k * nx..k * nx + nx;
-                let u_faces = k * (nx + 1)..k * (nx + 1) + nx + 1;
-                let (w_lo, w_hi) = (k * nx..k * nx + nx, (k + 1) * nx..(k + 1) * nx + nx);
-                let (ug_row, wg_lo, wg_hi) = (
-                    &u_g[u_faces.clone()],
-                    &w_g[w_lo.clone()],
-                    &w_g[w_hi.clone()],
-                );
-                let (us_row, ws_lo, ws_hi) = (&u_s[u_faces], &w_s[w_lo], &w_s[w_hi]);
+                let velocities = RowVelocities::of(state, s, k, nx);
                 let a_row = &state.alpha[s + 1][cells.clone()];
                 let a_g_row = &state.alpha[0][cells.clone()];
                 let drag = &mut self.drag[s][cells.clone()];
                 let tau_f_row = &mut self.tau_f[s][cells];
                 for i in 0..nx {
-                    let gas = (x_face_mean(ug_row, i), z_face_mean(wg_lo, wg_hi, i));
-                    let solid = (x_face_mean(us_row, i), z_face_mean(ws_lo, ws_hi, i));
+                    let (gas, solid) = velocities.at(i);
                     (drag[i], tau_f_row[i]) =
                         drag_and_relaxation_time(cfg, s, a_row[i], a_g_row[i], gas, solid);
                 }
@@ -294,6 +270,45 @@ impl Closures {
                 kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
         }
         g0
+    }
+}
+
+/// The face velocities of the gas and of solid `s` around one row of cells,
+/// as row slices (the x-faces of the row, the z-faces below and above it).
+struct RowVelocities<'a> {
+    u_g: &'a [f64],
+    w_g: (&'a [f64], &'a [f64]),
+    u_s: &'a [f64],
+    w_s: (&'a [f64], &'a [f64]),
+}
+
+impl<'a> RowVelocities<'a> {
+    fn of(state: &'a FlowState, s: usize, k: usize, nx: usize) -> Self {
+        let u_faces = k * (nx + 1)..k * (nx + 1) + nx + 1;
+        let (lo, hi) = (k * nx..k * nx + nx, (k + 1) * nx..(k + 1) * nx + nx);
+        let (w_g, w_s) = (&state.w[0], &state.w[s + 1]);
+        Self {
+            u_g: &state.u[0][u_faces.clone()],
+            w_g: (&w_g[lo.clone()], &w_g[hi.clone()]),
+            u_s: &state.u[s + 1][u_faces],
+            w_s: (&w_s[lo], &w_s[hi]),
+        }
+    }
+
+    /// The cell-centre velocities (u, w) of the gas and of the solid in
+    /// cell `i` of the row (as [`cell_velocity_at`]) [m/s].
+    #[inline(always)]
+    fn at(&self, i: usize) -> ((f64, f64), (f64, f64)) {
+        (
+            (
+                x_face_mean(self.u_g, i),
+                z_face_mean(self.w_g.0, self.w_g.1, i),
+            ),
+            (
+                x_face_mean(self.u_s, i),
+                z_face_mean(self.w_s.0, self.w_s.1, i),
+            ),
+        )
     }
 }
 
