@@ -40,8 +40,8 @@ use fmu_glue::{
     CoSimUnit, Dimension, ModelFacts, Place, Scenario, StepReport, UnitError, ValueRef, Variable,
 };
 use solver::two_fluid::{
-    FrictionModel, GranularTemperatureModel, InitialState, Inlet, MomentumTimeScheme, SolidPhase,
-    TwoFluidConfig, TwoFluidModel,
+    ClosureUpdate, FrictionModel, GranularTemperatureModel, InitialState, Inlet,
+    MomentumTimeScheme, SolidPhase, TwoFluidConfig, TwoFluidModel,
 };
 use solver::Grid;
 
@@ -122,6 +122,10 @@ pub struct CfdUnit {
     algebraic_theta: bool,
     /// BDF2 (true) or implicit Euler (false) in the momentum equations.
     momentum_bdf2: bool,
+    /// Every closure and the whole momentum assembly in every outer
+    /// iteration (true), or the coefficients linearised once per step
+    /// (false, the default).
+    closures_every_iteration: bool,
     closed: bool,
     halves: bool,
     phases: Phases,
@@ -171,6 +175,7 @@ impl Default for CfdUnit {
             axisymmetric: false,
             algebraic_theta: false,
             momentum_bdf2: cfg.time_step.momentum_scheme == MomentumTimeScheme::Bdf2,
+            closures_every_iteration: cfg.outer.closure_update == ClosureUpdate::EveryIteration,
             closed: false,
             halves: false,
             phases: Phases::defaults(n),
@@ -285,6 +290,11 @@ impl CfdUnit {
             MomentumTimeScheme::Bdf2
         } else {
             MomentumTimeScheme::ImplicitEuler
+        };
+        cfg.outer.closure_update = if self.closures_every_iteration {
+            ClosureUpdate::EveryIteration
+        } else {
+            ClosureUpdate::DragAndSolidsPressure
         };
         cfg.outer.max_iterations = self.max_outer as usize;
         cfg.outer.tolerance = self.outer_tolerance;
@@ -674,6 +684,7 @@ fmu_glue::variables! {
     AXISYMMETRIC = 25 => parameter("axisymmetric", None, "true: r-z axisymmetric (axis at r = 0 on the west side)", |u| Ok(u.axisymmetric), |u, b| u.set_fixed(b, |u| &mut u.axisymmetric));
     ALGEBRAIC_THETA = 37 => parameter("algebraic_theta", None, "true: local-equilibrium (algebraic) granular temperature instead of its transport equation (physics.md 1.3)", |u| Ok(u.algebraic_theta), |u, b| u.set_fixed(b, |u| &mut u.algebraic_theta));
     MOMENTUM_BDF2 = 38 => parameter("momentum_bdf2", None, "true: second-order backward differences (variable-step BDF2) for the momentum equations' time derivative; false: implicit Euler", |u| Ok(u.momentum_bdf2), |u, b| u.set_fixed(b, |u| &mut u.momentum_bdf2));
+    CLOSURES_EVERY_ITERATION = 39 => parameter("closures_every_iteration", None, "true: every closure and the whole momentum assembly in every outer iteration; false: the coefficients linearised once per step, only g0, the solids pressure and the drag following the outer iterations (docs/two-fluid.md; BDF2 always takes every iteration)", |u| Ok(u.closures_every_iteration), |u, b| u.set_fixed(b, |u| &mut u.closures_every_iteration));
     CLOSED = 26 => parameter("closed", None, "true: walls all round (scenes C, D); false: a column with inlet below and outlet above", |u| Ok(u.closed), |u, b| u.set_fixed(b, |u| &mut u.closed));
     OUTER_TOLERANCE = 28 => parameter("outer_tolerance", None, "Outer-iteration tolerance: largest volume-fraction change and mixture imbalance per step", |u| Ok(u.outer_tolerance), |u, x| u.set("outer_tolerance", x, |u| &mut u.outer_tolerance));
     THETA_TOLERANCE = 29 => parameter("theta_tolerance", None, "Outer-iteration tolerance of Theta, relative to the largest Theta", |u| Ok(u.theta_tolerance), |u, x| u.set("theta_tolerance", x, |u| &mut u.theta_tolerance));

@@ -125,6 +125,49 @@ fn a_restored_bdf2_state_continues_bit_for_bit() {
     assert!(b.two_fluid().unwrap().snapshot().previous.dt > 0.0);
 }
 
+/// `closures_every_iteration` reaches the model: false (the default) runs
+/// the coefficients linearised once per step, true every closure and the
+/// whole assembly in every outer iteration, and a unit set so steps as the
+/// native model with that setting does.
+#[test]
+fn the_closure_update_parameter_reaches_the_model() {
+    use solver::two_fluid::ClosureUpdate;
+    let unit = |every: bool| {
+        let mut u = CfdUnit::default();
+        u.set_uint64(vr::NX, NX).unwrap();
+        u.set_uint64(vr::NZ, NZ).unwrap();
+        u.set_float64(vr::NOISE, &[0.01]).unwrap();
+        u.set_boolean(vr::CLOSURES_EVERY_ITERATION, every).unwrap();
+        u.enter_initialization(0.0).unwrap();
+        u.exit_initialization().unwrap();
+        u
+    };
+    let (mut lagged, mut every) = (unit(false), unit(true));
+    assert!(!CfdUnit::default()
+        .get_boolean(vr::CLOSURES_EVERY_ITERATION)
+        .unwrap());
+    assert_eq!(
+        lagged.config().outer.closure_update,
+        ClosureUpdate::DragAndSolidsPressure
+    );
+    assert_eq!(
+        every.config().outer.closure_update,
+        ClosureUpdate::EveryIteration
+    );
+    assert!(every.get_boolean(vr::CLOSURES_EVERY_ITERATION).unwrap());
+    let grid = every.grid().unwrap();
+    let init = every.initial_state(&grid);
+    let start = init.alpha_s[0].clone();
+    let mut native = solver::two_fluid::TwoFluidModel::new(grid, every.config(), init).unwrap();
+    lagged.do_step(0.0, 0.02).unwrap();
+    every.do_step(0.0, 0.02).unwrap();
+    native.advance_to(0.02).unwrap();
+    let n = (NX * NZ) as usize;
+    assert_ne!(get(&lagged, vr::PRESSURE, n), get(&every, vr::PRESSURE, n));
+    assert_eq!(get(&every, vr::ALPHA_S, n), native.state().alpha[1]);
+    assert_ne!(native.state().alpha[1], start, "the bed moved");
+}
+
 #[test]
 fn the_seeded_noise_is_reproducible_and_bounded() {
     let n = (NX * NZ) as usize;
