@@ -68,6 +68,9 @@ fn main() {
     if std::env::var("NOSKIP").is_ok() {
         cfg.outer.skip_solids_free_rows = false;
     }
+    if let Some(v) = env("DIVLIM") {
+        cfg.outer.divergence_limit = v;
+    }
     if let Some(v) = env("PRELAX") {
         cfg.outer.pressure_relaxation = v;
     }
