@@ -905,7 +905,11 @@ impl TwoFluidModel {
             }
             let t1 = Instant::now();
             self.timings.closures += (t1 - t0).as_secs_f64();
-            self.update_fluxes();
+            // The assembly's mass fluxes; a refresh reads none (the sweeps'
+            // fluxes are formed after them).
+            if !(lag && it > 0) {
+                self.update_fluxes();
+            }
             {
                 let inp = MomentumInputs {
                     mesh: &self.mesh,
