@@ -12,8 +12,8 @@
 //! drag are re-evaluated every iteration):
 //!
 //! ```text
-//!   b     = b^(0) + rho a_f g V (z-faces; the weight, sign of g)
-//!                 - V (P_s+ - P_s-) / d                       (solids)
+//!   b     = b^(0) - rho a_f g V                (z-faces: the weight, g downwards)
+//!                 - V (P_s+ - P_s-) / d        (solids)
 //!   pcoef = a_f V / d,    drag = K_gs,f V
 //!   a_P   = a_P^(0) + rho (a_f - a_f^n) V / dt + sum_out F^(0)
 //! ```
