@@ -38,9 +38,6 @@ fn main() {
     if std::env::var("THETA_ALGEBRAIC").is_ok() {
         cfg.granular_temperature = solver::two_fluid::GranularTemperatureModel::Algebraic;
     }
-    if std::env::var("LAG").is_ok() {
-        cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::DragAndSolidsPressure;
-    }
     if std::env::var("CLOSURES_EVERY").is_ok() {
         cfg.outer.closure_update = solver::two_fluid::ClosureUpdate::EveryIteration;
     }

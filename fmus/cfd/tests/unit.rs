@@ -16,10 +16,19 @@ fn get(u: &CfdUnit, r: u32, n: usize) -> Vec<f64> {
 
 /// A small column (6 x 20 cells, 0.1 x 0.5 m, scene A's physics).
 fn column(noise: f64) -> CfdUnit {
+    column_with(noise, &[])
+}
+
+/// [`column`] with the boolean parameters `flags` (value reference, value)
+/// set before initialization.
+fn column_with(noise: f64, flags: &[(u32, bool)]) -> CfdUnit {
     let mut u = CfdUnit::default();
     u.set_uint64(vr::NX, NX).unwrap();
     u.set_uint64(vr::NZ, NZ).unwrap();
     u.set_float64(vr::NOISE, &[noise]).unwrap();
+    for &(r, b) in flags {
+        u.set_boolean(r, b).unwrap();
+    }
     u.enter_initialization(0.0).unwrap();
     u.exit_initialization().unwrap();
     u
@@ -86,16 +95,7 @@ fn a_restored_state_continues_bit_for_bit() {
 #[test]
 fn a_restored_bdf2_state_continues_bit_for_bit() {
     use solver::two_fluid::MomentumTimeScheme;
-    let scheme_column = |bdf2: bool| {
-        let mut u = CfdUnit::default();
-        u.set_uint64(vr::NX, NX).unwrap();
-        u.set_uint64(vr::NZ, NZ).unwrap();
-        u.set_float64(vr::NOISE, &[0.01]).unwrap();
-        u.set_boolean(vr::MOMENTUM_BDF2, bdf2).unwrap();
-        u.enter_initialization(0.0).unwrap();
-        u.exit_initialization().unwrap();
-        u
-    };
+    let scheme_column = |bdf2: bool| column_with(0.01, &[(vr::MOMENTUM_BDF2, bdf2)]);
     assert_eq!(
         CfdUnit::default().config().time_step.momentum_scheme,
         MomentumTimeScheme::ImplicitEuler
@@ -132,16 +132,7 @@ fn a_restored_bdf2_state_continues_bit_for_bit() {
 #[test]
 fn the_closure_update_parameter_reaches_the_model() {
     use solver::two_fluid::ClosureUpdate;
-    let unit = |every: bool| {
-        let mut u = CfdUnit::default();
-        u.set_uint64(vr::NX, NX).unwrap();
-        u.set_uint64(vr::NZ, NZ).unwrap();
-        u.set_float64(vr::NOISE, &[0.01]).unwrap();
-        u.set_boolean(vr::CLOSURES_EVERY_ITERATION, every).unwrap();
-        u.enter_initialization(0.0).unwrap();
-        u.exit_initialization().unwrap();
-        u
-    };
+    let unit = |every: bool| column_with(0.01, &[(vr::CLOSURES_EVERY_ITERATION, every)]);
     let (mut lagged, mut every) = (unit(false), unit(true));
     assert!(!CfdUnit::default()
         .get_boolean(vr::CLOSURES_EVERY_ITERATION)

@@ -225,7 +225,7 @@ pub enum ClosureUpdate {
     /// outer iteration. The later iterations renew only what follows the
     /// iterate in the face equations (the solids-pressure gradient, the
     /// weight, the pressure coefficient and the drag:
-    /// `momentum::refresh_iterate_terms`) instead of assembling them again:
+    /// `lagged_coefficients::refresh`) instead of assembling them again:
     /// the coefficients are linearised once per step, as in OpenFOAM's
     /// PIMPLE with one outer corrector, and the step stays first order in
     /// time. Under BDF2 (`time_step.momentum_scheme`), which a once-per-step

@@ -35,8 +35,8 @@
 //! step's change of the fluxes and closures); BDF2 would not, so the model
 //! assembles every iteration under BDF2.
 
-use super::closures::ALPHA_FLOOR;
-use super::momentum::{density, FaceSystem, MomentumInputs};
+use super::mesh::FaceFamily;
+use super::momentum::{FaceSystem, MomentumInputs, PhaseFields};
 use super::state::FlowState;
 
 /// What the first outer iteration's face equations keep for the later ones
@@ -90,18 +90,22 @@ pub fn refresh(
     }
 }
 
-/// What a pass does with one face of one phase: `terms` are the iterate
-/// terms of its source, `net` the net mass outflow of its control volume
-/// (None: no accumulation correction; computed only where `NET`),
-/// `(v, v_per_d, 1/dt)` its volume, volume over centre distance and 1/dt.
+/// What a pass does with one face of one phase: `cells` are its two cells,
+/// `fractions` its face volume fractions (start of the step, now), `terms`
+/// the iterate terms of its source, `net` the net mass outflow of its
+/// control volume (None: no accumulation correction; computed only where
+/// `NET`), `(v, v_per_d, 1/dt)` its volume, volume over centre distance and
+/// 1/dt.
 trait FacePass {
     /// Whether the pass reads `net` (else it is passed as Some(0.0)).
     const NET: bool;
+    #[allow(clippy::too_many_arguments)]
     fn face(
         &mut self,
         f: usize,
-        ph: &Phase,
+        ph: &PhaseFields,
         cells: (usize, usize),
+        fractions: (f64, f64),
         geometry: (f64, f64, f64),
         terms: f64,
         net: Option<f64>,
@@ -133,8 +137,9 @@ impl FacePass for Store<'_> {
     fn face(
         &mut self,
         f: usize,
-        _: &Phase,
+        _: &PhaseFields,
         _: (usize, usize),
+        _: (f64, f64),
         _: (f64, f64, f64),
         terms: f64,
         net: Option<f64>,
@@ -178,13 +183,13 @@ impl FacePass for Refresh<'_> {
     fn face(
         &mut self,
         f: usize,
-        ph: &Phase,
-        (lo, hi): (usize, usize),
+        ph: &PhaseFields,
+        cells: (usize, usize),
+        (a_old, a_now): (f64, f64),
         (v, v_per_d, inv_dt): (f64, f64, f64),
         terms: f64,
         net: Option<f64>,
     ) {
-        let (a_old, a_now) = ph.fractions(lo, hi);
         self.b[f] = self.kept_b[f] + terms;
         let accumulation = if net.is_some() {
             ph.rho * (a_now - a_old) * v * inv_dt
@@ -193,51 +198,9 @@ impl FacePass for Refresh<'_> {
         };
         self.ap[f] = self.kept_ap[f] + accumulation;
         self.pcoef[f] = a_now * v_per_d;
-        if let (Some((_, k_gs)), Some(drag)) = (ph.solid, self.drag.as_deref_mut()) {
-            drag[f] = 0.5 * (k_gs[lo] + k_gs[hi]).max(0.0) * v;
+        if let (Some(sd), Some(drag)) = (&ph.solid, self.drag.as_deref_mut()) {
+            drag[f] = sd.face_drag(cells, v);
         }
-    }
-}
-
-/// What one phase's face equation reads of the iterate.
-struct Phase<'a> {
-    rho: f64,
-    floor: f64,
-    alpha_old: &'a [f64],
-    alpha_now: &'a [f64],
-    /// The solid's P_s and K_gs per cell (None for the gas).
-    solid: Option<(&'a [f64], &'a [f64])>,
-    /// Mass fluxes of the first iteration [kg/s].
-    fx: &'a [f64],
-    fz: &'a [f64],
-}
-
-impl<'a> Phase<'a> {
-    fn new(inp: &'a MomentumInputs, state: &'a FlowState, kp: usize) -> Self {
-        let cl = inp.closures;
-        Self {
-            rho: density(inp.cfg, kp),
-            floor: if kp == 0 { 0.0 } else { ALPHA_FLOOR },
-            alpha_old: &inp.old.alpha[kp],
-            alpha_now: &state.alpha[kp],
-            solid: (kp > 0).then(|| {
-                (
-                    cl.solids_pressure[kp - 1].as_slice(),
-                    cl.drag[kp - 1].as_slice(),
-                )
-            }),
-            fx: &inp.mass_x[kp],
-            fz: &inp.mass_z[kp],
-        }
-    }
-
-    /// Face volume fractions (start of the step, now) between cells lo and hi.
-    #[inline(always)]
-    fn fractions(&self, lo: usize, hi: usize) -> (f64, f64) {
-        (
-            (0.5 * (self.alpha_old[lo] + self.alpha_old[hi])).max(self.floor),
-            (0.5 * (self.alpha_now[lo] + self.alpha_now[hi])).max(self.floor),
-        )
     }
 }
 
@@ -245,7 +208,7 @@ impl<'a> Phase<'a> {
 fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
-    let ph = Phase::new(inp, state, kp);
+    let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
     let inv_dt = 1.0 / inp.dt;
     let rows = if kp > 0 { inp.solids_rows.min(nz) } else { nz };
     for k in 0..rows {
@@ -254,8 +217,8 @@ fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
             let f = m.xface(i, k);
             let (lo, hi) = (m.cell(i - 1, k), m.cell(i, k));
             let v_per_d = m.volume_per_dist_u[f];
-            let terms = match ph.solid {
-                Some((p_s, _)) => -v_per_d * (p_s[hi] - p_s[lo]),
+            let terms = match &ph.solid {
+                Some(sd) => sd.pressure_force((lo, hi), v_per_d),
                 None => 0.0,
             };
             let net = if P::NET {
@@ -267,8 +230,9 @@ fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
             } else {
                 0.0
             };
+            let fractions = ph.face_fractions(lo, hi);
             let geometry = (m.volume_u[f], v_per_d, inv_dt);
-            pass.face(f, &ph, (lo, hi), geometry, terms, Some(net));
+            pass.face(f, &ph, (lo, hi), fractions, geometry, terms, Some(net));
         }
     }
 }
@@ -279,7 +243,7 @@ fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
 fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
-    let ph = Phase::new(inp, state, kp);
+    let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
     let inv_dt = 1.0 / inp.dt;
     let g = inp.cfg.gravity;
     let top = if m.has_outlet() { nz } else { nz - 1 };
@@ -296,12 +260,12 @@ fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
             let lo = m.cell(i, k - 1);
             let hi = if is_outlet { lo } else { m.cell(i, k) };
             let (v, v_per_d) = (m.volume_w[f], m.volume_per_dist_w[f]);
-            let a_now = ph.fractions(lo, hi).1;
-            let mut terms = -ph.rho * a_now * g * v;
+            let fractions = ph.face_fractions(lo, hi);
+            let mut terms = -ph.rho * fractions.1 * g * v;
             let mut net = None;
             if !is_outlet {
-                if let Some((p_s, _)) = ph.solid {
-                    terms -= v_per_d * (p_s[hi] - p_s[lo]);
+                if let Some(sd) = &ph.solid {
+                    terms += sd.pressure_force((lo, hi), v_per_d);
                 }
                 net = Some(if P::NET {
                     0.5 * (ph.fx[lo_row + i + 1] + ph.fx[hi_row + i + 1]
@@ -312,7 +276,15 @@ fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
                     0.0
                 });
             }
-            pass.face(f, &ph, (lo, hi), (v, v_per_d, inv_dt), terms, net);
+            pass.face(
+                f,
+                &ph,
+                (lo, hi),
+                fractions,
+                (v, v_per_d, inv_dt),
+                terms,
+                net,
+            );
         }
     }
 }

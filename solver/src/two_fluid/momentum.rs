@@ -201,17 +201,18 @@ impl PhaseRows<'_> {
     }
 }
 
-/// What the face equations of one phase read of it, as slices.
-struct PhaseFields<'a> {
+/// What the face equations of one phase read of it, as slices (also the
+/// refresh of [`super::lagged_coefficients`]).
+pub(super) struct PhaseFields<'a> {
     /// Density [kg/m^3].
-    rho: f64,
+    pub(super) rho: f64,
     /// Floor of the face volume fraction (ALPHA_FLOOR for solids, 0 gas) [-].
     floor: f64,
     /// Effective viscosity per cell [Pa s].
     mu: &'a [f64],
     /// Mass fluxes on x- and z-faces [kg/s].
-    fx: &'a [f64],
-    fz: &'a [f64],
+    pub(super) fx: &'a [f64],
+    pub(super) fz: &'a [f64],
     /// Volume fraction per cell at the start of the step and now [-].
     alpha_old: &'a [f64],
     alpha_now: &'a [f64],
@@ -221,11 +222,11 @@ struct PhaseFields<'a> {
     /// External force density on this family's faces [N/m^3].
     force: &'a [f64],
     /// The solid's stresses (None for the gas).
-    solid: Option<SolidStress<'a>>,
+    pub(super) solid: Option<SolidStress<'a>>,
 }
 
 /// A solid phase's cell closures that enter its face equations.
-struct SolidStress<'a> {
+pub(super) struct SolidStress<'a> {
     /// Solids pressure P_s [Pa].
     pressure: &'a [f64],
     /// Drag coefficient beta per volume [kg/(m^3 s)].
@@ -237,6 +238,20 @@ struct SolidStress<'a> {
 }
 
 impl SolidStress<'_> {
+    /// The solids-pressure force -V (P_s,hi - P_s,lo) / d on the face
+    /// between cells `lo` and `hi` of volume over centre distance `v_per_d` [N].
+    #[inline(always)]
+    pub(super) fn pressure_force(&self, (lo, hi): (usize, usize), v_per_d: f64) -> f64 {
+        -v_per_d * (self.pressure[hi] - self.pressure[lo])
+    }
+
+    /// The drag coupling K_gs,f V of the face between cells `lo` and `hi`
+    /// of volume `v`: the two cells' mean [kg/s].
+    #[inline(always)]
+    pub(super) fn face_drag(&self, (lo, hi): (usize, usize), v: f64) -> f64 {
+        0.5 * (self.drag[lo] + self.drag[hi]).max(0.0) * v
+    }
+
     /// Explicit normal-stress potential q = (lambda - 2/3 mu) div U at cell
     /// c [Pa].
     #[inline(always)]
@@ -246,7 +261,12 @@ impl SolidStress<'_> {
 }
 
 impl<'a> PhaseFields<'a> {
-    fn new(inp: &'a MomentumInputs, state: &'a FlowState, kp: usize, family: FaceFamily) -> Self {
+    pub(super) fn new(
+        inp: &'a MomentumInputs,
+        state: &'a FlowState,
+        kp: usize,
+        family: FaceFamily,
+    ) -> Self {
         let cl = inp.closures;
         let (vel_old, vel, force) = match family {
             FaceFamily::X => (&inp.old.u[kp], &state.u[kp], &inp.force_x[kp]),
@@ -279,7 +299,7 @@ impl<'a> PhaseFields<'a> {
     /// The face volume fractions between cells lo and hi at the start of the
     /// step and now, floored [-].
     #[inline(always)]
-    fn face_fractions(&self, lo: usize, hi: usize) -> (f64, f64) {
+    pub(super) fn face_fractions(&self, lo: usize, hi: usize) -> (f64, f64) {
         (
             (0.5 * (self.alpha_old[lo] + self.alpha_old[hi])).max(self.floor),
             (0.5 * (self.alpha_now[lo] + self.alpha_now[hi])).max(self.floor),
@@ -364,11 +384,11 @@ fn close_row(
     } = cv;
     if let Some(sd) = &ph.solid {
         if gradients {
-            row.b -= v_per_d * (sd.pressure[hi] - sd.pressure[lo]);
+            row.b += sd.pressure_force((lo, hi), v_per_d);
             row.b += v_per_d * (sd.normal_stress(hi) - sd.normal_stress(lo));
         }
         if let Some(drag) = rows.drag.as_deref_mut() {
-            drag[f] = 0.5 * (sd.drag[lo] + sd.drag[hi]).max(0.0) * v;
+            drag[f] = sd.face_drag((lo, hi), v);
         }
     }
     row.b += v * ph.force[f];
