@@ -29,7 +29,10 @@
 //! --dp-tolerance T (the outer iterations' pressure-change tolerance),
 //! --theta-tolerance T and --max-iterations N (the reference keeps the
 //! default Theta tolerance), --pressure-tolerance T (the relative reduction
-//! of each pressure-correction solve; the reference: 1e-2), --iteration-target N
+//! of each pressure-correction solve; the reference: 1e-2),
+//! --volume-fraction-tolerance T (the relative residual of each
+//! volume-fraction correction's CG solve; the reference keeps the
+//! default), --iteration-target N
 //! (time_step.iteration_target of the measured runs; the reference: none),
 //! --seed N (of the noise row's initial noise, 1 by default; the reference
 //! takes the same), --solve-freeboard (solve the
@@ -105,6 +108,8 @@ struct Knobs {
     theta_tol: f64,
     /// Relative residual reduction of each pressure-correction solve.
     pressure_tol: f64,
+    /// Relative residual of each volume-fraction correction's CG solve.
+    vf_tol: f64,
     /// Skip the solids work in the solids-free freeboard.
     skip_freeboard: bool,
     /// The transpose part of the viscous stress.
@@ -130,6 +135,7 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.pressure_change_tolerance = k.dp_tol;
     cfg.outer.theta_tolerance = k.theta_tol;
     cfg.outer.pressure_tolerance = k.pressure_tol;
+    cfg.outer.volume_fraction_tolerance = k.vf_tol;
     cfg.outer.max_iterations = k.max_iterations;
     cfg.time_step.iteration_target = k.iteration_target;
     cfg.time_step.momentum_scheme = k.scheme;
@@ -233,6 +239,10 @@ fn main() {
     let dp_tol: f64 = args.value("--dp-tolerance", defaults.pressure_change_tolerance);
     let theta_tol: f64 = args.value("--theta-tolerance", defaults.theta_tolerance);
     let pressure_tol: f64 = args.value("--pressure-tolerance", defaults.pressure_tolerance);
+    let vf_tol: f64 = args.value(
+        "--volume-fraction-tolerance",
+        defaults.volume_fraction_tolerance,
+    );
     let max_iterations: usize = args.value("--max-iterations", defaults.max_iterations);
     let scheme_option = |key: &str| match get(key).as_deref() {
         None => bed.time_step.momentum_scheme,
@@ -253,6 +263,7 @@ fn main() {
         dp_tol,
         theta_tol,
         pressure_tol,
+        vf_tol,
         max_iterations,
         skip_freeboard: !args.flag("--solve-freeboard"),
         full_stress: args.flag("--transpose-stress"),
@@ -270,7 +281,7 @@ fn main() {
             "20x84,40x167,80x334"
         },
     );
-    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), pressure solves to {pressure_tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}, momentum {scheme:?} (reference {reference_scheme:?})");
+    println!("two-fluid bench: scene A bed, planar, t in [{t0}, {t1}] s, median of {runs} run(s), one thread, outer tolerance {tol:e} (pressure change {dp_tol:e}), pressure solves to {pressure_tol:e}, volume-fraction solves to {vf_tol:e}, Courant target {courant} (solids) / {gas_courant} (gas), closures {closures:?}, momentum {scheme:?} (reference {reference_scheme:?})");
     println!("OpenFOAM twoPhaseEulerFoam on this kind of machine (cases.md): 13.1 CPU-s/s (noise), 18.4 (3x jet) at 40x167; target <= 1.3 and >= 1e6 cell-updates/CPU-s");
     println!(
         "{:>8} {:>6} | {:>8} {:>10} | {:>8} {:>8} {:>5} {:>5} {:>6} {:>4} | {:>6} {:>7} {:>11} {:>8} {:>5} | {:>5} | breakdown % (clos mom p alpha theta) | valid",
@@ -306,6 +317,7 @@ fn main() {
                     dp_tol: reference_dp_tol,
                     theta_tol: defaults.theta_tolerance,
                     pressure_tol: REFERENCE_PRESSURE_TOLERANCE,
+                    vf_tol: defaults.volume_fraction_tolerance,
                     max_iterations: REFERENCE_MAX_ITERATIONS,
                     skip_freeboard: true,
                     full_stress: knobs.full_stress,
