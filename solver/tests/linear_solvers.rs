@@ -660,28 +660,50 @@ fn line_relaxation_is_robust_on_stretched_grids() {
 }
 
 /// The residual a multigrid solve reports (summed inside the cycle's last
-/// pass where it can be) is the true `||b - A x||` of the returned `x`, for
-/// every sweep count and colour order, even and odd grid sizes.
+/// pass where it can be, the FMG pass's included) is the true `||b - A x||`
+/// of the returned `x`, for every sweep count and colour order, V- and
+/// F-solves with and without over-relaxation and with their own FMG sweeps
+/// ([`MultigridConfig::fmg_sweeps`], [`MultigridConfig::fmg_finest_sweeps`]),
+/// even and odd grid sizes.
 #[test]
 fn reported_multigrid_residual_is_the_true_residual() {
     for (nx, nz) in [(33, 20), (16, 45)] {
         let g = Grid::uniform(Geometry::Planar, nx, nz, 1.0, 0.8, Boundaries::column()).unwrap();
         let op = operator(&g, bed_jump(0.4), column_bc());
         let b = op.rhs(&source(&g)).unwrap();
-        for (pre, post, symmetric) in [
+        let fmg_mixes = [
+            (None, None, 1.0),
+            (None, None, 1.3),
+            (Some((1, 1)), None, 1.35),
+            (None, Some((1, 0)), 1.0),
+            (Some((1, 1)), Some((0, 1)), 1.3),
+        ];
+        for ((pre, post, symmetric), cycle, (fmg, fin, omega)) in [
             (2, 2, false),
             (2, 2, true),
             (1, 0, false),
             (0, 1, false),
             (1, 3, true),
-        ] {
+        ]
+        .into_iter()
+        .flat_map(|s| {
+            [(s, Cycle::V, fmg_mixes[0])]
+                .into_iter()
+                .chain(fmg_mixes.map(|m| (s, Cycle::F, m)))
+        }) {
             let mut mg = Multigrid::new(MultigridConfig {
+                cycle,
                 pre_sweeps: pre,
                 post_sweeps: post,
                 symmetric_smoothing: symmetric,
+                red_over_relaxation: omega,
+                fmg_sweeps: fmg,
+                fmg_finest_sweeps: fin,
                 ..Default::default()
             });
-            for max_iterations in [1, 2, 3] {
+            // 0 cycles: the initial residual (from zero, the right-hand
+            // side's norm, not computed again); 1 with F: the FMG pass.
+            for max_iterations in [0, 1, 2, 3] {
                 let mut x = vec![0.0; op.len()];
                 let o = SolveOptions {
                     rel_tol: 1e-14,
@@ -695,9 +717,12 @@ fn reported_multigrid_residual_is_the_true_residual() {
                 let mut r = vec![0.0; op.len()];
                 op.residual(&x, &b, &mut r);
                 let truth = norm2(&r);
+                // Cells left at zero residual by their last update hold
+                // rounding-level residuals the fused norm skips: an
+                // absolute floor far below any real omission.
                 assert!(
-                    (reported - truth).abs() <= 1e-9 * truth,
-                    "{nx}x{nz} V({pre},{post}) symmetric {symmetric}, {max_iterations} cycles: reported {reported:e}, true {truth:e}"
+                    (reported - truth).abs() <= 1e-9 * truth + 1e-14 * norm2(&b),
+                    "{nx}x{nz} {cycle:?} V({pre},{post}) symmetric {symmetric}, FMG {fmg:?} / {fin:?}, omega {omega}, {max_iterations} cycles: reported {reported:e}, true {truth:e}"
                 );
             }
         }
@@ -759,4 +784,169 @@ fn over_relaxed_red_cells_converge_faster_and_agree_with_faer() {
             "omega {omega} accepted"
         );
     }
+}
+
+/// The manufactured unit-square Poisson problem of the poisson bench
+/// (`u = 0` on the walls): operator, right-hand side, exact solution.
+fn manufactured_poisson(n: usize) -> (DiffusionOperator, Vec<f64>, Field) {
+    let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let op = operator(&g, |_, _| 1.0, walls_zero());
+    let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
+    let f = Field::from_fn_cells(&g, |x, z| {
+        let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
+        xpp * zv + xv * zpp
+    });
+    let b = op.rhs(&f).unwrap();
+    (op, b, exact)
+}
+
+/// The cycle mixes of issue 9's constant-coefficient targets (the poisson
+/// bench's "Cycle mixes" table, docs/multigrid.md "Issue 9 targets"):
+/// F-solves with V(1,1) cycles and red over-relaxation 1.3, with V(1,2)
+/// cycles at 1.35 after an FMG pass of V(1,1) ([`MultigridConfig::fmg_sweeps`]),
+/// and with a V(2,1) finest FMG cycle ([`MultigridConfig::fmg_finest_sweeps`]).
+/// Each reaches 1e-8 from zero in at most 7 iterations (measured 5-7 at
+/// 128^2 and 256^2), agrees with faer to 1e-9 solved to 1e-12 from zero and
+/// from a warm start, and its FMG pass alone is within the discretisation
+/// error (algebraic error 0.64-0.73 of it).
+#[test]
+fn issue_9_cycle_mixes_converge_and_agree_with_faer() {
+    let v11 = MultigridConfig {
+        cycle: Cycle::F,
+        pre_sweeps: 1,
+        post_sweeps: 1,
+        red_over_relaxation: 1.3,
+        ..Default::default()
+    };
+    let mixes = [
+        ("F V(1,1) w1.3", v11.clone()),
+        (
+            "F V(1,2) w1.35, FMG V(1,1)",
+            MultigridConfig {
+                post_sweeps: 2,
+                red_over_relaxation: 1.35,
+                fmg_sweeps: Some((1, 1)),
+                ..v11.clone()
+            },
+        ),
+        (
+            "F V(1,1) w1.3, finest FMG V(2,1)",
+            MultigridConfig {
+                fmg_finest_sweeps: Some((2, 1)),
+                ..v11
+            },
+        ),
+    ];
+    for n in [128, 256] {
+        let (op, b, exact) = manufactured_poisson(n);
+        let mut xd = vec![0.0; op.len()];
+        Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+        let e_disc = rel_diff(&xd, exact.as_slice());
+        for (what, config) in &mixes {
+            let mut mg = Multigrid::new(config.clone());
+            let mut x = vec![0.0; op.len()];
+            let s = mg
+                .solve(
+                    &op,
+                    &b,
+                    &mut x,
+                    &SolveOptions {
+                        rel_tol: 1e-8,
+                        abs_tol: 0.0,
+                        max_iterations: 100,
+                    },
+                )
+                .unwrap();
+            let mut r = vec![0.0; op.len()];
+            op.residual(&x, &b, &mut r);
+            assert!(
+                s.iterations <= 7 && norm2(&r) <= 1e-8 * norm2(&b),
+                "{n}^2 {what}: {} iterations, residual {:e}",
+                s.iterations,
+                norm2(&r) / norm2(&b)
+            );
+            let o = SolveOptions {
+                rel_tol: 1e-12,
+                ..tight()
+            };
+            x.iter_mut().for_each(|v| *v = 0.0);
+            mg.solve(&op, &b, &mut x, &o).unwrap();
+            let e = rel_diff(&x, &xd);
+            // Warm start (the FMG pass on the defect): from a perturbed faer solution.
+            let mut xw: Vec<f64> = xd
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v * (1.0 + 0.1 * ((i % 7) as f64 - 3.0)))
+                .collect();
+            mg.solve(&op, &b, &mut xw, &o).unwrap();
+            let e_warm = rel_diff(&xw, &xd);
+            let mut xf = vec![0.0; op.len()];
+            mg.full_multigrid(&op, &b, &mut xf).unwrap();
+            let ratio = rel_diff(&xf, &xd) / e_disc;
+            println!(
+                "{n}^2 {what}: {} iterations to 1e-8, vs faer {e:.1e} (warm {e_warm:.1e}), FMG algebraic / discretisation error {ratio:.3}",
+                s.iterations
+            );
+            assert!(
+                e < 1e-9 && e_warm < 1e-9,
+                "{n}^2 {what}: differs from faer by {e:e} / warm {e_warm:e}"
+            );
+            assert!(
+                ratio <= 0.8,
+                "{n}^2 {what}: FMG algebraic error {ratio} of e_disc"
+            );
+        }
+    }
+}
+
+/// [`MultigridConfig::fmg_sweeps`] and [`MultigridConfig::fmg_finest_sweeps`]
+/// equal to the cycle's own sweeps change no bit of an FMG pass or an
+/// F-solve; fewer sweeps below the finest level, then on it too, leave a
+/// larger algebraic error (`fmg_finest_sweeps` unset follows `fmg_sweeps`).
+#[test]
+fn fmg_sweeps_default_to_the_cycle_sweeps() {
+    let (op, b, _) = manufactured_poisson(96);
+    let base = MultigridConfig {
+        cycle: Cycle::F,
+        ..Default::default()
+    };
+    let run = |config: MultigridConfig| {
+        let mut mg = Multigrid::new(config);
+        let mut pass = vec![0.0; op.len()];
+        mg.full_multigrid(&op, &b, &mut pass).unwrap();
+        let mut x = vec![0.0; op.len()];
+        let o = SolveOptions {
+            rel_tol: 1e-12,
+            ..tight()
+        };
+        mg.solve(&op, &b, &mut x, &o).unwrap();
+        (pass, x)
+    };
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let (pass, x) = run(base.clone());
+    let (pass_same, x_same) = run(MultigridConfig {
+        fmg_sweeps: Some((2, 2)),
+        fmg_finest_sweeps: Some((2, 2)),
+        ..base.clone()
+    });
+    assert_eq!(bits(&pass), bits(&pass_same));
+    assert_eq!(bits(&x), bits(&x_same));
+    let mut xd = vec![0.0; op.len()];
+    Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+    let (coarse_only, _) = run(MultigridConfig {
+        fmg_sweeps: Some((1, 1)),
+        fmg_finest_sweeps: Some((2, 2)),
+        ..base.clone()
+    });
+    let (cheap, _) = run(MultigridConfig {
+        fmg_sweeps: Some((1, 1)),
+        ..base
+    });
+    let (e_pass, e_coarse_only, e_cheap) = (
+        rel_diff(&pass, &xd),
+        rel_diff(&coarse_only, &xd),
+        rel_diff(&cheap, &xd),
+    );
+    println!("FMG algebraic error: V(2,2) {e_pass:.2e}, V(1,1) below the finest {e_coarse_only:.2e}, V(1,1) {e_cheap:.2e}");
+    assert!(e_pass < e_coarse_only && e_coarse_only < e_cheap);
 }

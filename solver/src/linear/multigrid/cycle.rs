@@ -245,14 +245,20 @@ pub(crate) fn energy_products(level: &Level) -> (f64, f64) {
 /// Full multigrid for `levels[0].f`, overwriting `levels[0].u`: the
 /// right-hand side is restricted to every level, solved exactly on the
 /// coarsest, and each finer level starts from the interpolated coarser
-/// solution and takes one V-cycle. The result is within a small factor of the
-/// discretisation error at the cost of about one and a half V-cycles.
+/// solution and takes one V-cycle (`coarse` smoothing on the coarser levels,
+/// `finest` for the cycle from the finest level). The result is within a
+/// small factor of the discretisation error at the cost of about one and a
+/// half V-cycles. With `norm_of = Some(zero_colour)` also the squared
+/// residual norm of the result where the finest cycle's fused path summed
+/// it (as [`v_cycle_residual`]; `None` where it did not).
 pub(crate) fn full_multigrid(
     levels: &mut [Level],
     transfers: &mut [Transfer],
     coarsest: &mut CoarsestSolver,
-    smoothing: Smoothing,
-) {
+    coarse: Smoothing,
+    finest: Smoothing,
+    norm_of: Option<Option<usize>>,
+) -> Option<f64> {
     let n = levels.len();
     for l in 0..n - 1 {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
@@ -262,6 +268,10 @@ pub(crate) fn full_multigrid(
     for l in (0..n - 1).rev() {
         let (fine, rest) = levels[l..].split_first_mut().expect("l < n");
         transfers[l].prolong(&rest[0], fine, Prolonged::Replace);
-        v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, smoothing);
+        if l == 0 {
+            return cycle(levels, transfers, coarsest, finest, norm_of);
+        }
+        v_cycle(&mut levels[l..], &mut transfers[l..], coarsest, coarse);
     }
+    None
 }

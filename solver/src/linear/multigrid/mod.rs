@@ -104,6 +104,15 @@ pub struct MultigridConfig {
     /// to two V-cycles in ten on Poisson (`cargo xtask bench poisson`);
     /// must lie in (0, 2).
     pub red_over_relaxation: f64,
+    /// Sweeps `(pre, post)` of the V-cycles of a full-multigrid pass (the
+    /// first iteration of [`Cycle::F`] and [`Multigrid::full_multigrid`])
+    /// on every level but the finest; `None` (the default):
+    /// `(pre_sweeps, post_sweeps)`, as the solve's cycles.
+    pub fmg_sweeps: Option<(usize, usize)>,
+    /// Sweeps `(pre, post)` of the last V-cycle of a full-multigrid pass,
+    /// the one from the finest level (its coarser levels included);
+    /// `None` (the default): those of [`MultigridConfig::fmg_sweeps`].
+    pub fmg_finest_sweeps: Option<(usize, usize)>,
 }
 
 /// Coarse operators and transfers of the hierarchy.
@@ -181,6 +190,18 @@ impl MultigridConfig {
         }
     }
 
+    /// The smoothing of a full-multigrid pass: that of the V-cycles from
+    /// the coarser levels, and that of the finest level's cycle (see
+    /// [`MultigridConfig::fmg_sweeps`], [`MultigridConfig::fmg_finest_sweeps`]).
+    fn fmg_smoothing(&self) -> (Smoothing, Smoothing) {
+        let with = |sweeps: Option<(usize, usize)>, s: Smoothing| match sweeps {
+            Some((pre, post)) => Smoothing { pre, post, ..s },
+            None => s,
+        };
+        let coarse = with(self.fmg_sweeps, self.smoothing());
+        (coarse, with(self.fmg_finest_sweeps, coarse))
+    }
+
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
     /// cycles and [`Smoother::Auto`] (lines on the levels with stretched
     /// cells): the robust choice for pressure-correction operators
@@ -208,6 +229,8 @@ impl Default for MultigridConfig {
             smoother: Smoother::RedBlack,
             coarse_operator: CoarseOperator::Rediscretised,
             red_over_relaxation: 1.0,
+            fmg_sweeps: None,
+            fmg_finest_sweeps: None,
         }
     }
 }
@@ -328,6 +351,16 @@ impl Hierarchy {
             let q = level.at(0, k);
             level.f[q..q + nx].copy_from_slice(&b[k * nx..(k + 1) * nx]);
             level.u[q..q + nx].copy_from_slice(&x[k * nx..(k + 1) * nx]);
+        }
+    }
+
+    /// [`Hierarchy::load`] of the right-hand side alone (for a pass that
+    /// overwrites the whole iterate before reading it).
+    fn load_rhs(level: &mut Level, b: &[f64]) {
+        let nx = level.nx;
+        for k in 0..level.nz {
+            let q = level.at(0, k);
+            level.f[q..q + nx].copy_from_slice(&b[k * nx..(k + 1) * nx]);
         }
     }
 
@@ -495,13 +528,21 @@ impl Multigrid {
         x: &mut [f64],
     ) -> Result<(), SolverError> {
         check_system(op, b, x)?;
-        let smoothing = self.config.smoothing();
+        let (coarse, finest) = self.config.fmg_smoothing();
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
-        Hierarchy::load(&mut h.levels[0], b, x);
+        // FMG replaces every value of the finest iterate: `x` is not read.
+        Hierarchy::load_rhs(&mut h.levels[0], b);
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], true);
         }
-        full_multigrid(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
+        full_multigrid(
+            &mut h.levels,
+            &mut h.transfers,
+            &mut h.coarsest,
+            coarse,
+            finest,
+            None,
+        );
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], false);
         }
@@ -625,15 +666,29 @@ impl LinearSolver for Multigrid {
         let method = self.name();
         let cycle = self.config.cycle;
         let smoothing = self.config.smoothing();
+        let (fmg_coarse, fmg_finest) = self.config.fmg_smoothing();
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
         let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
-        Hierarchy::load(&mut h.levels[0], b, x);
+        // From zero the residual is the right-hand side (`f - A 0 = f`
+        // exactly, summed in the same order): no residual pass. An F-cycle
+        // from zero starts with FMG, which replaces the whole iterate: no
+        // copy of the zeros either.
+        let zero_start = x.iter().all(|v| *v == 0.0);
+        if zero_start && cycle == Cycle::F && opts.max_iterations >= 1 {
+            Hierarchy::load_rhs(&mut h.levels[0], b);
+        } else {
+            Hierarchy::load(&mut h.levels[0], b, x);
+        }
         if h.singular {
             Hierarchy::remove_mean(&mut h.levels[0], true);
         }
         let rhs_norm = h.rhs_norm();
-        let initial_residual = h.residual_norm(None);
+        let initial_residual = if zero_start {
+            rhs_norm
+        } else {
+            h.residual_norm(None)
+        };
         let target = stopping_residual(opts, rhs_norm, initial_residual, request.reduction)?;
         self.history.push(initial_residual);
         let mut stats = SolveStats {
@@ -651,8 +706,9 @@ impl LinearSolver for Multigrid {
             let mut fused = None;
             if it == 1 && cycle == Cycle::F {
                 // FMG on the defect: e = FMG(b - A x), x += e (x keeps the warm start).
+                zero_colour = fmg_finest.zero_residual_colour(&h.levels[0]);
                 let fine = &mut h.levels[0];
-                let warm = x.iter().any(|v| *v != 0.0);
+                let warm = !zero_start;
                 if warm {
                     for k in 0..fine.nz {
                         for i in 0..fine.nx {
@@ -661,7 +717,16 @@ impl LinearSolver for Multigrid {
                         }
                     }
                 }
-                full_multigrid(&mut h.levels, &mut h.transfers, &mut h.coarsest, smoothing);
+                // From zero (and not singular) the residual norm of the
+                // result is summed inside the finest cycle's last pass.
+                fused = full_multigrid(
+                    &mut h.levels,
+                    &mut h.transfers,
+                    &mut h.coarsest,
+                    fmg_coarse,
+                    fmg_finest,
+                    (!warm && !h.singular).then_some(zero_colour),
+                );
                 if warm {
                     let fine = &mut h.levels[0];
                     let nx = fine.nx;
