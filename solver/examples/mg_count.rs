@@ -1,10 +1,11 @@
 //! Instruction-count driver for the multigrid Poisson solve (callgrind):
-//! `mg_count [n] [solves] [omega] [f|v] [refreshes]` builds the n^2 Poisson
+//! `mg_count [n] [solves] [omega] [f|v] [refreshes] [pre,post]` builds the n^2 Poisson
 //! problem of the poisson bench and runs `solves` solves to 1e-8 from zero
 //! (V(2,2), or the F-solve with `f`), printing the iterations and a checksum
 //! of the result (the same checksum before and after a change means the
 //! same bits); then `refreshes` in-place refreshes of the hierarchy for a
-//! changed operator (what the bench's refresh column times).
+//! changed operator (what the bench's refresh column times). `pre,post`:
+//! the sweeps of every cycle, the FMG pass's included (default 2,2).
 
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
 use solver::linear::{LinearSolver, SolveOptions};
@@ -19,6 +20,10 @@ fn main() {
     let omega: f64 = a.get(3).map_or(1.0, |s| s.parse().expect("omega"));
     let f_cycle = a.get(4).is_some_and(|s| s == "f");
     let refreshes: usize = a.get(5).map_or(0, |s| s.parse().expect("refreshes"));
+    let (pre, post) = a.get(6).map_or((2, 2), |s| {
+        let (p, q) = s.split_once(',').expect("pre,post");
+        (p.parse().expect("pre"), q.parse().expect("post"))
+    });
     let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
     let ones = Field::from_fn_cells(&g, |_, _| 1.0);
     let (kx, kz) = solver::operators::harmonic_face_coefficients(&g, &ones).unwrap();
@@ -36,6 +41,8 @@ fn main() {
     let mut mg = Multigrid::new(MultigridConfig {
         cycle: if f_cycle { Cycle::F } else { Cycle::V },
         red_over_relaxation: omega,
+        pre_sweeps: pre,
+        post_sweeps: post,
         ..Default::default()
     });
     let o = SolveOptions {
