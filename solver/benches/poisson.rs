@@ -87,6 +87,64 @@ fn manufactured_source(x: f64, z: f64) -> f64 {
     xpp * zv + xv * zpp
 }
 
+/// One configuration of the cycle-mix table, measured.
+struct MixRow {
+    name: &'static str,
+    t_solve: f64,
+    stats: SolveStats,
+    t_pass: f64,
+    e_pass: f64,
+    v_last: f64,
+}
+
+/// The F-solve configurations the cycle-mix table compares (issue 9,
+/// docs/multigrid.md "Issue 9 targets").
+fn cycle_mixes() -> Vec<(&'static str, MultigridConfig)> {
+    let f = MultigridConfig {
+        cycle: Cycle::F,
+        ..Default::default()
+    };
+    vec![
+        ("V(2,2) (V(2,2))", f.clone()),
+        (
+            "V(2,2) w1.3 (V(2,2) w1.3)",
+            MultigridConfig {
+                red_over_relaxation: 1.3,
+                ..f.clone()
+            },
+        ),
+        (
+            "V(1,1) w1.3 (V(1,1) w1.3)",
+            MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 1,
+                red_over_relaxation: 1.3,
+                ..f.clone()
+            },
+        ),
+        (
+            "V(1,2) w1.35 (V(1,1) w1.35)",
+            MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 2,
+                red_over_relaxation: 1.35,
+                fmg_sweeps: Some((1, 1)),
+                ..f.clone()
+            },
+        ),
+        (
+            "V(1,1) w1.3 (V(1,1), fin V(2,1))",
+            MultigridConfig {
+                pre_sweeps: 1,
+                post_sweeps: 1,
+                red_over_relaxation: 1.3,
+                fmg_finest_sweeps: Some((2, 1)),
+                ..f
+            },
+        ),
+    ]
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     // Compare single-threaded codes: multigrid runs on one core.
@@ -113,6 +171,7 @@ fn main() {
     let mut setup_rows = Vec::new();
     let mut jump_rows = Vec::new();
     let mut omega_rows = Vec::new();
+    let mut mix_rows = Vec::new();
     for &n in &sizes {
         let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
         let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
@@ -254,6 +313,35 @@ fn main() {
             sweep,
             t_faer,
         ));
+        // Cycle mixes (issue 9): the F-solve to 1e-8 and the FMG pass of
+        // each, side by side in this run.
+        let mut mix = Vec::new();
+        for (name, config) in cycle_mixes() {
+            let mut m = Multigrid::new(config.clone());
+            let (t_solve, s) = time_solve(&mut m, &op, &b, &opts(100), budget / 2.0);
+            let s = s.unwrap();
+            let mut xm = vec![0.0; cells];
+            let t_pass = best_time(budget / 2.0, 2, || {
+                m.full_multigrid(&op, &b, &mut xm).unwrap()
+            });
+            let e_pass = rel_diff(&xm, &xd);
+            // The cycles' own factor: the last cycle of V-cycles from zero.
+            let mut v = Multigrid::new(MultigridConfig {
+                cycle: Cycle::V,
+                ..config
+            });
+            xm.iter_mut().for_each(|v| *v = 0.0);
+            v.solve(&op, &b, &mut xm, &opts(100)).unwrap();
+            mix.push(MixRow {
+                name,
+                t_solve,
+                stats: s,
+                t_pass,
+                e_pass,
+                v_last: last_ratio(&v),
+            });
+        }
+        mix_rows.push((n, mix, sweep, t_faer, e_disc));
         fmg_rows.push((
             n,
             t_fmg,
@@ -377,6 +465,49 @@ fn main() {
         );
     }
     println!("(faer/V, faer/F: faer's analyse + factor + solve of the first table over these solves, same run)");
+    println!();
+    println!(
+        "Cycle mixes (issue 9): F-solve from zero to 1e-8 and one FMG pass of each configuration"
+    );
+    println!(
+        "{:>6} | {:>33} | {:>8} {:>3} {:>8} {:>6} {:>6} {:>5} {:>7} | {:>7} {:>5} {:>9} {:>8}",
+        "n",
+        "cycles (FMG pass)",
+        "F ms",
+        "it",
+        "resid",
+        "mean",
+        "V last",
+        "sweq",
+        "faer/F",
+        "FMG ms",
+        "sweq",
+        "|u-u_h|",
+        "/|e_disc|"
+    );
+    for (n, mix, sweep, t_faer, e_disc) in mix_rows {
+        for r in mix {
+            println!(
+                "{:>6} | {:>33} | {:>8.2} {:>3} {:>8.1e} {:>6.3} {:>6.3} {:>5.1} {:>7.1} | {:>7.2} {:>5.1} {:>9.2e} {:>8.3}",
+                format!("{n}^2"),
+                r.name,
+                r.t_solve * 1e3,
+                r.stats.iterations,
+                r.stats.relative_residual(),
+                r.stats.convergence_factor(),
+                r.v_last,
+                r.t_solve / sweep,
+                t_faer / r.t_solve,
+                r.t_pass * 1e3,
+                r.t_pass / sweep,
+                r.e_pass,
+                r.e_pass / e_disc
+            );
+        }
+    }
+    println!("(resid: final relative residual; mean: its mean factor per iteration, the FMG pass counting as one;");
+    println!(" V last: last-cycle residual ratio of the same cycles as V-cycles from zero (the cycle's own factor);");
+    println!(" |u-u_h|: the FMG pass's result vs the exact discrete solution (faer), relative, and over |e_disc|)");
     println!();
     println!("Multigrid setup: hierarchy build (new grid), and in-place refresh (new coefficients, same grid: what a coefficient change costs)");
     println!(
