@@ -297,14 +297,7 @@ fn full_multigrid_reaches_discretisation_accuracy() {
     // the discretisation error of the exact discrete solution.
     let mut last_e = f64::NAN;
     for n in [32, 64, 128, 256] {
-        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-        let op = operator(&g, |_, _| 1.0, walls_zero());
-        let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
-        let f = Field::from_fn_cells(&g, |x, z| {
-            let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
-            xpp * zv + xv * zpp
-        });
-        let b = op.rhs(&f).unwrap();
+        let (op, b, exact) = manufactured_poisson(n);
         let mut x_discrete = vec![0.0; op.len()];
         Direct::new()
             .solve(&op, &b, &mut x_discrete, &tight())
