@@ -112,7 +112,8 @@ fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
             mg.setup_counts(),
             SetupCounts {
                 builds: 1,
-                refreshes: 1
+                refreshes: 1,
+                finest_refreshes: 0
             }
         );
         // A warm-started multigrid solve: only the method name of its stats.
@@ -136,5 +137,21 @@ fn coefficient_update_and_hierarchy_refresh_allocate_nothing() {
         });
         assert!(n <= 1, "refresh + MG-PCG solve allocated {n} times");
         assert_eq!(pcg.multigrid().unwrap().setup_counts().refreshes, 1);
+        // Keeping the coarse levels (the CFD's later outer iterations): the
+        // finest level's refresh allocates nothing either.
+        pcg.reuse_coarse_levels(true);
+        op.set_face_coefficients(&kx2, &kz2).unwrap();
+        let n = allocations_in(|| {
+            pcg.solve_reduction(&op, &b, &mut xp, 1e-2, &opts).unwrap();
+        });
+        assert!(n <= 1, "finest refresh + MG-PCG solve allocated {n} times");
+        // (On the stretched grid the finest level is relaxed by lines, whose
+        // factors only a full refresh renews: it refreshes in full instead.)
+        let counts = pcg.multigrid().unwrap().setup_counts();
+        if ratio == 1.0 {
+            assert_eq!((counts.finest_refreshes, counts.refreshes), (1, 1));
+        } else {
+            assert_eq!((counts.finest_refreshes, counts.refreshes), (0, 2));
+        }
     }
 }

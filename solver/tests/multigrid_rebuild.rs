@@ -97,14 +97,16 @@ fn coefficient_updates_refresh_the_hierarchy_in_place_and_stay_exact() {
                 mg.setup_counts(),
                 SetupCounts {
                     builds: 1,
-                    refreshes: step
+                    refreshes: step,
+                    finest_refreshes: 0
                 }
             );
             assert_eq!(
                 pcg.multigrid().unwrap().setup_counts(),
                 SetupCounts {
                     builds: 1,
-                    refreshes: step
+                    refreshes: step,
+                    finest_refreshes: 0
                 }
             );
         }
@@ -121,4 +123,96 @@ fn coefficient_updates_refresh_the_hierarchy_in_place_and_stay_exact() {
         assert_eq!(x1, x2);
         assert_eq!(mg.residual_history(), fresh.residual_history());
     }
+}
+
+#[test]
+fn mg_pcg_keeping_the_coarse_levels_solves_the_new_operator() {
+    use solver::linear::bubbling_bed::{mass_imbalance, BubblingBed};
+    // Scene A's column, 40 x 167, a bubbling bed of contrast 1e4, and the
+    // CFD's per-outer-iteration solve (a reduction of 1e-1, from zero).
+    let g = Grid::uniform(Geometry::Planar, 40, 167, 0.1, 0.5, Boundaries::column()).unwrap();
+    let bed = |rise: f64| BubblingBed {
+        rise,
+        ..BubblingBed::default()
+    };
+    let b = mass_imbalance(&g, 3);
+    let (kx0, kz0) = bed(0.0).face_coefficients(&g).unwrap();
+    let mut op = bed(0.0).operator(&g).unwrap();
+    let mut kept = Cg::with_multigrid(MultigridConfig::default());
+    let mut x = vec![0.0; op.len()];
+    kept.solve(&op, &b, &mut x, &tight()).unwrap();
+    kept.reuse_coarse_levels(true);
+    let opts = SolveOptions::default();
+    let counts = |cg: &Cg| cg.multigrid().unwrap().setup_counts();
+    // (1) The coefficients changed smoothly by up to 5 %, as between two
+    // outer iterations of a CFD step: the kept coarse levels serve, in as
+    // many iterations as a fresh hierarchy.
+    let wobble = |k: &[f64]| -> Vec<f64> {
+        k.iter()
+            .enumerate()
+            .map(|(f, v)| v * (1.0 + 0.05 * (0.37 * f as f64).sin()))
+            .collect()
+    };
+    op.set_face_coefficients(&wobble(&kx0), &wobble(&kz0))
+        .unwrap();
+    let solve = |cg: &mut Cg, op: &DiffusionOperator| {
+        let mut x = vec![0.0; op.len()];
+        let s = cg.solve_reduction(op, &b, &mut x, 1e-1, &opts).unwrap();
+        let r: Vec<f64> = {
+            let mut r = vec![0.0; op.len()];
+            op.residual(&x, &b, &mut r);
+            r
+        };
+        (s.iterations, norm2(&r) / norm2(&b))
+    };
+    let (it_fresh, r_fresh) = solve(&mut Cg::with_multigrid(MultigridConfig::default()), &op);
+    let (it_kept, r_kept) = solve(&mut kept, &op);
+    println!("5 % change, 1e-1: kept coarse levels {it_kept} iterations (residual {r_kept:.2e}), fresh {it_fresh} ({r_fresh:.2e})");
+    assert!(r_kept <= 0.1 + 1e-12 && it_kept <= it_fresh + 1);
+    assert_eq!(
+        counts(&kept),
+        SetupCounts {
+            builds: 1,
+            refreshes: 0,
+            finest_refreshes: 1
+        }
+    );
+    // (2) The bubbles risen by 1 cm, a change the coarse levels no longer
+    // describe (a bubble edge crossing a cell changes its coefficient
+    // 1e4-fold; without the fallback this CG diverged, relative residual
+    // 6.9 after 200 iterations): CG renews the whole hierarchy after 10
+    // iterations (cg.rs KEPT_ITERATIONS) and restarts, and solves the new
+    // operator exactly.
+    let (kx2, kz2) = bed(1e-2).face_coefficients(&g).unwrap();
+    op.set_face_coefficients(&kx2, &kz2).unwrap();
+    let mut xd = vec![0.0; op.len()];
+    let sd = Direct::new().solve(&op, &b, &mut xd, &tight()).unwrap();
+    let tight_here = SolveOptions {
+        abs_tol: 10.0 * sd.final_residual,
+        ..tight()
+    };
+    let mut fresh = Cg::with_multigrid(MultigridConfig::default());
+    let mut xf = vec![0.0; op.len()];
+    let sf = fresh.solve(&op, &b, &mut xf, &tight_here).unwrap();
+    x.iter_mut().for_each(|v| *v = 0.0);
+    let sk = kept.solve(&op, &b, &mut x, &tight_here).unwrap();
+    let e = rel_diff(&x, &xd);
+    println!(
+        "1 cm rise, 1e-12: kept coarse levels {} iterations (with the fallback), fresh {}, error {e:.2e}",
+        sk.iterations, sf.iterations
+    );
+    assert!(e < 1e-9, "{e:e}");
+    assert!(sk.iterations <= sf.iterations + 10);
+    assert_eq!(
+        (counts(&kept).refreshes, counts(&kept).finest_refreshes),
+        (1, 2)
+    );
+    // Without the flag the next change refreshes the whole hierarchy.
+    kept.reuse_coarse_levels(false);
+    op.set_face_coefficients(&kx0, &kz0).unwrap();
+    kept.solve(&op, &b, &mut x, &tight()).unwrap();
+    assert_eq!(
+        (counts(&kept).refreshes, counts(&kept).finest_refreshes),
+        (2, 2)
+    );
 }

@@ -7,9 +7,22 @@ use super::{
 };
 use crate::error::SolverError;
 
+/// Iterations a solve may take with a preconditioner whose coarse levels
+/// were kept from an earlier operator ([`LinearSolver::reuse_coarse_levels`])
+/// before the whole hierarchy is renewed and CG restarts: the CFD's
+/// per-outer-iteration solves (a reduction of 1e-1) take 1-2 with a
+/// hierarchy that fits, and 4-5 on the seeded bubbling beds of contrast
+/// 1e4. (The residual norm is no guide: PCG's 2-norm of the residual may
+/// grow 10-fold in its first iterations on high-contrast operators whatever
+/// the preconditioner.) A preconditioner that has become indefinite (r.z
+/// <= 0) is renewed at once.
+const KEPT_ITERATIONS: usize = 10;
+
 /// Conjugate gradients for the symmetric positive definite diffusion operator.
 pub struct Cg {
     preconditioner: Option<Multigrid>,
+    /// See [`LinearSolver::reuse_coarse_levels`].
+    reuse_coarse_levels: bool,
     work: Work,
 }
 
@@ -32,6 +45,7 @@ impl Cg {
     pub fn plain() -> Self {
         Self {
             preconditioner: None,
+            reuse_coarse_levels: false,
             work: Work::default(),
         }
     }
@@ -39,6 +53,7 @@ impl Cg {
     pub fn with_multigrid(config: MultigridConfig) -> Self {
         Self {
             preconditioner: Some(Multigrid::new(config)),
+            reuse_coarse_levels: false,
             work: Work::default(),
         }
     }
@@ -59,6 +74,10 @@ impl LinearSolver for Cg {
         }
     }
 
+    fn reuse_coarse_levels(&mut self, reuse: bool) {
+        self.reuse_coarse_levels = reuse;
+    }
+
     /// See [`LinearSolver::solve_reduction`]: with a reduction, iterates
     /// until the residual is `reduction` times the initial one (or the
     /// `opts` criteria hold).
@@ -68,6 +87,7 @@ impl LinearSolver for Cg {
         let method = self.name();
         let Self {
             preconditioner,
+            reuse_coarse_levels,
             work: Work { r, z, p, ap },
         } = self;
         let n = op.len();
@@ -94,9 +114,17 @@ impl LinearSolver for Cg {
         if r0 <= target {
             return Ok(stats);
         }
+        // Whether the preconditioner keeps coarse levels of an earlier
+        // operator (see `LinearSolver::reuse_coarse_levels`).
+        let mut kept = false;
         if let Some(mg) = preconditioner.as_mut() {
-            // One operator for the whole solve: check it once, not every iteration.
-            mg.prepare_for(op)?;
+            // One operator for the whole solve: check it once, not every
+            // iteration. With `reuse_coarse_levels`, a hierarchy of this
+            // grid renews only its finest level.
+            kept = *reuse_coarse_levels && mg.refresh_finest_level(op)?;
+            if !kept {
+                mg.prepare_for(op)?;
+            }
         }
         let precondition =
             |pc: &mut Option<Multigrid>, r: &[f64], z: &mut [f64]| -> Result<(), SolverError> {
@@ -135,7 +163,22 @@ impl LinearSolver for Cg {
                 return Ok(stats);
             }
             precondition(preconditioner, r, z)?;
-            let rz_new = dot(r, z);
+            let mut rz_new = dot(r, z);
+            // Kept coarse levels that no longer describe the operator make a
+            // poor (or indefinite) preconditioner: the target not met after
+            // KEPT_ITERATIONS, or r.z <= 0. Then renew the whole hierarchy and
+            // restart CG from the current iterate (once).
+            if kept && (it >= KEPT_ITERATIONS || rz_new.is_nan() || rz_new <= 0.0) {
+                kept = false;
+                if let Some(mg) = preconditioner.as_mut() {
+                    mg.prepare_all_for(op)?;
+                }
+                precondition(preconditioner, r, z)?;
+                rz_new = dot(r, z);
+                p.copy_from_slice(z);
+                rz = rz_new;
+                continue;
+            }
             let beta = rz_new / rz;
             rz = rz_new;
             for (pj, zj) in p.iter_mut().zip(&*z) {

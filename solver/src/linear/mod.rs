@@ -170,6 +170,21 @@ pub trait LinearSolver: Send {
     /// [`LinearSolver::solve`] and [`LinearSolver::solve_reduction`] (which
     /// has checked the reduction factor).
     fn solve_request(&mut self, request: SolveRequest<'_>) -> Result<SolveStats, SolverError>;
+
+    /// Whether the next solves may keep the coarse levels of a multigrid
+    /// preconditioner prepared for an earlier operator of the same grid,
+    /// renewing only its finest level (the smoother's operator) for the
+    /// operator at hand (default: ignored; false until set). Only
+    /// [`cg::Cg`] with a multigrid preconditioner honours it: CG iterates
+    /// with the new operator, so the solution and the stopping test are the
+    /// new operator's, and the preconditioner stays symmetric positive
+    /// definite; only its coarse-grid correction is that of the older
+    /// operator. The CFD's pressure correction sets it in the later outer
+    /// iterations of a step, whose operators differ little from the first
+    /// one's (docs/two-fluid.md "Run time", seventh session). A standalone
+    /// multigrid or a direct solve always prepares for the operator it
+    /// solves.
+    fn reuse_coarse_levels(&mut self, _reuse: bool) {}
 }
 
 /// One solve of `op x = b` as a backend receives it from

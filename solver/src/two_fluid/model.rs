@@ -990,6 +990,12 @@ impl TwoFluidModel {
                     imbalance = imbalance_now;
                     report.mixture_residual = imbalance;
                 }
+                // The multigrid preconditioner's coarse levels are made in
+                // the step's first solve; the later ones renew only its
+                // finest level (docs/two-fluid.md "Run time", seventh
+                // session: 3.6 % fewer instructions, the same outer
+                // iterations).
+                self.pressure.reuse_coarse_levels(it > 0 || corrector > 0);
                 let stats = self
                     .pressure
                     .solve(

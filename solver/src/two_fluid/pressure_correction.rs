@@ -101,6 +101,13 @@ impl PressureCorrection {
         }
     }
 
+    /// See [`LinearSolver::reuse_coarse_levels`]: the model sets it for the
+    /// solves after a step's first (whose operators differ from that one's
+    /// only by an outer iteration's change of the coefficients).
+    pub fn reuse_coarse_levels(&mut self, reuse: bool) {
+        self.solver.reuse_coarse_levels(reuse);
+    }
+
     /// The operator and right-hand side of the last solve (`None` before it).
     pub fn system(&self) -> Option<(&DiffusionOperator, &[f64])> {
         self.operator.as_ref().map(|op| (op, self.rhs.as_slice()))

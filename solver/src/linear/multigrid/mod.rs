@@ -421,6 +421,10 @@ pub struct SetupCounts {
     /// the same boundary kinds (e.g. after
     /// [`DiffusionOperator::set_face_coefficients`]): no allocation.
     pub refreshes: usize,
+    /// Refreshes of the finest level alone, the coarse levels kept from an
+    /// earlier operator ([`crate::linear::LinearSolver::reuse_coarse_levels`]
+    /// of MG-PCG): no allocation.
+    pub finest_refreshes: usize,
 }
 
 /// The hierarchy for `op`: the kept one if it was built from this revision of
@@ -585,6 +589,60 @@ impl Multigrid {
 
     /// Builds (or keeps) the hierarchy for `op`, for a sequence of
     /// [`Multigrid::apply_preconditioner`] calls with that operator.
+    /// Renews only the finest level of a kept hierarchy for `op` (its
+    /// operator, as [`Hierarchy::refresh`] loads it) and keeps the transfers,
+    /// the coarse levels and the coarsest factor of the operator they were
+    /// made for. Returns false where that is not possible and a full
+    /// [`Multigrid::prepare_for`] is needed: no hierarchy or one of another
+    /// grid or boundary kinds, a single level (the finest is the coarsest,
+    /// whose factor would be stale), the finest level relaxed by lines, a
+    /// change of singularity (pure Neumann or not), or a finest level that
+    /// cannot be loaded (a non-positive diagonal: the hierarchy is dropped,
+    /// so that the full preparation builds afresh and reports it). For the
+    /// preconditioner of MG-PCG only: a standalone cycle needs its coarse
+    /// levels to match.
+    pub(crate) fn refresh_finest_level(
+        &mut self,
+        op: &DiffusionOperator,
+    ) -> Result<bool, SolverError> {
+        let Some(h) = self.hierarchy.as_mut() else {
+            return Ok(false);
+        };
+        if h.revision == op.revision() {
+            return Ok(true);
+        }
+        if !h.fits(op) || h.levels.len() < 2 || h.levels[0].lines {
+            return Ok(false);
+        }
+        h.revision = 0;
+        if h.levels[0]
+            .load_finest_with(op, smoother::simd_available())
+            .is_err()
+        {
+            // Leave no half-loaded hierarchy behind: the full preparation
+            // builds afresh and reports the error (or coarsens less).
+            self.hierarchy = None;
+            return Ok(false);
+        }
+        if h.levels[0].is_singular() != h.singular {
+            // The coarsest factor was made for the other case: a full refresh.
+            return Ok(false);
+        }
+        h.revision = op.revision();
+        self.counts.finest_refreshes += 1;
+        Ok(true)
+    }
+
+    /// [`Multigrid::prepare_for`] that also renews the coarse levels of a
+    /// hierarchy whose finest level [`Multigrid::refresh_finest_level`]
+    /// already loaded for `op`.
+    pub(crate) fn prepare_all_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
+        if let Some(h) = self.hierarchy.as_mut() {
+            h.revision = 0;
+        }
+        self.prepare_for(op)
+    }
+
     pub(crate) fn prepare_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
         self.prepare(op).map(|_| ())
     }
