@@ -274,3 +274,35 @@ fn distributor_and_walls_together_carry_the_weight_of_a_jetted_bed() {
     assert!(wall > 4e-3 * weight, "wall support {wall:.1} Pa");
     assert!(balance.abs() < 0.25 * (dp - weight).abs() / weight);
 }
+
+/// Advancing in fixed windows shorter than a few steps (an FMU with a fixed
+/// communication step, a fixed exchange step) costs about what one long
+/// advance does: a step cut short at a window's end leaves the policy's
+/// proposal standing (TimeStepPolicy::next_after_cut) instead of the next
+/// step growing back from the cut one 1.15x at a time, which had made 10-ms
+/// windows take 3.1x the steps on scene A 20 x 84.
+#[test]
+fn fixed_windows_cost_about_what_one_advance_does() {
+    let t_end = 0.4;
+    let mut one = jet_bed(Geometry::Planar, 20, 84);
+    one.advance_to(t_end).unwrap();
+    let mut windowed = jet_bed(Geometry::Planar, 20, 84);
+    let window = 0.01;
+    let n = (t_end / window).round() as usize;
+    for k in 1..=n {
+        windowed.advance_to(k as f64 * window).unwrap();
+    }
+    let (s1, _) = one.step_counts();
+    let (sw, _) = windowed.step_counts();
+    let (o1, ow) = (
+        one.timings().outer_iterations,
+        windowed.timings().outer_iterations,
+    );
+    println!("one advance: {s1} steps, {o1} outer iterations; {n} windows of 10 ms: {sw} steps, {ow} outer iterations");
+    // At most one extra (cut) step per window.
+    assert!(sw <= s1 + n, "{sw} steps against {s1} + {n} windows");
+    assert!(
+        (ow as f64) <= 1.5 * o1 as f64,
+        "{ow} outer iterations against {o1}"
+    );
+}

@@ -742,19 +742,33 @@ impl TwoFluidModel {
             ));
         }
         let policy = self.cfg.time_step;
-        let mut dt = self.dt_next.min(dt_max);
+        let proposal = self.dt_next;
+        let mut dt = proposal.min(dt_max);
         let mut rejected = 0;
         loop {
             match self.attempt(dt) {
                 Ok(mut report) => {
                     report.rejected = rejected;
                     self.accept(&report);
-                    self.dt_next = policy.next(
-                        dt,
-                        report.courant,
-                        report.gas_courant,
-                        report.outer_iterations,
-                    );
+                    // A step cut short by `dt_max` (not by a rejection)
+                    // leaves the proposal standing (TimeStepPolicy::
+                    // next_after_cut).
+                    self.dt_next = if rejected == 0 && dt < proposal {
+                        policy.next_after_cut(
+                            dt,
+                            proposal,
+                            report.courant,
+                            report.gas_courant,
+                            report.outer_iterations,
+                        )
+                    } else {
+                        policy.next(
+                            dt,
+                            report.courant,
+                            report.gas_courant,
+                            report.outer_iterations,
+                        )
+                    };
                     self.last = report;
                     return Ok(report);
                 }

@@ -145,6 +145,39 @@ impl TimeStepPolicy {
     /// number `gas_courant` (0 in a gas-only run) and `iterations` outer
     /// iterations, within `dt_max`.
     pub fn next(&self, dt: f64, courant: f64, gas_courant: f64, iterations: usize) -> f64 {
+        self.limited(dt, dt * self.growth, courant, gas_courant, iterations)
+    }
+
+    /// The next step after an accepted one that the caller's bound cut
+    /// short (`dt` < `proposal`, the step the policy had proposed: the end
+    /// of an `advance_to`, an FMU communication point, an exchange step).
+    /// Such a step says nothing about growth, so the proposal stands, within
+    /// what the cut step's Courant numbers allow (they scale with the step).
+    /// Growing from the cut step instead, 1.15x per step, made a run
+    /// coupled every 10 ms take 3.1x the steps and 1.9x the outer
+    /// iterations of an uncut one (scene A 20 x 84 to 2 s; 5 ms: 5.8x and
+    /// 2.9x), since the step never recovered within an exchange window.
+    pub fn next_after_cut(
+        &self,
+        dt: f64,
+        proposal: f64,
+        courant: f64,
+        gas_courant: f64,
+        iterations: usize,
+    ) -> f64 {
+        self.limited(dt, proposal, courant, gas_courant, iterations)
+    }
+
+    /// `grown`, within the Courant targets (from the Courant numbers of a
+    /// step `dt`), the iteration target and `dt_max`.
+    fn limited(
+        &self,
+        dt: f64,
+        grown: f64,
+        courant: f64,
+        gas_courant: f64,
+        iterations: usize,
+    ) -> f64 {
         let by_iterations = match self.iteration_target {
             Some(target) if iterations > target => dt * target as f64 / iterations as f64,
             _ => f64::INFINITY,
@@ -156,7 +189,7 @@ impl TimeStepPolicy {
                 f64::INFINITY
             }
         };
-        (dt * self.growth)
+        grown
             .min(by(courant, self.courant_target))
             .min(by(gas_courant, self.gas_courant_target))
             .min(by_iterations)
@@ -167,6 +200,22 @@ impl TimeStepPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_cut_short_keeps_the_proposal() {
+        let p = TimeStepPolicy::default();
+        // A 1e-4 s step cut from a 2e-3 s proposal at Courant 0.01 (0.2 at
+        // the proposal): the proposal stands, where growing from the cut
+        // step would give 1.15e-4 s.
+        assert_eq!(p.next_after_cut(1e-4, 2e-3, 0.01, 0.02, 3), 2e-3);
+        assert!((p.next(1e-4, 0.01, 0.02, 3) - 1.15e-4).abs() < 1e-18);
+        // Its Courant numbers still bound the next step (0.1 at 1e-4 s:
+        // 0.5 at 5e-4 s).
+        assert!((p.next_after_cut(1e-4, 2e-3, 0.1, 0.0, 3) - 5e-4).abs() < 1e-15);
+        assert!((p.next_after_cut(1e-4, 2e-3, 0.0, 0.1, 3) - 5e-4).abs() < 1e-15);
+        // And dt_max.
+        assert_eq!(p.next_after_cut(1e-4, 1.0, 0.0, 0.0, 3), p.dt_max);
+    }
 
     #[test]
     fn grows_slowly_and_respects_courant() {
