@@ -277,9 +277,9 @@ fn distributor_and_walls_together_carry_the_weight_of_a_jetted_bed() {
 
 /// Advancing in fixed windows shorter than a few steps (an FMU with a fixed
 /// communication step, a fixed exchange step) costs about what one long
-/// advance does: a step cut short at a window's end leaves the policy's
-/// proposal standing (TimeStepPolicy::next_after_cut) instead of the next
-/// step growing back from the cut one 1.15x at a time, which had made 10-ms
+/// advance does: the step after one cut short at a window's end grows from
+/// the policy's proposal (TimeStepPolicy::next_after_cut) instead of
+/// growing back from the cut one 1.15x at a time, which had made 10-ms
 /// windows take 3.1x the steps on scene A 20 x 84.
 #[test]
 fn fixed_windows_cost_about_what_one_advance_does() {

@@ -751,8 +751,8 @@ impl TwoFluidModel {
                     report.rejected = rejected;
                     self.accept(&report);
                     // A step cut short by `dt_max` (not by a rejection)
-                    // leaves the proposal standing (TimeStepPolicy::
-                    // next_after_cut).
+                    // grows as if it had been the proposal
+                    // (TimeStepPolicy::next_after_cut).
                     self.dt_next = if rejected == 0 && dt < proposal {
                         policy.next_after_cut(
                             dt,

@@ -151,10 +151,10 @@ impl TimeStepPolicy {
     /// The next step after an accepted one that the caller's bound cut
     /// short (`dt` < `proposal`, the step the policy had proposed: the end
     /// of an `advance_to`, an FMU communication point, an exchange step).
-    /// Such a step says nothing about growth, so the proposal stands, within
-    /// what the cut step's Courant numbers allow (they scale with the step).
-    /// Growing from the cut step instead, 1.15x per step, made a run
-    /// coupled every 10 ms take 3.1x the steps and 1.9x the outer
+    /// It grows from the proposal, as if the step had been the proposal,
+    /// within what the cut step's Courant numbers allow (they scale with
+    /// the step). Growing from the cut step instead, 1.15x per step, made a
+    /// run coupled every 10 ms take 3.1x the steps and 1.9x the outer
     /// iterations of an uncut one (scene A 20 x 84 to 2 s; 5 ms: 5.8x and
     /// 2.9x), since the step never recovered within an exchange window.
     pub fn next_after_cut(
@@ -165,7 +165,7 @@ impl TimeStepPolicy {
         gas_courant: f64,
         iterations: usize,
     ) -> f64 {
-        self.limited(dt, proposal, courant, gas_courant, iterations)
+        self.limited(dt, proposal * self.growth, courant, gas_courant, iterations)
     }
 
     /// `grown`, within the Courant targets (from the Courant numbers of a
@@ -202,12 +202,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_step_cut_short_keeps_the_proposal() {
+    fn a_step_cut_short_grows_from_the_proposal() {
         let p = TimeStepPolicy::default();
         // A 1e-4 s step cut from a 2e-3 s proposal at Courant 0.01 (0.2 at
-        // the proposal): the proposal stands, where growing from the cut
-        // step would give 1.15e-4 s.
-        assert_eq!(p.next_after_cut(1e-4, 2e-3, 0.01, 0.02, 3), 2e-3);
+        // the proposal): the next grows from the proposal (2.3e-3 s), where
+        // growing from the cut step would give 1.15e-4 s.
+        assert!((p.next_after_cut(1e-4, 2e-3, 0.01, 0.02, 3) - 2.3e-3).abs() < 1e-15);
         assert!((p.next(1e-4, 0.01, 0.02, 3) - 1.15e-4).abs() < 1e-18);
         // Its Courant numbers still bound the next step (0.1 at 1e-4 s:
         // 0.5 at 5e-4 s).
@@ -215,6 +215,11 @@ mod tests {
         assert!((p.next_after_cut(1e-4, 2e-3, 0.0, 0.1, 3) - 5e-4).abs() < 1e-15);
         // And dt_max.
         assert_eq!(p.next_after_cut(1e-4, 1.0, 0.0, 0.0, 3), p.dt_max);
+        // Steps cut every time (an exchange step at 0.9 of the proposal, or
+        // one ulp short of it) still grow 1.15x per step.
+        assert!((p.next_after_cut(0.9e-3, 1e-3, 0.0, 0.0, 3) - 1.15e-3).abs() < 1e-15);
+        let short = 1e-3 * (1.0 - f64::EPSILON);
+        assert!((p.next_after_cut(short, 1e-3, 0.0, 0.0, 3) - 1.15e-3).abs() < 1e-15);
     }
 
     #[test]
