@@ -750,25 +750,19 @@ impl TwoFluidModel {
                 Ok(mut report) => {
                     report.rejected = rejected;
                     self.accept(&report);
-                    // A step cut short by `dt_max` (not by a rejection)
-                    // grows as if it had been the proposal
-                    // (TimeStepPolicy::next_after_cut).
-                    self.dt_next = if rejected == 0 && dt < proposal {
-                        policy.next_after_cut(
-                            dt,
-                            proposal,
-                            report.courant,
-                            report.gas_courant,
-                            report.outer_iterations,
-                        )
-                    } else {
-                        policy.next(
-                            dt,
-                            report.courant,
-                            report.gas_courant,
-                            report.outer_iterations,
-                        )
-                    };
+                    // Without a rejection the step was the proposal, or the
+                    // proposal cut short by `dt_max`, and grows as if it
+                    // had been the proposal (TimeStepPolicy::next_after_cut,
+                    // which is `next` for an uncut step); after one, it
+                    // grows from the retried step.
+                    let proposed = if rejected == 0 { proposal } else { dt };
+                    self.dt_next = policy.next_after_cut(
+                        dt,
+                        proposed,
+                        report.courant,
+                        report.gas_courant,
+                        report.outer_iterations,
+                    );
                     self.last = report;
                     return Ok(report);
                 }

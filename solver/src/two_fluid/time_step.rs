@@ -153,7 +153,8 @@ impl TimeStepPolicy {
     /// of an `advance_to`, an FMU communication point, an exchange step).
     /// It grows from the proposal, as if the step had been the proposal,
     /// within what the cut step's Courant numbers allow (they scale with
-    /// the step). Growing from the cut step instead, 1.15x per step, made a
+    /// the step). With `proposal == dt` (a step that was not cut) it is
+    /// [`TimeStepPolicy::next`]. Growing from the cut step instead, 1.15x per step, made a
     /// run coupled every 10 ms take 3.1x the steps and 1.9x the outer
     /// iterations of an uncut one (scene A 20 x 84 to 2 s; 5 ms: 5.8x and
     /// 2.9x), since the step never recovered within an exchange window.

@@ -587,8 +587,6 @@ impl Multigrid {
         self.apply_preconditioner(r, z)
     }
 
-    /// Builds (or keeps) the hierarchy for `op`, for a sequence of
-    /// [`Multigrid::apply_preconditioner`] calls with that operator.
     /// Renews only the finest level of a kept hierarchy for `op` (its
     /// operator, as [`Hierarchy::refresh`] loads it) and keeps the transfers,
     /// the coarse levels and the coarsest factor of the operator they were
@@ -643,6 +641,8 @@ impl Multigrid {
         self.prepare_for(op)
     }
 
+    /// Builds (or keeps) the hierarchy for `op`, for a sequence of
+    /// [`Multigrid::apply_preconditioner`] calls with that operator.
     pub(crate) fn prepare_for(&mut self, op: &DiffusionOperator) -> Result<(), SolverError> {
         self.prepare(op).map(|_| ())
     }
