@@ -34,22 +34,14 @@
 
 mod common;
 
-use common::best_time;
+use common::{best_time, rel_diff, unit_square_poisson, UnitSquarePoisson};
 use solver::linear::cg::Cg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
-use solver::linear::{norm2, LinearSolver, SolveOptions};
-use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
-use solver::{Boundaries, Field, Geometry, Grid};
-use std::f64::consts::PI;
+use solver::linear::{LinearSolver, SolveOptions};
+use solver::Field;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-
-fn mode(a: f64, s: f64) -> (f64, f64) {
-    let e = (a * s).exp();
-    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
-    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
-}
 
 struct Point {
     n: usize,
@@ -73,15 +65,6 @@ fn add_mark(marks: &mut String, mark: &str) {
     marks.push_str(mark);
 }
 
-/// `div grad u` on the unit square of `n x n` cells, `u = 0` on every side.
-fn poisson_operator(n: usize) -> (Grid, DiffusionOperator) {
-    let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-    let cell = Field::from_fn_cells(&g, |_, _| 1.0);
-    let (kx, kz) = harmonic_face_coefficients(&g, &cell).unwrap();
-    let op = DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
-    (g, op)
-}
-
 /// Solves of the warm-started series (module doc).
 const WARM_STEPS: usize = 20;
 
@@ -89,7 +72,7 @@ const WARM_STEPS: usize = 20;
 /// the mean time per solve [s] and the largest relative algebraic error
 /// `||x - x_direct|| / ||x_direct||` over the series.
 fn warm_series(n: usize, e_disc: f64) {
-    let (g, op) = poisson_operator(n);
+    let UnitSquarePoisson { grid: g, op, .. } = unit_square_poisson(n);
     // A Gaussian charge that rises by 2 % of the domain per solve.
     let rhs = |step: usize| {
         let z0 = 0.3 + 0.02 * step as f64;
@@ -143,8 +126,7 @@ fn warm_series(n: usize, e_disc: f64) {
             let s = mg.solve(&op, &rhs[step], &mut x, &o).unwrap();
             time += common::thread_seconds() - t;
             cycles += s.iterations;
-            let d: Vec<f64> = x.iter().zip(&exact[step]).map(|(a, e)| a - e).collect();
-            worst = worst.max(norm2(&d) / norm2(&exact[step]));
+            worst = worst.max(rel_diff(&x, &exact[step]));
         }
         println!(
             "{n:>5}^2  {name:<34} {:>9.3} ms/solve {:>5.2} cycles/solve  algebraic error {:.2e} ({:.1e} of the discretisation error {:.2e})",
@@ -179,17 +161,8 @@ fn main() {
     let mut points = Vec::new();
     let mut disc_error = Vec::new();
     for &n in &sizes {
-        let (g, op) = poisson_operator(n);
-        let f = Field::from_fn_cells(&g, |x, z| {
-            let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
-            xpp * zv + xv * zpp
-        });
-        let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
-        let b = op.rhs(&f).unwrap();
-        let error = |x: &[f64]| {
-            let d: Vec<f64> = x.iter().zip(exact.as_slice()).map(|(a, e)| a - e).collect();
-            norm2(&d) / norm2(exact.as_slice())
-        };
+        let UnitSquarePoisson { op, b, exact, .. } = unit_square_poisson(n);
+        let error = |x: &[f64]| rel_diff(x, exact.as_slice());
         // The discrete solution (faer, exact to rounding) and the algebraic
         // error of an iterate against it.
         let mut xd = vec![0.0; op.len()];
@@ -197,10 +170,7 @@ fn main() {
             .solve(&op, &b, &mut xd, &SolveOptions::default())
             .unwrap();
         let discrete = xd.clone();
-        let algebraic = |x: &[f64]| {
-            let d: Vec<f64> = x.iter().zip(&discrete).map(|(a, e)| a - e).collect();
-            norm2(&d) / norm2(&discrete)
-        };
+        let algebraic = |x: &[f64]| rel_diff(x, &discrete);
         let budget = 0.3;
         let mut run = |name: &str, tol: f64, solver: &mut dyn LinearSolver, cap: usize| {
             let o = SolveOptions {

@@ -21,20 +21,16 @@ use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
 use solver::linear::{norm2, LinearSolver, SolveOptions, SolveStats};
 use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
 use solver::{Boundaries, Field, Geometry, Grid};
-use std::f64::consts::PI;
 mod common;
 
-use common::{best_time, grid_sizes, opts, refresh_time};
+use common::{
+    best_time, grid_sizes, opts, refresh_time, rel_diff, unit_square_poisson, UnitSquarePoisson,
+};
 
 fn operator(grid: &Grid, eps: impl Fn(f64, f64) -> f64, bc: ScalarBc) -> DiffusionOperator {
     let cell = Field::from_fn_cells(grid, eps);
     let (kx, kz) = harmonic_face_coefficients(grid, &cell).unwrap();
     DiffusionOperator::assemble(grid, kx, kz, bc).unwrap()
-}
-
-fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
-    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-    norm2(&d) / norm2(b)
 }
 
 /// Times a solve from zero; returns (best time, stats of the last solve).
@@ -68,23 +64,6 @@ fn last_ratio(mg: &Multigrid) -> f64 {
     } else {
         f64::NAN
     }
-}
-
-/// `e^(a s) sin(pi s)` and its second derivative.
-fn mode(a: f64, s: f64) -> (f64, f64) {
-    let e = (a * s).exp();
-    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
-    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
-}
-
-fn manufactured_solution(x: f64, z: f64) -> f64 {
-    mode(1.0, x).0 * mode(0.5, z).0
-}
-
-fn manufactured_source(x: f64, z: f64) -> f64 {
-    let (xv, xpp) = mode(1.0, x);
-    let (zv, zpp) = mode(0.5, z);
-    xpp * zv + xv * zpp
 }
 
 /// One configuration of the cycle-mix table, measured.
@@ -173,11 +152,7 @@ fn main() {
     let mut omega_rows = Vec::new();
     let mut mix_rows = Vec::new();
     for &n in &sizes {
-        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-        let op = operator(&g, |_, _| 1.0, ScalarBc::all(SideBc::zero_value()));
-        let f = Field::from_fn_cells(&g, manufactured_source);
-        let exact = Field::from_fn_cells(&g, manufactured_solution);
-        let b = op.rhs(&f).unwrap();
+        let UnitSquarePoisson { op, b, exact, .. } = unit_square_poisson(n);
         let cells = op.len();
         let budget = 1.0;
 

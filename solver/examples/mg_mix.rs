@@ -12,14 +12,11 @@
 
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Cycle, Multigrid, MultigridConfig};
-use solver::linear::{norm2, LinearSolver, SolveOptions};
-use solver::operators::{DiffusionOperator, ScalarBc, SideBc};
-use solver::{Boundaries, Field, Geometry, Grid};
-use std::f64::consts::PI;
+use solver::linear::{LinearSolver, SolveOptions};
 
 #[path = "../benches/common/mod.rs"]
 mod common;
-use common::{best_time, opts};
+use common::{best_time, opts, rel_diff, unit_square_poisson, UnitSquarePoisson};
 
 fn parse_pair(s: &str) -> (usize, usize) {
     let (a, b) = s.split_once(',').expect("pre,post");
@@ -53,34 +50,14 @@ fn parse(spec: &str) -> MultigridConfig {
     c
 }
 
-fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
-    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-    norm2(&d) / norm2(b)
-}
-
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     faer::set_global_parallelism(faer::Par::Seq);
     let sizes: Vec<usize> = a[1].split(',').map(|v| v.parse().expect("n")).collect();
     let rounds: usize = a[2].parse().expect("rounds");
     let specs = &a[3..];
-    let mode = |a: f64, s: f64| {
-        let e = (a * s).exp();
-        let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
-        (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
-    };
     for &n in &sizes {
-        let g = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
-        let ones = Field::from_fn_cells(&g, |_, _| 1.0);
-        let (kx, kz) = solver::operators::harmonic_face_coefficients(&g, &ones).unwrap();
-        let op =
-            DiffusionOperator::assemble(&g, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
-        let src = Field::from_fn_cells(&g, |x, z| {
-            let ((xv, xpp), (zv, zpp)) = (mode(1.0, x), mode(0.5, z));
-            xpp * zv + xv * zpp
-        });
-        let exact = Field::from_fn_cells(&g, |x, z| mode(1.0, x).0 * mode(0.5, z).0);
-        let b = op.rhs(&src).unwrap();
+        let UnitSquarePoisson { op, b, exact, .. } = unit_square_poisson(n);
         let cells = op.len();
         let mut xd = vec![0.0; cells];
         let t_faer = best_time(0.0, 1, || {

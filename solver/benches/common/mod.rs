@@ -1,11 +1,14 @@
-//! Timing shared by the solver benchmarks: thread CPU time, best of
-//! repetitions, and the multigrid set-up times they report.
+//! What the solver benchmarks share: timing (thread CPU time, best of
+//! repetitions, the multigrid set-up times they report) and the
+//! manufactured unit-square Poisson problem of the Poisson benches.
 
 #![allow(dead_code)]
 
 use solver::linear::multigrid::Multigrid;
-use solver::linear::SolveOptions;
-use solver::operators::DiffusionOperator;
+use solver::linear::{norm2, SolveOptions};
+use solver::operators::{harmonic_face_coefficients, DiffusionOperator, ScalarBc, SideBc};
+use solver::{Boundaries, Field, Geometry, Grid};
+use std::f64::consts::PI;
 use std::time::Instant;
 
 /// CPU time [s] consumed by this thread (Linux `CLOCK_THREAD_CPUTIME_ID`):
@@ -75,6 +78,56 @@ pub fn refresh_time(mg: &mut Multigrid, op: &DiffusionOperator, budget: f64) -> 
         mg.update(&op_b).unwrap();
         mg.update(op).unwrap();
     }) / 2.0
+}
+
+/// `e^(a s) sin(pi s)` and its second derivative.
+pub fn mode(a: f64, s: f64) -> (f64, f64) {
+    let e = (a * s).exp();
+    let (sn, cs) = ((PI * s).sin(), (PI * s).cos());
+    (e * sn, e * ((a * a - PI * PI) * sn + 2.0 * a * PI * cs))
+}
+
+/// The manufactured solution u = e^x sin(pi x) e^(z/2) sin(pi z).
+pub fn manufactured_solution(x: f64, z: f64) -> f64 {
+    mode(1.0, x).0 * mode(0.5, z).0
+}
+
+/// Its source f = div grad u.
+pub fn manufactured_source(x: f64, z: f64) -> f64 {
+    let (xv, xpp) = mode(1.0, x);
+    let (zv, zpp) = mode(0.5, z);
+    xpp * zv + xv * zpp
+}
+
+/// The Poisson benches' problem on `n x n` cells of the unit square:
+/// `div grad u = f` (unit coefficient), `u = 0` on every side, the
+/// manufactured solution above.
+pub struct UnitSquarePoisson {
+    pub grid: Grid,
+    pub op: DiffusionOperator,
+    /// The right-hand side of `f`.
+    pub b: Vec<f64>,
+    /// `u` at the cell centres.
+    pub exact: Field,
+}
+
+pub fn unit_square_poisson(n: usize) -> UnitSquarePoisson {
+    let grid = Grid::uniform(Geometry::Planar, n, n, 1.0, 1.0, Boundaries::closed_box()).unwrap();
+    let (kx, kz) =
+        harmonic_face_coefficients(&grid, &Field::from_fn_cells(&grid, |_, _| 1.0)).unwrap();
+    let op =
+        DiffusionOperator::assemble(&grid, kx, kz, ScalarBc::all(SideBc::zero_value())).unwrap();
+    let b = op
+        .rhs(&Field::from_fn_cells(&grid, manufactured_source))
+        .unwrap();
+    let exact = Field::from_fn_cells(&grid, manufactured_solution);
+    UnitSquarePoisson { grid, op, b, exact }
+}
+
+/// `||a - b|| / ||b||`.
+pub fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    norm2(&d) / norm2(b)
 }
 
 /// The square grid sizes of a benchmark run: those of `--sizes 128,512`,
