@@ -14,8 +14,11 @@
 //! kept between solves), best of repetitions. A point is on the front when no
 //! other point has both a smaller time and a smaller error. The CSV marks
 //! - `default`: the electrostatics unit's default (`Backend::MultigridFmg`,
-//!   an FMG first cycle then V(2,2), to rel_tol 1e-6; until 2026-12-17
-//!   V(2,2) to 1e-10, marked `former-default`);
+//!   [`MultigridConfig::f_solve`]: an FMG pass of V(1,1) cycles on the
+//!   defect, then V(1,2) cycles with the red cells over-relaxed by 1.35, to
+//!   rel_tol 1e-6, "MG F+V(1,2) w1.35"); `previous-default`: the F-solve
+//!   with V(2,2) cycles to 1e-6 (the default until 2026-12-18);
+//!   `former-default`: V(2,2) to 1e-10 (until 2026-12-17);
 //! - `converged`: the fastest point whose algebraic error (its distance to
 //!   the discrete solution, faer's) is at most 1 % of the discretisation
 //!   error: an algebraically converged solve, whose error is the
@@ -107,7 +110,12 @@ fn warm_series(n: usize, e_disc: f64) {
             "MG V(2,2) 1e-10 (former default)",
             (MultigridConfig::default(), 1e-10),
         ),
-        ("MG F+V(2,2) 1e-6 (default)", fmg(1e-6)),
+        ("MG F+V(2,2) 1e-6 (former default)", fmg(1e-6)),
+        (
+            "MG F+V(1,2) w1.35 1e-6 (default)",
+            (MultigridConfig::f_solve(), 1e-6),
+        ),
+        ("MG F+V(1,2) w1.35 1e-4", (MultigridConfig::f_solve(), 1e-4)),
         ("MG F+V(2,2) 1e-4", fmg(1e-4)),
         ("MG F+V(2,2) 1e-2", fmg(1e-2)),
     ];
@@ -212,28 +220,40 @@ fn main() {
             run("MG V(2,2)", tol, &mut Multigrid::new(v22.clone()), 100);
             run("MG V(1,1)", tol, &mut Multigrid::new(v11.clone()), 100);
             run("MG F+V(2,2)", tol, &mut Multigrid::new(fmg), 100);
+            run(
+                "MG F+V(1,2) w1.35",
+                tol,
+                &mut Multigrid::new(MultigridConfig::f_solve()),
+                100,
+            );
             run("MG-PCG V(2,2)", tol, &mut Cg::with_multigrid(v22), 100);
             run("MG-PCG V(1,1)", tol, &mut Cg::with_multigrid(v11), 100);
             if n <= 128 {
                 run("CG", tol, &mut Cg::plain(), 20_000);
             }
         }
-        // One FMG pass (no tolerance) and the direct solve (exact to rounding).
-        let mut mg = Multigrid::new(MultigridConfig::default());
-        let mut x = vec![0.0; op.len()];
-        mg.full_multigrid(&op, &b, &mut x).unwrap();
-        let t = best_time(budget, 2, || mg.full_multigrid(&op, &b, &mut x).unwrap());
-        points.push(Point {
-            n,
-            method: "FMG pass".into(),
-            tolerance: f64::NAN,
-            time: t,
-            error: error(&x),
-            algebraic: algebraic(&x),
-            iterations: 1,
-            front: false,
-            mark: String::new(),
-        });
+        // One FMG pass (no tolerance; of V(2,2) cycles and of the default's
+        // V(1,1) w1.35) and the direct solve (exact to rounding).
+        for (method, config) in [
+            ("FMG pass", MultigridConfig::default()),
+            ("FMG pass V(1,1) w1.35", MultigridConfig::f_solve()),
+        ] {
+            let mut mg = Multigrid::new(config);
+            let mut x = vec![0.0; op.len()];
+            mg.full_multigrid(&op, &b, &mut x).unwrap();
+            let t = best_time(budget, 2, || mg.full_multigrid(&op, &b, &mut x).unwrap());
+            points.push(Point {
+                n,
+                method: method.into(),
+                tolerance: f64::NAN,
+                time: t,
+                error: error(&x),
+                algebraic: algebraic(&x),
+                iterations: 1,
+                front: false,
+                mark: String::new(),
+            });
+        }
         let t = best_time(budget, 2, || {
             let mut fresh = Direct::new();
             fresh
@@ -267,6 +287,9 @@ fn main() {
             add_mark(&mut p.mark, "former-default");
         }
         if p.method == "MG F+V(2,2)" && p.tolerance == 1e-6 {
+            add_mark(&mut p.mark, "previous-default");
+        }
+        if p.method == "MG F+V(1,2) w1.35" && p.tolerance == 1e-6 {
             add_mark(&mut p.mark, "default");
         }
     }
@@ -342,7 +365,8 @@ fn main() {
     });
     for (label, mark) in [
         ("former default (V(2,2), 1e-10)", "former-default"),
-        ("default (FMG + V(2,2), 1e-6)", "default"),
+        ("previous default (FMG + V(2,2), 1e-6)", "previous-default"),
+        ("default (FMG V(1,1) + V(1,2) w1.35, 1e-6)", "default"),
         ("fastest converged per mesh", "converged"),
         ("recommended per mesh", "recommended"),
     ] {

@@ -796,7 +796,8 @@ fn manufactured_poisson(n: usize) -> (DiffusionOperator, Vec<f64>, Field) {
 /// The cycle mixes of issue 9's constant-coefficient targets (the poisson
 /// bench's "Cycle mixes" table, docs/multigrid.md "Issue 9 targets"):
 /// F-solves with V(1,1) cycles and red over-relaxation 1.3, with V(1,2)
-/// cycles at 1.35 after an FMG pass of V(1,1) ([`MultigridConfig::fmg_sweeps`]),
+/// cycles at 1.35 after an FMG pass of V(1,1) ([`MultigridConfig::fmg_sweeps`];
+/// [`MultigridConfig::f_solve`], the `MultigridFmg` backend's),
 /// and with a V(2,1) finest FMG cycle ([`MultigridConfig::fmg_finest_sweeps`]).
 /// Each reaches 1e-8 from zero in at most 7 iterations (measured 5-7 at
 /// 128^2 and 256^2), agrees with faer to 1e-9 solved to 1e-12 from zero and
@@ -813,15 +814,8 @@ fn issue_9_cycle_mixes_converge_and_agree_with_faer() {
     };
     let mixes = [
         ("F V(1,1) w1.3", v11.clone()),
-        (
-            "F V(1,2) w1.35, FMG V(1,1)",
-            MultigridConfig {
-                post_sweeps: 2,
-                red_over_relaxation: 1.35,
-                fmg_sweeps: Some((1, 1)),
-                ..v11.clone()
-            },
-        ),
+        // The MultigridFmg backend's (the electrostatics default).
+        ("F V(1,2) w1.35, FMG V(1,1)", MultigridConfig::f_solve()),
         (
             "F V(1,1) w1.3, finest FMG V(2,1)",
             MultigridConfig {

@@ -34,9 +34,10 @@ impl Default for ElectrostaticsConfig {
     /// The solver setting is the fastest point of the time/error front
     /// (`cargo xtask bench pareto-poisson`, report/pareto-poisson.csv) among
     /// the solves whose error against the exact solution equals the
-    /// discretisation error (within 1 % of the direct solve's): 3.5x / 3.3x /
-    /// 1.5x faster than multigrid V-cycles to 1e-10 at 128^2 / 256^2 / 512^2,
-    /// with the same error to three digits (docs/multigrid.md
+    /// discretisation error (within 1 % of the direct solve's) at 256^2 and
+    /// 512^2: 2.3-2.5x faster than multigrid V-cycles to 1e-10 and 3-18 %
+    /// faster than the same F-solve with V(2,2) cycles (the default until
+    /// 2026-12-18), with the same error to three digits (docs/multigrid.md
     /// "Electrostatics defaults").
     fn default() -> Self {
         Self {

@@ -256,7 +256,10 @@ pub enum Backend {
     /// Geometric multigrid, full multigrid (FMG) on the defect as the first
     /// cycle, then V-cycles ([`multigrid::Cycle::F`]): keeps a warm start and
     /// reaches discretisation accuracy in about one pass (the electrostatics
-    /// unit's default; docs/multigrid.md "Electrostatics defaults").
+    /// unit's default; docs/multigrid.md "Electrostatics defaults"). Its
+    /// cycles are [`multigrid::MultigridConfig::f_solve`]'s: an FMG pass of
+    /// V(1,1), then V(1,2), red cells over-relaxed by 1.35 (V(2,2)
+    /// throughout until 2026-12-18).
     MultigridFmg,
     /// Conjugate gradients preconditioned by one multigrid V-cycle of the
     /// re-discretised hierarchy.
@@ -281,12 +284,9 @@ impl Backend {
             Backend::Multigrid => Box::new(multigrid::Multigrid::new(
                 multigrid::MultigridConfig::default(),
             )),
-            Backend::MultigridFmg => {
-                Box::new(multigrid::Multigrid::new(multigrid::MultigridConfig {
-                    cycle: multigrid::Cycle::F,
-                    ..Default::default()
-                }))
-            }
+            Backend::MultigridFmg => Box::new(multigrid::Multigrid::new(
+                multigrid::MultigridConfig::f_solve(),
+            )),
             Backend::MultigridCg => {
                 Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
             }

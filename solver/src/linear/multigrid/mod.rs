@@ -202,6 +202,24 @@ impl MultigridConfig {
         (coarse, with(self.fmg_finest_sweeps, coarse))
     }
 
+    /// The F-solve of [`super::Backend::MultigridFmg`] (the electrostatics
+    /// unit's default): a full-multigrid pass of V(1,1) cycles on the defect,
+    /// then V(1,2) cycles, red cells over-relaxed by 1.35. On the
+    /// constant-coefficient Poisson bench: 0.075 per cycle, 1e-8 from zero
+    /// in 43-50 sweep-equivalents and the FMG pass in ~12 at 256^2-512^2,
+    /// against 60-67 and ~16 for the same F-solve with V(2,2) cycles
+    /// (docs/multigrid.md "Constant coefficients: the cycle mix").
+    pub fn f_solve() -> Self {
+        Self {
+            cycle: Cycle::F,
+            pre_sweeps: 1,
+            post_sweeps: 2,
+            red_over_relaxation: 1.35,
+            fmg_sweeps: Some((1, 1)),
+            ..Self::default()
+        }
+    }
+
     /// The Galerkin hierarchy ([`CoarseOperator::Galerkin`]) with W(2,2)
     /// cycles and [`Smoother::Auto`] (lines on the levels with stretched
     /// cells): the robust choice for pressure-correction operators
