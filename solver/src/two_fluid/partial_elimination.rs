@@ -102,15 +102,27 @@ pub fn mixture_constrained_response(
             .filter(|(j, _)| *j != s)
             .map(|(_, v)| v)
             .sum::<f64>();
-    let (pg, ps, k, a_s) = (phi[0], phi[s + 1], b[s], a[s + 1]);
+    let (pg, ps) = (phi[0], phi[s + 1]);
+    let e = mixture_constrained_self_response(a_gas, a[s + 1], b[s], pg, ps);
+    if e != 0.0 {
+        share[s + 1] = e;
+        share[0] = -ps / pg * e;
+    }
+    e
+}
+
+/// The solid's own term of [`mixture_constrained_response`], du_s = phi_g^2
+/// / (phi_g^2 a_s + phi_s^2 a_g + K (phi_g + phi_s)^2) [s/kg], from the gas
+/// diagonal `a_gas` (with the drag of the other solids), the solid's
+/// diagonal `a_s`, the drag coupling `k` and the face volume fractions `pg`,
+/// `ps`; 0 where the denominator or phi_g is not positive.
+#[inline(always)]
+pub fn mixture_constrained_self_response(a_gas: f64, a_s: f64, k: f64, pg: f64, ps: f64) -> f64 {
     let den = pg * pg * a_s + ps * ps * a_gas + k * (pg + ps) * (pg + ps);
     if !(den > 0.0 && pg > 0.0) {
         return 0.0;
     }
-    let e = pg * pg / den;
-    share[s + 1] = e;
-    share[0] = -ps / pg * e;
-    e
+    pg * pg / den
 }
 
 #[cfg(test)]

@@ -24,7 +24,9 @@ use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
 use super::mesh::{FaceFamily, Mesh};
 use super::momentum::{assert_sweep_shapes, at, FaceSystem};
-use super::partial_elimination::{mixture_constrained_response, solid_self_response, MAX_PHASES};
+use super::partial_elimination::{
+    mixture_constrained_self_response, solid_self_response, MAX_PHASES,
+};
 
 /// What one volume-fraction solve did.
 #[derive(Debug, Clone, Copy, Default)]
@@ -41,7 +43,7 @@ pub struct VolumeFractionReport {
 /// at face `f`, multiplied by `v_per_d`, the face's V / d (0 on an inactive
 /// face) [m/(s Pa)]: its
 /// own (M^-1)_ss, or with the mixture constraint the drag-limited
-/// [`mixture_constrained_response`].
+/// [`mixture_constrained_response`](super::partial_elimination::mixture_constrained_response).
 ///
 /// `n_p` is the phase count, `sys.ap.len()`: inlined with a literal (see
 /// the caller), the phase loops unroll.
@@ -63,32 +65,37 @@ unsafe fn response(
         return 0.0;
     }
     debug_assert_eq!(n_p, sys.ap.len());
-    let mut a = [0.0; MAX_PHASES];
-    let mut b = [0.0; MAX_PHASES];
-    let mut phi = [0.0; MAX_PHASES];
     // SAFETY: f < sys.active.len() (indexed, so checked, above), the length
     // of every array of sys and of alpha_face, which have n_p (drag n_p - 1)
-    // arrays: the caller's contract.
-    unsafe {
-        for k in 0..n_p {
-            a[k] = at(&sys.ap, k, f);
-            phi[k] = at(alpha_face, k, f);
-        }
-        for j in 0..n_p - 1 {
-            b[j] = at(&sys.drag, j, f);
-        }
-    }
-    let e = match mode {
-        SolidsPressureResponse::SolidsOnly => solid_self_response(&a[..n_p], &b[..n_p - 1], s),
-        SolidsPressureResponse::MixtureConstrained => {
-            let mut share = [0.0; MAX_PHASES];
-            mixture_constrained_response(
-                &a[..n_p],
-                &b[..n_p - 1],
-                &phi[..n_p],
-                s,
-                &mut share[..n_p],
-            )
+    // arrays, and s < n_p - 1: the caller's contract.
+    let e = unsafe {
+        match mode {
+            SolidsPressureResponse::SolidsOnly => {
+                let mut a = [0.0; MAX_PHASES];
+                let mut b = [0.0; MAX_PHASES];
+                for k in 0..n_p {
+                    a[k] = at(&sys.ap, k, f);
+                }
+                for j in 0..n_p - 1 {
+                    b[j] = at(&sys.drag, j, f);
+                }
+                solid_self_response(&a[..n_p], &b[..n_p - 1], s)
+            }
+            SolidsPressureResponse::MixtureConstrained => {
+                // The gas diagonal with the other solids' drag, summed as
+                // mixture_constrained_response sums it.
+                let others = (0..n_p - 1)
+                    .filter(|j| *j != s)
+                    .map(|j| at(&sys.drag, j, f))
+                    .sum::<f64>();
+                mixture_constrained_self_response(
+                    at(&sys.ap, 0, f) + others,
+                    at(&sys.ap, s + 1, f),
+                    at(&sys.drag, s, f),
+                    at(alpha_face, 0, f),
+                    at(alpha_face, s + 1, f),
+                )
+            }
         }
     };
     e * v_per_d
