@@ -181,7 +181,8 @@ fn cfg_grid() -> Grid {
 }
 
 /// Skipping the solids-free freeboard (solids_region) solves the same bed:
-/// the rows above the live ones stay exactly solids-free every step, the
+/// the rows above the live ones keep their solids fractions (zero, or traces
+/// below EMPTY) bit for bit every step, the
 /// freeboard's solids velocities are really left alone (so the skip acted),
 /// and the state matches a run that solves every row (a_s to 1e-8, p to
 /// 1e-6 of the bed weight, the gas velocity to 1e-5 m/s: the freeboard gas no
@@ -190,31 +191,58 @@ fn cfg_grid() -> Grid {
 #[test]
 fn skipping_the_solids_free_freeboard_solves_the_same_bed() {
     use solver::two_fluid::solids_region::solids_rows;
-    let mut skip = jet_bed(Geometry::Planar, 20, 84);
+    use solver::two_fluid::volume_fraction::EMPTY;
+    let base = jet_bed(Geometry::Planar, 20, 84);
+    let (grid, cfg) = (base.grid().clone(), base.config().clone());
+    // The bed, and traces below EMPTY in the freeboard (rows 60-69, the bed
+    // surface lies in row 41), as the spray of a bubbling bed leaves them:
+    // they send nothing, so the skip leaves them out of the live rows.
+    let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
+    for (c, a) in init.alpha_s[0]
+        .iter_mut()
+        .enumerate()
+        .skip(60 * 20)
+        .take(10 * 20)
+    {
+        *a = 0.5 * EMPTY * 10f64.powi(-((c % 7) as i32) * 40);
+    }
+    let mut skip = TwoFluidModel::new(grid.clone(), cfg.clone(), init.clone()).unwrap();
     let mut full = {
-        let grid = skip.grid().clone();
-        let mut cfg = skip.config().clone();
+        let mut cfg = cfg;
         cfg.outer.skip_solids_free_rows = false;
-        let init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
         TwoFluidModel::new(grid, cfg, init).unwrap()
     };
     assert!(skip.config().outer.skip_solids_free_rows, "default is on");
     let (nx, nz) = (skip.mesh().nx, skip.mesh().nz);
     let t_end = 0.3;
     let mut skipped_rows = 0;
+    let mut steps_with_traces = 0;
     while skip.time() < t_end {
         let rows = solids_rows(nx, nz, &skip.state().alpha[1..]);
+        let above = skip.state().alpha[1][rows.min(nz) * nx..].to_vec();
+        assert!(above.iter().all(|v| *v < EMPTY), "live rows {rows}");
+        steps_with_traces += usize::from(above.iter().any(|v| *v != 0.0));
         skip.step(t_end - skip.time()).unwrap();
-        // Nothing reached the rows that were not solved.
+        // Nothing reached or left the rows that were not solved (they hold
+        // zeros or traces below EMPTY, which send nothing).
         let a = &skip.state().alpha[1];
         assert!(
-            a[rows.min(nz) * nx..].iter().all(|v| *v == 0.0),
-            "solids above the live rows ({rows}) at t = {}",
+            a[rows.min(nz) * nx..]
+                .iter()
+                .zip(&above)
+                .all(|(v, was)| v.to_bits() == was.to_bits()),
+            "solids above the live rows ({rows}) changed at t = {}",
             skip.time()
         );
         skipped_rows = skipped_rows.max(nz - rows);
     }
     full.advance_to(t_end).unwrap();
+    let steps = skip.step_counts().0;
+    println!("steps with traces below EMPTY above the live rows: {steps_with_traces} of {steps}");
+    assert_eq!(
+        steps_with_traces, steps,
+        "the traces stay above the live rows"
+    );
     assert!(skipped_rows > nz / 3, "only {skipped_rows} rows skipped");
     assert_eq!(skip.step_counts(), full.step_counts());
     assert_eq!(
