@@ -1236,19 +1236,28 @@ impl TwoFluidModel {
                 }
             }
         }
+        // Branch-free over a row (the inactive faces keep w), so it
+        // vectorises; `above` is None for the outlet's row, where p' = 0.
+        let correct_row =
+            |w: &mut [f64], d: &[f64], active: &[bool], above: Option<&[f64]>, below: &[f64]| {
+                for (i, (((w, d), a), pb)) in w.iter_mut().zip(d).zip(active).zip(below).enumerate()
+                {
+                    let pn = above.map_or(0.0, |row| row[i]);
+                    let corrected = *w - d * (pn - pb);
+                    *w = if *a { corrected } else { *w };
+                }
+            };
         for (w, d) in self.state.w.iter_mut().zip(&self.sys_z.dhat) {
             for k in 1..=nz {
                 let faces = k * nx..(k + 1) * nx;
-                let (w, d) = (&mut w[faces.clone()], &d[faces.clone()]);
-                let active = &self.sys_z.active[faces];
-                let below = &pc[(k - 1) * nx..k * nx];
-                for i in 0..nx {
-                    if !active[i] {
-                        continue;
-                    }
-                    let pn = if k < nz { pc[k * nx + i] } else { 0.0 };
-                    w[i] -= d[i] * (pn - below[i]);
-                }
+                let above = (k < nz).then(|| &pc[k * nx..(k + 1) * nx]);
+                correct_row(
+                    &mut w[faces.clone()],
+                    &d[faces.clone()],
+                    &self.sys_z.active[faces],
+                    above,
+                    &pc[(k - 1) * nx..k * nx],
+                );
             }
         }
         for (p, c) in self.state.pressure.iter_mut().zip(pc) {

@@ -49,6 +49,14 @@ impl FlowState {
     /// Recomputes a_g = 1 - sum_s a_s in every cell.
     pub fn update_gas_fraction(&mut self) {
         let (gas, solids) = self.alpha.split_at_mut(1);
+        if let [solid] = solids {
+            // One solid phase (the common case), as one vectorisable pass:
+            // 1 - a_s is what the sum below gives for one phase, to the bit.
+            for (g, a) in gas[0].iter_mut().zip(solid.iter()) {
+                *g = 1.0 - a;
+            }
+            return;
+        }
         for (c, g) in gas[0].iter_mut().enumerate() {
             *g = 1.0 - solids.iter().map(|a| a[c]).sum::<f64>();
         }
