@@ -173,8 +173,10 @@ pub struct OuterIteration {
     /// second iteration, diverging ones 0.1 to 1e6).
     pub divergence_limit: f64,
     /// Skip the solids work (closures, solids momentum, continuity, Theta)
-    /// in the cell rows above the highest row holding solids plus
-    /// [`super::solids_region::MARGIN`]: those rows stay exactly solids-free
+    /// in the cell rows above the highest row holding a solids fraction of
+    /// at least [`super::volume_fraction::EMPTY`] plus
+    /// [`super::solids_region::MARGIN`]: those rows keep their solids
+    /// fractions (zero, or traces below EMPTY, which send nothing) exactly
     /// through the step ([`super::solids_region`] says why). Default true;
     /// false solves every row (for comparison).
     pub skip_solids_free_rows: bool,
