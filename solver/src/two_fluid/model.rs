@@ -1236,8 +1236,8 @@ impl TwoFluidModel {
                 }
             }
         }
-        // Branch-free over a row (the inactive faces keep w), so it
-        // vectorises; `above` is None for the outlet's row, where p' = 0.
+        // One row of z-faces, without a branch on the inactive faces (they
+        // keep w); `above` is None for the outlet's row, where p' = 0.
         let correct_row =
             |w: &mut [f64], d: &[f64], active: &[bool], above: Option<&[f64]>, below: &[f64]| {
                 for (i, (((w, d), a), pb)) in w.iter_mut().zip(d).zip(active).zip(below).enumerate()

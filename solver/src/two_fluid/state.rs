@@ -27,18 +27,17 @@ impl FlowState {
     ) -> Self {
         let n_phases = alpha_s.len() + 1;
         let mut alpha = Vec::with_capacity(n_phases);
-        let gas: Vec<f64> = (0..n_cells)
-            .map(|c| 1.0 - alpha_s.iter().map(|a| a[c]).sum::<f64>())
-            .collect();
-        alpha.push(gas);
+        alpha.push(vec![0.0; n_cells]);
         alpha.extend(alpha_s.iter().cloned());
-        Self {
+        let mut state = Self {
             alpha,
             u: vec![vec![0.0; n_xfaces]; n_phases],
             w: vec![vec![0.0; n_zfaces]; n_phases],
             pressure: vec![0.0; n_cells],
             theta: theta.to_vec(),
-        }
+        };
+        state.update_gas_fraction();
+        state
     }
 
     /// Number of phases (gas + solids).
@@ -49,16 +48,21 @@ impl FlowState {
     /// Recomputes a_g = 1 - sum_s a_s in every cell.
     pub fn update_gas_fraction(&mut self) {
         let (gas, solids) = self.alpha.split_at_mut(1);
-        if let [solid] = solids {
-            // One solid phase (the common case), as one vectorisable pass:
-            // 1 - a_s is what the sum below gives for one phase, to the bit.
-            for (g, a) in gas[0].iter_mut().zip(solid.iter()) {
-                *g = 1.0 - a;
-            }
+        let gas = &mut gas[0];
+        let Some((first, rest)) = solids.split_first() else {
+            gas.iter_mut().for_each(|g| *g = 1.0);
             return;
+        };
+        // Phase by phase, each a pass over contiguous arrays: the sum
+        // a_1 + a_2 + ... in phase order, then 1 - sum.
+        gas.copy_from_slice(first);
+        for a in rest {
+            for (g, a) in gas.iter_mut().zip(a) {
+                *g += a;
+            }
         }
-        for (c, g) in gas[0].iter_mut().enumerate() {
-            *g = 1.0 - solids.iter().map(|a| a[c]).sum::<f64>();
+        for g in gas.iter_mut() {
+            *g = 1.0 - *g;
         }
     }
 
@@ -76,6 +80,38 @@ impl FlowState {
         self.pressure.copy_from_slice(&other.pressure);
         for (a, b) in self.theta.iter_mut().zip(&other.theta) {
             a.copy_from_slice(b);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The phase-by-phase passes give, to the bit, 1 minus the phase sum
+    /// taken cell by cell in phase order, for 0 to 3 solid phases
+    /// (signed zeros, subnormal traces and round-off-prone values included).
+    #[test]
+    fn gas_fraction_is_one_minus_the_phase_sum_to_the_bit() {
+        let values = [0.0, -0.0, 1e-310, 0.1, 0.2, 0.3, 1.0 / 3.0, 0.57, 0.6];
+        let n = values.len() * values.len();
+        for n_s in 0..=3 {
+            let alpha_s: Vec<Vec<f64>> = (0..n_s)
+                .map(|s| {
+                    (0..n)
+                        .map(|c| values[(c * (s + 1) + s) % values.len()] / (s + 1) as f64)
+                        .collect()
+                })
+                .collect();
+            let state = FlowState::at_rest(n, 0, 0, &alpha_s, &[]);
+            for c in 0..n {
+                let sum: f64 = alpha_s.iter().map(|a| a[c]).sum();
+                assert_eq!(
+                    state.alpha[0][c].to_bits(),
+                    (1.0 - sum).to_bits(),
+                    "{n_s} solids, cell {c}"
+                );
+            }
         }
     }
 }
