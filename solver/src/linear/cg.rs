@@ -1,5 +1,6 @@
 //! Conjugate gradients, plain or preconditioned by a multigrid V-cycle.
 
+use super::lane_sum::lane_sum;
 use super::multigrid::{Multigrid, MultigridConfig};
 use super::{
     check_finite_norm, check_system, dot, norm2, stopping_residual, LinearSolver, SolveRequest,
@@ -148,13 +149,15 @@ impl LinearSolver for Cg {
                 )));
             }
             let alpha = rz / pap;
-            // The updates and ||r||^2 in one pass (the sum in norm2's order).
-            let mut rr = 0.0;
-            for (((xj, rj), pj), apj) in x.iter_mut().zip(r.iter_mut()).zip(&*p).zip(&*ap) {
-                *xj += alpha * pj;
-                *rj -= alpha * apj;
-                rr += *rj * *rj;
-            }
+            // The updates and ||r||^2 in one pass (the sum in norm2's lanes).
+            let rr = {
+                let (x, r, p, ap) = (&mut x[..n], &mut r[..n], &p[..n], &ap[..n]);
+                lane_sum(n, |j| {
+                    x[j] += alpha * p[j];
+                    r[j] -= alpha * ap[j];
+                    r[j] * r[j]
+                })
+            };
             let rn = rr.sqrt();
             stats.iterations = it;
             stats.final_residual = rn;

@@ -47,6 +47,7 @@
 pub mod bubbling_bed;
 pub mod cg;
 pub mod direct;
+pub mod lane_sum;
 pub mod multigrid;
 pub mod sparse_lu;
 
@@ -299,14 +300,16 @@ impl Backend {
     }
 }
 
-/// Euclidean norm.
+/// Euclidean norm (summed in lanes: [`lane_sum`]).
 pub fn norm2(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+    lane_sum::lane_sum(v.len(), |i| v[i] * v[i]).sqrt()
 }
 
-/// Euclidean inner product.
+/// Euclidean inner product (summed in lanes: [`lane_sum`]); `a` and `b`
+/// of one length.
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let b = &b[..a.len()];
+    lane_sum::lane_sum(a.len(), |i| a[i] * b[i])
 }
 
 /// True when the operator has no Dirichlet face and no extra diagonal term,

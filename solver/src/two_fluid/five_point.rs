@@ -5,6 +5,7 @@
 //! Workspace is allocated once.
 
 use super::mesh::FaceFamily;
+use crate::linear::lane_sum::{lane_sum, lane_sums};
 use crate::operators::stencil::{apply_block, Neighbours};
 
 /// Coefficients (all >= 0) and right-hand side of a five-point system.
@@ -25,6 +26,8 @@ pub struct FivePoint {
     z: Vec<f64>,
     p: Vec<f64>,
     q: Vec<f64>,
+    /// 1 / diag over the active rows, the Jacobi preconditioner of CG.
+    inv_diag: Vec<f64>,
 }
 
 impl FivePoint {
@@ -45,6 +48,7 @@ impl FivePoint {
             z: v(),
             p: v(),
             q: v(),
+            inv_diag: v(),
         }
     }
 
@@ -109,17 +113,19 @@ impl FivePoint {
         apply_block(self.neighbours(), &self.diag, x, y, (nx, nz));
     }
 
+    /// ||rhs|| over the active rows.
+    fn rhs_norm(&self) -> f64 {
+        let rhs = &self.rhs[..self.rows * self.nx];
+        lane_sum(rhs.len(), |i| rhs[i] * rhs[i]).sqrt()
+    }
+
     /// Residual 2-norm ||rhs - A x||.
     pub fn residual_norm(&mut self, x: &[f64]) -> f64 {
         let mut y = std::mem::take(&mut self.q);
         self.apply(x, &mut y);
         let n = self.rows * self.nx;
-        let r = y[..n]
-            .iter()
-            .zip(&self.rhs[..n])
-            .map(|(a, b)| (b - a) * (b - a))
-            .sum::<f64>()
-            .sqrt();
+        let (y_n, rhs) = (&y[..n], &self.rhs[..n]);
+        let r = lane_sum(n, |i| (rhs[i] - y_n[i]) * (rhs[i] - y_n[i])).sqrt();
         self.q = y;
         r
     }
@@ -132,57 +138,59 @@ impl FivePoint {
         let x = &mut x[..n];
         let mut q = std::mem::take(&mut self.q);
         self.apply(x, &mut q);
-        let bnorm = self.rhs[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+        let bnorm = self.rhs_norm();
         if bnorm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
             self.q = q;
             return (0, 0.0);
         }
-        for ((((r, z), p), (rhs, q)), d) in self.r[..n]
+        // The reciprocals once, outside the iterations (a multiplication
+        // per cell and iteration instead of a division).
+        for (inv, d) in self.inv_diag[..n].iter_mut().zip(&self.diag[..n]) {
+            *inv = 1.0 / d;
+        }
+        for ((((r, z), p), (rhs, q)), inv) in self.r[..n]
             .iter_mut()
             .zip(&mut self.z[..n])
             .zip(&mut self.p[..n])
             .zip(self.rhs[..n].iter().zip(&q[..n]))
-            .zip(&self.diag[..n])
+            .zip(&self.inv_diag[..n])
         {
             *r = rhs - q;
-            *z = *r / d;
+            *z = *r * inv;
             *p = *z;
         }
-        let mut rz: f64 = self.r[..n]
-            .iter()
-            .zip(&self.z[..n])
-            .map(|(a, b)| a * b)
-            .sum();
-        let mut rel = self.r[..n].iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
+        let [mut rz, rr] = {
+            let (r, z) = (&self.r[..n], &self.z[..n]);
+            lane_sums(n, |i| [r[i] * z[i], r[i] * r[i]])
+        };
+        let mut rel = rr.sqrt() / bnorm;
         let mut it = 0;
         while rel > tol && it < max_iter {
             let p = std::mem::take(&mut self.p);
             self.apply(&p, &mut q);
             self.p = p;
-            let pq: f64 = self.p[..n].iter().zip(&q[..n]).map(|(a, b)| a * b).sum();
+            let pq = {
+                let (p, q) = (&self.p[..n], &q[..n]);
+                lane_sum(n, |i| p[i] * q[i])
+            };
             if pq <= 0.0 {
                 break;
             }
             let alpha = rz / pq;
-            // The update and both dot products in one pass (the sums in
-            // the same order as separate passes would take).
-            let (mut rz_new, mut rr) = (0.0, 0.0);
-            for ((((x, p), q), (r, z)), d) in x
-                .iter_mut()
-                .zip(&self.p[..n])
-                .zip(&q[..n])
-                .zip(self.r[..n].iter_mut().zip(&mut self.z[..n]))
-                .zip(&self.diag[..n])
-            {
-                *x += alpha * p;
-                let rn = *r - alpha * q;
-                let zn = rn / d;
-                *r = rn;
-                *z = zn;
-                rz_new += rn * zn;
-                rr += rn * rn;
-            }
+            // The update and both dot products in one pass.
+            let [rz_new, rr] = {
+                let (p, q, inv) = (&self.p[..n], &q[..n], &self.inv_diag[..n]);
+                let (r, z) = (&mut self.r[..n], &mut self.z[..n]);
+                lane_sums(n, |i| {
+                    x[i] += alpha * p[i];
+                    let rn = r[i] - alpha * q[i];
+                    let zn = rn * inv[i];
+                    r[i] = rn;
+                    z[i] = zn;
+                    [rn * zn, rn * rn]
+                })
+            };
             let beta = rz_new / rz;
             rz = rz_new;
             for (p, z) in self.p[..n].iter_mut().zip(&self.z[..n]) {
@@ -205,14 +213,7 @@ impl FivePoint {
         tol: f64,
         max_sweeps: usize,
     ) -> (usize, f64) {
-        let nx = self.nx;
-        let n = self.rows * nx;
-        let bnorm = self.rhs[..n]
-            .iter()
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt()
-            .max(1e-300);
+        let bnorm = self.rhs_norm().max(1e-300);
         let rows = self.rows;
         let mut sweeps = 0;
         let mut rel = self.residual_norm(x) / bnorm;
