@@ -492,6 +492,69 @@ fn cfd_preconditioners(samples: &[solver::two_fluid::samples::PressureSample]) {
         }
         println!();
     }
+    cfd_standalone(samples);
+}
+
+/// The CFD's 1e-2 solve by standalone multigrid cycles (no CG): cycles,
+/// and sweq with the refresh / without it.
+fn cfd_standalone(samples: &[solver::two_fluid::samples::PressureSample]) {
+    let mix = |pre, post, omega| MultigridConfig {
+        pre_sweeps: pre,
+        post_sweeps: post,
+        red_over_relaxation: omega,
+        ..MultigridConfig::default()
+    };
+    let variants: Vec<(&str, MultigridConfig)> = vec![
+        ("V(2,2)", MultigridConfig::default()),
+        ("V(1,1)", mix(1, 1, 1.0)),
+        ("V(1,1) w1.3", mix(1, 1, 1.3)),
+        ("V(1,2) w1.35", mix(1, 2, 1.35)),
+        ("V(2,1) w1.3", mix(2, 1, 1.3)),
+    ];
+    println!();
+    println!(
+        "The CFD's 1e-2 solve by standalone multigrid: cycles, sweq with the refresh / without it"
+    );
+    print!("{:>7}", "t [s]");
+    for (name, _) in &variants {
+        print!(" | {:>18}", name);
+    }
+    println!();
+    let opts = solver::linear::SolveOptions {
+        rel_tol: 1e-2,
+        abs_tol: 1e-300,
+        max_iterations: 50,
+    };
+    for s in samples {
+        let (op, b) = (&s.operator, s.rhs.as_slice());
+        let sweep = sweep_time(op, b);
+        print!("{:>7.2}", s.time);
+        for (_, config) in &variants {
+            let mut mg = Multigrid::new(config.clone());
+            let mut op_c = op.clone();
+            let mut x = vec![0.0; op.len()];
+            let Ok(st) = mg.solve(&op_c, b, &mut x, &opts) else {
+                print!(" | {:>18}", "fail");
+                continue;
+            };
+            let with = best_time(0.3, 5, || {
+                op_c.mark_modified();
+                x.iter_mut().for_each(|v| *v = 0.0);
+                mg.solve(&op_c, b, &mut x, &opts).unwrap();
+            });
+            let without = best_time(0.3, 5, || {
+                x.iter_mut().for_each(|v| *v = 0.0);
+                mg.solve(&op_c, b, &mut x, &opts).unwrap();
+            });
+            print!(
+                " | {:>4} {:>6.1} {:>6.1}",
+                st.iterations,
+                with / sweep,
+                without / sweep
+            );
+        }
+        println!();
+    }
 }
 
 /// Best time [s] of one red-black sweep of `op`'s fine grid (the sweq

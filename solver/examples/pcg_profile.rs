@@ -4,11 +4,13 @@
 //! takes that step's pressure-correction system, and solves it `solves`
 //! times (default 20000) from zero to 1e-2 of ||b|| by MG-PCG with the
 //! default V(2,2) preconditioner, the hierarchy kept (what one outer
-//! iteration does, less the refresh). Prints the time per solve and the CG
-//! iterations; the scene run before the solves shows in a profile too.
+//! iteration does, less the refresh); `pcg_profile N MESH T mg`: by
+//! standalone V(1,1) cycles with red over-relaxation 1.3 instead. Prints
+//! the time per solve and the iterations (CG iterations or cycles); the
+//! scene run before the solves shows in a profile too.
 
 use solver::linear::cg::Cg;
-use solver::linear::multigrid::MultigridConfig;
+use solver::linear::multigrid::{Multigrid, MultigridConfig};
 use solver::linear::{LinearSolver, SolveOptions};
 
 fn main() {
@@ -27,7 +29,17 @@ fn main() {
         abs_tol: 1e-300,
         max_iterations: 100,
     };
-    let mut pcg = Cg::with_multigrid(MultigridConfig::default());
+    let standalone = a.get(4).is_some_and(|m| m == "mg");
+    let mut pcg: Box<dyn LinearSolver> = if standalone {
+        Box::new(Multigrid::new(MultigridConfig {
+            pre_sweeps: 1,
+            post_sweeps: 1,
+            red_over_relaxation: 1.3,
+            ..MultigridConfig::default()
+        }))
+    } else {
+        Box::new(Cg::with_multigrid(MultigridConfig::default()))
+    };
     let mut x = vec![0.0; op.len()];
     let iterations = pcg.solve(op, b, &mut x, &opts).expect("solve").iterations;
     let start = std::time::Instant::now();
@@ -37,7 +49,12 @@ fn main() {
     }
     let per_solve = start.elapsed().as_secs_f64() / solves.max(1) as f64;
     println!(
-        "{nx}x{nz} at t = {t} s: {iterations} CG iterations, {:.2} us per solve",
+        "{nx}x{nz} at t = {t} s: {iterations} {}, {:.2} us per solve",
+        if standalone {
+            "cycles"
+        } else {
+            "CG iterations"
+        },
         per_solve * 1e6
     );
 }
