@@ -403,7 +403,11 @@ fn cfd_operators() {
         let t_refresh_g = refresh_time(&mut mg_g, op, 0.3);
         // The CFD's solve: a new revision of the operator (refresh
         // included), p' from zero to 1e-2 of ||b||.
-        let cfd = cfd_solve(op, b, MultigridConfig::default());
+        let cfd = cfd_solve(
+            op,
+            b,
+            Box::new(Cg::with_multigrid(MultigridConfig::default())),
+        );
         let (its, t_cfd) = (cfd.iterations, cfd.with_refresh);
         let mut direct = Direct::new();
         let mut xd = vec![0.0; cells];
@@ -468,30 +472,12 @@ fn cfd_preconditioners(samples: &[solver::two_fluid::samples::PressureSample]) {
             },
         ),
     ];
-    println!();
-    println!(
-        "The CFD's 1e-2 solve by preconditioner: CG iterations, sweq with the refresh / without it"
+    cfd_table(
+        "The CFD's 1e-2 solve by preconditioner: CG iterations, sweq with the refresh / without it",
+        samples,
+        &variants,
+        |config| Box::new(Cg::with_multigrid(config)),
     );
-    print!("{:>7}", "t [s]");
-    for (name, _) in &variants {
-        print!(" | {:>18}", name);
-    }
-    println!();
-    for s in samples {
-        let (op, b) = (&s.operator, s.rhs.as_slice());
-        let sweep = sweep_time(op, b);
-        print!("{:>7.2}", s.time);
-        for (_, config) in &variants {
-            let cfd = cfd_solve(op, b, config.clone());
-            print!(
-                " | {:>4} {:>6.1} {:>6.1}",
-                cfd.iterations.map_or("fail".to_string(), |i| i.to_string()),
-                cfd.with_refresh / sweep,
-                cfd.without_refresh / sweep
-            );
-        }
-        println!();
-    }
     cfd_standalone(samples);
 }
 
@@ -511,46 +497,41 @@ fn cfd_standalone(samples: &[solver::two_fluid::samples::PressureSample]) {
         ("V(1,2) w1.35", mix(1, 2, 1.35)),
         ("V(2,1) w1.3", mix(2, 1, 1.3)),
     ];
-    println!();
-    println!(
-        "The CFD's 1e-2 solve by standalone multigrid: cycles, sweq with the refresh / without it"
+    cfd_table(
+        "The CFD's 1e-2 solve by standalone multigrid: cycles, sweq with the refresh / without it",
+        samples,
+        &variants,
+        |config| Box::new(Multigrid::new(config)),
     );
+}
+
+/// One row per sample and a column per variant: the CFD's 1e-2 solve by
+/// the solver `build` makes of the variant's multigrid configuration
+/// (iterations, sweq with the refresh / without it).
+fn cfd_table(
+    title: &str,
+    samples: &[solver::two_fluid::samples::PressureSample],
+    variants: &[(&str, MultigridConfig)],
+    build: impl Fn(MultigridConfig) -> Box<dyn LinearSolver>,
+) {
+    println!();
+    println!("{title}");
     print!("{:>7}", "t [s]");
-    for (name, _) in &variants {
+    for (name, _) in variants {
         print!(" | {:>18}", name);
     }
     println!();
-    let opts = solver::linear::SolveOptions {
-        rel_tol: 1e-2,
-        abs_tol: 1e-300,
-        max_iterations: 50,
-    };
     for s in samples {
         let (op, b) = (&s.operator, s.rhs.as_slice());
         let sweep = sweep_time(op, b);
         print!("{:>7.2}", s.time);
-        for (_, config) in &variants {
-            let mut mg = Multigrid::new(config.clone());
-            let mut op_c = op.clone();
-            let mut x = vec![0.0; op.len()];
-            let Ok(st) = mg.solve(&op_c, b, &mut x, &opts) else {
-                print!(" | {:>18}", "fail");
-                continue;
-            };
-            let with = best_time(0.3, 5, || {
-                op_c.mark_modified();
-                x.iter_mut().for_each(|v| *v = 0.0);
-                mg.solve(&op_c, b, &mut x, &opts).unwrap();
-            });
-            let without = best_time(0.3, 5, || {
-                x.iter_mut().for_each(|v| *v = 0.0);
-                mg.solve(&op_c, b, &mut x, &opts).unwrap();
-            });
+        for (_, config) in variants {
+            let cfd = cfd_solve(op, b, build(config.clone()));
             print!(
                 " | {:>4} {:>6.1} {:>6.1}",
-                st.iterations,
-                with / sweep,
-                without / sweep
+                cfd.iterations.map_or("fail".to_string(), |i| i.to_string()),
+                cfd.with_refresh / sweep,
+                cfd.without_refresh / sweep
             );
         }
         println!();
@@ -568,10 +549,11 @@ fn sweep_time(op: &DiffusionOperator, b: &[f64]) -> f64 {
     ((t21 - t1) / 20.0).max(1e-12)
 }
 
-/// The CFD's pressure solve, p' from zero to 1e-2 of ||b||, by MG-PCG
-/// with the preconditioner `config`.
+/// The CFD's pressure solve, p' from zero to 1e-2 of ||b||, by one
+/// solver (MG-PCG or standalone multigrid): [`cfd_solve`].
 struct CfdSolve {
-    /// CG iterations (an error if it did not converge).
+    /// CG iterations or cycles (an error if it did not converge; then the
+    /// times are NaN).
     iterations: Result<usize, solver::SolverError>,
     /// Best time [s] with a new operator revision each time (refresh included).
     with_refresh: f64,
@@ -579,24 +561,30 @@ struct CfdSolve {
     without_refresh: f64,
 }
 
-fn cfd_solve(op: &DiffusionOperator, b: &[f64], config: MultigridConfig) -> CfdSolve {
+fn cfd_solve(op: &DiffusionOperator, b: &[f64], mut lin: Box<dyn LinearSolver>) -> CfdSolve {
     let opts = solver::linear::SolveOptions {
         rel_tol: 1e-2,
         abs_tol: 1e-300,
         max_iterations: 100,
     };
-    let mut pcg = Cg::with_multigrid(config);
     let mut op_c = op.clone();
     let mut x = vec![0.0; op.len()];
-    let iterations = pcg.solve(&op_c, b, &mut x, &opts).map(|st| st.iterations);
+    let iterations = lin.solve(&op_c, b, &mut x, &opts).map(|st| st.iterations);
+    if iterations.is_err() {
+        return CfdSolve {
+            iterations,
+            with_refresh: f64::NAN,
+            without_refresh: f64::NAN,
+        };
+    }
     let with_refresh = best_time(0.3, 5, || {
         op_c.mark_modified();
         x.iter_mut().for_each(|v| *v = 0.0);
-        pcg.solve(&op_c, b, &mut x, &opts).unwrap();
+        lin.solve(&op_c, b, &mut x, &opts).unwrap();
     });
     let without_refresh = best_time(0.3, 5, || {
         x.iter_mut().for_each(|v| *v = 0.0);
-        pcg.solve(&op_c, b, &mut x, &opts).unwrap();
+        lin.solve(&op_c, b, &mut x, &opts).unwrap();
     });
     CfdSolve {
         iterations,
