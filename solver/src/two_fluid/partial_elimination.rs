@@ -96,12 +96,7 @@ pub fn mixture_constrained_response(
     share: &mut [f64],
 ) -> f64 {
     share.iter_mut().for_each(|v| *v = 0.0);
-    let a_gas = a[0]
-        + b.iter()
-            .enumerate()
-            .filter(|(j, _)| *j != s)
-            .map(|(_, v)| v)
-            .sum::<f64>();
+    let a_gas = gas_diagonal_with_other_drag(a[0], s, b.iter().copied());
     let (pg, ps) = (phi[0], phi[s + 1]);
     let e = mixture_constrained_self_response(a_gas, a[s + 1], b[s], pg, ps);
     if e != 0.0 {
@@ -109,6 +104,18 @@ pub fn mixture_constrained_response(
         share[0] = -ps / pg * e;
     }
     e
+}
+
+/// The gas diagonal of [`mixture_constrained_response`]: `a_g` plus the
+/// drag couplings (`drag`, one per solid, in phase order) of every solid
+/// but `s`, whose velocities are held fixed [kg/s].
+#[inline(always)]
+pub fn gas_diagonal_with_other_drag(a_g: f64, s: usize, drag: impl Iterator<Item = f64>) -> f64 {
+    a_g + drag
+        .enumerate()
+        .filter(|(j, _)| *j != s)
+        .map(|(_, v)| v)
+        .sum::<f64>()
 }
 
 /// The solid's own term of [`mixture_constrained_response`], du_s = phi_g^2

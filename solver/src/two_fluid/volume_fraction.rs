@@ -25,7 +25,8 @@ use super::five_point::FivePoint;
 use super::mesh::{FaceFamily, Mesh};
 use super::momentum::{assert_sweep_shapes, at, FaceSystem};
 use super::partial_elimination::{
-    mixture_constrained_self_response, solid_self_response, MAX_PHASES,
+    gas_diagonal_with_other_drag, mixture_constrained_self_response, solid_self_response,
+    MAX_PHASES,
 };
 
 /// What one volume-fraction solve did.
@@ -82,14 +83,13 @@ unsafe fn response(
                 solid_self_response(&a[..n_p], &b[..n_p - 1], s)
             }
             SolidsPressureResponse::MixtureConstrained => {
-                // The gas diagonal with the other solids' drag, summed as
-                // mixture_constrained_response sums it.
-                let others = (0..n_p - 1)
-                    .filter(|j| *j != s)
-                    .map(|j| at(&sys.drag, j, f))
-                    .sum::<f64>();
+                let a_gas = gas_diagonal_with_other_drag(
+                    at(&sys.ap, 0, f),
+                    s,
+                    (0..n_p - 1).map(|j| at(&sys.drag, j, f)),
+                );
                 mixture_constrained_self_response(
-                    at(&sys.ap, 0, f) + others,
+                    a_gas,
                     at(&sys.ap, s + 1, f),
                     at(&sys.drag, s, f),
                     at(alpha_face, 0, f),
