@@ -12,6 +12,7 @@
 //! along z; row-major with `i` fastest, `index = k * nx + i`.
 
 pub mod boundary;
+pub mod elementary;
 pub mod error;
 pub mod field;
 pub mod grid;

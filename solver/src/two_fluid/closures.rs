@@ -2,7 +2,7 @@
 //! per outer iteration into cell arrays, from the current iterate.
 
 use super::config::TwoFluidConfig;
-use super::drag::slip_times_drag_coefficient;
+use super::drag::slip_times_drag_coefficient_row;
 use super::friction::PACKING_GAP;
 use super::kinetic_theory as kt;
 use super::mesh::Mesh;
@@ -123,10 +123,7 @@ impl Closures {
         // g0, the frictional pressure and each solid's P_s, cell by cell;
         // then each solid's transport closures, row by row over slices
         // (the same values in the same order as one pass per cell).
-        for c in 0..live {
-            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            self.solids_pressure_at(cfg, state, c, alpha_t);
-        }
+        self.solids_pressure_cells(cfg, state, live);
         let nx = mesh.nx;
         for s in 0..n_s {
             let ph = &cfg.solids[s];
@@ -140,6 +137,7 @@ impl Closures {
                 let g0_row = &self.g0[cells.clone()];
                 let drag = &mut self.drag[s][cells.clone()];
                 let tau_f_row = &mut self.tau_f[s][cells.clone()];
+                drag_and_relaxation_times(cfg, s, a_row, a_g_row, &velocities, drag, tau_f_row);
                 let itc_row = &mut self.inv_tau_c[s][cells.clone()];
                 let kinetic = &mut self.kinetic_viscosity[s][cells.clone()];
                 let bulk = &mut self.bulk_viscosity[s][cells.clone()];
@@ -148,10 +146,7 @@ impl Closures {
                     let g0 = g0_row[i];
                     let a = a_row[i];
                     let th = theta_row[i].max(0.0);
-                    let (gas, solid) = velocities.at(i);
-                    let (k_gs, tau_f) = drag_and_relaxation_time(cfg, s, a, a_g_row[i], gas, solid);
-                    drag[i] = k_gs;
-                    tau_f_row[i] = tau_f;
+                    let tau_f = tau_f_row[i];
                     let itc = kt::collision_frequency(a, g0, ph.diameter, th);
                     itc_row[i] = itc;
                     let st = kt::CollisionalState {
@@ -212,11 +207,7 @@ impl Closures {
                 let a_g_row = &state.alpha[0][cells.clone()];
                 let drag = &mut self.drag[s][cells.clone()];
                 let tau_f_row = &mut self.tau_f[s][cells];
-                for i in 0..nx {
-                    let (gas, solid) = velocities.at(i);
-                    (drag[i], tau_f_row[i]) =
-                        drag_and_relaxation_time(cfg, s, a_row[i], a_g_row[i], gas, solid);
-                }
+                drag_and_relaxation_times(cfg, s, a_row, a_g_row, &velocities, drag, tau_f_row);
             }
         }
     }
@@ -233,30 +224,47 @@ impl Closures {
         state: &FlowState,
         rows: usize,
     ) {
-        let n_s = cfg.n_solids();
         let rows = rows.min(mesh.nz);
-        for c in 0..rows * mesh.nx {
-            let alpha_t: f64 = (1..=n_s).map(|p| state.alpha[p][c]).sum();
-            self.solids_pressure_at(cfg, state, c, alpha_t);
-        }
+        self.solids_pressure_cells(cfg, state, rows * mesh.nx);
         self.set_live_rows(mesh, rows);
     }
 
-    /// g0, the frictional pressure of the total solids fraction `alpha_t`
-    /// and each solid's P_s (kinetic + its a_s / a_t share of the frictional)
-    /// with dP_s/da_s at fixed Theta, in cell `c`; returns g0.
+    /// g0, the frictional pressure and each solid's P_s with dP_s/da_s in
+    /// the first `cells` cells: g0 of them all at once (its power
+    /// vectorised, [`kt::radial_distribution_in_place`]), then the rest
+    /// cell by cell.
+    fn solids_pressure_cells(&mut self, cfg: &TwoFluidConfig, state: &FlowState, cells: usize) {
+        let n_s = cfg.n_solids();
+        let total = |c: usize| -> f64 { (1..=n_s).map(|p| state.alpha[p][c]).sum() };
+        // g0 diverges at a_max: an iterate that overshoots it takes g0 (and
+        // its slope, for the implicit correction) at a_max - PACKING_GAP.
+        let cap = cfg.alpha_max - PACKING_GAP;
+        let g0 = &mut self.g0[..cells];
+        for (c, g) in g0.iter_mut().enumerate() {
+            *g = total(c).min(cap);
+        }
+        kt::radial_distribution_in_place(g0, cfg.alpha_max);
+        for c in 0..cells {
+            self.solids_pressure_at(cfg, state, c, total(c));
+        }
+    }
+
+    /// The frictional pressure of the total solids fraction `alpha_t` and
+    /// each solid's P_s (kinetic + its a_s / a_t share of the frictional)
+    /// with dP_s/da_s at fixed Theta, in cell `c`, with g0 already in
+    /// `self.g0[c]` (of `alpha_t`, capped as [`Closures::solids_pressure_cells`]
+    /// caps it).
     fn solids_pressure_at(
         &mut self,
         cfg: &TwoFluidConfig,
         state: &FlowState,
         c: usize,
         alpha_t: f64,
-    ) -> f64 {
-        // g0 diverges at a_max: an iterate that overshoots it takes g0 (and
-        // its slope, for the implicit correction) at a_max - PACKING_GAP.
+    ) {
         let g0_fraction = alpha_t.min(cfg.alpha_max - PACKING_GAP);
-        let (g0, dg0) = kt::radial_distribution_and_derivative(g0_fraction, cfg.alpha_max);
-        self.g0[c] = g0;
+        let g0 = self.g0[c];
+        // d g0 / d a_s as kt::radial_distribution_and_derivative forms it.
+        let dg0 = 2.5 * g0 / (1.0 - g0_fraction / cfg.alpha_max);
         let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
         self.frictional_pressure[c] = pf;
         for (s, ph) in cfg.solids.iter().enumerate() {
@@ -269,7 +277,6 @@ impl Closures {
             self.solids_pressure_derivative[s][c] =
                 kt::granular_pressure_derivative(a, ph.density, th, e, g0, dg0) + share * dpf;
         }
-        g0
     }
 }
 
@@ -312,26 +319,32 @@ impl<'a> RowVelocities<'a> {
     }
 }
 
-/// The gas-solid exchange coefficient K_gs [kg/(m^3 s)] and the particle
-/// relaxation time tau_F [s] of solid `s` at volume fraction `a`, gas
-/// fraction `a_g` and the cell-centre velocities of the gas and the solid
-/// [m/s]: one drag evaluation serves both (drag.rs: K = (3/4) a_s rho_g X /
-/// d, tau_F = rho_s / ((3/4) rho_g X / d)).
-#[inline(always)]
-fn drag_and_relaxation_time(
+/// The gas-solid exchange coefficients K_gs [kg/(m^3 s)] and the particle
+/// relaxation times tau_F [s] of solid `s` along one row of cells, at volume
+/// fractions `a`, gas fractions `a_g` and the row's cell-centre velocities:
+/// one drag evaluation serves both (drag.rs: K = (3/4) a_s rho_g X / d,
+/// tau_F = rho_s / ((3/4) rho_g X / d)), its powers a row at a time.
+fn drag_and_relaxation_times(
     cfg: &TwoFluidConfig,
     s: usize,
-    a: f64,
-    a_g: f64,
-    (ug, wg): (f64, f64),
-    (us, ws): (f64, f64),
-) -> (f64, f64) {
+    a: &[f64],
+    a_g: &[f64],
+    velocities: &RowVelocities,
+    drag: &mut [f64],
+    tau_f: &mut [f64],
+) {
     let (gas, ph) = (&cfg.gas, &cfg.solids[s]);
-    let slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
-    let x =
-        slip_times_drag_coefficient(cfg.drag, a_g, gas.density, gas.viscosity, ph.diameter, slip);
-    let per_volume = 0.75 * gas.density * x / ph.diameter;
-    (a.max(ALPHA_FLOOR) * per_volume, ph.density / per_volume)
+    // The slips first (into `tau_f`), then X = |dU| Cd (into `drag`).
+    for (i, slip) in tau_f.iter_mut().enumerate() {
+        let ((ug, wg), (us, ws)) = velocities.at(i);
+        *slip = ((ug - us).powi(2) + (wg - ws).powi(2)).sqrt();
+    }
+    let properties = (gas.density, gas.viscosity, ph.diameter);
+    slip_times_drag_coefficient_row(cfg.drag, a_g, properties, tau_f, drag);
+    for i in 0..drag.len() {
+        let per_volume = 0.75 * gas.density * drag[i] / ph.diameter;
+        (drag[i], tau_f[i]) = (a[i].max(ALPHA_FLOOR) * per_volume, ph.density / per_volume);
+    }
 }
 
 /// Smallest volume fraction used in the momentum equations of a phase, so that

@@ -1,6 +1,8 @@
 //! Gas-solid drag: the Wen-Yu / Ergun blend of physics.md 1.2 (NEPTUNE_CFD
 //! convention), in the cancelled form that stays finite at zero slip.
 
+use crate::elementary::{exp, exp_in_place, ln, ln_in_place};
+
 /// Which drag law couples the gas to a solid phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum DragLaw {
@@ -29,27 +31,105 @@ pub fn slip_times_drag_coefficient(
     d: f64,
     slip: f64,
 ) -> f64 {
-    let alpha_g = alpha_g.max(1e-6);
-    let re = alpha_g * rho_g * slip * d / mu_g;
-    // |dU| / Re = mu_g / (a_g rho_g d).
-    let per_re = mu_g / (alpha_g * rho_g * d);
-    // a_g^-1.7 via exp/ln (cfd-algorithm.md: powers in hot loops).
-    let voidage = (-1.7 * alpha_g.ln()).exp();
-    let wen_yu = if re < 1000.0 {
-        // Re^0.687 by exp/ln as the voidage (0 at zero slip: exp(-inf)).
-        24.0 * per_re * (1.0 + 0.15 * (0.687 * re.ln()).exp()) * voidage
-    } else {
-        0.44 * slip * voidage
-    };
-    if law == DragLaw::WenYu || (law == DragLaw::WenYuErgun && alpha_g >= 0.7) {
-        return wen_yu;
+    let gas = DragGas::new(rho_g, mu_g, d);
+    let (alpha_g, re) = gas.voidage_and_reynolds(alpha_g, slip);
+    // a_g^-1.7 and Re^0.687 via exp/ln (cfd-algorithm.md: powers in hot
+    // loops; 0 at zero slip: exp(-inf)), as the row form computes them.
+    let voidage = exp(VOIDAGE_EXPONENT * ln(alpha_g));
+    let re_power = exp(RE_EXPONENT * ln(re));
+    gas.with_powers(law, alpha_g, re, slip, voidage, re_power)
+}
+
+/// [`slip_times_drag_coefficient`] of a row of cells, `out[i]` from
+/// `alpha_g[i]` and `slip[i]`, to the bit, with its powers computed a row at
+/// a time by the vectorised [`ln_in_place`] / [`exp_in_place`].
+pub fn slip_times_drag_coefficient_row(
+    law: DragLaw,
+    alpha_g: &[f64],
+    (rho_g, mu_g, d): (f64, f64, f64),
+    slip: &[f64],
+    out: &mut [f64],
+) {
+    assert!(alpha_g.len() == slip.len() && slip.len() == out.len());
+    const CHUNK: usize = 64;
+    let gas = DragGas::new(rho_g, mu_g, d);
+    let mut voidage = [0.0; CHUNK];
+    let mut re_power = [0.0; CHUNK];
+    for start in (0..out.len()).step_by(CHUNK) {
+        let n = CHUNK.min(out.len() - start);
+        let cells = start..start + n;
+        let (a_g, sl) = (&alpha_g[cells.clone()], &slip[cells.clone()]);
+        let (voidage, re_power) = (&mut voidage[..n], &mut re_power[..n]);
+        for i in 0..n {
+            (voidage[i], re_power[i]) = gas.voidage_and_reynolds(a_g[i], sl[i]);
+        }
+        ln_in_place(voidage);
+        ln_in_place(re_power);
+        voidage.iter_mut().for_each(|v| *v *= VOIDAGE_EXPONENT);
+        re_power.iter_mut().for_each(|v| *v *= RE_EXPONENT);
+        exp_in_place(voidage);
+        exp_in_place(re_power);
+        for (i, o) in out[cells].iter_mut().enumerate() {
+            let (a, re) = gas.voidage_and_reynolds(a_g[i], sl[i]);
+            *o = gas.with_powers(law, a, re, sl[i], voidage[i], re_power[i]);
+        }
     }
-    let ergun = 200.0 * (1.0 - alpha_g) * per_re + 7.0 / 3.0 * slip;
-    if law == DragLaw::SmoothBlend {
-        let phi = 0.5 + (262.5 * (1.0 - alpha_g - 0.2)).atan() / std::f64::consts::PI;
-        return (1.0 - phi) * wen_yu + phi * ergun;
+}
+
+/// The voidage exponent of Cd_WY (physics.md 1.2: a_g^-1.7).
+const VOIDAGE_EXPONENT: f64 = -1.7;
+/// The exponent of Re in Schiller-Naumann's Cd.
+const RE_EXPONENT: f64 = 0.687;
+
+/// The gas and particle properties of one drag evaluation.
+#[derive(Clone, Copy)]
+struct DragGas {
+    rho_g: f64,
+    mu_g: f64,
+    d: f64,
+}
+
+impl DragGas {
+    #[inline(always)]
+    fn new(rho_g: f64, mu_g: f64, d: f64) -> Self {
+        Self { rho_g, mu_g, d }
     }
-    wen_yu.min(ergun)
+
+    /// The gas fraction (at least 1e-6) and Re = a_g rho_g |dU| d / mu_g.
+    #[inline(always)]
+    fn voidage_and_reynolds(&self, alpha_g: f64, slip: f64) -> (f64, f64) {
+        let alpha_g = alpha_g.max(1e-6);
+        (alpha_g, alpha_g * self.rho_g * slip * self.d / self.mu_g)
+    }
+
+    /// The law from a_g^-1.7 (`voidage`) and Re^0.687 (`re_power`).
+    #[inline(always)]
+    fn with_powers(
+        &self,
+        law: DragLaw,
+        alpha_g: f64,
+        re: f64,
+        slip: f64,
+        voidage: f64,
+        re_power: f64,
+    ) -> f64 {
+        // |dU| / Re = mu_g / (a_g rho_g d).
+        let per_re = self.mu_g / (alpha_g * self.rho_g * self.d);
+        let wen_yu = if re < 1000.0 {
+            24.0 * per_re * (1.0 + 0.15 * re_power) * voidage
+        } else {
+            0.44 * slip * voidage
+        };
+        if law == DragLaw::WenYu || (law == DragLaw::WenYuErgun && alpha_g >= 0.7) {
+            return wen_yu;
+        }
+        let ergun = 200.0 * (1.0 - alpha_g) * per_re + 7.0 / 3.0 * slip;
+        if law == DragLaw::SmoothBlend {
+            let phi = 0.5 + (262.5 * (1.0 - alpha_g - 0.2)).atan() / std::f64::consts::PI;
+            return (1.0 - phi) * wen_yu + phi * ergun;
+        }
+        wen_yu.min(ergun)
+    }
 }
 
 /// Momentum exchange coefficient K_gs = a_s rho_s / tau_F
@@ -119,6 +199,34 @@ mod tests {
         let k = exchange_coefficient(DragLaw::WenYuErgun, a_s, a_g, RHO_G, MU_G, D, slip);
         let wy = exchange_coefficient(DragLaw::WenYu, a_s, a_g, RHO_G, MU_G, D, slip);
         assert!((k - erg.min(wy)).abs() < 1e-10 * erg);
+    }
+
+    #[test]
+    fn the_row_form_is_the_cell_form_to_the_bit() {
+        let mut rng = crate::random::SplitMix64::new(17);
+        let n = 150;
+        // Voidages from packed to empty (and below the 1e-6 floor), slips
+        // from zero (Re = 0) to beyond Re = 1000.
+        let a_g: Vec<f64> = (0..n)
+            .map(|i| if i == 7 { 0.0 } else { rng.uniform() })
+            .collect();
+        let slip: Vec<f64> = (0..n)
+            .map(|i| {
+                if i % 10 == 0 {
+                    0.0
+                } else {
+                    100.0 * rng.uniform().powi(3)
+                }
+            })
+            .collect();
+        for law in [DragLaw::WenYuErgun, DragLaw::WenYu, DragLaw::SmoothBlend] {
+            let mut row = vec![0.0; n];
+            slip_times_drag_coefficient_row(law, &a_g, (RHO_G, MU_G, D), &slip, &mut row);
+            for i in 0..n {
+                let cell = slip_times_drag_coefficient(law, a_g[i], RHO_G, MU_G, D, slip[i]);
+                assert_eq!(row[i].to_bits(), cell.to_bits(), "{law:?} cell {i}");
+            }
+        }
     }
 
     #[test]
