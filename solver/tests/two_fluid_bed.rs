@@ -183,7 +183,8 @@ fn cfg_grid() -> Grid {
 /// Skipping the solids-free freeboard (solids_region) solves the same bed:
 /// the rows above the live ones keep their solids fractions (zero, or traces
 /// below EMPTY) bit for bit every step, the
-/// freeboard's solids velocities are really left alone (so the skip acted),
+/// freeboard's solids velocities are really left alone, bit for bit (so
+/// the skip acted, and the sweeps solve the gas alone there),
 /// and the state matches a run that solves every row (a_s to 1e-8, p to
 /// 1e-6 of the bed weight, the gas velocity to 1e-5 m/s: the freeboard gas no
 /// longer feels the ALPHA_FLOOR drag of absent solids), with the same steps
@@ -222,7 +223,18 @@ fn skipping_the_solids_free_freeboard_solves_the_same_bed() {
         let above = skip.state().alpha[1][rows.min(nz) * nx..].to_vec();
         assert!(above.iter().all(|v| *v < EMPTY), "live rows {rows}");
         steps_with_traces += usize::from(above.iter().any(|v| *v != 0.0));
+        // The solids' face velocities of the rows not solved: x-faces of
+        // the rows from `rows` up, z-faces above row `rows`.
+        let kept_u = skip.state().u[1][rows.min(nz) * (nx + 1)..].to_vec();
+        let kept_w = skip.state().w[1][(rows + 1).min(nz + 1) * nx..].to_vec();
         skip.step(t_end - skip.time()).unwrap();
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        assert!(
+            same(&skip.state().u[1][rows.min(nz) * (nx + 1)..], &kept_u)
+                && same(&skip.state().w[1][(rows + 1).min(nz + 1) * nx..], &kept_w),
+            "solids velocities above the live rows ({rows}) changed at t = {}",
+            skip.time()
+        );
         // Nothing reached or left the rows that were not solved (they hold
         // zeros or traces below EMPTY, which send nothing).
         let a = &skip.state().alpha[1];

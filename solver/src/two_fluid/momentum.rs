@@ -58,6 +58,13 @@ pub struct FaceSystem {
     pub active: Vec<bool>,
     /// Velocity correction per unit pressure-correction difference, d_k [m/(s Pa)].
     pub dhat: Vec<Vec<f64>>,
+    /// The faces, counted from the first in index order (whole rows of
+    /// faces from the bottom), on which the solids' equations are solved;
+    /// on the faces after them (the solids-free freeboard,
+    /// [`super::solids_region`]) the solids' rows are identities that keep
+    /// the velocity, with no drag and no pressure coefficient, so the sweeps
+    /// and `dhat` solve the gas alone there. Set by the assembly.
+    pub solid_faces: usize,
     /// Scratch of the assembly: one row's control-volume viscosities [Pa s].
     mu_pairs: Vec<f64>,
 }
@@ -76,6 +83,7 @@ impl FaceSystem {
             drag: vec![vec![0.0; n_faces]; n_phases - 1],
             active: vec![false; n_faces],
             dhat: per(),
+            solid_faces: n_faces,
             mu_pairs: Vec::new(),
         }
     }
@@ -96,30 +104,55 @@ impl FaceSystem {
         {
             let c = SweepRows::new(self, n_p);
             let mut d = velocity_rows(&mut dhat);
-            let mut a = [0.0; MAX_PHASES];
-            let mut r = [0.0; MAX_PHASES];
-            for f in 0..n_faces {
-                // SAFETY: f < n_faces, the length of every array of self and
-                // of dhat, which has n_p arrays (assert_sweep_shapes).
-                unsafe {
-                    if !self.active.get_unchecked(f) {
-                        for dk in d.iter_mut().take(n_p) {
-                            *dk.get_unchecked_mut(f) = 0.0;
-                        }
-                        continue;
-                    }
-                    for k in 0..n_p {
-                        let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, k, f);
-                        let nb = at(&c.aw) + at(&c.ae) + at(&c.a_s) + at(&c.an);
-                        let ap = at(&c.ap);
-                        a[k] = (ap - nb).max(1e-12 * ap);
-                        r[k] = at(&c.pcoef);
-                    }
-                    store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut d);
+            let solid_faces = self.solid_faces.min(n_faces);
+            // SAFETY: the shapes were asserted above.
+            unsafe {
+                for f in 0..solid_faces {
+                    dhat_at(&self.active, &c, &mut d, f, n_p, n_p);
+                }
+                for f in solid_faces..n_faces {
+                    dhat_at(&self.active, &c, &mut d, f, 1, n_p);
                 }
             }
         }
         self.dhat = dhat;
+    }
+}
+
+/// `dhat` at face `f` ([`FaceSystem::update_dhat`]) solving its first `n`
+/// of `n_p` phases (all of them, or the gas alone where the solids' rows
+/// are identities: their d_k is then 0); always inlined, so that each call
+/// compiles for its constant `n`.
+///
+/// SAFETY: `f` is below the length of `active` and of every array of `c`
+/// and `d`, which have `n_p >= n` phases (`assert_sweep_shapes`).
+#[inline(always)]
+unsafe fn dhat_at(
+    active: &[bool],
+    c: &SweepRows,
+    d: &mut [&mut [f64]; MAX_PHASES],
+    f: usize,
+    n: usize,
+    n_p: usize,
+) {
+    let mut a = [0.0; MAX_PHASES];
+    let mut r = [0.0; MAX_PHASES];
+    if !active.get_unchecked(f) {
+        for dk in d.iter_mut().take(n_p) {
+            *dk.get_unchecked_mut(f) = 0.0;
+        }
+        return;
+    }
+    for k in 0..n {
+        let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, k, f);
+        let nb = at(&c.aw) + at(&c.ae) + at(&c.a_s) + at(&c.an);
+        let ap = at(&c.ap);
+        a[k] = (ap - nb).max(1e-12 * ap);
+        r[k] = at(&c.pcoef);
+    }
+    store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], d);
+    for dk in d.iter_mut().take(n_p).skip(n) {
+        *dk.get_unchecked_mut(f) = 0.0;
     }
 }
 
@@ -467,6 +500,8 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             sys.active[m.xface(i, k)] = i > 0 && i < nx;
         }
     }
+    // The rows k < solids_rows are solved for the solids (below).
+    sys.solid_faces = inp.solids_rows.min(nz) * (nx + 1);
     let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
     let inv_dt = 1.0 / inp.dt;
     for kp in 0..state.n_phases() {
@@ -600,6 +635,8 @@ pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
             sys.active[m.zface(i, k)] = (k > 0 && k < nz) || (k == nz && outlet);
         }
     }
+    // The face rows k <= solids_rows are solved for the solids (below).
+    sys.solid_faces = (inp.solids_rows.min(nz) + 1) * nx;
     let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
     let mut mu_pair = std::mem::take(&mut sys.mu_pairs);
     mu_pair.resize(nx, 0.0);
@@ -853,35 +890,61 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let c = SweepRows::new(sys, n_p);
     let mut u = velocity_rows(u);
+    let solid_rows = (sys.solid_faces / stride).min(nz);
+    // SAFETY: the shapes were asserted above.
+    unsafe {
+        for k in 0..solid_rows {
+            sweep_x_row(m, &c, p, &mut u, k, n_p);
+        }
+        for k in solid_rows..nz {
+            sweep_x_row(m, &c, p, &mut u, k, 1);
+        }
+    }
+}
+
+/// Row `k` of [`sweep_x`] with the first `n` phases (all of them, or the
+/// gas alone above the solids' rows, [`FaceSystem::solid_faces`]); always
+/// inlined, so that each call compiles for its constant `n`.
+///
+/// SAFETY: the shapes of `c` and `u` are those `sweep_x_phases` asserts,
+/// with at least `n` phases, and `k < nz`.
+#[inline(always)]
+unsafe fn sweep_x_row(
+    m: &Mesh,
+    c: &SweepRows,
+    p: &[f64],
+    u: &mut [&mut [f64]; MAX_PHASES],
+    k: usize,
+    n: usize,
+) {
+    let (nx, nz) = (m.nx, m.nz);
+    let stride = nx + 1;
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    for k in 0..nz {
-        for i in 1..nx {
-            let f = m.xface(i, k);
-            let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
-            // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
-            // f + 1 and (with the row tests) f - stride and f + stride lie in
-            // 0..stride nz, the length of every array of the n_p phases
-            // (assert_sweep_shapes).
-            unsafe {
-                for kp in 0..n_p {
-                    let uk = u.get_unchecked(kp);
-                    let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
-                    let mut rhs =
-                        at(&c.b) + at(&c.ae) * uk.get_unchecked(f + 1) - at(&c.pcoef) * dp;
-                    if k > 0 {
-                        rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
-                    }
-                    if k + 1 < nz {
-                        rhs += at(&c.an) * uk.get_unchecked(f + stride);
-                    }
-                    // The value just solved at f - 1 last: the only term on
-                    // the sweep's face-to-face dependency chain.
-                    a[kp] = at(&c.ap);
-                    r[kp] = rhs + at(&c.aw) * uk.get_unchecked(f - 1);
+    for i in 1..nx {
+        let f = m.xface(i, k);
+        let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
+        // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
+        // f + 1 and (with the row tests) f - stride and f + stride lie in
+        // 0..stride nz, the length of every array of the n_p >= n
+        // phases (assert_sweep_shapes).
+        unsafe {
+            for kp in 0..n {
+                let uk = u.get_unchecked(kp);
+                let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
+                let mut rhs = at(&c.b) + at(&c.ae) * uk.get_unchecked(f + 1) - at(&c.pcoef) * dp;
+                if k > 0 {
+                    rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
                 }
-                store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut u);
+                if k + 1 < nz {
+                    rhs += at(&c.an) * uk.get_unchecked(f + stride);
+                }
+                // The value just solved at f - 1 last: the only term on
+                // the sweep's face-to-face dependency chain.
+                a[kp] = at(&c.ap);
+                r[kp] = rhs + at(&c.aw) * uk.get_unchecked(f - 1);
             }
+            store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], u);
         }
     }
 }
@@ -899,41 +962,181 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let c = SweepRows::new(sys, n_p);
     let mut w = velocity_rows(w);
+    let solid_rows = (sys.solid_faces / nx).min(nz + 1);
+    // SAFETY: the shapes were asserted above.
+    unsafe {
+        for k in 1..solid_rows {
+            sweep_z_row(m, sys, &c, p, &mut w, k, n_p);
+        }
+        for k in solid_rows.max(1)..=nz {
+            sweep_z_row(m, sys, &c, p, &mut w, k, 1);
+        }
+    }
+}
+
+/// Row `k` of [`sweep_z`] with the first `n` phases (see [`sweep_x_row`]).
+///
+/// SAFETY: the shapes of `sys`, `c` and `w` are those `sweep_z_phases`
+/// asserts, with at least `n` phases, and `1 <= k <= nz`.
+#[inline(always)]
+unsafe fn sweep_z_row(
+    m: &Mesh,
+    sys: &FaceSystem,
+    c: &SweepRows,
+    p: &[f64],
+    w: &mut [&mut [f64]; MAX_PHASES],
+    k: usize,
+    n: usize,
+) {
+    let (nx, nz) = (m.nx, m.nz);
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    for k in 1..=nz {
-        for i in 0..nx {
-            let f = m.zface(i, k);
-            if !sys.active[f] {
-                continue;
-            }
-            let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
-            let dp = p_n - p[m.cell(i, k - 1)];
-            // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx
-            // and (with the tests) f + nx, f - 1 and f + 1 lie in
-            // 0..nx (nz + 1), the length of every array of the n_p phases
-            // (assert_sweep_shapes).
-            unsafe {
-                for kp in 0..n_p {
-                    let wk = w.get_unchecked(kp);
-                    let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
-                    let mut rhs =
-                        at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
-                    if k < nz {
-                        rhs += at(&c.an) * wk.get_unchecked(f + nx);
-                    }
-                    if i + 1 < nx {
-                        rhs += at(&c.ae) * wk.get_unchecked(f + 1);
-                    }
-                    // The value just solved at f - 1 last (see sweep_x).
-                    if i > 0 {
-                        rhs += at(&c.aw) * wk.get_unchecked(f - 1);
-                    }
-                    a[kp] = at(&c.ap);
-                    r[kp] = rhs;
+    for i in 0..nx {
+        let f = m.zface(i, k);
+        if !sys.active[f] {
+            continue;
+        }
+        let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
+        let dp = p_n - p[m.cell(i, k - 1)];
+        // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx
+        // and (with the tests) f + nx, f - 1 and f + 1 lie in
+        // 0..nx (nz + 1), the length of every array of the n_p >= n
+        // phases (assert_sweep_shapes).
+        unsafe {
+            for kp in 0..n {
+                let wk = w.get_unchecked(kp);
+                let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
+                let mut rhs = at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
+                if k < nz {
+                    rhs += at(&c.an) * wk.get_unchecked(f + nx);
                 }
-                store_coupled_unchecked(&c.drag, f, &a[..n_p], &r[..n_p], &mut w);
+                if i + 1 < nx {
+                    rhs += at(&c.ae) * wk.get_unchecked(f + 1);
+                }
+                // The value just solved at f - 1 last (see sweep_x).
+                if i > 0 {
+                    rhs += at(&c.aw) * wk.get_unchecked(f - 1);
+                }
+                a[kp] = at(&c.ap);
+                r[kp] = rhs;
             }
+            store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], w);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+    use crate::{Boundaries, Geometry, Grid};
+
+    /// A face system of gas + one solid whose solids' rows past
+    /// `solid_faces` are identities (as the assembly leaves the solids-free
+    /// freeboard), with random coefficients elsewhere.
+    fn freeboard_system(n_faces: usize, solid_faces: usize, rng: &mut SplitMix64) -> FaceSystem {
+        let mut sys = FaceSystem::new(n_faces, 2);
+        let mut r = || 0.1 + rng.uniform();
+        for f in 0..n_faces {
+            for kp in 0..2 {
+                let nb = [r(), r(), r(), r()];
+                sys.aw[kp][f] = nb[0];
+                sys.ae[kp][f] = nb[1];
+                sys.a_s[kp][f] = nb[2];
+                sys.an[kp][f] = nb[3];
+                sys.ap[kp][f] = nb.iter().sum::<f64>() + r();
+                sys.b[kp][f] = r() - 0.6;
+                sys.pcoef[kp][f] = r();
+            }
+            sys.drag[0][f] = 10.0 * r();
+            if f >= solid_faces {
+                // FaceRows::keep_velocity.
+                sys.ap[1][f] = 1.0;
+                for c in [
+                    &mut sys.aw,
+                    &mut sys.ae,
+                    &mut sys.a_s,
+                    &mut sys.an,
+                    &mut sys.pcoef,
+                ] {
+                    c[1][f] = 0.0;
+                }
+                sys.drag[0][f] = 0.0;
+            }
+        }
+        sys.solid_faces = solid_faces;
+        sys
+    }
+
+    /// Above the solids' rows the sweeps and `dhat` solve the gas alone:
+    /// the gas comes out bit for bit as the coupled solve of every face
+    /// gives it (the identity rows do not couple), the solids' velocities
+    /// there are kept bit for bit (the coupled solve returns (a_g u) / a_g,
+    /// which can round off u) and their d_k is zero.
+    #[test]
+    fn the_freeboard_rows_solve_the_gas_alone() {
+        let (nx, nz) = (6, 5);
+        let grid = Grid::uniform(
+            Geometry::Planar,
+            nx,
+            nz,
+            0.06,
+            0.05,
+            Boundaries::closed_box(),
+        )
+        .unwrap();
+        let m = Mesh::new(&grid);
+        let mut rng = SplitMix64::new(23);
+        let p: Vec<f64> = (0..nx * nz).map(|_| 100.0 * rng.uniform()).collect();
+        for (family, n_faces, stride) in [(0, m.n_xfaces(), nx + 1), (1, m.n_zfaces(), nx)] {
+            let live_rows = 2 + family;
+            let mut sys = freeboard_system(n_faces, live_rows * stride, &mut rng);
+            for f in 0..n_faces {
+                let (i, k) = (f % stride, f / stride);
+                sys.active[f] = if family == 0 {
+                    i > 0 && i < nx
+                } else {
+                    k > 0 && k < nz
+                };
+            }
+            // The solids' kept velocities are the identity rows' b.
+            let mut vel: Vec<Vec<f64>> = (0..2)
+                .map(|_| (0..n_faces).map(|_| rng.uniform() - 0.5).collect())
+                .collect();
+            for f in live_rows * stride..n_faces {
+                vel[1][f] = sys.b[1][f];
+            }
+            let mut coupled = sys.clone();
+            coupled.solid_faces = n_faces;
+            let mut vel_coupled = vel.clone();
+            for _ in 0..2 {
+                if family == 0 {
+                    sweep_x(&m, &sys, &p, &mut vel);
+                    sweep_x(&m, &coupled, &p, &mut vel_coupled);
+                } else {
+                    sweep_z(&m, &sys, &p, &mut vel);
+                    sweep_z(&m, &coupled, &p, &mut vel_coupled);
+                }
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&vel[0]), bits(&vel_coupled[0]), "gas, family {family}");
+            let free = live_rows * stride..n_faces;
+            assert_eq!(bits(&vel[1][free.clone()]), bits(&sys.b[1][free.clone()]));
+            // The coupled solve of the identity rows rounds some of them off
+            // (what the skip of the freeboard's solids used to do).
+            assert_ne!(
+                bits(&vel_coupled[1][free.clone()]),
+                bits(&sys.b[1][free.clone()])
+            );
+            assert_eq!(
+                bits(&vel[1][..free.start]),
+                bits(&vel_coupled[1][..free.start])
+            );
+            sys.update_dhat();
+            coupled.update_dhat();
+            assert_eq!(bits(&sys.dhat[0]), bits(&coupled.dhat[0]));
+            assert!(sys.dhat[1][free].iter().all(|d| *d == 0.0));
+            assert!(sys.dhat[1][..live_rows * stride].iter().any(|d| *d != 0.0));
         }
     }
 }
