@@ -77,8 +77,25 @@ pub fn store(
 }
 
 /// The face equations of a later outer iteration from the stored ones and
-/// the current iterate (`state`, `inp.closures`), instead of an assembly.
+/// the current iterate (`state`, `inp.closures`), instead of an assembly:
+/// row by row over slices (each face's terms as [`store`]'s pass defines
+/// them; the test `the_row_refresh_is_the_face_refresh_to_the_bit` holds it
+/// to the face-by-face form).
 pub fn refresh(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    (sys_x, sys_z): (&mut FaceSystem, &mut FaceSystem),
+    (lag_x, lag_z): (&LaggedFaces, &LaggedFaces),
+) {
+    for kp in 0..state.n_phases() {
+        refresh_x_rows(inp, state, kp, sys_x, lag_x);
+        refresh_z_rows(inp, state, kp, sys_z, lag_z);
+    }
+}
+
+/// [`refresh`] face by face through [`FacePass`] (the reference form).
+#[cfg(test)]
+fn refresh_by_faces(
     inp: &MomentumInputs,
     state: &FlowState,
     (sys_x, sys_z): (&mut FaceSystem, &mut FaceSystem),
@@ -87,6 +104,176 @@ pub fn refresh(
     for kp in 0..state.n_phases() {
         x_faces(inp, state, kp, &mut Refresh::of(sys_x, lag_x, kp));
         z_faces(inp, state, kp, &mut Refresh::of(sys_z, lag_z, kp));
+    }
+}
+
+/// The cell values one row of faces reads: the fractions at the start of
+/// the step and now, and (solids) P_s and the cell drag K_gs, of the cells
+/// on the low and the high side of each face.
+struct SideCells<'a> {
+    old: Sides<'a>,
+    now: Sides<'a>,
+    /// P_s and K_gs (solids only).
+    solid: Option<(Sides<'a>, Sides<'a>)>,
+}
+
+/// One cell value on the low and on the high side of each face of a row.
+type Sides<'a> = (&'a [f64], &'a [f64]);
+
+/// One row of faces of phase `kp`: `n` faces from face `f0`, whose low and
+/// high cells are `cells`; the face volumes `v` and V / d `v_per_d`; `g`
+/// the gravity of the weight on z-faces (`None` on x-faces); `interior`:
+/// the face's control volume lies between two cells (the solids-pressure
+/// gradient and the accumulation correction apply; not at the outlet).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn refresh_row(
+    sys: &mut FaceSystem,
+    lag: &LaggedFaces,
+    kp: usize,
+    (f0, n): (usize, usize),
+    cells: &SideCells,
+    (v, v_per_d): (&[f64], &[f64]),
+    (rho, floor, inv_dt): (f64, f64, f64),
+    (g, interior): (Option<f64>, bool),
+) {
+    let faces = f0..f0 + n;
+    let (kept_b, kept_ap) = (&lag.b[kp][faces.clone()], &lag.ap[kp][faces.clone()]);
+    let (v, v_per_d) = (&v[faces.clone()], &v_per_d[faces.clone()]);
+    let (old_lo, old_hi) = (&cells.old.0[..n], &cells.old.1[..n]);
+    let (now_lo, now_hi) = (&cells.now.0[..n], &cells.now.1[..n]);
+    let fraction = |lo: f64, hi: f64| (0.5 * (lo + hi)).max(floor);
+    {
+        let b = &mut sys.b[kp][faces.clone()];
+        let ap = &mut sys.ap[kp][faces.clone()];
+        let pcoef = &mut sys.pcoef[kp][faces.clone()];
+        for i in 0..n {
+            let a_old = fraction(old_lo[i], old_hi[i]);
+            let a_now = fraction(now_lo[i], now_hi[i]);
+            // The iterate terms of the source, as x_faces / z_faces form
+            // them: the weight -rho a_f g V (z-faces), the solids-pressure
+            // force -V (P_s+ - P_s-) / d (solids, interior faces).
+            let pressure_force = match cells.solid {
+                Some(((p_lo, p_hi), _)) if interior => Some(-v_per_d[i] * (p_hi[i] - p_lo[i])),
+                _ => None,
+            };
+            let terms = match (g, pressure_force) {
+                (Some(g), Some(f)) => -rho * a_now * g * v[i] + f,
+                (Some(g), None) => -rho * a_now * g * v[i],
+                (None, Some(f)) => f,
+                (None, None) => 0.0,
+            };
+            b[i] = kept_b[i] + terms;
+            let accumulation = if interior {
+                rho * (a_now - a_old) * v[i] * inv_dt
+            } else {
+                0.0
+            };
+            ap[i] = kept_ap[i] + accumulation;
+            pcoef[i] = a_now * v_per_d[i];
+        }
+    }
+    if let Some((_, (d_lo, d_hi))) = cells.solid {
+        let drag = &mut sys.drag[kp - 1][faces];
+        for i in 0..n {
+            drag[i] = 0.5 * (d_lo[i] + d_hi[i]).max(0.0) * v[i];
+        }
+    }
+}
+
+/// The low- and high-side cells of a row of faces.
+fn sides_of<'a>(
+    c: &'a [f64],
+    lo: &std::ops::Range<usize>,
+    hi: &std::ops::Range<usize>,
+) -> Sides<'a> {
+    (&c[lo.clone()], &c[hi.clone()])
+}
+
+/// [`refresh`] of phase `kp`'s x-faces (the interior ones of the live rows).
+fn refresh_x_rows(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    kp: usize,
+    sys: &mut FaceSystem,
+    lag: &LaggedFaces,
+) {
+    let m = inp.mesh;
+    let (nx, nz) = (m.nx, m.nz);
+    let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
+    let rows = if kp > 0 { inp.solids_rows.min(nz) } else { nz };
+    let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
+    let geometry = (&m.volume_u[..], &m.volume_per_dist_u[..]);
+    for k in 0..rows {
+        // Faces i = 1..nx of row k: low cells i - 1, high cells i.
+        let lo = k * nx..(k + 1) * nx - 1;
+        let hi = k * nx + 1..(k + 1) * nx;
+        let sides = |c| sides_of(c, &lo, &hi);
+        let cells = SideCells {
+            old: sides(ph.alpha_old),
+            now: sides(ph.alpha_now),
+            solid: ph
+                .solid
+                .as_ref()
+                .map(|sd| (sides(sd.pressure), sides(sd.drag))),
+        };
+        let f0 = m.xface(1, k);
+        let faces = (f0, nx - 1);
+        refresh_row(
+            sys,
+            lag,
+            kp,
+            faces,
+            &cells,
+            geometry,
+            constants,
+            (None, true),
+        );
+    }
+}
+
+/// [`refresh`] of phase `kp`'s z-faces (the interior ones up to the live
+/// rows, and the outlet's: no P_s gradient, no accumulation correction).
+fn refresh_z_rows(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    kp: usize,
+    sys: &mut FaceSystem,
+    lag: &LaggedFaces,
+) {
+    let m = inp.mesh;
+    let (nx, nz) = (m.nx, m.nz);
+    let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
+    let top = if m.has_outlet() { nz } else { nz - 1 };
+    let top = if kp > 0 {
+        top.min(inp.solids_rows)
+    } else {
+        top
+    };
+    let geometry = (&m.volume_w[..], &m.volume_per_dist_w[..]);
+    for k in 1..=top {
+        let is_outlet = k == nz;
+        let lo = (k - 1) * nx..k * nx;
+        // The outlet face's control volume is the top cell's half: both
+        // sides are the top cell.
+        let hi = if is_outlet {
+            lo.clone()
+        } else {
+            k * nx..(k + 1) * nx
+        };
+        let sides = |c| sides_of(c, &lo, &hi);
+        let cells = SideCells {
+            old: sides(ph.alpha_old),
+            now: sides(ph.alpha_now),
+            solid: ph
+                .solid
+                .as_ref()
+                .map(|sd| (sides(sd.pressure), sides(sd.drag))),
+        };
+        let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
+        let faces = (m.zface(0, k), nx);
+        let kind = (Some(inp.cfg.gravity), !is_outlet);
+        refresh_row(sys, lag, kp, faces, &cells, geometry, constants, kind);
     }
 }
 
@@ -149,7 +336,9 @@ impl FacePass for Store<'_> {
     }
 }
 
-/// [`refresh`]'s pass over one phase's faces.
+/// [`refresh`]'s pass over one phase's faces (the face-by-face reference
+/// form of [`refresh_by_faces`]).
+#[cfg(test)]
 struct Refresh<'a> {
     b: &'a mut [f64],
     ap: &'a mut [f64],
@@ -159,6 +348,7 @@ struct Refresh<'a> {
     kept_ap: &'a [f64],
 }
 
+#[cfg(test)]
 impl<'a> Refresh<'a> {
     fn of(sys: &'a mut FaceSystem, lag: &'a LaggedFaces, kp: usize) -> Self {
         let drag = if kp > 0 {
@@ -177,6 +367,7 @@ impl<'a> Refresh<'a> {
     }
 }
 
+#[cfg(test)]
 impl FacePass for Refresh<'_> {
     const NET: bool = false;
     #[inline(always)]
@@ -285,6 +476,108 @@ fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
                 terms,
                 net,
             );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::SplitMix64;
+    use crate::two_fluid::closures::Closures;
+    use crate::two_fluid::config::TwoFluidConfig;
+    use crate::two_fluid::mesh::Mesh;
+    use crate::two_fluid::momentum::{assemble_x, assemble_z};
+    use crate::{Boundaries, Geometry, Grid};
+
+    /// The row-by-row refresh gives every coefficient of the face-by-face
+    /// form bit for bit: a column with an outlet (its faces have no P_s
+    /// gradient and no accumulation correction), the solids live in the
+    /// lower rows only, and the iterate moved from the assembled state.
+    #[test]
+    fn the_row_refresh_is_the_face_refresh_to_the_bit() {
+        let (nx, nz) = (7, 9);
+        let grid =
+            Grid::uniform(Geometry::Planar, nx, nz, 0.07, 0.09, Boundaries::column()).unwrap();
+        let mesh = Mesh::new(&grid);
+        let cfg = TwoFluidConfig::bubbling_bed();
+        let mut rng = SplitMix64::new(31);
+        let nc = mesh.n_cells();
+        for solids_rows in [4, nz] {
+            let alpha: Vec<f64> = (0..nc).map(|_| 0.55 * rng.uniform()).collect();
+            let theta = vec![(0..nc).map(|_| 1e-3 * rng.uniform()).collect::<Vec<f64>>()];
+            let mut old = FlowState::at_rest(
+                nc,
+                mesh.n_xfaces(),
+                mesh.n_zfaces(),
+                std::slice::from_ref(&alpha),
+                &theta,
+            );
+            for v in old.u.iter_mut().chain(old.w.iter_mut()) {
+                v.iter_mut().for_each(|x| *x = rng.uniform() - 0.5);
+            }
+            let mut state = old.clone();
+            for (a, b) in state.alpha[1].iter_mut().zip(&alpha) {
+                *a = b * (0.9 + 0.2 * rng.uniform());
+            }
+            state.update_gas_fraction();
+            let mut closures = Closures::new(&mesh, 1);
+            closures.evaluate(&mesh, &cfg, &old, solids_rows);
+            let flux = |n: usize, rng: &mut SplitMix64| -> Vec<Vec<f64>> {
+                (0..2)
+                    .map(|_| (0..n).map(|_| rng.uniform() - 0.5).collect())
+                    .collect()
+            };
+            let (mass_x, mass_z) = (
+                flux(mesh.n_xfaces(), &mut rng),
+                flux(mesh.n_zfaces(), &mut rng),
+            );
+            let (force_x, force_z) = (
+                vec![vec![0.0; mesh.n_xfaces()]; 2],
+                vec![vec![0.0; mesh.n_zfaces()]; 2],
+            );
+            let mut inp = MomentumInputs {
+                mesh: &mesh,
+                cfg: &cfg,
+                closures: &closures,
+                old: &old,
+                mass_x: &mass_x,
+                mass_z: &mass_z,
+                force_x: &force_x,
+                force_z: &force_z,
+                dt: 1e-3,
+                solids_rows,
+                bdf2: None,
+            };
+            let mut sys_x = FaceSystem::new(mesh.n_xfaces(), 2);
+            let mut sys_z = FaceSystem::new(mesh.n_zfaces(), 2);
+            assemble_x(&inp, &old, &mut sys_x);
+            assemble_z(&inp, &old, &mut sys_z);
+            let (mut lag_x, mut lag_z) = (LaggedFaces::default(), LaggedFaces::default());
+            store(&inp, &old, (&sys_x, &sys_z), (&mut lag_x, &mut lag_z));
+            // The later iteration: the closures of the moved iterate.
+            let mut moved = Closures::new(&mesh, 1);
+            moved.evaluate(&mesh, &cfg, &state, solids_rows);
+            inp.closures = &moved;
+            let (mut row_x, mut row_z) = (sys_x.clone(), sys_z.clone());
+            let assembled = sys_z.clone();
+            refresh(&inp, &state, (&mut row_x, &mut row_z), (&lag_x, &lag_z));
+            refresh_by_faces(&inp, &state, (&mut sys_x, &mut sys_z), (&lag_x, &lag_z));
+            let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
+                v.iter()
+                    .map(|p| p.iter().map(|x| x.to_bits()).collect())
+                    .collect()
+            };
+            for (row, face) in [(&row_x, &sys_x), (&row_z, &sys_z)] {
+                assert_eq!(bits(&row.b), bits(&face.b));
+                assert_eq!(bits(&row.ap), bits(&face.ap));
+                assert_eq!(bits(&row.pcoef), bits(&face.pcoef));
+                assert_eq!(bits(&row.drag), bits(&face.drag));
+            }
+            // The refresh changed the equations (the iterate moved).
+            assert_ne!(bits(&row_z.b), bits(&assembled.b));
+            assert_ne!(bits(&row_z.ap), bits(&assembled.ap));
+            assert_ne!(bits(&row_z.drag), bits(&assembled.drag));
         }
     }
 }

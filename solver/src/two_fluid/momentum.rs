@@ -299,15 +299,15 @@ pub(super) struct PhaseFields<'a> {
     /// Density [kg/m^3].
     pub(super) rho: f64,
     /// Floor of the face volume fraction (ALPHA_FLOOR for solids, 0 gas) [-].
-    floor: f64,
+    pub(super) floor: f64,
     /// Effective viscosity per cell [Pa s].
     mu: &'a [f64],
     /// Mass fluxes on x- and z-faces [kg/s].
     pub(super) fx: &'a [f64],
     pub(super) fz: &'a [f64],
     /// Volume fraction per cell at the start of the step and now [-].
-    alpha_old: &'a [f64],
-    alpha_now: &'a [f64],
+    pub(super) alpha_old: &'a [f64],
+    pub(super) alpha_now: &'a [f64],
     /// The face velocity of this family at the start of the step and now [m/s].
     vel_old: &'a [f64],
     vel: &'a [f64],
@@ -320,9 +320,9 @@ pub(super) struct PhaseFields<'a> {
 /// A solid phase's cell closures that enter its face equations.
 pub(super) struct SolidStress<'a> {
     /// Solids pressure P_s [Pa].
-    pressure: &'a [f64],
+    pub(super) pressure: &'a [f64],
     /// Drag coefficient beta per volume [kg/(m^3 s)].
-    drag: &'a [f64],
+    pub(super) drag: &'a [f64],
     /// Bulk and kinetic shear viscosity [Pa s] and div U_s [1/s].
     bulk: &'a [f64],
     kinetic: &'a [f64],
