@@ -31,23 +31,27 @@ pub fn net_outflow(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mu
 /// Adds the net outflow of one phase's volume fluxes to `out` [m^3/s].
 pub fn accumulate_outflow(mesh: &Mesh, fx: &[f64], fz: &[f64], out: &mut [f64]) {
     let (nx, nz) = (mesh.nx, mesh.nz);
+    // Row by row over slices: the row's x-faces, the z-faces below and above.
     for k in 0..nz {
+        let out = &mut out[k * nx..(k + 1) * nx];
+        let x = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
+        let (below, above) = (&fz[k * nx..(k + 1) * nx], &fz[(k + 1) * nx..(k + 2) * nx]);
         for i in 0..nx {
-            let c = mesh.cell(i, k);
-            out[c] += fx[mesh.xface(i + 1, k)] - fx[mesh.xface(i, k)] + fz[mesh.zface(i, k + 1)]
-                - fz[mesh.zface(i, k)];
+            out[i] += x[i + 1] - x[i] + above[i] - below[i];
         }
     }
 }
 
 /// T_f / A_f = d_f sum_k a_k,f d_k,f on every active face of one family
-/// (0 elsewhere), `dist(f)` the face's centre distance [m], phase by phase
-/// over whole arrays (the sum over phases in phase order, as one face at a
-/// time would add it).
-fn face_coefficients(
+/// (0 elsewhere), with the faces' centre distances `dist` [m] given per
+/// row of `row_len` faces by `dist(k)` (a slice of `row_len` entries: the
+/// x-faces' distances vary along the row, the z-faces' from row to row),
+/// phase by phase over whole arrays (the sum over phases in phase order,
+/// as one face at a time would add it).
+fn face_coefficients<'a>(
     alpha: &[Vec<f64>],
     sys: &FaceSystem,
-    dist: impl Fn(usize) -> f64,
+    (row_len, dist): (usize, impl Fn(usize) -> RowDistance<'a>),
     out: &mut [f64],
 ) {
     let n = out.len();
@@ -63,9 +67,32 @@ fn face_coefficients(
             *o += a * d;
         }
     }
-    for (f, (o, active)) in out.iter_mut().zip(&sys.active).enumerate() {
-        *o = if *active { *o * dist(f) } else { 0.0 };
+    for (k, (o, active)) in out
+        .chunks_exact_mut(row_len)
+        .zip(sys.active.chunks_exact(row_len))
+        .enumerate()
+    {
+        match dist(k) {
+            RowDistance::PerFace(d) => {
+                for ((o, a), d) in o.iter_mut().zip(active).zip(d) {
+                    *o = if *a { *o * d } else { 0.0 };
+                }
+            }
+            RowDistance::Uniform(d) => {
+                for (o, a) in o.iter_mut().zip(active) {
+                    *o = if *a { *o * d } else { 0.0 };
+                }
+            }
+        }
     }
+}
+
+/// The centre distances of one row of faces [m].
+enum RowDistance<'a> {
+    /// One per face of the row.
+    PerFace(&'a [f64]),
+    /// The same for every face of the row.
+    Uniform(f64),
 }
 
 /// The pressure-correction problem and its workspace.
@@ -127,13 +154,15 @@ impl PressureCorrection {
         tolerance: f64,
     ) -> Result<SolveStats, SolverError> {
         let (nx, nz) = (mesh.nx, mesh.nz);
-        face_coefficients(
-            alpha_x,
-            sys_x,
-            |f| mesh.dist_x[f % (nx + 1)],
-            &mut self.coeff_x,
+        assert_eq!(
+            mesh.dist_x.len(),
+            nx + 1,
+            "one x-face distance per column of faces"
         );
-        face_coefficients(alpha_z, sys_z, |f| mesh.dist_z[f / nx], &mut self.coeff_z);
+        let x_rows = (nx + 1, |_| RowDistance::PerFace(&mesh.dist_x));
+        face_coefficients(alpha_x, sys_x, x_rows, &mut self.coeff_x);
+        let z_rows = (nx, |k| RowDistance::Uniform(mesh.dist_z[k]));
+        face_coefficients(alpha_z, sys_z, z_rows, &mut self.coeff_z);
         debug_assert_eq!(self.coeff_z.len(), nx * (nz + 1));
         for (r, o) in self.rhs.iter_mut().zip(net_outflow) {
             *r = -o;
