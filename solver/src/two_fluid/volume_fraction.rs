@@ -22,7 +22,7 @@
 
 use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
-use super::mesh::{FaceFamily, Mesh};
+use super::mesh::Mesh;
 use super::momentum::{assert_sweep_shapes, at, FaceSystem};
 use super::partial_elimination::{
     gas_diagonal_with_other_drag, mixture_constrained_self_response, solid_self_response,
@@ -147,17 +147,28 @@ pub fn solve_solid_continuity(
         &mut vol_x[kp],
         &mut vol_z[kp],
     );
-    system.reset(nz);
-    // Assemble: diagonal V/dt, couplings G_f on interior faces (not the
-    // faces to the solids-free rows above, where the face fraction is zero).
+    // Assemble, row by row over slices (every coefficient of the live rows
+    // is written, so no clearing pass): the right-hand side, the couplings
+    // G_f on interior faces (not the faces to the solids-free rows above,
+    // where the face fraction is zero), then the diagonal V/dt + sum G_f
+    // (added west, east, south, north: the order of FivePoint::couple).
+    system.set_active_rows(nz);
     for k in 0..nz {
+        let cells = k * nx..(k + 1) * nx;
+        let x = &vol_x[kp][k * (nx + 1)..(k + 1) * (nx + 1)];
+        let (below, above) = (
+            &vol_z[kp][k * nx..(k + 1) * nx],
+            &vol_z[kp][(k + 1) * nx..(k + 2) * nx],
+        );
+        let (volume, a_old, a) = (
+            &mesh.volume[cells.clone()],
+            &alpha_old[cells.clone()],
+            &alpha[cells.clone()],
+        );
+        let rhs = &mut system.rhs[cells];
         for i in 0..nx {
-            let c = mesh.cell(i, k);
-            system.diag[c] = mesh.volume[c] / dt;
-            let out = vol_x[kp][mesh.xface(i + 1, k)] - vol_x[kp][mesh.xface(i, k)]
-                + vol_z[kp][mesh.zface(i, k + 1)]
-                - vol_z[kp][mesh.zface(i, k)];
-            system.rhs[c] = mesh.volume[c] / dt * (alpha_old[c] - alpha[c]) - out;
+            let out = x[i + 1] - x[i] + above[i] - below[i];
+            rhs[i] = volume[i] / dt * (a_old[i] - a[i]) - out;
         }
     }
     // The coupling of a face's two cells `lo` and `hi` through the
@@ -173,21 +184,41 @@ pub fn solve_solid_continuity(
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
     for k in 0..nz {
+        let row = k * nx;
+        system.west[row] = 0.0;
+        system.east[row + nx - 1] = 0.0;
         for i in 1..nx {
             let f = mesh.xface(i, k);
-            let cells = (mesh.cell(i - 1, k), mesh.cell(i, k));
+            let cells = (row + i - 1, row + i);
             let geometry = (mesh.volume_per_dist_u[f], mesh.area_x[f]);
             let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
-            system.couple(FaceFamily::X, cells, g);
+            system.east[cells.0] = g;
+            system.west[cells.1] = g;
         }
     }
+    system.south[..nx.min(nz * nx)]
+        .iter_mut()
+        .for_each(|g| *g = 0.0);
+    system.north[nz.saturating_sub(1) * nx..nz * nx]
+        .iter_mut()
+        .for_each(|g| *g = 0.0);
     for k in 1..nz {
         for i in 0..nx {
             let f = mesh.zface(i, k);
-            let cells = (mesh.cell(i, k - 1), mesh.cell(i, k));
+            let cells = ((k - 1) * nx + i, k * nx + i);
             let geometry = (mesh.volume_per_dist_w[f], mesh.area_z[i]);
             let g = coupling(sys_z, alpha_face_z, f, geometry, cells);
-            system.couple(FaceFamily::Z, cells, g);
+            system.north[cells.0] = g;
+            system.south[cells.1] = g;
+        }
+    }
+    {
+        let live = nz * nx;
+        let (diag, volume) = (&mut system.diag[..live], &mesh.volume[..live]);
+        let (west, east) = (&system.west[..live], &system.east[..live]);
+        let (south, north) = (&system.south[..live], &system.north[..live]);
+        for c in 0..live {
+            diag[c] = volume[c] / dt + west[c] + east[c] + south[c] + north[c];
         }
     }
     correction.iter_mut().for_each(|v| *v = 0.0);
@@ -218,40 +249,28 @@ pub fn solve_solid_continuity(
     // du_s, partial_elimination::mixture_constrained_response), the other
     // solids none.
     let counter_flow = mode == SolidsPressureResponse::MixtureConstrained;
-    let apply = |vol: &mut [Vec<f64>],
-                 vel: &mut [Vec<f64>],
-                 f: usize,
-                 area: f64,
-                 extra: f64,
-                 faces: &[Vec<f64>]| {
-        vol[kp][f] += extra;
-        let a_s = faces[kp][f] * area;
-        if a_s > 0.0 {
-            vel[kp][f] += extra / a_s;
-        }
-        let a_g = faces[0][f] * area;
-        if counter_flow && a_g > 0.0 {
-            vol[0][f] -= extra;
-            vel[0][f] -= extra / a_g;
-        }
-    };
-    for k in 0..nz {
-        for i in 1..nx {
-            let f = mesh.xface(i, k);
-            let (cw, ce) = (mesh.cell(i - 1, k), mesh.cell(i, k));
-            let extra = system.west[ce] * (correction[cw] - correction[ce]);
-            if extra != 0.0 {
-                apply(vol_x, u, f, mesh.area_x[f], extra, alpha_face_x);
+    {
+        let mut x = CorrectedFaces::of(vol_x, u, alpha_face_x, kp, counter_flow);
+        for k in 0..nz {
+            let (row, faces) = (k * nx, k * (nx + 1));
+            for i in 1..nx {
+                let (cw, ce) = (row + i - 1, row + i);
+                let extra = system.west[ce] * (correction[cw] - correction[ce]);
+                if extra != 0.0 {
+                    x.add(faces + i, mesh.area_x[faces + i], extra);
+                }
             }
         }
     }
-    for k in 1..nz {
-        for i in 0..nx {
-            let f = mesh.zface(i, k);
-            let (cs, cn) = (mesh.cell(i, k - 1), mesh.cell(i, k));
-            let extra = system.south[cn] * (correction[cs] - correction[cn]);
-            if extra != 0.0 {
-                apply(vol_z, w, f, mesh.area_z[i], extra, alpha_face_z);
+    {
+        let mut z = CorrectedFaces::of(vol_z, w, alpha_face_z, kp, counter_flow);
+        for k in 1..nz {
+            for i in 0..nx {
+                let (cs, cn) = ((k - 1) * nx + i, k * nx + i);
+                let extra = system.south[cn] * (correction[cs] - correction[cn]);
+                if extra != 0.0 {
+                    z.add(k * nx + i, mesh.area_z[i], extra);
+                }
             }
         }
     }
@@ -283,20 +302,77 @@ pub fn solve_solid_continuity(
     };
     let mut max_change: f64 = 0.0;
     for k in 0..nz {
+        let cells = k * nx..(k + 1) * nx;
+        let x = &vol_x[kp][k * (nx + 1)..(k + 1) * (nx + 1)];
+        let (below, above) = (
+            &vol_z[kp][k * nx..(k + 1) * nx],
+            &vol_z[kp][(k + 1) * nx..(k + 2) * nx],
+        );
+        let (volume, a_old) = (&mesh.volume[cells.clone()], &alpha_old[cells.clone()]);
+        let a = &mut alpha[cells];
         for i in 0..nx {
-            let c = mesh.cell(i, k);
-            let out = vol_x[kp][mesh.xface(i + 1, k)] - vol_x[kp][mesh.xface(i, k)]
-                + vol_z[kp][mesh.zface(i, k + 1)]
-                - vol_z[kp][mesh.zface(i, k)];
-            let new = alpha_old[c] - dt / mesh.volume[c] * out;
-            max_change = max_change.max((new - alpha[c]).abs());
-            alpha[c] = new;
+            let out = x[i + 1] - x[i] + above[i] - below[i];
+            let new = a_old[i] - dt / volume[i] * out;
+            max_change = max_change.max((new - a[i]).abs());
+            a[i] = new;
         }
     }
     VolumeFractionReport {
         max_change,
         iterations,
         limited_cells,
+    }
+}
+
+/// One family of faces of the solid (`kp`) and the gas, as the final flux
+/// correction of [`solve_solid_continuity`] changes them.
+struct CorrectedFaces<'a> {
+    vol_s: &'a mut [f64],
+    vel_s: &'a mut [f64],
+    vol_g: &'a mut [f64],
+    vel_g: &'a mut [f64],
+    phi_s: &'a [f64],
+    phi_g: &'a [f64],
+    /// The gas takes the opposite volume flux (the mixture constraint).
+    counter_flow: bool,
+}
+
+impl<'a> CorrectedFaces<'a> {
+    fn of(
+        vol: &'a mut [Vec<f64>],
+        vel: &'a mut [Vec<f64>],
+        faces: &'a [Vec<f64>],
+        kp: usize,
+        counter_flow: bool,
+    ) -> Self {
+        let (gas_vol, solid_vol) = vol.split_at_mut(kp);
+        let (gas_vel, solid_vel) = vel.split_at_mut(kp);
+        Self {
+            vol_s: &mut solid_vol[0],
+            vel_s: &mut solid_vel[0],
+            vol_g: &mut gas_vol[0],
+            vel_g: &mut gas_vel[0],
+            phi_s: &faces[kp],
+            phi_g: &faces[0],
+            counter_flow,
+        }
+    }
+
+    /// The solid's flux through face `f` (area `area`) changes by `extra`
+    /// [m^3/s], its face velocity consistently; with the counter-flow the
+    /// gas takes the opposite change.
+    #[inline(always)]
+    fn add(&mut self, f: usize, area: f64, extra: f64) {
+        self.vol_s[f] += extra;
+        let a_s = self.phi_s[f] * area;
+        if a_s > 0.0 {
+            self.vel_s[f] += extra / a_s;
+        }
+        let a_g = self.phi_g[f] * area;
+        if self.counter_flow && a_g > 0.0 {
+            self.vol_g[f] -= extra;
+            self.vel_g[f] -= extra / a_g;
+        }
     }
 }
 
