@@ -59,33 +59,62 @@ pub struct ThetaInputs<'a> {
 fn local_source(inp: &ThetaInputs, c: usize, th: f64) -> (f64, f64) {
     let cl = inp.closures;
     let s = inp.s;
-    let rho = inp.phase.density;
-    let e = inp.phase.restitution;
-    let d = inp.phase.diameter;
-    let a = inp.alpha[c];
     let st = &cl.strain[s];
-    let div = st.divergence[c];
-    let mu = cl.kinetic_viscosity[s][c];
-    let lam = cl.bulk_viscosity[s][c];
+    let cell = CellClosures {
+        alpha: inp.alpha[c],
+        divergence: st.divergence[c],
+        two_s_s: st.two_s_s[c],
+        kinetic_viscosity: cl.kinetic_viscosity[s][c],
+        bulk_viscosity: cl.bulk_viscosity[s][c],
+        g0: cl.g0[c],
+        drag: cl.drag[s][c],
+    };
+    source_of(inp.phase, cell, th)
+}
+
+/// What Theta's source reads of one cell: a_s, the strain invariants div U
+/// [1/s] and 2 S:S [1/s^2], mu_s and lambda_s [Pa s], g0 and K_gs
+/// [kg/(m^3 s)].
+#[derive(Clone, Copy)]
+struct CellClosures {
+    alpha: f64,
+    divergence: f64,
+    two_s_s: f64,
+    kinetic_viscosity: f64,
+    bulk_viscosity: f64,
+    g0: f64,
+    drag: f64,
+}
+
+/// [`local_source`] from the cell's closure values.
+#[inline(always)]
+fn source_of(phase: &SolidPhase, cell: CellClosures, th: f64) -> (f64, f64) {
+    let rho = phase.density;
+    let e = phase.restitution;
+    let d = phase.diameter;
+    let a = cell.alpha;
+    let div = cell.divergence;
+    let mu = cell.kinetic_viscosity;
+    let lam = cell.bulk_viscosity;
     // No shear production where the phase is practically absent: there
     // Theta only relaxes (drag sink, dissipation), so it cannot run away
     // in near-empty cells where it has no physical meaning.
     let present = if a >= DILUTE { 1.0 } else { 0.0 };
     let mut s_c = present
         * (2.0 / 3.0)
-        * (mu * (st.two_s_s[c] - 2.0 / 3.0 * div * div).max(0.0) + lam * div * div);
+        * (mu * (cell.two_s_s - 2.0 / 3.0 * div * div).max(0.0) + lam * div * div);
     let mut s_p = 0.0;
-    let b_kin = a * rho * (1.0 + 2.0 * (1.0 + e) * a * cl.g0[c]);
+    let b_kin = a * rho * (1.0 + 2.0 * (1.0 + e) * a * cell.g0);
     if div > 0.0 {
         s_p += (2.0 / 3.0) * b_kin * div;
     } else {
         s_c -= present * (2.0 / 3.0) * b_kin * div * th;
     }
-    let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cl.g0[c] / (d * PI.sqrt());
+    let c_diss = a * rho * (1.0 - e * e) / 3.0 * 24.0 * a * cell.g0 / (d * PI.sqrt());
     let sqrt_th = th.sqrt();
     s_c += 0.5 * c_diss * th * sqrt_th;
     s_p += 1.5 * c_diss * sqrt_th;
-    s_p += 2.0 * cl.drag[s][c];
+    s_p += 2.0 * cell.drag;
     (s_c, s_p)
 }
 
@@ -163,16 +192,37 @@ pub fn solve_granular_temperature(
             (sys.north[cs], sys.south[cn]) = face(cs, cn, m.area_z[i], m.dist_z[k], inp.vol_z[f]);
         }
     }
-    for k in 0..nz {
-        for i in 0..nx {
-            let c = m.cell(i, k);
-            let v = m.volume[c];
-            let a0 = rho * inp.alpha_old[c].max(ALPHA_FLOOR) * v / inp.dt;
-            let (s_c, s_p) = local_source(inp, c, theta[c].max(0.0));
-            let (s_c, s_p) = (s_c * v, s_p * v);
-            sys.diag[c] = a0 + s_p + sys.west[c] + sys.east[c] + sys.south[c] + sys.north[c];
-            sys.rhs[c] = a0 * inp.theta_old[c] + s_c;
-        }
+    // The cells of the live rows, over slices.
+    let live = nz * nx;
+    let st = &cl.strain[s];
+    fn first(v: &[f64], n: usize) -> &[f64] {
+        &v[..n]
+    }
+    let at = |v| first(v, live);
+    let (volume, alpha_old, alpha) = (at(&m.volume), at(inp.alpha_old), at(inp.alpha));
+    let (theta_now, theta_old) = (first(theta, live), at(inp.theta_old));
+    let (divergence, two_s_s) = (at(&st.divergence), at(&st.two_s_s));
+    let (mu, lam) = (at(&cl.kinetic_viscosity[s]), at(&cl.bulk_viscosity[s]));
+    let (g0, drag) = (at(&cl.g0), at(&cl.drag[s]));
+    let (west, east) = (&sys.west[..live], &sys.east[..live]);
+    let (south, north) = (&sys.south[..live], &sys.north[..live]);
+    let (diag, rhs) = (&mut sys.diag[..live], &mut sys.rhs[..live]);
+    for c in 0..live {
+        let v = volume[c];
+        let a0 = rho * alpha_old[c].max(ALPHA_FLOOR) * v / inp.dt;
+        let cell = CellClosures {
+            alpha: alpha[c],
+            divergence: divergence[c],
+            two_s_s: two_s_s[c],
+            kinetic_viscosity: mu[c],
+            bulk_viscosity: lam[c],
+            g0: g0[c],
+            drag: drag[c],
+        };
+        let (s_c, s_p) = source_of(inp.phase, cell, theta_now[c].max(0.0));
+        let (s_c, s_p) = (s_c * v, s_p * v);
+        diag[c] = a0 + s_p + west[c] + east[c] + south[c] + north[c];
+        rhs[c] = a0 * theta_old[c] + s_c;
     }
     let (sweeps, _) = sys.solve_gauss_seidel(theta, inp.tolerance, 200);
     sweeps
