@@ -11,9 +11,7 @@ use super::granular_energy::{
 };
 use super::lagged_coefficients::{self, LaggedFaces};
 use super::mesh::Mesh;
-use super::momentum::{
-    assemble_x, assemble_z, sweep_x, sweep_z, Bdf2History, FaceSystem, MomentumInputs,
-};
+use super::momentum::{assemble_x, assemble_z, sweep_xz, Bdf2History, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::solids_region::solids_rows;
 use super::state::FlowState;
@@ -972,17 +970,12 @@ impl TwoFluidModel {
             // outer iteration: no closures, continuity or Theta).
             for corrector in 0..outer.pressure_correctors {
                 for _ in 0..outer.momentum_sweeps {
-                    sweep_x(
+                    // sweep_x then sweep_z, in one pass (bit for bit).
+                    sweep_xz(
                         &self.mesh,
-                        &self.sys_x,
+                        (&self.sys_x, &self.sys_z),
                         &self.state.pressure,
-                        &mut self.state.u,
-                    );
-                    sweep_z(
-                        &self.mesh,
-                        &self.sys_z,
-                        &self.state.pressure,
-                        &mut self.state.w,
+                        (&mut self.state.u, &mut self.state.w),
                     );
                 }
                 // Mixture volume balance of the predicted velocities.

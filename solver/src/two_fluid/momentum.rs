@@ -976,35 +976,50 @@ unsafe fn sweep_x_row(
     k: usize,
     n: usize,
 ) {
+    for i in 1..m.nx {
+        x_face(m, c, p, u, (i, k), n);
+    }
+}
+
+/// The x-face (i, k), 1 <= i < nx, of a sweep with the first `n` phases.
+///
+/// SAFETY: as [`sweep_x_row`].
+#[inline(always)]
+unsafe fn x_face(
+    m: &Mesh,
+    c: &SweepRows,
+    p: &[f64],
+    u: &mut [&mut [f64]; MAX_PHASES],
+    (i, k): (usize, usize),
+    n: usize,
+) {
     let (nx, nz) = (m.nx, m.nz);
     let stride = nx + 1;
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    for i in 1..nx {
-        let f = m.xface(i, k);
-        let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
-        // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
-        // f + 1 and (with the row tests) f - stride and f + stride lie in
-        // 0..stride nz, the length of every array of the n_p >= n
-        // phases (assert_sweep_shapes).
-        unsafe {
-            for kp in 0..n {
-                let uk = u.get_unchecked(kp);
-                let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
-                let mut rhs = at(&c.b) + at(&c.ae) * uk.get_unchecked(f + 1) - at(&c.pcoef) * dp;
-                if k > 0 {
-                    rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
-                }
-                if k + 1 < nz {
-                    rhs += at(&c.an) * uk.get_unchecked(f + stride);
-                }
-                // The value just solved at f - 1 last: the only term on
-                // the sweep's face-to-face dependency chain.
-                a[kp] = at(&c.ap);
-                r[kp] = rhs + at(&c.aw) * uk.get_unchecked(f - 1);
+    let f = m.xface(i, k);
+    let dp = p[m.cell(i, k)] - p[m.cell(i - 1, k)];
+    // SAFETY: f = k stride + i with 1 <= i < nx and k < nz, so f - 1,
+    // f + 1 and (with the row tests) f - stride and f + stride lie in
+    // 0..stride nz, the length of every array of the n_p >= n phases
+    // (assert_sweep_shapes).
+    unsafe {
+        for kp in 0..n {
+            let uk = u.get_unchecked(kp);
+            let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
+            let mut rhs = at(&c.b) + at(&c.ae) * uk.get_unchecked(f + 1) - at(&c.pcoef) * dp;
+            if k > 0 {
+                rhs += at(&c.a_s) * uk.get_unchecked(f - stride);
             }
-            store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], u);
+            if k + 1 < nz {
+                rhs += at(&c.an) * uk.get_unchecked(f + stride);
+            }
+            // The value just solved at f - 1 last: the only term on the
+            // sweep's face-to-face dependency chain.
+            a[kp] = at(&c.ap);
+            r[kp] = rhs + at(&c.aw) * uk.get_unchecked(f - 1);
         }
+        store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], u);
     }
 }
 
@@ -1047,40 +1062,137 @@ unsafe fn sweep_z_row(
     k: usize,
     n: usize,
 ) {
+    for i in 0..m.nx {
+        z_face(m, sys, c, p, w, (i, k), n);
+    }
+}
+
+/// The z-face (i, k), 1 <= k <= nz, of a sweep with the first `n` phases
+/// (nothing if it is inactive).
+///
+/// SAFETY: as [`sweep_z_row`].
+#[inline(always)]
+unsafe fn z_face(
+    m: &Mesh,
+    sys: &FaceSystem,
+    c: &SweepRows,
+    p: &[f64],
+    w: &mut [&mut [f64]; MAX_PHASES],
+    (i, k): (usize, usize),
+    n: usize,
+) {
     let (nx, nz) = (m.nx, m.nz);
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    for i in 0..nx {
-        let f = m.zface(i, k);
-        if !sys.active[f] {
-            continue;
-        }
-        let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
-        let dp = p_n - p[m.cell(i, k - 1)];
-        // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx
-        // and (with the tests) f + nx, f - 1 and f + 1 lie in
-        // 0..nx (nz + 1), the length of every array of the n_p >= n
-        // phases (assert_sweep_shapes).
-        unsafe {
-            for kp in 0..n {
-                let wk = w.get_unchecked(kp);
-                let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
-                let mut rhs = at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
-                if k < nz {
-                    rhs += at(&c.an) * wk.get_unchecked(f + nx);
-                }
-                if i + 1 < nx {
-                    rhs += at(&c.ae) * wk.get_unchecked(f + 1);
-                }
-                // The value just solved at f - 1 last (see sweep_x).
-                if i > 0 {
-                    rhs += at(&c.aw) * wk.get_unchecked(f - 1);
-                }
-                a[kp] = at(&c.ap);
-                r[kp] = rhs;
+    let f = m.zface(i, k);
+    if !sys.active[f] {
+        return;
+    }
+    let p_n = if k < nz { p[m.cell(i, k)] } else { 0.0 };
+    let dp = p_n - p[m.cell(i, k - 1)];
+    // SAFETY: f = k nx + i with i < nx and 1 <= k <= nz, so f - nx and
+    // (with the tests) f + nx, f - 1 and f + 1 lie in 0..nx (nz + 1), the
+    // length of every array of the n_p >= n phases (assert_sweep_shapes).
+    unsafe {
+        for kp in 0..n {
+            let wk = w.get_unchecked(kp);
+            let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, kp, f);
+            let mut rhs = at(&c.b) + at(&c.a_s) * wk.get_unchecked(f - nx) - at(&c.pcoef) * dp;
+            if k < nz {
+                rhs += at(&c.an) * wk.get_unchecked(f + nx);
             }
-            store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], w);
+            if i + 1 < nx {
+                rhs += at(&c.ae) * wk.get_unchecked(f + 1);
+            }
+            // The value just solved at f - 1 last (see sweep_x).
+            if i > 0 {
+                rhs += at(&c.aw) * wk.get_unchecked(f - 1);
+            }
+            a[kp] = at(&c.ap);
+            r[kp] = rhs;
         }
+        store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], w);
+    }
+}
+
+/// One Gauss-Seidel sweep of the x-face and one of the z-face equations
+/// together: [`sweep_x`] then [`sweep_z`] to the bit, in one pass. The two
+/// families share no unknown (they couple only through the pressure, which
+/// a sweep does not change), so their faces may be visited in any
+/// interleaving; this one takes x-face (i, k) beside z-face (i, k + 1),
+/// which puts the two sweeps' face-to-face dependency chains (each face
+/// waits for the one just solved) side by side for the CPU to overlap.
+pub fn sweep_xz(
+    m: &Mesh,
+    (sys_x, sys_z): (&FaceSystem, &FaceSystem),
+    p: &[f64],
+    (u, w): (&mut [Vec<f64>], &mut [Vec<f64>]),
+) {
+    with_phase_count!(u.len(), |n_p| sweep_xz_phases(
+        m,
+        (sys_x, sys_z),
+        p,
+        (u, w),
+        n_p
+    ))
+}
+
+#[inline(always)]
+fn sweep_xz_phases(
+    m: &Mesh,
+    (sys_x, sys_z): (&FaceSystem, &FaceSystem),
+    p: &[f64],
+    (u, w): (&mut [Vec<f64>], &mut [Vec<f64>]),
+    n_p: usize,
+) {
+    let (nx, nz) = (m.nx, m.nz);
+    assert_sweep_shapes(sys_x, u, (nx + 1) * nz);
+    assert_sweep_shapes(sys_z, w, nx * (nz + 1));
+    assert_eq!(w.len(), n_p, "one z-face velocity array per phase");
+    assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
+    let (cx, cz) = (SweepRows::new(sys_x, n_p), SweepRows::new(sys_z, n_p));
+    let (mut u, mut w) = (velocity_rows(u), velocity_rows(w));
+    let live_x = (sys_x.solid_faces / (nx + 1)).min(nz);
+    let live_z = (sys_z.solid_faces / nx).min(nz + 1);
+    // SAFETY: the shapes were asserted above; k < nz, so x-row k and z-row
+    // k + 1 <= nz exist.
+    unsafe {
+        for k in 0..nz {
+            let rows = (m, sys_z, (&cx, &cz), p, (&mut u, &mut w), k);
+            match (k < live_x, k + 1 < live_z) {
+                (true, true) => sweep_xz_row(rows, (n_p, n_p)),
+                (false, false) => sweep_xz_row(rows, (1, 1)),
+                (true, false) => sweep_xz_row(rows, (n_p, 1)),
+                (false, true) => sweep_xz_row(rows, (1, n_p)),
+            }
+        }
+    }
+}
+
+/// The faces of type (mesh, z-system, (x rows, z rows), pressure, (u, w),
+/// row k) that [`sweep_xz_row`] visits.
+type XzRows<'a, 'b> = (
+    &'a Mesh,
+    &'a FaceSystem,
+    (&'a SweepRows<'b>, &'a SweepRows<'b>),
+    &'a [f64],
+    (
+        &'a mut [&'b mut [f64]; MAX_PHASES],
+        &'a mut [&'b mut [f64]; MAX_PHASES],
+    ),
+    usize,
+);
+
+/// x-row k and z-row k + 1 of [`sweep_xz`], face beside face, with `n_x`
+/// and `n_z` phases (constants in each call, see [`sweep_x_row`]).
+///
+/// SAFETY: the shapes [`sweep_xz_phases`] asserts, k < nz.
+#[inline(always)]
+unsafe fn sweep_xz_row((m, sys_z, (cx, cz), p, (u, w), k): XzRows, (n_x, n_z): (usize, usize)) {
+    z_face(m, sys_z, cz, p, w, (0, k + 1), n_z);
+    for i in 1..m.nx {
+        x_face(m, cx, p, u, (i, k), n_x);
+        z_face(m, sys_z, cz, p, w, (i, k + 1), n_z);
     }
 }
 
@@ -1125,6 +1237,47 @@ mod tests {
         }
         sys.solid_faces = solid_faces;
         sys
+    }
+
+    /// The fused sweep of both families is sweep_x then sweep_z, bit for bit,
+    /// with and without a solids-free freeboard, on a column with an outlet.
+    #[test]
+    fn the_fused_sweep_is_the_two_sweeps_to_the_bit() {
+        let (nx, nz) = (6, 7);
+        let grid =
+            Grid::uniform(Geometry::Planar, nx, nz, 0.06, 0.07, Boundaries::column()).unwrap();
+        let m = Mesh::new(&grid);
+        let mut rng = SplitMix64::new(29);
+        let p: Vec<f64> = (0..nx * nz).map(|_| 100.0 * rng.uniform()).collect();
+        for live in [3, nz] {
+            let mut sx = freeboard_system(m.n_xfaces(), live * (nx + 1), &mut rng);
+            let mut sz = freeboard_system(m.n_zfaces(), (live + 1).min(nz + 1) * nx, &mut rng);
+            for f in 0..m.n_xfaces() {
+                sx.active[f] = f % (nx + 1) != 0 && f % (nx + 1) != nx;
+            }
+            for f in 0..m.n_zfaces() {
+                sz.active[f] = f >= nx;
+            }
+            let field = |n: usize, rng: &mut SplitMix64| -> Vec<Vec<f64>> {
+                (0..2)
+                    .map(|_| (0..n).map(|_| rng.uniform() - 0.5).collect())
+                    .collect()
+            };
+            let (mut u, mut w) = (field(m.n_xfaces(), &mut rng), field(m.n_zfaces(), &mut rng));
+            let (mut u2, mut w2) = (u.clone(), w.clone());
+            for _ in 0..2 {
+                sweep_x(&m, &sx, &p, &mut u);
+                sweep_z(&m, &sz, &p, &mut w);
+                sweep_xz(&m, (&sx, &sz), &p, (&mut u2, &mut w2));
+            }
+            let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
+                v.iter()
+                    .map(|p| p.iter().map(|x| x.to_bits()).collect())
+                    .collect()
+            };
+            assert_eq!(bits(&u), bits(&u2), "u, {live} live rows");
+            assert_eq!(bits(&w), bits(&w2), "w, {live} live rows");
+        }
     }
 
     /// Above the solids' rows the sweeps and `dhat` solve the gas alone:
