@@ -183,10 +183,32 @@ pub fn solve_solid_continuity(
         });
         alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
     };
+    // Gas + one solid under the mixture constraint (the default) by plain
+    // loops over row slices, which the compiler vectorises; the general
+    // response face by face otherwise. The same values either way.
+    let two_phase_mixture =
+        sys_x.ap.len() == 2 && mode == SolidsPressureResponse::MixtureConstrained;
     for k in 0..nz {
         let row = k * nx;
         system.west[row] = 0.0;
         system.east[row + nx - 1] = 0.0;
+        if two_phase_mixture {
+            let faces = k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1;
+            let face = MixtureFaces::of(sys_x, alpha_face_x, faces.clone());
+            let geometry = (&mesh.volume_per_dist_u[faces.clone()], &mesh.area_x[faces]);
+            let dps = (
+                &dps_dalpha[row..row + nx - 1],
+                &dps_dalpha[row + 1..row + nx],
+            );
+            let east = &mut system.east[row..row + nx - 1];
+            face.couplings(geometry, dps, east);
+            let (west, east) = (
+                &mut system.west[row + 1..row + nx],
+                &system.east[row..row + nx - 1],
+            );
+            west.copy_from_slice(east);
+            continue;
+        }
         for i in 1..nx {
             let f = mesh.xface(i, k);
             let cells = (row + i - 1, row + i);
@@ -203,6 +225,17 @@ pub fn solve_solid_continuity(
         .iter_mut()
         .for_each(|g| *g = 0.0);
     for k in 1..nz {
+        if two_phase_mixture {
+            let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
+            let faces = k * nx..(k + 1) * nx;
+            let face = MixtureFaces::of(sys_z, alpha_face_z, faces.clone());
+            let geometry = (&mesh.volume_per_dist_w[faces], &mesh.area_z[..nx]);
+            let dps = (&dps_dalpha[lo.clone()], &dps_dalpha[hi.clone()]);
+            face.couplings(geometry, dps, &mut system.north[lo.clone()]);
+            let (south, north) = (&mut system.south[hi], &system.north[lo]);
+            south.copy_from_slice(north);
+            continue;
+        }
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let cells = ((k - 1) * nx + i, k * nx + i);
@@ -252,26 +285,22 @@ pub fn solve_solid_continuity(
     {
         let mut x = CorrectedFaces::of(vol_x, u, alpha_face_x, kp, counter_flow);
         for k in 0..nz {
-            let (row, faces) = (k * nx, k * (nx + 1));
-            for i in 1..nx {
-                let (cw, ce) = (row + i - 1, row + i);
-                let extra = system.west[ce] * (correction[cw] - correction[ce]);
-                if extra != 0.0 {
-                    x.add(faces + i, mesh.area_x[faces + i], extra);
-                }
-            }
+            let (row, faces) = (k * nx, k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1);
+            let g = &system.west[row + 1..row + nx];
+            let (a_w, a_e) = (
+                &correction[row..row + nx - 1],
+                &correction[row + 1..row + nx],
+            );
+            x.add_row(faces.clone(), &mesh.area_x[faces], g, (a_w, a_e));
         }
     }
     {
         let mut z = CorrectedFaces::of(vol_z, w, alpha_face_z, kp, counter_flow);
         for k in 1..nz {
-            for i in 0..nx {
-                let (cs, cn) = ((k - 1) * nx + i, k * nx + i);
-                let extra = system.south[cn] * (correction[cs] - correction[cn]);
-                if extra != 0.0 {
-                    z.add(k * nx + i, mesh.area_z[i], extra);
-                }
-            }
+            let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
+            let g = &system.south[hi.clone()];
+            let (a_s, a_n) = (&correction[lo], &correction[hi]);
+            z.add_row(k * nx..(k + 1) * nx, &mesh.area_z[..nx], g, (a_s, a_n));
         }
     }
     let limited_cells = {
@@ -324,6 +353,59 @@ pub fn solve_solid_continuity(
     }
 }
 
+/// A run of faces of a gas + one solid system, for the couplings of the
+/// mixture-constrained response ([`response`] with two phases, as slices).
+struct MixtureFaces<'a> {
+    ap_g: &'a [f64],
+    ap_s: &'a [f64],
+    drag: &'a [f64],
+    phi_g: &'a [f64],
+    phi_s: &'a [f64],
+    active: &'a [bool],
+}
+
+impl<'a> MixtureFaces<'a> {
+    fn of(sys: &'a FaceSystem, alpha_face: &'a [Vec<f64>], faces: std::ops::Range<usize>) -> Self {
+        Self {
+            ap_g: &sys.ap[0][faces.clone()],
+            ap_s: &sys.ap[1][faces.clone()],
+            drag: &sys.drag[0][faces.clone()],
+            phi_g: &alpha_face[0][faces.clone()],
+            phi_s: &alpha_face[1][faces.clone()],
+            active: &sys.active[faces],
+        }
+    }
+
+    /// G_f = a_f e_s V/d A (dP_s/da_s)_f of each face of the run into
+    /// `out`, as `solve_solid_continuity`'s `coupling` forms it: `geometry`
+    /// the faces' V / d and areas, `dps` the two cells' dP_s/da_s.
+    #[inline(always)]
+    fn couplings(
+        &self,
+        (v_per_d, area): (&[f64], &[f64]),
+        (dps_lo, dps_hi): (&[f64], &[f64]),
+        out: &mut [f64],
+    ) {
+        let n = out.len();
+        let (ap_g, ap_s, drag) = (&self.ap_g[..n], &self.ap_s[..n], &self.drag[..n]);
+        let (phi_g, phi_s, active) = (&self.phi_g[..n], &self.phi_s[..n], &self.active[..n]);
+        let (v_per_d, area) = (&v_per_d[..n], &area[..n]);
+        let (dps_lo, dps_hi) = (&dps_lo[..n], &dps_hi[..n]);
+        for i in 0..n {
+            // partial_elimination::mixture_constrained_self_response, the
+            // gas diagonal with no other solid's drag.
+            let (pg, ps, k) = (phi_g[i], phi_s[i], drag[i]);
+            let den = pg * pg * ap_s[i] + ps * ps * ap_g[i] + k * (pg + ps) * (pg + ps);
+            let e = if active[i] && den > 0.0 && pg > 0.0 {
+                pg * pg / den
+            } else {
+                0.0
+            };
+            out[i] = ps * (e * v_per_d[i]) * area[i] * 0.5 * (dps_lo[i] + dps_hi[i]);
+        }
+    }
+}
+
 /// One family of faces of the solid (`kp`) and the gas, as the final flux
 /// correction of [`solve_solid_continuity`] changes them.
 struct CorrectedFaces<'a> {
@@ -358,20 +440,41 @@ impl<'a> CorrectedFaces<'a> {
         }
     }
 
-    /// The solid's flux through face `f` (area `area`) changes by `extra`
-    /// [m^3/s], its face velocity consistently; with the counter-flow the
-    /// gas takes the opposite change.
+    /// The faces `faces` (areas `area`) between the cells with corrections
+    /// `lo` and `hi` and couplings `g`: the solid's flux changes by extra =
+    /// G_f (a'_lo - a'_hi) [m^3/s], its face velocity consistently; with the
+    /// counter-flow the gas takes the opposite change (nothing changes
+    /// where extra is zero). Branch-free, so the compiler vectorises it.
     #[inline(always)]
-    fn add(&mut self, f: usize, area: f64, extra: f64) {
-        self.vol_s[f] += extra;
-        let a_s = self.phi_s[f] * area;
-        if a_s > 0.0 {
-            self.vel_s[f] += extra / a_s;
-        }
-        let a_g = self.phi_g[f] * area;
-        if self.counter_flow && a_g > 0.0 {
-            self.vol_g[f] -= extra;
-            self.vel_g[f] -= extra / a_g;
+    fn add_row(
+        &mut self,
+        faces: std::ops::Range<usize>,
+        area: &[f64],
+        g: &[f64],
+        (lo, hi): (&[f64], &[f64]),
+    ) {
+        let n = faces.len();
+        let vol_s = &mut self.vol_s[faces.clone()];
+        let vel_s = &mut self.vel_s[faces.clone()];
+        let vol_g = &mut self.vol_g[faces.clone()];
+        let vel_g = &mut self.vel_g[faces.clone()];
+        let (phi_s, phi_g) = (&self.phi_s[faces.clone()], &self.phi_g[faces]);
+        let (area, g, lo, hi) = (&area[..n], &g[..n], &lo[..n], &hi[..n]);
+        for i in 0..n {
+            let extra = g[i] * (lo[i] - hi[i]);
+            let on = extra != 0.0;
+            let a_s = phi_s[i] * area[i];
+            let a_g = phi_g[i] * area[i];
+            let gas_on = on && self.counter_flow && a_g > 0.0;
+            let (vs, us, vg, ug) = (vol_s[i], vel_s[i], vol_g[i], vel_g[i]);
+            vol_s[i] = if on { vs + extra } else { vs };
+            vel_s[i] = if on && a_s > 0.0 {
+                us + extra / a_s
+            } else {
+                us
+            };
+            vol_g[i] = if gas_on { vg - extra } else { vg };
+            vel_g[i] = if gas_on { ug - extra / a_g } else { ug };
         }
     }
 }
