@@ -244,8 +244,37 @@ impl Closures {
             *g = total(c).min(cap);
         }
         kt::radial_distribution_in_place(g0, cfg.alpha_max);
+        if n_s == 1 {
+            return self.one_solid_pressure(cfg, state, cells);
+        }
         for c in 0..cells {
             self.solids_pressure_at(cfg, state, c, total(c));
+        }
+    }
+
+    /// [`Closures::solids_pressure_at`] of every cell for a single solid
+    /// phase, to the bit (a_t = a_s, so its share of the frictional pressure
+    /// is the whole of it): the frictional pressure cell by cell, then the
+    /// kinetic part in a loop over slices that the compiler vectorises.
+    fn one_solid_pressure(&mut self, cfg: &TwoFluidConfig, state: &FlowState, cells: usize) {
+        let ph = &cfg.solids[0];
+        let (rho, e, a_max) = (ph.density, ph.restitution, cfg.alpha_max);
+        let cap = a_max - PACKING_GAP;
+        let (a, theta) = (&state.alpha[1][..cells], &state.theta[0][..cells]);
+        let g0 = &self.g0[..cells];
+        let pf = &mut self.frictional_pressure[..cells];
+        let p = &mut self.solids_pressure[0][..cells];
+        let dp = &mut self.solids_pressure_derivative[0][..cells];
+        // dP_f/da_s into `dp` first.
+        for c in 0..cells {
+            (pf[c], dp[c]) = cfg.friction.pressure(a[c], a_max);
+        }
+        for c in 0..cells {
+            // d g0 / d a_s as kt::radial_distribution_and_derivative forms it.
+            let dg0 = 2.5 * g0[c] / (1.0 - a[c].min(cap) / a_max);
+            let th = theta[c].max(0.0);
+            p[c] = kt::granular_pressure(a[c], rho, th, e, g0[c]) + pf[c];
+            dp[c] += kt::granular_pressure_derivative(a[c], rho, th, e, g0[c], dg0);
         }
     }
 
