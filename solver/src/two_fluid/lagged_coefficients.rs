@@ -181,13 +181,20 @@ fn refresh_row(
     }
 }
 
-/// The low- and high-side cells of a row of faces.
-fn sides_of<'a>(
-    c: &'a [f64],
-    lo: &std::ops::Range<usize>,
-    hi: &std::ops::Range<usize>,
-) -> Sides<'a> {
-    (&c[lo.clone()], &c[hi.clone()])
+impl<'a> SideCells<'a> {
+    /// The values of phase `ph`'s cells `lo` (the low sides of a row of
+    /// faces) and `hi` (their high sides).
+    fn of(ph: &PhaseFields<'a>, lo: std::ops::Range<usize>, hi: std::ops::Range<usize>) -> Self {
+        let sides = |c: &'a [f64]| -> Sides<'a> { (&c[lo.clone()], &c[hi.clone()]) };
+        Self {
+            old: sides(ph.alpha_old),
+            now: sides(ph.alpha_now),
+            solid: ph
+                .solid
+                .as_ref()
+                .map(|sd| (sides(sd.pressure), sides(sd.drag))),
+        }
+    }
 }
 
 /// [`refresh`] of phase `kp`'s x-faces (the interior ones of the live rows).
@@ -206,17 +213,7 @@ fn refresh_x_rows(
     let geometry = (&m.volume_u[..], &m.volume_per_dist_u[..]);
     for k in 0..rows {
         // Faces i = 1..nx of row k: low cells i - 1, high cells i.
-        let lo = k * nx..(k + 1) * nx - 1;
-        let hi = k * nx + 1..(k + 1) * nx;
-        let sides = |c| sides_of(c, &lo, &hi);
-        let cells = SideCells {
-            old: sides(ph.alpha_old),
-            now: sides(ph.alpha_now),
-            solid: ph
-                .solid
-                .as_ref()
-                .map(|sd| (sides(sd.pressure), sides(sd.drag))),
-        };
+        let cells = SideCells::of(&ph, k * nx..(k + 1) * nx - 1, k * nx + 1..(k + 1) * nx);
         let f0 = m.xface(1, k);
         let faces = (f0, nx - 1);
         refresh_row(
@@ -261,15 +258,7 @@ fn refresh_z_rows(
         } else {
             k * nx..(k + 1) * nx
         };
-        let sides = |c| sides_of(c, &lo, &hi);
-        let cells = SideCells {
-            old: sides(ph.alpha_old),
-            now: sides(ph.alpha_now),
-            solid: ph
-                .solid
-                .as_ref()
-                .map(|sd| (sides(sd.pressure), sides(sd.drag))),
-        };
+        let cells = SideCells::of(&ph, lo, hi);
         let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
         let faces = (m.zface(0, k), nx);
         let kind = (Some(inp.cfg.gravity), !is_outlet);
