@@ -270,8 +270,7 @@ impl Closures {
             (pf[c], dp[c]) = cfg.friction.pressure(a[c], a_max);
         }
         for c in 0..cells {
-            // d g0 / d a_s as kt::radial_distribution_and_derivative forms it.
-            let dg0 = 2.5 * g0[c] / (1.0 - a[c].min(cap) / a_max);
+            let dg0 = kt::radial_distribution_slope(g0[c], a[c].min(cap), a_max);
             let th = theta[c].max(0.0);
             p[c] = kt::granular_pressure(a[c], rho, th, e, g0[c]) + pf[c];
             dp[c] += kt::granular_pressure_derivative(a[c], rho, th, e, g0[c], dg0);
@@ -292,8 +291,7 @@ impl Closures {
     ) {
         let g0_fraction = alpha_t.min(cfg.alpha_max - PACKING_GAP);
         let g0 = self.g0[c];
-        // d g0 / d a_s as kt::radial_distribution_and_derivative forms it.
-        let dg0 = 2.5 * g0 / (1.0 - g0_fraction / cfg.alpha_max);
+        let dg0 = kt::radial_distribution_slope(g0, g0_fraction, cfg.alpha_max);
         let (pf, dpf) = cfg.friction.pressure(alpha_t, cfg.alpha_max);
         self.frictional_pressure[c] = pf;
         for (s, ph) in cfg.solids.iter().enumerate() {

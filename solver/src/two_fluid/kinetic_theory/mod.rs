@@ -22,7 +22,7 @@ pub use dissipation::{collision_frequency, collisional_dissipation_rate};
 pub use pressure::{granular_pressure, granular_pressure_derivative};
 pub use radial_distribution::{
     radial_distribution, radial_distribution_and_derivative, radial_distribution_derivative,
-    radial_distribution_in_place,
+    radial_distribution_in_place, radial_distribution_slope,
 };
 pub use viscosity::{bulk_viscosity, shear_viscosity};
 

@@ -53,7 +53,14 @@ pub fn radial_distribution_and_derivative(alpha_s: f64, alpha_max: f64) -> (f64,
         return (f64::INFINITY, f64::INFINITY);
     }
     let g0 = radial_distribution(alpha_s, alpha_max);
-    (g0, 2.5 * g0 / x)
+    (g0, radial_distribution_slope(g0, alpha_s, alpha_max))
+}
+
+/// d g0 / d a_s = 2.5 g0 / (1 - a_s/a_max) from g0 itself (already
+/// evaluated at `alpha_s`, below a_max) [-].
+#[inline(always)]
+pub fn radial_distribution_slope(g0: f64, alpha_s: f64, alpha_max: f64) -> f64 {
+    2.5 * g0 / (1.0 - alpha_s / alpha_max)
 }
 
 #[cfg(test)]
