@@ -71,6 +71,22 @@ pub fn store(
     lag_x.fit(sys_x);
     lag_z.fit(sys_z);
     for kp in 0..state.n_phases() {
+        x_rows(inp, state, kp, Pass::Store(sys_x, lag_x));
+        z_rows(inp, state, kp, Pass::Store(sys_z, lag_z));
+    }
+}
+
+/// [`store`] face by face through [`FacePass`] (the reference form).
+#[cfg(test)]
+fn store_by_faces(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    (sys_x, sys_z): (&FaceSystem, &FaceSystem),
+    (lag_x, lag_z): (&mut LaggedFaces, &mut LaggedFaces),
+) {
+    lag_x.fit(sys_x);
+    lag_z.fit(sys_z);
+    for kp in 0..state.n_phases() {
         x_faces(inp, state, kp, &mut Store::of(sys_x, lag_x, kp));
         z_faces(inp, state, kp, &mut Store::of(sys_z, lag_z, kp));
     }
@@ -79,7 +95,7 @@ pub fn store(
 /// The face equations of a later outer iteration from the stored ones and
 /// the current iterate (`state`, `inp.closures`), instead of an assembly:
 /// row by row over slices (each face's terms as [`store`]'s pass defines
-/// them; the test `the_row_refresh_is_the_face_refresh_to_the_bit` holds it
+/// them; the test `the_row_passes_are_the_face_passes_to_the_bit` holds it
 /// to the face-by-face form).
 pub fn refresh(
     inp: &MomentumInputs,
@@ -88,8 +104,8 @@ pub fn refresh(
     (lag_x, lag_z): (&LaggedFaces, &LaggedFaces),
 ) {
     for kp in 0..state.n_phases() {
-        refresh_x_rows(inp, state, kp, sys_x, lag_x);
-        refresh_z_rows(inp, state, kp, sys_z, lag_z);
+        x_rows(inp, state, kp, Pass::Refresh(sys_x, lag_x));
+        z_rows(inp, state, kp, Pass::Refresh(sys_z, lag_z));
     }
 }
 
@@ -120,63 +136,99 @@ struct SideCells<'a> {
 /// One cell value on the low and on the high side of each face of a row.
 type Sides<'a> = (&'a [f64], &'a [f64]);
 
+/// What a row pass does: [`store`] (keep the first iteration's equations
+/// less their iterate terms) or [`refresh`] (put the current iterate terms
+/// back).
+enum Pass<'a> {
+    Store(&'a FaceSystem, &'a mut LaggedFaces),
+    Refresh(&'a mut FaceSystem, &'a LaggedFaces),
+}
+
+/// The iterate terms of face i's source, as `x_faces` / `z_faces` form
+/// them: the weight -rho a_f g V (z-faces: `g` is `Some`), the
+/// solids-pressure force -V (P_s+ - P_s-) / d (solids, `interior` faces).
+#[inline(always)]
+fn iterate_terms(
+    cells: &SideCells,
+    i: usize,
+    (g, interior): (Option<f64>, bool),
+    (rho, a_now, v, v_per_d): (f64, f64, f64, f64),
+) -> f64 {
+    let pressure_force = match cells.solid {
+        Some(((p_lo, p_hi), _)) if interior => Some(-v_per_d * (p_hi[i] - p_lo[i])),
+        _ => None,
+    };
+    match (g, pressure_force) {
+        (Some(g), Some(f)) => -rho * a_now * g * v + f,
+        (Some(g), None) => -rho * a_now * g * v,
+        (None, Some(f)) => f,
+        (None, None) => 0.0,
+    }
+}
+
 /// One row of faces of phase `kp`: `n` faces from face `f0`, whose low and
 /// high cells are `cells`; the face volumes `v` and V / d `v_per_d`; `g`
 /// the gravity of the weight on z-faces (`None` on x-faces); `interior`:
 /// the face's control volume lies between two cells (the solids-pressure
-/// gradient and the accumulation correction apply; not at the outlet).
+/// gradient and the accumulation correction apply; not at the outlet);
+/// `net(i)`: the net mass outflow of face i's control volume through the
+/// assembly's fluxes (read by the store of interior faces only).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn refresh_row(
-    sys: &mut FaceSystem,
-    lag: &LaggedFaces,
+fn row_pass(
+    pass: &mut Pass,
     kp: usize,
     (f0, n): (usize, usize),
     cells: &SideCells,
     (v, v_per_d): (&[f64], &[f64]),
     (rho, floor, inv_dt): (f64, f64, f64),
     (g, interior): (Option<f64>, bool),
+    net: impl Fn(usize) -> f64,
 ) {
     let faces = f0..f0 + n;
-    let (kept_b, kept_ap) = (&lag.b[kp][faces.clone()], &lag.ap[kp][faces.clone()]);
     let (v, v_per_d) = (&v[faces.clone()], &v_per_d[faces.clone()]);
     let (old_lo, old_hi) = (&cells.old.0[..n], &cells.old.1[..n]);
     let (now_lo, now_hi) = (&cells.now.0[..n], &cells.now.1[..n]);
     let fraction = |lo: f64, hi: f64| (0.5 * (lo + hi)).max(floor);
-    {
-        let b = &mut sys.b[kp][faces.clone()];
-        let ap = &mut sys.ap[kp][faces.clone()];
-        let pcoef = &mut sys.pcoef[kp][faces.clone()];
-        for i in 0..n {
-            let a_old = fraction(old_lo[i], old_hi[i]);
-            let a_now = fraction(now_lo[i], now_hi[i]);
-            // The iterate terms of the source, as x_faces / z_faces form
-            // them: the weight -rho a_f g V (z-faces), the solids-pressure
-            // force -V (P_s+ - P_s-) / d (solids, interior faces).
-            let pressure_force = match cells.solid {
-                Some(((p_lo, p_hi), _)) if interior => Some(-v_per_d[i] * (p_hi[i] - p_lo[i])),
-                _ => None,
-            };
-            let terms = match (g, pressure_force) {
-                (Some(g), Some(f)) => -rho * a_now * g * v[i] + f,
-                (Some(g), None) => -rho * a_now * g * v[i],
-                (None, Some(f)) => f,
-                (None, None) => 0.0,
-            };
-            b[i] = kept_b[i] + terms;
-            let accumulation = if interior {
-                rho * (a_now - a_old) * v[i] * inv_dt
-            } else {
-                0.0
-            };
-            ap[i] = kept_ap[i] + accumulation;
-            pcoef[i] = a_now * v_per_d[i];
+    let kind = (g, interior);
+    match pass {
+        Pass::Store(sys, lag) => {
+            let (b, ap) = (&sys.b[kp][faces.clone()], &sys.ap[kp][faces.clone()]);
+            let kept_b = &mut lag.b[kp][faces.clone()];
+            let kept_ap = &mut lag.ap[kp][faces];
+            for i in 0..n {
+                let a_now = fraction(now_lo[i], now_hi[i]);
+                let terms = iterate_terms(cells, i, kind, (rho, a_now, v[i], v_per_d[i]));
+                kept_b[i] = b[i] - terms;
+                kept_ap[i] = ap[i] + if interior { net(i) } else { 0.0 };
+            }
         }
-    }
-    if let Some((_, (d_lo, d_hi))) = cells.solid {
-        let drag = &mut sys.drag[kp - 1][faces];
-        for i in 0..n {
-            drag[i] = 0.5 * (d_lo[i] + d_hi[i]).max(0.0) * v[i];
+        Pass::Refresh(sys, lag) => {
+            let (kept_b, kept_ap) = (&lag.b[kp][faces.clone()], &lag.ap[kp][faces.clone()]);
+            {
+                let b = &mut sys.b[kp][faces.clone()];
+                let ap = &mut sys.ap[kp][faces.clone()];
+                let pcoef = &mut sys.pcoef[kp][faces.clone()];
+                for i in 0..n {
+                    let a_old = fraction(old_lo[i], old_hi[i]);
+                    let a_now = fraction(now_lo[i], now_hi[i]);
+                    let terms = iterate_terms(cells, i, kind, (rho, a_now, v[i], v_per_d[i]));
+                    b[i] = kept_b[i] + terms;
+                    let accumulation = if interior {
+                        rho * (a_now - a_old) * v[i] * inv_dt
+                    } else {
+                        0.0
+                    };
+                    ap[i] = kept_ap[i] + accumulation;
+                    pcoef[i] = a_now * v_per_d[i];
+                }
+            }
+            if let Some((_, (d_lo, d_hi))) = cells.solid {
+                let drag = &mut sys.drag[kp - 1][faces];
+                for i in 0..n {
+                    drag[i] = 0.5 * (d_lo[i] + d_hi[i]).max(0.0) * v[i];
+                }
+            }
         }
     }
 }
@@ -197,47 +249,46 @@ impl<'a> SideCells<'a> {
     }
 }
 
-/// [`refresh`] of phase `kp`'s x-faces (the interior ones of the live rows).
-fn refresh_x_rows(
-    inp: &MomentumInputs,
-    state: &FlowState,
-    kp: usize,
-    sys: &mut FaceSystem,
-    lag: &LaggedFaces,
-) {
+/// [`store`] or [`refresh`] of phase `kp`'s x-faces (the interior ones of
+/// the live rows).
+fn x_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
     let rows = if kp > 0 { inp.solids_rows.min(nz) } else { nz };
     let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
     let geometry = (&m.volume_u[..], &m.volume_per_dist_u[..]);
+    let (fx, fz) = (ph.fx, ph.fz);
     for k in 0..rows {
         // Faces i = 1..nx of row k: low cells i - 1, high cells i.
         let cells = SideCells::of(&ph, k * nx..(k + 1) * nx - 1, k * nx + 1..(k + 1) * nx);
-        let f0 = m.xface(1, k);
-        let faces = (f0, nx - 1);
-        refresh_row(
-            sys,
-            lag,
+        let faces = (m.xface(1, k), nx - 1);
+        // The u-CV's net mass outflow (its east and west faces are the
+        // cells' centres, north and south the z-faces above and below).
+        let row = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
+        let (below, above) = (&fz[k * nx..(k + 1) * nx], &fz[(k + 1) * nx..(k + 2) * nx]);
+        let net = |j: usize| {
+            let i = j + 1;
+            0.5 * (row[i + 1] - row[i - 1])
+                + 0.5 * (above[i - 1] + above[i] - below[i - 1] - below[i])
+        };
+        row_pass(
+            &mut pass,
             kp,
             faces,
             &cells,
             geometry,
             constants,
             (None, true),
+            net,
         );
     }
 }
 
-/// [`refresh`] of phase `kp`'s z-faces (the interior ones up to the live
-/// rows, and the outlet's: no P_s gradient, no accumulation correction).
-fn refresh_z_rows(
-    inp: &MomentumInputs,
-    state: &FlowState,
-    kp: usize,
-    sys: &mut FaceSystem,
-    lag: &LaggedFaces,
-) {
+/// [`store`] or [`refresh`] of phase `kp`'s z-faces (the interior ones up
+/// to the live rows, and the outlet's: no P_s gradient, no accumulation
+/// correction).
+fn z_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
@@ -248,6 +299,8 @@ fn refresh_z_rows(
         top
     };
     let geometry = (&m.volume_w[..], &m.volume_per_dist_w[..]);
+    let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
+    let (fx, fz) = (ph.fx, ph.fz);
     for k in 1..=top {
         let is_outlet = k == nz;
         let lo = (k - 1) * nx..k * nx;
@@ -259,12 +312,23 @@ fn refresh_z_rows(
             k * nx..(k + 1) * nx
         };
         let cells = SideCells::of(&ph, lo, hi);
-        let constants = (ph.rho, ph.floor, 1.0 / inp.dt);
         let faces = (m.zface(0, k), nx);
         let kind = (Some(inp.cfg.gravity), !is_outlet);
-        refresh_row(sys, lag, kp, faces, &cells, geometry, constants, kind);
+        // The w-CV's net mass outflow (interior faces only: its east and
+        // west faces are the x-faces of the rows below and above, its
+        // north and south the cells' centres).
+        let (lo_row, hi_row) = ((k - 1) * (nx + 1), k * (nx + 1));
+        let net = |i: usize| {
+            let f = faces.0 + i;
+            0.5 * (fx[lo_row + i + 1] + fx[hi_row + i + 1] - fx[lo_row + i] - fx[hi_row + i])
+                + 0.5 * (fz[f + nx] - fz[f - nx])
+        };
+        row_pass(&mut pass, kp, faces, &cells, geometry, constants, kind, net);
     }
 }
+
+// The face-by-face form of the two passes, the reference the tests hold the
+// row passes to (`store_by_faces`, `refresh_by_faces`).
 
 /// What a pass does with one face of one phase: `cells` are its two cells,
 /// `fractions` its face volume fractions (start of the step, now), `terms`
@@ -272,6 +336,7 @@ fn refresh_z_rows(
 /// control volume (None: no accumulation correction; computed only where
 /// `NET`), `(v, v_per_d, 1/dt)` its volume, volume over centre distance and
 /// 1/dt.
+#[cfg(test)]
 trait FacePass {
     /// Whether the pass reads `net` (else it is passed as Some(0.0)).
     const NET: bool;
@@ -288,7 +353,9 @@ trait FacePass {
     );
 }
 
-/// [`store`]'s pass over one phase's faces.
+/// [`store`]'s pass over one phase's faces (the face-by-face reference
+/// form of [`store_by_faces`]).
+#[cfg(test)]
 struct Store<'a> {
     b: &'a [f64],
     ap: &'a [f64],
@@ -296,6 +363,7 @@ struct Store<'a> {
     kept_ap: &'a mut [f64],
 }
 
+#[cfg(test)]
 impl<'a> Store<'a> {
     fn of(sys: &'a FaceSystem, lag: &'a mut LaggedFaces, kp: usize) -> Self {
         Self {
@@ -307,6 +375,7 @@ impl<'a> Store<'a> {
     }
 }
 
+#[cfg(test)]
 impl FacePass for Store<'_> {
     const NET: bool = true;
     #[inline(always)]
@@ -385,6 +454,7 @@ impl FacePass for Refresh<'_> {
 }
 
 /// The x-faces the assembly solves (interior ones of the live rows).
+#[cfg(test)]
 fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
@@ -420,6 +490,7 @@ fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass
 /// The z-faces the assembly solves (interior ones up to the live rows, and
 /// the outlet's, which has no P_s gradient and no accumulation correction:
 /// its control volume has no top).
+#[cfg(test)]
 fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
@@ -479,12 +550,12 @@ mod tests {
     use crate::two_fluid::momentum::{assemble_x, assemble_z};
     use crate::{Boundaries, Geometry, Grid};
 
-    /// The row-by-row refresh gives every coefficient of the face-by-face
-    /// form bit for bit: a column with an outlet (its faces have no P_s
+    /// The row-by-row store and refresh give every coefficient of the
+    /// face-by-face forms bit for bit: a column with an outlet (its faces have no P_s
     /// gradient and no accumulation correction), the solids live in the
     /// lower rows only, and the iterate moved from the assembled state.
     #[test]
-    fn the_row_refresh_is_the_face_refresh_to_the_bit() {
+    fn the_row_passes_are_the_face_passes_to_the_bit() {
         let (nx, nz) = (7, 9);
         let grid =
             Grid::uniform(Geometry::Planar, nx, nz, 0.07, 0.09, Boundaries::column()).unwrap();
@@ -542,8 +613,19 @@ mod tests {
             let mut sys_z = FaceSystem::new(mesh.n_zfaces(), 2);
             assemble_x(&inp, &old, &mut sys_x);
             assemble_z(&inp, &old, &mut sys_z);
+            let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
+                v.iter()
+                    .map(|p| p.iter().map(|x| x.to_bits()).collect())
+                    .collect()
+            };
             let (mut lag_x, mut lag_z) = (LaggedFaces::default(), LaggedFaces::default());
             store(&inp, &old, (&sys_x, &sys_z), (&mut lag_x, &mut lag_z));
+            let (mut face_x, mut face_z) = (LaggedFaces::default(), LaggedFaces::default());
+            store_by_faces(&inp, &old, (&sys_x, &sys_z), (&mut face_x, &mut face_z));
+            for (row, face) in [(&lag_x, &face_x), (&lag_z, &face_z)] {
+                assert_eq!(bits(&row.b), bits(&face.b), "stored b");
+                assert_eq!(bits(&row.ap), bits(&face.ap), "stored a_P");
+            }
             // The later iteration: the closures of the moved iterate.
             let mut moved = Closures::new(&mesh, 1);
             moved.evaluate(&mesh, &cfg, &state, solids_rows);
@@ -552,11 +634,6 @@ mod tests {
             let assembled = sys_z.clone();
             refresh(&inp, &state, (&mut row_x, &mut row_z), (&lag_x, &lag_z));
             refresh_by_faces(&inp, &state, (&mut sys_x, &mut sys_z), (&lag_x, &lag_z));
-            let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
-                v.iter()
-                    .map(|p| p.iter().map(|x| x.to_bits()).collect())
-                    .collect()
-            };
             for (row, face) in [(&row_x, &sys_x), (&row_z, &sys_z)] {
                 assert_eq!(bits(&row.b), bits(&face.b));
                 assert_eq!(bits(&row.ap), bits(&face.ap));
