@@ -93,66 +93,13 @@ impl FaceSystem {
     /// face's own, so the diagonal is a_P - sum a_nb (transient, drag, wall
     /// and hoop terms), which needs no pressure under-relaxation.
     pub fn update_dhat(&mut self) {
-        if self.ap.len() == 2 {
-            return self.update_dhat_gas_and_one_solid();
-        }
         with_phase_count!(self.ap.len(), |n_p| self.update_dhat_phases(n_p))
     }
 
-    /// [`Self::update_dhat`] of gas + one solid, to the bit as the general
-    /// form ([`solve_coupled`]'s 2 x 2 Cramer rule; the gas alone past
-    /// `solid_faces`), written as independent face loops over slices that
-    /// the compiler vectorises (no face depends on another here, unlike in
-    /// the sweeps).
-    fn update_dhat_gas_and_one_solid(&mut self) {
-        let n_faces = self.active.len();
-        let live = self.solid_faces.min(n_faces);
-        let diagonal = |ap: f64, aw: f64, ae: f64, a_s: f64, an: f64| {
-            let nb = aw + ae + a_s + an;
-            (ap - nb).max(1e-12 * ap)
-        };
-        let [gas, solid] = &mut self.dhat[..] else {
-            unreachable!("two phases")
-        };
-        let (gas, solid) = (&mut gas[..n_faces], &mut solid[..n_faces]);
-        // Each coefficient of each phase as a slice of exactly n_faces (so
-        // the loops below index without bounds checks).
-        fn of(c: &[Vec<f64>], n: usize) -> [&[f64]; 2] {
-            [&c[0][..n], &c[1][..n]]
-        }
-        let (ap, aw, ae) = (
-            of(&self.ap, n_faces),
-            of(&self.aw, n_faces),
-            of(&self.ae, n_faces),
-        );
-        let (a_s, an) = (of(&self.a_s, n_faces), of(&self.an, n_faces));
-        let pcoef = of(&self.pcoef, n_faces);
-        let drag = &self.drag[0][..n_faces];
-        let active = &self.active[..n_faces];
-        for f in 0..live {
-            let a0 = diagonal(ap[0][f], aw[0][f], ae[0][f], a_s[0][f], an[0][f]);
-            let a1 = diagonal(ap[1][f], aw[1][f], ae[1][f], a_s[1][f], an[1][f]);
-            let (r0, r1, k) = (pcoef[0][f], pcoef[1][f], drag[f]);
-            let (ag, as_) = (a0 + k, a1 + k);
-            let inv_det = 1.0 / (a0 * a1 + k * (a0 + a1));
-            let on = active[f];
-            gas[f] = if on {
-                (r0 * as_ + k * r1) * inv_det
-            } else {
-                0.0
-            };
-            solid[f] = if on {
-                (ag * r1 + k * r0) * inv_det
-            } else {
-                0.0
-            };
-        }
-        for f in live..n_faces {
-            let a0 = diagonal(ap[0][f], aw[0][f], ae[0][f], a_s[0][f], an[0][f]);
-            let inv_a = 1.0 / a0;
-            gas[f] = if active[f] { pcoef[0][f] * inv_a } else { 0.0 };
-            solid[f] = 0.0;
-        }
+    /// How many whole rows of `row_len` faces, of at most `rows`, lie within
+    /// [`Self::solid_faces`] (the rows the sweeps solve for every phase).
+    fn solid_rows(&self, row_len: usize, rows: usize) -> usize {
+        (self.solid_faces / row_len).min(rows)
     }
 
     #[inline(always)]
@@ -949,7 +896,7 @@ fn sweep_x_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], u: &mut [Vec<f64>], n_p
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let c = SweepRows::new(sys, n_p);
     let mut u = velocity_rows(u);
-    let solid_rows = (sys.solid_faces / stride).min(nz);
+    let solid_rows = sys.solid_rows(stride, nz);
     // SAFETY: the shapes were asserted above.
     unsafe {
         for k in 0..solid_rows {
@@ -1036,7 +983,7 @@ fn sweep_z_phases(m: &Mesh, sys: &FaceSystem, p: &[f64], w: &mut [Vec<f64>], n_p
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let c = SweepRows::new(sys, n_p);
     let mut w = velocity_rows(w);
-    let solid_rows = (sys.solid_faces / nx).min(nz + 1);
+    let solid_rows = sys.solid_rows(nx, nz + 1);
     // SAFETY: the shapes were asserted above.
     unsafe {
         for k in 1..solid_rows {
@@ -1152,8 +1099,7 @@ fn sweep_xz_phases(
     assert_eq!(p.len(), nx * nz, "pressure must have one entry per cell");
     let (cx, cz) = (SweepRows::new(sys_x, n_p), SweepRows::new(sys_z, n_p));
     let (mut u, mut w) = (velocity_rows(u), velocity_rows(w));
-    let live_x = (sys_x.solid_faces / (nx + 1)).min(nz);
-    let live_z = (sys_z.solid_faces / nx).min(nz + 1);
+    let (live_x, live_z) = (sys_x.solid_rows(nx + 1, nz), sys_z.solid_rows(nx, nz + 1));
     // SAFETY: the shapes were asserted above; k < nz, so x-row k and z-row
     // k + 1 <= nz exist.
     unsafe {
@@ -1346,12 +1292,6 @@ mod tests {
             );
             sys.update_dhat();
             coupled.update_dhat();
-            // The two-phase form against the general one.
-            let mut general = sys.clone();
-            general.update_dhat_phases(2);
-            for kp in 0..2 {
-                assert_eq!(bits(&sys.dhat[kp]), bits(&general.dhat[kp]), "phase {kp}");
-            }
             assert_eq!(bits(&sys.dhat[0]), bits(&coupled.dhat[0]));
             assert!(sys.dhat[1][free].iter().all(|d| *d == 0.0));
             assert!(sys.dhat[1][..live_rows * stride].iter().any(|d| *d != 0.0));
