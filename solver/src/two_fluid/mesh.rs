@@ -199,3 +199,32 @@ impl Mesh {
         self.sides[2] == BoundaryKind::Inlet
     }
 }
+
+/// The face fluxes around one row of cells, for the cells' net outflow
+/// (row-major: the row's `nx + 1` x-faces, the `nx` z-faces below and the
+/// `nx` above it).
+pub struct RowOutflow<'a> {
+    x: &'a [f64],
+    below: &'a [f64],
+    above: &'a [f64],
+}
+
+impl<'a> RowOutflow<'a> {
+    /// Row `k` of the x-face fluxes `fx` and z-face fluxes `fz` of an
+    /// `nx`-wide mesh.
+    #[inline(always)]
+    pub fn of(nx: usize, fx: &'a [f64], fz: &'a [f64], k: usize) -> Self {
+        Self {
+            x: &fx[k * (nx + 1)..(k + 1) * (nx + 1)],
+            below: &fz[k * nx..(k + 1) * nx],
+            above: &fz[(k + 1) * nx..(k + 2) * nx],
+        }
+    }
+
+    /// Net outflow of cell `i` of the row: east - west + north - south, in
+    /// that order (the flux unit of `fx`, `fz`).
+    #[inline(always)]
+    pub fn at(&self, i: usize) -> f64 {
+        self.x[i + 1] - self.x[i] + self.above[i] - self.below[i]
+    }
+}

@@ -12,7 +12,7 @@
 //! Dirichlet (p' = 0 at the outlet face); every other side carries a fixed
 //! flux (Neumann). A closed box is pure Neumann: the solver removes the mean.
 
-use super::mesh::Mesh;
+use super::mesh::{Mesh, RowOutflow};
 use super::momentum::FaceSystem;
 use crate::error::SolverError;
 use crate::field::{Field, Location};
@@ -31,13 +31,11 @@ pub fn net_outflow(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mu
 /// Adds the net outflow of one phase's volume fluxes to `out` [m^3/s].
 pub fn accumulate_outflow(mesh: &Mesh, fx: &[f64], fz: &[f64], out: &mut [f64]) {
     let (nx, nz) = (mesh.nx, mesh.nz);
-    // Row by row over slices: the row's x-faces, the z-faces below and above.
     for k in 0..nz {
         let out = &mut out[k * nx..(k + 1) * nx];
-        let x = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
-        let (below, above) = (&fz[k * nx..(k + 1) * nx], &fz[(k + 1) * nx..(k + 2) * nx]);
-        for i in 0..nx {
-            out[i] += x[i + 1] - x[i] + above[i] - below[i];
+        let row = RowOutflow::of(nx, fx, fz, k);
+        for (i, o) in out.iter_mut().enumerate() {
+            *o += row.at(i);
         }
     }
 }

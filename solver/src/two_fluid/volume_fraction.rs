@@ -22,7 +22,7 @@
 
 use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
-use super::mesh::Mesh;
+use super::mesh::{Mesh, RowOutflow};
 use super::momentum::{assert_sweep_shapes, at, FaceSystem};
 use super::partial_elimination::{
     gas_diagonal_with_other_drag, mixture_constrained_self_response, solid_self_response,
@@ -155,11 +155,7 @@ pub fn solve_solid_continuity(
     system.set_active_rows(nz);
     for k in 0..nz {
         let cells = k * nx..(k + 1) * nx;
-        let x = &vol_x[kp][k * (nx + 1)..(k + 1) * (nx + 1)];
-        let (below, above) = (
-            &vol_z[kp][k * nx..(k + 1) * nx],
-            &vol_z[kp][(k + 1) * nx..(k + 2) * nx],
-        );
+        let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
         let (volume, a_old, a) = (
             &mesh.volume[cells.clone()],
             &alpha_old[cells.clone()],
@@ -167,8 +163,7 @@ pub fn solve_solid_continuity(
         );
         let rhs = &mut system.rhs[cells];
         for i in 0..nx {
-            let out = x[i + 1] - x[i] + above[i] - below[i];
-            rhs[i] = volume[i] / dt * (a_old[i] - a[i]) - out;
+            rhs[i] = volume[i] / dt * (a_old[i] - a[i]) - row.at(i);
         }
     }
     // The coupling of a face's two cells `lo` and `hi` through the
@@ -332,16 +327,11 @@ pub fn solve_solid_continuity(
     let mut max_change: f64 = 0.0;
     for k in 0..nz {
         let cells = k * nx..(k + 1) * nx;
-        let x = &vol_x[kp][k * (nx + 1)..(k + 1) * (nx + 1)];
-        let (below, above) = (
-            &vol_z[kp][k * nx..(k + 1) * nx],
-            &vol_z[kp][(k + 1) * nx..(k + 2) * nx],
-        );
+        let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
         let (volume, a_old) = (&mesh.volume[cells.clone()], &alpha_old[cells.clone()]);
         let a = &mut alpha[cells];
         for i in 0..nx {
-            let out = x[i + 1] - x[i] + above[i] - below[i];
-            let new = a_old[i] - dt / volume[i] * out;
+            let new = a_old[i] - dt / volume[i] * row.at(i);
             max_change = max_change.max((new - a[i]).abs());
             a[i] = new;
         }
@@ -392,12 +382,10 @@ impl<'a> MixtureFaces<'a> {
         let (v_per_d, area) = (&v_per_d[..n], &area[..n]);
         let (dps_lo, dps_hi) = (&dps_lo[..n], &dps_hi[..n]);
         for i in 0..n {
-            // partial_elimination::mixture_constrained_self_response, the
-            // gas diagonal with no other solid's drag.
-            let (pg, ps, k) = (phi_g[i], phi_s[i], drag[i]);
-            let den = pg * pg * ap_s[i] + ps * ps * ap_g[i] + k * (pg + ps) * (pg + ps);
-            let e = if active[i] && den > 0.0 && pg > 0.0 {
-                pg * pg / den
+            // The gas diagonal has no other solid's drag to add.
+            let (pg, ps) = (phi_g[i], phi_s[i]);
+            let e = if active[i] {
+                mixture_constrained_self_response(ap_g[i], ap_s[i], drag[i], pg, ps)
             } else {
                 0.0
             };
