@@ -53,16 +53,21 @@ pub fn slip_times_drag_coefficient_row(
     assert!(alpha_g.len() == slip.len() && slip.len() == out.len());
     const CHUNK: usize = 64;
     let gas = DragGas::new(rho_g, mu_g, d);
-    let mut voidage = [0.0; CHUNK];
-    let mut re_power = [0.0; CHUNK];
+    // The floored a_g and Re of each cell, and their powers (computed in
+    // place from copies of them).
+    let (mut a, mut re) = ([0.0; CHUNK], [0.0; CHUNK]);
+    let (mut voidage, mut re_power) = ([0.0; CHUNK], [0.0; CHUNK]);
     for start in (0..out.len()).step_by(CHUNK) {
         let n = CHUNK.min(out.len() - start);
         let cells = start..start + n;
         let (a_g, sl) = (&alpha_g[cells.clone()], &slip[cells.clone()]);
-        let (voidage, re_power) = (&mut voidage[..n], &mut re_power[..n]);
+        let (a, re) = (&mut a[..n], &mut re[..n]);
         for i in 0..n {
-            (voidage[i], re_power[i]) = gas.voidage_and_reynolds(a_g[i], sl[i]);
+            (a[i], re[i]) = gas.voidage_and_reynolds(a_g[i], sl[i]);
         }
+        let (voidage, re_power) = (&mut voidage[..n], &mut re_power[..n]);
+        voidage.copy_from_slice(a);
+        re_power.copy_from_slice(re);
         ln_in_place(voidage);
         ln_in_place(re_power);
         voidage.iter_mut().for_each(|v| *v *= VOIDAGE_EXPONENT);
@@ -70,8 +75,7 @@ pub fn slip_times_drag_coefficient_row(
         exp_in_place(voidage);
         exp_in_place(re_power);
         for (i, o) in out[cells].iter_mut().enumerate() {
-            let (a, re) = gas.voidage_and_reynolds(a_g[i], sl[i]);
-            *o = gas.with_powers(law, a, re, sl[i], voidage[i], re_power[i]);
+            *o = gas.with_powers(law, a[i], re[i], sl[i], voidage[i], re_power[i]);
         }
     }
 }
