@@ -76,27 +76,11 @@ pub fn store(
     }
 }
 
-/// [`store`] face by face through [`FacePass`] (the reference form).
-#[cfg(test)]
-fn store_by_faces(
-    inp: &MomentumInputs,
-    state: &FlowState,
-    (sys_x, sys_z): (&FaceSystem, &FaceSystem),
-    (lag_x, lag_z): (&mut LaggedFaces, &mut LaggedFaces),
-) {
-    lag_x.fit(sys_x);
-    lag_z.fit(sys_z);
-    for kp in 0..state.n_phases() {
-        x_faces(inp, state, kp, &mut Store::of(sys_x, lag_x, kp));
-        z_faces(inp, state, kp, &mut Store::of(sys_z, lag_z, kp));
-    }
-}
-
 /// The face equations of a later outer iteration from the stored ones and
 /// the current iterate (`state`, `inp.closures`), instead of an assembly:
-/// row by row over slices (each face's terms as [`store`]'s pass defines
-/// them; the test `the_row_passes_are_the_face_passes_to_the_bit` holds it
-/// to the face-by-face form).
+/// row by row over slices, with the iterate terms [`store`] took off (the
+/// test `the_row_passes_are_the_face_passes_to_the_bit` holds both to the
+/// face-by-face form).
 pub fn refresh(
     inp: &MomentumInputs,
     state: &FlowState,
@@ -106,20 +90,6 @@ pub fn refresh(
     for kp in 0..state.n_phases() {
         x_rows(inp, state, kp, Pass::Refresh(sys_x, lag_x));
         z_rows(inp, state, kp, Pass::Refresh(sys_z, lag_z));
-    }
-}
-
-/// [`refresh`] face by face through [`FacePass`] (the reference form).
-#[cfg(test)]
-fn refresh_by_faces(
-    inp: &MomentumInputs,
-    state: &FlowState,
-    (sys_x, sys_z): (&mut FaceSystem, &mut FaceSystem),
-    (lag_x, lag_z): (&LaggedFaces, &LaggedFaces),
-) {
-    for kp in 0..state.n_phases() {
-        x_faces(inp, state, kp, &mut Refresh::of(sys_x, lag_x, kp));
-        z_faces(inp, state, kp, &mut Refresh::of(sys_z, lag_z, kp));
     }
 }
 
@@ -327,221 +297,245 @@ fn z_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     }
 }
 
-// The face-by-face form of the two passes, the reference the tests hold the
-// row passes to (`store_by_faces`, `refresh_by_faces`).
-
-/// What a pass does with one face of one phase: `cells` are its two cells,
-/// `fractions` its face volume fractions (start of the step, now), `terms`
-/// the iterate terms of its source, `net` the net mass outflow of its
-/// control volume (None: no accumulation correction; computed only where
-/// `NET`), `(v, v_per_d, 1/dt)` its volume, volume over centre distance and
-/// 1/dt.
+/// The face-by-face form of [`store`] and [`refresh`] (the form before they
+/// went row by row), the reference the tests hold the row passes to.
 #[cfg(test)]
-trait FacePass {
-    /// Whether the pass reads `net` (else it is passed as Some(0.0)).
-    const NET: bool;
-    #[allow(clippy::too_many_arguments)]
-    fn face(
-        &mut self,
-        f: usize,
-        ph: &PhaseFields,
-        cells: (usize, usize),
-        fractions: (f64, f64),
-        geometry: (f64, f64, f64),
-        terms: f64,
-        net: Option<f64>,
-    );
-}
+mod face_by_face {
+    use super::*;
 
-/// [`store`]'s pass over one phase's faces (the face-by-face reference
-/// form of [`store_by_faces`]).
-#[cfg(test)]
-struct Store<'a> {
-    b: &'a [f64],
-    ap: &'a [f64],
-    kept_b: &'a mut [f64],
-    kept_ap: &'a mut [f64],
-}
-
-#[cfg(test)]
-impl<'a> Store<'a> {
-    fn of(sys: &'a FaceSystem, lag: &'a mut LaggedFaces, kp: usize) -> Self {
-        Self {
-            b: &sys.b[kp],
-            ap: &sys.ap[kp],
-            kept_b: &mut lag.b[kp],
-            kept_ap: &mut lag.ap[kp],
-        }
-    }
-}
-
-#[cfg(test)]
-impl FacePass for Store<'_> {
-    const NET: bool = true;
-    #[inline(always)]
-    fn face(
-        &mut self,
-        f: usize,
-        _: &PhaseFields,
-        _: (usize, usize),
-        _: (f64, f64),
-        _: (f64, f64, f64),
-        terms: f64,
-        net: Option<f64>,
+    /// [`store`] face by face through [`FacePass`] (the reference form).
+    pub(super) fn store_by_faces(
+        inp: &MomentumInputs,
+        state: &FlowState,
+        (sys_x, sys_z): (&FaceSystem, &FaceSystem),
+        (lag_x, lag_z): (&mut LaggedFaces, &mut LaggedFaces),
     ) {
-        self.kept_b[f] = self.b[f] - terms;
-        self.kept_ap[f] = self.ap[f] + net.unwrap_or(0.0);
-    }
-}
-
-/// [`refresh`]'s pass over one phase's faces (the face-by-face reference
-/// form of [`refresh_by_faces`]).
-#[cfg(test)]
-struct Refresh<'a> {
-    b: &'a mut [f64],
-    ap: &'a mut [f64],
-    pcoef: &'a mut [f64],
-    drag: Option<&'a mut [f64]>,
-    kept_b: &'a [f64],
-    kept_ap: &'a [f64],
-}
-
-#[cfg(test)]
-impl<'a> Refresh<'a> {
-    fn of(sys: &'a mut FaceSystem, lag: &'a LaggedFaces, kp: usize) -> Self {
-        let drag = if kp > 0 {
-            Some(sys.drag[kp - 1].as_mut_slice())
-        } else {
-            None
-        };
-        Self {
-            b: &mut sys.b[kp],
-            ap: &mut sys.ap[kp],
-            pcoef: &mut sys.pcoef[kp],
-            drag,
-            kept_b: &lag.b[kp],
-            kept_ap: &lag.ap[kp],
+        lag_x.fit(sys_x);
+        lag_z.fit(sys_z);
+        for kp in 0..state.n_phases() {
+            x_faces(inp, state, kp, &mut Store::of(sys_x, lag_x, kp));
+            z_faces(inp, state, kp, &mut Store::of(sys_z, lag_z, kp));
         }
     }
-}
 
-#[cfg(test)]
-impl FacePass for Refresh<'_> {
-    const NET: bool = false;
-    #[inline(always)]
-    fn face(
-        &mut self,
-        f: usize,
-        ph: &PhaseFields,
-        cells: (usize, usize),
-        (a_old, a_now): (f64, f64),
-        (v, v_per_d, inv_dt): (f64, f64, f64),
-        terms: f64,
-        net: Option<f64>,
+    /// [`refresh`] face by face through [`FacePass`] (the reference form).
+    pub(super) fn refresh_by_faces(
+        inp: &MomentumInputs,
+        state: &FlowState,
+        (sys_x, sys_z): (&mut FaceSystem, &mut FaceSystem),
+        (lag_x, lag_z): (&LaggedFaces, &LaggedFaces),
     ) {
-        self.b[f] = self.kept_b[f] + terms;
-        let accumulation = if net.is_some() {
-            ph.rho * (a_now - a_old) * v * inv_dt
-        } else {
-            0.0
-        };
-        self.ap[f] = self.kept_ap[f] + accumulation;
-        self.pcoef[f] = a_now * v_per_d;
-        if let (Some(sd), Some(drag)) = (&ph.solid, self.drag.as_deref_mut()) {
-            drag[f] = sd.face_drag(cells, v);
+        for kp in 0..state.n_phases() {
+            x_faces(inp, state, kp, &mut Refresh::of(sys_x, lag_x, kp));
+            z_faces(inp, state, kp, &mut Refresh::of(sys_z, lag_z, kp));
         }
     }
-}
 
-/// The x-faces the assembly solves (interior ones of the live rows).
-#[cfg(test)]
-fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
-    let m = inp.mesh;
-    let (nx, nz) = (m.nx, m.nz);
-    let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
-    let inv_dt = 1.0 / inp.dt;
-    let rows = if kp > 0 { inp.solids_rows.min(nz) } else { nz };
-    for k in 0..rows {
-        let (below, above) = (k * nx, (k + 1) * nx);
-        for i in 1..nx {
-            let f = m.xface(i, k);
-            let (lo, hi) = (m.cell(i - 1, k), m.cell(i, k));
-            let v_per_d = m.volume_per_dist_u[f];
-            let terms = match &ph.solid {
-                Some(sd) => sd.pressure_force((lo, hi), v_per_d),
-                None => 0.0,
+    /// What a pass does with one face of one phase: `cells` are its two cells,
+    /// `fractions` its face volume fractions (start of the step, now), `terms`
+    /// the iterate terms of its source, `net` the net mass outflow of its
+    /// control volume (None: no accumulation correction; computed only where
+    /// `NET`), `(v, v_per_d, 1/dt)` its volume, volume over centre distance and
+    /// 1/dt.
+    trait FacePass {
+        /// Whether the pass reads `net` (else it is passed as Some(0.0)).
+        const NET: bool;
+        #[allow(clippy::too_many_arguments)]
+        fn face(
+            &mut self,
+            f: usize,
+            ph: &PhaseFields,
+            cells: (usize, usize),
+            fractions: (f64, f64),
+            geometry: (f64, f64, f64),
+            terms: f64,
+            net: Option<f64>,
+        );
+    }
+
+    /// [`store`]'s pass over one phase's faces (the face-by-face reference
+    /// form of [`store_by_faces`]).
+    struct Store<'a> {
+        b: &'a [f64],
+        ap: &'a [f64],
+        kept_b: &'a mut [f64],
+        kept_ap: &'a mut [f64],
+    }
+
+    impl<'a> Store<'a> {
+        fn of(sys: &'a FaceSystem, lag: &'a mut LaggedFaces, kp: usize) -> Self {
+            Self {
+                b: &sys.b[kp],
+                ap: &sys.ap[kp],
+                kept_b: &mut lag.b[kp],
+                kept_ap: &mut lag.ap[kp],
+            }
+        }
+    }
+
+    impl FacePass for Store<'_> {
+        const NET: bool = true;
+        #[inline(always)]
+        fn face(
+            &mut self,
+            f: usize,
+            _: &PhaseFields,
+            _: (usize, usize),
+            _: (f64, f64),
+            _: (f64, f64, f64),
+            terms: f64,
+            net: Option<f64>,
+        ) {
+            self.kept_b[f] = self.b[f] - terms;
+            self.kept_ap[f] = self.ap[f] + net.unwrap_or(0.0);
+        }
+    }
+
+    /// [`refresh`]'s pass over one phase's faces (the face-by-face reference
+    /// form of [`refresh_by_faces`]).
+    struct Refresh<'a> {
+        b: &'a mut [f64],
+        ap: &'a mut [f64],
+        pcoef: &'a mut [f64],
+        drag: Option<&'a mut [f64]>,
+        kept_b: &'a [f64],
+        kept_ap: &'a [f64],
+    }
+
+    impl<'a> Refresh<'a> {
+        fn of(sys: &'a mut FaceSystem, lag: &'a LaggedFaces, kp: usize) -> Self {
+            let drag = if kp > 0 {
+                Some(sys.drag[kp - 1].as_mut_slice())
+            } else {
+                None
             };
-            let net = if P::NET {
-                0.5 * (ph.fx[f + 1] - ph.fx[f - 1])
-                    + 0.5
-                        * (ph.fz[above + i - 1] + ph.fz[above + i]
-                            - ph.fz[below + i - 1]
-                            - ph.fz[below + i])
+            Self {
+                b: &mut sys.b[kp],
+                ap: &mut sys.ap[kp],
+                pcoef: &mut sys.pcoef[kp],
+                drag,
+                kept_b: &lag.b[kp],
+                kept_ap: &lag.ap[kp],
+            }
+        }
+    }
+
+    impl FacePass for Refresh<'_> {
+        const NET: bool = false;
+        #[inline(always)]
+        fn face(
+            &mut self,
+            f: usize,
+            ph: &PhaseFields,
+            cells: (usize, usize),
+            (a_old, a_now): (f64, f64),
+            (v, v_per_d, inv_dt): (f64, f64, f64),
+            terms: f64,
+            net: Option<f64>,
+        ) {
+            self.b[f] = self.kept_b[f] + terms;
+            let accumulation = if net.is_some() {
+                ph.rho * (a_now - a_old) * v * inv_dt
             } else {
                 0.0
             };
-            let fractions = ph.face_fractions(lo, hi);
-            let geometry = (m.volume_u[f], v_per_d, inv_dt);
-            pass.face(f, &ph, (lo, hi), fractions, geometry, terms, Some(net));
+            self.ap[f] = self.kept_ap[f] + accumulation;
+            self.pcoef[f] = a_now * v_per_d;
+            if let (Some(sd), Some(drag)) = (&ph.solid, self.drag.as_deref_mut()) {
+                drag[f] = sd.face_drag(cells, v);
+            }
         }
     }
-}
 
-/// The z-faces the assembly solves (interior ones up to the live rows, and
-/// the outlet's, which has no P_s gradient and no accumulation correction:
-/// its control volume has no top).
-#[cfg(test)]
-fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
-    let m = inp.mesh;
-    let (nx, nz) = (m.nx, m.nz);
-    let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
-    let inv_dt = 1.0 / inp.dt;
-    let g = inp.cfg.gravity;
-    let top = if m.has_outlet() { nz } else { nz - 1 };
-    let top = if kp > 0 {
-        top.min(inp.solids_rows)
-    } else {
-        top
-    };
-    for k in 1..=top {
-        let is_outlet = k == nz;
-        let (lo_row, hi_row) = ((k - 1) * (nx + 1), k * (nx + 1));
-        for i in 0..nx {
-            let f = m.zface(i, k);
-            let lo = m.cell(i, k - 1);
-            let hi = if is_outlet { lo } else { m.cell(i, k) };
-            let (v, v_per_d) = (m.volume_w[f], m.volume_per_dist_w[f]);
-            let fractions = ph.face_fractions(lo, hi);
-            let mut terms = -ph.rho * fractions.1 * g * v;
-            let mut net = None;
-            if !is_outlet {
-                if let Some(sd) = &ph.solid {
-                    terms += sd.pressure_force((lo, hi), v_per_d);
-                }
-                net = Some(if P::NET {
-                    0.5 * (ph.fx[lo_row + i + 1] + ph.fx[hi_row + i + 1]
-                        - ph.fx[lo_row + i]
-                        - ph.fx[hi_row + i])
-                        + 0.5 * (ph.fz[f + nx] - ph.fz[f - nx])
+    /// The x-faces the assembly solves (interior ones of the live rows).
+    fn x_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
+        let m = inp.mesh;
+        let (nx, nz) = (m.nx, m.nz);
+        let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
+        let inv_dt = 1.0 / inp.dt;
+        let rows = if kp > 0 { inp.solids_rows.min(nz) } else { nz };
+        for k in 0..rows {
+            let (below, above) = (k * nx, (k + 1) * nx);
+            for i in 1..nx {
+                let f = m.xface(i, k);
+                let (lo, hi) = (m.cell(i - 1, k), m.cell(i, k));
+                let v_per_d = m.volume_per_dist_u[f];
+                let terms = match &ph.solid {
+                    Some(sd) => sd.pressure_force((lo, hi), v_per_d),
+                    None => 0.0,
+                };
+                let net = if P::NET {
+                    0.5 * (ph.fx[f + 1] - ph.fx[f - 1])
+                        + 0.5
+                            * (ph.fz[above + i - 1] + ph.fz[above + i]
+                                - ph.fz[below + i - 1]
+                                - ph.fz[below + i])
                 } else {
                     0.0
-                });
+                };
+                let fractions = ph.face_fractions(lo, hi);
+                let geometry = (m.volume_u[f], v_per_d, inv_dt);
+                pass.face(f, &ph, (lo, hi), fractions, geometry, terms, Some(net));
             }
-            pass.face(
-                f,
-                &ph,
-                (lo, hi),
-                fractions,
-                (v, v_per_d, inv_dt),
-                terms,
-                net,
-            );
+        }
+    }
+
+    /// The z-faces the assembly solves (interior ones up to the live rows, and
+    /// the outlet's, which has no P_s gradient and no accumulation correction:
+    /// its control volume has no top).
+    fn z_faces<P: FacePass>(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: &mut P) {
+        let m = inp.mesh;
+        let (nx, nz) = (m.nx, m.nz);
+        let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);
+        let inv_dt = 1.0 / inp.dt;
+        let g = inp.cfg.gravity;
+        let top = if m.has_outlet() { nz } else { nz - 1 };
+        let top = if kp > 0 {
+            top.min(inp.solids_rows)
+        } else {
+            top
+        };
+        for k in 1..=top {
+            let is_outlet = k == nz;
+            let (lo_row, hi_row) = ((k - 1) * (nx + 1), k * (nx + 1));
+            for i in 0..nx {
+                let f = m.zface(i, k);
+                let lo = m.cell(i, k - 1);
+                let hi = if is_outlet { lo } else { m.cell(i, k) };
+                let (v, v_per_d) = (m.volume_w[f], m.volume_per_dist_w[f]);
+                let fractions = ph.face_fractions(lo, hi);
+                let mut terms = -ph.rho * fractions.1 * g * v;
+                let mut net = None;
+                if !is_outlet {
+                    if let Some(sd) = &ph.solid {
+                        terms += sd.pressure_force((lo, hi), v_per_d);
+                    }
+                    net = Some(if P::NET {
+                        0.5 * (ph.fx[lo_row + i + 1] + ph.fx[hi_row + i + 1]
+                            - ph.fx[lo_row + i]
+                            - ph.fx[hi_row + i])
+                            + 0.5 * (ph.fz[f + nx] - ph.fz[f - nx])
+                    } else {
+                        0.0
+                    });
+                }
+                pass.face(
+                    f,
+                    &ph,
+                    (lo, hi),
+                    fractions,
+                    (v, v_per_d, inv_dt),
+                    terms,
+                    net,
+                );
+            }
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::face_by_face::{refresh_by_faces, store_by_faces};
     use super::*;
     use crate::random::SplitMix64;
     use crate::two_fluid::closures::Closures;
