@@ -1115,8 +1115,9 @@ fn sweep_xz_phases(
     }
 }
 
-/// The faces of type (mesh, z-system, (x rows, z rows), pressure, (u, w),
-/// row k) that [`sweep_xz_row`] visits.
+/// What [`sweep_xz_row`] works on: the mesh, the z-face system, the x- and
+/// z-face coefficient rows, the pressure, the x- and z-face velocities, and
+/// the pair index k.
 type XzRows<'a, 'b> = (
     &'a Mesh,
     &'a FaceSystem,
