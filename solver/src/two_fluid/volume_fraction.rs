@@ -137,15 +137,15 @@ pub fn solve_solid_continuity(
     assert_sweep_shapes(sys_x, alpha_face_x, mesh.n_xfaces());
     assert_sweep_shapes(sys_z, alpha_face_z, mesh.n_zfaces());
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
-    // where the face velocity of a solid is zero).
-    face_volume_fluxes(
+    // where the face velocity of a solid is zero), and zero on the faces
+    // above the live rows, whose cells hold less than EMPTY and send nothing
+    // (what the positivity limiter would make of them).
+    live_face_volume_fluxes(
         mesh,
-        &alpha_face_x[kp],
-        &alpha_face_z[kp],
-        &u[kp],
-        &w[kp],
-        &mut vol_x[kp],
-        &mut vol_z[kp],
+        (&alpha_face_x[kp], &alpha_face_z[kp]),
+        (&u[kp], &w[kp]),
+        (&mut vol_x[kp], &mut vol_z[kp]),
+        nz,
     );
     // Assemble, row by row over slices (every coefficient of the live rows
     // is written, so no clearing pass): the right-hand side, the couplings
@@ -316,7 +316,7 @@ pub fn solve_solid_continuity(
         });
         limit_for_positivity(
             mesh,
-            dt,
+            (dt, nz),
             alpha_old,
             &mut solid_x[0],
             &mut solid_z[0],
@@ -478,7 +478,6 @@ pub fn face_volume_fluxes(
     vol_x: &mut [f64],
     vol_z: &mut [f64],
 ) {
-    let nx = mesh.nx;
     let (n_x, n_z) = (mesh.n_xfaces(), mesh.n_zfaces());
     assert!(
         [alpha_face_x.len(), u.len(), vol_x.len()]
@@ -489,18 +488,50 @@ pub fn face_volume_fluxes(
                 .all(|&l| l == n_z),
         "face arrays must have one entry per face"
     );
-    for (((v, a), u), area) in vol_x.iter_mut().zip(alpha_face_x).zip(u).zip(&mesh.area_x) {
+    live_face_volume_fluxes(
+        mesh,
+        (alpha_face_x, alpha_face_z),
+        (u, w),
+        (vol_x, vol_z),
+        mesh.nz,
+    );
+}
+
+/// [`face_volume_fluxes`] on the faces of the first `rows` cell rows (the
+/// x-faces of those rows, the z-faces below each of them, and with every
+/// row live the outlet's row of faces too) and zero on the faces above:
+/// where the cells of row `rows - 1` and of every row above hold less than
+/// [`EMPTY`], as the live rows of [`super::solids_region::solids_rows`]
+/// leave them, zero is what the positivity limiter makes of those fluxes.
+fn live_face_volume_fluxes(
+    mesh: &Mesh,
+    (alpha_face_x, alpha_face_z): (&[f64], &[f64]),
+    (u, w): (&[f64], &[f64]),
+    (vol_x, vol_z): (&mut [f64], &mut [f64]),
+    rows: usize,
+) {
+    let (nx, nz) = (mesh.nx, mesh.nz);
+    let rows = rows.min(nz);
+    let x_live = rows * (nx + 1);
+    let z_live = if rows == nz { (nz + 1) * nx } else { rows * nx };
+    let (ax, az) = (&alpha_face_x[..x_live], &alpha_face_z[..z_live]);
+    let (u, w) = (&u[..x_live], &w[..z_live]);
+    let (vx, vx_above) = vol_x.split_at_mut(x_live);
+    let (vz, vz_above) = vol_z.split_at_mut(z_live);
+    for (((v, a), u), area) in vx.iter_mut().zip(ax).zip(u).zip(&mesh.area_x) {
         *v = a * u * area;
     }
-    for ((v, a), w) in vol_z
+    for ((v, a), w) in vz
         .chunks_exact_mut(nx)
-        .zip(alpha_face_z.chunks_exact(nx))
+        .zip(az.chunks_exact(nx))
         .zip(w.chunks_exact(nx))
     {
         for (((v, a), w), area) in v.iter_mut().zip(a).zip(w).zip(&mesh.area_z) {
             *v = a * w * area;
         }
     }
+    vx_above.iter_mut().for_each(|v| *v = 0.0);
+    vz_above.iter_mut().for_each(|v| *v = 0.0);
 }
 
 /// Solids fraction below which a cell counts as empty and sends no flux [-].
@@ -516,9 +547,12 @@ pub const EMPTY: f64 = 1e-30;
 /// takes back every volume flux the limiter removes, through its flux and
 /// face velocity, so the mixture volume balance of the pressure correction
 /// still holds. `scratch` provides workspace (its `rhs` array is overwritten).
+/// It works on the first `rows` cell rows, their x-faces and the z-faces up
+/// to the top of row `rows - 1`: the caller has no flux above them (the
+/// live rows, [`live_face_volume_fluxes`]).
 fn limit_for_positivity(
     mesh: &Mesh,
-    dt: f64,
+    (dt, rows): (f64, usize),
     alpha_old: &[f64],
     vol_x: &mut [f64],
     vol_z: &mut [f64],
@@ -526,9 +560,10 @@ fn limit_for_positivity(
     scratch: &mut FivePoint,
 ) -> usize {
     let (nx, nz) = (mesh.nx, mesh.nz);
+    let rows = rows.min(nz);
     let lambda = &mut scratch.rhs;
     let mut limited = 0;
-    for k in 0..nz {
+    for k in 0..rows {
         for i in 0..nx {
             let c = mesh.cell(i, k);
             let out = vol_x[mesh.xface(i + 1, k)].max(0.0)
@@ -555,7 +590,7 @@ fn limit_for_positivity(
     if limited == 0 {
         return 0;
     }
-    for k in 0..nz {
+    for k in 0..rows {
         for i in 0..=nx {
             let f = mesh.xface(i, k);
             let v = vol_x[f];
@@ -574,7 +609,7 @@ fn limit_for_positivity(
             }
         }
     }
-    for k in 0..=nz {
+    for k in 0..=rows.min(nz) {
         for i in 0..nx {
             let f = mesh.zface(i, k);
             let v = vol_z[f];
@@ -661,7 +696,7 @@ mod tests {
         let mut scratch = FivePoint::new(3, 1);
         let limited = limit_for_positivity(
             &mesh,
-            dt,
+            (dt, mesh.nz),
             &alpha_old,
             &mut sx,
             &mut sz,
