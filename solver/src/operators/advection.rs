@@ -111,45 +111,64 @@ impl UpwindCandidates {
     /// a boundary face's inflow candidate is `inflow_value`, its outflow
     /// candidate the adjacent cell's value.
     pub fn compute(&mut self, limiter: Limiter, phi: &[f64], inflow_value: f64) {
+        // One copy of the passes per limiter, each with its psi inlined.
+        match limiter {
+            Limiter::Upwind => self.compute_with(phi, inflow_value, |_, u, _| u),
+            Limiter::VanLeer => self.compute_with(phi, inflow_value, |uu, u, d| {
+                limited_value(Limiter::VanLeer, uu, u, d)
+            }),
+            Limiter::Superbee => self.compute_with(phi, inflow_value, |uu, u, d| {
+                limited_value(Limiter::Superbee, uu, u, d)
+            }),
+            Limiter::Minmod => self.compute_with(phi, inflow_value, |uu, u, d| {
+                limited_value(Limiter::Minmod, uu, u, d)
+            }),
+        }
+    }
+
+    /// [`Self::compute`] with the limited face value `value(phi_UU, phi_U,
+    /// phi_D)`: the faces next to the boundaries (whose stencil the boundary
+    /// cuts) one by one, the others, where all four cells exist, as whole
+    /// runs of faces without a branch, which vectorise.
+    #[inline(always)]
+    fn compute_with(
+        &mut self,
+        phi: &[f64],
+        inflow_value: f64,
+        value: impl Fn(f64, f64, f64) -> f64 + Copy,
+    ) {
         let (nx, nz) = (self.nx, self.nz);
         assert_eq!(phi.len(), nx * nz, "cell field of the wrong size");
-        let c = |i: usize, k: usize| phi[k * nx + i];
+        // Faces f with 2 <= f <= n - 2 of a line of n cells have the full
+        // stencil; the others are the edge faces.
+        let edge = |f: usize, n: usize| f < 2 || f + 1 >= n;
         for k in 0..nz {
-            for f in 0..=nx {
-                let idx = k * (nx + 1) + f;
-                let (pos, neg) = if f == 0 {
-                    (inflow_value, c(0, k))
-                } else if f == nx {
-                    (c(nx - 1, k), inflow_value)
-                } else {
-                    let uu = if f >= 2 { c(f - 2, k) } else { c(f - 1, k) };
-                    let dd = if f + 1 < nx { c(f + 1, k) } else { c(f, k) };
-                    (
-                        limiter.face_value(uu, c(f - 1, k), c(f, k)),
-                        limiter.face_value(dd, c(f, k), c(f - 1, k)),
-                    )
-                };
-                self.pos_x[idx] = pos;
-                self.neg_x[idx] = neg;
+            let c = &phi[k * nx..(k + 1) * nx];
+            let faces = k * (nx + 1)..(k + 1) * (nx + 1);
+            let (pos, neg) = (&mut self.pos_x[faces.clone()], &mut self.neg_x[faces]);
+            for f in (0..=nx).filter(|&f| edge(f, nx)) {
+                (pos[f], neg[f]) = edge_candidates(value, |j| c[j], f, nx, inflow_value);
+            }
+            for f in 2..nx.saturating_sub(1) {
+                pos[f] = value(c[f - 2], c[f - 1], c[f]);
+                neg[f] = value(c[f + 1], c[f], c[f - 1]);
             }
         }
         for f in 0..=nz {
+            let faces = f * nx..(f + 1) * nx;
+            let (pos, neg) = (&mut self.pos_z[faces.clone()], &mut self.neg_z[faces]);
+            if edge(f, nz) {
+                for i in 0..nx {
+                    let column = |j: usize| phi[j * nx + i];
+                    (pos[i], neg[i]) = edge_candidates(value, column, f, nz, inflow_value);
+                }
+                continue;
+            }
+            let row = |j: usize| &phi[j * nx..(j + 1) * nx];
+            let (uu, u, d, dd) = (row(f - 2), row(f - 1), row(f), row(f + 1));
             for i in 0..nx {
-                let idx = f * nx + i;
-                let (pos, neg) = if f == 0 {
-                    (inflow_value, c(i, 0))
-                } else if f == nz {
-                    (c(i, nz - 1), inflow_value)
-                } else {
-                    let uu = if f >= 2 { c(i, f - 2) } else { c(i, f - 1) };
-                    let dd = if f + 1 < nz { c(i, f + 1) } else { c(i, f) };
-                    (
-                        limiter.face_value(uu, c(i, f - 1), c(i, f)),
-                        limiter.face_value(dd, c(i, f), c(i, f - 1)),
-                    )
-                };
-                self.pos_z[idx] = pos;
-                self.neg_z[idx] = neg;
+                pos[i] = value(uu[i], u[i], d[i]);
+                neg[i] = value(dd[i], d[i], u[i]);
             }
         }
     }
@@ -183,6 +202,45 @@ impl UpwindCandidates {
                 o[i] = pick(u[i], f == 0, p[i], n[i]);
             }
         }
+    }
+}
+
+/// [`Limiter::face_value`] without a branch on the data: the limited value
+/// is computed whatever the jump and discarded where the jump is zero (its
+/// 0 / 0 then gives NaN, not a trap), so a run of faces vectorises. The same
+/// bits as `face_value` (`limiter` is a constant where it is inlined).
+#[inline(always)]
+fn limited_value(limiter: Limiter, phi_uu: f64, phi_u: f64, phi_d: f64) -> f64 {
+    let jump = phi_d - phi_u;
+    let r = (phi_u - phi_uu) / jump;
+    let limited = phi_u + 0.5 * limiter.psi(r) * jump;
+    if jump == 0.0 {
+        phi_u
+    } else {
+        limited
+    }
+}
+
+/// Both candidates on face `f` (0..=n) of a line of `n` cells whose values
+/// `at(j)` gives: the boundary faces take `inflow_value` for inflow and the
+/// adjacent cell for outflow; a face next to a boundary face has no cell
+/// behind its upwind cell and takes the upwind cell there instead (r = 0).
+#[inline(always)]
+fn edge_candidates(
+    value: impl Fn(f64, f64, f64) -> f64,
+    at: impl Fn(usize) -> f64,
+    f: usize,
+    n: usize,
+    inflow_value: f64,
+) -> (f64, f64) {
+    if f == 0 {
+        (inflow_value, at(0))
+    } else if f == n {
+        (at(n - 1), inflow_value)
+    } else {
+        let uu = if f >= 2 { at(f - 2) } else { at(f - 1) };
+        let dd = if f + 1 < n { at(f + 1) } else { at(f) };
+        (value(uu, at(f - 1), at(f)), value(dd, at(f), at(f - 1)))
     }
 }
 
@@ -283,6 +341,84 @@ mod tests {
                 assert_eq!((fz[i], fz[nz * nx + i]), (south, north), "u {u} column {i}");
                 let mid = if u >= 0.0 { c(i, 0) } else { c(i, 1) };
                 assert_eq!(fz[nx + i], mid, "u {u} column {i}");
+            }
+        }
+    }
+
+    /// The candidates of every face, by every limiter, on grids of 1 to 6
+    /// cells each way (so the faces next to the boundaries and the interior
+    /// runs all occur), are bit for bit the face values of a direct
+    /// face-by-face upwinding with `Limiter::face_value`; the field has equal
+    /// neighbours (zero jumps) and steps of both signs.
+    #[test]
+    fn candidates_are_the_face_by_face_values_to_the_bit() {
+        let mut rng = crate::random::SplitMix64::new(5);
+        for (nx, nz) in (1..=6).flat_map(|nx| (1..=6).map(move |nz| (nx, nz))) {
+            let phi: Vec<f64> = (0..nx * nz)
+                .map(|_| {
+                    let v = rng.uniform();
+                    if v < 0.3 {
+                        0.5
+                    } else {
+                        v
+                    }
+                })
+                .collect();
+            let c = |i: usize, k: usize| phi[k * nx + i];
+            // The upwinded value of a line of n cells at face f for flow in
+            // the positive (`pos`) or negative direction.
+            let direct =
+                |lim: Limiter, at: &dyn Fn(usize) -> f64, f: usize, n: usize, pos: bool| {
+                    let inflow = 9.0;
+                    match (f, pos) {
+                        (0, true) => inflow,
+                        (0, false) => at(0),
+                        (f, true) if f == n => at(n - 1),
+                        (f, false) if f == n => inflow,
+                        // Next to a boundary face the missing cell behind the
+                        // upwind one is the upwind one itself (r = 0).
+                        (f, true) => {
+                            let uu = if f >= 2 { f - 2 } else { f - 1 };
+                            lim.face_value(at(uu), at(f - 1), at(f))
+                        }
+                        (f, false) => {
+                            let dd = if f + 1 < n { f + 1 } else { f };
+                            lim.face_value(at(dd), at(f), at(f - 1))
+                        }
+                    }
+                };
+            for lim in [
+                Limiter::Upwind,
+                Limiter::VanLeer,
+                Limiter::Superbee,
+                Limiter::Minmod,
+            ] {
+                let mut cand = UpwindCandidates::new(nx, nz);
+                cand.compute(lim, &phi, 9.0);
+                for k in 0..nz {
+                    let line = |j: usize| c(j, k);
+                    for f in 0..=nx {
+                        let idx = k * (nx + 1) + f;
+                        let got = (cand.pos_x[idx].to_bits(), cand.neg_x[idx].to_bits());
+                        let want = (
+                            direct(lim, &line, f, nx, true).to_bits(),
+                            direct(lim, &line, f, nx, false).to_bits(),
+                        );
+                        assert_eq!(got, want, "{lim:?} {nx} x {nz}: x-face {f} of row {k}");
+                    }
+                }
+                for i in 0..nx {
+                    let line = |j: usize| c(i, j);
+                    for f in 0..=nz {
+                        let idx = f * nx + i;
+                        let got = (cand.pos_z[idx].to_bits(), cand.neg_z[idx].to_bits());
+                        let want = (
+                            direct(lim, &line, f, nz, true).to_bits(),
+                            direct(lim, &line, f, nz, false).to_bits(),
+                        );
+                        assert_eq!(got, want, "{lim:?} {nx} x {nz}: z-face {f} of column {i}");
+                    }
+                }
             }
         }
     }
