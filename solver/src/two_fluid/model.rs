@@ -1275,21 +1275,30 @@ impl TwoFluidModel {
         (solids, gas)
     }
 
-    /// Outflow Courant number of phase `kp` where it is present.
+    /// Outflow Courant number of phase `kp` where it is present: by rows
+    /// of cells, each cell's ratio formed as before (out dt / V) and the
+    /// row's largest taken without a branch, so that a row vectorises.
     fn phase_courant(&self, kp: usize, dt: f64) -> f64 {
         let m = &self.mesh;
-        let mut co: f64 = 0.0;
+        let nx = m.nx;
         let (u, w) = (&self.state.u[kp], &self.state.w[kp]);
+        let mut co: f64 = 0.0;
         for k in 0..m.nz {
-            for i in 0..m.nx {
-                let c = m.cell(i, k);
-                if self.old.alpha[kp][c] < PRESENT {
-                    continue;
-                }
-                let out = (u[m.xface(i + 1, k)].max(0.0) * m.area_x[m.xface(i + 1, k)])
-                    + ((-u[m.xface(i, k)]).max(0.0) * m.area_x[m.xface(i, k)])
-                    + (w[m.zface(i, k + 1)].max(0.0) + (-w[m.zface(i, k)]).max(0.0)) * m.area_z[i];
-                co = co.max(out * dt / m.volume[c]);
+            let cells = k * nx..(k + 1) * nx;
+            let (alpha, volume) = (&self.old.alpha[kp][cells.clone()], &m.volume[cells]);
+            let xf = k * (nx + 1)..(k + 1) * (nx + 1);
+            let (ux, ax) = (&u[xf.clone()], &m.area_x[xf]);
+            let (w_below, w_above) = (&w[k * nx..(k + 1) * nx], &w[(k + 1) * nx..(k + 2) * nx]);
+            let area_z = &m.area_z[..nx];
+            for i in 0..nx {
+                let out = (ux[i + 1].max(0.0) * ax[i + 1])
+                    + ((-ux[i]).max(0.0) * ax[i])
+                    + (w_above[i].max(0.0) + (-w_below[i]).max(0.0)) * area_z[i];
+                let ratio = out * dt / volume[i];
+                // Where the phase is absent the ratio does not count (0 is
+                // the fold's start, so it changes no maximum).
+                let counted = if alpha[i] < PRESENT { 0.0 } else { ratio };
+                co = co.max(counted);
             }
         }
         co
