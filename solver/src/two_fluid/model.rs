@@ -187,15 +187,20 @@ pub struct PreviousStep {
 }
 
 impl PreviousStep {
-    /// Keeps the face velocities of `start`, the start of a step of `dt`
-    /// that was just accepted.
-    fn remember(&mut self, start: &FlowState, dt: f64) {
-        for (p, o) in self.u.iter_mut().zip(&start.u) {
-            p.copy_from_slice(o);
-        }
-        for (p, o) in self.w.iter_mut().zip(&start.w) {
-            p.copy_from_slice(o);
-        }
+    /// Takes the face velocities of `start`, the start of a step of `dt`
+    /// that was just accepted, by swapping arrays (no copy): `start` gets
+    /// this record's former arrays, so its velocities are stale until the
+    /// caller overwrites them (`accept` copies the new state into it).
+    fn take_from(&mut self, start: &mut FlowState, dt: f64) {
+        assert!(
+            self.u.len() == start.u.len()
+                && self.w.len() == start.w.len()
+                && self.u.iter().zip(&start.u).all(|(p, o)| p.len() == o.len())
+                && self.w.iter().zip(&start.w).all(|(p, o)| p.len() == o.len()),
+            "the previous step's velocities must have the state's shape"
+        );
+        std::mem::swap(&mut self.u, &mut start.u);
+        std::mem::swap(&mut self.w, &mut start.w);
         self.dt = dt;
     }
 }
@@ -798,7 +803,9 @@ impl TwoFluidModel {
             }
             self.balance[s].current = self.solid_mass(s);
         }
-        self.previous.remember(&self.old, report.dt);
+        // The step's start becomes the previous step (by a swap), then the
+        // accepted state the start of the next one (every field copied).
+        self.previous.take_from(&mut self.old, report.dt);
         self.old.copy_from(&self.state);
     }
 
