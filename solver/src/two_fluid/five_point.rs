@@ -78,30 +78,6 @@ impl FivePoint {
         self.diag[hi] += g;
     }
 
-    /// Restricts the system to its first `rows` cell rows
-    /// ([`Self::set_active_rows`]) and zeroes their coefficients and
-    /// right-hand side, which is all the solvers read; the rows above keep
-    /// whatever they held.
-    pub fn reset(&mut self, rows: usize) {
-        self.set_active_rows(rows);
-        self.clear_rows(self.rows);
-    }
-
-    /// Zeroes the coefficients and right-hand side of the first `rows` rows.
-    fn clear_rows(&mut self, rows: usize) {
-        let n = rows.min(self.nz) * self.nx;
-        for v in [
-            &mut self.diag,
-            &mut self.west,
-            &mut self.east,
-            &mut self.south,
-            &mut self.north,
-            &mut self.rhs,
-        ] {
-            v[..n].iter_mut().for_each(|x| *x = 0.0);
-        }
-    }
-
     /// The neighbour coefficients, for [`apply_block`].
     fn neighbours(&self) -> Neighbours<'_> {
         Neighbours::new(&self.west, &self.east, &self.south, &self.north)

@@ -160,7 +160,12 @@ pub fn solve_granular_temperature(
     let cl = inp.closures;
     let s = inp.s;
     let rho = inp.phase.density;
-    sys.reset(nz);
+    // Every coefficient of the live rows is written below (the boundary
+    // couplings as zeros), so there is no clearing pass.
+    sys.set_active_rows(nz);
+    if nz == 0 {
+        return 0;
+    }
     let cond = &cl.conductivity[s];
     let harmonic = |a: f64, b: f64| {
         if a + b > 0.0 {
@@ -171,25 +176,41 @@ pub fn solve_granular_temperature(
     };
     // Interior faces: diffusion + upwind convection (non-conservative form).
     // The couplings (to the upper neighbour, to the lower) of the face
-    // between cells lo and hi with area A, centre distance d and volume
-    // flux q (lo -> hi).
-    let face = |lo: usize, hi: usize, area: f64, d: f64, q: f64| {
-        let g = harmonic(cond[lo], cond[hi]) * area / d;
+    // between cells of conductivities k_lo and k_hi with area A, centre
+    // distance d and volume flux q (lo -> hi).
+    let face = |(k_lo, k_hi): (f64, f64), area: f64, d: f64, q: f64| {
+        let g = harmonic(k_lo, k_hi) * area / d;
         let flux = rho * q;
         (g + (-flux).max(0.0), g + flux.max(0.0))
     };
     for k in 0..nz {
+        let cells = k * nx..(k + 1) * nx;
+        let faces = k * (nx + 1)..(k + 1) * (nx + 1);
+        let (cond, vol_x, area_x) = (
+            &cond[cells.clone()],
+            &inp.vol_x[faces.clone()],
+            &m.area_x[faces],
+        );
+        let dist_x = &m.dist_x[..nx + 1];
+        let (east, west) = (&mut sys.east[cells.clone()], &mut sys.west[cells]);
         for i in 1..nx {
-            let f = m.xface(i, k);
-            let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
-            (sys.east[cw], sys.west[ce]) = face(cw, ce, m.area_x[f], m.dist_x[i], inp.vol_x[f]);
+            let k_pair = (cond[i - 1], cond[i]);
+            (east[i - 1], west[i]) = face(k_pair, area_x[i], dist_x[i], vol_x[i]);
         }
+        (west[0], east[nx - 1]) = (0.0, 0.0);
     }
+    sys.south[..nx].iter_mut().for_each(|g| *g = 0.0);
+    sys.north[(nz - 1) * nx..nz * nx]
+        .iter_mut()
+        .for_each(|g| *g = 0.0);
     for k in 1..nz {
+        let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
+        let (cond_lo, cond_hi) = (&cond[lo.clone()], &cond[hi.clone()]);
+        let (vol_z, area_z, dist) = (&inp.vol_z[hi.clone()], &m.area_z[..nx], m.dist_z[k]);
+        let (north, south) = (&mut sys.north[lo], &mut sys.south[hi]);
         for i in 0..nx {
-            let f = m.zface(i, k);
-            let (cs, cn) = (m.cell(i, k - 1), m.cell(i, k));
-            (sys.north[cs], sys.south[cn]) = face(cs, cn, m.area_z[i], m.dist_z[k], inp.vol_z[f]);
+            let k_pair = (cond_lo[i], cond_hi[i]);
+            (north[i], south[i]) = face(k_pair, area_z[i], dist, vol_z[i]);
         }
     }
     // The cells of the live rows, over slices.
