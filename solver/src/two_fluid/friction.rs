@@ -85,10 +85,29 @@ pub const PACKING_GAP: f64 = 5e-3;
 #[inline]
 fn power(x: f64, n: f64) -> f64 {
     if n.fract() == 0.0 && (0.0..=16.0).contains(&n) {
-        x.powi(n as i32)
+        powi_by_squaring(x, n as u32)
     } else {
         x.powf(n)
     }
+}
+
+/// x^n by binary exponentiation, the multiplications in the order of the
+/// runtime library's `__powidf2` (libgcc and compiler-rt alike: y starts at
+/// x or 1, x is squared and multiplied into y per set bit of n, from the
+/// lowest), so the same bits as `f64::powi` with an exponent not known when
+/// compiled, which calls that function; inlined, it costs no call.
+#[inline(always)]
+fn powi_by_squaring(mut x: f64, mut n: u32) -> f64 {
+    let mut y = if n % 2 == 1 { x } else { 1.0 };
+    n >>= 1;
+    while n > 0 {
+        x *= x;
+        if n % 2 == 1 {
+            y *= x;
+        }
+        n >>= 1;
+    }
+    y
 }
 
 impl FrictionModel {
@@ -160,6 +179,25 @@ impl FrictionalViscosity {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The inlined powers are `f64::powi`'s (its runtime library call, the
+    /// exponent not being known when compiled) to the bit, for every whole
+    /// exponent `power` takes and arguments over many magnitudes.
+    #[test]
+    fn powers_by_squaring_are_powi_to_the_bit() {
+        let mut rng = crate::random::SplitMix64::new(17);
+        let exponents: Vec<i32> = std::hint::black_box((0..=16).collect());
+        for _ in 0..2000 {
+            let x = (rng.uniform() - 0.3) * 10f64.powi((rng.uniform() * 12.0) as i32 - 6);
+            for &n in &exponents {
+                assert_eq!(
+                    powi_by_squaring(x, n as u32).to_bits(),
+                    x.powi(n).to_bits(),
+                    "{x:e}^{n}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn johnson_jackson_rises_steeply_at_packing_and_derivative_is_exact() {
