@@ -1240,11 +1240,22 @@ impl TwoFluidModel {
         // keep w); `above` is None for the outlet's row, where p' = 0.
         let correct_row =
             |w: &mut [f64], d: &[f64], active: &[bool], above: Option<&[f64]>, below: &[f64]| {
-                for (i, (((w, d), a), pb)) in w.iter_mut().zip(d).zip(active).zip(below).enumerate()
-                {
-                    let pn = above.map_or(0.0, |row| row[i]);
-                    let corrected = *w - d * (pn - pb);
-                    *w = if *a { corrected } else { *w };
+                let n = w.len();
+                let (d, active, below) = (&d[..n], &active[..n], &below[..n]);
+                match above {
+                    Some(above) => {
+                        let above = &above[..n];
+                        for i in 0..n {
+                            let corrected = w[i] - d[i] * (above[i] - below[i]);
+                            w[i] = if active[i] { corrected } else { w[i] };
+                        }
+                    }
+                    None => {
+                        for i in 0..n {
+                            let corrected = w[i] - d[i] * (0.0 - below[i]);
+                            w[i] = if active[i] { corrected } else { w[i] };
+                        }
+                    }
                 }
             };
         for (w, d) in self.state.w.iter_mut().zip(&self.sys_z.dhat) {

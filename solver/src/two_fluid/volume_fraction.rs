@@ -249,7 +249,9 @@ pub fn solve_solid_continuity(
             diag[c] = volume[c] / dt + west[c] + east[c] + south[c] + north[c];
         }
     }
-    correction.iter_mut().for_each(|v| *v = 0.0);
+    // From zero on the live rows (the solve and the flux corrections read no
+    // other).
+    correction[..nz * nx].iter_mut().for_each(|v| *v = 0.0);
     // The correction only sets the solids-pressure part of the fluxes (the
     // update itself is conservative whatever its accuracy), so a relative
     // residual of `tolerance` (1e-4 by default: on scene A 1e-8 gave the same
