@@ -95,7 +95,8 @@ impl LinearSolver for Cg {
         for v in [&mut *r, &mut *z, &mut *p, &mut *ap] {
             v.resize(n, 0.0);
         }
-        if x.iter().all(|v| v.to_bits() == 0) {
+        let from_zero = x.iter().all(|v| v.to_bits() == 0);
+        if from_zero {
             // From zero (the CFD's pressure correction): r = b - A 0 = b
             // exactly, without the product.
             r.copy_from_slice(b);
@@ -103,7 +104,8 @@ impl LinearSolver for Cg {
             op.residual(x, b, r);
         }
         let rhs_norm = norm2(b);
-        let r0 = norm2(r);
+        // From zero, r is b to the bit: its norm is the one just taken.
+        let r0 = if from_zero { rhs_norm } else { norm2(r) };
         let target = stopping_residual(request.opts, rhs_norm, r0, request.reduction)?;
         let mut stats = SolveStats {
             method,
@@ -138,8 +140,10 @@ impl LinearSolver for Cg {
                 }
             };
         precondition(preconditioner, r, z)?;
-        p.copy_from_slice(z);
-        let mut rz = dot(r, z);
+        // p = z by a swap of the two buffers (z is the preconditioner's
+        // output, overwritten before it is read again).
+        std::mem::swap(p, z);
+        let mut rz = dot(r, p);
         for it in 1..=request.opts.max_iterations {
             op.apply(p, ap);
             let pap = dot(p, ap);
@@ -178,7 +182,7 @@ impl LinearSolver for Cg {
                 }
                 precondition(preconditioner, r, z)?;
                 rz_new = dot(r, z);
-                p.copy_from_slice(z);
+                std::mem::swap(p, z);
                 rz = rz_new;
                 continue;
             }

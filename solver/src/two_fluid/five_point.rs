@@ -113,7 +113,12 @@ impl FivePoint {
         let n = self.rows * self.nx;
         let x = &mut x[..n];
         let mut q = std::mem::take(&mut self.q);
-        self.apply(x, &mut q);
+        // From zero (the volume-fraction correction) A x is zero: no product,
+        // and r = rhs (rhs - 0 is rhs to the bit).
+        let from_zero = x.iter().all(|v| v.to_bits() == 0);
+        if !from_zero {
+            self.apply(x, &mut q);
+        }
         let bnorm = self.rhs_norm();
         if bnorm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
@@ -125,6 +130,7 @@ impl FivePoint {
         for (inv, d) in self.inv_diag[..n].iter_mut().zip(&self.diag[..n]) {
             *inv = 1.0 / d;
         }
+        let residual = |rhs: f64, q: f64| if from_zero { rhs } else { rhs - q };
         for ((((r, z), p), (rhs, q)), inv) in self.r[..n]
             .iter_mut()
             .zip(&mut self.z[..n])
@@ -132,7 +138,7 @@ impl FivePoint {
             .zip(self.rhs[..n].iter().zip(&q[..n]))
             .zip(&self.inv_diag[..n])
         {
-            *r = rhs - q;
+            *r = residual(*rhs, *q);
             *z = *r * inv;
             *p = *z;
         }
