@@ -200,6 +200,38 @@ impl Mesh {
     }
 }
 
+/// The per-cell factors of a step of `dt` that every outer iteration uses:
+/// V / dt and dt / V, computed once per attempt of a step, which gives the
+/// same bits as dividing in each iteration.
+#[derive(Debug, Clone, Default)]
+pub struct CellRates {
+    /// The step [s].
+    pub dt: f64,
+    /// V / dt per cell [m^3/s (planar: m^2/s)].
+    pub volume_per_dt: Vec<f64>,
+    /// dt / V per cell [s/m^3 (planar: s/m^2)].
+    pub dt_per_volume: Vec<f64>,
+}
+
+impl CellRates {
+    /// The factors of `mesh`'s cells for the step `dt`.
+    pub fn set(&mut self, mesh: &Mesh, dt: f64) {
+        let n = mesh.volume.len();
+        self.dt = dt;
+        self.volume_per_dt.resize(n, 0.0);
+        self.dt_per_volume.resize(n, 0.0);
+        for ((vd, dv), v) in self
+            .volume_per_dt
+            .iter_mut()
+            .zip(&mut self.dt_per_volume)
+            .zip(&mesh.volume)
+        {
+            *vd = v / dt;
+            *dv = dt / v;
+        }
+    }
+}
+
 /// The face fluxes around one row of cells, for the cells' net outflow
 /// (row-major: the row's `nx + 1` x-faces, the `nx` z-faces below and the
 /// `nx` above it).

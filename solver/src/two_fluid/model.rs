@@ -10,7 +10,7 @@ use super::granular_energy::{
     solve_algebraic_granular_temperature, solve_granular_temperature, ThetaInputs,
 };
 use super::lagged_coefficients::{self, LaggedFaces};
-use super::mesh::Mesh;
+use super::mesh::{CellRates, Mesh};
 use super::momentum::{assemble_x, assemble_z, sweep_xz, Bdf2History, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::solids_region::solids_rows;
@@ -271,6 +271,8 @@ pub struct TwoFluidModel {
     pressure: PressureCorrection,
     cell_system: FivePoint,
     correction: Vec<f64>,
+    /// V / dt and dt / V of the step being attempted (set per attempt).
+    rates: CellRates,
     /// Theta per solid two outer iterations back (to tell a two-cycle).
     theta_two_back: Vec<Vec<f64>>,
     force_x: Vec<Vec<f64>>,
@@ -430,6 +432,7 @@ impl TwoFluidModel {
             pressure,
             cell_system: FivePoint::new(nx, nz),
             correction: vec![0.0; nc],
+            rates: CellRates::default(),
             theta_two_back: vec![vec![0.0; nc]; n_s],
             force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s + 1],
             force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s + 1],
@@ -877,6 +880,7 @@ impl TwoFluidModel {
         // removes a two-cycle (a factor -1 becomes 1 - 2 w = 0) and leaves
         // monotone convergence alone.
         let mut theta_damped = false;
+        self.rates.set(&self.mesh, dt);
         for (kp, candidates) in self.alpha_candidates.iter_mut().enumerate() {
             let inflow = if kp == 0 { 1.0 } else { 0.0 };
             candidates.compute(self.cfg.convection, &self.old.alpha[kp], inflow);
@@ -991,8 +995,8 @@ impl TwoFluidModel {
                 let imbalance_now = self
                     .net
                     .iter()
-                    .zip(&self.mesh.volume)
-                    .map(|(n, v)| (n * dt / v).abs())
+                    .zip(&self.rates.dt_per_volume)
+                    .map(|(n, dt_per_v)| (n * dt_per_v).abs())
                     .fold(0.0, f64::max);
                 if corrector == 0 {
                     imbalance = imbalance_now;
@@ -1036,7 +1040,7 @@ impl TwoFluidModel {
                 let rep = solve_solid_continuity(
                     &self.mesh,
                     s,
-                    dt,
+                    &self.rates,
                     outer.solids_pressure_response,
                     &self.old.alpha[kp],
                     &mut self.state.alpha[kp],
@@ -1209,9 +1213,13 @@ impl TwoFluidModel {
             &self.vol_z[0],
             &mut self.net,
         );
+        let n = m.n_cells();
+        let (a, a_old) = (&self.state.alpha[0][..n], &self.old.alpha[0][..n]);
+        let (dt_per_v, net) = (&self.rates.dt_per_volume[..n], &self.net[..n]);
+        debug_assert_eq!(self.rates.dt, dt, "the step factors are this step's");
         let mut worst: f64 = 0.0;
-        for c in 0..m.n_cells() {
-            let r = self.state.alpha[0][c] - self.old.alpha[0][c] + dt / m.volume[c] * self.net[c];
+        for c in 0..n {
+            let r = a[c] - a_old[c] + dt_per_v[c] * net[c];
             worst = worst.max(r.abs());
         }
         worst

@@ -22,7 +22,7 @@
 
 use super::config::SolidsPressureResponse;
 use super::five_point::FivePoint;
-use super::mesh::{Mesh, RowOutflow};
+use super::mesh::{CellRates, Mesh, RowOutflow};
 use super::momentum::{assert_sweep_shapes, at, FaceSystem};
 use super::partial_elimination::{
     gas_diagonal_with_other_drag, mixture_constrained_self_response, solid_self_response,
@@ -114,7 +114,7 @@ unsafe fn response(
 pub fn solve_solid_continuity(
     mesh: &Mesh,
     s: usize,
-    dt: f64,
+    rates: &CellRates,
     mode: SolidsPressureResponse,
     alpha_old: &[f64],
     alpha: &mut [f64],
@@ -134,6 +134,11 @@ pub fn solve_solid_continuity(
 ) -> VolumeFractionReport {
     let (nx, nz) = (mesh.nx, rows.min(mesh.nz));
     let kp = s + 1;
+    let dt = rates.dt;
+    assert!(
+        rates.volume_per_dt.len() == mesh.n_cells() && rates.dt_per_volume.len() == mesh.n_cells(),
+        "one step factor per cell"
+    );
     assert_sweep_shapes(sys_x, alpha_face_x, mesh.n_xfaces());
     assert_sweep_shapes(sys_z, alpha_face_z, mesh.n_zfaces());
     // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
@@ -156,14 +161,14 @@ pub fn solve_solid_continuity(
     for k in 0..nz {
         let cells = k * nx..(k + 1) * nx;
         let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
-        let (volume, a_old, a) = (
-            &mesh.volume[cells.clone()],
+        let (v_per_dt, a_old, a) = (
+            &rates.volume_per_dt[cells.clone()],
             &alpha_old[cells.clone()],
             &alpha[cells.clone()],
         );
         let rhs = &mut system.rhs[cells];
         for i in 0..nx {
-            rhs[i] = volume[i] / dt * (a_old[i] - a[i]) - row.at(i);
+            rhs[i] = v_per_dt[i] * (a_old[i] - a[i]) - row.at(i);
         }
     }
     // The coupling of a face's two cells `lo` and `hi` through the
@@ -242,11 +247,11 @@ pub fn solve_solid_continuity(
     }
     {
         let live = nz * nx;
-        let (diag, volume) = (&mut system.diag[..live], &mesh.volume[..live]);
+        let (diag, v_per_dt) = (&mut system.diag[..live], &rates.volume_per_dt[..live]);
         let (west, east) = (&system.west[..live], &system.east[..live]);
         let (south, north) = (&system.south[..live], &system.north[..live]);
         for c in 0..live {
-            diag[c] = volume[c] / dt + west[c] + east[c] + south[c] + north[c];
+            diag[c] = v_per_dt[c] + west[c] + east[c] + south[c] + north[c];
         }
     }
     // From zero on the live rows (the solve and the flux corrections read no
@@ -330,10 +335,13 @@ pub fn solve_solid_continuity(
     for k in 0..nz {
         let cells = k * nx..(k + 1) * nx;
         let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
-        let (volume, a_old) = (&mesh.volume[cells.clone()], &alpha_old[cells.clone()]);
+        let (dt_per_v, a_old) = (
+            &rates.dt_per_volume[cells.clone()],
+            &alpha_old[cells.clone()],
+        );
         let a = &mut alpha[cells];
         for i in 0..nx {
-            let new = a_old[i] - dt / volume[i] * row.at(i);
+            let new = a_old[i] - dt_per_v[i] * row.at(i);
             max_change = max_change.max((new - a[i]).abs());
             a[i] = new;
         }
