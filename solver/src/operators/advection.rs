@@ -111,18 +111,37 @@ impl UpwindCandidates {
     /// a boundary face's inflow candidate is `inflow_value`, its outflow
     /// candidate the adjacent cell's value.
     pub fn compute(&mut self, limiter: Limiter, phi: &[f64], inflow_value: f64) {
+        self.compute_rows(limiter, phi, inflow_value, self.nz);
+    }
+
+    /// [`Self::compute`] on the faces of the first `rows` cell rows only:
+    /// their x-faces and the z-faces below each of them (and the top
+    /// boundary's with every row); the other candidates are left as they
+    /// are, for a caller that selects only these ([`Self::select_rows`]).
+    pub fn compute_rows(&mut self, limiter: Limiter, phi: &[f64], inflow_value: f64, rows: usize) {
+        let rows = rows.min(self.nz);
         // One copy of the passes per limiter, each with its psi inlined.
         match limiter {
-            Limiter::Upwind => self.compute_with(phi, inflow_value, |_, u, _| u),
-            Limiter::VanLeer => self.compute_with(phi, inflow_value, |uu, u, d| {
+            Limiter::Upwind => self.compute_with(phi, inflow_value, rows, |_, u, _| u),
+            Limiter::VanLeer => self.compute_with(phi, inflow_value, rows, |uu, u, d| {
                 limited_value(Limiter::VanLeer, uu, u, d)
             }),
-            Limiter::Superbee => self.compute_with(phi, inflow_value, |uu, u, d| {
+            Limiter::Superbee => self.compute_with(phi, inflow_value, rows, |uu, u, d| {
                 limited_value(Limiter::Superbee, uu, u, d)
             }),
-            Limiter::Minmod => self.compute_with(phi, inflow_value, |uu, u, d| {
+            Limiter::Minmod => self.compute_with(phi, inflow_value, rows, |uu, u, d| {
                 limited_value(Limiter::Minmod, uu, u, d)
             }),
+        }
+    }
+
+    /// The z-face rows of the first `rows` cell rows: those below each of
+    /// them, and the top boundary's too when every row is included.
+    fn z_face_rows(&self, rows: usize) -> usize {
+        if rows >= self.nz {
+            self.nz + 1
+        } else {
+            rows
         }
     }
 
@@ -135,14 +154,16 @@ impl UpwindCandidates {
         &mut self,
         phi: &[f64],
         inflow_value: f64,
+        rows: usize,
         value: impl Fn(f64, f64, f64) -> f64 + Copy,
     ) {
         let (nx, nz) = (self.nx, self.nz);
         assert_eq!(phi.len(), nx * nz, "cell field of the wrong size");
+        let z_rows = self.z_face_rows(rows);
         // Faces f with 2 <= f <= n - 2 of a line of n cells have the full
         // stencil; the others are the edge faces.
         let edge = |f: usize, n: usize| f < 2 || f + 1 >= n;
-        for k in 0..nz {
+        for k in 0..rows {
             let c = &phi[k * nx..(k + 1) * nx];
             let faces = k * (nx + 1)..(k + 1) * (nx + 1);
             let (pos, neg) = (&mut self.pos_x[faces.clone()], &mut self.neg_x[faces]);
@@ -154,7 +175,7 @@ impl UpwindCandidates {
                 neg[f] = value(c[f + 1], c[f], c[f - 1]);
             }
         }
-        for f in 0..=nz {
+        for f in 0..z_rows {
             let faces = f * nx..(f + 1) * nx;
             let (pos, neg) = (&mut self.pos_z[faces.clone()], &mut self.neg_z[faces]);
             if edge(f, nz) {
@@ -177,7 +198,22 @@ impl UpwindCandidates {
     /// candidate where u >= 0 (u > 0 on the west and south boundary faces,
     /// whose positive candidate is the inflow value), else the negative one.
     pub fn select(&self, ux: &[f64], uz: &[f64], out_x: &mut [f64], out_z: &mut [f64]) {
-        let (nx, nz) = (self.nx, self.nz);
+        self.select_rows(ux, uz, (out_x, out_z), self.nz);
+    }
+
+    /// [`Self::select`] on the faces of the first `rows` cell rows (those
+    /// [`Self::compute_rows`] fills), and zero on the faces above them: a
+    /// field that is zero, or below what counts as a value, above those
+    /// rows (the solids above the live rows of the two-fluid model).
+    pub fn select_rows(
+        &self,
+        ux: &[f64],
+        uz: &[f64],
+        (out_x, out_z): (&mut [f64], &mut [f64]),
+        rows: usize,
+    ) {
+        let (nx, rows) = (self.nx, rows.min(self.nz));
+        let z_rows = self.z_face_rows(rows);
         let pick = |u: f64, inflow_face: bool, pos: f64, neg: f64| {
             if u > 0.0 || (u == 0.0 && !inflow_face) {
                 pos
@@ -186,7 +222,7 @@ impl UpwindCandidates {
             }
         };
         let row = nx + 1;
-        for k in 0..nz {
+        for k in 0..rows {
             let r = k * row..(k + 1) * row;
             let (u, o) = (&ux[r.clone()], &mut out_x[r.clone()]);
             let (p, n) = (&self.pos_x[r.clone()], &self.neg_x[r]);
@@ -194,7 +230,9 @@ impl UpwindCandidates {
                 o[f] = pick(u[f], f == 0, p[f], n[f]);
             }
         }
-        for f in 0..=nz {
+        out_x[rows * row..].iter_mut().for_each(|v| *v = 0.0);
+        out_z[z_rows * nx..].iter_mut().for_each(|v| *v = 0.0);
+        for f in 0..z_rows {
             let r = f * nx..(f + 1) * nx;
             let (u, o) = (&uz[r.clone()], &mut out_z[r.clone()]);
             let (p, n) = (&self.pos_z[r.clone()], &self.neg_z[r]);
@@ -420,6 +458,33 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The candidates and the selection of the first `rows` cell rows are
+    /// those of the whole grid there, and the selection is zero on every
+    /// face above them (the z-faces from the top of row `rows - 1` up).
+    #[test]
+    fn the_first_rows_are_the_whole_grids_and_zero_above() {
+        let (nx, nz) = (5, 7);
+        let mut rng = crate::random::SplitMix64::new(11);
+        let phi: Vec<f64> = (0..nx * nz).map(|_| rng.uniform()).collect();
+        let ux: Vec<f64> = (0..(nx + 1) * nz).map(|_| rng.uniform() - 0.5).collect();
+        let uz: Vec<f64> = (0..nx * (nz + 1)).map(|_| rng.uniform() - 0.5).collect();
+        let mut whole = UpwindCandidates::new(nx, nz);
+        whole.compute(Limiter::VanLeer, &phi, 0.0);
+        let (mut wx, mut wz) = (vec![0.0; ux.len()], vec![0.0; uz.len()]);
+        whole.select(&ux, &uz, &mut wx, &mut wz);
+        for rows in [0, 1, 3, nz - 1, nz] {
+            let mut part = UpwindCandidates::new(nx, nz);
+            part.compute_rows(Limiter::VanLeer, &phi, 0.0, rows);
+            let (mut px, mut pz) = (vec![7.0; ux.len()], vec![7.0; uz.len()]);
+            part.select_rows(&ux, &uz, (&mut px, &mut pz), rows);
+            let x_live = rows * (nx + 1);
+            let z_live = if rows == nz { (nz + 1) * nx } else { rows * nx };
+            assert_eq!(px[..x_live], wx[..x_live], "{rows} rows: x-faces");
+            assert_eq!(pz[..z_live], wz[..z_live], "{rows} rows: z-faces");
+            assert!(px[x_live..].iter().chain(&pz[z_live..]).all(|v| *v == 0.0));
         }
     }
 }

@@ -16,7 +16,7 @@ use super::pressure_correction::{net_outflow, PressureCorrection};
 use super::solids_region::solids_rows;
 use super::state::FlowState;
 use super::time_step::MomentumTimeScheme;
-use super::volume_fraction::{face_volume_fluxes, solve_solid_continuity};
+use super::volume_fraction::{live_face_volume_fluxes, solve_solid_continuity};
 use crate::grid::Grid;
 use crate::operators::advection::UpwindCandidates;
 use crate::operators::DiffusionOperator;
@@ -273,6 +273,10 @@ pub struct TwoFluidModel {
     correction: Vec<f64>,
     /// V / dt and dt / V of the step being attempted (set per attempt).
     rates: CellRates,
+    /// The cell rows the solids are solved in during the step being
+    /// attempted (`solids_region::solids_rows`; every row before the first
+    /// attempt and without `outer.skip_solids_free_rows`).
+    live_rows: usize,
     /// Theta per solid two outer iterations back (to tell a two-cycle).
     theta_two_back: Vec<Vec<f64>>,
     force_x: Vec<Vec<f64>>,
@@ -433,6 +437,7 @@ impl TwoFluidModel {
             cell_system: FivePoint::new(nx, nz),
             correction: vec![0.0; nc],
             rates: CellRates::default(),
+            live_rows: mesh.nz,
             theta_two_back: vec![vec![0.0; nc]; n_s],
             force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s + 1],
             force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s + 1],
@@ -813,16 +818,19 @@ impl TwoFluidModel {
     }
 
     /// Face volume fractions (TVD of a^n, upwinded by the current velocity)
-    /// and volume/mass fluxes of every phase.
+    /// and volume/mass fluxes of every phase; a solid's only on the faces of
+    /// the live rows, zero above them (their cells hold less than
+    /// `volume_fraction::EMPTY`, whose traces send nothing).
     fn update_fluxes(&mut self) {
         let nx = self.mesh.nx;
         for kp in 0..self.state.n_phases() {
             let m = &self.mesh;
-            self.alpha_candidates[kp].select(
+            let rows = self.phase_rows(kp);
+            self.alpha_candidates[kp].select_rows(
                 &self.state.u[kp],
                 &self.state.w[kp],
-                &mut self.alpha_face_x[kp],
-                &mut self.alpha_face_z[kp],
+                (&mut self.alpha_face_x[kp], &mut self.alpha_face_z[kp]),
+                rows,
             );
             if m.has_inlet() {
                 for i in 0..nx {
@@ -838,17 +846,27 @@ impl TwoFluidModel {
         }
     }
 
+    /// The cell rows whose faces phase `kp`'s fluxes are formed on: every
+    /// row for the gas, the live rows for a solid.
+    fn phase_rows(&self, kp: usize) -> usize {
+        if kp == 0 {
+            self.mesh.nz
+        } else {
+            self.live_rows
+        }
+    }
+
     /// Volume and mass fluxes of phase `kp` from its current face volume
-    /// fractions and face velocities.
+    /// fractions and face velocities (on the faces of [`Self::phase_rows`],
+    /// zero above them).
     fn phase_fluxes(&mut self, kp: usize) {
-        face_volume_fluxes(
+        let rows = self.phase_rows(kp);
+        live_face_volume_fluxes(
             &self.mesh,
-            &self.alpha_face_x[kp],
-            &self.alpha_face_z[kp],
-            &self.state.u[kp],
-            &self.state.w[kp],
-            &mut self.vol_x[kp],
-            &mut self.vol_z[kp],
+            (&self.alpha_face_x[kp], &self.alpha_face_z[kp]),
+            (&self.state.u[kp], &self.state.w[kp]),
+            (&mut self.vol_x[kp], &mut self.vol_z[kp]),
+            rows,
         );
         let rho = if kp == 0 {
             self.cfg.gas.density
@@ -881,10 +899,6 @@ impl TwoFluidModel {
         // monotone convergence alone.
         let mut theta_damped = false;
         self.rates.set(&self.mesh, dt);
-        for (kp, candidates) in self.alpha_candidates.iter_mut().enumerate() {
-            let inflow = if kp == 0 { 1.0 } else { 0.0 };
-            candidates.compute(self.cfg.convection, &self.old.alpha[kp], inflow);
-        }
         // The rows the solids can reach this step (all of them unless the
         // freeboard is skipped).
         let solids_rows = if outer.skip_solids_free_rows {
@@ -892,6 +906,17 @@ impl TwoFluidModel {
         } else {
             self.mesh.nz
         };
+        self.live_rows = solids_rows;
+        for kp in 0..self.alpha_candidates.len() {
+            let inflow = if kp == 0 { 1.0 } else { 0.0 };
+            let rows = self.phase_rows(kp);
+            self.alpha_candidates[kp].compute_rows(
+                self.cfg.convection,
+                &self.old.alpha[kp],
+                inflow,
+                rows,
+            );
+        }
         // The coefficients linearised once per step (ClosureUpdate::
         // DragAndSolidsPressure; not under BDF2, see there).
         let lag = outer.closure_update == ClosureUpdate::DragAndSolidsPressure

@@ -513,7 +513,7 @@ pub fn face_volume_fluxes(
 /// where the cells of row `rows - 1` and of every row above hold less than
 /// [`EMPTY`], as the live rows of [`super::solids_region::solids_rows`]
 /// leave them, zero is what the positivity limiter makes of those fluxes.
-fn live_face_volume_fluxes(
+pub(super) fn live_face_volume_fluxes(
     mesh: &Mesh,
     (alpha_face_x, alpha_face_z): (&[f64], &[f64]),
     (u, w): (&[f64], &[f64]),
