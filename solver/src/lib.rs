@@ -19,6 +19,7 @@ pub mod grid;
 pub mod linear;
 pub mod operators;
 pub mod random;
+pub mod simd;
 pub mod two_fluid;
 
 pub use boundary::{Boundaries, BoundaryKind, Side};

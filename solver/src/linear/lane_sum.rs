@@ -17,14 +17,14 @@ pub const LANES: usize = 8;
 ///
 /// `term` is called once per index, in increasing order, so it may update
 /// vectors as it goes (the fused update-and-norm loops of CG).
-#[inline]
+#[inline(always)]
 pub fn lane_sum(n: usize, mut term: impl FnMut(usize) -> f64) -> f64 {
     let [s] = lane_sums(n, |i| [term(i)]);
     s
 }
 
 /// `K` sums of `term(i)[k]` at once (one pass for several reductions).
-#[inline]
+#[inline(always)]
 pub fn lane_sums<const K: usize>(n: usize, mut term: impl FnMut(usize) -> [f64; K]) -> [f64; K] {
     // acc[lane][k]: the partial sum of the terms i = lane mod LANES.
     let mut acc = [[0.0f64; K]; LANES];

@@ -85,6 +85,15 @@ impl FaceGeometry {
     }
 }
 
+/// [`DiffusionOperator::fill`] as a free function, for
+/// [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn fill_body(op: &mut DiffusionOperator) {
+    op.fill_inline()
+}
+
+crate::simd::avx2_variant!(fn fill_dispatched = fill_body(op: &mut DiffusionOperator));
+
 /// Source of [`DiffusionOperator::revision`] numbers (0 is never handed out).
 static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
 
@@ -202,6 +211,13 @@ impl DiffusionOperator {
     /// west neighbour's east face and its south one from the row below. The
     /// values and the order of the sums are those of a cell-by-cell assembly.
     fn fill(&mut self) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        fill_dispatched(self)
+    }
+
+    /// [`Self::fill`]'s body.
+    #[inline(always)]
+    fn fill_inline(&mut self) {
         let g = &self.grid;
         let (nx, nz) = (g.nx(), g.nz());
         let geo = &self.geometry;

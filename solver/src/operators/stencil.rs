@@ -100,6 +100,21 @@ pub fn apply_block(
             && nb.north.len() >= n,
         "the arrays are smaller than the {nx} x {nz} block"
     );
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    apply_rows_dispatched(nb, diag, x, y, (nx, nz));
+}
+
+crate::simd::avx2_variant!(fn apply_rows_dispatched = apply_rows(
+    nb: Neighbours,
+    diag: &[f64],
+    x: &[f64],
+    y: &mut [f64],
+    dims: (usize, usize),
+));
+
+/// The rows of [`apply_block`] (the arrays' sizes checked there).
+#[inline(always)]
+fn apply_rows(nb: Neighbours, diag: &[f64], x: &[f64], y: &mut [f64], (nx, nz): (usize, usize)) {
     for k in 0..nz {
         let row = k * nx..(k + 1) * nx;
         let cells = RowCells {

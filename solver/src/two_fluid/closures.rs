@@ -112,6 +112,19 @@ impl Closures {
     /// solids' in the first `rows` cell rows (the rows the solids can reach
     /// this step, [`super::solids_region::solids_rows`]; `mesh.nz` for all).
     pub fn evaluate(&mut self, mesh: &Mesh, cfg: &TwoFluidConfig, state: &FlowState, rows: usize) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        evaluate_dispatched(self, mesh, cfg, state, rows)
+    }
+
+    /// [`Self::evaluate`]'s body.
+    #[inline(always)]
+    fn evaluate_inline(
+        &mut self,
+        mesh: &Mesh,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        rows: usize,
+    ) {
         let n_s = cfg.n_solids();
         let nc = mesh.n_cells();
         let rows = rows.min(mesh.nz);
@@ -196,6 +209,19 @@ impl Closures {
         state: &FlowState,
         rows: usize,
     ) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        update_drag_dispatched(self, mesh, cfg, state, rows)
+    }
+
+    /// [`Self::update_drag_and_solids_pressure`]'s body.
+    #[inline(always)]
+    fn update_drag_inline(
+        &mut self,
+        mesh: &Mesh,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        rows: usize,
+    ) {
         self.update_solids_pressure(mesh, cfg, state, rows);
         let rows = rows.min(mesh.nz);
         let nx = mesh.nx;
@@ -224,6 +250,19 @@ impl Closures {
         state: &FlowState,
         rows: usize,
     ) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        solids_pressure_dispatched(self, mesh, cfg, state, rows)
+    }
+
+    /// [`Self::update_solids_pressure`]'s body.
+    #[inline(always)]
+    fn solids_pressure_inline(
+        &mut self,
+        mesh: &Mesh,
+        cfg: &TwoFluidConfig,
+        state: &FlowState,
+        rows: usize,
+    ) {
         let rows = rows.min(mesh.nz);
         self.solids_pressure_cells(cfg, state, rows * mesh.nx);
         self.set_live_rows(mesh, rows);
@@ -233,6 +272,7 @@ impl Closures {
     /// the first `cells` cells: g0 of them all at once (its power
     /// vectorised, [`kt::radial_distribution_in_place`]), then the rest
     /// cell by cell.
+    #[inline(always)]
     fn solids_pressure_cells(&mut self, cfg: &TwoFluidConfig, state: &FlowState, cells: usize) {
         let n_s = cfg.n_solids();
         let total = |c: usize| -> f64 { (1..=n_s).map(|p| state.alpha[p][c]).sum() };
@@ -460,6 +500,63 @@ pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain, ro
         }
     }
 }
+
+/// The closures' entry points as free functions, for
+/// [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn evaluate_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+) {
+    c.evaluate_inline(mesh, cfg, state, rows)
+}
+
+#[inline(always)]
+fn update_drag_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+) {
+    c.update_drag_inline(mesh, cfg, state, rows)
+}
+
+#[inline(always)]
+fn solids_pressure_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+) {
+    c.solids_pressure_inline(mesh, cfg, state, rows)
+}
+
+crate::simd::avx2_variant!(fn evaluate_dispatched = evaluate_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+));
+crate::simd::avx2_variant!(fn update_drag_dispatched = update_drag_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+));
+crate::simd::avx2_variant!(fn solids_pressure_dispatched = solids_pressure_body(
+    c: &mut Closures,
+    mesh: &Mesh,
+    cfg: &TwoFluidConfig,
+    state: &FlowState,
+    rows: usize,
+));
 
 #[cfg(test)]
 mod tests {

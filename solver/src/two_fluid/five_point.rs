@@ -110,6 +110,13 @@ impl FivePoint {
     /// definite system, from the initial `x`, to `||r|| <= tol ||rhs||`.
     /// Returns (iterations, relative residual).
     pub fn solve_cg(&mut self, x: &mut [f64], tol: f64, max_iter: usize) -> (usize, f64) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        solve_cg_dispatched(self, x, tol, max_iter)
+    }
+
+    /// [`Self::solve_cg`]'s body.
+    #[inline(always)]
+    fn solve_cg_inline(&mut self, x: &mut [f64], tol: f64, max_iter: usize) -> (usize, f64) {
         let n = self.rows * self.nx;
         let x = &mut x[..n];
         let mut q = std::mem::take(&mut self.q);
@@ -304,6 +311,19 @@ impl FivePoint {
         }
     }
 }
+
+/// [`FivePoint::solve_cg`] as a free function, for [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn solve_cg_body(s: &mut FivePoint, x: &mut [f64], tol: f64, max_iter: usize) -> (usize, f64) {
+    s.solve_cg_inline(x, tol, max_iter)
+}
+
+crate::simd::avx2_variant!(fn solve_cg_dispatched = solve_cg_body(
+    s: &mut FivePoint,
+    x: &mut [f64],
+    tol: f64,
+    max_iter: usize,
+) -> (usize, f64));
 
 #[cfg(test)]
 mod tests {

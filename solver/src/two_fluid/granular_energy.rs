@@ -153,6 +153,18 @@ pub fn solve_granular_temperature(
     theta: &mut [f64],
     sys: &mut FivePoint,
 ) -> usize {
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    theta_dispatched(inp, theta, sys)
+}
+
+crate::simd::avx2_variant!(fn theta_dispatched = theta_inline(
+    inp: &ThetaInputs,
+    theta: &mut [f64],
+    sys: &mut FivePoint,
+) -> usize);
+
+#[inline(always)]
+fn theta_inline(inp: &ThetaInputs, theta: &mut [f64], sys: &mut FivePoint) -> usize {
     let m = inp.mesh;
     // Only the live rows; the faces to the rows above are left out (zero
     // flux there: the conductivity and the solids flux vanish with a_s).

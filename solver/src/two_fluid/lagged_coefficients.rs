@@ -219,9 +219,15 @@ impl<'a> SideCells<'a> {
     }
 }
 
-/// [`store`] or [`refresh`] of phase `kp`'s x-faces (the interior ones of
-/// the live rows).
-fn x_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
+crate::simd::avx2_variant!(
+    /// [`store`] or [`refresh`] of phase `kp`'s x-faces (the interior ones of
+    /// the live rows).
+    /// Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    fn x_rows = x_rows_inline(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: Pass)
+);
+
+#[inline(always)]
+fn x_rows_inline(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
@@ -255,10 +261,16 @@ fn x_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     }
 }
 
-/// [`store`] or [`refresh`] of phase `kp`'s z-faces (the interior ones up
-/// to the live rows, and the outlet's: no P_s gradient, no accumulation
-/// correction).
-fn z_rows(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
+crate::simd::avx2_variant!(
+    /// [`store`] or [`refresh`] of phase `kp`'s z-faces (the interior ones up
+    /// to the live rows, and the outlet's: no P_s gradient, no accumulation
+    /// correction).
+    /// Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    fn z_rows = z_rows_inline(inp: &MomentumInputs, state: &FlowState, kp: usize, pass: Pass)
+);
+
+#[inline(always)]
+fn z_rows_inline(inp: &MomentumInputs, state: &FlowState, kp: usize, mut pass: Pass) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let ph = PhaseFields::new(inp, state, kp, FaceFamily::Z);

@@ -1229,6 +1229,13 @@ impl TwoFluidModel {
     /// fraction per step (a_g = 1 - sum a_s, so it is the mixture imbalance
     /// of the final fluxes) [-].
     fn gas_volume_residual(&mut self, dt: f64) -> f64 {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        gas_residual_dispatched(self, dt)
+    }
+
+    /// [`Self::gas_volume_residual`]'s body.
+    #[inline(always)]
+    fn gas_volume_residual_inline(&mut self, dt: f64) -> f64 {
         self.phase_fluxes(0);
         let m = &self.mesh;
         self.net.iter_mut().for_each(|v| *v = 0.0);
@@ -1252,6 +1259,13 @@ impl TwoFluidModel {
 
     /// u_k -= d_k (p'_+ - p'_-) on every active face; p += relaxation p'.
     fn apply_pressure_correction(&mut self, relaxation: f64) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        pressure_correction_dispatched(self, relaxation)
+    }
+
+    /// [`Self::apply_pressure_correction`]'s body.
+    #[inline(always)]
+    fn apply_pressure_correction_inline(&mut self, relaxation: f64) {
         let m = &self.mesh;
         let (nx, nz) = (m.nx, m.nz);
         let pc = &self.pressure.correction;
@@ -1419,6 +1433,27 @@ fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState
         }
     }
 }
+
+/// The model's per-iteration passes as free functions, for
+/// [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn pressure_correction_body(m: &mut TwoFluidModel, relaxation: f64) {
+    m.apply_pressure_correction_inline(relaxation)
+}
+
+#[inline(always)]
+fn gas_residual_body(m: &mut TwoFluidModel, dt: f64) -> f64 {
+    m.gas_volume_residual_inline(dt)
+}
+
+crate::simd::avx2_variant!(fn pressure_correction_dispatched = pressure_correction_body(
+    m: &mut TwoFluidModel,
+    relaxation: f64,
+));
+crate::simd::avx2_variant!(fn gas_residual_dispatched = gas_residual_body(
+    m: &mut TwoFluidModel,
+    dt: f64,
+) -> f64);
 
 #[cfg(test)]
 mod tests {

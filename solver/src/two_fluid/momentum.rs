@@ -93,7 +93,8 @@ impl FaceSystem {
     /// face's own, so the diagonal is a_P - sum a_nb (transient, drag, wall
     /// and hoop terms), which needs no pressure under-relaxation.
     pub fn update_dhat(&mut self) {
-        with_phase_count!(self.ap.len(), |n_p| self.update_dhat_phases(n_p))
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        update_dhat_dispatched(self)
     }
 
     /// How many whole rows of `row_len` faces, of at most `rows`, lie within
@@ -102,15 +103,32 @@ impl FaceSystem {
         (self.solid_faces / row_len).min(rows)
     }
 
+    /// [`Self::update_dhat`] in two passes, each with few arrays live (so
+    /// that they stay in registers and the loops vectorise): first, phase
+    /// by phase, the SIMPLEC diagonal a_P - sum a_nb (floored at 1e-12 a_P)
+    /// into `dhat` itself, on the faces where the phase is solved; then, face
+    /// by face, the coupled solve of those diagonals with the pressure
+    /// coefficients, in place (0 on the inactive faces and, past
+    /// [`Self::solid_faces`], for the solids). The operations of each face
+    /// are those of a face-by-face solve.
     #[inline(always)]
     fn update_dhat_phases(&mut self, n_p: usize) {
         let n_faces = self.active.len();
         let mut dhat = std::mem::take(&mut self.dhat);
         assert_sweep_shapes(self, &dhat, n_faces);
+        let solid_faces = self.solid_faces.min(n_faces);
+        for (k, d) in dhat.iter_mut().enumerate().take(n_p) {
+            let end = if k == 0 { n_faces } else { solid_faces };
+            let (ap, aw, ae) = (&self.ap[k][..end], &self.aw[k][..end], &self.ae[k][..end]);
+            let (a_s, an, d) = (&self.a_s[k][..end], &self.an[k][..end], &mut d[..end]);
+            for f in 0..end {
+                let nb = aw[f] + ae[f] + a_s[f] + an[f];
+                d[f] = (ap[f] - nb).max(1e-12 * ap[f]);
+            }
+        }
         {
             let c = SweepRows::new(self, n_p);
             let mut d = velocity_rows(&mut dhat);
-            let solid_faces = self.solid_faces.min(n_faces);
             // SAFETY: the shapes were asserted above.
             unsafe {
                 for f in 0..solid_faces {
@@ -125,10 +143,20 @@ impl FaceSystem {
     }
 }
 
+/// [`FaceSystem::update_dhat`]'s body, for [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn update_dhat_body(sys: &mut FaceSystem) {
+    with_phase_count!(sys.ap.len(), |n_p| sys.update_dhat_phases(n_p))
+}
+
+crate::simd::avx2_variant!(fn update_dhat_dispatched = update_dhat_body(sys: &mut FaceSystem));
+
 /// `dhat` at face `f` ([`FaceSystem::update_dhat`]) solving its first `n`
 /// of `n_p` phases (all of them, or the gas alone where the solids' rows
-/// are identities: their d_k is then 0); always inlined, so that each call
-/// compiles for its constant `n`.
+/// are identities: their d_k is then 0) with the diagonals the first pass
+/// left in `d`, in place; always inlined, so that each call compiles for
+/// its constant `n`. Without a branch on `active`: an inactive face is
+/// solved too (whatever its coefficients give) and gets 0.
 ///
 /// SAFETY: `f` is below the length of `active` and of every array of `c`
 /// and `d`, which have `n_p >= n` phases (`assert_sweep_shapes`).
@@ -143,22 +171,19 @@ unsafe fn dhat_at(
 ) {
     let mut a = [0.0; MAX_PHASES];
     let mut r = [0.0; MAX_PHASES];
-    if !active.get_unchecked(f) {
-        for dk in d.iter_mut().take(n_p) {
-            *dk.get_unchecked_mut(f) = 0.0;
-        }
-        return;
-    }
+    let mut b = [0.0; MAX_PHASES];
+    let mut out = [0.0; MAX_PHASES];
     for k in 0..n {
-        let at = |c: &[&[f64]; MAX_PHASES]| row_at(c, k, f);
-        let nb = at(&c.aw) + at(&c.ae) + at(&c.a_s) + at(&c.an);
-        let ap = at(&c.ap);
-        a[k] = (ap - nb).max(1e-12 * ap);
-        r[k] = at(&c.pcoef);
+        a[k] = *d.get_unchecked(k).get_unchecked(f);
+        r[k] = row_at(&c.pcoef, k, f);
     }
-    store_coupled_unchecked(&c.drag, f, &a[..n], &r[..n], d);
-    for dk in d.iter_mut().take(n_p).skip(n) {
-        *dk.get_unchecked_mut(f) = 0.0;
+    for s in 0..n - 1 {
+        b[s] = row_at(&c.drag, s, f);
+    }
+    solve_coupled(&a[..n], &b[..n - 1], &r[..n], &mut out[..n]);
+    let on = *active.get_unchecked(f);
+    for (k, dk) in d.iter_mut().enumerate().take(n_p) {
+        *dk.get_unchecked_mut(f) = if on && k < n { out[k] } else { 0.0 };
     }
 }
 
@@ -497,6 +522,18 @@ fn transient(
 /// Assembles the x-face (u) equations of every phase, row of faces by row
 /// (the fields read through row slices).
 pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    assemble_x_dispatched(inp, state, sys)
+}
+
+crate::simd::avx2_variant!(fn assemble_x_dispatched = assemble_x_inline(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    sys: &mut FaceSystem,
+));
+
+#[inline(always)]
+fn assemble_x_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let south = m.side(Side::South);
@@ -630,6 +667,18 @@ pub fn assemble_x(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem)
 /// cell-pair viscosities are formed once into `sys.mu_pairs`, and the
 /// fields are read through row slices.
 pub fn assemble_z(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    assemble_z_dispatched(inp, state, sys)
+}
+
+crate::simd::avx2_variant!(fn assemble_z_dispatched = assemble_z_inline(
+    inp: &MomentumInputs,
+    state: &FlowState,
+    sys: &mut FaceSystem,
+));
+
+#[inline(always)]
+fn assemble_z_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let west = m.side(Side::West);

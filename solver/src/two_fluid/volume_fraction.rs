@@ -101,17 +101,45 @@ unsafe fn response(
     e * v_per_d
 }
 
-/// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
-/// iterate a^(m), out: a^{n+1}), the face velocities `u`, `w` (indexed by
-/// phase, gas 0; the solid's and, with
-/// [`SolidsPressureResponse::MixtureConstrained`], every phase's, corrected
-/// consistently) and the final volume fluxes `vol_x`, `vol_z` [m^3/s]
-/// (likewise per phase). `tolerance` is the relative residual of the CG
-/// solve of the correction. Only the first `rows` cell rows are solved: the
-/// rows above hold no solids and receive none this step
-/// ([`super::solids_region`]), so their a_s stays zero.
+crate::simd::avx2_variant!(
+    /// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
+    /// iterate a^(m), out: a^{n+1}), the face velocities `u`, `w` (indexed by
+    /// phase, gas 0; the solid's and, with
+    /// [`SolidsPressureResponse::MixtureConstrained`], every phase's, corrected
+    /// consistently) and the final volume fluxes `vol_x`, `vol_z` [m^3/s]
+    /// (likewise per phase). `tolerance` is the relative residual of the CG
+    /// solve of the correction. Only the first `rows` cell rows are solved: the
+    /// rows above hold no solids and receive none this step
+    /// ([`super::solids_region`]), so their a_s stays zero.
+    ///
+    /// Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_solid_continuity = solve_solid_continuity_inline(
+    mesh: &Mesh,
+    s: usize,
+    rates: &CellRates,
+    mode: SolidsPressureResponse,
+    alpha_old: &[f64],
+    alpha: &mut [f64],
+    alpha_face_x: &[Vec<f64>],
+    alpha_face_z: &[Vec<f64>],
+    u: &mut [Vec<f64>],
+    w: &mut [Vec<f64>],
+    dps_dalpha: &[f64],
+    sys_x: &FaceSystem,
+    sys_z: &FaceSystem,
+    system: &mut FivePoint,
+    correction: &mut [f64],
+    vol_x: &mut [Vec<f64>],
+    vol_z: &mut [Vec<f64>],
+    tolerance: f64,
+    rows: usize,
+    ) -> VolumeFractionReport
+);
+
 #[allow(clippy::too_many_arguments)]
-pub fn solve_solid_continuity(
+#[inline(always)]
+fn solve_solid_continuity_inline(
     mesh: &Mesh,
     s: usize,
     rates: &CellRates,
@@ -515,6 +543,26 @@ pub fn face_volume_fluxes(
 /// leave them, zero is what the positivity limiter makes of those fluxes.
 pub(super) fn live_face_volume_fluxes(
     mesh: &Mesh,
+    alpha_face: (&[f64], &[f64]),
+    velocity: (&[f64], &[f64]),
+    vol: (&mut [f64], &mut [f64]),
+    rows: usize,
+) {
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    live_fluxes_dispatched(mesh, alpha_face, velocity, vol, rows)
+}
+
+crate::simd::avx2_variant!(fn live_fluxes_dispatched = live_fluxes_inline(
+    mesh: &Mesh,
+    alpha_face: (&[f64], &[f64]),
+    velocity: (&[f64], &[f64]),
+    vol: (&mut [f64], &mut [f64]),
+    rows: usize,
+));
+
+#[inline(always)]
+fn live_fluxes_inline(
+    mesh: &Mesh,
     (alpha_face_x, alpha_face_z): (&[f64], &[f64]),
     (u, w): (&[f64], &[f64]),
     (vol_x, vol_z): (&mut [f64], &mut [f64]),
@@ -560,6 +608,7 @@ pub const EMPTY: f64 = 1e-30;
 /// It works on the first `rows` cell rows, their x-faces and the z-faces up
 /// to the top of row `rows - 1`: the caller has no flux above them (the
 /// live rows, [`live_face_volume_fluxes`]).
+#[inline(always)]
 fn limit_for_positivity(
     mesh: &Mesh,
     (dt, rows): (f64, usize),
