@@ -119,6 +119,19 @@ impl UpwindCandidates {
     /// boundary's with every row); the other candidates are left as they
     /// are, for a caller that selects only these ([`Self::select_rows`]).
     pub fn compute_rows(&mut self, limiter: Limiter, phi: &[f64], inflow_value: f64, rows: usize) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        compute_rows_dispatched(self, limiter, phi, inflow_value, rows)
+    }
+
+    /// [`Self::compute_rows`]'s body.
+    #[inline(always)]
+    fn compute_rows_inline(
+        &mut self,
+        limiter: Limiter,
+        phi: &[f64],
+        inflow_value: f64,
+        rows: usize,
+    ) {
         let rows = rows.min(self.nz);
         // One copy of the passes per limiter, each with its psi inlined.
         match limiter {
@@ -242,6 +255,27 @@ impl UpwindCandidates {
         }
     }
 }
+
+/// [`UpwindCandidates::compute_rows`] as a free function, for
+/// [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn compute_rows_body(
+    c: &mut UpwindCandidates,
+    limiter: Limiter,
+    phi: &[f64],
+    inflow_value: f64,
+    rows: usize,
+) {
+    c.compute_rows_inline(limiter, phi, inflow_value, rows)
+}
+
+crate::simd::avx2_variant!(fn compute_rows_dispatched = compute_rows_body(
+    c: &mut UpwindCandidates,
+    limiter: Limiter,
+    phi: &[f64],
+    inflow_value: f64,
+    rows: usize,
+));
 
 /// [`Limiter::face_value`] without a branch on the data: the limited value
 /// is computed whatever the jump and discarded where the jump is zero (its

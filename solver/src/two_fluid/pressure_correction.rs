@@ -22,6 +22,19 @@ use crate::operators::{DiffusionOperator, ScalarBc, SideBc};
 
 /// Net volume outflow of every cell, sum over phases and faces [m^3/s].
 pub fn net_outflow(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mut [f64]) {
+    // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+    net_outflow_dispatched(mesh, vol_x, vol_z, out)
+}
+
+crate::simd::avx2_variant!(fn net_outflow_dispatched = net_outflow_inline(
+    mesh: &Mesh,
+    vol_x: &[Vec<f64>],
+    vol_z: &[Vec<f64>],
+    out: &mut [f64],
+));
+
+#[inline(always)]
+fn net_outflow_inline(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mut [f64]) {
     out.iter_mut().for_each(|v| *v = 0.0);
     for (fx, fz) in vol_x.iter().zip(vol_z) {
         accumulate_outflow(mesh, fx, fz, out);
@@ -29,6 +42,7 @@ pub fn net_outflow(mesh: &Mesh, vol_x: &[Vec<f64>], vol_z: &[Vec<f64>], out: &mu
 }
 
 /// Adds the net outflow of one phase's volume fluxes to `out` [m^3/s].
+#[inline(always)]
 pub fn accumulate_outflow(mesh: &Mesh, fx: &[f64], fz: &[f64], out: &mut [f64]) {
     let (nx, nz) = (mesh.nx, mesh.nz);
     for k in 0..nz {
