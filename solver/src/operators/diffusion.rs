@@ -99,6 +99,17 @@ static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
 
 /// Face coefficients must be finite and non-negative.
 fn check_coefficients(coeff_x: &[f64], coeff_z: &[f64]) -> Result<(), SolverError> {
+    // Compiled for AVX2 where the CPU has it (crate::simd).
+    check_coefficients_dispatched(coeff_x, coeff_z)
+}
+
+crate::simd::avx2_variant!(fn check_coefficients_dispatched = check_coefficients_inline(
+    coeff_x: &[f64],
+    coeff_z: &[f64],
+) -> Result<(), SolverError>);
+
+#[inline(always)]
+fn check_coefficients_inline(coeff_x: &[f64], coeff_z: &[f64]) -> Result<(), SolverError> {
     let valid = |v: &f64| v.is_finite() && *v >= 0.0;
     for (name, f) in [
         ("x-face coefficient", coeff_x),

@@ -860,6 +860,13 @@ impl TwoFluidModel {
     /// fractions and face velocities (on the faces of [`Self::phase_rows`],
     /// zero above them).
     fn phase_fluxes(&mut self, kp: usize) {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        phase_fluxes_dispatched(self, kp)
+    }
+
+    /// [`Self::phase_fluxes`]'s body.
+    #[inline(always)]
+    fn phase_fluxes_inline(&mut self, kp: usize) {
         let rows = self.phase_rows(kp);
         live_face_volume_fluxes(
             &self.mesh,
@@ -883,6 +890,16 @@ impl TwoFluidModel {
 
     /// One attempt at a step of size `dt` from `self.old`.
     fn attempt(&mut self, dt: f64) -> Result<StepReport, Failure> {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd):
+        // the loops of the outer iteration written here (the convergence
+        // tests, Theta's relaxation); the passes it calls dispatch on their
+        // own.
+        attempt_dispatched(self, dt)
+    }
+
+    /// [`Self::attempt`]'s body.
+    #[inline(always)]
+    fn attempt_inline(&mut self, dt: f64) -> Result<StepReport, Failure> {
         let n_s = self.cfg.n_solids();
         let outer = self.cfg.outer;
         let mut report = StepReport {
@@ -1446,6 +1463,24 @@ fn gas_residual_body(m: &mut TwoFluidModel, dt: f64) -> f64 {
     m.gas_volume_residual_inline(dt)
 }
 
+#[inline(always)]
+fn attempt_body(m: &mut TwoFluidModel, dt: f64) -> Result<StepReport, Failure> {
+    m.attempt_inline(dt)
+}
+
+#[inline(always)]
+fn phase_fluxes_body(m: &mut TwoFluidModel, kp: usize) {
+    m.phase_fluxes_inline(kp)
+}
+
+crate::simd::avx2_variant!(fn attempt_dispatched = attempt_body(
+    m: &mut TwoFluidModel,
+    dt: f64,
+) -> Result<StepReport, Failure>);
+crate::simd::avx2_variant!(fn phase_fluxes_dispatched = phase_fluxes_body(
+    m: &mut TwoFluidModel,
+    kp: usize,
+));
 crate::simd::avx2_variant!(fn pressure_correction_dispatched = pressure_correction_body(
     m: &mut TwoFluidModel,
     relaxation: f64,

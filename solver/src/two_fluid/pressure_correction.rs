@@ -165,6 +165,20 @@ impl PressureCorrection {
         sys_z: &FaceSystem,
         tolerance: f64,
     ) -> Result<SolveStats, SolverError> {
+        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
+        let faces = (alpha_x, alpha_z, sys_x, sys_z);
+        solve_dispatched(self, mesh, net_outflow, faces, tolerance)
+    }
+
+    /// [`Self::solve`]'s body.
+    #[inline(always)]
+    fn solve_inline(
+        &mut self,
+        mesh: &Mesh,
+        net_outflow: &[f64],
+        (alpha_x, alpha_z, sys_x, sys_z): FaceInputs,
+        tolerance: f64,
+    ) -> Result<SolveStats, SolverError> {
         let (nx, nz) = (mesh.nx, mesh.nz);
         assert_eq!(
             mesh.dist_x.len(),
@@ -206,3 +220,33 @@ impl PressureCorrection {
             .solve(op, &self.rhs, &mut self.correction, &opts)
     }
 }
+
+/// The face inputs of [`PressureCorrection::solve`]: the face volume
+/// fractions per phase on x- and z-faces and the two face systems.
+type FaceInputs<'a> = (
+    &'a [Vec<f64>],
+    &'a [Vec<f64>],
+    &'a FaceSystem,
+    &'a FaceSystem,
+);
+
+/// [`PressureCorrection::solve`] as a free function, for
+/// [`crate::simd::avx2_variant`].
+#[inline(always)]
+fn solve_body(
+    pc: &mut PressureCorrection,
+    mesh: &Mesh,
+    net_outflow: &[f64],
+    faces: FaceInputs,
+    tolerance: f64,
+) -> Result<SolveStats, SolverError> {
+    pc.solve_inline(mesh, net_outflow, faces, tolerance)
+}
+
+crate::simd::avx2_variant!(fn solve_dispatched = solve_body(
+    pc: &mut PressureCorrection,
+    mesh: &Mesh,
+    net_outflow: &[f64],
+    faces: FaceInputs,
+    tolerance: f64,
+) -> Result<SolveStats, SolverError>);
