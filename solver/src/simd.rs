@@ -20,6 +20,7 @@
 macro_rules! avx2_variant {
     ($(#[$attr:meta])* $vis:vis fn $name:ident = $body:ident ($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)?) => {
         $(#[$attr])*
+        #[allow(clippy::too_many_arguments)]
         $vis fn $name($($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
@@ -42,6 +43,25 @@ macro_rules! avx2_variant {
     };
 }
 pub(crate) use avx2_variant;
+
+/// `avx2_fn! { vis fn name(arg: Type, ...) -> Ret { body } }` defines `name`
+/// with that body, run as [`avx2_variant!`] runs its function: compiled with
+/// AVX2 where the CPU has it. For a function whose arguments are plain
+/// names, so that its signature is written once.
+macro_rules! avx2_fn {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident ($($arg:ident : $ty:ty),* $(,)?) $(-> $ret:ty)? $body:block) => {
+        $(#[$attr])*
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
+            fn body($($arg: $ty),*) $(-> $ret)? $body
+            $crate::simd::avx2_variant!(fn dispatched = body($($arg: $ty),*) $(-> $ret)?);
+            dispatched($($arg),*)
+        }
+    };
+}
+pub(crate) use avx2_fn;
 
 #[cfg(test)]
 mod tests {

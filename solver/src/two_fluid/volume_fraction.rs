@@ -101,7 +101,7 @@ unsafe fn response(
     e * v_per_d
 }
 
-crate::simd::avx2_variant!(
+crate::simd::avx2_fn! {
     /// Updates solid phase `s` (0-based): its volume fraction `alpha` (in: the
     /// iterate a^(m), out: a^{n+1}), the face velocities `u`, `w` (indexed by
     /// phase, gas 0; the solid's and, with
@@ -113,271 +113,246 @@ crate::simd::avx2_variant!(
     /// ([`super::solids_region`]), so their a_s stays zero.
     ///
     /// Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
-    #[allow(clippy::too_many_arguments)]
-    pub fn solve_solid_continuity = solve_solid_continuity_inline(
-    mesh: &Mesh,
-    s: usize,
-    rates: &CellRates,
-    mode: SolidsPressureResponse,
-    alpha_old: &[f64],
-    alpha: &mut [f64],
-    alpha_face_x: &[Vec<f64>],
-    alpha_face_z: &[Vec<f64>],
-    u: &mut [Vec<f64>],
-    w: &mut [Vec<f64>],
-    dps_dalpha: &[f64],
-    sys_x: &FaceSystem,
-    sys_z: &FaceSystem,
-    system: &mut FivePoint,
-    correction: &mut [f64],
-    vol_x: &mut [Vec<f64>],
-    vol_z: &mut [Vec<f64>],
-    tolerance: f64,
-    rows: usize,
-    ) -> VolumeFractionReport
-);
-
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn solve_solid_continuity_inline(
-    mesh: &Mesh,
-    s: usize,
-    rates: &CellRates,
-    mode: SolidsPressureResponse,
-    alpha_old: &[f64],
-    alpha: &mut [f64],
-    alpha_face_x: &[Vec<f64>],
-    alpha_face_z: &[Vec<f64>],
-    u: &mut [Vec<f64>],
-    w: &mut [Vec<f64>],
-    dps_dalpha: &[f64],
-    sys_x: &FaceSystem,
-    sys_z: &FaceSystem,
-    system: &mut FivePoint,
-    correction: &mut [f64],
-    vol_x: &mut [Vec<f64>],
-    vol_z: &mut [Vec<f64>],
-    tolerance: f64,
-    rows: usize,
-) -> VolumeFractionReport {
-    let (nx, nz) = (mesh.nx, rows.min(mesh.nz));
-    let kp = s + 1;
-    let dt = rates.dt;
-    assert!(
-        rates.volume_per_dt.len() == mesh.n_cells() && rates.dt_per_volume.len() == mesh.n_cells(),
-        "one step factor per cell"
-    );
-    assert_sweep_shapes(sys_x, alpha_face_x, mesh.n_xfaces());
-    assert_sweep_shapes(sys_z, alpha_face_z, mesh.n_zfaces());
-    // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
-    // where the face velocity of a solid is zero), and zero on the faces
-    // above the live rows, whose cells hold less than EMPTY and send nothing
-    // (what the positivity limiter would make of them).
-    live_face_volume_fluxes(
-        mesh,
-        (&alpha_face_x[kp], &alpha_face_z[kp]),
-        (&u[kp], &w[kp]),
-        (&mut vol_x[kp], &mut vol_z[kp]),
-        nz,
-    );
-    // Assemble, row by row over slices (every coefficient of the live rows
-    // is written, so no clearing pass): the right-hand side, the couplings
-    // G_f on interior faces (not the faces to the solids-free rows above,
-    // where the face fraction is zero), then the diagonal V/dt + sum G_f
-    // (added west, east, south, north: the order of FivePoint::couple).
-    system.set_active_rows(nz);
-    for k in 0..nz {
-        let cells = k * nx..(k + 1) * nx;
-        let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
-        let (v_per_dt, a_old, a) = (
-            &rates.volume_per_dt[cells.clone()],
-            &alpha_old[cells.clone()],
-            &alpha[cells.clone()],
+    pub fn solve_solid_continuity(
+        mesh: &Mesh,
+        s: usize,
+        rates: &CellRates,
+        mode: SolidsPressureResponse,
+        alpha_old: &[f64],
+        alpha: &mut [f64],
+        alpha_face_x: &[Vec<f64>],
+        alpha_face_z: &[Vec<f64>],
+        u: &mut [Vec<f64>],
+        w: &mut [Vec<f64>],
+        dps_dalpha: &[f64],
+        sys_x: &FaceSystem,
+        sys_z: &FaceSystem,
+        system: &mut FivePoint,
+        correction: &mut [f64],
+        vol_x: &mut [Vec<f64>],
+        vol_z: &mut [Vec<f64>],
+        tolerance: f64,
+        rows: usize,
+    ) -> VolumeFractionReport {
+        let (nx, nz) = (mesh.nx, rows.min(mesh.nz));
+        let kp = s + 1;
+        let dt = rates.dt;
+        assert!(
+            rates.volume_per_dt.len() == mesh.n_cells() && rates.dt_per_volume.len() == mesh.n_cells(),
+            "one step factor per cell"
         );
-        let rhs = &mut system.rhs[cells];
-        for i in 0..nx {
-            rhs[i] = v_per_dt[i] * (a_old[i] - a[i]) - row.at(i);
-        }
-    }
-    // The coupling of a face's two cells `lo` and `hi` through the
-    // solids-pressure response, a_f e A dP_s/da_s (the two cells' mean)
-    // [m^3/s], for face `f` of volume per centre distance `v_per_d` and area
-    // `area`.
-    let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v_per_d, area), (lo, hi)| {
-        // SAFETY: both face systems and face-fraction sets passed
-        // assert_sweep_shapes at the top of this function.
-        let e = with_phase_count!(sys.ap.len(), |n_p| unsafe {
-            response(sys, mode, alpha_face, s, f, v_per_d, n_p)
-        });
-        alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
-    };
-    // Gas + one solid under the mixture constraint (the default) by plain
-    // loops over row slices, which the compiler vectorises; the general
-    // response face by face otherwise. The same values either way.
-    let two_phase_mixture =
-        sys_x.ap.len() == 2 && mode == SolidsPressureResponse::MixtureConstrained;
-    for k in 0..nz {
-        let row = k * nx;
-        system.west[row] = 0.0;
-        system.east[row + nx - 1] = 0.0;
-        if two_phase_mixture {
-            let faces = k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1;
-            let face = MixtureFaces::of(sys_x, alpha_face_x, faces.clone());
-            let geometry = (&mesh.volume_per_dist_u[faces.clone()], &mesh.area_x[faces]);
-            let dps = (
-                &dps_dalpha[row..row + nx - 1],
-                &dps_dalpha[row + 1..row + nx],
-            );
-            let east = &mut system.east[row..row + nx - 1];
-            face.couplings(geometry, dps, east);
-            let (west, east) = (
-                &mut system.west[row + 1..row + nx],
-                &system.east[row..row + nx - 1],
-            );
-            west.copy_from_slice(east);
-            continue;
-        }
-        for i in 1..nx {
-            let f = mesh.xface(i, k);
-            let cells = (row + i - 1, row + i);
-            let geometry = (mesh.volume_per_dist_u[f], mesh.area_x[f]);
-            let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
-            system.east[cells.0] = g;
-            system.west[cells.1] = g;
-        }
-    }
-    system.south[..nx.min(nz * nx)]
-        .iter_mut()
-        .for_each(|g| *g = 0.0);
-    system.north[nz.saturating_sub(1) * nx..nz * nx]
-        .iter_mut()
-        .for_each(|g| *g = 0.0);
-    for k in 1..nz {
-        if two_phase_mixture {
-            let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
-            let faces = k * nx..(k + 1) * nx;
-            let face = MixtureFaces::of(sys_z, alpha_face_z, faces.clone());
-            let geometry = (&mesh.volume_per_dist_w[faces], &mesh.area_z[..nx]);
-            let dps = (&dps_dalpha[lo.clone()], &dps_dalpha[hi.clone()]);
-            face.couplings(geometry, dps, &mut system.north[lo.clone()]);
-            let (south, north) = (&mut system.south[hi], &system.north[lo]);
-            south.copy_from_slice(north);
-            continue;
-        }
-        for i in 0..nx {
-            let f = mesh.zface(i, k);
-            let cells = ((k - 1) * nx + i, k * nx + i);
-            let geometry = (mesh.volume_per_dist_w[f], mesh.area_z[i]);
-            let g = coupling(sys_z, alpha_face_z, f, geometry, cells);
-            system.north[cells.0] = g;
-            system.south[cells.1] = g;
-        }
-    }
-    {
-        let live = nz * nx;
-        let (diag, v_per_dt) = (&mut system.diag[..live], &rates.volume_per_dt[..live]);
-        let (west, east) = (&system.west[..live], &system.east[..live]);
-        let (south, north) = (&system.south[..live], &system.north[..live]);
-        for c in 0..live {
-            diag[c] = v_per_dt[c] + west[c] + east[c] + south[c] + north[c];
-        }
-    }
-    // From zero on the live rows (the solve and the flux corrections read no
-    // other).
-    correction[..nz * nx].iter_mut().for_each(|v| *v = 0.0);
-    // The correction only sets the solids-pressure part of the fluxes (the
-    // update itself is conservative whatever its accuracy), so a relative
-    // residual of `tolerance` (1e-4 by default: on scene A 1e-8 gave the same
-    // steps and outer iterations at 40 % more cost) is ample; without any
-    // coupling it is a diagonal solve.
-    let live = nz * nx;
-    let coupled = system.east[..live]
-        .iter()
-        .chain(&system.north[..live])
-        .any(|g| *g > 0.0);
-    let iterations = if coupled {
-        system.solve_cg(correction, tolerance, 2000).0
-    } else {
-        for (x, (r, d)) in correction[..live]
-            .iter_mut()
-            .zip(system.rhs.iter().zip(&system.diag))
-        {
-            *x = r / d;
-        }
-        0
-    };
-    // Final fluxes and consistent velocity corrections. The solid's flux
-    // changes by G_f (a'_- - a'_+) (= phi_s A du_s); with the mixture
-    // constraint the gas takes the opposite volume flux (phi_g du_g = -phi_s
-    // du_s, partial_elimination::mixture_constrained_response), the other
-    // solids none.
-    let counter_flow = mode == SolidsPressureResponse::MixtureConstrained;
-    {
-        let mut x = CorrectedFaces::of(vol_x, u, alpha_face_x, kp, counter_flow);
-        for k in 0..nz {
-            let (row, faces) = (k * nx, k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1);
-            let g = &system.west[row + 1..row + nx];
-            let (a_w, a_e) = (
-                &correction[row..row + nx - 1],
-                &correction[row + 1..row + nx],
-            );
-            x.add_row(faces.clone(), &mesh.area_x[faces], g, (a_w, a_e));
-        }
-    }
-    {
-        let mut z = CorrectedFaces::of(vol_z, w, alpha_face_z, kp, counter_flow);
-        for k in 1..nz {
-            let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
-            let g = &system.south[hi.clone()];
-            let (a_s, a_n) = (&correction[lo], &correction[hi]);
-            z.add_row(k * nx..(k + 1) * nx, &mesh.area_z[..nx], g, (a_s, a_n));
-        }
-    }
-    let limited_cells = {
-        let (gas_x, solid_x) = vol_x.split_at_mut(kp);
-        let (gas_z, solid_z) = vol_z.split_at_mut(kp);
-        let (gas_u, gas_w) = (&mut u[0], &mut w[0]);
-        let counter = counter_flow.then_some(CounterFlow {
-            x: GasFaces {
-                vol: &mut gas_x[0],
-                vel: gas_u,
-                alpha_face: &alpha_face_x[0],
-            },
-            z: GasFaces {
-                vol: &mut gas_z[0],
-                vel: gas_w,
-                alpha_face: &alpha_face_z[0],
-            },
-        });
-        limit_for_positivity(
+        assert_sweep_shapes(sys_x, alpha_face_x, mesh.n_xfaces());
+        assert_sweep_shapes(sys_z, alpha_face_z, mesh.n_zfaces());
+        // Predicted fluxes F* = a_f u A (zero on walls, the inlet and the axis,
+        // where the face velocity of a solid is zero), and zero on the faces
+        // above the live rows, whose cells hold less than EMPTY and send nothing
+        // (what the positivity limiter would make of them).
+        live_face_volume_fluxes(
             mesh,
-            (dt, nz),
-            alpha_old,
-            &mut solid_x[0],
-            &mut solid_z[0],
-            counter,
-            system,
-        )
-    };
-    let mut max_change: f64 = 0.0;
-    for k in 0..nz {
-        let cells = k * nx..(k + 1) * nx;
-        let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
-        let (dt_per_v, a_old) = (
-            &rates.dt_per_volume[cells.clone()],
-            &alpha_old[cells.clone()],
+            (&alpha_face_x[kp], &alpha_face_z[kp]),
+            (&u[kp], &w[kp]),
+            (&mut vol_x[kp], &mut vol_z[kp]),
+            nz,
         );
-        let a = &mut alpha[cells];
-        for i in 0..nx {
-            let new = a_old[i] - dt_per_v[i] * row.at(i);
-            max_change = max_change.max((new - a[i]).abs());
-            a[i] = new;
+        // Assemble, row by row over slices (every coefficient of the live rows
+        // is written, so no clearing pass): the right-hand side, the couplings
+        // G_f on interior faces (not the faces to the solids-free rows above,
+        // where the face fraction is zero), then the diagonal V/dt + sum G_f
+        // (added west, east, south, north: the order of FivePoint::couple).
+        system.set_active_rows(nz);
+        for k in 0..nz {
+            let cells = k * nx..(k + 1) * nx;
+            let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
+            let (v_per_dt, a_old, a) = (
+                &rates.volume_per_dt[cells.clone()],
+                &alpha_old[cells.clone()],
+                &alpha[cells.clone()],
+            );
+            let rhs = &mut system.rhs[cells];
+            for i in 0..nx {
+                rhs[i] = v_per_dt[i] * (a_old[i] - a[i]) - row.at(i);
+            }
         }
-    }
-    VolumeFractionReport {
-        max_change,
-        iterations,
-        limited_cells,
+        // The coupling of a face's two cells `lo` and `hi` through the
+        // solids-pressure response, a_f e A dP_s/da_s (the two cells' mean)
+        // [m^3/s], for face `f` of volume per centre distance `v_per_d` and area
+        // `area`.
+        let coupling = |sys: &FaceSystem, alpha_face: &[Vec<f64>], f, (v_per_d, area), (lo, hi)| {
+            // SAFETY: both face systems and face-fraction sets passed
+            // assert_sweep_shapes at the top of this function.
+            let e = with_phase_count!(sys.ap.len(), |n_p| unsafe {
+                response(sys, mode, alpha_face, s, f, v_per_d, n_p)
+            });
+            alpha_face[kp][f] * e * area * 0.5 * (dps_dalpha[lo] + dps_dalpha[hi])
+        };
+        // Gas + one solid under the mixture constraint (the default) by plain
+        // loops over row slices, which the compiler vectorises; the general
+        // response face by face otherwise. The same values either way.
+        let two_phase_mixture =
+            sys_x.ap.len() == 2 && mode == SolidsPressureResponse::MixtureConstrained;
+        for k in 0..nz {
+            let row = k * nx;
+            system.west[row] = 0.0;
+            system.east[row + nx - 1] = 0.0;
+            if two_phase_mixture {
+                let faces = k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1;
+                let face = MixtureFaces::of(sys_x, alpha_face_x, faces.clone());
+                let geometry = (&mesh.volume_per_dist_u[faces.clone()], &mesh.area_x[faces]);
+                let dps = (
+                    &dps_dalpha[row..row + nx - 1],
+                    &dps_dalpha[row + 1..row + nx],
+                );
+                let east = &mut system.east[row..row + nx - 1];
+                face.couplings(geometry, dps, east);
+                let (west, east) = (
+                    &mut system.west[row + 1..row + nx],
+                    &system.east[row..row + nx - 1],
+                );
+                west.copy_from_slice(east);
+                continue;
+            }
+            for i in 1..nx {
+                let f = mesh.xface(i, k);
+                let cells = (row + i - 1, row + i);
+                let geometry = (mesh.volume_per_dist_u[f], mesh.area_x[f]);
+                let g = coupling(sys_x, alpha_face_x, f, geometry, cells);
+                system.east[cells.0] = g;
+                system.west[cells.1] = g;
+            }
+        }
+        system.south[..nx.min(nz * nx)]
+            .iter_mut()
+            .for_each(|g| *g = 0.0);
+        system.north[nz.saturating_sub(1) * nx..nz * nx]
+            .iter_mut()
+            .for_each(|g| *g = 0.0);
+        for k in 1..nz {
+            if two_phase_mixture {
+                let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
+                let faces = k * nx..(k + 1) * nx;
+                let face = MixtureFaces::of(sys_z, alpha_face_z, faces.clone());
+                let geometry = (&mesh.volume_per_dist_w[faces], &mesh.area_z[..nx]);
+                let dps = (&dps_dalpha[lo.clone()], &dps_dalpha[hi.clone()]);
+                face.couplings(geometry, dps, &mut system.north[lo.clone()]);
+                let (south, north) = (&mut system.south[hi], &system.north[lo]);
+                south.copy_from_slice(north);
+                continue;
+            }
+            for i in 0..nx {
+                let f = mesh.zface(i, k);
+                let cells = ((k - 1) * nx + i, k * nx + i);
+                let geometry = (mesh.volume_per_dist_w[f], mesh.area_z[i]);
+                let g = coupling(sys_z, alpha_face_z, f, geometry, cells);
+                system.north[cells.0] = g;
+                system.south[cells.1] = g;
+            }
+        }
+        {
+            let live = nz * nx;
+            let (diag, v_per_dt) = (&mut system.diag[..live], &rates.volume_per_dt[..live]);
+            let (west, east) = (&system.west[..live], &system.east[..live]);
+            let (south, north) = (&system.south[..live], &system.north[..live]);
+            for c in 0..live {
+                diag[c] = v_per_dt[c] + west[c] + east[c] + south[c] + north[c];
+            }
+        }
+        // From zero on the live rows (the solve and the flux corrections read no
+        // other).
+        correction[..nz * nx].iter_mut().for_each(|v| *v = 0.0);
+        // The correction only sets the solids-pressure part of the fluxes (the
+        // update itself is conservative whatever its accuracy), so a relative
+        // residual of `tolerance` (1e-4 by default: on scene A 1e-8 gave the same
+        // steps and outer iterations at 40 % more cost) is ample; without any
+        // coupling it is a diagonal solve.
+        let live = nz * nx;
+        let coupled = system.east[..live]
+            .iter()
+            .chain(&system.north[..live])
+            .any(|g| *g > 0.0);
+        let iterations = if coupled {
+            system.solve_cg(correction, tolerance, 2000).0
+        } else {
+            for (x, (r, d)) in correction[..live]
+                .iter_mut()
+                .zip(system.rhs.iter().zip(&system.diag))
+            {
+                *x = r / d;
+            }
+            0
+        };
+        // Final fluxes and consistent velocity corrections. The solid's flux
+        // changes by G_f (a'_- - a'_+) (= phi_s A du_s); with the mixture
+        // constraint the gas takes the opposite volume flux (phi_g du_g = -phi_s
+        // du_s, partial_elimination::mixture_constrained_response), the other
+        // solids none.
+        let counter_flow = mode == SolidsPressureResponse::MixtureConstrained;
+        {
+            let mut x = CorrectedFaces::of(vol_x, u, alpha_face_x, kp, counter_flow);
+            for k in 0..nz {
+                let (row, faces) = (k * nx, k * (nx + 1) + 1..(k + 1) * (nx + 1) - 1);
+                let g = &system.west[row + 1..row + nx];
+                let (a_w, a_e) = (
+                    &correction[row..row + nx - 1],
+                    &correction[row + 1..row + nx],
+                );
+                x.add_row(faces.clone(), &mesh.area_x[faces], g, (a_w, a_e));
+            }
+        }
+        {
+            let mut z = CorrectedFaces::of(vol_z, w, alpha_face_z, kp, counter_flow);
+            for k in 1..nz {
+                let (lo, hi) = ((k - 1) * nx..k * nx, k * nx..(k + 1) * nx);
+                let g = &system.south[hi.clone()];
+                let (a_s, a_n) = (&correction[lo], &correction[hi]);
+                z.add_row(k * nx..(k + 1) * nx, &mesh.area_z[..nx], g, (a_s, a_n));
+            }
+        }
+        let limited_cells = {
+            let (gas_x, solid_x) = vol_x.split_at_mut(kp);
+            let (gas_z, solid_z) = vol_z.split_at_mut(kp);
+            let (gas_u, gas_w) = (&mut u[0], &mut w[0]);
+            let counter = counter_flow.then_some(CounterFlow {
+                x: GasFaces {
+                    vol: &mut gas_x[0],
+                    vel: gas_u,
+                    alpha_face: &alpha_face_x[0],
+                },
+                z: GasFaces {
+                    vol: &mut gas_z[0],
+                    vel: gas_w,
+                    alpha_face: &alpha_face_z[0],
+                },
+            });
+            limit_for_positivity(
+                mesh,
+                (dt, nz),
+                alpha_old,
+                &mut solid_x[0],
+                &mut solid_z[0],
+                counter,
+                system,
+            )
+        };
+        let mut max_change: f64 = 0.0;
+        for k in 0..nz {
+            let cells = k * nx..(k + 1) * nx;
+            let row = RowOutflow::of(nx, &vol_x[kp], &vol_z[kp], k);
+            let (dt_per_v, a_old) = (
+                &rates.dt_per_volume[cells.clone()],
+                &alpha_old[cells.clone()],
+            );
+            let a = &mut alpha[cells];
+            for i in 0..nx {
+                let new = a_old[i] - dt_per_v[i] * row.at(i);
+                max_change = max_change.max((new - a[i]).abs());
+                a[i] = new;
+            }
+        }
+        VolumeFractionReport {
+            max_change,
+            iterations,
+            limited_cells,
+        }
     }
 }
 
