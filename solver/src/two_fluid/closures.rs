@@ -296,6 +296,7 @@ impl Closures {
     /// phase, to the bit (a_t = a_s, so its share of the frictional pressure
     /// is the whole of it): the frictional pressure cell by cell, then the
     /// kinetic part in a loop over slices that the compiler vectorises.
+    #[inline(always)]
     fn one_solid_pressure(&mut self, cfg: &TwoFluidConfig, state: &FlowState, cells: usize) {
         let ph = &cfg.solids[0];
         let (rho, e, a_max) = (ph.density, ph.restitution, cfg.alpha_max);
@@ -391,6 +392,7 @@ impl<'a> RowVelocities<'a> {
 /// fractions `a`, gas fractions `a_g` and the row's cell-centre velocities:
 /// one drag evaluation serves both (drag.rs: K = (3/4) a_s rho_g X / d,
 /// tau_F = rho_s / ((3/4) rho_g X / d)), its powers a row at a time.
+#[inline(always)]
 fn drag_and_relaxation_times(
     cfg: &TwoFluidConfig,
     s: usize,
@@ -452,6 +454,7 @@ fn z_face_mean(south: &[f64], north: &[f64], i: usize) -> f64 {
 /// in the first `rows` cell rows (the rest keep what they held). Normal
 /// rates from the two faces; shear rates from centred differences of the
 /// cell-centre velocities (one-sided at the boundaries).
+#[inline(always)]
 pub fn strain_invariants(mesh: &Mesh, u: &[f64], w: &[f64], out: &mut Strain, rows: usize) {
     let (nx, nz) = (mesh.nx, mesh.nz);
     // Row slices: the x-faces of row k (nx + 1) and the z-faces below and

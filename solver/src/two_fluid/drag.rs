@@ -43,6 +43,7 @@ pub fn slip_times_drag_coefficient(
 /// [`slip_times_drag_coefficient`] of a row of cells, `out[i]` from
 /// `alpha_g[i]` and `slip[i]`, to the bit, with its powers computed a row at
 /// a time by the vectorised [`ln_in_place`] / [`exp_in_place`].
+#[inline(always)]
 pub fn slip_times_drag_coefficient_row(
     law: DragLaw,
     alpha_g: &[f64],
