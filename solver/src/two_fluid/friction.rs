@@ -112,7 +112,7 @@ fn powi_by_squaring(mut x: f64, mut n: u32) -> f64 {
 
 impl FrictionModel {
     /// (P_f [Pa], dP_f/da_t [Pa]) at total solids fraction `alpha_t`.
-    #[inline]
+    #[inline(always)]
     pub fn pressure(&self, alpha_t: f64, alpha_max: f64) -> (f64, f64) {
         match *self {
             FrictionModel::None => (0.0, 0.0),
