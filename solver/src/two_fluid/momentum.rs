@@ -126,7 +126,26 @@ impl FaceSystem {
                 d[f] = (ap[f] - nb).max(1e-12 * ap[f]);
             }
         }
-        {
+        if n_p == 2 {
+            // Gas + one solid (the scenes' case) over plain slices, which
+            // the compiler vectorises: each face as `dhat_at` solves it.
+            let (d_g, d_s) = dhat.split_at_mut(1);
+            let (d_g, d_s) = (&mut d_g[0][..n_faces], &mut d_s[0][..n_faces]);
+            let (pc_g, pc_s) = (&self.pcoef[0][..n_faces], &self.pcoef[1][..n_faces]);
+            let (drag, active) = (&self.drag[0][..n_faces], &self.active[..n_faces]);
+            for f in 0..solid_faces {
+                let mut out = [0.0; 2];
+                solve_coupled(&[d_g[f], d_s[f]], &[drag[f]], &[pc_g[f], pc_s[f]], &mut out);
+                d_g[f] = if active[f] { out[0] } else { 0.0 };
+                d_s[f] = if active[f] { out[1] } else { 0.0 };
+            }
+            for f in solid_faces..n_faces {
+                let mut out = [0.0; 1];
+                solve_coupled(&[d_g[f]], &[], &[pc_g[f]], &mut out);
+                d_g[f] = if active[f] { out[0] } else { 0.0 };
+                d_s[f] = 0.0;
+            }
+        } else {
             let c = SweepRows::new(self, n_p);
             let mut d = velocity_rows(&mut dhat);
             // SAFETY: the shapes were asserted above.
