@@ -273,10 +273,6 @@ pub struct TwoFluidModel {
     correction: Vec<f64>,
     /// V / dt and dt / V of the step being attempted (set per attempt).
     rates: CellRates,
-    /// The cell rows the solids are solved in during the step being
-    /// attempted (`solids_region::solids_rows`; every row before the first
-    /// attempt and without `outer.skip_solids_free_rows`).
-    live_rows: usize,
     /// Theta per solid two outer iterations back (to tell a two-cycle).
     theta_two_back: Vec<Vec<f64>>,
     force_x: Vec<Vec<f64>>,
@@ -437,7 +433,6 @@ impl TwoFluidModel {
             cell_system: FivePoint::new(nx, nz),
             correction: vec![0.0; nc],
             rates: CellRates::default(),
-            live_rows: mesh.nz,
             theta_two_back: vec![vec![0.0; nc]; n_s],
             force_x: vec![vec![0.0; mesh.n_xfaces()]; n_s + 1],
             force_z: vec![vec![0.0; mesh.n_zfaces()]; n_s + 1],
@@ -819,13 +814,15 @@ impl TwoFluidModel {
 
     /// Face volume fractions (TVD of a^n, upwinded by the current velocity)
     /// and volume/mass fluxes of every phase; a solid's only on the faces of
-    /// the live rows, zero above them (their cells hold less than
-    /// `volume_fraction::EMPTY`, whose traces send nothing).
-    fn update_fluxes(&mut self) {
+    /// the first `solids_rows` cell rows, zero above them (their cells hold
+    /// less than `volume_fraction::EMPTY`, whose traces send nothing).
+    /// Always inlined: into `attempt`'s AVX2 copy (crate::simd).
+    #[inline(always)]
+    fn update_fluxes(&mut self, solids_rows: usize) {
         let nx = self.mesh.nx;
         for kp in 0..self.state.n_phases() {
             let m = &self.mesh;
-            let rows = self.phase_rows(kp);
+            let rows = phase_rows(m.nz, solids_rows, kp);
             self.alpha_candidates[kp].select_rows(
                 &self.state.u[kp],
                 &self.state.w[kp],
@@ -842,32 +839,16 @@ impl TwoFluidModel {
                     };
                 }
             }
-            self.phase_fluxes(kp);
-        }
-    }
-
-    /// The cell rows whose faces phase `kp`'s fluxes are formed on: every
-    /// row for the gas, the live rows for a solid.
-    fn phase_rows(&self, kp: usize) -> usize {
-        if kp == 0 {
-            self.mesh.nz
-        } else {
-            self.live_rows
+            self.phase_fluxes(kp, rows);
         }
     }
 
     /// Volume and mass fluxes of phase `kp` from its current face volume
-    /// fractions and face velocities (on the faces of [`Self::phase_rows`],
-    /// zero above them).
-    fn phase_fluxes(&mut self, kp: usize) {
-        // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
-        phase_fluxes_dispatched(self, kp)
-    }
-
-    /// [`Self::phase_fluxes`]'s body.
+    /// fractions and face velocities, on the faces of the first `rows` cell
+    /// rows (zero above them). Always inlined: into the AVX2 copies of
+    /// `attempt` and the gas residual (crate::simd).
     #[inline(always)]
-    fn phase_fluxes_inline(&mut self, kp: usize) {
-        let rows = self.phase_rows(kp);
+    fn phase_fluxes(&mut self, kp: usize, rows: usize) {
         live_face_volume_fluxes(
             &self.mesh,
             (&self.alpha_face_x[kp], &self.alpha_face_z[kp]),
@@ -923,10 +904,9 @@ impl TwoFluidModel {
         } else {
             self.mesh.nz
         };
-        self.live_rows = solids_rows;
         for kp in 0..self.alpha_candidates.len() {
             let inflow = if kp == 0 { 1.0 } else { 0.0 };
-            let rows = self.phase_rows(kp);
+            let rows = phase_rows(self.mesh.nz, solids_rows, kp);
             self.alpha_candidates[kp].compute_rows(
                 self.cfg.convection,
                 &self.old.alpha[kp],
@@ -967,7 +947,7 @@ impl TwoFluidModel {
             // The assembly's mass fluxes; a refresh reads none (the sweeps'
             // fluxes are formed after them).
             if !(lag && it > 0) {
-                self.update_fluxes();
+                self.update_fluxes(solids_rows);
             }
             {
                 let inp = MomentumInputs {
@@ -1032,7 +1012,7 @@ impl TwoFluidModel {
                     );
                 }
                 // Mixture volume balance of the predicted velocities.
-                self.update_fluxes();
+                self.update_fluxes(solids_rows);
                 net_outflow(&self.mesh, &self.vol_x, &self.vol_z, &mut self.net);
                 let imbalance_now = self
                     .net
@@ -1104,7 +1084,7 @@ impl TwoFluidModel {
                 limited += rep.limited_cells;
             }
             self.state.update_gas_fraction();
-            let gas_residual = self.gas_volume_residual(dt);
+            let gas_residual = self.gas_volume_residual();
             let t4 = Instant::now();
             self.timings.volume_fraction += (t4 - t3).as_secs_f64();
             // Granular temperature.
@@ -1244,16 +1224,17 @@ impl TwoFluidModel {
     /// Recomputes the gas volume fluxes from the final gas velocities and
     /// returns the largest gas volume balance residual per cell as a volume
     /// fraction per step (a_g = 1 - sum a_s, so it is the mixture imbalance
-    /// of the final fluxes) [-].
-    fn gas_volume_residual(&mut self, dt: f64) -> f64 {
+    /// of the final fluxes) [-], for the step being attempted (the step of
+    /// `rates`).
+    fn gas_volume_residual(&mut self) -> f64 {
         // Compiled for AVX2 where the CPU has it (the same bits: crate::simd).
-        gas_residual_dispatched(self, dt)
+        gas_residual_dispatched(self)
     }
 
     /// [`Self::gas_volume_residual`]'s body.
     #[inline(always)]
-    fn gas_volume_residual_inline(&mut self, dt: f64) -> f64 {
-        self.phase_fluxes(0);
+    fn gas_volume_residual_inline(&mut self) -> f64 {
+        self.phase_fluxes(0, self.mesh.nz);
         let m = &self.mesh;
         self.net.iter_mut().for_each(|v| *v = 0.0);
         super::pressure_correction::accumulate_outflow(
@@ -1265,7 +1246,6 @@ impl TwoFluidModel {
         let n = m.n_cells();
         let (a, a_old) = (&self.state.alpha[0][..n], &self.old.alpha[0][..n]);
         let (dt_per_v, net) = (&self.rates.dt_per_volume[..n], &self.net[..n]);
-        debug_assert_eq!(self.rates.dt, dt, "the step factors are this step's");
         let mut worst: f64 = 0.0;
         for c in 0..n {
             let r = a[c] - a_old[c] + dt_per_v[c] * net[c];
@@ -1451,6 +1431,16 @@ fn hydrostatic_pressure(mesh: &Mesh, cfg: &TwoFluidConfig, state: &mut FlowState
     }
 }
 
+/// The cell rows whose faces phase `kp`'s fluxes are formed on, of `nz`:
+/// every row for the gas, the solids' `solids_rows` for a solid.
+fn phase_rows(nz: usize, solids_rows: usize, kp: usize) -> usize {
+    if kp == 0 {
+        nz
+    } else {
+        solids_rows
+    }
+}
+
 /// The model's per-iteration passes as free functions, for
 /// [`crate::simd::avx2_variant`].
 #[inline(always)]
@@ -1459,8 +1449,8 @@ fn pressure_correction_body(m: &mut TwoFluidModel, relaxation: f64) {
 }
 
 #[inline(always)]
-fn gas_residual_body(m: &mut TwoFluidModel, dt: f64) -> f64 {
-    m.gas_volume_residual_inline(dt)
+fn gas_residual_body(m: &mut TwoFluidModel) -> f64 {
+    m.gas_volume_residual_inline()
 }
 
 #[inline(always)]
@@ -1468,26 +1458,16 @@ fn attempt_body(m: &mut TwoFluidModel, dt: f64) -> Result<StepReport, Failure> {
     m.attempt_inline(dt)
 }
 
-#[inline(always)]
-fn phase_fluxes_body(m: &mut TwoFluidModel, kp: usize) {
-    m.phase_fluxes_inline(kp)
-}
-
 crate::simd::avx2_variant!(fn attempt_dispatched = attempt_body(
     m: &mut TwoFluidModel,
     dt: f64,
 ) -> Result<StepReport, Failure>);
-crate::simd::avx2_variant!(fn phase_fluxes_dispatched = phase_fluxes_body(
-    m: &mut TwoFluidModel,
-    kp: usize,
-));
 crate::simd::avx2_variant!(fn pressure_correction_dispatched = pressure_correction_body(
     m: &mut TwoFluidModel,
     relaxation: f64,
 ));
 crate::simd::avx2_variant!(fn gas_residual_dispatched = gas_residual_body(
     m: &mut TwoFluidModel,
-    dt: f64,
 ) -> f64);
 
 #[cfg(test)]

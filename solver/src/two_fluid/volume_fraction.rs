@@ -480,39 +480,11 @@ impl<'a> CorrectedFaces<'a> {
     }
 }
 
-/// The volume fluxes a_f u A of one phase through every x- and z-face, from
-/// its face volume fractions and face velocities [m^3/s].
-pub fn face_volume_fluxes(
-    mesh: &Mesh,
-    alpha_face_x: &[f64],
-    alpha_face_z: &[f64],
-    u: &[f64],
-    w: &[f64],
-    vol_x: &mut [f64],
-    vol_z: &mut [f64],
-) {
-    let (n_x, n_z) = (mesh.n_xfaces(), mesh.n_zfaces());
-    assert!(
-        [alpha_face_x.len(), u.len(), vol_x.len()]
-            .iter()
-            .all(|&l| l == n_x)
-            && [alpha_face_z.len(), w.len(), vol_z.len()]
-                .iter()
-                .all(|&l| l == n_z),
-        "face arrays must have one entry per face"
-    );
-    live_face_volume_fluxes(
-        mesh,
-        (alpha_face_x, alpha_face_z),
-        (u, w),
-        (vol_x, vol_z),
-        mesh.nz,
-    );
-}
-
-/// [`face_volume_fluxes`] on the faces of the first `rows` cell rows (the
-/// x-faces of those rows, the z-faces below each of them, and with every
-/// row live the outlet's row of faces too) and zero on the faces above:
+/// The volume fluxes a_f u A [m^3/s] of one phase, from its face volume
+/// fractions and face velocities, on the faces of the first `rows` cell
+/// rows (the x-faces of those rows, the z-faces below each of them, and
+/// with every row live the outlet's row of faces too) and zero on the faces
+/// above:
 /// where the cells of row `rows - 1` and of every row above hold less than
 /// [`EMPTY`], as the live rows of [`super::solids_region::solids_rows`]
 /// leave them, zero is what the positivity limiter makes of those fluxes.
@@ -543,6 +515,16 @@ fn live_fluxes_inline(
     (vol_x, vol_z): (&mut [f64], &mut [f64]),
     rows: usize,
 ) {
+    let (n_x, n_z) = (mesh.n_xfaces(), mesh.n_zfaces());
+    assert!(
+        [alpha_face_x.len(), u.len(), vol_x.len()]
+            .iter()
+            .all(|&l| l == n_x)
+            && [alpha_face_z.len(), w.len(), vol_z.len()]
+                .iter()
+                .all(|&l| l == n_z),
+        "face arrays must have one entry per face"
+    );
     let (nx, nz) = (mesh.nx, mesh.nz);
     let rows = rows.min(nz);
     let x_live = rows * (nx + 1);
