@@ -62,6 +62,7 @@ use args::{fail, Args};
 use common::{best_time, grid_sizes, opts, refresh_time, thread_seconds};
 use solver::linear::bubbling_bed::{self, mass_imbalance, BubblingBed};
 use solver::linear::cg::Cg;
+use solver::linear::cycles_then_cg::CyclesThenCg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig, Smoother};
 use solver::linear::LinearSolver;
@@ -503,6 +504,34 @@ fn cfd_standalone(samples: &[solver::two_fluid::samples::PressureSample]) {
         &variants,
         |config| Box::new(Multigrid::new(config)),
     );
+    cfd_default_backends(samples);
+}
+
+/// The CFD's own solve, to its default `outer.pressure_tolerance` 1e-1:
+/// MG-PCG (its backend until 2026-12-18) against the standalone V(2,2)
+/// cycles with the CG fallback (its backend since), side by side.
+fn cfd_default_backends(samples: &[solver::two_fluid::samples::PressureSample]) {
+    let v22 = [("V(2,2)", MultigridConfig::default())];
+    for (title, hybrid) in [
+        ("MG-PCG", false),
+        ("standalone cycles, CG where they miss (the default)", true),
+    ] {
+        cfd_table_to(
+            &format!(
+                "The CFD's 1e-1 solve by {title}: iterations, sweq with the refresh / without it"
+            ),
+            samples,
+            &v22,
+            |config| -> Box<dyn LinearSolver> {
+                if hybrid {
+                    Box::new(CyclesThenCg::new(config))
+                } else {
+                    Box::new(Cg::with_multigrid(config))
+                }
+            },
+            1e-1,
+        );
+    }
 }
 
 /// One row per sample and a column per variant: the CFD's 1e-2 solve by
@@ -513,6 +542,17 @@ fn cfd_table(
     samples: &[solver::two_fluid::samples::PressureSample],
     variants: &[(&str, MultigridConfig)],
     build: impl Fn(MultigridConfig) -> Box<dyn LinearSolver>,
+) {
+    cfd_table_to(title, samples, variants, build, 1e-2);
+}
+
+/// [`cfd_table`] with the solves to `rel_tol` of ||b||.
+fn cfd_table_to(
+    title: &str,
+    samples: &[solver::two_fluid::samples::PressureSample],
+    variants: &[(&str, MultigridConfig)],
+    build: impl Fn(MultigridConfig) -> Box<dyn LinearSolver>,
+    rel_tol: f64,
 ) {
     println!();
     println!("{title}");
@@ -526,7 +566,7 @@ fn cfd_table(
         let sweep = sweep_time(op, b);
         print!("{:>7.2}", s.time);
         for (_, config) in variants {
-            let cfd = cfd_solve(op, b, build(config.clone()));
+            let cfd = cfd_solve_to(op, b, build(config.clone()), rel_tol);
             print!(
                 " | {:>4} {:>6.1} {:>6.1}",
                 cfd.iterations.map_or("fail".to_string(), |i| i.to_string()),
@@ -561,9 +601,19 @@ struct CfdSolve {
     without_refresh: f64,
 }
 
-fn cfd_solve(op: &DiffusionOperator, b: &[f64], mut lin: Box<dyn LinearSolver>) -> CfdSolve {
+fn cfd_solve(op: &DiffusionOperator, b: &[f64], lin: Box<dyn LinearSolver>) -> CfdSolve {
+    cfd_solve_to(op, b, lin, 1e-2)
+}
+
+/// [`cfd_solve`] to a relative residual `rel_tol` of ||b||.
+fn cfd_solve_to(
+    op: &DiffusionOperator,
+    b: &[f64],
+    mut lin: Box<dyn LinearSolver>,
+    rel_tol: f64,
+) -> CfdSolve {
     let opts = solver::linear::SolveOptions {
-        rel_tol: 1e-2,
+        rel_tol,
         abs_tol: 1e-300,
         max_iterations: 100,
     };

@@ -84,6 +84,7 @@ fn main() {
         Ok("mgcg") => cfg.pressure_backend = solver::linear::Backend::MultigridCg,
         Ok("direct") => cfg.pressure_backend = solver::linear::Backend::Direct,
         Ok("mg") => cfg.pressure_backend = solver::linear::Backend::Multigrid,
+        Ok("cycles") => cfg.pressure_backend = solver::linear::Backend::MultigridCyclesCg,
         Ok("galerkin") => cfg.pressure_backend = solver::linear::Backend::GalerkinCg,
         _ => {}
     }

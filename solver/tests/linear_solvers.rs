@@ -151,10 +151,11 @@ fn assert_factor_below(s: &SolveStats, bound: f64, what: &str) {
 }
 
 /// Every backend: the tests that check all of them loop over this list.
-const BACKENDS: [Backend; 6] = [
+const BACKENDS: [Backend; 7] = [
     Backend::Multigrid,
     Backend::MultigridFmg,
     Backend::MultigridCg,
+    Backend::MultigridCyclesCg,
     Backend::GalerkinCg,
     Backend::Cg,
     Backend::Direct,

@@ -12,6 +12,7 @@
 //! while it diverges on those.
 
 use solver::linear::cg::Cg;
+use solver::linear::cycles_then_cg::CyclesThenCg;
 use solver::linear::direct::Direct;
 use solver::linear::multigrid::{Multigrid, MultigridConfig};
 use solver::linear::{norm2, LinearSolver, SolveOptions};
@@ -66,6 +67,13 @@ fn every_backend_solves_the_cfds_own_pressure_corrections() {
                 "galerkin W(2,2)",
                 Box::new(Multigrid::new(MultigridConfig::galerkin())),
                 0.1,
+            ),
+            // The CFD's default: the V(2,2) cycles above, CG only where
+            // they do not converge.
+            (
+                "cycles, then pcg",
+                Box::new(CyclesThenCg::new(MultigridConfig::default())),
+                0.3,
             ),
             // Plain CG for comparison (hundreds of iterations: no bound).
             ("cg", Box::new(Cg::plain()), 1.0),

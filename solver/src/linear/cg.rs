@@ -64,6 +64,12 @@ impl Cg {
     pub fn multigrid(&self) -> Option<&Multigrid> {
         self.preconditioner.as_ref()
     }
+
+    /// The multigrid preconditioner, if any, to solve with it standalone
+    /// ([`super::cycles_then_cg`]: its hierarchy then serves both).
+    pub(crate) fn multigrid_mut(&mut self) -> Option<&mut Multigrid> {
+        self.preconditioner.as_mut()
+    }
 }
 
 impl LinearSolver for Cg {

@@ -46,6 +46,7 @@
 
 pub mod bubbling_bed;
 pub mod cg;
+pub mod cycles_then_cg;
 pub mod direct;
 pub mod lane_sum;
 pub mod multigrid;
@@ -175,16 +176,20 @@ pub trait LinearSolver: Send {
     /// Whether the next solves may keep the coarse levels of a multigrid
     /// preconditioner prepared for an earlier operator of the same grid,
     /// renewing only its finest level (the smoother's operator) for the
-    /// operator at hand (default: ignored; false until set). Only
-    /// [`cg::Cg`] with a multigrid preconditioner honours it: CG iterates
-    /// with the new operator, so the solution and the stopping test are the
-    /// new operator's, and the preconditioner stays symmetric positive
-    /// definite; only its coarse-grid correction is that of the older
-    /// operator. The CFD's pressure correction sets it in the later outer
-    /// iterations of a step, whose operators differ little from the first
-    /// one's (docs/two-fluid.md "Run time", seventh session). A standalone
-    /// multigrid or a direct solve always prepares for the operator it
-    /// solves.
+    /// operator at hand (default: ignored; false until set). Honoured by
+    /// [`cg::Cg`] with a multigrid preconditioner: CG iterates with the new
+    /// operator, so the solution and the stopping test are the new
+    /// operator's, and the preconditioner stays symmetric positive definite;
+    /// only its coarse-grid correction is that of the older operator (the
+    /// whole hierarchy is renewed after too many iterations). Honoured by
+    /// the standalone [`multigrid::Multigrid`] too (since 2026-12-18): its
+    /// smoothing and residuals are the new operator's, and a cycle that
+    /// reduces the residual by less than 0.5 renews the whole hierarchy;
+    /// and so by [`cycles_then_cg::CyclesThenCg`]. The CFD's pressure
+    /// correction sets it in the later outer iterations of a step, whose
+    /// operators differ little from the first one's (docs/two-fluid.md
+    /// "Run time", seventh and twelfth sessions). A direct solve always
+    /// factorises the operator it solves.
     fn reuse_coarse_levels(&mut self, _reuse: bool) {}
 }
 
@@ -265,6 +270,14 @@ pub enum Backend {
     /// Conjugate gradients preconditioned by one multigrid V-cycle of the
     /// re-discretised hierarchy.
     MultigridCg,
+    /// Standalone V(2,2) cycles of the re-discretised hierarchy, and
+    /// conjugate gradients preconditioned by the same hierarchy's symmetric
+    /// cycle where they miss the target in
+    /// [`cycles_then_cg::MAX_CYCLES`] (a standalone cycle can diverge on
+    /// high-contrast operators; PCG does not). The CFD's pressure
+    /// correction (since 2026-12-18): at its 1e-1 one forward cycle is
+    /// cheaper than MG-PCG's 1.4 symmetric ones.
+    MultigridCyclesCg,
     /// Conjugate gradients preconditioned by one Galerkin multigrid W(2,2)
     /// cycle ([`multigrid::MultigridConfig::galerkin`]): robust on
     /// pressure-correction operators (0.05-0.13 per iteration on bubbling
@@ -291,6 +304,9 @@ impl Backend {
             Backend::MultigridCg => {
                 Box::new(cg::Cg::with_multigrid(multigrid::MultigridConfig::default()))
             }
+            Backend::MultigridCyclesCg => Box::new(cycles_then_cg::CyclesThenCg::new(
+                multigrid::MultigridConfig::default(),
+            )),
             Backend::GalerkinCg => Box::new(cg::Cg::with_multigrid(
                 multigrid::MultigridConfig::galerkin(),
             )),

@@ -309,9 +309,12 @@ pub struct TwoFluidConfig {
     pub lid_velocity: f64,
     pub time_step: TimeStepPolicy,
     pub outer: OuterIteration,
-    /// Linear solver of the pressure correction (default multigrid-preconditioned
-    /// CG: plain V-cycles can stall on bubbling-bed coefficient contrasts, see
-    /// solver/src/linear docs).
+    /// Linear solver of the pressure correction (default
+    /// [`Backend::MultigridCyclesCg`]: standalone V(2,2) cycles, which reach
+    /// the per-iteration tolerance in about one cycle on bubbling-bed
+    /// operators, and multigrid-preconditioned CG where they do not converge
+    /// in three cycles: plain V-cycles can stall on high coefficient
+    /// contrasts, docs/multigrid.md; `MultigridCg` until 2026-12-18).
     pub pressure_backend: Backend,
     /// The full viscous stress of physics.md 1.1, mu (grad U + grad U^T)
     /// plus (lam - 2/3 mu) div U I, with the transpose part div(mu grad U^T)
@@ -348,7 +351,7 @@ impl TwoFluidConfig {
             lid_velocity: 0.0,
             time_step: TimeStepPolicy::default(),
             outer: OuterIteration::default(),
-            pressure_backend: Backend::MultigridCg,
+            pressure_backend: Backend::MultigridCyclesCg,
             full_viscous_stress: false,
         }
     }

@@ -483,6 +483,8 @@ pub struct Multigrid {
     counts: SetupCounts,
     /// Residual norm after each iteration of the last solve (index 0: initial).
     history: Vec<f64>,
+    /// See [`crate::linear::LinearSolver::reuse_coarse_levels`].
+    reuse_coarse: bool,
 }
 
 impl Multigrid {
@@ -493,6 +495,7 @@ impl Multigrid {
             hierarchy: None,
             counts: SetupCounts::default(),
             history: Vec::new(),
+            reuse_coarse: false,
         }
     }
 
@@ -723,7 +726,20 @@ fn check_preconditioner_vectors(n: usize, r: &[f64], z: &[f64]) -> Result<(), So
     Ok(())
 }
 
+/// A standalone solve with kept coarse levels
+/// ([`crate::linear::LinearSolver::reuse_coarse_levels`]) renews the whole
+/// hierarchy after a cycle that reduces the residual by less than this
+/// factor (a V(2,2) cycle of a hierarchy that fits reduces it by 0.1-0.2 on
+/// the CFD's operators: docs/multigrid.md "The CFD's own operators"; the
+/// residual of a standalone cycle, unlike PCG's, is a guide to its
+/// convergence).
+const KEPT_FACTOR: f64 = 0.5;
+
 impl LinearSolver for Multigrid {
+    fn reuse_coarse_levels(&mut self, reuse: bool) {
+        self.reuse_coarse = reuse;
+    }
+
     fn name(&self) -> String {
         match self.config.cycle {
             Cycle::V => "multigrid-V".into(),
@@ -745,7 +761,10 @@ impl LinearSolver for Multigrid {
         let (fmg_coarse, fmg_finest) = self.config.fmg_smoothing();
         self.history.clear();
         self.history.reserve(opts.max_iterations + 1);
-        let h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
+        // With `reuse_coarse_levels`, a hierarchy of this grid renews only
+        // its finest level (then `prepare` finds it up to date).
+        let mut kept = self.reuse_coarse && self.refresh_finest_level(op)?;
+        let mut h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
         // From zero the residual is the right-hand side (`f - A 0 = f`
         // exactly, summed in the same order): no residual pass. An F-cycle
         // from zero starts with FMG, which replaces the whole iterate: no
@@ -848,6 +867,20 @@ impl LinearSolver for Multigrid {
             if rn <= target {
                 Hierarchy::store(&h.levels[0], x);
                 return Ok(stats);
+            }
+            // Kept coarse levels that no longer describe the operator: a
+            // cycle that reduced the residual by less than KEPT_FACTOR.
+            // Renew the whole hierarchy and go on from the iterate (once).
+            let previous = self.history[self.history.len() - 2];
+            if kept && rn > KEPT_FACTOR * previous {
+                kept = false;
+                Hierarchy::store(&h.levels[0], x);
+                h.revision = 0;
+                h = prepare(&mut self.hierarchy, &mut self.counts, &self.config, op)?;
+                Hierarchy::load(&mut h.levels[0], b, x);
+                if h.singular {
+                    Hierarchy::remove_mean(&mut h.levels[0], true);
+                }
             }
         }
         Hierarchy::store(&h.levels[0], x);
