@@ -34,7 +34,8 @@ pub struct CyclesThenCg {
     /// cycles use too.
     cg: Cg,
     /// The initial guess, kept while the cycles run (restored if they leave
-    /// a worse iterate); allocated once per grid size.
+    /// a worse iterate; empty for a start from zero); allocated once per
+    /// grid size.
     start: Vec<f64>,
     /// Solves that needed CG after the cycles, since construction.
     fallbacks: usize,
@@ -91,8 +92,13 @@ impl LinearSolver for CyclesThenCg {
             reduction,
         } = request;
         super::check_system(op, b, x)?;
+        // The start, to restore if the cycles leave a worse iterate: from
+        // zero (the CFD's case) nothing to keep.
+        let from_zero = x.iter().all(|v| v.to_bits() == 0);
         self.start.clear();
-        self.start.extend_from_slice(x);
+        if !from_zero {
+            self.start.extend_from_slice(x);
+        }
         let cycles = SolveOptions {
             max_iterations: opts.max_iterations.min(MAX_CYCLES),
             ..*opts
@@ -137,7 +143,11 @@ impl LinearSolver for CyclesThenCg {
         };
         self.fallbacks += 1;
         if !improved {
-            x.copy_from_slice(&self.start);
+            if from_zero {
+                x.iter_mut().for_each(|v| *v = 0.0);
+            } else {
+                x.copy_from_slice(&self.start);
+            }
         }
         // A reduction is relative to the residual of the start: CG, which
         // may start from the cycles' iterate, gets it as an absolute target

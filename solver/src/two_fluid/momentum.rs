@@ -553,6 +553,16 @@ crate::simd::avx2_variant!(fn assemble_x_dispatched = assemble_x_inline(
 
 #[inline(always)]
 fn assemble_x_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    assemble_x_rows(inp, state, sys, true);
+}
+
+/// [`assemble_x`], with `by_rows` the interior rows (0 < k < nz - 1) of
+/// the implicit Euler step without lagged sources by
+/// [`x_interior_row`] (loops over row slices that the AVX2 copy
+/// vectorises), and without it every face by the general code (the same
+/// bits: the test `the_interior_rows_are_the_general_assembly_to_the_bit`).
+#[inline(always)]
+fn assemble_x_rows(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem, by_rows: bool) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let south = m.side(Side::South);
@@ -565,6 +575,8 @@ fn assemble_x_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
     // The rows k < solids_rows are solved for the solids (below).
     sys.solid_faces = inp.solids_rows.min(nz) * (nx + 1);
     let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
+    // The interior rows by row slices: implicit Euler, no lagged sources.
+    let fast_rows = !lagged && inp.bdf2.is_none();
     let inv_dt = 1.0 / inp.dt;
     for kp in 0..state.n_phases() {
         let ph = PhaseFields::new(inp, state, kp, FaceFamily::X);
@@ -600,6 +612,22 @@ fn assemble_x_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
             let fz_below = &fz[k * nx..(k + 1) * nx];
             let fz_above = &fz[(k + 1) * nx..(k + 2) * nx];
             let fx_row = &fx[k * (nx + 1)..(k + 1) * (nx + 1)];
+            if by_rows && fast_rows && k > 0 && k + 1 < nz {
+                let row = XRow {
+                    k,
+                    mu: (mu_below, mu_here, mu_above),
+                    fx: fx_row,
+                    fz: (fz_below, fz_above),
+                    inv_dt,
+                };
+                match (m.axisymmetric, ph.solid.is_some()) {
+                    (false, false) => x_interior_row::<false, false>(m, &ph, &mut rows, &row),
+                    (false, true) => x_interior_row::<false, true>(m, &ph, &mut rows, &row),
+                    (true, false) => x_interior_row::<true, false>(m, &ph, &mut rows, &row),
+                    (true, true) => x_interior_row::<true, true>(m, &ph, &mut rows, &row),
+                }
+                continue;
+            }
             for i in 1..nx {
                 let f = m.xface(i, k);
                 let (cw, ce) = (m.cell(i - 1, k), m.cell(i, k));
@@ -678,6 +706,134 @@ fn assemble_x_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
                 close_row(&mut rows, &ph, face, true, a_now, row);
             }
         }
+    }
+}
+
+/// The first `n` values of `a` and the `n` after its first: the west and
+/// east neighbours of a row's interior faces.
+#[inline(always)]
+fn west_east(a: &[f64], n: usize) -> (&[f64], &[f64]) {
+    (&a[..n], &a[1..n + 1])
+}
+
+/// What [`x_interior_row`] reads of one row k of x-faces besides the
+/// mesh and the phase: the cell viscosities of rows k - 1, k, k + 1, the
+/// row's x-face mass fluxes (nx + 1) and the z-face ones below and above
+/// it (nx each), and 1 / dt.
+struct XRow<'a> {
+    k: usize,
+    mu: (&'a [f64], &'a [f64], &'a [f64]),
+    fx: &'a [f64],
+    fz: (&'a [f64], &'a [f64]),
+    inv_dt: f64,
+}
+
+/// The x-face equations of an interior row (0 < k < nz - 1: neighbours
+/// above and below) of one phase, implicit Euler, no lagged sources: each
+/// face as the general loop of [`assemble_x_rows`] forms it, operation for
+/// operation, but over slices of the row (faces i = 1..nx - 1, index j =
+/// i - 1; the cells west and east of face i are j and j + 1 of the row), so
+/// that the loop has no branch and no bounds check and vectorises. `AXI`:
+/// the r-z hoop term; `SOLID`: the solids' pressure, normal stress and drag.
+#[inline(always)]
+fn x_interior_row<const AXI: bool, const SOLID: bool>(
+    m: &Mesh,
+    ph: &PhaseFields,
+    rows: &mut PhaseRows,
+    row: &XRow,
+) {
+    let (nx, k) = (m.nx, row.k);
+    let n = nx - 1;
+    // Faces i = 1..nx of the row, cells of the row, and cell pairs (w, e).
+    let faces = k * (nx + 1) + 1..k * (nx + 1) + nx;
+    let (c_w, c_e) = (k * nx..k * nx + n, k * nx + 1..k * nx + nx);
+    let pair = |a| west_east(a, n);
+    let (v, v_per_d) = (
+        &m.volume_u[faces.clone()],
+        &m.volume_per_dist_u[faces.clone()],
+    );
+    let hoop = if AXI { &m.hoop_u[faces.clone()] } else { v };
+    let (vel_old, force) = (&ph.vel_old[faces.clone()], &ph.force[faces.clone()]);
+    let (area_w, area_e) = pair(&m.area_z[..nx]);
+    let (ao_w, ao_e) = (&ph.alpha_old[c_w.clone()], &ph.alpha_old[c_e.clone()]);
+    let (an_w, an_e) = (&ph.alpha_now[c_w.clone()], &ph.alpha_now[c_e.clone()]);
+    let (cc_w, cc_e) = (
+        &m.centre_conductance_x[c_w.clone()],
+        &m.centre_conductance_x[c_e.clone()],
+    );
+    let (mu_below, mu_here, mu_above) = row.mu;
+    let (mu_w, mu_e) = pair(mu_here);
+    let (mua_w, mua_e) = pair(mu_above);
+    let (mub_w, mub_e) = pair(mu_below);
+    let (fx_w, fx_c, fx_e) = (&row.fx[..n], &row.fx[1..n + 1], &row.fx[2..n + 2]);
+    let (fzb_w, fzb_e) = pair(row.fz.0);
+    let (fza_w, fza_e) = pair(row.fz.1);
+    let (idz_s, idz_n) = (m.inv_dist_z[k], m.inv_dist_z[k + 1]);
+    let (rho, floor, inv_dt) = (ph.rho, ph.floor, row.inv_dt);
+    // The solid's cell fields (the gas: any slices of the length, unread).
+    let (ps, drag_c, bulk, kinetic, div) = match &ph.solid {
+        Some(sd) if SOLID => (sd.pressure, sd.drag, sd.bulk, sd.kinetic, sd.divergence),
+        _ => (ph.mu, ph.mu, ph.mu, ph.mu, ph.mu),
+    };
+    let (ps_w, ps_e) = (&ps[c_w.clone()], &ps[c_e.clone()]);
+    let (dr_w, dr_e) = (&drag_c[c_w.clone()], &drag_c[c_e.clone()]);
+    let (bu_w, bu_e) = (&bulk[c_w.clone()], &bulk[c_e.clone()]);
+    let (ki_w, ki_e) = (&kinetic[c_w.clone()], &kinetic[c_e.clone()]);
+    let (dv_w, dv_e) = (&div[c_w.clone()], &div[c_e.clone()]);
+    let mut no_drag: [f64; 0] = [];
+    let drag_out: &mut [f64] = match rows.drag.as_deref_mut() {
+        Some(d) if SOLID => &mut d[faces.clone()],
+        _ => &mut no_drag,
+    };
+    let out_ap = &mut rows.ap[faces.clone()];
+    let out_ae = &mut rows.ae[faces.clone()];
+    let out_aw = &mut rows.aw[faces.clone()];
+    let out_an = &mut rows.an[faces.clone()];
+    let out_as = &mut rows.a_s[faces.clone()];
+    let out_b = &mut rows.b[faces.clone()];
+    let out_pc = &mut rows.pcoef[faces];
+    for j in 0..n {
+        let v = v[j];
+        let a_ns = 0.5 * (area_w[j] + area_e[j]);
+        let a_old = (0.5 * (ao_w[j] + ao_e[j])).max(floor);
+        let a_now = (0.5 * (an_w[j] + an_e[j])).max(floor);
+        let fe = 0.5 * (fx_c[j] + fx_e[j]);
+        let fw = 0.5 * (fx_w[j] + fx_c[j]);
+        let fn_ = 0.5 * (fza_w[j] + fza_e[j]);
+        let fs = 0.5 * (fzb_w[j] + fzb_e[j]);
+        let (mw, me) = (mu_w[j], mu_e[j]);
+        let de = me * cc_e[j];
+        let dw = mw * cc_w[j];
+        let ae = de + (-fe).max(0.0);
+        let aw = dw + fw.max(0.0);
+        let a0 = rho * a_old * v * inv_dt;
+        let mut b = a0 * vel_old[j];
+        let mut ap = a0 + ae + aw;
+        let mc = 0.25 * (mw + me + mua_w[j] + mua_e[j]);
+        let an = mc * a_ns * idz_n + (-fn_).max(0.0);
+        let mc = 0.25 * (mw + me + mub_w[j] + mub_e[j]);
+        let a_s = mc * a_ns * idz_s + fs.max(0.0);
+        ap += an + a_s;
+        if AXI {
+            ap += 2.0 * 0.5 * (mw + me) * hoop[j];
+        }
+        let vd = v_per_d[j];
+        if SOLID {
+            // SolidStress::pressure_force, normal_stress and face_drag.
+            b += -vd * (ps_e[j] - ps_w[j]);
+            let q_e = (bu_e[j] - 2.0 / 3.0 * ki_e[j]) * dv_e[j];
+            let q_w = (bu_w[j] - 2.0 / 3.0 * ki_w[j]) * dv_w[j];
+            b += vd * (q_e - q_w);
+            drag_out[j] = 0.5 * (dr_w[j] + dr_e[j]).max(0.0) * v;
+        }
+        b += v * force[j];
+        out_ap[j] = ap;
+        out_ae[j] = ae;
+        out_aw[j] = aw;
+        out_an[j] = an;
+        out_as[j] = a_s;
+        out_b[j] = b;
+        out_pc[j] = a_now * vd;
     }
 }
 
@@ -1256,6 +1412,103 @@ mod tests {
 
     /// The fused sweep of both families is sweep_x then sweep_z, bit for bit,
     /// with and without a solids-free freeboard, on a column with an outlet.
+    /// The assembly by row slices (the interior rows) gives every
+    /// coefficient of the face-by-face loop bit for bit: planar and r-z, a
+    /// column with an outlet, the solids live in the lower rows only or in
+    /// all of them, random fields, fluxes and forces on every phase.
+    #[test]
+    fn the_interior_rows_are_the_general_assembly_to_the_bit() {
+        use crate::two_fluid::closures::Closures;
+        use crate::two_fluid::config::TwoFluidConfig;
+        let (nx, nz) = (7, 9);
+        let cfg = TwoFluidConfig::bubbling_bed();
+        // The row path runs for this configuration (no lagged sources).
+        assert!(!cfg.full_viscous_stress && cfg.momentum_convection == Limiter::Upwind);
+        let mut rng = SplitMix64::new(37);
+        for geometry in [Geometry::Planar, Geometry::Axisymmetric] {
+            let sides = match geometry {
+                Geometry::Planar => Boundaries::column(),
+                Geometry::Axisymmetric => Boundaries::axisymmetric_column(),
+            };
+            let grid = Grid::uniform(geometry, nx, nz, 0.07, 0.09, sides).unwrap();
+            let mesh = Mesh::new(&grid);
+            let nc = mesh.n_cells();
+            for solids_rows in [4, nz] {
+                let alpha: Vec<f64> = (0..nc).map(|_| 0.55 * rng.uniform()).collect();
+                let theta = vec![(0..nc).map(|_| 1e-3 * rng.uniform()).collect::<Vec<f64>>()];
+                let mut old = FlowState::at_rest(
+                    nc,
+                    mesh.n_xfaces(),
+                    mesh.n_zfaces(),
+                    std::slice::from_ref(&alpha),
+                    &theta,
+                );
+                for v in old.u.iter_mut().chain(old.w.iter_mut()) {
+                    v.iter_mut().for_each(|x| *x = rng.uniform() - 0.5);
+                }
+                let mut state = old.clone();
+                for (a, b) in state.alpha[1].iter_mut().zip(&alpha) {
+                    *a = b * (0.9 + 0.2 * rng.uniform());
+                }
+                state.update_gas_fraction();
+                let mut closures = Closures::new(&mesh, 1);
+                closures.evaluate(&mesh, &cfg, &state, solids_rows);
+                let field = |n: usize, rng: &mut SplitMix64| -> Vec<Vec<f64>> {
+                    (0..2)
+                        .map(|_| (0..n).map(|_| rng.uniform() - 0.5).collect())
+                        .collect()
+                };
+                let (mass_x, mass_z) = (
+                    field(mesh.n_xfaces(), &mut rng),
+                    field(mesh.n_zfaces(), &mut rng),
+                );
+                let (force_x, force_z) = (
+                    field(mesh.n_xfaces(), &mut rng),
+                    field(mesh.n_zfaces(), &mut rng),
+                );
+                let inp = MomentumInputs {
+                    mesh: &mesh,
+                    cfg: &cfg,
+                    closures: &closures,
+                    old: &old,
+                    mass_x: &mass_x,
+                    mass_z: &mass_z,
+                    force_x: &force_x,
+                    force_z: &force_z,
+                    dt: 1e-3,
+                    solids_rows,
+                    bdf2: None,
+                };
+                let mut by_rows = FaceSystem::new(mesh.n_xfaces(), 2);
+                let mut by_faces = FaceSystem::new(mesh.n_xfaces(), 2);
+                assemble_x_rows(&inp, &state, &mut by_rows, true);
+                assemble_x_rows(&inp, &state, &mut by_faces, false);
+                let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
+                    v.iter()
+                        .map(|p| p.iter().map(|x| x.to_bits()).collect())
+                        .collect()
+                };
+                let what = format!("{geometry:?}, {solids_rows} solids rows");
+                for (name, a, b) in [
+                    ("ap", &by_rows.ap, &by_faces.ap),
+                    ("ae", &by_rows.ae, &by_faces.ae),
+                    ("aw", &by_rows.aw, &by_faces.aw),
+                    ("an", &by_rows.an, &by_faces.an),
+                    ("as", &by_rows.a_s, &by_faces.a_s),
+                    ("b", &by_rows.b, &by_faces.b),
+                    ("pcoef", &by_rows.pcoef, &by_faces.pcoef),
+                    ("drag", &by_rows.drag, &by_faces.drag),
+                ] {
+                    assert_eq!(bits(a), bits(b), "{name}, {what}");
+                }
+                // Every interior face was assembled (no coefficient left at
+                // the new system's zero).
+                let f = mesh.xface(3, 4);
+                assert!(by_rows.ap.iter().all(|ap| ap[f] > 0.0), "{what}");
+            }
+        }
+    }
+
     #[test]
     fn the_fused_sweep_is_the_two_sweeps_to_the_bit() {
         let (nx, nz) = (6, 7);
