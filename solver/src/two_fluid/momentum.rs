@@ -854,6 +854,15 @@ crate::simd::avx2_variant!(fn assemble_z_dispatched = assemble_z_inline(
 
 #[inline(always)]
 fn assemble_z_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem) {
+    assemble_z_rows(inp, state, sys, true);
+}
+
+/// [`assemble_z`], with `by_rows` the interior faces (0 < i < nx - 1) of
+/// the rows below the outlet, implicit Euler and without lagged sources,
+/// by [`z_interior_row`] (as [`assemble_x_rows`]; the same bits: the test
+/// `the_interior_rows_are_the_general_assembly_to_the_bit`).
+#[inline(always)]
+fn assemble_z_rows(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem, by_rows: bool) {
     let m = inp.mesh;
     let (nx, nz) = (m.nx, m.nz);
     let west = m.side(Side::West);
@@ -868,6 +877,8 @@ fn assemble_z_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
     // The face rows k <= solids_rows are solved for the solids (below).
     sys.solid_faces = (inp.solids_rows.min(nz) + 1) * nx;
     let lagged = inp.cfg.full_viscous_stress || inp.cfg.momentum_convection != Limiter::Upwind;
+    // The interior faces by row slices: implicit Euler, no lagged sources.
+    let fast_rows = by_rows && !lagged && inp.bdf2.is_none() && nx >= 3;
     let mut mu_pair = std::mem::take(&mut sys.mu_pairs);
     mu_pair.resize(nx, 0.0);
     // The solved rows of faces: the interior ones and the outlet's.
@@ -912,7 +923,24 @@ fn assemble_z_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
             let x_rows = [(k - 1) * (nx + 1), k * (nx + 1)];
             let x_rows = if is_outlet { &x_rows[..1] } else { &x_rows[..] };
             let half = 0.5;
-            for i in 0..nx {
+            let fast = fast_rows && !is_outlet;
+            if fast {
+                let row = ZRow {
+                    k,
+                    mu_pair: &mu_pair,
+                    fz: (fz_below, fz_here, fz_above),
+                    g,
+                    inv_dt,
+                };
+                if ph.solid.is_some() {
+                    z_interior_row::<true>(m, &ph, &mut rows, &row);
+                } else {
+                    z_interior_row::<false>(m, &ph, &mut rows, &row);
+                }
+            }
+            // The faces by the general code: every face, or the two at the
+            // side walls of a row whose interior faces went by rows.
+            for i in (0..nx).filter(|&i| !fast || i == 0 || i + 1 == nx) {
                 let f = m.zface(i, k);
                 let cs = m.cell(i, k - 1);
                 let cn = if is_outlet { cs } else { m.cell(i, k) };
@@ -984,6 +1012,132 @@ fn assemble_z_inline(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSyst
         }
     }
     sys.mu_pairs = mu_pair;
+}
+
+/// What [`z_interior_row`] reads of one row k (0 < k < nz) of z-faces
+/// besides the mesh and the phase: each column's w-CV viscosity (nx), the
+/// z-face mass fluxes below, at and above the row (nx each), gravity
+/// [m/s^2] and 1 / dt.
+struct ZRow<'a> {
+    k: usize,
+    mu_pair: &'a [f64],
+    fz: (&'a [f64], &'a [f64], &'a [f64]),
+    g: f64,
+    inv_dt: f64,
+}
+
+/// The z-face equations of the interior faces 0 < i < nx - 1 of a row
+/// below the outlet (0 < k < nz) of one phase, implicit Euler, no lagged
+/// sources: as the general loop of [`assemble_z_rows`] forms each,
+/// operation for operation (the w-CV's east and west fluxes and areas
+/// summed from 0 as there), over slices of the row (index j = i - 1), so
+/// that the loop vectorises. `SOLID`: the solids' pressure, normal stress
+/// and drag.
+#[inline(always)]
+fn z_interior_row<const SOLID: bool>(m: &Mesh, ph: &PhaseFields, rows: &mut PhaseRows, row: &ZRow) {
+    let (nx, k) = (m.nx, row.k);
+    let n = nx - 2;
+    let faces = k * nx + 1..k * nx + 1 + n;
+    let (c_s, c_n) = (
+        (k - 1) * nx + 1..(k - 1) * nx + 1 + n,
+        k * nx + 1..k * nx + 1 + n,
+    );
+    let (v, v_per_d) = (
+        &m.volume_w[faces.clone()],
+        &m.volume_per_dist_w[faces.clone()],
+    );
+    let (vel_old, force) = (&ph.vel_old[faces.clone()], &ph.force[faces.clone()]);
+    let area_z = &m.area_z[1..1 + n];
+    let (idx_w, idx_e) = (&m.inv_dist_x[1..1 + n], &m.inv_dist_x[2..2 + n]);
+    let (ao_s, ao_n) = (&ph.alpha_old[c_s.clone()], &ph.alpha_old[c_n.clone()]);
+    let (an_s, an_n) = (&ph.alpha_now[c_s.clone()], &ph.alpha_now[c_n.clone()]);
+    let (mu_s, mu_n) = (&ph.mu[c_s.clone()], &ph.mu[c_n.clone()]);
+    let (mp_w, mp_c, mp_e) = (
+        &row.mu_pair[..n],
+        &row.mu_pair[1..1 + n],
+        &row.mu_pair[2..2 + n],
+    );
+    let (fz_below, fz_here, fz_above) = row.fz;
+    let (fzb, fzh, fza) = (&fz_below[1..1 + n], &fz_here[1..1 + n], &fz_above[1..1 + n]);
+    // The x-faces of rows k - 1 (0) and k (1) west and east of the w-CVs.
+    let (r0, r1) = ((k - 1) * (nx + 1), k * (nx + 1));
+    let (fx0_w, fx0_e) = west_east(&ph.fx[r0 + 1..r0 + 2 + n], n);
+    let (fx1_w, fx1_e) = west_east(&ph.fx[r1 + 1..r1 + 2 + n], n);
+    let (ax0_w, ax0_e) = west_east(&m.area_x[r0 + 1..r0 + 2 + n], n);
+    let (ax1_w, ax1_e) = west_east(&m.area_x[r1 + 1..r1 + 2 + n], n);
+    let (idz_s, idz_n) = (m.inv_dz[k - 1], m.inv_dz[k]);
+    let (rho, floor, inv_dt, g) = (ph.rho, ph.floor, row.inv_dt, row.g);
+    // The solid's cell fields (the gas: any slices of the length, unread).
+    let (ps, drag_c, bulk, kinetic, div) = match &ph.solid {
+        Some(sd) if SOLID => (sd.pressure, sd.drag, sd.bulk, sd.kinetic, sd.divergence),
+        _ => (ph.mu, ph.mu, ph.mu, ph.mu, ph.mu),
+    };
+    let (ps_s, ps_n) = (&ps[c_s.clone()], &ps[c_n.clone()]);
+    let (dr_s, dr_n) = (&drag_c[c_s.clone()], &drag_c[c_n.clone()]);
+    let (bu_s, bu_n) = (&bulk[c_s.clone()], &bulk[c_n.clone()]);
+    let (ki_s, ki_n) = (&kinetic[c_s.clone()], &kinetic[c_n.clone()]);
+    let (dv_s, dv_n) = (&div[c_s.clone()], &div[c_n]);
+    let mut no_drag: [f64; 0] = [];
+    let drag_out: &mut [f64] = match rows.drag.as_deref_mut() {
+        Some(d) if SOLID => &mut d[faces.clone()],
+        _ => &mut no_drag,
+    };
+    let out_ap = &mut rows.ap[faces.clone()];
+    let out_ae = &mut rows.ae[faces.clone()];
+    let out_aw = &mut rows.aw[faces.clone()];
+    let out_an = &mut rows.an[faces.clone()];
+    let out_as = &mut rows.a_s[faces.clone()];
+    let out_b = &mut rows.b[faces.clone()];
+    let out_pc = &mut rows.pcoef[faces];
+    let half = 0.5;
+    for j in 0..n {
+        let v = v[j];
+        let a_old = (0.5 * (ao_s[j] + ao_n[j])).max(floor);
+        let a_now = (0.5 * (an_s[j] + an_n[j])).max(floor);
+        let fs = 0.5 * (fzb[j] + fzh[j]);
+        let ds = mu_s[j] * area_z[j] * idz_s;
+        let a0 = rho * a_old * v * inv_dt;
+        let a_s = ds + fs.max(0.0);
+        let fn_ = 0.5 * (fzh[j] + fza[j]);
+        let an = mu_n[j] * area_z[j] * idz_n + (-fn_).max(0.0);
+        // Summed from zero in the general loop's order (0 + x is not x
+        // for x = -0).
+        let mut fe = 0.0;
+        let mut fw = 0.0;
+        let mut area_e = 0.0;
+        let mut area_w = 0.0;
+        fe += half * fx0_e[j];
+        fw += half * fx0_w[j];
+        area_e += half * ax0_e[j];
+        area_w += half * ax0_w[j];
+        fe += half * fx1_e[j];
+        fw += half * fx1_w[j];
+        area_e += half * ax1_e[j];
+        area_w += half * ax1_w[j];
+        let mut b = a0 * vel_old[j];
+        let mut ap = a0 + a_s + an;
+        let ae = 0.5 * (mp_c[j] + mp_e[j]) * area_e * idx_e[j] + (-fe).max(0.0);
+        let aw = 0.5 * (mp_c[j] + mp_w[j]) * area_w * idx_w[j] + fw.max(0.0);
+        ap += ae + aw;
+        b -= rho * a_now * g * v;
+        let vd = v_per_d[j];
+        if SOLID {
+            // SolidStress::pressure_force, normal_stress and face_drag.
+            b += -vd * (ps_n[j] - ps_s[j]);
+            let q_n = (bu_n[j] - 2.0 / 3.0 * ki_n[j]) * dv_n[j];
+            let q_s = (bu_s[j] - 2.0 / 3.0 * ki_s[j]) * dv_s[j];
+            b += vd * (q_n - q_s);
+            drag_out[j] = 0.5 * (dr_s[j] + dr_n[j]).max(0.0) * v;
+        }
+        b += v * force[j];
+        out_ap[j] = ap;
+        out_ae[j] = ae;
+        out_aw[j] = aw;
+        out_an[j] = an;
+        out_as[j] = a_s;
+        out_b[j] = b;
+        out_pc[j] = a_now * vd;
+    }
 }
 
 /// Checks that every coefficient array of `sys` and every velocity array has
@@ -1483,28 +1637,36 @@ mod tests {
                 let mut by_faces = FaceSystem::new(mesh.n_xfaces(), 2);
                 assemble_x_rows(&inp, &state, &mut by_rows, true);
                 assemble_x_rows(&inp, &state, &mut by_faces, false);
+                let mut z_rows = FaceSystem::new(mesh.n_zfaces(), 2);
+                let mut z_faces = FaceSystem::new(mesh.n_zfaces(), 2);
+                assemble_z_rows(&inp, &state, &mut z_rows, true);
+                assemble_z_rows(&inp, &state, &mut z_faces, false);
                 let bits = |v: &[Vec<f64>]| -> Vec<Vec<u64>> {
                     v.iter()
                         .map(|p| p.iter().map(|x| x.to_bits()).collect())
                         .collect()
                 };
-                let what = format!("{geometry:?}, {solids_rows} solids rows");
-                for (name, a, b) in [
-                    ("ap", &by_rows.ap, &by_faces.ap),
-                    ("ae", &by_rows.ae, &by_faces.ae),
-                    ("aw", &by_rows.aw, &by_faces.aw),
-                    ("an", &by_rows.an, &by_faces.an),
-                    ("as", &by_rows.a_s, &by_faces.a_s),
-                    ("b", &by_rows.b, &by_faces.b),
-                    ("pcoef", &by_rows.pcoef, &by_faces.pcoef),
-                    ("drag", &by_rows.drag, &by_faces.drag),
+                for (family, rows, faces, f) in [
+                    ("x", &by_rows, &by_faces, mesh.xface(3, 4)),
+                    ("z", &z_rows, &z_faces, mesh.zface(3, 4)),
                 ] {
-                    assert_eq!(bits(a), bits(b), "{name}, {what}");
+                    let what = format!("{family}-faces, {geometry:?}, {solids_rows} solids rows");
+                    for (name, a, b) in [
+                        ("ap", &rows.ap, &faces.ap),
+                        ("ae", &rows.ae, &faces.ae),
+                        ("aw", &rows.aw, &faces.aw),
+                        ("an", &rows.an, &faces.an),
+                        ("as", &rows.a_s, &faces.a_s),
+                        ("b", &rows.b, &faces.b),
+                        ("pcoef", &rows.pcoef, &faces.pcoef),
+                        ("drag", &rows.drag, &faces.drag),
+                    ] {
+                        assert_eq!(bits(a), bits(b), "{name}, {what}");
+                    }
+                    // An interior face was assembled (no coefficient left
+                    // at the new system's zero).
+                    assert!(rows.ap.iter().all(|ap| ap[f] > 0.0), "{what}");
                 }
-                // Every interior face was assembled (no coefficient left at
-                // the new system's zero).
-                let f = mesh.xface(3, 4);
-                assert!(by_rows.ap.iter().all(|ap| ap[f] > 0.0), "{what}");
             }
         }
     }
