@@ -23,6 +23,9 @@ fn main() {
     if let Some(v) = env("MAXIT") {
         cfg.outer.max_iterations = v as usize;
     }
+    if std::env::var("GS_SWEEPS").is_ok() {
+        cfg.outer.momentum_sweep_order = solver::two_fluid::SweepOrder::GaussSeidel;
+    }
     if let Some(v) = env("SWEEPS") {
         cfg.outer.momentum_sweeps = v as usize;
     }

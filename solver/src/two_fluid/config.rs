@@ -131,8 +131,11 @@ pub struct OuterIteration {
     /// and leaves monotone convergence alone. 1 switches it off [-]
     /// (default 0.5).
     pub theta_stall_relaxation: f64,
-    /// Gauss-Seidel sweeps of the momentum equations per outer iteration (default 2).
+    /// Sweeps of the momentum equations per outer iteration (default 2).
     pub momentum_sweeps: usize,
+    /// The order in which a sweep visits the faces (default
+    /// [`SweepOrder::RowJacobi`]).
+    pub momentum_sweep_order: SweepOrder,
     /// Pressure corrections per outer iteration, each after fresh momentum
     /// sweeps with the same coefficients (PISO-like; default 1: on scene A a
     /// second corrector cut the outer iterations by only 4 %).
@@ -203,6 +206,24 @@ pub enum GranularTemperatureModel {
     Prescribed,
 }
 
+/// How a momentum sweep visits the faces of each family (both converge to
+/// the same discrete equations through the outer iterations; the order
+/// changes only the iterate of each sweep).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SweepOrder {
+    /// Jacobi along each row of faces, Gauss-Seidel from row to row (the
+    /// row below just solved): each row in loops that vectorise
+    /// (`row_jacobi_sweep.rs`). The default since 2026-12-18: on scene A
+    /// 40 x 167 4 % less CPU per outer iteration than `GaussSeidel`, the
+    /// same outer iterations per step and the same regime statistics within
+    /// their errors (docs/two-fluid.md "Twelfth session").
+    #[default]
+    RowJacobi,
+    /// Lexicographic Gauss-Seidel, each face with the one just solved
+    /// beside it (`momentum::sweep_xz`; the default until 2026-12-18).
+    GaussSeidel,
+}
+
 /// Which closures are re-evaluated in the outer iterations after the first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ClosureUpdate {
@@ -264,6 +285,7 @@ impl Default for OuterIteration {
             theta_relaxation: 1.0,
             theta_stall_relaxation: 0.5,
             momentum_sweeps: 2,
+            momentum_sweep_order: SweepOrder::RowJacobi,
             pressure_correctors: 1,
             pressure_relaxation: 1.0,
             pressure_tolerance: 1e-1,

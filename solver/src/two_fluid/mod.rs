@@ -73,6 +73,7 @@ pub mod momentum;
 pub mod momentum_convection;
 pub mod partial_elimination;
 pub mod pressure_correction;
+pub mod row_jacobi_sweep;
 pub mod samples;
 pub mod solids_region;
 pub mod state;
@@ -82,7 +83,7 @@ pub mod volume_fraction;
 
 pub use config::{
     ClosureUpdate, GasPhase, GranularTemperatureModel, Inlet, OuterIteration, SolidPhase,
-    SolidsPressureResponse, TwoFluidConfig,
+    SolidsPressureResponse, SweepOrder, TwoFluidConfig,
 };
 pub use diagnostics::BatchMeans;
 pub use drag::DragLaw;

@@ -3,7 +3,7 @@
 //! it (rejection, retry, diagnosis).
 
 use super::closures::Closures;
-use super::config::{ClosureUpdate, GranularTemperatureModel, TwoFluidConfig};
+use super::config::{ClosureUpdate, GranularTemperatureModel, SweepOrder, TwoFluidConfig};
 use super::error::TwoFluidError;
 use super::five_point::FivePoint;
 use super::granular_energy::{
@@ -13,6 +13,7 @@ use super::lagged_coefficients::{self, LaggedFaces};
 use super::mesh::{CellRates, Mesh};
 use super::momentum::{assemble_x, assemble_z, sweep_xz, Bdf2History, FaceSystem, MomentumInputs};
 use super::pressure_correction::{net_outflow, PressureCorrection};
+use super::row_jacobi_sweep::sweep_xz_row_jacobi;
 use super::solids_region::solids_rows;
 use super::state::FlowState;
 use super::time_step::MomentumTimeScheme;
@@ -1003,8 +1004,12 @@ impl TwoFluidModel {
             // outer iteration: no closures, continuity or Theta).
             for corrector in 0..outer.pressure_correctors {
                 for _ in 0..outer.momentum_sweeps {
-                    // sweep_x then sweep_z, in one pass (bit for bit).
-                    sweep_xz(
+                    let sweep = match outer.momentum_sweep_order {
+                        SweepOrder::RowJacobi => sweep_xz_row_jacobi,
+                        // sweep_x then sweep_z, in one pass (bit for bit).
+                        SweepOrder::GaussSeidel => sweep_xz,
+                    };
+                    sweep(
                         &self.mesh,
                         (&self.sys_x, &self.sys_z),
                         &self.state.pressure,

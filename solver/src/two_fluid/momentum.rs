@@ -99,7 +99,7 @@ impl FaceSystem {
 
     /// How many whole rows of `row_len` faces, of at most `rows`, lie within
     /// [`Self::solid_faces`] (the rows the sweeps solve for every phase).
-    fn solid_rows(&self, row_len: usize, rows: usize) -> usize {
+    pub(super) fn solid_rows(&self, row_len: usize, rows: usize) -> usize {
         (self.solid_faces / row_len).min(rows)
     }
 
