@@ -554,6 +554,7 @@ mod tests {
     use crate::two_fluid::config::TwoFluidConfig;
     use crate::two_fluid::mesh::Mesh;
     use crate::two_fluid::momentum::{assemble_x, assemble_z};
+    use crate::two_fluid::test_fixtures::{random_face_fields, random_step};
     use crate::{Boundaries, Geometry, Grid};
 
     /// The row-by-row store and refresh give every coefficient of the
@@ -568,32 +569,11 @@ mod tests {
         let mesh = Mesh::new(&grid);
         let cfg = TwoFluidConfig::bubbling_bed();
         let mut rng = SplitMix64::new(31);
-        let nc = mesh.n_cells();
         for solids_rows in [4, nz] {
-            let alpha: Vec<f64> = (0..nc).map(|_| 0.55 * rng.uniform()).collect();
-            let theta = vec![(0..nc).map(|_| 1e-3 * rng.uniform()).collect::<Vec<f64>>()];
-            let mut old = FlowState::at_rest(
-                nc,
-                mesh.n_xfaces(),
-                mesh.n_zfaces(),
-                std::slice::from_ref(&alpha),
-                &theta,
-            );
-            for v in old.u.iter_mut().chain(old.w.iter_mut()) {
-                v.iter_mut().for_each(|x| *x = rng.uniform() - 0.5);
-            }
-            let mut state = old.clone();
-            for (a, b) in state.alpha[1].iter_mut().zip(&alpha) {
-                *a = b * (0.9 + 0.2 * rng.uniform());
-            }
-            state.update_gas_fraction();
+            let (old, state) = random_step(&mesh, &mut rng);
             let mut closures = Closures::new(&mesh, 1);
             closures.evaluate(&mesh, &cfg, &old, solids_rows);
-            let flux = |n: usize, rng: &mut SplitMix64| -> Vec<Vec<f64>> {
-                (0..2)
-                    .map(|_| (0..n).map(|_| rng.uniform() - 0.5).collect())
-                    .collect()
-            };
+            let flux = random_face_fields;
             let (mass_x, mass_z) = (
                 flux(mesh.n_xfaces(), &mut rng),
                 flux(mesh.n_zfaces(), &mut rng),

@@ -77,6 +77,8 @@ pub mod row_jacobi_sweep;
 pub mod samples;
 pub mod solids_region;
 pub mod state;
+#[cfg(test)]
+mod test_fixtures;
 pub mod time_step;
 pub mod viscous_transpose;
 pub mod volume_fraction;

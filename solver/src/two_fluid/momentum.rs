@@ -709,6 +709,98 @@ fn assemble_x_rows(inp: &MomentumInputs, state: &FlowState, sys: &mut FaceSystem
     }
 }
 
+/// A solid's cell fields on the lower (`lo`) and higher (`hi`) cells of a
+/// row's interior faces (the gas: slices of the length, never read).
+struct SolidRow<'a> {
+    pressure: (&'a [f64], &'a [f64]),
+    drag: (&'a [f64], &'a [f64]),
+    bulk: (&'a [f64], &'a [f64]),
+    kinetic: (&'a [f64], &'a [f64]),
+    divergence: (&'a [f64], &'a [f64]),
+}
+
+impl<'a> SolidRow<'a> {
+    #[inline(always)]
+    fn new<const SOLID: bool>(
+        ph: &PhaseFields<'a>,
+        (lo, hi): (std::ops::Range<usize>, std::ops::Range<usize>),
+    ) -> Self {
+        let (p, d, b, k, v) = match &ph.solid {
+            Some(sd) if SOLID => (sd.pressure, sd.drag, sd.bulk, sd.kinetic, sd.divergence),
+            _ => (ph.mu, ph.mu, ph.mu, ph.mu, ph.mu),
+        };
+        let pair = |a: &'a [f64]| (&a[lo.clone()], &a[hi.clone()]);
+        Self {
+            pressure: pair(p),
+            drag: pair(d),
+            bulk: pair(b),
+            kinetic: pair(k),
+            divergence: pair(v),
+        }
+    }
+
+    /// Adds the solids-pressure force and the normal viscous stress of face
+    /// j to `b` and returns its drag coupling, as
+    /// [`SolidStress::pressure_force`], [`SolidStress::normal_stress`] and
+    /// [`SolidStress::face_drag`] form them (`vd` = V / d, `v` = V).
+    #[inline(always)]
+    fn add_to(&self, b: &mut f64, j: usize, vd: f64, v: f64) -> f64 {
+        let q = |c: &(&[f64], &[f64]), lo: bool| if lo { c.0[j] } else { c.1[j] };
+        let stress = |lo: bool| {
+            (q(&self.bulk, lo) - 2.0 / 3.0 * q(&self.kinetic, lo)) * q(&self.divergence, lo)
+        };
+        *b += -vd * (self.pressure.1[j] - self.pressure.0[j]);
+        let (q_hi, q_lo) = (stress(false), stress(true));
+        *b += vd * (q_hi - q_lo);
+        0.5 * (self.drag.0[j] + self.drag.1[j]).max(0.0) * v
+    }
+}
+
+/// One phase's coefficient rows of a row's interior faces, to store into.
+struct OutRow<'a> {
+    ap: &'a mut [f64],
+    nb: [&'a mut [f64]; 4],
+    b: &'a mut [f64],
+    pcoef: &'a mut [f64],
+}
+
+impl<'a> OutRow<'a> {
+    /// The rows of `faces`, and the solid's drag row (empty for the gas).
+    #[inline(always)]
+    fn new<'r, const SOLID: bool>(
+        rows: &'r mut PhaseRows<'a>,
+        faces: std::ops::Range<usize>,
+    ) -> (OutRow<'r>, &'r mut [f64]) {
+        let drag: &'r mut [f64] = match rows.drag.as_deref_mut() {
+            Some(d) if SOLID => &mut d[faces.clone()],
+            _ => &mut [],
+        };
+        let out = OutRow {
+            ap: &mut rows.ap[faces.clone()],
+            nb: [
+                &mut rows.ae[faces.clone()],
+                &mut rows.aw[faces.clone()],
+                &mut rows.an[faces.clone()],
+                &mut rows.a_s[faces.clone()],
+            ],
+            b: &mut rows.b[faces.clone()],
+            pcoef: &mut rows.pcoef[faces],
+        };
+        (out, drag)
+    }
+
+    /// Stores face j's equation (neighbours [a_e, a_w, a_n, a_s]).
+    #[inline(always)]
+    fn store(&mut self, j: usize, ap: f64, nb: [f64; 4], b: f64, pcoef: f64) {
+        self.ap[j] = ap;
+        for (o, v) in self.nb.iter_mut().zip(nb) {
+            o[j] = v;
+        }
+        self.b[j] = b;
+        self.pcoef[j] = pcoef;
+    }
+}
+
 /// The first `n` values of `a` and the `n` after its first: the west and
 /// east neighbours of a row's interior faces.
 #[inline(always)]
@@ -770,28 +862,8 @@ fn x_interior_row<const AXI: bool, const SOLID: bool>(
     let (fza_w, fza_e) = pair(row.fz.1);
     let (idz_s, idz_n) = (m.inv_dist_z[k], m.inv_dist_z[k + 1]);
     let (rho, floor, inv_dt) = (ph.rho, ph.floor, row.inv_dt);
-    // The solid's cell fields (the gas: any slices of the length, unread).
-    let (ps, drag_c, bulk, kinetic, div) = match &ph.solid {
-        Some(sd) if SOLID => (sd.pressure, sd.drag, sd.bulk, sd.kinetic, sd.divergence),
-        _ => (ph.mu, ph.mu, ph.mu, ph.mu, ph.mu),
-    };
-    let (ps_w, ps_e) = (&ps[c_w.clone()], &ps[c_e.clone()]);
-    let (dr_w, dr_e) = (&drag_c[c_w.clone()], &drag_c[c_e.clone()]);
-    let (bu_w, bu_e) = (&bulk[c_w.clone()], &bulk[c_e.clone()]);
-    let (ki_w, ki_e) = (&kinetic[c_w.clone()], &kinetic[c_e.clone()]);
-    let (dv_w, dv_e) = (&div[c_w.clone()], &div[c_e.clone()]);
-    let mut no_drag: [f64; 0] = [];
-    let drag_out: &mut [f64] = match rows.drag.as_deref_mut() {
-        Some(d) if SOLID => &mut d[faces.clone()],
-        _ => &mut no_drag,
-    };
-    let out_ap = &mut rows.ap[faces.clone()];
-    let out_ae = &mut rows.ae[faces.clone()];
-    let out_aw = &mut rows.aw[faces.clone()];
-    let out_an = &mut rows.an[faces.clone()];
-    let out_as = &mut rows.a_s[faces.clone()];
-    let out_b = &mut rows.b[faces.clone()];
-    let out_pc = &mut rows.pcoef[faces];
+    let solid = SolidRow::new::<SOLID>(ph, (c_w.clone(), c_e.clone()));
+    let (mut out, drag_out) = OutRow::new::<SOLID>(rows, faces);
     for j in 0..n {
         let v = v[j];
         let a_ns = 0.5 * (area_w[j] + area_e[j]);
@@ -819,21 +891,10 @@ fn x_interior_row<const AXI: bool, const SOLID: bool>(
         }
         let vd = v_per_d[j];
         if SOLID {
-            // SolidStress::pressure_force, normal_stress and face_drag.
-            b += -vd * (ps_e[j] - ps_w[j]);
-            let q_e = (bu_e[j] - 2.0 / 3.0 * ki_e[j]) * dv_e[j];
-            let q_w = (bu_w[j] - 2.0 / 3.0 * ki_w[j]) * dv_w[j];
-            b += vd * (q_e - q_w);
-            drag_out[j] = 0.5 * (dr_w[j] + dr_e[j]).max(0.0) * v;
+            drag_out[j] = solid.add_to(&mut b, j, vd, v);
         }
         b += v * force[j];
-        out_ap[j] = ap;
-        out_ae[j] = ae;
-        out_aw[j] = aw;
-        out_an[j] = an;
-        out_as[j] = a_s;
-        out_b[j] = b;
-        out_pc[j] = a_now * vd;
+        out.store(j, ap, [ae, aw, an, a_s], b, a_now * vd);
     }
 }
 
@@ -1067,28 +1128,8 @@ fn z_interior_row<const SOLID: bool>(m: &Mesh, ph: &PhaseFields, rows: &mut Phas
     let (ax1_w, ax1_e) = west_east(&m.area_x[r1 + 1..r1 + 2 + n], n);
     let (idz_s, idz_n) = (m.inv_dz[k - 1], m.inv_dz[k]);
     let (rho, floor, inv_dt, g) = (ph.rho, ph.floor, row.inv_dt, row.g);
-    // The solid's cell fields (the gas: any slices of the length, unread).
-    let (ps, drag_c, bulk, kinetic, div) = match &ph.solid {
-        Some(sd) if SOLID => (sd.pressure, sd.drag, sd.bulk, sd.kinetic, sd.divergence),
-        _ => (ph.mu, ph.mu, ph.mu, ph.mu, ph.mu),
-    };
-    let (ps_s, ps_n) = (&ps[c_s.clone()], &ps[c_n.clone()]);
-    let (dr_s, dr_n) = (&drag_c[c_s.clone()], &drag_c[c_n.clone()]);
-    let (bu_s, bu_n) = (&bulk[c_s.clone()], &bulk[c_n.clone()]);
-    let (ki_s, ki_n) = (&kinetic[c_s.clone()], &kinetic[c_n.clone()]);
-    let (dv_s, dv_n) = (&div[c_s.clone()], &div[c_n]);
-    let mut no_drag: [f64; 0] = [];
-    let drag_out: &mut [f64] = match rows.drag.as_deref_mut() {
-        Some(d) if SOLID => &mut d[faces.clone()],
-        _ => &mut no_drag,
-    };
-    let out_ap = &mut rows.ap[faces.clone()];
-    let out_ae = &mut rows.ae[faces.clone()];
-    let out_aw = &mut rows.aw[faces.clone()];
-    let out_an = &mut rows.an[faces.clone()];
-    let out_as = &mut rows.a_s[faces.clone()];
-    let out_b = &mut rows.b[faces.clone()];
-    let out_pc = &mut rows.pcoef[faces];
+    let solid = SolidRow::new::<SOLID>(ph, (c_s.clone(), c_n.clone()));
+    let (mut out, drag_out) = OutRow::new::<SOLID>(rows, faces);
     let half = 0.5;
     for j in 0..n {
         let v = v[j];
@@ -1122,21 +1163,10 @@ fn z_interior_row<const SOLID: bool>(m: &Mesh, ph: &PhaseFields, rows: &mut Phas
         b -= rho * a_now * g * v;
         let vd = v_per_d[j];
         if SOLID {
-            // SolidStress::pressure_force, normal_stress and face_drag.
-            b += -vd * (ps_n[j] - ps_s[j]);
-            let q_n = (bu_n[j] - 2.0 / 3.0 * ki_n[j]) * dv_n[j];
-            let q_s = (bu_s[j] - 2.0 / 3.0 * ki_s[j]) * dv_s[j];
-            b += vd * (q_n - q_s);
-            drag_out[j] = 0.5 * (dr_s[j] + dr_n[j]).max(0.0) * v;
+            drag_out[j] = solid.add_to(&mut b, j, vd, v);
         }
         b += v * force[j];
-        out_ap[j] = ap;
-        out_ae[j] = ae;
-        out_aw[j] = aw;
-        out_an[j] = an;
-        out_as[j] = a_s;
-        out_b[j] = b;
-        out_pc[j] = a_now * vd;
+        out.store(j, ap, [ae, aw, an, a_s], b, a_now * vd);
     }
 }
 
@@ -1531,20 +1561,8 @@ mod tests {
     /// `solid_faces` are identities (as the assembly leaves the solids-free
     /// freeboard), with random coefficients elsewhere.
     fn freeboard_system(n_faces: usize, solid_faces: usize, rng: &mut SplitMix64) -> FaceSystem {
-        let mut sys = FaceSystem::new(n_faces, 2);
-        let mut r = || 0.1 + rng.uniform();
+        let mut sys = super::super::test_fixtures::random_face_system(n_faces, 2, rng);
         for f in 0..n_faces {
-            for kp in 0..2 {
-                let nb = [r(), r(), r(), r()];
-                sys.aw[kp][f] = nb[0];
-                sys.ae[kp][f] = nb[1];
-                sys.a_s[kp][f] = nb[2];
-                sys.an[kp][f] = nb[3];
-                sys.ap[kp][f] = nb.iter().sum::<f64>() + r();
-                sys.b[kp][f] = r() - 0.6;
-                sys.pcoef[kp][f] = r();
-            }
-            sys.drag[0][f] = 10.0 * r();
             if f >= solid_faces {
                 // FaceRows::keep_velocity.
                 sys.ap[1][f] = 1.0;
@@ -1574,6 +1592,7 @@ mod tests {
     fn the_interior_rows_are_the_general_assembly_to_the_bit() {
         use crate::two_fluid::closures::Closures;
         use crate::two_fluid::config::TwoFluidConfig;
+        use crate::two_fluid::test_fixtures::{random_face_fields, random_step};
         let (nx, nz) = (7, 9);
         let cfg = TwoFluidConfig::bubbling_bed();
         // The row path runs for this configuration (no lagged sources).
@@ -1586,32 +1605,11 @@ mod tests {
             };
             let grid = Grid::uniform(geometry, nx, nz, 0.07, 0.09, sides).unwrap();
             let mesh = Mesh::new(&grid);
-            let nc = mesh.n_cells();
             for solids_rows in [4, nz] {
-                let alpha: Vec<f64> = (0..nc).map(|_| 0.55 * rng.uniform()).collect();
-                let theta = vec![(0..nc).map(|_| 1e-3 * rng.uniform()).collect::<Vec<f64>>()];
-                let mut old = FlowState::at_rest(
-                    nc,
-                    mesh.n_xfaces(),
-                    mesh.n_zfaces(),
-                    std::slice::from_ref(&alpha),
-                    &theta,
-                );
-                for v in old.u.iter_mut().chain(old.w.iter_mut()) {
-                    v.iter_mut().for_each(|x| *x = rng.uniform() - 0.5);
-                }
-                let mut state = old.clone();
-                for (a, b) in state.alpha[1].iter_mut().zip(&alpha) {
-                    *a = b * (0.9 + 0.2 * rng.uniform());
-                }
-                state.update_gas_fraction();
+                let (old, state) = random_step(&mesh, &mut rng);
                 let mut closures = Closures::new(&mesh, 1);
                 closures.evaluate(&mesh, &cfg, &state, solids_rows);
-                let field = |n: usize, rng: &mut SplitMix64| -> Vec<Vec<f64>> {
-                    (0..2)
-                        .map(|_| (0..n).map(|_| rng.uniform() - 0.5).collect())
-                        .collect()
-                };
+                let field = random_face_fields;
                 let (mass_x, mass_z) = (
                     field(mesh.n_xfaces(), &mut rng),
                     field(mesh.n_zfaces(), &mut rng),

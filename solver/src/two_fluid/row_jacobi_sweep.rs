@@ -267,22 +267,8 @@ mod tests {
         is_active: impl Fn(usize) -> bool,
         rng: &mut SplitMix64,
     ) -> FaceSystem {
-        let mut sys = FaceSystem::new(n_faces, n_p);
-        let mut r = || 0.1 + rng.uniform();
+        let mut sys = crate::two_fluid::test_fixtures::random_face_system(n_faces, n_p, rng);
         for f in 0..n_faces {
-            for kp in 0..n_p {
-                let nb = [r(), r(), r(), r()];
-                sys.aw[kp][f] = nb[0];
-                sys.ae[kp][f] = nb[1];
-                sys.a_s[kp][f] = nb[2];
-                sys.an[kp][f] = nb[3];
-                sys.ap[kp][f] = nb.iter().sum::<f64>() + r();
-                sys.b[kp][f] = r() - 0.6;
-                sys.pcoef[kp][f] = r();
-            }
-            for s in 0..n_p - 1 {
-                sys.drag[s][f] = 10.0 * r();
-            }
             sys.active[f] = is_active(f);
         }
         sys.solid_faces = solid_faces;
