@@ -270,45 +270,81 @@ impl FivePoint {
             &x_south[..if SOUTH { nx } else { 0 }],
             &x_north[..if NORTH { nx } else { 0 }],
         );
-        // The neighbour just updated (west going forward, east going
-        // backward) is added last and the diagonal's reciprocal is formed
-        // apart, so that only one multiply-add and one multiplication lie on
-        // the dependency chain from cell to cell.
-        let update = |row: &mut [f64], i: usize, forward: bool| {
-            let inv_diag = 1.0 / diag[i];
-            let mut v = rhs[i];
-            if SOUTH {
-                v += s[i] * xs[i];
-            }
-            if NORTH {
-                v += n[i] * xn[i];
-            }
-            if forward {
-                if i + 1 < nx {
-                    v += e[i] * row[i + 1];
-                }
-                if i > 0 {
-                    v += w[i] * row[i - 1];
-                }
-            } else {
-                if i > 0 {
-                    v += w[i] * row[i - 1];
-                }
-                if i + 1 < nx {
-                    v += e[i] * row[i + 1];
-                }
-            }
-            row[i] = v * inv_diag;
+        let cell = RowCell {
+            rhs,
+            diag,
+            west: w,
+            east: e,
+            south: s,
+            north: n,
+            x_south: xs,
+            x_north: xn,
         };
+        // A function, not a closure: a closure is not inlined into the AVX2
+        // copy (docs/two-fluid.md "Eleventh session").
         if forward {
             for i in 0..nx {
-                update(row, i, true);
+                cell.update::<SOUTH, NORTH>(row, i, true);
             }
         } else {
             for i in (0..nx).rev() {
-                update(row, i, false);
+                cell.update::<SOUTH, NORTH>(row, i, false);
             }
         }
+    }
+}
+
+/// One row's coefficients and neighbour rows in
+/// [`FivePoint::gauss_seidel_row_with`].
+struct RowCell<'a> {
+    rhs: &'a [f64],
+    diag: &'a [f64],
+    west: &'a [f64],
+    east: &'a [f64],
+    south: &'a [f64],
+    north: &'a [f64],
+    x_south: &'a [f64],
+    x_north: &'a [f64],
+}
+
+impl RowCell<'_> {
+    /// The Gauss-Seidel update of cell i of `row`. The neighbour just
+    /// updated (west going forward, east going backward) is added last and
+    /// the diagonal's reciprocal is formed apart, so that only one
+    /// multiply-add and one multiplication lie on the dependency chain from
+    /// cell to cell.
+    #[inline(always)]
+    fn update<const SOUTH: bool, const NORTH: bool>(
+        &self,
+        row: &mut [f64],
+        i: usize,
+        forward: bool,
+    ) {
+        let nx = row.len();
+        let inv_diag = 1.0 / self.diag[i];
+        let mut v = self.rhs[i];
+        if SOUTH {
+            v += self.south[i] * self.x_south[i];
+        }
+        if NORTH {
+            v += self.north[i] * self.x_north[i];
+        }
+        if forward {
+            if i + 1 < nx {
+                v += self.east[i] * row[i + 1];
+            }
+            if i > 0 {
+                v += self.west[i] * row[i - 1];
+            }
+        } else {
+            if i > 0 {
+                v += self.west[i] * row[i - 1];
+            }
+            if i + 1 < nx {
+                v += self.east[i] * row[i + 1];
+            }
+        }
+        row[i] = v * inv_diag;
     }
 }
 
