@@ -43,13 +43,16 @@
 //! the measured and the reference runs), --momentum-scheme euler|bdf2 (the
 //! momentum equations' time discretisation of the measured runs;
 //! --reference-momentum-scheme the reference's; both default to the
-//! model's, implicit Euler).
+//! model's, implicit Euler), --sweep-order row-jacobi|gauss-seidel (the
+//! momentum sweeps' order, both runs; default the model's, row-Jacobi),
+//! --pressure-backend cycles|mg-pcg (the pressure correction's solver,
+//! both runs; default the model's, standalone cycles with the CG fallback).
 
 #[path = "../examples/support/args.rs"]
 mod args;
 use args::Args;
 use solver::two_fluid::{
-    BatchMeans, ClosureUpdate, InitialState, Inlet, MomentumTimeScheme, TwoFluidConfig,
+    BatchMeans, ClosureUpdate, InitialState, Inlet, MomentumTimeScheme, SweepOrder, TwoFluidConfig,
     TwoFluidModel,
 };
 use solver::{Boundaries, Geometry, Grid};
@@ -122,6 +125,10 @@ struct Knobs {
     max_iterations: usize,
     /// Time discretisation of the momentum equations.
     scheme: MomentumTimeScheme,
+    /// The momentum sweeps' order.
+    sweep_order: SweepOrder,
+    /// The pressure correction's linear solver.
+    pressure_backend: solver::linear::Backend,
 }
 
 fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
@@ -139,6 +146,8 @@ fn model(nx: usize, nz: usize, trigger: Trigger, k: Knobs) -> TwoFluidModel {
     cfg.outer.max_iterations = k.max_iterations;
     cfg.time_step.iteration_target = k.iteration_target;
     cfg.time_step.momentum_scheme = k.scheme;
+    cfg.outer.momentum_sweep_order = k.sweep_order;
+    cfg.pressure_backend = k.pressure_backend;
     cfg.outer.skip_solids_free_rows = k.skip_freeboard;
     cfg.full_viscous_stress = k.full_stress;
     let mut init = InitialState::layered(&grid, &[0.4164], 0.247, 1e-4);
@@ -254,6 +263,24 @@ fn main() {
         }
     };
     let scheme = scheme_option("--momentum-scheme");
+    let sweep_order = match get("--sweep-order").as_deref() {
+        None => defaults.momentum_sweep_order,
+        Some("row-jacobi") => SweepOrder::RowJacobi,
+        Some("gauss-seidel") => SweepOrder::GaussSeidel,
+        Some(other) => {
+            eprintln!("--sweep-order: 'row-jacobi' or 'gauss-seidel', got '{other}'");
+            std::process::exit(2)
+        }
+    };
+    let pressure_backend = match get("--pressure-backend").as_deref() {
+        None => bed.pressure_backend,
+        Some("cycles") => solver::linear::Backend::MultigridCyclesCg,
+        Some("mg-pcg") => solver::linear::Backend::MultigridCg,
+        Some(other) => {
+            eprintln!("--pressure-backend: 'cycles' or 'mg-pcg', got '{other}'");
+            std::process::exit(2)
+        }
+    };
     let reference_scheme = scheme_option("--reference-momentum-scheme");
     let knobs = Knobs {
         courant,
@@ -270,6 +297,8 @@ fn main() {
         iteration_target: args.optional("--iteration-target"),
         seed: args.value("--seed", 1),
         scheme,
+        sweep_order,
+        pressure_backend,
     };
     let freeboard_ratio = args.flag("--freeboard-ratio");
     let runs: usize = args.value("--runs", if quick { 1 } else { 3 });
@@ -324,6 +353,8 @@ fn main() {
                     iteration_target: None,
                     seed: knobs.seed,
                     scheme: reference_scheme,
+                    sweep_order: knobs.sweep_order,
+                    pressure_backend: knobs.pressure_backend,
                 };
                 let rf = run(nx, nz, trigger, fine, t0, t1);
                 let ok = (r.height - rf.height).abs() <= 0.02 * rf.height

@@ -40,7 +40,7 @@ fn compare(geometry: Geometry, boundaries: Boundaries, nx: usize, nz: usize, lx:
     let direct = solve(Backend::Direct);
     assert!(direct.diagnostics.gauss_residual < 1e-9);
     for backend in [Backend::Multigrid, Backend::MultigridCg, Backend::Cg] {
-        let s = solve(backend.clone());
+        let s = solve(backend);
         let diff = relative_max_difference(&s.phi, &direct.phi);
         let wall = relative_max_difference(
             &s.wall.faces.iter().map(|f| f.e_normal).collect::<Vec<_>>(),

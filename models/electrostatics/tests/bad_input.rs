@@ -159,7 +159,7 @@ fn overflowing_charge_is_an_error_and_keeps_the_state() {
         Backend::Direct,
     ] {
         let cfg = ElectrostaticsConfig {
-            backend: backend.clone(),
+            backend,
             ..ElectrostaticsConfig::default()
         };
         let mut m = ElectrostaticsModel::new(grid(), cfg).unwrap();

@@ -254,7 +254,7 @@ pub(crate) fn check_finite_norm(what: &str, norm: f64) -> Result<(), SolverError
 }
 
 /// Which linear solver to use.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Backend {
     /// Geometric multigrid cycles (the default: O(N)).
     #[default]
