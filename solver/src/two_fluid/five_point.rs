@@ -263,22 +263,15 @@ impl FivePoint {
     ) {
         let nx = row.len();
         let cells = k * nx..(k + 1) * nx;
-        let (rhs, diag) = (&self.rhs[cells.clone()], &self.diag[cells.clone()]);
-        let (w, e) = (&self.west[cells.clone()], &self.east[cells.clone()]);
-        let (s, n) = (&self.south[cells.clone()], &self.north[cells]);
-        let (xs, xn) = (
-            &x_south[..if SOUTH { nx } else { 0 }],
-            &x_north[..if NORTH { nx } else { 0 }],
-        );
         let cell = RowCell {
-            rhs,
-            diag,
-            west: w,
-            east: e,
-            south: s,
-            north: n,
-            x_south: xs,
-            x_north: xn,
+            rhs: &self.rhs[cells.clone()],
+            diag: &self.diag[cells.clone()],
+            west: &self.west[cells.clone()],
+            east: &self.east[cells.clone()],
+            south: &self.south[cells.clone()],
+            north: &self.north[cells],
+            x_south: &x_south[..if SOUTH { nx } else { 0 }],
+            x_north: &x_north[..if NORTH { nx } else { 0 }],
         };
         // A function, not a closure: a closure is not inlined into the AVX2
         // copy (docs/two-fluid.md "Eleventh session").
